@@ -1,0 +1,102 @@
+"""The whole neurite of Sec. IV.A: growth cone and axoplasm coupled by stress continuity.
+
+The tip load ``Q`` is common to the axoplasm and the growth cone.  With the axoplasm's
+stall loads ``Q_mu`` and ``Q_s`` and the growth cone's ``Q_gc``:
+
+* ``Q_gc < Q_mu``: collapse;
+* ``Q_mu < Q_gc < Q_s``: static, the cone is stalled so ``Q = Q_gc`` and the length is the
+  axoplasm's static length at that load (Eq. finite_length_axon);
+* ``Q_gc > Q_s``: motile, ``V_gc(Q) = V_n(Q)``.  With ``V_gc = (Q_gc - Q)/(2 sqrt(a) T)``,
+  ``T = tanh(L/(2 l_c))``, and the linear law ``V_n = K (Q - Q_s)`` this gives
+
+      V = (Q_gc - Q_s) / (2 sqrt(a) T + 1/K),   K = (1 - w)(1 + f_eff)/sqrt(eta_eff),
+
+  whereas the printed Eq. velocity_total_neurite has ``K`` in place of ``1/K``
+  (docs/errata.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from ..parameters import Dimensionless
+from ..results import State
+from . import metamodel
+
+__all__ = ["NeuriteState", "classify", "coupled_velocity", "neurite_state_metamodel"]
+
+
+@dataclass(frozen=True)
+class NeuriteState:
+    """State of the whole neurite.
+
+    ``length`` is the static length (``inf`` when motile, 0 when collapsed), ``velocity`` the
+    steady tip velocity (0 unless motile), ``Q_tip`` the load at the axoplasm/cone junction.
+    """
+
+    state: State
+    length: float
+    velocity: float
+    Q_mu: float
+    Q_s: float
+    Q_gc: float
+    Q_tip: float
+    method: str
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready mapping with ``state`` as a string and infinities as strings."""
+        out = asdict(self)
+        out["state"] = self.state.value
+        return {k: (("inf" if v > 0 else "-inf") if isinstance(v, float) and math.isinf(v)
+                    else v) for k, v in out.items()}
+
+
+def classify(Q_mu: float, Q_s: float, Q_gc: float) -> State:
+    """State from the order of the three stall loads.
+
+    Examples
+    --------
+    >>> classify(0.03, 0.055, 0.044).value
+    'static'
+    """
+    if Q_gc <= Q_mu:
+        return State.COLLAPSE
+    if Q_gc < Q_s:
+        return State.STATIC
+    return State.MOTILE
+
+
+def coupled_velocity(p: Dimensionless, Q_s: float, slope: float) -> tuple[float, float]:
+    """Velocity and tip load of the motile neurite for an axoplasm law ``V_n = slope (Q - Q_s)``.
+
+    Returns ``(V, Q_tip)`` solving ``V_gc(Q) = V_n(Q)``.
+    """
+    T = math.tanh(p.gc_length_ratio)
+    V = (p.Q_gc - Q_s) / (2.0 * math.sqrt(p.a) * T + 1.0 / slope)
+    return V, Q_s + V / slope
+
+
+def neurite_state_metamodel(
+    p: Dimensionless, n: float = metamodel.PAPER_N, m: float = metamodel.PAPER_M
+) -> NeuriteState:
+    """Whole-neurite state, length and velocity from the meta-model (the paper's route).
+
+    ``p.Q`` is ignored: the load at the tip is set by the growth cone.
+
+    Examples
+    --------
+    >>> s = neurite_state_metamodel(Dimensionless())  # the paper's default point
+    >>> s.state.value, round(s.length, 4)
+    ('static', 0.5655)
+    """
+    Q_mu, Q_gc = p.Qmu, p.Q_gc
+    Q_s = metamodel.threshold(p, n, m)
+    state = classify(Q_mu, Q_s, Q_gc)
+    if state is State.COLLAPSE:
+        return NeuriteState(state, 0.0, 0.0, Q_mu, Q_s, Q_gc, Q_gc, "metamodel")
+    if state is State.STATIC:
+        length = metamodel.static_length(p.replace(Q=Q_gc), n, m)
+        return NeuriteState(state, length, 0.0, Q_mu, Q_s, Q_gc, Q_gc, "metamodel")
+    V, Q_tip = coupled_velocity(p, Q_s, metamodel.axoplasm_slope(p, n, m))
+    return NeuriteState(state, math.inf, V, Q_mu, Q_s, Q_gc, Q_tip, "metamodel")

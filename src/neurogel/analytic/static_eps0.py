@@ -1,0 +1,176 @@
+"""Static states in the limit eps -> 0 (Sec. II.F, Eqs. static_density, eq_integ_length,
+eq_thresh_static and Appendix A).
+
+With ``eps = 0`` the flux ``rho v_mu`` of Eq. static_syst_2 is constant and vanishes at both
+ends, so ``v = (1 - w) (log rho)'`` and Eq. static_syst_1 becomes ``w v'' - (1 + a) v = 0``:
+
+    v(x)     = (Q - Qc) lam sinh(x/lam) / cosh(l/lam),        lam = sqrt(w / (1 + a)),
+    sigma(x) = Q - a w/(1+a) (Q - Qc) [1 - cosh(x/lam)/cosh(l/lam)],
+    rho(x)   = exp(Qmu - Q + (sigma(x) - Q) / (a (1 - w))).
+
+The length follows from mass balance, ``(1/l) int_0^l rho dx = 1`` (Eq. eq_integ_length),
+which has exactly one root for ``Qmu < Q < Qs0 = (Qmu + f0 Qc)/(1 + f0)``,
+``f0 = w / ((1 + a)(1 - w))`` (Appendix A).  The printed sigma(x) lacks the additive ``Q``
+and Appendix A's ``l_w`` carries a spurious factor ``a``; see docs/errata.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import integrate, optimize
+
+from ..parameters import Dimensionless
+from ..results import MESSAGES, Status
+
+__all__ = [
+    "f0",
+    "decay_length",
+    "threshold",
+    "velocity",
+    "stress",
+    "density",
+    "mass_residual",
+    "StaticLength",
+    "static_length",
+]
+
+
+def f0(w: float, a: float) -> float:
+    """``f0 = w / ((1 + a)(1 - w))`` of Eq. eq_integ_length."""
+    return w / ((1.0 + a) * (1.0 - w))
+
+
+def decay_length(w: float, a: float) -> float:
+    """``lam = sqrt(w / (1 + a))``, the decay length of the static velocity."""
+    return math.sqrt(w / (1.0 + a))
+
+
+def threshold(p: Dimensionless) -> float:
+    """Static threshold ``Qs0 = (Qmu + f0 Qc) / (1 + f0)`` (Eq. eq_thresh_static).
+
+    Examples
+    --------
+    >>> round(threshold(Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.03)), 6)
+    0.054771
+    """
+    f = f0(p.w, p.a)
+    return (p.Qmu + f * p.Qc) / (1.0 + f)
+
+
+def _cosh_ratio(x: NDArray[np.float64], length: float, lam: float) -> NDArray[np.float64]:
+    """``cosh(x/lam) / cosh(l/lam)`` for 0 <= x <= l, without overflow."""
+    return (
+        np.exp((x - length) / lam)
+        * (1.0 + np.exp(-2.0 * x / lam))
+        / (1.0 + np.exp(-2.0 * length / lam))
+    )
+
+
+def velocity(x: ArrayLike, length: float, p: Dimensionless) -> NDArray[np.float64]:
+    """Static cortical velocity ``v(x)`` (Sec. II.F)."""
+    lam = decay_length(p.w, p.a)
+    x = np.asarray(x, dtype=float)
+    ratio = (np.exp((x - length) / lam) - np.exp(-(x + length) / lam)) / (
+        1.0 + np.exp(-2.0 * length / lam)
+    )
+    return (p.Q - p.Qc) * lam * ratio
+
+
+def stress(x: ArrayLike, length: float, p: Dimensionless) -> NDArray[np.float64]:
+    """Total stress ``sigma(x) = Q - a int_x^l v``; ``sigma(l) = Q``."""
+    lam = decay_length(p.w, p.a)
+    x = np.asarray(x, dtype=float)
+    return p.Q - p.a * p.w / (1.0 + p.a) * (p.Q - p.Qc) * (1.0 - _cosh_ratio(x, length, lam))
+
+
+def density(x: ArrayLike, length: float, p: Dimensionless) -> NDArray[np.float64]:
+    """Static density, Eq. static_density, with the stress of :func:`stress`."""
+    sig = stress(x, length, p)
+    return np.exp(p.Qmu - p.Q + (sig - p.Q) / (p.a * (1.0 - p.w)))
+
+
+def _log_mean_density(length: float, p: Dimensionless) -> float:
+    """``log((1/l) int_0^l rho dx)`` computed stably for any l > 0.
+
+    Writing ``rho = rho_tip exp(B g)`` with ``B = f0 (Qc - Q)`` and ``1 - g = c(s)`` decaying
+    away from the tip (``s = l - x``), the mean is ``rho_tip e^B (1 - J/l)`` with
+    ``J = int_0^l (1 - e^{-B c(s)}) ds`` bounded as l grows.
+    """
+    lam = decay_length(p.w, p.a)
+    B = f0(p.w, p.a) * (p.Qc - p.Q)
+
+    def integrand(s: float) -> float:
+        c = float(_cosh_ratio(np.array(length - s), length, lam))
+        return -math.expm1(-B * c)
+
+    upper = min(length, 60.0 * lam)
+    points = [x for x in (lam, 5 * lam, 20 * lam) if x < upper]
+    J, _ = integrate.quad(integrand, 0.0, upper, points=points or None, limit=200,
+                          epsabs=1e-15, epsrel=1e-13)
+    frac = 1.0 - J / length
+    return p.Qmu - p.Q + B + math.log(frac)
+
+
+def mass_residual(length: float, p: Dimensionless) -> float:
+    """Residual of Eq. eq_integ_length in log form: ``log((1/l) int_0^l rho) = 0`` at a root."""
+    return _log_mean_density(length, p)
+
+
+@dataclass(frozen=True)
+class StaticLength:
+    """Result of :func:`static_length`: ``length`` is NaN unless ``status`` succeeded."""
+
+    length: float
+    status: Status
+    message: str
+    residual: float
+    Q_s0: float
+
+    @property
+    def success(self) -> bool:
+        """True when a static length was found."""
+        return self.status.success
+
+
+def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:
+    """Solve Eq. eq_integ_length for the static length at load ``p.Q``.
+
+    The root is bracketed on a logarithmic scale of ``l`` and polished by Brent's method;
+    it exists for ``Qmu < Q < Qs0`` and nowhere else.
+
+    Examples
+    --------
+    >>> r = static_length(Dimensionless(w=0.1, a=0.1, Q=0.04, Qc=0.3, Qmu=0.03))
+    >>> r.success, round(r.length, 6)
+    (True, 0.435267)
+    """
+    qs0 = threshold(p)
+    if not p.Qmu < p.Q < qs0:
+        msg = (f"{MESSAGES[Status.NO_SOLUTION]} A static state at eps -> 0 needs "
+               f"Qmu < Q < Qs0 = {qs0:.6g}; got Q = {p.Q:.6g}.")
+        return StaticLength(math.nan, Status.NO_SOLUTION, msg, math.nan, qs0)
+    lam = decay_length(p.w, p.a)
+    lo, hi = 1e-8 * lam, lam
+    while mass_residual(lo, p) > 0.0:
+        lo /= 100.0
+        if lo < 1e-300:
+            break
+    while mass_residual(hi, p) < 0.0:
+        hi *= 4.0
+        if hi > 1e300:
+            msg = f"{MESSAGES[Status.NO_SOLUTION]} No sign change of the mass residual found."
+            return StaticLength(math.nan, Status.NO_SOLUTION, msg, math.nan, qs0)
+    root, info = optimize.brentq(
+        lambda s: mass_residual(math.exp(s), p), math.log(lo), math.log(hi),
+        xtol=1e-15, rtol=max(rtol, 4 * np.finfo(float).eps), full_output=True,
+    )
+    length = math.exp(root)
+    if not info.converged:
+        return StaticLength(length, Status.CONVERGENCE_FAILURE,
+                            MESSAGES[Status.CONVERGENCE_FAILURE], math.nan, qs0)
+    return StaticLength(length, Status.SUCCESS, MESSAGES[Status.SUCCESS],
+                        mass_residual(length, p), qs0)

@@ -1,0 +1,1 @@
+"""The ``neurogel`` command-line program: thin commands over the library."""

@@ -1,0 +1,11 @@
+"""Entry point: importing the command modules registers their commands on :data:`app`."""
+
+from __future__ import annotations
+
+from . import basic, reproduce  # noqa: F401  (registration by import)
+from .app import app
+
+__all__ = ["app"]
+
+if __name__ == "__main__":  # pragma: no cover
+    app()

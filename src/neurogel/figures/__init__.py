@@ -1,0 +1,10 @@
+"""One function per figure of the paper, registered for ``neurogel reproduce``.
+
+Importing this package imports every figure module, which registers itself in
+:data:`neurogel.figures.registry.FIGURES`.
+"""
+
+from . import fig3, fig4  # noqa: F401  (registration by import)
+from .registry import FIGURES, FigureSpec, register
+
+__all__ = ["FIGURES", "FigureSpec", "register"]

@@ -1,0 +1,51 @@
+"""Registry of reproducible figures."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from matplotlib.figure import Figure
+
+__all__ = ["FigureSpec", "FIGURES", "register", "save"]
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """A figure of the paper: its name, caption and the function that draws it.
+
+    ``make(quick)`` returns a matplotlib Figure; ``quick`` asks for a reduced resolution
+    (used by the tests and by ``neurogel reproduce --quick``).
+    """
+
+    name: str
+    caption: str
+    make: Callable[[bool], Figure]
+
+
+FIGURES: dict[str, FigureSpec] = {}
+
+
+def register(name: str, caption: str) -> Callable[[Callable[[bool], Figure]], Callable[[bool], Figure]]:
+    """Decorator adding a figure function to :data:`FIGURES` under ``name``."""
+
+    def deco(func: Callable[[bool], Figure]) -> Callable[[bool], Figure]:
+        if name in FIGURES:
+            raise ValueError(f"figure {name!r} registered twice")
+        FIGURES[name] = FigureSpec(name, caption, func)
+        return func
+
+    return deco
+
+
+def save(fig: Figure, outdir: Path, name: str) -> list[Path]:
+    """Write ``fig`` as PNG and PDF into ``outdir``; return the paths."""
+    import matplotlib.pyplot as plt
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths = [outdir / f"{name}.png", outdir / f"{name}.pdf"]
+    fig.savefig(paths[0], dpi=150, bbox_inches="tight")
+    fig.savefig(paths[1], bbox_inches="tight")
+    plt.close(fig)
+    return paths

@@ -1,0 +1,268 @@
+"""Parameters of the neurite model: the dimensionless groups and their physical origin.
+
+The model (Eqs. Model_final_sim_nd, Model_final_BC_sim_nd and Stefan_condition_nd of the
+paper) depends on six dimensionless groups plus the growth-cone polymerisation velocity:
+
+``w``     relative width of the cortex, in the open interval (0, 1);
+``a``     friction ratio zeta_c / zeta_mu, positive;
+``eps``   viscosity ratio eta / (tau E), positive;
+``Q``     load applied at the tip, scaled by E;
+``Qc``    contractile load chi c_bar / E, non-negative;
+``Qmu``   microtubule stall load -log(rho_bar / rho_0);
+``vp``    actin polymerisation velocity at the growth-cone front, non-negative;
+
+and, for the growth cone only, ``gc_length_ratio`` = L / (2 l_c) (infinite by default, the
+limit L >> 2 l_c used in the paper's Eq. velocity_cone).
+
+Physical parameters (Table I) live in :mod:`neurogel.physical`; this module holds the
+dimensionless description that every solver works with.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import tomllib
+from dataclasses import asdict, dataclass, fields, replace
+from pathlib import Path
+from typing import Any
+
+__all__ = ["Dimensionless", "PAPER_DEFAULTS", "ParameterError", "check_finite"]
+
+
+class ParameterError(ValueError):
+    """Invalid parameter value, name or unit; the message names the parameter and its range."""
+
+
+def check_finite(name: str, value: Any) -> float:
+    """Return ``value`` as a float, or raise :class:`ParameterError` if it is not a finite real.
+
+    Examples
+    --------
+    >>> check_finite("a", 0.1)
+    0.1
+    """
+    if isinstance(value, bool):
+        raise ParameterError(f"parameter {name!r} must be a real number, got {value!r}")
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"parameter {name!r} must be a real number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise ParameterError(f"parameter {name!r} must be finite, got {value!r}")
+    return out
+
+
+#: Allowed ranges of the dimensionless groups: (lower, upper, lower_open, upper_open).
+_RANGES: dict[str, tuple[float, float, bool, bool]] = {
+    "w": (0.0, 1.0, True, True),
+    "a": (0.0, math.inf, True, True),
+    "eps": (0.0, math.inf, True, True),
+    "Q": (-math.inf, math.inf, True, True),
+    "Qc": (0.0, math.inf, False, True),
+    "Qmu": (-math.inf, math.inf, True, True),
+    "vp": (0.0, math.inf, False, True),
+    "gc_length_ratio": (0.0, math.inf, True, False),
+}
+
+
+def _is_positive_infinity(raw: Any) -> bool:
+    try:
+        return not isinstance(raw, bool) and float(raw) == math.inf
+    except (TypeError, ValueError):
+        return False
+
+
+def _describe_range(name: str) -> str:
+    lo, hi, lo_open, hi_open = _RANGES[name]
+    left = "(" if lo_open else "["
+    right = ")" if hi_open else "]"
+    return f"{left}{lo:g}, {hi:g}{right}"
+
+
+def _in_range(name: str, value: float) -> bool:
+    lo, hi, lo_open, hi_open = _RANGES[name]
+    above = value > lo if lo_open else value >= lo
+    below = value < hi if hi_open else value <= hi
+    return above and below
+
+
+@dataclass(frozen=True)
+class Dimensionless:
+    """The dimensionless groups of the axoplasm and growth-cone model (Eq. non_dim).
+
+    Parameters
+    ----------
+    w : float
+        Cortex width ratio h_c / (h_mu + h_c), in (0, 1).
+    a : float
+        Friction ratio zeta_c / zeta_mu, > 0.
+    eps : float
+        Viscosity ratio eta / (tau E), > 0.
+    Q : float
+        Tip load sigma(l_n) / E.
+    Qc : float
+        Contractile load chi c_bar / E, >= 0.
+    Qmu : float
+        Microtubule stall load -log(rho_bar / rho_0).
+    vp : float
+        Growth-cone polymerisation velocity v_p sqrt(eta zeta_mu) / E, >= 0.
+    gc_length_ratio : float
+        L / (2 l_c) of the growth cone, > 0; ``inf`` is the limit of Eq. velocity_cone.
+
+    Notes
+    -----
+    Only ``Q - Qmu`` and ``Qc - Qmu`` enter the axoplasm problem (Sec. II.D of the paper).
+
+    Examples
+    --------
+    >>> p = Dimensionless(w=0.1, a=0.1, eps=1e-3, Q=0.05, Qc=0.3, Qmu=0.03)
+    >>> p.replace(Q=0.1).Q
+    0.1
+    >>> Dimensionless(w=1.5)
+    Traceback (most recent call last):
+    ...
+    neurogel.parameters.ParameterError: parameter 'w' given an invalid value: 1.5; allowed range is (0, 1)
+    """
+
+    w: float = 0.1
+    a: float = 0.1
+    eps: float = 1e-3
+    Q: float = 0.0
+    Qc: float = 0.3
+    Qmu: float = 0.03
+    vp: float = 0.14
+    gc_length_ratio: float = math.inf
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            raw = getattr(self, f.name)
+            if f.name == "gc_length_ratio" and _is_positive_infinity(raw):
+                value = math.inf
+            else:
+                value = check_finite(f.name, raw)
+            if not _in_range(f.name, value):
+                raise ParameterError(
+                    f"parameter {f.name!r} given an invalid value: {raw!r}; "
+                    f"allowed range is {_describe_range(f.name)}"
+                )
+            object.__setattr__(self, f.name, value)
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """Names of the groups, in declaration order."""
+        return tuple(f.name for f in fields(cls))
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> Dimensionless:
+        """Build from a mapping; unknown keys raise :class:`ParameterError` listing valid names.
+
+        Examples
+        --------
+        >>> Dimensionless.from_dict({"a": 0.2}).a
+        0.2
+        """
+        unknown = sorted(set(data) - set(cls.names()))
+        if unknown:
+            raise ParameterError(
+                f"unknown parameter name(s) {unknown}; valid names are {list(cls.names())}"
+            )
+        return cls(**data)
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> Dimensionless:
+        """Read a TOML or JSON file (a flat table, or a ``[dimensionless]`` table)."""
+        data = _read_mapping(Path(path))
+        if "dimensionless" in data:
+            data = data["dimensionless"]
+        return cls.from_dict(data)
+
+    # ------------------------------------------------------------------ conversions
+    def to_dict(self) -> dict[str, float]:
+        """Plain mapping of the groups (``gc_length_ratio`` kept even when infinite)."""
+        return asdict(self)
+
+    def to_file(self, path: str | Path) -> None:
+        """Write to TOML or JSON, chosen by the file suffix."""
+        _write_mapping(Path(path), {"dimensionless": self.to_dict()})
+
+    def replace(self, **changes: float) -> Dimensionless:
+        """Return a copy with some groups changed (validated again)."""
+        unknown = sorted(set(changes) - set(self.names()))
+        if unknown:
+            raise ParameterError(
+                f"unknown parameter name(s) {unknown}; valid names are {list(self.names())}"
+            )
+        return replace(self, **changes)
+
+    # ------------------------------------------------------------------ derived groups
+    @property
+    def dQ(self) -> float:
+        """Shifted load Q - Qmu (Q-hat of Appendix A)."""
+        return self.Q - self.Qmu
+
+    @property
+    def dQc(self) -> float:
+        """Shifted contractility Qc - Qmu (Delta Q_mu^c of the paper)."""
+        return self.Qc - self.Qmu
+
+    @property
+    def tip_density(self) -> float:
+        """Density imposed at the tip, exp(Qmu - Q) (Eq. Model_final_BC_sim_nd)."""
+        return math.exp(self.Qmu - self.Q)
+
+    @property
+    def density_layer_width(self) -> float:
+        """Width sqrt((1 - w)(1 + 1/a) / eps) of the density boundary layer at the tip."""
+        return math.sqrt((1.0 - self.w) * (1.0 + 1.0 / self.a) / self.eps)
+
+    @property
+    def velocity_layer_width(self) -> float:
+        """Width sqrt(w / a) of the cortical velocity boundary layer."""
+        return math.sqrt(self.w / self.a)
+
+    @property
+    def Q_gc(self) -> float:
+        """Growth-cone stall load sqrt(a) v_p tanh(L / 2 l_c) (Sec. III)."""
+        return math.sqrt(self.a) * self.vp * math.tanh(self.gc_length_ratio)
+
+
+#: The paper's default point (Sec. IV.B): a=0.1, eps=1e-3, w=0.1, vp=0.14, Qc=0.3, Qmu=0.03.
+PAPER_DEFAULTS = Dimensionless()
+
+
+def _read_mapping(path: Path) -> dict[str, Any]:
+    if not path.exists():
+        raise ParameterError(f"parameter file {str(path)!r} does not exist")
+    text = path.read_text()
+    if path.suffix.lower() == ".json":
+        data = json.loads(text)
+    elif path.suffix.lower() == ".toml":
+        data = tomllib.loads(text)
+    else:
+        raise ParameterError(
+            f"parameter file {str(path)!r} must end in .toml or .json, got {path.suffix!r}"
+        )
+    if not isinstance(data, dict):
+        raise ParameterError(f"parameter file {str(path)!r} must hold a table of parameters")
+    return data
+
+
+def _write_mapping(path: Path, data: dict[str, Any]) -> None:
+    if path.suffix.lower() == ".json":
+        path.write_text(json.dumps(_json_safe(data), indent=2) + "\n")
+    elif path.suffix.lower() == ".toml":
+        import tomli_w
+
+        path.write_text(tomli_w.dumps(data))
+    else:
+        raise ParameterError(f"output file {str(path)!r} must end in .toml or .json")
+
+
+def _json_safe(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, float) and math.isinf(obj):
+        return "inf" if obj > 0 else "-inf"
+    return obj
