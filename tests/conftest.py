@@ -1,0 +1,30 @@
+"""Shared test configuration: floating-point errors raise, figures use the Agg backend."""
+
+from __future__ import annotations
+
+import os
+
+import matplotlib
+import numpy as np
+import pytest
+
+matplotlib.use("Agg")
+
+#: True when the full (slow) numerical checks are requested; otherwise they run reduced.
+FULL = os.environ.get("NEUROGEL_FULL_TESTS", "0") == "1"
+
+
+@pytest.fixture(autouse=True)
+def _raise_on_fp_errors(request: pytest.FixtureRequest):
+    """Turn numpy floating-point warnings into errors, except for tests marked ``fp_lenient``."""
+    if request.node.get_closest_marker("fp_lenient"):
+        yield
+        return
+    with np.errstate(all="raise"):
+        yield
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    """A seeded generator so that random tests are reproducible."""
+    return np.random.default_rng(20161214)
