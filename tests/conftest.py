@@ -16,11 +16,12 @@ FULL = os.environ.get("NEUROGEL_FULL_TESTS", "0") == "1"
 
 @pytest.fixture(autouse=True)
 def _raise_on_fp_errors(request: pytest.FixtureRequest):
-    """Turn numpy floating-point warnings into errors, except for tests marked ``fp_lenient``."""
+    """Turn numpy division, overflow and invalid-value warnings into errors (underflow is
+    harmless and ignored), except for tests marked ``fp_lenient``."""
     if request.node.get_closest_marker("fp_lenient"):
         yield
         return
-    with np.errstate(all="raise"):
+    with np.errstate(divide="raise", over="raise", invalid="raise", under="ignore"):
         yield
 
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import integrate, optimize
+from scipy import optimize
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
@@ -93,6 +93,9 @@ def density(x: ArrayLike, length: float, p: Dimensionless) -> NDArray[np.float64
     return np.exp(p.Qmu - p.Q + (sig - p.Q) / (p.a * (1.0 - p.w)))
 
 
+_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(20)
+
+
 def _log_mean_density(length: float, p: Dimensionless) -> float:
     """``log((1/l) int_0^l rho dx)`` computed stably for any l > 0.
 
@@ -102,15 +105,15 @@ def _log_mean_density(length: float, p: Dimensionless) -> float:
     """
     lam = decay_length(p.w, p.a)
     B = f0(p.w, p.a) * (p.Qc - p.Q)
-
-    def integrand(s: float) -> float:
-        c = float(_cosh_ratio(np.array(length - s), length, lam))
-        return -math.expm1(-B * c)
-
-    upper = min(length, 60.0 * lam)
-    points = [x for x in (lam, 5 * lam, 20 * lam) if x < upper]
-    J, _ = integrate.quad(integrand, 0.0, upper, points=points or None, limit=200,
-                          epsabs=1e-15, epsrel=1e-13)
+    # composite Gauss-Legendre on panels of width lam: the integrand varies on that scale only,
+    # and beyond 40 lam it is below e^-40 of its tip value
+    upper = min(length, 40.0 * lam)
+    n_panels = max(1, math.ceil(upper / lam))
+    edges = np.linspace(0.0, upper, n_panels + 1)
+    half = 0.5 * np.diff(edges)
+    s = (edges[:-1] + half)[:, None] + half[:, None] * _GL_NODES[None, :]
+    c = _cosh_ratio(length - s, length, lam)
+    J = float(np.sum(half[:, None] * _GL_WEIGHTS[None, :] * -np.expm1(-B * c)))
     frac = 1.0 - J / length
     return p.Qmu - p.Q + B + math.log(frac)
 
