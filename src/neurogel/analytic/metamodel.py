@@ -129,9 +129,10 @@ def integrate_front(
 ) -> FrontTrajectory:
     """Integrate the corrected Eq. simplified_front from ``l(0) = l0`` to ``t_end``.
 
-    A collapse (``l`` reaching 0) ends the run as an event.  The state is ``collapse`` on that
-    event, ``static`` when ``|dl/dt|`` has fallen below ``1e-9`` of its initial scale, and
-    ``motile`` when the velocity is positive and steady; otherwise ``undecided``.
+    A collapse (``l`` reaching 0) ends the run as an event.  At the end the state is
+    ``static`` when the front law is contracting (``dF/dl < 0``) and the linearised distance to
+    its fixed point, ``|F/F'|``, is below ``1e-9 l``; ``motile`` when ``F > 0`` no longer
+    depends on the length (``|F'| l < 1e-9 F``); otherwise ``undecided``.
     """
     if not (math.isfinite(l0) and l0 > 0):
         raise ValueError(f"l0 must be a finite positive length, got {l0!r}")
@@ -155,12 +156,15 @@ def integrate_front(
         t = np.append(sol.t, sol.t_events[0][0])
         y = np.append(sol.y[0], 0.0)
         return FrontTrajectory(t, y, State.COLLAPSE, Status.EVENT, MESSAGES[Status.EVENT])
-    v_end = front_velocity(sol.y[0][-1], p, n, m)
-    scale = max(abs(front_velocity(l0, p, n, m)), 1e-300)
-    if abs(v_end) <= 1e-9 * scale:
-        state = State.STATIC
-    elif v_end > 0 and abs(front_velocity(sol.y[0][-1] * 1.01, p, n, m) - v_end) < 1e-9 * scale:
-        state = State.MOTILE
+    l_end = float(sol.y[0][-1])
+    v_end = front_velocity(l_end, p, n, m)
+    h = 1e-6 * max(l_end, 1e-6)
+    slope = (front_velocity(l_end + h, p, n, m) - front_velocity(max(l_end - h, 0.0), p, n, m)) / (
+        l_end + h - max(l_end - h, 0.0))
+    if slope < 0 and abs(v_end / slope) <= 1e-9 * max(l_end, 1e-12):
+        state = State.STATIC  # the remaining distance to the fixed point is below 1e-9 l
+    elif v_end > 0 and abs(slope) * max(l_end, 1.0) <= 1e-9 * v_end:
+        state = State.MOTILE  # the velocity no longer depends on the length
     else:
         state = State.UNDECIDED
     status = Status.SUCCESS if state is not State.UNDECIDED else Status.MAX_TIME
