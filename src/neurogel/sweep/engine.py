@@ -1,0 +1,309 @@
+"""Running a sweep: blocks evaluated on local processes or a Dask cluster, streamed to a store.
+
+The sweep is cut into the store's blocks (:meth:`Grid.blocks`); each block is one task,
+:func:`evaluate_block`, a picklable top-level function that returns the block's arrays.  The
+calling process is the only writer: it writes each finished block to the store at once and
+drops it, and keeps at most ``2 x workers`` blocks in flight, so memory does not grow with the
+number of points.  Blocks already done in the store are skipped: re-running a sweep resumes it.
+
+Executors
+---------
+* local processes (default): :class:`concurrent.futures.ProcessPoolExecutor` with both
+  cores (``workers=1`` evaluates in the calling process);
+* Dask: an existing ``distributed`` scheduler (``scheduler="tcp://..."``) or a
+  :class:`distributed.LocalCluster` of ``dask_workers`` single-threaded processes.  A worker
+  that dies has its tasks rescheduled by the scheduler.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from collections import Counter
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from ..results import State, Status
+from .grid import Grid, Points, Region
+from .methods import PointResult, Threshold, get_method, threshold_key
+from .store import VARIABLES, SweepStore, open_store
+
+__all__ = ["BlockTask", "Progress", "SweepSummary", "evaluate_block", "run_sweep",
+           "summarize"]
+
+
+class Progress(Protocol):
+    """Observer of a running sweep (the CLI draws a progress bar with it)."""
+
+    def start(self, total: int, done: int) -> None:
+        """``total`` points in the sweep, ``done`` of them already in the store."""
+
+    def advance(self, points: int) -> None:
+        """A block of ``points`` points was stored."""
+
+
+@dataclass(frozen=True)
+class BlockTask:
+    """One unit of work: a block of the sweep and the method to evaluate it with."""
+
+    region: Region
+    grid: Grid | Points
+    method: str
+
+
+def _evaluate(method: Any, p: Any, th: Threshold) -> PointResult:
+    try:
+        return method.point(p, th)
+    except Exception as exc:  # a solver bug must not take the sweep down: record it
+        return PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc,
+                           Status.CONVERGENCE_FAILURE,
+                           f"solver raised {type(exc).__name__}: {exc}")
+
+
+def _threshold(method: Any, p: Any) -> Threshold:
+    try:
+        return method.threshold(p)
+    except Exception as exc:
+        return Threshold(math.nan, Status.CONVERGENCE_FAILURE,
+                         f"threshold raised {type(exc).__name__}: {exc}")
+
+
+def evaluate_block(task: BlockTask) -> tuple[Region, dict[str, np.ndarray]]:
+    """Evaluate every point of a block; return its region and one array per variable.
+
+    The stalling threshold is computed once per distinct ``(w, a, eps, Qc, Qmu)`` in the
+    block, and its wall time is shared equally among the points that use it.
+    """
+    method = get_method(task.method, check=False)
+    grid = task.grid
+    shape = grid.shape
+    out: dict[str, np.ndarray] = {
+        name: (np.empty(shape, dtype=object) if dtype is str else np.empty(shape, dtype=dtype))
+        for name, (dtype, _, _) in VARIABLES.items() if name != "done"
+    }
+    indices = list(np.ndindex(*shape))
+    points = [grid.params(ix) for ix in indices]
+    keys = [threshold_key(p) for p in points]
+    users = Counter(keys)
+    thresholds: dict[tuple[float, ...], tuple[Threshold, float]] = {}
+    for ix, p, key in zip(indices, points, keys, strict=True):
+        if key not in thresholds:
+            t0 = time.perf_counter()
+            th = _threshold(method, p)
+            thresholds[key] = (th, (time.perf_counter() - t0) / users[key])
+        th, th_share = thresholds[key]
+        t0 = time.perf_counter()
+        r = _evaluate(method, p, th)
+        elapsed = time.perf_counter() - t0 + th_share
+        out["state"][ix] = r.state.value
+        out["length"][ix] = r.length
+        out["velocity"][ix] = r.velocity
+        out["Q_mu"][ix] = r.Q_mu
+        out["Q_s"][ix] = r.Q_s
+        out["Q_gc"][ix] = r.Q_gc
+        out["status"][ix] = int(r.status)
+        out["message"][ix] = r.message
+        out["wall_time"][ix] = elapsed
+    return task.region, out
+
+
+# ------------------------------------------------------------------------------ executors
+def _serial(tasks: Iterable[BlockTask]) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+    for task in tasks:
+        yield evaluate_block(task)
+
+
+def _bounded(submit: Callable[[BlockTask], Any], next_done: Callable[[set[Any]], Any],
+             result: Callable[[Any], Any], tasks: Iterable[BlockTask], in_flight: int,
+             ) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+    """Keep at most ``in_flight`` tasks submitted; yield results as they complete."""
+    it = iter(tasks)
+    running: set[Any] = set()
+    for task in it:
+        running.add(submit(task))
+        if len(running) >= in_flight:
+            break
+    while running:
+        done = next_done(running)
+        for fut in done:
+            running.discard(fut)
+            yield result(fut)
+            nxt = next(it, None)
+            if nxt is not None:
+                running.add(submit(nxt))
+
+
+def _local(tasks: Iterable[BlockTask], workers: int
+           ) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+    pool = ProcessPoolExecutor(max_workers=workers)
+    try:
+        yield from _bounded(lambda t: pool.submit(evaluate_block, t),
+                            lambda s: wait(s, return_when=FIRST_COMPLETED).done,
+                            lambda f: f.result(), tasks, 2 * workers)
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _dask(tasks: Iterable[BlockTask], scheduler: str | None, dask_workers: int | None
+          ) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+    from distributed import Client, LocalCluster
+    from distributed import wait as dwait
+
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=dask_workers or 2, threads_per_worker=1,
+                               processes=True, dashboard_address=None)
+        client = Client(cluster)
+    else:
+        client = Client(scheduler)
+    try:
+        n = max(sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()), 1)
+        yield from _bounded(lambda t: client.submit(evaluate_block, t, pure=False),
+                            lambda s: dwait(list(s), return_when="FIRST_COMPLETED").done,
+                            lambda f: f.result(), tasks, 2 * n)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+# -------------------------------------------------------------------------------- driver
+@dataclass
+class SweepSummary:
+    """What a sweep run did and what its store now holds.
+
+    ``counts`` maps each state to its number of points in the whole store, ``failures``
+    the messages of failed points to their counts, ``computed`` the points evaluated by this
+    run and ``resumed`` those found already done.
+    """
+
+    path: Path
+    method: str
+    total: int
+    computed: int
+    resumed: int
+    elapsed: float
+    counts: dict[str, int] = field(default_factory=dict)
+    failures: dict[str, int] = field(default_factory=dict)
+    point_time: float = math.nan
+    complete: bool = False
+
+    @property
+    def rate(self) -> float:
+        """Points computed per second of wall time in this run."""
+        return self.computed / self.elapsed if self.elapsed > 0 else math.nan
+
+
+def summarize(path: str | Path, method: str = "", computed: int = 0, resumed: int = 0,
+              elapsed: float = 0.0) -> SweepSummary:
+    """Count states and failure reasons of a store, reading one slab of blocks at a time."""
+    import zarr
+
+    group = zarr.open_group(Path(path), mode="r")
+    counts: Counter[str] = Counter()
+    failures: Counter[str] = Counter()
+    n_done, t_sum = 0, 0.0
+    for sl in _slabs(group["done"].shape, tuple(group["done"].chunks)):
+        done = np.asarray(group["done"][sl], dtype=bool)
+        state = np.asarray(group["state"][sl], dtype=object)
+        counts.update(state[done].tolist())
+        failed = done & (state == "failed")
+        if failed.any():
+            failures.update(np.asarray(group["message"][sl], dtype=object)[failed].tolist())
+        n_done += int(done.sum())
+        t_sum += float(np.nansum(np.asarray(group["wall_time"][sl])[done]))
+    total = math.prod(group["done"].shape)
+    return SweepSummary(Path(path), method or str(group.attrs.get("method", "")), total,
+                        computed, resumed, elapsed, dict(counts), dict(failures),
+                        t_sum / n_done if n_done else math.nan, n_done == total)
+
+
+def _slabs(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[tuple[slice, ...]]:
+    """Slabs one block thick along the dimension cut into the most blocks."""
+    counts = [math.ceil(n / c) for n, c in zip(shape, chunks, strict=True)]
+    d = int(np.argmax(counts))
+    for start in range(0, shape[d], chunks[d]):
+        yield tuple(slice(start, start + chunks[d]) if i == d else slice(None)
+                    for i in range(len(shape)))
+
+
+def run_sweep(
+    grid: Grid | Points, method: str, store: str | Path, *, workers: int | None = None,
+    scheduler: str | None = None, dask_workers: int | None = None,
+    chunks: tuple[int, ...] | None = None, chunk_points: int = 256,
+    progress: Progress | None = None, settings: dict[str, Any] | None = None,
+) -> SweepSummary:
+    """Evaluate ``method`` on every point of ``grid`` not yet in ``store``; write as it goes.
+
+    Parameters
+    ----------
+    grid : Grid or Points
+        What to sweep.
+    method : str
+        A name in :data:`neurogel.sweep.methods.METHODS`.
+    store : str or Path
+        Zarr store directory; created, or reopened and resumed.
+    workers : int, optional
+        Local processes (default: all cores, ``os.cpu_count()``); 1 runs in this process.
+    scheduler : str, optional
+        Address of a Dask distributed scheduler to run on instead.
+    dask_workers : int, optional
+        Run on a Dask LocalCluster of this many single-threaded worker processes.
+    chunks, chunk_points :
+        Block shape of a new store, or its target number of points (default 256; whole
+        ``Q`` rows are kept together).
+    progress : Progress, optional
+        Observer notified of the total and of every stored block.
+    settings : dict, optional
+        Further settings recorded in, and checked against, the store's fingerprint.
+
+    Returns
+    -------
+    SweepSummary
+        Counts over the whole store, and what this run computed.
+
+    Raises
+    ------
+    ValueError
+        Invalid ``workers``/``dask_workers``/``chunk_points``, an unknown method, or (as
+        :class:`~neurogel.sweep.store.StoreError`) an unusable store; all before any work.
+    MethodUnavailable
+        When the method's solver module is missing.
+    """
+    for name, value in (("workers", workers), ("dask_workers", dask_workers)):
+        if value is not None and (not isinstance(value, int) or value < 1):
+            raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    if not isinstance(chunk_points, int) or chunk_points < 1:
+        raise ValueError(f"chunk_points must be a positive integer, got {chunk_points!r}")
+    if scheduler is not None and dask_workers is not None:
+        raise ValueError("give either scheduler (an existing cluster) or dask_workers "
+                         "(a LocalCluster), not both")
+    get_method(method)
+    st: SweepStore = open_store(store, grid, method, settings,
+                                chunks or grid.default_chunks(chunk_points))
+    pending = st.pending(grid)
+    done_before = int(st.done_mask().sum())
+    if progress is not None:
+        progress.start(grid.size, done_before)
+    tasks = (BlockTask(r, grid.block(r), method) for r in pending)
+    if scheduler is not None or dask_workers is not None:
+        results = _dask(tasks, scheduler, dask_workers)
+    else:
+        n = workers or os.cpu_count() or 1
+        results = _serial(tasks) if n == 1 else _local(tasks, n)
+    t0 = time.perf_counter()
+    computed = 0
+    for region, arrays in results:
+        st.write(region, arrays)
+        size = math.prod(b - a for a, b in region)
+        computed += size
+        if progress is not None:
+            progress.advance(size)
+    elapsed = time.perf_counter() - t0
+    return summarize(st.path, method, computed, done_before, elapsed)

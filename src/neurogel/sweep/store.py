@@ -1,0 +1,247 @@
+"""The zarr store of a sweep: an xarray Dataset written block by block, resumable.
+
+Layout (zarr format 3, readable with ``xarray.open_zarr(path)``): one index coordinate per
+swept group (or ``point`` plus one coordinate per listed group), and the data variables of
+:data:`VARIABLES` over the sweep's dimensions, chunked exactly as the engine's blocks.  A
+block is written variable by variable and its ``done`` flags last; zarr writes every chunk
+file atomically (temporary file and rename), so a sweep killed at any moment leaves finished
+blocks complete and unfinished ones marked not done, and :meth:`SweepStore.pending` lists
+exactly what is still to compute.
+
+The store's attributes hold the provenance (:func:`neurogel.results.provenance`), the sweep's
+canonical description (``sweep_spec``, JSON) and its SHA-256 ``sweep_fingerprint``.
+:func:`open_store` refuses, with :class:`StoreError`, a store made with other parameters or
+settings, a foreign zarr store, and a corrupt one; it never mixes results.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._version import __version__
+from ..results import provenance
+from .grid import Grid, Points, Region
+
+__all__ = ["FORMAT", "VARIABLES", "StoreError", "SweepStore", "fingerprint", "open_store",
+           "sweep_spec"]
+
+#: Format tag written into every sweep store.
+FORMAT = "neurogel-sweep/1"
+
+#: Data variables of a sweep store: name -> (dtype, fill value, attributes).
+VARIABLES: dict[str, tuple[Any, Any, dict[str, str]]] = {
+    "state": (str, "", {"long_name": "state of the axoplasm",
+                        "values": "collapse static motile undecided failed"}),
+    "length": ("f8", np.nan, {"long_name": "static length l (0 collapse, inf motile)"}),
+    "velocity": ("f8", np.nan, {"long_name": "steady tip velocity V"}),
+    "Q_mu": ("f8", np.nan, {"long_name": "microtubule stall load Q_mu"}),
+    "Q_s": ("f8", np.nan, {"long_name": "stalling threshold Q_s"}),
+    "Q_gc": ("f8", np.nan, {"long_name": "growth-cone stall load Q_gc"}),
+    "status": ("i1", 0, {"long_name": "solver status (neurogel.results.Status)"}),
+    "message": (str, "", {"long_name": "solver message"}),
+    "wall_time": ("f8", np.nan, {"long_name": "wall time of the point", "units": "s"}),
+    "done": (bool, False, {"long_name": "point computed and stored"}),
+}
+
+
+class StoreError(ValueError):
+    """A store that cannot be used for this sweep: foreign, corrupt, or made differently."""
+
+
+def sweep_spec(grid: Grid | Points, method: str, settings: dict[str, Any] | None = None
+               ) -> dict[str, Any]:
+    """Canonical description of a sweep: what it covers, how, and with which code version."""
+    return {"format": FORMAT, "grid": grid.to_dict(), "method": method,
+            "settings": dict(sorted((settings or {}).items())),
+            "neurogel_version": __version__}
+
+
+def fingerprint(spec: dict[str, Any]) -> str:
+    """SHA-256 of the canonical JSON of ``spec``.
+
+    Examples
+    --------
+    >>> len(fingerprint({"method": "eps0"}))
+    64
+    """
+    text = json.dumps(spec, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _differences(old: dict[str, Any], new: dict[str, Any]) -> list[str]:
+    out = []
+    for key in sorted(set(old) | set(new)):
+        if old.get(key) != new.get(key):
+            if key == "grid":
+                out.append(f"grid (store: {_short(old.get(key))}; now: {_short(new.get(key))})")
+            else:
+                out.append(f"{key} (store: {old.get(key)!r}; now: {new.get(key)!r})")
+    return out
+
+
+def _short(grid: Any) -> str:
+    if not isinstance(grid, dict):
+        return repr(grid)
+    base = grid.get("base")
+    if grid.get("kind") == "grid":
+        axes = ", ".join(f"{ax['name']}[{len(ax['values'])}]" for ax in grid.get("axes", []))
+        return f"axes {axes}, base {base}"
+    return f"points {sorted(grid.get('columns', {}))}, base {base}"
+
+
+@dataclass
+class SweepStore:
+    """An open sweep store: its path, block shape and zarr group (opened for writing)."""
+
+    path: Path
+    chunks: tuple[int, ...]
+    spec: dict[str, Any]
+    _group: Any
+
+    @property
+    def attrs(self) -> dict[str, Any]:
+        """The store's attributes."""
+        return dict(self._group.attrs)
+
+    def done_mask(self) -> np.ndarray:
+        """Boolean array of the points already computed (one byte per point)."""
+        return np.asarray(self._group["done"][...], dtype=bool)
+
+    def pending(self, grid: Grid | Points) -> list[Region]:
+        """Regions of the blocks that have at least one point not yet done."""
+        done = self.done_mask()
+        return [r for r in grid.blocks(self.chunks)
+                if not done[tuple(slice(a, b) for a, b in r)].all()]
+
+    def write(self, region: Region, arrays: dict[str, np.ndarray]) -> None:
+        """Store a finished block: every data variable, then its ``done`` flags."""
+        sl = tuple(slice(a, b) for a, b in region)
+        for name, (dtype, _, _) in VARIABLES.items():
+            if name == "done":
+                continue
+            values = arrays[name]
+            if dtype is str:
+                values = np.asarray(values, dtype=object)
+            self._group[name][sl] = values
+        self._group["done"][sl] = np.ones(tuple(b - a for a, b in region), dtype=bool)
+
+    def open_dataset(self) -> Any:
+        """The store as a lazy :class:`xarray.Dataset`."""
+        return open_dataset(self.path)
+
+
+def open_dataset(path: str | Path) -> Any:
+    """Open a sweep store lazily with xarray (dask-backed, nothing loaded)."""
+    import xarray as xr
+
+    return xr.open_zarr(Path(path), consolidated=False)
+
+
+def open_store(path: str | Path, grid: Grid | Points, method: str,
+               settings: dict[str, Any] | None = None, chunks: tuple[int, ...] | None = None,
+               ) -> SweepStore:
+    """Create the store of a sweep, or reopen it to resume.
+
+    Parameters
+    ----------
+    path : str or Path
+        Directory of the zarr store.
+    grid : Grid or Points
+        What the sweep covers.
+    method : str
+        Name of the sweep method.
+    settings : dict, optional
+        Any further setting that changes the results (part of the fingerprint).
+    chunks : tuple of int, optional
+        Block shape for a new store (default ``grid.default_chunks(256)``); an existing
+        store keeps its own.
+
+    Raises
+    ------
+    StoreError
+        If ``path`` exists and is not a zarr store, not a sweep store, is corrupt, or was
+        made for another sweep (the message lists what differs).
+    """
+    path = Path(path)
+    spec = sweep_spec(grid, method, settings)
+    if path.exists():
+        return _reopen(path, grid, spec)
+    chunks = tuple(chunks) if chunks is not None else grid.default_chunks(256)
+    if len(chunks) != len(grid.shape) or min(chunks) < 1:
+        raise StoreError(f"chunks must be {len(grid.shape)} positive integers, got {chunks}")
+    _create(path, grid, spec, chunks)
+    return _reopen(path, grid, spec)
+
+
+def _create(path: Path, grid: Grid | Points, spec: dict[str, Any], chunks: tuple[int, ...]
+            ) -> None:
+    """Build the store in a temporary directory and rename it into place (atomic)."""
+    import zarr
+
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    group = zarr.open_group(tmp, mode="w-", zarr_format=3)
+    group.attrs.update(provenance(
+        method=spec["method"], neurogel_sweep_format=FORMAT,
+        sweep_fingerprint=fingerprint(spec), sweep_spec=json.dumps(spec, sort_keys=True),
+        sweep_chunks=list(chunks), sweep_dims=list(grid.dims)))
+    coords = grid.coords()
+    for name, (dim, values, *attrs) in coords.items():
+        arr = group.create_array(name, shape=values.shape, dtype=values.dtype,
+                                 chunks=values.shape, dimension_names=(dim,),
+                                 attributes=attrs[0] if attrs else {})
+        arr[...] = values
+    extra = " ".join(n for n in coords if n not in grid.dims)
+    for name, (dtype, fill, attrs) in VARIABLES.items():
+        attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
+        group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks,
+                           fill_value=fill, dimension_names=grid.dims, attributes=attributes)
+    os.replace(tmp, path)
+
+
+def _reopen(path: Path, grid: Grid | Points, spec: dict[str, Any]) -> SweepStore:
+    import zarr
+
+    try:
+        group = zarr.open_group(path, mode="r+")
+        attrs = dict(group.attrs)
+    except Exception as exc:  # zarr raises several types for unreadable metadata
+        raise StoreError(f"{str(path)!r} is not a readable zarr store ({type(exc).__name__}: "
+                         f"{exc}); refusing to use it") from None
+    if attrs.get("neurogel_sweep_format") != FORMAT:
+        raise StoreError(f"{str(path)!r} is not a neurogel sweep store (format "
+                         f"{attrs.get('neurogel_sweep_format')!r}, expected {FORMAT!r}); "
+                         "refusing to write into it")
+    if attrs.get("sweep_fingerprint") != fingerprint(spec):
+        try:
+            old = json.loads(attrs.get("sweep_spec", "{}"))
+        except json.JSONDecodeError:
+            old = {}
+        diff = "; ".join(_differences(old, spec)) or "its fingerprint"
+        raise StoreError(f"store {str(path)!r} was made with other parameters or settings, "
+                         f"differing in: {diff}. Refusing to mix results: use another --store "
+                         "or remove this one.")
+    try:
+        chunks = tuple(int(c) for c in attrs["sweep_chunks"])
+        for name in VARIABLES:
+            arr = group[name]
+            if tuple(arr.shape) != grid.shape or tuple(arr.chunks) != chunks:
+                raise StoreError(f"variable {name!r} has shape {arr.shape} and chunks "
+                                 f"{arr.chunks}, expected {grid.shape} and {chunks}")
+        store = SweepStore(path, chunks, spec, group)
+        store.done_mask()
+    except StoreError as exc:
+        raise StoreError(f"store {str(path)!r} is corrupt: {exc}") from None
+    except Exception as exc:
+        raise StoreError(f"store {str(path)!r} is corrupt ({type(exc).__name__}: {exc}); "
+                         "remove it and run the sweep again") from None
+    return store
