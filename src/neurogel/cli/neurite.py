@@ -1,0 +1,170 @@
+"""Commands of the whole neurite: ``treat`` (drugs of Table II), ``tow`` (towing) and ``trends``
+(the paper's experimental trends as checks)."""
+
+from __future__ import annotations
+
+import math
+from enum import StrEnum
+from typing import Annotated, Any
+
+import typer
+
+from ..physical import PhysicalParameters
+from .app import app
+from .options import (
+    AOpt,
+    EpsOpt,
+    JsonOpt,
+    ParamsOpt,
+    QcOpt,
+    QmuOpt,
+    VpOpt,
+    WOpt,
+    build_params,
+    console,
+    emit,
+    guarded,
+    to_jsonable,
+)
+
+
+class Route(StrEnum):
+    """Routes to the whole-neurite state."""
+
+    metamodel = "metamodel"
+    full = "full"
+
+
+class TowMethod(StrEnum):
+    """Models of the towed axoplasm."""
+
+    metamodel = "metamodel"
+    eps0 = "eps0"
+    full = "full"
+
+
+RouteOpt = Annotated[Route, typer.Option("--method", help="Route to the neurite state.")]
+
+
+def _with_units(state: dict[str, Any], ph: PhysicalParameters) -> dict[str, Any]:
+    """Add physical units (Pa, pN, um, um/h) to a NeuriteState mapping."""
+    s = ph.scales
+    out = dict(state)
+    for key in ("Q_mu", "Q_s", "Q_gc", "Q_tip"):
+        v = state.get(key)
+        if isinstance(v, float) and math.isfinite(v):
+            out[f"{key}_Pa"] = v * s.stress.magnitude
+            out[f"{key}_pN"] = s.force(v).magnitude
+    for key, scale, unit in (("length", s.length, "um"), ("velocity", s.velocity, "um_per_h")):
+        v = state.get(key)
+        if isinstance(v, float):
+            out[f"{key}_{unit}"] = v * scale.magnitude
+        elif v == "inf":
+            out[f"{key}_{unit}"] = math.inf
+    return out
+
+
+@app.command()
+@guarded
+def treat(
+    drug: Annotated[list[str], typer.Option("--drug", help="Drug of Table II (repeatable).")],
+    dose: Annotated[list[float], typer.Option(
+        "--dose", help="Dose in [0, 1] (fraction of the maximal effect), one per --drug.")],
+    params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
+    Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
+    method: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
+) -> None:
+    """Neurite state before and after drug treatments applied in sequence (paper defaults
+    unless parameters are given)."""
+    from ..treatments import Treatment, apply_treatments
+    from ..whole_neurite import neurite_state
+
+    if len(drug) != len(dose):
+        raise ValueError(f"give one --dose per --drug: got {len(drug)} drug(s) and "
+                         f"{len(dose)} dose(s)")
+    p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
+    treatments = [Treatment(d, x) for d, x in zip(drug, dose, strict=True)]
+    q = apply_treatments(p, treatments)
+    ph_before = phys or PhysicalParameters.from_dimensionless(p)
+    ph_after = PhysicalParameters.from_dimensionless(q, base=ph_before)
+    before = _with_units(neurite_state(p, method.value).to_dict(), ph_before)
+    after = _with_units(neurite_state(q, method.value).to_dict(), ph_after)
+    out = {"treatments": [t.label() for t in treatments], "method": method.value,
+           "parameters_before": p.to_dict(), "parameters_after": q.to_dict(),
+           "before": before, "after": after}
+    if as_json:
+        emit(out, True)
+        return
+    changed = {k: (v, q.to_dict()[k]) for k, v in p.to_dict().items() if q.to_dict()[k] != v}
+    console.print(f"treatments: {', '.join(out['treatments'])}  (method {method.value})")
+    for k, (v0, v1) in changed.items():
+        console.print(f"  {k}: {v0:.6g} -> {v1:.6g}")
+    rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
+            for k in before if k not in ("method",)}
+    emit(rows, False, "neurite state before -> after")
+
+
+def _fmt(v: Any) -> str:
+    v = to_jsonable(v)
+    return f"{v:.6g}" if isinstance(v, float) else str(v)
+
+
+@app.command()
+@guarded
+def tow(
+    force: Annotated[list[float], typer.Option("--force", help="Tip force in pN (repeatable).")
+                     ] = None,  # type: ignore[assignment]
+    diameter: Annotated[float, typer.Option("--diameter", help="Neurite diameter in um.")] = 1.0,
+    params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
+    Qc: QcOpt = None, Qmu: QmuOpt = None,
+    method: Annotated[TowMethod, typer.Option("--method", help="Axoplasm model.")
+                      ] = TowMethod.metamodel,
+    as_json: JsonOpt = False,
+) -> None:
+    """Towing: length (um) or growth velocity (um/h) of the axoplasm pulled by a tip force,
+    and the two force thresholds (growth cone lifted)."""
+    from ..towing import thresholds
+    from ..towing import tow as tow_one
+
+    if not (math.isfinite(diameter) and diameter > 0):
+        raise ValueError(f"--diameter must be a positive length in um, got {diameter!r}")
+    p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
+    ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=f"{diameter} um")
+    thr = thresholds(p, method.value, ph)
+    forces = list(force) if force else [0.5 * thr.F_mu_pN, 0.5 * (thr.F_mu_pN + thr.F_s_pN),
+                                        2.0 * thr.F_s_pN]
+    rs = [tow_one(p, F, method.value, ph).to_dict() for F in forces]
+    out = {"method": method.value, "diameter_um": diameter, "F_mu_pN": thr.F_mu_pN,
+           "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s, "responses": rs}
+    if as_json:
+        emit(out, True)
+        return
+    emit({k: v for k, v in out.items() if k != "responses"}, False, "towing thresholds")
+    for r in rs:
+        emit({k: r[k] for k in ("force_pN", "Q", "state", "length_um", "velocity_um_per_h",
+                                "message")}, False, f"tip force {r['force_pN']:.4g} pN")
+
+
+@app.command()
+@guarded
+def trends(
+    method: RouteOpt = Route.metamodel,
+    only: Annotated[list[str] | None, typer.Option("--only", help="Trend key(s).")] = None,
+    scan: Annotated[bool, typer.Option("--scan/--no-scan",
+                                       help="Also scan the tested dose over [0, 1].")] = True,
+    as_json: JsonOpt = False,
+) -> None:
+    """Run the paper's experimental trends as checks and print the predicted state changes."""
+    from ..trends import DOSES, run_trends
+
+    results = run_trends(method.value, scan=scan and method is Route.metamodel, keys=only)
+    if as_json:
+        emit({"method": method.value, "doses": DOSES,
+              "results": [r.to_dict() for r in results]}, True)
+        return
+    typer.echo("dose table: " + ", ".join(f"{k} {v:g}" for k, v in DOSES.items()))
+    for r in results:
+        typer.echo(r.report())
+    counts = {v: sum(r.verdict == v for r in results)
+              for v in ("reproduced", "not reproduced", "vacuous")}
+    typer.echo("summary: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
