@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import basic, neurite, reproduce  # noqa: F401  (registration by import)
+from . import basic, neurite, reproduce, sweep  # noqa: F401  (registration by import)
 from .app import app
 
 __all__ = ["app"]

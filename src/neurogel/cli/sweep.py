@@ -1,0 +1,239 @@
+"""Commands ``sweep`` (a resumable parameter sweep into a zarr store) and ``phase-diagram``
+(Fig. 5(a) from a store, computing the sweep first when a grid is given)."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    ProgressColumn,
+    Task,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
+from rich.progress import Progress as RichProgress
+from rich.table import Table
+from rich.text import Text
+
+from ..parameters import Dimensionless
+from .app import app
+from .options import (
+    AOpt,
+    EpsOpt,
+    JsonOpt,
+    ParamsOpt,
+    QcOpt,
+    QmuOpt,
+    QOpt,
+    VpOpt,
+    WOpt,
+    build_params,
+    console,
+    fail,
+    guarded,
+    to_jsonable,
+)
+
+
+class SweepMethod(StrEnum):
+    """Per-point evaluators of :data:`neurogel.sweep.methods.METHODS`."""
+
+    full = "full"
+    simulate = "simulate"
+    metamodel = "metamodel"
+    eps0 = "eps0"
+
+
+class Executor(StrEnum):
+    """Where the blocks run."""
+
+    processes = "processes"
+    dask = "dask"
+
+
+GridOpt = Annotated[list[str] | None, typer.Option(
+    "--grid", help="Swept parameter, NAME=START:STOP:N[:log] or NAME=V1,V2,...; repeatable.")]
+PointsOpt = Annotated[Path | None, typer.Option(
+    "--points", help="CSV file of points (header: parameter names) instead of --grid.")]
+MethodOpt = Annotated[SweepMethod, typer.Option("--method", help="Per-point evaluator.")]
+StoreOpt = Annotated[Path, typer.Option("--store", help="Zarr store (created or resumed).")]
+WorkersOpt = Annotated[int | None, typer.Option(
+    "--workers", min=1, help="Local processes (default: all cores), or LocalCluster workers "
+    "with --executor dask.")]
+ExecutorOpt = Annotated[Executor, typer.Option(
+    "--executor", help="processes: local process pool; dask: a Dask LocalCluster.")]
+SchedulerOpt = Annotated[str | None, typer.Option(
+    "--scheduler", help="Address of a running Dask scheduler (tcp://host:port).")]
+ChunkOpt = Annotated[int, typer.Option("--chunk-points", min=1,
+                                       help="Target points per block of a new store.")]
+QuietOpt = Annotated[bool, typer.Option("--quiet", help="No progress bar.")]
+
+
+class _RateColumn(ProgressColumn):
+    """Points per second."""
+
+    def render(self, task: Task) -> Text:
+        speed = task.finished_speed or task.speed
+        return Text("-- pt/s" if speed is None else f"{speed:,.1f} pt/s")
+
+
+class _Bar:
+    """Rich progress bar implementing :class:`neurogel.sweep.engine.Progress`."""
+
+    def __init__(self, enabled: bool) -> None:
+        self._progress = RichProgress(
+            TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), _RateColumn(),
+            TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
+            console=console, disable=not enabled, transient=False)
+        self._task: Any = None
+
+    def __enter__(self) -> _Bar:
+        self._progress.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._progress.stop()
+
+    def start(self, total: int, done: int) -> None:
+        self._task = self._progress.add_task("sweep", total=total - done)
+        if done:
+            console.print(f"resuming: {done} of {total} points already in the store")
+
+    def advance(self, points: int) -> None:
+        self._progress.advance(self._task, points)
+
+
+def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless) -> Any:
+    from ..sweep import Grid, parse_axis, read_points
+
+    if bool(grid) == (points is not None):
+        raise ValueError("give the sweep either as --grid NAME=... (repeatable) or as "
+                         "--points FILE.csv, exactly one of the two")
+    if points is not None:
+        return read_points(points, base)
+    return Grid(base, tuple(parse_axis(g) for g in grid or ()))
+
+
+def _summary_table(s: Any) -> Table:
+    table = Table(title=f"sweep summary: {s.path} ({s.method})", header_style="bold")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    for state in ("collapse", "static", "motile", "undecided", "failed"):
+        if s.counts.get(state):
+            table.add_row(f"points {state}", str(s.counts[state]))
+    table.add_row("points total", str(s.total))
+    table.add_row("computed now / resumed", f"{s.computed} / {s.resumed}")
+    table.add_row("wall time of this run", f"{s.elapsed:.2f} s")
+    if s.computed:
+        table.add_row("rate", f"{s.rate:,.1f} points/s")
+    if math.isfinite(s.point_time):
+        table.add_row("mean solver time per point", f"{1e3 * s.point_time:.3f} ms")
+    for msg, n in sorted(s.failures.items(), key=lambda kv: -kv[1])[:5]:
+        table.add_row(f"failed ({n})", msg[:80])
+    table.add_row("complete", "yes" if s.complete else "no")
+    return table
+
+
+def _summary_dict(s: Any) -> dict[str, Any]:
+    return {"store": str(s.path), "method": s.method, "total": s.total, "computed": s.computed,
+            "resumed": s.resumed, "elapsed_s": s.elapsed, "counts": s.counts,
+            "failures": s.failures, "point_time_s": s.point_time, "complete": s.complete}
+
+
+def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor: Executor,
+         scheduler: str | None, chunk_points: int, show: bool) -> Any:
+    from ..sweep import MethodUnavailable, run_sweep
+
+    local = executor is Executor.processes and scheduler is None
+    try:
+        with _Bar(show) as bar:
+            return run_sweep(grid_obj, method, store, workers=workers if local else None,
+                             scheduler=scheduler,
+                             dask_workers=None if local or scheduler else (workers or 2),
+                             chunk_points=chunk_points, progress=bar)
+    except MethodUnavailable as exc:
+        fail(exc)
+    except KeyboardInterrupt:
+        typer.echo(f"interrupted: finished blocks are stored in {store}; run the same "
+                   "command again to resume", err=True)
+        raise typer.Exit(130) from None
+
+
+@app.command()
+@guarded
+def sweep(
+    store: StoreOpt, grid: GridOpt = None, points: PointsOpt = None,
+    method: MethodOpt = SweepMethod.full, params: ParamsOpt = None, a: AOpt = None,
+    eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
+    vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
+    scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = 256, quiet: QuietOpt = False,
+    as_json: JsonOpt = False,
+) -> None:
+    """Sweep a grid (or list) of parameters into a zarr store; re-running resumes it.
+
+    Each point records the state, static length or velocity, the loads Q_mu, Q_s, Q_gc, the
+    solver status and message and its wall time.
+    """
+    base, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    grid_obj = _build_grid(grid, points, base)
+    summary = _run(grid_obj, method.value, store, workers, executor, scheduler, chunk_points,
+                   not (quiet or as_json))
+    if as_json:
+        sys.stdout.write(json.dumps(to_jsonable(_summary_dict(summary)), indent=2) + "\n")
+    else:
+        console.print(_summary_table(summary))
+
+
+@app.command("phase-diagram")
+@guarded
+def phase_diagram(
+    store: StoreOpt, out: Annotated[Path, typer.Option("--out", help="Image file.")] =
+    Path("phase-diagram.png"), grid: GridOpt = None,
+    method: MethodOpt = SweepMethod.full, params: ParamsOpt = None, a: AOpt = None,
+    w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
+    executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
+    chunk_points: ChunkOpt = 256, quiet: QuietOpt = False, as_json: JsonOpt = False,
+) -> None:
+    """Plot the (Q, eps) phase diagram (Fig. 5(a)) of a store; with --grid, sweep it first."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ..figures.fig5a import phase_diagram_data, plot_phase_diagram
+    from ..figures.registry import save
+    from ..sweep import open_dataset, summarize
+
+    if grid:
+        base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
+        _run(_build_grid(grid, None, base), method.value, store, workers, executor, scheduler,
+             chunk_points, not (quiet or as_json))
+    elif not store.exists():
+        raise ValueError(f"store {str(store)!r} does not exist; give --grid Q=... --grid "
+                         "eps=... to compute it")
+    summary = summarize(store)
+    if not summary.complete:
+        raise ValueError(f"store {str(store)!r} is incomplete ({sum(summary.counts.values())} "
+                         f"of {summary.total} points); resume it with neurogel sweep first")
+    data = phase_diagram_data(open_dataset(store))
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(5.5, 4.2))
+    plot_phase_diagram(data, fig.subplots())
+    fig.tight_layout()
+    paths = save(fig, out.parent, out.stem)
+    result = {"store": str(store), "files": [str(p) for p in paths], "m_fit": data.m_fit,
+              "m_fit_rms": data.m_rms, "m_paper": 0.2, "counts": summary.counts}
+    if as_json:
+        sys.stdout.write(json.dumps(to_jsonable(result), indent=2) + "\n")
+    else:
+        console.print(f"wrote {', '.join(result['files'])}; meta-model exponent fitted to the "
+                      f"computed boundary m = {data.m_fit:.4f} (rms {data.m_rms:.2e}), "
+                      "paper m = 1/5")
