@@ -23,12 +23,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+import xarray as xr
 from scipy.optimize import brentq
 
 from .analytic import growth_cone
 from .analytic.neurite import NeuriteState, classify, neurite_state_metamodel
 from .parameters import Dimensionless, ParameterError
-from .results import MESSAGES, State, Status
+from .physical import PAPER_PHYSICAL
+from .results import MESSAGES, State, Status, provenance
 
 __all__ = [
     "METHODS",
@@ -36,6 +39,8 @@ __all__ = [
     "solve_neurite_full",
     "neurite_state_full",
     "neurite_state",
+    "STATE_CODES",
+    "phase_grid",
 ]
 
 #: Routes to the whole-neurite state.
@@ -177,3 +182,62 @@ def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
         return neurite_state_full(p)
     raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
                          f"{list(METHODS)}")
+
+
+#: Integer codes of the states in phase grids.
+STATE_CODES = {State.FAILED: -1, State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
+
+
+def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray],
+               method: str = "metamodel") -> xr.Dataset:
+    """Whole-neurite states on the grid of two parameters, as an xarray Dataset.
+
+    Parameters
+    ----------
+    base : Dimensionless
+        Values of the other parameters.
+    x, y : (name, values)
+        Names of two groups of :class:`~neurogel.parameters.Dimensionless` and 1-D values.
+    method : str
+        Route, ``"metamodel"`` or ``"full"``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Variables over ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`), ``length_um``,
+        ``velocity_um_per_h``, ``Q_s``, ``Q_gc``; provenance attributes.
+
+    Examples
+    --------
+    >>> ds = phase_grid(Dimensionless(), ("vp", np.array([0.05, 0.3])), ("Qc", np.array([0.3])))
+    >>> ds.state.values.tolist()
+    [[0, 2]]
+    """
+    (xn, xv), (yn, yv) = x, y
+    for name in (xn, yn):
+        if name not in Dimensionless.names():
+            raise ParameterError(f"grid parameter {name!r} must be one of "
+                                 f"{list(Dimensionless.names())}")
+    if xn == yn:
+        raise ParameterError(f"the two grid parameters must differ, got {xn!r} twice")
+    xv, yv = np.asarray(xv, dtype=float), np.asarray(yv, dtype=float)
+    if xv.ndim != 1 or yv.ndim != 1 or xv.size == 0 or yv.size == 0:
+        raise ParameterError("grid values must be non-empty 1-D arrays")
+    s = PAPER_PHYSICAL.scales
+    shape = (yv.size, xv.size)
+    code, length, vel = np.empty(shape, int), np.empty(shape), np.empty(shape)
+    q_s, q_gc = np.empty(shape), np.empty(shape)
+    for i, yy in enumerate(yv):
+        for j, xx in enumerate(xv):
+            st = neurite_state(base.replace(**{xn: float(xx), yn: float(yy)}), method)
+            code[i, j] = STATE_CODES[st.state]
+            length[i, j], vel[i, j], q_s[i, j], q_gc[i, j] = (st.length, st.velocity, st.Q_s,
+                                                              st.Q_gc)
+    dims = ("y", "x")
+    return xr.Dataset(
+        {"state": (dims, code), "length_um": (dims, length * s.length.magnitude),
+         "velocity_um_per_h": (dims, vel * s.velocity.magnitude), "Q_s": (dims, q_s),
+         "Q_gc": (dims, q_gc)},
+        coords={"x": ("x", xv, {"name": xn}), "y": ("y", yv, {"name": yn})},
+        attrs=provenance(method=method, x_name=xn, y_name=yn,
+                         **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))
