@@ -58,7 +58,8 @@ def mark_treatments(ax: Axes, base: Dimensionless, xname: str, yname: str,
             ls="none", zorder=5)
     ax.annotate("default", (getattr(base, xname), getattr(base, yname)), fontsize=7,
                 xytext=(4, 4), textcoords="offset points")
-    for label, treatments in regimens:
+    offsets = ((4, -10), (4, 5), (-60, 5), (-60, -10))
+    for k, (label, treatments) in enumerate(regimens):
         q = apply_treatments(base, treatments)
         xq, yq = getattr(q, xname), getattr(q, yname)
         hidden = [k for k in Dimensionless.names()
@@ -69,7 +70,8 @@ def mark_treatments(ax: Axes, base: Dimensionless, xname: str, yname: str,
         ax.plot(xq, yq, marker="o", ls="none", ms=6, zorder=5,
                 markerfacecolor="none" if hidden else "k", markeredgecolor="k")
         text = label + (f" ({extra})" if extra else "")
-        ax.annotate(text, (xq, yq), fontsize=6.5, xytext=(4, -9), textcoords="offset points")
+        ax.annotate(text, (xq, yq), fontsize=6.5, xytext=offsets[k % len(offsets)],
+                    textcoords="offset points")
 
 
 def state_legend(ax: Axes) -> None:
