@@ -1,0 +1,113 @@
+"""Propagation of the parameter uncertainty of Table I to the whole-neurite state.
+
+A sample of the physical parameters (:mod:`neurogel.uq.space`) is evaluated point by point
+(:mod:`neurogel.uq.runner`) and summarised (:func:`summarise`) by
+
+* the probability of each state (collapse / static / motile, and failed points), with Wilson
+  intervals;
+* the distribution of the velocity of the motile neurites (um/h) and of the length of the
+  static ones (um): mean, and quantiles 5 %, 25 %, 50 %, 75 %, 95 %, each with its interval.
+
+The intervals assume independent draws (``method="random"``); for ``sobol`` or ``lhs``
+samples they are conservative.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..results import provenance
+from .model import STATE_NAMES
+from .runner import run_sample
+from .space import ParameterSpace
+from .stats import Estimate, mean, proportion, quantile
+
+__all__ = ["QUANTILES", "Propagation", "propagate", "summarise"]
+
+#: Quantiles reported for velocities and lengths.
+QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
+_BOUNDS = ("estimate", "low", "high")
+
+
+@dataclass(frozen=True)
+class Propagation:
+    """The evaluated sample (dimension ``sample``) and its summary (see :func:`summarise`)."""
+
+    samples: xr.Dataset
+    summary: xr.Dataset
+
+    def probability(self, state: str) -> Estimate:
+        """Probability of ``state`` with its interval."""
+        s = self.summary["probability"].sel(state=state)
+        return Estimate(float(s.sel(bound="estimate")), float(s.sel(bound="low")),
+                        float(s.sel(bound="high")), int(self.summary.attrs["n_samples"]))
+
+
+def _triple(e: Estimate) -> list[float]:
+    return [e.value, e.low, e.high]
+
+
+def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
+    """State probabilities and velocity / length distributions of an evaluated sample.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``probability`` (state, bound); ``velocity_mean`` and ``length_mean`` (bound);
+        ``velocity_quantile`` and ``length_quantile`` (quantile, bound); ``n_motile`` and
+        ``n_static``.  ``bound`` is (estimate, low, high) at confidence ``level``.
+    """
+    codes = samples["state"].values.astype(int)
+    n = codes.size
+    counts = np.bincount(codes, minlength=len(STATE_NAMES))
+    prob = [_triple(proportion(int(k), n, level)) for k in counts]
+    motile = codes == STATE_NAMES.index("motile")
+    static = codes == STATE_NAMES.index("static")
+    v = samples["velocity"].values[motile]
+    length = samples["length"].values[static]
+    data = {
+        "probability": (("state", "bound"), np.array(prob),
+                        {"long_name": "probability of each state"}),
+        "velocity_mean": ("bound", _triple(mean(v, level)),
+                          {"units": "um/h", "long_name": "mean velocity of motile neurites"}),
+        "length_mean": ("bound", _triple(mean(length, level)),
+                        {"units": "um", "long_name": "mean length of static neurites"}),
+        "velocity_quantile": (("quantile", "bound"),
+                              np.array([_triple(quantile(v, q, level)) for q in QUANTILES]),
+                              {"units": "um/h"}),
+        "length_quantile": (("quantile", "bound"),
+                            np.array([_triple(quantile(length, q, level)) for q in QUANTILES]),
+                            {"units": "um"}),
+        "n_motile": ((), int(motile.sum())),
+        "n_static": ((), int(static.sum())),
+    }
+    coords = {"state": list(STATE_NAMES), "bound": list(_BOUNDS), "quantile": list(QUANTILES)}
+    attrs = provenance(n_samples=int(n), level=float(level),
+                       route=samples.attrs.get("route", ""),
+                       space=samples.attrs.get("space", ""))
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def propagate(
+    space: ParameterSpace, n: int, *, seed: int = 0, method: str = "random",
+    route: str = "metamodel", store: str | Path | None = None, chunk_size: int = 256,
+    workers: int = 1, scheduler: str | None = None, level: float = 0.95,
+) -> Propagation:
+    """Sample ``space`` ``n`` times (seeded), evaluate every point and summarise.
+
+    Examples
+    --------
+    >>> space = ParameterSpace.table_i()
+    >>> res = propagate(space, 64, seed=3)
+    >>> e = res.probability("motile")
+    >>> e.low <= e.value <= e.high
+    True
+    """
+    X = space.sample(n, seed=seed, method=method)
+    samples = run_sample(space, X, route, store=store, chunk_size=chunk_size, workers=workers,
+                         scheduler=scheduler, attrs={"seed": int(seed), "sampler": method})
+    return Propagation(samples, summarise(samples, level))

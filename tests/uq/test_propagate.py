@@ -1,0 +1,169 @@
+"""Propagation: exact probabilities recovered, seeds reproduce, stores resume and refuse."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from neurogel.analytic import metamodel
+from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.parameters import ParameterError
+from neurogel.physical import PhysicalParameters
+from neurogel.uq import groups, runner
+from neurogel.uq.model import (
+    STATE_NAMES,
+    RouteUnavailable,
+    check_route,
+    evaluate_point,
+    evaluate_sample,
+)
+from neurogel.uq.propagate import propagate
+from neurogel.uq.space import ParameterSpace
+
+
+class Interrupted(Exception):
+    """Stands for a run killed half way."""
+
+
+def _motile_probability_over_chi() -> float:
+    """P(motile) for chi_cbar ~ U(10, 100) Pa: Q_gc > Q_s is linear in Qc = chi_cbar / E."""
+    p = PhysicalParameters().to_dimensionless()
+    f = metamodel.f_eff(p)
+    chi_star = (p.Q_gc * (1 + f) - p.Qmu) / f * 300.0
+    return float(np.clip((chi_star - 10.0) / 90.0, 0.0, 1.0))
+
+
+def test_state_probability_matches_the_exact_value_within_its_interval():
+    exact = _motile_probability_over_chi()
+    res = propagate(ParameterSpace.table_i(["chi_cbar"]), 800, seed=11)
+    e = res.probability("motile")
+    assert e.low <= exact <= e.high
+    assert 0.1 < exact < 0.9  # a genuine mix of states, not a trivial case
+    assert res.summary["probability"].sel(bound="estimate").sum() == pytest.approx(1.0)
+
+
+def test_point_outputs_agree_with_the_whole_neurite_model():
+    space = ParameterSpace.table_i()
+    X = space.sample(40, seed=2)
+    ds = runner.run_sample(space, X)
+    for k in range(0, 40, 7):
+        phys = space.point(X[k])
+        s = neurite_state_metamodel(phys.to_dimensionless())
+        assert STATE_NAMES[int(ds.state[k])] == s.state.value
+        assert float(ds.margin_s[k]) == pytest.approx(s.Q_gc - s.Q_s)
+        if s.state.value == "motile":
+            assert float(ds.velocity[k]) == pytest.approx(
+                s.velocity * phys.scales.velocity.magnitude)
+        if s.state.value == "static":
+            assert float(ds.length[k]) == pytest.approx(s.length * phys.scales.length.magnitude)
+
+
+def test_seed_reproduces_and_intervals_shrink():
+    space = ParameterSpace.table_i()
+    a = propagate(space, 100, seed=5)
+    b = propagate(space, 100, seed=5)
+    xr.testing.assert_identical(a.samples.drop_attrs(), b.samples.drop_attrs())
+    big = propagate(space, 900, seed=6)
+    ratio = big.probability("motile").width / a.probability("motile").width
+    assert ratio == pytest.approx(1 / 3, rel=0.2)
+
+    def width(res, name):
+        low, high = res.summary[name].sel(bound=["low", "high"]).values
+        return high - low
+
+    assert width(big, "velocity_mean") < 0.5 * width(a, "velocity_mean")
+    assert width(big, "length_mean") < 0.5 * width(a, "length_mean")
+
+
+def test_store_resumes_after_an_interruption(tmp_path, monkeypatch):
+    space = ParameterSpace.table_i()
+    X = space.sample(50, seed=4)
+    reference = runner.run_sample(space, X)
+    calls = []
+    fail_at = [3]
+    original = runner.evaluate_chunk
+
+    def flaky(space_dict, Xc, route):
+        calls.append(len(Xc))
+        if len(calls) == fail_at[0]:
+            raise Interrupted
+        return original(space_dict, Xc, route)
+
+    monkeypatch.setattr(runner, "evaluate_chunk", flaky)
+    store = tmp_path / "sample.zarr"
+    with pytest.raises(Interrupted):
+        runner.run_sample(space, X, store=store, chunk_size=10)
+    assert xr.open_zarr(store, consolidated=False).sizes["sample"] == 20
+    calls.clear()
+    fail_at[0] = 0
+    ds = runner.run_sample(space, X, store=store, chunk_size=10)
+    assert calls == [10, 10, 10]  # only the three missing chunks were evaluated
+    np.testing.assert_array_equal(ds.velocity.values, reference.velocity.values)
+    np.testing.assert_array_equal(ds.sample.values, np.arange(50))
+
+
+def test_store_of_another_sample_is_refused(tmp_path):
+    space = ParameterSpace.table_i()
+    store = tmp_path / "s.zarr"
+    runner.run_sample(space, space.sample(10, seed=1), store=store)
+    with pytest.raises(ParameterError, match="holds another sample"):
+        runner.run_sample(space, space.sample(10, seed=2), store=store)
+
+
+def test_process_pool_gives_the_serial_result():
+    space = ParameterSpace.table_i()
+    X = space.sample(30, seed=9)
+    serial = runner.run_sample(space, X, chunk_size=8)
+    pooled = runner.run_sample(space, X, chunk_size=8, workers=2)
+    xr.testing.assert_identical(serial.drop_attrs(), pooled.drop_attrs())
+
+
+@pytest.mark.slow
+def test_dask_scheduler_gives_the_serial_result():
+    from distributed import LocalCluster
+
+    space = ParameterSpace.table_i()
+    X = space.sample(20, seed=9)
+    serial = runner.run_sample(space, X, chunk_size=10)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        dask = runner.run_sample(space, X, chunk_size=10, scheduler=cluster.scheduler_address)
+    xr.testing.assert_identical(serial.drop_attrs(), dask.drop_attrs())
+
+
+def test_bad_input_is_refused_before_work():
+    space = ParameterSpace.table_i()
+    with pytest.raises(ParameterError, match="valid routes"):
+        check_route("exact")
+    with pytest.raises(ParameterError, match="shape"):
+        runner.run_sample(space, np.zeros((3, 2)))
+    with pytest.raises(ParameterError, match="chunk_size"):
+        runner.run_sample(space, space.sample(3), chunk_size=0)
+
+
+def test_full_route_is_used_or_reported_unavailable():
+    try:
+        check_route("full")
+    except RouteUnavailable as exc:
+        assert "neurogel.whole_neurite" in str(exc)
+    else:
+        out = evaluate_point(PhysicalParameters(), "full")
+        assert STATE_NAMES[int(out["state"])] in ("static", "failed")
+
+
+def test_vectorised_map_matches_the_pint_map(rng):
+    space = ParameterSpace.from_specs(
+        ["E", "E_tau", "zeta_c", "chi_cbar", "L", "sigma_mu=-30:30", "v_p=1e-8:3e-8", "w=0.05:0.5"])
+    X = space.sample(12, seed=int(rng.integers(1000)))
+    g = groups.dimensionless_columns(space, X)
+    for k in range(len(X)):
+        phys = space.point(X[k])
+        p = phys.to_dimensionless()
+        for name in p.names():
+            assert g[name][k] == pytest.approx(getattr(p, name), rel=1e-12, abs=1e-15)
+        assert g["velocity_scale"][k] == pytest.approx(phys.scales.velocity.magnitude, rel=1e-12)
+        assert g["length_scale"][k] == pytest.approx(phys.scales.length.magnitude, rel=1e-12)
+        out = evaluate_point(phys)
+        assert out["velocity"] == pytest.approx(float(evaluate_sample(space, X[k:k + 1])
+                                                      ["velocity"][0]), rel=1e-10)
