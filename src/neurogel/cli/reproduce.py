@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Annotated
@@ -19,8 +18,15 @@ def reproduce(
     out: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("neurogel-output"),
     only: Annotated[list[str] | None, typer.Option("--only", help="Figure name(s).")] = None,
     quick: Annotated[bool, typer.Option("--quick", help="Reduced resolution.")] = False,
+    force: Annotated[bool, typer.Option("--force", help="Redraw figures whose inputs are "
+                                        "unchanged.")] = False,
 ) -> None:
-    """Reproduce the paper's figures as PNG and PDF into --out (default ./neurogel-output)."""
+    """Reproduce the paper's figures as PNG and PDF into --out (default ./neurogel-output),
+    then write the self-contained report report.html beside them.
+
+    A figure whose files exist and whose inputs (version, --quick, source) are unchanged since
+    the run recorded in manifest.json is reused; --force redraws it.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -33,16 +39,40 @@ def reproduce(
         typer.echo(f"error: unknown figure(s) {unknown}; valid names are {list(FIGURES)}",
                    err=True)
         raise typer.Exit(2)
-    manifest = {"neurogel_version": __version__, "quick": quick, "figures": {}}
+    from .. import manifest as mf
+    from ..paper_comparison import Comparison, compare, row_keys
+    from ..report import find_errata, write_report
+
+    start = time.perf_counter()
+    old = mf.load(out)
+    digest = mf.source_digest()
+    manifest = {"neurogel_version": __version__, "quick": quick, "source_digest": digest,
+                "figures": {n: e for n, e in old["figures"].items() if n in FIGURES}}
+    drawn = 0
     with Progress() as progress:
         task = progress.add_task("reproducing figures", total=len(names))
         for name in names:
             spec = FIGURES[name]
-            t0 = time.perf_counter()
-            paths = save(spec.make(quick), out, name)
-            manifest["figures"][name] = {"caption": spec.caption,
-                                         "files": [p.name for p in paths],
-                                         "seconds": round(time.perf_counter() - t0, 3)}
+            key = mf.figure_key(name, spec.caption, quick, digest)
+            if not force and mf.is_fresh(old["figures"].get(name), key, out):
+                manifest["figures"][name] = {**old["figures"][name], "reused": True}
+            else:
+                t0 = time.perf_counter()
+                paths = save(spec.make(quick), out, name)
+                manifest["figures"][name] = {"caption": spec.caption, "key": key,
+                                             "quick": quick, "files": [p.name for p in paths],
+                                             "seconds": round(time.perf_counter() - t0, 3)}
+                drawn += 1
+            mf.dump(manifest, out)
             progress.advance(task)
-    (out / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
-    typer.echo(f"wrote {len(names)} figure(s) to {out}")
+        cached = old.get("comparisons", {})
+        if not force and cached.get("source_digest") == digest and cached.get("rows"):
+            rows = [Comparison(**r) for r in cached["rows"]]
+        else:
+            check = progress.add_task("comparing with the paper", total=len(row_keys()))
+            rows = compare(progress=lambda _key: progress.advance(check))
+        manifest["comparisons"] = {"source_digest": digest, "rows": [r.to_dict() for r in rows]}
+        mf.dump(manifest, out)
+    report = write_report(out, manifest, rows, find_errata(), time.perf_counter() - start)
+    typer.echo(f"wrote {drawn} figure(s), reused {len(names) - drawn}, into {out}; "
+               f"report: {report}")
