@@ -177,6 +177,7 @@ def tow_curve(p: Dimensionless, forces_pN: np.ndarray, method: str = "metamodel"
     forces = np.asarray(forces_pN, dtype=float)
     if forces.ndim != 1 or forces.size == 0:
         raise ParameterError("forces_pN must be a non-empty 1-D array of forces in pN")
+    physical = physical or PhysicalParameters.from_dimensionless(p)
     rs = [tow(p, float(F), method, physical) for F in forces]
     thr = rs[0].thresholds
     attrs = provenance(method=method, F_mu_pN=thr.F_mu_pN, F_s_pN=thr.F_s_pN, Q_mu=thr.Q_mu,
