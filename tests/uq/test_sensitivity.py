@@ -1,0 +1,74 @@
+"""Sobol' indices: the Ishigami function's known indices, exact zeros of the model, shrinking
+intervals, and bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from neurogel.parameters import ParameterError
+from neurogel.uq.sensitivity import ranking, sobol_indices, sobol_unit
+from neurogel.uq.space import ParameterSpace
+
+# Ishigami function, a = 7, b = 0.1: exact first-order and total indices.
+ISHIGAMI_S1 = np.array([0.3139, 0.4424, 0.0])
+ISHIGAMI_ST = np.array([0.5576, 0.4424, 0.2437])
+
+
+def ishigami(U: np.ndarray) -> dict[str, np.ndarray]:
+    x = -np.pi + 2 * np.pi * U
+    y = np.sin(x[:, 0]) + 7 * np.sin(x[:, 1]) ** 2 + 0.1 * x[:, 2] ** 4 * np.sin(x[:, 0])
+    return {"y": y, "flat": np.ones(len(U))}
+
+
+def test_ishigami_indices_are_recovered_within_their_intervals():
+    ds = sobol_unit(ishigami, ["x1", "x2", "x3"], 2048, outputs=["y"], seed=3)
+    s1, st = ds.S1.sel(output="y").values, ds.ST.sel(output="y").values
+    s1c, stc = ds.S1_conf.sel(output="y").values, ds.ST_conf.sel(output="y").values
+    assert np.all(np.abs(s1 - ISHIGAMI_S1) <= np.maximum(2 * s1c, 0.02))
+    assert np.all(np.abs(st - ISHIGAMI_ST) <= np.maximum(2 * stc, 0.02))
+
+
+def test_intervals_shrink_with_the_base_sample():
+    small = sobol_unit(ishigami, ["x1", "x2", "x3"], 256, outputs=["y"], seed=1)
+    large = sobol_unit(ishigami, ["x1", "x2", "x3"], 4096, outputs=["y"], seed=1)
+    ratio = large.ST_conf.values / small.ST_conf.values
+    assert np.all(ratio < 0.45)  # ideal 1/4 for a 16-fold sample
+
+
+def test_constant_output_is_flagged_not_divided_by_zero():
+    ds = sobol_unit(ishigami, ["x1", "x2", "x3"], 64, outputs=["y", "flat"], seed=0)
+    assert bool(ds.valid.sel(output="y")) and not bool(ds.valid.sel(output="flat"))
+    assert np.all(np.isnan(ds.S1.sel(output="flat")))
+    assert "flat: constant" in ds.attrs["messages"]
+
+
+def test_model_indices_have_the_exact_zeros_and_the_deciding_parameter():
+    ds = sobol_indices(ParameterSpace.table_i(), 256, seed=2)
+    # chi_cbar and E tau do not enter Q_gc - Q_mu; the physical velocity is invariant in E
+    # (every load and vp scale as 1/E, the velocity scale as E).
+    assert ds.ST.sel(output="margin_mu", parameter="chi_cbar") == 0.0
+    assert ds.ST.sel(output="margin_mu", parameter="E_tau") == 0.0
+    assert abs(float(ds.ST.sel(output="velocity", parameter="E"))) < 1e-12
+    # the friction decides the state boundaries at the Table I ranges
+    for output in ("velocity", "margin_s", "margin_mu"):
+        assert ranking(ds, output)[0][0] == "zeta_c"
+    assert ds.attrs["n_evaluations"] == 256 * (5 + 2)
+
+
+def test_seed_reproduces():
+    space = ParameterSpace.table_i(["zeta_c", "chi_cbar"])
+    a = sobol_indices(space, 32, seed=4)
+    b = sobol_indices(space, 32, seed=4)
+    np.testing.assert_array_equal(a.ST.values, b.ST.values)
+    np.testing.assert_array_equal(a.ST_conf.values, b.ST_conf.values)
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"n": 100}, "power of 2"),
+    ({"n": 64, "outputs": ["length"]}, "valid outputs"),
+    ({"n": 64, "level": 2.0}, "level"),
+])
+def test_bad_input(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        sobol_indices(ParameterSpace.table_i(["E"]), **kwargs)
