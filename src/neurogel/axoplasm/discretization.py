@@ -1,0 +1,302 @@
+"""Finite-volume semi-discretisation of Eqs. eq:evol:matter and eq:evol:momentum (Appendix B).
+
+Unknowns, interleaved so that the Jacobian is banded with a border, ``z`` of size ``2N + 4``:
+
+    z[0:2N:2] = rho_hat_i   cell averages of rho_hat = l rho              (differential)
+    z[1:2N:2] = v_k         cortical velocity at faces k = 1..N (v_0 = 0)  (algebraic)
+    z[2N]     = l           length                                         (differential)
+    z[2N + 1] = V           tip velocity dl/dt, Eq. eq:BC:evol:1:sigma     (algebraic)
+    z[2N + 2] = S           integral of the source, int eps (l - int rho_hat) dt (differential)
+    z[2N + 3] = Q           tip load (fixed, or set by a TipCoupling)      (algebraic)
+
+and the system is ``M z' = f(z)`` with ``M = diag(1 on differential rows, 0 elsewhere)``.
+
+Matter (Eq. eq:evol:matter), cell ``i`` of width ``h_i``:
+``rho_hat_i' = -(G_{i+1/2} - G_{i-1/2}) / h_i + eps (l - rho_hat_i)`` with the y-flux
+``G = [rho_hat (v - y V) - ((1 - w)/l) d_y rho_hat] / l`` evaluated by the Scharfetter-Gummel
+(exponentially fitted) formula, second order and positivity preserving at any cell Peclet
+number.  ``G = 0`` at ``y = 0`` (symmetry) and at ``y = 1``: the Stefan condition is exactly
+the no-flux condition in the moving frame, so ``d/dt sum h_i rho_hat_i = eps (l - sum h_i
+rho_hat_i)`` holds to round-off and ``sum h_i rho_hat_i - S`` is a linear invariant.
+
+Momentum (Eq. eq:evol:momentum), integrated over the dual cell of face ``k`` (between cell
+centres; half a cell at the tip, where ``v' = Q - Qc``):
+``w [v'(c_{k+1}) - v'(c_k)] - a int v dx = (1 - w)[log rho(c_{k+1}) - log rho(c_k)]``,
+i.e. the balance ``sigma' = a v`` of the total stress.  ``rho`` at the tip is
+``exp(Qmu - Q)`` (Eq. eq:BC:evol:1:v).
+
+Stefan (Eq. eq:BC:evol:1:sigma): ``V = v(1) - (1 - w) d_y rho_hat / (l rho_hat)`` at ``y = 1``,
+the derivative taken from the quadratic whose averages over the last two cells are theirs
+and whose tip value is ``l exp(Qmu - Q)`` (second order).
+
+:meth:`Discretization.rhs_reference` is the readable numpy reference of the compiled
+:meth:`Discretization.rhs` (:mod:`neurogel.axoplasm.kernels`); the Jacobian
+is obtained by column-coloured finite differences (5 colours for the band, one column each
+for ``l``, ``V`` and ``Q``) plus the exact, linear row of ``S``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import sparse
+
+from ..parameters import Dimensionless
+from .grid import Mesh
+from .kernels import rhs_kernel
+from .problem import TipCoupling
+
+__all__ = ["Discretization", "bernoulli"]
+
+Array = NDArray[np.float64]
+
+
+def bernoulli(z: Array) -> Array:
+    """``B(z) = z / (exp(z) - 1)`` without overflow or cancellation (``B(0) = 1``).
+
+    Examples
+    --------
+    >>> bernoulli(np.array([0.0, -800.0])).tolist()
+    [1.0, 800.0]
+    """
+    az = np.minimum(np.abs(z), 600.0)
+    small = az < 1e-5
+    safe = np.where(small, 1.0, az)
+    b = np.where(small, 1.0 - 0.5 * az + az * az / 12.0, safe / np.expm1(safe))
+    return np.where(z >= 0.0, b, b + np.abs(z))
+
+
+class Discretization:
+    """Residual ``f(z)`` and Jacobian of ``M z' = f(z)`` on a fixed :class:`Mesh`.
+
+    Parameters
+    ----------
+    params : Dimensionless
+        Model groups (``Q`` is the fixed load unless ``coupling`` is given).
+    mesh : Mesh
+        Cells in ``y``.
+    coupling : TipCoupling or None
+        Algebraic condition for the load (see :mod:`neurogel.axoplasm.problem`).
+    """
+
+    def __init__(self, params: Dimensionless, mesh: Mesh,
+                 coupling: TipCoupling | None = None) -> None:
+        self.p = params
+        self.mesh = mesh
+        self.coupling = coupling
+        n = mesh.n
+        self.N = n
+        self.size = 2 * n + 4
+        self.il, self.iV, self.iS, self.iQ = 2 * n, 2 * n + 1, 2 * n + 2, 2 * n + 3
+        self.h = mesh.widths
+        self.c = mesh.centers
+        self.y = mesh.faces
+        self.dc = np.diff(self.c)                            # centre spacing, faces 1..N-1
+        self.dual = np.append(self.dc, 1.0 - self.c[-1])     # dual-cell widths, faces 1..N
+        self.tip_weights = _tip_derivative_weights(mesh)
+        self.mass = np.zeros(self.size)
+        self.mass[0:2 * n:2] = 1.0
+        self.mass[[self.il, self.iS]] = 1.0
+        self.differential = self.mass > 0.0
+        self._pattern()
+
+    # ------------------------------------------------------------------ unknowns
+    def split(self, z: Array) -> tuple[Array, Array, float, float, float]:
+        """``(rho_hat, v_faces (N+1, with v_0 = 0), l, V, Q)`` from ``z``."""
+        n = self.N
+        vf = np.empty(n + 1)
+        vf[0] = 0.0
+        vf[1:] = z[1:2 * n:2]
+        return z[0:2 * n:2], vf, z[self.il], z[self.iV], z[self.iQ]
+
+    def pack(self, rho_hat: Array, v: Array, length: float, V: float, S: float,
+             Q: float) -> Array:
+        """Inverse of :meth:`split` (``v`` on faces 1..N)."""
+        z = np.empty(self.size)
+        z[0:2 * self.N:2] = rho_hat
+        z[1:2 * self.N:2] = v
+        z[[self.il, self.iV, self.iS, self.iQ]] = length, V, S, Q
+        return z
+
+    def admissible(self, z: Array) -> str:
+        """``""`` if ``z`` can be evaluated, else the reason (``"non-finite"``/``"density"``)."""
+        if not np.all(np.isfinite(z)):
+            return "non-finite"
+        if np.any(z[0:2 * self.N:2] <= 0.0) or z[self.il] <= 0.0:
+            return "density"
+        return ""
+
+    # ------------------------------------------------------------------ residual
+    def stefan_velocity(self, r: Array, v_tip: float, length: float, Q: float) -> float:
+        """Right-hand side of Eq. eq:BC:evol:1:sigma from the tip reconstruction."""
+        p = self.p
+        r_tip = length * math.exp(p.Qmu - Q)
+        wa, wb = self.tip_weights
+        dr = wa * (r[-1] - r_tip) + wb * (r[-2] - r_tip)
+        return v_tip - (1.0 - p.w) * dr / (length * r_tip)
+
+    def rhs(self, z: Array) -> Array:
+        """``f(z)`` by the compiled kernel; ``z`` must be :meth:`admissible`."""
+        p = self.p
+        f = np.empty(self.size)
+        stefan = rhs_kernel(z, self.h, self.y, self.dc, self.dual, *self.tip_weights,
+                            p.w, p.a, p.eps, p.Qc, p.Qmu, f)
+        self._border(z, f, stefan)
+        return f
+
+    def _border(self, z: Array, f: Array, stefan: float) -> None:
+        """Rows of ``V``, ``l``, ``S`` and ``Q`` given the Stefan velocity."""
+        p = self.p
+        length, V, Q = z[self.il], z[self.iV], z[self.iQ]
+        f[self.iV] = stefan - V
+        f[self.il] = V
+        f[self.iS] = p.eps * (length - float(np.dot(self.h, z[0:2 * self.N:2])))
+        if self.coupling is None:
+            f[self.iQ] = p.Q - Q
+        else:
+            f[self.iQ] = self.coupling.residual(Q, V, length)
+
+    def rhs_reference(self, z: Array) -> Array:
+        """``f(z)`` in plain numpy (the readable reference of the kernel)."""
+        p = self.p
+        n = self.N
+        r, vf, length, V, Q = self.split(z)
+        f = np.empty(self.size)
+        # matter: Scharfetter-Gummel fluxes on the interior faces 1..N-1
+        D = (1.0 - p.w) / length
+        drift = vf[1:-1] - self.y[1:-1] * V
+        pe = drift * self.dc / D
+        flux = np.zeros(n + 1)
+        flux[1:-1] = D / self.dc * (bernoulli(-pe) * r[:-1] - bernoulli(pe) * r[1:]) / length
+        f[0:2 * n:2] = -np.diff(flux) / self.h + p.eps * (length - r)
+        # momentum on the dual cells of faces 1..N, divided by their x-width
+        logr = np.log(r)
+        dv = np.diff(vf) / (length * self.h)                 # v' at cell centres
+        grad_v = np.append(dv[1:], Q - p.Qc) - dv
+        log_tip = math.log(length) + p.Qmu - Q
+        grad_log = np.append(np.diff(logr), log_tip - logr[-1])
+        dual_x = length * self.dual
+        f[1:2 * n:2] = (p.w * grad_v - p.a * vf[1:] * dual_x - (1.0 - p.w) * grad_log) / dual_x
+        self._border(z, f, self.stefan_velocity(r, vf[-1], length, Q))
+        return f
+
+    # ------------------------------------------------------------------ Jacobian
+    def _pattern(self) -> None:
+        n, size = self.N, self.size
+        band = 2 * n
+        rows, cols = [], []
+        for off in range(-2, 3):
+            i = np.arange(max(0, -off), min(band, band - off))
+            rows.append(i)
+            cols.append(i + off)
+        fd_rows = np.arange(band)
+        for col in (self.il, self.iV):
+            rows.append(fd_rows)
+            cols.append(np.full(band, col))
+        # tip momentum row depends on Q; Stefan, length and load rows
+        extra = [(band - 1, self.iQ)]
+        extra += [(self.iV, c) for c in (band - 4, band - 2, band - 1, self.il, self.iV, self.iQ)]
+        extra += [(self.il, self.iV), (self.il, self.il)]
+        extra += [(self.iQ, c) for c in (self.iQ, self.iV, self.il)]
+        rows.append(np.array([e[0] for e in extra]))
+        cols.append(np.array([e[1] for e in extra]))
+        fd_r = np.concatenate(rows)
+        fd_c = np.concatenate(cols)
+        # the S row is linear and exact: d/dl = eps, d/d rho_hat_i = -eps h_i; plus (S, S)
+        s_cols = np.concatenate((np.arange(0, band, 2), [self.il, self.iS]))
+        self._s_cols = s_cols
+        self._fd_rows, self._fd_cols = fd_r, fd_c
+        all_r = np.concatenate((fd_r, np.full(s_cols.size, self.iS)))
+        all_c = np.concatenate((fd_c, s_cols))
+        pattern = sparse.coo_matrix((np.arange(all_r.size, dtype=float) + 1.0, (all_r, all_c)),
+                                    shape=(size, size)).tocsc()
+        pattern.sort_indices()
+        self._csc_indptr = pattern.indptr
+        self._csc_indices = pattern.indices
+        order = pattern.data.astype(np.int64) - 1            # position in (all_r, all_c)
+        self._order = order
+        self._n_fd = fd_r.size
+        color = np.full(size, -1)
+        color[:band] = np.arange(band) % 5
+        color[self.il], color[self.iV], color[self.iQ] = 5, 6, 7
+        self._color = color
+        self.n_colors = 8
+        diag_idx = np.empty(size, dtype=np.int64)
+        for j in range(size):
+            seg = slice(self._csc_indptr[j], self._csc_indptr[j + 1])
+            k = np.nonzero(self._csc_indices[seg] == j)[0]
+            diag_idx[j] = self._csc_indptr[j] + k[0]
+        self._diag_idx = diag_idx
+        self._mass_data = np.zeros(pattern.nnz)
+        self._mass_data[diag_idx] = self.mass
+
+    def jacobian(self, z: Array, f0: Array | None = None) -> sparse.csc_matrix:
+        """Sparse ``df/dz`` by coloured forward differences (exact for the ``S`` row)."""
+        if f0 is None:
+            f0 = self.rhs(z)
+        scale = np.abs(z)
+        r_typ = max(float(np.max(np.abs(z[0:2 * self.N:2]))), 1e-300)
+        v_typ = max(float(np.max(np.abs(z[1:2 * self.N:2]))), abs(z[self.iV]), 1e-2)
+        typ = np.empty(self.size)
+        typ[0:2 * self.N:2] = 1e-3 * r_typ
+        typ[1:2 * self.N:2] = v_typ
+        typ[[self.il, self.iV, self.iS, self.iQ]] = z[self.il], v_typ, 1.0, 1.0
+        # velocities enter through large flux differences: a larger relative step there
+        delta = 1.5e-8 * np.maximum(scale, typ)
+        delta[1:2 * self.N:2] *= 100.0
+        delta[self.iV] *= 100.0
+        diffs = np.empty((self.n_colors, self.size))
+        for color in range(self.n_colors):
+            cols = self._color == color
+            zp = z.copy()
+            zp[cols] += delta[cols]
+            diffs[color] = self.rhs(zp) - f0
+        fd_vals = diffs[self._color[self._fd_cols], self._fd_rows] / delta[self._fd_cols]
+        s_vals = -self.p.eps * self.h
+        s_vals = np.concatenate((s_vals, [self.p.eps, 0.0]))
+        values = np.concatenate((fd_vals, s_vals))[self._order]
+        return sparse.csc_matrix((values, self._csc_indices, self._csc_indptr),
+                                 shape=(self.size, self.size))
+
+    def newton_matrix(self, jac: sparse.csc_matrix, hd: float) -> sparse.csc_matrix:
+        """``M - hd J`` on the Jacobian's pattern."""
+        return sparse.csc_matrix((self._mass_data - hd * jac.data, self._csc_indices,
+                                  self._csc_indptr), shape=(self.size, self.size))
+
+    # ------------------------------------------------------------------ derived fields
+    def fields(self, z: Array) -> dict[str, Array | float]:
+        """Physical fields: ``x`` of cells and faces, ``rho``, ``v``, ``v_mu``, ``sigma``.
+
+        ``v_mu = v - (1 - w)(log rho)'`` on the faces (0 at ``x = 0``, ``V`` at the tip) and
+        ``sigma(x) = Q - a int_x^l v`` (trapezoidal rule from the tip).
+        """
+        p = self.p
+        r, vf, length, V, Q = self.split(z)
+        rho = r / length
+        logr = np.log(r)
+        vmu = np.empty(self.N + 1)
+        vmu[0] = 0.0
+        vmu[1:-1] = vf[1:-1] - (1.0 - p.w) * np.diff(logr) / (length * self.dc)
+        vmu[-1] = self.stefan_velocity(r, vf[-1], length, Q)
+        seg = 0.5 * p.a * length * self.h * (vf[1:] + vf[:-1])
+        sigma = Q - np.concatenate((np.cumsum(seg[::-1])[::-1], [0.0]))
+        return {"x_cell": length * self.c, "x_face": length * self.y, "rho": rho, "v": vf,
+                "v_mu": vmu, "sigma": sigma, "length": length, "velocity": V, "Q": Q,
+                "mass": float(np.dot(self.h, r))}
+
+
+def _tip_derivative_weights(mesh: Mesh) -> tuple[float, float]:
+    """Weights ``(wa, wb)`` with ``p'(1) = wa (r_N - r_tip) + wb (r_{N-1} - r_tip)``.
+
+    ``p(y) = r_tip + alpha (y - 1) + beta (y - 1)^2`` has the averages ``r_N``, ``r_{N-1}``
+    over the last two cells; ``alpha = p'(1)``.
+    """
+    f = mesh.faces
+    rows = []
+    for lo, hi in ((f[-2], f[-1]), (f[-3], f[-2])):
+        a, b = lo - 1.0, hi - 1.0
+        rows.append([(a + b) / 2.0, (b**3 - a**3) / (3.0 * (b - a))])
+    inv = np.linalg.inv(np.array(rows))
+    return float(inv[0, 0]), float(inv[0, 1])

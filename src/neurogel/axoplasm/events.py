@@ -1,0 +1,175 @@
+"""State decisions of a time-dependent run: collapse, static, motile or undecided.
+
+The run is sampled every ``monitor_interval`` (default ``min(0.25/eps, t_end/40)``, the
+turnover time ``1/eps`` being the slowest physical relaxation time away from the stalling
+threshold).  From the samples ``(t_k, l_k, V_k)``:
+
+* **collapse** -- ``l`` falls below ``collapse_length`` (default ``1e-3 min(l0, sqrt(w/a))``);
+  the crossing time is interpolated within the step.  A collapse is also decided when ``l``
+  decays geometrically (criteria below) to a limit below ``collapse_length``: short
+  neurites shrink exponentially, at a rate ~ eps (Q_mu - Q), and the reported time is the
+  extrapolated time at which ``l`` reaches ``collapse_length``.
+* **static** -- ``l`` converges.  At some lag ``L`` (1, 2, 4, ... samples) the last four
+  samples ``l_{k-3L}, ..., l_k`` decay geometrically: two consistent ratios
+  ``q = (l_k - l_{k-L}) / (l_{k-L} - l_{k-2L})`` (rates within 20 %, ``0 < q < 0.9`` so the
+  rate is measured, not guessed).  The Aitken limit ``l_k + (l_k - l_{k-L}) q / (1 - q)``
+  must be confirmed by the same extrapolation one lag earlier; the uncertainty (the smaller
+  of the remaining change and the change of the extrapolated limit) must be below
+  ``static_tol * l_inf``, and ``l_inf`` must exceed ten collapse lengths.  The change of ``l``
+  over one large implicit step is never used: a slow mode (rate ~ eps, -> 0 near ``Q_s``)
+  would pass such a test, while here the slow mode is measured and extrapolated.  If the
+  differences are at round-off (``< 1e-12 l``) over three intervals the state is static as
+  well.  The residual reported is the scaled residual of the steady equations at the end.
+* **motile** -- ``V = dl/dt`` converges the same way to ``V_inf`` with uncertainty below
+  ``motile_tol * V_inf``, and ``V_inf`` exceeds ``1e-3 sqrt(eps (1 + 1/a))`` (a thousandth
+  of the velocity scale of the travelling wave, Sec. II.E) and ten times its uncertainty.
+* **undecided** -- none of these before ``t_end``: near ``Q_s`` the rates vanish and the
+  solver says so rather than guess.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..parameters import Dimensionless
+from ..results import State
+
+__all__ = ["Decision", "StateMonitor"]
+
+RATIO_MAX = 0.9
+RATE_AGREEMENT = 0.2
+ROUND_OFF = 1e-12
+
+
+@dataclass(frozen=True)
+class Decision:
+    """A decided state with its limit value (length or velocity) and the measured rate."""
+
+    state: State
+    value: float
+    rate: float
+    remaining: float
+
+
+def geometric_limit(x: list[float], lag: int) -> tuple[float, float, float] | None:
+    """Aitken limit of the last four samples at ``lag``: ``(limit, rate per lag, remaining)``.
+
+    ``None`` unless the two successive ratios of differences agree (rates within 20 %) and
+    lie in (0, 0.9).
+
+    Examples
+    --------
+    >>> xs = [1.0 - 0.5 ** k for k in range(8)]
+    >>> lim, q, rem = geometric_limit(xs, 1)
+    >>> round(lim, 12), round(q, 12)
+    (1.0, 0.5)
+    """
+    if len(x) < 3 * lag + 1:
+        return None
+    x0, x1, x2, x3 = x[-1 - 3 * lag], x[-1 - 2 * lag], x[-1 - lag], x[-1]
+    d1, d2, d3 = x1 - x0, x2 - x1, x3 - x2
+    if d1 == 0.0 or d2 == 0.0:
+        return None
+    q1, q2 = d2 / d1, d3 / d2
+    if not (0.0 < q1 < RATIO_MAX and 0.0 < q2 < RATIO_MAX):
+        return None
+    r1, r2 = -math.log(q1), -math.log(q2)
+    if abs(r1 - r2) > RATE_AGREEMENT * max(r1, r2):
+        return None
+    remaining = d3 * q2 / (1.0 - q2)
+    return x3 + remaining, q2, abs(remaining)
+
+
+def stable_limit(x: list[float], lag: int) -> tuple[float, float, float] | None:
+    """Aitken limit at ``lag`` that the previous window (one lag earlier) confirms.
+
+    Returns ``(limit, ratio, uncertainty)`` where ``uncertainty`` is the larger of the
+    remaining change and the change of the extrapolated limit between the two windows, or
+    ``None`` when either window is not a consistent geometric decay.
+    """
+    now = geometric_limit(x, lag)
+    if now is None:
+        return None
+    limit, q, remaining = now
+    if remaining <= ROUND_OFF * abs(limit):
+        return limit, q, remaining
+    before = geometric_limit(x[:-lag], lag)
+    if before is None:
+        return None
+    return limit, q, min(remaining, abs(limit - before[0]))
+
+
+@dataclass
+class StateMonitor:
+    """Collects samples and decides the state (criteria in the module docstring)."""
+
+    params: Dimensionless
+    static_tol: float
+    motile_tol: float
+    interval: float
+    collapse_length: float
+    times: list[float] = field(default_factory=list)
+    lengths: list[float] = field(default_factory=list)
+    velocities: list[float] = field(default_factory=list)
+
+    @property
+    def velocity_floor(self) -> float:
+        """``1e-3 sqrt(eps (1 + 1/a))``."""
+        p = self.params
+        return 1e-3 * math.sqrt(p.eps * (1.0 + 1.0 / p.a))
+
+    def add(self, t: float, length: float, velocity: float) -> Decision | None:
+        """Record a sample; return a decision when one is reached."""
+        self.times.append(t)
+        self.lengths.append(length)
+        self.velocities.append(velocity)
+        return self._length() or self._motile()
+
+    def _lags(self) -> list[int]:
+        k = len(self.times)
+        lags, lag = [], 1
+        while 4 * lag + 1 <= k:
+            lags.append(lag)
+            lag *= 2
+        return lags
+
+    def _length(self) -> Decision | None:
+        """Static (converged positive limit) or collapse (geometric decay to zero)."""
+        ls = self.lengths
+        if len(ls) >= 4:
+            diffs = np.abs(np.diff(ls[-4:]))
+            if np.all(diffs <= ROUND_OFF * ls[-1]):
+                return Decision(State.STATIC, ls[-1], math.inf, float(diffs[-1]))
+        for lag in self._lags():
+            out = stable_limit(ls, lag)
+            if out is None:
+                continue
+            limit, q, uncertainty = out
+            rate = -math.log(q) / (lag * self.interval)
+            if limit > 10.0 * self.collapse_length and uncertainty <= self.static_tol * limit:
+                return Decision(State.STATIC, limit, rate, uncertainty)
+            if (abs(limit) < self.collapse_length and ls[-1] < ls[-1 - lag]
+                    and uncertainty <= 0.1 * ls[-1]):
+                t_c = self.times[-1] + math.log(ls[-1] / self.collapse_length) / rate
+                return Decision(State.COLLAPSE, t_c, rate, uncertainty)
+        return None
+
+    def _motile(self) -> Decision | None:
+        vs = self.velocities
+        if len(vs) >= 4 and vs[-1] > self.velocity_floor:
+            diffs = np.abs(np.diff(vs[-4:]))
+            if np.all(diffs <= ROUND_OFF * vs[-1]) and self.lengths[-1] > self.lengths[-4]:
+                return Decision(State.MOTILE, vs[-1], math.inf, float(diffs[-1]))
+        for lag in self._lags():
+            out = stable_limit(vs, lag)
+            if out is None:
+                continue
+            limit, q, uncertainty = out
+            if (limit > self.velocity_floor and limit > 10.0 * uncertainty
+                    and uncertainty <= self.motile_tol * limit):
+                rate = -math.log(q) / (lag * self.interval)
+                return Decision(State.MOTILE, limit, rate, uncertainty)
+        return None

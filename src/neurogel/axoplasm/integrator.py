@@ -1,0 +1,208 @@
+"""TR-BDF2: an L-stable, stiffly accurate ESDIRK pair for the index-1 DAE ``M z' = f(z)``.
+
+One step of size ``h`` from ``y_n`` (Bank et al. 1985; Hosea & Shampine 1996), with
+``gamma = 2 - sqrt(2)``, ``d = gamma / 2``, ``w = sqrt(2) / 4``:
+
+    trapezoidal stage   M (z2 - y_n - h d F1)            = h d f(z2),   at t_n + gamma h
+    BDF2 stage          M (z3 - y_n - h w F1 - h w F2)   = h d f(z3),   y_{n+1} = z3
+
+where ``F_i`` are the stage derivatives of the differential components.  Both stages share
+the Newton matrix ``M - h d J`` (one sparse LU per step size).  The embedded third-order
+weights ``((1 - w)/3, (3 w + 1)/3, d/3)`` give the error estimate
+``e = h [(4w - 1)/3 F1 - F2/3 + 2d/3 F3]``, filtered as ``(M - h d J)^{-1} M e`` so that stiff
+components are not over-estimated.  Algebraic rows hold at every stage (stiff accuracy), and
+any linear invariant ``c^T M z`` with ``c^T f = 0`` is preserved up to round-off because the
+Newton corrections satisfy ``c^T M dz = -c^T (residual)`` exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import sparse
+from scipy.sparse.linalg import splu
+
+from .discretization import Discretization
+
+__all__ = ["TRBDF2", "StepStats", "StepOutcome"]
+
+Array = NDArray[np.float64]
+
+GAMMA = 2.0 - math.sqrt(2.0)
+D = GAMMA / 2.0
+W = math.sqrt(2.0) / 4.0
+E1, E2, E3 = (4.0 * W - 1.0) / 3.0, -1.0 / 3.0, 2.0 * D / 3.0
+NEWTON_MAX_ITER = 6
+NEWTON_KAPPA = 0.05
+
+
+@dataclass
+class StepStats:
+    """Work counters of a run."""
+
+    steps: int = 0
+    rejected: int = 0
+    newton_failures: int = 0
+    jacobians: int = 0
+    factorizations: int = 0
+    rhs_evaluations: int = 0
+    newton_iterations: int = 0
+    regrids: int = 0
+
+    def to_dict(self) -> dict[str, int]:
+        """Plain mapping."""
+        return dict(self.__dict__)
+
+
+@dataclass
+class StepOutcome:
+    """Result of one attempted step: ``accepted`` with ``y``, ``F`` and ``error`` (norm)."""
+
+    accepted: bool
+    y: Array | None = None
+    F: Array | None = None
+    error: float = math.inf
+    reason: str = ""
+    newton_rate: float = 0.0
+    stage: Array | None = None
+
+
+@dataclass
+class TRBDF2:
+    """Stepper state: the discretisation, tolerances, the current Jacobian and its LU."""
+
+    disc: Discretization
+    rtol: float
+    atol: float
+    stats: StepStats = field(default_factory=StepStats)
+    jac: sparse.csc_matrix | None = None
+    jac_fresh: bool = False
+    _lu: object | None = None
+    _lu_h: float = math.nan
+
+    # ------------------------------------------------------------------ norms
+    def weights(self, y: Array) -> Array:
+        """Error weights ``atol_k + rtol |y_k|`` in the natural scale of each unknown."""
+        d = self.disc
+        n = d.N
+        length = abs(y[d.il])
+        wgt = self.rtol * np.abs(y)
+        wgt[0:2 * n:2] += self.atol * length             # rho_hat = l rho
+        v_scale = max(float(np.max(np.abs(y[1:2 * n:2]))), abs(y[d.iV]), 1e-12)
+        wgt[1:2 * n:2] = self.rtol * v_scale + self.atol * v_scale
+        wgt[d.iV] += self.atol * v_scale + self.atol
+        wgt[d.il] += self.atol * d.p.velocity_layer_width
+        wgt[d.iS] = math.inf                            # a diagnostic, not controlled
+        wgt[d.iQ] += self.atol
+        return wgt
+
+    def evaluate(self, z: Array) -> Array:
+        """``f(z)`` with counting."""
+        self.stats.rhs_evaluations += 1
+        return self.disc.rhs(z)
+
+    def refresh_jacobian(self, y: Array, f: Array | None = None) -> None:
+        """Recompute ``J`` at ``y`` (and drop the LU)."""
+        self.jac = self.disc.jacobian(y, f)
+        self.stats.jacobians += 1
+        self.stats.rhs_evaluations += self.disc.n_colors + (f is None)
+        self.jac_fresh = True
+        self._lu = None
+
+    def _factor(self, h: float) -> object:
+        if self._lu is None or self._lu_h != h:
+            assert self.jac is not None
+            self._lu = splu(self.disc.newton_matrix(self.jac, h * D))
+            self._lu_h = h
+            self.stats.factorizations += 1
+        return self._lu
+
+    # ------------------------------------------------------------------ Newton
+    def _solve_stage(self, guess: Array, psi: Array, h: float, wgt: Array
+                     ) -> tuple[Array | None, str, float]:
+        """Solve ``M (z - psi) - h d f(z) = 0``; returns ``(z, reason, rate)``."""
+        d = self.disc
+        lu = self._factor(h)
+        z = guess.copy()
+        mass = d.mass
+        prev = math.inf
+        rate = 0.0
+        for it in range(NEWTON_MAX_ITER):
+            reason = d.admissible(z)
+            if reason:
+                return None, reason, rate
+            res = mass * (z - psi) - h * D * self.evaluate(z)
+            dz = -lu.solve(res)
+            self.stats.newton_iterations += 1
+            z = z + dz
+            norm = float(np.max(np.abs(dz) / wgt))
+            if not math.isfinite(norm):
+                return None, "non-finite", rate
+            if it > 0:
+                rate = norm / prev
+                if rate >= 0.9:
+                    return None, "newton", rate
+                if rate / (1.0 - rate) * norm < NEWTON_KAPPA:
+                    break
+            elif norm < 1e-3 * NEWTON_KAPPA:
+                break
+            prev = norm
+        else:
+            return None, "newton", rate
+        reason = d.admissible(z)
+        return (None, reason, rate) if reason else (z, "", rate)
+
+    # ------------------------------------------------------------------ one step
+    def attempt(self, y: Array, F1: Array, h: float) -> StepOutcome:
+        """Try one step of size ``h`` from ``y`` with stage derivative ``F1``."""
+        d = self.disc
+        diff = d.differential
+        wgt = self.weights(y)
+        # trapezoidal stage
+        psi2 = np.where(diff, y + h * D * F1, 0.0)
+        guess = np.where(diff, y + GAMMA * h * F1, y)
+        z2, reason, rate2 = self._solve_stage(guess, psi2, h, wgt)
+        if z2 is None:
+            return StepOutcome(False, reason=reason, newton_rate=rate2)
+        F2 = np.where(diff, (z2 - psi2) / (h * D), 0.0)
+        # BDF2 stage
+        psi3 = np.where(diff, y + h * W * (F1 + F2), 0.0)
+        guess = np.where(diff, z2 + (1.0 - GAMMA) * h * F2, y + (z2 - y) / GAMMA)
+        z3, reason, rate3 = self._solve_stage(guess, psi3, h, wgt)
+        if z3 is None:
+            return StepOutcome(False, reason=reason, newton_rate=rate3)
+        F3 = np.where(diff, (z3 - psi3) / (h * D), 0.0)
+        est = h * (E1 * F1 + E2 * F2 + E3 * F3)
+        filtered = self._lu.solve(d.mass * est)  # type: ignore[attr-defined]
+        err_w = np.abs(np.where(diff, filtered, 0.0)) / self.weights(z3)
+        error = float(np.max(err_w))
+        if not math.isfinite(error):
+            return StepOutcome(False, reason="non-finite")
+        return StepOutcome(error <= 1.0, z3, F3, error, "" if error <= 1.0 else "error",
+                           max(rate2, rate3), z2)
+
+
+def interpolate_tip(t: float, h: float, y0: Array, y1: Array, stage: Array, il: int,
+                    iV: int, tau: float) -> tuple[float, float]:
+    """``(l, V)`` at ``t + tau`` inside an accepted step: cubic Hermite for ``l`` (``l' = V``),
+    the quadratic through the three stage values for ``V``."""
+    s = tau / h
+    l0, l1, v0, v1 = y0[il], y1[il], y0[iV], y1[iV]
+    h00, h10 = (1 + 2 * s) * (1 - s) ** 2, s * (1 - s) ** 2
+    h01, h11 = s * s * (3 - 2 * s), s * s * (s - 1)
+    length = h00 * l0 + h10 * h * v0 + h01 * l1 + h11 * h * v1
+    vg = stage[iV]
+    g = GAMMA
+    V = (v0 * (s - g) * (s - 1) / (g * 1.0) + vg * s * (s - 1) / (g * (g - 1))
+         + v1 * s * (s - g) / (1.0 - g))
+    return float(length), float(V)
+
+
+def next_step_factor(error: float) -> float:
+    """Step-size factor ``0.9 error^{-1/3}`` limited to [0.2, 4]."""
+    if error <= 0.0:
+        return 4.0
+    return min(4.0, max(0.2, 0.9 * error ** (-1.0 / 3.0)))

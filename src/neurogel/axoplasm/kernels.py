@@ -1,0 +1,66 @@
+"""Compiled (numba) kernel of :meth:`Discretization.rhs`, tested against the numpy reference.
+
+Same formulas, one loop over the cells; see :mod:`neurogel.axoplasm.discretization`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["rhs_kernel"]
+
+
+@numba.njit(cache=True, inline="always")
+def _bernoulli(z: float) -> float:
+    az = min(abs(z), 600.0)
+    if az < 1e-5:
+        b = 1.0 - 0.5 * az + az * az / 12.0
+    else:
+        b = az / math.expm1(az)
+    return b if z >= 0.0 else b + abs(z)
+
+
+@numba.njit(cache=True)
+def rhs_kernel(z: NDArray[np.float64], h: NDArray[np.float64], y: NDArray[np.float64],
+               dc: NDArray[np.float64], dual: NDArray[np.float64], wa: float, wb: float,
+               w: float, a: float, eps: float, Qc: float, Qmu: float,
+               out: NDArray[np.float64]) -> float:
+    """Fill ``out[:2N]`` (matter and momentum rows) and return the Stefan velocity."""
+    n = h.size
+    length = z[2 * n]
+    V = z[2 * n + 1]
+    Q = z[2 * n + 3]
+    D = (1.0 - w) / length
+    flux_left = 0.0
+    for i in range(n):
+        r = z[2 * i]
+        if i < n - 1:
+            drift = z[2 * i + 1] - y[i + 1] * V
+            pe = drift * dc[i] / D
+            flux_right = D / dc[i] * (_bernoulli(-pe) * r - _bernoulli(pe) * z[2 * i + 2]) / length
+        else:
+            flux_right = 0.0
+        out[2 * i] = -(flux_right - flux_left) / h[i] + eps * (length - r)
+        flux_left = flux_right
+    v_prev = 0.0
+    dv_left = 0.0
+    for k in range(n):
+        vk = z[2 * k + 1]
+        dv_left = (vk - v_prev) / (length * h[k])
+        if k < n - 1:
+            dv_right = (z[2 * k + 3] - vk) / (length * h[k + 1])
+            grad_log = math.log(z[2 * k + 2]) - math.log(z[2 * k])
+        else:
+            dv_right = Q - Qc
+            grad_log = math.log(length) + Qmu - Q - math.log(z[2 * k])
+        dual_x = length * dual[k]
+        out[2 * k + 1] = (w * (dv_right - dv_left) - a * vk * dual_x
+                          - (1.0 - w) * grad_log) / dual_x
+        v_prev = vk
+    r_tip = length * math.exp(Qmu - Q)
+    dr = wa * (z[2 * n - 2] - r_tip) + wb * (z[2 * n - 4] - r_tip)
+    return z[2 * n - 1] - (1.0 - w) * dr / (length * r_tip)

@@ -1,0 +1,239 @@
+"""The time-dependent axoplasm problem: a complete, immutable description of one run.
+
+An :class:`AxoplasmProblem` holds the dimensionless groups, the initial length and density
+and the time budget of the Cauchy problem of Eqs. Model_final_sim_nd,
+Model_final_BC_sim_nd and Stefan_condition_nd; :class:`SolverOptions` holds the numerical
+settings.  Both are frozen and validated on construction, so a run is fully described by
+``(problem, options)`` and sweeps build new problems with :meth:`AxoplasmProblem.replace`.
+
+The tip load is ``params.Q`` unless a :class:`TipCoupling` is given, in which case the load
+``Q(t)`` is an extra unknown fixed at every instant by ``coupling.residual(Q, V, l) = 0``
+with ``V = dl/dt``.  This is how the neurite is coupled to its growth cone: the growth cone
+moves at ``V_gc(Q)`` (Sec. III), so ``residual = V_gc(Q) - V`` (see
+:meth:`TipCoupling.growth_cone`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..analytic import growth_cone
+from ..parameters import Dimensionless, ParameterError, check_finite
+from ..physical import PhysicalParameters
+
+__all__ = ["AxoplasmProblem", "SolverOptions", "TipCoupling"]
+
+DensityInit = Callable[[NDArray[np.float64]], NDArray[np.float64]]
+
+
+@dataclass(frozen=True)
+class TipCoupling:
+    """An algebraic condition ``residual(Q, V, l) = 0`` that sets the tip load ``Q``.
+
+    Parameters
+    ----------
+    residual : callable
+        ``residual(Q, V, l) -> float``; smooth in ``Q`` and ``V``, with a non-zero derivative
+        in ``Q`` along the run (the solver differentiates it numerically).
+    name : str
+        Label stored in the results.
+
+    Examples
+    --------
+    >>> c = TipCoupling.growth_cone(Dimensionless(a=0.1, vp=0.14))
+    >>> c.residual(0.0, 0.07, 10.0)
+    0.0
+    """
+
+    residual: Callable[[float, float, float], float]
+    name: str = "custom"
+
+    @classmethod
+    def growth_cone(cls, params: Dimensionless) -> TipCoupling:
+        """Coupling ``V_gc(Q) = dl/dt`` to the growth cone of Sec. III (Eq. velocity_cone)."""
+
+        def residual(Q: float, V: float, length: float) -> float:
+            return growth_cone.velocity(params, Q) - V
+
+        return cls(residual, name="growth_cone")
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Numerical settings of :func:`neurogel.axoplasm.simulate`.
+
+    Parameters
+    ----------
+    n_cells : int
+        Number of finite volumes, >= 8.
+    rtol, atol : float
+        Tolerances of the local error estimate (relative, and absolute on ``rho`` and on
+        ``l`` in units of the velocity layer width), in (0, 0.1).
+    regrid_factor : float
+        A new graded mesh is built when ``l`` has changed by this factor (> 1; ``inf``
+        keeps the first mesh, as on a fixed grid).
+    uniform : bool
+        Use a uniform mesh (for comparisons with the paper's scheme) instead of a graded one.
+    static_tol, motile_tol : float
+        Relative tolerances of the state decisions (see :mod:`neurogel.axoplasm.events`).
+    monitor_interval : float or None
+        Time between state checks; ``None`` picks ``min(0.25/eps, t_end/40)``.
+    collapse_length : float or None
+        Collapse is reported when ``l`` falls below it; ``None`` picks
+        ``1e-3 min(l0, sqrt(w/a))``.
+    max_steps : int
+        Limit on accepted plus rejected steps (status ``MAX_ITERATIONS`` beyond it).
+    h0 : float or None
+        First step; ``None`` picks ``1e-3 min(1, 1/eps)``.
+    decide : bool
+        Stop as soon as a state is decided (otherwise run to ``t_end``).
+    """
+
+    n_cells: int = 200
+    rtol: float = 1e-6
+    atol: float = 1e-8
+    regrid_factor: float = 1.3
+    uniform: bool = False
+    static_tol: float = 1e-6
+    motile_tol: float = 1e-5
+    monitor_interval: float | None = None
+    collapse_length: float | None = None
+    max_steps: int = 200_000
+    h0: float | None = None
+    decide: bool = True
+
+    def __post_init__(self) -> None:
+        if isinstance(self.n_cells, bool) or not isinstance(self.n_cells, int | np.integer):
+            raise ParameterError(f"option 'n_cells' must be an integer >= 8, got {self.n_cells!r}")
+        if self.n_cells < 8:
+            raise ParameterError(f"option 'n_cells' must be >= 8, got {self.n_cells!r}")
+        for name in ("rtol", "atol", "static_tol", "motile_tol"):
+            value = check_finite(name, getattr(self, name))
+            if not 0.0 < value < 0.1:
+                raise ParameterError(
+                    f"option {name!r} given an invalid value: {value!r}; allowed range is (0, 0.1)")
+        if not self.regrid_factor > 1.0:
+            raise ParameterError(
+                f"option 'regrid_factor' given an invalid value: {self.regrid_factor!r}; "
+                "allowed range is (1, inf]")
+        for name in ("monitor_interval", "collapse_length", "h0"):
+            value = getattr(self, name)
+            if value is not None and not check_finite(name, value) > 0.0:
+                raise ParameterError(f"option {name!r} must be positive or None, got {value!r}")
+        if isinstance(self.max_steps, bool) or int(self.max_steps) < 1:
+            raise ParameterError(f"option 'max_steps' must be >= 1, got {self.max_steps!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain mapping (``None`` kept as the string ``"auto"``) for result attributes."""
+        return {k: ("auto" if v is None else v) for k, v in self.__dict__.items()}
+
+
+@dataclass(frozen=True)
+class AxoplasmProblem:
+    """The Cauchy problem of Eqs. Model_final_sim_nd-Stefan_condition_nd.
+
+    Parameters
+    ----------
+    params : Dimensionless
+        The groups ``w, a, eps, Q, Qc, Qmu``; ``Q`` is the tip load unless ``coupling``.
+    l0 : float
+        Initial length, > 0.
+    t_end : float
+        Time budget (dimensionless time ``eta/E``), > 0.
+    rho0 : callable, array or None
+        Initial density ``rho(x, 0)``: a function of ``x`` in [0, l0], or an array of cell
+        averages on a uniform grid of [0, l0]; ``None`` means ``rho = 1``.  It must be
+        positive and finite.
+    coupling : TipCoupling or None
+        Condition setting the tip load at each instant (module docstring).
+    physical : PhysicalParameters or None
+        Origin of ``params`` when built from physical values; results then carry physical
+        units too.
+
+    Examples
+    --------
+    >>> prob = AxoplasmProblem(Dimensionless(Q=0.05), l0=10.0, t_end=100.0)
+    >>> prob.replace(l0=20.0).l0
+    20.0
+    >>> AxoplasmProblem(Dimensionless(), l0=-1.0, t_end=1.0)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    neurogel.parameters.ParameterError: problem 'l0' given an invalid value: -1.0; allowed ...
+    """
+
+    params: Dimensionless
+    l0: float
+    t_end: float
+    rho0: DensityInit | NDArray[np.float64] | None = field(default=None, compare=False)
+    coupling: TipCoupling | None = None
+    physical: PhysicalParameters | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.params, Dimensionless):
+            raise ParameterError(
+                f"problem 'params' must be a Dimensionless instance, got {type(self.params)!r}")
+        for name in ("l0", "t_end"):
+            value = check_finite(name, getattr(self, name))
+            if not value > 0.0:
+                raise ParameterError(f"problem {name!r} given an invalid value: "
+                                     f"{getattr(self, name)!r}; allowed range is (0, inf)")
+            object.__setattr__(self, name, value)
+        if self.rho0 is not None and not callable(self.rho0):
+            arr = np.asarray(self.rho0, dtype=float)
+            if arr.ndim != 1 or arr.size < 2:
+                raise ParameterError("problem 'rho0' must be a callable or a 1-d array of "
+                                     f"at least 2 cell averages, got shape {arr.shape}")
+            _check_density(arr)
+            object.__setattr__(self, "rho0", arr)
+        if self.coupling is not None and not isinstance(self.coupling, TipCoupling):
+            raise ParameterError("problem 'coupling' must be a TipCoupling or None")
+
+    def replace(self, **changes: Any) -> AxoplasmProblem:
+        """Copy with some fields changed (validated again)."""
+        return replace(self, **changes)
+
+    @classmethod
+    def from_physical(cls, physical: PhysicalParameters, l0: float, t_end: float,
+                      **kw: Any) -> AxoplasmProblem:
+        """Build from Table I values; ``l0`` and ``t_end`` are dimensionless."""
+        return cls(physical.to_dimensionless(), l0, t_end, physical=physical, **kw)
+
+    def initial_density(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Initial density at the points ``x`` of [0, l0] (validated positive and finite)."""
+        if self.rho0 is None:
+            out = np.ones_like(x)
+        elif callable(self.rho0):
+            out = np.asarray(self.rho0(x), dtype=float) * np.ones_like(x)
+        else:
+            arr = np.asarray(self.rho0)
+            centers = (np.arange(arr.size) + 0.5) / arr.size * self.l0
+            out = np.interp(x, centers, arr)
+        _check_density(out)
+        return out
+
+
+def _check_density(values: NDArray[np.float64]) -> None:
+    if not np.all(np.isfinite(values)) or np.any(values <= 0.0):
+        raise ParameterError("problem 'rho0' must be positive and finite everywhere; "
+                             f"allowed range is (0, inf), got min {np.min(values)!r}")
+
+
+def default_collapse_length(problem: AxoplasmProblem) -> float:
+    """``1e-3 min(l0, sqrt(w/a))``: well below any resolved static length."""
+    return 1e-3 * min(problem.l0, problem.params.velocity_layer_width)
+
+
+def tip_layer(params: Dimensionless) -> float:
+    """The narrower of the two tip layers, the scale the graded mesh resolves."""
+    return min(params.velocity_layer_width, params.density_layer_width)
+
+
+def is_finite_positive(x: float) -> bool:
+    """True for a finite number > 0."""
+    return math.isfinite(x) and x > 0.0

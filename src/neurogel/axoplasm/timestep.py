@@ -1,0 +1,350 @@
+"""Time-dependent solution of the axoplasm free-boundary problem and state classification.
+
+:func:`simulate` integrates Eqs. Model_final_sim_nd, Model_final_BC_sim_nd and
+Stefan_condition_nd in the scaled coordinate of Appendix B (Eqs. eq:evol:matter,
+eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
+
+* space: mass-conserving finite volumes for ``rho_hat = l rho`` on a mesh graded towards the
+  tip, the momentum balance for ``v`` on the dual cells, all solved together with ``l`` and
+  ``dl/dt`` as one index-1 DAE (:mod:`neurogel.axoplasm.discretization`);
+* time: the L-stable TR-BDF2 pair with an embedded error estimate, sparse LU of the banded
+  plus bordered Newton matrix, Jacobian reuse (:mod:`neurogel.axoplasm.integrator`); the step
+  is limited by accuracy only, never by ``dt ~ dx^2``;
+* the mesh is rebuilt for the current length (conservative remap) when ``l`` has changed by
+  ``regrid_factor``, so the tip layers stay resolved while ``l`` grows or shrinks;
+* the state is decided from measured convergence (:mod:`neurogel.axoplasm.events`).
+
+Numerical failure (non-finite values, density leaving (0, inf), step-size underflow, too
+many steps) ends the run with a negative status and a message, never with a state.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse.linalg import spsolve
+
+from ..parameters import Dimensionless, ParameterError
+from ..results import MESSAGES, State, Status
+from .discretization import Discretization
+from .events import StateMonitor
+from .grid import Mesh, graded_mesh, remap, uniform_mesh
+from .integrator import TRBDF2, interpolate_tip, next_step_factor
+from .output import SimulationResult, Snapshots
+from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
+
+__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "default_budget"]
+
+Array = NDArray[np.float64]
+
+_FAILURE = {"non-finite": Status.NON_FINITE, "density": Status.DENSITY_OUT_OF_RANGE,
+            "newton": Status.CONVERGENCE_FAILURE, "error": Status.STEP_UNDERFLOW}
+
+
+@dataclass(frozen=True)
+class ProgressInfo:
+    """What a progress callback receives at every state check."""
+
+    t: float
+    t_end: float
+    length: float
+    velocity: float
+    steps: int
+
+
+def _consistent(disc: Discretization, z: Array) -> tuple[Array, bool]:
+    """Solve the algebraic rows (v, V, Q) for fixed differential unknowns by Newton."""
+    alg = ~disc.differential
+    for _ in range(30):
+        f = disc.rhs(z)
+        if np.max(np.abs(f[alg])) < 1e-13 * (1.0 + np.max(np.abs(z[alg]))):
+            return z, True
+        jac = disc.jacobian(z, f).tocsr()[alg][:, alg].tocsc()
+        step = spsolve(jac, -f[alg])
+        z = z.copy()
+        z[alg] += step
+        if disc.admissible(z):
+            return z, False
+        if np.max(np.abs(step)) <= 1e-14 * (1.0 + np.max(np.abs(z[alg]))):
+            return z, True
+    return z, bool(np.max(np.abs(disc.rhs(z)[alg])) < 1e-9)
+
+
+def _make_mesh(options: SolverOptions, length: float, params: Dimensionless) -> Mesh:
+    if options.uniform:
+        return uniform_mesh(options.n_cells)
+    return graded_mesh(options.n_cells, length, tip_layer(params))
+
+
+def _initial_state(problem: AxoplasmProblem, options: SolverOptions
+                   ) -> tuple[Discretization, Array]:
+    p = problem.params
+    mesh = _make_mesh(options, problem.l0, p)
+    disc = Discretization(p, mesh, problem.coupling)
+    # cell averages of rho0 by 3-point Gauss-Legendre quadrature on each cell
+    nodes, weights = np.polynomial.legendre.leggauss(3)
+    lo, hi = mesh.faces[:-1], mesh.faces[1:]
+    x = problem.l0 * (0.5 * (lo + hi)[:, None] + 0.5 * (hi - lo)[:, None] * nodes[None, :])
+    rho = problem.initial_density(x.ravel()).reshape(x.shape) @ weights / 2.0
+    z = disc.pack(problem.l0 * rho, np.zeros(mesh.n), problem.l0, 0.0, 0.0, p.Q)
+    return disc, z
+
+
+def _regrid(disc: Discretization, z: Array, options: SolverOptions) -> tuple[Discretization, Array]:
+    r, vf, length, V, Q = disc.split(z)
+    mesh = _make_mesh(options, length, disc.p)
+    new = Discretization(disc.p, mesh, disc.coupling)
+    zn = new.pack(remap(r, disc.mesh, mesh), np.interp(mesh.faces[1:], disc.y, vf), length, V,
+                  z[disc.iS], Q)
+    return new, zn
+
+
+def steady_residual(disc: Discretization, z: Array) -> float:
+    """``max(max |rho_t| / eps, |dl/dt| / (eps max(l, sqrt(w/a))))`` in the moving frame."""
+    f = disc.rhs(z)
+    length = z[disc.il]
+    p = disc.p
+    rho_t = np.max(np.abs(f[0:2 * disc.N:2])) / length
+    return float(max(rho_t / p.eps,
+                     abs(z[disc.iV]) / (p.eps * max(length, p.velocity_layer_width))))
+
+
+def simulate(problem: AxoplasmProblem, options: SolverOptions | None = None, *,
+             save_times: Array | None = None, n_saves: int = 101,
+             progress: Callable[[ProgressInfo], None] | None = None,
+             **option_overrides: Any) -> SimulationResult:
+    """Integrate the free-boundary problem until a state is decided or ``t_end``.
+
+    Parameters
+    ----------
+    problem : AxoplasmProblem
+        Parameters, initial length and density, time budget, optional tip coupling.
+    options : SolverOptions, optional
+        Numerical settings; keyword overrides (``n_cells=400``, ...) are applied on top.
+    save_times : array, optional
+        Times at which the fields are kept; default ``n_saves`` equally spaced times in
+        ``[0, t_end]``.  The final state is always kept.
+    n_saves : int
+        Number of default save times (>= 2).
+    progress : callable, optional
+        Called with a :class:`ProgressInfo` at every state check (the library prints nothing).
+
+    Returns
+    -------
+    SimulationResult
+        ``state``, ``length``, ``velocity``, ``t_final``, ``status``, ``message``, ``stats``,
+        and the saved fields through ``to_xarray()``.
+
+    Examples
+    --------
+    >>> prob = AxoplasmProblem(Dimensionless(w=0.5, a=1.0, eps=1.0, Q=0.0), l0=1.0, t_end=50.0)
+    >>> res = simulate(prob, n_cells=16)
+    >>> res.state.value, res.status.name
+    ('collapse', 'EVENT')
+    """
+    if not isinstance(problem, AxoplasmProblem):
+        raise ParameterError(f"'problem' must be an AxoplasmProblem, got {type(problem)!r}")
+    options = options or SolverOptions()
+    if option_overrides:
+        options = SolverOptions(**{**options.__dict__, **option_overrides})
+    if save_times is None:
+        if isinstance(n_saves, bool) or int(n_saves) < 2:
+            raise ParameterError(f"'n_saves' must be an integer >= 2, got {n_saves!r}")
+        save_times = np.linspace(0.0, problem.t_end, int(n_saves))
+    save_times = np.unique(np.asarray(save_times, dtype=float))
+    if save_times.size and (save_times[0] < 0.0 or save_times[-1] > problem.t_end
+                            or not np.all(np.isfinite(save_times))):
+        raise ParameterError(f"'save_times' must lie in [0, t_end = {problem.t_end:g}]")
+    return _Run(problem, options, save_times, progress).run()
+
+
+class _Run:
+    """The controller loop of one :func:`simulate` call."""
+
+    def __init__(self, problem: AxoplasmProblem, options: SolverOptions, save_times: Array,
+                 progress: Callable[[ProgressInfo], None] | None) -> None:
+        self.problem, self.options, self.progress = problem, options, progress
+        p = problem.params
+        self.save_times = list(save_times)
+        self.interval = options.monitor_interval or min(0.25 / p.eps, problem.t_end / 40.0)
+        self.collapse = options.collapse_length or default_collapse_length(problem)
+        self.monitor = StateMonitor(p, options.static_tol, options.motile_tol, self.interval,
+                                    self.collapse)
+        self.snapshots = Snapshots()
+
+    def _save(self, t: float, disc: Discretization, z: Array) -> None:
+        fields = disc.fields(z)
+        fields["source_integral"] = z[disc.iS]
+        self.snapshots.add(t, fields)
+
+    def _finish(self, state: State, status: Status, message: str, t: float,
+                disc: Discretization, z: Array, stepper: TRBDF2, **extra: float
+                ) -> SimulationResult:
+        if not self.snapshots.times or self.snapshots.times[-1] != t:
+            if not disc.admissible(z):
+                self._save(t, disc, z)
+        ok = not disc.admissible(z)
+        mass = float(np.dot(disc.h, z[0:2 * disc.N:2])) if ok else math.nan
+        res = SimulationResult(
+            problem=self.problem, options=self.options,
+            state=state if status.success else State.FAILED,
+            length=extra.get("length", float(z[disc.il])),
+            velocity=extra.get("velocity", float(z[disc.iV])),
+            t_final=t, status=status, message=message,
+            residual=steady_residual(disc, z) if ok else math.nan,
+            rate=extra.get("rate", math.nan),
+            mass_error=abs(mass - self.mass0 - z[disc.iS]) / self.mass0 if ok else math.nan,
+            stats=stepper.stats.to_dict(), snapshots=self.snapshots)
+        return res
+
+    def run(self) -> SimulationResult:
+        problem, options = self.problem, self.options
+        p = problem.params
+        disc, z = _initial_state(problem, options)
+        self.mass0 = float(np.dot(disc.h, z[0:2 * disc.N:2]))
+        stepper = TRBDF2(disc, options.rtol, options.atol)
+        z, ok = _consistent(disc, z)
+        if not ok:
+            status = _FAILURE.get(disc.admissible(z) or "newton", Status.CONVERGENCE_FAILURE)
+            return self._finish(State.FAILED, status, f"{MESSAGES[status]} The initial "
+                                "velocity field could not be solved for.", 0.0, disc, z,
+                                stepper)
+        t = 0.0
+        h = options.h0 or 1e-4 * min(1.0, 1.0 / p.eps)
+        h_min = 1e-14 * problem.t_end
+        F = np.where(disc.differential, disc.rhs(z), 0.0)
+        stepper.refresh_jacobian(z)
+        next_check = self.interval
+        self.monitor.add(0.0, float(z[disc.il]), float(z[disc.iV]))
+        while self.save_times and self.save_times[0] <= 0.0:
+            self._save(0.0, disc, z)
+            self.save_times.pop(0)
+        attempts = 0
+        while True:
+            target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
+            clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
+            h_try = target - t if clipped else h
+            out = stepper.attempt(z, F, h_try)
+            attempts += 1
+            if attempts > options.max_steps:
+                status = Status.MAX_ITERATIONS
+                return self._finish(State.FAILED, status, f"{MESSAGES[status]} More than "
+                                    f"max_steps = {options.max_steps} steps.", t, disc, z,
+                                    stepper)
+            if not out.accepted:
+                stepper.stats.rejected += 1
+                if out.reason == "error":
+                    h = h_try * next_step_factor(out.error)
+                else:
+                    stepper.stats.newton_failures += 1
+                    if stepper.jac_fresh:
+                        h = 0.25 * h_try
+                    else:
+                        stepper.refresh_jacobian(z)
+                        h = h_try
+                if h < h_min:
+                    status = _FAILURE.get(out.reason, Status.STEP_UNDERFLOW)
+                    detail = {"non-finite": "non-finite values", "density":
+                              "a non-positive density or length",
+                              "newton": "Newton iterations that do not converge",
+                              "error": "the local error estimate"}[out.reason]
+                    return self._finish(
+                        State.FAILED, status,
+                        f"{MESSAGES[status]} The step fell below {h_min:.3g} at t = {t:.6g} "
+                        f"because of {detail}.", t, disc, z, stepper)
+                continue
+            # accepted step
+            assert out.y is not None and out.F is not None
+            stepper.stats.steps += 1
+            l_old, t_old, z_old = float(z[disc.il]), t, z
+            t = target if clipped else t + h_try
+            z, F = out.y, out.F
+            fac = next_step_factor(out.error)
+            h_new = h_try * fac
+            if clipped and fac >= 1.0:
+                h_new = max(h_new, h)
+            h = h if 1.0 <= h_new / h <= 1.25 else h_new
+            stepper.jac_fresh = False
+            length = float(z[disc.il])
+            if length <= self.collapse:
+                frac = (l_old - self.collapse) / (l_old - length)
+                t_c = t_old + frac * (t - t_old)
+                return self._finish(
+                    State.COLLAPSE, Status.EVENT,
+                    f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
+                    f"t = {t_c:.6g}.", t_c, disc, z, stepper, length=length)
+            if out.newton_rate > 0.3:
+                stepper.refresh_jacobian(z)
+            if self.save_times and t >= self.save_times[0]:
+                self._save(t, disc, z)
+                self.save_times.pop(0)
+            decision, checked = None, next_check <= t
+            while next_check <= t and decision is None:
+                l_c, v_c = interpolate_tip(t_old, t - t_old, z_old, z, out.stage, disc.il,
+                                           disc.iV, next_check - t_old)
+                decision = self.monitor.add(next_check, l_c, v_c)
+                next_check += self.interval
+            if checked and self.progress is not None:
+                self.progress(ProgressInfo(t, problem.t_end, length, float(z[disc.iV]),
+                                           stepper.stats.steps))
+            if decision is not None and decision.state is State.COLLAPSE:
+                return self._finish(
+                    State.COLLAPSE, Status.EVENT,
+                    f"{MESSAGES[Status.EVENT]} Collapse: l decays exponentially to 0 (rate "
+                    f"{decision.rate:.3g}); it reaches {self.collapse:.3g} at t = "
+                    f"{decision.value:.6g} (extrapolated).", decision.value, disc, z, stepper,
+                    rate=decision.rate)
+            if decision is not None and options.decide:
+                what = ("length" if decision.state is State.STATIC else "velocity")
+                return self._finish(
+                    decision.state, Status.EVENT,
+                    f"{MESSAGES[Status.EVENT]} {decision.state.value.capitalize()}: the "
+                    f"{what} converged to {decision.value:.10g} (rate {decision.rate:.3g},"
+                    f" remaining change {decision.remaining:.3g}).", t, disc, z, stepper,
+                    **{what: decision.value, "rate": decision.rate})
+            if t >= problem.t_end:
+                return self._finish(
+                    State.UNDECIDED, Status.MAX_TIME,
+                    f"{MESSAGES[Status.MAX_TIME]} No state was decided by t_end = "
+                    f"{problem.t_end:.6g}.", t, disc, z, stepper)
+            if not options.uniform and abs(math.log(length / disc.mesh.designed_for)) > \
+                    math.log(options.regrid_factor):
+                disc, z = _regrid(disc, z, options)
+                z, ok = _consistent(disc, z)
+                stepper.disc = disc
+                stepper.stats.regrids += 1
+                F = np.where(disc.differential, disc.rhs(z), 0.0)
+                stepper.refresh_jacobian(z)
+
+
+def default_budget(p: Dimensionless) -> float:
+    """Time budget ``200 / eps``: many turnover times, the slowest relaxation away from Q_s."""
+    return 200.0 / p.eps
+
+
+def default_length(p: Dimensionless) -> float:
+    """Initial length: the density layer width, at least ten velocity layer widths."""
+    return max(p.density_layer_width, 10.0 * p.velocity_layer_width)
+
+
+def classify_by_simulation(p: Dimensionless, *, l0: float | None = None,
+                           t_end: float | None = None, **options: Any) -> SimulationResult:
+    """Decide the state of the axoplasm at ``p`` by a run from ``rho = 1``.
+
+    ``l0`` defaults to :func:`default_length` and ``t_end`` to :func:`default_budget`; the
+    other keywords are :class:`SolverOptions` fields or :func:`simulate` keywords.
+
+    Examples
+    --------
+    >>> res = classify_by_simulation(Dimensionless(w=0.5, a=1.0, eps=1.0, Q=0.0), n_cells=16)
+    >>> res.state.value
+    'collapse'
+    """
+    sim_kw = {k: options.pop(k) for k in ("save_times", "n_saves", "progress") if k in options}
+    problem = AxoplasmProblem(p, l0=l0 or default_length(p), t_end=t_end or default_budget(p))
+    return simulate(problem, SolverOptions(**options), **sim_kw)
