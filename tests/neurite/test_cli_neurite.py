@@ -1,0 +1,86 @@
+"""The ``treat``, ``tow`` and ``trends`` commands: JSON content, units and input errors."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.cli.main import app
+from neurogel.parameters import PAPER_DEFAULTS
+from neurogel.towing import thresholds
+from neurogel.treatments import apply_treatments
+
+runner = CliRunner()
+
+
+def run_json(*args: str) -> dict:
+    result = runner.invoke(app, [*args, "--json"])
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)
+
+
+def test_treat_from_paper_defaults_before_and_after():
+    out = run_json("treat", "--drug", "blebbistatin", "--dose", "0.5")
+    assert out["before"]["state"] == "static" and out["after"]["state"] == "motile"
+    assert out["parameters_before"]["Qc"] == pytest.approx(0.3)
+    assert out["parameters_after"]["Qc"] == pytest.approx(0.165)
+    after = neurite_state_metamodel(PAPER_DEFAULTS.replace(Qc=0.165))
+    assert out["after"]["velocity"] == pytest.approx(after.velocity)
+    assert out["after"]["velocity_um_per_h"] == pytest.approx(after.velocity * 482.9907, rel=1e-6)
+    assert out["before"]["length_um"] == pytest.approx(0.2529, abs=1e-4)
+    assert out["before"]["Q_gc_pN"] == pytest.approx(10.43, abs=0.01)
+
+
+def test_treat_sequence_with_parameters():
+    out = run_json("treat", "--drug", "nocodazole", "--dose", "0.25", "--drug", "BDM",
+                   "--dose", "1", "--a", "0.2")
+    q = apply_treatments(PAPER_DEFAULTS.replace(a=0.2), [("nocodazole", 0.25), ("BDM", 1.0)])
+    assert out["treatments"] == ["nocodazole 0.25", "BDM 1"]
+    assert out["parameters_after"]["Qmu"] == pytest.approx(q.Qmu)
+    assert out["after"]["state"] == neurite_state_metamodel(q).state.value
+
+
+def test_treat_table_output():
+    result = runner.invoke(app, ["treat", "--drug", "cytochalasin", "--dose", "0.9"])
+    assert result.exit_code == 0
+    assert "cytochalasin 0.9 (high)" in result.output and "vp: 0.14 -> 0.112" in result.output
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--drug", "aspirin", "--dose", "0.5"], "unknown drug"),
+    (["--drug", "taxol", "--dose", "1.5"], "allowed range is [0, 1]"),
+    (["--drug", "taxol", "--drug", "BDM", "--dose", "0.5"], "one --dose per --drug"),
+])
+def test_treat_input_errors(args, message):
+    result = runner.invoke(app, ["treat", *args])
+    assert result.exit_code == 2
+    assert message in result.output
+
+
+def test_tow_default_forces_cover_the_three_regimes():
+    out = run_json("tow")
+    t = thresholds(PAPER_DEFAULTS)
+    assert out["F_mu_pN"] == pytest.approx(t.F_mu_pN) and out["F_s_pN"] == pytest.approx(t.F_s_pN)
+    assert [r["state"] for r in out["responses"]] == ["collapse", "static", "motile"]
+
+
+def test_tow_diameter_and_method():
+    out = run_json("tow", "--force", "20", "--diameter", "2", "--method", "eps0")
+    assert out["F_mu_pN"] == pytest.approx(4 * 7.0685835, rel=1e-6)
+    assert out["responses"][0]["state"] == "collapse"  # 20 pN < F_mu for d = 2 um
+    result = runner.invoke(app, ["tow", "--diameter", "-1"])
+    assert result.exit_code == 2 and "--diameter" in result.output
+
+
+def test_trends_json_and_text():
+    out = run_json("trends", "--only", "epothilone B", "--no-scan")
+    assert out["doses"]["epothilone B"] == 0.5
+    assert [r["verdict"] for r in out["results"]] == ["reproduced", "reproduced"]
+    result = runner.invoke(app, ["trends", "--only", "taxol high"])
+    assert result.exit_code == 0
+    assert "[vacuous] taxol high" in result.output and "summary: 1 reproduced" in result.output
+    bad = runner.invoke(app, ["trends", "--only", "coffee"])
+    assert bad.exit_code == 2 and "unknown trend" in bad.output
