@@ -1,0 +1,207 @@
+"""Execution: serial, local processes and Dask agree; interruption, kill -9 and dead workers
+lose nothing; failures are recorded, never mistaken for states."""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import zarr
+
+from neurogel.parameters import Dimensionless
+from neurogel.results import MESSAGES, State, Status
+from neurogel.sweep import engine, methods
+from neurogel.sweep.engine import run_sweep, summarize
+from neurogel.sweep.grid import Grid, parse_axis
+from neurogel.sweep.store import VARIABLES, open_dataset
+
+BASE = Dimensionless(Qmu=0.0)
+
+
+def grid(nq: int = 24, neps: int = 5) -> Grid:
+    return Grid(BASE, (parse_axis(f"Q=-0.01:0.06:{nq}"), parse_axis(f"eps=1e-3:10:{neps}:log")))
+
+
+def assert_same_results(path_a, path_b):
+    """Every stored variable but the wall time is identical, point for point."""
+    a, b = open_dataset(path_a).load(), open_dataset(path_b).load()
+    assert bool(a["done"].all()) and bool(b["done"].all())
+    for name in VARIABLES:
+        if name == "wall_time":
+            continue
+        va, vb = a[name].values, b[name].values
+        if va.dtype.kind == "f":
+            np.testing.assert_array_equal(va, vb, err_msg=name)
+        else:
+            assert (va.astype(object) == vb.astype(object)).all(), name
+
+
+class Counting:
+    """Progress observer that records calls and can act after ``after`` blocks."""
+
+    def __init__(self, after: int | None = None, action=None):
+        self.total = self.done = self.blocks = 0
+        self.after, self.action = after, action
+
+    def start(self, total, done):
+        self.total, self.done = total, done
+
+    def advance(self, points):
+        self.blocks += 1
+        if self.after is not None and self.blocks == self.after:
+            self.action()
+
+
+def test_serial_and_two_processes_agree(tmp_path):
+    g = grid()
+    s1 = run_sweep(g, "metamodel", tmp_path / "a.zarr", workers=1, chunk_points=24)
+    obs = Counting()
+    s2 = run_sweep(g, "metamodel", tmp_path / "b.zarr", workers=2, chunk_points=24,
+                   progress=obs)
+    assert obs.total == g.size and obs.blocks == 5
+    assert s1.complete and s2.complete and s1.counts == s2.counts
+    assert sum(s1.counts.values()) == g.size and s1.computed == g.size
+    assert_same_results(tmp_path / "a.zarr", tmp_path / "b.zarr")
+
+
+def test_interrupted_sweep_resumes_only_what_is_missing(tmp_path):
+    g = grid(12, 8)
+    ref = tmp_path / "ref.zarr"
+    run_sweep(g, "eps0", ref, workers=1, chunk_points=12)
+    path = tmp_path / "s.zarr"
+
+    def interrupt():
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(g, "eps0", path, workers=2, chunk_points=12,
+                  progress=Counting(after=3, action=interrupt))
+    done = int(zarr.open_group(path, mode="r")["done"][...].sum())
+    assert 3 * 12 <= done < g.size
+    obs = Counting()
+    s = run_sweep(g, "eps0", path, workers=2, progress=obs)
+    assert obs.done == done and s.resumed == done and s.computed == g.size - done
+    assert_same_results(ref, path)
+    again = run_sweep(g, "eps0", path, workers=2)
+    assert again.computed == 0 and again.resumed == g.size
+
+
+def flaky_point(p, th):
+    """A solver that fails above Q = 0.03 and crashes above Q = 0.05."""
+    if p.Q > 0.05:
+        raise ArithmeticError("pivot vanished")
+    if p.Q > 0.03:
+        return methods.PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc,
+                                   Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS])
+    return methods.eps0_point(p, th)
+
+
+def test_failed_points_are_stored_with_reason_and_counted(tmp_path, monkeypatch):
+    monkeypatch.setitem(methods.METHODS, "flaky", methods.Method(
+        "flaky", "test solver", methods.eps0_threshold, flaky_point))
+    g = grid(15, 2)
+    s = run_sweep(g, "flaky", tmp_path / "f.zarr", workers=1)
+    ds = open_dataset(tmp_path / "f.zarr").load()
+    Q = ds["Q"].values
+    state = ds["state"].values.astype(object)
+    assert (state[Q > 0.03] == "failed").all() and not (state[Q <= 0.03] == "failed").any()
+    status = ds["status"].values
+    assert (status[(Q > 0.03) & (Q <= 0.05)] == Status.MAX_ITERATIONS).all()
+    assert all("ArithmeticError: pivot vanished" in m
+               for m in ds["message"].values[Q > 0.05].ravel().astype(object))
+    assert (status[Q > 0.03] < 0).all()
+    n_failed = int((Q > 0.03).sum()) * 2
+    assert s.counts["failed"] == n_failed and sum(s.failures.values()) == n_failed
+    assert s.failures[MESSAGES[Status.MAX_ITERATIONS]] == int(((Q > 0.03) & (Q <= 0.05)).sum()) * 2
+
+
+def test_in_flight_tasks_are_bounded():
+    running, peak = set(), [0]
+
+    def submit(t):
+        running.add(t)
+        peak[0] = max(peak[0], len(running))
+        return t
+
+    def next_done(s):
+        done = {min(s)}
+        running.difference_update(done)
+        return done
+
+    out = list(engine._bounded(submit, next_done, lambda f: f, range(50), 4))
+    assert sorted(out) == list(range(50)) and peak[0] == 4
+
+
+def test_invalid_execution_options_fail_before_work(tmp_path):
+    with pytest.raises(ValueError, match="workers must be a positive integer"):
+        run_sweep(grid(), "eps0", tmp_path / "x.zarr", workers=0)
+    with pytest.raises(ValueError, match="not both"):
+        run_sweep(grid(), "eps0", tmp_path / "x.zarr", scheduler="tcp://x:1", dask_workers=2)
+    with pytest.raises(ValueError, match="chunk_points"):
+        run_sweep(grid(), "eps0", tmp_path / "x.zarr", chunk_points=0)
+    assert not (tmp_path / "x.zarr").exists()
+
+
+SWEEP_ARGS = ["sweep", "--grid", "Q=0.001:0.054:60", "--grid", "eps=1e-3:10:20:log",
+              "--Qmu", "0", "--method", "eps0", "--chunk-points", "10", "--quiet"]
+
+
+def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
+    """A CLI sweep killed with SIGKILL mid-way resumes to exactly the uninterrupted store."""
+    path = tmp_path / "k.zarr"
+    cmd = [sys.executable, "-m", "neurogel.cli.main", *SWEEP_ARGS, "--store", str(path),
+           "--workers", "1"]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    done, deadline = 0, time.monotonic() + 120
+    total = 60 * 20
+    while time.monotonic() < deadline and proc.poll() is None:
+        if (path / "zarr.json").exists():
+            done = int(zarr.open_group(path, mode="r")["done"][...].sum())
+            if done >= total // 20:
+                break
+        time.sleep(0.02)
+    assert proc.poll() is None, f"sweep ended before it could be killed: {proc.stderr.read()}"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed_at = int(zarr.open_group(path, mode="r")["done"][...].sum())
+    assert 0 < killed_at < total
+    resumed = subprocess.run([*cmd[:-2], "--workers", "2", "--json"], capture_output=True,
+                             text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    assert f'"resumed": {killed_at}' in resumed.stdout
+    ref = tmp_path / "ref.zarr"
+    g = Grid(BASE, (parse_axis("Q=0.001:0.054:60"), parse_axis("eps=1e-3:10:20:log")))
+    run_sweep(g, "eps0", ref, workers=2, chunk_points=10)
+    assert_same_results(ref, path)
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_survives_a_killed_worker(tmp_path):
+    """Killing a worker process mid-sweep: the scheduler reruns its blocks, nothing is lost."""
+    from distributed import LocalCluster
+
+    g = grid(20, 16)
+    ref = tmp_path / "ref.zarr"
+    run_sweep(g, "eps0", ref, workers=1, chunk_points=20)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        victim = cluster.workers[0].pid
+
+        def kill_one():
+            os.kill(victim, signal.SIGKILL)
+
+        path = tmp_path / "d.zarr"
+        s = run_sweep(g, "eps0", path, scheduler=cluster.scheduler_address, chunk_points=20,
+                      progress=Counting(after=2, action=kill_one))
+        replaced = cluster.workers[0].pid
+    assert replaced != victim, "the killed worker should have been restarted by its nanny"
+    assert s.complete and s.computed == g.size
+    assert_same_results(ref, path)
+    assert summarize(path).counts == summarize(ref).counts
