@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from . import basic, neurite, reproduce, sweep  # noqa: F401  (registration by import)
+from . import explore  # noqa: F401  (explore)
 from .app import app
 
 __all__ = ["app"]

@@ -1,0 +1,454 @@
+"""The Panel page of the explorer: controls on the left, views on the right.
+
+Every control change calls :meth:`ExplorerApp.update`, which evaluates the closed forms
+(:func:`neurogel.explorer.model.evaluate`, :func:`neurogel.explorer.planes.phase_diagram`)
+synchronously and redraws by replacing the data of the Bokeh sources.  A rejected input shows
+its message and hides the pictures rather than drawing a wrong one.  The time-dependent run
+goes to a :class:`~neurogel.explorer.simulation.SimulationJob` thread that a periodic callback
+polls for progress and partial results; the Cancel button stops it.
+
+Elements that the end-to-end tests read carry CSS classes ``ng-*`` and ``data-*`` attributes
+with the full-precision values.
+"""
+
+from __future__ import annotations
+
+import functools
+import html
+import math
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import panel as pn
+from bokeh.models import ColumnDataSource, LabelSet, LogScale, Range1d
+from bokeh.plotting import figure
+
+from ..results import State
+from .controls import (
+    DOSE_CONTROLS,
+    FORCE_CONTROL,
+    GROWTH_CONE,
+    LOAD_MODES,
+    PHYSICAL_CONTROLS,
+    TIP_FORCE,
+    ControlSpec,
+)
+from .model import VIEWS, Evaluation, Inputs, evaluate
+from .planes import STATE_CODES, PhaseDiagram, available_axes, phase_diagram
+from .simulation import BACKENDS, Backend, SimulationJob, SimulationOutcome, SimulationRequest
+
+__all__ = ["ExplorerApp", "create_app", "STATE_COLOURS"]
+
+#: Colours of the states (and of invalid grid points) in every view.
+STATE_COLOURS = {State.COLLAPSE: "#d7301f", State.STATIC: "#fdae61", State.MOTILE: "#1a9850"}
+_CODE_COLOURS = {-1: "#bdbdbd", **{code: STATE_COLOURS[st] for st, code in STATE_CODES.items()}}
+_LEGEND = " ".join(
+    f'<span style="background:{c};padding:0 0.6em;margin-left:0.8em">&nbsp;</span> {n}'
+    for n, c in (("collapse", STATE_COLOURS[State.COLLAPSE]),
+                 ("static", STATE_COLOURS[State.STATIC]),
+                 ("motile", STATE_COLOURS[State.MOTILE]), ("invalid", "#bdbdbd"))
+) + " &nbsp; ★ current point (untreated values; drugs act on top)"
+_DEFAULT_PLANE = {"physical": ("physical:sigma_mu", "physical:chi_cbar"),
+                  "dimensionless": ("group:Qmu", "group:Qc")}
+_LOAD_NAMES = {"Q_mu": "Qμ microtubules", "Q_s": "Qs axoplasm", "Q_gc": "Qgc growth cone",
+               "Q_tip": "tip load", "Q_applied": "applied load"}
+_LOAD_SHORT = {"Q_mu": "Qμ", "Q_s": "Qs", "Q_gc": "Qgc", "Q_tip": "Qtip", "Q_applied": "Q"}
+
+
+def _slider(spec: ControlSpec, css: str) -> pn.widgets.EditableFloatSlider:
+    return pn.widgets.EditableFloatSlider(
+        name=spec.label, start=spec.start, end=spec.end, value=spec.value, step=spec.step,
+        css_classes=[css], width=300)
+
+
+def _fmt(value: float, unit: str) -> str:
+    if math.isinf(value):
+        return "∞"
+    return f"{value:.4g} {unit}".strip()
+
+
+class ExplorerApp:
+    """One page (one browser session): widgets, views and the current simulation job.
+
+    Parameters
+    ----------
+    backends : mapping of str to callable, optional
+        Simulation backends offered (default :data:`~neurogel.explorer.simulation.BACKENDS`).
+    grid : int
+        Points per axis of the phase diagram.
+    """
+
+    def __init__(self, backends: dict[str, Backend] | None = None, grid: int = 30) -> None:
+        self.backends = dict(backends or BACKENDS)
+        self.grid = grid
+        self.job: SimulationJob | None = None
+        self._poller: pn.io.callbacks.PeriodicCallback | None = None
+        self.evaluation: Evaluation | None = None
+        self._phase_token = 0
+        self._phase_worker = ThreadPoolExecutor(max_workers=1,
+                                                thread_name_prefix="neurogel-phase")
+        self._build_widgets()
+        self._build_views()
+        self.update()
+
+    # ------------------------------------------------------------------ construction
+    def _build_widgets(self) -> None:
+        self.view = pn.widgets.RadioButtonGroup(name="view", options=list(VIEWS),
+                                                value="physical", css_classes=["ng-view"])
+        self.load = pn.widgets.RadioButtonGroup(name="load", options=list(LOAD_MODES),
+                                                value=GROWTH_CONE, css_classes=["ng-load"])
+        self.force = _slider(FORCE_CONTROL, "ng-force")
+        self.params = {c.name: _slider(c, f"ng-param-{c.name}") for c in PHYSICAL_CONTROLS}
+        self.doses = {c.name: _slider(c, f"ng-dose-{c.name.replace(' ', '-')}")
+                      for c in DOSE_CONTROLS}
+        self.x_axis = pn.widgets.Select(name="x axis", css_classes=["ng-x-axis"], width=300)
+        self.y_axis = pn.widgets.Select(name="y axis", css_classes=["ng-y-axis"], width=300)
+        self._set_axis_options()
+        self.l0 = pn.widgets.FloatInput(name="initial length l(0) [µm]", value=2.0, step=0.1,
+                                        css_classes=["ng-l0"], width=145)
+        self.duration = pn.widgets.FloatInput(name="duration [h]", value=24.0, step=1.0,
+                                              css_classes=["ng-duration"], width=145)
+        self.solver = pn.widgets.Select(name="model", options=list(self.backends),
+                                        css_classes=["ng-solver"], width=300)
+        self.start = pn.widgets.Button(name="Start simulation", button_type="primary",
+                                       css_classes=["ng-start"])
+        self.cancel = pn.widgets.Button(name="Cancel", button_type="warning", disabled=True,
+                                        css_classes=["ng-cancel"])
+        self.progress = pn.indicators.Progress(value=0, max=100, width=300,
+                                               css_classes=["ng-progress"])
+        self.start.on_click(self._on_start)
+        self.cancel.on_click(self._on_cancel)
+        watched = [self.view, self.load, self.force, self.x_axis, self.y_axis,
+                   *self.params.values(), *self.doses.values()]
+        for w in watched:
+            w.param.watch(self._on_change, "value")
+
+    def _build_views(self) -> None:
+        self.message = pn.pane.HTML("", css_classes=["ng-message"], visible=False,
+                                    sizing_mode="stretch_width")
+        self.summary = pn.pane.HTML("", css_classes=["ng-summary"], sizing_mode="stretch_width")
+        self.sim_status = pn.pane.HTML("", css_classes=["ng-sim-status"])
+        self.phase_status = pn.pane.HTML("", css_classes=["ng-phase-status-pane"], width=0,
+                                         height=0, margin=0)
+        self._phase_src = {code: ColumnDataSource(dict(left=[], right=[], bottom=[], top=[]))
+                           for code in (-1, 0, 1, 2)}
+        self._point_src = ColumnDataSource(dict(x=[], y=[]))
+        self.phase_pane = pn.pane.Bokeh(self._phase_figure(), css_classes=["ng-phase"])
+        self._loads_src = ColumnDataSource(dict(x=[], y=[], name=[], colour=[]))
+        self._bands_src = ColumnDataSource(dict(left=[], right=[], colour=[]))
+        self.loads_pane = pn.pane.Bokeh(self._loads_figure(), css_classes=["ng-loads"])
+        self._track_src = ColumnDataSource(dict(t=[], l=[]))
+        self._profile_src = ColumnDataSource(dict(x=[], rho=[], v_mu=[]))
+        self.track_pane = pn.pane.Bokeh(self._track_figure(), css_classes=["ng-track"])
+        self.profile_pane = pn.pane.Bokeh(self._profile_figure(), css_classes=["ng-profiles"])
+        # visibility is toggled on containers: a Bokeh pane ties it to its figure
+        self.phase_box = pn.Column(self.phase_pane, pn.pane.HTML(_LEGEND, width=520))
+        self.loads_box = pn.Column(self.loads_pane)
+        self.profile_box = pn.Column(self.profile_pane, visible=False)
+
+    def _phase_figure(self, log_x: bool = False, log_y: bool = False) -> figure:
+        fig = figure(width=520, height=420, title="whole-neurite phase diagram",
+                     x_axis_type="log" if log_x else "linear",
+                     y_axis_type="log" if log_y else "linear", toolbar_location="above",
+                     tools="pan,wheel_zoom,box_zoom,reset,save")
+        for code, src in self._phase_src.items():
+            fig.quad(left="left", right="right", bottom="bottom", top="top", source=src,
+                     fill_color=_CODE_COLOURS[code], line_color=None)
+        fig.scatter("x", "y", source=self._point_src, marker="star", size=18,
+                    fill_color="black", line_color="white")
+        return fig
+
+    def _loads_figure(self) -> figure:
+        fig = figure(width=520, height=170, title="the three loads", y_range=Range1d(0, 1),
+                     x_range=Range1d(0, 1), toolbar_location=None, tools="")
+        fig.yaxis.visible = False
+        fig.ygrid.visible = False
+        fig.quad(left="left", right="right", bottom=0, top=1, source=self._bands_src,
+                 fill_color="colour", fill_alpha=0.35, line_color=None)
+        fig.scatter("x", "y", source=self._loads_src, size=12, fill_color="colour",
+                    line_color="black", marker="diamond")
+        fig.add_layout(LabelSet(x="x", y="y", text="name", source=self._loads_src,
+                                x_offset=6, y_offset=-6, text_font_size="10pt"))
+        return fig
+
+    def _track_figure(self) -> figure:
+        fig = figure(width=520, height=230, title="tip position l(t)", toolbar_location=None,
+                     tools="")
+        fig.line("t", "l", source=self._track_src, line_width=2)
+        return fig
+
+    def _profile_figure(self) -> figure:
+        fig = figure(width=520, height=230, title="microtubule density and velocity along x",
+                     toolbar_location=None, tools="")
+        fig.line("x", "rho", source=self._profile_src, line_width=2, legend_label="ρ")
+        fig.line("x", "v_mu", source=self._profile_src, line_width=2, color="#d95f02",
+                 legend_label="vμ")
+        return fig
+
+    def _set_axis_options(self) -> None:
+        axes = available_axes(self.view.value, self.load.value)
+        options = {a.label: a.key for a in axes}
+        keys = set(options.values())
+        x, y = self.x_axis.value, self.y_axis.value
+        dx, dy = _DEFAULT_PLANE[self.view.value]
+        self.x_axis.options, self.y_axis.options = options, options
+        self.x_axis.value = x if x in keys else dx
+        self.y_axis.value = y if y in keys else dy
+
+    # ------------------------------------------------------------------ inputs
+    def inputs(self) -> Inputs:
+        """The current control values as model inputs (SI units)."""
+        physical = {c.name: c.to_si(self.params[c.name].value) for c in PHYSICAL_CONTROLS}
+        doses = {c.name: float(self.doses[c.name].value) for c in DOSE_CONTROLS}
+        return Inputs(physical, self.load.value, float(self.force.value), doses)
+
+    # ------------------------------------------------------------------ updates
+    def _on_change(self, event: object) -> None:
+        owner = getattr(event, "obj", None)
+        if owner is self.view or owner is self.load:
+            self._set_axis_options()
+        self.force.visible = self.load.value == TIP_FORCE
+        self.update()
+
+    def update(self) -> None:
+        """Re-evaluate the closed forms: the summary and the loads at once, the phase diagram
+        in the worker thread (drawn when done, unless a newer change superseded it)."""
+        inputs = self.inputs()
+        ev = evaluate(inputs)
+        self.evaluation = ev
+        self._phase_token += 1
+        if not ev.ok:
+            self._show_error(ev.message)
+            return
+        self.message.visible = False
+        self.message.object = ""
+        self.summary.object = self._summary_html(ev)
+        self._draw_loads(ev)
+        self.start.disabled = self.job is not None and self.job.running
+        request = (inputs, self.x_axis.value, self.y_axis.value, self.view.value)
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None:  # no server: draw synchronously
+            self._draw_phase(self._phase_token, self._compute_phase(*request))
+            return
+        token = self._phase_token
+
+        def work() -> None:
+            if token != self._phase_token:
+                return
+            result = self._compute_phase(*request)
+            if token == self._phase_token:
+                doc.add_next_tick_callback(functools.partial(self._draw_phase, token, result))
+
+        self._phase_worker.submit(work)
+
+    def _compute_phase(self, inputs: Inputs, x_key: str, y_key: str, view: str
+                       ) -> PhaseDiagram | str:
+        try:
+            return phase_diagram(inputs, x_key, y_key, view, self.grid)
+        except ValueError as exc:
+            return str(exc)
+
+    def _show_error(self, text: str) -> None:
+        self.message.object = (f'<div class="ng-error" role="alert" style="color:#a50f15;'
+                               f'font-weight:bold">Invalid input: {html.escape(text)}</div>')
+        self.message.visible = True
+        self.summary.object = ('<div class="ng-state" data-state="" data-valid="false">'
+                               'state: — (no result for these inputs)</div>')
+        for pane in (self.phase_box, self.loads_box):
+            pane.visible = False
+        self.start.disabled = True
+
+    def _summary_html(self, ev: Evaluation) -> str:
+        assert ev.state is not None
+        view = self.view.value
+        q = ev.quantities(view)
+        state = ev.state.state.value
+        rows = [f'<div class="ng-state" data-state="{state}" data-valid="true" '
+                f'style="font-size:1.4em">state: <b>{state}</b></div>']
+        for key in ("length", "velocity"):
+            value, unit = q[key]
+            rows.append(f'<div class="ng-{key}" data-value="{value!r}" data-unit="{unit}">'
+                        f'{key}: {_fmt(value, unit)}</div>')
+        loads = " · ".join(f'<span class="ng-load-{k}" data-value="{q[k][0]!r}">'
+                           f'{_LOAD_NAMES[k]} {_fmt(*q[k])}</span>' for k in ev.loads())
+        rows.append(f"<div>{loads}</div>")
+        p = ev.params
+        assert p is not None
+        rows.append('<div class="ng-groups" style="color:#555">treated groups: ' + ", ".join(
+            f"{k} = {getattr(p, k):.4g}" for k in ("a", "eps", "w", "Qc", "Qmu", "vp"))
+            + f", L/(2lc) = {p.gc_length_ratio:.4g}</div>")
+        rows += [f'<div class="ng-warning" style="color:#8c6d00">note: {html.escape(w)}</div>'
+                 for w in ev.warnings]
+        return "\n".join(rows)
+
+    def _draw_loads(self, ev: Evaluation) -> None:
+        q = ev.quantities(self.view.value)
+        names = list(ev.loads())
+        xs = [q[k][0] for k in names]
+        lo, hi = min(xs), max(xs)
+        pad = 0.25 * (hi - lo) if hi > lo else max(abs(hi), 1.0) * 0.25
+        start, end = lo - pad, hi + pad
+        q_mu, q_s = q["Q_mu"][0], q["Q_s"][0]
+        bands = [(start, min(q_mu, end), State.COLLAPSE), (q_mu, max(q_s, q_mu), State.STATIC),
+                 (max(q_s, q_mu), end, State.MOTILE)]
+        self._bands_src.data = dict(left=[b[0] for b in bands], right=[b[1] for b in bands],
+                                    colour=[STATE_COLOURS[b[2]] for b in bands])
+        heights = [0.15 + 0.2 * i for i in range(len(names))]
+        self._loads_src.data = dict(x=xs, y=heights, name=[_LOAD_SHORT[k] for k in names],
+                                    colour=["#2b83ba"] * len(names))
+        fig = self.loads_pane.object
+        fig.x_range.start, fig.x_range.end = start, end
+        unit = q["Q_mu"][1]
+        fig.xaxis.axis_label = f"tip force [{unit}]" if unit else "load Q (dimensionless)"
+        self.loads_box.visible = True
+
+    def _draw_phase(self, token: int, d: PhaseDiagram | str) -> None:
+        if token != self._phase_token:
+            return
+        if isinstance(d, str):
+            self._show_error(d)
+            return
+        fig = self.phase_pane.object
+        log_x, log_y = d.x_axis.log, d.y_axis.log
+        if isinstance(fig.x_scale, LogScale) != log_x or isinstance(fig.y_scale,
+                                                                    LogScale) != log_y:
+            fig = self._phase_figure(log_x, log_y)
+            self.phase_pane.object = fig
+        if d.message:
+            self.phase_box.visible = False
+            self.message.object = (f'<div class="ng-plane-message" style="color:#8c6d00">'
+                                   f'{html.escape(d.message)}</div>')
+            self.message.visible = True
+            return
+        xe, ye = _edges(d.x, log_x), _edges(d.y, log_y)
+        for code, src in self._phase_src.items():
+            jj, ii = (d.codes == code).nonzero()
+            src.data = dict(left=xe[ii], right=xe[ii + 1], bottom=ye[jj], top=ye[jj + 1])
+        self._point_src.data = dict(x=[d.x0], y=[d.y0])
+        fig.xaxis.axis_label, fig.yaxis.axis_label = d.x_axis.label, d.y_axis.label
+        self.phase_pane.object.title.text = (f"whole-neurite phase diagram ({d.codes.shape[1]}"
+                                             f" x {d.codes.shape[0]})")
+        self.phase_box.visible = True
+        self.phase_status.object = f'<span class="ng-phase-status" data-token="{token}"></span>'
+
+    # ------------------------------------------------------------------ simulation
+    def _on_start(self, _event: object) -> None:
+        ev = self.evaluation
+        if ev is None or not ev.ok or (self.job is not None and self.job.running):
+            return
+        assert ev.params is not None and ev.state is not None and ev.physical is not None
+        s = ev.physical.scales
+        try:
+            request = SimulationRequest(
+                ev.params.replace(Q=ev.state.Q_tip),
+                l0=float(self.l0.value) / s.length.to("um").magnitude,
+                t_end=float(self.duration.value) * 3600.0 / s.time.to("s").magnitude,
+                growth_cone=ev.load == GROWTH_CONE)
+        except ValueError as exc:
+            self.sim_status.object = (f'<div class="ng-sim-error" style="color:#a50f15">'
+                                      f'Invalid input: {html.escape(str(exc))}</div>')
+            return
+        self._sim_scales = (s.time.to("h").magnitude, s.length.to("um").magnitude,
+                            s.velocity.to("um/h").magnitude)
+        self.job = SimulationJob(request, self.backends[self.solver.value])
+        self.job.start()
+        self.start.disabled, self.cancel.disabled = True, False
+        self.progress.value = 0
+        self.sim_status.object = '<div class="ng-sim-state" data-phase="running">running…</div>'
+        self._poller = pn.state.add_periodic_callback(self._poll, period=200)
+
+    def _on_cancel(self, _event: object) -> None:
+        if self.job is not None:
+            self.job.cancel()
+
+    def _poll(self) -> None:
+        job = self.job
+        if job is None:
+            return
+        self.progress.value = int(round(100 * job.progress))
+        if job.partial is not None:
+            self._draw_run(job.partial)
+        if job.running:
+            return
+        if self._poller is not None:
+            self._poller.stop()
+            self._poller = None
+        self.start.disabled = not (self.evaluation is not None and self.evaluation.ok)
+        self.cancel.disabled = True
+        out = job.outcome
+        if out is None:
+            self.sim_status.object = (f'<div class="ng-sim-state" data-phase="failed" '
+                                      f'style="color:#a50f15">{html.escape(job.error)}</div>')
+            return
+        phase = "cancelled" if out.cancelled else "finished"
+        physical = self.view.value == "physical"
+        _, l_um, v_um_h = self._sim_scales if physical else (1.0, 1.0, 1.0)
+        length, velocity = out.final_length * l_um, out.final_velocity * v_um_h
+        unit_l, unit_v = ("µm", "µm/h") if physical else ("", "")
+        self.sim_status.object = (
+            f'<div class="ng-sim-state" data-phase="{phase}" data-state="{out.state.value}" '
+            f'data-length="{length!r}" data-velocity="{velocity!r}">'
+            f'{phase}: state <b>{out.state.value}</b>, l = {_fmt(length, unit_l)}, '
+            f'dl/dt = {_fmt(velocity, unit_v)}<br><small>{html.escape(out.message)} '
+            f'[{html.escape(out.backend)}]</small></div>')
+
+    def _draw_run(self, out: SimulationOutcome) -> None:
+        physical = self.view.value == "physical"
+        t_h, l_um, v_um_h = self._sim_scales if physical else (1.0, 1.0, 1.0)
+        self._track_src.data = dict(t=out.t * t_h, l=out.length * l_um)
+        fig = self.track_pane.object
+        fig.xaxis.axis_label = "t [h]" if physical else "t"
+        fig.yaxis.axis_label = "l [µm]" if physical else "l"
+        if out.x_rho is not None and out.rho is not None and out.v_mu is not None:
+            v_mu = np.interp(out.x_rho, out.x_v, out.v_mu)
+            self._profile_src.data = dict(x=out.x_rho * l_um, rho=out.rho, v_mu=v_mu * v_um_h)
+            fig = self.profile_pane.object
+            fig.xaxis.axis_label = "x [µm]" if physical else "x"
+            fig.yaxis.axis_label = "ρ (1) and vμ [µm/h]" if physical else "ρ and vμ"
+            self.profile_box.visible = True
+        else:
+            self.profile_box.visible = False
+
+    def close(self) -> None:
+        """Stop the run and the phase worker (when the browser session ends)."""
+        if self.job is not None:
+            self.job.cancel()
+        if self._poller is not None:
+            self._poller.stop()
+            self._poller = None
+        self._phase_worker.shutdown(wait=False, cancel_futures=True)
+
+    # ------------------------------------------------------------------ layout
+    def layout(self) -> pn.viewable.Viewable:
+        """The page."""
+        controls = pn.Column(
+            "## neurogel explorer", self.view, "### load at the tip", self.load, self.force,
+            "### Table I parameters", *self.params.values(),
+            "### drug treatments (Table II)", *self.doses.values(), width=340)
+        sim = pn.Column("### time-dependent run", self.solver, pn.Row(self.l0, self.duration),
+                        pn.Row(self.start, self.cancel), self.progress, self.sim_status,
+                        self.track_pane, self.profile_box)
+        views = pn.Column(self.message, self.summary, self.loads_box,
+                          pn.Row(self.x_axis, self.y_axis), self.phase_box,
+                          self.phase_status)
+        self.force.visible = self.load.value == TIP_FORCE
+        return pn.Row(controls, views, sim)
+
+
+def _edges(values: np.ndarray, log: bool) -> np.ndarray:
+    """Cell edges around grid values (geometric midpoints on a log axis)."""
+    v = np.asarray(values, dtype=float)
+    if log:
+        lv = np.log(v)
+        mid = np.exp(0.5 * (lv[1:] + lv[:-1]))
+        return np.concatenate([[v[0] ** 2 / mid[0]], mid, [v[-1] ** 2 / mid[-1]]])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+
+
+def create_app(backends: dict[str, Backend] | None = None) -> pn.viewable.Viewable:
+    """A fresh page (called once per browser session by the server)."""
+    app = ExplorerApp(backends)
+    if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
+        pn.state.on_session_destroyed(lambda _ctx: app.close())
+    return app.layout()

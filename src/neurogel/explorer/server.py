@@ -1,0 +1,58 @@
+"""The local web server of the explorer (Bokeh server through :func:`panel.serve`).
+
+It binds ``127.0.0.1`` unless another host is asked for, and accepts websocket connections
+only from the address it prints (plus ``localhost`` on the same port and any origins given).
+"""
+
+from __future__ import annotations
+
+import socket
+import sys
+from collections.abc import Sequence
+
+__all__ = ["serve", "free_port", "address"]
+
+
+def free_port(host: str = "127.0.0.1") -> int:
+    """A TCP port that is free on ``host`` now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind((host, 0))
+        return int(s.getsockname()[1])
+
+
+def address(host: str, port: int) -> str:
+    """The URL of the page."""
+    return f"http://{host}:{port}/"
+
+
+def serve(host: str = "127.0.0.1", port: int = 5006, show: bool = False,
+          allow_origins: Sequence[str] = ()) -> None:
+    """Serve the explorer until interrupted, printing its address first.
+
+    Parameters
+    ----------
+    host : str
+        Interface to bind; ``127.0.0.1`` keeps the page local.
+    port : int
+        TCP port; 0 picks a free one.
+    show : bool
+        Open the page in the default browser.
+    allow_origins : sequence of str
+        Extra ``host:port`` origins allowed to open the websocket.
+    """
+    import panel as pn
+
+    from .app import create_app
+
+    if port == 0:
+        port = free_port(host)
+    origins = [f"{host}:{port}", f"127.0.0.1:{port}", f"localhost:{port}", *allow_origins]
+    server = pn.serve({"/": create_app}, address=host, port=port, show=False, start=False,
+                      websocket_origin=origins, title="neurogel explorer")
+    print(f"neurogel explorer serving at {address(host, port)}", flush=True)
+    sys.stdout.flush()
+    if show:
+        import webbrowser
+
+        webbrowser.open(address(host, port))
+    server.io_loop.start()
