@@ -43,8 +43,8 @@ __all__ = [
     "phase_grid",
 ]
 
-#: Routes to the whole-neurite state.
-METHODS = ("metamodel", "full")
+#: Routes to the whole-neurite state ("simulation": :mod:`neurogel.neurite_dynamics`).
+METHODS = ("metamodel", "full", "simulation")
 
 
 @dataclass(frozen=True)
@@ -169,7 +169,8 @@ def neurite_state_full(p: Dimensionless) -> NeuriteState:
 
 
 def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
-    """Whole-neurite state by the ``"metamodel"`` (paper's) or the ``"full"`` route.
+    """Whole-neurite state by the ``"metamodel"`` (paper's), ``"full"`` (steady coupled) or
+    ``"simulation"`` (coupled time-dependent) route.
 
     Examples
     --------
@@ -180,6 +181,10 @@ def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
         return neurite_state_metamodel(p)
     if method == "full":
         return neurite_state_full(p)
+    if method == "simulation":
+        from .neurite_dynamics import simulate_neurite
+
+        return simulate_neurite(p).state
     raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
                          f"{list(METHODS)}")
 
