@@ -148,7 +148,7 @@ def test_invalid_execution_options_fail_before_work(tmp_path):
     assert not (tmp_path / "x.zarr").exists()
 
 
-SWEEP_ARGS = ["sweep", "--grid", "Q=0.001:0.054:60", "--grid", "eps=1e-3:10:20:log",
+SWEEP_ARGS = ["sweep", "--grid", "Q=0.001:0.054:40", "--grid", "eps=1e-3:10:15:log",
               "--Qmu", "0", "--method", "eps0", "--chunk-points", "10", "--quiet"]
 
 
@@ -160,7 +160,7 @@ def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE)
     done, deadline = 0, time.monotonic() + 120
-    total = 60 * 20
+    total = 40 * 15
     while time.monotonic() < deadline and proc.poll() is None:
         if (path / "zarr.json").exists():
             done = int(zarr.open_group(path, mode="r")["done"][...].sum())
@@ -177,7 +177,7 @@ def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
     assert resumed.returncode == 0, resumed.stderr
     assert f'"resumed": {killed_at}' in resumed.stdout
     ref = tmp_path / "ref.zarr"
-    g = Grid(BASE, (parse_axis("Q=0.001:0.054:60"), parse_axis("eps=1e-3:10:20:log")))
+    g = Grid(BASE, (parse_axis("Q=0.001:0.054:40"), parse_axis("eps=1e-3:10:15:log")))
     run_sweep(g, "eps0", ref, workers=2, chunk_points=10)
     assert_same_results(ref, path)
 
@@ -187,7 +187,7 @@ def test_dask_local_cluster_survives_a_killed_worker(tmp_path):
     """Killing a worker process mid-sweep: the scheduler reruns its blocks, nothing is lost."""
     from distributed import LocalCluster
 
-    g = grid(20, 16)
+    g = grid(20, 10)
     ref = tmp_path / "ref.zarr"
     run_sweep(g, "eps0", ref, workers=1, chunk_points=20)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,

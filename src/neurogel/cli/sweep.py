@@ -95,6 +95,7 @@ class _Bar:
             TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
             console=console, disable=not enabled, transient=False)
         self._task: Any = None
+        self._enabled = enabled
 
     def __enter__(self) -> _Bar:
         self._progress.start()
@@ -105,7 +106,7 @@ class _Bar:
 
     def start(self, total: int, done: int) -> None:
         self._task = self._progress.add_task("sweep", total=total - done)
-        if done:
+        if done and self._enabled:
             console.print(f"resuming: {done} of {total} points already in the store")
 
     def advance(self, points: int) -> None:
