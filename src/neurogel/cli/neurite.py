@@ -168,3 +168,27 @@ def trends(
     counts = {v: sum(r.verdict == v for r in results)
               for v in ("reproduced", "not reproduced", "vacuous")}
     typer.echo("summary: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
+
+
+@app.command("compare-routes")
+@guarded
+def compare_routes_cmd(
+    simulate: Annotated[bool, typer.Option("--simulate/--no-simulate",
+                                           help="Also run the coupled simulation.")] = False,
+    n_cells: Annotated[int, typer.Option("--n-cells", help="Cells of the simulation.")] = 100,
+    as_json: JsonOpt = False,
+) -> None:
+    """Whole-neurite state by the meta-model and the full model (steady coupled, optionally
+    simulated) at points across the phase diagram, eps = 1e-3 and 1."""
+    from ..route_comparison import compare_routes, comparison_points, to_dataset
+
+    rows = compare_routes(comparison_points(), simulate=simulate, n_cells=n_cells)
+    if as_json:
+        ds = to_dataset(rows)
+        emit({"points": {str(pt): {k: ds[k].sel(point=pt).item() for k in ds.data_vars}
+                         for pt in ds.point.values},
+              "messages": {r.label: r.full_message for r in rows}}, True)
+        return
+    for r in rows:
+        typer.echo(f"{r.row()} | full/meta: V x {r.ratio('velocity'):.3g}, "
+                   f"l x {r.ratio('length'):.3g}")
