@@ -154,7 +154,8 @@ def test_full_route_is_used_or_reported_unavailable():
 
 def test_vectorised_map_matches_the_pint_map(rng):
     space = ParameterSpace.from_specs(
-        ["E", "E_tau", "zeta_c", "chi_cbar", "L", "sigma_mu=-30:30", "v_p=1e-8:3e-8", "w=0.05:0.5"])
+        ["E", "E_tau", "zeta_c", "chi_cbar", "L", "sigma_mu=-30:30", "v_p=1e-8:3e-8", "w=0.05:0.5",
+         "diameter=0.5e-6:2e-6"])
     X = space.sample(12, seed=int(rng.integers(1000)))
     g = groups.dimensionless_columns(space, X)
     for k in range(len(X)):
@@ -164,6 +165,7 @@ def test_vectorised_map_matches_the_pint_map(rng):
             assert g[name][k] == pytest.approx(getattr(p, name), rel=1e-12, abs=1e-15)
         assert g["velocity_scale"][k] == pytest.approx(phys.scales.velocity.magnitude, rel=1e-12)
         assert g["length_scale"][k] == pytest.approx(phys.scales.length.magnitude, rel=1e-12)
+        assert g["force_scale"][k] == pytest.approx(phys.scales.force(1.0).magnitude, rel=1e-12)
         out = evaluate_point(phys)
         assert out["velocity"] == pytest.approx(float(evaluate_sample(space, X[k:k + 1])
                                                       ["velocity"][0]), rel=1e-10)

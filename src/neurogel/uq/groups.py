@@ -7,7 +7,8 @@ This module applies the same map to whole columns of SI magnitudes (Table I unit
     a = zeta_c / zeta_mu,  eps = eta / (E tau),  Q = Q / E,  Qc = chi c_bar / E,
     Qmu = sigma_mu / E,    vp = v_p sqrt(eta zeta_mu) / E,  L / (2 l_c) = L sqrt(zeta_c/eta) / 2,
 
-with the scales ``E / sqrt(eta zeta_mu)`` (velocity) and ``sqrt(eta / zeta_mu)`` (length).  The
+with the scales ``E / sqrt(eta zeta_mu)`` (velocity), ``sqrt(eta / zeta_mu)`` (length) and
+``E pi d^2 / 4`` (the force of a unit load, :meth:`neurogel.physical.Scales.force`).  The
 tests check it against the pint map at random points.
 """
 
@@ -18,10 +19,12 @@ import numpy as np
 from ..physical import PhysicalParameters
 from .space import ParameterSpace
 
-__all__ = ["physical_columns", "dimensionless_columns", "M_PER_S_TO_UM_PER_H", "M_TO_UM"]
+__all__ = ["physical_columns", "dimensionless_columns", "M_PER_S_TO_UM_PER_H", "M_TO_UM",
+           "N_TO_PN"]
 
 M_PER_S_TO_UM_PER_H = 3.6e9
 M_TO_UM = 1e6
+N_TO_PN = 1e12
 
 
 def physical_columns(space: ParameterSpace, X: np.ndarray) -> dict[str, np.ndarray]:
@@ -41,7 +44,8 @@ def physical_columns(space: ParameterSpace, X: np.ndarray) -> dict[str, np.ndarr
 def dimensionless_columns(space: ParameterSpace, X: np.ndarray) -> dict[str, np.ndarray]:
     """Groups ``w, a, eps, Q, Qc, Qmu, vp, gc_length_ratio`` and the scales, as columns.
 
-    The scales are ``velocity_scale`` (um/h) and ``length_scale`` (um).
+    The scales are ``velocity_scale`` (um/h), ``length_scale`` (um) and ``force_scale``
+    (pN per unit load).
 
     Examples
     --------
@@ -64,4 +68,5 @@ def dimensionless_columns(space: ParameterSpace, X: np.ndarray) -> dict[str, np.
         "gc_length_ratio": c["L"] / (2.0 * np.sqrt(eta / zeta_c)),
         "velocity_scale": velocity * M_PER_S_TO_UM_PER_H,
         "length_scale": np.sqrt(eta / zeta_mu) * M_TO_UM,
+        "force_scale": E * np.pi * c["diameter"] ** 2 / 4.0 * N_TO_PN,
     }

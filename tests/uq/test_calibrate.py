@@ -1,0 +1,126 @@
+"""Calibration: parameters recovered from synthetic data within their reported uncertainty,
+posterior against the Jacobian, the paper's choice of Q_mu, and clear errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.stats import chi2 as chi2_law
+
+from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.parameters import ParameterError
+from neurogel.physical import PhysicalParameters
+from neurogel.towing import tow
+from neurogel.uq.calibrate import CalibrationProblem, fit, posterior
+from neurogel.uq.forward import predict
+from neurogel.uq.observations import Observations
+from neurogel.uq.space import ParameterSpace
+
+TRUTH = np.array([60.0, -3.0])  # chi_cbar (Pa), sigma_mu (Pa)
+SPACE = ParameterSpace.from_specs(["chi_cbar=10:100", "sigma_mu=-30:30"])
+
+
+def towing_data(rng: np.random.Generator, with_length: bool = True) -> Observations:
+    """Velocities above the growth threshold and static lengths below it, with noise."""
+    rows = [("velocity", f, 0.0, 1.0) for f in np.linspace(20.0, 60.0, 6)]
+    if with_length:
+        rows += [("length", f, 0.0, 1.0) for f in np.linspace(-2.0, 2.0, 5)]
+    template = Observations.from_rows(rows)
+    exact = predict(SPACE, TRUTH, template)
+    sigma = np.where(np.array(template.observable) == "velocity", 0.5, 0.05 * exact)
+    noisy = exact + sigma * rng.standard_normal(template.size)
+    return Observations(template.observable, template.force_pN, noisy, sigma, True)
+
+
+def test_fast_predictions_agree_with_the_towing_module():
+    obs = Observations.from_rows([("velocity", 40.0, 0, 1), ("length", 1.0, 0, 1),
+                                  ("neurite_velocity", None, 0, 1)])
+    space = ParameterSpace.from_specs(["E", "chi_cbar", "sigma_mu=-30:30", "zeta_c"])
+    x = np.array([250.0, 60.0, -3.0, 3e14])
+    got = predict(space, x, obs)
+    phys = space.point(x)
+    p = phys.to_dimensionless()
+    assert got[0] == pytest.approx(tow(p, 40.0, physical=phys).velocity_um_per_h, rel=1e-10)
+    assert got[1] == pytest.approx(tow(p, 1.0, physical=phys).length_um, rel=1e-10)
+    assert got[2] == pytest.approx(neurite_state_metamodel(p).velocity
+                                   * phys.scales.velocity.magnitude, rel=1e-10)
+
+
+def test_parameters_are_recovered_within_their_reported_uncertainty(rng):
+    res = fit(CalibrationProblem(SPACE, towing_data(rng)))
+    assert res.success and res.identifiable
+    assert np.all(np.abs(res.values - TRUTH) <= 3 * res.std)
+    assert np.all(res.std < [2.0, 0.1])  # informative, not vacuous
+    assert chi2_law.ppf(0.001, res.dof) < res.chi2 < chi2_law.ppf(0.999, res.dof)
+
+
+def test_reported_uncertainty_matches_the_scatter_over_noise_draws(rng):
+    fits = np.array([fit(CalibrationProblem(SPACE, towing_data(rng)), n_starts=8).values
+                     for _ in range(12)])
+    reported = fit(CalibrationProblem(SPACE, towing_data(rng)), n_starts=8).std
+    scatter = fits.std(axis=0, ddof=1)
+    assert np.all(scatter / reported > 0.5) and np.all(scatter / reported < 1.6)
+
+
+def test_unknown_sigma_is_estimated_from_the_residuals(rng):
+    obs = towing_data(rng, with_length=False)
+    blind = Observations(obs.observable, obs.force_pN, obs.value, np.ones(obs.size), False)
+    space = ParameterSpace.from_specs(["chi_cbar=10:100"],
+                                      base=PhysicalParameters(sigma_mu=TRUTH[1]))
+    res = fit(CalibrationProblem(space, blind))
+    assert res.sigma_scale == pytest.approx(0.5, rel=0.6)  # the velocity noise is 0.5 um/h
+    assert abs(res.value("chi_cbar") - TRUTH[0]) <= 3 * res.stddev("chi_cbar")
+    assert res.stddev("chi_cbar") < 2.0
+
+
+def test_velocity_alone_cannot_separate_contractility_and_stall_stress(rng):
+    # both enter the velocity only through Q_s: the Jacobian is singular
+    res = fit(CalibrationProblem(SPACE, towing_data(rng, with_length=False)))
+    assert not res.identifiable
+    assert np.all(np.isinf(res.std))
+    assert "do not determine" in res.message
+
+
+def test_posterior_agrees_with_the_jacobian_and_is_reproducible(rng):
+    problem = CalibrationProblem(SPACE, towing_data(rng))
+    best = fit(problem)
+    post = posterior(problem, best, n_steps=300, burn=100, seed=3)
+    assert np.all(np.abs(post["mean"].values - best.values) < 0.5 * best.std)
+    assert np.allclose(post["std"].values, best.std, rtol=0.35)
+    assert 0.2 < post.attrs["acceptance_fraction"] < 0.9
+    short = [posterior(problem, best, n_steps=20, burn=5, seed=4) for _ in range(2)]
+    np.testing.assert_array_equal(short[0]["samples"].values, short[1]["samples"].values)
+
+
+def test_paper_choice_of_qmu_by_the_metamodel():
+    """About 10 um/h at the other Table I values needs sigma_mu ~ -4.7 Pa (Qmu ~ -0.016);
+    the paper's Qmu = 0.03 (9 Pa) gives a static neurite in the meta-model."""
+    space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+    obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
+    res = fit(CalibrationProblem(space, obs))
+    assert res.success
+    assert res.groups["Qmu"] == pytest.approx(-0.0158, abs=5e-4)
+    assert predict(space, res.values, obs)[0] == pytest.approx(10.0, rel=1e-6)
+    assert neurite_state_metamodel(PhysicalParameters().to_dimensionless()).state.value == \
+        "static"
+
+
+def test_bad_input_is_refused():
+    one = Observations.from_rows([("neurite_velocity", None, 10.0, None)])
+    with pytest.raises(ParameterError, match="without sigma"):
+        CalibrationProblem(ParameterSpace.from_specs(["sigma_mu=-9:9"]), one)
+    with pytest.raises(ParameterError, match="valid routes"):
+        CalibrationProblem(SPACE, one, route="exact")
+    with pytest.raises(ParameterError, match="n_starts"):
+        fit(CalibrationProblem(SPACE, Observations.from_rows(
+            [("velocity", 40.0, 5.0, 1.0)] * 3)), n_starts=0)
+    with pytest.raises(ParameterError, match="outside the bounds"):
+        fit(CalibrationProblem(SPACE, one.__class__.from_rows(
+            [("velocity", 40.0, 5.0, 1.0)] * 3)), x0=np.array([500.0, 0.0]))
+
+
+def test_unreachable_data_give_a_status_not_an_exception():
+    # a static length at a force where every parameter in the bounds is motile
+    obs = Observations.from_rows([("length", 500.0, 1.0, 0.1)])
+    res = fit(CalibrationProblem(ParameterSpace.from_specs(["sigma_mu=-9:9"]), obs), n_starts=8)
+    assert not res.success and "no starting point" in res.message
