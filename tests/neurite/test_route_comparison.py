@@ -1,0 +1,59 @@
+"""Meta-model against the full model (steady coupled): state, length and velocity at a few
+points; the stalling thresholds against eps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from neurogel.parameters import PAPER_DEFAULTS
+from neurogel.results import State
+
+pytest.importorskip("neurogel.axoplasm.steady")
+
+from neurogel.route_comparison import (  # noqa: E402
+    compare_routes,
+    comparison_points,
+    threshold_comparison,
+    to_dataset,
+)
+
+
+@pytest.fixture(scope="module")
+def comparisons():
+    pts = comparison_points()
+    keep = ["eps=1 Qmu=0.05", "eps=1 Qmu=0.03", "eps=1 Qmu=-0.02", "eps=0.001 Qmu=-0.02"]
+    return {c.label: c for c in compare_routes({k: pts[k] for k in keep})}
+
+
+def test_states_agree_across_the_three_regimes(comparisons):
+    assert all(c.same_state for c in comparisons.values())
+    assert comparisons["eps=1 Qmu=0.05"].full.state is State.COLLAPSE
+    assert comparisons["eps=1 Qmu=0.03"].full.state is State.STATIC
+
+
+def test_static_lengths_differ_by_less_than_a_fifth(comparisons):
+    r = comparisons["eps=1 Qmu=0.03"].ratio("length")
+    assert 1.0 < r < 1.2
+
+
+def test_metamodel_velocity_hardly_depends_on_eps_unlike_the_full_model(comparisons):
+    slow, fast = comparisons["eps=0.001 Qmu=-0.02"], comparisons["eps=1 Qmu=-0.02"]
+    meta_gain = fast.metamodel.velocity / slow.metamodel.velocity
+    full_gain = fast.full.velocity / slow.full.velocity
+    assert meta_gain < 1.2 and full_gain > 5.0
+    assert 0.1 < slow.ratio("velocity") < 0.3  # meta-model ~6x too fast at eps = 1e-3
+    assert 1.4 < fast.ratio("velocity") < 2.0  # ~1.7x too slow at eps = 1
+
+
+def test_dataset_of_the_comparison(comparisons):
+    ds = to_dataset(list(comparisons.values()))
+    assert list(ds.state_full.values) == [c.full.state.value for c in comparisons.values()]
+    assert "neurogel_version" in ds.attrs and "state_simulation" not in ds
+
+
+def test_thresholds_agree_to_one_percent():
+    ds = threshold_comparison(PAPER_DEFAULTS, np.array([1e-3, 1.0]))
+    assert np.all(ds.status.values >= 0)
+    rel = np.abs(ds.Q_s_full - ds.Q_s_metamodel) / ds.Q_s_full
+    assert np.all(rel < 0.01)
