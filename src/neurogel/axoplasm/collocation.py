@@ -1,0 +1,386 @@
+"""Collocation of the steady axoplasm problem and its Newton solver.
+
+In the frame moving with the tip at constant velocity ``V``, the steady fields on
+``0 < x < l`` solve Eqs. Model_final_sim_nd with ``u = log rho`` and the microtubule flux
+relative to the tip, ``J = rho (v - V) - (1 - w) rho'``, as a third field:
+
+    (1 - w) u' = v - V - J exp(-u)                  (definition of J)
+    J' = eps (1 - exp(u))                           (Eq. Model_final_sim_nd_2, steady)
+    w v'' - (1 + a) v + V + J exp(-u) = 0           (Eq. Model_final_sim_nd_1 with u')
+
+with Eq. Model_final_BC_sim_nd, ``v(0) = 0``, ``u'(0) = 0`` (that is ``J(0) = -V rho(0)``),
+``v'(l) = Q - Qc``, ``u(l) = Qmu - Q``, and the Stefan condition Eq. Stefan_condition_nd,
+which in the tip frame reads ``J(l) = 0``.  Only first derivatives of ``u`` and ``J`` appear,
+so the round-off floor of the collocation grows like ``n^2``, not ``n^4``; and
+``J(l) - J(0) = eps int (1 - rho)`` is the mass balance, which fixes the static length.
+
+* ``V = 0`` and ``l`` unknown: a static state (Eq. static_syst).
+* ``l`` very large and ``V`` unknown: the travelling wave; the truncated end carries the
+  base conditions, which the decaying far field meets up to ``exp(-k l)``.
+* ``V = 0``, ``l`` fixed and ``Q`` unknown: a point ``Q(l)`` of the static branch; with ``l``
+  very large it is the stalling threshold, the root of the wave velocity.
+
+The unknown vector is ``z = [u_0..u_n, v_0..v_n, J_0..J_n, theta]`` with ``theta`` one of
+``log l``, ``V`` or ``Q - Qmu`` (only ``Q - Qmu`` and ``Qc - Qmu`` matter).  Lengths are
+handled in ``y = x / l`` (Appendix B, Eqs. eq:evol:matter and eq:evol:momentum) on a
+:class:`~neurogel.axoplasm.mesh.ChebyshevMesh`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import enum
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg
+from threadpoolctl import ThreadpoolController
+
+from ..parameters import Dimensionless
+from ..results import MESSAGES, Status
+from .mesh import ChebyshevMesh
+
+__all__ = ["Unknown", "Fields", "SteadySystem", "NewtonResult", "newton", "decay_rates",
+           "far_field_decay_rate", "tip_scale", "Resolution", "momentum_velocity",
+           "flux", "layer_guess", "stress", "single_threaded"]
+
+Array = NDArray[np.float64]
+
+
+class Unknown(enum.Enum):
+    """Which scalar closes the steady system."""
+
+    LENGTH = "length"
+    VELOCITY = "velocity"
+    LOAD = "load"
+
+
+@dataclass(frozen=True)
+class Fields:
+    """The fields and scalars held by an unknown vector (see :meth:`SteadySystem.split`)."""
+
+    u: Array
+    v: Array
+    J: Array
+    length: float
+    V: float
+    dQ: float
+
+
+@dataclass(frozen=True)
+class SteadySystem:
+    """Discrete residual and Jacobian of the steady problem (module docstring).
+
+    Parameters
+    ----------
+    p : Dimensionless
+        Parameters; ``p.Q`` is used unless the load is the unknown.
+    mesh : ChebyshevMesh
+        Collocation mesh in ``y = x / l``.
+    unknown : Unknown
+        The scalar unknown ``theta``.
+    length : float
+        Domain length, used unless the length is the unknown.
+    velocity : float
+        Frame velocity ``V``, used unless the velocity is the unknown.
+    """
+
+    p: Dimensionless
+    mesh: ChebyshevMesh
+    unknown: Unknown
+    length: float = math.nan
+    velocity: float = 0.0
+
+    @property
+    def size(self) -> int:
+        """Number of unknowns, ``3 (n + 1) + 1``."""
+        return 3 * (self.mesh.n + 1) + 1
+
+    def split(self, z: Array) -> Fields:
+        """The fields and scalars of the unknown vector ``z``."""
+        m = self.mesh.n + 1
+        theta = float(z[-1])
+        length, V, dQ = self.length, self.velocity, self.p.dQ
+        if self.unknown is Unknown.LENGTH:
+            length = math.exp(theta)
+        elif self.unknown is Unknown.VELOCITY:
+            V = theta
+        else:
+            dQ = theta
+        return Fields(z[:m], z[m:2 * m], z[2 * m:3 * m], length, V, dQ)
+
+    def pack(self, u: Array, v: Array, J: Array, length: float, V: float, dQ: float) -> Array:
+        """Inverse of :meth:`split`."""
+        theta = {Unknown.LENGTH: math.log(length), Unknown.VELOCITY: V, Unknown.LOAD: dQ}
+        return np.concatenate([u, v, J, [theta[self.unknown]]])
+
+    def residual(self, z: Array) -> Array:
+        """Residual ``F(z)``, shape ``(size,)``: rows of ``u``, ``v``, ``J``, then ``J(l)``."""
+        p, mesh = self.p, self.mesh
+        f = self.split(z)
+        u, v, J, V = f.u, f.v, f.J, f.V
+        w = p.w
+        D1 = mesh.Dy / f.length
+        ux, vx, vxx, Jx = D1 @ u, D1 @ v, (mesh.Dyy @ v) / f.length**2, D1 @ J
+        Je = J * np.exp(-u)
+        Fu = (1 - w) * ux - (v - V) + Je
+        Fv = w * vxx - (1 + p.a) * v + V + Je
+        FJ = Jx - p.eps * (1.0 - np.exp(u))
+        Fu[-1] = u[-1] + f.dQ
+        Fv[0] = v[0]
+        Fv[-1] = vx[-1] - (f.dQ - p.dQc)
+        FJ[0] = J[0] + V * math.exp(u[0])
+        return np.concatenate([Fu, Fv, FJ, [J[-1]]])
+
+    def jacobian(self, z: Array) -> Array:
+        """Analytic Jacobian ``dF/dz``, shape ``(size, size)``."""
+        p, mesh = self.p, self.mesh
+        f = self.split(z)
+        u, v, J, V = f.u, f.v, f.J, f.V
+        w, m = p.w, mesh.n + 1
+        D1, D2 = mesh.Dy / f.length, mesh.Dyy / f.length**2
+        eu = np.exp(-u)
+        Je = J * eu
+        iu, iv, iJ = slice(0, m), slice(m, 2 * m), slice(2 * m, 3 * m)
+        K = np.zeros((self.size, self.size))
+        K[iu, iu] = (1 - w) * D1 - np.diag(Je)
+        K[iu, iv] = -np.eye(m)
+        K[iu, iJ] = np.diag(eu)
+        K[iv, iu] = -np.diag(Je)
+        K[iv, iv] = w * D2 - (1 + p.a) * np.eye(m)
+        K[iv, iJ] = np.diag(eu)
+        K[iJ, iu] = np.diag(p.eps / eu)
+        K[iJ, iJ] = D1
+        # boundary rows
+        ru, rv0, rv1, rJ = m - 1, m, 2 * m - 1, 2 * m
+        for r in (ru, rv0, rv1, rJ):
+            K[r, :] = 0.0
+        K[ru, m - 1] = 1.0
+        K[rv0, m] = 1.0
+        K[rv1, iv] = D1[-1]
+        K[rJ, 2 * m] = 1.0
+        K[rJ, 0] = V * math.exp(u[0])
+        K[-1, 3 * m - 1] = 1.0
+        col = np.zeros(self.size)
+        if self.unknown is Unknown.LENGTH:  # theta = log l: d/dtheta of D1 f is -D1 f
+            col[iu] = -(1 - w) * (D1 @ u)
+            col[iv] = -2.0 * w * (D2 @ v)
+            col[iJ] = -(D1 @ J)
+            col[[ru, rv0, rJ]] = 0.0
+            col[rv1] = -(D1 @ v)[-1]
+        elif self.unknown is Unknown.VELOCITY:
+            col[iu] = 1.0
+            col[iv] = 1.0
+            col[[ru, rv0, rv1]] = 0.0
+            col[rJ] = math.exp(u[0])
+        else:
+            col[ru] = 1.0
+            col[rv1] = -1.0
+        K[:, -1] = col
+        return K
+
+
+@functools.cache
+def _controller() -> ThreadpoolController:
+    return ThreadpoolController()
+
+
+def single_threaded() -> contextlib.AbstractContextManager[object]:
+    """Context in which BLAS runs on one thread.
+
+    The dense systems here have a few hundred unknowns: a threaded LU is slower on them, and
+    much slower when the cores are shared.
+    """
+    return _controller().limit(limits=1, user_api="blas")
+
+
+@dataclass(frozen=True)
+class NewtonResult:
+    """Outcome of :func:`newton`: the iterate, status, message, counts and final norms."""
+
+    z: Array
+    status: Status
+    message: str
+    iterations: int
+    residual: float
+    step: float
+
+
+def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 40,
+           max_theta_step: float = math.inf) -> NewtonResult:
+    """Damped Newton iteration on ``system`` from ``z0``.
+
+    Converged when the Newton step, relative to ``1 + max|z|``, falls below ``tol``, or when
+    it has reached the round-off floor of the collocation operators: below ``1e-6`` and no
+    longer shrinking (the fast-converging steps before it have settled the solution; the
+    floor grows like ``n^4 / l^2``).  A step is halved until the residual norm decreases (at
+    most 30 times).  ``max_theta_step`` bounds the change of the scalar unknown per step.
+    """
+    with single_threaded():
+        return _newton(system, z0, tol, max_iter, max_theta_step)
+
+
+def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
+            max_theta_step: float) -> NewtonResult:
+    z = np.array(z0, dtype=float)
+    F = system.residual(z)
+    fnorm = float(np.linalg.norm(F))
+    step, previous = math.inf, math.inf
+    with np.errstate(all="ignore"):
+        for it in range(1, max_iter + 1):
+            lu, piv = linalg.lu_factor(system.jacobian(z), check_finite=False)
+            if not np.all(np.isfinite(lu)) or np.min(np.abs(np.diag(lu))) == 0.0:
+                return NewtonResult(z, Status.CONVERGENCE_FAILURE,
+                                    MESSAGES[Status.CONVERGENCE_FAILURE]
+                                    + " The Jacobian is singular.", it, fnorm, step)
+            dz = linalg.lu_solve((lu, piv), -F, check_finite=False)
+            if not np.all(np.isfinite(dz)):
+                return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE], it,
+                                    fnorm, step)
+            if abs(dz[-1]) > max_theta_step:
+                dz *= max_theta_step / abs(dz[-1])
+            previous, step = step, float(np.max(np.abs(dz)) / (1.0 + np.max(np.abs(z))))
+            if step < tol or (step < 1e-6 and step > 0.25 * previous):
+                z = z + dz
+                return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], it,
+                                    float(np.linalg.norm(system.residual(z))), step)
+            lam = 1.0
+            for _ in range(30):
+                trial = z + lam * dz
+                Ft = system.residual(trial)
+                ftn = float(np.linalg.norm(Ft))
+                if math.isfinite(ftn) and ftn < fnorm:
+                    break
+                lam /= 2.0
+            else:
+                if step < 1e-6:
+                    return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], it, fnorm,
+                                        step)
+                return NewtonResult(z, Status.CONVERGENCE_FAILURE,
+                                    MESSAGES[Status.CONVERGENCE_FAILURE]
+                                    + " No descent along the Newton direction.", it, fnorm,
+                                    step)
+            z, F, fnorm = trial, Ft, ftn
+    return NewtonResult(z, Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS], max_iter,
+                        fnorm, step)
+
+
+def decay_rates(p: Dimensionless, V: float) -> Array:
+    """Decay rates ``k > 0`` (ascending) of the linearised far field behind the tip.
+
+    Perturbations ``exp(k x)`` of ``rho = 1, v = 0`` solve
+    ``[eps - V k - (1 - w) k^2] (w k^2 - a) + (1 - w) k^2 = 0``: two roots have a positive
+    real part (a density mode and a cortical-velocity mode).  Their real parts are returned.
+    """
+    w, a, eps = p.w, p.a, p.eps
+    coeffs = [-(1 - w) * w, -V * w, eps * w + (1 - w) * (a + 1), V * a, -eps * a]
+    roots = np.roots(coeffs)
+    return np.sort(roots.real[roots.real > 0])
+
+
+def far_field_decay_rate(p: Dimensionless, V: float) -> float:
+    """Slowest decay rate of :func:`decay_rates`; the truncated domain must be many ``1/k``.
+
+    For ``V = 0`` and small ``eps``, ``1/k`` is the density layer width.
+
+    Examples
+    --------
+    >>> p = Dimensionless(w=0.1, a=0.1, eps=1e-3)
+    >>> round(1 / far_field_decay_rate(p, 0.0) / p.density_layer_width, 3)
+    1.0
+    """
+    return float(decay_rates(p, V)[0])
+
+
+def tip_scale(p: Dimensionless, V: float) -> float:
+    """Finest length scale at the tip: the inverse of the fastest far-field decay rate."""
+    return 1.0 / float(decay_rates(p, V)[-1])
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """Discretisation options shared by the steady solvers.
+
+    Parameters
+    ----------
+    n : int
+        Chebyshev degree (``n + 1`` collocation points), >= 8.
+    n_widths : float
+        Length of a truncated semi-infinite domain in units of the slowest far-field decay
+        length ``1 / k`` (:func:`far_field_decay_rate`), >= 5.
+    tol : float
+        Relative Newton step at convergence, in (0, 1e-3].
+    max_iter : int
+        Newton iteration limit, >= 1.
+    """
+
+    n: int = 64
+    n_widths: float = 30.0
+    tol: float = 1e-9
+    max_iter: int = 40
+
+    def __post_init__(self) -> None:
+        checks = {
+            "n": (isinstance(self.n, int | np.integer) and self.n >= 8, "an integer >= 8"),
+            "n_widths": (math.isfinite(self.n_widths) and self.n_widths >= 5, ">= 5"),
+            "tol": (0 < self.tol <= 1e-3, "in (0, 1e-3]"),
+            "max_iter": (isinstance(self.max_iter, int | np.integer) and self.max_iter >= 1,
+                         "an integer >= 1"),
+        }
+        for name, (ok, allowed) in checks.items():
+            if not ok:
+                raise ValueError(f"option {name!r} given an invalid value: "
+                                 f"{getattr(self, name)!r}; allowed: {allowed}")
+
+    @classmethod
+    def from_options(cls, **opts: object) -> Resolution:
+        """Build from keyword options; unknown names raise ``ValueError`` listing valid ones."""
+        valid = ("n", "n_widths", "tol", "max_iter")
+        unknown = sorted(set(opts) - set(valid))
+        if unknown:
+            raise ValueError(f"unknown solver option(s) {unknown}; valid options are {valid}")
+        return cls(**opts)  # type: ignore[arg-type]
+
+
+def momentum_velocity(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: Array,
+                      dQ: float) -> Array:
+    """Cortex velocity solving Eq. Model_final_sim_nd_1 for a given ``u = log rho``.
+
+    ``w v'' - a v = (1 - w) u'`` with ``v(0) = 0`` and ``v'(l) = Q - Qc``; a linear solve.
+    """
+    m = mesh.n + 1
+    A = p.w * mesh.Dyy / length**2 - p.a * np.eye(m)
+    rhs = (1 - p.w) * (mesh.Dy @ u) / length
+    A[0] = 0.0
+    A[0, 0], rhs[0] = 1.0, 0.0
+    A[-1] = mesh.Dy[-1] / length
+    rhs[-1] = dQ - p.dQc
+    return np.linalg.solve(A, rhs)
+
+
+def flux(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: Array, v: Array,
+         V: float) -> Array:
+    """Microtubule flux relative to the tip, ``J = rho (v - V - (1 - w) u')``."""
+    return np.exp(u) * (v - V - (1 - p.w) * (mesh.Dy @ u) / length)
+
+
+def layer_guess(system: SteadySystem, length: float, V: float, dQ: float) -> Array:
+    """Initial iterate: ``u = -(Q - Qmu) exp(-k (l - x))`` with the far-field rate ``k``, the
+    cortex velocity of :func:`momentum_velocity` and the flux of :func:`flux` for them."""
+    mesh, p = system.mesh, system.p
+    k = far_field_decay_rate(p, V)
+    u = -dQ * np.exp(-k * length * (1.0 - mesh.y))
+    v = momentum_velocity(p, mesh, length, u, dQ)
+    return system.pack(u, v, flux(p, mesh, length, u, v, V), length, V, dQ)
+
+
+def stress(p: Dimensionless, u: Array, vx: Array) -> Array:
+    """Total stress ``sigma = w (v' + Qc) + (1 - w)(Qmu - log rho)``.
+
+    This is the first integral of ``sigma' = a v`` with Eq. Model_final_sim_nd_1; it meets
+    ``sigma(l) = Q`` by the tip conditions.
+    """
+    return p.w * (vx + p.Qc) + (1 - p.w) * (p.Qmu - u)

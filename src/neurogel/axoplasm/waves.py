@@ -1,0 +1,242 @@
+"""Travelling waves of the axoplasm on a semi-infinite domain and the stalling threshold.
+
+In the tip frame ``xi = x - l(t) in (-inf, 0]`` a motile state moving at constant ``V`` solves
+
+    -V rho' + (rho v)' - (1 - w) rho'' = eps (1 - rho),   w v'' - a v = (1 - w) rho'/rho,
+
+with ``v'(0) = Q - Qc``, ``rho(0) = exp(Qmu - Q)``, ``V = v(0) - (1 - w) rho'(0)/rho(0)`` and
+``rho -> 1``, ``v -> 0`` as ``xi -> -inf`` (Eqs. Model_final_sim_nd, Model_final_BC_sim_nd and
+Stefan_condition_nd in the moving frame).  The far field decays like ``exp(k xi)`` with the
+rates of :func:`~neurogel.axoplasm.collocation.decay_rates`; the domain is truncated at
+``n_widths / k_min`` with ``v = 0, rho' = 0`` there, and re-solved on a longer domain when the
+computed ``V`` changes ``k_min``.
+
+A static state of infinite length is the wave with ``V = 0``.  The stalling threshold
+``Q_s(eps)``, the load above which no static state exists, is therefore the root of
+``V(Q) = 0``; :func:`stalling_threshold` solves for it directly, with ``V = 0`` imposed and
+``Q`` the unknown of the same collocation system.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from ..analytic import metamodel
+from ..parameters import Dimensionless
+from ..results import MESSAGES, Status, provenance
+from .collocation import (
+    Resolution,
+    SteadySystem,
+    Unknown,
+    far_field_decay_rate,
+    layer_guess,
+    newton,
+    stress,
+    tip_scale,
+)
+from .mesh import ChebyshevMesh
+
+__all__ = ["WaveSolution", "solve_travelling_wave", "ThresholdResult", "stalling_threshold"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class WaveSolution:
+    """A travelling wave: velocity, solver status and profiles in the tip frame.
+
+    Attributes
+    ----------
+    params : Dimensionless
+        The parameters solved for.
+    velocity : float
+        Tip velocity ``V`` (NaN when the solve failed).
+    status, message : Status, str
+        Solver outcome; ``success`` is ``status >= 0``.
+    residual : float
+        Norm of the collocation residual at the returned iterate.
+    iterations : int
+        Newton iterations of the last solve.
+    domain_length : float
+        Length of the truncated domain, in units of the model.
+    xi, rho, v, v_mu, sigma : ndarray, shape (n + 1,)
+        Tip-frame coordinate (``<= 0``), density, cortex velocity, microtubule velocity
+        ``v - (1 - w) rho'/rho`` and total stress.
+    """
+
+    params: Dimensionless
+    velocity: float
+    status: Status
+    message: str
+    residual: float
+    iterations: int
+    domain_length: float
+    xi: Array = field(repr=False)
+    rho: Array = field(repr=False)
+    v: Array = field(repr=False)
+    v_mu: Array = field(repr=False)
+    sigma: Array = field(repr=False)
+
+    @property
+    def success(self) -> bool:
+        """True when the wave was found."""
+        return self.status.success
+
+    def to_xarray(self) -> xr.Dataset:
+        """Profiles as a Dataset over ``xi`` with the parameters and provenance as attrs."""
+        return _profiles_dataset(self.xi, "xi", self.rho, self.v, self.v_mu, self.sigma,
+                                 self.params, kind="travelling_wave", velocity=self.velocity,
+                                 status=int(self.status), message=self.message,
+                                 residual=self.residual, domain_length=self.domain_length)
+
+
+def _profiles_dataset(coord: Array, name: str, rho: Array, v: Array, v_mu: Array,
+                      sigma: Array, p: Dimensionless, **attrs: object) -> xr.Dataset:
+    """Dataset of the four profiles over one coordinate, with provenance attributes."""
+    ds = xr.Dataset(
+        {"rho": (name, rho, {"long_name": "microtubule density"}),
+         "v": (name, v, {"long_name": "cortex velocity"}),
+         "v_mu": (name, v_mu, {"long_name": "microtubule velocity"}),
+         "sigma": (name, sigma, {"long_name": "total stress"})},
+        coords={name: coord},
+    )
+    ds.attrs.update(provenance(method="chebyshev_collocation", **attrs,
+                               **{f"param_{k}": float(v) for k, v in p.to_dict().items()}))
+    return ds
+
+
+def _velocity_guess(p: Dimensionless) -> float:
+    """Meta-model velocity above its threshold, a small negative value below."""
+    V = metamodel.motile_velocity(p)
+    return V if V > 0 else 0.0
+
+
+def solve_travelling_wave(p: Dimensionless, V_guess: float | None = None,
+                          **opts: object) -> WaveSolution:
+    """Travelling wave at the load ``p.Q`` with the velocity ``V`` as unknown.
+
+    Parameters
+    ----------
+    p : Dimensionless
+        Parameters (``Q`` is the tip load).
+    V_guess : float, optional
+        Starting velocity (sets the first domain length); the meta-model value by default.
+    **opts
+        :class:`~neurogel.axoplasm.collocation.Resolution` options ``n``, ``n_widths``,
+        ``tol``, ``max_iter``.
+
+    Returns
+    -------
+    WaveSolution
+        ``velocity`` is positive above the stalling threshold (motile), negative below it.
+
+    Notes
+    -----
+    The domain length is re-chosen (at most four times) until it spans ``n_widths`` slowest
+    decay lengths at the computed velocity, so the answer does not depend on it.
+
+    Examples
+    --------
+    >>> w = solve_travelling_wave(Dimensionless(w=0.1, a=0.1, eps=1e-3, Q=0.1, Qc=0.3, Qmu=0.0))
+    >>> w.success, round(w.velocity, 6)
+    (True, 0.007947)
+    """
+    res = Resolution.from_options(**opts)
+    if V_guess is not None and not math.isfinite(V_guess):
+        raise ValueError(f"V_guess must be finite, got {V_guess!r}")
+    V0 = _velocity_guess(p) if V_guess is None else float(V_guess)
+    for _ in range(4):
+        L = res.n_widths / far_field_decay_rate(p, V0)
+        system = SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, V0)),
+                              Unknown.VELOCITY, length=L)
+        r = newton(system, layer_guess(system, L, V0, p.dQ), tol=res.tol,
+                   max_iter=res.max_iter)
+        if not r.status.success:
+            return _wave(system, r.z, r.status, r.message, r.residual, r.iterations, False)
+        V = float(r.z[-1])
+        if L * far_field_decay_rate(p, V) >= 0.9 * res.n_widths:
+            return _wave(system, r.z, r.status, r.message, r.residual, r.iterations, True)
+        V0 = V
+    msg = (f"{MESSAGES[Status.CONVERGENCE_FAILURE]} The domain length did not settle "
+           f"(velocity {V:.6g}).")
+    return _wave(system, r.z, Status.CONVERGENCE_FAILURE, msg, r.residual, r.iterations, False)
+
+
+def _wave(system: SteadySystem, z: Array, status: Status, message: str, residual: float,
+          iterations: int, ok: bool) -> WaveSolution:
+    p, f = system.p, system.split(z)
+    vx = system.mesh.Dy @ f.v / f.length
+    return WaveSolution(p, f.V if ok else math.nan, status, message, residual, iterations,
+                        f.length, f.length * (system.mesh.y - 1.0), np.exp(f.u), f.v,
+                        f.V + f.J * np.exp(-f.u), stress(p, f.u, vx))
+
+
+@dataclass(frozen=True)
+class ThresholdResult:
+    """Stalling threshold ``Q_s``: the load of the ``V = 0`` travelling wave.
+
+    Attributes
+    ----------
+    Q_s : float
+        Threshold load (NaN when the solve failed).
+    status, message : Status, str
+        Solver outcome; ``success`` is ``status >= 0``.
+    residual : float
+        Norm of the collocation residual.
+    iterations : int
+        Newton iterations.
+    domain_length : float
+        Length of the truncated semi-infinite domain.
+    """
+
+    Q_s: float
+    status: Status
+    message: str
+    residual: float
+    iterations: int
+    domain_length: float
+
+    @property
+    def success(self) -> bool:
+        """True when the threshold was found."""
+        return self.status.success
+
+
+def stalling_threshold(p: Dimensionless, Q_guess: float | None = None,
+                       **opts: object) -> ThresholdResult:
+    """Stalling threshold ``Q_s(eps)``: the root of the wave velocity, ``V(Q_s) = 0``.
+
+    The collocation system of the wave is solved with ``V = 0`` imposed and ``Q`` unknown on
+    a domain of ``n_widths`` far-field decay lengths (``p.Q`` is ignored).
+
+    Parameters
+    ----------
+    p : Dimensionless
+        Parameters.
+    Q_guess : float, optional
+        Starting load; the meta-model threshold by default.
+    **opts
+        :class:`~neurogel.axoplasm.collocation.Resolution` options.
+
+    Examples
+    --------
+    >>> r = stalling_threshold(Dimensionless(w=0.1, a=0.1, eps=1e-3, Qc=0.3, Qmu=0.0))
+    >>> r.success, f"{r.Q_s:.8f}"
+    (True, '0.02744790')
+    """
+    res = Resolution.from_options(**opts)
+    if Q_guess is not None and not math.isfinite(Q_guess):
+        raise ValueError(f"Q_guess must be finite, got {Q_guess!r}")
+    Q0 = metamodel.threshold(p) if Q_guess is None else float(Q_guess)
+    L = res.n_widths / far_field_decay_rate(p, 0.0)
+    system = SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, 0.0)),
+                          Unknown.LOAD, length=L, velocity=0.0)
+    r = newton(system, layer_guess(system, L, 0.0, Q0 - p.Qmu), tol=res.tol,
+               max_iter=res.max_iter)
+    Q_s = float(r.z[-1]) + p.Qmu if r.status.success else math.nan
+    return ThresholdResult(Q_s, r.status, r.message, r.residual, r.iterations, L)
