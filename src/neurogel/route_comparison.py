@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
+from scipy.optimize import brentq
 
 from .analytic import metamodel
 from .analytic.neurite import NeuriteState
@@ -24,7 +25,7 @@ from .results import provenance
 from .whole_neurite import neurite_state, solve_neurite_full
 
 __all__ = ["RouteComparison", "comparison_points", "compare_routes", "threshold_comparison",
-           "to_dataset"]
+           "motility_boundary", "to_dataset"]
 
 
 @dataclass(frozen=True)
@@ -134,3 +135,36 @@ def to_dataset(comparisons: list[RouteComparison]) -> xr.Dataset:
         data[f"Q_tip_{route}"] = ("point", [s.Q_tip if s else math.nan for s in states])
     return xr.Dataset(data, coords={"point": [c.label for c in comparisons]},
                       attrs=provenance(routes="metamodel, full (steady coupled)"))
+
+
+def motility_boundary(p: Dimensionless, x_name: str, x_values: np.ndarray,
+                      width: float = 0.01) -> np.ndarray:
+    """``Qmu`` at which the full-model neurite starts to move, ``Q_gc = Q_s(Qmu)``, on a line.
+
+    For each value of the parameter ``x_name`` the root in ``Qmu`` is bracketed within
+    ``width`` of the meta-model's boundary ``Qmu = (1 + f_eff) Q_gc - f_eff Qc``; NaN where
+    the bracket holds no root, a threshold solve fails, or the root exceeds ``Q_gc`` (where
+    the neurite collapses whatever Q_s).
+    """
+    from .axoplasm.steady import stalling_threshold
+
+    if not (math.isfinite(width) and width > 0):
+        raise ParameterError(f"width must be finite and > 0, got {width!r}")
+    out = np.full(np.shape(x_values), math.nan)
+    for i, x in enumerate(np.asarray(x_values, dtype=float)):
+        q = p.replace(**{x_name: float(x)})
+        f = metamodel.f_eff(q)
+        guess = (1.0 + f) * q.Q_gc - f * q.Qc
+
+        def excess(qmu: float, q: Dimensionless = q) -> float:
+            r = stalling_threshold(q.replace(Qmu=qmu))
+            if int(r.status) < 0:
+                raise ArithmeticError(r.message)
+            return q.Q_gc - r.Q_s
+
+        try:
+            root = brentq(excess, guess - width, guess + width, xtol=1e-7)
+        except (ValueError, ArithmeticError):
+            continue
+        out[i] = root if root < q.Q_gc else math.nan  # above Q_gc the neurite collapses
+    return out

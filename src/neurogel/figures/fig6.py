@@ -12,14 +12,15 @@ from ..parameters import PAPER_DEFAULTS
 from ..treatments import Treatment
 from ..trends import DOSES
 from ..whole_neurite import phase_grid
-from .neurite_phase import draw_phase, mark_treatments, state_legend
+from .neurite_phase import draw_phase, mark_treatments, overlay_full_boundary, state_legend
 from .registry import register
 
 CAPTION = ("Whole-neurite phase diagrams under microtubule perturbations (meta-model): "
            "(a) eps-Qmu plane with nocodazole (Qmu up), epothilone B (Qmu down) and taxol "
            "(low: Qmu down; high: eps down); (b) Qc-Qmu plane with BDM and latrunculin "
            "(Qc down) after nocodazole. Colours: collapse/static/motile; solid contours: "
-           "velocity (um/h); dashed: static length (um). Doses of neurogel.trends.DOSES.")
+           "velocity (um/h); dashed: static length (um); dash-dotted: static/motile boundary "
+           "of the full model (steady coupled route). Doses of neurogel.trends.DOSES.")
 
 
 def _t(key: str) -> Treatment:
@@ -40,7 +41,7 @@ def make(quick: bool = False) -> Figure:
         ("nocodazole", [_t("nocodazole")]), ("epothilone B", [_t("epothilone B")]),
         ("taxol low", [_t("taxol low")]), ("taxol high", [_t("taxol high")])])
     ax_a.set_title("(a) microtubule perturbations")
-    state_legend(ax_a)
+    overlay_full_boundary(ax_a, p, "eps", np.logspace(-5, 1, 7 if quick else 19))
     qc = np.linspace(0.0, 0.5, n)
     draw_phase(ax_b, phase_grid(p, ("Qc", qc), ("Qmu", qmu)))
     mark_treatments(ax_b, p, "Qc", "Qmu", [
@@ -48,5 +49,7 @@ def make(quick: bool = False) -> Figure:
         ("+BDM", [_t("nocodazole low"), _t("BDM")]),
         ("+latrunculin", [_t("nocodazole low"), _t("latrunculin")])])
     ax_b.set_title("(b) inset: contractility (latrunculin, BDM)")
+    overlay_full_boundary(ax_b, p, "Qc", np.linspace(0.0, 0.5, 6 if quick else 21))
+    state_legend(ax_b)
     fig.tight_layout()
     return fig

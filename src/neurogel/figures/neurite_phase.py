@@ -16,7 +16,8 @@ from matplotlib.patches import Patch
 from ..parameters import Dimensionless
 from ..treatments import Treatment, apply_treatments
 
-__all__ = ["STATE_COLORS", "draw_phase", "mark_treatments", "state_legend"]
+__all__ = ["STATE_COLORS", "draw_phase", "mark_treatments", "state_legend",
+           "overlay_full_boundary"]
 
 #: Colours of collapse, static and motile (failed points are grey).
 STATE_COLORS = {"failed": "0.6", "collapse": "#d9544d", "static": "#f2c85b", "motile": "#5aa469"}
@@ -78,3 +79,16 @@ def state_legend(ax: Axes) -> None:
     """Legend of the three state colours."""
     handles = [Patch(color=STATE_COLORS[k], label=k) for k in ("collapse", "static", "motile")]
     ax.legend(handles=handles, fontsize=7, loc="upper right", framealpha=0.8)
+
+
+def overlay_full_boundary(ax: Axes, base: Dimensionless, xname: str, x: np.ndarray) -> bool:
+    """Draw the full model's motility boundary in ``Qmu`` over ``x``; False if unavailable."""
+    try:
+        from ..route_comparison import motility_boundary
+
+        qmu = motility_boundary(base, xname, x)
+    except ImportError:
+        return False
+    ax.plot(x, qmu, color="k", ls="-.", lw=1.2, label="full model: static/motile")
+    ax.legend(fontsize=7, loc="lower right", framealpha=0.8)
+    return True
