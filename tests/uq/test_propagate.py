@@ -11,6 +11,7 @@ from neurogel.analytic.neurite import neurite_state_metamodel
 from neurogel.parameters import ParameterError
 from neurogel.physical import PhysicalParameters
 from neurogel.uq import groups, runner
+from neurogel.uq.execute import evaluate
 from neurogel.uq.model import (
     STATE_NAMES,
     RouteUnavailable,
@@ -169,3 +170,30 @@ def test_vectorised_map_matches_the_pint_map(rng):
         out = evaluate_point(phys)
         assert out["velocity"] == pytest.approx(float(evaluate_sample(space, X[k:k + 1])
                                                       ["velocity"][0]), rel=1e-10)
+
+
+def test_sweep_engine_gives_the_chunked_result_and_resumes(tmp_path):
+    space = ParameterSpace.table_i()
+    X = space.sample(60, seed=12)
+    chunks = evaluate(space, X, executor="chunks")
+    store = tmp_path / "sweep.zarr"
+    swept = evaluate(space, X, executor="sweep", store=store, chunk_size=16)
+    for name in chunks.data_vars:
+        np.testing.assert_array_equal(chunks[name].values, swept[name].values)
+    from neurogel.sweep import summarize
+
+    assert summarize(store).complete
+    again = evaluate(space, X, executor="sweep", store=store, chunk_size=16)
+    np.testing.assert_array_equal(again.velocity.values, swept.velocity.values)
+    from neurogel.sweep import StoreError
+
+    with pytest.raises(StoreError, match="other parameters"):
+        evaluate(space, space.sample(60, seed=13), executor="sweep", store=store)
+
+
+def test_executor_and_route_combinations_are_checked():
+    space = ParameterSpace.table_i()
+    with pytest.raises(ParameterError, match="valid executors"):
+        evaluate(space, space.sample(2), executor="threads")
+    with pytest.raises(ParameterError, match="route must be 'metamodel'"):
+        evaluate(space, space.sample(2), route="full", executor="sweep")

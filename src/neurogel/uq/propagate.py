@@ -21,8 +21,8 @@ import numpy as np
 import xarray as xr
 
 from ..results import provenance
+from .execute import evaluate
 from .model import STATE_NAMES
-from .runner import run_sample
 from .space import ParameterSpace
 from .stats import Estimate, mean, proportion, quantile
 
@@ -94,10 +94,14 @@ def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
 
 def propagate(
     space: ParameterSpace, n: int, *, seed: int = 0, method: str = "random",
-    route: str = "metamodel", store: str | Path | None = None, chunk_size: int = 256,
-    workers: int = 1, scheduler: str | None = None, level: float = 0.95,
+    route: str = "metamodel", executor: str = "auto", store: str | Path | None = None,
+    chunk_size: int = 256, workers: int = 1, scheduler: str | None = None,
+    level: float = 0.95,
 ) -> Propagation:
     """Sample ``space`` ``n`` times (seeded), evaluate every point and summarise.
+
+    ``executor``, ``store``, ``chunk_size``, ``workers`` and ``scheduler`` choose how the
+    sample is run (:func:`neurogel.uq.execute.evaluate`); a store is resumed.
 
     Examples
     --------
@@ -108,6 +112,7 @@ def propagate(
     True
     """
     X = space.sample(n, seed=seed, method=method)
-    samples = run_sample(space, X, route, store=store, chunk_size=chunk_size, workers=workers,
-                         scheduler=scheduler, attrs={"seed": int(seed), "sampler": method})
+    samples = evaluate(space, X, route, executor=executor, store=store, chunk_size=chunk_size,
+                       workers=workers, scheduler=scheduler,
+                       attrs={"seed": int(seed), "sampler": method})
     return Propagation(samples, summarise(samples, level))

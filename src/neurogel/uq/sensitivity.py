@@ -25,8 +25,8 @@ from SALib.sample import sobol as sobol_sample
 
 from ..parameters import ParameterError
 from ..results import provenance
+from .execute import evaluate
 from .model import OUTPUTS
-from .runner import run_sample
 from .space import ParameterSpace
 
 __all__ = ["DEFAULT_OUTPUTS", "sobol_unit", "sobol_indices", "ranking"]
@@ -113,13 +113,13 @@ def sobol_unit(
 def sobol_indices(
     space: ParameterSpace, n: int, *, outputs: Sequence[str] = DEFAULT_OUTPUTS, seed: int = 0,
     route: str = "metamodel", level: float = 0.95, num_resamples: int = 200,
-    store: str | Path | None = None, chunk_size: int = 1024, workers: int = 1,
-    scheduler: str | None = None,
+    executor: str = "auto", store: str | Path | None = None, chunk_size: int = 1024,
+    workers: int = 1, scheduler: str | None = None,
 ) -> xr.Dataset:
     """Sobol' indices of the whole-neurite outputs over ``space``.
 
     ``outputs`` are names of :data:`neurogel.uq.model.OUTPUTS` (``velocity``, ``Q_s``,
-    ``margin_s``, ...); the design is evaluated by :func:`neurogel.uq.runner.run_sample`
+    ``margin_s``, ...); the design is evaluated by :func:`neurogel.uq.execute.evaluate`
     (resumable in ``store``).  See :func:`sobol_unit` for the returned dataset; its attributes
     add the space and the route.
 
@@ -135,8 +135,8 @@ def sobol_indices(
                              f"{list(_ANALYSABLE)}")
 
     def model(U: np.ndarray) -> dict[str, np.ndarray]:
-        ds = run_sample(space, space.from_unit(U), route, store=store, chunk_size=chunk_size,
-                        workers=workers, scheduler=scheduler)
+        ds = evaluate(space, space.from_unit(U), route, executor=executor, store=store,
+                      chunk_size=chunk_size, workers=workers, scheduler=scheduler)
         return {o: ds[o].values for o in outputs}
 
     out = sobol_unit(model, space.names, n, outputs=outputs, seed=seed, level=level,
