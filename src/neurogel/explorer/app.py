@@ -314,12 +314,6 @@ class ExplorerApp:
                                                                     LogScale) != log_y:
             fig = self._phase_figure(log_x, log_y)
             self.phase_pane.object = fig
-        if d.message:
-            self.phase_box.visible = False
-            self.message.object = (f'<div class="ng-plane-message" style="color:#8c6d00">'
-                                   f'{html.escape(d.message)}</div>')
-            self.message.visible = True
-            return
         xe, ye = _edges(d.x, log_x), _edges(d.y, log_y)
         for code, src in self._phase_src.items():
             jj, ii = (d.codes == code).nonzero()

@@ -66,8 +66,9 @@ class ControlSpec:
     note: str = "Table I range"
 
     def to_si(self, shown: float) -> float:
-        """SI magnitude (unit of Table I) of a displayed value."""
-        return float(shown) * self.factor
+        """SI magnitude (unit of Table I) of a displayed value (to 15 significant digits, so
+        that the typical values come back exactly)."""
+        return float(f"{float(shown) * self.factor:.15g}")
 
     def from_si(self, si: float) -> float:
         """Displayed value of an SI magnitude."""

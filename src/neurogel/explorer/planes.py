@@ -6,12 +6,11 @@ changed, and its colour is the state given by the order of the three loads (Sec.
 collapse, static, motile), computed exactly as :func:`neurogel.explorer.model.evaluate` does:
 axis values are *untreated* values, the drug treatments act on top of them.
 
-A physical axis changes the groups through Eq. non_dim, whose groups are monomials of the
-physical parameters.  To stay within the response time, the map is measured on three probe
-values with :func:`~neurogel.explorer.model.base_parameters` and each group fitted by
-``c x**alpha``; the fit is checked at the third probe and replaced by the exact map, point by
-point, when it does not hold.  When both axes act on one group, the group is
-``g(x, y0) g(x0, y) / g(x0, y0)``, exact for monomials.
+A physical (or force) axis changes the groups through Eq. non_dim, whose groups are monomials
+of the physical parameters and of the force.  To stay within the response time, the map of
+the one or two such axes is measured with :func:`~neurogel.explorer.model.base_parameters` on
+probes at the axis ends and each group fitted by ``c x**alpha y**beta``; the law is checked
+at a further probe and replaced by the exact map, point by point, when it does not hold.
 """
 
 from __future__ import annotations
@@ -32,7 +31,7 @@ from .controls import FORCE_CONTROL, GROWTH_CONE, PHYSICAL_CONTROLS, TIP_FORCE
 from .model import Inputs, base_parameters
 
 __all__ = ["Axis", "PhaseDiagram", "STATE_CODES", "available_axes", "axis_by_key",
-           "phase_diagram", "physical_axis_groups"]
+           "phase_diagram", "input_plane_groups", "physical_axis_groups"]
 
 #: Colour index of each state in :attr:`PhaseDiagram.codes`; -1 marks an invalid point.
 STATE_CODES: dict[State, int] = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
@@ -102,8 +101,7 @@ def axis_by_key(key: str, view: str, load: str) -> Axis:
 class PhaseDiagram:
     """States on a grid: ``codes[j, i]`` at ``(x[i], y[j])`` (see :data:`STATE_CODES`).
 
-    ``x0, y0`` is the current point; ``message`` is empty unless the plane cannot be drawn,
-    in which case ``codes`` is empty.
+    ``x0, y0`` is the current point (untreated values).
     """
 
     x_axis: Axis
@@ -113,7 +111,6 @@ class PhaseDiagram:
     codes: np.ndarray
     x0: float
     y0: float
-    message: str = ""
 
 
 def _values(axis: Axis, current: float, n: int) -> np.ndarray:
@@ -133,96 +130,110 @@ def _current(axis: Axis, inputs: Inputs, base: Dimensionless) -> float:
     return float(inputs.doses.get(axis.name, 0.0))
 
 
-def _monomial(xs: np.ndarray, probes: tuple[float, float, float],
-              g: tuple[float, float, float]) -> np.ndarray | None:
-    """``c x**alpha`` through the first two probes, or None if the third disagrees."""
-    (p1, p2, p3), (g1, g2, g3) = probes, g
-    if g1 == 0.0 or g2 == 0.0 or (g1 > 0) != (g2 > 0):
+def _input_setter(axis: Axis) -> tuple[str, str, float]:
+    """``(field, name, factor)`` by which an input axis (physical or force) sets the inputs."""
+    return ("force_pN", "", 1.0) if axis.kind == "force" else ("physical", axis.name,
+                                                               axis.factor)
+
+
+def _with(inputs: Inputs, setters: tuple[tuple[str, str, float], ...],
+          point: tuple[float, ...]) -> Inputs:
+    changes: dict[str, object] = {}
+    for (fld, name, factor), v in zip(setters, point, strict=True):
+        if fld == "force_pN":
+            changes["force_pN"] = v
+        else:
+            changes.setdefault("physical", {})[name] = v * factor  # type: ignore[index]
+    return inputs.with_changes(**changes)
+
+
+def _monomial(axes: tuple[np.ndarray, ...], tops: tuple[float, ...], g_top: float,
+              g_half: tuple[float, ...], g_check: float) -> np.ndarray | None:
+    """``g_top prod (x_i / top_i)**alpha_i`` on the grid of ``axes`` (``indexing="ij"``).
+
+    ``alpha_i`` comes from halving ``x_i`` (``g_half[i]``); the law must reproduce
+    ``g_check`` at ``x_i = top_i / 3``; None when it does not (or cannot) hold.
+    """
+    alphas = []
+    for gh in g_half:
+        if g_top == 0.0 or gh == 0.0 or (g_top > 0) != (gh > 0):
+            return None
+        alpha = math.log(g_top / gh) / math.log(2.0)
+        alphas.append(round(2 * alpha) / 2 if abs(2 * alpha - round(2 * alpha)) < 1e-9
+                      else alpha)
+    if not math.isclose(g_top * 3.0 ** -sum(alphas), g_check, rel_tol=1e-10, abs_tol=0.0):
         return None
-    alpha = math.log(g1 / g2) / math.log(p1 / p2)
-    if abs(2 * alpha - round(2 * alpha)) < 1e-9:
-        alpha = round(2 * alpha) / 2
-    c = g1 / p1**alpha
-    if not math.isclose(c * p3**alpha, g3, rel_tol=1e-10, abs_tol=0.0):
-        return None
-    if float(alpha).is_integer():
-        return c * xs ** int(alpha)
-    if np.any(xs <= 0):
-        return None
-    return c * xs**alpha
+    grids = np.meshgrid(*axes, indexing="ij")
+    out = np.full(grids[0].shape, g_top)
+    for x, top, alpha in zip(grids, tops, alphas, strict=True):
+        if float(alpha).is_integer():
+            out = out * (x / top) ** int(alpha)
+        elif np.any(x <= 0):
+            return None
+        else:
+            out = out * (x / top) ** alpha
+    return out
+
+
+def input_plane_groups(inputs: Inputs, axes: tuple[Axis, ...],
+                       values: tuple[np.ndarray, ...]) -> dict[str, np.ndarray]:
+    """The groups that change over the grid of one or two input axes (physical or force).
+
+    Returns ``group -> array`` of shape ``tuple(len(v) for v in values)`` (``indexing="ij"``);
+    groups that depend on none of the axes are left out.  Exact: a monomial law fitted on
+    probes at the axis ends where it reproduces :func:`base_parameters` at a check point, the
+    exact map point by point otherwise.  Cached on everything it depends on.
+    """
+    setters = tuple(_input_setter(a) for a in axes)
+    cols = _plane_map(setters, tuple(sorted(inputs.physical.items())), inputs.load,
+                      float(inputs.force_pN), tuple(tuple(float(x) for x in v) for v in values))
+    shape = tuple(len(v) for v in values)
+    return {k: np.array(v).reshape(shape) for k, v in cols}
 
 
 def physical_axis_groups(inputs: Inputs, name: str, si: np.ndarray) -> dict[str, np.ndarray]:
-    """The groups that change along the physical axis ``name`` at SI values ``si``.
-
-    Returns ``group -> values``; groups that do not depend on ``name`` are left out.  Exact:
-    fitted monomials where they reproduce :func:`base_parameters` at a check value, the
-    exact map point by point otherwise.  Maps are cached on everything they depend on
-    (the physical parameters, the load mode and force, the axis values).
-    """
-    cols = _axis_map(name, tuple(sorted(inputs.physical.items())), inputs.load,
-                     float(inputs.force_pN), tuple(float(x) for x in si))
-    return {k: np.array(v) for k, v in cols}
+    """:func:`input_plane_groups` for the single physical axis ``name`` at SI values ``si``."""
+    axis = Axis(f"physical:{name}", "physical", name, name, float(np.min(si)),
+                float(np.max(si)))
+    return input_plane_groups(inputs, (axis,), (np.asarray(si, dtype=float),))
 
 
 @functools.lru_cache(maxsize=64)
-def _axis_map(name: str, physical: tuple[tuple[str, float], ...], load: str, force: float,
-              si: tuple[float, ...]) -> tuple[tuple[str, tuple[float, ...]], ...]:
+def _plane_map(setters: tuple[tuple[str, str, float], ...],
+               physical: tuple[tuple[str, float], ...], load: str, force: float,
+               values: tuple[tuple[float, ...], ...]
+               ) -> tuple[tuple[str, tuple[float, ...]], ...]:
     inputs = Inputs(dict(physical), load, force)
 
-    def groups(x: float) -> dict[str, float]:
-        return base_parameters(inputs.with_changes(physical={name: x}))[1].to_dict()
+    def groups(point: tuple[float, ...]) -> dict[str, float]:
+        return base_parameters(_with(inputs, setters, point))[1].to_dict()
 
-    xs = np.array(si)
-    top = float(np.max(np.abs(xs))) or 1.0
-    probes = (top, top / 2.0, top / 3.0)
-    at = [groups(p) for p in probes]
-    out: list[tuple[str, tuple[float, ...]]] = []
+    axes = tuple(np.array(v) for v in values)
+    tops = tuple(float(np.max(np.abs(a))) or 1.0 for a in axes)
+    g_top = groups(tops)
+    g_half = [groups(tuple(t / 2.0 if k == i else t for k, t in enumerate(tops)))
+              for i in range(len(tops))]
+    g_check = groups(tuple(t / 3.0 for t in tops))
     exact: list[dict[str, float]] | None = None
-    for key in at[0]:
-        g = tuple(d[key] for d in at)
-        if g[0] == g[1] == g[2]:
+    out: list[tuple[str, tuple[float, ...]]] = []
+    for key, top_value in g_top.items():
+        probes = [top_value, *(g[key] for g in g_half), g_check[key]]
+        if all(v == top_value for v in probes):
             continue
-        fitted = _monomial(xs, probes, g)  # type: ignore[arg-type]
+        fitted = _monomial(axes, tops, top_value, tuple(g[key] for g in g_half),
+                           g_check[key])
         if fitted is None:
-            exact = exact or [groups(float(x)) for x in xs]
+            grids = np.meshgrid(*axes, indexing="ij")
+            points = list(zip(*(g.ravel() for g in grids), strict=True))
+            exact = exact or [groups(tuple(float(x) for x in pt)) for pt in points]
             fitted = np.array([d[key] for d in exact])
-        out.append((key, tuple(float(v) for v in fitted)))
+        out.append((key, tuple(float(v) for v in np.ravel(fitted))))
     return tuple(out)
-
-
-def _axis_changes(axis: Axis, inputs: Inputs, values: np.ndarray
-                  ) -> tuple[list[dict[str, float]], list[dict[str, float]]]:
-    """Per axis value: (group changes, dose changes)."""
-    n = len(values)
-    if axis.kind == "group":
-        return [{axis.name: float(v)} for v in values], [{}] * n
-    if axis.kind == "dose":
-        return [{}] * n, [{axis.name: float(v)} for v in values]
-    if axis.kind == "force":
-        phys, _ = base_parameters(inputs)
-        return [{"Q": phys.scales.load_from_force(float(v))} for v in values], [{}] * n
-    cols = physical_axis_groups(inputs, axis.name, values * axis.factor)
-    return [{k: float(c[i]) for k, c in cols.items()} for i in range(n)], [{}] * n
 
 
 def _state_code(p: Dimensionless, load: str) -> int:
     Q_s = metamodel.threshold(p)
     return STATE_CODES[classify(p.Qmu, Q_s, p.Q_gc if load == GROWTH_CONE else p.Q)]
-
-
-def _combine(gx: dict[str, float], gy: dict[str, float], base: Dimensionless
-             ) -> dict[str, float]:
-    out = dict(gx)
-    for k, v in gy.items():
-        if k in out:
-            b = getattr(base, k)
-            if b == 0.0:
-                raise ZeroDivisionError(k)
-            out[k] = out[k] * v / b
-        else:
-            out[k] = v
-    return out
 
 
 def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30,
@@ -237,7 +248,7 @@ def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
     Examples
     --------
     >>> d = phase_diagram(Inputs(), "group:Qmu", "group:Qc", "dimensionless", n=5)
-    >>> d.codes.shape, sorted(set(d.codes.ravel().tolist())) <= [-1, 0, 1, 2]
+    >>> d.codes.shape, set(d.codes.ravel().tolist()) <= {-1, 0, 1, 2}
     ((5, 5), True)
     """
     if n < 2:
@@ -249,19 +260,29 @@ def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
     inputs.treatments()  # validate doses before any work
     x0, y0 = _current(xa, inputs, base), _current(ya, inputs, base)
     xs, ys = _values(xa, x0, n), _values(ya, y0, n)
-    (gxs, dxs), (gys, dys) = _axis_changes(xa, inputs, xs), _axis_changes(ya, inputs, ys)
+    # group values on the grid, indexed [i (x), j (y)]; doses per axis
+    grid: dict[str, np.ndarray] = {}
+    input_axes = [(a, v, k) for k, (a, v) in enumerate(((xa, xs), (ya, ys)))
+                  if a.kind in ("physical", "force")]
+    if input_axes:
+        cols = input_plane_groups(inputs, tuple(a for a, _, _ in input_axes),
+                                  tuple(v for _, v, _ in input_axes))
+        for key, arr in cols.items():
+            if len(input_axes) == 1:
+                arr = arr[:, None] if input_axes[0][2] == 0 else arr[None, :]
+            grid[key] = np.broadcast_to(arr, (n, n))
+    for k, (a, v) in enumerate(((xa, xs), (ya, ys))):
+        if a.kind == "group":
+            grid[a.name] = np.broadcast_to(v[:, None] if k == 0 else v[None, :], (n, n))
     codes = np.full((n, n), -1, dtype=np.int8)
     for j in range(n):
         for i in range(n):
+            doses = dict(inputs.doses)
+            for a, v in ((xa, xs[i]), (ya, ys[j])):
+                if a.kind == "dose":
+                    doses[a.name] = float(v)
             try:
-                groups = _combine(gxs[i], gys[j], base)
-            except ZeroDivisionError as exc:
-                msg = (f"this plane cannot be drawn while {exc.args[0]} = 0 (both axes act on "
-                       "it); move that parameter or choose another plane")
-                return PhaseDiagram(xa, ya, xs, ys, np.empty((0, 0), np.int8), x0, y0, msg)
-            doses = {**inputs.doses, **dxs[i], **dys[j]}
-            try:
-                p = apply_treatments(base.replace(**groups),
+                p = apply_treatments(base.replace(**{k: float(g[i, j]) for k, g in grid.items()}),
                                      [(d, v) for d, v in doses.items() if v != 0.0])
             except ParameterError:
                 continue

@@ -194,7 +194,7 @@ class SimulationJob:
 
     Examples
     --------
-    >>> job = SimulationJob(SimulationRequest(Dimensionless(Q=0.045), l0=2.0, t_end=50.0),
+    >>> job = SimulationJob(SimulationRequest(Dimensionless(Q=0.045), l0=2.0, t_end=5e3),
     ...                     front_backend)
     >>> job.start(); job.wait(30.0)
     True

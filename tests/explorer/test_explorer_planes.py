@@ -1,0 +1,143 @@
+"""Phase diagrams of the explorer: exact grids, the current point, invalid planes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from neurogel.explorer import planes
+from neurogel.explorer.controls import TIP_FORCE, default_physical
+from neurogel.explorer.model import Inputs, base_parameters, evaluate
+from neurogel.explorer.planes import (
+    STATE_CODES,
+    _monomial,
+    available_axes,
+    axis_by_key,
+    input_plane_groups,
+    phase_diagram,
+    physical_axis_groups,
+)
+from neurogel.parameters import ParameterError
+
+PLANES = [
+    (Inputs(), "group:Qmu", "group:Qc", "dimensionless"),
+    (Inputs(doses={"blebbistatin": 0.6}), "group:a", "group:eps", "dimensionless"),
+    (Inputs(), "physical:sigma_mu", "physical:chi_cbar", "physical"),
+    (Inputs(doses={"taxol": 0.7}), "physical:E", "physical:chi_cbar", "physical"),
+    (Inputs(), "physical:zeta_c", "physical:L", "physical"),
+    (Inputs(doses={"nocodazole": 0.3}), "dose:blebbistatin", "dose:nocodazole", "physical"),
+    (Inputs(load=TIP_FORCE, force_pN=12.0), "physical:E", "force:force", "physical"),
+    (Inputs(load=TIP_FORCE), "group:Q", "dose:trypsin", "dimensionless"),
+    (Inputs(physical={**default_physical(), "sigma_mu": 0.0}), "physical:E",
+     "physical:sigma_mu", "physical"),
+    (Inputs(load=TIP_FORCE, force_pN=0.0), "force:force", "physical:diameter", "physical"),
+]
+
+
+def _point_inputs(inputs: Inputs, axis_key: str, value: float, view: str) -> Inputs:
+    """The inputs of one grid point, built the slow, direct way."""
+    axis = axis_by_key(axis_key, view, inputs.load)
+    if axis.kind == "physical":
+        return inputs.with_changes(physical={axis.name: value * axis.factor})
+    if axis.kind == "force":
+        return inputs.with_changes(force_pN=value)
+    if axis.kind == "dose":
+        return inputs.with_changes(doses={axis.name: value})
+    raise AssertionError("group axes are checked through Dimensionless.replace")
+
+
+@pytest.mark.parametrize(("inputs", "xk", "yk", "view"), PLANES,
+                         ids=[f"{p[1]}-{p[2]}" for p in PLANES])
+def test_grid_points_are_the_states_evaluate_gives(inputs, xk, yk, view, rng):
+    d = phase_diagram(inputs, xk, yk, view, n=12)
+    assert d.codes.shape == (12, 12)
+    assert set(np.unique(d.codes)) <= {-1, 0, 1, 2}
+    # the current point lies on the axes and has the current state
+    assert d.x[0] <= d.x0 <= d.x[-1] and d.y[0] <= d.y0 <= d.y[-1]
+    ev = evaluate(inputs)
+    assert ev.state is not None
+    if "group" not in xk + yk:
+        for _ in range(4):  # random grid points against a direct evaluation
+            i, j = rng.integers(0, 12, size=2)
+            point = _point_inputs(_point_inputs(inputs, xk, d.x[i], view), yk, d.y[j], view)
+            state = evaluate(point).state
+            assert state is not None
+            assert d.codes[j, i] == STATE_CODES[state.state], (i, j)
+
+
+def test_group_plane_matches_replace_then_treat():
+    inputs = Inputs(doses={"cytochalasin": 0.7})
+    d = phase_diagram(inputs, "group:Qmu", "group:vp", "dimensionless", n=9)
+    from neurogel.analytic.neurite import neurite_state_metamodel
+    from neurogel.treatments import apply_treatments
+
+    _, base = base_parameters(inputs)
+    for i, j in [(0, 0), (4, 7), (8, 3)]:
+        p = apply_treatments(base.replace(Qmu=d.x[i], vp=d.y[j]), [("cytochalasin", 0.7)])
+        assert d.codes[j, i] == STATE_CODES[neurite_state_metamodel(p).state]
+
+
+@pytest.mark.parametrize("name", ["E", "zeta_c", "zeta_mu", "sigma_mu", "L", "diameter",
+                                  "eta", "v_p"])
+def test_physical_axis_map_is_the_exact_map(name):
+    inputs = Inputs(load=TIP_FORCE, force_pN=7.0)
+    axis = axis_by_key(f"physical:{name}", "physical", TIP_FORCE)
+    si = np.linspace(axis.lo, axis.hi, 7) * axis.factor
+    cols = physical_axis_groups(inputs, name, si)
+    assert cols, "every Table I parameter enters some group"
+    for k, x in enumerate(si):
+        exact = base_parameters(inputs.with_changes(physical={name: float(x)}))[1].to_dict()
+        for group, values in cols.items():
+            assert values[k] == pytest.approx(exact[group], rel=1e-12, abs=1e-15)
+        unchanged = set(exact) - set(cols)
+        _, base = base_parameters(inputs)
+        assert all(exact[g] == getattr(base, g) for g in unchanged)
+
+
+def test_log_axes_are_geometric_and_extend_to_the_current_point():
+    inputs = Inputs(physical={**default_physical(), "E_tau": 1e8})  # eps = 1e-5... below
+    d = phase_diagram(inputs, "group:eps", "group:a", "dimensionless", n=6)
+    assert d.x0 == pytest.approx(1e-5) and d.x[0] == pytest.approx(1e-5)
+    assert np.allclose(np.diff(np.log(d.x)), np.log(d.x[1] / d.x[0]))
+
+
+def test_monomial_law_is_refused_when_the_check_fails_and_the_exact_map_used(monkeypatch):
+    axes = (np.array([1.0, 2.0]),)
+    assert _monomial(axes, (2.0,), 4.0, (1.0,), 4.0 / 9.0) is not None  # g = x**2
+    assert _monomial(axes, (2.0,), 3.0, (2.0,), 1.5) is None  # g = 1 + x is no monomial
+    assert _monomial(axes, (2.0,), 0.0, (1.0,), 0.0) is None
+    inputs = Inputs()
+    fitted = input_plane_groups(inputs, (axis_by_key("physical:E", "physical", "growth cone"),),
+                                (np.array([210.0, 330.0]),))
+    planes._plane_map.cache_clear()
+    monkeypatch.setattr(planes, "_monomial", lambda *args: None)
+    exact = input_plane_groups(inputs, (axis_by_key("physical:E", "physical", "growth cone"),),
+                               (np.array([210.0, 330.0]),))
+    planes._plane_map.cache_clear()
+    assert fitted.keys() == exact.keys() == {"Qc", "Qmu", "vp"}  # Q = 0 without towing
+    for k in fitted:
+        np.testing.assert_allclose(fitted[k], exact[k], rtol=1e-12)
+
+
+@pytest.mark.parametrize(("xk", "yk", "match"), [
+    ("group:Qc", "group:Qc", "must differ"),
+    ("group:Qc", "physical:E", "not offered"),
+    ("group:Q", "group:Qc", "not offered"),  # Q is an axis only when towing
+])
+def test_invalid_planes_raise(xk, yk, match):
+    with pytest.raises(ParameterError, match=match):
+        phase_diagram(Inputs(), xk, yk, "dimensionless", n=4)
+
+
+def test_invalid_inputs_raise_before_work():
+    with pytest.raises(ParameterError, match="dose"):
+        phase_diagram(Inputs(doses={"BDM": -1.0}), "group:Qc", "group:Qmu", "dimensionless")
+    with pytest.raises(ParameterError, match="grid size"):
+        phase_diagram(Inputs(), "group:Qc", "group:Qmu", "dimensionless", n=1)
+
+
+def test_axes_offered_in_each_view():
+    phys = {a.key for a in available_axes("physical", TIP_FORCE)}
+    dim = {a.key for a in available_axes("dimensionless", "growth cone")}
+    assert {"physical:chi_cbar", "force:force", "dose:taxol"} <= phys
+    assert {"group:Qc", "group:eps", "dose:taxol"} <= dim and "group:Q" not in dim
