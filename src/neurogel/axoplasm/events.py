@@ -11,7 +11,7 @@ threshold).  From the samples ``(t_k, l_k, V_k)``:
   extrapolated time at which ``l`` reaches ``collapse_length``.
 * **static** -- ``l`` converges.  At some lag ``L`` (1, 2, 4, ... samples) the last four
   samples ``l_{k-3L}, ..., l_k`` decay geometrically: two consistent ratios
-  ``q = (l_k - l_{k-L}) / (l_{k-L} - l_{k-2L})`` (rates within 20 %, ``0 < q < 0.9`` so the
+  ``q = (l_k - l_{k-L}) / (l_{k-L} - l_{k-2L})`` (rates within 10 %, ``0 < q < 0.9`` so the
   rate is measured, not guessed).  The Aitken limit ``l_k + (l_k - l_{k-L}) q / (1 - q)``
   must be confirmed by the same extrapolation one lag earlier; the uncertainty (the smaller
   of the remaining change and the change of the extrapolated limit) must be below
@@ -40,7 +40,7 @@ from ..results import State
 __all__ = ["Decision", "StateMonitor"]
 
 RATIO_MAX = 0.9
-RATE_AGREEMENT = 0.2
+RATE_AGREEMENT = 0.1
 ROUND_OFF = 1e-12
 
 

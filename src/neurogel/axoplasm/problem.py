@@ -93,20 +93,24 @@ class SolverOptions:
         First step; ``None`` picks ``1e-3 min(1, 1/eps)``.
     decide : bool
         Stop as soon as a state is decided (otherwise run to ``t_end``).
+    fixed_step : float or None
+        Take steps of exactly this size without error control (for measuring the order in
+        time); ``None`` (default) for adaptive steps.
     """
 
     n_cells: int = 200
     rtol: float = 1e-6
     atol: float = 1e-8
-    regrid_factor: float = 1.3
+    regrid_factor: float = 1.1
     uniform: bool = False
     static_tol: float = 1e-6
-    motile_tol: float = 1e-5
+    motile_tol: float = 1e-4
     monitor_interval: float | None = None
     collapse_length: float | None = None
     max_steps: int = 200_000
     h0: float | None = None
     decide: bool = True
+    fixed_step: float | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.n_cells, bool) or not isinstance(self.n_cells, int | np.integer):
@@ -122,7 +126,7 @@ class SolverOptions:
             raise ParameterError(
                 f"option 'regrid_factor' given an invalid value: {self.regrid_factor!r}; "
                 "allowed range is (1, inf]")
-        for name in ("monitor_interval", "collapse_length", "h0"):
+        for name in ("monitor_interval", "collapse_length", "h0", "fixed_step"):
             value = getattr(self, name)
             if value is not None and not check_finite(name, value) > 0.0:
                 raise ParameterError(f"option {name!r} must be positive or None, got {value!r}")

@@ -142,7 +142,7 @@ def simulate(problem: AxoplasmProblem, options: SolverOptions | None = None, *,
 
     Examples
     --------
-    >>> prob = AxoplasmProblem(Dimensionless(w=0.5, a=1.0, eps=1.0, Q=0.0), l0=1.0, t_end=50.0)
+    >>> prob = AxoplasmProblem(Dimensionless(w=0.5, a=1.0, eps=1.0, Q=-0.5), l0=1.0, t_end=200.0)
     >>> res = simulate(prob, n_cells=16)
     >>> res.state.value, res.status.name
     ('collapse', 'EVENT')
@@ -215,7 +215,7 @@ class _Run:
                                 "velocity field could not be solved for.", 0.0, disc, z,
                                 stepper)
         t = 0.0
-        h = options.h0 or 1e-4 * min(1.0, 1.0 / p.eps)
+        h = options.fixed_step or options.h0 or 1e-4 * min(1.0, 1.0 / p.eps)
         h_min = 1e-14 * problem.t_end
         F = np.where(disc.differential, disc.rhs(z), 0.0)
         stepper.refresh_jacobian(z)
@@ -230,6 +230,8 @@ class _Run:
             clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
             h_try = target - t if clipped else h
             out = stepper.attempt(z, F, h_try)
+            if options.fixed_step and out.y is not None:
+                out.accepted, out.error = True, 1.0
             attempts += 1
             if attempts > options.max_steps:
                 status = Status.MAX_ITERATIONS
@@ -242,6 +244,12 @@ class _Run:
                     h = h_try * next_step_factor(out.error)
                 else:
                     stepper.stats.newton_failures += 1
+                    if stepper.jac_fresh and options.fixed_step:
+                        status = _FAILURE[out.reason]
+                        return self._finish(
+                            State.FAILED, status, f"{MESSAGES[status]} The fixed step "
+                            f"{options.fixed_step:.3g} failed at t = {t:.6g} ({out.reason}).",
+                            t, disc, z, stepper)
                     if stepper.jac_fresh:
                         h = 0.25 * h_try
                     else:
@@ -268,7 +276,8 @@ class _Run:
             h_new = h_try * fac
             if clipped and fac >= 1.0:
                 h_new = max(h_new, h)
-            h = h if 1.0 <= h_new / h <= 1.25 else h_new
+            if not options.fixed_step:
+                h = h if 1.0 <= h_new / h <= 1.25 else h_new
             stepper.jac_fresh = False
             length = float(z[disc.il])
             if length <= self.collapse:
