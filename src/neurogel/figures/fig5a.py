@@ -96,12 +96,23 @@ def _row_value(values: np.ndarray) -> np.ndarray:
     return np.where(finite.any(axis=1), out, np.nan)
 
 
+def _edges(centres: np.ndarray, log: bool) -> np.ndarray:
+    """Cell edges around sorted centres: midpoints, geometric ones on a log axis."""
+    c = np.log(centres) if log else np.asarray(centres, dtype=float)
+    if c.size == 1:
+        e = np.array([c[0] - 0.5, c[0] + 0.5])
+    else:
+        mid = 0.5 * (c[1:] + c[:-1])
+        e = np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
+    return np.exp(e) if log else e
+
+
 def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
     """Draw the classified cells, ``Q_mu``, the computed ``Q_s(eps)`` and the meta-model."""
     cmap = ListedColormap(list(PHASES.values()))
     x = data.Q - data.Q_mu
-    ax.pcolormesh(x, data.eps, data.codes, cmap=cmap, vmin=-0.5, vmax=len(PHASES) - 0.5,
-                  shading="nearest", rasterized=True)
+    ax.pcolormesh(_edges(x, False), _edges(data.eps, data.log_eps), data.codes, cmap=cmap,
+                  vmin=-0.5, vmax=len(PHASES) - 0.5, shading="flat", rasterized=True)
     ax.plot(data.Q_s - data.Q_mu, data.eps, color="k", lw=1.5, label="Q_s (full model)")
     ax.plot(data.Q_s_meta - data.Q_mu, data.eps, color="k", lw=1.5, ls="--",
             label="Q_s (meta-model, m = 1/5)")
@@ -113,7 +124,7 @@ def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
     present = sorted(set(np.unique(data.codes).tolist()))
     handles = [Patch(color=list(PHASES.values())[c], label=list(PHASES)[c]) for c in present]
     ax.legend(handles=handles + ax.get_legend_handles_labels()[0], frameon=True, fontsize=8,
-              loc="upper right")
+              loc="lower left")
     ax.set_title(f"fitted m = {data.m_fit:.3f} (paper: m = 1/5)", fontsize=9)
     return ax
 
@@ -130,13 +141,13 @@ def compute_store(path: Path, n_Q: int, n_eps: int, workers: int | None = None) 
 
 @register("fig5a", CAPTION)
 def make(quick: bool = False) -> Figure:
-    """Draw Fig. 5(a): 200 x 100 cells, or 25 x 7 with ``quick``."""
+    """Draw Fig. 5(a): 200 x 100 cells, or 21 x 6 with ``quick``."""
     from ..sweep import open_dataset
 
     with tempfile.TemporaryDirectory() as tmp:
         store = Path(tmp) / "fig5a.zarr"
         if quick:
-            compute_store(store, 25, 7, workers=1)
+            compute_store(store, 21, 6, workers=1)
         else:
             compute_store(store, 200, 100)
         data = phase_diagram_data(open_dataset(store))

@@ -170,14 +170,17 @@ def full_threshold(p: Dimensionless) -> Threshold:
 
 
 def _from_solver(p: Dimensionless, th: Threshold, r: Any) -> PointResult:
+    """Map a solver result to a point; lengths follow the store's convention (0 for a
+    collapse, ``inf`` for a motile state, whatever length a run had reached)."""
     status = _as_status(r.status)
     state = State(r.state)
     message = str(r.message)
     if not status.success or state is State.FAILED:
         return _failed(p, th, status if not status.success else Status.CONVERGENCE_FAILURE,
                        message)
-    return PointResult(state, float(r.length), float(r.velocity),
-                       p.Qmu, th.Q_s, p.Q_gc, status, message)
+    length = {State.COLLAPSE: 0.0, State.MOTILE: math.inf}.get(state, float(r.length))
+    return PointResult(state, length, float(r.velocity), p.Qmu, th.Q_s, p.Q_gc, status,
+                       message)
 
 
 def full_point(p: Dimensionless, th: Threshold) -> PointResult:

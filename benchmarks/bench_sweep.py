@@ -1,0 +1,103 @@
+"""Benchmark of the phase-diagram sweep (Fig. 5(a)): one command, ratios against baselines
+measured in the same run.
+
+    python benchmarks/bench_sweep.py                 # the 200 (Q) x 100 (eps) grid
+    python benchmarks/bench_sweep.py --n-eps 20      # a smaller grid
+
+It reports
+
+* the wall time of the full-model sweep on the 200 x n_eps grid with 2 local processes
+  (target: under 60 s for n_eps = 100) and the time per point;
+* on a sub-grid of ``--ratio-eps`` eps rows: 1 process vs 2 processes (target >= 1.8x), and
+  2 local processes vs a Dask LocalCluster of 2 workers (target: overhead within 15%);
+* the time-dependent solver on ``--sim-sample`` random points of the grid, extrapolated to
+  the whole grid on 2 cores, as a ratio against the full-model sweep.
+
+The load average before and after is printed: the machine may be shared.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from distributed import LocalCluster
+
+from neurogel.parameters import Dimensionless
+from neurogel.sweep import Grid, Points, parse_axis, run_sweep
+
+BASE = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0)
+
+
+def fig5a_grid(n_Q: int, n_eps: int) -> Grid:
+    return Grid(BASE, (parse_axis(f"Q=-0.02:0.06:{n_Q}"), parse_axis(f"eps=1e-3:10:{n_eps}:log")))
+
+
+def timed_sweep(grid: Grid | Points, method: str, tmp: Path, name: str, **kw: object
+                ) -> tuple[float, object]:
+    path = tmp / f"{name}.zarr"
+    shutil.rmtree(path, ignore_errors=True)
+    t0 = time.perf_counter()
+    summary = run_sweep(grid, method, path, **kw)
+    return time.perf_counter() - t0, summary
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--method", default="full")
+    ap.add_argument("--n-q", type=int, default=200)
+    ap.add_argument("--n-eps", type=int, default=100)
+    ap.add_argument("--ratio-eps", type=int, default=20)
+    ap.add_argument("--sim-sample", type=int, default=12)
+    args = ap.parse_args()
+
+    print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
+          f"Python {platform.python_version()}; load average {os.getloadavg()}")
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d)
+        g = fig5a_grid(args.n_q, args.n_eps)
+        t_full, s = timed_sweep(g, args.method, tmp, "full2", workers=2)
+        print(f"\n[1] {args.method} sweep, {args.n_q} x {args.n_eps} = {g.size} points, "
+              f"2 processes: {t_full:.2f} s ({1e3 * t_full / g.size:.3f} ms/point wall, "
+              f"{1e3 * s.point_time:.3f} ms/point solver); states {s.counts}")
+
+        sub = fig5a_grid(args.n_q, args.ratio_eps)
+        t1, _ = timed_sweep(sub, args.method, tmp, "sub1", workers=1)
+        t2, _ = timed_sweep(sub, args.method, tmp, "sub2", workers=2)
+        td, _ = timed_sweep(sub, args.method, tmp, "subd", dask_workers=2)
+        t_start = time.perf_counter()
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster:
+            t_start = time.perf_counter() - t_start
+            tw, _ = timed_sweep(sub, args.method, tmp, "subw",
+                                scheduler=cluster.scheduler_address)
+        print(f"\n[2] sub-grid {args.n_q} x {args.ratio_eps} = {sub.size} points")
+        print(f"    1 process      {t1:8.2f} s")
+        print(f"    2 processes    {t2:8.2f} s   speed-up 1 -> 2: {t1 / t2:.2f}x (target >= 1.8)")
+        print(f"    Dask LocalCluster(2), started by the sweep {td:8.2f} s   Dask / local: "
+              f"{td / t2:.3f} (overhead {100 * (td / t2 - 1):+.1f}%, target <= +15%)")
+        print(f"    Dask LocalCluster(2), already running      {tw:8.2f} s   Dask / local: "
+              f"{tw / t2:.3f} (overhead {100 * (tw / t2 - 1):+.1f}%); cluster start-up "
+              f"{t_start:.2f} s")
+
+        rng = np.random.default_rng(5)
+        idx = [tuple(int(rng.integers(n)) for n in g.shape) for _ in range(args.sim_sample)]
+        pts = [g.params(ix) for ix in idx]
+        sample = Points(BASE, {"Q": tuple(p.Q for p in pts), "eps": tuple(p.eps for p in pts)})
+        ts, ss = timed_sweep(sample, "simulate", tmp, "sim", workers=1, chunk_points=1)
+        per_point = ts / sample.size
+        extrapolated = per_point * g.size / 2
+        print(f"\n[3] simulate on {sample.size} random grid points: {per_point:.2f} s/point "
+              f"(states {ss.counts}); whole grid on 2 cores ~ {extrapolated:,.0f} s = "
+              f"{extrapolated / t_full:,.0f}x the {args.method} sweep")
+    print(f"\nload average after: {os.getloadavg()}")
+
+
+if __name__ == "__main__":
+    main()
