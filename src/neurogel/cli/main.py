@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from . import basic, neurite, reproduce, sweep  # noqa: F401  (registration by import)
 from . import explore  # noqa: F401  (explore)
+from . import uq  # noqa: F401  (uq, sensitivity, fit)
+from . import simulate  # noqa: F401  (simulate)
 from .app import app
 
 __all__ = ["app"]

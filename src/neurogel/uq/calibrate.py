@@ -194,8 +194,8 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
     seed : int
         Seed of the scan.
     x0 : array, optional
-        A starting point in physical units instead of the scan (e.g. the meta-model's fit
-        when fitting the full route).
+        A starting point in physical units instead of the scan.  For the ``full`` route the
+        default start is the meta-model's fit (a scan of free-boundary solves is costly).
 
     Returns
     -------
@@ -204,6 +204,9 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
         predictions or the optimiser fails.
     """
     space, obs = problem.space, problem.observations
+    if x0 is None and problem.route == "full":
+        meta = fit(CalibrationProblem(space, obs, "metamodel"), n_starts=n_starts, seed=seed)
+        x0 = meta.values if meta.success else None
     if x0 is not None:
         x0 = np.asarray(x0, dtype=float)
         u0 = np.array([r.to_unit(np.array([v]))[0] for r, v in zip(space.ranges, x0,

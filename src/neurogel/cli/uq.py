@@ -1,0 +1,237 @@
+"""Commands ``uq`` (state probabilities over the Table I ranges), ``sensitivity`` (Sobol'
+indices) and ``fit`` (calibration against a CSV of observations)."""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from ..parameters import ParameterError
+from ..physical import PhysicalParameters
+from .app import app
+from .options import JsonOpt, emit, guarded
+
+
+class Route(StrEnum):
+    """Whole-neurite routes."""
+
+    metamodel = "metamodel"
+    full = "full"
+
+
+class Distribution(StrEnum):
+    """Distribution of a parameter given by name only."""
+
+    uniform = "uniform"
+    log_uniform = "log-uniform"
+
+
+class Sampler(StrEnum):
+    """Ways of filling the parameter space."""
+
+    random = "random"
+    sobol = "sobol"
+    lhs = "lhs"
+
+
+class Executor(StrEnum):
+    """Who evaluates the sample."""
+
+    auto = "auto"
+    sweep = "sweep"
+    chunks = "chunks"
+
+
+_S = "Parameter space"
+_R = "Running"
+VaryOpt = Annotated[list[str] | None, typer.Option(
+    "--vary", help="Varying physical parameter NAME (Table I range) or NAME=LOW:HIGH[:DIST], "
+    "Table I units; repeatable. Default: every Table I range (E, E_tau, zeta_c, chi_cbar, L).",
+    rich_help_panel=_S)]
+DistOpt = Annotated[Distribution, typer.Option(
+    "--dist", help="Distribution of parameters given without one.", rich_help_panel=_S)]
+FixOpt = Annotated[list[str] | None, typer.Option(
+    "--fix", help="Fixed physical parameter NAME=VALUE (Table I units or with a unit, e.g. "
+    "sigma_mu=-4.7); repeatable.", rich_help_panel=_S)]
+PhysOpt = Annotated[Path | None, typer.Option(
+    "--params", help="TOML/JSON file with a [physical] table for the fixed parameters.",
+    rich_help_panel=_S)]
+SeedOpt = Annotated[int, typer.Option("--seed", help="Random seed (reproducible runs).")]
+RouteOpt = Annotated[Route, typer.Option("--route", help="Whole-neurite model.",
+                                         rich_help_panel=_R)]
+ExecOpt = Annotated[Executor, typer.Option(
+    "--executor", help="sweep: the sweep engine (meta-model); chunks: chunked runner; auto: "
+    "sweep for the meta-model, chunks for the full route.", rich_help_panel=_R)]
+StoreOpt = Annotated[Path | None, typer.Option(
+    "--store", help="Zarr store of the evaluated sample (created or resumed).",
+    rich_help_panel=_R)]
+WorkersOpt = Annotated[int, typer.Option("--workers", min=1, help="Local worker processes.",
+                                         rich_help_panel=_R)]
+SchedulerOpt = Annotated[str | None, typer.Option(
+    "--scheduler", help="Dask scheduler address, or 'local' for a LocalCluster of --workers.",
+    rich_help_panel=_R)]
+OutOpt = Annotated[Path | None, typer.Option("--out", help="Write the result (.nc or .zarr).")]
+
+
+def _base(params: Path | None, fix: list[str] | None) -> PhysicalParameters:
+    base = PhysicalParameters.from_file(params) if params is not None else PhysicalParameters()
+    changes: dict[str, Any] = {}
+    for text in fix or []:
+        name, sep, value = text.partition("=")
+        if not sep:
+            raise ParameterError(f"--fix {text!r} must read NAME=VALUE")
+        try:
+            changes[name.strip()] = float(value)
+        except ValueError:
+            changes[name.strip()] = value.strip()  # a quantity such as "5 Pa"
+    return base.replace(**changes)
+
+
+def _space(vary: list[str] | None, dist: Distribution, params: Path | None,
+           fix: list[str] | None) -> Any:
+    from ..uq.space import ParameterSpace
+
+    return ParameterSpace.from_specs(vary or [], dist.value, _base(params, fix))
+
+
+def _write(ds: Any, out: Path | None) -> None:
+    if out is not None:
+        from ..uq.io import save_dataset
+
+        save_dataset(ds, out)
+
+
+@app.command()
+@guarded
+def uq(
+    vary: VaryOpt = None, dist: DistOpt = Distribution.uniform, fix: FixOpt = None,
+    params: PhysOpt = None,
+    n: Annotated[int, typer.Option("--n", min=1, help="Number of samples.")] = 1000,
+    seed: SeedOpt = 0,
+    sampler: Annotated[Sampler, typer.Option("--sampler", help="Sampling design.")] =
+    Sampler.random,
+    level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
+    route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
+    store: StoreOpt = None, workers: WorkersOpt = 1, scheduler: SchedulerOpt = None,
+    out: OutOpt = None, as_json: JsonOpt = False,
+) -> None:
+    """Probability of each state and distributions of velocity (um/h) and length (um)."""
+    from ..uq.propagate import QUANTILES, propagate
+
+    space = _space(vary, dist, params, fix)
+    res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
+                    executor=executor.value, store=store, workers=workers,
+                    scheduler=scheduler, level=level)
+    s = res.summary
+    _write(s, out)
+    table: dict[str, Any] = {"samples": n, "seed": seed, "parameters": " ".join(space.names)}
+    for state in ("collapse", "static", "motile", "failed"):
+        e = res.probability(state)
+        table[f"P({state})"] = f"{e.value:.4f} [{e.low:.4f}, {e.high:.4f}]"
+    for name, unit in (("velocity", "um/h"), ("length", "um")):
+        m = s[f"{name}_mean"].values
+        table[f"mean {name} ({unit})"] = f"{m[0]:.4g} [{m[1]:.4g}, {m[2]:.4g}]"
+        for q, row in zip(QUANTILES, s[f"{name}_quantile"].values, strict=True):
+            table[f"{name} q{int(round(q * 100)):02d} ({unit})"] = (
+                f"{row[0]:.4g} [{row[1]:.4g}, {row[2]:.4g}]")
+    if as_json:
+        from .options import to_jsonable
+
+        emit({"space": space.to_dict(), "n": n, "seed": seed,
+              "summary": to_jsonable(s.to_dict(data="list"))}, True)
+    else:
+        emit(table, False, f"state of the neurite over {n} samples ({level:.0%} intervals)")
+
+
+@app.command()
+@guarded
+def sensitivity(
+    vary: VaryOpt = None, dist: DistOpt = Distribution.uniform, fix: FixOpt = None,
+    params: PhysOpt = None,
+    n: Annotated[int, typer.Option("--n", help="Base sample size N (a power of 2); "
+                                               "N (d + 2) evaluations.")] = 512,
+    output: Annotated[list[str] | None, typer.Option(
+        "--output", help="Output to analyse (velocity, margin_s, margin_mu, Q_s, Q_gc, Q_mu); "
+        "repeatable.")] = None,
+    seed: SeedOpt = 0,
+    level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
+    route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
+    store: StoreOpt = None, workers: WorkersOpt = 1, scheduler: SchedulerOpt = None,
+    out: OutOpt = None, as_json: JsonOpt = False,
+) -> None:
+    """Sobol' indices (first order S1, total ST, with intervals) of the chosen outputs."""
+    from ..uq.sensitivity import DEFAULT_OUTPUTS, ranking, sobol_indices
+
+    space = _space(vary, dist, params, fix)
+    ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
+                       route=route.value, level=level, executor=executor.value, store=store,
+                       workers=workers, scheduler=scheduler)
+    _write(ds, out)
+    if as_json:
+        from .options import to_jsonable
+
+        emit(to_jsonable(ds.to_dict(data="list")), True)
+        return
+    for o in ds.output.values:
+        rows = {}
+        for name, st in ranking(ds, str(o)):
+            c = ds.sel(output=o, parameter=name)
+            rows[name] = (f"S1 {float(c.S1):.3f} +- {float(c.S1_conf):.3f}   "
+                          f"ST {st:.3f} +- {float(c.ST_conf):.3f}")
+        emit(rows, False, f"Sobol' indices of {o} (N = {n}, {ds.attrs['n_evaluations']} runs)")
+    if ds.attrs.get("messages"):
+        typer.echo(ds.attrs["messages"], err=True)
+
+
+@app.command()
+@guarded
+def fit(
+    data: Annotated[Path, typer.Option("--data", help="CSV of observations: observable, "
+                                                      "force_pN, value[, sigma].")],
+    fit_: Annotated[list[str], typer.Option(
+        "--fit", help="Fitted parameter NAME or NAME=LOW:HIGH[:DIST] (bounds; log-uniform is "
+        "fitted in the logarithm); repeatable.")],
+    dist: DistOpt = Distribution.uniform, fix: FixOpt = None, params: PhysOpt = None,
+    route: RouteOpt = Route.metamodel,
+    starts: Annotated[int, typer.Option("--starts", min=1,
+                                        help="Points of the starting scan.")] = 32,
+    mcmc: Annotated[bool, typer.Option("--mcmc", help="Also sample the posterior (emcee).")]
+    = False,
+    steps: Annotated[int, typer.Option("--steps", min=2, help="MCMC steps.")] = 2000,
+    burn: Annotated[int, typer.Option("--burn", min=0, help="MCMC burn-in steps.")] = 500,
+    walkers: Annotated[int | None, typer.Option("--walkers", help="MCMC walkers.")] = None,
+    seed: SeedOpt = 0, out: OutOpt = None,
+    posterior_out: Annotated[Path | None, typer.Option(
+        "--posterior-out", help="Write the posterior sample (.nc or .zarr).")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Least-squares fit of physical parameters to observations, with uncertainties."""
+    from ..uq.calibrate import CalibrationProblem, posterior
+    from ..uq.calibrate import fit as run_fit
+    from ..uq.observations import read_observations
+
+    space = _space(fit_, dist, params, fix)
+    obs = read_observations(data)
+    problem = CalibrationProblem(space, obs, route.value)
+    res = run_fit(problem, n_starts=starts, seed=seed)
+    _write(res.to_dataset(obs), out)
+    result: dict[str, Any] = {}
+    for name, unit, v, s in zip(res.names, res.units, res.values, res.std, strict=True):
+        result[f"{name} ({unit})"] = f"{v:.6g} +- {s:.3g}"
+    result.update(chi2=res.chi2, dof=res.dof, Qmu=res.groups.get("Qmu"),
+                  status=int(res.status), message=res.message)
+    if mcmc and res.success:
+        post = posterior(problem, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
+        _write(post, posterior_out)
+        for name in res.names:
+            c = post.sel(parameter=name)
+            q = c["quantile"].values
+            result[f"posterior {name}"] = (f"{float(c['mean']):.6g} +- {float(c['std']):.3g} "
+                                           f"(95%: {q[0]:.6g} .. {q[2]:.6g})")
+        result["acceptance"] = post.attrs["acceptance_fraction"]
+    emit(result, as_json, f"fit of {', '.join(res.names)} ({route.value})")
+    if not res.success:
+        raise typer.Exit(code=1)
