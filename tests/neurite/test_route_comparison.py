@@ -57,3 +57,15 @@ def test_thresholds_agree_to_one_percent():
     assert np.all(ds.status.values >= 0)
     rel = np.abs(ds.Q_s_full - ds.Q_s_metamodel) / ds.Q_s_full
     assert np.all(rel < 0.01)
+
+
+def test_high_taxol_slows_the_full_model_strongly():
+    """eps down 100x: the full-model velocity falls ~10x, the meta-model's hardly at all."""
+    from neurogel.trends import motile_reference, run_trends
+
+    refs = {"motile reference": motile_reference()}
+    full = run_trends("full", scan=False, references=refs, keys=["taxol high"])[0]
+    meta = run_trends("metamodel", scan=False, references=refs, keys=["taxol high"])[0]
+    assert full.verdict == meta.verdict == "reproduced"
+    ratio = lambda r: r.outcomes[1].state.velocity / r.outcomes[0].state.velocity  # noqa: E731
+    assert ratio(full) < 0.2 and ratio(meta) > 0.99
