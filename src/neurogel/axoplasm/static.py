@@ -61,6 +61,8 @@ class StaticSolution:
         Newton iterations of the last solve.
     x, rho, v, v_mu, sigma : ndarray, shape (n + 1,)
         Position, density, cortex velocity, microtubule velocity and total stress.
+    mesh : ChebyshevMesh or None
+        Collocation mesh of the profiles (``x = length * mesh.y``); None when failed.
     """
 
     params: Dimensionless
@@ -74,6 +76,7 @@ class StaticSolution:
     v: Array = field(repr=False)
     v_mu: Array = field(repr=False)
     sigma: Array = field(repr=False)
+    mesh: ChebyshevMesh | None = field(default=None, repr=False, compare=False)
 
     @property
     def success(self) -> bool:
@@ -99,7 +102,7 @@ def _solution(system: SteadySystem, r: NewtonResult) -> StaticSolution:
     ok = r.status.success
     return StaticSolution(p, f.length if ok else math.nan, r.status, r.message, r.residual,
                           r.iterations, f.length * system.mesh.y, np.exp(f.u), f.v,
-                          f.J * np.exp(-f.u), stress(p, f.u, vx))
+                          f.J * np.exp(-f.u), stress(p, f.u, vx), system.mesh)
 
 
 def _mesh(p: Dimensionless, length: float, n: int) -> ChebyshevMesh:
