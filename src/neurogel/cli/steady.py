@@ -1,0 +1,95 @@
+"""Commands of the direct steady solvers of the full model: ``velocity`` and ``stability``."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any
+
+import typer
+
+from ..axoplasm.stability import static_stability
+from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
+from ..parameters import Dimensionless
+from ..physical import PhysicalParameters
+from .app import app
+from .options import (
+    AOpt,
+    EpsOpt,
+    JsonOpt,
+    ParamsOpt,
+    QcOpt,
+    QmuOpt,
+    QOpt,
+    WOpt,
+    build_params,
+    emit,
+    guarded,
+)
+
+DegreeOpt = Annotated[int, typer.Option("--n", help="Chebyshev degree of the collocation.")]
+EigenOpt = Annotated[int, typer.Option("--n-eigenvalues", help="Leading eigenvalues printed.")]
+
+
+def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Any:
+    return (phys if phys is not None else PhysicalParameters.from_dimensionless(p)).scales
+
+
+def _report_failure(out: dict[str, Any], as_json: bool) -> None:
+    if out["status"] < 0 and not as_json:
+        typer.echo(out["message"], err=True)
+
+
+@app.command()
+@guarded
+def velocity(
+    params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
+    Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, n: DegreeOpt = 64,
+    as_json: JsonOpt = False,
+) -> None:
+    """Travelling-wave (motile) velocity of the axoplasm at the load --Q, full model."""
+    p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    thr = stalling_threshold(p, n=n)
+    wave = solve_travelling_wave(p, n=n)
+    motile = wave.success and thr.success and p.Q >= thr.Q_s
+    state = ("motile" if motile else "collapse" if p.Q <= p.Qmu else "static") \
+        if wave.success and thr.success else "failed"
+    failed = wave if not wave.success else thr
+    out: dict[str, Any] = {
+        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s, "state": state,
+        "wave_velocity": wave.velocity, "velocity": wave.velocity if motile else 0.0,
+        "status": int(failed.status), "message": failed.message,
+    }
+    if math.isfinite(out["velocity"]):
+        out["velocity_um_per_h"] = out["velocity"] * _scales(p, phys).velocity.magnitude
+    emit(out, as_json, "travelling-wave velocity")
+    _report_failure(out, as_json)
+
+
+@app.command()
+@guarded
+def stability(
+    params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
+    Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, n: DegreeOpt = 48,
+    n_eigenvalues: EigenOpt = 5, as_json: JsonOpt = False,
+) -> None:
+    """Linear stability of the static state at the load --Q (eigenvalues, relaxation rate)."""
+    if n_eigenvalues < 1:
+        raise ValueError(f"--n-eigenvalues must be >= 1, got {n_eigenvalues!r}")
+    p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    r = static_stability(p, n=n)
+    lead = r.leading_eigenvalue
+    out: dict[str, Any] = {
+        "method": "full", "Q": p.Q, "length": r.length, "stable": r.stable,
+        "leading_rate": r.leading_rate, "leading_eigenvalue_real": lead.real,
+        "leading_eigenvalue_imag": lead.imag,
+        "n_unstable": int(sum(1 for z in r.eigenvalues if z.real >= 0)),
+        "status": int(r.status), "message": r.message,
+    }
+    if r.success:
+        out["relaxation_time_s"] = _scales(p, phys).time.magnitude / r.leading_rate \
+            if r.leading_rate > 0 else math.inf
+    if as_json:
+        out["eigenvalues_real"] = [z.real for z in r.eigenvalues[:n_eigenvalues]]
+        out["eigenvalues_imag"] = [z.imag for z in r.eigenvalues[:n_eigenvalues]]
+    emit(out, as_json, "linear stability of the static state")
+    _report_failure(out, as_json)
