@@ -6,6 +6,7 @@ from . import basic, neurite, reproduce, sweep  # noqa: F401  (registration by i
 from . import explore  # noqa: F401  (explore)
 from . import uq  # noqa: F401  (uq, sensitivity, fit)
 from . import simulate  # noqa: F401  (simulate)
+from . import steady  # noqa: F401  (velocity, stability)
 from .app import app
 
 __all__ = ["app"]
