@@ -145,7 +145,7 @@ def write_dataset(ds: xr.Dataset, path: str | Path) -> Path:
     """Write to netCDF (``.nc``, h5netcdf engine) or zarr (``.zarr``), chosen by suffix."""
     path = Path(path)
     if path.suffix == ".nc":
-        ds.to_netcdf(path, engine="h5netcdf", invalid_netcdf=True)
+        ds.to_netcdf(path, engine="h5netcdf")
     elif path.suffix == ".zarr":
         ds.to_zarr(path, mode="w")
     else:

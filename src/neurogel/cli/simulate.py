@@ -1,0 +1,96 @@
+"""``neurogel simulate``: a time-dependent run of the axoplasm free-boundary problem."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
+from ..axoplasm.output import write_dataset
+from ..axoplasm.timestep import default_budget, default_length
+from .app import app
+from .options import (
+    AOpt,
+    EpsOpt,
+    JsonOpt,
+    ParamsOpt,
+    QcOpt,
+    QmuOpt,
+    QOpt,
+    VpOpt,
+    WOpt,
+    build_params,
+    emit,
+    guarded,
+)
+
+_S = "Solver"
+
+
+@app.command(name="simulate")
+@guarded
+def simulate_command(
+    params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
+    Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
+    l0: Annotated[float | None, typer.Option(
+        "--l0", help="Initial length (default: density layer width).", rich_help_panel=_S)] = None,
+    t_end: Annotated[float | None, typer.Option(
+        "--t-end", help="Time budget (default 200/eps).", rich_help_panel=_S)] = None,
+    n_cells: Annotated[int, typer.Option("--n-cells", help="Finite volumes.",
+                                         rich_help_panel=_S)] = 200,
+    rtol: Annotated[float, typer.Option("--rtol", help="Relative tolerance.",
+                                        rich_help_panel=_S)] = 1e-6,
+    growth_cone: Annotated[bool, typer.Option(
+        "--growth-cone", help="Couple the tip load to the growth cone, V_gc(Q) = dl/dt.",
+        rich_help_panel=_S)] = False,
+    n_saves: Annotated[int, typer.Option("--n-saves", help="Saved snapshots.",
+                                         rich_help_panel=_S)] = 101,
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="Write the Dataset (.nc netCDF or .zarr).")] = None,
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", help="Draw l(t) and kymographs of rho and v_mu (PNG/PDF).")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Integrate the axoplasm from an initial length until collapse, static or motile."""
+    p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    if out is not None and out.suffix not in (".nc", ".zarr"):
+        raise ValueError(f"--out must end in .nc or .zarr, got {str(out)!r}")
+    problem = AxoplasmProblem(
+        p, l0=l0 if l0 is not None else default_length(p),
+        t_end=t_end if t_end is not None else default_budget(p),
+        coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
+    options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2)
+    if as_json:
+        result = simulate(problem, options, n_saves=n_saves)
+    else:
+        columns = (TextColumn("simulating"), BarColumn(), TextColumn("t = {task.completed:.4g}"),
+                   TextColumn("l = {task.fields[length]:.5g}"), TimeElapsedColumn())
+        with Progress(*columns, transient=True) as bar:
+            task = bar.add_task("run", total=problem.t_end, length=problem.l0)
+
+            def update(info: ProgressInfo) -> None:
+                bar.update(task, completed=info.t, length=info.length)
+
+            result = simulate(problem, options, n_saves=n_saves, progress=update)
+    summary: dict[str, Any] = result.summary()
+    if phys is not None:
+        s = phys.scales
+        summary["length_um"] = result.length * s.length.magnitude
+        summary["velocity_um_per_h"] = result.velocity * s.velocity.magnitude
+        summary["t_final_s"] = result.t_final * s.time.magnitude
+    ds = None
+    if out is not None or plot is not None:
+        ds = result.to_xarray()
+    if out is not None and ds is not None:
+        summary["out"] = str(write_dataset(ds, out))
+    if plot is not None and ds is not None:
+        from ..axoplasm.plotting import plot_run
+
+        plot_run(ds).savefig(plot, dpi=120)
+        summary["plot"] = str(plot)
+    emit(summary, as_json, "axoplasm simulation")
+    if not result.success:
+        raise typer.Exit(code=1)
