@@ -9,6 +9,8 @@ the one the paper reports.  A verdict is one of
 ``not reproduced``  it is not;
 ``vacuous``         the claim is about a velocity change but the neurite is static before and
                     after (e.g. "slows" from a static baseline), so the model says nothing.
+``negligible``      the velocity changes in the claimed direction but by less than
+                    :data:`NEGLIGIBLE` (1 %) with the state unchanged.
 
 Two reference points are used, and every result names its own:
 
@@ -41,6 +43,7 @@ from .whole_neurite import METHODS, neurite_state
 
 __all__ = [
     "DOSES",
+    "NEGLIGIBLE",
     "SUBSTRATES",
     "Outcome",
     "TrendResult",
@@ -68,6 +71,9 @@ DOSES: dict[str, float] = {
 
 #: Adhesivity of substrates as factors on ``a`` (polylysine adhesive, laminin less adherent).
 SUBSTRATES: dict[str, float] = {"polylysine": 1.0, "laminin": 0.5, "strongly adhesive": 2.0}
+
+#: Relative velocity change below which a claimed speed-up or slow-down is called negligible.
+NEGLIGIBLE = 0.01
 
 _RANK = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
 
@@ -275,6 +281,9 @@ def _evaluate(check: _Check, ref: Dimensionless, doses: dict[str, float], method
             change += " (collapse needs Q_gc <= Q_mu, and Q_c does not enter Q_gc or Q_mu)"
     else:  # pragma: no cover - the table below holds the only kinds
         raise ValueError(f"unknown check kind {check.kind!r}")
+    if (ok and check.kind in ("faster", "slower") and before.state is after.state
+            and abs(after.velocity / before.velocity - 1.0) < NEGLIGIBLE):
+        return tuple(outcomes), "negligible", change + " (below 1 %)"
     return tuple(outcomes), "reproduced" if ok else "not reproduced", change
 
 

@@ -81,6 +81,6 @@ def test_trends_json_and_text():
     assert [r["verdict"] for r in out["results"]] == ["reproduced", "reproduced"]
     result = runner.invoke(app, ["trends", "--only", "taxol high"])
     assert result.exit_code == 0
-    assert "[vacuous] taxol high" in result.output and "summary: 1 reproduced" in result.output
+    assert "[vacuous] taxol high" in result.output and "1 negligible" in result.output
     bad = runner.invoke(app, ["trends", "--only", "coffee"])
     assert bad.exit_code == 2 and "unknown trend" in bad.output

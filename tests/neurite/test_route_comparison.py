@@ -66,6 +66,6 @@ def test_high_taxol_slows_the_full_model_strongly():
     refs = {"motile reference": motile_reference()}
     full = run_trends("full", scan=False, references=refs, keys=["taxol high"])[0]
     meta = run_trends("metamodel", scan=False, references=refs, keys=["taxol high"])[0]
-    assert full.verdict == meta.verdict == "reproduced"
+    assert full.verdict == "reproduced" and meta.verdict == "negligible"
     ratio = lambda r: r.outcomes[1].state.velocity / r.outcomes[0].state.velocity  # noqa: E731
     assert ratio(full) < 0.2 and ratio(meta) > 0.99

@@ -31,7 +31,7 @@ EXPECTED = {
     "blebbistatin+cytochalasin": ("reproduced", "not reproduced"),
     "cytochalasin low": ("vacuous", "reproduced"),
     "cytochalasin high": ("reproduced", "reproduced"),
-    "taxol high": ("vacuous", "reproduced"),
+    "taxol high": ("vacuous", "negligible"),
     "taxol low": ("reproduced", "reproduced"),
     "epothilone B": ("reproduced", "reproduced"),
     "trypsin": ("reproduced", "not reproduced"),

@@ -166,7 +166,7 @@ def trends(
     for r in results:
         typer.echo(r.report())
     counts = {v: sum(r.verdict == v for r in results)
-              for v in ("reproduced", "not reproduced", "vacuous")}
+              for v in ("reproduced", "not reproduced", "vacuous", "negligible")}
     typer.echo("summary: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
 
 
