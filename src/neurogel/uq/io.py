@@ -14,7 +14,8 @@ __all__ = ["save_dataset"]
 def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:
     """Write ``ds`` to ``path`` (``.nc`` or ``.zarr``, replacing an existing file or store).
 
-    Boolean variables are stored as int8 (netCDF has no boolean type).
+    Boolean variables are stored as int8 (netCDF has no boolean type), fixed-width strings
+    as variable-length ones (the string type of the zarr v3 specification).
     """
     path = Path(path)
     suffix = path.suffix.lower()
@@ -24,6 +25,8 @@ def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:
     for name, var in out.variables.items():
         if var.dtype == bool:
             out[name] = var.astype("int8")
+        elif var.dtype.kind == "U":
+            out[name] = var.astype(object)
     path.parent.mkdir(parents=True, exist_ok=True)
     if suffix == ".nc":
         out.to_netcdf(path, engine="h5netcdf")

@@ -1,0 +1,83 @@
+"""The ``uq``, ``sensitivity`` and ``fit`` commands: outputs, files, and input errors."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from neurogel.cli.main import app
+
+runner = CliRunner()
+
+
+def _json(result):
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)
+
+
+def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
+    out = tmp_path / "summary.nc"
+    data = _json(runner.invoke(app, ["uq", "--n", "200", "--seed", "3", "--vary", "chi_cbar",
+                                     "--vary", "zeta_c=1e14:1e15:log-uniform", "--out", str(out),
+                                     "--json"]))
+    prob = data["summary"]["data_vars"]["probability"]["data"]
+    assert sum(row[0] for row in prob) == pytest.approx(1.0)
+    ds = xr.open_dataset(out, engine="h5netcdf")
+    assert ds.attrs["n_samples"] == 200
+    table = runner.invoke(app, ["uq", "--n", "50", "--seed", "3"])
+    assert table.exit_code == 0 and "P(motile)" in table.stdout
+
+
+def test_sensitivity_command(tmp_path):
+    out = tmp_path / "sobol.zarr"
+    result = runner.invoke(app, ["sensitivity", "--n", "32", "--vary", "zeta_c", "--vary",
+                                 "chi_cbar", "--output", "margin_s", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "zeta_c" in result.stdout and "ST" in result.stdout
+    ds = xr.open_zarr(out, consolidated=False)
+    assert set(ds.parameter.values) == {"zeta_c", "chi_cbar"}
+
+
+def test_fit_reproduces_the_choice_of_qmu(tmp_path):
+    csv = tmp_path / "v.csv"
+    csv.write_text("observable,force_pN,value,sigma\nneurite_velocity,,10,1\n")
+    data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "sigma_mu=-90:90",
+                                     "--json", "--out", str(tmp_path / "fit.nc")]))
+    assert data["Qmu"] == pytest.approx(-0.0158, abs=5e-4)
+    assert data["status"] == 0
+
+
+def test_fit_with_mcmc(tmp_path):
+    csv = tmp_path / "v.csv"
+    csv.write_text("observable,force_pN,value,sigma\nvelocity,30,5.0,0.5\nvelocity,50,11.0,0.5\n")
+    post = tmp_path / "post.nc"
+    data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "chi_cbar", "--mcmc",
+                                     "--steps", "60", "--burn", "20", "--posterior-out",
+                                     str(post), "--json"]))
+    assert "posterior chi_cbar" in data
+    assert xr.open_dataset(post, engine="h5netcdf")["samples"].shape == (16 * 40, 1)
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["uq", "--vary", "stiffness"], "unknown physical parameter 'stiffness'"),
+    (["uq", "--vary", "E=400:200"], "low < high"),
+    (["uq", "--fix", "E"], "NAME=VALUE"),
+    (["uq", "--out", "x.txt", "--n", "5"], "must end in .nc or .zarr"),
+    (["sensitivity", "--n", "100"], "power of 2"),
+    (["sensitivity", "--output", "length", "--n", "8"], "valid outputs"),
+])
+def test_bad_input_exits_2_with_the_reason(args, message, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2
+    assert message in result.output
+
+
+def test_malformed_csv_exits_2(tmp_path):
+    csv = tmp_path / "bad.csv"
+    csv.write_text("observable,value\nspeed,3\n")
+    result = runner.invoke(app, ["fit", "--data", str(csv), "--fit", "chi_cbar"])
+    assert result.exit_code == 2 and "unknown observable 'speed'" in result.output
