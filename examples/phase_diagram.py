@@ -41,7 +41,7 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a 6 x 3 grid")
     parser.add_argument("--out", type=Path, default=Path("examples-output"))
-    parser.add_argument("--method", default="metamodel",
+    parser.add_argument("--method", default="full",
                         choices=["full", "simulate", "metamodel", "eps0"])
     args = parser.parse_args()
     main(args.quick, args.out, args.method)

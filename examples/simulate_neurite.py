@@ -16,8 +16,14 @@ from pathlib import Path
 
 from neurogel import Dimensionless
 from neurogel.analytic import metamodel
-from neurogel.axoplasm import AxoplasmProblem, SolverOptions, TipCoupling, simulate, write_dataset
-from neurogel.axoplasm.static import solve_static
+from neurogel.axoplasm import (
+    AxoplasmProblem,
+    SolverOptions,
+    TipCoupling,
+    simulate,
+    solve_static,
+    write_dataset,
+)
 
 
 def main(quick: bool, out: Path) -> None:

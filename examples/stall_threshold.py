@@ -17,7 +17,7 @@ import numpy as np
 
 from neurogel import Dimensionless
 from neurogel.analytic import large_eps, metamodel, static_eps0
-from neurogel.axoplasm.waves import stalling_threshold
+from neurogel.axoplasm import stalling_threshold
 
 
 def main(quick: bool) -> None:

@@ -210,18 +210,47 @@ def _qs_full() -> tuple[str, str, str]:
     rel = abs(qm - qs) / (qs - p.Qmu) if qs > p.Qmu else math.inf
     return (f"Q_s = {qs:.5g} (axoplasm.steady); meta-model {qm:.5g}",
             AGREE if ok else DIFFER,
-            f"ordering {'holds' if ok else 'fails'}; meta-model off by {rel:.0%} of Q_s - Qmu")
+            f"ordering {'holds' if ok else 'fails'}; meta-model off by {rel:.1%} of Q_s - Qmu")
+
+
+@_row("meta-model exponent m", "Sec. II.H, Fig. 5(a)",
+      "m ~ 1/5 chosen so that the meta-model threshold approximates the full phase diagram "
+      "(a = 0.1, w = 0.1, Qc - Qmu = 0.3)")
+def _exponent() -> tuple[str, str, str]:
+    from .sweep.boundaries import fit_exponent, stalling_boundary
+
+    base = PAPER_DEFAULTS.replace(Qmu=0.0, Qc=0.3)
+    eps = np.logspace(-3, 1, 9)
+    boundary = stalling_boundary(base, eps, method="full")
+    failed = int(np.sum(boundary["status"].values < 0))
+    if failed:
+        return "threshold solver failed", NOT_AVAILABLE, f"{failed} of {eps.size} solves failed"
+    fit = fit_exponent(base, eps, boundary["Q_s"].values)
+    if not fit.status.success:
+        return "fit failed", NOT_AVAILABLE, fit.message
+    verdict, why = _relative(fit.m, 0.2, 0.25)
+    return (f"m = {fit.m:.3f} fitted to the full-model Q_s(eps), eps in [1e-3, 10] (9 values); "
+            f"rms residual {fit.rms:.2g}", verdict, why)
 
 
 @_row("large-eps velocity law", "Sec. II.F, second paragraph",
       "V ~ (1-w) sqrt(a) eps (1 - e^(Qmu-Q))/e^(Qmu-Q): velocity grows like eps")
 def _large_eps() -> tuple[str, str, str]:
+    from .axoplasm.steady import solve_travelling_wave
+
     p = PAPER_DEFAULTS.replace(Q=0.1)
-    e1, e2 = 1e3, 1e5
-    slope = (math.log(large_eps.velocity(p.replace(eps=e2)) - large_eps.tip_cortex_velocity(p))
-             - math.log(large_eps.velocity(p.replace(eps=e1))
-                        - large_eps.tip_cortex_velocity(p))) / math.log(e2 / e1)
-    return (f"V - v(l) grows like eps^{slope:.2f} (analytic.large_eps, Q = 0.1)", DIFFER,
+    e1, e2 = 1e3, 1e4
+    waves = [solve_travelling_wave(p.replace(eps=e)) for e in (e1, e2)]
+    if not all(w.success for w in waves):
+        return "wave solver failed", NOT_AVAILABLE, "; ".join(w.message for w in waves)
+    cortex = large_eps.tip_cortex_velocity(p)
+    slope = math.log((waves[1].velocity - cortex) / (waves[0].velocity - cortex)) / math.log(
+        e2 / e1)
+    printed = large_eps.paper_velocity(p.replace(eps=e2))
+    return (f"full wave: V - v(l) grows like eps^{slope:.2f} over eps in [1e3, 1e4]; at "
+            f"eps = 1e4 V = {waves[1].velocity:.4g}, derived law "
+            f"{large_eps.velocity(p.replace(eps=e2)):.4g}, printed law {printed:.4g}",
+            DIFFER if abs(slope - 1.0) > 0.2 else AGREE,
             "the tip layer has width sqrt((1-w)(1+p)/eps), not 1/eps as in the paper's ansatz, "
             "so the leading term grows like sqrt(eps) (errata)")
 
@@ -236,6 +265,79 @@ def _v_eps() -> tuple[str, str, str]:
     return (", ".join(f"V({e:g}) = {x:.3g}" for e, x in zip(eps, v, strict=True))
             + " (meta-model, Q = 0.1)", AGREE if ok else DIFFER,
             "increasing in eps" if ok else "not increasing in eps")
+
+
+@_row("velocity increases with eps, full model", "Sec. II.G",
+      "for Q > Q_s the tip moves with a finite velocity which increases with eps")
+def _v_eps_full() -> tuple[str, str, str]:
+    from .axoplasm.steady import solve_travelling_wave
+
+    p = PAPER_DEFAULTS.replace(Q=0.1)
+    eps = [1e-3, 1e-2, 1e-1, 1.0]
+    waves = [solve_travelling_wave(p.replace(eps=e)) for e in eps]
+    if not all(w.success for w in waves):
+        return "wave solver failed", NOT_AVAILABLE, "; ".join(w.message for w in waves)
+    v = [w.velocity for w in waves]
+    ok = all(b > a for a, b in zip(v, v[1:], strict=False))
+    return (", ".join(f"V({e:g}) = {x:.3g}" for e, x in zip(eps, v, strict=True))
+            + " (travelling wave, Q = 0.1)", AGREE if ok else DIFFER,
+            "increasing in eps" if ok else "not increasing in eps")
+
+
+@_row("time to collapse decreases with eps", "Sec. II.G",
+      "for Q < Qmu the neurite collapses, faster as eps increases")
+def _collapse_time() -> tuple[str, str, str]:
+    from .axoplasm import AxoplasmProblem, simulate
+
+    eps = [0.05, 0.2, 1.0]
+    runs = [simulate(AxoplasmProblem(PAPER_DEFAULTS.replace(eps=e, Q=0.0), l0=10.0,
+                                     t_end=400.0 / e), n_cells=40) for e in eps]
+    if not all(r.state is State.COLLAPSE for r in runs):
+        return ("not all runs collapsed: " + ", ".join(r.state.value for r in runs),
+                DIFFER, "; ".join(r.message for r in runs))
+    t = [r.t_final for r in runs]
+    ok = all(b < a for a, b in zip(t, t[1:], strict=False))
+    return (", ".join(f"t({e:g}) = {x:.4g}" for e, x in zip(eps, t, strict=True))
+            + " (simulation from l0 = 10, Q = 0, 40 cells)", AGREE if ok else DIFFER,
+            "collapse time decreasing in eps" if ok else "collapse time not decreasing in eps")
+
+
+@_row("no-cortex limit w -> 0", "Sec. II.E",
+      "V = p sqrt(eps (1 + 1/a))/sqrt(1 + p), p = e^(Q - Qmu) - 1")
+def _solid_limit() -> tuple[str, str, str]:
+    from .analytic import solid
+    from .axoplasm.steady import solve_travelling_wave
+
+    q = PAPER_DEFAULTS.replace(w=1e-3, Q=0.1, eps=0.1)
+    wave = solve_travelling_wave(q)
+    if not wave.success:
+        return "wave solver failed", NOT_AVAILABLE, wave.message
+    closed = solid.tip_velocity(q.a, q.eps, q.Q, q.Qmu)
+    rel = abs(wave.velocity - closed) / closed
+    return (f"full wave at w = 1e-3: V = {wave.velocity:.5g}; formula {closed:.5g}",
+            AGREE if rel < 0.01 else DIFFER,
+            f"relative difference {rel:.2%} (tolerance 1% at w = 1e-3)")
+
+
+@_row("no-microtubule limit w -> 1", "Sec. II.E",
+      "V = (Q - Qc)/sqrt(a) for Q >= Qc")
+def _fluid_limit() -> tuple[str, str, str]:
+    from .analytic import fluid
+    from .axoplasm.steady import solve_travelling_wave
+
+    widths = [0.99, 0.999]
+    waves = [solve_travelling_wave(PAPER_DEFAULTS.replace(w=w, Q=0.4, eps=0.1))
+             for w in widths]
+    if not all(x.success for x in waves):
+        return "wave solver failed", NOT_AVAILABLE, "; ".join(x.message for x in waves)
+    closed = fluid.limiting_velocity(PAPER_DEFAULTS.a, 0.4, PAPER_DEFAULTS.Qc)
+    err = [abs(x.velocity - closed) / closed for x in waves]
+    ok = err[1] < err[0] and err[1] < 0.02
+    return (", ".join(f"w = {w:g}: V = {x.velocity:.4g}" for w, x in zip(widths, waves,
+                                                                           strict=True))
+            + f"; formula {closed:.4g} (Q = 0.4)", AGREE if ok else DIFFER,
+            f"relative differences {err[0]:.1%} and {err[1]:.1%}, shrinking as w -> 1 "
+            "(tolerance 2% at w = 0.999)")
 
 
 @_row("default neurite velocity", "Sec. IV.B",

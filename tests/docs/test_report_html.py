@@ -10,6 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from neurogel import manifest as mf
+from neurogel import paper_comparison
 from neurogel.cli.main import app
 from neurogel.paper_comparison import Comparison
 from neurogel.report import REPORT_NAME, find_errata, render, write_report
@@ -66,8 +67,12 @@ def test_find_errata_looks_in_the_working_tree(tmp_path):
 
 @pytest.fixture
 def stable_sources(monkeypatch):
-    """Other code may change while the tests run: pin the source digest."""
+    """Other code may change while the tests run: pin the source digest.  The table itself is
+    tested in test_paper_comparison.py; here two of its rows stand for all of them."""
     monkeypatch.setattr(mf, "source_digest", lambda package_dir=None: "pinned")
+    full = paper_comparison.compare
+    monkeypatch.setattr(paper_comparison, "compare", lambda keys=None, progress=None: full(
+        keys=["stress scale", "static threshold Qs0"], progress=progress))
 
 
 def test_reproduce_writes_the_report_and_reuses_unchanged_figures(tmp_path, stable_sources):
