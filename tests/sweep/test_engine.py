@@ -3,6 +3,7 @@ lose nothing; failures are recorded, never mistaken for states."""
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import signal
@@ -13,7 +14,9 @@ import time
 import numpy as np
 import pytest
 import zarr
+from typer.testing import CliRunner
 
+from neurogel.cli.main import app
 from neurogel.parameters import Dimensionless
 from neurogel.results import MESSAGES, State, Status
 from neurogel.sweep import engine, methods
@@ -153,7 +156,8 @@ SWEEP_ARGS = ["sweep", "--grid", "Q=0.001:0.054:40", "--grid", "eps=1e-3:10:15:l
 
 
 def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
-    """A CLI sweep killed with SIGKILL mid-way resumes to exactly the uninterrupted store."""
+    """A CLI sweep killed with SIGKILL mid-way resumes (the same command, run again) to
+    exactly the uninterrupted store."""
     path = tmp_path / "k.zarr"
     cmd = [sys.executable, "-m", "neurogel.cli.main", *SWEEP_ARGS, "--store", str(path),
            "--workers", "1"]
@@ -172,10 +176,9 @@ def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
     proc.wait()
     killed_at = int(zarr.open_group(path, mode="r")["done"][...].sum())
     assert 0 < killed_at < total
-    resumed = subprocess.run([*cmd[:-2], "--workers", "2", "--json"], capture_output=True,
-                             text=True, timeout=300)
-    assert resumed.returncode == 0, resumed.stderr
-    assert f'"resumed": {killed_at}' in resumed.stdout
+    resumed = CliRunner().invoke(app, [*cmd[3:-2], "--workers", "2", "--json"])
+    assert resumed.exit_code == 0, resumed.output
+    assert json.loads(resumed.stdout)["resumed"] == killed_at
     ref = tmp_path / "ref.zarr"
     g = Grid(BASE, (parse_axis("Q=0.001:0.054:40"), parse_axis("eps=1e-3:10:15:log")))
     run_sweep(g, "eps0", ref, workers=2, chunk_points=10)

@@ -75,6 +75,7 @@ SchedulerOpt = Annotated[str | None, typer.Option(
     "--scheduler", help="Address of a running Dask scheduler (tcp://host:port).")]
 ChunkOpt = Annotated[int, typer.Option("--chunk-points", min=1,
                                        help="Target points per block of a new store.")]
+OutOpt = Annotated[Path, typer.Option("--out", help="Image file (format from its suffix).")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", help="No progress bar.")]
 
 
@@ -197,8 +198,7 @@ def sweep(
 @app.command("phase-diagram")
 @guarded
 def phase_diagram(
-    store: StoreOpt, out: Annotated[Path, typer.Option("--out", help="Image file.")] =
-    Path("phase-diagram.png"), grid: GridOpt = None,
+    store: StoreOpt, out: OutOpt = Path("phase-diagram.png"), grid: GridOpt = None,
     method: MethodOpt = SweepMethod.full, params: ParamsOpt = None, a: AOpt = None,
     w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
     executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
@@ -209,7 +209,6 @@ def phase_diagram(
 
     matplotlib.use("Agg")
     from ..figures.fig5a import phase_diagram_data, plot_phase_diagram
-    from ..figures.registry import save
     from ..sweep import open_dataset, summarize
 
     if grid:
@@ -229,12 +228,13 @@ def phase_diagram(
     fig = Figure(figsize=(5.5, 4.2))
     plot_phase_diagram(data, fig.subplots())
     fig.tight_layout()
-    paths = save(fig, out.parent, out.stem)
-    result = {"store": str(store), "files": [str(p) for p in paths], "m_fit": data.m_fit,
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=150, bbox_inches="tight")
+    result = {"store": str(store), "file": str(out), "m_fit": data.m_fit,
               "m_fit_rms": data.m_rms, "m_paper": 0.2, "counts": summary.counts}
     if as_json:
         sys.stdout.write(json.dumps(to_jsonable(result), indent=2) + "\n")
     else:
-        console.print(f"wrote {', '.join(result['files'])}; meta-model exponent fitted to the "
+        console.print(f"wrote {out}; meta-model exponent fitted to the "
                       f"computed boundary m = {data.m_fit:.4f} (rms {data.m_rms:.2e}), "
                       "paper m = 1/5")
