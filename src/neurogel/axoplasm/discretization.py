@@ -126,6 +126,9 @@ class Discretization:
             return "non-finite"
         if np.any(z[0:2 * self.N:2] <= 0.0) or z[self.il] <= 0.0:
             return "density"
+        tip = z[self.il] * math.exp(min(self.p.Qmu - z[self.iQ], 700.0))
+        if not 1e-300 < tip < 1e300:
+            return "density"
         return ""
 
     # ------------------------------------------------------------------ residual

@@ -61,7 +61,11 @@ def _consistent(disc: Discretization, z: Array) -> tuple[Array, bool]:
     """Solve the algebraic rows (v, V, Q) for fixed differential unknowns by Newton."""
     alg = ~disc.differential
     for _ in range(30):
+        if disc.admissible(z):
+            return z, False
         f = disc.rhs(z)
+        if not np.all(np.isfinite(f)):
+            return z, False
         if np.max(np.abs(f[alg])) < 1e-13 * (1.0 + np.max(np.abs(z[alg]))):
             return z, True
         jac = disc.jacobian(z, f).tocsr()[alg][:, alg].tocsc()
