@@ -1,0 +1,15 @@
+"""The three-field model with motor dynamics (Eq. Model_final with Eq. mot_bal).
+
+Parameters (:mod:`.parameters`), the time-dependent problem (:mod:`.problem`), its
+finite-volume discretisation (:mod:`.discretisation`) and time integrator (:mod:`.stepper`,
+:mod:`.simulate`), static states (:mod:`.steady`), the linear stability of the homogeneous
+cortex (:mod:`.stability`) and the phase diagram (:mod:`.phase`).
+"""
+
+from .parameters import MotorParameters, motor_groups
+from .problem import MotorProblem
+from .result import MotorResult
+from .simulate import METHODS, simulate
+
+__all__ = ["MotorParameters", "motor_groups", "MotorProblem", "MotorResult", "simulate",
+           "METHODS"]

@@ -1,0 +1,110 @@
+"""The outcome of a time-dependent motor run: fields at the output times, balances, status."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from ..results import State, Status, provenance
+from .problem import MotorProblem
+
+__all__ = ["MotorResult"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class MotorResult:
+    """Solution of a :class:`MotorProblem` at the stored times.
+
+    Attributes
+    ----------
+    problem : MotorProblem
+        The problem that was solved.
+    status : Status
+        Return code (``status >= 0`` is success); ``message`` says why the run ended.
+    state : State
+        Collapse/static/motile when an event decided it, otherwise undecided (or failed).
+    t, length, ldot : arrays, shape (n_t,)
+        Stored times, lengths and tip velocities.
+    y : array, shape (N,)
+        Cell centres in the scaled coordinate y = x / l.
+    rho, c, sigma : arrays, shape (n_t, N)
+        Microtubule density, motor concentration and total stress at the cell centres.
+    v : array, shape (n_t, N + 1)
+        Cortical velocity on the faces ``y = j / N``.
+    mt_mass, mt_source : arrays, shape (n_t,)
+        ``int rho dx`` and the time integral of its source ``eps int (1 - rho)``, both from 0:
+        ``mt_mass - mt_mass[0] - mt_source`` is the microtubule balance error.
+    motor_mass, motor_exchange : arrays, shape (n_t,)
+        ``int c dx`` and the time integral of turnover minus the tip outflux.
+    stats : dict
+        Cost counters of the integrator.
+    """
+
+    problem: MotorProblem
+    status: Status
+    message: str
+    state: State
+    t: Array
+    length: Array
+    ldot: Array
+    y: Array
+    rho: Array
+    c: Array
+    sigma: Array
+    v: Array
+    mt_mass: Array
+    mt_source: Array
+    motor_mass: Array
+    motor_exchange: Array
+    stats: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        """True for a non-negative status."""
+        return self.status.success
+
+    @property
+    def mt_balance_error(self) -> float:
+        """Largest ``|M(t) - M(0) - int source|`` relative to ``M(0)``."""
+        err = self.mt_mass - self.mt_mass[0] - self.mt_source
+        return float(np.max(np.abs(err)) / self.mt_mass[0])
+
+    @property
+    def motor_balance_error(self) -> float:
+        """Largest ``|C(t) - C(0) - int (turnover - tip outflux)|`` relative to ``C(0)``."""
+        err = self.motor_mass - self.motor_mass[0] - self.motor_exchange
+        return float(np.max(np.abs(err)) / max(self.motor_mass[0], 1e-300))
+
+    def x(self, k: int = -1) -> Array:
+        """Physical cell positions ``x = l y`` at the stored time index ``k``."""
+        return self.length[k] * self.y
+
+    def to_xarray(self) -> xr.Dataset:
+        """Dataset with the fields on (t, y) and (t, y_face), and provenance attributes."""
+        n = self.y.size
+        yf = np.arange(n + 1) / n
+        p, m = self.problem.params, self.problem.motors
+        attrs = provenance(
+            solver="neurogel.motors.simulate", status=int(self.status), message=self.message,
+            state=str(self.state), n_cells=n, **{f"param_{k}": v for k, v in p.to_dict().items()},
+            **{f"motor_{k}": v for k, v in m.to_dict().items()},
+            **{f"stats_{k}": v for k, v in self.stats.items()})
+        return xr.Dataset(
+            {
+                "length": ("t", self.length), "ldot": ("t", self.ldot),
+                "rho": (("t", "y"), self.rho), "c": (("t", "y"), self.c),
+                "sigma": (("t", "y"), self.sigma), "v": (("t", "y_face"), self.v),
+                "mt_mass": ("t", self.mt_mass), "mt_source": ("t", self.mt_source),
+                "motor_mass": ("t", self.motor_mass),
+                "motor_exchange": ("t", self.motor_exchange),
+            },
+            coords={"t": self.t, "y": self.y, "y_face": yf},
+            attrs={k: (str(v) if isinstance(v, bool) or v is None else v)
+                   for k, v in attrs.items()},
+        )
