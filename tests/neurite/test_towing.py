@@ -98,3 +98,17 @@ def test_invalid_input():
 def test_the_tip_load_is_the_applied_force_not_p_q():
     p = Dimensionless(Q=1.0)
     assert tow(p, 10.0).Q == pytest.approx(tow(PAPER_DEFAULTS, 10.0).Q)
+
+
+def test_full_model_towing_tends_to_the_eps0_limit():
+    """Independent methods: the full static solver at small eps against Eq. eq_integ_length."""
+    p = PAPER_DEFAULTS.replace(eps=1e-6)
+    for F in (8.0, 10.0, 12.0):
+        full, exact = tow(p, F, "full"), tow(p, F, "eps0")
+        assert full.state is exact.state is State.STATIC
+        assert full.length == pytest.approx(exact.length, rel=2e-3)
+    t_full, t0 = thresholds(p, "full"), thresholds(p, "eps0")
+    assert t_full.F_s_pN == pytest.approx(t0.F_s_pN, rel=1e-3)
+    grow = tow(PAPER_DEFAULTS, 2 * thresholds(PAPER_DEFAULTS, "full").F_s_pN, "full")
+    assert grow.state is State.MOTILE and 0 < grow.velocity_um_per_h < tow(
+        PAPER_DEFAULTS, 2 * thresholds(PAPER_DEFAULTS, "full").F_s_pN).velocity_um_per_h

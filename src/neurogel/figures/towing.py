@@ -11,9 +11,9 @@ from ..towing import thresholds, tow_curve
 from .registry import register
 
 CAPTION = ("Towing the axoplasm (paper's defaults, diameter 1 um): (a) static length (um) "
-           "against tip force (pN) between the thresholds F_mu and F_s, meta-model and exact "
-           "eps -> 0; (b) growth velocity (um/h) above F_s (meta-model). Below F_mu the "
-           "neurite retracts.")
+           "against tip force (pN) between the thresholds F_mu and F_s, meta-model, exact "
+           "eps -> 0 and full model; (b) growth velocity (um/h) above F_s, meta-model and full "
+           "model. Below F_mu the neurite retracts.")
 
 
 @register("towing", CAPTION)
@@ -25,13 +25,15 @@ def make(quick: bool = False) -> Figure:
     F = np.linspace(0.0, 3.0 * meta.F_s_pN, n)
     fig = Figure(figsize=(10, 3.8))
     ax_l, ax_v = fig.subplots(1, 2)
-    for method, style in (("metamodel", "-"), ("eps0", "--")):
+    for method, style, color in (("metamodel", "-", "C0"), ("eps0", "--", "C1"),
+                                 ("full", ":", "C2")):
         ds = tow_curve(p, F, method)
         static = ds.state.values == "static"
-        ax_l.plot(F[static], ds.length_um.values[static], ls=style, label=method)
-        if method == "metamodel":
+        ax_l.plot(F[static], ds.length_um.values[static], ls=style, color=color, label=method)
+        if method != "eps0":
             motile = ds.state.values == "motile"
-            ax_v.plot(F[motile], ds.velocity_um_per_h.values[motile], label=method)
+            ax_v.plot(F[motile], ds.velocity_um_per_h.values[motile], ls=style, color=color,
+                      label=method)
     for ax in (ax_l, ax_v):
         ax.axvline(meta.F_mu_pN, color="k", ls=":", lw=0.8)
         ax.axvline(meta.F_s_pN, color="C0", ls=":", lw=0.8)
