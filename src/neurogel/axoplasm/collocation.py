@@ -32,6 +32,7 @@ import contextlib
 import enum
 import functools
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -226,10 +227,15 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
 def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             max_theta_step: float) -> NewtonResult:
     z = np.array(z0, dtype=float)
-    F = system.residual(z)
+    with np.errstate(all="ignore"):
+        F = system.residual(z)
     fnorm = float(np.linalg.norm(F))
     step, previous = math.inf, math.inf
-    with np.errstate(all="ignore"):
+    if not math.isfinite(fnorm):
+        return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
+                            + " The initial iterate is not finite.", 0, fnorm, step)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", linalg.LinAlgWarning)
         for it in range(1, max_iter + 1):
             lu, piv = linalg.lu_factor(system.jacobian(z), check_finite=False)
             if not np.all(np.isfinite(lu)) or np.min(np.abs(np.diag(lu))) == 0.0:

@@ -1,0 +1,83 @@
+"""The collocation machinery of the steady solvers: mesh, operators, Jacobian, options."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from neurogel.axoplasm.collocation import (
+    Resolution,
+    SteadySystem,
+    Unknown,
+    decay_rates,
+    far_field_decay_rate,
+    newton,
+)
+from neurogel.axoplasm.mesh import ChebyshevMesh, chebyshev_matrix
+from neurogel.parameters import Dimensionless
+
+
+@pytest.mark.parametrize("beta", [0.0, 3.0, 9.0])
+def test_graded_mesh_operators_are_spectrally_accurate(beta):
+    m = ChebyshevMesh(48, beta)
+    f = np.exp(-3.0 * (1.0 - m.y)) * np.cos(2.0 * m.y)
+    fy = np.exp(-3.0 * (1.0 - m.y)) * (3.0 * np.cos(2.0 * m.y) - 2.0 * np.sin(2.0 * m.y))
+    assert np.max(np.abs(m.Dy @ f - fy)) < 1e-8 * np.max(np.abs(fy))
+    exact = (math.exp(0.0) * (3 * math.cos(2) + 2 * math.sin(2)) - 3 * math.exp(-3.0)) / 13
+    assert m.integrate(f) == pytest.approx(exact, rel=1e-12)
+    assert m.y[0] == 0.0 and m.y[-1] == 1.0 and np.all(np.diff(m.y) > 0)
+
+
+def test_grading_clusters_points_at_the_tip():
+    m = ChebyshevMesh.for_length(32, 3000.0, 0.3)
+    gaps = np.diff(m.y) * 3000.0
+    assert gaps[-1] < 0.3 and gaps.max() > 100.0
+    back = m.interpolate(np.sin(m.y), np.array([0.2, 0.7, 0.999]))
+    assert np.allclose(back, np.sin([0.2, 0.7, 0.999]), atol=1e-10)
+
+
+def test_invalid_mesh_and_options_raise_with_names():
+    with pytest.raises(ValueError, match="degree n"):
+        ChebyshevMesh(2, 1.0)
+    with pytest.raises(ValueError, match="beta"):
+        ChebyshevMesh(16, -1.0)
+    with pytest.raises(ValueError, match="chebyshev degree"):
+        chebyshev_matrix(1)
+    with pytest.raises(ValueError, match="'n_widths'"):
+        Resolution(n_widths=1.0)
+    with pytest.raises(ValueError, match="valid options"):
+        Resolution.from_options(degree=3)
+
+
+@pytest.mark.parametrize("unknown", list(Unknown))
+def test_analytic_jacobian_matches_finite_differences(unknown, rng):
+    p = Dimensionless(eps=0.05, Q=0.04)
+    system = SteadySystem(p, ChebyshevMesh(12, 2.0), unknown, length=3.0, velocity=0.02)
+    z = 0.1 * rng.normal(size=system.size)
+    z[-1] = 0.3
+    J = system.jacobian(z)
+    h = 1e-6
+    fd = np.column_stack([(system.residual(z + h * e) - system.residual(z - h * e)) / (2 * h)
+                          for e in np.eye(system.size)])
+    assert np.max(np.abs(J - fd)) < 1e-7 * np.max(np.abs(J))
+
+
+def test_far_field_rates_solve_the_dispersion_relation():
+    p = Dimensionless(w=0.2, a=0.5, eps=0.3)
+    for V in (-0.5, 0.0, 0.7):
+        for k in decay_rates(p, V):
+            lhs = (p.eps - V * k - (1 - p.w) * k**2) * (p.w * k**2 - p.a) + (1 - p.w) * k**2
+            assert abs(lhs) < 1e-12
+    small = Dimensionless(eps=1e-4)
+    assert 1.0 / far_field_decay_rate(small, 0.0) == pytest.approx(
+        small.density_layer_width, rel=1e-4)
+
+
+def test_newton_reports_failure_as_a_status():
+    p = Dimensionless(eps=0.05, Q=0.04)
+    system = SteadySystem(p, ChebyshevMesh(12, 1.0), Unknown.VELOCITY, length=5.0)
+    z0 = np.full(system.size, np.nan)
+    r = newton(system, z0, max_iter=3)
+    assert not r.status.success and r.message
