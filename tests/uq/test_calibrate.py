@@ -124,3 +124,17 @@ def test_unreachable_data_give_a_status_not_an_exception():
     obs = Observations.from_rows([("length", 500.0, 1.0, 0.1)])
     res = fit(CalibrationProblem(ParameterSpace.from_specs(["sigma_mu=-9:9"]), obs), n_starts=8)
     assert not res.success and "no starting point" in res.message
+
+
+@pytest.mark.slow
+def test_paper_choice_of_qmu_by_the_full_model():
+    """The free-boundary model needs a much more negative stall stress than the meta-model
+    for 10 um/h; the fit starts from the meta-model's value and matches the target."""
+    space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+    obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
+    full = fit(CalibrationProblem(space, obs, route="full"))
+    assert full.success, full.message
+    assert predict(space, full.values, obs, "full")[0] == pytest.approx(10.0, rel=1e-4)
+    meta = fit(CalibrationProblem(space, obs))
+    assert full.value("sigma_mu") < meta.value("sigma_mu") - 3 * full.stddev("sigma_mu")
+    assert full.groups["Qmu"] < -0.1
