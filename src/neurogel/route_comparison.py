@@ -22,10 +22,10 @@ from .analytic.neurite import NeuriteState
 from .parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from .physical import PAPER_PHYSICAL
 from .results import provenance
-from .whole_neurite import neurite_state, solve_neurite_full
+from .whole_neurite import neurite_state, phase_grid, solve_neurite_full
 
 __all__ = ["RouteComparison", "comparison_points", "compare_routes", "threshold_comparison",
-           "motility_boundary", "to_dataset"]
+           "motility_boundary", "compare_grid", "summarize_grid", "to_dataset"]
 
 
 @dataclass(frozen=True)
@@ -168,3 +168,40 @@ def motility_boundary(p: Dimensionless, x_name: str, x_values: np.ndarray,
             continue
         out[i] = root if root < q.Q_gc else math.nan  # above Q_gc the neurite collapses
     return out
+
+
+def compare_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray]
+                 ) -> xr.Dataset:
+    """Both routes on a grid of two parameters (see :func:`neurogel.whole_neurite.phase_grid`).
+
+    Variables carry the suffixes ``_metamodel`` and ``_full``; ``agree`` is True where the
+    states coincide, ``velocity_ratio`` and ``length_ratio`` are full / meta-model where both
+    are motile (static).
+    """
+    meta, full = phase_grid(base, x, y, "metamodel"), phase_grid(base, x, y, "full")
+    ds = xr.merge([meta.rename({k: f"{k}_metamodel" for k in meta.data_vars}),
+                   full.rename({k: f"{k}_full" for k in full.data_vars})],
+                  combine_attrs="drop_conflicts")
+    both_motile = (ds.state_metamodel == 2) & (ds.state_full == 2)
+    both_static = (ds.state_metamodel == 1) & (ds.state_full == 1)
+    ds["agree"] = ds.state_metamodel == ds.state_full
+    ds["velocity_ratio"] = (ds.velocity_um_per_h_full / ds.velocity_um_per_h_metamodel
+                            ).where(both_motile)
+    ds["length_ratio"] = (ds.length_um_full / ds.length_um_metamodel).where(both_static)
+    ds.attrs.update(meta.attrs)
+    ds.attrs["method"] = "metamodel vs full"
+    return ds
+
+
+def summarize_grid(ds: xr.Dataset) -> dict[str, float]:
+    """Fraction of agreeing states and the ranges of the velocity and length ratios."""
+    def span(v: xr.DataArray) -> tuple[float, float]:
+        vals = v.values[np.isfinite(v.values)]
+        return (float(vals.min()), float(vals.max())) if vals.size else (math.nan, math.nan)
+
+    v_lo, v_hi = span(ds.velocity_ratio)
+    l_lo, l_hi = span(ds.length_ratio)
+    return {"points": int(ds.agree.size), "agree_fraction": float(ds.agree.mean()),
+            "failed_full": int((ds.state_full == -1).sum()),
+            "velocity_ratio_min": v_lo, "velocity_ratio_max": v_hi,
+            "length_ratio_min": l_lo, "length_ratio_max": l_hi}

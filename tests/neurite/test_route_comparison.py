@@ -69,3 +69,16 @@ def test_high_taxol_slows_the_full_model_strongly():
     assert full.verdict == "reproduced" and meta.verdict == "negligible"
     ratio = lambda r: r.outcomes[1].state.velocity / r.outcomes[0].state.velocity  # noqa: E731
     assert ratio(full) < 0.2 and ratio(meta) > 0.99
+
+
+def test_grid_comparison_summary():
+    from neurogel.route_comparison import compare_grid, summarize_grid
+
+    ds = compare_grid(PAPER_DEFAULTS, ("eps", np.array([1e-3, 1.0])),
+                      ("Qmu", np.array([0.05, 0.03, -0.02])))
+    s = summarize_grid(ds)
+    assert s["points"] == 6 and s["agree_fraction"] == 1.0 and s["failed_full"] == 0
+    assert ds.velocity_ratio.sel(x=1e-3, y=-0.02) == pytest.approx(0.169, abs=0.01)
+    assert ds.velocity_ratio.sel(x=1.0, y=-0.02) == pytest.approx(1.715, abs=0.02)
+    assert np.isnan(ds.velocity_ratio.sel(x=1.0, y=0.03))  # static: no velocity to compare
+    assert 1.0 < float(ds.length_ratio.sel(x=1e-3, y=0.03)) < 1.2

@@ -176,11 +176,32 @@ def compare_routes_cmd(
     simulate: Annotated[bool, typer.Option("--simulate/--no-simulate",
                                            help="Also run the coupled simulation.")] = False,
     n_cells: Annotated[int, typer.Option("--n-cells", help="Cells of the simulation.")] = 100,
+    grid: Annotated[bool, typer.Option("--grid/--no-grid",
+                                       help="Summarise an eps-Qmu grid instead.")] = False,
     as_json: JsonOpt = False,
 ) -> None:
     """Whole-neurite state by the meta-model and the full model (steady coupled, optionally
     simulated) at points across the phase diagram, eps = 1e-3 and 1."""
-    from ..route_comparison import compare_routes, comparison_points, to_dataset
+    from ..route_comparison import (
+        compare_grid,
+        compare_routes,
+        comparison_points,
+        summarize_grid,
+        to_dataset,
+    )
+
+    if grid:
+        import numpy as np
+
+        from ..parameters import PAPER_DEFAULTS
+
+        ds = compare_grid(PAPER_DEFAULTS, ("eps", np.logspace(-4, 1, 6)),
+                          ("Qmu", np.linspace(-0.06, 0.06, 13)))
+        summary = summarize_grid(ds)
+        per_eps = {f"velocity_ratio_eps={e:g}": float(ds.velocity_ratio.sel(x=e).median())
+                   for e in ds.x.values}
+        emit({**summary, **per_eps}, as_json, "full / meta-model on the eps-Qmu grid")
+        return
 
     rows = compare_routes(comparison_points(), simulate=simulate, n_cells=n_cells)
     if as_json:
