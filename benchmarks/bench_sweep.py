@@ -11,7 +11,9 @@ It reports
 * on a sub-grid of ``--ratio-eps`` eps rows: 1 process vs 2 processes (target >= 1.8x), and
   2 local processes vs a Dask LocalCluster of 2 workers (target: overhead within 15%);
 * the time-dependent solver on ``--sim-sample`` random points of the grid, extrapolated to
-  the whole grid on 2 cores, as a ratio against the full-model sweep.
+  the whole grid on 2 cores, as a ratio against the full-model sweep;
+* the peak memory of the sweeping process for a grid and one ten times larger (it must not
+  grow with the number of points).
 
 The load average before and after is printed: the machine may be shared.
 """
@@ -22,8 +24,10 @@ import argparse
 import os
 import platform
 import shutil
+import sys
 import tempfile
 import time
+import tracemalloc
 from pathlib import Path
 
 import numpy as np
@@ -57,6 +61,7 @@ def main() -> None:
     ap.add_argument("--sim-sample", type=int, default=12)
     args = ap.parse_args()
 
+    print(f"command: python benchmarks/bench_sweep.py {' '.join(sys.argv[1:])}")
     print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
           f"Python {platform.python_version()}; load average {os.getloadavg()}")
     with tempfile.TemporaryDirectory() as d:
@@ -75,6 +80,9 @@ def main() -> None:
         with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                           dashboard_address=None) as cluster:
             t_start = time.perf_counter() - t_start
+            warm = Points(BASE, {"Q": (0.01, 0.05, -0.01, 0.02)})
+            t_warm, _ = timed_sweep(warm, args.method, tmp, "warm",
+                                    scheduler=cluster.scheduler_address, chunk_points=1)
             tw, _ = timed_sweep(sub, args.method, tmp, "subw",
                                 scheduler=cluster.scheduler_address)
         print(f"\n[2] sub-grid {args.n_q} x {args.ratio_eps} = {sub.size} points")
@@ -84,7 +92,7 @@ def main() -> None:
               f"{td / t2:.3f} (overhead {100 * (td / t2 - 1):+.1f}%, target <= +15%)")
         print(f"    Dask LocalCluster(2), already running      {tw:8.2f} s   Dask / local: "
               f"{tw / t2:.3f} (overhead {100 * (tw / t2 - 1):+.1f}%); cluster start-up "
-              f"{t_start:.2f} s")
+              f"{t_start:.2f} s, first tasks (imports in the workers) {t_warm:.2f} s")
 
         rng = np.random.default_rng(5)
         idx = [tuple(int(rng.integers(n)) for n in g.shape) for _ in range(args.sim_sample)]
@@ -96,6 +104,14 @@ def main() -> None:
         print(f"\n[3] simulate on {sample.size} random grid points: {per_point:.2f} s/point "
               f"(states {ss.counts}); whole grid on 2 cores ~ {extrapolated:,.0f} s = "
               f"{extrapolated / t_full:,.0f}x the {args.method} sweep")
+        print("\n[4] peak memory of the sweeping process (tracemalloc), metamodel, 2 processes")
+        for n_eps in (args.ratio_eps, 10 * args.ratio_eps):
+            big = fig5a_grid(args.n_q, n_eps)
+            tracemalloc.start()
+            tb, _ = timed_sweep(big, "metamodel", tmp, f"mem{n_eps}", workers=2)
+            peak = tracemalloc.get_traced_memory()[1]
+            tracemalloc.stop()
+            print(f"    {big.size:7d} points: peak {peak / 2**20:6.2f} MiB, {tb:.2f} s")
     print(f"\nload average after: {os.getloadavg()}")
 
 

@@ -67,7 +67,7 @@ def test_serial_and_two_processes_agree(tmp_path):
     obs = Counting()
     s2 = run_sweep(g, "metamodel", tmp_path / "b.zarr", workers=2, chunk_points=24,
                    progress=obs)
-    assert obs.total == g.size and obs.blocks == 5
+    assert obs.total == g.size and obs.blocks == 20  # 16 blocks at least: (7, 1) each
     assert s1.complete and s2.complete and s1.counts == s2.counts
     assert sum(s1.counts.values()) == g.size and s1.computed == g.size
     assert_same_results(tmp_path / "a.zarr", tmp_path / "b.zarr")
@@ -86,7 +86,7 @@ def test_interrupted_sweep_resumes_only_what_is_missing(tmp_path):
         run_sweep(g, "eps0", path, workers=2, chunk_points=12,
                   progress=Counting(after=3, action=interrupt))
     done = int(zarr.open_group(path, mode="r")["done"][...].sum())
-    assert 3 * 12 <= done < g.size
+    assert 3 * 6 <= done < g.size  # blocks of (6, 1): at least 16 of them
     obs = Counting()
     s = run_sweep(g, "eps0", path, workers=2, progress=obs)
     assert obs.done == done and s.resumed == done and s.computed == g.size - done
@@ -155,6 +155,7 @@ SWEEP_ARGS = ["sweep", "--grid", "Q=0.001:0.054:40", "--grid", "eps=1e-3:10:15:l
               "--Qmu", "0", "--method", "eps0", "--chunk-points", "10", "--quiet"]
 
 
+@pytest.mark.slow
 def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
     """A CLI sweep killed with SIGKILL mid-way resumes (the same command, run again) to
     exactly the uninterrupted store."""

@@ -34,8 +34,13 @@ from .grid import Grid, Points, Region
 from .methods import PointResult, Threshold, get_method, threshold_key
 from .store import VARIABLES, SweepStore, open_store
 
-__all__ = ["BlockTask", "Progress", "SweepSummary", "evaluate_block", "run_sweep",
+__all__ = ["MIN_BLOCKS", "BlockTask", "Progress", "SweepSummary", "evaluate_block", "run_sweep",
            "summarize"]
+
+
+#: A new store is cut into at least this many blocks (when it has as many points), so that
+#: both cores stay busy to the end of a small sweep.
+MIN_BLOCKS = 16
 
 
 class Progress(Protocol):
@@ -256,8 +261,9 @@ def run_sweep(
     dask_workers : int, optional
         Run on a Dask LocalCluster of this many single-threaded worker processes.
     chunks, chunk_points :
-        Block shape of a new store, or its target number of points (default 256; whole
-        ``Q`` rows are kept together).
+        Block shape of a new store, or its target number of points (default 256, fewer
+        when needed to make at least :data:`MIN_BLOCKS` blocks; whole ``Q`` rows are kept
+        together when they fit).
     progress : Progress, optional
         Observer notified of the total and of every stored block.
     settings : dict, optional
@@ -285,8 +291,9 @@ def run_sweep(
         raise ValueError("give either scheduler (an existing cluster) or dask_workers "
                          "(a LocalCluster), not both")
     get_method(method)
+    target = min(chunk_points, max(1, grid.size // MIN_BLOCKS))
     st: SweepStore = open_store(store, grid, method, settings,
-                                chunks or grid.default_chunks(chunk_points))
+                                chunks or grid.default_chunks(target))
     pending = st.pending(grid)
     done_before = int(st.done_mask().sum())
     if progress is not None:
