@@ -75,7 +75,9 @@ def growth_matrix(k: ArrayLike, p: Dimensionless, m: MotorParameters) -> Array:
 def dispersion(k: ArrayLike, p: Dimensionless, m: MotorParameters) -> Array:
     """Growth rates ``s(k)`` (complex, shape ``k.shape + (2,)``, largest real part first).
 
-    For homogeneous motors the shape is ``k.shape + (1,)`` with ``s = -A(k)``.
+    ``s = T/2 +- sqrt(T^2/4 - Delta)`` from the trace and determinant of
+    :func:`growth_matrix`.  For homogeneous motors the shape is ``k.shape + (1,)`` with
+    ``s = -A(k)``.
 
     Examples
     --------
@@ -84,12 +86,13 @@ def dispersion(k: ArrayLike, p: Dimensionless, m: MotorParameters) -> Array:
     True
     """
     k = np.asarray(k, dtype=float)
+    G, A, B, E = _terms(k, p, m)
     if m.homogeneous:
-        _, A, _, _ = _terms(k, p, m)
         return (-A)[..., None].astype(complex)
-    ev = np.linalg.eigvals(growth_matrix(k, p, m))
-    order = np.argsort(-ev.real, axis=-1)
-    return np.take_along_axis(ev, order, axis=-1)
+    T = p.w * p.Qc * G - A - B
+    det = A * B - p.w * p.Qc * G * E
+    root = np.sqrt((0.25 * T * T - det).astype(complex))
+    return np.stack([0.5 * T + root, 0.5 * T - root], axis=-1)
 
 
 def growth_rate(k: ArrayLike, p: Dimensionless, m: MotorParameters) -> Array:
@@ -97,11 +100,12 @@ def growth_rate(k: ArrayLike, p: Dimensionless, m: MotorParameters) -> Array:
     return dispersion(k, p, m)[..., 0].real
 
 
-def _qc_star(k: float, p: Dimensionless, m: MotorParameters) -> tuple[float, str]:
-    G, A, B, E = (float(t) for t in _terms(np.asarray(k), p, m))
+def _onset(k: Array, p: Dimensionless, m: MotorParameters) -> tuple[Array, Array]:
+    """Onset contractility of the modes ``k`` and whether it is stationary."""
+    G, A, B, E = _terms(k, p, m)
     q_st = A * B / (p.w * G * E)
     q_os = (A + B) / (p.w * G)
-    return (q_st, "stationary") if q_st <= q_os else (q_os, "oscillatory")
+    return np.minimum(q_st, q_os), q_st <= q_os
 
 
 @dataclass(frozen=True)
@@ -133,13 +137,13 @@ def threshold(p: Dimensionless, m: MotorParameters) -> Threshold:
         return Threshold(math.inf, math.nan, math.nan, "none", 0.0)
     # the onset curve is smooth in log k, tends to infinity at both ends (D > 0)
     grid = np.logspace(-4, 4, 801)
-    vals = np.array([_qc_star(k, p, m)[0] for k in grid])
-    i = int(np.argmin(vals))
+    i = int(np.argmin(_onset(grid, p, m)[0]))
     lo, hi = np.log(grid[max(i - 1, 0)]), np.log(grid[min(i + 1, grid.size - 1)])
-    opt = minimize_scalar(lambda z: _qc_star(math.exp(z), p, m)[0], bounds=(lo, hi),
+    opt = minimize_scalar(lambda z: float(_onset(np.exp(z), p, m)[0]), bounds=(lo, hi),
                           method="bounded", options={"xatol": 1e-12})
     k = math.exp(float(opt.x))
-    qc, kind = _qc_star(k, p, m)
+    qc_a, stationary = _onset(np.asarray(k), p, m)
+    qc, kind = float(qc_a), "stationary" if bool(stationary) else "oscillatory"
     freq = 0.0
     if kind == "oscillatory":
         G, A, B, E = (float(t) for t in _terms(np.asarray(k), p, m))

@@ -1,0 +1,120 @@
+"""Phase diagram of the axoplasm with the contractile-instability region, in any plane.
+
+Each point of a grid in two chosen groups is given
+
+* the mechanical state of the axoplasm of the ``c = c_bar`` model under the tip load ``Q``
+  (collapse for ``Q < Qmu``, static for ``Qmu < Q < Q_s``, motile above), with the stalling
+  threshold ``Q_s`` of the meta-model (:func:`neurogel.analytic.metamodel.threshold`), and
+* whether the homogeneous cortex is linearly unstable, ``Qc > Qc*`` (:mod:`.stability`),
+  with the fastest growth rate and its wavelength.
+
+Both are closed forms or one-dimensional minimisations, so a diagram costs milliseconds per
+point.  The planes may mix model groups (w, a, eps, Q, Qc, Qmu) and motor groups (D, tau_c).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+
+from ..analytic import metamodel
+from ..parameters import Dimensionless, ParameterError
+from ..results import State, provenance
+from .parameters import MotorParameters
+from .stability import fastest_mode, threshold
+
+__all__ = ["AXES", "STATE_CODES", "phase_diagram", "axoplasm_state"]
+
+#: Groups that can span a phase plane.
+AXES = ("w", "a", "eps", "Q", "Qc", "Qmu", "D", "tau_c")
+#: Integer codes of the axoplasm state stored in the ``state`` variable.
+STATE_CODES = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
+
+
+def axoplasm_state(p: Dimensionless) -> State:
+    """State of the ``c = c_bar`` axoplasm under ``p.Q`` from the meta-model thresholds.
+
+    Examples
+    --------
+    >>> axoplasm_state(Dimensionless(Q=0.0)).value, axoplasm_state(Dimensionless(Q=1.0)).value
+    ('collapse', 'motile')
+    """
+    if p.Q <= p.Qmu:
+        return State.COLLAPSE
+    return State.STATIC if p.Q < metamodel.threshold(p) else State.MOTILE
+
+
+def _point(p: Dimensionless, m: MotorParameters, name: str, value: float
+           ) -> tuple[Dimensionless, MotorParameters]:
+    if name in ("D", "tau_c"):
+        return p, m.replace(**{name: value})
+    return p.replace(**{name: value}), m
+
+
+def phase_diagram(
+    params: Dimensionless, motors: MotorParameters, x: str, xs: Sequence[float],
+    y: str, ys: Sequence[float],
+) -> xr.Dataset:
+    """Axoplasm state and cortex stability on the grid ``xs`` x ``ys`` of groups ``x``, ``y``.
+
+    Parameters
+    ----------
+    params, motors : Dimensionless, MotorParameters
+        The point whose other groups are kept.
+    x, y : str
+        Names of the two groups (one of :data:`AXES`, distinct).
+    xs, ys : sequences of float
+        Their values (validated as parameters).
+
+    Returns
+    -------
+    xarray.Dataset
+        On dims ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`), ``Q_s``, ``Qc_star``
+        (instability threshold), ``unstable`` (bool), ``growth_rate`` and ``wavelength`` of
+        the fastest mode (``nan`` where stable).
+
+    Examples
+    --------
+    >>> ds = phase_diagram(Dimensionless(), MotorParameters(), "Qc", [0.3, 6.0], "Q", [0.0, 0.1])
+    >>> ds.unstable.values.tolist()
+    [[False, True], [False, True]]
+    """
+    for name in (x, y):
+        if name not in AXES:
+            raise ParameterError(f"axis {name!r} is not a group of the phase plane; valid "
+                                 f"names are {list(AXES)}")
+    if x == y:
+        raise ParameterError(f"axes x and y must differ, both are {x!r}")
+    xs_a, ys_a = np.asarray(xs, float), np.asarray(ys, float)
+    if xs_a.ndim != 1 or ys_a.ndim != 1 or not xs_a.size or not ys_a.size:
+        raise ParameterError("parameters 'xs' and 'ys' must be non-empty 1-D sequences")
+    shape = (ys_a.size, xs_a.size)
+    state = np.empty(shape, dtype=np.int8)
+    unstable = np.zeros(shape, dtype=bool)
+    q_s, qc_star, rate, lam = (np.full(shape, math.nan) for _ in range(4))
+    cache: dict[tuple[Dimensionless, MotorParameters], tuple[float, float, float]] = {}
+    for i, yv in enumerate(ys_a):
+        for j, xv in enumerate(xs_a):
+            p, m = _point(*_point(params, motors, y, float(yv)), x, float(xv))
+            state[i, j] = STATE_CODES[axoplasm_state(p)]
+            q_s[i, j] = metamodel.threshold(p)
+            key = (p.replace(Q=0.0), m)  # the cortex far from the tip does not feel Q
+            if key not in cache:
+                qc = threshold(p, m).Qc
+                k, s = fastest_mode(p, m) if p.Qc > qc else (math.nan, math.nan)
+                cache[key] = (qc, s, 2.0 * math.pi / k)
+            qc_star[i, j], rate[i, j], lam[i, j] = cache[key]
+            unstable[i, j] = p.Qc > qc_star[i, j]
+    attrs = provenance(method="meta-model thresholds + linear stability of the cortex",
+                       x=x, y=y, state_codes=str({str(k): v for k, v in STATE_CODES.items()}),
+                       **{f"param_{k}": v for k, v in params.to_dict().items()},
+                       **{f"motor_{k}": v for k, v in motors.to_dict().items()})
+    dims = ("y", "x")
+    return xr.Dataset(
+        {"state": (dims, state), "Q_s": (dims, q_s), "Qc_star": (dims, qc_star),
+         "unstable": (dims, unstable),
+         "growth_rate": (dims, rate), "wavelength": (dims, lam)},
+        coords={"x": xs_a, "y": ys_a}, attrs=attrs)
