@@ -57,11 +57,13 @@ _LOAD_SHORT = {"Q_mu": "Qμ", "Q_s": "Qs", "Q_gc": "Qgc", "Q_tip": "Qtip", "Q_ap
 
 def _slider(spec: ControlSpec, css: str) -> pn.widgets.EditableFloatSlider:
     return pn.widgets.EditableFloatSlider(
-        name=spec.label, start=spec.start, end=spec.end, value=spec.value, step=spec.step,
+        label=spec.label, start=spec.start, end=spec.end, value=spec.value, step=spec.step,
         css_classes=[css], width=300)
 
 
 def _fmt(value: float, unit: str) -> str:
+    if math.isnan(value):
+        return "—"
     if math.isinf(value):
         return "∞"
     return f"{value:.4g} {unit}".strip()
@@ -93,26 +95,26 @@ class ExplorerApp:
 
     # ------------------------------------------------------------------ construction
     def _build_widgets(self) -> None:
-        self.view = pn.widgets.RadioButtonGroup(name="view", options=list(VIEWS),
+        self.view = pn.widgets.RadioButtonGroup(label="view", options=list(VIEWS),
                                                 value="physical", css_classes=["ng-view"])
-        self.load = pn.widgets.RadioButtonGroup(name="load", options=list(LOAD_MODES),
+        self.load = pn.widgets.RadioButtonGroup(label="load", options=list(LOAD_MODES),
                                                 value=GROWTH_CONE, css_classes=["ng-load"])
         self.force = _slider(FORCE_CONTROL, "ng-force")
         self.params = {c.name: _slider(c, f"ng-param-{c.name}") for c in PHYSICAL_CONTROLS}
         self.doses = {c.name: _slider(c, f"ng-dose-{c.name.replace(' ', '-')}")
                       for c in DOSE_CONTROLS}
-        self.x_axis = pn.widgets.Select(name="x axis", css_classes=["ng-x-axis"], width=300)
-        self.y_axis = pn.widgets.Select(name="y axis", css_classes=["ng-y-axis"], width=300)
+        self.x_axis = pn.widgets.Select(label="x axis", css_classes=["ng-x-axis"], width=300)
+        self.y_axis = pn.widgets.Select(label="y axis", css_classes=["ng-y-axis"], width=300)
         self._set_axis_options()
-        self.l0 = pn.widgets.FloatInput(name="initial length l(0) [µm]", value=2.0, step=0.1,
+        self.l0 = pn.widgets.FloatInput(label="initial length l(0) [µm]", value=2.0, step=0.1,
                                         css_classes=["ng-l0"], width=145)
-        self.duration = pn.widgets.FloatInput(name="duration [h]", value=24.0, step=1.0,
+        self.duration = pn.widgets.FloatInput(label="duration [h]", value=24.0, step=1.0,
                                               css_classes=["ng-duration"], width=145)
-        self.solver = pn.widgets.Select(name="model", options=list(self.backends),
+        self.solver = pn.widgets.Select(label="model", options=list(self.backends),
                                         css_classes=["ng-solver"], width=300)
-        self.start = pn.widgets.Button(name="Start simulation", button_type="primary",
+        self.start = pn.widgets.Button(label="Start simulation", color="primary",
                                        css_classes=["ng-start"])
-        self.cancel = pn.widgets.Button(name="Cancel", button_type="warning", disabled=True,
+        self.cancel = pn.widgets.Button(label="Cancel", color="warning", disabled=True,
                                         css_classes=["ng-cancel"])
         self.progress = pn.indicators.Progress(value=0, max=100, width=300,
                                                css_classes=["ng-progress"])
@@ -133,18 +135,21 @@ class ExplorerApp:
         self._phase_src = {code: ColumnDataSource(dict(left=[], right=[], bottom=[], top=[]))
                            for code in (-1, 0, 1, 2)}
         self._point_src = ColumnDataSource(dict(x=[], y=[]))
-        self.phase_pane = pn.pane.Bokeh(self._phase_figure(), css_classes=["ng-phase"])
+        self.phase_pane = pn.pane.Bokeh(self._phase_figure())
         self._loads_src = ColumnDataSource(dict(x=[], y=[], name=[], colour=[]))
         self._bands_src = ColumnDataSource(dict(left=[], right=[], colour=[]))
-        self.loads_pane = pn.pane.Bokeh(self._loads_figure(), css_classes=["ng-loads"])
+        self.loads_pane = pn.pane.Bokeh(self._loads_figure())
         self._track_src = ColumnDataSource(dict(t=[], l=[]))
         self._profile_src = ColumnDataSource(dict(x=[], rho=[], v_mu=[]))
-        self.track_pane = pn.pane.Bokeh(self._track_figure(), css_classes=["ng-track"])
-        self.profile_pane = pn.pane.Bokeh(self._profile_figure(), css_classes=["ng-profiles"])
+        self.track_pane = pn.pane.Bokeh(self._track_figure())
+        self.track_box = pn.Column(self.track_pane, css_classes=["ng-track"])
+        self.profile_pane = pn.pane.Bokeh(self._profile_figure())
         # visibility is toggled on containers: a Bokeh pane ties it to its figure
-        self.phase_box = pn.Column(self.phase_pane, pn.pane.HTML(_LEGEND, width=520))
-        self.loads_box = pn.Column(self.loads_pane)
-        self.profile_box = pn.Column(self.profile_pane, visible=False)
+        self.phase_box = pn.Column(self.phase_pane, pn.pane.HTML(_LEGEND, width=520),
+                                   css_classes=["ng-phase"])
+        self.loads_box = pn.Column(self.loads_pane, css_classes=["ng-loads"])
+        self.profile_box = pn.Column(self.profile_pane, visible=False,
+                                     css_classes=["ng-profiles"])
 
     def _phase_figure(self, log_x: bool = False, log_y: bool = False) -> figure:
         fig = figure(width=520, height=420, title="whole-neurite phase diagram",
@@ -208,7 +213,27 @@ class ExplorerApp:
         if owner is self.view or owner is self.load:
             self._set_axis_options()
         self.force.visible = self.load.value == TIP_FORCE
+        if owner in (self.view, self.x_axis, self.y_axis):  # display only: redraw the run
+            if self.job is not None and self.job.partial is not None:
+                self._draw_run(self.job.partial)
+            if self.job is not None and self.job.outcome is not None:
+                self.sim_status.object = self._outcome_html(self.job.outcome)
+        else:  # the inputs changed: a run of the old inputs would be a wrong picture
+            self._discard_run()
         self.update()
+
+    def _discard_run(self) -> None:
+        if self.job is None:
+            return
+        self.job.cancel()
+        self.job = None
+        self._track_src.data = dict(t=[], l=[])
+        self._profile_src.data = dict(x=[], rho=[], v_mu=[])
+        self.profile_box.visible = False
+        self.progress.value = 0
+        self.cancel.disabled = True
+        self.sim_status.object = ('<div class="ng-sim-state" data-phase="discarded">The inputs '
+                                  'changed: the run was discarded; start a new one.</div>')
 
     def update(self) -> None:
         """Re-evaluate the closed forms: the summary and the loads at once, the phase diagram
@@ -357,7 +382,10 @@ class ExplorerApp:
 
     def _poll(self) -> None:
         job = self.job
-        if job is None:
+        if job is None:  # discarded
+            if self._poller is not None:
+                self._poller.stop()
+                self._poller = None
             return
         self.progress.value = int(round(100 * job.progress))
         if job.partial is not None:
@@ -374,17 +402,19 @@ class ExplorerApp:
             self.sim_status.object = (f'<div class="ng-sim-state" data-phase="failed" '
                                       f'style="color:#a50f15">{html.escape(job.error)}</div>')
             return
+        self.sim_status.object = self._outcome_html(out)
+
+    def _outcome_html(self, out: SimulationOutcome) -> str:
         phase = "cancelled" if out.cancelled else "finished"
         physical = self.view.value == "physical"
         _, l_um, v_um_h = self._sim_scales if physical else (1.0, 1.0, 1.0)
         length, velocity = out.final_length * l_um, out.final_velocity * v_um_h
         unit_l, unit_v = ("µm", "µm/h") if physical else ("", "")
-        self.sim_status.object = (
-            f'<div class="ng-sim-state" data-phase="{phase}" data-state="{out.state.value}" '
-            f'data-length="{length!r}" data-velocity="{velocity!r}">'
-            f'{phase}: state <b>{out.state.value}</b>, l = {_fmt(length, unit_l)}, '
-            f'dl/dt = {_fmt(velocity, unit_v)}<br><small>{html.escape(out.message)} '
-            f'[{html.escape(out.backend)}]</small></div>')
+        return (f'<div class="ng-sim-state" data-phase="{phase}" data-state="{out.state.value}" '
+                f'data-length="{length!r}" data-velocity="{velocity!r}">'
+                f'{phase}: state <b>{out.state.value}</b>, l = {_fmt(length, unit_l)}, '
+                f'dl/dt = {_fmt(velocity, unit_v)}<br><small>{html.escape(out.message)} '
+                f'[{html.escape(out.backend)}]</small></div>')
 
     def _draw_run(self, out: SimulationOutcome) -> None:
         physical = self.view.value == "physical"
@@ -421,7 +451,7 @@ class ExplorerApp:
             "### drug treatments (Table II)", *self.doses.values(), width=340)
         sim = pn.Column("### time-dependent run", self.solver, pn.Row(self.l0, self.duration),
                         pn.Row(self.start, self.cancel), self.progress, self.sim_status,
-                        self.track_pane, self.profile_box)
+                        self.track_box, self.profile_box)
         views = pn.Column(self.message, self.summary, self.loads_box,
                           pn.Row(self.x_axis, self.y_axis), self.phase_box,
                           self.phase_status)

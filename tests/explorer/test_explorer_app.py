@@ -1,0 +1,100 @@
+"""The page's logic without a browser: widgets -> library values, errors, runs."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+pytest.importorskip("panel")
+
+from neurogel.analytic.neurite import neurite_state_metamodel  # noqa: E402
+from neurogel.explorer.app import ExplorerApp  # noqa: E402
+from neurogel.explorer.simulation import front_backend  # noqa: E402
+from neurogel.physical import PAPER_PHYSICAL  # noqa: E402
+from neurogel.treatments import treat  # noqa: E402
+
+
+def _attr(html: str, cls: str, attr: str) -> str:
+    m = re.search(rf'class="{cls}"[^>]*?{attr}="([^"]*)"', html)
+    assert m, (cls, attr, html)
+    return m.group(1)
+
+
+@pytest.fixture
+def page():
+    app = ExplorerApp(grid=8)
+    app.layout()
+    yield app
+    app.close()
+
+
+def test_dose_change_shows_the_library_state_and_velocity(page):
+    page.doses["blebbistatin"].value = 0.8
+    expected = neurite_state_metamodel(treat(PAPER_PHYSICAL.to_dimensionless(),
+                                             "blebbistatin", 0.8))
+    html = page.summary.object
+    assert _attr(html, "ng-state", "data-state") == expected.state.value == "motile"
+    v = float(_attr(html, "ng-velocity", "data-value"))
+    assert v == pytest.approx(expected.velocity * PAPER_PHYSICAL.scales.velocity.magnitude,
+                              rel=1e-13)
+    assert page.phase_box.visible and page.loads_box.visible
+
+
+def test_invalid_value_shows_its_message_and_hides_the_pictures(page):
+    page.params["w"].value = 1.3
+    assert page.message.visible and "allowed range is (0, 1)" in page.message.object
+    assert _attr(page.summary.object, "ng-state", "data-valid") == "false"
+    assert not page.phase_box.visible and not page.loads_box.visible and page.start.disabled
+    page.params["w"].value = 0.1
+    assert not page.message.visible and page.phase_box.visible and not page.start.disabled
+
+
+def test_view_switch_changes_units_and_axes(page):
+    assert _attr(page.summary.object, "ng-length", "data-unit") == "µm"
+    page.view.value = "dimensionless"
+    assert _attr(page.summary.object, "ng-length", "data-unit") == ""
+    assert page.x_axis.value == "group:Qmu" and page.y_axis.value == "group:Qc"
+    page.y_axis.value = "group:eps"
+    assert type(page.phase_pane.object.y_scale).__name__ == "LogScale"
+
+
+def test_tip_force_mode_shows_the_force_and_the_towed_state(page):
+    assert not page.force.visible
+    page.load.value = "tip force"
+    page.force.value = 30.0
+    assert page.force.visible
+    assert _attr(page.summary.object, "ng-state", "data-state") == "motile"
+    assert float(_attr(page.summary.object, "ng-load-Q_applied", "data-value")) == \
+        pytest.approx(30.0, rel=1e-12)
+    assert "force:force" in page.x_axis.options.values()
+
+
+def test_simulation_runs_in_the_background_and_reports(page):
+    page.solver.value = "front law"
+    page.duration.value = 24.0
+    page._on_start(None)
+    assert page.job is not None and page.start.disabled and not page.cancel.disabled
+    assert page.job.wait(30.0)
+    page._poll()
+    assert _attr(page.sim_status.object, "ng-sim-state", "data-phase") == "finished"
+    assert page.progress.value == 100 and page.cancel.disabled and not page.start.disabled
+    assert len(page._track_src.data["t"]) > 1
+
+
+def test_injected_backends_are_offered():
+    app = ExplorerApp(backends={"front only": front_backend}, grid=4)
+    assert app.solver.options == ["front only"]
+    app.close()
+
+
+def test_changing_an_input_discards_the_run_but_a_view_change_keeps_it(page):
+    page.solver.value = "front law"
+    page._on_start(None)
+    assert page.job is not None and page.job.wait(30.0)
+    page._poll()
+    page.view.value = "dimensionless"  # display only
+    assert _attr(page.sim_status.object, "ng-sim-state", "data-phase") == "finished"
+    page.doses["taxol"].value = 0.4  # a new input: the old run is no longer its picture
+    assert page.job is None and len(page._track_src.data["t"]) == 0
+    assert _attr(page.sim_status.object, "ng-sim-state", "data-phase") == "discarded"

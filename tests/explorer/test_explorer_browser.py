@@ -1,0 +1,193 @@
+"""End-to-end tests of ``neurogel explore`` in headless Chromium (Debian's ``chromium``).
+
+The module starts the real command on a free port of 127.0.0.1, drives the page with
+Playwright and compares what it displays with the library computed here for the same input.
+Screenshots go to ``test-artifacts/explorer/``.
+"""
+
+from __future__ import annotations
+
+import queue
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = Path("/usr/bin/chromium")
+pytestmark = [
+    pytest.mark.browser,
+    pytest.mark.skipif(not CHROMIUM.exists(),
+                       reason="browser tests need Debian's chromium at /usr/bin/chromium "
+                       "(apt-get install chromium)"),
+]
+sync_api = pytest.importorskip("playwright.sync_api")
+
+from neurogel.analytic import metamodel  # noqa: E402
+from neurogel.analytic.neurite import neurite_state_metamodel  # noqa: E402
+from neurogel.explorer.model import towed_state  # noqa: E402
+from neurogel.explorer.server import free_port  # noqa: E402
+from neurogel.physical import PAPER_PHYSICAL  # noqa: E402
+from neurogel.treatments import treat  # noqa: E402
+
+ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts" / "explorer"
+LAUNCH_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+               "--no-first-run", "--disable-background-networking",
+               "--disable-component-update", "--disable-sync"]
+SCALES = PAPER_PHYSICAL.scales
+TIMEOUT_MS = 30_000
+
+
+@pytest.fixture(scope="module")
+def server() -> Iterator[str]:
+    """``neurogel explore --port N`` in a subprocess; yields the address it prints."""
+    port = free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "neurogel.cli.main", "explore", "--port",
+                             str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    lines: queue.Queue[str] = queue.Queue()
+    assert proc.stdout is not None
+    threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout],  # type: ignore[union-attr]
+                     daemon=True).start()
+    url, seen, deadline = "", [], time.monotonic() + 120.0
+    while not url and time.monotonic() < deadline and proc.poll() is None:
+        try:
+            line = lines.get(timeout=1.0)
+        except queue.Empty:
+            continue
+        seen.append(line)
+        if "serving at" in line:
+            url = line.split("serving at", 1)[1].strip()
+    if not url:
+        proc.kill()
+        pytest.fail(f"neurogel explore did not start: {''.join(seen)}")
+    assert url == f"http://127.0.0.1:{port}/"
+    yield url
+    proc.terminate()
+    try:
+        proc.wait(15.0)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait(5.0)
+
+
+@pytest.fixture(scope="module")
+def browser_context() -> Iterator[object]:
+    with sync_api.sync_playwright() as pw, tempfile.TemporaryDirectory() as profile:
+        ctx = pw.chromium.launch_persistent_context(
+            profile, executable_path=str(CHROMIUM), headless=True, args=LAUNCH_ARGS,
+            viewport={"width": 1600, "height": 1100})
+        yield ctx
+        ctx.close()
+
+
+@pytest.fixture(scope="module")
+def page(server: str, browser_context) -> Iterator[object]:
+    """One page for the module (a page load costs seconds); each test restores what it
+    changes."""
+    pg = browser_context.new_page()
+    pg.set_default_timeout(TIMEOUT_MS)
+    pg.goto(server)
+    pg.locator('.ng-state[data-valid="true"]').wait_for()
+    yield pg
+    pg.close()
+
+
+def _shot(pg, name: str) -> None:
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    pg.screenshot(path=str(ARTIFACTS / f"{name}.png"), full_page=True)
+
+
+def _type(pg, css: str, value: str) -> None:
+    box = pg.locator(f"{css} input").first
+    box.fill(value)
+    box.press("Enter")
+
+
+def _value(pg, css: str, attr: str = "data-value") -> float:
+    return float(pg.locator(css).first.get_attribute(attr))
+
+
+def test_page_shows_the_default_state_of_the_library(page):
+    expected = neurite_state_metamodel(PAPER_PHYSICAL.to_dimensionless())
+    assert page.locator(".ng-state").first.get_attribute("data-state") == "static"
+    assert _value(page, ".ng-length") == pytest.approx(
+        expected.length * SCALES.length.magnitude, rel=1e-12)
+    page.locator(".ng-phase-status").wait_for(state="attached")  # the diagram is drawn
+    page.locator(".ng-phase canvas").first.wait_for()
+    _shot(page, "default")
+
+
+def test_blebbistatin_dose_changes_state_and_velocity_to_the_library_values(page):
+    _type(page, ".ng-dose-blebbistatin", "0.8")
+    page.locator('.ng-state[data-state="motile"]').wait_for()
+    expected = neurite_state_metamodel(treat(PAPER_PHYSICAL.to_dimensionless(),
+                                             "blebbistatin", 0.8))
+    velocity = expected.velocity * SCALES.velocity.magnitude
+    assert expected.state.value == "motile"
+    assert _value(page, ".ng-velocity") == pytest.approx(velocity, rel=1e-12)
+    assert f"{velocity:.4g} µm/h" in page.locator(".ng-velocity").first.inner_text()
+    page.wait_for_timeout(500)  # let the phase diagram follow
+    _shot(page, "blebbistatin-0.8")
+    _type(page, ".ng-dose-blebbistatin", "0")
+    page.locator('.ng-state[data-state="static"]').wait_for()
+
+
+def test_invalid_dose_shows_its_message_and_no_picture(page):
+    _type(page, ".ng-dose-nocodazole", "1.5")
+    error = page.locator(".ng-error")
+    error.wait_for()
+    assert "nocodazole" in error.inner_text() and "allowed range is [0, 1]" in \
+        error.inner_text()
+    assert page.locator(".ng-state").first.get_attribute("data-valid") == "false"
+    assert not page.locator(".ng-phase").first.is_visible()
+    _shot(page, "invalid-dose")
+    _type(page, ".ng-dose-nocodazole", "0")
+    page.locator('.ng-state[data-valid="true"]').wait_for()
+    assert page.locator(".ng-error").count() == 0
+    assert page.locator(".ng-phase").first.is_visible()
+
+
+def test_tip_force_gives_the_towed_state(page):
+    page.locator(".ng-load button", has_text="tip force").click()
+    page.locator(".ng-load-Q_applied").wait_for()
+    _type(page, ".ng-force", "30")
+    page.locator('.ng-state[data-state="motile"]').wait_for()
+    p = PAPER_PHYSICAL.to_dimensionless().replace(Q=SCALES.load_from_force(30.0))
+    expected = towed_state(p).velocity * SCALES.velocity.magnitude
+    assert _value(page, ".ng-velocity") == pytest.approx(expected, rel=1e-12)
+    page.locator(".ng-load button", has_text="growth cone").click()
+    page.locator('.ng-state[data-state="static"]').wait_for()
+
+
+def test_simulation_finishes_with_the_library_state(page):
+    page.locator(".ng-solver select").select_option("front law")
+    page.locator(".ng-start button").click()
+    done = page.locator('.ng-sim-state[data-phase="finished"]')
+    done.wait_for()
+    p = PAPER_PHYSICAL.to_dimensionless()
+    Q_tip = neurite_state_metamodel(p).Q_tip
+    traj = metamodel.integrate_front(p.replace(Q=Q_tip), 2.0 / SCALES.length.magnitude,
+                                     24 * 3600.0 / SCALES.time.magnitude)
+    assert done.get_attribute("data-state") == traj.state.value
+    assert _value(page, ".ng-sim-state", "data-length") == pytest.approx(
+        traj.length[-1] * SCALES.length.magnitude, rel=1e-12)
+    _shot(page, "simulation-finished")
+    page.locator(".ng-solver select").select_option("free boundary")
+
+
+def test_simulation_starts_and_cancels(page):
+    _type(page, ".ng-duration", "2000")
+    page.locator(".ng-start button").click()
+    page.locator('.ng-sim-state[data-phase="running"]').wait_for()
+    page.wait_for_timeout(1500)
+    cancel = page.locator(".ng-cancel button")
+    assert cancel.is_enabled()
+    cancel.click()
+    page.locator('.ng-sim-state[data-phase="cancelled"]').wait_for()
+    assert page.locator(".ng-start button").is_enabled()
+    _shot(page, "simulation-cancelled")
