@@ -34,14 +34,15 @@ def make(quick: bool = False) -> Figure:
     p = PAPER_DEFAULTS
     fig = Figure(figsize=(10, 4.2))
     ax_a, ax_b = fig.subplots(1, 2)
-    eps = np.logspace(-5, 1, n)
+    eps = np.logspace(-6, 1, n)
     qmu = np.linspace(-0.06, 0.1, n)
     draw_phase(ax_a, phase_grid(p, ("eps", eps), ("Qmu", qmu)), xlog=True)
     mark_treatments(ax_a, p, "eps", "Qmu", [
         ("nocodazole", [_t("nocodazole")]), ("epothilone B", [_t("epothilone B")]),
         ("taxol low", [_t("taxol low")]), ("taxol high", [_t("taxol high")])])
     ax_a.set_title("(a) microtubule perturbations")
-    overlay_full_boundary(ax_a, p, "eps", np.logspace(-5, 1, 7 if quick else 19))
+    overlay_full_boundary(ax_a, p, "eps", np.logspace(-6, 1, 8 if quick else 22))
+    state_legend(ax_a)
     qc = np.linspace(0.0, 0.5, n)
     draw_phase(ax_b, phase_grid(p, ("Qc", qc), ("Qmu", qmu)))
     mark_treatments(ax_b, p, "Qc", "Qmu", [

@@ -59,7 +59,7 @@ def mark_treatments(ax: Axes, base: Dimensionless, xname: str, yname: str,
             ls="none", zorder=5)
     ax.annotate("default", (getattr(base, xname), getattr(base, yname)), fontsize=7,
                 xytext=(4, 4), textcoords="offset points")
-    offsets = ((4, -10), (4, 5), (-60, 5), (-60, -10))
+    offsets = ((4, -10), (4, 6), (-100, -12), (-100, 6))
     for k, (label, treatments) in enumerate(regimens):
         q = apply_treatments(base, treatments)
         xq, yq = getattr(q, xname), getattr(q, yname)
@@ -78,7 +78,8 @@ def mark_treatments(ax: Axes, base: Dimensionless, xname: str, yname: str,
 def state_legend(ax: Axes) -> None:
     """Legend of the three state colours."""
     handles = [Patch(color=STATE_COLORS[k], label=k) for k in ("collapse", "static", "motile")]
-    ax.legend(handles=handles, fontsize=7, loc="upper right", framealpha=0.8)
+    lines = ax.get_legend_handles_labels()[0]
+    ax.legend(handles=handles + lines, fontsize=7, loc="upper right", framealpha=0.8)
 
 
 def overlay_full_boundary(ax: Axes, base: Dimensionless, xname: str, x: np.ndarray) -> bool:
@@ -90,5 +91,4 @@ def overlay_full_boundary(ax: Axes, base: Dimensionless, xname: str, x: np.ndarr
     except ImportError:
         return False
     ax.plot(x, qmu, color="k", ls="-.", lw=1.2, label="full model: static/motile")
-    ax.legend(fontsize=7, loc="lower right", framealpha=0.8)
     return True
