@@ -1,13 +1,28 @@
 """Uncertainty, sensitivity and calibration over the measured parameter ranges of Table I.
 
 * :mod:`~neurogel.uq.space`: parameter spaces (ranges, uniform or log-uniform) and samples;
+* :mod:`~neurogel.uq.groups`: the map to the dimensionless groups, vectorised over samples;
 * :mod:`~neurogel.uq.model`: the quantities of interest of one parameter set;
-* :mod:`~neurogel.uq.runner`: chunked evaluation, local processes or Dask, resumable zarr;
-* :mod:`~neurogel.uq.propagate`: state probabilities and velocity / length distributions;
-* :mod:`~neurogel.uq.stats`: the confidence intervals used by the summaries.
+* :mod:`~neurogel.uq.execute`: evaluation of a sample by the sweep engine
+  (:mod:`~neurogel.uq.sweep_route`) or the chunked runner (:mod:`~neurogel.uq.runner`);
+* :mod:`~neurogel.uq.propagate`: state probabilities and velocity / length distributions,
+  with the intervals of :mod:`~neurogel.uq.stats`;
+* :mod:`~neurogel.uq.sensitivity`: Sobol' indices;
+* :mod:`~neurogel.uq.observations`, :mod:`~neurogel.uq.forward`,
+  :mod:`~neurogel.uq.calibrate`: fits to measured data, least squares and MCMC;
+* :mod:`~neurogel.uq.io`: writing the datasets.
 """
 
+from .calibrate import CalibrationProblem, FitResult, fit, posterior
+from .execute import evaluate
+from .io import save_dataset
+from .observations import Observations, read_observations
 from .propagate import Propagation, propagate, summarise
+from .sensitivity import sobol_indices
 from .space import ParameterSpace, Range, parse_range
 
-__all__ = ["ParameterSpace", "Range", "parse_range", "Propagation", "propagate", "summarise"]
+__all__ = [
+    "CalibrationProblem", "FitResult", "Observations", "ParameterSpace", "Propagation", "Range",
+    "evaluate", "fit", "parse_range", "posterior", "propagate", "read_observations",
+    "save_dataset", "sobol_indices", "summarise",
+]
