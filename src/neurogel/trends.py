@@ -146,9 +146,11 @@ class TrendResult:
         return "\n".join(lines)
 
 
-def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float = 10.0
-                     ) -> Dimensionless:
-    """``p`` with ``Qmu`` lowered so that the meta-model neurite moves at ``velocity_um_per_h``.
+def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float = 10.0,
+                     method: str = "metamodel") -> Dimensionless:
+    """``p`` with ``Qmu`` lowered so that the neurite moves at ``velocity_um_per_h``.
+
+    ``method`` is the route whose velocity is matched (``"metamodel"`` or ``"full"``).
 
     Examples
     --------
@@ -157,10 +159,16 @@ def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float
     """
     if not (math.isfinite(velocity_um_per_h) and velocity_um_per_h > 0):
         raise ParameterError(f"velocity_um_per_h must be finite and > 0, got {velocity_um_per_h!r}")
+    if method not in ("metamodel", "full"):
+        raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
+                             "['metamodel', 'full']")
     target = velocity_um_per_h / PAPER_PHYSICAL.scales.velocity.magnitude
 
     def excess(qmu: float) -> float:
-        return neurite_state(p.replace(Qmu=qmu)).velocity - target
+        st = neurite_state(p.replace(Qmu=qmu), method)
+        if not math.isfinite(st.velocity):
+            raise ArithmeticError(f"the {method} route failed at Qmu = {qmu!r}")
+        return st.velocity - target
 
     hi = p.Q_gc
     lo = hi - 1.0
@@ -168,12 +176,17 @@ def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float
         lo = hi - 2.0 * (hi - lo)
         if hi - lo > 1e6:
             raise ParameterError(f"no Qmu gives {velocity_um_per_h} um/h at these parameters")
-    return p.replace(Qmu=brentq(excess, lo, hi, xtol=1e-14))
+    return p.replace(Qmu=brentq(excess, lo, hi, xtol=1e-14 if method == "metamodel" else 1e-9))
 
 
-def reference_points() -> dict[str, Dimensionless]:
-    """The two labelled reference points (module docstring)."""
-    return {"paper defaults": PAPER_DEFAULTS, "motile reference (10 um/h)": motile_reference()}
+def reference_points(method: str = "metamodel") -> dict[str, Dimensionless]:
+    """The two labelled reference points (module docstring); for ``method="full"`` the motile
+    reference moves at 10 um/h in the full model."""
+    if method == "metamodel":
+        return {"paper defaults": PAPER_DEFAULTS,
+                "motile reference (10 um/h)": motile_reference()}
+    return {"paper defaults": PAPER_DEFAULTS,
+            f"motile reference (10 um/h, {method} model)": motile_reference(method=method)}
 
 
 # ---------------------------------------------------------------------------- predicates
@@ -375,7 +388,7 @@ def run_trends(method: str = "metamodel", scan: bool = True,
     >>> [(x.reference, x.verdict) for x in r]  # doctest: +NORMALIZE_WHITESPACE
     [('paper defaults', 'reproduced'), ('motile reference (10 um/h)', 'reproduced')]
     """
-    refs = reference_points() if references is None else references
+    refs = reference_points(method) if references is None else references
     known = {c.key: c for c in TRENDS}
     if keys is not None:
         unknown = [k for k in keys if k not in known]

@@ -121,3 +121,14 @@ def test_invalid_keys_and_method():
         run_trend(TRENDS[0], "x", PAPER_DEFAULTS, method="guess")
     with pytest.raises(ParameterError, match="velocity_um_per_h"):
         motile_reference(velocity_um_per_h=-1.0)
+
+
+@pytest.mark.slow
+def test_full_model_motile_reference_moves_at_10um_per_h():
+    pytest.importorskip("neurogel.axoplasm.steady")
+    refs = reference_points("full")
+    (label, p), = ((k, v) for k, v in refs.items() if "motile" in k)
+    assert "full model" in label
+    v = neurite_state(p, "full").velocity * 482.99068
+    assert v == pytest.approx(10.0, rel=1e-5)
+    assert p.Qmu < motile_reference().Qmu  # the full model is slower at eps = 1e-3
