@@ -19,7 +19,7 @@ from neurogel.uq.model import (
     evaluate_point,
     evaluate_sample,
 )
-from neurogel.uq.propagate import propagate
+from neurogel.uq.propagate import propagate, summarise
 from neurogel.uq.space import ParameterSpace
 
 
@@ -197,3 +197,23 @@ def test_executor_and_route_combinations_are_checked():
         evaluate(space, space.sample(2), executor="threads")
     with pytest.raises(ParameterError, match="route must be 'metamodel'"):
         evaluate(space, space.sample(2), route="full", executor="sweep")
+
+
+def test_solver_failures_become_failed_points(monkeypatch):
+    pytest.importorskip("neurogel.axoplasm.steady")
+    import neurogel.whole_neurite as wn
+    from neurogel.results import Status
+
+    space = ParameterSpace.table_i()
+    X = space.sample(3, seed=0)
+
+    def broken(p):
+        raise FloatingPointError("overflow in the wave solver")
+
+    monkeypatch.setattr(wn, "solve_neurite_full", broken)
+    ds = runner.run_sample(space, X, route="full")
+    assert set(ds.state.values.tolist()) == {STATE_NAMES.index("failed")}
+    assert np.all(ds.status.values == int(Status.CONVERGENCE_FAILURE))
+    assert np.all(np.isnan(ds.velocity.values))
+    res = summarise(ds)
+    assert float(res.probability.sel(state="failed", bound="estimate")) == 1.0

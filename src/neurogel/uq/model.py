@@ -29,6 +29,7 @@ from .space import ParameterSpace
 __all__ = ["ROUTES", "OUTPUTS", "STATE_CODES", "STATE_NAMES", "evaluate_point",
            "evaluate_sample", "check_route", "RouteUnavailable"]
 
+
 class RouteUnavailable(RuntimeError):
     """A route whose solver module is not installed."""
 
@@ -70,12 +71,18 @@ def check_route(route: str) -> None:
             ) from None
 
 
-def _solve(p: Dimensionless, route: str) -> tuple[NeuriteState, Status]:
+def _solve(p: Dimensionless, route: str) -> tuple[NeuriteState | None, Status]:
+    """The whole-neurite state and status; a solver that raises counts as a failed point."""
     if route == "metamodel":
         return neurite_state_metamodel(p), Status.SUCCESS
     from ..whole_neurite import solve_neurite_full
 
-    r = solve_neurite_full(p)
+    try:
+        r = solve_neurite_full(p)
+    except ParameterError:
+        raise
+    except Exception:  # a solver bug must not take a whole sample down
+        return None, Status.CONVERGENCE_FAILURE
     return r.state, Status(int(r.status))
 
 
@@ -89,7 +96,7 @@ def _failed(status: Status) -> dict[str, float]:
 def _outputs(p: Dimensionless, route: str, velocity_scale: float,
              length_scale: float) -> dict[str, float]:
     result, status = _solve(p, route)
-    if not status.success:
+    if result is None or not status.success:
         return _failed(status)
     state = State(result.state)
     if state in (State.FAILED, State.UNDECIDED):

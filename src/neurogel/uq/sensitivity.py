@@ -14,6 +14,7 @@ function, whose indices are known); :func:`sobol_indices` applies it to a
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -143,7 +144,7 @@ def sobol_indices(
                      num_resamples=num_resamples)
     for o in outputs:
         out.attrs[f"units_{o}"] = OUTPUTS[o]["units"]
-    out.attrs.update(route=route, space=str(space.to_dict()))
+    out.attrs.update(route=route, space=json.dumps(space.to_dict()))
     return out
 
 
