@@ -15,6 +15,7 @@ load (the meta-model Eqs. finite_length and velocity_neurite_simplified).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -110,16 +111,23 @@ class Evaluation:
             raise ParameterError(f"view {view!r} must be one of {VIEWS}")
         if self.state is None or self.physical is None:
             return {}
-        s = self.physical.scales
         length, velocity = self.state.length, self.state.velocity
         if view == "dimensionless":
             out = {"length": (length, ""), "velocity": (velocity, "")}
             out.update({k: (v, "") for k, v in self.loads().items()})
             return out
-        out = {"length": (length * s.length.to("um").magnitude, "µm"),
-               "velocity": (velocity * s.velocity.to("um/h").magnitude, "µm/h")}
-        out.update({k: (s.force(v).to("pN").magnitude, "pN") for k, v in self.loads().items()})
+        um, um_h, pN = self._units
+        out = {"length": (length * um, "µm"), "velocity": (velocity * um_h, "µm/h")}
+        out.update({k: (v * pN, "pN") for k, v in self.loads().items()})
         return out
+
+    @functools.cached_property
+    def _units(self) -> tuple[float, float, float]:
+        """Length scale in um, velocity scale in um/h, and pN per unit load (Eq. non_dim)."""
+        assert self.physical is not None
+        s = self.physical.scales
+        return (s.length.to("um").magnitude, s.velocity.to("um/h").magnitude,
+                s.force(1.0).to("pN").magnitude)
 
 
 def towed_state(p: Dimensionless) -> NeuriteState:

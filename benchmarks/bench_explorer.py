@@ -1,0 +1,145 @@
+"""Benchmark of the explorer's response times: one command, ratios against baselines measured
+in the same run and against the 200 ms response budget.
+
+    python benchmarks/bench_explorer.py            # 30 x 30 phase diagrams, 7 browser changes
+    python benchmarks/bench_explorer.py --quick    # 15 x 15, 3 browser changes
+
+It reports (medians of repeated calls)
+
+* the closed-form answer to a control change (:func:`neurogel.explorer.model.evaluate`:
+  Table I -> groups -> treatments -> state) against the baseline of the bare library call
+  (:func:`neurogel.analytic.neurite.neurite_state_metamodel` on ready groups);
+* the phase diagram (computed in the page's worker thread) in a plane of groups, of physical
+  parameters and of doses, against the budget;
+* the server-side update of the page (:meth:`ExplorerApp.update`, with the diagram drawn
+  synchronously) against the budget;
+* when ``/usr/bin/chromium`` exists: the round trip in headless Chromium from typing a dose to
+  the new state on the page, served by ``neurogel explore``.
+
+The load average before and after is printed: the machine may be shared.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.explorer.model import Inputs, evaluate
+from neurogel.explorer.planes import phase_diagram
+from neurogel.physical import PAPER_PHYSICAL
+
+BUDGET = 0.2  # s, the response the issue asks of the closed-form parts
+CHROMIUM = Path("/usr/bin/chromium")
+
+
+def _median(func: Callable[[], object], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _row(label: str, seconds: float, ratio: str) -> None:
+    print(f"{label:<58s} {1e3 * seconds:9.2f} ms   {ratio}")
+
+
+def _browser_round_trip(changes: int) -> list[float]:
+    """Seconds from pressing Enter on a dose to the new state shown, per change."""
+    from playwright.sync_api import sync_playwright
+
+    from neurogel.explorer.server import free_port
+
+    port = free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "neurogel.cli.main", "explore", "--port",
+                             str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    try:
+        assert proc.stdout is not None
+        for line in proc.stdout:
+            if "serving at" in line:
+                break
+        args = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                "--no-first-run", "--disable-background-networking",
+                "--disable-component-update", "--disable-sync"]
+        out = []
+        with sync_playwright() as pw, tempfile.TemporaryDirectory() as profile:
+            ctx = pw.chromium.launch_persistent_context(
+                profile, executable_path=str(CHROMIUM), headless=True, args=args)
+            page = ctx.new_page()
+            page.set_default_timeout(60_000)
+            page.goto(f"http://127.0.0.1:{port}/")
+            page.locator('.ng-state[data-valid="true"]').wait_for()
+            box = page.locator(".ng-dose-blebbistatin input").first
+            for k in range(changes):
+                dose, state = ("0.8", "motile") if k % 2 == 0 else ("0", "static")
+                box.fill(dose)
+                t0 = time.perf_counter()
+                box.press("Enter")
+                page.locator(f'.ng-state[data-state="{state}"]').wait_for()
+                out.append(time.perf_counter() - t0)
+            ctx.close()
+        return out
+    finally:
+        proc.terminate()
+        proc.wait(15)
+
+
+def main() -> None:
+    """Parse arguments, run the measurements, print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="reduced sizes")
+    args = parser.parse_args()
+    n, repeat, changes = (15, 3, 3) if args.quick else (30, 5, 7)
+    print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cpus, "
+          f"python {platform.python_version()}, load average {os.getloadavg()[0]:.2f}")
+
+    treated = Inputs(doses={"blebbistatin": 0.6, "taxol": 0.3})
+    groups = PAPER_PHYSICAL.to_dimensionless()
+    base = _median(lambda: neurite_state_metamodel(groups), 200)
+    ev = _median(lambda: evaluate(treated), 50)
+    _row("baseline: neurite_state_metamodel(groups)", base, "1 (baseline)")
+    _row("control change: evaluate(Table I + 2 drugs)", ev,
+         f"{ev / base:7.1f} x baseline, {ev / BUDGET:.3f} of budget")
+    planes = [("group:Qmu", "group:Qc", "dimensionless", "groups (Qmu, Qc)"),
+              ("physical:sigma_mu", "physical:chi_cbar", "physical", "Table I (sigma_mu, chi c)"),
+              ("dose:blebbistatin", "dose:nocodazole", "physical", "doses (blebbistatin, "
+               "nocodazole)")]
+    for xk, yk, view, label in planes:
+        t = _median(lambda xk=xk, yk=yk, view=view: phase_diagram(treated, xk, yk, view, n),
+                    repeat)
+        _row(f"phase diagram {n}x{n}, {label}", t,
+             f"{t / base:7.0f} x baseline, {t / BUDGET:.3f} of budget")
+
+    from neurogel.explorer.app import ExplorerApp
+
+    app = ExplorerApp(grid=n)
+    app.layout()
+    doses = iter([0.6, 0.0] * repeat)
+    t = _median(lambda: setattr(app.doses["blebbistatin"], "value", next(doses)), repeat)
+    app.close()
+    _row("page update, server side (summary + loads + diagram)", t,
+         f"{t / ev:7.1f} x evaluate, {t / BUDGET:.3f} of budget")
+    if CHROMIUM.exists():
+        trips = _browser_round_trip(changes)
+        rt = statistics.median(trips)
+        _row(f"browser round trip, dose -> state shown (median of {changes})", rt,
+             f"{rt / ev:7.1f} x evaluate, {rt / BUDGET:.3f} of budget "
+             f"(max {1e3 * max(trips):.0f} ms)")
+    else:
+        print("browser round trip: skipped (/usr/bin/chromium absent)")
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
