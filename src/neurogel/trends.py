@@ -52,6 +52,7 @@ __all__ = [
     "reference_points",
     "run_trend",
     "run_trends",
+    "towing_trend",
 ]
 
 #: The one dose table used by every check (fraction of each drug's maximal effect).
@@ -138,7 +139,8 @@ class TrendResult:
     def report(self) -> str:
         """Multi-line human-readable report."""
         lines = [f"[{self.verdict}] {self.key}: {self.claim}",
-                 f"    reference: {self.reference}; tested: {self.tested} at dose {self.dose:g}"]
+                 f"    reference: {self.reference}; tested: {self.tested}"
+                 + (f" at dose {self.dose:g}" if math.isfinite(self.dose) else "")]
         lines += [f"    {o.label}: {o.summary()}" for o in self.outcomes]
         lines.append(f"    -> {self.explanation}")
         if self.holds_for:
@@ -377,10 +379,41 @@ def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = "me
                        outcomes, verdict, why, holds)
 
 
+def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") -> TrendResult:
+    """Growth under axial force (Introduction): retraction below ``F_mu``, elastic elongation
+    to a longer static length as the force grows below ``F_s``, growth above it.
+
+    The growth cone is lifted (:mod:`neurogel.towing`); with ``g = F_s - F_mu`` the forces are
+    ``F_mu - g``, ``F_mu + g/4``, ``F_mu + 3g/4`` and ``F_s + g`` (d = 1 um).
+    """
+    from .towing import thresholds, tow
+
+    route = "metamodel" if method == "metamodel" else "full"
+    thr = thresholds(p, route)
+    gap = thr.F_s_pN - thr.F_mu_pN
+    forces = (thr.F_mu_pN - gap, thr.F_mu_pN + 0.25 * gap, thr.F_mu_pN + 0.75 * gap,
+              thr.F_s_pN + gap)
+    outs = []
+    for F in forces:
+        r = tow(p, F, route)
+        outs.append(Outcome(f"tip force {F:.3g} pN", NeuriteState(
+            r.state, r.length, r.velocity, p.Qmu, thr.Q_s, math.nan, r.Q, route)))
+    states = [o.state.state for o in outs]
+    ok = (states == [State.COLLAPSE, State.STATIC, State.STATIC, State.MOTILE]
+          and outs[2].state.length > outs[1].state.length and outs[3].state.velocity > 0)
+    why = (f"thresholds F_mu = {thr.F_mu_pN:.3g} pN, F_s = {thr.F_s_pN:.3g} pN; "
+           + " / ".join(o.summary() for o in outs))
+    return TrendResult("towing", "axial force: elastic elongation below a threshold, growth "
+                       "at finite velocity above it", reference, "tip force", math.nan,
+                       tuple(outs), "reproduced" if ok else "not reproduced", why)
+
+
 def run_trends(method: str = "metamodel", scan: bool = True,
                references: dict[str, Dimensionless] | None = None,
                keys: list[str] | None = None) -> list[TrendResult]:
     """Run every check (or those named in ``keys``) at every reference point.
+
+    The key ``"towing"`` is :func:`towing_trend`; the others are :data:`TRENDS`.
 
     Examples
     --------
@@ -391,9 +424,15 @@ def run_trends(method: str = "metamodel", scan: bool = True,
     refs = reference_points(method) if references is None else references
     known = {c.key: c for c in TRENDS}
     if keys is not None:
-        unknown = [k for k in keys if k not in known]
+        unknown = [k for k in keys if k not in known and k != "towing"]
         if unknown:
-            raise ParameterError(f"unknown trend(s) {unknown}; valid trends are {list(known)}")
-    checks = TRENDS if keys is None else tuple(known[k] for k in keys)
-    return [run_trend(c, name, p, method, scan) for name, p in refs.items() for c in checks]
-
+            raise ParameterError(f"unknown trend(s) {unknown}; valid trends are "
+                                 f"{['towing', *known]}")
+    with_towing = keys is None or "towing" in keys
+    checks = TRENDS if keys is None else tuple(known[k] for k in keys if k != "towing")
+    out = []
+    for name, p in refs.items():
+        if with_towing:
+            out.append(towing_trend(name, p, method))
+        out += [run_trend(c, name, p, method, scan) for c in checks]
+    return out

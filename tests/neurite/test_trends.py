@@ -132,3 +132,16 @@ def test_full_model_motile_reference_moves_at_10um_per_h():
     v = neurite_state(p, "full").velocity * 482.99068
     assert v == pytest.approx(10.0, rel=1e-5)
     assert p.Qmu < motile_reference().Qmu  # the full model is slower at eps = 1e-3
+
+
+def test_towing_trend_at_both_references():
+    from neurogel.towing import thresholds
+
+    results = run_trends(scan=False, keys=["towing"])
+    assert [r.verdict for r in results] == ["reproduced", "reproduced"]
+    r = results[0]
+    states = [o.state.state for o in r.outcomes]
+    assert states == [State.COLLAPSE, State.STATIC, State.STATIC, State.MOTILE]
+    t = thresholds(PAPER_DEFAULTS)
+    assert f"F_mu = {t.F_mu_pN:.3g} pN" in r.explanation and "at dose" not in r.report()
+    assert r.to_dict()["outcomes"][3]["velocity_um_per_h"] > 0
