@@ -95,6 +95,25 @@ def test_interrupted_sweep_resumes_only_what_is_missing(tmp_path):
     assert again.computed == 0 and again.resumed == g.size
 
 
+def test_dead_local_worker_is_replaced_and_its_blocks_recomputed(tmp_path):
+    import multiprocessing
+
+    g = grid(12, 8)
+    ref = tmp_path / "ref.zarr"
+    run_sweep(g, "eps0", ref, workers=1)
+    killed = []
+
+    def kill_worker():
+        victim = multiprocessing.active_children()[0]
+        os.kill(victim.pid, signal.SIGKILL)
+        killed.append(victim.pid)
+
+    s = run_sweep(g, "eps0", tmp_path / "k.zarr", workers=2,
+                  progress=Counting(after=2, action=kill_worker))
+    assert killed and s.complete and s.computed >= g.size
+    assert_same_results(ref, tmp_path / "k.zarr")
+
+
 def flaky_point(p, th):
     """A solver that fails above Q = 0.03 and crashes above Q = 0.05."""
     if p.Q > 0.05:

@@ -9,7 +9,8 @@ number of points.  Blocks already done in the store are skipped: re-running a sw
 Executors
 ---------
 * local processes (default): :class:`concurrent.futures.ProcessPoolExecutor` with both
-  cores (``workers=1`` evaluates in the calling process);
+  cores (``workers=1`` evaluates in the calling process); a worker that dies breaks the
+  pool, which is replaced, and the blocks it held are computed again;
 * Dask: an existing ``distributed`` scheduler (``scheduler="tcp://..."``) or a
   :class:`distributed.LocalCluster` of ``dask_workers`` single-threaded processes.  A worker
   that dies has its tasks rescheduled by the scheduler.
@@ -22,7 +23,8 @@ import os
 import time
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -144,13 +146,51 @@ def _bounded(submit: Callable[[BlockTask], Any], next_done: Callable[[set[Any]],
                 running.add(submit(nxt))
 
 
-def _local(tasks: Iterable[BlockTask], workers: int
+def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
            ) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+    """Blocks on a process pool; a pool broken by a dead worker is replaced and the blocks
+    that were in flight are submitted again (at most ``max_restarts`` times)."""
+    it = iter(tasks)
     pool = ProcessPoolExecutor(max_workers=workers)
+    running: dict[Future[Any], BlockTask] = {}
+    retry: list[BlockTask] = []
+    restarts = 0
+
+    def fill() -> None:
+        while len(running) < 2 * workers:
+            task = retry.pop() if retry else next(it, None)
+            if task is None:
+                return
+            try:
+                running[pool.submit(evaluate_block, task)] = task
+            except BrokenProcessPool:
+                retry.append(task)
+                return
+
     try:
-        yield from _bounded(lambda t: pool.submit(evaluate_block, t),
-                            lambda s: wait(s, return_when=FIRST_COMPLETED).done,
-                            lambda f: f.result(), tasks, 2 * workers)
+        while True:
+            fill()
+            if not running and not retry:
+                return
+            lost = bool(retry)
+            if not lost:
+                for fut in wait(running, return_when=FIRST_COMPLETED).done:
+                    try:
+                        result = fut.result()
+                    except BrokenProcessPool:
+                        lost = True
+                        continue
+                    del running[fut]
+                    yield result
+            if lost:
+                restarts += 1
+                if restarts > max_restarts:
+                    raise BrokenProcessPool(f"a worker process died {restarts} times; the "
+                                            "finished blocks are stored, re-run to resume")
+                pool.shutdown(wait=False, cancel_futures=True)
+                pool = ProcessPoolExecutor(max_workers=workers)
+                retry.extend(running.values())
+                running.clear()
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
