@@ -210,6 +210,7 @@ def phase_diagram(
     matplotlib.use("Agg")
     from ..figures.fig5a import phase_diagram_data, plot_phase_diagram
     from ..sweep import open_dataset, summarize
+    from ..sweep.boundaries import grid_boundary, inconsistent_cells
 
     if grid:
         base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
@@ -230,11 +231,18 @@ def phase_diagram(
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=150, bbox_inches="tight")
+    ds = open_dataset(store).load()
+    bracket = grid_boundary(ds)
+    q_s = ds["Q_s"].where(ds["done"]).max("Q")
+    rows = int(((q_s >= bracket.Q_s_lower) & (q_s <= bracket.Q_s_upper)).sum())
     result = {"store": str(store), "file": str(out), "m_fit": data.m_fit,
-              "m_fit_rms": data.m_rms, "m_paper": 0.2, "counts": summary.counts}
+              "m_fit_rms": data.m_rms, "m_paper": 0.2, "counts": summary.counts,
+              "inconsistent_cells": inconsistent_cells(ds),
+              "rows_bracketing_Q_s": f"{rows}/{q_s.size}"}
     if as_json:
         sys.stdout.write(json.dumps(to_jsonable(result), indent=2) + "\n")
     else:
         console.print(f"wrote {out}; meta-model exponent fitted to the "
                       f"computed boundary m = {data.m_fit:.4f} (rms {data.m_rms:.2e}), "
-                      "paper m = 1/5")
+                      f"paper m = 1/5; Q_s bracketed by the grid in {rows}/{q_s.size} eps rows, "
+                      f"{result['inconsistent_cells']} inconsistent cells")
