@@ -302,6 +302,52 @@ def _collapse_time() -> tuple[str, str, str]:
             "collapse time decreasing in eps" if ok else "collapse time not decreasing in eps")
 
 
+@_row("motile flow profile", "Sec. II.G, Fig. 5(b)",
+      "in the motile state the microtubule flow increases towards the tip and develops a "
+      "boundary layer at the junction with the growth cone")
+def _motile_profile() -> tuple[str, str, str]:
+    from .axoplasm.steady import solve_travelling_wave
+
+    p = PAPER_DEFAULTS.replace(Q=0.1)
+    wave = solve_travelling_wave(p)
+    if not wave.success:
+        return "wave solver failed", NOT_AVAILABLE, wave.message
+    order = np.argsort(wave.xi)
+    xi, v_mu = wave.xi[order], wave.v_mu[order]
+    width = p.density_layer_width
+    ratios = [float(np.interp(-k * width, xi, v_mu) / v_mu[-1]) for k in (1, 3)]
+    monotone = bool(np.all(np.diff(v_mu) >= -1e-12 * abs(v_mu[-1])))
+    ok = monotone and ratios[1] < 0.1
+    return (f"v_mu(tip) = {v_mu[-1]:.3g}; v_mu/v_mu(tip) = {ratios[0]:.2f} one layer width "
+            f"({width:.3g}) behind the tip, {ratios[1]:.2f} three widths behind (travelling "
+            f"wave, eps = 1e-3, Q = 0.1)", AGREE if ok else DIFFER,
+            ("increasing towards the tip" if monotone else "not monotone") +
+            "; the rise is confined to the density layer at the tip")
+
+
+@_row("collapse flow profile", "Sec. II.G, Fig. 5(b)",
+      "collapse comes with a backward flow of microtubules along the entire axoplasm")
+def _collapse_profile() -> tuple[str, str, str]:
+    from .axoplasm import AxoplasmProblem, simulate
+
+    problem = AxoplasmProblem(PAPER_DEFAULTS.replace(eps=0.05, Q=0.0), l0=10.0, t_end=8000.0)
+    res = simulate(problem, n_cells=40, n_saves=11)
+    if res.state is not State.COLLAPSE:
+        return f"run ended {res.state.value}", DIFFER, res.message
+    ds = res.to_xarray()
+    keep = [k for k in range(1, ds.sizes["time"] - 1)
+            if float(ds["length"][k]) >= 0.01 * problem.l0]
+    if not keep:
+        return "no saved time during the collapse", NOT_AVAILABLE, "too few saved times"
+    inner = ds["v_mu"].values[keep, 1:]      # every face but the soma, where v_mu = 0
+    backward = bool(np.all(inner < 0.0))
+    return (f"v_mu < 0 on {np.mean(inner < 0):.0%} of the faces at {len(keep)} saved times "
+            f"(simulation, eps = 0.05, Q = 0, l from 10 down to "
+            f"{float(ds['length'][keep[-1]]):.2g})", AGREE if backward else DIFFER,
+            "backward flow everywhere while the neurite shortens" if backward
+            else "some faces flow forward")
+
+
 @_row("no-cortex limit w -> 0", "Sec. II.E",
       "V = p sqrt(eps (1 + 1/a))/sqrt(1 + p), p = e^(Q - Qmu) - 1")
 def _solid_limit() -> tuple[str, str, str]:
