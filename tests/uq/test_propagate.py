@@ -37,7 +37,7 @@ def _motile_probability_over_chi() -> float:
 
 def test_state_probability_matches_the_exact_value_within_its_interval():
     exact = _motile_probability_over_chi()
-    res = propagate(ParameterSpace.table_i(["chi_cbar"]), 800, seed=11)
+    res = propagate(ParameterSpace.table_i(["chi_cbar"]), 800, seed=11, executor="chunks")
     e = res.probability("motile")
     assert e.low <= exact <= e.high
     assert 0.1 < exact < 0.9  # a genuine mix of states, not a trivial case
@@ -62,10 +62,10 @@ def test_point_outputs_agree_with_the_whole_neurite_model():
 
 def test_seed_reproduces_and_intervals_shrink():
     space = ParameterSpace.table_i()
-    a = propagate(space, 100, seed=5)
-    b = propagate(space, 100, seed=5)
+    a = propagate(space, 100, seed=5, executor="chunks")
+    b = propagate(space, 100, seed=5, executor="chunks")
     xr.testing.assert_identical(a.samples.drop_attrs(), b.samples.drop_attrs())
-    big = propagate(space, 900, seed=6)
+    big = propagate(space, 900, seed=6, executor="chunks")
     ratio = big.probability("motile").width / a.probability("motile").width
     assert ratio == pytest.approx(1 / 3, rel=0.2)
 

@@ -44,7 +44,7 @@ def test_constant_output_is_flagged_not_divided_by_zero():
 
 
 def test_model_indices_have_the_exact_zeros_and_the_deciding_parameter():
-    ds = sobol_indices(ParameterSpace.table_i(), 256, seed=2)
+    ds = sobol_indices(ParameterSpace.table_i(), 256, seed=2, executor="chunks")
     # chi_cbar and E tau do not enter Q_gc - Q_mu; the physical velocity is invariant in E
     # (every load and vp scale as 1/E, the velocity scale as E).
     assert ds.ST.sel(output="margin_mu", parameter="chi_cbar") == 0.0
@@ -58,8 +58,8 @@ def test_model_indices_have_the_exact_zeros_and_the_deciding_parameter():
 
 def test_seed_reproduces():
     space = ParameterSpace.table_i(["zeta_c", "chi_cbar"])
-    a = sobol_indices(space, 32, seed=4)
-    b = sobol_indices(space, 32, seed=4)
+    a = sobol_indices(space, 32, seed=4, executor="chunks")
+    b = sobol_indices(space, 32, seed=4, executor="chunks")
     np.testing.assert_array_equal(a.ST.values, b.ST.values)
     np.testing.assert_array_equal(a.ST_conf.values, b.ST_conf.values)
 
