@@ -32,12 +32,11 @@ import contextlib
 import enum
 import functools
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import linalg
+from scipy.linalg import lapack
 from threadpoolctl import ThreadpoolController
 
 from ..parameters import Dimensionless
@@ -147,13 +146,16 @@ class SteadySystem:
         Je = J * eu
         iu, iv, iJ = slice(0, m), slice(m, 2 * m), slice(2 * m, 3 * m)
         K = np.zeros((self.size, self.size))
-        K[iu, iu] = (1 - w) * D1 - np.diag(Je)
-        K[iu, iv] = -np.eye(m)
-        K[iu, iJ] = np.diag(eu)
-        K[iv, iu] = -np.diag(Je)
-        K[iv, iv] = w * D2 - (1 + p.a) * np.eye(m)
-        K[iv, iJ] = np.diag(eu)
-        K[iJ, iu] = np.diag(p.eps / eu)
+        d = np.arange(m)
+        K[iu, iu] = (1 - w) * D1
+        K[d, d] -= Je
+        K[d, m + d] = -1.0
+        K[d, 2 * m + d] = eu
+        K[m + d, d] = -Je
+        K[iv, iv] = w * D2
+        K[m + d, m + d] -= 1 + p.a
+        K[m + d, 2 * m + d] = eu
+        K[2 * m + d, d] = p.eps / eu
         K[iJ, iJ] = D1
         # boundary rows
         ru, rv0, rv1, rJ = m - 1, m, 2 * m - 1, 2 * m
@@ -234,15 +236,14 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
                             + " The initial iterate is not finite.", 0, fnorm, step)
-    with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", linalg.LinAlgWarning)
+    with np.errstate(all="ignore"):
         for it in range(1, max_iter + 1):
-            lu, piv = linalg.lu_factor(system.jacobian(z), check_finite=False)
-            if not np.all(np.isfinite(lu)) or np.min(np.abs(np.diag(lu))) == 0.0:
+            lu, piv, info = lapack.dgetrf(system.jacobian(z), overwrite_a=True)
+            if info != 0:
                 return NewtonResult(z, Status.CONVERGENCE_FAILURE,
                                     MESSAGES[Status.CONVERGENCE_FAILURE]
                                     + " The Jacobian is singular.", it, fnorm, step)
-            dz = linalg.lu_solve((lu, piv), -F, check_finite=False)
+            dz, _ = lapack.dgetrs(lu, piv, -F)
             if not np.all(np.isfinite(dz)):
                 return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE], it,
                                     fnorm, step)
@@ -281,7 +282,11 @@ def decay_rates(p: Dimensionless, V: float) -> Array:
     ``[eps - V k - (1 - w) k^2] (w k^2 - a) + (1 - w) k^2 = 0``: two roots have a positive
     real part (a density mode and a cortical-velocity mode).  Their real parts are returned.
     """
-    w, a, eps = p.w, p.a, p.eps
+    return _decay_rates(p.w, p.a, p.eps, float(V)).copy()
+
+
+@functools.lru_cache(maxsize=1024)
+def _decay_rates(w: float, a: float, eps: float, V: float) -> Array:
     coeffs = [-(1 - w) * w, -V * w, eps * w + (1 - w) * (a + 1), V * a, -eps * a]
     roots = np.roots(coeffs)
     return np.sort(roots.real[roots.real > 0])

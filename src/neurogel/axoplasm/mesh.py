@@ -15,6 +15,7 @@ analytic, so collocation keeps its spectral (exponential) convergence for every 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -25,6 +26,7 @@ from scipy.interpolate import BarycentricInterpolator
 __all__ = ["ChebyshevMesh", "chebyshev_matrix", "grading_for"]
 
 
+@functools.lru_cache(maxsize=64)
 def chebyshev_matrix(n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Chebyshev-Gauss-Lobatto points on ``[0, 1]`` (increasing) and their derivative matrix.
 
@@ -36,7 +38,7 @@ def chebyshev_matrix(n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     Returns
     -------
     s : ndarray, shape (n + 1,)
-        Points ``(1 - cos(pi j / n)) / 2``.
+        Points ``(1 - cos(pi j / n)) / 2`` (read-only: cached per degree).
     D : ndarray, shape (n + 1, n + 1)
         ``(D f)_i = p'(s_i)`` for the interpolant ``p`` of ``f``.
 
@@ -56,7 +58,10 @@ def chebyshev_matrix(n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     dx = xi[:, None] - xi[None, :]
     D = np.outer(c, 1.0 / c) / (dx + np.eye(n + 1))
     D -= np.diag(D.sum(axis=1))  # negative-sum trick for the diagonal
-    return (xi + 1.0) / 2.0, 2.0 * D
+    s, D = (xi + 1.0) / 2.0, 2.0 * D
+    s.flags.writeable = False  # cached: shared by every mesh of degree n
+    D.flags.writeable = False
+    return s, D
 
 
 def grading_for(length: float, tip_scale: float) -> float:
@@ -136,6 +141,7 @@ class ChebyshevMesh:
         return float(self.weights @ f)
 
 
+@functools.lru_cache(maxsize=64)
 def _clenshaw_curtis(n: int) -> NDArray[np.float64]:
     """Clenshaw-Curtis weights on the points of :func:`chebyshev_matrix` (interval [0, 1])."""
     theta = np.pi * np.arange(n + 1) / n
@@ -151,4 +157,6 @@ def _clenshaw_curtis(n: int) -> NDArray[np.float64]:
         for k in range(1, (n - 1) // 2 + 1):
             v -= 2.0 * np.cos(2 * k * theta[1:-1]) / (4 * k**2 - 1)
     w[1:-1] = 2.0 * v / n
-    return w / 2.0
+    w /= 2.0
+    w.flags.writeable = False
+    return w

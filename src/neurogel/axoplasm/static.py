@@ -215,7 +215,7 @@ def solve_static(p: Dimensionless, length_guess: float | None = None,
                       f"needs Q > Qmu = {p.Qmu:.6g}; got Q = {p.Q:.6g} (collapse).")
     l0 = length_guess
     if l0 is None and p.Q < static_eps0.threshold(p):
-        l0 = static_eps0.static_length(p).length
+        l0 = static_eps0.static_length(p, rtol=1e-4).length  # a first iterate only
     longest = res.n_widths / far_field_decay_rate(p, 0.0)
     if l0 is not None and l0 < longest:
         system = SteadySystem(p, _mesh(p, l0, res.n), Unknown.LENGTH)

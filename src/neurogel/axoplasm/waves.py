@@ -138,7 +138,9 @@ def solve_travelling_wave(p: Dimensionless, V_guess: float | None = None,
     Notes
     -----
     The domain length is re-chosen (at most four times) until it spans ``n_widths`` slowest
-    decay lengths at the computed velocity, so the answer does not depend on it.
+    decay lengths at the computed velocity, so the answer does not depend on it.  When Newton
+    fails from the first guess the wave is continued in ``Q`` from near ``Qmu``.  Very fast
+    waves at small eps (decay length ``V / eps`` far above the tip scale) need a larger ``n``.
 
     Examples
     --------
@@ -149,22 +151,55 @@ def solve_travelling_wave(p: Dimensionless, V_guess: float | None = None,
     res = Resolution.from_options(**opts)
     if V_guess is not None and not math.isfinite(V_guess):
         raise ValueError(f"V_guess must be finite, got {V_guess!r}")
-    V0 = _velocity_guess(p) if V_guess is None else float(V_guess)
+    wave = _solve_wave(p, res, _velocity_guess(p) if V_guess is None else float(V_guess))
+    if wave.success or abs(p.dQ) < 1e-3:
+        return wave
+    # continuation in the load from near Q = Qmu, where V is small and Newton is safe
+    V = 0.0
+    for frac in np.linspace(0.125, 1.0, 8):
+        step = _solve_wave(p.replace(Q=p.Qmu + frac * p.dQ), res, V)
+        if not step.success:
+            return wave
+        V = step.velocity
+    return step
+
+
+def _solve_wave(p: Dimensionless, res: Resolution, V: float) -> WaveSolution:
+    """Newton from the layer iterate at velocity ``V``; the domain re-chosen from the result."""
+    previous: tuple[SteadySystem, Array] | None = None
     for _ in range(4):
-        L = res.n_widths / far_field_decay_rate(p, V0)
-        system = SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, V0)),
+        L = res.n_widths / far_field_decay_rate(p, V)
+        system = SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, V)),
                               Unknown.VELOCITY, length=L)
-        r = newton(system, layer_guess(system, L, V0, p.dQ), tol=res.tol,
-                   max_iter=res.max_iter)
+        z0 = layer_guess(system, L, V, p.dQ) if previous is None \
+            else _transfer(*previous, system, V)
+        r = newton(system, z0, tol=res.tol, max_iter=res.max_iter)
         if not r.status.success:
             return _wave(system, r.z, r.status, r.message, r.residual, r.iterations, False)
         V = float(r.z[-1])
-        if L * far_field_decay_rate(p, V) >= 0.9 * res.n_widths:
+        if L * far_field_decay_rate(p, V) >= _DOMAIN_SLACK * res.n_widths:
             return _wave(system, r.z, r.status, r.message, r.residual, r.iterations, True)
-        V0 = V
+        previous = (system, r.z)
     msg = (f"{MESSAGES[Status.CONVERGENCE_FAILURE]} The domain length did not settle "
            f"(velocity {V:.6g}).")
     return _wave(system, r.z, Status.CONVERGENCE_FAILURE, msg, r.residual, r.iterations, False)
+
+
+#: A wave is accepted when its domain spans this fraction of ``n_widths`` decay lengths at
+#: the computed velocity (the truncation error is then below ``exp(-0.75 n_widths)``).
+_DOMAIN_SLACK = 0.75
+
+
+def _transfer(old: SteadySystem, z: Array, new: SteadySystem, V: float) -> Array:
+    """Fields of ``z`` on the mesh of ``new`` (same tip, other length); the far field
+    ``rho = 1, v = 0, J = -V`` where the new domain reaches beyond the old one."""
+    f = old.split(z)
+    y_old = 1.0 + (new.mesh.y - 1.0) * new.length / f.length
+    inside = y_old >= 0.0
+    u, v, J = np.zeros(new.mesh.n + 1), np.zeros(new.mesh.n + 1), np.full(new.mesh.n + 1, -V)
+    for out, g in ((u, f.u), (v, f.v), (J, f.J)):
+        out[inside] = old.mesh.interpolate(g, y_old[inside])
+    return new.pack(u, v, J, new.length, V, f.dQ)
 
 
 def _wave(system: SteadySystem, z: Array, status: Status, message: str, residual: float,
