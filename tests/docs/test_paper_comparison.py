@@ -39,8 +39,8 @@ def test_closed_form_rows_agree(rows):
 
 def test_drug_trends_expand_into_one_row_per_check(rows):
     trends = pytest.importorskip("neurogel.trends")
-    drug_rows = [r for r in rows if r.key.startswith("drug: ")]
-    assert len(drug_rows) == len(trends.TRENDS)
+    drug_rows = {r.key for r in rows if r.key.startswith("drug: ")}
+    assert drug_rows == {f"drug: {r.key}" for r in trends.run_trends(scan=False)}
 
 
 def test_values_follow_the_library_not_a_table(monkeypatch):
