@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from neurogel.parameters import ParameterError
+from neurogel.uq import groups
 from neurogel.uq.sensitivity import ranking, sobol_indices, sobol_unit
 from neurogel.uq.space import ParameterSpace
 
@@ -72,3 +73,34 @@ def test_seed_reproduces():
 def test_bad_input(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         sobol_indices(ParameterSpace.table_i(["E"]), **kwargs)
+
+
+def _quadrature_indices(space: ParameterSpace, n: int = 16) -> tuple[np.ndarray, np.ndarray]:
+    """Exact S1 and ST of Q_gc - Q_mu by tensor Gauss-Legendre quadrature (d = 3)."""
+    nodes, weights = np.polynomial.legendre.leggauss(n)
+    u, w = (nodes + 1) / 2, weights / 2
+    U = np.stack(np.meshgrid(u, u, u, indexing="ij"), axis=-1).reshape(-1, 3)
+    g = groups.dimensionless_columns(space, space.from_unit(U))
+    Y = (np.sqrt(g["a"]) * g["vp"] * np.tanh(g["gc_length_ratio"]) - g["Qmu"]).reshape(n, n, n)
+    W = w[:, None, None] * w[None, :, None] * w[None, None, :]
+    mean = np.sum(W * Y)
+    var = np.sum(W * (Y - mean) ** 2)
+    s1, st = np.empty(3), np.empty(3)
+    for i in range(3):
+        Yi = np.moveaxis(Y, i, 0)
+        others = np.outer(w, w)
+        cond_mean = np.einsum("ajk,jk->a", Yi, others)  # E[Y | X_i]
+        s1[i] = np.sum(w * (cond_mean - mean) ** 2) / var
+        m_i = np.einsum("ajk,a->jk", Yi, w)  # E[Y | X_~i]
+        st[i] = np.sum(others * np.einsum("ajk,a->jk", (Yi - m_i) ** 2, w)) / var
+    return s1, st
+
+
+def test_model_indices_agree_with_quadrature():
+    space = ParameterSpace.table_i(["E", "zeta_c", "L"])
+    s1_exact, st_exact = _quadrature_indices(space)
+    ds = sobol_indices(space, 1024, outputs=["margin_mu"], seed=5, executor="chunks")
+    row = ds.sel(output="margin_mu")
+    assert np.all(np.abs(row.S1.values - s1_exact) <= np.maximum(2 * row.S1_conf.values, 0.01))
+    assert np.all(np.abs(row.ST.values - st_exact) <= np.maximum(2 * row.ST_conf.values, 0.01))
+    assert st_exact[1] > 0.8 and st_exact[2] < 1e-3  # zeta_c decides, L barely enters
