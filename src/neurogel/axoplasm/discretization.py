@@ -122,9 +122,9 @@ class Discretization:
 
     def admissible(self, z: Array) -> str:
         """``""`` if ``z`` can be evaluated, else the reason (``"non-finite"``/``"density"``)."""
-        if not np.all(np.isfinite(z)):
+        if not math.isfinite(float(np.sum(z))):
             return "non-finite"
-        if np.any(z[0:2 * self.N:2] <= 0.0) or z[self.il] <= 0.0:
+        if not (np.min(z[0:2 * self.N:2]) > 0.0 and z[self.il] > 0.0):
             return "density"
         tip = z[self.il] * math.exp(min(self.p.Qmu - z[self.iQ], 700.0))
         if not 1e-300 < tip < 1e300:

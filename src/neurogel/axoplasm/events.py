@@ -129,10 +129,13 @@ class StateMonitor:
         return self._length() or self._motile()
 
     def _lags(self) -> list[int]:
+        """Lags 1, 2, 4, ... with a full double window; lag ``L`` is examined every ``L``
+        samples only (when it has new data), so a check costs O(1) on average."""
         k = len(self.times)
         lags, lag = [], 1
         while 4 * lag + 1 <= k:
-            lags.append(lag)
+            if (k - 1) % lag == 0:
+                lags.append(lag)
             lag *= 2
         return lags
 

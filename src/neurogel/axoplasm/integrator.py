@@ -82,6 +82,7 @@ class TRBDF2:
     jac_fresh: bool = False
     _lu: object | None = None
     _lu_h: float = math.nan
+    _theta: float = 0.5
 
     # ------------------------------------------------------------------ norms
     def weights(self, y: Array) -> Array:
@@ -106,6 +107,7 @@ class TRBDF2:
 
     def refresh_jacobian(self, y: Array, f: Array | None = None) -> None:
         """Recompute ``J`` at ``y`` (and drop the LU)."""
+        self._theta = 0.5
         self.jac = self.disc.jacobian(y, f)
         self.stats.jacobians += 1
         self.stats.rhs_evaluations += self.disc.n_colors + (f is None)
@@ -115,7 +117,8 @@ class TRBDF2:
     def _factor(self, h: float) -> object:
         if self._lu is None or self._lu_h != h:
             assert self.jac is not None
-            self._lu = splu(self.disc.newton_matrix(self.jac, h * D))
+            # the natural (interleaved, banded + border) order gives little fill-in
+            self._lu = splu(self.disc.newton_matrix(self.jac, h * D), permc_spec="NATURAL")
             self._lu_h = h
             self.stats.factorizations += 1
         return self._lu
@@ -145,10 +148,11 @@ class TRBDF2:
                 rate = norm / prev
                 if rate >= 0.9:
                     return None, "newton", rate
+                self._theta = max(rate, 0.01)
                 if rate / (1.0 - rate) * norm < NEWTON_KAPPA:
                     break
-            elif norm < 1e-3 * NEWTON_KAPPA:
-                break
+            elif self._theta / (1.0 - self._theta) * norm < NEWTON_KAPPA:
+                break               # the contraction of the previous stage vouches for it
             prev = norm
         else:
             return None, "newton", rate

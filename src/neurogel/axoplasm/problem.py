@@ -81,7 +81,9 @@ class SolverOptions:
     uniform : bool
         Use a uniform mesh (for comparisons with the paper's scheme) instead of a graded one.
     static_tol, motile_tol : float
-        Relative tolerances of the state decisions (see :mod:`neurogel.axoplasm.events`).
+        Relative tolerances of the state decisions (see :mod:`neurogel.axoplasm.events`);
+        defaults 1e-6 on the static length and 1e-3 on the motile velocity, whose samples
+        carry the small jumps of the spatial error at each regrid.
     monitor_interval : float or None
         Time between state checks; ``None`` picks ``min(0.25/eps, t_end/40)``.
     collapse_length : float or None
@@ -104,7 +106,7 @@ class SolverOptions:
     regrid_factor: float = 1.1
     uniform: bool = False
     static_tol: float = 1e-6
-    motile_tol: float = 1e-4
+    motile_tol: float = 1e-3
     monitor_interval: float | None = None
     collapse_length: float | None = None
     max_steps: int = 200_000

@@ -281,7 +281,7 @@ class _Run:
             if clipped and fac >= 1.0:
                 h_new = max(h_new, h)
             if not options.fixed_step:
-                h = h if 1.0 <= h_new / h <= 1.25 else h_new
+                h = h if 1.0 <= h_new / h <= 1.5 else h_new   # keep the LU when it can
             stepper.jac_fresh = False
             length = float(z[disc.il])
             if length <= self.collapse:
@@ -291,16 +291,17 @@ class _Run:
                     State.COLLAPSE, Status.EVENT,
                     f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
                     f"t = {t_c:.6g}.", t_c, disc, z, stepper, length=length)
-            if out.newton_rate > 0.3:
+            if out.newton_rate > 0.2:
                 stepper.refresh_jacobian(z)
             if self.save_times and t >= self.save_times[0]:
                 self._save(t, disc, z)
                 self.save_times.pop(0)
             decision, checked = None, next_check <= t
             while next_check <= t and decision is None:
-                l_c, v_c = interpolate_tip(t_old, t - t_old, z_old, z, out.stage, disc.il,
-                                           disc.iV, next_check - t_old)
-                decision = self.monitor.add(next_check, l_c, v_c)
+                if options.decide:
+                    l_c, v_c = interpolate_tip(t_old, t - t_old, z_old, z, out.stage,
+                                               disc.il, disc.iV, next_check - t_old)
+                    decision = self.monitor.add(next_check, l_c, v_c)
                 next_check += self.interval
             if checked and self.progress is not None:
                 self.progress(ProgressInfo(t, problem.t_end, length, float(z[disc.iV]),
@@ -312,7 +313,7 @@ class _Run:
                     f"{decision.rate:.3g}); it reaches {self.collapse:.3g} at t = "
                     f"{decision.value:.6g} (extrapolated).", decision.value, disc, z, stepper,
                     rate=decision.rate)
-            if decision is not None and options.decide:
+            if decision is not None:
                 what = ("length" if decision.state is State.STATIC else "velocity")
                 return self._finish(
                     decision.state, Status.EVENT,
