@@ -138,35 +138,52 @@ def to_dataset(comparisons: list[RouteComparison]) -> xr.Dataset:
 
 
 def motility_boundary(p: Dimensionless, x_name: str, x_values: np.ndarray,
-                      width: float = 0.01) -> np.ndarray:
-    """``Qmu`` at which the full-model neurite starts to move, ``Q_gc = Q_s(Qmu)``, on a line.
+                      y_name: str = "Qmu", width: float = 0.01) -> np.ndarray:
+    """Value of ``y_name`` at which the full-model neurite starts to move, on a line in x.
 
-    For each value of the parameter ``x_name`` the root in ``Qmu`` is bracketed within
-    ``width`` of the meta-model's boundary ``Qmu = (1 + f_eff) Q_gc - f_eff Qc``; NaN where
-    the bracket holds no root, a threshold solve fails, or the root exceeds ``Q_gc`` (where
-    the neurite collapses whatever Q_s).
+    The boundary is ``Q_gc = Q_s`` with the full model's stalling threshold.  For
+    ``y_name = "vp"`` it is explicit, ``vp = Q_s / (sqrt(a) T)`` (``Q_s`` does not depend on
+    vp).  For ``"Qmu"`` and ``"Qc"`` the root is bracketed within ``width`` (in Q_s units) of
+    the meta-model's boundary ``Qmu = (1 + f) Q_gc - f Qc``.  NaN where the bracket holds no
+    root, a threshold solve fails, the root is negative (``Qc``) or exceeds ``Q_gc`` (``Qmu``:
+    the neurite collapses there whatever Q_s).
     """
     from .axoplasm.steady import stalling_threshold
 
     if not (math.isfinite(width) and width > 0):
         raise ParameterError(f"width must be finite and > 0, got {width!r}")
+    if y_name not in ("Qmu", "Qc", "vp"):
+        raise ParameterError(f"y_name must be 'Qmu', 'Qc' or 'vp', got {y_name!r}")
+
+    def threshold(q: Dimensionless) -> float:
+        r = stalling_threshold(q)
+        if int(r.status) < 0:
+            raise ArithmeticError(r.message)
+        return float(r.Q_s)
+
     out = np.full(np.shape(x_values), math.nan)
     for i, x in enumerate(np.asarray(x_values, dtype=float)):
         q = p.replace(**{x_name: float(x)})
-        f = metamodel.f_eff(q)
-        guess = (1.0 + f) * q.Q_gc - f * q.Qc
-
-        def excess(qmu: float, q: Dimensionless = q) -> float:
-            r = stalling_threshold(q.replace(Qmu=qmu))
-            if int(r.status) < 0:
-                raise ArithmeticError(r.message)
-            return q.Q_gc - r.Q_s
-
         try:
-            root = brentq(excess, guess - width, guess + width, xtol=1e-7)
+            if y_name == "vp":
+                out[i] = threshold(q) / (math.sqrt(q.a) * math.tanh(q.gc_length_ratio))
+                continue
+            f = metamodel.f_eff(q)
+            if y_name == "Qmu":
+                guess, half = (1.0 + f) * q.Q_gc - f * q.Qc, width
+            else:
+                guess, half = ((1.0 + f) * q.Q_gc - q.Qmu) / f, width / f
+
+            def excess(y: float, q: Dimensionless = q) -> float:
+                return q.Q_gc - threshold(q.replace(**{y_name: y}))
+
+            lo = guess - half if y_name == "Qmu" else max(guess - half, 0.0)
+            root = brentq(excess, lo, guess + half, xtol=1e-7)
         except (ValueError, ArithmeticError):
             continue
-        out[i] = root if root < q.Q_gc else math.nan  # above Q_gc the neurite collapses
+        if y_name == "Qmu" and root >= q.Q_gc:
+            continue  # above Q_gc the neurite collapses
+        out[i] = root
     return out
 
 

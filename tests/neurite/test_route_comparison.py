@@ -82,3 +82,20 @@ def test_grid_comparison_summary():
     assert ds.velocity_ratio.sel(x=1.0, y=-0.02) == pytest.approx(1.715, abs=0.02)
     assert np.isnan(ds.velocity_ratio.sel(x=1.0, y=0.03))  # static: no velocity to compare
     assert 1.0 < float(ds.length_ratio.sel(x=1e-3, y=0.03)) < 1.2
+
+
+def test_motility_boundary_is_q_gc_equals_full_threshold():
+    from neurogel.axoplasm.steady import stalling_threshold
+    from neurogel.parameters import ParameterError
+    from neurogel.route_comparison import motility_boundary
+
+    p = PAPER_DEFAULTS
+    qmu = motility_boundary(p, "eps", np.array([1e-3]))[0]
+    assert stalling_threshold(p.replace(Qmu=qmu)).Q_s == pytest.approx(p.Q_gc, abs=1e-6)
+    qc = motility_boundary(p, "vp", np.array([0.14]), "Qc")[0]
+    assert stalling_threshold(p.replace(Qc=qc)).Q_s == pytest.approx(p.Q_gc, abs=1e-6)
+    vp = motility_boundary(p, "a", np.array([0.1]), "vp")[0]
+    assert p.replace(vp=vp).Q_gc == pytest.approx(stalling_threshold(p).Q_s, rel=1e-12)
+    assert np.isnan(motility_boundary(p, "vp", np.array([0.05]), "Qmu"))  # collapse there
+    with pytest.raises(ParameterError, match="y_name"):
+        motility_boundary(p, "a", np.array([0.1]), "w")

@@ -10,14 +10,15 @@ from ..parameters import PAPER_DEFAULTS
 from ..treatments import Treatment
 from ..trends import DOSES, motile_reference
 from ..whole_neurite import phase_grid
-from .neurite_phase import draw_phase, mark_treatments, state_legend
+from .neurite_phase import draw_phase, mark_treatments, overlay_full_boundary, state_legend
 from .registry import register
 
 CAPTION = ("Whole-neurite phase diagram in the vp-Qc plane under acto-myosin perturbations "
            "(meta-model): low cytochalasin (vp down), high cytochalasin (vp and Qc down), "
            "blebbistatin (Qc down) and blebbistatin followed by low cytochalasin; (a) at the "
            "paper's defaults (Qmu = 0.03), (b) at the motile reference (Qmu lowered to give "
-           "10 um/h). Contours: velocity (um/h, solid), static length (um, dashed).")
+           "10 um/h). Contours: velocity (um/h, solid), static length (um, dashed); "
+           "dash-dotted: static/motile boundary of the full model.")
 
 
 def _t(key: str) -> Treatment:
@@ -40,6 +41,7 @@ def make(quick: bool = False) -> Figure:
             ("blebb", [_t("blebbistatin")]),
             ("blebb + cyto low", [_t("blebbistatin"), _t("cytochalasin low")])])
         ax.set_title(f"{title}, Qmu = {p.Qmu:.3g}")
+        overlay_full_boundary(ax, p, "vp", np.linspace(0.0, 0.3, 7 if quick else 25), "Qc")
         state_legend(ax)
     fig.tight_layout()
     return fig

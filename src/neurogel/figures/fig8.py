@@ -10,14 +10,14 @@ from ..parameters import PAPER_DEFAULTS
 from ..treatments import Treatment
 from ..trends import DOSES
 from ..whole_neurite import phase_grid
-from .neurite_phase import draw_phase, mark_treatments, state_legend
+from .neurite_phase import draw_phase, mark_treatments, overlay_full_boundary, state_legend
 from .registry import register
 
 CAPTION = ("Whole-neurite phase diagrams under adhesion perturbations (meta-model, paper's "
            "defaults): (a) a-vp plane with trypsin (a down) and low cytochalasin (vp down); "
            "(b) a-Qc plane with blebbistatin (Qc down) and blebbistatin with the coupled "
            "adhesion loss speculated for laminin. Contours: velocity (um/h, solid), static "
-           "length (um, dashed).")
+           "length (um, dashed); dash-dotted: static/motile boundary of the full model.")
 
 
 def _t(key: str) -> Treatment:
@@ -37,11 +37,15 @@ def make(quick: bool = False) -> Figure:
         ("trypsin", [_t("trypsin")]), ("cyto low", [_t("cytochalasin low")]),
         ("trypsin + cyto low", [_t("trypsin"), _t("cytochalasin low")])])
     ax_a.set_title("(a) adhesion and polymerisation")
+    a_line = np.logspace(-2, 1, 7 if quick else 25)
+    overlay_full_boundary(ax_a, p, "a", a_line, "vp")
     state_legend(ax_a)
     draw_phase(ax_b, phase_grid(p, ("a", a), ("Qc", np.linspace(0.0, 0.5, n))), xlog=True)
     mark_treatments(ax_b, p, "a", "Qc", [
         ("trypsin", [_t("trypsin")]), ("blebb", [_t("blebbistatin")]),
         ("blebb + a loss", [_t("blebbistatin"), Treatment("trypsin", DOSES["blebbistatin"])])])
     ax_b.set_title("(b) adhesion and contractility")
+    overlay_full_boundary(ax_b, p, "a", a_line, "Qc")
+    state_legend(ax_b)
     fig.tight_layout()
     return fig

@@ -59,7 +59,7 @@ def mark_treatments(ax: Axes, base: Dimensionless, xname: str, yname: str,
             ls="none", zorder=5)
     ax.annotate("default", (getattr(base, xname), getattr(base, yname)), fontsize=7,
                 xytext=(4, 4), textcoords="offset points")
-    offsets = ((4, -10), (4, 6), (-100, -12), (-100, 6))
+    offsets = ((4, -10), (4, 6), (4, -10), (-4, 6))
     for k, (label, treatments) in enumerate(regimens):
         q = apply_treatments(base, treatments)
         xq, yq = getattr(q, xname), getattr(q, yname)
@@ -71,8 +71,9 @@ def mark_treatments(ax: Axes, base: Dimensionless, xname: str, yname: str,
         ax.plot(xq, yq, marker="o", ls="none", ms=6, zorder=5,
                 markerfacecolor="none" if hidden else "k", markeredgecolor="k")
         text = label + (f" ({extra})" if extra else "")
-        ax.annotate(text, (xq, yq), fontsize=6.5, xytext=offsets[k % len(offsets)],
-                    textcoords="offset points")
+        dx, dy = offsets[k % len(offsets)]
+        ax.annotate(text, (xq, yq), fontsize=6.5, xytext=(dx, dy), textcoords="offset points",
+                    ha="left" if dx > 0 else "right")
 
 
 def state_legend(ax: Axes) -> None:
@@ -82,13 +83,18 @@ def state_legend(ax: Axes) -> None:
     ax.legend(handles=handles + lines, fontsize=7, loc="upper right", framealpha=0.8)
 
 
-def overlay_full_boundary(ax: Axes, base: Dimensionless, xname: str, x: np.ndarray) -> bool:
-    """Draw the full model's motility boundary in ``Qmu`` over ``x``; False if unavailable."""
+def overlay_full_boundary(ax: Axes, base: Dimensionless, xname: str, x: np.ndarray,
+                          yname: str = "Qmu") -> bool:
+    """Draw the full model's static/motile boundary (in ``yname``) over ``x``; False if the
+    steady solvers are unavailable."""
     try:
         from ..route_comparison import motility_boundary
 
-        qmu = motility_boundary(base, xname, x)
+        y = motility_boundary(base, xname, x, yname)
     except ImportError:
         return False
-    ax.plot(x, qmu, color="k", ls="-.", lw=1.2, label="full model: static/motile")
+    xlim, ylim = ax.get_xlim(), ax.get_ylim()
+    ax.plot(x, y, color="k", ls="-.", lw=1.2, label="full model: static/motile")
+    ax.set_xlim(xlim)
+    ax.set_ylim(ylim)
     return True
