@@ -10,6 +10,11 @@ pytest.importorskip("panel")
 
 from neurogel.analytic.neurite import neurite_state_metamodel  # noqa: E402
 from neurogel.explorer.app import ExplorerApp  # noqa: E402
+from neurogel.explorer.controls import (  # noqa: E402
+    DOSE_CONTROLS,
+    FORCE_CONTROL,
+    PHYSICAL_CONTROLS,
+)
 from neurogel.explorer.simulation import front_backend  # noqa: E402
 from neurogel.physical import PAPER_PHYSICAL  # noqa: E402
 from neurogel.treatments import treat  # noqa: E402
@@ -21,12 +26,28 @@ def _attr(html: str, cls: str, attr: str) -> str:
     return m.group(1)
 
 
-@pytest.fixture
-def page():
-    app = ExplorerApp(grid=8)
+@pytest.fixture(scope="module")
+def _app():
+    app = ExplorerApp(grid=6)  # building the widgets costs about a second: build once
     app.layout()
     yield app
     app.close()
+
+
+@pytest.fixture
+def page(_app):
+    """The module's page, put back to its defaults before each test."""
+    _app.view.value, _app.load.value = "physical", "growth cone"
+    for c in PHYSICAL_CONTROLS:
+        _app.params[c.name].value = c.value
+    for c in DOSE_CONTROLS:
+        _app.doses[c.name].value = c.value
+    _app.force.value = FORCE_CONTROL.value
+    _app.solver.value = "free boundary"
+    _app.duration.value = 24.0
+    _app._discard_run()
+    assert _app.evaluation is not None and _app.evaluation.ok and _app.job is None
+    return _app
 
 
 def test_dose_change_shows_the_library_state_and_velocity(page):

@@ -8,6 +8,7 @@ Screenshots go to ``test-artifacts/explorer/``.
 from __future__ import annotations
 
 import queue
+import socket
 import subprocess
 import sys
 import tempfile
@@ -110,6 +111,27 @@ def _type(pg, css: str, value: str) -> None:
 
 def _value(pg, css: str, attr: str = "data-value") -> float:
     return float(pg.locator(css).first.get_attribute(attr))
+
+
+def _outward_address() -> str:
+    """The address of the interface that routes outwards (no packet is sent)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        try:
+            s.connect(("192.0.2.255", 9))  # TEST-NET-1: only the routing table is consulted
+        except OSError:
+            return ""
+        return str(s.getsockname()[0])
+
+
+def test_server_binds_only_the_loopback_interface(server):
+    port = int(server.rsplit(":", 1)[1].strip("/"))
+    with socket.create_connection(("127.0.0.1", port), timeout=5.0):
+        pass
+    external = _outward_address()
+    if not external or external.startswith("127."):
+        pytest.skip("this machine has no non-loopback interface to test against")
+    with pytest.raises(OSError):
+        socket.create_connection((external, port), timeout=5.0).close()
 
 
 def test_page_shows_the_default_state_of_the_library(page):

@@ -62,10 +62,10 @@ def test_front_backend_cancels_between_pieces():
 @pytest.mark.parametrize("growth_cone", [False, True])
 def test_pde_backend_is_the_free_boundary_solver(growth_cone):
     p = Dimensionless(w=0.5, a=1.0, eps=1.0, Q=0.0, vp=0.14)
-    req = SimulationRequest(p, l0=1.0, t_end=10.0, growth_cone=growth_cone)
+    req = SimulationRequest(p, l0=1.0, t_end=2.0, growth_cone=growth_cone)
     out, reports = _collect(pde_backend, req)
     coupling = TipCoupling.growth_cone(p) if growth_cone else None
-    ref = simulate(AxoplasmProblem(p, 1.0, 10.0, coupling=coupling))
+    ref = simulate(AxoplasmProblem(p, 1.0, 2.0, coupling=coupling))
     assert (out.state, out.status) == (ref.state, ref.status)
     assert out.final_length == ref.length and out.final_velocity == ref.velocity
     ds = ref.to_xarray()
