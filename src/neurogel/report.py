@@ -120,6 +120,25 @@ def _errata(errata: Path | None) -> str:
     return head + markdown.markdown(text, extensions=["tables", "fenced_code"])
 
 
+def _solver_defaults() -> dict[str, str]:
+    """Default settings of the numerical solvers, read from the solvers themselves."""
+    out: dict[str, str] = {}
+    try:
+        from dataclasses import asdict
+
+        from .axoplasm import SolverOptions
+        from .axoplasm.collocation import Resolution
+    except ImportError:
+        return {"solver settings": "not available in this build"}
+    out["time-dependent solver defaults"] = _settings(SolverOptions().to_dict())
+    out["steady (collocation) solver defaults"] = _settings(asdict(Resolution()))
+    return out
+
+
+def _settings(values: dict[str, object]) -> str:
+    return ", ".join(f"{k} = {v}" for k, v in values.items())
+
+
 def _provenance(manifest: dict[str, Any], seconds: float | None) -> str:
     p = PAPER_DEFAULTS
     items: dict[str, object] = {
@@ -131,6 +150,7 @@ def _provenance(manifest: dict[str, Any], seconds: float | None) -> str:
                                                   p.to_dict().items()),
         "meta-model exponents": f"n = {metamodel.PAPER_N:g}, m = {metamodel.PAPER_M:g}",
         "source digest": manifest.get("source_digest", "not recorded"),
+        **_solver_defaults(),
     }
     for name, entry in manifest.get("figures", {}).items():
         if entry.get("settings"):
