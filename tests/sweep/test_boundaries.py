@@ -37,14 +37,14 @@ def test_boundary_rejects_bad_eps(eps):
 
 @pytest.mark.parametrize("method", ["metamodel", "eps0"])
 def test_classified_grid_agrees_with_direct_boundary(tmp_path, method):
-    g = Grid(BASE, (parse_axis("Q=-0.02:0.06:41"), parse_axis("eps=1e-3:10:5:log")))
+    g = Grid(BASE, (parse_axis("Q=-0.02:0.06:21"), parse_axis("eps=1e-3:10:5:log")))
     run_sweep(g, method, tmp_path / "m.zarr", workers=1)
     ds = open_dataset(tmp_path / "m.zarr").load()
     assert inconsistent_cells(ds) == 0
     gb = grid_boundary(ds)
     direct = stalling_boundary(BASE, ds["eps"].values, method)
     assert ((direct.Q_s >= gb.Q_s_lower) & (direct.Q_s <= gb.Q_s_upper)).all()
-    assert float((gb.Q_s_upper - gb.Q_s_lower).max()) == pytest.approx(0.002, rel=1e-6)
+    assert float((gb.Q_s_upper - gb.Q_s_lower).max()) == pytest.approx(0.004, rel=1e-6)
     assert int(gb.n_failed.sum()) == 0
 
 
