@@ -96,6 +96,7 @@ def test_motility_boundary_is_q_gc_equals_full_threshold():
     assert stalling_threshold(p.replace(Qc=qc)).Q_s == pytest.approx(p.Q_gc, abs=1e-6)
     vp = motility_boundary(p, "a", np.array([0.1]), "vp")[0]
     assert p.replace(vp=vp).Q_gc == pytest.approx(stalling_threshold(p).Q_s, rel=1e-12)
-    assert np.isnan(motility_boundary(p, "vp", np.array([0.05]), "Qmu"))  # collapse there
+    # with Qc < Qmu the threshold lies below Qmu: the boundary would sit in the collapse region
+    assert np.isnan(motility_boundary(p, "Qc", np.array([0.01]), "Qmu"))
     with pytest.raises(ParameterError, match="y_name"):
         motility_boundary(p, "a", np.array([0.1]), "w")
