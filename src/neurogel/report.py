@@ -20,6 +20,7 @@ from __future__ import annotations
 import base64
 import html
 import platform
+import re
 from collections import Counter
 from collections.abc import Sequence
 from datetime import UTC, datetime
@@ -117,7 +118,14 @@ def _errata(errata: Path | None) -> str:
     import markdown
 
     text = Path(errata).read_text(encoding="utf-8")
-    return head + markdown.markdown(text, extensions=["tables", "fenced_code"])
+    return head + _demote(markdown.markdown(text, extensions=["tables", "fenced_code"]))
+
+
+def _demote(fragment: str, by: int = 2) -> str:
+    """Lower every heading of an HTML fragment by ``by`` levels (at most h6), so that the
+    errata's own title sits under the report's "Errata" heading."""
+    return re.sub(r"<(/?)h([1-6])\b",
+                  lambda m: f"<{m.group(1)}h{min(int(m.group(2)) + by, 6)}", fragment)
 
 
 def _solver_defaults() -> dict[str, str]:

@@ -46,6 +46,7 @@ def test_render_embeds_figures_and_pairs_them_with_the_paper(tmp_path):
     assert "fig:lengthstatic" in html and "ours four" in html      # paper's caption beside ours
     assert "No figure of the paper corresponds" in html and "reused" in html
     assert "<table>" in html and "simplified_front" in html         # errata rendered as HTML
+    assert "<h3>Errata</h3>" in html, "the errata's title sits under the report's heading"
     assert "n = 200" in html and "3 s" in html                      # provenance
     assert "3 rows: 1 agree, 1 differ, 1 not available" in html
     for cls in ("agree", "differ", "na"):
