@@ -82,3 +82,16 @@ def test_malformed_csv_exits_2(tmp_path):
     csv.write_text("observable,value\nspeed,3\n")
     result = runner.invoke(app, ["fit", "--data", str(csv), "--fit", "chi_cbar"])
     assert result.exit_code == 2 and "unknown observable 'speed'" in result.output
+
+
+def test_fixed_parameters_from_options_and_files(tmp_path):
+    toml = tmp_path / "phys.toml"
+    toml.write_text('[physical]\nsigma_mu = "-4.75 Pa"\n')
+    csv = tmp_path / "v.csv"
+    csv.write_text("observable,force_pN,value,sigma\nneurite_velocity,,10,1\n")
+    # with sigma_mu fixed at the calibrated value, fitting chi_cbar returns Table I's 90 Pa
+    for extra in (["--params", str(toml)], ["--fix", "sigma_mu=-0.00475 kPa"]):
+        data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "chi_cbar",
+                                         "--json", *extra]))
+        value = float(data["chi_cbar (Pa)"].split()[0])
+        assert value == pytest.approx(90.0, rel=1e-3)

@@ -57,7 +57,7 @@ FixOpt = Annotated[list[str] | None, typer.Option(
     "--fix", help="Fixed physical parameter NAME=VALUE (Table I units or with a unit, e.g. "
     "sigma_mu=-4.7); repeatable.", rich_help_panel=_S)]
 PhysOpt = Annotated[Path | None, typer.Option(
-    "--params", help="TOML/JSON file with a [physical] table for the fixed parameters.",
+    "--params", help="TOML/JSON file with a 'physical' table for the fixed parameters.",
     rich_help_panel=_S)]
 SeedOpt = Annotated[int, typer.Option("--seed", help="Random seed (reproducible runs).")]
 RouteOpt = Annotated[Route, typer.Option("--route", help="Whole-neurite model.",
