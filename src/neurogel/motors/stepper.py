@@ -85,6 +85,7 @@ class Stepper:
     _lu: object | None = None
     _lu_dt: float = math.nan
     _J_fresh: bool = False
+    _stale: bool = False
 
     def __post_init__(self) -> None:
         self._mass = sp.diags(self.differential.astype(float), format="csc")
@@ -113,7 +114,9 @@ class Stepper:
         y = guess.copy()
         dmask = self.differential
         prev = math.inf
-        for _ in range(10):
+        for it in range(10):
+            if it == 4:
+                self._stale = True  # slow convergence: a new Jacobian for the next step
             self.stats.n_newton += 1
             try:
                 r = self._f(y)
@@ -138,8 +141,9 @@ class Stepper:
 
         ``err`` is the scaled RMS of the filtered local error estimate (0 with ``fixed_dt``).
         """
-        if self._J is None:
+        if self._J is None or (self._stale and not self._J_fresh):
             self._refresh_jacobian(z)
+        self._stale = False
         dmask = self.differential
         for attempt in range(2):
             self._factor(dt)
