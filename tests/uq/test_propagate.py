@@ -96,6 +96,9 @@ def test_store_resumes_after_an_interruption(tmp_path, monkeypatch):
     with pytest.raises(Interrupted):
         runner.run_sample(space, X, store=store, chunk_size=10)
     assert xr.open_zarr(store, consolidated=False).sizes["sample"] == 20
+    import zarr  # a run killed during an append leaves some arrays longer than the others
+
+    zarr.open_group(store, mode="r+")["velocity"].resize((25,))
     calls.clear()
     fail_at[0] = 0
     ds = runner.run_sample(space, X, store=store, chunk_size=10)

@@ -4,9 +4,10 @@ The sample is an array ``X`` of shape ``(n, d)`` over a :class:`~neurogel.uq.spa
 ParameterSpace`.  It is cut into chunks of consecutive points; each chunk is evaluated by
 :func:`neurogel.uq.model.evaluate_sample` in a worker process (``workers > 1``), on a Dask
 cluster (``scheduler`` given: an address or ``"local"``), or in this process, and the chunks
-are appended in order to a zarr store along the ``sample`` dimension.  Rerunning with the same
-store continues after the last complete chunk; a store made from another space, route or
-sample is refused rather than mixed.
+are appended in order to a zarr store along the ``sample`` dimension, the attribute
+``n_done`` counting the samples whose append has finished.  Rerunning with the same store
+continues after the last complete chunk (cutting back a chunk half appended by a killed run);
+a store made from another space, route or sample is refused rather than mixed.
 """
 
 from __future__ import annotations
@@ -95,17 +96,34 @@ def _mapper(workers: int, scheduler: str | None) -> Iterator[Callable[..., Itera
 
 
 def _open_existing(store: Path, fp: str) -> int:
-    """Number of samples already in ``store``; refuse a store of another sample."""
-    ds = xr.open_zarr(store, consolidated=False)
+    """Number of samples completely stored; refuse a store of another sample.
+
+    A chunk is counted once its append has returned (attribute ``n_done``); arrays longer
+    than that, left by a run killed during an append, are cut back to ``n_done``.
+    """
+    import zarr
+
     try:
-        if ds.attrs.get("fingerprint") != fp:
-            raise ParameterError(
-                f"store {str(store)!r} holds another sample (different space, route, size or "
-                "seed); choose a new store or delete it"
-            )
-        return int(ds.sizes["sample"])
-    finally:
-        ds.close()
+        group = zarr.open_group(store, mode="r+")
+        attrs = dict(group.attrs)
+    except Exception as exc:  # zarr raises several types for unreadable metadata
+        raise ParameterError(f"{str(store)!r} is not a readable zarr store ({exc})") from None
+    if attrs.get("fingerprint") != fp:
+        raise ParameterError(
+            f"store {str(store)!r} holds another sample (different space, route, size or "
+            "seed); choose a new store or delete it"
+        )
+    done = int(attrs.get("n_done", 0))
+    for _, arr in group.arrays():
+        if arr.shape[0] > done:
+            arr.resize((done,))
+    return done
+
+
+def _mark_done(store: Path, n_done: int) -> None:
+    import zarr
+
+    zarr.open_group(store, mode="r+").attrs["n_done"] = int(n_done)
 
 
 def run_sample(
@@ -166,11 +184,12 @@ def run_sample(
         for s, Xc, out in zip(starts, chunks, results, strict=True):
             part = sample_dataset(space, Xc, out, start=s)
             if store is not None:
-                part.attrs.update(meta)  # appending rewrites the attributes
+                part.attrs.update(meta, n_done=s)  # appending rewrites the attributes
                 if s == 0:
                     part.to_zarr(store, mode="w", consolidated=False)
                 else:
                     part.to_zarr(store, append_dim="sample", consolidated=False)
+                _mark_done(store, s + len(Xc))
             else:
                 parts.append(part)
     if store is not None:
