@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
-from .collocation import Resolution, single_threaded
+from .collocation import Resolution, flux, momentum_velocity, single_threaded
 from .mesh import ChebyshevMesh
 from .static import StaticSolution, solve_static
 
@@ -58,14 +58,8 @@ class FreeBoundarySystem:
         u[1:-1] = d[:-1]
         u[-1] = p.Qmu - p.Q
         u[0] = -(mesh.Dy[0, 1:] @ u[1:]) / mesh.Dy[0, 0]
-        A = p.w * mesh.Dyy / length**2 - p.a * np.eye(m)
-        rhs = (1 - p.w) * (mesh.Dy @ u) / length
-        A[0] = 0.0
-        A[0, 0], rhs[0] = 1.0, 0.0
-        A[-1] = mesh.Dy[-1] / length
-        rhs[-1] = p.Q - p.Qc
-        v = np.linalg.solve(A, rhs)
-        j = np.exp(u) * (v - (1 - p.w) * (mesh.Dy @ u) / length)
+        v = momentum_velocity(p, mesh, length, u, p.dQ)
+        j = flux(p, mesh, length, u, v, 0.0)
         return u, v, j, length
 
     def rhs(self, d: Array) -> Array:
