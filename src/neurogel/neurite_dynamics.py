@@ -73,7 +73,9 @@ def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | N
     NeuriteSimulation
         ``state.state`` is the decided state (``undecided`` when the budget ran out,
         ``failed`` on a numerical failure, with the reason in ``result.message``);
-        ``state.Q_tip`` the tip load at the end, ``state.Q_s`` NaN (not computed here).
+        ``state.Q_tip`` the tip load of the decided state (the inverse of Eq. velocity_cone at
+    the decided velocity, ``Q_gc`` when static; the last load otherwise), ``state.Q_s`` NaN
+    (not computed here).
 
     Examples
     --------
@@ -90,11 +92,17 @@ def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | N
     if state is State.COLLAPSE:
         length, V = 0.0, 0.0
     elif state is State.STATIC:
-        length, V = result.length, 0.0
+        length, V, Q_tip = result.length, 0.0, p.Q_gc
     elif state is State.MOTILE:
         length, V = math.inf, result.velocity
+        Q_tip = _load_of_velocity(p, V)
     else:
         length, V = result.length, result.velocity
     st = NeuriteState(state, float(length), float(V), p.Qmu, math.nan, p.Q_gc, Q_tip,
                       "simulation")
     return NeuriteSimulation(st, result)
+
+
+def _load_of_velocity(p: Dimensionless, V: float) -> float:
+    """Tip load at which the growth cone moves at ``V``: ``sqrt(a) T (v_p - 2 V)``."""
+    return math.sqrt(p.a) * math.tanh(p.gc_length_ratio) * (p.vp - 2.0 * V)

@@ -27,8 +27,10 @@ def test_motile_run_ends_on_the_coupled_steady_state():
     p = PAPER_DEFAULTS.replace(eps=1.0, Qmu=-0.02)
     s = simulate_neurite(p, n_cells=N_CELLS)
     assert s.success and s.state.state is State.MOTILE and s.state.method == "simulation"
-    # stress continuity: the cone moves with the tip at the final load
-    assert growth_cone.velocity(p, s.state.Q_tip) == pytest.approx(s.state.velocity, rel=2e-3)
+    # stress continuity: the cone moves with the tip at the reported load
+    assert growth_cone.velocity(p, s.state.Q_tip) == pytest.approx(s.state.velocity, rel=1e-12)
+    # the run itself ended close to that load
+    assert s.result.snapshots.data["Q"][-1] == pytest.approx(s.state.Q_tip, abs=1e-3)
     # the load lies between the axoplasm threshold and the cone's stall load
     assert metamodel.threshold(p) - 0.01 < s.state.Q_tip < p.Q_gc
     assert math.isinf(s.state.length)
