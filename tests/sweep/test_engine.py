@@ -228,3 +228,17 @@ def test_dask_local_cluster_survives_a_killed_worker(tmp_path):
     assert s.complete and s.computed == g.size
     assert_same_results(ref, path)
     assert summarize(path).counts == summarize(ref).counts
+
+
+def test_peak_memory_does_not_grow_with_the_number_of_points(tmp_path):
+    """Blocks are streamed to the store: ten times the points, about the same peak."""
+    import tracemalloc
+
+    peaks = []
+    for n_eps in (3, 30):
+        g = grid(40, n_eps)
+        tracemalloc.start()
+        run_sweep(g, "metamodel", tmp_path / f"m{n_eps}.zarr", workers=1, chunk_points=40)
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+    assert peaks[1] < 1.5 * peaks[0] + 2**16, peaks
