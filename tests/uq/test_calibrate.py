@@ -138,3 +138,10 @@ def test_paper_choice_of_qmu_by_the_full_model():
     meta = fit(CalibrationProblem(space, obs))
     assert full.value("sigma_mu") < meta.value("sigma_mu") - 3 * full.stddev("sigma_mu")
     assert full.groups["Qmu"] < -0.1
+
+
+def test_a_fit_stopped_by_a_bound_says_so(rng):
+    narrow = ParameterSpace.from_specs(["chi_cbar=10:40", "sigma_mu=-30:30"])  # truth: 60 Pa
+    res = fit(CalibrationProblem(narrow, towing_data(rng)))
+    assert res.value("chi_cbar") == pytest.approx(40.0, rel=1e-4)
+    assert "['chi_cbar'] ended on a bound" in res.message

@@ -12,7 +12,8 @@ Least squares
     ``(J^T J)^-1`` in ``u``, scaled by the reduced chi-square when the observations carry no
     sigma, and mapped to physical units by the derivative of ``u -> x`` (delta method).
     Parameters that the data cannot separate (a singular ``J^T J``) get infinite standard
-    deviations and ``identifiable = False``.
+    deviations and ``identifiable = False``; a parameter ending on a bound is named in the
+    message.
 
 MCMC
     :func:`posterior` samples ``p(u | data) ~ exp(-chi^2/2)`` with the prior of the space
@@ -244,6 +245,10 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
     message = MESSAGES[status] if identifiable else (
         "the data do not determine every parameter (singular Jacobian): standard deviations "
         "are infinite; fit fewer parameters or add observations")
+    at_bound = [n for n, u in zip(space.names, best.x, strict=True) if min(u, 1 - u) < 1e-6]
+    if at_bound:
+        message += (f" Parameter(s) {at_bound} ended on a bound of the fit: the optimum may lie "
+                    "outside it and the standard deviations do not apply; widen the bounds.")
     g = dimensionless_columns(space, x[None, :])
     return FitResult(space.names, tuple(r.unit for r in space.ranges), x,
                      np.sqrt(np.diag(cov)), cov, best.x, chi2, dof, scale,
