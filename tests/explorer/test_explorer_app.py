@@ -101,6 +101,19 @@ def test_simulation_runs_in_the_background_and_reports(page):
     assert _attr(page.sim_status.object, "ng-sim-state", "data-phase") == "finished"
     assert page.progress.value == 100 and page.cancel.disabled and not page.start.disabled
     assert len(page._track_src.data["t"]) > 1
+    assert not page.profile_box.visible  # the front law has no profiles
+
+
+def test_free_boundary_run_shows_the_profiles(page):
+    page.duration.value = 0.005  # hours
+    page._on_start(None)
+    assert page.job is not None and page.job.wait(120.0)
+    page._poll()
+    out = page.job.outcome
+    assert out is not None and out.rho is not None and page.profile_box.visible
+    um = PAPER_PHYSICAL.scales.length.magnitude
+    assert page._profile_src.data["x"] == pytest.approx(out.x_rho * um, rel=1e-14)
+    assert page._profile_src.data["rho"] == pytest.approx(out.rho, rel=1e-14)
 
 
 def test_injected_backends_are_offered():

@@ -117,7 +117,7 @@ def _outward_address() -> str:
     """The address of the interface that routes outwards (no packet is sent)."""
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         try:
-            s.connect(("192.0.2.255", 9))  # TEST-NET-1: only the routing table is consulted
+            s.connect(("198.51.100.1", 9))  # TEST-NET-2: only the routing table is read
         except OSError:
             return ""
         return str(s.getsockname()[0])

@@ -20,7 +20,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, LabelSet, LogScale, Range1d
+from bokeh.models import ColumnDataSource, DataRange1d, LabelSet, LinearAxis, LogScale, Range1d
 from bokeh.plotting import figure
 
 from ..results import State
@@ -86,6 +86,7 @@ class ExplorerApp:
         self.job: SimulationJob | None = None
         self._poller: pn.io.callbacks.PeriodicCallback | None = None
         self.evaluation: Evaluation | None = None
+        self._sim_scales = (1.0, 1.0, 1.0)  # h, um and um/h per unit, set when a run starts
         self._phase_token = 0
         self._phase_worker = ThreadPoolExecutor(max_workers=1,
                                                 thread_name_prefix="neurogel-phase")
@@ -186,8 +187,11 @@ class ExplorerApp:
         fig = figure(width=520, height=230, title="microtubule density and velocity along x",
                      toolbar_location=None, tools="")
         fig.line("x", "rho", source=self._profile_src, line_width=2, legend_label="ρ")
-        fig.line("x", "v_mu", source=self._profile_src, line_width=2, color="#d95f02",
-                 legend_label="vμ")
+        v_line = fig.line("x", "v_mu", source=self._profile_src, line_width=2,
+                          color="#d95f02", legend_label="vμ (right axis)", y_range_name="v")
+        fig.extra_y_ranges = {"v": DataRange1d(renderers=[v_line])}
+        fig.add_layout(LinearAxis(y_range_name="v", axis_label="vμ"), "right")
+        fig.legend.location = "center_left"
         return fig
 
     def _set_axis_options(self) -> None:
@@ -428,7 +432,8 @@ class ExplorerApp:
             self._profile_src.data = dict(x=out.x_rho * l_um, rho=out.rho, v_mu=v_mu * v_um_h)
             fig = self.profile_pane.object
             fig.xaxis.axis_label = "x [µm]" if physical else "x"
-            fig.yaxis.axis_label = "ρ (1) and vμ [µm/h]" if physical else "ρ and vμ"
+            fig.yaxis[0].axis_label = "ρ (1)" if physical else "ρ"
+            fig.yaxis[1].axis_label = "vμ [µm/h]" if physical else "vμ"
             self.profile_box.visible = True
         else:
             self.profile_box.visible = False
