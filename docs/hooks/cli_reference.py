@@ -1,15 +1,20 @@
-"""MkDocs hook: replace the marker ``{{ cli_reference }}`` with the reference of every command.
+"""MkDocs hooks: the generated CLI reference, and docstring cross-reference roles.
 
-The reference is generated at build time from the typer application itself, so the page
-always lists the commands, options and defaults of the installed package.
+* the marker ``{{ cli_reference }}`` is replaced with the reference of every command,
+  generated at build time from the typer application itself, so the page always lists the
+  commands, options and defaults of the installed package;
+* the roles of the docstrings (``:class:`X```, ``:func:`f```...) are shown as plain code in
+  the rendered API pages.
 """
 
 from __future__ import annotations
 
 import html
+import re
 from typing import Any
 
 MARKER = "{{ cli_reference }}"
+_ROLE = re.compile(r":(?:class|func|meth|mod|data|attr|exc|obj):(?=<code>)")
 
 
 def _cell(text: str) -> str:
@@ -71,3 +76,8 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
     if MARKER in markdown:
         return markdown.replace(MARKER, cli_reference())
     return markdown
+
+
+def on_page_content(html_text: str, page: Any, config: Any, files: Any) -> str:
+    """MkDocs event: drop the docstring roles in front of inline code."""
+    return _ROLE.sub("", html_text)

@@ -147,7 +147,8 @@ def _q_gc() -> tuple[str, str, str]:
 
 
 @_row("static threshold Qs0", "Eq. eq_thresh_static, Appendix A",
-      "static lengths exist exactly for Qmu < Q < Qs0 = (Qmu + f0 Qc)/(1 + f0) = 0.05477")
+      "static lengths exist exactly for Qmu < Q < Qs0 = (Qmu + f0 Qc)/(1 + f0) "
+      "(0.05477 at the defaults)")
 def _qs0() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS
     qs0 = static_eps0.threshold(p)

@@ -92,3 +92,10 @@ def test_cli_reference_lists_every_command_and_option():
     page = hook.on_page_markdown(f"# CLI\n\n{hook.MARKER}\n", None, None, None)
     assert hook.MARKER not in page and "neurogel reproduce" in page
     assert hook.on_page_markdown("no marker", None, None, None) == "no marker"
+
+
+def test_docstring_roles_are_dropped_in_rendered_pages():
+    hook = _hook()
+    rendered = "see :class:<code>Grid</code> and :meth:<code>Grid.params</code>; a:b stays"
+    assert hook.on_page_content(rendered, None, None, None) == (
+        "see <code>Grid</code> and <code>Grid.params</code>; a:b stays")
