@@ -105,6 +105,7 @@ class SweepStore:
     chunks: tuple[int, ...]
     spec: dict[str, Any]
     _group: Any
+    _arrays: dict[str, Any]
 
     @property
     def attrs(self) -> dict[str, Any]:
@@ -113,7 +114,7 @@ class SweepStore:
 
     def done_mask(self) -> np.ndarray:
         """Boolean array of the points already computed (one byte per point)."""
-        return np.asarray(self._group["done"][...], dtype=bool)
+        return np.asarray(self._arrays["done"][...], dtype=bool)
 
     def pending(self, grid: Grid | Points) -> list[Region]:
         """Regions of the blocks that have at least one point not yet done."""
@@ -130,8 +131,8 @@ class SweepStore:
             values = arrays[name]
             if dtype is str:
                 values = np.asarray(values, dtype=object)
-            self._group[name][sl] = values
-        self._group["done"][sl] = np.ones(tuple(b - a for a, b in region), dtype=bool)
+            self._arrays[name][sl] = values
+        self._arrays["done"][sl] = np.ones(tuple(b - a for a, b in region), dtype=bool)
 
     def open_dataset(self) -> Any:
         """The store as a lazy :class:`xarray.Dataset`."""
@@ -232,12 +233,12 @@ def _reopen(path: Path, grid: Grid | Points, spec: dict[str, Any]) -> SweepStore
                          "or remove this one.")
     try:
         chunks = tuple(int(c) for c in attrs["sweep_chunks"])
-        for name in VARIABLES:
-            arr = group[name]
+        arrays = {name: group[name] for name in VARIABLES}
+        for name, arr in arrays.items():
             if tuple(arr.shape) != grid.shape or tuple(arr.chunks) != chunks:
                 raise StoreError(f"variable {name!r} has shape {arr.shape} and chunks "
                                  f"{arr.chunks}, expected {grid.shape} and {chunks}")
-        store = SweepStore(path, chunks, spec, group)
+        store = SweepStore(path, chunks, spec, group, arrays)
         store.done_mask()
     except StoreError as exc:
         raise StoreError(f"store {str(path)!r} is corrupt: {exc}") from None
