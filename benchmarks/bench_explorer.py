@@ -9,8 +9,8 @@ It reports (medians of repeated calls)
 * the closed-form answer to a control change (:func:`neurogel.explorer.model.evaluate`:
   Table I -> groups -> treatments -> state) against the baseline of the bare library call
   (:func:`neurogel.analytic.neurite.neurite_state_metamodel` on ready groups);
-* the phase diagram (computed in the page's worker thread) in a plane of groups, of physical
-  parameters and of doses, against the budget;
+* the phase diagram (computed in the page's worker thread, first 12 x 12 then full size) in a
+  plane of groups, of physical parameters and of doses, against the budget;
 * the server-side update of the page (:meth:`ExplorerApp.update`, with the diagram drawn
   synchronously) against the budget;
 * when ``/usr/bin/chromium`` exists: the round trip in headless Chromium from typing a dose to
@@ -115,11 +115,12 @@ def main() -> None:
               ("physical:sigma_mu", "physical:chi_cbar", "physical", "Table I (sigma_mu, chi c)"),
               ("dose:blebbistatin", "dose:nocodazole", "physical", "doses (blebbistatin, "
                "nocodazole)")]
-    for xk, yk, view, label in planes:
-        t = _median(lambda xk=xk, yk=yk, view=view: phase_diagram(treated, xk, yk, view, n),
-                    repeat)
-        _row(f"phase diagram {n}x{n}, {label}", t,
-             f"{t / base:7.0f} x baseline, {t / BUDGET:.3f} of budget")
+    for size in (12, n):  # the page draws a 12 x 12 diagram first, then the full one
+        for xk, yk, view, label in planes:
+            t = _median(lambda xk=xk, yk=yk, view=view, size=size:
+                        phase_diagram(treated, xk, yk, view, size), repeat)
+            _row(f"phase diagram {size}x{size}, {label}", t,
+                 f"{t / base:7.0f} x baseline, {t / BUDGET:.3f} of budget")
 
     from neurogel.explorer.app import ExplorerApp
 

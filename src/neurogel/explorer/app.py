@@ -78,11 +78,14 @@ class ExplorerApp:
         Simulation backends offered (default :data:`~neurogel.explorer.simulation.BACKENDS`).
     grid : int
         Points per axis of the phase diagram.
+    coarse_grid : int
+        Points per axis of the first, quick drawing of the diagram after a change.
     """
 
-    def __init__(self, backends: dict[str, Backend] | None = None, grid: int = 30) -> None:
+    def __init__(self, backends: dict[str, Backend] | None = None, grid: int = 30,
+                 coarse_grid: int = 12) -> None:
         self.backends = dict(backends or BACKENDS)
-        self.grid = grid
+        self.grid, self.coarse_grid = grid, coarse_grid
         self.job: SimulationJob | None = None
         self._poller: pn.io.callbacks.PeriodicCallback | None = None
         self.evaluation: Evaluation | None = None
@@ -241,7 +244,8 @@ class ExplorerApp:
 
     def update(self) -> None:
         """Re-evaluate the closed forms: the summary and the loads at once, the phase diagram
-        in the worker thread (drawn when done, unless a newer change superseded it)."""
+        in the worker thread, first on a coarse grid and then on the full one (each drawn
+        when done, unless a newer change superseded it)."""
         inputs = self.inputs()
         ev = evaluate(inputs)
         self.evaluation = ev
@@ -257,23 +261,25 @@ class ExplorerApp:
         request = (inputs, self.x_axis.value, self.y_axis.value, self.view.value)
         doc = pn.state.curdoc
         if doc is None or doc.session_context is None:  # no server: draw synchronously
-            self._draw_phase(self._phase_token, self._compute_phase(*request))
+            self._draw_phase(self._phase_token, self._compute_phase(*request, self.grid))
             return
         token = self._phase_token
 
         def work() -> None:
-            if token != self._phase_token:
-                return
-            result = self._compute_phase(*request)
-            if token == self._phase_token:
-                doc.add_next_tick_callback(functools.partial(self._draw_phase, token, result))
+            for n in sorted({min(self.coarse_grid, self.grid), self.grid}):
+                if token != self._phase_token:
+                    return
+                result = self._compute_phase(*request, n)
+                if token == self._phase_token:
+                    doc.add_next_tick_callback(functools.partial(self._draw_phase, token,
+                                                                 result))
 
         self._phase_worker.submit(work)
 
-    def _compute_phase(self, inputs: Inputs, x_key: str, y_key: str, view: str
+    def _compute_phase(self, inputs: Inputs, x_key: str, y_key: str, view: str, n: int
                        ) -> PhaseDiagram | str:
         try:
-            return phase_diagram(inputs, x_key, y_key, view, self.grid)
+            return phase_diagram(inputs, x_key, y_key, view, n)
         except ValueError as exc:
             return str(exc)
 
