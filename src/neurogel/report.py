@@ -86,6 +86,8 @@ def _figures(manifest: dict[str, Any], outdir: Path) -> str:
                  "<div class='paper'><p>No figure of the paper corresponds to this one "
                  "(a figure of this package).</p></div>")
         how = "reused from an earlier run" if entry.get("reused") else "drawn in this run"
+        if entry.get("stale"):
+            how += " (stale: its inputs have changed since; rerun with --only or --force)"
         parts.append(
             f"<section class='fig' id='{_esc(name)}'><figure>{_image(outdir / png)}</figure>"
             f"<div><h3>{_esc(name)}</h3><p><b>Ours:</b> {_esc(entry.get('caption', ''))}</p>"

@@ -101,3 +101,10 @@ def test_reproduce_writes_the_report_and_reuses_unchanged_figures(tmp_path, stab
 
     full = runner.invoke(app, ["reproduce", "--only", "fig3", "--out", str(tmp_path)])
     assert "wrote 1 figure(s)" in full.output, "changing --quick must redraw"
+
+    other = runner.invoke(app, ["reproduce", "--only", "fig4", "--quick", "--out", str(tmp_path)])
+    assert other.exit_code == 0, other.output
+    kept = json.loads((tmp_path / "manifest.json").read_text())["figures"]
+    assert set(kept) == {"fig3", "fig4"}
+    assert kept["fig3"]["reused"] and kept["fig3"]["stale"], "fig3 was drawn without --quick"
+    assert "stale: its inputs have changed" in (tmp_path / REPORT_NAME).read_text()

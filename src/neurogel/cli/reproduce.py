@@ -46,8 +46,11 @@ def reproduce(
     start = time.perf_counter()
     old = mf.load(out)
     digest = mf.source_digest()
+    kept = {n: {**e, "reused": True,
+                "stale": e.get("key") != mf.figure_key(n, FIGURES[n].caption, quick, digest)}
+            for n, e in old["figures"].items() if n in FIGURES and n not in names}
     manifest = {"neurogel_version": __version__, "quick": quick, "source_digest": digest,
-                "figures": {n: e for n, e in old["figures"].items() if n in FIGURES}}
+                "figures": kept}
     drawn = 0
     with Progress() as progress:
         task = progress.add_task("reproducing figures", total=len(names))
@@ -55,7 +58,8 @@ def reproduce(
             spec = FIGURES[name]
             key = mf.figure_key(name, spec.caption, quick, digest)
             if not force and mf.is_fresh(old["figures"].get(name), key, out):
-                manifest["figures"][name] = {**old["figures"][name], "reused": True}
+                manifest["figures"][name] = {**old["figures"][name], "reused": True,
+                                             "stale": False}
             else:
                 t0 = time.perf_counter()
                 paths = save(spec.make(quick), out, name)
