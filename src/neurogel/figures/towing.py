@@ -20,7 +20,7 @@ CAPTION = ("Towing the axoplasm (paper's defaults, diameter 1 um): (a) static le
 def make(quick: bool = False) -> Figure:
     """Draw the towing response."""
     p = PAPER_DEFAULTS
-    n = 60 if quick else 400
+    n = 40 if quick else 400
     meta, eps0 = thresholds(p, "metamodel"), thresholds(p, "eps0")
     F = np.linspace(0.0, 3.0 * meta.F_s_pN, n)
     fig = Figure(figsize=(10, 3.8))
