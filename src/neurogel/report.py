@@ -85,11 +85,14 @@ def _figures(manifest: dict[str, Any], outdir: Path) -> str:
                  f"<p><b>Claim:</b> {_esc(ref.claim)}</p></div>" if ref else
                  "<div class='paper'><p>No figure of the paper corresponds to this one "
                  "(a figure of this package).</p></div>")
-        how = "reused from an earlier run" if entry.get("reused") else "drawn in this run"
+        how = ("failed in this run" if entry.get("error") else
+               "reused from an earlier run" if entry.get("reused") else "drawn in this run")
         if entry.get("stale"):
             how += " (stale: its inputs have changed since; rerun with --only or --force)"
+        picture = (f"<p class='differ'>drawing failed: {_esc(entry['error'])}</p>"
+                   if entry.get("error") else _image(outdir / png))
         parts.append(
-            f"<section class='fig' id='{_esc(name)}'><figure>{_image(outdir / png)}</figure>"
+            f"<section class='fig' id='{_esc(name)}'><figure>{picture}</figure>"
             f"<div><h3>{_esc(name)}</h3><p><b>Ours:</b> {_esc(entry.get('caption', ''))}</p>"
             f"{paper}<p class='muted'>{how}; {entry.get('seconds', float('nan')):.3g} s to draw"
             f"{'; quick' if entry.get('quick') else ''}</p></div></section>")

@@ -108,3 +108,22 @@ def test_reproduce_writes_the_report_and_reuses_unchanged_figures(tmp_path, stab
     assert set(kept) == {"fig3", "fig4"}
     assert kept["fig3"]["reused"] and kept["fig3"]["stale"], "fig3 was drawn without --quick"
     assert "stale: its inputs have changed" in (tmp_path / REPORT_NAME).read_text()
+
+
+def test_a_failing_figure_is_reported_and_fails_the_command(tmp_path, stable_sources,
+                                                            monkeypatch):
+    from neurogel.figures import FIGURES
+    from neurogel.figures.registry import FigureSpec
+
+    def broken(quick: bool):
+        raise RuntimeError("solver diverged")
+
+    monkeypatch.setitem(FIGURES, "fig9", FigureSpec("fig9", "a broken figure", broken))
+    result = CliRunner().invoke(app, ["reproduce", "--quick", "--only", "fig9",
+                                      "--out", str(tmp_path)])
+    assert result.exit_code == 1
+    entry = json.loads((tmp_path / "manifest.json").read_text())["figures"]["fig9"]
+    assert entry["error"] == "RuntimeError: solver diverged" and entry["files"] == []
+    html = (tmp_path / REPORT_NAME).read_text()
+    assert "drawing failed: RuntimeError: solver diverged" in html
+    assert "failed in this run" in html

@@ -51,7 +51,7 @@ def reproduce(
             for n, e in old["figures"].items() if n in FIGURES and n not in names}
     manifest = {"neurogel_version": __version__, "quick": quick, "source_digest": digest,
                 "figures": kept}
-    drawn = 0
+    drawn, failed = 0, []
     with Progress() as progress:
         task = progress.add_task("reproducing figures", total=len(names))
         for name in names:
@@ -62,11 +62,16 @@ def reproduce(
                                              "stale": False}
             else:
                 t0 = time.perf_counter()
-                paths = save(spec.make(quick), out, name)
-                manifest["figures"][name] = {"caption": spec.caption, "key": key,
-                                             "quick": quick, "files": [p.name for p in paths],
-                                             "seconds": round(time.perf_counter() - t0, 3)}
-                drawn += 1
+                entry: dict[str, object] = {"caption": spec.caption, "quick": quick}
+                try:
+                    paths = save(spec.make(quick), out, name)
+                    entry.update(key=key, files=[p.name for p in paths])
+                    drawn += 1
+                except Exception as exc:  # one failed figure must not lose the others
+                    entry.update(files=[], error=f"{type(exc).__name__}: {exc}")
+                    failed.append(name)
+                entry["seconds"] = round(time.perf_counter() - t0, 3)
+                manifest["figures"][name] = entry
             mf.dump(manifest, out)
             progress.advance(task)
         cached = old.get("comparisons", {})
@@ -78,5 +83,8 @@ def reproduce(
         manifest["comparisons"] = {"source_digest": digest, "rows": [r.to_dict() for r in rows]}
         mf.dump(manifest, out)
     report = write_report(out, manifest, rows, find_errata(), time.perf_counter() - start)
-    typer.echo(f"wrote {drawn} figure(s), reused {len(names) - drawn}, into {out}; "
-               f"report: {report}")
+    typer.echo(f"wrote {drawn} figure(s), reused {len(names) - drawn - len(failed)}, into "
+               f"{out}; report: {report}")
+    if failed:
+        typer.echo(f"error: {len(failed)} figure(s) failed: {failed} (see the report)", err=True)
+        raise typer.Exit(1)
