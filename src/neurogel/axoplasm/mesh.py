@@ -21,7 +21,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import BarycentricInterpolator
 
 __all__ = ["ChebyshevMesh", "chebyshev_matrix", "grading_for"]
 
@@ -132,9 +131,23 @@ class ChebyshevMesh:
         return 1.0 - np.log1p((1.0 - y) * math.expm1(self.beta)) / self.beta
 
     def interpolate(self, f: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Values at ``y`` of the interpolant of nodal values ``f`` (barycentric formula)."""
-        s_nodes = self.chebyshev_variable(self.y)
-        return BarycentricInterpolator(s_nodes, f)(self.chebyshev_variable(y))
+        """Values at ``y`` of the interpolant of nodal values ``f``.
+
+        Barycentric formula of the second kind with the Chebyshev-Lobatto weights
+        ``(-1)^j``, halved at both ends.
+        """
+        nodes, _ = chebyshev_matrix(int(self.n))
+        weights = (-1.0) ** np.arange(self.n + 1)
+        weights[[0, -1]] *= 0.5
+        s = self.chebyshev_variable(np.atleast_1d(y))
+        diff = s[:, None] - nodes[None, :]
+        exact = diff == 0.0
+        diff[exact] = 1.0
+        kernel = weights / diff
+        out = (kernel @ f) / kernel.sum(axis=1)
+        rows, cols = np.nonzero(exact)
+        out[rows] = np.asarray(f)[cols]
+        return out
 
     def integrate(self, f: NDArray[np.float64]) -> float:
         """``int_0^1 f dy`` by Clenshaw-Curtis quadrature in the Chebyshev variable."""

@@ -125,10 +125,19 @@ def _transfer(old: SteadySystem, z: Array, new: SteadySystem, length: float, dQ:
     return new.pack(u, v, J, length, 0.0, dQ)
 
 
+#: Newton steps allowed to the direct static solve before the branch search takes over.
+_DIRECT_ITERATIONS = 16
+
+
 def _solve_length(p: Dimensionless, z0: Array, system: SteadySystem,
                   res: Resolution) -> tuple[SteadySystem, NewtonResult]:
-    """Newton with ``log l`` unknown; re-mesh (at most three times) when ``l`` moved far."""
-    r = newton(system, z0, tol=res.tol, max_iter=res.max_iter, max_theta_step=1.0)
+    """Newton with ``log l`` unknown; re-mesh (at most three times) when ``l`` moved far.
+
+    Newton is given at most :data:`_DIRECT_ITERATIONS` steps: a slower start means ``l`` is
+    long and ill-determined (``Q`` near ``Q_s``), where the branch search is faster.
+    """
+    iterations = min(res.max_iter, _DIRECT_ITERATIONS)
+    r = newton(system, z0, tol=res.tol, max_iter=iterations, max_theta_step=1.0)
     guess_length = system.split(z0).length
     for _ in range(3):
         if not r.status.success:
@@ -139,7 +148,7 @@ def _solve_length(p: Dimensionless, z0: Array, system: SteadySystem,
         new = SteadySystem(p, _mesh(p, length, res.n), Unknown.LENGTH)
         z0 = _transfer(system, r.z, new, length, p.dQ)
         system, guess_length = new, length
-        r = newton(system, z0, tol=res.tol, max_iter=res.max_iter, max_theta_step=1.0)
+        r = newton(system, z0, tol=res.tol, max_iter=iterations, max_theta_step=1.0)
     return system, r
 
 
@@ -199,7 +208,8 @@ def solve_static(p: Dimensionless, length_guess: float | None = None,
     Newton on ``(rho, v, log l)`` from the eps -> 0 state is tried first; a result is kept
     only when ``l`` is shorter than the truncated semi-infinite domain of the threshold
     solver.  Otherwise ``Q_s`` is computed and, for ``Q < Q_s``, ``l`` is the root of
-    ``Q(l) - Q`` along the static branch (Brent's method on ``log l``).
+    ``log(Q_s - Q(l)) = log(Q_s - Q)`` along the static branch (Brent's method; the left side
+    is linear in ``l`` once ``l`` exceeds the density layer, so few branch points are needed).
 
     Examples
     --------
@@ -234,33 +244,35 @@ def _solve_by_branch(p: Dimensionless, res: Resolution, l0: float | None) -> Sta
         return _empty(p, Status.NO_SOLUTION, f"{MESSAGES[Status.NO_SOLUTION]} A static state "
                       f"needs Q < Q_s = {thr.Q_s:.8g}; got Q = {p.Q:.6g} (motile).")
     state: dict[str, tuple[SteadySystem, NewtonResult]] = {}
+    log_target = math.log(thr.Q_s - p.Q)
 
-    def gap(log_length: float) -> float:
+    def gap(length: float) -> float:
+        """``log(Q_s - Q(l)) - log(Q_s - Q)``: decreasing, and linear in ``l`` for long ``l``."""
         previous = state.get("last")
-        system, r = _branch_solve(p, math.exp(log_length), res,
+        system, r = _branch_solve(p, length, res,
                                   (previous[0], previous[1].z) if previous else None)
         if not r.status.success:
             raise _BranchFailure(r)
         state["last"] = (system, r)
-        return float(r.z[-1]) - p.dQ
+        return math.log(max(thr.Q_s - p.Qmu - float(r.z[-1]), 1e-300)) - log_target
 
-    shortest, longest = math.log(1e-6 * tip_scale(p, 0.0)), math.log(thr.domain_length)
-    a = math.log(l0) if l0 is not None else math.log(tip_scale(p, 0.0))
+    shortest, longest = 1e-6 * tip_scale(p, 0.0), thr.domain_length
+    k = far_field_decay_rate(p, 0.0)
+    a = l0 if l0 is not None else tip_scale(p, 0.0)
     try:
         ga = gap(a)
-        direction = 1.0 if ga < 0 else -1.0
         b, gb = a, ga
-        while gb * ga > 0:
+        while gb * ga > 0:  # bracket the root; upward steps follow the far-field decay
             a, ga = b, gb
-            b = a + direction * math.log(2.0)
+            b = a + max(ga / k, 0.5 * a) if ga > 0 else a / 2.0
             if not shortest < b < longest:
                 return _empty(p, Status.NO_SOLUTION, f"{MESSAGES[Status.NO_SOLUTION]} The "
                               f"static branch does not reach Q = {p.Q:.8g} for l in "
-                              f"({math.exp(shortest):.3g}, {thr.domain_length:.6g}).")
+                              f"({shortest:.3g}, {longest:.6g}).")
             gb = gap(b)
-        root = optimize.brentq(gap, min(a, b), max(a, b), xtol=1e-13, rtol=1e-14)
-        system, r = _branch_solve(p, math.exp(root), res,
-                                  (state["last"][0], state["last"][1].z))
+        lo, hi = min(a, b), max(a, b)
+        root = optimize.brentq(gap, lo, hi, xtol=1e-13 * hi, rtol=1e-14)
+        system, r = _branch_solve(p, root, res, (state["last"][0], state["last"][1].z))
     except _BranchFailure as exc:
         r = exc.result
         return _empty(p, r.status, r.message + " (static branch)")
