@@ -160,8 +160,9 @@ def run_explicit(prob: AxoplasmProblem, n: int, what: str, budget_s: float
         D = (1.0 - p.w) / length
         flux = np.zeros(n + 1)
         flux[1:-1] = (np.where(u > 0, u * r[:-1], u * r[1:]) - D * np.diff(r) / dy) / length
-        # CFL: diffusion, advection and the source together (forward Euler stability)
-        dt = 0.9 / (2.0 * (1.0 - p.w) / (length * dy) ** 2 + np.abs(u).max() / (length * dy)
+        # CFL: diffusion, advection and the source together (forward Euler stability);
+        # the Stefan feedback on the last cell doubles the diffusive rate there
+        dt = 0.25 / (2.0 * (1.0 - p.w) / (length * dy) ** 2 + np.abs(u).max() / (length * dy)
                     + p.eps)
         dt = min(dt, prob.t_end - t)
         r = r + dt * (-np.diff(flux) / dy + p.eps * (length - r))

@@ -226,12 +226,8 @@ class Discretization:
         color[self.il], color[self.iV], color[self.iQ] = 5, 6, 7
         self._color = color
         self.n_colors = 8
-        diag_idx = np.empty(size, dtype=np.int64)
-        for j in range(size):
-            seg = slice(self._csc_indptr[j], self._csc_indptr[j + 1])
-            k = np.nonzero(self._csc_indices[seg] == j)[0]
-            diag_idx[j] = self._csc_indptr[j] + k[0]
-        self._diag_idx = diag_idx
+        col_of = np.repeat(np.arange(size), np.diff(self._csc_indptr))
+        diag_idx = np.nonzero(self._csc_indices == col_of)[0]     # one per column, in order
         self._mass_data = np.zeros(pattern.nnz)
         self._mass_data[diag_idx] = self.mass
 

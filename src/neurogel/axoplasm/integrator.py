@@ -83,6 +83,7 @@ class TRBDF2:
     _lu: object | None = None
     _lu_h: float = math.nan
     _theta: float = 0.5
+    _history: tuple[Array, Array, float] | None = None   # (y, F, h) of the last step
 
     # ------------------------------------------------------------------ norms
     def weights(self, y: Array) -> Array:
@@ -165,9 +166,15 @@ class TRBDF2:
         d = self.disc
         diff = d.differential
         wgt = self.weights(y)
-        # trapezoidal stage
+        # trapezoidal stage; the guess extrapolates the previous step (second order)
         psi2 = np.where(diff, y + h * D * F1, 0.0)
         guess = np.where(diff, y + GAMMA * h * F1, y)
+        if self._history is not None and self._history[0].size == y.size:
+            y_prev, F_prev, h_prev = self._history
+            s = GAMMA * h
+            dF = (F1 - F_prev) / h_prev
+            dalg = (y - y_prev) / h_prev
+            guess = np.where(diff, guess + 0.5 * s * s * dF, y + s * dalg)
         z2, reason, rate2 = self._solve_stage(guess, psi2, h, wgt)
         if z2 is None:
             return StepOutcome(False, reason=reason, newton_rate=rate2)
@@ -187,6 +194,14 @@ class TRBDF2:
             return StepOutcome(False, reason="non-finite")
         return StepOutcome(error <= 1.0, z3, F3, error, "" if error <= 1.0 else "error",
                            max(rate2, rate3), z2)
+
+    def accepted(self, y: Array, F: Array, h: float) -> None:
+        """Remember the start ``y``, ``F`` of an accepted step of size ``h`` (predictors)."""
+        self._history = (y, F, h)
+
+    def forget(self) -> None:
+        """Drop the step history (after a regrid: the unknowns change meaning)."""
+        self._history = None
 
 
 def interpolate_tip(t: float, h: float, y0: Array, y1: Array, stage: Array, il: int,

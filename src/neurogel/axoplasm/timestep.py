@@ -274,6 +274,7 @@ class _Run:
             assert out.y is not None and out.F is not None
             stepper.stats.steps += 1
             l_old, t_old, z_old = float(z[disc.il]), t, z
+            stepper.accepted(z, F, h_try)
             t = target if clipped else t + h_try
             z, F = out.y, out.F
             fac = next_step_factor(out.error)
@@ -331,6 +332,7 @@ class _Run:
                 disc, z = _regrid(disc, z, options)
                 z, ok = _consistent(disc, z)
                 stepper.disc = disc
+                stepper.forget()
                 stepper.stats.regrids += 1
                 F = np.where(disc.differential, disc.rhs(z), 0.0)
                 stepper.refresh_jacobian(z)
