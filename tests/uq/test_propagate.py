@@ -94,14 +94,14 @@ def test_store_resumes_after_an_interruption(tmp_path, monkeypatch):
     monkeypatch.setattr(runner, "evaluate_chunk", flaky)
     store = tmp_path / "sample.zarr"
     with pytest.raises(Interrupted):
-        runner.run_sample(space, X, store=store, chunk_size=10)
+        runner.run_sample(space, X, store=store, chunk_size=10, workers=1)
     assert xr.open_zarr(store, consolidated=False).sizes["sample"] == 20
     import zarr  # a run killed during an append leaves some arrays longer than the others
 
     zarr.open_group(store, mode="r+")["velocity"].resize((25,))
     calls.clear()
     fail_at[0] = 0
-    ds = runner.run_sample(space, X, store=store, chunk_size=10)
+    ds = runner.run_sample(space, X, store=store, chunk_size=10, workers=1)
     assert calls == [10, 10, 10]  # only the three missing chunks were evaluated
     np.testing.assert_array_equal(ds.velocity.values, reference.velocity.values)
     np.testing.assert_array_equal(ds.sample.values, np.arange(50))
@@ -214,7 +214,7 @@ def test_solver_failures_become_failed_points(monkeypatch):
         raise FloatingPointError("overflow in the wave solver")
 
     monkeypatch.setattr(wn, "solve_neurite_full", broken)
-    ds = runner.run_sample(space, X, route="full")
+    ds = runner.run_sample(space, X, route="full", workers=1)  # the patch is in-process
     assert set(ds.state.values.tolist()) == {STATE_NAMES.index("failed")}
     assert np.all(ds.status.values == int(Status.CONVERGENCE_FAILURE))
     assert np.all(np.isnan(ds.velocity.values))

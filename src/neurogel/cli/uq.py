@@ -68,8 +68,9 @@ ExecOpt = Annotated[Executor, typer.Option(
 StoreOpt = Annotated[Path | None, typer.Option(
     "--store", help="Zarr store of the evaluated sample (created or resumed).",
     rich_help_panel=_R)]
-WorkersOpt = Annotated[int, typer.Option("--workers", min=1, help="Local worker processes.",
-                                         rich_help_panel=_R)]
+WorkersOpt = Annotated[int | None, typer.Option(
+    "--workers", min=1, help="Local worker processes (default: one per core).",
+    rich_help_panel=_R)]
 SchedulerOpt = Annotated[str | None, typer.Option(
     "--scheduler", help="Dask scheduler address, or 'local' for a LocalCluster of --workers.",
     rich_help_panel=_R)]
@@ -115,7 +116,7 @@ def uq(
     Sampler.random,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
-    store: StoreOpt = None, workers: WorkersOpt = 1, scheduler: SchedulerOpt = None,
+    store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
     out: OutOpt = None, as_json: JsonOpt = False,
 ) -> None:
     """Probability of each state and distributions of velocity (um/h) and length (um)."""
@@ -159,7 +160,7 @@ def sensitivity(
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
-    store: StoreOpt = None, workers: WorkersOpt = 1, scheduler: SchedulerOpt = None,
+    store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
     out: OutOpt = None, as_json: JsonOpt = False,
 ) -> None:
     """Sobol' indices (first order S1, total ST, with intervals) of the chosen outputs."""

@@ -95,13 +95,14 @@ def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
 def propagate(
     space: ParameterSpace, n: int, *, seed: int = 0, method: str = "random",
     route: str = "metamodel", executor: str = "auto", store: str | Path | None = None,
-    chunk_size: int = 256, workers: int = 1, scheduler: str | None = None,
+    chunk_size: int = 256, workers: int | None = None, scheduler: str | None = None,
     level: float = 0.95,
 ) -> Propagation:
     """Sample ``space`` ``n`` times (seeded), evaluate every point and summarise.
 
     ``executor``, ``store``, ``chunk_size``, ``workers`` and ``scheduler`` choose how the
-    sample is run (:func:`neurogel.uq.execute.evaluate`); a store is resumed.
+    sample is run (:func:`neurogel.uq.execute.evaluate`; ``workers=None``: local processes on
+    every core); a store is resumed.
 
     Examples
     --------

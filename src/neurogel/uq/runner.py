@@ -2,7 +2,7 @@
 
 The sample is an array ``X`` of shape ``(n, d)`` over a :class:`~neurogel.uq.space.
 ParameterSpace`.  It is cut into chunks of consecutive points; each chunk is evaluated by
-:func:`neurogel.uq.model.evaluate_sample` in a worker process (``workers > 1``), on a Dask
+:func:`neurogel.uq.model.evaluate_sample` in worker processes (one per core by default), on a Dask
 cluster (``scheduler`` given: an address or ``"local"``), or in this process, and the chunks
 are appended in order to a zarr store along the ``sample`` dimension, the attribute
 ``n_done`` counting the samples whose append has finished.  Rerunning with the same store
@@ -15,6 +15,7 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
+import os
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
@@ -128,7 +129,7 @@ def _mark_done(store: Path, n_done: int) -> None:
 
 def run_sample(
     space: ParameterSpace, X: np.ndarray, route: str = "metamodel", *,
-    store: str | Path | None = None, chunk_size: int = 256, workers: int = 1,
+    store: str | Path | None = None, chunk_size: int = 256, workers: int | None = None,
     scheduler: str | None = None, attrs: dict[str, Any] | None = None,
 ) -> xr.Dataset:
     """Evaluate every point of ``X`` and return the dataset (also written to ``store``).
@@ -145,8 +146,8 @@ def run_sample(
         Zarr store; an existing store of the same sample is resumed.
     chunk_size : int
         Points per chunk (the unit of work and of resumption).
-    workers : int
-        Local worker processes (1: evaluate in this process).
+    workers : int, optional
+        Local worker processes (default: one per core; 1 evaluates in this process).
     scheduler : str, optional
         Dask scheduler address, or ``"local"`` for a local Dask cluster of ``workers``.
     attrs : dict, optional
@@ -162,6 +163,7 @@ def run_sample(
     X = np.asarray(X, dtype=float)
     if X.ndim != 2 or X.shape[1] != space.dimension or X.shape[0] < 1:
         raise ParameterError(f"sample must have shape (n >= 1, {space.dimension}), got {X.shape}")
+    workers = (os.cpu_count() or 1) if workers is None else workers
     for name, v in (("chunk_size", chunk_size), ("workers", workers)):
         if isinstance(v, bool) or not isinstance(v, int) or v < 1:
             raise ParameterError(f"{name} must be an integer >= 1, got {v!r}")

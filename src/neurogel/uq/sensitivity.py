@@ -115,7 +115,7 @@ def sobol_indices(
     space: ParameterSpace, n: int, *, outputs: Sequence[str] = DEFAULT_OUTPUTS, seed: int = 0,
     route: str = "metamodel", level: float = 0.95, num_resamples: int = 200,
     executor: str = "auto", store: str | Path | None = None, chunk_size: int = 1024,
-    workers: int = 1, scheduler: str | None = None,
+    workers: int | None = None, scheduler: str | None = None,
 ) -> xr.Dataset:
     """Sobol' indices of the whole-neurite outputs over ``space``.
 

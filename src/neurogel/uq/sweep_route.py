@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -60,7 +61,7 @@ def _outputs(points: list[Dimensionless], sweep: xr.Dataset, g: dict[str, np.nda
 
 def run_sample_sweep(
     space: ParameterSpace, X: np.ndarray, route: str = "metamodel", *,
-    store: str | Path | None = None, chunk_size: int = 256, workers: int = 1,
+    store: str | Path | None = None, chunk_size: int = 256, workers: int | None = None,
     scheduler: str | None = None, attrs: dict[str, Any] | None = None,
 ) -> xr.Dataset:
     """Evaluate the sample ``X`` through :func:`neurogel.sweep.run_sweep`.
@@ -85,7 +86,8 @@ def run_sample_sweep(
     columns = {n: tuple(g[n].tolist()) for n in names}
     columns["Q"] = tuple(p.Q_gc for p in points)
     sweep_points = Points(Dimensionless(), columns)
-    dask = {"dask_workers": workers} if scheduler == "local" else {"scheduler": scheduler}
+    dask = ({"dask_workers": workers or os.cpu_count() or 1} if scheduler == "local"
+            else {"scheduler": scheduler})
     with tempfile.TemporaryDirectory(prefix="neurogel-uq-") as tmp:
         path = Path(store) if store is not None else Path(tmp) / "sample.zarr"
         run_sweep(sweep_points, "metamodel", path, workers=workers, chunk_points=chunk_size,
