@@ -162,18 +162,28 @@ def _qs0() -> tuple[str, str, str]:
 
 
 @_row("static length vs load", "Fig. 4, Sec. II.F",
-      "the static length increases monotonically from 0 to infinity between Qmu and Qs0")
+      "the static length increases monotonically from 0 to infinity between Qmu and Qs0, "
+      "for every a and w of Fig. 4 (Qc - Qmu = 5)")
 def _monotone() -> tuple[str, str, str]:
-    p = PAPER_DEFAULTS.replace(Qmu=0.0, Qc=5.0)
-    qs0 = static_eps0.threshold(p)
-    s = np.linspace(1e-3, 1 - 1e-6, 60)
-    lengths = np.array([static_eps0.static_length(p.replace(Q=qs0 * x)).length for x in s])
-    ok = bool(np.all(np.isfinite(lengths)) and np.all(np.diff(lengths) > 0))
-    return (f"l from {lengths[0]:.3g} to {lengths[-1]:.3g} over Q/Qs0 in [1e-3, 1 - 1e-6] "
-            f"(Qc - Qmu = 5, 60 loads), {'monotone' if ok else 'not monotone'}",
-            AGREE if ok and lengths[0] < 0.1 and lengths[-1] > 20 else DIFFER,
+    base = PAPER_DEFAULTS.replace(Qmu=0.0, Qc=5.0)
+    curves = ([base.replace(a=a) for a in (0.05, 0.1, 0.5, 1.0, 5.0)]
+              + [base.replace(w=w) for w in (0.05, 0.3, 0.5, 0.8)])
+    s = np.linspace(1e-3, 1 - 1e-6, 40)
+    shortest, longest, bad = math.inf, 0.0, []
+    for p in curves:
+        qs0 = static_eps0.threshold(p)
+        lengths = np.array([static_eps0.static_length(p.replace(Q=qs0 * x)).length
+                            for x in s])
+        if not (np.all(np.isfinite(lengths)) and np.all(np.diff(lengths) > 0)):
+            bad.append(f"a = {p.a:g}, w = {p.w:g}")
+            continue
+        shortest, longest = min(shortest, lengths[0]), max(longest, lengths[-1])
+    ok = not bad and shortest < 0.1 and longest > 20
+    return (f"{len(curves)} curves of Eq. eq_integ_length (40 loads each over Q/Qs0 in "
+            f"[1e-3, 1 - 1e-6]): {len(curves) - len(bad)} monotone, l from {shortest:.2g} "
+            f"to {longest:.3g}", AGREE if ok else DIFFER,
             "increasing on every interval, small near Qmu, large near Qs0" if ok
-            else "not increasing on every interval")
+            else f"not monotone for {', '.join(bad) or 'none'}; or the range is too short")
 
 
 @_row("meta-model threshold", "Sec. II.H, Eq. finite_length",
