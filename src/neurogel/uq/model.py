@@ -9,7 +9,7 @@ what a sensitivity analysis of the boundaries looks at.
 
 Two routes give the state: ``metamodel`` (closed forms, Eqs. finite_length and
 velocity_total_neurite as corrected in docs/errata.md) and ``full`` (the free-boundary model,
-``neurogel.whole_neurite.neurite_state_full``).  Velocities are returned in um/h and lengths
+``neurogel.whole_neurite.solve_neurite_full``).  Velocities are returned in um/h and lengths
 in um with the scales of each parameter set (Eq. non_dim).
 """
 
