@@ -66,8 +66,9 @@ def bench_executors(space: ParameterSpace, n: int) -> None:
 
 def bench_sobol(space: ParameterSpace, N: int) -> None:
     for executor in ("chunks", "sweep"):
-        t, ds = _timed(sobol_indices, space, N, seed=1, executor=executor)
-        print(f"Sobol' N = {N} ({ds.attrs['n_evaluations']} runs, {executor}): {t:.2f} s")
+        t, ds = _timed(sobol_indices, space, N, seed=1, executor=executor, workers=1)
+        print(f"Sobol' N = {N} ({ds.attrs['n_evaluations']} runs, {executor}, 1 process): "
+              f"{t:.2f} s")
 
 
 def bench_calibration(steps: int) -> None:
