@@ -263,7 +263,7 @@ def _large_eps() -> tuple[str, str, str]:
             f"{large_eps.velocity(p.replace(eps=e2)):.4g}, printed law {printed:.4g}",
             DIFFER if abs(slope - 1.0) > 0.2 else AGREE,
             "the tip layer has width sqrt((1-w)(1+p)/eps), not 1/eps as in the paper's ansatz, "
-            "so the leading term grows like sqrt(eps) (errata)")
+            "so the leading term grows like sqrt(eps) (errata, entry 5)")
 
 
 @_row("velocity increases with eps", "Sec. II.G",
@@ -409,7 +409,7 @@ def _default_velocity() -> tuple[str, str, str]:
     return (f"{s.state.value}: Q_gc = {s.Q_gc:.4g} < Q_s = {s.Q_s:.4g}, length "
             f"{s.length * scale.length.to('um').magnitude:.3g} um (meta-model)", DIFFER,
             "with the paper's own Q_s (n = 2, m = 1/5) the growth cone cannot pull the "
-            "axoplasm past its stall load at these defaults (errata)")
+            "axoplasm past its stall load at these defaults (errata, entry 9)")
 
 
 @_row("default neurite, full model", "Sec. IV.B",
@@ -426,7 +426,8 @@ def _default_full() -> tuple[str, str, str]:
     if s.state is State.FAILED:
         return "solver failed", NOT_AVAILABLE, "the full whole-neurite solver did not converge"
     return (f"{s.state.value}: Q_gc = {s.Q_gc:.4g}, Q_s = {s.Q_s:.4g} (full model)", DIFFER,
-            "the growth cone's stall load lies below the full model's stall threshold")
+            "the growth cone's stall load lies below the full model's stall threshold "
+            "(errata, entry 9)")
 
 
 @_row("drug trends", "Sec. IV.C, Table II, Figs. 6-8",
