@@ -96,7 +96,8 @@ def test_units_are_converted_and_checked():
     p = PhysicalParameters(E="0.3 kPa", L=Quantity(15, "um"))
     assert p.E.to("Pa").magnitude == pytest.approx(300.0)
     assert p.L.to("m").magnitude == pytest.approx(1.5e-5)
-    with pytest.raises(ParameterError, match="'eta' given .* wrong units; expected units of Pa\\*s"):
+    wrong = r"'eta' given .* wrong units; expected units of Pa\*s"
+    with pytest.raises(ParameterError, match=wrong):
         PhysicalParameters(eta="3 m")
     with pytest.raises(ParameterError, match="'zeta_c' must be > 0"):
         PhysicalParameters(zeta_c=-1.0)

@@ -119,10 +119,11 @@ class Dimensionless:
     >>> p = Dimensionless(w=0.1, a=0.1, eps=1e-3, Q=0.05, Qc=0.3, Qmu=0.03)
     >>> p.replace(Q=0.1).Q
     0.1
-    >>> Dimensionless(w=1.5)
-    Traceback (most recent call last):
-    ...
-    neurogel.parameters.ParameterError: parameter 'w' given an invalid value: 1.5; allowed range is (0, 1)
+    >>> try:
+    ...     Dimensionless(w=1.5)
+    ... except ParameterError as exc:
+    ...     print(exc)
+    parameter 'w' given an invalid value: 1.5; allowed range is (0, 1)
     """
 
     w: float = 0.1

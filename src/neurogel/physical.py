@@ -88,7 +88,8 @@ def _as_quantity(name: str, value: Any) -> pint.Quantity:
     if name in _NON_NEGATIVE and m < 0:
         raise ParameterError(f"parameter {name!r} must be >= 0 {unit}, got {q}")
     if name == "w" and not 0.0 < m < 1.0:
-        raise ParameterError(f"parameter 'w' given an invalid value: {m!r}; allowed range is (0, 1)")
+        raise ParameterError(
+            f"parameter 'w' given an invalid value: {m!r}; allowed range is (0, 1)")
     return q
 
 
@@ -104,10 +105,11 @@ class PhysicalParameters:
     >>> p = PhysicalParameters()
     >>> round(p.to_dimensionless().a, 12), round(p.to_dimensionless().eps, 12)
     (0.1, 0.001)
-    >>> PhysicalParameters(E="3 m")
-    Traceback (most recent call last):
-    ...
-    neurogel.parameters.ParameterError: parameter 'E' given 3 m with wrong units; expected units of Pa
+    >>> try:
+    ...     PhysicalParameters(E="3 m")
+    ... except ParameterError as exc:
+    ...     print(exc)
+    parameter 'E' given 3 m with wrong units; expected units of Pa
     """
 
     eta: Any = TABLE_I["eta"].typical
@@ -172,7 +174,8 @@ class PhysicalParameters:
         for name, entry in TABLE_I.items():
             m = getattr(self, name).magnitude
             if not entry.low <= m <= entry.high:
-                out[name] = f"{m:g} {entry.unit} outside Table I range [{entry.low:g}, {entry.high:g}]"
+                out[name] = (f"{m:g} {entry.unit} outside Table I range "
+                             f"[{entry.low:g}, {entry.high:g}]")
         return out
 
     @property
@@ -281,7 +284,8 @@ class Scales:
         try:
             return float((force / (self.E * self.area)).to("dimensionless").magnitude)
         except pint.errors.DimensionalityError:
-            raise ParameterError(f"force given {force} with wrong units; expected a force") from None
+            raise ParameterError(
+                f"force given {force} with wrong units; expected a force") from None
 
     def to_physical(self, kind: str, value: float) -> pint.Quantity:
         """Convert a dimensionless ``value`` of ``kind`` (length/time/velocity/stress/force)."""

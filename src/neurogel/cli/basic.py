@@ -12,8 +12,20 @@ from ..analytic import metamodel, neurite, static_eps0
 from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
 from .app import app
-from .options import (AOpt, EpsOpt, JsonOpt, ParamsOpt, QcOpt, QmuOpt, QOpt, VpOpt, WOpt,
-                      build_params, emit, guarded)
+from .options import (
+    AOpt,
+    EpsOpt,
+    JsonOpt,
+    ParamsOpt,
+    QcOpt,
+    QmuOpt,
+    QOpt,
+    VpOpt,
+    WOpt,
+    build_params,
+    emit,
+    guarded,
+)
 
 
 class StaticMethod(str, Enum):

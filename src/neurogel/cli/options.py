@@ -78,7 +78,7 @@ def to_jsonable(obj: Any) -> Any:
         return [to_jsonable(v) for v in obj]
     if hasattr(obj, "item") and not isinstance(obj, str):
         obj = obj.item()
-    if hasattr(obj, "value") and isinstance(getattr(obj, "value"), str | int):
+    if hasattr(obj, "value") and isinstance(obj.value, str | int):
         return obj.value
     if isinstance(obj, float):
         if math.isnan(obj):

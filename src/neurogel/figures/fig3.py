@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..analytic import fluid, metamodel, solid
+from ..analytic import metamodel, solid
 from ..parameters import Dimensionless
 from .registry import register
 

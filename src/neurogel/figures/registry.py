@@ -27,10 +27,13 @@ class FigureSpec:
 FIGURES: dict[str, FigureSpec] = {}
 
 
-def register(name: str, caption: str) -> Callable[[Callable[[bool], Figure]], Callable[[bool], Figure]]:
+FigureMaker = Callable[[bool], Figure]
+
+
+def register(name: str, caption: str) -> Callable[[FigureMaker], FigureMaker]:
     """Decorator adding a figure function to :data:`FIGURES` under ``name``."""
 
-    def deco(func: Callable[[bool], Figure]) -> Callable[[bool], Figure]:
+    def deco(func: FigureMaker) -> FigureMaker:
         if name in FIGURES:
             raise ValueError(f"figure {name!r} registered twice")
         FIGURES[name] = FigureSpec(name, caption, func)
