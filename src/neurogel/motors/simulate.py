@@ -215,8 +215,7 @@ def _run_bdf(problem: MotorProblem, disc: Discretisation, u0: Array) -> MotorRes
         0.5 * np.diff(times)[:, None] * (rates[1:] + rates[:-1]), axis=0)])
     for t, u, (mt, mot) in zip(times, states, cum, strict=True):
         rec.record(t, u, mt, mot)
-    stats = dict(n_steps=int(sol.t.size), n_rhs=int(sol.nfev), n_jac=int(sol.njev),
-                 n_lu=int(sol.nlu))
+    stats = dict(n_rhs=int(sol.nfev), n_jac=int(sol.njev), n_lu=int(sol.nlu))
     if sol.status == 1:
         state = State.COLLAPSE if sol.t_events[0].size else State.MOTILE
         status = Status.EVENT
