@@ -104,7 +104,10 @@ def main() -> None:
         print(f"\n[3] simulate on {sample.size} random grid points: {per_point:.2f} s/point "
               f"(states {ss.counts}); whole grid on 2 cores ~ {extrapolated:,.0f} s = "
               f"{extrapolated / t_full:,.0f}x the {args.method} sweep")
-        print("\n[4] peak memory of the sweeping process (tracemalloc), metamodel, 2 processes")
+        print("\n[4] peak memory of the sweeping process (tracemalloc), metamodel, 2 processes"
+              " (after an untraced warm-up sweep, so that one-off allocations are excluded)")
+        timed_sweep(fig5a_grid(args.n_q, 10 * args.ratio_eps), "metamodel", tmp, "warmup",
+                    workers=2)
         for n_eps in (args.ratio_eps, 10 * args.ratio_eps):
             big = fig5a_grid(args.n_q, n_eps)
             tracemalloc.start()

@@ -31,7 +31,7 @@ __all__ = ["Axis", "Grid", "Points", "Region", "parse_axis", "read_points"]
 #: A block of a sweep: one ``(start, stop)`` pair per dimension.
 Region = tuple[tuple[int, int], ...]
 
-_SWEEPABLE = tuple(n for n in Dimensionless.names())
+_SWEEPABLE = Dimensionless.names()
 
 
 def _check_name(name: str) -> str:
