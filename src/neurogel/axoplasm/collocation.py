@@ -132,7 +132,7 @@ class SteadySystem:
         Fu[-1] = u[-1] + f.dQ
         Fv[0] = v[0]
         Fv[-1] = vx[-1] - (f.dQ - p.dQc)
-        FJ[0] = J[0] + V * math.exp(u[0])
+        FJ[0] = J[0] + V * np.exp(u[0])
         return np.concatenate([Fu, Fv, FJ, [J[-1]]])
 
     def jacobian(self, z: Array) -> Array:
@@ -165,7 +165,7 @@ class SteadySystem:
         K[rv0, m] = 1.0
         K[rv1, iv] = D1[-1]
         K[rJ, 2 * m] = 1.0
-        K[rJ, 0] = V * math.exp(u[0])
+        K[rJ, 0] = V * np.exp(u[0])
         K[-1, 3 * m - 1] = 1.0
         col = np.zeros(self.size)
         if self.unknown is Unknown.LENGTH:  # theta = log l: d/dtheta of D1 f is -D1 f
@@ -178,7 +178,7 @@ class SteadySystem:
             col[iu] = 1.0
             col[iv] = 1.0
             col[[ru, rv0, rv1]] = 0.0
-            col[rJ] = math.exp(u[0])
+            col[rJ] = np.exp(u[0])
         else:
             col[ru] = 1.0
             col[rv1] = -1.0

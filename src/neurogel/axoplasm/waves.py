@@ -139,7 +139,8 @@ def solve_travelling_wave(p: Dimensionless, V_guess: float | None = None,
     -----
     The domain length is re-chosen (at most four times) until it spans ``n_widths`` slowest
     decay lengths at the computed velocity, so the answer does not depend on it.  When Newton
-    fails from the first guess the wave is continued in ``Q`` from near ``Qmu``.  Very fast
+    fails from the first guess the wave is continued in ``Q`` from ``Qmu``, each step
+    started from the previous wave.  Very fast
     waves at small eps (decay length ``V / eps`` far above the tip scale) need a larger ``n``.
 
     Examples
@@ -151,22 +152,35 @@ def solve_travelling_wave(p: Dimensionless, V_guess: float | None = None,
     res = Resolution.from_options(**opts)
     if V_guess is not None and not math.isfinite(V_guess):
         raise ValueError(f"V_guess must be finite, got {V_guess!r}")
-    wave = _solve_wave(p, res, _velocity_guess(p) if V_guess is None else float(V_guess))
+    wave, _ = _solve_wave(p, res, _velocity_guess(p) if V_guess is None else float(V_guess))
     if wave.success or abs(p.dQ) < 1e-3:
         return wave
-    # continuation in the load from near Q = Qmu, where V is small and Newton is safe
-    V = 0.0
-    for frac in np.linspace(0.125, 1.0, 8):
-        step = _solve_wave(p.replace(Q=p.Qmu + frac * p.dQ), res, V)
-        if not step.success:
-            return wave
-        V = step.velocity
-    return step
+    return _continued_wave(p, res) or wave
 
 
-def _solve_wave(p: Dimensionless, res: Resolution, V: float) -> WaveSolution:
-    """Newton from the layer iterate at velocity ``V``; the domain re-chosen from the result."""
-    previous: tuple[SteadySystem, Array] | None = None
+def _continued_wave(p: Dimensionless, res: Resolution) -> WaveSolution | None:
+    """Continuation in the load from ``Q = Qmu`` (where ``V = 0``), each wave started from
+    the previous one; the step is halved on failure (down to 1/256 of ``Q - Qmu``)."""
+    done, step, V = 0.0, 0.125, 0.0
+    start: tuple[SteadySystem, Array] | None = None
+    while done < 1.0:
+        frac = min(1.0, done + step)
+        wave, state = _solve_wave(p.replace(Q=p.Qmu + frac * p.dQ), res, V, start)
+        if wave.success:
+            done, V, start, step = frac, wave.velocity, state, 1.5 * step
+        elif step > 1.0 / 256:
+            step /= 2.0
+        else:
+            return None
+    return wave
+
+
+def _solve_wave(p: Dimensionless, res: Resolution, V: float,
+                start: tuple[SteadySystem, Array] | None = None
+                ) -> tuple[WaveSolution, tuple[SteadySystem, Array]]:
+    """Newton from ``start`` (fields of another wave) or from the layer iterate at velocity
+    ``V``; the domain is re-chosen from the result.  Returns the wave and its iterate."""
+    previous = start
     for _ in range(4):
         L = res.n_widths / far_field_decay_rate(p, V)
         system = SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, V)),
@@ -175,14 +189,17 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float) -> WaveSolution:
             else _transfer(*previous, system, V)
         r = newton(system, z0, tol=res.tol, max_iter=res.max_iter)
         if not r.status.success:
-            return _wave(system, r.z, r.status, r.message, r.residual, r.iterations, False)
+            return (_wave(system, r.z, r.status, r.message, r.residual, r.iterations, False),
+                    (system, r.z))
         V = float(r.z[-1])
         if L * far_field_decay_rate(p, V) >= _DOMAIN_SLACK * res.n_widths:
-            return _wave(system, r.z, r.status, r.message, r.residual, r.iterations, True)
+            return (_wave(system, r.z, r.status, r.message, r.residual, r.iterations, True),
+                    (system, r.z))
         previous = (system, r.z)
     msg = (f"{MESSAGES[Status.CONVERGENCE_FAILURE]} The domain length did not settle "
            f"(velocity {V:.6g}).")
-    return _wave(system, r.z, Status.CONVERGENCE_FAILURE, msg, r.residual, r.iterations, False)
+    return (_wave(system, r.z, Status.CONVERGENCE_FAILURE, msg, r.residual, r.iterations,
+                  False), (system, r.z))
 
 
 #: A wave is accepted when its domain spans this fraction of ``n_widths`` decay lengths at
