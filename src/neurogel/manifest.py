@@ -22,7 +22,7 @@ __all__ = ["MANIFEST_NAME", "source_digest", "figure_key", "is_fresh", "load", "
 MANIFEST_NAME = "manifest.json"
 
 #: Parts of the package that present results but compute none: changing them keeps figures.
-_PRESENTATION = ("cli", "explorer", "report.py", "manifest.py", "paper_comparison.py")
+_PRESENTATION = ("cli", "explorer", "report.py", "manifest.py", "paper_comparison")
 
 
 def source_digest(package_dir: Path | None = None) -> str:

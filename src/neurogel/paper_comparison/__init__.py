@@ -1,0 +1,27 @@
+"""The paper's stated numbers, trends and figures, set against values computed live here.
+
+Every row of :func:`compare` quotes what the paper states (a number of Table I or of the text,
+a closed form evaluated at the paper's point, or a trend) and computes ours with the library
+at the moment it is called; nothing here is a stored result.  The verdict is
+
+``agree``          ours matches the statement within the tolerance the row names;
+``differ``         it does not, and the reason says why (often an erratum, docs/errata.md);
+``not available``  the computation needs a part of the package this build lacks, or it failed
+                   (the reason then says how); no number is invented.
+
+Examples
+--------
+>>> rows = compare(keys=["stress scale"])
+>>> rows[0].verdict, rows[0].ours
+('agree', '300 Pa')
+"""
+
+from __future__ import annotations
+
+# The rows register on import, in table order: closed forms, full model, drug trends.
+from . import closed_forms, full_model, trends  # noqa: F401
+from .figures import PAPER_FIGURES, PaperFigure, paper_figure
+from .table import AGREE, DIFFER, NOT_AVAILABLE, ROWS, Comparison, compare, row_keys
+
+__all__ = ["AGREE", "DIFFER", "NOT_AVAILABLE", "Comparison", "ROWS", "compare", "row_keys",
+           "PaperFigure", "PAPER_FIGURES", "paper_figure"]
