@@ -116,6 +116,14 @@ def test_velocity_force_curve_is_monotone_over_a_wide_range():
     assert np.all(np.diff(V) > 0)
 
 
+def test_hard_wave_is_reached_by_continuation_in_the_load():
+    # a wide cortex and a load far above Qc: Newton fails from the layer iterate
+    p = Dimensionless(eps=1e-3, w=0.9, a=0.05, Q=2.0)
+    wave = solve_travelling_wave(p)
+    assert wave.success and wave.velocity > 0 and wave.rho.min() < 0.5 * p.tip_density
+    assert wave.velocity == pytest.approx(solve_travelling_wave(p, n=96).velocity, rel=1e-5)
+
+
 def test_invalid_guesses_raise():
     with pytest.raises(ValueError, match="V_guess"):
         solve_travelling_wave(BASE, V_guess=float("nan"))
