@@ -31,7 +31,7 @@ _scale_row("stress scale", "E ~ 300 Pa", 300.0, "Pa", "stress")
 
 
 @row("dimensionless groups", "Sec. IV.B",
-      "a ~ 0.1, eps ~ 0.001, w ~ 0.1, vp ~ 0.14, Qc ~ 0.3 from Table I")
+     "a ~ 0.1, eps ~ 0.001, w ~ 0.1, vp ~ 0.14, Qc ~ 0.3 from Table I")
 def _groups() -> tuple[str, str, str]:
     p = PAPER_PHYSICAL.to_dimensionless()
     stated = {"a": 0.1, "eps": 1e-3, "w": 0.1, "vp": 0.14, "Qc": 0.3}
@@ -59,8 +59,8 @@ def _q_gc() -> tuple[str, str, str]:
 
 
 @row("static threshold Qs0", "Eq. eq_thresh_static, Appendix A",
-      "static lengths exist exactly for Qmu < Q < Qs0 = (Qmu + f0 Qc)/(1 + f0) "
-      "(0.05477 at the defaults)")
+     "static lengths exist exactly for Qmu < Q < Qs0 = (Qmu + f0 Qc)/(1 + f0) "
+     "(0.05477 at the defaults)")
 def _qs0() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS
     qs0 = static_eps0.threshold(p)
@@ -74,8 +74,8 @@ def _qs0() -> tuple[str, str, str]:
 
 
 @row("static length vs load", "Fig. 4, Sec. II.F",
-      "the static length increases monotonically from 0 to infinity between Qmu and Qs0, "
-      "for every a and w of Fig. 4 (Qc - Qmu = 5)")
+     "the static length increases monotonically from 0 to infinity between Qmu and Qs0, "
+     "for every a and w of Fig. 4 (Qc - Qmu = 5)")
 def _monotone() -> tuple[str, str, str]:
     base = PAPER_DEFAULTS.replace(Qmu=0.0, Qc=5.0)
     curves = ([base.replace(a=a) for a in (0.05, 0.1, 0.5, 1.0, 5.0)]
@@ -99,7 +99,7 @@ def _monotone() -> tuple[str, str, str]:
 
 
 @row("meta-model threshold", "Sec. II.H, Eq. finite_length",
-      "Qmu < Q_s < Qs0 at eps = 1e-3; Q_s -> Qs0 as eps -> 0 and Q_s -> Qmu as eps -> inf")
+     "Qmu < Q_s < Qs0 at eps = 1e-3; Q_s -> Qs0 as eps -> 0 and Q_s -> Qmu as eps -> inf")
 def _qs_meta() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS
     qs, qs0 = metamodel.threshold(p), static_eps0.threshold(p)
@@ -112,7 +112,7 @@ def _qs_meta() -> tuple[str, str, str]:
 
 
 @row("velocity increases with eps", "Sec. II.G",
-      "for Q > Q_s the tip moves with a finite velocity which increases with eps")
+     "for Q > Q_s the tip moves with a finite velocity which increases with eps")
 def _v_eps() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS.replace(Q=0.1)
     eps = [1e-3, 1e-2, 1e-1, 1.0]
@@ -124,7 +124,7 @@ def _v_eps() -> tuple[str, str, str]:
 
 
 @row("default neurite velocity", "Sec. IV.B",
-      "Qmu ~ 0.03 chosen so that the neurite moves at about 10 um/h at the defaults")
+     "Qmu ~ 0.03 chosen so that the neurite moves at about 10 um/h at the defaults")
 def _default_velocity() -> tuple[str, str, str]:
     s = neurite.neurite_state_metamodel(PAPER_DEFAULTS)
     scale = PAPER_PHYSICAL.scales

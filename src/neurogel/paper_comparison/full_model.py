@@ -29,7 +29,7 @@ def _full_threshold(eps: float) -> tuple[float, str]:
 
 
 @row("full-model threshold", "Sec. II.G, Fig. 5(a)",
-      "Qmu < Q_s < Qs0 at eps = 1e-3, the meta-model (m ~ 1/5) approximating Q_s")
+     "Qmu < Q_s < Qs0 at eps = 1e-3, the meta-model (m ~ 1/5) approximating Q_s")
 def _qs_full() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS
     qs, msg = _full_threshold(p.eps)
@@ -44,8 +44,8 @@ def _qs_full() -> tuple[str, str, str]:
 
 
 @row("meta-model exponent m", "Sec. II.H, Fig. 5(a)",
-      "m ~ 1/5 chosen so that the meta-model threshold approximates the full phase diagram "
-      "(a = 0.1, w = 0.1, Qc - Qmu = 0.3)")
+     "m ~ 1/5 chosen so that the meta-model threshold approximates the full phase diagram "
+     "(a = 0.1, w = 0.1, Qc - Qmu = 0.3)")
 def _exponent() -> tuple[str, str, str]:
     from ..sweep.boundaries import fit_exponent, stalling_boundary
 
@@ -64,7 +64,7 @@ def _exponent() -> tuple[str, str, str]:
 
 
 @row("large-eps velocity law", "Sec. II.F, second paragraph",
-      "V ~ (1-w) sqrt(a) eps (1 - e^(Qmu-Q))/e^(Qmu-Q): velocity grows like eps")
+     "V ~ (1-w) sqrt(a) eps (1 - e^(Qmu-Q))/e^(Qmu-Q): velocity grows like eps")
 def _large_eps() -> tuple[str, str, str]:
     from ..axoplasm.steady import solve_travelling_wave
 
@@ -86,7 +86,7 @@ def _large_eps() -> tuple[str, str, str]:
 
 
 @row("velocity increases with eps, full model", "Sec. II.G",
-      "for Q > Q_s the tip moves with a finite velocity which increases with eps")
+     "for Q > Q_s the tip moves with a finite velocity which increases with eps")
 def _v_eps_full() -> tuple[str, str, str]:
     from ..axoplasm.steady import solve_travelling_wave
 
@@ -103,7 +103,7 @@ def _v_eps_full() -> tuple[str, str, str]:
 
 
 @row("time to collapse decreases with eps", "Sec. II.G",
-      "for Q < Qmu the neurite collapses, faster as eps increases")
+     "for Q < Qmu the neurite collapses, faster as eps increases")
 def _collapse_time() -> tuple[str, str, str]:
     from ..axoplasm import AxoplasmProblem, simulate
 
@@ -121,8 +121,8 @@ def _collapse_time() -> tuple[str, str, str]:
 
 
 @row("motile flow profile", "Sec. II.G, Fig. 5(b)",
-      "in the motile state the microtubule flow increases towards the tip and develops a "
-      "boundary layer at the junction with the growth cone")
+     "in the motile state the microtubule flow increases towards the tip and develops a "
+     "boundary layer at the junction with the growth cone")
 def _motile_profile() -> tuple[str, str, str]:
     from ..axoplasm.steady import solve_travelling_wave
 
@@ -144,7 +144,7 @@ def _motile_profile() -> tuple[str, str, str]:
 
 
 @row("collapse flow profile", "Sec. II.G, Fig. 5(b)",
-      "collapse comes with a backward flow of microtubules along the entire axoplasm")
+     "collapse comes with a backward flow of microtubules along the entire axoplasm")
 def _collapse_profile() -> tuple[str, str, str]:
     from ..axoplasm import AxoplasmProblem, simulate
 
@@ -167,7 +167,7 @@ def _collapse_profile() -> tuple[str, str, str]:
 
 
 @row("no-cortex limit w -> 0", "Sec. II.E",
-      "V = p sqrt(eps (1 + 1/a))/sqrt(1 + p), p = e^(Q - Qmu) - 1")
+     "V = p sqrt(eps (1 + 1/a))/sqrt(1 + p), p = e^(Q - Qmu) - 1")
 def _solid_limit() -> tuple[str, str, str]:
     from ..analytic import solid
     from ..axoplasm.steady import solve_travelling_wave
@@ -184,7 +184,7 @@ def _solid_limit() -> tuple[str, str, str]:
 
 
 @row("no-microtubule limit w -> 1", "Sec. II.E",
-      "V = (Q - Qc)/sqrt(a) for Q >= Qc")
+     "V = (Q - Qc)/sqrt(a) for Q >= Qc")
 def _fluid_limit() -> tuple[str, str, str]:
     from ..analytic import fluid
     from ..axoplasm.steady import solve_travelling_wave
@@ -205,7 +205,7 @@ def _fluid_limit() -> tuple[str, str, str]:
 
 
 @row("default neurite, full model", "Sec. IV.B",
-      "the neurite moves at about 10 um/h at the defaults")
+     "the neurite moves at about 10 um/h at the defaults")
 def _default_full() -> tuple[str, str, str]:
     from ..whole_neurite import neurite_state_full
 

@@ -6,7 +6,7 @@ from .table import AGREE, DIFFER, Comparison, row
 
 
 @row("drug trends", "Sec. IV.C, Table II, Figs. 6-8",
-      "the experimental trends of the drug treatments of Table II")
+     "the experimental trends of the drug treatments of Table II")
 def _trends() -> list[Comparison]:
     """One comparison per check of :data:`neurogel.trends.TRENDS` (meta-model).
 
