@@ -114,3 +114,21 @@ def test_pattern_wavelength_past_the_threshold():
     ks = np.linspace(0.5, 8.0, 3000)
     power = np.abs(dc @ np.exp(-1j * np.outer(xs, ks)))
     assert ks[np.argmax(power)] == pytest.approx(k, rel=0.1)
+
+
+@pytest.mark.slow
+def test_the_pattern_saturates():
+    """Past the threshold the motor peaks stop growing: a bounded stationary pattern."""
+    p = _neutral(1.3 * threshold(_neutral(1.0), M).Qc)
+    n, length = 80, 8.0
+    rng = np.random.default_rng(3)
+    xc = (np.arange(n) + 0.5) / n * length
+    noise = 1e-3 * rng.standard_normal(n)
+    r = simulate(MotorProblem(p, M, l0=length, t_end=24.0, n_cells=n, rtol=1e-5, atol=1e-8,
+                              t_eval=(0.0, 8.0, 20.0, 24.0),
+                              c0=lambda x: 1 + np.interp(x, xc, noise)))
+    assert r.success
+    peaks = r.c.max(axis=1)
+    assert peaks[2] > 3.0
+    assert abs(peaks[3] - peaks[2]) < 0.1 * peaks[2]  # bounded: no finite-time collapse
+    assert r.mt_balance_error < 1e-12 and r.motor_balance_error < 1e-11
