@@ -29,7 +29,7 @@ from typing import Any
 
 from ._version import __version__
 from .analytic import metamodel
-from .paper_comparison import AGREE, DIFFER, NOT_AVAILABLE, Comparison, paper_figure
+from .paper_comparison import AGREE, DIFFER, NOT_AVAILABLE, Comparison, cited_figures, paper_figure
 from .parameters import PAPER_DEFAULTS
 
 __all__ = ["REPORT_NAME", "find_errata", "render", "write_report"]
@@ -72,7 +72,15 @@ def _image(path: Path) -> str:
     return f"<img alt='{_esc(path.stem)}' src='data:image/png;base64,{data}'>"
 
 
-def _figures(manifest: dict[str, Any], outdir: Path) -> str:
+def _checks(number: int, rows: Sequence[Comparison]) -> str:
+    """The table's rows that cite paper figure ``number``, as links with their verdicts."""
+    items = [f"<li class='{_VERDICT_CLASS.get(r.verdict, 'na')}'><a href='#row-{i}'>"
+             f"{_esc(r.key)}</a>: {_esc(r.verdict)}</li>"
+             for i, r in enumerate(rows) if number in cited_figures(r.source)]
+    return f"<p><b>Checks:</b></p><ul>{''.join(items)}</ul>" if items else ""
+
+
+def _figures(manifest: dict[str, Any], outdir: Path, rows: Sequence[Comparison]) -> str:
     parts = ["<h2 id='figures'>Figures</h2>"]
     entries = manifest.get("figures", {})
     if not entries:
@@ -82,7 +90,8 @@ def _figures(manifest: dict[str, Any], outdir: Path) -> str:
         ref = paper_figure(name)
         paper = (f"<div class='paper'><p><b>Paper, Fig. {ref.number}</b> "
                  f"(<code>{_esc(ref.label)}</code>): {_esc(ref.caption)}</p>"
-                 f"<p><b>Claim:</b> {_esc(ref.claim)}</p></div>" if ref else
+                 f"<p><b>Claim:</b> {_esc(ref.claim)}</p>{_checks(ref.number, rows)}</div>"
+                 if ref else
                  "<div class='paper'><p>No figure of the paper corresponds to this one "
                  "(a figure of this package).</p></div>")
         how = ("failed in this run" if entry.get("error") else
@@ -108,10 +117,11 @@ def _comparisons(rows: Sequence[Comparison]) -> str:
             "so.</p><table><tr><th>quantity</th><th>paper</th><th>ours</th><th>verdict</th>"
             "<th>reason</th></tr>")
     body = "".join(
-        f"<tr class='{_VERDICT_CLASS.get(r.verdict, 'na')}'><td><b>{_esc(r.key)}</b><br>"
+        f"<tr id='row-{i}' class='{_VERDICT_CLASS.get(r.verdict, 'na')}'>"
+        f"<td><b>{_esc(r.key)}</b><br>"
         f"<span class='muted'>{_esc(r.source)}</span></td><td>{_esc(r.paper)}</td>"
         f"<td>{_esc(r.ours)}</td><td>{_esc(r.verdict)}</td><td>{_esc(r.reason)}</td></tr>"
-        for r in rows)
+        for i, r in enumerate(rows))
     return head + body + "</table>"
 
 
@@ -202,7 +212,7 @@ def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | 
         "the paper's numbers and trends against ours; the errata; the provenance.</p>",
         "<p><a href='#figures'>Figures</a> · <a href='#comparison'>Paper vs ours</a> · "
         "<a href='#errata'>Errata</a> · <a href='#provenance'>Provenance</a></p>",
-        _figures(manifest, folder), _comparisons(rows), _errata(errata),
+        _figures(manifest, folder, rows), _comparisons(rows), _errata(errata),
         _provenance(manifest, seconds),
     ])
     return ("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"

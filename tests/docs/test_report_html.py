@@ -18,7 +18,7 @@ from neurogel.report import REPORT_NAME, find_errata, render, write_report
 PNG = (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x01\x00\x00\x00\x01\x08\x06\x00"
        b"\x00\x00\x1f\x15\xc4\x89\x00\x00\x00\rIDATx\x9cc\xf8\xff\xff?\x00\x05\xfe\x02\xfe"
        b"\xa7V\xbd\xfa\x00\x00\x00\x00IEND\xaeB`\x82")
-ROWS = [Comparison("Qs0", "Eq. eq_thresh_static", "0.0548", "0.0548", "agree", "closed form"),
+ROWS = [Comparison("Qs0", "Fig. 4, Eq. eq_thresh_static", "0.0548", "0.0548", "agree", "exact"),
         Comparison("V", "Sec. IV.B", "10 um/h", "static", "differ", "an erratum"),
         Comparison("Q_s", "Fig. 5", "Qmu < Q_s", "not available", "not available", "lacks")]
 
@@ -49,8 +49,9 @@ def test_render_embeds_figures_and_pairs_them_with_the_paper(tmp_path):
     assert "<h3>Errata</h3>" in html, "the errata's title sits under the report's heading"
     assert "n = 200" in html and "3 s" in html                      # provenance
     assert "3 rows: 1 agree, 1 differ, 1 not available" in html
+    assert "<a href='#row-0'>Qs0</a>: agree" in html, "fig4 links the rows that cite Fig. 4"
     for cls in ("agree", "differ", "na"):
-        assert f"<tr class='{cls}'>" in html
+        assert re.search(f"<tr id='row-\\d+' class='{cls}'>", html), cls
 
 
 def test_missing_image_and_errata_are_reported_not_hidden(tmp_path):

@@ -20,8 +20,8 @@ from __future__ import annotations
 
 # The rows register on import, in table order: closed forms, full model, drug trends.
 from . import closed_forms, full_model, trends  # noqa: F401
-from .figures import PAPER_FIGURES, PaperFigure, paper_figure
+from .figures import PAPER_FIGURES, PaperFigure, cited_figures, paper_figure
 from .table import AGREE, DIFFER, NOT_AVAILABLE, ROWS, Comparison, compare, row_keys
 
 __all__ = ["AGREE", "DIFFER", "NOT_AVAILABLE", "Comparison", "ROWS", "compare", "row_keys",
-           "PaperFigure", "PAPER_FIGURES", "paper_figure"]
+           "PaperFigure", "PAPER_FIGURES", "paper_figure", "cited_figures"]

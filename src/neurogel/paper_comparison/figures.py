@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-__all__ = ["PaperFigure", "PAPER_FIGURES", "paper_figure"]
+__all__ = ["PaperFigure", "PAPER_FIGURES", "paper_figure", "cited_figures"]
 
 
 @dataclass(frozen=True)
@@ -74,3 +74,19 @@ def paper_figure(name: str) -> PaperFigure | None:
     """
     match = re.match(r"fig(\d+)", name)
     return PAPER_FIGURES.get(int(match.group(1))) if match else None
+
+
+def cited_figures(source: str) -> set[int]:
+    """Numbers of the figures a row's ``source`` cites (``"Fig. 5(a)"``, ``"Figs. 6-8"``).
+
+    Examples
+    --------
+    >>> sorted(cited_figures("Sec. IV.C, Table II, Figs. 6-8"))
+    [6, 7, 8]
+    >>> sorted(cited_figures("Fig. 4, Sec. II.F")), cited_figures("Table I")
+    ([4], set())
+    """
+    out: set[int] = set()
+    for first, last in re.findall(r"Figs?\. (\d+)(?:\(\w\))?(?:-(\d+))?", source):
+        out.update(range(int(first), int(last or first) + 1))
+    return out
