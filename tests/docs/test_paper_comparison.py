@@ -37,10 +37,10 @@ def test_closed_form_rows_agree(rows):
     assert "eps^0.50" in by_key["large-eps velocity law"].ours
 
 
-def test_drug_trends_expand_into_one_row_per_check(rows):
+def test_trends_expand_into_one_row_per_check(rows):
     trends = pytest.importorskip("neurogel.trends")
-    drug_rows = {r.key for r in rows if r.key.startswith("drug: ")}
-    assert drug_rows == {f"drug: {r.key}" for r in trends.run_trends(scan=False)}
+    trend_rows = {r.key for r in rows if r.key.startswith("trend: ")}
+    assert trend_rows == {f"trend: {r.key}" for r in trends.run_trends(scan=False)}
 
 
 def test_values_follow_the_library_not_a_table(monkeypatch):

@@ -18,7 +18,7 @@ Examples
 
 from __future__ import annotations
 
-# The rows register on import, in table order: closed forms, full model, drug trends.
+# The rows register on import, in table order: closed forms, full model, trends.
 from . import closed_forms, full_model, trends  # noqa: F401
 from .figures import PAPER_FIGURES, PaperFigure, cited_figures, paper_figure
 from .table import AGREE, DIFFER, NOT_AVAILABLE, ROWS, Comparison, compare, row_keys

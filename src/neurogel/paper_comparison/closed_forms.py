@@ -58,7 +58,7 @@ def _q_gc() -> tuple[str, str, str]:
             *exact_verdict(q, math.sqrt(0.1) * 0.14))
 
 
-@row("static threshold Qs0", "Eq. eq_thresh_static, Appendix A",
+@row("static threshold Qs0", "Eq. eq_thresh_static, Appendix A, Fig. 4",
      "static lengths exist exactly for Qmu < Q < Qs0 = (Qmu + f0 Qc)/(1 + f0) "
      "(0.05477 at the defaults)")
 def _qs0() -> tuple[str, str, str]:
@@ -98,7 +98,7 @@ def _monotone() -> tuple[str, str, str]:
             else f"not monotone for {', '.join(bad) or 'none'}; or the range is too short")
 
 
-@row("meta-model threshold", "Sec. II.H, Eq. finite_length",
+@row("meta-model threshold", "Sec. II.H, Eq. finite_length, Fig. 3(c)",
      "Qmu < Q_s < Qs0 at eps = 1e-3; Q_s -> Qs0 as eps -> 0 and Q_s -> Qmu as eps -> inf")
 def _qs_meta() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS
@@ -111,7 +111,7 @@ def _qs_meta() -> tuple[str, str, str]:
             "ordering and both limits hold" if ok else "ordering or a limit fails")
 
 
-@row("velocity increases with eps", "Sec. II.G",
+@row("velocity increases with eps", "Sec. II.G, Fig. 3(c)",
      "for Q > Q_s the tip moves with a finite velocity which increases with eps")
 def _v_eps() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS.replace(Q=0.1)

@@ -85,7 +85,7 @@ def _large_eps() -> tuple[str, str, str]:
             "so the leading term grows like sqrt(eps) (errata, entry 5)")
 
 
-@row("velocity increases with eps, full model", "Sec. II.G",
+@row("velocity increases with eps, full model", "Sec. II.G, Fig. 3(c)",
      "for Q > Q_s the tip moves with a finite velocity which increases with eps")
 def _v_eps_full() -> tuple[str, str, str]:
     from ..axoplasm.steady import solve_travelling_wave
@@ -166,7 +166,7 @@ def _collapse_profile() -> tuple[str, str, str]:
             else "some faces flow forward")
 
 
-@row("no-cortex limit w -> 0", "Sec. II.E",
+@row("no-cortex limit w -> 0", "Sec. II.E, Fig. 3(a)",
      "V = p sqrt(eps (1 + 1/a))/sqrt(1 + p), p = e^(Q - Qmu) - 1")
 def _solid_limit() -> tuple[str, str, str]:
     from ..analytic import solid
@@ -183,7 +183,7 @@ def _solid_limit() -> tuple[str, str, str]:
             f"relative difference {rel:.2%} (tolerance 1% at w = 1e-3)")
 
 
-@row("no-microtubule limit w -> 1", "Sec. II.E",
+@row("no-microtubule limit w -> 1", "Sec. II.E, Fig. 3(b)",
      "V = (Q - Qc)/sqrt(a) for Q >= Qc")
 def _fluid_limit() -> tuple[str, str, str]:
     from ..analytic import fluid

@@ -118,7 +118,7 @@ def compare(keys: Iterable[str] | None = None,
     Returns
     -------
     list of Comparison
-        One per row, or several for a row that expands (the drug trends).
+        One per row, or several for a row that expands (the experimental trends).
     """
     chosen = list(ROWS) if keys is None else list(keys)
     unknown = [k for k in chosen if k not in ROWS]
