@@ -131,10 +131,10 @@ def static(
                    status=0 if ok else -6,
                    message="" if ok else "No static state: Q is outside (Qmu, Q_s).")
     else:
-        from ..axoplasm.steady import solve_static
+        from ..axoplasm.steady import solve_static, stalling_threshold
 
         r = solve_static(p)
-        out.update(length=r.length, Q_s=getattr(r, "Q_s", math.nan), status=int(r.status),
+        out.update(length=r.length, Q_s=stalling_threshold(p).Q_s, status=int(r.status),
                    message=r.message)
     out["state"] = ("static" if out["status"] >= 0 else
                     ("collapse" if p.Q <= p.Qmu else "motile"))
