@@ -132,3 +132,11 @@ def test_changing_an_input_discards_the_run_but_a_view_change_keeps_it(page):
     page.doses["taxol"].value = 0.4  # a new input: the old run is no longer its picture
     assert page.job is None and len(page._track_src.data["t"]) == 0
     assert _attr(page.sim_status.object, "ng-sim-state", "data-phase") == "discarded"
+
+
+def test_invalid_run_inputs_show_a_message_and_start_nothing(page):
+    page.l0.value = -1.0
+    page._on_start(None)
+    assert page.job is None
+    assert "initial length l(0) [µm] given an invalid value: -1.0" in page.sim_status.object
+    page.l0.value = 2.0

@@ -30,6 +30,7 @@ sync_api = pytest.importorskip("playwright.sync_api")
 
 from neurogel.analytic import metamodel  # noqa: E402
 from neurogel.analytic.neurite import neurite_state_metamodel  # noqa: E402
+from neurogel.axoplasm import AxoplasmProblem, TipCoupling, simulate  # noqa: E402
 from neurogel.explorer.model import towed_state  # noqa: E402
 from neurogel.explorer.server import free_port  # noqa: E402
 from neurogel.physical import PAPER_PHYSICAL  # noqa: E402
@@ -43,12 +44,9 @@ SCALES = PAPER_PHYSICAL.scales
 TIMEOUT_MS = 30_000
 
 
-@pytest.fixture(scope="module")
-def server() -> Iterator[str]:
-    """``neurogel explore --port N`` in a subprocess; yields the address it prints."""
-    port = free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "neurogel.cli.main", "explore", "--port",
-                             str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+def _start(command: list[str]) -> tuple[subprocess.Popen[str], str]:
+    """Start a server command and wait for the address it prints."""
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True)
     lines: queue.Queue[str] = queue.Queue()
     assert proc.stdout is not None
@@ -65,15 +63,28 @@ def server() -> Iterator[str]:
             url = line.split("serving at", 1)[1].strip()
     if not url:
         proc.kill()
-        pytest.fail(f"neurogel explore did not start: {''.join(seen)}")
-    assert url == f"http://127.0.0.1:{port}/"
-    yield url
+        pytest.fail(f"{' '.join(command)} did not start: {''.join(seen)}")
+    return proc, url
+
+
+def _stop(proc: subprocess.Popen[str]) -> None:
     proc.terminate()
     try:
         proc.wait(15.0)
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait(5.0)
+
+
+@pytest.fixture(scope="module")
+def server() -> Iterator[str]:
+    """``neurogel explore --port N`` in a subprocess; yields the address it prints."""
+    port = free_port()
+    proc, url = _start([sys.executable, "-m", "neurogel.cli.main", "explore", "--port",
+                        str(port)])
+    assert url == f"http://127.0.0.1:{port}/"
+    yield url
+    _stop(proc)
 
 
 @pytest.fixture(scope="module")
@@ -142,6 +153,11 @@ def test_page_shows_the_default_state_of_the_library(page):
     page.locator(".ng-phase-status").wait_for(state="attached")  # the diagram is drawn
     page.locator(".ng-phase canvas").first.wait_for()
     _shot(page, "default")
+    page.locator(".ng-view button", has_text="dimensionless").click()
+    page.locator('.ng-length[data-unit=""]').wait_for()
+    assert _value(page, ".ng-length") == pytest.approx(expected.length, rel=1e-12)
+    page.locator(".ng-view button", has_text="physical").click()
+    page.locator('.ng-length[data-unit="µm"]').wait_for()
 
 
 def test_blebbistatin_dose_changes_state_and_velocity_to_the_library_values(page):
@@ -202,14 +218,46 @@ def test_simulation_finishes_with_the_library_state(page):
     page.locator(".ng-solver select").select_option("free boundary")
 
 
-def test_simulation_starts_and_cancels(page):
-    _type(page, ".ng-duration", "2000")
+def test_free_boundary_run_shows_the_solver_result_and_profiles(page):
+    page.locator(".ng-solver select").select_option("free boundary")
+    _type(page, ".ng-duration", "0.01")
     page.locator(".ng-start button").click()
-    page.locator('.ng-sim-state[data-phase="running"]').wait_for()
-    page.wait_for_timeout(1500)
-    cancel = page.locator(".ng-cancel button")
-    assert cancel.is_enabled()
-    cancel.click()
-    page.locator('.ng-sim-state[data-phase="cancelled"]').wait_for()
-    assert page.locator(".ng-start button").is_enabled()
-    _shot(page, "simulation-cancelled")
+    done = page.locator('.ng-sim-state[data-phase="finished"]')
+    done.wait_for()
+    p = PAPER_PHYSICAL.to_dimensionless()
+    Q_tip = neurite_state_metamodel(p).Q_tip
+    ref = simulate(AxoplasmProblem(p.replace(Q=Q_tip), 2.0 / SCALES.length.magnitude,
+                                   0.01 * 3600.0 / SCALES.time.magnitude,
+                                   coupling=TipCoupling.growth_cone(p.replace(Q=Q_tip))))
+    assert done.get_attribute("data-state") == ref.state.value
+    assert _value(page, ".ng-sim-state", "data-length") == pytest.approx(
+        ref.length * SCALES.length.magnitude, rel=1e-12)
+    page.locator(".ng-profiles canvas").first.wait_for()
+    _shot(page, "simulation-free-boundary")
+    _type(page, ".ng-duration", "24")
+
+
+def test_simulation_starts_and_cancels(browser_context):
+    """The free-boundary solver decides most states in about a second, faster than a click
+    can follow; this server slows its progress reports so that the run can be cancelled."""
+    port = free_port()
+    proc, url = _start([sys.executable, str(Path(__file__).with_name("throttled_server.py")),
+                        str(port)])
+    pg = browser_context.new_page()
+    pg.set_default_timeout(TIMEOUT_MS)
+    try:
+        pg.goto(url)
+        pg.locator('.ng-state[data-valid="true"]').wait_for()
+        pg.locator(".ng-solver select").select_option("throttled free boundary")
+        pg.locator(".ng-start button").click()
+        pg.locator('.ng-sim-state[data-phase="running"]').wait_for()
+        pg.wait_for_timeout(1000)
+        cancel = pg.locator(".ng-cancel button")
+        assert cancel.is_enabled() and not pg.locator(".ng-start button").is_enabled()
+        cancel.click()
+        pg.locator('.ng-sim-state[data-phase="cancelled"]').wait_for()
+        assert pg.locator(".ng-start button").is_enabled()
+        _shot(pg, "simulation-cancelled")
+    finally:
+        pg.close()
+        _stop(proc)

@@ -23,6 +23,7 @@ import panel as pn
 from bokeh.models import ColumnDataSource, DataRange1d, LabelSet, LinearAxis, LogScale, Range1d
 from bokeh.plotting import figure
 
+from ..parameters import ParameterError, check_finite
 from ..results import State
 from .controls import (
     DOSE_CONTROLS,
@@ -59,6 +60,15 @@ def _slider(spec: ControlSpec, css: str) -> pn.widgets.EditableFloatSlider:
     return pn.widgets.EditableFloatSlider(
         label=spec.label, start=spec.start, end=spec.end, value=spec.value, step=spec.step,
         css_classes=[css], width=300)
+
+
+def _positive(value: object, label: str) -> float:
+    """``value`` as a finite positive float, or ParameterError naming the control."""
+    x = check_finite(label, value)
+    if not x > 0.0:
+        raise ParameterError(f"{label} given an invalid value: {value!r}; allowed range is "
+                             "(0, inf)")
+    return x
 
 
 def _fmt(value: float, unit: str) -> str:
@@ -368,10 +378,10 @@ class ExplorerApp:
         assert ev.params is not None and ev.state is not None and ev.physical is not None
         s = ev.physical.scales
         try:
+            l0_um, hours = (_positive(w.value, w.label) for w in (self.l0, self.duration))
             request = SimulationRequest(
-                ev.params.replace(Q=ev.state.Q_tip),
-                l0=float(self.l0.value) / s.length.to("um").magnitude,
-                t_end=float(self.duration.value) * 3600.0 / s.time.to("s").magnitude,
+                ev.params.replace(Q=ev.state.Q_tip), l0=l0_um / s.length.to("um").magnitude,
+                t_end=hours * 3600.0 / s.time.to("s").magnitude,
                 growth_cone=ev.load == GROWTH_CONE)
         except ValueError as exc:
             self.sim_status.object = (f'<div class="ng-sim-error" style="color:#a50f15">'

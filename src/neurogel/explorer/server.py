@@ -8,7 +8,11 @@ from __future__ import annotations
 
 import socket
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .simulation import Backend
 
 __all__ = ["serve", "free_port", "address"]
 
@@ -26,7 +30,8 @@ def address(host: str, port: int) -> str:
 
 
 def serve(host: str = "127.0.0.1", port: int = 5006, show: bool = False,
-          allow_origins: Sequence[str] = ()) -> None:
+          allow_origins: Sequence[str] = (),
+          backends: Mapping[str, Backend] | None = None) -> None:
     """Serve the explorer until interrupted, printing its address first.
 
     Parameters
@@ -39,6 +44,9 @@ def serve(host: str = "127.0.0.1", port: int = 5006, show: bool = False,
         Open the page in the default browser.
     allow_origins : sequence of str
         Extra ``host:port`` origins allowed to open the websocket.
+    backends : mapping of str to callable, optional
+        Simulation backends offered by the page (default
+        :data:`~neurogel.explorer.simulation.BACKENDS`), for embedding the explorer.
     """
     import panel as pn
 
@@ -47,7 +55,12 @@ def serve(host: str = "127.0.0.1", port: int = 5006, show: bool = False,
     if port == 0:
         port = free_port(host)
     origins = [f"{host}:{port}", f"127.0.0.1:{port}", f"localhost:{port}", *allow_origins]
-    server = pn.serve({"/": create_app}, address=host, port=port, show=False, start=False,
+    offered = None if backends is None else dict(backends)
+
+    def page() -> object:  # a plain function: Panel calls it once per session
+        return create_app(offered)
+
+    server = pn.serve({"/": page}, address=host, port=port, show=False, start=False,
                       websocket_origin=origins, title="neurogel explorer")
     print(f"neurogel explorer serving at {address(host, port)}", flush=True)
     sys.stdout.flush()
