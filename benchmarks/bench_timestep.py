@@ -187,7 +187,7 @@ def main() -> None:
     for name, (prob, what) in cases().items():
         print(f"\n== {name} at t = {prob.t_end:g}  (target relative error {TARGET:g})")
         print(f"{'N':>5} {'explicit s':>12} {'BDF s':>9} {'neurogel s':>10} {'expl/ng':>9} "
-              f"{'BDF/ng':>7} {'err expl':>9} {'err BDF':>9} {'err ng':>9} {'ng s/N':>9}")
+              f"{'BDF/ng':>7} {'err expl':>9} {'err BDF':>9} {'err ng':>9} {'ng us/N':>8}")
         for n in sizes:
             ref = getattr(run_neurogel(prob, n, 1e-11)[1], what)
             for rtol in RTOLS:
@@ -208,7 +208,7 @@ def main() -> None:
             mark = "*" if extrap else " "
             print(f"{n:>5} {t_ex:>11.3g}{mark} {t_bdf:>9.3g} {t_ng:>10.3g} {t_ex / t_ng:>9.3g} "
                   f"{t_bdf / t_ng:>7.3g} {err_ex:>9.2g} {err_bdf:>9.2g} {err_ng:>9.2g} "
-                  f"{t_ng / n * 1e3:>8.3g}m")
+                  f"{t_ng / n * 1e6:>8.3g}")
             if extrap:
                 print(f"      * explicit timed over {WINDOW:g} s and extrapolated to "
                       f"{steps:.3g} steps")
