@@ -242,3 +242,17 @@ def test_peak_memory_does_not_grow_with_the_number_of_points(tmp_path):
         peaks.append(tracemalloc.get_traced_memory()[1])
         tracemalloc.stop()
     assert peaks[1] < 1.5 * peaks[0] + 2**16, peaks
+
+
+def _blas_threads() -> int:
+    from threadpoolctl import threadpool_info
+
+    return max(info["num_threads"] for info in threadpool_info())
+
+
+def test_pool_workers_run_one_blas_thread():
+    """A worker is one core: its BLAS pools are limited to one thread."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(1, initializer=engine.single_threaded) as pool:
+        assert pool.submit(_blas_threads).result() == 1

@@ -9,7 +9,8 @@ number of points.  Blocks already done in the store are skipped: re-running a sw
 Executors
 ---------
 * local processes (default): :class:`concurrent.futures.ProcessPoolExecutor` with both
-  cores (``workers=1`` evaluates in the calling process); a worker that dies breaks the
+  cores, one BLAS thread each (``workers=1`` evaluates in the calling process, also on one
+  thread); a worker that dies breaks the
   pool, which is replaced, and the blocks it held are computed again;
 * Dask: an existing ``distributed`` scheduler (``scheduler="tcp://..."``) or a
   :class:`distributed.LocalCluster` of ``dask_workers`` single-threaded processes.  A worker
@@ -37,7 +38,7 @@ from .methods import PointResult, Threshold, get_method, threshold_key
 from .store import VARIABLES, SweepStore, open_store
 
 __all__ = ["MIN_BLOCKS", "BlockTask", "Progress", "SweepSummary", "evaluate_block", "run_sweep",
-           "summarize"]
+           "single_threaded", "summarize"]
 
 
 #: A new store is cut into at least this many blocks (when it has as many points), so that
@@ -121,9 +122,24 @@ def evaluate_block(task: BlockTask) -> tuple[Region, dict[str, np.ndarray]]:
 
 
 # ------------------------------------------------------------------------------ executors
+def single_threaded() -> None:
+    """Limit the BLAS thread pools of this process to one thread (the pool initializer).
+
+    A worker is one core: without this, every worker process would run multi-threaded BLAS
+    and ``N`` workers would oversubscribe ``N`` cores.  (Dask's nanny does the same for its
+    workers through ``OMP_NUM_THREADS`` and friends.)
+    """
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(limits=1)
+
+
 def _serial(tasks: Iterable[BlockTask]) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
-    for task in tasks:
-        yield evaluate_block(task)
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        for task in tasks:
+            yield evaluate_block(task)
 
 
 def _bounded(submit: Callable[[BlockTask], Any], next_done: Callable[[set[Any]], Any],
@@ -151,7 +167,7 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
     """Blocks on a process pool; a pool broken by a dead worker is replaced and the blocks
     that were in flight are submitted again (at most ``max_restarts`` times)."""
     it = iter(tasks)
-    pool = ProcessPoolExecutor(max_workers=workers)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded)
     running: dict[Future[Any], BlockTask] = {}
     retry: list[BlockTask] = []
     restarts = 0
@@ -188,7 +204,7 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
                     raise BrokenProcessPool(f"a worker process died {restarts} times; the "
                                             "finished blocks are stored, re-run to resume")
                 pool.shutdown(wait=False, cancel_futures=True)
-                pool = ProcessPoolExecutor(max_workers=workers)
+                pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded)
                 retry.extend(running.values())
                 running.clear()
     finally:
