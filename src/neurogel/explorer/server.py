@@ -68,4 +68,7 @@ def serve(host: str = "127.0.0.1", port: int = 5006, show: bool = False,
         import webbrowser
 
         webbrowser.open(address(host, port))
-    server.io_loop.start()
+    try:
+        server.io_loop.start()
+    except KeyboardInterrupt:  # Ctrl-C ends the server quietly
+        server.stop()
