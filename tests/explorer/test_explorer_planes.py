@@ -56,6 +56,8 @@ def test_grid_points_are_the_states_evaluate_gives(inputs, xk, yk, view, rng):
     assert d.x[0] <= d.x0 <= d.x[-1] and d.y[0] <= d.y0 <= d.y[-1]
     ev = evaluate(inputs)
     assert ev.state is not None
+    i0, j0 = list(d.x).index(d.x0), list(d.y).index(d.y0)  # the marked point is a grid point
+    assert d.codes[j0, i0] == STATE_CODES[ev.state.state]
     if "group" not in xk + yk:
         for _ in range(4):  # random grid points against a direct evaluation
             i, j = rng.integers(0, 12, size=2)
@@ -97,8 +99,9 @@ def test_physical_axis_map_is_the_exact_map(name):
 def test_log_axes_are_geometric_and_extend_to_the_current_point():
     inputs = Inputs(physical={**default_physical(), "E_tau": 1e8})  # eps = 1e-5... below
     d = phase_diagram(inputs, "group:eps", "group:a", "dimensionless", n=6)
-    assert d.x0 == pytest.approx(1e-5) and d.x[0] == pytest.approx(1e-5)
+    assert d.x0 == pytest.approx(1e-5) and d.x[0] == d.x0
     assert np.allclose(np.diff(np.log(d.x)), np.log(d.x[1] / d.x[0]))
+    assert d.y0 in d.y and np.all(np.diff(d.y) > 0)
 
 
 def test_monomial_law_is_refused_when_the_check_fails_and_the_exact_map_used(monkeypatch):

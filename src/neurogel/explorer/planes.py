@@ -25,6 +25,7 @@ import numpy as np
 from ..analytic import metamodel
 from ..analytic.neurite import classify
 from ..parameters import Dimensionless, ParameterError
+from ..physical import TABLE_I
 from ..results import State
 from ..treatments import DRUGS, apply_treatments
 from .controls import FORCE_CONTROL, GROWTH_CONE, PHYSICAL_CONTROLS, TIP_FORCE
@@ -101,7 +102,7 @@ def axis_by_key(key: str, view: str, load: str) -> Axis:
 class PhaseDiagram:
     """States on a grid: ``codes[j, i]`` at ``(x[i], y[j])`` (see :data:`STATE_CODES`).
 
-    ``x0, y0`` is the current point (untreated values).
+    ``x0, y0`` is the current point (untreated values); it is a grid point.
     """
 
     x_axis: Axis
@@ -114,17 +115,21 @@ class PhaseDiagram:
 
 
 def _values(axis: Axis, current: float, n: int) -> np.ndarray:
+    """``n`` values over the axis range (extended to ``current``), the nearest one moved onto
+    ``current`` so that the marked point is a grid point."""
     lo, hi = min(axis.lo, current), max(axis.hi, current)
-    if axis.log and lo > 0:
-        return np.geomspace(lo, hi, n)
-    return np.linspace(lo, hi, n)
+    log = axis.log and lo > 0
+    values = np.geomspace(lo, hi, n) if log else np.linspace(lo, hi, n)
+    distance = np.abs(np.log(values / current)) if log else np.abs(values - current)
+    values[int(np.argmin(distance))] = current
+    return values
 
 
 def _current(axis: Axis, inputs: Inputs, base: Dimensionless) -> float:
     if axis.kind == "group":
         return float(getattr(base, axis.name))
     if axis.kind == "physical":
-        return float(inputs.physical[axis.name]) / axis.factor
+        return float(inputs.physical.get(axis.name, TABLE_I[axis.name].typical)) / axis.factor
     if axis.kind == "force":
         return float(inputs.force_pN)
     return float(inputs.doses.get(axis.name, 0.0))
