@@ -22,7 +22,10 @@ threshold).  From the samples ``(t_k, l_k, V_k)``:
   well.  The residual reported is the scaled residual of the steady equations at the end.
 * **motile** -- ``V = dl/dt`` converges the same way to ``V_inf`` with uncertainty below
   ``motile_tol * V_inf``, and ``V_inf`` exceeds ``1e-3 sqrt(eps (1 + 1/a))`` (a thousandth
-  of the velocity scale of the travelling wave, Sec. II.E) and ten times its uncertainty.
+  of the velocity scale of the travelling wave, Sec. II.E) and ten times its uncertainty;
+  over the samples used ``l`` must have grown by at least the velocity layer ``sqrt(w/a)``.
+  A plateau also counts: ``V`` within ``motile_tol`` of its mean over samples spanning at
+  least ``4/eps`` (the regrids leave jumps of the spatial error that no decay law fits).
 * **undecided** -- none of these before ``t_end``: near ``Q_s`` the rates vanish and the
   solver says so rather than guess.
 """
@@ -161,12 +164,18 @@ class StateMonitor:
         return None
 
     def _motile(self) -> Decision | None:
-        vs = self.velocities
+        vs, ls = self.velocities, self.lengths
+        grown = self.params.velocity_layer_width
         if len(vs) >= 4 and vs[-1] > self.velocity_floor:
             diffs = np.abs(np.diff(vs[-4:]))
-            if np.all(diffs <= ROUND_OFF * vs[-1]) and self.lengths[-1] > self.lengths[-4]:
+            if np.all(diffs <= ROUND_OFF * vs[-1]) and ls[-1] - ls[-4] >= grown:
                 return Decision(State.MOTILE, vs[-1], math.inf, float(diffs[-1]))
         for lag in self._lags():
+            if ls[-1] - ls[-1 - 4 * lag] < grown:
+                continue                     # V must stay converged while l grows
+            plateau = self._plateau(lag)
+            if plateau is not None:
+                return plateau
             out = stable_limit(vs, lag)
             if out is None:
                 continue
@@ -175,4 +184,17 @@ class StateMonitor:
                     and uncertainty <= self.motile_tol * limit):
                 rate = -math.log(q) / (lag * self.interval)
                 return Decision(State.MOTILE, limit, rate, uncertainty)
+        return None
+
+    def _plateau(self, lag: int) -> Decision | None:
+        """Motile when ``V`` stays within ``motile_tol`` of its mean over the last ``4 lag``
+        samples spanning at least four turnover times ``4/eps`` (no decay to measure: the
+        samples only carry the small jumps of the spatial error at each regrid)."""
+        window = np.asarray(self.velocities[-1 - 4 * lag:])
+        span = self.times[-1] - self.times[-1 - 4 * lag]
+        mean = float(np.mean(window))
+        spread = float(np.max(window) - np.min(window))
+        if (span * self.params.eps >= 4.0 and mean > self.velocity_floor
+                and spread <= self.motile_tol * mean):
+            return Decision(State.MOTILE, mean, math.nan, spread)
         return None

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse.linalg import spsolve
 
+from ..analytic import static_eps0
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
 from .discretization import Discretization
@@ -38,7 +39,8 @@ from .integrator import TRBDF2, interpolate_tip, next_step_factor
 from .output import SimulationResult, Snapshots
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
 
-__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "default_budget"]
+__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "default_budget",
+           "default_length", "default_start"]
 
 Array = NDArray[np.float64]
 
@@ -339,8 +341,10 @@ class _Run:
 
 
 def default_budget(p: Dimensionless) -> float:
-    """Time budget ``200 / eps``: many turnover times, the slowest relaxation away from Q_s."""
-    return 200.0 / p.eps
+    """Time budget ``2000 / min(eps, 1)``: thousands of turnover times ``1/eps`` (the slow
+    static mode relaxes at a rate down to ~ 0.005 eps for short neurites) and at least
+    2000 mechanical times."""
+    return 2000.0 / min(p.eps, 1.0)
 
 
 def default_length(p: Dimensionless) -> float:
@@ -348,12 +352,22 @@ def default_length(p: Dimensionless) -> float:
     return max(p.density_layer_width, 10.0 * p.velocity_layer_width)
 
 
+def default_start(p: Dimensionless) -> tuple[float, Callable[[Array], Array] | None]:
+    """``(l0, rho0)`` for a classification run: the eps -> 0 static state when it exists
+    (``Qmu < Q < Qs0``, Eq. eq_integ_length), else ``rho = 1`` on :func:`default_length`."""
+    s0 = static_eps0.static_length(p)
+    if s0.success:
+        return s0.length, lambda x: static_eps0.density(x, s0.length, p)
+    return default_length(p), None
+
+
 def classify_by_simulation(p: Dimensionless, *, l0: float | None = None,
                            t_end: float | None = None, **options: Any) -> SimulationResult:
-    """Decide the state of the axoplasm at ``p`` by a run from ``rho = 1``.
+    """Decide the state of the axoplasm at ``p`` by a time-dependent run.
 
-    ``l0`` defaults to :func:`default_length` and ``t_end`` to :func:`default_budget`; the
-    other keywords are :class:`SolverOptions` fields or :func:`simulate` keywords.
+    The run starts from :func:`default_start` (or from ``rho = 1`` on ``l0`` when given) with
+    the budget :func:`default_budget` unless ``t_end`` is given; the other keywords are
+    :class:`SolverOptions` fields or :func:`simulate` keywords.
 
     Examples
     --------
@@ -362,5 +376,6 @@ def classify_by_simulation(p: Dimensionless, *, l0: float | None = None,
     'collapse'
     """
     sim_kw = {k: options.pop(k) for k in ("save_times", "n_saves", "progress") if k in options}
-    problem = AxoplasmProblem(p, l0=l0 or default_length(p), t_end=t_end or default_budget(p))
+    length, rho0 = (l0, None) if l0 is not None else default_start(p)
+    problem = AxoplasmProblem(p, l0=length, t_end=t_end or default_budget(p), rho0=rho0)
     return simulate(problem, SolverOptions(**options), **sim_kw)
