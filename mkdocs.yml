@@ -22,7 +22,7 @@ markdown_extensions:
       generic: true
   - pymdownx.superfences
   - pymdownx.snippets:
-      base_path: ["."]
+      base_path: !relative $config_dir
       check_paths: true
 extra_javascript:
   - javascripts/mathjax.js

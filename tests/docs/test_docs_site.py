@@ -32,7 +32,12 @@ def _nav_pages(node) -> list[str]:
 @pytest.fixture(scope="module")
 def config() -> dict:
     yaml = pytest.importorskip("yaml")
-    return yaml.safe_load((ROOT / "mkdocs.yml").read_text())
+
+    class Loader(yaml.SafeLoader):
+        """Reads MkDocs' own tags (``!relative``) as plain values."""
+
+    Loader.add_multi_constructor("!", lambda loader, suffix, node: loader.construct_scalar(node))
+    return yaml.load((ROOT / "mkdocs.yml").read_text(), Loader=Loader)
 
 
 def _markdown_pages() -> list[Path]:
