@@ -10,7 +10,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
 from ..axoplasm.output import write_dataset
-from ..axoplasm.timestep import default_budget, default_length
+from ..axoplasm.timestep import default_budget, default_start
 from .app import app
 from .options import (
     AOpt,
@@ -36,9 +36,10 @@ def simulate_command(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
     l0: Annotated[float | None, typer.Option(
-        "--l0", help="Initial length (default: density layer width).", rich_help_panel=_S)] = None,
+        "--l0", help="Initial length, rho = 1 (default: the eps->0 static state if it exists, "
+        "else the density layer width).", rich_help_panel=_S)] = None,
     t_end: Annotated[float | None, typer.Option(
-        "--t-end", help="Time budget (default 200/eps).", rich_help_panel=_S)] = None,
+        "--t-end", help="Time budget (default 2000/min(eps, 1)).", rich_help_panel=_S)] = None,
     n_cells: Annotated[int, typer.Option("--n-cells", help="Finite volumes.",
                                          rich_help_panel=_S)] = 200,
     rtol: Annotated[float, typer.Option("--rtol", help="Relative tolerance.",
@@ -58,9 +59,9 @@ def simulate_command(
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     if out is not None and out.suffix not in (".nc", ".zarr"):
         raise ValueError(f"--out must end in .nc or .zarr, got {str(out)!r}")
+    length, rho0 = (l0, None) if l0 is not None else default_start(p)
     problem = AxoplasmProblem(
-        p, l0=l0 if l0 is not None else default_length(p),
-        t_end=t_end if t_end is not None else default_budget(p),
+        p, l0=length, t_end=t_end if t_end is not None else default_budget(p), rho0=rho0,
         coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
     options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2)
     if as_json:
