@@ -140,3 +140,12 @@ def test_invalid_run_inputs_show_a_message_and_start_nothing(page):
     assert page.job is None
     assert "initial length l(0) [µm] given an invalid value: -1.0" in page.sim_status.object
     page.l0.value = 2.0
+
+
+def test_an_impossible_plane_keeps_the_state_and_says_why(page):
+    page.y_axis.value = page.x_axis.value
+    assert _attr(page.summary.object, "ng-state", "data-valid") == "true"
+    assert page.plane_message.visible and "must differ" in page.plane_message.object
+    assert not page.phase_box.visible
+    page.y_axis.value = "physical:chi_cbar"
+    assert page.phase_box.visible and not page.plane_message.visible

@@ -144,6 +144,7 @@ class ExplorerApp:
                                     sizing_mode="stretch_width")
         self.summary = pn.pane.HTML("", css_classes=["ng-summary"], sizing_mode="stretch_width")
         self.sim_status = pn.pane.HTML("", css_classes=["ng-sim-status"])
+        self.plane_message = pn.pane.HTML("", visible=False, width=520)
         self.phase_status = pn.pane.HTML("", css_classes=["ng-phase-status-pane"], width=0,
                                          height=0, margin=0)
         self._phase_src = {code: ColumnDataSource(dict(left=[], right=[], bottom=[], top=[]))
@@ -299,7 +300,7 @@ class ExplorerApp:
         self.message.visible = True
         self.summary.object = ('<div class="ng-state" data-state="" data-valid="false">'
                                'state: — (no result for these inputs)</div>')
-        for pane in (self.phase_box, self.loads_box):
+        for pane in (self.phase_box, self.loads_box, self.plane_message):
             pane.visible = False
         self.start.disabled = True
 
@@ -350,9 +351,14 @@ class ExplorerApp:
     def _draw_phase(self, token: int, d: PhaseDiagram | str) -> None:
         if token != self._phase_token:
             return
-        if isinstance(d, str):
-            self._show_error(d)
+        if isinstance(d, str):  # the plane, not the inputs, is invalid: keep the state shown
+            self.phase_box.visible = False
+            self.plane_message.object = (f'<div class="ng-plane-error" role="alert" '
+                                         f'style="color:#a50f15">Cannot draw this plane: '
+                                         f'{html.escape(d)}</div>')
+            self.plane_message.visible = True
             return
+        self.plane_message.visible = False
         fig = self.phase_pane.object
         log_x, log_y = d.x_axis.log, d.y_axis.log
         if isinstance(fig.x_scale, LogScale) != log_x or isinstance(fig.y_scale,
@@ -474,7 +480,7 @@ class ExplorerApp:
                         pn.Row(self.start, self.cancel), self.progress, self.sim_status,
                         self.track_box, self.profile_box)
         views = pn.Column(self.message, self.summary, self.loads_box,
-                          pn.Row(self.x_axis, self.y_axis), self.phase_box,
+                          pn.Row(self.x_axis, self.y_axis), self.plane_message, self.phase_box,
                           self.phase_status)
         self.force.visible = self.load.value == TIP_FORCE
         return pn.Row(controls, views, sim)
