@@ -209,7 +209,6 @@ class Discretization:
         fd_c = np.concatenate(cols)
         # the S row is linear and exact: d/dl = eps, d/d rho_hat_i = -eps h_i; plus (S, S)
         s_cols = np.concatenate((np.arange(0, band, 2), [self.il, self.iS]))
-        self._s_cols = s_cols
         self._fd_rows, self._fd_cols = fd_r, fd_c
         all_r = np.concatenate((fd_r, np.full(s_cols.size, self.iS)))
         all_c = np.concatenate((fd_c, s_cols))
@@ -220,7 +219,6 @@ class Discretization:
         self._csc_indices = pattern.indices
         order = pattern.data.astype(np.int64) - 1            # position in (all_r, all_c)
         self._order = order
-        self._n_fd = fd_r.size
         color = np.full(size, -1)
         color[:band] = np.arange(band) % 5
         color[self.il], color[self.iV], color[self.iQ] = 5, 6, 7

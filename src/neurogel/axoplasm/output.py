@@ -152,7 +152,3 @@ def write_dataset(ds: xr.Dataset, path: str | Path) -> Path:
         raise ValueError(f"output file {str(path)!r} must end in .nc or .zarr")
     return path
 
-
-def status_state(status: Status, state: State) -> State:
-    """``FAILED`` for a failed status, else ``state``."""
-    return state if status.success else State.FAILED

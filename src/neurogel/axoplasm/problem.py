@@ -15,7 +15,6 @@ moves at ``V_gc(Q)`` (Sec. III), so ``residual = V_gc(Q) - V`` (see
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -239,7 +238,3 @@ def tip_layer(params: Dimensionless) -> float:
     """The narrower of the two tip layers, the scale the graded mesh resolves."""
     return min(params.velocity_layer_width, params.density_layer_width)
 
-
-def is_finite_positive(x: float) -> bool:
-    """True for a finite number > 0."""
-    return math.isfinite(x) and x > 0.0
