@@ -245,6 +245,9 @@ class ExplorerApp:
             return
         self.job.cancel()
         self.job = None
+        if self._poller is not None:
+            self._poller.stop()
+            self._poller = None
         self._track_src.data = dict(t=[], l=[])
         self._profile_src.data = dict(x=[], rho=[], v_mu=[])
         self.profile_box.visible = False
