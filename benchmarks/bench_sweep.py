@@ -104,14 +104,12 @@ def main() -> None:
         print(f"\n[3] simulate on {sample.size} random grid points: {per_point:.2f} s/point "
               f"(states {ss.counts}); whole grid on 2 cores ~ {extrapolated:,.0f} s = "
               f"{extrapolated / t_full:,.0f}x the {args.method} sweep")
-        print("\n[4] peak memory of the sweeping process (tracemalloc), metamodel, 2 processes"
-              " (after an untraced warm-up sweep, so that one-off allocations are excluded)")
-        timed_sweep(fig5a_grid(args.n_q, 10 * args.ratio_eps), "metamodel", tmp, "warmup",
-                    workers=2)
-        for n_eps in (args.ratio_eps, 10 * args.ratio_eps):
+        print("\n[4] peak memory of the sweeping process (tracemalloc), metamodel, 2 processes;"
+              " the first run includes one-off allocations (imports, interned names)")
+        for k, n_eps in enumerate((10 * args.ratio_eps, args.ratio_eps, 10 * args.ratio_eps)):
             big = fig5a_grid(args.n_q, n_eps)
             tracemalloc.start()
-            tb, _ = timed_sweep(big, "metamodel", tmp, f"mem{n_eps}", workers=2)
+            tb, _ = timed_sweep(big, "metamodel", tmp, f"mem{k}", workers=2)
             peak = tracemalloc.get_traced_memory()[1]
             tracemalloc.stop()
             print(f"    {big.size:7d} points: peak {peak / 2**20:6.2f} MiB, {tb:.2f} s")
