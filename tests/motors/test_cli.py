@@ -35,6 +35,8 @@ def test_phase_and_simulate_and_static(tmp_path):
     assert (tmp_path / "run.nc").exists()
     st = _json(["static", "--eps", "0.1", "--Q", "0.04", "--D", "1.0"])
     assert st["status"] == 0 and 0.4 < st["length"] < 0.6
+    wv = _json(["wave", "--eps", "1.0", "--Q", "0.5", "--D", "0.1"])
+    assert wv["status"] == 0 and wv["velocity"] > 0
 
 
 def test_invalid_input_exits_with_code_2():

@@ -7,7 +7,7 @@ from . import explore  # noqa: F401  (explore)
 from . import uq  # noqa: F401  (uq, sensitivity, fit)
 from . import simulate  # noqa: F401  (simulate)
 from . import steady  # noqa: F401  (velocity, stability)
-from . import motors  # noqa: F401  (motors simulate|static|stability|phase)
+from . import motors  # noqa: F401  (motors simulate|static|wave|stability|phase)
 from .app import app
 
 __all__ = ["app"]

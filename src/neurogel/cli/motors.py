@@ -1,4 +1,4 @@
-"""``neurogel motors``: the three-field model with motor dynamics (simulate, static,
+"""``neurogel motors``: the three-field model with motor dynamics (simulate, static, wave,
 stability, phase)."""
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from ..motors import METHODS, MotorParameters, MotorProblem, simulate
 from ..motors.phase import AXES, phase_diagram
 from ..motors.stability import fastest_mode, threshold
 from ..motors.steady import static_state
+from ..motors.waves import travelling_wave
 from .app import app
 from .options import (
     AOpt,
@@ -98,6 +99,22 @@ def static_command(
               mass_residual=st.mass_residual, motor_residual=st.motor_residual), as_json,
          "motor model static state")
     if not st.success:
+        raise typer.Exit(code=1)
+
+
+@motors_app.command("wave")
+@guarded
+def wave_command(
+    params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
+    Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
+    D: DOpt = 0.1, tau_c: TauOpt = 1.0, c_tip: CtipOpt = 1.0, as_json: JsonOpt = False,
+) -> None:
+    """Travelling wave (tip speed V; V > 0 motile) solved directly (collocation)."""
+    p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    wv = travelling_wave(p, _motors(D, tau_c, c_tip))
+    emit(dict(status=int(wv.status), message=wv.message, velocity=wv.velocity,
+              domain_length=wv.domain_length), as_json, "motor model travelling wave")
+    if not wv.success:
         raise typer.Exit(code=1)
 
 

@@ -2,14 +2,18 @@
 
 Parameters (:mod:`.parameters`), the time-dependent problem (:mod:`.problem`), its
 finite-volume discretisation (:mod:`.discretisation`) and time integrator (:mod:`.stepper`,
-:mod:`.simulate`), static states (:mod:`.steady`), the linear stability of the homogeneous
-cortex (:mod:`.stability`) and the phase diagram (:mod:`.phase`).
+:mod:`.simulate`), static states (:mod:`.steady`, and those of the scheme in
+:mod:`.discrete_steady`), travelling waves (:mod:`.waves`), the linear stability of the
+homogeneous cortex (:mod:`.stability`) and the phase diagram (:mod:`.phase`).
 """
 
 from .parameters import MotorParameters, motor_groups
 from .problem import MotorProblem
 from .result import MotorResult
 from .simulate import METHODS, simulate
+from .stability import threshold
+from .steady import static_state
+from .waves import travelling_wave
 
 __all__ = ["MotorParameters", "motor_groups", "MotorProblem", "MotorResult", "simulate",
-           "METHODS"]
+           "METHODS", "static_state", "travelling_wave", "threshold"]
