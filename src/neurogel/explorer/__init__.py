@@ -10,8 +10,9 @@ The package is split so that everything except the page itself is plain, testabl
     the phase diagram in a chosen plane of parameters, groups or doses;
 :mod:`~neurogel.explorer.simulation`
     a cancellable time-dependent run in a worker thread, with progress;
-:mod:`~neurogel.explorer.app` and :mod:`~neurogel.explorer.server`
-    the Panel page and the local web server (imported only when serving).
+:mod:`~neurogel.explorer.plots`, :mod:`~neurogel.explorer.app` and
+:mod:`~neurogel.explorer.server`
+    the Bokeh figures, the Panel page and the local web server (imported only when serving).
 """
 
 from __future__ import annotations

@@ -20,11 +20,11 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, DataRange1d, LabelSet, LinearAxis, LogScale, Range1d
-from bokeh.plotting import figure
+from bokeh.models import ColumnDataSource, LogScale
 
 from ..parameters import ParameterError, check_finite
 from ..results import State
+from . import plots
 from .controls import (
     DOSE_CONTROLS,
     FORCE_CONTROL,
@@ -35,20 +35,11 @@ from .controls import (
     ControlSpec,
 )
 from .model import VIEWS, Evaluation, Inputs, evaluate
-from .planes import STATE_CODES, PhaseDiagram, available_axes, phase_diagram
+from .planes import PhaseDiagram, available_axes, phase_diagram
 from .simulation import BACKENDS, Backend, SimulationJob, SimulationOutcome, SimulationRequest
 
-__all__ = ["ExplorerApp", "create_app", "STATE_COLOURS"]
+__all__ = ["ExplorerApp", "create_app"]
 
-#: Colours of the states (and of invalid grid points) in every view.
-STATE_COLOURS = {State.COLLAPSE: "#d7301f", State.STATIC: "#fdae61", State.MOTILE: "#1a9850"}
-_CODE_COLOURS = {-1: "#bdbdbd", **{code: STATE_COLOURS[st] for st, code in STATE_CODES.items()}}
-_LEGEND = " ".join(
-    f'<span style="background:{c};padding:0 0.6em;margin-left:0.8em">&nbsp;</span> {n}'
-    for n, c in (("collapse", STATE_COLOURS[State.COLLAPSE]),
-                 ("static", STATE_COLOURS[State.STATIC]),
-                 ("motile", STATE_COLOURS[State.MOTILE]), ("invalid", "#bdbdbd"))
-) + " &nbsp; ★ current point (untreated values; drugs act on top)"
 _DEFAULT_PLANE = {"physical": ("physical:sigma_mu", "physical:chi_cbar"),
                   "dimensionless": ("group:Qmu", "group:Qc")}
 _LOAD_NAMES = {"Q_mu": "Qμ microtubules", "Q_s": "Qs axoplasm", "Q_gc": "Qgc growth cone",
@@ -150,63 +141,21 @@ class ExplorerApp:
         self._phase_src = {code: ColumnDataSource(dict(left=[], right=[], bottom=[], top=[]))
                            for code in (-1, 0, 1, 2)}
         self._point_src = ColumnDataSource(dict(x=[], y=[]))
-        self.phase_pane = pn.pane.Bokeh(self._phase_figure())
+        self.phase_pane = pn.pane.Bokeh(plots.phase_figure(self._phase_src, self._point_src))
         self._loads_src = ColumnDataSource(dict(x=[], y=[], name=[], colour=[]))
         self._bands_src = ColumnDataSource(dict(left=[], right=[], colour=[]))
-        self.loads_pane = pn.pane.Bokeh(self._loads_figure())
+        self.loads_pane = pn.pane.Bokeh(plots.loads_figure(self._bands_src, self._loads_src))
         self._track_src = ColumnDataSource(dict(t=[], l=[]))
         self._profile_src = ColumnDataSource(dict(x=[], rho=[], v_mu=[]))
-        self.track_pane = pn.pane.Bokeh(self._track_figure())
+        self.track_pane = pn.pane.Bokeh(plots.track_figure(self._track_src))
         self.track_box = pn.Column(self.track_pane, css_classes=["ng-track"])
-        self.profile_pane = pn.pane.Bokeh(self._profile_figure())
+        self.profile_pane = pn.pane.Bokeh(plots.profile_figure(self._profile_src))
         # visibility is toggled on containers: a Bokeh pane ties it to its figure
-        self.phase_box = pn.Column(self.phase_pane, pn.pane.HTML(_LEGEND, width=520),
+        self.phase_box = pn.Column(self.phase_pane, pn.pane.HTML(plots.LEGEND, width=520),
                                    css_classes=["ng-phase"])
         self.loads_box = pn.Column(self.loads_pane, css_classes=["ng-loads"])
         self.profile_box = pn.Column(self.profile_pane, visible=False,
                                      css_classes=["ng-profiles"])
-
-    def _phase_figure(self, log_x: bool = False, log_y: bool = False) -> figure:
-        fig = figure(width=520, height=420, title="whole-neurite phase diagram",
-                     x_axis_type="log" if log_x else "linear",
-                     y_axis_type="log" if log_y else "linear", toolbar_location="above",
-                     tools="pan,wheel_zoom,box_zoom,reset,save")
-        for code, src in self._phase_src.items():
-            fig.quad(left="left", right="right", bottom="bottom", top="top", source=src,
-                     fill_color=_CODE_COLOURS[code], line_color=None)
-        fig.scatter("x", "y", source=self._point_src, marker="star", size=18,
-                    fill_color="black", line_color="white")
-        return fig
-
-    def _loads_figure(self) -> figure:
-        fig = figure(width=520, height=170, title="the three loads", y_range=Range1d(0, 1),
-                     x_range=Range1d(0, 1), toolbar_location=None, tools="")
-        fig.yaxis.visible = False
-        fig.ygrid.visible = False
-        fig.quad(left="left", right="right", bottom=0, top=1, source=self._bands_src,
-                 fill_color="colour", fill_alpha=0.35, line_color=None)
-        fig.scatter("x", "y", source=self._loads_src, size=12, fill_color="colour",
-                    line_color="black", marker="diamond")
-        fig.add_layout(LabelSet(x="x", y="y", text="name", source=self._loads_src,
-                                x_offset=6, y_offset=-6, text_font_size="10pt"))
-        return fig
-
-    def _track_figure(self) -> figure:
-        fig = figure(width=520, height=230, title="tip position l(t)", toolbar_location=None,
-                     tools="")
-        fig.line("t", "l", source=self._track_src, line_width=2)
-        return fig
-
-    def _profile_figure(self) -> figure:
-        fig = figure(width=520, height=230, title="microtubule density and velocity along x",
-                     toolbar_location=None, tools="")
-        fig.line("x", "rho", source=self._profile_src, line_width=2, legend_label="ρ")
-        v_line = fig.line("x", "v_mu", source=self._profile_src, line_width=2,
-                          color="#d95f02", legend_label="vμ (right axis)", y_range_name="v")
-        fig.extra_y_ranges = {"v": DataRange1d(renderers=[v_line])}
-        fig.add_layout(LinearAxis(y_range_name="v", axis_label="vμ"), "right")
-        fig.legend.location = "center_left"
-        return fig
 
     def _set_axis_options(self) -> None:
         axes = available_axes(self.view.value, self.load.value)
@@ -341,7 +290,7 @@ class ExplorerApp:
         bands = [(start, min(q_mu, end), State.COLLAPSE), (q_mu, max(q_s, q_mu), State.STATIC),
                  (max(q_s, q_mu), end, State.MOTILE)]
         self._bands_src.data = dict(left=[b[0] for b in bands], right=[b[1] for b in bands],
-                                    colour=[STATE_COLOURS[b[2]] for b in bands])
+                                    colour=[plots.STATE_COLOURS[b[2]] for b in bands])
         heights = [0.15 + 0.2 * i for i in range(len(names))]
         self._loads_src.data = dict(x=xs, y=heights, name=[_LOAD_SHORT[k] for k in names],
                                     colour=["#2b83ba"] * len(names))
@@ -366,9 +315,9 @@ class ExplorerApp:
         log_x, log_y = d.x_axis.log, d.y_axis.log
         if isinstance(fig.x_scale, LogScale) != log_x or isinstance(fig.y_scale,
                                                                     LogScale) != log_y:
-            fig = self._phase_figure(log_x, log_y)
+            fig = plots.phase_figure(self._phase_src, self._point_src, log_x, log_y)
             self.phase_pane.object = fig
-        xe, ye = _edges(d.x, log_x), _edges(d.y, log_y)
+        xe, ye = plots.edges(d.x, log_x), plots.edges(d.y, log_y)
         for code, src in self._phase_src.items():
             jj, ii = (d.codes == code).nonzero()
             src.data = dict(left=xe[ii], right=xe[ii + 1], bottom=ye[jj], top=ye[jj + 1])
@@ -487,17 +436,6 @@ class ExplorerApp:
                           self.phase_status)
         self.force.visible = self.load.value == TIP_FORCE
         return pn.Row(controls, views, sim)
-
-
-def _edges(values: np.ndarray, log: bool) -> np.ndarray:
-    """Cell edges around grid values (geometric midpoints on a log axis)."""
-    v = np.asarray(values, dtype=float)
-    if log:
-        lv = np.log(v)
-        mid = np.exp(0.5 * (lv[1:] + lv[:-1]))
-        return np.concatenate([[v[0] ** 2 / mid[0]], mid, [v[-1] ** 2 / mid[-1]]])
-    mid = 0.5 * (v[1:] + v[:-1])
-    return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
 
 
 def create_app(backends: dict[str, Backend] | None = None) -> pn.viewable.Viewable:
