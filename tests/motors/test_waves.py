@@ -49,3 +49,17 @@ def test_motors_at_the_tip_change_the_speed_and_failures_are_statuses():
     assert lower.velocity > higher.velocity  # less contractility at the tip: faster
     bad = travelling_wave(p, MotorParameters(D=0.1), V_guess=50.0, max_nodes=500)
     assert not bad.success and math.isnan(bad.velocity) and "converge" in bad.message
+
+
+def test_stalling_threshold_is_the_zero_speed_wave():
+    from neurogel.motors.waves import stalling_threshold
+
+    p = Dimensionless(eps=1.0)
+    mine = stalling_threshold(p, HOM)
+    assert mine.success and mine.evaluations < 20
+    assert mine.Q_s == pytest.approx(axoplasm.stalling_threshold(p).Q_s, rel=1e-6)
+    assert abs(travelling_wave(p.replace(Q=mine.Q_s), HOM).velocity) < 1e-8
+    # fewer motors at the tip: a less contractile tip stalls at a lower load
+    fewer = stalling_threshold(p, MotorParameters(D=0.1, tau_c=1.0, c_tip=0.5))
+    same = stalling_threshold(p, MotorParameters(D=0.1, tau_c=1.0, c_tip=1.0))
+    assert fewer.Q_s < same.Q_s

@@ -31,7 +31,7 @@ from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
 from .parameters import MotorParameters
 
-__all__ = ["MotorWave", "travelling_wave"]
+__all__ = ["MotorWave", "travelling_wave", "MotorThreshold", "stalling_threshold"]
 
 Array = NDArray[np.float64]
 
@@ -139,3 +139,70 @@ def travelling_wave(
     c = np.ones_like(Y[0]) if m.homogeneous else Y[4]
     return MotorWave(float(sol.p[0]), Status.SUCCESS, MESSAGES[Status.SUCCESS], length,
                      length * (sol.x - 1.0), np.exp(Y[0]), c, Y[2], Y[3])
+
+
+@dataclass(frozen=True)
+class MotorThreshold:
+    """Stalling threshold ``Q_s`` of the three-field model: the load of the ``V = 0`` wave."""
+
+    Q_s: float
+    status: Status
+    message: str
+    evaluations: int
+
+    @property
+    def success(self) -> bool:
+        """True when the root was bracketed and converged."""
+        return self.status.success
+
+
+def stalling_threshold(params: Dimensionless, motors: MotorParameters, xtol: float = 1e-10,
+                       max_expansions: int = 12) -> MotorThreshold:
+    """Root of ``V(Q) = 0`` for the travelling waves of :func:`travelling_wave`.
+
+    A static state of infinite length is the ``V = 0`` wave, so this is the threshold above
+    which the axoplasm is motile.  The root is bracketed upwards from ``Q = Qmu`` and polished
+    by Brent's method; each wave starts from the speed of the previous one.
+
+    Examples
+    --------
+    >>> th = stalling_threshold(Dimensionless(eps=1.0), MotorParameters(D=math.inf))
+    >>> th.success, th.Q_s > Dimensionless().Qmu
+    (True, True)
+    """
+    from scipy.optimize import brentq
+
+    count = [0]
+    last = [0.0]
+
+    def speed(q: float) -> float:
+        count[0] += 1
+        wv = travelling_wave(params.replace(Q=q), motors, V_guess=last[0])
+        if not wv.success:
+            raise RuntimeError(f"no travelling wave at Q = {q:.6g}: {wv.message}")
+        last[0] = wv.velocity
+        return wv.velocity
+
+    lo = params.Qmu
+    step = max(metamodel.threshold(params) - params.Qmu, 1e-3)
+    try:
+        v_lo = speed(lo)
+        hi, v_hi = lo + step, speed(lo + step)
+        for _ in range(max_expansions):
+            if v_lo < 0.0 < v_hi:
+                break
+            if v_lo >= 0.0:
+                hi, v_hi, lo = lo, v_lo, lo - step
+                v_lo = speed(lo)
+            else:
+                lo, v_lo, hi = hi, v_hi, hi + step
+                v_hi = speed(hi)
+            step *= 2.0
+        else:
+            msg = f"{MESSAGES[Status.NO_SOLUTION]} V(Q) kept its sign up to Q = {hi:.6g}."
+            return MotorThreshold(math.nan, Status.NO_SOLUTION, msg, count[0])
+        root = brentq(speed, lo, hi, xtol=xtol)
+    except RuntimeError as exc:
+        msg = f"{MESSAGES[Status.CONVERGENCE_FAILURE]} ({exc})"
+        return MotorThreshold(math.nan, Status.CONVERGENCE_FAILURE, msg, count[0])
+    return MotorThreshold(float(root), Status.SUCCESS, MESSAGES[Status.SUCCESS], count[0])
