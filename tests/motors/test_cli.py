@@ -29,6 +29,9 @@ def test_phase_and_simulate_and_static(tmp_path):
     ph = _json(["phase", "--n", "4", "--out", str(tmp_path / "ph.nc"), "--plot",
                 str(tmp_path / "ph.png")])
     assert ph["points"] == 16 and (tmp_path / "ph.png").stat().st_size > 0
+    waves = _json(["phase", "--n", "2", "--route", "waves", "--eps", "1.0", "--x", "Q",
+                   "--x-range", "0.04", "0.06", "--y", "Qc", "--y-range", "0.3", "0.31"])
+    assert waves["fraction_static"] == 0.5 and waves["fraction_motile"] == 0.5
     sim = _json(["simulate", "--eps", "1.0", "--Q", "0.05", "--t-end", "0.5", "--n-cells",
                  "12", "--out", str(tmp_path / "run.nc")])
     assert sim["status"] == 2 and sim["mt_balance_error"] < 1e-12

@@ -47,3 +47,16 @@ def test_axoplasm_state_three_regions():
     assert axoplasm_state(p.replace(Q=0.0)) is State.COLLAPSE
     assert axoplasm_state(p.replace(Q=0.04)) is State.STATIC
     assert axoplasm_state(p.replace(Q=0.5)) is State.MOTILE
+
+
+def test_wave_route_uses_the_three_field_threshold():
+    from neurogel.motors.waves import stalling_threshold
+
+    p, m = Dimensionless(eps=1.0), MotorParameters(D=0.1, tau_c=1.0, c_tip=0.5)
+    ds = phase_diagram(p, m, "Q", [0.04, 0.06], "Qc", [0.3], route="waves")
+    q_s = stalling_threshold(p, m).Q_s
+    np.testing.assert_allclose(ds.Q_s.values, q_s)
+    assert ds.state.values.tolist() == [[STATE_CODES[State.STATIC], STATE_CODES[State.MOTILE]]]
+    assert ds.attrs["route"] == "waves"
+    with pytest.raises(ParameterError, match="route"):
+        phase_diagram(p, m, "Q", [0.04], "Qc", [0.3], route="exact")

@@ -12,7 +12,7 @@ import numpy as np
 import typer
 
 from ..motors import METHODS, MotorParameters, MotorProblem, simulate
-from ..motors.phase import AXES, phase_diagram
+from ..motors.phase import AXES, ROUTES, phase_diagram
 from ..motors.stability import fastest_mode, threshold
 from ..motors.steady import static_state
 from ..motors.waves import travelling_wave
@@ -45,6 +45,7 @@ CtipOpt = Annotated[float, typer.Option("--c-tip", help="Tip concentration c0/c_
 
 Method = Enum("Method", {m: m for m in METHODS}, type=str)  # type: ignore[misc]
 Axis = Enum("Axis", {a: a for a in AXES}, type=str)  # type: ignore[misc]
+Route = Enum("Route", {r: r for r in ROUTES}, type=str)  # type: ignore[misc]
 
 
 def _motors(D: float, tau_c: float, c_tip: float) -> MotorParameters:
@@ -147,6 +148,9 @@ def phase_command(
     y: Annotated[Axis, typer.Option("--y", help="Group on the vertical axis.")] = "Q",
     y_range: Annotated[tuple[float, float], typer.Option("--y-range")] = (-0.05, 0.5),
     n: Annotated[int, typer.Option("--n", help="Points per axis.")] = 41,
+    route: Annotated[Route, typer.Option("--route", help="Stalling threshold: meta-model "
+                                         "(c = c_bar) or zero-speed waves of the motor "
+                                         "model.")] = "metamodel",
     out: Annotated[Path | None, typer.Option("--out", help="Write the Dataset (.nc).")] = None,
     plot: Annotated[Path | None, typer.Option("--plot", help="Draw it (PNG/PDF).")] = None,
     as_json: JsonOpt = False,
@@ -157,7 +161,7 @@ def phase_command(
         raise ValueError(f"--n must be >= 2, got {n}")
     xn, yn = str(getattr(x, "value", x)), str(getattr(y, "value", y))
     ds = phase_diagram(p, _motors(D, tau_c, 1.0), xn, np.linspace(*x_range, n), yn,
-                       np.linspace(*y_range, n))
+                       np.linspace(*y_range, n), route=str(getattr(route, "value", route)))
     summary: dict[str, Any] = dict(
         x=xn, y=yn, points=int(ds.state.size),
         fraction_unstable=float(ds.unstable.mean()),

@@ -2,14 +2,18 @@
 
 Each point of a grid in two chosen groups is given
 
-* the mechanical state of the axoplasm of the ``c = c_bar`` model under the tip load ``Q``
-  (collapse for ``Q < Qmu``, static for ``Qmu < Q < Q_s``, motile above), with the stalling
-  threshold ``Q_s`` of the meta-model (:func:`neurogel.analytic.metamodel.threshold`), and
+* the mechanical state of the axoplasm under the tip load ``Q`` (collapse for ``Q < Qmu``,
+  static for ``Qmu < Q < Q_s``, motile above), with the stalling threshold ``Q_s`` of the
+  ``c = c_bar`` meta-model (:func:`neurogel.analytic.metamodel.threshold`, ``route =
+  "metamodel"``) or of the three-field model itself, the load of its zero-speed travelling
+  wave (:func:`.waves.stalling_threshold`, ``route = "waves"``, a fraction of a second per
+  distinct set of the other groups), and
 * whether the homogeneous cortex is linearly unstable, ``Qc > Qc*`` (:mod:`.stability`),
   with the fastest growth rate and its wavelength.
 
-Both are closed forms or one-dimensional minimisations, so a diagram costs milliseconds per
-point.  The planes may mix model groups (w, a, eps, Q, Qc, Qmu) and motor groups (D, tau_c).
+With the meta-model both are closed forms or one-dimensional minimisations, so a diagram
+costs milliseconds per point.  The planes may mix model groups (w, a, eps, Q, Qc, Qmu) and
+motor groups (D, tau_c).
 """
 
 from __future__ import annotations
@@ -25,8 +29,9 @@ from ..parameters import Dimensionless, ParameterError
 from ..results import State, provenance
 from .parameters import MotorParameters
 from .stability import fastest_mode, threshold
+from .waves import stalling_threshold
 
-__all__ = ["AXES", "STATE_CODES", "phase_diagram", "axoplasm_state"]
+__all__ = ["AXES", "ROUTES", "STATE_CODES", "phase_diagram", "axoplasm_state"]
 
 #: Groups that can span a phase plane.
 AXES = ("w", "a", "eps", "Q", "Qc", "Qmu", "D", "tau_c")
@@ -34,8 +39,11 @@ AXES = ("w", "a", "eps", "Q", "Qc", "Qmu", "D", "tau_c")
 STATE_CODES = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
 
 
-def axoplasm_state(p: Dimensionless) -> State:
-    """State of the ``c = c_bar`` axoplasm under ``p.Q`` from the meta-model thresholds.
+ROUTES = ("metamodel", "waves")
+
+
+def axoplasm_state(p: Dimensionless, Q_s: float | None = None) -> State:
+    """State under ``p.Q`` from ``Qmu`` and the stalling threshold (meta-model by default).
 
     Examples
     --------
@@ -44,7 +52,8 @@ def axoplasm_state(p: Dimensionless) -> State:
     """
     if p.Q <= p.Qmu:
         return State.COLLAPSE
-    return State.STATIC if p.Q < metamodel.threshold(p) else State.MOTILE
+    q_s = metamodel.threshold(p) if Q_s is None else Q_s
+    return State.STATIC if p.Q < q_s else State.MOTILE
 
 
 def _point(p: Dimensionless, m: MotorParameters, name: str, value: float
@@ -56,7 +65,7 @@ def _point(p: Dimensionless, m: MotorParameters, name: str, value: float
 
 def phase_diagram(
     params: Dimensionless, motors: MotorParameters, x: str, xs: Sequence[float],
-    y: str, ys: Sequence[float],
+    y: str, ys: Sequence[float], route: str = "metamodel",
 ) -> xr.Dataset:
     """Axoplasm state and cortex stability on the grid ``xs`` x ``ys`` of groups ``x``, ``y``.
 
@@ -68,11 +77,14 @@ def phase_diagram(
         Names of the two groups (one of :data:`AXES`, distinct).
     xs, ys : sequences of float
         Their values (validated as parameters).
+    route : {"metamodel", "waves"}
+        Source of the stalling threshold ``Q_s`` (see the module docstring).
 
     Returns
     -------
     xarray.Dataset
-        On dims ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`), ``Q_s``, ``Qc_star``
+        On dims ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`, -1 where the threshold
+        could not be computed), ``Q_s``, ``Qc_star``
         (instability threshold), ``unstable`` (bool), ``growth_rate`` and ``wavelength`` of
         the fastest mode (``nan`` where stable).
 
@@ -88,6 +100,9 @@ def phase_diagram(
                                  f"names are {list(AXES)}")
     if x == y:
         raise ParameterError(f"axes x and y must differ, both are {x!r}")
+    if route not in ROUTES:
+        raise ParameterError(f"parameter 'route' given {route!r}; valid routes are "
+                             f"{list(ROUTES)}")
     xs_a, ys_a = np.asarray(xs, float), np.asarray(ys, float)
     if xs_a.ndim != 1 or ys_a.ndim != 1 or not xs_a.size or not ys_a.size:
         raise ParameterError("parameters 'xs' and 'ys' must be non-empty 1-D sequences")
@@ -99,16 +114,19 @@ def phase_diagram(
     for i, yv in enumerate(ys_a):
         for j, xv in enumerate(xs_a):
             p, m = _point(*_point(params, motors, y, float(yv)), x, float(xv))
-            state[i, j] = STATE_CODES[axoplasm_state(p)]
-            q_s[i, j] = metamodel.threshold(p)
-            key = (p.replace(Q=0.0), m)  # the cortex far from the tip does not feel Q
+            key = (p.replace(Q=0.0), m)  # neither threshold depends on the tip load
             if key not in cache:
                 qc = threshold(p, m).Qc
                 k, s = fastest_mode(p, m) if p.Qc > qc else (math.nan, math.nan)
-                cache[key] = (qc, s, 2.0 * math.pi / k)
-            qc_star[i, j], rate[i, j], lam[i, j] = cache[key]
+                qs = (metamodel.threshold(p) if route == "metamodel" else
+                      stalling_threshold(p, m).Q_s)
+                cache[key] = (qc, s, 2.0 * math.pi / k, qs)
+            qc_star[i, j], rate[i, j], lam[i, j], q_s[i, j] = cache[key]
+            state[i, j] = (STATE_CODES[axoplasm_state(p, q_s[i, j])]
+                           if math.isfinite(q_s[i, j]) else -1)
             unstable[i, j] = p.Qc > qc_star[i, j]
-    attrs = provenance(method="meta-model thresholds + linear stability of the cortex",
+    attrs = provenance(method=f"{route} stalling threshold + linear stability of the cortex",
+                       route=route,
                        x=x, y=y, state_codes=str({str(k): v for k, v in STATE_CODES.items()}),
                        **{f"param_{k}": v for k, v in params.to_dict().items()},
                        **{f"motor_{k}": v for k, v in motors.to_dict().items()})
