@@ -3,6 +3,7 @@ measured in the same run.
 
     python benchmarks/bench_sweep.py                 # the 200 (Q) x 100 (eps) grid
     python benchmarks/bench_sweep.py --n-eps 20      # a smaller grid
+    python benchmarks/bench_sweep.py --dask-full     # the whole grid on Dask too
 
 It reports
 
@@ -59,6 +60,8 @@ def main() -> None:
     ap.add_argument("--n-eps", type=int, default=100)
     ap.add_argument("--ratio-eps", type=int, default=20)
     ap.add_argument("--sim-sample", type=int, default=12)
+    ap.add_argument("--dask-full", action="store_true",
+                    help="also run the whole grid on a Dask LocalCluster of 2 workers")
     args = ap.parse_args()
 
     print(f"command: python benchmarks/bench_sweep.py {' '.join(sys.argv[1:])}")
@@ -71,6 +74,13 @@ def main() -> None:
         print(f"\n[1] {args.method} sweep, {args.n_q} x {args.n_eps} = {g.size} points, "
               f"2 processes: {t_full:.2f} s ({1e3 * t_full / g.size:.3f} ms/point wall, "
               f"{1e3 * s.point_time:.3f} ms/point solver); states {s.counts}")
+
+        if args.dask_full:
+            t_dask, _ = timed_sweep(g, args.method, tmp, "fulld", dask_workers=2)
+            ratio = t_dask / t_full
+            print(f"    same sweep on a Dask LocalCluster(2) started by the sweep: {t_dask:.2f} s, "
+                  f"Dask / local = {ratio:.3f} (overhead {100 * (ratio - 1):+.1f}%, "
+                  "target <= +15%)")
 
         sub = fig5a_grid(args.n_q, args.ratio_eps)
         t1, _ = timed_sweep(sub, args.method, tmp, "sub1", workers=1)
