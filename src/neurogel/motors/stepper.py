@@ -129,10 +129,13 @@ class Stepper:
             dy = self._lu.solve(-res)
             y = y + dy
             norm = float(np.sqrt(np.mean((dy / scale) ** 2)))
-            if norm < self.newton_tol:
-                return y
-            if norm > 2.0 * prev:
+            rate = norm / prev if prev < math.inf else 0.5
+            if rate >= 1.0 and it > 0:
                 return None
+            # remaining error of a linearly converging iteration: rate / (1 - rate) * norm
+            if norm < self.newton_tol or (it > 0 and rate / (1.0 - rate) * norm
+                                          < self.newton_tol):
+                return y
             prev = norm
         return None
 
