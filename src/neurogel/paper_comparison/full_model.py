@@ -63,6 +63,26 @@ def _exponent() -> tuple[str, str, str]:
             f"rms residual {fit.rms:.2g}", verdict, why)
 
 
+@row("stall load at large eps", "Sec. II.F, Fig. 5(a)",
+     "for large eps there is no static front unless Q = Qmu: Q_s -> Qmu as eps -> infinity")
+def _qs_large_eps() -> tuple[str, str, str]:
+    from ..axoplasm.steady import stalling_threshold
+
+    p = PAPER_DEFAULTS
+    eps = [1e2, 1e3, 1e4]
+    found = [stalling_threshold(p.replace(eps=e)) for e in eps]
+    if not all(r.success for r in found):
+        return "threshold solver failed", NOT_AVAILABLE, "; ".join(r.message for r in found)
+    gap = [r.Q_s - p.Qmu for r in found]
+    law = large_eps.threshold(p.replace(eps=eps[-1])) - p.Qmu
+    ok = all(b < a for a, b in zip(gap, gap[1:], strict=False)) and gap[-1] < 0.2 * gap[0]
+    return (", ".join(f"Q_s - Qmu = {g:.3g} at eps = {e:g}" for e, g in zip(eps, gap,
+                                                                             strict=True))
+            + f"; large-eps law {law:.3g} at eps = 1e4", AGREE if ok else DIFFER,
+            "decreasing towards Qmu (like eps^(-1/2), errata entry 5)" if ok
+            else "not decreasing towards Qmu")
+
+
 @row("large-eps velocity law", "Sec. II.F, second paragraph",
      "V ~ (1-w) sqrt(a) eps (1 - e^(Qmu-Q))/e^(Qmu-Q): velocity grows like eps")
 def _large_eps() -> tuple[str, str, str]:
