@@ -132,3 +132,30 @@ def test_the_pattern_saturates():
     assert peaks[2] > 3.0
     assert abs(peaks[3] - peaks[2]) < 0.1 * peaks[2]  # bounded: no finite-time collapse
     assert r.mt_balance_error < 1e-12 and r.motor_balance_error < 1e-11
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("eps, kind", [(1.0, "stationary"), (1e-3, "oscillatory")])
+def test_both_fields_follow_the_linear_system_past_onset(eps, kind):
+    """A cos(kx) motor perturbation at 1.1 Qc*: the projected (rho, c) amplitudes follow
+    exp(M(k) t), including the growing oscillation of a Hopf onset (w = 0.9)."""
+    from scipy.linalg import expm
+
+    def neutral(qc: float) -> Dimensionless:
+        return Dimensionless(w=0.9, eps=eps, Qc=qc, Qmu=qc, Q=qc)
+
+    th = threshold(neutral(1.0), M)
+    assert th.kind == kind
+    p, k = neutral(1.1 * th.Qc), th.k
+    lam = 2 * math.pi / k
+    n, dt, t_end = (240, 0.02, 24.0) if FULL else (160, 0.05, 24.0)
+    times = np.linspace(0.0, t_end, 9)
+    d = 1e-5
+    r = simulate(MotorProblem(p, M, l0=6 * lam, t_end=t_end, n_cells=n, t_eval=tuple(times),
+                              fixed_dt=dt, c0=lambda x: 1 + d * np.cos(k * x)))
+    xs = np.linspace(0.0, 3 * lam, 3001)
+    amp = np.array([[2 / (3 * lam) * np.trapezoid((np.interp(xs, r.x(j), f[j]) - 1)
+                                                   * np.cos(k * xs), xs) for f in (r.rho, r.c)]
+                    for j in range(times.size)]) / d
+    pred = np.array([expm(growth_matrix(k, p, M) * t) @ np.array([0.0, 1.0]) for t in times])
+    assert np.max(np.abs(amp - pred)) < 1e-2 * np.max(np.abs(pred))
