@@ -63,3 +63,14 @@ def test_stalling_threshold_is_the_zero_speed_wave():
     fewer = stalling_threshold(p, MotorParameters(D=0.1, tau_c=1.0, c_tip=0.5))
     same = stalling_threshold(p, MotorParameters(D=0.1, tau_c=1.0, c_tip=1.0))
     assert fewer.Q_s < same.Q_s
+
+
+def test_invalid_options_are_rejected_before_work():
+    from neurogel.motors.steady import static_state
+
+    with pytest.raises(ValueError, match="n_widths"):
+        travelling_wave(Dimensionless(), HOM, n_widths=0.0)
+    with pytest.raises(ValueError, match="n_nodes"):
+        static_state(Dimensionless(), HOM, n_nodes=3)
+    with pytest.raises(ValueError, match="tol"):
+        travelling_wave(Dimensionless(), HOM, tol=0.0)

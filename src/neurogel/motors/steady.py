@@ -106,6 +106,15 @@ def _guess_run(run: MotorResult, m: MotorParameters, s: Array) -> tuple[Array, f
     return np.vstack(rows), float(run.length[-1])
 
 
+def _check_mesh(n_nodes: int, tol: float) -> None:
+    """Validate the collocation options before any work."""
+    if isinstance(n_nodes, bool) or int(n_nodes) != n_nodes or n_nodes < 10:
+        raise ValueError(f"parameter 'n_nodes' given {n_nodes!r}; allowed values are "
+                         "integers >= 10")
+    if not 0.0 < float(tol) < 1.0:
+        raise ValueError(f"parameter 'tol' given {tol!r}; allowed range is (0, 1)")
+
+
 def static_state(
     params: Dimensionless, motors: MotorParameters, guess: MotorResult | None = None,
     n_nodes: int = 200, tol: float = 1e-8, max_nodes: int = 100_000,
@@ -136,6 +145,7 @@ def static_state(
     >>> st.success, abs(st.length / static_eps0.static_length(p).length - 1) < 1e-5
     (True, True)
     """
+    _check_mesh(n_nodes, tol)
     s = np.linspace(0.0, 1.0, n_nodes)
     start = _guess_run(guess, motors, s) if guess is not None else _guess_eps0(params, motors, s)
     nan = np.full(1, math.nan)

@@ -30,6 +30,7 @@ from ..analytic import metamodel
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
 from .parameters import MotorParameters
+from .steady import _check_mesh
 
 __all__ = ["MotorWave", "travelling_wave", "MotorThreshold", "stalling_threshold"]
 
@@ -93,6 +94,9 @@ def travelling_wave(
     >>> wv.success, wv.velocity > 0
     (True, True)
     """
+    _check_mesh(n_nodes, tol)
+    if not float(n_widths) > 0.0:
+        raise ValueError(f"parameter 'n_widths' given {n_widths!r}; allowed range is (0, inf)")
     p, m = params, motors
     V0 = metamodel.motile_velocity(p) if V_guess is None else float(V_guess)
     if not math.isfinite(V0):
