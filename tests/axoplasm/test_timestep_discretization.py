@@ -81,3 +81,32 @@ def test_graded_mesh_resolves_the_tip():
     assert m.widths[-1] * 1000.0 < 0.2 and np.all(np.diff(m.widths) < 0)
     with pytest.raises(ValueError, match="'n'"):
         graded_mesh(1, 1.0, 1.0)
+
+
+def _averages(mesh, f, F):
+    """Exact cell averages of ``f`` with primitive ``F``."""
+    return np.diff(F(mesh.faces)) / mesh.widths
+
+
+def test_remap_is_third_order_with_the_tip_value():
+    def f(y):
+        return 1.0 + np.exp(3.0 * (y - 1.0))
+
+    def F(y):
+        return y + np.exp(3.0 * (y - 1.0)) / 3.0
+
+    errors = []
+    for n in (20, 40, 80):
+        old, new = graded_mesh(n, 50.0, 5.0), graded_mesh(n, 55.0, 5.0)
+        out = remap(_averages(old, f, F), old, new, right_value=float(f(1.0)))
+        errors.append(np.max(np.abs(out - _averages(new, f, F))))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders > 2.5), orders
+
+
+def test_remap_falls_back_to_positive_linear_reconstruction():
+    old, new = uniform_mesh(8), graded_mesh(9, 20.0, 1.0)
+    u = np.array([1.0, 1.0, 1.0, 1e-9, 1.0, 1e-9, 1.0, 1.0])
+    out = remap(u, old, new, right_value=1.0)
+    assert np.all(out > 0.0)
+    assert abs(np.dot(out, new.widths) - np.dot(u, old.widths)) < 1e-14

@@ -11,7 +11,7 @@ from neurogel.results import State
 
 @pytest.mark.slow
 def test_fig5b_phases_and_drawing():
-    runs = phase_runs(24)
+    runs = phase_runs(48)
     assert runs["static"].state is State.STATIC
     assert runs["motile"].state is State.MOTILE and runs["motile"].velocity > 0
     assert runs["collapse"].velocity < 0                       # retracting

@@ -122,13 +122,19 @@ def test_only_shifted_loads_matter():
 
 
 def test_final_state_independent_of_initial_condition():
+    """From the static profile and from 2.5 times longer: the same static length up to the
+    spatial error (the two runs end on meshes graded for different lengths), which falls
+    with the second order of the scheme."""
     s0 = static_eps0.static_length(STATIC).length
-    first = simulate(_near_static(STATIC), n_cells=24, n_saves=2)
-    other = simulate(AxoplasmProblem(STATIC, l0=2.5 * s0, t_end=2e4,
-                                     rho0=lambda x: 1.0 + 0.3 * np.cos(np.pi * x / (2.5 * s0))),
-                     n_cells=24, n_saves=2)
-    assert first.state is State.STATIC and other.state is State.STATIC
-    assert abs(first.length - other.length) < 1e-5 * first.length
+    gaps = []
+    for n in (24, 48):
+        first = simulate(_near_static(STATIC), n_cells=n, n_saves=2)
+        other = simulate(AxoplasmProblem(
+            STATIC, l0=2.5 * s0, t_end=2e4,
+            rho0=lambda x: 1.0 + 0.3 * np.cos(np.pi * x / (2.5 * s0))), n_cells=n, n_saves=2)
+        assert first.state is State.STATIC and other.state is State.STATIC
+        gaps.append(abs(first.length - other.length) / first.length)
+    assert gaps[0] < 1e-4 and gaps[1] < gaps[0] / 3.0
 
 
 def test_collapse_below_stall_load():

@@ -20,12 +20,22 @@ threshold).  From the samples ``(t_k, l_k, V_k)``:
   would pass such a test, while here the slow mode is measured and extrapolated.  If the
   differences are at round-off (``< 1e-12 l``) over three intervals the state is static as
   well.  The residual reported is the scaled residual of the steady equations at the end.
-* **motile** -- ``V = dl/dt`` converges the same way to ``V_inf`` with uncertainty below
-  ``motile_tol * V_inf``, and ``V_inf`` exceeds ``1e-3 sqrt(eps (1 + 1/a))`` (a thousandth
-  of the velocity scale of the travelling wave, Sec. II.E) and ten times its uncertainty;
-  over the samples used ``l`` must have grown by at least the velocity layer ``sqrt(w/a)``.
-  A plateau also counts: ``V`` within ``motile_tol`` of its mean over samples spanning at
-  least ``4/eps`` (the regrids leave jumps of the spatial error that no decay law fits).
+* **motile** -- ``V = dl/dt`` converges the same way to ``V_inf``.  The finite-length
+  correction of ``V`` decays as ``l`` grows over the tail length ``1/k`` of the wave's
+  density, ``k = (sqrt(V^2 + 4 D eps) - V) / (2 D)``, ``D = (1 - w)(1 + 1/a)`` (the
+  linearised far field of the travelling wave, Sec. II.E): at slow points (``V`` small,
+  near ``Q_s``) this takes a time ``~ 1/(k V)`` far longer than the turnover time.  So the
+  samples used must span a growth of ``l`` of at least one tail length (the rate fitted is
+  then that of this mode, not of an earlier transient).  The reported error is the larger
+  (not the smaller, as for the static length) of the Aitken remaining change and the
+  change of the extrapolated limit between two windows (the time-extrapolation error; the
+  spatial error of the discretisation, second order in the cell size, is not included:
+  about 1e-4 V at 200 cells for the paper's parameters).  Motile is reported only when
+  this error is below ``motile_tol V_inf / 2``, ``V_inf`` exceeds ``1e-3 sqrt(eps (1 +
+  1/a))`` (a thousandth of the velocity scale of the travelling wave) and ten times the
+  error.  A plateau also counts: ``V`` within ``motile_tol / 2`` of its mean over samples
+  over which ``l`` grew by at least three tail lengths (the remaining correction is then
+  below the spread / 19).
 * **undecided** -- none of these before ``t_end``: near ``Q_s`` the rates vanish and the
   solver says so rather than guess.
 """
@@ -40,7 +50,7 @@ import numpy as np
 from ..parameters import Dimensionless
 from ..results import State
 
-__all__ = ["Decision", "StateMonitor"]
+__all__ = ["Decision", "StateMonitor", "tail_length"]
 
 RATIO_MAX = 0.9
 RATE_AGREEMENT = 0.1
@@ -86,12 +96,14 @@ def geometric_limit(x: list[float], lag: int) -> tuple[float, float, float] | No
     return x3 + remaining, q2, abs(remaining)
 
 
-def stable_limit(x: list[float], lag: int) -> tuple[float, float, float] | None:
+def stable_limit(x: list[float], lag: int, cautious: bool = False
+                 ) -> tuple[float, float, float] | None:
     """Aitken limit at ``lag`` that the previous window (one lag earlier) confirms.
 
-    Returns ``(limit, ratio, uncertainty)`` where ``uncertainty`` is the larger of the
-    remaining change and the change of the extrapolated limit between the two windows, or
-    ``None`` when either window is not a consistent geometric decay.
+    Returns ``(limit, ratio, uncertainty)`` where ``uncertainty`` is the smaller (the larger
+    when ``cautious``) of the remaining change and the change of the extrapolated limit
+    between the two windows, or ``None`` when either window is not a consistent geometric
+    decay.
     """
     now = geometric_limit(x, lag)
     if now is None:
@@ -102,7 +114,26 @@ def stable_limit(x: list[float], lag: int) -> tuple[float, float, float] | None:
     before = geometric_limit(x[:-lag], lag)
     if before is None:
         return None
-    return limit, q, min(remaining, abs(limit - before[0]))
+    pick = max if cautious else min
+    return limit, q, pick(remaining, abs(limit - before[0]))
+
+
+def tail_length(p: Dimensionless, velocity: float) -> float:
+    """Decay length ``1/k`` of the density tail behind a wave moving at ``velocity``.
+
+    ``rho - 1 ~ exp(k xi)`` with ``D k^2 + V k = eps``, ``D = (1 - w)(1 + 1/a)`` (the far
+    field of the travelling wave, where ``a v ~ -(1 - w)(log rho)'``).
+
+    Examples
+    --------
+    >>> p = Dimensionless(eps=1e-3)
+    >>> round(tail_length(p, 0.0) / p.density_layer_width, 12)
+    1.0
+    """
+    D = (1.0 - p.w) * (1.0 + 1.0 / p.a)
+    V = max(velocity, 0.0)
+    k = 2.0 * p.eps / (math.sqrt(V * V + 4.0 * D * p.eps) + V)
+    return 1.0 / k
 
 
 @dataclass
@@ -130,7 +161,6 @@ class StateMonitor:
         self.lengths.append(length)
         self.velocities.append(velocity)
         return self._length() or self._motile()
-
     def _lags(self) -> list[int]:
         """Lags 1, 2, 4, ... with a full double window; lag ``L`` is examined every ``L``
         samples only (when it has new data), so a check costs O(1) on average."""
@@ -165,36 +195,37 @@ class StateMonitor:
 
     def _motile(self) -> Decision | None:
         vs, ls = self.velocities, self.lengths
-        grown = self.params.velocity_layer_width
-        if len(vs) >= 4 and vs[-1] > self.velocity_floor:
-            diffs = np.abs(np.diff(vs[-4:]))
-            if np.all(diffs <= ROUND_OFF * vs[-1]) and ls[-1] - ls[-4] >= grown:
-                return Decision(State.MOTILE, vs[-1], math.inf, float(diffs[-1]))
+        if len(vs) < 4 or vs[-1] <= self.velocity_floor:
+            return None
+        grown = tail_length(self.params, vs[-1])
         for lag in self._lags():
-            if ls[-1] - ls[-1 - 4 * lag] < grown:
+            growth = ls[-1] - ls[-1 - 4 * lag]
+            if growth < grown:
                 continue                     # V must stay converged while l grows
-            plateau = self._plateau(lag)
+            plateau = self._plateau(lag, growth / grown)
             if plateau is not None:
                 return plateau
-            out = stable_limit(vs, lag)
+            out = stable_limit(vs, lag, cautious=True)
             if out is None:
                 continue
             limit, q, uncertainty = out
-            if (limit > self.velocity_floor and limit > 10.0 * uncertainty
-                    and uncertainty <= self.motile_tol * limit):
+            error = uncertainty
+            if (limit > self.velocity_floor and limit > 10.0 * error
+                    and error <= 0.5 * self.motile_tol * limit):
                 rate = -math.log(q) / (lag * self.interval)
-                return Decision(State.MOTILE, limit, rate, uncertainty)
+                return Decision(State.MOTILE, limit, rate, error)
         return None
 
-    def _plateau(self, lag: int) -> Decision | None:
-        """Motile when ``V`` stays within ``motile_tol`` of its mean over the last ``4 lag``
-        samples spanning at least four turnover times ``4/eps`` (no decay to measure: the
-        samples only carry the small jumps of the spatial error at each regrid)."""
+    def _plateau(self, lag: int, tails: float) -> Decision | None:
+        """Motile when ``V`` stays within ``motile_tol / 2`` of its mean over the last ``4 lag``
+        samples over which ``l`` grew by ``tails >= 3`` tail lengths: a correction decaying
+        over one tail length changes by ``e^3 - 1 = 19`` times what remains of it, so what
+        remains is below the spread (reported as the error)."""
+        if tails < 3.0:
+            return None
         window = np.asarray(self.velocities[-1 - 4 * lag:])
-        span = self.times[-1] - self.times[-1 - 4 * lag]
         mean = float(np.mean(window))
-        spread = float(np.max(window) - np.min(window))
-        if (span * self.params.eps >= 4.0 and mean > self.velocity_floor
-                and spread <= self.motile_tol * mean):
-            return Decision(State.MOTILE, mean, math.nan, spread)
+        error = float(np.max(window) - np.min(window))
+        if mean > self.velocity_floor and error <= 0.5 * self.motile_tol * mean:
+            return Decision(State.MOTILE, mean, math.nan, error)
         return None

@@ -107,12 +107,18 @@ def uniform_mesh(n: int) -> Mesh:
     return Mesh(np.linspace(0.0, 1.0, n + 1))
 
 
-def remap(values: NDArray[np.float64], old: Mesh, new: Mesh) -> NDArray[np.float64]:
+def remap(values: NDArray[np.float64], old: Mesh, new: Mesh,
+          right_value: float | None = None) -> NDArray[np.float64]:
     """Conservative remap of cell averages from ``old`` to ``new`` (same interval [0, 1]).
 
-    A limited piecewise-linear reconstruction on ``old`` is integrated exactly over the cells
-    of ``new``; the integral over [0, 1] is preserved to round-off and positive averages stay
-    positive.
+    A piecewise-quadratic reconstruction on ``old`` is integrated exactly over the cells of
+    ``new``: in each cell the parabola with that cell's average that also has the averages
+    of the two neighbouring cells (third order for smooth data).  At ``y = 0`` the
+    neighbour is the mirror image of the first cell (the symmetry ``rho'(0) = 0``); at
+    ``y = 1`` the point value ``right_value`` (the known tip density ``l exp(Qmu - Q)``) is
+    used when given, else the two cells to the left.  If that would give a non-positive
+    average, a limited piecewise-linear reconstruction is used instead (positive averages
+    stay positive).  The integral over [0, 1] is preserved to round-off either way.
 
     Examples
     --------
@@ -122,22 +128,62 @@ def remap(values: NDArray[np.float64], old: Mesh, new: Mesh) -> NDArray[np.float
     True
     """
     u = np.asarray(values, dtype=float)
-    c, h = old.centers, old.widths
+    slope, curv = _quadratic(u, old, right_value)
+    out = _integrate(u, slope, curv, old, new)
+    if not np.all(out > 0.0) and np.all(u > 0.0):
+        out = _integrate(u, _limited_slopes(u, old), np.zeros_like(u), old, new)
+    return out
+
+
+def _quadratic(u: NDArray[np.float64], mesh: Mesh, right_value: float | None
+               ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Coefficients ``(s_i, k_i)`` of ``p_i(y) = u_i + s_i d + k_i (d^2 - h_i^2/12)``,
+    ``d = y - c_i``, matching the averages of the neighbouring cells."""
+    c, h = mesh.centers, mesh.widths
+    # neighbours left (L) and right (R) of every cell: centres, widths, averages
+    cL = np.concatenate(([-c[0]], c[:-1]))
+    hL = np.concatenate(([h[0]], h[:-1]))
+    uL = np.concatenate(([u[0]], u[:-1]))
+    cR = np.concatenate((c[1:], [np.nan]))
+    hR = np.concatenate((h[1:], [np.nan]))
+    uR = np.concatenate((u[1:], [np.nan]))
+    a1, b1, r1 = cL - c, (cL - c) ** 2 + (hL ** 2 - h ** 2) / 12.0, uL - u
+    a2, b2, r2 = cR - c, (cR - c) ** 2 + (hR ** 2 - h ** 2) / 12.0, uR - u
+    if right_value is not None:
+        # last cell: the point value at y = 1 instead of a right neighbour
+        d = 1.0 - c[-1]
+        a2[-1], b2[-1], r2[-1] = d, d * d - h[-1] ** 2 / 12.0, right_value - u[-1]
+    else:
+        # last cell: the averages of the two cells to its left
+        j = u.size - 3
+        a2[-1] = c[j] - c[-1]
+        b2[-1] = (c[j] - c[-1]) ** 2 + (h[j] ** 2 - h[-1] ** 2) / 12.0
+        r2[-1] = u[j] - u[-1]
+    det = a1 * b2 - a2 * b1
+    return (r1 * b2 - r2 * b1) / det, (a1 * r2 - a2 * r1) / det
+
+
+def _limited_slopes(u: NDArray[np.float64], mesh: Mesh) -> NDArray[np.float64]:
+    """Monotonised-central slopes (zero at extrema and in the end cells)."""
+    c = mesh.centers
     slope = np.zeros_like(u)
     dl = (u[1:-1] - u[:-2]) / (c[1:-1] - c[:-2])
     dr = (u[2:] - u[1:-1]) / (c[2:] - c[1:-1])
-    # monotonised-central limiter keeps the reconstruction within neighbouring averages
     mc = np.minimum(np.minimum(2.0 * np.abs(dl), 2.0 * np.abs(dr)), 0.5 * np.abs(dl + dr))
     slope[1:-1] = np.where(dl * dr > 0.0, np.sign(dl) * mc, 0.0)
+    return slope
 
-    def primitive(y: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Integral of the reconstruction from 0 to y."""
-        k = np.clip(np.searchsorted(old.faces, y, side="right") - 1, 0, old.n - 1)
-        left = old.faces[k]
-        cum = np.concatenate(([0.0], np.cumsum(u * h)))
-        d = y - left
-        return cum[k] + u[k] * d + 0.5 * slope[k] * ((y - c[k]) ** 2 - (left - c[k]) ** 2)
 
-    total = primitive(new.faces)
-    total[0], total[-1] = 0.0, float(np.sum(u * h))
+def _integrate(u: NDArray[np.float64], slope: NDArray[np.float64], curv: NDArray[np.float64],
+               old: Mesh, new: Mesh) -> NDArray[np.float64]:
+    """Averages over the cells of ``new`` of the piecewise reconstruction on ``old``."""
+    c, h = old.centers, old.widths
+    cum = np.concatenate(([0.0], np.cumsum(u * h)))
+    y = new.faces
+    k = np.clip(np.searchsorted(old.faces, y, side="right") - 1, 0, old.n - 1)
+    left = old.faces[k]
+    d1, d0 = y - c[k], left - c[k]
+    total = (cum[k] + u[k] * (y - left) + 0.5 * slope[k] * (d1 ** 2 - d0 ** 2)
+             + curv[k] * ((d1 ** 3 - d0 ** 3) / 3.0 - h[k] ** 2 / 12.0 * (y - left)))
+    total[0], total[-1] = 0.0, cum[-1]
     return np.diff(total) / new.widths

@@ -61,6 +61,10 @@ class SimulationResult:
         ``|dl/dt| / (eps l)``).
     rate : float
         Measured exponential convergence rate behind a static/motile decision (``nan``).
+    error : float
+        Estimated error of the extrapolation in time behind a static length or motile
+        velocity (:mod:`neurogel.axoplasm.events`; the spatial error is not included);
+        ``nan`` without a decision.
     mass_error : float
         ``|int rho dx - M0 - int eps int (1 - rho) dx dt| / M0`` at the end.
     stats : dict
@@ -77,6 +81,7 @@ class SimulationResult:
     message: str
     residual: float = math.nan
     rate: float = math.nan
+    error: float = math.nan
     mass_error: float = math.nan
     stats: dict[str, int] = field(default_factory=dict)
     snapshots: Snapshots = field(default_factory=Snapshots, repr=False)
@@ -90,7 +95,8 @@ class SimulationResult:
         """The final state, length, velocity, time and status as a plain mapping."""
         return {"state": str(self.state), "length": self.length, "velocity": self.velocity,
                 "t_final": self.t_final, "status": int(self.status), "message": self.message,
-                "residual": self.residual, "rate": self.rate, "mass_error": self.mass_error,
+                "residual": self.residual, "rate": self.rate, "error": self.error,
+                "mass_error": self.mass_error,
                 **{f"stats_{k}": v for k, v in self.stats.items()}}
 
     def to_xarray(self) -> xr.Dataset:

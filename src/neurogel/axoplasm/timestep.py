@@ -10,7 +10,8 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
 * time: the L-stable TR-BDF2 pair with an embedded error estimate, sparse LU of the banded
   plus bordered Newton matrix, Jacobian reuse (:mod:`neurogel.axoplasm.integrator`); the step
   is limited by accuracy only, never by ``dt ~ dx^2``;
-* the mesh is rebuilt for the current length (conservative remap) when ``l`` has changed by
+* the mesh is rebuilt for the current length (conservative, third-order remap that uses the
+  known tip density, so a regrid barely moves ``V``) when ``l`` has changed by
   ``regrid_factor``, so the tip layers stay resolved while ``l`` grows or shrinks;
 * the state is decided from measured convergence (:mod:`neurogel.axoplasm.events`).
 
@@ -105,8 +106,9 @@ def _regrid(disc: Discretization, z: Array, options: SolverOptions) -> tuple[Dis
     r, vf, length, V, Q = disc.split(z)
     mesh = _make_mesh(options, length, disc.p)
     new = Discretization(disc.p, mesh, disc.coupling)
-    zn = new.pack(remap(r, disc.mesh, mesh), np.interp(mesh.faces[1:], disc.y, vf), length, V,
-                  z[disc.iS], Q)
+    r_tip = length * math.exp(disc.p.Qmu - Q)
+    zn = new.pack(remap(r, disc.mesh, mesh, r_tip), np.interp(mesh.faces[1:], disc.y, vf),
+                  length, V, z[disc.iS], Q)
     return new, zn
 
 
@@ -203,7 +205,7 @@ class _Run:
             velocity=extra.get("velocity", float(z[disc.iV])),
             t_final=t, status=status, message=message,
             residual=steady_residual(disc, z) if ok else math.nan,
-            rate=extra.get("rate", math.nan),
+            rate=extra.get("rate", math.nan), error=extra.get("error", math.nan),
             mass_error=abs(mass - self.mass0 - z[disc.iS]) / self.mass0 if ok else math.nan,
             stats=stepper.stats.to_dict(), snapshots=self.snapshots)
         return res
@@ -322,8 +324,8 @@ class _Run:
                     decision.state, Status.EVENT,
                     f"{MESSAGES[Status.EVENT]} {decision.state.value.capitalize()}: the "
                     f"{what} converged to {decision.value:.10g} (rate {decision.rate:.3g},"
-                    f" remaining change {decision.remaining:.3g}).", t, disc, z, stepper,
-                    **{what: decision.value, "rate": decision.rate})
+                    f" estimated error {decision.remaining:.3g}).", t, disc, z, stepper,
+                    error=decision.remaining, **{what: decision.value, "rate": decision.rate})
             if t >= problem.t_end:
                 return self._finish(
                     State.UNDECIDED, Status.MAX_TIME,
