@@ -45,7 +45,8 @@ from scipy import sparse
 
 from ..parameters import Dimensionless
 from .grid import Mesh
-from .kernels import rhs_kernel
+from .kernels import positive_finite, rhs_kernel
+from .linalg import BandLayout, BorderedLU
 from .problem import TipCoupling
 
 __all__ = ["Discretization", "bernoulli"]
@@ -122,10 +123,9 @@ class Discretization:
 
     def admissible(self, z: Array) -> str:
         """``""`` if ``z`` can be evaluated, else the reason (``"non-finite"``/``"density"``)."""
-        if not math.isfinite(float(np.sum(z))):
-            return "non-finite"
-        if not (np.min(z[0:2 * self.N:2]) > 0.0 and z[self.il] > 0.0):
-            return "density"
+        check = positive_finite(z, self.N)
+        if check:
+            return "non-finite" if check == 1 else "density"
         tip = z[self.il] * math.exp(min(self.p.Qmu - z[self.iQ], 700.0))
         if not 1e-300 < tip < 1e300:
             return "density"
@@ -228,6 +228,7 @@ class Discretization:
         diag_idx = np.nonzero(self._csc_indices == col_of)[0]     # one per column, in order
         self._mass_data = np.zeros(pattern.nnz)
         self._mass_data[diag_idx] = self.mass
+        self._layout = BandLayout(self._csc_indptr, self._csc_indices)
 
     def jacobian(self, z: Array, f0: Array | None = None) -> sparse.csc_matrix:
         """Sparse ``df/dz`` by coloured forward differences (exact for the ``S`` row)."""
@@ -261,6 +262,11 @@ class Discretization:
         """``M - hd J`` on the Jacobian's pattern."""
         return sparse.csc_matrix((self._mass_data - hd * jac.data, self._csc_indices,
                                   self._csc_indptr), shape=(self.size, self.size))
+
+    def newton_factor(self, jac: sparse.csc_matrix, hd: float) -> BorderedLU:
+        """LU of ``M - hd J`` by the bordered banded elimination of
+        :mod:`neurogel.axoplasm.linalg`."""
+        return BorderedLU(self._layout, self._mass_data - hd * jac.data)
 
     # ------------------------------------------------------------------ derived fields
     def fields(self, z: Array) -> dict[str, Array | float]:

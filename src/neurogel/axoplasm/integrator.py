@@ -7,7 +7,8 @@ One step of size ``h`` from ``y_n`` (Bank et al. 1985; Hosea & Shampine 1996), w
     BDF2 stage          M (z3 - y_n - h w F1 - h w F2)   = h d f(z3),   y_{n+1} = z3
 
 where ``F_i`` are the stage derivatives of the differential components.  Both stages share
-the Newton matrix ``M - h d J`` (one sparse LU per step size).  The embedded third-order
+the Newton matrix ``M - h d J`` (one bordered banded LU per step size,
+:mod:`neurogel.axoplasm.linalg`).  The embedded third-order
 weights ``((1 - w)/3, (3 w + 1)/3, d/3)`` give the error estimate
 ``e = h [(4w - 1)/3 F1 - F2/3 + 2d/3 F3]``, filtered as ``(M - h d J)^{-1} M e`` so that stiff
 components are not over-estimated.  Algebraic rows hold at every stage (stiff accuracy), and
@@ -23,7 +24,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 from scipy import sparse
-from scipy.sparse.linalg import splu
 
 from .discretization import Discretization
 
@@ -118,8 +118,7 @@ class TRBDF2:
     def _factor(self, h: float) -> object:
         if self._lu is None or self._lu_h != h:
             assert self.jac is not None
-            # the natural (interleaved, banded + border) order gives little fill-in
-            self._lu = splu(self.disc.newton_matrix(self.jac, h * D), permc_spec="NATURAL")
+            self._lu = self.disc.newton_factor(self.jac, h * D)
             self._lu_h = h
             self.stats.factorizations += 1
         return self._lu
@@ -129,7 +128,10 @@ class TRBDF2:
                      ) -> tuple[Array | None, str, float]:
         """Solve ``M (z - psi) - h d f(z) = 0``; returns ``(z, reason, rate)``."""
         d = self.disc
-        lu = self._factor(h)
+        try:
+            lu = self._factor(h)
+        except np.linalg.LinAlgError:
+            return None, "newton", 0.0          # a singular Newton matrix: a smaller step
         z = guess.copy()
         mass = d.mass
         prev = math.inf

@@ -11,7 +11,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["rhs_kernel"]
+__all__ = ["rhs_kernel", "positive_finite"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -64,3 +64,19 @@ def rhs_kernel(z: NDArray[np.float64], h: NDArray[np.float64], y: NDArray[np.flo
     r_tip = length * math.exp(Qmu - Q)
     dr = wa * (z[2 * n - 2] - r_tip) + wb * (z[2 * n - 4] - r_tip)
     return z[2 * n - 1] - (1.0 - w) * dr / (length * r_tip)
+
+
+@numba.njit(cache=True)
+def positive_finite(z: NDArray[np.float64], n: int) -> int:
+    """0 if ``z`` is finite with ``rho_hat_i = z[2i] > 0`` (``i < n``) and ``l = z[2n] > 0``;
+    1 if some entry is not finite; 2 if a density or the length is not positive."""
+    bad = 0
+    for i in range(z.size):
+        if not math.isfinite(z[i]):
+            return 1
+    for i in range(n):
+        if not z[2 * i] > 0.0:
+            bad = 2
+    if not z[2 * n] > 0.0:
+        bad = 2
+    return bad
