@@ -81,8 +81,9 @@ class SolverOptions:
         Use a uniform mesh (for comparisons with the paper's scheme) instead of a graded one.
     static_tol, motile_tol : float
         Relative tolerances of the state decisions (see :mod:`neurogel.axoplasm.events`);
-        defaults 1e-6 on the static length and 1e-3 on the motile velocity, whose samples
-        carry the small jumps of the spatial error at each regrid.
+        defaults 1e-6 on the static length and 1e-3 on the motile velocity: a motile state
+        is reported only when the estimated error of its extrapolated velocity (reported as
+        ``SimulationResult.error``) is below ``motile_tol / 2`` times the velocity.
     monitor_interval : float or None
         Time between state checks; ``None`` picks ``min(0.25/eps, t_end/40)``.
     collapse_length : float or None
