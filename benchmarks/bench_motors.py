@@ -45,7 +45,11 @@ def _axoplasm(n: int, rtol: float):  # type: ignore[no-untyped-def]
 
 
 def main() -> None:
-    n, rtol = 100, 1e-6
+    import argparse
+
+    ap = argparse.ArgumentParser(description="Motor model against the c = c_bar solver.")
+    ap.add_argument("--quick", action="store_true", help="50 cells instead of 100")
+    n, rtol = (50 if ap.parse_args().quick else 100), 1e-6
     print(f"load average before: {os.getloadavg()[0]:.1f}; n_cells = {n}, rtol = {rtol:g}, "
           f"eps = {P.eps:g}, Q = {P.Q:g}, l0 = {L0:g}, t_end = {T_END:g}")
     hom = MotorParameters(D=math.inf)

@@ -62,7 +62,11 @@ def main() -> None:
     ap.add_argument("--sim-sample", type=int, default=12)
     ap.add_argument("--dask-full", action="store_true",
                     help="also run the whole grid on a Dask LocalCluster of 2 workers")
+    ap.add_argument("--quick", action="store_true",
+                    help="a 50 x 20 grid, 5 eps rows for the ratios, 4 simulated points")
     args = ap.parse_args()
+    if args.quick:
+        args.n_q, args.n_eps, args.ratio_eps, args.sim_sample = 50, 20, 5, 4
 
     print(f"command: python benchmarks/bench_sweep.py {' '.join(sys.argv[1:])}")
     print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
