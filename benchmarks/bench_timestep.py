@@ -1,6 +1,6 @@
 """Benchmark of the time-dependent axoplasm solver against two baselines, side by side.
 
-    python benchmarks/bench_timestep.py [--quick]
+    python benchmarks/bench_timestep.py [--quick | --lu]
 
 (1) the paper's explicit scheme (Appendix B): uniform grid, first-order upwind fluxes,
     explicit Euler with the step set by the CFL and diffusion limits; when it would take too
@@ -9,6 +9,9 @@
     semi-discretisation as neurogel, the cortical velocity eliminated by a banded solve in
     every right-hand side (the ODE Jacobian is then dense);
 (3) ``neurogel.axoplasm.simulate`` (TR-BDF2 on the banded DAE).
+
+``--lu`` instead times (3) with its bordered banded LU against the same run with the
+general sparse LU (SuperLU, natural order) it replaced, best of five each, in this process.
 
 Times are CPU seconds of this process (``time.process_time``, robust to a shared host).
 
@@ -29,6 +32,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import solve_banded
+from scipy.sparse.linalg import splu
 
 from neurogel.analytic import static_eps0
 from neurogel.axoplasm import AxoplasmProblem, SolverOptions, simulate
@@ -176,10 +180,35 @@ def run_explicit(prob: AxoplasmProblem, n: int, what: str, budget_s: float
     return time.process_time() - t0, value, False, steps
 
 
+def compare_lu(n: int) -> None:
+    """neurogel with the bordered banded LU versus SuperLU on the same runs."""
+    banded = Discretization.newton_factor
+
+    def superlu(self: Discretization, jac: object, hd: float) -> object:
+        return splu(self.newton_matrix(jac, hd), permc_spec="NATURAL")
+
+    print(f"\n== Newton matrix LU at N = {n} (CPU s, best of 5)")
+    for name, (prob, what) in cases().items():
+        rtol = 1e-5 if what == "length" else 1e-6
+        best = {}
+        for label, factor in (("SuperLU", superlu), ("banded", banded)) * 2:
+            Discretization.newton_factor = factor
+            t = min(run_neurogel(prob, n, rtol)[0] for _ in range(5))
+            best[label] = min(best.get(label, math.inf), t)
+        Discretization.newton_factor = banded
+        print(f"{name:>16}: SuperLU {best['SuperLU']:.4f}  banded {best['banded']:.4f}  "
+              f"ratio {best['SuperLU'] / best['banded']:.2f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="N = 100, 400 only")
+    ap.add_argument("--lu", action="store_true", help="banded LU versus SuperLU at N = 400")
     args = ap.parse_args()
+    if args.lu:
+        run_neurogel(cases()["motile velocity"][0], 16, 1e-4)      # compile the kernels
+        compare_lu(400)
+        return
     sizes = (100, 400) if args.quick else (100, 400, 1600)
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, load average "
           f"{os.getloadavg()[0]:.1f}; python {platform.python_version()}; CPU seconds")
