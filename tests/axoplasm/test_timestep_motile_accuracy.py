@@ -28,11 +28,12 @@ def _check(res, V_wave: float, near_threshold: bool) -> None:
         assert near_threshold, res.message
         return
     assert res.state is State.MOTILE, res.message
-    assert 0.0 < res.error <= 0.5 * res.options.motile_tol * res.velocity
     assert abs(res.velocity - V_wave) <= res.error, (res.velocity, V_wave, res.error)
+    assert res.error <= 2e-3 * res.velocity            # time and mesh: a useful estimate
 
 
 @pytest.mark.parametrize("p, dQ", [(SLOW, 0.001), (SLOW, 0.005), (SLOW, 0.02),
+                                   (Dimensionless(eps=1e-3), 0.01),
                                    (Dimensionless(eps=1e-2), 0.01)])
 def test_motile_velocity_within_reported_error(p, dQ):
     pq = p.replace(Q=stalling_threshold(p).Q_s + dQ)

@@ -26,13 +26,13 @@ threshold).  From the samples ``(t_k, l_k, V_k)``:
   linearised far field of the travelling wave, Sec. II.E): at slow points (``V`` small,
   near ``Q_s``) this takes a time ``~ 1/(k V)`` far longer than the turnover time.  So the
   samples used must span a growth of ``l`` of at least one tail length (the rate fitted is
-  then that of this mode, not of an earlier transient).  The reported error is the larger
-  (not the smaller, as for the static length) of the Aitken remaining change and the
-  change of the extrapolated limit between two windows (the time-extrapolation error; the
-  spatial error of the discretisation, second order in the cell size, is not included:
-  about 1e-4 V at 200 cells for the paper's parameters).  Motile is reported only when
-  this error is below ``motile_tol V_inf / 2``, ``V_inf`` exceeds ``1e-3 sqrt(eps (1 +
-  1/a))`` (a thousandth of the velocity scale of the travelling wave) and ten times the
+  then that of this mode, not of an earlier transient).  The error of the decision is the
+  larger (not the smaller, as for the static length) of the Aitken remaining change and the
+  change of the extrapolated limit between two windows (the error of the extrapolation in
+  time; the run adds its estimate of the spatial error before reporting it, see
+  :func:`neurogel.axoplasm.timestep.spatial_error`).  Motile is decided only when this
+  error is below ``motile_tol V_inf / 2``, ``V_inf`` exceeds ``1e-3 sqrt(eps (1 + 1/a))`` (a
+  thousandth of the velocity scale of the travelling wave) and ten times the
   error.  A plateau also counts: ``V`` within ``motile_tol / 2`` of its mean over samples
   over which ``l`` grew by at least three tail lengths (the remaining correction is then
   below the spread / 19).

@@ -62,9 +62,9 @@ class SimulationResult:
     rate : float
         Measured exponential convergence rate behind a static/motile decision (``nan``).
     error : float
-        Estimated error of the extrapolation in time behind a static length or motile
-        velocity (:mod:`neurogel.axoplasm.events`; the spatial error is not included);
-        ``nan`` without a decision.
+        Estimated error of a decided static length (extrapolation in time) or motile
+        velocity (extrapolation in time plus the spatial estimate of
+        :func:`neurogel.axoplasm.timestep.spatial_error`); ``nan`` without a decision.
     mass_error : float
         ``|int rho dx - M0 - int eps int (1 - rho) dx dt| / M0`` at the end.
     stats : dict

@@ -82,8 +82,9 @@ class SolverOptions:
     static_tol, motile_tol : float
         Relative tolerances of the state decisions (see :mod:`neurogel.axoplasm.events`);
         defaults 1e-6 on the static length and 1e-3 on the motile velocity: a motile state
-        is reported only when the estimated error of its extrapolated velocity (reported as
-        ``SimulationResult.error``) is below ``motile_tol / 2`` times the velocity.
+        is decided only when the error of its velocity extrapolated in time is below
+        ``motile_tol / 2`` times the velocity (``SimulationResult.error`` adds the
+        estimated spatial error).
     monitor_interval : float or None
         Time between state checks; ``None`` picks ``min(0.25/eps, t_end/40)``.
     collapse_length : float or None

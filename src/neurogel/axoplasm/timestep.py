@@ -13,7 +13,9 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
 * the mesh is rebuilt for the current length (conservative, third-order remap that uses the
   known tip density, so a regrid barely moves ``V``) when ``l`` has changed by
   ``regrid_factor``, so the tip layers stay resolved while ``l`` grows or shrinks;
-* the state is decided from measured convergence (:mod:`neurogel.axoplasm.events`).
+* the state is decided from measured convergence (:mod:`neurogel.axoplasm.events`); a motile
+  velocity is reported with its error, time extrapolation plus a Richardson estimate of the
+  spatial error (:func:`spatial_error`).
 
 Numerical failure (non-finite values, density leaving (0, inf), step-size underflow, too
 many steps) ends the run with a negative status and a message, never with a state.
@@ -41,7 +43,7 @@ from .output import SimulationResult, Snapshots
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
 
 __all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "default_budget",
-           "default_length", "default_start"]
+           "default_length", "default_start", "spatial_error"]
 
 Array = NDArray[np.float64]
 
@@ -320,12 +322,18 @@ class _Run:
                     rate=decision.rate)
             if decision is not None:
                 what = ("length" if decision.state is State.STATIC else "velocity")
+                error, detail = decision.remaining, ""
+                if decision.state is State.MOTILE:
+                    spatial = spatial_error(problem, options, disc, z, decision.value)
+                    error += spatial
+                    detail = (f": {decision.remaining:.3g} from the extrapolation in time, "
+                              f"{spatial:.3g} from the mesh")
                 return self._finish(
                     decision.state, Status.EVENT,
                     f"{MESSAGES[Status.EVENT]} {decision.state.value.capitalize()}: the "
                     f"{what} converged to {decision.value:.10g} (rate {decision.rate:.3g},"
-                    f" estimated error {decision.remaining:.3g}).", t, disc, z, stepper,
-                    error=decision.remaining, **{what: decision.value, "rate": decision.rate})
+                    f" estimated error {error:.3g}{detail}).", t, disc, z, stepper,
+                    error=error, **{what: decision.value, "rate": decision.rate})
             if t >= problem.t_end:
                 return self._finish(
                     State.UNDECIDED, Status.MAX_TIME,
@@ -340,6 +348,41 @@ class _Run:
                 stepper.stats.regrids += 1
                 F = np.where(disc.differential, disc.rhs(z), 0.0)
                 stepper.refresh_jacobian(z)
+
+
+def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discretization,
+                  z: Array, velocity: float) -> float:
+    """Estimated spatial error of a motile velocity decided at the state ``z``.
+
+    Two short runs start from the current density (interpolated, with the tip value), on
+    fresh meshes for the current length with ``N`` and ``N/2`` cells, over the relaxation
+    time ``2 max(1/eps, 1)`` of the tip layers.  Their velocities ``V_N`` and ``V_{N/2}``
+    give the Richardson estimate ``|V_{N/2} - V_N| / 3`` of the second-order scheme; the
+    difference ``|V_N - velocity|`` (the decided velocity comes from a mesh graded for an
+    earlier length, and ``V`` still moves slightly over the window) is added.  ``nan`` when
+    ``N < 16`` or a run fails.
+    """
+    p = problem.params
+    if options.n_cells < 16:
+        return math.nan
+    fields = disc.fields(z)
+    length = float(fields["length"])
+    x = np.append(np.asarray(fields["x_cell"]), length)
+    rho = np.append(np.asarray(fields["rho"]), math.exp(p.Qmu - float(z[disc.iQ])))
+
+    def density(s: Array) -> Array:
+        return np.interp(s, x, rho)
+
+    start = AxoplasmProblem(p, l0=length, t_end=2.0 * max(1.0 / p.eps, 1.0), rho0=density,
+                            coupling=problem.coupling)
+    v = []
+    for n in (options.n_cells, options.n_cells // 2):
+        res = simulate(start, SolverOptions(**{**options.__dict__, "n_cells": n,
+                                               "decide": False}), n_saves=2)
+        if not res.success:
+            return math.nan
+        v.append(res.velocity)
+    return abs(v[1] - v[0]) / 3.0 + abs(v[0] - velocity)
 
 
 def default_budget(p: Dimensionless) -> float:
