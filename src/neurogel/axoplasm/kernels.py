@@ -15,13 +15,14 @@ __all__ = ["rhs_kernel", "positive_finite"]
 
 
 @numba.njit(cache=True, inline="always")
-def _bernoulli(z: float) -> float:
+def _bernoulli_pair(z: float) -> tuple[float, float]:
+    """``(B(z), B(-z))`` from one exponential, ``B(-z) = B(z) + z``."""
     az = min(abs(z), 600.0)
     if az < 1e-5:
         b = 1.0 - 0.5 * az + az * az / 12.0
     else:
         b = az / math.expm1(az)
-    return b if z >= 0.0 else b + abs(z)
+    return (b, b + abs(z)) if z >= 0.0 else (b + abs(z), b)
 
 
 @numba.njit(cache=True)
@@ -41,22 +42,26 @@ def rhs_kernel(z: NDArray[np.float64], h: NDArray[np.float64], y: NDArray[np.flo
         if i < n - 1:
             drift = z[2 * i + 1] - y[i + 1] * V
             pe = drift * dc[i] / D
-            flux_right = D / dc[i] * (_bernoulli(-pe) * r - _bernoulli(pe) * z[2 * i + 2]) / length
+            b_plus, b_minus = _bernoulli_pair(pe)
+            flux_right = D / dc[i] * (b_minus * r - b_plus * z[2 * i + 2]) / length
         else:
             flux_right = 0.0
         out[2 * i] = -(flux_right - flux_left) / h[i] + eps * (length - r)
         flux_left = flux_right
     v_prev = 0.0
     dv_left = 0.0
+    log_here = math.log(z[0])
     for k in range(n):
         vk = z[2 * k + 1]
         dv_left = (vk - v_prev) / (length * h[k])
         if k < n - 1:
             dv_right = (z[2 * k + 3] - vk) / (length * h[k + 1])
-            grad_log = math.log(z[2 * k + 2]) - math.log(z[2 * k])
+            log_next = math.log(z[2 * k + 2])
+            grad_log = log_next - log_here
+            log_here = log_next
         else:
             dv_right = Q - Qc
-            grad_log = math.log(length) + Qmu - Q - math.log(z[2 * k])
+            grad_log = math.log(length) + Qmu - Q - log_here
         dual_x = length * dual[k]
         out[2 * k + 1] = (w * (dv_right - dv_left) - a * vk * dual_x
                           - (1.0 - w) * grad_log) / dual_x
