@@ -28,6 +28,7 @@ from .options import (
 )
 
 _S = "Solver"
+_M = "Motors (Eq. mot_bal, scaled)"
 
 
 @app.command(name="simulate")
@@ -49,6 +50,15 @@ def simulate_command(
         rich_help_panel=_S)] = False,
     n_saves: Annotated[int, typer.Option("--n-saves", help="Saved snapshots.",
                                          rich_help_panel=_S)] = 101,
+    motors: Annotated[bool, typer.Option(
+        "--motors", help="Three-field model with motor dynamics (Eq. mot_bal); same as "
+        "`neurogel motors simulate`.", rich_help_panel=_M)] = False,
+    D: Annotated[float, typer.Option("--D", help="With --motors: motor diffusivity.",
+                                     rich_help_panel=_M)] = 0.1,
+    tau_c: Annotated[float, typer.Option("--tau-c", help="With --motors: turnover time.",
+                                         rich_help_panel=_M)] = 1.0,
+    c_tip: Annotated[float, typer.Option("--c-tip", help="With --motors: c0/c_bar.",
+                                         rich_help_panel=_M)] = 1.0,
     out: Annotated[Path | None, typer.Option(
         "--out", help="Write the Dataset (.nc netCDF or .zarr).")] = None,
     plot: Annotated[Path | None, typer.Option(
@@ -56,6 +66,16 @@ def simulate_command(
     as_json: JsonOpt = False,
 ) -> None:
     """Integrate the axoplasm from an initial length until collapse, static or motile."""
+    if motors:
+        from .motors import simulate_command as motors_simulate
+
+        if growth_cone or plot is not None:
+            raise ValueError("--motors takes neither --growth-cone nor --plot")
+        motors_simulate(params=params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, D=D,
+                        tau_c=tau_c, c_tip=c_tip, l0=l0 if l0 is not None else 1.0,
+                        t_end=t_end if t_end is not None else 10.0, n_cells=n_cells,
+                        rtol=rtol, out=out, as_json=as_json)
+        return
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     if out is not None and out.suffix not in (".nc", ".zarr"):
         raise ValueError(f"--out must end in .nc or .zarr, got {str(out)!r}")
