@@ -41,6 +41,7 @@ from neurogel.axoplasm import (
     stalling_threshold,
 )
 from neurogel.axoplasm.collocation import far_field_decay_rate
+from neurogel.axoplasm.timestep import default_length
 from neurogel.parameters import Dimensionless
 
 STATIC = Dimensionless(eps=0.1, Q=0.045)
@@ -150,7 +151,7 @@ def main() -> None:
 
     print(f"ratios against the steady solver at n = {FAST_DEGREE} (CPU time):")
     compare("static length", "simulate from rho = 1 (t_end 3e4)",
-            lambda: classify_by_simulation(STATIC, t_end=3e4).length)
+            lambda: classify_by_simulation(STATIC, l0=default_length(STATIC), t_end=3e4).length)
     compare("static length", "simulate from the eps->0 state",
             lambda: simulated_static_length(STATIC))
     compare("static length", "simulate from eps->0, 800 cells",
