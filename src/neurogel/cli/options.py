@@ -38,7 +38,7 @@ QmuOpt = Annotated[float | None, typer.Option("--Qmu", help="Microtubule stall l
 VpOpt = Annotated[float | None, typer.Option("--vp", help="Growth-cone polymerisation velocity.",
                                              rich_help_panel=_P)]
 ParamsOpt = Annotated[Path | None, typer.Option(
-    "--params", help="TOML/JSON file with a [dimensionless] or [physical] table.",
+    "--params", help="TOML/JSON file with a dimensionless or a physical table.",
     rich_help_panel=_P)]
 PhysicalOpt = Annotated[bool, typer.Option(
     "--physical/--no-physical", help="Report physical units too (Table I scales).")]
