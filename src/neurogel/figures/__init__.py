@@ -4,9 +4,19 @@ Importing this package imports every figure module, which registers itself in
 :data:`neurogel.figures.registry.FIGURES`.
 """
 
-from . import fig3, fig4, fig5a, fig5b, fig6, fig7, fig8, fig_uq, towing  # noqa: F401  (registration by import)
-from . import fig_motors  # noqa: F401  (registration by import)
-from . import steady  # noqa: F401  (registration by import)
+from . import (  # noqa: F401  (registration by import)
+    fig3,
+    fig4,
+    fig5a,
+    fig5b,
+    fig6,
+    fig7,
+    fig8,
+    fig_motors,
+    fig_uq,
+    steady,
+    towing,
+)
 from .registry import FIGURES, FigureSpec, register
 
 __all__ = ["FIGURES", "FigureSpec", "register"]
