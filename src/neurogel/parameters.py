@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Dimensionless", "PAPER_DEFAULTS", "ParameterError", "check_finite"]
+__all__ = ["Dimensionless", "PAPER_DEFAULTS", "ParameterError", "check_finite", "check_names"]
 
 
 class ParameterError(ValueError):
@@ -64,6 +64,18 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "vp": (0.0, math.inf, False, True),
     "gc_length_ratio": (0.0, math.inf, True, False),
 }
+
+
+def check_names(given: Any, valid: tuple[str, ...], kind: str) -> None:
+    """Raise :class:`ParameterError` listing the valid names if ``given`` has unknown keys.
+
+    Examples
+    --------
+    >>> check_names({"a": 1}, ("a", "w"), "parameter name")
+    """
+    unknown = sorted(set(given) - set(valid))
+    if unknown:
+        raise ParameterError(f"unknown {kind}(s) {unknown}; valid names are {list(valid)}")
 
 
 def _is_positive_infinity(raw: Any) -> bool:
@@ -164,11 +176,7 @@ class Dimensionless:
         >>> Dimensionless.from_dict({"a": 0.2}).a
         0.2
         """
-        unknown = sorted(set(data) - set(cls.names()))
-        if unknown:
-            raise ParameterError(
-                f"unknown parameter name(s) {unknown}; valid names are {list(cls.names())}"
-            )
+        check_names(data, cls.names(), "parameter name")
         return cls(**data)
 
     @classmethod
@@ -190,11 +198,7 @@ class Dimensionless:
 
     def replace(self, **changes: float) -> Dimensionless:
         """Return a copy with some groups changed (validated again)."""
-        unknown = sorted(set(changes) - set(self.names()))
-        if unknown:
-            raise ParameterError(
-                f"unknown parameter name(s) {unknown}; valid names are {list(self.names())}"
-            )
+        check_names(changes, self.names(), "parameter name")
         return replace(self, **changes)
 
     # ------------------------------------------------------------------ derived groups

@@ -16,7 +16,7 @@ from typing import Any
 
 import pint
 
-from .parameters import Dimensionless, ParameterError, _read_mapping, _write_mapping
+from .parameters import Dimensionless, ParameterError, _read_mapping, _write_mapping, check_names
 from .units import Quantity, ureg
 
 __all__ = ["PhysicalParameters", "Scales", "TABLE_I", "TableEntry", "PAPER_PHYSICAL"]
@@ -137,11 +137,7 @@ class PhysicalParameters:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PhysicalParameters:
         """Build from a mapping of names to numbers (Table I units), strings or quantities."""
-        unknown = sorted(set(data) - set(cls.names()))
-        if unknown:
-            raise ParameterError(
-                f"unknown physical parameter(s) {unknown}; valid names are {list(cls.names())}"
-            )
+        check_names(data, cls.names(), "physical parameter")
         return cls(**data)
 
     @classmethod
@@ -161,11 +157,7 @@ class PhysicalParameters:
 
     def replace(self, **changes: Any) -> PhysicalParameters:
         """Return a validated copy with some parameters changed."""
-        unknown = sorted(set(changes) - set(self.names()))
-        if unknown:
-            raise ParameterError(
-                f"unknown physical parameter(s) {unknown}; valid names are {list(self.names())}"
-            )
+        check_names(changes, self.names(), "physical parameter")
         return replace(self, **changes)
 
     def outside_table_range(self) -> dict[str, str]:
