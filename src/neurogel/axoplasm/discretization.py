@@ -101,7 +101,7 @@ class Discretization:
         self.mass[0:2 * n:2] = 1.0
         self.mass[[self.il, self.iS]] = 1.0
         self.differential = self.mass > 0.0
-        self._pattern()
+        self._patterned = False
 
     # ------------------------------------------------------------------ unknowns
     def split(self, z: Array) -> tuple[Array, Array, float, float, float]:
@@ -186,7 +186,14 @@ class Discretization:
         return f
 
     # ------------------------------------------------------------------ Jacobian
+    n_colors = 8        # column groups of the coloured differences (5 band, l, V, Q)
+
     def _pattern(self) -> None:
+        """Build the sparsity pattern, colouring and band layout (once, when first needed:
+        the compiled stepper does not use them)."""
+        if self._patterned:
+            return
+        self._patterned = True
         n, size = self.N, self.size
         band = 2 * n
         rows, cols = [], []
@@ -223,7 +230,6 @@ class Discretization:
         color[:band] = np.arange(band) % 5
         color[self.il], color[self.iV], color[self.iQ] = 5, 6, 7
         self._color = color
-        self.n_colors = 8
         col_of = np.repeat(np.arange(size), np.diff(self._csc_indptr))
         diag_idx = np.nonzero(self._csc_indices == col_of)[0]     # one per column, in order
         self._mass_data = np.zeros(pattern.nnz)
@@ -232,6 +238,7 @@ class Discretization:
 
     def jacobian(self, z: Array, f0: Array | None = None) -> sparse.csc_matrix:
         """Sparse ``df/dz`` by coloured forward differences (exact for the ``S`` row)."""
+        self._pattern()
         if f0 is None:
             f0 = self.rhs(z)
         scale = np.abs(z)
@@ -260,12 +267,14 @@ class Discretization:
 
     def newton_matrix(self, jac: sparse.csc_matrix, hd: float) -> sparse.csc_matrix:
         """``M - hd J`` on the Jacobian's pattern."""
+        self._pattern()
         return sparse.csc_matrix((self._mass_data - hd * jac.data, self._csc_indices,
                                   self._csc_indptr), shape=(self.size, self.size))
 
     def newton_factor(self, jac: sparse.csc_matrix, hd: float) -> BorderedLU:
         """LU of ``M - hd J`` by the bordered banded elimination of
         :mod:`neurogel.axoplasm.linalg`."""
+        self._pattern()
         return BorderedLU(self._layout, self._mass_data - hd * jac.data)
 
     # ------------------------------------------------------------------ derived fields

@@ -24,10 +24,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 from scipy import sparse
+from scipy.sparse.linalg import spsolve
 
 from .discretization import Discretization
 
-__all__ = ["TRBDF2", "StepStats", "StepOutcome"]
+__all__ = ["TRBDF2", "StepStats", "StepOutcome", "ADVANCE_STEP", "ADVANCE_COLLAPSE",
+           "ADVANCE_MAX_STEPS", "ADVANCE_UNDERFLOW", "ADVANCE_FIXED_FAILED"]
 
 Array = NDArray[np.float64]
 
@@ -37,6 +39,12 @@ W = math.sqrt(2.0) / 4.0
 E1, E2, E3 = (4.0 * W - 1.0) / 3.0, -1.0 / 3.0, 2.0 * D / 3.0
 NEWTON_MAX_ITER = 6
 NEWTON_KAPPA = 0.05
+# what :meth:`TRBDF2.advance` (and its compiled twin) stopped for
+ADVANCE_STEP = 0            # an accepted step that the controller must look at
+ADVANCE_COLLAPSE = 1        # an accepted step that took l below the collapse length
+ADVANCE_MAX_STEPS = -1      # more attempts than allowed
+ADVANCE_UNDERFLOW = -2      # the step fell below h_min (``reason`` says why)
+ADVANCE_FIXED_FAILED = -3   # a fixed step failed with a fresh Jacobian
 
 
 @dataclass
@@ -84,6 +92,16 @@ class TRBDF2:
     _lu_h: float = math.nan
     _theta: float = 0.5
     _history: tuple[Array, Array, float] | None = None   # (y, F, h) of the last step
+    z: Array = field(default_factory=lambda: np.zeros(0))       # current state
+    F: Array = field(default_factory=lambda: np.zeros(0))       # its stage derivative
+    t: float = 0.0
+    h: float = 0.0                                              # next step size
+    z_old: Array = field(default_factory=lambda: np.zeros(0))   # start of the last step
+    stage: Array = field(default_factory=lambda: np.zeros(0))   # its trapezoidal stage
+    t_old: float = 0.0
+    l_old: float = 0.0
+    reason: str = ""                                            # of the last rejection
+    attempts: int = 0
 
     # ------------------------------------------------------------------ norms
     def weights(self, y: Array) -> Array:
@@ -197,13 +215,116 @@ class TRBDF2:
         return StepOutcome(error <= 1.0, z3, F3, error, "" if error <= 1.0 else "error",
                            max(rate2, rate3), z2)
 
-    def accepted(self, y: Array, F: Array, h: float) -> None:
-        """Remember the start ``y``, ``F`` of an accepted step of size ``h`` (predictors)."""
-        self._history = (y, F, h)
-
-    def forget(self) -> None:
-        """Drop the step history (after a regrid: the unknowns change meaning)."""
+    # ------------------------------------------------------------------ controller
+    def start(self, z: Array, F: Array, t: float, h: float) -> None:
+        """Set the state, its stage derivative, the time and the next step size; drop the
+        step history and compute the Jacobian at ``z``."""
+        self.z, self.F, self.t, self.h = z, F, t, h
         self._history = None
+        self.refresh_jacobian(z)
+
+    def consistent(self, z: Array) -> tuple[Array, bool]:
+        """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
+        return consistent_state(self.disc, z)
+
+    def regrid(self, disc: Discretization, z: Array) -> bool:
+        """Continue on a new discretisation from ``z`` remapped onto it: solve for its
+        algebraic unknowns and restart there (same time and step size; the counters go
+        on).  False when the algebraic unknowns could not be solved for."""
+        self.stats.regrids += 1
+        self.disc = disc
+        z, ok = self.consistent(z)
+        if not ok:
+            self.z = z
+            return False
+        self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h)
+        return True
+
+    def advance(self, target: float, next_check: float, collapse: float, l_low: float,
+                l_high: float, h_min: float, fixed_step: float | None, max_steps: int) -> int:
+        """Take steps until one needs the caller; returns an ``ADVANCE_*`` code.
+
+        Steps are clipped to end exactly at ``target``.  The loop returns after an accepted
+        step that reaches ``target``, passes ``next_check`` or takes ``l`` out of
+        ``[l_low, l_high]`` (``ADVANCE_STEP``), or below ``collapse``
+        (``ADVANCE_COLLAPSE``); and on failure: more than ``max_steps`` attempts, a step
+        below ``h_min``, or a failed fixed step.  A rejected step is retried with the step
+        factor of its error estimate, or, after a Newton failure, with a fresh Jacobian
+        (then a quarter of the step).  After an accepted step the step size changes only
+        when the factor leaves [1, 1.5] (the LU is kept), and the Jacobian is renewed when
+        Newton contracted slower than 0.2.
+        """
+        while True:
+            t, h, z = self.t, self.h, self.z
+            clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
+            h_try = target - t if clipped else h
+            out = self.attempt(z, self.F, h_try)
+            if fixed_step and out.y is not None:
+                out.accepted, out.error = True, 1.0
+            self.attempts += 1
+            if self.attempts > max_steps:
+                return ADVANCE_MAX_STEPS
+            if not out.accepted:
+                self.stats.rejected += 1
+                self.reason = out.reason
+                if out.reason == "error":
+                    h = h_try * next_step_factor(out.error)
+                else:
+                    self.stats.newton_failures += 1
+                    if self.jac_fresh and fixed_step:
+                        return ADVANCE_FIXED_FAILED
+                    if self.jac_fresh:
+                        h = 0.25 * h_try
+                    else:
+                        self.refresh_jacobian(z)
+                        h = h_try
+                self.h = h
+                if h < h_min:
+                    return ADVANCE_UNDERFLOW
+                continue
+            assert out.y is not None and out.F is not None and out.stage is not None
+            self.stats.steps += 1
+            self.l_old, self.t_old, self.z_old, self.stage = float(z[self.disc.il]), t, z, \
+                out.stage
+            self._history = (z, self.F, h_try)
+            self.t = target if clipped else t + h_try
+            self.z, self.F = out.y, out.F
+            fac = next_step_factor(out.error)
+            h_new = h_try * fac
+            if clipped and fac >= 1.0:
+                h_new = max(h_new, h)
+            if not fixed_step and not 1.0 <= h_new / h <= 1.5:
+                self.h = h_new
+            self.jac_fresh = False
+            length = float(self.z[self.disc.il])
+            if length <= collapse:
+                return ADVANCE_COLLAPSE
+            if out.newton_rate > 0.2:
+                self.refresh_jacobian(self.z)
+            if clipped or self.t >= next_check or not l_low <= length <= l_high:
+                return ADVANCE_STEP
+
+
+def consistent_state(disc: Discretization, z: Array) -> tuple[Array, bool]:
+    """Solve the algebraic rows (v, V, Q) for fixed differential unknowns by Newton."""
+    alg = ~disc.differential
+    for _ in range(30):
+        if disc.admissible(z):
+            return z, False
+        f = disc.rhs(z)
+        if not np.all(np.isfinite(f)):
+            return z, False
+        if np.max(np.abs(f[alg])) < 1e-13 * (1.0 + np.max(np.abs(z[alg]))):
+            return z, True
+        jac = disc.jacobian(z, f).tocsr()[alg][:, alg].tocsc()
+        step = spsolve(jac, -f[alg])
+        z = z.copy()
+        z[alg] += step
+        if disc.admissible(z):
+            return z, False
+        if np.max(np.abs(step)) <= 1e-14 * (1.0 + np.max(np.abs(z[alg]))):
+            return z, True
+    return z, bool(np.max(np.abs(disc.rhs(z)[alg])) < 1e-9)
 
 
 def interpolate_tip(t: float, h: float, y0: Array, y1: Array, stage: Array, il: int,

@@ -15,6 +15,7 @@ moves at ``V_gc(Q)`` (Sec. III), so ``residual = V_gc(Q) - V`` (see
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -22,7 +23,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..analytic import growth_cone
 from ..parameters import Dimensionless, ParameterError, check_finite
 from ..physical import PhysicalParameters
 
@@ -42,6 +42,9 @@ class TipCoupling:
         in ``Q`` along the run (the solver differentiates it numerically).
     name : str
         Label stored in the results.
+    affine : tuple of 4 floats or None
+        ``(c0, cQ, cV, cl)`` when ``residual = c0 + cQ Q + cV V + cl l`` (then the compiled
+        stepper can run the coupled problem); build such a coupling with :meth:`affine_law`.
 
     Examples
     --------
@@ -52,15 +55,34 @@ class TipCoupling:
 
     residual: Callable[[float, float, float], float]
     name: str = "custom"
+    affine: tuple[float, float, float, float] | None = None
+
+    @classmethod
+    def affine_law(cls, c0: float, cQ: float, cV: float, cl: float,
+                   name: str = "affine") -> TipCoupling:
+        """The coupling ``c0 + cQ Q + cV V + cl l = 0`` (``cQ != 0``).
+
+        Examples
+        --------
+        >>> TipCoupling.affine_law(1.0, -2.0, 0.0, 0.0).residual(0.5, 0.0, 1.0)
+        0.0
+        """
+        coefficients = tuple(check_finite(k, v) for k, v in
+                             (("c0", c0), ("cQ", cQ), ("cV", cV), ("cl", cl)))
+        if coefficients[1] == 0.0:
+            raise ParameterError("'cQ' must be non-zero: the law has to set the load Q")
+
+        def residual(Q: float, V: float, length: float) -> float:
+            return c0 + cQ * Q + cV * V + cl * length
+
+        return cls(residual, name=name, affine=coefficients)  # type: ignore[arg-type]
 
     @classmethod
     def growth_cone(cls, params: Dimensionless) -> TipCoupling:
-        """Coupling ``V_gc(Q) = dl/dt`` to the growth cone of Sec. III (Eq. velocity_cone)."""
-
-        def residual(Q: float, V: float, length: float) -> float:
-            return growth_cone.velocity(params, Q) - V
-
-        return cls(residual, name="growth_cone")
+        """Coupling ``V_gc(Q) = dl/dt`` to the growth cone of Sec. III (Eq. velocity_cone):
+        ``V_gc(Q) - V = vp/2 - Q / (2 sqrt(a) tanh(L/(2 l_c))) - V``, affine in ``Q, V``."""
+        slope = -0.5 / (math.sqrt(params.a) * math.tanh(params.gc_length_ratio))
+        return cls.affine_law(0.5 * params.vp, slope, -1.0, 0.0, name="growth_cone")
 
 
 @dataclass(frozen=True)
@@ -99,6 +121,10 @@ class SolverOptions:
     fixed_step : float or None
         Take steps of exactly this size without error control (for measuring the order in
         time); ``None`` (default) for adaptive steps.
+    compiled : bool
+        Run the step loop compiled (:mod:`neurogel.axoplasm.compiled`) when the tip load is
+        fixed or affine; ``False`` uses the Python reference stepper, which gives the same
+        steps to round-off.
     """
 
     n_cells: int = 200
@@ -114,6 +140,7 @@ class SolverOptions:
     h0: float | None = None
     decide: bool = True
     fixed_step: float | None = None
+    compiled: bool = True
 
     def __post_init__(self) -> None:
         if isinstance(self.n_cells, bool) or not isinstance(self.n_cells, int | np.integer):

@@ -30,15 +30,22 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse.linalg import spsolve
 
 from ..analytic import static_eps0
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
+from .compiled import CompiledTRBDF2, affine_load_row
 from .discretization import Discretization
 from .events import StateMonitor
 from .grid import Mesh, graded_mesh, remap, uniform_mesh
-from .integrator import TRBDF2, interpolate_tip, next_step_factor
+from .integrator import (
+    ADVANCE_COLLAPSE,
+    ADVANCE_FIXED_FAILED,
+    ADVANCE_MAX_STEPS,
+    ADVANCE_UNDERFLOW,
+    TRBDF2,
+    interpolate_tip,
+)
 from .output import SimulationResult, Snapshots
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
 
@@ -62,26 +69,16 @@ class ProgressInfo:
     steps: int
 
 
-def _consistent(disc: Discretization, z: Array) -> tuple[Array, bool]:
-    """Solve the algebraic rows (v, V, Q) for fixed differential unknowns by Newton."""
-    alg = ~disc.differential
-    for _ in range(30):
-        if disc.admissible(z):
-            return z, False
-        f = disc.rhs(z)
-        if not np.all(np.isfinite(f)):
-            return z, False
-        if np.max(np.abs(f[alg])) < 1e-13 * (1.0 + np.max(np.abs(z[alg]))):
-            return z, True
-        jac = disc.jacobian(z, f).tocsr()[alg][:, alg].tocsc()
-        step = spsolve(jac, -f[alg])
-        z = z.copy()
-        z[alg] += step
-        if disc.admissible(z):
-            return z, False
-        if np.max(np.abs(step)) <= 1e-14 * (1.0 + np.max(np.abs(z[alg]))):
-            return z, True
-    return z, bool(np.max(np.abs(disc.rhs(z)[alg])) < 1e-9)
+Stepper = TRBDF2 | CompiledTRBDF2
+_GAUSS3 = np.polynomial.legendre.leggauss(3)
+
+
+def make_stepper(disc: Discretization, options: SolverOptions) -> Stepper:
+    """The compiled stepper when the tip load is fixed or affine (and ``options.compiled``),
+    else the Python reference :class:`TRBDF2`."""
+    if options.compiled and affine_load_row(disc) is not None:
+        return CompiledTRBDF2(disc, options.rtol, options.atol)
+    return TRBDF2(disc, options.rtol, options.atol)
 
 
 def _make_mesh(options: SolverOptions, length: float, params: Dimensionless) -> Mesh:
@@ -96,7 +93,7 @@ def _initial_state(problem: AxoplasmProblem, options: SolverOptions
     mesh = _make_mesh(options, problem.l0, p)
     disc = Discretization(p, mesh, problem.coupling)
     # cell averages of rho0 by 3-point Gauss-Legendre quadrature on each cell
-    nodes, weights = np.polynomial.legendre.leggauss(3)
+    nodes, weights = _GAUSS3
     lo, hi = mesh.faces[:-1], mesh.faces[1:]
     x = problem.l0 * (0.5 * (lo + hi)[:, None] + 0.5 * (hi - lo)[:, None] * nodes[None, :])
     rho = problem.initial_density(x.ravel()).reshape(x.shape) @ weights / 2.0
@@ -193,7 +190,7 @@ class _Run:
         self.snapshots.add(t, fields)
 
     def _finish(self, state: State, status: Status, message: str, t: float,
-                disc: Discretization, z: Array, stepper: TRBDF2, **extra: float
+                disc: Discretization, z: Array, stepper: Stepper, **extra: float
                 ) -> SimulationResult:
         if not self.snapshots.times or self.snapshots.times[-1] != t:
             if not disc.admissible(z):
@@ -217,97 +214,70 @@ class _Run:
         p = problem.params
         disc, z = _initial_state(problem, options)
         self.mass0 = float(np.dot(disc.h, z[0:2 * disc.N:2]))
-        stepper = TRBDF2(disc, options.rtol, options.atol)
-        z, ok = _consistent(disc, z)
+        stepper = make_stepper(disc, options)
+        z, ok = stepper.consistent(z)
         if not ok:
             status = _FAILURE.get(disc.admissible(z) or "newton", Status.CONVERGENCE_FAILURE)
             return self._finish(State.FAILED, status, f"{MESSAGES[status]} The initial "
                                 "velocity field could not be solved for.", 0.0, disc, z,
                                 stepper)
-        t = 0.0
         h = options.fixed_step or options.h0 or 1e-4 * min(1.0, 1.0 / p.eps)
         h_min = 1e-14 * problem.t_end
-        F = np.where(disc.differential, disc.rhs(z), 0.0)
-        stepper.refresh_jacobian(z)
+        stepper.start(z, np.where(disc.differential, disc.rhs(z), 0.0), 0.0, h)
         next_check = self.interval
         self.monitor.add(0.0, float(z[disc.il]), float(z[disc.iV]))
         while self.save_times and self.save_times[0] <= 0.0:
             self._save(0.0, disc, z)
             self.save_times.pop(0)
-        attempts = 0
+        regrid = math.log(options.regrid_factor)
         while True:
             target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
-            clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
-            h_try = target - t if clipped else h
-            out = stepper.attempt(z, F, h_try)
-            if options.fixed_step and out.y is not None:
-                out.accepted, out.error = True, 1.0
-            attempts += 1
-            if attempts > options.max_steps:
+            if options.uniform or not math.isfinite(regrid):
+                l_low, l_high = 0.0, math.inf
+            else:
+                l_low = disc.mesh.designed_for / options.regrid_factor
+                l_high = disc.mesh.designed_for * options.regrid_factor
+            code = stepper.advance(target, next_check, self.collapse, l_low, l_high, h_min,
+                                   options.fixed_step, options.max_steps)
+            t, z = stepper.t, stepper.z
+            if code == ADVANCE_MAX_STEPS:
                 status = Status.MAX_ITERATIONS
                 return self._finish(State.FAILED, status, f"{MESSAGES[status]} More than "
                                     f"max_steps = {options.max_steps} steps.", t, disc, z,
                                     stepper)
-            if not out.accepted:
-                stepper.stats.rejected += 1
-                if out.reason == "error":
-                    h = h_try * next_step_factor(out.error)
-                else:
-                    stepper.stats.newton_failures += 1
-                    if stepper.jac_fresh and options.fixed_step:
-                        status = _FAILURE[out.reason]
-                        return self._finish(
-                            State.FAILED, status, f"{MESSAGES[status]} The fixed step "
-                            f"{options.fixed_step:.3g} failed at t = {t:.6g} ({out.reason}).",
-                            t, disc, z, stepper)
-                    if stepper.jac_fresh:
-                        h = 0.25 * h_try
-                    else:
-                        stepper.refresh_jacobian(z)
-                        h = h_try
-                if h < h_min:
-                    status = _FAILURE.get(out.reason, Status.STEP_UNDERFLOW)
-                    detail = {"non-finite": "non-finite values", "density":
-                              "a non-positive density or length",
-                              "newton": "Newton iterations that do not converge",
-                              "error": "the local error estimate"}[out.reason]
-                    return self._finish(
-                        State.FAILED, status,
-                        f"{MESSAGES[status]} The step fell below {h_min:.3g} at t = {t:.6g} "
-                        f"because of {detail}.", t, disc, z, stepper)
-                continue
-            # accepted step
-            assert out.y is not None and out.F is not None
-            stepper.stats.steps += 1
-            l_old, t_old, z_old = float(z[disc.il]), t, z
-            stepper.accepted(z, F, h_try)
-            t = target if clipped else t + h_try
-            z, F = out.y, out.F
-            fac = next_step_factor(out.error)
-            h_new = h_try * fac
-            if clipped and fac >= 1.0:
-                h_new = max(h_new, h)
-            if not options.fixed_step:
-                h = h if 1.0 <= h_new / h <= 1.5 else h_new   # keep the LU when it can
-            stepper.jac_fresh = False
+            if code == ADVANCE_FIXED_FAILED:
+                status = _FAILURE[stepper.reason]
+                return self._finish(
+                    State.FAILED, status, f"{MESSAGES[status]} The fixed step "
+                    f"{options.fixed_step:.3g} failed at t = {t:.6g} ({stepper.reason}).",
+                    t, disc, z, stepper)
+            if code == ADVANCE_UNDERFLOW:
+                status = _FAILURE.get(stepper.reason, Status.STEP_UNDERFLOW)
+                detail = {"non-finite": "non-finite values", "density":
+                          "a non-positive density or length",
+                          "newton": "Newton iterations that do not converge",
+                          "error": "the local error estimate"}[stepper.reason]
+                return self._finish(
+                    State.FAILED, status,
+                    f"{MESSAGES[status]} The step fell below {h_min:.3g} at t = {t:.6g} "
+                    f"because of {detail}.", t, disc, z, stepper)
             length = float(z[disc.il])
-            if length <= self.collapse:
-                frac = (l_old - self.collapse) / (l_old - length)
-                t_c = t_old + frac * (t - t_old)
+            if code == ADVANCE_COLLAPSE:
+                l_old, t_old = stepper.l_old, stepper.t_old
+                t_c = t_old + (l_old - self.collapse) / (l_old - length) * (t - t_old)
                 return self._finish(
                     State.COLLAPSE, Status.EVENT,
                     f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
                     f"t = {t_c:.6g}.", t_c, disc, z, stepper, length=length)
-            if out.newton_rate > 0.2:
-                stepper.refresh_jacobian(z)
             if self.save_times and t >= self.save_times[0]:
                 self._save(t, disc, z)
                 self.save_times.pop(0)
             decision, checked = None, next_check <= t
             while next_check <= t and decision is None:
                 if options.decide:
-                    l_c, v_c = interpolate_tip(t_old, t - t_old, z_old, z, out.stage,
-                                               disc.il, disc.iV, next_check - t_old)
+                    l_c, v_c = interpolate_tip(stepper.t_old, t - stepper.t_old, stepper.z_old,
+                                               z, stepper.stage, disc.il, disc.iV,
+                                               next_check - stepper.t_old)
                     decision = self.monitor.add(next_check, l_c, v_c)
                 next_check += self.interval
             if checked and self.progress is not None:
@@ -339,15 +309,14 @@ class _Run:
                     State.UNDECIDED, Status.MAX_TIME,
                     f"{MESSAGES[Status.MAX_TIME]} No state was decided by t_end = "
                     f"{problem.t_end:.6g}.", t, disc, z, stepper)
-            if not options.uniform and abs(math.log(length / disc.mesh.designed_for)) > \
-                    math.log(options.regrid_factor):
+            if not l_low <= length <= l_high:
                 disc, z = _regrid(disc, z, options)
-                z, ok = _consistent(disc, z)
-                stepper.disc = disc
-                stepper.forget()
-                stepper.stats.regrids += 1
-                F = np.where(disc.differential, disc.rhs(z), 0.0)
-                stepper.refresh_jacobian(z)
+                if not stepper.regrid(disc, z):
+                    status = Status.CONVERGENCE_FAILURE
+                    return self._finish(
+                        State.FAILED, status, f"{MESSAGES[status]} The velocity field could "
+                        f"not be solved for after the regrid at t = {t:.6g}.", t, disc,
+                        stepper.z, stepper)
 
 
 def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discretization,

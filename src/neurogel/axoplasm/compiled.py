@@ -1,0 +1,625 @@
+"""The TR-BDF2 step loop of :mod:`neurogel.axoplasm.integrator`, compiled whole (numba).
+
+At ``N <= 400`` cells a step of the Python stepper spends most of its time in interpreter
+work around the compiled residual and solves (about 0.35 ms per step at ``N = 400``).  Here
+everything between two events of the controller of :func:`neurogel.axoplasm.simulate`
+(a save time, a state check, a regrid, a collapse, a failure) runs in one compiled call:
+the residual with its border rows, the coloured finite-difference Jacobian written straight
+into the bordered banded storage, the factorisation of ``M - h d J``, the two Newton stage
+solves, the embedded error estimate and the step-size control.  The formulas, the order of
+the operations and the decisions are those of :class:`neurogel.axoplasm.integrator.TRBDF2`
+and of the reference controller :meth:`TRBDF2.advance`, which the tests compare step by
+step; the reference stays the only path for a tip coupling that is not affine in
+``(Q, V, l)``.
+
+The tip-load row is the affine law ``f_Q = c0 + cQ Q + cV V + cl l`` (a fixed load:
+``(Q, -1, 0, 0)``; the growth cone of Eq. velocity_cone: ``V_gc(Q) - V``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .discretization import Discretization
+from .integrator import (
+    ADVANCE_COLLAPSE,
+    ADVANCE_FIXED_FAILED,
+    ADVANCE_MAX_STEPS,
+    ADVANCE_STEP,
+    ADVANCE_UNDERFLOW,
+    E1,
+    E2,
+    E3,
+    GAMMA,
+    NEWTON_KAPPA,
+    NEWTON_MAX_ITER,
+    D,
+    StepStats,
+    W,
+)
+from .kernels import positive_finite, rhs_kernel
+from .linalg import KL, N_BORDER, WIDTH, _band_factor, _band_solve, _bordered_solve
+
+__all__ = ["CompiledTRBDF2", "affine_load_row"]
+
+Array = NDArray[np.float64]
+
+# failure reasons, in the words of the Python stepper
+REASONS = ("", "non-finite", "density", "newton", "error")
+_OK, _NONFINITE, _DENSITY, _NEWTON, _ERROR = 0, 1, 2, 3, 4
+# slots of the scalar state vector
+S_T, S_H, S_LU_H, S_THETA, S_H_PREV, S_ERROR, S_RATE, S_T_OLD, S_L_OLD = range(9)
+N_SCALARS = 9
+# slots of the integer state vector (the first eight are the StepStats counters, in order)
+(C_STEPS, C_REJECTED, C_NEWTON_FAILURES, C_JACOBIANS, C_FACTORIZATIONS, C_RHS, C_NEWTON,
+ C_REGRIDS, C_LU_VALID, C_JAC_FRESH, C_HISTORY, C_ATTEMPTS, C_CLIPPED, C_REASON) = range(14)
+N_COUNTERS = 14
+_STAT_NAMES = ("steps", "rejected", "newton_failures", "jacobians", "factorizations",
+               "rhs_evaluations", "newton_iterations", "regrids")
+
+
+# ---------------------------------------------------------------------- residual
+@numba.njit(cache=True)
+def _residual(z: Array, geo: Array, n: int, par: Array, out: Array) -> None:
+    """``f(z)`` of :meth:`Discretization.rhs` with the affine tip-load row.
+
+    ``geo`` packs ``h (n), y (n + 1), dc (n - 1), dual (n), wa, wb``; ``par`` packs
+    ``w, a, eps, Qc, Qmu, c0, cQ, cV, cl``.
+    """
+    h = geo[0:n]
+    y = geo[n:2 * n + 1]
+    dc = geo[2 * n + 1:3 * n]
+    dual = geo[3 * n:4 * n]
+    wa, wb = geo[4 * n], geo[4 * n + 1]
+    stefan = rhs_kernel(z, h, y, dc, dual, wa, wb, par[0], par[1], par[2], par[3], par[4],
+                        out)
+    m = 2 * n
+    length, V, Q = z[m], z[m + 1], z[m + 3]
+    out[m + 1] = stefan - V
+    out[m] = V
+    s = 0.0
+    for i in range(n):
+        s += h[i] * z[2 * i]
+    out[m + 2] = par[2] * (length - s)
+    out[m + 3] = par[5] + par[6] * Q + par[7] * V + par[8] * length
+
+
+@numba.njit(cache=True)
+def _admissible(z: Array, n: int, Qmu: float) -> int:
+    """Reason code of :meth:`Discretization.admissible` (0 when ``z`` can be evaluated)."""
+    check = positive_finite(z, n)
+    if check:
+        return _NONFINITE if check == 1 else _DENSITY
+    tip = z[2 * n] * math.exp(min(Qmu - z[2 * n + 3], 700.0))
+    if not (1e-300 < tip < 1e300):
+        return _DENSITY
+    return _OK
+
+
+@numba.njit(cache=True)
+def _weights(y: Array, n: int, rtol: float, atol: float, layer: float, out: Array) -> None:
+    """Error weights of :meth:`TRBDF2.weights`."""
+    m = 2 * n
+    length = abs(y[m])
+    v_scale = abs(y[m + 1])
+    for i in range(n):
+        v_scale = max(v_scale, abs(y[2 * i + 1]))
+    v_scale = max(v_scale, 1e-12)
+    for i in range(n):
+        out[2 * i] = rtol * abs(y[2 * i]) + atol * length
+        out[2 * i + 1] = rtol * v_scale + atol * v_scale
+    out[m] = rtol * abs(y[m]) + atol * layer
+    out[m + 1] = rtol * abs(y[m + 1]) + atol * v_scale + atol
+    out[m + 2] = math.inf
+    out[m + 3] = rtol * abs(y[m + 3]) + atol
+
+
+# ---------------------------------------------------------------------- Jacobian
+@numba.njit(cache=True)
+def _jacobian(z: Array, f0: Array, geo: Array, n: int, par: Array, Jb: Array, JB: Array,
+              JC: Array, JD: Array, work: Array, zp: Array) -> None:
+    """Coloured forward differences of :meth:`Discretization.jacobian`, stored as the band
+    ``Jb[r, c - r + 2]``, the border columns ``JB``, rows ``JC`` and corner ``JD``."""
+    m = 2 * n
+    size = m + N_BORDER
+    r_typ = 1e-300
+    v_typ = max(abs(z[m + 1]), 1e-2)
+    for i in range(n):
+        r_typ = max(r_typ, abs(z[2 * i]))
+        v_typ = max(v_typ, abs(z[2 * i + 1]))
+    delta = np.empty(size)
+    for j in range(size):
+        if j < m:
+            typ = 1e-3 * r_typ if j % 2 == 0 else v_typ
+        elif j == m:
+            typ = z[m]
+        elif j == m + 1:
+            typ = v_typ
+        else:
+            typ = 1.0
+        delta[j] = 1.5e-8 * max(abs(z[j]), typ)
+        if (j < m and j % 2 == 1) or j == m + 1:
+            delta[j] *= 100.0
+    Jb[:, :] = 0.0
+    JB[:, :] = 0.0
+    JC[:, :] = 0.0
+    JD[:, :] = 0.0
+    for color in range(5):                      # the band columns, five colours
+        zp[:] = z
+        for j in range(color, m, 5):
+            zp[j] += delta[j]
+        _residual(zp, geo, n, par, work)
+        for j in range(color, m, 5):
+            for r in range(max(0, j - 2), min(m, j + 3)):
+                Jb[r, j - r + 2] = (work[r] - f0[r]) / delta[j]
+        for j in (m - 4, m - 2, m - 1):         # the Stefan row
+            if j % 5 == color:
+                JC[1, j] = (work[m + 1] - f0[m + 1]) / delta[j]
+    for col in (m, m + 1, m + 3):               # l, V and Q, one column each
+        zp[:] = z
+        zp[col] += delta[col]
+        _residual(zp, geo, n, par, work)
+        bc = col - m
+        if col == m + 3:
+            JB[m - 1, bc] = (work[m - 1] - f0[m - 1]) / delta[col]
+        else:
+            for r in range(m):
+                JB[r, bc] = (work[r] - f0[r]) / delta[col]
+        for r in range(N_BORDER):
+            if r == 2:
+                continue                         # the source row is exact, below
+            JD[r, bc] = (work[m + r] - f0[m + r]) / delta[col]
+    h = geo[0:n]
+    for i in range(n):
+        JC[2, 2 * i] = -par[2] * h[i]
+    JD[2, 0] = par[2]
+
+
+@numba.njit(cache=True)
+def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, Wm: Array, Lm: Array,
+            piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array, col: Array,
+            algebraic: bool) -> bool:
+    """Bordered banded LU (:class:`neurogel.axoplasm.linalg.BorderedLU`) of ``M - hd J``, or
+    with ``algebraic`` of ``J`` with the differential rows replaced by unit rows (Newton on
+    the algebraic unknowns alone); False when it is singular or not finite."""
+    m = Jb.shape[0]
+    Wm[:, :] = 0.0
+    Lm[:, :] = 0.0
+    for r in range(m):
+        if algebraic and r % 2 == 0:
+            Wm[r, KL] = 1.0
+            continue
+        for k in range(5):
+            c = r + k - 2
+            if 0 <= c < m:
+                val = -hd * Jb[r, k]
+                if c == r and r % 2 == 0:
+                    val += 1.0
+                if not math.isfinite(val):
+                    return False
+                Wm[r, c - r + KL] = val
+    if _band_factor(Wm, Lm, piv):
+        return False
+    for j in range(N_BORDER):
+        if j == 2:                               # nothing depends on S: a zero column
+            AinvB[:, j] = 0.0
+            continue
+        for r in range(m):
+            col[r] = 0.0 if algebraic and r % 2 == 0 else -hd * JB[r, j]
+        _band_solve(Wm, Lm, piv, col)
+        for r in range(m):
+            AinvB[r, j] = col[r]
+    for i in range(N_BORDER):
+        unit = algebraic and (i == 0 or i == 2)
+        for r in range(m):
+            C[i, r] = 0.0 if unit else -hd * JC[i, r]
+    schur = np.empty((N_BORDER, N_BORDER))
+    for i in range(N_BORDER):
+        unit = algebraic and (i == 0 or i == 2)
+        for j in range(N_BORDER):
+            val = 0.0 if unit else -hd * JD[i, j]
+            if i == j and (i == 0 or i == 2):
+                val += 1.0                       # the l and S rows are differential
+            s = 0.0
+            for r in range(m):
+                s += C[i, r] * AinvB[r, j]
+            schur[i, j] = val - s
+    for i in range(N_BORDER):
+        for j in range(N_BORDER):
+            if not math.isfinite(schur[i, j]):
+                return False
+    if abs(np.linalg.det(schur)) == 0.0:
+        return False
+    Sinv[:, :] = np.linalg.inv(schur)
+    for i in range(N_BORDER):
+        for j in range(N_BORDER):
+            if not math.isfinite(Sinv[i, j]):
+                return False
+    return True
+
+
+@numba.njit(cache=True)
+def _consistent(z: Array, geo: Array, n: int, par: Array, jac: tuple, lu: tuple,
+                f: Array, work: Array, zp: Array, col: Array) -> bool:
+    """Newton on the algebraic rows (``v``, ``V``, ``Q``) for fixed differential unknowns,
+    in place on ``z`` (:func:`neurogel.axoplasm.integrator.consistent_state`)."""
+    Jb, JB, JC, JD = jac
+    Wm, Lm, piv, C, AinvB, Sinv = lu
+    size = z.size
+    m = 2 * n
+    for _ in range(30):
+        if _admissible(z, n, par[4]):
+            return False
+        _residual(z, geo, n, par, f)
+        f_max, z_max = 0.0, 0.0
+        for k in range(size):
+            if k < m and k % 2 == 0 or k == m or k == m + 2:
+                f[k] = 0.0
+                continue
+            if not math.isfinite(f[k]):
+                return False
+            f_max = max(f_max, abs(f[k]))
+            z_max = max(z_max, abs(z[k]))
+        if f_max < 1e-13 * (1.0 + z_max):
+            return True
+        _jacobian(z, f, geo, n, par, Jb, JB, JC, JD, work, zp)
+        if not _factor(Jb, JB, JC, JD, 1.0, Wm, Lm, piv, C, AinvB, Sinv, col, True):
+            return False
+        step = _bordered_solve(Wm, Lm, piv, C, AinvB, Sinv, f)     # (-J_alg) step = f
+        s_max, z_max = 0.0, 0.0
+        for k in range(size):
+            z[k] += step[k]
+            s_max = max(s_max, abs(step[k]))
+        for k in range(size):
+            if not (k < m and k % 2 == 0 or k == m or k == m + 2):
+                z_max = max(z_max, abs(z[k]))
+        if _admissible(z, n, par[4]):
+            return False
+        if s_max <= 1e-14 * (1.0 + z_max):
+            return True
+    _residual(z, geo, n, par, f)
+    f_max = 0.0
+    for k in range(size):
+        if not (k < m and k % 2 == 0 or k == m or k == m + 2):
+            f_max = max(f_max, abs(f[k]))
+    return f_max < 1e-9
+
+
+# ---------------------------------------------------------------------- one step
+@numba.njit(cache=True)
+def _solve_stage(z: Array, psi: Array, h: float, wgt: Array, mass: Array, geo: Array,
+                 n: int, par: Array, lu: tuple, sc: Array, cnt: NDArray[np.int64],
+                 f: Array, dz: Array) -> tuple[int, float]:
+    """Newton for ``M (z - psi) - h d f(z) = 0`` in place on ``z``; ``(reason, rate)``."""
+    Wm, Lm, piv, C, AinvB, Sinv = lu
+    size = z.size
+    prev = math.inf
+    rate = 0.0
+    converged = False
+    for it in range(NEWTON_MAX_ITER):
+        reason = _admissible(z, n, par[4])
+        if reason:
+            return reason, rate
+        _residual(z, geo, n, par, f)
+        cnt[C_RHS] += 1
+        for k in range(size):
+            f[k] = mass[k] * (z[k] - psi[k]) - h * D * f[k]
+        step = _bordered_solve(Wm, Lm, piv, C, AinvB, Sinv, f)
+        cnt[C_NEWTON] += 1
+        norm = 0.0
+        for k in range(size):
+            dz[k] = -step[k]
+            z[k] += dz[k]
+            norm = max(norm, abs(dz[k]) / wgt[k])
+        if not math.isfinite(norm):
+            return _NONFINITE, rate
+        if it > 0:
+            rate = norm / prev
+            if rate >= 0.9:
+                return _NEWTON, rate
+            sc[S_THETA] = max(rate, 0.01)
+            if rate / (1.0 - rate) * norm < NEWTON_KAPPA:
+                converged = True
+                break
+        elif sc[S_THETA] / (1.0 - sc[S_THETA]) * norm < NEWTON_KAPPA:
+            converged = True
+            break
+        prev = norm
+    if not converged:
+        return _NEWTON, rate
+    return _admissible(z, n, par[4]), rate
+
+
+@numba.njit(cache=True)
+def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: Array,
+             mass: Array, geo: Array, n: int, par: Array, rtol: float, atol: float,
+             layer: float, jac: tuple, lu: tuple, hist: tuple, sc: Array,
+             cnt: NDArray[np.int64], buf: tuple) -> tuple[bool, int, float, float]:
+    """One TR-BDF2 step (:meth:`TRBDF2.attempt`); ``(accepted, reason, error, rate)``.
+
+    On success ``out_y``, ``out_F`` hold the new state and stage derivative and ``stage``
+    the trapezoidal stage."""
+    Jb, JB, JC, JD = jac
+    Wm, Lm, piv, C, AinvB, Sinv = lu
+    y_prev, F_prev = hist
+    wgt, psi, f, dz, col = buf
+    size = y.size
+    _weights(y, n, rtol, atol, layer, wgt)
+    if cnt[C_LU_VALID] == 0 or sc[S_LU_H] != h:
+        if not _factor(Jb, JB, JC, JD, h * D, Wm, Lm, piv, C, AinvB, Sinv, col, False):
+            cnt[C_LU_VALID] = 0
+            return False, _NEWTON, math.inf, 0.0    # a singular Newton matrix: smaller h
+        cnt[C_FACTORIZATIONS] += 1
+        cnt[C_LU_VALID] = 1
+        sc[S_LU_H] = h
+    # trapezoidal stage, the guess extrapolated from the previous step
+    s = GAMMA * h
+    for k in range(size):
+        if mass[k] > 0.0:
+            psi[k] = y[k] + h * D * F1[k]
+            stage[k] = y[k] + s * F1[k]
+        else:
+            psi[k] = 0.0
+            stage[k] = y[k]
+    if cnt[C_HISTORY]:
+        hp = sc[S_H_PREV]
+        for k in range(size):
+            if mass[k] > 0.0:
+                stage[k] += 0.5 * s * s * ((F1[k] - F_prev[k]) / hp)
+            else:
+                stage[k] = y[k] + s * ((y[k] - y_prev[k]) / hp)
+    reason, rate2 = _solve_stage(stage, psi, h, wgt, mass, geo, n, par, lu, sc, cnt, f, dz)
+    if reason:
+        return False, reason, math.inf, rate2
+    # BDF2 stage
+    for k in range(size):
+        if mass[k] > 0.0:
+            F2 = (stage[k] - psi[k]) / (h * D)
+            dz[k] = F2                           # keep F2 for the estimate
+            psi[k] = y[k] + h * W * (F1[k] + F2)
+            out_y[k] = stage[k] + (1.0 - GAMMA) * h * F2
+        else:
+            dz[k] = 0.0
+            psi[k] = 0.0
+            out_y[k] = y[k] + (stage[k] - y[k]) / GAMMA
+    F2s = dz.copy()
+    reason, rate3 = _solve_stage(out_y, psi, h, wgt, mass, geo, n, par, lu, sc, cnt, f, dz)
+    if reason:
+        return False, reason, math.inf, rate3
+    for k in range(size):
+        if mass[k] > 0.0:
+            out_F[k] = (out_y[k] - psi[k]) / (h * D)
+            f[k] = h * (E1 * F1[k] + E2 * F2s[k] + E3 * out_F[k])
+        else:
+            out_F[k] = 0.0
+            f[k] = 0.0
+    filtered = _bordered_solve(Wm, Lm, piv, C, AinvB, Sinv, f)
+    _weights(out_y, n, rtol, atol, layer, wgt)
+    error = 0.0
+    for k in range(size):
+        if mass[k] > 0.0:
+            error = max(error, abs(filtered[k]) / wgt[k])
+    if not math.isfinite(error):
+        return False, _NONFINITE, math.inf, max(rate2, rate3)
+    return error <= 1.0, _OK if error <= 1.0 else _ERROR, error, max(rate2, rate3)
+
+
+@numba.njit(cache=True)
+def _step_factor(error: float) -> float:
+    """:func:`neurogel.axoplasm.integrator.next_step_factor`."""
+    if error <= 0.0:
+        return 4.0
+    return min(4.0, max(0.2, 0.9 * error ** (-1.0 / 3.0)))
+
+
+@numba.njit(cache=True)
+def _refresh(z: Array, geo: Array, n: int, par: Array, jac: tuple, sc: Array,
+             cnt: NDArray[np.int64], f: Array, work: Array, zp: Array) -> None:
+    _residual(z, geo, n, par, f)
+    Jb, JB, JC, JD = jac
+    _jacobian(z, f, geo, n, par, Jb, JB, JC, JD, work, zp)
+    sc[S_THETA] = 0.5
+    cnt[C_JACOBIANS] += 1
+    cnt[C_RHS] += 9
+    cnt[C_JAC_FRESH] = 1
+    cnt[C_LU_VALID] = 0
+
+
+@numba.njit(cache=True)
+def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next_check: float,
+             collapse: float, l_low: float, l_high: float, h_min: float, fixed_step: float,
+             max_steps: int, mass: Array, geo: Array, n: int, par: Array, rtol: float,
+             atol: float, layer: float, jac: tuple, lu: tuple, hist: tuple, sc: Array,
+             cnt: NDArray[np.int64], buf: tuple, out_y: Array, out_F: Array,
+             zp: Array) -> int:
+    """Steps from ``(sc[S_T], z, F)`` until an accepted step reaches ``target``, passes
+    ``next_check``, leaves ``[l_low, l_high]`` or falls below ``collapse``, or a failure;
+    the controller of :meth:`TRBDF2.advance`."""
+    y_prev, F_prev = hist
+    wgt, psi, f, dz, col = buf
+    size = z.size
+    m = 2 * n
+    while True:
+        t, h = sc[S_T], sc[S_H]
+        clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
+        h_try = target - t if clipped else h
+        accepted, reason, error, rate = _attempt(z, F, h_try, out_y, out_F, stage, mass, geo,
+                                                 n, par, rtol, atol, layer, jac, lu, hist,
+                                                 sc, cnt, buf)
+        if fixed_step > 0.0 and (accepted or reason == _ERROR):
+            accepted, error = True, 1.0
+        cnt[C_ATTEMPTS] += 1
+        if cnt[C_ATTEMPTS] > max_steps:
+            return ADVANCE_MAX_STEPS
+        if not accepted:
+            cnt[C_REJECTED] += 1
+            cnt[C_REASON] = reason
+            if reason == _ERROR:
+                h = h_try * _step_factor(error)
+            else:
+                cnt[C_NEWTON_FAILURES] += 1
+                if cnt[C_JAC_FRESH] and fixed_step > 0.0:
+                    return ADVANCE_FIXED_FAILED
+                if cnt[C_JAC_FRESH]:
+                    h = 0.25 * h_try
+                else:
+                    _refresh(z, geo, n, par, jac, sc, cnt, f, dz, zp)
+                    h = h_try
+            sc[S_H] = h
+            if h < h_min:
+                return ADVANCE_UNDERFLOW
+            continue
+        cnt[C_STEPS] += 1
+        sc[S_L_OLD] = z[m]
+        sc[S_T_OLD] = t
+        for k in range(size):
+            y_prev[k] = z[k]
+            F_prev[k] = F[k]
+            z_old[k] = z[k]
+            z[k] = out_y[k]
+            F[k] = out_F[k]
+        sc[S_H_PREV] = h_try
+        cnt[C_HISTORY] = 1
+        t = target if clipped else t + h_try
+        sc[S_T] = t
+        sc[S_ERROR] = error
+        sc[S_RATE] = rate
+        fac = _step_factor(error)
+        h_new = h_try * fac
+        if clipped and fac >= 1.0:
+            h_new = max(h_new, h)
+        if not fixed_step > 0.0:
+            if not (1.0 <= h_new / h <= 1.5):
+                h = h_new
+        sc[S_H] = h
+        cnt[C_JAC_FRESH] = 0
+        cnt[C_CLIPPED] = 1 if clipped else 0
+        length = z[m]
+        if length <= collapse:
+            return ADVANCE_COLLAPSE
+        if rate > 0.2:
+            _refresh(z, geo, n, par, jac, sc, cnt, f, dz, zp)
+        if clipped or t >= next_check or not (l_low <= length <= l_high):
+            return ADVANCE_STEP
+
+
+# ---------------------------------------------------------------------- Python face
+class CompiledTRBDF2:
+    """The compiled stepper on one :class:`Discretization` (fixed or affine tip load).
+
+    Parameters
+    ----------
+    disc : Discretization
+        The semi-discretisation; its coupling must be ``None`` or affine
+        (:attr:`neurogel.axoplasm.problem.TipCoupling.affine`).
+    rtol, atol : float
+        Tolerances of the local error estimate (:meth:`TRBDF2.weights`).
+    stats : StepStats, optional
+        Counters carried over from an earlier discretisation of the same run.
+    """
+
+    def __init__(self, disc: Discretization, rtol: float, atol: float) -> None:
+        self.rtol, self.atol = rtol, atol
+        self.sc = np.zeros(N_SCALARS)
+        self.cnt = np.zeros(N_COUNTERS, dtype=np.int64)
+        self._bind(disc)
+
+    def _bind(self, disc: Discretization) -> None:
+        coefficients = affine_load_row(disc)
+        if coefficients is None:
+            raise ValueError("the compiled stepper needs a fixed or affine tip load")
+        self.disc = disc
+        p, n = disc.p, disc.N
+        m, size = 2 * n, disc.size
+        self.geo = np.concatenate((disc.h, disc.y, disc.dc, disc.dual, disc.tip_weights))
+        self.par = np.array([p.w, p.a, p.eps, p.Qc, p.Qmu, *coefficients])
+        self.layer = p.velocity_layer_width
+        self.jac = (np.zeros((m, 5)), np.zeros((m, N_BORDER)), np.zeros((N_BORDER, m)),
+                    np.zeros((N_BORDER, N_BORDER)))
+        self.lu = (np.zeros((m, WIDTH)), np.zeros((m, KL)), np.zeros(m, dtype=np.int64),
+                   np.zeros((N_BORDER, m)), np.zeros((m, N_BORDER)),
+                   np.zeros((N_BORDER, N_BORDER)))
+        self.hist = (np.zeros(size), np.zeros(size))
+        self.buf = tuple(np.zeros(size) for _ in range(4)) + (np.zeros(m),)
+        self.out_y, self.out_F, self.zp = np.zeros(size), np.zeros(size), np.zeros(size)
+        self.z_old, self.stage = np.zeros(size), np.zeros(size)
+
+    def consistent(self, z: Array) -> tuple[Array, bool]:
+        """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
+        z = np.array(z, dtype=float)
+        ok = _consistent(z, self.geo, self.disc.N, self.par, self.jac, self.lu, self.buf[2],
+                         self.buf[3], self.zp, self.buf[4])
+        self.cnt[C_LU_VALID] = 0
+        return z, bool(ok)
+
+    def regrid(self, disc: Discretization, z: Array) -> bool:
+        """Continue on a new discretisation from ``z`` remapped onto it: solve for its
+        algebraic unknowns and restart there (same time and step size; the counters go
+        on).  False when the algebraic unknowns could not be solved for."""
+        self.cnt[C_REGRIDS] += 1
+        self._bind(disc)
+        z, ok = self.consistent(z)
+        if not ok:
+            self.z = z
+            return False
+        self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h)
+        return True
+
+    @property
+    def stats(self) -> StepStats:
+        """The work counters (a snapshot)."""
+        return StepStats(**{k: int(v) for k, v in zip(_STAT_NAMES, self.cnt, strict=False)})
+
+    def start(self, z: Array, F: Array, t: float, h: float) -> None:
+        """Set the state, the stage derivative, the time and the next step size, and
+        compute the Jacobian at ``z``."""
+        self.z, self.F = np.array(z, dtype=float), np.array(F, dtype=float)
+        self.sc[S_T], self.sc[S_H] = t, h
+        self.cnt[C_HISTORY] = 0
+        _refresh(self.z, self.geo, self.disc.N, self.par, self.jac, self.sc, self.cnt,
+                 self.buf[2], self.buf[3], self.zp)
+
+    def advance(self, target: float, next_check: float, collapse: float, l_low: float,
+                l_high: float, h_min: float, fixed_step: float | None, max_steps: int) -> int:
+        """Run the compiled loop (see :func:`_advance`); returns its code."""
+        return int(_advance(self.z, self.F, self.z_old, self.stage, target, next_check,
+                            collapse, l_low, l_high, h_min, fixed_step or 0.0, max_steps,
+                            self.disc.mass, self.geo, self.disc.N, self.par, self.rtol,
+                            self.atol, self.layer, self.jac, self.lu, self.hist, self.sc,
+                            self.cnt, self.buf, self.out_y, self.out_F, self.zp))
+
+    @property
+    def t(self) -> float:
+        """Time of the current state."""
+        return float(self.sc[S_T])
+
+    @property
+    def h(self) -> float:
+        """The next step size."""
+        return float(self.sc[S_H])
+
+    @property
+    def t_old(self) -> float:
+        """Start of the last accepted step."""
+        return float(self.sc[S_T_OLD])
+
+    @property
+    def l_old(self) -> float:
+        """Length at the start of the last accepted step."""
+        return float(self.sc[S_L_OLD])
+
+    @property
+    def reason(self) -> str:
+        """Why the last rejected attempt failed."""
+        return REASONS[int(self.cnt[C_REASON])]
+
+
+def affine_load_row(disc: Discretization) -> tuple[float, float, float, float] | None:
+    """``(c0, cQ, cV, cl)`` of the tip-load row, or ``None`` when it is not affine."""
+    if disc.coupling is None:
+        return (disc.p.Q, -1.0, 0.0, 0.0)
+    return disc.coupling.affine
