@@ -1,8 +1,8 @@
 """Benchmark of the explorer's response times: one command, ratios against baselines measured
 in the same run and against the 200 ms response budget.
 
-    python benchmarks/bench_explorer.py            # 30 x 30 phase diagrams, 7 browser changes
-    python benchmarks/bench_explorer.py --quick    # 15 x 15, 3 browser changes
+    python benchmarks/bench_explorer.py            # 30 x 30 diagrams, 3 pages x 7 changes
+    python benchmarks/bench_explorer.py --quick    # 15 x 15, 2 pages x 3 changes
 
 It reports (medians of repeated calls)
 
@@ -14,9 +14,11 @@ It reports (medians of repeated calls)
 * the server-side update of the page (:meth:`ExplorerApp.update`, with the diagram drawn
   synchronously) against the budget;
 * when ``/usr/bin/chromium`` exists: the round trip in headless Chromium from typing a dose to
-  the new state on the page, served by ``neurogel explore``.
+  the new state on the page, served by ``neurogel explore``, on several fresh page loads: the
+  first change after each load (the page drawn completely, phase diagram included, and left
+  to settle for a second) apart from the later changes.
 
-The load average before and after is printed: the machine may be shared.
+The load averages (1, 5, 15 min) before and after are printed: the machine may be shared.
 """
 
 from __future__ import annotations
@@ -50,12 +52,17 @@ def _median(func: Callable[[], object], repeat: int) -> float:
     return statistics.median(times)
 
 
+def _load() -> str:
+    return " / ".join(f"{x:.2f}" for x in os.getloadavg()) + " (1 / 5 / 15 min)"
+
+
 def _row(label: str, seconds: float, ratio: str) -> None:
-    print(f"{label:<58s} {1e3 * seconds:9.2f} ms   {ratio}")
+    print(f"{label:<72s} {1e3 * seconds:9.2f} ms   {ratio}")
 
 
-def _browser_round_trip(changes: int) -> list[float]:
-    """Seconds from pressing Enter on a dose to the new state shown, per change."""
+def _browser_round_trip(pages: int, changes: int) -> list[list[float]]:
+    """Seconds from pressing Enter on a dose to the new state shown, per change, for each of
+    ``pages`` fresh page loads."""
     from playwright.sync_api import sync_playwright
 
     from neurogel.explorer.server import free_port
@@ -76,18 +83,26 @@ def _browser_round_trip(changes: int) -> list[float]:
         with sync_playwright() as pw, tempfile.TemporaryDirectory() as profile:
             ctx = pw.chromium.launch_persistent_context(
                 profile, executable_path=str(CHROMIUM), headless=True, args=args)
-            page = ctx.new_page()
-            page.set_default_timeout(60_000)
-            page.goto(f"http://127.0.0.1:{port}/")
-            page.locator('.ng-state[data-valid="true"]').wait_for()
-            box = page.locator(".ng-dose-blebbistatin input").first
-            for k in range(changes):
-                dose, state = ("0.8", "motile") if k % 2 == 0 else ("0", "static")
-                box.fill(dose)
-                t0 = time.perf_counter()
-                box.press("Enter")
-                page.locator(f'.ng-state[data-state="{state}"]').wait_for()
-                out.append(time.perf_counter() - t0)
+            for _ in range(pages):
+                page = ctx.new_page()
+                page.set_default_timeout(60_000)
+                page.goto(f"http://127.0.0.1:{port}/")
+                page.locator('.ng-state[data-valid="true"]').wait_for()
+                page.locator(".ng-phase-status").wait_for(state="attached")
+                page.locator(".ng-phase canvas").first.wait_for()
+                page.wait_for_timeout(1000)
+                box = page.locator(".ng-dose-blebbistatin input").first
+                trips = []
+                for k in range(changes):
+                    dose, state = ("0.8", "motile") if k % 2 == 0 else ("0", "static")
+                    box.fill(dose)
+                    t0 = time.perf_counter()
+                    box.press("Enter")
+                    page.locator(f'.ng-state[data-state="{state}"]').wait_for()
+                    trips.append(time.perf_counter() - t0)
+                    page.wait_for_timeout(300)  # the diagram follows; the next change is new
+                out.append(trips)
+                page.close()
             ctx.close()
         return out
     finally:
@@ -100,9 +115,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="reduced sizes")
     args = parser.parse_args()
-    n, repeat, changes = (15, 3, 3) if args.quick else (30, 5, 7)
+    n, repeat, pages, changes = (15, 3, 2, 3) if args.quick else (30, 5, 3, 7)
     print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cpus, "
-          f"python {platform.python_version()}, load average {os.getloadavg()[0]:.2f}")
+          f"python {platform.python_version()}, load average {_load()}")
 
     treated = Inputs(doses={"blebbistatin": 0.6, "taxol": 0.3})
     groups = PAPER_PHYSICAL.to_dimensionless()
@@ -132,14 +147,20 @@ def main() -> None:
     _row("page update, server side (summary + loads + diagram)", t,
          f"{t / ev:7.1f} x evaluate, {t / BUDGET:.3f} of budget")
     if CHROMIUM.exists():
-        trips = _browser_round_trip(changes)
-        rt = statistics.median(trips)
-        _row(f"browser round trip, dose -> state shown (median of {changes})", rt,
-             f"{rt / ev:7.1f} x evaluate, {rt / BUDGET:.3f} of budget "
-             f"(max {1e3 * max(trips):.0f} ms)")
+        trips = _browser_round_trip(pages, changes)
+        later = [t for page in trips for t in page[1:]]
+        rt = statistics.median(later)
+        _row(f"browser round trip, dose -> state shown, later changes (median of {len(later)})",
+             rt, f"{rt / ev:7.1f} x evaluate, {rt / BUDGET:.3f} of budget "
+             f"(max {1e3 * max(later):.0f} ms)")
+        first = [page[0] for page in trips]
+        ft = statistics.median(first)
+        _row(f"browser round trip, first change after load (median of {pages} loads)", ft,
+             f"{ft / rt:7.2f} x later changes, {ft / BUDGET:.3f} of budget "
+             f"(each: {', '.join(f'{1e3 * t:.0f}' for t in first)} ms)")
     else:
         print("browser round trip: skipped (/usr/bin/chromium absent)")
-    print(f"load average after: {os.getloadavg()[0]:.2f}")
+    print(f"load average after: {_load()}")
 
 
 if __name__ == "__main__":

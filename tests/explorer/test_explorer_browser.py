@@ -7,6 +7,7 @@ Screenshots go to ``test-artifacts/explorer/``.
 
 from __future__ import annotations
 
+import json
 import queue
 import socket
 import subprocess
@@ -235,6 +236,63 @@ def test_free_boundary_run_shows_the_solver_result_and_profiles(page):
     page.locator(".ng-profiles canvas").first.wait_for()
     _shot(page, "simulation-free-boundary")
     _type(page, ".ng-duration", "24")
+
+
+def _patches(frames: list[object]) -> list[dict]:
+    """The document patches among websocket frames (headers and buffers left out)."""
+    out = []
+    for frame in frames:
+        if isinstance(frame, str) and frame.startswith('{"events"'):
+            out.append(json.loads(frame))
+    return out
+
+
+def _change_patches(pg, frames: list[object], dose: str, state: str) -> list[dict]:
+    """Type a blebbistatin dose and return the patches the server sent until the new state
+    and the redrawn phase diagram were shown."""
+    token = pg.locator(".ng-phase-status").first.get_attribute("data-token")
+    start = len(frames)
+    _type(pg, ".ng-dose-blebbistatin", dose)
+    pg.locator(f'.ng-state[data-state="{state}"]').wait_for()
+    pg.locator(f'.ng-phase-status:not([data-token="{token}"])').wait_for(state="attached")
+    pg.wait_for_timeout(500)  # the full-size diagram follows the coarse one
+    return _patches(frames[start:])
+
+
+def _patched(patches: list[dict]) -> set[tuple[str, str, str]]:
+    return {(e["kind"], e["model"]["id"], e.get("attr", "")) for p in patches
+            for e in p["events"]}
+
+
+def test_first_change_only_patches_the_models_drawn_at_load(server, browser_context):
+    """The first change after the page loads sends what a later identical change sends: new
+    values of the data and texts of existing models, no new models and no stylesheet lists
+    (a new stylesheet list makes BokehJS lay out the whole page again)."""
+    pg = browser_context.new_page()
+    pg.set_default_timeout(TIMEOUT_MS)
+    frames: list[object] = []
+    pg.on("websocket", lambda ws: ws.on("framereceived", frames.append))
+    try:
+        pg.goto(server)
+        pg.locator('.ng-state[data-valid="true"]').wait_for()
+        pg.locator(".ng-phase-status").wait_for(state="attached")
+        pg.locator(".ng-phase canvas").first.wait_for()
+        pg.wait_for_timeout(1000)  # the load's full-size diagram
+        first = _change_patches(pg, frames, "0.8", "motile")
+        _change_patches(pg, frames, "0", "static")
+        third = _change_patches(pg, frames, "0.8", "motile")
+        _change_patches(pg, frames, "0", "static")
+    finally:
+        pg.close()
+    summary = [e for p in first for e in p["events"] if e.get("attr") == "text"
+               and "data-state=&quot;motile&quot;" in str(e.get("new"))]
+    assert summary, "the first change sent no new state"
+    assert all(not p.get("references") for p in first), "the first change created models"
+    kinds = {k for k, _, _ in _patched(first)}
+    attrs = {a for _, _, a in _patched(first)}
+    assert kinds <= {"ModelChanged", "ColumnDataChanged"}
+    assert "stylesheets" not in attrs
+    assert _patched(first) == _patched(third)
 
 
 def test_simulation_starts_and_cancels(browser_context):

@@ -2,6 +2,13 @@
 
 It binds ``127.0.0.1`` unless another host is asked for, and accepts websocket connections
 only from the address it prints (plus ``localhost`` on the same port and any origins given).
+
+The page is served without Panel's ``Location`` component (the explorer keeps no state in the
+URL).  When the browser reports its path, that component drops the document's cache of shared
+stylesheet models; every pane updated afterwards is then sent a new, equal stylesheet list,
+which makes BokehJS recompute the layout of the whole page.  Each pane would pay that once,
+on its first update after the page loaded: the first control change answered in 330-480 ms
+instead of about 130 ms (see the explorer section of ``benchmarks/RESULTS.md``).
 """
 
 from __future__ import annotations
@@ -61,7 +68,7 @@ def serve(host: str = "127.0.0.1", port: int = 5006, show: bool = False,
         return create_app(offered)
 
     server = pn.serve({"/": page}, address=host, port=port, show=False, start=False,
-                      websocket_origin=origins, title="neurogel explorer")
+                      websocket_origin=origins, title="neurogel explorer", location=False)
     print(f"neurogel explorer serving at {address(host, port)}", flush=True)
     sys.stdout.flush()
     if show:
