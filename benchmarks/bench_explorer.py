@@ -3,6 +3,7 @@ in the same run and against the 200 ms response budget.
 
     python benchmarks/bench_explorer.py            # 30 x 30 diagrams, 3 pages x 7 changes
     python benchmarks/bench_explorer.py --quick    # 15 x 15, 2 pages x 3 changes
+    python benchmarks/bench_explorer.py --with-location   # and the page as before the fix
 
 It reports (medians of repeated calls)
 
@@ -13,10 +14,12 @@ It reports (medians of repeated calls)
   plane of groups, of physical parameters and of doses, against the budget;
 * the server-side update of the page (:meth:`ExplorerApp.update`, with the diagram drawn
   synchronously) against the budget;
-* when ``/usr/bin/chromium`` exists: the round trip in headless Chromium from typing a dose to
-  the new state on the page, served by ``neurogel explore``, on several fresh page loads: the
-  first change after each load (the page drawn completely, phase diagram included, and left
-  to settle for a second) apart from the later changes.
+* when ``/usr/bin/chromium`` exists: the round trip in headless Chromium from pressing Enter
+  on a dose to the new state on the page, served by ``neurogel explore``, on several fresh page
+  loads: the first change after each load (the page drawn completely, phase diagram included,
+  and left to settle for a second) apart from the later changes.  It is timed twice: in the
+  page (``performance.now()`` from the key press to the animation frame after the new state
+  entered the DOM) and as Playwright sees it (its ``wait_for`` polls, which adds tens of ms).
 
 The load averages (1, 5, 15 min) before and after are printed: the machine may be shared.
 """
@@ -57,20 +60,56 @@ def _load() -> str:
 
 
 def _row(label: str, seconds: float, ratio: str) -> None:
-    print(f"{label:<72s} {1e3 * seconds:9.2f} ms   {ratio}")
+    print(f"{label:<66s} {1e3 * seconds:9.2f} ms   {ratio}")
 
 
-def _browser_round_trip(pages: int, changes: int) -> list[list[float]]:
-    """Seconds from pressing Enter on a dose to the new state shown, per change, for each of
-    ``pages`` fresh page loads."""
+#: Page script: the time of the Enter key press (capture phase, before the widget sees it).
+_KEYDOWN = """document.addEventListener('keydown', (e) => {
+  if (e.key === 'Enter') { window.__ngTiming = {key: performance.now()}; }
+}, true);"""
+
+#: Run on the state element before the change: records when the new state is in the DOM and
+#: the next animation frame after that (the frame that paints it).
+_WATCH = """(el, state) => {
+  const root = el.getRootNode();
+  const observer = new MutationObserver(() => {
+    if (!root.querySelector(`.ng-state[data-state="${state}"]`)) { return; }
+    observer.disconnect();
+    const t = window.__ngTiming;
+    t.shown = performance.now();
+    requestAnimationFrame(() => { t.painted = performance.now(); });
+  });
+  observer.observe(root, {subtree: true, childList: true, attributes: true,
+                          characterData: true});
+}"""
+
+
+#: ``neurogel explore`` as it was served before the first-change fix: with Panel's Location
+#: component (see :mod:`neurogel.explorer.server`), for the ``--with-location`` baseline.
+_SERVE_WITH_LOCATION = """import sys
+import panel as pn
+panel_serve = pn.serve
+pn.serve = lambda *args, **kwargs: panel_serve(*args, **{**kwargs, "location": True})
+from neurogel.explorer.server import serve
+serve(port=int(sys.argv[1]))
+"""
+
+
+def _browser_round_trip(pages: int, changes: int, location: bool = False
+                        ) -> list[list[tuple[float, float]]]:
+    """Per change, for each of ``pages`` fresh page loads: seconds from the Enter key press on
+    a dose to the frame painting the new state, timed in the page, and to Playwright seeing
+    it (which adds the polling of its ``wait_for``).  ``location`` serves the page with
+    Panel's Location component, as before the first-change fix."""
     from playwright.sync_api import sync_playwright
 
     from neurogel.explorer.server import free_port
 
     port = free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "neurogel.cli.main", "explore", "--port",
-                             str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True)
+    command = ([sys.executable, "-c", _SERVE_WITH_LOCATION] if location else
+               [sys.executable, "-m", "neurogel.cli.main", "explore", "--port"])
+    proc = subprocess.Popen([*command, str(port)], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
     try:
         assert proc.stdout is not None
         for line in proc.stdout:
@@ -83,6 +122,7 @@ def _browser_round_trip(pages: int, changes: int) -> list[list[float]]:
         with sync_playwright() as pw, tempfile.TemporaryDirectory() as profile:
             ctx = pw.chromium.launch_persistent_context(
                 profile, executable_path=str(CHROMIUM), headless=True, args=args)
+            ctx.add_init_script(_KEYDOWN)
             for _ in range(pages):
                 page = ctx.new_page()
                 page.set_default_timeout(60_000)
@@ -96,10 +136,15 @@ def _browser_round_trip(pages: int, changes: int) -> list[list[float]]:
                 for k in range(changes):
                     dose, state = ("0.8", "motile") if k % 2 == 0 else ("0", "static")
                     box.fill(dose)
+                    page.locator(".ng-state").first.evaluate(_WATCH, state)
                     t0 = time.perf_counter()
                     box.press("Enter")
                     page.locator(f'.ng-state[data-state="{state}"]').wait_for()
-                    trips.append(time.perf_counter() - t0)
+                    seen = time.perf_counter() - t0
+                    page.wait_for_function("() => window.__ngTiming && "
+                                           "window.__ngTiming.painted !== undefined")
+                    t = page.evaluate("window.__ngTiming")
+                    trips.append((1e-3 * (t["painted"] - t["key"]), seen))
                     page.wait_for_timeout(300)  # the diagram follows; the next change is new
                 out.append(trips)
                 page.close()
@@ -114,6 +159,9 @@ def main() -> None:
     """Parse arguments, run the measurements, print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="reduced sizes")
+    parser.add_argument("--with-location", action="store_true",
+                        help="also time the page served with Panel's Location component "
+                        "(the state before the first-change fix), as a baseline")
     args = parser.parse_args()
     n, repeat, pages, changes = (15, 3, 2, 3) if args.quick else (30, 5, 3, 7)
     print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cpus, "
@@ -147,17 +195,19 @@ def main() -> None:
     _row("page update, server side (summary + loads + diagram)", t,
          f"{t / ev:7.1f} x evaluate, {t / BUDGET:.3f} of budget")
     if CHROMIUM.exists():
-        trips = _browser_round_trip(pages, changes)
-        later = [t for page in trips for t in page[1:]]
-        rt = statistics.median(later)
-        _row(f"browser round trip, dose -> state shown, later changes (median of {len(later)})",
-             rt, f"{rt / ev:7.1f} x evaluate, {rt / BUDGET:.3f} of budget "
-             f"(max {1e3 * max(later):.0f} ms)")
-        first = [page[0] for page in trips]
-        ft = statistics.median(first)
-        _row(f"browser round trip, first change after load (median of {pages} loads)", ft,
-             f"{ft / rt:7.2f} x later changes, {ft / BUDGET:.3f} of budget "
-             f"(each: {', '.join(f'{1e3 * t:.0f}' for t in first)} ms)")
+        runs = [("", False)] + ([("before fix, ", True)] if args.with_location else [])
+        for tag, location in runs:
+            trips = _browser_round_trip(pages, changes, location)
+            for i, how in ((0, "timed in page"), (1, "seen by Playwright")):
+                later = [c[i] for page in trips for c in page[1:]]
+                first = [page[0][i] for page in trips]
+                rt, ft = statistics.median(later), statistics.median(first)
+                _row(f"browser, {tag}{how}: later changes (median of {len(later)})", rt,
+                     f"{rt / ev:7.1f} x evaluate, {rt / BUDGET:.3f} of budget "
+                     f"(max {1e3 * max(later):.0f} ms)")
+                _row(f"browser, {tag}{how}: first change (median of {pages} loads)", ft,
+                     f"{ft / rt:7.2f} x later changes, {ft / BUDGET:.3f} of budget "
+                     f"(each: {', '.join(f'{1e3 * t:.0f}' for t in first)} ms)")
     else:
         print("browser round trip: skipped (/usr/bin/chromium absent)")
     print(f"load average after: {_load()}")
