@@ -281,7 +281,6 @@ def test_first_change_only_patches_the_models_drawn_at_load(server, browser_cont
         first = _change_patches(pg, frames, "0.8", "motile")
         _change_patches(pg, frames, "0", "static")
         third = _change_patches(pg, frames, "0.8", "motile")
-        _change_patches(pg, frames, "0", "static")
     finally:
         pg.close()
     summary = [e for p in first for e in p["events"] if e.get("attr") == "text"
