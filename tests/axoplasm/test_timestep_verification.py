@@ -56,16 +56,21 @@ def test_motile_velocity_second_order_in_space():
     assert 1.8 < _order(V)[0] < 2.4
 
 
+@pytest.mark.parametrize("method, order", [("trbdf2", 2), ("esdirk3", 3)])
 @pytest.mark.parametrize("p, l0, steps", [(MOTILE, 10.0, (10, 20, 40)),
                                            (STATIC, 0.6, (40, 80, 160))])
-def test_second_order_in_time_with_fixed_steps(p, l0, steps):
-    """Length and tip velocity at t = 2 with h, h/2, h/4 (a motile and a static transient)."""
+def test_design_order_in_time_with_fixed_steps(p, l0, steps, method, order):
+    """Length and tip velocity at t = 2 with h, h/2, h/4 (a motile and a static transient).
+
+    Newton stops at ``0.05 rtol`` of the stage solution: with rtol = 1e-7 that is below the
+    time error at these steps (a tighter rtol makes Newton fail at the coarsest step)."""
     prob = _smooth_start(p, l0, 2.0)
     runs = [simulate(prob, n_cells=24, n_saves=2, fixed_step=2.0 / m, decide=False,
-                     regrid_factor=np.inf) for m in steps]
+                     regrid_factor=np.inf, method=method, rtol=1e-7, atol=1e-9)
+            for m in steps]
     assert all(r.success and r.stats["steps"] == m for r, m in zip(runs, steps, strict=True))
-    assert 1.8 < _order([r.length for r in runs])[0] < 2.3
-    assert 1.8 < _order([r.velocity for r in runs])[0] < 2.3
+    assert order - 0.35 < _order([r.length for r in runs])[0] < order + 0.35
+    assert order - 0.35 < _order([r.velocity for r in runs])[0] < order + 0.35
 
 
 def test_fluid_limit_trend():

@@ -1,4 +1,4 @@
-"""The TR-BDF2 step loop of :mod:`neurogel.axoplasm.integrator`, compiled whole (numba).
+"""The ESDIRK step loop of :mod:`neurogel.axoplasm.integrator`, compiled whole (numba).
 
 At ``N <= 400`` cells a step of the Python stepper spends most of its time in interpreter
 work around the compiled residual and solves (about 0.35 ms per step at ``N = 400``).  Here
@@ -7,8 +7,8 @@ everything between two events of the controller of :func:`neurogel.axoplasm.simu
 the residual with its border rows, the coloured finite-difference Jacobian written straight
 into the bordered banded storage, the factorisation of ``M - h d J``, the two Newton stage
 solves, the embedded error estimate and the step-size control.  The formulas, the order of
-the operations and the decisions are those of :class:`neurogel.axoplasm.integrator.TRBDF2`
-and of the reference controller :meth:`TRBDF2.advance`, which the tests compare step by
+the operations and the decisions are those of :class:`neurogel.axoplasm.integrator.ReferenceStepper`
+and of its controller :meth:`ReferenceStepper.advance`, which the tests compare step by
 step; the reference stays the only path for a tip coupling that is not affine in
 ``(Q, V, l)``.
 
@@ -31,20 +31,15 @@ from .integrator import (
     ADVANCE_MAX_STEPS,
     ADVANCE_STEP,
     ADVANCE_UNDERFLOW,
-    E1,
-    E2,
-    E3,
-    GAMMA,
     NEWTON_KAPPA,
     NEWTON_MAX_ITER,
-    D,
     StepStats,
-    W,
 )
 from .kernels import positive_finite, rhs_kernel
 from .linalg import KL, N_BORDER, WIDTH, _band_factor, _band_solve, _bordered_solve
+from .tableaus import Tableau
 
-__all__ = ["CompiledTRBDF2", "affine_load_row"]
+__all__ = ["CompiledStepper", "affine_load_row"]
 
 Array = NDArray[np.float64]
 
@@ -291,10 +286,10 @@ def _consistent(z: Array, geo: Array, n: int, par: Array, jac: tuple, lu: tuple,
 
 # ---------------------------------------------------------------------- one step
 @numba.njit(cache=True)
-def _solve_stage(z: Array, psi: Array, h: float, wgt: Array, mass: Array, geo: Array,
+def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: Array,
                  n: int, par: Array, lu: tuple, sc: Array, cnt: NDArray[np.int64],
                  f: Array, dz: Array) -> tuple[int, float]:
-    """Newton for ``M (z - psi) - h d f(z) = 0`` in place on ``z``; ``(reason, rate)``."""
+    """Newton for ``M (z - psi) - hg f(z) = 0`` in place on ``z``; ``(reason, rate)``."""
     Wm, Lm, piv, C, AinvB, Sinv = lu
     size = z.size
     prev = math.inf
@@ -307,7 +302,7 @@ def _solve_stage(z: Array, psi: Array, h: float, wgt: Array, mass: Array, geo: A
         _residual(z, geo, n, par, f)
         cnt[C_RHS] += 1
         for k in range(size):
-            f[k] = mass[k] * (z[k] - psi[k]) - h * D * f[k]
+            f[k] = mass[k] * (z[k] - psi[k]) - hg * f[k]
         step = _bordered_solve(Wm, Lm, piv, C, AinvB, Sinv, f)
         cnt[C_NEWTON] += 1
         norm = 0.0
@@ -337,66 +332,75 @@ def _solve_stage(z: Array, psi: Array, h: float, wgt: Array, mass: Array, geo: A
 @numba.njit(cache=True)
 def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: Array,
              mass: Array, geo: Array, n: int, par: Array, rtol: float, atol: float,
-             layer: float, jac: tuple, lu: tuple, hist: tuple, sc: Array,
-             cnt: NDArray[np.int64], buf: tuple) -> tuple[bool, int, float, float]:
-    """One TR-BDF2 step (:meth:`TRBDF2.attempt`); ``(accepted, reason, error, rate)``.
-
-    On success ``out_y``, ``out_F`` hold the new state and stage derivative and ``stage``
-    the trapezoidal stage."""
+             layer: float, tab: tuple, jac: tuple, lu: tuple, hist: tuple, sc: Array,
+             cnt: NDArray[np.int64], buf: tuple, Fs: Array) -> tuple[bool, int, float, float]:
+    """One ESDIRK step (:meth:`ReferenceStepper.attempt`); ``(accepted, reason, error,
+    rate)``.  On success ``out_y``, ``out_F`` hold the new state and its stage derivative
+    and ``stage`` the tip velocity ``V`` at every stage; ``Fs`` holds the stage
+    derivatives."""
+    A, c, E, gamma = tab
     Jb, JB, JC, JD = jac
     Wm, Lm, piv, C, AinvB, Sinv = lu
     y_prev, F_prev = hist
     wgt, psi, f, dz, col = buf
     size = y.size
+    stages = c.size
+    hg = h * gamma
     _weights(y, n, rtol, atol, layer, wgt)
     if cnt[C_LU_VALID] == 0 or sc[S_LU_H] != h:
-        if not _factor(Jb, JB, JC, JD, h * D, Wm, Lm, piv, C, AinvB, Sinv, col, False):
+        if not _factor(Jb, JB, JC, JD, hg, Wm, Lm, piv, C, AinvB, Sinv, col, False):
             cnt[C_LU_VALID] = 0
             return False, _NEWTON, math.inf, 0.0    # a singular Newton matrix: smaller h
         cnt[C_FACTORIZATIONS] += 1
         cnt[C_LU_VALID] = 1
         sc[S_LU_H] = h
-    # trapezoidal stage, the guess extrapolated from the previous step
-    s = GAMMA * h
     for k in range(size):
-        if mass[k] > 0.0:
-            psi[k] = y[k] + h * D * F1[k]
-            stage[k] = y[k] + s * F1[k]
-        else:
-            psi[k] = 0.0
-            stage[k] = y[k]
-    if cnt[C_HISTORY]:
-        hp = sc[S_H_PREV]
+        Fs[0, k] = F1[k]
+    stage[0] = y[2 * n + 1]
+    rate = 0.0
+    for i in range(1, stages):
+        # psi and the guess (out_y holds the previous stage from i = 2 on)
         for k in range(size):
             if mass[k] > 0.0:
-                stage[k] += 0.5 * s * s * ((F1[k] - F_prev[k]) / hp)
+                acc = 0.0
+                for j in range(i):
+                    acc += A[i, j] * Fs[j, k]
+                psi[k] = y[k] + h * acc
             else:
-                stage[k] = y[k] + s * ((y[k] - y_prev[k]) / hp)
-    reason, rate2 = _solve_stage(stage, psi, h, wgt, mass, geo, n, par, lu, sc, cnt, f, dz)
-    if reason:
-        return False, reason, math.inf, rate2
-    # BDF2 stage
-    for k in range(size):
-        if mass[k] > 0.0:
-            F2 = (stage[k] - psi[k]) / (h * D)
-            dz[k] = F2                           # keep F2 for the estimate
-            psi[k] = y[k] + h * W * (F1[k] + F2)
-            out_y[k] = stage[k] + (1.0 - GAMMA) * h * F2
+                psi[k] = 0.0
+        if i == 1:
+            s = c[1] * h
+            for k in range(size):
+                if mass[k] > 0.0:
+                    out_y[k] = y[k] + s * F1[k]
+                    if cnt[C_HISTORY]:
+                        out_y[k] += 0.5 * s * s * ((F1[k] - F_prev[k]) / sc[S_H_PREV])
+                elif cnt[C_HISTORY]:
+                    out_y[k] = y[k] + s * ((y[k] - y_prev[k]) / sc[S_H_PREV])
+                else:
+                    out_y[k] = y[k]
         else:
-            dz[k] = 0.0
-            psi[k] = 0.0
-            out_y[k] = y[k] + (stage[k] - y[k]) / GAMMA
-    F2s = dz.copy()
-    reason, rate3 = _solve_stage(out_y, psi, h, wgt, mass, geo, n, par, lu, sc, cnt, f, dz)
-    if reason:
-        return False, reason, math.inf, rate3
+            ratio = c[i] / c[i - 1]
+            for k in range(size):
+                if mass[k] > 0.0:
+                    out_y[k] += (c[i] - c[i - 1]) * h * Fs[i - 1, k]
+                else:
+                    out_y[k] = y[k] + (out_y[k] - y[k]) * ratio
+        reason, rate_i = _solve_stage(out_y, psi, hg, wgt, mass, geo, n, par, lu, sc, cnt,
+                                      f, dz)
+        rate = max(rate, rate_i)
+        if reason:
+            return False, reason, math.inf, rate_i
+        for k in range(size):
+            Fs[i, k] = (out_y[k] - psi[k]) / hg if mass[k] > 0.0 else 0.0
+        stage[i] = out_y[2 * n + 1]
     for k in range(size):
+        out_F[k] = Fs[stages - 1, k]
+        acc = 0.0
         if mass[k] > 0.0:
-            out_F[k] = (out_y[k] - psi[k]) / (h * D)
-            f[k] = h * (E1 * F1[k] + E2 * F2s[k] + E3 * out_F[k])
-        else:
-            out_F[k] = 0.0
-            f[k] = 0.0
+            for j in range(stages):
+                acc += E[j] * Fs[j, k]
+        f[k] = h * acc
     filtered = _bordered_solve(Wm, Lm, piv, C, AinvB, Sinv, f)
     _weights(out_y, n, rtol, atol, layer, wgt)
     error = 0.0
@@ -404,8 +408,8 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
         if mass[k] > 0.0:
             error = max(error, abs(filtered[k]) / wgt[k])
     if not math.isfinite(error):
-        return False, _NONFINITE, math.inf, max(rate2, rate3)
-    return error <= 1.0, _OK if error <= 1.0 else _ERROR, error, max(rate2, rate3)
+        return False, _NONFINITE, math.inf, rate
+    return error <= 1.0, _OK if error <= 1.0 else _ERROR, error, rate
 
 
 @numba.njit(cache=True)
@@ -431,14 +435,14 @@ def _refresh(z: Array, geo: Array, n: int, par: Array, jac: tuple, sc: Array,
 
 @numba.njit(cache=True)
 def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next_check: float,
-             collapse: float, l_low: float, l_high: float, h_min: float, fixed_step: float,
-             max_steps: int, mass: Array, geo: Array, n: int, par: Array, rtol: float,
-             atol: float, layer: float, jac: tuple, lu: tuple, hist: tuple, sc: Array,
-             cnt: NDArray[np.int64], buf: tuple, out_y: Array, out_F: Array,
-             zp: Array) -> int:
+             collapse: float, l_low: float, l_high: float, h_min: float, h_max: float,
+             fixed_step: float, max_steps: int, mass: Array, geo: Array, n: int, par: Array,
+             rtol: float, atol: float, layer: float, tab: tuple, jac: tuple, lu: tuple, hist: tuple,
+             sc: Array, cnt: NDArray[np.int64], buf: tuple, out_y: Array, out_F: Array,
+             zp: Array, Fs: Array) -> int:
     """Steps from ``(sc[S_T], z, F)`` until an accepted step reaches ``target``, passes
     ``next_check``, leaves ``[l_low, l_high]`` or falls below ``collapse``, or a failure;
-    the controller of :meth:`TRBDF2.advance`."""
+    the controller of :meth:`ReferenceStepper.advance`."""
     y_prev, F_prev = hist
     wgt, psi, f, dz, col = buf
     size = z.size
@@ -448,8 +452,8 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
         clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
         h_try = target - t if clipped else h
         accepted, reason, error, rate = _attempt(z, F, h_try, out_y, out_F, stage, mass, geo,
-                                                 n, par, rtol, atol, layer, jac, lu, hist,
-                                                 sc, cnt, buf)
+                                                 n, par, rtol, atol, layer, tab, jac, lu,
+                                                 hist, sc, cnt, buf, Fs)
         if fixed_step > 0.0 and (accepted or reason == _ERROR):
             accepted, error = True, 1.0
         cnt[C_ATTEMPTS] += 1
@@ -494,7 +498,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
             h_new = max(h_new, h)
         if not fixed_step > 0.0:
             if not (1.0 <= h_new / h <= 1.5):
-                h = h_new
+                h = min(h_new, h_max)
         sc[S_H] = h
         cnt[C_JAC_FRESH] = 0
         cnt[C_CLIPPED] = 1 if clipped else 0
@@ -508,7 +512,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
 
 
 # ---------------------------------------------------------------------- Python face
-class CompiledTRBDF2:
+class CompiledStepper:
     """The compiled stepper on one :class:`Discretization` (fixed or affine tip load).
 
     Parameters
@@ -517,13 +521,17 @@ class CompiledTRBDF2:
         The semi-discretisation; its coupling must be ``None`` or affine
         (:attr:`neurogel.axoplasm.problem.TipCoupling.affine`).
     rtol, atol : float
-        Tolerances of the local error estimate (:meth:`TRBDF2.weights`).
-    stats : StepStats, optional
-        Counters carried over from an earlier discretisation of the same run.
+        Tolerances of the local error estimate (:meth:`ReferenceStepper.weights`).
+    tableau : Tableau
+        The ESDIRK pair (:mod:`neurogel.axoplasm.tableaus`).
     """
 
-    def __init__(self, disc: Discretization, rtol: float, atol: float) -> None:
+    def __init__(self, disc: Discretization, rtol: float, atol: float,
+                 tableau: Tableau) -> None:
         self.rtol, self.atol = rtol, atol
+        self.tableau = tableau
+        self.tab = (np.ascontiguousarray(tableau.A), np.ascontiguousarray(tableau.c),
+                    np.ascontiguousarray(tableau.E), tableau.gamma)
         self.sc = np.zeros(N_SCALARS)
         self.cnt = np.zeros(N_COUNTERS, dtype=np.int64)
         self._bind(disc)
@@ -546,7 +554,8 @@ class CompiledTRBDF2:
         self.hist = (np.zeros(size), np.zeros(size))
         self.buf = tuple(np.zeros(size) for _ in range(4)) + (np.zeros(m),)
         self.out_y, self.out_F, self.zp = np.zeros(size), np.zeros(size), np.zeros(size)
-        self.z_old, self.stage = np.zeros(size), np.zeros(size)
+        self.z_old, self.stage = np.zeros(size), np.zeros(self.tableau.stages)
+        self.Fs = np.zeros((self.tableau.stages, size))
 
     def consistent(self, z: Array) -> tuple[Array, bool]:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
@@ -584,13 +593,16 @@ class CompiledTRBDF2:
                  self.buf[2], self.buf[3], self.zp)
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
-                l_high: float, h_min: float, fixed_step: float | None, max_steps: int) -> int:
+                l_high: float, h_min: float, h_max: float, fixed_step: float | None,
+                max_steps: int) -> int:
         """Run the compiled loop (see :func:`_advance`); returns its code."""
         return int(_advance(self.z, self.F, self.z_old, self.stage, target, next_check,
-                            collapse, l_low, l_high, h_min, fixed_step or 0.0, max_steps,
+                            collapse, l_low, l_high, h_min, h_max, fixed_step or 0.0,
+                            max_steps,
                             self.disc.mass, self.geo, self.disc.N, self.par, self.rtol,
-                            self.atol, self.layer, self.jac, self.lu, self.hist, self.sc,
-                            self.cnt, self.buf, self.out_y, self.out_F, self.zp))
+                            self.atol, self.layer, self.tab, self.jac, self.lu, self.hist,
+                            self.sc, self.cnt, self.buf, self.out_y, self.out_F, self.zp,
+                            self.Fs))
 
     @property
     def t(self) -> float:

@@ -1,19 +1,19 @@
-"""TR-BDF2: an L-stable, stiffly accurate ESDIRK pair for the index-1 DAE ``M z' = f(z)``.
+"""Stiffly accurate ESDIRK steps for the index-1 DAE ``M z' = f(z)`` (Python reference).
 
-One step of size ``h`` from ``y_n`` (Bank et al. 1985; Hosea & Shampine 1996), with
-``gamma = 2 - sqrt(2)``, ``d = gamma / 2``, ``w = sqrt(2) / 4``:
+One step of size ``h`` from ``y_n`` with the tableau ``(A, c, E)`` of
+:mod:`neurogel.axoplasm.tableaus` (``trbdf2`` or ``esdirk3``): ``F_1`` is the derivative
+at ``y_n`` (the last stage of the previous step), and for ``i = 2..s``
 
-    trapezoidal stage   M (z2 - y_n - h d F1)            = h d f(z2),   at t_n + gamma h
-    BDF2 stage          M (z3 - y_n - h w F1 - h w F2)   = h d f(z3),   y_{n+1} = z3
+    M (z_i - y_n - h sum_{j<i} a_ij F_j) = h gamma f(z_i),   F_i = (z_i - psi_i) / (h gamma)
 
-where ``F_i`` are the stage derivatives of the differential components.  Both stages share
-the Newton matrix ``M - h d J`` (one bordered banded LU per step size,
-:mod:`neurogel.axoplasm.linalg`).  The embedded third-order
-weights ``((1 - w)/3, (3 w + 1)/3, d/3)`` give the error estimate
-``e = h [(4w - 1)/3 F1 - F2/3 + 2d/3 F3]``, filtered as ``(M - h d J)^{-1} M e`` so that stiff
-components are not over-estimated.  Algebraic rows hold at every stage (stiff accuracy), and
-any linear invariant ``c^T M z`` with ``c^T f = 0`` is preserved up to round-off because the
-Newton corrections satisfy ``c^T M dz = -c^T (residual)`` exactly.
+on the differential rows, the algebraic rows solved exactly at every stage; ``y_{n+1} = z_s``
+(stiff accuracy).  All stages share the Newton matrix ``M - h gamma J`` (one bordered banded
+LU per step size, :mod:`neurogel.axoplasm.linalg`).  The error estimate
+``e = h sum_j E_j F_j`` is filtered as ``(M - h gamma J)^{-1} M e`` so that stiff components
+are not over-estimated.  Any linear invariant ``c^T M z`` with ``c^T f = 0`` is preserved
+up to round-off because the Newton corrections satisfy ``c^T M dz = -c^T (residual)``
+exactly.  :class:`ReferenceStepper` is the readable reference of the compiled loop of
+:mod:`neurogel.axoplasm.compiled`, and the only path for a tip coupling that is not affine.
 """
 
 from __future__ import annotations
@@ -27,19 +27,17 @@ from scipy import sparse
 from scipy.sparse.linalg import spsolve
 
 from .discretization import Discretization
+from .tableaus import Tableau
 
-__all__ = ["TRBDF2", "StepStats", "StepOutcome", "ADVANCE_STEP", "ADVANCE_COLLAPSE",
-           "ADVANCE_MAX_STEPS", "ADVANCE_UNDERFLOW", "ADVANCE_FIXED_FAILED"]
+__all__ = ["ReferenceStepper", "StepStats", "StepOutcome", "ADVANCE_STEP",
+           "ADVANCE_COLLAPSE", "ADVANCE_MAX_STEPS", "ADVANCE_UNDERFLOW",
+           "ADVANCE_FIXED_FAILED", "consistent_state", "interpolate_tip", "next_step_factor"]
 
 Array = NDArray[np.float64]
 
-GAMMA = 2.0 - math.sqrt(2.0)
-D = GAMMA / 2.0
-W = math.sqrt(2.0) / 4.0
-E1, E2, E3 = (4.0 * W - 1.0) / 3.0, -1.0 / 3.0, 2.0 * D / 3.0
 NEWTON_MAX_ITER = 6
 NEWTON_KAPPA = 0.05
-# what :meth:`TRBDF2.advance` (and its compiled twin) stopped for
+# what :meth:`ReferenceStepper.advance` (and its compiled twin) stopped for
 ADVANCE_STEP = 0            # an accepted step that the controller must look at
 ADVANCE_COLLAPSE = 1        # an accepted step that took l below the collapse length
 ADVANCE_MAX_STEPS = -1      # more attempts than allowed
@@ -79,12 +77,14 @@ class StepOutcome:
 
 
 @dataclass
-class TRBDF2:
-    """Stepper state: the discretisation, tolerances, the current Jacobian and its LU."""
+class ReferenceStepper:
+    """Stepper state: the discretisation, the tableau, tolerances, the current Jacobian and
+    its LU, the current state and the last accepted step."""
 
     disc: Discretization
     rtol: float
     atol: float
+    tableau: Tableau
     stats: StepStats = field(default_factory=StepStats)
     jac: sparse.csc_matrix | None = None
     jac_fresh: bool = False
@@ -97,7 +97,7 @@ class TRBDF2:
     t: float = 0.0
     h: float = 0.0                                              # next step size
     z_old: Array = field(default_factory=lambda: np.zeros(0))   # start of the last step
-    stage: Array = field(default_factory=lambda: np.zeros(0))   # its trapezoidal stage
+    stage: Array = field(default_factory=lambda: np.zeros(0))   # V at its stages
     t_old: float = 0.0
     l_old: float = 0.0
     reason: str = ""                                            # of the last rejection
@@ -136,7 +136,7 @@ class TRBDF2:
     def _factor(self, h: float) -> object:
         if self._lu is None or self._lu_h != h:
             assert self.jac is not None
-            self._lu = self.disc.newton_factor(self.jac, h * D)
+            self._lu = self.disc.newton_factor(self.jac, h * self.tableau.gamma)
             self._lu_h = h
             self.stats.factorizations += 1
         return self._lu
@@ -144,7 +144,7 @@ class TRBDF2:
     # ------------------------------------------------------------------ Newton
     def _solve_stage(self, guess: Array, psi: Array, h: float, wgt: Array
                      ) -> tuple[Array | None, str, float]:
-        """Solve ``M (z - psi) - h d f(z) = 0``; returns ``(z, reason, rate)``."""
+        """Solve ``M (z - psi) - h gamma f(z) = 0``; returns ``(z, reason, rate)``."""
         d = self.disc
         try:
             lu = self._factor(h)
@@ -152,13 +152,14 @@ class TRBDF2:
             return None, "newton", 0.0          # a singular Newton matrix: a smaller step
         z = guess.copy()
         mass = d.mass
+        hg = h * self.tableau.gamma
         prev = math.inf
         rate = 0.0
         for it in range(NEWTON_MAX_ITER):
             reason = d.admissible(z)
             if reason:
                 return None, reason, rate
-            res = mass * (z - psi) - h * D * self.evaluate(z)
+            res = mass * (z - psi) - hg * self.evaluate(z)
             dz = -lu.solve(res)
             self.stats.newton_iterations += 1
             z = z + dz
@@ -182,38 +183,48 @@ class TRBDF2:
 
     # ------------------------------------------------------------------ one step
     def attempt(self, y: Array, F1: Array, h: float) -> StepOutcome:
-        """Try one step of size ``h`` from ``y`` with stage derivative ``F1``."""
-        d = self.disc
+        """Try one step of size ``h`` from ``y`` with stage derivative ``F1``.
+
+        Stage guesses: the first implicit stage extrapolates the previous step (second
+        order); each later one continues the previous stage with its derivative on the
+        differential rows and linearly through ``(0, y)`` on the algebraic ones.
+        """
+        d, tab = self.disc, self.tableau
         diff = d.differential
         wgt = self.weights(y)
-        # trapezoidal stage; the guess extrapolates the previous step (second order)
-        psi2 = np.where(diff, y + h * D * F1, 0.0)
-        guess = np.where(diff, y + GAMMA * h * F1, y)
-        if self._history is not None and self._history[0].size == y.size:
-            y_prev, F_prev, h_prev = self._history
-            s = GAMMA * h
-            dF = (F1 - F_prev) / h_prev
-            dalg = (y - y_prev) / h_prev
-            guess = np.where(diff, guess + 0.5 * s * s * dF, y + s * dalg)
-        z2, reason, rate2 = self._solve_stage(guess, psi2, h, wgt)
-        if z2 is None:
-            return StepOutcome(False, reason=reason, newton_rate=rate2)
-        F2 = np.where(diff, (z2 - psi2) / (h * D), 0.0)
-        # BDF2 stage
-        psi3 = np.where(diff, y + h * W * (F1 + F2), 0.0)
-        guess = np.where(diff, z2 + (1.0 - GAMMA) * h * F2, y + (z2 - y) / GAMMA)
-        z3, reason, rate3 = self._solve_stage(guess, psi3, h, wgt)
-        if z3 is None:
-            return StepOutcome(False, reason=reason, newton_rate=rate3)
-        F3 = np.where(diff, (z3 - psi3) / (h * D), 0.0)
-        est = h * (E1 * F1 + E2 * F2 + E3 * F3)
+        hg = h * tab.gamma
+        A, c = tab.A, tab.c
+        Fs, zs = [F1], [y]
+        rate = 0.0
+        for i in range(1, tab.stages):
+            psi = np.where(diff, y + h * sum(A[i, j] * Fs[j] for j in range(i)), 0.0)
+            if i == 1:
+                s = c[1] * h
+                guess = np.where(diff, y + s * F1, y)
+                if self._history is not None and self._history[0].size == y.size:
+                    y_prev, F_prev, h_prev = self._history
+                    dF = (F1 - F_prev) / h_prev
+                    dalg = (y - y_prev) / h_prev
+                    guess = np.where(diff, guess + 0.5 * s * s * dF, y + s * dalg)
+            else:
+                prev = zs[-1]
+                guess = np.where(diff, prev + (c[i] - c[i - 1]) * h * Fs[-1],
+                                 y + (prev - y) * (c[i] / c[i - 1]))
+            z, reason, rate_i = self._solve_stage(guess, psi, h, wgt)
+            rate = max(rate, rate_i)
+            if z is None:
+                return StepOutcome(False, reason=reason, newton_rate=rate_i)
+            zs.append(z)
+            Fs.append(np.where(diff, (z - psi) / hg, 0.0))
+        est = h * sum(e * F for e, F in zip(tab.E, Fs, strict=True))
         filtered = self._lu.solve(d.mass * est)  # type: ignore[attr-defined]
-        err_w = np.abs(np.where(diff, filtered, 0.0)) / self.weights(z3)
+        err_w = np.abs(np.where(diff, filtered, 0.0)) / self.weights(zs[-1])
         error = float(np.max(err_w))
         if not math.isfinite(error):
             return StepOutcome(False, reason="non-finite")
-        return StepOutcome(error <= 1.0, z3, F3, error, "" if error <= 1.0 else "error",
-                           max(rate2, rate3), z2)
+        return StepOutcome(error <= 1.0, zs[-1], Fs[-1], error,
+                           "" if error <= 1.0 else "error", rate,
+                           np.array([zk[d.iV] for zk in zs]))
 
     # ------------------------------------------------------------------ controller
     def start(self, z: Array, F: Array, t: float, h: float) -> None:
@@ -241,18 +252,19 @@ class TRBDF2:
         return True
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
-                l_high: float, h_min: float, fixed_step: float | None, max_steps: int) -> int:
+                l_high: float, h_min: float, h_max: float, fixed_step: float | None,
+                max_steps: int) -> int:
         """Take steps until one needs the caller; returns an ``ADVANCE_*`` code.
 
         Steps are clipped to end exactly at ``target``.  The loop returns after an accepted
         step that reaches ``target``, passes ``next_check`` or takes ``l`` out of
         ``[l_low, l_high]`` (``ADVANCE_STEP``), or below ``collapse``
         (``ADVANCE_COLLAPSE``); and on failure: more than ``max_steps`` attempts, a step
-        below ``h_min``, or a failed fixed step.  A rejected step is retried with the step
-        factor of its error estimate, or, after a Newton failure, with a fresh Jacobian
-        (then a quarter of the step).  After an accepted step the step size changes only
-        when the factor leaves [1, 1.5] (the LU is kept), and the Jacobian is renewed when
-        Newton contracted slower than 0.2.
+        below ``h_min``, or a failed fixed step.  Steps grow to at most ``h_max``.  A rejected
+        step is retried with the step factor of its error estimate, or, after a Newton
+        failure, with a fresh Jacobian (then a quarter of the step).  After an accepted step
+        the step size changes only when the factor leaves [1, 1.5] (the LU is kept), and the
+        Jacobian is renewed when Newton contracted slower than 0.2.
         """
         while True:
             t, h, z = self.t, self.h, self.z
@@ -294,7 +306,7 @@ class TRBDF2:
             if clipped and fac >= 1.0:
                 h_new = max(h_new, h)
             if not fixed_step and not 1.0 <= h_new / h <= 1.5:
-                self.h = h_new
+                self.h = min(h_new, h_max)
             self.jac_fresh = False
             length = float(self.z[self.disc.il])
             if length <= collapse:
@@ -327,19 +339,23 @@ def consistent_state(disc: Discretization, z: Array) -> tuple[Array, bool]:
     return z, bool(np.max(np.abs(disc.rhs(z)[alg])) < 1e-9)
 
 
-def interpolate_tip(t: float, h: float, y0: Array, y1: Array, stage: Array, il: int,
-                    iV: int, tau: float) -> tuple[float, float]:
+def interpolate_tip(t: float, h: float, y0: Array, y1: Array, stage_v: Array, c: Array,
+                    il: int, iV: int, tau: float) -> tuple[float, float]:
     """``(l, V)`` at ``t + tau`` inside an accepted step: cubic Hermite for ``l`` (``l' = V``),
-    the quadratic through the three stage values for ``V``."""
+    and for ``V`` the polynomial through its values ``stage_v`` at the stage times
+    ``t + c_i h`` (the algebraic rows hold at every stage)."""
     s = tau / h
     l0, l1, v0, v1 = y0[il], y1[il], y0[iV], y1[iV]
     h00, h10 = (1 + 2 * s) * (1 - s) ** 2, s * (1 - s) ** 2
     h01, h11 = s * s * (3 - 2 * s), s * s * (s - 1)
     length = h00 * l0 + h10 * h * v0 + h01 * l1 + h11 * h * v1
-    vg = stage[iV]
-    g = GAMMA
-    V = (v0 * (s - g) * (s - 1) / (g * 1.0) + vg * s * (s - 1) / (g * (g - 1))
-         + v1 * s * (s - g) / (1.0 - g))
+    V = 0.0
+    for i, ci in enumerate(c):
+        basis = 1.0
+        for j, cj in enumerate(c):
+            if j != i:
+                basis *= (s - cj) / (ci - cj)
+        V += stage_v[i] * basis
     return float(length), float(V)
 
 

@@ -26,7 +26,9 @@ from numpy.typing import NDArray
 from ..parameters import Dimensionless, ParameterError, check_finite
 from ..physical import PhysicalParameters
 
-__all__ = ["AxoplasmProblem", "SolverOptions", "TipCoupling"]
+__all__ = ["AxoplasmProblem", "SolverOptions", "TipCoupling", "METHODS"]
+
+METHODS = ("esdirk3", "trbdf2")   # the tableaus of neurogel.axoplasm.tableaus
 
 DensityInit = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 
@@ -121,6 +123,9 @@ class SolverOptions:
     fixed_step : float or None
         Take steps of exactly this size without error control (for measuring the order in
         time); ``None`` (default) for adaptive steps.
+    method : str
+        The ESDIRK pair (:mod:`neurogel.axoplasm.tableaus`): ``"esdirk3"`` (third order,
+        three implicit stages) or ``"trbdf2"`` (second order, two).
     compiled : bool
         Run the step loop compiled (:mod:`neurogel.axoplasm.compiled`) when the tip load is
         fixed or affine; ``False`` uses the Python reference stepper, which gives the same
@@ -140,6 +145,7 @@ class SolverOptions:
     h0: float | None = None
     decide: bool = True
     fixed_step: float | None = None
+    method: str = "esdirk3"
     compiled: bool = True
 
     def __post_init__(self) -> None:
@@ -160,6 +166,9 @@ class SolverOptions:
             value = getattr(self, name)
             if value is not None and not check_finite(name, value) > 0.0:
                 raise ParameterError(f"option {name!r} must be positive or None, got {value!r}")
+        if self.method not in METHODS:
+            raise ParameterError(f"option 'method' must be one of {', '.join(METHODS)}, got "
+                                 f"{self.method!r}")
         if isinstance(self.max_steps, bool) or int(self.max_steps) < 1:
             raise ParameterError(f"option 'max_steps' must be >= 1, got {self.max_steps!r}")
 

@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from ..analytic import static_eps0
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
-from .compiled import CompiledTRBDF2, affine_load_row
+from .compiled import CompiledStepper, affine_load_row
 from .discretization import Discretization
 from .events import StateMonitor
 from .grid import Mesh, graded_mesh, remap, uniform_mesh
@@ -43,11 +43,12 @@ from .integrator import (
     ADVANCE_FIXED_FAILED,
     ADVANCE_MAX_STEPS,
     ADVANCE_UNDERFLOW,
-    TRBDF2,
+    ReferenceStepper,
     interpolate_tip,
 )
 from .output import SimulationResult, Snapshots
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
+from .tableaus import TABLEAUS
 
 __all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "default_budget",
            "default_length", "default_start", "spatial_error"]
@@ -69,16 +70,17 @@ class ProgressInfo:
     steps: int
 
 
-Stepper = TRBDF2 | CompiledTRBDF2
+Stepper = ReferenceStepper | CompiledStepper
 _GAUSS3 = np.polynomial.legendre.leggauss(3)
 
 
 def make_stepper(disc: Discretization, options: SolverOptions) -> Stepper:
     """The compiled stepper when the tip load is fixed or affine (and ``options.compiled``),
-    else the Python reference :class:`TRBDF2`."""
+    else the Python :class:`ReferenceStepper`, with the tableau of ``options.method``."""
+    tableau = TABLEAUS[options.method]
     if options.compiled and affine_load_row(disc) is not None:
-        return CompiledTRBDF2(disc, options.rtol, options.atol)
-    return TRBDF2(disc, options.rtol, options.atol)
+        return CompiledStepper(disc, options.rtol, options.atol, tableau)
+    return ReferenceStepper(disc, options.rtol, options.atol, tableau)
 
 
 def _make_mesh(options: SolverOptions, length: float, params: Dimensionless) -> Mesh:
@@ -230,6 +232,9 @@ class _Run:
             self._save(0.0, disc, z)
             self.save_times.pop(0)
         regrid = math.log(options.regrid_factor)
+        # the state checks need samples from the steps, not from within one long step
+        h_max = self.interval if options.decide else math.inf
+        c_stages = TABLEAUS[options.method].c
         while True:
             target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
             if options.uniform or not math.isfinite(regrid):
@@ -238,7 +243,7 @@ class _Run:
                 l_low = disc.mesh.designed_for / options.regrid_factor
                 l_high = disc.mesh.designed_for * options.regrid_factor
             code = stepper.advance(target, next_check, self.collapse, l_low, l_high, h_min,
-                                   options.fixed_step, options.max_steps)
+                                   h_max, options.fixed_step, options.max_steps)
             t, z = stepper.t, stepper.z
             if code == ADVANCE_MAX_STEPS:
                 status = Status.MAX_ITERATIONS
@@ -276,7 +281,7 @@ class _Run:
             while next_check <= t and decision is None:
                 if options.decide:
                     l_c, v_c = interpolate_tip(stepper.t_old, t - stepper.t_old, stepper.z_old,
-                                               z, stepper.stage, disc.il, disc.iV,
+                                               z, stepper.stage, c_stages, disc.il, disc.iV,
                                                next_check - stepper.t_old)
                     decision = self.monitor.add(next_check, l_c, v_c)
                 next_check += self.interval
