@@ -43,7 +43,7 @@ from neurogel.parameters import Dimensionless
 
 TARGET = 1e-6
 WINDOW = 5.0                                # CPU seconds of explicit steps before extrapolating
-RTOLS = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9)   # tried in turn until the target is met
+RTOLS = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 1e-9)   # loosest first
 STATIC = Dimensionless(w=0.5, a=1.0, eps=0.1, Q=0.08, Qc=0.3, Qmu=0.03)
 MOTILE = Dimensionless(w=0.1, a=0.1, eps=0.01, Q=0.1, Qc=0.3, Qmu=0.03)
 

@@ -333,7 +333,8 @@ def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: 
 def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: Array,
              mass: Array, geo: Array, n: int, par: Array, rtol: float, atol: float,
              layer: float, tab: tuple, jac: tuple, lu: tuple, hist: tuple, sc: Array,
-             cnt: NDArray[np.int64], buf: tuple, Fs: Array) -> tuple[bool, int, float, float]:
+             cnt: NDArray[np.int64], buf: tuple, Fs: Array, Zs: Array
+             ) -> tuple[bool, int, float, float]:
     """One ESDIRK step (:meth:`ReferenceStepper.attempt`); ``(accepted, reason, error,
     rate)``.  On success ``out_y``, ``out_F`` hold the new state and its stage derivative
     and ``stage`` the tip velocity ``V`` at every stage; ``Fs`` holds the stage
@@ -359,7 +360,7 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
     stage[0] = y[2 * n + 1]
     rate = 0.0
     for i in range(1, stages):
-        # psi and the guess (out_y holds the previous stage from i = 2 on)
+        # psi, and the guess (:func:`neurogel.axoplasm.integrator._stage_guess` from i = 2)
         for k in range(size):
             if mass[k] > 0.0:
                 acc = 0.0
@@ -380,12 +381,27 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
                 else:
                     out_y[k] = y[k]
         else:
-            ratio = c[i] / c[i - 1]
+            j = 1
+            for q in range(2, i):
+                if c[q] > c[j]:
+                    j = q
+            T = c[j] * h
+            sh = c[i] / c[j]
+            h00, h10 = (1 + 2 * sh) * (1 - sh) ** 2, sh * (1 - sh) ** 2
+            h01, h11 = sh * sh * (3 - 2 * sh), sh * sh * (sh - 1)
             for k in range(size):
                 if mass[k] > 0.0:
-                    out_y[k] += (c[i] - c[i - 1]) * h * Fs[i - 1, k]
+                    out_y[k] = (h00 * y[k] + h10 * T * F1[k] + h01 * Zs[j, k]
+                                + h11 * T * Fs[j, k])
                 else:
-                    out_y[k] = y[k] + (out_y[k] - y[k]) * ratio
+                    acc = 0.0
+                    for q in range(i):
+                        basis = 1.0
+                        for r in range(i):
+                            if r != q:
+                                basis *= (c[i] - c[r]) / (c[q] - c[r])
+                        acc += basis * (y[k] if q == 0 else Zs[q, k])
+                    out_y[k] = acc
         reason, rate_i = _solve_stage(out_y, psi, hg, wgt, mass, geo, n, par, lu, sc, cnt,
                                       f, dz)
         rate = max(rate, rate_i)
@@ -393,6 +409,7 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
             return False, reason, math.inf, rate_i
         for k in range(size):
             Fs[i, k] = (out_y[k] - psi[k]) / hg if mass[k] > 0.0 else 0.0
+            Zs[i, k] = out_y[k]
         stage[i] = out_y[2 * n + 1]
     for k in range(size):
         out_F[k] = Fs[stages - 1, k]
@@ -439,7 +456,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
              fixed_step: float, max_steps: int, mass: Array, geo: Array, n: int, par: Array,
              rtol: float, atol: float, layer: float, tab: tuple, jac: tuple, lu: tuple, hist: tuple,
              sc: Array, cnt: NDArray[np.int64], buf: tuple, out_y: Array, out_F: Array,
-             zp: Array, Fs: Array) -> int:
+             zp: Array, Fs: Array, Zs: Array) -> int:
     """Steps from ``(sc[S_T], z, F)`` until an accepted step reaches ``target``, passes
     ``next_check``, leaves ``[l_low, l_high]`` or falls below ``collapse``, or a failure;
     the controller of :meth:`ReferenceStepper.advance`."""
@@ -453,7 +470,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
         h_try = target - t if clipped else h
         accepted, reason, error, rate = _attempt(z, F, h_try, out_y, out_F, stage, mass, geo,
                                                  n, par, rtol, atol, layer, tab, jac, lu,
-                                                 hist, sc, cnt, buf, Fs)
+                                                 hist, sc, cnt, buf, Fs, Zs)
         if fixed_step > 0.0 and (accepted or reason == _ERROR):
             accepted, error = True, 1.0
         cnt[C_ATTEMPTS] += 1
@@ -556,6 +573,7 @@ class CompiledStepper:
         self.out_y, self.out_F, self.zp = np.zeros(size), np.zeros(size), np.zeros(size)
         self.z_old, self.stage = np.zeros(size), np.zeros(self.tableau.stages)
         self.Fs = np.zeros((self.tableau.stages, size))
+        self.Zs = np.zeros((self.tableau.stages, size))
 
     def consistent(self, z: Array) -> tuple[Array, bool]:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
@@ -602,7 +620,7 @@ class CompiledStepper:
                             self.disc.mass, self.geo, self.disc.N, self.par, self.rtol,
                             self.atol, self.layer, self.tab, self.jac, self.lu, self.hist,
                             self.sc, self.cnt, self.buf, self.out_y, self.out_F, self.zp,
-                            self.Fs))
+                            self.Fs, self.Zs))
 
     @property
     def t(self) -> float:

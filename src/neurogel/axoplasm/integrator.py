@@ -186,8 +186,8 @@ class ReferenceStepper:
         """Try one step of size ``h`` from ``y`` with stage derivative ``F1``.
 
         Stage guesses: the first implicit stage extrapolates the previous step (second
-        order); each later one continues the previous stage with its derivative on the
-        differential rows and linearly through ``(0, y)`` on the algebraic ones.
+        order); the later ones interpolate the stages already solved
+        (:func:`_stage_guess`).
         """
         d, tab = self.disc, self.tableau
         diff = d.differential
@@ -207,9 +207,7 @@ class ReferenceStepper:
                     dalg = (y - y_prev) / h_prev
                     guess = np.where(diff, guess + 0.5 * s * s * dF, y + s * dalg)
             else:
-                prev = zs[-1]
-                guess = np.where(diff, prev + (c[i] - c[i - 1]) * h * Fs[-1],
-                                 y + (prev - y) * (c[i] / c[i - 1]))
+                guess = _stage_guess(i, c, h, zs, Fs, diff)
             z, reason, rate_i = self._solve_stage(guess, psi, h, wgt)
             rate = max(rate, rate_i)
             if z is None:
@@ -315,6 +313,29 @@ class ReferenceStepper:
                 self.refresh_jacobian(self.z)
             if clipped or self.t >= next_check or not l_low <= length <= l_high:
                 return ADVANCE_STEP
+
+
+def _stage_guess(i: int, c: Array, h: float, zs: list[Array], Fs: list[Array],
+                 diff: NDArray[np.bool_]) -> Array:
+    """Guess of stage ``i >= 2`` from the stages ``0 .. i-1`` already solved.
+
+    Differential rows: the cubic Hermite interpolant (values and derivatives) between the
+    start of the step and the latest solved stage ``j`` (the largest ``c_j``), at
+    ``c_i``; algebraic rows: the polynomial through their values at ``c_0 .. c_{i-1}``.
+    """
+    j = max(range(1, i), key=lambda q: c[q])
+    T, s = c[j] * h, c[i] / c[j]
+    h00, h10 = (1 + 2 * s) * (1 - s) ** 2, s * (1 - s) ** 2
+    h01, h11 = s * s * (3 - 2 * s), s * s * (s - 1)
+    hermite = h00 * zs[0] + h10 * T * Fs[0] + h01 * zs[j] + h11 * T * Fs[j]
+    algebraic = np.zeros_like(zs[0])
+    for q in range(i):
+        basis = 1.0
+        for r in range(i):
+            if r != q:
+                basis *= (c[i] - c[r]) / (c[q] - c[r])
+        algebraic = algebraic + basis * zs[q]
+    return np.where(diff, hermite, algebraic)
 
 
 def consistent_state(disc: Discretization, z: Array) -> tuple[Array, bool]:
