@@ -224,14 +224,16 @@ def main() -> None:
                 err_ng = abs(getattr(res, what) - ref) / abs(ref)
                 if err_ng <= TARGET:
                     break
-            t_ng = min(t_ng, run_neurogel(prob, n, rtol)[0])      # best of two (shared host)
+            # best of five (neurogel) and of three (BDF): CPU times on this shared host vary
+            # by up to 30 % from run to run
+            t_ng = min([t_ng] + [run_neurogel(prob, n, rtol)[0] for _ in range(4)])
             for rtol in RTOLS:
                 t_bdf, val = run_bdf(prob, n, rtol, what)
                 err_bdf = abs(val - ref) / abs(ref)
                 if err_bdf <= TARGET:
                     break
             if t_bdf < 30.0:
-                t_bdf = min(t_bdf, run_bdf(prob, n, rtol, what)[0])
+                t_bdf = min([t_bdf] + [run_bdf(prob, n, rtol, what)[0] for _ in range(2)])
             t_ex, val_ex, extrap, steps = run_explicit(prob, n, what, budget_s=WINDOW)
             err_ex = abs(val_ex - ref) / abs(ref) if not extrap else math.nan
             mark = "*" if extrap else " "

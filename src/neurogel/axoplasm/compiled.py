@@ -36,7 +36,7 @@ from .integrator import (
     StepStats,
 )
 from .kernels import positive_finite, rhs_kernel
-from .linalg import KL, N_BORDER, WIDTH, _band_factor, _band_solve, _bordered_solve
+from .linalg import KL, KU, N_BORDER, WIDTH, _band_factor
 from .tableaus import Tableau
 
 __all__ = ["CompiledStepper", "affine_load_row"]
@@ -175,8 +175,72 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, par: Array, Jb: Array, JB
 
 
 @numba.njit(cache=True)
+def _band_solve_columns(W: Array, L: Array, piv: NDArray[np.int64], B: Array) -> None:
+    """Overwrite the columns of ``B`` (m x k) with ``A^{-1} B`` from the factors of
+    :func:`neurogel.axoplasm.linalg._band_factor`, all columns in one pass."""
+    m, k = B.shape
+    for r in range(m):
+        p = piv[r]
+        if p != r:
+            for j in range(k):
+                B[r, j], B[p, j] = B[p, j], B[r, j]
+        for q in range(r + 1, min(r + KL, m - 1) + 1):
+            f = L[r, q - r - 1]
+            if f != 0.0:
+                for j in range(k):
+                    B[q, j] -= f * B[r, j]
+    for i in range(m - 1, -1, -1):
+        for c in range(i + 1, min(i + KL + KU, m - 1) + 1):
+            u = W[i, c - i + KL]
+            if u != 0.0:
+                for j in range(k):
+                    B[i, j] -= u * B[c, j]
+        for j in range(k):
+            B[i, j] *= W[i, KL]                  # reciprocal pivots
+
+
+@numba.njit(cache=True)
+def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array,
+           rhs: Array, out: Array) -> None:
+    """``out = K^{-1} rhs`` for the bordered matrix of :func:`_factor`.
+
+    The bordered solve of :class:`neurogel.axoplasm.linalg.BorderedLU` with the border's
+    sparsity: of the border rows only ``V`` (the Stefan condition: the last two densities and
+    the tip velocity ``v_N``) and ``S`` (the densities) reach the band, and nothing depends
+    on ``S`` (a zero column).
+    """
+    m = W.shape[0]
+    for r in range(m):
+        out[r] = rhs[r]
+    for r in range(m):                            # forward elimination
+        p = piv[r]
+        if p != r:
+            out[r], out[p] = out[p], out[r]
+        b = out[r]
+        for q in range(r + 1, min(r + KL, m - 1) + 1):
+            out[q] -= L[r, q - r - 1] * b
+    for i in range(m - 1, -1, -1):                # back substitution
+        acc = out[i]
+        for c in range(i + 1, min(i + KL + KU, m - 1) + 1):
+            acc -= W[i, c - i + KL] * out[c]
+        out[i] = acc * W[i, KL]
+    r0 = rhs[m]
+    r1 = rhs[m + 1] - (C[1, m - 4] * out[m - 4] + C[1, m - 2] * out[m - 2]
+                       + C[1, m - 1] * out[m - 1])
+    r2 = rhs[m + 2]
+    for i in range(0, m, 2):
+        r2 -= C[2, i] * out[i]
+    r3 = rhs[m + 3]
+    for j in range(N_BORDER):
+        out[m + j] = Sinv[j, 0] * r0 + Sinv[j, 1] * r1 + Sinv[j, 2] * r2 + Sinv[j, 3] * r3
+    x0, x1, x3 = out[m], out[m + 1], out[m + 3]
+    for i in range(m):
+        out[i] -= AinvB[i, 0] * x0 + AinvB[i, 1] * x1 + AinvB[i, 3] * x3
+
+
+@numba.njit(cache=True)
 def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, Wm: Array, Lm: Array,
-            piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array, col: Array,
+            piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array,
             algebraic: bool) -> bool:
     """Bordered banded LU (:class:`neurogel.axoplasm.linalg.BorderedLU`) of ``M - hd J``, or
     with ``algebraic`` of ``J`` with the differential rows replaced by unit rows (Newton on
@@ -199,15 +263,10 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, Wm: Array, Lm
                 Wm[r, c - r + KL] = val
     if _band_factor(Wm, Lm, piv):
         return False
-    for j in range(N_BORDER):
-        if j == 2:                               # nothing depends on S: a zero column
-            AinvB[:, j] = 0.0
-            continue
-        for r in range(m):
-            col[r] = 0.0 if algebraic and r % 2 == 0 else -hd * JB[r, j]
-        _band_solve(Wm, Lm, piv, col)
-        for r in range(m):
-            AinvB[r, j] = col[r]
+    for r in range(m):
+        for j in range(N_BORDER):
+            AinvB[r, j] = 0.0 if (algebraic and r % 2 == 0) or j == 2 else -hd * JB[r, j]
+    _band_solve_columns(Wm, Lm, piv, AinvB)      # column S stays zero: nothing uses S
     for i in range(N_BORDER):
         unit = algebraic and (i == 0 or i == 2)
         for r in range(m):
@@ -219,10 +278,14 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, Wm: Array, Lm
             val = 0.0 if unit else -hd * JD[i, j]
             if i == j and (i == 0 or i == 2):
                 val += 1.0                       # the l and S rows are differential
-            s = 0.0
-            for r in range(m):
-                s += C[i, r] * AinvB[r, j]
-            schur[i, j] = val - s
+            schur[i, j] = val
+    for j in range(N_BORDER):                    # C A^{-1} B over C's entries only
+        schur[1, j] -= (C[1, m - 4] * AinvB[m - 4, j] + C[1, m - 2] * AinvB[m - 2, j]
+                        + C[1, m - 1] * AinvB[m - 1, j])
+        acc = 0.0
+        for r in range(0, m, 2):
+            acc += C[2, r] * AinvB[r, j]
+        schur[2, j] -= acc
     for i in range(N_BORDER):
         for j in range(N_BORDER):
             if not math.isfinite(schur[i, j]):
@@ -239,7 +302,7 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, Wm: Array, Lm
 
 @numba.njit(cache=True)
 def _consistent(z: Array, geo: Array, n: int, par: Array, jac: tuple, lu: tuple,
-                f: Array, work: Array, zp: Array, col: Array) -> bool:
+                f: Array, work: Array, zp: Array) -> bool:
     """Newton on the algebraic rows (``v``, ``V``, ``Q``) for fixed differential unknowns,
     in place on ``z`` (:func:`neurogel.axoplasm.integrator.consistent_state`)."""
     Jb, JB, JC, JD = jac
@@ -262,9 +325,10 @@ def _consistent(z: Array, geo: Array, n: int, par: Array, jac: tuple, lu: tuple,
         if f_max < 1e-13 * (1.0 + z_max):
             return True
         _jacobian(z, f, geo, n, par, Jb, JB, JC, JD, work, zp)
-        if not _factor(Jb, JB, JC, JD, 1.0, Wm, Lm, piv, C, AinvB, Sinv, col, True):
+        if not _factor(Jb, JB, JC, JD, 1.0, Wm, Lm, piv, C, AinvB, Sinv, True):
             return False
-        step = _bordered_solve(Wm, Lm, piv, C, AinvB, Sinv, f)     # (-J_alg) step = f
+        step = zp                                 # (-J_alg) step = f
+        _solve(Wm, Lm, piv, C, AinvB, Sinv, f, step)
         s_max, z_max = 0.0, 0.0
         for k in range(size):
             z[k] += step[k]
@@ -303,11 +367,11 @@ def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: 
         cnt[C_RHS] += 1
         for k in range(size):
             f[k] = mass[k] * (z[k] - psi[k]) - hg * f[k]
-        step = _bordered_solve(Wm, Lm, piv, C, AinvB, Sinv, f)
+        _solve(Wm, Lm, piv, C, AinvB, Sinv, f, dz)
         cnt[C_NEWTON] += 1
         norm = 0.0
         for k in range(size):
-            dz[k] = -step[k]
+            dz[k] = -dz[k]
             z[k] += dz[k]
             norm = max(norm, abs(dz[k]) / wgt[k])
         if not math.isfinite(norm):
@@ -343,13 +407,13 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
     Jb, JB, JC, JD = jac
     Wm, Lm, piv, C, AinvB, Sinv = lu
     y_prev, F_prev = hist
-    wgt, psi, f, dz, col = buf
+    wgt, psi, f, dz = buf
     size = y.size
     stages = c.size
     hg = h * gamma
     _weights(y, n, rtol, atol, layer, wgt)
     if cnt[C_LU_VALID] == 0 or sc[S_LU_H] != h:
-        if not _factor(Jb, JB, JC, JD, hg, Wm, Lm, piv, C, AinvB, Sinv, col, False):
+        if not _factor(Jb, JB, JC, JD, hg, Wm, Lm, piv, C, AinvB, Sinv, False):
             cnt[C_LU_VALID] = 0
             return False, _NEWTON, math.inf, 0.0    # a singular Newton matrix: smaller h
         cnt[C_FACTORIZATIONS] += 1
@@ -418,7 +482,8 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
             for j in range(stages):
                 acc += E[j] * Fs[j, k]
         f[k] = h * acc
-    filtered = _bordered_solve(Wm, Lm, piv, C, AinvB, Sinv, f)
+    filtered = dz
+    _solve(Wm, Lm, piv, C, AinvB, Sinv, f, filtered)
     _weights(out_y, n, rtol, atol, layer, wgt)
     error = 0.0
     for k in range(size):
@@ -461,7 +526,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
     ``next_check``, leaves ``[l_low, l_high]`` or falls below ``collapse``, or a failure;
     the controller of :meth:`ReferenceStepper.advance`."""
     y_prev, F_prev = hist
-    wgt, psi, f, dz, col = buf
+    wgt, psi, f, dz = buf
     size = z.size
     m = 2 * n
     while True:
@@ -569,7 +634,7 @@ class CompiledStepper:
                    np.zeros((N_BORDER, m)), np.zeros((m, N_BORDER)),
                    np.zeros((N_BORDER, N_BORDER)))
         self.hist = (np.zeros(size), np.zeros(size))
-        self.buf = tuple(np.zeros(size) for _ in range(4)) + (np.zeros(m),)
+        self.buf = tuple(np.zeros(size) for _ in range(4))
         self.out_y, self.out_F, self.zp = np.zeros(size), np.zeros(size), np.zeros(size)
         self.z_old, self.stage = np.zeros(size), np.zeros(self.tableau.stages)
         self.Fs = np.zeros((self.tableau.stages, size))
@@ -579,7 +644,7 @@ class CompiledStepper:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         z = np.array(z, dtype=float)
         ok = _consistent(z, self.geo, self.disc.N, self.par, self.jac, self.lu, self.buf[2],
-                         self.buf[3], self.zp, self.buf[4])
+                         self.buf[3], self.zp)
         self.cnt[C_LU_VALID] = 0
         return z, bool(ok)
 
