@@ -256,3 +256,19 @@ def test_pool_workers_run_one_blas_thread():
 
     with ProcessPoolExecutor(1, initializer=engine.single_threaded) as pool:
         assert pool.submit(_blas_threads).result() == 1
+
+
+def test_dask_workers_get_the_allocator_settings(tmp_path):
+    """A sweep on an existing cluster registers the allocator plugin on every worker."""
+    from distributed import Client, LocalCluster
+
+    from neurogel.sweep.allocator import tune_allocator
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        s = run_sweep(grid(6, 2), "eps0", tmp_path / "d.zarr",
+                      scheduler=cluster.scheduler_address, chunk_points=6)
+        assert s.complete
+        names = client.run(lambda dask_worker: sorted(dask_worker.plugins))
+        assert all("neurogel-allocator" in v for v in names.values())
+        assert all(client.run(tune_allocator).values())

@@ -14,7 +14,9 @@ Executors
   pool, which is replaced, and the blocks it held are computed again;
 * Dask: an existing ``distributed`` scheduler (``scheduler="tcp://..."``) or a
   :class:`distributed.LocalCluster` of ``dask_workers`` single-threaded processes.  A worker
-  that dies has its tasks rescheduled by the scheduler.
+  that dies has its tasks rescheduled by the scheduler.  Every worker gets the allocator
+  settings of :mod:`neurogel.sweep.allocator` (without them a point takes about 1.5 times
+  as long in a Dask worker as in a local process).
 """
 
 from __future__ import annotations
@@ -216,6 +218,8 @@ def _dask(tasks: Iterable[BlockTask], scheduler: str | None, dask_workers: int |
     from distributed import Client, LocalCluster
     from distributed import wait as dwait
 
+    from .allocator import AllocatorSettings
+
     cluster = None
     if scheduler is None:
         cluster = LocalCluster(n_workers=dask_workers or 2, threads_per_worker=1,
@@ -224,6 +228,7 @@ def _dask(tasks: Iterable[BlockTask], scheduler: str | None, dask_workers: int |
     else:
         client = Client(scheduler)
     try:
+        client.register_plugin(AllocatorSettings())
         n = max(sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()), 1)
         yield from _bounded(lambda t: client.submit(evaluate_block, t, pure=False),
                             lambda s: dwait(list(s), return_when="FIRST_COMPLETED").done,
