@@ -80,11 +80,29 @@ def main() -> None:
               f"{1e3 * s.point_time:.3f} ms/point solver); states {s.counts}")
 
         if args.dask_full:
-            t_dask, _ = timed_sweep(g, args.method, tmp, "fulld", dask_workers=2)
-            ratio = t_dask / t_full
-            print(f"    same sweep on a Dask LocalCluster(2) started by the sweep: {t_dask:.2f} s, "
-                  f"Dask / local = {ratio:.3f} (overhead {100 * (ratio - 1):+.1f}%, "
-                  "target <= +15%)")
+            # two rounds, interleaved, best of each: this host's speed drifts by ~10 %
+            times: dict[str, list[float]] = {"local": [t_full], "started": [], "running": []}
+            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                              dashboard_address=None) as cluster:
+                timed_sweep(Points(BASE, {"Q": (0.01, 0.05, -0.01, 0.02)}), args.method, tmp,
+                            "warmfull", scheduler=cluster.scheduler_address, chunk_points=1)
+                for k in range(2):
+                    times["started"].append(
+                        timed_sweep(g, args.method, tmp, f"fulld{k}", dask_workers=2)[0])
+                    times["running"].append(timed_sweep(
+                        g, args.method, tmp, f"fullw{k}", scheduler=cluster.scheduler_address)[0])
+                    if k == 0:
+                        times["local"].append(
+                            timed_sweep(g, args.method, tmp, "full2b", workers=2)[0])
+            t_local = min(times["local"])
+            print(f"    local, 2 processes: {', '.join(f'{t:.2f}' for t in times['local'])} s")
+            for label, key in (("started by the sweep", "started"), ("already running",
+                                                                     "running")):
+                t = min(times[key])
+                ratio = t / t_local
+                print(f"    same sweep on a Dask LocalCluster(2) {label}: "
+                      f"{', '.join(f'{x:.2f}' for x in times[key])} s; best / best local = "
+                      f"{ratio:.3f} (overhead {100 * (ratio - 1):+.1f}%, target <= +15%)")
 
         sub = fig5a_grid(args.n_q, args.ratio_eps)
         t1, _ = timed_sweep(sub, args.method, tmp, "sub1", workers=1)

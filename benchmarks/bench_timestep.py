@@ -216,7 +216,8 @@ def main() -> None:
     for name, (prob, what) in cases().items():
         print(f"\n== {name} at t = {prob.t_end:g}  (target relative error {TARGET:g})")
         print(f"{'N':>5} {'explicit s':>12} {'BDF s':>9} {'neurogel s':>10} {'expl/ng':>9} "
-              f"{'BDF/ng':>7} {'err expl':>9} {'err BDF':>9} {'err ng':>9} {'ng us/N':>8}")
+              f"{'BDF/ng':>7} {'err expl':>9} {'err BDF':>9} {'err ng':>9} {'ng us/N':>8} "
+              f"{'rtol BDF':>8} {'rtol ng':>8}")
         for n in sizes:
             ref = getattr(run_neurogel(prob, n, 1e-11)[1], what)
             for rtol in RTOLS:
@@ -227,6 +228,7 @@ def main() -> None:
             # best of five (neurogel) and of three (BDF): CPU times on this shared host vary
             # by up to 30 % from run to run
             t_ng = min([t_ng] + [run_neurogel(prob, n, rtol)[0] for _ in range(4)])
+            rtol_ng = rtol
             for rtol in RTOLS:
                 t_bdf, val = run_bdf(prob, n, rtol, what)
                 err_bdf = abs(val - ref) / abs(ref)
@@ -239,7 +241,7 @@ def main() -> None:
             mark = "*" if extrap else " "
             print(f"{n:>5} {t_ex:>11.3g}{mark} {t_bdf:>9.3g} {t_ng:>10.3g} {t_ex / t_ng:>9.3g} "
                   f"{t_bdf / t_ng:>7.3g} {err_ex:>9.2g} {err_bdf:>9.2g} {err_ng:>9.2g} "
-                  f"{t_ng / n * 1e6:>8.3g}")
+                  f"{t_ng / n * 1e6:>8.3g} {rtol:>8.0e} {rtol_ng:>8.0e}")
             if extrap:
                 print(f"      * explicit timed over {WINDOW:g} s and extrapolated to "
                       f"{steps:.3g} steps")

@@ -31,3 +31,12 @@ def test_simulate_bad_input_exits_2():
     assert res.exit_code == 2 and "n_cells" in res.output
     res = runner.invoke(app, ARGS + ["--out", "x.txt"])
     assert res.exit_code == 2 and "--out" in res.output
+
+
+def test_simulate_method_option():
+    runs = [json.loads(runner.invoke(app, ARGS + ["--json", "--method", m]).stdout)
+            for m in ("esdirk3", "trbdf2")]
+    assert [r["state"] for r in runs] == ["collapse", "collapse"]
+    assert abs(runs[0]["t_final"] - runs[1]["t_final"]) < 1e-3 * runs[1]["t_final"]
+    res = runner.invoke(app, ARGS + ["--method", "euler"])
+    assert res.exit_code == 2 and "'method'" in res.output

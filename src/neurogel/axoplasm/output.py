@@ -135,7 +135,7 @@ class SimulationResult:
                               {"units": "Pa"})
         coupling = self.problem.coupling
         ds.attrs = provenance(
-            solver="neurogel.axoplasm.simulate (finite volumes + TR-BDF2)",
+            solver=f"neurogel.axoplasm.simulate (finite volumes + {self.options.method})",
             **{f"param_{k}": v for k, v in self.problem.params.to_dict().items()},
             l0=self.problem.l0, t_end=self.problem.t_end,
             coupling=coupling.name if coupling is not None else "none",

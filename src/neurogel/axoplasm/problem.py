@@ -18,13 +18,15 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..parameters import Dimensionless, ParameterError, check_finite
-from ..physical import PhysicalParameters
+
+if TYPE_CHECKING:
+    from ..physical import PhysicalParameters
 
 __all__ = ["AxoplasmProblem", "SolverOptions", "TipCoupling", "METHODS"]
 

@@ -7,9 +7,12 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
 * space: mass-conserving finite volumes for ``rho_hat = l rho`` on a mesh graded towards the
   tip, the momentum balance for ``v`` on the dual cells, all solved together with ``l`` and
   ``dl/dt`` as one index-1 DAE (:mod:`neurogel.axoplasm.discretization`);
-* time: the L-stable TR-BDF2 pair with an embedded error estimate, sparse LU of the banded
-  plus bordered Newton matrix, Jacobian reuse (:mod:`neurogel.axoplasm.integrator`); the step
-  is limited by accuracy only, never by ``dt ~ dx^2``;
+* time: an L-stable, stiffly accurate ESDIRK pair with an embedded error estimate
+  (:mod:`neurogel.axoplasm.tableaus`: third-order ``esdirk3`` by default, or TR-BDF2), one
+  bordered banded LU of the Newton matrix per step size, Jacobian reuse; the whole step loop
+  runs compiled (:mod:`neurogel.axoplasm.compiled`) with the Python stepper of
+  :mod:`neurogel.axoplasm.integrator` as its reference; the step is limited by accuracy
+  only, never by ``dt ~ dx^2``;
 * the mesh is rebuilt for the current length (conservative, third-order remap that uses the
   known tip density, so a regrid barely moves ``V``) when ``l`` has changed by
   ``regrid_factor``, so the tip layers stay resolved while ``l`` grows or shrinks;

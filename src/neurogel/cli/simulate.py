@@ -10,6 +10,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
 from ..axoplasm.output import write_dataset
+from ..axoplasm.problem import METHODS
 from ..axoplasm.timestep import default_budget, default_start
 from .app import app
 from .options import (
@@ -45,6 +46,9 @@ def simulate_command(
                                          rich_help_panel=_S)] = 200,
     rtol: Annotated[float, typer.Option("--rtol", help="Relative tolerance.",
                                         rich_help_panel=_S)] = 1e-6,
+    method: Annotated[str, typer.Option(
+        "--method", help=f"Time integrator: {' or '.join(METHODS)} (the ESDIRK pairs of "
+        "neurogel.axoplasm.tableaus).", rich_help_panel=_S)] = METHODS[0],
     growth_cone: Annotated[bool, typer.Option(
         "--growth-cone", help="Couple the tip load to the growth cone, V_gc(Q) = dl/dt.",
         rich_help_panel=_S)] = False,
@@ -83,7 +87,7 @@ def simulate_command(
     problem = AxoplasmProblem(
         p, l0=length, t_end=t_end if t_end is not None else default_budget(p), rho0=rho0,
         coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
-    options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2)
+    options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2, method=method)
     if as_json:
         result = simulate(problem, options, n_saves=n_saves)
     else:
