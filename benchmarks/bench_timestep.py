@@ -8,10 +8,12 @@
 (2) a method-of-lines baseline: ``scipy.integrate.solve_ivp(method="BDF")`` on the same
     semi-discretisation as neurogel, the cortical velocity eliminated by a banded solve in
     every right-hand side (the ODE Jacobian is then dense);
-(3) ``neurogel.axoplasm.simulate`` (TR-BDF2 on the banded DAE).
+(3) ``neurogel.axoplasm.simulate`` (its default ESDIRK3 pair, compiled step loop, on the
+    banded DAE).
 
-``--lu`` instead times (3) with its bordered banded LU against the same run with the
-general sparse LU (SuperLU, natural order) it replaced, best of five each, in this process.
+``--lu`` instead times the Python reference stepper of (3) with its bordered banded LU
+against the same run with the general sparse LU (SuperLU, natural order) it replaced, and
+the compiled step loop on the same runs, best of five each, in this process.
 
 Times are CPU seconds of this process (``time.process_time``, robust to a shared host).
 
@@ -59,9 +61,10 @@ def cases() -> dict[str, tuple[AxoplasmProblem, str]]:
 
 
 # ---------------------------------------------------------------------- (3) neurogel
-def run_neurogel(prob: AxoplasmProblem, n: int, rtol: float) -> tuple[float, float]:
+def run_neurogel(prob: AxoplasmProblem, n: int, rtol: float, compiled: bool = True
+                 ) -> tuple[float, float]:
     opts = SolverOptions(n_cells=n, rtol=rtol, atol=rtol * 1e-2, regrid_factor=math.inf,
-                         decide=False)
+                         decide=False, compiled=compiled)
     t0 = time.process_time()
     res = simulate(prob, opts, n_saves=2)
     elapsed = time.process_time() - t0
@@ -181,7 +184,8 @@ def run_explicit(prob: AxoplasmProblem, n: int, what: str, budget_s: float
 
 
 def compare_lu(n: int) -> None:
-    """neurogel with the bordered banded LU versus SuperLU on the same runs."""
+    """The Python reference stepper with the bordered banded LU versus the same runs with the
+    general sparse LU (SuperLU) it replaced, and the compiled step loop on the same runs."""
     banded = Discretization.newton_factor
 
     def superlu(self: Discretization, jac: object, hd: float) -> object:
@@ -193,11 +197,14 @@ def compare_lu(n: int) -> None:
         best = {}
         for label, factor in (("SuperLU", superlu), ("banded", banded)) * 2:
             Discretization.newton_factor = factor
-            t = min(run_neurogel(prob, n, rtol)[0] for _ in range(5))
+            t = min(run_neurogel(prob, n, rtol, compiled=False)[0] for _ in range(5))
             best[label] = min(best.get(label, math.inf), t)
         Discretization.newton_factor = banded
-        print(f"{name:>16}: SuperLU {best['SuperLU']:.4f}  banded {best['banded']:.4f}  "
-              f"ratio {best['SuperLU'] / best['banded']:.2f}")
+        compiled = min(run_neurogel(prob, n, rtol)[0] for _ in range(5))
+        print(f"{name:>16}: Python stepper with SuperLU {best['SuperLU']:.4f}, with the banded "
+              f"LU {best['banded']:.4f} (ratio {best['SuperLU'] / best['banded']:.2f}); "
+              f"compiled loop {compiled:.4f} ({best['banded'] / compiled:.2f}x the Python "
+              "stepper)")
 
 
 def main() -> None:
