@@ -7,6 +7,7 @@ run is bounded by ``len(save_times) * (4 N + 8)`` numbers.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -148,12 +149,19 @@ class SimulationResult:
 
 
 def write_dataset(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write to netCDF (``.nc``, h5netcdf engine) or zarr (``.zarr``), chosen by suffix."""
+    """Write to netCDF (``.nc``, h5netcdf engine) or zarr (``.zarr``), chosen by suffix.
+
+    A zarr store gets consolidated metadata, so that ``xarray.open_zarr(path)`` reads it
+    without a fallback warning; zarr's notice that consolidated metadata is not yet part of
+    its format 3 specification is silenced here, where it would only be noise.
+    """
     path = Path(path)
     if path.suffix == ".nc":
         ds.to_netcdf(path, engine="h5netcdf")
     elif path.suffix == ".zarr":
-        ds.to_zarr(path, mode="w")
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
+            ds.to_zarr(path, mode="w", consolidated=True)
     else:
         raise ValueError(f"output file {str(path)!r} must end in .nc or .zarr")
     return path
