@@ -239,6 +239,38 @@ def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, S
 
 
 @numba.njit(cache=True)
+def _invert(M: Array, out: Array) -> bool:
+    """``out = M^{-1}`` for the small Schur complement, by Gauss-Jordan elimination with
+    partial pivoting (``M`` is overwritten); False when a pivot is zero."""
+    k = M.shape[0]
+    out[:, :] = 0.0
+    for i in range(k):
+        out[i, i] = 1.0
+    for c in range(k):
+        p = c
+        for r in range(c + 1, k):
+            if abs(M[r, c]) > abs(M[p, c]):
+                p = r
+        if M[p, c] == 0.0:
+            return False
+        if p != c:
+            for j in range(k):
+                M[c, j], M[p, j] = M[p, j], M[c, j]
+                out[c, j], out[p, j] = out[p, j], out[c, j]
+        inv = 1.0 / M[c, c]
+        for j in range(k):
+            M[c, j] *= inv
+            out[c, j] *= inv
+        for r in range(k):
+            if r != c and M[r, c] != 0.0:
+                f = M[r, c]
+                for j in range(k):
+                    M[r, j] -= f * M[c, j]
+                    out[r, j] -= f * out[c, j]
+    return True
+
+
+@numba.njit(cache=True)
 def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, Wm: Array, Lm: Array,
             piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array,
             algebraic: bool) -> bool:
@@ -290,9 +322,8 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, Wm: Array, Lm
         for j in range(N_BORDER):
             if not math.isfinite(schur[i, j]):
                 return False
-    if abs(np.linalg.det(schur)) == 0.0:
+    if not _invert(schur, Sinv):
         return False
-    Sinv[:, :] = np.linalg.inv(schur)
     for i in range(N_BORDER):
         for j in range(N_BORDER):
             if not math.isfinite(Sinv[i, j]):
