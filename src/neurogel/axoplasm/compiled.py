@@ -561,7 +561,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
     size = z.size
     m = 2 * n
     while True:
-        t, h = sc[S_T], sc[S_H]
+        t, h = sc[S_T], min(sc[S_H], h_max)
         clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
         h_try = target - t if clipped else h
         accepted, reason, error, rate = _attempt(z, F, h_try, out_y, out_F, stage, mass, geo,

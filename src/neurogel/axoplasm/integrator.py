@@ -258,14 +258,14 @@ class ReferenceStepper:
         step that reaches ``target``, passes ``next_check`` or takes ``l`` out of
         ``[l_low, l_high]`` (``ADVANCE_STEP``), or below ``collapse``
         (``ADVANCE_COLLAPSE``); and on failure: more than ``max_steps`` attempts, a step
-        below ``h_min``, or a failed fixed step.  Steps grow to at most ``h_max``.  A rejected
+        below ``h_min``, or a failed fixed step.  Steps are at most ``h_max``.  A rejected
         step is retried with the step factor of its error estimate, or, after a Newton
         failure, with a fresh Jacobian (then a quarter of the step).  After an accepted step
         the step size changes only when the factor leaves [1, 1.5] (the LU is kept), and the
         Jacobian is renewed when Newton contracted slower than 0.2.
         """
         while True:
-            t, h, z = self.t, self.h, self.z
+            t, h, z = self.t, min(self.h, h_max), self.z
             clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
             h_try = target - t if clipped else h
             out = self.attempt(z, self.F, h_try)

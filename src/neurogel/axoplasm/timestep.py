@@ -235,10 +235,13 @@ class _Run:
             self._save(0.0, disc, z)
             self.save_times.pop(0)
         regrid = math.log(options.regrid_factor)
-        # the state checks need samples from the steps, not from within one long step
-        h_max = self.interval if options.decide else math.inf
         c_stages = TABLEAUS[options.method].c
         while True:
+            # a motile decision extrapolates V(t) from the samples, which must then come from
+            # the steps, not from the interpolant inside one long step: while V is above the
+            # motile floor a step spans at most one check interval
+            moving = options.decide and float(stepper.z[disc.iV]) > self.monitor.velocity_floor
+            h_max = self.interval if moving else math.inf
             target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
             if options.uniform or not math.isfinite(regrid):
                 l_low, l_high = 0.0, math.inf
