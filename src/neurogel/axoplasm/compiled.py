@@ -5,15 +5,18 @@ work around the compiled residual and solves (about 0.35 ms per step at ``N = 40
 everything between two events of the controller of :func:`neurogel.axoplasm.simulate`
 (a save time, a state check, a regrid, a collapse, a failure) runs in one compiled call:
 the residual with its border rows, the coloured finite-difference Jacobian written straight
-into the bordered banded storage, the factorisation of ``M - h d J``, the two Newton stage
-solves, the embedded error estimate and the step-size control.  The formulas, the order of
-the operations and the decisions are those of :class:`neurogel.axoplasm.integrator.ReferenceStepper`
-and of its controller :meth:`ReferenceStepper.advance`, which the tests compare step by
-step; the reference stays the only path for a tip coupling that is not affine in
-``(Q, V, l)``.
+into the bordered banded storage, the factorisation of ``M - h gamma J``, the Newton solves
+of the implicit stages of the tableau (:mod:`neurogel.axoplasm.tableaus`), the embedded
+error estimate and the step-size control; also the consistent algebraic unknowns of a new
+state.  The formulas and the decisions are those of
+:class:`neurogel.axoplasm.integrator.ReferenceStepper` and of its controller
+:meth:`ReferenceStepper.advance`, against which the tests compare it; the reference stays
+the only path for a tip coupling that is not affine in ``(Q, V, l)``.
 
 The tip-load row is the affine law ``f_Q = c0 + cQ Q + cV V + cl l`` (a fixed load:
-``(Q, -1, 0, 0)``; the growth cone of Eq. velocity_cone: ``V_gc(Q) - V``).
+``(Q, -1, 0, 0)``; the growth cone of Eq. velocity_cone: ``V_gc(Q) - V``).  The state and
+the counters live in small arrays (``sc``, ``cnt``; slots below) that the compiled
+functions update in place.
 """
 
 from __future__ import annotations
@@ -47,12 +50,12 @@ Array = NDArray[np.float64]
 REASONS = ("", "non-finite", "density", "newton", "error")
 _OK, _NONFINITE, _DENSITY, _NEWTON, _ERROR = 0, 1, 2, 3, 4
 # slots of the scalar state vector
-S_T, S_H, S_LU_H, S_THETA, S_H_PREV, S_ERROR, S_RATE, S_T_OLD, S_L_OLD = range(9)
-N_SCALARS = 9
+S_T, S_H, S_LU_H, S_THETA, S_H_PREV, S_T_OLD, S_L_OLD = range(7)
+N_SCALARS = 7
 # slots of the integer state vector (the first eight are the StepStats counters, in order)
 (C_STEPS, C_REJECTED, C_NEWTON_FAILURES, C_JACOBIANS, C_FACTORIZATIONS, C_RHS, C_NEWTON,
- C_REGRIDS, C_LU_VALID, C_JAC_FRESH, C_HISTORY, C_ATTEMPTS, C_CLIPPED, C_REASON) = range(14)
-N_COUNTERS = 14
+ C_REGRIDS, C_LU_VALID, C_JAC_FRESH, C_HISTORY, C_ATTEMPTS, C_REASON) = range(13)
+N_COUNTERS = 13
 _STAT_NAMES = ("steps", "rejected", "newton_failures", "jacobians", "factorizations",
                "rhs_evaluations", "newton_iterations", "regrids")
 
@@ -603,8 +606,6 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
         cnt[C_HISTORY] = 1
         t = target if clipped else t + h_try
         sc[S_T] = t
-        sc[S_ERROR] = error
-        sc[S_RATE] = rate
         fac = _step_factor(error)
         h_new = h_try * fac
         if clipped and fac >= 1.0:
@@ -614,7 +615,6 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
                 h = min(h_new, h_max)
         sc[S_H] = h
         cnt[C_JAC_FRESH] = 0
-        cnt[C_CLIPPED] = 1 if clipped else 0
         length = z[m]
         if length <= collapse:
             return ADVANCE_COLLAPSE
