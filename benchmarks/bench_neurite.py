@@ -18,9 +18,9 @@ import time
 from collections.abc import Callable
 
 from neurogel.analytic.neurite import neurite_state_metamodel
-from neurogel.neurite_dynamics import simulate_neurite
+from neurogel.neurite.dynamics import simulate_neurite
+from neurogel.neurite.whole import solve_neurite_full
 from neurogel.parameters import PAPER_DEFAULTS
-from neurogel.whole_neurite import solve_neurite_full
 
 POINTS = {
     "static, eps=1": PAPER_DEFAULTS.replace(eps=1.0),

@@ -26,7 +26,7 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 from neurogel.cli.main import app
-from neurogel.paper_comparison import compare, row_keys
+from neurogel.reproduce.paper_comparison import compare, row_keys
 
 
 def _reproduce(out: Path, names: list[str]) -> tuple[float, str]:

@@ -13,8 +13,8 @@ import argparse
 
 from neurogel import PAPER_PHYSICAL, Dimensionless
 from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.neurite.trends import motile_reference, run_trends
 from neurogel.treatments import Treatment, apply_treatments, describe_drug, drug_names
-from neurogel.trends import motile_reference, run_trends
 
 
 def show(label: str, p: Dimensionless) -> None:

@@ -15,7 +15,7 @@ import argparse
 import numpy as np
 
 from neurogel import PhysicalParameters
-from neurogel.towing import thresholds, tow_curve
+from neurogel.neurite.towing import thresholds, tow_curve
 
 
 def main(quick: bool) -> None:

@@ -15,7 +15,7 @@ import pytest
 from neurogel.axoplasm import classify_by_simulation
 from neurogel.axoplasm.events import StateMonitor, tail_length
 from neurogel.axoplasm.waves import solve_travelling_wave, stalling_threshold
-from neurogel.neurite_dynamics import simulate_neurite
+from neurogel.neurite.dynamics import simulate_neurite
 from neurogel.parameters import Dimensionless
 from neurogel.results import State
 

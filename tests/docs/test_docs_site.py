@@ -58,7 +58,7 @@ def test_every_nav_entry_exists_and_every_page_is_in_the_nav(config):
 def test_api_targets_import():
     targets = {m for p in _markdown_pages()
                for m in re.findall(r"^::: ([\w.]+)", p.read_text(), flags=re.M)}
-    assert "neurogel.report" in targets and "neurogel.parameters" in targets
+    assert "neurogel.reproduce.report" in targets and "neurogel.parameters" in targets
     for target in sorted(targets):
         importlib.import_module(target)
 

@@ -9,8 +9,8 @@ from typer.testing import CliRunner
 
 from neurogel.analytic.neurite import neurite_state_metamodel
 from neurogel.cli.main import app
+from neurogel.neurite.towing import thresholds
 from neurogel.parameters import PAPER_DEFAULTS
-from neurogel.towing import thresholds
 from neurogel.treatments import apply_treatments
 
 runner = CliRunner()

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from neurogel.analytic import metamodel, static_eps0
+from neurogel.neurite.towing import thresholds, tow, tow_curve
 from neurogel.parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from neurogel.physical import PhysicalParameters
 from neurogel.results import State
-from neurogel.towing import thresholds, tow, tow_curve
 
 AREA_1UM = math.pi * (0.5e-6) ** 2  # m^2, cross-section of a 1 um neurite
 

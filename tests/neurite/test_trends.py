@@ -6,9 +6,7 @@ from __future__ import annotations
 import pytest
 
 from neurogel.analytic import metamodel
-from neurogel.parameters import PAPER_DEFAULTS, ParameterError
-from neurogel.results import State
-from neurogel.trends import (
+from neurogel.neurite.trends import (
     DOSES,
     TRENDS,
     _Check,
@@ -17,7 +15,9 @@ from neurogel.trends import (
     run_trend,
     run_trends,
 )
-from neurogel.whole_neurite import neurite_state
+from neurogel.neurite.whole import neurite_state
+from neurogel.parameters import PAPER_DEFAULTS, ParameterError
+from neurogel.results import State
 
 #: Verdicts of the meta-model with the dose table, (paper defaults, motile reference).
 EXPECTED = {
@@ -135,7 +135,7 @@ def test_full_model_motile_reference_moves_at_10um_per_h():
 
 
 def test_towing_trend_at_both_references():
-    from neurogel.towing import thresholds
+    from neurogel.neurite.towing import thresholds
 
     results = run_trends(scan=False, keys=["towing"])
     assert [r.verdict for r in results] == ["reproduced", "reproduced"]

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from neurogel.analytic import metamodel, static_eps0
-from neurogel.figures import fig4
 from neurogel.parameters import Dimensionless
+from neurogel.reproduce.figures import fig4
 from neurogel.results import State, Status
 from neurogel.sweep import methods
 from neurogel.sweep.engine import BlockTask, evaluate_block

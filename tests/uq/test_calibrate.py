@@ -8,9 +8,9 @@ import pytest
 from scipy.stats import chi2 as chi2_law
 
 from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.neurite.towing import tow
 from neurogel.parameters import ParameterError
 from neurogel.physical import PhysicalParameters
-from neurogel.towing import tow
 from neurogel.uq.calibrate import CalibrationProblem, fit, posterior
 from neurogel.uq.forward import predict
 from neurogel.uq.observations import Observations

@@ -150,7 +150,7 @@ def test_full_route_is_used_or_reported_unavailable():
     try:
         check_route("full")
     except RouteUnavailable as exc:
-        assert "neurogel.whole_neurite" in str(exc)
+        assert "neurogel.neurite.whole" in str(exc)
     else:
         out = evaluate_point(PhysicalParameters(), "full")
         assert STATE_NAMES[int(out["state"])] in ("static", "failed")
@@ -204,7 +204,7 @@ def test_executor_and_route_combinations_are_checked():
 
 def test_solver_failures_become_failed_points(monkeypatch):
     pytest.importorskip("neurogel.axoplasm.steady")
-    import neurogel.whole_neurite as wn
+    import neurogel.neurite.whole as wn
     from neurogel.results import Status
 
     space = ParameterSpace.table_i()

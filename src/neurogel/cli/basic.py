@@ -103,7 +103,7 @@ def state(
     if method is StateMethod.metamodel:
         res = neurite.neurite_state_metamodel(p).to_dict()
     else:
-        from ..whole_neurite import neurite_state_full
+        from ..neurite.whole import neurite_state_full
 
         res = neurite_state_full(p).to_dict()
     res = dict(res)

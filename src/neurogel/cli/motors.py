@@ -174,7 +174,7 @@ def phase_command(
     if plot is not None:
         from matplotlib.figure import Figure
 
-        from ..figures.fig_motors import draw_phase
+        from ..reproduce.figures.fig_motors import draw_phase
 
         fig = Figure(figsize=(5, 4))
         draw_phase(ds, fig.subplots())

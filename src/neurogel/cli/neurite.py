@@ -76,8 +76,8 @@ def treat(
 ) -> None:
     """Neurite state before and after drug treatments applied in sequence (paper defaults
     unless parameters are given)."""
+    from ..neurite.whole import neurite_state
     from ..treatments import Treatment, apply_treatments
-    from ..whole_neurite import neurite_state
 
     if len(drug) != len(dose):
         raise ValueError(f"give one --dose per --drug: got {len(drug)} drug(s) and "
@@ -123,8 +123,8 @@ def tow(
 ) -> None:
     """Towing: length (um) or growth velocity (um/h) of the axoplasm pulled by a tip force,
     and the two force thresholds (growth cone lifted)."""
-    from ..towing import thresholds
-    from ..towing import tow as tow_one
+    from ..neurite.towing import thresholds
+    from ..neurite.towing import tow as tow_one
 
     if not (math.isfinite(diameter) and diameter > 0):
         raise ValueError(f"--diameter must be a positive length in um, got {diameter!r}")
@@ -156,7 +156,7 @@ def trends(
     as_json: JsonOpt = False,
 ) -> None:
     """Run the paper's experimental trends as checks and print the predicted state changes."""
-    from ..trends import DOSES, run_trends
+    from ..neurite.trends import DOSES, run_trends
 
     results = run_trends(method.value, scan=scan and method is Route.metamodel, keys=only)
     if as_json:
@@ -183,7 +183,7 @@ def compare_routes_cmd(
 ) -> None:
     """Whole-neurite state by the meta-model and the full model (steady coupled, optionally
     simulated) at points across the phase diagram, eps = 1e-3 and 1."""
-    from ..route_comparison import (
+    from ..neurite.compare import (
         compare_grid,
         compare_routes,
         comparison_points,

@@ -208,7 +208,7 @@ def phase_diagram(
     import matplotlib
 
     matplotlib.use("Agg")
-    from ..figures.fig5a import phase_diagram_data, plot_phase_diagram
+    from ..reproduce.figures.fig5a import phase_diagram_data, plot_phase_diagram
     from ..sweep import open_dataset, summarize
     from ..sweep.boundaries import grid_boundary, inconsistent_cells
 

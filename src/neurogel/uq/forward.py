@@ -1,7 +1,7 @@
 """Predictions of the observables of :mod:`neurogel.uq.observations` for one parameter set.
 
 * ``velocity`` / ``length``: the axoplasm towed at its tip by a force ``F`` (growth cone
-  lifted, :mod:`neurogel.towing`), at the load ``Q = F / (E pi d^2/4)``: zero velocity and
+  lifted, :mod:`neurogel.neurite.towing`), at the load ``Q = F / (E pi d^2/4)``: zero velocity and
   the static length of Eq. finite_length for ``Q_mu < Q < Q_s``, the velocity of Eq.
   velocity_neurite_simplified and an infinite length for ``Q > Q_s``, zero length (collapse)
   for ``Q < Q_mu``;
@@ -9,7 +9,7 @@
   (Sec. IV.A, :func:`neurogel.analytic.neurite.neurite_state_metamodel`).
 
 Route ``metamodel`` uses the closed forms directly (fast enough for MCMC); route ``full``
-calls :func:`neurogel.towing.tow` and :func:`neurogel.whole_neurite.solve_neurite_full` with
+calls :func:`neurogel.neurite.towing.tow` and :func:`neurogel.neurite.whole.solve_neurite_full` with
 the free-boundary solvers, where a failed solve predicts NaN.
 """
 
@@ -49,8 +49,8 @@ def _metamodel(p: Dimensionless, g: dict[str, float], obs: Observations) -> np.n
 
 def _full(space: ParameterSpace, x: np.ndarray, p: Dimensionless,
           obs: Observations) -> np.ndarray:
-    from ..towing import tow
-    from ..whole_neurite import solve_neurite_full
+    from ..neurite.towing import tow
+    from ..neurite.whole import solve_neurite_full
 
     phys = space.point(x)
     scales = phys.scales

@@ -9,7 +9,7 @@ what a sensitivity analysis of the boundaries looks at.
 
 Two routes give the state: ``metamodel`` (closed forms, Eqs. finite_length and
 velocity_total_neurite as corrected in docs/errata.md) and ``full`` (the free-boundary model,
-``neurogel.whole_neurite.solve_neurite_full``).  Velocities are returned in um/h and lengths
+``neurogel.neurite.whole.solve_neurite_full``).  Velocities are returned in um/h and lengths
 in um with the scales of each parameter set (Eq. non_dim).
 """
 
@@ -64,10 +64,10 @@ def check_route(route: str) -> None:
     if route == "full":
         try:
             from ..axoplasm import steady  # noqa: F401
-            from ..whole_neurite import solve_neurite_full  # noqa: F401
+            from ..neurite.whole import solve_neurite_full  # noqa: F401
         except ImportError as exc:
             raise RouteUnavailable(
-                f"route 'full' needs neurogel.whole_neurite and neurogel.axoplasm.steady ({exc})"
+                f"route 'full' needs neurogel.neurite.whole and neurogel.axoplasm.steady ({exc})"
             ) from None
 
 
@@ -75,7 +75,7 @@ def _solve(p: Dimensionless, route: str) -> tuple[NeuriteState | None, Status]:
     """The whole-neurite state and status; a solver that raises counts as a failed point."""
     if route == "metamodel":
         return neurite_state_metamodel(p), Status.SUCCESS
-    from ..whole_neurite import solve_neurite_full
+    from ..neurite.whole import solve_neurite_full
 
     try:
         r = solve_neurite_full(p)

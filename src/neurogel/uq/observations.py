@@ -11,7 +11,7 @@ Columns
 -------
 observable (required)
     ``velocity`` (um/h) or ``length`` (um) of the axoplasm towed by the tip force
-    ``force_pN`` (the growth cone lifted, :mod:`neurogel.towing`); ``neurite_velocity``
+    ``force_pN`` (the growth cone lifted, :mod:`neurogel.neurite.towing`); ``neurite_velocity``
     (um/h) or ``neurite_length`` (um) of the whole neurite with its growth cone (Sec. IV.A),
     which need no force.
 value (required)

@@ -9,7 +9,7 @@ processes or Dask) by the sweep's ``metamodel`` method.  The motile velocity is 
 the cone and axoplasm together, :func:`neurogel.analytic.neurite.coupled_velocity` with the
 sweep's ``Q_s`` and the meta-model's linear law; this closing step is what limits the route to
 the meta-model (a free-boundary velocity would need the coupled root of
-:mod:`neurogel.whole_neurite`, which the chunked runner of :mod:`neurogel.uq.runner` uses).
+:mod:`neurogel.neurite.whole`, which the chunked runner of :mod:`neurogel.uq.runner` uses).
 """
 
 from __future__ import annotations

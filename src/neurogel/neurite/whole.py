@@ -1,0 +1,248 @@
+"""The whole neurite of Sec. IV.A by two routes: the meta-model and the full axoplasm model.
+
+The growth cone and the axoplasm share the load ``Q`` at the T-domain (stress continuity).
+The cone moves at ``V_gc(Q) = (v_p - Q/(sqrt(a) T))/2`` (Eq. velocity_cone, ``T =
+tanh(L/(2 l_c))``) and stalls at ``Q_gc``; the axoplasm collapses for ``Q < Q_mu``, is static for
+``Q_mu < Q < Q_s`` and moves at ``V_n(Q) > 0`` for ``Q > Q_s``.  Hence
+
+* ``Q_gc <= Q_mu``: collapse;
+* ``Q_mu < Q_gc < Q_s``: static at the load ``Q = Q_gc`` (the cone stalled), with the axoplasm's
+  static length at that load (Eq. finite_length_axon);
+* ``Q_gc >= Q_s``: motile at the root ``Q*`` in ``(Q_s, Q_gc)`` of ``V_gc(Q) = V_n(Q)``, moving
+  at ``V = V_gc(Q*)``.
+
+The *metamodel* route takes ``Q_s``, the static length and ``V_n`` from the closed forms of
+Sec. II.H (:mod:`neurogel.analytic.neurite`).  The *full* route takes them from the steady
+solvers of the axoplasm problem, Eqs. Model_final_sim_nd (:mod:`neurogel.axoplasm.steady`):
+the stalling threshold (root of the travelling-wave velocity), the static length and the
+travelling-wave velocity ``V_n(Q)``, and solves the coupling equation by Brent's method.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import brentq
+
+from ..analytic import growth_cone
+from ..analytic.neurite import NeuriteState, classify, neurite_state_metamodel
+from ..parameters import Dimensionless, ParameterError
+from ..physical import PAPER_PHYSICAL
+from ..results import MESSAGES, State, Status, provenance
+
+__all__ = [
+    "METHODS",
+    "FullNeuriteResult",
+    "solve_neurite_full",
+    "neurite_state_full",
+    "neurite_state",
+    "STATE_CODES",
+    "phase_grid",
+]
+
+#: Routes to the whole-neurite state ("simulation": :mod:`neurogel.neurite.dynamics`).
+METHODS = ("metamodel", "full", "simulation")
+
+
+@dataclass(frozen=True)
+class FullNeuriteResult:
+    """Result of :func:`solve_neurite_full`: the state, the solver status and its message.
+
+    ``nfev`` counts the travelling-wave solves of the coupling equation.
+    """
+
+    state: NeuriteState
+    status: Status
+    message: str
+    nfev: int = 0
+
+    @property
+    def success(self) -> bool:
+        """True when every axoplasm solve succeeded."""
+        return self.status.success
+
+
+def _failed(p: Dimensionless, Q_s: float, status: Status, message: str,
+            nfev: int = 0) -> FullNeuriteResult:
+    nan = math.nan
+    st = NeuriteState(State.FAILED, nan, nan, p.Qmu, Q_s, p.Q_gc, nan, "full")
+    return FullNeuriteResult(st, status, message, nfev)
+
+
+def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10) -> FullNeuriteResult:
+    """Whole-neurite state from the full axoplasm model coupled to the growth cone.
+
+    Parameters
+    ----------
+    p : Dimensionless
+        The groups; ``p.Q`` is ignored (the tip load is set by the growth cone).
+    xtol : float
+        Absolute tolerance on the tip load ``Q*`` of the motile state.
+
+    Returns
+    -------
+    FullNeuriteResult
+        ``state.method == "full"``; on a numerical failure ``state.state`` is ``failed``, the
+        lengths and velocities NaN, and ``status``/``message`` say which solve failed.
+
+    Notes
+    -----
+    Stress continuity ``sigma(l) = Q`` between the axoplasm (Eqs. Model_final_sim_nd,
+    Model_final_BC_sim_nd) and the cone (Eq. velocity_cone); the motile root of
+    ``V_gc(Q) - V_n(Q)`` is bracketed by ``Q_s`` (where ``V_n = 0 < V_gc``) and ``Q_gc``
+    (where ``V_gc = 0 < V_n``).
+    """
+    if not (math.isfinite(xtol) and xtol > 0):
+        raise ParameterError(f"xtol must be a finite positive number, got {xtol!r}")
+    from ..axoplasm import steady
+
+    thr = steady.stalling_threshold(p)
+    Q_s = float(thr.Q_s)
+    if int(thr.status) < 0 or not math.isfinite(Q_s):
+        status = Status(int(thr.status)) if int(thr.status) < 0 else Status.NON_FINITE
+        return _failed(p, Q_s, status, f"stalling threshold: {thr.message}")
+    Q_mu, Q_gc = p.Qmu, p.Q_gc
+    state = classify(Q_mu, Q_s, Q_gc)
+    ok = MESSAGES[Status.SUCCESS]
+    if state is State.COLLAPSE:
+        return FullNeuriteResult(
+            NeuriteState(state, 0.0, 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"), Status.SUCCESS, ok)
+    if state is State.STATIC:
+        r = steady.solve_static(p.replace(Q=Q_gc))
+        if int(r.status) < 0:
+            return _failed(p, Q_s, Status(int(r.status)), f"static length: {r.message}")
+        return FullNeuriteResult(
+            NeuriteState(state, float(r.length), 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"),
+            Status.SUCCESS, ok)
+    return _motile(p, Q_s, xtol)
+
+
+class _WaveFailure(Exception):
+    def __init__(self, status: int, message: str) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+def _motile(p: Dimensionless, Q_s: float, xtol: float) -> FullNeuriteResult:
+    from ..axoplasm import steady
+
+    count = [0]
+
+    def mismatch(Q: float) -> float:
+        count[0] += 1
+        r = steady.solve_travelling_wave(p.replace(Q=Q))
+        if int(r.status) < 0 or not math.isfinite(r.velocity):
+            raise _WaveFailure(int(r.status), str(r.message))
+        return growth_cone.velocity(p, Q) - float(r.velocity)
+
+    Q_gc = p.Q_gc
+    if Q_gc - Q_s <= xtol:
+        st = NeuriteState(State.MOTILE, math.inf, growth_cone.velocity(p, Q_gc), p.Qmu, Q_s,
+                          Q_gc, Q_gc, "full")
+        return FullNeuriteResult(st, Status.SUCCESS, MESSAGES[Status.SUCCESS])
+    lo = Q_s + 0.5 * xtol
+    try:
+        Q_tip, info = brentq(mismatch, lo, Q_gc, xtol=xtol, full_output=True)
+    except _WaveFailure as exc:
+        status = Status(exc.status) if exc.status < 0 else Status.CONVERGENCE_FAILURE
+        return _failed(p, Q_s, status, f"travelling wave: {exc}", count[0])
+    except ValueError as exc:  # no sign change: the wave velocity is inconsistent with Q_s
+        return _failed(p, Q_s, Status.NO_SOLUTION, f"coupling equation: {exc}", count[0])
+    if not info.converged:
+        return _failed(p, Q_s, Status.CONVERGENCE_FAILURE, MESSAGES[Status.CONVERGENCE_FAILURE],
+                       count[0])
+    V = growth_cone.velocity(p, Q_tip)
+    st = NeuriteState(State.MOTILE, math.inf, V, p.Qmu, Q_s, Q_gc, float(Q_tip), "full")
+    return FullNeuriteResult(st, Status.SUCCESS, MESSAGES[Status.SUCCESS], count[0])
+
+
+def neurite_state_full(p: Dimensionless) -> NeuriteState:
+    """Whole-neurite state by the full route (``method="full"``); see :func:`solve_neurite_full`.
+
+    A failed solve gives ``state == "failed"`` with NaN length and velocity; use
+    :func:`solve_neurite_full` for the status and message.
+    """
+    return solve_neurite_full(p).state
+
+
+def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
+    """Whole-neurite state by the ``"metamodel"`` (paper's), ``"full"`` (steady coupled) or
+    ``"simulation"`` (coupled time-dependent) route.
+
+    Examples
+    --------
+    >>> neurite_state(Dimensionless()).state.value
+    'static'
+    """
+    if method == "metamodel":
+        return neurite_state_metamodel(p)
+    if method == "full":
+        return neurite_state_full(p)
+    if method == "simulation":
+        from .dynamics import simulate_neurite
+
+        return simulate_neurite(p).state
+    raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
+                         f"{list(METHODS)}")
+
+
+#: Integer codes of the states in phase grids.
+STATE_CODES = {State.FAILED: -1, State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
+
+
+def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray],
+               method: str = "metamodel") -> xr.Dataset:
+    """Whole-neurite states on the grid of two parameters, as an xarray Dataset.
+
+    Parameters
+    ----------
+    base : Dimensionless
+        Values of the other parameters.
+    x, y : (name, values)
+        Names of two groups of :class:`~neurogel.parameters.Dimensionless` and 1-D values.
+    method : str
+        Route, ``"metamodel"`` or ``"full"``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Variables over ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`), ``length_um``,
+        ``velocity_um_per_h``, ``Q_s``, ``Q_gc``; provenance attributes.
+
+    Examples
+    --------
+    >>> ds = phase_grid(Dimensionless(), ("vp", np.array([0.05, 0.3])), ("Qc", np.array([0.3])))
+    >>> ds.state.values.tolist()
+    [[0, 2]]
+    """
+    (xn, xv), (yn, yv) = x, y
+    for name in (xn, yn):
+        if name not in Dimensionless.names():
+            raise ParameterError(f"grid parameter {name!r} must be one of "
+                                 f"{list(Dimensionless.names())}")
+    if xn == yn:
+        raise ParameterError(f"the two grid parameters must differ, got {xn!r} twice")
+    xv, yv = np.asarray(xv, dtype=float), np.asarray(yv, dtype=float)
+    if xv.ndim != 1 or yv.ndim != 1 or xv.size == 0 or yv.size == 0:
+        raise ParameterError("grid values must be non-empty 1-D arrays")
+    s = PAPER_PHYSICAL.scales
+    shape = (yv.size, xv.size)
+    code, length, vel = np.empty(shape, int), np.empty(shape), np.empty(shape)
+    q_s, q_gc = np.empty(shape), np.empty(shape)
+    for i, yy in enumerate(yv):
+        for j, xx in enumerate(xv):
+            st = neurite_state(base.replace(**{xn: float(xx), yn: float(yy)}), method)
+            code[i, j] = STATE_CODES[st.state]
+            length[i, j], vel[i, j], q_s[i, j], q_gc[i, j] = (st.length, st.velocity, st.Q_s,
+                                                              st.Q_gc)
+    dims = ("y", "x")
+    return xr.Dataset(
+        {"state": (dims, code), "length_um": (dims, length * s.length.magnitude),
+         "velocity_um_per_h": (dims, vel * s.velocity.magnitude), "Q_s": (dims, q_s),
+         "Q_gc": (dims, q_gc)},
+        coords={"x": ("x", xv, {"name": xn}), "y": ("y", yv, {"name": yn})},
+        attrs=provenance(method=method, x_name=xn, y_name=yn,
+                         **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))

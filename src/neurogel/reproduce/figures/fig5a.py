@@ -1,0 +1,157 @@
+"""Fig. 5(a): the (Q, eps) phase diagram of the axoplasm from the full model.
+
+The grid is classified by a sweep (:mod:`neurogel.sweep`, method ``full``) at a = 0.1,
+w = 0.1, Qc - Qmu = 0.3; the solid line is the stalling threshold ``Q_s(eps)`` computed
+directly (one threshold solve per eps, recorded in the store), the dashed line the meta-model
+threshold of Sec. II.H (n = 2, m = 1/5), and the exponent ``m`` fitted to the computed
+boundary is shown beside the paper's 1/5.
+"""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+
+from ...analytic import metamodel
+from ...parameters import Dimensionless
+from .registry import register
+
+__all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "plot_phase_diagram",
+           "compute_store", "make"]
+
+CAPTION = ("Phase diagram of the axoplasm in the (Q, eps) plane from the full model, a = 0.1, "
+           "w = 0.1, Qc - Qmu = 0.3; solid: computed stalling threshold Q_s(eps), dashed: "
+           "meta-model (n = 2, m = 1/5), with the exponent m fitted to the computed boundary.")
+
+#: Phases in drawing order with their colours.
+PHASES: dict[str, str] = {"collapse": "#d9544d", "static": "#bdbdbd", "motile": "#4c84c4",
+                          "undecided": "#f0c24f", "failed": "#000000"}
+
+#: Fixed groups of Fig. 5(a) (Qc - Qmu = 0.3, Qmu = 0).
+FIG5A_BASE = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0)
+
+
+@dataclass(frozen=True)
+class PhaseDiagramData:
+    """What Fig. 5(a) draws: the classified grid and the boundaries, ready to plot."""
+
+    Q: np.ndarray
+    eps: np.ndarray
+    codes: np.ndarray
+    Q_mu: float
+    Q_s: np.ndarray
+    Q_s_meta: np.ndarray
+    m_fit: float
+    m_rms: float
+    log_eps: bool
+
+
+def base_from_attrs(attrs: dict[str, Any]) -> Dimensionless:
+    """The fixed groups of a sweep store, from its ``sweep_spec`` attribute."""
+    spec = json.loads(attrs["sweep_spec"])
+    return Dimensionless.from_dict(spec["grid"]["base"])
+
+
+def phase_diagram_data(ds: Any) -> PhaseDiagramData:
+    """Extract Fig. 5(a)'s ingredients from a (Q, eps) sweep dataset.
+
+    Raises
+    ------
+    ValueError
+        If the dataset's dimensions are not exactly ``Q`` and ``eps``.
+    """
+    from ...sweep.boundaries import fit_exponent
+
+    if set(ds["state"].dims) != {"Q", "eps"}:
+        raise ValueError(f"a phase diagram needs a sweep over exactly Q and eps, got dims "
+                         f"{ds['state'].dims}")
+    ds = ds.transpose("eps", "Q").load()
+    base = base_from_attrs(ds.attrs)
+    names = list(PHASES)
+    state = np.asarray(ds["state"].values, dtype=object)
+    codes = np.vectorize(lambda s: names.index(s) if s in names else names.index("failed"),
+                         otypes=[int])(state)
+    eps = np.asarray(ds["eps"].values, dtype=float)
+    Q_s = _row_value(np.where(np.asarray(ds["done"].values), ds["Q_s"].values, np.nan))
+    meta = np.array([metamodel.threshold(base.replace(eps=float(e))) for e in eps])
+    fit = fit_exponent(base, eps, Q_s)
+    return PhaseDiagramData(np.asarray(ds["Q"].values, dtype=float), eps, codes, base.Qmu, Q_s,
+                            meta, fit.m, fit.rms, ds["eps"].attrs.get("scale") == "log")
+
+
+def _row_value(values: np.ndarray) -> np.ndarray:
+    """First finite entry of each row (``Q_s`` is the same along a row), NaN if none."""
+    finite = np.isfinite(values)
+    first = np.argmax(finite, axis=1)
+    out = values[np.arange(values.shape[0]), first]
+    return np.where(finite.any(axis=1), out, np.nan)
+
+
+def _edges(centres: np.ndarray, log: bool) -> np.ndarray:
+    """Cell edges around sorted centres: midpoints, geometric ones on a log axis."""
+    c = np.log(centres) if log else np.asarray(centres, dtype=float)
+    if c.size == 1:
+        e = np.array([c[0] - 0.5, c[0] + 0.5])
+    else:
+        mid = 0.5 * (c[1:] + c[:-1])
+        e = np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
+    return np.exp(e) if log else e
+
+
+def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
+    """Draw the classified cells, ``Q_mu``, the computed ``Q_s(eps)`` and the meta-model."""
+    cmap = ListedColormap(list(PHASES.values()))
+    x = data.Q - data.Q_mu
+    ax.pcolormesh(_edges(x, False), _edges(data.eps, data.log_eps), data.codes, cmap=cmap,
+                  vmin=-0.5, vmax=len(PHASES) - 0.5, shading="flat", rasterized=True)
+    ax.plot(data.Q_s - data.Q_mu, data.eps, color="k", lw=1.5, label="Q_s (full model)")
+    ax.plot(data.Q_s_meta - data.Q_mu, data.eps, color="k", lw=1.5, ls="--",
+            label="Q_s (meta-model, m = 1/5)")
+    ax.axvline(0.0, color="k", lw=0.8, ls=":")
+    if data.log_eps:
+        ax.set_yscale("log")
+    ax.set_xlabel("Q - Q_mu")
+    ax.set_ylabel("eps")
+    present = sorted(set(np.unique(data.codes).tolist()))
+    handles = [Patch(color=list(PHASES.values())[c], label=list(PHASES)[c]) for c in present]
+    ax.legend(handles=handles + ax.get_legend_handles_labels()[0], frameon=True, fontsize=8,
+              loc="lower left")
+    ax.set_title(f"fitted m = {data.m_fit:.3f} (paper: m = 1/5)", fontsize=9)
+    return ax
+
+
+def compute_store(path: Path, n_Q: int, n_eps: int, workers: int | None = None) -> Path:
+    """Sweep Fig. 5(a)'s grid with the full model into the store ``path`` (resumable)."""
+    from ...sweep import Grid, parse_axis, run_sweep
+
+    grid = Grid(FIG5A_BASE, (parse_axis(f"Q=-0.02:0.06:{n_Q}"),
+                             parse_axis(f"eps=1e-3:10:{n_eps}:log")))
+    run_sweep(grid, "full", path, workers=workers)
+    return path
+
+
+@register("fig5a", CAPTION)
+def make(quick: bool = False) -> Figure:
+    """Draw Fig. 5(a): 200 x 100 cells, or 21 x 6 with ``quick``."""
+    from ...sweep import open_dataset
+
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Path(tmp) / "fig5a.zarr"
+        if quick:
+            compute_store(store, 21, 6, workers=1)
+        else:
+            compute_store(store, 200, 100)
+        data = phase_diagram_data(open_dataset(store))
+    fig = Figure(figsize=(5.5, 4.2))
+    plot_phase_diagram(data, fig.subplots())
+    fig.tight_layout()
+    return fig

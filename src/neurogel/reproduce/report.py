@@ -1,0 +1,231 @@
+"""The reproduction report: one self-contained HTML file written by ``neurogel reproduce``.
+
+The report shows every figure recorded in the run's manifest (PNG embedded as base64) beside
+the paper's caption and claim (:data:`neurogel.reproduce.paper_comparison.PAPER_FIGURES`), the
+table of the paper's stated numbers and trends against ours
+(:func:`neurogel.reproduce.paper_comparison.compare`, computed live, marked agree / differ /
+not available with the reason), the errata, and the provenance of the run (version,
+parameters, solver settings, time taken).  It references no external file, script or style
+sheet, so it can be mailed or archived as it is.
+
+Examples
+--------
+>>> from neurogel.reproduce.paper_comparison import Comparison
+>>> html = render({"figures": {}}, [Comparison("k", "Table I", "x ~ 1", "1", "agree", "")])
+>>> html.startswith("<!DOCTYPE html>") and "agree" in html
+True
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import platform
+import re
+from collections import Counter
+from collections.abc import Sequence
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from .._version import __version__
+from ..analytic import metamodel
+from ..parameters import PAPER_DEFAULTS
+from .paper_comparison import AGREE, DIFFER, NOT_AVAILABLE, Comparison, cited_figures, paper_figure
+
+__all__ = ["REPORT_NAME", "find_errata", "render", "write_report"]
+
+REPORT_NAME = "report.html"
+
+_STYLE = """
+body{font-family:system-ui,sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem;
+color:#222;line-height:1.45}
+h1,h2,h3{line-height:1.2} figure{margin:0} img{max-width:100%;border:1px solid #ddd}
+.fig{display:grid;grid-template-columns:minmax(0,3fr) minmax(0,2fr);gap:1.2rem;
+margin:1.5rem 0;padding-bottom:1rem;border-bottom:1px solid #eee}
+.paper{background:#f7f7f4;padding:.6rem .8rem;border-left:3px solid #999}
+table{border-collapse:collapse;width:100%;font-size:.9rem}
+th,td{border:1px solid #ddd;padding:.3rem .45rem;vertical-align:top;text-align:left}
+th{background:#f0f0f0} .agree{background:#e3f4e3} .differ{background:#fbe9d7}
+.na{background:#eee;color:#555} .muted{color:#666;font-size:.9rem}
+code,pre{background:#f4f4f4} pre{padding:.5rem;overflow-x:auto}
+"""
+
+_VERDICT_CLASS = {AGREE: "agree", DIFFER: "differ", NOT_AVAILABLE: "na"}
+
+
+def find_errata(start: Path | None = None) -> Path | None:
+    """``docs/errata.md`` of the source tree: searched from ``start`` (the working directory by
+    default) and from the package's own checkout; ``None`` when neither has it."""
+    candidates = [(Path.cwd() if start is None else Path(start)) / "docs" / "errata.md",
+                  Path(__file__).resolve().parents[2] / "docs" / "errata.md"]
+    return next((c for c in candidates if c.is_file()), None)
+
+
+def _esc(text: object) -> str:
+    return html.escape(str(text))
+
+
+def _image(path: Path) -> str:
+    if not path.is_file():
+        return f"<p class='na'>image {_esc(path.name)} is missing</p>"
+    data = base64.b64encode(path.read_bytes()).decode("ascii")
+    return f"<img alt='{_esc(path.stem)}' src='data:image/png;base64,{data}'>"
+
+
+def _checks(number: int, rows: Sequence[Comparison]) -> str:
+    """The table's rows that cite paper figure ``number``, as links with their verdicts."""
+    items = [f"<li class='{_VERDICT_CLASS.get(r.verdict, 'na')}'><a href='#row-{i}'>"
+             f"{_esc(r.key)}</a>: {_esc(r.verdict)}</li>"
+             for i, r in enumerate(rows) if number in cited_figures(r.source)]
+    return f"<p><b>Checks:</b></p><ul>{''.join(items)}</ul>" if items else ""
+
+
+def _figures(manifest: dict[str, Any], outdir: Path, rows: Sequence[Comparison]) -> str:
+    parts = ["<h2 id='figures'>Figures</h2>"]
+    entries = manifest.get("figures", {})
+    if not entries:
+        parts.append("<p class='na'>No figure was drawn in this run.</p>")
+    for name, entry in entries.items():
+        png = next((f for f in entry.get("files", []) if f.endswith(".png")), f"{name}.png")
+        ref = paper_figure(name)
+        paper = (f"<div class='paper'><p><b>Paper, Fig. {ref.number}</b> "
+                 f"(<code>{_esc(ref.label)}</code>): {_esc(ref.caption)}</p>"
+                 f"<p><b>Claim:</b> {_esc(ref.claim)}</p>{_checks(ref.number, rows)}</div>"
+                 if ref else
+                 "<div class='paper'><p>No figure of the paper corresponds to this one "
+                 "(a figure of this package).</p></div>")
+        how = ("failed in this run" if entry.get("error") else
+               "reused from an earlier run" if entry.get("reused") else "drawn in this run")
+        if entry.get("stale"):
+            how += " (stale: its inputs have changed since; rerun with --only or --force)"
+        picture = (f"<p class='differ'>drawing failed: {_esc(entry['error'])}</p>"
+                   if entry.get("error") else _image(outdir / png))
+        parts.append(
+            f"<section class='fig' id='{_esc(name)}'><figure>{picture}</figure>"
+            f"<div><h3>{_esc(name)}</h3><p><b>Ours:</b> {_esc(entry.get('caption', ''))}</p>"
+            f"{paper}<p class='muted'>{how}; {entry.get('seconds', float('nan')):.3g} s to draw"
+            f"{'; quick' if entry.get('quick') else ''}</p></div></section>")
+    return "\n".join(parts)
+
+
+def _comparisons(rows: Sequence[Comparison]) -> str:
+    counts = Counter(r.verdict for r in rows)
+    summary = ", ".join(f"{counts.get(v, 0)} {v}" for v in (AGREE, DIFFER, NOT_AVAILABLE))
+    head = ("<h2 id='comparison'>The paper's numbers and trends against ours</h2>"
+            f"<p>{len(rows)} rows: {summary}. Our values are computed by the library while this "
+            "report is written; a row whose computation is not available in this build says "
+            "so.</p><table><tr><th>quantity</th><th>paper</th><th>ours</th><th>verdict</th>"
+            "<th>reason</th></tr>")
+    body = "".join(
+        f"<tr id='row-{i}' class='{_VERDICT_CLASS.get(r.verdict, 'na')}'>"
+        f"<td><b>{_esc(r.key)}</b><br>"
+        f"<span class='muted'>{_esc(r.source)}</span></td><td>{_esc(r.paper)}</td>"
+        f"<td>{_esc(r.ours)}</td><td>{_esc(r.verdict)}</td><td>{_esc(r.reason)}</td></tr>"
+        for i, r in enumerate(rows))
+    return head + body + "</table>"
+
+
+def _errata(errata: Path | None) -> str:
+    head = "<h2 id='errata'>Errata</h2>"
+    if errata is None or not Path(errata).is_file():
+        return head + "<p class='na'>The errata (docs/errata.md) are not available in this " \
+                      "installation.</p>"
+    import markdown
+
+    text = Path(errata).read_text(encoding="utf-8")
+    return head + _demote(markdown.markdown(text, extensions=["tables", "fenced_code"]))
+
+
+def _demote(fragment: str, by: int = 2) -> str:
+    """Lower every heading of an HTML fragment by ``by`` levels (at most h6), so that the
+    errata's own title sits under the report's "Errata" heading."""
+    return re.sub(r"<(/?)h([1-6])\b",
+                  lambda m: f"<{m.group(1)}h{min(int(m.group(2)) + by, 6)}", fragment)
+
+
+def _solver_defaults() -> dict[str, str]:
+    """Default settings of the numerical solvers, read from the solvers themselves."""
+    out: dict[str, str] = {}
+    try:
+        from dataclasses import asdict
+
+        from ..axoplasm import SolverOptions
+        from ..axoplasm.collocation import Resolution
+    except ImportError:
+        return {"solver settings": "not available in this build"}
+    out["time-dependent solver defaults"] = _settings(SolverOptions().to_dict())
+    out["steady (collocation) solver defaults"] = _settings(asdict(Resolution()))
+    return out
+
+
+def _settings(values: dict[str, object]) -> str:
+    return ", ".join(f"{k} = {v}" for k, v in values.items())
+
+
+def _provenance(manifest: dict[str, Any], seconds: float | None) -> str:
+    p = PAPER_DEFAULTS
+    items: dict[str, object] = {
+        "neurogel version": __version__,
+        "written": datetime.now(UTC).isoformat(timespec="seconds"),
+        "python / platform": f"{platform.python_version()} / {platform.platform()}",
+        "resolution": "quick (reduced)" if manifest.get("quick") else "full",
+        "parameters (paper defaults)": ", ".join(f"{k} = {v:g}" for k, v in
+                                                  p.to_dict().items()),
+        "meta-model exponents": f"n = {metamodel.PAPER_N:g}, m = {metamodel.PAPER_M:g}",
+        "source digest": manifest.get("source_digest", "not recorded"),
+        **_solver_defaults(),
+    }
+    for name, entry in manifest.get("figures", {}).items():
+        if entry.get("settings"):
+            items[f"solver settings, {name}"] = entry["settings"]
+    drawing = sum(e.get("seconds", 0.0) for e in manifest.get("figures", {}).values())
+    items["time drawing the figures"] = f"{drawing:.3g} s"
+    if seconds is not None:
+        items["time taken by this run"] = f"{seconds:.3g} s"
+    rows = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(v)}</td></tr>" for k, v in items.items())
+    return f"<h2 id='provenance'>Provenance</h2><table>{rows}</table>"
+
+
+def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | None = None,
+           errata: Path | None = None, seconds: float | None = None) -> str:
+    """The report as an HTML string.
+
+    Parameters
+    ----------
+    manifest
+        The run's manifest (:mod:`neurogel.reproduce.manifest`): ``figures`` maps names to
+        entries with ``caption``, ``files``, ``seconds`` and optionally ``reused``, ``quick``,
+        ``settings``.
+    rows
+        The comparisons (:func:`neurogel.reproduce.paper_comparison.compare`).
+    outdir
+        Folder holding the figure files (the working directory by default).
+    errata
+        Path of the errata in Markdown, or ``None``.
+    seconds
+        Wall time of the whole run, shown in the provenance.
+    """
+    folder = Path(".") if outdir is None else Path(outdir)
+    body = "\n".join([
+        "<h1>neurogel: reproduction of Recho, Jerusalem &amp; Goriely</h1>",
+        "<p><i>Growth, collapse, and stalling in a mechanical model for neurite motility.</i> "
+        "Each figure of the paper drawn by this package, beside the paper's caption and claim; "
+        "the paper's numbers and trends against ours; the errata; the provenance.</p>",
+        "<p><a href='#figures'>Figures</a> · <a href='#comparison'>Paper vs ours</a> · "
+        "<a href='#errata'>Errata</a> · <a href='#provenance'>Provenance</a></p>",
+        _figures(manifest, folder, rows), _comparisons(rows), _errata(errata),
+        _provenance(manifest, seconds),
+    ])
+    return ("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+            "<title>neurogel reproduction report</title>"
+            f"<style>{_STYLE}</style></head><body>{body}</body></html>\n")
+
+
+def write_report(outdir: Path, manifest: dict[str, Any], rows: Sequence[Comparison],
+                 errata: Path | None = None, seconds: float | None = None) -> Path:
+    """Write :func:`render` to ``outdir/report.html``; return its path."""
+    path = Path(outdir) / REPORT_NAME
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(render(manifest, rows, outdir, errata, seconds), encoding="utf-8")
+    return path

@@ -1,0 +1,131 @@
+"""Whole-neurite routes: the coupling solver of the full route checked against closed forms
+through stand-in axoplasm laws, failure reporting, dispatch and phase grids."""
+
+from __future__ import annotations
+
+import math
+import sys
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+import neurogel.axoplasm
+from neurogel.analytic import growth_cone, metamodel
+from neurogel.analytic.neurite import NeuriteState, classify, neurite_state_metamodel
+from neurogel.neurite.whole import STATE_CODES, neurite_state, phase_grid, solve_neurite_full
+from neurogel.parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
+from neurogel.results import State, Status
+
+MOTILE = PAPER_DEFAULTS.replace(Qmu=-0.02)
+COLLAPSED = PAPER_DEFAULTS.replace(vp=0.05)
+
+
+def _ok(**kw):
+    return SimpleNamespace(status=Status.SUCCESS, message="ok", **kw)
+
+
+def stand_in(curvature: float = 0.0, wave_status: Status = Status.SUCCESS,
+             static_status: Status = Status.SUCCESS) -> SimpleNamespace:
+    """Axoplasm laws of the meta-model, with V_n = K (Q - Q_s) + c (Q - Q_s)^2."""
+
+    def wave(p):
+        d = p.Q - metamodel.threshold(p)
+        v = metamodel.axoplasm_slope(p) * d + curvature * d * d
+        return SimpleNamespace(velocity=v, status=wave_status, message="wave says hi")
+
+    def static(p):
+        return SimpleNamespace(length=metamodel.static_length(p), status=static_status,
+                               message="static says hi")
+
+    return SimpleNamespace(stalling_threshold=lambda p: _ok(Q_s=metamodel.threshold(p)),
+                           solve_static=static, solve_travelling_wave=wave)
+
+
+@pytest.fixture
+def use_steady(monkeypatch):
+    def install(module):
+        monkeypatch.setitem(sys.modules, "neurogel.axoplasm.steady", module)
+        monkeypatch.setattr(neurogel.axoplasm, "steady", module, raising=False)
+    return install
+
+
+@pytest.mark.parametrize("p", [PAPER_DEFAULTS, MOTILE, COLLAPSED,
+                               PAPER_DEFAULTS.replace(gc_length_ratio=0.7, Qmu=0.0)])
+def test_coupling_with_linear_law_recovers_the_closed_form(use_steady, p):
+    use_steady(stand_in())
+    r = solve_neurite_full(p, xtol=1e-13)
+    meta = neurite_state_metamodel(p)
+    assert r.success and r.state.method == "full"
+    assert r.state.state is meta.state
+    for key in ("length", "velocity", "Q_tip", "Q_s", "Q_gc", "Q_mu"):
+        assert getattr(r.state, key) == pytest.approx(getattr(meta, key), rel=1e-9, abs=1e-12)
+
+
+def test_coupling_with_a_nonlinear_law_solves_the_quadratic(use_steady):
+    c = 3.0
+    use_steady(stand_in(curvature=c))
+    p = MOTILE
+    r = solve_neurite_full(p, xtol=1e-14)
+    K, Q_s = metamodel.axoplasm_slope(p), metamodel.threshold(p)
+    # V_gc(Q) = V_n(Q): (Q_gc - Q)/(2 sqrt(a)) = K d + c d^2, d = Q - Q_s
+    g = 1 / (2 * math.sqrt(p.a))
+    b = K + g
+    d = (-b + math.sqrt(b * b + 4 * c * g * (p.Q_gc - Q_s))) / (2 * c)
+    assert r.state.Q_tip == pytest.approx(Q_s + d, rel=1e-10)
+    assert r.state.velocity == pytest.approx(growth_cone.velocity(p, Q_s + d), rel=1e-9)
+    assert 3 <= r.nfev < 40
+
+
+def test_failed_wave_is_reported_not_hidden(use_steady):
+    use_steady(stand_in(wave_status=Status.CONVERGENCE_FAILURE))
+    r = solve_neurite_full(MOTILE)
+    assert not r.success and r.status is Status.CONVERGENCE_FAILURE
+    assert r.state.state is State.FAILED and math.isnan(r.state.velocity)
+    assert "travelling wave" in r.message and "wave says hi" in r.message
+    assert neurite_state(MOTILE, "full").state is State.FAILED
+
+
+def test_failed_static_solve_is_reported(use_steady):
+    use_steady(stand_in(static_status=Status.NO_SOLUTION))
+    r = solve_neurite_full(PAPER_DEFAULTS)
+    assert r.status is Status.NO_SOLUTION and "static length" in r.message
+    assert r.state.state is State.FAILED
+
+
+def test_invalid_input():
+    with pytest.raises(ParameterError, match="method"):
+        neurite_state(PAPER_DEFAULTS, "exact")
+    with pytest.raises(ParameterError, match="xtol"):
+        solve_neurite_full(PAPER_DEFAULTS, xtol=0.0)
+
+
+def test_full_route_returns_the_same_dataclass_and_keys(use_steady):
+    use_steady(stand_in())
+    full, meta = neurite_state(MOTILE, "full"), neurite_state(MOTILE, "metamodel")
+    assert isinstance(full, NeuriteState)
+    assert full.to_dict().keys() == meta.to_dict().keys()
+
+
+def test_phase_grid_matches_the_three_load_classification():
+    vp = np.linspace(0.01, 0.3, 7)
+    qc = np.linspace(0.0, 0.5, 5)
+    ds = phase_grid(PAPER_DEFAULTS, ("vp", vp), ("Qc", qc))
+    assert ds.state.shape == (5, 7) and ds.attrs["x_name"] == "vp"
+    for i, c in enumerate(qc):
+        for j, v in enumerate(vp):
+            p = PAPER_DEFAULTS.replace(vp=v, Qc=c)
+            code = STATE_CODES[classify(p.Qmu, metamodel.threshold(p), p.Q_gc)]
+            assert ds.state.values[i, j] == code
+    motile = ds.state.values == 2
+    assert np.all(ds.velocity_um_per_h.values[motile] > 0)
+    assert np.all(np.isinf(ds.length_um.values[motile]))
+
+
+def test_phase_grid_validation():
+    with pytest.raises(ParameterError, match="grid parameter"):
+        phase_grid(PAPER_DEFAULTS, ("zeta", np.ones(2)), ("Qc", np.ones(2)))
+    with pytest.raises(ParameterError, match="differ"):
+        phase_grid(PAPER_DEFAULTS, ("Qc", np.ones(2)), ("Qc", np.ones(2)))
+    with pytest.raises(ParameterError, match="1-D"):
+        phase_grid(Dimensionless(), ("a", np.array([])), ("Qc", np.ones(2)))

@@ -1,0 +1,31 @@
+"""Fig. 5(a): drawn from a full-model sweep, with the fitted meta-model exponent."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from neurogel.reproduce.figures import FIGURES, fig5a
+from neurogel.sweep import open_dataset
+
+pytest.importorskip("neurogel.axoplasm.steady")
+
+
+def test_fig5a_is_registered_and_quick_draws(tmp_path):
+    assert "fig5a" in FIGURES
+    fig = FIGURES["fig5a"].make(True)
+    (ax,) = fig.axes
+    assert ax.get_yscale() == "log" and "fitted m" in ax.get_title()
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"collapse", "static", "motile"} <= set(labels)
+
+
+def test_phase_diagram_data_from_a_full_store(tmp_path):
+    store = fig5a.compute_store(tmp_path / "f.zarr", 9, 3, workers=1)
+    data = fig5a.phase_diagram_data(open_dataset(store))
+    assert data.codes.shape == (3, 9) and data.log_eps
+    names = list(fig5a.PHASES)
+    state = open_dataset(store)["state"].transpose("eps", "Q").values.astype(object)
+    assert (np.array(names, dtype=object)[data.codes] == state).all()
+    assert np.all(np.isfinite(data.Q_s)) and np.all(np.diff(data.Q_s) < 0)
+    assert 0.05 < data.m_fit < 0.6
