@@ -100,18 +100,32 @@ def test_units_are_converted_and_checked():
     with pytest.raises(ParameterError, match=wrong):
         PhysicalParameters(eta="3 m")
     with pytest.raises(ParameterError, match="'zeta_c' must be > 0"):
-        PhysicalParameters(zeta_c=-1.0)
+        PhysicalParameters(zeta_c="-1 Pa*s/m**2")
     with pytest.raises(ParameterError, match="'w'.*\\(0, 1\\)"):
         PhysicalParameters(w=1.2)
     with pytest.raises(ParameterError, match="'E' must be finite"):
-        PhysicalParameters(E=float("inf"))
+        PhysicalParameters(E=Quantity(float("inf"), "Pa"))
     with pytest.raises(ParameterError, match="unknown physical parameter"):
-        PhysicalParameters.from_dict({"viscosity": 1.0})
+        PhysicalParameters.from_dict({"viscosity": "1 Pa"})
+
+
+@pytest.mark.parametrize(("name", "unit"), [("L", "m"), ("E", "Pa"), ("Q", "Pa"),
+                                            ("zeta_c", "Pa\\*s/m\\*\\*2"), ("v_p", "m/s")])
+def test_bare_number_for_a_dimensional_parameter_is_rejected_by_name(name, unit):
+    with pytest.raises(ParameterError, match=f"'{name}' needs a unit \\(Table I: {unit}\\)"):
+        PhysicalParameters(**{name: 15})
+    assert PhysicalParameters(w=0.2).w.magnitude == 0.2  # the ratio w stays a bare number
+
+
+def test_from_si_is_the_explicit_door_for_si_magnitudes():
+    p = PhysicalParameters.from_si({"L": 2e-5, "E": 250.0})
+    assert p.L.to("um").magnitude == pytest.approx(20.0)
+    assert p.si()["E"] == 250.0
 
 
 def test_table_range_flags():
     assert PhysicalParameters().outside_table_range() == {}
-    flagged = PhysicalParameters(E=1000.0).outside_table_range()
+    flagged = PhysicalParameters(E="1000 Pa").outside_table_range()
     assert set(flagged) == {"E"} and "Table I range" in flagged["E"]
 
 
@@ -126,7 +140,7 @@ def test_physical_dimensionless_round_trip(w, a, eps, Q, Qc, Qmu, vp, ratio):
 
 
 def test_physical_file_round_trip(tmp_path):
-    p = PhysicalParameters(E=250.0, chi_cbar=50.0)
+    p = PhysicalParameters(E="250 Pa", chi_cbar="50 Pa")
     for suffix in (".toml", ".json"):
         path = tmp_path / f"phys{suffix}"
         p.to_file(path)
@@ -140,7 +154,10 @@ def test_force_conversion_round_trip():
     f = s.force(0.03)  # 9 Pa on a 1 um diameter
     assert f.to("pN").magnitude == pytest.approx(9.0 * math.pi * 0.25, rel=1e-12)
     assert s.load_from_force(f) == pytest.approx(0.03)
-    assert s.load_from_force(7.0685834705770345) == pytest.approx(0.03)
+    assert s.load_from_force_pN(7.0685834705770345) == pytest.approx(0.03)
     with pytest.raises(ParameterError, match="wrong units"):
         s.load_from_force(Quantity(1.0, "m"))
+    assert s.load_from_force("7.0685834705770345 pN") == pytest.approx(0.03)
+    with pytest.raises(ParameterError, match="force needs a unit"):
+        s.load_from_force(7.0)
     assert set(TABLE_I) == set(PhysicalParameters.names())

@@ -1,10 +1,17 @@
 """Physical parameters of Table I with units, and their map to the dimensionless groups.
 
-The scalings are those of Eq. non_dim: stresses by ``E``, lengths by ``sqrt(eta/zeta_mu)``,
-times by ``eta/E``, densities by ``rho_bar``; velocities therefore by ``E/sqrt(eta zeta_mu)``.
-The groups follow as ``a = zeta_c/zeta_mu``, ``eps = eta/(E tau)``, ``Qc = chi c_bar / E``,
-``Qmu = sigma_mu / E`` (the microtubule stall stress), ``vp = v_p sqrt(eta zeta_mu)/E`` and
-``gc_length_ratio = L / (2 l_c)`` with ``l_c = sqrt(eta/zeta_c)``.
+The scalings are those of Eq. (4) (label ``non_dim``): stresses by ``E``, lengths by
+``sqrt(eta/zeta_mu)``, times by ``eta/E``, densities by ``rho_bar``; velocities therefore by
+``E/sqrt(eta zeta_mu)``.  The groups follow as ``a = zeta_c/zeta_mu``, ``eps = eta/(E tau)``,
+``Qc = chi c_bar / E``, ``Qmu = sigma_mu / E`` (the microtubule stall stress),
+``vp = v_p sqrt(eta zeta_mu)/E`` and ``gc_length_ratio = L / (2 l_c)`` with
+``l_c = sqrt(eta/zeta_c)``.
+
+Every dimensional input carries its unit (``"15 um"``, ``Quantity(300, "Pa")``); a bare number
+for a dimensional parameter is an error that names the parameter and its unit, never read
+silently in SI.  :meth:`PhysicalParameters.from_si` is the one explicit door for magnitudes in
+the SI units of Table I.  :class:`Scales` computes with plain numbers, so that the closed-form
+commands convert results without importing pint.
 """
 
 from __future__ import annotations
@@ -12,14 +19,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import Any
-
-import pint
+from typing import TYPE_CHECKING, Any
 
 from .parameters import Dimensionless, ParameterError, _read_mapping, _write_mapping, check_names
-from .units import Quantity, ureg
+from .units import from_si
 
-__all__ = ["PhysicalParameters", "Scales", "TABLE_I", "TableEntry", "PAPER_PHYSICAL"]
+if TYPE_CHECKING:
+    import pint
+
+__all__ = ["PhysicalParameters", "Scales", "TABLE_I", "TableEntry", "PAPER_PHYSICAL", "to_si"]
 
 
 @dataclass(frozen=True)
@@ -58,13 +66,49 @@ TABLE_I: dict[str, TableEntry] = {
 _POSITIVE = {"eta", "E", "E_tau", "zeta_c", "zeta_mu", "L", "diameter"}
 _NON_NEGATIVE = {"chi_cbar", "v_p"}
 
+#: Unit suggested in the error for a bare number (what a user would write).
+_SUGGESTED_UNIT = {"L": "um", "diameter": "um", "v_p": "um/min"}
+
+
+class _TableValue:
+    """Default of a :class:`PhysicalParameters` field: the typical value of Table I."""
+
+    def __repr__(self) -> str:
+        return "<Table I typical value>"
+
+
+_TYPICAL = _TableValue()
+
+
+def _quantity(magnitude: float, unit: str) -> pint.Quantity:
+    from .units import Quantity
+
+    return Quantity(magnitude, unit)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
 
 def _as_quantity(name: str, value: Any) -> pint.Quantity:
-    unit = TABLE_I[name].unit
+    import pint
+
+    from .units import Quantity
+
+    entry = TABLE_I[name]
+    unit = entry.unit
+    if value is _TYPICAL:
+        value = Quantity(entry.typical, unit)
+    if isinstance(value, str) and _is_number(value):
+        value = float(value)  # "15" is a bare number, whatever its quotes
     if isinstance(value, str):
         try:
             value = Quantity(value)
-        except (pint.errors.PintError, ValueError, TypeError) as exc:
+        except (pint.errors.PintError, ValueError, TypeError, AttributeError) as exc:
             raise ParameterError(f"parameter {name!r}: cannot read {value!r} ({exc})") from None
     if isinstance(value, pint.Quantity):
         try:
@@ -77,9 +121,16 @@ def _as_quantity(name: str, value: Any) -> pint.Quantity:
         if isinstance(value, bool):
             raise ParameterError(f"parameter {name!r} must be a number, got {value!r}")
         try:
-            q = Quantity(float(value), unit)
+            magnitude = float(value)
         except (TypeError, ValueError):
             raise ParameterError(f"parameter {name!r} must be a number, got {value!r}") from None
+        if unit != "dimensionless":
+            example = _SUGGESTED_UNIT.get(name, unit)
+            raise ParameterError(
+                f"parameter {name!r} needs a unit (Table I: {unit}); got the bare number "
+                f"{magnitude:g}: write it with its unit, e.g. '{magnitude:g} {example}'"
+            )
+        q = Quantity(magnitude, unit)
     m = float(q.magnitude)
     if not math.isfinite(m):
         raise ParameterError(f"parameter {name!r} must be finite, got {value!r}")
@@ -93,16 +144,33 @@ def _as_quantity(name: str, value: Any) -> pint.Quantity:
     return q
 
 
+def to_si(name: str, value: Any) -> float:
+    """Magnitude of ``value`` for parameter ``name`` in the SI unit of :data:`TABLE_I`.
+
+    ``value`` is a quantity or a string with units; a bare number only for a dimensionless
+    parameter (``w``).  Sign and range rules are those of :class:`PhysicalParameters`.
+
+    Examples
+    --------
+    >>> f'{to_si("L", "15 um"):.6g}'
+    '1.5e-05'
+    """
+    check_names({name: value}, tuple(TABLE_I), "physical parameter")
+    return float(_as_quantity(name, value).magnitude)
+
+
 @dataclass(frozen=True)
 class PhysicalParameters:
     """Dimensional parameters of the neurite (Table I), as pint quantities.
 
-    Plain numbers are read in the unit of Table I (SI); quantities or strings such as
-    ``"300 Pa"`` are converted, and a wrong dimensionality raises :class:`ParameterError`.
+    Each field left out takes the typical value of Table I.  A given value is a quantity or
+    a string with its unit, such as ``"300 Pa"`` or ``"15 um"``; it is converted to the unit
+    of Table I.  A wrong dimensionality, or a bare number for a dimensional parameter, raises
+    :class:`ParameterError`; only the ratio ``w`` is a bare number.
 
     Examples
     --------
-    >>> p = PhysicalParameters()
+    >>> p = PhysicalParameters(L="15 um", E="0.3 kPa")
     >>> round(p.to_dimensionless().a, 12), round(p.to_dimensionless().eps, 12)
     (0.1, 0.001)
     >>> try:
@@ -110,20 +178,25 @@ class PhysicalParameters:
     ... except ParameterError as exc:
     ...     print(exc)
     parameter 'E' given 3 m with wrong units; expected units of Pa
+    >>> try:
+    ...     PhysicalParameters(L=15)
+    ... except ParameterError as exc:
+    ...     print(exc)
+    parameter 'L' needs a unit (Table I: m); got the bare number 15: write it with its unit, e.g. '15 um'
     """
 
-    eta: Any = TABLE_I["eta"].typical
-    E: Any = TABLE_I["E"].typical
-    E_tau: Any = TABLE_I["E_tau"].typical
-    zeta_c: Any = TABLE_I["zeta_c"].typical
-    zeta_mu: Any = TABLE_I["zeta_mu"].typical
-    chi_cbar: Any = TABLE_I["chi_cbar"].typical
-    v_p: Any = TABLE_I["v_p"].typical
-    L: Any = TABLE_I["L"].typical
-    w: Any = TABLE_I["w"].typical
-    Q: Any = TABLE_I["Q"].typical
-    sigma_mu: Any = TABLE_I["sigma_mu"].typical
-    diameter: Any = TABLE_I["diameter"].typical
+    eta: Any = _TYPICAL
+    E: Any = _TYPICAL
+    E_tau: Any = _TYPICAL
+    zeta_c: Any = _TYPICAL
+    zeta_mu: Any = _TYPICAL
+    chi_cbar: Any = _TYPICAL
+    v_p: Any = _TYPICAL
+    L: Any = _TYPICAL
+    w: Any = _TYPICAL
+    Q: Any = _TYPICAL
+    sigma_mu: Any = _TYPICAL
+    diameter: Any = _TYPICAL
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -136,13 +209,32 @@ class PhysicalParameters:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PhysicalParameters:
-        """Build from a mapping of names to numbers (Table I units), strings or quantities."""
+        """Build from a mapping of names to strings with units (``"15 um"``) or quantities."""
         check_names(data, cls.names(), "physical parameter")
         return cls(**data)
 
     @classmethod
+    def from_si(cls, magnitudes: dict[str, float],
+                base: PhysicalParameters | None = None) -> PhysicalParameters:
+        """Copy of ``base`` (Table I by default) with magnitudes given in the SI units of
+        :data:`TABLE_I` (``{"L": 1.5e-5}`` is 15 um): the explicit route for arrays of samples.
+
+        Examples
+        --------
+        >>> PhysicalParameters.from_si({"L": 1.5e-5}).L
+        <Quantity(1.5e-05, 'meter')>
+        """
+        check_names(magnitudes, cls.names(), "physical parameter")
+        changes = {k: _quantity(float(v), TABLE_I[k].unit) for k, v in magnitudes.items()}
+        return (base or cls()).replace(**changes)
+
+    def si(self) -> dict[str, float]:
+        """Magnitudes in the SI units of :data:`TABLE_I` (the inverse of :meth:`from_si`)."""
+        return {f.name: float(getattr(self, f.name).magnitude) for f in fields(self)}
+
+    @classmethod
     def from_file(cls, path: str | Path) -> PhysicalParameters:
-        """Read a TOML/JSON file with a ``[physical]`` table (values as numbers or strings)."""
+        """Read a TOML/JSON file with a ``[physical]`` table of strings with units."""
         data = _read_mapping(Path(path))
         return cls.from_dict(data.get("physical", data))
 
@@ -172,11 +264,12 @@ class PhysicalParameters:
 
     @property
     def scales(self) -> Scales:
-        """Characteristic scales of Eq. non_dim."""
-        return Scales(self.eta, self.E, self.zeta_mu, self.zeta_c, self.diameter)
+        """Characteristic scales of Eq. (4)."""
+        v = self.si()
+        return Scales(v["eta"], v["E"], v["zeta_mu"], v["zeta_c"], v["diameter"])
 
     def to_dimensionless(self) -> Dimensionless:
-        """Map to the groups (w, a, eps, Q, Qc, Qmu, vp, L/(2 l_c)) of Eq. non_dim."""
+        """Map to the groups (w, a, eps, Q, Qc, Qmu, vp, L/(2 l_c)) of Eq. (4)."""
         s = self.scales
         ratio = lambda q: float(q.to("dimensionless").magnitude)  # noqa: E731
         return Dimensionless(
@@ -218,7 +311,11 @@ class PhysicalParameters:
 
 @dataclass(frozen=True)
 class Scales:
-    """Characteristic scales of Eq. non_dim, with conversions of results to physical units.
+    """Characteristic scales of Eq. (4), with conversions of results to physical units.
+
+    The five inputs are magnitudes in SI units (Pa s, Pa, Pa s/m^2, Pa s/m^2, m).  The
+    ``*_value`` methods give plain numbers in :data:`neurogel.units.DISPLAY_UNITS` (um, h,
+    um/h, Pa, pN) without pint; the properties give pint quantities.
 
     Examples
     --------
@@ -227,54 +324,107 @@ class Scales:
     483.0
     >>> round(s.force(0.03).to("pN").magnitude, 2)
     7.07
+    >>> round(Scales.at(PhysicalParameters().to_dimensionless()).value("length", 1.0), 4)
+    0.4472
     """
 
-    eta: pint.Quantity
-    E: pint.Quantity
-    zeta_mu: pint.Quantity
-    zeta_c: pint.Quantity
-    diameter: pint.Quantity
+    eta: float
+    E: float
+    zeta_mu: float
+    zeta_c: float
+    diameter: float
+
+    @classmethod
+    def at(cls, groups: Dimensionless, base: PhysicalParameters | None = None) -> Scales:
+        """Scales of the physical set that :meth:`PhysicalParameters.from_dimensionless`
+        builds from ``groups`` (eta, E, zeta_mu and diameter of ``base``, Table I's by
+        default; ``zeta_c = a zeta_mu``), computed without pint."""
+        if base is not None:
+            v = base.si()
+            eta, E, zeta_mu, d = v["eta"], v["E"], v["zeta_mu"], v["diameter"]
+        else:
+            eta, E, zeta_mu, d = (TABLE_I[k].typical for k in ("eta", "E", "zeta_mu",
+                                                                "diameter"))
+        return cls(eta, E, zeta_mu, groups.a * zeta_mu, d)
+
+    def si(self, kind: str) -> float:
+        """The scale of ``kind`` (length, hydrodynamic_length, time, velocity, stress, area,
+        force: the force of a unit load) in SI units."""
+        area = math.pi * self.diameter**2 / 4
+        values = {
+            "length": math.sqrt(self.eta / self.zeta_mu),
+            "hydrodynamic_length": math.sqrt(self.eta / self.zeta_c),
+            "time": self.eta / self.E,
+            "velocity": self.E / math.sqrt(self.eta * self.zeta_mu),
+            "stress": self.E,
+            "area": area,
+            "force": self.E * area,
+        }
+        try:
+            return values[kind]
+        except KeyError:
+            raise ParameterError(
+                f"unknown kind {kind!r}; valid kinds are {', '.join(values)}") from None
+
+    def value(self, kind: str, dimensionless: float) -> float:
+        """A dimensionless ``value`` of ``kind`` in its display unit (um, h, um/h, Pa, pN)."""
+        display = "length" if kind == "hydrodynamic_length" else kind
+        return from_si(display, dimensionless * self.si(kind))
 
     @property
     def length(self) -> pint.Quantity:
         """sqrt(eta / zeta_mu), in um."""
-        return ((self.eta / self.zeta_mu) ** 0.5).to("um")
+        return _quantity(self.si("length"), "m").to("um")
 
     @property
     def hydrodynamic_length(self) -> pint.Quantity:
         """l_c = sqrt(eta / zeta_c), in um."""
-        return ((self.eta / self.zeta_c) ** 0.5).to("um")
+        return _quantity(self.si("hydrodynamic_length"), "m").to("um")
 
     @property
     def time(self) -> pint.Quantity:
         """eta / E, in s."""
-        return (self.eta / self.E).to("s")
+        return _quantity(self.si("time"), "s")
 
     @property
     def velocity(self) -> pint.Quantity:
         """E / sqrt(eta zeta_mu), in um/h."""
-        return (self.E / (self.eta * self.zeta_mu) ** 0.5).to("um/h")
+        return _quantity(self.si("velocity"), "m/s").to("um/h")
 
     @property
     def stress(self) -> pint.Quantity:
         """E, in Pa."""
-        return self.E.to("Pa")
+        return _quantity(self.E, "Pa")
 
     @property
     def area(self) -> pint.Quantity:
         """Cross-section pi d^2 / 4 that turns a tip stress into a force."""
-        return (math.pi * self.diameter**2 / 4).to("um**2")
+        return _quantity(self.si("area"), "m**2").to("um**2")
 
     def force(self, load: float) -> pint.Quantity:
         """Tip force in pN of a dimensionless load ``load`` (stress ``load E`` times area)."""
-        return (load * self.E * self.area).to("pN")
+        return _quantity(load * self.si("force"), "N").to("pN")
 
-    def load_from_force(self, force: pint.Quantity | float) -> float:
-        """Dimensionless load of a tip force (a quantity, or a number read in pN)."""
+    def load_from_force_pN(self, force_pN: float) -> float:
+        """Dimensionless load of a tip force given as a number of pN (``F / (E pi d^2/4)``)."""
+        return float(force_pN) / from_si("force", self.si("force"))
+
+    def load_from_force(self, force: Any) -> float:
+        """Dimensionless load of a tip force: a quantity or a string such as ``"10 pN"``."""
+        import pint
+
+        from .units import Quantity
+
+        if isinstance(force, str):
+            try:
+                force = Quantity(force)
+            except (pint.errors.PintError, ValueError, TypeError, AttributeError) as exc:
+                raise ParameterError(f"force: cannot read {force!r} ({exc})") from None
         if not isinstance(force, pint.Quantity):
-            force = Quantity(float(force), "pN")
+            raise ParameterError(
+                f"force needs a unit; got the bare number {force!r}: write e.g. '{force} pN'")
         try:
-            return float((force / (self.E * self.area)).to("dimensionless").magnitude)
+            return float(force.to("N").magnitude) / self.si("force")
         except pint.errors.DimensionalityError:
             raise ParameterError(
                 f"force given {force} with wrong units; expected a force") from None
@@ -293,7 +443,19 @@ class Scales:
         return value * scale
 
 
-#: Physical defaults of Table I (a=0.1, eps=1e-3, Qc=0.3, Qmu=0.03, vp=0.149, w=0.1).
-PAPER_PHYSICAL = PhysicalParameters()
+def __getattr__(name: str) -> Any:
+    # PAPER_PHYSICAL is built on first use, so that importing this module needs no pint
+    if name == "PAPER_PHYSICAL":
+        return _paper_physical()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
-__all__ += ["ureg"]
+
+def _paper_physical() -> PhysicalParameters:
+    """Physical defaults of Table I (a=0.1, eps=1e-3, Qc=0.3, Qmu=0.03, vp=0.149, w=0.1)."""
+    global _PAPER_PHYSICAL
+    if _PAPER_PHYSICAL is None:
+        _PAPER_PHYSICAL = PhysicalParameters()
+    return _PAPER_PHYSICAL
+
+
+_PAPER_PHYSICAL: PhysicalParameters | None = None

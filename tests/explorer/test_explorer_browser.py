@@ -196,7 +196,7 @@ def test_tip_force_gives_the_towed_state(page):
     page.locator(".ng-load-Q_applied").wait_for()
     _type(page, ".ng-force", "30")
     page.locator('.ng-state[data-state="motile"]').wait_for()
-    p = PAPER_PHYSICAL.to_dimensionless().replace(Q=SCALES.load_from_force(30.0))
+    p = PAPER_PHYSICAL.to_dimensionless().replace(Q=SCALES.load_from_force_pN(30.0))
     expected = towed_state(p).velocity * SCALES.velocity.magnitude
     assert _value(page, ".ng-velocity") == pytest.approx(expected, rel=1e-12)
     page.locator(".ng-load button", has_text="growth cone").click()

@@ -48,7 +48,7 @@ def test_doses_apply_in_sequence_like_apply_treatments():
 @pytest.mark.parametrize("force", [2.0, 10.0, 30.0])
 def test_towing_uses_the_force_in_pN_and_the_meta_model(force):
     ev = evaluate(Inputs(load=TIP_FORCE, force_pN=force))
-    Q = PAPER_PHYSICAL.scales.load_from_force(force)
+    Q = PAPER_PHYSICAL.scales.load_from_force_pN(force)
     p = PAPER_PHYSICAL.to_dimensionless().replace(Q=Q)
     assert ev.state == towed_state(p)
     assert ev.loads()["Q_applied"] == pytest.approx(Q, rel=1e-14)
@@ -96,7 +96,7 @@ def test_invalid_inputs_give_a_message_and_no_state(inputs, words):
 def test_values_outside_table_i_are_computed_with_a_warning():
     ev = evaluate(Inputs(physical={**default_physical(), "E": 600.0}))
     assert ev.ok and any(w.startswith("E:") and "Table I" in w for w in ev.warnings)
-    expected = neurite_state_metamodel(PhysicalParameters(E=600.0).to_dimensionless())
+    expected = neurite_state_metamodel(PhysicalParameters(E="600 Pa").to_dimensionless())
     assert ev.state == expected
 
 

@@ -17,7 +17,7 @@ from neurogel.uq.observations import Observations
 from neurogel.uq.space import ParameterSpace
 
 TRUTH = np.array([60.0, -3.0])  # chi_cbar (Pa), sigma_mu (Pa)
-SPACE = ParameterSpace.from_specs(["chi_cbar=10:100", "sigma_mu=-30:30"])
+SPACE = ParameterSpace.from_specs(["chi_cbar=10Pa:100Pa", "sigma_mu=-30Pa:30Pa"])
 
 
 def towing_data(rng: np.random.Generator, with_length: bool = True) -> Observations:
@@ -35,7 +35,7 @@ def towing_data(rng: np.random.Generator, with_length: bool = True) -> Observati
 def test_fast_predictions_agree_with_the_towing_module():
     obs = Observations.from_rows([("velocity", 40.0, 0, 1), ("length", 1.0, 0, 1),
                                   ("neurite_velocity", None, 0, 1)])
-    space = ParameterSpace.from_specs(["E", "chi_cbar", "sigma_mu=-30:30", "zeta_c"])
+    space = ParameterSpace.from_specs(["E", "chi_cbar", "sigma_mu=-30Pa:30Pa", "zeta_c"])
     x = np.array([250.0, 60.0, -3.0, 3e14])
     got = predict(space, x, obs)
     phys = space.point(x)
@@ -65,8 +65,8 @@ def test_reported_uncertainty_matches_the_scatter_over_noise_draws(rng):
 def test_unknown_sigma_is_estimated_from_the_residuals(rng):
     obs = towing_data(rng, with_length=False)
     blind = Observations(obs.observable, obs.force_pN, obs.value, np.ones(obs.size), False)
-    space = ParameterSpace.from_specs(["chi_cbar=10:100"],
-                                      base=PhysicalParameters(sigma_mu=TRUTH[1]))
+    space = ParameterSpace.from_specs(["chi_cbar=10Pa:100Pa"],
+                                      base=PhysicalParameters(sigma_mu=f"{TRUTH[1]} Pa"))
     res = fit(CalibrationProblem(space, blind))
     assert res.sigma_scale == pytest.approx(0.5, rel=0.6)  # the velocity noise is 0.5 um/h
     assert abs(res.value("chi_cbar") - TRUTH[0]) <= 3 * res.stddev("chi_cbar")
@@ -95,7 +95,7 @@ def test_posterior_agrees_with_the_jacobian_and_is_reproducible(rng):
 def test_paper_choice_of_qmu_by_the_metamodel():
     """About 10 um/h at the other Table I values needs sigma_mu ~ -4.7 Pa (Qmu ~ -0.016);
     the paper's Qmu = 0.03 (9 Pa) gives a static neurite in the meta-model."""
-    space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+    space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
     res = fit(CalibrationProblem(space, obs))
     assert res.success
@@ -108,7 +108,7 @@ def test_paper_choice_of_qmu_by_the_metamodel():
 def test_bad_input_is_refused():
     one = Observations.from_rows([("neurite_velocity", None, 10.0, None)])
     with pytest.raises(ParameterError, match="without sigma"):
-        CalibrationProblem(ParameterSpace.from_specs(["sigma_mu=-9:9"]), one)
+        CalibrationProblem(ParameterSpace.from_specs(["sigma_mu=-9Pa:9Pa"]), one)
     with pytest.raises(ParameterError, match="valid routes"):
         CalibrationProblem(SPACE, one, route="exact")
     with pytest.raises(ParameterError, match="n_starts"):
@@ -122,7 +122,7 @@ def test_bad_input_is_refused():
 def test_unreachable_data_give_a_status_not_an_exception():
     # a static length at a force where every parameter in the bounds is motile
     obs = Observations.from_rows([("length", 500.0, 1.0, 0.1)])
-    res = fit(CalibrationProblem(ParameterSpace.from_specs(["sigma_mu=-9:9"]), obs), n_starts=8)
+    res = fit(CalibrationProblem(ParameterSpace.from_specs(["sigma_mu=-9Pa:9Pa"]), obs), n_starts=8)
     assert not res.success and "no starting point" in res.message
 
 
@@ -130,7 +130,7 @@ def test_unreachable_data_give_a_status_not_an_exception():
 def test_paper_choice_of_qmu_by_the_full_model():
     """The free-boundary model needs a much more negative stall stress than the meta-model
     for 10 um/h; the fit starts from the meta-model's value and matches the target."""
-    space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+    space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
     full = fit(CalibrationProblem(space, obs, route="full"))
     assert full.success, full.message
@@ -141,7 +141,7 @@ def test_paper_choice_of_qmu_by_the_full_model():
 
 
 def test_a_fit_stopped_by_a_bound_says_so(rng):
-    narrow = ParameterSpace.from_specs(["chi_cbar=10:40", "sigma_mu=-30:30"])  # truth: 60 Pa
+    narrow = ParameterSpace.from_specs(["chi_cbar=10Pa:40Pa", "sigma_mu=-30Pa:30Pa"])  # truth: 60 Pa
     res = fit(CalibrationProblem(narrow, towing_data(rng)))
     assert res.value("chi_cbar") == pytest.approx(40.0, rel=1e-4)
     assert "['chi_cbar'] ended on a bound" in res.message

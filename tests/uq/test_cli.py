@@ -21,7 +21,7 @@ def _json(result):
 def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
     out = tmp_path / "summary.nc"
     data = _json(runner.invoke(app, ["uq", "--n", "200", "--seed", "3", "--vary", "chi_cbar",
-                                     "--vary", "zeta_c=1e14:1e15:log-uniform", "--out", str(out),
+                                     "--vary", "zeta_c=1e14Pa*s/m^2:1e15Pa*s/m^2:log-uniform", "--out", str(out),
                                      "--executor", "chunks", "--json"]))
     prob = data["summary"]["data_vars"]["probability"]["data"]
     assert sum(row[0] for row in prob) == pytest.approx(1.0)
@@ -45,7 +45,7 @@ def test_sensitivity_command(tmp_path):
 def test_fit_reproduces_the_choice_of_qmu(tmp_path):
     csv = tmp_path / "v.csv"
     csv.write_text("observable,force_pN,value,sigma\nneurite_velocity,,10,1\n")
-    data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "sigma_mu=-90:90",
+    data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "sigma_mu=-90Pa:90Pa",
                                      "--json", "--out", str(tmp_path / "fit.nc")]))
     assert data["Qmu"] == pytest.approx(-0.0158, abs=5e-4)
     assert data["status"] == 0
@@ -64,14 +64,18 @@ def test_fit_with_mcmc(tmp_path):
 
 @pytest.mark.parametrize(("args", "message"), [
     (["uq", "--vary", "stiffness"], "unknown physical parameter 'stiffness'"),
-    (["uq", "--vary", "E=400:200"], "low < high"),
+    (["uq", "--vary", "E=400Pa:200Pa"], "low < high"),
     (["uq", "--fix", "E"], "NAME=VALUE"),
+    (["uq", "--n", "50", "--vary", "L=10:20"], "'L' needs a unit (Table I: m)"),
+    (["uq", "--n", "5", "--fix", "sigma_mu=-4.7"], "'sigma_mu' needs a unit (Table I: Pa)"),
+    (["fit", "--data", "obs.csv", "--fit", "sigma_mu=-90:90"], "'sigma_mu' needs a unit"),
     (["uq", "--out", "x.txt", "--n", "5"], "must end in .nc or .zarr"),
     (["sensitivity", "--n", "100"], "power of 2"),
     (["sensitivity", "--output", "length", "--n", "8"], "valid outputs"),
 ])
 def test_bad_input_exits_2_with_the_reason(args, message, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
+    (tmp_path / "obs.csv").write_text("observable,force_pN,value\nneurite_velocity,,10\n")
     result = runner.invoke(app, args)
     assert result.exit_code == 2
     assert message in result.output
@@ -95,3 +99,10 @@ def test_fixed_parameters_from_options_and_files(tmp_path):
                                          "--json", *extra]))
         value = float(data["chi_cbar (Pa)"].split()[0])
         assert value == pytest.approx(90.0, rel=1e-3)
+
+
+def test_a_bare_number_in_a_physical_table_is_refused_by_name(tmp_path):
+    toml = tmp_path / "phys.toml"
+    toml.write_text("[physical]\nL = 15\n")
+    result = runner.invoke(app, ["uq", "--n", "5", "--params", str(toml)])
+    assert result.exit_code == 2 and "'L' needs a unit (Table I: m)" in result.output

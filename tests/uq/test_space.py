@@ -28,7 +28,7 @@ def test_samples_are_reproducible_and_inside_the_ranges(method):
 
 
 def test_log_uniform_is_uniform_in_the_logarithm(rng):
-    r = Range("zeta_c", 1e14, 1e16, "log-uniform")
+    r = Range.from_si("zeta_c", 1e14, 1e16, "log-uniform")
     x = r.from_unit(rng.random(20000))
     # the median of a log-uniform law is the geometric mean of the ends
     assert np.median(np.log10(x)) == pytest.approx(15.0, abs=0.03)
@@ -40,26 +40,28 @@ def test_zeta_mu_follows_zeta_c_unless_sampled():
     p = space.point([2e14])
     assert p.zeta_mu.magnitude == pytest.approx(2e15)
     assert p.to_dimensionless().a == pytest.approx(0.1)
-    free = ParameterSpace((Range("zeta_c", 1e14, 1e15),), tie_zeta_mu=False)
+    free = ParameterSpace((Range.from_si("zeta_c", 1e14, 1e15),), tie_zeta_mu=False)
     assert free.point([2e14]).zeta_mu.magnitude == pytest.approx(5e15)
 
 
 def test_description_round_trip():
-    space = ParameterSpace.from_specs(["E=250:350:log-uniform", "chi_cbar"],
-                                      base=PhysicalParameters(sigma_mu=-3.0))
+    space = ParameterSpace.from_specs(["E=250Pa:350Pa:log-uniform", "chi_cbar"],
+                                      base=PhysicalParameters(sigma_mu="-3 Pa"))
     again = ParameterSpace.from_dict(space.to_dict())
     assert again == space
     assert again.base.sigma_mu.magnitude == -3.0
 
 
 @pytest.mark.parametrize(("spec", "match"), [
-    ("youngs=1:2", "unknown physical parameter 'youngs'"),
-    ("E=400:200", "low < high"),
-    ("E=a:b", "must be numbers"),
-    ("E=1:2:3:4", "name=low:high"),
-    ("E=200:400:normal", "valid distributions"),
-    ("sigma_mu=-1:2:log-uniform", "needs low > 0"),
-    ("E=-1:400", "'E' must be > 0"),
+    ("youngs=1Pa:2Pa", "unknown physical parameter 'youngs'"),
+    ("E=400Pa:200Pa", "low < high"),
+    ("E=foo:bar", "'E': cannot read 'foo'"),
+    ("L=10:20", "'L' needs a unit \\(Table I: m\\)"),
+    ("E=200:400", "'E' needs a unit \\(Table I: Pa\\)"),
+    ("E=1Pa:2Pa:3:4", "name=low:high"),
+    ("E=200Pa:400Pa:normal", "valid distributions"),
+    ("sigma_mu=-1Pa:2Pa:log-uniform", "needs low > 0"),
+    ("E=-1Pa:400Pa", "'E' must be > 0"),
     ("w", "Table I gives no range for 'w'"),
 ])
 def test_bad_ranges_are_refused_with_the_name(spec, match):
@@ -69,7 +71,7 @@ def test_bad_ranges_are_refused_with_the_name(spec, match):
 
 def test_bad_spaces_and_sample_sizes_are_refused():
     with pytest.raises(ParameterError, match="more than one range"):
-        ParameterSpace.from_specs(["E", "E=200:300"])
+        ParameterSpace.from_specs(["E", "E=200Pa:300Pa"])
     with pytest.raises(ParameterError, match="at least one"):
         ParameterSpace(())
     space = ParameterSpace.table_i()

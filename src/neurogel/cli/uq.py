@@ -48,14 +48,15 @@ class Executor(StrEnum):
 _S = "Parameter space"
 _R = "Running"
 VaryOpt = Annotated[list[str] | None, typer.Option(
-    "--vary", help="Varying physical parameter NAME (Table I range) or NAME=LOW:HIGH[:DIST], "
-    "Table I units; repeatable. Default: every Table I range (E, E_tau, zeta_c, chi_cbar, L).",
+    "--vary", help="Varying physical parameter NAME (Table I range) or NAME=LOW:HIGH[:DIST] "
+    "with units, e.g. L=10um:20um; repeatable. Default: every Table I range (E, E_tau, "
+    "zeta_c, chi_cbar, L).",
     rich_help_panel=_S)]
 DistOpt = Annotated[Distribution, typer.Option(
     "--dist", help="Distribution of parameters given without one.", rich_help_panel=_S)]
 FixOpt = Annotated[list[str] | None, typer.Option(
-    "--fix", help="Fixed physical parameter NAME=VALUE (Table I units or with a unit, e.g. "
-    "sigma_mu=-4.7); repeatable.", rich_help_panel=_S)]
+    "--fix", help="Fixed physical parameter NAME=VALUE with its unit, e.g. "
+    "'sigma_mu=-4.7 Pa'; repeatable.", rich_help_panel=_S)]
 PhysOpt = Annotated[Path | None, typer.Option(
     "--params", help="TOML/JSON file with a 'physical' table for the fixed parameters.",
     rich_help_panel=_S)]
@@ -84,10 +85,7 @@ def _base(params: Path | None, fix: list[str] | None) -> PhysicalParameters:
         name, sep, value = text.partition("=")
         if not sep:
             raise ParameterError(f"--fix {text!r} must read NAME=VALUE")
-        try:
-            changes[name.strip()] = float(value)
-        except ValueError:
-            changes[name.strip()] = value.strip()  # a quantity such as "5 Pa"
+        changes[name.strip()] = value.strip()  # a quantity such as "5 Pa"
     return base.replace(**changes)
 
 
@@ -193,8 +191,9 @@ def fit(
     data: Annotated[Path, typer.Option("--data", help="CSV of observations: observable, "
                                                       "force_pN, value[, sigma].")],
     fit_: Annotated[list[str], typer.Option(
-        "--fit", help="Fitted parameter NAME or NAME=LOW:HIGH[:DIST] (bounds; log-uniform is "
-        "fitted in the logarithm); repeatable.")],
+        "--fit", help="Fitted parameter NAME (Table I range) or NAME=LOW:HIGH[:DIST] with "
+        "units, e.g. sigma_mu=-90Pa:90Pa (log-uniform is fitted in the logarithm); "
+        "repeatable.")],
     dist: DistOpt = Distribution.uniform, fix: FixOpt = None, params: PhysOpt = None,
     route: RouteOpt = Route.metamodel,
     starts: Annotated[int, typer.Option("--starts", min=1,

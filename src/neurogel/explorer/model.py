@@ -161,14 +161,14 @@ def base_parameters(inputs: Inputs) -> tuple[PhysicalParameters, Dimensionless]:
     """
     if inputs.load not in LOAD_MODES:
         raise ParameterError(f"load {inputs.load!r} must be one of {LOAD_MODES}")
-    phys = PhysicalParameters.from_dict(dict(inputs.physical))
+    phys = PhysicalParameters.from_si(dict(inputs.physical))
     base = phys.to_dimensionless()
     if inputs.load == TIP_FORCE:
         force = inputs.force_pN
         if isinstance(force, bool) or not isinstance(force, int | float) or not math.isfinite(
                 force):
             raise ParameterError(f"tip force must be a finite number of pN, got {force!r}")
-        base = base.replace(Q=phys.scales.load_from_force(float(force)))
+        base = base.replace(Q=phys.scales.load_from_force_pN(float(force)))
     return phys, base
 
 

@@ -1,7 +1,7 @@
 """Towing experiments: the axoplasm pulled at its tip by an applied force (growth cone lifted).
 
 A force ``F`` on a neurite of diameter ``d`` is the tip stress ``F / (pi d^2/4)``, i.e. the load
-``Q = F / (E pi d^2 / 4)`` (:meth:`neurogel.physical.Scales.load_from_force`).  The axoplasm
+``Q = F / (E pi d^2 / 4)`` (:meth:`neurogel.physical.Scales.load_from_force_pN`).  The axoplasm
 alone carries it, so the response follows the two thresholds of the axoplasm (Fig. 3(c)):
 
 * ``F < F_mu = force(Q_mu)``: the neurite retracts (collapse);
@@ -148,7 +148,7 @@ def tow(p: Dimensionless, force_pN: float, method: str = "metamodel",
         raise ParameterError(f"force_pN must be finite, got {force_pN!r}")
     s = _scales(p, physical)
     thr = thresholds(p, method, physical)
-    Q = s.load_from_force(F)
+    Q = s.load_from_force_pN(F)
     q = p.replace(Q=Q)
     if not thr.status.success:
         state, length, V, status, msg = State.FAILED, math.nan, math.nan, thr.status, thr.message

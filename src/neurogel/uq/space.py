@@ -22,7 +22,7 @@ import numpy as np
 from scipy.stats import qmc
 
 from ..parameters import ParameterError
-from ..physical import TABLE_I, PhysicalParameters
+from ..physical import TABLE_I, PhysicalParameters, to_si
 
 __all__ = ["DISTRIBUTIONS", "SAMPLERS", "Range", "ParameterSpace", "parse_range"]
 
@@ -41,19 +41,24 @@ def _check_name(name: str) -> str:
 
 @dataclass(frozen=True)
 class Range:
-    """One varying parameter: ``name`` in Table I units, ``low < high``, and its distribution.
+    """One varying parameter ``name`` over ``[low, high]`` with its distribution.
+
+    ``low`` and ``high`` are given with units (``"10 um"``, a pint quantity; a bare number only
+    for the ratio ``w``) and kept as magnitudes in the SI unit of Table I (:attr:`unit`), the
+    unit of every sample drawn from the range.
 
     Examples
     --------
-    >>> r = Range("E", 200.0, 400.0)
+    >>> r = Range("E", "200 Pa", "0.4 kPa")
     >>> float(r.from_unit(np.array([0.5]))[0])
     300.0
-    >>> f"{Range('zeta_c', 1e14, 1e16, 'log-uniform').from_unit(np.array([0.5]))[0]:.3g}"
+    >>> r = Range('zeta_c', '1e14 Pa*s/m**2', '1e16 Pa*s/m**2', 'log-uniform')
+    >>> f"{r.from_unit(np.array([0.5]))[0]:.3g}"
     '1e+15'
-    >>> Range("E", 400.0, 200.0)
+    >>> Range("E", "400 Pa", "200 Pa")
     Traceback (most recent call last):
     ...
-    neurogel.parameters.ParameterError: range of 'E' must have low < high, got [400, 200]
+    neurogel.parameters.ParameterError: range of 'E' must have low < high, got [400, 200] Pa
     """
 
     name: str
@@ -64,15 +69,11 @@ class Range:
     def __post_init__(self) -> None:
         _check_name(self.name)
         for bound in ("low", "high"):
-            value = getattr(self, bound)
-            if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
-                raise ParameterError(f"{bound} of {self.name!r} must be a number, got {value!r}")
-            if not math.isfinite(value):
-                raise ParameterError(f"{bound} of {self.name!r} must be finite, got {value!r}")
-            object.__setattr__(self, bound, float(value))
+            object.__setattr__(self, bound, to_si(self.name, getattr(self, bound)))
         if not self.low < self.high:
             raise ParameterError(
-                f"range of {self.name!r} must have low < high, got [{self.low:g}, {self.high:g}]"
+                f"range of {self.name!r} must have low < high, got "
+                f"[{self.low:g}, {self.high:g}] {self.unit}"
             )
         if self.distribution not in DISTRIBUTIONS:
             raise ParameterError(
@@ -83,8 +84,13 @@ class Range:
             raise ParameterError(
                 f"log-uniform range of {self.name!r} needs low > 0, got {self.low:g}"
             )
-        for value in (self.low, self.high):  # the ends must be valid physical values
-            PhysicalParameters(**{self.name: value})
+
+    @classmethod
+    def from_si(cls, name: str, low: float, high: float,
+                distribution: str = "uniform") -> Range:
+        """Range with ``low`` and ``high`` given as magnitudes in the SI unit of Table I."""
+        unit = TABLE_I[_check_name(name)].unit
+        return cls(name, f"{float(low)!r} {unit}", f"{float(high)!r} {unit}", distribution)
 
     @property
     def unit(self) -> str:
@@ -106,21 +112,30 @@ class Range:
         return (x - self.low) / (self.high - self.low)
 
     def spec(self) -> str:
-        """The text form ``name=low:high:distribution`` read by :func:`parse_range`."""
-        return f"{self.name}={self.low!r}:{self.high!r}:{self.distribution}"
+        """The text form ``name=low unit:high unit:distribution`` read by :func:`parse_range`."""
+        return (f"{self.name}={self.low!r} {self.unit}:{self.high!r} {self.unit}:"
+                f"{self.distribution}")
 
 
 def parse_range(text: str, distribution: str = "uniform") -> Range:
     """Read ``name``, ``name=low:high`` or ``name=low:high:distribution``.
 
-    A bare name takes its range from Table I.
+    ``low`` and ``high`` carry their units (``L=10um:20um``, ``sigma_mu=-90Pa:90Pa``); a bare
+    number is an error naming the parameter and its unit, except for the ratio ``w``.  A bare
+    name takes its range from Table I.
 
     Examples
     --------
-    >>> parse_range("E_tau=1e6:5e6:log-uniform").distribution
+    >>> parse_range("E_tau=1e6 Pa*s:5e6 Pa*s:log-uniform").distribution
     'log-uniform'
+    >>> f'{parse_range("L=10um:20um").high:.6g}'
+    '2e-05'
     >>> parse_range("chi_cbar").high
     100.0
+    >>> parse_range("L=10:20")
+    Traceback (most recent call last):
+    ...
+    neurogel.parameters.ParameterError: parameter 'L' needs a unit (Table I: m); got the bare number 10: write it with its unit, e.g. '10 um'
     """
     name, sep, rest = text.partition("=")
     name = _check_name(name.strip())
@@ -131,10 +146,7 @@ def parse_range(text: str, distribution: str = "uniform") -> Range:
         raise ParameterError(
             f"range {text!r} must read name=low:high or name=low:high:distribution"
         )
-    try:
-        low, high = float(parts[0]), float(parts[1])
-    except ValueError:
-        raise ParameterError(f"range {text!r}: low and high must be numbers") from None
+    low, high = (part.strip() for part in parts[:2])
     return Range(name, low, high, parts[2].strip() if len(parts) == 3 else distribution)
 
 
@@ -145,7 +157,7 @@ def table_range(name: str, distribution: str = "uniform") -> Range:
         raise ParameterError(
             f"Table I gives no range for {name!r}; give one as {name}=low:high"
         )
-    return Range(name, entry.low, entry.high, distribution)
+    return Range.from_si(name, entry.low, entry.high, distribution)
 
 
 def _default_names() -> list[str]:
@@ -292,11 +304,12 @@ class ParameterSpace:
         return self.from_unit(U)
 
     def point(self, x: Sequence[float]) -> PhysicalParameters:
-        """Physical parameters at one point ``x`` (values of :attr:`names`, Table I units)."""
+        """Physical parameters at one point ``x`` (values of :attr:`names`, in the SI units of
+        Table I, as drawn by :meth:`sample`)."""
         if len(x) != self.dimension:
             raise ParameterError(f"a point needs {self.dimension} values, got {len(x)}")
         changes: dict[str, float] = {n: float(v) for n, v in zip(self.names, x, strict=True)}
         if self.tie_zeta_mu and "zeta_c" in changes and "zeta_mu" not in changes:
             ratio = float((self.base.zeta_mu / self.base.zeta_c).to("dimensionless").magnitude)
             changes["zeta_mu"] = ratio * changes["zeta_c"]
-        return self.base.replace(**changes)
+        return PhysicalParameters.from_si(changes, base=self.base)
