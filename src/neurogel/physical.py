@@ -27,7 +27,9 @@ from .units import from_si
 if TYPE_CHECKING:
     import pint
 
-__all__ = ["PhysicalParameters", "Scales", "TABLE_I", "TableEntry", "PAPER_PHYSICAL", "to_si"]
+__all__ = [  # noqa: F822  (PAPER_PHYSICAL is built on first use by __getattr__)
+    "PhysicalParameters", "Scales", "TABLE_I", "TableEntry", "PAPER_PHYSICAL", "to_si",
+]
 
 
 @dataclass(frozen=True)
@@ -127,8 +129,8 @@ def _as_quantity(name: str, value: Any) -> pint.Quantity:
         if unit != "dimensionless":
             example = _SUGGESTED_UNIT.get(name, unit)
             raise ParameterError(
-                f"parameter {name!r} needs a unit (Table I: {unit}); got the bare number "
-                f"{magnitude:g}: write it with its unit, e.g. '{magnitude:g} {example}'"
+                f"parameter {name!r} needs a unit (Table I: {unit}): got the bare number "
+                f"{magnitude:g}, write e.g. '{magnitude:g} {example}'"
             )
         q = Quantity(magnitude, unit)
     m = float(q.magnitude)
@@ -182,7 +184,7 @@ class PhysicalParameters:
     ...     PhysicalParameters(L=15)
     ... except ParameterError as exc:
     ...     print(exc)
-    parameter 'L' needs a unit (Table I: m); got the bare number 15: write it with its unit, e.g. '15 um'
+    parameter 'L' needs a unit (Table I: m): got the bare number 15, write e.g. '15 um'
     """
 
     eta: Any = _TYPICAL

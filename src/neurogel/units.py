@@ -11,7 +11,9 @@ from __future__ import annotations
 import functools
 from typing import Any
 
-__all__ = ["ureg", "Quantity", "DISPLAY_UNITS", "SI_UNITS", "from_si", "registry"]
+__all__ = [  # noqa: F822  (ureg and Quantity are built on first use by __getattr__)
+    "ureg", "Quantity", "DISPLAY_UNITS", "SI_UNITS", "from_si", "registry",
+]
 
 #: Units in which results are shown and written, per kind of quantity (UDUNITS spelling).
 DISPLAY_UNITS: dict[str, str] = {

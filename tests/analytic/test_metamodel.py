@@ -128,4 +128,4 @@ def test_neurite_states_in_each_regime():
     motile = neurite.neurite_state_metamodel(Dimensionless(vp=0.5))
     assert motile.state is State.MOTILE and motile.velocity > 0
     assert neurite.classify(0.0, 1.0, -1.0) is State.COLLAPSE
-    assert motile.to_dict()["length"] == "inf"
+    assert motile.to_dict()["length"] == float("inf")

@@ -54,7 +54,7 @@ def test_static_outside_range_reports_status():
 
 def test_params_from_physical_file(tmp_path):
     path = tmp_path / "p.toml"
-    PhysicalParameters(E=200.0).to_file(path)
+    PhysicalParameters(E="200 Pa").to_file(path)
     out = run_json("params", "--params", str(path))
     assert out["a"] == pytest.approx(0.1)
     assert out["Qc"] == pytest.approx(90 / 200)

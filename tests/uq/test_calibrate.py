@@ -141,7 +141,8 @@ def test_paper_choice_of_qmu_by_the_full_model():
 
 
 def test_a_fit_stopped_by_a_bound_says_so(rng):
-    narrow = ParameterSpace.from_specs(["chi_cbar=10Pa:40Pa", "sigma_mu=-30Pa:30Pa"])  # truth: 60 Pa
+    # truth: 60 Pa, outside the range
+    narrow = ParameterSpace.from_specs(["chi_cbar=10Pa:40Pa", "sigma_mu=-30Pa:30Pa"])
     res = fit(CalibrationProblem(narrow, towing_data(rng)))
     assert res.value("chi_cbar") == pytest.approx(40.0, rel=1e-4)
     assert "['chi_cbar'] ended on a bound" in res.message

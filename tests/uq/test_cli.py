@@ -21,7 +21,8 @@ def _json(result):
 def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
     out = tmp_path / "summary.nc"
     data = _json(runner.invoke(app, ["uq", "--n", "200", "--seed", "3", "--vary", "chi_cbar",
-                                     "--vary", "zeta_c=1e14Pa*s/m^2:1e15Pa*s/m^2:log-uniform", "--out", str(out),
+                                     "--vary", "zeta_c=1e14Pa*s/m^2:1e15Pa*s/m^2:log-uniform",
+                                     "--out", str(out),
                                      "--executor", "chunks", "--json"]))
     prob = data["summary"]["data_vars"]["probability"]["data"]
     assert sum(row[0] for row in prob) == pytest.approx(1.0)
@@ -58,7 +59,7 @@ def test_fit_with_mcmc(tmp_path):
     data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "chi_cbar", "--mcmc",
                                      "--steps", "60", "--burn", "20", "--posterior-out",
                                      str(post), "--json"]))
-    assert "posterior chi_cbar" in data
+    assert data["posterior"]["chi_cbar"]["unit"] == "Pa"
     assert xr.open_dataset(post, engine="h5netcdf")["samples"].shape == (16 * 40, 1)
 
 
@@ -97,7 +98,7 @@ def test_fixed_parameters_from_options_and_files(tmp_path):
     for extra in (["--params", str(toml)], ["--fix", "sigma_mu=-0.00475 kPa"]):
         data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "chi_cbar",
                                          "--json", *extra]))
-        value = float(data["chi_cbar (Pa)"].split()[0])
+        value = data["parameters"]["chi_cbar"]["value"]
         assert value == pytest.approx(90.0, rel=1e-3)
 
 

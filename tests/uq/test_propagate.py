@@ -158,8 +158,8 @@ def test_full_route_is_used_or_reported_unavailable():
 
 def test_vectorised_map_matches_the_pint_map(rng):
     space = ParameterSpace.from_specs(
-        ["E", "E_tau", "zeta_c", "chi_cbar", "L", "sigma_mu=-30Pa:30Pa", "v_p=10nm/s:30nm/s", "w=0.05:0.5",
-         "diameter=0.5um:2um"])
+        ["E", "E_tau", "zeta_c", "chi_cbar", "L", "sigma_mu=-30Pa:30Pa", "v_p=10nm/s:30nm/s",
+         "w=0.05:0.5", "diameter=0.5um:2um"])
     X = space.sample(12, seed=int(rng.integers(1000)))
     g = groups.dimensionless_columns(space, X)
     for k in range(len(X)):

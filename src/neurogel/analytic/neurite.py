@@ -45,11 +45,11 @@ class NeuriteState:
     method: str
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready mapping with ``state`` as a string and infinities as strings."""
+        """Plain mapping with ``state`` as a string (infinities kept as floats; the JSON
+        encoder :mod:`neurogel.jsonable` writes them as ``null``)."""
         out = asdict(self)
         out["state"] = self.state.value
-        return {k: (("inf" if v > 0 else "-inf") if isinstance(v, float) and math.isinf(v)
-                    else v) for k, v in out.items()}
+        return out
 
 
 def classify(Q_mu: float, Q_s: float, Q_gc: float) -> State:

@@ -23,8 +23,8 @@ from .options import (
     build_params,
     console,
     emit,
+    format_value,
     guarded,
-    to_jsonable,
 )
 
 
@@ -59,8 +59,6 @@ def _with_units(state: dict[str, Any], ph: PhysicalParameters) -> dict[str, Any]
         v = state.get(key)
         if isinstance(v, float):
             out[f"{key}_{unit}"] = v * scale.magnitude
-        elif v == "inf":
-            out[f"{key}_{unit}"] = math.inf
     return out
 
 
@@ -96,17 +94,16 @@ def treat(
         emit(out, True)
         return
     changed = {k: (v, q.to_dict()[k]) for k, v in p.to_dict().items() if q.to_dict()[k] != v}
-    console.print(f"treatments: {', '.join(out['treatments'])}  (method {method.value})")
+    console().print(f"treatments: {', '.join(out['treatments'])}  (method {method.value})")
     for k, (v0, v1) in changed.items():
-        console.print(f"  {k}: {v0:.6g} -> {v1:.6g}")
+        console().print(f"  {k}: {v0:.6g} -> {v1:.6g}")
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
             for k in before if k not in ("method",)}
     emit(rows, False, "neurite state before -> after")
 
 
 def _fmt(v: Any) -> str:
-    v = to_jsonable(v)
-    return f"{v:.6g}" if isinstance(v, float) else str(v)
+    return format_value(v)
 
 
 @app.command()

@@ -2,25 +2,34 @@
 
 from __future__ import annotations
 
-import json
-import math
+import functools
 import sys
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.table import Table
 
+from ..jsonable import dumps
 from ..parameters import Dimensionless, ParameterError
-from ..physical import PhysicalParameters
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from ..physical import PhysicalParameters
 
 __all__ = [
     "AOpt", "EpsOpt", "WOpt", "QOpt", "QcOpt", "QmuOpt", "VpOpt", "ParamsOpt", "JsonOpt",
-    "PhysicalOpt", "build_params", "emit", "fail", "to_jsonable", "console",
+    "PhysicalOpt", "build_params", "emit", "fail", "format_value", "console",
 ]
 
-console = Console()
+
+
+@functools.cache
+def console() -> Console:
+    """The rich console of the tables (rich loads on the first table printed)."""
+    from rich.console import Console
+
+    return Console()
 
 _P = "Parameters (dimensionless, Eq. non_dim)"
 AOpt = Annotated[float | None, typer.Option("--a", help="Friction ratio zeta_c/zeta_mu > 0.",
@@ -61,6 +70,8 @@ def build_params(
 
         data = _read_mapping(params)
         if "physical" in data:
+            from ..physical import PhysicalParameters
+
             physical = PhysicalParameters.from_dict(data["physical"])
             base = physical.to_dimensionless()
         else:
@@ -70,37 +81,28 @@ def build_params(
     return base.replace(**overrides), physical
 
 
-def to_jsonable(obj: Any) -> Any:
-    """Recursively turn floats (inf/nan), enums and numpy scalars into JSON-safe values."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [to_jsonable(v) for v in obj]
-    if hasattr(obj, "item") and not isinstance(obj, str):
-        obj = obj.item()
-    if hasattr(obj, "value") and isinstance(obj.value, str | int):
-        return obj.value
-    if isinstance(obj, float):
-        if math.isnan(obj):
-            return None
-        if math.isinf(obj):
-            return "inf" if obj > 0 else "-inf"
-    return obj
-
-
 def emit(data: dict[str, Any], as_json: bool, title: str = "") -> None:
-    """Print ``data`` as JSON, or as a two-column rich table."""
+    """Print ``data`` as JSON (:func:`neurogel.jsonable.dumps`), or as a two-column table."""
     if as_json:
-        sys.stdout.write(json.dumps(to_jsonable(data), indent=2) + "\n")
+        sys.stdout.write(dumps(data) + "\n")
         return
+    from rich.table import Table
+
     table = Table(title=title or None, show_header=True, header_style="bold")
     table.add_column("quantity")
     table.add_column("value")
-    for key, value in to_jsonable(data).items():
-        if isinstance(value, float):
-            value = f"{value:.6g}"
-        table.add_row(str(key), str(value))
-    console.print(table)
+    for key, value in data.items():
+        table.add_row(str(key), format_value(value))
+    console().print(table)
+
+
+def format_value(value: Any) -> str:
+    """Text of one table cell: numbers to 6 significant digits, ``inf`` and ``nan`` shown."""
+    if hasattr(value, "value") and not isinstance(value, int | float | str):
+        value = value.value  # an enum
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
 
 
 def fail(exc: Exception) -> None:
@@ -111,8 +113,6 @@ def fail(exc: Exception) -> None:
 
 def guarded(func):  # type: ignore[no-untyped-def]
     """Decorator turning :class:`ParameterError` into a clean exit 2 with the message."""
-    import functools
-
     @functools.wraps(func)
     def wrapper(*args, **kwargs):  # type: ignore[no-untyped-def]
         try:

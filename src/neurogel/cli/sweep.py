@@ -3,28 +3,15 @@
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    ProgressColumn,
-    Task,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
-from rich.progress import Progress as RichProgress
-from rich.table import Table
-from rich.text import Text
 
-from ..parameters import Dimensionless
+from ..jsonable import dumps
 from .app import app
 from .options import (
     AOpt,
@@ -40,8 +27,12 @@ from .options import (
     console,
     fail,
     guarded,
-    to_jsonable,
 )
+
+if TYPE_CHECKING:
+    from rich.table import Table
+
+    from ..parameters import Dimensionless
 
 
 class SweepMethod(StrEnum):
@@ -79,41 +70,6 @@ OutOpt = Annotated[Path, typer.Option("--out", help="Image file (format from its
 QuietOpt = Annotated[bool, typer.Option("--quiet", help="No progress bar.")]
 
 
-class _RateColumn(ProgressColumn):
-    """Points per second."""
-
-    def render(self, task: Task) -> Text:
-        speed = task.finished_speed or task.speed
-        return Text("-- pt/s" if speed is None else f"{speed:,.1f} pt/s")
-
-
-class _Bar:
-    """Rich progress bar implementing :class:`neurogel.sweep.engine.Progress`."""
-
-    def __init__(self, enabled: bool) -> None:
-        self._progress = RichProgress(
-            TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), _RateColumn(),
-            TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
-            console=console, disable=not enabled, transient=False)
-        self._task: Any = None
-        self._enabled = enabled
-
-    def __enter__(self) -> _Bar:
-        self._progress.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self._progress.stop()
-
-    def start(self, total: int, done: int) -> None:
-        self._task = self._progress.add_task("sweep", total=total - done)
-        if done and self._enabled:
-            console.print(f"resuming: {done} of {total} points already in the store")
-
-    def advance(self, points: int) -> None:
-        self._progress.advance(self._task, points)
-
-
 def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless) -> Any:
     from ..sweep import Grid, parse_axis, read_points
 
@@ -126,6 +82,8 @@ def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless
 
 
 def _summary_table(s: Any) -> Table:
+    from rich.table import Table
+
     table = Table(title=f"sweep summary: {s.path} ({s.method})", header_style="bold")
     table.add_column("quantity")
     table.add_column("value", justify="right")
@@ -154,10 +112,11 @@ def _summary_dict(s: Any) -> dict[str, Any]:
 def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor: Executor,
          scheduler: str | None, chunk_points: int, show: bool) -> Any:
     from ..sweep import MethodUnavailable, run_sweep
+    from .progress import SweepBar
 
     local = executor is Executor.processes and scheduler is None
     try:
-        with _Bar(show) as bar:
+        with SweepBar(show) as bar:
             return run_sweep(grid_obj, method, store, workers=workers if local else None,
                              scheduler=scheduler,
                              dask_workers=None if local or scheduler else (workers or 2),
@@ -190,9 +149,9 @@ def sweep(
     summary = _run(grid_obj, method.value, store, workers, executor, scheduler, chunk_points,
                    not (quiet or as_json))
     if as_json:
-        sys.stdout.write(json.dumps(to_jsonable(_summary_dict(summary)), indent=2) + "\n")
+        sys.stdout.write(dumps(_summary_dict(summary)) + "\n")
     else:
-        console.print(_summary_table(summary))
+        console().print(_summary_table(summary))
 
 
 @app.command("phase-diagram")
@@ -238,11 +197,11 @@ def phase_diagram(
     result = {"store": str(store), "file": str(out), "m_fit": data.m_fit,
               "m_fit_rms": data.m_rms, "m_paper": 0.2, "counts": summary.counts,
               "inconsistent_cells": inconsistent_cells(ds),
-              "rows_bracketing_Q_s": f"{rows}/{q_s.size}"}
+              "eps_rows": int(q_s.size), "eps_rows_bracketing_Q_s": rows}
     if as_json:
-        sys.stdout.write(json.dumps(to_jsonable(result), indent=2) + "\n")
+        sys.stdout.write(dumps(result) + "\n")
     else:
-        console.print(f"wrote {out}; meta-model exponent fitted to the "
+        console().print(f"wrote {out}; meta-model exponent fitted to the "
                       f"computed boundary m = {data.m_fit:.4f} (rms {data.m_rms:.2e}), "
                       f"paper m = 1/5; Q_s bracketed by the grid in {rows}/{q_s.size} eps rows, "
                       f"{result['inconsistent_cells']} inconsistent cells")

@@ -137,10 +137,8 @@ def uq(
             table[f"{name} q{int(round(q * 100)):02d} ({unit})"] = (
                 f"{row[0]:.4g} [{row[1]:.4g}, {row[2]:.4g}]")
     if as_json:
-        from .options import to_jsonable
-
         emit({"space": space.to_dict(), "n": n, "seed": seed,
-              "summary": to_jsonable(s.to_dict(data="list"))}, True)
+              "summary": s.to_dict(data="list")}, True)
     else:
         emit(table, False, f"state of the neurite over {n} samples ({level:.0%} intervals)")
 
@@ -170,9 +168,7 @@ def sensitivity(
                        workers=workers, scheduler=scheduler)
     _write(ds, out)
     if as_json:
-        from .options import to_jsonable
-
-        emit(to_jsonable(ds.to_dict(data="list")), True)
+        emit(ds.to_dict(data="list"), True)
         return
     for o in ds.output.values:
         rows = {}
@@ -218,20 +214,31 @@ def fit(
     problem = CalibrationProblem(space, obs, route.value)
     res = run_fit(problem, n_starts=starts, seed=seed)
     _write(res.to_dataset(obs), out)
-    result: dict[str, Any] = {}
-    for name, unit, v, s in zip(res.names, res.units, res.values, res.std, strict=True):
-        result[f"{name} ({unit})"] = f"{v:.6g} +- {s:.3g}"
-    result.update(chi2=res.chi2, dof=res.dof, Qmu=res.groups.get("Qmu"),
-                  status=int(res.status), message=res.message)
+    fitted = {name: {"value": v, "std": s, "unit": unit}
+              for name, unit, v, s in zip(res.names, res.units, res.values, res.std, strict=True)}
+    result: dict[str, Any] = {"parameters": fitted, "chi2": res.chi2, "dof": res.dof,
+                              "Qmu": res.groups.get("Qmu"), "status": int(res.status),
+                              "message": res.message}
     if mcmc and res.success:
         post = posterior(problem, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
         _write(post, posterior_out)
-        for name in res.names:
+        result["posterior"] = {}
+        for name, unit in zip(res.names, res.units, strict=True):
             c = post.sel(parameter=name)
             q = c["quantile"].values
-            result[f"posterior {name}"] = (f"{float(c['mean']):.6g} +- {float(c['std']):.3g} "
-                                           f"(95%: {q[0]:.6g} .. {q[2]:.6g})")
+            result["posterior"][name] = {"mean": float(c["mean"]), "std": float(c["std"]),
+                                         "q2.5": float(q[0]), "q97.5": float(q[2]),
+                                         "unit": unit}
         result["acceptance"] = post.attrs["acceptance_fraction"]
-    emit(result, as_json, f"fit of {', '.join(res.names)} ({route.value})")
+    if as_json:
+        emit(result, True)
+    else:
+        table = {f"{n} ({f['unit']})": f"{f['value']:.6g} +- {f['std']:.3g}"
+                 for n, f in fitted.items()}
+        table.update({k: v for k, v in result.items() if k not in ("parameters", "posterior")})
+        for n, c in result.get("posterior", {}).items():
+            table[f"posterior {n} ({c['unit']})"] = (
+                f"{c['mean']:.6g} +- {c['std']:.3g} (95%: {c['q2.5']:.6g} .. {c['q97.5']:.6g})")
+        emit(table, False, f"fit of {', '.join(res.names)} ({route.value})")
     if not res.success:
         raise typer.Exit(code=1)

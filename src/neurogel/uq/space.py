@@ -132,10 +132,10 @@ def parse_range(text: str, distribution: str = "uniform") -> Range:
     '2e-05'
     >>> parse_range("chi_cbar").high
     100.0
-    >>> parse_range("L=10:20")
+    >>> parse_range("L=10:20")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    neurogel.parameters.ParameterError: parameter 'L' needs a unit (Table I: m); got the bare number 10: write it with its unit, e.g. '10 um'
+    neurogel.parameters.ParameterError: parameter 'L' needs a unit (Table I: m): got the bare...
     """
     name, sep, rest = text.partition("=")
     name = _check_name(name.strip())
