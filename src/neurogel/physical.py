@@ -1,6 +1,6 @@
 """Physical parameters of Table I with units, and their map to the dimensionless groups.
 
-The scalings are those of Eq. (4) (label ``non_dim``): stresses by ``E``, lengths by
+The scalings are those of Eq. (15) (label ``non_dim``): stresses by ``E``, lengths by
 ``sqrt(eta/zeta_mu)``, times by ``eta/E``, densities by ``rho_bar``; velocities therefore by
 ``E/sqrt(eta zeta_mu)``.  The groups follow as ``a = zeta_c/zeta_mu``, ``eps = eta/(E tau)``,
 ``Qc = chi c_bar / E``, ``Qmu = sigma_mu / E`` (the microtubule stall stress),
@@ -29,6 +29,7 @@ if TYPE_CHECKING:
 
 __all__ = [  # noqa: F822  (PAPER_PHYSICAL is built on first use by __getattr__)
     "PhysicalParameters", "Scales", "TABLE_I", "TableEntry", "PAPER_PHYSICAL", "to_si",
+    "si_from_dimensionless",
 ]
 
 
@@ -266,12 +267,12 @@ class PhysicalParameters:
 
     @property
     def scales(self) -> Scales:
-        """Characteristic scales of Eq. (4)."""
+        """Characteristic scales of Eq. (15)."""
         v = self.si()
         return Scales(v["eta"], v["E"], v["zeta_mu"], v["zeta_c"], v["diameter"])
 
     def to_dimensionless(self) -> Dimensionless:
-        """Map to the groups (w, a, eps, Q, Qc, Qmu, vp, L/(2 l_c)) of Eq. (4)."""
+        """Map to the groups (w, a, eps, Q, Qc, Qmu, vp, L/(2 l_c)) of Eq. (15)."""
         s = self.scales
         ratio = lambda q: float(q.to("dimensionless").magnitude)  # noqa: E731
         return Dimensionless(
@@ -290,30 +291,37 @@ class PhysicalParameters:
         cls, groups: Dimensionless, base: PhysicalParameters | None = None
     ) -> PhysicalParameters:
         """Invert :meth:`to_dimensionless`, keeping eta, E, zeta_mu and diameter of ``base``."""
-        base = base or cls()
-        s = base.scales
-        zeta_c = groups.a * base.zeta_mu
-        l_c = (base.eta / zeta_c) ** 0.5
-        L = 2 * groups.gc_length_ratio * l_c if math.isfinite(groups.gc_length_ratio) else base.L
-        return cls(
-            eta=base.eta,
-            E=base.E,
-            E_tau=base.eta / groups.eps,
-            zeta_c=zeta_c,
-            zeta_mu=base.zeta_mu,
-            chi_cbar=groups.Qc * base.E,
-            v_p=groups.vp * s.velocity,
-            L=L,
-            w=groups.w,
-            Q=groups.Q * base.E,
-            sigma_mu=groups.Qmu * base.E,
-            diameter=base.diameter,
-        )
+        return cls.from_si(si_from_dimensionless(groups, base.si() if base else None), base)
+
+
+def si_from_dimensionless(groups: Dimensionless,
+                          base: dict[str, float] | None = None) -> dict[str, float]:
+    """SI magnitudes of :meth:`PhysicalParameters.from_dimensionless` (no pint).
+
+    ``base`` holds the SI magnitudes of eta, E, zeta_mu and diameter (Table I's by default).
+
+    Examples
+    --------
+    >>> v = si_from_dimensionless(Dimensionless())
+    >>> round(v["zeta_c"] / v["zeta_mu"], 12), v["E_tau"]
+    (0.1, 1000000.0)
+    """
+    b = base or {k: e.typical for k, e in TABLE_I.items()}
+    eta, E, zeta_mu = b["eta"], b["E"], b["zeta_mu"]
+    zeta_c = groups.a * zeta_mu
+    velocity = E / math.sqrt(eta * zeta_mu)
+    L = (2 * groups.gc_length_ratio * math.sqrt(eta / zeta_c)
+         if math.isfinite(groups.gc_length_ratio) else b["L"])
+    return {
+        "eta": eta, "E": E, "E_tau": eta / groups.eps, "zeta_c": zeta_c, "zeta_mu": zeta_mu,
+        "chi_cbar": groups.Qc * E, "v_p": groups.vp * velocity, "L": L, "w": groups.w,
+        "Q": groups.Q * E, "sigma_mu": groups.Qmu * E, "diameter": b["diameter"],
+    }
 
 
 @dataclass(frozen=True)
 class Scales:
-    """Characteristic scales of Eq. (4), with conversions of results to physical units.
+    """Characteristic scales of Eq. (15), with conversions of results to physical units.
 
     The five inputs are magnitudes in SI units (Pa s, Pa, Pa s/m^2, Pa s/m^2, m).  The
     ``*_value`` methods give plain numbers in :data:`neurogel.units.DISPLAY_UNITS` (um, h,
@@ -417,6 +425,8 @@ class Scales:
 
         from .units import Quantity
 
+        if isinstance(force, str) and _is_number(force):
+            force = float(force)
         if isinstance(force, str):
             try:
                 force = Quantity(force)

@@ -42,7 +42,7 @@ def test_static_and_threshold_eps0():
     out = run_json("static", "--Q", "0.04")
     assert out["length"] == pytest.approx(
         static_eps0.static_length(Dimensionless(Q=0.04)).length, rel=1e-12)
-    out = run_json("threshold", "--method", "metamodel", "--eps", "1")
+    out = run_json("threshold", "--route", "metamodel", "--eps", "1")
     assert out["Q_s"] < static_eps0.threshold(Dimensionless())
 
 
@@ -85,7 +85,7 @@ def test_every_command_has_help():
 
 
 def test_reproduce_writes_png_and_pdf(tmp_path):
-    result = runner.invoke(app, ["reproduce", "--out", str(tmp_path), "--only", "fig3",
+    result = runner.invoke(app, ["reproduce", "--out-dir", str(tmp_path), "--only", "fig3",
                                  "--only", "fig4", "--quick"])
     assert result.exit_code == 0, result.output
     for name in ("fig3", "fig4"):
@@ -93,6 +93,6 @@ def test_reproduce_writes_png_and_pdf(tmp_path):
         assert (tmp_path / f"{name}.pdf").exists()
     manifest = json.loads((tmp_path / "manifest.json").read_text())
     assert set(manifest["figures"]) == {"fig3", "fig4"}
-    bad = runner.invoke(app, ["reproduce", "--out", str(tmp_path), "--only", "nope"])
+    bad = runner.invoke(app, ["reproduce", "--out-dir", str(tmp_path), "--only", "nope"])
     assert bad.exit_code == 2 and "valid names" in bad.output
     assert math.isfinite(manifest["figures"]["fig3"]["seconds"])

@@ -46,11 +46,11 @@ def test_stability_without_static_state_reports_the_status():
 
 
 def test_full_method_of_static_and_threshold():
-    out = run_json("static", "--method", "full", "--Q", "0.045", "--eps", "0.1")
+    out = run_json("static", "--route", "full", "--Q", "0.045", "--eps", "0.1")
     assert out["state"] == "static"
     assert out["length"] == pytest.approx(
         solve_static(Dimensionless(Q=0.045, eps=0.1)).length, rel=1e-10)
-    thr = run_json("threshold", "--method", "full", "--eps", "0.1")
+    thr = run_json("threshold", "--route", "full", "--eps", "0.1")
     assert thr["Q_s"] == pytest.approx(stalling_threshold(Dimensionless(eps=0.1)).Q_s)
     assert thr["status"] == 0
 

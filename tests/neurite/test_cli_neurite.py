@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -50,7 +51,7 @@ def test_treat_table_output():
 
 
 @pytest.mark.parametrize(("args", "message"), [
-    (["--drug", "aspirin", "--dose", "0.5"], "unknown drug"),
+    (["--drug", "aspirin", "--dose", "0.5"], "aspirin"),
     (["--drug", "taxol", "--dose", "1.5"], "allowed range is [0, 1]"),
     (["--drug", "taxol", "--drug", "BDM", "--dose", "0.5"], "one --dose per --drug"),
 ])
@@ -67,12 +68,38 @@ def test_tow_default_forces_cover_the_three_regimes():
     assert [r["state"] for r in out["responses"]] == ["collapse", "static", "motile"]
 
 
-def test_tow_diameter_and_method():
-    out = run_json("tow", "--force", "20", "--diameter", "2", "--method", "eps0")
+def test_tow_diameter_and_route():
+    out = run_json("tow", "--force", "20pN", "--diameter", "2um", "--route", "eps0")
     assert out["F_mu_pN"] == pytest.approx(4 * 7.0685835, rel=1e-6)
     assert out["responses"][0]["state"] == "collapse"  # 20 pN < F_mu for d = 2 um
-    result = runner.invoke(app, ["tow", "--diameter", "-1"])
-    assert result.exit_code == 2 and "--diameter" in result.output
+    result = runner.invoke(app, ["tow", "--diameter", "-1um"])
+    assert result.exit_code == 2 and "'diameter' must be > 0" in result.output
+    bare = runner.invoke(app, ["tow", "--force", "20"])
+    assert bare.exit_code == 2 and "force needs a unit" in bare.output
+
+
+def test_treat_lists_its_drugs_in_the_help():
+    result = runner.invoke(app, ["treat", "--help"])
+    for drug in ("blebbistatin", "BDM", "cytochalasin", "nocodazole", "taxol", "trypsin"):
+        assert drug in result.output
+
+
+def test_trends_strict_exits_1_when_a_trend_is_not_reproduced(monkeypatch):
+    from neurogel.neurite import trends as trends_module
+
+    real = trends_module.run_trends
+
+    def one_failure(*args, **kwargs):
+        results = real(*args, **kwargs)
+        return [dataclasses.replace(r, verdict="not reproduced") if i == 0 else r
+                for i, r in enumerate(results)]
+
+    monkeypatch.setattr(trends_module, "run_trends", one_failure)
+    args = ["trends", "--only", "epothilone B", "--no-scan"]
+    assert runner.invoke(app, args).exit_code == 0
+    strict = runner.invoke(app, [*args, "--strict"])
+    assert strict.exit_code == 1 and "not reproduced: epothilone B" in strict.output
+    assert runner.invoke(app, [*args, "--strict", "--json"]).exit_code == 1
 
 
 def test_trends_json_and_text():

@@ -79,7 +79,7 @@ def stable_sources(monkeypatch):
 
 def test_reproduce_writes_the_report_and_reuses_unchanged_figures(tmp_path, stable_sources):
     runner = CliRunner()
-    args = ["reproduce", "--quick", "--only", "fig3", "--out", str(tmp_path)]
+    args = ["reproduce", "--quick", "--only", "fig3", "--out-dir", str(tmp_path)]
     first = runner.invoke(app, args)
     assert first.exit_code == 0, first.output
     assert "wrote 1 figure(s), reused 0" in first.output
@@ -100,10 +100,11 @@ def test_reproduce_writes_the_report_and_reuses_unchanged_figures(tmp_path, stab
     forced = runner.invoke(app, args + ["--force"])
     assert forced.exit_code == 0 and "wrote 1 figure(s), reused 0" in forced.output
 
-    full = runner.invoke(app, ["reproduce", "--only", "fig3", "--out", str(tmp_path)])
+    full = runner.invoke(app, ["reproduce", "--only", "fig3", "--out-dir", str(tmp_path)])
     assert "wrote 1 figure(s)" in full.output, "changing --quick must redraw"
 
-    other = runner.invoke(app, ["reproduce", "--only", "fig4", "--quick", "--out", str(tmp_path)])
+    other = runner.invoke(app, ["reproduce", "--only", "fig4", "--quick",
+                                "--out-dir", str(tmp_path)])
     assert other.exit_code == 0, other.output
     kept = json.loads((tmp_path / "manifest.json").read_text())["figures"]
     assert set(kept) == {"fig3", "fig4"}
@@ -121,7 +122,7 @@ def test_a_failing_figure_is_reported_and_fails_the_command(tmp_path, stable_sou
 
     monkeypatch.setitem(FIGURES, "fig9", FigureSpec("fig9", "a broken figure", broken))
     result = CliRunner().invoke(app, ["reproduce", "--quick", "--only", "fig9",
-                                      "--out", str(tmp_path)])
+                                      "--out-dir", str(tmp_path)])
     assert result.exit_code == 1
     entry = json.loads((tmp_path / "manifest.json").read_text())["figures"]["fig9"]
     assert entry["error"] == "RuntimeError: solver diverged" and entry["files"] == []

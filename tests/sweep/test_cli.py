@@ -23,18 +23,18 @@ def sweep_json(*args: str) -> dict:
 
 def test_sweep_then_resume_then_refuse(tmp_path):
     store = str(tmp_path / "m.zarr")
-    out = sweep_json(*GRID, "--method", "metamodel", "--store", store, "--workers", "1")
+    out = sweep_json(*GRID, "--route", "metamodel", "--store", store, "--workers", "1")
     assert out["complete"] and out["total"] == 17 * 6 and out["computed"] == 102
     assert set(out["counts"]) == {"collapse", "static", "motile"}
-    again = sweep_json(*GRID, "--method", "metamodel", "--store", store)
+    again = sweep_json(*GRID, "--route", "metamodel", "--store", store)
     assert again["computed"] == 0 and again["resumed"] == 102 and again["counts"] == out["counts"]
-    bad = runner.invoke(app, ["sweep", *GRID[:-1], "0.01", "--method", "metamodel",
+    bad = runner.invoke(app, ["sweep", *GRID[:-1], "0.01", "--route", "metamodel",
                               "--store", store])
     assert bad.exit_code == 2 and "other parameters or settings" in bad.output
 
 
 def test_sweep_table_output(tmp_path):
-    result = runner.invoke(app, ["sweep", *GRID, "--method", "eps0", "--store",
+    result = runner.invoke(app, ["sweep", *GRID, "--route", "eps0", "--store",
                                  str(tmp_path / "e.zarr"), "--workers", "1"])
     assert result.exit_code == 0, result.output
     assert "sweep summary" in result.output and "points static" in result.output
@@ -43,7 +43,7 @@ def test_sweep_table_output(tmp_path):
 def test_points_file(tmp_path):
     pts = tmp_path / "pts.csv"
     pts.write_text("Q,eps\n0.0,0.001\n0.04,0.001\n0.2,1\n")
-    out = sweep_json("--points", str(pts), "--Qmu", "0.03", "--method", "metamodel",
+    out = sweep_json("--points", str(pts), "--Qmu", "0.03", "--route", "metamodel",
                      "--store", str(tmp_path / "p.zarr"), "--workers", "1")
     assert out["counts"] == {"collapse": 1, "static": 1, "motile": 1}
 
@@ -52,7 +52,7 @@ def test_points_file(tmp_path):
     (["--grid", "Q=0:1"], "NAME=START:STOP:N"),
     (["--grid", "w=0:2:3"], "'w'"),
     ([], "either as --grid"),
-    (["--grid", "Q=0:0.1:3", "--method", "newton"], "newton"),
+    (["--grid", "Q=0:0.1:3", "--route", "newton"], "newton"),
 ])
 def test_input_errors(tmp_path, args, fragment):
     result = runner.invoke(app, ["sweep", *args, "--store", str(tmp_path / "x.zarr")])
@@ -62,7 +62,7 @@ def test_input_errors(tmp_path, args, fragment):
 
 def test_unavailable_method_fails_before_work(tmp_path, monkeypatch):
     monkeypatch.setattr(methods, "_STEADY", "neurogel.nonexistent_steady")
-    result = runner.invoke(app, ["sweep", *GRID, "--method", "full", "--store",
+    result = runner.invoke(app, ["sweep", *GRID, "--route", "full", "--store",
                                  str(tmp_path / "f.zarr")])
     assert result.exit_code == 2 and "nonexistent_steady" in result.output
     assert not (tmp_path / "f.zarr").exists()
@@ -72,7 +72,7 @@ def test_phase_diagram_computes_plots_and_fits_m(tmp_path):
     """On a meta-model store the fitted exponent is the meta-model's own m = 1/5."""
     store, out = str(tmp_path / "pd.zarr"), tmp_path / "pd.png"
     result = runner.invoke(app, ["phase-diagram", *GRID[:4], "--a", "0.1", "--w", "0.1",
-                                 "--Qc", "0.3", "--Qmu", "0", "--method", "metamodel",
+                                 "--Qc", "0.3", "--Qmu", "0", "--route", "metamodel",
                                  "--store", store, "--out", str(out), "--workers", "1",
                                  "--json"])
     assert result.exit_code == 0, result.output
@@ -89,7 +89,7 @@ def test_phase_diagram_refuses_missing_or_wrong_store(tmp_path):
     missing = runner.invoke(app, ["phase-diagram", "--store", str(tmp_path / "none.zarr")])
     assert missing.exit_code == 2 and "does not exist" in missing.output
     store = str(tmp_path / "q.zarr")
-    sweep_json("--grid", "Q=0:0.1:3", "--method", "metamodel", "--store", store,
+    sweep_json("--grid", "Q=0:0.1:3", "--route", "metamodel", "--store", store,
                "--workers", "1")
     wrong = runner.invoke(app, ["phase-diagram", "--store", store])
     assert wrong.exit_code == 2 and "exactly Q and eps" in wrong.output

@@ -171,7 +171,7 @@ def test_invalid_execution_options_fail_before_work(tmp_path):
 
 
 SWEEP_ARGS = ["sweep", "--grid", "Q=0.001:0.054:40", "--grid", "eps=1e-3:10:15:log",
-              "--Qmu", "0", "--method", "eps0", "--chunk-points", "10", "--quiet"]
+              "--Qmu", "0", "--route", "eps0", "--chunk-points", "10", "--quiet"]
 
 
 @pytest.mark.slow

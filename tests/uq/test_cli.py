@@ -23,7 +23,7 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
     data = _json(runner.invoke(app, ["uq", "--n", "200", "--seed", "3", "--vary", "chi_cbar",
                                      "--vary", "zeta_c=1e14Pa*s/m^2:1e15Pa*s/m^2:log-uniform",
                                      "--out", str(out),
-                                     "--executor", "chunks", "--json"]))
+                                     "--engine", "chunks", "--json"]))
     prob = data["summary"]["data_vars"]["probability"]["data"]
     assert sum(row[0] for row in prob) == pytest.approx(1.0)
     ds = xr.open_dataset(out, engine="h5netcdf")
@@ -36,7 +36,7 @@ def test_sensitivity_command(tmp_path):
     out = tmp_path / "sobol.zarr"
     result = runner.invoke(app, ["sensitivity", "--n", "32", "--vary", "zeta_c", "--vary",
                                  "chi_cbar", "--output", "margin_s", "--out", str(out),
-                                 "--executor", "chunks"])
+                                 "--engine", "chunks"])
     assert result.exit_code == 0, result.output
     assert "zeta_c" in result.stdout and "ST" in result.stdout
     ds = xr.open_zarr(out, consolidated=False)

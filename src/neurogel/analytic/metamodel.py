@@ -18,7 +18,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, State, Status
@@ -134,6 +133,8 @@ def integrate_front(
     its fixed point, ``|F/F'|``, is below ``1e-9 l``; ``motile`` when ``F > 0`` no longer
     depends on the length (``|F'| l < 1e-9 F``); otherwise ``undecided``.
     """
+    from scipy.integrate import solve_ivp
+
     if not (math.isfinite(l0) and l0 > 0):
         raise ValueError(f"l0 must be a finite positive length, got {l0!r}")
     if not (math.isfinite(t_end) and t_end > 0):

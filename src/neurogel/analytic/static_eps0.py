@@ -21,10 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import optimize
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
+from .roots import brent
 
 __all__ = [
     "f0",
@@ -142,8 +142,8 @@ class StaticLength:
 def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:
     """Solve Eq. eq_integ_length for the static length at load ``p.Q``.
 
-    The root is bracketed on a logarithmic scale of ``l`` and polished by Brent's method;
-    it exists for ``Qmu < Q < Qs0`` and nowhere else.
+    The root is bracketed on a logarithmic scale of ``l`` and polished by Brent's method
+    (:func:`.roots.brent`); it exists for ``Qmu < Q < Qs0`` and nowhere else.
 
     Examples
     --------
@@ -167,11 +167,9 @@ def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:
         if hi > 1e300:
             msg = f"{MESSAGES[Status.NO_SOLUTION]} No sign change of the mass residual found."
             return StaticLength(math.nan, Status.NO_SOLUTION, msg, math.nan, qs0)
-    root, info = optimize.brentq(
-        lambda s: mass_residual(math.exp(s), p), math.log(lo), math.log(hi),
-        xtol=1e-15, rtol=max(rtol, 4 * np.finfo(float).eps), full_output=True,
-    )
-    length = math.exp(root)
+    info = brent(lambda s: mass_residual(math.exp(s), p), math.log(lo), math.log(hi),
+                 xtol=1e-15, rtol=max(rtol, 4 * np.finfo(float).eps))
+    length = math.exp(info.root)
     if not info.converged:
         return StaticLength(length, Status.CONVERGENCE_FAILURE,
                             MESSAGES[Status.CONVERGENCE_FAILURE], math.nan, qs0)

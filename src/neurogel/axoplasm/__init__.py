@@ -1,21 +1,9 @@
-"""The axoplasm free-boundary problem of Sec. II: time-dependent solver and its parts."""
+"""The axoplasm free-boundary problem of Sec. II: time-dependent solver and its parts.
 
-from .grid import Mesh, graded_mesh, remap, uniform_mesh
-from .output import SimulationResult, write_dataset
-from .problem import AxoplasmProblem, SolverOptions, TipCoupling
-from .steady import (
-    StaticSolution,
-    SteadyClassification,
-    ThresholdResult,
-    WaveSolution,
-    classify_steady,
-    solve_static,
-    solve_travelling_wave,
-    stalling_threshold,
-    static_branch,
-    velocity_force,
-)
-from .timestep import ProgressInfo, classify_by_simulation, simulate
+The exported names load their submodule on first use (the compiled stepper costs numba).
+"""
+
+from .._lazy import lazy_namespace
 
 __all__ = [
     "AxoplasmProblem", "SolverOptions", "TipCoupling", "SimulationResult", "ProgressInfo",
@@ -25,3 +13,29 @@ __all__ = [
     "velocity_force", "classify_steady", "StaticSolution", "ThresholdResult", "WaveSolution",
     "SteadyClassification",
 ]
+
+_OWNERS = {
+    "Mesh": "grid",
+    "graded_mesh": "grid",
+    "remap": "grid",
+    "uniform_mesh": "grid",
+    "SimulationResult": "output",
+    "write_dataset": "output",
+    "AxoplasmProblem": "problem",
+    "SolverOptions": "problem",
+    "TipCoupling": "problem",
+    "StaticSolution": "steady",
+    "SteadyClassification": "steady",
+    "ThresholdResult": "steady",
+    "WaveSolution": "steady",
+    "classify_steady": "steady",
+    "solve_static": "steady",
+    "solve_travelling_wave": "steady",
+    "stalling_threshold": "steady",
+    "static_branch": "steady",
+    "velocity_force": "steady",
+    "ProgressInfo": "timestep",
+    "classify_by_simulation": "timestep",
+    "simulate": "timestep",
+}
+__getattr__, __dir__ = lazy_namespace(__name__, attributes=_OWNERS)

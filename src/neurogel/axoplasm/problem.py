@@ -24,13 +24,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..parameters import Dimensionless, ParameterError, check_finite
+from .names import METHODS
 
 if TYPE_CHECKING:
     from ..physical import PhysicalParameters
 
 __all__ = ["AxoplasmProblem", "SolverOptions", "TipCoupling", "METHODS"]
 
-METHODS = ("esdirk3", "trbdf2")   # the tableaus of neurogel.axoplasm.tableaus
 
 DensityInit = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 

@@ -4,13 +4,11 @@ from __future__ import annotations
 
 import math
 from enum import Enum
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from ..analytic import metamodel, neurite, static_eps0
-from ..parameters import Dimensionless
-from ..physical import PhysicalParameters
+from ..physical import TABLE_I, PhysicalParameters, Scales, si_from_dimensionless
 from .app import app
 from .options import (
     AOpt,
@@ -27,27 +25,33 @@ from .options import (
     guarded,
 )
 
+if TYPE_CHECKING:
+    from ..parameters import Dimensionless
 
-class StaticMethod(str, Enum):
-    """Methods for static lengths and thresholds."""
+
+class StaticRoute(str, Enum):
+    """Routes to static lengths and thresholds."""
 
     eps0 = "eps0"
     metamodel = "metamodel"
     full = "full"
 
 
-class StateMethod(str, Enum):
+class StateRoute(str, Enum):
     """Routes to the whole-neurite state."""
 
     metamodel = "metamodel"
     full = "full"
 
 
-MethodOpt = Annotated[StaticMethod, typer.Option("--method", help="Model used.")]
+RouteOpt = Annotated[StaticRoute, typer.Option(
+    "--route", help="eps0: closed form of the limit eps -> 0 (Eqs. (21)-(22)); metamodel: "
+    "the meta-model front law (Eq. (25)); full: the full model, Eq. (16) (collocation).")]
 
 
-def _physical_view(p: Dimensionless, phys: PhysicalParameters | None) -> PhysicalParameters:
-    return phys if phys is not None else PhysicalParameters.from_dimensionless(p)
+def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Scales:
+    """Scales of the physical set given, or of Table I's set with these groups (no pint)."""
+    return phys.scales if phys is not None else Scales.at(p)
 
 
 @app.command()
@@ -59,35 +63,37 @@ def params(
 ) -> None:
     """Show the dimensionless groups, derived widths and the characteristic scales."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
-    ph = _physical_view(p, phys)
-    s = ph.scales
+    s = _scales(p, phys)
+    si = phys.si() if phys is not None else si_from_dimensionless(p)
     out: dict[str, Any] = dict(p.to_dict())
     out.update(
         density_layer_width=p.density_layer_width,
         velocity_layer_width=p.velocity_layer_width,
         Q_gc=p.Q_gc,
-        length_scale_um=s.length.magnitude,
-        hydrodynamic_length_um=s.hydrodynamic_length.magnitude,
-        time_scale_s=s.time.magnitude,
-        velocity_scale_um_per_h=s.velocity.magnitude,
-        stress_scale_Pa=s.stress.magnitude,
-        physical={k: v for k, v in ph.to_dict().items()},
+        length_scale_um=s.value("length", 1.0),
+        hydrodynamic_length_um=s.value("hydrodynamic_length", 1.0),
+        time_scale_s=s.si("time"),
+        velocity_scale_um_per_h=s.value("velocity", 1.0),
+        stress_scale_Pa=s.value("stress", 1.0),
+        force_scale_pN=s.value("force", 1.0),
     )
-    if not as_json:
-        out.pop("physical")
+    physical = {k: {"value": v, "unit": TABLE_I[k].unit} for k, v in si.items()}
+    if as_json:
+        out["physical"] = physical
+    else:
+        out.update({f"{k} ({q['unit']})": q["value"] for k, q in physical.items()})
     emit(out, as_json, "neurogel parameters")
 
 
-def _state_physical(result: dict[str, Any], p: Dimensionless, ph: PhysicalParameters) -> None:
-    s = ph.scales
+def _state_physical(result: dict[str, Any], s: Scales) -> None:
     for key in ("Q_mu", "Q_s", "Q_gc", "Q_tip"):
         if key in result and isinstance(result[key], float) and math.isfinite(result[key]):
-            result[f"{key}_Pa"] = result[key] * s.stress.magnitude
-            result[f"{key}_pN"] = s.force(result[key]).magnitude
+            result[f"{key}_Pa"] = s.value("stress", result[key])
+            result[f"{key}_pN"] = s.value("force", result[key])
     if isinstance(result.get("length"), float):
-        result["length_um"] = result["length"] * s.length.magnitude
+        result["length_um"] = s.value("length", result["length"])
     if isinstance(result.get("velocity"), float):
-        result["velocity_um_per_h"] = result["velocity"] * s.velocity.magnitude
+        result["velocity_um_per_h"] = s.value("velocity", result["velocity"])
 
 
 @app.command()
@@ -95,20 +101,25 @@ def _state_physical(result: dict[str, Any], p: Dimensionless, ph: PhysicalParame
 def state(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
-    method: Annotated[StateMethod, typer.Option("--method", help="Route.")] = StateMethod.metamodel,
+    route: Annotated[StateRoute, typer.Option(
+        "--route", help="metamodel: closed forms of the three stall loads (Eqs. (22), (25), "
+        "(33)); full: steady states of the full model coupled to the growth cone.")
+    ] = StateRoute.metamodel,
     as_json: JsonOpt = False,
 ) -> None:
     """Whole-neurite state (collapse/static/motile) from the three stall loads."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
-    if method is StateMethod.metamodel:
+    if route is StateRoute.metamodel:
+        from ..analytic import neurite
+
         res = neurite.neurite_state_metamodel(p).to_dict()
     else:
         from ..neurite.whole import neurite_state_full
 
         res = neurite_state_full(p).to_dict()
     res = dict(res)
-    _state_physical(res, p, _physical_view(p, phys))
-    emit(res, as_json, f"neurite state ({method.value})")
+    _state_physical(res, _scales(p, phys))
+    emit(res, as_json, f"neurite state ({route.value})")
 
 
 @app.command()
@@ -116,15 +127,17 @@ def state(
 def static(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
-    method: MethodOpt = StaticMethod.eps0, as_json: JsonOpt = False,
+    route: RouteOpt = StaticRoute.eps0, as_json: JsonOpt = False,
 ) -> None:
     """Static length of the axoplasm at the load --Q."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
-    out: dict[str, Any] = {"method": method.value, "Q": p.Q}
-    if method is StaticMethod.eps0:
+    from ..analytic import metamodel, static_eps0
+
+    out: dict[str, Any] = {"route": route.value, "Q": p.Q}
+    if route is StaticRoute.eps0:
         r = static_eps0.static_length(p)
         out.update(length=r.length, Q_s=r.Q_s0, status=int(r.status), message=r.message)
-    elif method is StaticMethod.metamodel:
+    elif route is StaticRoute.metamodel:
         length = metamodel.static_length(p)
         ok = 0.0 < length < math.inf
         out.update(length=length if ok else math.nan, Q_s=metamodel.threshold(p),
@@ -138,9 +151,10 @@ def static(
                    message=r.message)
     out["state"] = ("static" if out["status"] >= 0 else
                     ("collapse" if p.Q <= p.Qmu else "motile"))
-    ph = _physical_view(p, phys)
-    if math.isfinite(out["length"]):
-        out["length_um"] = out["length"] * ph.scales.length.magnitude
+    s = _scales(p, phys)
+    out["Q_Pa"] = s.value("stress", p.Q)
+    out["Q_pN"] = s.value("force", p.Q)
+    out["length_um"] = s.value("length", out["length"])
     emit(out, as_json, "static length")
     if out["status"] < 0 and not as_json:
         typer.echo(out["message"], err=True)
@@ -151,21 +165,24 @@ def static(
 def threshold(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None,
-    method: MethodOpt = StaticMethod.eps0, as_json: JsonOpt = False,
+    route: RouteOpt = StaticRoute.eps0, as_json: JsonOpt = False,
 ) -> None:
     """Stalling threshold Q_s of the axoplasm (Q_s0 for eps -> 0)."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    out: dict[str, Any] = {"method": method.value, "Q_mu": p.Qmu}
-    if method is StaticMethod.eps0:
+    from ..analytic import metamodel, static_eps0
+
+    out: dict[str, Any] = {"route": route.value, "Q_mu": p.Qmu}
+    if route is StaticRoute.eps0:
         out.update(Q_s=static_eps0.threshold(p), status=0, message="closed form")
-    elif method is StaticMethod.metamodel:
+    elif route is StaticRoute.metamodel:
         out.update(Q_s=metamodel.threshold(p), status=0, message="closed form")
     else:
         from ..axoplasm.steady import stalling_threshold
 
         r = stalling_threshold(p)
         out.update(Q_s=r.Q_s, status=int(r.status), message=r.message)
-    ph = _physical_view(p, phys)
-    if math.isfinite(out["Q_s"]):
-        out["Q_s_Pa"] = out["Q_s"] * ph.scales.stress.magnitude
+    s = _scales(p, phys)
+    for key in ("Q_mu", "Q_s"):
+        out[f"{key}_Pa"] = s.value("stress", out[key])
+        out[f"{key}_pN"] = s.value("force", out[key])
     emit(out, as_json, "stalling threshold")

@@ -6,16 +6,11 @@ from __future__ import annotations
 import math
 from enum import Enum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
-import numpy as np
 import typer
 
-from ..motors import METHODS, MotorParameters, MotorProblem, simulate
-from ..motors.phase import AXES, ROUTES, phase_diagram
-from ..motors.stability import fastest_mode, threshold
-from ..motors.steady import static_state
-from ..motors.waves import travelling_wave
+from ..motors.names import AXES, METHODS, ROUTES
 from .app import app
 from .options import (
     AOpt,
@@ -31,11 +26,14 @@ from .options import (
     guarded,
 )
 
-motors_app = typer.Typer(help="Three-field model with motor dynamics (Eq. mot_bal).",
+if TYPE_CHECKING:
+    from ..motors.parameters import MotorParameters
+
+motors_app = typer.Typer(help="Three-field model with motor dynamics (Eq. (9)).",
                          no_args_is_help=True)
 app.add_typer(motors_app, name="motors")
 
-_M = "Motors (Eq. mot_bal, scaled)"
+_M = "Motors (Eq. (9), scaled)"
 DOpt = Annotated[float, typer.Option("--D", help="Motor diffusivity D zeta_mu/E > 0 (inf: c = "
                                      "c_bar).", rich_help_panel=_M)]
 TauOpt = Annotated[float, typer.Option("--tau-c", help="Motor turnover time tau_c E/eta >= 0.",
@@ -49,6 +47,8 @@ Route = Enum("Route", {r: r for r in ROUTES}, type=str)  # type: ignore[misc]
 
 
 def _motors(D: float, tau_c: float, c_tip: float) -> MotorParameters:
+    from ..motors.parameters import MotorParameters
+
     return MotorParameters(D=D, tau_c=tau_c, c_tip=c_tip)
 
 
@@ -67,6 +67,9 @@ def simulate_command(
     as_json: JsonOpt = False,
 ) -> None:
     """Integrate the three-field model from uniform rho = c = 1 on [0, l0]."""
+    from ..motors.problem import MotorProblem
+    from ..motors.simulate import simulate
+
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     if out is not None and out.suffix != ".nc":
         raise ValueError(f"--out must end in .nc, got {str(out)!r}")
@@ -94,6 +97,8 @@ def static_command(
     D: DOpt = 0.1, tau_c: TauOpt = 1.0, c_tip: CtipOpt = 1.0, as_json: JsonOpt = False,
 ) -> None:
     """Static state solved directly (collocation) from the eps -> 0 closed form."""
+    from ..motors.steady import static_state
+
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     st = static_state(p, _motors(D, tau_c, c_tip))
     emit(dict(status=int(st.status), message=st.message, length=st.length,
@@ -111,6 +116,8 @@ def wave_command(
     D: DOpt = 0.1, tau_c: TauOpt = 1.0, c_tip: CtipOpt = 1.0, as_json: JsonOpt = False,
 ) -> None:
     """Travelling wave (tip speed V; V > 0 motile) solved directly (collocation)."""
+    from ..motors.waves import travelling_wave
+
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     wv = travelling_wave(p, _motors(D, tau_c, c_tip))
     emit(dict(status=int(wv.status), message=wv.message, velocity=wv.velocity,
@@ -126,6 +133,8 @@ def stability_command(
     Qc: QcOpt = None, D: DOpt = 0.1, tau_c: TauOpt = 1.0, as_json: JsonOpt = False,
 ) -> None:
     """Contractility threshold and selected wavelength of the homogeneous cortex."""
+    from ..motors.stability import fastest_mode, threshold
+
     p, _ = build_params(params, a=a, eps=eps, w=w, Qc=Qc)
     m = _motors(D, tau_c, 1.0)
     th = threshold(p, m)
@@ -156,6 +165,10 @@ def phase_command(
     as_json: JsonOpt = False,
 ) -> None:
     """Collapse/static/motile (meta-model) with the contractile-instability region."""
+    import numpy as np
+
+    from ..motors.phase import phase_diagram
+
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     if n < 2:
         raise ValueError(f"--n must be >= 2, got {n}")

@@ -10,6 +10,7 @@ from typing import Annotated, Any
 import typer
 
 from ..physical import PhysicalParameters
+from ..treatments import DRUGS
 from .app import app
 from .options import (
     AOpt,
@@ -35,7 +36,7 @@ class Route(StrEnum):
     full = "full"
 
 
-class TowMethod(StrEnum):
+class TowRoute(StrEnum):
     """Models of the towed axoplasm."""
 
     metamodel = "metamodel"
@@ -43,7 +44,11 @@ class TowMethod(StrEnum):
     full = "full"
 
 
-RouteOpt = Annotated[Route, typer.Option("--method", help="Route to the neurite state.")]
+Drug = StrEnum("Drug", {name: name for name in DRUGS})  # type: ignore[misc]
+
+RouteOpt = Annotated[Route, typer.Option(
+    "--route", help="Route to the neurite state: metamodel (closed forms) or full (steady "
+    "states of the full model).")]
 
 
 def _with_units(state: dict[str, Any], ph: PhysicalParameters) -> dict[str, Any]:
@@ -65,12 +70,14 @@ def _with_units(state: dict[str, Any], ph: PhysicalParameters) -> dict[str, Any]
 @app.command()
 @guarded
 def treat(
-    drug: Annotated[list[str], typer.Option("--drug", help="Drug of Table II (repeatable).")],
+    drug: Annotated[list[Drug], typer.Option(
+        "--drug", help=f"Drug of Table II: {', '.join(DRUGS)}; repeatable, applied in the "
+        "order given.")],
     dose: Annotated[list[float], typer.Option(
         "--dose", help="Dose in [0, 1] (fraction of the maximal effect), one per --drug.")],
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
-    method: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
+    route: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
 ) -> None:
     """Neurite state before and after drug treatments applied in sequence (paper defaults
     unless parameters are given)."""
@@ -81,24 +88,24 @@ def treat(
         raise ValueError(f"give one --dose per --drug: got {len(drug)} drug(s) and "
                          f"{len(dose)} dose(s)")
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
-    treatments = [Treatment(d, x) for d, x in zip(drug, dose, strict=True)]
+    treatments = [Treatment(str(d.value), x) for d, x in zip(drug, dose, strict=True)]
     q = apply_treatments(p, treatments)
     ph_before = phys or PhysicalParameters.from_dimensionless(p)
     ph_after = PhysicalParameters.from_dimensionless(q, base=ph_before)
-    before = _with_units(neurite_state(p, method.value).to_dict(), ph_before)
-    after = _with_units(neurite_state(q, method.value).to_dict(), ph_after)
-    out = {"treatments": [t.label() for t in treatments], "method": method.value,
+    before = _with_units(neurite_state(p, route.value).to_dict(), ph_before)
+    after = _with_units(neurite_state(q, route.value).to_dict(), ph_after)
+    out = {"treatments": [t.label() for t in treatments], "route": route.value,
            "parameters_before": p.to_dict(), "parameters_after": q.to_dict(),
            "before": before, "after": after}
     if as_json:
         emit(out, True)
         return
     changed = {k: (v, q.to_dict()[k]) for k, v in p.to_dict().items() if q.to_dict()[k] != v}
-    console().print(f"treatments: {', '.join(out['treatments'])}  (method {method.value})")
+    console().print(f"treatments: {', '.join(out['treatments'])}  (route {route.value})")
     for k, (v0, v1) in changed.items():
         console().print(f"  {k}: {v0:.6g} -> {v1:.6g}")
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
-            for k in before if k not in ("method",)}
+            for k in before if k not in ("route",)}
     emit(rows, False, "neurite state before -> after")
 
 
@@ -109,13 +116,16 @@ def _fmt(v: Any) -> str:
 @app.command()
 @guarded
 def tow(
-    force: Annotated[list[float], typer.Option("--force", help="Tip force in pN (repeatable).")
-                     ] = None,  # type: ignore[assignment]
-    diameter: Annotated[float, typer.Option("--diameter", help="Neurite diameter in um.")] = 1.0,
+    force: Annotated[list[str] | None, typer.Option(
+        "--force", help="Tip force with its unit, e.g. 10pN (repeatable; default: three forces "
+        "around the thresholds).")] = None,
+    diameter: Annotated[str, typer.Option(
+        "--diameter", help="Neurite diameter with its unit.")] = "1um",
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None,
-    method: Annotated[TowMethod, typer.Option("--method", help="Axoplasm model.")
-                      ] = TowMethod.metamodel,
+    route: Annotated[TowRoute, typer.Option(
+        "--route", help="Axoplasm model: metamodel, eps0 (closed form of eps -> 0) or full.")
+                     ] = TowRoute.metamodel,
     as_json: JsonOpt = False,
 ) -> None:
     """Towing: length (um) or growth velocity (um/h) of the axoplasm pulled by a tip force,
@@ -123,16 +133,16 @@ def tow(
     from ..neurite.towing import thresholds
     from ..neurite.towing import tow as tow_one
 
-    if not (math.isfinite(diameter) and diameter > 0):
-        raise ValueError(f"--diameter must be a positive length in um, got {diameter!r}")
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=f"{diameter} um")
-    thr = thresholds(p, method.value, ph)
+    ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=diameter)
+    thr = thresholds(p, route.value, ph)
     gap = thr.F_s_pN - thr.F_mu_pN
-    forces = list(force) if force else [thr.F_mu_pN - gap, thr.F_mu_pN + 0.5 * gap,
-                                        thr.F_s_pN + gap]
-    rs = [tow_one(p, F, method.value, ph).to_dict() for F in forces]
-    out = {"method": method.value, "diameter_um": diameter, "F_mu_pN": thr.F_mu_pN,
+    s = ph.scales
+    forces = ([s.value("force", s.load_from_force(f)) for f in force] if force else
+              [thr.F_mu_pN - gap, thr.F_mu_pN + 0.5 * gap, thr.F_s_pN + gap])
+    rs = [tow_one(p, F, route.value, ph).to_dict() for F in forces]
+    out = {"route": route.value, "diameter_um": ph.diameter.to("um").magnitude,
+           "F_mu_pN": thr.F_mu_pN,
            "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s, "responses": rs}
     if as_json:
         emit(out, True)
@@ -146,19 +156,24 @@ def tow(
 @app.command()
 @guarded
 def trends(
-    method: RouteOpt = Route.metamodel,
+    route: RouteOpt = Route.metamodel,
     only: Annotated[list[str] | None, typer.Option("--only", help="Trend key(s).")] = None,
     scan: Annotated[bool, typer.Option("--scan/--no-scan",
                                        help="Also scan the tested dose over [0, 1].")] = True,
+    strict: Annotated[bool, typer.Option(
+        "--strict", help="Exit with code 1 when a trend is not reproduced.")] = False,
     as_json: JsonOpt = False,
 ) -> None:
     """Run the paper's experimental trends as checks and print the predicted state changes."""
     from ..neurite.trends import DOSES, run_trends
 
-    results = run_trends(method.value, scan=scan and method is Route.metamodel, keys=only)
+    results = run_trends(route.value, scan=scan and route is Route.metamodel, keys=only)
+    failed = [r.key for r in results if r.verdict == "not reproduced"]
     if as_json:
-        emit({"method": method.value, "doses": DOSES,
-              "results": [r.to_dict() for r in results]}, True)
+        emit({"route": route.value, "doses": DOSES,
+              "results": [r.to_dict() for r in results], "not_reproduced": failed}, True)
+        if strict and failed:
+            raise typer.Exit(code=1)
         return
     typer.echo("dose table: " + ", ".join(f"{k} {v:g}" for k, v in DOSES.items()))
     for r in results:
@@ -166,6 +181,9 @@ def trends(
     counts = {v: sum(r.verdict == v for r in results)
               for v in ("reproduced", "not reproduced", "vacuous", "negligible")}
     typer.echo("summary: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
+    if strict and failed:
+        typer.echo(f"error: trend(s) not reproduced: {', '.join(failed)}", err=True)
+        raise typer.Exit(code=1)
 
 
 @app.command("compare-routes")
@@ -174,8 +192,9 @@ def compare_routes_cmd(
     simulate: Annotated[bool, typer.Option("--simulate/--no-simulate",
                                            help="Also run the coupled simulation.")] = False,
     n_cells: Annotated[int, typer.Option("--n-cells", help="Cells of the simulation.")] = 100,
-    grid: Annotated[bool, typer.Option("--grid/--no-grid",
-                                       help="Summarise an eps-Qmu grid instead.")] = False,
+    grid: Annotated[bool, typer.Option(
+        "--eps-qmu-grid", help="Summarise the ratios on a 6 x 13 grid of eps and Qmu instead "
+        "of the points.")] = False,
     as_json: JsonOpt = False,
 ) -> None:
     """Whole-neurite state by the meta-model and the full model (steady coupled, optionally

@@ -31,7 +31,7 @@ def console() -> Console:
 
     return Console()
 
-_P = "Parameters (dimensionless, Eq. non_dim)"
+_P = "Parameters (dimensionless, Eq. (15))"
 AOpt = Annotated[float | None, typer.Option("--a", help="Friction ratio zeta_c/zeta_mu > 0.",
                                             rich_help_panel=_P)]
 EpsOpt = Annotated[float | None, typer.Option("--eps", help="Viscosity ratio eta/(tau E) > 0.",

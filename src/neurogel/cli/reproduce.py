@@ -6,25 +6,27 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.progress import Progress, TaskID
 
 from .app import app
 
 
 @app.command()
 def reproduce(
-    out: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("neurogel-output"),
+    out_dir: Annotated[Path, typer.Option("--out-dir", help="Output folder.")] = Path(
+        "neurogel-output"),
     only: Annotated[list[str] | None, typer.Option("--only", help="Figure name(s).")] = None,
     quick: Annotated[bool, typer.Option("--quick", help="Reduced resolution.")] = False,
     force: Annotated[bool, typer.Option("--force", help="Redraw figures whose inputs are "
                                         "unchanged.")] = False,
 ) -> None:
-    """Reproduce the paper's figures as PNG and PDF into --out (default ./neurogel-output),
+    """Reproduce the paper's figures as PNG and PDF into --out-dir (default ./neurogel-output),
     then write the self-contained report report.html beside them.
 
     A figure whose files exist and whose inputs (version, --quick, source) are unchanged since
     the run recorded in manifest.json is reused; --force redraws it.
     """
+    from rich.progress import Progress, TaskID
+
     from ..parameters import ParameterError
     from ..reproduce.run import reproduce as run
 
@@ -39,7 +41,7 @@ def reproduce(
                 bar.advance(tasks[stage])
 
         try:
-            summary = run(out, only=only, quick=quick, force=force, progress=progress)
+            summary = run(out_dir, only=only, quick=quick, force=force, progress=progress)
         except ParameterError as exc:
             typer.echo(f"error: {exc}", err=True)
             raise typer.Exit(2) from None

@@ -6,12 +6,8 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
-from ..axoplasm.output import write_dataset
-from ..axoplasm.problem import METHODS
-from ..axoplasm.timestep import default_budget, default_start
+from ..axoplasm.names import METHODS
 from .app import app
 from .options import (
     AOpt,
@@ -29,7 +25,7 @@ from .options import (
 )
 
 _S = "Solver"
-_M = "Motors (Eq. mot_bal, scaled)"
+_M = "Motors (Eq. (9), scaled)"
 
 
 @app.command(name="simulate")
@@ -55,7 +51,7 @@ def simulate_command(
     n_saves: Annotated[int, typer.Option("--n-saves", help="Saved snapshots.",
                                          rich_help_panel=_S)] = 101,
     motors: Annotated[bool, typer.Option(
-        "--motors", help="Three-field model with motor dynamics (Eq. mot_bal); same as "
+        "--motors", help="Three-field model with motor dynamics (Eq. (9)); same as "
         "`neurogel motors simulate`.", rich_help_panel=_M)] = False,
     D: Annotated[float, typer.Option("--D", help="With --motors: motor diffusivity.",
                                      rich_help_panel=_M)] = 0.1,
@@ -80,6 +76,12 @@ def simulate_command(
                         t_end=t_end if t_end is not None else 10.0, n_cells=n_cells,
                         rtol=rtol, out=out, as_json=as_json)
         return
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
+    from ..axoplasm.output import write_dataset
+    from ..axoplasm.timestep import default_budget, default_start
+
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     if out is not None and out.suffix not in (".nc", ".zarr"):
         raise ValueError(f"--out must end in .nc or .zarr, got {str(out)!r}")

@@ -3,14 +3,11 @@
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from ..axoplasm.stability import static_stability
-from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
-from ..parameters import Dimensionless
-from ..physical import PhysicalParameters
+from ..physical import PhysicalParameters, Scales
 from .app import app
 from .options import (
     AOpt,
@@ -26,12 +23,15 @@ from .options import (
     guarded,
 )
 
+if TYPE_CHECKING:
+    from ..parameters import Dimensionless
+
 DegreeOpt = Annotated[int, typer.Option("--n", help="Chebyshev degree of the collocation.")]
 EigenOpt = Annotated[int, typer.Option("--n-eigenvalues", help="Leading eigenvalues printed.")]
 
 
-def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Any:
-    return (phys if phys is not None else PhysicalParameters.from_dimensionless(p)).scales
+def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Scales:
+    return phys.scales if phys is not None else Scales.at(p)
 
 
 def _report_failure(out: dict[str, Any], as_json: bool) -> None:
@@ -47,6 +47,8 @@ def velocity(
     as_json: JsonOpt = False,
 ) -> None:
     """Travelling-wave (motile) velocity of the axoplasm at the load --Q, full model."""
+    from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
+
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     thr = stalling_threshold(p, n=n)
     wave = solve_travelling_wave(p, n=n)
@@ -60,7 +62,7 @@ def velocity(
         "status": int(failed.status), "message": failed.message,
     }
     if math.isfinite(out["velocity"]):
-        out["velocity_um_per_h"] = out["velocity"] * _scales(p, phys).velocity.magnitude
+        out["velocity_um_per_h"] = _scales(p, phys).value("velocity", out["velocity"])
     emit(out, as_json, "travelling-wave velocity")
     _report_failure(out, as_json)
 
@@ -73,6 +75,8 @@ def stability(
     n_eigenvalues: EigenOpt = 5, as_json: JsonOpt = False,
 ) -> None:
     """Linear stability of the static state at the load --Q (eigenvalues, relaxation rate)."""
+    from ..axoplasm.stability import static_stability
+
     if n_eigenvalues < 1:
         raise ValueError(f"--n-eigenvalues must be >= 1, got {n_eigenvalues!r}")
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
@@ -86,7 +90,7 @@ def stability(
         "status": int(r.status), "message": r.message,
     }
     if r.success:
-        out["relaxation_time_s"] = _scales(p, phys).time.magnitude / r.leading_rate \
+        out["relaxation_time_s"] = _scales(p, phys).si("time") / r.leading_rate \
             if r.leading_rate > 0 else math.inf
     if as_json:
         out["eigenvalues_real"] = [z.real for z in r.eigenvalues[:n_eigenvalues]]

@@ -35,8 +35,8 @@ if TYPE_CHECKING:
     from ..parameters import Dimensionless
 
 
-class SweepMethod(StrEnum):
-    """Per-point evaluators of :data:`neurogel.sweep.methods.METHODS`."""
+class SweepRoute(StrEnum):
+    """Per-point routes of :data:`neurogel.sweep.methods.METHODS`."""
 
     full = "full"
     simulate = "simulate"
@@ -55,7 +55,9 @@ GridOpt = Annotated[list[str] | None, typer.Option(
     "--grid", help="Swept parameter, NAME=START:STOP:N[:log] or NAME=V1,V2,...; repeatable.")]
 PointsOpt = Annotated[Path | None, typer.Option(
     "--points", help="CSV file of points (header: parameter names) instead of --grid.")]
-MethodOpt = Annotated[SweepMethod, typer.Option("--method", help="Per-point evaluator.")]
+RouteOpt = Annotated[SweepRoute, typer.Option(
+    "--route", help="Per-point route: full (steady states of the full model), simulate "
+    "(time-dependent runs), metamodel or eps0 (closed forms).")]
 StoreOpt = Annotated[Path, typer.Option("--store", help="Zarr store (created or resumed).")]
 WorkersOpt = Annotated[int | None, typer.Option(
     "--workers", min=1, help="Local processes (default: all cores), or LocalCluster workers "
@@ -104,12 +106,12 @@ def _summary_table(s: Any) -> Table:
 
 
 def _summary_dict(s: Any) -> dict[str, Any]:
-    return {"store": str(s.path), "method": s.method, "total": s.total, "computed": s.computed,
+    return {"store": str(s.path), "route": s.method, "total": s.total, "computed": s.computed,
             "resumed": s.resumed, "elapsed_s": s.elapsed, "counts": s.counts,
             "failures": s.failures, "point_time_s": s.point_time, "complete": s.complete}
 
 
-def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor: Executor,
+def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: Executor,
          scheduler: str | None, chunk_points: int, show: bool) -> Any:
     from ..sweep import MethodUnavailable, run_sweep
     from .progress import SweepBar
@@ -117,7 +119,7 @@ def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor:
     local = executor is Executor.processes and scheduler is None
     try:
         with SweepBar(show) as bar:
-            return run_sweep(grid_obj, method, store, workers=workers if local else None,
+            return run_sweep(grid_obj, route, store, workers=workers if local else None,
                              scheduler=scheduler,
                              dask_workers=None if local or scheduler else (workers or 2),
                              chunk_points=chunk_points, progress=bar)
@@ -133,7 +135,7 @@ def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor:
 @guarded
 def sweep(
     store: StoreOpt, grid: GridOpt = None, points: PointsOpt = None,
-    method: MethodOpt = SweepMethod.full, params: ParamsOpt = None, a: AOpt = None,
+    route: RouteOpt = SweepRoute.full, params: ParamsOpt = None, a: AOpt = None,
     eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
     scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = 256, quiet: QuietOpt = False,
@@ -146,7 +148,7 @@ def sweep(
     """
     base, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     grid_obj = _build_grid(grid, points, base)
-    summary = _run(grid_obj, method.value, store, workers, executor, scheduler, chunk_points,
+    summary = _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
                    not (quiet or as_json))
     if as_json:
         sys.stdout.write(dumps(_summary_dict(summary)) + "\n")
@@ -158,7 +160,7 @@ def sweep(
 @guarded
 def phase_diagram(
     store: StoreOpt, out: OutOpt = Path("phase-diagram.png"), grid: GridOpt = None,
-    method: MethodOpt = SweepMethod.full, params: ParamsOpt = None, a: AOpt = None,
+    route: RouteOpt = SweepRoute.full, params: ParamsOpt = None, a: AOpt = None,
     w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
     executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
     chunk_points: ChunkOpt = 256, quiet: QuietOpt = False, as_json: JsonOpt = False,
@@ -173,7 +175,7 @@ def phase_diagram(
 
     if grid:
         base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
-        _run(_build_grid(grid, None, base), method.value, store, workers, executor, scheduler,
+        _run(_build_grid(grid, None, base), route.value, store, workers, executor, scheduler,
              chunk_points, not (quiet or as_json))
     elif not store.exists():
         raise ValueError(f"store {str(store)!r} does not exist; give --grid Q=... --grid "

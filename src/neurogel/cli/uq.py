@@ -37,8 +37,8 @@ class Sampler(StrEnum):
     lhs = "lhs"
 
 
-class Executor(StrEnum):
-    """Who evaluates the sample."""
+class Engine(StrEnum):
+    """Which engine evaluates the sample."""
 
     auto = "auto"
     sweep = "sweep"
@@ -63,8 +63,8 @@ PhysOpt = Annotated[Path | None, typer.Option(
 SeedOpt = Annotated[int, typer.Option("--seed", help="Random seed (reproducible runs).")]
 RouteOpt = Annotated[Route, typer.Option("--route", help="Whole-neurite model.",
                                          rich_help_panel=_R)]
-ExecOpt = Annotated[Executor, typer.Option(
-    "--executor", help="sweep: the sweep engine (meta-model); chunks: chunked runner; auto: "
+EngineOpt = Annotated[Engine, typer.Option(
+    "--engine", help="sweep: the sweep engine (meta-model); chunks: chunked runner; auto: "
     "sweep for the meta-model, chunks for the full route.", rich_help_panel=_R)]
 StoreOpt = Annotated[Path | None, typer.Option(
     "--store", help="Zarr store of the evaluated sample (created or resumed).",
@@ -113,7 +113,7 @@ def uq(
     sampler: Annotated[Sampler, typer.Option("--sampler", help="Sampling design.")] =
     Sampler.random,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
+    route: RouteOpt = Route.metamodel, engine: EngineOpt = Engine.auto,
     store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
     out: OutOpt = None, as_json: JsonOpt = False,
 ) -> None:
@@ -122,7 +122,7 @@ def uq(
 
     space = _space(vary, dist, params, fix)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
-                    executor=executor.value, store=store, workers=workers,
+                    executor=engine.value, store=store, workers=workers,
                     scheduler=scheduler, level=level)
     s = res.summary
     _write(s, out)
@@ -155,7 +155,7 @@ def sensitivity(
         "repeatable.")] = None,
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
+    route: RouteOpt = Route.metamodel, engine: EngineOpt = Engine.auto,
     store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
     out: OutOpt = None, as_json: JsonOpt = False,
 ) -> None:
@@ -164,7 +164,7 @@ def sensitivity(
 
     space = _space(vary, dist, params, fix)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
-                       route=route.value, level=level, executor=executor.value, store=store,
+                       route=route.value, level=level, executor=engine.value, store=store,
                        workers=workers, scheduler=scheduler)
     _write(ds, out)
     if as_json:

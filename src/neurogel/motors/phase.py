@@ -27,19 +27,16 @@ import xarray as xr
 from ..analytic import metamodel
 from ..parameters import Dimensionless, ParameterError
 from ..results import State, provenance
+from .names import AXES, ROUTES
 from .parameters import MotorParameters
 from .stability import fastest_mode, threshold
 from .waves import stalling_threshold
 
 __all__ = ["AXES", "ROUTES", "STATE_CODES", "phase_diagram", "axoplasm_state"]
 
-#: Groups that can span a phase plane.
-AXES = ("w", "a", "eps", "Q", "Qc", "Qmu", "D", "tau_c")
 #: Integer codes of the axoplasm state stored in the ``state`` variable.
 STATE_CODES = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
 
-
-ROUTES = ("metamodel", "waves")
 
 
 def axoplasm_state(p: Dimensionless, Q_s: float | None = None) -> State:

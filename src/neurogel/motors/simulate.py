@@ -20,6 +20,7 @@ from ..parameters import ParameterError
 from ..results import MESSAGES, State, Status
 from .dae import DAEForm
 from .discretisation import DensityOutOfRange, Discretisation
+from .names import METHODS
 from .problem import MotorProblem
 from .result import MotorResult
 from .stepper import B_WEIGHTS, Stepper
@@ -28,7 +29,6 @@ __all__ = ["simulate", "METHODS"]
 
 Array = NDArray[np.float64]
 
-METHODS = ("sdirk2", "bdf")
 
 
 @dataclass
