@@ -4,7 +4,8 @@ Parameters (:mod:`.parameters`), the time-dependent problem (:mod:`.problem`), i
 finite-volume discretisation (:mod:`.discretisation`) and time integrator (:mod:`.stepper`,
 :mod:`.simulate`; names of the choices in :mod:`.names`), static states (:mod:`.steady`,
 and those of the scheme in :mod:`.discrete_steady`), travelling waves (:mod:`.waves`), the
-linear stability of the homogeneous cortex (:mod:`.stability`) and the phase diagram (:mod:`.phase`).
+linear stability of the homogeneous cortex (:mod:`.stability`) and the phase diagram
+(:mod:`.phase`).
 """
 
 from .._lazy import lazy_namespace
