@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -107,13 +108,22 @@ def test_dataset_contents_roundtrip_and_physical_units(tmp_path):
     assert ds.attrs["param_eps"] == pytest.approx(phys.to_dimensionless().eps)
     assert ds.attrs["neurogel_version"] and ds.attrs["option_n_cells"] == 16
     s = phys.scales
-    np.testing.assert_allclose(ds.length_um, ds.length * s.length.magnitude)
+    physical = res.to_xarray(physical=True)
+    np.testing.assert_allclose(physical.length, ds.length * s.length.magnitude)
+    np.testing.assert_allclose(physical.time, ds.time * s.time.to("h").magnitude)
+    np.testing.assert_allclose(physical.sigma, ds.sigma * 300.0)
+    assert physical.v_mu.attrs["units"] == "um/h" and ds.v_mu.attrs["units"] == "1"
     np.testing.assert_allclose(ds.sigma.isel(face=-1), ds.Q)            # sigma(l) = Q
     np.testing.assert_allclose(ds.v_mu.isel(face=-1), ds.velocity, rtol=1e-4)  # Newton tol
     for name in ("run.nc", "run.zarr"):
         path = write_dataset(ds, tmp_path / name)
-        back = xr.open_dataset(path, engine="h5netcdf" if name.endswith(".nc") else "zarr")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # plain xarray, no fallback warnings
+            back = (xr.open_dataset(path, engine="h5netcdf") if name.endswith(".nc")
+                    else xr.open_zarr(path))
         np.testing.assert_allclose(back.rho, ds.rho)
+        assert back.attrs["Conventions"] == "CF-1.10"
+        assert all("units" in v.attrs for v in back.variables.values())
         back.close()
     with pytest.raises(ValueError, match="must end in"):
         write_dataset(ds, tmp_path / "run.txt")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
@@ -40,3 +41,25 @@ def test_simulate_method_option():
     assert abs(runs[0]["t_final"] - runs[1]["t_final"]) < 1e-3 * runs[1]["t_final"]
     res = runner.invoke(app, ARGS + ["--method", "euler"])
     assert res.exit_code == 2 and "'method'" in res.output
+
+
+def test_the_readme_run_saves_over_its_span_in_physical_units_and_cf_form(tmp_path):
+    out = tmp_path / "run.nc"
+    res = runner.invoke(app, ["simulate", "--Q", "0.1", "--json", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["Conventions"] == "CF-1.10"
+        assert ds.sizes["time"] >= 50 and ds.sizes["time"] == data["n_saved"]
+        assert all("units" in v.attrs and "long_name" in v.attrs for v in ds.variables.values())
+        assert (ds.time.attrs["units"], ds.x_cell.attrs["units"], ds.sigma.attrs["units"]) == (
+            "h", "um", "Pa")
+        assert float(ds.time[0]) == 0.0
+        assert float(ds.time[-1]) == pytest.approx(data["t_final_h"], rel=1e-12)
+        assert float(ds.length[-1]) == pytest.approx(data["length_um"], rel=1e-6)
+    dimensionless = tmp_path / "nd.nc"
+    runner.invoke(app, ["simulate", "--Q", "0.1", "--json", "--dimensionless",
+                        "--out", str(dimensionless)])
+    with xr.open_dataset(dimensionless, engine="h5netcdf") as ds:
+        assert ds.time.attrs["units"] == "1" and "eta/E" in ds.time.attrs["long_name"]
+        assert float(ds.time[-1]) == pytest.approx(data["t_final"], rel=1e-12)

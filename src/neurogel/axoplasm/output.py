@@ -7,7 +7,6 @@ run is bounded by ``len(save_times) * (4 N + 8)`` numbers.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,7 +14,9 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from .. import cf
 from ..results import State, Status, provenance
+from ..units import DISPLAY_UNITS
 from .problem import AxoplasmProblem, SolverOptions
 
 __all__ = ["SimulationResult", "Snapshots", "write_dataset"]
@@ -31,6 +32,11 @@ class Snapshots:
 
     times: list[float] = field(default_factory=list)
     data: dict[str, list[Any]] = field(default_factory=dict)
+
+    def keep_every_other(self) -> None:
+        """Drop every other snapshot (the first is kept), halving the density in time."""
+        self.times = self.times[::2]
+        self.data = {k: v[::2] for k, v in self.data.items()}
 
     def add(self, t: float, fields: dict[str, Any]) -> None:
         """Store one snapshot (``fields`` from ``Discretization.fields`` plus extras)."""
@@ -100,42 +106,45 @@ class SimulationResult:
                 "mass_error": self.mass_error,
                 **{f"stats_{k}": v for k, v in self.stats.items()}}
 
-    def to_xarray(self) -> xr.Dataset:
+    def to_xarray(self, physical: bool = False) -> xr.Dataset:
         """Saved fields as a Dataset (dims ``time``, ``cell``, ``face``) with provenance.
 
         Positions ``x_cell(time, cell)`` and ``x_face(time, face)`` are 2-d coordinates (the
-        mesh moves with ``l``).  When the problem came from physical parameters, ``time_s``,
-        ``length_um``, ``velocity_um_per_h`` and ``sigma_Pa`` are added.
+        mesh moves with ``l``).  Every variable has CF ``units`` and ``long_name``.  By
+        default the values are dimensionless (units ``"1"``, the scale named in the
+        ``long_name``); with ``physical=True`` they are in um, h, um/h and Pa, through the
+        scales of the problem's physical parameters (Table I's with the same groups when the
+        problem has none).
         """
         snap = self.snapshots
         data = {k: np.stack(v) if v else np.empty((0,)) for k, v in snap.data.items()}
         t = np.asarray(snap.times)
-        dims_cell, dims_face = ("time", "cell"), ("time", "face")
-        ds = xr.Dataset(
-            {"length": ("time", data.get("length", t * 0), {"long_name": "l(t)"}),
-             "velocity": ("time", data.get("velocity", t * 0), {"long_name": "dl/dt"}),
-             "Q": ("time", data.get("Q", t * 0), {"long_name": "tip load"}),
-             "mass": ("time", data.get("mass", t * 0), {"long_name": "int_0^l rho dx"}),
-             "source_integral": ("time", data.get("source_integral", t * 0),
-                                 {"long_name": "int_0^t eps int_0^l (1 - rho) dx dt"}),
-             "rho": (dims_cell, data["rho"], {"long_name": "microtubule density"}),
-             "v": (dims_face, data["v"], {"long_name": "cortical velocity"}),
-             "v_mu": (dims_face, data["v_mu"], {"long_name": "microtubule velocity"}),
-             "sigma": (dims_face, data["sigma"], {"long_name": "total stress"})},
-            coords={"time": ("time", t, {"units": "eta/E"}),
-                    "x_cell": (dims_cell, data["x_cell"], {"units": "sqrt(eta/zeta_mu)"}),
-                    "x_face": (dims_face, data["x_face"], {"units": "sqrt(eta/zeta_mu)"})},
-        )
-        if self.problem.physical is not None:
-            s = self.problem.physical.scales
-            ds["time_s"] = ("time", t * s.time.magnitude, {"units": "s"})
-            ds["length_um"] = ("time", ds["length"].values * s.length.magnitude, {"units": "um"})
-            ds["velocity_um_per_h"] = ("time", ds["velocity"].values * s.velocity.magnitude,
-                                       {"units": "um/h"})
-            ds["sigma_Pa"] = (dims_face, ds["sigma"].values * s.stress.magnitude,
-                              {"units": "Pa"})
+        fields = {"time": t, **{k: data.get(k, t * 0) for k in _SCALARS},
+                  **{k: data[k] for k in _FACE_FIELDS + _CELL_FIELDS}}
+        dims = {k: ("time",) for k in ("time", *_SCALARS)}
+        dims.update({k: ("time", "face") for k in _FACE_FIELDS})
+        dims.update({k: ("time", "cell") for k in _CELL_FIELDS})
+        scales = None
+        if physical:
+            from ..physical import Scales
+
+            pp = self.problem.physical
+            scales = pp.scales if pp is not None else Scales.at(self.problem.params)
+        variables = {}
+        for name, (kind, long_name) in _VARIABLES.items():
+            values, attrs = fields[name], {"long_name": long_name, "units": "1"}
+            if kind is not None:
+                if scales is not None:
+                    values = scales.value(kind, values)
+                    attrs["units"] = DISPLAY_UNITS[kind]
+                else:
+                    attrs["long_name"] = f"{long_name}, in units of {_SCALE_NAMES[kind]}"
+            variables[name] = (dims[name], values, attrs)
+        coords = {k: variables.pop(k) for k in ("time", "x_cell", "x_face")}
+        ds = xr.Dataset(variables, coords=coords)
         coupling = self.problem.coupling
         ds.attrs = provenance(
+            title="neurogel: time-dependent run of the axoplasm free-boundary problem",
             solver=f"neurogel.axoplasm.simulate (finite volumes + {self.options.method})",
             **{f"param_{k}": v for k, v in self.problem.params.to_dict().items()},
             l0=self.problem.l0, t_end=self.problem.t_end,
@@ -144,25 +153,29 @@ class SimulationResult:
             **{k: v for k, v in self.summary().items() if not isinstance(v, str)},
             state=str(self.state), message=self.message,
         )
-        ds.attrs = {k: (str(v) if isinstance(v, bool) else v) for k, v in ds.attrs.items()}
         return ds
 
 
+#: Kind of scale (None: a pure number) and long name of every variable of a run.
+_VARIABLES: dict[str, tuple[str | None, str]] = {
+    "time": ("time", "time"),
+    "x_cell": ("length", "position of the cell centres"),
+    "x_face": ("length", "position of the cell faces"),
+    "length": ("length", "neurite length l(t)"),
+    "velocity": ("velocity", "tip velocity dl/dt"),
+    "Q": (None, "tip load sigma(l)/E"),
+    "mass": ("length", "microtubule mass int_0^l rho dx"),
+    "source_integral": ("length", "polymerised mass int_0^t eps int_0^l (1 - rho) dx dt"),
+    "rho": (None, "microtubule density rho / rho_bar"),
+    "v": ("velocity", "cortical velocity"),
+    "v_mu": ("velocity", "microtubule velocity"),
+    "sigma": ("stress", "total stress"),
+}
+#: The dimensionless scales of Eq. (15), as named in a long_name.
+_SCALE_NAMES = {"time": "eta/E", "length": "sqrt(eta/zeta_mu)",
+                "velocity": "E/sqrt(eta zeta_mu)", "stress": "E"}
+
+
 def write_dataset(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write to netCDF (``.nc``, h5netcdf engine) or zarr (``.zarr``), chosen by suffix.
-
-    A zarr store gets consolidated metadata, so that ``xarray.open_zarr(path)`` reads it
-    without a fallback warning; zarr's notice that consolidated metadata is not yet part of
-    its format 3 specification is silenced here, where it would only be noise.
-    """
-    path = Path(path)
-    if path.suffix == ".nc":
-        ds.to_netcdf(path, engine="h5netcdf")
-    elif path.suffix == ".zarr":
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
-            ds.to_zarr(path, mode="w", consolidated=True)
-    else:
-        raise ValueError(f"output file {str(path)!r} must end in .nc or .zarr")
-    return path
-
+    """Write a run to ``.nc`` or ``.zarr`` in CF form (:func:`neurogel.cf.write_dataset`)."""
+    return cf.write_dataset(ds, path)

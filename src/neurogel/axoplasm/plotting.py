@@ -12,6 +12,11 @@ __all__ = ["plot_run"]
 def plot_run(ds: xr.Dataset) -> Figure:
     """Figure with ``l(t)`` and kymographs of ``rho(x, t)`` and ``v_mu(x, t)``.
 
+    The kymographs are drawn on the moving mesh (each saved time at its own cell positions,
+    values interpolated between saves, nothing drawn before ``t = 0`` or past the last
+    save); the axes carry the units of the dataset (um, h, um/h from
+    ``to_xarray(physical=True)``, or the dimensionless scales).
+
     Parameters
     ----------
     ds : xarray.Dataset
@@ -20,22 +25,30 @@ def plot_run(ds: xr.Dataset) -> Figure:
     fig = Figure(figsize=(12, 3.6))
     ax_l, ax_rho, ax_vmu = fig.subplots(1, 3)
     t = ds.time.values
+    t_label, x_label = _label("t", ds.time), _label("x", ds.x_cell)
     ax_l.plot(t, ds.length.values)
-    ax_l.set_xlabel("t")
-    ax_l.set_ylabel("l(t)")
+    ax_l.set_xlabel(t_label)
+    ax_l.set_ylabel(_label("l(t)", ds.length))
     ax_l.set_title(f"{ds.attrs.get('state', '')}")
     tt_c = t[:, None] * (ds.x_cell.values * 0 + 1)
     tt_f = t[:, None] * (ds.x_face.values * 0 + 1)
-    for ax, values, x, tt, label in (
-            (ax_rho, ds.rho.values, ds.x_cell.values, tt_c, "rho"),
-            (ax_vmu, ds.v_mu.values, ds.x_face.values, tt_f, "v_mu")):
+    for ax, name, x, tt in ((ax_rho, "rho", ds.x_cell.values, tt_c),
+                            (ax_vmu, "v_mu", ds.x_face.values, tt_f)):
+        values = ds[name].values
         later = values[1:] if values.shape[0] > 2 else values   # the first state may be far off
         vmin, vmax = np.nanpercentile(later, [1.0, 99.0])
-        mesh = ax.pcolormesh(x, tt, values, shading="nearest", cmap="viridis", vmin=vmin,
+        mesh = ax.pcolormesh(x, tt, values, shading="gouraud", cmap="viridis", vmin=vmin,
                              vmax=vmax)
-        fig.colorbar(mesh, ax=ax, label=label)
-        ax.set_xlabel("x")
-        ax.set_ylabel("t")
-        ax.set_title(f"kymograph of {label}")
+        fig.colorbar(mesh, ax=ax, label=_label(name, ds[name]))
+        ax.set_xlabel(x_label)
+        ax.set_ylabel(t_label)
+        ax.set_ylim(t[0], t[-1])
+        ax.set_title(f"kymograph of {name}")
     fig.tight_layout()
     return fig
+
+
+def _label(symbol: str, var: xr.DataArray) -> str:
+    """Axis label: the symbol and the unit, e.g. ``t (h)``; a pure number has none."""
+    units = var.attrs.get("units", "1")
+    return symbol if units == "1" else f"{symbol} ({units})"

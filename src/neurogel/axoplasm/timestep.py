@@ -128,6 +128,7 @@ def steady_residual(disc: Discretization, z: Array) -> float:
 
 def simulate(problem: AxoplasmProblem, options: SolverOptions | None = None, *,
              save_times: Array | None = None, n_saves: int = 101,
+             saves_over_run: bool = False,
              progress: Callable[[ProgressInfo], None] | None = None,
              **option_overrides: Any) -> SimulationResult:
     """Integrate the free-boundary problem until a state is decided or ``t_end``.
@@ -143,6 +144,13 @@ def simulate(problem: AxoplasmProblem, options: SolverOptions | None = None, *,
         ``[0, t_end]``.  The final state is always kept.
     n_saves : int
         Number of default save times (>= 2).
+    saves_over_run : bool
+        Without ``save_times``: keep between ``n_saves`` and ``2 n_saves`` snapshots spread
+        over the span the run actually covers (a decided run often stops long before
+        ``t_end``): besides the default save times (where the steps end, as without this
+        option, so the run is the same), the ends of the steps that pass a time of a grid of
+        spacing ``dt``; whenever ``2 n_saves`` are kept, every other one is dropped and ``dt``
+        doubles.
     progress : callable, optional
         Called with a :class:`ProgressInfo` at every state check (the library prints nothing).
 
@@ -168,6 +176,8 @@ def simulate(problem: AxoplasmProblem, options: SolverOptions | None = None, *,
         if isinstance(n_saves, bool) or int(n_saves) < 2:
             raise ParameterError(f"'n_saves' must be an integer >= 2, got {n_saves!r}")
         save_times = np.linspace(0.0, problem.t_end, int(n_saves))
+        if saves_over_run:
+            return _Run(problem, options, save_times, progress, int(n_saves)).run()
     save_times = np.unique(np.asarray(save_times, dtype=float))
     if save_times.size and (save_times[0] < 0.0 or save_times[-1] > problem.t_end
                             or not np.all(np.isfinite(save_times))):
@@ -179,27 +189,38 @@ class _Run:
     """The controller loop of one :func:`simulate` call."""
 
     def __init__(self, problem: AxoplasmProblem, options: SolverOptions, save_times: Array,
-                 progress: Callable[[ProgressInfo], None] | None) -> None:
+                 progress: Callable[[ProgressInfo], None] | None,
+                 span_saves: int | None = None) -> None:
         self.problem, self.options, self.progress = problem, options, progress
         p = problem.params
         self.save_times = list(save_times)
         self.interval = options.monitor_interval or min(0.25 / p.eps, problem.t_end / 40.0)
+        # saves over the run (simulate(saves_over_run=True)): a grid of spacing save_step,
+        # sampled at step ends, thinned by two whenever 2 span_saves snapshots are kept
+        self.span_saves = span_saves
+        self.save_step = min(self.interval, problem.t_end / (span_saves or 1)) / 32.0
+        self.next_span_save = math.inf
         self.collapse = options.collapse_length or default_collapse_length(problem)
         self.monitor = StateMonitor(p, options.static_tol, options.motile_tol, self.interval,
                                     self.collapse)
         self.snapshots = Snapshots()
 
-    def _save(self, t: float, disc: Discretization, z: Array) -> None:
+    def _save(self, t: float, disc: Discretization, z: Array, final: bool = False) -> None:
         fields = disc.fields(z)
         fields["source_integral"] = z[disc.iS]
         self.snapshots.add(t, fields)
+        if self.span_saves is not None and not final:
+            if len(self.snapshots.times) >= 2 * self.span_saves:
+                self.snapshots.keep_every_other()
+                self.save_step *= 2.0
+            self.next_span_save = (math.floor(t / self.save_step) + 1.0) * self.save_step
 
     def _finish(self, state: State, status: Status, message: str, t: float,
                 disc: Discretization, z: Array, stepper: Stepper, **extra: float
                 ) -> SimulationResult:
         if not self.snapshots.times or self.snapshots.times[-1] != t:
             if not disc.admissible(z):
-                self._save(t, disc, z)
+                self._save(t, disc, z, final=True)
         ok = not disc.admissible(z)
         mass = float(np.dot(disc.h, z[0:2 * disc.N:2])) if ok else math.nan
         res = SimulationResult(
@@ -232,8 +253,8 @@ class _Run:
         next_check = self.interval
         self.monitor.add(0.0, float(z[disc.il]), float(z[disc.iV]))
         while self.save_times and self.save_times[0] <= 0.0:
-            self._save(0.0, disc, z)
             self.save_times.pop(0)
+            self._save(0.0, disc, z)
         regrid = math.log(options.regrid_factor)
         c_stages = TABLEAUS[options.method].c
         while True:
@@ -242,13 +263,16 @@ class _Run:
             # motile floor a step spans at most one check interval
             moving = options.decide and float(stepper.z[disc.iV]) > self.monitor.velocity_floor
             h_max = self.interval if moving else math.inf
+            # steps end on the save times; with saves over the run, the step that passes the
+            # next time of the span grid returns too and its end is saved
             target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
+            stop = min(next_check, self.next_span_save)
             if options.uniform or not math.isfinite(regrid):
                 l_low, l_high = 0.0, math.inf
             else:
                 l_low = disc.mesh.designed_for / options.regrid_factor
                 l_high = disc.mesh.designed_for * options.regrid_factor
-            code = stepper.advance(target, next_check, self.collapse, l_low, l_high, h_min,
+            code = stepper.advance(target, stop, self.collapse, l_low, l_high, h_min,
                                    h_max, options.fixed_step, options.max_steps)
             t, z = stepper.t, stepper.z
             if code == ADVANCE_MAX_STEPS:
@@ -281,8 +305,10 @@ class _Run:
                     f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
                     f"t = {t_c:.6g}.", t_c, disc, z, stepper, length=length)
             if self.save_times and t >= self.save_times[0]:
-                self._save(t, disc, z)
                 self.save_times.pop(0)
+                self._save(t, disc, z)
+            elif t >= self.next_span_save:
+                self._save(t, disc, z)
             decision, checked = None, next_check <= t
             while next_check <= t and decision is None:
                 if options.decide:

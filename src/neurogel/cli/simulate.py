@@ -48,8 +48,12 @@ def simulate_command(
     growth_cone: Annotated[bool, typer.Option(
         "--growth-cone", help="Couple the tip load to the growth cone, V_gc(Q) = dl/dt.",
         rich_help_panel=_S)] = False,
-    n_saves: Annotated[int, typer.Option("--n-saves", help="Saved snapshots.",
-                                         rich_help_panel=_S)] = 101,
+    n_saves: Annotated[int, typer.Option(
+        "--n-saves", help="Saved snapshots: between N and 2N over the span the run covers "
+        "(at most one per step).", rich_help_panel=_S)] = 101,
+    dimensionless: Annotated[bool, typer.Option(
+        "--dimensionless", help="Save and plot in the scales of Eq. (15) instead of um, h, "
+        "um/h and Pa.")] = False,
     motors: Annotated[bool, typer.Option(
         "--motors", help="Three-field model with motor dynamics (Eq. (9)); same as "
         "`neurogel motors simulate`.", rich_help_panel=_M)] = False,
@@ -81,6 +85,7 @@ def simulate_command(
     from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
     from ..axoplasm.output import write_dataset
     from ..axoplasm.timestep import default_budget, default_start
+    from ..physical import Scales
 
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     if out is not None and out.suffix not in (".nc", ".zarr"):
@@ -91,7 +96,7 @@ def simulate_command(
         coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
     options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2, method=method)
     if as_json:
-        result = simulate(problem, options, n_saves=n_saves)
+        result = simulate(problem, options, n_saves=n_saves, saves_over_run=True)
     else:
         columns = (TextColumn("simulating"), BarColumn(), TextColumn("t = {task.completed:.4g}"),
                    TextColumn("l = {task.fields[length]:.5g}"), TimeElapsedColumn())
@@ -101,16 +106,17 @@ def simulate_command(
             def update(info: ProgressInfo) -> None:
                 bar.update(task, completed=info.t, length=info.length)
 
-            result = simulate(problem, options, n_saves=n_saves, progress=update)
+            result = simulate(problem, options, n_saves=n_saves, saves_over_run=True,
+                              progress=update)
     summary: dict[str, Any] = result.summary()
-    if phys is not None:
-        s = phys.scales
-        summary["length_um"] = result.length * s.length.magnitude
-        summary["velocity_um_per_h"] = result.velocity * s.velocity.magnitude
-        summary["t_final_s"] = result.t_final * s.time.magnitude
+    s = phys.scales if phys is not None else Scales.at(p)
+    summary.update(length_um=s.value("length", result.length),
+                   velocity_um_per_h=s.value("velocity", result.velocity),
+                   t_final_h=s.value("time", result.t_final),
+                   n_saved=len(result.snapshots.times))
     ds = None
     if out is not None or plot is not None:
-        ds = result.to_xarray()
+        ds = result.to_xarray(physical=not dimensionless)
     if out is not None and ds is not None:
         summary["out"] = str(write_dataset(ds, out))
     if plot is not None and ds is not None:

@@ -1,0 +1,86 @@
+"""The CF conventions of every netCDF and zarr file neurogel writes, and the one writer.
+
+:func:`conform` gives a dataset the form the CF conventions (version :data:`CONVENTIONS`) ask
+for: ``units`` (UDUNITS strings, ``"1"`` for a dimensionless number) and ``long_name`` on
+every variable and coordinate, booleans as ``int8`` flags with ``flag_values`` and
+``flag_meanings``, global attributes that netCDF can store (booleans as 0/1, no ``None``) and
+the ``Conventions`` attribute.  :func:`write_dataset` writes the result to netCDF (``.nc``,
+h5netcdf) or zarr (``.zarr``, consolidated metadata), which plain ``xarray.open_dataset`` /
+``xarray.open_zarr`` read without warnings.
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .parameters import ParameterError
+
+__all__ = ["CONVENTIONS", "conform", "write_dataset"]
+
+#: The version of the CF conventions the files follow.
+CONVENTIONS = "CF-1.10"
+
+
+def conform(ds: xr.Dataset) -> xr.Dataset:
+    """A copy of ``ds`` in CF form; an error names a numeric variable without ``units``.
+
+    A variable without ``long_name`` gets its name with spaces; text variables need no units.
+
+    Examples
+    --------
+    >>> ds = xr.Dataset({"ok": ("x", np.array([True, False]), {"units": "1"})})
+    >>> out = conform(ds)
+    >>> str(out.ok.dtype), out.ok.attrs["flag_meanings"], out.attrs["Conventions"]
+    ('int8', 'false true', 'CF-1.10')
+    """
+    out = ds.copy()
+    for name in list(out.variables):
+        attrs = dict(out.variables[name].attrs)
+        if out.variables[name].dtype == bool:
+            out[name] = out.variables[name].astype("int8")
+            attrs.update(units="1", flag_values=np.array([0, 1], dtype="int8"),
+                         flag_meanings="false true")
+        elif out.variables[name].dtype.kind == "U":  # variable-length strings (zarr v3 type)
+            out[name] = out.variables[name].astype(object)
+        var = out.variables[name]
+        if var.dtype.kind in "iufc" and "units" not in attrs:
+            raise ParameterError(f"variable {name!r} has no 'units' attribute")
+        attrs.setdefault("long_name", str(name).replace("_", " "))
+        var.attrs = {k: _attribute(v) for k, v in attrs.items() if v is not None}
+    out.attrs = {k: _attribute(v) for k, v in ds.attrs.items() if v is not None}
+    out.attrs["Conventions"] = CONVENTIONS
+    return out
+
+
+def _attribute(value: Any) -> Any:
+    """An attribute value netCDF stores: booleans as 0/1 (int8)."""
+    if isinstance(value, bool | np.bool_):
+        return np.int8(bool(value))
+    return value
+
+
+def write_dataset(ds: xr.Dataset, path: str | Path) -> Path:
+    """Write ``ds`` in CF form (:func:`conform`) to ``.nc`` (netCDF 4 through h5netcdf) or
+    ``.zarr`` (consolidated metadata), chosen by the suffix; returns the path.
+
+    zarr's notice that consolidated metadata is not yet part of its format 3 specification is
+    silenced here, where it would only be noise.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".nc", ".zarr"):
+        raise ParameterError(f"output {str(path)!r} must end in .nc or .zarr, got {suffix!r}")
+    out = conform(ds)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if suffix == ".nc":
+        out.to_netcdf(path, engine="h5netcdf")
+    else:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
+            out.to_zarr(path, mode="w", consolidated=True)
+    return path
