@@ -59,7 +59,7 @@ def test_grid_points_and_coordinates():
     p = g.params((1, 3))
     assert p.Q == pytest.approx(0.05) and p.eps == 1.0 and p.Qmu == 0.0
     coords = g.coords()
-    assert coords["eps"][2] == {"scale": "log"}
+    assert coords["eps"][2] == {"scale": "log", "units": "1", "long_name": "group eps"}
     sub = g.block(((1, 3), (2, 4)))
     assert sub.shape == (2, 2) and sub.params((0, 0)) == g.params((1, 2))
 

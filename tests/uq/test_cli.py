@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 
 import pytest
 import xarray as xr
@@ -39,7 +40,9 @@ def test_sensitivity_command(tmp_path):
                                  "--engine", "chunks"])
     assert result.exit_code == 0, result.output
     assert "zeta_c" in result.stdout and "ST" in result.stdout
-    ds = xr.open_zarr(out, consolidated=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # consolidated: plain xarray opens it without warnings
+        ds = xr.open_zarr(out)
     assert set(ds.parameter.values) == {"zeta_c", "chi_cbar"}
 
 

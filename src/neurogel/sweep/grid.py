@@ -214,7 +214,9 @@ class Grid:
 
     def coords(self) -> dict[str, Any]:
         """xarray coordinates: one index coordinate per axis."""
-        return {ax.name: (ax.name, np.array(ax.values), {"scale": ax.scale}) for ax in self.axes}
+        return {ax.name: (ax.name, np.array(ax.values),
+                          {"scale": ax.scale, "units": "1", "long_name": f"group {ax.name}"})
+                for ax in self.axes}
 
     def params(self, index: Sequence[int]) -> Dimensionless:
         """The point at the integer ``index`` (one entry per axis)."""
@@ -293,8 +295,10 @@ class Points:
 
     def coords(self) -> dict[str, Any]:
         """Index coordinate ``point`` plus one coordinate per listed group along it."""
-        out: dict[str, Any] = {"point": ("point", np.arange(self.size))}
-        out.update({k: ("point", np.array(v)) for k, v in self.columns.items()})
+        out: dict[str, Any] = {"point": ("point", np.arange(self.size),
+                                         {"units": "1", "long_name": "index of the point"})}
+        out.update({k: ("point", np.array(v), {"units": "1", "long_name": f"group {k}"})
+                    for k, v in self.columns.items()})
         return out
 
     def params(self, index: Sequence[int]) -> Dimensionless:

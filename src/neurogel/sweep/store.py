@@ -20,6 +20,7 @@ import hashlib
 import json
 import os
 import shutil
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from .._version import __version__
+from ..cf import CONVENTIONS
 from ..results import provenance
 from .grid import Grid, Points, Region
 
@@ -40,12 +42,15 @@ FORMAT = "neurogel-sweep/1"
 VARIABLES: dict[str, tuple[Any, Any, dict[str, str]]] = {
     "state": (str, "", {"long_name": "state of the axoplasm",
                         "values": "collapse static motile undecided failed"}),
-    "length": ("f8", np.nan, {"long_name": "static length l (0 collapse, inf motile)"}),
-    "velocity": ("f8", np.nan, {"long_name": "steady tip velocity V"}),
-    "Q_mu": ("f8", np.nan, {"long_name": "microtubule stall load Q_mu"}),
-    "Q_s": ("f8", np.nan, {"long_name": "stalling threshold Q_s"}),
-    "Q_gc": ("f8", np.nan, {"long_name": "growth-cone stall load Q_gc"}),
-    "status": ("i1", 0, {"long_name": "solver status (neurogel.results.Status)"}),
+    "length": ("f8", np.nan, {"long_name": "static length l in units of sqrt(eta/zeta_mu) "
+                              "(0 collapse, inf motile)", "units": "1"}),
+    "velocity": ("f8", np.nan, {"long_name": "steady tip velocity V in units of "
+                                "E/sqrt(eta zeta_mu)", "units": "1"}),
+    "Q_mu": ("f8", np.nan, {"long_name": "microtubule stall load Q_mu", "units": "1"}),
+    "Q_s": ("f8", np.nan, {"long_name": "stalling threshold Q_s", "units": "1"}),
+    "Q_gc": ("f8", np.nan, {"long_name": "growth-cone stall load Q_gc", "units": "1"}),
+    "status": ("i1", 0, {"long_name": "solver status (neurogel.results.Status)",
+                         "units": "1"}),
     "message": (str, "", {"long_name": "solver message"}),
     "wall_time": ("f8", np.nan, {"long_name": "wall time of the point", "units": "s"}),
     "done": (bool, False, {"long_name": "point computed and stored"}),
@@ -143,7 +148,7 @@ def open_dataset(path: str | Path) -> Any:
     """Open a sweep store lazily with xarray (dask-backed, nothing loaded)."""
     import xarray as xr
 
-    return xr.open_zarr(Path(path), consolidated=False)
+    return xr.open_zarr(Path(path))
 
 
 def open_store(path: str | Path, grid: Grid | Points, method: str,
@@ -192,7 +197,7 @@ def _create(path: Path, grid: Grid | Points, spec: dict[str, Any], chunks: tuple
         shutil.rmtree(tmp)
     group = zarr.open_group(tmp, mode="w-", zarr_format=3)
     group.attrs.update(provenance(
-        method=spec["method"], neurogel_sweep_format=FORMAT,
+        Conventions=CONVENTIONS, method=spec["method"], neurogel_sweep_format=FORMAT,
         sweep_fingerprint=fingerprint(spec), sweep_spec=json.dumps(spec, sort_keys=True),
         sweep_chunks=list(chunks), sweep_dims=list(grid.dims)))
     coords = grid.coords()
@@ -206,6 +211,9 @@ def _create(path: Path, grid: Grid | Points, spec: dict[str, Any], chunks: tuple
         attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
         group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks,
                            fill_value=fill, dimension_names=grid.dims, attributes=attributes)
+    with warnings.catch_warnings():  # the metadata never change after this: xr.open_zarr
+        warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
+        zarr.consolidate_metadata(tmp)  # reads the consolidated copy without a warning
     os.replace(tmp, path)
 
 
@@ -213,7 +221,7 @@ def _reopen(path: Path, grid: Grid | Points, spec: dict[str, Any]) -> SweepStore
     import zarr
 
     try:
-        group = zarr.open_group(path, mode="r+")
+        group = zarr.open_group(path, mode="r+", use_consolidated=False)  # the true metadata
         attrs = dict(group.attrs)
     except Exception as exc:  # zarr raises several types for unreadable metadata
         raise StoreError(f"{str(path)!r} is not a readable zarr store ({type(exc).__name__}: "

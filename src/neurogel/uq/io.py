@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import xarray as xr
@@ -31,5 +32,7 @@ def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:
     if suffix == ".nc":
         out.to_netcdf(path, engine="h5netcdf")
     else:
-        out.to_zarr(path, mode="w", consolidated=False)
+        with warnings.catch_warnings():  # consolidated: plain xr.open_zarr reads it silently
+            warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
+            out.to_zarr(path, mode="w", consolidated=True)
     return path
