@@ -10,6 +10,7 @@ theme:
     - content.code.copy
 hooks:
   - docs/hooks/cli_reference.py
+  - docs/hooks/mathjax_offline.py
 validation:
   anchors: warn
 markdown_extensions:
@@ -26,7 +27,7 @@ markdown_extensions:
       check_paths: true
 extra_javascript:
   - javascripts/mathjax.js
-  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
+  - javascripts/mathjax/tex-mml-chtml.js  # copied from the docs extra by the mathjax hook
 plugins:
   - search
   - mkdocstrings:

@@ -5,7 +5,7 @@ an interruption) computes only the points that are missing.  The full route solv
 steady problems at every point (static state or travelling wave, with the stall threshold
 Q_s(eps) found once per eps); the meta-model is the paper's dashed line.
 
-Run:  python examples/phase_diagram.py [--quick] [--out DIR] [--method full|metamodel]
+Run:  python examples/phase_diagram.py [--quick] [--out DIR] [--route full|metamodel]
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a 6 x 3 grid")
     parser.add_argument("--out", type=Path, default=Path("examples-output"))
-    parser.add_argument("--method", default="full",
+    parser.add_argument("--route", default="full",
                         choices=["full", "simulate", "metamodel", "eps0"])
     args = parser.parse_args()
-    main(args.quick, args.out, args.method)
+    main(args.quick, args.out, args.route)

@@ -28,18 +28,3 @@ def test_free_port_is_bindable_on_localhost():
     with socket.socket() as s:
         s.bind(("127.0.0.1", port))
     assert address("127.0.0.1", port) == f"http://127.0.0.1:{port}/"
-
-
-def test_missing_panel_gives_an_install_hint(monkeypatch):
-    import builtins
-
-    real_import = builtins.__import__
-
-    def no_panel(name, *args, **kwargs):
-        if name == "panel":
-            raise ImportError("No module named 'panel'")
-        return real_import(name, *args, **kwargs)
-
-    monkeypatch.setattr(builtins, "__import__", no_panel)
-    res = runner.invoke(app, ["explore", "--port", "0"])
-    assert res.exit_code == 2 and "neurogel[explorer]" in res.output

@@ -21,11 +21,6 @@ def explore(
         "--allow-origin", help="Extra host:port allowed to connect (repeatable).")] = None,
 ) -> None:
     """Serve the interactive explorer (Panel) on 127.0.0.1 and print its address."""
-    try:
-        import panel  # noqa: F401
-    except ImportError:
-        typer.echo("error: the explorer needs Panel: pip install 'neurogel[explorer]'", err=True)
-        raise typer.Exit(code=2) from None
     from ..explorer.server import serve
 
     serve(host=host, port=port, show=show, allow_origins=allow_origin or ())
