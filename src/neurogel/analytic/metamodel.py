@@ -16,11 +16,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, State, Status
+
+if TYPE_CHECKING:  # numpy is loaded by integrate_front only: the closed forms need none
+    import numpy as np
 
 __all__ = [
     "PAPER_N",
@@ -133,6 +135,7 @@ def integrate_front(
     its fixed point, ``|F/F'|``, is below ``1e-9 l``; ``motile`` when ``F > 0`` no longer
     depends on the length (``|F'| l < 1e-9 F``); otherwise ``undecided``.
     """
+    import numpy as np
     from scipy.integrate import solve_ivp
 
     if not (math.isfinite(l0) and l0 > 0):

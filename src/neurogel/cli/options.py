@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..jsonable import dumps
-from ..parameters import Dimensionless, ParameterError
+from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -32,20 +32,23 @@ def console() -> Console:
     return Console()
 
 _P = "Parameters (dimensionless, Eq. (15))"
-AOpt = Annotated[float | None, typer.Option("--a", help="Friction ratio zeta_c/zeta_mu > 0.",
-                                            rich_help_panel=_P)]
-EpsOpt = Annotated[float | None, typer.Option("--eps", help="Viscosity ratio eta/(tau E) > 0.",
-                                              rich_help_panel=_P)]
-WOpt = Annotated[float | None, typer.Option("--w", help="Cortex width ratio in (0, 1).",
-                                            rich_help_panel=_P)]
-QOpt = Annotated[float | None, typer.Option("--Q", help="Tip load sigma(l)/E.",
-                                            rich_help_panel=_P)]
-QcOpt = Annotated[float | None, typer.Option("--Qc", help="Contractile load chi c/E >= 0.",
-                                             rich_help_panel=_P)]
-QmuOpt = Annotated[float | None, typer.Option("--Qmu", help="Microtubule stall load.",
-                                              rich_help_panel=_P)]
-VpOpt = Annotated[float | None, typer.Option("--vp", help="Growth-cone polymerisation velocity.",
-                                             rich_help_panel=_P)]
+
+
+def _group(name: str, text: str) -> Any:
+    """Option of one dimensionless group; its help shows the paper's default value."""
+    default = getattr(PAPER_DEFAULTS, name)
+    return typer.Option(f"--{name}", rich_help_panel=_P,
+                        help=f"{text} Default {default:g} (the paper's), or the --params file.")
+
+
+AOpt = Annotated[float | None, _group("a", "Friction ratio zeta_c/zeta_mu > 0.")]
+EpsOpt = Annotated[float | None, _group("eps", "Viscosity ratio eta/(tau E) > 0.")]
+WOpt = Annotated[float | None, _group("w", "Cortex width ratio in (0, 1).")]
+QOpt = Annotated[float | None, _group("Q", "Tip load sigma(l)/E.")]
+QcOpt = Annotated[float | None, _group("Qc", "Contractile load chi c/E >= 0.")]
+QmuOpt = Annotated[float | None, _group("Qmu", "Microtubule stall load sigma_mu/E.")]
+VpOpt = Annotated[float | None, _group("vp", "Growth-cone polymerisation velocity "
+                                             "v_p sqrt(eta zeta_mu)/E >= 0.")]
 ParamsOpt = Annotated[Path | None, typer.Option(
     "--params", help="TOML/JSON file with a dimensionless or a physical table.",
     rich_help_panel=_P)]
