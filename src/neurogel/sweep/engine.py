@@ -1,10 +1,18 @@
 """Running a sweep: blocks evaluated on local processes or a Dask cluster, streamed to a store.
 
 The sweep is cut into the store's blocks (:meth:`Grid.blocks`); each block is one task,
-:func:`evaluate_block`, a picklable top-level function that returns the block's arrays.  The
-calling process is the only writer: it writes each finished block to the store at once and
-drops it, and keeps at most ``2 x workers`` blocks in flight, so memory does not grow with the
-number of points.  Blocks already done in the store are skipped: re-running a sweep resumes it.
+:func:`evaluate_block`, a picklable top-level function that hands the whole block to a
+:class:`BlockEvaluator` and returns the block's arrays.  The calling process is the only
+writer: it writes each finished block to the store at once and drops it, and keeps at most
+``2 x workers`` blocks in flight, so memory does not grow with the number of points.  Blocks
+already done in the store are skipped: re-running a sweep resumes it.
+
+Evaluators
+----------
+An evaluator declares the variables it stores and computes a whole block in one call, so a
+vectorised model (the uncertainty sample of :mod:`neurogel.uq.execute`) costs one call per
+block, not one per point.  :class:`PointMethod` is the evaluator of the per-point methods of
+:data:`neurogel.sweep.methods.METHODS`; a method name given to :func:`run_sweep` means it.
 
 Executors
 ---------
@@ -25,7 +33,7 @@ import math
 import os
 import time
 from collections import Counter
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -34,13 +42,13 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..results import State, Status
+from ..results import MESSAGES, State, Status
 from .grid import Grid, Points, Region
 from .methods import PointResult, Threshold, get_method, threshold_key
-from .store import VARIABLES, SweepStore, open_store
+from .store import VARIABLES, SweepStore, Variable, open_store
 
-__all__ = ["MIN_BLOCKS", "BlockTask", "Progress", "SweepSummary", "evaluate_block", "run_sweep",
-           "single_threaded", "summarize"]
+__all__ = ["MIN_BLOCKS", "BlockEvaluator", "BlockTask", "PointMethod", "Progress",
+           "SweepSummary", "evaluate_block", "run_sweep", "single_threaded", "summarize"]
 
 
 #: A new store is cut into at least this many blocks (when it has as many points), so that
@@ -58,13 +66,37 @@ class Progress(Protocol):
         """A block of ``points`` points was stored."""
 
 
+class BlockEvaluator(Protocol):
+    """What a sweep computes: the variables of its store and their values on a whole block.
+
+    It must be picklable (it travels to worker processes with every block).  ``name`` and
+    :meth:`settings` enter the store's fingerprint; ``variables`` maps each stored variable
+    to ``(dtype, fill value, attributes)`` (the store adds the ``done`` flags);
+    :meth:`evaluate` returns one array of the block's shape per variable.
+    """
+
+    @property
+    def name(self) -> str:
+        """Name recorded as the store's ``method``."""
+
+    @property
+    def variables(self) -> Mapping[str, Variable]:
+        """The stored variables."""
+
+    def settings(self) -> dict[str, Any]:
+        """Settings that change the results (fingerprinted with the grid)."""
+
+    def evaluate(self, block: Any) -> dict[str, np.ndarray]:
+        """Values of every variable on ``block`` (a sub-grid of the sweep)."""
+
+
 @dataclass(frozen=True)
 class BlockTask:
-    """One unit of work: a block of the sweep and the method to evaluate it with."""
+    """One unit of work: a block of the sweep and the evaluator to compute it with."""
 
     region: Region
-    grid: Grid | Points
-    method: str
+    grid: Any
+    evaluator: BlockEvaluator
 
 
 def _evaluate(method: Any, p: Any, th: Threshold) -> PointResult:
@@ -84,43 +116,68 @@ def _threshold(method: Any, p: Any) -> Threshold:
                          f"threshold raised {type(exc).__name__}: {exc}")
 
 
-def evaluate_block(task: BlockTask) -> tuple[Region, dict[str, np.ndarray]]:
-    """Evaluate every point of a block; return its region and one array per variable.
+@dataclass(frozen=True)
+class PointMethod:
+    """Evaluator of a per-point method of :data:`~neurogel.sweep.methods.METHODS`.
 
     The stalling threshold is computed once per distinct ``(w, a, eps, Qc, Qmu)`` in the
     block, and its wall time is shared equally among the points that use it.
     """
-    method = get_method(task.method, check=False)
-    grid = task.grid
-    shape = grid.shape
-    out: dict[str, np.ndarray] = {
-        name: (np.empty(shape, dtype=object) if dtype is str else np.empty(shape, dtype=dtype))
-        for name, (dtype, _, _) in VARIABLES.items() if name != "done"
-    }
-    indices = list(np.ndindex(*shape))
-    points = [grid.params(ix) for ix in indices]
-    keys = [threshold_key(p) for p in points]
-    users = Counter(keys)
-    thresholds: dict[tuple[float, ...], tuple[Threshold, float]] = {}
-    for ix, p, key in zip(indices, points, keys, strict=True):
-        if key not in thresholds:
+
+    method: str
+
+    @property
+    def name(self) -> str:
+        """The method's name."""
+        return self.method
+
+    @property
+    def variables(self) -> Mapping[str, Variable]:
+        """State, length, velocity, the three loads, status, message and wall time."""
+        return VARIABLES
+
+    def settings(self) -> dict[str, Any]:
+        """None beyond the method itself."""
+        return {}
+
+    def evaluate(self, block: Grid | Points) -> dict[str, np.ndarray]:
+        """Every point of ``block``; a solver that raises gives a ``failed`` point."""
+        method = get_method(self.method, check=False)
+        shape = block.shape
+        out: dict[str, np.ndarray] = {
+            name: (np.empty(shape, dtype=object) if dtype is str else np.empty(shape,
+                                                                               dtype=dtype))
+            for name, (dtype, _, _) in VARIABLES.items()
+        }
+        indices = list(np.ndindex(*shape))
+        points = [block.params(ix) for ix in indices]
+        keys = [threshold_key(p) for p in points]
+        users = Counter(keys)
+        thresholds: dict[tuple[float, ...], tuple[Threshold, float]] = {}
+        for ix, p, key in zip(indices, points, keys, strict=True):
+            if key not in thresholds:
+                t0 = time.perf_counter()
+                th = _threshold(method, p)
+                thresholds[key] = (th, (time.perf_counter() - t0) / users[key])
+            th, th_share = thresholds[key]
             t0 = time.perf_counter()
-            th = _threshold(method, p)
-            thresholds[key] = (th, (time.perf_counter() - t0) / users[key])
-        th, th_share = thresholds[key]
-        t0 = time.perf_counter()
-        r = _evaluate(method, p, th)
-        elapsed = time.perf_counter() - t0 + th_share
-        out["state"][ix] = r.state.value
-        out["length"][ix] = r.length
-        out["velocity"][ix] = r.velocity
-        out["Q_mu"][ix] = r.Q_mu
-        out["Q_s"][ix] = r.Q_s
-        out["Q_gc"][ix] = r.Q_gc
-        out["status"][ix] = int(r.status)
-        out["message"][ix] = r.message
-        out["wall_time"][ix] = elapsed
-    return task.region, out
+            r = _evaluate(method, p, th)
+            elapsed = time.perf_counter() - t0 + th_share
+            out["state"][ix] = r.state.value
+            out["length"][ix] = r.length
+            out["velocity"][ix] = r.velocity
+            out["Q_mu"][ix] = r.Q_mu
+            out["Q_s"][ix] = r.Q_s
+            out["Q_gc"][ix] = r.Q_gc
+            out["status"][ix] = int(r.status)
+            out["message"][ix] = r.message
+            out["wall_time"][ix] = elapsed
+        return out
+
+
+def evaluate_block(task: BlockTask) -> tuple[Region, dict[str, np.ndarray]]:
+    """Evaluate a block; return its region and one array per variable of its evaluator."""
+    return task.region, task.evaluator.evaluate(task.grid)
 
 
 # ------------------------------------------------------------------------------ executors
@@ -277,17 +334,36 @@ def summarize(path: str | Path, method: str = "", computed: int = 0, resumed: in
     n_done, t_sum = 0, 0.0
     for sl in _slabs(group["done"].shape, tuple(group["done"].chunks)):
         done = np.asarray(group["done"][sl], dtype=bool)
-        state = np.asarray(group["state"][sl], dtype=object)
+        state = _state_names(group["state"], sl, done)
         counts.update(state[done].tolist())
-        failed = done & (state == "failed")
+        failed = done & (state == State.FAILED.value)
         if failed.any():
-            failures.update(np.asarray(group["message"][sl], dtype=object)[failed].tolist())
+            failures.update(_reasons(group, sl)[failed].tolist())
         n_done += int(done.sum())
         t_sum += float(np.nansum(np.asarray(group["wall_time"][sl])[done]))
     total = math.prod(group["done"].shape)
     return SweepSummary(Path(path), method or str(group.attrs.get("method", "")), total,
                         computed, resumed, elapsed, dict(counts), dict(failures),
                         t_sum / n_done if n_done else math.nan, n_done == total)
+
+
+def _state_names(state: Any, sl: tuple[slice, ...], done: np.ndarray) -> np.ndarray:
+    """State names of a slab: stored as names, or as the codes of a ``flag_meanings`` list."""
+    values = np.asarray(state[sl])
+    meanings = state.attrs.get("flag_meanings")
+    if meanings is None:
+        return values.astype(object)
+    names = np.array(str(meanings).split(), dtype=object)
+    return np.where(done, names[np.where(done, values, 0).astype(int)], "")
+
+
+def _reasons(group: Any, sl: tuple[slice, ...]) -> np.ndarray:
+    """Failure reason of every point of a slab: its message, or that of its status."""
+    if "message" in group:
+        return np.asarray(group["message"][sl], dtype=object)
+    codes = np.asarray(group["status"][sl])
+    return np.vectorize(lambda c: MESSAGES.get(Status(int(c)), f"status {int(c)}")
+                        if np.isfinite(c) else "no status", otypes=[object])(codes)
 
 
 def _slabs(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[tuple[slice, ...]]:
@@ -300,8 +376,8 @@ def _slabs(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[tuple[sl
 
 
 def run_sweep(
-    grid: Grid | Points, method: str, store: str | Path, *, workers: int | None = None,
-    scheduler: str | None = None, dask_workers: int | None = None,
+    grid: Grid | Points | Any, method: str | BlockEvaluator, store: str | Path, *,
+    workers: int | None = None, scheduler: str | None = None, dask_workers: int | None = None,
     chunks: tuple[int, ...] | None = None, chunk_points: int = 256,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
 ) -> SweepSummary:
@@ -309,10 +385,13 @@ def run_sweep(
 
     Parameters
     ----------
-    grid : Grid or Points
-        What to sweep.
-    method : str
-        A name in :data:`neurogel.sweep.methods.METHODS`.
+    grid : Grid or Points or another grid
+        What to sweep: any object with the interface of :mod:`neurogel.sweep.grid`
+        (``dims``, ``shape``, ``size``, ``coords``, ``block``, ``blocks``,
+        ``default_chunks``, ``to_dict``) that ``method`` can evaluate.
+    method : str or BlockEvaluator
+        A name in :data:`neurogel.sweep.methods.METHODS` (its :class:`PointMethod`), or a
+        block evaluator.
     store : str or Path
         Zarr store directory; created, or reopened and resumed.
     workers : int, optional
@@ -351,10 +430,13 @@ def run_sweep(
     if scheduler is not None and dask_workers is not None:
         raise ValueError("give either scheduler (an existing cluster) or dask_workers "
                          "(a LocalCluster), not both")
-    get_method(method)
+    if isinstance(method, str):
+        get_method(method)
+        method = PointMethod(method)
     target = min(chunk_points, max(1, grid.size // MIN_BLOCKS))
-    st: SweepStore = open_store(store, grid, method, settings,
-                                chunks or grid.default_chunks(target))
+    st: SweepStore = open_store(store, grid, method.name, {**method.settings(),
+                                                           **(settings or {})},
+                                chunks or grid.default_chunks(target), method.variables)
     pending = st.pending(grid)
     done_before = int(st.done_mask().sum())
     if progress is not None:
@@ -374,4 +456,4 @@ def run_sweep(
         if progress is not None:
             progress.advance(size)
     elapsed = time.perf_counter() - t0
-    return summarize(st.path, method, computed, done_before, elapsed)
+    return summarize(st.path, method.name, computed, done_before, elapsed)

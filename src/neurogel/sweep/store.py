@@ -1,12 +1,13 @@
 """The zarr store of a sweep: an xarray Dataset written block by block, resumable.
 
-Layout (zarr format 3, readable with ``xarray.open_zarr(path)``): one index coordinate per
-swept group (or ``point`` plus one coordinate per listed group), and the data variables of
-:data:`VARIABLES` over the sweep's dimensions, chunked exactly as the engine's blocks.  A
-block is written variable by variable and its ``done`` flags last; zarr writes every chunk
-file atomically (temporary file and rename), so a sweep killed at any moment leaves finished
-blocks complete and unfinished ones marked not done, and :meth:`SweepStore.pending` lists
-exactly what is still to compute.
+Layout (zarr format 3, readable with ``xarray.open_zarr(path)``): the coordinates of the
+sweep's grid (one index coordinate per swept group, or ``point`` plus one coordinate per
+listed group), and the data variables of its evaluator (:data:`VARIABLES` for the per-point
+methods) and the ``done`` flags over the sweep's dimensions, chunked exactly as the engine's
+blocks.  A block is written variable by variable and its ``done`` flags last; zarr writes
+every chunk file atomically (temporary file and rename), so a sweep killed at any moment
+leaves finished blocks complete and unfinished ones marked not done, and
+:meth:`SweepStore.pending` lists exactly what is still to compute.
 
 The store's attributes hold the provenance (:func:`neurogel.results.provenance`), the sweep's
 canonical description (``sweep_spec``, JSON) and its SHA-256 ``sweep_fingerprint``.
@@ -30,14 +31,17 @@ from .._version import __version__
 from ..results import provenance
 from .grid import Grid, Points, Region
 
-__all__ = ["FORMAT", "VARIABLES", "StoreError", "SweepStore", "fingerprint", "open_store",
-           "sweep_spec"]
+__all__ = ["DONE", "FORMAT", "VARIABLES", "StoreError", "SweepStore", "Variable", "fingerprint",
+           "open_store", "sweep_spec"]
 
 #: Format tag written into every sweep store.
 FORMAT = "neurogel-sweep/1"
 
-#: Data variables of a sweep store: name -> (dtype, fill value, attributes).
-VARIABLES: dict[str, tuple[Any, Any, dict[str, str]]] = {
+#: A stored variable: (dtype, fill value, attributes); dtype ``str`` for text.
+Variable = tuple[Any, Any, dict[str, Any]]
+
+#: Data variables of a sweep of the per-point methods: name -> :data:`Variable`.
+VARIABLES: dict[str, Variable] = {
     "state": (str, "", {"long_name": "state of the axoplasm",
                         "values": "collapse static motile undecided failed"}),
     "length": ("f8", np.nan, {"long_name": "static length l (0 collapse, inf motile)"}),
@@ -48,15 +52,17 @@ VARIABLES: dict[str, tuple[Any, Any, dict[str, str]]] = {
     "status": ("i1", 0, {"long_name": "solver status (neurogel.results.Status)"}),
     "message": (str, "", {"long_name": "solver message"}),
     "wall_time": ("f8", np.nan, {"long_name": "wall time of the point", "units": "s"}),
-    "done": (bool, False, {"long_name": "point computed and stored"}),
 }
+
+#: The flags, in every store, of the points computed and stored.
+DONE: Variable = (bool, False, {"long_name": "point computed and stored"})
 
 
 class StoreError(ValueError):
     """A store that cannot be used for this sweep: foreign, corrupt, or made differently."""
 
 
-def sweep_spec(grid: Grid | Points, method: str, settings: dict[str, Any] | None = None
+def sweep_spec(grid: Grid | Points | Any, method: str, settings: dict[str, Any] | None = None
                ) -> dict[str, Any]:
     """Canonical description of a sweep: what it covers, how, and with which code version."""
     return {"format": FORMAT, "grid": grid.to_dict(), "method": method,
@@ -94,16 +100,19 @@ def _short(grid: Any) -> str:
     if grid.get("kind") == "grid":
         axes = ", ".join(f"{ax['name']}[{len(ax['values'])}]" for ax in grid.get("axes", []))
         return f"axes {axes}, base {base}"
-    return f"points {sorted(grid.get('columns', {}))}, base {base}"
+    if grid.get("kind") == "points":
+        return f"points {sorted(grid.get('columns', {}))}, base {base}"
+    return json.dumps(grid, sort_keys=True)[:200]
 
 
 @dataclass
 class SweepStore:
-    """An open sweep store: its path, block shape and zarr group (opened for writing)."""
+    """An open sweep store: its path, block shape, variables and zarr group (for writing)."""
 
     path: Path
     chunks: tuple[int, ...]
     spec: dict[str, Any]
+    variables: dict[str, Variable]
     _group: Any
     _arrays: dict[str, Any]
 
@@ -116,7 +125,7 @@ class SweepStore:
         """Boolean array of the points already computed (one byte per point)."""
         return np.asarray(self._arrays["done"][...], dtype=bool)
 
-    def pending(self, grid: Grid | Points) -> list[Region]:
+    def pending(self, grid: Grid | Points | Any) -> list[Region]:
         """Regions of the blocks that have at least one point not yet done."""
         done = self.done_mask()
         return [r for r in grid.blocks(self.chunks)
@@ -125,9 +134,7 @@ class SweepStore:
     def write(self, region: Region, arrays: dict[str, np.ndarray]) -> None:
         """Store a finished block: every data variable, then its ``done`` flags."""
         sl = tuple(slice(a, b) for a, b in region)
-        for name, (dtype, _, _) in VARIABLES.items():
-            if name == "done":
-                continue
+        for name, (dtype, _, _) in self.variables.items():
             values = arrays[name]
             if dtype is str:
                 values = np.asarray(values, dtype=object)
@@ -146,24 +153,26 @@ def open_dataset(path: str | Path) -> Any:
     return xr.open_zarr(Path(path), consolidated=False)
 
 
-def open_store(path: str | Path, grid: Grid | Points, method: str,
+def open_store(path: str | Path, grid: Grid | Points | Any, method: str,
                settings: dict[str, Any] | None = None, chunks: tuple[int, ...] | None = None,
-               ) -> SweepStore:
+               variables: dict[str, Variable] | None = None) -> SweepStore:
     """Create the store of a sweep, or reopen it to resume.
 
     Parameters
     ----------
     path : str or Path
         Directory of the zarr store.
-    grid : Grid or Points
-        What the sweep covers.
+    grid : Grid or Points or another grid
+        What the sweep covers (the interface of :mod:`neurogel.sweep.grid`).
     method : str
-        Name of the sweep method.
+        Name of the sweep method (of its evaluator).
     settings : dict, optional
         Any further setting that changes the results (part of the fingerprint).
     chunks : tuple of int, optional
         Block shape for a new store (default ``grid.default_chunks(256)``); an existing
         store keeps its own.
+    variables : dict, optional
+        The evaluator's variables (default :data:`VARIABLES`); the store adds ``done``.
 
     Raises
     ------
@@ -173,17 +182,18 @@ def open_store(path: str | Path, grid: Grid | Points, method: str,
     """
     path = Path(path)
     spec = sweep_spec(grid, method, settings)
+    variables = VARIABLES if variables is None else dict(variables)
     if path.exists():
-        return _reopen(path, grid, spec)
+        return _reopen(path, grid, spec, variables)
     chunks = tuple(chunks) if chunks is not None else grid.default_chunks(256)
     if len(chunks) != len(grid.shape) or min(chunks) < 1:
         raise StoreError(f"chunks must be {len(grid.shape)} positive integers, got {chunks}")
-    _create(path, grid, spec, chunks)
-    return _reopen(path, grid, spec)
+    _create(path, grid, spec, chunks, variables)
+    return _reopen(path, grid, spec, variables)
 
 
-def _create(path: Path, grid: Grid | Points, spec: dict[str, Any], chunks: tuple[int, ...]
-            ) -> None:
+def _create(path: Path, grid: Grid | Points | Any, spec: dict[str, Any],
+            chunks: tuple[int, ...], variables: dict[str, Variable]) -> None:
     """Build the store in a temporary directory and rename it into place (atomic)."""
     import zarr
 
@@ -202,14 +212,15 @@ def _create(path: Path, grid: Grid | Points, spec: dict[str, Any], chunks: tuple
                                  attributes=attrs[0] if attrs else {})
         arr[...] = values
     extra = " ".join(n for n in coords if n not in grid.dims)
-    for name, (dtype, fill, attrs) in VARIABLES.items():
+    for name, (dtype, fill, attrs) in {**variables, "done": DONE}.items():
         attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
         group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks,
                            fill_value=fill, dimension_names=grid.dims, attributes=attributes)
     os.replace(tmp, path)
 
 
-def _reopen(path: Path, grid: Grid | Points, spec: dict[str, Any]) -> SweepStore:
+def _reopen(path: Path, grid: Grid | Points | Any, spec: dict[str, Any],
+            variables: dict[str, Variable]) -> SweepStore:
     import zarr
 
     try:
@@ -233,12 +244,12 @@ def _reopen(path: Path, grid: Grid | Points, spec: dict[str, Any]) -> SweepStore
                          "or remove this one.")
     try:
         chunks = tuple(int(c) for c in attrs["sweep_chunks"])
-        arrays = {name: group[name] for name in VARIABLES}
+        arrays = {name: group[name] for name in (*variables, "done")}
         for name, arr in arrays.items():
             if tuple(arr.shape) != grid.shape or tuple(arr.chunks) != chunks:
                 raise StoreError(f"variable {name!r} has shape {arr.shape} and chunks "
                                  f"{arr.chunks}, expected {grid.shape} and {chunks}")
-        store = SweepStore(path, chunks, spec, group, arrays)
+        store = SweepStore(path, chunks, spec, variables, group, arrays)
         store.done_mask()
     except StoreError as exc:
         raise StoreError(f"store {str(path)!r} is corrupt: {exc}") from None
