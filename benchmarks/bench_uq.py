@@ -9,8 +9,10 @@ It reports
 * whole-neurite outputs of a Table I sample through the vectorised map of
   :mod:`neurogel.uq.groups` against the baseline of one pint map per point
   (:func:`neurogel.uq.model.evaluate_point`), and their largest difference;
-* the same sample run through the sweep engine (list-of-points sweep) and through the chunked
-  runner, one process each, as a ratio;
+* the same sample run through the sweep engine and store (:func:`neurogel.uq.execute.evaluate`,
+  one vectorised call per block; in a temporary store and in a given one) against the
+  baseline of the former chunked runner (the same vectorised calls, datasets concatenated in
+  memory, no store), one process each, as ratios; the best of three runs of each;
 * Sobol' indices over the five Table I ranges: wall time for ``N (d + 2)`` evaluations;
 * least-squares fit and MCMC posterior of two parameters on synthetic towing data: wall time
   and model evaluations per second.
@@ -23,14 +25,17 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 from neurogel.uq.calibrate import CalibrationProblem, fit, posterior
 from neurogel.uq.execute import evaluate
 from neurogel.uq.forward import predict
-from neurogel.uq.model import OUTPUTS, evaluate_point, evaluate_sample
+from neurogel.uq.model import OUTPUTS, STATE_NAMES, evaluate_point, evaluate_sample
 from neurogel.uq.observations import Observations
 from neurogel.uq.sensitivity import sobol_indices
 from neurogel.uq.space import ParameterSpace
@@ -55,20 +60,46 @@ def bench_map(space: ParameterSpace, n: int) -> None:
           f"(largest relative difference {diff:.1e})")
 
 
+def chunked_baseline(space: ParameterSpace, X: np.ndarray, chunk_size: int = 256
+                     ) -> xr.Dataset:
+    """The former chunked runner without a store, in this process (the baseline): one
+    vectorised evaluation and one dataset per chunk, concatenated."""
+    parts = []
+    for start in range(0, X.shape[0], chunk_size):
+        Xc = X[start:start + chunk_size]
+        out = evaluate_sample(space, Xc)
+        data = {r.name: ("sample", Xc[:, j], {"units": r.unit})
+                for j, r in enumerate(space.ranges)}
+        data.update({k: ("sample", v.astype(np.int8) if k == "state" else v,
+                         dict(OUTPUTS[k], flag_values=list(range(len(STATE_NAMES))))
+                         if k == "state" else OUTPUTS[k]) for k, v in out.items()})
+        parts.append(xr.Dataset(data, coords={"sample": np.arange(start, start + len(Xc))}))
+    return xr.concat(parts, dim="sample")
+
+
+def _best(repeats: int, func, *args, **kwargs):  # type: ignore[no-untyped-def]
+    runs = [_timed(func, *args, **kwargs) for _ in range(repeats)]
+    return min(t for t, _ in runs), runs[-1][1]
+
+
 def bench_executors(space: ParameterSpace, n: int) -> None:
     X = space.sample(n, seed=2)
-    t_chunks, a = _timed(evaluate, space, X, executor="chunks", workers=1)
-    t_sweep, b = _timed(evaluate, space, X, executor="sweep", workers=1)
+    t_base, a = _best(3, chunked_baseline, space, X)
+    t_sweep, b = _best(3, evaluate, space, X, workers=1)
+    with tempfile.TemporaryDirectory() as tmp:
+        stores = iter(Path(tmp) / f"s{k}.zarr" for k in range(3))
+        t_store, _ = _best(3, lambda: evaluate(space, X, workers=1, store=next(stores)))
     same = all(np.array_equal(a[k].values, b[k].values, equal_nan=True) for k in OUTPUTS)
-    print(f"{n} samples, 1 process: chunked runner {t_chunks:.2f} s, sweep engine "
-          f"{t_sweep:.2f} s; sweep / chunks = {t_sweep / t_chunks:.2f}; identical: {same}")
+    print(f"{n} samples, 1 process, best of 3: former chunked runner (baseline, no store) "
+          f"{t_base:.3f} s; sweep engine, temporary store {t_sweep:.3f} s "
+          f"(ratio {t_sweep / t_base:.2f}), given store {t_store:.3f} s "
+          f"(ratio {t_store / t_base:.2f}); outputs identical: {same}")
 
 
 def bench_sobol(space: ParameterSpace, N: int) -> None:
-    for executor in ("chunks", "sweep"):
-        t, ds = _timed(sobol_indices, space, N, seed=1, executor=executor, workers=1)
-        print(f"Sobol' N = {N} ({ds.attrs['n_evaluations']} runs, {executor}, 1 process): "
-              f"{t:.2f} s")
+    t, ds = _timed(sobol_indices, space, N, seed=1, workers=1)
+    print(f"Sobol' N = {N} ({ds.attrs['n_evaluations']} runs, sweep engine, 1 process): "
+          f"{t:.2f} s")
 
 
 def bench_calibration(steps: int) -> None:

@@ -10,7 +10,7 @@ import xarray as xr
 import zarr
 
 from neurogel.parameters import Dimensionless
-from neurogel.sweep.engine import BlockTask, PointMethod, evaluate_block
+from neurogel.sweep.engine import BlockTask, evaluate_block
 from neurogel.sweep.grid import Grid, Points, parse_axis
 from neurogel.sweep.store import FORMAT, StoreError, open_dataset, open_store
 
@@ -37,7 +37,7 @@ def test_written_block_reads_back_and_is_done(tmp_path):
     g = make_grid()
     st = open_store(tmp_path / "s.zarr", g, "metamodel", chunks=(7, 1))
     region = ((0, 7), (1, 2))
-    _, arrays = evaluate_block(BlockTask(region, g.block(region), PointMethod("metamodel")))
+    _, arrays = evaluate_block(BlockTask(region, g.block(region), "metamodel"))
     st.write(region, arrays)
     assert [r for r in st.pending(g)] == [((0, 7), (0, 1)), ((0, 7), (2, 3))]
     ds = open_dataset(st.path).load()
@@ -101,8 +101,7 @@ def test_corrupt_chunk_or_wrong_shape_is_refused(tmp_path):
     path = tmp_path / "s.zarr"
     st = open_store(path, g, "metamodel", chunks=(7, 1))
     region = ((0, 7), (0, 1))
-    task = BlockTask(region, g.block(region), PointMethod("metamodel"))
-    st.write(region, evaluate_block(task)[1])
+    st.write(region, evaluate_block(BlockTask(region, g.block(region), "metamodel"))[1])
     chunk = next((path / "done").rglob("c/*/*"))
     chunk.write_bytes(b"\x00garbage")
     with pytest.raises(StoreError, match="corrupt"):

@@ -22,7 +22,7 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
     out = tmp_path / "summary.nc"
     data = _json(runner.invoke(app, ["uq", "--n", "200", "--seed", "3", "--vary", "chi_cbar",
                                      "--vary", "zeta_c=1e14:1e15:log-uniform", "--out", str(out),
-                                     "--executor", "chunks", "--json"]))
+                                     "--json"]))
     prob = data["summary"]["data_vars"]["probability"]["data"]
     assert sum(row[0] for row in prob) == pytest.approx(1.0)
     ds = xr.open_dataset(out, engine="h5netcdf")
@@ -34,8 +34,7 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
 def test_sensitivity_command(tmp_path):
     out = tmp_path / "sobol.zarr"
     result = runner.invoke(app, ["sensitivity", "--n", "32", "--vary", "zeta_c", "--vary",
-                                 "chi_cbar", "--output", "margin_s", "--out", str(out),
-                                 "--executor", "chunks"])
+                                 "chi_cbar", "--output", "margin_s", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert "zeta_c" in result.stdout and "ST" in result.stdout
     ds = xr.open_zarr(out, consolidated=False)

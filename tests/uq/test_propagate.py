@@ -1,4 +1,5 @@
-"""Propagation: exact probabilities recovered, seeds reproduce, stores resume and refuse."""
+"""Propagation: exact probabilities recovered, seeds reproduce, executors agree (stores:
+tests/uq/test_execute.py)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from neurogel.analytic import metamodel
 from neurogel.analytic.neurite import neurite_state_metamodel
 from neurogel.parameters import ParameterError
 from neurogel.physical import PhysicalParameters
-from neurogel.uq import groups, runner
+from neurogel.uq import groups
 from neurogel.uq.execute import evaluate
 from neurogel.uq.model import (
     STATE_NAMES,
@@ -23,10 +24,6 @@ from neurogel.uq.propagate import propagate, summarise
 from neurogel.uq.space import ParameterSpace
 
 
-class Interrupted(Exception):
-    """Stands for a run killed half way."""
-
-
 def _motile_probability_over_chi() -> float:
     """P(motile) for chi_cbar ~ U(10, 100) Pa: Q_gc > Q_s is linear in Qc = chi_cbar / E."""
     p = PhysicalParameters().to_dimensionless()
@@ -37,7 +34,7 @@ def _motile_probability_over_chi() -> float:
 
 def test_state_probability_matches_the_exact_value_within_its_interval():
     exact = _motile_probability_over_chi()
-    res = propagate(ParameterSpace.table_i(["chi_cbar"]), 800, seed=11, executor="chunks")
+    res = propagate(ParameterSpace.table_i(["chi_cbar"]), 800, seed=11)
     e = res.probability("motile")
     assert e.low <= exact <= e.high
     assert 0.1 < exact < 0.9  # a genuine mix of states, not a trivial case
@@ -47,7 +44,7 @@ def test_state_probability_matches_the_exact_value_within_its_interval():
 def test_point_outputs_agree_with_the_whole_neurite_model():
     space = ParameterSpace.table_i()
     X = space.sample(40, seed=2)
-    ds = runner.run_sample(space, X)
+    ds = evaluate(space, X)
     for k in range(0, 40, 7):
         phys = space.point(X[k])
         s = neurite_state_metamodel(phys.to_dimensionless())
@@ -62,10 +59,10 @@ def test_point_outputs_agree_with_the_whole_neurite_model():
 
 def test_seed_reproduces_and_intervals_shrink():
     space = ParameterSpace.table_i()
-    a = propagate(space, 100, seed=5, executor="chunks")
-    b = propagate(space, 100, seed=5, executor="chunks")
+    a = propagate(space, 100, seed=5)
+    b = propagate(space, 100, seed=5)
     xr.testing.assert_identical(a.samples.drop_attrs(), b.samples.drop_attrs())
-    big = propagate(space, 900, seed=6, executor="chunks")
+    big = propagate(space, 900, seed=6)
     ratio = big.probability("motile").width / a.probability("motile").width
     assert ratio == pytest.approx(1 / 3, rel=0.2)
 
@@ -77,49 +74,11 @@ def test_seed_reproduces_and_intervals_shrink():
     assert width(big, "length_mean") < 0.5 * width(a, "length_mean")
 
 
-def test_store_resumes_after_an_interruption(tmp_path, monkeypatch):
-    space = ParameterSpace.table_i()
-    X = space.sample(50, seed=4)
-    reference = runner.run_sample(space, X)
-    calls = []
-    fail_at = [3]
-    original = runner.evaluate_chunk
-
-    def flaky(space_dict, Xc, route):
-        calls.append(len(Xc))
-        if len(calls) == fail_at[0]:
-            raise Interrupted
-        return original(space_dict, Xc, route)
-
-    monkeypatch.setattr(runner, "evaluate_chunk", flaky)
-    store = tmp_path / "sample.zarr"
-    with pytest.raises(Interrupted):
-        runner.run_sample(space, X, store=store, chunk_size=10, workers=1)
-    assert xr.open_zarr(store, consolidated=False).sizes["sample"] == 20
-    import zarr  # a run killed during an append leaves some arrays longer than the others
-
-    zarr.open_group(store, mode="r+")["velocity"].resize((25,))
-    calls.clear()
-    fail_at[0] = 0
-    ds = runner.run_sample(space, X, store=store, chunk_size=10, workers=1)
-    assert calls == [10, 10, 10]  # only the three missing chunks were evaluated
-    np.testing.assert_array_equal(ds.velocity.values, reference.velocity.values)
-    np.testing.assert_array_equal(ds.sample.values, np.arange(50))
-
-
-def test_store_of_another_sample_is_refused(tmp_path):
-    space = ParameterSpace.table_i()
-    store = tmp_path / "s.zarr"
-    runner.run_sample(space, space.sample(10, seed=1), store=store)
-    with pytest.raises(ParameterError, match="holds another sample"):
-        runner.run_sample(space, space.sample(10, seed=2), store=store)
-
-
 def test_process_pool_gives_the_serial_result():
     space = ParameterSpace.table_i()
     X = space.sample(30, seed=9)
-    serial = runner.run_sample(space, X, chunk_size=8)
-    pooled = runner.run_sample(space, X, chunk_size=8, workers=2)
+    serial = evaluate(space, X, chunk_size=8, workers=1)
+    pooled = evaluate(space, X, chunk_size=8, workers=2)
     xr.testing.assert_identical(serial.drop_attrs(), pooled.drop_attrs())
 
 
@@ -129,10 +88,10 @@ def test_dask_scheduler_gives_the_serial_result():
 
     space = ParameterSpace.table_i()
     X = space.sample(20, seed=9)
-    serial = runner.run_sample(space, X, chunk_size=10)
+    serial = evaluate(space, X, chunk_size=10, workers=1)
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                       dashboard_address=None) as cluster:
-        dask = runner.run_sample(space, X, chunk_size=10, scheduler=cluster.scheduler_address)
+        dask = evaluate(space, X, chunk_size=10, scheduler=cluster.scheduler_address)
     xr.testing.assert_identical(serial.drop_attrs(), dask.drop_attrs())
 
 
@@ -140,10 +99,12 @@ def test_bad_input_is_refused_before_work():
     space = ParameterSpace.table_i()
     with pytest.raises(ParameterError, match="valid routes"):
         check_route("exact")
+    with pytest.raises(ParameterError, match="valid routes"):
+        evaluate(space, space.sample(2), route="exact")
     with pytest.raises(ParameterError, match="shape"):
-        runner.run_sample(space, np.zeros((3, 2)))
+        evaluate(space, np.zeros((3, 2)))
     with pytest.raises(ParameterError, match="chunk_size"):
-        runner.run_sample(space, space.sample(3), chunk_size=0)
+        evaluate(space, space.sample(3), chunk_size=0)
 
 
 def test_full_route_is_used_or_reported_unavailable():
@@ -175,31 +136,17 @@ def test_vectorised_map_matches_the_pint_map(rng):
                                                       ["velocity"][0]), rel=1e-10)
 
 
-def test_sweep_engine_gives_the_chunked_result_and_resumes(tmp_path):
+def test_sweep_engine_gives_the_vectorised_model_point_for_point():
     space = ParameterSpace.table_i()
     X = space.sample(60, seed=12)
-    chunks = evaluate(space, X, executor="chunks")
-    store = tmp_path / "sweep.zarr"
-    swept = evaluate(space, X, executor="sweep", store=store, chunk_size=16)
-    for name in chunks.data_vars:
-        np.testing.assert_array_equal(chunks[name].values, swept[name].values)
-    from neurogel.sweep import summarize
-
-    assert summarize(store).complete
-    again = evaluate(space, X, executor="sweep", store=store, chunk_size=16)
-    np.testing.assert_array_equal(again.velocity.values, swept.velocity.values)
-    from neurogel.sweep import StoreError
-
-    with pytest.raises(StoreError, match="other parameters"):
-        evaluate(space, space.sample(60, seed=13), executor="sweep", store=store)
-
-
-def test_executor_and_route_combinations_are_checked():
-    space = ParameterSpace.table_i()
-    with pytest.raises(ParameterError, match="valid executors"):
-        evaluate(space, space.sample(2), executor="threads")
-    with pytest.raises(ParameterError, match="route must be 'metamodel'"):
-        evaluate(space, space.sample(2), route="full", executor="sweep")
+    direct = evaluate_sample(space, X)
+    swept = evaluate(space, X, chunk_size=16, workers=1)
+    for name, values in direct.items():
+        np.testing.assert_array_equal(swept[name].values, values, err_msg=name)
+    for j, name in enumerate(space.names):
+        np.testing.assert_array_equal(swept[name].values, X[:, j])
+        assert swept[name].attrs["units"] == space.ranges[j].unit
+    assert swept.state.dtype == np.int8 and swept.sample.values.tolist() == list(range(60))
 
 
 def test_solver_failures_become_failed_points(monkeypatch):
@@ -214,7 +161,7 @@ def test_solver_failures_become_failed_points(monkeypatch):
         raise FloatingPointError("overflow in the wave solver")
 
     monkeypatch.setattr(wn, "solve_neurite_full", broken)
-    ds = runner.run_sample(space, X, route="full", workers=1)  # the patch is in-process
+    ds = evaluate(space, X, route="full", workers=1)  # the patch is in-process
     assert set(ds.state.values.tolist()) == {STATE_NAMES.index("failed")}
     assert np.all(ds.status.values == int(Status.CONVERGENCE_FAILURE))
     assert np.all(np.isnan(ds.velocity.values))

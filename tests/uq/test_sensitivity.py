@@ -45,7 +45,7 @@ def test_constant_output_is_flagged_not_divided_by_zero():
 
 
 def test_model_indices_have_the_exact_zeros_and_the_deciding_parameter():
-    ds = sobol_indices(ParameterSpace.table_i(), 256, seed=2, executor="chunks")
+    ds = sobol_indices(ParameterSpace.table_i(), 256, seed=2)
     # chi_cbar and E tau do not enter Q_gc - Q_mu; the physical velocity is invariant in E
     # (every load and vp scale as 1/E, the velocity scale as E).
     assert ds.ST.sel(output="margin_mu", parameter="chi_cbar") == 0.0
@@ -59,8 +59,8 @@ def test_model_indices_have_the_exact_zeros_and_the_deciding_parameter():
 
 def test_seed_reproduces():
     space = ParameterSpace.table_i(["zeta_c", "chi_cbar"])
-    a = sobol_indices(space, 32, seed=4, executor="chunks")
-    b = sobol_indices(space, 32, seed=4, executor="chunks")
+    a = sobol_indices(space, 32, seed=4)
+    b = sobol_indices(space, 32, seed=4)
     np.testing.assert_array_equal(a.ST.values, b.ST.values)
     np.testing.assert_array_equal(a.ST_conf.values, b.ST_conf.values)
 
@@ -99,7 +99,7 @@ def _quadrature_indices(space: ParameterSpace, n: int = 16) -> tuple[np.ndarray,
 def test_model_indices_agree_with_quadrature():
     space = ParameterSpace.table_i(["E", "zeta_c", "L"])
     s1_exact, st_exact = _quadrature_indices(space)
-    ds = sobol_indices(space, 1024, outputs=["margin_mu"], seed=5, executor="chunks")
+    ds = sobol_indices(space, 1024, outputs=["margin_mu"], seed=5)
     row = ds.sel(output="margin_mu")
     assert np.all(np.abs(row.S1.values - s1_exact) <= np.maximum(2 * row.S1_conf.values, 0.01))
     assert np.all(np.abs(row.ST.values - st_exact) <= np.maximum(2 * row.ST_conf.values, 0.01))

@@ -37,14 +37,6 @@ class Sampler(StrEnum):
     lhs = "lhs"
 
 
-class Executor(StrEnum):
-    """Who evaluates the sample."""
-
-    auto = "auto"
-    sweep = "sweep"
-    chunks = "chunks"
-
-
 _S = "Parameter space"
 _R = "Running"
 VaryOpt = Annotated[list[str] | None, typer.Option(
@@ -62,11 +54,9 @@ PhysOpt = Annotated[Path | None, typer.Option(
 SeedOpt = Annotated[int, typer.Option("--seed", help="Random seed (reproducible runs).")]
 RouteOpt = Annotated[Route, typer.Option("--route", help="Whole-neurite model.",
                                          rich_help_panel=_R)]
-ExecOpt = Annotated[Executor, typer.Option(
-    "--executor", help="sweep: the sweep engine (meta-model); chunks: chunked runner; auto: "
-    "sweep for the meta-model, chunks for the full route.", rich_help_panel=_R)]
 StoreOpt = Annotated[Path | None, typer.Option(
-    "--store", help="Zarr store of the evaluated sample (created or resumed).",
+    "--store", help="Zarr sweep store of the evaluated sample (created, or resumed when it "
+    "holds the same sample and route).",
     rich_help_panel=_R)]
 WorkersOpt = Annotated[int | None, typer.Option(
     "--workers", min=1, help="Local worker processes (default: one per core).",
@@ -115,17 +105,15 @@ def uq(
     sampler: Annotated[Sampler, typer.Option("--sampler", help="Sampling design.")] =
     Sampler.random,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
-    store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
-    out: OutOpt = None, as_json: JsonOpt = False,
+    route: RouteOpt = Route.metamodel, store: StoreOpt = None, workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, as_json: JsonOpt = False,
 ) -> None:
     """Probability of each state and distributions of velocity (um/h) and length (um)."""
     from ..uq.propagate import QUANTILES, propagate
 
     space = _space(vary, dist, params, fix)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
-                    executor=executor.value, store=store, workers=workers,
-                    scheduler=scheduler, level=level)
+                    store=store, workers=workers, scheduler=scheduler, level=level)
     s = res.summary
     _write(s, out)
     table: dict[str, Any] = {"samples": n, "seed": seed, "parameters": " ".join(space.names)}
@@ -159,17 +147,16 @@ def sensitivity(
         "repeatable.")] = None,
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
-    store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
-    out: OutOpt = None, as_json: JsonOpt = False,
+    route: RouteOpt = Route.metamodel, store: StoreOpt = None, workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, as_json: JsonOpt = False,
 ) -> None:
     """Sobol' indices (first order S1, total ST, with intervals) of the chosen outputs."""
     from ..uq.sensitivity import DEFAULT_OUTPUTS, ranking, sobol_indices
 
     space = _space(vary, dist, params, fix)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
-                       route=route.value, level=level, executor=executor.value, store=store,
-                       workers=workers, scheduler=scheduler)
+                       route=route.value, level=level, store=store, workers=workers,
+                       scheduler=scheduler)
     _write(ds, out)
     if as_json:
         from .options import to_jsonable

@@ -92,11 +92,16 @@ class BlockEvaluator(Protocol):
 
 @dataclass(frozen=True)
 class BlockTask:
-    """One unit of work: a block of the sweep and the evaluator to compute it with."""
+    """One unit of work: a block of the sweep and the evaluator to compute it with (a
+    method name stands for its :class:`PointMethod`)."""
 
     region: Region
     grid: Any
     evaluator: BlockEvaluator
+
+    def __post_init__(self) -> None:
+        if isinstance(self.evaluator, str):
+            object.__setattr__(self, "evaluator", PointMethod(self.evaluator))
 
 
 def _evaluate(method: Any, p: Any, th: Threshold) -> PointResult:
@@ -303,10 +308,11 @@ class SweepSummary:
 
     ``counts`` maps each state to its number of points in the whole store, ``failures``
     the messages of failed points to their counts, ``computed`` the points evaluated by this
-    run and ``resumed`` those found already done.
+    run and ``resumed`` those found already done.  ``store`` is the store a run wrote (the
+    only way to its results when it was kept in memory, ``path`` None).
     """
 
-    path: Path
+    path: Path | None
     method: str
     total: int
     computed: int
@@ -316,6 +322,7 @@ class SweepSummary:
     failures: dict[str, int] = field(default_factory=dict)
     point_time: float = math.nan
     complete: bool = False
+    store: SweepStore | None = field(default=None, repr=False, compare=False)
 
     @property
     def rate(self) -> float:
@@ -329,39 +336,47 @@ def summarize(path: str | Path, method: str = "", computed: int = 0, resumed: in
     import zarr
 
     group = zarr.open_group(Path(path), mode="r")
+    arrays = {name: group[name] for name in group.array_keys()}
+    return _summary(Path(path), arrays, tuple(group["done"].chunks),
+                    group["state"].attrs.get("flag_meanings"),
+                    method or str(group.attrs.get("method", "")), computed, resumed, elapsed)
+
+
+def _summary(path: Path | None, arrays: Mapping[str, Any], chunks: tuple[int, ...],
+             meanings: str | None, method: str, computed: int, resumed: int,
+             elapsed: float) -> SweepSummary:
+    """Tally the arrays of a store (zarr or numpy), one slab of blocks at a time."""
     counts: Counter[str] = Counter()
     failures: Counter[str] = Counter()
     n_done, t_sum = 0, 0.0
-    for sl in _slabs(group["done"].shape, tuple(group["done"].chunks)):
-        done = np.asarray(group["done"][sl], dtype=bool)
-        state = _state_names(group["state"], sl, done)
+    shape = tuple(arrays["done"].shape)
+    for sl in _slabs(shape, chunks):
+        done = np.asarray(arrays["done"][sl], dtype=bool)
+        state = _state_names(np.asarray(arrays["state"][sl]), meanings, done)
         counts.update(state[done].tolist())
         failed = done & (state == State.FAILED.value)
         if failed.any():
-            failures.update(_reasons(group, sl)[failed].tolist())
+            failures.update(_reasons(arrays, sl)[failed].tolist())
         n_done += int(done.sum())
-        t_sum += float(np.nansum(np.asarray(group["wall_time"][sl])[done]))
-    total = math.prod(group["done"].shape)
-    return SweepSummary(Path(path), method or str(group.attrs.get("method", "")), total,
-                        computed, resumed, elapsed, dict(counts), dict(failures),
-                        t_sum / n_done if n_done else math.nan, n_done == total)
+        t_sum += float(np.nansum(np.asarray(arrays["wall_time"][sl])[done]))
+    total = math.prod(shape)
+    return SweepSummary(path, method, total, computed, resumed, elapsed, dict(counts),
+                        dict(failures), t_sum / n_done if n_done else math.nan, n_done == total)
 
 
-def _state_names(state: Any, sl: tuple[slice, ...], done: np.ndarray) -> np.ndarray:
+def _state_names(values: np.ndarray, meanings: str | None, done: np.ndarray) -> np.ndarray:
     """State names of a slab: stored as names, or as the codes of a ``flag_meanings`` list."""
-    values = np.asarray(state[sl])
-    meanings = state.attrs.get("flag_meanings")
     if meanings is None:
         return values.astype(object)
     names = np.array(str(meanings).split(), dtype=object)
     return np.where(done, names[np.where(done, values, 0).astype(int)], "")
 
 
-def _reasons(group: Any, sl: tuple[slice, ...]) -> np.ndarray:
+def _reasons(arrays: Mapping[str, Any], sl: tuple[slice, ...]) -> np.ndarray:
     """Failure reason of every point of a slab: its message, or that of its status."""
-    if "message" in group:
-        return np.asarray(group["message"][sl], dtype=object)
-    codes = np.asarray(group["status"][sl])
+    if "message" in arrays:
+        return np.asarray(arrays["message"][sl], dtype=object)
+    codes = np.asarray(arrays["status"][sl])
     return np.vectorize(lambda c: MESSAGES.get(Status(int(c)), f"status {int(c)}")
                         if np.isfinite(c) else "no status", otypes=[object])(codes)
 
@@ -376,7 +391,7 @@ def _slabs(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[tuple[sl
 
 
 def run_sweep(
-    grid: Grid | Points | Any, method: str | BlockEvaluator, store: str | Path, *,
+    grid: Grid | Points | Any, method: str | BlockEvaluator, store: str | Path | None, *,
     workers: int | None = None, scheduler: str | None = None, dask_workers: int | None = None,
     chunks: tuple[int, ...] | None = None, chunk_points: int = 256,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
@@ -392,8 +407,9 @@ def run_sweep(
     method : str or BlockEvaluator
         A name in :data:`neurogel.sweep.methods.METHODS` (its :class:`PointMethod`), or a
         block evaluator.
-    store : str or Path
-        Zarr store directory; created, or reopened and resumed.
+    store : str or Path or None
+        Zarr store directory; created, or reopened and resumed.  None keeps the store in
+        memory: its results are then read from the summary's ``store``.
     workers : int, optional
         Local processes (default: all cores, ``os.cpu_count()``); 1 runs in this process.
     scheduler : str, optional
@@ -456,4 +472,8 @@ def run_sweep(
         if progress is not None:
             progress.advance(size)
     elapsed = time.perf_counter() - t0
-    return summarize(st.path, method.name, computed, done_before, elapsed)
+    summary = _summary(st.path, st.arrays, st.chunks,
+                       method.variables["state"][2].get("flag_meanings"), method.name,
+                       computed, done_before, elapsed)
+    summary.store = st
+    return summary

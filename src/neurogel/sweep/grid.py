@@ -26,7 +26,7 @@ import numpy as np
 
 from ..parameters import Dimensionless, ParameterError
 
-__all__ = ["Axis", "Grid", "Points", "Region", "parse_axis", "read_points"]
+__all__ = ["Axis", "Grid", "Points", "Region", "block_regions", "parse_axis", "read_points"]
 
 #: A block of a sweep: one ``(start, stop)`` pair per dimension.
 Region = tuple[tuple[int, int], ...]
@@ -136,7 +136,8 @@ def parse_axis(text: str) -> Axis:
     return Axis(name, tuple(np.linspace(start, stop, n).round(15).tolist()), "linear")
 
 
-def _blocks(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[Region]:
+def block_regions(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[Region]:
+    """Regions of the blocks of shape ``chunks`` covering ``shape``, in C order."""
     ranges = [[(s, min(s + c, n)) for s in range(0, n, c)] for n, c in zip(shape, chunks,
                                                                             strict=True)]
     yield from itertools.product(*ranges)
@@ -233,7 +234,7 @@ class Grid:
 
     def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
         """Regions of the blocks of shape ``chunks``, in C order."""
-        return _blocks(self.shape, chunks)
+        return block_regions(self.shape, chunks)
 
     def to_dict(self) -> dict[str, Any]:
         """Canonical description (base groups and axis values) for fingerprints and attrs."""
@@ -313,7 +314,7 @@ class Points:
 
     def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
         """Regions of consecutive points."""
-        return _blocks(self.shape, chunks)
+        return block_regions(self.shape, chunks)
 
     def to_dict(self) -> dict[str, Any]:
         """Canonical description for fingerprints and attrs."""

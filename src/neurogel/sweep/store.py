@@ -107,23 +107,24 @@ def _short(grid: Any) -> str:
 
 @dataclass
 class SweepStore:
-    """An open sweep store: its path, block shape, variables and zarr group (for writing)."""
+    """An open sweep store: its path, block shape, variables, attributes and arrays.
 
-    path: Path
+    The arrays are those of the zarr group at ``path`` (opened for writing), or, for a
+    store in memory (``path`` None), numpy arrays of the same layout, beside the grid's
+    coordinates (``coords``; empty for a zarr store, which holds them itself).
+    """
+
+    path: Path | None
     chunks: tuple[int, ...]
     spec: dict[str, Any]
     variables: dict[str, Variable]
-    _group: Any
-    _arrays: dict[str, Any]
-
-    @property
-    def attrs(self) -> dict[str, Any]:
-        """The store's attributes."""
-        return dict(self._group.attrs)
+    attrs: dict[str, Any]
+    coords: dict[str, Any]
+    arrays: dict[str, Any]
 
     def done_mask(self) -> np.ndarray:
         """Boolean array of the points already computed (one byte per point)."""
-        return np.asarray(self._arrays["done"][...], dtype=bool)
+        return np.asarray(self.arrays["done"][...], dtype=bool)
 
     def pending(self, grid: Grid | Points | Any) -> list[Region]:
         """Regions of the blocks that have at least one point not yet done."""
@@ -138,30 +139,42 @@ class SweepStore:
             values = arrays[name]
             if dtype is str:
                 values = np.asarray(values, dtype=object)
-            self._arrays[name][sl] = values
-        self._arrays["done"][sl] = np.ones(tuple(b - a for a, b in region), dtype=bool)
+            self.arrays[name][sl] = values
+        self.arrays["done"][sl] = np.ones(tuple(b - a for a, b in region), dtype=bool)
 
-    def open_dataset(self) -> Any:
-        """The store as a lazy :class:`xarray.Dataset`."""
-        return open_dataset(self.path)
+    def open_dataset(self, lazy: bool = True) -> Any:
+        """The store as an :class:`xarray.Dataset` (see :func:`open_dataset`)."""
+        if self.path is not None:
+            return open_dataset(self.path, lazy)
+        import xarray as xr
+
+        dims = tuple(self.attrs["sweep_dims"])
+        return xr.Dataset(
+            {name: (dims, self.arrays[name], attrs) for name, (_, _, attrs)
+             in {**self.variables, "done": DONE}.items()},
+            coords={name: (dim, values, *attrs) for name, (dim, values, *attrs)
+                    in self.coords.items()}, attrs=self.attrs)
 
 
-def open_dataset(path: str | Path) -> Any:
-    """Open a sweep store lazily with xarray (dask-backed, nothing loaded)."""
+def open_dataset(path: str | Path, lazy: bool = True) -> Any:
+    """Open a sweep store with xarray: lazily (dask-backed, nothing loaded), or with
+    ``lazy=False`` read into memory at once (no dask: faster for a small store)."""
     import xarray as xr
 
-    return xr.open_zarr(Path(path), consolidated=False)
+    if lazy:
+        return xr.open_zarr(Path(path), consolidated=False)
+    return xr.open_zarr(Path(path), consolidated=False, chunks=None).load()
 
 
-def open_store(path: str | Path, grid: Grid | Points | Any, method: str,
+def open_store(path: str | Path | None, grid: Grid | Points | Any, method: str,
                settings: dict[str, Any] | None = None, chunks: tuple[int, ...] | None = None,
                variables: dict[str, Variable] | None = None) -> SweepStore:
     """Create the store of a sweep, or reopen it to resume.
 
     Parameters
     ----------
-    path : str or Path
-        Directory of the zarr store.
+    path : str or Path or None
+        Directory of the zarr store; None keeps the store in memory (nothing to resume).
     grid : Grid or Points or another grid
         What the sweep covers (the interface of :mod:`neurogel.sweep.grid`).
     method : str
@@ -180,16 +193,43 @@ def open_store(path: str | Path, grid: Grid | Points | Any, method: str,
         If ``path`` exists and is not a zarr store, not a sweep store, is corrupt, or was
         made for another sweep (the message lists what differs).
     """
-    path = Path(path)
     spec = sweep_spec(grid, method, settings)
     variables = VARIABLES if variables is None else dict(variables)
-    if path.exists():
-        return _reopen(path, grid, spec, variables)
+    if path is not None and Path(path).exists():
+        return _reopen(Path(path), grid, spec, variables)
     chunks = tuple(chunks) if chunks is not None else grid.default_chunks(256)
     if len(chunks) != len(grid.shape) or min(chunks) < 1:
         raise StoreError(f"chunks must be {len(grid.shape)} positive integers, got {chunks}")
-    _create(path, grid, spec, chunks, variables)
-    return _reopen(path, grid, spec, variables)
+    if path is None:
+        return _in_memory(grid, spec, chunks, variables)
+    _create(Path(path), grid, spec, chunks, variables)
+    return _reopen(Path(path), grid, spec, variables)
+
+
+def _attributes(grid: Grid | Points | Any, spec: dict[str, Any], chunks: tuple[int, ...]
+                ) -> dict[str, Any]:
+    """The store's attributes: provenance, format, fingerprint, description and layout."""
+    return provenance(method=spec["method"], neurogel_sweep_format=FORMAT,
+                      sweep_fingerprint=fingerprint(spec),
+                      sweep_spec=json.dumps(spec, sort_keys=True), sweep_chunks=list(chunks),
+                      sweep_dims=list(grid.dims))
+
+
+def _variable_attributes(grid: Grid | Points | Any, coords: dict[str, Any],
+                         variables: dict[str, Variable]) -> dict[str, dict[str, Any]]:
+    """Attributes of every data variable; the grid's extra coordinates are named on each."""
+    extra = " ".join(n for n in coords if n not in grid.dims)
+    return {name: dict(attrs, coordinates=extra) if extra else dict(attrs)
+            for name, (_, _, attrs) in {**variables, "done": DONE}.items()}
+
+
+def _in_memory(grid: Grid | Points | Any, spec: dict[str, Any], chunks: tuple[int, ...],
+               variables: dict[str, Variable]) -> SweepStore:
+    """A store of numpy arrays with the layout of a zarr one."""
+    arrays = {name: np.full(grid.shape, fill, dtype=object if dtype is str else dtype)
+              for name, (dtype, fill, _) in {**variables, "done": DONE}.items()}
+    return SweepStore(None, chunks, spec, variables, _attributes(grid, spec, chunks),
+                      grid.coords(), arrays)
 
 
 def _create(path: Path, grid: Grid | Points | Any, spec: dict[str, Any],
@@ -201,21 +241,18 @@ def _create(path: Path, grid: Grid | Points | Any, spec: dict[str, Any],
     if tmp.exists():
         shutil.rmtree(tmp)
     group = zarr.open_group(tmp, mode="w-", zarr_format=3)
-    group.attrs.update(provenance(
-        method=spec["method"], neurogel_sweep_format=FORMAT,
-        sweep_fingerprint=fingerprint(spec), sweep_spec=json.dumps(spec, sort_keys=True),
-        sweep_chunks=list(chunks), sweep_dims=list(grid.dims)))
+    group.attrs.update(_attributes(grid, spec, chunks))
     coords = grid.coords()
     for name, (dim, values, *attrs) in coords.items():
         arr = group.create_array(name, shape=values.shape, dtype=values.dtype,
                                  chunks=values.shape, dimension_names=(dim,),
                                  attributes=attrs[0] if attrs else {})
         arr[...] = values
-    extra = " ".join(n for n in coords if n not in grid.dims)
-    for name, (dtype, fill, attrs) in {**variables, "done": DONE}.items():
-        attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
+    attributes = _variable_attributes(grid, coords, variables)
+    for name, (dtype, fill, _) in {**variables, "done": DONE}.items():
         group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks,
-                           fill_value=fill, dimension_names=grid.dims, attributes=attributes)
+                           fill_value=fill, dimension_names=grid.dims,
+                           attributes=attributes[name])
     os.replace(tmp, path)
 
 
@@ -249,7 +286,7 @@ def _reopen(path: Path, grid: Grid | Points | Any, spec: dict[str, Any],
             if tuple(arr.shape) != grid.shape or tuple(arr.chunks) != chunks:
                 raise StoreError(f"variable {name!r} has shape {arr.shape} and chunks "
                                  f"{arr.chunks}, expected {grid.shape} and {chunks}")
-        store = SweepStore(path, chunks, spec, variables, group, arrays)
+        store = SweepStore(path, chunks, spec, variables, attrs, {}, arrays)
         store.done_mask()
     except StoreError as exc:
         raise StoreError(f"store {str(path)!r} is corrupt: {exc}") from None

@@ -3,8 +3,9 @@
 * :mod:`~neurogel.uq.space`: parameter spaces (ranges, uniform or log-uniform) and samples;
 * :mod:`~neurogel.uq.groups`: the map to the dimensionless groups, vectorised over samples;
 * :mod:`~neurogel.uq.model`: the quantities of interest of one parameter set;
-* :mod:`~neurogel.uq.execute`: evaluation of a sample by the sweep engine
-  (:mod:`~neurogel.uq.sweep_route`) or the chunked runner (:mod:`~neurogel.uq.runner`);
+* :mod:`~neurogel.uq.sample`, :mod:`~neurogel.uq.execute`: a sample as the list of points of
+  a sweep, evaluated block by block through the sweep engine and store (resumable, local
+  processes or Dask);
 * :mod:`~neurogel.uq.propagate`: state probabilities and velocity / length distributions,
   with the intervals of :mod:`~neurogel.uq.stats`;
 * :mod:`~neurogel.uq.sensitivity`: Sobol' indices;

@@ -1,42 +1,168 @@
-"""Choice of the executor that evaluates a sample: the sweep engine or the chunked runner.
+"""Evaluation of a sample through the sweep engine and store: resumable, local or on Dask.
 
-``sweep``
-    :func:`neurogel.uq.sweep_route.run_sample_sweep`: the sample as a list-of-points sweep of
-    :mod:`neurogel.sweep` (meta-model route only).
-``chunks``
-    :func:`neurogel.uq.runner.run_sample`: chunks of points solved by the whole-neurite
-    model of the route (meta-model or full), appended to a zarr store.
-``auto``
-    ``sweep`` for the meta-model, ``chunks`` for the full route.
-
-Both resume an interrupted run from their store and return the same dataset.
+The sample ``X`` of a :class:`~neurogel.uq.space.ParameterSpace` becomes a
+:class:`~neurogel.uq.sample.Sample`, the list of points of a sweep, and
+:func:`neurogel.sweep.run_sweep` evaluates it block by block with the
+:class:`WholeNeurite` evaluator: one call of the vectorised
+:func:`neurogel.uq.model.evaluate_sample` per block of ``chunk_size`` consecutive samples,
+in this process, on local worker processes or on a Dask cluster.  The blocks stream into the
+sweep's zarr store, which carries the sweep's fingerprint (the space, the sample's values,
+the route): re-running with the same store resumes it, a store of another sample or route
+is refused (:class:`~neurogel.sweep.store.StoreError`).  Without a store the sweep keeps its
+store in memory.
 """
 
 from __future__ import annotations
 
+import math
+import os
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from ..parameters import ParameterError
-from .runner import run_sample
+from ..results import provenance
+from ..sweep.engine import Progress
+from ..sweep.store import SweepStore, Variable
+from .model import OUTPUTS, STATE_NAMES, check_route, evaluate_sample
+from .sample import Sample
 from .space import ParameterSpace
-from .sweep_route import run_sample_sweep
 
-__all__ = ["EXECUTORS", "evaluate"]
+__all__ = ["WholeNeurite", "evaluate"]
 
-#: Executors of a sample.
-EXECUTORS = ("auto", "sweep", "chunks")
+#: Fill value of the state codes of points not yet computed.
+_NO_STATE = -1
 
 
-def evaluate(space: ParameterSpace, X: np.ndarray, route: str = "metamodel", *,
-             executor: str = "auto", **options: Any) -> xr.Dataset:
-    """Evaluate the sample ``X`` of ``space``; ``options`` go to the executor (``store``,
-    ``chunk_size``, ``workers``, ``scheduler``, ``attrs``)."""
-    if executor not in EXECUTORS:
-        raise ParameterError(f"executor given an invalid value: {executor!r}; valid executors "
-                             f"are {list(EXECUTORS)}")
-    if executor == "sweep" or (executor == "auto" and route == "metamodel"):
-        return run_sample_sweep(space, X, route, **options)
-    return run_sample(space, X, route, **options)
+def _variables() -> dict[str, Variable]:
+    out: dict[str, Variable] = {}
+    for name, attrs in OUTPUTS.items():
+        attrs = dict(attrs, role="output")
+        if name == "state":
+            attrs["flag_values"] = list(range(len(STATE_NAMES)))
+            out[name] = ("i1", _NO_STATE, attrs)
+        else:
+            out[name] = ("f8", math.nan, attrs)
+    out["wall_time"] = ("f8", math.nan, {"long_name": "wall time of the point (its share of "
+                                                      "its block's)", "units": "s"})
+    return out
+
+
+#: Stored variables of a sample: the outputs of :data:`neurogel.uq.model.OUTPUTS` and the
+#: wall time.
+VARIABLES: dict[str, Variable] = _variables()
+
+
+@dataclass(frozen=True)
+class WholeNeurite:
+    """Block evaluator of a sample: the whole-neurite outputs of ``route`` at every point.
+
+    Examples
+    --------
+    >>> space = ParameterSpace.table_i(["E"])
+    >>> out = WholeNeurite("metamodel").evaluate(Sample.of(space, np.array([[300.0]])))
+    >>> STATE_NAMES[int(out["state"][0])]
+    'static'
+    """
+
+    route: str = "metamodel"
+
+    @property
+    def name(self) -> str:
+        """``neurogel.uq.<route>``, the store's method."""
+        return f"neurogel.uq.{self.route}"
+
+    @property
+    def variables(self) -> Mapping[str, Variable]:
+        """The outputs and the wall time (:data:`VARIABLES`)."""
+        return VARIABLES
+
+    def settings(self) -> dict[str, Any]:
+        """The route."""
+        return {"route": self.route}
+
+    def evaluate(self, block: Sample) -> dict[str, np.ndarray]:
+        """Outputs at every sample of ``block``, in one vectorised call."""
+        t0 = time.perf_counter()
+        out = evaluate_sample(block.space, block.values, self.route)
+        out["state"] = out["state"].astype(np.int8)
+        out["wall_time"] = np.full(block.size, (time.perf_counter() - t0) / block.size)
+        return out
+
+
+def _dataset(store: SweepStore, sample: Sample) -> xr.Dataset:
+    """The evaluated sample: inputs and outputs as variables over ``sample``."""
+    ds = store.open_dataset(lazy=False)
+    inputs = [r.name for r in sample.space.ranges]
+    ds = ds.reset_coords(inputs).drop_vars(["done", "wall_time"])[[*inputs, *OUTPUTS]]
+    for var in ds.variables.values():
+        var.encoding = {}  # the store's chunking and codecs are not the dataset's
+    return ds
+
+
+def evaluate(
+    space: ParameterSpace, X: np.ndarray, route: str = "metamodel", *,
+    store: str | Path | None = None, chunk_size: int = 256, workers: int | None = None,
+    scheduler: str | None = None, attrs: dict[str, Any] | None = None,
+    progress: Progress | None = None,
+) -> xr.Dataset:
+    """Evaluate every point of ``X`` through the sweep engine; return the dataset.
+
+    Parameters
+    ----------
+    space : ParameterSpace
+        The space that ``X`` samples.
+    X : ndarray, shape (n, d)
+        Parameter values, Table I units, columns in the order of ``space.names``.
+    route : {"metamodel", "full"}
+        Whole-neurite route (:mod:`neurogel.uq.model`).
+    store : path, optional
+        The sweep's zarr store: created, or resumed when it holds this sample and route
+        (refused when it holds another); kept in memory when omitted.
+    chunk_size : int
+        Samples per block (the unit of work, of evaluation and of resumption).
+    workers : int, optional
+        Local worker processes (default: one per core; 1 evaluates in this process).
+    scheduler : str, optional
+        Dask scheduler address, or ``"local"`` for a Dask LocalCluster of ``workers``.
+    attrs : dict, optional
+        Extra attributes of the returned dataset.
+    progress : Progress, optional
+        Observer of the sweep (:class:`neurogel.sweep.engine.Progress`).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimension ``sample``: the inputs (Table I units) and the outputs of
+        :data:`~neurogel.uq.model.OUTPUTS`; attributes: provenance, the route, the space and
+        the store's ``fingerprint``.
+
+    Raises
+    ------
+    ParameterError
+        For an invalid route, sample shape, ``chunk_size`` or ``workers``, before any work.
+    StoreError
+        For a store that holds another sweep, or is foreign or corrupt.
+    """
+    from ..sweep import run_sweep
+
+    check_route(route)
+    sample = Sample.of(space, X)
+    for name, v in (("chunk_size", chunk_size), ("workers", workers)):
+        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 1):
+            raise ParameterError(f"{name} must be an integer >= 1, got {v!r}")
+    where = ({"dask_workers": workers or os.cpu_count() or 1} if scheduler == "local"
+             else {"scheduler": scheduler})
+    summary = run_sweep(sample, WholeNeurite(route), store, workers=workers,
+                        chunks=sample.default_chunks(chunk_size), progress=progress, **where)
+    assert summary.store is not None  # run_sweep always returns the store it wrote
+    ds = _dataset(summary.store, sample)
+    ds.attrs = provenance(route=route, fingerprint=ds.attrs["sweep_fingerprint"],
+                          sweep_store=str(store or ""), n_samples=sample.size,
+                          space=sample.space_json, **(attrs or {}))
+    return ds

@@ -1,7 +1,7 @@
 """Propagation of the parameter uncertainty of Table I to the whole-neurite state.
 
-A sample of the physical parameters (:mod:`neurogel.uq.space`) is evaluated point by point
-(:mod:`neurogel.uq.runner`) and summarised (:func:`summarise`) by
+A sample of the physical parameters (:mod:`neurogel.uq.space`) is evaluated through the sweep
+engine (:mod:`neurogel.uq.execute`) and summarised (:func:`summarise`) by
 
 * the probability of each state (collapse / static / motile, and failed points), with Wilson
   intervals;
@@ -94,15 +94,15 @@ def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
 
 def propagate(
     space: ParameterSpace, n: int, *, seed: int = 0, method: str = "random",
-    route: str = "metamodel", executor: str = "auto", store: str | Path | None = None,
+    route: str = "metamodel", store: str | Path | None = None,
     chunk_size: int = 256, workers: int | None = None, scheduler: str | None = None,
     level: float = 0.95,
 ) -> Propagation:
     """Sample ``space`` ``n`` times (seeded), evaluate every point and summarise.
 
-    ``executor``, ``store``, ``chunk_size``, ``workers`` and ``scheduler`` choose how the
-    sample is run (:func:`neurogel.uq.execute.evaluate`; ``workers=None``: local processes on
-    every core); a store is resumed.
+    ``store``, ``chunk_size``, ``workers`` and ``scheduler`` choose how the sample is run
+    (:func:`neurogel.uq.execute.evaluate`; ``workers=None``: local processes on every core);
+    a store is resumed.
 
     Examples
     --------
@@ -113,7 +113,6 @@ def propagate(
     True
     """
     X = space.sample(n, seed=seed, method=method)
-    samples = evaluate(space, X, route, executor=executor, store=store, chunk_size=chunk_size,
-                       workers=workers, scheduler=scheduler,
-                       attrs={"seed": int(seed), "sampler": method})
+    samples = evaluate(space, X, route, store=store, chunk_size=chunk_size, workers=workers,
+                       scheduler=scheduler, attrs={"seed": int(seed), "sampler": method})
     return Propagation(samples, summarise(samples, level))

@@ -9,7 +9,8 @@ whose signs decide between motile, static and collapse (Sec. IV.A).
 
 :func:`sobol_unit` works for any model of the unit cube (it is checked on the Ishigami
 function, whose indices are known); :func:`sobol_indices` applies it to a
-:class:`~neurogel.uq.space.ParameterSpace` through the sample runner.
+:class:`~neurogel.uq.space.ParameterSpace` through the sweep engine
+(:func:`neurogel.uq.execute.evaluate`).
 """
 
 from __future__ import annotations
@@ -114,7 +115,7 @@ def sobol_unit(
 def sobol_indices(
     space: ParameterSpace, n: int, *, outputs: Sequence[str] = DEFAULT_OUTPUTS, seed: int = 0,
     route: str = "metamodel", level: float = 0.95, num_resamples: int = 200,
-    executor: str = "auto", store: str | Path | None = None, chunk_size: int = 1024,
+    store: str | Path | None = None, chunk_size: int = 1024,
     workers: int | None = None, scheduler: str | None = None,
 ) -> xr.Dataset:
     """Sobol' indices of the whole-neurite outputs over ``space``.
@@ -136,8 +137,8 @@ def sobol_indices(
                              f"{list(_ANALYSABLE)}")
 
     def model(U: np.ndarray) -> dict[str, np.ndarray]:
-        ds = evaluate(space, space.from_unit(U), route, executor=executor, store=store,
-                      chunk_size=chunk_size, workers=workers, scheduler=scheduler)
+        ds = evaluate(space, space.from_unit(U), route, store=store, chunk_size=chunk_size,
+                      workers=workers, scheduler=scheduler)
         return {o: ds[o].values for o in outputs}
 
     out = sobol_unit(model, space.names, n, outputs=outputs, seed=seed, level=level,

@@ -26,14 +26,12 @@ CAPTION = ("Uncertainty over the Table I ranges (E, E tau, zeta_c, chi c_bar, L 
            "velocity against the microtubule stall stress, with the values that give "
            "10 um/h (meta-model, and full model when drawn at full resolution).")
 
-#: The chunked runner: the same outputs as the sweep engine (tests/uq), with less overhead.
-_EXECUTOR = "chunks"
 _STATES = (("collapse", "C3"), ("static", "C0"), ("motile", "C2"))
 
 
 def _probabilities(ax: Axes, space: ParameterSpace, sizes: list[int]) -> xr.Dataset:
     """Panel (a), from the leading ``n`` points of one sample; returns the whole sample."""
-    samples = propagate(space, sizes[-1], seed=1, executor=_EXECUTOR).samples
+    samples = propagate(space, sizes[-1], seed=1).samples
     results = {n: Propagation(samples, summarise(samples.isel(sample=slice(0, n))))
                for n in sizes}
     for state, colour in _STATES:
@@ -123,7 +121,7 @@ def make(quick: bool = False) -> Figure:
     axes = fig.subplots(2, 3)
     samples = _probabilities(axes[0, 0], space, sizes)
     _histograms(axes[0, 1], axes[0, 2], samples)
-    ds = sobol_indices(space, 64 if quick else 1024, seed=1, executor=_EXECUTOR)
+    ds = sobol_indices(space, 64 if quick else 1024, seed=1)
     _sobol(axes[1, 0], ds, "ST", "(d) total Sobol' indices")
     _sobol(axes[1, 1], ds, "S1", "(e) first-order Sobol' indices")
     _calibration(axes[1, 2], quick)
