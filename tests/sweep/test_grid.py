@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from neurogel.parameters import Dimensionless, ParameterError
-from neurogel.sweep.grid import Axis, Grid, Points, parse_axis, read_points
+from neurogel.sweep.grid import Axis, Grid, Points, parse_axis, phase_grid, read_points
 
 
 def test_parse_linear_log_and_list():
@@ -100,3 +100,42 @@ def test_points_from_csv(tmp_path):
         read_points(tmp_path / "bad.csv", Dimensionless())
     with pytest.raises(ParameterError, match="does not exist"):
         read_points(tmp_path / "none.csv", Dimensionless())
+
+
+def test_phase_grid_on_the_closed_form_eps0_plane():
+    """States of the eps -> 0 limit over (Q, Qmu): collapse below Qmu, motile from
+    Qs0 = (Qmu + f0 Qc)/(1 + f0) on (Eq. eq_thresh_static), static between."""
+    base = Dimensionless(w=0.2, a=0.1, Qc=0.3)
+    f0 = 0.2 / (1.1 * 0.8)
+    Q, Qmu = np.linspace(-0.05, 0.15, 9), np.array([-0.02, 0.0, 0.03, 0.06])
+    calls = []
+
+    def state(q, qmu):
+        calls.append((q, qmu))
+        if qmu == 0.06 and q > 0.1:
+            return None  # an invalid point keeps the fill values
+        q_s = (qmu + f0 * base.Qc) / (1 + f0)
+        return {"state": 0 if q <= qmu else (2 if q >= q_s else 1), "Q_s": q_s}
+
+    ds = phase_grid(state, ("Q", Q), ("Qmu", Qmu), {"state": (np.int8, -1),
+                                                      "Q_s": (float, np.nan)},
+                    attrs={"method": "eps0"})
+    assert ds["state"].dims == ("y", "x") and ds["state"].dtype == np.int8
+    assert ds.x.attrs["name"] == "Q" and ds.y.attrs["name"] == "Qmu"
+    assert ds.attrs == {"method": "eps0"}
+    assert calls[:2] == [(Q[0], Qmu[0]), (Q[1], Qmu[0])]  # y rows outer, x inner
+    qq, mm = np.meshgrid(Q, Qmu)
+    q_s = (mm + f0 * 0.3) / (1 + f0)
+    expected = np.where(qq <= mm, 0, np.where(qq >= q_s, 2, 1))
+    invalid = (mm == 0.06) & (qq > 0.1)
+    np.testing.assert_array_equal(ds["state"].values, np.where(invalid, -1, expected))
+    np.testing.assert_allclose(ds["Q_s"].values[~invalid], q_s[~invalid], rtol=1e-15)
+    assert np.isnan(ds["Q_s"].values[invalid]).all()
+    assert {0, 1, 2} <= set(ds["state"].values.ravel().tolist())
+
+
+def test_phase_grid_refuses_empty_or_2d_axes():
+    with pytest.raises(ParameterError, match="'Q' and 'eps' must be non-empty 1-D"):
+        phase_grid(lambda x, y: {}, ("Q", []), ("eps", [1.0]), {})
+    with pytest.raises(ParameterError, match="1-D"):
+        phase_grid(lambda x, y: {}, ("Q", [1.0]), ("eps", np.ones((2, 2))), {})

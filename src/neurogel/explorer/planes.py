@@ -27,6 +27,7 @@ from ..analytic.neurite import classify
 from ..parameters import Dimensionless, ParameterError
 from ..physical import TABLE_I
 from ..results import State
+from ..sweep.grid import phase_grid
 from ..treatments import DRUGS, apply_treatments
 from .controls import FORCE_CONTROL, GROWTH_CONE, PHYSICAL_CONTROLS, TIP_FORCE
 from .model import Inputs, base_parameters
@@ -279,17 +280,21 @@ def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
     for k, (a, v) in enumerate(((xa, xs), (ya, ys))):
         if a.kind == "group":
             grid[a.name] = np.broadcast_to(v[:, None] if k == 0 else v[None, :], (n, n))
-    codes = np.full((n, n), -1, dtype=np.int8)
-    for j in range(n):
-        for i in range(n):
-            doses = dict(inputs.doses)
-            for a, v in ((xa, xs[i]), (ya, ys[j])):
-                if a.kind == "dose":
-                    doses[a.name] = float(v)
-            try:
-                p = apply_treatments(base.replace(**{k: float(g[i, j]) for k, g in grid.items()}),
-                                     [(d, v) for d, v in doses.items() if v != 0.0])
-            except ParameterError:
-                continue
-            codes[j, i] = code(p, inputs.load)
-    return PhaseDiagram(xa, ya, xs, ys, codes, x0, y0)
+    column = {v: i for i, v in enumerate(xs.tolist())}
+    row = {v: j for j, v in enumerate(ys.tolist())}
+
+    def point(xv: float, yv: float) -> dict[str, int] | None:
+        i, j = column[xv], row[yv]
+        doses = dict(inputs.doses)
+        for a, v in ((xa, xv), (ya, yv)):
+            if a.kind == "dose":
+                doses[a.name] = v
+        try:
+            p = apply_treatments(base.replace(**{k: float(g[i, j]) for k, g in grid.items()}),
+                                 [(d, v) for d, v in doses.items() if v != 0.0])
+        except ParameterError:
+            return None
+        return {"state": code(p, inputs.load)}
+
+    codes = phase_grid(point, (xa.key, xs), (ya.key, ys), {"state": (np.int8, -1)})
+    return PhaseDiagram(xa, ya, xs, ys, codes["state"].values, x0, y0)

@@ -27,6 +27,7 @@ import xarray as xr
 from ..analytic import metamodel
 from ..parameters import Dimensionless, ParameterError
 from ..results import State, provenance
+from ..sweep.grid import phase_grid
 from .parameters import MotorParameters
 from .stability import fastest_mode, threshold
 from .waves import stalling_threshold
@@ -103,36 +104,28 @@ def phase_diagram(
     if route not in ROUTES:
         raise ParameterError(f"parameter 'route' given {route!r}; valid routes are "
                              f"{list(ROUTES)}")
-    xs_a, ys_a = np.asarray(xs, float), np.asarray(ys, float)
-    if xs_a.ndim != 1 or ys_a.ndim != 1 or not xs_a.size or not ys_a.size:
-        raise ParameterError("parameters 'xs' and 'ys' must be non-empty 1-D sequences")
-    shape = (ys_a.size, xs_a.size)
-    state = np.empty(shape, dtype=np.int8)
-    unstable = np.zeros(shape, dtype=bool)
-    q_s, qc_star, rate, lam = (np.full(shape, math.nan) for _ in range(4))
-    cache: dict[tuple[Dimensionless, MotorParameters], tuple[float, float, float]] = {}
-    for i, yv in enumerate(ys_a):
-        for j, xv in enumerate(xs_a):
-            p, m = _point(*_point(params, motors, y, float(yv)), x, float(xv))
-            key = (p.replace(Q=0.0), m)  # neither threshold depends on the tip load
-            if key not in cache:
-                qc = threshold(p, m).Qc
-                k, s = fastest_mode(p, m) if p.Qc > qc else (math.nan, math.nan)
-                qs = (metamodel.threshold(p) if route == "metamodel" else
-                      stalling_threshold(p, m).Q_s)
-                cache[key] = (qc, s, 2.0 * math.pi / k, qs)
-            qc_star[i, j], rate[i, j], lam[i, j], q_s[i, j] = cache[key]
-            state[i, j] = (STATE_CODES[axoplasm_state(p, q_s[i, j])]
-                           if math.isfinite(q_s[i, j]) else -1)
-            unstable[i, j] = p.Qc > qc_star[i, j]
+    cache: dict[tuple[Dimensionless, MotorParameters], tuple[float, float, float, float]] = {}
+
+    def point(xv: float, yv: float) -> dict[str, float | int | bool]:
+        p, m = _point(*_point(params, motors, y, yv), x, xv)
+        key = (p.replace(Q=0.0), m)  # neither threshold depends on the tip load
+        if key not in cache:
+            qc = threshold(p, m).Qc
+            k, s = fastest_mode(p, m) if p.Qc > qc else (math.nan, math.nan)
+            qs = (metamodel.threshold(p) if route == "metamodel" else
+                  stalling_threshold(p, m).Q_s)
+            cache[key] = (qc, s, 2.0 * math.pi / k, qs)
+        qc_star, rate, lam, q_s = cache[key]
+        return {"state": STATE_CODES[axoplasm_state(p, q_s)] if math.isfinite(q_s) else -1,
+                "Q_s": q_s, "Qc_star": qc_star, "unstable": p.Qc > qc_star,
+                "growth_rate": rate, "wavelength": lam}
+
+    variables = {"state": (np.int8, -1), "Q_s": (float, math.nan),
+                 "Qc_star": (float, math.nan), "unstable": (bool, False),
+                 "growth_rate": (float, math.nan), "wavelength": (float, math.nan)}
     attrs = provenance(method=f"{route} stalling threshold + linear stability of the cortex",
                        route=route,
                        x=x, y=y, state_codes=str({str(k): v for k, v in STATE_CODES.items()}),
                        **{f"param_{k}": v for k, v in params.to_dict().items()},
                        **{f"motor_{k}": v for k, v in motors.to_dict().items()})
-    dims = ("y", "x")
-    return xr.Dataset(
-        {"state": (dims, state), "Q_s": (dims, q_s), "Qc_star": (dims, qc_star),
-         "unstable": (dims, unstable),
-         "growth_rate": (dims, rate), "wavelength": (dims, lam)},
-        coords={"x": xs_a, "y": ys_a}, attrs=attrs)
+    return phase_grid(point, (x, xs), (y, ys), variables, attrs)

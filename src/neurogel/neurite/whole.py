@@ -32,6 +32,7 @@ from ..analytic.neurite import NeuriteState, classify, neurite_state_metamodel
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import MESSAGES, State, Status, provenance
+from ..sweep import grid as sweep_grid
 
 __all__ = [
     "METHODS",
@@ -218,31 +219,25 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     >>> ds.state.values.tolist()
     [[0, 2]]
     """
-    (xn, xv), (yn, yv) = x, y
+    (xn, _), (yn, _) = x, y
     for name in (xn, yn):
         if name not in Dimensionless.names():
             raise ParameterError(f"grid parameter {name!r} must be one of "
                                  f"{list(Dimensionless.names())}")
     if xn == yn:
         raise ParameterError(f"the two grid parameters must differ, got {xn!r} twice")
-    xv, yv = np.asarray(xv, dtype=float), np.asarray(yv, dtype=float)
-    if xv.ndim != 1 or yv.ndim != 1 or xv.size == 0 or yv.size == 0:
-        raise ParameterError("grid values must be non-empty 1-D arrays")
-    s = PAPER_PHYSICAL.scales
-    shape = (yv.size, xv.size)
-    code, length, vel = np.empty(shape, int), np.empty(shape), np.empty(shape)
-    q_s, q_gc = np.empty(shape), np.empty(shape)
-    for i, yy in enumerate(yv):
-        for j, xx in enumerate(xv):
-            st = neurite_state(base.replace(**{xn: float(xx), yn: float(yy)}), method)
-            code[i, j] = STATE_CODES[st.state]
-            length[i, j], vel[i, j], q_s[i, j], q_gc[i, j] = (st.length, st.velocity, st.Q_s,
-                                                              st.Q_gc)
-    dims = ("y", "x")
-    return xr.Dataset(
-        {"state": (dims, code), "length_um": (dims, length * s.length.magnitude),
-         "velocity_um_per_h": (dims, vel * s.velocity.magnitude), "Q_s": (dims, q_s),
-         "Q_gc": (dims, q_gc)},
-        coords={"x": ("x", xv, {"name": xn}), "y": ("y", yv, {"name": yn})},
-        attrs=provenance(method=method, x_name=xn, y_name=yn,
-                         **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))
+    length_um, velocity_um_per_h = (PAPER_PHYSICAL.scales.length.magnitude,
+                                    PAPER_PHYSICAL.scales.velocity.magnitude)
+
+    def point(xx: float, yy: float) -> dict[str, float]:
+        st = neurite_state(base.replace(**{xn: xx, yn: yy}), method)
+        return {"state": STATE_CODES[st.state], "length_um": st.length * length_um,
+                "velocity_um_per_h": st.velocity * velocity_um_per_h, "Q_s": st.Q_s,
+                "Q_gc": st.Q_gc}
+
+    return sweep_grid.phase_grid(
+        point, x, y, {"state": (int, STATE_CODES[State.FAILED]), "length_um": (float, np.nan),
+                      "velocity_um_per_h": (float, np.nan), "Q_s": (float, np.nan),
+                      "Q_gc": (float, np.nan)},
+        provenance(method=method, x_name=xn, y_name=yn,
+                   **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))

@@ -1,5 +1,6 @@
-"""Parameter sweeps at scale: grids, per-point methods, a resumable zarr store, execution on
-local processes or Dask, and the phase boundaries of the (Q, eps) diagram (Fig. 5(a)).
+"""Parameter sweeps at scale: grids, per-point methods and block evaluators, a resumable zarr
+store, execution on local processes or Dask, the phase boundaries of the (Q, eps) diagram
+(Fig. 5(a)), and the one routine of every 2-D phase grid (:func:`phase_grid`).
 
 >>> from neurogel.sweep import Grid, parse_axis, METHODS
 >>> sorted(METHODS)
@@ -7,12 +8,12 @@ local processes or Dask, and the phase boundaries of the (Q, eps) diagram (Fig. 
 """
 
 from .engine import SweepSummary, run_sweep, summarize
-from .grid import Axis, Grid, Points, parse_axis, read_points
+from .grid import Axis, Grid, Points, parse_axis, phase_grid, read_points
 from .methods import METHODS, MethodUnavailable, get_method
 from .store import StoreError, open_dataset, open_store
 
 __all__ = [
     "METHODS", "Axis", "Grid", "MethodUnavailable", "Points", "StoreError", "SweepSummary",
-    "get_method", "open_dataset", "open_store", "parse_axis", "read_points", "run_sweep",
-    "summarize",
+    "get_method", "open_dataset", "open_store", "parse_axis", "phase_grid", "read_points",
+    "run_sweep", "summarize",
 ]

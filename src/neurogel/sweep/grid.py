@@ -10,6 +10,9 @@ Both expose the same small interface, used by the engine and the store: ``dims``
 ``size``, ``coords()``, ``params(index)``, ``block(region)``, ``blocks(chunks)``,
 ``default_chunks(target)`` and ``to_dict()`` (the canonical description that the store
 fingerprints).
+
+:func:`phase_grid` evaluates a function on the plane of two parameters into a labelled
+xarray Dataset; every 2-D phase grid of the package comes from it.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from __future__ import annotations
 import csv
 import itertools
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -26,7 +29,8 @@ import numpy as np
 
 from ..parameters import Dimensionless, ParameterError
 
-__all__ = ["Axis", "Grid", "Points", "Region", "block_regions", "parse_axis", "read_points"]
+__all__ = ["Axis", "Grid", "Points", "Region", "block_regions", "parse_axis", "phase_grid",
+           "read_points"]
 
 #: A block of a sweep: one ``(start, stop)`` pair per dimension.
 Region = tuple[tuple[int, int], ...]
@@ -347,3 +351,64 @@ def read_points(path: str | Path, base: Dimensionless) -> Points:
 
 def _finite(d: dict[str, float]) -> dict[str, float | str]:
     return {k: (v if math.isfinite(v) else str(v)) for k, v in d.items()}
+
+
+def phase_grid(
+    evaluate: Callable[[float, float], Mapping[str, Any] | None],
+    x: tuple[str, Sequence[float] | np.ndarray], y: tuple[str, Sequence[float] | np.ndarray],
+    variables: Mapping[str, tuple[Any, Any]], attrs: Mapping[str, Any] | None = None,
+) -> Any:
+    """Values of ``evaluate`` on the plane of two parameters: the one routine of every 2-D
+    phase grid (whole neurite, explorer, motor model, route comparison).
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(x_value, y_value)`` at one point of the plane: a mapping from variable
+        names to values, or None where the point is not valid (its variables keep their
+        fill values).  Called once per point, ``y`` rows outer and ``x`` inner.
+    x, y : (name, values)
+        The two axes: a name (recorded as the ``name`` attribute of the coordinate) and
+        1-D values.
+    variables : mapping
+        ``name -> (dtype, fill value)`` of every variable ``evaluate`` returns.
+    attrs : mapping, optional
+        Attributes of the dataset.
+
+    Returns
+    -------
+    xarray.Dataset
+        The variables over dims ``(y, x)``, with coordinates ``x`` and ``y``.
+
+    Raises
+    ------
+    ParameterError
+        If the values of an axis are not a non-empty 1-D sequence.
+
+    Examples
+    --------
+    >>> ds = phase_grid(lambda a, b: {"sum": a + b} if a != b else None,
+    ...                 ("a", [1.0, 2.0]), ("b", [1.0, 10.0]), {"sum": ("f8", np.nan)})
+    >>> ds["sum"].values.tolist(), ds.x.attrs["name"]
+    ([[nan, 3.0], [11.0, 12.0]], 'a')
+    """
+    import xarray as xr
+
+    (x_name, x_values), (y_name, y_values) = x, y
+    xv, yv = np.asarray(x_values, dtype=float), np.asarray(y_values, dtype=float)
+    if xv.ndim != 1 or yv.ndim != 1 or xv.size == 0 or yv.size == 0:
+        raise ParameterError(f"the values of the grid axes {x_name!r} and {y_name!r} must be "
+                             f"non-empty 1-D sequences, got shapes {xv.shape} and {yv.shape}")
+    shape = (yv.size, xv.size)
+    data = {name: np.full(shape, fill, dtype=dtype) for name, (dtype, fill) in variables.items()}
+    for i, y_value in enumerate(yv.tolist()):
+        for j, x_value in enumerate(xv.tolist()):
+            values = evaluate(x_value, y_value)
+            if values is None:
+                continue
+            for name, value in values.items():
+                data[name][i, j] = value
+    dims = ("y", "x")
+    return xr.Dataset({name: (dims, values) for name, values in data.items()},
+                      coords={"x": ("x", xv, {"name": x_name}), "y": ("y", yv, {"name": y_name})},
+                      attrs=dict(attrs or {}))
