@@ -10,7 +10,7 @@ It reports
   :mod:`neurogel.uq.groups` against the baseline of one pint map per point
   (:func:`neurogel.uq.model.evaluate_point`), and their largest difference;
 * the same sample run through the sweep engine and store (:func:`neurogel.uq.execute.evaluate`,
-  one vectorised call per block; in a temporary store and in a given one) against the
+  one vectorised call per block; store in memory and on disk) against the
   baseline of the former chunked runner (the same vectorised calls, datasets concatenated in
   memory, no store), one process each, as ratios; the best of three runs of each;
 * Sobol' indices over the five Table I ranges: wall time for ``N (d + 2)`` evaluations;
@@ -23,6 +23,8 @@ The load average before and after is printed: the machine may be shared.
 from __future__ import annotations
 
 import argparse
+import hashlib
+import json
 import os
 import platform
 import tempfile
@@ -32,6 +34,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from neurogel.results import provenance
 from neurogel.uq.calibrate import CalibrationProblem, fit, posterior
 from neurogel.uq.execute import evaluate
 from neurogel.uq.forward import predict
@@ -62,19 +65,24 @@ def bench_map(space: ParameterSpace, n: int) -> None:
 
 def chunked_baseline(space: ParameterSpace, X: np.ndarray, chunk_size: int = 256
                      ) -> xr.Dataset:
-    """The former chunked runner without a store, in this process (the baseline): one
-    vectorised evaluation and one dataset per chunk, concatenated."""
+    """The former chunked runner without a store, in this process (the baseline): the
+    sample's fingerprint, one vectorised evaluation and one dataset per chunk, concatenated."""
+    digest = hashlib.sha256(json.dumps(space.to_dict(), sort_keys=True).encode())
+    digest.update(np.ascontiguousarray(X, dtype=np.float64).tobytes())
     parts = []
     for start in range(0, X.shape[0], chunk_size):
         Xc = X[start:start + chunk_size]
         out = evaluate_sample(space, Xc)
-        data = {r.name: ("sample", Xc[:, j], {"units": r.unit})
+        data = {r.name: ("sample", Xc[:, j], {"units": r.unit, "role": "input",
+                                              "distribution": r.distribution})
                 for j, r in enumerate(space.ranges)}
         data.update({k: ("sample", v.astype(np.int8) if k == "state" else v,
                          dict(OUTPUTS[k], flag_values=list(range(len(STATE_NAMES))))
                          if k == "state" else OUTPUTS[k]) for k, v in out.items()})
         parts.append(xr.Dataset(data, coords={"sample": np.arange(start, start + len(Xc))}))
-    return xr.concat(parts, dim="sample")
+    ds = xr.concat(parts, dim="sample")
+    ds.attrs.update(provenance(route="metamodel", fingerprint=digest.hexdigest()))
+    return ds
 
 
 def _best(repeats: int, func, *args, **kwargs):  # type: ignore[no-untyped-def]
@@ -91,7 +99,7 @@ def bench_executors(space: ParameterSpace, n: int) -> None:
         t_store, _ = _best(3, lambda: evaluate(space, X, workers=1, store=next(stores)))
     same = all(np.array_equal(a[k].values, b[k].values, equal_nan=True) for k in OUTPUTS)
     print(f"{n} samples, 1 process, best of 3: former chunked runner (baseline, no store) "
-          f"{t_base:.3f} s; sweep engine, temporary store {t_sweep:.3f} s "
+          f"{t_base:.3f} s; sweep engine, store in memory {t_sweep:.3f} s "
           f"(ratio {t_sweep / t_base:.2f}), given store {t_store:.3f} s "
           f"(ratio {t_store / t_base:.2f}); outputs identical: {same}")
 
