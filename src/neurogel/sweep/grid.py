@@ -20,17 +20,18 @@ from __future__ import annotations
 import csv
 import itertools
 import math
+from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from ..parameters import Dimensionless, ParameterError
 
-__all__ = ["Axis", "Grid", "Points", "Region", "block_regions", "parse_axis", "phase_grid",
-           "read_points"]
+__all__ = ["Axis", "Grid", "PointList", "Points", "Region", "block_regions", "parse_axis",
+           "phase_grid", "read_points"]
 
 #: A block of a sweep: one ``(start, stop)`` pair per dimension.
 Region = tuple[tuple[int, int], ...]
@@ -248,8 +249,43 @@ class Grid:
                          for ax in self.axes]}
 
 
+class PointList(ABC):
+    """A grid that lists its points along one dimension, in blocks of consecutive points.
+
+    Subclasses (:class:`Points`, the uncertainty sample :class:`neurogel.uq.sample.Sample`)
+    give ``shape`` and the rest of the grid interface; the dimension is named by
+    :attr:`dimension`.
+    """
+
+    #: Name of the single dimension.
+    dimension: ClassVar[str] = "point"
+
+    @property
+    @abstractmethod
+    def shape(self) -> tuple[int, ...]:
+        """``(number of points,)``."""
+
+    @property
+    def dims(self) -> tuple[str, ...]:
+        """The single dimension."""
+        return (self.dimension,)
+
+    @property
+    def size(self) -> int:
+        """Number of points."""
+        return self.shape[0]
+
+    def default_chunks(self, target: int) -> tuple[int, ...]:
+        """Blocks of ``target`` consecutive points."""
+        return (max(1, min(int(target), self.size)),)
+
+    def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
+        """Regions of consecutive points."""
+        return block_regions(self.shape, chunks)
+
+
 @dataclass(frozen=True)
-class Points:
+class Points(PointList):
     """An explicit list of points: ``columns[name][k]`` is group ``name`` at point ``k``.
 
     Parameters
@@ -282,19 +318,9 @@ class Points:
             self.params((k,))
 
     @property
-    def dims(self) -> tuple[str, ...]:
-        """The single dimension ``point``."""
-        return ("point",)
-
-    @property
     def shape(self) -> tuple[int, ...]:
         """``(number of points,)``."""
         return (len(next(iter(self.columns.values()))),)
-
-    @property
-    def size(self) -> int:
-        """Number of points."""
-        return self.shape[0]
 
     def coords(self) -> dict[str, Any]:
         """Index coordinate ``point`` plus one coordinate per listed group along it."""
@@ -311,14 +337,6 @@ class Points:
         """The points in ``region``."""
         ((a, b),) = region
         return Points(self.base, {k: v[a:b] for k, v in self.columns.items()})
-
-    def default_chunks(self, target: int) -> tuple[int, ...]:
-        """Blocks of ``target`` consecutive points."""
-        return (max(1, min(int(target), self.size)),)
-
-    def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
-        """Regions of consecutive points."""
-        return block_regions(self.shape, chunks)
 
     def to_dict(self) -> dict[str, Any]:
         """Canonical description for fingerprints and attrs."""

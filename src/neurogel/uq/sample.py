@@ -2,10 +2,11 @@
 
 A :class:`Sample` holds the sampled values ``X`` (shape ``(n, d)``, Table I units, columns
 in the order of ``space.names``) and the description of their space, and offers the grid
-interface of :mod:`neurogel.sweep.grid` that the sweep engine and store use: one dimension
-``sample``, blocks of consecutive samples, the sampled parameters as coordinates along it
-(with their units and distributions) and a canonical description that the store
-fingerprints (the space, the size and the SHA-256 of the values).
+interface of :mod:`neurogel.sweep.grid` that the sweep engine and store use (it is a
+:class:`~neurogel.sweep.grid.PointList`): one dimension ``sample``, blocks of consecutive
+samples, the sampled parameters as coordinates along it (with their units and
+distributions) and a canonical description that the store fingerprints (the space, the size
+and the SHA-256 of the values).
 
 It carries the space as its JSON text, not as a :class:`~neurogel.uq.space.ParameterSpace`:
 a block travels to a worker process with every task, and the text pickles in microseconds
@@ -17,14 +18,13 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from ..parameters import ParameterError
-from ..sweep.grid import Region, block_regions
+from ..sweep.grid import PointList, Region
 from .space import ParameterSpace
 
 __all__ = ["Sample", "space_from_json"]
@@ -37,7 +37,7 @@ def space_from_json(text: str) -> ParameterSpace:
 
 
 @dataclass(frozen=True, eq=False)
-class Sample:
+class Sample(PointList):
     """The points ``values`` of the space described by ``space_json``, as a sweep grid.
 
     Build it with :meth:`of`, which validates the shape of the values.
@@ -53,6 +53,9 @@ class Sample:
     space_json: str
     values: np.ndarray
     start: int = 0
+
+    #: The dimension of a sample.
+    dimension: ClassVar[str] = "sample"
 
     @classmethod
     def of(cls, space: ParameterSpace, X: np.ndarray) -> Sample:
@@ -77,19 +80,9 @@ class Sample:
         return space_from_json(self.space_json)
 
     @property
-    def dims(self) -> tuple[str, ...]:
-        """The single dimension ``sample``."""
-        return ("sample",)
-
-    @property
     def shape(self) -> tuple[int, ...]:
         """``(number of samples,)``."""
         return (self.values.shape[0],)
-
-    @property
-    def size(self) -> int:
-        """Number of samples."""
-        return self.shape[0]
 
     def coords(self) -> dict[str, Any]:
         """Index coordinate ``sample`` and one coordinate per sampled parameter along it."""
@@ -104,14 +97,6 @@ class Sample:
         """The samples in ``region``."""
         ((a, b),) = region
         return Sample(self.space_json, self.values[a:b], self.start + a)
-
-    def default_chunks(self, target: int) -> tuple[int, ...]:
-        """Blocks of ``target`` consecutive samples."""
-        return (max(1, min(int(target), self.size)),)
-
-    def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
-        """Regions of consecutive samples."""
-        return block_regions(self.shape, chunks)
 
     def to_dict(self) -> dict[str, Any]:
         """Canonical description for the store's fingerprint: space, size, values' digest."""
