@@ -94,3 +94,13 @@ def test_fixed_parameters_from_options_and_files(tmp_path):
                                          "--json", *extra]))
         value = float(data["chi_cbar (Pa)"].split()[0])
         assert value == pytest.approx(90.0, rel=1e-3)
+
+
+def test_uq_store_resumes_and_refuses_another_sample(tmp_path):
+    store = str(tmp_path / "sample.zarr")
+    args = ["uq", "--n", "40", "--seed", "2", "--store", store, "--workers", "1", "--json"]
+    first = _json(runner.invoke(app, args))
+    again = _json(runner.invoke(app, args))  # every block already stored: read back
+    assert again["summary"]["data_vars"] == first["summary"]["data_vars"]
+    other = runner.invoke(app, [*args[:4], "3", *args[5:]])
+    assert other.exit_code == 2 and "other parameters or settings" in other.output
