@@ -43,7 +43,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..results import MESSAGES, State, Status
-from .grid import Grid, Points, Region
+from .grid import Grid, Points, Region, SweepGrid
 from .methods import PointResult, Threshold, get_method, threshold_key
 from .store import VARIABLES, SweepStore, Variable, open_store
 
@@ -96,7 +96,7 @@ class BlockTask:
     method name stands for its :class:`PointMethod`)."""
 
     region: Region
-    grid: Any
+    grid: SweepGrid
     evaluator: BlockEvaluator
 
     def __post_init__(self) -> None:
@@ -391,7 +391,7 @@ def _slabs(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[tuple[sl
 
 
 def run_sweep(
-    grid: Grid | Points | Any, method: str | BlockEvaluator, store: str | Path | None, *,
+    grid: SweepGrid, method: str | BlockEvaluator, store: str | Path | None, *,
     workers: int | None = None, scheduler: str | None = None, dask_workers: int | None = None,
     chunks: tuple[int, ...] | None = None, chunk_points: int = 256,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
@@ -400,10 +400,10 @@ def run_sweep(
 
     Parameters
     ----------
-    grid : Grid or Points or another grid
-        What to sweep: any object with the interface of :mod:`neurogel.sweep.grid`
-        (``dims``, ``shape``, ``size``, ``coords``, ``block``, ``blocks``,
-        ``default_chunks``, ``to_dict``) that ``method`` can evaluate.
+    grid : SweepGrid
+        What to sweep (a :class:`~neurogel.sweep.grid.Grid`, a
+        :class:`~neurogel.sweep.grid.Points` list, or another
+        :class:`~neurogel.sweep.grid.SweepGrid` that ``method`` can evaluate).
     method : str or BlockEvaluator
         A name in :data:`neurogel.sweep.methods.METHODS` (its :class:`PointMethod`), or a
         block evaluator.

@@ -6,10 +6,10 @@ list holds one value per swept group and per point instead (a single ``point`` d
 Both are frozen and validated on construction: every point they describe is a valid
 ``Dimensionless``, so a sweep never discovers invalid input half way through.
 
-Both expose the same small interface, used by the engine and the store: ``dims``, ``shape``,
-``size``, ``coords()``, ``params(index)``, ``block(region)``, ``blocks(chunks)``,
+Both expose the small interface :class:`SweepGrid` that the engine and the store use:
+``dims``, ``shape``, ``size``, ``coords()``, ``block(region)``, ``blocks(chunks)``,
 ``default_chunks(target)`` and ``to_dict()`` (the canonical description that the store
-fingerprints).
+fingerprints), and ``params(index)``, the point that the per-point methods evaluate.
 
 :func:`phase_grid` evaluates a function on the plane of two parameters into a labelled
 xarray Dataset; every 2-D phase grid of the package comes from it.
@@ -24,19 +24,50 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Protocol
 
 import numpy as np
 
 from ..parameters import Dimensionless, ParameterError
 
-__all__ = ["Axis", "Grid", "PointList", "Points", "Region", "block_regions", "parse_axis",
-           "phase_grid", "read_points"]
+__all__ = ["Axis", "Grid", "PointList", "Points", "Region", "SweepGrid", "block_regions",
+           "parse_axis", "phase_grid", "read_points"]
 
 #: A block of a sweep: one ``(start, stop)`` pair per dimension.
 Region = tuple[tuple[int, int], ...]
 
 _SWEEPABLE = Dimensionless.names()
+
+
+class SweepGrid(Protocol):
+    """The interface of what a sweep covers, used by the engine and the store."""
+
+    @property
+    def dims(self) -> tuple[str, ...]:
+        """Dimension names."""
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Number of points along each dimension."""
+
+    @property
+    def size(self) -> int:
+        """Number of points."""
+
+    def coords(self) -> dict[str, Any]:
+        """xarray coordinates: ``name -> (dim, values[, attributes])``."""
+
+    def block(self, region: Region) -> Any:
+        """The sub-grid covering ``region``."""
+
+    def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
+        """Regions of the blocks of shape ``chunks``."""
+
+    def default_chunks(self, target: int) -> tuple[int, ...]:
+        """Block shape of about ``target`` points."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Canonical description, fingerprinted by the store."""
 
 
 def _check_name(name: str) -> str:

@@ -29,7 +29,7 @@ import numpy as np
 
 from .._version import __version__
 from ..results import provenance
-from .grid import Grid, Points, Region
+from .grid import Region, SweepGrid
 
 __all__ = ["DONE", "FORMAT", "VARIABLES", "StoreError", "SweepStore", "Variable", "fingerprint",
            "open_store", "sweep_spec"]
@@ -62,7 +62,7 @@ class StoreError(ValueError):
     """A store that cannot be used for this sweep: foreign, corrupt, or made differently."""
 
 
-def sweep_spec(grid: Grid | Points | Any, method: str, settings: dict[str, Any] | None = None
+def sweep_spec(grid: SweepGrid, method: str, settings: dict[str, Any] | None = None
                ) -> dict[str, Any]:
     """Canonical description of a sweep: what it covers, how, and with which code version."""
     return {"format": FORMAT, "grid": grid.to_dict(), "method": method,
@@ -126,7 +126,7 @@ class SweepStore:
         """Boolean array of the points already computed (one byte per point)."""
         return np.asarray(self.arrays["done"][...], dtype=bool)
 
-    def pending(self, grid: Grid | Points | Any) -> list[Region]:
+    def pending(self, grid: SweepGrid) -> list[Region]:
         """Regions of the blocks that have at least one point not yet done."""
         done = self.done_mask()
         return [r for r in grid.blocks(self.chunks)
@@ -166,7 +166,7 @@ def open_dataset(path: str | Path, lazy: bool = True) -> Any:
     return xr.open_zarr(Path(path), consolidated=False, chunks=None).load()
 
 
-def open_store(path: str | Path | None, grid: Grid | Points | Any, method: str,
+def open_store(path: str | Path | None, grid: SweepGrid, method: str,
                settings: dict[str, Any] | None = None, chunks: tuple[int, ...] | None = None,
                variables: dict[str, Variable] | None = None) -> SweepStore:
     """Create the store of a sweep, or reopen it to resume.
@@ -175,8 +175,8 @@ def open_store(path: str | Path | None, grid: Grid | Points | Any, method: str,
     ----------
     path : str or Path or None
         Directory of the zarr store; None keeps the store in memory (nothing to resume).
-    grid : Grid or Points or another grid
-        What the sweep covers (the interface of :mod:`neurogel.sweep.grid`).
+    grid : SweepGrid
+        What the sweep covers.
     method : str
         Name of the sweep method (of its evaluator).
     settings : dict, optional
@@ -206,7 +206,7 @@ def open_store(path: str | Path | None, grid: Grid | Points | Any, method: str,
     return _reopen(Path(path), grid, spec, variables)
 
 
-def _attributes(grid: Grid | Points | Any, spec: dict[str, Any], chunks: tuple[int, ...]
+def _attributes(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...]
                 ) -> dict[str, Any]:
     """The store's attributes: provenance, format, fingerprint, description and layout."""
     return provenance(method=spec["method"], neurogel_sweep_format=FORMAT,
@@ -215,7 +215,7 @@ def _attributes(grid: Grid | Points | Any, spec: dict[str, Any], chunks: tuple[i
                       sweep_dims=list(grid.dims))
 
 
-def _variable_attributes(grid: Grid | Points | Any, coords: dict[str, Any],
+def _variable_attributes(grid: SweepGrid, coords: dict[str, Any],
                          variables: dict[str, Variable]) -> dict[str, dict[str, Any]]:
     """Attributes of every data variable; the grid's extra coordinates are named on each."""
     extra = " ".join(n for n in coords if n not in grid.dims)
@@ -223,7 +223,7 @@ def _variable_attributes(grid: Grid | Points | Any, coords: dict[str, Any],
             for name, (_, _, attrs) in {**variables, "done": DONE}.items()}
 
 
-def _in_memory(grid: Grid | Points | Any, spec: dict[str, Any], chunks: tuple[int, ...],
+def _in_memory(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...],
                variables: dict[str, Variable]) -> SweepStore:
     """A store of numpy arrays with the layout of a zarr one."""
     arrays = {name: np.full(grid.shape, fill, dtype=object if dtype is str else dtype)
@@ -232,7 +232,7 @@ def _in_memory(grid: Grid | Points | Any, spec: dict[str, Any], chunks: tuple[in
                       grid.coords(), arrays)
 
 
-def _create(path: Path, grid: Grid | Points | Any, spec: dict[str, Any],
+def _create(path: Path, grid: SweepGrid, spec: dict[str, Any],
             chunks: tuple[int, ...], variables: dict[str, Variable]) -> None:
     """Build the store in a temporary directory and rename it into place (atomic)."""
     import zarr
@@ -256,7 +256,7 @@ def _create(path: Path, grid: Grid | Points | Any, spec: dict[str, Any],
     os.replace(tmp, path)
 
 
-def _reopen(path: Path, grid: Grid | Points | Any, spec: dict[str, Any],
+def _reopen(path: Path, grid: SweepGrid, spec: dict[str, Any],
             variables: dict[str, Variable]) -> SweepStore:
     import zarr
 
