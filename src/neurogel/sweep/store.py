@@ -215,14 +215,6 @@ def _attributes(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...]
                       sweep_dims=list(grid.dims))
 
 
-def _variable_attributes(grid: SweepGrid, coords: dict[str, Any],
-                         variables: dict[str, Variable]) -> dict[str, dict[str, Any]]:
-    """Attributes of every data variable; the grid's extra coordinates are named on each."""
-    extra = " ".join(n for n in coords if n not in grid.dims)
-    return {name: dict(attrs, coordinates=extra) if extra else dict(attrs)
-            for name, (_, _, attrs) in {**variables, "done": DONE}.items()}
-
-
 def _in_memory(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...],
                variables: dict[str, Variable]) -> SweepStore:
     """A store of numpy arrays with the layout of a zarr one."""
@@ -248,11 +240,11 @@ def _create(path: Path, grid: SweepGrid, spec: dict[str, Any],
                                  chunks=values.shape, dimension_names=(dim,),
                                  attributes=attrs[0] if attrs else {})
         arr[...] = values
-    attributes = _variable_attributes(grid, coords, variables)
-    for name, (dtype, fill, _) in {**variables, "done": DONE}.items():
+    extra = " ".join(n for n in coords if n not in grid.dims)
+    for name, (dtype, fill, attrs) in {**variables, "done": DONE}.items():
+        attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
         group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks,
-                           fill_value=fill, dimension_names=grid.dims,
-                           attributes=attributes[name])
+                           fill_value=fill, dimension_names=grid.dims, attributes=attributes)
     os.replace(tmp, path)
 
 
