@@ -153,8 +153,8 @@ def evaluate(
 
     check_route(route)
     sample = Sample.of(space, X)
-    for name, v in (("chunk_size", chunk_size), ("workers", workers)):
-        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 1):
+    for name, v in (("chunk_size", chunk_size), ("workers", 1 if workers is None else workers)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
             raise ParameterError(f"{name} must be an integer >= 1, got {v!r}")
     where = ({"dask_workers": workers or os.cpu_count() or 1} if scheduler == "local"
              else {"scheduler": scheduler})
