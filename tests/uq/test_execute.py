@@ -96,3 +96,46 @@ def test_a_block_is_evaluated_in_one_call():
     assert set(out) == set(VARIABLES) and all(v.shape == (8,) for v in out.values())
     assert block.coords()["sample"][1].tolist() == list(range(4, 12))
     assert sample.to_dict()["values_sha256"] != block.to_dict()["values_sha256"]
+
+
+KILLED_RUN = """
+import sys
+from neurogel.uq.execute import evaluate
+from neurogel.uq.space import ParameterSpace
+space = ParameterSpace.table_i()
+evaluate(space, space.sample(400, seed=6), store=sys.argv[1], chunk_size=2, workers=1)
+"""
+
+
+@pytest.mark.slow
+def test_sample_killed_with_sigkill_resumes_to_the_uninterrupted_store(tmp_path):
+    """A process evaluating a sample into a store is killed (SIGKILL) mid-way; the same
+    evaluation run again completes the store exactly as an uninterrupted run."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = tmp_path / "k.zarr"
+    proc = subprocess.Popen([sys.executable, "-c", KILLED_RUN, str(path)],
+                            start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if (path / "zarr.json").exists() and \
+                int(zarr.open_group(path, mode="r")["done"][...].sum()) >= 20:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, f"the run ended before it could be killed: {proc.stderr.read()}"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed_at = int(zarr.open_group(path, mode="r")["done"][...].sum())
+    assert 0 < killed_at < 400
+    X = SPACE.sample(400, seed=6)
+    observer = KillAfter()
+    evaluate(SPACE, X, store=path, chunk_size=2, workers=1, progress=observer)
+    assert observer.resumed == killed_at
+    reference = tmp_path / "ref.zarr"
+    evaluate(SPACE, X, store=reference, chunk_size=50, workers=1)
+    assert_same_store(reference, path)
