@@ -23,8 +23,7 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
     out = tmp_path / "summary.nc"
     data = _json(runner.invoke(app, ["uq", "--n", "200", "--seed", "3", "--vary", "chi_cbar",
                                      "--vary", "zeta_c=1e14Pa*s/m^2:1e15Pa*s/m^2:log-uniform",
-                                     "--out", str(out),
-                                     "--engine", "chunks", "--json"]))
+                                     "--out", str(out), "--json"]))
     prob = data["summary"]["data_vars"]["probability"]["data"]
     assert sum(row[0] for row in prob) == pytest.approx(1.0)
     ds = xr.open_dataset(out, engine="h5netcdf")
@@ -36,8 +35,7 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
 def test_sensitivity_command(tmp_path):
     out = tmp_path / "sobol.zarr"
     result = runner.invoke(app, ["sensitivity", "--n", "32", "--vary", "zeta_c", "--vary",
-                                 "chi_cbar", "--output", "margin_s", "--out", str(out),
-                                 "--engine", "chunks"])
+                                 "chi_cbar", "--output", "margin_s", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert "zeta_c" in result.stdout and "ST" in result.stdout
     with warnings.catch_warnings():
@@ -110,3 +108,13 @@ def test_a_bare_number_in_a_physical_table_is_refused_by_name(tmp_path):
     toml.write_text("[physical]\nL = 15\n")
     result = runner.invoke(app, ["uq", "--n", "5", "--params", str(toml)])
     assert result.exit_code == 2 and "'L' needs a unit (Table I: m)" in result.output
+
+
+def test_uq_store_resumes_and_refuses_another_sample(tmp_path):
+    store = str(tmp_path / "sample.zarr")
+    args = ["uq", "--n", "40", "--seed", "2", "--store", store, "--workers", "1", "--json"]
+    first = _json(runner.invoke(app, args))
+    again = _json(runner.invoke(app, args))  # every block already stored: read back
+    assert again["summary"]["data_vars"] == first["summary"]["data_vars"]
+    other = runner.invoke(app, [*args[:4], "3", *args[5:]])
+    assert other.exit_code == 2 and "other parameters or settings" in other.output

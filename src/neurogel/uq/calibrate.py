@@ -48,7 +48,7 @@ class CalibrationProblem:
 
     Examples
     --------
-    >>> space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+    >>> space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
     >>> res = fit(CalibrationProblem(space, obs))
     >>> round(res.value("sigma_mu"), 2), round(res.groups["Qmu"], 4)
