@@ -2,6 +2,7 @@
 
     python benchmarks/bench_startup.py            # median of 5 runs per command
     python benchmarks/bench_startup.py --repeats 9
+    python benchmarks/bench_startup.py --quick     # 3 runs per command
 
 It reports, per command, the median wall time, the median CPU time of the process and the
 ratio to ``python -c pass``.  typer 0.29 validates every option through pydantic (about
@@ -58,7 +59,10 @@ def timed(argv: list[str], repeats: int) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="runs per command (median)")
+    parser.add_argument("--quick", action="store_true", help="3 runs per command")
     args = parser.parse_args()
+    if args.quick:
+        args.repeats = 3
     import typer
 
     print(f"python {sys.version.split()[0]}, typer {typer.__version__}")
