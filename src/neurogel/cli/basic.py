@@ -131,13 +131,15 @@ def static(
 ) -> None:
     """Static length of the axoplasm at the load --Q."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
-    from ..analytic import metamodel, static_eps0
-
     out: dict[str, Any] = {"route": route.value, "Q": p.Q}
     if route is StaticRoute.eps0:
+        from ..analytic import static_eps0
+
         r = static_eps0.static_length(p)
         out.update(length=r.length, Q_s=r.Q_s0, status=int(r.status), message=r.message)
     elif route is StaticRoute.metamodel:
+        from ..analytic import metamodel
+
         length = metamodel.static_length(p)
         ok = 0.0 < length < math.inf
         out.update(length=length if ok else math.nan, Q_s=metamodel.threshold(p),
@@ -169,12 +171,14 @@ def threshold(
 ) -> None:
     """Stalling threshold Q_s of the axoplasm (Q_s0 for eps -> 0)."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    from ..analytic import metamodel, static_eps0
-
     out: dict[str, Any] = {"route": route.value, "Q_mu": p.Qmu}
     if route is StaticRoute.eps0:
+        from ..analytic import static_eps0
+
         out.update(Q_s=static_eps0.threshold(p), status=0, message="closed form")
     elif route is StaticRoute.metamodel:
+        from ..analytic import metamodel
+
         out.update(Q_s=metamodel.threshold(p), status=0, message="closed form")
     else:
         from ..axoplasm.steady import stalling_threshold

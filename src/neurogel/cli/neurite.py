@@ -22,7 +22,6 @@ from .options import (
     VpOpt,
     WOpt,
     build_params,
-    console,
     emit,
     format_value,
     guarded,
@@ -101,9 +100,9 @@ def treat(
         emit(out, True)
         return
     changed = {k: (v, q.to_dict()[k]) for k, v in p.to_dict().items() if q.to_dict()[k] != v}
-    console().print(f"treatments: {', '.join(out['treatments'])}  (route {route.value})")
+    typer.echo(f"treatments: {', '.join(out['treatments'])}  (route {route.value})")
     for k, (v0, v1) in changed.items():
-        console().print(f"  {k}: {v0:.6g} -> {v1:.6g}")
+        typer.echo(f"  {k}: {v0:.6g} -> {v1:.6g}")
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
             for k in before if k not in ("route",)}
     emit(rows, False, "neurite state before -> after")

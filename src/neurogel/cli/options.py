@@ -85,18 +85,18 @@ def build_params(
 
 
 def emit(data: dict[str, Any], as_json: bool, title: str = "") -> None:
-    """Print ``data`` as JSON (:func:`neurogel.jsonable.dumps`), or as a two-column table."""
+    """Print ``data`` as JSON (:func:`neurogel.jsonable.dumps`), or as a two-column table of
+    plain text (quantity, value; a closed-form command then loads no table library)."""
     if as_json:
         sys.stdout.write(dumps(data) + "\n")
         return
-    from rich.table import Table
-
-    table = Table(title=title or None, show_header=True, header_style="bold")
-    table.add_column("quantity")
-    table.add_column("value")
-    for key, value in data.items():
-        table.add_row(str(key), format_value(value))
-    console().print(table)
+    rows = [(str(key), format_value(value)) for key, value in data.items()]
+    width = max([len("quantity"), *(len(k) for k, _ in rows)])
+    lines = [title] if title else []
+    lines.append(f"  {'quantity':<{width}}  value")
+    lines.append(f"  {'-' * width}  {'-' * 5}")
+    lines += [f"  {key:<{width}}  {value}" for key, value in rows]
+    typer.echo("\n".join(lines))
 
 
 def format_value(value: Any) -> str:
