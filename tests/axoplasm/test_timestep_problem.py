@@ -18,6 +18,7 @@ from neurogel.axoplasm import (
     simulate,
     write_dataset,
 )
+from neurogel.axoplasm.timestep import default_budget, default_start
 from neurogel.parameters import Dimensionless, ParameterError
 from neurogel.physical import PhysicalParameters
 from neurogel.results import State, Status
@@ -135,3 +136,18 @@ def test_progress_callback_and_classify_defaults():
     assert res.state is State.COLLAPSE and seen and seen[-1].t <= res.problem.t_end
     assert res.problem.l0 == pytest.approx(max(FAST.density_layer_width,
                                                10 * FAST.velocity_layer_width))
+
+
+@pytest.mark.parametrize("Q", [0.1, 0.045])  # motile after 492 steps, static after 18
+def test_saves_over_run_cover_the_span_and_leave_the_run_unchanged(Q):
+    p = Dimensionless(Q=Q)
+    length, rho0 = default_start(p)
+    prob = AxoplasmProblem(p, l0=length, t_end=default_budget(p), rho0=rho0)
+    plain = simulate(prob, n_saves=21)
+    spread = simulate(prob, n_saves=21, saves_over_run=True)
+    assert (spread.state, spread.length, spread.velocity, spread.t_final) == (
+        plain.state, plain.length, plain.velocity, plain.t_final)
+    times = np.asarray(spread.snapshots.times)
+    assert len(plain.snapshots.times) < 21 <= times.size <= 2 * 21
+    assert times[0] == 0.0 and times[-1] == pytest.approx(spread.t_final)
+    assert np.all(np.diff(times) > 0) and np.max(np.diff(times)) < 0.2 * spread.t_final

@@ -150,7 +150,8 @@ def simulate(problem: AxoplasmProblem, options: SolverOptions | None = None, *,
         ``t_end``): besides the default save times (where the steps end, as without this
         option, so the run is the same), the ends of the steps that pass a time of a grid of
         spacing ``dt``; whenever ``2 n_saves`` are kept, every other one is dropped and ``dt``
-        doubles.
+        doubles.  A decided run of fewer steps than ``n_saves`` is integrated a second time
+        to its ``t_final``, saving at ``n_saves`` equal times.
     progress : callable, optional
         Called with a :class:`ProgressInfo` at every state check (the library prints nothing).
 
@@ -177,12 +178,29 @@ def simulate(problem: AxoplasmProblem, options: SolverOptions | None = None, *,
             raise ParameterError(f"'n_saves' must be an integer >= 2, got {n_saves!r}")
         save_times = np.linspace(0.0, problem.t_end, int(n_saves))
         if saves_over_run:
-            return _Run(problem, options, save_times, progress, int(n_saves)).run()
+            return _saved_over_run(problem, options, save_times, progress, int(n_saves))
     save_times = np.unique(np.asarray(save_times, dtype=float))
     if save_times.size and (save_times[0] < 0.0 or save_times[-1] > problem.t_end
                             or not np.all(np.isfinite(save_times))):
         raise ParameterError(f"'save_times' must lie in [0, t_end = {problem.t_end:g}]")
     return _Run(problem, options, save_times, progress).run()
+
+
+def _saved_over_run(problem: AxoplasmProblem, options: SolverOptions, save_times: Array,
+                    progress: Callable[[ProgressInfo], None] | None,
+                    n_saves: int) -> SimulationResult:
+    """:func:`simulate` with ``saves_over_run``: a decided run of fewer than ``n_saves`` steps
+    (so fewer snapshots) is integrated again to its ``t_final`` without deciding, with
+    ``n_saves`` equally spaced save times; its snapshots replace the first run's, whose
+    results (state, length, velocity, statistics) are kept."""
+    result = _Run(problem, options, save_times, progress, n_saves).run()
+    if result.success and len(result.snapshots.times) < n_saves and result.t_final > 0.0:
+        dense = _Run(problem.replace(t_end=result.t_final),
+                     SolverOptions(**{**options.__dict__, "decide": False}),
+                     np.linspace(0.0, result.t_final, n_saves), None).run()
+        if dense.success:
+            result.snapshots = dense.snapshots
+    return result
 
 
 class _Run:

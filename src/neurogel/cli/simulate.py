@@ -49,8 +49,8 @@ def simulate_command(
         "--growth-cone", help="Couple the tip load to the growth cone, V_gc(Q) = dl/dt.",
         rich_help_panel=_S)] = False,
     n_saves: Annotated[int, typer.Option(
-        "--n-saves", help="Saved snapshots: between N and 2N over the span the run covers "
-        "(at most one per step).", rich_help_panel=_S)] = 101,
+        "--n-saves", help="Saved snapshots: between N and 2N over the span the run covers.",
+        rich_help_panel=_S)] = 101,
     dimensionless: Annotated[bool, typer.Option(
         "--dimensionless", help="Save and plot in the scales of Eq. (15) instead of um, h, "
         "um/h and Pa.")] = False,
