@@ -11,11 +11,16 @@ paper) depends on six dimensionless groups plus the growth-cone polymerisation v
 ``Qmu``   microtubule stall load -log(rho_bar / rho_0);
 ``vp``    actin polymerisation velocity at the growth-cone front, non-negative;
 
-and, for the growth cone only, ``gc_length_ratio`` = L / (2 l_c) (infinite by default, the
-limit L >> 2 l_c used in the paper's Eq. velocity_cone).
+and, for the growth cone only, ``gc_length_ratio`` = L / (2 l_c) (``inf`` is the limit
+L >> 2 l_c used in the paper's Eq. velocity_cone).
 
-Physical parameters (Table I) live in :mod:`neurogel.physical`; this module holds the
-dimensionless description that every solver works with.
+The defaults are Table I of the paper mapped by Eq. non_dim
+(:func:`neurogel.table_i.dimensionless_groups`), so that ``Dimensionless()`` and
+``PhysicalParameters().to_dimensionless()`` are the same point: :data:`PAPER_DEFAULTS`, with
+``vp = 0.149`` and ``gc_length_ratio = 5.30``.  The paper's text rounds these to ``vp = 0.14``
+and ``L >> 2 l_c``; that point is :data:`PAPER_TEXT`, used only to redraw the paper's figures
+as printed.  Physical parameters with units live in :mod:`neurogel.physical`; this module
+holds the dimensionless description that every solver works with.
 """
 
 from __future__ import annotations
@@ -27,7 +32,10 @@ from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Dimensionless", "PAPER_DEFAULTS", "ParameterError", "check_finite", "check_names"]
+from .table_i import dimensionless_groups, table_i_typical
+
+__all__ = ["Dimensionless", "PAPER_DEFAULTS", "PAPER_TEXT", "ParameterError", "check_finite",
+           "check_names"]
 
 
 class ParameterError(ValueError):
@@ -92,6 +100,10 @@ def _describe_range(name: str) -> str:
     return f"{left}{lo:g}, {hi:g}{right}"
 
 
+#: The groups of Table I (Eq. non_dim): the one source of the defaults below.
+_TABLE_I_GROUPS: dict[str, float] = dimensionless_groups(table_i_typical())
+
+
 def _in_range(name: str, value: float) -> bool:
     lo, hi, lo_open, hi_open = _RANGES[name]
     above = value > lo if lo_open else value >= lo
@@ -125,6 +137,7 @@ class Dimensionless:
     Notes
     -----
     Only ``Q - Qmu`` and ``Qc - Qmu`` enter the axoplasm problem (Sec. II.D of the paper).
+    Every default is the Table I value of the group (see the module docstring).
 
     Examples
     --------
@@ -138,14 +151,14 @@ class Dimensionless:
     parameter 'w' given an invalid value: 1.5; allowed range is (0, 1)
     """
 
-    w: float = 0.1
-    a: float = 0.1
-    eps: float = 1e-3
-    Q: float = 0.0
-    Qc: float = 0.3
-    Qmu: float = 0.03
-    vp: float = 0.14
-    gc_length_ratio: float = math.inf
+    w: float = _TABLE_I_GROUPS["w"]
+    a: float = _TABLE_I_GROUPS["a"]
+    eps: float = _TABLE_I_GROUPS["eps"]
+    Q: float = _TABLE_I_GROUPS["Q"]
+    Qc: float = _TABLE_I_GROUPS["Qc"]
+    Qmu: float = _TABLE_I_GROUPS["Qmu"]
+    vp: float = _TABLE_I_GROUPS["vp"]
+    gc_length_ratio: float = _TABLE_I_GROUPS["gc_length_ratio"]
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -229,12 +242,20 @@ class Dimensionless:
 
     @property
     def Q_gc(self) -> float:
-        """Growth-cone stall load sqrt(a) v_p tanh(L / 2 l_c) (Sec. III)."""
-        return math.sqrt(self.a) * self.vp * math.tanh(self.gc_length_ratio)
+        """Growth-cone stall load (:func:`neurogel.analytic.growth_cone.stall_load`)."""
+        from .analytic.growth_cone import stall_load
+
+        return stall_load(self)
 
 
-#: The paper's default point (Sec. IV.B): a=0.1, eps=1e-3, w=0.1, vp=0.14, Qc=0.3, Qmu=0.03.
+#: The one default point, Table I through Eq. non_dim: a=0.1, eps=1e-3, w=0.1, Qc=0.3,
+#: Qmu=0.03, vp=0.149, L/(2 l_c)=5.30.  Every entry point (CLI, Python API, physical layer,
+#: explorer, report) starts from it.
 PAPER_DEFAULTS = Dimensionless()
+
+#: The rounded point of the paper's text (Sec. IV.B): the defaults with vp=0.14 and
+#: L >> 2 l_c (tanh -> 1).  Only the reproductions of the paper's figures use it.
+PAPER_TEXT = PAPER_DEFAULTS.replace(vp=0.14, gc_length_ratio=math.inf)
 
 
 def _read_mapping(path: Path) -> dict[str, Any]:

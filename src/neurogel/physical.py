@@ -17,43 +17,11 @@ from typing import Any
 import pint
 
 from .parameters import Dimensionless, ParameterError, _read_mapping, _write_mapping, check_names
+from .table_i import TABLE_I, TableEntry, dimensionless_groups
 from .units import Quantity, ureg
 
 __all__ = ["PhysicalParameters", "Scales", "TABLE_I", "TableEntry", "PAPER_PHYSICAL"]
 
-
-@dataclass(frozen=True)
-class TableEntry:
-    """One row of Table I: the typical value, the measured range and the unit."""
-
-    symbol: str
-    description: str
-    unit: str
-    typical: float
-    low: float
-    high: float
-
-
-#: Table I of the paper.  zeta_c = 5e14 Pa s m^-2 reproduces the printed hydrodynamic length
-#: l_c ~ 1.5 um and characteristic length 4.4e-1 um; E = 300 Pa the characteristic stress.
-TABLE_I: dict[str, TableEntry] = {
-    "eta": TableEntry("eta", "F-actin viscosity", "Pa*s", 1e3, 1e3, 1e3),
-    "E": TableEntry("E", "elasticity of microtubules", "Pa", 300.0, 200.0, 400.0),
-    "E_tau": TableEntry("E tau", "microtubule viscosity", "Pa*s", 1e6, 1e6, 5e6),
-    "zeta_c": TableEntry("zeta_c", "cortex/substrate friction", "Pa*s/m**2", 5e14, 1e14, 1e15),
-    "zeta_mu": TableEntry(
-        "zeta_mu", "cortex/microtubule friction (10 zeta_c)", "Pa*s/m**2", 5e15, 1e15, 1e16
-    ),
-    "chi_cbar": TableEntry("chi c_bar", "contractility", "Pa", 90.0, 10.0, 100.0),
-    "v_p": TableEntry("v_p", "F-actin polymerisation velocity", "m/s", 2e-8, 2e-8, 2e-8),
-    "L": TableEntry("L", "growth-cone length", "m", 1.5e-5, 1e-5, 2e-5),
-    "w": TableEntry("w", "cortex to axon width", "dimensionless", 0.1, 0.1, 0.1),
-    "Q": TableEntry("Q", "applied tip stress", "Pa", 0.0, -math.inf, math.inf),
-    "sigma_mu": TableEntry(
-        "sigma_mu", "microtubule stall stress (Qmu E)", "Pa", 9.0, -math.inf, math.inf
-    ),
-    "diameter": TableEntry("d", "neurite diameter (for forces)", "m", 1e-6, 1e-6, 1e-6),
-}
 
 _POSITIVE = {"eta", "E", "E_tau", "zeta_c", "zeta_mu", "L", "diameter"}
 _NON_NEGATIVE = {"chi_cbar", "v_p"}
@@ -176,19 +144,15 @@ class PhysicalParameters:
         return Scales(self.eta, self.E, self.zeta_mu, self.zeta_c, self.diameter)
 
     def to_dimensionless(self) -> Dimensionless:
-        """Map to the groups (w, a, eps, Q, Qc, Qmu, vp, L/(2 l_c)) of Eq. non_dim."""
-        s = self.scales
-        ratio = lambda q: float(q.to("dimensionless").magnitude)  # noqa: E731
-        return Dimensionless(
-            w=ratio(self.w),
-            a=ratio(self.zeta_c / self.zeta_mu),
-            eps=ratio(self.eta / self.E_tau),
-            Q=ratio(self.Q / self.E),
-            Qc=ratio(self.chi_cbar / self.E),
-            Qmu=ratio(self.sigma_mu / self.E),
-            vp=ratio(self.v_p / s.velocity),
-            gc_length_ratio=ratio(self.L / (2 * s.hydrodynamic_length)),
-        )
+        """Map to the groups (w, a, eps, Q, Qc, Qmu, vp, L/(2 l_c)) of Eq. non_dim.
+
+        The magnitudes in the units of :data:`TABLE_I` go through
+        :func:`neurogel.table_i.dimensionless_groups`, the same map that gives the defaults of
+        :class:`~neurogel.parameters.Dimensionless`: Table I values give exactly those.
+        """
+        si = {name: float(getattr(self, name).to(TABLE_I[name].unit).magnitude)
+              for name in self.names()}
+        return Dimensionless(**dimensionless_groups(si))
 
     @classmethod
     def from_dimensionless(
@@ -293,7 +257,9 @@ class Scales:
         return value * scale
 
 
-#: Physical defaults of Table I (a=0.1, eps=1e-3, Qc=0.3, Qmu=0.03, vp=0.149, w=0.1).
+#: Physical defaults of Table I; ``PAPER_PHYSICAL.to_dimensionless()`` is
+#: :data:`neurogel.parameters.PAPER_DEFAULTS` (a=0.1, eps=1e-3, Qc=0.3, Qmu=0.03, vp=0.149,
+#: w=0.1, L/(2 l_c)=5.30).
 PAPER_PHYSICAL = PhysicalParameters()
 
 __all__ += ["ureg"]

@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass
 
 from ..parameters import Dimensionless
 from ..results import State
-from . import metamodel
+from . import growth_cone, metamodel
 
 __all__ = ["NeuriteState", "classify", "coupled_velocity", "neurite_state_metamodel"]
 
@@ -70,10 +70,10 @@ def classify(Q_mu: float, Q_s: float, Q_gc: float) -> State:
 def coupled_velocity(p: Dimensionless, Q_s: float, slope: float) -> tuple[float, float]:
     """Velocity and tip load of the motile neurite for an axoplasm law ``V_n = slope (Q - Q_s)``.
 
-    Returns ``(V, Q_tip)`` solving ``V_gc(Q) = V_n(Q)``.
+    Returns ``(V, Q_tip)`` solving ``V_gc(Q) = V_n(Q)`` with the growth-cone law of
+    :mod:`neurogel.analytic.growth_cone`, ``V_gc = (Q_gc - Q) / C``.
     """
-    T = math.tanh(p.gc_length_ratio)
-    V = (p.Q_gc - Q_s) / (2.0 * math.sqrt(p.a) * T + 1.0 / slope)
+    V = (growth_cone.stall_load(p) - Q_s) / (growth_cone.compliance(p) + 1.0 / slope)
     return V, Q_s + V / slope
 
 
@@ -90,7 +90,7 @@ def neurite_state_metamodel(
     >>> s.state.value, round(s.length, 4)
     ('static', 0.5655)
     """
-    Q_mu, Q_gc = p.Qmu, p.Q_gc
+    Q_mu, Q_gc = p.Qmu, growth_cone.stall_load(p)
     Q_s = metamodel.threshold(p, n, m)
     state = classify(Q_mu, Q_s, Q_gc)
     if state is State.COLLAPSE:

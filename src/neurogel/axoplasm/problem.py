@@ -15,7 +15,6 @@ moves at ``V_gc(Q)`` (Sec. III), so ``residual = V_gc(Q) - V`` (see
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
@@ -23,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..analytic import growth_cone
 from ..parameters import Dimensionless, ParameterError, check_finite
 
 if TYPE_CHECKING:
@@ -84,9 +84,10 @@ class TipCoupling:
     @classmethod
     def growth_cone(cls, params: Dimensionless) -> TipCoupling:
         """Coupling ``V_gc(Q) = dl/dt`` to the growth cone of Sec. III (Eq. velocity_cone):
-        ``V_gc(Q) - V = vp/2 - Q / (2 sqrt(a) tanh(L/(2 l_c))) - V``, affine in ``Q, V``."""
-        slope = -0.5 / (math.sqrt(params.a) * math.tanh(params.gc_length_ratio))
-        return cls.affine_law(0.5 * params.vp, slope, -1.0, 0.0, name="growth_cone")
+        ``V_gc(Q) - V = vp/2 - Q / (2 sqrt(a) tanh(L/(2 l_c))) - V``, affine in ``Q, V``
+        (:func:`neurogel.analytic.growth_cone.affine_coefficients`)."""
+        c0, cQ, cV = growth_cone.affine_coefficients(params)
+        return cls.affine_law(c0, cQ, cV, 0.0, name="growth_cone")
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import brentq
 
-from ..analytic import metamodel
+from ..analytic import growth_cone, metamodel
 from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
@@ -142,7 +142,8 @@ def motility_boundary(p: Dimensionless, x_name: str, x_values: np.ndarray,
     """Value of ``y_name`` at which the full-model neurite starts to move, on a line in x.
 
     The boundary is ``Q_gc = Q_s`` with the full model's stalling threshold.  For
-    ``y_name = "vp"`` it is explicit, ``vp = Q_s / (sqrt(a) T)`` (``Q_s`` does not depend on
+    ``y_name = "vp"`` it is explicit, ``vp = Q_s / (sqrt(a) T)``
+    (:func:`~neurogel.analytic.growth_cone.stalling_polymerisation`; ``Q_s`` does not depend on
     vp).  For ``"Qmu"`` and ``"Qc"`` the root is bracketed within ``width`` (in Q_s units) of
     the meta-model's boundary ``Qmu = (1 + f) Q_gc - f Qc``.  NaN where the bracket holds no
     root, a threshold solve fails, the root is negative (``Qc``) or exceeds ``Q_gc`` (``Qmu``:
@@ -166,7 +167,7 @@ def motility_boundary(p: Dimensionless, x_name: str, x_values: np.ndarray,
         q = p.replace(**{x_name: float(x)})
         try:
             if y_name == "vp":
-                out[i] = threshold(q) / (math.sqrt(q.a) * math.tanh(q.gc_length_ratio))
+                out[i] = growth_cone.stalling_polymerisation(q, threshold(q))
                 continue
             f = metamodel.f_eff(q)
             if y_name == "Qmu":

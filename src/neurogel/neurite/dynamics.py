@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from ..analytic import growth_cone
 from ..analytic.neurite import NeuriteState
 from ..axoplasm import AxoplasmProblem, SimulationResult, SolverOptions, TipCoupling, simulate
 from ..axoplasm.timestep import default_budget, default_length
@@ -92,17 +93,12 @@ def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | N
     if state is State.COLLAPSE:
         length, V = 0.0, 0.0
     elif state is State.STATIC:
-        length, V, Q_tip = result.length, 0.0, p.Q_gc
+        length, V, Q_tip = result.length, 0.0, growth_cone.stall_load(p)
     elif state is State.MOTILE:
         length, V = math.inf, result.velocity
-        Q_tip = _load_of_velocity(p, V)
+        Q_tip = growth_cone.load_at_velocity(p, V)
     else:
         length, V = result.length, result.velocity
-    st = NeuriteState(state, float(length), float(V), p.Qmu, math.nan, p.Q_gc, Q_tip,
-                      "simulation")
+    st = NeuriteState(state, float(length), float(V), p.Qmu, math.nan,
+                      growth_cone.stall_load(p), Q_tip, "simulation")
     return NeuriteSimulation(st, result)
-
-
-def _load_of_velocity(p: Dimensionless, V: float) -> float:
-    """Tip load at which the growth cone moves at ``V``: ``sqrt(a) T (v_p - 2 V)``."""
-    return math.sqrt(p.a) * math.tanh(p.gc_length_ratio) * (p.vp - 2.0 * V)

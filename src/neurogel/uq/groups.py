@@ -2,14 +2,11 @@
 
 :meth:`neurogel.physical.PhysicalParameters.to_dimensionless` maps one set through pint, at a
 few milliseconds a set; a sample of ten thousand sets would spend most of its time there.
-This module applies the same map to whole columns of SI magnitudes (Table I units are SI):
-
-    a = zeta_c / zeta_mu,  eps = eta / (E tau),  Q = Q / E,  Qc = chi c_bar / E,
-    Qmu = sigma_mu / E,    vp = v_p sqrt(eta zeta_mu) / E,  L / (2 l_c) = L sqrt(zeta_c/eta) / 2,
-
-with the scales ``E / sqrt(eta zeta_mu)`` (velocity), ``sqrt(eta / zeta_mu)`` (length) and
-``E pi d^2 / 4`` (the force of a unit load, :meth:`neurogel.physical.Scales.force`).  The
-tests check it against the pint map at random points.
+This module applies the same map, :func:`neurogel.table_i.dimensionless_groups`, to whole
+columns of SI magnitudes (Table I units are SI), and adds the scales ``E / sqrt(eta zeta_mu)``
+(velocity), ``sqrt(eta / zeta_mu)`` (length) and ``E pi d^2 / 4`` (the force of a unit load,
+:meth:`neurogel.physical.Scales.force`).  The tests check it against the pint map at random
+points.
 """
 
 from __future__ import annotations
@@ -17,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..physical import PhysicalParameters
+from ..table_i import dimensionless_groups
 from .space import ParameterSpace
 
 __all__ = ["physical_columns", "dimensionless_columns", "M_PER_S_TO_UM_PER_H", "M_TO_UM",
@@ -55,17 +53,10 @@ def dimensionless_columns(space: ParameterSpace, X: np.ndarray) -> dict[str, np.
     (0.3, 483.0)
     """
     c = physical_columns(space, X)
-    E, eta, zeta_mu, zeta_c = c["E"], c["eta"], c["zeta_mu"], c["zeta_c"]
+    E, eta, zeta_mu = c["E"], c["eta"], c["zeta_mu"]
     velocity = E / np.sqrt(eta * zeta_mu)
     return {
-        "w": c["w"],
-        "a": zeta_c / zeta_mu,
-        "eps": eta / c["E_tau"],
-        "Q": c["Q"] / E,
-        "Qc": c["chi_cbar"] / E,
-        "Qmu": c["sigma_mu"] / E,
-        "vp": c["v_p"] / velocity,
-        "gc_length_ratio": c["L"] / (2.0 * np.sqrt(eta / zeta_c)),
+        **dimensionless_groups(c),
         "velocity_scale": velocity * M_PER_S_TO_UM_PER_H,
         "length_scale": np.sqrt(eta / zeta_mu) * M_TO_UM,
         "force_scale": E * np.pi * c["diameter"] ** 2 / 4.0 * N_TO_PN,

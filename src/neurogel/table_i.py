@@ -1,0 +1,103 @@
+"""Table I of the paper and the map of Eq. non_dim from its physical values to the groups.
+
+This module is the one owner of the package's default parameters: the dimensionless
+defaults of :class:`neurogel.parameters.Dimensionless` are :func:`dimensionless_groups` of the
+typical values below, and :class:`neurogel.physical.PhysicalParameters` takes the same
+values with units.  A user who gives the Table I values therefore gets exactly what a user
+who gives nothing gets.
+
+Table I arithmetic gives ``vp = v_p sqrt(eta zeta_mu) / E = 0.149`` and a finite growth cone,
+``L / (2 l_c) = 5.30``; the paper's text rounds the first to 0.14 and drops the second
+(``tanh -> 1``).  That rounded point is kept, under its own name, as
+:data:`neurogel.parameters.PAPER_TEXT` (docs/errata.md).
+
+The map is plain arithmetic on SI magnitudes (floats or numpy arrays alike) so that the
+dimensionless layer needs no unit library; :mod:`neurogel.physical` converts quantities to
+the units of the table and calls it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["TABLE_I", "TableEntry", "dimensionless_groups", "table_i_typical"]
+
+
+@dataclass(frozen=True)
+class TableEntry:
+    """One row of Table I: the typical value, the measured range and the (SI) unit."""
+
+    symbol: str
+    description: str
+    unit: str
+    typical: float
+    low: float
+    high: float
+
+
+#: Table I of the paper.  zeta_c = 5e14 Pa s m^-2 reproduces the printed hydrodynamic length
+#: l_c ~ 1.5 um and characteristic length 4.4e-1 um; E = 300 Pa the characteristic stress.
+TABLE_I: dict[str, TableEntry] = {
+    "eta": TableEntry("eta", "F-actin viscosity", "Pa*s", 1e3, 1e3, 1e3),
+    "E": TableEntry("E", "elasticity of microtubules", "Pa", 300.0, 200.0, 400.0),
+    "E_tau": TableEntry("E tau", "microtubule viscosity", "Pa*s", 1e6, 1e6, 5e6),
+    "zeta_c": TableEntry("zeta_c", "cortex/substrate friction", "Pa*s/m**2", 5e14, 1e14, 1e15),
+    "zeta_mu": TableEntry(
+        "zeta_mu", "cortex/microtubule friction (10 zeta_c)", "Pa*s/m**2", 5e15, 1e15, 1e16
+    ),
+    "chi_cbar": TableEntry("chi c_bar", "contractility", "Pa", 90.0, 10.0, 100.0),
+    "v_p": TableEntry("v_p", "F-actin polymerisation velocity", "m/s", 2e-8, 2e-8, 2e-8),
+    "L": TableEntry("L", "growth-cone length", "m", 1.5e-5, 1e-5, 2e-5),
+    "w": TableEntry("w", "cortex to axon width", "dimensionless", 0.1, 0.1, 0.1),
+    "Q": TableEntry("Q", "applied tip stress", "Pa", 0.0, -math.inf, math.inf),
+    "sigma_mu": TableEntry(
+        "sigma_mu", "microtubule stall stress (Qmu E)", "Pa", 9.0, -math.inf, math.inf
+    ),
+    "diameter": TableEntry("d", "neurite diameter (for forces)", "m", 1e-6, 1e-6, 1e-6),
+}
+
+
+def table_i_typical() -> dict[str, float]:
+    """The typical values of Table I, by name, in the units of the table (SI)."""
+    return {name: entry.typical for name, entry in TABLE_I.items()}
+
+
+def dimensionless_groups(si: dict[str, Any]) -> dict[str, Any]:
+    """The groups of Eq. non_dim from physical values in SI units (floats or arrays).
+
+    Stresses are scaled by ``E``, lengths by ``sqrt(eta/zeta_mu)`` and velocities by
+    ``E/sqrt(eta zeta_mu)``; the growth cone's ``L`` by twice the hydrodynamic length
+    ``l_c = sqrt(eta/zeta_c)``.
+
+    Parameters
+    ----------
+    si : dict
+        ``eta, E, E_tau, zeta_c, zeta_mu, chi_cbar, v_p, L, w, Q, sigma_mu`` in the units of
+        :data:`TABLE_I` (further keys are ignored).
+
+    Returns
+    -------
+    dict
+        ``w, a, eps, Q, Qc, Qmu, vp, gc_length_ratio``.
+
+    Examples
+    --------
+    >>> g = dimensionless_groups(table_i_typical())
+    >>> g["a"], g["eps"], g["Qc"], g["Qmu"]
+    (0.1, 0.001, 0.3, 0.03)
+    >>> round(g["vp"], 4), round(g["gc_length_ratio"], 3)
+    (0.1491, 5.303)
+    """
+    E, eta, zeta_c, zeta_mu = si["E"], si["eta"], si["zeta_c"], si["zeta_mu"]
+    return {
+        "w": si["w"],
+        "a": zeta_c / zeta_mu,
+        "eps": eta / si["E_tau"],
+        "Q": si["Q"] / E,
+        "Qc": si["chi_cbar"] / E,
+        "Qmu": si["sigma_mu"] / E,
+        "vp": si["v_p"] * (eta * zeta_mu) ** 0.5 / E,
+        "gc_length_ratio": si["L"] / (2.0 * (eta / zeta_c) ** 0.5),
+    }
