@@ -29,3 +29,14 @@ def _raise_on_fp_errors(request: pytest.FixtureRequest):
 def rng() -> np.random.Generator:
     """A seeded generator so that random tests are reproducible."""
     return np.random.default_rng(20161214)
+
+
+@pytest.fixture
+def paper_text_params(tmp_path):
+    """A ``--params`` file holding :data:`neurogel.parameters.PAPER_TEXT`, the paper's rounded
+    point (vp = 0.14, L >> 2 l_c) at which the CLI's reference numbers were taken."""
+    from neurogel.parameters import PAPER_TEXT
+
+    path = tmp_path / "paper_text.toml"
+    PAPER_TEXT.to_file(path)
+    return str(path)

@@ -100,8 +100,8 @@ def test_growth_cone_velocity_from_its_boundary_value_problem():
     C = brentq(lambda c: velocities(c)[0] - velocities(c)[1] - p.vp, -10, 10, xtol=1e-13)
     assert growth_cone.velocity(p, Q) == pytest.approx(velocities(C)[0], rel=1e-6)
     assert growth_cone.velocity(p, growth_cone.stall_load(p)) == pytest.approx(0.0, abs=1e-15)
-    assert growth_cone.stall_load(Dimensionless(a=0.1, vp=0.14)) == pytest.approx(
-        math.sqrt(0.1) * 0.14)
+    assert growth_cone.stall_load(Dimensionless(a=0.1, vp=0.14, gc_length_ratio=math.inf)) == (
+        pytest.approx(math.sqrt(0.1) * 0.14))
 
 
 @pytest.mark.parametrize("Qmu", [-0.05, -0.02, 0.0])

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 from neurogel.analytic.neurite import neurite_state_metamodel
 from neurogel.cli.main import app
 from neurogel.neurite.towing import thresholds
-from neurogel.parameters import PAPER_DEFAULTS
+from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT
 from neurogel.treatments import apply_treatments
 
 runner = CliRunner()
@@ -22,12 +22,13 @@ def run_json(*args: str) -> dict:
     return json.loads(result.stdout)
 
 
-def test_treat_from_paper_defaults_before_and_after():
-    out = run_json("treat", "--drug", "blebbistatin", "--dose", "0.5")
+def test_treat_from_the_paper_text_point_before_and_after(paper_text_params):
+    out = run_json("treat", "--drug", "blebbistatin", "--dose", "0.5",
+                   "--params", paper_text_params)
     assert out["before"]["state"] == "static" and out["after"]["state"] == "motile"
     assert out["parameters_before"]["Qc"] == pytest.approx(0.3)
     assert out["parameters_after"]["Qc"] == pytest.approx(0.165)
-    after = neurite_state_metamodel(PAPER_DEFAULTS.replace(Qc=0.165))
+    after = neurite_state_metamodel(PAPER_TEXT.replace(Qc=0.165))
     assert out["after"]["velocity"] == pytest.approx(after.velocity)
     assert out["after"]["velocity_um_per_h"] == pytest.approx(after.velocity * 482.9907, rel=1e-6)
     assert out["before"]["length_um"] == pytest.approx(0.2529, abs=1e-4)
@@ -43,8 +44,9 @@ def test_treat_sequence_with_parameters():
     assert out["after"]["state"] == neurite_state_metamodel(q).state.value
 
 
-def test_treat_table_output():
-    result = runner.invoke(app, ["treat", "--drug", "cytochalasin", "--dose", "0.9"])
+def test_treat_table_output(paper_text_params):
+    result = runner.invoke(app, ["treat", "--drug", "cytochalasin", "--dose", "0.9",
+                                 "--params", paper_text_params])
     assert result.exit_code == 0
     assert "cytochalasin 0.9 (high)" in result.output and "vp: 0.14 -> 0.112" in result.output
 

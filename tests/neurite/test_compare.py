@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from neurogel.parameters import PAPER_DEFAULTS
+from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT
 from neurogel.results import State
 
 pytest.importorskip("neurogel.axoplasm.steady")
@@ -74,7 +74,7 @@ def test_high_taxol_slows_the_full_model_strongly():
 def test_grid_comparison_summary():
     from neurogel.neurite.compare import compare_grid, summarize_grid
 
-    ds = compare_grid(PAPER_DEFAULTS, ("eps", np.array([1e-3, 1.0])),
+    ds = compare_grid(PAPER_TEXT, ("eps", np.array([1e-3, 1.0])),
                       ("Qmu", np.array([0.05, 0.03, -0.02])))
     s = summarize_grid(ds)
     assert s["points"] == 6 and s["agree_fraction"] == 1.0 and s["failed_full"] == 0
@@ -89,7 +89,7 @@ def test_motility_boundary_is_q_gc_equals_full_threshold():
     from neurogel.neurite.compare import motility_boundary
     from neurogel.parameters import ParameterError
 
-    p = PAPER_DEFAULTS
+    p = PAPER_TEXT
     qmu = motility_boundary(p, "eps", np.array([1e-3]))[0]
     assert stalling_threshold(p.replace(Qmu=qmu)).Q_s == pytest.approx(p.Q_gc, abs=1e-6)
     qc = motility_boundary(p, "vp", np.array([0.14]), "Qc")[0]

@@ -11,14 +11,14 @@ from conftest import FULL
 from neurogel.analytic import growth_cone, metamodel
 from neurogel.neurite.dynamics import neurite_problem, simulate_neurite
 from neurogel.neurite.whole import neurite_state
-from neurogel.parameters import PAPER_DEFAULTS, ParameterError
+from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT, ParameterError
 from neurogel.results import State
 
 N_CELLS = 100 if FULL else 40
 
 
 def test_problem_carries_the_growth_cone_coupling():
-    prob = neurite_problem(PAPER_DEFAULTS.replace(eps=1.0), l0=5.0, t_end=10.0)
+    prob = neurite_problem(PAPER_TEXT.replace(eps=1.0), l0=5.0, t_end=10.0)
     assert prob.coupling is not None and prob.coupling.name == "growth_cone"
     assert prob.coupling.residual(0.0, 0.07, 5.0) == pytest.approx(0.0)
 

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from neurogel.parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
+from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT, Dimensionless, ParameterError
 from neurogel.treatments import (
     DRUGS,
     REGIME_SWITCH,
@@ -74,7 +74,7 @@ def test_regime_switch_and_saturation():
 
 
 def test_documented_maximal_effects():
-    p = PAPER_DEFAULTS
+    p = PAPER_TEXT
     assert treat(p, "blebbistatin", 1).Qc == pytest.approx(0.03)
     assert treat(p, "nocodazole", 1).Qmu == pytest.approx(0.08)
     assert treat(p, "epothilone B", 1).Qmu == pytest.approx(-0.02)

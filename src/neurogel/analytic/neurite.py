@@ -86,9 +86,12 @@ def neurite_state_metamodel(
 
     Examples
     --------
-    >>> s = neurite_state_metamodel(Dimensionless())  # the paper's default point
+    >>> s = neurite_state_metamodel(Dimensionless())  # Table I
     >>> s.state.value, round(s.length, 4)
-    ('static', 0.5655)
+    ('static', 0.7388)
+    >>> from neurogel.parameters import PAPER_TEXT  # the paper's rounded point
+    >>> round(neurite_state_metamodel(PAPER_TEXT).length, 4)
+    0.5655
     """
     Q_mu, Q_gc = p.Qmu, growth_cone.stall_load(p)
     Q_s = metamodel.threshold(p, n, m)

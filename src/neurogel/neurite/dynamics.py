@@ -82,7 +82,7 @@ def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | N
     --------
     >>> s = simulate_neurite(Dimensionless(eps=1.0, Qmu=-0.02), n_cells=40)
     >>> s.state.state.value, round(s.state.velocity * 483, 0)
-    ('motile', 19.0)
+    ('motile', 21.0)
     """
     if not isinstance(p, Dimensionless):
         raise ParameterError(f"'p' must be a Dimensionless instance, got {type(p)!r}")

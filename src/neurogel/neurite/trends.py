@@ -14,11 +14,13 @@ the one the paper reports.  A verdict is one of
 
 Two reference points are used, and every result names its own:
 
-``paper defaults``   the point of Sec. IV.B (a=0.1, eps=1e-3, w=0.1, vp=0.14, Qc=0.3,
-                     Qmu=0.03).  The meta-model finds it *static* (Q_mu < Q_gc < Q_s), not
-                     motile at ~10 um/h as the text claims (docs/errata.md);
+``paper defaults``   the package's defaults, Table I of the paper
+                     (:data:`neurogel.parameters.PAPER_DEFAULTS`: a=0.1, eps=1e-3, w=0.1,
+                     vp=0.149, L/(2 l_c)=5.30, Qc=0.3, Qmu=0.03).  The meta-model finds it
+                     *static* (Q_mu < Q_gc < Q_s), not motile at ~10 um/h as the text claims
+                     (docs/errata.md);
 ``motile reference`` the same point with ``Qmu`` lowered until the meta-model neurite moves at
-                     10 um/h (Qmu ~ -0.019, :func:`motile_reference`): the velocity the paper
+                     10 um/h (Qmu ~ -0.016, :func:`motile_reference`): the velocity the paper
                      used to choose Qmu.
 
 Every check also reports the doses of its tested drug, on a grid of 21 doses in [0, 1],
@@ -157,7 +159,7 @@ def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float
     Examples
     --------
     >>> round(motile_reference().Qmu, 4)
-    -0.019
+    -0.0158
     """
     if not (math.isfinite(velocity_um_per_h) and velocity_um_per_h > 0):
         raise ParameterError(f"velocity_um_per_h must be finite and > 0, got {velocity_um_per_h!r}")

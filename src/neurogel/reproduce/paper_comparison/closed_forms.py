@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from ...analytic import growth_cone, metamodel, neurite, static_eps0
-from ...parameters import PAPER_DEFAULTS
+from ...parameters import PAPER_DEFAULTS, PAPER_TEXT
 from ...physical import PAPER_PHYSICAL
 from ...results import State
 from .table import AGREE, DIFFER, exact_verdict, relative_verdict, row
@@ -53,8 +53,10 @@ def _qmu_pa() -> tuple[str, str, str]:
 
 @row("growth-cone stall load", "Eq. velocity_cone", "Q_gc = sqrt(a) vp = 0.0443 at the defaults")
 def _q_gc() -> tuple[str, str, str]:
-    q = growth_cone.stall_load(PAPER_DEFAULTS)
-    return (f"Q_gc = {q:.4g} (analytic.growth_cone)",
+    q = growth_cone.stall_load(PAPER_TEXT)
+    table_i = growth_cone.stall_load(PAPER_DEFAULTS)
+    return (f"Q_gc = {q:.4g} at the text's rounded vp = 0.14, L >> 2 l_c (analytic.growth_cone); "
+            f"{table_i:.4g} at Table I (vp = 0.149, L/(2 l_c) = 5.30, errata)",
             *exact_verdict(q, math.sqrt(0.1) * 0.14))
 
 
