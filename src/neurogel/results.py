@@ -1,20 +1,33 @@
-"""States, solver statuses and the provenance every result carries.
+"""States, their rule and codes, solver statuses, the result base and provenance.
 
 A solver never raises on numerical failure: it returns a result whose ``status`` is negative
 and whose ``message`` says why (the convention of ``scipy.integrate.solve_ivp``).  Invalid
 input, on the other hand, raises :class:`neurogel.parameters.ParameterError` before any work.
+
+This module owns four rules that every other module imports:
+
+* :func:`classify`, the collapse / static / motile rule from the order of the loads;
+* :data:`STATE_CODES`, the one table of integer codes of the states in grids and files;
+* :class:`SolverResult`, the base of every result with a ``status`` and a ``message``
+  (``success`` and the conversion of its outputs to physical units);
+* :class:`PhysicalView`, that conversion alone, for results without a solver status.
 """
 
 from __future__ import annotations
 
 import enum
+import math
 import platform
 from datetime import UTC, datetime
-from typing import Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from ._version import __version__
 
-__all__ = ["State", "Status", "MESSAGES", "provenance"]
+if TYPE_CHECKING:
+    from .physical import Scales
+
+__all__ = ["State", "Status", "MESSAGES", "STATE_CODES", "STATE_NAMES", "PhysicalView",
+           "SolverResult", "classify", "provenance", "state_of_code"]
 
 
 class State(str, enum.Enum):
@@ -28,6 +41,46 @@ class State(str, enum.Enum):
 
     def __str__(self) -> str:  # so that f-strings and JSON print "static", not "State.STATIC"
         return self.value
+
+
+#: Integer code of each state in grids, datasets and files: the states in declaration order
+#: (non-negative, so that ``numpy.bincount`` counts them).
+STATE_CODES: dict[State, int] = {state: code for code, state in enumerate(State)}
+
+#: The state names in code order: ``STATE_NAMES[STATE_CODES[s]] == s.value``.
+STATE_NAMES: tuple[str, ...] = tuple(state.value for state in State)
+
+
+def state_of_code(code: int) -> State:
+    """The state of an integer code of :data:`STATE_CODES`.
+
+    Examples
+    --------
+    >>> state_of_code(STATE_CODES[State.MOTILE]).value
+    'motile'
+    """
+    return State(STATE_NAMES[int(code)])
+
+
+def classify(Q_mu: float, Q_s: float, Q: float) -> State:
+    """The state under the load ``Q`` from the two stall loads of the axoplasm (Sec. IV.A).
+
+    Collapse for ``Q <= Q_mu``, static for ``Q_mu < Q < Q_s``, motile for ``Q >= Q_s``.  For
+    the axoplasm ``Q`` is the applied tip load; for the whole neurite it is the growth cone's
+    stall load ``Q_gc`` (the cone stalls before the axoplasm moves, Sec. IV.A).
+
+    Examples
+    --------
+    >>> classify(0.03, 0.055, 0.044).value
+    'static'
+    >>> classify(0.03, 0.055, 0.03).value, classify(0.03, 0.055, 0.055).value
+    ('collapse', 'motile')
+    """
+    if Q <= Q_mu:
+        return State.COLLAPSE
+    if Q < Q_s:
+        return State.STATIC
+    return State.MOTILE
 
 
 class Status(enum.IntEnum):
@@ -60,6 +113,62 @@ MESSAGES: dict[Status, str] = {
     Status.DENSITY_OUT_OF_RANGE: "The microtubule density left (0, inf).",
     Status.NO_SOLUTION: "No solution exists for these parameters.",
 }
+
+
+#: Units of the physical values, by kind of :meth:`neurogel.physical.Scales.to_physical`:
+#: (pint unit, suffix of the output key).
+_PHYSICAL_UNITS: dict[str, tuple[str, str]] = {
+    "length": ("um", "um"), "time": ("s", "s"), "velocity": ("um/h", "um_per_h"),
+    "stress": ("Pa", "Pa"), "force": ("pN", "pN"),
+}
+
+
+class PhysicalView:
+    """Base of results with dimensionless outputs: their values in physical units.
+
+    A result class names its dimensional outputs in :attr:`PHYSICAL`, attribute -> kinds
+    (``"length"``, ``"time"``, ``"velocity"``, ``"stress"``, ``"force"``); a load is usually
+    both a stress and a force.  :meth:`physical_values` converts them with the scales of
+    Eq. non_dim.
+    """
+
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {}
+
+    def physical_values(self, scales: Scales | None = None) -> dict[str, float]:
+        """Physical values of the outputs, keyed ``<attribute>_<unit>`` (``length_um``,
+        ``velocity_um_per_h``, ``Q_s_Pa``, ``Q_s_pN``, ...); NaN outputs are left out.
+
+        ``scales`` defaults to those of Table I (:data:`neurogel.physical.PAPER_PHYSICAL`).
+        """
+        if scales is None:
+            from .physical import PAPER_PHYSICAL
+
+            scales = PAPER_PHYSICAL.scales
+        out: dict[str, float] = {}
+        for name, kinds in self.PHYSICAL.items():
+            value = float(getattr(self, name))
+            if math.isnan(value):
+                continue
+            for kind in kinds:
+                unit, suffix = _PHYSICAL_UNITS[kind]
+                out[f"{name}_{suffix}"] = float(scales.to_physical(kind, value).to(unit).magnitude)
+        return out
+
+
+class SolverResult(PhysicalView):
+    """Base of every result that carries a solver ``status`` and a ``message``.
+
+    Subclasses are dataclasses with the fields ``status`` (:class:`Status`) and ``message``
+    (or properties of those names); they get :attr:`success` and :meth:`physical_values`.
+    """
+
+    status: Status
+    message: str
+
+    @property
+    def success(self) -> bool:
+        """True when the solver succeeded (``status >= 0``)."""
+        return int(self.status) >= 0
 
 
 def provenance(**extra: Any) -> dict[str, Any]:
