@@ -11,6 +11,7 @@ from scipy.optimize import brentq
 
 from neurogel import Dimensionless, State
 from neurogel.analytic import growth_cone, metamodel, neurite, static_eps0
+from neurogel.results import classify
 
 
 def _phases_front_velocity(p: Dimensionless, length: float) -> float:
@@ -127,5 +128,5 @@ def test_neurite_states_in_each_regime():
         metamodel.static_length(Dimensionless(Q=static.Q_gc)), rel=1e-14)
     motile = neurite.neurite_state_metamodel(Dimensionless(vp=0.5))
     assert motile.state is State.MOTILE and motile.velocity > 0
-    assert neurite.classify(0.0, 1.0, -1.0) is State.COLLAPSE
+    assert classify(0.0, 1.0, -1.0) is State.COLLAPSE
     assert motile.to_dict()["length"] == "inf"

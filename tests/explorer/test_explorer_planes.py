@@ -9,7 +9,6 @@ from neurogel.explorer import planes
 from neurogel.explorer.controls import TIP_FORCE, default_physical
 from neurogel.explorer.model import Inputs, base_parameters, evaluate
 from neurogel.explorer.planes import (
-    STATE_CODES,
     _monomial,
     available_axes,
     axis_by_key,
@@ -18,6 +17,7 @@ from neurogel.explorer.planes import (
     physical_axis_groups,
 )
 from neurogel.parameters import ParameterError
+from neurogel.results import STATE_CODES
 
 PLANES = [
     (Inputs(), "group:Qmu", "group:Qc", "dimensionless"),

@@ -7,10 +7,10 @@ import pytest
 
 from neurogel.analytic import metamodel
 from neurogel.motors import MotorParameters
-from neurogel.motors.phase import STATE_CODES, axoplasm_state, phase_diagram
+from neurogel.motors.phase import axoplasm_state, phase_diagram
 from neurogel.motors.stability import threshold
 from neurogel.parameters import Dimensionless, ParameterError
-from neurogel.results import State
+from neurogel.results import STATE_CODES, State
 
 
 def test_regions_follow_the_thresholds():

@@ -12,10 +12,10 @@ import pytest
 
 import neurogel.axoplasm
 from neurogel.analytic import growth_cone, metamodel
-from neurogel.analytic.neurite import NeuriteState, classify, neurite_state_metamodel
-from neurogel.neurite.whole import STATE_CODES, neurite_state, phase_grid, solve_neurite_full
+from neurogel.analytic.neurite import NeuriteState, neurite_state_metamodel
+from neurogel.neurite.whole import neurite_state, phase_grid, solve_neurite_full
 from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT, Dimensionless, ParameterError
-from neurogel.results import State, Status
+from neurogel.results import STATE_CODES, State, Status, classify
 
 MOTILE = PAPER_TEXT.replace(Qmu=-0.02)
 COLLAPSED = PAPER_TEXT.replace(vp=0.05)

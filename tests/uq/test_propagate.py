@@ -10,10 +10,10 @@ from neurogel.analytic import metamodel
 from neurogel.analytic.neurite import neurite_state_metamodel
 from neurogel.parameters import ParameterError
 from neurogel.physical import PhysicalParameters
+from neurogel.results import STATE_NAMES
 from neurogel.uq import groups, runner
 from neurogel.uq.execute import evaluate
 from neurogel.uq.model import (
-    STATE_NAMES,
     RouteUnavailable,
     check_route,
     evaluate_point,

@@ -1,12 +1,13 @@
 """The whole neurite of Sec. IV.A: growth cone and axoplasm coupled by stress continuity.
 
 The tip load ``Q`` is common to the axoplasm and the growth cone.  With the axoplasm's
-stall loads ``Q_mu`` and ``Q_s`` and the growth cone's ``Q_gc``:
+stall loads ``Q_mu`` and ``Q_s`` and the growth cone's ``Q_gc``
+(:func:`neurogel.results.classify` at the load ``Q_gc``):
 
-* ``Q_gc < Q_mu``: collapse;
+* ``Q_gc <= Q_mu``: collapse;
 * ``Q_mu < Q_gc < Q_s``: static, the cone is stalled so ``Q = Q_gc`` and the length is the
   axoplasm's static length at that load (Eq. finite_length_axon);
-* ``Q_gc > Q_s``: motile, ``V_gc(Q) = V_n(Q)``.  With ``V_gc = (Q_gc - Q)/(2 sqrt(a) T)``,
+* ``Q_gc >= Q_s``: motile, ``V_gc(Q) = V_n(Q)``.  With ``V_gc = (Q_gc - Q)/(2 sqrt(a) T)``,
   ``T = tanh(L/(2 l_c))``, and the linear law ``V_n = K (Q - Q_s)`` this gives
 
       V = (Q_gc - Q_s) / (2 sqrt(a) T + 1/K),   K = (1 - w)(1 + f_eff)/sqrt(eta_eff),
@@ -19,21 +20,30 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import ClassVar
 
 from ..parameters import Dimensionless
-from ..results import State
+from ..results import PhysicalView, State, classify
 from . import growth_cone, metamodel
 
-__all__ = ["NeuriteState", "classify", "coupled_velocity", "neurite_state_metamodel"]
+__all__ = ["NeuriteState", "coupled_velocity", "neurite_state_metamodel"]
 
 
 @dataclass(frozen=True)
-class NeuriteState:
+class NeuriteState(PhysicalView):
     """State of the whole neurite.
 
     ``length`` is the static length (``inf`` when motile, 0 when collapsed), ``velocity`` the
     steady tip velocity (0 unless motile), ``Q_tip`` the load at the axoplasm/cone junction.
+    The state follows from the three stall loads by :func:`neurogel.results.classify` at
+    ``Q = Q_gc``; :meth:`physical_values` gives lengths in um, velocities in um/h and the
+    loads in Pa and pN.
     """
+
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
+        "length": ("length",), "velocity": ("velocity",),
+        **{load: ("stress", "force") for load in ("Q_mu", "Q_s", "Q_gc", "Q_tip")},
+    }
 
     state: State
     length: float
@@ -50,21 +60,6 @@ class NeuriteState:
         out["state"] = self.state.value
         return {k: (("inf" if v > 0 else "-inf") if isinstance(v, float) and math.isinf(v)
                     else v) for k, v in out.items()}
-
-
-def classify(Q_mu: float, Q_s: float, Q_gc: float) -> State:
-    """State from the order of the three stall loads.
-
-    Examples
-    --------
-    >>> classify(0.03, 0.055, 0.044).value
-    'static'
-    """
-    if Q_gc <= Q_mu:
-        return State.COLLAPSE
-    if Q_gc < Q_s:
-        return State.STATIC
-    return State.MOTILE
 
 
 def coupled_velocity(p: Dimensionless, Q_s: float, slope: float) -> tuple[float, float]:

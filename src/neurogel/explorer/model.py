@@ -21,10 +21,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from ..analytic import metamodel
-from ..analytic.neurite import NeuriteState, classify, neurite_state_metamodel
+from ..analytic.neurite import NeuriteState, neurite_state_metamodel
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters
-from ..results import State
+from ..results import State, classify
 from ..treatments import Treatment, apply_treatments
 from .controls import GROWTH_CONE, LOAD_MODES, TIP_FORCE, default_physical
 
@@ -134,7 +134,7 @@ def towed_state(p: Dimensionless) -> NeuriteState:
     """State of the axoplasm alone under the tip load ``p.Q`` (a towing experiment).
 
     The order of ``Q`` with the stall loads ``Q_mu`` and ``Q_s`` decides the state as in
-    :func:`~neurogel.analytic.neurite.classify`; the static length is Eq. finite_length and
+    :func:`~neurogel.results.classify`; the static length is Eq. finite_length and
     the velocity Eq. velocity_neurite_simplified of the meta-model.
 
     Examples

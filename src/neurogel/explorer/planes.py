@@ -23,19 +23,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analytic import metamodel
-from ..analytic.neurite import classify
 from ..parameters import Dimensionless, ParameterError
 from ..physical import TABLE_I
-from ..results import State
+from ..results import STATE_CODES, classify
 from ..treatments import DRUGS, apply_treatments
 from .controls import FORCE_CONTROL, GROWTH_CONE, PHYSICAL_CONTROLS, TIP_FORCE
 from .model import Inputs, base_parameters
 
-__all__ = ["Axis", "PhaseDiagram", "STATE_CODES", "available_axes", "axis_by_key",
+__all__ = ["Axis", "PhaseDiagram", "INVALID", "available_axes", "axis_by_key",
            "phase_diagram", "input_plane_groups", "physical_axis_groups"]
 
-#: Colour index of each state in :attr:`PhaseDiagram.codes`; -1 marks an invalid point.
-STATE_CODES: dict[State, int] = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
+#: Code of a point whose inputs are invalid in :attr:`PhaseDiagram.codes`; the states have
+#: their codes of :data:`neurogel.results.STATE_CODES`.
+INVALID = -1
 
 _GROUP_RANGES: dict[str, tuple[str, float, float, bool]] = {
     "Qc": ("Qc contractile load", 0.0, 0.6, False),
@@ -100,7 +100,8 @@ def axis_by_key(key: str, view: str, load: str) -> Axis:
 
 @dataclass(frozen=True)
 class PhaseDiagram:
-    """States on a grid: ``codes[j, i]`` at ``(x[i], y[j])`` (see :data:`STATE_CODES`).
+    """States on a grid: ``codes[j, i]`` at ``(x[i], y[j])`` (codes of
+    :data:`neurogel.results.STATE_CODES`, :data:`INVALID` where the inputs are invalid).
 
     ``x0, y0`` is the current point (untreated values); it is a grid point.
     """
@@ -279,7 +280,7 @@ def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
     for k, (a, v) in enumerate(((xa, xs), (ya, ys))):
         if a.kind == "group":
             grid[a.name] = np.broadcast_to(v[:, None] if k == 0 else v[None, :], (n, n))
-    codes = np.full((n, n), -1, dtype=np.int8)
+    codes = np.full((n, n), INVALID, dtype=np.int8)
     for j in range(n):
         for i in range(n):
             doses = dict(inputs.doses)

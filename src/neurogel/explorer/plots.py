@@ -10,8 +10,8 @@ import numpy as np
 from bokeh.models import ColumnDataSource, DataRange1d, LabelSet, LinearAxis, Range1d
 from bokeh.plotting import figure
 
-from ..results import State
-from .planes import STATE_CODES
+from ..results import STATE_CODES, State
+from .planes import INVALID
 
 __all__ = ["STATE_COLOURS", "LEGEND", "phase_figure", "loads_figure", "track_figure",
            "profile_figure", "edges"]
@@ -19,7 +19,7 @@ __all__ = ["STATE_COLOURS", "LEGEND", "phase_figure", "loads_figure", "track_fig
 #: Colours of the states in every view.
 STATE_COLOURS = {State.COLLAPSE: "#d7301f", State.STATIC: "#fdae61", State.MOTILE: "#1a9850"}
 _INVALID = "#bdbdbd"
-_CODE_COLOURS = {-1: _INVALID, **{code: STATE_COLOURS[st] for st, code in STATE_CODES.items()}}
+_CODE_COLOURS = {INVALID: _INVALID, **{STATE_CODES[st]: c for st, c in STATE_COLOURS.items()}}
 
 #: HTML legend of the phase diagram.
 LEGEND = " ".join(
@@ -33,7 +33,8 @@ LEGEND = " ".join(
 def phase_figure(cells: dict[int, ColumnDataSource], point: ColumnDataSource,
                  log_x: bool = False, log_y: bool = False) -> figure:
     """Phase diagram: one source of cells (``left, right, bottom, top``) per state code of
-    :data:`~neurogel.explorer.planes.STATE_CODES` (and -1), and the current point (``x, y``)."""
+    :data:`~neurogel.results.STATE_CODES` (and :data:`~neurogel.explorer.planes.INVALID`), and
+    the current point (``x, y``)."""
     fig = figure(width=520, height=420, title="whole-neurite phase diagram",
                  x_axis_type="log" if log_x else "linear",
                  y_axis_type="log" if log_y else "linear", toolbar_location="above",

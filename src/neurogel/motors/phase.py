@@ -26,17 +26,16 @@ import xarray as xr
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless, ParameterError
-from ..results import State, provenance
+from ..results import STATE_CODES, State, classify, provenance
 from .parameters import MotorParameters
 from .stability import fastest_mode, threshold
 from .waves import stalling_threshold
 
-__all__ = ["AXES", "ROUTES", "STATE_CODES", "phase_diagram", "axoplasm_state"]
+__all__ = ["AXES", "ROUTES", "phase_diagram", "axoplasm_state"]
 
 #: Groups that can span a phase plane.
 AXES = ("w", "a", "eps", "Q", "Qc", "Qmu", "D", "tau_c")
 #: Integer codes of the axoplasm state stored in the ``state`` variable.
-STATE_CODES = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
 
 
 ROUTES = ("metamodel", "waves")
@@ -50,10 +49,7 @@ def axoplasm_state(p: Dimensionless, Q_s: float | None = None) -> State:
     >>> axoplasm_state(Dimensionless(Q=0.0)).value, axoplasm_state(Dimensionless(Q=1.0)).value
     ('collapse', 'motile')
     """
-    if p.Q <= p.Qmu:
-        return State.COLLAPSE
-    q_s = metamodel.threshold(p) if Q_s is None else Q_s
-    return State.STATIC if p.Q < q_s else State.MOTILE
+    return classify(p.Qmu, metamodel.threshold(p) if Q_s is None else Q_s, p.Q)
 
 
 def _point(p: Dimensionless, m: MotorParameters, name: str, value: float
@@ -83,10 +79,10 @@ def phase_diagram(
     Returns
     -------
     xarray.Dataset
-        On dims ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`, -1 where the threshold
-        could not be computed), ``Q_s``, ``Qc_star``
-        (instability threshold), ``unstable`` (bool), ``growth_rate`` and ``wavelength`` of
-        the fastest mode (``nan`` where stable).
+        On dims ``(y, x)``: ``state`` (codes of :data:`neurogel.results.STATE_CODES`, failed
+        where the threshold could not be computed), ``Q_s``, ``Qc_star`` (instability
+        threshold), ``unstable`` (bool), ``growth_rate`` and ``wavelength`` of the fastest mode
+        (``nan`` where stable).
 
     Examples
     --------
@@ -122,8 +118,8 @@ def phase_diagram(
                       stalling_threshold(p, m).Q_s)
                 cache[key] = (qc, s, 2.0 * math.pi / k, qs)
             qc_star[i, j], rate[i, j], lam[i, j], q_s[i, j] = cache[key]
-            state[i, j] = (STATE_CODES[axoplasm_state(p, q_s[i, j])]
-                           if math.isfinite(q_s[i, j]) else -1)
+            state[i, j] = STATE_CODES[axoplasm_state(p, q_s[i, j])
+                                      if math.isfinite(q_s[i, j]) else State.FAILED]
             unstable[i, j] = p.Qc > qc_star[i, j]
     attrs = provenance(method=f"{route} stalling threshold + linear stability of the cortex",
                        route=route,

@@ -21,7 +21,7 @@ from ..analytic import growth_cone, metamodel
 from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import provenance
+from ..results import STATE_CODES, State, provenance
 from .whole import neurite_state, phase_grid, solve_neurite_full
 
 __all__ = ["RouteComparison", "comparison_points", "compare_routes", "threshold_comparison",
@@ -220,6 +220,6 @@ def summarize_grid(ds: xr.Dataset) -> dict[str, float]:
     v_lo, v_hi = span(ds.velocity_ratio)
     l_lo, l_hi = span(ds.length_ratio)
     return {"points": int(ds.agree.size), "agree_fraction": float(ds.agree.mean()),
-            "failed_full": int((ds.state_full == -1).sum()),
+            "failed_full": int((ds.state_full == STATE_CODES[State.FAILED]).sum()),
             "velocity_ratio_min": v_lo, "velocity_ratio_max": v_hi,
             "length_ratio_min": l_lo, "length_ratio_max": l_hi}

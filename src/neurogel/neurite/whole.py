@@ -28,10 +28,10 @@ import xarray as xr
 from scipy.optimize import brentq
 
 from ..analytic import growth_cone
-from ..analytic.neurite import NeuriteState, classify, neurite_state_metamodel
+from ..analytic.neurite import NeuriteState, neurite_state_metamodel
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import MESSAGES, State, Status, provenance
+from ..results import MESSAGES, STATE_CODES, State, Status, classify, provenance
 
 __all__ = [
     "METHODS",
@@ -39,7 +39,6 @@ __all__ = [
     "solve_neurite_full",
     "neurite_state_full",
     "neurite_state",
-    "STATE_CODES",
     "phase_grid",
 ]
 
@@ -189,10 +188,6 @@ def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
                          f"{list(METHODS)}")
 
 
-#: Integer codes of the states in phase grids.
-STATE_CODES = {State.FAILED: -1, State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
-
-
 def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray],
                method: str = "metamodel") -> xr.Dataset:
     """Whole-neurite states on the grid of two parameters, as an xarray Dataset.
@@ -209,8 +204,8 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     Returns
     -------
     xarray.Dataset
-        Variables over ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`), ``length_um``,
-        ``velocity_um_per_h``, ``Q_s``, ``Q_gc``; provenance attributes.
+        Variables over ``(y, x)``: ``state`` (codes of :data:`neurogel.results.STATE_CODES`),
+        ``length_um``, ``velocity_um_per_h``, ``Q_s``, ``Q_gc``; provenance attributes.
 
     Examples
     --------

@@ -29,7 +29,7 @@ from typing import Any
 
 from ..analytic import metamodel, static_eps0
 from ..parameters import Dimensionless
-from ..results import MESSAGES, State, Status
+from ..results import MESSAGES, State, Status, classify
 
 __all__ = [
     "METHODS", "Method", "MethodUnavailable", "PointResult", "Threshold", "get_method",
@@ -88,13 +88,6 @@ def _failed(p: Dimensionless, th: Threshold, status: Status, message: str) -> Po
     return PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc, status, message)
 
 
-def _by_threshold(p: Dimensionless, th: Threshold) -> State:
-    """Collapse below ``Q_mu``, motile from ``Q_s`` on, static in between."""
-    if p.Q <= p.Qmu:
-        return State.COLLAPSE
-    return State.MOTILE if p.Q >= th.Q_s else State.STATIC
-
-
 # ---------------------------------------------------------------------------------- eps0
 def eps0_threshold(p: Dimensionless) -> Threshold:
     """``Qs0 = (Qmu + f0 Qc)/(1 + f0)`` (Eq. eq_thresh_static)."""
@@ -106,7 +99,7 @@ def eps0_point(p: Dimensionless, th: Threshold) -> PointResult:
 
     The limit has no travelling wave, so a motile point has ``velocity = NaN``.
     """
-    state = _by_threshold(p, th)
+    state = classify(p.Qmu, th.Q_s, p.Q)
     if state is State.STATIC:
         r = static_eps0.static_length(p)
         if not r.success:
@@ -126,7 +119,7 @@ def metamodel_threshold(p: Dimensionless) -> Threshold:
 def metamodel_point(p: Dimensionless, th: Threshold) -> PointResult:
     """State, static length (Eq. finite_length) and velocity (Eq.
     velocity_neurite_simplified) of the meta-model."""
-    state = _by_threshold(p, th)
+    state = classify(p.Qmu, th.Q_s, p.Q)
     if state is State.STATIC:
         length, velocity = metamodel.static_length(p), 0.0
     elif state is State.MOTILE:

@@ -22,12 +22,12 @@ import numpy as np
 from ..analytic.neurite import NeuriteState, neurite_state_metamodel
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters
-from ..results import State, Status
+from ..results import STATE_CODES, STATE_NAMES, State, Status
 from .groups import dimensionless_columns
 from .space import ParameterSpace
 
-__all__ = ["ROUTES", "OUTPUTS", "STATE_CODES", "STATE_NAMES", "evaluate_point",
-           "evaluate_sample", "check_route", "RouteUnavailable"]
+__all__ = ["ROUTES", "OUTPUTS", "evaluate_point", "evaluate_sample", "check_route",
+           "RouteUnavailable"]
 
 
 class RouteUnavailable(RuntimeError):
@@ -36,10 +36,6 @@ class RouteUnavailable(RuntimeError):
 
 #: Routes to the whole-neurite state.
 ROUTES = ("metamodel", "full")
-#: Integer code of each state in stored datasets (CF flag_values / flag_meanings).
-STATE_CODES: dict[State, int] = {s: i for i, s in enumerate(State)}
-STATE_NAMES: tuple[str, ...] = tuple(s.value for s in State)
-
 #: Outputs of :func:`evaluate_point`, with units and meaning (dataset attributes).
 OUTPUTS: dict[str, dict[str, str]] = {
     "state": {"units": "1", "long_name": "whole-neurite state code",

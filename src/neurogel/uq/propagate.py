@@ -20,9 +20,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..results import provenance
+from ..results import STATE_NAMES, provenance
 from .execute import evaluate
-from .model import STATE_NAMES
 from .space import ParameterSpace
 from .stats import Estimate, mean, proportion, quantile
 

@@ -27,9 +27,8 @@ import xarray as xr
 from ..analytic import metamodel
 from ..analytic.neurite import coupled_velocity
 from ..parameters import Dimensionless, ParameterError
-from ..results import provenance
+from ..results import STATE_NAMES, provenance
 from .groups import dimensionless_columns
-from .model import STATE_NAMES
 from .runner import fingerprint, sample_dataset
 from .space import ParameterSpace
 

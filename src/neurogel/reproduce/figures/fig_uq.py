@@ -9,9 +9,10 @@ import xarray as xr
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from ...results import STATE_NAMES
 from ...uq.calibrate import CalibrationProblem, fit
 from ...uq.forward import predict
-from ...uq.model import STATE_NAMES, check_route
+from ...uq.model import check_route
 from ...uq.observations import Observations
 from ...uq.propagate import Propagation, propagate, summarise
 from ...uq.sensitivity import sobol_indices

@@ -14,6 +14,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 
 from ...parameters import Dimensionless
+from ...results import STATE_CODES, State
 from ...treatments import Treatment, apply_treatments
 
 __all__ = ["STATE_COLORS", "draw_phase", "mark_treatments", "state_legend",
@@ -28,11 +29,15 @@ def draw_phase(ax: Axes, ds: xr.Dataset, xlog: bool = False, ylog: bool = False,
                l_levels: Sequence[float] = (0.1, 0.3, 1.0, 3.0)) -> None:
     """Colour ``ax`` by state and add velocity (um/h) and length (um) contours."""
     x, y = ds.x.values, ds.y.values
-    cmap = ListedColormap([STATE_COLORS[k] for k in ("failed", "collapse", "static", "motile")])
-    norm = BoundaryNorm([-1.5, -0.5, 0.5, 1.5, 2.5], cmap.N)
-    ax.pcolormesh(x, y, ds.state.values, cmap=cmap, norm=norm, shading="nearest")
-    vel = np.where(ds.state.values == 2, ds.velocity_um_per_h.values, np.nan)
-    length = np.where(ds.state.values == 1, ds.length_um.values, np.nan)
+    codes = sorted((STATE_CODES[State(name)], colour) for name, colour in STATE_COLORS.items())
+    cmap = ListedColormap([colour for _, colour in codes])
+    norm = BoundaryNorm([code - 0.5 for code, _ in codes] + [codes[-1][0] + 0.5], cmap.N)
+    shown = np.where(ds.state.values == STATE_CODES[State.UNDECIDED], STATE_CODES[State.FAILED],
+                     ds.state.values)
+    ax.pcolormesh(x, y, shown, cmap=cmap, norm=norm, shading="nearest")
+    vel = np.where(ds.state.values == STATE_CODES[State.MOTILE], ds.velocity_um_per_h.values,
+                   np.nan)
+    length = np.where(ds.state.values == STATE_CODES[State.STATIC], ds.length_um.values, np.nan)
     if np.isfinite(vel).sum() > 3:
         cs = ax.contour(x, y, vel, levels=list(v_levels), colors="k", linewidths=0.7)
         ax.clabel(cs, fmt="%g um/h", fontsize=6)
