@@ -21,7 +21,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, State, Status
+from ..results import MESSAGES, State, Status, classify
 
 __all__ = [
     "PAPER_N",
@@ -84,11 +84,13 @@ def threshold(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float
 def static_length(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:
     """Eq. finite_length: ``arctanh((Q - Qmu)/(f_eff (Qc - Q))) / sqrt(zeta_eff)``.
 
-    Returns 0 for ``Q <= Qmu`` (collapse) and ``inf`` for ``Q >= Q_s`` (motile).
+    Returns 0 for a collapse and ``inf`` for a motile axoplasm (the rule
+    :func:`neurogel.results.classify` with this model's ``Q_s``).
     """
-    if p.Q <= p.Qmu:
+    state = classify(p.Qmu, threshold(p, n, m), p.Q)
+    if state is State.COLLAPSE:
         return 0.0
-    if p.Q >= threshold(p, n, m):
+    if state is State.MOTILE:
         return math.inf
     arg = (p.Q - p.Qmu) / (f_eff(p, n, m) * (p.Qc - p.Q))
     return math.atanh(arg) / math.sqrt(zeta_eff(p.a, n))

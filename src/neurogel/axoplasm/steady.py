@@ -23,7 +23,7 @@ import xarray as xr
 from numpy.typing import ArrayLike
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, State, Status, provenance
+from ..results import MESSAGES, State, Status, classify, provenance
 from .static import StaticSolution, solve_static, static_branch
 from .waves import ThresholdResult, WaveSolution, solve_travelling_wave, stalling_threshold
 
@@ -94,16 +94,18 @@ def classify_steady(p: Dimensionless, Q_s: float | None = None,
     """
     if Q_s is not None and not math.isfinite(Q_s):
         raise ValueError(f"Q_s must be finite when given, got {Q_s!r}")
-    if p.Q <= p.Qmu:
-        return SteadyClassification(State.COLLAPSE, 0.0, 0.0, math.nan if Q_s is None else Q_s,
-                                    Status.SUCCESS, "Q <= Qmu: no static state, collapse.")
-    if Q_s is None:
+    # the rule (neurogel.results.classify) decides a collapse whatever Q_s: no threshold solve
+    if Q_s is None and classify(p.Qmu, math.inf, p.Q) is not State.COLLAPSE:
         thr = stalling_threshold(p, **opts)
         if not thr.success:
             return SteadyClassification(State.FAILED, math.nan, math.nan, math.nan, thr.status,
                                         thr.message)
         Q_s = thr.Q_s
-    if p.Q < Q_s:
+    state = classify(p.Qmu, math.inf if Q_s is None else Q_s, p.Q)
+    if state is State.COLLAPSE:
+        return SteadyClassification(State.COLLAPSE, 0.0, 0.0, math.nan if Q_s is None else Q_s,
+                                    Status.SUCCESS, "Q <= Qmu: no static state, collapse.")
+    if state is State.STATIC:
         s = solve_static(p, **opts)
         if s.success:
             return SteadyClassification(State.STATIC, s.length, 0.0, Q_s, s.status, s.message)
@@ -150,7 +152,8 @@ def velocity_force(p: Dimensionless, Q_values: ArrayLike, **opts: object) -> xr.
         if not thr.success:
             state[i], status[i] = State.FAILED.value, int(thr.status)
             continue
-        c = classify_steady(pq, Q_s=thr.Q_s, **opts) if q < thr.Q_s or not wave.success \
+        motile = classify(p.Qmu, thr.Q_s, float(q)) is State.MOTILE
+        c = classify_steady(pq, Q_s=thr.Q_s, **opts) if not motile or not wave.success \
             else SteadyClassification(State.MOTILE, math.inf, wave.velocity, thr.Q_s,
                                       wave.status, wave.message)
         state[i], status[i] = c.state.value, int(c.status)

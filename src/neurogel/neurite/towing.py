@@ -25,7 +25,7 @@ import xarray as xr
 from ..analytic import metamodel, static_eps0
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters, Scales
-from ..results import MESSAGES, State, Status, provenance
+from ..results import MESSAGES, State, Status, classify, provenance
 
 __all__ = ["TOW_METHODS", "TowingThresholds", "TowingResponse", "thresholds", "tow", "tow_curve"]
 
@@ -150,16 +150,16 @@ def tow(p: Dimensionless, force_pN: float, method: str = "metamodel",
     thr = thresholds(p, method, physical)
     Q = s.load_from_force(F)
     q = p.replace(Q=Q)
-    if not thr.status.success:
-        state, length, V, status, msg = State.FAILED, math.nan, math.nan, thr.status, thr.message
-    elif Q <= p.Qmu:
-        state, length, V, status, msg = (State.COLLAPSE, 0.0, 0.0, Status.SUCCESS,
-                                         MESSAGES[Status.SUCCESS])
-    elif Q < thr.Q_s:
-        state, V = State.STATIC, 0.0
+    state = classify(p.Qmu, thr.Q_s, Q) if thr.status.success else State.FAILED
+    if state is State.FAILED:
+        length, V, status, msg = math.nan, math.nan, thr.status, thr.message
+    elif state is State.COLLAPSE:
+        length, V, status, msg = 0.0, 0.0, Status.SUCCESS, MESSAGES[Status.SUCCESS]
+    elif state is State.STATIC:
+        V = 0.0
         length, status, msg = _static_length(q, method)
     else:
-        state, length = State.MOTILE, math.inf
+        length = math.inf
         V, status, msg = _velocity(q, method)
     if not status.success:
         state = State.FAILED
