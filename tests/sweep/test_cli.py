@@ -8,7 +8,8 @@ import pytest
 from typer.testing import CliRunner
 
 from neurogel.cli.main import app
-from neurogel.sweep import methods
+from neurogel.parameters import Dimensionless, ParameterError
+from neurogel.sweep import Grid, parse_axis, run_sweep
 
 runner = CliRunner()
 GRID = ["--grid", "Q=-0.02:0.06:17", "--grid", "eps=1e-3:10:6:log", "--a", "0.1", "--w", "0.1",
@@ -60,11 +61,13 @@ def test_input_errors(tmp_path, args, fragment):
     assert not (tmp_path / "x.zarr").exists()
 
 
-def test_unavailable_method_fails_before_work(tmp_path, monkeypatch):
-    monkeypatch.setattr(methods, "_STEADY", "neurogel.nonexistent_steady")
-    result = runner.invoke(app, ["sweep", *GRID, "--method", "full", "--store",
+def test_a_route_without_points_fails_before_work(tmp_path):
+    result = runner.invoke(app, ["sweep", *GRID, "--method", "motors", "--store",
                                  str(tmp_path / "f.zarr")])
-    assert result.exit_code == 2 and "nonexistent_steady" in result.output
+    assert result.exit_code == 2 and "motors" in result.output
+    with pytest.raises(ParameterError, match="route 'motors' has no point evaluator"):
+        run_sweep(Grid(Dimensionless(), (parse_axis("Q=0:0.1:3"),)), "motors",
+                  tmp_path / "f.zarr")
     assert not (tmp_path / "f.zarr").exists()
 
 

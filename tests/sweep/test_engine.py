@@ -16,10 +16,11 @@ import pytest
 import zarr
 from typer.testing import CliRunner
 
+from neurogel import routes
 from neurogel.cli.main import app
 from neurogel.parameters import Dimensionless
 from neurogel.results import MESSAGES, State, Status
-from neurogel.sweep import engine, methods
+from neurogel.sweep import engine
 from neurogel.sweep.engine import run_sweep, summarize
 from neurogel.sweep.grid import Grid, parse_axis
 from neurogel.sweep.store import VARIABLES, open_dataset
@@ -119,14 +120,14 @@ def flaky_point(p, th):
     if p.Q > 0.05:
         raise ArithmeticError("pivot vanished")
     if p.Q > 0.03:
-        return methods.PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc,
+        return routes.PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc,
                                    Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS])
-    return methods.eps0_point(p, th)
+    return routes.eps0_point(p, th)
 
 
 def test_failed_points_are_stored_with_reason_and_counted(tmp_path, monkeypatch):
-    monkeypatch.setitem(methods.METHODS, "flaky", methods.Method(
-        "flaky", "test solver", methods.eps0_threshold, flaky_point))
+    monkeypatch.setitem(routes.ROUTES, "flaky", routes.Route(
+        "flaky", "test solver", routes.eps0_threshold, flaky_point))
     g = grid(15, 2)
     s = run_sweep(g, "flaky", tmp_path / "f.zarr", workers=1)
     ds = open_dataset(tmp_path / "f.zarr").load()

@@ -1,4 +1,4 @@
-"""Per-point methods: closed forms reproduced, Fig. 4 agreement, lazy solver resolution."""
+"""Per-point routes of a sweep: closed forms reproduced, Fig. 4 agreement, route look-up."""
 
 from __future__ import annotations
 
@@ -7,14 +7,14 @@ import math
 import numpy as np
 import pytest
 
+from neurogel import routes
 from neurogel.analytic import metamodel, static_eps0
-from neurogel.parameters import Dimensionless
+from neurogel.parameters import Dimensionless, ParameterError
 from neurogel.reproduce.figures import fig4
 from neurogel.results import State, Status
-from neurogel.sweep import methods
 from neurogel.sweep.engine import BlockTask, evaluate_block
 from neurogel.sweep.grid import Grid, Points, parse_axis
-from neurogel.sweep.methods import MethodUnavailable, get_method, require
+from neurogel.sweep.methods import METHODS, get_method
 
 
 @pytest.mark.parametrize("a, w", [(0.05, 0.1), (1.0, 0.1), (0.1, 0.5), (0.1, 0.8)])
@@ -31,9 +31,9 @@ def test_eps0_method_agrees_with_fig4(a, w):
 
 def test_eps0_states_at_the_thresholds():
     p = Dimensionless(Qmu=0.0)
-    th = methods.eps0_threshold(p)
-    assert methods.eps0_point(p.replace(Q=0.0), th).state is State.COLLAPSE
-    motile = methods.eps0_point(p.replace(Q=th.Q_s), th)
+    th = routes.eps0_threshold(p)
+    assert routes.eps0_point(p.replace(Q=0.0), th).state is State.COLLAPSE
+    motile = routes.eps0_point(p.replace(Q=th.Q_s), th)
     assert motile.state is State.MOTILE and motile.length == math.inf
     assert math.isnan(motile.velocity)
 
@@ -58,23 +58,21 @@ def test_metamodel_method_is_the_closed_form():
 
 
 def test_unknown_method_lists_valid_names():
-    with pytest.raises(ValueError, match="valid methods are"):
+    with pytest.raises(ParameterError, match=r"valid routes are \['eps0', 'metamodel', 'full', "
+                                             r"'simulation'\]"):
         get_method("newton")
 
 
-def test_missing_solver_module_fails_clearly(monkeypatch):
-    with pytest.raises(MethodUnavailable, match="neurogel.nonexistent.f"):
-        require("neurogel.nonexistent", "f")
-    with pytest.raises(MethodUnavailable, match="which does not exist"):
-        require("neurogel.sweep.methods", "no_such_function")
-    monkeypatch.setattr(methods, "_STEADY", "neurogel.nonexistent_steady")
-    with pytest.raises(MethodUnavailable, match="nonexistent_steady"):
-        get_method("full")
+def test_a_sweep_runs_the_routes_with_points_only():
+    assert list(METHODS) == ["eps0", "metamodel", "full", "simulation"]
+    assert all(METHODS[name] is routes.ROUTES[name] for name in METHODS)
+    with pytest.raises(ParameterError, match="route 'motors' has no point evaluator"):
+        get_method("motors")
 
 
 def test_failed_threshold_marks_its_row_failed():
     p = Dimensionless(Q=0.04)
-    th = methods.Threshold(math.nan, Status.CONVERGENCE_FAILURE, "no root bracketed")
-    r = methods.full_point(p, th)
+    th = routes.Threshold(math.nan, Status.CONVERGENCE_FAILURE, "no root bracketed")
+    r = routes.full_point(p, th)
     assert r.state is State.FAILED and r.status is Status.CONVERGENCE_FAILURE
     assert "no root bracketed" in r.message

@@ -1,4 +1,4 @@
-"""The ``full`` and ``simulate`` methods on tiny grids, and the direct phase boundary of the
+"""The ``full`` and ``simulation`` routes on tiny grids, and the direct phase boundary of the
 full model against its classified grid."""
 
 from __future__ import annotations
@@ -60,7 +60,7 @@ def test_metamodel_exponent_fitted_to_the_full_boundary():
 @pytest.mark.slow
 def test_simulate_method_agrees_with_the_direct_threshold(tmp_path):
     pts = Points(BASE, {"Q": (-0.2, 0.1), "eps": (1.0, 1.0)})
-    s = run_sweep(pts, "simulate", tmp_path / "s.zarr", workers=1, chunk_points=1)
+    s = run_sweep(pts, "simulation", tmp_path / "s.zarr", workers=1, chunk_points=1)
     ds = open_dataset(tmp_path / "s.zarr").load()
     assert s.complete
     assert list(ds["state"].values.astype(object)) == ["collapse", "motile"]

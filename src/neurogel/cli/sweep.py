@@ -25,6 +25,7 @@ from rich.table import Table
 from rich.text import Text
 
 from ..parameters import Dimensionless
+from ..sweep.methods import METHODS
 from .app import app
 from .options import (
     AOpt,
@@ -38,19 +39,12 @@ from .options import (
     WOpt,
     build_params,
     console,
-    fail,
     guarded,
     to_jsonable,
 )
 
-
-class SweepMethod(StrEnum):
-    """Per-point evaluators of :data:`neurogel.sweep.methods.METHODS`."""
-
-    full = "full"
-    simulate = "simulate"
-    metamodel = "metamodel"
-    eps0 = "eps0"
+#: The routes with a point evaluator (:data:`neurogel.sweep.methods.METHODS`).
+SweepMethod = StrEnum("SweepMethod", {name: name for name in METHODS})
 
 
 class Executor(StrEnum):
@@ -153,7 +147,7 @@ def _summary_dict(s: Any) -> dict[str, Any]:
 
 def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor: Executor,
          scheduler: str | None, chunk_points: int, show: bool) -> Any:
-    from ..sweep import MethodUnavailable, run_sweep
+    from ..sweep import run_sweep
 
     local = executor is Executor.processes and scheduler is None
     try:
@@ -162,8 +156,6 @@ def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor:
                              scheduler=scheduler,
                              dask_workers=None if local or scheduler else (workers or 2),
                              chunk_points=chunk_points, progress=bar)
-    except MethodUnavailable as exc:
-        fail(exc)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: finished blocks are stored in {store}; run the same "
                    "command again to resume", err=True)

@@ -3,16 +3,16 @@ local processes or Dask, and the phase boundaries of the (Q, eps) diagram (Fig. 
 
 >>> from neurogel.sweep import Grid, parse_axis, METHODS
 >>> sorted(METHODS)
-['eps0', 'full', 'metamodel', 'simulate']
+['eps0', 'full', 'metamodel', 'simulation']
 """
 
 from .engine import SweepSummary, run_sweep, summarize
 from .grid import Axis, Grid, Points, parse_axis, read_points
-from .methods import METHODS, MethodUnavailable, get_method
+from .methods import METHODS, get_method
 from .store import StoreError, open_dataset, open_store
 
 __all__ = [
-    "METHODS", "Axis", "Grid", "MethodUnavailable", "Points", "StoreError", "SweepSummary",
+    "METHODS", "Axis", "Grid", "Points", "StoreError", "SweepSummary",
     "get_method", "open_dataset", "open_store", "parse_axis", "read_points", "run_sweep",
     "summarize",
 ]

@@ -4,7 +4,8 @@ The axoplasm is collapsed for ``Q <= Q_mu``, static for ``Q_mu < Q < Q_s(eps)`` 
 for ``Q >= Q_s(eps)`` (Fig. 5(a)).  ``Q_mu`` is the parameter ``Qmu``; ``Q_s`` depends on
 ``(w, a, eps, Qc, Qmu)`` only, so one threshold solve per ``eps`` gives the whole boundary,
 far cheaper than classifying every cell.  Consecutive ``eps`` are solved in order, each solve
-starting from its neighbour's root when the solver accepts a starting guess (continuation).
+starting from its neighbour's root (the ``guess`` of every route's threshold evaluator,
+:mod:`neurogel.routes`; continuation).
 
 :func:`grid_boundary` reads the same boundary off a classified grid (the interval between the
 last non-motile and the first motile load of each column), and :func:`fit_exponent` fits the
@@ -14,7 +15,6 @@ to a computed ``Q_s(eps)``.
 
 from __future__ import annotations
 
-import inspect
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -26,32 +26,10 @@ from scipy import optimize
 from ..analytic import metamodel
 from ..parameters import Dimensionless
 from ..results import Status, provenance
-from .methods import Threshold, get_method
+from ..routes import get_route
 
 __all__ = ["ExponentFit", "fit_exponent", "grid_boundary", "inconsistent_cells",
            "stalling_boundary"]
-
-
-def _accepts_guess(func: Any) -> str | None:
-    try:
-        names = inspect.signature(func).parameters
-    except (TypeError, ValueError):
-        return None
-    return next((n for n in ("guess", "Q_guess", "Q0") if n in names), None)
-
-
-def _continued_threshold(method: str, p: Dimensionless, guess: float | None) -> Threshold:
-    """The method's threshold at ``p``, started from ``guess`` when the solver allows it."""
-    m = get_method(method)
-    if method == "full" and guess is not None and math.isfinite(guess):
-        from .methods import _STEADY, _as_status, require
-
-        func = require(_STEADY, "stalling_threshold")
-        kw = _accepts_guess(func)
-        if kw is not None:
-            r = func(p, **{kw: guess})
-            return Threshold(float(r.Q_s), _as_status(r.status), str(r.message))
-    return m.threshold(p)
 
 
 def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = "full") -> Any:
@@ -64,7 +42,7 @@ def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = "full")
     eps : array_like
         Positive viscosity ratios, traversed in increasing order for continuation.
     method : str
-        Sweep method whose threshold is used (``full``, ``metamodel``, ``eps0``).
+        Route whose threshold is used (:func:`neurogel.routes.route_names`, ``"threshold"``).
 
     Returns
     -------
@@ -86,9 +64,10 @@ def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = "full")
     Q_s = np.full(eps.size, np.nan)
     status = np.zeros(eps.size, dtype=np.int8)
     message = np.empty(eps.size, dtype=object)
+    threshold = get_route(method, "threshold").threshold
     guess: float | None = None
     for k in order:
-        th = _continued_threshold(method, base.replace(eps=float(eps[k])), guess)
+        th = threshold(base.replace(eps=float(eps[k])), guess=guess)
         Q_s[k], status[k], message[k] = th.Q_s, int(th.status), th.message
         if th.status.success:
             guess = th.Q_s

@@ -90,7 +90,7 @@ def evaluate_block(task: BlockTask) -> tuple[Region, dict[str, np.ndarray]]:
     The stalling threshold is computed once per distinct ``(w, a, eps, Qc, Qmu)`` in the
     block, and its wall time is shared equally among the points that use it.
     """
-    method = get_method(task.method, check=False)
+    method = get_method(task.method)
     grid = task.grid
     shape = grid.shape
     out: dict[str, np.ndarray] = {
@@ -340,8 +340,6 @@ def run_sweep(
     ValueError
         Invalid ``workers``/``dask_workers``/``chunk_points``, an unknown method, or (as
         :class:`~neurogel.sweep.store.StoreError`) an unusable store; all before any work.
-    MethodUnavailable
-        When the method's solver module is missing.
     """
     for name, value in (("workers", workers), ("dask_workers", dask_workers)):
         if value is not None and (not isinstance(value, int) or value < 1):

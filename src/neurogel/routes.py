@@ -1,0 +1,277 @@
+"""The registry of routes: a name -> the evaluators of the threshold, the point and the neurite.
+
+A *route* is one way of computing the model's answers.  It offers up to three evaluators:
+
+``threshold(p, guess=None) -> Threshold``
+    the axoplasm's stalling load ``Q_s``, which depends on ``(w, a, eps, Qc, Qmu)`` only;
+    ``guess`` is a starting value that iterative routes use (continuation in a sweep);
+``point(p, threshold) -> PointResult``
+    the axoplasm's state at the tip load ``p.Q`` with its static length or velocity, given the
+    threshold of its row (a sweep computes it once per row);
+``neurite(p) -> NeuriteState``
+    the whole neurite's state, the growth cone setting the tip load (Sec. IV.A).
+
+Routes
+------
+``eps0``        the eps -> 0 closed forms (Eqs. eq_integ_length, eq_thresh_static);
+``metamodel``   the meta-model of Sec. II.H (Eqs. finite_length, velocity_neurite_simplified),
+                the paper's route;
+``full``        the direct steady solvers of the free-boundary problem
+                (:mod:`neurogel.axoplasm.steady`: static states, travelling waves);
+``simulation``  the time-dependent solver of Appendix B, to its long-time limit;
+``motors``      the three-field model with motor dynamics (:mod:`neurogel.motors`), at the
+                default :class:`~neurogel.motors.MotorParameters`.
+
+The sweep, the uncertainty propagation, towing, the trends, the explorer and the CLI look
+routes up here with :func:`get_route`; an unknown name, or a route without the evaluator
+asked for, raises :class:`~neurogel.parameters.ParameterError` listing the valid names.  A
+solver failure is a result with a negative status, never an exception.
+
+Examples
+--------
+>>> get_route("metamodel", "neurite").neurite(Dimensionless()).state.value
+'static'
+>>> route_names("neurite")
+('metamodel', 'full', 'simulation')
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from .analytic import metamodel, static_eps0
+from .analytic.neurite import NeuriteState, neurite_state_metamodel
+from .parameters import Dimensionless, ParameterError
+from .results import MESSAGES, SolverResult, State, Status, classify
+
+__all__ = ["EVALUATORS", "ROUTES", "PointResult", "Route", "Threshold", "get_route",
+           "route_names"]
+
+#: The evaluators a route may offer.
+EVALUATORS = ("threshold", "point", "neurite")
+
+
+@dataclass(frozen=True)
+class Threshold(SolverResult):
+    """Stalling load ``Q_s`` of a row, with the status and message of its computation."""
+
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"Q_s": ("stress", "force")}
+
+    Q_s: float
+    status: Status
+    message: str
+
+
+@dataclass(frozen=True)
+class PointResult(SolverResult):
+    """Outcome at one point: the axoplasm's state and the three loads.
+
+    ``length`` is the static length (0 for collapse, ``inf`` for motile), ``velocity`` the
+    steady tip velocity (0 when static; NaN where the route gives none).  A failed point has
+    ``state = failed``, a negative ``status`` and the reason in ``message``.
+    """
+
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
+        "length": ("length",), "velocity": ("velocity",),
+        **{load: ("stress", "force") for load in ("Q_mu", "Q_s", "Q_gc")},
+    }
+
+    state: State
+    length: float
+    velocity: float
+    Q_mu: float
+    Q_s: float
+    Q_gc: float
+    status: Status
+    message: str
+
+
+@dataclass(frozen=True)
+class Route:
+    """A route: its name, a one-line description and the evaluators it offers (or None)."""
+
+    name: str
+    description: str
+    threshold: Callable[..., Threshold] | None = None
+    point: Callable[[Dimensionless, Threshold], PointResult] | None = None
+    neurite: Callable[[Dimensionless], NeuriteState] | None = None
+
+    def offers(self, evaluator: str) -> bool:
+        """True when the route has the evaluator ``evaluator`` (one of :data:`EVALUATORS`)."""
+        return getattr(self, evaluator) is not None
+
+
+def _as_status(code: object) -> Status:
+    try:
+        return Status(int(code))  # type: ignore[call-overload]
+    except (TypeError, ValueError):
+        return Status.CONVERGENCE_FAILURE
+
+
+def _failed(p: Dimensionless, th: Threshold, status: Status, message: str) -> PointResult:
+    return PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc, status, message)
+
+
+# ---------------------------------------------------------------------------------- eps0
+def eps0_threshold(p: Dimensionless, guess: float | None = None) -> Threshold:
+    """``Qs0 = (Qmu + f0 Qc)/(1 + f0)`` (Eq. eq_thresh_static); ``guess`` is not needed."""
+    return Threshold(static_eps0.threshold(p), Status.SUCCESS, "closed form")
+
+
+def eps0_point(p: Dimensionless, th: Threshold) -> PointResult:
+    """State in the eps -> 0 limit; the static length solves Eq. eq_integ_length.
+
+    The limit has no travelling wave, so a motile point has ``velocity = NaN``.
+    """
+    state = classify(p.Qmu, th.Q_s, p.Q)
+    if state is State.STATIC:
+        r = static_eps0.static_length(p)
+        if not r.success:
+            return _failed(p, th, r.status, r.message)
+        return PointResult(state, r.length, 0.0, p.Qmu, th.Q_s, p.Q_gc, r.status, r.message)
+    length = 0.0 if state is State.COLLAPSE else math.inf
+    return PointResult(state, length, math.nan, p.Qmu, th.Q_s, p.Q_gc, Status.SUCCESS,
+                       MESSAGES[Status.SUCCESS])
+
+
+# ----------------------------------------------------------------------------- metamodel
+def metamodel_threshold(p: Dimensionless, guess: float | None = None) -> Threshold:
+    """``Q_s = (Qmu + f_eff Qc)/(1 + f_eff)`` (Eq. expan_phase, paper's n = 2, m = 1/5)."""
+    return Threshold(metamodel.threshold(p), Status.SUCCESS, "closed form")
+
+
+def metamodel_point(p: Dimensionless, th: Threshold) -> PointResult:
+    """State, static length (Eq. finite_length) and velocity (Eq.
+    velocity_neurite_simplified) of the meta-model."""
+    state = classify(p.Qmu, th.Q_s, p.Q)
+    if state is State.STATIC:
+        length, velocity = metamodel.static_length(p), 0.0
+    elif state is State.MOTILE:
+        length, velocity = math.inf, metamodel.motile_velocity(p)
+    else:
+        length, velocity = 0.0, math.nan
+    return PointResult(state, length, velocity, p.Qmu, th.Q_s, p.Q_gc, Status.SUCCESS,
+                       MESSAGES[Status.SUCCESS])
+
+
+# ------------------------------------------------------------------------ full / simulation
+def full_threshold(p: Dimensionless, guess: float | None = None) -> Threshold:
+    """``Q_s`` of the full model: the root of the travelling-wave velocity ``V(Q) = 0``,
+    started from ``guess`` when one is given."""
+    from .axoplasm.steady import stalling_threshold
+
+    start = guess if guess is not None and math.isfinite(guess) else None
+    r = stalling_threshold(p, Q_guess=start)
+    return Threshold(float(r.Q_s), _as_status(r.status), str(r.message))
+
+
+def _from_solver(p: Dimensionless, th: Threshold, r: Any) -> PointResult:
+    """Map a solver result to a point; lengths follow the store's convention (0 for a
+    collapse, ``inf`` for a motile state, whatever length a run had reached)."""
+    status = _as_status(r.status)
+    state = State(r.state)
+    message = str(r.message)
+    if not status.success or state is State.FAILED:
+        return _failed(p, th, status if not status.success else Status.CONVERGENCE_FAILURE,
+                       message)
+    length = {State.COLLAPSE: 0.0, State.MOTILE: math.inf}.get(state, float(r.length))
+    return PointResult(state, length, float(r.velocity), p.Qmu, th.Q_s, p.Q_gc, status,
+                       message)
+
+
+def full_point(p: Dimensionless, th: Threshold) -> PointResult:
+    """State from the direct steady solvers, given the row's ``Q_s``.
+
+    A failed threshold makes every point of its row ``failed`` with the threshold's reason.
+    """
+    from .axoplasm.steady import classify_steady
+
+    if not th.status.success:
+        return _failed(p, th, th.status, f"stalling threshold failed: {th.message}")
+    return _from_solver(p, th, classify_steady(p, Q_s=th.Q_s))
+
+
+def simulation_point(p: Dimensionless, th: Threshold) -> PointResult:
+    """State from the long-time limit of the time-dependent solver (Appendix B).
+
+    The state does not use ``th``; ``Q_s`` (that of the full model) is only recorded.
+    """
+    from .axoplasm.timestep import classify_by_simulation
+
+    return _from_solver(p, th, classify_by_simulation(p))
+
+
+def full_neurite(p: Dimensionless) -> NeuriteState:
+    """Whole-neurite state by the steady coupled route (:mod:`neurogel.neurite.whole`)."""
+    from .neurite.whole import neurite_state_full
+
+    return neurite_state_full(p)
+
+
+def simulation_neurite(p: Dimensionless) -> NeuriteState:
+    """Whole-neurite state by the coupled time-dependent run (:mod:`neurogel.neurite.dynamics`)."""
+    from .neurite.dynamics import simulate_neurite
+
+    return simulate_neurite(p).state
+
+
+# -------------------------------------------------------------------------------- motors
+def motors_threshold(p: Dimensionless, guess: float | None = None) -> Threshold:
+    """``Q_s`` of the three-field model (its ``V = 0`` travelling wave) at the default
+    motor parameters; ``guess`` is not used (the root is bracketed upwards from ``Qmu``)."""
+    from .motors import MotorParameters
+    from .motors.waves import stalling_threshold
+
+    r = stalling_threshold(p, MotorParameters())
+    return Threshold(float(r.Q_s), _as_status(r.status), str(r.message))
+
+
+ROUTES: dict[str, Route] = {
+    "eps0": Route("eps0", "eps -> 0 static states (closed form)", eps0_threshold, eps0_point),
+    "metamodel": Route("metamodel", "meta-model of Sec. II.H (closed form)",
+                       metamodel_threshold, metamodel_point, neurite_state_metamodel),
+    "full": Route("full", "direct steady-state solvers of the full model",
+                  full_threshold, full_point, full_neurite),
+    "simulation": Route("simulation", "time-dependent solver, long-time limit",
+                        full_threshold, simulation_point, simulation_neurite),
+    "motors": Route("motors", "three-field model with motor dynamics (travelling waves)",
+                    motors_threshold),
+}
+
+
+def route_names(evaluator: str | None = None) -> tuple[str, ...]:
+    """Names of the routes, all or those offering ``evaluator``, in registry order."""
+    if evaluator is not None and evaluator not in EVALUATORS:
+        raise ParameterError(f"unknown evaluator {evaluator!r}; valid names are "
+                             f"{list(EVALUATORS)}")
+    return tuple(n for n, r in ROUTES.items() if evaluator is None or r.offers(evaluator))
+
+
+def get_route(name: str, evaluator: str | None = None) -> Route:
+    """The route called ``name``; with ``evaluator``, one that offers it.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name, or a route without ``evaluator``, listing the valid names.
+
+    Examples
+    --------
+    >>> get_route("eps0").name
+    'eps0'
+    >>> try:
+    ...     get_route("eps0", "neurite")
+    ... except ParameterError as exc:
+    ...     print(exc)
+    route 'eps0' has no neurite evaluator; valid routes are ['metamodel', 'full', 'simulation']
+    """
+    valid = route_names(evaluator)
+    if name not in ROUTES:
+        raise ParameterError(f"unknown route {name!r}; valid routes are {list(valid)}")
+    if name not in valid:
+        raise ParameterError(f"route {name!r} has no {evaluator} evaluator; valid routes are "
+                             f"{list(valid)}")
+    return ROUTES[name]
