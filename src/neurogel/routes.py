@@ -132,9 +132,11 @@ def eps0_point(p: Dimensionless, th: Threshold) -> PointResult:
         if not r.success:
             return _failed(p, th, r.status, r.message)
         return PointResult(state, r.length, 0.0, p.Qmu, th.Q_s, p.Q_gc, r.status, r.message)
-    length = 0.0 if state is State.COLLAPSE else math.inf
-    return PointResult(state, length, math.nan, p.Qmu, th.Q_s, p.Q_gc, Status.SUCCESS,
-                       MESSAGES[Status.SUCCESS])
+    if state is State.COLLAPSE:
+        return PointResult(state, 0.0, math.nan, p.Qmu, th.Q_s, p.Q_gc, Status.SUCCESS,
+                           MESSAGES[Status.SUCCESS])
+    return PointResult(state, math.inf, math.nan, p.Qmu, th.Q_s, p.Q_gc, Status.SUCCESS,
+                       "motile; the eps -> 0 limit has no travelling wave, so no velocity")
 
 
 # ----------------------------------------------------------------------------- metamodel

@@ -87,7 +87,7 @@ def test_tow_curve_dataset():
 
 
 def test_invalid_input():
-    with pytest.raises(ParameterError, match="method"):
+    with pytest.raises(ParameterError, match="unknown route .*valid routes are"):
         tow(PAPER_DEFAULTS, 10.0, "magic")
     with pytest.raises(ParameterError, match="force_pN"):
         tow(PAPER_DEFAULTS, math.inf)

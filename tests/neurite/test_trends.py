@@ -117,7 +117,7 @@ def test_vacuous_velocity_claims_from_static_states():
 def test_invalid_keys_and_method():
     with pytest.raises(ParameterError, match="unknown trend"):
         run_trends(keys=["coffee"])
-    with pytest.raises(ParameterError, match="method"):
+    with pytest.raises(ParameterError, match="unknown route .*valid routes are"):
         run_trend(TRENDS[0], "x", PAPER_DEFAULTS, method="guess")
     with pytest.raises(ParameterError, match="velocity_um_per_h"):
         motile_reference(velocity_um_per_h=-1.0)

@@ -94,7 +94,7 @@ def test_failed_static_solve_is_reported(use_steady):
 
 
 def test_invalid_input():
-    with pytest.raises(ParameterError, match="method"):
+    with pytest.raises(ParameterError, match="unknown route .*valid routes are"):
         neurite_state(PAPER_DEFAULTS, "exact")
     with pytest.raises(ParameterError, match="xtol"):
         solve_neurite_full(PAPER_DEFAULTS, xtol=0.0)

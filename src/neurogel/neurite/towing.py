@@ -9,9 +9,11 @@ alone carries it, so the response follows the two thresholds of the axoplasm (Fi
   (Eq. finite_length for the meta-model, Eq. eq_integ_length for eps -> 0);
 * ``F > F_s``: growth at the finite velocity ``V_n(Q)`` (Eq. velocity_neurite_simplified).
 
-Methods: ``"metamodel"`` (the paper's closed forms), ``"eps0"`` (exact static lengths and
-threshold ``Q_s0`` of the eps -> 0 limit; velocities are not defined there and are NaN) and
-``"full"`` (the steady solvers of :mod:`neurogel.axoplasm.steady`).
+Methods are the routes of :mod:`neurogel.routes` with a threshold and a point evaluator:
+``"metamodel"`` (the paper's closed forms), ``"eps0"`` (exact static lengths and threshold
+``Q_s0`` of the eps -> 0 limit; velocities are not defined there and are NaN), ``"full"`` (the
+steady solvers of :mod:`neurogel.axoplasm.steady`) and ``"simulation"`` (time-dependent runs).
+The state follows the rule :func:`neurogel.results.classify` of the route's point evaluator.
 """
 
 from __future__ import annotations
@@ -22,22 +24,12 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..analytic import metamodel, static_eps0
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters, Scales
-from ..results import MESSAGES, State, Status, classify, provenance
+from ..results import State, Status, provenance
+from ..routes import Threshold, get_route
 
-__all__ = ["TOW_METHODS", "TowingThresholds", "TowingResponse", "thresholds", "tow", "tow_curve"]
-
-#: Methods for the axoplasm's response.
-TOW_METHODS = ("metamodel", "eps0", "full")
-
-
-def _check_method(method: str) -> None:
-    if method not in TOW_METHODS:
-        raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
-                             f"{list(TOW_METHODS)}")
-
+__all__ = ["TowingThresholds", "TowingResponse", "thresholds", "tow", "tow_curve"]
 
 def _scales(p: Dimensionless, physical: PhysicalParameters | None) -> Scales:
     return (physical or PhysicalParameters.from_dimensionless(p)).scales
@@ -68,17 +60,8 @@ def thresholds(p: Dimensionless, method: str = "metamodel",
     >>> round(t.F_mu_pN, 3), round(t.Q_s, 6)
     (7.069, 0.054771)
     """
-    _check_method(method)
-    status, message = Status.SUCCESS, MESSAGES[Status.SUCCESS]
-    if method == "metamodel":
-        Q_s = metamodel.threshold(p)
-    elif method == "eps0":
-        Q_s = static_eps0.threshold(p)
-    else:
-        from ..axoplasm.steady import stalling_threshold
-
-        r = stalling_threshold(p)
-        Q_s, status, message = float(r.Q_s), Status(int(r.status)), str(r.message)
+    th = get_route(method, "threshold").threshold(p)
+    Q_s, status, message = th.Q_s, th.status, th.message
     s = _scales(p, physical)
     F_s = s.force(Q_s).magnitude if math.isfinite(Q_s) else math.nan
     return TowingThresholds(p.Qmu, Q_s, s.force(p.Qmu).magnitude, F_s, method, status, message)
@@ -109,29 +92,6 @@ class TowingResponse:
                 "status": int(self.status), "message": self.message}
 
 
-def _static_length(q: Dimensionless, method: str) -> tuple[float, Status, str]:
-    if method == "metamodel":
-        return metamodel.static_length(q), Status.SUCCESS, MESSAGES[Status.SUCCESS]
-    if method == "eps0":
-        r = static_eps0.static_length(q)
-        return r.length, r.status, r.message
-    from ..axoplasm.steady import solve_static
-
-    r = solve_static(q)
-    return float(r.length), Status(int(r.status)), str(r.message)
-
-
-def _velocity(q: Dimensionless, method: str) -> tuple[float, Status, str]:
-    if method == "metamodel":
-        return metamodel.motile_velocity(q), Status.SUCCESS, MESSAGES[Status.SUCCESS]
-    if method == "eps0":
-        return math.nan, Status.SUCCESS, "no growth velocity in the eps -> 0 limit"
-    from ..axoplasm.steady import solve_travelling_wave
-
-    r = solve_travelling_wave(q)
-    return float(r.velocity), Status(int(r.status)), str(r.message)
-
-
 def tow(p: Dimensionless, force_pN: float, method: str = "metamodel",
         physical: PhysicalParameters | None = None) -> TowingResponse:
     """Response of the axoplasm of ``p`` to a tip force ``force_pN`` (``p.Q`` is ignored).
@@ -142,27 +102,19 @@ def tow(p: Dimensionless, force_pN: float, method: str = "metamodel",
     >>> r.state.value, round(r.Q, 5), round(r.length_um, 4)
     ('static', 0.04244, 0.2117)
     """
-    _check_method(method)
+    point = get_route(method, "point").point  # an unknown route fails before any work
     F = float(force_pN)
     if not math.isfinite(F):
         raise ParameterError(f"force_pN must be finite, got {force_pN!r}")
     s = _scales(p, physical)
     thr = thresholds(p, method, physical)
     Q = s.load_from_force(F)
-    q = p.replace(Q=Q)
-    state = classify(p.Qmu, thr.Q_s, Q) if thr.status.success else State.FAILED
-    if state is State.FAILED:
-        length, V, status, msg = math.nan, math.nan, thr.status, thr.message
-    elif state is State.COLLAPSE:
-        length, V, status, msg = 0.0, 0.0, Status.SUCCESS, MESSAGES[Status.SUCCESS]
-    elif state is State.STATIC:
-        V = 0.0
-        length, status, msg = _static_length(q, method)
+    if not thr.status.success:
+        state, length, V, status, msg = State.FAILED, math.nan, math.nan, thr.status, thr.message
     else:
-        length = math.inf
-        V, status, msg = _velocity(q, method)
-    if not status.success:
-        state = State.FAILED
+        r = point(p.replace(Q=Q), Threshold(thr.Q_s, thr.status, thr.message))
+        state, length, status, msg = r.state, r.length, r.status, r.message
+        V = 0.0 if state is State.COLLAPSE else r.velocity
     return TowingResponse(F, Q, state, length, V, length * s.length.magnitude,
                           V * s.velocity.magnitude, thr, status, msg)
 

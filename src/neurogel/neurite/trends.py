@@ -40,8 +40,9 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import State
+from ..routes import get_route
 from ..treatments import Treatment, apply_treatments
-from .whole import METHODS, neurite_state
+from .whole import neurite_state
 
 __all__ = [
     "DOSES",
@@ -367,9 +368,7 @@ def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = "me
 
     With ``scan`` the tested dose is also varied over 21 doses in [0, 1].
     """
-    if method not in METHODS:
-        raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
-                             f"{list(METHODS)}")
+    get_route(method, "neurite")  # an unknown route fails here, before any work
     outcomes, verdict, why = _evaluate(check, p, DOSES, method)
     holds = ""
     if scan:

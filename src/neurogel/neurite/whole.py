@@ -28,22 +28,19 @@ import xarray as xr
 from scipy.optimize import brentq
 
 from ..analytic import growth_cone
-from ..analytic.neurite import NeuriteState, neurite_state_metamodel
+from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import MESSAGES, STATE_CODES, State, Status, classify, provenance
+from ..routes import get_route
 
 __all__ = [
-    "METHODS",
     "FullNeuriteResult",
     "solve_neurite_full",
     "neurite_state_full",
     "neurite_state",
     "phase_grid",
 ]
-
-#: Routes to the whole-neurite state ("simulation": :mod:`neurogel.neurite.dynamics`).
-METHODS = ("metamodel", "full", "simulation")
 
 
 @dataclass(frozen=True)
@@ -168,24 +165,15 @@ def neurite_state_full(p: Dimensionless) -> NeuriteState:
 
 
 def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
-    """Whole-neurite state by the ``"metamodel"`` (paper's), ``"full"`` (steady coupled) or
-    ``"simulation"`` (coupled time-dependent) route.
+    """Whole-neurite state by a route of :mod:`neurogel.routes`: ``"metamodel"`` (paper's),
+    ``"full"`` (steady coupled) or ``"simulation"`` (coupled time-dependent).
 
     Examples
     --------
     >>> neurite_state(Dimensionless()).state.value
     'static'
     """
-    if method == "metamodel":
-        return neurite_state_metamodel(p)
-    if method == "full":
-        return neurite_state_full(p)
-    if method == "simulation":
-        from .dynamics import simulate_neurite
-
-        return simulate_neurite(p).state
-    raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
-                         f"{list(METHODS)}")
+    return get_route(method, "neurite").neurite(p)  # type: ignore[misc]
 
 
 def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray],
