@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 from .analytic import metamodel, static_eps0
@@ -48,7 +48,7 @@ from .parameters import Dimensionless, ParameterError
 from .results import MESSAGES, SolverResult, State, Status, classify
 
 __all__ = ["EVALUATORS", "ROUTES", "PointResult", "Route", "Threshold", "get_route",
-           "route_names"]
+           "route_names", "static_state"]
 
 #: The evaluators a route may offer.
 EVALUATORS = ("threshold", "point", "neurite")
@@ -277,3 +277,27 @@ def get_route(name: str, evaluator: str | None = None) -> Route:
         raise ParameterError(f"route {name!r} has no {evaluator} evaluator; valid routes are "
                              f"{list(valid)}")
     return ROUTES[name]
+
+
+def static_state(p: Dimensionless, name: str) -> PointResult:
+    """The static state of the axoplasm at the load ``p.Q`` by the route ``name``.
+
+    Where the route finds the axoplasm collapsed or motile there is no static length: the
+    result keeps that state with a NaN length and the status ``NO_SOLUTION``, its message
+    saying why.
+
+    Examples
+    --------
+    >>> round(static_state(Dimensionless(Q=0.04), "eps0").length, 4)
+    0.4353
+    >>> r = static_state(Dimensionless(Q=0.2), "metamodel")
+    >>> r.state.value, r.status.name
+    ('motile', 'NO_SOLUTION')
+    """
+    route = get_route(name, "point")
+    r = route.point(p, route.threshold(p))  # type: ignore[misc]
+    if r.state in (State.STATIC, State.FAILED):
+        return r
+    why = (f"{MESSAGES[Status.NO_SOLUTION]} A static state needs Qmu < Q < Q_s = {r.Q_s:.6g} "
+           f"({name} route); got Q = {p.Q:.6g}, where the axoplasm is {r.state}.")
+    return replace(r, length=math.nan, status=Status.NO_SOLUTION, message=why)

@@ -49,7 +49,7 @@ def test_static_and_threshold_eps0():
 def test_static_outside_range_reports_status():
     out = run_json("static", "--Q", "0.2")
     assert out["status"] < 0 and out["state"] == "motile" and out["length"] is None
-    assert "Qmu < Q < Qs0" in out["message"]
+    assert "Qmu < Q < Q_s" in out["message"]
 
 
 def test_params_from_physical_file(tmp_path):

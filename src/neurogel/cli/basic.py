@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import math
-from enum import Enum
+from enum import StrEnum
 from typing import Annotated, Any
 
 import typer
 
-from ..analytic import metamodel, neurite, static_eps0
 from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
+from ..routes import get_route, route_names, static_state
 from .app import app
 from .options import (
     AOpt,
@@ -27,23 +26,12 @@ from .options import (
     guarded,
 )
 
-
-class StaticMethod(str, Enum):
-    """Methods for static lengths and thresholds."""
-
-    eps0 = "eps0"
-    metamodel = "metamodel"
-    full = "full"
-
-
-class StateMethod(str, Enum):
-    """Routes to the whole-neurite state."""
-
-    metamodel = "metamodel"
-    full = "full"
-
-
-MethodOpt = Annotated[StaticMethod, typer.Option("--method", help="Model used.")]
+#: Routes (:mod:`neurogel.routes`) with a point evaluator: static lengths.
+StaticMethod = StrEnum("StaticMethod", {name: name for name in route_names("point")})
+#: Routes with a threshold evaluator: stalling thresholds.
+ThresholdMethod = StrEnum("ThresholdMethod", {name: name for name in route_names("threshold")})
+#: Routes with a neurite evaluator: whole-neurite states.
+StateMethod = StrEnum("StateMethod", {name: name for name in route_names("neurite")})
 
 
 def _physical_view(p: Dimensionless, phys: PhysicalParameters | None) -> PhysicalParameters:
@@ -78,18 +66,6 @@ def params(
     emit(out, as_json, "neurogel parameters")
 
 
-def _state_physical(result: dict[str, Any], p: Dimensionless, ph: PhysicalParameters) -> None:
-    s = ph.scales
-    for key in ("Q_mu", "Q_s", "Q_gc", "Q_tip"):
-        if key in result and isinstance(result[key], float) and math.isfinite(result[key]):
-            result[f"{key}_Pa"] = result[key] * s.stress.magnitude
-            result[f"{key}_pN"] = s.force(result[key]).magnitude
-    if isinstance(result.get("length"), float):
-        result["length_um"] = result["length"] * s.length.magnitude
-    if isinstance(result.get("velocity"), float):
-        result["velocity_um_per_h"] = result["velocity"] * s.velocity.magnitude
-
-
 @app.command()
 @guarded
 def state(
@@ -100,14 +76,8 @@ def state(
 ) -> None:
     """Whole-neurite state (collapse/static/motile) from the three stall loads."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
-    if method is StateMethod.metamodel:
-        res = neurite.neurite_state_metamodel(p).to_dict()
-    else:
-        from ..neurite.whole import neurite_state_full
-
-        res = neurite_state_full(p).to_dict()
-    res = dict(res)
-    _state_physical(res, p, _physical_view(p, phys))
+    st = get_route(method.value, "neurite").neurite(p)  # type: ignore[misc]
+    res = {**st.to_dict(), **st.physical_values(_physical_view(p, phys).scales)}
     emit(res, as_json, f"neurite state ({method.value})")
 
 
@@ -116,34 +86,20 @@ def state(
 def static(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
-    method: MethodOpt = StaticMethod.eps0, as_json: JsonOpt = False,
+    method: Annotated[StaticMethod, typer.Option("--method", help="Route.")] = StaticMethod.eps0,
+    as_json: JsonOpt = False,
 ) -> None:
     """Static length of the axoplasm at the load --Q."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
-    out: dict[str, Any] = {"method": method.value, "Q": p.Q}
-    if method is StaticMethod.eps0:
-        r = static_eps0.static_length(p)
-        out.update(length=r.length, Q_s=r.Q_s0, status=int(r.status), message=r.message)
-    elif method is StaticMethod.metamodel:
-        length = metamodel.static_length(p)
-        ok = 0.0 < length < math.inf
-        out.update(length=length if ok else math.nan, Q_s=metamodel.threshold(p),
-                   status=0 if ok else -6,
-                   message="" if ok else "No static state: Q is outside (Qmu, Q_s).")
-    else:
-        from ..axoplasm.steady import solve_static, stalling_threshold
-
-        r = solve_static(p)
-        out.update(length=r.length, Q_s=stalling_threshold(p).Q_s, status=int(r.status),
-                   message=r.message)
-    out["state"] = ("static" if out["status"] >= 0 else
-                    ("collapse" if p.Q <= p.Qmu else "motile"))
-    ph = _physical_view(p, phys)
-    if math.isfinite(out["length"]):
-        out["length_um"] = out["length"] * ph.scales.length.magnitude
+    r = static_state(p, method.value)
+    scales = _physical_view(p, phys).scales
+    out: dict[str, Any] = {"method": method.value, "Q": p.Q, "length": r.length, "Q_s": r.Q_s,
+                           "status": int(r.status), "message": r.message,
+                           "state": r.state.value}
+    out.update({k: v for k, v in r.physical_values(scales).items() if k == "length_um"})
     emit(out, as_json, "static length")
-    if out["status"] < 0 and not as_json:
-        typer.echo(out["message"], err=True)
+    if not r.success and not as_json:
+        typer.echo(r.message, err=True)
 
 
 @app.command()
@@ -151,21 +107,14 @@ def static(
 def threshold(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None,
-    method: MethodOpt = StaticMethod.eps0, as_json: JsonOpt = False,
+    method: Annotated[ThresholdMethod, typer.Option("--method", help="Route.")] = (
+        ThresholdMethod.eps0),
+    as_json: JsonOpt = False,
 ) -> None:
     """Stalling threshold Q_s of the axoplasm (Q_s0 for eps -> 0)."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    out: dict[str, Any] = {"method": method.value, "Q_mu": p.Qmu}
-    if method is StaticMethod.eps0:
-        out.update(Q_s=static_eps0.threshold(p), status=0, message="closed form")
-    elif method is StaticMethod.metamodel:
-        out.update(Q_s=metamodel.threshold(p), status=0, message="closed form")
-    else:
-        from ..axoplasm.steady import stalling_threshold
-
-        r = stalling_threshold(p)
-        out.update(Q_s=r.Q_s, status=int(r.status), message=r.message)
-    ph = _physical_view(p, phys)
-    if math.isfinite(out["Q_s"]):
-        out["Q_s_Pa"] = out["Q_s"] * ph.scales.stress.magnitude
+    r = get_route(method.value, "threshold").threshold(p)  # type: ignore[misc]
+    out: dict[str, Any] = {"method": method.value, "Q_mu": p.Qmu, "Q_s": r.Q_s,
+                           "status": int(r.status), "message": r.message}
+    out.update(r.physical_values(_physical_view(p, phys).scales))
     emit(out, as_json, "stalling threshold")

@@ -9,7 +9,9 @@ from typing import Annotated, Any
 
 import typer
 
+from ..analytic.neurite import NeuriteState
 from ..physical import PhysicalParameters
+from ..routes import route_names
 from .app import app
 from .options import (
     AOpt,
@@ -27,41 +29,18 @@ from .options import (
     to_jsonable,
 )
 
-
-class Route(StrEnum):
-    """Routes to the whole-neurite state."""
-
-    metamodel = "metamodel"
-    full = "full"
-
-
-class TowMethod(StrEnum):
-    """Models of the towed axoplasm."""
-
-    metamodel = "metamodel"
-    eps0 = "eps0"
-    full = "full"
+#: Routes (:mod:`neurogel.routes`) to the whole-neurite state.
+Route = StrEnum("Route", {name: name for name in route_names("neurite")})
+#: Routes with a point evaluator: models of the towed axoplasm.
+TowMethod = StrEnum("TowMethod", {name: name for name in route_names("point")})
 
 
 RouteOpt = Annotated[Route, typer.Option("--method", help="Route to the neurite state.")]
 
 
-def _with_units(state: dict[str, Any], ph: PhysicalParameters) -> dict[str, Any]:
-    """Add physical units (Pa, pN, um, um/h) to a NeuriteState mapping."""
-    s = ph.scales
-    out = dict(state)
-    for key in ("Q_mu", "Q_s", "Q_gc", "Q_tip"):
-        v = state.get(key)
-        if isinstance(v, float) and math.isfinite(v):
-            out[f"{key}_Pa"] = v * s.stress.magnitude
-            out[f"{key}_pN"] = s.force(v).magnitude
-    for key, scale, unit in (("length", s.length, "um"), ("velocity", s.velocity, "um_per_h")):
-        v = state.get(key)
-        if isinstance(v, float):
-            out[f"{key}_{unit}"] = v * scale.magnitude
-        elif v == "inf":
-            out[f"{key}_{unit}"] = math.inf
-    return out
+def _with_units(state: NeuriteState, ph: PhysicalParameters) -> dict[str, Any]:
+    """A NeuriteState mapping with its physical values (Pa, pN, um, um/h)."""
+    return {**state.to_dict(), **state.physical_values(ph.scales)}
 
 
 @app.command()
@@ -87,8 +66,8 @@ def treat(
     q = apply_treatments(p, treatments)
     ph_before = phys or PhysicalParameters.from_dimensionless(p)
     ph_after = PhysicalParameters.from_dimensionless(q, base=ph_before)
-    before = _with_units(neurite_state(p, method.value).to_dict(), ph_before)
-    after = _with_units(neurite_state(q, method.value).to_dict(), ph_after)
+    before = _with_units(neurite_state(p, method.value), ph_before)
+    after = _with_units(neurite_state(q, method.value), ph_after)
     out = {"treatments": [t.label() for t in treatments], "method": method.value,
            "parameters_before": p.to_dict(), "parameters_after": q.to_dict(),
            "before": before, "after": after}

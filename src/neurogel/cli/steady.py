@@ -11,6 +11,7 @@ from ..axoplasm.stability import static_stability
 from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
 from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
+from ..results import State, classify
 from .app import app
 from .options import (
     AOpt,
@@ -50,13 +51,12 @@ def velocity(
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     thr = stalling_threshold(p, n=n)
     wave = solve_travelling_wave(p, n=n)
-    motile = wave.success and thr.success and p.Q >= thr.Q_s
-    state = ("motile" if motile else "collapse" if p.Q <= p.Qmu else "static") \
-        if wave.success and thr.success else "failed"
+    state = classify(p.Qmu, thr.Q_s, p.Q) if wave.success and thr.success else State.FAILED
     failed = wave if not wave.success else thr
     out: dict[str, Any] = {
-        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s, "state": state,
-        "wave_velocity": wave.velocity, "velocity": wave.velocity if motile else 0.0,
+        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s, "state": state.value,
+        "wave_velocity": wave.velocity,
+        "velocity": wave.velocity if state is State.MOTILE else 0.0,
         "status": int(failed.status), "message": failed.message,
     }
     if math.isfinite(out["velocity"]):

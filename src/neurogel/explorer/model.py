@@ -20,11 +20,11 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from ..analytic import metamodel
-from ..analytic.neurite import NeuriteState, neurite_state_metamodel
+from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters
-from ..results import State, classify
+from ..results import State
+from ..routes import get_route
 from ..treatments import Treatment, apply_treatments
 from .controls import GROWTH_CONE, LOAD_MODES, TIP_FORCE, default_physical
 
@@ -32,6 +32,9 @@ __all__ = ["Inputs", "Evaluation", "evaluate", "towed_state", "base_parameters",
 
 #: The two views of the results.
 VIEWS = ("physical", "dimensionless")
+
+#: The route of :mod:`neurogel.routes` that the explorer evaluates (the paper's, instant).
+ROUTE = "metamodel"
 
 
 @dataclass(frozen=True)
@@ -133,22 +136,21 @@ class Evaluation:
 def towed_state(p: Dimensionless) -> NeuriteState:
     """State of the axoplasm alone under the tip load ``p.Q`` (a towing experiment).
 
-    The order of ``Q`` with the stall loads ``Q_mu`` and ``Q_s`` decides the state as in
-    :func:`~neurogel.results.classify`; the static length is Eq. finite_length and
-    the velocity Eq. velocity_neurite_simplified of the meta-model.
+    The point evaluator of the meta-model route (:mod:`neurogel.routes`): the order of ``Q``
+    with the stall loads ``Q_mu`` and ``Q_s`` decides the state
+    (:func:`~neurogel.results.classify`), the static length is Eq. finite_length and the
+    velocity Eq. velocity_neurite_simplified.
 
     Examples
     --------
     >>> towed_state(Dimensionless(Q=0.045)).state.value
     'static'
     """
-    Q_s = metamodel.threshold(p)
-    state = classify(p.Qmu, Q_s, p.Q)
-    length = {State.COLLAPSE: 0.0, State.MOTILE: math.inf}.get(state)
-    if length is None:
-        length = metamodel.static_length(p)
-    velocity = metamodel.motile_velocity(p) if state is State.MOTILE else 0.0
-    return NeuriteState(state, length, velocity, p.Qmu, Q_s, p.Q_gc, p.Q, "metamodel, towed")
+    route = get_route(ROUTE, "point")
+    r = route.point(p, route.threshold(p))
+    velocity = 0.0 if r.state is State.COLLAPSE else r.velocity
+    return NeuriteState(r.state, r.length, velocity, r.Q_mu, r.Q_s, r.Q_gc, p.Q,
+                        f"{ROUTE}, towed")
 
 
 def base_parameters(inputs: Inputs) -> tuple[PhysicalParameters, Dimensionless]:
@@ -174,7 +176,7 @@ def base_parameters(inputs: Inputs) -> tuple[PhysicalParameters, Dimensionless]:
 
 def state_of(p: Dimensionless, load: str) -> NeuriteState:
     """Whole-neurite state (growth cone) or towed state (tip force) of the treated groups."""
-    return neurite_state_metamodel(p) if load == GROWTH_CONE else towed_state(p)
+    return get_route(ROUTE, "neurite").neurite(p) if load == GROWTH_CONE else towed_state(p)
 
 
 def evaluate(inputs: Inputs) -> Evaluation:
