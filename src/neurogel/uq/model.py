@@ -19,10 +19,11 @@ import math
 
 import numpy as np
 
-from ..analytic.neurite import NeuriteState, neurite_state_metamodel
+from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters
 from ..results import STATE_CODES, STATE_NAMES, State, Status
+from ..routes import get_route
 from .groups import dimensionless_columns
 from .space import ParameterSpace
 
@@ -34,7 +35,8 @@ class RouteUnavailable(RuntimeError):
     """A route whose solver module is not installed."""
 
 
-#: Routes to the whole-neurite state.
+#: The routes of :mod:`neurogel.routes` to the whole-neurite state that a sample evaluates
+#: (the time-dependent ``simulation`` is too slow for thousands of sets).
 ROUTES = ("metamodel", "full")
 #: Outputs of :func:`evaluate_point`, with units and meaning (dataset attributes).
 OUTPUTS: dict[str, dict[str, str]] = {
@@ -53,9 +55,10 @@ OUTPUTS: dict[str, dict[str, str]] = {
 
 def check_route(route: str) -> None:
     """Raise before any work if ``route`` is unknown or its solver cannot be imported."""
+    get_route(route, "neurite")  # an unknown name: the registry's error lists the routes
     if route not in ROUTES:
         raise ParameterError(
-            f"route given an invalid value: {route!r}; valid routes are {list(ROUTES)}"
+            f"route {route!r} is not evaluated on samples; valid routes are {list(ROUTES)}"
         )
     if route == "full":
         try:
@@ -70,7 +73,7 @@ def check_route(route: str) -> None:
 def _solve(p: Dimensionless, route: str) -> tuple[NeuriteState | None, Status]:
     """The whole-neurite state and status; a solver that raises counts as a failed point."""
     if route == "metamodel":
-        return neurite_state_metamodel(p), Status.SUCCESS
+        return get_route(route, "neurite").neurite(p), Status.SUCCESS  # type: ignore[misc]
     from ..neurite.whole import solve_neurite_full
 
     try:
