@@ -21,7 +21,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, State, Status, classify
+from ..results import MESSAGES, SolverResult, State, Status, classify
 
 __all__ = [
     "PAPER_N",
@@ -108,7 +108,7 @@ def motile_velocity(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) ->
 
 
 @dataclass(frozen=True)
-class FrontTrajectory:
+class FrontTrajectory(SolverResult):
     """Solution of the front ODE: times, lengths, the final state and solver status."""
 
     t: np.ndarray

@@ -18,13 +18,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status
+from ..results import MESSAGES, SolverResult, Status
 
 __all__ = [
     "f0",
@@ -124,19 +125,19 @@ def mass_residual(length: float, p: Dimensionless) -> float:
 
 
 @dataclass(frozen=True)
-class StaticLength:
+class StaticLength(SolverResult):
     """Result of :func:`static_length`: ``length`` is NaN unless ``status`` succeeded."""
+
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
+        "length": ("length",),
+        "Q_s0": ("stress", "force"),
+    }
 
     length: float
     status: Status
     message: str
     residual: float
     Q_s0: float
-
-    @property
-    def success(self) -> bool:
-        """True when a static length was found."""
-        return self.status.success
 
 
 def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:

@@ -40,7 +40,7 @@ from scipy.linalg import lapack
 from threadpoolctl import ThreadpoolController
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status
+from ..results import MESSAGES, SolverResult, Status
 from .mesh import ChebyshevMesh
 
 __all__ = ["Unknown", "Fields", "SteadySystem", "NewtonResult", "newton", "decay_rates",
@@ -201,7 +201,7 @@ def single_threaded() -> contextlib.AbstractContextManager[object]:
 
 
 @dataclass(frozen=True)
-class NewtonResult:
+class NewtonResult(SolverResult):
     """Outcome of :func:`newton`: the iterate, status, message, counts and final norms."""
 
     z: Array

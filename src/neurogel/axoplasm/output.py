@@ -10,12 +10,12 @@ import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import xarray as xr
 
-from ..results import State, Status, provenance
+from ..results import SolverResult, State, Status, provenance
 from .problem import AxoplasmProblem, SolverOptions
 
 __all__ = ["SimulationResult", "Snapshots", "write_dataset"]
@@ -40,7 +40,7 @@ class Snapshots:
 
 
 @dataclass
-class SimulationResult:
+class SimulationResult(SolverResult):
     """Outcome of :func:`neurogel.axoplasm.simulate`.
 
     Attributes
@@ -72,6 +72,12 @@ class SimulationResult:
         Work counters (steps, rejected, jacobians, factorizations, ...).
     """
 
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
+        "length": ("length",),
+        "velocity": ("velocity",),
+        "t_final": ("time",),
+    }
+
     problem: AxoplasmProblem
     options: SolverOptions
     state: State
@@ -86,11 +92,6 @@ class SimulationResult:
     mass_error: float = math.nan
     stats: dict[str, int] = field(default_factory=dict)
     snapshots: Snapshots = field(default_factory=Snapshots, repr=False)
-
-    @property
-    def success(self) -> bool:
-        """True unless the run failed numerically."""
-        return self.status.success
 
     def summary(self) -> dict[str, Any]:
         """The final state, length, velocity, time and status as a plain mapping."""

@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status
+from ..results import MESSAGES, SolverResult, Status
 from .collocation import Resolution, flux, momentum_velocity, single_threaded
 from .mesh import ChebyshevMesh
 from .static import StaticSolution, solve_static
@@ -87,7 +88,7 @@ class FreeBoundarySystem:
 
 
 @dataclass(frozen=True)
-class StabilityResult:
+class StabilityResult(SolverResult):
     """Eigenvalues of the linearised free-boundary problem at a static state.
 
     Attributes
@@ -107,6 +108,8 @@ class StabilityResult:
         ``log l`` component when it has one.
     """
 
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"length": ("length",)}
+
     eigenvalues: NDArray[np.complex128] = field(repr=False)
     leading_rate: float
     stable: bool
@@ -114,11 +117,6 @@ class StabilityResult:
     status: Status
     message: str
     leading_mode: NDArray[np.complex128] = field(repr=False)
-
-    @property
-    def success(self) -> bool:
-        """True when the analysis was carried out."""
-        return self.status.success
 
     @property
     def leading_eigenvalue(self) -> complex:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import xarray as xr
@@ -23,7 +24,7 @@ from scipy import optimize
 
 from ..analytic import static_eps0
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status, provenance
+from ..results import MESSAGES, SolverResult, Status, provenance
 from .collocation import (
     NewtonResult,
     Resolution,
@@ -44,7 +45,7 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class StaticSolution:
+class StaticSolution(SolverResult):
     """A static state: its length, solver status and profiles on ``0 <= x <= l``.
 
     Attributes
@@ -65,6 +66,8 @@ class StaticSolution:
         Collocation mesh of the profiles (``x = length * mesh.y``); None when failed.
     """
 
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"length": ("length",)}
+
     params: Dimensionless
     length: float
     status: Status
@@ -77,11 +80,6 @@ class StaticSolution:
     v_mu: Array = field(repr=False)
     sigma: Array = field(repr=False)
     mesh: ChebyshevMesh | None = field(default=None, repr=False, compare=False)
-
-    @property
-    def success(self) -> bool:
-        """True when a static state was found."""
-        return self.status.success
 
     def to_xarray(self) -> xr.Dataset:
         """Profiles as a Dataset over ``x`` with parameters and provenance as attrs."""

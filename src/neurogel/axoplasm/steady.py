@@ -17,13 +17,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, State, Status, classify, provenance
+from ..results import MESSAGES, SolverResult, State, Status, classify, provenance
 from .static import StaticSolution, solve_static, static_branch
 from .waves import ThresholdResult, WaveSolution, solve_travelling_wave, stalling_threshold
 
@@ -35,7 +36,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class SteadyClassification:
+class SteadyClassification(SolverResult):
     """State of the axoplasm under the load ``Q`` from its steady solutions.
 
     Attributes
@@ -53,17 +54,18 @@ class SteadyClassification:
         Outcome of the solves.
     """
 
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
+        "length": ("length",),
+        "velocity": ("velocity",),
+        "Q_s": ("stress", "force"),
+    }
+
     state: State
     length: float
     velocity: float
     Q_s: float
     status: Status
     message: str
-
-    @property
-    def success(self) -> bool:
-        """True unless a solve failed."""
-        return self.status.success
 
 
 def classify_steady(p: Dimensionless, Q_s: float | None = None,

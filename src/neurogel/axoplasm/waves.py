@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import xarray as xr
@@ -28,7 +29,7 @@ from numpy.typing import NDArray
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status, provenance
+from ..results import MESSAGES, SolverResult, Status, provenance
 from .collocation import (
     Resolution,
     SteadySystem,
@@ -47,7 +48,7 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class WaveSolution:
+class WaveSolution(SolverResult):
     """A travelling wave: velocity, solver status and profiles in the tip frame.
 
     Attributes
@@ -69,6 +70,8 @@ class WaveSolution:
         ``v - (1 - w) rho'/rho`` and total stress.
     """
 
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"velocity": ("velocity",)}
+
     params: Dimensionless
     velocity: float
     status: Status
@@ -81,11 +84,6 @@ class WaveSolution:
     v: Array = field(repr=False)
     v_mu: Array = field(repr=False)
     sigma: Array = field(repr=False)
-
-    @property
-    def success(self) -> bool:
-        """True when the wave was found."""
-        return self.status.success
 
     def to_xarray(self) -> xr.Dataset:
         """Profiles as a Dataset over ``xi`` with the parameters and provenance as attrs."""
@@ -229,7 +227,7 @@ def _wave(system: SteadySystem, z: Array, status: Status, message: str, residual
 
 
 @dataclass(frozen=True)
-class ThresholdResult:
+class ThresholdResult(SolverResult):
     """Stalling threshold ``Q_s``: the load of the ``V = 0`` travelling wave.
 
     Attributes
@@ -246,17 +244,14 @@ class ThresholdResult:
         Length of the truncated semi-infinite domain.
     """
 
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"Q_s": ("stress", "force")}
+
     Q_s: float
     status: Status
     message: str
     residual: float
     iterations: int
     domain_length: float
-
-    @property
-    def success(self) -> bool:
-        """True when the threshold was found."""
-        return self.status.success
 
 
 def stalling_threshold(p: Dimensionless, Q_guess: float | None = None,

@@ -14,14 +14,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..analytic import growth_cone
 from ..analytic.neurite import NeuriteState
 from ..axoplasm import AxoplasmProblem, SimulationResult, SolverOptions, TipCoupling, simulate
 from ..axoplasm.timestep import default_budget, default_length
 from ..parameters import Dimensionless, ParameterError
-from ..results import State
+from ..results import SolverResult, State, Status
+
+if TYPE_CHECKING:
+    from ..physical import Scales
 
 __all__ = ["NeuriteSimulation", "neurite_problem", "simulate_neurite"]
 
@@ -43,16 +46,26 @@ def neurite_problem(p: Dimensionless, l0: float | None = None, t_end: float | No
 
 
 @dataclass(frozen=True)
-class NeuriteSimulation:
-    """A coupled run: the neurite state (``method="simulation"``) and the solver result."""
+class NeuriteSimulation(SolverResult):
+    """A coupled run: the neurite state (``method="simulation"``) and the solver result,
+    whose status and message it reports."""
 
     state: NeuriteState
     result: SimulationResult
 
     @property
-    def success(self) -> bool:
-        """True unless the run failed numerically."""
-        return self.result.success
+    def status(self) -> Status:  # type: ignore[override]
+        """The run's status."""
+        return self.result.status
+
+    @property
+    def message(self) -> str:  # type: ignore[override]
+        """The run's message."""
+        return self.result.message
+
+    def physical_values(self, scales: Scales | None = None) -> dict[str, float]:
+        """The physical values of :attr:`state` (:meth:`NeuriteState.physical_values`)."""
+        return self.state.physical_values(scales)
 
 
 def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | None = None,

@@ -20,13 +20,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import xarray as xr
 
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters, Scales
-from ..results import State, Status, provenance
+from ..results import SolverResult, State, Status, provenance
 from ..routes import Threshold, get_route
 
 __all__ = ["TowingThresholds", "TowingResponse", "thresholds", "tow", "tow_curve"]
@@ -36,8 +37,10 @@ def _scales(p: Dimensionless, physical: PhysicalParameters | None) -> Scales:
 
 
 @dataclass(frozen=True)
-class TowingThresholds:
+class TowingThresholds(SolverResult):
     """The two thresholds of the towed axoplasm, as loads and as forces in pN."""
+
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"Q_mu": ("stress",), "Q_s": ("stress",)}
 
     Q_mu: float
     Q_s: float
@@ -68,8 +71,14 @@ def thresholds(p: Dimensionless, method: str = "metamodel",
 
 
 @dataclass(frozen=True)
-class TowingResponse:
+class TowingResponse(SolverResult):
     """Response of the axoplasm to a tip force (dimensionless values and physical units)."""
+
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
+        "Q": ("stress",),
+        "length": ("length",),
+        "velocity": ("velocity",),
+    }
 
     force_pN: float
     Q: float

@@ -31,7 +31,7 @@ from ..analytic import growth_cone
 from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import MESSAGES, STATE_CODES, State, Status, classify, provenance
+from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, classify, provenance
 from ..routes import get_route
 
 __all__ = [
@@ -44,7 +44,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class FullNeuriteResult:
+class FullNeuriteResult(SolverResult):
     """Result of :func:`solve_neurite_full`: the state, the solver status and its message.
 
     ``nfev`` counts the travelling-wave solves of the coupling equation.
@@ -54,11 +54,6 @@ class FullNeuriteResult:
     status: Status
     message: str
     nfev: int = 0
-
-    @property
-    def success(self) -> bool:
-        """True when every axoplasm solve succeeded."""
-        return self.status.success
 
 
 def _failed(p: Dimensionless, Q_s: float, status: Status, message: str,

@@ -25,7 +25,7 @@ from scipy import optimize
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless
-from ..results import Status, provenance
+from ..results import SolverResult, Status, provenance
 from ..routes import get_route
 
 __all__ = ["ExponentFit", "fit_exponent", "grid_boundary", "inconsistent_cells",
@@ -120,7 +120,7 @@ def _where(cond: Any, a: Any, b: Any) -> Any:
 
 
 @dataclass(frozen=True)
-class ExponentFit:
+class ExponentFit(SolverResult):
     """Least-squares meta-model exponent ``m`` and its root-mean-square residual in ``Q``."""
 
     m: float

@@ -32,7 +32,7 @@ from scipy.optimize import least_squares
 from scipy.stats import qmc
 
 from ..parameters import ParameterError
-from ..results import MESSAGES, Status, provenance
+from ..results import MESSAGES, SolverResult, Status, provenance
 from .forward import predict
 from .groups import dimensionless_columns
 from .model import check_route
@@ -93,7 +93,7 @@ class CalibrationProblem:
 
 
 @dataclass(frozen=True)
-class FitResult:
+class FitResult(SolverResult):
     """Best-fit values with their standard deviations, correlations and fit statistics.
 
     ``unit`` is the optimum on the unit cube, ``sigma_scale`` the factor applied to the
@@ -117,11 +117,6 @@ class FitResult:
     message: str
     nfev: int
     groups: dict[str, float] = field(default_factory=dict)
-
-    @property
-    def success(self) -> bool:
-        """True when the optimiser converged."""
-        return self.status.success
 
     @property
     def correlation(self) -> np.ndarray:
