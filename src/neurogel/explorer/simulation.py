@@ -26,12 +26,13 @@ import math
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless, ParameterError
-from ..results import MESSAGES, State, Status
+from ..results import MESSAGES, SolverResult, State, Status
 
 __all__ = ["SimulationRequest", "SimulationOutcome", "SimulationJob", "Backend", "BACKENDS",
            "front_backend", "pde_backend", "default_backend"]
@@ -74,11 +75,16 @@ class SimulationRequest:
 
 
 @dataclass(frozen=True)
-class SimulationOutcome:
+class SimulationOutcome(SolverResult):
     """Tip position ``length[k]`` at times ``t[k]`` and, when the backend gives them, the
     microtubule density ``rho`` at ``x_rho`` and velocity ``v_mu`` at ``x_v`` at the last
     time.  ``final_length``/``final_velocity`` are the solver's (for a static state the
     extrapolated static length)."""
+
+    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
+        "final_length": ("length",),
+        "final_velocity": ("velocity",),
+    }
 
     t: np.ndarray
     length: np.ndarray

@@ -16,7 +16,7 @@ import numpy as np
 from scipy.sparse.linalg import splu
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status
+from ..results import MESSAGES, SolverResult, Status
 from .dae import DAEForm
 from .discretisation import DensityOutOfRange, Discretisation
 from .parameters import MotorParameters
@@ -26,7 +26,7 @@ __all__ = ["DiscreteStatic", "discrete_static"]
 
 
 @dataclass(frozen=True)
-class DiscreteStatic:
+class DiscreteStatic(SolverResult):
     """Static state of the scheme on ``n_cells`` cells: length, cell fields, status."""
 
     length: float
@@ -37,11 +37,6 @@ class DiscreteStatic:
     sigma: np.ndarray
     iterations: int
     residual: float
-
-    @property
-    def success(self) -> bool:
-        """True when Newton converged."""
-        return self.status.success
 
 
 def discrete_static(params: Dimensionless, motors: MotorParameters, n_cells: int,

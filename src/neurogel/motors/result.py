@@ -9,7 +9,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
-from ..results import State, Status, provenance
+from ..results import SolverResult, State, Status, provenance
 from .problem import MotorProblem
 
 __all__ = ["MotorResult"]
@@ -18,7 +18,7 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class MotorResult:
+class MotorResult(SolverResult):
     """Solution of a :class:`MotorProblem` at the stored times.
 
     Attributes
@@ -63,11 +63,6 @@ class MotorResult:
     motor_mass: Array
     motor_exchange: Array
     stats: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def success(self) -> bool:
-        """True for a non-negative status."""
-        return self.status.success
 
     @property
     def mt_balance_error(self) -> float:

@@ -28,7 +28,7 @@ from scipy.integrate import solve_bvp
 
 from ..analytic import static_eps0
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status
+from ..results import MESSAGES, SolverResult, Status
 from .parameters import MotorParameters
 from .result import MotorResult
 
@@ -38,7 +38,7 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class StaticState:
+class StaticState(SolverResult):
     """A static state: length, profiles on ``x`` (shape (n,)), residuals and status."""
 
     length: float
@@ -53,11 +53,6 @@ class StaticState:
     motor_flux: Array
     mass_residual: float
     motor_residual: float
-
-    @property
-    def success(self) -> bool:
-        """True when the collocation converged."""
-        return self.status.success
 
 
 def _odes(p: Dimensionless, m: MotorParameters):  # type: ignore[no-untyped-def]

@@ -28,7 +28,7 @@ from scipy.integrate import solve_bvp
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status
+from ..results import MESSAGES, SolverResult, Status
 from .parameters import MotorParameters
 from .steady import _check_mesh
 
@@ -38,7 +38,7 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class MotorWave:
+class MotorWave(SolverResult):
     """A travelling wave: speed ``velocity``, status, and tip-frame profiles (``xi <= 0``)."""
 
     velocity: float
@@ -50,11 +50,6 @@ class MotorWave:
     c: Array
     v: Array
     sigma: Array
-
-    @property
-    def success(self) -> bool:
-        """True when the collocation converged."""
-        return self.status.success
 
 
 def _decay(diffusivity: float, V: float, rate: float) -> float:
@@ -146,18 +141,13 @@ def travelling_wave(
 
 
 @dataclass(frozen=True)
-class MotorThreshold:
+class MotorThreshold(SolverResult):
     """Stalling threshold ``Q_s`` of the three-field model: the load of the ``V = 0`` wave."""
 
     Q_s: float
     status: Status
     message: str
     evaluations: int
-
-    @property
-    def success(self) -> bool:
-        """True when the root was bracketed and converged."""
-        return self.status.success
 
 
 def stalling_threshold(params: Dimensionless, motors: MotorParameters, xtol: float = 1e-10,
