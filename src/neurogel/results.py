@@ -27,7 +27,7 @@ if TYPE_CHECKING:
     from .physical import Scales
 
 __all__ = ["State", "Status", "MESSAGES", "STATE_CODES", "STATE_NAMES", "PhysicalView",
-           "SolverResult", "classify", "provenance", "state_of_code"]
+           "SolverResult", "classify", "physical_kinds", "provenance", "state_of_code"]
 
 
 class State(str, enum.Enum):
@@ -121,6 +121,25 @@ _PHYSICAL_UNITS: dict[str, tuple[str, str]] = {
     "length": ("um", "um"), "time": ("s", "s"), "velocity": ("um/h", "um_per_h"),
     "stress": ("Pa", "Pa"), "force": ("pN", "pN"),
 }
+
+
+def physical_kinds(lengths: tuple[str, ...] = (), velocities: tuple[str, ...] = (),
+                   loads: tuple[str, ...] = (), times: tuple[str, ...] = (),
+                   stresses: tuple[str, ...] = ()) -> dict[str, tuple[str, ...]]:
+    """The :attr:`PhysicalView.PHYSICAL` table of a result from its attribute names by kind;
+    a load is converted both to a stress (Pa) and to a force (pN).
+
+    Examples
+    --------
+    >>> physical_kinds(lengths=("length",), loads=("Q_s",))
+    {'length': ('length',), 'Q_s': ('stress', 'force')}
+    """
+    out: dict[str, tuple[str, ...]] = {}
+    for names, kinds in ((lengths, ("length",)), (velocities, ("velocity",)),
+                         (loads, ("stress", "force")), (times, ("time",)),
+                         (stresses, ("stress",))):
+        out.update({name: kinds for name in names})
+    return out
 
 
 class PhysicalView:

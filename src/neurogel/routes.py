@@ -40,12 +40,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Any, ClassVar
+from typing import Any
 
 from .analytic import metamodel, static_eps0
 from .analytic.neurite import NeuriteState, neurite_state_metamodel
 from .parameters import Dimensionless, ParameterError
-from .results import MESSAGES, SolverResult, State, Status, classify
+from .results import MESSAGES, SolverResult, State, Status, classify, physical_kinds
 
 __all__ = ["EVALUATORS", "ROUTES", "PointResult", "Route", "Threshold", "get_route",
            "route_names", "static_state"]
@@ -58,7 +58,7 @@ EVALUATORS = ("threshold", "point", "neurite")
 class Threshold(SolverResult):
     """Stalling load ``Q_s`` of a row, with the status and message of its computation."""
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"Q_s": ("stress", "force")}
+    PHYSICAL = physical_kinds(loads=("Q_s",))
 
     Q_s: float
     status: Status
@@ -74,10 +74,9 @@ class PointResult(SolverResult):
     ``state = failed``, a negative ``status`` and the reason in ``message``.
     """
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
-        "length": ("length",), "velocity": ("velocity",),
-        **{load: ("stress", "force") for load in ("Q_mu", "Q_s", "Q_gc")},
-    }
+    PHYSICAL = physical_kinds(lengths=("length",),
+                              velocities=("velocity",),
+                              loads=("Q_mu", "Q_s", "Q_gc"))
 
     state: State
     length: float

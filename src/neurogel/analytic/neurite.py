@@ -20,10 +20,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import ClassVar
 
 from ..parameters import Dimensionless
-from ..results import PhysicalView, State, classify
+from ..results import PhysicalView, State, classify, physical_kinds
 from . import growth_cone, metamodel
 
 __all__ = ["NeuriteState", "coupled_velocity", "neurite_state_metamodel"]
@@ -40,10 +39,9 @@ class NeuriteState(PhysicalView):
     loads in Pa and pN.
     """
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
-        "length": ("length",), "velocity": ("velocity",),
-        **{load: ("stress", "force") for load in ("Q_mu", "Q_s", "Q_gc", "Q_tip")},
-    }
+    PHYSICAL = physical_kinds(lengths=("length",),
+                              velocities=("velocity",),
+                              loads=("Q_mu", "Q_s", "Q_gc", "Q_tip"))
 
     state: State
     length: float

@@ -18,14 +18,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, Status
+from ..results import MESSAGES, SolverResult, Status, physical_kinds
 
 __all__ = [
     "f0",
@@ -128,10 +127,7 @@ def mass_residual(length: float, p: Dimensionless) -> float:
 class StaticLength(SolverResult):
     """Result of :func:`static_length`: ``length`` is NaN unless ``status`` succeeded."""
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
-        "length": ("length",),
-        "Q_s0": ("stress", "force"),
-    }
+    PHYSICAL = physical_kinds(lengths=("length",), loads=("Q_s0",))
 
     length: float
     status: Status

@@ -10,12 +10,12 @@ import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 import numpy as np
 import xarray as xr
 
-from ..results import SolverResult, State, Status, provenance
+from ..results import SolverResult, State, Status, physical_kinds, provenance
 from .problem import AxoplasmProblem, SolverOptions
 
 __all__ = ["SimulationResult", "Snapshots", "write_dataset"]
@@ -72,11 +72,7 @@ class SimulationResult(SolverResult):
         Work counters (steps, rejected, jacobians, factorizations, ...).
     """
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
-        "length": ("length",),
-        "velocity": ("velocity",),
-        "t_final": ("time",),
-    }
+    PHYSICAL = physical_kinds(lengths=("length",), velocities=("velocity",), times=("t_final",))
 
     problem: AxoplasmProblem
     options: SolverOptions

@@ -19,13 +19,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, Status
+from ..results import MESSAGES, SolverResult, Status, physical_kinds
 from .collocation import Resolution, flux, momentum_velocity, single_threaded
 from .mesh import ChebyshevMesh
 from .static import StaticSolution, solve_static
@@ -108,7 +107,7 @@ class StabilityResult(SolverResult):
         ``log l`` component when it has one.
     """
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"length": ("length",)}
+    PHYSICAL = physical_kinds(lengths=("length",))
 
     eigenvalues: NDArray[np.complex128] = field(repr=False)
     leading_rate: float

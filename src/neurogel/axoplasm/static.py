@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import ClassVar
 
 import numpy as np
 import xarray as xr
@@ -24,7 +23,7 @@ from scipy import optimize
 
 from ..analytic import static_eps0
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, Status, provenance
+from ..results import MESSAGES, SolverResult, Status, physical_kinds, provenance
 from .collocation import (
     NewtonResult,
     Resolution,
@@ -66,7 +65,7 @@ class StaticSolution(SolverResult):
         Collocation mesh of the profiles (``x = length * mesh.y``); None when failed.
     """
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"length": ("length",)}
+    PHYSICAL = physical_kinds(lengths=("length",))
 
     params: Dimensionless
     length: float

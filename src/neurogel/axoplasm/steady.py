@@ -17,14 +17,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
 
 import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, State, Status, classify, provenance
+from ..results import MESSAGES, SolverResult, State, Status, classify, physical_kinds, provenance
 from .static import StaticSolution, solve_static, static_branch
 from .waves import ThresholdResult, WaveSolution, solve_travelling_wave, stalling_threshold
 
@@ -54,11 +53,7 @@ class SteadyClassification(SolverResult):
         Outcome of the solves.
     """
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
-        "length": ("length",),
-        "velocity": ("velocity",),
-        "Q_s": ("stress", "force"),
-    }
+    PHYSICAL = physical_kinds(lengths=("length",), velocities=("velocity",), loads=("Q_s",))
 
     state: State
     length: float

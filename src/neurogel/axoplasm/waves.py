@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import ClassVar
 
 import numpy as np
 import xarray as xr
@@ -29,7 +28,7 @@ from numpy.typing import NDArray
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, Status, provenance
+from ..results import MESSAGES, SolverResult, Status, physical_kinds, provenance
 from .collocation import (
     Resolution,
     SteadySystem,
@@ -70,7 +69,7 @@ class WaveSolution(SolverResult):
         ``v - (1 - w) rho'/rho`` and total stress.
     """
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"velocity": ("velocity",)}
+    PHYSICAL = physical_kinds(velocities=("velocity",))
 
     params: Dimensionless
     velocity: float
@@ -244,7 +243,7 @@ class ThresholdResult(SolverResult):
         Length of the truncated semi-infinite domain.
     """
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"Q_s": ("stress", "force")}
+    PHYSICAL = physical_kinds(loads=("Q_s",))
 
     Q_s: float
     status: Status

@@ -26,13 +26,12 @@ import math
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import ClassVar
 
 import numpy as np
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless, ParameterError
-from ..results import MESSAGES, SolverResult, State, Status
+from ..results import MESSAGES, SolverResult, State, Status, physical_kinds
 
 __all__ = ["SimulationRequest", "SimulationOutcome", "SimulationJob", "Backend", "BACKENDS",
            "front_backend", "pde_backend", "default_backend"]
@@ -81,10 +80,7 @@ class SimulationOutcome(SolverResult):
     time.  ``final_length``/``final_velocity`` are the solver's (for a static state the
     extrapolated static length)."""
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
-        "final_length": ("length",),
-        "final_velocity": ("velocity",),
-    }
+    PHYSICAL = physical_kinds(lengths=("final_length",), velocities=("final_velocity",))
 
     t: np.ndarray
     length: np.ndarray

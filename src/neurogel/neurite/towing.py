@@ -20,14 +20,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
 
 import numpy as np
 import xarray as xr
 
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters, Scales
-from ..results import SolverResult, State, Status, provenance
+from ..results import SolverResult, State, Status, physical_kinds, provenance
 from ..routes import Threshold, get_route
 
 __all__ = ["TowingThresholds", "TowingResponse", "thresholds", "tow", "tow_curve"]
@@ -40,7 +39,7 @@ def _scales(p: Dimensionless, physical: PhysicalParameters | None) -> Scales:
 class TowingThresholds(SolverResult):
     """The two thresholds of the towed axoplasm, as loads and as forces in pN."""
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {"Q_mu": ("stress",), "Q_s": ("stress",)}
+    PHYSICAL = physical_kinds(stresses=("Q_mu", "Q_s"))
 
     Q_mu: float
     Q_s: float
@@ -74,11 +73,7 @@ def thresholds(p: Dimensionless, method: str = "metamodel",
 class TowingResponse(SolverResult):
     """Response of the axoplasm to a tip force (dimensionless values and physical units)."""
 
-    PHYSICAL: ClassVar[dict[str, tuple[str, ...]]] = {
-        "Q": ("stress",),
-        "length": ("length",),
-        "velocity": ("velocity",),
-    }
+    PHYSICAL = physical_kinds(stresses=("Q",), lengths=("length",), velocities=("velocity",))
 
     force_pN: float
     Q: float
