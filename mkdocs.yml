@@ -55,9 +55,11 @@ nav:
       - Propagate parameter uncertainty: howto/uncertainty.md
   - Examples: examples.md
   - Reproducing the paper: reproduce.md
+  - Architecture: architecture.md
   - API reference:
       - Parameters and units: api/parameters.md
       - Results and statuses: api/results.md
+      - Routes: api/routes.md
       - Closed forms: api/analytic.md
       - Axoplasm solvers: api/axoplasm.md
       - Sweeps and phase diagrams: api/sweep.md
