@@ -23,7 +23,7 @@ from scipy import optimize
 
 from ..analytic import static_eps0
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, Status, physical_kinds, provenance
+from ..results import MESSAGES, SolverResult, State, Status, classify, physical_kinds, provenance
 from .collocation import (
     NewtonResult,
     Resolution,
@@ -217,7 +217,7 @@ def solve_static(p: Dimensionless, length_guess: float | None = None,
     res = Resolution.from_options(**opts)
     if length_guess is not None and not (math.isfinite(length_guess) and length_guess > 0):
         raise ValueError(f"length_guess must be finite and > 0, got {length_guess!r}")
-    if p.Q <= p.Qmu:
+    if classify(p.Qmu, math.inf, p.Q) is State.COLLAPSE:
         return _empty(p, Status.NO_SOLUTION, f"{MESSAGES[Status.NO_SOLUTION]} A static state "
                       f"needs Q > Qmu = {p.Qmu:.6g}; got Q = {p.Q:.6g} (collapse).")
     l0 = length_guess
@@ -237,7 +237,7 @@ def _solve_by_branch(p: Dimensionless, res: Resolution, l0: float | None) -> Sta
     thr = stalling_threshold(p, n=res.n, n_widths=res.n_widths, tol=res.tol)
     if not thr.success:
         return _empty(p, thr.status, thr.message)
-    if p.Q >= thr.Q_s:
+    if classify(p.Qmu, thr.Q_s, p.Q) is State.MOTILE:
         return _empty(p, Status.NO_SOLUTION, f"{MESSAGES[Status.NO_SOLUTION]} A static state "
                       f"needs Q < Q_s = {thr.Q_s:.8g}; got Q = {p.Q:.6g} (motile).")
     state: dict[str, tuple[SteadySystem, NewtonResult]] = {}

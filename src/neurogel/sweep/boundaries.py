@@ -25,7 +25,7 @@ from scipy import optimize
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless
-from ..results import SolverResult, Status, provenance
+from ..results import SolverResult, Status, classify, provenance
 from ..routes import get_route
 
 __all__ = ["ExponentFit", "fit_exponent", "grid_boundary", "inconsistent_cells",
@@ -101,22 +101,17 @@ def grid_boundary(ds: Any, dim: str = "Q") -> Any:
 def inconsistent_cells(ds: Any, dim: str = "Q") -> int:
     """Number of decided cells whose state contradicts their own ``Q_mu`` and ``Q_s``.
 
-    A cell should be collapse for ``Q <= Q_mu``, static for ``Q_mu < Q < Q_s``, motile for
-    ``Q >= Q_s``; failed and undecided cells are not counted.
+    A cell should have the state of the rule :func:`neurogel.results.classify` at its own
+    loads (collapse for ``Q <= Q_mu``, static for ``Q_mu < Q < Q_s``, motile for
+    ``Q >= Q_s``); failed and undecided cells are not counted.
     """
-    state = ds["state"].astype(object)
-    q = ds[dim]
-    expected = _where(q <= ds["Q_mu"], "collapse",
-                        _where(q >= ds["Q_s"], "motile", "static"))
-    decided = (state == "collapse") | (state == "static") | (state == "motile")
-    return int((decided & (state != expected)).sum())
-
-
-def _where(cond: Any, a: Any, b: Any) -> Any:
-    """``xarray.where`` for string branches (object dtype)."""
     import xarray as xr
 
-    return xr.where(cond, np.asarray(a, dtype=object), b)
+    state = ds["state"].astype(object)
+    rule = np.vectorize(lambda q_mu, q_s, q: classify(q_mu, q_s, q).value, otypes=[object])
+    expected = xr.apply_ufunc(rule, ds["Q_mu"], ds["Q_s"], ds[dim])
+    decided = (state == "collapse") | (state == "static") | (state == "motile")
+    return int((decided & (state != expected)).sum())
 
 
 @dataclass(frozen=True)
