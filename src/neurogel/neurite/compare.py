@@ -22,6 +22,7 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import STATE_CODES, State, provenance
+from ..routes import get_route
 from .whole import neurite_state, phase_grid, solve_neurite_full
 
 __all__ = ["RouteComparison", "comparison_points", "compare_routes", "threshold_comparison",
@@ -105,15 +106,16 @@ def compare_routes(points: Mapping[str, Dimensionless], simulate: bool = False,
 
 
 def threshold_comparison(p: Dimensionless, eps: np.ndarray) -> xr.Dataset:
-    """Stalling threshold ``Q_s`` of the meta-model and of the full model against ``eps``."""
-    from ..axoplasm.steady import stalling_threshold
-
+    """Stalling threshold ``Q_s`` of the meta-model and of the full model against ``eps``
+    (the threshold evaluators of the two routes, :mod:`neurogel.routes`)."""
     eps = np.asarray(eps, dtype=float)
     if eps.ndim != 1 or eps.size == 0 or np.any(eps <= 0):
         raise ParameterError("eps must be a non-empty 1-D array of positive values")
-    meta = np.array([metamodel.threshold(p.replace(eps=e)) for e in eps])
-    results = [stalling_threshold(p.replace(eps=float(e))) for e in eps]
-    full = np.array([r.Q_s if int(r.status) >= 0 else math.nan for r in results])
+    meta_threshold = get_route("metamodel", "threshold").threshold
+    full_threshold = get_route("full", "threshold").threshold
+    meta = np.array([meta_threshold(p.replace(eps=float(e))).Q_s for e in eps])
+    results = [full_threshold(p.replace(eps=float(e))) for e in eps]
+    full = np.array([r.Q_s if r.success else math.nan for r in results])
     return xr.Dataset({"Q_s_metamodel": ("eps", meta), "Q_s_full": ("eps", full),
                        "status": ("eps", [int(r.status) for r in results])},
                       coords={"eps": eps},
