@@ -107,7 +107,7 @@ class StabilityResult(SolverResult):
         ``log l`` component when it has one.
     """
 
-    PHYSICAL = physical_kinds(lengths=("length",))
+    PHYSICAL = physical_kinds(lengths=("length",), times=("relaxation_time",))
 
     eigenvalues: NDArray[np.complex128] = field(repr=False)
     leading_rate: float
@@ -116,6 +116,19 @@ class StabilityResult(SolverResult):
     status: Status
     message: str
     leading_mode: NDArray[np.complex128] = field(repr=False)
+
+    @property
+    def relaxation_time(self) -> float:
+        """``1 / leading_rate``: the slowest mode's relaxation time (``inf`` when not stable,
+        NaN when the solve failed)."""
+        if not self.success:
+            return math.nan
+        return 1.0 / self.leading_rate if self.leading_rate > 0 else math.inf
+
+    @property
+    def n_unstable(self) -> int:
+        """Number of eigenvalues with a non-negative real part."""
+        return int(np.sum(self.eigenvalues.real >= 0))
 
     @property
     def leading_eigenvalue(self) -> complex:

@@ -102,10 +102,7 @@ def simulate_command(
             result = simulate(problem, options, n_saves=n_saves, progress=update)
     summary: dict[str, Any] = result.summary()
     if phys is not None:
-        s = phys.scales
-        summary["length_um"] = result.length * s.length.magnitude
-        summary["velocity_um_per_h"] = result.velocity * s.velocity.magnitude
-        summary["t_final_s"] = result.t_final * s.time.magnitude
+        summary.update(result.physical_values(phys.scales))
     ds = None
     if out is not None or plot is not None:
         ds = result.to_xarray()

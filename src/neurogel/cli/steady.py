@@ -60,7 +60,8 @@ def velocity(
         "status": int(failed.status), "message": failed.message,
     }
     if math.isfinite(out["velocity"]):
-        out["velocity_um_per_h"] = out["velocity"] * _scales(p, phys).velocity.magnitude
+        out["velocity_um_per_h"] = float(
+            _scales(p, phys).to_physical("velocity", out["velocity"]).to("um/h").magnitude)
     emit(out, as_json, "travelling-wave velocity")
     _report_failure(out, as_json)
 
@@ -82,12 +83,10 @@ def stability(
         "method": "full", "Q": p.Q, "length": r.length, "stable": r.stable,
         "leading_rate": r.leading_rate, "leading_eigenvalue_real": lead.real,
         "leading_eigenvalue_imag": lead.imag,
-        "n_unstable": int(sum(1 for z in r.eigenvalues if z.real >= 0)),
-        "status": int(r.status), "message": r.message,
+        "n_unstable": r.n_unstable, "status": int(r.status), "message": r.message,
     }
     if r.success:
-        out["relaxation_time_s"] = _scales(p, phys).time.magnitude / r.leading_rate \
-            if r.leading_rate > 0 else math.inf
+        out["relaxation_time_s"] = r.physical_values(_scales(p, phys))["relaxation_time_s"]
     if as_json:
         out["eigenvalues_real"] = [z.real for z in r.eigenvalues[:n_eigenvalues]]
         out["eigenvalues_imag"] = [z.imag for z in r.eigenvalues[:n_eigenvalues]]
