@@ -130,7 +130,7 @@ def main() -> None:
         idx = [tuple(int(rng.integers(n)) for n in g.shape) for _ in range(args.sim_sample)]
         pts = [g.params(ix) for ix in idx]
         sample = Points(BASE, {"Q": tuple(p.Q for p in pts), "eps": tuple(p.eps for p in pts)})
-        ts, ss = timed_sweep(sample, "simulate", tmp, "sim", workers=1, chunk_points=1)
+        ts, ss = timed_sweep(sample, "simulation", tmp, "sim", workers=1, chunk_points=1)
         per_point = ts / sample.size
         extrapolated = per_point * g.size / 2
         print(f"\n[3] simulate on {sample.size} random grid points: {per_point:.2f} s/point "

@@ -42,6 +42,6 @@ if __name__ == "__main__":
     parser.add_argument("--quick", action="store_true", help="a 6 x 3 grid")
     parser.add_argument("--out", type=Path, default=Path("examples-output"))
     parser.add_argument("--method", default="full",
-                        choices=["full", "simulate", "metamodel", "eps0"])
+                        choices=["full", "simulation", "metamodel", "eps0"])
     args = parser.parse_args()
     main(args.quick, args.out, args.method)
