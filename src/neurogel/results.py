@@ -18,6 +18,7 @@ from __future__ import annotations
 import enum
 import math
 import platform
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -27,7 +28,8 @@ if TYPE_CHECKING:
     from .physical import Scales
 
 __all__ = ["State", "Status", "MESSAGES", "STATE_CODES", "STATE_NAMES", "PhysicalView",
-           "SolverResult", "classify", "physical_kinds", "provenance", "state_of_code"]
+           "SolverResult", "StateLoads", "classify", "physical_kinds", "provenance",
+           "state_of_code"]
 
 
 class State(str, enum.Enum):
@@ -172,6 +174,26 @@ class PhysicalView:
                 unit, suffix = _PHYSICAL_UNITS[kind]
                 out[f"{name}_{suffix}"] = float(scales.to_physical(kind, value).to(unit).magnitude)
         return out
+
+
+@dataclass(frozen=True)
+class StateLoads(PhysicalView):
+    """A state with its length, velocity and the stall loads that decide it (Sec. IV.A).
+
+    ``length`` is the static length (0 for a collapse, ``inf`` when motile), ``velocity`` the
+    steady tip velocity, ``Q_mu`` and ``Q_s`` the axoplasm's stall loads and ``Q_gc`` the
+    growth cone's.  The base of the axoplasm's point results and of the whole neurite's state.
+    """
+
+    PHYSICAL = physical_kinds(lengths=("length",), velocities=("velocity",),
+                              loads=("Q_mu", "Q_s", "Q_gc"))
+
+    state: State
+    length: float
+    velocity: float
+    Q_mu: float
+    Q_s: float
+    Q_gc: float
 
 
 class SolverResult(PhysicalView):

@@ -45,7 +45,7 @@ from typing import Any
 from .analytic import metamodel, static_eps0
 from .analytic.neurite import NeuriteState, neurite_state_metamodel
 from .parameters import Dimensionless, ParameterError
-from .results import MESSAGES, SolverResult, State, Status, classify, physical_kinds
+from .results import MESSAGES, SolverResult, State, StateLoads, Status, classify, physical_kinds
 
 __all__ = ["EVALUATORS", "ROUTES", "PointResult", "Route", "Threshold", "get_route",
            "route_names", "static_state"]
@@ -66,7 +66,7 @@ class Threshold(SolverResult):
 
 
 @dataclass(frozen=True)
-class PointResult(SolverResult):
+class PointResult(StateLoads, SolverResult):
     """Outcome at one point: the axoplasm's state and the three loads.
 
     ``length`` is the static length (0 for collapse, ``inf`` for motile), ``velocity`` the
@@ -74,16 +74,6 @@ class PointResult(SolverResult):
     ``state = failed``, a negative ``status`` and the reason in ``message``.
     """
 
-    PHYSICAL = physical_kinds(lengths=("length",),
-                              velocities=("velocity",),
-                              loads=("Q_mu", "Q_s", "Q_gc"))
-
-    state: State
-    length: float
-    velocity: float
-    Q_mu: float
-    Q_s: float
-    Q_gc: float
     status: Status
     message: str
 

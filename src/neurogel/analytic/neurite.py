@@ -22,14 +22,14 @@ import math
 from dataclasses import asdict, dataclass
 
 from ..parameters import Dimensionless
-from ..results import PhysicalView, State, classify, physical_kinds
+from ..results import State, StateLoads, classify, physical_kinds
 from . import growth_cone, metamodel
 
 __all__ = ["NeuriteState", "coupled_velocity", "neurite_state_metamodel"]
 
 
 @dataclass(frozen=True)
-class NeuriteState(PhysicalView):
+class NeuriteState(StateLoads):
     """State of the whole neurite.
 
     ``length`` is the static length (``inf`` when motile, 0 when collapsed), ``velocity`` the
@@ -39,16 +39,8 @@ class NeuriteState(PhysicalView):
     loads in Pa and pN.
     """
 
-    PHYSICAL = physical_kinds(lengths=("length",),
-                              velocities=("velocity",),
-                              loads=("Q_mu", "Q_s", "Q_gc", "Q_tip"))
+    PHYSICAL = {**StateLoads.PHYSICAL, **physical_kinds(loads=("Q_tip",))}
 
-    state: State
-    length: float
-    velocity: float
-    Q_mu: float
-    Q_s: float
-    Q_gc: float
     Q_tip: float
     method: str
 
