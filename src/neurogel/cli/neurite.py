@@ -110,9 +110,7 @@ def tow(
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
     ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=f"{diameter} um")
     thr = thresholds(p, method.value, ph)
-    gap = thr.F_s_pN - thr.F_mu_pN
-    forces = list(force) if force else [thr.F_mu_pN - gap, thr.F_mu_pN + 0.5 * gap,
-                                        thr.F_s_pN + gap]
+    forces = list(force) if force else thr.sample_forces()
     rs = [tow_one(p, F, method.value, ph).to_dict() for F in forces]
     out = {"method": method.value, "diameter_um": diameter, "F_mu_pN": thr.F_mu_pN,
            "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s, "responses": rs}

@@ -49,6 +49,18 @@ class TowingThresholds(SolverResult):
     status: Status
     message: str
 
+    def sample_forces(self) -> list[float]:
+        """One force in each regime: below ``F_mu``, between the thresholds and above ``F_s``,
+        spaced by the gap ``F_s - F_mu``.
+
+        Examples
+        --------
+        >>> TowingThresholds(0.03, 0.05, 7.0, 12.0, "metamodel", 0, "").sample_forces()
+        [2.0, 9.5, 17.0]
+        """
+        gap = self.F_s_pN - self.F_mu_pN
+        return [self.F_mu_pN - gap, self.F_mu_pN + 0.5 * gap, self.F_s_pN + gap]
+
 
 def thresholds(p: Dimensionless, method: str = "metamodel",
                physical: PhysicalParameters | None = None) -> TowingThresholds:
