@@ -93,7 +93,7 @@ def test_cli_reference_lists_every_command_and_option():
         for param in cmd.params:
             if param.param_type_name == "option" and not param.hidden:
                 assert param.opts[0] in text, (name, param.opts)
-    assert "<code>--method &lt;eps0&#124;metamodel&#124;full&gt;</code>" in text
+    assert "<code>--method &lt;eps0&#124;metamodel&#124;full&#124;simulation&gt;</code>" in text
     page = hook.on_page_markdown(f"# CLI\n\n{hook.MARKER}\n", None, None, None)
     assert hook.MARKER not in page and "neurogel reproduce" in page
     assert hook.on_page_markdown("no marker", None, None, None) == "no marker"
