@@ -170,7 +170,7 @@ def _provenance(manifest: dict[str, Any], seconds: float | None) -> str:
         "written": datetime.now(UTC).isoformat(timespec="seconds"),
         "python / platform": f"{platform.python_version()} / {platform.platform()}",
         "resolution": "quick (reduced)" if manifest.get("quick") else "full",
-        "parameters (paper defaults)": ", ".join(f"{k} = {v:g}" for k, v in
+        "parameters (defaults: Table I, Eq. non_dim)": ", ".join(f"{k} = {v:g}" for k, v in
                                                   p.to_dict().items()),
         "meta-model exponents": f"n = {metamodel.PAPER_N:g}, m = {metamodel.PAPER_M:g}",
         "source digest": manifest.get("source_digest", "not recorded"),
