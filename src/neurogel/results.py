@@ -10,7 +10,8 @@ This module owns four rules that every other module imports:
 * :data:`STATE_CODES`, the one table of integer codes of the states in grids and files;
 * :class:`SolverResult`, the base of every result with a ``status`` and a ``message``
   (``success`` and the conversion of its outputs to physical units);
-* :class:`PhysicalView`, that conversion alone, for results without a solver status.
+* :class:`PhysicalView`, that conversion alone, for results without a solver status, and
+  :class:`StateLoads`, a state with its length, velocity and stall loads.
 """
 
 from __future__ import annotations
