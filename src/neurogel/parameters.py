@@ -18,8 +18,8 @@ The defaults are Table I of the paper mapped by Eq. non_dim
 (:func:`neurogel.table_i.dimensionless_groups`), so that ``Dimensionless()`` and
 ``PhysicalParameters().to_dimensionless()`` are the same point: :data:`PAPER_DEFAULTS`, with
 ``vp = 0.149`` and ``gc_length_ratio = 5.30``.  The paper's text rounds these to ``vp = 0.14``
-and ``L >> 2 l_c``; that point is :data:`PAPER_TEXT`, used only to redraw the paper's figures
-as printed.  Physical parameters with units live in :mod:`neurogel.physical`; this module
+and ``L >> 2 l_c``; that point is :data:`PAPER_TEXT`, kept only to compare with the numbers
+the text prints at it (the figures, too, are drawn at the defaults).  Physical parameters with units live in :mod:`neurogel.physical`; this module
 holds the dimensionless description that every solver works with.
 """
 
@@ -254,7 +254,7 @@ class Dimensionless:
 PAPER_DEFAULTS = Dimensionless()
 
 #: The rounded point of the paper's text (Sec. IV.B): the defaults with vp=0.14 and
-#: L >> 2 l_c (tanh -> 1).  Only the reproductions of the paper's figures use it.
+#: L >> 2 l_c (tanh -> 1).  Only comparisons with numbers the text prints at it use it.
 PAPER_TEXT = PAPER_DEFAULTS.replace(vp=0.14, gc_length_ratio=math.inf)
 
 
