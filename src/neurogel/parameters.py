@@ -19,8 +19,9 @@ The defaults are Table I of the paper mapped by Eq. non_dim
 ``PhysicalParameters().to_dimensionless()`` are the same point: :data:`PAPER_DEFAULTS`, with
 ``vp = 0.149`` and ``gc_length_ratio = 5.30``.  The paper's text rounds these to ``vp = 0.14``
 and ``L >> 2 l_c``; that point is :data:`PAPER_TEXT`, kept only to compare with the numbers
-the text prints at it (the figures, too, are drawn at the defaults).  Physical parameters with units live in :mod:`neurogel.physical`; this module
-holds the dimensionless description that every solver works with.
+the text prints at it (the figures, too, are drawn at the defaults).  Physical parameters
+with units live in :mod:`neurogel.physical`; this module holds the dimensionless description
+that every solver works with.
 """
 
 from __future__ import annotations
