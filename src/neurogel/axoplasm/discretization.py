@@ -41,12 +41,11 @@ import math
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import sparse
 
 from ..parameters import Dimensionless
 from .grid import Mesh
 from .kernels import positive_finite, rhs_kernel
-from .linalg import BandLayout, BorderedLU
+from .model import BorderedBandModel
 from .problem import TipCoupling
 
 __all__ = ["Discretization", "bernoulli"]
@@ -69,7 +68,7 @@ def bernoulli(z: Array) -> Array:
     return np.where(z >= 0.0, b, b + np.abs(z))
 
 
-class Discretization:
+class Discretization(BorderedBandModel):
     """Residual ``f(z)`` and Jacobian of ``M z' = f(z)`` on a fixed :class:`Mesh`.
 
     Parameters
@@ -101,7 +100,6 @@ class Discretization:
         self.mass[0:2 * n:2] = 1.0
         self.mass[[self.il, self.iS]] = 1.0
         self.differential = self.mass > 0.0
-        self._patterned = False
 
     # ------------------------------------------------------------------ unknowns
     def split(self, z: Array) -> tuple[Array, Array, float, float, float]:
@@ -186,61 +184,22 @@ class Discretization:
         return f
 
     # ------------------------------------------------------------------ Jacobian
-    n_colors = 8        # column groups of the coloured differences (5 band, l, V, Q)
+    def error_weights(self, y: Array, rtol: float, atol: float) -> Array:
+        """Error weights ``atol_k + rtol |y_k|`` in the natural scale of each unknown."""
+        n = self.N
+        length = abs(y[self.il])
+        wgt = rtol * np.abs(y)
+        wgt[0:2 * n:2] += atol * length                 # rho_hat = l rho
+        v_scale = max(float(np.max(np.abs(y[1:2 * n:2]))), abs(y[self.iV]), 1e-12)
+        wgt[1:2 * n:2] = rtol * v_scale + atol * v_scale
+        wgt[self.iV] += atol * v_scale + atol
+        wgt[self.il] += atol * self.p.velocity_layer_width
+        wgt[self.iS] = math.inf                          # a diagnostic, not controlled
+        wgt[self.iQ] += atol
+        return wgt
 
-    def _pattern(self) -> None:
-        """Build the sparsity pattern, colouring and band layout (once, when first needed:
-        the compiled stepper does not use them)."""
-        if self._patterned:
-            return
-        self._patterned = True
-        n, size = self.N, self.size
-        band = 2 * n
-        rows, cols = [], []
-        for off in range(-2, 3):
-            i = np.arange(max(0, -off), min(band, band - off))
-            rows.append(i)
-            cols.append(i + off)
-        fd_rows = np.arange(band)
-        for col in (self.il, self.iV):
-            rows.append(fd_rows)
-            cols.append(np.full(band, col))
-        # tip momentum row depends on Q; Stefan, length and load rows
-        extra = [(band - 1, self.iQ)]
-        extra += [(self.iV, c) for c in (band - 4, band - 2, band - 1, self.il, self.iV, self.iQ)]
-        extra += [(self.il, self.iV), (self.il, self.il)]
-        extra += [(self.iQ, c) for c in (self.iQ, self.iV, self.il)]
-        rows.append(np.array([e[0] for e in extra]))
-        cols.append(np.array([e[1] for e in extra]))
-        fd_r = np.concatenate(rows)
-        fd_c = np.concatenate(cols)
-        # the S row is linear and exact: d/dl = eps, d/d rho_hat_i = -eps h_i; plus (S, S)
-        s_cols = np.concatenate((np.arange(0, band, 2), [self.il, self.iS]))
-        self._fd_rows, self._fd_cols = fd_r, fd_c
-        all_r = np.concatenate((fd_r, np.full(s_cols.size, self.iS)))
-        all_c = np.concatenate((fd_c, s_cols))
-        pattern = sparse.coo_matrix((np.arange(all_r.size, dtype=float) + 1.0, (all_r, all_c)),
-                                    shape=(size, size)).tocsc()
-        pattern.sort_indices()
-        self._csc_indptr = pattern.indptr
-        self._csc_indices = pattern.indices
-        order = pattern.data.astype(np.int64) - 1            # position in (all_r, all_c)
-        self._order = order
-        color = np.full(size, -1)
-        color[:band] = np.arange(band) % 5
-        color[self.il], color[self.iV], color[self.iQ] = 5, 6, 7
-        self._color = color
-        col_of = np.repeat(np.arange(size), np.diff(self._csc_indptr))
-        diag_idx = np.nonzero(self._csc_indices == col_of)[0]     # one per column, in order
-        self._mass_data = np.zeros(pattern.nnz)
-        self._mass_data[diag_idx] = self.mass
-        self._layout = BandLayout(self._csc_indptr, self._csc_indices)
-
-    def jacobian(self, z: Array, f0: Array | None = None) -> sparse.csc_matrix:
-        """Sparse ``df/dz`` by coloured forward differences (exact for the ``S`` row)."""
-        self._pattern()
-        if f0 is None:
-            f0 = self.rhs(z)
+    def fd_steps(self, z: Array) -> Array:
+        """Difference increments: relative, floored by each unknown's typical size."""
         scale = np.abs(z)
         r_typ = max(float(np.max(np.abs(z[0:2 * self.N:2]))), 1e-300)
         v_typ = max(float(np.max(np.abs(z[1:2 * self.N:2]))), abs(z[self.iV]), 1e-2)
@@ -252,30 +211,26 @@ class Discretization:
         delta = 1.5e-8 * np.maximum(scale, typ)
         delta[1:2 * self.N:2] *= 100.0
         delta[self.iV] *= 100.0
-        diffs = np.empty((self.n_colors, self.size))
-        for color in range(self.n_colors):
-            cols = self._color == color
-            zp = z.copy()
-            zp[cols] += delta[cols]
-            diffs[color] = self.rhs(zp) - f0
-        fd_vals = diffs[self._color[self._fd_cols], self._fd_rows] / delta[self._fd_cols]
-        s_vals = -self.p.eps * self.h
-        s_vals = np.concatenate((s_vals, [self.p.eps, 0.0]))
-        values = np.concatenate((fd_vals, s_vals))[self._order]
-        return sparse.csc_matrix((values, self._csc_indices, self._csc_indptr),
-                                 shape=(self.size, self.size))
+        return delta
 
-    def newton_matrix(self, jac: sparse.csc_matrix, hd: float) -> sparse.csc_matrix:
-        """``M - hd J`` on the Jacobian's pattern."""
-        self._pattern()
-        return sparse.csc_matrix((self._mass_data - hd * jac.data, self._csc_indices,
-                                  self._csc_indptr), shape=(self.size, self.size))
+    def border_entries(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """The tip momentum row in ``Q``; the Stefan, length and load rows."""
+        band = 2 * self.N
+        extra = [(band - 1, self.iQ)]
+        extra += [(self.iV, c) for c in (band - 4, band - 2, band - 1, self.il, self.iV,
+                                         self.iQ)]
+        extra += [(self.il, self.iV), (self.il, self.il)]
+        extra += [(self.iQ, c) for c in (self.iQ, self.iV, self.il)]
+        return np.array([e[0] for e in extra]), np.array([e[1] for e in extra])
 
-    def newton_factor(self, jac: sparse.csc_matrix, hd: float) -> BorderedLU:
-        """LU of ``M - hd J`` by the bordered banded elimination of
-        :mod:`neurogel.axoplasm.linalg`."""
-        self._pattern()
-        return BorderedLU(self._layout, self._mass_data - hd * jac.data)
+    def exact_rows(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """The ``S`` row: linear in the densities and ``l``, plus its diagonal."""
+        cols = np.concatenate((np.arange(0, 2 * self.N, 2), [self.il, self.iS]))
+        return np.full(cols.size, self.iS), cols
+
+    def exact_values(self, fd_values: Array) -> Array:
+        """``d f_S / d rho_hat_i = -eps h_i``, ``d f_S / dl = eps``, ``d f_S / dS = 0``."""
+        return np.concatenate((-self.p.eps * self.h, [self.p.eps, 0.0]))
 
     # ------------------------------------------------------------------ derived fields
     def fields(self, z: Array) -> dict[str, Array | float]:

@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from scipy import sparse
 from scipy.sparse.linalg import spsolve
 
-from .discretization import Discretization
+from .model import BorderedBandModel
 from .tableaus import Tableau
 
 __all__ = ["ReferenceStepper", "StepStats", "StepOutcome", "ADVANCE_STEP",
@@ -78,10 +78,11 @@ class StepOutcome:
 
 @dataclass
 class ReferenceStepper:
-    """Stepper state: the discretisation, the tableau, tolerances, the current Jacobian and
-    its LU, the current state and the last accepted step."""
+    """Stepper state: the model (any :class:`~neurogel.axoplasm.model.BorderedBandModel`:
+    the axoplasm's discretisation or the motor model's), the tableau, tolerances, the current
+    Jacobian and its LU, the current state and the last accepted step."""
 
-    disc: Discretization
+    disc: BorderedBandModel
     rtol: float
     atol: float
     tableau: Tableau
@@ -105,19 +106,9 @@ class ReferenceStepper:
 
     # ------------------------------------------------------------------ norms
     def weights(self, y: Array) -> Array:
-        """Error weights ``atol_k + rtol |y_k|`` in the natural scale of each unknown."""
-        d = self.disc
-        n = d.N
-        length = abs(y[d.il])
-        wgt = self.rtol * np.abs(y)
-        wgt[0:2 * n:2] += self.atol * length             # rho_hat = l rho
-        v_scale = max(float(np.max(np.abs(y[1:2 * n:2]))), abs(y[d.iV]), 1e-12)
-        wgt[1:2 * n:2] = self.rtol * v_scale + self.atol * v_scale
-        wgt[d.iV] += self.atol * v_scale + self.atol
-        wgt[d.il] += self.atol * d.p.velocity_layer_width
-        wgt[d.iS] = math.inf                            # a diagnostic, not controlled
-        wgt[d.iQ] += self.atol
-        return wgt
+        """Error weights ``atol_k + rtol |y_k|`` in the natural scale of each unknown
+        (:meth:`~neurogel.axoplasm.model.BorderedBandModel.error_weights` of the model)."""
+        return self.disc.error_weights(y, self.rtol, self.atol)
 
     def evaluate(self, z: Array) -> Array:
         """``f(z)`` with counting."""
@@ -236,7 +227,7 @@ class ReferenceStepper:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         return consistent_state(self.disc, z)
 
-    def regrid(self, disc: Discretization, z: Array) -> bool:
+    def regrid(self, disc: BorderedBandModel, z: Array) -> bool:
         """Continue on a new discretisation from ``z`` remapped onto it: solve for its
         algebraic unknowns and restart there (same time and step size; the counters go
         on).  False when the algebraic unknowns could not be solved for."""
@@ -338,7 +329,7 @@ def _stage_guess(i: int, c: Array, h: float, zs: list[Array], Fs: list[Array],
     return np.where(diff, hermite, algebraic)
 
 
-def consistent_state(disc: Discretization, z: Array) -> tuple[Array, bool]:
+def consistent_state(disc: BorderedBandModel, z: Array) -> tuple[Array, bool]:
     """Solve the algebraic rows (v, V, Q) for fixed differential unknowns by Newton."""
     alg = ~disc.differential
     for _ in range(30):

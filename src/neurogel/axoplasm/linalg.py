@@ -1,13 +1,18 @@
 """LU factorisation of the bordered banded Newton matrix ``M - h d J`` (compiled, O(N)).
 
-With the interleaved unknowns of :mod:`neurogel.axoplasm.discretization` the matrix is
+With the interleaved unknowns of a model on the engine (:mod:`neurogel.axoplasm.model`) the
+matrix is
 
-    K = [[A, B],      A: m x m (m = 2N), pentadiagonal (rho_hat_i, v_i rows and columns)
-         [C, D]]      B: m x 4, C: 4 x m, D: 4 x 4 (l, V, S, Q)
+    K = [[A, B],      A: m x m, banded with half-width kl (the cell unknowns)
+         [C, D]]      B: m x k, C: k x m, D: k x k (the k border unknowns)
 
-``A`` is factored by banded Gaussian elimination with partial pivoting (the upper bandwidth
-grows from 2 to 4 by the row exchanges), then ``A^{-1} B`` and the 4 x 4 Schur complement
-``S = D - C A^{-1} B`` are formed.  A solve is one banded solve plus O(N) work:
+For the axoplasm (:mod:`neurogel.axoplasm.discretization`) ``m = 2N`` (``rho_hat_i, v_i``),
+``kl = 2`` (pentadiagonal) and the border is ``l, V, S, Q`` (``k = 4``); the motor model
+(:mod:`neurogel.motors.discretization`) has ``m = 3N``, ``kl = 3`` and ``k = 5``.  ``A`` is
+factored by banded Gaussian elimination with partial pivoting (the upper bandwidth grows
+from ``kl`` to ``2 kl`` by the row exchanges), then ``A^{-1} B`` and the ``k x k`` Schur
+complement ``S = D - C A^{-1} B`` are formed.  The bandwidths are read from the shapes of
+the factor arrays (``L`` is ``m x kl``, the row storage ``W`` is ``m x (3 kl + 1)``).  A solve is one banded solve plus O(N) work:
 ``y = A^{-1} r_1``, ``x_2 = S^{-1} (r_2 - C y)``, ``x_1 = y - (A^{-1} B) x_2``.  Both run in
 numba; the general sparse LU they replace costs several times more per step at N = 400.
 """
@@ -18,12 +23,18 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["BorderedLU", "BandLayout"]
+__all__ = ["BorderedLU", "BandLayout", "row_width"]
 
 Array = NDArray[np.float64]
+#: The axoplasm's band half-width, row-storage width and border size (the defaults).
 KL = KU = 2
 WIDTH = 2 * KL + KU + 1          # row storage: columns i - KL .. i + KL + KU
 N_BORDER = 4
+
+
+def row_width(kl: int) -> int:
+    """Columns of the row storage of a band of half-width ``kl`` after pivoting."""
+    return 3 * kl + 1
 
 
 class BandLayout:
@@ -32,58 +43,67 @@ class BandLayout:
     Parameters
     ----------
     indptr, indices : ndarray
-        The CSC pattern of the Newton matrix (square, size ``m + 4``).
+        The CSC pattern of the Newton matrix (square, size ``m + n_border``).
+    kl : int
+        Half-width of the band of the leading block (2: pentadiagonal).
+    n_border : int
+        Number of border unknowns.
     """
 
-    def __init__(self, indptr: NDArray[np.int64], indices: NDArray[np.int64]) -> None:
+    def __init__(self, indptr: NDArray[np.int64], indices: NDArray[np.int64], kl: int = KL,
+                 n_border: int = N_BORDER) -> None:
         size = indptr.size - 1
-        m = size - N_BORDER
-        self.m = m
+        m = size - n_border
+        self.m, self.kl, self.n_border = m, kl, n_border
+        width = row_width(kl)
         cols = np.repeat(np.arange(size), np.diff(indptr))
         rows = np.asarray(indices)
         band = (rows < m) & (cols < m)
-        if np.any(np.abs(rows[band] - cols[band]) > KL):
-            raise ValueError("the leading block of the pattern is not pentadiagonal")
+        if np.any(np.abs(rows[band] - cols[band]) > kl):
+            raise ValueError(f"the leading block of the pattern is not banded with half-width "
+                             f"{kl} ({'pentadiagonal' if kl == 2 else 'band'})")
         self.band_pos = np.nonzero(band)[0]
-        self.band_flat = rows[band] * WIDTH + (cols[band] - rows[band] + KL)
+        self.band_flat = rows[band] * width + (cols[band] - rows[band] + kl)
         sel = (rows < m) & (cols >= m)
-        self.b_pos, self.b_flat = np.nonzero(sel)[0], rows[sel] * N_BORDER + (cols[sel] - m)
+        self.b_pos, self.b_flat = np.nonzero(sel)[0], rows[sel] * n_border + (cols[sel] - m)
         sel = (rows >= m) & (cols < m)
         self.c_pos, self.c_flat = np.nonzero(sel)[0], (rows[sel] - m) * m + cols[sel]
         sel = (rows >= m) & (cols >= m)
         self.d_pos = np.nonzero(sel)[0]
-        self.d_flat = (rows[sel] - m) * N_BORDER + (cols[sel] - m)
+        self.d_flat = (rows[sel] - m) * n_border + (cols[sel] - m)
 
 
 @numba.njit(cache=True)
 def _band_factor(W: Array, L: Array, piv: NDArray[np.int64]) -> int:
     """In-place banded LU with partial pivoting (``U`` in ``W`` with reciprocal pivots, the
-    multipliers in ``L``); returns the first zero pivot + 1, or 0."""
+    multipliers in ``L``); returns the first zero pivot + 1, or 0.  The half-width is
+    ``kl = L.shape[1]``."""
     m = W.shape[0]
+    kl = L.shape[1]
     for k in range(m):
-        last = min(k + KL, m - 1)
-        p, big = k, abs(W[k, KL])
+        last = min(k + kl, m - 1)
+        p, big = k, abs(W[k, kl])
         for r in range(k + 1, last + 1):
-            val = abs(W[r, k - r + KL])
+            val = abs(W[r, k - r + kl])
             if val > big:
                 p, big = r, val
         piv[k] = p
         if big == 0.0:
             return k + 1
-        top = min(k + KL + KU, m - 1)
+        top = min(k + 2 * kl, m - 1)
         if p != k:
             for c in range(k, top + 1):
-                a, b = W[k, c - k + KL], W[p, c - p + KL]
-                W[k, c - k + KL], W[p, c - p + KL] = b, a
-        pivot = W[k, KL]
+                a, b = W[k, c - k + kl], W[p, c - p + kl]
+                W[k, c - k + kl], W[p, c - p + kl] = b, a
+        pivot = W[k, kl]
         for r in range(k + 1, last + 1):
-            f = W[r, k - r + KL] / pivot
+            f = W[r, k - r + kl] / pivot
             L[k, r - k - 1] = f
-            W[r, k - r + KL] = 0.0
+            W[r, k - r + kl] = 0.0
             if f != 0.0:
                 for c in range(k + 1, top + 1):
-                    W[r, c - r + KL] -= f * W[k, c - k + KL]
-        W[k, KL] = 1.0 / pivot
+                    W[r, c - r + kl] -= f * W[k, c - k + kl]
+        W[k, kl] = 1.0 / pivot
     return 0
 
 
@@ -91,41 +111,43 @@ def _band_factor(W: Array, L: Array, piv: NDArray[np.int64]) -> int:
 def _band_solve(W: Array, L: Array, piv: NDArray[np.int64], b: Array) -> None:
     """Overwrite ``b`` with ``A^{-1} b`` from the factors of :func:`_band_factor`."""
     m = W.shape[0]
+    kl = L.shape[1]
     for k in range(m):
         p = piv[k]
         if p != k:
             b[k], b[p] = b[p], b[k]
         bk = b[k]
-        for r in range(k + 1, min(k + KL, m - 1) + 1):
+        for r in range(k + 1, min(k + kl, m - 1) + 1):
             b[r] -= L[k, r - k - 1] * bk
     for i in range(m - 1, -1, -1):
         s = b[i]
-        for c in range(i + 1, min(i + KL + KU, m - 1) + 1):
-            s -= W[i, c - i + KL] * b[c]
-        b[i] = s * W[i, KL]                  # the factor stores reciprocal pivots
+        for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
+            s -= W[i, c - i + kl] * b[c]
+        b[i] = s * W[i, kl]                  # the factor stores reciprocal pivots
 
 
 @numba.njit(cache=True)
 def _bordered_solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array,
                     Sinv: Array, rhs: Array) -> Array:
     m = W.shape[0]
+    nb = Sinv.shape[0]
     out = np.empty(rhs.size)
     out[:m] = rhs[:m]
     _band_solve(W, L, piv, out[:m])
-    r2 = np.empty(N_BORDER)
-    for j in range(N_BORDER):
+    r2 = np.empty(nb)
+    for j in range(nb):
         s = rhs[m + j]
         for i in range(m):
             s -= C[j, i] * out[i]
         r2[j] = s
-    for j in range(N_BORDER):
+    for j in range(nb):
         s = 0.0
-        for k in range(N_BORDER):
+        for k in range(nb):
             s += Sinv[j, k] * r2[k]
         out[m + j] = s
     for i in range(m):
         s = out[i]
-        for k in range(N_BORDER):
+        for k in range(nb):
             s -= AinvB[i, k] * out[m + k]
         out[i] = s
     return out
@@ -152,31 +174,32 @@ class BorderedLU:
     """
 
     def __init__(self, layout: BandLayout, data: Array) -> None:
-        m = layout.m
-        W = np.zeros(m * WIDTH)
+        m, kl, nb = layout.m, layout.kl, layout.n_border
+        width = row_width(kl)
+        W = np.zeros(m * width)
         W[layout.band_flat] = data[layout.band_pos]
-        B = np.zeros(m * N_BORDER)
+        B = np.zeros(m * nb)
         B[layout.b_flat] = data[layout.b_pos]
-        C = np.zeros(N_BORDER * m)
+        C = np.zeros(nb * m)
         C[layout.c_flat] = data[layout.c_pos]
-        D = np.zeros(N_BORDER * N_BORDER)
+        D = np.zeros(nb * nb)
         D[layout.d_flat] = data[layout.d_pos]
-        self._W = W.reshape(m, WIDTH)
-        self._L = np.zeros((m, KL))
+        self._W = W.reshape(m, width)
+        self._L = np.zeros((m, kl))
         self._piv = np.zeros(m, dtype=np.int64)
         if not np.all(np.isfinite(data)):
             raise np.linalg.LinAlgError("non-finite matrix entries")
         info = _band_factor(self._W, self._L, self._piv)
         if info:
             raise np.linalg.LinAlgError(f"banded block singular at row {info - 1}")
-        AinvB = B.reshape(m, N_BORDER).copy()
-        for j in range(N_BORDER):
+        AinvB = B.reshape(m, nb).copy()
+        for j in range(nb):
             col = np.ascontiguousarray(AinvB[:, j])
             _band_solve(self._W, self._L, self._piv, col)
             AinvB[:, j] = col
-        self._C = C.reshape(N_BORDER, m)
+        self._C = C.reshape(nb, m)
         self._AinvB = AinvB
-        schur = D.reshape(N_BORDER, N_BORDER) - self._C @ AinvB
+        schur = D.reshape(nb, nb) - self._C @ AinvB
         self._Sinv = np.linalg.inv(schur)
         if not np.all(np.isfinite(self._Sinv)):
             raise np.linalg.LinAlgError("singular Schur complement")
