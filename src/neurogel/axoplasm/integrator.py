@@ -26,14 +26,19 @@ from numpy.typing import NDArray
 from scipy import sparse
 from scipy.sparse.linalg import spsolve
 
+from ..results import Status
 from .model import BorderedBandModel
 from .tableaus import Tableau
 
 __all__ = ["ReferenceStepper", "StepStats", "StepOutcome", "ADVANCE_STEP",
            "ADVANCE_COLLAPSE", "ADVANCE_MAX_STEPS", "ADVANCE_UNDERFLOW",
-           "ADVANCE_FIXED_FAILED", "consistent_state", "interpolate_tip", "next_step_factor"]
+           "ADVANCE_FIXED_FAILED", "FAILURE_STATUS", "consistent_state", "interpolate_tip", "next_step_factor"]
 
 Array = NDArray[np.float64]
+
+#: The status of a run that a stepper's failure reason ends.
+FAILURE_STATUS = {"non-finite": Status.NON_FINITE, "density": Status.DENSITY_OUT_OF_RANGE,
+                  "newton": Status.CONVERGENCE_FAILURE, "error": Status.STEP_UNDERFLOW}
 
 NEWTON_MAX_ITER = 6
 NEWTON_KAPPA = 0.05

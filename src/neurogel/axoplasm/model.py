@@ -107,6 +107,12 @@ class BorderedBandModel(ABC):
         return self.per_cell * self.N
 
     @property
+    def balance_integrals(self) -> tuple[int, ...]:
+        """Indices of the time integrals of balance terms (diagnostics: nothing depends on
+        them, and they are not error-controlled)."""
+        return (self.iS,)
+
+    @property
     def n_colors(self) -> int:
         """Residual evaluations of one Jacobian (column groups)."""
         return 2 * self.half_band + 1 + len(self.fd_border_columns)

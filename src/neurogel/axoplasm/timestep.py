@@ -40,12 +40,14 @@ from ..results import MESSAGES, State, Status
 from .compiled import CompiledStepper, affine_load_row
 from .discretization import Discretization
 from .events import StateMonitor
+from .model import BorderedBandModel
 from .grid import Mesh, graded_mesh, remap, uniform_mesh
 from .integrator import (
     ADVANCE_COLLAPSE,
     ADVANCE_FIXED_FAILED,
     ADVANCE_MAX_STEPS,
     ADVANCE_UNDERFLOW,
+    FAILURE_STATUS,
     ReferenceStepper,
     interpolate_tip,
 )
@@ -53,13 +55,11 @@ from .output import SimulationResult, Snapshots
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
 from .tableaus import TABLEAUS
 
-__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "default_budget",
+__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "engine_stepper",
+           "first_step", "default_budget",
            "default_length", "default_start", "spatial_error"]
 
 Array = NDArray[np.float64]
-
-_FAILURE = {"non-finite": Status.NON_FINITE, "density": Status.DENSITY_OUT_OF_RANGE,
-            "newton": Status.CONVERGENCE_FAILURE, "error": Status.STEP_UNDERFLOW}
 
 
 @dataclass(frozen=True)
@@ -78,12 +78,24 @@ _GAUSS3 = np.polynomial.legendre.leggauss(3)
 
 
 def make_stepper(disc: Discretization, options: SolverOptions) -> Stepper:
-    """The compiled stepper when the tip load is fixed or affine (and ``options.compiled``),
-    else the Python :class:`ReferenceStepper`, with the tableau of ``options.method``."""
-    tableau = TABLEAUS[options.method]
-    if options.compiled and affine_load_row(disc) is not None:
-        return CompiledStepper(disc, options.rtol, options.atol, tableau)
-    return ReferenceStepper(disc, options.rtol, options.atol, tableau)
+    """:func:`engine_stepper` with the settings of ``options``."""
+    return engine_stepper(disc, options.rtol, options.atol, options.method, options.compiled)
+
+
+def engine_stepper(model: BorderedBandModel, rtol: float, atol: float, method: str,
+                   compiled: bool = True) -> Stepper:
+    """The compiled stepper for the axoplasm's discretisation with a fixed or affine tip
+    load (when ``compiled``), else the Python :class:`ReferenceStepper` (any model), with
+    the tableau ``method``."""
+    tableau = TABLEAUS[method]
+    if compiled and isinstance(model, Discretization) and affine_load_row(model) is not None:
+        return CompiledStepper(model, rtol, atol, tableau)
+    return ReferenceStepper(model, rtol, atol, tableau)
+
+
+def first_step(p: Dimensionless) -> float:
+    """Default first step ``1e-4 min(1, 1/eps)``."""
+    return 1e-4 * min(1.0, 1.0 / p.eps)
 
 
 def _make_mesh(options: SolverOptions, length: float, params: Dimensionless) -> Mesh:
@@ -222,11 +234,12 @@ class _Run:
         stepper = make_stepper(disc, options)
         z, ok = stepper.consistent(z)
         if not ok:
-            status = _FAILURE.get(disc.admissible(z) or "newton", Status.CONVERGENCE_FAILURE)
+            status = FAILURE_STATUS.get(disc.admissible(z) or "newton",
+                                        Status.CONVERGENCE_FAILURE)
             return self._finish(State.FAILED, status, f"{MESSAGES[status]} The initial "
                                 "velocity field could not be solved for.", 0.0, disc, z,
                                 stepper)
-        h = options.fixed_step or options.h0 or 1e-4 * min(1.0, 1.0 / p.eps)
+        h = options.fixed_step or options.h0 or first_step(p)
         h_min = 1e-14 * problem.t_end
         stepper.start(z, np.where(disc.differential, disc.rhs(z), 0.0), 0.0, h)
         next_check = self.interval
@@ -257,13 +270,13 @@ class _Run:
                                     f"max_steps = {options.max_steps} steps.", t, disc, z,
                                     stepper)
             if code == ADVANCE_FIXED_FAILED:
-                status = _FAILURE[stepper.reason]
+                status = FAILURE_STATUS[stepper.reason]
                 return self._finish(
                     State.FAILED, status, f"{MESSAGES[status]} The fixed step "
                     f"{options.fixed_step:.3g} failed at t = {t:.6g} ({stepper.reason}).",
                     t, disc, z, stepper)
             if code == ADVANCE_UNDERFLOW:
-                status = _FAILURE.get(stepper.reason, Status.STEP_UNDERFLOW)
+                status = FAILURE_STATUS.get(stepper.reason, Status.STEP_UNDERFLOW)
                 detail = {"non-finite": "non-finite values", "density":
                           "a non-positive density or length",
                           "newton": "Newton iterations that do not converge",

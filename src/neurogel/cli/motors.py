@@ -62,7 +62,7 @@ def simulate_command(
     t_end: Annotated[float, typer.Option("--t-end", help="Final time.")] = 10.0,
     n_cells: Annotated[int, typer.Option("--n-cells", help="Finite volumes.")] = 100,
     rtol: Annotated[float, typer.Option("--rtol", help="Relative tolerance.")] = 1e-6,
-    method: Annotated[Method, typer.Option("--method", help="Time integrator.")] = "sdirk2",
+    method: Annotated[Method, typer.Option("--method", help="Time integrator.")] = METHODS[0],
     out: Annotated[Path | None, typer.Option("--out", help="Write the Dataset (.nc).")] = None,
     as_json: JsonOpt = False,
 ) -> None:

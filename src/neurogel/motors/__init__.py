@@ -1,10 +1,11 @@
 """The three-field model with motor dynamics (Eq. Model_final with Eq. mot_bal).
 
-Parameters (:mod:`.parameters`), the time-dependent problem (:mod:`.problem`), its
-finite-volume discretisation (:mod:`.discretisation`) and time integrator (:mod:`.stepper`,
-:mod:`.simulate`), static states (:mod:`.steady`, and those of the scheme in
-:mod:`.discrete_steady`), travelling waves (:mod:`.waves`), the linear stability of the
-homogeneous cortex (:mod:`.stability`) and the phase diagram (:mod:`.phase`).
+Parameters (:mod:`.parameters`), the time-dependent problem (:mod:`.problem`), the model on
+the axoplasm's engine (:mod:`.discretization`: the axoplasm plus a motor field per cell) and
+its time-dependent solution by that engine (:mod:`.simulate`), static states (:mod:`.steady`,
+and those of the scheme in :mod:`.discrete_steady`), travelling waves (:mod:`.waves`), the
+linear stability of the homogeneous cortex (:mod:`.stability`) and the phase diagram
+(:mod:`.phase`).
 """
 
 from .parameters import MotorParameters, motor_groups

@@ -1,10 +1,13 @@
-"""Static states of the finite-volume scheme itself, found by Newton's method.
+"""Static states of the engine's finite-volume scheme itself, found by Newton's method.
 
-Setting the time derivatives of :class:`.dae.DAEForm` to zero with ``dl/dt = lam = 0`` leaves
-``3N + 1`` equations (cell balances of microtubules and motors, cell stresses, and the Stefan
-condition ``v(l) - (1 - w)(log rho)'(l) = 0``) for the ``3N + 1`` unknowns ``U, C, sigma, l``.
-Their solution is the long-time limit of :func:`.simulate.simulate` on the same grid, free of
-any time-stepping error, which is what the spatial convergence order is measured on.
+Setting the time derivatives of the model (:func:`.simulate.motor_model`) to zero with
+``dl/dt = V = 0`` leaves, for the unknowns ``rho_hat, c_hat, v, l, Q``, the cell balances of
+microtubules and motors, the momentum rows, the Stefan condition
+``v(l) - (1 - w)(log rho)'(l) = 0`` and the load row ``Q = params.Q``; the rows of ``l``
+(``dl/dt = V``) and of the balance integrals drop out.  The Newton matrix is the model's
+Jacobian restricted to those rows and columns.  The solution is the long-time limit of
+:func:`.simulate.simulate` on the same grid, free of any time-stepping error, which is what
+the spatial convergence order is measured on.
 """
 
 from __future__ import annotations
@@ -15,11 +18,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse.linalg import splu
 
+from ..axoplasm.model import BorderedBandModel
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
-from .dae import DAEForm
-from .discretisation import DensityOutOfRange, Discretisation
 from .parameters import MotorParameters
+from .simulate import cell_fields, initial_state, motor_model
 from .steady import StaticState
 
 __all__ = ["DiscreteStatic", "discrete_static"]
@@ -42,6 +45,16 @@ class DiscreteStatic:
     def success(self) -> bool:
         """True when Newton converged."""
         return self.status.success
+
+
+def _masks(model: BorderedBandModel) -> tuple[np.ndarray, np.ndarray]:
+    """(rows solved, unknowns solved): without ``dl/dt = V`` and the balance integrals."""
+    diagnostics = list(model.balance_integrals)
+    rows = np.ones(model.size, dtype=bool)
+    rows[[model.il, *diagnostics]] = False
+    cols = np.ones(model.size, dtype=bool)
+    cols[[model.iV, *diagnostics]] = False
+    return rows, cols
 
 
 def discrete_static(params: Dimensionless, motors: MotorParameters, n_cells: int,
@@ -74,33 +87,35 @@ def discrete_static(params: Dimensionless, motors: MotorParameters, n_cells: int
                          "integers >= 4")
     if not guess.success:
         raise ValueError("parameter 'guess' must be a successful StaticState")
-    dae = DAEForm(Discretisation(params, motors, int(n_cells)))
-    y = dae.disc.centres
+    model = motor_model(params, motors, int(n_cells))
     s = guess.x / guess.length
-    rho = np.interp(y, s, guess.rho)
-    c = np.interp(y, s, guess.c)
-    z = dae.from_state(dae.disc.pack(rho, c, guess.length))
-    z[-1] = 0.0
-    keep = np.ones(z.size, dtype=bool)
-    keep[-1] = False          # lam = 0 is imposed, not solved for
-    rows = np.ones(z.size, dtype=bool)
-    rows[-2] = False          # dl/dt = lam is then trivially satisfied
+    y = model.mesh.centers
+    z = initial_state(model, np.interp(y, s, guess.rho), np.interp(y, s, guess.c),
+                      guess.length)
+    vf = np.interp(model.mesh.faces[1:], s, guess.v)
+    z[model.per_cell - 1:model.band_size:model.per_cell] = vf
+    rows, cols = _masks(model)
     nan = np.full(1, math.nan)
     for it in range(1, max_iter + 1):
+        reason = model.admissible(z)
+        if reason:
+            msg = f"{MESSAGES[Status.CONVERGENCE_FAILURE]} (Newton left the domain: {reason})"
+            return DiscreteStatic(math.nan, Status.CONVERGENCE_FAILURE, msg, nan, nan, nan,
+                                  it, math.nan)
+        f = model.rhs(z)
+        J = model.jacobian(z, f).tocsr()[rows][:, cols].tocsc()
         try:
-            r = dae.residual(z)
-            J = dae.jacobian(z, r)[rows][:, keep].tocsc()
-            dz = splu(J).solve(-r[rows])
-        except (DensityOutOfRange, RuntimeError) as exc:
+            dz = splu(J).solve(-f[rows])
+        except RuntimeError as exc:
             msg = f"{MESSAGES[Status.CONVERGENCE_FAILURE]} ({exc})"
             return DiscreteStatic(math.nan, Status.CONVERGENCE_FAILURE, msg, nan, nan, nan,
                                   it, math.nan)
-        z[keep] += dz
-        if np.max(np.abs(dz) / np.maximum(np.abs(z[keep]), 1.0)) < tol:
-            rho_f, c_f, sig, length, _ = dae._split(z)
-            res = float(np.max(np.abs(dae.residual(z)[rows])))
-            return DiscreteStatic(float(length), Status.SUCCESS, MESSAGES[Status.SUCCESS],
-                                  rho_f, c_f, sig, it, res)
+        z[cols] += dz
+        if np.max(np.abs(dz) / np.maximum(np.abs(z[cols]), 1.0)) < tol:
+            fields = cell_fields(model, z)
+            res = float(np.max(np.abs(model.rhs(z)[rows])))
+            return DiscreteStatic(fields["length"], Status.SUCCESS, MESSAGES[Status.SUCCESS],
+                                  fields["rho"], fields["c"], fields["sigma"], it, res)
     msg = f"{MESSAGES[Status.MAX_ITERATIONS]} ({max_iter} Newton iterations)"
     return DiscreteStatic(math.nan, Status.MAX_ITERATIONS, msg, nan, nan, nan, max_iter,
                           math.nan)

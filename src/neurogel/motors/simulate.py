@@ -1,10 +1,15 @@
 """Time-dependent solution of the three-field model (Eqs. Model_final, Model_final_BC,
-Stefan_condition) on the moving domain, by the scheme of :mod:`.discretisation`.
+Stefan_condition) on the moving domain, by the axoplasm's engine.
 
-Two time integrators share the semi-discretisation: ``"sdirk2"`` (:mod:`.stepper`, the
-default, which keeps the microtubule and motor balances to round-off) and ``"bdf"``
-(``scipy.integrate.solve_ivp``'s variable-order BDF with the same Jacobian), the baseline of
-the benchmark and an independent check of the time integration.
+The model is :class:`.discretization.MotorDiscretization` (the axoplasm plus the motor field)
+or, with homogeneous motors (``c = c_bar``), the axoplasm's own
+:class:`~neurogel.axoplasm.discretization.Discretization`: the same uniform mesh
+(:func:`neurogel.axoplasm.grid.uniform_mesh`), the same stiffly accurate ESDIRK tableaus
+(:mod:`neurogel.axoplasm.tableaus`), step control, Newton iterations and bordered banded LU
+(:mod:`neurogel.axoplasm.integrator`, compiled for the axoplasm by
+:mod:`neurogel.axoplasm.compiled`), chosen by :func:`neurogel.axoplasm.timestep.engine_stepper`.
+The microtubule and motor balances are linear invariants of the scheme (the integrals ``S``
+and ``M`` of the model), so they hold to round-off.
 """
 
 from __future__ import annotations
@@ -14,72 +19,124 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.integrate import solve_ivp
 
-from ..parameters import ParameterError
+from ..axoplasm.discretization import Discretization
+from ..axoplasm.grid import uniform_mesh
+from ..axoplasm.integrator import (
+    ADVANCE_COLLAPSE,
+    ADVANCE_FIXED_FAILED,
+    ADVANCE_MAX_STEPS,
+    ADVANCE_UNDERFLOW,
+    FAILURE_STATUS,
+)
+from ..axoplasm.model import BorderedBandModel
+from ..axoplasm.problem import METHODS
+from ..axoplasm.timestep import engine_stepper, first_step
+from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
-from .dae import DAEForm
-from .discretisation import DensityOutOfRange, Discretisation
+from .discretization import MotorDiscretization
+from .parameters import MotorParameters
 from .problem import MotorProblem
 from .result import MotorResult
-from .stepper import B_WEIGHTS, Stepper
 
-__all__ = ["simulate", "METHODS"]
+__all__ = ["simulate", "METHODS", "motor_model", "initial_state", "cell_fields"]
 
 Array = NDArray[np.float64]
 
-METHODS = ("sdirk2", "bdf")
+
+def motor_model(params: Dimensionless, motors: MotorParameters, n_cells: int
+                ) -> BorderedBandModel:
+    """The engine's model of the three-field equations on ``n_cells`` uniform cells: the
+    axoplasm's discretisation when the motors are homogeneous, else the motor model."""
+    mesh = uniform_mesh(int(n_cells))
+    if motors.homogeneous:
+        return Discretization(params, mesh)
+    return MotorDiscretization(params, motors, mesh)
+
+
+def initial_state(model: BorderedBandModel, rho: Array, c: Array, length: float) -> Array:
+    """State from cell values of ``rho`` and ``c`` (velocities 0, to be made consistent)."""
+    n = model.N
+    if isinstance(model, MotorDiscretization):
+        return model.pack(length * rho, length * c, np.zeros(n), length, 0.0, 0.0, 0.0)
+    assert isinstance(model, Discretization)
+    return model.pack(length * rho, np.zeros(n), length, 0.0, 0.0, model.p.Q)
+
+
+def cell_fields(model: BorderedBandModel, z: Array) -> dict[str, Array | float]:
+    """``rho, c, sigma`` at the cell centres, ``v`` on the faces, ``length``, ``ldot``, the
+    masses and the balance integrals of a state.
+
+    The total stress at a centre is ``sigma = w v' + w Qc c - (1 - w)(log rho - Qmu)``
+    (Eq. Model_final_1 integrated once, ``sigma' = a v``)."""
+    p = model.p
+    if isinstance(model, MotorDiscretization):
+        r, q, vf, length, V, _ = model.split(z)
+        c = q / length
+        motor_mass, exchange = float(model.h @ q), float(z[model.iM])
+    else:
+        assert isinstance(model, Discretization)
+        r, vf, length, V, _ = model.split(z)
+        c = np.ones_like(r)
+        # c = c_bar: the motors in the domain change only as the tip moves, at c_tip = 1
+        motor_mass, exchange = float(length), math.nan
+    rho = r / length
+    dv = np.diff(vf) / (length * model.h)
+    sigma = p.w * dv + p.w * p.Qc * c - (1.0 - p.w) * (np.log(rho) - p.Qmu)
+    return dict(rho=rho, c=c, sigma=sigma, v=vf, length=float(length), ldot=float(V),
+                mt_mass=float(model.h @ r), mt_source=float(z[model.iS]),
+                motor_mass=motor_mass, motor_exchange=exchange)
 
 
 @dataclass
 class _Recorder:
-    disc: Discretisation
+    model: BorderedBandModel
     t: list[float] = field(default_factory=list)
-    u: list[Array] = field(default_factory=list)
-    mt_source: list[float] = field(default_factory=list)
-    motor_exchange: list[float] = field(default_factory=list)
+    fields: list[dict[str, Array | float]] = field(default_factory=list)
 
-    def record(self, t: float, u: Array, mt: float, mot: float) -> None:
+    def record(self, t: float, z: Array) -> None:
         self.t.append(t)
-        self.u.append(u.copy())
-        self.mt_source.append(mt)
-        self.motor_exchange.append(mot)
+        self.fields.append(cell_fields(self.model, z))
 
     def result(self, problem: MotorProblem, status: Status, message: str, state: State,
                stats: dict[str, int]) -> MotorResult:
-        d = self.disc
-        fs = [d.fields(u) for u in self.u]
-        arr = lambda key: np.array([f[key] for f in fs], dtype=float)  # noqa: E731
+        def arr(key: str) -> Array:
+            return np.array([f[key] for f in self.fields], dtype=float)
+
+        length = arr("length")
+        exchange = arr("motor_exchange")
+        if problem.motors.homogeneous:
+            exchange = length - length[0]
         return MotorResult(
             problem=problem, status=status, message=message, state=state,
-            t=np.array(self.t), length=arr("length"), ldot=arr("ldot"), y=d.centres,
+            t=np.array(self.t), length=length, ldot=arr("ldot"), y=self.model.mesh.centers,
             rho=arr("rho"), c=arr("c"), sigma=arr("sigma"), v=arr("v"),
-            mt_mass=np.array([d.microtubule_mass(u) for u in self.u]),
-            mt_source=np.array(self.mt_source),
-            motor_mass=np.array([d.motor_mass(u) for u in self.u]),
-            motor_exchange=np.array(self.motor_exchange), stats=stats)
+            mt_mass=arr("mt_mass"), mt_source=arr("mt_source"), motor_mass=arr("motor_mass"),
+            motor_exchange=exchange, stats=stats)
 
 
-def simulate(problem: MotorProblem, method: str = "sdirk2") -> MotorResult:
+def simulate(problem: MotorProblem, method: str = "esdirk3") -> MotorResult:
     """Integrate a :class:`MotorProblem` from its initial state to ``t_end`` or an event.
 
     Parameters
     ----------
     problem : MotorProblem
         Parameters, initial state, grid and tolerances.
-    method : {"sdirk2", "bdf"}
-        Time integrator (see the module docstring).
+    method : {"esdirk3", "trbdf2"}
+        The engine's tableau (:mod:`neurogel.axoplasm.tableaus`).
 
     Returns
     -------
     MotorResult
         Fields at ``problem.output_times`` (and at the final time when an event stopped the
-        run), balances and status.  Numerical failure gives a negative status and a message.
+        run), balances, the engine's work counters and status.  Numerical failure gives a
+        negative status and a message.
 
     Notes
     -----
     Events: ``l < l_min`` (collapse), ``l > l_max`` (motile) and, when ``steady_tol > 0``,
-    a steady state (static).  Without an event the run ends with ``Status.MAX_TIME``.
+    a steady state (static: ``|d rho/dt|``, ``|dc/dt|`` and ``|dl/dt|`` below it).  Without an
+    event the run ends with ``Status.MAX_TIME``.
 
     Examples
     --------
@@ -94,135 +151,77 @@ def simulate(problem: MotorProblem, method: str = "sdirk2") -> MotorResult:
     if method not in METHODS:
         raise ParameterError(f"parameter 'method' given {method!r}; valid methods are "
                              f"{list(METHODS)}")
-    disc = Discretisation(problem.params, problem.motors, problem.n_cells)
-    rho0, c0 = problem.initial_profiles()
-    u0 = disc.pack(rho0, c0, problem.l0)
-    if method == "bdf":
-        return _run_bdf(problem, disc, u0)
-    return _run_sdirk(problem, disc, u0)
+    return _Run(problem, method).run()
 
 
-def _event(problem: MotorProblem, u: Array, k: Array | None) -> State | None:
-    length = u[-1]
-    if length < problem.l_min:
-        return State.COLLAPSE
-    if length > problem.l_max:
-        return State.MOTILE
-    if problem.steady_tol > 0.0 and k is not None and \
-            float(np.max(np.abs(k[:-1]))) / length < problem.steady_tol and \
-            abs(k[-1]) < problem.steady_tol:
-        return State.STATIC
-    return None
+class _Run:
+    """The controller loop of one :func:`simulate` call."""
 
+    def __init__(self, problem: MotorProblem, method: str) -> None:
+        self.problem = problem
+        self.model = motor_model(problem.params, problem.motors, problem.n_cells)
+        self.stepper = engine_stepper(self.model, problem.rtol, problem.atol, method)
+        self.rec = _Recorder(self.model)
 
-def _run_sdirk(problem: MotorProblem, disc: Discretisation, u0: Array) -> MotorResult:
-    dae = DAEForm(disc)
-    dmask = dae.differential
-    stepper = Stepper(dae.residual, dae.jacobian, dmask, rtol=problem.rtol, atol=problem.atol,
-                      fixed_dt=problem.fixed_dt)
-    rec = _Recorder(disc)
-    outs = problem.output_times
-    k_out = 0
-    t, mt, mot = 0.0, 0.0, 0.0
-    z = dae.from_state(u0)
-    if outs[0] == 0.0:
-        rec.record(t, u0, mt, mot)
-        k_out = 1
-    dt = problem.fixed_dt or min(1e-3, problem.t_end)
-    status, state, message = Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME]
-    while t < problem.t_end * (1.0 - 1e-14):
-        if stepper.stats.n_steps >= problem.max_steps:
-            status, state = Status.MAX_ITERATIONS, State.FAILED
-            message = f"{MESSAGES[status]} ({problem.max_steps} steps, t = {t:.6g})"
-            break
-        target = outs[k_out] if k_out < outs.size else problem.t_end
-        h = min(dt, target - t)
-        out = stepper.step(z, h)
-        if out is None:
-            stepper.stats.n_rejected += 1
-            dt = 0.25 * h
-            if problem.fixed_dt is not None or dt < stepper.dt_min * max(1.0, t):
-                status, state = Status.STEP_UNDERFLOW, State.FAILED
-                message = (f"{MESSAGES[status]} The Newton iteration failed at t = {t:.6g} "
-                           "(a density left (0, inf) or the iteration diverged).")
-                break
-            continue
-        z_new, y1, y2, err = out
-        if err > 1.0:
-            stepper.stats.n_rejected += 1
-            dt = stepper.next_dt(h, err, accepted=False)
-            continue
-        try:
-            rates = [dae.balance_rates(y) for y in (y1, y2)]
-            k2 = dae.residual(z_new)[dmask] if problem.steady_tol > 0.0 else None
-        except DensityOutOfRange:
-            status, state = Status.DENSITY_OUT_OF_RANGE, State.FAILED
-            message = f"{MESSAGES[status]} (t = {t + h:.6g})"
-            break
-        if not np.all(np.isfinite(z_new)):
-            status, state = Status.NON_FINITE, State.FAILED
-            message = f"{MESSAGES[status]} (t = {t + h:.6g})"
-            break
-        stepper.stats.n_steps += 1
-        mt += h * sum(b * r[0] for b, r in zip(B_WEIGHTS, rates, strict=True))
-        mot += h * sum(b * r[1] for b, r in zip(B_WEIGHTS, rates, strict=True))
-        t += h
-        z = z_new
-        u = dae.to_state(z)
-        landed = k_out < outs.size and math.isclose(t, outs[k_out], rel_tol=1e-13, abs_tol=0.0)
-        if landed:
-            t = float(outs[k_out])
-            rec.record(t, u, mt, mot)
-            k_out += 1
-        event = _event(problem, u, k2)
-        if event is not None:
-            if not landed:
-                rec.record(t, u, mt, mot)
-            status, state = Status.EVENT, event
-            message = f"{MESSAGES[status]} ({event} at t = {t:.6g}, l = {u[-1]:.6g})"
-            break
-        if h == dt or not landed:
-            dt = stepper.next_dt(h, err, accepted=True)
-    return rec.result(problem, status, message, state, stepper.stats.to_dict())
+    def _end(self, status: Status, state: State, message: str) -> MotorResult:
+        return self.rec.result(self.problem, status, message, state,
+                               self.stepper.stats.to_dict())
 
+    def _steady(self, z: Array) -> bool:
+        pb, model = self.problem, self.model
+        if pb.steady_tol <= 0.0:
+            return False
+        f = model.rhs(z)
+        cells = model.differential[:model.band_size]
+        rate = float(np.max(np.abs(f[:model.band_size][cells]))) / z[model.il]
+        return rate < pb.steady_tol and abs(z[model.iV]) < pb.steady_tol
 
-def _run_bdf(problem: MotorProblem, disc: Discretisation, u0: Array) -> MotorResult:
-    def fun(_t: float, u: Array) -> Array:
-        try:
-            return disc.rhs(u)
-        except DensityOutOfRange:
-            return np.full_like(u, np.nan)
-
-    def collapse(_t: float, u: Array) -> float:
-        return u[-1] - problem.l_min
-
-    def motile(_t: float, u: Array) -> float:
-        return u[-1] - problem.l_max if math.isfinite(problem.l_max) else -1.0
-
-    collapse.terminal = motile.terminal = True  # type: ignore[attr-defined]
-    sol = solve_ivp(fun, (0.0, problem.t_end), u0, method="BDF", t_eval=problem.output_times,
-                    jac=lambda _t, u: disc.jacobian(u), rtol=problem.rtol, atol=problem.atol,
-                    events=(collapse, motile), first_step=problem.fixed_dt)
-    rec = _Recorder(disc)
-    times = list(sol.t)
-    states = [sol.y[:, i] for i in range(sol.t.size)]
-    if sol.status == 1:
-        hit = 0 if sol.t_events[0].size else 1
-        times.append(float(sol.t_events[hit][0]))
-        states.append(sol.y_events[hit][0])
-    rates = np.array([disc.balance_rates(u) for u in states]).reshape(-1, 2)
-    cum = np.concatenate([np.zeros((1, 2)), np.cumsum(
-        0.5 * np.diff(times)[:, None] * (rates[1:] + rates[:-1]), axis=0)])
-    for t, u, (mt, mot) in zip(times, states, cum, strict=True):
-        rec.record(t, u, mt, mot)
-    stats = dict(n_rhs=int(sol.nfev), n_jac=int(sol.njev), n_lu=int(sol.nlu))
-    if sol.status == 1:
-        state = State.COLLAPSE if sol.t_events[0].size else State.MOTILE
-        status = Status.EVENT
-        message = f"{MESSAGES[status]} ({state} at t = {times[-1]:.6g})"
-    elif sol.status == 0:
-        status, state, message = Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME]
-    else:
-        status, state = Status.CONVERGENCE_FAILURE, State.FAILED
-        message = f"{MESSAGES[status]} ({sol.message})"
-    return rec.result(problem, status, message, state, stats)
+    def run(self) -> MotorResult:
+        pb, model, stepper = self.problem, self.model, self.stepper
+        rho0, c0 = pb.initial_profiles()
+        z, ok = stepper.consistent(initial_state(model, rho0, c0, pb.l0))
+        if not ok:
+            status = FAILURE_STATUS.get(model.admissible(z) or "newton",
+                                        Status.CONVERGENCE_FAILURE)
+            return self._end(status, State.FAILED, f"{MESSAGES[status]} The initial velocity "
+                             "field could not be solved for.")
+        h = pb.fixed_dt or first_step(pb.params)
+        h_min = 1e-14 * pb.t_end
+        stepper.start(z, np.where(model.differential, model.rhs(z), 0.0), 0.0, h)
+        outs = [float(t) for t in pb.output_times]
+        if outs[0] == 0.0:
+            self.rec.record(0.0, z)
+            outs.pop(0)
+        while outs:
+            target = outs[0]
+            next_check = stepper.t if pb.steady_tol > 0.0 else target
+            code = stepper.advance(target, next_check, pb.l_min, 0.0, pb.l_max, h_min,
+                                   math.inf, pb.fixed_dt, pb.max_steps)
+            t, z = stepper.t, stepper.z
+            if code == ADVANCE_MAX_STEPS:
+                status = Status.MAX_ITERATIONS
+                return self._end(status, State.FAILED,
+                                 f"{MESSAGES[status]} ({pb.max_steps} steps, t = {t:.6g})")
+            if code in (ADVANCE_UNDERFLOW, ADVANCE_FIXED_FAILED):
+                status = FAILURE_STATUS.get(stepper.reason, Status.STEP_UNDERFLOW)
+                what = "fixed step failed" if code == ADVANCE_FIXED_FAILED else \
+                    f"step fell below {h_min:.3g}"
+                return self._end(status, State.FAILED, f"{MESSAGES[status]} The {what} at "
+                                 f"t = {t:.6g} ({stepper.reason}).")
+            landed = t >= target
+            if landed:
+                self.rec.record(target, z)
+                outs.pop(0)
+            event = None
+            if code == ADVANCE_COLLAPSE:
+                event = State.COLLAPSE
+            elif z[model.il] > pb.l_max:
+                event = State.MOTILE
+            elif self._steady(z):
+                event = State.STATIC
+            if event is not None:
+                if not landed:
+                    self.rec.record(t, z)
+                return self._end(Status.EVENT, event, f"{MESSAGES[Status.EVENT]} ({event} at "
+                                 f"t = {t:.6g}, l = {z[model.il]:.6g})")
+        return self._end(Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME])
