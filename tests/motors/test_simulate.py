@@ -33,23 +33,27 @@ def test_balances_hold_to_round_off():
     assert r.success and r.status is Status.MAX_TIME and r.state is State.UNDECIDED
     assert r.mt_balance_error < 1e-13
     assert r.motor_balance_error < 1e-12
-    assert r.stats["n_steps"] < 300 and r.stats["n_jac"] < 10
+    assert r.stats["steps"] < 300 and r.stats["jacobians"] < 10
 
 
 def test_two_time_integrators_agree():
+    """The engine's two tableaus (third-order ESDIRK and TR-BDF2) on the motor model."""
     pb = _problem(MotorParameters(D=0.1, tau_c=1.0, c_tip=0.7), rtol=1e-6, atol=1e-9,
                   t_end=0.5, t_eval=(0.0, 0.25, 0.5), c0=lambda x: 0.7 + 0.3 * (1.0 - x**2))
-    a, b = simulate(pb), simulate(pb, method="bdf")
+    a, b = simulate(pb), simulate(pb, method="trbdf2")
     np.testing.assert_allclose(a.t, b.t)
     np.testing.assert_allclose(a.length, b.length, rtol=1e-5)
     np.testing.assert_allclose(a.c, b.c, atol=1e-4)
 
 
-def test_second_order_in_time():
+@pytest.mark.parametrize(("method", "order"), [("trbdf2", 2), ("esdirk3", 3)])
+def test_design_order_in_time(method, order):
+    """Fixed steps of the engine's tableaus on the motor model: orders 2 and 3."""
     base = _problem(MotorParameters(D=0.1, tau_c=1.0), t_end=0.4, t_eval=(0.0, 0.4))
-    ls = [simulate(base.replace(fixed_dt=dt)).length[-1] for dt in (0.1, 0.05, 0.025)]
+    ls = [simulate(base.replace(fixed_dt=dt), method=method).length[-1]
+          for dt in (0.1, 0.05, 0.025)]
     d = np.abs(np.diff(ls))
-    assert 1.7 < math.log2(d[0] / d[1]) < 2.4
+    assert order - 0.3 < math.log2(d[0] / d[1]) < order + 0.4
 
 
 def test_reduction_to_homogeneous_motors_at_first_order():
@@ -100,7 +104,7 @@ def test_discrete_static_state_is_a_fixed_point_and_attracts():
                                   **start))
     assert np.max(np.abs(still.length - disc.length)) < 1e-8 * disc.length
     assert np.max(np.abs(still.ldot)) < 1e-8
-    assert still.stats["n_steps"] < 60
+    assert still.stats["steps"] < 60
     moved = simulate(MotorProblem(p, m, l0=1.05 * disc.length, t_end=10.0, **start))
     gaps = np.abs(moved.length - disc.length)
     assert gaps[2] < gaps[1] < gaps[0]
@@ -116,6 +120,9 @@ def test_collapse_event_and_failure_statuses():
     assert "3 steps" in short.message and short.state is State.FAILED
     with pytest.raises(ParameterError, match="method"):
         simulate(_problem(MotorParameters()), method="euler")
+    blocked = simulate(_problem(MotorParameters(), fixed_dt=50.0, t_end=100.0,
+                                t_eval=(0.0, 100.0), l_min=0.0))
+    assert not blocked.success and blocked.state is State.FAILED and "t = " in blocked.message
 
 
 def test_dataset_carries_fields_and_provenance():

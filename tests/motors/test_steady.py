@@ -48,7 +48,7 @@ def test_finite_volume_static_length_converges_at_second_order(motors):
     """The scheme's own static state against the collocation solution (independent)."""
     p = Dimensionless(eps=0.1, Q=0.04)
     st = static_state(p, motors, tol=1e-10)
-    errs = [abs(discrete_static(p, motors, n, st).length - st.length) for n in (10, 20, 40)]
+    errs = [abs(discrete_static(p, motors, n, st).length - st.length) for n in (40, 80, 160)]
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(orders > 1.9)
 

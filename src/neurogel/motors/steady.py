@@ -15,6 +15,10 @@ turnover balances the flux ``g(l)`` through the tip.  With ``c`` homogeneous the
 pair is dropped.  The system is solved by ``scipy.integrate.solve_bvp`` (collocation, fourth
 order) from an initial guess: the eps -> 0 closed form of :mod:`neurogel.analytic.static_eps0`
 or the final state of a time-dependent run.
+
+With homogeneous motors (``c = c_bar``) the model is the axoplasm's, and its static state is
+the one of the axoplasm's steady machinery (:func:`neurogel.axoplasm.static.solve_static`,
+Chebyshev collocation), returned in this module's :class:`StaticState`.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_bvp
 
 from ..analytic import static_eps0
+from ..axoplasm.static import solve_static
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
 from .parameters import MotorParameters
@@ -106,6 +111,19 @@ def _guess_run(run: MotorResult, m: MotorParameters, s: Array) -> tuple[Array, f
     return np.vstack(rows), float(run.length[-1])
 
 
+def _axoplasm_static(params: Dimensionless, guess: MotorResult | None) -> StaticState:
+    """The static state of the ``c = c_bar`` model from the axoplasm's steady machinery."""
+    sol = solve_static(params, length_guess=None if guess is None else float(guess.length[-1]))
+    if not sol.success or sol.mesh is None:
+        nan = np.full(1, math.nan)
+        return StaticState(math.nan, sol.status, sol.message, nan, nan, nan, nan, nan, nan, nan,
+                           math.nan, math.nan)
+    ones = np.ones_like(sol.rho)
+    return StaticState(sol.length, sol.status, sol.message, sol.x, sol.rho, ones, sol.v,
+                       sol.sigma, sol.rho * sol.v_mu, np.zeros_like(ones),
+                       sol.mesh.integrate(sol.rho) - 1.0, 0.0)
+
+
 def _check_mesh(n_nodes: int, tol: float) -> None:
     """Validate the collocation options before any work."""
     if isinstance(n_nodes, bool) or int(n_nodes) != n_nodes or n_nodes < 10:
@@ -129,7 +147,8 @@ def static_state(
         A time-dependent run whose final state starts the iteration; by default the eps -> 0
         static state of the ``c = c_bar`` model (Eq. eq_integ_length) is used.
     n_nodes, tol, max_nodes : int, float, int
-        Initial mesh size, collocation tolerance and mesh limit of ``solve_bvp``.
+        Initial mesh size, collocation tolerance and mesh limit of ``solve_bvp`` (with the
+        motor field; homogeneous motors use the axoplasm's solver at its own resolution).
 
     Returns
     -------
@@ -146,6 +165,8 @@ def static_state(
     (True, True)
     """
     _check_mesh(n_nodes, tol)
+    if motors.homogeneous:
+        return _axoplasm_static(params, guess)
     s = np.linspace(0.0, 1.0, n_nodes)
     start = _guess_run(guess, motors, s) if guess is not None else _guess_eps0(params, motors, s)
     nan = np.full(1, math.nan)

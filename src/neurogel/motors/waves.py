@@ -14,7 +14,11 @@ with, at the tip, ``f = 0`` (Stefan condition), ``rho = exp(Qmu - Q)``, ``c = c_
 unknown parameter: positive above the stalling threshold (motile), negative below it (a
 static state of infinite length is the ``V = 0`` wave).  Solved by
 ``scipy.integrate.solve_bvp`` on a mesh graded towards the tip, from exponential layers with
-the meta-model velocity as the first guess.
+the meta-model velocity as the first guess.  With homogeneous motors (``c = c_bar``) the
+wave and the threshold are those of the axoplasm's steady machinery
+(:func:`neurogel.axoplasm.waves.solve_travelling_wave` and
+:func:`neurogel.axoplasm.waves.stalling_threshold`, Chebyshev collocation), returned in this
+module's result classes.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_bvp
 
 from ..analytic import metamodel
+from ..axoplasm import waves as axoplasm_waves
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
 from .parameters import MotorParameters
@@ -85,7 +90,8 @@ def travelling_wave(
     n_widths : float
         Domain length in units of the longest decay length.
     n_nodes, tol, max_nodes : int, float, int
-        Initial mesh, tolerance and mesh limit of ``solve_bvp``.
+        Initial mesh, tolerance and mesh limit of ``solve_bvp`` (with the motor field;
+        homogeneous motors use the axoplasm's solver at its own resolution).
 
     Examples
     --------
@@ -97,6 +103,10 @@ def travelling_wave(
     _check_mesh(n_nodes, tol)
     if not float(n_widths) > 0.0:
         raise ValueError(f"parameter 'n_widths' given {n_widths!r}; allowed range is (0, inf)")
+    if motors.homogeneous:
+        wv = axoplasm_waves.solve_travelling_wave(params, V_guess=V_guess)
+        return MotorWave(wv.velocity, wv.status, wv.message, wv.domain_length, wv.xi, wv.rho,
+                         np.ones_like(wv.rho), wv.v, wv.sigma)
     p, m = params, motors
     V0 = metamodel.motile_velocity(p) if V_guess is None else float(V_guess)
     if not math.isfinite(V0):
@@ -176,6 +186,9 @@ def stalling_threshold(params: Dimensionless, motors: MotorParameters, xtol: flo
     """
     from scipy.optimize import brentq
 
+    if motors.homogeneous:
+        th = axoplasm_waves.stalling_threshold(params)
+        return MotorThreshold(th.Q_s, th.status, th.message, th.iterations)
     count = [0]
     last = [0.0]
 
