@@ -69,7 +69,8 @@ def test_reduction_to_homogeneous_motors_at_first_order():
 
 
 def test_homogeneous_motors_agree_with_the_axoplasm_solver():
-    """Independent c = c_bar solver (neurogel.axoplasm) on a uniform mesh of equal size."""
+    """c = c_bar is the axoplasm's model on the same engine (its own controller here, with
+    state checks and regrids; tests/motors/test_engine.py compares step for step)."""
     pb = MotorProblem(P, MotorParameters(D=math.inf), l0=1.0, t_end=2.0, n_cells=40,
                       t_eval=(0.0, 2.0))
     mine = simulate(pb).length[-1]

@@ -18,7 +18,8 @@ HOM = MotorParameters(D=math.inf)
 @pytest.mark.parametrize("p", [Dimensionless(eps=1.0, Q=0.5),
                                Dimensionless(eps=1e-3, Q=0.1, Qmu=0.0)])
 def test_homogeneous_motors_match_the_axoplasm_wave_solver(p):
-    """Independent solver (neurogel.axoplasm.waves, Chebyshev collocation)."""
+    """c = c_bar is the axoplasm's model: its wave comes from the axoplasm's collocation
+    (neurogel.axoplasm.waves), with the profiles in the motor result."""
     mine = travelling_wave(p, HOM)
     ref = axoplasm.solve_travelling_wave(p)
     assert mine.success and ref.success

@@ -32,7 +32,8 @@ from .tableaus import Tableau
 
 __all__ = ["ReferenceStepper", "StepStats", "StepOutcome", "ADVANCE_STEP",
            "ADVANCE_COLLAPSE", "ADVANCE_MAX_STEPS", "ADVANCE_UNDERFLOW",
-           "ADVANCE_FIXED_FAILED", "FAILURE_STATUS", "consistent_state", "interpolate_tip", "next_step_factor"]
+           "ADVANCE_FIXED_FAILED", "FAILURE_STATUS", "consistent_state", "interpolate_tip",
+           "next_step_factor"]
 
 Array = NDArray[np.float64]
 

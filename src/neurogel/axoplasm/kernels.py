@@ -11,11 +11,11 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["rhs_kernel", "positive_finite"]
+__all__ = ["rhs_kernel", "positive_finite", "bernoulli_pair"]
 
 
 @numba.njit(cache=True, inline="always")
-def _bernoulli_pair(z: float) -> tuple[float, float]:
+def bernoulli_pair(z: float) -> tuple[float, float]:
     """``(B(z), B(-z))`` from one exponential, ``B(-z) = B(z) + z``."""
     az = min(abs(z), 600.0)
     if az < 1e-5:
@@ -42,7 +42,7 @@ def rhs_kernel(z: NDArray[np.float64], h: NDArray[np.float64], y: NDArray[np.flo
         if i < n - 1:
             drift = z[2 * i + 1] - y[i + 1] * V
             pe = drift * dc[i] / D
-            b_plus, b_minus = _bernoulli_pair(pe)
+            b_plus, b_minus = bernoulli_pair(pe)
             flux_right = D / dc[i] * (b_minus * r - b_plus * z[2 * i + 2]) / length
         else:
             flux_right = 0.0

@@ -12,9 +12,10 @@ For the axoplasm (:mod:`neurogel.axoplasm.discretization`) ``m = 2N`` (``rho_hat
 factored by banded Gaussian elimination with partial pivoting (the upper bandwidth grows
 from ``kl`` to ``2 kl`` by the row exchanges), then ``A^{-1} B`` and the ``k x k`` Schur
 complement ``S = D - C A^{-1} B`` are formed.  The bandwidths are read from the shapes of
-the factor arrays (``L`` is ``m x kl``, the row storage ``W`` is ``m x (3 kl + 1)``).  A solve is one banded solve plus O(N) work:
-``y = A^{-1} r_1``, ``x_2 = S^{-1} (r_2 - C y)``, ``x_1 = y - (A^{-1} B) x_2``.  Both run in
-numba; the general sparse LU they replace costs several times more per step at N = 400.
+the factor arrays (``L`` is ``m x kl``, the row storage ``W`` is ``m x (3 kl + 1)``).  A
+solve is one banded solve plus O(N) work: ``y = A^{-1} r_1``,
+``x_2 = S^{-1} (r_2 - C y)``, ``x_1 = y - (A^{-1} B) x_2``.  Both run in numba; the general
+sparse LU they replace costs several times more per step at N = 400.
 """
 
 from __future__ import annotations

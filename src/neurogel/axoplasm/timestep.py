@@ -40,7 +40,6 @@ from ..results import MESSAGES, State, Status
 from .compiled import CompiledStepper, affine_load_row
 from .discretization import Discretization
 from .events import StateMonitor
-from .model import BorderedBandModel
 from .grid import Mesh, graded_mesh, remap, uniform_mesh
 from .integrator import (
     ADVANCE_COLLAPSE,
@@ -51,6 +50,7 @@ from .integrator import (
     ReferenceStepper,
     interpolate_tip,
 )
+from .model import BorderedBandModel
 from .output import SimulationResult, Snapshots
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
 from .tableaus import TABLEAUS
