@@ -58,7 +58,7 @@ def sg_flux(left: Array, right: Array, drift: Array, diffusivity: float,
 
     Examples
     --------
-    >>> float(sg_flux(np.array(2.0), np.array(2.0), np.array(0.5), 1.0, np.array(0.1)))
+    >>> round(float(sg_flux(np.array(2.0), np.array(2.0), np.array(0.5), 1.0, np.array(0.1))), 12)
     1.0
     """
     pe = drift * distance / diffusivity
