@@ -73,3 +73,29 @@ def test_c_bar_wave_and_threshold_are_the_axoplasms():
     p = Dimensionless(eps=1.0, Q=0.5)
     assert travelling_wave(p, HOM).velocity == axoplasm.solve_travelling_wave(p).velocity
     assert stalling_threshold(p, HOM).Q_s == axoplasm.stalling_threshold(p).Q_s
+
+
+def test_c_bar_on_graded_meshes_regrids_as_the_axoplasm():
+    """A growing neurite on the axoplasm's graded meshes, rebuilt as l grows: the same
+    steps, the same regrids, the same l(t)."""
+    p, times = Dimensionless(eps=1.0, Q=0.5), (0.0, 5.0, 10.0)
+    mine = simulate(MotorProblem(p, HOM, l0=1.0, t_end=10.0, n_cells=40, t_eval=times,
+                                 uniform=False))
+    ref = axoplasm.simulate(axoplasm.AxoplasmProblem(p, l0=1.0, t_end=10.0), n_cells=40,
+                            decide=False, save_times=list(times), rtol=1e-6, atol=1e-9)
+    assert mine.stats["regrids"] == ref.stats["regrids"] > 5
+    assert mine.stats["steps"] == ref.stats["steps"]
+    np.testing.assert_allclose(mine.length, ref.to_xarray().length.values, rtol=1e-13)
+
+
+def test_motor_field_on_graded_meshes_keeps_both_balances():
+    """The conservative remap carries c_hat (with its tip value c_tip) and the balance
+    integrals: the balances hold to round-off across regrids; the length agrees with the
+    uniform-mesh run to the discretisation error."""
+    p, m = Dimensionless(eps=1.0, Q=0.5), MotorParameters(D=0.1, tau_c=1.0, c_tip=0.7)
+    base = MotorProblem(p, m, l0=1.0, t_end=10.0, n_cells=40, t_eval=(0.0, 5.0, 10.0))
+    graded, uniform = simulate(base.replace(uniform=False)), simulate(base)
+    assert graded.success and graded.stats["regrids"] > 5
+    assert graded.mt_balance_error < 1e-13 and graded.motor_balance_error < 1e-12
+    assert graded.y.shape == (3, 40) and not np.allclose(graded.y[0], graded.y[-1])
+    np.testing.assert_allclose(graded.length, uniform.length, rtol=2e-3)

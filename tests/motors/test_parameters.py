@@ -50,6 +50,7 @@ def test_problem_validation_before_work():
     for kw, name in [(dict(l0=0.0), "l0"), (dict(t_end=-1.0), "t_end"),
                      (dict(n_cells=3), "n_cells"), (dict(l_min=2.0), "l_min"),
                      (dict(t_eval=(0.0, 5.0)), "t_eval"), (dict(fixed_dt=0.0), "fixed_dt"),
+                     (dict(regrid_factor=1.0), "regrid_factor"),
                      (dict(rho0=lambda x: -np.ones_like(x)), "rho0"),
                      (dict(c0=lambda x: np.full_like(x, np.nan)), "c0")]:
         args = dict(l0=1.0, t_end=1.0) | kw
@@ -67,3 +68,5 @@ def test_initial_profiles_are_cell_values():
     np.testing.assert_allclose(c, 2.0)
     hom = pb.replace(motors=MotorParameters(D=math.inf))
     np.testing.assert_allclose(hom.initial_profiles()[1], 1.0)
+    graded = np.array([0.1, 0.4, 0.7, 0.9])
+    np.testing.assert_allclose(pb.initial_profiles(graded)[0], 1.0 + 2.0 * graded)

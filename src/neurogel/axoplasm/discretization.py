@@ -43,7 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..parameters import Dimensionless
-from .grid import Mesh
+from .grid import Mesh, remap
 from .kernels import positive_finite, rhs_kernel
 from .model import BorderedBandModel
 from .problem import TipCoupling
@@ -118,6 +118,17 @@ class Discretization(BorderedBandModel):
         z[1:2 * self.N:2] = v
         z[[self.il, self.iV, self.iS, self.iQ]] = length, V, S, Q
         return z
+
+    def remapped(self, z: Array, mesh: Mesh) -> tuple[Discretization, Array]:
+        """The model on ``mesh`` and ``z`` carried onto it: ``rho_hat`` by the conservative
+        remap with the known tip value ``l exp(Qmu - Q)``, ``v`` interpolated, the border
+        unknowns kept (the algebraic ones are to be solved for again)."""
+        r, vf, length, V, Q = self.split(z)
+        new = Discretization(self.p, mesh, self.coupling)
+        r_tip = length * math.exp(self.p.Qmu - Q)
+        zn = new.pack(remap(r, self.mesh, mesh, r_tip), np.interp(mesh.faces[1:], self.y, vf),
+                      length, V, z[self.iS], Q)
+        return new, zn
 
     def admissible(self, z: Array) -> str:
         """``""`` if ``z`` can be evaluated, else the reason (``"non-finite"``/``"density"``)."""

@@ -17,7 +17,7 @@ linear balance integrals, the Newton matrix ``M - h gamma J`` and its bordered b
 (:mod:`neurogel.axoplasm.linalg`).  A subclass provides
 
 * ``rhs(z)`` (and a readable numpy ``rhs_reference(z)`` beside a compiled one),
-  ``admissible(z)``,
+  ``admissible(z)``, ``remapped(z, mesh)`` (the state carried onto a new mesh),
   ``error_weights(y, rtol, atol)`` and ``fd_steps(z)`` (the difference increments);
 * ``border_entries()``: the entries of the border rows (and of the band rows in the ``Q``
   column) that finite differences fill;
@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import sparse
 
+from .grid import Mesh
 from .linalg import BandLayout, BorderedLU
 
 __all__ = ["BorderedBandModel"]
@@ -78,6 +79,10 @@ class BorderedBandModel(ABC):
     @abstractmethod
     def admissible(self, z: Array) -> str:
         """``""`` if ``z`` can be evaluated, else the reason (``"non-finite"``/``"density"``)."""
+
+    @abstractmethod
+    def remapped(self, z: Array, mesh: Mesh) -> tuple[BorderedBandModel, Array]:
+        """The model on another mesh and ``z`` carried onto it (a regrid)."""
 
     @abstractmethod
     def error_weights(self, y: Array, rtol: float, atol: float) -> Array:

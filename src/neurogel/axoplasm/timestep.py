@@ -40,7 +40,7 @@ from ..results import MESSAGES, State, Status
 from .compiled import CompiledStepper, affine_load_row
 from .discretization import Discretization
 from .events import StateMonitor
-from .grid import Mesh, graded_mesh, remap, uniform_mesh
+from .grid import Mesh, graded_mesh, uniform_mesh
 from .integrator import (
     ADVANCE_COLLAPSE,
     ADVANCE_FIXED_FAILED,
@@ -119,13 +119,7 @@ def _initial_state(problem: AxoplasmProblem, options: SolverOptions
 
 
 def _regrid(disc: Discretization, z: Array, options: SolverOptions) -> tuple[Discretization, Array]:
-    r, vf, length, V, Q = disc.split(z)
-    mesh = _make_mesh(options, length, disc.p)
-    new = Discretization(disc.p, mesh, disc.coupling)
-    r_tip = length * math.exp(disc.p.Qmu - Q)
-    zn = new.pack(remap(r, disc.mesh, mesh, r_tip), np.interp(mesh.faces[1:], disc.y, vf),
-                  length, V, z[disc.iS], Q)
-    return new, zn
+    return disc.remapped(z, _make_mesh(options, float(z[disc.il]), disc.p))
 
 
 def steady_residual(disc: Discretization, z: Array) -> float:

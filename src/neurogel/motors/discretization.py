@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..axoplasm.discretization import Discretization, bernoulli
-from ..axoplasm.grid import Mesh
+from ..axoplasm.grid import Mesh, remap
 from ..axoplasm.model import BorderedBandModel
 from ..parameters import Dimensionless
 from .kernels import motor_rows_kernel
@@ -141,6 +141,18 @@ class MotorDiscretization(BorderedBandModel):
         z[[self.il, self.iV, self.iS, self.iQ, self.iM]] = (
             length, V, S, self.p.Q if Q is None else Q, M)
         return z
+
+    def remapped(self, z: Array, mesh: Mesh) -> tuple[MotorDiscretization, Array]:
+        """The model on ``mesh`` and ``z`` carried onto it: ``rho_hat`` and ``c_hat`` by the
+        conservative remap with their tip values ``l exp(Qmu - Q)`` and ``l c_tip``, ``v``
+        interpolated, the border unknowns kept."""
+        r, q, vf, length, V, Q = self.split(z)
+        new = MotorDiscretization(self.p, self.motors, mesh)
+        zn = new.pack(remap(r, self.mesh, mesh, length * math.exp(self.p.Qmu - Q)),
+                      remap(q, self.mesh, mesh, length * self.motors.c_tip),
+                      np.interp(mesh.faces[1:], self.y, vf), length, V, z[self.iS],
+                      z[self.iM], Q)
+        return new, zn
 
     def admissible(self, z: Array) -> str:
         """``""`` if ``z`` can be evaluated, else the reason (``"non-finite"``/``"density"``)."""

@@ -39,6 +39,12 @@ class MotorProblem:
         Final time, > 0.
     n_cells : int
         Number of finite volumes on ``y in [0, 1]``, >= 4.
+    uniform : bool
+        Uniform cells (default); ``False`` grades them towards the tip like the axoplasm's
+        meshes (:func:`neurogel.axoplasm.grid.graded_mesh`) and rebuilds the mesh when ``l``
+        has changed by ``regrid_factor``.
+    regrid_factor : float
+        Length ratio that triggers a regrid of a graded mesh, > 1 (``inf``: never).
     rho0, c0 : callable
         Initial microtubule density and motor concentration as functions of ``x``; they
         must be positive (density) and non-negative (motors) on ``[0, l0]``.
@@ -71,6 +77,8 @@ class MotorProblem:
     l0: float
     t_end: float
     n_cells: int = 100
+    uniform: bool = True
+    regrid_factor: float = 1.1
     rho0: Profile = field(default=_one, compare=False)
     c0: Profile = field(default=_one, compare=False)
     t_eval: tuple[float, ...] | None = None
@@ -93,6 +101,9 @@ class MotorProblem:
                 or self.n_cells < 4:
             raise ParameterError(f"parameter 'n_cells' given an invalid value: "
                                  f"{self.n_cells!r}; allowed values are integers >= 4")
+        if not self.regrid_factor > 1.0:
+            raise ParameterError(f"parameter 'regrid_factor' given an invalid value: "
+                                 f"{self.regrid_factor!r}; allowed range is (1, inf]")
         if self.fixed_dt is not None:
             self._positive("fixed_dt")
         if not 0.0 <= check_finite("l_min", self.l_min) < self.l0:
@@ -126,9 +137,12 @@ class MotorProblem:
             raise ParameterError(f"parameter {name!r} given an invalid value: "
                                  f"{getattr(self, name)!r}; allowed range is (0, inf)")
 
-    def initial_profiles(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Initial cell values of ``rho`` and ``c`` (``c = 1`` when motors are homogeneous)."""
-        x = (np.arange(self.n_cells) + 0.5) / self.n_cells * self.l0
+    def initial_profiles(self, centers: NDArray[np.float64] | None = None
+                         ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Initial values of ``rho`` and ``c`` at the cell centres ``centers`` in ``y``
+        (uniform cells by default; ``c = 1`` when motors are homogeneous)."""
+        y = (np.arange(self.n_cells) + 0.5) / self.n_cells if centers is None else centers
+        x = np.asarray(y, dtype=float) * self.l0
         rho = np.broadcast_to(np.asarray(self.rho0(x), float), x.shape).copy()
         c = (np.ones_like(x) if self.motors.homogeneous else
              np.broadcast_to(np.asarray(self.c0(x), float), x.shape).copy())

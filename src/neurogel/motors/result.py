@@ -31,12 +31,13 @@ class MotorResult:
         Collapse/static/motile when an event decided it, otherwise undecided (or failed).
     t, length, ldot : arrays, shape (n_t,)
         Stored times, lengths and tip velocities.
-    y : array, shape (N,)
-        Cell centres in the scaled coordinate y = x / l.
+    y, y_face : arrays, shape (n_t, N) and (n_t, N + 1)
+        Cell centres and faces in the scaled coordinate y = x / l at each stored time (the
+        mesh of that time: a graded mesh is rebuilt as ``l`` changes).
     rho, c, sigma : arrays, shape (n_t, N)
         Microtubule density, motor concentration and total stress at the cell centres.
     v : array, shape (n_t, N + 1)
-        Cortical velocity on the faces ``y = j / N``.
+        Cortical velocity on the faces ``y_face``.
     mt_mass, mt_source : arrays, shape (n_t,)
         ``int rho dx`` and the time integral of its source ``eps int (1 - rho)``, both from 0:
         ``mt_mass - mt_mass[0] - mt_source`` is the microtubule balance error.
@@ -54,6 +55,7 @@ class MotorResult:
     length: Array
     ldot: Array
     y: Array
+    y_face: Array
     rho: Array
     c: Array
     sigma: Array
@@ -83,12 +85,12 @@ class MotorResult:
 
     def x(self, k: int = -1) -> Array:
         """Physical cell positions ``x = l y`` at the stored time index ``k``."""
-        return self.length[k] * self.y
+        return self.length[k] * self.y[k]
 
     def to_xarray(self) -> xr.Dataset:
-        """Dataset with the fields on (t, y) and (t, y_face), and provenance attributes."""
-        n = self.y.size
-        yf = np.arange(n + 1) / n
+        """Dataset with the fields on (t, cell) and (t, face), the meshes ``y`` and
+        ``y_face`` as coordinates, and provenance attributes."""
+        n = self.y.shape[1]
         p, m = self.problem.params, self.problem.motors
         attrs = provenance(
             solver="neurogel.motors.simulate", status=int(self.status), message=self.message,
@@ -98,13 +100,14 @@ class MotorResult:
         return xr.Dataset(
             {
                 "length": ("t", self.length), "ldot": ("t", self.ldot),
-                "rho": (("t", "y"), self.rho), "c": (("t", "y"), self.c),
-                "sigma": (("t", "y"), self.sigma), "v": (("t", "y_face"), self.v),
+                "rho": (("t", "cell"), self.rho), "c": (("t", "cell"), self.c),
+                "sigma": (("t", "cell"), self.sigma), "v": (("t", "face"), self.v),
                 "mt_mass": ("t", self.mt_mass), "mt_source": ("t", self.mt_source),
                 "motor_mass": ("t", self.motor_mass),
                 "motor_exchange": ("t", self.motor_exchange),
             },
-            coords={"t": self.t, "y": self.y, "y_face": yf},
+            coords={"t": self.t, "y": (("t", "cell"), self.y),
+                    "y_face": (("t", "face"), self.y_face)},
             attrs={k: (str(v) if isinstance(v, bool) or v is None else v)
                    for k, v in attrs.items()},
         )

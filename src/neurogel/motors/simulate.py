@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..axoplasm.discretization import Discretization
-from ..axoplasm.grid import uniform_mesh
+from ..axoplasm.grid import Mesh, graded_mesh, uniform_mesh
 from ..axoplasm.integrator import (
     ADVANCE_COLLAPSE,
     ADVANCE_FIXED_FAILED,
@@ -30,7 +30,7 @@ from ..axoplasm.integrator import (
     FAILURE_STATUS,
 )
 from ..axoplasm.model import BorderedBandModel
-from ..axoplasm.problem import METHODS
+from ..axoplasm.problem import METHODS, tip_layer
 from ..axoplasm.timestep import engine_stepper, first_step
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
@@ -39,16 +39,30 @@ from .parameters import MotorParameters
 from .problem import MotorProblem
 from .result import MotorResult
 
-__all__ = ["simulate", "METHODS", "motor_model", "initial_state", "cell_fields"]
+__all__ = ["simulate", "METHODS", "motor_mesh", "motor_model", "initial_state",
+           "cell_fields"]
 
 Array = NDArray[np.float64]
 
 
-def motor_model(params: Dimensionless, motors: MotorParameters, n_cells: int
-                ) -> BorderedBandModel:
-    """The engine's model of the three-field equations on ``n_cells`` uniform cells: the
-    axoplasm's discretisation when the motors are homogeneous, else the motor model."""
-    mesh = uniform_mesh(int(n_cells))
+def motor_mesh(params: Dimensionless, motors: MotorParameters, n_cells: int,
+               length: float | None = None) -> Mesh:
+    """``n_cells`` uniform cells, or (``length`` given) cells graded towards the tip for that
+    length: the axoplasm's tip layer, or the motor layer ``sqrt(D tau_c)`` if narrower."""
+    if length is None:
+        return uniform_mesh(int(n_cells))
+    layer = tip_layer(params)
+    if not motors.homogeneous:
+        layer = min(layer, math.sqrt(motors.D * motors.tau_c))
+    return graded_mesh(int(n_cells), length, layer)
+
+
+def motor_model(params: Dimensionless, motors: MotorParameters, n_cells: int,
+                mesh: Mesh | None = None) -> BorderedBandModel:
+    """The engine's model of the three-field equations on ``mesh`` (``n_cells`` uniform
+    cells by default): the axoplasm's discretisation when the motors are homogeneous, else
+    the motor model."""
+    mesh = mesh or uniform_mesh(int(n_cells))
     if motors.homogeneous:
         return Discretization(params, mesh)
     return MotorDiscretization(params, motors, mesh)
@@ -64,8 +78,8 @@ def initial_state(model: BorderedBandModel, rho: Array, c: Array, length: float)
 
 
 def cell_fields(model: BorderedBandModel, z: Array) -> dict[str, Array | float]:
-    """``rho, c, sigma`` at the cell centres, ``v`` on the faces, ``length``, ``ldot``, the
-    masses and the balance integrals of a state.
+    """The mesh (``y``, ``y_face``), ``rho, c, sigma`` at the cell centres, ``v`` on the
+    faces, ``length``, ``ldot``, the masses and the balance integrals of a state.
 
     The total stress at a centre is ``sigma = w v' + w Qc c - (1 - w)(log rho - Qmu)``
     (Eq. Model_final_1 integrated once, ``sigma' = a v``)."""
@@ -83,20 +97,20 @@ def cell_fields(model: BorderedBandModel, z: Array) -> dict[str, Array | float]:
     rho = r / length
     dv = np.diff(vf) / (length * model.h)
     sigma = p.w * dv + p.w * p.Qc * c - (1.0 - p.w) * (np.log(rho) - p.Qmu)
-    return dict(rho=rho, c=c, sigma=sigma, v=vf, length=float(length), ldot=float(V),
+    return dict(y=model.mesh.centers, y_face=model.mesh.faces, rho=rho, c=c, sigma=sigma,
+                v=vf, length=float(length), ldot=float(V),
                 mt_mass=float(model.h @ r), mt_source=float(z[model.iS]),
                 motor_mass=motor_mass, motor_exchange=exchange)
 
 
 @dataclass
 class _Recorder:
-    model: BorderedBandModel
     t: list[float] = field(default_factory=list)
     fields: list[dict[str, Array | float]] = field(default_factory=list)
 
-    def record(self, t: float, z: Array) -> None:
+    def record(self, t: float, model: BorderedBandModel, z: Array) -> None:
         self.t.append(t)
-        self.fields.append(cell_fields(self.model, z))
+        self.fields.append(cell_fields(model, z))
 
     def result(self, problem: MotorProblem, status: Status, message: str, state: State,
                stats: dict[str, int]) -> MotorResult:
@@ -109,8 +123,8 @@ class _Recorder:
             exchange = length - length[0]
         return MotorResult(
             problem=problem, status=status, message=message, state=state,
-            t=np.array(self.t), length=length, ldot=arr("ldot"), y=self.model.mesh.centers,
-            rho=arr("rho"), c=arr("c"), sigma=arr("sigma"), v=arr("v"),
+            t=np.array(self.t), length=length, ldot=arr("ldot"), y=arr("y"),
+            y_face=arr("y_face"), rho=arr("rho"), c=arr("c"), sigma=arr("sigma"), v=arr("v"),
             mt_mass=arr("mt_mass"), mt_source=arr("mt_source"), motor_mass=arr("motor_mass"),
             motor_exchange=exchange, stats=stats)
 
@@ -159,9 +173,22 @@ class _Run:
 
     def __init__(self, problem: MotorProblem, method: str) -> None:
         self.problem = problem
-        self.model = motor_model(problem.params, problem.motors, problem.n_cells)
+        self.model = motor_model(problem.params, problem.motors, problem.n_cells,
+                                 self._mesh(problem.l0))
         self.stepper = engine_stepper(self.model, problem.rtol, problem.atol, method)
-        self.rec = _Recorder(self.model)
+        self.rec = _Recorder()
+
+    def _mesh(self, length: float) -> Mesh:
+        pb = self.problem
+        return motor_mesh(pb.params, pb.motors, pb.n_cells, None if pb.uniform else length)
+
+    def _window(self) -> tuple[float, float]:
+        """Lengths between which the mesh is kept (the axoplasm's regrid rule)."""
+        pb = self.problem
+        if pb.uniform or not math.isfinite(pb.regrid_factor):
+            return 0.0, pb.l_max
+        made_for = self.model.mesh.designed_for
+        return made_for / pb.regrid_factor, min(made_for * pb.regrid_factor, pb.l_max)
 
     def _end(self, status: Status, state: State, message: str) -> MotorResult:
         return self.rec.result(self.problem, status, message, state,
@@ -178,7 +205,7 @@ class _Run:
 
     def run(self) -> MotorResult:
         pb, model, stepper = self.problem, self.model, self.stepper
-        rho0, c0 = pb.initial_profiles()
+        rho0, c0 = pb.initial_profiles(model.mesh.centers)
         z, ok = stepper.consistent(initial_state(model, rho0, c0, pb.l0))
         if not ok:
             status = FAILURE_STATUS.get(model.admissible(z) or "newton",
@@ -190,12 +217,13 @@ class _Run:
         stepper.start(z, np.where(model.differential, model.rhs(z), 0.0), 0.0, h)
         outs = [float(t) for t in pb.output_times]
         if outs[0] == 0.0:
-            self.rec.record(0.0, z)
+            self.rec.record(0.0, model, z)
             outs.pop(0)
         while outs:
             target = outs[0]
             next_check = stepper.t if pb.steady_tol > 0.0 else target
-            code = stepper.advance(target, next_check, pb.l_min, 0.0, pb.l_max, h_min,
+            l_low, l_high = self._window()
+            code = stepper.advance(target, next_check, pb.l_min, l_low, l_high, h_min,
                                    math.inf, pb.fixed_dt, pb.max_steps)
             t, z = stepper.t, stepper.z
             if code == ADVANCE_MAX_STEPS:
@@ -210,7 +238,7 @@ class _Run:
                                  f"t = {t:.6g} ({stepper.reason}).")
             landed = t >= target
             if landed:
-                self.rec.record(target, z)
+                self.rec.record(target, model, z)
                 outs.pop(0)
             event = None
             if code == ADVANCE_COLLAPSE:
@@ -221,7 +249,15 @@ class _Run:
                 event = State.STATIC
             if event is not None:
                 if not landed:
-                    self.rec.record(t, z)
+                    self.rec.record(t, model, z)
                 return self._end(Status.EVENT, event, f"{MESSAGES[Status.EVENT]} ({event} at "
                                  f"t = {t:.6g}, l = {z[model.il]:.6g})")
+            if not l_low <= z[model.il] <= l_high:
+                model, z = model.remapped(z, self._mesh(float(z[model.il])))
+                self.model = model
+                if not stepper.regrid(model, z):
+                    status = Status.CONVERGENCE_FAILURE
+                    return self._end(status, State.FAILED, f"{MESSAGES[status]} The velocity "
+                                     f"field could not be solved for after the regrid at "
+                                     f"t = {t:.6g}.")
         return self._end(Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME])

@@ -102,12 +102,11 @@ def _guess_eps0(p: Dimensionless, m: MotorParameters, s: Array) -> tuple[Array, 
 
 
 def _guess_run(run: MotorResult, m: MotorParameters, s: Array) -> tuple[Array, float]:
-    n = run.y.size
-    yf = np.arange(n + 1) / n
-    rows = [np.interp(s, run.y, np.log(run.rho[-1])), np.zeros_like(s),
-            np.interp(s, yf, run.v[-1]), np.interp(s, run.y, run.sigma[-1])]
+    y, yf = run.y[-1], run.y_face[-1]
+    rows = [np.interp(s, y, np.log(run.rho[-1])), np.zeros_like(s),
+            np.interp(s, yf, run.v[-1]), np.interp(s, y, run.sigma[-1])]
     if not m.homogeneous:
-        rows += [np.interp(s, run.y, run.c[-1]), np.zeros_like(s)]
+        rows += [np.interp(s, y, run.c[-1]), np.zeros_like(s)]
     return np.vstack(rows), float(run.length[-1])
 
 
