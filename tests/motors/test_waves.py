@@ -48,7 +48,10 @@ def test_motors_at_the_tip_change_the_speed_and_failures_are_statuses():
     higher = travelling_wave(p, MotorParameters(D=0.1, tau_c=1.0, c_tip=1.5))
     assert lower.success and higher.success
     assert lower.velocity > higher.velocity  # less contractility at the tip: faster
-    bad = travelling_wave(p, MotorParameters(D=0.1), V_guess=50.0, max_nodes=500)
+    far = travelling_wave(p, MotorParameters(D=0.1), V_guess=50.0)
+    assert far.velocity == pytest.approx(travelling_wave(p, MotorParameters(D=0.1)).velocity,
+                                         rel=1e-8)
+    bad = travelling_wave(p, MotorParameters(D=0.1), V_guess=50.0, max_iter=2)
     assert not bad.success and math.isnan(bad.velocity) and "converge" in bad.message
 
 

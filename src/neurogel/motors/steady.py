@@ -1,24 +1,22 @@
-"""Static states of the three-field model, solved directly as a boundary-value problem.
+"""Static states of the three-field model, solved directly by the axoplasm's collocation.
 
 A static state has ``dl/dt = 0`` and no time dependence.  With the microtubule flux
-``f = rho v_mu = rho v - (1 - w) rho'`` and the motor flux ``g = c v - D c'`` the fields obey,
-on ``x = l s``, ``s in [0, 1]`` (Eqs. Model_final and Model_final_BC at steady state),
+``J = rho v_mu = rho v - (1 - w) rho'`` and the motor flux ``g = c v - D c'`` the fields obey,
+on ``x = l y``, ``y in [0, 1]`` (Eqs. Model_final and Model_final_BC at steady state),
 
-    (1 - w) (log rho)' = v - f / rho,            f' = eps (1 - rho),
+    (1 - w) (log rho)' = v - J / rho,            J' = eps (1 - rho),
     D c'               = c v - g,                g' = (1 - c) / tau_c,
-    w v'               = sigma - w Qc c + (1 - w)(log rho - Qmu),    sigma' = a v,
+    w v'' - (1 + a) v + J / rho + w Qc c' = 0,
 
-with ``f(0) = g(0) = v(0) = 0`` at the soma and ``f(l) = 0`` (no flux, i.e. Stefan with
-``dl/dt = 0``), ``rho(l) = exp(Qmu - Q)``, ``c(l) = c_tip``, ``sigma(l) = Q`` at the tip: seven
-conditions for six equations and the unknown length.  Motors are not conserved: their
-turnover balances the flux ``g(l)`` through the tip.  With ``c`` homogeneous the ``c, g``
-pair is dropped.  The system is solved by ``scipy.integrate.solve_bvp`` (collocation, fourth
-order) from an initial guess: the eps -> 0 closed form of :mod:`neurogel.analytic.static_eps0`
-or the final state of a time-dependent run.
-
-With homogeneous motors (``c = c_bar``) the model is the axoplasm's, and its static state is
-the one of the axoplasm's steady machinery (:func:`neurogel.axoplasm.static.solve_static`,
-Chebyshev collocation), returned in this module's :class:`StaticState`.
+with ``J(0) = g(0) = v(0) = 0`` at the soma and ``J(l) = 0`` (no flux, i.e. Stefan with
+``dl/dt = 0``), ``rho(l) = exp(Qmu - Q)``, ``c(l) = c_tip``, ``v'(l) = Q - Qc c_tip`` at the
+tip: the length is the extra unknown.  Motors are not conserved: their turnover balances the
+flux ``g(l)`` through the tip.  The system is :class:`.collocation.MotorSteadySystem` on a
+Chebyshev mesh graded towards the tip, solved by the axoplasm's damped Newton
+(:func:`neurogel.axoplasm.collocation.newton`) from the ``c = c_bar`` static state of the
+axoplasm's steady machinery (:func:`neurogel.axoplasm.static.solve_static`) or from the final
+state of a time-dependent run.  With homogeneous motors (``c = c_bar``) the state *is* the
+axoplasm's, returned in this module's :class:`StaticState`.
 """
 
 from __future__ import annotations
@@ -28,16 +26,17 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.integrate import solve_bvp
 
-from ..analytic import static_eps0
+from ..axoplasm.collocation import SteadySystem, Unknown, newton, stress, tip_scale
+from ..axoplasm.mesh import ChebyshevMesh
 from ..axoplasm.static import solve_static
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
+from .collocation import MotorSteadySystem
 from .parameters import MotorParameters
 from .result import MotorResult
 
-__all__ = ["StaticState", "static_state"]
+__all__ = ["StaticState", "static_state", "motor_tip_scale", "transfer"]
 
 Array = NDArray[np.float64]
 
@@ -65,62 +64,17 @@ class StaticState:
         return self.status.success
 
 
-def _odes(p: Dimensionless, m: MotorParameters):  # type: ignore[no-untyped-def]
-    w = p.w
-
-    def fun(s: Array, Y: Array, par: Array) -> Array:
-        ell = par[0]
-        L, f, v, sig = Y[0], Y[1], Y[2], Y[3]
-        rho = np.exp(L)
-        c = np.ones_like(L) if m.homogeneous else Y[4]
-        out = [ell * (v - f / rho) / (1.0 - w), ell * p.eps * (1.0 - rho),
-               ell * (sig - w * p.Qc * c + (1.0 - w) * (L - p.Qmu)) / w, ell * p.a * v]
-        if not m.homogeneous:
-            g = Y[5]
-            out += [ell * (c * v - g) / m.D, ell * (1.0 - c) / m.tau_c]
-        return np.vstack(out)
-
-    def bc(ya: Array, yb: Array, par: Array) -> Array:
-        out = [ya[1], ya[2], yb[1], yb[0] - (p.Qmu - p.Q), yb[3] - p.Q]
-        if not m.homogeneous:
-            out += [ya[5], yb[4] - m.c_tip]
-        return np.array(out)
-
-    return fun, bc
+def _failed(status: Status, message: str) -> StaticState:
+    nan = np.full(1, math.nan)
+    return StaticState(math.nan, status, message, nan, nan, nan, nan, nan, nan, nan, math.nan,
+                       math.nan)
 
 
-def _guess_eps0(p: Dimensionless, m: MotorParameters, s: Array) -> tuple[Array, float] | None:
-    r = static_eps0.static_length(p)
-    if not r.success:
-        return None
-    x = s * r.length
-    rows = [np.log(static_eps0.density(x, r.length, p)), np.zeros_like(s),
-            static_eps0.velocity(x, r.length, p), static_eps0.stress(x, r.length, p)]
-    if not m.homogeneous:
-        rows += [np.ones_like(s), np.zeros_like(s)]
-    return np.vstack(rows), r.length
-
-
-def _guess_run(run: MotorResult, m: MotorParameters, s: Array) -> tuple[Array, float]:
-    y, yf = run.y[-1], run.y_face[-1]
-    rows = [np.interp(s, y, np.log(run.rho[-1])), np.zeros_like(s),
-            np.interp(s, yf, run.v[-1]), np.interp(s, y, run.sigma[-1])]
-    if not m.homogeneous:
-        rows += [np.interp(s, y, run.c[-1]), np.zeros_like(s)]
-    return np.vstack(rows), float(run.length[-1])
-
-
-def _axoplasm_static(params: Dimensionless, guess: MotorResult | None) -> StaticState:
-    """The static state of the ``c = c_bar`` model from the axoplasm's steady machinery."""
-    sol = solve_static(params, length_guess=None if guess is None else float(guess.length[-1]))
-    if not sol.success or sol.mesh is None:
-        nan = np.full(1, math.nan)
-        return StaticState(math.nan, sol.status, sol.message, nan, nan, nan, nan, nan, nan, nan,
-                           math.nan, math.nan)
-    ones = np.ones_like(sol.rho)
-    return StaticState(sol.length, sol.status, sol.message, sol.x, sol.rho, ones, sol.v,
-                       sol.sigma, sol.rho * sol.v_mu, np.zeros_like(ones),
-                       sol.mesh.integrate(sol.rho) - 1.0, 0.0)
+def motor_tip_scale(p: Dimensionless, m: MotorParameters, V: float) -> float:
+    """Finest scale at the tip: the axoplasm's, or the fast motor layer
+    ``2 D / (|V| + sqrt(V^2 + 4 D / tau_c))`` of ``D c'' + V c' = c / tau_c`` if narrower."""
+    motor = 2.0 * m.D / (abs(V) + math.sqrt(V * V + 4.0 * m.D * m.turnover_rate))
+    return min(tip_scale(p, V), motor)
 
 
 def _check_mesh(n_nodes: int, tol: float) -> None:
@@ -132,9 +86,57 @@ def _check_mesh(n_nodes: int, tol: float) -> None:
         raise ValueError(f"parameter 'tol' given {tol!r}; allowed range is (0, 1)")
 
 
+def _axoplasm_static(params: Dimensionless, guess: MotorResult | None) -> StaticState:
+    """The static state of the ``c = c_bar`` model from the axoplasm's steady machinery."""
+    sol = solve_static(params, length_guess=None if guess is None else float(guess.length[-1]))
+    if not sol.success or sol.mesh is None:
+        return _failed(sol.status, sol.message)
+    ones = np.ones_like(sol.rho)
+    return StaticState(sol.length, sol.status, sol.message, sol.x, sol.rho, ones, sol.v,
+                       sol.sigma, sol.rho * sol.v_mu, np.zeros_like(ones),
+                       sol.mesh.integrate(sol.rho) - 1.0, 0.0)
+
+
+def _start(params: Dimensionless, motors: MotorParameters, guess: MotorResult | None,
+           n_nodes: int) -> tuple[MotorSteadySystem, Array] | None:
+    """First iterate on a mesh for its length: the ``c = c_bar`` static state (``c = 1``)
+    or the final state of ``guess``; ``None`` when neither is available."""
+    if guess is not None:
+        length = float(guess.length[-1])
+        y, yf = guess.y[-1], guess.y_face[-1]
+        fields = (np.log(guess.rho[-1]), guess.v[-1], guess.c[-1])
+        coords = (y, yf, y)
+    else:
+        sol = solve_static(params)
+        if not sol.success or sol.mesh is None:
+            return None
+        length, y = sol.length, sol.mesh.y
+        fields, coords = (np.log(sol.rho), sol.v, np.ones_like(sol.rho)), (y, y, y)
+    mesh = ChebyshevMesh.for_length(int(n_nodes) - 1, length,
+                                    motor_tip_scale(params, motors, 0.0))
+    u, v, c = (np.interp(mesh.y, s, f) for s, f in zip(coords, fields, strict=True))
+    system = MotorSteadySystem(SteadySystem(params, mesh, Unknown.LENGTH), motors)
+    D1 = mesh.Dy / length
+    J = np.exp(u) * (v - (1.0 - params.w) * (D1 @ u))
+    g = c * v - motors.D * (D1 @ c)
+    return system, system.pack(u, v, J, c, g, length, 0.0, params.dQ)
+
+
+def _state(system: MotorSteadySystem, z: Array, status: Status, message: str
+           ) -> StaticState:
+    p, m, mesh = system.base.p, system.motors, system.base.mesh
+    f, c, g = system.split(z)
+    rho = np.exp(f.u)
+    vx = mesh.Dy @ f.v / f.length
+    sigma = stress(p, f.u, vx) + p.w * p.Qc * (c - 1.0)
+    motor_res = f.length * mesh.integrate((1.0 - c) / m.tau_c) - float(g[-1])
+    return StaticState(f.length, status, message, f.length * mesh.y, rho, c, f.v, sigma, f.J,
+                       g, mesh.integrate(rho) - 1.0, motor_res)
+
+
 def static_state(
     params: Dimensionless, motors: MotorParameters, guess: MotorResult | None = None,
-    n_nodes: int = 200, tol: float = 1e-8, max_nodes: int = 100_000,
+    n_nodes: int = 81, tol: float = 1e-9, max_iter: int = 40,
 ) -> StaticState:
     """Static state of the three-field model at the load ``params.Q``.
 
@@ -143,17 +145,17 @@ def static_state(
     params, motors : Dimensionless, MotorParameters
         The model groups.
     guess : MotorResult, optional
-        A time-dependent run whose final state starts the iteration; by default the eps -> 0
-        static state of the ``c = c_bar`` model (Eq. eq_integ_length) is used.
-    n_nodes, tol, max_nodes : int, float, int
-        Initial mesh size, collocation tolerance and mesh limit of ``solve_bvp`` (with the
+        A time-dependent run whose final state starts the iteration; by default the
+        ``c = c_bar`` static state of the axoplasm's steady machinery is used.
+    n_nodes, tol, max_iter : int, float, int
+        Collocation points, relative Newton step at convergence and iteration limit (with the
         motor field; homogeneous motors use the axoplasm's solver at its own resolution).
 
     Returns
     -------
     StaticState
-        ``status`` is ``NO_SOLUTION`` when no guess is available, ``CONVERGENCE_FAILURE`` when
-        the collocation fails, with ``length = nan``.
+        ``status`` is ``NO_SOLUTION`` when no guess is available, a failure status of the
+        Newton iteration when it fails, with ``length = nan``.
 
     Examples
     --------
@@ -166,29 +168,33 @@ def static_state(
     _check_mesh(n_nodes, tol)
     if motors.homogeneous:
         return _axoplasm_static(params, guess)
-    s = np.linspace(0.0, 1.0, n_nodes)
-    start = _guess_run(guess, motors, s) if guess is not None else _guess_eps0(params, motors, s)
-    nan = np.full(1, math.nan)
+    start = _start(params, motors, guess, n_nodes)
     if start is None:
-        msg = (f"{MESSAGES[Status.NO_SOLUTION]} No initial guess: the eps -> 0 static state "
-               "does not exist at this load; pass a time-dependent run as guess.")
-        return StaticState(math.nan, Status.NO_SOLUTION, msg, nan, nan, nan, nan, nan, nan, nan,
-                           math.nan, math.nan)
-    Y0, l0 = start
-    fun, bc = _odes(params, motors)
-    sol = solve_bvp(fun, bc, s, Y0, p=[l0], tol=tol, max_nodes=max_nodes)
-    ell = float(sol.p[0])
-    if not sol.success or not ell > 0.0:
-        msg = f"{MESSAGES[Status.CONVERGENCE_FAILURE]} ({sol.message}; l = {ell:.6g})"
-        return StaticState(math.nan, Status.CONVERGENCE_FAILURE, msg, nan, nan, nan, nan, nan,
-                           nan, nan, math.nan, math.nan)
-    x = sol.x * ell
-    Y = sol.y
-    rho = np.exp(Y[0])
-    c = np.ones_like(rho) if motors.homogeneous else Y[4]
-    g = np.zeros_like(rho) if motors.homogeneous else Y[5]
-    mass = float(np.trapezoid(rho, x))
-    motor_res = 0.0 if motors.homogeneous else \
-        float(np.trapezoid((1.0 - c) / motors.tau_c, x) - g[-1])
-    return StaticState(ell, Status.SUCCESS, MESSAGES[Status.SUCCESS], x, rho, c, Y[2], Y[3],
-                       Y[1], g, mass / ell - 1.0, motor_res)
+        return _failed(Status.NO_SOLUTION, f"{MESSAGES[Status.NO_SOLUTION]} No initial guess: "
+                       "the c = c_bar static state does not exist at this load; pass a "
+                       "time-dependent run as guess.")
+    system, z = start
+    made_for = system.split(z)[0].length
+    for _ in range(3):        # re-mesh when the length moved far from the mesh's
+        r = newton(system, z, tol=min(float(tol), 1e-3), max_iter=max_iter)
+        length = system.split(r.z)[0].length
+        if not r.status.success or not length > 0.0:
+            return _failed(r.status if not r.status.success else Status.CONVERGENCE_FAILURE,
+                           f"{r.message} (l = {length:.6g})")
+        if abs(math.log(length / made_for)) < math.log(1.2):
+            break
+        system, z = transfer(system, r.z, ChebyshevMesh.for_length(
+            system.base.mesh.n, length, motor_tip_scale(params, motors, 0.0)), length)
+        made_for = length
+    return _state(system, r.z, r.status, r.message)
+
+
+def transfer(old: MotorSteadySystem, z: Array, mesh: ChebyshevMesh, length: float
+             ) -> tuple[MotorSteadySystem, Array]:
+    """The system on another mesh of the same ``y`` interval and ``z`` interpolated onto it."""
+    f, c, g = old.split(z)
+    base = old.base
+    new = MotorSteadySystem(SteadySystem(base.p, mesh, base.unknown, base.length,
+                                         base.velocity), old.motors)
+    u, v, J, c, g = (base.mesh.interpolate(h, mesh.y) for h in (f.u, f.v, f.J, c, g))
+    return new, new.pack(u, v, J, c, g, length, f.V, f.dQ)

@@ -9,11 +9,12 @@ microtubule flux ``f = rho (v - V) - (1 - w) rho'`` and the motor flux
     w v'              = sigma - w Qc c + (1 - w)(log rho - Qmu),     sigma' = a v,
 
 with, at the tip, ``f = 0`` (Stefan condition), ``rho = exp(Qmu - Q)``, ``c = c_tip``,
-``sigma = Q`` and, far behind it (a truncated ``xi = -L``), the homogeneous state
-``v = 0``, ``f = -V``, ``g = -V`` (``rho = c = 1`` at rest in the lab frame).  ``V`` is the
-unknown parameter: positive above the stalling threshold (motile), negative below it (a
-static state of infinite length is the ``V = 0`` wave).  Solved by
-``scipy.integrate.solve_bvp`` on a mesh graded towards the tip, from exponential layers with
+``sigma = Q`` and, far behind it (a truncated ``xi = -L``), the base conditions ``v = 0``,
+``f = -V rho``, ``g = -V c`` (``rho' = c' = 0``).  ``V`` is the unknown: positive above the
+stalling threshold (motile), negative below it (a static state of infinite length is the
+``V = 0`` wave).  The system is :class:`.collocation.MotorSteadySystem` with the velocity
+unknown on a Chebyshev mesh graded towards the tip, solved by the axoplasm's damped Newton
+(:func:`neurogel.axoplasm.collocation.newton`) from the axoplasm's exponential layers with
 the meta-model velocity as the first guess.  With homogeneous motors (``c = c_bar``) the
 wave and the threshold are those of the axoplasm's steady machinery
 (:func:`neurogel.axoplasm.waves.solve_travelling_wave` and
@@ -28,14 +29,16 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.integrate import solve_bvp
 
 from ..analytic import metamodel
 from ..axoplasm import waves as axoplasm_waves
+from ..axoplasm.collocation import SteadySystem, Unknown, layer_guess, newton, stress
+from ..axoplasm.mesh import ChebyshevMesh
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
+from .collocation import MotorSteadySystem
 from .parameters import MotorParameters
-from .steady import _check_mesh
+from .steady import _check_mesh, motor_tip_scale
 
 __all__ = ["MotorWave", "travelling_wave", "MotorThreshold", "stalling_threshold"]
 
@@ -75,9 +78,42 @@ def _domain(p: Dimensionless, m: MotorParameters, V: float, n_widths: float) -> 
     return n_widths * max(widths)
 
 
+def _first_iterate(system: MotorSteadySystem, L: float, V: float,
+                   start: MotorWave | None) -> Array:
+    """Fields of ``start`` (or of the axoplasm's layer iterate) at ``xi = L (y - 1)``; the far
+    field ``rho = c = 1``, ``v = 0`` beyond them, and the motor layer of width
+    ``sqrt(D tau_c)`` towards ``c_tip``."""
+    p, m, mesh = system.base.p, system.motors, system.base.mesh
+    xi = L * (mesh.y - 1.0)
+    if start is None:
+        zb = layer_guess(system.base, L, V, p.dQ)
+        f = system.base.split(zb)
+        u, v = f.u, f.v
+        lc = max(math.sqrt(m.D * m.tau_c), 1e-3)
+        c = 1.0 + (m.c_tip - 1.0) * np.exp(xi / lc)
+    else:
+        inside = xi >= start.xi[0]
+        u, v, c = (np.where(inside, np.interp(xi, start.xi, g), far) for g, far in
+                   ((np.log(start.rho), 0.0), (start.v, 0.0), (start.c, 1.0)))
+    D1 = mesh.Dy / L
+    J = np.exp(u) * (v - V - (1.0 - p.w) * (D1 @ u))
+    g = c * (v - V) - m.D * (D1 @ c)
+    return system.pack(u, v, J, c, g, L, V, p.dQ)
+
+
+def _wave(system: MotorSteadySystem, z: Array, status: Status, message: str) -> MotorWave:
+    p, mesh = system.base.p, system.base.mesh
+    f, c, _ = system.split(z)
+    vx = mesh.Dy @ f.v / f.length
+    sigma = stress(p, f.u, vx) + p.w * p.Qc * (c - 1.0)
+    ok = status.success
+    return MotorWave(f.V if ok else math.nan, status, message, f.length,
+                     f.length * (mesh.y - 1.0), np.exp(f.u), c, f.v, sigma)
+
+
 def travelling_wave(
     params: Dimensionless, motors: MotorParameters, V_guess: float | None = None,
-    n_widths: float = 8.0, n_nodes: int = 400, tol: float = 1e-7, max_nodes: int = 200_000,
+    n_widths: float = 12.0, n_nodes: int = 121, tol: float = 1e-9, max_iter: int = 40,
 ) -> MotorWave:
     """Travelling wave of the three-field model at the load ``params.Q``.
 
@@ -88,10 +124,12 @@ def travelling_wave(
     V_guess : float, optional
         First guess of the speed (meta-model velocity by default); it also sets the domain.
     n_widths : float
-        Domain length in units of the longest decay length.
-    n_nodes, tol, max_nodes : int, float, int
-        Initial mesh, tolerance and mesh limit of ``solve_bvp`` (with the motor field;
-        homogeneous motors use the axoplasm's solver at its own resolution).
+        Domain length in units of the longest decay length; the domain is re-chosen (at most
+        four times) until it is that of the computed speed (to 0.1 %), so the answer does not
+        depend on the first guess.
+    n_nodes, tol, max_iter : int, float, int
+        Collocation points, relative Newton step at convergence and iteration limit (with the
+        motor field; homogeneous motors use the axoplasm's solver at its own resolution).
 
     Examples
     --------
@@ -108,51 +146,26 @@ def travelling_wave(
         return MotorWave(wv.velocity, wv.status, wv.message, wv.domain_length, wv.xi, wv.rho,
                          np.ones_like(wv.rho), wv.v, wv.sigma)
     p, m = params, motors
-    V0 = metamodel.motile_velocity(p) if V_guess is None else float(V_guess)
-    if not math.isfinite(V0):
-        V0 = 0.0
-    length = _domain(p, m, V0, n_widths)
-    s = 1.0 - (1.0 - np.linspace(0.0, 1.0, n_nodes)) ** 3   # graded towards the tip s = 1
-    xi = length * (s - 1.0)
-    lr, lv = p.density_layer_width, p.velocity_layer_width
-    L = (p.Qmu - p.Q) * np.exp(xi / lr)
-    v = (p.Q - p.Qc * m.c_tip) * lv * np.exp(xi / lv)
-    sig_inf = p.w * p.Qc + (1.0 - p.w) * p.Qmu
-    rows = [L, -V0 * (1.0 - np.exp(xi / lr)), v, sig_inf + (p.Q - sig_inf) * np.exp(xi / lv)]
-    if not m.homogeneous:
-        lc = max(math.sqrt(m.D * m.tau_c), 1e-3)
-        rows += [1.0 + (m.c_tip - 1.0) * np.exp(xi / lc), -V0 * np.ones_like(xi)]
-    w = p.w
-
-    def fun(ss: Array, Y: Array, par: Array) -> Array:
-        V = par[0]
-        Lg, f, vv, sig = Y[0], Y[1], Y[2], Y[3]
-        rho = np.exp(Lg)
-        c = np.ones_like(Lg) if m.homogeneous else Y[4]
-        out = [length * (vv - V - f / rho) / (1.0 - w), length * p.eps * (1.0 - rho),
-               length * (sig - w * p.Qc * c + (1.0 - w) * (Lg - p.Qmu)) / w,
-               length * p.a * vv]
-        if not m.homogeneous:
-            out += [length * (c * (vv - V) - Y[5]) / m.D, length * (1.0 - c) / m.tau_c]
-        return np.vstack(out)
-
-    def bc(ya: Array, yb: Array, par: Array) -> Array:
-        V = par[0]
-        out = [ya[2], ya[1] + V, yb[1], yb[0] - (p.Qmu - p.Q), yb[3] - p.Q]
-        if not m.homogeneous:
-            out += [ya[5] + V, yb[4] - m.c_tip]
-        return np.array(out)
-
-    sol = solve_bvp(fun, bc, s, np.vstack(rows), p=[V0], tol=tol, max_nodes=max_nodes)
-    nan = np.full(1, math.nan)
-    if not sol.success or not math.isfinite(float(sol.p[0])):
-        msg = f"{MESSAGES[Status.CONVERGENCE_FAILURE]} ({sol.message})"
-        return MotorWave(math.nan, Status.CONVERGENCE_FAILURE, msg, length, nan, nan, nan, nan,
-                         nan)
-    Y = sol.y
-    c = np.ones_like(Y[0]) if m.homogeneous else Y[4]
-    return MotorWave(float(sol.p[0]), Status.SUCCESS, MESSAGES[Status.SUCCESS], length,
-                     length * (sol.x - 1.0), np.exp(Y[0]), c, Y[2], Y[3])
+    V = metamodel.motile_velocity(p) if V_guess is None else float(V_guess)
+    if not math.isfinite(V):
+        V = 0.0
+    start: MotorWave | None = None
+    for _ in range(5):
+        L = _domain(p, m, V, n_widths)
+        mesh = ChebyshevMesh.for_length(int(n_nodes) - 1, L, motor_tip_scale(p, m, V))
+        system = MotorSteadySystem(SteadySystem(p, mesh, Unknown.VELOCITY, length=L), m)
+        r = newton(system, _first_iterate(system, L, V, start), tol=min(float(tol), 1e-3),
+                   max_iter=max_iter)
+        wave = _wave(system, r.z, r.status, r.message)
+        if not r.status.success or not math.isfinite(wave.velocity):
+            return wave
+        V = wave.velocity
+        if abs(L / _domain(p, m, V, n_widths) - 1.0) < 1e-3:
+            return wave
+        start = wave
+    msg = (f"{MESSAGES[Status.CONVERGENCE_FAILURE]} The domain length did not settle "
+           f"(velocity {V:.6g}).")
+    return _wave(system, r.z, Status.CONVERGENCE_FAILURE, msg)
 
 
 @dataclass(frozen=True)
