@@ -1,6 +1,9 @@
-"""Compiled (numba) kernel of :meth:`Discretization.rhs`, tested against the numpy reference.
+"""Compiled (numba) kernels of the engine's residuals, tested against the numpy references.
 
-Same formulas, one loop over the cells; see :mod:`neurogel.axoplasm.discretization`.
+:func:`rhs_kernel` is :meth:`Discretization.rhs` (the axoplasm,
+:mod:`neurogel.axoplasm.discretization`); :func:`motor_rows_kernel` adds the optional motor
+field of :class:`neurogel.motors.discretization.MotorDiscretization` (its rows and its terms
+in the momentum rows).  Same formulas as the numpy references, one loop over the cells.
 """
 
 from __future__ import annotations
@@ -11,7 +14,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["rhs_kernel", "positive_finite", "bernoulli_pair"]
+__all__ = ["rhs_kernel", "motor_rows_kernel", "positive_finite", "bernoulli_pair"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -85,3 +88,35 @@ def positive_finite(z: NDArray[np.float64], n: int) -> int:
     if not z[2 * n] > 0.0:
         bad = 2
     return bad
+
+
+@numba.njit(cache=True)
+def motor_rows_kernel(z: NDArray[np.float64], h: NDArray[np.float64],
+                      y: NDArray[np.float64], dc: NDArray[np.float64],
+                      dual: NDArray[np.float64], tip_gap: float, w: float, Qc: float,
+                      D: float, tau_c: float, c_tip: float, out: NDArray[np.float64]) -> None:
+    """Fill the ``c_hat`` rows and the ``M`` row of ``out`` and add the motor terms to its
+    momentum rows (``out`` already holds the axoplasm's rows)."""
+    n = h.size
+    m = 3 * n
+    length = z[m]
+    V = z[m + 1]
+    diff = D / length
+    flux_left = 0.0
+    exchange = 0.0
+    for i in range(n):
+        q = z[3 * i + 1]
+        if i < n - 1:
+            right, dist, drift = z[3 * i + 4], dc[i], z[3 * i + 2] - y[i + 1] * V
+        else:
+            right, dist, drift = length * c_tip, tip_gap, z[3 * i + 2] - V
+        b_plus, b_minus = bernoulli_pair(drift * dist / diff)
+        flux_right = diff / dist * (b_minus * q - b_plus * right) / length
+        turnover = (length - q) / tau_c
+        out[3 * i + 1] = -(flux_right - flux_left) / h[i] + turnover
+        exchange += h[i] * turnover
+        flux_left = flux_right
+        c_here = q / length
+        jump = (z[3 * i + 4] / length - c_here) if i < n - 1 else (1.0 - c_here)
+        out[3 * i + 2] += w * Qc * jump / (length * dual[i])
+    out[m + 4] = exchange - flux_left

@@ -18,10 +18,10 @@ motor exchange (turnover minus the flux through the tip), a diagnostic like ``S`
 ``sum h_i c_hat_i - M`` is a linear invariant, as ``sum h_i rho_hat_i - S`` is.
 
 The residual is the axoplasm's (its compiled kernel) on the ``(rho_hat, v)`` unknowns plus
-the motor rows (compiled in :mod:`neurogel.motors.kernels`, with :meth:`rhs_reference` the
-plain numpy reference) and the motor terms of the momentum rows, ``w Qc [c]`` over each dual cell
-(the jump of ``c`` between cell centres, ``c_tip - c_N`` at the tip) and ``w Qc (1 - c_tip)``
-from the tip condition; at ``c = c_tip = 1`` they vanish and the axoplasm's rows are
+the motor rows (compiled in :mod:`neurogel.axoplasm.kernels`, with :meth:`rhs_reference`
+the plain numpy reference) and the motor terms of the momentum rows, ``w Qc [c]`` over each
+dual cell (the jump of ``c`` between cell centres, ``c_tip - c_N`` at the tip) and
+``w Qc (1 - c_tip)`` from the tip condition; at ``c = c_tip = 1`` they vanish and the axoplasm's rows are
 recovered exactly.  The motor flux through the tip is the Scharfetter-Gummel flux over the
 half cell between the last centre and the tip value ``c_tip``.  The Jacobian has a band of
 half-width 3 (7 colours) and the bordered banded LU of the engine factors it; the row of
@@ -39,7 +39,7 @@ from ..axoplasm.discretization import Discretization, bernoulli
 from ..axoplasm.grid import Mesh, remap
 from ..axoplasm.model import BorderedBandModel
 from ..parameters import Dimensionless
-from .kernels import motor_rows_kernel
+from ..axoplasm.kernels import motor_rows_kernel
 from .parameters import MotorParameters
 
 __all__ = ["MotorDiscretization", "sg_flux"]
@@ -164,7 +164,7 @@ class MotorDiscretization(BorderedBandModel):
     # ------------------------------------------------------------------ residual
     def rhs(self, z: Array) -> Array:
         """``f(z)``: the axoplasm's compiled rows plus the compiled motor terms
-        (:mod:`neurogel.motors.kernels`); ``z`` must be :meth:`admissible`."""
+        (:func:`neurogel.axoplasm.kernels.motor_rows_kernel`); ``z`` must be :meth:`admissible`."""
         p, m = self.p, self.motors
         f = np.empty(self.size)
         f[self._axo_index] = self.axoplasm.rhs(z[self._axo_index])
