@@ -21,11 +21,12 @@ The residual is the axoplasm's (its compiled kernel) on the ``(rho_hat, v)`` unk
 the motor rows (compiled in :mod:`neurogel.axoplasm.kernels`, with :meth:`rhs_reference`
 the plain numpy reference) and the motor terms of the momentum rows, ``w Qc [c]`` over each
 dual cell (the jump of ``c`` between cell centres, ``c_tip - c_N`` at the tip) and
-``w Qc (1 - c_tip)`` from the tip condition; at ``c = c_tip = 1`` they vanish and the axoplasm's rows are
-recovered exactly.  The motor flux through the tip is the Scharfetter-Gummel flux over the
-half cell between the last centre and the tip value ``c_tip``.  The Jacobian has a band of
-half-width 3 (7 colours) and the bordered banded LU of the engine factors it; the row of
-``M`` is ``sum h_i`` times the rows of ``c_hat_i``, so the invariant holds to round-off.
+``w Qc (1 - c_tip)`` from the tip condition; at ``c = c_tip = 1`` they vanish and the
+axoplasm's rows are recovered exactly.  The motor flux through the tip is the
+Scharfetter-Gummel flux over the half cell between the last centre and the tip value
+``c_tip``.  The Jacobian has a band of half-width 3 (7 colours) and the bordered banded LU
+of the engine factors it; the row of ``M`` is ``sum h_i`` times the rows of ``c_hat_i``, so
+the invariant holds to round-off.
 """
 
 from __future__ import annotations
@@ -37,9 +38,9 @@ from numpy.typing import NDArray
 
 from ..axoplasm.discretization import Discretization, bernoulli
 from ..axoplasm.grid import Mesh, remap
+from ..axoplasm.kernels import motor_rows_kernel
 from ..axoplasm.model import BorderedBandModel
 from ..parameters import Dimensionless
-from ..axoplasm.kernels import motor_rows_kernel
 from .parameters import MotorParameters
 
 __all__ = ["MotorDiscretization", "sg_flux"]
