@@ -99,3 +99,19 @@ def test_motor_field_on_graded_meshes_keeps_both_balances():
     assert graded.mt_balance_error < 1e-13 and graded.motor_balance_error < 1e-12
     assert graded.y.shape == (3, 40) and not np.allclose(graded.y[0], graded.y[-1])
     np.testing.assert_allclose(graded.length, uniform.length, rtol=2e-3)
+
+
+@pytest.mark.parametrize("uniform", [True, False])
+def test_compiled_loop_takes_the_reference_steppers_steps(uniform):
+    """The motor model on the engine's compiled step loop and on its Python reference
+    stepper: the same steps, Jacobians, factorisations and regrids, l(t) and c to round-off."""
+    p = Dimensionless(eps=1.0, Q=0.5 if not uniform else 0.05)
+    pb = MotorProblem(p, MotorParameters(D=0.1, tau_c=1.0, c_tip=0.7), l0=1.0, t_end=5.0,
+                      n_cells=40, t_eval=(0.0, 2.5, 5.0), uniform=uniform,
+                      c0=lambda x: 0.7 + 0.3 * (1.0 - x**2))
+    fast, ref = simulate(pb), simulate(pb, compiled=False)
+    assert fast.success and fast.stats == ref.stats
+    assert uniform or fast.stats["regrids"] > 5
+    np.testing.assert_allclose(fast.length, ref.length, rtol=1e-12)
+    np.testing.assert_allclose(fast.c, ref.c, atol=1e-9)
+    assert fast.mt_balance_error < 1e-13 and fast.motor_balance_error < 1e-12

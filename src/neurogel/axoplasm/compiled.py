@@ -13,6 +13,14 @@ state.  The formulas and the decisions are those of
 :meth:`ReferenceStepper.advance`, against which the tests compare it; the reference stays
 the only path for a tip coupling that is not affine in ``(Q, V, l)``.
 
+It runs either model of the engine, chosen by the number ``p`` of unknowns per cell: the
+axoplasm (``p = 2``: ``rho_hat, v``; band half-width 2, border ``l, V, S, Q``) and the
+three-field model with its motor field (``p = 3``: ``rho_hat, c_hat, v``; half-width 3, the
+border adds the motor exchange ``M``, whose row is the ``h``-weighted sum of the ``c_hat``
+rows), whose residual is the axoplasm's on ``(rho_hat, v)`` plus
+:func:`neurogel.axoplasm.kernels.motor_rows_kernel`.  The bandwidths and the border size are
+read from the shapes of the Jacobian and factor arrays.
+
 The tip-load row is the affine law ``f_Q = c0 + cQ Q + cV V + cl l`` (a fixed load:
 ``(Q, -1, 0, 0)``; the growth cone of Eq. velocity_cone: ``V_gc(Q) - V``).  The state and
 the counters live in small arrays (``sc``, ``cnt``; slots below) that the compiled
@@ -27,7 +35,6 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .discretization import Discretization
 from .integrator import (
     ADVANCE_COLLAPSE,
     ADVANCE_FIXED_FAILED,
@@ -38,8 +45,9 @@ from .integrator import (
     NEWTON_MAX_ITER,
     StepStats,
 )
-from .kernels import positive_finite, rhs_kernel
-from .linalg import KL, KU, N_BORDER, WIDTH, _band_factor
+from .kernels import motor_rows_kernel, rhs_kernel
+from .linalg import _band_factor, row_width
+from .model import BorderedBandModel
 from .tableaus import Tableau
 
 __all__ = ["CompiledStepper", "affine_load_row"]
@@ -62,11 +70,12 @@ _STAT_NAMES = ("steps", "rejected", "newton_failures", "jacobians", "factorizati
 
 # ---------------------------------------------------------------------- residual
 @numba.njit(cache=True)
-def _residual(z: Array, geo: Array, n: int, par: Array, out: Array) -> None:
+def _axoplasm_residual(z: Array, geo: Array, n: int, par: Array, out: Array) -> None:
     """``f(z)`` of :meth:`Discretization.rhs` with the affine tip-load row.
 
-    ``geo`` packs ``h (n), y (n + 1), dc (n - 1), dual (n), wa, wb``; ``par`` packs
-    ``w, a, eps, Qc, Qmu, c0, cQ, cV, cl``.
+    ``geo`` packs ``h (n), y (n + 1), dc (n - 1), dual (n), wa, wb, tip_gap``; ``par`` packs
+    ``w, a, eps, Qc, Qmu, c0, cQ, cV, cl, D, tau_c, c_tip`` (the last three for the motor
+    field).
     """
     h = geo[0:n]
     y = geo[n:2 * n + 1]
@@ -87,52 +96,99 @@ def _residual(z: Array, geo: Array, n: int, par: Array, out: Array) -> None:
 
 
 @numba.njit(cache=True)
-def _admissible(z: Array, n: int, Qmu: float) -> int:
-    """Reason code of :meth:`Discretization.admissible` (0 when ``z`` can be evaluated)."""
-    check = positive_finite(z, n)
-    if check:
-        return _NONFINITE if check == 1 else _DENSITY
-    tip = z[2 * n] * math.exp(min(Qmu - z[2 * n + 3], 700.0))
+def _residual(z: Array, geo: Array, n: int, p: int, par: Array, out: Array) -> None:
+    """``f(z)`` of the model with ``p`` unknowns per cell: the axoplasm (``p = 2``), or the
+    axoplasm's rows on ``(rho_hat, v)`` plus the motor field (``p = 3``,
+    :meth:`neurogel.motors.discretization.MotorDiscretization.rhs`)."""
+    if p == 2:
+        _axoplasm_residual(z, geo, n, par, out)
+        return
+    m = 3 * n
+    za = np.empty(2 * n + 4)
+    fa = np.empty(2 * n + 4)
+    for i in range(n):
+        za[2 * i] = z[3 * i]
+        za[2 * i + 1] = z[3 * i + 2]
+    for k in range(4):
+        za[2 * n + k] = z[m + k]
+    _axoplasm_residual(za, geo, n, par, fa)
+    for i in range(n):
+        out[3 * i] = fa[2 * i]
+        out[3 * i + 2] = fa[2 * i + 1]
+    for k in range(4):
+        out[m + k] = fa[2 * n + k]
+    motor_rows_kernel(z, geo[0:n], geo[n:2 * n + 1], geo[2 * n + 1:3 * n], geo[3 * n:4 * n],
+                      geo[4 * n + 2], par[0], par[3], par[9], par[10], par[11], out)
+
+
+@numba.njit(cache=True)
+def _admissible(z: Array, n: int, p: int, Qmu: float) -> int:
+    """Reason code of :meth:`Discretization.admissible` (0 when ``z`` can be evaluated):
+    finite, positive densities ``z[p i]`` and length ``z[p n]``, a representable tip density."""
+    for k in range(z.size):
+        if not math.isfinite(z[k]):
+            return _NONFINITE
+    bad = False
+    for i in range(n + 1):
+        if not z[p * i] > 0.0:
+            bad = True
+    if bad:
+        return _DENSITY
+    tip = z[p * n] * math.exp(min(Qmu - z[p * n + 3], 700.0))
     if not (1e-300 < tip < 1e300):
         return _DENSITY
     return _OK
 
 
 @numba.njit(cache=True)
-def _weights(y: Array, n: int, rtol: float, atol: float, layer: float, out: Array) -> None:
-    """Error weights of :meth:`TRBDF2.weights`."""
-    m = 2 * n
+def _weights(y: Array, n: int, p: int, rtol: float, atol: float, layer: float,
+             out: Array) -> None:
+    """Error weights of :meth:`Discretization.error_weights` (and of the motor model's:
+    ``c_hat`` like ``rho_hat``, the motor exchange uncontrolled)."""
+    m = p * n
     length = abs(y[m])
     v_scale = abs(y[m + 1])
     for i in range(n):
-        v_scale = max(v_scale, abs(y[2 * i + 1]))
+        v_scale = max(v_scale, abs(y[p * i + p - 1]))
     v_scale = max(v_scale, 1e-12)
     for i in range(n):
-        out[2 * i] = rtol * abs(y[2 * i]) + atol * length
-        out[2 * i + 1] = rtol * v_scale + atol * v_scale
+        for q in range(p - 1):
+            out[p * i + q] = rtol * abs(y[p * i + q]) + atol * length
+        out[p * i + p - 1] = rtol * v_scale + atol * v_scale
     out[m] = rtol * abs(y[m]) + atol * layer
     out[m + 1] = rtol * abs(y[m + 1]) + atol * v_scale + atol
     out[m + 2] = math.inf
     out[m + 3] = rtol * abs(y[m + 3]) + atol
+    for k in range(m + 4, y.size):
+        out[k] = math.inf
 
 
 # ---------------------------------------------------------------------- Jacobian
 @numba.njit(cache=True)
-def _jacobian(z: Array, f0: Array, geo: Array, n: int, par: Array, Jb: Array, JB: Array,
-              JC: Array, JD: Array, work: Array, zp: Array) -> None:
-    """Coloured forward differences of :meth:`Discretization.jacobian`, stored as the band
-    ``Jb[r, c - r + 2]``, the border columns ``JB``, rows ``JC`` and corner ``JD``."""
-    m = 2 * n
-    size = m + N_BORDER
+def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: Array,
+              JB: Array, JC: Array, JD: Array, work: Array, zp: Array) -> None:
+    """Coloured forward differences of :meth:`BorderedBandModel.jacobian`, stored as the band
+    ``Jb[r, c - r + kl]``, the border columns ``JB``, rows ``JC`` and corner ``JD``; the
+    source row exact, the motor-exchange row (``p = 3``) ``h``-weighted sums of the
+    ``c_hat`` rows."""
+    m = p * n
+    size = z.size
+    kl = (Jb.shape[1] - 1) // 2
+    colours = 2 * kl + 1
+    nb = JD.shape[0]
     r_typ = 1e-300
+    q_typ = 1e-300
     v_typ = max(abs(z[m + 1]), 1e-2)
     for i in range(n):
-        r_typ = max(r_typ, abs(z[2 * i]))
-        v_typ = max(v_typ, abs(z[2 * i + 1]))
+        r_typ = max(r_typ, abs(z[p * i]))
+        v_typ = max(v_typ, abs(z[p * i + p - 1]))
+        if p == 3:
+            q_typ = max(q_typ, abs(z[3 * i + 1]))
     delta = np.empty(size)
     for j in range(size):
         if j < m:
-            typ = 1e-3 * r_typ if j % 2 == 0 else v_typ
+            kind = j % p
+            typ = v_typ if kind == p - 1 else 1e-3 * (r_typ if kind == 0 else q_typ)
         elif j == m:
             typ = z[m]
         elif j == m + 1:
@@ -140,41 +196,50 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, par: Array, Jb: Array, JB
         else:
             typ = 1.0
         delta[j] = 1.5e-8 * max(abs(z[j]), typ)
-        if (j < m and j % 2 == 1) or j == m + 1:
+        if (j < m and j % p == p - 1) or j == m + 1:
             delta[j] *= 100.0
     Jb[:, :] = 0.0
     JB[:, :] = 0.0
     JC[:, :] = 0.0
     JD[:, :] = 0.0
-    for color in range(5):                      # the band columns, five colours
+    for color in range(colours):                 # the band columns
         zp[:] = z
-        for j in range(color, m, 5):
+        for j in range(color, m, colours):
             zp[j] += delta[j]
-        _residual(zp, geo, n, par, work)
-        for j in range(color, m, 5):
-            for r in range(max(0, j - 2), min(m, j + 3)):
-                Jb[r, j - r + 2] = (work[r] - f0[r]) / delta[j]
-        for j in (m - 4, m - 2, m - 1):         # the Stefan row
-            if j % 5 == color:
+        _residual(zp, geo, n, p, par, work)
+        for j in range(color, m, colours):
+            for r in range(max(0, j - kl), min(m, j + kl + 1)):
+                Jb[r, j - r + kl] = (work[r] - f0[r]) / delta[j]
+        for j in (m - 2 * p, m - p, m - 1):     # the Stefan row
+            if j % colours == color:
                 JC[1, j] = (work[m + 1] - f0[m + 1]) / delta[j]
     for col in (m, m + 1, m + 3):               # l, V and Q, one column each
         zp[:] = z
         zp[col] += delta[col]
-        _residual(zp, geo, n, par, work)
+        _residual(zp, geo, n, p, par, work)
         bc = col - m
         if col == m + 3:
             JB[m - 1, bc] = (work[m - 1] - f0[m - 1]) / delta[col]
         else:
             for r in range(m):
                 JB[r, bc] = (work[r] - f0[r]) / delta[col]
-        for r in range(N_BORDER):
+        for r in range(4):
             if r == 2:
                 continue                         # the source row is exact, below
             JD[r, bc] = (work[m + r] - f0[m + r]) / delta[col]
     h = geo[0:n]
     for i in range(n):
-        JC[2, 2 * i] = -par[2] * h[i]
+        JC[2, p * i] = -par[2] * h[i]
     JD[2, 0] = par[2]
+    if nb == 5:                                  # motor exchange: sum of the c_hat rows
+        for i in range(n):
+            r = 3 * i + 1
+            for k in range(colours):
+                c = r + k - kl
+                if 0 <= c < m:
+                    JC[4, c] += h[i] * Jb[r, k]
+            for bc in range(4):
+                JD[4, bc] += h[i] * JB[r, bc]
 
 
 @numba.njit(cache=True)
@@ -182,60 +247,74 @@ def _band_solve_columns(W: Array, L: Array, piv: NDArray[np.int64], B: Array) ->
     """Overwrite the columns of ``B`` (m x k) with ``A^{-1} B`` from the factors of
     :func:`neurogel.axoplasm.linalg._band_factor`, all columns in one pass."""
     m, k = B.shape
+    kl = L.shape[1]
     for r in range(m):
         p = piv[r]
         if p != r:
             for j in range(k):
                 B[r, j], B[p, j] = B[p, j], B[r, j]
-        for q in range(r + 1, min(r + KL, m - 1) + 1):
+        for q in range(r + 1, min(r + kl, m - 1) + 1):
             f = L[r, q - r - 1]
             if f != 0.0:
                 for j in range(k):
                     B[q, j] -= f * B[r, j]
     for i in range(m - 1, -1, -1):
-        for c in range(i + 1, min(i + KL + KU, m - 1) + 1):
-            u = W[i, c - i + KL]
+        for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
+            u = W[i, c - i + kl]
             if u != 0.0:
                 for j in range(k):
                     B[i, j] -= u * B[c, j]
         for j in range(k):
-            B[i, j] *= W[i, KL]                  # reciprocal pivots
+            B[i, j] *= W[i, kl]                  # reciprocal pivots
 
 
 @numba.njit(cache=True)
 def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array,
-           rhs: Array, out: Array) -> None:
+           p: int, rhs: Array, out: Array) -> None:
     """``out = K^{-1} rhs`` for the bordered matrix of :func:`_factor`.
 
     The bordered solve of :class:`neurogel.axoplasm.linalg.BorderedLU` with the border's
     sparsity: of the border rows only ``V`` (the Stefan condition: the last two densities and
-    the tip velocity ``v_N``) and ``S`` (the densities) reach the band, and nothing depends
-    on ``S`` (a zero column).
+    the tip velocity ``v_N``), ``S`` (the densities) and, with the motor field (``p = 3``),
+    the motor exchange reach the band, and nothing depends on ``S`` or the exchange (zero
+    columns).
     """
     m = W.shape[0]
+    kl = L.shape[1]
+    nb = Sinv.shape[0]
     for r in range(m):
         out[r] = rhs[r]
     for r in range(m):                            # forward elimination
-        p = piv[r]
-        if p != r:
-            out[r], out[p] = out[p], out[r]
+        pr = piv[r]
+        if pr != r:
+            out[r], out[pr] = out[pr], out[r]
         b = out[r]
-        for q in range(r + 1, min(r + KL, m - 1) + 1):
+        for q in range(r + 1, min(r + kl, m - 1) + 1):
             out[q] -= L[r, q - r - 1] * b
     for i in range(m - 1, -1, -1):                # back substitution
         acc = out[i]
-        for c in range(i + 1, min(i + KL + KU, m - 1) + 1):
-            acc -= W[i, c - i + KL] * out[c]
-        out[i] = acc * W[i, KL]
-    r0 = rhs[m]
-    r1 = rhs[m + 1] - (C[1, m - 4] * out[m - 4] + C[1, m - 2] * out[m - 2]
-                       + C[1, m - 1] * out[m - 1])
+        for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
+            acc -= W[i, c - i + kl] * out[c]
+        out[i] = acc * W[i, kl]
+    r_b = np.empty(nb)
+    r_b[0] = rhs[m]
+    r_b[1] = rhs[m + 1] - (C[1, m - 2 * p] * out[m - 2 * p] + C[1, m - p] * out[m - p]
+                           + C[1, m - 1] * out[m - 1])
     r2 = rhs[m + 2]
-    for i in range(0, m, 2):
+    for i in range(0, m, p):
         r2 -= C[2, i] * out[i]
-    r3 = rhs[m + 3]
-    for j in range(N_BORDER):
-        out[m + j] = Sinv[j, 0] * r0 + Sinv[j, 1] * r1 + Sinv[j, 2] * r2 + Sinv[j, 3] * r3
+    r_b[2] = r2
+    r_b[3] = rhs[m + 3]
+    if nb == 5:
+        r4 = rhs[m + 4]
+        for i in range(m):
+            r4 -= C[4, i] * out[i]
+        r_b[4] = r4
+    for j in range(nb):
+        acc = Sinv[j, 0] * r_b[0]
+        for k in range(1, nb):
+            acc += Sinv[j, k] * r_b[k]
+        out[m + j] = acc
     x0, x1, x3 = out[m], out[m + 1], out[m + 3]
     for i in range(m):
         out[i] -= AinvB[i, 0] * x0 + AinvB[i, 1] * x1 + AinvB[i, 3] * x3
@@ -274,82 +353,89 @@ def _invert(M: Array, out: Array) -> bool:
 
 
 @numba.njit(cache=True)
-def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, Wm: Array, Lm: Array,
-            piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array,
+def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, p: int,
+            Wm: Array, Lm: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array,
             algebraic: bool) -> bool:
     """Bordered banded LU (:class:`neurogel.axoplasm.linalg.BorderedLU`) of ``M - hd J``, or
     with ``algebraic`` of ``J`` with the differential rows replaced by unit rows (Newton on
     the algebraic unknowns alone); False when it is singular or not finite."""
     m = Jb.shape[0]
+    kl = (Jb.shape[1] - 1) // 2
+    nb = JD.shape[0]
     Wm[:, :] = 0.0
     Lm[:, :] = 0.0
     for r in range(m):
-        if algebraic and r % 2 == 0:
-            Wm[r, KL] = 1.0
+        if algebraic and mass[r] > 0.0:
+            Wm[r, kl] = 1.0
             continue
-        for k in range(5):
-            c = r + k - 2
+        for k in range(2 * kl + 1):
+            c = r + k - kl
             if 0 <= c < m:
                 val = -hd * Jb[r, k]
-                if c == r and r % 2 == 0:
+                if c == r and mass[r] > 0.0:
                     val += 1.0
                 if not math.isfinite(val):
                     return False
-                Wm[r, c - r + KL] = val
+                Wm[r, c - r + kl] = val
     if _band_factor(Wm, Lm, piv):
         return False
     for r in range(m):
-        for j in range(N_BORDER):
-            AinvB[r, j] = 0.0 if (algebraic and r % 2 == 0) or j == 2 else -hd * JB[r, j]
-    _band_solve_columns(Wm, Lm, piv, AinvB)      # column S stays zero: nothing uses S
-    for i in range(N_BORDER):
-        unit = algebraic and (i == 0 or i == 2)
+        for j in range(nb):
+            zero = (algebraic and mass[r] > 0.0) or j == 2 or j == 4
+            AinvB[r, j] = 0.0 if zero else -hd * JB[r, j]
+    _band_solve_columns(Wm, Lm, piv, AinvB)      # columns S, M stay zero: nothing uses them
+    for i in range(nb):
+        unit = algebraic and mass[m + i] > 0.0
         for r in range(m):
             C[i, r] = 0.0 if unit else -hd * JC[i, r]
-    schur = np.empty((N_BORDER, N_BORDER))
-    for i in range(N_BORDER):
-        unit = algebraic and (i == 0 or i == 2)
-        for j in range(N_BORDER):
+    schur = np.empty((nb, nb))
+    for i in range(nb):
+        unit = algebraic and mass[m + i] > 0.0
+        for j in range(nb):
             val = 0.0 if unit else -hd * JD[i, j]
-            if i == j and (i == 0 or i == 2):
-                val += 1.0                       # the l and S rows are differential
+            if i == j and mass[m + i] > 0.0:
+                val += 1.0                       # the l, S (and M) rows are differential
             schur[i, j] = val
-    for j in range(N_BORDER):                    # C A^{-1} B over C's entries only
-        schur[1, j] -= (C[1, m - 4] * AinvB[m - 4, j] + C[1, m - 2] * AinvB[m - 2, j]
+    for j in range(nb):                          # C A^{-1} B over C's entries only
+        schur[1, j] -= (C[1, m - 2 * p] * AinvB[m - 2 * p, j] + C[1, m - p] * AinvB[m - p, j]
                         + C[1, m - 1] * AinvB[m - 1, j])
         acc = 0.0
-        for r in range(0, m, 2):
+        for r in range(0, m, p):
             acc += C[2, r] * AinvB[r, j]
         schur[2, j] -= acc
-    for i in range(N_BORDER):
-        for j in range(N_BORDER):
+        if nb == 5:
+            acc = 0.0
+            for r in range(m):
+                acc += C[4, r] * AinvB[r, j]
+            schur[4, j] -= acc
+    for i in range(nb):
+        for j in range(nb):
             if not math.isfinite(schur[i, j]):
                 return False
     if not _invert(schur, Sinv):
         return False
-    for i in range(N_BORDER):
-        for j in range(N_BORDER):
+    for i in range(nb):
+        for j in range(nb):
             if not math.isfinite(Sinv[i, j]):
                 return False
     return True
 
 
 @numba.njit(cache=True)
-def _consistent(z: Array, geo: Array, n: int, par: Array, jac: tuple, lu: tuple,
-                f: Array, work: Array, zp: Array) -> bool:
+def _consistent(z: Array, mass: Array, geo: Array, n: int, p: int, par: Array, jac: tuple,
+                lu: tuple, f: Array, work: Array, zp: Array) -> bool:
     """Newton on the algebraic rows (``v``, ``V``, ``Q``) for fixed differential unknowns,
     in place on ``z`` (:func:`neurogel.axoplasm.integrator.consistent_state`)."""
     Jb, JB, JC, JD = jac
     Wm, Lm, piv, C, AinvB, Sinv = lu
     size = z.size
-    m = 2 * n
     for _ in range(30):
-        if _admissible(z, n, par[4]):
+        if _admissible(z, n, p, par[4]):
             return False
-        _residual(z, geo, n, par, f)
+        _residual(z, geo, n, p, par, f)
         f_max, z_max = 0.0, 0.0
         for k in range(size):
-            if k < m and k % 2 == 0 or k == m or k == m + 2:
+            if mass[k] > 0.0:
                 f[k] = 0.0
                 continue
             if not math.isfinite(f[k]):
@@ -358,26 +444,26 @@ def _consistent(z: Array, geo: Array, n: int, par: Array, jac: tuple, lu: tuple,
             z_max = max(z_max, abs(z[k]))
         if f_max < 1e-13 * (1.0 + z_max):
             return True
-        _jacobian(z, f, geo, n, par, Jb, JB, JC, JD, work, zp)
-        if not _factor(Jb, JB, JC, JD, 1.0, Wm, Lm, piv, C, AinvB, Sinv, True):
+        _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
+        if not _factor(Jb, JB, JC, JD, 1.0, mass, p, Wm, Lm, piv, C, AinvB, Sinv, True):
             return False
         step = zp                                 # (-J_alg) step = f
-        _solve(Wm, Lm, piv, C, AinvB, Sinv, f, step)
+        _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, step)
         s_max, z_max = 0.0, 0.0
         for k in range(size):
             z[k] += step[k]
             s_max = max(s_max, abs(step[k]))
         for k in range(size):
-            if not (k < m and k % 2 == 0 or k == m or k == m + 2):
+            if not mass[k] > 0.0:
                 z_max = max(z_max, abs(z[k]))
-        if _admissible(z, n, par[4]):
+        if _admissible(z, n, p, par[4]):
             return False
         if s_max <= 1e-14 * (1.0 + z_max):
             return True
-    _residual(z, geo, n, par, f)
+    _residual(z, geo, n, p, par, f)
     f_max = 0.0
     for k in range(size):
-        if not (k < m and k % 2 == 0 or k == m or k == m + 2):
+        if not mass[k] > 0.0:
             f_max = max(f_max, abs(f[k]))
     return f_max < 1e-9
 
@@ -385,7 +471,7 @@ def _consistent(z: Array, geo: Array, n: int, par: Array, jac: tuple, lu: tuple,
 # ---------------------------------------------------------------------- one step
 @numba.njit(cache=True)
 def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: Array,
-                 n: int, par: Array, lu: tuple, sc: Array, cnt: NDArray[np.int64],
+                 n: int, p: int, par: Array, lu: tuple, sc: Array, cnt: NDArray[np.int64],
                  f: Array, dz: Array) -> tuple[int, float]:
     """Newton for ``M (z - psi) - hg f(z) = 0`` in place on ``z``; ``(reason, rate)``."""
     Wm, Lm, piv, C, AinvB, Sinv = lu
@@ -394,14 +480,14 @@ def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: 
     rate = 0.0
     converged = False
     for it in range(NEWTON_MAX_ITER):
-        reason = _admissible(z, n, par[4])
+        reason = _admissible(z, n, p, par[4])
         if reason:
             return reason, rate
-        _residual(z, geo, n, par, f)
+        _residual(z, geo, n, p, par, f)
         cnt[C_RHS] += 1
         for k in range(size):
             f[k] = mass[k] * (z[k] - psi[k]) - hg * f[k]
-        _solve(Wm, Lm, piv, C, AinvB, Sinv, f, dz)
+        _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, dz)
         cnt[C_NEWTON] += 1
         norm = 0.0
         for k in range(size):
@@ -424,12 +510,12 @@ def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: 
         prev = norm
     if not converged:
         return _NEWTON, rate
-    return _admissible(z, n, par[4]), rate
+    return _admissible(z, n, p, par[4]), rate
 
 
 @numba.njit(cache=True)
 def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: Array,
-             mass: Array, geo: Array, n: int, par: Array, rtol: float, atol: float,
+             mass: Array, geo: Array, n: int, p: int, par: Array, rtol: float, atol: float,
              layer: float, tab: tuple, jac: tuple, lu: tuple, hist: tuple, sc: Array,
              cnt: NDArray[np.int64], buf: tuple, Fs: Array, Zs: Array
              ) -> tuple[bool, int, float, float]:
@@ -445,9 +531,9 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
     size = y.size
     stages = c.size
     hg = h * gamma
-    _weights(y, n, rtol, atol, layer, wgt)
+    _weights(y, n, p, rtol, atol, layer, wgt)
     if cnt[C_LU_VALID] == 0 or sc[S_LU_H] != h:
-        if not _factor(Jb, JB, JC, JD, hg, Wm, Lm, piv, C, AinvB, Sinv, False):
+        if not _factor(Jb, JB, JC, JD, hg, mass, p, Wm, Lm, piv, C, AinvB, Sinv, False):
             cnt[C_LU_VALID] = 0
             return False, _NEWTON, math.inf, 0.0    # a singular Newton matrix: smaller h
         cnt[C_FACTORIZATIONS] += 1
@@ -455,7 +541,7 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
         sc[S_LU_H] = h
     for k in range(size):
         Fs[0, k] = F1[k]
-    stage[0] = y[2 * n + 1]
+    stage[0] = y[p * n + 1]
     rate = 0.0
     for i in range(1, stages):
         # psi, and the guess (:func:`neurogel.axoplasm.integrator._stage_guess` from i = 2)
@@ -500,15 +586,15 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
                                 basis *= (c[i] - c[r]) / (c[q] - c[r])
                         acc += basis * (y[k] if q == 0 else Zs[q, k])
                     out_y[k] = acc
-        reason, rate_i = _solve_stage(out_y, psi, hg, wgt, mass, geo, n, par, lu, sc, cnt,
-                                      f, dz)
+        reason, rate_i = _solve_stage(out_y, psi, hg, wgt, mass, geo, n, p, par, lu, sc,
+                                      cnt, f, dz)
         rate = max(rate, rate_i)
         if reason:
             return False, reason, math.inf, rate_i
         for k in range(size):
             Fs[i, k] = (out_y[k] - psi[k]) / hg if mass[k] > 0.0 else 0.0
             Zs[i, k] = out_y[k]
-        stage[i] = out_y[2 * n + 1]
+        stage[i] = out_y[p * n + 1]
     for k in range(size):
         out_F[k] = Fs[stages - 1, k]
         acc = 0.0
@@ -517,8 +603,8 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
                 acc += E[j] * Fs[j, k]
         f[k] = h * acc
     filtered = dz
-    _solve(Wm, Lm, piv, C, AinvB, Sinv, f, filtered)
-    _weights(out_y, n, rtol, atol, layer, wgt)
+    _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, filtered)
+    _weights(out_y, n, p, rtol, atol, layer, wgt)
     error = 0.0
     for k in range(size):
         if mass[k] > 0.0:
@@ -537,14 +623,14 @@ def _step_factor(error: float) -> float:
 
 
 @numba.njit(cache=True)
-def _refresh(z: Array, geo: Array, n: int, par: Array, jac: tuple, sc: Array,
+def _refresh(z: Array, geo: Array, n: int, p: int, par: Array, jac: tuple, sc: Array,
              cnt: NDArray[np.int64], f: Array, work: Array, zp: Array) -> None:
-    _residual(z, geo, n, par, f)
+    _residual(z, geo, n, p, par, f)
     Jb, JB, JC, JD = jac
-    _jacobian(z, f, geo, n, par, Jb, JB, JC, JD, work, zp)
+    _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
     sc[S_THETA] = 0.5
     cnt[C_JACOBIANS] += 1
-    cnt[C_RHS] += 9
+    cnt[C_RHS] += Jb.shape[1] + 4                 # the colours and the unperturbed residual
     cnt[C_JAC_FRESH] = 1
     cnt[C_LU_VALID] = 0
 
@@ -552,7 +638,8 @@ def _refresh(z: Array, geo: Array, n: int, par: Array, jac: tuple, sc: Array,
 @numba.njit(cache=True)
 def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next_check: float,
              collapse: float, l_low: float, l_high: float, h_min: float, h_max: float,
-             fixed_step: float, max_steps: int, mass: Array, geo: Array, n: int, par: Array,
+             fixed_step: float, max_steps: int, mass: Array, geo: Array, n: int, p: int,
+             par: Array,
              rtol: float, atol: float, layer: float, tab: tuple, jac: tuple, lu: tuple, hist: tuple,
              sc: Array, cnt: NDArray[np.int64], buf: tuple, out_y: Array, out_F: Array,
              zp: Array, Fs: Array, Zs: Array) -> int:
@@ -562,13 +649,13 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
     y_prev, F_prev = hist
     wgt, psi, f, dz = buf
     size = z.size
-    m = 2 * n
+    m = p * n
     while True:
         t, h = sc[S_T], min(sc[S_H], h_max)
         clipped = t + h >= target - 1e-12 * max(1.0, abs(target))
         h_try = target - t if clipped else h
         accepted, reason, error, rate = _attempt(z, F, h_try, out_y, out_F, stage, mass, geo,
-                                                 n, par, rtol, atol, layer, tab, jac, lu,
+                                                 n, p, par, rtol, atol, layer, tab, jac, lu,
                                                  hist, sc, cnt, buf, Fs, Zs)
         if fixed_step > 0.0 and (accepted or reason == _ERROR):
             accepted, error = True, 1.0
@@ -587,7 +674,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
                 if cnt[C_JAC_FRESH]:
                     h = 0.25 * h_try
                 else:
-                    _refresh(z, geo, n, par, jac, sc, cnt, f, dz, zp)
+                    _refresh(z, geo, n, p, par, jac, sc, cnt, f, dz, zp)
                     h = h_try
             sc[S_H] = h
             if h < h_min:
@@ -619,18 +706,20 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
         if length <= collapse:
             return ADVANCE_COLLAPSE
         if rate > 0.2:
-            _refresh(z, geo, n, par, jac, sc, cnt, f, dz, zp)
+            _refresh(z, geo, n, p, par, jac, sc, cnt, f, dz, zp)
         if clipped or t >= next_check or not (l_low <= length <= l_high):
             return ADVANCE_STEP
 
 
 # ---------------------------------------------------------------------- Python face
 class CompiledStepper:
-    """The compiled stepper on one :class:`Discretization` (fixed or affine tip load).
+    """The compiled stepper on one model with a fixed or affine tip load: the axoplasm's
+    :class:`~neurogel.axoplasm.discretization.Discretization` or the motor model
+    (:class:`~neurogel.motors.discretization.MotorDiscretization`).
 
     Parameters
     ----------
-    disc : Discretization
+    disc : BorderedBandModel
         The semi-discretisation; its coupling must be ``None`` or affine
         (:attr:`neurogel.axoplasm.problem.TipCoupling.affine`).
     rtol, atol : float
@@ -639,7 +728,7 @@ class CompiledStepper:
         The ESDIRK pair (:mod:`neurogel.axoplasm.tableaus`).
     """
 
-    def __init__(self, disc: Discretization, rtol: float, atol: float,
+    def __init__(self, disc: BorderedBandModel, rtol: float, atol: float,
                  tableau: Tableau) -> None:
         self.rtol, self.atol = rtol, atol
         self.tableau = tableau
@@ -649,21 +738,24 @@ class CompiledStepper:
         self.cnt = np.zeros(N_COUNTERS, dtype=np.int64)
         self._bind(disc)
 
-    def _bind(self, disc: Discretization) -> None:
+    def _bind(self, disc: BorderedBandModel) -> None:
         coefficients = affine_load_row(disc)
         if coefficients is None:
             raise ValueError("the compiled stepper needs a fixed or affine tip load")
         self.disc = disc
-        p, n = disc.p, disc.N
-        m, size = 2 * n, disc.size
-        self.geo = np.concatenate((disc.h, disc.y, disc.dc, disc.dual, disc.tip_weights))
-        self.par = np.array([p.w, p.a, p.eps, p.Qc, p.Qmu, *coefficients])
+        p = disc.p
+        self.per_cell = disc.per_cell
+        m, size, kl, nb = disc.band_size, disc.size, disc.half_band, disc.n_border
+        mot = getattr(disc, "motors", None)
+        field = (mot.D, mot.tau_c, mot.c_tip) if mot is not None else (math.inf, 0.0, 1.0)
+        self.geo = np.concatenate((disc.h, disc.y, disc.dc, disc.dual, disc.tip_weights,
+                                   [1.0 - disc.c[-1]]))
+        self.par = np.array([p.w, p.a, p.eps, p.Qc, p.Qmu, *coefficients, *field])
         self.layer = p.velocity_layer_width
-        self.jac = (np.zeros((m, 5)), np.zeros((m, N_BORDER)), np.zeros((N_BORDER, m)),
-                    np.zeros((N_BORDER, N_BORDER)))
-        self.lu = (np.zeros((m, WIDTH)), np.zeros((m, KL)), np.zeros(m, dtype=np.int64),
-                   np.zeros((N_BORDER, m)), np.zeros((m, N_BORDER)),
-                   np.zeros((N_BORDER, N_BORDER)))
+        self.jac = (np.zeros((m, 2 * kl + 1)), np.zeros((m, nb)), np.zeros((nb, m)),
+                    np.zeros((nb, nb)))
+        self.lu = (np.zeros((m, row_width(kl))), np.zeros((m, kl)), np.zeros(m, dtype=np.int64),
+                   np.zeros((nb, m)), np.zeros((m, nb)), np.zeros((nb, nb)))
         self.hist = (np.zeros(size), np.zeros(size))
         self.buf = tuple(np.zeros(size) for _ in range(4))
         self.out_y, self.out_F, self.zp = np.zeros(size), np.zeros(size), np.zeros(size)
@@ -674,12 +766,12 @@ class CompiledStepper:
     def consistent(self, z: Array) -> tuple[Array, bool]:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         z = np.array(z, dtype=float)
-        ok = _consistent(z, self.geo, self.disc.N, self.par, self.jac, self.lu, self.buf[2],
-                         self.buf[3], self.zp)
+        ok = _consistent(z, self.disc.mass, self.geo, self.disc.N, self.per_cell, self.par,
+                         self.jac, self.lu, self.buf[2], self.buf[3], self.zp)
         self.cnt[C_LU_VALID] = 0
         return z, bool(ok)
 
-    def regrid(self, disc: Discretization, z: Array) -> bool:
+    def regrid(self, disc: BorderedBandModel, z: Array) -> bool:
         """Continue on a new discretisation from ``z`` remapped onto it: solve for its
         algebraic unknowns and restart there (same time and step size; the counters go
         on).  False when the algebraic unknowns could not be solved for."""
@@ -703,7 +795,8 @@ class CompiledStepper:
         self.z, self.F = np.array(z, dtype=float), np.array(F, dtype=float)
         self.sc[S_T], self.sc[S_H] = t, h
         self.cnt[C_HISTORY] = 0
-        _refresh(self.z, self.geo, self.disc.N, self.par, self.jac, self.sc, self.cnt,
+        _refresh(self.z, self.geo, self.disc.N, self.per_cell, self.par, self.jac, self.sc,
+                 self.cnt,
                  self.buf[2], self.buf[3], self.zp)
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
@@ -713,7 +806,8 @@ class CompiledStepper:
         return int(_advance(self.z, self.F, self.z_old, self.stage, target, next_check,
                             collapse, l_low, l_high, h_min, h_max, fixed_step or 0.0,
                             max_steps,
-                            self.disc.mass, self.geo, self.disc.N, self.par, self.rtol,
+                            self.disc.mass, self.geo, self.disc.N, self.per_cell, self.par,
+                            self.rtol,
                             self.atol, self.layer, self.tab, self.jac, self.lu, self.hist,
                             self.sc, self.cnt, self.buf, self.out_y, self.out_F, self.zp,
                             self.Fs, self.Zs))
@@ -744,8 +838,9 @@ class CompiledStepper:
         return REASONS[int(self.cnt[C_REASON])]
 
 
-def affine_load_row(disc: Discretization) -> tuple[float, float, float, float] | None:
+def affine_load_row(disc: BorderedBandModel) -> tuple[float, float, float, float] | None:
     """``(c0, cQ, cV, cl)`` of the tip-load row, or ``None`` when it is not affine."""
-    if disc.coupling is None:
+    coupling = getattr(disc, "coupling", None)
+    if coupling is None:
         return (disc.p.Q, -1.0, 0.0, 0.0)
-    return disc.coupling.affine
+    return coupling.affine

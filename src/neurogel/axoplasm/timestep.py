@@ -84,11 +84,10 @@ def make_stepper(disc: Discretization, options: SolverOptions) -> Stepper:
 
 def engine_stepper(model: BorderedBandModel, rtol: float, atol: float, method: str,
                    compiled: bool = True) -> Stepper:
-    """The compiled stepper for the axoplasm's discretisation with a fixed or affine tip
-    load (when ``compiled``), else the Python :class:`ReferenceStepper` (any model), with
-    the tableau ``method``."""
+    """The compiled stepper for a model with a fixed or affine tip load (when ``compiled``),
+    else the Python :class:`ReferenceStepper`, with the tableau ``method``."""
     tableau = TABLEAUS[method]
-    if compiled and isinstance(model, Discretization) and affine_load_row(model) is not None:
+    if compiled and affine_load_row(model) is not None:
         return CompiledStepper(model, rtol, atol, tableau)
     return ReferenceStepper(model, rtol, atol, tableau)
 

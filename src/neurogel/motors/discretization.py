@@ -107,6 +107,8 @@ class MotorDiscretization(BorderedBandModel):
         self.il, self.iV, self.iS, self.iQ, self.iM = m, m + 1, m + 2, m + 3, m + 4
         self.h, self.c, self.y = mesh.widths, mesh.centers, mesh.faces
         self.dc, self.dual = self.axoplasm.dc, self.axoplasm.dual
+        self.tip_weights = self.axoplasm.tip_weights
+        self.coupling = None                                  # the tip load is fixed
         self.tip_gap = 1.0 - self.c[-1]                       # last centre to the tip
         self.mass = np.zeros(self.size)
         self.mass[0:m:3] = 1.0

@@ -129,7 +129,8 @@ class _Recorder:
             motor_exchange=exchange, stats=stats)
 
 
-def simulate(problem: MotorProblem, method: str = "esdirk3") -> MotorResult:
+def simulate(problem: MotorProblem, method: str = "esdirk3", compiled: bool = True
+             ) -> MotorResult:
     """Integrate a :class:`MotorProblem` from its initial state to ``t_end`` or an event.
 
     Parameters
@@ -138,6 +139,9 @@ def simulate(problem: MotorProblem, method: str = "esdirk3") -> MotorResult:
         Parameters, initial state, grid and tolerances.
     method : {"esdirk3", "trbdf2"}
         The engine's tableau (:mod:`neurogel.axoplasm.tableaus`).
+    compiled : bool
+        Run the engine's compiled step loop (:mod:`neurogel.axoplasm.compiled`); ``False``
+        runs its Python reference stepper, which takes the same steps to round-off.
 
     Returns
     -------
@@ -165,17 +169,18 @@ def simulate(problem: MotorProblem, method: str = "esdirk3") -> MotorResult:
     if method not in METHODS:
         raise ParameterError(f"parameter 'method' given {method!r}; valid methods are "
                              f"{list(METHODS)}")
-    return _Run(problem, method).run()
+    return _Run(problem, method, compiled).run()
 
 
 class _Run:
     """The controller loop of one :func:`simulate` call."""
 
-    def __init__(self, problem: MotorProblem, method: str) -> None:
+    def __init__(self, problem: MotorProblem, method: str, compiled: bool) -> None:
         self.problem = problem
         self.model = motor_model(problem.params, problem.motors, problem.n_cells,
                                  self._mesh(problem.l0))
-        self.stepper = engine_stepper(self.model, problem.rtol, problem.atol, method)
+        self.stepper = engine_stepper(self.model, problem.rtol, problem.atol, method,
+                                      compiled)
         self.rec = _Recorder()
 
     def _mesh(self, length: float) -> Mesh:
