@@ -4,11 +4,12 @@
 1. The motor model with homogeneous motors (c = c_bar), which is the axoplasm's model on the
    compiled step loop, against ``neurogel.axoplasm.simulate`` at equal resolution (uniform
    mesh): the baseline.
-2. The motor model with its motor field (``MotorDiscretization``, the Python reference stepper
-   of the engine) with both tableaus, and the axoplasm on that same Python stepper
-   (``compiled=False``), the cost of one model against the other on one stepper.
-Each row gives wall time, steps, residual evaluations and the error of l(t_end) against the
-same solver on the same grid at a tolerance 100 times tighter, and the ratio to the baseline.
+2. The motor model with its motor field (``MotorDiscretization``) on the compiled step loop
+   with both tableaus, and on the engine's Python reference stepper (``compiled=False``),
+   beside the axoplasm on that Python stepper.
+Each row gives wall time (best of three), steps, residual evaluations and the error of
+l(t_end) against the same solver on the same grid at a tolerance 100 times tighter, and the
+ratio to the baseline.
 """
 
 from __future__ import annotations
@@ -25,16 +26,20 @@ P = Dimensionless(eps=1.0, Q=0.05)
 T_END, L0 = 5.0, 1.0
 
 
-def _timed(fn):  # type: ignore[no-untyped-def]
-    start = time.perf_counter()
-    out = fn()
-    return out, time.perf_counter() - start
+def _timed(fn, repeats: int = 3):  # type: ignore[no-untyped-def]
+    best = math.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - start)
+    return out, best
 
 
-def _motor(n: int, motors: MotorParameters, method: str, rtol: float):  # type: ignore[no-untyped-def]
+def _motor(n: int, motors: MotorParameters, method: str, rtol: float,  # type: ignore[no-untyped-def]
+           compiled: bool = True):
     pb = MotorProblem(P, motors, l0=L0, t_end=T_END, n_cells=n, t_eval=(0.0, T_END), rtol=rtol,
                       atol=rtol * 1e-2)
-    r, dt = _timed(lambda: simulate(pb, method=method))
+    r, dt = _timed(lambda: simulate(pb, method=method, compiled=compiled))
     return float(r.length[-1]), dt, r.stats
 
 
@@ -57,15 +62,18 @@ def main() -> None:
     hom = MotorParameters(D=math.inf)
     dyn = MotorParameters(D=0.1, tau_c=1.0, c_tip=1.0)
     _motor(8, dyn, "esdirk3", rtol)          # compile and import outside the timings
+    _motor(8, dyn, "esdirk3", rtol, compiled=False)
     _axoplasm(8, rtol)
     ref_axo = _axoplasm(n, rtol * 1e-2)[0]
     ref_dyn = {m: _motor(n, dyn, m, rtol * 1e-2)[0] for m in ("esdirk3", "trbdf2")}
     rows = [
         ("axoplasm.simulate (c = c_bar)", _axoplasm(n, rtol), ref_axo),
         ("motors, c = c_bar (compiled loop)", _motor(n, hom, "esdirk3", rtol), ref_axo),
-        ("axoplasm, Python stepper", _axoplasm(n, rtol, compiled=False), ref_axo),
         ("motors esdirk3, dynamic c", _motor(n, dyn, "esdirk3", rtol), ref_dyn["esdirk3"]),
         ("motors trbdf2, dynamic c", _motor(n, dyn, "trbdf2", rtol), ref_dyn["trbdf2"]),
+        ("axoplasm, Python stepper", _axoplasm(n, rtol, compiled=False), ref_axo),
+        ("motors esdirk3, dynamic c, Python", _motor(n, dyn, "esdirk3", rtol, compiled=False),
+         ref_dyn["esdirk3"]),
     ]
     base = rows[0][1][1]
     print(f"{'solver':36s} {'time s':>8s} {'/axoplasm':>9s} {'steps':>6s} {'rhs':>6s} "
@@ -75,8 +83,9 @@ def main() -> None:
               f"{stats['rhs_evaluations']:6d} {length:12.8f} {abs(length - ref):9.2e}")
     print(f"c = c_bar: motors vs axoplasm l(t_end) differ by "
           f"{abs(rows[1][1][0] - rows[0][1][0]):.2e} (same model, same engine)")
-    print(f"dynamic c / axoplasm on the Python stepper (esdirk3): "
-          f"{rows[3][1][1] / rows[2][1][1]:.2f}")
+    print(f"dynamic c: Python stepper / compiled loop (esdirk3): "
+          f"{rows[5][1][1] / rows[2][1][1]:.2f}; dynamic c / c = c_bar (compiled): "
+          f"{rows[2][1][1] / rows[1][1][1]:.2f}")
     print(f"load average after: {os.getloadavg()[0]:.1f}")
 
 
