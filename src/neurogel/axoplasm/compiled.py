@@ -746,8 +746,7 @@ class CompiledStepper:
         p = disc.p
         self.per_cell = disc.per_cell
         m, size, kl, nb = disc.band_size, disc.size, disc.half_band, disc.n_border
-        mot = getattr(disc, "motors", None)
-        field = (mot.D, mot.tau_c, mot.c_tip) if mot is not None else (math.inf, 0.0, 1.0)
+        field = disc.motor_field()
         self.geo = np.concatenate((disc.h, disc.y, disc.dc, disc.dual, disc.tip_weights,
                                    [1.0 - disc.c[-1]]))
         self.par = np.array([p.w, p.a, p.eps, p.Qc, p.Qmu, *coefficients, *field])
@@ -840,7 +839,6 @@ class CompiledStepper:
 
 def affine_load_row(disc: BorderedBandModel) -> tuple[float, float, float, float] | None:
     """``(c0, cQ, cV, cl)`` of the tip-load row, or ``None`` when it is not affine."""
-    coupling = getattr(disc, "coupling", None)
-    if coupling is None:
+    if disc.coupling is None:
         return (disc.p.Q, -1.0, 0.0, 0.0)
-    return coupling.affine
+    return disc.coupling.affine

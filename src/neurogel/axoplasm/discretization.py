@@ -224,16 +224,6 @@ class Discretization(BorderedBandModel):
         delta[self.iV] *= 100.0
         return delta
 
-    def border_entries(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-        """The tip momentum row in ``Q``; the Stefan, length and load rows."""
-        band = 2 * self.N
-        extra = [(band - 1, self.iQ)]
-        extra += [(self.iV, c) for c in (band - 4, band - 2, band - 1, self.il, self.iV,
-                                         self.iQ)]
-        extra += [(self.il, self.iV), (self.il, self.il)]
-        extra += [(self.iQ, c) for c in (self.iQ, self.iV, self.il)]
-        return np.array([e[0] for e in extra]), np.array([e[1] for e in extra])
-
     def exact_rows(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """The ``S`` row: linear in the densities and ``l``, plus its diagonal."""
         cols = np.concatenate((np.arange(0, 2 * self.N, 2), [self.il, self.iS]))

@@ -19,8 +19,8 @@ linear balance integrals, the Newton matrix ``M - h gamma J`` and its bordered b
 * ``rhs(z)`` (and a readable numpy ``rhs_reference(z)`` beside a compiled one),
   ``admissible(z)``, ``remapped(z, mesh)`` (the state carried onto a new mesh),
   ``error_weights(y, rtol, atol)`` and ``fd_steps(z)`` (the difference increments);
-* ``border_entries()``: the entries of the border rows (and of the band rows in the ``Q``
-  column) that finite differences fill;
+* ``border_entries()`` when its border is not the engine's ``l, V, S, Q`` (the default
+  gives their entries);
 * ``exact_rows()``: the entries of the rows known exactly (linear balance integrals) and
   ``exact_values(fd_values)``, their values.
 
@@ -37,8 +37,10 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import sparse
 
+from ..parameters import Dimensionless
 from .grid import Mesh
 from .linalg import BandLayout, BorderedLU
+from .problem import TipCoupling
 
 __all__ = ["BorderedBandModel"]
 
@@ -49,9 +51,9 @@ Entries = tuple[NDArray[np.int64], NDArray[np.int64]]
 class BorderedBandModel(ABC):
     """Base of the models on the engine (see the module docstring).
 
-    Subclasses set, in their constructor, ``N`` (cells), ``size``, the border indices
-    ``il, iV, iS, iQ``, ``mass`` (1 on differential rows) and ``differential``, and the
-    class attributes ``per_cell``, ``half_band``, ``n_border``, ``fd_border_columns`` (names
+    Subclasses set, in their constructor, the groups ``p``, ``N`` (cells), ``size``, the
+    border indices ``il, iV, iS, iQ``, ``mass`` (1 on differential rows), ``differential``
+    and ``coupling`` (if the load is not fixed), and the class attributes ``per_cell``, ``half_band``, ``n_border``, ``fd_border_columns`` (names
     of the border indices differenced one column each) and ``full_columns`` (those of them
     that every band row depends on).
     """
@@ -61,6 +63,9 @@ class BorderedBandModel(ABC):
     n_border: int = 4
     fd_border_columns: tuple[str, ...] = ("il", "iV", "iQ")
     full_columns: tuple[str, ...] = ("il", "iV")
+    #: The condition that sets the tip load (``None``: the fixed load ``p.Q``).
+    coupling: TipCoupling | None = None
+    p: Dimensionless
     N: int
     size: int
     il: int
@@ -92,9 +97,18 @@ class BorderedBandModel(ABC):
     def fd_steps(self, z: Array) -> Array:
         """Increments of the forward differences, one per unknown."""
 
-    @abstractmethod
     def border_entries(self) -> Entries:
-        """``(rows, cols)`` filled by differences outside the band and the full columns."""
+        """``(rows, cols)`` filled by differences outside the band and the full columns: the
+        tip momentum row (the last band row) in ``Q``; the Stefan row in the last two
+        densities, the tip velocity, ``l``, ``V`` and ``Q``; the rows ``dl/dt = V`` and of the
+        load."""
+        m, p = self.band_size, self.per_cell
+        il, iV, iQ = self.il, self.iV, self.iQ
+        extra = [(m - 1, iQ)]
+        extra += [(iV, c) for c in (m - 2 * p, m - p, m - 1, il, iV, iQ)]
+        extra += [(il, iV), (il, il)]
+        extra += [(iQ, c) for c in (iQ, iV, il)]
+        return np.array([e[0] for e in extra]), np.array([e[1] for e in extra])
 
     @abstractmethod
     def exact_rows(self) -> Entries:
@@ -110,6 +124,10 @@ class BorderedBandModel(ABC):
     def band_size(self) -> int:
         """Number of band unknowns ``m = per_cell N``."""
         return self.per_cell * self.N
+
+    def motor_field(self) -> tuple[float, float, float]:
+        """``(D, tau_c, c_tip)`` of a motor field in the compiled residual (none here)."""
+        return (np.inf, 0.0, 1.0)
 
     @property
     def balance_integrals(self) -> tuple[int, ...]:

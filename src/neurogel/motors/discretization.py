@@ -108,7 +108,6 @@ class MotorDiscretization(BorderedBandModel):
         self.h, self.c, self.y = mesh.widths, mesh.centers, mesh.faces
         self.dc, self.dual = self.axoplasm.dc, self.axoplasm.dual
         self.tip_weights = self.axoplasm.tip_weights
-        self.coupling = None                                  # the tip load is fixed
         self.tip_gap = 1.0 - self.c[-1]                       # last centre to the tip
         self.mass = np.zeros(self.size)
         self.mass[0:m:3] = 1.0
@@ -120,6 +119,10 @@ class MotorDiscretization(BorderedBandModel):
         self._axo_index[0:2 * n:2] = np.arange(0, m, 3)
         self._axo_index[1:2 * n:2] = np.arange(2, m, 3)
         self._axo_index[2 * n:] = [self.il, self.iV, self.iS, self.iQ]
+
+    def motor_field(self) -> tuple[float, float, float]:
+        """``(D, tau_c, c_tip)`` for the compiled residual."""
+        return (self.motors.D, self.motors.tau_c, self.motors.c_tip)
 
     @property
     def balance_integrals(self) -> tuple[int, ...]:
@@ -226,15 +229,6 @@ class MotorDiscretization(BorderedBandModel):
         delta[1:3 * self.N:3] = 1.5e-8 * np.maximum(np.abs(q), 1e-3 * q_typ)
         delta[self.iM] = 1.5e-8 * max(abs(z[self.iM]), 1.0)
         return delta
-
-    def border_entries(self) -> Entries:
-        """The tip momentum row in ``Q``; the Stefan, length and load rows."""
-        m = 3 * self.N
-        extra = [(m - 1, self.iQ)]
-        extra += [(self.iV, c) for c in (m - 6, m - 3, m - 1, self.il, self.iV, self.iQ)]
-        extra += [(self.il, self.iV), (self.il, self.il)]
-        extra += [(self.iQ, c) for c in (self.iQ, self.iV, self.il)]
-        return np.array([e[0] for e in extra]), np.array([e[1] for e in extra])
 
     def exact_rows(self) -> Entries:
         """The ``S`` row (as the axoplasm's) and the ``M`` row (``sum h_i`` times the
