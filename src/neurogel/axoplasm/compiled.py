@@ -19,7 +19,9 @@ three-field model with its motor field (``p = 3``: ``rho_hat, c_hat, v``; half-w
 border adds the motor exchange ``M``, whose row is the ``h``-weighted sum of the ``c_hat``
 rows), whose residual is the axoplasm's on ``(rho_hat, v)`` plus
 :func:`neurogel.axoplasm.kernels.motor_rows_kernel`.  The bandwidths and the border size are
-read from the shapes of the Jacobian and factor arrays.
+read from the shapes of the Jacobian and factor arrays.  A further model of
+:class:`~neurogel.axoplasm.model.BorderedBandModel` runs on the Python reference stepper as it
+is; to run compiled it adds its residual to :func:`_residual`.
 
 The tip-load row is the affine law ``f_Q = c0 + cQ Q + cV V + cl l`` (a fixed load:
 ``(Q, -1, 0, 0)``; the growth cone of Eq. velocity_cone: ``V_gc(Q) - V``).  The state and

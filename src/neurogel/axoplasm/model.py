@@ -53,9 +53,10 @@ class BorderedBandModel(ABC):
 
     Subclasses set, in their constructor, the groups ``p``, ``N`` (cells), ``size``, the
     border indices ``il, iV, iS, iQ``, ``mass`` (1 on differential rows), ``differential``
-    and ``coupling`` (if the load is not fixed), and the class attributes ``per_cell``, ``half_band``, ``n_border``, ``fd_border_columns`` (names
-    of the border indices differenced one column each) and ``full_columns`` (those of them
-    that every band row depends on).
+    and ``coupling`` (if the load is not fixed), and the class attributes ``per_cell``,
+    ``half_band``, ``n_border``, ``fd_border_columns`` (names of the border indices
+    differenced one column each) and ``full_columns`` (those of them that every band row
+    depends on).
     """
 
     per_cell: int = 2
