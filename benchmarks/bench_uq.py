@@ -34,11 +34,11 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from neurogel.results import provenance
+from neurogel.results import STATE_NAMES, provenance
 from neurogel.uq.calibrate import CalibrationProblem, fit, posterior
 from neurogel.uq.execute import evaluate
 from neurogel.uq.forward import predict
-from neurogel.uq.model import OUTPUTS, STATE_NAMES, evaluate_point, evaluate_sample
+from neurogel.uq.model import OUTPUTS, evaluate_point, evaluate_sample
 from neurogel.uq.observations import Observations
 from neurogel.uq.sensitivity import sobol_indices
 from neurogel.uq.space import ParameterSpace

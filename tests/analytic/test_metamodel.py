@@ -11,6 +11,7 @@ from scipy.optimize import brentq
 
 from neurogel import Dimensionless, State
 from neurogel.analytic import growth_cone, metamodel, neurite, static_eps0
+from neurogel.results import classify
 
 
 def _phases_front_velocity(p: Dimensionless, length: float) -> float:
@@ -100,8 +101,8 @@ def test_growth_cone_velocity_from_its_boundary_value_problem():
     C = brentq(lambda c: velocities(c)[0] - velocities(c)[1] - p.vp, -10, 10, xtol=1e-13)
     assert growth_cone.velocity(p, Q) == pytest.approx(velocities(C)[0], rel=1e-6)
     assert growth_cone.velocity(p, growth_cone.stall_load(p)) == pytest.approx(0.0, abs=1e-15)
-    assert growth_cone.stall_load(Dimensionless(a=0.1, vp=0.14)) == pytest.approx(
-        math.sqrt(0.1) * 0.14)
+    assert growth_cone.stall_load(Dimensionless(a=0.1, vp=0.14, gc_length_ratio=math.inf)) == (
+        pytest.approx(math.sqrt(0.1) * 0.14))
 
 
 @pytest.mark.parametrize("Qmu", [-0.05, -0.02, 0.0])
@@ -127,5 +128,5 @@ def test_neurite_states_in_each_regime():
         metamodel.static_length(Dimensionless(Q=static.Q_gc)), rel=1e-14)
     motile = neurite.neurite_state_metamodel(Dimensionless(vp=0.5))
     assert motile.state is State.MOTILE and motile.velocity > 0
-    assert neurite.classify(0.0, 1.0, -1.0) is State.COLLAPSE
+    assert classify(0.0, 1.0, -1.0) is State.COLLAPSE
     assert motile.to_dict()["length"] == float("inf")

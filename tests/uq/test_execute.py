@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import zarr
 
+from neurogel.results import STATE_NAMES
 from neurogel.sweep import StoreError, open_dataset, summarize
 from neurogel.uq.execute import VARIABLES, WholeNeurite, evaluate
-from neurogel.uq.model import STATE_NAMES
 from neurogel.uq.sample import Sample
 from neurogel.uq.space import ParameterSpace
 

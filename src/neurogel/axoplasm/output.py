@@ -15,7 +15,7 @@ import numpy as np
 import xarray as xr
 
 from .. import cf
-from ..results import State, Status, provenance
+from ..results import SolverResult, State, Status, physical_kinds, provenance
 from ..units import DISPLAY_UNITS
 from .problem import AxoplasmProblem, SolverOptions
 
@@ -46,7 +46,7 @@ class Snapshots:
 
 
 @dataclass
-class SimulationResult:
+class SimulationResult(SolverResult):
     """Outcome of :func:`neurogel.axoplasm.simulate`.
 
     Attributes
@@ -78,6 +78,8 @@ class SimulationResult:
         Work counters (steps, rejected, jacobians, factorizations, ...).
     """
 
+    PHYSICAL = physical_kinds(lengths=("length",), velocities=("velocity",), times=("t_final",))
+
     problem: AxoplasmProblem
     options: SolverOptions
     state: State
@@ -92,11 +94,6 @@ class SimulationResult:
     mass_error: float = math.nan
     stats: dict[str, int] = field(default_factory=dict)
     snapshots: Snapshots = field(default_factory=Snapshots, repr=False)
-
-    @property
-    def success(self) -> bool:
-        """True unless the run failed numerically."""
-        return self.status.success
 
     def summary(self) -> dict[str, Any]:
         """The final state, length, velocity, time and status as a plain mapping."""

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import math
-from enum import Enum
+from enum import StrEnum
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from ..physical import TABLE_I, PhysicalParameters, Scales, si_from_dimensionless
+from ..routes import get_route, route_names, static_state
 from .app import app
 from .options import (
     AOpt,
@@ -28,25 +28,16 @@ from .options import (
 if TYPE_CHECKING:
     from ..parameters import Dimensionless
 
+#: Routes (:mod:`neurogel.routes`) with a point evaluator: static lengths.
+StaticRoute = StrEnum("StaticRoute", {name: name for name in route_names("point")})
+#: Routes with a threshold evaluator: stalling thresholds.
+ThresholdRoute = StrEnum("ThresholdRoute", {name: name for name in route_names("threshold")})
+#: Routes with a neurite evaluator: whole-neurite states.
+StateRoute = StrEnum("StateRoute", {name: name for name in route_names("neurite")})
 
-class StaticRoute(str, Enum):
-    """Routes to static lengths and thresholds."""
-
-    eps0 = "eps0"
-    metamodel = "metamodel"
-    full = "full"
-
-
-class StateRoute(str, Enum):
-    """Routes to the whole-neurite state."""
-
-    metamodel = "metamodel"
-    full = "full"
-
-
-RouteOpt = Annotated[StaticRoute, typer.Option(
-    "--route", help="eps0: closed form of the limit eps -> 0 (Eqs. (21)-(22)); metamodel: "
-    "the meta-model front law (Eq. (25)); full: the full model, Eq. (16) (collocation).")]
+_ROUTES_HELP = ("eps0: closed form of the limit eps -> 0 (Eqs. (21)-(22)); metamodel: the "
+                "meta-model front law (Eq. (25)); full: the full model, Eq. (16) (steady "
+                "solvers); others: see docs/cli.md.")
 
 
 def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Scales:
@@ -85,17 +76,6 @@ def params(
     emit(out, as_json, "neurogel parameters")
 
 
-def _state_physical(result: dict[str, Any], s: Scales) -> None:
-    for key in ("Q_mu", "Q_s", "Q_gc", "Q_tip"):
-        if key in result and isinstance(result[key], float) and math.isfinite(result[key]):
-            result[f"{key}_Pa"] = s.value("stress", result[key])
-            result[f"{key}_pN"] = s.value("force", result[key])
-    if isinstance(result.get("length"), float):
-        result["length_um"] = s.value("length", result["length"])
-    if isinstance(result.get("velocity"), float):
-        result["velocity_um_per_h"] = s.value("velocity", result["velocity"])
-
-
 @app.command()
 @guarded
 def state(
@@ -109,16 +89,8 @@ def state(
 ) -> None:
     """Whole-neurite state (collapse/static/motile) from the three stall loads."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
-    if route is StateRoute.metamodel:
-        from ..analytic import neurite
-
-        res = neurite.neurite_state_metamodel(p).to_dict()
-    else:
-        from ..neurite.whole import neurite_state_full
-
-        res = neurite_state_full(p).to_dict()
-    res = dict(res)
-    _state_physical(res, _scales(p, phys))
+    st = get_route(route.value, "neurite").neurite(p)  # type: ignore[misc]
+    res = {**st.to_dict(), **st.physical_values(_scales(p, phys))}
     emit(res, as_json, f"neurite state ({route.value})")
 
 
@@ -127,39 +99,22 @@ def state(
 def static(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
-    route: RouteOpt = StaticRoute.eps0, as_json: JsonOpt = False,
+    route: Annotated[StaticRoute, typer.Option("--route", help=_ROUTES_HELP)] = (
+        StaticRoute.eps0),
+    as_json: JsonOpt = False,
 ) -> None:
     """Static length of the axoplasm at the load --Q."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
-    out: dict[str, Any] = {"route": route.value, "Q": p.Q}
-    if route is StaticRoute.eps0:
-        from ..analytic import static_eps0
-
-        r = static_eps0.static_length(p)
-        out.update(length=r.length, Q_s=r.Q_s0, status=int(r.status), message=r.message)
-    elif route is StaticRoute.metamodel:
-        from ..analytic import metamodel
-
-        length = metamodel.static_length(p)
-        ok = 0.0 < length < math.inf
-        out.update(length=length if ok else math.nan, Q_s=metamodel.threshold(p),
-                   status=0 if ok else -6,
-                   message="" if ok else "No static state: Q is outside (Qmu, Q_s).")
-    else:
-        from ..axoplasm.steady import solve_static, stalling_threshold
-
-        r = solve_static(p)
-        out.update(length=r.length, Q_s=stalling_threshold(p).Q_s, status=int(r.status),
-                   message=r.message)
-    out["state"] = ("static" if out["status"] >= 0 else
-                    ("collapse" if p.Q <= p.Qmu else "motile"))
+    r = static_state(p, route.value)
     s = _scales(p, phys)
-    out["Q_Pa"] = s.value("stress", p.Q)
-    out["Q_pN"] = s.value("force", p.Q)
-    out["length_um"] = s.value("length", out["length"])
+    out: dict[str, Any] = {"route": route.value, "Q": p.Q, "length": r.length, "Q_s": r.Q_s,
+                           "status": int(r.status), "message": r.message,
+                           "state": r.state.value}
+    out.update(Q_Pa=s.value("stress", p.Q), Q_pN=s.value("force", p.Q))
+    out.update(r.physical_values(s))
     emit(out, as_json, "static length")
-    if out["status"] < 0 and not as_json:
-        typer.echo(out["message"], err=True)
+    if not r.success and not as_json:
+        typer.echo(r.message, err=True)
 
 
 @app.command()
@@ -167,26 +122,16 @@ def static(
 def threshold(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None,
-    route: RouteOpt = StaticRoute.eps0, as_json: JsonOpt = False,
+    route: Annotated[ThresholdRoute, typer.Option("--route", help=_ROUTES_HELP)] = (
+        ThresholdRoute.eps0),
+    as_json: JsonOpt = False,
 ) -> None:
     """Stalling threshold Q_s of the axoplasm (Q_s0 for eps -> 0)."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    out: dict[str, Any] = {"route": route.value, "Q_mu": p.Qmu}
-    if route is StaticRoute.eps0:
-        from ..analytic import static_eps0
-
-        out.update(Q_s=static_eps0.threshold(p), status=0, message="closed form")
-    elif route is StaticRoute.metamodel:
-        from ..analytic import metamodel
-
-        out.update(Q_s=metamodel.threshold(p), status=0, message="closed form")
-    else:
-        from ..axoplasm.steady import stalling_threshold
-
-        r = stalling_threshold(p)
-        out.update(Q_s=r.Q_s, status=int(r.status), message=r.message)
+    r = get_route(route.value, "threshold").threshold(p)  # type: ignore[misc]
     s = _scales(p, phys)
-    for key in ("Q_mu", "Q_s"):
-        out[f"{key}_Pa"] = s.value("stress", out[key])
-        out[f"{key}_pN"] = s.value("force", out[key])
+    out: dict[str, Any] = {"route": route.value, "Q_mu": p.Qmu, "Q_s": r.Q_s,
+                           "status": int(r.status), "message": r.message}
+    out.update(Q_mu_Pa=s.value("stress", p.Qmu), Q_mu_pN=s.value("force", p.Qmu))
+    out.update(r.physical_values(s))
     emit(out, as_json, "stalling threshold")

@@ -3,13 +3,14 @@
 
 from __future__ import annotations
 
-import math
 from enum import StrEnum
 from typing import Annotated, Any
 
 import typer
 
+from ..analytic.neurite import NeuriteState
 from ..physical import PhysicalParameters
+from ..routes import route_names
 from ..treatments import DRUGS
 from .app import app
 from .options import (
@@ -27,20 +28,10 @@ from .options import (
     guarded,
 )
 
-
-class Route(StrEnum):
-    """Routes to the whole-neurite state."""
-
-    metamodel = "metamodel"
-    full = "full"
-
-
-class TowRoute(StrEnum):
-    """Models of the towed axoplasm."""
-
-    metamodel = "metamodel"
-    eps0 = "eps0"
-    full = "full"
+#: Routes (:mod:`neurogel.routes`) to the whole-neurite state.
+Route = StrEnum("Route", {name: name for name in route_names("neurite")})
+#: Routes with a point evaluator: models of the towed axoplasm.
+TowRoute = StrEnum("TowRoute", {name: name for name in route_names("point")})
 
 
 Drug = StrEnum("Drug", {name: name for name in DRUGS})  # type: ignore[misc]
@@ -50,20 +41,9 @@ RouteOpt = Annotated[Route, typer.Option(
     "states of the full model).")]
 
 
-def _with_units(state: dict[str, Any], ph: PhysicalParameters) -> dict[str, Any]:
-    """Add physical units (Pa, pN, um, um/h) to a NeuriteState mapping."""
-    s = ph.scales
-    out = dict(state)
-    for key in ("Q_mu", "Q_s", "Q_gc", "Q_tip"):
-        v = state.get(key)
-        if isinstance(v, float) and math.isfinite(v):
-            out[f"{key}_Pa"] = v * s.stress.magnitude
-            out[f"{key}_pN"] = s.force(v).magnitude
-    for key, scale, unit in (("length", s.length, "um"), ("velocity", s.velocity, "um_per_h")):
-        v = state.get(key)
-        if isinstance(v, float):
-            out[f"{key}_{unit}"] = v * scale.magnitude
-    return out
+def _with_units(state: NeuriteState, ph: PhysicalParameters) -> dict[str, Any]:
+    """A NeuriteState mapping with its physical values (Pa, pN, um, um/h)."""
+    return {**state.to_dict(), **state.physical_values(ph.scales)}
 
 
 @app.command()
@@ -91,8 +71,8 @@ def treat(
     q = apply_treatments(p, treatments)
     ph_before = phys or PhysicalParameters.from_dimensionless(p)
     ph_after = PhysicalParameters.from_dimensionless(q, base=ph_before)
-    before = _with_units(neurite_state(p, route.value).to_dict(), ph_before)
-    after = _with_units(neurite_state(q, route.value).to_dict(), ph_after)
+    before = _with_units(neurite_state(p, route.value), ph_before)
+    after = _with_units(neurite_state(q, route.value), ph_after)
     out = {"treatments": [t.label() for t in treatments], "route": route.value,
            "parameters_before": p.to_dict(), "parameters_after": q.to_dict(),
            "before": before, "after": after}
@@ -135,10 +115,9 @@ def tow(
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
     ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=diameter)
     thr = thresholds(p, route.value, ph)
-    gap = thr.F_s_pN - thr.F_mu_pN
     s = ph.scales
     forces = ([s.value("force", s.load_from_force(f)) for f in force] if force else
-              [thr.F_mu_pN - gap, thr.F_mu_pN + 0.5 * gap, thr.F_s_pN + gap])
+              thr.sample_forces())
     rs = [tow_one(p, F, route.value, ph).to_dict() for F in forces]
     out = {"route": route.value, "diameter_um": ph.diameter.to("um").magnitude,
            "F_mu_pN": thr.F_mu_pN,

@@ -110,9 +110,8 @@ def simulate_command(
                               progress=update)
     summary: dict[str, Any] = result.summary()
     s = phys.scales if phys is not None else Scales.at(p)
-    summary.update(length_um=s.value("length", result.length),
-                   velocity_um_per_h=s.value("velocity", result.velocity),
-                   t_final_h=s.value("time", result.t_final),
+    summary.update(result.physical_values(s))
+    summary.update(t_final_h=s.value("time", result.t_final),
                    n_saved=len(result.snapshots.times))
     ds = None
     if out is not None or plot is not None:

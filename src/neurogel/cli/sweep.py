@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..jsonable import dumps
+from ..routes import route_names
 from .app import app
 from .options import (
     AOpt,
@@ -25,7 +26,6 @@ from .options import (
     WOpt,
     build_params,
     console,
-    fail,
     guarded,
 )
 
@@ -34,14 +34,8 @@ if TYPE_CHECKING:
 
     from ..parameters import Dimensionless
 
-
-class SweepRoute(StrEnum):
-    """Per-point routes of :data:`neurogel.sweep.methods.METHODS`."""
-
-    full = "full"
-    simulate = "simulate"
-    metamodel = "metamodel"
-    eps0 = "eps0"
+#: The routes with a point evaluator (:data:`neurogel.sweep.methods.METHODS`).
+SweepRoute = StrEnum("SweepRoute", {name: name for name in route_names("point")})
 
 
 class Executor(StrEnum):
@@ -56,7 +50,7 @@ GridOpt = Annotated[list[str] | None, typer.Option(
 PointsOpt = Annotated[Path | None, typer.Option(
     "--points", help="CSV file of points (header: parameter names) instead of --grid.")]
 RouteOpt = Annotated[SweepRoute, typer.Option(
-    "--route", help="Per-point route: full (steady states of the full model), simulate "
+    "--route", help="Per-point route: full (steady states of the full model), simulation "
     "(time-dependent runs), metamodel or eps0 (closed forms).")]
 StoreOpt = Annotated[Path, typer.Option("--store", help="Zarr store (created or resumed).")]
 WorkersOpt = Annotated[int | None, typer.Option(
@@ -113,7 +107,7 @@ def _summary_dict(s: Any) -> dict[str, Any]:
 
 def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: Executor,
          scheduler: str | None, chunk_points: int, show: bool) -> Any:
-    from ..sweep import MethodUnavailable, run_sweep
+    from ..sweep import run_sweep
     from .progress import SweepBar
 
     local = executor is Executor.processes and scheduler is None
@@ -123,8 +117,6 @@ def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: 
                              scheduler=scheduler,
                              dask_workers=None if local or scheduler else (workers or 2),
                              chunk_points=chunk_points, progress=bar)
-    except MethodUnavailable as exc:
-        fail(exc)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: finished blocks are stored in {store}; run the same "
                    "command again to resume", err=True)

@@ -14,13 +14,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+from ..analytic import growth_cone
 from ..analytic.neurite import NeuriteState
 from ..axoplasm import AxoplasmProblem, SimulationResult, SolverOptions, TipCoupling, simulate
 from ..axoplasm.timestep import default_budget, default_length
 from ..parameters import Dimensionless, ParameterError
-from ..results import State
+from ..results import SolverResult, State, Status
+
+if TYPE_CHECKING:
+    from ..physical import Scales
 
 __all__ = ["NeuriteSimulation", "neurite_problem", "simulate_neurite"]
 
@@ -42,16 +46,26 @@ def neurite_problem(p: Dimensionless, l0: float | None = None, t_end: float | No
 
 
 @dataclass(frozen=True)
-class NeuriteSimulation:
-    """A coupled run: the neurite state (``method="simulation"``) and the solver result."""
+class NeuriteSimulation(SolverResult):
+    """A coupled run: the neurite state (``method="simulation"``) and the solver result,
+    whose status and message it reports."""
 
     state: NeuriteState
     result: SimulationResult
 
     @property
-    def success(self) -> bool:
-        """True unless the run failed numerically."""
-        return self.result.success
+    def status(self) -> Status:  # type: ignore[override]
+        """The run's status."""
+        return self.result.status
+
+    @property
+    def message(self) -> str:  # type: ignore[override]
+        """The run's message."""
+        return self.result.message
+
+    def physical_values(self, scales: Scales | None = None) -> dict[str, float]:
+        """The physical values of :attr:`state` (:meth:`NeuriteState.physical_values`)."""
+        return self.state.physical_values(scales)
 
 
 def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | None = None,
@@ -81,7 +95,7 @@ def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | N
     --------
     >>> s = simulate_neurite(Dimensionless(eps=1.0, Qmu=-0.02), n_cells=40)
     >>> s.state.state.value, round(s.state.velocity * 483, 0)
-    ('motile', 19.0)
+    ('motile', 21.0)
     """
     if not isinstance(p, Dimensionless):
         raise ParameterError(f"'p' must be a Dimensionless instance, got {type(p)!r}")
@@ -92,17 +106,12 @@ def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | N
     if state is State.COLLAPSE:
         length, V = 0.0, 0.0
     elif state is State.STATIC:
-        length, V, Q_tip = result.length, 0.0, p.Q_gc
+        length, V, Q_tip = result.length, 0.0, growth_cone.stall_load(p)
     elif state is State.MOTILE:
         length, V = math.inf, result.velocity
-        Q_tip = _load_of_velocity(p, V)
+        Q_tip = growth_cone.load_at_velocity(p, V)
     else:
         length, V = result.length, result.velocity
-    st = NeuriteState(state, float(length), float(V), p.Qmu, math.nan, p.Q_gc, Q_tip,
-                      "simulation")
+    st = NeuriteState(state, float(length), float(V), p.Qmu, math.nan,
+                      growth_cone.stall_load(p), Q_tip, "simulation")
     return NeuriteSimulation(st, result)
-
-
-def _load_of_velocity(p: Dimensionless, V: float) -> float:
-    """Tip load at which the growth cone moves at ``V``: ``sqrt(a) T (v_p - 2 V)``."""
-    return math.sqrt(p.a) * math.tanh(p.gc_length_ratio) * (p.vp - 2.0 * V)
