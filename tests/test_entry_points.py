@@ -18,7 +18,7 @@ from neurogel.analytic.neurite import NeuriteState, neurite_state_metamodel
 from neurogel.cli.main import app
 from neurogel.explorer.model import Inputs, evaluate
 from neurogel.parameters import PAPER_DEFAULTS, Dimensionless
-from neurogel.physical import PhysicalParameters
+from neurogel.physical import TABLE_I, PhysicalParameters
 from neurogel.results import State
 
 runner = CliRunner()
@@ -37,7 +37,9 @@ def _cli(*args: str) -> dict:
     result = runner.invoke(app, ["state", *args, "--json"])
     assert result.exit_code == 0, result.output
     out = json.loads(result.stdout)
-    return {"state": out["state"], **{k: float(out[k]) for k in FIELDS}}
+    # JSON writes the infinite length of a motile neurite as null (neurogel.jsonable)
+    return {"state": out["state"],
+            **{k: math.inf if out[k] is None else float(out[k]) for k in FIELDS}}
 
 
 def _as_dict(s: NeuriteState) -> dict:
@@ -45,10 +47,12 @@ def _as_dict(s: NeuriteState) -> dict:
 
 
 def _entry_points(changes: dict[str, float], tmp_path) -> dict[str, dict]:
-    physical = PhysicalParameters(**changes)
+    physical = PhysicalParameters.from_si(changes)
     groups = physical.to_dimensionless()
-    toml = tmp_path / "physical.toml"
-    toml.write_text("[physical]\n" + "".join(f"{k} = {v!r}\n" for k, v in changes.items()))
+    toml = tmp_path / "physical.toml"  # quantities with their units; the ratio w bare
+    toml.write_text("[physical]\n" + "".join(
+        f"{k} = {v!r}\n" if TABLE_I[k].unit == "dimensionless" else
+        f'{k} = "{v!r} {TABLE_I[k].unit}"\n' for k, v in changes.items()))
     flags = [] if not changes else [a for n in FLAGS for a in (f"--{n}", repr(getattr(groups, n)))]
     explorer = evaluate(Inputs().with_changes(physical=changes))  # the controls' defaults
     assert explorer.ok, explorer.message

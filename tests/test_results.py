@@ -51,7 +51,7 @@ def test_success_is_a_non_negative_status(status):
 
 def test_physical_values_use_the_scales_of_eq_non_dim():
     s = neurite_state_metamodel(PAPER_DEFAULTS)
-    scales = PhysicalParameters(E=250.0).scales
+    scales = PhysicalParameters(E="250 Pa").scales
     out = s.physical_values(scales)
     assert out["length_um"] == pytest.approx(s.length * scales.length.to("um").magnitude,
                                              rel=1e-14)
