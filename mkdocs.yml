@@ -5,6 +5,7 @@ exclude_docs: |
   hooks/
 theme:
   name: material
+  font: false  # system fonts: the site loads nothing from the network
   features:
     - navigation.sections
     - content.code.copy

@@ -16,3 +16,15 @@ def test_every_script_of_the_site_is_local():
     assert scripts and not [s for s in scripts if "://" in s]
     assert "javascripts/mathjax/tex-mml-chtml.js" in scripts
     assert "docs/hooks/mathjax_offline.py" in config["hooks"]
+
+
+def test_the_theme_loads_no_web_font_and_the_hook_finds_mathjax():
+    import importlib.util
+
+    config = yaml.load((ROOT / "mkdocs.yml").read_text(), Loader=yaml.BaseLoader)
+    assert config["theme"]["font"] == "false"
+    spec = importlib.util.spec_from_file_location("mathjax_offline",
+                                                  ROOT / "docs/hooks/mathjax_offline.py")
+    hook = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hook)
+    assert (hook._distribution() / "tex-mml-chtml.js").is_file()
