@@ -240,17 +240,22 @@ PAPER_DEFAULTS = Dimensionless()
 def _read_mapping(path: Path) -> dict[str, Any]:
     if not path.exists():
         raise ParameterError(f"parameter file {str(path)!r} does not exist")
-    text = path.read_text()
-    if path.suffix.lower() == ".json":
-        data = json.loads(text)
-    elif path.suffix.lower() == ".toml":
-        data = tomllib.loads(text)
-    else:
+    if not path.is_file():
+        raise ParameterError(f"parameter file {str(path)!r} is not a file")
+    if path.suffix.lower() not in (".json", ".toml"):
         raise ParameterError(
             f"parameter file {str(path)!r} must end in .toml or .json, got {path.suffix!r}"
         )
+    try:
+        text = path.read_text()
+        data = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
+    except (OSError, UnicodeDecodeError, ValueError) as exc:  # decode errors are ValueErrors
+        raise ParameterError(f"parameter file {str(path)!r} cannot be read: {exc}") from None
     if not isinstance(data, dict):
         raise ParameterError(f"parameter file {str(path)!r} must hold a table of parameters")
+    if "physical" in data and "dimensionless" in data:
+        raise ParameterError(f"parameter file {str(path)!r} has both a [physical] and a "
+                             "[dimensionless] table; give one of the two")
     return data
 
 

@@ -80,7 +80,10 @@ def test_phase_diagram_computes_plots_and_fits_m(tmp_path):
     assert out.exists() and out.stat().st_size > 1000
     assert data["m_fit"] == pytest.approx(0.2, abs=1e-6) and data["m_paper"] == 0.2
     assert data["inconsistent_cells"] == 0 and data["rows_bracketing_Q_s"] == "6/6"
-    replot = runner.invoke(app, ["phase-diagram", "--store", store, "--out", str(out)])
+    refused = runner.invoke(app, ["phase-diagram", "--store", store, "--out", str(out)])
+    assert refused.exit_code == 2 and "--overwrite" in refused.output
+    replot = runner.invoke(app, ["phase-diagram", "--store", store, "--out", str(out),
+                                 "--overwrite"])
     assert replot.exit_code == 0 and "m = 0.2000" in replot.output
 
 

@@ -93,11 +93,21 @@ class SimulationResult:
         return self.status.success
 
     def summary(self) -> dict[str, Any]:
-        """The final state, length, velocity, time and status as a plain mapping."""
-        return {"state": str(self.state), "length": self.length, "velocity": self.velocity,
-                "t_final": self.t_final, "status": int(self.status), "message": self.message,
-                "residual": self.residual, "rate": self.rate, "error": self.error,
-                "mass_error": self.mass_error,
+        """The final state, length, velocity, time and status as a plain mapping.
+
+        A failed run reports its length, velocity and residuals as ``nan`` (``null`` in
+        JSON): the values at the failure are not an answer.
+        """
+        failed = self.state is State.FAILED
+
+        def answer(value: float) -> float:
+            return math.nan if failed else value
+
+        return {"state": str(self.state), "length": answer(self.length),
+                "velocity": answer(self.velocity), "t_final": self.t_final,
+                "status": int(self.status), "message": self.message,
+                "residual": answer(self.residual), "rate": answer(self.rate),
+                "error": answer(self.error), "mass_error": answer(self.mass_error),
                 **{f"stats_{k}": v for k, v in self.stats.items()}}
 
     def to_xarray(self) -> xr.Dataset:

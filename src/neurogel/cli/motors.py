@@ -16,11 +16,13 @@ from ..motors.phase import AXES, ROUTES, phase_diagram
 from ..motors.stability import fastest_mode, threshold
 from ..motors.steady import static_state
 from ..motors.waves import travelling_wave
+from ..outputs import check_output, write_output
 from .app import app
 from .options import (
     AOpt,
     EpsOpt,
     JsonOpt,
+    OverwriteOpt,
     ParamsOpt,
     QcOpt,
     QmuOpt,
@@ -64,12 +66,14 @@ def simulate_command(
     rtol: Annotated[float, typer.Option("--rtol", help="Relative tolerance.")] = 1e-6,
     method: Annotated[Method, typer.Option("--method", help="Time integrator.")] = "sdirk2",
     out: Annotated[Path | None, typer.Option("--out", help="Write the Dataset (.nc).")] = None,
-    as_json: JsonOpt = False,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Integrate the three-field model from uniform rho = c = 1 on [0, l0]."""
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     if out is not None and out.suffix != ".nc":
         raise ValueError(f"--out must end in .nc, got {str(out)!r}")
+    if out is not None:
+        check_output(out, option="--out", overwrite=overwrite)
     pb = MotorProblem(p, _motors(D, tau_c, c_tip), l0=l0, t_end=t_end, n_cells=n_cells,
                       rtol=rtol, atol=rtol * 1e-3)
     r = simulate(pb, method=str(getattr(method, "value", method)))
@@ -79,7 +83,9 @@ def simulate_command(
         c_max=float(r.c[-1].max()), mt_balance_error=r.mt_balance_error,
         motor_balance_error=r.motor_balance_error, **r.stats)
     if out is not None:
-        r.to_xarray().to_netcdf(out, engine="h5netcdf")
+        ds = r.to_xarray()
+        write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
+                     overwrite=overwrite)
         summary["out"] = str(out)
     emit(summary, as_json, "motor model simulation")
     if not r.success:
@@ -153,12 +159,15 @@ def phase_command(
                                          "model.")] = "metamodel",
     out: Annotated[Path | None, typer.Option("--out", help="Write the Dataset (.nc).")] = None,
     plot: Annotated[Path | None, typer.Option("--plot", help="Draw it (PNG/PDF).")] = None,
-    as_json: JsonOpt = False,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Collapse/static/motile (meta-model) with the contractile-instability region."""
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     if n < 2:
         raise ValueError(f"--n must be >= 2, got {n}")
+    for option, target in (("--out", out), ("--plot", plot)):
+        if target is not None:
+            check_output(target, option=option, overwrite=overwrite)
     xn, yn = str(getattr(x, "value", x)), str(getattr(y, "value", y))
     ds = phase_diagram(p, _motors(D, tau_c, 1.0), xn, np.linspace(*x_range, n), yn,
                        np.linspace(*y_range, n), route=str(getattr(route, "value", route)))
@@ -169,7 +178,8 @@ def phase_command(
         fraction_static=float((ds.state == 1).mean()),
         fraction_motile=float((ds.state == 2).mean()))
     if out is not None:
-        ds.to_netcdf(out, engine="h5netcdf")
+        write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
+                     overwrite=overwrite)
         summary["out"] = str(out)
     if plot is not None:
         from matplotlib.figure import Figure
@@ -178,6 +188,7 @@ def phase_command(
 
         fig = Figure(figsize=(5, 4))
         draw_phase(ds, fig.subplots())
-        fig.savefig(plot, dpi=120, bbox_inches="tight")
+        write_output(plot, lambda tmp: fig.savefig(tmp, dpi=120, bbox_inches="tight"),
+                     option="--plot", overwrite=overwrite)
         summary["plot"] = str(plot)
     emit(summary, as_json, "motor phase diagram")

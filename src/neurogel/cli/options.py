@@ -12,12 +12,14 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from ..parameters import Dimensionless, ParameterError
+from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
+from .exits import fail, guarded
 
 __all__ = [
     "AOpt", "EpsOpt", "WOpt", "QOpt", "QcOpt", "QmuOpt", "VpOpt", "ParamsOpt", "JsonOpt",
-    "PhysicalOpt", "build_params", "emit", "fail", "to_jsonable", "console",
+    "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "fail", "guarded", "to_jsonable",
+    "console",
 ]
 
 console = Console()
@@ -43,6 +45,9 @@ ParamsOpt = Annotated[Path | None, typer.Option(
 PhysicalOpt = Annotated[bool, typer.Option(
     "--physical/--no-physical", help="Report physical units too (Table I scales).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]
+OverwriteOpt = Annotated[bool, typer.Option(
+    "--overwrite", help="Replace existing output files (never a link's target, never a folder "
+    "neurogel did not write).")]
 
 
 def build_params(
@@ -101,23 +106,3 @@ def emit(data: dict[str, Any], as_json: bool, title: str = "") -> None:
             value = f"{value:.6g}"
         table.add_row(str(key), str(value))
     console.print(table)
-
-
-def fail(exc: Exception) -> None:
-    """Print an input error in one line and exit with code 2."""
-    typer.echo(f"error: {exc}", err=True)
-    raise typer.Exit(code=2)
-
-
-def guarded(func):  # type: ignore[no-untyped-def]
-    """Decorator turning :class:`ParameterError` into a clean exit 2 with the message."""
-    import functools
-
-    @functools.wraps(func)
-    def wrapper(*args, **kwargs):  # type: ignore[no-untyped-def]
-        try:
-            return func(*args, **kwargs)
-        except (ParameterError, ValueError) as exc:
-            fail(exc)
-
-    return wrapper

@@ -12,11 +12,14 @@ from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling
 from ..axoplasm.output import write_dataset
 from ..axoplasm.problem import METHODS
 from ..axoplasm.timestep import default_budget, default_start
+from ..outputs import check_output, write_output
 from .app import app
+from .exits import finish
 from .options import (
     AOpt,
     EpsOpt,
     JsonOpt,
+    OverwriteOpt,
     ParamsOpt,
     QcOpt,
     QmuOpt,
@@ -67,7 +70,7 @@ def simulate_command(
         "--out", help="Write the Dataset (.nc netCDF or .zarr).")] = None,
     plot: Annotated[Path | None, typer.Option(
         "--plot", help="Draw l(t) and kymographs of rho and v_mu (PNG/PDF).")] = None,
-    as_json: JsonOpt = False,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Integrate the axoplasm from an initial length until collapse, static or motile."""
     if motors:
@@ -78,11 +81,14 @@ def simulate_command(
         motors_simulate(params=params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, D=D,
                         tau_c=tau_c, c_tip=c_tip, l0=l0 if l0 is not None else 1.0,
                         t_end=t_end if t_end is not None else 10.0, n_cells=n_cells,
-                        rtol=rtol, out=out, as_json=as_json)
+                        rtol=rtol, out=out, overwrite=overwrite, as_json=as_json)
         return
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     if out is not None and out.suffix not in (".nc", ".zarr"):
         raise ValueError(f"--out must end in .nc or .zarr, got {str(out)!r}")
+    for option, target in (("--out", out), ("--plot", plot)):
+        if target is not None:
+            check_output(target, option=option, overwrite=overwrite)
     length, rho0 = (l0, None) if l0 is not None else default_start(p)
     problem = AxoplasmProblem(
         p, l0=length, t_end=t_end if t_end is not None else default_budget(p), rho0=rho0,
@@ -110,12 +116,14 @@ def simulate_command(
     if out is not None or plot is not None:
         ds = result.to_xarray()
     if out is not None and ds is not None:
-        summary["out"] = str(write_dataset(ds, out))
+        summary["out"] = str(write_output(out, lambda tmp: write_dataset(ds, tmp),
+                                          option="--out", overwrite=overwrite))
     if plot is not None and ds is not None:
         from ..axoplasm.plotting import plot_run
 
-        plot_run(ds).savefig(plot, dpi=120)
+        figure = plot_run(ds)
+        write_output(plot, lambda tmp: figure.savefig(tmp, dpi=120), option="--plot",
+                     overwrite=overwrite)
         summary["plot"] = str(plot)
     emit(summary, as_json, "axoplasm simulation")
-    if not result.success:
-        raise typer.Exit(code=1)
+    finish(result.state)

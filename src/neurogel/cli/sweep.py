@@ -24,12 +24,15 @@ from rich.progress import Progress as RichProgress
 from rich.table import Table
 from rich.text import Text
 
+from ..outputs import check_output, write_output
 from ..parameters import Dimensionless
 from .app import app
+from .exits import INTERRUPTED
 from .options import (
     AOpt,
     EpsOpt,
     JsonOpt,
+    OverwriteOpt,
     ParamsOpt,
     QcOpt,
     QmuOpt,
@@ -77,6 +80,9 @@ ChunkOpt = Annotated[int, typer.Option("--chunk-points", min=1,
                                        help="Target points per block of a new store.")]
 OutOpt = Annotated[Path, typer.Option("--out", help="Image file (format from its suffix).")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", help="No progress bar.")]
+WaitOpt = Annotated[bool, typer.Option(
+    "--wait", help="When another process is writing the store, wait for it instead of "
+    "failing at once.")]
 
 
 class _RateColumn(ProgressColumn):
@@ -152,7 +158,7 @@ def _summary_dict(s: Any) -> dict[str, Any]:
 
 
 def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor: Executor,
-         scheduler: str | None, chunk_points: int, show: bool) -> Any:
+         scheduler: str | None, chunk_points: int, show: bool, wait: bool) -> Any:
     from ..sweep import MethodUnavailable, run_sweep
 
     local = executor is Executor.processes and scheduler is None
@@ -161,13 +167,13 @@ def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor:
             return run_sweep(grid_obj, method, store, workers=workers if local else None,
                              scheduler=scheduler,
                              dask_workers=None if local or scheduler else (workers or 2),
-                             chunk_points=chunk_points, progress=bar)
+                             chunk_points=chunk_points, progress=bar, wait=wait)
     except MethodUnavailable as exc:
         fail(exc)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: finished blocks are stored in {store}; run the same "
                    "command again to resume", err=True)
-        raise typer.Exit(130) from None
+        raise typer.Exit(INTERRUPTED) from None
 
 
 @app.command()
@@ -178,7 +184,7 @@ def sweep(
     eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
     scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = 256, quiet: QuietOpt = False,
-    as_json: JsonOpt = False,
+    wait: WaitOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Sweep a grid (or list) of parameters into a zarr store; re-running resumes it.
 
@@ -188,7 +194,7 @@ def sweep(
     base, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     grid_obj = _build_grid(grid, points, base)
     summary = _run(grid_obj, method.value, store, workers, executor, scheduler, chunk_points,
-                   not (quiet or as_json))
+                   not (quiet or as_json), wait)
     if as_json:
         sys.stdout.write(json.dumps(to_jsonable(_summary_dict(summary)), indent=2) + "\n")
     else:
@@ -202,9 +208,11 @@ def phase_diagram(
     method: MethodOpt = SweepMethod.full, params: ParamsOpt = None, a: AOpt = None,
     w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
     executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
-    chunk_points: ChunkOpt = 256, quiet: QuietOpt = False, as_json: JsonOpt = False,
+    chunk_points: ChunkOpt = 256, quiet: QuietOpt = False, wait: WaitOpt = False,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Plot the (Q, eps) phase diagram (Fig. 5(a)) of a store; with --grid, sweep it first."""
+    check_output(out, option="--out", overwrite=overwrite)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -215,7 +223,7 @@ def phase_diagram(
     if grid:
         base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
         _run(_build_grid(grid, None, base), method.value, store, workers, executor, scheduler,
-             chunk_points, not (quiet or as_json))
+             chunk_points, not (quiet or as_json), wait)
     elif not store.exists():
         raise ValueError(f"store {str(store)!r} does not exist; give --grid Q=... --grid "
                          "eps=... to compute it")
@@ -229,8 +237,8 @@ def phase_diagram(
     fig = Figure(figsize=(5.5, 4.2))
     plot_phase_diagram(data, fig.subplots())
     fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=150, bbox_inches="tight")
+    write_output(out, lambda tmp: fig.savefig(tmp, dpi=150, bbox_inches="tight"),
+                 option="--out", overwrite=overwrite)
     ds = open_dataset(store).load()
     bracket = grid_boundary(ds)
     q_s = ds["Q_s"].where(ds["done"]).max("Q")

@@ -9,10 +9,12 @@ from typing import Annotated, Any
 
 import typer
 
+from ..outputs import check_output, write_output
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
 from .app import app
-from .options import JsonOpt, emit, guarded
+from .exits import finish
+from .options import JsonOpt, OverwriteOpt, emit, guarded
 
 
 class Route(StrEnum):
@@ -92,17 +94,35 @@ def _base(params: Path | None, fix: list[str] | None) -> PhysicalParameters:
 
 
 def _space(vary: list[str] | None, dist: Distribution, params: Path | None,
-           fix: list[str] | None) -> Any:
+           fix: list[str] | None, option: str = "--vary") -> Any:
     from ..uq.space import ParameterSpace
 
+    varied = {spec.partition("=")[0].strip() for spec in vary or []}
+    fixed = {text.partition("=")[0].strip() for text in fix or []}
+    both = sorted(varied & fixed)
+    if both:
+        raise ParameterError(f"--fix {', '.join(both)}: also given to {option}; a parameter "
+                             "is either fixed or " + ("fitted" if option == "--fit" else
+                                                      "varied") + ", not both")
     return ParameterSpace.from_specs(vary or [], dist.value, _base(params, fix))
 
 
-def _write(ds: Any, out: Path | None) -> None:
+def _check(overwrite: bool, **targets: Path | None) -> None:
+    """Check every output location (before any work); keys are option names, ``_`` for ``-``."""
+    for name, path in targets.items():
+        if path is not None:
+            option = "--" + name.replace("_", "-")
+            if path.suffix.lower() not in (".nc", ".zarr"):
+                raise ParameterError(f"{option} {str(path)!r} must end in .nc or .zarr")
+            check_output(path, option=option, overwrite=overwrite)
+
+
+def _write(ds: Any, out: Path | None, overwrite: bool, option: str = "--out") -> None:
     if out is not None:
         from ..uq.io import save_dataset
 
-        save_dataset(ds, out)
+        write_output(out, lambda tmp: save_dataset(ds, tmp), option=option,
+                     overwrite=overwrite)
 
 
 @app.command()
@@ -117,17 +137,18 @@ def uq(
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
     store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
-    out: OutOpt = None, as_json: JsonOpt = False,
+    out: OutOpt = None, overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Probability of each state and distributions of velocity (um/h) and length (um)."""
     from ..uq.propagate import QUANTILES, propagate
 
     space = _space(vary, dist, params, fix)
+    _check(overwrite, out=out)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
                     executor=executor.value, store=store, workers=workers,
                     scheduler=scheduler, level=level)
     s = res.summary
-    _write(s, out)
+    _write(s, out, overwrite)
     table: dict[str, Any] = {"samples": n, "seed": seed, "parameters": " ".join(space.names)}
     for state in ("collapse", "static", "motile", "failed"):
         e = res.probability(state)
@@ -161,16 +182,17 @@ def sensitivity(
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
     store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
-    out: OutOpt = None, as_json: JsonOpt = False,
+    out: OutOpt = None, overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Sobol' indices (first order S1, total ST, with intervals) of the chosen outputs."""
     from ..uq.sensitivity import DEFAULT_OUTPUTS, ranking, sobol_indices
 
     space = _space(vary, dist, params, fix)
+    _check(overwrite, out=out)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
                        route=route.value, level=level, executor=executor.value, store=store,
                        workers=workers, scheduler=scheduler)
-    _write(ds, out)
+    _write(ds, out, overwrite)
     if as_json:
         from .options import to_jsonable
 
@@ -207,18 +229,19 @@ def fit(
     seed: SeedOpt = 0, out: OutOpt = None,
     posterior_out: Annotated[Path | None, typer.Option(
         "--posterior-out", help="Write the posterior sample (.nc or .zarr).")] = None,
-    as_json: JsonOpt = False,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Least-squares fit of physical parameters to observations, with uncertainties."""
     from ..uq.calibrate import CalibrationProblem, posterior
     from ..uq.calibrate import fit as run_fit
     from ..uq.observations import read_observations
 
-    space = _space(fit_, dist, params, fix)
+    space = _space(fit_, dist, params, fix, option="--fit")
+    _check(overwrite, out=out, posterior_out=posterior_out if mcmc else None)
     obs = read_observations(data)
     problem = CalibrationProblem(space, obs, route.value)
     res = run_fit(problem, n_starts=starts, seed=seed)
-    _write(res.to_dataset(obs), out)
+    _write(res.to_dataset(obs), out, overwrite)
     result: dict[str, Any] = {}
     for name, unit, v, s in zip(res.names, res.units, res.values, res.std, strict=True):
         result[f"{name} ({unit})"] = f"{v:.6g} +- {s:.3g}"
@@ -226,7 +249,7 @@ def fit(
                   status=int(res.status), message=res.message)
     if mcmc and res.success:
         post = posterior(problem, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
-        _write(post, posterior_out)
+        _write(post, posterior_out, overwrite, "--posterior-out")
         for name in res.names:
             c = post.sel(parameter=name)
             q = c["quantile"].values
@@ -234,5 +257,4 @@ def fit(
                                            f"(95%: {q[0]:.6g} .. {q[2]:.6g})")
         result["acceptance"] = post.attrs["acceptance_fraction"]
     emit(result, as_json, f"fit of {', '.join(res.names)} ({route.value})")
-    if not res.success:
-        raise typer.Exit(code=1)
+    finish(status=int(res.status))

@@ -8,11 +8,12 @@ local processes or Dask, and the phase boundaries of the (Q, eps) diagram (Fig. 
 
 from .engine import SweepSummary, run_sweep, summarize
 from .grid import Axis, Grid, Points, parse_axis, read_points
+from .lock import StoreLocked, store_lock
 from .methods import METHODS, MethodUnavailable, get_method
 from .store import StoreError, open_dataset, open_store
 
 __all__ = [
-    "METHODS", "Axis", "Grid", "MethodUnavailable", "Points", "StoreError", "SweepSummary",
-    "get_method", "open_dataset", "open_store", "parse_axis", "read_points", "run_sweep",
-    "summarize",
+    "METHODS", "Axis", "Grid", "MethodUnavailable", "Points", "StoreError", "StoreLocked",
+    "SweepSummary", "get_method", "open_dataset", "open_store", "parse_axis", "read_points",
+    "run_sweep", "store_lock", "summarize",
 ]

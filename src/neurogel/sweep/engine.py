@@ -28,6 +28,7 @@ from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -36,16 +37,25 @@ import numpy as np
 
 from ..results import State, Status
 from .grid import Grid, Points, Region
+from .lifecycle import bind_to_parent
+from .lock import store_lock
 from .methods import PointResult, Threshold, get_method, threshold_key
-from .store import VARIABLES, SweepStore, open_store
+from .store import VARIABLES, StoreError, SweepStore, open_store
 
-__all__ = ["MIN_BLOCKS", "BlockTask", "Progress", "SweepSummary", "evaluate_block", "run_sweep",
-           "single_threaded", "summarize"]
+__all__ = ["CONNECT_TIMEOUT", "MIN_BLOCKS", "BlockTask", "Progress", "SchedulerUnreachable",
+           "SweepSummary", "evaluate_block", "run_sweep", "single_threaded", "summarize"]
 
 
 #: A new store is cut into at least this many blocks (when it has as many points), so that
 #: both cores stay busy to the end of a small sweep.
 MIN_BLOCKS = 16
+
+#: Seconds allowed to reach a Dask scheduler given by its address.
+CONNECT_TIMEOUT = 5.0
+
+
+class SchedulerUnreachable(ValueError):
+    """The Dask scheduler given by address could not be reached (nothing was written)."""
 
 
 class Progress(Protocol):
@@ -136,6 +146,20 @@ def single_threaded() -> None:
     threadpool_limits(limits=1)
 
 
+def _pool_worker() -> None:
+    """Initializer of a local pool worker: one BLAS thread, bound to its parent (it ignores
+    Ctrl-C and ends when the parent dies, see :mod:`neurogel.sweep.lifecycle`)."""
+    single_threaded()
+    bind_to_parent()
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Cancel the queued blocks and end the workers now (their blocks are not stored)."""
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        proc.terminate()
+
+
 def _serial(tasks: Iterable[BlockTask]) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
     from threadpoolctl import threadpool_limits
 
@@ -169,7 +193,7 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
     """Blocks on a process pool; a pool broken by a dead worker is replaced and the blocks
     that were in flight are submitted again (at most ``max_restarts`` times)."""
     it = iter(tasks)
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_pool_worker)
     running: dict[Future[Any], BlockTask] = {}
     retry: list[BlockTask] = []
     restarts = 0
@@ -206,37 +230,58 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
                     raise BrokenProcessPool(f"a worker process died {restarts} times; the "
                                             "finished blocks are stored, re-run to resume")
                 pool.shutdown(wait=False, cancel_futures=True)
-                pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded)
+                pool = ProcessPoolExecutor(max_workers=workers, initializer=_pool_worker)
                 retry.extend(running.values())
                 running.clear()
+    except BaseException:
+        _stop(pool)
+        raise
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _dask(tasks: Iterable[BlockTask], scheduler: str | None, dask_workers: int | None
-          ) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+def _connect(scheduler: str | None, dask_workers: int | None) -> tuple[Any, Any]:
+    """A Dask client (and its LocalCluster, or None), connected before anything is written."""
     from distributed import Client, LocalCluster
-    from distributed import wait as dwait
 
-    from .allocator import AllocatorSettings
-
-    cluster = None
     if scheduler is None:
         cluster = LocalCluster(n_workers=dask_workers or 2, threads_per_worker=1,
                                processes=True, dashboard_address=None)
-        client = Client(cluster)
-    else:
-        client = Client(scheduler)
+        return Client(cluster), cluster
     try:
-        client.register_plugin(AllocatorSettings())
-        n = max(sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()), 1)
-        yield from _bounded(lambda t: client.submit(evaluate_block, t, pure=False),
-                            lambda s: dwait(list(s), return_when="FIRST_COMPLETED").done,
-                            lambda f: f.result(), tasks, 2 * n)
+        return Client(scheduler, timeout=CONNECT_TIMEOUT), None
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise SchedulerUnreachable(f"--scheduler {scheduler!r} could not be reached within "
+                                   f"{CONNECT_TIMEOUT:g} s ({type(exc).__name__}: {exc}); "
+                                   "nothing was written") from None
+
+
+@contextmanager
+def _cluster(scheduler: str | None, dask_workers: int | None, dask: bool) -> Iterator[Any]:
+    """The Dask client of the run (None for local processes), closed with its cluster."""
+    if not dask:
+        yield None
+        return
+    client, cluster = _connect(scheduler, dask_workers)
+    try:
+        yield client
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _dask(tasks: Iterable[BlockTask], client: Any
+          ) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+    from distributed import wait as dwait
+
+    from .allocator import AllocatorSettings
+
+    client.register_plugin(AllocatorSettings())
+    n = max(sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()), 1)
+    yield from _bounded(lambda t: client.submit(evaluate_block, t, pure=False),
+                        lambda s: dwait(list(s), return_when="FIRST_COMPLETED").done,
+                        lambda f: f.result(), tasks, 2 * n)
 
 
 # -------------------------------------------------------------------------------- driver
@@ -269,9 +314,18 @@ class SweepSummary:
 def summarize(path: str | Path, method: str = "", computed: int = 0, resumed: int = 0,
               elapsed: float = 0.0) -> SweepSummary:
     """Count states and failure reasons of a store, reading one slab of blocks at a time."""
+    try:
+        return _summarize(Path(path), method, computed, resumed, elapsed)
+    except Exception as exc:  # zarr and numcodecs raise several types for damaged chunks
+        raise StoreError(f"store {str(path)!r} cannot be read ({type(exc).__name__}: {exc}); "
+                         "it is damaged: remove it and run the sweep again") from None
+
+
+def _summarize(path: Path, method: str, computed: int, resumed: int, elapsed: float
+               ) -> SweepSummary:
     import zarr
 
-    group = zarr.open_group(Path(path), mode="r")
+    group = zarr.open_group(path, mode="r")
     counts: Counter[str] = Counter()
     failures: Counter[str] = Counter()
     n_done, t_sum = 0, 0.0
@@ -304,6 +358,7 @@ def run_sweep(
     scheduler: str | None = None, dask_workers: int | None = None,
     chunks: tuple[int, ...] | None = None, chunk_points: int = 256,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
+    wait: bool | float = False,
 ) -> SweepSummary:
     """Evaluate ``method`` on every point of ``grid`` not yet in ``store``; write as it goes.
 
@@ -329,6 +384,9 @@ def run_sweep(
         Observer notified of the total and of every stored block.
     settings : dict, optional
         Further settings recorded in, and checked against, the store's fingerprint.
+    wait : bool or float
+        When another process writes the store: fail at once (False, default), wait for it
+        (True) or wait at most this many seconds (:func:`neurogel.sweep.lock.store_lock`).
 
     Returns
     -------
@@ -338,8 +396,10 @@ def run_sweep(
     Raises
     ------
     ValueError
-        Invalid ``workers``/``dask_workers``/``chunk_points``, an unknown method, or (as
-        :class:`~neurogel.sweep.store.StoreError`) an unusable store; all before any work.
+        Invalid ``workers``/``dask_workers``/``chunk_points``, an unknown method, an
+        unreachable scheduler (:class:`SchedulerUnreachable`), or (as
+        :class:`~neurogel.sweep.store.StoreError`) an unusable store or one locked by
+        another writer (:class:`~neurogel.sweep.lock.StoreLocked`); all before any work.
     MethodUnavailable
         When the method's solver module is missing.
     """
@@ -353,25 +413,27 @@ def run_sweep(
                          "(a LocalCluster), not both")
     get_method(method)
     target = min(chunk_points, max(1, grid.size // MIN_BLOCKS))
-    st: SweepStore = open_store(store, grid, method, settings,
-                                chunks or grid.default_chunks(target))
-    pending = st.pending(grid)
-    done_before = int(st.done_mask().sum())
-    if progress is not None:
-        progress.start(grid.size, done_before)
-    tasks = (BlockTask(r, grid.block(r), method) for r in pending)
-    if scheduler is not None or dask_workers is not None:
-        results = _dask(tasks, scheduler, dask_workers)
-    else:
-        n = workers or os.cpu_count() or 1
-        results = _serial(tasks) if n == 1 else _local(tasks, n)
-    t0 = time.perf_counter()
-    computed = 0
-    for region, arrays in results:
-        st.write(region, arrays)
-        size = math.prod(b - a for a, b in region)
-        computed += size
+    dask = scheduler is not None or dask_workers is not None
+    with store_lock(store, wait), _cluster(scheduler, dask_workers, dask) as client:
+        st: SweepStore = open_store(store, grid, method, settings,
+                                    chunks or grid.default_chunks(target))
+        pending = st.pending(grid)
+        done_before = int(st.done_mask().sum())
         if progress is not None:
-            progress.advance(size)
-    elapsed = time.perf_counter() - t0
-    return summarize(st.path, method, computed, done_before, elapsed)
+            progress.start(grid.size, done_before)
+        tasks = (BlockTask(r, grid.block(r), method) for r in pending)
+        if client is not None:
+            results = _dask(tasks, client)
+        else:
+            n = workers or os.cpu_count() or 1
+            results = _serial(tasks) if n == 1 else _local(tasks, n)
+        t0 = time.perf_counter()
+        computed = 0
+        for region, arrays in results:
+            st.write(region, arrays)
+            size = math.prod(b - a for a, b in region)
+            computed += size
+            if progress is not None:
+                progress.advance(size)
+        elapsed = time.perf_counter() - t0
+        return summarize(st.path, method, computed, done_before, elapsed)

@@ -190,7 +190,17 @@ def _create(path: Path, grid: Grid | Points, spec: dict[str, Any], chunks: tuple
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     if tmp.exists():
         shutil.rmtree(tmp)
-    group = zarr.open_group(tmp, mode="w-", zarr_format=3)
+    try:
+        _fill(zarr.open_group(tmp, mode="w-", zarr_format=3), grid, spec, chunks)
+        os.replace(tmp, path)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _fill(group: Any, grid: Grid | Points, spec: dict[str, Any], chunks: tuple[int, ...]
+          ) -> None:
+    """Write the attributes, coordinates and empty data variables of a new store."""
     group.attrs.update(provenance(
         method=spec["method"], neurogel_sweep_format=FORMAT,
         sweep_fingerprint=fingerprint(spec), sweep_spec=json.dumps(spec, sort_keys=True),
@@ -206,7 +216,6 @@ def _create(path: Path, grid: Grid | Points, spec: dict[str, Any], chunks: tuple
         attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
         group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks,
                            fill_value=fill, dimension_names=grid.dims, attributes=attributes)
-    os.replace(tmp, path)
 
 
 def _reopen(path: Path, grid: Grid | Points, spec: dict[str, Any]) -> SweepStore:

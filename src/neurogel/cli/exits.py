@@ -1,0 +1,84 @@
+"""The exit-code policy of every command, and the one place that turns failures into it.
+
+=====  ==================================================================================
+code   meaning
+=====  ==================================================================================
+0      a decided answer (a state collapse / static / motile, a number with its status)
+1      a solver failure or an undecided state (the output still says which, with ``null``
+       for the values that were not computed), or an operating-system failure while working
+2      bad input: an invalid option, parameter, file or output location, refused before
+       any work with a message naming the option
+130    interrupted (Ctrl-C): one line on standard error, finished work kept
+=====  ==================================================================================
+
+:func:`guarded` wraps every command: :class:`~neurogel.parameters.ParameterError` and
+:class:`ValueError` (invalid input) exit 2, :class:`OSError` (a folder that vanished, a full
+disk) exits 1, :class:`KeyboardInterrupt` exits 130, each with one line and no traceback.
+:func:`exit_for` maps a result's state and status to 0 or 1.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import typer
+
+from ..parameters import ParameterError
+from ..results import State
+
+__all__ = ["ANSWER", "BAD_INPUT", "FAILURE", "INTERRUPTED", "exit_for", "fail", "finish",
+           "guarded", "is_decided"]
+
+ANSWER = 0
+FAILURE = 1
+BAD_INPUT = 2
+INTERRUPTED = 130
+
+_DECIDED = frozenset({State.COLLAPSE.value, State.STATIC.value, State.MOTILE.value})
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def is_decided(state: object) -> bool:
+    """True for the states collapse, static and motile (not undecided, failed or missing)."""
+    return str(getattr(state, "value", state)) in _DECIDED
+
+
+def exit_for(state: object = None, status: int | None = None) -> int:
+    """Exit code of a result: 0 when decided (or, without a state, a non-negative status)."""
+    if state is not None:
+        return ANSWER if is_decided(state) else FAILURE
+    return ANSWER if status is None or int(status) >= 0 else FAILURE
+
+
+def finish(state: object = None, status: int | None = None) -> None:
+    """Leave the command with :func:`exit_for` when it is not 0 (after printing the result)."""
+    code = exit_for(state, status)
+    if code != ANSWER:
+        raise typer.Exit(code=code)
+
+
+def fail(exc: BaseException | str, code: int = BAD_INPUT) -> None:
+    """Print ``error: <message>`` in one line and exit with ``code`` (default 2)."""
+    typer.echo(f"error: {exc}", err=True)
+    raise typer.Exit(code=code)
+
+
+def guarded(func: F) -> F:
+    """Decorator applying the exit-code policy to the exceptions of a command."""
+
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return func(*args, **kwargs)
+        except (ParameterError, ValueError) as exc:
+            fail(exc)
+        except OSError as exc:
+            fail(exc, FAILURE)
+        except KeyboardInterrupt:
+            typer.echo("interrupted", err=True)
+            raise typer.Exit(code=INTERRUPTED) from None
+
+    return wrapper  # type: ignore[return-value]
