@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
+from scipy.special import logsumexp
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, Status
@@ -113,9 +114,17 @@ def _log_mean_density(length: float, p: Dimensionless) -> float:
     half = 0.5 * np.diff(edges)
     s = (edges[:-1] + half)[:, None] + half[:, None] * _GL_NODES[None, :]
     c = _cosh_ratio(length - s, length, lam)
-    J = float(np.sum(half[:, None] * _GL_WEIGHTS[None, :] * -np.expm1(-B * c)))
+    weights = half[:, None] * _GL_WEIGHTS[None, :]
+    J = float(np.sum(weights * -np.expm1(-B * c)))
     frac = 1.0 - J / length
-    return p.Qmu - p.Q + B + math.log(frac)
+    if frac > 0.5:
+        return p.Qmu - p.Q + B + math.log(frac)
+    # 1 - J/l cancels when B is large (w -> 1): use 1 - J/l = ((l - upper) + int e^{-B c}) / l,
+    # a sum of positive terms, in logarithms
+    terms = np.log(weights.ravel()) - B * c.ravel()
+    if length > upper:
+        terms = np.append(terms, math.log(length - upper))
+    return p.Qmu - p.Q + B + float(logsumexp(terms)) - math.log(length)
 
 
 def mass_residual(length: float, p: Dimensionless) -> float:

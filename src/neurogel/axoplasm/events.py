@@ -36,6 +36,11 @@ threshold).  From the samples ``(t_k, l_k, V_k)``:
   error.  A plateau also counts: ``V`` within ``motile_tol / 2`` of its mean over samples
   over which ``l`` grew by at least three tail lengths (the remaining correction is then
   below the spread / 19).
+* a static state is never decided at a tip load at rest ``Q <= Q_mu`` (the collapse side of
+  the microtubule stall load, :func:`neurogel.analytic.neurite.classify`): there the static
+  length of Eq. eq_integ_length is zero, and at small ``eps`` the shrinking is so slow
+  (rate ~ eps (Q_mu - Q)) that its slow mode alone would look converged.  Such a run ends
+  collapsed or undecided, as the eps -> 0, meta-model and full routes say.
 * **undecided** -- none of these before ``t_end``: near ``Q_s`` the rates vanish and the
   solver says so rather than guess.
 """
@@ -47,6 +52,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..analytic.neurite import classify
 from ..parameters import Dimensionless
 from ..results import State
 
@@ -138,13 +144,18 @@ def tail_length(p: Dimensionless, velocity: float) -> float:
 
 @dataclass
 class StateMonitor:
-    """Collects samples and decides the state (criteria in the module docstring)."""
+    """Collects samples and decides the state (criteria in the module docstring).
+
+    ``rest_load`` is the tip load when the tip is at rest (``Q`` for a fixed load; ``nan``
+    when a coupling leaves it unknown, and then no static state is excluded).
+    """
 
     params: Dimensionless
     static_tol: float
     motile_tol: float
     interval: float
     collapse_length: float
+    rest_load: float = math.nan
     times: list[float] = field(default_factory=list)
     lengths: list[float] = field(default_factory=list)
     velocities: list[float] = field(default_factory=list)
@@ -172,10 +183,18 @@ class StateMonitor:
             lag *= 2
         return lags
 
+    @property
+    def static_possible(self) -> bool:
+        """False on the collapse side of ``Q_mu`` (``rest_load <= Q_mu``), where no static
+        state of positive length exists."""
+        load = self.rest_load
+        return math.isnan(load) or classify(self.params.Qmu, math.inf, load) is not \
+            State.COLLAPSE
+
     def _length(self) -> Decision | None:
         """Static (converged positive limit) or collapse (geometric decay to zero)."""
         ls = self.lengths
-        if len(ls) >= 4:
+        if len(ls) >= 4 and self.static_possible:
             diffs = np.abs(np.diff(ls[-4:]))
             if np.all(diffs <= ROUND_OFF * ls[-1]):
                 return Decision(State.STATIC, ls[-1], math.inf, float(diffs[-1]))
@@ -185,7 +204,8 @@ class StateMonitor:
                 continue
             limit, q, uncertainty = out
             rate = -math.log(q) / (lag * self.interval)
-            if limit > 10.0 * self.collapse_length and uncertainty <= self.static_tol * limit:
+            if (limit > 10.0 * self.collapse_length and uncertainty <= self.static_tol * limit
+                    and self.static_possible):
                 return Decision(State.STATIC, limit, rate, uncertainty)
             if (abs(limit) < self.collapse_length and ls[-1] < ls[-1 - lag]
                     and uncertainty <= 0.1 * ls[-1]):

@@ -249,6 +249,25 @@ class AxoplasmProblem:
         """Build from Table I values; ``l0`` and ``t_end`` are dimensionless."""
         return cls(physical.to_dimensionless(), l0, t_end, physical=physical, **kw)
 
+    @property
+    def rest_load(self) -> float:
+        """Tip load when the tip is at rest (``V = 0``): ``Q`` for a fixed load, the root of
+        an affine coupling independent of ``l`` (``Q_gc`` for the growth cone), else ``nan``.
+
+        Examples
+        --------
+        >>> p = Dimensionless()
+        >>> cone = AxoplasmProblem(p, 1.0, 1.0, coupling=TipCoupling.growth_cone(p))
+        >>> round(cone.rest_load - p.Q_gc, 12), AxoplasmProblem(p, 1.0, 1.0).rest_load == p.Q
+        (0.0, True)
+        """
+        if self.coupling is None:
+            return float(self.params.Q)
+        if self.coupling.affine is not None and self.coupling.affine[3] == 0.0:
+            c0, cQ, _, _ = self.coupling.affine
+            return -c0 / cQ
+        return math.nan
+
     def initial_density(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         """Initial density at the points ``x`` of [0, l0] (validated positive and finite)."""
         if self.rho0 is None:

@@ -186,7 +186,7 @@ class _Run:
         self.interval = options.monitor_interval or min(0.25 / p.eps, problem.t_end / 40.0)
         self.collapse = options.collapse_length or default_collapse_length(problem)
         self.monitor = StateMonitor(p, options.static_tol, options.motile_tol, self.interval,
-                                    self.collapse)
+                                    self.collapse, problem.rest_load)
         self.snapshots = Snapshots()
 
     def _save(self, t: float, disc: Discretization, z: Array) -> None:

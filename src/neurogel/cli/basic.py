@@ -11,7 +11,9 @@ import typer
 from ..analytic import metamodel, neurite, static_eps0
 from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
+from ..results import Status
 from .app import app
+from .exits import finish
 from .options import (
     AOpt,
     EpsOpt,
@@ -101,14 +103,15 @@ def state(
     """Whole-neurite state (collapse/static/motile) from the three stall loads."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
     if method is StateMethod.metamodel:
-        res = neurite.neurite_state_metamodel(p).to_dict()
+        res = dict(neurite.neurite_state_metamodel(p).to_dict(), status=0, message="closed form")
     else:
-        from ..neurite.whole import neurite_state_full
+        from ..neurite.whole import solve_neurite_full
 
-        res = neurite_state_full(p).to_dict()
-    res = dict(res)
+        full = solve_neurite_full(p)
+        res = dict(full.state.to_dict(), status=int(full.status), message=full.message)
     _state_physical(res, p, _physical_view(p, phys))
     emit(res, as_json, f"neurite state ({method.value})")
+    finish(res["state"])
 
 
 @app.command()
@@ -137,13 +140,15 @@ def static(
         out.update(length=r.length, Q_s=stalling_threshold(p).Q_s, status=int(r.status),
                    message=r.message)
     out["state"] = ("static" if out["status"] >= 0 else
-                    ("collapse" if p.Q <= p.Qmu else "motile"))
+                    ("collapse" if p.Q <= p.Qmu else "motile")
+                    if out["status"] == Status.NO_SOLUTION else "failed")
     ph = _physical_view(p, phys)
     if math.isfinite(out["length"]):
         out["length_um"] = out["length"] * ph.scales.length.magnitude
     emit(out, as_json, "static length")
     if out["status"] < 0 and not as_json:
         typer.echo(out["message"], err=True)
+    finish(out["state"])
 
 
 @app.command()

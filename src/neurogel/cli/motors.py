@@ -11,6 +11,7 @@ from typing import Annotated, Any
 import numpy as np
 import typer
 
+from ..limits import check_memory, simulation_bytes, sweep_bytes
 from ..motors import METHODS, MotorParameters, MotorProblem, simulate
 from ..motors.phase import AXES, ROUTES, phase_diagram
 from ..motors.stability import fastest_mode, threshold
@@ -70,6 +71,7 @@ def simulate_command(
 ) -> None:
     """Integrate the three-field model from uniform rho = c = 1 on [0, l0]."""
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    check_memory(simulation_bytes(n_cells, 0), f"--n-cells {n_cells}")
     if out is not None and out.suffix != ".nc":
         raise ValueError(f"--out must end in .nc, got {str(out)!r}")
     if out is not None:
@@ -165,6 +167,7 @@ def phase_command(
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     if n < 2:
         raise ValueError(f"--n must be >= 2, got {n}")
+    check_memory(sweep_bytes(n * n), f"--n {n}")
     for option, target in (("--out", out), ("--plot", plot)):
         if target is not None:
             check_output(target, option=option, overwrite=overwrite)

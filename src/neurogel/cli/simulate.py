@@ -12,6 +12,7 @@ from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling
 from ..axoplasm.output import write_dataset
 from ..axoplasm.problem import METHODS
 from ..axoplasm.timestep import default_budget, default_start
+from ..limits import check_memory, simulation_bytes
 from ..outputs import check_output, write_output
 from .app import app
 from .exits import finish
@@ -84,6 +85,7 @@ def simulate_command(
                         rtol=rtol, out=out, overwrite=overwrite, as_json=as_json)
         return
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    check_memory(simulation_bytes(n_cells, n_saves), f"--n-cells {n_cells} --n-saves {n_saves}")
     if out is not None and out.suffix not in (".nc", ".zarr"):
         raise ValueError(f"--out must end in .nc or .zarr, got {str(out)!r}")
     for option, target in (("--out", out), ("--plot", plot)):

@@ -9,9 +9,11 @@ import typer
 
 from ..axoplasm.stability import static_stability
 from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
+from ..limits import check_memory, collocation_bytes
 from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
 from .app import app
+from .exits import finish
 from .options import (
     AOpt,
     EpsOpt,
@@ -48,21 +50,23 @@ def velocity(
 ) -> None:
     """Travelling-wave (motile) velocity of the axoplasm at the load --Q, full model."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    check_memory(collocation_bytes(n), f"--n {n}")
     thr = stalling_threshold(p, n=n)
     wave = solve_travelling_wave(p, n=n)
     motile = wave.success and thr.success and p.Q >= thr.Q_s
     state = ("motile" if motile else "collapse" if p.Q <= p.Qmu else "static") \
         if wave.success and thr.success else "failed"
     failed = wave if not wave.success else thr
+    velocity = wave.velocity if motile else 0.0 if state != "failed" else math.nan
     out: dict[str, Any] = {
-        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s, "state": state,
-        "wave_velocity": wave.velocity, "velocity": wave.velocity if motile else 0.0,
-        "status": int(failed.status), "message": failed.message,
+        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s if thr.success else math.nan,
+        "state": state, "wave_velocity": wave.velocity if wave.success else math.nan,
+        "velocity": velocity, "status": int(failed.status), "message": failed.message,
+        "velocity_um_per_h": velocity * _scales(p, phys).velocity.magnitude,
     }
-    if math.isfinite(out["velocity"]):
-        out["velocity_um_per_h"] = out["velocity"] * _scales(p, phys).velocity.magnitude
     emit(out, as_json, "travelling-wave velocity")
     _report_failure(out, as_json)
+    finish(state)
 
 
 @app.command()
@@ -76,13 +80,14 @@ def stability(
     if n_eigenvalues < 1:
         raise ValueError(f"--n-eigenvalues must be >= 1, got {n_eigenvalues!r}")
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    check_memory(collocation_bytes(n), f"--n {n}")
     r = static_stability(p, n=n)
-    lead = r.leading_eigenvalue
+    lead = r.leading_eigenvalue if r.success else complex(math.nan, math.nan)
     out: dict[str, Any] = {
-        "method": "full", "Q": p.Q, "length": r.length, "stable": r.stable,
+        "method": "full", "Q": p.Q, "length": r.length, "stable": r.stable if r.success else None,
         "leading_rate": r.leading_rate, "leading_eigenvalue_real": lead.real,
         "leading_eigenvalue_imag": lead.imag,
-        "n_unstable": int(sum(1 for z in r.eigenvalues if z.real >= 0)),
+        "n_unstable": int(sum(1 for z in r.eigenvalues if z.real >= 0)) if r.success else None,
         "status": int(r.status), "message": r.message,
     }
     if r.success:
@@ -93,3 +98,4 @@ def stability(
         out["eigenvalues_imag"] = [z.imag for z in r.eigenvalues[:n_eigenvalues]]
     emit(out, as_json, "linear stability of the static state")
     _report_failure(out, as_json)
+    finish(status=int(r.status))

@@ -24,6 +24,7 @@ from rich.progress import Progress as RichProgress
 from rich.table import Table
 from rich.text import Text
 
+from ..limits import check_memory, sweep_bytes
 from ..outputs import check_output, write_output
 from ..parameters import Dimensionless
 from .app import app
@@ -126,9 +127,11 @@ def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless
     if bool(grid) == (points is not None):
         raise ValueError("give the sweep either as --grid NAME=... (repeatable) or as "
                          "--points FILE.csv, exactly one of the two")
-    if points is not None:
-        return read_points(points, base)
-    return Grid(base, tuple(parse_axis(g) for g in grid or ()))
+    obj = read_points(points, base) if points is not None else \
+        Grid(base, tuple(parse_axis(g) for g in grid or ()))
+    check_memory(sweep_bytes(obj.size), f"--points {points}" if points is not None else
+                 " ".join(f"--grid {g}" for g in grid or ()))
+    return obj
 
 
 def _summary_table(s: Any) -> Table:

@@ -9,6 +9,7 @@ from typing import Annotated, Any
 
 import typer
 
+from ..limits import check_memory, sample_bytes
 from ..outputs import check_output, write_output
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
@@ -143,6 +144,7 @@ def uq(
     from ..uq.propagate import QUANTILES, propagate
 
     space = _space(vary, dist, params, fix)
+    check_memory(sample_bytes(n, space.dimension), f"--n {n}")
     _check(overwrite, out=out)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
                     executor=executor.value, store=store, workers=workers,
@@ -188,6 +190,7 @@ def sensitivity(
     from ..uq.sensitivity import DEFAULT_OUTPUTS, ranking, sobol_indices
 
     space = _space(vary, dist, params, fix)
+    check_memory(sample_bytes(n * (space.dimension + 2), space.dimension), f"--n {n}")
     _check(overwrite, out=out)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
                        route=route.value, level=level, executor=executor.value, store=store,

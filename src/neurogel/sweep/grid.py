@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from ..limits import check_memory, sweep_bytes
 from ..parameters import Dimensionless, ParameterError
 
 __all__ = ["Axis", "Grid", "Points", "Region", "parse_axis", "read_points"]
@@ -109,8 +110,12 @@ def parse_axis(text: str) -> Axis:
     name, spec = (s.strip() for s in text.split("=", 1))
     _check_name(name)
     if ":" not in spec:
+        items = spec.split(",")
+        if any(not v.strip() for v in items):
+            raise ParameterError(f"--grid {text!r}: an empty value in the list (two commas, or "
+                                 "a comma at an end); give V1,V2,... with a number each")
         try:
-            values = [float(v) for v in spec.split(",") if v.strip()]
+            values = [float(v) for v in items]
         except ValueError:
             raise ParameterError(f"grid {text!r}: values must be numbers") from None
         return Axis(name, tuple(values), "list")
@@ -125,6 +130,7 @@ def parse_axis(text: str) -> Axis:
             from None
     if n < 1:
         raise ParameterError(f"grid {text!r}: the number of values N must be >= 1, got {n}")
+    check_memory(sweep_bytes(n), f"--grid {text}")
     if n > 1 and start == stop:
         raise ParameterError(f"grid {text!r}: START and STOP must differ when N > 1")
     if len(parts) == 4 and parts[3] == "log":
@@ -333,8 +339,16 @@ def read_points(path: str | Path, base: Dimensionless) -> Points:
     path = Path(path)
     if not path.exists():
         raise ParameterError(f"points file {str(path)!r} does not exist")
+    if not path.is_file():
+        raise ParameterError(f"--points {str(path)!r} is not a file")
     with path.open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
+        reader = csv.DictReader(fh)
+        header = [h.strip() for h in reader.fieldnames or []]
+        repeated = sorted({h for h in header if header.count(h) > 1})
+        if repeated:
+            raise ParameterError(f"--points {str(path)!r}: the header names "
+                                 f"{', '.join(repeated)} more than once; give each column once")
+        rows = list(reader)
     if not rows:
         raise ParameterError(f"points file {str(path)!r} has no rows")
     try:
