@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import ipaddress
+import socket
 from typing import Annotated
 
 import typer
 
 from .app import app
+from .exits import fail
 
 
 @app.command()
@@ -24,8 +27,41 @@ def explore(
     try:
         import panel  # noqa: F401
     except ImportError:
-        typer.echo("error: the explorer needs Panel: pip install 'neurogel[explorer]'", err=True)
-        raise typer.Exit(code=2) from None
+        fail("the explorer needs Panel: pip install 'neurogel[explorer]'")
     from ..explorer.server import serve
 
-    serve(host=host, port=port, show=show, allow_origins=allow_origin or ())
+    _check_address(host, port)
+    if not _is_local(host):
+        typer.echo(f"warning: --host {host} serves the explorer to every machine that can "
+                   "reach this one on the network; use --host 127.0.0.1 to keep it local",
+                   err=True)
+    try:
+        serve(host=host, port=port, show=show, allow_origins=allow_origin or ())
+    except OSError as exc:
+        fail(f"--host {host} --port {port}: cannot listen there ({exc})")
+
+
+def _is_local(host: str) -> bool:
+    """True when ``host`` names the loopback interface only."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def _check_address(host: str, port: int) -> None:
+    """Refuse, naming the option, a host that does not resolve or a port already in use."""
+    try:
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+    except OSError as exc:
+        fail(f"--host {host!r} is not an address of this machine ({exc})")
+    family, kind, proto, _, where = infos[0]
+    with socket.socket(family, kind, proto) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            probe.bind(where)
+        except OSError as exc:
+            fail(f"--host {host} --port {port}: cannot listen there ({exc.strerror or exc}); "
+                 "choose another --port (0 picks a free one)")

@@ -122,16 +122,29 @@ class _Bar:
 
 
 def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless) -> Any:
-    from ..sweep import Grid, parse_axis, read_points
+    from ..sweep import Grid, read_points
 
     if bool(grid) == (points is not None):
         raise ValueError("give the sweep either as --grid NAME=... (repeatable) or as "
                          "--points FILE.csv, exactly one of the two")
     obj = read_points(points, base) if points is not None else \
-        Grid(base, tuple(parse_axis(g) for g in grid or ()))
+        Grid(base, tuple(_axis(g) for g in grid or ()))
     check_memory(sweep_bytes(obj.size), f"--points {points}" if points is not None else
                  " ".join(f"--grid {g}" for g in grid or ()))
     return obj
+
+
+def _axis(spec: str) -> Any:
+    """One --grid axis; a refusal names the option."""
+    from ..parameters import ParameterError
+    from ..sweep import parse_axis
+
+    try:
+        return parse_axis(spec)
+    except ParameterError as exc:
+        if "--grid" in str(exc):
+            raise
+        raise ParameterError(f"--grid {spec!r}: {exc}") from None
 
 
 def _summary_table(s: Any) -> Table:

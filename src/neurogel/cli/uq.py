@@ -98,14 +98,15 @@ def _space(vary: list[str] | None, dist: Distribution, params: Path | None,
            fix: list[str] | None, option: str = "--vary") -> Any:
     from ..uq.space import ParameterSpace
 
-    varied = {spec.partition("=")[0].strip() for spec in vary or []}
+    space = ParameterSpace.from_specs(vary or [], dist.value, _base(params, fix))
     fixed = {text.partition("=")[0].strip() for text in fix or []}
-    both = sorted(varied & fixed)
+    both = sorted(fixed & set(space.names))
     if both:
-        raise ParameterError(f"--fix {', '.join(both)}: also given to {option}; a parameter "
-                             "is either fixed or " + ("fitted" if option == "--fit" else
-                                                      "varied") + ", not both")
-    return ParameterSpace.from_specs(vary or [], dist.value, _base(params, fix))
+        role = "fitted" if option == "--fit" else "varied"
+        given = f"given to {option}" if vary else f"{role} by default (Table I ranges)"
+        raise ParameterError(f"--fix {', '.join(both)}: also {given}; a parameter is either "
+                             f"fixed or {role}, not both")
+    return space
 
 
 def _check(overwrite: bool, **targets: Path | None) -> None:
