@@ -37,7 +37,7 @@ import numpy as np
 
 from ..results import State, Status
 from .grid import Grid, Points, Region
-from .lifecycle import bind_to_parent
+from .lifecycle import bind_to_parent, sigint_ignored
 from .lock import store_lock
 from .methods import PointResult, Threshold, get_method, threshold_key
 from .store import VARIABLES, StoreError, SweepStore, open_store
@@ -146,11 +146,16 @@ def single_threaded() -> None:
     threadpool_limits(limits=1)
 
 
-def _pool_worker() -> None:
-    """Initializer of a local pool worker: one BLAS thread, bound to its parent (it ignores
-    Ctrl-C and ends when the parent dies, see :mod:`neurogel.sweep.lifecycle`)."""
+def _pool_worker(parent: int) -> None:
+    """Initializer of a local pool worker: one BLAS thread, bound to its parent ``parent``
+    (it ignores Ctrl-C and ends when the parent dies, see :mod:`neurogel.sweep.lifecycle`)."""
     single_threaded()
-    bind_to_parent()
+    bind_to_parent(parent)
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(max_workers=workers, initializer=_pool_worker,
+                               initargs=(os.getpid(),))
 
 
 def _stop(pool: ProcessPoolExecutor) -> None:
@@ -193,7 +198,7 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
     """Blocks on a process pool; a pool broken by a dead worker is replaced and the blocks
     that were in flight are submitted again (at most ``max_restarts`` times)."""
     it = iter(tasks)
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_pool_worker)
+    pool = _pool(workers)
     running: dict[Future[Any], BlockTask] = {}
     retry: list[BlockTask] = []
     restarts = 0
@@ -204,7 +209,8 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
             if task is None:
                 return
             try:
-                running[pool.submit(evaluate_block, task)] = task
+                with sigint_ignored():       # the first submit forks the workers
+                    running[pool.submit(evaluate_block, task)] = task
             except BrokenProcessPool:
                 retry.append(task)
                 return
@@ -230,7 +236,7 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
                     raise BrokenProcessPool(f"a worker process died {restarts} times; the "
                                             "finished blocks are stored, re-run to resume")
                 pool.shutdown(wait=False, cancel_futures=True)
-                pool = ProcessPoolExecutor(max_workers=workers, initializer=_pool_worker)
+                pool = _pool(workers)
                 retry.extend(running.values())
                 running.clear()
     except BaseException:

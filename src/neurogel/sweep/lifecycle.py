@@ -4,7 +4,9 @@ A pool worker (local process or Dask worker) calls :func:`bind_to_parent` when i
 
 * SIGINT is ignored in the worker: Ctrl-C reaches the whole process group, and only the
   parent, which owns the store, reacts to it (it stops submitting, cancels what is queued
-  and prints one line); the workers then end with the pool, without a traceback each;
+  and prints one line); the workers then end with the pool, without a traceback each.
+  The parent forks its workers inside :func:`sigint_ignored`, so that a Ctrl-C arriving
+  between the fork and the worker's initializer is ignored as well;
 * the worker ends itself when its parent dies, ``kill -9`` included.  On Linux the kernel
   sends it SIGTERM (``prctl(PR_SET_PDEATHSIG)``); everywhere, a daemon thread compares
   ``os.getppid()`` with the parent's pid every :data:`POLL_SECONDS` and exits the process
@@ -20,8 +22,10 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 
-__all__ = ["POLL_SECONDS", "bind_to_parent"]
+__all__ = ["POLL_SECONDS", "bind_to_parent", "sigint_ignored"]
 
 #: Seconds between two checks of the parent by the watchdog thread.
 POLL_SECONDS = 1.0
@@ -43,12 +47,30 @@ def _watch(parent: int) -> None:
         time.sleep(POLL_SECONDS)
 
 
-def bind_to_parent() -> None:
-    """Ignore SIGINT and end this process when its parent dies (see the module docstring)."""
-    parent = os.getppid()
+def bind_to_parent(parent: int | None = None) -> None:
+    """Ignore SIGINT and end this process when its parent dies (see the module docstring).
+
+    ``parent`` is the pid of the parent as the parent saw it (``os.getpid()`` there, passed
+    to the worker): a parent killed between the fork and this call is then noticed too.
+    """
+    parent = os.getppid() if parent is None else parent
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _death_signal()
     if os.getppid() != parent:       # the parent died before the death signal was armed
         os._exit(1)
     threading.Thread(target=_watch, args=(parent,), name="neurogel-parent-watch",
                      daemon=True).start()
+
+
+@contextmanager
+def sigint_ignored() -> Iterator[None]:
+    """Ignore SIGINT in this (main) thread for the block: processes forked in it inherit the
+    setting.  Outside the main thread, where signals cannot be set, nothing changes."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)

@@ -1,0 +1,129 @@
+"""One writer per store, clean stops: the lock, concurrent sweeps, workers orphaned by
+``kill -9`` and Ctrl-C (each test is subprocess-based, small and bounded in time)."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+
+CLI = [sys.executable, "-m", "neurogel.cli.main"]
+GRID = ["--grid", "Q=0.031:0.05:30", "--grid", "eps=1e-3,1e-2"]
+HOLD = ("import sys\nfrom neurogel.sweep import store_lock\n"
+        "with store_lock(sys.argv[1]):\n    print('held', flush=True)\n    sys.stdin.read()\n")
+
+
+def _env() -> dict[str, str]:
+    src = str(Path(__import__("neurogel").__file__).parents[1])
+    return {**os.environ, "PYTHONPATH": src, "OPENBLAS_NUM_THREADS": "1"}
+
+
+def _holder(store: Path) -> subprocess.Popen:
+    proc = subprocess.Popen([sys.executable, "-c", HOLD, str(store)], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, text=True, env=_env())
+    assert proc.stdout is not None and proc.stdout.readline().strip() == "held"
+    return proc
+
+
+def _sweep(store: Path, *extra: str, **kw) -> subprocess.Popen:
+    return subprocess.Popen([*CLI, "sweep", *GRID, "--store", str(store), "--quiet", *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=_env(), **kw)
+
+
+def _workers(pid: int, n: int, timeout: float = 90.0) -> list[psutil.Process]:
+    """The pool workers of ``pid`` once ``n`` of them run."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        kids = psutil.Process(pid).children()
+        if len(kids) >= n:
+            return kids
+        time.sleep(0.2)
+    pytest.fail(f"the sweep did not start {n} workers within {timeout} s")
+
+
+def test_a_second_writer_fails_at_once_naming_the_holder(tmp_path):
+    from neurogel.sweep import StoreLocked, store_lock
+    from neurogel.sweep.lock import lock_path
+
+    store = tmp_path / "s.zarr"
+    holder = _holder(store)
+    try:
+        with pytest.raises(StoreLocked, match=rf"being written by process {holder.pid} on"):
+            with store_lock(store):
+                pass
+        t0 = time.monotonic()
+        cli = _sweep(store, "--method", "eps0", "--workers", "1")
+        _, err = cli.communicate(timeout=60)
+        assert cli.returncode == 2 and f"process {holder.pid}" in err and "--wait" in err
+        assert "Traceback" not in err and time.monotonic() - t0 < 30
+        assert not store.exists()
+    finally:
+        holder.communicate("", timeout=30)
+    with store_lock(store, wait=1.0):
+        assert lock_path(store).exists()
+
+
+def test_wait_takes_the_lock_when_the_holder_ends(tmp_path):
+    store = tmp_path / "s.zarr"
+    holder = _holder(store)
+    waiting = _sweep(store, "--method", "eps0", "--workers", "1", "--wait", "--json")
+    time.sleep(1.0)
+    assert waiting.poll() is None          # still waiting for the lock
+    holder.communicate("", timeout=30)
+    out, err = waiting.communicate(timeout=120)
+    assert waiting.returncode == 0, err
+    assert json.loads(out)["computed"] == 60
+
+
+def test_concurrent_identical_sweeps_compute_each_point_once(tmp_path):
+    """Two sweeps started together both computed everything; of three, one crashed on the
+    rename of its temporary store and left it behind."""
+    store = tmp_path / "race.zarr"
+    procs = [_sweep(store, "--method", "eps0", "--workers", "1", "--wait", "--json")
+             for _ in range(3)]
+    results = [p.communicate(timeout=180) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0, 0], [r[1] for r in results]
+    summaries = [json.loads(out) for out, _ in results]
+    assert sorted(s["computed"] for s in summaries) == [0, 0, 60]
+    assert all(s["complete"] for s in summaries)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".race.zarr.lock", "race.zarr"]
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process tree of Linux")
+def test_pool_workers_end_when_the_sweep_is_killed(tmp_path):
+    """After `kill -9` of a --workers 2 sweep both workers stayed alive under PID 1."""
+    sweep = _sweep(tmp_path / "k.zarr", "--method", "full", "--workers", "2",
+                   "--chunk-points", "1")
+    workers = _workers(sweep.pid, 2)
+    sweep.kill()
+    gone, alive = psutil.wait_procs(workers, timeout=15)
+    for orphan in alive:
+        orphan.kill()
+    sweep.communicate(timeout=30)
+    assert not alive, f"orphaned workers: {[p.pid for p in alive]}"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process groups of Linux")
+def test_ctrl_c_prints_one_line_and_no_worker_traceback(tmp_path):
+    """Ctrl-C (SIGINT to the process group) printed a KeyboardInterrupt traceback per worker."""
+    store = tmp_path / "c.zarr"
+    sweep = _sweep(store, "--method", "full", "--workers", "2", "--chunk-points", "1",
+                   start_new_session=True)
+    workers = _workers(sweep.pid, 2)
+    os.killpg(sweep.pid, signal.SIGINT)
+    _, err = sweep.communicate(timeout=60)
+    assert sweep.returncode == 130
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err
+    assert [line for line in err.splitlines() if line.strip()] == [
+        f"interrupted: finished blocks are stored in {store}; run the same command again to "
+        "resume"]
+    gone, alive = psutil.wait_procs(workers, timeout=15)
+    assert not alive
