@@ -67,5 +67,6 @@ nav:
       - Explorer: api/explorer.md
       - Figures and report: api/figures.md
   - CLI reference: cli.md
+  - "Guarantees: outputs, exit codes, limits, locks": guarantees.md
   - Errata: errata.md
   - Benchmarks: benchmarks.md

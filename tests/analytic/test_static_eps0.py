@@ -102,3 +102,22 @@ def test_shift_invariance():
     q = p.replace(Q=p.Q + 0.7, Qc=p.Qc + 0.7, Qmu=p.Qmu + 0.7)
     assert static_eps0.static_length(p).length == pytest.approx(
         static_eps0.static_length(q).length, rel=1e-10)
+
+
+@pytest.mark.parametrize("w", [0.99, 0.999, 0.9999])
+def test_length_near_w_1_matches_the_direct_solution(w):
+    """At w -> 1 the mean density 1 - J/l cancelled to a non-positive number and
+    `static --Q 0.1 --w 0.999` failed with a math domain error; the length now agrees with
+    the direct collocation solution."""
+    p = Dimensionless(w=w, Q=0.1)
+    r = static_eps0.static_length(p)
+    assert r.success and abs(r.residual) < 1e-10
+    sol = direct_eps0_static(p, r.length * 1.2)
+    assert sol.p[0] == pytest.approx(r.length, rel=1e-6)
+
+
+def test_the_log_mean_density_is_finite_up_to_w_1():
+    for w in (0.999, 1 - 1e-6, 1 - 1e-9):
+        p = Dimensionless(w=w, Q=0.1)
+        for ell in (1e-6, 1e-3, 1.0, 1e3):
+            assert math.isfinite(static_eps0.mass_residual(ell, p))

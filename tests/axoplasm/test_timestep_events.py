@@ -65,3 +65,28 @@ def test_geometric_limit_rejects_inconsistent_ratios():
     assert geometric_limit([0.0, 1.0, 1.5, 1.6], 1) is None          # ratios 0.5 then 0.2
     assert geometric_limit([0.0, 1.0, 2.0, 3.0], 1) is None          # no decay
     assert geometric_limit([0.0, 1.0], 1) is None
+
+
+@pytest.mark.parametrize(("load", "static"), [(P.Qmu, False), (P.Qmu - 0.01, False),
+                                              (P.Qmu + 1e-6, True), (math.nan, True)])
+def test_no_static_state_on_the_collapse_side_of_Qmu(load, static):
+    """`simulate --Q 0.03 --eps 1e-8` (Q = Qmu) decided static from a slow shrinking mode;
+    the state rule (collapse for a load at rest <= Q_mu) now holds in the time solver too."""
+    t = np.arange(2000) * DT
+    lengths = 0.3 + 0.01 * np.exp(-5e-6 * t)
+    mon = StateMonitor(P, static_tol=1e-6, motile_tol=1e-4, interval=DT,
+                       collapse_length=1e-3, rest_load=load)
+    decisions = [mon.add(k * DT, float(x), 0.0) for k, x in enumerate(lengths)]
+    states = {d.state for d in decisions if d is not None}
+    assert (State.STATIC in states) is static
+    assert mon.static_possible is static
+
+
+def test_a_run_at_Q_equal_Qmu_is_never_static():
+    from neurogel.axoplasm import AxoplasmProblem, simulate
+    from neurogel.axoplasm.timestep import default_budget, default_start
+
+    p = Dimensionless(Q=0.03, Qmu=0.03, eps=1e-8)       # as `neurogel simulate` starts it
+    l0, rho0 = default_start(p)
+    r = simulate(AxoplasmProblem(p, l0=l0, t_end=default_budget(p), rho0=rho0))
+    assert r.state in (State.COLLAPSE, State.UNDECIDED)
