@@ -3,7 +3,8 @@
 =====  ==================================================================================
 code   meaning
 =====  ==================================================================================
-0      a decided answer (a state collapse / static / motile, a number with its status)
+0      a decided answer (a state collapse / static / motile, a number with its status, or
+       "no such state here", status NO_SOLUTION)
 1      a solver failure or an undecided state (the output still says which, with ``null``
        for the values that were not computed), or an operating-system failure while working
 2      bad input: an invalid option, parameter, file or output location, refused before
@@ -26,7 +27,7 @@ from typing import Any, TypeVar
 import typer
 
 from ..parameters import ParameterError
-from ..results import State
+from ..results import State, Status
 
 __all__ = ["ANSWER", "BAD_INPUT", "FAILURE", "INTERRUPTED", "exit_for", "fail", "finish",
            "guarded", "is_decided"]
@@ -47,10 +48,14 @@ def is_decided(state: object) -> bool:
 
 
 def exit_for(state: object = None, status: int | None = None) -> int:
-    """Exit code of a result: 0 when decided (or, without a state, a non-negative status)."""
+    """Exit code of a result: 0 when decided; without a state, 0 for a non-negative status
+    or :attr:`~neurogel.results.Status.NO_SOLUTION` (the state asked about does not exist
+    there: a decided answer, e.g. no static state to test for stability above Q_s)."""
     if state is not None:
         return ANSWER if is_decided(state) else FAILURE
-    return ANSWER if status is None or int(status) >= 0 else FAILURE
+    if status is None or int(status) >= 0 or int(status) == Status.NO_SOLUTION:
+        return ANSWER
+    return FAILURE
 
 
 def finish(state: object = None, status: int | None = None) -> None:
