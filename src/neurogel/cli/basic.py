@@ -174,3 +174,4 @@ def threshold(
     if math.isfinite(out["Q_s"]):
         out["Q_s_Pa"] = out["Q_s"] * ph.scales.stress.magnitude
     emit(out, as_json, "stalling threshold")
+    finish(status=out["status"])

@@ -21,7 +21,7 @@ disk) exits 1, :class:`KeyboardInterrupt` exits 130, each with one line and no t
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any, TypeVar
 
 import typer
@@ -30,7 +30,7 @@ from ..parameters import ParameterError
 from ..results import State, Status
 
 __all__ = ["ANSWER", "BAD_INPUT", "FAILURE", "INTERRUPTED", "exit_for", "fail", "finish",
-           "guarded", "is_decided"]
+           "finish_all", "guarded", "is_decided"]
 
 ANSWER = 0
 FAILURE = 1
@@ -63,6 +63,13 @@ def finish(state: object = None, status: int | None = None) -> None:
     code = exit_for(state, status)
     if code != ANSWER:
         raise typer.Exit(code=code)
+
+
+def finish_all(states: Iterable[object]) -> None:
+    """Leave with 1 when any of several results (e.g. before and after a treatment, or one
+    per tip force) is not decided."""
+    if not all(is_decided(s) for s in states):
+        raise typer.Exit(code=FAILURE)
 
 
 def fail(exc: BaseException | str, code: int = BAD_INPUT) -> None:

@@ -11,6 +11,7 @@ import typer
 
 from ..physical import PhysicalParameters
 from .app import app
+from .exits import finish_all
 from .options import (
     AOpt,
     EpsOpt,
@@ -94,6 +95,7 @@ def treat(
            "before": before, "after": after}
     if as_json:
         emit(out, True)
+        finish_all((before["state"], after["state"]))
         return
     changed = {k: (v, q.to_dict()[k]) for k, v in p.to_dict().items() if q.to_dict()[k] != v}
     console.print(f"treatments: {', '.join(out['treatments'])}  (method {method.value})")
@@ -102,6 +104,7 @@ def treat(
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
             for k in before if k not in ("method",)}
     emit(rows, False, "neurite state before -> after")
+    finish_all((before["state"], after["state"]))
 
 
 def _fmt(v: Any) -> str:
@@ -139,11 +142,12 @@ def tow(
            "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s, "responses": rs}
     if as_json:
         emit(out, True)
-        return
-    emit({k: v for k, v in out.items() if k != "responses"}, False, "towing thresholds")
-    for r in rs:
-        emit({k: r[k] for k in ("force_pN", "Q", "state", "length_um", "velocity_um_per_h",
-                                "message")}, False, f"tip force {r['force_pN']:.4g} pN")
+    else:
+        emit({k: v for k, v in out.items() if k != "responses"}, False, "towing thresholds")
+        for r in rs:
+            emit({k: r[k] for k in ("force_pN", "Q", "state", "length_um", "velocity_um_per_h",
+                                    "message")}, False, f"tip force {r['force_pN']:.4g} pN")
+    finish_all(r["state"] for r in rs)
 
 
 @app.command()
