@@ -92,3 +92,19 @@ def test_the_temporary_keeps_the_suffix_for_writers_that_choose_a_format_by_it(t
     write_output(tmp_path / "fig.pdf", lambda tmp: (seen.append(tmp.suffix), tmp.touch()),
                  option="--plot")
     assert seen == [".pdf"] and (tmp_path / "fig.pdf").exists()
+
+
+def test_a_folder_of_other_files_is_not_filled_unless_asked(tmp_path):
+    from neurogel.outputs import check_output_folder
+
+    assert check_output_folder(tmp_path / "new", option="--out", marker="manifest.json")
+    assert check_output_folder(tmp_path, option="--out", marker="manifest.json")   # empty
+    (tmp_path / "thesis.tex").write_text("mine")
+    with pytest.raises(OutputError, match="did not write"):
+        check_output_folder(tmp_path, option="--out", marker="manifest.json")
+    assert check_output_folder(tmp_path, option="--out", marker="manifest.json",
+                               overwrite=True)
+    (tmp_path / "manifest.json").write_text("{}")
+    assert check_output_folder(tmp_path, option="--out", marker="manifest.json")
+    with pytest.raises(OutputError, match="not a folder"):
+        check_output_folder(tmp_path / "thesis.tex", option="--out", marker="manifest.json")

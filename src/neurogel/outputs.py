@@ -13,6 +13,9 @@ this module, in two steps:
    :func:`os.replace`.  A failure or an interruption removes the temporary and leaves the
    target as it was.
 
+A command that fills a folder with files of its own (``reproduce --out``) checks it with
+:func:`check_output_folder`: a folder of other files is not written into unless asked.
+
 Refusals raise :class:`OutputError`, a :class:`~neurogel.parameters.ParameterError` (bad
 input, exit code 2) that names the option.
 """
@@ -28,7 +31,8 @@ from pathlib import Path
 
 from .parameters import ParameterError
 
-__all__ = ["OutputError", "check_output", "is_neurogel_store", "write_output"]
+__all__ = ["OutputError", "check_output", "check_output_folder", "is_neurogel_store",
+           "write_output"]
 
 
 class OutputError(ParameterError):
@@ -98,6 +102,31 @@ def check_output(path: str | Path, *, option: str, overwrite: bool = False) -> P
                           "it is never emptied, even with --overwrite. Choose another name")
     if not path.is_dir() and not path.is_file():
         raise OutputError(f"{option} {str(path)!r} is neither a file nor a folder")
+    return path
+
+
+def check_output_folder(path: str | Path, *, option: str, marker: str,
+                        overwrite: bool = False) -> Path:
+    """Check a folder that a command fills with its own files, before any work.
+
+    The folder may be missing (its parent must then exist), empty, or hold ``marker`` (a
+    file the command writes there, e.g. ``manifest.json``: the command wrote the folder
+    before).  A folder of other files, a file, or a symbolic link is refused; with
+    ``overwrite`` a folder of other files is written into (nothing in it is removed).
+    """
+    path = Path(path)
+    if path.is_symlink():
+        raise OutputError(f"{option} {str(path)!r} is a symbolic link; give a folder")
+    if not path.exists():
+        return check_output(path, option=option)
+    if not path.is_dir():
+        raise OutputError(f"{option} {str(path)!r} exists and is not a folder")
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise OutputError(f"{option} {str(path)!r}: the folder is not writable")
+    if not overwrite and any(path.iterdir()) and not (path / marker).is_file():
+        raise OutputError(f"{option} {str(path)!r} holds files that neurogel did not write "
+                          f"(no {marker}); choose another folder, or pass --overwrite to "
+                          "write into it (nothing in it is removed)")
     return path
 
 

@@ -18,6 +18,9 @@ def reproduce(
     quick: Annotated[bool, typer.Option("--quick", help="Reduced resolution.")] = False,
     force: Annotated[bool, typer.Option("--force", help="Redraw figures whose inputs are "
                                         "unchanged.")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Write into a folder that holds other files (none is removed)."
+    )] = False,
 ) -> None:
     """Reproduce the paper's figures as PNG and PDF into --out (default ./neurogel-output),
     then write the self-contained report report.html beside them.
@@ -25,8 +28,16 @@ def reproduce(
     A figure whose files exist and whose inputs (version, --quick, source) are unchanged since
     the run recorded in manifest.json is reused; --force redraws it.
     """
+    from ..outputs import check_output_folder
     from ..parameters import ParameterError
+    from ..reproduce.manifest import MANIFEST_NAME
     from ..reproduce.run import reproduce as run
+
+    try:
+        check_output_folder(out, option="--out", marker=MANIFEST_NAME, overwrite=overwrite)
+    except ParameterError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
 
     labels = {"figures": "reproducing figures", "comparisons": "comparing with the paper"}
     with Progress() as bar:
