@@ -12,13 +12,13 @@ import pytest
 
 import neurogel.axoplasm
 from neurogel.analytic import growth_cone, metamodel
-from neurogel.analytic.neurite import NeuriteState, classify, neurite_state_metamodel
-from neurogel.neurite.whole import STATE_CODES, neurite_state, phase_grid, solve_neurite_full
-from neurogel.parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
-from neurogel.results import State, Status
+from neurogel.analytic.neurite import NeuriteState, neurite_state_metamodel
+from neurogel.neurite.whole import neurite_state, phase_grid, solve_neurite_full
+from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT, Dimensionless, ParameterError
+from neurogel.results import STATE_CODES, State, Status, classify
 
-MOTILE = PAPER_DEFAULTS.replace(Qmu=-0.02)
-COLLAPSED = PAPER_DEFAULTS.replace(vp=0.05)
+MOTILE = PAPER_TEXT.replace(Qmu=-0.02)
+COLLAPSED = PAPER_TEXT.replace(vp=0.05)
 
 
 def _ok(**kw):
@@ -94,7 +94,7 @@ def test_failed_static_solve_is_reported(use_steady):
 
 
 def test_invalid_input():
-    with pytest.raises(ParameterError, match="method"):
+    with pytest.raises(ParameterError, match="unknown route .*valid routes are"):
         neurite_state(PAPER_DEFAULTS, "exact")
     with pytest.raises(ParameterError, match="xtol"):
         solve_neurite_full(PAPER_DEFAULTS, xtol=0.0)

@@ -1,12 +1,13 @@
 """The whole neurite of Sec. IV.A: growth cone and axoplasm coupled by stress continuity.
 
 The tip load ``Q`` is common to the axoplasm and the growth cone.  With the axoplasm's
-stall loads ``Q_mu`` and ``Q_s`` and the growth cone's ``Q_gc``:
+stall loads ``Q_mu`` and ``Q_s`` and the growth cone's ``Q_gc``
+(:func:`neurogel.results.classify` at the load ``Q_gc``):
 
-* ``Q_gc < Q_mu``: collapse;
+* ``Q_gc <= Q_mu``: collapse;
 * ``Q_mu < Q_gc < Q_s``: static, the cone is stalled so ``Q = Q_gc`` and the length is the
   axoplasm's static length at that load (Eq. finite_length_axon);
-* ``Q_gc > Q_s``: motile, ``V_gc(Q) = V_n(Q)``.  With ``V_gc = (Q_gc - Q)/(2 sqrt(a) T)``,
+* ``Q_gc >= Q_s``: motile, ``V_gc(Q) = V_n(Q)``.  With ``V_gc = (Q_gc - Q)/(2 sqrt(a) T)``,
   ``T = tanh(L/(2 l_c))``, and the linear law ``V_n = K (Q - Q_s)`` this gives
 
       V = (Q_gc - Q_s) / (2 sqrt(a) T + 1/K),   K = (1 - w)(1 + f_eff)/sqrt(eta_eff),
@@ -21,26 +22,25 @@ import math
 from dataclasses import asdict, dataclass
 
 from ..parameters import Dimensionless
-from ..results import State
-from . import metamodel
+from ..results import State, StateLoads, classify, physical_kinds
+from . import growth_cone, metamodel
 
-__all__ = ["NeuriteState", "classify", "coupled_velocity", "neurite_state_metamodel"]
+__all__ = ["NeuriteState", "coupled_velocity", "neurite_state_metamodel"]
 
 
 @dataclass(frozen=True)
-class NeuriteState:
+class NeuriteState(StateLoads):
     """State of the whole neurite.
 
     ``length`` is the static length (``inf`` when motile, 0 when collapsed), ``velocity`` the
     steady tip velocity (0 unless motile), ``Q_tip`` the load at the axoplasm/cone junction.
+    The state follows from the three stall loads by :func:`neurogel.results.classify` at
+    ``Q = Q_gc``; :meth:`physical_values` gives lengths in um, velocities in um/h and the
+    loads in Pa and pN.
     """
 
-    state: State
-    length: float
-    velocity: float
-    Q_mu: float
-    Q_s: float
-    Q_gc: float
+    PHYSICAL = {**StateLoads.PHYSICAL, **physical_kinds(loads=("Q_tip",))}
+
     Q_tip: float
     method: str
 
@@ -52,28 +52,13 @@ class NeuriteState:
                     else v) for k, v in out.items()}
 
 
-def classify(Q_mu: float, Q_s: float, Q_gc: float) -> State:
-    """State from the order of the three stall loads.
-
-    Examples
-    --------
-    >>> classify(0.03, 0.055, 0.044).value
-    'static'
-    """
-    if Q_gc <= Q_mu:
-        return State.COLLAPSE
-    if Q_gc < Q_s:
-        return State.STATIC
-    return State.MOTILE
-
-
 def coupled_velocity(p: Dimensionless, Q_s: float, slope: float) -> tuple[float, float]:
     """Velocity and tip load of the motile neurite for an axoplasm law ``V_n = slope (Q - Q_s)``.
 
-    Returns ``(V, Q_tip)`` solving ``V_gc(Q) = V_n(Q)``.
+    Returns ``(V, Q_tip)`` solving ``V_gc(Q) = V_n(Q)`` with the growth-cone law of
+    :mod:`neurogel.analytic.growth_cone`, ``V_gc = (Q_gc - Q) / C``.
     """
-    T = math.tanh(p.gc_length_ratio)
-    V = (p.Q_gc - Q_s) / (2.0 * math.sqrt(p.a) * T + 1.0 / slope)
+    V = (growth_cone.stall_load(p) - Q_s) / (growth_cone.compliance(p) + 1.0 / slope)
     return V, Q_s + V / slope
 
 
@@ -86,11 +71,14 @@ def neurite_state_metamodel(
 
     Examples
     --------
-    >>> s = neurite_state_metamodel(Dimensionless())  # the paper's default point
+    >>> s = neurite_state_metamodel(Dimensionless())  # Table I
     >>> s.state.value, round(s.length, 4)
-    ('static', 0.5655)
+    ('static', 0.7388)
+    >>> from neurogel.parameters import PAPER_TEXT  # the paper's rounded point
+    >>> round(neurite_state_metamodel(PAPER_TEXT).length, 4)
+    0.5655
     """
-    Q_mu, Q_gc = p.Qmu, p.Q_gc
+    Q_mu, Q_gc = p.Qmu, growth_cone.stall_load(p)
     Q_s = metamodel.threshold(p, n, m)
     state = classify(Q_mu, Q_s, Q_gc)
     if state is State.COLLAPSE:

@@ -37,7 +37,7 @@ threshold).  From the samples ``(t_k, l_k, V_k)``:
   over which ``l`` grew by at least three tail lengths (the remaining correction is then
   below the spread / 19).
 * a static state is never decided at a tip load at rest ``Q <= Q_mu`` (the collapse side of
-  the microtubule stall load, :func:`neurogel.analytic.neurite.classify`): there the static
+  the microtubule stall load, :func:`neurogel.results.classify`): there the static
   length of Eq. eq_integ_length is zero, and at small ``eps`` the shrinking is so slow
   (rate ~ eps (Q_mu - Q)) that its slow mode alone would look converged.  Such a run ends
   collapsed or undecided, as the eps -> 0, meta-model and full routes say.
@@ -52,9 +52,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..analytic.neurite import classify
 from ..parameters import Dimensionless
-from ..results import State
+from ..results import State, classify
 
 __all__ = ["Decision", "StateMonitor", "tail_length"]
 

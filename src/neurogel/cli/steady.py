@@ -12,6 +12,7 @@ from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
 from ..limits import check_memory, collocation_bytes
 from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
+from ..results import State, classify
 from .app import app
 from .exits import finish
 from .options import (
@@ -53,16 +54,16 @@ def velocity(
     check_memory(collocation_bytes(n), f"--n {n}")
     thr = stalling_threshold(p, n=n)
     wave = solve_travelling_wave(p, n=n)
-    motile = wave.success and thr.success and p.Q >= thr.Q_s
-    state = ("motile" if motile else "collapse" if p.Q <= p.Qmu else "static") \
-        if wave.success and thr.success else "failed"
+    state = classify(p.Qmu, thr.Q_s, p.Q) if wave.success and thr.success else State.FAILED
     failed = wave if not wave.success else thr
-    velocity = wave.velocity if motile else 0.0 if state != "failed" else math.nan
+    velocity = (wave.velocity if state is State.MOTILE else 0.0) if state is not State.FAILED \
+        else math.nan
     out: dict[str, Any] = {
         "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s if thr.success else math.nan,
-        "state": state, "wave_velocity": wave.velocity if wave.success else math.nan,
+        "state": state.value, "wave_velocity": wave.velocity if wave.success else math.nan,
         "velocity": velocity, "status": int(failed.status), "message": failed.message,
-        "velocity_um_per_h": velocity * _scales(p, phys).velocity.magnitude,
+        "velocity_um_per_h": float(_scales(p, phys).to_physical("velocity", velocity)
+                                   .to("um/h").magnitude),
     }
     emit(out, as_json, "travelling-wave velocity")
     _report_failure(out, as_json)
@@ -87,12 +88,11 @@ def stability(
         "method": "full", "Q": p.Q, "length": r.length, "stable": r.stable if r.success else None,
         "leading_rate": r.leading_rate, "leading_eigenvalue_real": lead.real,
         "leading_eigenvalue_imag": lead.imag,
-        "n_unstable": int(sum(1 for z in r.eigenvalues if z.real >= 0)) if r.success else None,
-        "status": int(r.status), "message": r.message,
+        "n_unstable": r.n_unstable if r.success else None, "status": int(r.status),
+        "message": r.message,
     }
     if r.success:
-        out["relaxation_time_s"] = _scales(p, phys).time.magnitude / r.leading_rate \
-            if r.leading_rate > 0 else math.inf
+        out["relaxation_time_s"] = r.physical_values(_scales(p, phys))["relaxation_time_s"]
     if as_json:
         out["eigenvalues_real"] = [z.real for z in r.eigenvalues[:n_eigenvalues]]
         out["eigenvalues_imag"] = [z.imag for z in r.eigenvalues[:n_eigenvalues]]

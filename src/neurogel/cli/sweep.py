@@ -27,6 +27,7 @@ from rich.text import Text
 from ..limits import check_memory, sweep_bytes
 from ..outputs import check_output, write_output
 from ..parameters import Dimensionless
+from ..sweep.methods import METHODS
 from .app import app
 from .exits import INTERRUPTED
 from .options import (
@@ -42,19 +43,12 @@ from .options import (
     WOpt,
     build_params,
     console,
-    fail,
     guarded,
     to_jsonable,
 )
 
-
-class SweepMethod(StrEnum):
-    """Per-point evaluators of :data:`neurogel.sweep.methods.METHODS`."""
-
-    full = "full"
-    simulate = "simulate"
-    metamodel = "metamodel"
-    eps0 = "eps0"
+#: The routes with a point evaluator (:data:`neurogel.sweep.methods.METHODS`).
+SweepMethod = StrEnum("SweepMethod", {name: name for name in METHODS})
 
 
 class Executor(StrEnum):
@@ -175,7 +169,7 @@ def _summary_dict(s: Any) -> dict[str, Any]:
 
 def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor: Executor,
          scheduler: str | None, chunk_points: int, show: bool, wait: bool) -> Any:
-    from ..sweep import MethodUnavailable, run_sweep
+    from ..sweep import run_sweep
 
     local = executor is Executor.processes and scheduler is None
     try:
@@ -184,8 +178,6 @@ def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor:
                              scheduler=scheduler,
                              dask_workers=None if local or scheduler else (workers or 2),
                              chunk_points=chunk_points, progress=bar, wait=wait)
-    except MethodUnavailable as exc:
-        fail(exc)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: finished blocks are stored in {store}; run the same "
                    "command again to resume", err=True)

@@ -40,14 +40,6 @@ class Sampler(StrEnum):
     lhs = "lhs"
 
 
-class Executor(StrEnum):
-    """Who evaluates the sample."""
-
-    auto = "auto"
-    sweep = "sweep"
-    chunks = "chunks"
-
-
 _S = "Parameter space"
 _R = "Running"
 VaryOpt = Annotated[list[str] | None, typer.Option(
@@ -65,11 +57,9 @@ PhysOpt = Annotated[Path | None, typer.Option(
 SeedOpt = Annotated[int, typer.Option("--seed", help="Random seed (reproducible runs).")]
 RouteOpt = Annotated[Route, typer.Option("--route", help="Whole-neurite model.",
                                          rich_help_panel=_R)]
-ExecOpt = Annotated[Executor, typer.Option(
-    "--executor", help="sweep: the sweep engine (meta-model); chunks: chunked runner; auto: "
-    "sweep for the meta-model, chunks for the full route.", rich_help_panel=_R)]
 StoreOpt = Annotated[Path | None, typer.Option(
-    "--store", help="Zarr store of the evaluated sample (created or resumed).",
+    "--store", help="Zarr sweep store of the evaluated sample (created, or resumed when it "
+    "holds the same sample and route).",
     rich_help_panel=_R)]
 WorkersOpt = Annotated[int | None, typer.Option(
     "--workers", min=1, help="Local worker processes (default: one per core).",
@@ -137,9 +127,9 @@ def uq(
     sampler: Annotated[Sampler, typer.Option("--sampler", help="Sampling design.")] =
     Sampler.random,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
-    store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
-    out: OutOpt = None, overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
+    route: RouteOpt = Route.metamodel, store: StoreOpt = None, workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
+    as_json: JsonOpt = False,
 ) -> None:
     """Probability of each state and distributions of velocity (um/h) and length (um)."""
     from ..uq.propagate import QUANTILES, propagate
@@ -148,8 +138,7 @@ def uq(
     check_memory(sample_bytes(n, space.dimension), f"--n {n}")
     _check(overwrite, out=out)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
-                    executor=executor.value, store=store, workers=workers,
-                    scheduler=scheduler, level=level)
+                    store=store, workers=workers, scheduler=scheduler, level=level)
     s = res.summary
     _write(s, out, overwrite)
     table: dict[str, Any] = {"samples": n, "seed": seed, "parameters": " ".join(space.names)}
@@ -183,9 +172,9 @@ def sensitivity(
         "repeatable.")] = None,
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, executor: ExecOpt = Executor.auto,
-    store: StoreOpt = None, workers: WorkersOpt = None, scheduler: SchedulerOpt = None,
-    out: OutOpt = None, overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
+    route: RouteOpt = Route.metamodel, store: StoreOpt = None, workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
+    as_json: JsonOpt = False,
 ) -> None:
     """Sobol' indices (first order S1, total ST, with intervals) of the chosen outputs."""
     from ..uq.sensitivity import DEFAULT_OUTPUTS, ranking, sobol_indices
@@ -194,8 +183,8 @@ def sensitivity(
     check_memory(sample_bytes(n * (space.dimension + 2), space.dimension), f"--n {n}")
     _check(overwrite, out=out)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
-                       route=route.value, level=level, executor=executor.value, store=store,
-                       workers=workers, scheduler=scheduler)
+                       route=route.value, level=level, store=store, workers=workers,
+                       scheduler=scheduler)
     _write(ds, out, overwrite)
     if as_json:
         from .options import to_jsonable

@@ -26,17 +26,17 @@ import xarray as xr
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless, ParameterError
-from ..results import State, provenance
+from ..results import STATE_CODES, State, classify, provenance
+from ..sweep.grid import phase_grid
 from .parameters import MotorParameters
 from .stability import fastest_mode, threshold
 from .waves import stalling_threshold
 
-__all__ = ["AXES", "ROUTES", "STATE_CODES", "phase_diagram", "axoplasm_state"]
+__all__ = ["AXES", "ROUTES", "phase_diagram", "axoplasm_state"]
 
 #: Groups that can span a phase plane.
 AXES = ("w", "a", "eps", "Q", "Qc", "Qmu", "D", "tau_c")
 #: Integer codes of the axoplasm state stored in the ``state`` variable.
-STATE_CODES = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
 
 
 ROUTES = ("metamodel", "waves")
@@ -50,10 +50,7 @@ def axoplasm_state(p: Dimensionless, Q_s: float | None = None) -> State:
     >>> axoplasm_state(Dimensionless(Q=0.0)).value, axoplasm_state(Dimensionless(Q=1.0)).value
     ('collapse', 'motile')
     """
-    if p.Q <= p.Qmu:
-        return State.COLLAPSE
-    q_s = metamodel.threshold(p) if Q_s is None else Q_s
-    return State.STATIC if p.Q < q_s else State.MOTILE
+    return classify(p.Qmu, metamodel.threshold(p) if Q_s is None else Q_s, p.Q)
 
 
 def _point(p: Dimensionless, m: MotorParameters, name: str, value: float
@@ -83,10 +80,10 @@ def phase_diagram(
     Returns
     -------
     xarray.Dataset
-        On dims ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`, -1 where the threshold
-        could not be computed), ``Q_s``, ``Qc_star``
-        (instability threshold), ``unstable`` (bool), ``growth_rate`` and ``wavelength`` of
-        the fastest mode (``nan`` where stable).
+        On dims ``(y, x)``: ``state`` (codes of :data:`neurogel.results.STATE_CODES`, failed
+        where the threshold could not be computed), ``Q_s``, ``Qc_star`` (instability
+        threshold), ``unstable`` (bool), ``growth_rate`` and ``wavelength`` of the fastest mode
+        (``nan`` where stable).
 
     Examples
     --------
@@ -103,36 +100,29 @@ def phase_diagram(
     if route not in ROUTES:
         raise ParameterError(f"parameter 'route' given {route!r}; valid routes are "
                              f"{list(ROUTES)}")
-    xs_a, ys_a = np.asarray(xs, float), np.asarray(ys, float)
-    if xs_a.ndim != 1 or ys_a.ndim != 1 or not xs_a.size or not ys_a.size:
-        raise ParameterError("parameters 'xs' and 'ys' must be non-empty 1-D sequences")
-    shape = (ys_a.size, xs_a.size)
-    state = np.empty(shape, dtype=np.int8)
-    unstable = np.zeros(shape, dtype=bool)
-    q_s, qc_star, rate, lam = (np.full(shape, math.nan) for _ in range(4))
-    cache: dict[tuple[Dimensionless, MotorParameters], tuple[float, float, float]] = {}
-    for i, yv in enumerate(ys_a):
-        for j, xv in enumerate(xs_a):
-            p, m = _point(*_point(params, motors, y, float(yv)), x, float(xv))
-            key = (p.replace(Q=0.0), m)  # neither threshold depends on the tip load
-            if key not in cache:
-                qc = threshold(p, m).Qc
-                k, s = fastest_mode(p, m) if p.Qc > qc else (math.nan, math.nan)
-                qs = (metamodel.threshold(p) if route == "metamodel" else
-                      stalling_threshold(p, m).Q_s)
-                cache[key] = (qc, s, 2.0 * math.pi / k, qs)
-            qc_star[i, j], rate[i, j], lam[i, j], q_s[i, j] = cache[key]
-            state[i, j] = (STATE_CODES[axoplasm_state(p, q_s[i, j])]
-                           if math.isfinite(q_s[i, j]) else -1)
-            unstable[i, j] = p.Qc > qc_star[i, j]
+    cache: dict[tuple[Dimensionless, MotorParameters], tuple[float, float, float, float]] = {}
+
+    def point(xv: float, yv: float) -> dict[str, float | int | bool]:
+        p, m = _point(*_point(params, motors, y, yv), x, xv)
+        key = (p.replace(Q=0.0), m)  # neither threshold depends on the tip load
+        if key not in cache:
+            qc = threshold(p, m).Qc
+            k, s = fastest_mode(p, m) if p.Qc > qc else (math.nan, math.nan)
+            qs = (metamodel.threshold(p) if route == "metamodel" else
+                  stalling_threshold(p, m).Q_s)
+            cache[key] = (qc, s, 2.0 * math.pi / k, qs)
+        qc_star, rate, lam, q_s = cache[key]
+        return {"state": STATE_CODES[axoplasm_state(p, q_s) if math.isfinite(q_s)
+                                     else State.FAILED],
+                "Q_s": q_s, "Qc_star": qc_star, "unstable": p.Qc > qc_star,
+                "growth_rate": rate, "wavelength": lam}
+
+    variables = {"state": (np.int8, STATE_CODES[State.FAILED]), "Q_s": (float, math.nan),
+                 "Qc_star": (float, math.nan), "unstable": (bool, False),
+                 "growth_rate": (float, math.nan), "wavelength": (float, math.nan)}
     attrs = provenance(method=f"{route} stalling threshold + linear stability of the cortex",
                        route=route,
                        x=x, y=y, state_codes=str({str(k): v for k, v in STATE_CODES.items()}),
                        **{f"param_{k}": v for k, v in params.to_dict().items()},
                        **{f"motor_{k}": v for k, v in motors.to_dict().items()})
-    dims = ("y", "x")
-    return xr.Dataset(
-        {"state": (dims, state), "Q_s": (dims, q_s), "Qc_star": (dims, qc_star),
-         "unstable": (dims, unstable),
-         "growth_rate": (dims, rate), "wavelength": (dims, lam)},
-        coords={"x": xs_a, "y": ys_a}, attrs=attrs)
+    return phase_grid(point, (x, xs), (y, ys), variables, attrs)

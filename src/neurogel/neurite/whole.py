@@ -28,27 +28,24 @@ import xarray as xr
 from scipy.optimize import brentq
 
 from ..analytic import growth_cone
-from ..analytic.neurite import NeuriteState, classify, neurite_state_metamodel
+from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import MESSAGES, State, Status, provenance
+from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, classify, provenance
+from ..routes import get_route
+from ..sweep import grid as sweep_grid
 
 __all__ = [
-    "METHODS",
     "FullNeuriteResult",
     "solve_neurite_full",
     "neurite_state_full",
     "neurite_state",
-    "STATE_CODES",
     "phase_grid",
 ]
 
-#: Routes to the whole-neurite state ("simulation": :mod:`neurogel.neurite.dynamics`).
-METHODS = ("metamodel", "full", "simulation")
-
 
 @dataclass(frozen=True)
-class FullNeuriteResult:
+class FullNeuriteResult(SolverResult):
     """Result of :func:`solve_neurite_full`: the state, the solver status and its message.
 
     ``nfev`` counts the travelling-wave solves of the coupling equation.
@@ -58,11 +55,6 @@ class FullNeuriteResult:
     status: Status
     message: str
     nfev: int = 0
-
-    @property
-    def success(self) -> bool:
-        """True when every axoplasm solve succeeded."""
-        return self.status.success
 
 
 def _failed(p: Dimensionless, Q_s: float, status: Status, message: str,
@@ -169,28 +161,15 @@ def neurite_state_full(p: Dimensionless) -> NeuriteState:
 
 
 def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
-    """Whole-neurite state by the ``"metamodel"`` (paper's), ``"full"`` (steady coupled) or
-    ``"simulation"`` (coupled time-dependent) route.
+    """Whole-neurite state by a route of :mod:`neurogel.routes`: ``"metamodel"`` (paper's),
+    ``"full"`` (steady coupled) or ``"simulation"`` (coupled time-dependent).
 
     Examples
     --------
     >>> neurite_state(Dimensionless()).state.value
     'static'
     """
-    if method == "metamodel":
-        return neurite_state_metamodel(p)
-    if method == "full":
-        return neurite_state_full(p)
-    if method == "simulation":
-        from .dynamics import simulate_neurite
-
-        return simulate_neurite(p).state
-    raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
-                         f"{list(METHODS)}")
-
-
-#: Integer codes of the states in phase grids.
-STATE_CODES = {State.FAILED: -1, State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
+    return get_route(method, "neurite").neurite(p)  # type: ignore[misc]
 
 
 def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray],
@@ -209,8 +188,8 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     Returns
     -------
     xarray.Dataset
-        Variables over ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`), ``length_um``,
-        ``velocity_um_per_h``, ``Q_s``, ``Q_gc``; provenance attributes.
+        Variables over ``(y, x)``: ``state`` (codes of :data:`neurogel.results.STATE_CODES`),
+        ``length_um``, ``velocity_um_per_h``, ``Q_s``, ``Q_gc``; provenance attributes.
 
     Examples
     --------
@@ -218,31 +197,25 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     >>> ds.state.values.tolist()
     [[0, 2]]
     """
-    (xn, xv), (yn, yv) = x, y
+    (xn, _), (yn, _) = x, y
     for name in (xn, yn):
         if name not in Dimensionless.names():
             raise ParameterError(f"grid parameter {name!r} must be one of "
                                  f"{list(Dimensionless.names())}")
     if xn == yn:
         raise ParameterError(f"the two grid parameters must differ, got {xn!r} twice")
-    xv, yv = np.asarray(xv, dtype=float), np.asarray(yv, dtype=float)
-    if xv.ndim != 1 or yv.ndim != 1 or xv.size == 0 or yv.size == 0:
-        raise ParameterError("grid values must be non-empty 1-D arrays")
-    s = PAPER_PHYSICAL.scales
-    shape = (yv.size, xv.size)
-    code, length, vel = np.empty(shape, int), np.empty(shape), np.empty(shape)
-    q_s, q_gc = np.empty(shape), np.empty(shape)
-    for i, yy in enumerate(yv):
-        for j, xx in enumerate(xv):
-            st = neurite_state(base.replace(**{xn: float(xx), yn: float(yy)}), method)
-            code[i, j] = STATE_CODES[st.state]
-            length[i, j], vel[i, j], q_s[i, j], q_gc[i, j] = (st.length, st.velocity, st.Q_s,
-                                                              st.Q_gc)
-    dims = ("y", "x")
-    return xr.Dataset(
-        {"state": (dims, code), "length_um": (dims, length * s.length.magnitude),
-         "velocity_um_per_h": (dims, vel * s.velocity.magnitude), "Q_s": (dims, q_s),
-         "Q_gc": (dims, q_gc)},
-        coords={"x": ("x", xv, {"name": xn}), "y": ("y", yv, {"name": yn})},
-        attrs=provenance(method=method, x_name=xn, y_name=yn,
-                         **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))
+    length_um, velocity_um_per_h = (PAPER_PHYSICAL.scales.length.magnitude,
+                                    PAPER_PHYSICAL.scales.velocity.magnitude)
+
+    def point(xx: float, yy: float) -> dict[str, float]:
+        st = neurite_state(base.replace(**{xn: xx, yn: yy}), method)
+        return {"state": STATE_CODES[st.state], "length_um": st.length * length_um,
+                "velocity_um_per_h": st.velocity * velocity_um_per_h, "Q_s": st.Q_s,
+                "Q_gc": st.Q_gc}
+
+    return sweep_grid.phase_grid(
+        point, x, y, {"state": (int, STATE_CODES[State.FAILED]), "length_um": (float, np.nan),
+                      "velocity_um_per_h": (float, np.nan), "Q_s": (float, np.nan),
+                      "Q_gc": (float, np.nan)},
+        provenance(method=method, x_name=xn, y_name=yn,
+                   **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))

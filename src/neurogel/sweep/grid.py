@@ -6,10 +6,13 @@ list holds one value per swept group and per point instead (a single ``point`` d
 Both are frozen and validated on construction: every point they describe is a valid
 ``Dimensionless``, so a sweep never discovers invalid input half way through.
 
-Both expose the same small interface, used by the engine and the store: ``dims``, ``shape``,
-``size``, ``coords()``, ``params(index)``, ``block(region)``, ``blocks(chunks)``,
+Both expose the small interface :class:`SweepGrid` that the engine and the store use:
+``dims``, ``shape``, ``size``, ``coords()``, ``block(region)``, ``blocks(chunks)``,
 ``default_chunks(target)`` and ``to_dict()`` (the canonical description that the store
-fingerprints).
+fingerprints), and ``params(index)``, the point that the per-point methods evaluate.
+
+:func:`phase_grid` evaluates a function on the plane of two parameters into a labelled
+xarray Dataset; every 2-D phase grid of the package comes from it.
 """
 
 from __future__ import annotations
@@ -17,22 +20,55 @@ from __future__ import annotations
 import csv
 import itertools
 import math
-from collections.abc import Iterator, Sequence
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar, Protocol
 
 import numpy as np
 
 from ..limits import check_memory, sweep_bytes
 from ..parameters import Dimensionless, ParameterError
 
-__all__ = ["Axis", "Grid", "Points", "Region", "parse_axis", "read_points"]
+__all__ = ["Axis", "Grid", "PointList", "Points", "Region", "SweepGrid", "block_regions",
+           "parse_axis", "phase_grid", "read_points"]
 
 #: A block of a sweep: one ``(start, stop)`` pair per dimension.
 Region = tuple[tuple[int, int], ...]
 
 _SWEEPABLE = Dimensionless.names()
+
+
+class SweepGrid(Protocol):
+    """The interface of what a sweep covers, used by the engine and the store."""
+
+    @property
+    def dims(self) -> tuple[str, ...]:
+        """Dimension names."""
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Number of points along each dimension."""
+
+    @property
+    def size(self) -> int:
+        """Number of points."""
+
+    def coords(self) -> dict[str, Any]:
+        """xarray coordinates: ``name -> (dim, values[, attributes])``."""
+
+    def block(self, region: Region) -> Any:
+        """The sub-grid covering ``region``."""
+
+    def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
+        """Regions of the blocks of shape ``chunks``."""
+
+    def default_chunks(self, target: int) -> tuple[int, ...]:
+        """Block shape of about ``target`` points."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Canonical description, fingerprinted by the store."""
 
 
 def _check_name(name: str) -> str:
@@ -142,7 +178,8 @@ def parse_axis(text: str) -> Axis:
     return Axis(name, tuple(np.linspace(start, stop, n).round(15).tolist()), "linear")
 
 
-def _blocks(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[Region]:
+def block_regions(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[Region]:
+    """Regions of the blocks of shape ``chunks`` covering ``shape``, in C order."""
     ranges = [[(s, min(s + c, n)) for s in range(0, n, c)] for n, c in zip(shape, chunks,
                                                                             strict=True)]
     yield from itertools.product(*ranges)
@@ -239,7 +276,7 @@ class Grid:
 
     def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
         """Regions of the blocks of shape ``chunks``, in C order."""
-        return _blocks(self.shape, chunks)
+        return block_regions(self.shape, chunks)
 
     def to_dict(self) -> dict[str, Any]:
         """Canonical description (base groups and axis values) for fingerprints and attrs."""
@@ -249,8 +286,43 @@ class Grid:
                          for ax in self.axes]}
 
 
+class PointList(ABC):
+    """A grid that lists its points along one dimension, in blocks of consecutive points.
+
+    Subclasses (:class:`Points`, the uncertainty sample :class:`neurogel.uq.sample.Sample`)
+    give ``shape`` and the rest of the grid interface; the dimension is named by
+    :attr:`dimension`.
+    """
+
+    #: Name of the single dimension.
+    dimension: ClassVar[str] = "point"
+
+    @property
+    @abstractmethod
+    def shape(self) -> tuple[int, ...]:
+        """``(number of points,)``."""
+
+    @property
+    def dims(self) -> tuple[str, ...]:
+        """The single dimension."""
+        return (self.dimension,)
+
+    @property
+    def size(self) -> int:
+        """Number of points."""
+        return self.shape[0]
+
+    def default_chunks(self, target: int) -> tuple[int, ...]:
+        """Blocks of ``target`` consecutive points."""
+        return (max(1, min(int(target), self.size)),)
+
+    def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
+        """Regions of consecutive points."""
+        return block_regions(self.shape, chunks)
+
+
 @dataclass(frozen=True)
-class Points:
+class Points(PointList):
     """An explicit list of points: ``columns[name][k]`` is group ``name`` at point ``k``.
 
     Parameters
@@ -283,19 +355,9 @@ class Points:
             self.params((k,))
 
     @property
-    def dims(self) -> tuple[str, ...]:
-        """The single dimension ``point``."""
-        return ("point",)
-
-    @property
     def shape(self) -> tuple[int, ...]:
         """``(number of points,)``."""
         return (len(next(iter(self.columns.values()))),)
-
-    @property
-    def size(self) -> int:
-        """Number of points."""
-        return self.shape[0]
 
     def coords(self) -> dict[str, Any]:
         """Index coordinate ``point`` plus one coordinate per listed group along it."""
@@ -312,14 +374,6 @@ class Points:
         """The points in ``region``."""
         ((a, b),) = region
         return Points(self.base, {k: v[a:b] for k, v in self.columns.items()})
-
-    def default_chunks(self, target: int) -> tuple[int, ...]:
-        """Blocks of ``target`` consecutive points."""
-        return (max(1, min(int(target), self.size)),)
-
-    def blocks(self, chunks: tuple[int, ...]) -> Iterator[Region]:
-        """Regions of consecutive points."""
-        return _blocks(self.shape, chunks)
 
     def to_dict(self) -> dict[str, Any]:
         """Canonical description for fingerprints and attrs."""
@@ -360,3 +414,64 @@ def read_points(path: str | Path, base: Dimensionless) -> Points:
 
 def _finite(d: dict[str, float]) -> dict[str, float | str]:
     return {k: (v if math.isfinite(v) else str(v)) for k, v in d.items()}
+
+
+def phase_grid(
+    evaluate: Callable[[float, float], Mapping[str, Any] | None],
+    x: tuple[str, Sequence[float] | np.ndarray], y: tuple[str, Sequence[float] | np.ndarray],
+    variables: Mapping[str, tuple[Any, Any]], attrs: Mapping[str, Any] | None = None,
+) -> Any:
+    """Values of ``evaluate`` on the plane of two parameters: the one routine of every 2-D
+    phase grid (whole neurite, explorer, motor model, route comparison).
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(x_value, y_value)`` at one point of the plane: a mapping from variable
+        names to values, or None where the point is not valid (its variables keep their
+        fill values).  Called once per point, ``y`` rows outer and ``x`` inner.
+    x, y : (name, values)
+        The two axes: a name (recorded as the ``name`` attribute of the coordinate) and
+        1-D values.
+    variables : mapping
+        ``name -> (dtype, fill value)`` of every variable ``evaluate`` returns.
+    attrs : mapping, optional
+        Attributes of the dataset.
+
+    Returns
+    -------
+    xarray.Dataset
+        The variables over dims ``(y, x)``, with coordinates ``x`` and ``y``.
+
+    Raises
+    ------
+    ParameterError
+        If the values of an axis are not a non-empty 1-D sequence.
+
+    Examples
+    --------
+    >>> ds = phase_grid(lambda a, b: {"sum": a + b} if a != b else None,
+    ...                 ("a", [1.0, 2.0]), ("b", [1.0, 10.0]), {"sum": ("f8", np.nan)})
+    >>> ds["sum"].values.tolist(), ds.x.attrs["name"]
+    ([[nan, 3.0], [11.0, 12.0]], 'a')
+    """
+    import xarray as xr
+
+    (x_name, x_values), (y_name, y_values) = x, y
+    xv, yv = np.asarray(x_values, dtype=float), np.asarray(y_values, dtype=float)
+    if xv.ndim != 1 or yv.ndim != 1 or xv.size == 0 or yv.size == 0:
+        raise ParameterError(f"the values of the grid axes {x_name!r} and {y_name!r} must be "
+                             f"non-empty 1-D sequences, got shapes {xv.shape} and {yv.shape}")
+    shape = (yv.size, xv.size)
+    data = {name: np.full(shape, fill, dtype=dtype) for name, (dtype, fill) in variables.items()}
+    for i, y_value in enumerate(yv.tolist()):
+        for j, x_value in enumerate(xv.tolist()):
+            values = evaluate(x_value, y_value)
+            if values is None:
+                continue
+            for name, value in values.items():
+                data[name][i, j] = value
+    dims = ("y", "x")
+    return xr.Dataset({name: (dims, values) for name, values in data.items()},
+                      coords={"x": ("x", xv, {"name": x_name}), "y": ("y", yv, {"name": y_name})},
+                      attrs=dict(attrs or {}))
