@@ -180,7 +180,7 @@ def test_state_full_failure_says_why_and_exits_1():
     result = invoke("state", "--a", "1e6", "--method", "full", "--json")
     data = json.loads(result.stdout)
     assert result.exit_code == 1 and data["state"] == "failed"
-    assert data["status"] < 0 and data["message"]
+    assert "did not converge" in data["message"]
 
 
 def test_static_near_w_1_answers_instead_of_a_math_domain_error():

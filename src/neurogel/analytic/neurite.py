@@ -36,13 +36,14 @@ class NeuriteState(StateLoads):
     steady tip velocity (0 unless motile), ``Q_tip`` the load at the axoplasm/cone junction.
     The state follows from the three stall loads by :func:`neurogel.results.classify` at
     ``Q = Q_gc``; :meth:`physical_values` gives lengths in um, velocities in um/h and the
-    loads in Pa and pN.
+    loads in Pa and pN.  ``message`` says why a ``failed`` state failed (empty otherwise).
     """
 
     PHYSICAL = {**StateLoads.PHYSICAL, **physical_kinds(loads=("Q_tip",))}
 
     Q_tip: float
     method: str
+    message: str = ""
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready mapping with ``state`` as a string and infinities as strings."""

@@ -60,7 +60,7 @@ class FullNeuriteResult(SolverResult):
 def _failed(p: Dimensionless, Q_s: float, status: Status, message: str,
             nfev: int = 0) -> FullNeuriteResult:
     nan = math.nan
-    st = NeuriteState(State.FAILED, nan, nan, p.Qmu, Q_s, p.Q_gc, nan, "full")
+    st = NeuriteState(State.FAILED, nan, nan, p.Qmu, Q_s, p.Q_gc, nan, "full", message)
     return FullNeuriteResult(st, status, message, nfev)
 
 
