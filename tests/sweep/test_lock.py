@@ -127,3 +127,23 @@ def test_ctrl_c_prints_one_line_and_no_worker_traceback(tmp_path):
         "resume"]
     gone, alive = psutil.wait_procs(workers, timeout=15)
     assert not alive
+
+
+def test_store_locations_that_cannot_hold_a_store_are_refused(tmp_path, monkeypatch):
+    from neurogel.sweep import StoreError
+    from neurogel.sweep.lock import check_store_location
+
+    afile = tmp_path / "notes.txt"
+    afile.write_text("mine")
+    with pytest.raises(StoreError, match="does not exist"):
+        check_store_location(afile / "s.zarr")
+    with pytest.raises(StoreError, match="not a zarr store folder"):
+        check_store_location(afile)
+    link = tmp_path / "link.zarr"
+    link.symlink_to(tmp_path)
+    with pytest.raises(StoreError, match="symbolic link"):
+        check_store_location(link)
+    monkeypatch.setattr(os, "access", lambda *a, **k: False)   # read-only, even for root
+    with pytest.raises(StoreError, match="not writable"):
+        check_store_location(tmp_path / "s.zarr")
+    assert afile.read_text() == "mine"

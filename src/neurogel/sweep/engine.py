@@ -5,7 +5,9 @@ The sweep is cut into the store's blocks (:meth:`Grid.blocks`); each block is on
 :class:`BlockEvaluator` and returns the block's arrays.  The calling process is the only
 writer: it writes each finished block to the store at once and drops it, and keeps at most
 ``2 x workers`` blocks in flight, so memory does not grow with the number of points.  Blocks
-already done in the store are skipped: re-running a sweep resumes it.
+already done in the store are skipped: re-running a sweep resumes it.  A store on disk has
+one writer at a time (:mod:`neurogel.sweep.lock`), and local pool workers end with the process
+that started them (:mod:`neurogel.sweep.lifecycle`).
 
 Evaluators
 ----------
