@@ -225,7 +225,7 @@ class _Run:
         self.next_span_save = math.inf
         self.collapse = options.collapse_length or default_collapse_length(problem)
         self.monitor = StateMonitor(p, options.static_tol, options.motile_tol, self.interval,
-                                    self.collapse)
+                                    self.collapse, problem.rest_load)
         self.snapshots = Snapshots()
 
     def _save(self, t: float, disc: Discretization, z: Array, final: bool = False) -> None:

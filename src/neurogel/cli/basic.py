@@ -10,6 +10,7 @@ import typer
 from ..physical import TABLE_I, PhysicalParameters, Scales, si_from_dimensionless
 from ..routes import get_route, route_names, static_state
 from .app import app
+from .exits import finish
 from .options import (
     AOpt,
     EpsOpt,
@@ -92,6 +93,7 @@ def state(
     st = get_route(route.value, "neurite").neurite(p)  # type: ignore[misc]
     res = {**st.to_dict(), **st.physical_values(_scales(p, phys))}
     emit(res, as_json, f"neurite state ({route.value})")
+    finish(res["state"])
 
 
 @app.command()
@@ -115,6 +117,7 @@ def static(
     emit(out, as_json, "static length")
     if not r.success and not as_json:
         typer.echo(r.message, err=True)
+    finish(out["state"])
 
 
 @app.command()
@@ -135,3 +138,4 @@ def threshold(
     out.update(Q_mu_Pa=s.value("stress", p.Qmu), Q_mu_pN=s.value("force", p.Qmu))
     out.update(r.physical_values(s))
     emit(out, as_json, "stalling threshold")
+    finish(status=out["status"])

@@ -11,12 +11,15 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..axoplasm.names import METHODS
+from ..limits import check_memory, simulation_bytes, sweep_bytes
 from ..motors.names import AXES, ROUTES
+from ..outputs import check_output, write_output
 from .app import app
 from .options import (
     AOpt,
     EpsOpt,
     JsonOpt,
+    OverwriteOpt,
     ParamsOpt,
     QcOpt,
     QmuOpt,
@@ -65,15 +68,18 @@ def simulate_command(
     rtol: Annotated[float, typer.Option("--rtol", help="Relative tolerance.")] = 1e-6,
     method: Annotated[Method, typer.Option("--method", help="Time integrator.")] = METHODS[0],
     out: Annotated[Path | None, typer.Option("--out", help="Write the Dataset (.nc).")] = None,
-    as_json: JsonOpt = False,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Integrate the three-field model from uniform rho = c = 1 on [0, l0]."""
     from ..motors.problem import MotorProblem
     from ..motors.simulate import simulate
 
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    check_memory(simulation_bytes(n_cells, 0), f"--n-cells {n_cells}")
     if out is not None and out.suffix != ".nc":
         raise ValueError(f"--out must end in .nc, got {str(out)!r}")
+    if out is not None:
+        check_output(out, option="--out", overwrite=overwrite)
     pb = MotorProblem(p, _motors(D, tau_c, c_tip), l0=l0, t_end=t_end, n_cells=n_cells,
                       rtol=rtol, atol=rtol * 1e-3)
     r = simulate(pb, method=str(getattr(method, "value", method)))
@@ -83,7 +89,9 @@ def simulate_command(
         c_max=float(r.c[-1].max()), mt_balance_error=r.mt_balance_error,
         motor_balance_error=r.motor_balance_error, **r.stats)
     if out is not None:
-        r.to_xarray().to_netcdf(out, engine="h5netcdf")
+        ds = r.to_xarray()
+        write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
+                     overwrite=overwrite)
         summary["out"] = str(out)
     emit(summary, as_json, "motor model simulation")
     if not r.success:
@@ -163,7 +171,7 @@ def phase_command(
                                          "model.")] = "metamodel",
     out: Annotated[Path | None, typer.Option("--out", help="Write the Dataset (.nc).")] = None,
     plot: Annotated[Path | None, typer.Option("--plot", help="Draw it (PNG/PDF).")] = None,
-    as_json: JsonOpt = False,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Collapse/static/motile (meta-model) with the contractile-instability region."""
     import numpy as np
@@ -173,6 +181,10 @@ def phase_command(
     p, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     if n < 2:
         raise ValueError(f"--n must be >= 2, got {n}")
+    check_memory(sweep_bytes(n * n), f"--n {n}")
+    for option, target in (("--out", out), ("--plot", plot)):
+        if target is not None:
+            check_output(target, option=option, overwrite=overwrite)
     xn, yn = str(getattr(x, "value", x)), str(getattr(y, "value", y))
     ds = phase_diagram(p, _motors(D, tau_c, 1.0), xn, np.linspace(*x_range, n), yn,
                        np.linspace(*y_range, n), route=str(getattr(route, "value", route)))
@@ -183,7 +195,8 @@ def phase_command(
         fraction_static=float((ds.state == 1).mean()),
         fraction_motile=float((ds.state == 2).mean()))
     if out is not None:
-        ds.to_netcdf(out, engine="h5netcdf")
+        write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
+                     overwrite=overwrite)
         summary["out"] = str(out)
     if plot is not None:
         from matplotlib.figure import Figure
@@ -192,6 +205,7 @@ def phase_command(
 
         fig = Figure(figsize=(5, 4))
         draw_phase(ds, fig.subplots())
-        fig.savefig(plot, dpi=120, bbox_inches="tight")
+        write_output(plot, lambda tmp: fig.savefig(tmp, dpi=120, bbox_inches="tight"),
+                     option="--plot", overwrite=overwrite)
         summary["plot"] = str(plot)
     emit(summary, as_json, "motor phase diagram")

@@ -10,7 +10,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..jsonable import dumps
-from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
+from ..parameters import PAPER_DEFAULTS, Dimensionless
+from .exits import fail, guarded
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -19,7 +20,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "AOpt", "EpsOpt", "WOpt", "QOpt", "QcOpt", "QmuOpt", "VpOpt", "ParamsOpt", "JsonOpt",
-    "PhysicalOpt", "build_params", "emit", "fail", "format_value", "console",
+    "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "fail", "format_value", "guarded",
+    "console",
 ]
 
 
@@ -55,6 +57,9 @@ ParamsOpt = Annotated[Path | None, typer.Option(
 PhysicalOpt = Annotated[bool, typer.Option(
     "--physical/--no-physical", help="Report physical units too (Table I scales).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]
+OverwriteOpt = Annotated[bool, typer.Option(
+    "--overwrite", help="Replace existing output files (never a link's target, never a folder "
+    "neurogel did not write).")]
 
 
 def build_params(
@@ -106,21 +111,3 @@ def format_value(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:.6g}"
     return str(value)
-
-
-def fail(exc: Exception) -> None:
-    """Print an input error in one line and exit with code 2."""
-    typer.echo(f"error: {exc}", err=True)
-    raise typer.Exit(code=2)
-
-
-def guarded(func):  # type: ignore[no-untyped-def]
-    """Decorator turning :class:`ParameterError` into a clean exit 2 with the message."""
-    @functools.wraps(func)
-    def wrapper(*args, **kwargs):  # type: ignore[no-untyped-def]
-        try:
-            return func(*args, **kwargs)
-        except (ParameterError, ValueError) as exc:
-            fail(exc)
-
-    return wrapper

@@ -18,6 +18,9 @@ def reproduce(
     quick: Annotated[bool, typer.Option("--quick", help="Reduced resolution.")] = False,
     force: Annotated[bool, typer.Option("--force", help="Redraw figures whose inputs are "
                                         "unchanged.")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Write into a folder that holds other files (none is removed)."
+    )] = False,
 ) -> None:
     """Reproduce the paper's figures as PNG and PDF into --out-dir (default ./neurogel-output),
     then write the self-contained report report.html beside them.
@@ -27,8 +30,17 @@ def reproduce(
     """
     from rich.progress import Progress, TaskID
 
+    from ..outputs import check_output_folder
     from ..parameters import ParameterError
+    from ..reproduce.manifest import MANIFEST_NAME
     from ..reproduce.run import reproduce as run
+
+    try:
+        check_output_folder(out_dir, option="--out-dir", marker=MANIFEST_NAME,
+                            overwrite=overwrite)
+    except ParameterError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
 
     labels = {"figures": "reproducing figures", "comparisons": "comparing with the paper"}
     with Progress() as bar:

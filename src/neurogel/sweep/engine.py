@@ -5,7 +5,9 @@ The sweep is cut into the store's blocks (:meth:`Grid.blocks`); each block is on
 :class:`BlockEvaluator` and returns the block's arrays.  The calling process is the only
 writer: it writes each finished block to the store at once and drops it, and keeps at most
 ``2 x workers`` blocks in flight, so memory does not grow with the number of points.  Blocks
-already done in the store are skipped: re-running a sweep resumes it.
+already done in the store are skipped: re-running a sweep resumes it.  A store on disk has
+one writer at a time (:mod:`neurogel.sweep.lock`), and local pool workers end with the process
+that started them (:mod:`neurogel.sweep.lifecycle`).
 
 Evaluators
 ----------
@@ -36,6 +38,7 @@ from collections import Counter
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -44,16 +47,26 @@ import numpy as np
 
 from ..results import MESSAGES, State, Status
 from .grid import Grid, Points, Region, SweepGrid
+from .lifecycle import bind_to_parent, sigint_ignored
+from .lock import store_lock
 from .methods import PointResult, Threshold, get_method, threshold_key
-from .store import VARIABLES, SweepStore, Variable, open_store
+from .store import VARIABLES, StoreError, SweepStore, Variable, open_store
 
-__all__ = ["MIN_BLOCKS", "BlockEvaluator", "BlockTask", "PointMethod", "Progress",
+__all__ = ["CONNECT_TIMEOUT", "MIN_BLOCKS", "BlockEvaluator", "BlockTask", "PointMethod",
+           "Progress", "SchedulerUnreachable",
            "SweepSummary", "evaluate_block", "run_sweep", "single_threaded", "summarize"]
 
 
 #: A new store is cut into at least this many blocks (when it has as many points), so that
 #: both cores stay busy to the end of a small sweep.
 MIN_BLOCKS = 16
+
+#: Seconds allowed to reach a Dask scheduler given by its address.
+CONNECT_TIMEOUT = 5.0
+
+
+class SchedulerUnreachable(ValueError):
+    """The Dask scheduler given by address could not be reached (nothing was written)."""
 
 
 class Progress(Protocol):
@@ -198,6 +211,25 @@ def single_threaded() -> None:
     threadpool_limits(limits=1)
 
 
+def _pool_worker(parent: int) -> None:
+    """Initializer of a local pool worker: one BLAS thread, bound to its parent ``parent``
+    (it ignores Ctrl-C and ends when the parent dies, see :mod:`neurogel.sweep.lifecycle`)."""
+    single_threaded()
+    bind_to_parent(parent)
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(max_workers=workers, initializer=_pool_worker,
+                               initargs=(os.getpid(),))
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Cancel the queued blocks and end the workers now (their blocks are not stored)."""
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        proc.terminate()
+
+
 def _serial(tasks: Iterable[BlockTask]) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
     from threadpoolctl import threadpool_limits
 
@@ -231,7 +263,7 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
     """Blocks on a process pool; a pool broken by a dead worker is replaced and the blocks
     that were in flight are submitted again (at most ``max_restarts`` times)."""
     it = iter(tasks)
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded)
+    pool = _pool(workers)
     running: dict[Future[Any], BlockTask] = {}
     retry: list[BlockTask] = []
     restarts = 0
@@ -242,7 +274,8 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
             if task is None:
                 return
             try:
-                running[pool.submit(evaluate_block, task)] = task
+                with sigint_ignored():       # the first submit forks the workers
+                    running[pool.submit(evaluate_block, task)] = task
             except BrokenProcessPool:
                 retry.append(task)
                 return
@@ -268,37 +301,58 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
                     raise BrokenProcessPool(f"a worker process died {restarts} times; the "
                                             "finished blocks are stored, re-run to resume")
                 pool.shutdown(wait=False, cancel_futures=True)
-                pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded)
+                pool = _pool(workers)
                 retry.extend(running.values())
                 running.clear()
+    except BaseException:
+        _stop(pool)
+        raise
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _dask(tasks: Iterable[BlockTask], scheduler: str | None, dask_workers: int | None
-          ) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+def _connect(scheduler: str | None, dask_workers: int | None) -> tuple[Any, Any]:
+    """A Dask client (and its LocalCluster, or None), connected before anything is written."""
     from distributed import Client, LocalCluster
-    from distributed import wait as dwait
 
-    from .allocator import AllocatorSettings
-
-    cluster = None
     if scheduler is None:
         cluster = LocalCluster(n_workers=dask_workers or 2, threads_per_worker=1,
                                processes=True, dashboard_address=None)
-        client = Client(cluster)
-    else:
-        client = Client(scheduler)
+        return Client(cluster), cluster
     try:
-        client.register_plugin(AllocatorSettings())
-        n = max(sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()), 1)
-        yield from _bounded(lambda t: client.submit(evaluate_block, t, pure=False),
-                            lambda s: dwait(list(s), return_when="FIRST_COMPLETED").done,
-                            lambda f: f.result(), tasks, 2 * n)
+        return Client(scheduler, timeout=CONNECT_TIMEOUT), None
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise SchedulerUnreachable(f"--scheduler {scheduler!r} could not be reached within "
+                                   f"{CONNECT_TIMEOUT:g} s ({type(exc).__name__}: {exc}); "
+                                   "nothing was written") from None
+
+
+@contextmanager
+def _cluster(scheduler: str | None, dask_workers: int | None, dask: bool) -> Iterator[Any]:
+    """The Dask client of the run (None for local processes), closed with its cluster."""
+    if not dask:
+        yield None
+        return
+    client, cluster = _connect(scheduler, dask_workers)
+    try:
+        yield client
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _dask(tasks: Iterable[BlockTask], client: Any
+          ) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
+    from distributed import wait as dwait
+
+    from .allocator import AllocatorSettings
+
+    client.register_plugin(AllocatorSettings())
+    n = max(sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()), 1)
+    yield from _bounded(lambda t: client.submit(evaluate_block, t, pure=False),
+                        lambda s: dwait(list(s), return_when="FIRST_COMPLETED").done,
+                        lambda f: f.result(), tasks, 2 * n)
 
 
 # -------------------------------------------------------------------------------- driver
@@ -333,11 +387,22 @@ class SweepSummary:
 def summarize(path: str | Path, method: str = "", computed: int = 0, resumed: int = 0,
               elapsed: float = 0.0) -> SweepSummary:
     """Count states and failure reasons of a store, reading one slab of blocks at a time."""
+    try:
+        return _summarize(Path(path), method, computed, resumed, elapsed)
+    except StoreError:
+        raise
+    except Exception as exc:  # zarr raises several types for damaged metadata
+        raise StoreError(f"store {str(path)!r} cannot be read ({type(exc).__name__}: {exc}); "
+                         "it is damaged: remove it and run the sweep again") from None
+
+
+def _summarize(path: Path, method: str, computed: int, resumed: int, elapsed: float
+               ) -> SweepSummary:
     import zarr
 
-    group = zarr.open_group(Path(path), mode="r")
+    group = zarr.open_group(path, mode="r")
     arrays = {name: group[name] for name in group.array_keys()}
-    return _summary(Path(path), arrays, tuple(group["done"].chunks),
+    return _summary(path, arrays, tuple(group["done"].chunks),
                     group["state"].attrs.get("flag_meanings"),
                     method or str(group.attrs.get("method", "")), computed, resumed, elapsed)
 
@@ -345,6 +410,18 @@ def summarize(path: str | Path, method: str = "", computed: int = 0, resumed: in
 def _summary(path: Path | None, arrays: Mapping[str, Any], chunks: tuple[int, ...],
              meanings: str | None, method: str, computed: int, resumed: int,
              elapsed: float) -> SweepSummary:
+    """Tally the arrays of a store (zarr or numpy); a damaged chunk is a
+    :class:`~neurogel.sweep.store.StoreError`."""
+    try:
+        return _tally(path, arrays, chunks, meanings, method, computed, resumed, elapsed)
+    except Exception as exc:  # zarr and numcodecs raise several types for damaged chunks
+        raise StoreError(f"store {str(path)!r} cannot be read ({type(exc).__name__}: {exc}); "
+                         "it is damaged: remove it and run the sweep again") from None
+
+
+def _tally(path: Path | None, arrays: Mapping[str, Any], chunks: tuple[int, ...],
+           meanings: str | None, method: str, computed: int, resumed: int,
+           elapsed: float) -> SweepSummary:
     """Tally the arrays of a store (zarr or numpy), one slab of blocks at a time."""
     counts: Counter[str] = Counter()
     failures: Counter[str] = Counter()
@@ -395,6 +472,7 @@ def run_sweep(
     workers: int | None = None, scheduler: str | None = None, dask_workers: int | None = None,
     chunks: tuple[int, ...] | None = None, chunk_points: int = 256,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
+    wait: bool | float = False,
 ) -> SweepSummary:
     """Evaluate ``method`` on every point of ``grid`` not yet in ``store``; write as it goes.
 
@@ -424,6 +502,9 @@ def run_sweep(
         Observer notified of the total and of every stored block.
     settings : dict, optional
         Further settings recorded in, and checked against, the store's fingerprint.
+    wait : bool or float
+        When another process writes the store: fail at once (False, default), wait for it
+        (True) or wait at most this many seconds (:func:`neurogel.sweep.lock.store_lock`).
 
     Returns
     -------
@@ -433,8 +514,10 @@ def run_sweep(
     Raises
     ------
     ValueError
-        Invalid ``workers``/``dask_workers``/``chunk_points``, an unknown method, or (as
-        :class:`~neurogel.sweep.store.StoreError`) an unusable store; all before any work.
+        Invalid ``workers``/``dask_workers``/``chunk_points``, an unknown method, an
+        unreachable scheduler (:class:`SchedulerUnreachable`), or (as
+        :class:`~neurogel.sweep.store.StoreError`) an unusable store or one locked by
+        another writer (:class:`~neurogel.sweep.lock.StoreLocked`); all before any work.
     """
     for name, value in (("workers", workers), ("dask_workers", dask_workers)):
         if value is not None and (not isinstance(value, int) or value < 1):
@@ -448,30 +531,43 @@ def run_sweep(
         get_method(method)
         method = PointMethod(method)
     target = min(chunk_points, max(1, grid.size // MIN_BLOCKS))
-    st: SweepStore = open_store(store, grid, method.name, {**method.settings(),
-                                                           **(settings or {})},
-                                chunks or grid.default_chunks(target), method.variables)
-    pending = st.pending(grid)
-    done_before = int(st.done_mask().sum())
-    if progress is not None:
-        progress.start(grid.size, done_before)
-    tasks = (BlockTask(r, grid.block(r), method) for r in pending)
-    if scheduler is not None or dask_workers is not None:
-        results = _dask(tasks, scheduler, dask_workers)
-    else:
-        n = workers or os.cpu_count() or 1
-        results = _serial(tasks) if n == 1 else _local(tasks, n)
-    t0 = time.perf_counter()
-    computed = 0
-    for region, arrays in results:
-        st.write(region, arrays)
-        size = math.prod(b - a for a, b in region)
-        computed += size
+    dask = scheduler is not None or dask_workers is not None
+    with _locked(store, wait), _cluster(scheduler, dask_workers, dask) as client:
+        st: SweepStore = open_store(store, grid, method.name, {**method.settings(),
+                                                               **(settings or {})},
+                                    chunks or grid.default_chunks(target), method.variables)
+        pending = st.pending(grid)
+        done_before = int(st.done_mask().sum())
         if progress is not None:
-            progress.advance(size)
-    elapsed = time.perf_counter() - t0
-    summary = _summary(st.path, st.arrays, st.chunks,
-                       method.variables["state"][2].get("flag_meanings"), method.name,
-                       computed, done_before, elapsed)
+            progress.start(grid.size, done_before)
+        tasks = (BlockTask(r, grid.block(r), method) for r in pending)
+        if client is not None:
+            results = _dask(tasks, client)
+        else:
+            n = workers or os.cpu_count() or 1
+            results = _serial(tasks) if n == 1 else _local(tasks, n)
+        t0 = time.perf_counter()
+        computed = 0
+        for region, arrays in results:
+            st.write(region, arrays)
+            size = math.prod(b - a for a, b in region)
+            computed += size
+            if progress is not None:
+                progress.advance(size)
+        elapsed = time.perf_counter() - t0
+        summary = _summary(st.path, st.arrays, st.chunks,
+                           method.variables["state"][2].get("flag_meanings"), method.name,
+                           computed, done_before, elapsed)
     summary.store = st
     return summary
+
+
+@contextmanager
+def _locked(store: str | Path | None, wait: bool | float) -> Iterator[None]:
+    """The write lock of a store on disk (:func:`~neurogel.sweep.lock.store_lock`); an
+    in-memory sweep (``store=None``) has nothing to lock."""
+    if store is None:
+        yield
+        return
+    with store_lock(store, wait):
+        yield
