@@ -10,6 +10,12 @@ effect acts on a window ``[lo, hi]`` of doses and grows linearly with the dose i
 ``decade`` ``value * 10**(-size f)``           (a reduction by ``size`` decades);
 ``shift``  ``value + size f``                  (an additive change of a load).
 
+Between no drug and its full effect a fractional reduction is interpolated *linearly* (the
+dose is the fraction of the targeted activity that is inhibited: half the dose, half the
+myosin, actin polymerisation or adhesion lost), a change over decades *geometrically* (the
+microtubule rate ``eps`` spans two decades, so equal dose steps are equal factors) and a load
+shift linearly (a load is additive).
+
 Maximal effects (dose = 1)
 --------------------------
 =============  =========================================  ==========================
@@ -17,7 +23,7 @@ drug           Table II                                   maximal effect
 =============  =========================================  ==========================
 blebbistatin   inhibits myosin II: Qc down                Qc x 0.1
 BDM            inhibits myosin II: Qc down                Qc x 0.1
-cytochalasin   low: vp down; high: also Qc down           vp x 0.8 over doses [0, 0.5];
+cytochalasin   low: vp down; high: also Qc down           vp x 0.5 over doses [0, 0.5];
                                                           Qc x 0.1 over doses [0.5, 1]
 latrunculin    destroys the actin meshwork: vp, Qc down   vp x 0.5, Qc x 0.1
 nocodazole     depolymerises microtubules: Qmu up         Qmu + 0.05
@@ -35,7 +41,9 @@ dynamics (eps down by up to two decades) *instead of* lowering Qmu (the paper: t
 concentration "primarily lowers Q_mu", the high one is "a decrease of eps").
 
 The load shifts are of the order of the paper's ``Qmu = 0.03``; the fractional changes are
-strong inhibitions.  These sizes are choices of this package, not values of the paper, which
+strong inhibitions (low cytochalasin halves ``vp``, far enough to reach the collapse of the
+default neurite, which sets in once ``vp`` falls below about 0.095: the growth cone's stall
+load ``Q_gc = sqrt(a) vp`` then drops below ``Q_mu``).  These sizes are choices of this package, not values of the paper, which
 gives directions only.
 
 Examples
@@ -182,7 +190,7 @@ def _drugs() -> dict[str, Drug]:
         Drug("blebbistatin", "inhibits myosin II contractility", (Effect("Qc", "scale", 0.9),)),
         Drug("BDM", "inhibits myosin II contractility", (Effect("Qc", "scale", 0.9),)),
         Drug("cytochalasin", "inhibits actin polymerisation (high: destroys the F-actin mesh)",
-             (Effect("vp", "scale", 0.2, low), Effect("Qc", "scale", 0.9, high)), regimes=True),
+             (Effect("vp", "scale", 0.5, low), Effect("Qc", "scale", 0.9, high)), regimes=True),
         Drug("latrunculin", "destroys the actin meshwork",
              (Effect("vp", "scale", 0.5), Effect("Qc", "scale", 0.9))),
         Drug("nocodazole", "depolymerises microtubules", (Effect("Qmu", "shift", 0.05),)),

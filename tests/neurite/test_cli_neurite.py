@@ -46,7 +46,7 @@ def test_treat_sequence_with_parameters():
 def test_treat_table_output():
     result = runner.invoke(app, ["treat", "--drug", "cytochalasin", "--dose", "0.9"])
     assert result.exit_code == 0
-    assert "cytochalasin 0.9 (high)" in result.output and "vp: 0.14 -> 0.112" in result.output
+    assert "cytochalasin 0.9 (high)" in result.output and "vp: 0.14 -> 0.07" in result.output
 
 
 @pytest.mark.parametrize(("args", "message"), [

@@ -68,7 +68,7 @@ def test_regime_switch_and_saturation():
     # cytochalasin's v_p effect is saturated in the high regime; Q_c falls from the switch on
     hi = treat(PAPER_DEFAULTS, "cytochalasin", 1.0)
     at_switch = treat(PAPER_DEFAULTS, "cytochalasin", REGIME_SWITCH)
-    assert hi.vp == pytest.approx(0.8 * PAPER_DEFAULTS.vp) == at_switch.vp
+    assert hi.vp == pytest.approx(0.5 * PAPER_DEFAULTS.vp) == at_switch.vp
     assert at_switch.Qc == PAPER_DEFAULTS.Qc and hi.Qc == pytest.approx(0.1 * PAPER_DEFAULTS.Qc)
     assert treat(PAPER_DEFAULTS, "taxol", 1.0).eps == pytest.approx(PAPER_DEFAULTS.eps / 100)
 
