@@ -84,3 +84,28 @@ def test_trends_json_and_text():
     assert "[vacuous] taxol high" in result.output and "1 negligible" in result.output
     bad = runner.invoke(app, ["trends", "--only", "coffee"])
     assert bad.exit_code == 2 and "unknown trend" in bad.output
+
+
+def test_treat_dose_response_json_and_file(tmp_path):
+    out = tmp_path / "cyto.nc"
+    data = run_json("treat", "--drug", "cytochalasin", "--dose-response", "--n-doses", "5",
+                    "--out", str(out))
+    assert data["doses"] == [0.0, 0.25, 0.5, 0.75, 1.0]
+    (change,) = data["state_changes"]["full"]
+    assert (change["from"], change["to"]) == ("static", "collapse")
+    assert change["dose"] == pytest.approx(0.3224, abs=1e-4)
+    import xarray as xr
+
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.velocity_um_per_h.attrs["units"] == "um h-1"
+    again = runner.invoke(app, ["treat", "--drug", "taxol", "--dose-response", "--out",
+                                str(out)])
+    assert again.exit_code == 2 and "exists" in again.output
+
+
+def test_treat_dose_response_table_and_errors():
+    result = runner.invoke(app, ["treat", "--drug", "BDM", "--dose-response", "--n-doses", "3"])
+    assert result.exit_code == 0, result.output
+    assert "state changes (full): static -> motile at dose" in result.output
+    bad = runner.invoke(app, ["treat", "--drug", "BDM", "--dose-response", "--dose", "0.5"])
+    assert bad.exit_code == 2 and "give no --dose" in bad.output

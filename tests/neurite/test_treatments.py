@@ -151,5 +151,5 @@ def test_effect_validation():
 
 def test_descriptions_document_the_effects():
     text = describe_drug("cytochalasin")
-    assert "vp x (1 - 0.2 f)" in text and "Qc x (1 - 0.9 f)" in text and "low concentration" in text
+    assert "vp x (1 - 0.5 f)" in text and "Qc x (1 - 0.9 f)" in text and "low concentration" in text
     assert "Qmu + 0.05 f" in describe_drug("nocodazole")

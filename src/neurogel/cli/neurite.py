@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from enum import StrEnum
+from pathlib import Path
 from typing import Annotated, Any
 
 import typer
@@ -68,21 +69,37 @@ def _with_units(state: dict[str, Any], ph: PhysicalParameters) -> dict[str, Any]
 @guarded
 def treat(
     drug: Annotated[list[str], typer.Option("--drug", help="Drug of Table II (repeatable).")],
-    dose: Annotated[list[float], typer.Option(
-        "--dose", help="Dose in [0, 1] (fraction of the maximal effect), one per --drug.")],
+    dose: Annotated[list[float] | None, typer.Option(
+        "--dose", help="Dose in [0, 1] (fraction of the maximal effect), one per --drug.")
+    ] = None,
+    dose_response: Annotated[bool, typer.Option(
+        "--dose-response", help="Scan the dose of the drug(s), all at the same dose, from 0 "
+        "to 1 on both routes and locate each change of state.")] = False,
+    n_doses: Annotated[int, typer.Option("--n-doses", help="Doses of the scan.")] = 41,
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="Write the dose-response Dataset (new .nc file).")] = None,
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
     method: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
 ) -> None:
     """Neurite state before and after drug treatments applied in sequence (paper defaults
-    unless parameters are given)."""
+    unless parameters are given); with --dose-response, the state, length (um) and velocity
+    (um/h) along the dose on the full model and the meta-model."""
     from ..neurite.whole import neurite_state
     from ..treatments import Treatment, apply_treatments
 
+    p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
+    if dose_response:
+        if dose:
+            raise ValueError("--dose-response scans the dose itself: give no --dose")
+        _dose_response(" + ".join(drug), p, n_doses, out, as_json)
+        return
+    if out is not None:
+        raise ValueError("--out writes the dose-response: use it with --dose-response")
+    dose = dose or []
     if len(drug) != len(dose):
         raise ValueError(f"give one --dose per --drug: got {len(drug)} drug(s) and "
                          f"{len(dose)} dose(s)")
-    p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
     treatments = [Treatment(d, x) for d, x in zip(drug, dose, strict=True)]
     q = apply_treatments(p, treatments)
     ph_before = phys or PhysicalParameters.from_dimensionless(p)
@@ -102,6 +119,68 @@ def treat(
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
             for k in before if k not in ("method",)}
     emit(rows, False, "neurite state before -> after")
+
+
+def _new_file(out: Path) -> Path:
+    """``out`` if it names a new ``.nc`` file in an existing folder; never overwrite."""
+    if out.suffix != ".nc":
+        raise ValueError(f"--out must end in .nc, got {str(out)!r}")
+    if out.exists() or out.is_symlink():
+        raise ValueError(f"--out {str(out)!r} exists; give the name of a new file")
+    if not out.parent.is_dir():
+        raise ValueError(f"--out folder {str(out.parent)!r} does not exist")
+    return out
+
+
+def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None,
+                   as_json: bool) -> None:
+    """Print (and optionally write) the dose-response of ``regimen`` from ``p``."""
+    import numpy as np
+    from rich.table import Table
+
+    from ..neurite.dose_response import dose_response
+
+    if n_doses < 2:
+        raise ValueError(f"--n-doses must be >= 2, got {n_doses}")
+    if out is not None:
+        _new_file(out)
+    ds = dose_response(regimen, p, np.linspace(0.0, 1.0, n_doses))
+    routes = [str(m) for m in ds.route.values]
+    changes = {m: [{"dose": float(d), "from": str(f), "to": str(t), "boundary": str(b)}
+                   for d, f, t, b in zip(*(ds[k].sel(route=m).values for k in (
+                       "change_dose", "change_from", "change_to", "change_boundary")),
+                       strict=True) if np.isfinite(d)] for m in routes}
+    if out is not None:
+        ds.to_netcdf(out, engine="h5netcdf")
+    if as_json:
+        emit({"regimen": regimen, "drugs": ds.attrs["drugs"], "effects": ds.attrs["effects"],
+              "doses": ds.dose.values.tolist(),
+              "routes": {m: {k: ds[k].sel(route=m).values.tolist() for k in (
+                  "state_name", "length_um", "velocity_um_per_h", "Q_s", "Q_gc", "Q_mu")}
+                  for m in routes},
+              "state_changes": changes, "out": str(out) if out else None}, True)
+        return
+    table = Table(title=f"dose-response: {regimen} ({ds.attrs['effects']})")
+    table.add_column("dose")
+    for m in routes:
+        short = "meta" if m == "metamodel" else m
+        table.add_column(f"{short} state")
+        table.add_column(f"{short} l (um)")
+        table.add_column(f"{short} V (um/h)")
+    for j, d in enumerate(ds.dose.values):
+        cells = [f"{d:.3g}"]
+        for m in routes:
+            r = ds.sel(route=m).isel(dose=j)
+            cells += [str(r.state_name.values), f"{float(r.length_um):.4g}",
+                      f"{float(r.velocity_um_per_h):.4g}"]
+        table.add_row(*cells)
+    console.print(table)
+    for m in routes:
+        text = "; ".join(f"{c['from']} -> {c['to']} at dose {c['dose']:.4g}"
+                         for c in changes[m]) or "none"
+        console.print(f"state changes ({m}): {text}")
+    if out is not None:
+        console.print(f"written: {out}")
 
 
 def _fmt(v: Any) -> str:

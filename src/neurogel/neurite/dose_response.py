@@ -18,9 +18,9 @@ switch.
 Examples
 --------
 >>> ds = dose_response("nocodazole", doses=[0.0, 0.5, 1.0], methods=("metamodel",))
->>> ds.state_name.sel(method="metamodel").values.tolist()
+>>> ds.state_name.sel(route="metamodel").values.tolist()
 ['static', 'collapse', 'collapse']
->>> round(float(ds.change_dose.sel(method="metamodel")[0]), 4)
+>>> round(float(ds.change_dose.sel(route="metamodel")[0]), 4)
 0.2854
 """
 
@@ -68,11 +68,17 @@ def regimen_names() -> list[str]:
 
 
 def regimen_drugs(name: str) -> tuple[str, ...]:
-    """The drugs of a regimen: one drug name (any spelling :class:`Treatment` accepts) or a
-    key of :data:`COMBINATIONS`."""
+    """The drugs of a regimen: a key of :data:`COMBINATIONS`, or drug names (any spelling
+    :class:`Treatment` accepts) joined by ``" + "``.
+
+    Examples
+    --------
+    >>> regimen_drugs("taxol + bdm")
+    ('taxol', 'BDM')
+    """
     if name in COMBINATIONS:
         return COMBINATIONS[name]
-    return (Treatment(name, 0.0).drug,)
+    return tuple(Treatment(part.strip(), 0.0).drug for part in str(name).split(" + "))
 
 
 def treated(base: Dimensionless, drugs: Sequence[str], dose: float) -> Dimensionless:
@@ -158,11 +164,11 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
     Returns
     -------
     xarray.Dataset
-        Over ``(method, dose)``: ``state`` (codes of
+        Over ``(route, dose)``: ``state`` (codes of
         :data:`~neurogel.neurite.whole.STATE_CODES`), ``state_name``, ``length`` and
         ``length_um``, ``velocity`` and ``velocity_um_per_h``, the loads ``Q_mu``, ``Q_s``,
         ``Q_gc`` and the solver ``message``; over ``dose`` the treated groups
-        (``Qc, vp, Qmu, eps, a``); over ``(method, change)`` the located ``change_dose``,
+        (``Qc, vp, Qmu, eps, a``); over ``(route, change)`` the located ``change_dose``,
         ``change_from``, ``change_to`` and ``change_boundary`` (NaN / empty padding).  Every
         variable carries ``long_name`` and ``units``.
 
@@ -207,7 +213,7 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
         for k, c in enumerate(cs):
             c_dose[i, k], c_from[i, k], c_to[i, k], c_kind[i, k] = (
                 c.dose, c.before.value, c.after.value, c.boundary)
-    md, mc = ("method", "dose"), ("method", "change")
+    md, mc = ("route", "dose"), ("route", "change")
     one = "1"
     data = {
         "state": (md, code, {"long_name": "state of the neurite", "units": one,
@@ -233,7 +239,7 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
     }
     return xr.Dataset(
         data,
-        coords={"method": ("method", list(methods), {"long_name": "route"}),
+        coords={"route": ("route", list(methods), {"long_name": "route to the neurite state"}),
                 "dose": ("dose", d, {"long_name": "dose (fraction of the full effect)",
                                      "units": one}),
                 "change": ("change", np.arange(n_change), {"long_name": "index of a change"})},

@@ -1,0 +1,101 @@
+"""Dose-response of the whole neurite: the located state changes against their closed forms,
+both routes, units, combinations and input errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.neurite.dose_response import (
+    COMBINATIONS,
+    DOSE_TOL,
+    dose_response,
+    regimen_drugs,
+    regimen_names,
+    treated,
+)
+from neurogel.parameters import PAPER_DEFAULTS, ParameterError
+from neurogel.physical import PAPER_PHYSICAL
+from neurogel.treatments import DRUGS, REGIME_SWITCH
+
+
+def _changes(ds, route):
+    c = ds.sel(route=route)
+    return [(float(d), str(a), str(b)) for d, a, b in zip(
+        c.change_dose.values, c.change_from.values, c.change_to.values, strict=True)
+        if np.isfinite(d)]
+
+
+def test_low_cytochalasin_collapse_at_the_growth_cone_stall():
+    """Collapse sets in where Q_gc = sqrt(a) vp falls to Q_mu: vp = Qmu/sqrt(a) ~ 0.095,
+    on a linear vp x (1 - 0.5 f), f = 2 d, over the low window."""
+    ds = dose_response("cytochalasin", doses=np.linspace(0, 1, 11))
+    p = PAPER_DEFAULTS
+    vp_star = p.Qmu / math.sqrt(p.a)
+    d_star = (1 - vp_star / p.vp) / 0.5 * REGIME_SWITCH
+    assert vp_star == pytest.approx(0.0949, abs=1e-4)
+    for route in ("full", "metamodel"):
+        (d, before, after), = _changes(ds, route)
+        assert (before, after) == ("static", "collapse")
+        assert d == pytest.approx(d_star, abs=10 * DOSE_TOL)
+    assert float(ds.vp.sel(dose=0.5)) == pytest.approx(0.5 * p.vp)
+
+
+def test_nocodazole_collapse_dose_is_where_qmu_reaches_q_gc():
+    ds = dose_response("nocodazole", doses=[0.0, 0.5, 1.0])
+    d_star = (PAPER_DEFAULTS.Q_gc - PAPER_DEFAULTS.Qmu) / 0.05
+    for route in ("full", "metamodel"):
+        assert _changes(ds, route)[0][0] == pytest.approx(d_star, abs=10 * DOSE_TOL)
+
+
+def test_state_change_dose_is_finer_than_the_grid():
+    """The located dose does not depend on the grid that brackets it."""
+    coarse = _changes(dose_response("BDM", doses=[0.0, 1.0]), "full")[0][0]
+    fine = _changes(dose_response("BDM", doses=np.linspace(0, 1, 21)), "full")[0][0]
+    assert coarse == pytest.approx(fine, abs=1e-5)
+    assert 0.35 < fine < 0.45
+
+
+def test_metamodel_route_matches_the_closed_forms_and_units():
+    ds = dose_response("blebbistatin", doses=[0.0, 0.5, 1.0], methods=("metamodel",))
+    s = PAPER_PHYSICAL.scales
+    for j, d in enumerate(ds.dose.values):
+        st = neurite_state_metamodel(treated(PAPER_DEFAULTS, ("blebbistatin",), float(d)))
+        row = ds.sel(route="metamodel").isel(dose=j)
+        assert str(row.state_name.values) == st.state.value
+        assert float(row.velocity_um_per_h) == pytest.approx(st.velocity
+                                                             * s.velocity.magnitude)
+        assert float(row.length_um) == pytest.approx(st.length * s.length.magnitude)
+    assert ds.velocity_um_per_h.attrs["units"] == "um h-1"
+    assert ds.length_um.attrs["units"] == "um"
+    assert all("long_name" in ds[k].attrs for k in ds.data_vars)
+
+
+def test_taxol_switch_is_located_at_the_regime_switch():
+    ds = dose_response("taxol", doses=np.linspace(0, 1, 11))
+    kinds = _changes(ds, "full")
+    assert [(a, b) for _, a, b in kinds] == [("static", "motile"), ("motile", "static")]
+    assert kinds[1][0] == pytest.approx(REGIME_SWITCH, abs=10 * DOSE_TOL)
+
+
+def test_every_drug_and_combination_has_a_dose_response():
+    names = regimen_names()
+    assert set(DRUGS) | set(COMBINATIONS) == set(names)
+    ds = dose_response("nocodazole + BDM", doses=[0.0, 1.0])
+    assert ds.attrs["drugs"] == "nocodazole, BDM"
+    assert regimen_drugs("taxol + bdm") == ("taxol", "BDM")
+    assert set(ds.route.values) == {"full", "metamodel"}
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"regimen": "aspirin"}, "unknown drug"),
+    ({"regimen": "BDM", "doses": [0.5, 0.2]}, "increase"),
+    ({"regimen": "BDM", "doses": [0.0, 1.5]}, "within [0, 1]"),
+    ({"regimen": "BDM", "methods": ("simulation",)}, "valid routes"),
+])
+def test_invalid_input(kwargs, message):
+    with pytest.raises(ParameterError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        dose_response(**kwargs)
