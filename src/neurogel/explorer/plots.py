@@ -10,15 +10,16 @@ import numpy as np
 from bokeh.models import ColumnDataSource, DataRange1d, LabelSet, LinearAxis, Range1d
 from bokeh.plotting import figure
 
+from ..plotting import colour_of
 from ..results import State
 from .planes import STATE_CODES
 
 __all__ = ["STATE_COLOURS", "LEGEND", "phase_figure", "loads_figure", "track_figure",
            "profile_figure", "edges"]
 
-#: Colours of the states in every view.
-STATE_COLOURS = {State.COLLAPSE: "#d7301f", State.STATIC: "#fdae61", State.MOTILE: "#1a9850"}
-_INVALID = "#bdbdbd"
+#: Colours of the states in every view (the package palette, :mod:`neurogel.plotting`).
+STATE_COLOURS = {st: colour_of(st) for st in (State.COLLAPSE, State.STATIC, State.MOTILE)}
+_INVALID = colour_of(State.FAILED)
 _CODE_COLOURS = {-1: _INVALID, **{code: STATE_COLOURS[st] for st, code in STATE_CODES.items()}}
 
 #: HTML legend of the phase diagram.

@@ -72,7 +72,8 @@ def _failed(p: Dimensionless, Q_s: float, status: Status, message: str,
     return FullNeuriteResult(st, status, message, nfev)
 
 
-def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10) -> FullNeuriteResult:
+def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
+                       Q_s: float | None = None) -> FullNeuriteResult:
     """Whole-neurite state from the full axoplasm model coupled to the growth cone.
 
     Parameters
@@ -81,6 +82,9 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10) -> FullNeuriteResu
         The groups; ``p.Q`` is ignored (the tip load is set by the growth cone).
     xtol : float
         Absolute tolerance on the tip load ``Q*`` of the motile state.
+    Q_s : float, optional
+        The full model's stalling threshold at ``p`` when already known (a sweep computes it
+        once per row); computed here otherwise.
 
     Returns
     -------
@@ -99,11 +103,12 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10) -> FullNeuriteResu
         raise ParameterError(f"xtol must be a finite positive number, got {xtol!r}")
     from ..axoplasm import steady
 
-    thr = steady.stalling_threshold(p)
-    Q_s = float(thr.Q_s)
-    if int(thr.status) < 0 or not math.isfinite(Q_s):
-        status = Status(int(thr.status)) if int(thr.status) < 0 else Status.NON_FINITE
-        return _failed(p, Q_s, status, f"stalling threshold: {thr.message}")
+    if Q_s is None:
+        thr = steady.stalling_threshold(p)
+        Q_s = float(thr.Q_s)
+        if int(thr.status) < 0 or not math.isfinite(Q_s):
+            status = Status(int(thr.status)) if int(thr.status) < 0 else Status.NON_FINITE
+            return _failed(p, Q_s, status, f"stalling threshold: {thr.message}")
     Q_mu, Q_gc = p.Qmu, p.Q_gc
     state = classify(Q_mu, Q_s, Q_gc)
     ok = MESSAGES[Status.SUCCESS]

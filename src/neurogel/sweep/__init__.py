@@ -3,7 +3,7 @@ local processes or Dask, and the phase boundaries of the (Q, eps) diagram (Fig. 
 
 >>> from neurogel.sweep import Grid, parse_axis, METHODS
 >>> sorted(METHODS)
-['eps0', 'full', 'metamodel', 'simulate']
+['eps0', 'full', 'metamodel', 'neurite-full', 'neurite-metamodel', 'simulate']
 """
 
 from .engine import SweepSummary, run_sweep, summarize

@@ -12,7 +12,11 @@ Methods
 ``metamodel``  the closed forms of Sec. II.H (Eqs. finite_length, velocity_neurite_simplified);
 ``full``       the direct steady-state solvers of the free-boundary problem
                (``neurogel.axoplasm.steady``: static states and travelling waves);
-``simulate``   the time-dependent solver of Appendix B (``neurogel.axoplasm``).
+``simulate``   the time-dependent solver of Appendix B (``neurogel.axoplasm``);
+``neurite-full``, ``neurite-metamodel``
+               the *whole neurite* (Sec. IV.A: the axoplasm coupled to the growth cone, whose
+               stall load sets the tip load; ``p.Q`` is ignored) by the full model and by the
+               meta-model (``neurogel.neurite.whole``).
 
 The last two are resolved lazily: :func:`require` raises :class:`MethodUnavailable` with a
 clear message when their module is missing, before any work.  A solver failure becomes a
@@ -208,6 +212,27 @@ def simulate_point(p: Dimensionless, th: Threshold) -> PointResult:
     return _from_solver(p, th, r)
 
 
+def neurite_full_point(p: Dimensionless, th: Threshold) -> PointResult:
+    """Whole-neurite state of the full model (growth cone coupled), given the row's ``Q_s``."""
+    if not th.status.success:
+        return _failed(p, th, th.status, f"stalling threshold failed: {th.message}")
+    r = require("neurogel.neurite.whole", "solve_neurite_full")(p, Q_s=th.Q_s)
+    st = r.state
+    if not r.status.success:
+        return _failed(p, th, r.status, r.message)
+    return PointResult(st.state, st.length, st.velocity, st.Q_mu, st.Q_s, st.Q_gc, r.status,
+                       r.message)
+
+
+def neurite_metamodel_point(p: Dimensionless, th: Threshold) -> PointResult:
+    """Whole-neurite state of the meta-model (closed forms of Secs. II.H and IV.A)."""
+    from ..analytic.neurite import neurite_state_metamodel
+
+    st = neurite_state_metamodel(p)
+    return PointResult(st.state, st.length, st.velocity, st.Q_mu, st.Q_s, st.Q_gc,
+                       Status.SUCCESS, MESSAGES[Status.SUCCESS])
+
+
 METHODS: dict[str, Method] = {
     "eps0": Method("eps0", "eps -> 0 static states (closed form)", eps0_threshold, eps0_point),
     "metamodel": Method("metamodel", "meta-model of Sec. II.H (closed form)",
@@ -216,6 +241,10 @@ METHODS: dict[str, Method] = {
                    full_threshold, full_point),
     "simulate": Method("simulate", "time-dependent solver, long-time limit",
                        simulate_threshold, simulate_point),
+    "neurite-full": Method("neurite-full", "whole neurite, full model with growth cone",
+                           full_threshold, neurite_full_point),
+    "neurite-metamodel": Method("neurite-metamodel", "whole neurite, meta-model",
+                                metamodel_threshold, neurite_metamodel_point),
 }
 
 
@@ -237,7 +266,7 @@ def get_method(name: str, check: bool = True) -> Method:
     if name not in METHODS:
         raise ValueError(f"unknown sweep method {name!r}; valid methods are {list(METHODS)}")
     method = METHODS[name]
-    if check and name == "full":
+    if check and name in ("full", "neurite-full"):
         require(_STEADY, "classify_steady")
         require(_STEADY, "stalling_threshold")
     elif check and name == "simulate":

@@ -19,10 +19,10 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
-from matplotlib.patches import Patch
 
 from ...analytic import metamodel
 from ...parameters import Dimensionless
+from ...plotting import STATE_COLOURS, STATE_ORDER, state_patches
 from .registry import register
 
 __all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "plot_phase_diagram",
@@ -33,8 +33,7 @@ CAPTION = ("Phase diagram of the axoplasm in the (Q, eps) plane from the full mo
            "meta-model (n = 2, m = 1/5), with the exponent m fitted to the computed boundary.")
 
 #: Phases in drawing order with their colours.
-PHASES: dict[str, str] = {"collapse": "#d9544d", "static": "#bdbdbd", "motile": "#4c84c4",
-                          "undecided": "#f0c24f", "failed": "#000000"}
+PHASES: dict[str, str] = {s: STATE_COLOURS[s] for s in STATE_ORDER}
 
 #: Fixed groups of Fig. 5(a) (Qc - Qmu = 0.3, Qmu = 0).
 FIG5A_BASE = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0)
@@ -122,7 +121,7 @@ def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
     ax.set_xlabel("Q - Q_mu")
     ax.set_ylabel("eps")
     present = sorted(set(np.unique(data.codes).tolist()))
-    handles = [Patch(color=list(PHASES.values())[c], label=list(PHASES)[c]) for c in present]
+    handles = state_patches([list(PHASES)[c] for c in present])
     ax.legend(handles=handles + ax.get_legend_handles_labels()[0], frameon=True, fontsize=8,
               loc="lower left")
     ax.set_title(f"fitted m = {data.m_fit:.3f} (paper: m = 1/5)", fontsize=9)

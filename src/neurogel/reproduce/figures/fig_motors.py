@@ -6,13 +6,14 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 from matplotlib.axes import Axes
-from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 
 from ...motors import MotorParameters, MotorProblem, simulate
 from ...motors.phase import phase_diagram
 from ...motors.stability import fastest_mode, growth_rate, threshold
 from ...parameters import Dimensionless
+from ...plotting import state_cmap, state_patches
 from .registry import register
 
 CAPTION = ("Three-field model with motor dynamics (D = 0.1, tau_c = 1, a = 0.1, w = 0.1, "
@@ -24,13 +25,13 @@ CAPTION = ("Three-field model with motor dynamics (D = 0.1, tau_c = 1, a = 0.1, 
            "noise at 1.3 Qc* in the time-dependent solver (eps = 1, neutral tip Q = Qmu = Qc), "
            "with the wavelength of the fastest linear mode.")
 
-_STATE_COLOURS = ListedColormap(["#d9d9d9", "#9ecae1", "#fdae6b"])
+_STATES = ("collapse", "static", "motile")
 
 
 def draw_phase(ds: xr.Dataset, ax: Axes) -> Axes:
     """Draw a :func:`neurogel.motors.phase.phase_diagram` dataset on ``ax``."""
-    ax.pcolormesh(ds.x, ds.y, ds.state, cmap=_STATE_COLOURS, vmin=-0.5, vmax=2.5,
-                  shading="auto")
+    cmap, norm = state_cmap(_STATES)
+    ax.pcolormesh(ds.x, ds.y, ds.state, cmap=cmap, norm=norm, shading="auto")
     if bool(ds.unstable.any()):
         ax.contourf(ds.x, ds.y, ds.unstable.astype(float), levels=[0.5, 1.5], colors="none",
                     hatches=["//"])
@@ -38,10 +39,9 @@ def draw_phase(ds: xr.Dataset, ax: Axes) -> Axes:
                    linewidths=1.0)
     ax.set_xlabel(ds.attrs["x"])
     ax.set_ylabel(ds.attrs["y"])
-    for code, name in enumerate(("collapse", "static", "motile")):
-        ax.plot([], [], "s", color=_STATE_COLOURS(code), label=name)
-    ax.plot([], [], "s", color="w", mec="k", label="unstable cortex (//)")
-    ax.legend(frameon=False, fontsize=7, loc="upper left")
+    handles = state_patches(_STATES) + [
+        Patch(facecolor="w", edgecolor="k", hatch="//", label="unstable cortex")]
+    ax.legend(handles=handles, frameon=True, framealpha=0.85, fontsize=7, loc="upper left")
     return ax
 
 

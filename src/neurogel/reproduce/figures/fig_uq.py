@@ -9,6 +9,7 @@ import xarray as xr
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from ...plotting import STATE_COLOURS
 from ...uq.calibrate import CalibrationProblem, fit
 from ...uq.forward import predict
 from ...uq.model import STATE_NAMES, check_route
@@ -28,7 +29,7 @@ CAPTION = ("Uncertainty over the Table I ranges (E, E tau, zeta_c, chi c_bar, L 
 
 #: The chunked runner: the same outputs as the sweep engine (tests/uq), with less overhead.
 _EXECUTOR = "chunks"
-_STATES = (("collapse", "C3"), ("static", "C0"), ("motile", "C2"))
+_STATES = tuple((s, STATE_COLOURS[s]) for s in ("collapse", "static", "motile"))
 
 
 def _probabilities(ax: Axes, space: ParameterSpace, sizes: list[int]) -> xr.Dataset:

@@ -1,0 +1,153 @@
+"""The one palette of the states, used by every figure and by the explorer.
+
+Collapse, static and motile (the three states of the paper), undecided (a simulation that
+ended before its state was settled) and failed (a numerical failure) have one colour each,
+chosen to stay distinct for the common colour-vision deficiencies and to leave black contours
+and labels readable on top.  Matplotlib helpers import matplotlib only when called, so the
+explorer (Bokeh) can use the palette without it.
+
+Examples
+--------
+>>> STATE_COLOURS["motile"]
+'#91bfdb'
+>>> colour_of(State.COLLAPSE) == STATE_COLOURS["collapse"]
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from .results import State
+
+__all__ = ["STATE_COLOURS", "STATE_ORDER", "GROUP_LABELS", "colour_of", "state_cmap",
+           "state_patches", "group_label", "visible_texts", "overlapping_texts",
+           "drop_overlapping"]
+
+#: Colour of each state, by its name (:class:`neurogel.results.State` values).
+STATE_COLOURS: dict[str, str] = {
+    "collapse": "#d6604d",
+    "static": "#fee090",
+    "motile": "#91bfdb",
+    "undecided": "#bababa",
+    "failed": "#4d4d4d",
+}
+
+#: The states in the order of the paper (collapse, static, motile), then the others.
+STATE_ORDER: tuple[str, ...] = ("collapse", "static", "motile", "undecided", "failed")
+
+
+#: Axis labels of the dimensionless groups (Eq. non_dim), each with its unit.
+GROUP_LABELS: dict[str, str] = {
+    "a": "a = zeta_c/zeta_mu (friction ratio, 1)",
+    "eps": "eps = eta/(tau E) (viscosity ratio, 1)",
+    "w": "w (cortex width ratio, 1)",
+    "Q": "Q = sigma(l)/E (tip load, 1)",
+    "Qc": "Q_c = chi c/E (contractile load, 1)",
+    "Qmu": "Q_mu (microtubule stall load, 1)",
+    "vp": "v_p (polymerisation velocity, 1)",
+}
+
+
+def group_label(name: str) -> str:
+    """Axis label of a dimensionless group, unit included (``1``: dimensionless)."""
+    return GROUP_LABELS.get(name, f"{name} (1)")
+
+
+def colour_of(state: State | str) -> str:
+    """Colour of a state given as :class:`~neurogel.results.State` or by its name."""
+    return STATE_COLOURS[State(state).value]
+
+
+def state_cmap(states: Sequence[str]) -> tuple[Any, Any]:
+    """Matplotlib colormap and norm mapping the integer codes ``0, 1, ...`` to the colours of
+    ``states`` (code ``k`` is ``states[k]``)."""
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+
+    cmap = ListedColormap([colour_of(s) for s in states])
+    return cmap, BoundaryNorm([k - 0.5 for k in range(len(states) + 1)], cmap.N)
+
+
+def state_patches(states: Sequence[str]) -> list[Any]:
+    """Legend handles (edged patches, so a light colour stays visible) for ``states``."""
+    from matplotlib.patches import Patch
+
+    return [Patch(facecolor=colour_of(s), edgecolor="0.3", linewidth=0.5, label=s)
+            for s in states]
+
+
+def _renderer(fig: Any) -> Any:
+    """Draw ``fig`` (on an Agg canvas when it has none that renders) and return the
+    renderer."""
+    if not hasattr(fig.canvas, "get_renderer"):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    return fig.canvas.get_renderer()
+
+
+def visible_texts(fig: Any) -> list[Any]:
+    """The visible, non-empty text artists of ``fig`` (titles, axis and tick labels, contour
+    labels, annotations, legend entries); ``fig`` must have been drawn."""
+    from matplotlib.text import Text
+
+    undrawn = _undrawn_tick_labels(fig)
+    return [t for t in fig.findobj(Text)
+            if t.get_visible() and t.get_text().strip() and id(t) not in undrawn
+            and (t.axes is None or t.axes.get_visible())]
+
+
+def _undrawn_tick_labels(fig: Any) -> set[int]:
+    """Ids of the tick labels an axis holds but does not draw (ticks outside its view)."""
+    out: set[int] = set()
+    for ax in fig.axes:
+        for axis in ax._axis_map.values():
+            lo, hi = sorted(axis.get_view_interval())
+            span = (hi - lo) * 1e-9
+            for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+                loc = tick.get_loc()
+                if loc is None or not lo - span <= loc <= hi + span:
+                    out.update((id(tick.label1), id(tick.label2)))
+    return out
+
+
+def _extent(text: Any, renderer: Any) -> Any:
+    return text.get_window_extent(renderer)
+
+
+def overlapping_texts(fig: Any, pad: float = 0.0) -> list[tuple[str, str]]:
+    """Pairs of visible texts of ``fig`` whose bounding boxes intersect (by more than
+    ``pad`` pixels on each side); empty when no label covers another."""
+    renderer = _renderer(fig)
+    texts = visible_texts(fig)
+    boxes = [_extent(t, renderer).padded(-pad) for t in texts]
+    out = []
+    for i in range(len(texts)):
+        for j in range(i + 1, len(texts)):
+            if boxes[i].width > 0 and boxes[j].width > 0 and boxes[i].overlaps(boxes[j]):
+                out.append((texts[i].get_text(), texts[j].get_text()))
+    return out
+
+
+def drop_overlapping(fig: Any, removable: list[Any]) -> int:
+    """Remove each text of ``removable`` (e.g. contour labels) that covers a text kept so
+    far; the others stay.  Returns how many were removed.
+
+    The placement rule of every figure: fixed texts (titles, axis and tick labels, legends)
+    are kept; a contour label is kept only where it covers no other text, so a contour
+    loses a label rather than two labels printing over each other.
+    """
+    renderer = _renderer(fig)
+    candidates = set(map(id, removable))
+    kept = [_extent(t, renderer) for t in visible_texts(fig) if id(t) not in candidates]
+    removed = 0
+    for text in removable:
+        box = _extent(text, renderer)
+        if any(box.overlaps(k) for k in kept):
+            text.remove()
+            removed += 1
+        else:
+            kept.append(box)
+    return removed
