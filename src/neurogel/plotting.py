@@ -22,7 +22,7 @@ from typing import Any
 from .results import State
 
 __all__ = ["STATE_COLOURS", "STATE_ORDER", "GROUP_LABELS", "colour_of", "state_cmap",
-           "state_patches", "group_label", "visible_texts", "overlapping_texts",
+           "state_patches", "cell_edges", "group_label", "visible_texts", "overlapping_texts",
            "drop_overlapping"]
 
 #: Colour of each state, by its name (:class:`neurogel.results.State` values).
@@ -40,19 +40,38 @@ STATE_ORDER: tuple[str, ...] = ("collapse", "static", "motile", "undecided", "fa
 
 #: Axis labels of the dimensionless groups (Eq. non_dim), each with its unit.
 GROUP_LABELS: dict[str, str] = {
-    "a": "a = zeta_c/zeta_mu (friction ratio, 1)",
-    "eps": "eps = eta/(tau E) (viscosity ratio, 1)",
-    "w": "w (cortex width ratio, 1)",
-    "Q": "Q = sigma(l)/E (tip load, 1)",
-    "Qc": "Q_c = chi c/E (contractile load, 1)",
-    "Qmu": "Q_mu (microtubule stall load, 1)",
-    "vp": "v_p (polymerisation velocity, 1)",
+    "a": "a = zeta_c/zeta_mu, friction ratio [1]",
+    "eps": "eps = eta/(tau E), viscosity ratio [1]",
+    "w": "w, cortex width ratio [1]",
+    "Q": "Q = sigma(l)/E, tip load [1]",
+    "Qc": "Q_c = chi c/E, contractile load [1]",
+    "Qmu": "Q_mu, microtubule stall load [1]",
+    "vp": "v_p, polymerisation velocity [1]",
 }
 
 
+def cell_edges(centres: Any, log: bool) -> Any:
+    """Cell edges around sorted cell centres: midpoints, geometric ones on a log axis.
+
+    Examples
+    --------
+    >>> cell_edges([0.0, 1.0, 3.0], log=False).tolist()
+    [-0.5, 0.5, 2.0, 4.0]
+    """
+    import numpy as np
+
+    c = np.log(np.asarray(centres, dtype=float)) if log else np.asarray(centres, dtype=float)
+    if c.size == 1:
+        e = np.array([c[0] - 0.5, c[0] + 0.5])
+    else:
+        mid = 0.5 * (c[1:] + c[:-1])
+        e = np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
+    return np.exp(e) if log else e
+
+
 def group_label(name: str) -> str:
-    """Axis label of a dimensionless group, unit included (``1``: dimensionless)."""
-    return GROUP_LABELS.get(name, f"{name} (1)")
+    """Axis label of a dimensionless group, unit included (``[1]``: dimensionless)."""
+    return GROUP_LABELS.get(name, f"{name} [1]")
 
 
 def colour_of(state: State | str) -> str:

@@ -6,10 +6,10 @@ State colours are shared by the phase diagram and the load axis.
 
 from __future__ import annotations
 
-import numpy as np
 from bokeh.models import ColumnDataSource, DataRange1d, LabelSet, LinearAxis, Range1d
 from bokeh.plotting import figure
 
+from ..plotting import cell_edges as edges
 from ..plotting import colour_of
 from ..results import State
 from .planes import STATE_CODES
@@ -83,20 +83,3 @@ def profile_figure(profile: ColumnDataSource) -> figure:
     fig.add_layout(LinearAxis(y_range_name="v", axis_label="vμ"), "right")
     fig.legend.location = "center_left"
     return fig
-
-
-def edges(values: np.ndarray, log: bool) -> np.ndarray:
-    """Cell edges around grid values (geometric midpoints on a log axis).
-
-    Examples
-    --------
-    >>> edges(np.array([0.0, 1.0, 3.0]), log=False).tolist()
-    [-0.5, 0.5, 2.0, 4.0]
-    """
-    v = np.asarray(values, dtype=float)
-    if log:
-        lv = np.log(v)
-        mid = np.exp(0.5 * (lv[1:] + lv[:-1]))
-        return np.concatenate([[v[0] ** 2 / mid[0]], mid, [v[-1] ** 2 / mid[-1]]])
-    mid = 0.5 * (v[1:] + v[:-1])
-    return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])

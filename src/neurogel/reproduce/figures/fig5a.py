@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 
 from ...analytic import metamodel
 from ...parameters import Dimensionless
-from ...plotting import STATE_COLOURS, STATE_ORDER, state_patches
+from ...plotting import STATE_COLOURS, STATE_ORDER, cell_edges, state_patches
 from .registry import register
 
 __all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "plot_phase_diagram",
@@ -95,22 +95,11 @@ def _row_value(values: np.ndarray) -> np.ndarray:
     return np.where(finite.any(axis=1), out, np.nan)
 
 
-def _edges(centres: np.ndarray, log: bool) -> np.ndarray:
-    """Cell edges around sorted centres: midpoints, geometric ones on a log axis."""
-    c = np.log(centres) if log else np.asarray(centres, dtype=float)
-    if c.size == 1:
-        e = np.array([c[0] - 0.5, c[0] + 0.5])
-    else:
-        mid = 0.5 * (c[1:] + c[:-1])
-        e = np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
-    return np.exp(e) if log else e
-
-
 def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
     """Draw the classified cells, ``Q_mu``, the computed ``Q_s(eps)`` and the meta-model."""
     cmap = ListedColormap(list(PHASES.values()))
     x = data.Q - data.Q_mu
-    ax.pcolormesh(_edges(x, False), _edges(data.eps, data.log_eps), data.codes, cmap=cmap,
+    ax.pcolormesh(cell_edges(x, False), cell_edges(data.eps, data.log_eps), data.codes, cmap=cmap,
                   vmin=-0.5, vmax=len(PHASES) - 0.5, shading="flat", rasterized=True)
     ax.plot(data.Q_s - data.Q_mu, data.eps, color="k", lw=1.5, label="Q_s (full model)")
     ax.plot(data.Q_s_meta - data.Q_mu, data.eps, color="k", lw=1.5, ls="--",

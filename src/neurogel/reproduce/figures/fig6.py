@@ -1,56 +1,43 @@
 """Fig. 6: perturbations of the microtubule network (nocodazole, taxol, epothilone B) in the
 (eps, Q_mu) plane, with the contractility inset (latrunculin, BDM) in the (Q_c, Q_mu) plane.
 
-Whole-neurite states from the three loads Q_mu, Q_s and Q_gc (meta-model, Sec. IV.A)."""
+States, velocities and static lengths of the whole neurite from the full model (sweep engine),
+the meta-model's dashed beside them (:mod:`.neurite_phase`)."""
 
 from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from ...neurite.trends import DOSES
-from ...neurite.whole import phase_grid
 from ...parameters import PAPER_DEFAULTS
-from ...treatments import Treatment
-from .neurite_phase import draw_phase, mark_treatments, overlay_full_boundary, state_legend
+from .neurite_phase import HIGH, Path2D, PhaseAxes, finish, grid_size, phase_panel
 from .registry import register
 
-CAPTION = ("Whole-neurite phase diagrams under microtubule perturbations (meta-model): "
-           "(a) eps-Qmu plane with nocodazole (Qmu up), epothilone B (Qmu down) and taxol "
-           "(low: Qmu down; high: eps down); (b) Qc-Qmu plane with BDM and latrunculin "
-           "(Qc down) after nocodazole. Colours: collapse/static/motile; solid contours: "
-           "velocity (um/h); dashed: static length (um); dash-dotted: static/motile boundary "
-           "of the full model (steady coupled route). Doses of neurogel.neurite.trends.DOSES.")
-
-
-def _t(key: str) -> Treatment:
-    return Treatment(key.removesuffix(" low").removesuffix(" high"), DOSES[key])
+CAPTION = ("Whole-neurite phase diagrams under microtubule perturbations, full model (colours, "
+           "solid lines) with the meta-model dashed: (a) eps-Qmu plane with the dose paths of "
+           "nocodazole (Qmu up), epothilone B (Qmu down) and taxol (low: Qmu down; high: eps "
+           "down); (b) inset, Qc-Qmu plane, with BDM and latrunculin (Qc down) alone and after "
+           "nocodazole at the same dose. Contours: velocity (um/h) and static length (um); "
+           "markers: the full dose, filled with the full model's state there.")
 
 
 @register("fig6", CAPTION)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 6 (a) and its inset (b)."""
-    n = 41 if quick else 161
+    n = grid_size(quick)
     p = PAPER_DEFAULTS
-    fig = Figure(figsize=(10, 4.2))
-    ax_a, ax_b = fig.subplots(1, 2)
-    eps = np.logspace(-6, 1, n)
     qmu = np.linspace(-0.06, 0.1, n)
-    draw_phase(ax_a, phase_grid(p, ("eps", eps), ("Qmu", qmu)), xlog=True)
-    mark_treatments(ax_a, p, "eps", "Qmu", [
-        ("nocodazole", [_t("nocodazole")]), ("epothilone B", [_t("epothilone B")]),
-        ("taxol low", [_t("taxol low")]), ("taxol high", [_t("taxol high")])])
-    ax_a.set_title("(a) microtubule perturbations")
-    overlay_full_boundary(ax_a, p, "eps", np.logspace(-6, 1, 8 if quick else 22))
-    state_legend(ax_a)
-    qc = np.linspace(0.0, 0.5, n)
-    draw_phase(ax_b, phase_grid(p, ("Qc", qc), ("Qmu", qmu)))
-    mark_treatments(ax_b, p, "Qc", "Qmu", [
-        ("nocodazole low", [_t("nocodazole low")]),
-        ("+BDM", [_t("nocodazole low"), _t("BDM")]),
-        ("+latrunculin", [_t("nocodazole low"), _t("latrunculin")])])
-    ax_b.set_title("(b) inset: contractility (latrunculin, BDM)")
-    overlay_full_boundary(ax_b, p, "Qc", np.linspace(0.0, 0.5, 6 if quick else 21))
-    state_legend(ax_b)
-    fig.tight_layout()
-    return fig
+    fig = Figure(figsize=(11, 6.2))
+    ax_a, ax_b = fig.subplots(1, 2)
+    texts = phase_panel(ax_a, p, PhaseAxes("eps", np.logspace(-6, 1, n), "Qmu", qmu,
+                                           x_log=True), [
+        Path2D("nocodazole", ("nocodazole",)), Path2D("epothilone B", ("epothilone B",)),
+        Path2D("taxol low", ("taxol",), 0.0, 0.5), Path2D("taxol high", ("taxol",), HIGH)],
+        "(a) microtubule perturbations", quick)
+    texts += phase_panel(ax_b, p, PhaseAxes("Qc", np.linspace(0.0, 0.5, n), "Qmu", qmu), [
+        Path2D("nocodazole", ("nocodazole",)), Path2D("BDM", ("BDM",)),
+        Path2D("latrunculin", ("latrunculin",)),
+        Path2D("nocodazole + BDM", ("nocodazole", "BDM")),
+        Path2D("nocodazole + latrunculin", ("nocodazole", "latrunculin"))],
+        "(b) inset: contractility (latrunculin, BDM)", quick)
+    return finish(fig, texts)

@@ -1,47 +1,37 @@
 """Fig. 7: perturbations of the acto-myosin meshwork (cytochalasin, blebbistatin) in the
-(v_p, Q_c) plane; whole-neurite states from the three loads (meta-model, Sec. IV.A)."""
+(v_p, Q_c) plane, at the paper's defaults and at the motile reference; whole-neurite states
+from the full model (sweep engine), the meta-model's dashed beside them."""
 
 from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from ...neurite.trends import DOSES, motile_reference
-from ...neurite.whole import phase_grid
-from ...parameters import PAPER_DEFAULTS
-from ...treatments import Treatment
-from .neurite_phase import draw_phase, mark_treatments, overlay_full_boundary, state_legend
+from ...neurite.trends import reference_points
+from .neurite_phase import HIGH, Path2D, PhaseAxes, finish, grid_size, phase_panel
 from .registry import register
 
-CAPTION = ("Whole-neurite phase diagram in the vp-Qc plane under acto-myosin perturbations "
-           "(meta-model): low cytochalasin (vp down), high cytochalasin (vp and Qc down), "
-           "blebbistatin (Qc down) and blebbistatin followed by low cytochalasin; (a) at the "
-           "paper's defaults (Qmu = 0.03), (b) at the motile reference (Qmu lowered to give "
-           "10 um/h). Contours: velocity (um/h, solid), static length (um, dashed); "
-           "dash-dotted: static/motile boundary of the full model.")
-
-
-def _t(key: str) -> Treatment:
-    return Treatment(key.removesuffix(" low").removesuffix(" high"), DOSES[key])
+CAPTION = ("Whole-neurite phase diagram in the vp-Qc plane under acto-myosin perturbations, "
+           "full model (colours, solid lines) with the meta-model dashed: dose paths of low "
+           "cytochalasin (vp down), high cytochalasin (Qc down as well), blebbistatin (Qc "
+           "down) and blebbistatin with low cytochalasin at the same dose; (a) at the paper's "
+           "defaults, (b) at the motile reference of neurogel.neurite.trends. Contours: "
+           "velocity (um/h) and static length (um).")
 
 
 @register("fig7", CAPTION)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 7 at the two reference points."""
-    n = 41 if quick else 161
-    vp = np.linspace(0.0, 0.3, n)
-    qc = np.linspace(0.0, 0.5, n)
-    fig = Figure(figsize=(10, 4.2))
-    for ax, (title, p) in zip(fig.subplots(1, 2), (("(a) paper defaults", PAPER_DEFAULTS),
-                                                  ("(b) motile reference", motile_reference())),
-                              strict=True):
-        draw_phase(ax, phase_grid(p, ("vp", vp), ("Qc", qc)))
-        mark_treatments(ax, p, "vp", "Qc", [
-            ("cyto low", [_t("cytochalasin low")]), ("cyto high", [_t("cytochalasin high")]),
-            ("blebb", [_t("blebbistatin")]),
-            ("blebb + cyto low", [_t("blebbistatin"), _t("cytochalasin low")])])
-        ax.set_title(f"{title}, Qmu = {p.Qmu:.3g}")
-        overlay_full_boundary(ax, p, "vp", np.linspace(0.0, 0.3, 7 if quick else 25), "Qc")
-        state_legend(ax)
-    fig.tight_layout()
-    return fig
+    n = grid_size(quick)
+    plane = PhaseAxes("vp", np.linspace(0.0, 0.3, n), "Qc", np.linspace(0.0, 0.5, n))
+    paths = [Path2D("cytochalasin low", ("cytochalasin",), 0.0, 0.5),
+             Path2D("cytochalasin high", ("cytochalasin",), HIGH),
+             Path2D("blebbistatin", ("blebbistatin",)),
+             Path2D("blebbistatin + cytochalasin low", ("blebbistatin", "cytochalasin"), 0.0,
+                    0.5)]
+    fig = Figure(figsize=(11, 6.2))
+    texts = []
+    for ax, (tag, (name, p)) in zip(fig.subplots(1, 2), zip("ab", reference_points().items(),
+                                                            strict=True), strict=True):
+        texts += phase_panel(ax, p, plane, paths, f"({tag}) {name}, Qmu = {p.Qmu:.3g}", quick)
+    return finish(fig, texts)

@@ -1,51 +1,42 @@
-"""Fig. 8: perturbations of the substrate adhesion (trypsin, blebbistatin, cytochalasin) in
-the (a, v_p) and (a, Q_c) planes; whole-neurite states from the three loads (meta-model)."""
+"""Fig. 8: perturbations of the substrate adhesion in the paper's order: (a) trypsin and
+blebbistatin in the (a, Q_c) plane, (b) cytochalasin against the adhesivity in the (a, v_p)
+plane; whole-neurite states from the full model (sweep engine), the meta-model's dashed."""
 
 from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from ...neurite.trends import DOSES
-from ...neurite.whole import phase_grid
 from ...parameters import PAPER_DEFAULTS
-from ...treatments import Treatment
-from .neurite_phase import draw_phase, mark_treatments, overlay_full_boundary, state_legend
+from .neurite_phase import Path2D, PhaseAxes, finish, grid_size, phase_panel
 from .registry import register
 
-CAPTION = ("Whole-neurite phase diagrams under adhesion perturbations (meta-model, paper's "
-           "defaults): (a) a-vp plane with trypsin (a down) and low cytochalasin (vp down); "
-           "(b) a-Qc plane with blebbistatin (Qc down) and blebbistatin with the coupled "
-           "adhesion loss speculated for laminin. Contours: velocity (um/h, solid), static "
-           "length (um, dashed); dash-dotted: static/motile boundary of the full model.")
-
-
-def _t(key: str) -> Treatment:
-    return Treatment(key.removesuffix(" low").removesuffix(" high"), DOSES[key])
+CAPTION = ("Whole-neurite phase diagrams under adhesion perturbations at the paper's "
+           "defaults, full model (colours, solid lines) with the meta-model dashed: (a) a-Qc "
+           "plane with the dose paths of trypsin (a down), blebbistatin (Qc down) and "
+           "blebbistatin with the adhesion loss speculated for laminin (trypsin at the same "
+           "dose); (b) a-vp plane with low cytochalasin (vp down) alone and with trypsin. "
+           "Contours: velocity (um/h) and static length (um).")
 
 
 @register("fig8", CAPTION)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 8 (a) and (b)."""
-    n = 41 if quick else 161
+    n = grid_size(quick)
     p = PAPER_DEFAULTS
-    a = np.logspace(-2, 1, n)
-    fig = Figure(figsize=(10, 4.2))
+    a = np.logspace(np.log10(5e-3), 1, n)
+    fig = Figure(figsize=(11, 6.2))
     ax_a, ax_b = fig.subplots(1, 2)
-    draw_phase(ax_a, phase_grid(p, ("a", a), ("vp", np.linspace(0.0, 0.3, n))), xlog=True)
-    mark_treatments(ax_a, p, "a", "vp", [
-        ("trypsin", [_t("trypsin")]), ("cyto low", [_t("cytochalasin low")]),
-        ("trypsin + cyto low", [_t("trypsin"), _t("cytochalasin low")])])
-    ax_a.set_title("(a) adhesion and polymerisation")
-    a_line = np.logspace(-2, 1, 7 if quick else 25)
-    overlay_full_boundary(ax_a, p, "a", a_line, "vp")
-    state_legend(ax_a)
-    draw_phase(ax_b, phase_grid(p, ("a", a), ("Qc", np.linspace(0.0, 0.5, n))), xlog=True)
-    mark_treatments(ax_b, p, "a", "Qc", [
-        ("trypsin", [_t("trypsin")]), ("blebb", [_t("blebbistatin")]),
-        ("blebb + a loss", [_t("blebbistatin"), Treatment("trypsin", DOSES["blebbistatin"])])])
-    ax_b.set_title("(b) adhesion and contractility")
-    overlay_full_boundary(ax_b, p, "a", a_line, "Qc")
-    state_legend(ax_b)
-    fig.tight_layout()
-    return fig
+    texts = phase_panel(ax_a, p, PhaseAxes("a", a, "Qc", np.linspace(0.0, 0.5, n), x_log=True),
+                        [Path2D("trypsin", ("trypsin",)),
+                         Path2D("blebbistatin", ("blebbistatin",)),
+                         Path2D("blebbistatin + trypsin", ("blebbistatin", "trypsin"))],
+                        "(a) adhesion and contractility", quick)
+    texts += phase_panel(ax_b, p, PhaseAxes("a", a, "vp", np.linspace(0.0, 0.3, n),
+                                            x_log=True),
+                         [Path2D("trypsin", ("trypsin",)),
+                          Path2D("cytochalasin low", ("cytochalasin",), 0.0, 0.5),
+                          Path2D("trypsin + cytochalasin low", ("trypsin", "cytochalasin"),
+                                 0.0, 0.5)],
+                         "(b) adhesion and polymerisation", quick)
+    return finish(fig, texts)

@@ -1,100 +1,270 @@
-"""Drawing of whole-neurite phase diagrams (Figs. 6-8): states, contours and treated points.
+"""Whole-neurite phase diagrams (Figs. 6-8): states, contours and dose paths of the drugs.
 
-The numbers come from :func:`neurogel.neurite.whole.phase_grid`; this module only draws.
+The states, static lengths and velocities are computed on the full model (the growth cone
+coupled to the steady axoplasm, :func:`neurogel.neurite.whole.solve_neurite_full`) over the
+whole plane by the sweep engine (method ``neurite-full``: resumable zarr store, local
+processes or Dask); the meta-model's (method ``neurite-metamodel``) boundaries and contours
+are drawn dashed beside them.  Contour levels follow a 1-3-10 sequence over the range of the
+computed values, so every part of the plane where a state is static or motile has contours.
+
+Drugs are drawn as *dose paths*: the treated point as the dose rises from 0 to its top
+(:func:`neurogel.neurite.dose_response.treated`), ending in a marker whose fill is the state
+the full model gives there; every path, marker, band and line has a legend entry, legends sit
+outside the axes, and contour labels that would cover another text are dropped
+(:func:`neurogel.plotting.drop_overlapping`).
 """
 
 from __future__ import annotations
 
+import math
+import tempfile
 from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
 from matplotlib.axes import Axes
-from matplotlib.colors import BoundaryNorm, ListedColormap
-from matplotlib.patches import Patch
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
+from ...neurite.dose_response import treated
+from ...neurite.whole import STATE_CODES, neurite_state
 from ...parameters import Dimensionless
-from ...treatments import Treatment, apply_treatments
+from ...plotting import (
+    cell_edges,
+    colour_of,
+    drop_overlapping,
+    group_label,
+    state_cmap,
+    state_patches,
+)
+from ...treatments import REGIME_SWITCH
 
-__all__ = ["STATE_COLORS", "draw_phase", "mark_treatments", "state_legend",
-           "overlay_full_boundary"]
+__all__ = ["Path2D", "PhaseAxes", "ROUTE_METHODS", "HIGH", "grid_size", "phase_sweep",
+           "nice_levels", "draw_panel", "phase_panel", "finish"]
 
-#: Colours of collapse, static and motile (failed points are grey).
-STATE_COLORS = {"failed": "0.6", "collapse": "#d9544d", "static": "#f2c85b", "motile": "#5aa469"}
-
-
-def draw_phase(ax: Axes, ds: xr.Dataset, xlog: bool = False, ylog: bool = False,
-               v_levels: Sequence[float] = (1, 3, 10, 30),
-               l_levels: Sequence[float] = (0.1, 0.3, 1.0, 3.0)) -> None:
-    """Colour ``ax`` by state and add velocity (um/h) and length (um) contours."""
-    x, y = ds.x.values, ds.y.values
-    cmap = ListedColormap([STATE_COLORS[k] for k in ("failed", "collapse", "static", "motile")])
-    norm = BoundaryNorm([-1.5, -0.5, 0.5, 1.5, 2.5], cmap.N)
-    ax.pcolormesh(x, y, ds.state.values, cmap=cmap, norm=norm, shading="nearest")
-    vel = np.where(ds.state.values == 2, ds.velocity_um_per_h.values, np.nan)
-    length = np.where(ds.state.values == 1, ds.length_um.values, np.nan)
-    if np.isfinite(vel).sum() > 3:
-        cs = ax.contour(x, y, vel, levels=list(v_levels), colors="k", linewidths=0.7)
-        ax.clabel(cs, fmt="%g um/h", fontsize=6)
-    if np.isfinite(length).sum() > 3:
-        cs = ax.contour(x, y, length, levels=list(l_levels), colors="0.35", linewidths=0.7,
-                        linestyles="--")
-        ax.clabel(cs, fmt="%g um", fontsize=6)
-    if xlog:
-        ax.set_xscale("log")
-    if ylog:
-        ax.set_yscale("log")
-    ax.set_xlabel(ds.x.attrs["name"])
-    ax.set_ylabel(ds.y.attrs["name"])
+#: First dose of the high concentration of the drugs that switch regime.
+HIGH = float(np.nextafter(REGIME_SWITCH, 1.0))
 
 
-def mark_treatments(ax: Axes, base: Dimensionless, xname: str, yname: str,
-                    regimens: Sequence[tuple[str, Sequence[Treatment]]]) -> None:
-    """Mark the default point and the treated points, with arrows from the default.
+def grid_size(quick: bool) -> int:
+    """Points per axis of a phase panel: 15 with ``quick``, 49 otherwise."""
+    return 15 if quick else 49
 
-    A treated point that also changes parameters outside the plane is drawn hollow and its
-    label lists those changes.
+#: Sweep method of each route.
+ROUTE_METHODS = {"full": "neurite-full", "metamodel": "neurite-metamodel"}
+
+_STATES = ("failed", "collapse", "static", "motile")  # codes -1, 0, 1, 2 shifted by one
+_CODE = {s.value: c for s, c in STATE_CODES.items()}
+_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "h")
+_V_COLOUR, _L_COLOUR = "k", "#2c5d8f"
+
+
+@dataclass(frozen=True)
+class PhaseAxes:
+    """The two swept groups of a panel: names, values and whether each axis is logarithmic."""
+
+    x: str
+    x_values: np.ndarray
+    y: str
+    y_values: np.ndarray
+    x_log: bool = False
+    y_log: bool = False
+
+
+@dataclass(frozen=True)
+class Path2D:
+    """A drug regimen drawn as a dose path: ``drugs`` all at each dose of ``[lo, hi]``."""
+
+    label: str
+    drugs: tuple[str, ...]
+    lo: float = 0.0
+    hi: float = 1.0
+
+
+def phase_sweep(base: Dimensionless, axes: PhaseAxes, route: str = "full",
+                store: Path | None = None, workers: int | None = None) -> xr.Dataset:
+    """States, lengths and velocities of the whole neurite over a plane, by the sweep engine.
+
+    Parameters
+    ----------
+    base : Dimensionless
+        The other groups.
+    axes : PhaseAxes
+        The plane.
+    route : str
+        ``"full"`` or ``"metamodel"``.
+    store : Path, optional
+        Zarr store to create or resume (a temporary one, removed after, by default).
+    workers : int, optional
+        Local processes (default: all cores).
+
+    Returns
+    -------
+    xarray.Dataset
+        The sweep's variables over ``(y, x)`` named after the groups.
     """
-    ax.plot(getattr(base, xname), getattr(base, yname), marker="*", color="k", ms=11,
-            ls="none", zorder=5)
-    ax.annotate("default", (getattr(base, xname), getattr(base, yname)), fontsize=7,
-                xytext=(4, 4), textcoords="offset points")
-    offsets = ((4, -10), (4, 6), (4, -10), (-4, 6))
-    for k, (label, treatments) in enumerate(regimens):
-        q = apply_treatments(base, treatments)
-        xq, yq = getattr(q, xname), getattr(q, yname)
-        hidden = [k for k in Dimensionless.names()
-                  if k not in (xname, yname) and getattr(q, k) != getattr(base, k)]
-        extra = ", ".join(f"{k} x{getattr(q, k) / getattr(base, k):.2g}" for k in hidden)
-        ax.annotate("", (xq, yq), (getattr(base, xname), getattr(base, yname)),
-                    arrowprops=dict(arrowstyle="->", color="k", lw=0.8))
-        ax.plot(xq, yq, marker="o", ls="none", ms=6, zorder=5,
-                markerfacecolor="none" if hidden else "k", markeredgecolor="k")
-        text = label + (f" ({extra})" if extra else "")
-        dx, dy = offsets[k % len(offsets)]
-        ax.annotate(text, (xq, yq), fontsize=6.5, xytext=(dx, dy), textcoords="offset points",
-                    ha="left" if dx > 0 else "right")
+    from ...sweep import Axis, Grid, open_dataset, run_sweep
+
+    grid = Grid(base, (Axis(axes.y, tuple(axes.y_values), "list"),
+                       Axis(axes.x, tuple(axes.x_values), "list")))
+    if store is not None:
+        run_sweep(grid, ROUTE_METHODS[route], store, workers=workers)
+        return open_dataset(store).load()
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "phase.zarr"
+        run_sweep(grid, ROUTE_METHODS[route], path, workers=workers)
+        return open_dataset(path).load()
 
 
-def state_legend(ax: Axes) -> None:
-    """Legend of the three state colours."""
-    handles = [Patch(color=STATE_COLORS[k], label=k) for k in ("collapse", "static", "motile")]
-    lines = ax.get_legend_handles_labels()[0]
-    ax.legend(handles=handles + lines, fontsize=7, loc="upper right", framealpha=0.8)
+def nice_levels(values: np.ndarray, per_decade: Sequence[float] = (1.0, 3.0)) -> list[float]:
+    """Levels ``1, 3, 10, 30, ...`` times powers of ten strictly inside the range of the
+    finite positive ``values`` (at most eight, thinned evenly).
+
+    Examples
+    --------
+    >>> nice_levels(np.array([0.05, 2.0, np.inf]))
+    [0.1, 0.3, 1.0]
+    """
+    v = values[np.isfinite(values) & (values > 0)]
+    if v.size < 2 or v.min() == v.max():
+        return []
+    lo, hi = float(v.min()), float(v.max())
+    levels = [m * 10.0 ** e for e in range(math.floor(math.log10(lo)) - 1,
+                                           math.ceil(math.log10(hi)) + 1)
+              for m in per_decade if lo < m * 10.0 ** e < hi]
+    if len(levels) > 8:
+        levels = levels[::math.ceil(len(levels) / 8)]
+    return [float(f"{x:.3g}") for x in levels]
 
 
-def overlay_full_boundary(ax: Axes, base: Dimensionless, xname: str, x: np.ndarray,
-                          yname: str = "Qmu") -> bool:
-    """Draw the full model's static/motile boundary (in ``yname``) over ``x``; False if the
-    steady solvers are unavailable."""
-    try:
-        from ...neurite.compare import motility_boundary
+def _codes(ds: xr.Dataset) -> np.ndarray:
+    names = np.asarray(ds.state.values, dtype=object)
+    return np.vectorize(lambda s: _CODE.get(str(s), -1), otypes=[int])(names)
 
-        y = motility_boundary(base, xname, x, yname)
-    except ImportError:
-        return False
-    xlim, ylim = ax.get_xlim(), ax.get_ylim()
-    ax.plot(x, y, color="k", ls="-.", lw=1.2, label="full model: static/motile")
-    ax.set_xlim(xlim)
-    ax.set_ylim(ylim)
-    return True
+
+def _field(ds: xr.Dataset, name: str, state: str) -> np.ndarray:
+    keep = _codes(ds) == _CODE[state]
+    return np.where(keep, ds[name].values.astype(float), np.nan)
+
+
+def _contours(ax: Axes, x: np.ndarray, y: np.ndarray, ds: xr.Dataset, levels: dict[str, list],
+              dashed: bool) -> list:
+    """Velocity (um/h) and static-length (um) contours; returns the label texts."""
+    from ...physical import PAPER_PHYSICAL
+
+    scales = PAPER_PHYSICAL.scales
+    texts = []
+    for name, state, scale, colour, unit in (
+            ("velocity", "motile", scales.velocity.magnitude, _V_COLOUR, "um/h"),
+            ("length", "static", scales.length.magnitude, _L_COLOUR, "um")):
+        field = _field(ds, name, state) * scale
+        lv = levels[name]
+        if not lv or np.isfinite(field).sum() < 4:
+            continue
+        cs = ax.contour(x, y, field, levels=lv, colors=colour, linewidths=0.8,
+                        linestyles="--" if dashed else "-")
+        if not dashed:
+            texts += ax.clabel(cs, fmt=f"%g {unit}", fontsize=6)
+    return texts
+
+
+def _boundaries(ax: Axes, x: np.ndarray, y: np.ndarray, ds: xr.Dataset,
+                dashed: bool) -> None:
+    """The zero lines of the state-change functions ``Q_gc - Q_mu`` (collapse) and
+    ``Q_gc - Q_s`` (motility), from the loads stored at every point."""
+    q_gc = ds.Q_gc.values.astype(float)
+    for other in ("Q_mu", "Q_s"):
+        margin = q_gc - ds[other].values.astype(float)
+        finite = margin[np.isfinite(margin)]
+        if finite.size and finite.min() < 0 < finite.max():
+            ax.contour(x, y, margin, levels=[0.0], colors="k",
+                       linewidths=1.2 if dashed else 1.8, linestyles="--" if dashed else "-")
+
+
+def draw_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, full: xr.Dataset,
+               meta: xr.Dataset, paths: Sequence[Path2D], title: str) -> list:
+    """Draw one panel: full-model states and contours, the meta-model's dashed, the dose
+    paths; returns the contour-label texts (which :func:`finish` may drop)."""
+    x, y = axes.x_values, axes.y_values
+    codes = _codes(full)
+    cmap, norm = state_cmap(_STATES)
+    ax.pcolormesh(cell_edges(x, axes.x_log), cell_edges(y, axes.y_log), codes + 1, cmap=cmap,
+                  norm=norm, shading="flat", rasterized=True)
+    from ...physical import PAPER_PHYSICAL
+
+    s = PAPER_PHYSICAL.scales
+    levels = {"velocity": nice_levels(_field(full, "velocity", "motile") * s.velocity.magnitude),
+              "length": nice_levels(_field(full, "length", "static") * s.length.magnitude)}
+    texts = _contours(ax, x, y, full, levels, dashed=False)
+    _contours(ax, x, y, meta, levels, dashed=True)
+    _boundaries(ax, x, y, full, dashed=False)
+    _boundaries(ax, x, y, meta, dashed=True)
+    xlim, ylim = (x.min(), x.max()), (y.min(), y.max())
+    handles = _dose_paths(ax, base, axes, paths)
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
+    if axes.x_log:
+        ax.set_xscale("log")
+    if axes.y_log:
+        ax.set_yscale("log")
+    ax.set_xlabel(group_label(axes.x))
+    ax.set_ylabel(group_label(axes.y))
+    ax.set_title(title, fontsize=9)
+    present = [st for st in _STATES if (_CODE.get(st, -1) == codes).any()]
+    styles = [
+        Line2D([], [], color="k", lw=1.8, label="state boundary, full model"),
+        Line2D([], [], color="k", lw=1.2, ls="--", label="state boundary, meta-model"),
+        Line2D([], [], color=_V_COLOUR, lw=0.8,
+               label="velocity (um/h): full solid, meta dashed"),
+        Line2D([], [], color=_L_COLOUR, lw=0.8,
+               label="static length (um): full solid, meta dashed"),
+    ]
+    ax.legend(handles=state_patches(present) + styles + handles, fontsize=6, ncol=2,
+              loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
+    return texts
+
+
+def _dose_paths(ax: Axes, base: Dimensionless, axes: PhaseAxes,
+                paths: Sequence[Path2D]) -> list:
+    """Dose paths with their end markers; returns legend handles."""
+    bx, by = getattr(base, axes.x), getattr(base, axes.y)
+    ax.plot(bx, by, marker="*", color="k", mec="w", ms=12, ls="none", zorder=6)
+    handles = [Line2D([], [], marker="*", color="k", mec="w", ms=10, ls="none",
+                      label="untreated")]
+    for k, path in enumerate(paths):
+        doses = np.linspace(path.lo, path.hi, 21)
+        pts = [treated(base, path.drugs, float(d)) for d in doses]
+        xs, ys = [getattr(p, axes.x) for p in pts], [getattr(p, axes.y) for p in pts]
+        end = pts[-1]
+        state = neurite_state(end, "full").state
+        marker = _MARKERS[k % len(_MARKERS)]
+        ax.plot(xs, ys, color="k", lw=0.9, alpha=0.8, zorder=5)
+        ax.plot(xs[-1], ys[-1], marker=marker, ms=7, ls="none", mfc=colour_of(state),
+                mec="k", zorder=6)
+        off = [f"{n} x{getattr(end, n) / getattr(base, n):.2g}" for n in Dimensionless.names()
+               if n not in (axes.x, axes.y) and getattr(end, n) != getattr(base, n)
+               and getattr(base, n) != 0]
+        text = f"{path.label}, dose {path.hi:g}: {state.value}"
+        if off:
+            text += f" (also {', '.join(off)})"
+        handles.append(Line2D([], [], color="k", lw=0.9, marker=marker, mfc=colour_of(state),
+                              mec="k", label=text))
+    return handles
+
+
+def phase_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, paths: Sequence[Path2D],
+                title: str, quick: bool) -> list:
+    """Sweep both routes over ``axes`` (one process when ``quick``) and draw the panel."""
+    workers = 1 if quick else None
+    full = phase_sweep(base, axes, "full", workers=workers)
+    meta = phase_sweep(base, axes, "metamodel", workers=1)
+    return draw_panel(ax, base, axes, full, meta, paths, title)
+
+
+def finish(fig: Figure, texts: list) -> Figure:
+    """Lay out ``fig`` and drop the contour labels that cover another text."""
+    fig.tight_layout()
+    drop_overlapping(fig, texts)
+    return fig
