@@ -46,5 +46,5 @@ def test_full_model_sweep_gives_the_whole_neurite_states():
 
 def test_contour_levels_cover_the_range():
     assert nice_levels(np.array([0.05, 2.0, np.inf])) == [0.1, 0.3, 1.0]
-    assert nice_levels(np.array([0.004, 40.0]))[0] < 0.01
+    assert nice_levels(np.array([0.004, 40.0])) == [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0]
     assert nice_levels(np.array([np.nan, 1.0])) == []
