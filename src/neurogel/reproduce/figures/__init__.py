@@ -5,6 +5,7 @@ Importing this package imports every figure module, which registers itself in
 """
 
 from . import (  # noqa: F401  (registration by import)
+    dose_response,
     fig3,
     fig4,
     fig5a,
