@@ -76,12 +76,15 @@ def test_tow_diameter_and_method():
 
 
 def test_trends_json_and_text():
-    out = run_json("trends", "--only", "epothilone B", "--no-scan")
-    assert out["doses"]["epothilone B"] == 0.5
-    assert [r["verdict"] for r in out["results"]] == ["reproduced", "reproduced"]
-    result = runner.invoke(app, ["trends", "--only", "taxol high"])
+    out = run_json("trends", "--only", "epothilone B", "--n-doses", "5")
+    assert out["dose_ranges"][""] == [0.0, 1.0]
+    assert [r["verdict"] for r in out["results"]] == ["reproduced", "not testable here"]
+    assert out["counts"]["reproduced"] == 1 and out["results"][0]["method"] == "full"
+    result = runner.invoke(app, ["trends", "--only", "taxol high", "--method", "metamodel",
+                                 "--n-doses", "5"])
     assert result.exit_code == 0
-    assert "[vacuous] taxol high" in result.output and "1 negligible" in result.output
+    assert "[not testable here] taxol high" in result.output
+    assert "1 reproduced, 0 not reproduced, 1 not testable here" in result.output
     bad = runner.invoke(app, ["trends", "--only", "coffee"])
     assert bad.exit_code == 2 and "unknown trend" in bad.output
 

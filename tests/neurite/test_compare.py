@@ -64,9 +64,9 @@ def test_high_taxol_slows_the_full_model_strongly():
     from neurogel.neurite.trends import motile_reference, run_trends
 
     refs = {"motile reference": motile_reference()}
-    full = run_trends("full", scan=False, references=refs, keys=["taxol high"])[0]
-    meta = run_trends("metamodel", scan=False, references=refs, keys=["taxol high"])[0]
-    assert full.verdict == "reproduced" and meta.verdict == "negligible"
+    full = run_trends("full", references=refs, keys=["taxol high"], n_doses=3)[0]
+    meta = run_trends("metamodel", references=refs, keys=["taxol high"], n_doses=3)[0]
+    assert full.verdict == meta.verdict == "reproduced"
     ratio = lambda r: r.outcomes[1].state.velocity / r.outcomes[0].state.velocity  # noqa: E731
     assert ratio(full) < 0.2 and ratio(meta) > 0.99
 

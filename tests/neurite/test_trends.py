@@ -1,5 +1,6 @@
-"""Experimental trend checks: the outcome of every check, the predicates, the dose scans and
-the labelled reference points."""
+"""Experimental trend checks by the one verdict rule: every check's verdict on both routes at
+both reference points, the rule's parts (starting state, dose range, located changes), and the
+comparison of the routes per claim."""
 
 from __future__ import annotations
 
@@ -7,141 +8,157 @@ import pytest
 
 from neurogel.analytic import metamodel
 from neurogel.neurite.trends import (
-    DOSES,
+    DOSE_RANGES,
     TRENDS,
+    VERDICTS,
     _Check,
+    compare_routes_on_claims,
     motile_reference,
     reference_points,
     run_trend,
     run_trends,
+    verdict_counts,
 )
 from neurogel.neurite.whole import neurite_state
 from neurogel.parameters import PAPER_DEFAULTS, ParameterError
 from neurogel.results import State
+from neurogel.treatments import REGIME_SWITCH
 
-#: Verdicts of the meta-model with the dose table, (paper defaults, motile reference).
+R, N, T = "reproduced", "not reproduced", "not testable here"
+
+#: Verdicts (paper defaults, motile reference); the full model and the meta-model agree.
 EXPECTED = {
-    "nocodazole": ("reproduced", "not reproduced"),
-    "nocodazole+latrunculin": ("not reproduced", "vacuous"),
-    "nocodazole+BDM": ("not reproduced", "vacuous"),
-    "nocodazole low+latrunculin": ("not reproduced", "vacuous"),
-    "nocodazole low+BDM": ("not reproduced", "vacuous"),
-    "blebbistatin": ("reproduced", "reproduced"),
-    "blebbistatin+nocodazole": ("reproduced", "not reproduced"),
-    "blebbistatin+cytochalasin": ("reproduced", "not reproduced"),
-    "cytochalasin low": ("vacuous", "reproduced"),
-    "cytochalasin high": ("reproduced", "reproduced"),
-    "taxol high": ("vacuous", "negligible"),
-    "taxol low": ("reproduced", "reproduced"),
-    "epothilone B": ("reproduced", "reproduced"),
-    "trypsin": ("reproduced", "not reproduced"),
-    "blebbistatin on laminin": ("vacuous", "not reproduced"),
-    "cytochalasin vs adhesion": ("vacuous", "reproduced"),
+    "towing": (R, R),
+    "nocodazole": (R, R),
+    "nocodazole+latrunculin": (N, N),
+    "nocodazole+BDM": (N, R),
+    "blebbistatin": (R, T),
+    "blebbistatin+nocodazole": (R, N),
+    "blebbistatin+cytochalasin": (R, N),
+    "cytochalasin low": (T, R),
+    "cytochalasin high": (T, R),
+    "taxol high": (T, R),
+    "taxol low": (T, R),
+    "epothilone B": (R, T),
+    "trypsin": (R, N),
+    "blebbistatin on laminin": (T, N),
+    "cytochalasin vs adhesion": (T, R),
 }
+
+N_DOSES = 11
 
 
 @pytest.fixture(scope="module")
-def results():
-    return {(r.key, r.reference): r for r in run_trends(scan=False)}
+def claims():
+    return {(c.key, c.reference): c for c in compare_routes_on_claims(n_doses=N_DOSES)}
 
 
 def test_every_check_has_an_expected_verdict():
-    assert {c.key for c in TRENDS} == set(EXPECTED)
+    assert {c.key for c in TRENDS} | {"towing"} == set(EXPECTED)
 
 
 @pytest.mark.parametrize("key", sorted(EXPECTED))
-def test_verdicts_at_both_reference_points(results, key):
-    refs = list(reference_points())
-    for ref, verdict in zip(refs, EXPECTED[key], strict=True):
-        r = results[(key, ref)]
-        assert r.verdict == verdict, r.report()
-        text = r.report()
-        assert f"[{verdict}]" in text and ref in text and r.explanation in text
-        assert all(o.label in text for o in r.outcomes)
+def test_verdicts_on_both_routes_at_both_references(claims, key):
+    for ref, verdict in zip(reference_points(), EXPECTED[key], strict=True):
+        c = claims[(key, ref)]
+        for r in (c.full, c.metamodel):
+            assert r.verdict == verdict, r.report()
+            text = r.report()
+            assert f"[{verdict}]" in text and ref in text and r.explanation in text
+            assert all(o.label in text for o in r.outcomes)
+        assert c.agree
+        assert c.paper_follows == ("both" if verdict == R else "neither")
 
 
-def test_the_paper_defaults_are_static_and_the_reference_moves_at_10um_per_h():
+def test_reference_points_are_the_same_for_both_routes():
     refs = reference_points()
-    default, motile = refs["paper defaults"], refs["motile reference (10 um/h)"]
+    default, motile = refs["paper defaults"], refs["motile reference"]
+    assert default == PAPER_DEFAULTS
     assert neurite_state(default).state is State.STATIC
+    assert neurite_state(default, "full").state is State.STATIC
     st = neurite_state(motile)
     assert st.state is State.MOTILE
     assert st.velocity * 482.99068 == pytest.approx(10.0, rel=1e-6)
     assert motile.replace(Qmu=PAPER_DEFAULTS.Qmu) == PAPER_DEFAULTS
+    full = neurite_state(motile, "full")
+    assert full.state is State.MOTILE and 0 < full.velocity < st.velocity
 
 
-def test_outcome_units_and_states(results):
-    r = results[("blebbistatin", "paper defaults")]
-    before, after = r.outcomes
-    assert before.state.state is State.STATIC and after.state.state is State.MOTILE
-    assert before.length_um == pytest.approx(before.state.length * 0.4472135955, rel=1e-9)
-    assert after.velocity_um_per_h > 0 and "um/h" in after.summary()
-    d = r.to_dict()
-    assert d["outcomes"][1]["state"] == "motile" and d["dose"] == DOSES["blebbistatin"]
+def test_wrong_starting_state_is_not_testable(claims):
+    r = claims[("cytochalasin low", "paper defaults")].full
+    assert r.verdict == T and "starts static" in r.explanation and "motile" in r.explanation
+    r = claims[("blebbistatin", "motile reference")].full
+    assert r.verdict == T and "starts motile" in r.explanation
 
 
-def test_nocodazole_collapse_cannot_be_rescued_by_lowering_qc(results):
-    r = results[("nocodazole+BDM", "paper defaults")]
-    assert [o.state.state for o in r.outcomes] == [State.COLLAPSE, State.COLLAPSE]
-    assert "Q_c does not enter" in r.explanation
+def test_initiation_from_an_already_motile_state_is_not_testable():
+    probe = _Check("probe", "epothilone B initiates growth", "epothilone B", "motile")
+    r = run_trend(probe, "motile reference", motile_reference(), n_doses=3)
+    assert r.verdict == T
 
 
-def test_blebbistatin_scan_starts_at_the_analytic_threshold_dose():
-    """Motility starts where Q_s(Qc) = Q_gc: Qc* = ((1 + f) Q_gc - Qmu)/f."""
+def test_blebbistatin_holds_from_the_analytic_threshold_dose():
+    """Motility starts where Q_s(Qc) = Q_gc: Qc* = ((1 + f) Q_gc - Qmu)/f (meta-model)."""
     p = PAPER_DEFAULTS
     f = metamodel.f_eff(p)
-    qc_star = ((1 + f) * p.Q_gc - p.Qmu) / f
-    dose_star = (1 - qc_star / p.Qc) / 0.9
+    dose_star = (1 - ((1 + f) * p.Q_gc - p.Qmu) / f / p.Qc) / 0.9
     check = next(c for c in TRENDS if c.key == "blebbistatin")
-    r = run_trend(check, "paper defaults", p)
+    r = run_trend(check, "paper defaults", p, n_doses=21)
     first = float(r.holds_for.strip("[]").split(",")[0])
     assert first - 0.05 < dose_star < first
-    assert r.holds_for.endswith("1.00]")
+    assert r.holds_for.endswith("1]")
+    assert f"static -> motile at dose {dose_star:.4g}" in r.changes
 
 
-def test_coupled_co_treatment_follows_the_tested_dose():
-    check = next(c for c in TRENDS if c.key == "blebbistatin on laminin")
-    r = run_trend(check, "motile reference", motile_reference(), scan=True)
-    assert not r.holds_for.startswith("[0.00")  # at dose 0 no adhesion is lost either
+def test_dose_ranges_follow_the_regime():
+    check = next(c for c in TRENDS if c.key == "taxol high")
+    r = run_trend(check, "motile reference", motile_reference(), n_doses=3)
+    assert r.doses == DOSE_RANGES["high"] and r.doses[0] > REGIME_SWITCH
+    low = next(c for c in TRENDS if c.key == "cytochalasin low")
+    assert run_trend(low, "motile reference", motile_reference(), n_doses=3).doses == (
+        0.0, REGIME_SWITCH)
 
 
-def test_vacuous_velocity_claims_from_static_states():
-    slow = run_trends(scan=False, keys=["cytochalasin low"],
-                      references={"paper defaults": PAPER_DEFAULTS})[0]
-    assert slow.verdict == "vacuous" and "cannot slow" in slow.explanation
-    fast = _Check("probe", "a stall that should speed up", "nocodazole low", "faster")
-    r = run_trend(fast, "paper defaults", PAPER_DEFAULTS, scan=False)
-    assert r.verdict == "vacuous" and "static before and after" in r.explanation
+def test_low_cytochalasin_collapse_is_located_at_its_dose():
+    check = next(c for c in TRENDS if c.key == "blebbistatin+cytochalasin")
+    r = run_trend(check, "paper defaults", PAPER_DEFAULTS, "full", n_doses=N_DOSES)
+    assert "-> collapse at dose 0.3224" in r.changes
 
 
-def test_invalid_keys_and_method():
+def test_nocodazole_collapse_cannot_be_rescued_by_lowering_qc(claims):
+    r = claims[("nocodazole+BDM", "paper defaults")].metamodel
+    assert [o.state.state for o in r.outcomes] == [State.COLLAPSE, State.COLLAPSE]
+    assert "Q_c enters neither" in r.explanation
+
+
+def test_counts_follow_the_rule(claims):
+    full = [c.full for c in claims.values()]
+    counts = verdict_counts(full)
+    assert set(counts) == set(VERDICTS) and sum(counts.values()) == len(full)
+    assert counts[R] == sum(v == R for pair in EXPECTED.values() for v in pair)
+    d = full[0].to_dict()
+    assert d["method"] == "full" and "verdict" in d
+
+
+def test_invalid_keys_method_and_doses():
     with pytest.raises(ParameterError, match="unknown trend"):
         run_trends(keys=["coffee"])
     with pytest.raises(ParameterError, match="method"):
         run_trend(TRENDS[0], "x", PAPER_DEFAULTS, method="guess")
+    with pytest.raises(ParameterError, match="n_doses"):
+        run_trend(TRENDS[0], "x", PAPER_DEFAULTS, n_doses=1)
     with pytest.raises(ParameterError, match="velocity_um_per_h"):
         motile_reference(velocity_um_per_h=-1.0)
-
-
-@pytest.mark.slow
-def test_full_model_motile_reference_moves_at_10um_per_h():
-    pytest.importorskip("neurogel.axoplasm.steady")
-    refs = reference_points("full")
-    (label, p), = ((k, v) for k, v in refs.items() if "motile" in k)
-    assert "full model" in label
-    v = neurite_state(p, "full").velocity * 482.99068
-    assert v == pytest.approx(10.0, rel=1e-5)
-    assert p.Qmu < motile_reference().Qmu  # the full model is slower at eps = 1e-3
 
 
 def test_towing_trend_at_both_references():
     from neurogel.neurite.towing import thresholds
 
-    results = run_trends(scan=False, keys=["towing"])
-    assert [r.verdict for r in results] == ["reproduced", "reproduced"]
+    results = run_trends(keys=["towing"])
+    assert [r.verdict for r in results] == [R, R]
     r = results[0]
     states = [o.state.state for o in r.outcomes]
     assert states == [State.COLLAPSE, State.STATIC, State.STATIC, State.MOTILE]
     t = thresholds(PAPER_DEFAULTS)
-    assert f"F_mu = {t.F_mu_pN:.3g} pN" in r.explanation and "at dose" not in r.report()
+    assert f"F_mu = {t.F_mu_pN:.3g} pN" in r.explanation and "over doses" not in r.report()
     assert r.to_dict()["outcomes"][3]["velocity_um_per_h"] > 0

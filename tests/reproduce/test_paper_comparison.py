@@ -41,7 +41,7 @@ def test_closed_form_rows_agree(rows):
 def test_trends_expand_into_one_row_per_check(rows):
     trends = pytest.importorskip("neurogel.neurite.trends")
     trend_rows = {r.key for r in rows if r.key.startswith("trend: ")}
-    assert trend_rows == {f"trend: {r.key}" for r in trends.run_trends(scan=False)}
+    assert trend_rows == {f"trend: {c.key}" for c in trends.TRENDS} | {"trend: towing"}
 
 
 def test_values_follow_the_library_not_a_table(monkeypatch):

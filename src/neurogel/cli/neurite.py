@@ -228,25 +228,25 @@ def tow(
 @app.command()
 @guarded
 def trends(
-    method: RouteOpt = Route.metamodel,
+    method: RouteOpt = Route.full,
     only: Annotated[list[str] | None, typer.Option("--only", help="Trend key(s).")] = None,
-    scan: Annotated[bool, typer.Option("--scan/--no-scan",
-                                       help="Also scan the tested dose over [0, 1].")] = True,
+    n_doses: Annotated[int, typer.Option(
+        "--n-doses", help="Doses of the scan of each tested drug over its range.")] = 41,
     as_json: JsonOpt = False,
 ) -> None:
-    """Run the paper's experimental trends as checks and print the predicted state changes."""
-    from ..neurite.trends import DOSES, run_trends
+    """Run the paper's experimental trends as checks by the one verdict rule (each tested
+    drug scanned over its dose range, from the paper's defaults and from the motile
+    reference) and print the predicted state changes."""
+    from ..neurite.trends import DOSE_RANGES, run_trends, verdict_counts
 
-    results = run_trends(method.value, scan=scan and method is Route.metamodel, keys=only)
+    results = run_trends(method.value, keys=only, n_doses=n_doses)
+    counts = verdict_counts(results)
     if as_json:
-        emit({"method": method.value, "doses": DOSES,
+        emit({"method": method.value, "dose_ranges": DOSE_RANGES, "counts": counts,
               "results": [r.to_dict() for r in results]}, True)
         return
-    typer.echo("dose table: " + ", ".join(f"{k} {v:g}" for k, v in DOSES.items()))
     for r in results:
         typer.echo(r.report())
-    counts = {v: sum(r.verdict == v for r in results)
-              for v in ("reproduced", "not reproduced", "vacuous", "negligible")}
     typer.echo("summary: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
 
 

@@ -129,17 +129,23 @@ def state_changes(base: Dimensionless, drugs: Sequence[str], doses: np.ndarray,
         a, b = states[k], states[k + 1]
         if a is b or State.FAILED in (a, b):
             continue
-        # collapse <-> motile in one step crosses both boundaries: locate each one
-        kinds = ["collapse", "motility"] if {a, b} == {State.COLLAPSE, State.MOTILE} else [
-            _boundary(a, b)]
-        for kind in kinds:
+        # collapse <-> motile in one step crosses both boundaries, with a static window
+        # (perhaps thinner than the tolerance) between them: locate each
+        if {a, b} == {State.COLLAPSE, State.MOTILE}:
+            steps = [(a, State.STATIC, _boundary(a, State.STATIC)),
+                     (State.STATIC, b, _boundary(State.STATIC, b))]
+        else:
+            steps = [(a, b, _boundary(a, b))]
+        found = []
+        for before, after, kind in steps:
             lo, hi = float(doses[k]), float(doses[k + 1])
             try:
                 d = brentq(lambda x, kind=kind: _margin(kind, base, drugs, method, x), lo, hi,
                            xtol=DOSE_TOL)
             except (ValueError, ArithmeticError):
                 continue
-            out.append(StateChange(float(d), a, b, kind))
+            found.append(StateChange(float(d), before, after, kind))
+        out += sorted(found, key=lambda c: c.dose)
     return out
 
 

@@ -1,34 +1,47 @@
 """The experimental trends of the paper (Introduction bullets, Sec. IV.C) as executable checks.
 
-Each check applies the treatments of Table II (:mod:`neurogel.treatments`) at the doses of the
-single table :data:`DOSES` to a reference point, computes the whole-neurite state before and
-after (:func:`neurogel.neurite.whole.neurite_state`), and says whether the predicted change is
-the one the paper reports.  A verdict is one of
+One rule gives every verdict
+----------------------------
+Each claim is checked at each reference point, on each route (the full model is the answer,
+the meta-model is reported beside it), and reported separately for each:
 
-``reproduced``      the predicted change is the reported one;
-``not reproduced``  it is not;
-``vacuous``         the claim is about a velocity change but the neurite is static before and
-                    after (e.g. "slows" from a static baseline), so the model says nothing.
-``negligible``      the velocity changes in the claimed direction but by less than
-                    :data:`NEGLIGIBLE` (1 %) with the state unchanged.
+1. *Starting state.*  The neurite before the tested drug: untreated, or after the claim's
+   pretreatment (e.g. nocodazole before latrunculin) applied at its full effect (dose 1, or
+   the top of its concentration regime).
+2. *Right start or "not testable here".*  A claim is about a change: of state ("collapse or
+   stall", "initiates motility", "abolishes motility", "rescues") or of velocity ("slows",
+   "speeds up").  Each kind needs a starting state it can change: a rescue a collapsed or
+   static neurite, an initiation a non-motile one, an abolition and every velocity claim a
+   motile one, "collapse or stall" a static or motile one.  From any other start the verdict
+   is ``not testable here``.
+3. *The dose is the dose-response's.*  The tested drug is scanned over its whole dose range
+   (:data:`DOSE_RANGES`: (0, 1], or the low (0, 0.5] / high (0.5, 1] concentration the claim
+   names) on :data:`N_DOSES` doses, and the state changes along it are located by root
+   finding (:mod:`neurogel.neurite.dose_response`).
+4. *Verdict.*  ``reproduced`` when the claimed change happens at some dose of the range (the
+   doses where it does are reported), ``not reproduced`` when it happens at none, ``failed``
+   when the starting state could not be computed.
 
-Two reference points are used, and every result names its own:
+Two reference points are used, the same for both routes, and every result names its own:
 
 ``paper defaults``   the point of Sec. IV.B (a=0.1, eps=1e-3, w=0.1, vp=0.14, Qc=0.3,
-                     Qmu=0.03).  The meta-model finds it *static* (Q_mu < Q_gc < Q_s), not
-                     motile at ~10 um/h as the text claims (docs/errata.md);
-``motile reference`` the same point with ``Qmu`` lowered until the meta-model neurite moves at
-                     10 um/h (Qmu ~ -0.019, :func:`motile_reference`): the velocity the paper
-                     used to choose Qmu.
+                     Qmu=0.03), read from :data:`neurogel.parameters.PAPER_DEFAULTS`.  Both
+                     routes find it *static*, not motile at ~10 um/h as the text claims
+                     (docs/errata.md);
+``motile reference`` the same point with ``Qmu`` lowered until the meta-model, the model of
+                     the paper's Figs. 6-8, moves at the 10 um/h the text states
+                     (:func:`motile_reference`, Qmu ~ -0.019); the full model is evaluated at
+                     the same point, where it moves more slowly.
 
-Every check also reports the doses of its tested drug, on a grid of 21 doses in [0, 1],
-for which the claim holds (:attr:`TrendResult.holds_for`).  Substrates of different adhesivity
-are modelled by multiplying ``a`` by the factors of :data:`SUBSTRATES`.
+Substrates of different adhesivity are modelled by multiplying ``a`` by the factors of
+:data:`SUBSTRATES`.  :func:`compare_routes_on_claims` sets the two routes side by side per
+claim and says which one the paper's text (which states every trend as reproduced) follows.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,43 +51,43 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import State
-from ..treatments import Treatment, apply_treatments
+from ..treatments import REGIME_SWITCH, Treatment, apply_treatments
+from .dose_response import state_changes
 from .whole import METHODS, neurite_state
 
 __all__ = [
-    "DOSES",
-    "NEGLIGIBLE",
+    "DOSE_RANGES",
+    "N_DOSES",
     "SUBSTRATES",
+    "VERDICTS",
     "Outcome",
     "TrendResult",
+    "ClaimComparison",
     "TRENDS",
     "motile_reference",
     "reference_points",
     "run_trend",
     "run_trends",
     "towing_trend",
+    "compare_routes_on_claims",
+    "verdict_counts",
 ]
 
-#: The one dose table used by every check (fraction of each drug's maximal effect).
-DOSES: dict[str, float] = {
-    "blebbistatin": 0.5,
-    "BDM": 0.5,
-    "latrunculin": 0.5,
-    "nocodazole": 0.5,
-    "nocodazole low": 0.25,
-    "epothilone B": 0.5,
-    "trypsin": 0.5,
-    "cytochalasin low": 0.4,
-    "cytochalasin high": 1.0,
-    "taxol low": 0.4,
-    "taxol high": 1.0,
-}
+REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE, FAILED = (
+    "reproduced", "not reproduced", "not testable here", "failed")
+#: The verdicts of the one rule (module docstring).
+VERDICTS = (REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE, FAILED)
+
+#: Dose range of a drug named plainly, at low or at high concentration (``"cytochalasin low"``).
+DOSE_RANGES: dict[str, tuple[float, float]] = {
+    "": (0.0, 1.0), "low": (0.0, REGIME_SWITCH),
+    "high": (float(np.nextafter(REGIME_SWITCH, 1.0)), 1.0)}
+
+#: Doses of the scan of the tested drug over its range.
+N_DOSES = 41
 
 #: Adhesivity of substrates as factors on ``a`` (polylysine adhesive, laminin less adherent).
 SUBSTRATES: dict[str, float] = {"polylysine": 1.0, "laminin": 0.5, "strongly adhesive": 2.0}
-
-#: Relative velocity change below which a claimed speed-up or slow-down is called negligible.
-NEGLIGIBLE = 0.01
 
 _RANK = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
 
@@ -108,29 +121,36 @@ class Outcome:
 
 @dataclass(frozen=True)
 class TrendResult:
-    """Outcome of one trend check at one reference point."""
+    """Outcome of one trend check at one reference point on one route.
+
+    ``outcomes`` are the starting state and the state at the top dose of the range;
+    ``holds_for`` the doses where the claim holds, ``changes`` the located state changes.
+    """
 
     key: str
     claim: str
     reference: str
     tested: str
-    dose: float
+    doses: tuple[float, float]
     outcomes: tuple[Outcome, ...]
     verdict: str
     explanation: str
     holds_for: str = ""
+    changes: str = ""
+    method: str = "metamodel"
 
     @property
     def reproduced(self) -> bool:
         """True when the verdict is ``reproduced``."""
-        return self.verdict == "reproduced"
+        return self.verdict == REPRODUCED
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready mapping."""
         return {
             "key": self.key, "claim": self.claim, "reference": self.reference,
-            "tested": self.tested, "dose": self.dose, "verdict": self.verdict,
-            "explanation": self.explanation, "holds_for_doses": self.holds_for,
+            "method": self.method, "tested": self.tested, "doses": list(self.doses),
+            "verdict": self.verdict, "explanation": self.explanation,
+            "holds_for_doses": self.holds_for, "state_changes": self.changes,
             "outcomes": [{"label": o.label, "state": o.state.state.value,
                           "length_um": o.length_um, "velocity_um_per_h": o.velocity_um_per_h}
                          for o in self.outcomes],
@@ -138,13 +158,16 @@ class TrendResult:
 
     def report(self) -> str:
         """Multi-line human-readable report."""
+        span = (f" over doses [{self.doses[0]:.3g}, {self.doses[1]:.3g}]"
+                if math.isfinite(self.doses[0]) else "")
         lines = [f"[{self.verdict}] {self.key}: {self.claim}",
-                 f"    reference: {self.reference}; tested: {self.tested}"
-                 + (f" at dose {self.dose:g}" if math.isfinite(self.dose) else "")]
+                 f"    reference: {self.reference} ({self.method}); tested: {self.tested}{span}"]
         lines += [f"    {o.label}: {o.summary()}" for o in self.outcomes]
         lines.append(f"    -> {self.explanation}")
         if self.holds_for:
             lines.append(f"    claim holds for {self.tested} doses: {self.holds_for}")
+        if self.changes:
+            lines.append(f"    state changes along the dose: {self.changes}")
         return "\n".join(lines)
 
 
@@ -181,37 +204,48 @@ def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float
     return p.replace(Qmu=brentq(excess, lo, hi, xtol=1e-14 if method == "metamodel" else 1e-9))
 
 
-def reference_points(method: str = "metamodel") -> dict[str, Dimensionless]:
-    """The two labelled reference points (module docstring); for ``method="full"`` the motile
-    reference moves at 10 um/h in the full model."""
-    if method == "metamodel":
-        return {"paper defaults": PAPER_DEFAULTS,
-                "motile reference (10 um/h)": motile_reference()}
-    return {"paper defaults": PAPER_DEFAULTS,
-            f"motile reference (10 um/h, {method} model)": motile_reference(method=method)}
+def reference_points() -> dict[str, Dimensionless]:
+    """The two labelled reference points (module docstring), the same for every route.
+
+    Examples
+    --------
+    >>> list(reference_points())
+    ['paper defaults', 'motile reference']
+    """
+    return {"paper defaults": PAPER_DEFAULTS, "motile reference": motile_reference()}
 
 
-# ---------------------------------------------------------------------------- predicates
-def _faster(before: NeuriteState, after: NeuriteState) -> bool:
-    rb, ra = _RANK.get(before.state, -1), _RANK.get(after.state, -1)
-    return ra > rb or (ra == rb == 2 and after.velocity > before.velocity)
+# ---------------------------------------------------------------------------- the claims
+#: Starting states each kind of claim can change (rule 2 of the module docstring).
+_TESTABLE = {
+    "collapse_or_stall": {State.STATIC, State.MOTILE},
+    "motile": {State.COLLAPSE, State.STATIC},
+    "abolished": {State.MOTILE},
+    "rescue": {State.COLLAPSE, State.STATIC},
+    "slower": {State.MOTILE},
+    "faster": {State.MOTILE},
+    "attenuated": {State.MOTILE},
+}
 
 
-def _slower(before: NeuriteState, after: NeuriteState) -> bool:
-    rb, ra = _RANK.get(before.state, -1), _RANK.get(after.state, -1)
-    return rb == 2 and (ra < 2 or after.velocity < before.velocity)
-
-
-def _both_static(before: NeuriteState, after: NeuriteState) -> bool:
-    return before.state is State.STATIC and after.state is State.STATIC
-
-
-def _collapse_or_stall(before: NeuriteState, after: NeuriteState) -> bool:
-    if after.state is State.COLLAPSE:
-        return before.state is not State.COLLAPSE
-    if after.state is State.STATIC:
-        return before.state is State.MOTILE or after.length < before.length
-    return False
+def _holds(kind: str, before: NeuriteState, after: NeuriteState) -> bool:
+    """Whether the claimed change from ``before`` to ``after`` happened."""
+    if after.state is State.FAILED:
+        return False
+    rb, ra = _RANK[before.state], _RANK[after.state]
+    if kind == "collapse_or_stall":
+        return after.state is State.COLLAPSE or (rb == 2 and ra == 1)
+    if kind == "motile":
+        return ra == 2
+    if kind == "abolished":
+        return ra < 2
+    if kind == "rescue":
+        return ra > rb
+    if kind == "slower":
+        return ra < 2 or after.velocity < before.velocity
+    if kind == "faster":
+        return ra == 2 and after.velocity > before.velocity
+    raise ValueError(f"unknown check kind {kind!r}")  # pragma: no cover
 
 
 def _describe(before: NeuriteState, after: NeuriteState) -> str:
@@ -225,121 +259,39 @@ def _describe(before: NeuriteState, after: NeuriteState) -> str:
 
 @dataclass(frozen=True)
 class _Check:
-    """Specification of one trend check."""
+    """Specification of one trend check.
+
+    ``tested`` is a drug, optionally with its regime (``"taxol high"``); ``before`` the
+    pretreatment drugs (each at its full effect); ``co_treated`` drugs applied with the
+    tested one at the same dose.
+    """
 
     key: str
     claim: str
-    tested: str  # key into DOSES
-    kind: str  # collapse_or_stall | motile | faster | slower | abolished | rescue | attenuated
-    before: tuple[str, ...] = ()  # DOSES keys applied to form the baseline
+    tested: str
+    kind: str  # a key of _TESTABLE
+    before: tuple[str, ...] = ()
     substrate: str = "polylysine"
     compare_substrate: str = ""  # for "attenuated": the more adhesive substrate
-    co_treated: tuple[str, ...] = ()  # applied with the tested drug, at its dose
+    co_treated: tuple[str, ...] = ()
 
 
-def _treatment(key: str, doses: dict[str, float]) -> Treatment:
-    drug = key.removesuffix(" low").removesuffix(" high")
-    return Treatment(drug, doses[key])
+def _split(key: str) -> tuple[str, str]:
+    """``"taxol high"`` -> ``("taxol", "high")``; ``"BDM"`` -> ``("BDM", "")``."""
+    for regime in ("low", "high"):
+        if key.endswith(" " + regime):
+            return key.removesuffix(" " + regime), regime
+    return key, ""
 
 
-def _state(p: Dimensionless, keys: tuple[str, ...], doses: dict[str, float],
-           method: str) -> NeuriteState:
-    return neurite_state(apply_treatments(p, [_treatment(k, doses) for k in keys]), method)
+def _full_effect(key: str) -> Treatment:
+    drug, regime = _split(key)
+    return Treatment(drug, DOSE_RANGES[regime][1])
 
 
-def _evaluate(check: _Check, ref: Dimensionless, doses: dict[str, float], method: str
-              ) -> tuple[tuple[Outcome, ...], str, str]:
-    base = ref.replace(a=ref.a * SUBSTRATES[check.substrate])
-    sub = f" on {check.substrate}" if check.substrate != "polylysine" else ""
-    pre_label = " + ".join(check.before) or "untreated"
-    before = _state(base, check.before, doses, method)
-    treated_keys = check.before + (check.tested,) + check.co_treated
-    coupled = {**doses, **{k: doses[check.tested] for k in check.co_treated}}
-    after = _state(base, treated_keys, coupled, method)
-    outcomes = [Outcome(pre_label + sub, before), Outcome(" + ".join(treated_keys) + sub, after)]
-    change = _describe(before, after)
-    if check.kind == "attenuated":
-        strong = ref.replace(a=ref.a * SUBSTRATES[check.compare_substrate])
-        sb, sa = _state(strong, (), doses, method), _state(strong, (check.tested,), doses, method)
-        outcomes += [Outcome(f"untreated on {check.compare_substrate}", sb),
-                     Outcome(f"{check.tested} on {check.compare_substrate}", sa)]
-        if not (before.state is after.state is sb.state is sa.state is State.MOTILE):
-            return tuple(outcomes), "vacuous", "needs motile neurites on both substrates"
-        drop, drop_strong = 1 - after.velocity / before.velocity, 1 - sa.velocity / sb.velocity
-        ok = 0 < drop_strong < drop
-        return (tuple(outcomes), "reproduced" if ok else "not reproduced",
-                f"velocity drop {100 * drop:.3g}% on {check.substrate}, "
-                f"{100 * drop_strong:.3g}% on {check.compare_substrate}")
-    if any(s.state is State.FAILED for s in (before, after)):
-        return tuple(outcomes), "not reproduced", "a solve failed: " + change
-    if check.kind == "collapse_or_stall":
-        ok = _collapse_or_stall(before, after)
-    elif check.kind == "motile":
-        ok = after.state is State.MOTILE and _faster(before, after)
-    elif check.kind == "faster":
-        if _both_static(before, after):
-            return tuple(outcomes), "vacuous", change + " (static before and after)"
-        ok = _faster(before, after)
-    elif check.kind == "slower":
-        if before.state is not State.MOTILE:
-            return tuple(outcomes), "vacuous", change + " (not motile before: cannot slow)"
-        ok = _slower(before, after)
-    elif check.kind == "abolished":
-        if before.state is not State.MOTILE:
-            return tuple(outcomes), "not reproduced", change + " (no motility to abolish)"
-        ok = after.state is not State.MOTILE
-    elif check.kind == "rescue":
-        if before.state is State.MOTILE:
-            return tuple(outcomes), "vacuous", change + " (nothing to rescue: motile before)"
-        ok = _RANK[after.state] > _RANK[before.state]
-        if not ok and before.state is State.COLLAPSE:
-            change += " (collapse needs Q_gc <= Q_mu, and Q_c does not enter Q_gc or Q_mu)"
-    else:  # pragma: no cover - the table below holds the only kinds
-        raise ValueError(f"unknown check kind {check.kind!r}")
-    if (ok and check.kind in ("faster", "slower") and before.state is after.state
-            and abs(after.velocity / before.velocity - 1.0) < NEGLIGIBLE):
-        return tuple(outcomes), "negligible", change + " (below 1 %)"
-    return tuple(outcomes), "reproduced" if ok else "not reproduced", change
-
-
-#: The checks: Introduction bullets and Sec. IV.C of the paper.
-TRENDS: tuple[_Check, ...] = (
-    _Check("nocodazole", "nocodazole (microtubule depletion) -> collapse or stall",
-           "nocodazole", "collapse_or_stall"),
-    _Check("nocodazole+latrunculin", "nocodazole-induced collapse/stall rescued by latrunculin",
-           "latrunculin", "rescue", before=("nocodazole",)),
-    _Check("nocodazole+BDM", "nocodazole-induced collapse/stall rescued by BDM",
-           "BDM", "rescue", before=("nocodazole",)),
-    _Check("nocodazole low+latrunculin",
-           "nocodazole-induced stall (lower dose) rescued by latrunculin",
-           "latrunculin", "rescue", before=("nocodazole low",)),
-    _Check("nocodazole low+BDM", "nocodazole-induced stall (lower dose) rescued by BDM",
-           "BDM", "rescue", before=("nocodazole low",)),
-    _Check("blebbistatin", "blebbistatin (contractility inhibition) -> motility",
-           "blebbistatin", "motile"),
-    _Check("blebbistatin+nocodazole", "blebbistatin-induced motility abolished by nocodazole",
-           "nocodazole", "abolished", before=("blebbistatin",)),
-    _Check("blebbistatin+cytochalasin",
-           "blebbistatin-induced motility abolished by (low) cytochalasin",
-           "cytochalasin low", "abolished", before=("blebbistatin",)),
-    _Check("cytochalasin low", "low cytochalasin (v_p down) slows the neurite",
-           "cytochalasin low", "slower"),
-    _Check("cytochalasin high", "high cytochalasin (v_p and Q_c down) speeds the neurite up",
-           "cytochalasin high", "faster"),
-    _Check("taxol high", "high taxol (eps down) slows elongation", "taxol high", "slower"),
-    _Check("taxol low", "low taxol (Q_mu down) speeds elongation up", "taxol low", "faster"),
-    _Check("epothilone B", "epothilone B (microtubule polymerisation) -> growth",
-           "epothilone B", "motile"),
-    _Check("trypsin", "trypsin (adhesion loss, a down) -> collapse or stall",
-           "trypsin", "collapse_or_stall"),
-    _Check("blebbistatin on laminin",
-           "blebbistatin lowers motility on less adherent laminin, where it also lowers "
-           "adhesion (paper's speculation: blebbistatin with trypsin-like a loss, same dose)",
-           "blebbistatin", "slower", substrate="laminin", co_treated=("trypsin",)),
-    _Check("cytochalasin vs adhesion",
-           "the slowing by low cytochalasin is attenuated on more adhesive substrates",
-           "cytochalasin low", "attenuated", compare_substrate="strongly adhesive"),
-)
+def _tested(check: _Check, dose: float) -> list[Treatment]:
+    drug = _split(check.tested)[0]
+    return [Treatment(d, dose) for d in (drug, *check.co_treated)]
 
 
 def _intervals(doses: np.ndarray, ok: list[bool]) -> str:
@@ -356,27 +308,128 @@ def _intervals(doses: np.ndarray, ok: list[bool]) -> str:
         spans.append((start, prev))
     if not spans:
         return "none"
-    return ", ".join(f"[{lo:.2f}, {hi:.2f}]" if hi > lo else f"{lo:.2f}" for lo, hi in spans)
+    return ", ".join(f"[{lo:.3g}, {hi:.3g}]" if hi > lo else f"{lo:.3g}" for lo, hi in spans)
+
+
+def _scan(check: _Check, base: Dimensionless, method: str, n_doses: int
+          ) -> tuple[np.ndarray, list[NeuriteState], str]:
+    """States along the tested dose from the pretreated ``base``, and the located changes."""
+    lo, hi = DOSE_RANGES[_split(check.tested)[1]]
+    doses = np.linspace(lo, hi, n_doses)
+    states = [neurite_state(apply_treatments(base, _tested(check, float(d))), method)
+              for d in doses]
+    route = "full" if method == "full" else "metamodel"
+    drugs = [t.drug for t in _tested(check, hi)]
+    found = state_changes(base, drugs, doses, [s.state for s in states], route) \
+        if method in ("full", "metamodel") else []
+    return doses, states, "; ".join(c.describe() for c in found)
+
+
+def _attenuated(check: _Check, ref: Dimensionless, base: Dimensionless, method: str,
+                n_doses: int) -> tuple[tuple[Outcome, ...], str, str, str, str]:
+    """The drop in velocity by the tested drug is smaller on the more adhesive substrate."""
+    strong = ref.replace(a=ref.a * SUBSTRATES[check.compare_substrate])
+    doses, on_base, changes = _scan(check, base, method, n_doses)
+    _, on_strong, _ = _scan(check, strong, method, n_doses)
+    b0, s0 = neurite_state(base, method), neurite_state(strong, method)
+    outs = (Outcome(f"untreated on {check.substrate}", b0),
+            Outcome(f"{check.tested} on {check.substrate}", on_base[-1]),
+            Outcome(f"untreated on {check.compare_substrate}", s0),
+            Outcome(f"{check.tested} on {check.compare_substrate}", on_strong[-1]))
+    if not (b0.state is s0.state is State.MOTILE):
+        return (outs, NOT_TESTABLE, "needs a motile neurite on both substrates before the "
+                f"drug: {b0.state.value} and {s0.state.value}", "", changes)
+    ok = []
+    for sb, ss in zip(on_base, on_strong, strict=True):
+        drop_b = 1 - (sb.velocity if sb.state is State.MOTILE else 0.0) / b0.velocity
+        drop_s = 1 - (ss.velocity if ss.state is State.MOTILE else 0.0) / s0.velocity
+        ok.append(0 < drop_s < drop_b)
+    top_b = 1 - on_base[-1].velocity / b0.velocity
+    top_s = 1 - on_strong[-1].velocity / s0.velocity
+    why = (f"at the top dose the velocity drops by {100 * top_b:.3g}% on {check.substrate}, "
+           f"{100 * top_s:.3g}% on {check.compare_substrate}")
+    return (outs, REPRODUCED if any(ok) else NOT_REPRODUCED, why, _intervals(doses, ok),
+            changes)
+
+
+def _evaluate(check: _Check, ref: Dimensionless, method: str, n_doses: int
+              ) -> tuple[tuple[Outcome, ...], str, str, str, str]:
+    """Outcomes, verdict, explanation, doses where the claim holds, located changes."""
+    sub = f" on {check.substrate}" if check.substrate != "polylysine" else ""
+    base = apply_treatments(ref.replace(a=ref.a * SUBSTRATES[check.substrate]),
+                            [_full_effect(k) for k in check.before])
+    if check.kind == "attenuated":
+        return _attenuated(check, ref, base, method, n_doses)
+    before = neurite_state(base, method)
+    pre = " + ".join(f"{k} (full effect)" for k in check.before) or "untreated"
+    start = Outcome(pre + sub, before)
+    if before.state is State.FAILED:
+        return (start,), FAILED, "the starting state could not be computed", "", ""
+    if before.state not in _TESTABLE[check.kind]:
+        need = " or ".join(sorted(s.value for s in _TESTABLE[check.kind]))
+        return ((start,), NOT_TESTABLE,
+                f"starts {before.state.value}; the claim needs a {need} neurite", "", "")
+    doses, states, changes = _scan(check, base, method, n_doses)
+    ok = [_holds(check.kind, before, st) for st in states]
+    top = Outcome(" + ".join([*check.before, check.tested, *check.co_treated])
+                  + f" (dose {doses[-1]:.3g}){sub}", states[-1])
+    failed = sum(st.state is State.FAILED for st in states)
+    why = "at the top dose: " + _describe(before, states[-1])
+    if failed:
+        why += f"; {failed} of {len(states)} doses failed to solve"
+    if not any(ok) and before.state is State.COLLAPSE and check.kind == "rescue":
+        why += " (collapse needs Q_gc <= Q_mu, and Q_c enters neither Q_gc nor Q_mu)"
+    return ((start, top), REPRODUCED if any(ok) else NOT_REPRODUCED, why,
+            _intervals(doses, ok), changes)
+
+
+#: The checks: Introduction bullets and Sec. IV.C of the paper.
+TRENDS: tuple[_Check, ...] = (
+    _Check("nocodazole", "nocodazole (microtubule depletion) -> collapse or stall",
+           "nocodazole", "collapse_or_stall"),
+    _Check("nocodazole+latrunculin", "nocodazole-induced collapse/stall rescued by latrunculin",
+           "latrunculin", "rescue", before=("nocodazole",)),
+    _Check("nocodazole+BDM", "nocodazole-induced collapse/stall rescued by BDM",
+           "BDM", "rescue", before=("nocodazole",)),
+    _Check("blebbistatin", "blebbistatin (contractility inhibition) initiates motility",
+           "blebbistatin", "motile"),
+    _Check("blebbistatin+nocodazole", "blebbistatin-induced motility abolished by nocodazole",
+           "nocodazole", "abolished", before=("blebbistatin",)),
+    _Check("blebbistatin+cytochalasin",
+           "blebbistatin-induced motility abolished by (low) cytochalasin",
+           "cytochalasin low", "abolished", before=("blebbistatin",)),
+    _Check("cytochalasin low", "low cytochalasin (v_p down) slows the neurite",
+           "cytochalasin low", "slower"),
+    _Check("cytochalasin high", "high cytochalasin (v_p and Q_c down) speeds the neurite up",
+           "cytochalasin high", "faster"),
+    _Check("taxol high", "high taxol (eps down) slows elongation", "taxol high", "slower"),
+    _Check("taxol low", "low taxol (Q_mu down) speeds elongation up", "taxol low", "faster"),
+    _Check("epothilone B", "epothilone B (microtubule polymerisation) initiates growth",
+           "epothilone B", "motile"),
+    _Check("trypsin", "trypsin (adhesion loss, a down) -> collapse or stall",
+           "trypsin", "collapse_or_stall"),
+    _Check("blebbistatin on laminin",
+           "blebbistatin lowers motility on less adherent laminin, where it also lowers "
+           "adhesion (paper's speculation: blebbistatin with trypsin-like a loss, same dose)",
+           "blebbistatin", "slower", substrate="laminin", co_treated=("trypsin",)),
+    _Check("cytochalasin vs adhesion",
+           "the slowing by low cytochalasin is attenuated on more adhesive substrates",
+           "cytochalasin low", "attenuated", compare_substrate="strongly adhesive"),
+)
 
 
 def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = "metamodel",
-              scan: bool = True) -> TrendResult:
-    """Run one check at the reference point ``p`` named ``reference``.
-
-    With ``scan`` the tested dose is also varied over 21 doses in [0, 1].
-    """
+              n_doses: int = N_DOSES) -> TrendResult:
+    """Run one check at the reference point ``p`` named ``reference`` by the one rule."""
     if method not in METHODS:
         raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
                              f"{list(METHODS)}")
-    outcomes, verdict, why = _evaluate(check, p, DOSES, method)
-    holds = ""
-    if scan:
-        grid = np.linspace(0.0, 1.0, 21)
-        flags = [_evaluate(check, p, {**DOSES, check.tested: float(d)}, method)[1]
-                 == "reproduced" for d in grid]
-        holds = _intervals(grid, flags)
-    return TrendResult(check.key, check.claim, reference, check.tested, DOSES[check.tested],
-                       outcomes, verdict, why, holds)
+    if not isinstance(n_doses, int) or n_doses < 2:
+        raise ParameterError(f"n_doses must be an integer >= 2, got {n_doses!r}")
+    outcomes, verdict, why, holds, changes = _evaluate(check, p, method, n_doses)
+    return TrendResult(check.key, check.claim, reference, check.tested,
+                       DOSE_RANGES[_split(check.tested)[1]], outcomes, verdict, why, holds,
+                       changes, method)
 
 
 def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") -> TrendResult:
@@ -404,24 +457,24 @@ def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") ->
     why = (f"thresholds F_mu = {thr.F_mu_pN:.3g} pN, F_s = {thr.F_s_pN:.3g} pN; "
            + " / ".join(o.summary() for o in outs))
     return TrendResult("towing", "axial force: elastic elongation below a threshold, growth "
-                       "at finite velocity above it", reference, "tip force", math.nan,
-                       tuple(outs), "reproduced" if ok else "not reproduced", why)
+                       "at finite velocity above it", reference, "tip force",
+                       (math.nan, math.nan), tuple(outs), REPRODUCED if ok else NOT_REPRODUCED,
+                       why, method=route)
 
 
-def run_trends(method: str = "metamodel", scan: bool = True,
-               references: dict[str, Dimensionless] | None = None,
-               keys: list[str] | None = None) -> list[TrendResult]:
-    """Run every check (or those named in ``keys``) at every reference point.
+def run_trends(method: str = "metamodel", references: dict[str, Dimensionless] | None = None,
+               keys: Sequence[str] | None = None, n_doses: int = N_DOSES) -> list[TrendResult]:
+    """Run every check (or those named in ``keys``) at every reference point on one route.
 
     The key ``"towing"`` is :func:`towing_trend`; the others are :data:`TRENDS`.
 
     Examples
     --------
-    >>> r = run_trends(scan=False, keys=["blebbistatin"])
+    >>> r = run_trends(keys=["blebbistatin"], n_doses=5)
     >>> [(x.reference, x.verdict) for x in r]  # doctest: +NORMALIZE_WHITESPACE
-    [('paper defaults', 'reproduced'), ('motile reference (10 um/h)', 'reproduced')]
+    [('paper defaults', 'reproduced'), ('motile reference', 'not testable here')]
     """
-    refs = reference_points(method) if references is None else references
+    refs = reference_points() if references is None else references
     known = {c.key: c for c in TRENDS}
     if keys is not None:
         unknown = [k for k in keys if k not in known and k != "towing"]
@@ -434,5 +487,44 @@ def run_trends(method: str = "metamodel", scan: bool = True,
     for name, p in refs.items():
         if with_towing:
             out.append(towing_trend(name, p, method))
-        out += [run_trend(c, name, p, method, scan) for c in checks]
+        out += [run_trend(c, name, p, method, n_doses) for c in checks]
     return out
+
+
+def verdict_counts(results: Sequence[TrendResult]) -> dict[str, int]:
+    """How many results have each verdict of :data:`VERDICTS`."""
+    return {v: sum(r.verdict == v for r in results) for v in VERDICTS}
+
+
+@dataclass(frozen=True)
+class ClaimComparison:
+    """One claim at one reference point by both routes, and which one the paper follows."""
+
+    key: str
+    claim: str
+    reference: str
+    full: TrendResult
+    metamodel: TrendResult
+
+    @property
+    def agree(self) -> bool:
+        """True when both routes give the same verdict."""
+        return self.full.verdict == self.metamodel.verdict
+
+    @property
+    def paper_follows(self) -> str:
+        """The route whose verdict matches the paper's text, which states every trend as
+        observed: ``"both"``, ``"full model"``, ``"meta-model"`` or ``"neither"``."""
+        f, m = self.full.reproduced, self.metamodel.reproduced
+        return {(True, True): "both", (True, False): "full model",
+                (False, True): "meta-model", (False, False): "neither"}[(f, m)]
+
+
+def compare_routes_on_claims(references: dict[str, Dimensionless] | None = None,
+                             keys: Sequence[str] | None = None,
+                             n_doses: int = N_DOSES) -> list[ClaimComparison]:
+    """Every claim at every reference point on the full model and on the meta-model."""
+    full = run_trends("full", references, keys, n_doses)
+    meta = run_trends("metamodel", references, keys, n_doses)
+    return [ClaimComparison(f.key, f.claim, f.reference, f, m)
+            for f, m in zip(full, meta, strict=True)]
