@@ -26,7 +26,8 @@ def test_every_row_has_a_verdict_and_a_reason(rows):
         assert r.verdict in VERDICTS, r
         assert r.paper and r.ours and r.reason, r
         if r.verdict == NOT_AVAILABLE:
-            assert r.ours == "not available" or "failed" in r.ours
+            assert (r.ours == "not available" or "failed" in r.ours
+                    or r.ours.startswith("full model: not testable here")), r
 
 
 def test_closed_form_rows_agree(rows):
@@ -41,7 +42,8 @@ def test_closed_form_rows_agree(rows):
 def test_trends_expand_into_one_row_per_check(rows):
     trends = pytest.importorskip("neurogel.neurite.trends")
     trend_rows = {r.key for r in rows if r.key.startswith("trend: ")}
-    assert trend_rows == {f"trend: {c.key}" for c in trends.TRENDS} | {"trend: towing"}
+    keys = [c.key for c in trends.TRENDS] + ["towing"]
+    assert trend_rows == {f"trend: {k} ({ref})" for k in keys for ref in trends.reference_points()}
 
 
 def test_values_follow_the_library_not_a_table(monkeypatch):

@@ -128,3 +128,22 @@ def test_a_failing_figure_is_reported_and_fails_the_command(tmp_path, stable_sou
     html = (tmp_path / REPORT_NAME).read_text()
     assert "drawing failed: RuntimeError: solver diverged" in html
     assert "failed in this run" in html
+
+
+def test_drug_section_follows_the_computed_values():
+    from neurogel.neurite.dose_response import dose_response
+    from neurogel.neurite.trends import compare_routes_on_claims, reference_points
+    from neurogel.neurite.whole import neurite_state
+    from neurogel.reproduce.paper_comparison.trends import DrugReport
+
+    refs = reference_points()
+    drugs = DrugReport(
+        {"cytochalasin": dose_response("cytochalasin", doses=[0.0, 0.5, 1.0])},
+        tuple(compare_routes_on_claims(keys=["cytochalasin low"], n_doses=3)), refs,
+        {k: {r: neurite_state(p, r) for r in ("full", "metamodel")} for k, p in refs.items()})
+    page = render({"figures": {}}, [], drugs=drugs)
+    assert "Low cytochalasin collapses the default neurite" in page
+    assert "until dose 0.3224" in page and "static &rarr; collapse at dose 0.3224" in page
+    assert "not testable here" in page and "Verdict counts" in page
+    assert "Qmu = -0.01898, full model motile at" in page
+    assert "not computed in this run" in render({"figures": {}}, [])

@@ -28,7 +28,8 @@ def reproduce(
     from ..parameters import ParameterError
     from ..reproduce.run import reproduce as run
 
-    labels = {"figures": "reproducing figures", "comparisons": "comparing with the paper"}
+    labels = {"figures": "reproducing figures", "comparisons": "comparing with the paper",
+              "drugs": "drug dose-responses"}
     with Progress() as bar:
         tasks: dict[str, TaskID] = {}
 

@@ -1,7 +1,7 @@
 """The experimental trends of the paper (Introduction bullets, Sec. IV.C) as executable checks.
 
-One rule gives every verdict
-----------------------------
+One rule gives every verdict (:data:`VERDICT_RULE`)
+-------------------------------------------------
 Each claim is checked at each reference point, on each route (the full model is the answer,
 the meta-model is reported beside it), and reported separately for each:
 
@@ -56,6 +56,7 @@ from .dose_response import state_changes
 from .whole import METHODS, neurite_state
 
 __all__ = [
+    "VERDICT_RULE",
     "DOSE_RANGES",
     "N_DOSES",
     "SUBSTRATES",
@@ -77,6 +78,24 @@ REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE, FAILED = (
     "reproduced", "not reproduced", "not testable here", "failed")
 #: The verdicts of the one rule (module docstring).
 VERDICTS = (REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE, FAILED)
+
+#: The verdict rule in words, as the report prints it (module docstring).
+VERDICT_RULE: tuple[str, ...] = (
+    "Each claim is checked at the paper's defaults and at the motile reference, on the full "
+    "model (the answer) and on the meta-model, and each is reported separately.",
+    "The starting state is the neurite before the tested drug: untreated, or after the "
+    "claim's pretreatment at its full effect.",
+    "A claim is about a change, of state (collapse or stall, initiation, abolition, rescue) "
+    "or of velocity (slows, speeds up); each needs a starting state it can change (a rescue a "
+    "collapsed or static neurite, an initiation a non-motile one, an abolition and every "
+    "velocity claim a motile one, collapse or stall a static or motile one); from any other "
+    "start the verdict is 'not testable here'.",
+    "The tested drug is scanned over its whole dose range (the low or high concentration the "
+    "claim names), the dose-response's; its changes of state are located by root finding.",
+    "'reproduced' when the claimed change happens at some dose of the range (the doses are "
+    "reported), 'not reproduced' when at none, 'failed' when the starting state could not be "
+    "computed.",
+)
 
 #: Dose range of a drug named plainly, at low or at high concentration (``"cytochalasin low"``).
 DOSE_RANGES: dict[str, tuple[float, float]] = {

@@ -4,9 +4,11 @@ The report shows every figure recorded in the run's manifest (PNG embedded as ba
 the paper's caption and claim (:data:`neurogel.reproduce.paper_comparison.PAPER_FIGURES`), the
 table of the paper's stated numbers and trends against ours
 (:func:`neurogel.reproduce.paper_comparison.compare`, computed live, marked agree / differ /
-not available with the reason), the errata, and the provenance of the run (version,
-parameters, solver settings, time taken).  It references no external file, script or style
-sheet, so it can be mailed or archived as it is.
+not available with the reason), the drugs (the dose-response of every drug of Table II on both
+routes, the verdict rule, the verdict counts and each claim by both routes,
+:func:`neurogel.reproduce.paper_comparison.trends.drug_report`), the errata, and the
+provenance of the run (version, parameters, solver settings, time taken).  It references no
+external file, script or style sheet, so it can be mailed or archived as it is.
 
 Examples
 --------
@@ -126,6 +128,106 @@ def _comparisons(rows: Sequence[Comparison]) -> str:
     return head + body + "</table>"
 
 
+def _changes(ds: Any, route: str) -> str:
+    import numpy as np
+
+    r = ds.sel(route=route)
+    items = [f"{a} &rarr; {b} at dose {d:.4g}" for d, a, b in zip(
+        r.change_dose.values, r.change_from.values, r.change_to.values, strict=True)
+        if np.isfinite(d)]
+    return "; ".join(items) or "none"
+
+
+def _top(ds: Any, route: str) -> str:
+    r = ds.sel(route=route).isel(dose=-1)
+    state = str(r.state_name.values)
+    if state == "motile":
+        return f"motile, {float(r.velocity_um_per_h):.3g} um/h"
+    if state == "static":
+        return f"static, {float(r.length_um):.3g} um"
+    return state
+
+
+def _cytochalasin(drugs: Any) -> str:
+    """The low-cytochalasin collapse of the default neurite, from the computed dose-response."""
+    import numpy as np
+
+    from ..neurite.dose_response import treated
+
+    ds = drugs.dose_responses["cytochalasin"].sel(route="full")
+    hits = [(float(d), str(b)) for d, b in zip(ds.change_dose.values, ds.change_to.values,
+                                                 strict=True) if np.isfinite(d)]
+    collapse = next((d for d, b in hits if b == "collapse"), None)
+    if collapse is None:
+        return "<p>Low cytochalasin does not collapse the default neurite in this build.</p>"
+    vp = treated(PAPER_DEFAULTS, ("cytochalasin",), collapse).vp
+    p = PAPER_DEFAULTS
+    return (f"<p><b>Low cytochalasin collapses the default neurite.</b> Along its dose the "
+            f"default neurite stays static, shortening, until dose {collapse:.4g}, where "
+            f"v_p = {vp:.4g} and the growth cone's stall load Q_gc = sqrt(a) v_p falls to "
+            f"Q_mu = {p.Qmu:g} (v_p = Q_mu/sqrt(a) = {p.Qmu / p.a ** 0.5:.4g}); at larger "
+            "doses it collapses, on both routes (the collapse boundary does not depend on the "
+            "axoplasm's model).</p>")
+
+
+def _drugs(drugs: Any) -> str:
+    head = "<h2 id='drugs'>Drugs: dose-response and the verdict rule</h2>"
+    if drugs is None:
+        return head + "<p class='na'>The drug summary was not computed in this run.</p>"
+    from ..neurite.trends import VERDICT_RULE, VERDICTS, verdict_counts
+    from ..physical import PAPER_PHYSICAL
+    from ..treatments import DRUGS
+
+    v_scale = PAPER_PHYSICAL.scales.velocity.magnitude
+
+    def at(st: Any) -> str:
+        return (f"motile at {st.velocity * v_scale:.3g} um/h" if st.state.value == "motile"
+                else st.state.value)
+
+    refs = "; ".join(
+        f"<b>{_esc(k)}</b>: Qmu = {v.Qmu:.4g}, full model {at(drugs.reference_states[k]['full'])}"
+        f", meta-model {at(drugs.reference_states[k]['metamodel'])}"
+        for k, v in drugs.references.items())
+    refs += (" (the motile reference lowers Qmu until the meta-model, the model of the paper's "
+             "Figs. 6-8, moves at the 10 um/h the paper states for its defaults)")
+    rule = "".join(f"<li>{_esc(x)}</li>" for x in VERDICT_RULE)
+    rows = "".join(
+        f"<tr><td><b>{_esc(name)}</b><br><span class='muted'>{_esc(ds.attrs['effects'])}"
+        f"</span></td><td>{_changes(ds, 'full')}</td><td>{_changes(ds, 'metamodel')}</td>"
+        f"<td>{_esc(_top(ds, 'full'))}</td><td>{_esc(_top(ds, 'metamodel'))}</td></tr>"
+        for name, ds in drugs.dose_responses.items())
+    dose_table = ("<h3>Dose-response at the paper's defaults</h3><p>Each drug from no dose to "
+                  f"its full effect ({len(DRUGS)} drugs of Table II, then the combinations the "
+                  "paper discusses, each drug at the same dose); the doses of the changes of "
+                  "state are located by root finding on the state-change functions Q_gc - Q_mu "
+                  "and Q_gc - Q_s.</p><table><tr><th>regimen</th><th>changes, full model</th>"
+                  "<th>changes, meta-model</th><th>at full effect, full model</th>"
+                  f"<th>at full effect, meta-model</th></tr>{rows}</table>")
+    groups = [(ref, route) for ref in drugs.references for route in ("full", "metamodel")]
+    counts = {g: verdict_counts([getattr(c, g[1]) for c in drugs.claims if c.reference == g[0]])
+              for g in groups}
+    count_rows = "".join(
+        f"<tr><td>{_esc(ref)}</td><td>{'full model' if route == 'full' else 'meta-model'}</td>"
+        + "".join(f"<td>{counts[(ref, route)][v]}</td>" for v in VERDICTS) + "</tr>"
+        for ref, route in groups)
+    count_table = ("<h3>Verdict counts</h3><table><tr><th>reference</th><th>route</th>"
+                   + "".join(f"<th>{_esc(v)}</th>" for v in VERDICTS)
+                   + f"</tr>{count_rows}</table>")
+    claim_rows = "".join(
+        f"<tr class='{'agree' if c.agree else 'differ'}'><td>{_esc(c.claim)}</td>"
+        f"<td>{_esc(c.reference)}</td><td>{_esc(c.full.verdict)}"
+        f"{'<br>holds for doses ' + _esc(c.full.holds_for) if c.full.holds_for else ''}</td>"
+        f"<td>{_esc(c.metamodel.verdict)}</td><td>{'yes' if c.agree else 'no'}</td>"
+        f"<td>{_esc(c.paper_follows)}</td></tr>" for c in drugs.claims)
+    claim_table = ("<h3>Each claim by both routes</h3><p>The paper's text states every trend "
+                   "as observed; where the routes differ it follows the one that reproduces "
+                   "the claim.</p><table><tr><th>claim</th><th>reference</th><th>full model"
+                   "</th><th>meta-model</th><th>routes agree</th><th>paper's text follows</th>"
+                   f"</tr>{claim_rows}</table>")
+    return (head + f"<p><b>Verdict rule.</b></p><ol>{rule}</ol><p>Reference points: {refs}."
+            "</p>" + _cytochalasin(drugs) + dose_table + count_table + claim_table)
+
+
 def _errata(errata: Path | None) -> str:
     head = "<h2 id='errata'>Errata</h2>"
     if errata is None or not Path(errata).is_file():
@@ -188,7 +290,8 @@ def _provenance(manifest: dict[str, Any], seconds: float | None) -> str:
 
 
 def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | None = None,
-           errata: Path | None = None, seconds: float | None = None) -> str:
+           errata: Path | None = None, seconds: float | None = None,
+           drugs: Any = None) -> str:
     """The report as an HTML string.
 
     Parameters
@@ -205,6 +308,9 @@ def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | 
         Path of the errata in Markdown, or ``None``.
     seconds
         Wall time of the whole run, shown in the provenance.
+    drugs
+        The drug summary (:func:`neurogel.reproduce.paper_comparison.trends.drug_report`),
+        or ``None`` when it was not computed.
     """
     folder = Path(".") if outdir is None else Path(outdir)
     body = "\n".join([
@@ -213,8 +319,9 @@ def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | 
         "Each figure of the paper drawn by this package, beside the paper's caption and claim; "
         "the paper's numbers and trends against ours; the errata; the provenance.</p>",
         "<p><a href='#figures'>Figures</a> · <a href='#comparison'>Paper vs ours</a> · "
-        "<a href='#errata'>Errata</a> · <a href='#provenance'>Provenance</a></p>",
-        _figures(manifest, folder, rows), _comparisons(rows), _errata(errata),
+        "<a href='#drugs'>Drugs</a> · <a href='#errata'>Errata</a> · "
+        "<a href='#provenance'>Provenance</a></p>",
+        _figures(manifest, folder, rows), _comparisons(rows), _drugs(drugs), _errata(errata),
         _provenance(manifest, seconds),
     ])
     return ("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
@@ -223,9 +330,10 @@ def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | 
 
 
 def write_report(outdir: Path, manifest: dict[str, Any], rows: Sequence[Comparison],
-                 errata: Path | None = None, seconds: float | None = None) -> Path:
+                 errata: Path | None = None, seconds: float | None = None,
+                 drugs: Any = None) -> Path:
     """Write :func:`render` to ``outdir/report.html``; return its path."""
     path = Path(outdir) / REPORT_NAME
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(render(manifest, rows, outdir, errata, seconds), encoding="utf-8")
+    path.write_text(render(manifest, rows, outdir, errata, seconds, drugs), encoding="utf-8")
     return path

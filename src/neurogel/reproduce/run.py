@@ -59,8 +59,8 @@ def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
         Redraw figures whose inputs are unchanged.
     progress : callable, optional
         Called as ``progress(stage, total)`` when a stage starts (``total`` steps) and
-        ``progress(stage, 0)`` after each step of it; stages are ``"figures"`` and
-        ``"comparisons"``.
+        ``progress(stage, 0)`` after each step of it; stages are ``"figures"``,
+        ``"comparisons"`` and ``"drugs"``.
     """
     import matplotlib
 
@@ -113,6 +113,12 @@ def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
         rows = compare(progress=lambda _key: tick("comparisons", 0))
     manifest["comparisons"] = {"source_digest": digest, "rows": [r.to_dict() for r in rows]}
     mf.dump(manifest, out)
-    report = write_report(out, manifest, rows, find_errata(), time.perf_counter() - start)
+    from .paper_comparison.trends import drug_report
+
+    tick("drugs", 1)
+    drugs = drug_report(21 if quick else 41)
+    tick("drugs", 0)
+    report = write_report(out, manifest, rows, find_errata(), time.perf_counter() - start,
+                          drugs)
     return ReproduceSummary(out=out, report=report, drawn=drawn,
                             reused=len(names) - drawn - len(failed), failed=failed)

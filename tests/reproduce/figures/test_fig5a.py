@@ -29,3 +29,13 @@ def test_phase_diagram_data_from_a_full_store(tmp_path):
     assert (np.array(names, dtype=object)[data.codes] == state).all()
     assert np.all(np.isfinite(data.Q_s)) and np.all(np.diff(data.Q_s) < 0)
     assert 0.05 < data.m_fit < 0.6
+
+
+def test_title_quotes_the_reports_exponent():
+    from neurogel.reproduce.paper_comparison import compare
+    from neurogel.reproduce.paper_comparison.full_model import full_model_exponent
+
+    fit, _ = full_model_exponent()
+    row, = compare(keys=["meta-model exponent m"])
+    title = FIGURES["fig5a"].make(True).axes[0].get_title()
+    assert f"m = {fit.m:.3f}" in title and f"m = {fit.m:.3f}" in row.ours

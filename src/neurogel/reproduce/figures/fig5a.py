@@ -113,7 +113,7 @@ def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
     handles = state_patches([list(PHASES)[c] for c in present])
     ax.legend(handles=handles + ax.get_legend_handles_labels()[0], frameon=True, fontsize=8,
               loc="lower left")
-    ax.set_title(f"fitted m = {data.m_fit:.3f} (paper: m = 1/5)", fontsize=9)
+    ax.set_title(f"fitted m = {data.m_fit:.3f} on this grid (paper: m = 1/5)", fontsize=9)
     return ax
 
 
@@ -139,7 +139,13 @@ def make(quick: bool = False) -> Figure:
         else:
             compute_store(store, 200, 100)
         data = phase_diagram_data(open_dataset(store))
+    from ..paper_comparison.full_model import EXPONENT_EPS, full_model_exponent
+
     fig = Figure(figsize=(5.5, 4.2))
-    plot_phase_diagram(data, fig.subplots())
+    ax = plot_phase_diagram(data, fig.subplots())
+    fit, reason = full_model_exponent()
+    ax.set_title(f"fitted m = {fit.m:.3f} on {len(EXPONENT_EPS)} eps in [1e-3, 10], as in the "
+                 "report (paper: m = 1/5)" if fit is not None else f"m not fitted: {reason}",
+                 fontsize=8)
     fig.tight_layout()
     return fig

@@ -7,7 +7,9 @@ at the moment it is called; nothing here is a stored result.  The verdict is
 ``agree``          ours matches the statement within the tolerance the row names;
 ``differ``         it does not, and the reason says why (often an erratum, docs/errata.md);
 ``not available``  the computation needs a part of the package this build lacks, or it failed
-                   (the reason then says how); no number is invented.
+                   (the reason then says how), or a trend is not testable from that reference
+                   point (the one verdict rule of :mod:`neurogel.neurite.trends`); no number
+                   is invented.
 
 Examples
 --------

@@ -7,7 +7,9 @@ The solvers are imported inside each row, so a build without them reports ``not 
 
 from __future__ import annotations
 
+import functools
 import math
+from typing import Any
 
 import numpy as np
 
@@ -43,21 +45,36 @@ def _qs_full() -> tuple[str, str, str]:
             f"ordering {'holds' if ok else 'fails'}; meta-model off by {rel:.1%} of Q_s - Qmu")
 
 
+#: The eps values of the fitted exponent m (Fig. 5(a)'s range; a = 0.1, w = 0.1, Qc - Qmu = 0.3).
+EXPONENT_EPS = tuple(float(e) for e in np.logspace(-3, 1, 9))
+
+
+@functools.lru_cache(maxsize=1)
+def full_model_exponent() -> tuple[Any, str]:
+    """The meta-model exponent m fitted to the full model's Q_s(eps) on :data:`EXPONENT_EPS`:
+    ``(fit, "")``, or ``(None, reason)``.  The one value quoted by the report's table and by
+    the title of Fig. 5(a)."""
+    from ...sweep.boundaries import fit_exponent, stalling_boundary
+
+    base = PAPER_DEFAULTS.replace(Qmu=0.0, Qc=0.3)
+    eps = np.array(EXPONENT_EPS)
+    boundary = stalling_boundary(base, eps, method="full")
+    failed = int(np.sum(boundary["status"].values < 0))
+    if failed:
+        return None, f"{failed} of {eps.size} threshold solves failed"
+    fit = fit_exponent(base, eps, boundary["Q_s"].values)
+    if not fit.status.success:
+        return None, fit.message
+    return fit, ""
+
+
 @row("meta-model exponent m", "Sec. II.H, Fig. 5(a)",
      "m ~ 1/5 chosen so that the meta-model threshold approximates the full phase diagram "
      "(a = 0.1, w = 0.1, Qc - Qmu = 0.3)")
 def _exponent() -> tuple[str, str, str]:
-    from ...sweep.boundaries import fit_exponent, stalling_boundary
-
-    base = PAPER_DEFAULTS.replace(Qmu=0.0, Qc=0.3)
-    eps = np.logspace(-3, 1, 9)
-    boundary = stalling_boundary(base, eps, method="full")
-    failed = int(np.sum(boundary["status"].values < 0))
-    if failed:
-        return "threshold solver failed", NOT_AVAILABLE, f"{failed} of {eps.size} solves failed"
-    fit = fit_exponent(base, eps, boundary["Q_s"].values)
-    if not fit.status.success:
-        return "fit failed", NOT_AVAILABLE, fit.message
+    fit, reason = full_model_exponent()
+    if fit is None:
+        return "fit failed", NOT_AVAILABLE, reason
     verdict, why = relative_verdict(fit.m, 0.2, 0.25)
     return (f"m = {fit.m:.3f} fitted to the full-model Q_s(eps), eps in [1e-3, 10] (9 values); "
             f"rms residual {fit.rms:.2g}", verdict, why)

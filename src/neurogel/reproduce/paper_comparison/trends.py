@@ -1,37 +1,83 @@
 """Rows of the experimental trends (towing, and the drugs of Sec. IV.C, Table II, Figs. 6-8),
-from :mod:`neurogel.neurite.trends`."""
+from :mod:`neurogel.neurite.trends`, and the drug summary of the report.
+
+Every claim gives one row per reference point, by the one verdict rule
+(:data:`neurogel.neurite.trends.VERDICT_RULE`): ``agree`` when the full model reproduces the
+claim, ``differ`` when it does not, ``not available`` when the claim is not testable from
+that reference (or failed); the reason gives the meta-model's verdict, whether the routes
+agree and which one the paper's text follows.
+"""
 
 from __future__ import annotations
 
-from .table import AGREE, DIFFER, Comparison, row
+import functools
+from dataclasses import dataclass
+from typing import Any
+
+from .table import AGREE, DIFFER, NOT_AVAILABLE, Comparison, row
+
+__all__ = ["DrugReport", "claim_comparisons", "drug_report"]
+
+
+@functools.lru_cache(maxsize=1)
+def claim_comparisons() -> tuple[Any, ...]:
+    """Every claim at both reference points on both routes (computed once per process)."""
+    from ...neurite.trends import compare_routes_on_claims
+
+    return tuple(compare_routes_on_claims())
+
+
+def _ours(r: Any) -> str:
+    tail = f", holds for doses {r.holds_for}" if r.holds_for and r.holds_for != "none" else ""
+    return f"{r.verdict}{tail}"
 
 
 @row("experimental trends", "Introduction, Sec. IV.C, Table II, Figs. 3 and 6-8",
      "the experimental trends: pulling experiments and the drug treatments of Table II")
 def _trends() -> list[Comparison]:
-    """One comparison per check of :data:`neurogel.neurite.trends.TRENDS` (meta-model).
+    """One comparison per claim and reference point (module docstring)."""
+    from ...neurite.trends import FAILED, NOT_TESTABLE, REPRODUCED
 
-    A check agrees when it is reproduced at every reference point where it says something
-    (not ``vacuous``) and at least one; the reason gives each reference's outcome.
-    """
-    from ...neurite.trends import run_trends
-
-    by_key: dict[str, list] = {}
-    for r in run_trends(scan=False):
-        by_key.setdefault(r.key, []).append(r)
     out = []
-    for key, results in by_key.items():
-        said = [r for r in results if r.verdict != "vacuous"]
-        ok = bool(said) and all(r.reproduced for r in said)
-        ours = "; ".join(f"{r.reference}: {r.verdict} ({r.outcomes[-1].summary()})"
-                         for r in results)
-        why = " | ".join(f"{r.reference}: {r.explanation}" for r in results)
-        out.append(Comparison(f"trend: {key}", _source(key), results[0].claim,
-                              ours + " (meta-model, neurogel.neurite.trends)",
-                              AGREE if ok else DIFFER, why))
+    for c in claim_comparisons():
+        f = c.full
+        verdict = (NOT_AVAILABLE if f.verdict in (NOT_TESTABLE, FAILED)
+                   else AGREE if f.verdict == REPRODUCED else DIFFER)
+        routes = "the routes agree" if c.agree else "the routes differ"
+        out.append(Comparison(
+            f"trend: {c.key} ({c.reference})", _source(c.key), c.claim,
+            f"full model: {_ours(f)}; meta-model: {_ours(c.metamodel)}",
+            verdict, f"{f.explanation}; {routes}; the paper's text follows: "
+                     f"{c.paper_follows}"))
     return out
 
 
+@dataclass(frozen=True)
+class DrugReport:
+    """What the report's drug section shows: the dose-responses, the claims by both routes
+    and the reference points (all computed by :func:`drug_report`)."""
+
+    dose_responses: dict[str, Any]
+    claims: tuple[Any, ...]
+    references: dict[str, Any]
+    reference_states: dict[str, dict[str, Any]]
+
+
+def drug_report(n_doses: int = 41) -> DrugReport:
+    """Dose-response of every drug and combination at the paper's defaults, and every claim."""
+    import numpy as np
+
+    from ...neurite.dose_response import dose_response, regimen_names
+    from ...neurite.trends import reference_points
+    from ...neurite.whole import neurite_state
+    from ...parameters import PAPER_DEFAULTS
+
+    doses = np.linspace(0.0, 1.0, n_doses)
+    refs = reference_points()
+    return DrugReport({name: dose_response(name, PAPER_DEFAULTS, doses)
+                       for name in regimen_names()}, claim_comparisons(), refs,
+                      {k: {route: neurite_state(p, route) for route in ("full", "metamodel")}
+                       for k, p in refs.items()})
 
 
 def _source(key: str) -> str:
