@@ -2,7 +2,8 @@
 
 A treatment is a named, dosed transform of the dimensionless groups (dose in [0, 1], the
 fraction of the drug's maximal effect); treatments compose in sequence.  The whole-neurite
-state before and after follows from the three stall loads Qmu, Q_s and Q_gc.
+state before and after follows from the three stall loads Qmu, Q_s and Q_gc; the
+dose-response of low cytochalasin locates the dose where the default neurite collapses.
 
 Run:  python examples/drug_treatments.py [--quick]
 """
@@ -10,9 +11,11 @@ Run:  python examples/drug_treatments.py [--quick]
 from __future__ import annotations
 
 import argparse
+import math
 
 from neurogel import PAPER_PHYSICAL, Dimensionless
 from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.neurite.dose_response import dose_response
 from neurogel.neurite.trends import motile_reference, run_trends
 from neurogel.treatments import Treatment, apply_treatments, describe_drug, drug_names
 
@@ -38,13 +41,22 @@ def main(quick: bool) -> None:
         ref, [Treatment("nocodazole", 1.0), Treatment("BDM", 1.0)]))
     show("blebbistatin 0.5", apply_treatments(ref, [Treatment("blebbistatin", 0.5)]))
 
-    # --- The trends of Sec. IV.C as executable checks ---------------------------------------
+    # --- Dose-response: where the default neurite changes state -----------------------------
+    ds = dose_response("cytochalasin", doses=[0.0, 0.25, 0.5, 1.0])
+    for route in ("full", "metamodel"):
+        r = ds.sel(route=route)
+        print(f"cytochalasin ({route}): " + "; ".join(
+            f"{a} -> {b} at dose {d:.4g}" for d, a, b in zip(
+                r.change_dose.values, r.change_from.values, r.change_to.values, strict=True)
+            if math.isfinite(d)))
+
+    # --- The trends of Sec. IV.C as executable checks, by the one verdict rule -------------
     keys = ["blebbistatin", "taxol low"] if quick else None
-    for result in run_trends(scan=not quick, keys=keys):
+    for result in run_trends("full", keys=keys, n_doses=11 if quick else 41):
         print(result.report())
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="two trends, no dose scan")
+    parser.add_argument("--quick", action="store_true", help="two trends, coarse dose scan")
     main(parser.parse_args().quick)

@@ -23,7 +23,8 @@ EXPECTED: dict[str, tuple[list[str], list[str]]] = {
     "phase_diagram.py": (["--out"], ["first run: computed 18, resumed 0",
                                      "second run: computed 0, resumed 18"]),
     "dask_sweep.py": (["--out"], ["32 points on a 1-worker LocalCluster: computed 32"]),
-    "drug_treatments.py": ([], ["nocodazole 1.0 then BDM 1.0", "[reproduced] blebbistatin"]),
+    "drug_treatments.py": ([], ["nocodazole 1.0 then BDM 1.0", "[reproduced] blebbistatin",
+                                "static -> collapse at dose 0.3224"]),
     "towing_experiment.py": ([], ["F_mu = 7.07 pN", "F_mu = 28.27 pN", "method='eps0'"]),
     "uncertainty.py": (["--out"], ["P(motile  )", "S_T(velocity"]),
 }
