@@ -3,8 +3,9 @@
 Collapse, static and motile (the three states of the paper), undecided (a simulation that
 ended before its state was settled) and failed (a numerical failure) have one colour each,
 chosen to stay distinct for the common colour-vision deficiencies and to leave black contours
-and labels readable on top.  Matplotlib helpers import matplotlib only when called, so the
-explorer (Bokeh) can use the palette without it.
+and labels readable on top, and a darker tone of the same hue for lines on white.
+Matplotlib helpers import matplotlib only when called, so the explorer (Bokeh) can use the
+palette without it.
 
 Examples
 --------
@@ -21,9 +22,9 @@ from typing import Any
 
 from .results import State
 
-__all__ = ["STATE_COLOURS", "STATE_ORDER", "GROUP_LABELS", "colour_of", "state_cmap",
-           "state_patches", "cell_edges", "group_label", "visible_texts", "overlapping_texts",
-           "drop_overlapping"]
+__all__ = ["STATE_COLOURS", "STATE_LINE_COLOURS", "STATE_ORDER", "GROUP_LABELS", "colour_of",
+           "state_cmap", "state_patches", "cell_edges", "group_label", "visible_texts",
+           "overlapping_texts", "drop_overlapping"]
 
 #: Colour of each state, by its name (:class:`neurogel.results.State` values).
 STATE_COLOURS: dict[str, str] = {
@@ -32,6 +33,15 @@ STATE_COLOURS: dict[str, str] = {
     "motile": "#91bfdb",
     "undecided": "#bababa",
     "failed": "#4d4d4d",
+}
+
+#: Darker tone of each state for lines and markers on a white background.
+STATE_LINE_COLOURS: dict[str, str] = {
+    "collapse": "#b2182b",
+    "static": "#b8860b",
+    "motile": "#2166ac",
+    "undecided": "#737373",
+    "failed": "#252525",
 }
 
 #: The states in the order of the paper (collapse, static, motile), then the others.

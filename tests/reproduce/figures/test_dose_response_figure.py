@@ -5,12 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from neurogel.neurite.dose_response import dose_response
-from neurogel.reproduce.figures import FIGURES
 from neurogel.treatments import drug_names
 
 
-def test_one_panel_per_drug_with_the_located_changes():
-    fig = FIGURES["dose_response"].make(True)
+def test_one_panel_per_drug_with_the_located_changes(quick_figure):
+    fig = quick_figure("dose_response")
     titles = [ax.get_title() for ax in fig.get_axes() if ax.get_title()]
     assert [t.split(":")[0] for t in titles] == drug_names()
     cyto = dose_response("cytochalasin", doses=np.linspace(0, 1, 21))

@@ -11,8 +11,8 @@ from neurogel.reproduce.figures import FIGURES
 
 
 @pytest.mark.parametrize("name", sorted(FIGURES))
-def test_no_text_overlaps_another(name):
-    fig = FIGURES[name].make(True)
+def test_no_text_overlaps_another(name, quick_figure):
+    fig = quick_figure(name)
     assert overlapping_texts(fig) == []
 
 

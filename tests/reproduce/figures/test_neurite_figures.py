@@ -12,9 +12,9 @@ from neurogel.reproduce.figures.neurite_phase import PhaseAxes, nice_levels, pha
 
 
 @pytest.mark.parametrize("name", ["fig6", "fig7", "fig8", "towing"])
-def test_registered_and_drawn_quickly(name):
+def test_registered_and_drawn_quickly(name, quick_figure):
     spec = FIGURES[name]
-    fig = spec.make(True)
+    fig = quick_figure(name)
     axes = [ax for ax in fig.get_axes() if ax.get_label() != "<colorbar>"]
     assert len(axes) == 2 and spec.caption
     if name == "towing":
@@ -27,8 +27,8 @@ def test_registered_and_drawn_quickly(name):
         assert any("dose" in lab for lab in labels)
 
 
-def test_fig8_panels_in_the_paper_order():
-    fig = FIGURES["fig8"].make(True)
+def test_fig8_panels_in_the_paper_order(quick_figure):
+    fig = quick_figure("fig8")
     a, b = fig.get_axes()[:2]
     assert a.get_title().startswith("(a) adhesion and contractility") and "Q_c" in a.get_ylabel()
     assert b.get_title().startswith("(b)") and "v_p" in b.get_ylabel()

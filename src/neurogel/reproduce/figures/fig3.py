@@ -8,6 +8,7 @@ from matplotlib.figure import Figure
 
 from ...analytic import metamodel, solid
 from ...parameters import Dimensionless
+from ...plotting import STATE_COLOURS, STATE_LINE_COLOURS
 from .registry import register
 
 CAPTION = ("Velocity-force relations: (a) without cortex (w -> 0), (b) without microtubules "
@@ -24,28 +25,33 @@ def make(quick: bool = False) -> Figure:
     axes = fig.subplots(1, 3)
 
     v_solid = [solid.tip_velocity(p.a, p.eps, q, p.Qmu) for q in Q]
-    axes[0].plot(Q, v_solid, color="C0")
-    axes[0].axvline(p.Qmu, ls=":", color="k")
+    axes[0].plot(Q, v_solid, color="C0", label="V(Q), growing solid")
+    axes[0].axvline(p.Qmu, ls=":", color="k", label="Q = Qmu")
     axes[0].set_title("(a) w -> 0: growing solid")
+    axes[0].legend(frameon=False, fontsize=8)
 
     v_fluid = (Q - p.Qc) / np.sqrt(p.a)
-    axes[1].plot(Q[Q >= p.Qc], v_fluid[Q >= p.Qc], color="C1", label="motile")
-    axes[1].plot(Q[Q < p.Qc], v_fluid[Q < p.Qc], color="C1", ls="--", label="collapse")
-    axes[1].axvline(p.Qc, ls=":", color="k")
+    axes[1].plot(Q[Q >= p.Qc], v_fluid[Q >= p.Qc], color=STATE_LINE_COLOURS["motile"],
+                 label="motile")
+    axes[1].plot(Q[Q < p.Qc], v_fluid[Q < p.Qc], color=STATE_LINE_COLOURS["collapse"], ls="--",
+                 label="collapse")
+    axes[1].axvline(p.Qc, ls=":", color="k", label="Q = Qc")
     axes[1].set_title("(b) w -> 1: contractile fluid")
     axes[1].legend(frameon=False)
 
     Qs = metamodel.threshold(p)
     v_meta = np.array([metamodel.motile_velocity(p.replace(Q=q)) for q in Q])
     collapse = Q < p.Qmu
-    axes[2].plot(Q[~collapse], v_meta[~collapse], color="C2")
-    axes[2].axvspan(p.Qmu, Qs, color="0.85", label="static")
-    axes[2].plot(Q[collapse], 0 * Q[collapse], color="C3", ls="--", label="collapse")
+    axes[2].plot(Q[~collapse], v_meta[~collapse], color=STATE_LINE_COLOURS["motile"],
+                 label="V(Q), meta-model")
+    axes[2].axvspan(p.Qmu, Qs, color=STATE_COLOURS["static"], label="static")
+    axes[2].plot(Q[collapse], 0 * Q[collapse], color=STATE_LINE_COLOURS["collapse"], ls="--",
+                 label="collapse")
     axes[2].set_title("(c) general case: two thresholds")
     axes[2].legend(frameon=False)
     for ax in axes:
         ax.axhline(0, color="k", lw=0.5)
-        ax.set_xlabel("Q")
-    axes[0].set_ylabel("tip velocity V")
+        ax.set_xlabel("tip load Q [1]")
+    axes[0].set_ylabel("tip velocity V [1]")
     fig.tight_layout()
     return fig

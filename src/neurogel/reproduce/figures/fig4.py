@@ -36,8 +36,8 @@ def make(quick: bool = False) -> Figure:
         Q, L = length_force_curve(Dimensionless(w=w, a=0.1, Qc=5.0, Qmu=0.0), n)
         ax_w.plot(Q, L, label=f"w = {w:g}")
     for ax, title in ((ax_a, "(a) w = 0.1"), (ax_w, "(b) a = 0.1")):
-        ax.set_xlabel("Q - Qmu")
-        ax.set_ylabel("static length l")
+        ax.set_xlabel("Q - Qmu [1]")
+        ax.set_ylabel("static length l [1]")
         ax.set_yscale("log")
         ax.set_title(title)
         ax.legend(frameon=False, fontsize=8)

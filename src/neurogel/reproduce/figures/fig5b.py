@@ -9,6 +9,7 @@ from matplotlib.figure import Figure
 from ...analytic import static_eps0
 from ...axoplasm import AxoplasmProblem, SimulationResult, simulate
 from ...parameters import Dimensionless
+from ...plotting import STATE_LINE_COLOURS
 from .registry import register
 
 CAPTION = ("Profiles of the microtubule velocity v_mu and density rho against x/l in the three "
@@ -49,13 +50,15 @@ def make(quick: bool = False) -> Figure:
         ds = res.to_xarray().isel(time=-1)
         length = float(ds.length)
         label = f"{name} (l = {length:.3g})"
-        ax_v.plot(ds.x_face / length, ds.v_mu, label=label)
-        ax_r.plot(ds.x_cell / length, ds.rho, label=label)
-    ax_v.set_ylabel("microtubule velocity v_mu")
-    ax_r.set_ylabel("density rho")
+        colour = STATE_LINE_COLOURS[name]
+        ax_v.plot(ds.x_face / length, ds.v_mu, label=label, color=colour)
+        ax_r.plot(ds.x_cell / length, ds.rho, label=label, color=colour)
+    ax_v.set_ylabel("microtubule velocity v_mu [1]")
+    ax_r.set_ylabel("density rho [1]")
     for ax in (ax_v, ax_r):
-        ax.set_xlabel("x / l")
-        ax.axhline(0.0 if ax is ax_v else 1.0, color="0.7", lw=0.8)
+        ax.set_xlabel("x / l [1]")
+        ax.axhline(0.0 if ax is ax_v else 1.0, color="0.7", lw=0.8,
+                   label="v_mu = 0" if ax is ax_v else "rho = 1")
         ax.legend(frameon=False, fontsize=7)
     fig.suptitle("eps = 0.001, a = 0.1, w = 0.1, Qc - Qmu = 0.3")
     fig.tight_layout()

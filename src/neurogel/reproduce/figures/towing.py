@@ -8,6 +8,7 @@ from matplotlib.figure import Figure
 
 from ...neurite.towing import thresholds, tow_curve
 from ...parameters import PAPER_DEFAULTS
+from ...plotting import STATE_COLOURS
 from .registry import register
 
 CAPTION = ("Towing the axoplasm (paper's defaults, diameter 1 um): (a) static length (um) "
@@ -35,12 +36,13 @@ def make(quick: bool = False) -> Figure:
             ax_v.plot(F[motile], ds.velocity_um_per_h.values[motile], ls=style, color=color,
                       label=method)
     for ax in (ax_l, ax_v):
-        ax.axvline(meta.F_mu_pN, color="k", ls=":", lw=0.8)
-        ax.axvline(meta.F_s_pN, color="C0", ls=":", lw=0.8)
-        ax.axvline(eps0.F_s_pN, color="C1", ls=":", lw=0.8)
-        ax.axvspan(0.0, meta.F_mu_pN, color="#d9544d", alpha=0.15)
+        ax.axvline(meta.F_mu_pN, color="k", ls=":", lw=0.8, label="F_mu")
+        ax.axvline(meta.F_s_pN, color="C0", ls=":", lw=0.8, label="F_s, metamodel")
+        ax.axvline(eps0.F_s_pN, color="C1", ls=":", lw=0.8, label="F_s, eps0")
+        ax.axvspan(0.0, meta.F_mu_pN, color=STATE_COLOURS["collapse"], alpha=0.3,
+                   label="retraction (collapse)")
         ax.set_xlabel("tip force F (pN)")
-        ax.legend(frameon=False, fontsize=8)
+        ax.legend(frameon=False, fontsize=7)
     ax_l.set_yscale("log")
     ax_l.set_ylabel("static length (um)")
     ax_l.set_title(f"(a) elastic elongation, F_mu = {meta.F_mu_pN:.3g} pN, "
