@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 
 from ...analytic import metamodel
 from ...parameters import Dimensionless
-from ...plotting import STATE_COLOURS, STATE_ORDER, cell_edges, state_patches
+from ...plotting import STATE_COLOURS, STATE_ORDER, cell_edges, group_label, state_patches
 from .registry import register
 
 __all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "plot_phase_diagram",
@@ -104,11 +104,11 @@ def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
     ax.plot(data.Q_s - data.Q_mu, data.eps, color="k", lw=1.5, label="Q_s (full model)")
     ax.plot(data.Q_s_meta - data.Q_mu, data.eps, color="k", lw=1.5, ls="--",
             label="Q_s (meta-model, m = 1/5)")
-    ax.axvline(0.0, color="k", lw=0.8, ls=":")
+    ax.axvline(0.0, color="k", lw=0.8, ls=":", label="Q = Q_mu")
     if data.log_eps:
         ax.set_yscale("log")
-    ax.set_xlabel("Q - Q_mu")
-    ax.set_ylabel("eps")
+    ax.set_xlabel("Q - Q_mu, tip load above the stall load [1]")
+    ax.set_ylabel(group_label("eps"))
     present = sorted(set(np.unique(data.codes).tolist()))
     handles = state_patches([list(PHASES)[c] for c in present])
     ax.legend(handles=handles + ax.get_legend_handles_labels()[0], frameon=True, fontsize=8,

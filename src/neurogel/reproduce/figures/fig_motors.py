@@ -13,7 +13,7 @@ from ...motors import MotorParameters, MotorProblem, simulate
 from ...motors.phase import phase_diagram
 from ...motors.stability import fastest_mode, growth_rate, threshold
 from ...parameters import Dimensionless
-from ...plotting import state_cmap, state_patches
+from ...plotting import group_label, state_cmap, state_patches
 from .registry import register
 
 CAPTION = ("Three-field model with motor dynamics (D = 0.1, tau_c = 1, a = 0.1, w = 0.1, "
@@ -37,8 +37,8 @@ def draw_phase(ds: xr.Dataset, ax: Axes) -> Axes:
                     hatches=["//"])
         ax.contour(ds.x, ds.y, ds.unstable.astype(float), levels=[0.5], colors="k",
                    linewidths=1.0)
-    ax.set_xlabel(ds.attrs["x"])
-    ax.set_ylabel(ds.attrs["y"])
+    ax.set_xlabel(group_label(ds.attrs["x"]))
+    ax.set_ylabel(group_label(ds.attrs["y"]))
     handles = state_patches(_STATES) + [
         Patch(facecolor="w", edgecolor="k", hatch="//", label="unstable cortex")]
     ax.legend(handles=handles, frameon=True, framealpha=0.85, fontsize=7, loc="upper left")
@@ -61,8 +61,8 @@ def draw_pattern(ax: Axes, motors: MotorParameters, length: float, n_cells: int)
     for j, t in enumerate(r.t):
         ax.plot(r.x(j), r.c[j], label=f"t = {t:g}")
     k, _ = fastest_mode(p, motors)
-    ax.set_xlabel("x")
-    ax.set_ylabel("c / c_bar")
+    ax.set_xlabel("x [1]")
+    ax.set_ylabel("c / c_bar [1]")
     ax.legend(frameon=False, fontsize=7)
     ax.set_title(f"(d) motor pattern, 2pi/k_max = {2 * np.pi / k:.3g}")
     return ax
@@ -88,8 +88,8 @@ def make(quick: bool = False) -> Figure:
         osc = np.array([t.kind == "oscillatory" for t in ths])
         axes[1].loglog(Ds, qc, color=colour, label=f"tau_c = {tau:g}")
         axes[1].loglog(Ds[osc], qc[osc], "o", mfc="none", color=colour, ms=4)
-    axes[1].set_xlabel("D")
-    axes[1].set_ylabel("Qc*")
+    axes[1].set_xlabel("motor diffusivity D [1]")
+    axes[1].set_ylabel("instability threshold Qc* [1]")
     axes[1].legend(frameon=False)
     axes[1].set_title("(b) instability threshold")
 
@@ -98,10 +98,10 @@ def make(quick: bool = False) -> Figure:
     for f in (0.8, 1.0, 1.2):
         axes[2].plot(k, growth_rate(k, p.replace(Qc=f * th.Qc), m), label=f"Qc = {f:g} Qc*")
     axes[2].axhline(0.0, color="k", lw=0.5)
-    axes[2].axvline(th.k, color="k", ls=":", lw=0.8)
+    axes[2].axvline(th.k, color="k", ls=":", lw=0.8, label="fastest mode k_c")
     axes[2].set_ylim(-1.0, 0.5)
-    axes[2].set_xlabel("k")
-    axes[2].set_ylabel("Re s(k)")
+    axes[2].set_xlabel("wavenumber k [1]")
+    axes[2].set_ylabel("growth rate Re s(k) [1]")
     axes[2].legend(frameon=False)
     axes[2].set_title(f"(c) dispersion, wavelength 2pi/k_c = {th.wavelength:.3g}")
 

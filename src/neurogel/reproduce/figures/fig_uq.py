@@ -44,7 +44,7 @@ def _probabilities(ax: Axes, space: ParameterSpace, sizes: list[int]) -> xr.Data
     ax.set_xticks(sizes, [str(n) for n in sizes], fontsize=8)
     ax.minorticks_off()
     ax.set_xlabel("number of samples")
-    ax.set_ylabel("probability")
+    ax.set_ylabel("probability [1]")
     ax.set_title("(a) state probabilities")
     ax.legend(frameon=False, fontsize=8)
     return samples
@@ -81,7 +81,7 @@ def _sobol(ax: Axes, ds: xr.Dataset, index: str, title: str) -> None:
                yerr=row[f"{index}_conf"].values, capsize=2, label=labels.get(o, o))
     ax.set_xticks(x, params, fontsize=8)
     ax.set_ylim(-0.05, 1.05)
-    ax.set_ylabel(index)
+    ax.set_ylabel(f"{index} [1]")
     ax.set_title(title)
     ax.legend(frameon=False, fontsize=8)
 
@@ -103,8 +103,9 @@ def _calibration(ax: Axes, quick: bool) -> None:
         best = fit(CalibrationProblem(space, target, route))
         ax.plot(grid, v, "-" if route == "metamodel" else "o-", ms=3, color=colour,
                 label=f"{route}: sigma_mu = {best.values[0]:.3g} +- {best.std[0]:.2g} Pa")
-        ax.axvline(best.values[0], color=colour, ls=":", lw=1)
-    ax.axhline(10.0, color="k", lw=0.8, ls="--")
+        ax.axvline(best.values[0], color=colour, ls=":", lw=1,
+                   label=f"{route}: fitted sigma_mu")
+    ax.axhline(10.0, color="k", lw=0.8, ls="--", label="10 um/h")
     ax.set_ylim(0.0, 25.0)
     ax.axvline(9.0, color="0.5", lw=0.8, label="paper: 9 Pa")
     ax.set_xlabel("microtubule stall stress sigma_mu (Pa)")
