@@ -3,6 +3,8 @@ meta-model beside them, contours, dose paths and legends."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -48,3 +50,14 @@ def test_contour_levels_cover_the_range():
     assert nice_levels(np.array([0.05, 2.0, np.inf])) == [0.1, 0.3, 1.0]
     assert nice_levels(np.array([0.004, 40.0])) == [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0]
     assert nice_levels(np.array([np.nan, 1.0])) == []
+
+
+def test_phase_sweep_resumes_its_store(tmp_path):
+    plane = PhaseAxes("vp", np.array([0.05, 0.3]), "Qc", np.array([0.1, 0.3]))
+    store = tmp_path / "plane.zarr"
+    first = phase_sweep(PAPER_DEFAULTS, plane, "full", store=store, workers=1)
+    again = phase_sweep(PAPER_DEFAULTS, plane, "full", store=store, workers=1)
+    assert store.is_dir()
+    assert (np.asarray(first.state.values, dtype=object)
+            == np.asarray(again.state.values, dtype=object)).all()
+    assert json.loads(again.attrs["sweep_spec"])["method"] == "neurite-full"

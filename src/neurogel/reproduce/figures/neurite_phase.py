@@ -84,7 +84,8 @@ class Path2D:
 
 
 def phase_sweep(base: Dimensionless, axes: PhaseAxes, route: str = "full",
-                store: Path | None = None, workers: int | None = None) -> xr.Dataset:
+                store: Path | None = None, workers: int | None = None,
+                scheduler: str | None = None, dask_workers: int | None = None) -> xr.Dataset:
     """States, lengths and velocities of the whole neurite over a plane, by the sweep engine.
 
     Parameters
@@ -99,6 +100,9 @@ def phase_sweep(base: Dimensionless, axes: PhaseAxes, route: str = "full",
         Zarr store to create or resume (a temporary one, removed after, by default).
     workers : int, optional
         Local processes (default: all cores).
+    scheduler, dask_workers : optional
+        Run on the Dask scheduler at this address, or on a local Dask cluster of this many
+        workers, instead (:func:`neurogel.sweep.run_sweep`).
 
     Returns
     -------
@@ -109,12 +113,13 @@ def phase_sweep(base: Dimensionless, axes: PhaseAxes, route: str = "full",
 
     grid = Grid(base, (Axis(axes.y, tuple(axes.y_values), "list"),
                        Axis(axes.x, tuple(axes.x_values), "list")))
+    run = dict(workers=workers, scheduler=scheduler, dask_workers=dask_workers)
     if store is not None:
-        run_sweep(grid, ROUTE_METHODS[route], store, workers=workers)
+        run_sweep(grid, ROUTE_METHODS[route], store, **run)
         return open_dataset(store).load()
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "phase.zarr"
-        run_sweep(grid, ROUTE_METHODS[route], path, workers=workers)
+        run_sweep(grid, ROUTE_METHODS[route], path, **run)
         return open_dataset(path).load()
 
 
