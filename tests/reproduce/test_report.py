@@ -11,9 +11,16 @@ from typer.testing import CliRunner
 
 from neurogel.cli.main import app
 from neurogel.reproduce import manifest as mf
-from neurogel.reproduce import paper_comparison
+from neurogel.reproduce import paper_comparison, report
 from neurogel.reproduce.paper_comparison import Comparison
-from neurogel.reproduce.report import REPORT_NAME, find_errata, render, write_report
+from neurogel.reproduce.paper_comparison import trends as trends_rows
+from neurogel.reproduce.report import (
+    REPORT_NAME,
+    drug_section,
+    find_errata,
+    render,
+    write_report,
+)
 
 PNG = (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x01\x00\x00\x00\x01\x08\x06\x00"
        b"\x00\x00\x1f\x15\xc4\x89\x00\x00\x00\rIDATx\x9cc\xf8\xff\xff?\x00\x05\xfe\x02\xfe"
@@ -75,6 +82,10 @@ def stable_sources(monkeypatch):
     full = paper_comparison.compare
     monkeypatch.setattr(paper_comparison, "compare", lambda keys=None, progress=None: full(
         keys=["stress scale", "static threshold Qs0"], progress=progress))
+    drug_runs = []  # the drug section is tested below; here it stands in, counting its runs
+    monkeypatch.setattr(trends_rows, "drug_report", lambda n_doses: drug_runs.append(n_doses))
+    monkeypatch.setattr(report, "drug_section", lambda drugs: "<h2 id='drugs'>pinned</h2>")
+    return drug_runs
 
 
 def test_reproduce_writes_the_report_and_reuses_unchanged_figures(tmp_path, stable_sources):
@@ -91,9 +102,12 @@ def test_reproduce_writes_the_report_and_reuses_unchanged_figures(tmp_path, stab
     html = (tmp_path / REPORT_NAME).read_text()
     assert "fig:Scheme_VQ" in html and "data:image/png;base64," in html
 
+    assert stable_sources == [21] and "<h2 id='drugs'>pinned</h2>" in html
+
     png_time = (tmp_path / "fig3.png").stat().st_mtime_ns
     second = runner.invoke(app, args)
     assert second.exit_code == 0 and "wrote 0 figure(s), reused 1" in second.output
+    assert stable_sources == [21], "an unchanged source reuses the drug section"
     assert (tmp_path / "fig3.png").stat().st_mtime_ns == png_time
     assert json.loads((tmp_path / "manifest.json").read_text())["figures"]["fig3"]["reused"]
 
@@ -141,7 +155,7 @@ def test_drug_section_follows_the_computed_values():
         {"cytochalasin": dose_response("cytochalasin", doses=[0.0, 0.5, 1.0])},
         tuple(compare_routes_on_claims(keys=["cytochalasin low"], n_doses=3)), refs,
         {k: {r: neurite_state(p, r) for r in ("full", "metamodel")} for k, p in refs.items()})
-    page = render({"figures": {}}, [], drugs=drugs)
+    page = render({"figures": {}}, [], drugs=drug_section(drugs))
     assert "Low cytochalasin collapses the default neurite" in page
     assert "until dose 0.3224" in page and "static &rarr; collapse at dose 0.3224" in page
     assert "not testable here" in page and "Verdict counts" in page

@@ -35,7 +35,7 @@ from ..analytic import metamodel
 from ..parameters import PAPER_DEFAULTS
 from .paper_comparison import AGREE, DIFFER, NOT_AVAILABLE, Comparison, cited_figures, paper_figure
 
-__all__ = ["REPORT_NAME", "find_errata", "render", "write_report"]
+__all__ = ["REPORT_NAME", "drug_section", "find_errata", "render", "write_report"]
 
 REPORT_NAME = "report.html"
 
@@ -170,10 +170,14 @@ def _cytochalasin(drugs: Any) -> str:
             "axoplasm's model).</p>")
 
 
-def _drugs(drugs: Any) -> str:
-    head = "<h2 id='drugs'>Drugs: dose-response and the verdict rule</h2>"
-    if drugs is None:
-        return head + "<p class='na'>The drug summary was not computed in this run.</p>"
+_DRUGS_HEAD = "<h2 id='drugs'>Drugs: dose-response and the verdict rule</h2>"
+
+
+def drug_section(drugs: Any) -> str:
+    """The report's drug section as HTML, from
+    :func:`neurogel.reproduce.paper_comparison.trends.drug_report` (a run keeps it in its
+    manifest and reuses it while the source is unchanged)."""
+    head = _DRUGS_HEAD
     from ..neurite.trends import VERDICT_RULE, VERDICTS, verdict_counts
     from ..physical import PAPER_PHYSICAL
     from ..treatments import DRUGS
@@ -291,7 +295,7 @@ def _provenance(manifest: dict[str, Any], seconds: float | None) -> str:
 
 def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | None = None,
            errata: Path | None = None, seconds: float | None = None,
-           drugs: Any = None) -> str:
+           drugs: str | None = None) -> str:
     """The report as an HTML string.
 
     Parameters
@@ -309,8 +313,7 @@ def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | 
     seconds
         Wall time of the whole run, shown in the provenance.
     drugs
-        The drug summary (:func:`neurogel.reproduce.paper_comparison.trends.drug_report`),
-        or ``None`` when it was not computed.
+        The drug section (:func:`drug_section`), or ``None`` when it was not computed.
     """
     folder = Path(".") if outdir is None else Path(outdir)
     body = "\n".join([
@@ -321,7 +324,10 @@ def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | 
         "<p><a href='#figures'>Figures</a> · <a href='#comparison'>Paper vs ours</a> · "
         "<a href='#drugs'>Drugs</a> · <a href='#errata'>Errata</a> · "
         "<a href='#provenance'>Provenance</a></p>",
-        _figures(manifest, folder, rows), _comparisons(rows), _drugs(drugs), _errata(errata),
+        _figures(manifest, folder, rows), _comparisons(rows),
+        drugs if drugs is not None else
+        _DRUGS_HEAD + "<p class='na'>The drug summary was not computed in this run.</p>",
+        _errata(errata),
         _provenance(manifest, seconds),
     ])
     return ("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
@@ -331,7 +337,7 @@ def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | 
 
 def write_report(outdir: Path, manifest: dict[str, Any], rows: Sequence[Comparison],
                  errata: Path | None = None, seconds: float | None = None,
-                 drugs: Any = None) -> Path:
+                 drugs: str | None = None) -> Path:
     """Write :func:`render` to ``outdir/report.html``; return its path."""
     path = Path(outdir) / REPORT_NAME
     path.parent.mkdir(parents=True, exist_ok=True)

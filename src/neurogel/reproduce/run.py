@@ -1,7 +1,8 @@
 """The main job: draw every registered figure, compare with the paper, write the report.
 
 A figure whose files exist and whose inputs (version, ``quick``, source) are unchanged since
-the run recorded in ``manifest.json`` is reused unless ``force`` is set; a figure that fails
+the run recorded in ``manifest.json`` is reused unless ``force`` is set, and so are the
+comparison table and the report's drug section while the source is unchanged; a figure that fails
 is recorded with its error and does not stop the others.
 """
 
@@ -113,11 +114,19 @@ def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
         rows = compare(progress=lambda _key: tick("comparisons", 0))
     manifest["comparisons"] = {"source_digest": digest, "rows": [r.to_dict() for r in rows]}
     mf.dump(manifest, out)
-    from .paper_comparison.trends import drug_report
+    kept_drugs = old.get("drugs", {})
+    if (not force and kept_drugs.get("source_digest") == digest
+            and kept_drugs.get("quick") == quick and kept_drugs.get("html")):
+        drugs = kept_drugs["html"]
+    else:
+        from .paper_comparison.trends import drug_report
+        from .report import drug_section
 
-    tick("drugs", 1)
-    drugs = drug_report(21 if quick else 41)
-    tick("drugs", 0)
+        tick("drugs", 1)
+        drugs = drug_section(drug_report(21 if quick else 41))
+        tick("drugs", 0)
+    manifest["drugs"] = {"source_digest": digest, "quick": quick, "html": drugs}
+    mf.dump(manifest, out)
     report = write_report(out, manifest, rows, find_errata(), time.perf_counter() - start,
                           drugs)
     return ReproduceSummary(out=out, report=report, drawn=drawn,

@@ -31,6 +31,7 @@ from matplotlib.lines import Line2D
 from ...neurite.dose_response import treated
 from ...neurite.whole import STATE_CODES, neurite_state
 from ...parameters import Dimensionless
+from ...physical import PAPER_PHYSICAL
 from ...plotting import (
     cell_edges,
     colour_of,
@@ -149,22 +150,25 @@ def _codes(ds: xr.Dataset) -> np.ndarray:
     return np.vectorize(lambda s: _CODE.get(str(s), -1), otypes=[int])(names)
 
 
-def _field(ds: xr.Dataset, name: str, state: str) -> np.ndarray:
+#: Contoured fields: the state where each is defined, its Table I scale, colour and unit.
+_FIELDS = {"velocity": ("motile", "velocity", _V_COLOUR, "um/h"),
+           "length": ("static", "length", _L_COLOUR, "um")}
+
+
+def _physical(ds: xr.Dataset, name: str) -> np.ndarray:
+    """``velocity`` (um/h) or ``length`` (um) where its state holds, NaN elsewhere."""
+    state, scale, _, _ = _FIELDS[name]
     keep = _codes(ds) == _CODE[state]
-    return np.where(keep, ds[name].values.astype(float), np.nan)
+    factor = getattr(PAPER_PHYSICAL.scales, scale).magnitude
+    return np.where(keep, ds[name].values.astype(float), np.nan) * factor
 
 
 def _contours(ax: Axes, x: np.ndarray, y: np.ndarray, ds: xr.Dataset, levels: dict[str, list],
               dashed: bool) -> list:
     """Velocity (um/h) and static-length (um) contours; returns the label texts."""
-    from ...physical import PAPER_PHYSICAL
-
-    scales = PAPER_PHYSICAL.scales
     texts = []
-    for name, state, scale, colour, unit in (
-            ("velocity", "motile", scales.velocity.magnitude, _V_COLOUR, "um/h"),
-            ("length", "static", scales.length.magnitude, _L_COLOUR, "um")):
-        field = _field(ds, name, state) * scale
+    for name, (_, _, colour, unit) in _FIELDS.items():
+        field = _physical(ds, name)
         lv = levels[name]
         if not lv or np.isfinite(field).sum() < 4:
             continue
@@ -197,11 +201,7 @@ def draw_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, full: xr.Dataset,
     cmap, norm = state_cmap(_STATES)
     ax.pcolormesh(cell_edges(x, axes.x_log), cell_edges(y, axes.y_log), codes + 1, cmap=cmap,
                   norm=norm, shading="flat", rasterized=True)
-    from ...physical import PAPER_PHYSICAL
-
-    s = PAPER_PHYSICAL.scales
-    levels = {"velocity": nice_levels(_field(full, "velocity", "motile") * s.velocity.magnitude),
-              "length": nice_levels(_field(full, "length", "static") * s.length.magnitude)}
+    levels = {name: nice_levels(_physical(full, name)) for name in _FIELDS}
     texts = _contours(ax, x, y, full, levels, dashed=False)
     _contours(ax, x, y, meta, levels, dashed=True)
     _boundaries(ax, x, y, full, dashed=False)
