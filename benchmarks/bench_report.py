@@ -8,7 +8,8 @@ It reports
 * a first ``reproduce --quick`` run into an empty folder (figures drawn, table computed,
   report written) against a second run that reuses everything (target: the second run at
   least 5x faster, since only the report is written again);
-* the time of each row of the paper-versus-ours table, slowest first;
+* the time of each row of the paper-versus-ours table, slowest first (the rows a process
+  computes once are timed afresh);
 * the size of the self-contained report.
 
 The load average before and after is printed: the machine may be shared.
@@ -27,6 +28,8 @@ from typer.testing import CliRunner
 
 from neurogel.cli.main import app
 from neurogel.reproduce.paper_comparison import compare, row_keys
+from neurogel.reproduce.paper_comparison.full_model import full_model_exponent
+from neurogel.reproduce.paper_comparison.trends import claim_comparisons
 
 
 def _reproduce(out: Path, names: list[str]) -> tuple[float, str]:
@@ -57,6 +60,9 @@ def main() -> None:
     print(f"second run (reuse):            {second:7.2f} s  [{line2}]")
     print(f"reuse speed-up: {first / second:.1f}x (target >= 5x); report {size / 1e6:.2f} MB")
 
+    # the rows computed once per process (fitted exponent, trend claims) are timed afresh
+    full_model_exponent.cache_clear()
+    claim_comparisons.cache_clear()
     timings = []
     for key in row_keys():
         t0 = time.perf_counter()
