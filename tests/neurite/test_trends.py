@@ -40,7 +40,7 @@ EXPECTED = {
     "taxol high": (T, R),
     "taxol low": (T, R),
     "epothilone B": (R, T),
-    "trypsin": (R, N),
+    "trypsin": (R, R),
     "blebbistatin on laminin": (T, N),
     "cytochalasin vs adhesion": (T, R),
 }
@@ -122,7 +122,9 @@ def test_dose_ranges_follow_the_regime():
 def test_low_cytochalasin_collapse_is_located_at_its_dose():
     check = next(c for c in TRENDS if c.key == "blebbistatin+cytochalasin")
     r = run_trend(check, "paper defaults", PAPER_DEFAULTS, "full", n_doses=N_DOSES)
-    assert "-> collapse at dose 0.3224" in r.changes
+    p = PAPER_DEFAULTS
+    vp_star = p.Qmu / (p.Q_gc / p.vp)  # Q_gc = Q_mu
+    assert f"-> collapse at dose {(1 - vp_star / p.vp) / 0.5 * REGIME_SWITCH:.4g}" in r.changes
 
 
 def test_nocodazole_collapse_cannot_be_rescued_by_lowering_qc(claims):
@@ -143,7 +145,7 @@ def test_counts_follow_the_rule(claims):
 def test_invalid_keys_method_and_doses():
     with pytest.raises(ParameterError, match="unknown trend"):
         run_trends(keys=["coffee"])
-    with pytest.raises(ParameterError, match="method"):
+    with pytest.raises(ParameterError, match="unknown route .*valid routes are"):
         run_trend(TRENDS[0], "x", PAPER_DEFAULTS, method="guess")
     with pytest.raises(ParameterError, match="n_doses"):
         run_trend(TRENDS[0], "x", PAPER_DEFAULTS, n_doses=1)

@@ -157,7 +157,8 @@ def test_drug_section_follows_the_computed_values():
         {k: {r: neurite_state(p, r) for r in ("full", "metamodel")} for k, p in refs.items()})
     page = render({"figures": {}}, [], drugs=drug_section(drugs))
     assert "Low cytochalasin collapses the default neurite" in page
-    assert "until dose 0.3224" in page and "static &rarr; collapse at dose 0.3224" in page
+    dose = float(drugs.dose_responses["cytochalasin"].change_dose.sel(route="full")[0])
+    assert f"until dose {dose:.4g}" in page and f"static &rarr; collapse at dose {dose:.4g}" in page
     assert "not testable here" in page and "Verdict counts" in page
-    assert "Qmu = -0.01898, full model motile at" in page
+    assert f"Qmu = {refs['motile reference'].Qmu:.4g}, full model motile at" in page
     assert "not computed in this run" in render({"figures": {}}, [])

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from ..analytic import metamodel
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status, provenance
+from ..results import MESSAGES, SolverResult, Status, physical_kinds, provenance
 from .collocation import (
     Resolution,
     SteadySystem,
@@ -47,7 +47,7 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class WaveSolution:
+class WaveSolution(SolverResult):
     """A travelling wave: velocity, solver status and profiles in the tip frame.
 
     Attributes
@@ -69,6 +69,8 @@ class WaveSolution:
         ``v - (1 - w) rho'/rho`` and total stress.
     """
 
+    PHYSICAL = physical_kinds(velocities=("velocity",))
+
     params: Dimensionless
     velocity: float
     status: Status
@@ -81,11 +83,6 @@ class WaveSolution:
     v: Array = field(repr=False)
     v_mu: Array = field(repr=False)
     sigma: Array = field(repr=False)
-
-    @property
-    def success(self) -> bool:
-        """True when the wave was found."""
-        return self.status.success
 
     def to_xarray(self) -> xr.Dataset:
         """Profiles as a Dataset over ``xi`` with the parameters and provenance as attrs."""
@@ -229,7 +226,7 @@ def _wave(system: SteadySystem, z: Array, status: Status, message: str, residual
 
 
 @dataclass(frozen=True)
-class ThresholdResult:
+class ThresholdResult(SolverResult):
     """Stalling threshold ``Q_s``: the load of the ``V = 0`` travelling wave.
 
     Attributes
@@ -246,17 +243,14 @@ class ThresholdResult:
         Length of the truncated semi-infinite domain.
     """
 
+    PHYSICAL = physical_kinds(loads=("Q_s",))
+
     Q_s: float
     status: Status
     message: str
     residual: float
     iterations: int
     domain_length: float
-
-    @property
-    def success(self) -> bool:
-        """True when the threshold was found."""
-        return self.status.success
 
 
 def stalling_threshold(p: Dimensionless, Q_guess: float | None = None,

@@ -11,6 +11,7 @@ from ..axoplasm.stability import static_stability
 from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
 from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
+from ..results import State, classify
 from .app import app
 from .options import (
     AOpt,
@@ -50,17 +51,17 @@ def velocity(
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     thr = stalling_threshold(p, n=n)
     wave = solve_travelling_wave(p, n=n)
-    motile = wave.success and thr.success and p.Q >= thr.Q_s
-    state = ("motile" if motile else "collapse" if p.Q <= p.Qmu else "static") \
-        if wave.success and thr.success else "failed"
+    state = classify(p.Qmu, thr.Q_s, p.Q) if wave.success and thr.success else State.FAILED
     failed = wave if not wave.success else thr
     out: dict[str, Any] = {
-        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s, "state": state,
-        "wave_velocity": wave.velocity, "velocity": wave.velocity if motile else 0.0,
+        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s, "state": state.value,
+        "wave_velocity": wave.velocity,
+        "velocity": wave.velocity if state is State.MOTILE else 0.0,
         "status": int(failed.status), "message": failed.message,
     }
     if math.isfinite(out["velocity"]):
-        out["velocity_um_per_h"] = out["velocity"] * _scales(p, phys).velocity.magnitude
+        out["velocity_um_per_h"] = float(
+            _scales(p, phys).to_physical("velocity", out["velocity"]).to("um/h").magnitude)
     emit(out, as_json, "travelling-wave velocity")
     _report_failure(out, as_json)
 
@@ -82,12 +83,10 @@ def stability(
         "method": "full", "Q": p.Q, "length": r.length, "stable": r.stable,
         "leading_rate": r.leading_rate, "leading_eigenvalue_real": lead.real,
         "leading_eigenvalue_imag": lead.imag,
-        "n_unstable": int(sum(1 for z in r.eigenvalues if z.real >= 0)),
-        "status": int(r.status), "message": r.message,
+        "n_unstable": r.n_unstable, "status": int(r.status), "message": r.message,
     }
     if r.success:
-        out["relaxation_time_s"] = _scales(p, phys).time.magnitude / r.leading_rate \
-            if r.leading_rate > 0 else math.inf
+        out["relaxation_time_s"] = r.physical_values(_scales(p, phys))["relaxation_time_s"]
     if as_json:
         out["eigenvalues_real"] = [z.real for z in r.eigenvalues[:n_eigenvalues]]
         out["eigenvalues_imag"] = [z.imag for z in r.eigenvalues[:n_eigenvalues]]

@@ -17,11 +17,12 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import brentq
 
-from ..analytic import metamodel
+from ..analytic import growth_cone, metamodel
 from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import provenance
+from ..results import STATE_CODES, State, provenance
+from ..routes import get_route
 from .whole import neurite_state, phase_grid, solve_neurite_full
 
 __all__ = ["RouteComparison", "comparison_points", "compare_routes", "threshold_comparison",
@@ -105,15 +106,16 @@ def compare_routes(points: Mapping[str, Dimensionless], simulate: bool = False,
 
 
 def threshold_comparison(p: Dimensionless, eps: np.ndarray) -> xr.Dataset:
-    """Stalling threshold ``Q_s`` of the meta-model and of the full model against ``eps``."""
-    from ..axoplasm.steady import stalling_threshold
-
+    """Stalling threshold ``Q_s`` of the meta-model and of the full model against ``eps``
+    (the threshold evaluators of the two routes, :mod:`neurogel.routes`)."""
     eps = np.asarray(eps, dtype=float)
     if eps.ndim != 1 or eps.size == 0 or np.any(eps <= 0):
         raise ParameterError("eps must be a non-empty 1-D array of positive values")
-    meta = np.array([metamodel.threshold(p.replace(eps=e)) for e in eps])
-    results = [stalling_threshold(p.replace(eps=float(e))) for e in eps]
-    full = np.array([r.Q_s if int(r.status) >= 0 else math.nan for r in results])
+    meta_threshold = get_route("metamodel", "threshold").threshold
+    full_threshold = get_route("full", "threshold").threshold
+    meta = np.array([meta_threshold(p.replace(eps=float(e))).Q_s for e in eps])
+    results = [full_threshold(p.replace(eps=float(e))) for e in eps]
+    full = np.array([r.Q_s if r.success else math.nan for r in results])
     return xr.Dataset({"Q_s_metamodel": ("eps", meta), "Q_s_full": ("eps", full),
                        "status": ("eps", [int(r.status) for r in results])},
                       coords={"eps": eps},
@@ -142,7 +144,8 @@ def motility_boundary(p: Dimensionless, x_name: str, x_values: np.ndarray,
     """Value of ``y_name`` at which the full-model neurite starts to move, on a line in x.
 
     The boundary is ``Q_gc = Q_s`` with the full model's stalling threshold.  For
-    ``y_name = "vp"`` it is explicit, ``vp = Q_s / (sqrt(a) T)`` (``Q_s`` does not depend on
+    ``y_name = "vp"`` it is explicit, ``vp = Q_s / (sqrt(a) T)``
+    (:func:`~neurogel.analytic.growth_cone.stalling_polymerisation`; ``Q_s`` does not depend on
     vp).  For ``"Qmu"`` and ``"Qc"`` the root is bracketed within ``width`` (in Q_s units) of
     the meta-model's boundary ``Qmu = (1 + f) Q_gc - f Qc``.  NaN where the bracket holds no
     root, a threshold solve fails, the root is negative (``Qc``) or exceeds ``Q_gc`` (``Qmu``:
@@ -166,7 +169,7 @@ def motility_boundary(p: Dimensionless, x_name: str, x_values: np.ndarray,
         q = p.replace(**{x_name: float(x)})
         try:
             if y_name == "vp":
-                out[i] = threshold(q) / (math.sqrt(q.a) * math.tanh(q.gc_length_ratio))
+                out[i] = growth_cone.stalling_polymerisation(q, threshold(q))
                 continue
             f = metamodel.f_eff(q)
             if y_name == "Qmu":
@@ -219,6 +222,6 @@ def summarize_grid(ds: xr.Dataset) -> dict[str, float]:
     v_lo, v_hi = span(ds.velocity_ratio)
     l_lo, l_hi = span(ds.length_ratio)
     return {"points": int(ds.agree.size), "agree_fraction": float(ds.agree.mean()),
-            "failed_full": int((ds.state_full == -1).sum()),
+            "failed_full": int((ds.state_full == STATE_CODES[State.FAILED]).sum()),
             "velocity_ratio_min": v_lo, "velocity_ratio_max": v_hi,
             "length_ratio_min": l_lo, "length_ratio_max": l_hi}

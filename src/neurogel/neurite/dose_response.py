@@ -37,9 +37,9 @@ from scipy.optimize import brentq
 from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import State, provenance
+from ..results import STATE_CODES, STATE_NAMES, State, provenance
 from ..treatments import DRUGS, Treatment, apply_treatments, drug_names
-from .whole import STATE_CODES, neurite_state, solve_neurite_full
+from .whole import neurite_state, solve_neurite_full
 
 __all__ = ["COMBINATIONS", "DOSE_TOL", "ROUTES", "StateChange", "regimen_names",
            "regimen_drugs", "dose_response", "state_changes", "treated"]
@@ -171,7 +171,7 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
     -------
     xarray.Dataset
         Over ``(route, dose)``: ``state`` (codes of
-        :data:`~neurogel.neurite.whole.STATE_CODES`), ``state_name``, ``length`` and
+        :data:`neurogel.results.STATE_CODES`), ``state_name``, ``length`` and
         ``length_um``, ``velocity`` and ``velocity_um_per_h``, the loads ``Q_mu``, ``Q_s``,
         ``Q_gc`` and the solver ``message``; over ``dose`` the treated groups
         (``Qc, vp, Qmu, eps, a``); over ``(route, change)`` the located ``change_dose``,
@@ -223,8 +223,9 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
     one = "1"
     data = {
         "state": (md, code, {"long_name": "state of the neurite", "units": one,
-                             "flag_values": "-1 0 1 2",
-                             "flag_meanings": "failed collapse static motile"}),
+                             "flag_values": " ".join(str(STATE_CODES[State(n)])
+                                                     for n in STATE_NAMES),
+                             "flag_meanings": " ".join(STATE_NAMES)}),
         "state_name": (md, names.astype(str), {"long_name": "state of the neurite"}),
         "length": (md, length, {"long_name": "static length l (0 collapse, inf motile)",
                                 "units": one}),

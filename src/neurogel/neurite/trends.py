@@ -24,14 +24,15 @@ the meta-model is reported beside it), and reported separately for each:
 
 Two reference points are used, the same for both routes, and every result names its own:
 
-``paper defaults``   the point of Sec. IV.B (a=0.1, eps=1e-3, w=0.1, vp=0.14, Qc=0.3,
-                     Qmu=0.03), read from :data:`neurogel.parameters.PAPER_DEFAULTS`.  Both
-                     routes find it *static*, not motile at ~10 um/h as the text claims
+``paper defaults``   the package's defaults, Table I of the paper
+                     (:data:`neurogel.parameters.PAPER_DEFAULTS`: a=0.1, eps=1e-3, w=0.1,
+                     vp=0.149, L/(2 l_c)=5.30, Qc=0.3, Qmu=0.03).  Both routes find it
+                     *static* (Q_mu < Q_gc < Q_s), not motile at ~10 um/h as the text claims
                      (docs/errata.md);
 ``motile reference`` the same point with ``Qmu`` lowered until the meta-model, the model of
                      the paper's Figs. 6-8, moves at the 10 um/h the text states
-                     (:func:`motile_reference`, Qmu ~ -0.019); the full model is evaluated at
-                     the same point, where it moves more slowly.
+                     (:func:`motile_reference`); the full model is evaluated at the same
+                     point, where it moves more slowly.
 
 Substrates of different adhesivity are modelled by multiplying ``a`` by the factors of
 :data:`SUBSTRATES`.  :func:`compare_routes_on_claims` sets the two routes side by side per
@@ -51,9 +52,10 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import State
+from ..routes import get_route
 from ..treatments import REGIME_SWITCH, Treatment, apply_treatments
 from .dose_response import state_changes
-from .whole import METHODS, neurite_state
+from .whole import neurite_state
 
 __all__ = [
     "VERDICT_RULE",
@@ -199,7 +201,7 @@ def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float
     Examples
     --------
     >>> round(motile_reference().Qmu, 4)
-    -0.019
+    -0.0158
     """
     if not (math.isfinite(velocity_um_per_h) and velocity_um_per_h > 0):
         raise ParameterError(f"velocity_um_per_h must be finite and > 0, got {velocity_um_per_h!r}")
@@ -440,9 +442,7 @@ TRENDS: tuple[_Check, ...] = (
 def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = "metamodel",
               n_doses: int = N_DOSES) -> TrendResult:
     """Run one check at the reference point ``p`` named ``reference`` by the one rule."""
-    if method not in METHODS:
-        raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
-                             f"{list(METHODS)}")
+    get_route(method, "neurite")  # an unknown route fails here, before any work
     if not isinstance(n_doses, int) or n_doses < 2:
         raise ParameterError(f"n_doses must be an integer >= 2, got {n_doses!r}")
     outcomes, verdict, why, holds, changes = _evaluate(check, p, method, n_doses)

@@ -28,28 +28,24 @@ import xarray as xr
 from scipy.optimize import brentq
 
 from ..analytic import growth_cone
-from ..analytic.neurite import NeuriteState, classify, neurite_state_metamodel
+from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import MESSAGES, State, Status, provenance
+from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, classify, provenance
+from ..routes import get_route
 from ..sweep import grid as sweep_grid
 
 __all__ = [
-    "METHODS",
     "FullNeuriteResult",
     "solve_neurite_full",
     "neurite_state_full",
     "neurite_state",
-    "STATE_CODES",
     "phase_grid",
 ]
 
-#: Routes to the whole-neurite state ("simulation": :mod:`neurogel.neurite.dynamics`).
-METHODS = ("metamodel", "full", "simulation")
-
 
 @dataclass(frozen=True)
-class FullNeuriteResult:
+class FullNeuriteResult(SolverResult):
     """Result of :func:`solve_neurite_full`: the state, the solver status and its message.
 
     ``nfev`` counts the travelling-wave solves of the coupling equation.
@@ -59,11 +55,6 @@ class FullNeuriteResult:
     status: Status
     message: str
     nfev: int = 0
-
-    @property
-    def success(self) -> bool:
-        """True when every axoplasm solve succeeded."""
-        return self.status.success
 
 
 def _failed(p: Dimensionless, Q_s: float, status: Status, message: str,
@@ -175,28 +166,15 @@ def neurite_state_full(p: Dimensionless) -> NeuriteState:
 
 
 def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
-    """Whole-neurite state by the ``"metamodel"`` (paper's), ``"full"`` (steady coupled) or
-    ``"simulation"`` (coupled time-dependent) route.
+    """Whole-neurite state by a route of :mod:`neurogel.routes`: ``"metamodel"`` (paper's),
+    ``"full"`` (steady coupled) or ``"simulation"`` (coupled time-dependent).
 
     Examples
     --------
     >>> neurite_state(Dimensionless()).state.value
     'static'
     """
-    if method == "metamodel":
-        return neurite_state_metamodel(p)
-    if method == "full":
-        return neurite_state_full(p)
-    if method == "simulation":
-        from .dynamics import simulate_neurite
-
-        return simulate_neurite(p).state
-    raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
-                         f"{list(METHODS)}")
-
-
-#: Integer codes of the states in phase grids.
-STATE_CODES = {State.FAILED: -1, State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
+    return get_route(method, "neurite").neurite(p)  # type: ignore[misc]
 
 
 def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray],
@@ -215,8 +193,8 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     Returns
     -------
     xarray.Dataset
-        Variables over ``(y, x)``: ``state`` (codes of :data:`STATE_CODES`), ``length_um``,
-        ``velocity_um_per_h``, ``Q_s``, ``Q_gc``; provenance attributes.
+        Variables over ``(y, x)``: ``state`` (codes of :data:`neurogel.results.STATE_CODES`),
+        ``length_um``, ``velocity_um_per_h``, ``Q_s``, ``Q_gc``; provenance attributes.
 
     Examples
     --------

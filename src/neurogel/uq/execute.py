@@ -26,10 +26,10 @@ import numpy as np
 import xarray as xr
 
 from ..parameters import ParameterError
-from ..results import provenance
+from ..results import STATE_NAMES, provenance
 from ..sweep.engine import Progress
 from ..sweep.store import SweepStore, Variable
-from .model import OUTPUTS, STATE_NAMES, check_route, evaluate_sample
+from .model import OUTPUTS, check_route, evaluate_sample
 from .sample import Sample
 from .space import ParameterSpace
 

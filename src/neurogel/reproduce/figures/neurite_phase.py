@@ -2,10 +2,10 @@
 
 The states, static lengths and velocities are computed on the full model (the growth cone
 coupled to the steady axoplasm, :func:`neurogel.neurite.whole.solve_neurite_full`) over the
-whole plane by the sweep engine (method ``neurite-full``: resumable zarr store, local
-processes or Dask); the meta-model's (method ``neurite-metamodel``) boundaries and contours
-are drawn dashed beside them.  Contour levels follow a 1-3-10 sequence over the range of the
-computed values, so every part of the plane where a state is static or motile has contours.
+whole plane by the sweep engine (:mod:`neurogel.neurite.plane`: resumable zarr store, local
+processes or Dask); the meta-model's boundaries and contours are drawn dashed beside them.
+Contour levels follow a 1-3-10 sequence over the range of the computed values, so every part
+of the plane where a state is static or motile has contours.
 
 Drugs are drawn as *dose paths*: the treated point as the dose rises from 0 to its top
 (:func:`neurogel.neurite.dose_response.treated`), ending in a marker whose fill is the state
@@ -17,7 +17,6 @@ outside the axes, and contour labels that would cover another text are dropped
 from __future__ import annotations
 
 import math
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,7 +28,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ...neurite.dose_response import treated
-from ...neurite.whole import STATE_CODES, neurite_state
+from ...neurite.plane import sweep_plane
+from ...neurite.whole import neurite_state
 from ...parameters import Dimensionless
 from ...physical import PAPER_PHYSICAL
 from ...plotting import (
@@ -40,9 +40,10 @@ from ...plotting import (
     state_cmap,
     state_patches,
 )
+from ...results import STATE_CODES, STATE_NAMES, State
 from ...treatments import REGIME_SWITCH
 
-__all__ = ["Path2D", "PhaseAxes", "ROUTE_METHODS", "HIGH", "grid_size", "phase_sweep",
+__all__ = ["Path2D", "PhaseAxes", "HIGH", "grid_size", "phase_sweep",
            "nice_levels", "draw_panel", "phase_panel", "finish"]
 
 #: First dose of the high concentration of the drugs that switch regime.
@@ -53,10 +54,6 @@ def grid_size(quick: bool) -> int:
     """Points per axis of a phase panel: 15 with ``quick``, 49 otherwise."""
     return 15 if quick else 49
 
-#: Sweep method of each route.
-ROUTE_METHODS = {"full": "neurite-full", "metamodel": "neurite-metamodel"}
-
-_STATES = ("failed", "collapse", "static", "motile")  # codes -1, 0, 1, 2 shifted by one
 _CODE = {s.value: c for s, c in STATE_CODES.items()}
 _MARKERS = ("o", "s", "^", "D", "v", "P", "X", "h")
 _V_COLOUR, _L_COLOUR = "k", "#2c5d8f"
@@ -87,41 +84,9 @@ class Path2D:
 def phase_sweep(base: Dimensionless, axes: PhaseAxes, route: str = "full",
                 store: Path | None = None, workers: int | None = None,
                 scheduler: str | None = None, dask_workers: int | None = None) -> xr.Dataset:
-    """States, lengths and velocities of the whole neurite over a plane, by the sweep engine.
-
-    Parameters
-    ----------
-    base : Dimensionless
-        The other groups.
-    axes : PhaseAxes
-        The plane.
-    route : str
-        ``"full"`` or ``"metamodel"``.
-    store : Path, optional
-        Zarr store to create or resume (a temporary one, removed after, by default).
-    workers : int, optional
-        Local processes (default: all cores).
-    scheduler, dask_workers : optional
-        Run on the Dask scheduler at this address, or on a local Dask cluster of this many
-        workers, instead (:func:`neurogel.sweep.run_sweep`).
-
-    Returns
-    -------
-    xarray.Dataset
-        The sweep's variables over ``(y, x)`` named after the groups.
-    """
-    from ...sweep import Axis, Grid, open_dataset, run_sweep
-
-    grid = Grid(base, (Axis(axes.y, tuple(axes.y_values), "list"),
-                       Axis(axes.x, tuple(axes.x_values), "list")))
-    run = dict(workers=workers, scheduler=scheduler, dask_workers=dask_workers)
-    if store is not None:
-        run_sweep(grid, ROUTE_METHODS[route], store, **run)
-        return open_dataset(store).load()
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "phase.zarr"
-        run_sweep(grid, ROUTE_METHODS[route], path, **run)
-        return open_dataset(path).load()
+    """The plane of ``axes`` by :func:`neurogel.neurite.plane.sweep_plane` (same options)."""
+    return sweep_plane(base, (axes.x, axes.x_values), (axes.y, axes.y_values), route, store,
+                       workers, scheduler, dask_workers)
 
 
 def nice_levels(values: np.ndarray, per_decade: Sequence[float] = (1.0, 3.0)) -> list[float]:
@@ -146,8 +111,10 @@ def nice_levels(values: np.ndarray, per_decade: Sequence[float] = (1.0, 3.0)) ->
 
 
 def _codes(ds: xr.Dataset) -> np.ndarray:
+    """Codes of :data:`neurogel.results.STATE_CODES` (an unknown name counts as failed)."""
     names = np.asarray(ds.state.values, dtype=object)
-    return np.vectorize(lambda s: _CODE.get(str(s), -1), otypes=[int])(names)
+    failed = STATE_CODES[State.FAILED]
+    return np.vectorize(lambda s: _CODE.get(str(s), failed), otypes=[int])(names)
 
 
 #: Contoured fields: the state where each is defined, its Table I scale, colour and unit.
@@ -198,8 +165,8 @@ def draw_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, full: xr.Dataset,
     paths; returns the contour-label texts (which :func:`finish` may drop)."""
     x, y = axes.x_values, axes.y_values
     codes = _codes(full)
-    cmap, norm = state_cmap(_STATES)
-    ax.pcolormesh(cell_edges(x, axes.x_log), cell_edges(y, axes.y_log), codes + 1, cmap=cmap,
+    cmap, norm = state_cmap(STATE_NAMES)
+    ax.pcolormesh(cell_edges(x, axes.x_log), cell_edges(y, axes.y_log), codes, cmap=cmap,
                   norm=norm, shading="flat", rasterized=True)
     levels = {name: nice_levels(_physical(full, name)) for name in _FIELDS}
     texts = _contours(ax, x, y, full, levels, dashed=False)
@@ -217,7 +184,7 @@ def draw_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, full: xr.Dataset,
     ax.set_xlabel(group_label(axes.x))
     ax.set_ylabel(group_label(axes.y))
     ax.set_title(title, fontsize=9)
-    present = [st for st in _STATES if (_CODE.get(st, -1) == codes).any()]
+    present = [st for st in STATE_NAMES if (_CODE[st] == codes).any()]
     styles = [
         Line2D([], [], color="k", lw=1.8, label="state boundary, full model"),
         Line2D([], [], color="k", lw=1.2, ls="--", label="state boundary, meta-model"),
