@@ -43,8 +43,8 @@ concentration "primarily lowers Q_mu", the high one is "a decrease of eps").
 The load shifts are of the order of the paper's ``Qmu = 0.03``; the fractional changes are
 strong inhibitions (low cytochalasin halves ``vp``, far enough to reach the collapse of the
 default neurite, which sets in once ``vp`` falls below about 0.095: the growth cone's stall
-load ``Q_gc = sqrt(a) vp tanh(L/(2 l_c))`` then drops below ``Q_mu``).  These sizes are choices of this
-package, not values of the paper, which gives directions only.
+load ``Q_gc = sqrt(a) vp tanh(L/(2 l_c))`` then drops below ``Q_mu``).  These sizes are
+choices of this package, not values of the paper, which gives directions only.
 
 Examples
 --------
