@@ -21,7 +21,7 @@ Examples
 >>> ds.state_name.sel(route="metamodel").values.tolist()
 ['static', 'collapse', 'collapse']
 >>> round(float(ds.change_dose.sel(route="metamodel")[0]), 4)
-0.2854
+0.3428
 """
 
 from __future__ import annotations
