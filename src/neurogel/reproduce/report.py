@@ -164,8 +164,9 @@ def _cytochalasin(drugs: Any) -> str:
     p = PAPER_DEFAULTS
     return (f"<p><b>Low cytochalasin collapses the default neurite.</b> Along its dose the "
             f"default neurite stays static, shortening, until dose {collapse:.4g}, where "
-            f"v_p = {vp:.4g} and the growth cone's stall load Q_gc = sqrt(a) v_p falls to "
-            f"Q_mu = {p.Qmu:g} (v_p = Q_mu/sqrt(a) = {p.Qmu / p.a ** 0.5:.4g}); at larger "
+            f"v_p = {vp:.4g} and the growth cone's stall load Q_gc = sqrt(a) v_p "
+            f"tanh(L/(2 l_c)) falls to Q_mu = {p.Qmu:g} (v_p = Q_mu/(sqrt(a) tanh(L/(2 l_c))) "
+            f"= {p.Qmu * p.vp / p.Q_gc:.4g}); at larger "
             "doses it collapses, on both routes (the collapse boundary does not depend on the "
             "axoplasm's model).</p>")
 
