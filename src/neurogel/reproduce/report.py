@@ -201,7 +201,7 @@ def drug_section(drugs: Any) -> str:
         f"</span></td><td>{_changes(ds, 'full')}</td><td>{_changes(ds, 'metamodel')}</td>"
         f"<td>{_esc(_top(ds, 'full'))}</td><td>{_esc(_top(ds, 'metamodel'))}</td></tr>"
         for name, ds in drugs.dose_responses.items())
-    dose_table = ("<h3>Dose-response at the paper's defaults</h3><p>Each drug from no dose to "
+    dose_table = ("<h3>Dose-response at the defaults</h3><p>Each drug from no dose to "
                   f"its full effect ({len(DRUGS)} drugs of Table II, then the combinations the "
                   "paper discusses, each drug at the same dose); the doses of the changes of "
                   "state are located by root finding on the state-change functions Q_gc - Q_mu "
