@@ -106,7 +106,7 @@ def test_treat_dose_response_json_and_file(tmp_path):
         assert ds.velocity_um_per_h.attrs["units"] == "um h-1"
     again = runner.invoke(app, ["treat", "--drug", "taxol", "--dose-response", "--out",
                                 str(out)])
-    assert again.exit_code == 2 and "exists" in again.output
+    assert again.exit_code == 2 and "exists; pass --overwrite" in again.output
 
 
 def test_treat_dose_response_table_and_errors():

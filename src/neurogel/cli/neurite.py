@@ -11,13 +11,16 @@ from typing import Annotated, Any
 import typer
 
 from ..analytic.neurite import NeuriteState
+from ..outputs import check_output, write_output
 from ..physical import PhysicalParameters
 from ..routes import route_names
 from .app import app
+from .exits import finish_all
 from .options import (
     AOpt,
     EpsOpt,
     JsonOpt,
+    OverwriteOpt,
     ParamsOpt,
     QcOpt,
     QmuOpt,
@@ -56,7 +59,8 @@ def treat(
         "to 1 on both routes and locate each change of state.")] = False,
     n_doses: Annotated[int, typer.Option("--n-doses", help="Doses of the scan.")] = 41,
     out: Annotated[Path | None, typer.Option(
-        "--out", help="Write the dose-response Dataset (new .nc file).")] = None,
+        "--out", help="Write the dose-response Dataset (.nc file).")] = None,
+    overwrite: OverwriteOpt = False,
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
     method: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
@@ -71,7 +75,7 @@ def treat(
     if dose_response:
         if dose:
             raise ValueError("--dose-response scans the dose itself: give no --dose")
-        _dose_response(" + ".join(drug), p, n_doses, out, as_json)
+        _dose_response(" + ".join(drug), p, n_doses, out, overwrite, as_json)
         return
     if out is not None:
         raise ValueError("--out writes the dose-response: use it with --dose-response")
@@ -90,6 +94,7 @@ def treat(
            "before": before, "after": after}
     if as_json:
         emit(out, True)
+        finish_all((before["state"], after["state"]))
         return
     changed = {k: (v, q.to_dict()[k]) for k, v in p.to_dict().items() if q.to_dict()[k] != v}
     console.print(f"treatments: {', '.join(out['treatments'])}  (method {method.value})")
@@ -98,20 +103,10 @@ def treat(
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
             for k in before if k not in ("method",)}
     emit(rows, False, "neurite state before -> after")
+    finish_all((before["state"], after["state"]))
 
 
-def _new_file(out: Path) -> Path:
-    """``out`` if it names a new ``.nc`` file in an existing folder; never overwrite."""
-    if out.suffix != ".nc":
-        raise ValueError(f"--out must end in .nc, got {str(out)!r}")
-    if out.exists() or out.is_symlink():
-        raise ValueError(f"--out {str(out)!r} exists; give the name of a new file")
-    if not out.parent.is_dir():
-        raise ValueError(f"--out folder {str(out.parent)!r} does not exist")
-    return out
-
-
-def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None,
+def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None, overwrite: bool,
                    as_json: bool) -> None:
     """Print (and optionally write) the dose-response of ``regimen`` from ``p``."""
     import numpy as np
@@ -122,7 +117,9 @@ def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None,
     if n_doses < 2:
         raise ValueError(f"--n-doses must be >= 2, got {n_doses}")
     if out is not None:
-        _new_file(out)
+        if out.suffix != ".nc":
+            raise ValueError(f"--out must end in .nc, got {str(out)!r}")
+        check_output(out, option="--out", overwrite=overwrite)
     ds = dose_response(regimen, p, np.linspace(0.0, 1.0, n_doses))
     routes = [str(m) for m in ds.route.values]
     changes = {m: [{"dose": float(d), "from": str(f), "to": str(t), "boundary": str(b)}
@@ -130,7 +127,8 @@ def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None,
                        "change_dose", "change_from", "change_to", "change_boundary")),
                        strict=True) if np.isfinite(d)] for m in routes}
     if out is not None:
-        ds.to_netcdf(out, engine="h5netcdf")
+        write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
+                     overwrite=overwrite)
     if as_json:
         emit({"regimen": regimen, "drugs": ds.attrs["drugs"], "effects": ds.attrs["effects"],
               "doses": ds.dose.values.tolist(),
@@ -138,6 +136,7 @@ def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None,
                   "state_name", "length_um", "velocity_um_per_h", "Q_s", "Q_gc", "Q_mu")}
                   for m in routes},
               "state_changes": changes, "out": str(out) if out else None}, True)
+        finish_all(ds.state_name.values.ravel())
         return
     table = Table(title=f"dose-response: {regimen} ({ds.attrs['effects']})")
     table.add_column("dose")
@@ -160,6 +159,7 @@ def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None,
         console.print(f"state changes ({m}): {text}")
     if out is not None:
         console.print(f"written: {out}")
+    finish_all(ds.state_name.values.ravel())
 
 
 def _fmt(v: Any) -> str:
@@ -195,11 +195,12 @@ def tow(
            "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s, "responses": rs}
     if as_json:
         emit(out, True)
-        return
-    emit({k: v for k, v in out.items() if k != "responses"}, False, "towing thresholds")
-    for r in rs:
-        emit({k: r[k] for k in ("force_pN", "Q", "state", "length_um", "velocity_um_per_h",
-                                "message")}, False, f"tip force {r['force_pN']:.4g} pN")
+    else:
+        emit({k: v for k, v in out.items() if k != "responses"}, False, "towing thresholds")
+        for r in rs:
+            emit({k: r[k] for k in ("force_pN", "Q", "state", "length_um", "velocity_um_per_h",
+                                    "message")}, False, f"tip force {r['force_pN']:.4g} pN")
+    finish_all(r["state"] for r in rs)
 
 
 @app.command()

@@ -9,10 +9,12 @@ import typer
 
 from ..axoplasm.stability import static_stability
 from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
+from ..limits import check_memory, collocation_bytes
 from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
 from ..results import State, classify
 from .app import app
+from .exits import finish
 from .options import (
     AOpt,
     EpsOpt,
@@ -49,21 +51,23 @@ def velocity(
 ) -> None:
     """Travelling-wave (motile) velocity of the axoplasm at the load --Q, full model."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    check_memory(collocation_bytes(n), f"--n {n}")
     thr = stalling_threshold(p, n=n)
     wave = solve_travelling_wave(p, n=n)
     state = classify(p.Qmu, thr.Q_s, p.Q) if wave.success and thr.success else State.FAILED
     failed = wave if not wave.success else thr
+    velocity = (wave.velocity if state is State.MOTILE else 0.0) if state is not State.FAILED \
+        else math.nan
     out: dict[str, Any] = {
-        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s, "state": state.value,
-        "wave_velocity": wave.velocity,
-        "velocity": wave.velocity if state is State.MOTILE else 0.0,
-        "status": int(failed.status), "message": failed.message,
+        "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s if thr.success else math.nan,
+        "state": state.value, "wave_velocity": wave.velocity if wave.success else math.nan,
+        "velocity": velocity, "status": int(failed.status), "message": failed.message,
+        "velocity_um_per_h": float(_scales(p, phys).to_physical("velocity", velocity)
+                                   .to("um/h").magnitude),
     }
-    if math.isfinite(out["velocity"]):
-        out["velocity_um_per_h"] = float(
-            _scales(p, phys).to_physical("velocity", out["velocity"]).to("um/h").magnitude)
     emit(out, as_json, "travelling-wave velocity")
     _report_failure(out, as_json)
+    finish(state)
 
 
 @app.command()
@@ -77,13 +81,15 @@ def stability(
     if n_eigenvalues < 1:
         raise ValueError(f"--n-eigenvalues must be >= 1, got {n_eigenvalues!r}")
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
+    check_memory(collocation_bytes(n), f"--n {n}")
     r = static_stability(p, n=n)
-    lead = r.leading_eigenvalue
+    lead = r.leading_eigenvalue if r.success else complex(math.nan, math.nan)
     out: dict[str, Any] = {
-        "method": "full", "Q": p.Q, "length": r.length, "stable": r.stable,
+        "method": "full", "Q": p.Q, "length": r.length, "stable": r.stable if r.success else None,
         "leading_rate": r.leading_rate, "leading_eigenvalue_real": lead.real,
         "leading_eigenvalue_imag": lead.imag,
-        "n_unstable": r.n_unstable, "status": int(r.status), "message": r.message,
+        "n_unstable": r.n_unstable if r.success else None, "status": int(r.status),
+        "message": r.message,
     }
     if r.success:
         out["relaxation_time_s"] = r.physical_values(_scales(p, phys))["relaxation_time_s"]
@@ -92,3 +98,4 @@ def stability(
         out["eigenvalues_imag"] = [z.imag for z in r.eigenvalues[:n_eigenvalues]]
     emit(out, as_json, "linear stability of the static state")
     _report_failure(out, as_json)
+    finish(status=int(r.status))
