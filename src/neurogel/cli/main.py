@@ -7,6 +7,7 @@ from . import (  # noqa: F401  (registration by import)
     explore,
     motors,
     neurite,
+    protocol,
     reproduce,
     simulate,
     steady,

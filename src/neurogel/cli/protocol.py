@@ -1,0 +1,77 @@
+"""Command ``protocol``: run the whole neurite through a protocol file (drugs, towing, changes).
+
+Exit codes: 0 when the protocol ran to its end or the neurite collapsed (both are answers),
+1 when a segment failed numerically (the trace up to the failure is still written), 2 on
+bad input (the file is refused before any work).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from .app import app
+from .options import JsonOpt, emit, guarded
+
+
+def _write_new(path: Path, write: Callable[[Path], Any]) -> str:
+    """Write through ``write`` to a path that does not exist yet (never overwrite, never
+    follow a link)."""
+    if path.is_symlink() or path.exists():
+        raise ValueError(f"output {str(path)!r} exists; remove it or choose another name")
+    if not path.parent.is_dir():
+        raise ValueError(f"output folder {str(path.parent)!r} does not exist")
+    write(path)
+    return str(path)
+
+
+@app.command()
+@guarded
+def protocol(
+    file: Annotated[Path, typer.Argument(help="Protocol file (TOML): duration, events, "
+                                         "parameters with units.")],
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="Write the trace (.nc netCDF, CF attributes).")] = None,
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", help="Draw length, tip velocity and tip force over time (PNG/PDF).")] = None,
+    n_cells: Annotated[int | None, typer.Option(
+        "--n-cells", help="Finite volumes (overrides the file's [run] n_cells).")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Run the coupled neurite through the events of FILE: length (um), tip velocity (um/h),
+    tip load and state over time (h), with the instants of the changes."""
+    from ..axoplasm import SolverOptions
+    from ..neurite.protocol_file import read_protocol
+    from ..neurite.protocol_run import run_protocol
+
+    if out is not None and out.suffix != ".nc":
+        raise ValueError(f"--out must end in .nc, got {str(out)!r}")
+    for path in (out, plot):
+        if path is not None and (path.is_symlink() or path.exists()):
+            raise ValueError(f"output {str(path)!r} exists; remove it or choose another name")
+    spec = read_protocol(file)
+    options = spec.options
+    if n_cells is not None:
+        options = SolverOptions(**{**options.__dict__, "n_cells": n_cells})
+    result = run_protocol(spec.protocol, options, **spec.run)
+    ds = result.dataset
+    summary: dict[str, Any] = {
+        "protocol": spec.protocol.name or file.name, "duration_h": spec.protocol.duration,
+        "events": [e.label for e in spec.protocol.events], "state": result.state.value,
+        "status": int(result.status), "message": result.message,
+        "t_final_h": result.t_final, "steps": result.steps,
+        "final_length_um": float(ds.length.values[-1]) if ds.time.size else None,
+        "final_velocity_um_per_h": float(ds.velocity.values[-1]) if ds.time.size else None}
+    if out is not None:
+        summary["out"] = _write_new(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"))
+    if plot is not None:
+        from ..neurite.protocol_plot import plot_protocol
+
+        figure = plot_protocol(ds)
+        summary["plot"] = _write_new(plot, lambda p: figure.savefig(p, dpi=120))
+    emit(summary, as_json, "protocol run")
+    if not result.success:
+        raise typer.Exit(code=1)
