@@ -9,12 +9,12 @@ in micrometres (the length scale ``sqrt(eta/zeta_mu)`` may change between segmen
 density profile ``rho/rho_bar`` as a piecewise-linear function through the cell averages and
 the tip value.
 
-Within a segment the run checks for a decided state (:mod:`neurogel.axoplasm.events`).  A
-static state, once decided, holds until the segment ends (its extrapolated length is
-reported); a decided motile state, or a collapse predicted by extrapolation, is followed by
-continuing the run to the segment's end.  A neurite whose length falls below the collapse
-length has collapsed and the protocol ends there.  The ``state`` output is ``undecided``
-(a transient) until a segment's state is decided.
+Within a segment the run checks for a decided state (:mod:`neurogel.axoplasm.events`); once
+a state is decided (static, motile, or a collapse predicted by extrapolation) the run goes
+on to the segment's end without further checks, so that every saved value is computed, and
+the ``state`` output carries the decision from its instant to the segment's end
+(``undecided``, a transient, before it).  A neurite whose length falls below the collapse
+length has collapsed and the protocol ends there.
 
 A numerical failure ends the protocol with the failing segment's status; what was computed
 before stays in the result, and the message names the segment and the events before it.
@@ -287,12 +287,7 @@ class _Runner:
             self._record(res, seg, k, seg.start, wanted, State.UNDECIDED)
             fields = _last_fields(res)
             length_um, rho0 = _density(fields, seg.physical.scales.length.magnitude)
-            if res.state is State.STATIC:
-                rest = wanted[wanted > t_dec - seg.start + 1e-12]
-                for t_rel in rest:
-                    self.trace.add(seg.start + t_rel, seg, k, res.length, 0.0, fields["Q"],
-                                   State.STATIC)
-            elif res.state is not State.UNDECIDED:
+            if res.state is not State.UNDECIDED:
                 collapse = (self.options.collapse_length
                             or default_collapse_length(res.problem))
                 if res.state is State.COLLAPSE and fields["length"] <= collapse:
@@ -315,7 +310,7 @@ class _Runner:
 
     def _where(self, seg: Segment, k: int) -> str:
         before = [e.label for e in self.protocol.events if e.start <= seg.start]
-        after = f" after {'; '.join(before)}" if before else ""
+        after = f", after {'; '.join(before)}" if before else ""
         return f"segment {k + 1} ({seg.start:g} h to {seg.end:g} h{after})"
 
     def _failed(self, seg: Segment, k: int, res: SimulationResult) -> ProtocolResult:
