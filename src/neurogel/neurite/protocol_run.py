@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import pint
 import xarray as xr
 from numpy.typing import NDArray
 
@@ -155,8 +156,21 @@ def _static_start(seg: Segment) -> tuple[float, Callable[[Array], Array]]:
     return float(sol.length) * scale, lambda x: np.interp(x, x_um, rho)
 
 
-def _save_grid(protocol: Protocol, save_every: float | None, n_saves: int) -> Array:
-    if save_every is None:
+def _save_grid(protocol: Protocol, save_every: float | None, n_saves: int,
+               save_times: Any) -> Array:
+    if save_times is not None:
+        if not isinstance(save_times, pint.Quantity):
+            raise ParameterError("save_times must be a time quantity array, e.g. "
+                                 "Quantity([0, 1, 2], 'h')")
+        try:
+            grid = np.atleast_1d(np.asarray(save_times.to("h").magnitude, dtype=float))
+        except pint.errors.DimensionalityError:
+            raise ParameterError(f"save_times given units of {save_times.units}; expected "
+                                 "units of h") from None
+        if not (np.all(np.isfinite(grid)) and np.all(grid >= 0.0)
+                and np.all(grid <= protocol.duration)):
+            raise ParameterError(f"save_times must lie in [0 h, {protocol.duration:g} h]")
+    elif save_every is None:
         grid = np.linspace(0.0, protocol.duration, n_saves)
     else:
         grid = np.append(np.arange(0.0, protocol.duration, save_every), protocol.duration)
@@ -165,7 +179,8 @@ def _save_grid(protocol: Protocol, save_every: float | None, n_saves: int) -> Ar
 
 def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
                  start: str = "static", l0: Any = None, save_every: Any = None,
-                 n_saves: int = 201, **overrides: Any) -> ProtocolResult:
+                 n_saves: int = 201, save_times: Any = None, decide: bool = True,
+                 **overrides: Any) -> ProtocolResult:
     """Run the whole neurite through ``protocol``.
 
     Parameters
@@ -185,6 +200,13 @@ def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
     save_every : quantity or str, optional
         Interval between saves (a time); default ``n_saves`` equally spaced times.  The
         instants of the events are always saved.
+    save_times : quantity array, optional
+        The save times themselves (e.g. ``Quantity(times, "h")``), instead of
+        ``save_every``.
+    decide : bool
+        Decide the state in each segment (module docstring); ``False`` runs each segment in
+        one piece without decisions (``state`` stays ``undecided`` unless the neurite
+        collapses), which makes the trace a smooth function of the parameters (for fits).
 
     Returns
     -------
@@ -228,15 +250,16 @@ def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
         if not length_um > 0.0:
             raise ParameterError(f"l0 must be > 0 um, got {l0!r}")
         rho0 = None
-    return _Runner(protocol, options, _save_grid(protocol, every, n_saves)).run(length_um,
-                                                                                 rho0)
+    grid = _save_grid(protocol, every, n_saves, save_times)
+    return _Runner(protocol, options, grid, bool(decide)).run(length_um, rho0)
 
 
 class _Runner:
     """The segment loop of one :func:`run_protocol` call."""
 
-    def __init__(self, protocol: Protocol, options: SolverOptions, saves: Array) -> None:
-        self.protocol, self.options, self.saves = protocol, options, saves
+    def __init__(self, protocol: Protocol, options: SolverOptions, saves: Array,
+                 decide: bool) -> None:
+        self.protocol, self.options, self.saves, self.decide = protocol, options, saves, decide
         self.trace = _Trace()
         self.runs: list[SimulationResult] = []
 
@@ -276,7 +299,7 @@ class _Runner:
         t_h = 0.0
         for k, seg in enumerate(segments):
             last = k == len(segments) - 1
-            res, wanted = self._run(seg, length_um, rho0, seg.start, True, last)
+            res, wanted = self._run(seg, length_um, rho0, seg.start, self.decide, last)
             self.runs.append(res)
             state = res.state if res.success else State.FAILED
             if not res.success:

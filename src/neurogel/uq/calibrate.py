@@ -138,6 +138,25 @@ class FitResult:
         """Standard deviation of ``name``."""
         return float(self.std[self._index(name)])
 
+    def interval(self, name: str, level: float = 0.95) -> tuple[float, float]:
+        """Central ``level`` confidence interval of ``name``: value -/+ z std (normal z).
+
+        Examples
+        --------
+        >>> space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+        >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
+        >>> lo, hi = fit(CalibrationProblem(space, obs)).interval("sigma_mu")
+        >>> lo < -4.75 < hi
+        True
+        """
+        if not 0.0 < level < 1.0:
+            raise ParameterError(f"level must lie in (0, 1), got {level!r}")
+        from scipy.stats import norm
+
+        z = float(norm.ppf(0.5 + level / 2.0))
+        v, s = self.value(name), self.stddev(name)
+        return v - z * s, v + z * s
+
     def _index(self, name: str) -> int:
         if name not in self.names:
             raise ParameterError(f"{name!r} was not fitted; fitted parameters are "
@@ -183,7 +202,7 @@ def _covariance(jac: np.ndarray, scale: float) -> tuple[np.ndarray, bool]:
 
 
 def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
-        x0: np.ndarray | None = None) -> FitResult:
+        x0: np.ndarray | None = None, diff_step: float | None = None) -> FitResult:
     """Least-squares fit of ``problem`` with parameter uncertainties from the Jacobian.
 
     Parameters
@@ -197,6 +216,10 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
     x0 : array, optional
         A starting point in physical units instead of the scan.  For the ``full`` route the
         default start is the meta-model's fit (a scan of free-boundary solves is costly).
+    diff_step : float, optional
+        Relative step of the finite-difference Jacobian (``scipy.optimize.least_squares``);
+        ``None`` leaves scipy's default (machine precision based), right for closed forms;
+        a time-dependent model with tolerance ``rtol`` needs about ``sqrt(rtol)``.
 
     Returns
     -------
@@ -230,7 +253,8 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
     best, nfev = None, 0
     for u in starts:
         r = least_squares(problem.residuals, u, bounds=(0.0, 1.0), method="trf",
-                          x_scale="jac", xtol=1e-12, ftol=1e-12, gtol=1e-12)
+                          x_scale="jac", xtol=1e-12, ftol=1e-12, gtol=1e-12,
+                          diff_step=diff_step)
         nfev += r.nfev
         if best is None or r.cost < best.cost:
             best = r

@@ -1,0 +1,337 @@
+"""Calibration of Table I parameters to time-lapse length traces, each under its protocol.
+
+A trace file is a CSV with a header and one row per measurement::
+
+    trace,time_h,length_um,sigma_um
+    control,0.0,2.71,0.05
+    control,0.5,2.74,0.05
+    blebbistatin,0.0,2.70,0.05
+
+``trace`` names the trace, ``time_h`` is the time since the start of its protocol (h),
+``length_um`` the measured neurite length (um) and ``sigma_um`` (optional) its standard
+deviation; without it every row shares one unknown standard deviation, estimated from the
+residuals.  Each trace is run under its own :class:`~neurogel.neurite.protocols.Protocol`
+(:func:`~neurogel.neurite.protocol_run.run_protocol`, decisions off so that the model is a
+smooth function of the parameters) with the fitted parameters of a
+:class:`~neurogel.uq.space.ParameterSpace` put into the protocol's base; the protocol's own
+events still act on top.
+
+:class:`TraceCalibration` has the interface of
+:class:`~neurogel.uq.calibrate.CalibrationProblem`, so the least squares with uncertainties
+(:func:`~neurogel.uq.calibrate.fit`) and the emcee posterior
+(:func:`~neurogel.uq.calibrate.posterior`) are those of :mod:`neurogel.uq.calibrate`.  The
+traces of one evaluation run in parallel on the process pool or Dask cluster of
+:mod:`neurogel.uq.runner` (``workers``, ``scheduler``).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ..axoplasm import SolverOptions
+from ..neurite.protocol_run import run_protocol
+from ..neurite.protocols import Protocol
+from ..parameters import ParameterError
+from ..physical import PhysicalParameters
+from ..units import Quantity
+from .calibrate import CalibrationProblem
+from .runner import _mapper
+from .space import ParameterSpace
+
+__all__ = ["Trace", "TraceCalibration", "read_traces", "trace_curves"]
+
+_COLUMNS = ("trace", "time_h", "length_um", "sigma_um")
+
+#: Residual (in standard deviations) given to an observation the model cannot predict
+#: (a failed run) inside the optimiser; the fit reports such points as failures.
+FAILED_RESIDUAL = 1e3
+
+
+@dataclass(frozen=True)
+class Trace:
+    """One measured length trace: times (h), lengths (um) and optional sigmas (um)."""
+
+    name: str
+    time_h: np.ndarray
+    length_um: np.ndarray
+    sigma_um: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.time_h, dtype=float)
+        y = np.asarray(self.length_um, dtype=float)
+        if t.ndim != 1 or t.size == 0 or t.shape != y.shape:
+            raise ParameterError(f"trace {self.name!r}: times and lengths must be 1-d arrays "
+                                 "of one non-zero size")
+        if not (np.all(np.isfinite(t)) and np.all(t >= 0.0) and np.all(np.isfinite(y))
+                and np.all(y >= 0.0)):
+            raise ParameterError(f"trace {self.name!r}: times must be >= 0 h and lengths "
+                                 ">= 0 um, all finite")
+        if np.unique(t).size != t.size:
+            raise ParameterError(f"trace {self.name!r}: a time appears twice")
+        order = np.argsort(t)
+        object.__setattr__(self, "time_h", t[order])
+        object.__setattr__(self, "length_um", y[order])
+        if self.sigma_um is not None:
+            s = np.asarray(self.sigma_um, dtype=float)
+            if s.shape != t.shape or not (np.all(np.isfinite(s)) and np.all(s > 0.0)):
+                raise ParameterError(f"trace {self.name!r}: sigma_um must be > 0 um for "
+                                     "every row")
+            object.__setattr__(self, "sigma_um", s[order])
+
+
+def read_traces(path: str | Path) -> dict[str, Trace]:
+    """Read a CSV of traces (module docstring); the message of an error names the row."""
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"trace file {str(path)!r} does not exist")
+    with path.open(newline="") as fh:
+        reader = csv.DictReader(row for row in fh if not row.lstrip().startswith("#"))
+        header = [h.strip() for h in (reader.fieldnames or [])]
+        missing = [c for c in _COLUMNS[:3] if c not in header]
+        unknown = [c for c in header if c not in _COLUMNS]
+        if missing or unknown:
+            raise ParameterError(f"trace file {str(path)!r} needs the columns "
+                                 f"{list(_COLUMNS[:3])} (and optionally 'sigma_um'); its "
+                                 f"header is {header}")
+        rows: dict[str, list[tuple[float, ...]]] = {}
+        for i, r in enumerate(reader, start=1):
+            r = {k.strip(): (v or "").strip() for k, v in r.items() if k is not None}
+            try:
+                values = tuple(float(r[c]) for c in header if c != "trace")
+            except ValueError:
+                raise ParameterError(f"{str(path)!r} data row {i}: {r} has a value that is "
+                                     "not a number") from None
+            if not r["trace"]:
+                raise ParameterError(f"{str(path)!r} data row {i}: the trace name is empty")
+            rows.setdefault(r["trace"], []).append(values)
+    if not rows:
+        raise ParameterError(f"trace file {str(path)!r} has no rows")
+    cols = [c for c in header if c != "trace"]
+    out = {}
+    for name, values in rows.items():
+        arr = np.array(values)
+        data = {c: arr[:, j] for j, c in enumerate(cols)}
+        out[name] = Trace(name, data["time_h"], data["length_um"], data.get("sigma_um"))
+    return out
+
+
+@dataclass(frozen=True)
+class _Observations:
+    """The measured lengths of all traces, concatenated, in the form fit/posterior read."""
+
+    value: np.ndarray
+    sigma: np.ndarray
+    has_sigma: bool
+
+    @property
+    def size(self) -> int:
+        return int(self.value.size)
+
+
+def _payload(protocol: Protocol, base: PhysicalParameters) -> dict[str, Any]:
+    """A plain description of ``protocol`` on the base ``base`` (sent to worker processes)."""
+    return {"duration": f"{protocol.duration!r} h", "events": protocol.events,
+            "base": base.to_dict(), "ramp_steps": protocol.ramp_steps, "name": protocol.name,
+            "initial_force": (None if protocol.initial_force is None
+                              else f"{protocol.initial_force!r} pN")}
+
+
+def _run_trace(task: tuple[dict[str, Any], np.ndarray, dict[str, Any], dict[str, Any]]
+               ) -> np.ndarray:
+    """Predicted lengths (um) of one trace: NaN after a failure, 0 after a collapse."""
+    description, times, options, run = task
+    d = dict(description)
+    protocol = Protocol(d.pop("duration"), d.pop("events"),
+                        base=PhysicalParameters.from_dict(d.pop("base")), **d)
+    res = run_protocol(protocol, SolverOptions(**options), save_times=Quantity(times, "h"),
+                       decide=False, **run)
+    ds = res.dataset
+    out = np.full(times.size, math.nan)
+    for i, t in enumerate(times):
+        hit = np.flatnonzero(np.isclose(ds.time.values, t, rtol=0.0, atol=1e-9))
+        if hit.size:
+            out[i] = float(ds.length.values[hit[0]])
+        elif res.success and res.state.value == "collapse" and t >= res.t_final:
+            out[i] = 0.0
+    return out
+
+
+class TraceCalibration:
+    """Fitted parameters (a parameter space), traces and their protocols.
+
+    Parameters
+    ----------
+    space : ParameterSpace
+        The fitted Table I parameters, their bounds and priors (uniform or log-uniform).
+    traces : mapping of str to Trace
+        The measurements, by trace name.
+    protocols : mapping of str to Protocol
+        The protocol of each trace (same names); a trace's times must lie in its run.
+    options : SolverOptions, optional
+        Solver settings of the runs (default ``n_cells=64, rtol=1e-8``: a tight tolerance
+        keeps the finite-difference Jacobian of the fit clean).
+    run : dict, optional
+        Keywords of :func:`~neurogel.neurite.protocol_run.run_protocol` (``start``, ``l0``).
+    workers, scheduler :
+        Parallel evaluation of the traces (:func:`neurogel.uq.runner.run_sample` meaning).
+
+    Use :meth:`parallel` as a context around :func:`~neurogel.uq.calibrate.fit` to keep one
+    pool for the whole fit.
+    """
+
+    route = "traces"
+
+    def __init__(self, space: ParameterSpace, traces: Mapping[str, Trace],
+                 protocols: Mapping[str, Protocol], options: SolverOptions | None = None,
+                 run: dict[str, Any] | None = None, workers: int = 1,
+                 scheduler: str | None = None) -> None:
+        if not isinstance(space, ParameterSpace):
+            raise ParameterError(f"space must be a ParameterSpace, got {type(space)!r}")
+        names = list(traces)
+        if not names:
+            raise ParameterError("a trace calibration needs at least one trace")
+        missing = [n for n in names if n not in protocols]
+        extra = [n for n in protocols if n not in traces]
+        if missing or extra:
+            raise ParameterError(f"every trace needs its protocol and every protocol a trace: "
+                                 f"traces without protocol {missing}, protocols without "
+                                 f"trace {extra}")
+        for n in names:
+            if traces[n].time_h[-1] > protocols[n].duration:
+                raise ParameterError(f"trace {n!r} has times up to {traces[n].time_h[-1]:g} h, "
+                                     f"after the end of its protocol "
+                                     f"({protocols[n].duration:g} h)")
+        sigmas = [traces[n].sigma_um is not None for n in names]
+        if any(sigmas) and not all(sigmas):
+            raise ParameterError("give sigma_um for every trace or for none")
+        self.space, self.names = space, tuple(names)
+        self.traces, self.protocols = dict(traces), dict(protocols)
+        self.options = options or SolverOptions(n_cells=64, rtol=1e-8, atol=1e-10)
+        self.run = dict(run or {})
+        self.workers, self.scheduler = int(workers), scheduler
+        value = np.concatenate([traces[n].length_um for n in names])
+        has_sigma = all(sigmas)
+        sigma = (np.concatenate([traces[n].sigma_um for n in names]) if has_sigma
+                 else np.ones_like(value))
+        self.observations = _Observations(value, sigma, has_sigma)
+        if not has_sigma and value.size <= space.dimension:
+            raise ParameterError(f"{value.size} lengths without sigma cannot fit "
+                                 f"{space.dimension} parameter(s) and estimate the noise")
+        self._map: Callable[..., Iterator[Any]] | None = None
+
+    @contextmanager
+    def parallel(self) -> Iterator[TraceCalibration]:
+        """Keep one process pool (or Dask client) open for every evaluation inside."""
+        with _mapper(self.workers, self.scheduler) as mapper:
+            self._map = mapper
+            try:
+                yield self
+            finally:
+                self._map = None
+
+    def base_at(self, x: np.ndarray, name: str) -> PhysicalParameters:
+        """The base of trace ``name``'s protocol with the fitted values ``x`` put in.
+
+        The space's rules apply (``zeta_mu`` follows ``zeta_c`` when tied).
+        """
+        point = self.space.point([float(v) for v in x])
+        changed = {n for n in PhysicalParameters.names()
+                   if getattr(point, n) != getattr(self.space.base, n)} | set(self.space.names)
+        return self.protocols[name].base.replace(**{n: getattr(point, n) for n in changed})
+
+    def curves(self, x: np.ndarray, times: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Predicted lengths (um) of each trace at ``times[name]`` (h) for the values ``x``."""
+        tasks = [(_payload(self.protocols[n], self.base_at(x, n)),
+                  np.asarray(times[n], dtype=float), self.options.__dict__, self.run)
+                 for n in self.names]
+        if self._map is not None:
+            results = list(self._map(_run_trace, tasks))
+        else:
+            with _mapper(self.workers, self.scheduler) as mapper:
+                results = list(mapper(_run_trace, tasks))
+        return dict(zip(self.names, results, strict=True))
+
+    def predict(self, x: np.ndarray) -> np.ndarray:
+        """Predicted lengths at the measured times, concatenated in trace order."""
+        curves = self.curves(x, {n: self.traces[n].time_h for n in self.names})
+        return np.concatenate([curves[n] for n in self.names])
+
+    def predict_unit(self, u: np.ndarray) -> np.ndarray:
+        """Predictions at the unit-cube point ``u``."""
+        return self.predict(self.space.from_unit(np.asarray(u, dtype=float)[None, :])[0])
+
+    def _raw(self, u: np.ndarray) -> np.ndarray:
+        obs = self.observations
+        return (self.predict_unit(u) - obs.value) / obs.sigma
+
+    def residuals(self, u: np.ndarray) -> np.ndarray:
+        """Normalised residuals; a point the model cannot predict gets ``FAILED_RESIDUAL``."""
+        r = self._raw(u)
+        return np.where(np.isfinite(r), r, FAILED_RESIDUAL)
+
+    def chi2(self, u: np.ndarray) -> float:
+        """Sum of squared residuals; ``inf`` where a run failed."""
+        r = self._raw(u)
+        return float(r @ r) if np.all(np.isfinite(r)) else math.inf
+
+    def dx_du(self, u: np.ndarray) -> np.ndarray:
+        """Derivative of each physical parameter with respect to its unit coordinate."""
+        return CalibrationProblem.dx_du(self, u)  # type: ignore[arg-type]
+
+
+def trace_curves(calibration: TraceCalibration, values: np.ndarray,
+                 samples: np.ndarray | None = None, n_times: int = 61,
+                 level: float = 0.95) -> xr.Dataset:
+    """The fitted runs on a fine time grid, with a band from posterior samples.
+
+    Parameters
+    ----------
+    calibration : TraceCalibration
+        The problem.
+    values : array
+        Fitted values (physical units, order of ``calibration.space.names``).
+    samples : array (n, d), optional
+        Posterior draws; each is run and the band is their central ``level`` interval.
+    n_times : int
+        Points of the time grid of each trace (0 to the protocol's end).
+
+    Returns
+    -------
+    xarray.Dataset
+        Per trace ``<name>`` (over ``time_<name>``, h): ``fit_<name>``, and with samples
+        ``low_<name>`` and ``high_<name>`` (um); the data as ``data_<name>`` over
+        ``obs_<name>``.
+    """
+    grids = {n: np.linspace(0.0, calibration.protocols[n].duration, n_times)
+             for n in calibration.names}
+    best = calibration.curves(values, grids)
+    draws = ([calibration.curves(x, grids) for x in samples] if samples is not None else [])
+    data: dict[str, Any] = {}
+    coords: dict[str, Any] = {}
+    lo_q, hi_q = 0.5 - level / 2.0, 0.5 + level / 2.0
+    for n in calibration.names:
+        tdim, odim = f"time_{n}", f"obs_{n}"
+        coords[tdim] = (tdim, grids[n], {"units": "h", "long_name": f"time of trace {n}"})
+        data[f"fit_{n}"] = (tdim, best[n], {"units": "um", "long_name": "fitted length"})
+        if draws:
+            stack = np.array([d[n] for d in draws])
+            data[f"low_{n}"] = (tdim, np.nanquantile(stack, lo_q, axis=0),
+                                {"units": "um", "long_name": f"{lo_q:.3g} posterior quantile"})
+            data[f"high_{n}"] = (tdim, np.nanquantile(stack, hi_q, axis=0),
+                                 {"units": "um", "long_name": f"{hi_q:.3g} posterior quantile"})
+        tr = calibration.traces[n]
+        coords[odim] = (odim, tr.time_h, {"units": "h"})
+        data[f"data_{n}"] = (odim, tr.length_um, {"units": "um", "long_name": "measured"})
+        if tr.sigma_um is not None:
+            data[f"sigma_{n}"] = (odim, tr.sigma_um, {"units": "um"})
+    return xr.Dataset(data, coords=coords, attrs={"traces": list(calibration.names),
+                                                  "level": level})

@@ -1,0 +1,148 @@
+"""Calibration to length traces: reading, synthetic data fitted back, posterior, parallel runs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import FULL
+from neurogel.axoplasm import SolverOptions
+from neurogel.neurite.protocols import Event, Protocol
+from neurogel.parameters import Dimensionless, ParameterError
+from neurogel.physical import PhysicalParameters
+from neurogel.uq.calibrate import fit, posterior
+from neurogel.uq.space import ParameterSpace, Range
+from neurogel.uq.trace_plot import plot_trace_fit
+from neurogel.uq.traces import Trace, TraceCalibration, read_traces, trace_curves
+
+BASE = PhysicalParameters.from_dimensionless(Dimensionless(eps=0.2, Qmu=0.03, Qc=0.3))
+TRUTH = np.array([90.0, 9.0])          # chi_cbar (Pa), sigma_mu (Pa)
+SPACE = ParameterSpace((Range("chi_cbar", 40.0, 150.0), Range("sigma_mu", 3.0, 15.0)),
+                       base=BASE)
+RUN = {"start": "fresh", "l0": "2 um"}
+NOISE = 0.02                            # um
+
+
+def _protocols(duration: str = "6 h") -> dict[str, Protocol]:
+    return {"control": Protocol(duration, base=BASE),
+            "blebbistatin": Protocol(duration, [Event.drug("blebbistatin", 1.0, at="1 h")],
+                                     base=BASE)}
+
+
+def _synthetic(protocols, times, options, seed=3):
+    """Traces from the true parameters plus Gaussian noise of NOISE um."""
+    blank = {n: Trace(n, times, np.ones_like(times), np.full(times.size, NOISE))
+             for n in protocols}
+    clean = TraceCalibration(SPACE, blank, protocols, options, RUN).curves(
+        TRUTH, {n: times for n in protocols})
+    rng = np.random.default_rng(seed)
+    return {n: Trace(n, times, np.abs(clean[n] + NOISE * rng.standard_normal(times.size)),
+                     np.full(times.size, NOISE)) for n in protocols}, clean
+
+
+def test_synthetic_traces_are_fitted_back_with_the_truth_inside_the_intervals():
+    """Two traces (control and blebbistatin at 1 h) on a coarse mesh, from a start off the
+    truth; the 95 % intervals of the least squares contain the true values."""
+    protocols = _protocols()
+    options = SolverOptions(n_cells=16, rtol=1e-7, atol=1e-9)
+    times = np.linspace(0.0, 6.0, 7)
+    traces, _ = _synthetic(protocols, times, options)
+    cal = TraceCalibration(SPACE, traces, protocols, options, RUN)
+    res = fit(cal, x0=np.array([70.0, 11.0]), diff_step=1e-3)
+    assert res.success and res.identifiable, res.message
+    for name, true in zip(SPACE.names, TRUTH, strict=True):
+        lo, hi = res.interval(name)
+        assert lo < true < hi, (name, lo, hi)
+        assert hi - lo < 0.1 * true                   # the data do constrain it
+    assert res.chi2 / res.dof < 3.0
+
+
+@pytest.mark.slow
+def test_a_fuller_synthetic_fit_with_a_posterior_band():
+    """More traces, a finer mesh and an emcee posterior: the truth inside both the
+    least-squares and the posterior 95 % intervals, and a figure with the band (reduced:
+    two traces, a short chain)."""
+    protocols = _protocols("8 h")
+    if FULL:
+        protocols["nocodazole"] = Protocol("8 h", [Event.drug("nocodazole", 0.3, at="2 h"),
+                                                   Event.drug("nocodazole", 0.0, at="5 h")],
+                                           base=BASE)
+    options = SolverOptions(n_cells=32 if FULL else 12, rtol=1e-8 if FULL else 1e-7,
+                            atol=1e-10 if FULL else 1e-9)
+    times = np.linspace(0.0, 8.0, 17 if FULL else 5)
+    traces, _ = _synthetic(protocols, times, options, seed=5)
+    cal = TraceCalibration(SPACE, traces, protocols, options, RUN)
+    best = fit(cal, x0=np.array([100.0, 8.0]), diff_step=1e-3)
+    assert best.success
+    for name, true in zip(SPACE.names, TRUTH, strict=True):
+        lo, hi = best.interval(name)
+        assert lo < true < hi
+    steps, burn = (200, 50) if FULL else (12, 4)
+    post = posterior(cal, best, n_walkers=8 if FULL else 4, n_steps=steps, burn=burn, seed=1)
+    q = post["quantile"]
+    for j, (name, true) in enumerate(zip(SPACE.names, TRUTH, strict=True)):
+        if FULL:      # a chain long enough to trust its tails
+            assert float(q[0, j]) < true < float(q[2, j])
+        else:         # a short chain: its median stays inside the least-squares interval
+            lo, hi = best.interval(name)
+            assert lo < float(q[1, j]) < hi
+    draws = post["samples"].values
+    ds = trace_curves(cal, best.values, draws[:: max(draws.shape[0] // 8, 1)], n_times=9)
+    assert np.all(ds["low_blebbistatin"] <= ds["high_blebbistatin"])
+    fig = plot_trace_fit(ds, "synthetic")
+    assert len(fig.axes) == len(protocols)
+
+
+def test_parallel_traces_give_the_serial_predictions():
+    protocols = _protocols("2 h")
+    options = SolverOptions(n_cells=12, rtol=1e-6)
+    times = np.array([0.0, 1.0, 2.0])
+    blank = {n: Trace(n, times, np.ones(3)) for n in protocols}
+    serial = TraceCalibration(SPACE, blank, protocols, options, RUN).predict(TRUTH)
+    par = TraceCalibration(SPACE, blank, protocols, options, RUN, workers=2)
+    with par.parallel():
+        np.testing.assert_array_equal(par.predict(TRUTH), serial)
+
+
+def test_the_fitted_values_go_into_each_protocols_base():
+    protocols = {"a": Protocol("1 h", base=BASE.replace(E="250 Pa"))}
+    cal = TraceCalibration(SPACE, {"a": Trace("a", [0.0, 1.0], [1.0, 1.0], [0.1, 0.1])},
+                           protocols, run=RUN)
+    base = cal.base_at(np.array([50.0, 5.0]), "a")
+    assert base.chi_cbar.magnitude == 50.0 and base.sigma_mu.magnitude == 5.0
+    assert base.E.magnitude == 250.0
+
+
+def test_read_traces(tmp_path):
+    path = tmp_path / "t.csv"
+    path.write_text("# synthetic\ntrace,time_h,length_um,sigma_um\na,1,2.0,0.1\na,0,1.5,0.1\n"
+                    "b,0,3.0,0.2\n")
+    traces = read_traces(path)
+    assert list(traces) == ["a", "b"]
+    assert traces["a"].time_h.tolist() == [0.0, 1.0]           # sorted by time
+    assert traces["a"].length_um.tolist() == [1.5, 2.0]
+    assert traces["b"].sigma_um.tolist() == [0.2]
+
+
+@pytest.mark.parametrize("text, phrase", [
+    ("trace,time,length_um\na,0,1\n", "needs the columns"),
+    ("trace,time_h,length_um\na,0,x\n", "row 1.*not a number"),
+    ("trace,time_h,length_um\n,0,1\n", "trace name is empty"),
+    ("trace,time_h,length_um,sigma_um\na,0,1,0\n", "sigma_um must be > 0"),
+    ("trace,time_h,length_um\na,0,1\na,0,2\n", "a time appears twice"),
+    ("trace,time_h,length_um\na,-1,1\n", "times must be >= 0 h"),
+    ("trace,time_h,length_um\n", "has no rows"),
+])
+def test_bad_trace_files_are_refused_by_row(tmp_path, text, phrase):
+    path = tmp_path / "t.csv"
+    path.write_text(text)
+    with pytest.raises(ParameterError, match=phrase):
+        read_traces(path)
+
+
+def test_traces_and_protocols_must_match():
+    tr = {"a": Trace("a", [0.0, 5.0], [1.0, 1.0])}
+    with pytest.raises(ParameterError, match="traces without protocol"):
+        TraceCalibration(SPACE, tr, {"b": Protocol("6 h")})
+    with pytest.raises(ParameterError, match="after the end of its protocol"):
+        TraceCalibration(SPACE, tr, {"a": Protocol("2 h")})
