@@ -174,7 +174,9 @@ def _save_grid(protocol: Protocol, save_every: float | None, n_saves: int,
         grid = np.linspace(0.0, protocol.duration, n_saves)
     else:
         grid = np.append(np.arange(0.0, protocol.duration, save_every), protocol.duration)
-    return np.unique(np.concatenate([grid, protocol.event_times()]))
+    # rounded to 1e-9 h so that a grid time and an event instant that agree to round-off
+    # are saved once
+    return np.unique(np.round(np.concatenate([grid, protocol.event_times()]), 9))
 
 
 def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
