@@ -52,6 +52,7 @@ nav:
       - Run a sweep on a Dask cluster: howto/dask.md
       - Apply drug treatments: howto/drugs.md
       - A towing experiment in pN and um/h: howto/towing.md
+      - Run a protocol and fit time-lapse traces: howto/protocols.md
       - Propagate parameter uncertainty: howto/uncertainty.md
   - Examples: examples.md
   - Reproducing the paper: reproduce.md
@@ -63,6 +64,7 @@ nav:
       - Sweeps and phase diagrams: api/sweep.md
       - Whole neurite, drugs, towing: api/neurite.md
       - Uncertainty and calibration: api/uq.md
+      - Protocols and trace fits: api/protocols.md
       - Motor dynamics: api/motors.md
       - Explorer: api/explorer.md
       - Figures and report: api/figures.md

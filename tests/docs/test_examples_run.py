@@ -26,6 +26,12 @@ EXPECTED: dict[str, tuple[list[str], list[str]]] = {
     "drug_treatments.py": ([], ["nocodazole 1.0 then BDM 1.0", "[reproduced] blebbistatin"]),
     "towing_experiment.py": ([], ["F_mu = 7.07 pN", "F_mu = 28.27 pN", "method='eps0'"]),
     "uncertainty.py": (["--out"], ["P(motile  )", "S_T(velocity"]),
+    "towing_protocol.py": ([], ["F_s = 12.69 pN", "threshold of the fitted line 12.6"]),
+    "drug_washout.py": (["--out"], ["blebbistatin wash-in / wash-out", "the full route's "
+                                    "motile state moves at 8.721 um/h",
+                                    "the full route's static length is 0.179 um", "wrote"]),
+    "fit_traces.py": (["--out"], ["3 synthetic traces", "synthetic truth 7: inside",
+                                  "wrote"]),
 }
 
 

@@ -9,7 +9,8 @@ in micrometres (the length scale ``sqrt(eta/zeta_mu)`` may change between segmen
 density profile ``rho/rho_bar`` as a piecewise-linear function through the cell averages and
 the tip value.
 
-Within a segment the run checks for a decided state (:mod:`neurogel.axoplasm.events`); once
+Within a segment (but not in the sub-intervals of a ramp, a transient by construction) the
+run checks for a decided state (:mod:`neurogel.axoplasm.events`); once
 a state is decided (static, motile, or a collapse predicted by extrapolation) the run goes
 on to the segment's end without further checks, so that every saved value is computed, and
 the ``state`` output carries the decision from its instant to the segment's end
@@ -301,7 +302,8 @@ class _Runner:
         t_h = 0.0
         for k, seg in enumerate(segments):
             last = k == len(segments) - 1
-            res, wanted = self._run(seg, length_um, rho0, seg.start, self.decide, last)
+            decide = self.decide and not seg.in_ramp
+            res, wanted = self._run(seg, length_um, rho0, seg.start, decide, last)
             self.runs.append(res)
             state = res.state if res.success else State.FAILED
             if not res.success:

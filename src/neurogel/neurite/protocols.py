@@ -168,7 +168,8 @@ class Segment:
 
     ``physical`` holds the Table I values, ``doses`` the drug doses, ``force_pN`` the towing
     force (None while the growth cone pulls the tip), ``params`` the dimensionless groups
-    after the drugs (with ``Q`` the towing load when towed).
+    after the drugs (with ``Q`` the towing load when towed); ``in_ramp`` is True for a
+    sub-interval of a ramp.
     """
 
     start: float
@@ -177,6 +178,7 @@ class Segment:
     doses: dict[str, float]
     force_pN: float | None
     params: Dimensionless
+    in_ramp: bool = False
 
     @property
     def towed(self) -> bool:
@@ -298,7 +300,8 @@ class Protocol:
                                       [Treatment(d, x) for d, x in doses.items() if x > 0.0])
             if force is not None:
                 groups = groups.replace(Q=physical.scales.load_from_force(Quantity(force, "pN")))
-            out.append(Segment(a, b, physical, doses, force, groups))
+            in_ramp = any(e.is_ramp and e.start <= a and b <= e.end for e in self.events)
+            out.append(Segment(a, b, physical, doses, force, groups, in_ramp))
         return out
 
 
