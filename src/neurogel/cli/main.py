@@ -12,6 +12,7 @@ from . import (  # noqa: F401  (registration by import)
     simulate,
     steady,
     sweep,
+    traces,
     uq,
 )
 from .app import app

@@ -1,0 +1,122 @@
+"""Command ``fit-traces``: fit Table I parameters to time-lapse length traces under protocols.
+
+Exit codes: 0 for a converged fit, 1 when the optimiser failed, 2 on bad input (refused
+before any run).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from .app import app
+from .options import JsonOpt, emit, guarded
+from .protocol import _write_new
+
+
+def _protocols(pairs: list[str]) -> dict[str, Path]:
+    out: dict[str, Path] = {}
+    for pair in pairs:
+        name, sep, path = pair.partition("=")
+        if not sep or not name.strip() or not path.strip():
+            raise ValueError(f"--protocol must read TRACE=FILE.toml, got {pair!r}")
+        if name.strip() in out:
+            raise ValueError(f"--protocol given twice for trace {name.strip()!r}")
+        out[name.strip()] = Path(path.strip())
+    return out
+
+
+@app.command("fit-traces")
+@guarded
+def fit_traces(
+    data: Annotated[Path, typer.Argument(help="CSV of trace, time_h, length_um[, sigma_um].")],
+    protocol: Annotated[list[str], typer.Option(
+        "--protocol", help="TRACE=FILE.toml: the protocol of one trace (repeatable).")],
+    fit_: Annotated[list[str], typer.Option(
+        "--fit", help="Fitted parameter NAME=LOW:HIGH[:DIST] (log-uniform is fitted in the "
+        "logarithm); repeatable.")],
+    x0: Annotated[list[float] | None, typer.Option(
+        "--x0", help="Starting value of each --fit parameter, in order (Table I units); "
+        "default: the best of a scan of the bounds.")] = None,
+    starts: Annotated[int, typer.Option("--starts", min=1,
+                                        help="Points of the starting scan.")] = 8,
+    l0: Annotated[str | None, typer.Option(
+        "--l0", help="Start every trace from a fresh neurite of this length (e.g. '3 um'); "
+        "default: the static state of each protocol's initial parameters.")] = None,
+    n_cells: Annotated[int, typer.Option("--n-cells", help="Finite volumes per run.")] = 32,
+    mcmc: Annotated[bool, typer.Option("--mcmc", help="Also sample the posterior (emcee).")]
+    = False,
+    steps: Annotated[int, typer.Option("--steps", min=2, help="MCMC steps.")] = 200,
+    burn: Annotated[int, typer.Option("--burn", min=0, help="MCMC burn-in steps.")] = 50,
+    walkers: Annotated[int | None, typer.Option("--walkers", help="MCMC walkers.")] = None,
+    workers: Annotated[int, typer.Option("--workers", min=1,
+                                         help="Processes running the traces.")] = 1,
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", help="Dask scheduler address, or 'local' for a local cluster.")] = None,
+    seed: Annotated[int, typer.Option("--seed", help="Random seed.")] = 0,
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="Write data, fitted runs and band (.nc).")] = None,
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", help="Draw data against the fitted runs (PNG/PDF).")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Fit Table I parameters to measured length traces, each run under its protocol: least
+    squares with uncertainties, and an emcee posterior band with --mcmc."""
+    import numpy as np
+
+    from ..axoplasm import SolverOptions
+    from ..neurite.protocol_file import read_protocol
+    from ..uq.calibrate import fit, posterior
+    from ..uq.space import ParameterSpace
+    from ..uq.traces import TraceCalibration, read_traces, trace_curves
+
+    if out is not None and out.suffix != ".nc":
+        raise ValueError(f"--out must end in .nc, got {str(out)!r}")
+    for path in (out, plot):
+        if path is not None and (path.is_symlink() or path.exists()):
+            raise ValueError(f"output {str(path)!r} exists; remove it or choose another name")
+    traces = read_traces(data)
+    protocols = {n: read_protocol(p).protocol for n, p in _protocols(protocol).items()}
+    if not protocols:
+        raise ValueError("give the protocol of every trace with --protocol TRACE=FILE.toml")
+    space = ParameterSpace.from_specs(fit_, base=next(iter(protocols.values())).base)
+    if x0 is not None and len(x0) != space.dimension:
+        raise ValueError(f"give one --x0 per --fit parameter: {len(x0)} for "
+                         f"{space.dimension}")
+    run: dict[str, Any] = {"start": "fresh", "l0": l0} if l0 is not None else {}
+    cal = TraceCalibration(space, traces, protocols, SolverOptions(n_cells=n_cells, rtol=1e-8,
+                                                                  atol=1e-10),
+                           run, workers=workers, scheduler=scheduler)
+    result: dict[str, Any] = {}
+    with cal.parallel():
+        res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3,
+                  x0=None if x0 is None else np.asarray(x0, dtype=float))
+        for name, unit in zip(res.names, res.units, strict=True):
+            lo, hi = res.interval(name) if res.success else (np.nan, np.nan)
+            result[f"{name} ({unit})"] = (f"{res.value(name):.6g} +- {res.stddev(name):.3g} "
+                                          f"(95%: {lo:.6g} .. {hi:.6g})")
+        result.update(chi2=res.chi2, dof=res.dof, evaluations=res.nfev,
+                      status=int(res.status), message=res.message)
+        samples = None
+        if mcmc and res.success:
+            post = posterior(cal, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
+            for j, name in enumerate(res.names):
+                q = post["quantile"].values[:, j]
+                result[f"posterior {name}"] = f"median {q[1]:.6g} (95%: {q[0]:.6g} .. {q[2]:.6g})"
+            result["acceptance"] = post.attrs["acceptance_fraction"]
+            draws = post["samples"].values
+            samples = draws[:: max(draws.shape[0] // 40, 1)]
+        if (out is not None or plot is not None) and res.success:
+            ds = trace_curves(cal, res.values, samples)
+            if out is not None:
+                result["out"] = _write_new(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"))
+            if plot is not None:
+                from ..uq.trace_plot import plot_trace_fit
+
+                figure = plot_trace_fit(ds, f"fit of {', '.join(res.names)}")
+                result["plot"] = _write_new(plot, lambda p: figure.savefig(p, dpi=120))
+    emit(result, as_json, f"fit of {', '.join(res.names)} to {len(traces)} trace(s)")
+    if not res.success:
+        raise typer.Exit(code=1)
