@@ -22,7 +22,7 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
     out = tmp_path / "summary.nc"
     data = _json(runner.invoke(app, ["uq", "--n", "200", "--seed", "3", "--vary", "chi_cbar",
                                      "--vary", "zeta_c=1e14:1e15:log-uniform", "--out", str(out),
-                                     "--executor", "chunks", "--json"]))
+                                     "--json"]))
     prob = data["summary"]["data_vars"]["probability"]["data"]
     assert sum(row[0] for row in prob) == pytest.approx(1.0)
     ds = xr.open_dataset(out, engine="h5netcdf")
@@ -34,8 +34,7 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
 def test_sensitivity_command(tmp_path):
     out = tmp_path / "sobol.zarr"
     result = runner.invoke(app, ["sensitivity", "--n", "32", "--vary", "zeta_c", "--vary",
-                                 "chi_cbar", "--output", "margin_s", "--out", str(out),
-                                 "--executor", "chunks"])
+                                 "chi_cbar", "--output", "margin_s", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert "zeta_c" in result.stdout and "ST" in result.stdout
     ds = xr.open_zarr(out, consolidated=False)
@@ -95,3 +94,13 @@ def test_fixed_parameters_from_options_and_files(tmp_path):
                                          "--json", *extra]))
         value = float(data["chi_cbar (Pa)"].split()[0])
         assert value == pytest.approx(90.0, rel=1e-3)
+
+
+def test_uq_store_resumes_and_refuses_another_sample(tmp_path):
+    store = str(tmp_path / "sample.zarr")
+    args = ["uq", "--n", "40", "--seed", "2", "--store", store, "--workers", "1", "--json"]
+    first = _json(runner.invoke(app, args))
+    again = _json(runner.invoke(app, args))  # every block already stored: read back
+    assert again["summary"]["data_vars"] == first["summary"]["data_vars"]
+    other = runner.invoke(app, [*args[:4], "3", *args[5:]])
+    assert other.exit_code == 2 and "other parameters or settings" in other.output
