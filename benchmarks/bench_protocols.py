@@ -103,10 +103,9 @@ def fits(n_cells: int) -> None:
                        np.full(7, 0.02)) for n in prots}
     for workers in (1, 2):
         cal = TraceCalibration(space, traces, prots, options, run, workers=workers)
-        with cal.parallel():
-            t0 = time.perf_counter()
-            res = fit(cal, x0=np.array([70.0, 11.0]), diff_step=1e-3)
-            wall = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        res = fit(cal, x0=np.array([70.0, 11.0]), diff_step=1e-3)
+        wall = time.perf_counter() - t0
         print(f"fit of 2 parameters to 2 traces ({n_cells} cells), {workers} worker(s): "
               f"{wall:.2f} s, {res.nfev} evaluations ({wall / res.nfev * 1e3:.0f} ms each, "
               f"2 protocol runs per evaluation); chi_cbar {res.value('chi_cbar'):.2f} +/- "

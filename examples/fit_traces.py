@@ -64,29 +64,28 @@ def main(quick: bool, out: Path | None, workers: int) -> None:
     cal = calibration(traces, 24 if quick else 32, workers)
     print(f"{len(traces)} synthetic traces, {cal.observations.size} lengths; fitting "
           f"{', '.join(cal.space.names)}")
-    with cal.parallel():
-        best = fit(cal, x0=np.array([110.0, 9.0]), diff_step=1e-3)
-        print(f"least squares: {best.message} ({best.nfev} evaluations, chi2/dof = "
-              f"{best.chi2 / best.dof:.2f})")
-        for name, unit, true in zip(cal.space.names, best.units, TRUTH, strict=True):
-            lo, hi = best.interval(name)
-            print(f"  {name} = {best.value(name):.3f} +/- {best.stddev(name):.3f} {unit} "
-                  f"(95 % [{lo:.3f}, {hi:.3f}]; synthetic truth {true:g}: "
-                  f"{'inside' if lo < true < hi else 'OUTSIDE'})")
-        samples = None
-        if not quick:
-            post = posterior(cal, best, n_walkers=8, n_steps=40, burn=10, seed=1)
-            q = post["quantile"].values
-            for j, name in enumerate(cal.space.names):
-                print(f"  posterior {name}: median {q[1, j]:.3f}, 95 % [{q[0, j]:.3f}, "
-                      f"{q[2, j]:.3f}]")
-            samples = post["samples"].values[::10]
-        if out is not None:
-            ds = trace_curves(cal, best.values, samples, n_times=33 if quick else 81)
-            ds.to_netcdf(out / "trace_fit.nc", engine="h5netcdf")
-            plot_trace_fit(ds, "synthetic traces and fitted runs").savefig(
-                out / "trace_fit.png", dpi=110)
-            print(f"wrote {out / 'trace_fit.nc'} and {out / 'trace_fit.png'}")
+    best = fit(cal, x0=np.array([110.0, 9.0]), diff_step=1e-3)
+    print(f"least squares: {best.message} ({best.nfev} evaluations, chi2/dof = "
+          f"{best.chi2 / best.dof:.2f})")
+    for name, unit, true in zip(cal.space.names, best.units, TRUTH, strict=True):
+        lo, hi = best.interval(name)
+        print(f"  {name} = {best.value(name):.3f} +/- {best.stddev(name):.3f} {unit} "
+              f"(95 % [{lo:.3f}, {hi:.3f}]; synthetic truth {true:g}: "
+              f"{'inside' if lo < true < hi else 'OUTSIDE'})")
+    samples = None
+    if not quick:
+        post = posterior(cal, best, n_walkers=8, n_steps=40, burn=10, seed=1)
+        q = post["quantile"].values
+        for j, name in enumerate(cal.space.names):
+            print(f"  posterior {name}: median {q[1, j]:.3f}, 95 % [{q[0, j]:.3f}, "
+                  f"{q[2, j]:.3f}]")
+        samples = post["samples"].values[::10]
+    if out is not None:
+        ds = trace_curves(cal, best.values, samples, n_times=33 if quick else 81)
+        ds.to_netcdf(out / "trace_fit.nc", engine="h5netcdf")
+        plot_trace_fit(ds, "synthetic traces and fitted runs").savefig(
+            out / "trace_fit.png", dpi=110)
+        print(f"wrote {out / 'trace_fit.nc'} and {out / 'trace_fit.png'}")
 
 
 if __name__ == "__main__":

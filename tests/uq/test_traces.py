@@ -100,8 +100,21 @@ def test_parallel_traces_give_the_serial_predictions():
     blank = {n: Trace(n, times, np.ones(3)) for n in protocols}
     serial = TraceCalibration(SPACE, blank, protocols, options, RUN).predict(TRUTH)
     par = TraceCalibration(SPACE, blank, protocols, options, RUN, workers=2)
-    with par.parallel():
-        np.testing.assert_array_equal(par.predict(TRUTH), serial)
+    np.testing.assert_array_equal(par.predict(TRUTH), serial)
+
+
+@pytest.mark.slow
+@pytest.mark.fp_lenient  # dask and zarr are not under our errstate
+@pytest.mark.filterwarnings("ignore")
+def test_traces_on_a_dask_cluster_give_the_serial_predictions():
+    protocols = _protocols("2 h")
+    options = SolverOptions(n_cells=12, rtol=1e-6)
+    times = np.array([0.0, 1.0, 2.0])
+    blank = {n: Trace(n, times, np.ones(3)) for n in protocols}
+    serial = TraceCalibration(SPACE, blank, protocols, options, RUN).predict(TRUTH)
+    dask = TraceCalibration(SPACE, blank, protocols, options, RUN, workers=1,
+                            scheduler="local")
+    np.testing.assert_array_equal(dask.predict(TRUTH), serial)
 
 
 def test_the_fitted_values_go_into_each_protocols_base():

@@ -90,33 +90,32 @@ def fit_traces(
                                                                   atol=1e-10),
                            run, workers=workers, scheduler=scheduler)
     result: dict[str, Any] = {}
-    with cal.parallel():
-        res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3,
-                  x0=None if x0 is None else np.asarray(x0, dtype=float))
-        for name, unit in zip(res.names, res.units, strict=True):
-            lo, hi = res.interval(name) if res.success else (np.nan, np.nan)
-            result[f"{name} ({unit})"] = (f"{res.value(name):.6g} +- {res.stddev(name):.3g} "
-                                          f"(95%: {lo:.6g} .. {hi:.6g})")
-        result.update(chi2=res.chi2, dof=res.dof, evaluations=res.nfev,
-                      status=int(res.status), message=res.message)
-        samples = None
-        if mcmc and res.success:
-            post = posterior(cal, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
-            for j, name in enumerate(res.names):
-                q = post["quantile"].values[:, j]
-                result[f"posterior {name}"] = f"median {q[1]:.6g} (95%: {q[0]:.6g} .. {q[2]:.6g})"
-            result["acceptance"] = post.attrs["acceptance_fraction"]
-            draws = post["samples"].values
-            samples = draws[:: max(draws.shape[0] // 40, 1)]
-        if (out is not None or plot is not None) and res.success:
-            ds = trace_curves(cal, res.values, samples)
-            if out is not None:
-                result["out"] = _write_new(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"))
-            if plot is not None:
-                from ..uq.trace_plot import plot_trace_fit
+    res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3,
+              x0=None if x0 is None else np.asarray(x0, dtype=float))
+    for name, unit in zip(res.names, res.units, strict=True):
+        lo, hi = res.interval(name) if res.success else (np.nan, np.nan)
+        result[f"{name} ({unit})"] = (f"{res.value(name):.6g} +- {res.stddev(name):.3g} "
+                                      f"(95%: {lo:.6g} .. {hi:.6g})")
+    result.update(chi2=res.chi2, dof=res.dof, evaluations=res.nfev,
+                  status=int(res.status), message=res.message)
+    samples = None
+    if mcmc and res.success:
+        post = posterior(cal, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
+        for j, name in enumerate(res.names):
+            q = post["quantile"].values[:, j]
+            result[f"posterior {name}"] = f"median {q[1]:.6g} (95%: {q[0]:.6g} .. {q[2]:.6g})"
+        result["acceptance"] = post.attrs["acceptance_fraction"]
+        draws = post["samples"].values
+        samples = draws[:: max(draws.shape[0] // 40, 1)]
+    if (out is not None or plot is not None) and res.success:
+        ds = trace_curves(cal, res.values, samples)
+        if out is not None:
+            result["out"] = _write_new(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"))
+        if plot is not None:
+            from ..uq.trace_plot import plot_trace_fit
 
-                figure = plot_trace_fit(ds, f"fit of {', '.join(res.names)}")
-                result["plot"] = _write_new(plot, lambda p: figure.savefig(p, dpi=120))
+            figure = plot_trace_fit(ds, f"fit of {', '.join(res.names)}")
+            result["plot"] = _write_new(plot, lambda p: figure.savefig(p, dpi=120))
     emit(result, as_json, f"fit of {', '.join(res.names)} to {len(traces)} trace(s)")
     if not res.success:
         raise typer.Exit(code=1)

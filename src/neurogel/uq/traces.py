@@ -20,34 +20,37 @@ events still act on top.
 :class:`~neurogel.uq.calibrate.CalibrationProblem`, so the least squares with uncertainties
 (:func:`~neurogel.uq.calibrate.fit`) and the emcee posterior
 (:func:`~neurogel.uq.calibrate.posterior`) are those of :mod:`neurogel.uq.calibrate`.  The
-traces of one evaluation run in parallel on the process pool or Dask cluster of
-:mod:`neurogel.uq.runner` (``workers``, ``scheduler``).
+traces of one evaluation are the points of a sweep of :mod:`neurogel.sweep`, evaluated in
+this process, on worker processes or on a Dask cluster (``workers``, ``scheduler``).
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
+import json
 import math
-from collections.abc import Callable, Iterator, Mapping
-from contextlib import contextmanager
-from dataclasses import dataclass
+import time
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import xarray as xr
 
 from ..axoplasm import SolverOptions
 from ..neurite.protocol_run import run_protocol
-from ..neurite.protocols import Protocol
+from ..neurite.protocols import Event, Protocol
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
+from ..results import State, Status
+from ..sweep.grid import PointList, Region
 from ..units import Quantity
 from .calibrate import CalibrationProblem
-from .runner import _mapper
 from .space import ParameterSpace
 
-__all__ = ["Trace", "TraceCalibration", "read_traces", "trace_curves"]
+__all__ = ["Trace", "TraceCalibration", "TraceRows", "TraceRuns", "read_traces", "trace_curves"]
 
 _COLUMNS = ("trace", "time_h", "length_um", "sigma_um")
 
@@ -137,32 +140,110 @@ class _Observations:
         return int(self.value.size)
 
 
-def _payload(protocol: Protocol, base: PhysicalParameters) -> dict[str, Any]:
-    """A plain description of ``protocol`` on the base ``base`` (sent to worker processes)."""
-    return {"duration": f"{protocol.duration!r} h", "events": protocol.events,
-            "base": base.to_dict(), "ramp_steps": protocol.ramp_steps, "name": protocol.name,
-            "initial_force": (None if protocol.initial_force is None
-                              else f"{protocol.initial_force!r} pN")}
+def _payload(protocol: Protocol, base: PhysicalParameters, times: np.ndarray,
+             options: SolverOptions, run: dict[str, Any]) -> str:
+    """One trace's run as JSON text: ``protocol`` on the base ``base``, the save times (h),
+    the solver options and the run keywords (text pickles fast to worker processes)."""
+    return json.dumps({
+        "duration": f"{protocol.duration!r} h", "events": [asdict(e) for e in protocol.events],
+        "base": base.to_dict(), "ramp_steps": protocol.ramp_steps, "name": protocol.name,
+        "initial_force": (None if protocol.initial_force is None
+                          else f"{protocol.initial_force!r} pN"),
+        "times": [float(t) for t in times], "options": options.__dict__, "run": run},
+        sort_keys=True)
 
 
-def _run_trace(task: tuple[dict[str, Any], np.ndarray, dict[str, Any], dict[str, Any]]
-               ) -> np.ndarray:
-    """Predicted lengths (um) of one trace: NaN after a failure, 0 after a collapse."""
-    description, times, options, run = task
-    d = dict(description)
-    protocol = Protocol(d.pop("duration"), d.pop("events"),
+def _run_trace(payload: str) -> tuple[np.ndarray, State, Status]:
+    """Predicted lengths (um) of one trace (NaN after a failure, 0 after a collapse), the
+    state the run ended in and its status."""
+    d = json.loads(payload)
+    times = np.asarray(d.pop("times"), dtype=float)
+    options, run = SolverOptions(**d.pop("options")), d.pop("run")
+    protocol = Protocol(d.pop("duration"), [Event(**e) for e in d.pop("events")],
                         base=PhysicalParameters.from_dict(d.pop("base")), **d)
-    res = run_protocol(protocol, SolverOptions(**options), save_times=Quantity(times, "h"),
-                       decide=False, **run)
+    res = run_protocol(protocol, options, save_times=Quantity(times, "h"), decide=False,
+                       **run)
     ds = res.dataset
     out = np.full(times.size, math.nan)
     for i, t in enumerate(times):
         hit = np.flatnonzero(np.isclose(ds.time.values, t, rtol=0.0, atol=1e-9))
         if hit.size:
             out[i] = float(ds.length.values[hit[0]])
-        elif res.success and res.state.value == "collapse" and t >= res.t_final:
+        elif res.success and res.state is State.COLLAPSE and t >= res.t_final:
             out[i] = 0.0
-    return out
+    return out, res.state, res.status
+
+
+@dataclass(frozen=True, eq=False)
+class TraceRows(PointList):
+    """The rows of several traces as the points of a sweep (:mod:`neurogel.sweep`).
+
+    Trace ``k`` holds the points ``k * rows`` to ``(k + 1) * rows - 1`` (shorter traces are
+    padded), so that a block of ``rows`` points is one protocol run.
+    """
+
+    payloads: tuple[str, ...]
+    rows: int
+    start: int = 0
+
+    dimension: ClassVar[str] = "row"
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """``(traces x rows,)``."""
+        return (len(self.payloads) * self.rows,)
+
+    def coords(self) -> dict[str, Any]:
+        """The index of every row."""
+        return {"row": ("row", np.arange(self.start, self.start + self.size))}
+
+    def block(self, region: Region) -> TraceRows:
+        """The traces of ``region`` (a whole number of traces)."""
+        ((a, b),) = region
+        return TraceRows(self.payloads[a // self.rows: b // self.rows], self.rows,
+                         self.start + a)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Canonical description for the store's fingerprint."""
+        digest = hashlib.sha256("\n".join(self.payloads).encode()).hexdigest()
+        return {"kind": "trace rows", "traces": len(self.payloads), "rows": self.rows,
+                "payloads_sha256": digest}
+
+
+@dataclass(frozen=True)
+class TraceRuns:
+    """Block evaluator of :class:`TraceRows`: one protocol run per trace of the block."""
+
+    name: ClassVar[str] = "neurogel.uq.traces"
+    #: Run states of the ``state`` codes (the sweep engine counts them).
+    states: ClassVar[tuple[State, ...]] = (State.COLLAPSE, State.STATIC, State.MOTILE,
+                                           State.UNDECIDED, State.FAILED)
+    variables: ClassVar[dict[str, tuple[str, Any, dict[str, Any]]]] = {
+        "length": ("f8", math.nan, {"units": "um", "long_name": "predicted length"}),
+        "state": ("i1", -1, {"long_name": "state the trace's run ended in",
+                             "flag_meanings": " ".join(s.value for s in states)}),
+        "status": ("f8", math.nan, {"long_name": "status of the trace's run"}),
+        "wall_time": ("f8", math.nan, {"units": "s", "long_name": "wall time of the row "
+                                                                  "(its share of its run)"})}
+
+    def settings(self) -> dict[str, Any]:
+        """Nothing beyond the rows' payloads."""
+        return {}
+
+    def evaluate(self, block: TraceRows) -> dict[str, np.ndarray]:
+        """Predicted lengths of every row of ``block``, padded with NaN."""
+        out = {"length": np.full(block.size, math.nan),
+               "state": np.zeros(block.size, dtype=np.int8),
+               "status": np.zeros(block.size), "wall_time": np.zeros(block.size)}
+        for k, payload in enumerate(block.payloads):
+            t0 = time.perf_counter()
+            lengths, state, status = _run_trace(payload)
+            rows = slice(k * block.rows, (k + 1) * block.rows)
+            out["length"][k * block.rows: k * block.rows + lengths.size] = lengths
+            out["state"][rows] = self.states.index(state)
+            out["status"][rows] = int(status)
+            out["wall_time"][rows] = (time.perf_counter() - t0) / block.rows
+        return out
 
 
 class TraceCalibration:
@@ -182,10 +263,12 @@ class TraceCalibration:
     run : dict, optional
         Keywords of :func:`~neurogel.neurite.protocol_run.run_protocol` (``start``, ``l0``).
     workers, scheduler :
-        Parallel evaluation of the traces (:func:`neurogel.uq.runner.run_sample` meaning).
+        Where the traces of an evaluation run (see below).
 
-    Use :meth:`parallel` as a context around :func:`~neurogel.uq.calibrate.fit` to keep one
-    pool for the whole fit.
+    Every evaluation is a sweep of :func:`neurogel.sweep.run_sweep` over the traces
+    (:class:`TraceRows`, one block per trace, a store in memory): in this process
+    (``workers=1``), on local worker processes, or on a Dask cluster (``scheduler``: an
+    address, or ``"local"`` for a LocalCluster of ``workers``).
     """
 
     route = "traces"
@@ -226,17 +309,8 @@ class TraceCalibration:
         if not has_sigma and value.size <= space.dimension:
             raise ParameterError(f"{value.size} lengths without sigma cannot fit "
                                  f"{space.dimension} parameter(s) and estimate the noise")
-        self._map: Callable[..., Iterator[Any]] | None = None
-
-    @contextmanager
-    def parallel(self) -> Iterator[TraceCalibration]:
-        """Keep one process pool (or Dask client) open for every evaluation inside."""
-        with _mapper(self.workers, self.scheduler) as mapper:
-            self._map = mapper
-            try:
-                yield self
-            finally:
-                self._map = None
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
 
     def base_at(self, x: np.ndarray, name: str) -> PhysicalParameters:
         """The base of trace ``name``'s protocol with the fitted values ``x`` put in.
@@ -250,15 +324,22 @@ class TraceCalibration:
 
     def curves(self, x: np.ndarray, times: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Predicted lengths (um) of each trace at ``times[name]`` (h) for the values ``x``."""
-        tasks = [(_payload(self.protocols[n], self.base_at(x, n)),
-                  np.asarray(times[n], dtype=float), self.options.__dict__, self.run)
-                 for n in self.names]
-        if self._map is not None:
-            results = list(self._map(_run_trace, tasks))
-        else:
-            with _mapper(self.workers, self.scheduler) as mapper:
-                results = list(mapper(_run_trace, tasks))
-        return dict(zip(self.names, results, strict=True))
+        from ..sweep import run_sweep
+
+        grids = [np.asarray(times[n], dtype=float) for n in self.names]
+        rows = max(t.size for t in grids)
+        grid = TraceRows(tuple(_payload(self.protocols[n], self.base_at(x, n), t,
+                                        self.options, self.run)
+                               for n, t in zip(self.names, grids, strict=True)), rows)
+        where = ({"dask_workers": self.workers} if self.scheduler == "local"
+                 else {"scheduler": self.scheduler})
+        summary = run_sweep(grid, TraceRuns(), None, workers=self.workers, chunks=(rows,),
+                            **where)
+        assert summary.store is not None  # run_sweep always returns the store it wrote
+        values = np.asarray(summary.store.open_dataset(lazy=False)["length"].values)
+        values = values.reshape(len(self.names), rows)
+        return {n: values[k, :t.size] for k, (n, t) in enumerate(zip(self.names, grids,
+                                                                       strict=True))}
 
     def predict(self, x: np.ndarray) -> np.ndarray:
         """Predicted lengths at the measured times, concatenated in trace order."""
