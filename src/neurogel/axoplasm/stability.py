@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, Status
+from ..results import MESSAGES, SolverResult, Status, physical_kinds
 from .collocation import Resolution, flux, momentum_velocity, single_threaded
 from .mesh import ChebyshevMesh
 from .static import StaticSolution, solve_static
@@ -87,7 +87,7 @@ class FreeBoundarySystem:
 
 
 @dataclass(frozen=True)
-class StabilityResult:
+class StabilityResult(SolverResult):
     """Eigenvalues of the linearised free-boundary problem at a static state.
 
     Attributes
@@ -107,6 +107,8 @@ class StabilityResult:
         ``log l`` component when it has one.
     """
 
+    PHYSICAL = physical_kinds(lengths=("length",), times=("relaxation_time",))
+
     eigenvalues: NDArray[np.complex128] = field(repr=False)
     leading_rate: float
     stable: bool
@@ -116,9 +118,17 @@ class StabilityResult:
     leading_mode: NDArray[np.complex128] = field(repr=False)
 
     @property
-    def success(self) -> bool:
-        """True when the analysis was carried out."""
-        return self.status.success
+    def relaxation_time(self) -> float:
+        """``1 / leading_rate``: the slowest mode's relaxation time (``inf`` when not stable,
+        NaN when the solve failed)."""
+        if not self.success:
+            return math.nan
+        return 1.0 / self.leading_rate if self.leading_rate > 0 else math.inf
+
+    @property
+    def n_unstable(self) -> int:
+        """Number of eigenvalues with a non-negative real part."""
+        return int(np.sum(self.eigenvalues.real >= 0))
 
     @property
     def leading_eigenvalue(self) -> complex:

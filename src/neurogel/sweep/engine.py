@@ -147,7 +147,7 @@ class PointMethod:
 
     def evaluate(self, block: Grid | Points) -> dict[str, np.ndarray]:
         """Every point of ``block``; a solver that raises gives a ``failed`` point."""
-        method = get_method(self.method, check=False)
+        method = get_method(self.method)
         shape = block.shape
         out: dict[str, np.ndarray] = {
             name: (np.empty(shape, dtype=object) if dtype is str else np.empty(shape,
@@ -435,8 +435,6 @@ def run_sweep(
     ValueError
         Invalid ``workers``/``dask_workers``/``chunk_points``, an unknown method, or (as
         :class:`~neurogel.sweep.store.StoreError`) an unusable store; all before any work.
-    MethodUnavailable
-        When the method's solver module is missing.
     """
     for name, value in (("workers", workers), ("dask_workers", dask_workers)):
         if value is not None and (not isinstance(value, int) or value < 1):
