@@ -1,8 +1,9 @@
 """Protocol runs checked against the steady routes, the linear stability and a plain run.
 
-The parameters (eps = 0.2, Qmu = 0.03, Qc = 0.3) give a static neurite that settles in hours
-of physical time; a contractility step to Qc = 0.2 keeps it static (longer), to Qc = 0.1 makes
-it motile (full route: Q_s < Q_gc).
+The parameters (eps = 0.2, Qmu = 0.03, Qc = 0.3, the other groups of Table I) give a static
+neurite that settles in hours of physical time; a contractility step to chi_cbar = 75 Pa
+(Qc = 0.25) keeps it static (longer), to 30 Pa (Qc = 0.1) makes it motile (full route:
+Q_s < Q_gc).
 """
 
 from __future__ import annotations
@@ -17,19 +18,19 @@ from conftest import FULL
 from neurogel.axoplasm import SolverOptions, simulate
 from neurogel.axoplasm.stability import static_stability
 from neurogel.neurite.dynamics import neurite_problem
-from neurogel.neurite.protocol_run import STATE_FLAGS, run_protocol
+from neurogel.neurite.protocol_run import run_protocol
 from neurogel.neurite.protocols import Event, Protocol
 from neurogel.neurite.whole import solve_neurite_full
 from neurogel.parameters import Dimensionless, ParameterError
 from neurogel.physical import PhysicalParameters
-from neurogel.results import State, Status
+from neurogel.results import STATE_CODES, State, Status
 
 BASE = PhysicalParameters.from_dimensionless(Dimensionless(eps=0.2, Qmu=0.03, Qc=0.3))
 GROUPS = BASE.to_dimensionless()   # with the growth cone's finite length L of Table I
 SCALES = BASE.scales
 
 
-@pytest.mark.parametrize("chi, duration, state", [(60.0, "100 h", State.STATIC),
+@pytest.mark.parametrize("chi, duration, state", [(75.0, "100 h", State.STATIC),
                                                   (30.0, "20 h", State.MOTILE)])
 def test_after_a_step_the_run_settles_on_the_steady_full_route(chi, duration, state):
     prot = Protocol(duration, [Event.parameter("chi_cbar", f"{chi} Pa", at="1 h")], base=BASE)
@@ -38,7 +39,7 @@ def test_after_a_step_the_run_settles_on_the_steady_full_route(chi, duration, st
     res = run_protocol(prot, n_cells=64, n_saves=11)
     assert res.success and res.state is state
     ds = res.dataset
-    assert ds.state.values[-1] == STATE_FLAGS[state]
+    assert ds.state.values[-1] == STATE_CODES[state]
     if state is State.STATIC:
         decided = res.runs[-2].length * SCALES.length.magnitude   # extrapolated in time
         for length in (decided, ds.length.values[-1]):   # both within the spatial error
@@ -51,7 +52,7 @@ def test_after_a_step_the_run_settles_on_the_steady_full_route(chi, duration, st
 
 @pytest.mark.slow
 def test_the_settled_static_length_converges_at_second_order_in_space():
-    chi = 60.0
+    chi = 75.0
     prot = Protocol("100 h", [Event.parameter("chi_cbar", f"{chi} Pa", at="1 h")], base=BASE)
     exact = solve_neurite_full(BASE.replace(chi_cbar=chi).to_dimensionless()).state.length
     cells = (32, 64, 128) if FULL else (32, 64)
@@ -74,7 +75,7 @@ def test_a_small_force_step_relaxes_at_the_rate_of_the_leading_eigenvalue():
     hours = SCALES.time.to("h").magnitude
     ds = res.dataset
     decided = res.runs[-2]                                   # the run that decided static
-    window = (ds.time.values >= 0.7) & (ds.state.values == STATE_FLAGS[State.UNDECIDED])
+    window = (ds.time.values >= 0.7) & (ds.state.values == STATE_CODES[State.UNDECIDED])
     t = ds.time.values[window]
     dl = np.abs(ds.length.values[window] - decided.length * SCALES.length.magnitude)
     assert window.sum() >= 10 and dl[0] / dl[-1] > 100.0     # more than four e-folds seen
@@ -137,7 +138,7 @@ def test_a_collapse_ends_the_protocol_at_its_instant():
     assert "collapsed in segment 2" in res.message
     ds = res.dataset
     assert ds.length.values[-1] == 0.0 and ds.time.values[-1] == pytest.approx(res.t_final)
-    assert ds.state.values[-1] == STATE_FLAGS[State.COLLAPSE]
+    assert ds.state.values[-1] == STATE_CODES[State.COLLAPSE]
     assert 1.0 < res.t_final < 30.0
 
 
@@ -160,8 +161,8 @@ def test_the_dataset_carries_units_flags_and_events_and_round_trips(tmp_path):
     assert ds.time.attrs["units"] == "h" and ds.length.attrs["units"] == "um"
     assert ds.velocity.attrs["units"] == "um/h" and ds.tip_force.attrs["units"] == "pN"
     assert ds.tip_stress.attrs["units"] == "Pa"
-    assert ds.state.attrs["flag_meanings"].split() == ["failed", "collapse", "static",
-                                                       "motile", "undecided"]
+    assert ds.state.attrs["flag_meanings"].split() == ["collapse", "static", "motile",
+                                                       "undecided", "failed"]
     assert set(ds.time.values) >= {0.5, 1.0, 1.5, 2.0}
     assert ds.event_label.values.tolist() == ["BDM dose 1, ramp 0.5-1 h",
                                               "tip force 30 pN at 1.5 h"]

@@ -37,17 +37,14 @@ from ..axoplasm import AxoplasmProblem, SimulationResult, SolverOptions, simulat
 from ..axoplasm.problem import default_collapse_length
 from ..axoplasm.timestep import default_length
 from ..parameters import ParameterError
-from ..results import MESSAGES, State, Status, provenance
+from ..results import MESSAGES, STATE_CODES, State, Status, provenance
 from .dynamics import neurite_problem
 from .protocols import Protocol, Segment, magnitude
-from .whole import STATE_CODES, solve_neurite_full
+from .whole import solve_neurite_full
 
-__all__ = ["ProtocolResult", "run_protocol", "STATE_FLAGS"]
+__all__ = ["ProtocolResult", "run_protocol"]
 
 Array = NDArray[np.float64]
-
-#: Integer codes of the ``state`` variable (CF flags): the whole-neurite codes plus undecided.
-STATE_FLAGS = {**STATE_CODES, State.UNDECIDED: 3}
 
 #: Initial states of a protocol run.
 STARTS = ("static", "fresh")
@@ -75,7 +72,7 @@ class _Trace:
         self.load.append(load)
         self.stress_Pa.append(load * s.stress.magnitude)
         self.force_pN.append(s.force(load).magnitude)
-        self.state.append(STATE_FLAGS[state])
+        self.state.append(STATE_CODES[state])
         self.segment.append(k)
 
 
@@ -216,7 +213,7 @@ def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
     ProtocolResult
         ``dataset`` over ``time`` (h): ``length`` (um), ``velocity`` (um/h), ``tip_load``
         (dimensionless), ``tip_stress`` (Pa), ``tip_force`` (pN), ``state`` (CF flags of
-        :data:`STATE_FLAGS`), ``segment``; over ``event``: ``event_start``, ``event_end``
+        :data:`STATE_CODES`), ``segment``; over ``event``: ``event_start``, ``event_end``
         (h) and ``event_label``.  At an event instant the values after the change are saved.
 
     Examples
@@ -363,7 +360,7 @@ class _Runner:
 
 def _dataset(protocol: Protocol, tr: _Trace, state: State, status: Status, message: str,
              t_h: float, options: SolverOptions) -> xr.Dataset:
-    flags = sorted(STATE_FLAGS.items(), key=lambda kv: kv[1])
+    flags = sorted(STATE_CODES.items(), key=lambda kv: kv[1])
     state_attrs = {"long_name": "state of the neurite (undecided: still changing)",
                    "flag_values": np.array([v for _, v in flags], dtype=np.int8),
                    "flag_meanings": " ".join(s.value for s, _ in flags)}

@@ -44,7 +44,7 @@ from ..neurite.protocol_run import run_protocol
 from ..neurite.protocols import Event, Protocol
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
-from ..results import State, Status
+from ..results import STATE_CODES, STATE_NAMES, State, Status
 from ..sweep.grid import PointList, Region
 from ..units import Quantity
 from .calibrate import CalibrationProblem
@@ -215,13 +215,10 @@ class TraceRuns:
     """Block evaluator of :class:`TraceRows`: one protocol run per trace of the block."""
 
     name: ClassVar[str] = "neurogel.uq.traces"
-    #: Run states of the ``state`` codes (the sweep engine counts them).
-    states: ClassVar[tuple[State, ...]] = (State.COLLAPSE, State.STATIC, State.MOTILE,
-                                           State.UNDECIDED, State.FAILED)
     variables: ClassVar[dict[str, tuple[str, Any, dict[str, Any]]]] = {
         "length": ("f8", math.nan, {"units": "um", "long_name": "predicted length"}),
         "state": ("i1", -1, {"long_name": "state the trace's run ended in",
-                             "flag_meanings": " ".join(s.value for s in states)}),
+                             "flag_meanings": " ".join(STATE_NAMES)}),
         "status": ("f8", math.nan, {"long_name": "status of the trace's run"}),
         "wall_time": ("f8", math.nan, {"units": "s", "long_name": "wall time of the row "
                                                                   "(its share of its run)"})}
@@ -240,7 +237,7 @@ class TraceRuns:
             lengths, state, status = _run_trace(payload)
             rows = slice(k * block.rows, (k + 1) * block.rows)
             out["length"][k * block.rows: k * block.rows + lengths.size] = lengths
-            out["state"][rows] = self.states.index(state)
+            out["state"][rows] = STATE_CODES[state]
             out["status"][rows] = int(status)
             out["wall_time"][rows] = (time.perf_counter() - t0) / block.rows
         return out
