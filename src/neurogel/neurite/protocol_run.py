@@ -37,7 +37,7 @@ from ..axoplasm import AxoplasmProblem, SimulationResult, SolverOptions, simulat
 from ..axoplasm.problem import default_collapse_length
 from ..axoplasm.timestep import default_length
 from ..parameters import ParameterError
-from ..results import MESSAGES, STATE_CODES, State, Status, provenance
+from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, provenance
 from .dynamics import neurite_problem
 from .protocols import Protocol, Segment, magnitude
 from .whole import solve_neurite_full
@@ -77,13 +77,13 @@ class _Trace:
 
 
 @dataclass(frozen=True)
-class ProtocolResult:
+class ProtocolResult(SolverResult):
     """Outcome of :func:`run_protocol`.
 
     ``dataset`` holds the saved trace (see :func:`run_protocol`); ``state`` is the state of
     the last segment (``undecided`` when it had not settled), ``status``/``message`` the
-    outcome, ``t_final`` (h) the time the run reached, ``runs`` the solver results of the
-    segments in order.
+    outcome (``success`` is False when a segment failed numerically), ``t_final`` (h) the
+    time the run reached, ``runs`` the solver results of the segments in order.
     """
 
     protocol: Protocol
@@ -93,11 +93,6 @@ class ProtocolResult:
     message: str
     t_final: float
     runs: tuple[SimulationResult, ...]
-
-    @property
-    def success(self) -> bool:
-        """True unless a segment failed numerically."""
-        return self.status.success
 
     @property
     def steps(self) -> int:
