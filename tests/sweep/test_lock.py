@@ -115,9 +115,11 @@ def test_pool_workers_end_when_the_sweep_is_killed(tmp_path):
 def test_ctrl_c_prints_one_line_and_no_worker_traceback(tmp_path):
     """Ctrl-C (SIGINT to the process group) printed a KeyboardInterrupt traceback per worker."""
     store = tmp_path / "c.zarr"
-    sweep = _sweep(store, "--method", "full", "--workers", "2", "--chunk-points", "1",
+    # time-dependent points (about a second each): the sweep is still running at the signal
+    sweep = _sweep(store, "--method", "simulation", "--workers", "2", "--chunk-points", "1",
                    start_new_session=True)
     workers = _workers(sweep.pid, 2)
+    assert sweep.poll() is None
     os.killpg(sweep.pid, signal.SIGINT)
     _, err = sweep.communicate(timeout=60)
     assert sweep.returncode == 130
