@@ -36,7 +36,7 @@ def number_strings(obj, path="$"):
     ["threshold", "--route", "metamodel"],
     ["treat", "--drug", "blebbistatin", "--dose", "0.5"],
     ["tow", "--force", "10pN"],
-    ["trends", "--no-scan", "--only", "epothilone B"],
+    ["trends", "--n-doses", "5", "--only", "epothilone B"],
 ])
 def test_json_numbers_are_numbers(args):
     result = runner.invoke(app, [*args, "--json"])

@@ -7,10 +7,12 @@ from . import (  # noqa: F401  (registration by import)
     explore,
     motors,
     neurite,
+    protocol,
     reproduce,
     simulate,
     steady,
     sweep,
+    traces,
     uq,
 )
 from .app import app

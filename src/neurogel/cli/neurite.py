@@ -4,11 +4,13 @@
 from __future__ import annotations
 
 from enum import StrEnum
+from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
 from ..analytic.neurite import NeuriteState
+from ..outputs import check_output, write_output
 from ..physical import PhysicalParameters
 from ..routes import route_names
 from ..treatments import DRUGS
@@ -18,12 +20,14 @@ from .options import (
     AOpt,
     EpsOpt,
     JsonOpt,
+    OverwriteOpt,
     ParamsOpt,
     QcOpt,
     QmuOpt,
     VpOpt,
     WOpt,
     build_params,
+    console,
     emit,
     format_value,
     guarded,
@@ -53,22 +57,39 @@ def treat(
     drug: Annotated[list[Drug], typer.Option(
         "--drug", help=f"Drug of Table II: {', '.join(DRUGS)}; repeatable, applied in the "
         "order given.")],
-    dose: Annotated[list[float], typer.Option(
-        "--dose", help="Dose in [0, 1] (fraction of the maximal effect), one per --drug.")],
+    dose: Annotated[list[float] | None, typer.Option(
+        "--dose", help="Dose in [0, 1] (fraction of the maximal effect), one per --drug.")
+    ] = None,
+    dose_response: Annotated[bool, typer.Option(
+        "--dose-response", help="Scan the dose of the drug(s), all at the same dose, from 0 "
+        "to 1 on both routes and locate each change of state.")] = False,
+    n_doses: Annotated[int, typer.Option("--n-doses", help="Doses of the scan.")] = 41,
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="Write the dose-response Dataset (.nc file).")] = None,
+    overwrite: OverwriteOpt = False,
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
     route: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
 ) -> None:
     """Neurite state before and after drug treatments applied in sequence (paper defaults
-    unless parameters are given)."""
+    unless parameters are given); with --dose-response, the state, length (um) and velocity
+    (um/h) along the dose on the full model and the meta-model."""
     from ..neurite.whole import neurite_state
     from ..treatments import Treatment, apply_treatments
 
+    p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
+    if dose_response:
+        if dose:
+            raise ValueError("--dose-response scans the dose itself: give no --dose")
+        _dose_response(" + ".join(drug), p, n_doses, out, overwrite, as_json)
+        return
+    if out is not None:
+        raise ValueError("--out writes the dose-response: use it with --dose-response")
+    dose = dose or []
     if len(drug) != len(dose):
         raise ValueError(f"give one --dose per --drug: got {len(drug)} drug(s) and "
                          f"{len(dose)} dose(s)")
-    p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
-    treatments = [Treatment(str(d.value), x) for d, x in zip(drug, dose, strict=True)]
+    treatments = [Treatment(str(d), x) for d, x in zip(drug, dose, strict=True)]
     q = apply_treatments(p, treatments)
     ph_before = phys or PhysicalParameters.from_dimensionless(p)
     ph_after = PhysicalParameters.from_dimensionless(q, base=ph_before)
@@ -89,6 +110,62 @@ def treat(
             for k in before if k not in ("route",)}
     emit(rows, False, "neurite state before -> after")
     finish_all((before["state"], after["state"]))
+
+
+def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None, overwrite: bool,
+                   as_json: bool) -> None:
+    """Print (and optionally write) the dose-response of ``regimen`` from ``p``."""
+    import numpy as np
+    from rich.table import Table
+
+    from ..neurite.dose_response import dose_response
+
+    if n_doses < 2:
+        raise ValueError(f"--n-doses must be >= 2, got {n_doses}")
+    if out is not None:
+        if out.suffix != ".nc":
+            raise ValueError(f"--out must end in .nc, got {str(out)!r}")
+        check_output(out, option="--out", overwrite=overwrite)
+    ds = dose_response(regimen, p, np.linspace(0.0, 1.0, n_doses))
+    routes = [str(m) for m in ds.route.values]
+    changes = {m: [{"dose": float(d), "from": str(f), "to": str(t), "boundary": str(b)}
+                   for d, f, t, b in zip(*(ds[k].sel(route=m).values for k in (
+                       "change_dose", "change_from", "change_to", "change_boundary")),
+                       strict=True) if np.isfinite(d)] for m in routes}
+    if out is not None:
+        write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
+                     overwrite=overwrite)
+    if as_json:
+        emit({"regimen": regimen, "drugs": ds.attrs["drugs"], "effects": ds.attrs["effects"],
+              "doses": ds.dose.values.tolist(),
+              "routes": {m: {k: ds[k].sel(route=m).values.tolist() for k in (
+                  "state_name", "length_um", "velocity_um_per_h", "Q_s", "Q_gc", "Q_mu")}
+                  for m in routes},
+              "state_changes": changes, "out": str(out) if out else None}, True)
+        finish_all(ds.state_name.values.ravel())
+        return
+    table = Table(title=f"dose-response: {regimen} ({ds.attrs['effects']})")
+    table.add_column("dose")
+    for m in routes:
+        short = "meta" if m == "metamodel" else m
+        table.add_column(f"{short} state")
+        table.add_column(f"{short} l (um)")
+        table.add_column(f"{short} V (um/h)")
+    for j, d in enumerate(ds.dose.values):
+        cells = [f"{d:.3g}"]
+        for m in routes:
+            r = ds.sel(route=m).isel(dose=j)
+            cells += [str(r.state_name.values), f"{float(r.length_um):.4g}",
+                      f"{float(r.velocity_um_per_h):.4g}"]
+        table.add_row(*cells)
+    console().print(table)
+    for m in routes:
+        text = "; ".join(f"{c['from']} -> {c['to']} at dose {c['dose']:.4g}"
+                         for c in changes[m]) or "none"
+        typer.echo(f"state changes ({m}): {text}")
+    if out is not None:
+        typer.echo(f"written: {out}")
+    finish_all(ds.state_name.values.ravel())
 
 
 def _fmt(v: Any) -> str:
@@ -138,30 +215,30 @@ def tow(
 @app.command()
 @guarded
 def trends(
-    route: RouteOpt = Route.metamodel,
+    route: RouteOpt = Route.full,
     only: Annotated[list[str] | None, typer.Option("--only", help="Trend key(s).")] = None,
-    scan: Annotated[bool, typer.Option("--scan/--no-scan",
-                                       help="Also scan the tested dose over [0, 1].")] = True,
+    n_doses: Annotated[int, typer.Option(
+        "--n-doses", help="Doses of the scan of each tested drug over its range.")] = 41,
     strict: Annotated[bool, typer.Option(
         "--strict", help="Exit with code 1 when a trend is not reproduced.")] = False,
     as_json: JsonOpt = False,
 ) -> None:
-    """Run the paper's experimental trends as checks and print the predicted state changes."""
-    from ..neurite.trends import DOSES, run_trends
+    """Run the paper's experimental trends as checks by the one verdict rule (each tested
+    drug scanned over its dose range, from the paper's defaults and from the motile
+    reference) and print the predicted state changes."""
+    from ..neurite.trends import DOSE_RANGES, run_trends, verdict_counts
 
-    results = run_trends(route.value, scan=scan and route is Route.metamodel, keys=only)
+    results = run_trends(route.value, keys=only, n_doses=n_doses)
+    counts = verdict_counts(results)
     failed = [r.key for r in results if r.verdict == "not reproduced"]
     if as_json:
-        emit({"route": route.value, "doses": DOSES,
+        emit({"route": route.value, "dose_ranges": DOSE_RANGES, "counts": counts,
               "results": [r.to_dict() for r in results], "not_reproduced": failed}, True)
         if strict and failed:
             raise typer.Exit(code=1)
         return
-    typer.echo("dose table: " + ", ".join(f"{k} {v:g}" for k, v in DOSES.items()))
     for r in results:
         typer.echo(r.report())
-    counts = {v: sum(r.verdict == v for r in results)
-              for v in ("reproduced", "not reproduced", "vacuous", "negligible")}
     typer.echo("summary: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
     if strict and failed:
         typer.echo(f"error: trend(s) not reproduced: {', '.join(failed)}", err=True)

@@ -19,10 +19,10 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
-from matplotlib.patches import Patch
 
 from ...analytic import metamodel
 from ...parameters import Dimensionless
+from ...plotting import STATE_COLOURS, STATE_ORDER, cell_edges, group_label, state_patches
 from .registry import register
 
 __all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "plot_phase_diagram",
@@ -33,8 +33,7 @@ CAPTION = ("Phase diagram of the axoplasm in the (Q, eps) plane from the full mo
            "meta-model (n = 2, m = 1/5), with the exponent m fitted to the computed boundary.")
 
 #: Phases in drawing order with their colours.
-PHASES: dict[str, str] = {"collapse": "#d9544d", "static": "#bdbdbd", "motile": "#4c84c4",
-                          "undecided": "#f0c24f", "failed": "#000000"}
+PHASES: dict[str, str] = {s: STATE_COLOURS[s] for s in STATE_ORDER}
 
 #: Fixed groups of Fig. 5(a) (Qc - Qmu = 0.3, Qmu = 0).
 FIG5A_BASE = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0)
@@ -96,36 +95,25 @@ def _row_value(values: np.ndarray) -> np.ndarray:
     return np.where(finite.any(axis=1), out, np.nan)
 
 
-def _edges(centres: np.ndarray, log: bool) -> np.ndarray:
-    """Cell edges around sorted centres: midpoints, geometric ones on a log axis."""
-    c = np.log(centres) if log else np.asarray(centres, dtype=float)
-    if c.size == 1:
-        e = np.array([c[0] - 0.5, c[0] + 0.5])
-    else:
-        mid = 0.5 * (c[1:] + c[:-1])
-        e = np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
-    return np.exp(e) if log else e
-
-
 def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
     """Draw the classified cells, ``Q_mu``, the computed ``Q_s(eps)`` and the meta-model."""
     cmap = ListedColormap(list(PHASES.values()))
     x = data.Q - data.Q_mu
-    ax.pcolormesh(_edges(x, False), _edges(data.eps, data.log_eps), data.codes, cmap=cmap,
+    ax.pcolormesh(cell_edges(x, False), cell_edges(data.eps, data.log_eps), data.codes, cmap=cmap,
                   vmin=-0.5, vmax=len(PHASES) - 0.5, shading="flat", rasterized=True)
     ax.plot(data.Q_s - data.Q_mu, data.eps, color="k", lw=1.5, label="Q_s (full model)")
     ax.plot(data.Q_s_meta - data.Q_mu, data.eps, color="k", lw=1.5, ls="--",
             label="Q_s (meta-model, m = 1/5)")
-    ax.axvline(0.0, color="k", lw=0.8, ls=":")
+    ax.axvline(0.0, color="k", lw=0.8, ls=":", label="Q = Q_mu")
     if data.log_eps:
         ax.set_yscale("log")
-    ax.set_xlabel("Q - Q_mu")
-    ax.set_ylabel("eps")
+    ax.set_xlabel("Q - Q_mu, tip load above the stall load [1]")
+    ax.set_ylabel(group_label("eps"))
     present = sorted(set(np.unique(data.codes).tolist()))
-    handles = [Patch(color=list(PHASES.values())[c], label=list(PHASES)[c]) for c in present]
+    handles = state_patches([list(PHASES)[c] for c in present])
     ax.legend(handles=handles + ax.get_legend_handles_labels()[0], frameon=True, fontsize=8,
               loc="lower left")
-    ax.set_title(f"fitted m = {data.m_fit:.3f} (paper: m = 1/5)", fontsize=9)
+    ax.set_title(f"fitted m = {data.m_fit:.3f} on this grid (paper: m = 1/5)", fontsize=9)
     return ax
 
 
@@ -151,7 +139,13 @@ def make(quick: bool = False) -> Figure:
         else:
             compute_store(store, 200, 100)
         data = phase_diagram_data(open_dataset(store))
+    from ..paper_comparison.full_model import EXPONENT_EPS, full_model_exponent
+
     fig = Figure(figsize=(5.5, 4.2))
-    plot_phase_diagram(data, fig.subplots())
+    ax = plot_phase_diagram(data, fig.subplots())
+    fit, reason = full_model_exponent()
+    ax.set_title(f"fitted m = {fit.m:.3f} on {len(EXPONENT_EPS)} eps in [1e-3, 10], as in the "
+                 "report (paper: m = 1/5)" if fit is not None else f"m not fitted: {reason}",
+                 fontsize=8)
     fig.tight_layout()
     return fig
