@@ -34,8 +34,8 @@ NOISE_UM = 0.05
 
 def calibration(traces: dict[str, Trace], n_cells: int, workers: int) -> TraceCalibration:
     protocols = {n: read_protocol(DATA / f"fit_{n}.toml").protocol for n in TRACES}
-    space = ParameterSpace((Range("chi_cbar", "50 Pa", "150 Pa"), Range("sigma_mu", "3 Pa", "15 Pa")),
-                           base=protocols["control"].base)
+    space = ParameterSpace((Range("chi_cbar", "50 Pa", "150 Pa"),
+                            Range("sigma_mu", "3 Pa", "15 Pa")), base=protocols["control"].base)
     options = SolverOptions(n_cells=n_cells, rtol=1e-8, atol=1e-10)
     return TraceCalibration(space, traces, protocols, options, RUN, workers=workers)
 
