@@ -138,7 +138,7 @@ class FitResult(SolverResult):
 
         Examples
         --------
-        >>> space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+        >>> space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
         >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
         >>> lo, hi = fit(CalibrationProblem(space, obs)).interval("sigma_mu")
         >>> lo < -4.75 < hi
