@@ -212,15 +212,30 @@ class NewtonResult(SolverResult):
     step: float
 
 
+#: A reused factorisation is kept while each step shrinks the previous one by this factor.
+_CHORD_CONTRACTION = 0.1
+#: A chord step converges only far below ``tol``: its error is linear, not quadratic, in the
+#: step, so the iteration continues to the accuracy a full Newton step below ``tol`` gives.
+_CHORD_MARGIN = 1e-3
+
+
 def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 40,
            max_theta_step: float = math.inf) -> NewtonResult:
-    """Damped Newton iteration on ``system`` from ``z0``.
+    """Damped simplified Newton iteration on ``system`` from ``z0``.
 
-    Converged when the Newton step, relative to ``1 + max|z|``, falls below ``tol``, or when
-    it has reached the round-off floor of the collocation operators: below ``1e-6`` and no
-    longer shrinking (the fast-converging steps before it have settled the solution; the
-    floor grows like ``n^4 / l^2``).  A step is halved until the residual norm decreases (at
-    most 30 times).  ``max_theta_step`` bounds the change of the scalar unknown per step.
+    The LU factorisation of the Jacobian is reused across iterations (chord steps) while
+    each step is at most :data:`_CHORD_CONTRACTION` of the previous one and lowers the
+    residual; otherwise the Jacobian is refactorised at the current iterate and a full
+    Newton step is taken.  ``max_iter`` bounds the number of factorisations (``iterations``
+    counts every step).
+
+    Converged when a full Newton step, relative to ``1 + max|z|``, falls below ``tol`` (a
+    chord step below ``_CHORD_MARGIN * tol``, or below ``tol`` once the chord steps no
+    longer contract), or when a full Newton step has reached the round-off floor of the collocation operators: below ``1e-6``
+    and no longer shrinking (the fast-converging steps before it have settled the solution;
+    the floor grows like ``n^4 / l^2``).  A full Newton step is halved until the residual norm
+    decreases (at most 30 times).  ``max_theta_step`` bounds the change of the scalar
+    unknown per step.
     """
     with single_threaded():
         return _newton(system, z0, tol, max_iter, max_theta_step)
@@ -236,24 +251,51 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
                             + " The initial iterate is not finite.", 0, fnorm, step)
+    factors: tuple[Array, Array] | None = None
+    factorisations = steps = 0
     with np.errstate(all="ignore"):
-        for it in range(1, max_iter + 1):
-            lu, piv, info = lapack.dgetrf(system.jacobian(z), overwrite_a=True)
-            if info != 0:
-                return NewtonResult(z, Status.CONVERGENCE_FAILURE,
-                                    MESSAGES[Status.CONVERGENCE_FAILURE]
-                                    + " The Jacobian is singular.", it, fnorm, step)
-            dz, _ = lapack.dgetrs(lu, piv, -F)
+        while factorisations < max_iter or factors is not None:
+            steps += 1
+            fresh = factors is None
+            if fresh:
+                factorisations += 1
+                lu, piv, info = lapack.dgetrf(system.jacobian(z), overwrite_a=True)
+                if info != 0:
+                    return NewtonResult(z, Status.CONVERGENCE_FAILURE,
+                                        MESSAGES[Status.CONVERGENCE_FAILURE]
+                                        + " The Jacobian is singular.", steps, fnorm, step)
+                factors = (lu, piv)
+            dz, _ = lapack.dgetrs(*factors, -F)
             if not np.all(np.isfinite(dz)):
-                return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE], it,
+                if not fresh:
+                    factors = None
+                    continue
+                return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE], steps,
                                     fnorm, step)
             if abs(dz[-1]) > max_theta_step:
                 dz *= max_theta_step / abs(dz[-1])
-            previous, step = step, float(np.max(np.abs(dz)) / (1.0 + np.max(np.abs(z))))
-            if step < tol or (step < 1e-6 and step > 0.25 * previous):
+            size = float(np.max(np.abs(dz)) / (1.0 + np.max(np.abs(z))))
+            if not fresh and size > _CHORD_CONTRACTION * step:
+                if step < tol:  # the round-off floor of the chord steps
+                    return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
+                                        fnorm, step)
+                factors = None  # the chord contracts too slowly: refactorise here
+                continue
+            previous, step = step, size
+            converged = step < tol if fresh else step < _CHORD_MARGIN * tol
+            if converged or (fresh and step < 1e-6 and step > 0.25 * previous):
                 z = z + dz
-                return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], it,
+                return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
                                     float(np.linalg.norm(system.residual(z))), step)
+            if not fresh:
+                trial = z + dz
+                Ft = system.residual(trial)
+                ftn = float(np.linalg.norm(Ft))
+                if math.isfinite(ftn) and ftn < fnorm:
+                    z, F, fnorm = trial, Ft, ftn
+                else:
+                    step, factors = previous, None
+                continue
             lam = 1.0
             for _ in range(30):
                 trial = z + lam * dz
@@ -264,14 +306,16 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
                 lam /= 2.0
             else:
                 if step < 1e-6:
-                    return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], it, fnorm,
-                                        step)
+                    return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
+                                        fnorm, step)
                 return NewtonResult(z, Status.CONVERGENCE_FAILURE,
                                     MESSAGES[Status.CONVERGENCE_FAILURE]
-                                    + " No descent along the Newton direction.", it, fnorm,
+                                    + " No descent along the Newton direction.", steps, fnorm,
                                     step)
+            if lam < 1.0:
+                factors = None  # a damped step: the next Jacobian differs too much
             z, F, fnorm = trial, Ft, ftn
-    return NewtonResult(z, Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS], max_iter,
+    return NewtonResult(z, Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS], steps,
                         fnorm, step)
 
 
