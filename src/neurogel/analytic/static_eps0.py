@@ -109,11 +109,10 @@ def _log_mean_density(length: float, p: Dimensionless) -> float:
     # and beyond 40 lam it is below e^-40 of its tip value
     upper = min(length, 40.0 * lam)
     n_panels = max(1, math.ceil(upper / lam))
-    edges = np.linspace(0.0, upper, n_panels + 1)
-    half = 0.5 * np.diff(edges)
-    s = (edges[:-1] + half)[:, None] + half[:, None] * _GL_NODES[None, :]
+    half = 0.5 * upper / n_panels
+    s = half * ((2.0 * np.arange(n_panels) + 1.0)[:, None] + _GL_NODES[None, :])
     c = _cosh_ratio(length - s, length, lam)
-    J = float(np.sum(half[:, None] * _GL_WEIGHTS[None, :] * -np.expm1(-B * c)))
+    J = half * float(np.sum(-np.expm1(-B * c) @ _GL_WEIGHTS))
     frac = 1.0 - J / length
     return p.Qmu - p.Q + B + math.log(frac)
 

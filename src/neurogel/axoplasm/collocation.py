@@ -41,7 +41,7 @@ from threadpoolctl import ThreadpoolController
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, Status
-from .mesh import ChebyshevMesh
+from .mesh import ChebyshevMesh, chebyshev_matrix
 
 __all__ = ["Unknown", "Fields", "SteadySystem", "NewtonResult", "newton", "decay_rates",
            "far_field_decay_rate", "tip_scale", "Resolution", "momentum_velocity",
@@ -186,6 +186,110 @@ class SteadySystem:
         return K
 
 
+    @functools.cached_property
+    def _flux_operator_inverse(self) -> Array:
+        """Inverse of ``M0``: ``Dy`` with its first row replaced by ``e_0`` (the flux rows of
+        the Jacobian are ``diag(1, 1/l, ..., 1/l) M0``, whatever the unknown).
+
+        ``Dy = diag(1 / y_s) Ds`` with the Chebyshev matrix ``Ds`` of the degree, so
+        ``M0^-1 = M0s^-1 diag(1, y_s[1:])`` with the degree's cached :func:`_integration`.
+        """
+        Ds = chebyshev_matrix(self.mesh.n)[1]
+        stretch = Ds[:, 0] / self.mesh.Dy[:, 0]  # y_s: every entry of Ds is nonzero
+        stretch[0] = 1.0
+        return _integration(self.mesh.n) * stretch[None, :]
+
+    def factorise(self, z: Array) -> FluxEliminated | None:
+        """LU factorisation of :meth:`jacobian` at ``z`` with the flux ``J`` eliminated.
+
+        The flux rows couple ``J`` to ``u`` through a diagonal and to ``theta`` only, and ``J``
+        enters the other rows through a diagonal and the Stefan row ``J(l)``: the Schur
+        complement on ``(u, v, theta)`` costs ``O(n^2)`` given the constant inverse of the
+        flux operator, and its LU, of ``2 (n + 1) + 1`` unknowns, about a third of the full
+        one.  Returns None when the complement is singular.
+        """
+        K = self.jacobian(z)
+        m = self.mesh.n + 1
+        d = np.arange(m)
+        iJ = slice(2 * m, 3 * m)
+        length = self.split(z).length
+        scale = np.full(m, length)
+        scale[0] = 1.0
+        Kbb_inv = self._flux_operator_inverse * scale[None, :]
+        X = np.empty((m, 2 * m + 1))  # Kbb^-1 Kba: the u block is diagonal, the v block zero
+        X[:, :m] = Kbb_inv * K[2 * m + d, d][None, :]
+        X[:, m:2 * m] = 0.0
+        X[:, -1] = Kbb_inv @ K[iJ, -1]
+        coupling = np.concatenate([K[d, 2 * m + d], K[m + d, 2 * m + d]])  # Kab, diagonal
+        S = np.empty((2 * m + 1, 2 * m + 1))  # the rows and columns of (u, v, theta)
+        S[:-1, :-1], S[:-1, -1] = K[:2 * m, :2 * m], K[:2 * m, -1]
+        S[-1, :-1], S[-1, -1] = K[-1, :2 * m], K[-1, -1]
+        S[:m] -= coupling[:m, None] * X
+        S[m:2 * m] -= coupling[m:, None] * X
+        S[-1] -= K[-1, iJ] @ X
+        lu, piv, info = lapack.dgetrf(S, overwrite_a=True)
+        if info != 0:
+            return None
+        return FluxEliminated(lu, piv, Kbb_inv, X, coupling, K[-1, iJ].copy(), m)
+
+
+@dataclass(frozen=True)
+class FluxEliminated:
+    """Solver for ``K dz = r`` from :meth:`SteadySystem.factorise` (block elimination)."""
+
+    lu: Array
+    piv: Array
+    Kbb_inv: Array
+    X: Array
+    coupling: Array
+    stefan: Array
+    m: int
+
+    def solve(self, r: Array) -> Array:
+        """``dz`` with ``K dz = r``."""
+        m = self.m
+        rb = r[2 * m:3 * m]
+        y = self.Kbb_inv @ rb
+        ra = np.concatenate([r[:2 * m] - self.coupling * np.concatenate([y, y]),
+                             [r[-1] - self.stefan @ y]])
+        da, _ = lapack.dgetrs(self.lu, self.piv, ra)
+        dz = np.empty_like(r)
+        dz[:2 * m] = da[:-1]
+        dz[-1] = da[-1]
+        dz[2 * m:3 * m] = y - self.X @ da
+        return dz
+
+
+@functools.lru_cache(maxsize=64)
+def _integration(n: int) -> Array:
+    """Inverse of the Chebyshev matrix of degree ``n`` with its first row replaced by
+    ``e_0``: the indefinite integral from ``s = 0`` (read-only: cached per degree)."""
+    M = np.array(chebyshev_matrix(n)[1])
+    M[0] = 0.0
+    M[0, 0] = 1.0
+    inverse = np.linalg.inv(M)
+    inverse.flags.writeable = False
+    return inverse
+
+
+@dataclass(frozen=True)
+class DenseLU:
+    """LU factors of a dense Jacobian (systems without a structured :meth:`factorise`)."""
+
+    lu: Array
+    piv: Array
+
+    @classmethod
+    def of(cls, K: Array) -> DenseLU | None:
+        """Factorise ``K``; None when it is singular."""
+        lu, piv, info = lapack.dgetrf(K, overwrite_a=True)
+        return None if info != 0 else cls(lu, piv)
+
+    def solve(self, r: Array) -> Array:
+        """``dz`` with ``K dz = r``."""
+        return lapack.dgetrs(self.lu, self.piv, r)[0]
+
+
 @functools.cache
 def _controller() -> ThreadpoolController:
     return ThreadpoolController()
@@ -223,19 +327,19 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
            max_theta_step: float = math.inf) -> NewtonResult:
     """Damped simplified Newton iteration on ``system`` from ``z0``.
 
-    The LU factorisation of the Jacobian is reused across iterations (chord steps) while
-    each step is at most :data:`_CHORD_CONTRACTION` of the previous one and lowers the
-    residual; otherwise the Jacobian is refactorised at the current iterate and a full
-    Newton step is taken.  ``max_iter`` bounds the number of factorisations (``iterations``
-    counts every step).
+    The LU factorisation of the Jacobian (:meth:`SteadySystem.factorise`, a dense LU for
+    other systems) is reused across iterations (chord steps) while each step is at most
+    :data:`_CHORD_CONTRACTION` of the previous one and lowers the residual; otherwise the
+    Jacobian is refactorised at the current iterate and a full Newton step is taken.
+    ``max_iter`` bounds the number of factorisations (``iterations`` counts every step).
 
     Converged when a full Newton step, relative to ``1 + max|z|``, falls below ``tol`` (a
     chord step below ``_CHORD_MARGIN * tol``, or below ``tol`` once the chord steps no
-    longer contract), or when a full Newton step has reached the round-off floor of the collocation operators: below ``1e-6``
-    and no longer shrinking (the fast-converging steps before it have settled the solution;
-    the floor grows like ``n^4 / l^2``).  A full Newton step is halved until the residual norm
-    decreases (at most 30 times).  ``max_theta_step`` bounds the change of the scalar
-    unknown per step.
+    longer contract), or when a full Newton step has reached the round-off floor of the
+    collocation operators: below ``1e-6`` and no longer shrinking (the fast-converging steps
+    before it have settled the solution; the floor grows like ``n^4 / l^2``).  A full Newton
+    step is halved until the residual norm decreases (at most 30 times).
+    ``max_theta_step`` bounds the change of the scalar unknown per step.
     """
     with single_threaded():
         return _newton(system, z0, tol, max_iter, max_theta_step)
@@ -251,7 +355,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
                             + " The initial iterate is not finite.", 0, fnorm, step)
-    factors: tuple[Array, Array] | None = None
+    factors: FluxEliminated | DenseLU | None = None
     factorisations = steps = 0
     with np.errstate(all="ignore"):
         while factorisations < max_iter or factors is not None:
@@ -259,13 +363,13 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             fresh = factors is None
             if fresh:
                 factorisations += 1
-                lu, piv, info = lapack.dgetrf(system.jacobian(z), overwrite_a=True)
-                if info != 0:
+                factors = (system.factorise(z) if isinstance(system, SteadySystem)
+                           else DenseLU.of(system.jacobian(z)))
+                if factors is None:
                     return NewtonResult(z, Status.CONVERGENCE_FAILURE,
                                         MESSAGES[Status.CONVERGENCE_FAILURE]
                                         + " The Jacobian is singular.", steps, fnorm, step)
-                factors = (lu, piv)
-            dz, _ = lapack.dgetrs(*factors, -F)
+            dz = factors.solve(-F)
             if not np.all(np.isfinite(dz)):
                 if not fresh:
                     factors = None
