@@ -123,8 +123,9 @@ class SteadySystem:
         f = self.split(z)
         u, v, J, V = f.u, f.v, f.J, f.V
         w = p.w
-        D1 = mesh.Dy / f.length
-        ux, vx, vxx, Jx = D1 @ u, D1 @ v, (mesh.Dyy @ v) / f.length**2, D1 @ J
+        m = mesh.n + 1
+        ux, vx, Jx = (mesh.Dy @ z[:3 * m].reshape(3, m).T).T / f.length  # one product
+        vxx = (mesh.Dyy @ v) / f.length**2
         Je = J * np.exp(-u)
         Fu = (1 - w) * ux - (v - V) + Je
         Fv = w * vxx - (1 + p.a) * v + V + Je
@@ -511,13 +512,14 @@ def momentum_velocity(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: A
     ``w v'' - a v = (1 - w) u'`` with ``v(0) = 0`` and ``v'(l) = Q - Qc``; a linear solve.
     """
     m = mesh.n + 1
-    A = p.w * mesh.Dyy / length**2 - p.a * np.eye(m)
+    A = p.w * mesh.Dyy / length**2
+    A[np.diag_indices(m)] -= p.a
     rhs = (1 - p.w) * (mesh.Dy @ u) / length
     A[0] = 0.0
     A[0, 0], rhs[0] = 1.0, 0.0
     A[-1] = mesh.Dy[-1] / length
     rhs[-1] = dQ - p.dQc
-    return np.linalg.solve(A, rhs)
+    return lapack.dgesv(A, rhs, overwrite_a=True)[2]
 
 
 def flux(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: Array, v: Array,
