@@ -81,3 +81,41 @@ def test_newton_reports_failure_as_a_status():
     z0 = np.full(system.size, np.nan)
     r = newton(system, z0, max_iter=3)
     assert not r.status.success and r.message
+
+
+@pytest.mark.parametrize("unknown", list(Unknown))
+def test_flux_eliminated_solve_matches_the_dense_solve(unknown):
+    p = Dimensionless(eps=0.3, Q=0.04)
+    system = SteadySystem(p, ChebyshevMesh(24, 2.0), unknown, length=3.0, velocity=0.2)
+    rng = np.random.default_rng(7)
+    z = 0.3 * rng.random(system.size)
+    r = rng.random(system.size)
+    dense = np.linalg.solve(system.jacobian(z), r)
+    assert np.max(np.abs(system.factorise(z).solve(r) - dense)) < 1e-11 * np.max(np.abs(dense))
+
+
+def _full_newton(system, z, tol=1e-14, max_iter=40):
+    """Plain Newton, a dense solve of the analytic Jacobian at every step (reference)."""
+    for _ in range(max_iter):
+        dz = np.linalg.solve(system.jacobian(z), -system.residual(z))
+        z = z + dz
+        if np.max(np.abs(dz)) < tol * (1.0 + np.max(np.abs(z))):
+            break
+    return z
+
+
+@pytest.mark.parametrize("unknown,length,velocity,Q", [
+    (Unknown.LENGTH, 0.7, 0.0, 0.045), (Unknown.VELOCITY, 60.0, 1.4, 0.5),
+    (Unknown.LOAD, 60.0, 0.0, 0.05)])
+def test_simplified_newton_reaches_the_full_newton_solution(unknown, length, velocity, Q):
+    from neurogel.axoplasm.collocation import layer_guess, tip_scale
+
+    p = Dimensionless(eps=1.0 if unknown is not Unknown.LENGTH else 0.1, Q=Q)
+    mesh = ChebyshevMesh.for_length(64, length, tip_scale(p, velocity))
+    system = SteadySystem(p, mesh, unknown, length=length, velocity=velocity)
+    z0 = layer_guess(system, length, velocity, p.dQ)
+    reference = _full_newton(system, z0)
+    r = newton(system, z0)
+    assert r.status.success
+    assert r.z[-1] == pytest.approx(reference[-1], rel=1e-11, abs=1e-13)
+    assert np.max(np.abs(r.z - reference)) < 1e-9 * (1.0 + np.max(np.abs(reference)))
