@@ -72,3 +72,16 @@ def test_the_motors_route_is_the_three_field_threshold():
     th = get_route("motors", "threshold").threshold(p)
     assert th.success and th.Q_s == stalling_threshold(p, MotorParameters()).Q_s
     assert p.Qmu < th.Q_s < static_eps0.threshold(p)
+
+
+def test_full_point_continued_from_a_neighbour_gives_the_unstarted_answer():
+    route = get_route("full", "point")
+    assert route.continuation
+    p = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0, eps=1.0, Q=0.05)
+    th = route.threshold(p)
+    neighbour = route.point(p.replace(Q=0.049), th)
+    alone = route.point(p, th)
+    continued = route.point(p, th, guess=neighbour)
+    assert neighbour.state is State.MOTILE and continued.state is State.MOTILE
+    assert continued.velocity == pytest.approx(alone.velocity, rel=1e-10)
+    assert continued.velocity != pytest.approx(neighbour.velocity, rel=1e-3)

@@ -85,8 +85,11 @@ class Route:
     name: str
     description: str
     threshold: Callable[..., Threshold] | None = None
-    point: Callable[[Dimensionless, Threshold], PointResult] | None = None
+    point: Callable[..., PointResult] | None = None
     neurite: Callable[[Dimensionless], NeuriteState] | None = None
+    #: The point evaluator takes ``guess=``, the result of the previous point of its row
+    #: (continuation in ``Q``: a nearer start, the same answer).
+    continuation: bool = False
 
     def offers(self, evaluator: str) -> bool:
         """True when the route has the evaluator ``evaluator`` (one of :data:`EVALUATORS`)."""
@@ -173,16 +176,23 @@ def _from_solver(p: Dimensionless, th: Threshold, r: Any) -> PointResult:
                        message)
 
 
-def full_point(p: Dimensionless, th: Threshold) -> PointResult:
+def full_point(p: Dimensionless, th: Threshold, guess: PointResult | None = None
+               ) -> PointResult:
     """State from the direct steady solvers, given the row's ``Q_s``.
 
     A failed threshold makes every point of its row ``failed`` with the threshold's reason.
+    ``guess``, a neighbouring point of the row, gives the first velocity of a wave solve
+    when it is motile (its length is no better a start for a static solve than the
+    eps -> 0 state, whose profiles match their length).
     """
     from .axoplasm.steady import classify_steady
 
     if not th.status.success:
         return _failed(p, th, th.status, f"stalling threshold failed: {th.message}")
-    return _from_solver(p, th, classify_steady(p, Q_s=th.Q_s))
+    V_guess = None
+    if guess is not None and guess.state is State.MOTILE and math.isfinite(guess.velocity):
+        V_guess = guess.velocity
+    return _from_solver(p, th, classify_steady(p, Q_s=th.Q_s, V_guess=V_guess))
 
 
 def simulation_point(p: Dimensionless, th: Threshold) -> PointResult:
@@ -225,7 +235,7 @@ ROUTES: dict[str, Route] = {
     "metamodel": Route("metamodel", "meta-model of Sec. II.H (closed form)",
                        metamodel_threshold, metamodel_point, neurite_state_metamodel),
     "full": Route("full", "direct steady-state solvers of the full model",
-                  full_threshold, full_point, full_neurite),
+                  full_threshold, full_point, full_neurite, continuation=True),
     "simulation": Route("simulation", "time-dependent solver, long-time limit",
                         full_threshold, simulation_point, simulation_neurite),
     "motors": Route("motors", "three-field model with motor dynamics (travelling waves)",

@@ -273,3 +273,23 @@ def test_dask_workers_get_the_allocator_settings(tmp_path):
         names = client.run(lambda dask_worker: sorted(dask_worker.plugins))
         assert all("neurogel-allocator" in v for v in names.values())
         assert all(client.run(tune_allocator).values())
+
+
+def test_a_continuing_route_is_given_the_previous_point_of_its_row(monkeypatch):
+    seen: list[tuple[float, float | None]] = []
+
+    def point(p, th, guess=None):
+        seen.append((p.Q, None if guess is None else guess.Q_gc))
+        return routes.PointResult(State.COLLAPSE, 0.0, math.nan, p.Qmu, th.Q_s, p.Q,
+                                  Status.SUCCESS, "ok")
+
+    fake = routes.Route("fake", "test", routes.eps0_threshold, point, continuation=True)
+    monkeypatch.setattr(engine, "get_method", lambda name: fake)
+    grid = Grid(Dimensionless(), (parse_axis("Q=0.01:0.03:3"), parse_axis("eps=1e-3:1e-2:2")))
+    engine.PointMethod("eps0").evaluate(grid.block(((0, 3), (0, 2))))
+    by_row: dict[int, list[tuple[float, float | None]]] = {}
+    for k, item in enumerate(seen):
+        by_row.setdefault(k % 2, []).append(item)
+    for row in by_row.values():  # each point is given the one before it in Q (Q_gc = Q here)
+        assert row[0][1] is None
+        assert [g for _, g in row[1:]] == [q for q, _ in row[:-1]]

@@ -64,6 +64,7 @@ class SteadyClassification(SolverResult):
 
 
 def classify_steady(p: Dimensionless, Q_s: float | None = None,
+                    V_guess: float | None = None,
                     **opts: object) -> SteadyClassification:
     """Collapse, static or motile at the load ``p.Q``, with the length or the velocity.
 
@@ -74,6 +75,9 @@ def classify_steady(p: Dimensionless, Q_s: float | None = None,
     Q_s : float, optional
         The stalling threshold at these ``(w, a, eps, Qc, Qmu)`` if already known (a sweep
         over ``Q`` computes it once); computed otherwise.
+    V_guess : float, optional
+        First velocity of the wave solve (a sweep passes that of the neighbouring motile
+        point of its row: continuation in ``Q``).
     **opts
         :class:`~neurogel.axoplasm.collocation.Resolution` options.
 
@@ -107,7 +111,7 @@ def classify_steady(p: Dimensionless, Q_s: float | None = None,
         if s.success:
             return SteadyClassification(State.STATIC, s.length, 0.0, Q_s, s.status, s.message)
         return SteadyClassification(State.FAILED, math.nan, math.nan, Q_s, s.status, s.message)
-    wave = solve_travelling_wave(p, **opts)
+    wave = solve_travelling_wave(p, V_guess=V_guess, **opts)
     if wave.success:
         return SteadyClassification(State.MOTILE, math.inf, wave.velocity, Q_s, wave.status,
                                     wave.message)

@@ -104,8 +104,10 @@ class BlockTask:
             object.__setattr__(self, "evaluator", PointMethod(self.evaluator))
 
 
-def _evaluate(method: Any, p: Any, th: Threshold) -> PointResult:
+def _evaluate(method: Any, p: Any, th: Threshold, guess: PointResult | None) -> PointResult:
     try:
+        if method.continuation:
+            return method.point(p, th, guess=guess)
         return method.point(p, th)
     except Exception as exc:  # a solver bug must not take the sweep down: record it
         return PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc,
@@ -126,7 +128,8 @@ class PointMethod:
     """Evaluator of a per-point method of :data:`~neurogel.sweep.methods.METHODS`.
 
     The stalling threshold is computed once per distinct ``(w, a, eps, Qc, Qmu)`` in the
-    block, and its wall time is shared equally among the points that use it.
+    block, and its wall time is shared equally among the points that use it.  A route with
+    ``continuation`` is given the previous point of the same row as its ``guess``.
     """
 
     method: str
@@ -159,6 +162,7 @@ class PointMethod:
         keys = [threshold_key(p) for p in points]
         users = Counter(keys)
         thresholds: dict[tuple[float, ...], tuple[Threshold, float]] = {}
+        last: dict[tuple[float, ...], PointResult] = {}  # the previous point of each row
         for ix, p, key in zip(indices, points, keys, strict=True):
             if key not in thresholds:
                 t0 = time.perf_counter()
@@ -166,7 +170,8 @@ class PointMethod:
                 thresholds[key] = (th, (time.perf_counter() - t0) / users[key])
             th, th_share = thresholds[key]
             t0 = time.perf_counter()
-            r = _evaluate(method, p, th)
+            r = _evaluate(method, p, th, last.get(key))
+            last[key] = r
             elapsed = time.perf_counter() - t0 + th_share
             out["state"][ix] = r.state.value
             out["length"][ix] = r.length
