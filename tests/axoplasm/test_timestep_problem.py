@@ -70,6 +70,7 @@ def test_step_limit_is_a_failure_status_not_a_state():
     res = simulate(AxoplasmProblem(FAST, l0=10.0, t_end=10.0), n_cells=16, max_steps=5)
     assert res.status is Status.MAX_ITERATIONS and not res.success
     assert res.state is State.FAILED and "max_steps" in res.message
+    assert math.isnan(res.velocity)  # a failed run reports no velocity
 
 
 def test_non_finite_coupling_fails_with_status():

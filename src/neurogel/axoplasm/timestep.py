@@ -211,7 +211,8 @@ class _Run:
             problem=self.problem, options=self.options,
             state=state if status.success else State.FAILED,
             length=extra.get("length", float(z[disc.il])),
-            velocity=extra.get("velocity", float(z[disc.iV])),
+            velocity=(extra.get("velocity", float(z[disc.iV])) if status.success
+                      else math.nan),  # a failed run has no velocity to report
             t_final=t, status=status, message=message,
             residual=steady_residual(disc, z) if ok else math.nan,
             rate=extra.get("rate", math.nan), error=extra.get("error", math.nan),
