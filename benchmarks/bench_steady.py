@@ -144,6 +144,11 @@ def main() -> None:
                   f" wall), relative error {err:.1e}")
             fast[name] = (t, err), ref
 
+    print("best CPU time of the repeats at the default n = 64 and tol = 1e-8 (target <= 1 ms):")
+    for name, solve in steady.items():
+        best = min(timed(lambda solve=solve: solve(tol=1e-8), 1)[0] for _ in range(reps))
+        print(f"  {name:<20} {best * 1e3:6.2f} ms")
+
     def compare(name: str, label: str, func: Callable[[], float]) -> None:
         (t, err), ref = fast[name]
         *tb, value = timed(func, 1)
