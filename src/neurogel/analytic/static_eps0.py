@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
+from scipy.special import logsumexp
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, Status, physical_kinds
@@ -114,7 +115,14 @@ def _log_mean_density(length: float, p: Dimensionless) -> float:
     c = _cosh_ratio(length - s, length, lam)
     J = half * float(np.sum(-np.expm1(-B * c) @ _GL_WEIGHTS))
     frac = 1.0 - J / length
-    return p.Qmu - p.Q + B + math.log(frac)
+    if frac > 0.5:
+        return p.Qmu - p.Q + B + math.log(frac)
+    # 1 - J/l cancels when B is large (w -> 1): use 1 - J/l = ((l - upper) + int e^{-B c}) / l,
+    # a sum of positive terms, in logarithms
+    terms = (np.log(half * _GL_WEIGHTS)[None, :] - B * c).ravel()
+    if length > upper:
+        terms = np.append(terms, math.log(length - upper))
+    return p.Qmu - p.Q + B + float(logsumexp(terms)) - math.log(length)
 
 
 def mass_residual(length: float, p: Dimensionless) -> float:

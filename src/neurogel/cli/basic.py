@@ -11,6 +11,7 @@ from ..parameters import Dimensionless
 from ..physical import PhysicalParameters
 from ..routes import get_route, route_names, static_state
 from .app import app
+from .exits import finish
 from .options import (
     AOpt,
     EpsOpt,
@@ -79,6 +80,7 @@ def state(
     st = get_route(method.value, "neurite").neurite(p)  # type: ignore[misc]
     res = {**st.to_dict(), **st.physical_values(_physical_view(p, phys).scales)}
     emit(res, as_json, f"neurite state ({method.value})")
+    finish(res["state"])
 
 
 @app.command()
@@ -100,6 +102,7 @@ def static(
     emit(out, as_json, "static length")
     if not r.success and not as_json:
         typer.echo(r.message, err=True)
+    finish(out["state"])
 
 
 @app.command()
@@ -118,3 +121,4 @@ def threshold(
                            "status": int(r.status), "message": r.message}
     out.update(r.physical_values(_physical_view(p, phys).scales))
     emit(out, as_json, "stalling threshold")
+    finish(status=out["status"])

@@ -9,11 +9,12 @@ store, execution on local processes or Dask, the phase boundaries of the (Q, eps
 
 from .engine import SweepSummary, run_sweep, summarize
 from .grid import Axis, Grid, Points, parse_axis, phase_grid, read_points
+from .lock import StoreLocked, store_lock
 from .methods import METHODS, get_method
 from .store import StoreError, open_dataset, open_store
 
 __all__ = [
-    "METHODS", "Axis", "Grid", "Points", "StoreError", "SweepSummary",
+    "METHODS", "Axis", "Grid", "Points", "StoreError", "StoreLocked", "SweepSummary",
     "get_method", "open_dataset", "open_store", "parse_axis", "phase_grid", "read_points",
-    "run_sweep", "summarize",
+    "run_sweep", "store_lock", "summarize",
 ]

@@ -232,7 +232,17 @@ def _create(path: Path, grid: SweepGrid, spec: dict[str, Any],
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     if tmp.exists():
         shutil.rmtree(tmp)
-    group = zarr.open_group(tmp, mode="w-", zarr_format=3)
+    try:
+        _fill(zarr.open_group(tmp, mode="w-", zarr_format=3), grid, spec, chunks, variables)
+        os.replace(tmp, path)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _fill(group: Any, grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...],
+          variables: dict[str, Variable]) -> None:
+    """Write the attributes, coordinates and empty data variables of a new store."""
     group.attrs.update(_attributes(grid, spec, chunks))
     coords = grid.coords()
     for name, (dim, values, *attrs) in coords.items():
@@ -245,7 +255,6 @@ def _create(path: Path, grid: SweepGrid, spec: dict[str, Any],
         attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
         group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks,
                            fill_value=fill, dimension_names=grid.dims, attributes=attributes)
-    os.replace(tmp, path)
 
 
 def _reopen(path: Path, grid: SweepGrid, spec: dict[str, Any],
