@@ -186,7 +186,6 @@ class SteadySystem:
         K[:, -1] = col
         return K
 
-
     @functools.cached_property
     def _flux_operator_inverse(self) -> Array:
         """Inverse of ``M0``: ``Dy`` with its first row replaced by ``e_0`` (the flux rows of
@@ -196,7 +195,7 @@ class SteadySystem:
         ``M0^-1 = M0s^-1 diag(1, y_s[1:])`` with the degree's cached :func:`_integration`.
         """
         Ds = chebyshev_matrix(self.mesh.n)[1]
-        stretch = Ds[:, 0] / self.mesh.Dy[:, 0]  # y_s: every entry of Ds is nonzero
+        stretch = Ds[:, 0] / self.mesh.Dy[:, 0]  # y_s: no entry of this column of Ds is 0
         stretch[0] = 1.0
         return _integration(self.mesh.n) * stretch[None, :]
 
