@@ -511,14 +511,13 @@ def momentum_velocity(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: A
     ``w v'' - a v = (1 - w) u'`` with ``v(0) = 0`` and ``v'(l) = Q - Qc``; a linear solve.
     """
     m = mesh.n + 1
-    A = p.w * mesh.Dyy / length**2
-    A[np.diag_indices(m)] -= p.a
+    A = p.w * mesh.Dyy / length**2 - p.a * np.eye(m)
     rhs = (1 - p.w) * (mesh.Dy @ u) / length
     A[0] = 0.0
     A[0, 0], rhs[0] = 1.0, 0.0
     A[-1] = mesh.Dy[-1] / length
     rhs[-1] = dQ - p.dQc
-    return lapack.dgesv(A, rhs, overwrite_a=True)[2]
+    return np.linalg.solve(A, rhs)  # complex too: the stability Jacobian uses complex steps
 
 
 def flux(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: Array, v: Array,
