@@ -48,7 +48,7 @@ def test_treat_table_output(paper_text_params):
     result = runner.invoke(app, ["treat", "--drug", "cytochalasin", "--dose", "0.9",
                                  "--params", paper_text_params])
     assert result.exit_code == 0
-    assert "cytochalasin 0.9 (high)" in result.output and "vp: 0.14 -> 0.112" in result.output
+    assert "cytochalasin 0.9 (high)" in result.output and "vp: 0.14 -> 0.07" in result.output
 
 
 @pytest.mark.parametrize(("args", "message"), [
@@ -78,11 +78,40 @@ def test_tow_diameter_and_method():
 
 
 def test_trends_json_and_text():
-    out = run_json("trends", "--only", "epothilone B", "--no-scan")
-    assert out["doses"]["epothilone B"] == 0.5
-    assert [r["verdict"] for r in out["results"]] == ["reproduced", "reproduced"]
-    result = runner.invoke(app, ["trends", "--only", "taxol high"])
+    out = run_json("trends", "--only", "epothilone B", "--n-doses", "5")
+    assert out["dose_ranges"][""] == [0.0, 1.0]
+    assert [r["verdict"] for r in out["results"]] == ["reproduced", "not testable here"]
+    assert out["counts"]["reproduced"] == 1 and out["results"][0]["method"] == "full"
+    result = runner.invoke(app, ["trends", "--only", "taxol high", "--method", "metamodel",
+                                 "--n-doses", "5"])
     assert result.exit_code == 0
-    assert "[vacuous] taxol high" in result.output and "1 negligible" in result.output
+    assert "[not testable here] taxol high" in result.output
+    assert "1 reproduced, 0 not reproduced, 1 not testable here" in result.output
     bad = runner.invoke(app, ["trends", "--only", "coffee"])
     assert bad.exit_code == 2 and "unknown trend" in bad.output
+
+
+def test_treat_dose_response_json_and_file(tmp_path):
+    out = tmp_path / "cyto.nc"
+    data = run_json("treat", "--drug", "cytochalasin", "--dose-response", "--n-doses", "5",
+                    "--out", str(out))
+    assert data["doses"] == [0.0, 0.25, 0.5, 0.75, 1.0]
+    (change,) = data["state_changes"]["full"]
+    assert (change["from"], change["to"]) == ("static", "collapse")
+    p = PAPER_DEFAULTS
+    assert change["dose"] == pytest.approx(1 - p.Qmu / p.Q_gc, abs=1e-6)  # vp x (1 - d)
+    import xarray as xr
+
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.velocity_um_per_h.attrs["units"] == "um h-1"
+    again = runner.invoke(app, ["treat", "--drug", "taxol", "--dose-response", "--out",
+                                str(out)])
+    assert again.exit_code == 2 and "exists; pass --overwrite" in again.output
+
+
+def test_treat_dose_response_table_and_errors():
+    result = runner.invoke(app, ["treat", "--drug", "BDM", "--dose-response", "--n-doses", "3"])
+    assert result.exit_code == 0, result.output
+    assert "state changes (full): static -> motile at dose" in result.output
+    bad = runner.invoke(app, ["treat", "--drug", "BDM", "--dose-response", "--dose", "0.5"])
+    assert bad.exit_code == 2 and "give no --dose" in bad.output

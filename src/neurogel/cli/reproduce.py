@@ -39,7 +39,8 @@ def reproduce(
         typer.echo(f"error: {exc}", err=True)
         raise typer.Exit(2) from None
 
-    labels = {"figures": "reproducing figures", "comparisons": "comparing with the paper"}
+    labels = {"figures": "reproducing figures", "comparisons": "comparing with the paper",
+              "drugs": "drug dose-responses"}
     with Progress() as bar:
         tasks: dict[str, TaskID] = {}
 
