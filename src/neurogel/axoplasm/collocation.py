@@ -41,7 +41,7 @@ from threadpoolctl import ThreadpoolController
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, Status
-from .mesh import ChebyshevMesh
+from .mesh import ChebyshevMesh, chebyshev_matrix
 
 __all__ = ["Unknown", "Fields", "SteadySystem", "NewtonResult", "newton", "decay_rates",
            "far_field_decay_rate", "tip_scale", "Resolution", "momentum_velocity",
@@ -123,8 +123,9 @@ class SteadySystem:
         f = self.split(z)
         u, v, J, V = f.u, f.v, f.J, f.V
         w = p.w
-        D1 = mesh.Dy / f.length
-        ux, vx, vxx, Jx = D1 @ u, D1 @ v, (mesh.Dyy @ v) / f.length**2, D1 @ J
+        m = mesh.n + 1
+        ux, vx, Jx = (mesh.Dy @ z[:3 * m].reshape(3, m).T).T / f.length  # one product
+        vxx = (mesh.Dyy @ v) / f.length**2
         Je = J * np.exp(-u)
         Fu = (1 - w) * ux - (v - V) + Je
         Fv = w * vxx - (1 + p.a) * v + V + Je
@@ -185,6 +186,109 @@ class SteadySystem:
         K[:, -1] = col
         return K
 
+    @functools.cached_property
+    def _flux_operator_inverse(self) -> Array:
+        """Inverse of ``M0``: ``Dy`` with its first row replaced by ``e_0`` (the flux rows of
+        the Jacobian are ``diag(1, 1/l, ..., 1/l) M0``, whatever the unknown).
+
+        ``Dy = diag(1 / y_s) Ds`` with the Chebyshev matrix ``Ds`` of the degree, so
+        ``M0^-1 = M0s^-1 diag(1, y_s[1:])`` with the degree's cached :func:`_integration`.
+        """
+        Ds = chebyshev_matrix(self.mesh.n)[1]
+        stretch = Ds[:, 0] / self.mesh.Dy[:, 0]  # y_s: no entry of this column of Ds is 0
+        stretch[0] = 1.0
+        return _integration(self.mesh.n) * stretch[None, :]
+
+    def factorise(self, z: Array) -> FluxEliminated | None:
+        """LU factorisation of :meth:`jacobian` at ``z`` with the flux ``J`` eliminated.
+
+        The flux rows couple ``J`` to ``u`` through a diagonal and to ``theta`` only, and ``J``
+        enters the other rows through a diagonal and the Stefan row ``J(l)``: the Schur
+        complement on ``(u, v, theta)`` costs ``O(n^2)`` given the constant inverse of the
+        flux operator, and its LU, of ``2 (n + 1) + 1`` unknowns, about a third of the full
+        one.  Returns None when the complement is singular.
+        """
+        K = self.jacobian(z)
+        m = self.mesh.n + 1
+        d = np.arange(m)
+        iJ = slice(2 * m, 3 * m)
+        length = self.split(z).length
+        scale = np.full(m, length)
+        scale[0] = 1.0
+        Kbb_inv = self._flux_operator_inverse * scale[None, :]
+        X = np.empty((m, 2 * m + 1))  # Kbb^-1 Kba: the u block is diagonal, the v block zero
+        X[:, :m] = Kbb_inv * K[2 * m + d, d][None, :]
+        X[:, m:2 * m] = 0.0
+        X[:, -1] = Kbb_inv @ K[iJ, -1]
+        coupling = np.concatenate([K[d, 2 * m + d], K[m + d, 2 * m + d]])  # Kab, diagonal
+        S = np.empty((2 * m + 1, 2 * m + 1))  # the rows and columns of (u, v, theta)
+        S[:-1, :-1], S[:-1, -1] = K[:2 * m, :2 * m], K[:2 * m, -1]
+        S[-1, :-1], S[-1, -1] = K[-1, :2 * m], K[-1, -1]
+        S[:m] -= coupling[:m, None] * X
+        S[m:2 * m] -= coupling[m:, None] * X
+        S[-1] -= K[-1, iJ] @ X
+        lu, piv, info = lapack.dgetrf(S, overwrite_a=True)
+        if info != 0:
+            return None
+        return FluxEliminated(lu, piv, Kbb_inv, X, coupling, K[-1, iJ].copy(), m)
+
+
+@dataclass(frozen=True)
+class FluxEliminated:
+    """Solver for ``K dz = r`` from :meth:`SteadySystem.factorise` (block elimination)."""
+
+    lu: Array
+    piv: Array
+    Kbb_inv: Array
+    X: Array
+    coupling: Array
+    stefan: Array
+    m: int
+
+    def solve(self, r: Array) -> Array:
+        """``dz`` with ``K dz = r``."""
+        m = self.m
+        rb = r[2 * m:3 * m]
+        y = self.Kbb_inv @ rb
+        ra = np.concatenate([r[:2 * m] - self.coupling * np.concatenate([y, y]),
+                             [r[-1] - self.stefan @ y]])
+        da, _ = lapack.dgetrs(self.lu, self.piv, ra)
+        dz = np.empty_like(r)
+        dz[:2 * m] = da[:-1]
+        dz[-1] = da[-1]
+        dz[2 * m:3 * m] = y - self.X @ da
+        return dz
+
+
+@functools.lru_cache(maxsize=64)
+def _integration(n: int) -> Array:
+    """Inverse of the Chebyshev matrix of degree ``n`` with its first row replaced by
+    ``e_0``: the indefinite integral from ``s = 0`` (read-only: cached per degree)."""
+    M = np.array(chebyshev_matrix(n)[1])
+    M[0] = 0.0
+    M[0, 0] = 1.0
+    inverse = np.linalg.inv(M)
+    inverse.flags.writeable = False
+    return inverse
+
+
+@dataclass(frozen=True)
+class DenseLU:
+    """LU factors of a dense Jacobian (systems without a structured :meth:`factorise`)."""
+
+    lu: Array
+    piv: Array
+
+    @classmethod
+    def of(cls, K: Array) -> DenseLU | None:
+        """Factorise ``K``; None when it is singular."""
+        lu, piv, info = lapack.dgetrf(K, overwrite_a=True)
+        return None if info != 0 else cls(lu, piv)
+
+    def solve(self, r: Array) -> Array:
+        """``dz`` with ``K dz = r``."""
+        return lapack.dgetrs(self.lu, self.piv, r)[0]
+
 
 @functools.cache
 def _controller() -> ThreadpoolController:
@@ -212,15 +316,30 @@ class NewtonResult(SolverResult):
     step: float
 
 
+#: A reused factorisation is kept while each step shrinks the previous one by this factor.
+_CHORD_CONTRACTION = 0.1
+#: A chord step converges only far below ``tol``: its error is linear, not quadratic, in the
+#: step, so the iteration continues to the accuracy a full Newton step below ``tol`` gives.
+_CHORD_MARGIN = 1e-3
+
+
 def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 40,
            max_theta_step: float = math.inf) -> NewtonResult:
-    """Damped Newton iteration on ``system`` from ``z0``.
+    """Damped simplified Newton iteration on ``system`` from ``z0``.
 
-    Converged when the Newton step, relative to ``1 + max|z|``, falls below ``tol``, or when
-    it has reached the round-off floor of the collocation operators: below ``1e-6`` and no
-    longer shrinking (the fast-converging steps before it have settled the solution; the
-    floor grows like ``n^4 / l^2``).  A step is halved until the residual norm decreases (at
-    most 30 times).  ``max_theta_step`` bounds the change of the scalar unknown per step.
+    The LU factorisation of the Jacobian (:meth:`SteadySystem.factorise`, a dense LU for
+    other systems) is reused across iterations (chord steps) while each step is at most
+    :data:`_CHORD_CONTRACTION` of the previous one and lowers the residual; otherwise the
+    Jacobian is refactorised at the current iterate and a full Newton step is taken.
+    ``max_iter`` bounds the number of factorisations (``iterations`` counts every step).
+
+    Converged when a full Newton step, relative to ``1 + max|z|``, falls below ``tol`` (a
+    chord step below ``_CHORD_MARGIN * tol``, or below ``tol`` once the chord steps no
+    longer contract), or when a full Newton step has reached the round-off floor of the
+    collocation operators: below ``1e-6`` and no longer shrinking (the fast-converging steps
+    before it have settled the solution; the floor grows like ``n^4 / l^2``).  A full Newton
+    step is halved until the residual norm decreases (at most 30 times).
+    ``max_theta_step`` bounds the change of the scalar unknown per step.
     """
     with single_threaded():
         return _newton(system, z0, tol, max_iter, max_theta_step)
@@ -236,24 +355,51 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
                             + " The initial iterate is not finite.", 0, fnorm, step)
+    factors: FluxEliminated | DenseLU | None = None
+    factorisations = steps = 0
     with np.errstate(all="ignore"):
-        for it in range(1, max_iter + 1):
-            lu, piv, info = lapack.dgetrf(system.jacobian(z), overwrite_a=True)
-            if info != 0:
-                return NewtonResult(z, Status.CONVERGENCE_FAILURE,
-                                    MESSAGES[Status.CONVERGENCE_FAILURE]
-                                    + " The Jacobian is singular.", it, fnorm, step)
-            dz, _ = lapack.dgetrs(lu, piv, -F)
+        while factorisations < max_iter or factors is not None:
+            steps += 1
+            fresh = factors is None
+            if fresh:
+                factorisations += 1
+                factors = (system.factorise(z) if isinstance(system, SteadySystem)
+                           else DenseLU.of(system.jacobian(z)))
+                if factors is None:
+                    return NewtonResult(z, Status.CONVERGENCE_FAILURE,
+                                        MESSAGES[Status.CONVERGENCE_FAILURE]
+                                        + " The Jacobian is singular.", steps, fnorm, step)
+            dz = factors.solve(-F)
             if not np.all(np.isfinite(dz)):
-                return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE], it,
+                if not fresh:
+                    factors = None
+                    continue
+                return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE], steps,
                                     fnorm, step)
             if abs(dz[-1]) > max_theta_step:
                 dz *= max_theta_step / abs(dz[-1])
-            previous, step = step, float(np.max(np.abs(dz)) / (1.0 + np.max(np.abs(z))))
-            if step < tol or (step < 1e-6 and step > 0.25 * previous):
+            size = float(np.max(np.abs(dz)) / (1.0 + np.max(np.abs(z))))
+            if not fresh and size > _CHORD_CONTRACTION * step:
+                if step < tol:  # the round-off floor of the chord steps
+                    return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
+                                        fnorm, step)
+                factors = None  # the chord contracts too slowly: refactorise here
+                continue
+            previous, step = step, size
+            converged = step < tol if fresh else step < _CHORD_MARGIN * tol
+            if converged or (fresh and step < 1e-6 and step > 0.25 * previous):
                 z = z + dz
-                return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], it,
+                return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
                                     float(np.linalg.norm(system.residual(z))), step)
+            if not fresh:
+                trial = z + dz
+                Ft = system.residual(trial)
+                ftn = float(np.linalg.norm(Ft))
+                if math.isfinite(ftn) and ftn < fnorm:
+                    z, F, fnorm = trial, Ft, ftn
+                else:
+                    step, factors = previous, None
+                continue
             lam = 1.0
             for _ in range(30):
                 trial = z + lam * dz
@@ -264,14 +410,16 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
                 lam /= 2.0
             else:
                 if step < 1e-6:
-                    return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], it, fnorm,
-                                        step)
+                    return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
+                                        fnorm, step)
                 return NewtonResult(z, Status.CONVERGENCE_FAILURE,
                                     MESSAGES[Status.CONVERGENCE_FAILURE]
-                                    + " No descent along the Newton direction.", it, fnorm,
+                                    + " No descent along the Newton direction.", steps, fnorm,
                                     step)
+            if lam < 1.0:
+                factors = None  # a damped step: the next Jacobian differs too much
             z, F, fnorm = trial, Ft, ftn
-    return NewtonResult(z, Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS], max_iter,
+    return NewtonResult(z, Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS], steps,
                         fnorm, step)
 
 
@@ -369,7 +517,7 @@ def momentum_velocity(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: A
     A[0, 0], rhs[0] = 1.0, 0.0
     A[-1] = mesh.Dy[-1] / length
     rhs[-1] = dQ - p.dQc
-    return np.linalg.solve(A, rhs)
+    return np.linalg.solve(A, rhs)  # complex too: the stability Jacobian uses complex steps
 
 
 def flux(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: Array, v: Array,
