@@ -3,7 +3,6 @@ stability, phase)."""
 
 from __future__ import annotations
 
-import math
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Any
@@ -14,7 +13,7 @@ import typer
 from ..limits import check_memory, simulation_bytes, sweep_bytes
 from ..motors import METHODS, MotorParameters, MotorProblem, simulate
 from ..motors.phase import AXES, ROUTES, phase_diagram
-from ..motors.stability import fastest_mode, threshold
+from ..motors.stability import instability
 from ..motors.steady import static_state
 from ..motors.waves import travelling_wave
 from ..outputs import check_output, write_output
@@ -136,12 +135,12 @@ def stability_command(
     """Contractility threshold and selected wavelength of the homogeneous cortex."""
     p, _ = build_params(params, a=a, eps=eps, w=w, Qc=Qc)
     m = _motors(D, tau_c, 1.0)
-    th = threshold(p, m)
-    k, s = fastest_mode(p, m) if p.Qc > th.Qc else (math.nan, math.nan)
+    out = instability(p, m)
+    th = out.threshold
     emit(dict(Qc_star=th.Qc, kind=th.kind, k_critical=th.k, wavelength=th.wavelength,
-              hopf_frequency=th.frequency, Qc=p.Qc, unstable=bool(p.Qc > th.Qc),
-              k_fastest=k, growth_rate=s,
-              fastest_wavelength=2 * math.pi / k if k == k else math.nan),
+              hopf_frequency=th.frequency, Qc=out.Qc, unstable=out.unstable,
+              k_fastest=out.k_fastest, growth_rate=out.growth_rate,
+              fastest_wavelength=out.fastest_wavelength),
          as_json, "contractile instability")
 
 

@@ -139,7 +139,7 @@ class ExplorerApp:
         self.phase_status = pn.pane.HTML("", css_classes=["ng-phase-status-pane"], width=0,
                                          height=0, margin=0)
         self._phase_src = {code: ColumnDataSource(dict(left=[], right=[], bottom=[], top=[]))
-                           for code in (-1, 0, 1, 2)}
+                           for code in plots.CODE_COLOURS}
         self._point_src = ColumnDataSource(dict(x=[], y=[]))
         self.phase_pane = pn.pane.Bokeh(plots.phase_figure(self._phase_src, self._point_src))
         self._loads_src = ColumnDataSource(dict(x=[], y=[], name=[], colour=[]))

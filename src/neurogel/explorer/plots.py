@@ -20,7 +20,8 @@ __all__ = ["STATE_COLOURS", "LEGEND", "phase_figure", "loads_figure", "track_fig
 #: Colours of the states in every view (the package palette, :mod:`neurogel.plotting`).
 STATE_COLOURS = {st: colour_of(st) for st in (State.COLLAPSE, State.STATIC, State.MOTILE)}
 _INVALID = colour_of(State.FAILED)
-_CODE_COLOURS = {INVALID: _INVALID, **{STATE_CODES[st]: c for st, c in STATE_COLOURS.items()}}
+#: Fill colour of each code of a phase diagram (the states' codes and INVALID).
+CODE_COLOURS = {INVALID: _INVALID, **{STATE_CODES[st]: c for st, c in STATE_COLOURS.items()}}
 
 #: HTML legend of the phase diagram.
 LEGEND = " ".join(
@@ -42,7 +43,7 @@ def phase_figure(cells: dict[int, ColumnDataSource], point: ColumnDataSource,
                  tools="pan,wheel_zoom,box_zoom,reset,save")
     for code, src in cells.items():
         fig.quad(left="left", right="right", bottom="bottom", top="top", source=src,
-                 fill_color=_CODE_COLOURS[code], line_color=None)
+                 fill_color=CODE_COLOURS[code], line_color=None)
     fig.scatter("x", "y", source=point, marker="star", size=18, fill_color="black",
                 line_color="white")
     return fig

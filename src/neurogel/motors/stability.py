@@ -36,7 +36,7 @@ from ..parameters import Dimensionless
 from .parameters import MotorParameters
 
 __all__ = ["growth_matrix", "dispersion", "growth_rate", "Threshold", "threshold",
-           "fastest_mode", "unstable"]
+           "fastest_mode", "unstable", "Instability", "instability"]
 
 Array = NDArray[np.float64]
 
@@ -174,3 +174,36 @@ def fastest_mode(p: Dimensionless, m: MotorParameters) -> tuple[float, float]:
 def unstable(p: Dimensionless, m: MotorParameters) -> bool:
     """True when the homogeneous cortex is linearly unstable at ``p.Qc``."""
     return p.Qc > threshold(p, m).Qc
+
+
+@dataclass(frozen=True)
+class Instability:
+    """The contractile instability of the homogeneous cortex at the contractility ``p.Qc``.
+
+    ``threshold`` is :func:`threshold`; when ``p.Qc`` exceeds it, ``k_fastest`` and
+    ``growth_rate`` are those of :func:`fastest_mode` and ``fastest_wavelength`` is
+    ``2 pi / k_fastest``; below it those three are NaN (no mode grows).
+    """
+
+    threshold: Threshold
+    Qc: float
+    unstable: bool
+    k_fastest: float
+    growth_rate: float
+    fastest_wavelength: float
+
+
+def instability(p: Dimensionless, m: MotorParameters) -> Instability:
+    """Threshold, and the fastest growing mode where the cortex is unstable at ``p.Qc``.
+
+    Examples
+    --------
+    >>> out = instability(Dimensionless(eps=1.0, Qc=5.0), MotorParameters(D=0.1))
+    >>> out.unstable, bool(out.fastest_wavelength > 0)
+    (True, True)
+    """
+    th = threshold(p, m)
+    if p.Qc > th.Qc:
+        k, s = fastest_mode(p, m)
+        return Instability(th, p.Qc, True, k, s, 2.0 * math.pi / k)
+    return Instability(th, p.Qc, False, math.nan, math.nan, math.nan)
