@@ -54,8 +54,17 @@ def test_protocol_never_overwrites_an_output(tmp_path):
     out = tmp_path / "run.nc"
     out.write_text("keep")
     res = runner.invoke(app, ["protocol", str(_file(tmp_path)), "--out", str(out)])
-    assert res.exit_code == 2 and "exists" in res.output
+    assert res.exit_code == 2 and "exists" in res.output and "--overwrite" in res.output
     assert out.read_text() == "keep"
+    link = tmp_path / "link.nc"
+    link.symlink_to(out)
+    res = runner.invoke(app, ["protocol", str(_file(tmp_path)), "--out", str(link)])
+    assert res.exit_code == 2 and "symbolic link" in res.output and out.read_text() == "keep"
+    res = runner.invoke(app, ["protocol", str(_file(tmp_path)), "--out", str(out),
+                              "--overwrite"])
+    assert res.exit_code == 0
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.length.attrs["units"] == "um"
 
 
 def test_a_bad_protocol_file_exits_2_naming_the_problem(tmp_path):

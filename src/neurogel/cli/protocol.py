@@ -7,25 +7,14 @@ bad input (the file is refused before any work).
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
+from ..outputs import check_output, write_output
 from .app import app
-from .options import JsonOpt, emit, guarded
-
-
-def _write_new(path: Path, write: Callable[[Path], Any]) -> str:
-    """Write through ``write`` to a path that does not exist yet (never overwrite, never
-    follow a link)."""
-    if path.is_symlink() or path.exists():
-        raise ValueError(f"output {str(path)!r} exists; remove it or choose another name")
-    if not path.parent.is_dir():
-        raise ValueError(f"output folder {str(path.parent)!r} does not exist")
-    write(path)
-    return str(path)
+from .options import JsonOpt, OverwriteOpt, emit, guarded
 
 
 @app.command()
@@ -39,6 +28,7 @@ def protocol(
         "--plot", help="Draw length, tip velocity and tip force over time (PNG/PDF).")] = None,
     n_cells: Annotated[int | None, typer.Option(
         "--n-cells", help="Finite volumes (overrides the file's [run] n_cells).")] = None,
+    overwrite: OverwriteOpt = False,
     as_json: JsonOpt = False,
 ) -> None:
     """Run the coupled neurite through the events of FILE: length (um), tip velocity (um/h),
@@ -49,9 +39,9 @@ def protocol(
 
     if out is not None and out.suffix != ".nc":
         raise ValueError(f"--out must end in .nc, got {str(out)!r}")
-    for path in (out, plot):
-        if path is not None and (path.is_symlink() or path.exists()):
-            raise ValueError(f"output {str(path)!r} exists; remove it or choose another name")
+    for path, option in ((out, "--out"), (plot, "--plot")):
+        if path is not None:
+            check_output(path, option=option, overwrite=overwrite)
     spec = read_protocol(file)
     options = spec.options
     if n_cells is not None:
@@ -66,12 +56,14 @@ def protocol(
         "final_length_um": float(ds.length.values[-1]) if ds.time.size else None,
         "final_velocity_um_per_h": float(ds.velocity.values[-1]) if ds.time.size else None}
     if out is not None:
-        summary["out"] = _write_new(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"))
+        summary["out"] = str(write_output(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"),
+                                          option="--out", overwrite=overwrite))
     if plot is not None:
         from ..neurite.protocol_plot import plot_protocol
 
         figure = plot_protocol(ds)
-        summary["plot"] = _write_new(plot, lambda p: figure.savefig(p, dpi=120))
+        summary["plot"] = str(write_output(plot, lambda p: figure.savefig(p, dpi=120),
+                                           option="--plot", overwrite=overwrite))
     emit(summary, as_json, "protocol run")
     if not result.success:
         raise typer.Exit(code=1)

@@ -11,9 +11,9 @@ from typing import Annotated, Any
 
 import typer
 
+from ..outputs import check_output, write_output
 from .app import app
-from .options import JsonOpt, emit, guarded
-from .protocol import _write_new
+from .options import JsonOpt, OverwriteOpt, emit, guarded
 
 
 def _protocols(pairs: list[str]) -> dict[str, Path]:
@@ -60,6 +60,7 @@ def fit_traces(
         "--out", help="Write data, fitted runs and band (.nc).")] = None,
     plot: Annotated[Path | None, typer.Option(
         "--plot", help="Draw data against the fitted runs (PNG/PDF).")] = None,
+    overwrite: OverwriteOpt = False,
     as_json: JsonOpt = False,
 ) -> None:
     """Fit Table I parameters to measured length traces, each run under its protocol: least
@@ -74,9 +75,9 @@ def fit_traces(
 
     if out is not None and out.suffix != ".nc":
         raise ValueError(f"--out must end in .nc, got {str(out)!r}")
-    for path in (out, plot):
-        if path is not None and (path.is_symlink() or path.exists()):
-            raise ValueError(f"output {str(path)!r} exists; remove it or choose another name")
+    for path, option in ((out, "--out"), (plot, "--plot")):
+        if path is not None:
+            check_output(path, option=option, overwrite=overwrite)
     traces = read_traces(data)
     protocols = {n: read_protocol(p).protocol for n, p in _protocols(protocol).items()}
     if not protocols:
@@ -110,12 +111,14 @@ def fit_traces(
     if (out is not None or plot is not None) and res.success:
         ds = trace_curves(cal, res.values, samples)
         if out is not None:
-            result["out"] = _write_new(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"))
+            result["out"] = str(write_output(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"),
+                                             option="--out", overwrite=overwrite))
         if plot is not None:
             from ..uq.trace_plot import plot_trace_fit
 
             figure = plot_trace_fit(ds, f"fit of {', '.join(res.names)}")
-            result["plot"] = _write_new(plot, lambda p: figure.savefig(p, dpi=120))
+            result["plot"] = str(write_output(plot, lambda p: figure.savefig(p, dpi=120),
+                                              option="--plot", overwrite=overwrite))
     emit(result, as_json, f"fit of {', '.join(res.names)} to {len(traces)} trace(s)")
     if not res.success:
         raise typer.Exit(code=1)
