@@ -109,18 +109,16 @@ def _log_mean_density(length: float, p: Dimensionless) -> float:
     # and beyond 40 lam it is below e^-40 of its tip value
     upper = min(length, 40.0 * lam)
     n_panels = max(1, math.ceil(upper / lam))
-    edges = np.linspace(0.0, upper, n_panels + 1)
-    half = 0.5 * np.diff(edges)
-    s = (edges[:-1] + half)[:, None] + half[:, None] * _GL_NODES[None, :]
+    half = 0.5 * upper / n_panels
+    s = half * ((2.0 * np.arange(n_panels) + 1.0)[:, None] + _GL_NODES[None, :])
     c = _cosh_ratio(length - s, length, lam)
-    weights = half[:, None] * _GL_WEIGHTS[None, :]
-    J = float(np.sum(weights * -np.expm1(-B * c)))
+    J = half * float(np.sum(-np.expm1(-B * c) @ _GL_WEIGHTS))
     frac = 1.0 - J / length
     if frac > 0.5:
         return p.Qmu - p.Q + B + math.log(frac)
     # 1 - J/l cancels when B is large (w -> 1): use 1 - J/l = ((l - upper) + int e^{-B c}) / l,
     # a sum of positive terms, in logarithms
-    terms = np.log(weights.ravel()) - B * c.ravel()
+    terms = (np.log(half * _GL_WEIGHTS)[None, :] - B * c).ravel()
     if length > upper:
         terms = np.append(terms, math.log(length - upper))
     top = float(np.max(terms))  # log-sum-exp, shifted by the largest term
