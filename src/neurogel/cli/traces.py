@@ -37,9 +37,9 @@ def fit_traces(
     fit_: Annotated[list[str], typer.Option(
         "--fit", help="Fitted parameter NAME=LOW:HIGH[:DIST] (log-uniform is fitted in the "
         "logarithm); repeatable.")],
-    x0: Annotated[list[float] | None, typer.Option(
-        "--x0", help="Starting value of each --fit parameter, in order (Table I units); "
-        "default: the best of a scan of the bounds.")] = None,
+    x0: Annotated[list[str] | None, typer.Option(
+        "--x0", help="Starting value of each --fit parameter, in order, with its unit (e.g. "
+        "'9 Pa'); default: the best of a scan of the bounds.")] = None,
     starts: Annotated[int, typer.Option("--starts", min=1,
                                         help="Points of the starting scan.")] = 8,
     l0: Annotated[str | None, typer.Option(
@@ -69,9 +69,11 @@ def fit_traces(
 
     from ..axoplasm import SolverOptions
     from ..neurite.protocol_file import read_protocol
+    from ..physical import to_si
     from ..uq.calibrate import fit, posterior
     from ..uq.space import ParameterSpace
     from ..uq.traces import TraceCalibration, read_traces, trace_curves
+    from .fitting import fit_summary, fit_table
 
     if out is not None and out.suffix != ".nc":
         raise ValueError(f"--out must end in .nc, got {str(out)!r}")
@@ -90,24 +92,17 @@ def fit_traces(
     cal = TraceCalibration(space, traces, protocols, SolverOptions(n_cells=n_cells, rtol=1e-8,
                                                                   atol=1e-10),
                            run, workers=workers, scheduler=scheduler)
-    result: dict[str, Any] = {}
     res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3,
-              x0=None if x0 is None else np.asarray(x0, dtype=float))
-    for name, unit in zip(res.names, res.units, strict=True):
-        lo, hi = res.interval(name) if res.success else (np.nan, np.nan)
-        result[f"{name} ({unit})"] = (f"{res.value(name):.6g} +- {res.stddev(name):.3g} "
-                                      f"(95%: {lo:.6g} .. {hi:.6g})")
-    result.update(chi2=res.chi2, dof=res.dof, evaluations=res.nfev,
-                  status=int(res.status), message=res.message)
-    samples = None
+              x0=None if x0 is None else np.array(
+                  [to_si(name, value) for name, value in zip(space.names, x0, strict=True)]))
+    samples = post = None
     if mcmc and res.success:
         post = posterior(cal, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
-        for j, name in enumerate(res.names):
-            q = post["quantile"].values[:, j]
-            result[f"posterior {name}"] = f"median {q[1]:.6g} (95%: {q[0]:.6g} .. {q[2]:.6g})"
-        result["acceptance"] = post.attrs["acceptance_fraction"]
         draws = post["samples"].values
         samples = draws[:: max(draws.shape[0] // 40, 1)]
+    result = fit_summary(res, post)
+    result.update(chi2=res.chi2, dof=res.dof, evaluations=res.nfev,
+                  status=int(res.status), message=res.message)
     if (out is not None or plot is not None) and res.success:
         ds = trace_curves(cal, res.values, samples)
         if out is not None:
@@ -119,6 +114,7 @@ def fit_traces(
             figure = plot_trace_fit(ds, f"fit of {', '.join(res.names)}")
             result["plot"] = str(write_output(plot, lambda p: figure.savefig(p, dpi=120),
                                               option="--plot", overwrite=overwrite))
-    emit(result, as_json, f"fit of {', '.join(res.names)} to {len(traces)} trace(s)")
+    emit(result if as_json else fit_table(result), as_json,
+         f"fit of {', '.join(res.names)} to {len(traces)} trace(s)")
     if not res.success:
         raise typer.Exit(code=1)

@@ -223,6 +223,7 @@ def fit(
     from ..uq.calibrate import CalibrationProblem, posterior
     from ..uq.calibrate import fit as run_fit
     from ..uq.observations import read_observations
+    from .fitting import fit_summary, fit_table
 
     space = _space(fit_, dist, params, fix, option="--fit")
     _check(overwrite, out=out, posterior_out=posterior_out if mcmc else None)
@@ -230,30 +231,15 @@ def fit(
     problem = CalibrationProblem(space, obs, route.value)
     res = run_fit(problem, n_starts=starts, seed=seed)
     _write(res.to_dataset(obs), out, overwrite)
-    fitted = {name: {"value": v, "std": s, "unit": unit}
-              for name, unit, v, s in zip(res.names, res.units, res.values, res.std, strict=True)}
-    result: dict[str, Any] = {"parameters": fitted, "chi2": res.chi2, "dof": res.dof,
-                              "Qmu": res.groups.get("Qmu"), "status": int(res.status),
-                              "message": res.message}
+    post = None
     if mcmc and res.success:
         post = posterior(problem, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
         _write(post, posterior_out, overwrite, "--posterior-out")
-        result["posterior"] = {}
-        for name, unit in zip(res.names, res.units, strict=True):
-            c = post.sel(parameter=name)
-            q = c["quantile"].values
-            result["posterior"][name] = {"mean": float(c["mean"]), "std": float(c["std"]),
-                                         "q2.5": float(q[0]), "q97.5": float(q[2]),
-                                         "unit": unit}
-        result["acceptance"] = post.attrs["acceptance_fraction"]
+    result = fit_summary(res, post)
+    result.update({"chi2": res.chi2, "dof": res.dof, "Qmu": res.groups.get("Qmu"),
+                   "status": int(res.status), "message": res.message})
     if as_json:
         emit(result, True)
     else:
-        table = {f"{n} ({f['unit']})": f"{f['value']:.6g} +- {f['std']:.3g}"
-                 for n, f in fitted.items()}
-        table.update({k: v for k, v in result.items() if k not in ("parameters", "posterior")})
-        for n, c in result.get("posterior", {}).items():
-            table[f"posterior {n} ({c['unit']})"] = (
-                f"{c['mean']:.6g} +- {c['std']:.3g} (95%: {c['q2.5']:.6g} .. {c['q97.5']:.6g})")
-        emit(table, False, f"fit of {', '.join(res.names)} ({route.value})")
+        emit(fit_table(result), False, f"fit of {', '.join(res.names)} ({route.value})")
     finish(status=int(res.status))
