@@ -20,10 +20,47 @@ import xarray as xr
 
 from .parameters import ParameterError
 
-__all__ = ["CONVENTIONS", "conform", "write_dataset"]
+__all__ = ["CONVENTIONS", "conform", "split_mixed_units", "write_dataset"]
 
 #: The version of the CF conventions the files follow.
 CONVENTIONS = "CF-1.10"
+
+
+def split_mixed_units(ds: xr.Dataset) -> xr.Dataset:
+    """One variable per label where the unit changes along a dimension.
+
+    A dimension ``d`` with a text coordinate ``d_unit`` (one unit per label, e.g. the fitted
+    parameters ``parameter`` with ``parameter_unit``) makes every numeric variable along
+    ``d`` that has no ``units`` of its own into one variable ``<name>_<label>`` per label,
+    with that label's unit: CF gives a variable a single unit.
+
+    Examples
+    --------
+    >>> ds = xr.Dataset({"value": ("parameter", [90.0, 7.0])},
+    ...                 coords={"parameter": ["chi_cbar", "L"],
+    ...                         "parameter_unit": ("parameter", ["Pa", "um"])})
+    >>> out = split_mixed_units(ds)
+    >>> out.value_chi_cbar.attrs["units"], float(out.value_L), "value" in out
+    ('Pa', 7.0, False)
+    """
+    out = ds.copy()
+    for dim in list(ds.dims):
+        unit_name = f"{dim}_unit"
+        if unit_name not in ds.coords or ds.coords[unit_name].dims != (dim,):
+            continue
+        labels = [str(v) for v in ds.coords[dim].values] if dim in ds.coords \
+            else [str(i) for i in range(ds.sizes[dim])]
+        units = [str(u) for u in ds.coords[unit_name].values]
+        for name in list(ds.data_vars):
+            var = ds[name]
+            if dim not in var.dims or var.dtype.kind not in "iufc" or "units" in var.attrs:
+                continue
+            for i, (label, unit) in enumerate(zip(labels, units, strict=True)):
+                attrs = {**var.attrs, "units": unit,
+                         "long_name": f"{var.attrs.get('long_name', name)}: {label}"}
+                out[f"{name}_{label}"] = var.isel({dim: i}, drop=True).assign_attrs(attrs)
+            out = out.drop_vars(name)
+    return out
 
 
 def conform(ds: xr.Dataset) -> xr.Dataset:
@@ -38,7 +75,7 @@ def conform(ds: xr.Dataset) -> xr.Dataset:
     >>> str(out.ok.dtype), out.ok.attrs["flag_meanings"], out.attrs["Conventions"]
     ('int8', 'false true', 'CF-1.10')
     """
-    out = ds.copy()
+    out = split_mixed_units(ds)
     for name in list(out.variables):
         attrs = dict(out.variables[name].attrs)
         if out.variables[name].dtype == bool:

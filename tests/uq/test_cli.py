@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import warnings
+from pathlib import Path
 
 import pytest
 import xarray as xr
@@ -61,7 +62,11 @@ def test_fit_with_mcmc(tmp_path):
                                      "--steps", "60", "--burn", "20", "--posterior-out",
                                      str(post), "--json"]))
     assert data["posterior"]["chi_cbar"]["unit"] == "Pa"
-    assert xr.open_dataset(post, engine="h5netcdf")["samples"].shape == (16 * 40, 1)
+    with xr.open_dataset(post, engine="h5netcdf") as ds:   # CF: one unit per variable
+        assert ds["samples_chi_cbar"].shape == (16 * 40,)
+        assert ds["samples_chi_cbar"].attrs["units"] == "Pa" and "samples" not in ds
+        assert ds.attrs["Conventions"].startswith("CF-")
+        assert all("units" in v.attrs for v in ds.data_vars.values())
 
 
 @pytest.mark.parametrize(("args", "message"), [
@@ -118,3 +123,22 @@ def test_uq_store_resumes_and_refuses_another_sample(tmp_path):
     assert again["summary"]["data_vars"] == first["summary"]["data_vars"]
     other = runner.invoke(app, [*args[:4], "3", *args[5:]])
     assert other.exit_code == 2 and "other parameters or settings" in other.output
+
+
+def test_uq_outputs_are_cf(tmp_path):
+    """Every numeric variable of the uq, sensitivity and fit files has units (one each)."""
+    obs = Path(__file__).parents[2] / "examples" / "data" / "observations.csv"
+    runs = {"uq.nc": ["uq", "--n", "40", "--seed", "1"], "sobol.nc": ["sensitivity", "--n", "8"],
+            "fit.nc": ["fit", "--data", str(obs), "--fit", "sigma_mu=-90Pa:90Pa"]}
+    for name, args in runs.items():
+        out = tmp_path / name
+        res = runner.invoke(app, [*args, "--out", str(out)])
+        assert res.exit_code == 0, res.output
+        with xr.open_dataset(out, engine="h5netcdf") as ds:
+            assert ds.attrs["Conventions"].startswith("CF-")
+            numeric = [v for v in ds.variables.values() if v.dtype.kind in "iufc"]
+            assert numeric and all("units" in v.attrs and "long_name" in v.attrs
+                                   for v in numeric), name
+    with xr.open_dataset(tmp_path / "fit.nc", engine="h5netcdf") as ds:
+        assert ds["value_sigma_mu"].attrs["units"] == "Pa"
+        assert ds["observed_0"].attrs["units"] == "um/h"

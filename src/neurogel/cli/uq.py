@@ -109,9 +109,9 @@ def _check(overwrite: bool, **targets: Path | None) -> None:
 
 def _write(ds: Any, out: Path | None, overwrite: bool, option: str = "--out") -> None:
     if out is not None:
-        from ..uq.io import save_dataset
+        from ..cf import write_dataset
 
-        write_output(out, lambda tmp: save_dataset(ds, tmp), option=option,
+        write_output(out, lambda tmp: write_dataset(ds, tmp), option=option,
                      overwrite=overwrite)
 
 

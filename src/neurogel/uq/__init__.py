@@ -11,12 +11,11 @@
 * :mod:`~neurogel.uq.sensitivity`: Sobol' indices;
 * :mod:`~neurogel.uq.observations`, :mod:`~neurogel.uq.forward`,
   :mod:`~neurogel.uq.calibrate`: fits to measured data, least squares and MCMC;
-* :mod:`~neurogel.uq.io`: writing the datasets.
+* files are written in CF form by :func:`neurogel.cf.write_dataset`.
 """
 
 from .calibrate import CalibrationProblem, FitResult, fit, posterior
 from .execute import evaluate
-from .io import save_dataset
 from .observations import Observations, read_observations
 from .propagate import Propagation, propagate, summarise
 from .sensitivity import sobol_indices
@@ -25,5 +24,5 @@ from .space import ParameterSpace, Range, parse_range
 __all__ = [
     "CalibrationProblem", "FitResult", "Observations", "ParameterSpace", "Propagation", "Range",
     "evaluate", "fit", "parse_range", "posterior", "propagate", "read_observations",
-    "save_dataset", "sobol_indices", "summarise",
+    "sobol_indices", "summarise",
 ]

@@ -70,7 +70,7 @@ def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
     length = samples["length"].values[static]
     data = {
         "probability": (("state", "bound"), np.array(prob),
-                        {"long_name": "probability of each state"}),
+                        {"units": "1", "long_name": "probability of each state"}),
         "velocity_mean": ("bound", _triple(mean(v, level)),
                           {"units": "um/h", "long_name": "mean velocity of motile neurites"}),
         "length_mean": ("bound", _triple(mean(length, level)),
@@ -81,10 +81,12 @@ def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
         "length_quantile": (("quantile", "bound"),
                             np.array([_triple(quantile(length, q, level)) for q in QUANTILES]),
                             {"units": "um"}),
-        "n_motile": ((), int(motile.sum())),
-        "n_static": ((), int(static.sum())),
+        "n_motile": ((), int(motile.sum()), {"units": "1", "long_name": "motile samples"}),
+        "n_static": ((), int(static.sum()), {"units": "1", "long_name": "static samples"}),
     }
-    coords = {"state": list(STATE_NAMES), "bound": list(_BOUNDS), "quantile": list(QUANTILES)}
+    coords = {"state": list(STATE_NAMES), "bound": list(_BOUNDS),
+              "quantile": ("quantile", list(QUANTILES),
+                           {"units": "1", "long_name": "probability level of the quantile"})}
     attrs = provenance(n_samples=int(n), level=float(level),
                        route=samples.attrs.get("route", ""),
                        space=samples.attrs.get("space", ""))

@@ -39,6 +39,12 @@ _ANALYSABLE = ("velocity", "Q_mu", "Q_s", "Q_gc", "margin_s", "margin_mu")
 _INDICES = ("S1", "S1_conf", "ST", "ST_conf")
 
 
+def _squared(unit: str) -> str:
+    """The UDUNITS string of the square of ``unit`` (the unit of a variance); an output that
+    is not one of :data:`~neurogel.uq.model.OUTPUTS` is taken as dimensionless."""
+    return "1" if unit == "1" else f"({unit})^2"
+
+
 def _check_base_size(n: int) -> int:
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 2 or n & (n - 1):
         raise ParameterError(f"base sample size N must be a power of 2 >= 2, got {n!r}")
@@ -102,14 +108,18 @@ def sobol_unit(
                                    num_resamples=num_resamples, conf_level=level, seed=seed)
         values[i] = [si[k] for k in _INDICES]
         valid[i] = True
-    data = {k: (("output", "parameter"), values[:, j, :]) for j, k in enumerate(_INDICES)}
-    data["variance"] = ("output", variance)
-    data["valid"] = ("output", valid)
+    data = {k: (("output", "parameter"), values[:, j, :],
+                {"units": "1", "long_name": f"Sobol' index {k}"}) for j, k in enumerate(_INDICES)}
+    data["variance"] = ("output", variance, {"long_name": "variance of the output"})
+    data["valid"] = ("output", valid, {"long_name": "indices defined for the output"})
     attrs = provenance(method="Saltelli/Sobol' (SALib)", N=n, n_evaluations=int(U.shape[0]),
                        seed=int(seed), level=float(level), num_resamples=int(num_resamples),
                        messages="; ".join(messages))
-    return xr.Dataset(data, coords={"output": list(outputs), "parameter": list(names)},
-                      attrs=attrs)
+    variance_units = [_squared(OUTPUTS.get(o, {}).get("units", "1")) for o in outputs]
+    coords = {"output": list(outputs), "parameter": list(names),
+              "output_unit": ("output", variance_units,
+                              {"long_name": "unit of the variance of the output"})}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
 def sobol_indices(
