@@ -102,6 +102,9 @@ def test_simulation_runs_in_the_background_and_reports(page):
     assert page.progress.value == 100 and page.cancel.disabled and not page.start.disabled
     assert len(page._track_src.data["t"]) > 1
     assert not page.profile_box.visible  # the front law has no profiles
+    if page.view.value == "physical":   # times in hours, with the solver's unit named
+        assert " h, l = " in page.sim_status.object
+        assert "solver times in units of eta/E = " in page.sim_status.object
 
 
 def test_free_boundary_run_shows_the_profiles(page):

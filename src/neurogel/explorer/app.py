@@ -385,13 +385,18 @@ class ExplorerApp:
     def _outcome_html(self, out: SimulationOutcome) -> str:
         phase = "cancelled" if out.cancelled else "finished"
         physical = self.view.value == "physical"
-        _, l_um, v_um_h = self._sim_scales if physical else (1.0, 1.0, 1.0)
+        t_h, l_um, v_um_h = self._sim_scales if physical else (1.0, 1.0, 1.0)
         length, velocity = out.final_length * l_um, out.final_velocity * v_um_h
-        unit_l, unit_v = ("µm", "µm/h") if physical else ("", "")
+        t_end = float(out.t[-1]) * t_h if out.t.size else math.nan
+        unit_l, unit_v, unit_t = ("µm", "µm/h", "h") if physical else ("", "", "")
+        # the solver's message speaks in its own time unit eta/E: say what that is in hours
+        scale = (f" (solver times in units of eta/E = {_fmt(self._sim_scales[0], 'h')})"
+                 if physical else "")
         return (f'<div class="ng-sim-state" data-phase="{phase}" data-state="{out.state.value}" '
                 f'data-length="{length!r}" data-velocity="{velocity!r}">'
-                f'{phase}: state <b>{out.state.value}</b>, l = {_fmt(length, unit_l)}, '
-                f'dl/dt = {_fmt(velocity, unit_v)}<br><small>{html.escape(out.message)} '
+                f'{phase}: state <b>{out.state.value}</b> at t = {_fmt(t_end, unit_t)}, '
+                f'l = {_fmt(length, unit_l)}, dl/dt = {_fmt(velocity, unit_v)}<br><small>'
+                f'{html.escape(out.message)}{html.escape(scale)} '
                 f'[{html.escape(out.backend)}]</small></div>')
 
     def _draw_run(self, out: SimulationOutcome) -> None:
