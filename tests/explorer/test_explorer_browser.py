@@ -203,11 +203,20 @@ def test_tip_force_gives_the_towed_state(page):
     page.locator('.ng-state[data-state="static"]').wait_for()
 
 
+def _start_run(page):
+    """Start a run and return the status element of that run once it has finished (a page
+    shared by several tests still shows the previous run's status until the new one lands)."""
+    last = page.locator(".ng-sim-state[data-run]")
+    previous = int(last.get_attribute("data-run")) if last.count() else 0
+    page.locator(".ng-start button").click()
+    done = page.locator(f'.ng-sim-state[data-phase="finished"][data-run="{previous + 1}"]')
+    done.wait_for()
+    return done
+
+
 def test_simulation_finishes_with_the_library_state(page):
     page.locator(".ng-solver select").select_option("front law")
-    page.locator(".ng-start button").click()
-    done = page.locator('.ng-sim-state[data-phase="finished"]')
-    done.wait_for()
+    done = _start_run(page)
     p = PAPER_PHYSICAL.to_dimensionless()
     Q_tip = neurite_state_metamodel(p).Q_tip
     traj = metamodel.integrate_front(p.replace(Q=Q_tip), 2.0 / SCALES.length.magnitude,
@@ -222,9 +231,7 @@ def test_simulation_finishes_with_the_library_state(page):
 def test_free_boundary_run_shows_the_solver_result_and_profiles(page):
     page.locator(".ng-solver select").select_option("free boundary")
     _type(page, ".ng-duration", "0.01")
-    page.locator(".ng-start button").click()
-    done = page.locator('.ng-sim-state[data-phase="finished"]')
-    done.wait_for()
+    done = _start_run(page)
     p = PAPER_PHYSICAL.to_dimensionless()
     Q_tip = neurite_state_metamodel(p).Q_tip
     ref = simulate(AxoplasmProblem(p.replace(Q=Q_tip), 2.0 / SCALES.length.magnitude,

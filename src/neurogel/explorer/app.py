@@ -91,6 +91,7 @@ class ExplorerApp:
         self._poller: pn.io.callbacks.PeriodicCallback | None = None
         self.evaluation: Evaluation | None = None
         self._sim_scales = (1.0, 1.0, 1.0)  # h, um and um/h per unit, set when a run starts
+        self._run = 0  # number of the latest run (data-run of its status, so a page can wait)
         self._phase_token = 0
         self._phase_worker = ThreadPoolExecutor(max_workers=1,
                                                 thread_name_prefix="neurogel-phase")
@@ -348,10 +349,12 @@ class ExplorerApp:
         self._sim_scales = (s.time.to("h").magnitude, s.length.to("um").magnitude,
                             s.velocity.to("um/h").magnitude)
         self.job = SimulationJob(request, self.backends[self.solver.value])
+        self._run += 1
         self.job.start()
         self.start.disabled, self.cancel.disabled = True, False
         self.progress.value = 0
-        self.sim_status.object = '<div class="ng-sim-state" data-phase="running">running…</div>'
+        self.sim_status.object = (f'<div class="ng-sim-state" data-phase="running" '
+                                  f'data-run="{self._run}">running…</div>')
         self._poller = pn.state.add_periodic_callback(self._poll, period=200)
 
     def _on_cancel(self, _event: object) -> None:
@@ -378,7 +381,8 @@ class ExplorerApp:
         out = job.outcome
         if out is None:
             self.sim_status.object = (f'<div class="ng-sim-state" data-phase="failed" '
-                                      f'style="color:#a50f15">{html.escape(job.error)}</div>')
+                                      f'data-run="{self._run}" style="color:#a50f15">'
+                                      f'{html.escape(job.error)}</div>')
             return
         self.sim_status.object = self._outcome_html(out)
 
@@ -392,7 +396,8 @@ class ExplorerApp:
         # the solver's message speaks in its own time unit eta/E: say what that is in hours
         scale = (f" (solver times in units of eta/E = {_fmt(self._sim_scales[0], 'h')})"
                  if physical else "")
-        return (f'<div class="ng-sim-state" data-phase="{phase}" data-state="{out.state.value}" '
+        return (f'<div class="ng-sim-state" data-phase="{phase}" data-run="{self._run}" '
+                f'data-state="{out.state.value}" '
                 f'data-length="{length!r}" data-velocity="{velocity!r}">'
                 f'{phase}: state <b>{out.state.value}</b> at t = {_fmt(t_end, unit_t)}, '
                 f'l = {_fmt(length, unit_l)}, dl/dt = {_fmt(velocity, unit_v)}<br><small>'
