@@ -149,3 +149,73 @@ def test_store_locations_that_cannot_hold_a_store_are_refused(tmp_path, monkeypa
     with pytest.raises(StoreError, match="not writable"):
         check_store_location(tmp_path / "s.zarr")
     assert afile.read_text() == "mine"
+
+
+def _descendants(pid: int, n: int, timeout: float = 120.0) -> list[psutil.Process]:
+    """All processes below ``pid`` once there are ``n`` of them."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        kids = psutil.Process(pid).children(recursive=True)
+        if len(kids) >= n:
+            return kids
+        time.sleep(0.2)
+    pytest.fail(f"the sweep did not start {n} processes within {timeout} s")
+
+
+def _points_done(store: Path, timeout: float = 120.0) -> int:
+    """The number of points in ``store`` once there is one (the store is read while written)."""
+    import zarr
+
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            done = int(zarr.open_group(store, mode="r")["done"][...].sum())
+        except Exception:  # not created yet, or a chunk being written
+            done = 0
+        if done:
+            return done
+        time.sleep(0.2)
+    pytest.fail(f"the sweep stored no point within {timeout} s")
+
+
+DASK = ("--method", "full", "--executor", "dask", "--workers", "2", "--chunk-points", "1")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process groups of Linux")
+def test_ctrl_c_on_a_dask_local_cluster_prints_one_line(tmp_path):
+    """Ctrl-C of a sweep on its own LocalCluster: the Dask workers and nannies printed
+    KeyboardInterrupt tracebacks and warnings (cancelled tasks, workers killed)."""
+    from neurogel.sweep import store_lock, summarize
+
+    store = tmp_path / "d.zarr"
+    sweep = _sweep(store, *DASK, start_new_session=True)
+    processes = _descendants(sweep.pid, 3)      # the cluster's host and its two workers
+    _points_done(store)
+    assert sweep.poll() is None
+    os.killpg(sweep.pid, signal.SIGINT)
+    _, err = sweep.communicate(timeout=60)
+    assert sweep.returncode == 130
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err
+    assert [line for line in err.splitlines() if line.strip()] == [
+        f"interrupted: finished blocks are stored in {store}; run the same command again to "
+        "resume"]
+    gone, alive = psutil.wait_procs(processes, timeout=15)
+    assert not alive, f"left behind: {[p.pid for p in alive]}"
+    summary = summarize(store)                  # what was finished is kept, to be resumed
+    assert 0 < sum(summary.counts.values()) < summary.total and not summary.complete
+    with store_lock(store):
+        pass
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".d.zarr.lock", "d.zarr"]
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process tree of Linux")
+def test_dask_local_cluster_ends_when_the_sweep_is_killed(tmp_path):
+    """``kill -9`` of a sweep leaves neither the cluster's host nor its Dask workers."""
+    sweep = _sweep(tmp_path / "k.zarr", *DASK)
+    processes = _descendants(sweep.pid, 3)
+    sweep.kill()
+    gone, alive = psutil.wait_procs(processes, timeout=15)
+    for orphan in alive:
+        orphan.kill()
+    sweep.communicate(timeout=30)
+    assert not alive, f"orphaned: {[p.pid for p in alive]}"

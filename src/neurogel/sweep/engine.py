@@ -46,6 +46,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..results import MESSAGES, State, Status
+from .cluster import hosted_client
 from .grid import Grid, Points, Region, SweepGrid
 from .lifecycle import bind_to_parent, sigint_ignored
 from .lock import store_lock
@@ -316,16 +317,12 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
         pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _connect(scheduler: str | None, dask_workers: int | None) -> tuple[Any, Any]:
-    """A Dask client (and its LocalCluster, or None), connected before anything is written."""
-    from distributed import Client, LocalCluster
+def _connect(scheduler: str) -> Any:
+    """A Dask client of the scheduler at ``scheduler``, connected before anything is written."""
+    from distributed import Client
 
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=dask_workers or 2, threads_per_worker=1,
-                               processes=True, dashboard_address=None)
-        return Client(cluster), cluster
     try:
-        return Client(scheduler, timeout=CONNECT_TIMEOUT), None
+        return Client(scheduler, timeout=CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError) as exc:
         raise SchedulerUnreachable(f"--scheduler {scheduler!r} could not be reached within "
                                    f"{CONNECT_TIMEOUT:g} s ({type(exc).__name__}: {exc}); "
@@ -338,13 +335,15 @@ def _cluster(scheduler: str | None, dask_workers: int | None, dask: bool) -> Ite
     if not dask:
         yield None
         return
-    client, cluster = _connect(scheduler, dask_workers)
+    if scheduler is None:      # a LocalCluster in a process of its own (Ctrl-C stays here)
+        with hosted_client(dask_workers or 2, CONNECT_TIMEOUT) as client:
+            yield client
+        return
+    client = _connect(scheduler)
     try:
         yield client
     finally:
         client.close()
-        if cluster is not None:
-            cluster.close()
 
 
 def _dask(tasks: Iterable[BlockTask], client: Any
