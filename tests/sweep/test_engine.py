@@ -293,3 +293,27 @@ def test_a_continuing_route_is_given_the_previous_point_of_its_row(monkeypatch):
     for row in by_row.values():  # each point is given the one before it in Q (Q_gc = Q here)
         assert row[0][1] is None
         assert [g for _, g in row[1:]] == [q for q, _ in row[:-1]]
+
+
+def test_a_local_cluster_started_by_the_sweep_gives_the_serial_result(tmp_path):
+    """``dask_workers``: the LocalCluster runs in a host process and ends with the sweep."""
+    import psutil
+
+    g = grid(6, 2)
+    ref, path = tmp_path / "ref.zarr", tmp_path / "d.zarr"
+    run_sweep(g, "eps0", ref, workers=1, chunk_points=6)
+    before = {p.pid for p in psutil.Process().children(recursive=True)}
+    s = run_sweep(g, "eps0", path, dask_workers=1, chunk_points=6)
+    assert s.complete and s.computed == g.size
+    assert_same_results(ref, path)
+    assert {p.pid for p in psutil.Process().children(recursive=True)} <= before
+
+
+def test_a_local_cluster_that_does_not_start_is_reported_with_its_messages(tmp_path,
+                                                                          monkeypatch):
+    from neurogel.sweep import cluster
+
+    monkeypatch.setattr(cluster, "_HOST", "import sys; sys.exit('no cluster here')")
+    with pytest.raises(cluster.ClusterStartFailed, match="did not start.*no cluster here"):
+        run_sweep(grid(6, 2), "eps0", tmp_path / "d.zarr", dask_workers=1, chunk_points=6)
+    assert not (tmp_path / "d.zarr").exists()

@@ -44,11 +44,14 @@ STOP_SECONDS = 10.0
 #: Seconds allowed for a cluster to close after an interrupt or an error.
 INTERRUPT_SECONDS = 1.0
 _TAIL_LINES = 20
+_DRAIN_SECONDS = 2.0
 _HOST = "import sys; from neurogel.sweep.cluster import serve; serve(*map(int, sys.argv[1:]))"
 
 
-class ClusterStartFailed(RuntimeError):
-    """The host process did not report a running cluster (its last messages are given)."""
+class ClusterStartFailed(ChildProcessError):
+    """The host process did not report a running cluster (its last messages are given).
+
+    An :class:`OSError`: the command line reports it in one line and exits 1."""
 
 
 class _Relay:
@@ -68,6 +71,10 @@ class _Relay:
             if not self.muted.is_set():
                 sys.stderr.write(line)
                 sys.stderr.flush()
+
+    def drain(self, timeout: float) -> None:
+        """Wait at most ``timeout`` seconds for the host to close its standard error."""
+        self._thread.join(timeout)
 
     def mute(self) -> None:
         """Drop what the host writes from now on (its shutdown messages)."""
@@ -92,6 +99,7 @@ def _address(host: subprocess.Popen[bytes], relay: _Relay) -> str:
     except queue.Empty:
         line = ""
     if not line.startswith(("tcp://", "tls://", "inproc://")):
+        relay.drain(_DRAIN_SECONDS)
         tail = "; ".join(line for line in relay.tail if line) or "no message"
         raise ClusterStartFailed(f"the Dask LocalCluster did not start within "
                                  f"{START_SECONDS:g} s ({tail})")
