@@ -5,11 +5,13 @@ exclude_docs: |
   hooks/
 theme:
   name: material
+  font: false  # system fonts: the site loads nothing from the network
   features:
     - navigation.sections
     - content.code.copy
 hooks:
   - docs/hooks/cli_reference.py
+  - docs/hooks/mathjax_offline.py
 validation:
   anchors: warn
 markdown_extensions:
@@ -26,7 +28,7 @@ markdown_extensions:
       check_paths: true
 extra_javascript:
   - javascripts/mathjax.js
-  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
+  - javascripts/mathjax/tex-mml-chtml.js  # copied from the docs extra by the mathjax hook
 plugins:
   - search
   - mkdocstrings:

@@ -111,7 +111,7 @@ def bench_sobol(space: ParameterSpace, N: int) -> None:
 
 
 def bench_calibration(steps: int) -> None:
-    space = ParameterSpace.from_specs(["chi_cbar=10:100", "sigma_mu=-30:30"])
+    space = ParameterSpace.from_specs(["chi_cbar=10Pa:100Pa", "sigma_mu=-30Pa:30Pa"])
     rows = [("velocity", f, 0.0, 1.0) for f in np.linspace(20.0, 60.0, 6)]
     rows += [("length", f, 0.0, 1.0) for f in np.linspace(-2.0, 2.0, 5)]
     template = Observations.from_rows(rows)

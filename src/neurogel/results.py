@@ -24,6 +24,7 @@ from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ._version import __version__
+from .units import SI_UNITS, from_si
 
 if TYPE_CHECKING:
     from .physical import Scales
@@ -160,12 +161,14 @@ class PhysicalView:
         """Physical values of the outputs, keyed ``<attribute>_<unit>`` (``length_um``,
         ``velocity_um_per_h``, ``Q_s_Pa``, ``Q_s_pN``, ...); NaN outputs are left out.
 
-        ``scales`` defaults to those of Table I (:data:`neurogel.physical.PAPER_PHYSICAL`).
+        ``scales`` defaults to those of Table I (:data:`neurogel.physical.PAPER_PHYSICAL`),
+        computed with plain numbers (:meth:`neurogel.physical.Scales.si`).
         """
         if scales is None:
-            from .physical import PAPER_PHYSICAL
+            from .parameters import PAPER_DEFAULTS
+            from .physical import Scales
 
-            scales = PAPER_PHYSICAL.scales
+            scales = Scales.at(PAPER_DEFAULTS)  # Table I's scales, computed without pint
         out: dict[str, float] = {}
         for name, kinds in self.PHYSICAL.items():
             value = float(getattr(self, name))
@@ -173,7 +176,8 @@ class PhysicalView:
                 continue
             for kind in kinds:
                 unit, suffix = _PHYSICAL_UNITS[kind]
-                out[f"{name}_{suffix}"] = float(scales.to_physical(kind, value).to(unit).magnitude)
+                si = value * scales.si(kind)  # plain numbers: no pint for the closed forms
+                out[f"{name}_{suffix}"] = si if unit == SI_UNITS[kind] else from_si(kind, si)
         return out
 
 

@@ -42,7 +42,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
-from .analytic import metamodel, static_eps0
+from .analytic import metamodel
 from .analytic.neurite import NeuriteState, neurite_state_metamodel
 from .parameters import Dimensionless, ParameterError
 from .results import MESSAGES, SolverResult, State, StateLoads, Status, classify, physical_kinds
@@ -110,6 +110,8 @@ def _failed(p: Dimensionless, th: Threshold, status: Status, message: str) -> Po
 # ---------------------------------------------------------------------------------- eps0
 def eps0_threshold(p: Dimensionless, guess: float | None = None) -> Threshold:
     """``Qs0 = (Qmu + f0 Qc)/(1 + f0)`` (Eq. eq_thresh_static); ``guess`` is not needed."""
+    from .analytic import static_eps0  # numpy: loaded by this route only
+
     return Threshold(static_eps0.threshold(p), Status.SUCCESS, "closed form")
 
 
@@ -120,6 +122,8 @@ def eps0_point(p: Dimensionless, th: Threshold) -> PointResult:
     """
     state = classify(p.Qmu, th.Q_s, p.Q)
     if state is State.STATIC:
+        from .analytic import static_eps0  # numpy: loaded by this route only
+
         r = static_eps0.static_length(p)
         if not r.success:
             return _failed(p, th, r.status, r.message)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from neurogel.axoplasm import (
     simulate,
     write_dataset,
 )
+from neurogel.axoplasm.timestep import default_budget, default_start
 from neurogel.parameters import Dimensionless, ParameterError
 from neurogel.physical import PhysicalParameters
 from neurogel.results import State, Status
@@ -108,13 +110,22 @@ def test_dataset_contents_roundtrip_and_physical_units(tmp_path):
     assert ds.attrs["param_eps"] == pytest.approx(phys.to_dimensionless().eps)
     assert ds.attrs["neurogel_version"] and ds.attrs["option_n_cells"] == 16
     s = phys.scales
-    np.testing.assert_allclose(ds.length_um, ds.length * s.length.magnitude)
+    physical = res.to_xarray(physical=True)
+    np.testing.assert_allclose(physical.length, ds.length * s.length.magnitude)
+    np.testing.assert_allclose(physical.time, ds.time * s.time.to("h").magnitude)
+    np.testing.assert_allclose(physical.sigma, ds.sigma * 300.0)
+    assert physical.v_mu.attrs["units"] == "um/h" and ds.v_mu.attrs["units"] == "1"
     np.testing.assert_allclose(ds.sigma.isel(face=-1), ds.Q)            # sigma(l) = Q
     np.testing.assert_allclose(ds.v_mu.isel(face=-1), ds.velocity, rtol=1e-4)  # Newton tol
     for name in ("run.nc", "run.zarr"):
         path = write_dataset(ds, tmp_path / name)
-        back = xr.open_dataset(path, engine="h5netcdf" if name.endswith(".nc") else "zarr")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # plain xarray, no fallback warnings
+            back = (xr.open_dataset(path, engine="h5netcdf") if name.endswith(".nc")
+                    else xr.open_zarr(path))
         np.testing.assert_allclose(back.rho, ds.rho)
+        assert back.attrs["Conventions"] == "CF-1.10"
+        assert all("units" in v.attrs for v in back.variables.values())
         back.close()
     with pytest.raises(ValueError, match="must end in"):
         write_dataset(ds, tmp_path / "run.txt")
@@ -126,3 +137,18 @@ def test_progress_callback_and_classify_defaults():
     assert res.state is State.COLLAPSE and seen and seen[-1].t <= res.problem.t_end
     assert res.problem.l0 == pytest.approx(max(FAST.density_layer_width,
                                                10 * FAST.velocity_layer_width))
+
+
+@pytest.mark.parametrize("Q", [0.1, 0.045])  # motile after 492 steps, static after 18
+def test_saves_over_run_cover_the_span_and_leave_the_run_unchanged(Q):
+    p = Dimensionless(Q=Q)
+    length, rho0 = default_start(p)
+    prob = AxoplasmProblem(p, l0=length, t_end=default_budget(p), rho0=rho0)
+    plain = simulate(prob, n_saves=21)
+    spread = simulate(prob, n_saves=21, saves_over_run=True)
+    assert (spread.state, spread.length, spread.velocity, spread.t_final) == (
+        plain.state, plain.length, plain.velocity, plain.t_final)
+    times = np.asarray(spread.snapshots.times)
+    assert len(plain.snapshots.times) < 21 <= times.size <= 2 * 21
+    assert times[0] == 0.0 and times[-1] == pytest.approx(spread.t_final)
+    assert np.all(np.diff(times) > 0) and np.max(np.diff(times)) < 0.2 * spread.t_final

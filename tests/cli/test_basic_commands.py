@@ -42,7 +42,7 @@ def test_static_and_threshold_eps0():
     out = run_json("static", "--Q", "0.04")
     assert out["length"] == pytest.approx(
         static_eps0.static_length(Dimensionless(Q=0.04)).length, rel=1e-12)
-    out = run_json("threshold", "--method", "metamodel", "--eps", "1")
+    out = run_json("threshold", "--route", "metamodel", "--eps", "1")
     assert out["Q_s"] < static_eps0.threshold(Dimensionless())
 
 
@@ -54,7 +54,7 @@ def test_static_outside_range_reports_status():
 
 def test_params_from_physical_file(tmp_path):
     path = tmp_path / "p.toml"
-    PhysicalParameters(E=200.0).to_file(path)
+    PhysicalParameters(E="200 Pa").to_file(path)
     out = run_json("params", "--params", str(path))
     assert out["a"] == pytest.approx(0.1)
     assert out["Qc"] == pytest.approx(90 / 200)
@@ -85,7 +85,7 @@ def test_every_command_has_help():
 
 
 def test_reproduce_writes_png_and_pdf(tmp_path):
-    result = runner.invoke(app, ["reproduce", "--out", str(tmp_path), "--only", "fig3",
+    result = runner.invoke(app, ["reproduce", "--out-dir", str(tmp_path), "--only", "fig3",
                                  "--only", "fig4", "--quick"])
     assert result.exit_code == 0, result.output
     for name in ("fig3", "fig4"):
@@ -93,6 +93,6 @@ def test_reproduce_writes_png_and_pdf(tmp_path):
         assert (tmp_path / f"{name}.pdf").exists()
     manifest = json.loads((tmp_path / "manifest.json").read_text())
     assert set(manifest["figures"]) == {"fig3", "fig4"}
-    bad = runner.invoke(app, ["reproduce", "--out", str(tmp_path), "--only", "nope"])
+    bad = runner.invoke(app, ["reproduce", "--out-dir", str(tmp_path), "--only", "nope"])
     assert bad.exit_code == 2 and "valid names" in bad.output
     assert math.isfinite(manifest["figures"]["fig3"]["seconds"])

@@ -37,7 +37,7 @@ def refused(result, *names: str) -> bool:
 
 
 def sweep_store(path, *grid: str) -> None:
-    result = invoke("sweep", "--method", "eps0", *(a for g in grid for a in ("--grid", g)),
+    result = invoke("sweep", "--route", "eps0", *(a for g in grid for a in ("--grid", g)),
                     "--store", str(path), "--workers", "1", "--quiet")
     assert result.exit_code == 0, result.output
 
@@ -101,7 +101,7 @@ def test_existing_outputs_are_kept_unless_overwrite(tmp_path, command):
 def test_phase_diagram_out_is_kept_unless_overwrite(tmp_path):
     store, out = tmp_path / "pd.zarr", tmp_path / "pd.png"
     out.write_bytes(b"old")
-    result = invoke("phase-diagram", "--method", "metamodel", "--grid", "Q=0:0.06:4",
+    result = invoke("phase-diagram", "--route", "metamodel", "--grid", "Q=0:0.06:4",
                     "--grid", "eps=1e-3,1", "--store", str(store), "--out", str(out),
                     "--workers", "1", "--quiet")
     assert refused(result, "--out", "exists")
@@ -177,7 +177,7 @@ def test_stability_failure_claims_no_stability():
 
 def test_state_full_failure_says_why_and_exits_1():
     """`state --a 1e6 --method full` said failed with no reason (and exited 0)."""
-    result = invoke("state", "--a", "1e6", "--method", "full", "--json")
+    result = invoke("state", "--a", "1e6", "--route", "full", "--json")
     data = json.loads(result.stdout)
     assert result.exit_code == 1 and data["state"] == "failed"
     assert "did not converge" in data["message"]
@@ -215,21 +215,21 @@ def test_params_given_a_folder_is_refused(tmp_path):
 
 
 @pytest.mark.parametrize("args", [
-    ("uq", "--n", "8", "--vary", "chi_cbar", "--fix", "chi_cbar=90"),
-    ("uq", "--n", "8", "--fix", "chi_cbar=90"),
-    ("sensitivity", "--n", "8", "--vary", "E", "--fix", "E=300"),
+    ("uq", "--n", "8", "--vary", "chi_cbar", "--fix", "chi_cbar=90 Pa"),
+    ("uq", "--n", "8", "--fix", "chi_cbar=90 Pa"),
+    ("sensitivity", "--n", "8", "--vary", "E", "--fix", "E=300 Pa"),
 ])
 def test_fix_of_a_varied_parameter_is_refused(args):
     """`uq --vary chi_cbar --fix chi_cbar=90` ignored the --fix."""
-    assert refused(invoke(*args), "--fix", "chi_cbar" if "chi_cbar=90" in args else "E")
+    assert refused(invoke(*args), "--fix", "chi_cbar" if "chi_cbar=90 Pa" in args else "E")
 
 
 def test_fix_of_a_fitted_parameter_is_refused(tmp_path):
     """`fit --fit sigma_mu=... --fix sigma_mu=5` ignored the --fix."""
     data = tmp_path / "obs.csv"
     data.write_text("observable,force_pN,value\nvelocity,0,10\n")
-    result = invoke("fit", "--data", str(data), "--fit", "sigma_mu=1:20", "--fix",
-                    "sigma_mu=5")
+    result = invoke("fit", "--data", str(data), "--fit", "sigma_mu=1Pa:20Pa", "--fix",
+                    "sigma_mu=5 Pa")
     assert refused(result, "--fix", "sigma_mu", "--fit")
 
 
@@ -259,14 +259,14 @@ def test_a_corrupt_chunk_is_reported_in_one_line(tmp_path):
     assert chunks
     for chunk in chunks:
         chunk.write_bytes(b"\x00garbage")
-    result = invoke("sweep", "--method", "eps0", "--grid", "Q=0.04,0.05", "--store",
+    result = invoke("sweep", "--route", "eps0", "--grid", "Q=0.04,0.05", "--store",
                     str(store), "--workers", "1", "--quiet")
     assert result.exit_code != 0 and no_traceback(result)
     assert "damaged" in result.output or "corrupt" in result.output
 
 
 def test_a_store_in_a_missing_folder_is_refused(tmp_path):
-    result = invoke("sweep", "--method", "eps0", "--grid", "Q=0.04", "--store",
+    result = invoke("sweep", "--route", "eps0", "--grid", "Q=0.04", "--store",
                     str(tmp_path / "nodir" / "s.zarr"))
     assert refused(result, "--store", "does not exist")
 
@@ -277,7 +277,7 @@ def test_an_unreachable_scheduler_fails_quickly_and_writes_nothing(tmp_path):
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     store = tmp_path / "s.zarr"
-    result = invoke("sweep", "--method", "eps0", "--grid", "Q=0.04", "--store", str(store),
+    result = invoke("sweep", "--route", "eps0", "--grid", "Q=0.04", "--store", str(store),
                     "--scheduler", f"tcp://127.0.0.1:{port}", "--quiet")
     assert refused(result, "--scheduler", "could not be reached")
     # only the (empty, reusable) lock file beside the store remains

@@ -34,7 +34,7 @@ SCALES = BASE.scales
                                                   (30.0, "20 h", State.MOTILE)])
 def test_after_a_step_the_run_settles_on_the_steady_full_route(chi, duration, state):
     prot = Protocol(duration, [Event.parameter("chi_cbar", f"{chi} Pa", at="1 h")], base=BASE)
-    full = solve_neurite_full(BASE.replace(chi_cbar=chi).to_dimensionless()).state
+    full = solve_neurite_full(BASE.replace(chi_cbar=f"{chi} Pa").to_dimensionless()).state
     assert full.state is state
     res = run_protocol(prot, n_cells=64, n_saves=11)
     assert res.success and res.state is state
@@ -54,7 +54,7 @@ def test_after_a_step_the_run_settles_on_the_steady_full_route(chi, duration, st
 def test_the_settled_static_length_converges_at_second_order_in_space():
     chi = 75.0
     prot = Protocol("100 h", [Event.parameter("chi_cbar", f"{chi} Pa", at="1 h")], base=BASE)
-    exact = solve_neurite_full(BASE.replace(chi_cbar=chi).to_dimensionless()).state.length
+    exact = solve_neurite_full(BASE.replace(chi_cbar=f"{chi} Pa").to_dimensionless()).state.length
     cells = (32, 64, 128) if FULL else (32, 64)
     errors = [abs(run_protocol(prot, n_cells=n, n_saves=3).runs[-2].length - exact)
               for n in cells]
@@ -188,6 +188,6 @@ def test_bad_run_settings_are_refused(kwargs, phrase):
 
 
 def test_a_static_start_needs_a_static_neurite():
-    motile = BASE.replace(chi_cbar=30.0)
+    motile = BASE.replace(chi_cbar="30 Pa")
     with pytest.raises(ParameterError, match="needs a static neurite.*'motile'"):
         run_protocol(Protocol("1 h", base=motile))

@@ -60,7 +60,7 @@ def test_a_second_writer_fails_at_once_naming_the_holder(tmp_path):
             with store_lock(store):
                 pass
         t0 = time.monotonic()
-        cli = _sweep(store, "--method", "eps0", "--workers", "1")
+        cli = _sweep(store, "--route", "eps0", "--workers", "1")
         _, err = cli.communicate(timeout=60)
         assert cli.returncode == 2 and f"process {holder.pid}" in err and "--wait" in err
         assert "Traceback" not in err and time.monotonic() - t0 < 30
@@ -74,7 +74,7 @@ def test_a_second_writer_fails_at_once_naming_the_holder(tmp_path):
 def test_wait_takes_the_lock_when_the_holder_ends(tmp_path):
     store = tmp_path / "s.zarr"
     holder = _holder(store)
-    waiting = _sweep(store, "--method", "eps0", "--workers", "1", "--wait", "--json")
+    waiting = _sweep(store, "--route", "eps0", "--workers", "1", "--wait", "--json")
     time.sleep(1.0)
     assert waiting.poll() is None          # still waiting for the lock
     holder.communicate("", timeout=30)
@@ -87,7 +87,7 @@ def test_concurrent_identical_sweeps_compute_each_point_once(tmp_path):
     """Two sweeps started together both computed everything; of three, one crashed on the
     rename of its temporary store and left it behind."""
     store = tmp_path / "race.zarr"
-    procs = [_sweep(store, "--method", "eps0", "--workers", "1", "--wait", "--json")
+    procs = [_sweep(store, "--route", "eps0", "--workers", "1", "--wait", "--json")
              for _ in range(3)]
     results = [p.communicate(timeout=180) for p in procs]
     assert [p.returncode for p in procs] == [0, 0, 0], [r[1] for r in results]
@@ -100,7 +100,7 @@ def test_concurrent_identical_sweeps_compute_each_point_once(tmp_path):
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process tree of Linux")
 def test_pool_workers_end_when_the_sweep_is_killed(tmp_path):
     """After `kill -9` of a --workers 2 sweep both workers stayed alive under PID 1."""
-    sweep = _sweep(tmp_path / "k.zarr", "--method", "full", "--workers", "2",
+    sweep = _sweep(tmp_path / "k.zarr", "--route", "full", "--workers", "2",
                    "--chunk-points", "1")
     workers = _workers(sweep.pid, 2)
     sweep.kill()
@@ -116,7 +116,7 @@ def test_ctrl_c_prints_one_line_and_no_worker_traceback(tmp_path):
     """Ctrl-C (SIGINT to the process group) printed a KeyboardInterrupt traceback per worker."""
     store = tmp_path / "c.zarr"
     # time-dependent points (about a second each): the sweep is still running at the signal
-    sweep = _sweep(store, "--method", "simulation", "--workers", "2", "--chunk-points", "1",
+    sweep = _sweep(store, "--route", "simulation", "--workers", "2", "--chunk-points", "1",
                    start_new_session=True)
     workers = _workers(sweep.pid, 2)
     assert sweep.poll() is None

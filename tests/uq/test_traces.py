@@ -17,7 +17,7 @@ from neurogel.uq.traces import Trace, TraceCalibration, read_traces, trace_curve
 
 BASE = PhysicalParameters.from_dimensionless(Dimensionless(eps=0.2, Qmu=0.03, Qc=0.3))
 TRUTH = np.array([90.0, 9.0])          # chi_cbar (Pa), sigma_mu (Pa)
-SPACE = ParameterSpace((Range("chi_cbar", 40.0, 150.0), Range("sigma_mu", 3.0, 15.0)),
+SPACE = ParameterSpace((Range("chi_cbar", "40 Pa", "150 Pa"), Range("sigma_mu", "3 Pa", "15 Pa")),
                        base=BASE)
 RUN = {"start": "fresh", "l0": "2 um"}
 NOISE = 0.02                            # um

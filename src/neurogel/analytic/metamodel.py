@@ -16,12 +16,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-
-import numpy as np
-from scipy.integrate import solve_ivp
+from typing import TYPE_CHECKING
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, State, Status, classify
+
+if TYPE_CHECKING:  # numpy is loaded by integrate_front only: the closed forms need none
+    import numpy as np
 
 __all__ = [
     "PAPER_N",
@@ -136,6 +137,9 @@ def integrate_front(
     its fixed point, ``|F/F'|``, is below ``1e-9 l``; ``motile`` when ``F > 0`` no longer
     depends on the length (``|F'| l < 1e-9 F``); otherwise ``undecided``.
     """
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
     if not (math.isfinite(l0) and l0 > 0):
         raise ValueError(f"l0 must be a finite positive length, got {l0!r}")
     if not (math.isfinite(t_end) and t_end > 0):

@@ -21,11 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import optimize
-from scipy.special import logsumexp
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, Status, physical_kinds
+from .roots import brent
 
 __all__ = [
     "f0",
@@ -122,7 +121,9 @@ def _log_mean_density(length: float, p: Dimensionless) -> float:
     terms = (np.log(half * _GL_WEIGHTS)[None, :] - B * c).ravel()
     if length > upper:
         terms = np.append(terms, math.log(length - upper))
-    return p.Qmu - p.Q + B + float(logsumexp(terms)) - math.log(length)
+    top = float(np.max(terms))  # log-sum-exp, shifted by the largest term
+    log_sum = top + math.log(float(np.sum(np.exp(terms - top))))
+    return p.Qmu - p.Q + B + log_sum - math.log(length)
 
 
 def mass_residual(length: float, p: Dimensionless) -> float:
@@ -146,8 +147,8 @@ class StaticLength(SolverResult):
 def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:
     """Solve Eq. eq_integ_length for the static length at load ``p.Q``.
 
-    The root is bracketed on a logarithmic scale of ``l`` and polished by Brent's method;
-    it exists for ``Qmu < Q < Qs0`` and nowhere else.
+    The root is bracketed on a logarithmic scale of ``l`` and polished by Brent's method
+    (:func:`.roots.brent`); it exists for ``Qmu < Q < Qs0`` and nowhere else.
 
     Examples
     --------
@@ -171,11 +172,9 @@ def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:
         if hi > 1e300:
             msg = f"{MESSAGES[Status.NO_SOLUTION]} No sign change of the mass residual found."
             return StaticLength(math.nan, Status.NO_SOLUTION, msg, math.nan, qs0)
-    root, info = optimize.brentq(
-        lambda s: mass_residual(math.exp(s), p), math.log(lo), math.log(hi),
-        xtol=1e-15, rtol=max(rtol, 4 * np.finfo(float).eps), full_output=True,
-    )
-    length = math.exp(root)
+    info = brent(lambda s: mass_residual(math.exp(s), p), math.log(lo), math.log(hi),
+                 xtol=1e-15, rtol=max(rtol, 4 * np.finfo(float).eps))
+    length = math.exp(info.root)
     if not info.converged:
         return StaticLength(length, Status.CONVERGENCE_FAILURE,
                             MESSAGES[Status.CONVERGENCE_FAILURE], math.nan, qs0)

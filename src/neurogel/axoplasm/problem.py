@@ -25,13 +25,13 @@ from numpy.typing import NDArray
 
 from ..analytic import growth_cone
 from ..parameters import Dimensionless, ParameterError, check_finite
+from .names import METHODS
 
 if TYPE_CHECKING:
     from ..physical import PhysicalParameters
 
 __all__ = ["AxoplasmProblem", "SolverOptions", "TipCoupling", "METHODS"]
 
-METHODS = ("esdirk3", "trbdf2")   # the tableaus of neurogel.axoplasm.tableaus
 
 DensityInit = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 

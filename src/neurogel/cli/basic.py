@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 from enum import StrEnum
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from ..parameters import Dimensionless
-from ..physical import PhysicalParameters
+from ..physical import TABLE_I, PhysicalParameters, Scales, si_from_dimensionless
 from ..routes import get_route, route_names, static_state
 from .app import app
 from .exits import finish
@@ -27,16 +26,24 @@ from .options import (
     guarded,
 )
 
+if TYPE_CHECKING:
+    from ..parameters import Dimensionless
+
 #: Routes (:mod:`neurogel.routes`) with a point evaluator: static lengths.
-StaticMethod = StrEnum("StaticMethod", {name: name for name in route_names("point")})
+StaticRoute = StrEnum("StaticRoute", {name: name for name in route_names("point")})
 #: Routes with a threshold evaluator: stalling thresholds.
-ThresholdMethod = StrEnum("ThresholdMethod", {name: name for name in route_names("threshold")})
+ThresholdRoute = StrEnum("ThresholdRoute", {name: name for name in route_names("threshold")})
 #: Routes with a neurite evaluator: whole-neurite states.
-StateMethod = StrEnum("StateMethod", {name: name for name in route_names("neurite")})
+StateRoute = StrEnum("StateRoute", {name: name for name in route_names("neurite")})
+
+_ROUTES_HELP = ("eps0: closed form of the limit eps -> 0 (Eqs. (21)-(22)); metamodel: the "
+                "meta-model front law (Eq. (25)); full: the full model, Eq. (16) (steady "
+                "solvers); others: see docs/cli.md.")
 
 
-def _physical_view(p: Dimensionless, phys: PhysicalParameters | None) -> PhysicalParameters:
-    return phys if phys is not None else PhysicalParameters.from_dimensionless(p)
+def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Scales:
+    """Scales of the physical set given, or of Table I's set with these groups (no pint)."""
+    return phys.scales if phys is not None else Scales.at(p)
 
 
 @app.command()
@@ -48,22 +55,25 @@ def params(
 ) -> None:
     """Show the dimensionless groups, derived widths and the characteristic scales."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
-    ph = _physical_view(p, phys)
-    s = ph.scales
+    s = _scales(p, phys)
+    si = phys.si() if phys is not None else si_from_dimensionless(p)
     out: dict[str, Any] = dict(p.to_dict())
     out.update(
         density_layer_width=p.density_layer_width,
         velocity_layer_width=p.velocity_layer_width,
         Q_gc=p.Q_gc,
-        length_scale_um=s.length.magnitude,
-        hydrodynamic_length_um=s.hydrodynamic_length.magnitude,
-        time_scale_s=s.time.magnitude,
-        velocity_scale_um_per_h=s.velocity.magnitude,
-        stress_scale_Pa=s.stress.magnitude,
-        physical={k: v for k, v in ph.to_dict().items()},
+        length_scale_um=s.value("length", 1.0),
+        hydrodynamic_length_um=s.value("hydrodynamic_length", 1.0),
+        time_scale_s=s.si("time"),
+        velocity_scale_um_per_h=s.value("velocity", 1.0),
+        stress_scale_Pa=s.value("stress", 1.0),
+        force_scale_pN=s.value("force", 1.0),
     )
-    if not as_json:
-        out.pop("physical")
+    physical = {k: {"value": v, "unit": TABLE_I[k].unit} for k, v in si.items()}
+    if as_json:
+        out["physical"] = physical
+    else:
+        out.update({f"{k} ({q['unit']})": q["value"] for k, q in physical.items()})
     emit(out, as_json, "neurogel parameters")
 
 
@@ -72,14 +82,17 @@ def params(
 def state(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
-    method: Annotated[StateMethod, typer.Option("--method", help="Route.")] = StateMethod.metamodel,
+    route: Annotated[StateRoute, typer.Option(
+        "--route", help="metamodel: closed forms of the three stall loads (Eqs. (22), (25), "
+        "(33)); full: steady states of the full model coupled to the growth cone.")
+    ] = StateRoute.metamodel,
     as_json: JsonOpt = False,
 ) -> None:
     """Whole-neurite state (collapse/static/motile) from the three stall loads."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
-    st = get_route(method.value, "neurite").neurite(p)  # type: ignore[misc]
-    res = {**st.to_dict(), **st.physical_values(_physical_view(p, phys).scales)}
-    emit(res, as_json, f"neurite state ({method.value})")
+    st = get_route(route.value, "neurite").neurite(p)  # type: ignore[misc]
+    res = {**st.to_dict(), **st.physical_values(_scales(p, phys))}
+    emit(res, as_json, f"neurite state ({route.value})")
     finish(res["state"])
 
 
@@ -88,17 +101,19 @@ def state(
 def static(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
-    method: Annotated[StaticMethod, typer.Option("--method", help="Route.")] = StaticMethod.eps0,
+    route: Annotated[StaticRoute, typer.Option("--route", help=_ROUTES_HELP)] = (
+        StaticRoute.eps0),
     as_json: JsonOpt = False,
 ) -> None:
     """Static length of the axoplasm at the load --Q."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
-    r = static_state(p, method.value)
-    scales = _physical_view(p, phys).scales
-    out: dict[str, Any] = {"method": method.value, "Q": p.Q, "length": r.length, "Q_s": r.Q_s,
+    r = static_state(p, route.value)
+    s = _scales(p, phys)
+    out: dict[str, Any] = {"route": route.value, "Q": p.Q, "length": r.length, "Q_s": r.Q_s,
                            "status": int(r.status), "message": r.message,
                            "state": r.state.value}
-    out.update({k: v for k, v in r.physical_values(scales).items() if k == "length_um"})
+    out.update(Q_Pa=s.value("stress", p.Q), Q_pN=s.value("force", p.Q))
+    out.update(r.physical_values(s))
     emit(out, as_json, "static length")
     if not r.success and not as_json:
         typer.echo(r.message, err=True)
@@ -110,15 +125,17 @@ def static(
 def threshold(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None,
-    method: Annotated[ThresholdMethod, typer.Option("--method", help="Route.")] = (
-        ThresholdMethod.eps0),
+    route: Annotated[ThresholdRoute, typer.Option("--route", help=_ROUTES_HELP)] = (
+        ThresholdRoute.eps0),
     as_json: JsonOpt = False,
 ) -> None:
     """Stalling threshold Q_s of the axoplasm (Q_s0 for eps -> 0)."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    r = get_route(method.value, "threshold").threshold(p)  # type: ignore[misc]
-    out: dict[str, Any] = {"method": method.value, "Q_mu": p.Qmu, "Q_s": r.Q_s,
+    r = get_route(route.value, "threshold").threshold(p)  # type: ignore[misc]
+    s = _scales(p, phys)
+    out: dict[str, Any] = {"route": route.value, "Q_mu": p.Qmu, "Q_s": r.Q_s,
                            "status": int(r.status), "message": r.message}
-    out.update(r.physical_values(_physical_view(p, phys).scales))
+    out.update(Q_mu_Pa=s.value("stress", p.Qmu), Q_mu_pN=s.value("force", p.Qmu))
+    out.update(r.physical_values(s))
     emit(out, as_json, "stalling threshold")
     finish(status=out["status"])

@@ -24,10 +24,6 @@ def explore(
         "--allow-origin", help="Extra host:port allowed to connect (repeatable).")] = None,
 ) -> None:
     """Serve the interactive explorer (Panel) on 127.0.0.1 and print its address."""
-    try:
-        import panel  # noqa: F401
-    except ImportError:
-        fail("the explorer needs Panel: pip install 'neurogel[explorer]'")
     from ..explorer.server import serve
 
     _check_address(host, port)

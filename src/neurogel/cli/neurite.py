@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import math
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
@@ -14,6 +13,7 @@ from ..analytic.neurite import NeuriteState
 from ..outputs import check_output, write_output
 from ..physical import PhysicalParameters
 from ..routes import route_names
+from ..treatments import DRUGS
 from .app import app
 from .exits import finish_all
 from .options import (
@@ -29,17 +29,21 @@ from .options import (
     build_params,
     console,
     emit,
+    format_value,
     guarded,
-    to_jsonable,
 )
 
 #: Routes (:mod:`neurogel.routes`) to the whole-neurite state.
 Route = StrEnum("Route", {name: name for name in route_names("neurite")})
 #: Routes with a point evaluator: models of the towed axoplasm.
-TowMethod = StrEnum("TowMethod", {name: name for name in route_names("point")})
+TowRoute = StrEnum("TowRoute", {name: name for name in route_names("point")})
 
 
-RouteOpt = Annotated[Route, typer.Option("--method", help="Route to the neurite state.")]
+Drug = StrEnum("Drug", {name: name for name in DRUGS})  # type: ignore[misc]
+
+RouteOpt = Annotated[Route, typer.Option(
+    "--route", help="Route to the neurite state: metamodel (closed forms) or full (steady "
+    "states of the full model).")]
 
 
 def _with_units(state: NeuriteState, ph: PhysicalParameters) -> dict[str, Any]:
@@ -50,7 +54,9 @@ def _with_units(state: NeuriteState, ph: PhysicalParameters) -> dict[str, Any]:
 @app.command()
 @guarded
 def treat(
-    drug: Annotated[list[str], typer.Option("--drug", help="Drug of Table II (repeatable).")],
+    drug: Annotated[list[Drug], typer.Option(
+        "--drug", help=f"Drug of Table II: {', '.join(DRUGS)}; repeatable, applied in the "
+        "order given.")],
     dose: Annotated[list[float] | None, typer.Option(
         "--dose", help="Dose in [0, 1] (fraction of the maximal effect), one per --drug.")
     ] = None,
@@ -63,7 +69,7 @@ def treat(
     overwrite: OverwriteOpt = False,
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
-    method: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
+    route: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
 ) -> None:
     """Neurite state before and after drug treatments applied in sequence (paper defaults
     unless parameters are given); with --dose-response, the state, length (um) and velocity
@@ -83,13 +89,13 @@ def treat(
     if len(drug) != len(dose):
         raise ValueError(f"give one --dose per --drug: got {len(drug)} drug(s) and "
                          f"{len(dose)} dose(s)")
-    treatments = [Treatment(d, x) for d, x in zip(drug, dose, strict=True)]
+    treatments = [Treatment(str(d), x) for d, x in zip(drug, dose, strict=True)]
     q = apply_treatments(p, treatments)
     ph_before = phys or PhysicalParameters.from_dimensionless(p)
     ph_after = PhysicalParameters.from_dimensionless(q, base=ph_before)
-    before = _with_units(neurite_state(p, method.value), ph_before)
-    after = _with_units(neurite_state(q, method.value), ph_after)
-    out = {"treatments": [t.label() for t in treatments], "method": method.value,
+    before = _with_units(neurite_state(p, route.value), ph_before)
+    after = _with_units(neurite_state(q, route.value), ph_after)
+    out = {"treatments": [t.label() for t in treatments], "route": route.value,
            "parameters_before": p.to_dict(), "parameters_after": q.to_dict(),
            "before": before, "after": after}
     if as_json:
@@ -97,11 +103,11 @@ def treat(
         finish_all((before["state"], after["state"]))
         return
     changed = {k: (v, q.to_dict()[k]) for k, v in p.to_dict().items() if q.to_dict()[k] != v}
-    console.print(f"treatments: {', '.join(out['treatments'])}  (method {method.value})")
+    typer.echo(f"treatments: {', '.join(out['treatments'])}  (route {route.value})")
     for k, (v0, v1) in changed.items():
-        console.print(f"  {k}: {v0:.6g} -> {v1:.6g}")
+        typer.echo(f"  {k}: {v0:.6g} -> {v1:.6g}")
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
-            for k in before if k not in ("method",)}
+            for k in before if k not in ("route",)}
     emit(rows, False, "neurite state before -> after")
     finish_all((before["state"], after["state"]))
 
@@ -152,31 +158,33 @@ def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None, overwri
             cells += [str(r.state_name.values), f"{float(r.length_um):.4g}",
                       f"{float(r.velocity_um_per_h):.4g}"]
         table.add_row(*cells)
-    console.print(table)
+    console().print(table)
     for m in routes:
         text = "; ".join(f"{c['from']} -> {c['to']} at dose {c['dose']:.4g}"
                          for c in changes[m]) or "none"
-        console.print(f"state changes ({m}): {text}")
+        typer.echo(f"state changes ({m}): {text}")
     if out is not None:
-        console.print(f"written: {out}")
+        typer.echo(f"written: {out}")
     finish_all(ds.state_name.values.ravel())
 
 
 def _fmt(v: Any) -> str:
-    v = to_jsonable(v)
-    return f"{v:.6g}" if isinstance(v, float) else str(v)
+    return format_value(v)
 
 
 @app.command()
 @guarded
 def tow(
-    force: Annotated[list[float], typer.Option("--force", help="Tip force in pN (repeatable).")
-                     ] = None,  # type: ignore[assignment]
-    diameter: Annotated[float, typer.Option("--diameter", help="Neurite diameter in um.")] = 1.0,
+    force: Annotated[list[str] | None, typer.Option(
+        "--force", help="Tip force with its unit, e.g. 10pN (repeatable; default: three forces "
+        "around the thresholds).")] = None,
+    diameter: Annotated[str, typer.Option(
+        "--diameter", help="Neurite diameter with its unit.")] = "1um",
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None,
-    method: Annotated[TowMethod, typer.Option("--method", help="Axoplasm model.")
-                      ] = TowMethod.metamodel,
+    route: Annotated[TowRoute, typer.Option(
+        "--route", help="Axoplasm model: metamodel, eps0 (closed form of eps -> 0) or full.")
+                     ] = TowRoute.metamodel,
     as_json: JsonOpt = False,
 ) -> None:
     """Towing: length (um) or growth velocity (um/h) of the axoplasm pulled by a tip force,
@@ -184,14 +192,15 @@ def tow(
     from ..neurite.towing import thresholds
     from ..neurite.towing import tow as tow_one
 
-    if not (math.isfinite(diameter) and diameter > 0):
-        raise ValueError(f"--diameter must be a positive length in um, got {diameter!r}")
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=f"{diameter} um")
-    thr = thresholds(p, method.value, ph)
-    forces = list(force) if force else thr.sample_forces()
-    rs = [tow_one(p, F, method.value, ph).to_dict() for F in forces]
-    out = {"method": method.value, "diameter_um": diameter, "F_mu_pN": thr.F_mu_pN,
+    ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=diameter)
+    thr = thresholds(p, route.value, ph)
+    s = ph.scales
+    forces = ([s.value("force", s.load_from_force(f)) for f in force] if force else
+              thr.sample_forces())
+    rs = [tow_one(p, F, route.value, ph).to_dict() for F in forces]
+    out = {"route": route.value, "diameter_um": ph.diameter.to("um").magnitude,
+           "F_mu_pN": thr.F_mu_pN,
            "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s, "responses": rs}
     if as_json:
         emit(out, True)
@@ -206,10 +215,12 @@ def tow(
 @app.command()
 @guarded
 def trends(
-    method: RouteOpt = Route.full,
+    route: RouteOpt = Route.full,
     only: Annotated[list[str] | None, typer.Option("--only", help="Trend key(s).")] = None,
     n_doses: Annotated[int, typer.Option(
         "--n-doses", help="Doses of the scan of each tested drug over its range.")] = 41,
+    strict: Annotated[bool, typer.Option(
+        "--strict", help="Exit with code 1 when a trend is not reproduced.")] = False,
     as_json: JsonOpt = False,
 ) -> None:
     """Run the paper's experimental trends as checks by the one verdict rule (each tested
@@ -217,15 +228,21 @@ def trends(
     reference) and print the predicted state changes."""
     from ..neurite.trends import DOSE_RANGES, run_trends, verdict_counts
 
-    results = run_trends(method.value, keys=only, n_doses=n_doses)
+    results = run_trends(route.value, keys=only, n_doses=n_doses)
     counts = verdict_counts(results)
+    failed = [r.key for r in results if r.verdict == "not reproduced"]
     if as_json:
-        emit({"method": method.value, "dose_ranges": DOSE_RANGES, "counts": counts,
-              "results": [r.to_dict() for r in results]}, True)
+        emit({"route": route.value, "dose_ranges": DOSE_RANGES, "counts": counts,
+              "results": [r.to_dict() for r in results], "not_reproduced": failed}, True)
+        if strict and failed:
+            raise typer.Exit(code=1)
         return
     for r in results:
         typer.echo(r.report())
     typer.echo("summary: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
+    if strict and failed:
+        typer.echo(f"error: trend(s) not reproduced: {', '.join(failed)}", err=True)
+        raise typer.Exit(code=1)
 
 
 @app.command("compare-routes")
@@ -234,8 +251,9 @@ def compare_routes_cmd(
     simulate: Annotated[bool, typer.Option("--simulate/--no-simulate",
                                            help="Also run the coupled simulation.")] = False,
     n_cells: Annotated[int, typer.Option("--n-cells", help="Cells of the simulation.")] = 100,
-    grid: Annotated[bool, typer.Option("--grid/--no-grid",
-                                       help="Summarise an eps-Qmu grid instead.")] = False,
+    grid: Annotated[bool, typer.Option(
+        "--eps-qmu-grid", help="Summarise the ratios on a 6 x 13 grid of eps and Qmu instead "
+        "of the points.")] = False,
     as_json: JsonOpt = False,
 ) -> None:
     """Whole-neurite state by the meta-model and the full model (steady coupled, optionally

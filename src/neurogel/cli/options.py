@@ -2,43 +2,55 @@
 
 from __future__ import annotations
 
-import json
-import math
+import functools
 import sys
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.table import Table
 
-from ..parameters import Dimensionless
-from ..physical import PhysicalParameters
+from ..jsonable import dumps
+from ..parameters import PAPER_DEFAULTS, Dimensionless
 from .exits import fail, guarded
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from ..physical import PhysicalParameters
 
 __all__ = [
     "AOpt", "EpsOpt", "WOpt", "QOpt", "QcOpt", "QmuOpt", "VpOpt", "ParamsOpt", "JsonOpt",
-    "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "fail", "guarded", "to_jsonable",
+    "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "fail", "format_value", "guarded",
     "console",
 ]
 
-console = Console()
 
-_P = "Parameters (dimensionless, Eq. non_dim)"
-AOpt = Annotated[float | None, typer.Option("--a", help="Friction ratio zeta_c/zeta_mu > 0.",
-                                            rich_help_panel=_P)]
-EpsOpt = Annotated[float | None, typer.Option("--eps", help="Viscosity ratio eta/(tau E) > 0.",
-                                              rich_help_panel=_P)]
-WOpt = Annotated[float | None, typer.Option("--w", help="Cortex width ratio in (0, 1).",
-                                            rich_help_panel=_P)]
-QOpt = Annotated[float | None, typer.Option("--Q", help="Tip load sigma(l)/E.",
-                                            rich_help_panel=_P)]
-QcOpt = Annotated[float | None, typer.Option("--Qc", help="Contractile load chi c/E >= 0.",
-                                             rich_help_panel=_P)]
-QmuOpt = Annotated[float | None, typer.Option("--Qmu", help="Microtubule stall load.",
-                                              rich_help_panel=_P)]
-VpOpt = Annotated[float | None, typer.Option("--vp", help="Growth-cone polymerisation velocity.",
-                                             rich_help_panel=_P)]
+
+@functools.cache
+def console() -> Console:
+    """The rich console of the tables (rich loads on the first table printed)."""
+    from rich.console import Console
+
+    return Console()
+
+_P = "Parameters (dimensionless, Eq. (15))"
+
+
+def _group(name: str, text: str) -> Any:
+    """Option of one dimensionless group; its help shows the paper's default value."""
+    default = getattr(PAPER_DEFAULTS, name)
+    return typer.Option(f"--{name}", rich_help_panel=_P,
+                        help=f"{text} Default {default:g} (the paper's), or the --params file.")
+
+
+AOpt = Annotated[float | None, _group("a", "Friction ratio zeta_c/zeta_mu > 0.")]
+EpsOpt = Annotated[float | None, _group("eps", "Viscosity ratio eta/(tau E) > 0.")]
+WOpt = Annotated[float | None, _group("w", "Cortex width ratio in (0, 1).")]
+QOpt = Annotated[float | None, _group("Q", "Tip load sigma(l)/E.")]
+QcOpt = Annotated[float | None, _group("Qc", "Contractile load chi c/E >= 0.")]
+QmuOpt = Annotated[float | None, _group("Qmu", "Microtubule stall load sigma_mu/E.")]
+VpOpt = Annotated[float | None, _group("vp", "Growth-cone polymerisation velocity "
+                                             "v_p sqrt(eta zeta_mu)/E >= 0.")]
 ParamsOpt = Annotated[Path | None, typer.Option(
     "--params", help="TOML/JSON file with a dimensionless or a physical table.",
     rich_help_panel=_P)]
@@ -66,6 +78,8 @@ def build_params(
 
         data = _read_mapping(params)
         if "physical" in data:
+            from ..physical import PhysicalParameters
+
             physical = PhysicalParameters.from_dict(data["physical"])
             base = physical.to_dimensionless()
         else:
@@ -75,34 +89,25 @@ def build_params(
     return base.replace(**overrides), physical
 
 
-def to_jsonable(obj: Any) -> Any:
-    """Recursively turn floats (inf/nan), enums and numpy scalars into JSON-safe values."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [to_jsonable(v) for v in obj]
-    if hasattr(obj, "item") and not isinstance(obj, str):
-        obj = obj.item()
-    if hasattr(obj, "value") and isinstance(obj.value, str | int):
-        return obj.value
-    if isinstance(obj, float):
-        if math.isnan(obj):
-            return None
-        if math.isinf(obj):
-            return "inf" if obj > 0 else "-inf"
-    return obj
-
-
 def emit(data: dict[str, Any], as_json: bool, title: str = "") -> None:
-    """Print ``data`` as JSON, or as a two-column rich table."""
+    """Print ``data`` as JSON (:func:`neurogel.jsonable.dumps`), or as a two-column table of
+    plain text (quantity, value; a closed-form command then loads no table library)."""
     if as_json:
-        sys.stdout.write(json.dumps(to_jsonable(data), indent=2) + "\n")
+        sys.stdout.write(dumps(data) + "\n")
         return
-    table = Table(title=title or None, show_header=True, header_style="bold")
-    table.add_column("quantity")
-    table.add_column("value")
-    for key, value in to_jsonable(data).items():
-        if isinstance(value, float):
-            value = f"{value:.6g}"
-        table.add_row(str(key), str(value))
-    console.print(table)
+    rows = [(str(key), format_value(value)) for key, value in data.items()]
+    width = max([len("quantity"), *(len(k) for k, _ in rows)])
+    lines = [title] if title else []
+    lines.append(f"  {'quantity':<{width}}  value")
+    lines.append(f"  {'-' * width}  {'-' * 5}")
+    lines += [f"  {key:<{width}}  {value}" for key, value in rows]
+    typer.echo("\n".join(lines))
+
+
+def format_value(value: Any) -> str:
+    """Text of one table cell: numbers to 6 significant digits, ``inf`` and ``nan`` shown."""
+    if hasattr(value, "value") and not isinstance(value, int | float | str):
+        value = value.value  # an enum
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)

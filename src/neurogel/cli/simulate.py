@@ -6,12 +6,8 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
-from ..axoplasm.output import write_dataset
-from ..axoplasm.problem import METHODS
-from ..axoplasm.timestep import default_budget, default_start
+from ..axoplasm.names import METHODS
 from ..limits import check_memory, simulation_bytes
 from ..outputs import check_output, write_output
 from .app import app
@@ -33,7 +29,7 @@ from .options import (
 )
 
 _S = "Solver"
-_M = "Motors (Eq. mot_bal, scaled)"
+_M = "Motors (Eq. (9), scaled)"
 
 
 @app.command(name="simulate")
@@ -56,10 +52,14 @@ def simulate_command(
     growth_cone: Annotated[bool, typer.Option(
         "--growth-cone", help="Couple the tip load to the growth cone, V_gc(Q) = dl/dt.",
         rich_help_panel=_S)] = False,
-    n_saves: Annotated[int, typer.Option("--n-saves", help="Saved snapshots.",
-                                         rich_help_panel=_S)] = 101,
+    n_saves: Annotated[int, typer.Option(
+        "--n-saves", help="Saved snapshots: between N and 2N over the span the run covers.",
+        rich_help_panel=_S)] = 101,
+    dimensionless: Annotated[bool, typer.Option(
+        "--dimensionless", help="Save and plot in the scales of Eq. (15) instead of um, h, "
+        "um/h and Pa.")] = False,
     motors: Annotated[bool, typer.Option(
-        "--motors", help="Three-field model with motor dynamics (Eq. mot_bal); same as "
+        "--motors", help="Three-field model with motor dynamics (Eq. (9)); same as "
         "`neurogel motors simulate`.", rich_help_panel=_M)] = False,
     D: Annotated[float, typer.Option("--D", help="With --motors: motor diffusivity.",
                                      rich_help_panel=_M)] = 0.1,
@@ -84,6 +84,13 @@ def simulate_command(
                         t_end=t_end if t_end is not None else 10.0, n_cells=n_cells,
                         rtol=rtol, out=out, overwrite=overwrite, as_json=as_json)
         return
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
+    from ..axoplasm.output import write_dataset
+    from ..axoplasm.timestep import default_budget, default_start
+    from ..physical import Scales
+
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     check_memory(simulation_bytes(n_cells, n_saves), f"--n-cells {n_cells} --n-saves {n_saves}")
     if out is not None and out.suffix not in (".nc", ".zarr"):
@@ -97,7 +104,7 @@ def simulate_command(
         coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
     options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2, method=method)
     if as_json:
-        result = simulate(problem, options, n_saves=n_saves)
+        result = simulate(problem, options, n_saves=n_saves, saves_over_run=True)
     else:
         columns = (TextColumn("simulating"), BarColumn(), TextColumn("t = {task.completed:.4g}"),
                    TextColumn("l = {task.fields[length]:.5g}"), TimeElapsedColumn())
@@ -107,13 +114,16 @@ def simulate_command(
             def update(info: ProgressInfo) -> None:
                 bar.update(task, completed=info.t, length=info.length)
 
-            result = simulate(problem, options, n_saves=n_saves, progress=update)
+            result = simulate(problem, options, n_saves=n_saves, saves_over_run=True,
+                              progress=update)
     summary: dict[str, Any] = result.summary()
-    if phys is not None:
-        summary.update(result.physical_values(phys.scales))
+    s = phys.scales if phys is not None else Scales.at(p)
+    summary.update(result.physical_values(s))
+    summary.update(t_final_h=s.value("time", result.t_final),
+                   n_saved=len(result.snapshots.times))
     ds = None
     if out is not None or plot is not None:
-        ds = result.to_xarray()
+        ds = result.to_xarray(physical=not dimensionless)
     if out is not None and ds is not None:
         summary["out"] = str(write_output(out, lambda tmp: write_dataset(ds, tmp),
                                           option="--out", overwrite=overwrite))

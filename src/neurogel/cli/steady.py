@@ -3,15 +3,12 @@
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from ..axoplasm.stability import static_stability
-from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
 from ..limits import check_memory, collocation_bytes
-from ..parameters import Dimensionless
-from ..physical import PhysicalParameters
+from ..physical import PhysicalParameters, Scales
 from ..results import State, classify
 from .app import app
 from .exits import finish
@@ -29,12 +26,15 @@ from .options import (
     guarded,
 )
 
+if TYPE_CHECKING:
+    from ..parameters import Dimensionless
+
 DegreeOpt = Annotated[int, typer.Option("--n", help="Chebyshev degree of the collocation.")]
 EigenOpt = Annotated[int, typer.Option("--n-eigenvalues", help="Leading eigenvalues printed.")]
 
 
-def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Any:
-    return (phys if phys is not None else PhysicalParameters.from_dimensionless(p)).scales
+def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Scales:
+    return phys.scales if phys is not None else Scales.at(p)
 
 
 def _report_failure(out: dict[str, Any], as_json: bool) -> None:
@@ -50,6 +50,8 @@ def velocity(
     as_json: JsonOpt = False,
 ) -> None:
     """Travelling-wave (motile) velocity of the axoplasm at the load --Q, full model."""
+    from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
+
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     check_memory(collocation_bytes(n), f"--n {n}")
     thr = stalling_threshold(p, n=n)
@@ -62,8 +64,7 @@ def velocity(
         "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s if thr.success else math.nan,
         "state": state.value, "wave_velocity": wave.velocity if wave.success else math.nan,
         "velocity": velocity, "status": int(failed.status), "message": failed.message,
-        "velocity_um_per_h": float(_scales(p, phys).to_physical("velocity", velocity)
-                                   .to("um/h").magnitude),
+        "velocity_um_per_h": _scales(p, phys).value("velocity", velocity),
     }
     emit(out, as_json, "travelling-wave velocity")
     _report_failure(out, as_json)
@@ -78,6 +79,8 @@ def stability(
     n_eigenvalues: EigenOpt = 5, as_json: JsonOpt = False,
 ) -> None:
     """Linear stability of the static state at the load --Q (eigenvalues, relaxation rate)."""
+    from ..axoplasm.stability import static_stability
+
     if n_eigenvalues < 1:
         raise ValueError(f"--n-eigenvalues must be >= 1, got {n_eigenvalues!r}")
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)

@@ -3,31 +3,18 @@
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    ProgressColumn,
-    Task,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
-from rich.progress import Progress as RichProgress
-from rich.table import Table
-from rich.text import Text
 
+from ..jsonable import dumps
 from ..limits import check_memory, sweep_bytes
 from ..outputs import check_output, write_output
-from ..parameters import Dimensionless
-from ..sweep.methods import METHODS
+from ..routes import route_names
 from .app import app
 from .exits import INTERRUPTED
 from .options import (
@@ -44,11 +31,15 @@ from .options import (
     build_params,
     console,
     guarded,
-    to_jsonable,
 )
 
+if TYPE_CHECKING:
+    from rich.table import Table
+
+    from ..parameters import Dimensionless
+
 #: The routes with a point evaluator (:data:`neurogel.sweep.methods.METHODS`).
-SweepMethod = StrEnum("SweepMethod", {name: name for name in METHODS})
+SweepRoute = StrEnum("SweepRoute", {name: name for name in route_names("point")})
 
 
 class Executor(StrEnum):
@@ -62,7 +53,9 @@ GridOpt = Annotated[list[str] | None, typer.Option(
     "--grid", help="Swept parameter, NAME=START:STOP:N[:log] or NAME=V1,V2,...; repeatable.")]
 PointsOpt = Annotated[Path | None, typer.Option(
     "--points", help="CSV file of points (header: parameter names) instead of --grid.")]
-MethodOpt = Annotated[SweepMethod, typer.Option("--method", help="Per-point evaluator.")]
+RouteOpt = Annotated[SweepRoute, typer.Option(
+    "--route", help="Per-point route: full (steady states of the full model), simulation "
+    "(time-dependent runs), metamodel or eps0 (closed forms).")]
 StoreOpt = Annotated[Path, typer.Option("--store", help="Zarr store (created or resumed).")]
 WorkersOpt = Annotated[int | None, typer.Option(
     "--workers", min=1, help="Local processes (default: all cores), or LocalCluster workers "
@@ -78,41 +71,6 @@ QuietOpt = Annotated[bool, typer.Option("--quiet", help="No progress bar.")]
 WaitOpt = Annotated[bool, typer.Option(
     "--wait", help="When another process is writing the store, wait for it instead of "
     "failing at once.")]
-
-
-class _RateColumn(ProgressColumn):
-    """Points per second."""
-
-    def render(self, task: Task) -> Text:
-        speed = task.finished_speed or task.speed
-        return Text("-- pt/s" if speed is None else f"{speed:,.1f} pt/s")
-
-
-class _Bar:
-    """Rich progress bar implementing :class:`neurogel.sweep.engine.Progress`."""
-
-    def __init__(self, enabled: bool) -> None:
-        self._progress = RichProgress(
-            TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), _RateColumn(),
-            TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
-            console=console, disable=not enabled, transient=False)
-        self._task: Any = None
-        self._enabled = enabled
-
-    def __enter__(self) -> _Bar:
-        self._progress.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self._progress.stop()
-
-    def start(self, total: int, done: int) -> None:
-        self._task = self._progress.add_task("sweep", total=total - done)
-        if done and self._enabled:
-            console.print(f"resuming: {done} of {total} points already in the store")
-
-    def advance(self, points: int) -> None:
-        self._progress.advance(self._task, points)
 
 
 def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless) -> Any:
@@ -142,6 +100,8 @@ def _axis(spec: str) -> Any:
 
 
 def _summary_table(s: Any) -> Table:
+    from rich.table import Table
+
     table = Table(title=f"sweep summary: {s.path} ({s.method})", header_style="bold")
     table.add_column("quantity")
     table.add_column("value", justify="right")
@@ -162,19 +122,20 @@ def _summary_table(s: Any) -> Table:
 
 
 def _summary_dict(s: Any) -> dict[str, Any]:
-    return {"store": str(s.path), "method": s.method, "total": s.total, "computed": s.computed,
+    return {"store": str(s.path), "route": s.method, "total": s.total, "computed": s.computed,
             "resumed": s.resumed, "elapsed_s": s.elapsed, "counts": s.counts,
             "failures": s.failures, "point_time_s": s.point_time, "complete": s.complete}
 
 
-def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor: Executor,
+def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: Executor,
          scheduler: str | None, chunk_points: int, show: bool, wait: bool) -> Any:
     from ..sweep import run_sweep
+    from .progress import SweepBar
 
     local = executor is Executor.processes and scheduler is None
     try:
-        with _Bar(show) as bar:
-            return run_sweep(grid_obj, method, store, workers=workers if local else None,
+        with SweepBar(show) as bar:
+            return run_sweep(grid_obj, route, store, workers=workers if local else None,
                              scheduler=scheduler,
                              dask_workers=None if local or scheduler else (workers or 2),
                              chunk_points=chunk_points, progress=bar, wait=wait)
@@ -188,7 +149,7 @@ def _run(grid_obj: Any, method: str, store: Path, workers: int | None, executor:
 @guarded
 def sweep(
     store: StoreOpt, grid: GridOpt = None, points: PointsOpt = None,
-    method: MethodOpt = SweepMethod.full, params: ParamsOpt = None, a: AOpt = None,
+    route: RouteOpt = SweepRoute.full, params: ParamsOpt = None, a: AOpt = None,
     eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
     scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = 256, quiet: QuietOpt = False,
@@ -201,19 +162,19 @@ def sweep(
     """
     base, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     grid_obj = _build_grid(grid, points, base)
-    summary = _run(grid_obj, method.value, store, workers, executor, scheduler, chunk_points,
+    summary = _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
                    not (quiet or as_json), wait)
     if as_json:
-        sys.stdout.write(json.dumps(to_jsonable(_summary_dict(summary)), indent=2) + "\n")
+        sys.stdout.write(dumps(_summary_dict(summary)) + "\n")
     else:
-        console.print(_summary_table(summary))
+        console().print(_summary_table(summary))
 
 
 @app.command("phase-diagram")
 @guarded
 def phase_diagram(
     store: StoreOpt, out: OutOpt = Path("phase-diagram.png"), grid: GridOpt = None,
-    method: MethodOpt = SweepMethod.full, params: ParamsOpt = None, a: AOpt = None,
+    route: RouteOpt = SweepRoute.full, params: ParamsOpt = None, a: AOpt = None,
     w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
     executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
     chunk_points: ChunkOpt = 256, quiet: QuietOpt = False, wait: WaitOpt = False,
@@ -230,7 +191,7 @@ def phase_diagram(
 
     if grid:
         base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
-        _run(_build_grid(grid, None, base), method.value, store, workers, executor, scheduler,
+        _run(_build_grid(grid, None, base), route.value, store, workers, executor, scheduler,
              chunk_points, not (quiet or as_json), wait)
     elif not store.exists():
         raise ValueError(f"store {str(store)!r} does not exist; give --grid Q=... --grid "
@@ -254,11 +215,11 @@ def phase_diagram(
     result = {"store": str(store), "file": str(out), "m_fit": data.m_fit,
               "m_fit_rms": data.m_rms, "m_paper": 0.2, "counts": summary.counts,
               "inconsistent_cells": inconsistent_cells(ds),
-              "rows_bracketing_Q_s": f"{rows}/{q_s.size}"}
+              "eps_rows": int(q_s.size), "eps_rows_bracketing_Q_s": rows}
     if as_json:
-        sys.stdout.write(json.dumps(to_jsonable(result), indent=2) + "\n")
+        sys.stdout.write(dumps(result) + "\n")
     else:
-        console.print(f"wrote {out}; meta-model exponent fitted to the "
+        console().print(f"wrote {out}; meta-model exponent fitted to the "
                       f"computed boundary m = {data.m_fit:.4f} (rms {data.m_rms:.2e}), "
                       f"paper m = 1/5; Q_s bracketed by the grid in {rows}/{q_s.size} eps rows, "
                       f"{result['inconsistent_cells']} inconsistent cells")

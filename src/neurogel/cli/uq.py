@@ -43,14 +43,15 @@ class Sampler(StrEnum):
 _S = "Parameter space"
 _R = "Running"
 VaryOpt = Annotated[list[str] | None, typer.Option(
-    "--vary", help="Varying physical parameter NAME (Table I range) or NAME=LOW:HIGH[:DIST], "
-    "Table I units; repeatable. Default: every Table I range (E, E_tau, zeta_c, chi_cbar, L).",
+    "--vary", help="Varying physical parameter NAME (Table I range) or NAME=LOW:HIGH[:DIST] "
+    "with units, e.g. L=10um:20um; repeatable. Default: every Table I range (E, E_tau, "
+    "zeta_c, chi_cbar, L).",
     rich_help_panel=_S)]
 DistOpt = Annotated[Distribution, typer.Option(
     "--dist", help="Distribution of parameters given without one.", rich_help_panel=_S)]
 FixOpt = Annotated[list[str] | None, typer.Option(
-    "--fix", help="Fixed physical parameter NAME=VALUE (Table I units or with a unit, e.g. "
-    "sigma_mu=-4.7); repeatable.", rich_help_panel=_S)]
+    "--fix", help="Fixed physical parameter NAME=VALUE with its unit, e.g. "
+    "'sigma_mu=-4.7 Pa'; repeatable.", rich_help_panel=_S)]
 PhysOpt = Annotated[Path | None, typer.Option(
     "--params", help="TOML/JSON file with a 'physical' table for the fixed parameters.",
     rich_help_panel=_S)]
@@ -77,10 +78,7 @@ def _base(params: Path | None, fix: list[str] | None) -> PhysicalParameters:
         name, sep, value = text.partition("=")
         if not sep:
             raise ParameterError(f"--fix {text!r} must read NAME=VALUE")
-        try:
-            changes[name.strip()] = float(value)
-        except ValueError:
-            changes[name.strip()] = value.strip()  # a quantity such as "5 Pa"
+        changes[name.strip()] = value.strip()  # a quantity such as "5 Pa"
     return base.replace(**changes)
 
 
@@ -152,10 +150,8 @@ def uq(
             table[f"{name} q{int(round(q * 100)):02d} ({unit})"] = (
                 f"{row[0]:.4g} [{row[1]:.4g}, {row[2]:.4g}]")
     if as_json:
-        from .options import to_jsonable
-
         emit({"space": space.to_dict(), "n": n, "seed": seed,
-              "summary": to_jsonable(s.to_dict(data="list"))}, True)
+              "summary": s.to_dict(data="list")}, True)
     else:
         emit(table, False, f"state of the neurite over {n} samples ({level:.0%} intervals)")
 
@@ -187,9 +183,7 @@ def sensitivity(
                        scheduler=scheduler)
     _write(ds, out, overwrite)
     if as_json:
-        from .options import to_jsonable
-
-        emit(to_jsonable(ds.to_dict(data="list")), True)
+        emit(ds.to_dict(data="list"), True)
         return
     for o in ds.output.values:
         rows = {}
@@ -208,8 +202,9 @@ def fit(
     data: Annotated[Path, typer.Option("--data", help="CSV of observations: observable, "
                                                       "force_pN, value[, sigma].")],
     fit_: Annotated[list[str], typer.Option(
-        "--fit", help="Fitted parameter NAME or NAME=LOW:HIGH[:DIST] (bounds; log-uniform is "
-        "fitted in the logarithm); repeatable.")],
+        "--fit", help="Fitted parameter NAME (Table I range) or NAME=LOW:HIGH[:DIST] with "
+        "units, e.g. sigma_mu=-90Pa:90Pa (log-uniform is fitted in the logarithm); "
+        "repeatable.")],
     dist: DistOpt = Distribution.uniform, fix: FixOpt = None, params: PhysOpt = None,
     route: RouteOpt = Route.metamodel,
     starts: Annotated[int, typer.Option("--starts", min=1,
@@ -228,6 +223,7 @@ def fit(
     from ..uq.calibrate import CalibrationProblem, posterior
     from ..uq.calibrate import fit as run_fit
     from ..uq.observations import read_observations
+    from .fitting import fit_summary, fit_table
 
     space = _space(fit_, dist, params, fix, option="--fit")
     _check(overwrite, out=out, posterior_out=posterior_out if mcmc else None)
@@ -235,19 +231,15 @@ def fit(
     problem = CalibrationProblem(space, obs, route.value)
     res = run_fit(problem, n_starts=starts, seed=seed)
     _write(res.to_dataset(obs), out, overwrite)
-    result: dict[str, Any] = {}
-    for name, unit, v, s in zip(res.names, res.units, res.values, res.std, strict=True):
-        result[f"{name} ({unit})"] = f"{v:.6g} +- {s:.3g}"
-    result.update(chi2=res.chi2, dof=res.dof, Qmu=res.groups.get("Qmu"),
-                  status=int(res.status), message=res.message)
+    post = None
     if mcmc and res.success:
         post = posterior(problem, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
         _write(post, posterior_out, overwrite, "--posterior-out")
-        for name in res.names:
-            c = post.sel(parameter=name)
-            q = c["quantile"].values
-            result[f"posterior {name}"] = (f"{float(c['mean']):.6g} +- {float(c['std']):.3g} "
-                                           f"(95%: {q[0]:.6g} .. {q[2]:.6g})")
-        result["acceptance"] = post.attrs["acceptance_fraction"]
-    emit(result, as_json, f"fit of {', '.join(res.names)} ({route.value})")
+    result = fit_summary(res, post)
+    result.update({"chi2": res.chi2, "dof": res.dof, "Qmu": res.groups.get("Qmu"),
+                   "status": int(res.status), "message": res.message})
+    if as_json:
+        emit(result, True)
+    else:
+        emit(fit_table(result), False, f"fit of {', '.join(res.names)} ({route.value})")
     finish(status=int(res.status))

@@ -8,13 +8,12 @@ linear stability of the homogeneous cortex (:mod:`.stability`) and the phase dia
 (:mod:`.phase`).
 """
 
-from .parameters import MotorParameters, motor_groups
-from .problem import MotorProblem
-from .result import MotorResult
-from .simulate import METHODS, simulate
-from .stability import threshold
-from .steady import static_state
-from .waves import travelling_wave
+from .._lazy import lazy_namespace
 
 __all__ = ["MotorParameters", "motor_groups", "MotorProblem", "MotorResult", "simulate",
            "METHODS", "static_state", "travelling_wave", "threshold"]
+__getattr__, __dir__ = lazy_namespace(__name__, attributes={
+    "MotorParameters": "parameters", "motor_groups": "parameters", "MotorProblem": "problem",
+    "MotorResult": "result", "simulate": "simulate", "METHODS": "simulate",
+    "static_state": "steady", "travelling_wave": "waves", "threshold": "stability",
+})

@@ -28,18 +28,15 @@ from ..analytic import metamodel
 from ..parameters import Dimensionless, ParameterError
 from ..results import STATE_CODES, State, classify, provenance
 from ..sweep.grid import phase_grid
+from .names import AXES, ROUTES
 from .parameters import MotorParameters
 from .stability import fastest_mode, threshold
 from .waves import stalling_threshold
 
 __all__ = ["AXES", "ROUTES", "phase_diagram", "axoplasm_state"]
 
-#: Groups that can span a phase plane.
-AXES = ("w", "a", "eps", "Q", "Qc", "Qmu", "D", "tau_c")
 #: Integer codes of the axoplasm state stored in the ``state`` variable.
 
-
-ROUTES = ("metamodel", "waves")
 
 
 def axoplasm_state(p: Dimensionless, Q_s: float | None = None) -> State:

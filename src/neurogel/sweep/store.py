@@ -21,6 +21,7 @@ import hashlib
 import json
 import os
 import shutil
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .._version import __version__
+from ..cf import CONVENTIONS
 from ..results import provenance
 from .grid import Region, SweepGrid
 
@@ -44,12 +46,15 @@ Variable = tuple[Any, Any, dict[str, Any]]
 VARIABLES: dict[str, Variable] = {
     "state": (str, "", {"long_name": "state of the axoplasm",
                         "values": "collapse static motile undecided failed"}),
-    "length": ("f8", np.nan, {"long_name": "static length l (0 collapse, inf motile)"}),
-    "velocity": ("f8", np.nan, {"long_name": "steady tip velocity V"}),
-    "Q_mu": ("f8", np.nan, {"long_name": "microtubule stall load Q_mu"}),
-    "Q_s": ("f8", np.nan, {"long_name": "stalling threshold Q_s"}),
-    "Q_gc": ("f8", np.nan, {"long_name": "growth-cone stall load Q_gc"}),
-    "status": ("i1", 0, {"long_name": "solver status (neurogel.results.Status)"}),
+    "length": ("f8", np.nan, {"long_name": "static length l in units of sqrt(eta/zeta_mu) "
+                              "(0 collapse, inf motile)", "units": "1"}),
+    "velocity": ("f8", np.nan, {"long_name": "steady tip velocity V in units of "
+                                "E/sqrt(eta zeta_mu)", "units": "1"}),
+    "Q_mu": ("f8", np.nan, {"long_name": "microtubule stall load Q_mu", "units": "1"}),
+    "Q_s": ("f8", np.nan, {"long_name": "stalling threshold Q_s", "units": "1"}),
+    "Q_gc": ("f8", np.nan, {"long_name": "growth-cone stall load Q_gc", "units": "1"}),
+    "status": ("i1", 0, {"long_name": "solver status (neurogel.results.Status)",
+                         "units": "1"}),
     "message": (str, "", {"long_name": "solver message"}),
     "wall_time": ("f8", np.nan, {"long_name": "wall time of the point", "units": "s"}),
 }
@@ -162,8 +167,8 @@ def open_dataset(path: str | Path, lazy: bool = True) -> Any:
     import xarray as xr
 
     if lazy:
-        return xr.open_zarr(Path(path), consolidated=False)
-    return xr.open_zarr(Path(path), consolidated=False, chunks=None).load()
+        return xr.open_zarr(Path(path))
+    return xr.open_zarr(Path(path), chunks=None).load()
 
 
 def open_store(path: str | Path | None, grid: SweepGrid, method: str,
@@ -209,7 +214,8 @@ def open_store(path: str | Path | None, grid: SweepGrid, method: str,
 def _attributes(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...]
                 ) -> dict[str, Any]:
     """The store's attributes: provenance, format, fingerprint, description and layout."""
-    return provenance(method=spec["method"], neurogel_sweep_format=FORMAT,
+    return provenance(Conventions=CONVENTIONS, method=spec["method"],
+                      neurogel_sweep_format=FORMAT,
                       sweep_fingerprint=fingerprint(spec),
                       sweep_spec=json.dumps(spec, sort_keys=True), sweep_chunks=list(chunks),
                       sweep_dims=list(grid.dims))
@@ -234,6 +240,9 @@ def _create(path: Path, grid: SweepGrid, spec: dict[str, Any],
         shutil.rmtree(tmp)
     try:
         _fill(zarr.open_group(tmp, mode="w-", zarr_format=3), grid, spec, chunks, variables)
+        with warnings.catch_warnings():  # the metadata never change after this: xr.open_zarr
+            warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
+            zarr.consolidate_metadata(tmp)  # reads the consolidated copy without a warning
         os.replace(tmp, path)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -262,7 +271,7 @@ def _reopen(path: Path, grid: SweepGrid, spec: dict[str, Any],
     import zarr
 
     try:
-        group = zarr.open_group(path, mode="r+")
+        group = zarr.open_group(path, mode="r+", use_consolidated=False)  # the true metadata
         attrs = dict(group.attrs)
     except Exception as exc:  # zarr raises several types for unreadable metadata
         raise StoreError(f"{str(path)!r} is not a readable zarr store ({type(exc).__name__}: "

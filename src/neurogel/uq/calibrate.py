@@ -48,7 +48,7 @@ class CalibrationProblem:
 
     Examples
     --------
-    >>> space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+    >>> space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
     >>> res = fit(CalibrationProblem(space, obs))
     >>> round(res.value("sigma_mu"), 2), round(res.groups["Qmu"], 4)
@@ -138,7 +138,7 @@ class FitResult(SolverResult):
 
         Examples
         --------
-        >>> space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+        >>> space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
         >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
         >>> lo, hi = fit(CalibrationProblem(space, obs)).interval("sigma_mu")
         >>> lo < -4.75 < hi
@@ -162,15 +162,22 @@ class FitResult(SolverResult):
         """The fit as a dataset over ``parameter`` (and ``observation`` for the residuals)."""
         corr = np.where(np.isfinite(self.correlation), self.correlation, np.nan)
         return xr.Dataset(
-            {"value": ("parameter", self.values), "std": ("parameter", self.std),
-             "correlation": (("parameter", "parameter_2"), corr),
+            {"value": ("parameter", self.values,
+                       {"long_name": "fitted value, in the unit of parameter_unit"}),
+             "std": ("parameter", self.std,
+                     {"long_name": "standard deviation, in the unit of parameter_unit"}),
+             "correlation": (("parameter", "parameter_2"), corr,
+                             {"units": "1", "long_name": "correlation of the estimates"}),
              "observed": ("observation", obs.value), "sigma": ("observation", obs.sigma),
              "predicted": ("observation", self.predictions),
-             "residual": ("observation", self.residuals),
+             "residual": ("observation", self.residuals,
+                          {"units": "1", "long_name": "(predicted - observed) / sigma"}),
              "observable": ("observation", list(obs.observable)),
-             "force_pN": ("observation", obs.force_pN)},
+             "force_pN": ("observation", obs.force_pN,
+                          {"units": "pN", "long_name": "tip force of the observation"})},
             coords={"parameter": list(self.names), "parameter_2": list(self.names),
-                    "units": ("parameter", list(self.units))},
+                    "parameter_unit": ("parameter", list(self.units),
+                                       {"long_name": "unit of the parameter (Table I)"})},
             attrs=provenance(chi2=self.chi2, dof=self.dof, sigma_scale=self.sigma_scale,
                              identifiable=int(self.identifiable), status=int(self.status),
                              message=self.message, nfev=self.nfev,

@@ -77,7 +77,7 @@ def predict(space: ParameterSpace, x: np.ndarray, obs: Observations,
 
     Examples
     --------
-    >>> space = ParameterSpace.from_specs(["sigma_mu=-90:90"])
+    >>> space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
     >>> round(float(predict(space, np.array([-4.746]), obs)[0]), 2)
     10.0

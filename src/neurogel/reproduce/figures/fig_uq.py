@@ -88,7 +88,7 @@ def _sobol(ax: Axes, ds: xr.Dataset, index: str, title: str) -> None:
 
 
 def _calibration(ax: Axes, quick: bool) -> None:
-    space = ParameterSpace.from_specs(["sigma_mu=-90:30"])
+    space = ParameterSpace.from_specs(["sigma_mu=-90Pa:30Pa"])
     target = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
     sigma = np.linspace(-90.0, 30.0, 25 if quick else 61)
     routes = ["metamodel"]
