@@ -178,7 +178,7 @@ def _points_done(store: Path, timeout: float = 120.0) -> int:
     pytest.fail(f"the sweep stored no point within {timeout} s")
 
 
-DASK = ("--method", "full", "--executor", "dask", "--workers", "2", "--chunk-points", "1")
+DASK = ("--route", "full", "--executor", "dask", "--workers", "2", "--chunk-points", "1")
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process groups of Linux")
