@@ -129,13 +129,13 @@ def _stop(host: subprocess.Popen[bytes], grace: float) -> None:
 def hosted_client(n_workers: int, connect_timeout: float = 5.0) -> Iterator[Any]:
     """A :class:`distributed.Client` of a LocalCluster of ``n_workers`` single-threaded worker
     processes in a host process (see the module docstring); the cluster ends with the block."""
-    from distributed import Client
-
     host = _start_host(n_workers)
     assert host.stderr is not None
     relay = _Relay(host.stderr)
     grace = INTERRUPT_SECONDS
     try:
+        from distributed import Client  # imported while the host starts its cluster
+
         client = Client(_address(host, relay), timeout=connect_timeout)
         try:
             yield client
