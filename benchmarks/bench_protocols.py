@@ -89,8 +89,8 @@ def fits(n_cells: int) -> None:
     prots = {"control": Protocol("6 h", base=base),
              "blebbistatin": Protocol("6 h", [Event.drug("blebbistatin", 1.0, at="1 h")],
                                       base=base)}
-    space = ParameterSpace((Range("chi_cbar", 40.0, 150.0), Range("sigma_mu", 3.0, 15.0)),
-                           base=base)
+    space = ParameterSpace((Range("chi_cbar", "40 Pa", "150 Pa"),
+                            Range("sigma_mu", "3 Pa", "15 Pa")), base=base)
     options = SolverOptions(n_cells=n_cells, rtol=1e-8, atol=1e-10)
     run = {"start": "fresh", "l0": "2 um"}
     times = np.linspace(0.0, 6.0, 7)

@@ -33,7 +33,7 @@ from neurogel.reproduce.paper_comparison.trends import claim_comparisons
 
 
 def _reproduce(out: Path, names: list[str]) -> tuple[float, str]:
-    args = ["reproduce", "--quick", "--out", str(out)]
+    args = ["reproduce", "--quick", "--out-dir", str(out)]
     for name in names:
         args += ["--only", name]
     t0 = time.perf_counter()
