@@ -5,6 +5,7 @@ from __future__ import annotations
 import base64
 import json
 import re
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -72,6 +73,14 @@ def test_find_errata_looks_in_the_working_tree(tmp_path):
     (tmp_path / "docs").mkdir()
     (tmp_path / "docs" / "errata.md").write_text("# E\n")
     assert find_errata(tmp_path) == tmp_path / "docs" / "errata.md"
+    assert find_errata(tmp_path / "elsewhere") is None
+
+
+def test_the_package_ships_the_errata_of_the_docs():
+    """The report of an installed package (a wheel, no source tree) still has its errata."""
+    shipped = find_errata()
+    docs = Path(__file__).parents[2] / "docs" / "errata.md"
+    assert shipped is not None and shipped.read_text() == docs.read_text()
 
 
 @pytest.fixture

@@ -49,6 +49,17 @@ def _workers(pid: int, n: int, timeout: float = 90.0) -> list[psutil.Process]:
     pytest.fail(f"the sweep did not start {n} workers within {timeout} s")
 
 
+def _interrupt_and_expect_one_line(sweep: subprocess.Popen, store: Path) -> None:
+    """Ctrl-C to the sweep's process group: exit 130 and the one line, no traceback."""
+    os.killpg(sweep.pid, signal.SIGINT)
+    _, err = sweep.communicate(timeout=60)
+    assert sweep.returncode == 130
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err
+    assert [line for line in err.splitlines() if line.strip()] == [
+        f"interrupted: finished blocks are stored in {store}; run the same command again to "
+        "resume"]
+
+
 def test_a_second_writer_fails_at_once_naming_the_holder(tmp_path):
     from neurogel.sweep import StoreLocked, store_lock
     from neurogel.sweep.lock import lock_path
@@ -120,13 +131,7 @@ def test_ctrl_c_prints_one_line_and_no_worker_traceback(tmp_path):
                    start_new_session=True)
     workers = _workers(sweep.pid, 2)
     assert sweep.poll() is None
-    os.killpg(sweep.pid, signal.SIGINT)
-    _, err = sweep.communicate(timeout=60)
-    assert sweep.returncode == 130
-    assert "Traceback" not in err and "KeyboardInterrupt" not in err
-    assert [line for line in err.splitlines() if line.strip()] == [
-        f"interrupted: finished blocks are stored in {store}; run the same command again to "
-        "resume"]
+    _interrupt_and_expect_one_line(sweep, store)
     gone, alive = psutil.wait_procs(workers, timeout=15)
     assert not alive
 
@@ -192,13 +197,7 @@ def test_ctrl_c_on_a_dask_local_cluster_prints_one_line(tmp_path):
     processes = _descendants(sweep.pid, 3)      # the cluster's host and its two workers
     _points_done(store)
     assert sweep.poll() is None
-    os.killpg(sweep.pid, signal.SIGINT)
-    _, err = sweep.communicate(timeout=60)
-    assert sweep.returncode == 130
-    assert "Traceback" not in err and "KeyboardInterrupt" not in err
-    assert [line for line in err.splitlines() if line.strip()] == [
-        f"interrupted: finished blocks are stored in {store}; run the same command again to "
-        "resume"]
+    _interrupt_and_expect_one_line(sweep, store)
     gone, alive = psutil.wait_procs(processes, timeout=15)
     assert not alive, f"left behind: {[p.pid for p in alive]}"
     summary = summarize(store)                  # what was finished is kept, to be resumed

@@ -57,11 +57,12 @@ _VERDICT_CLASS = {AGREE: "agree", DIFFER: "differ", NOT_AVAILABLE: "na"}
 
 
 def find_errata(start: Path | None = None) -> Path | None:
-    """``docs/errata.md`` of the source tree: searched from ``start`` (the working directory by
-    default) and from the package's own checkout; ``None`` when neither has it."""
-    candidates = [(Path.cwd() if start is None else Path(start)) / "docs" / "errata.md",
-                  Path(__file__).resolve().parents[2] / "docs" / "errata.md"]
-    return next((c for c in candidates if c.is_file()), None)
+    """The errata the report shows: ``docs/errata.md`` under ``start`` when it is given, else
+    the copy the package ships (``neurogel/reproduce/errata.md``, a link to the source
+    tree's ``docs/errata.md`` that a built wheel holds as a file); ``None`` when missing."""
+    candidate = (Path(start) / "docs" / "errata.md" if start is not None
+                 else Path(__file__).with_name("errata.md"))
+    return candidate if candidate.is_file() else None
 
 
 def _esc(text: object) -> str:
