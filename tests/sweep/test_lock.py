@@ -38,15 +38,20 @@ def _sweep(store: Path, *extra: str, **kw) -> subprocess.Popen:
                             env=_env(), **kw)
 
 
-def _workers(pid: int, n: int, timeout: float = 90.0) -> list[psutil.Process]:
-    """The pool workers of ``pid`` once ``n`` of them run."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        kids = psutil.Process(pid).children()
-        if len(kids) >= n:
-            return kids
-        time.sleep(0.2)
-    pytest.fail(f"the sweep did not start {n} workers within {timeout} s")
+def _workers(pid: int, n: int) -> list[psutil.Process]:
+    """The pool workers of ``pid`` (its direct children) once ``n`` of them run."""
+    return _descendants(pid, n, timeout=90.0, recursive=False)
+
+
+def _kill_and_expect_no_orphans(sweep: subprocess.Popen, processes: list) -> None:
+    """``kill -9`` of the sweep: none of its ``processes`` may outlive it (any that do are
+    killed here, so that a failing test leaves nothing behind)."""
+    sweep.kill()
+    gone, alive = psutil.wait_procs(processes, timeout=15)
+    for orphan in alive:
+        orphan.kill()
+    sweep.communicate(timeout=30)
+    assert not alive, f"orphaned: {[p.pid for p in alive]}"
 
 
 def _interrupt_and_expect_one_line(sweep: subprocess.Popen, store: Path) -> None:
@@ -113,13 +118,7 @@ def test_pool_workers_end_when_the_sweep_is_killed(tmp_path):
     """After `kill -9` of a --workers 2 sweep both workers stayed alive under PID 1."""
     sweep = _sweep(tmp_path / "k.zarr", "--route", "full", "--workers", "2",
                    "--chunk-points", "1")
-    workers = _workers(sweep.pid, 2)
-    sweep.kill()
-    gone, alive = psutil.wait_procs(workers, timeout=15)
-    for orphan in alive:
-        orphan.kill()
-    sweep.communicate(timeout=30)
-    assert not alive, f"orphaned workers: {[p.pid for p in alive]}"
+    _kill_and_expect_no_orphans(sweep, _workers(sweep.pid, 2))
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process groups of Linux")
@@ -156,11 +155,12 @@ def test_store_locations_that_cannot_hold_a_store_are_refused(tmp_path, monkeypa
     assert afile.read_text() == "mine"
 
 
-def _descendants(pid: int, n: int, timeout: float = 120.0) -> list[psutil.Process]:
-    """All processes below ``pid`` once there are ``n`` of them."""
+def _descendants(pid: int, n: int, timeout: float = 120.0,
+                 recursive: bool = True) -> list[psutil.Process]:
+    """The processes below ``pid`` (all of them, or its children) once there are ``n``."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
-        kids = psutil.Process(pid).children(recursive=True)
+        kids = psutil.Process(pid).children(recursive=recursive)
         if len(kids) >= n:
             return kids
         time.sleep(0.2)
@@ -211,10 +211,4 @@ def test_ctrl_c_on_a_dask_local_cluster_prints_one_line(tmp_path):
 def test_dask_local_cluster_ends_when_the_sweep_is_killed(tmp_path):
     """``kill -9`` of a sweep leaves neither the cluster's host nor its Dask workers."""
     sweep = _sweep(tmp_path / "k.zarr", *DASK)
-    processes = _descendants(sweep.pid, 3)
-    sweep.kill()
-    gone, alive = psutil.wait_procs(processes, timeout=15)
-    for orphan in alive:
-        orphan.kill()
-    sweep.communicate(timeout=30)
-    assert not alive, f"orphaned: {[p.pid for p in alive]}"
+    _kill_and_expect_no_orphans(sweep, _descendants(sweep.pid, 3))

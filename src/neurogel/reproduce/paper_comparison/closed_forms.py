@@ -12,7 +12,7 @@ from ...analytic import growth_cone, metamodel, neurite, static_eps0
 from ...parameters import PAPER_DEFAULTS, PAPER_TEXT
 from ...physical import PAPER_PHYSICAL
 from ...results import State
-from .table import AGREE, DIFFER, exact_verdict, relative_verdict, row
+from .table import AGREE, DIFFER, exact_verdict, increasing_in_eps, relative_verdict, row
 
 
 def _scale_row(key: str, paper_text: str, paper_value: float, unit: str, attr: str) -> None:
@@ -119,10 +119,7 @@ def _v_eps() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS.replace(Q=0.1)
     eps = [1e-3, 1e-2, 1e-1, 1.0]
     v = [metamodel.motile_velocity(p.replace(eps=e)) for e in eps]
-    ok = all(b > a for a, b in zip(v, v[1:], strict=False))
-    return (", ".join(f"V({e:g}) = {x:.3g}" for e, x in zip(eps, v, strict=True))
-            + " (meta-model, Q = 0.1)", AGREE if ok else DIFFER,
-            "increasing in eps" if ok else "not increasing in eps")
+    return increasing_in_eps(eps, v, "meta-model, Q = 0.1")
 
 
 @row("default neurite velocity", "Sec. IV.B",

@@ -17,7 +17,7 @@ from ...analytic import large_eps, metamodel, static_eps0
 from ...parameters import PAPER_DEFAULTS
 from ...physical import PAPER_PHYSICAL
 from ...results import State
-from .table import AGREE, DIFFER, NOT_AVAILABLE, relative_verdict, row
+from .table import AGREE, DIFFER, NOT_AVAILABLE, increasing_in_eps, relative_verdict, row
 
 
 def _full_threshold(eps: float) -> tuple[float, str]:
@@ -132,11 +132,7 @@ def _v_eps_full() -> tuple[str, str, str]:
     waves = [solve_travelling_wave(p.replace(eps=e)) for e in eps]
     if not all(w.success for w in waves):
         return "wave solver failed", NOT_AVAILABLE, "; ".join(w.message for w in waves)
-    v = [w.velocity for w in waves]
-    ok = all(b > a for a, b in zip(v, v[1:], strict=False))
-    return (", ".join(f"V({e:g}) = {x:.3g}" for e, x in zip(eps, v, strict=True))
-            + " (travelling wave, Q = 0.1)", AGREE if ok else DIFFER,
-            "increasing in eps" if ok else "not increasing in eps")
+    return increasing_in_eps(eps, [w.velocity for w in waves], "travelling wave, Q = 0.1")
 
 
 @row("time to collapse decreases with eps", "Sec. II.G",

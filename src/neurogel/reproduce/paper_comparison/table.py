@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 from ...parameters import ParameterError
 
 __all__ = ["AGREE", "DIFFER", "NOT_AVAILABLE", "Comparison", "ROWS", "row", "compare",
-           "row_keys", "relative_verdict", "exact_verdict"]
+           "row_keys", "relative_verdict", "exact_verdict", "increasing_in_eps"]
 
 AGREE = "agree"
 DIFFER = "differ"
@@ -76,6 +76,15 @@ def relative_verdict(ours: float, paper: float, tol: float) -> tuple[str, str]:
     rel = abs(ours - paper) / abs(paper)
     verdict = AGREE if rel <= tol else DIFFER
     return verdict, f"relative difference {rel:.0%} (tolerance {tol:.0%} for a value given as ~)"
+
+
+def increasing_in_eps(eps: list[float], v: list[float], how: str) -> tuple[str, str, str]:
+    """Row of a velocity ``v`` at increasing ``eps`` (``how`` names the route): agree when
+    it increases strictly with eps."""
+    ok = all(b > a for a, b in zip(v, v[1:], strict=False))
+    return (", ".join(f"V({e:g}) = {x:.3g}" for e, x in zip(eps, v, strict=True))
+            + f" ({how})", AGREE if ok else DIFFER,
+            "increasing in eps" if ok else "not increasing in eps")
 
 
 def exact_verdict(ours: float, paper: float) -> tuple[str, str]:
