@@ -129,3 +129,40 @@ def test_phase_grid_validation():
         phase_grid(PAPER_DEFAULTS, ("Qc", np.ones(2)), ("Qc", np.ones(2)))
     with pytest.raises(ParameterError, match="1-D"):
         phase_grid(Dimensionless(), ("a", np.array([])), ("Qc", np.ones(2)))
+
+
+@pytest.mark.parametrize("p", [MOTILE, MOTILE.replace(eps=1e-5), MOTILE.replace(eps=3.0),
+                               MOTILE.replace(vp=0.3, Qmu=0.05)])
+def test_motile_root_is_brents_root_of_the_real_coupling_in_fewer_wave_solves(p):
+    """Second method: Brent's method alone on the same mismatch, over (Q_s, Q_gc)."""
+    from scipy.optimize import brentq
+
+    from neurogel.axoplasm.steady import solve_travelling_wave
+
+    xtol = 1e-10
+    r = solve_neurite_full(p, xtol=xtol)
+    assert r.success and r.state.state is State.MOTILE
+    calls = []
+
+    def mismatch(q):
+        calls.append(q)
+        return growth_cone.velocity(p, q) - solve_travelling_wave(p.replace(Q=q)).velocity
+
+    ref = brentq(mismatch, r.state.Q_s + 0.5 * xtol, p.Q_gc, xtol=xtol)
+    assert r.state.Q_tip == pytest.approx(ref, abs=4 * xtol)
+    assert r.nfev <= 4 < len(calls)
+
+
+def test_coupling_root_falls_back_to_brent_inside_the_bracket():
+    from neurogel.neurite.whole import coupling_root
+
+    calls = []
+
+    def steep(q):  # a secant step from the bracket's ends overshoots this step-like curve
+        calls.append(q)
+        return -math.tanh(50.0 * (q - 0.3))
+
+    root, ok = coupling_root(steep, 0.0, steep(0.0), 1.0, 0.99, 1e-12)
+    assert ok and root == pytest.approx(0.3, abs=1e-12)
+    with pytest.raises(ValueError):
+        coupling_root(lambda q: 1.0 + q, 0.0, 1.0, 1.0, 0.5, 1e-12)
