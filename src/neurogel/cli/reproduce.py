@@ -21,6 +21,10 @@ def reproduce(
     overwrite: Annotated[bool, typer.Option(
         "--overwrite", help="Write into a folder that holds other files (none is removed)."
     )] = False,
+    workers: Annotated[int | None, typer.Option(
+        "--workers", min=1, help="Processes drawing figures at the same time (default: all "
+        "cores; 1: one after the other)."
+    )] = None,
 ) -> None:
     """Reproduce the paper's figures as PNG and PDF into --out-dir (default ./neurogel-output),
     then write the self-contained report report.html beside them.
@@ -54,7 +58,8 @@ def reproduce(
                 bar.advance(tasks[stage])
 
         try:
-            summary = run(out_dir, only=only, quick=quick, force=force, progress=progress)
+            summary = run(out_dir, only=only, quick=quick, force=force, progress=progress,
+                          workers=workers)
         except ParameterError as exc:
             typer.echo(f"error: {exc}", err=True)
             raise typer.Exit(2) from None

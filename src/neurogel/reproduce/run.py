@@ -8,8 +8,11 @@ is recorded with its error and does not stop the others.
 
 from __future__ import annotations
 
+import os
+import threading
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import Future, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -45,7 +48,8 @@ class ReproduceSummary:
 
 def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
               force: bool = False,
-              progress: Callable[[str, int], Any] | None = None) -> ReproduceSummary:
+              progress: Callable[[str, int], Any] | None = None,
+              workers: int | None = None) -> ReproduceSummary:
     """Draw the figures ``only`` (default: all) into ``out`` and write the report there.
 
     Parameters
@@ -62,72 +66,126 @@ def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
         Called as ``progress(stage, total)`` when a stage starts (``total`` steps) and
         ``progress(stage, 0)`` after each step of it; stages are ``"figures"``,
         ``"comparisons"`` and ``"drugs"``.
+    workers : int, optional
+        Processes drawing figures at the same time (:mod:`neurogel.reproduce.pool`), the
+        costliest first, while this process computes the table and the drug section;
+        default: every core.  With 1 everything runs here, one after the other.  The files
+        and values do not depend on it.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     from . import manifest as mf
     from .figures import FIGURES
-    from .figures.registry import save
     from .paper_comparison import Comparison, compare, row_keys
+    from .pool import Drawn, draw, figure_pool
     from .report import find_errata, write_report
 
     names = list(only) if only else list(FIGURES)
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ParameterError(f"unknown figure(s) {unknown}; valid names are {list(FIGURES)}")
+    if workers is not None and workers < 1:
+        raise ParameterError(f"workers must be a positive integer, got {workers!r}")
     tick = progress or (lambda _stage, _n: None)
     start = time.perf_counter()
     old = mf.load(out)
     digest = mf.source_digest()
-    kept = {n: {**e, "reused": True,
-                "stale": e.get("key") != mf.figure_key(n, FIGURES[n].caption, quick, digest)}
+    keys = {n: mf.figure_key(n, FIGURES[n].caption, quick, digest) for n in FIGURES}
+    kept = {n: {**e, "reused": True, "stale": e.get("key") != keys[n]}
             for n, e in old["figures"].items() if n in FIGURES and n not in names}
     manifest: dict[str, Any] = {"neurogel_version": __version__, "quick": quick,
-                                "source_digest": digest, "figures": kept}
-    drawn, failed = 0, []
+                                "source_digest": digest, "figures": dict(kept)}
+    todo = [n for n in names if force or not mf.is_fresh(old["figures"].get(n), keys[n], out)]
+    # the costliest first (the last run's time, else the registered estimate): the figures
+    # drawn last are then the short ones and the processes finish together
+    todo.sort(key=lambda n: -float(old["figures"].get(n, {}).get("seconds", FIGURES[n].cost)))
+    lock = threading.Lock()
+    failed: list[str] = []
+    stopping = threading.Event()
+
+    def record(d: Drawn | None) -> None:
+        if d is None or stopping.is_set():  # cancelled, or ended by a Ctrl-C
+            return
+        entry: dict[str, object] = {"caption": FIGURES[d.name].caption, "quick": quick}
+        if d.error is None:
+            entry.update(key=keys[d.name], files=d.files)
+        else:
+            entry.update(files=[], error=d.error)
+        entry["seconds"] = d.seconds
+        with lock:
+            if d.error is not None:
+                failed.append(d.name)
+            manifest["figures"][d.name] = entry
+            mf.dump(manifest, out)
+            tick("figures", 0)
+
+    out.mkdir(parents=True, exist_ok=True)
     tick("figures", len(names))
     for name in names:
-        spec = FIGURES[name]
-        key = mf.figure_key(name, spec.caption, quick, digest)
-        if not force and mf.is_fresh(old["figures"].get(name), key, out):
+        if name not in todo:
             manifest["figures"][name] = {**old["figures"][name], "reused": True, "stale": False}
-        else:
-            t0 = time.perf_counter()
-            entry: dict[str, object] = {"caption": spec.caption, "quick": quick}
-            try:
-                paths = save(spec.make(quick), out, name)
-                entry.update(key=key, files=[p.name for p in paths])
-                drawn += 1
-            except Exception as exc:  # one failed figure must not lose the others
-                entry.update(files=[], error=f"{type(exc).__name__}: {exc}")
-                failed.append(name)
-            entry["seconds"] = round(time.perf_counter() - t0, 3)
-            manifest["figures"][name] = entry
-        mf.dump(manifest, out)
-        tick("figures", 0)
+            mf.dump(manifest, out)
+            tick("figures", 0)
     cached = old.get("comparisons", {})
-    if not force and cached.get("source_digest") == digest and cached.get("rows"):
-        rows = [Comparison(**r) for r in cached["rows"]]
-    else:
-        tick("comparisons", len(row_keys()))
-        rows = compare(progress=lambda _key: tick("comparisons", 0))
-    manifest["comparisons"] = {"source_digest": digest, "rows": [r.to_dict() for r in rows]}
-    mf.dump(manifest, out)
+    rows = ([Comparison(**r) for r in cached["rows"]]
+            if not force and cached.get("source_digest") == digest and cached.get("rows")
+            else None)
     kept_drugs = old.get("drugs", {})
-    if (not force and kept_drugs.get("source_digest") == digest
-            and kept_drugs.get("quick") == quick and kept_drugs.get("html")):
-        drugs = kept_drugs["html"]
-    else:
-        from .paper_comparison.trends import drug_report
-        from .report import drug_section
+    drugs = (kept_drugs["html"] if (not force and kept_drugs.get("source_digest") == digest
+                                    and kept_drugs.get("quick") == quick
+                                    and kept_drugs.get("html")) else None)
 
-        tick("drugs", 1)
-        drugs = drug_section(drug_report(21 if quick else 41))
-        tick("drugs", 0)
-    manifest["drugs"] = {"source_digest": digest, "quick": quick, "html": drugs}
+    def table() -> None:
+        nonlocal rows, drugs
+        if rows is None:
+            tick("comparisons", len(row_keys()))
+            rows = compare(progress=lambda _key: tick("comparisons", 0))
+        with lock:
+            manifest["comparisons"] = {"source_digest": digest,
+                                       "rows": [r.to_dict() for r in rows]}
+            mf.dump(manifest, out)
+        if drugs is None:
+            from .paper_comparison.trends import drug_report
+            from .report import drug_section
+
+            tick("drugs", 1)
+            drugs = drug_section(drug_report(21 if quick else 41))
+            tick("drugs", 0)
+        with lock:
+            manifest["drugs"] = {"source_digest": digest, "quick": quick, "html": drugs}
+            mf.dump(manifest, out)
+
+    n_proc = min(workers or os.cpu_count() or 1, len(todo))
+    if n_proc <= 1:
+        for name in todo:
+            record(draw(name, quick, out))
+        table()
+    else:
+        # each figure is recorded as it is done (callbacks of the pool's thread); leaving the
+        # pool joins that thread, so every figure is recorded after it
+        with figure_pool(n_proc) as pool:
+            try:
+                futures = [pool.submit(draw, name, quick, out) for name in todo]
+                for name, fut in zip(todo, futures, strict=True):
+                    fut.add_done_callback(lambda f, name=name: record(_outcome(f, name)))
+                table()
+                wait(futures)
+            except BaseException:
+                stopping.set()
+                raise
+    # the report lists the figures in the order of a run drawing them one after the other
+    manifest["figures"] = {**kept, **{n: manifest["figures"][n] for n in names}}
     mf.dump(manifest, out)
     report = write_report(out, manifest, rows, find_errata(), time.perf_counter() - start,
                           drugs)
-    return ReproduceSummary(out=out, report=report, drawn=drawn,
-                            reused=len(names) - drawn - len(failed), failed=failed)
+    return ReproduceSummary(out=out, report=report, drawn=len(todo) - len(failed),
+                            reused=len(names) - len(todo), failed=failed)
+
+
+def _outcome(fut: Future[Any], name: str) -> Any:
+    """The :class:`~neurogel.reproduce.pool.Drawn` of the finished drawing of ``name``;
+    ``None`` when it was cancelled; a worker that died gives the figure its error."""
+    from .pool import Drawn
+
+    if fut.cancelled():
+        return None
+    exc = fut.exception()
+    return fut.result() if exc is None else Drawn(name, error=f"{type(exc).__name__}: {exc}")

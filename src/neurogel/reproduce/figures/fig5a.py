@@ -23,6 +23,7 @@ from matplotlib.figure import Figure
 from ...analytic import metamodel
 from ...parameters import Dimensionless
 from ...plotting import STATE_COLOURS, STATE_ORDER, cell_edges, group_label, state_patches
+from ..pool import sweep_workers
 from .registry import register
 
 __all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "plot_phase_diagram",
@@ -127,7 +128,7 @@ def compute_store(path: Path, n_Q: int, n_eps: int, workers: int | None = None) 
     return path
 
 
-@register("fig5a", CAPTION)
+@register("fig5a", CAPTION, cost=30)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 5(a): 200 x 100 cells, or 21 x 6 with ``quick``."""
     from ...sweep import open_dataset
@@ -137,7 +138,7 @@ def make(quick: bool = False) -> Figure:
         if quick:
             compute_store(store, 21, 6, workers=1)
         else:
-            compute_store(store, 200, 100)
+            compute_store(store, 200, 100, workers=sweep_workers())
         data = phase_diagram_data(open_dataset(store))
     from ..paper_comparison.full_model import EXPONENT_EPS, full_model_exponent
 

@@ -21,7 +21,7 @@ CAPTION = ("Whole-neurite phase diagrams under microtubule perturbations, full m
            "markers: the full dose, filled with the full model's state there.")
 
 
-@register("fig6", CAPTION)
+@register("fig6", CAPTION, cost=33)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 6 (a) and its inset (b)."""
     n = grid_size(quick)

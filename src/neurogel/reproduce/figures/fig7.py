@@ -19,7 +19,7 @@ CAPTION = ("Whole-neurite phase diagram in the vp-Qc plane under acto-myosin per
            "velocity (um/h) and static length (um).")
 
 
-@register("fig7", CAPTION)
+@register("fig7", CAPTION, cost=30)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 7 at the two reference points."""
     n = grid_size(quick)

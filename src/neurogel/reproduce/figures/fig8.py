@@ -19,7 +19,7 @@ CAPTION = ("Whole-neurite phase diagrams under adhesion perturbations at the pap
            "Contours: velocity (um/h) and static length (um).")
 
 
-@register("fig8", CAPTION)
+@register("fig8", CAPTION, cost=33)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 8 (a) and (b)."""
     n = grid_size(quick)

@@ -18,6 +18,7 @@ from ...uq.observations import Observations
 from ...uq.propagate import Propagation, propagate, summarise
 from ...uq.sensitivity import sobol_indices
 from ...uq.space import ParameterSpace
+from ..pool import sweep_workers
 from .registry import register
 
 CAPTION = ("Uncertainty over the Table I ranges (E, E tau, zeta_c, chi c_bar, L uniform; "
@@ -33,7 +34,7 @@ _STATES = tuple((s, STATE_COLOURS[s]) for s in ("collapse", "static", "motile"))
 
 def _probabilities(ax: Axes, space: ParameterSpace, sizes: list[int]) -> xr.Dataset:
     """Panel (a), from the leading ``n`` points of one sample; returns the whole sample."""
-    samples = propagate(space, sizes[-1], seed=1).samples
+    samples = propagate(space, sizes[-1], seed=1, workers=sweep_workers()).samples
     results = {n: Propagation(samples, summarise(samples.isel(sample=slice(0, n))))
                for n in sizes}
     for state, colour in _STATES:
@@ -115,7 +116,7 @@ def _calibration(ax: Axes, quick: bool) -> None:
     ax.legend(frameon=False, fontsize=7)
 
 
-@register("fig_uq", CAPTION)
+@register("fig_uq", CAPTION, cost=3)
 def make(quick: bool = False) -> Figure:
     """Draw the six panels; ``quick`` uses smaller samples and the meta-model only."""
     space = ParameterSpace.table_i()
@@ -124,7 +125,7 @@ def make(quick: bool = False) -> Figure:
     axes = fig.subplots(2, 3)
     samples = _probabilities(axes[0, 0], space, sizes)
     _histograms(axes[0, 1], axes[0, 2], samples)
-    ds = sobol_indices(space, 64 if quick else 1024, seed=1)
+    ds = sobol_indices(space, 64 if quick else 1024, seed=1, workers=sweep_workers())
     _sobol(axes[1, 0], ds, "ST", "(d) total Sobol' indices")
     _sobol(axes[1, 1], ds, "S1", "(e) first-order Sobol' indices")
     _calibration(axes[1, 2], quick)

@@ -42,6 +42,7 @@ from ...plotting import (
 )
 from ...results import STATE_CODES, STATE_NAMES, State
 from ...treatments import REGIME_SWITCH
+from ..pool import sweep_workers
 
 __all__ = ["Path2D", "PhaseAxes", "HIGH", "grid_size", "phase_sweep",
            "nice_levels", "draw_panel", "phase_panel", "finish"]
@@ -228,9 +229,9 @@ def _dose_paths(ax: Axes, base: Dimensionless, axes: PhaseAxes,
 
 def phase_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, paths: Sequence[Path2D],
                 title: str, quick: bool) -> list:
-    """Sweep both routes over ``axes`` (one process when ``quick``) and draw the panel."""
-    workers = 1 if quick else None
-    full = phase_sweep(base, axes, "full", workers=workers)
+    """Sweep both routes over ``axes`` (:func:`neurogel.reproduce.pool.sweep_workers`
+    processes) and draw the panel."""
+    full = phase_sweep(base, axes, "full", workers=sweep_workers(quick))
     meta = phase_sweep(base, axes, "metamodel", workers=1)
     return draw_panel(ax, base, axes, full, meta, paths, title)
 

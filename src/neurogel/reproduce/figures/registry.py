@@ -16,12 +16,15 @@ class FigureSpec:
     """A figure of the paper: its name, caption and the function that draws it.
 
     ``make(quick)`` returns a matplotlib Figure; ``quick`` asks for a reduced resolution
-    (used by the tests and by ``neurogel reproduce --quick``).
+    (used by the tests and by ``neurogel reproduce --quick``).  ``cost`` is a rough
+    estimate of the seconds of one core it takes at full resolution: ``neurogel reproduce``
+    draws the costliest first when no earlier run timed them (:mod:`neurogel.reproduce.run`).
     """
 
     name: str
     caption: str
     make: Callable[[bool], Figure]
+    cost: float = 1.0
 
 
 FIGURES: dict[str, FigureSpec] = {}
@@ -30,13 +33,15 @@ FIGURES: dict[str, FigureSpec] = {}
 FigureMaker = Callable[[bool], Figure]
 
 
-def register(name: str, caption: str) -> Callable[[FigureMaker], FigureMaker]:
-    """Decorator adding a figure function to :data:`FIGURES` under ``name``."""
+def register(name: str, caption: str, cost: float = 1.0
+             ) -> Callable[[FigureMaker], FigureMaker]:
+    """Decorator adding a figure function to :data:`FIGURES` under ``name`` (``cost``: see
+    :class:`FigureSpec`)."""
 
     def deco(func: FigureMaker) -> FigureMaker:
         if name in FIGURES:
             raise ValueError(f"figure {name!r} registered twice")
-        FIGURES[name] = FigureSpec(name, caption, func)
+        FIGURES[name] = FigureSpec(name, caption, func, cost)
         return func
 
     return deco

@@ -21,7 +21,7 @@ CAPTION = ("Full model at finite eps (a = 0.1, w = 0.1, Qc = 0.3, Qmu = 0.03): (
 EPS = (1e-3, 1e-1, 10.0)
 
 
-@register("steady", CAPTION)
+@register("steady", CAPTION, cost=2.5)
 def make(quick: bool = False) -> Figure:
     """Draw the three panels from the steady solvers (``quick``: fewer points, n = 32)."""
     p = Dimensionless()

@@ -1,0 +1,109 @@
+"""Drawing figures on a pool of processes, one figure per process at a time.
+
+The figures of ``neurogel reproduce`` do not depend on each other, so :func:`figure_pool`
+draws them on local processes (both cores by default) while the calling process computes the
+paper-versus-ours table.  Every figure is drawn by :func:`draw`, in a pool worker or, on one
+core, in the calling process: the files and the values are the same either way.
+
+A pool worker is one core: its BLAS runs on one thread and the sweeps of its figure run in
+the worker itself (:func:`sweep_workers` is 1 there), so two figures never start four
+processes on two cores.  The workers are bound to the calling process
+(:func:`neurogel.sweep.lifecycle.bind_to_parent`): they ignore Ctrl-C, which the caller
+handles by ending them, and end when it dies.  A worker told to end (SIGTERM) unwinds its
+figure, so the temporary sweep stores it made are removed.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import time
+from collections.abc import Iterator
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import FrameType
+
+__all__ = ["Drawn", "draw", "figure_pool", "sweep_workers"]
+
+_IN_WORKER = False
+
+
+def sweep_workers(quick: bool = False) -> int | None:
+    """Processes a figure's sweep may start: 1 with ``quick`` or inside a pool worker (the
+    pool already uses every core), otherwise ``None`` (all cores)."""
+    return 1 if quick or _IN_WORKER else None
+
+
+@dataclass(frozen=True)
+class Drawn:
+    """What drawing one figure gave: its files, or the error that stopped it."""
+
+    name: str
+    files: list[str] = field(default_factory=list)
+    error: str | None = None
+    seconds: float = 0.0
+
+
+def draw(name: str, quick: bool, out: Path) -> Drawn:
+    """Draw the registered figure ``name`` and save it into ``out``.
+
+    A figure that raises gives its error (``Type: message``) instead of files: one failed
+    figure must not lose the others.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .figures import FIGURES
+    from .figures.registry import save
+
+    t0 = time.perf_counter()
+    try:
+        paths = save(FIGURES[name].make(quick), out, name)
+    except Exception as exc:
+        return Drawn(name, error=f"{type(exc).__name__}: {exc}",
+                     seconds=round(time.perf_counter() - t0, 3))
+    return Drawn(name, [p.name for p in paths], seconds=round(time.perf_counter() - t0, 3))
+
+
+def _unwind(signum: int, frame: FrameType | None) -> None:
+    raise SystemExit(128 + signum)
+
+
+def _worker(parent: int) -> None:
+    """Pool initializer: one core, bound to ``parent``, SIGTERM unwinds the figure."""
+    global _IN_WORKER
+    from ..sweep.engine import single_threaded
+    from ..sweep.lifecycle import bind_to_parent
+
+    _IN_WORKER = True
+    single_threaded()
+    bind_to_parent(parent)
+    signal.signal(signal.SIGTERM, _unwind)
+
+
+@contextmanager
+def figure_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
+    """A pool of ``workers`` processes for :func:`draw`; on any exception (Ctrl-C included)
+    the queued figures are cancelled and the running ones ended before it propagates."""
+    import multiprocessing
+
+    from ..sweep.lifecycle import sigint_ignored
+
+    # fork: the workers start with the figures already imported (and with whatever the
+    # caller set up, which a fresh interpreter would not see)
+    context = multiprocessing.get_context("fork")
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker,
+                               initargs=(os.getpid(),))
+    try:
+        with sigint_ignored():
+            pool.submit(int).result()  # start the workers now, with Ctrl-C ignored
+        yield pool
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            proc.terminate()
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
