@@ -7,14 +7,11 @@ import json
 import re
 from pathlib import Path
 
-import pytest
 from typer.testing import CliRunner
 
 from neurogel.cli.main import app
 from neurogel.reproduce import manifest as mf
-from neurogel.reproduce import paper_comparison, report
 from neurogel.reproduce.paper_comparison import Comparison
-from neurogel.reproduce.paper_comparison import trends as trends_rows
 from neurogel.reproduce.report import (
     REPORT_NAME,
     drug_section,
@@ -81,20 +78,6 @@ def test_the_package_ships_the_errata_of_the_docs():
     shipped = find_errata()
     docs = Path(__file__).parents[2] / "docs" / "errata.md"
     assert shipped is not None and shipped.read_text() == docs.read_text()
-
-
-@pytest.fixture
-def stable_sources(monkeypatch):
-    """Other code may change while the tests run: pin the source digest.  The table itself is
-    tested in test_paper_comparison.py; here two of its rows stand for all of them."""
-    monkeypatch.setattr(mf, "source_digest", lambda package_dir=None: "pinned")
-    full = paper_comparison.compare
-    monkeypatch.setattr(paper_comparison, "compare", lambda keys=None, progress=None: full(
-        keys=["stress scale", "static threshold Qs0"], progress=progress))
-    drug_runs = []  # the drug section is tested below; here it stands in, counting its runs
-    monkeypatch.setattr(trends_rows, "drug_report", lambda n_doses: drug_runs.append(n_doses))
-    monkeypatch.setattr(report, "drug_section", lambda drugs: "<h2 id='drugs'>pinned</h2>")
-    return drug_runs
 
 
 def test_reproduce_writes_the_report_and_reuses_unchanged_figures(tmp_path, stable_sources):

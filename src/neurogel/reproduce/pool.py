@@ -101,9 +101,25 @@ def figure_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
             pool.submit(int).result()  # start the workers now, with Ctrl-C ignored
         yield pool
     except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
-        for proc in list((getattr(pool, "_processes", None) or {}).values()):
-            proc.terminate()
+        _end(pool)
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+#: Seconds a worker told to end may take to unwind its figure before it is killed.
+GRACE_SECONDS = 10.0
+
+
+def _end(pool: ProcessPoolExecutor) -> None:
+    """Cancel the queued figures, tell the workers to end (SIGTERM: they unwind) and wait
+    for them, killing one that is still there after :data:`GRACE_SECONDS`."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in processes:
+        proc.terminate()
+    for proc in processes:
+        proc.join(GRACE_SECONDS)
+        if proc.is_alive():
+            proc.kill()
+            proc.join()
