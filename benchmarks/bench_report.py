@@ -2,6 +2,7 @@
 
     python benchmarks/bench_report.py            # figures fig3, fig4, fig5a at --quick
     python benchmarks/bench_report.py --quick    # fig3 and fig4 only
+    python benchmarks/bench_report.py --full     # the whole reproduce: serial, pooled, fresh
 
 It reports
 
@@ -10,7 +11,12 @@ It reports
   least 5x faster, since only the report is written again);
 * the time of each row of the paper-versus-ours table, slowest first (the rows a process
   computes once are timed afresh);
-* the size of the self-contained report.
+* the size of the self-contained report;
+* with ``--full``: the whole ``neurogel reproduce`` (every figure at full resolution, the
+  table, the drug section, the report) in fresh processes, drawn one after the other
+  (``--workers 1``, the baseline), on the pool of processes (the default), and on the pool
+  with an empty numba cache (a fresh install's first compilation included); for each the
+  wall and CPU time, the peak memory of a process and each figure's drawing time.
 
 The load average before and after is printed: the machine may be shared.
 """
@@ -18,8 +24,12 @@ The load average before and after is printed: the machine may be shared.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
+import resource
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -43,13 +53,70 @@ def _reproduce(out: Path, names: list[str]) -> tuple[float, str]:
     return time.perf_counter() - t0, result.output.strip().splitlines()[-1]
 
 
+def _full_run(label: str, extra: list[str], numba_cache: str | None) -> float:
+    """One whole ``neurogel reproduce`` in a fresh process; prints its figures, returns the
+    wall time."""
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    if numba_cache is not None:
+        env["NUMBA_CACHE_DIR"] = numba_cache
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "neurogel.cli.main", "reproduce",
+                               "--out-dir", str(out), *extra], env=env, capture_output=True,
+                              text=True)
+        wall = time.perf_counter() - t0
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if done.returncode != 0:
+            raise SystemExit(f"reproduce failed ({done.returncode}): {done.stderr[-2000:]}")
+        figures = json.loads((out / "manifest.json").read_text())["figures"]
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    drawing = sorted(((e["seconds"], n) for n, e in figures.items()), reverse=True)
+    print(f"{label}: {wall:7.1f} s wall, {cpu:7.1f} s CPU, peak memory of a process "
+          f"{after.ru_maxrss / 1024:.0f} MB; load average now {os.getloadavg()[0]:.1f}")
+    print("    drawing (s): " + ", ".join(f"{n} {s:.1f}" for s, n in drawing))
+    return wall
+
+
+def _table_parts() -> None:
+    """The table's statements and the drug section, timed afresh in this process."""
+    from neurogel.reproduce.paper_comparison.trends import drug_report
+    from neurogel.reproduce.report import drug_section
+
+    full_model_exponent.cache_clear()
+    claim_comparisons.cache_clear()
+    t0 = time.perf_counter()
+    compare()
+    t1 = time.perf_counter()
+    drug_section(drug_report(41))
+    print(f"table (all statements) {t1 - t0:.1f} s, then the drug section "
+          f"{time.perf_counter() - t1:.1f} s (in this process, one after the other)")
+
+
+def full() -> None:
+    """Serial against pooled, warm, then pooled from an empty numba cache."""
+    _full_run("warm cache (numba compiled), figures one after the other (--workers 1)",
+              ["--workers", "1"], None)
+    _full_run("warm cache, figures on the pool of processes (default)", [], None)
+    with tempfile.TemporaryDirectory() as cache:
+        _full_run("empty numba cache (a fresh install: first compilation), pool", [], cache)
+    _table_parts()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="two figures only")
+    parser.add_argument("--full", action="store_true",
+                        help="the whole reproduce at full resolution, serial against pooled")
     args = parser.parse_args()
-    names = ["fig3", "fig4"] if args.quick else ["fig3", "fig4", "fig5a"]
     print(f"machine: {platform.machine()} {platform.processor() or ''}, "
           f"{os.cpu_count()} cores, load average before {os.getloadavg()[0]:.1f}")
+    if args.full:
+        full()
+        print(f"load average after {os.getloadavg()[0]:.1f}")
+        return
+    names = ["fig3", "fig4"] if args.quick else ["fig3", "fig4", "fig5a"]
 
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)

@@ -166,3 +166,23 @@ def test_coupling_root_falls_back_to_brent_inside_the_bracket():
     assert ok and root == pytest.approx(0.3, abs=1e-12)
     with pytest.raises(ValueError):
         coupling_root(lambda q: 1.0 + q, 0.0, 1.0, 1.0, 0.5, 1e-12)
+
+
+def test_shared_solves_solve_a_state_once_and_give_the_unshared_result(use_steady):
+    from neurogel.neurite.whole import shared_solves
+
+    calls = []
+    module = stand_in(curvature=3.0)
+    wave = module.solve_travelling_wave
+    module.solve_travelling_wave = lambda p: calls.append(p) or wave(p)
+    use_steady(module)
+    alone = solve_neurite_full(MOTILE)
+    n = len(calls)
+    with shared_solves():
+        first = solve_neurite_full(MOTILE)
+        with shared_solves():  # nested: the same store
+            again = solve_neurite_full(MOTILE.replace(Q=0.3))  # Q is ignored
+        other = solve_neurite_full(MOTILE, xtol=1e-12)
+    assert first is again and first == alone and other is not first
+    assert len(calls) == 2 * n + other.nfev
+    assert solve_neurite_full(MOTILE) is not first, "the results end with the block"

@@ -24,7 +24,8 @@ took five.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +43,7 @@ from ..sweep import grid as sweep_grid
 __all__ = [
     "FullNeuriteResult",
     "coupling_root",
+    "shared_solves",
     "solve_neurite_full",
     "neurite_state_full",
     "neurite_state",
@@ -99,6 +101,46 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
     """
     if not (math.isfinite(xtol) and xtol > 0):
         raise ParameterError(f"xtol must be a finite positive number, got {xtol!r}")
+    if _SHARED is None:
+        return _solve(p, xtol, Q_s)
+    key = (p.replace(Q=0.0), xtol, Q_s)
+    if key not in _SHARED:
+        _SHARED[key] = _solve(p, xtol, Q_s)
+    return _SHARED[key]
+
+
+#: The results :func:`solve_neurite_full` keeps inside :func:`shared_solves` (None outside).
+_SHARED: dict[tuple[Dimensionless, float, float | None], FullNeuriteResult] | None = None
+
+
+@contextmanager
+def shared_solves() -> Iterator[None]:
+    """Within the block, :func:`solve_neurite_full` solves each distinct ``(p, xtol, Q_s)``
+    once (``p.Q`` aside, which it ignores) and gives that result to every later call.
+
+    ``neurogel reproduce`` asks for many states more than once (the dose-responses, the
+    trends and the drug section meet at the same treated points).  Blocks nest; the results
+    are dropped when the outermost one ends.
+
+    Examples
+    --------
+    >>> with shared_solves():
+    ...     first = solve_neurite_full(Dimensionless())
+    ...     first is solve_neurite_full(Dimensionless(Q=0.2))
+    True
+    """
+    global _SHARED
+    outer = _SHARED
+    if outer is None:
+        _SHARED = {}
+    try:
+        yield
+    finally:
+        _SHARED = outer
+
+
+def _solve(p: Dimensionless, xtol: float, Q_s: float | None) -> FullNeuriteResult:
+    """:func:`solve_neurite_full` without the checks and the sharing."""
     from ..axoplasm import steady
 
     if Q_s is None:

@@ -50,17 +50,20 @@ def draw(name: str, quick: bool, out: Path) -> Drawn:
     """Draw the registered figure ``name`` and save it into ``out``.
 
     A figure that raises gives its error (``Type: message``) instead of files: one failed
-    figure must not lose the others.
+    figure must not lose the others.  A state the figure asks for twice is solved once
+    (:func:`neurogel.neurite.whole.shared_solves`).
     """
     import matplotlib
 
     matplotlib.use("Agg")
+    from ..neurite.whole import shared_solves
     from .figures import FIGURES
     from .figures.registry import save
 
     t0 = time.perf_counter()
     try:
-        paths = save(FIGURES[name].make(quick), out, name)
+        with shared_solves():
+            paths = save(FIGURES[name].make(quick), out, name)
     except Exception as exc:
         return Drawn(name, error=f"{type(exc).__name__}: {exc}",
                      seconds=round(time.perf_counter() - t0, 3))

@@ -72,6 +72,7 @@ def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
         default: every core.  With 1 everything runs here, one after the other.  The files
         and values do not depend on it.
     """
+    from ..neurite.whole import shared_solves
     from . import manifest as mf
     from .figures import FIGURES
     from .paper_comparison import Comparison, compare, row_keys
@@ -134,6 +135,10 @@ def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
                                     and kept_drugs.get("html")) else None)
 
     def table() -> None:
+        with shared_solves():  # the trends and the drug section meet at the same states
+            _table()
+
+    def _table() -> None:
         nonlocal rows, drugs
         if rows is None:
             tick("comparisons", len(row_keys()))
