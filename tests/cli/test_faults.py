@@ -176,11 +176,27 @@ def test_stability_failure_claims_no_stability():
 
 
 def test_state_full_failure_says_why_and_exits_1():
-    """`state --a 1e6 --method full` said failed with no reason (and exited 0)."""
-    result = invoke("state", "--a", "1e6", "--route", "full", "--json")
+    """`state --a 1e6 --method full` said failed with no reason (and exited 0).  (At
+    eps = 1e-3 the coupling now never solves the wave at Q_gc, where it failed, and answers:
+    see the next test; at eps = 1e-6 a wave on the way still fails.)"""
+    result = invoke("state", "--a", "1e6", "--eps", "1e-6", "--route", "full", "--json")
     data = json.loads(result.stdout)
     assert result.exit_code == 1 and data["state"] == "failed"
     assert "did not converge" in data["message"]
+
+
+def test_state_full_at_a_1e6_agrees_with_the_coupled_simulation():
+    """Second method: the long-time limit of the coupled time-dependent run."""
+    from neurogel.neurite.whole import neurite_state
+    from neurogel.parameters import PAPER_DEFAULTS
+
+    result = invoke("state", "--a", "1e6", "--route", "full", "--json")
+    data = json.loads(result.stdout)
+    assert result.exit_code == 0 and data["state"] == "motile"
+    run = neurite_state(PAPER_DEFAULTS.replace(a=1e6), "simulation")
+    assert run.state.value == "motile"
+    assert data["velocity"] == pytest.approx(run.velocity, rel=1e-5)
+    assert data["Q_tip"] == pytest.approx(run.Q_tip, rel=1e-3)
 
 
 def test_static_near_w_1_answers_instead_of_a_math_domain_error():
