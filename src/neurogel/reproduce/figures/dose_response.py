@@ -76,7 +76,7 @@ def draw_dose_response(ax: Axes, ds: xr.Dataset, title: str) -> set[str]:
     return states
 
 
-@register("dose_response", CAPTION, cost=6)
+@register("dose_response", CAPTION, cost=7)
 def make(quick: bool = False) -> Figure:
     """Draw one dose-response panel per drug of Table II (21 doses with ``quick``, 101
     otherwise)."""

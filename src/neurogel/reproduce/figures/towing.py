@@ -17,7 +17,7 @@ CAPTION = ("Towing the axoplasm (paper's defaults, diameter 1 um): (a) static le
            "model. Below F_mu the neurite retracts.")
 
 
-@register("towing", CAPTION, cost=3)
+@register("towing", CAPTION, cost=4)
 def make(quick: bool = False) -> Figure:
     """Draw the towing response."""
     p = PAPER_DEFAULTS
