@@ -3,6 +3,7 @@
     python benchmarks/bench_report.py            # figures fig3, fig4, fig5a at --quick
     python benchmarks/bench_report.py --quick    # fig3 and fig4 only
     python benchmarks/bench_report.py --full     # the whole reproduce: serial, pooled, fresh
+    python benchmarks/bench_report.py --parts    # each part of it alone, in this process
 
 It reports
 
@@ -16,7 +17,9 @@ It reports
   table, the drug section, the report) in fresh processes, drawn one after the other
   (``--workers 1``, the baseline), on the pool of processes (the default), and on the pool
   with an empty numba cache (a fresh install's first compilation included); for each the
-  wall and CPU time, the peak memory of a process and each figure's drawing time.
+  wall and CPU time, the peak memory of a process and each figure's drawing time;
+* with ``--parts``: each figure drawn alone in this process at full resolution (its sweeps on
+  every core), each statement of the table and the drug section, one after the other.
 
 The load average before and after is printed: the machine may be shared.
 """
@@ -94,6 +97,21 @@ def _table_parts() -> None:
           f"{time.perf_counter() - t1:.1f} s (in this process, one after the other)")
 
 
+def parts() -> None:
+    """Each figure, then the table's statements and the drug section, timed in turn."""
+    from neurogel.reproduce.figures import FIGURES
+    from neurogel.reproduce.pool import draw
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in FIGURES:
+            t0, c0 = time.perf_counter(), time.process_time()
+            drawn = draw(name, False, Path(tmp))
+            print(f"  {name:14s} {time.perf_counter() - t0:6.1f} s wall, "
+                  f"{time.process_time() - c0:6.1f} s CPU of this process"
+                  + (f"  [{drawn.error}]" if drawn.error else ""))
+    _table_parts()
+
+
 def full() -> None:
     """Serial against pooled, warm, then pooled from an empty numba cache."""
     _full_run("warm cache (numba compiled), figures one after the other (--workers 1)",
@@ -109,11 +127,16 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="two figures only")
     parser.add_argument("--full", action="store_true",
                         help="the whole reproduce at full resolution, serial against pooled")
+    parser.add_argument("--parts", action="store_true",
+                        help="each figure, the table and the drug section alone")
     args = parser.parse_args()
     print(f"machine: {platform.machine()} {platform.processor() or ''}, "
           f"{os.cpu_count()} cores, load average before {os.getloadavg()[0]:.1f}")
-    if args.full:
-        full()
+    if args.full or args.parts:
+        if args.full:
+            full()
+        else:
+            parts()
         print(f"load average after {os.getloadavg()[0]:.1f}")
         return
     names = ["fig3", "fig4"] if args.quick else ["fig3", "fig4", "fig5a"]
