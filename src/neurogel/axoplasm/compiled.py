@@ -425,30 +425,39 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, 
 
 @numba.njit(cache=True)
 def _consistent(z: Array, mass: Array, geo: Array, n: int, p: int, par: Array, jac: tuple,
-                lu: tuple, f: Array, work: Array, zp: Array) -> bool:
+                lu: tuple, f: Array, work: Array, zp: Array) -> int:
     """Newton on the algebraic rows (``v``, ``V``, ``Q``) for fixed differential unknowns,
-    in place on ``z`` (:func:`neurogel.axoplasm.integrator.consistent_state`)."""
+    in place on ``z`` (:func:`neurogel.axoplasm.integrator.consistent_state`).  The
+    Jacobian is kept while the steps shrink at least tenfold (simplified Newton; a regrid
+    moves the algebraic unknowns little).  Returns 0 on failure, 1 on success with ``jac``
+    holding the Jacobian at the state given, 2 on success when it was consistent already
+    (no Jacobian computed)."""
     Jb, JB, JC, JD = jac
     Wm, Lm, piv, C, AinvB, Sinv = lu
     size = z.size
+    refresh = True
+    s_prev = math.inf
     for _ in range(30):
         if _admissible(z, n, p, par[4]):
-            return False
+            return 0
         _residual(z, geo, n, p, par, f)
         f_max, z_max = 0.0, 0.0
         for k in range(size):
             if mass[k] > 0.0:
-                f[k] = 0.0
                 continue
             if not math.isfinite(f[k]):
-                return False
+                return 0
             f_max = max(f_max, abs(f[k]))
             z_max = max(z_max, abs(z[k]))
         if f_max < 1e-13 * (1.0 + z_max):
-            return True
-        _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
-        if not _factor(Jb, JB, JC, JD, 1.0, mass, p, Wm, Lm, piv, C, AinvB, Sinv, True):
-            return False
+            return 2 if s_prev == math.inf else 1
+        if refresh:
+            _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
+            if not _factor(Jb, JB, JC, JD, 1.0, mass, p, Wm, Lm, piv, C, AinvB, Sinv, True):
+                return 0
+        for k in range(size):
+            if mass[k] > 0.0:
+                f[k] = 0.0
         step = zp                                 # (-J_alg) step = f
         _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, step)
         s_max, z_max = 0.0, 0.0
@@ -459,15 +468,49 @@ def _consistent(z: Array, mass: Array, geo: Array, n: int, p: int, par: Array, j
             if not mass[k] > 0.0:
                 z_max = max(z_max, abs(z[k]))
         if _admissible(z, n, p, par[4]):
-            return False
+            return 0
         if s_max <= 1e-14 * (1.0 + z_max):
-            return True
+            return 1
+        refresh = s_max > 0.1 * s_prev
+        s_prev = s_max
     _residual(z, geo, n, p, par, f)
     f_max = 0.0
     for k in range(size):
         if not mass[k] > 0.0:
             f_max = max(f_max, abs(f[k]))
-    return f_max < 1e-9
+    return 1 if f_max < 1e-9 else 0
+
+
+@numba.njit(cache=True)
+def _steady_newton(z: Array, H: float, mass: Array, geo: Array, n: int, p: int, par: Array,
+                   jac: tuple, lu: tuple, f: Array, dz: Array, work: Array, zp: Array) -> bool:
+    """One pseudo-transient Newton step towards a steady state, in place on ``z``: with a
+    fresh Jacobian ``J`` at ``z``, ``(M - H J) dz = H f(z)``, ``z += dz`` (``f`` holds
+    ``f(z)`` before the step, ``dz`` the step); False when ``M - H J`` is singular or a
+    value is not finite."""
+    Jb, JB, JC, JD = jac
+    Wm, Lm, piv, C, AinvB, Sinv = lu
+    _residual(z, geo, n, p, par, f)
+    _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
+    if not _factor(Jb, JB, JC, JD, H, mass, p, Wm, Lm, piv, C, AinvB, Sinv, False):
+        return False
+    for k in range(z.size):
+        work[k] = H * f[k]
+    _solve(Wm, Lm, piv, C, AinvB, Sinv, p, work, dz)
+    for k in range(z.size):
+        if not math.isfinite(dz[k]):
+            return False
+        z[k] += dz[k]
+    return True
+
+
+@numba.njit(cache=True)
+def _shift_invert(x: Array, mass: Array, p: int, lu: tuple, out: Array) -> None:
+    """``out = (M - H J)^{-1} M x`` with the factors of the last :func:`_steady_newton`."""
+    Wm, Lm, piv, C, AinvB, Sinv = lu
+    for k in range(x.size):
+        x[k] *= mass[k]
+    _solve(Wm, Lm, piv, C, AinvB, Sinv, p, x, out)
 
 
 # ---------------------------------------------------------------------- one step
@@ -763,14 +806,19 @@ class CompiledStepper:
         self.z_old, self.stage = np.zeros(size), np.zeros(self.tableau.stages)
         self.Fs = np.zeros((self.tableau.stages, size))
         self.Zs = np.zeros((self.tableau.stages, size))
+        # the steady Newton of :meth:`steady_step` keeps its own Jacobian and factors, so
+        # the run's factorisation stays valid when a polish is not taken
+        self.steady_jac = tuple(np.zeros_like(a) for a in self.jac)
+        self.steady_lu = tuple(np.zeros_like(a) for a in self.lu)
 
     def consistent(self, z: Array) -> tuple[Array, bool]:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         z = np.array(z, dtype=float)
-        ok = _consistent(z, self.disc.mass, self.geo, self.disc.N, self.per_cell, self.par,
-                         self.jac, self.lu, self.buf[2], self.buf[3], self.zp)
+        code = _consistent(z, self.disc.mass, self.geo, self.disc.N, self.per_cell,
+                           self.par, self.jac, self.lu, self.buf[2], self.buf[3], self.zp)
         self.cnt[C_LU_VALID] = 0
-        return z, bool(ok)
+        self._jacobian_in_place = code == 1
+        return z, code > 0
 
     def regrid(self, disc: BorderedBandModel, z: Array) -> bool:
         """Continue on a new discretisation from ``z`` remapped onto it: solve for its
@@ -782,23 +830,51 @@ class CompiledStepper:
         if not ok:
             self.z = z
             return False
-        self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h)
+        # the Jacobian the consistent solve computed at the remapped state starts the run
+        reuse = self._jacobian_in_place
+        self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h,
+                   jacobian=not reuse)
+        if reuse:                                  # counted as by _refresh
+            self.cnt[C_JACOBIANS] += 1
+            self.cnt[C_RHS] += self.jac[0].shape[1] + 4
         return True
+
+    def steady_step(self, z: Array, H: float) -> tuple[Array, Array, bool]:
+        """One pseudo-transient Newton step towards a steady state: ``(z + dz, f(z), ok)``
+        with ``(M - H J(z)) dz = H f(z)`` (see :mod:`neurogel.axoplasm.polish`)."""
+        z = np.array(z, dtype=float)
+        f, dz = np.zeros(z.size), np.zeros(z.size)
+        ok = _steady_newton(z, H, self.disc.mass, self.geo, self.disc.N, self.per_cell,
+                            self.par, self.steady_jac, self.steady_lu, f, dz,
+                            np.zeros(z.size), np.zeros(z.size))
+        return z, f, bool(ok)
+
+    def shift_invert(self, x: Array) -> Array:
+        """``(M - H J)^{-1} M x`` with the factors of the last :meth:`steady_step`."""
+        out = np.zeros(x.size)
+        _shift_invert(np.array(x, dtype=float), self.disc.mass, self.per_cell,
+                      self.steady_lu, out)
+        return out
 
     @property
     def stats(self) -> StepStats:
         """The work counters (a snapshot)."""
         return StepStats(**{k: int(v) for k, v in zip(_STAT_NAMES, self.cnt, strict=False)})
 
-    def start(self, z: Array, F: Array, t: float, h: float) -> None:
+    def start(self, z: Array, F: Array, t: float, h: float, jacobian: bool = True) -> None:
         """Set the state, the stage derivative, the time and the next step size, and
-        compute the Jacobian at ``z``."""
+        compute the Jacobian at ``z`` (unless ``jacobian`` is False: the one in place is
+        used)."""
         self.z, self.F = np.array(z, dtype=float), np.array(F, dtype=float)
         self.sc[S_T], self.sc[S_H] = t, h
         self.cnt[C_HISTORY] = 0
-        _refresh(self.z, self.geo, self.disc.N, self.per_cell, self.par, self.jac, self.sc,
-                 self.cnt,
-                 self.buf[2], self.buf[3], self.zp)
+        if jacobian:
+            _refresh(self.z, self.geo, self.disc.N, self.per_cell, self.par, self.jac,
+                     self.sc, self.cnt, self.buf[2], self.buf[3], self.zp)
+        else:
+            self.sc[S_THETA] = 0.5
+            self.cnt[C_JAC_FRESH] = 1
+            self.cnt[C_LU_VALID] = 0
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
                 l_high: float, h_min: float, h_max: float, fixed_step: float | None,

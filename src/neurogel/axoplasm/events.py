@@ -49,6 +49,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -159,7 +160,7 @@ class StateMonitor:
     lengths: list[float] = field(default_factory=list)
     velocities: list[float] = field(default_factory=list)
 
-    @property
+    @cached_property
     def velocity_floor(self) -> float:
         """``1e-3 sqrt(eps (1 + 1/a))``."""
         p = self.params
@@ -182,7 +183,7 @@ class StateMonitor:
             lag *= 2
         return lags
 
-    @property
+    @cached_property
     def static_possible(self) -> bool:
         """False on the collapse side of ``Q_mu`` (``rest_load <= Q_mu``), where no static
         state of positive length exists."""
@@ -194,9 +195,9 @@ class StateMonitor:
         """Static (converged positive limit) or collapse (geometric decay to zero)."""
         ls = self.lengths
         if len(ls) >= 4 and self.static_possible:
-            diffs = np.abs(np.diff(ls[-4:]))
-            if np.all(diffs <= ROUND_OFF * ls[-1]):
-                return Decision(State.STATIC, ls[-1], math.inf, float(diffs[-1]))
+            diffs = [abs(b - a) for a, b in zip(ls[-4:-1], ls[-3:], strict=True)]
+            if max(diffs) <= ROUND_OFF * ls[-1]:
+                return Decision(State.STATIC, ls[-1], math.inf, diffs[-1])
         for lag in self._lags():
             out = stable_limit(ls, lag)
             if out is None:

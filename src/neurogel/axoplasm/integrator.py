@@ -99,6 +99,7 @@ class ReferenceStepper:
     _lu_h: float = math.nan
     _theta: float = 0.5
     _history: tuple[Array, Array, float] | None = None   # (y, F, h) of the last step
+    _steady_lu: object | None = None                     # of the last steady_step
     z: Array = field(default_factory=lambda: np.zeros(0))       # current state
     F: Array = field(default_factory=lambda: np.zeros(0))       # its stage derivative
     t: float = 0.0
@@ -233,17 +234,38 @@ class ReferenceStepper:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         return consistent_state(self.disc, z)
 
+    def steady_step(self, z: Array, H: float) -> tuple[Array, Array, bool]:
+        """One pseudo-transient Newton step towards a steady state: ``(z + dz, f(z), ok)``
+        with ``(M - H J(z)) dz = H f(z)`` (see :mod:`neurogel.axoplasm.polish`)."""
+        f = self.disc.rhs(z)
+        try:
+            self._steady_lu = self.disc.newton_factor(self.disc.jacobian(z, f), H)
+            dz = self._steady_lu.solve(H * f)
+        except np.linalg.LinAlgError:
+            return z, f, False
+        return z + dz, f, bool(np.all(np.isfinite(dz)))
+
+    def shift_invert(self, x: Array) -> Array:
+        """``(M - H J)^{-1} M x`` with the factors of the last :meth:`steady_step`."""
+        return self._steady_lu.solve(self.disc.mass * x)
+
     def regrid(self, disc: BorderedBandModel, z: Array) -> bool:
         """Continue on a new discretisation from ``z`` remapped onto it: solve for its
         algebraic unknowns and restart there (same time and step size; the counters go
         on).  False when the algebraic unknowns could not be solved for."""
         self.stats.regrids += 1
         self.disc = disc
-        z, ok = self.consistent(z)
+        jac = disc.jacobian(z)
+        z, ok = consistent_state(disc, z, jac)
         if not ok:
             self.z = z
             return False
-        self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h)
+        # the Jacobian at the remapped state (that the consistent solve used) starts the run
+        self.z, self.F, self.h = z, np.where(disc.differential, disc.rhs(z), 0.0), self.h
+        self._history = None
+        self._theta, self.jac, self.jac_fresh, self._lu = 0.5, jac, True, None
+        self.stats.jacobians += 1
+        self.stats.rhs_evaluations += disc.n_colors + 1
         return True
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
@@ -335,9 +357,15 @@ def _stage_guess(i: int, c: Array, h: float, zs: list[Array], Fs: list[Array],
     return np.where(diff, hermite, algebraic)
 
 
-def consistent_state(disc: BorderedBandModel, z: Array) -> tuple[Array, bool]:
-    """Solve the algebraic rows (v, V, Q) for fixed differential unknowns by Newton."""
+def consistent_state(disc: BorderedBandModel, z: Array,
+                     jacobian: sparse.csc_matrix | None = None) -> tuple[Array, bool]:
+    """Solve the algebraic rows (v, V, Q) for fixed differential unknowns by Newton.
+
+    The Jacobian (``jacobian`` at ``z`` when given) is kept while the steps shrink at least
+    tenfold (simplified Newton), as in the compiled twin."""
     alg = ~disc.differential
+    block = None if jacobian is None else jacobian.tocsr()[alg][:, alg].tocsc()
+    s_prev = math.inf
     for _ in range(30):
         if disc.admissible(z):
             return z, False
@@ -346,14 +374,19 @@ def consistent_state(disc: BorderedBandModel, z: Array) -> tuple[Array, bool]:
             return z, False
         if np.max(np.abs(f[alg])) < 1e-13 * (1.0 + np.max(np.abs(z[alg]))):
             return z, True
-        jac = disc.jacobian(z, f).tocsr()[alg][:, alg].tocsc()
-        step = spsolve(jac, -f[alg])
+        if block is None:
+            block = disc.jacobian(z, f).tocsr()[alg][:, alg].tocsc()
+        step = spsolve(block, -f[alg])
         z = z.copy()
         z[alg] += step
         if disc.admissible(z):
             return z, False
-        if np.max(np.abs(step)) <= 1e-14 * (1.0 + np.max(np.abs(z[alg]))):
+        s_max = float(np.max(np.abs(step)))
+        if s_max <= 1e-14 * (1.0 + np.max(np.abs(z[alg]))):
             return z, True
+        if s_max > 0.1 * s_prev:
+            block = None
+        s_prev = s_max
     return z, bool(np.max(np.abs(disc.rhs(z)[alg])) < 1e-9)
 
 
@@ -363,18 +396,19 @@ def interpolate_tip(t: float, h: float, y0: Array, y1: Array, stage_v: Array, c:
     and for ``V`` the polynomial through its values ``stage_v`` at the stage times
     ``t + c_i h`` (the algebraic rows hold at every stage)."""
     s = tau / h
-    l0, l1, v0, v1 = y0[il], y1[il], y0[iV], y1[iV]
+    l0, l1, v0, v1 = float(y0[il]), float(y1[il]), float(y0[iV]), float(y1[iV])
     h00, h10 = (1 + 2 * s) * (1 - s) ** 2, s * (1 - s) ** 2
     h01, h11 = s * s * (3 - 2 * s), s * s * (s - 1)
     length = h00 * l0 + h10 * h * v0 + h01 * l1 + h11 * h * v1
     V = 0.0
-    for i, ci in enumerate(c):
+    nodes, values = c.tolist(), stage_v.tolist()
+    for i, ci in enumerate(nodes):
         basis = 1.0
-        for j, cj in enumerate(c):
+        for j, cj in enumerate(nodes):
             if j != i:
                 basis *= (s - cj) / (ci - cj)
-        V += stage_v[i] * basis
-    return float(length), float(V)
+        V += values[i] * basis
+    return length, V
 
 
 def next_step_factor(error: float) -> float:

@@ -39,7 +39,7 @@ from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
 from .compiled import CompiledStepper, affine_load_row
 from .discretization import Discretization
-from .events import StateMonitor
+from .events import Decision, StateMonitor
 from .grid import Mesh, graded_mesh, uniform_mesh
 from .integrator import (
     ADVANCE_COLLAPSE,
@@ -52,6 +52,7 @@ from .integrator import (
 )
 from .model import BorderedBandModel
 from .output import SimulationResult, Snapshots
+from .polish import H_GROWTH, polish_static, steady_newton
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
 from .tableaus import TABLEAUS
 
@@ -74,6 +75,8 @@ class ProgressInfo:
 
 
 Stepper = ReferenceStepper | CompiledStepper
+#: while the tip moves, a step spans at most this many check intervals
+MOVING_CHECKS = 4
 _GAUSS3 = np.polynomial.legendre.leggauss(3)
 
 
@@ -227,6 +230,49 @@ class _Run:
         self.monitor = StateMonitor(p, options.static_tol, options.motile_tol, self.interval,
                                     self.collapse, problem.rest_load)
         self.snapshots = Snapshots()
+        self.polishes = 0
+        self.polished: Array | None = None      # the steady state of a polished decision
+        self.polished_disc: Discretization | None = None    # and its discretisation
+        self.polish_backoff, self.next_polish = 4, 5
+
+    def _polish_due(self, length: float) -> bool:
+        """Whether to try :func:`~neurogel.axoplasm.polish.polish_static` at this check: the
+        run decides, a static state is possible, the tip speed has decayed over the last four
+        checks at a rate that leaves less than half of ``l`` to go, and the backoff (doubled
+        after each refused polish) has passed."""
+        mon = self.monitor
+        if not (self.options.decide and mon.static_possible) or len(mon.times) < 5:
+            return False
+        if len(mon.times) < self.next_polish or length <= 10.0 * self.collapse:
+            return False
+        v_now, v_before = mon.velocities[-1], mon.velocities[-5]
+        if v_now == 0.0 or v_now * v_before <= 0.0 or abs(v_now) >= abs(v_before):
+            return False
+        rate = math.log(v_before / v_now) / (4.0 * self.interval)
+        return abs(v_now) / rate <= 0.5 * length
+
+    def _polish(self, stepper: Stepper, disc: Discretization) -> Decision | None:
+        """A static decision by :func:`~neurogel.axoplasm.polish.polish_static`, or None
+        (and a doubled backoff)."""
+        out = polish_static(stepper, disc, stepper.z, stepper.F, stepper.h,
+                            self.options.rtol, self.options.atol)
+        self.polishes += 1
+        z_star, remaining, on = out.z, out.remaining, disc
+        if out.accepted and not self.options.uniform:
+            # the steady state on the mesh graded for its own length, so the length does not
+            # depend on the mesh the run happened to be on
+            fine, z_fine = _regrid(disc, z_star, self.options)
+            weights = fine.error_weights(z_fine, self.options.rtol, self.options.atol)
+            found = steady_newton(make_stepper(fine, self.options), fine, z_fine,
+                                  H_GROWTH / abs(out.smallest), weights)
+            z_star, remaining, on = (None, math.nan, fine) if found is None else (
+                found[0], found[1], fine)
+        if z_star is None:
+            self.polish_backoff *= 2
+            self.next_polish = len(self.monitor.times) + self.polish_backoff
+            return None
+        self.polished, self.polished_disc = z_star, on
+        return Decision(State.STATIC, float(z_star[disc.il]), out.rate, remaining)
 
     def _save(self, t: float, disc: Discretization, z: Array, final: bool = False) -> None:
         fields = disc.fields(z)
@@ -253,7 +299,9 @@ class _Run:
             velocity=(extra.get("velocity", float(z[disc.iV])) if status.success
                       else math.nan),  # a failed run has no velocity to report
             t_final=t, status=status, message=message,
-            residual=steady_residual(disc, z) if ok else math.nan,
+            residual=(steady_residual(self.polished_disc, self.polished)
+                      if self.polished is not None else
+                      steady_residual(disc, z) if ok else math.nan),
             rate=extra.get("rate", math.nan), error=extra.get("error", math.nan),
             mass_error=abs(mass - self.mass0 - z[disc.iS]) / self.mass0 if ok else math.nan,
             stats=stepper.stats.to_dict(), snapshots=self.snapshots)
@@ -283,11 +331,11 @@ class _Run:
         regrid = math.log(options.regrid_factor)
         c_stages = TABLEAUS[options.method].c
         while True:
-            # a motile decision extrapolates V(t) from the samples, which must then come from
-            # the steps, not from the interpolant inside one long step: while V is above the
-            # motile floor a step spans at most one check interval
+            # a motile decision extrapolates V(t) from the samples, which then come from the
+            # interpolant of a few steps, not of one long step: while V is above the motile
+            # floor a step spans at most MOVING_CHECKS check intervals
             moving = options.decide and float(stepper.z[disc.iV]) > self.monitor.velocity_floor
-            h_max = self.interval if moving else math.inf
+            h_max = MOVING_CHECKS * self.interval if moving else math.inf
             # steps end on the save times; with saves over the run, the step that passes the
             # next time of the span grid returns too and its end is saved
             target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
@@ -342,6 +390,8 @@ class _Run:
                                                next_check - stepper.t_old)
                     decision = self.monitor.add(next_check, l_c, v_c)
                 next_check += self.interval
+            if decision is None and checked and self._polish_due(length):
+                decision = self._polish(stepper, disc)
             if checked and self.progress is not None:
                 self.progress(ProgressInfo(t, problem.t_end, length, float(z[disc.iV]),
                                            stepper.stats.steps))
@@ -352,9 +402,13 @@ class _Run:
                     f"{decision.rate:.3g}); it reaches {self.collapse:.3g} at t = "
                     f"{decision.value:.6g} (extrapolated).", decision.value, disc, z, stepper,
                     rate=decision.rate)
+            extra: dict[str, float] = {}
             if decision is not None:
                 what = ("length" if decision.state is State.STATIC else "velocity")
                 error, detail = decision.remaining, ""
+                if self.polished is not None:
+                    extra["velocity"] = float(self.polished[disc.iV])
+                    detail = ": polished to the steady state it approaches"
                 if decision.state is State.MOTILE:
                     spatial = spatial_error(problem, options, disc, z, decision.value)
                     error += spatial
@@ -365,7 +419,7 @@ class _Run:
                     f"{MESSAGES[Status.EVENT]} {decision.state.value.capitalize()}: the "
                     f"{what} converged to {decision.value:.10g} (rate {decision.rate:.3g},"
                     f" estimated error {error:.3g}{detail}).", t, disc, z, stepper,
-                    error=error, **{what: decision.value, "rate": decision.rate})
+                    error=error, **{what: decision.value, "rate": decision.rate}, **extra)
             if t >= problem.t_end:
                 return self._finish(
                     State.UNDECIDED, Status.MAX_TIME,
