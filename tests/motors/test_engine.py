@@ -23,17 +23,18 @@ P = Dimensionless(eps=1.0, Q=0.05)
 TIMES = (0.0, 0.5, 1.0, 2.0)
 
 
-def _axoplasm_lengths(method: str = "esdirk3") -> np.ndarray:
+def _axoplasm_lengths(method: str = "esdirk3", rtol: float = 1e-6) -> np.ndarray:
     run = axoplasm.simulate(axoplasm.AxoplasmProblem(P, l0=1.0, t_end=2.0), n_cells=40,
-                            uniform=True, decide=False, save_times=list(TIMES), rtol=1e-6,
-                            atol=1e-8, method=method)
+                            uniform=True, decide=False, save_times=list(TIMES), rtol=rtol,
+                            atol=1e-2 * rtol, method=method)
     assert run.success
     return run.to_xarray().length.values
 
 
-def _motor_run(motors: MotorParameters, method: str = "esdirk3"):  # type: ignore[no-untyped-def]
-    pb = MotorProblem(P, motors, l0=1.0, t_end=2.0, n_cells=40, t_eval=TIMES, rtol=1e-6,
-                      atol=1e-8)
+def _motor_run(motors: MotorParameters, method: str = "esdirk3",  # type: ignore[no-untyped-def]
+               rtol: float = 1e-6):
+    pb = MotorProblem(P, motors, l0=1.0, t_end=2.0, n_cells=40, t_eval=TIMES, rtol=rtol,
+                      atol=1e-2 * rtol)
     return simulate(pb, method=method)
 
 
@@ -46,9 +47,12 @@ def test_c_bar_run_is_the_axoplasms_run(method):
 
 
 def test_relaxed_motor_field_converges_to_the_axoplasm_in_time():
-    """The three-field model with its motor field: |l - l_axoplasm| = O(tau_c)."""
-    ref = _axoplasm_lengths()
-    runs = [_motor_run(MotorParameters(D=0.1, tau_c=tau)) for tau in (1e-6, 1e-8)]
+    """The three-field model with its motor field: |l - l_axoplasm| = O(tau_c).
+
+    Both at rtol = 1e-10: the motor field's own corrections enter the Newton norm, so the two
+    models' time errors differ at the level of the tolerance, far below the gaps measured."""
+    ref = _axoplasm_lengths(rtol=1e-10)
+    runs = [_motor_run(MotorParameters(D=0.1, tau_c=tau), rtol=1e-10) for tau in (1e-6, 1e-8)]
     gaps = [np.max(np.abs(r.length - ref) / ref) for r in runs]
     assert all(r.success for r in runs)
     assert gaps[1] < 1e-10

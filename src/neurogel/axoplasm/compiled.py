@@ -165,6 +165,30 @@ def _weights(y: Array, n: int, p: int, rtol: float, atol: float, layer: float,
         out[k] = math.inf
 
 
+@numba.njit(cache=True)
+def _rms_norm(x: Array, wgt: Array, mass: Array, n: int, p: int, differential: bool
+              ) -> float:
+    """:func:`neurogel.axoplasm.integrator.rms_norm`: the root mean square over the cells of
+    the largest ``|x_k| / w_k`` of each cell's unknowns, and over the border unknowns of
+    finite weight (only the differential rows when ``differential``)."""
+    total = 0.0
+    count = 0
+    for i in range(n):
+        e = 0.0
+        for q in range(p):
+            k = p * i + q
+            if not differential or mass[k] > 0.0:
+                e = max(e, abs(x[k]) / wgt[k])
+        total += e * e
+        count += 1
+    for k in range(p * n, x.size):
+        if wgt[k] < math.inf and (not differential or mass[k] > 0.0):
+            e = x[k] / wgt[k]
+            total += e * e
+            count += 1
+    return math.sqrt(total / count)
+
+
 # ---------------------------------------------------------------------- Jacobian
 @numba.njit(cache=True)
 def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: Array,
@@ -534,11 +558,10 @@ def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: 
             f[k] = mass[k] * (z[k] - psi[k]) - hg * f[k]
         _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, dz)
         cnt[C_NEWTON] += 1
-        norm = 0.0
         for k in range(size):
             dz[k] = -dz[k]
             z[k] += dz[k]
-            norm = max(norm, abs(dz[k]) / wgt[k])
+        norm = _rms_norm(dz, wgt, mass, n, p, False)
         if not math.isfinite(norm):
             return _NONFINITE, rate
         if it > 0:
@@ -650,10 +673,7 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
     filtered = dz
     _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, filtered)
     _weights(out_y, n, p, rtol, atol, layer, wgt)
-    error = 0.0
-    for k in range(size):
-        if mass[k] > 0.0:
-            error = max(error, abs(filtered[k]) / wgt[k])
+    error = _rms_norm(filtered, wgt, mass, n, p, True)
     if not math.isfinite(error):
         return False, _NONFINITE, math.inf, rate
     return error <= 1.0, _OK if error <= 1.0 else _ERROR, error, rate

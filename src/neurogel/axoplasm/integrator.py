@@ -33,7 +33,7 @@ from .tableaus import Tableau
 __all__ = ["ReferenceStepper", "StepStats", "StepOutcome", "ADVANCE_STEP",
            "ADVANCE_COLLAPSE", "ADVANCE_MAX_STEPS", "ADVANCE_UNDERFLOW",
            "ADVANCE_FIXED_FAILED", "FAILURE_STATUS", "consistent_state", "interpolate_tip",
-           "next_step_factor"]
+           "next_step_factor", "rms_norm"]
 
 Array = NDArray[np.float64]
 
@@ -161,7 +161,7 @@ class ReferenceStepper:
             dz = -lu.solve(res)
             self.stats.newton_iterations += 1
             z = z + dz
-            norm = float(np.max(np.abs(dz) / wgt))
+            norm = rms_norm(dz, wgt, d.N, d.per_cell)
             if not math.isfinite(norm):
                 return None, "non-finite", rate
             if it > 0:
@@ -214,8 +214,7 @@ class ReferenceStepper:
             Fs.append(np.where(diff, (z - psi) / hg, 0.0))
         est = h * sum(e * F for e, F in zip(tab.E, Fs, strict=True))
         filtered = self._lu.solve(d.mass * est)  # type: ignore[attr-defined]
-        err_w = np.abs(np.where(diff, filtered, 0.0)) / self.weights(zs[-1])
-        error = float(np.max(err_w))
+        error = rms_norm(filtered, self.weights(zs[-1]), d.N, d.per_cell, diff)
         if not math.isfinite(error):
             return StepOutcome(False, reason="non-finite")
         return StepOutcome(error <= 1.0, zs[-1], Fs[-1], error,
@@ -409,6 +408,24 @@ def interpolate_tip(t: float, h: float, y0: Array, y1: Array, stage_v: Array, c:
                 basis *= (s - cj) / (ci - cj)
         V += values[i] * basis
     return length, V
+
+
+def rms_norm(x: Array, weights: Array, n: int, p: int,
+             rows: NDArray[np.bool_] | None = None) -> float:
+    """Norm of the Newton corrections and of the local error estimate: the root mean square
+    over the ``n`` cells of the largest ``|x_k| / w_k`` among each cell's ``p`` unknowns,
+    and over the border unknowns of finite weight; only ``rows`` count when given.  An error
+    confined to the few cells of a tip layer counts by its share of the cells (as in the
+    standard stiff codes' weighted RMS norms); a field added to the model that is resolved
+    more accurately than the others (the motor field near ``c_bar``) does not change it."""
+    scaled = np.abs(x) / weights
+    if rows is not None:
+        scaled = np.where(rows, scaled, 0.0)
+    cells = np.max(scaled[:p * n].reshape(n, p), axis=1)
+    border = scaled[p * n:]
+    keep = np.isfinite(weights[p * n:]) & (True if rows is None else rows[p * n:])
+    border = border[keep]
+    return float(np.sqrt((cells @ cells + border @ border) / (n + border.size)))
 
 
 def next_step_factor(error: float) -> float:
