@@ -770,7 +770,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
         length = z[m]
         if length <= collapse:
             return ADVANCE_COLLAPSE
-        if rate > 0.2:
+        if rate > 0.05:
             _refresh(z, geo, n, p, par, jac, sc, cnt, f, dz, zp)
         if clipped or t >= next_check or not (l_low <= length <= l_high):
             return ADVANCE_STEP

@@ -280,7 +280,8 @@ class ReferenceStepper:
         step is retried with the step factor of its error estimate, or, after a Newton
         failure, with a fresh Jacobian (then a quarter of the step).  After an accepted step
         the step size changes only when the factor leaves [1, 1.5] (the LU is kept), and the
-        Jacobian is renewed when Newton contracted slower than 0.2.
+        Jacobian is renewed when Newton contracted slower than 0.05 (a fresh Jacobian costs
+        a few Newton iterations and saves more).
         """
         while True:
             t, h, z = self.t, min(self.h, h_max), self.z
@@ -327,7 +328,7 @@ class ReferenceStepper:
             length = float(self.z[self.disc.il])
             if length <= collapse:
                 return ADVANCE_COLLAPSE
-            if out.newton_rate > 0.2:
+            if out.newton_rate > 0.05:
                 self.refresh_jacobian(self.z)
             if clipped or self.t >= next_check or not l_low <= length <= l_high:
                 return ADVANCE_STEP

@@ -257,7 +257,7 @@ class _Run:
                     self.rec.record(t, model, z)
                 return self._end(Status.EVENT, event, f"{MESSAGES[Status.EVENT]} ({event} at "
                                  f"t = {t:.6g}, l = {z[model.il]:.6g})")
-            if not l_low <= z[model.il] <= l_high:
+            if outs and not l_low <= z[model.il] <= l_high:    # no regrid after the end
                 model, z = model.remapped(z, self._mesh(float(z[model.il])))
                 self.model = model
                 if not stepper.regrid(model, z):
