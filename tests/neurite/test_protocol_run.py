@@ -68,8 +68,9 @@ def test_a_small_force_step_relaxes_at_the_rate_of_the_leading_eigenvalue():
     Q0, Q1 = 0.04, 0.04 * 1.002
     prot = Protocol("12 h", [Event.force(SCALES.force(Q1), at="0.5 h")], base=BASE,
                     initial_force=SCALES.force(Q0))
-    # a strict static tolerance keeps the decision (and the run that follows it) late
-    res = run_protocol(prot, n_cells=64, save_every="0.1 h", static_tol=1e-9)
+    # no polish and a strict static tolerance keep the decision (and the run that follows
+    # it) late
+    res = run_protocol(prot, n_cells=64, save_every="0.1 h", static_tol=1e-9, polish=False)
     assert res.success and res.state is State.STATIC
     rate = static_stability(GROUPS.replace(Q=Q1)).leading_rate
     hours = SCALES.time.to("h").magnitude

@@ -134,6 +134,11 @@ class SolverOptions:
         Run the step loop compiled (:mod:`neurogel.axoplasm.compiled`) when the tip load is
         fixed or affine; ``False`` uses the Python reference stepper, which gives the same
         steps to round-off.
+    polish : bool
+        Decide a static state as soon as the run is in the linear neighbourhood of a stable
+        steady state, by polishing its state to that steady state
+        (:mod:`neurogel.axoplasm.polish`); ``False`` waits until the transient has decayed
+        below ``static_tol`` (to watch the relaxation itself).
     """
 
     n_cells: int = 200
@@ -151,6 +156,7 @@ class SolverOptions:
     fixed_step: float | None = None
     method: str = "esdirk3"
     compiled: bool = True
+    polish: bool = True
 
     def __post_init__(self) -> None:
         if isinstance(self.n_cells, bool) or not isinstance(self.n_cells, int | np.integer):

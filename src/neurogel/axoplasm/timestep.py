@@ -241,7 +241,9 @@ class _Run:
         checks at a rate that leaves less than half of ``l`` to go, and the backoff (doubled
         after each refused polish) has passed."""
         mon = self.monitor
-        if not (self.options.decide and mon.static_possible) or len(mon.times) < 5:
+        if not (self.options.decide and self.options.polish and mon.static_possible):
+            return False
+        if len(mon.times) < 5:
             return False
         if len(mon.times) < self.next_polish or length <= 10.0 * self.collapse:
             return False
@@ -272,7 +274,7 @@ class _Run:
             self.next_polish = len(self.monitor.times) + self.polish_backoff
             return None
         self.polished, self.polished_disc = z_star, on
-        return Decision(State.STATIC, float(z_star[disc.il]), out.rate, remaining)
+        return Decision(State.STATIC, float(z_star[disc.il]), -out.smallest, remaining)
 
     def _save(self, t: float, disc: Discretization, z: Array, final: bool = False) -> None:
         fields = disc.fields(z)
