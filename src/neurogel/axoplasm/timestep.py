@@ -16,9 +16,13 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
 * the mesh is rebuilt for the current length (conservative, third-order remap that uses the
   known tip density, so a regrid barely moves ``V``) when ``l`` has changed by
   ``regrid_factor``, so the tip layers stay resolved while ``l`` grows or shrinks;
-* the state is decided from measured convergence (:mod:`neurogel.axoplasm.events`); a motile
-  velocity is reported with its error, time extrapolation plus a Richardson estimate of the
-  spatial error (:func:`spatial_error`).
+* the state is decided from measured convergence (:mod:`neurogel.axoplasm.events`), a static
+  state as soon as the run is in the linear neighbourhood of a stable steady state, whose
+  length it then reports (:mod:`neurogel.axoplasm.polish`); a motile velocity is reported
+  with its error, time extrapolation plus a Richardson estimate of the spatial error
+  (:func:`spatial_error`);
+* the local error and the Newton corrections are measured in a root-mean-square norm over
+  the cells (:func:`neurogel.axoplasm.integrator.rms_norm`).
 
 Numerical failure (non-finite values, density leaving (0, inf), step-size underflow, too
 many steps) ends the run with a negative status and a message, never with a state.
