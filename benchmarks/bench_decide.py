@@ -32,8 +32,7 @@ import time
 import numpy as np
 from bench_timestep import run_bdf
 
-from neurogel.axoplasm import (AxoplasmProblem, simulate, solve_static,
-                               solve_travelling_wave)
+from neurogel.axoplasm import AxoplasmProblem, simulate, solve_static, solve_travelling_wave
 from neurogel.axoplasm.timestep import default_start
 from neurogel.parameters import Dimensionless
 
