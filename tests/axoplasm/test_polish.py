@@ -130,3 +130,10 @@ def test_a_run_outside_the_linear_neighbourhood_is_refused():
     """Two modes of comparable size: the derivative is not parallel to the deviation."""
     out, _ = _polish([-0.01, -1.0, -5.0], [1e-2, 1e-2, 0.0])
     assert not out.accepted and "linear neighbourhood" in out.reason
+
+
+def test_warm_up_runs_the_compiled_kernels_to_a_polished_static_state():
+    from neurogel.axoplasm.timestep import warm_up
+
+    res = warm_up()
+    assert res.state is State.STATIC and "polished" in res.message

@@ -61,7 +61,7 @@ from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, ti
 from .tableaus import TABLEAUS
 
 __all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "engine_stepper",
-           "first_step", "default_budget",
+           "first_step", "default_budget", "warm_up",
            "default_length", "default_start", "spatial_error"]
 
 Array = NDArray[np.float64]
@@ -474,6 +474,18 @@ def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discre
             return math.nan
         v.append(res.velocity)
     return abs(v[1] - v[0]) / 3.0 + abs(v[0] - velocity)
+
+
+def warm_up() -> SimulationResult:
+    """Compile the engine's numba kernels (step loop, consistent solve, polish, residuals;
+    the motor model runs on the same compiled functions) by a small static run.
+
+    After a fresh install the first compilation takes ~15-20 s of CPU and its result is
+    cached on disk; a program that will run time-dependent solves in several processes calls
+    this once first, so that they load the cache instead of compiling in parallel.
+    """
+    p = Dimensionless(eps=1.0, a=0.1, w=0.1, Qc=0.3, Qmu=0.0, Q=0.012)
+    return simulate(AxoplasmProblem(p, l0=1.0, t_end=200.0), n_cells=16, n_saves=2)
 
 
 def default_budget(p: Dimensionless) -> float:
