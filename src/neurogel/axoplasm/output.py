@@ -131,6 +131,14 @@ class SimulationResult(SolverResult):
         dims = {k: ("time",) for k in ("time", *_SCALARS)}
         dims.update({k: ("time", "face") for k in _FACE_FIELDS})
         dims.update({k: ("time", "cell") for k in _CELL_FIELDS})
+        # the decided value: a static state's limit (the polished steady state) or a motile
+        # state's converged velocity, which the saved fields approach but need not reach
+        decided = {State.STATIC: "decided_length", State.MOTILE: "decided_velocity"}
+        name = decided.get(self.state)
+        if name is not None:
+            fields[name] = np.float64(self.length if name == "decided_length"
+                                      else self.velocity)
+            dims[name] = ()
         scales = None
         if physical:
             from ..physical import Scales
@@ -139,6 +147,8 @@ class SimulationResult(SolverResult):
             scales = pp.scales if pp is not None else Scales.at(self.problem.params)
         variables = {}
         for name, (kind, long_name) in _VARIABLES.items():
+            if name not in fields:
+                continue
             values, attrs = fields[name], {"long_name": long_name, "units": "1"}
             if kind is not None:
                 if scales is not None:
@@ -177,6 +187,8 @@ _VARIABLES: dict[str, tuple[str | None, str]] = {
     "v": ("velocity", "cortical velocity"),
     "v_mu": ("velocity", "microtubule velocity"),
     "sigma": ("stress", "total stress"),
+    "decided_length": ("length", "static length decided by the run"),
+    "decided_velocity": ("velocity", "motile velocity decided by the run"),
 }
 #: The dimensionless scales of Eq. (15), as named in a long_name.
 _SCALE_NAMES = {"time": "eta/E", "length": "sqrt(eta/zeta_mu)",

@@ -26,7 +26,11 @@ def plot_run(ds: xr.Dataset) -> Figure:
     ax_l, ax_rho, ax_vmu = fig.subplots(1, 3)
     t = ds.time.values
     t_label, x_label = _label("t", ds.time), _label("x", ds.x_cell)
-    ax_l.plot(t, ds.length.values)
+    ax_l.plot(t, ds.length.values, label="run")
+    if "decided_length" in ds:
+        ax_l.axhline(float(ds.decided_length), color="0.4", linestyle="--",
+                     label="decided static length")
+        ax_l.legend(loc="best", fontsize="small")
     ax_l.set_xlabel(t_label)
     ax_l.set_ylabel(_label("l(t)", ds.length))
     ax_l.set_title(f"{ds.attrs.get('state', '')}")
