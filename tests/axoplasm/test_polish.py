@@ -143,9 +143,11 @@ def test_saved_runs_show_the_approach_to_the_decided_length():
     """The saves of a polished run go on past the decision (three relaxation times, at most
     ten decision times), and the file carries the decided length with its unit."""
     res = simulate(PROBLEM, n_cells=64, saves_over_run=True)
-    ds = res.to_xarray(physical=True)
+    ds = res.to_xarray()
     assert ds.time.values[-1] > res.t_final
-    assert ds.decided_length.attrs["units"] == "um" and ds.decided_length.attrs["long_name"]
+    assert float(ds.decided_length) == res.length
+    physical = res.to_xarray(physical=True).decided_length
+    assert physical.attrs["units"] == "um" and physical.attrs["long_name"]
     gap = [abs(float(ds.length[k]) - float(ds.decided_length)) for k in (0, -1)]
     assert gap[-1] < 0.1 * gap[0]
     assert "decided_length" not in simulate(PROBLEM.replace(t_end=1.0), n_cells=16,
