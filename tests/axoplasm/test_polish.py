@@ -140,8 +140,8 @@ def test_warm_up_runs_the_compiled_kernels_to_a_polished_static_state():
 
 
 def test_saved_runs_show_the_approach_to_the_decided_length():
-    """The saves of a polished run go on past the decision (three relaxation times, at most
-    ten decision times), and the file carries the decided length with its unit."""
+    """The saves of a polished run go on past the decision (three relaxation times), and the
+    file carries the decided length with its unit."""
     res = simulate(PROBLEM, n_cells=64, saves_over_run=True)
     ds = res.to_xarray()
     assert ds.time.values[-1] > res.t_final
@@ -151,4 +151,4 @@ def test_saved_runs_show_the_approach_to_the_decided_length():
     gap = [abs(float(ds.length[k]) - float(ds.decided_length)) for k in (0, -1)]
     assert gap[-1] < 0.1 * gap[0]
     assert "decided_length" not in simulate(PROBLEM.replace(t_end=1.0), n_cells=16,
-                                            n_saves=2).to_xarray()
+                                            n_saves=2, decide=False).to_xarray()

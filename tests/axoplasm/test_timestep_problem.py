@@ -151,9 +151,9 @@ def test_saves_over_run_cover_the_span_and_leave_the_run_unchanged(Q):
     times = np.asarray(spread.snapshots.times)
     assert len(plain.snapshots.times) < 21 <= times.size <= 2 * 21
     # a polished static decision is made while the run still relaxes: the saves go on for
-    # up to three relaxation times (at most ten times the decision time)
+    # three relaxation times more (at most to t_end)
     span = spread.t_final
     if "polished" in spread.message:
-        span = min(spread.t_final + 3.0 / spread.rate, 10.0 * spread.t_final)
+        span = min(prob.t_end, spread.t_final + 3.0 / spread.rate)
     assert times[0] == 0.0 and times[-1] == pytest.approx(span)
     assert np.all(np.diff(times) > 0) and np.max(np.diff(times)) < 0.2 * span

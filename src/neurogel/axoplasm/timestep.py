@@ -206,13 +206,13 @@ def _saved_over_run(problem: AxoplasmProblem, options: SolverOptions, save_times
     ``n_saves`` equally spaced save times; its snapshots replace the first run's, whose
     results (state, length, velocity, statistics) are kept.  After a polished static
     decision (made while the run is still relaxing) the saves go on to ``t_final`` plus
-    three relaxation times ``1 / rate``, at most to ten times ``t_final`` and to ``t_end``,
-    so that they show the approach to the decided length."""
+    three relaxation times ``1 / rate`` (at most to ``t_end``), so that they show the
+    approach to the decided length."""
     run = _Run(problem, options, save_times, progress, n_saves)
     result = run.run()
     span = result.t_final
     if run.polished is not None and math.isfinite(result.rate) and result.rate > 0.0:
-        span = min(problem.t_end, result.t_final + 3.0 / result.rate, 10.0 * result.t_final)
+        span = min(problem.t_end, result.t_final + 3.0 / result.rate)
     if result.success and span > 0.0 and (len(result.snapshots.times) < n_saves
                                           or span > result.t_final):
         dense = _Run(problem.replace(t_end=span),
