@@ -184,6 +184,6 @@ def _integrate(u: NDArray[np.float64], slope: NDArray[np.float64], curv: NDArray
     left = old.faces[k]
     d1, d0 = y - c[k], left - c[k]
     total = (cum[k] + u[k] * (y - left) + 0.5 * slope[k] * (d1 ** 2 - d0 ** 2)
-             + curv[k] * ((d1 ** 3 - d0 ** 3) / 3.0 - h[k] ** 2 / 12.0 * (y - left)))
+             + curv[k] * ((d1 * d1 * d1 - d0 * d0 * d0) / 3.0 - h[k] ** 2 / 12.0 * (y - left)))
     total[0], total[-1] = 0.0, cum[-1]
     return np.diff(total) / new.widths
