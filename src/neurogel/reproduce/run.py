@@ -3,7 +3,10 @@
 A figure whose files exist and whose inputs (version, ``quick``, source) are unchanged since
 the run recorded in ``manifest.json`` is reused unless ``force`` is set, and so are the
 comparison table and the report's drug section while the source is unchanged; a figure that fails
-is recorded with its error and does not stop the others.
+is recorded with its error and does not stop the others.  The figures are drawn on a pool of
+processes (:mod:`neurogel.reproduce.pool`), the costliest first, while this process computes
+the table and the drug section; each figure is recorded in the manifest as soon as it is done,
+so an interrupted run resumes with the figures still missing.
 """
 
 from __future__ import annotations
