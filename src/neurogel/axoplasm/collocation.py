@@ -199,64 +199,142 @@ class SteadySystem:
         stretch[0] = 1.0
         return _integration(self.mesh.n) * stretch[None, :]
 
-    def factorise(self, z: Array) -> FluxEliminated | None:
-        """LU factorisation of :meth:`jacobian` at ``z`` with the flux ``J`` eliminated.
+    @functools.cached_property
+    def _fixed_length_operators(self) -> _Operators:
+        """The :class:`_Operators` of a system whose length is not the unknown."""
+        return self._operators(self.length)
 
-        The flux rows couple ``J`` to ``u`` through a diagonal and to ``theta`` only, and ``J``
-        enters the other rows through a diagonal and the Stefan row ``J(l)``: the Schur
-        complement on ``(u, v, theta)`` costs ``O(n^2)`` given the constant inverse of the
-        flux operator, and its LU, of ``2 (n + 1) + 1`` unknowns, about a third of the full
-        one.  Returns None when the complement is singular.
-        """
-        K = self.jacobian(z)
+    def _operators(self, length: float) -> _Operators:
+        """Length-dependent blocks of the Jacobian shared by :meth:`factorise` and its solve."""
         m = self.mesh.n + 1
-        d = np.arange(m)
-        iJ = slice(2 * m, 3 * m)
-        length = self.split(z).length
+        D1 = self.mesh.Dy / length
         scale = np.full(m, length)
         scale[0] = 1.0
-        Kbb_inv = self._flux_operator_inverse * scale[None, :]
-        X = np.empty((m, 2 * m + 1))  # Kbb^-1 Kba: the u block is diagonal, the v block zero
-        X[:, :m] = Kbb_inv * K[2 * m + d, d][None, :]
-        X[:, m:2 * m] = 0.0
-        X[:, -1] = Kbb_inv @ K[iJ, -1]
-        coupling = np.concatenate([K[d, 2 * m + d], K[m + d, 2 * m + d]])  # Kab, diagonal
-        S = np.empty((2 * m + 1, 2 * m + 1))  # the rows and columns of (u, v, theta)
-        S[:-1, :-1], S[:-1, -1] = K[:2 * m, :2 * m], K[:2 * m, -1]
-        S[-1, :-1], S[-1, -1] = K[-1, :2 * m], K[-1, -1]
-        S[:m] -= coupling[:m, None] * X
-        S[m:2 * m] -= coupling[m:, None] * X
-        S[-1] -= K[-1, iJ] @ X
-        lu, piv, info = lapack.dgetrf(S, overwrite_a=True)
+        velocity_rows = (self.p.w / length**2) * self.mesh.Dyy
+        velocity_rows.flat[::m + 1] -= 1.0 + self.p.a
+        velocity_rows[0] = 0.0
+        velocity_rows[0, 0] = 1.0
+        velocity_rows[-1] = D1[-1]
+        return _Operators(D1, self._flux_operator_inverse * scale[None, :], velocity_rows)
+
+    def factorise(self, z: Array) -> ReducedFactors | None:
+        """LU factorisation of :meth:`jacobian` at ``z`` after eliminating ``J`` and ``v``.
+
+        Two block eliminations leave a dense system of ``n + 3`` unknowns instead of
+        ``3 (n + 1) + 1``, whatever the unknown ``theta``:
+
+        * the flux rows couple ``J`` to ``u`` through a diagonal and to ``theta`` only, and
+          their operator is ``diag(1, 1/l, ..., 1/l) M0`` with the constant inverse of ``M0``
+          (:attr:`_flux_operator_inverse`), so ``dJ = y - X_u du - X_theta dtheta``;
+        * every ``u`` row but the tip condition is ``(1 - w) u' - v + ... = 0``: ``-1`` is the
+          only entry of ``dv_i``, so these rows give ``dv_i`` for ``i < n`` explicitly from
+          ``du`` and ``dtheta``.
+
+        What remains are the ``v`` rows, the tip row of ``u`` and the Stefan row in
+        ``(du, dv_n, dtheta)``; their matrix costs one product of two ``(n + 1)``-square
+        matrices.  Returns None when it is singular.
+        """
+        p, m = self.p, self.mesh.n + 1
+        f = self.split(z)
+        u, J, length = f.u, f.J, f.length
+        ops = (self._operators(length) if self.unknown is Unknown.LENGTH
+               else self._fixed_length_operators)
+        e_minus = np.exp(-u)
+        e_plus = np.exp(u)
+        Je = J * e_minus
+        source = p.eps * e_plus  # d(flux row)/du, a diagonal; its row 0 is J(0) + V rho(0)
+        source[0] = f.V * e_plus[0]
+        X_u = ops.flux_inverse * source[None, :]
+        u_theta, v_theta, J_theta = self._theta_column(f, ops, e_plus[0])
+        X_theta = ops.flux_inverse @ J_theta
+        flux_in_u = e_minus.copy()  # coefficient of J_i in the u rows (none in the tip row)
+        flux_in_u[-1] = 0.0
+        flux_in_v = e_minus.copy()  # and in the v rows (none in the two boundary rows)
+        flux_in_v[[0, -1]] = 0.0
+        inner = np.arange(m - 1)
+        A = (1 - p.w) * ops.D1[:-1] - flux_in_u[:-1, None] * X_u[:-1]
+        A[inner, inner] -= Je[:-1]
+        a_theta = u_theta[:-1] - flux_in_u[:-1] * X_theta[:-1]
+        S_vu = -flux_in_v[:, None] * X_u
+        S_vu[inner[1:], inner[1:]] -= Je[1:-1]
+        S_vv_head = ops.velocity_rows[:, :-1]
+        R = np.empty((m + 2, m + 2))
+        R[:m, :m] = S_vv_head @ A + S_vu
+        R[:m, m] = ops.velocity_rows[:, -1]
+        R[:m, m + 1] = S_vv_head @ a_theta + v_theta - flux_in_v * X_theta
+        R[m] = 0.0
+        R[m, m - 1], R[m, m + 1] = 1.0, u_theta[-1]
+        R[m + 1, :m], R[m + 1, m], R[m + 1, m + 1] = -X_u[-1], 0.0, -X_theta[-1]
+        lu, piv, info = lapack.dgetrf(R, overwrite_a=True)
         if info != 0:
             return None
-        return FluxEliminated(lu, piv, Kbb_inv, X, coupling, K[-1, iJ].copy(), m)
+        return ReducedFactors(lu, piv, ops, X_u, X_theta, A, a_theta, flux_in_u, flux_in_v, m)
+
+    def _theta_column(self, f: Fields, ops: _Operators, rho_base: float
+                      ) -> tuple[Array, Array, Array]:
+        """Column ``dF/dtheta`` of :meth:`jacobian` split into its ``u``, ``v`` and ``J`` rows."""
+        m, w = self.mesh.n + 1, self.p.w
+        if self.unknown is Unknown.LENGTH:  # theta = log l: d/dtheta of D1 f is -D1 f
+            u_theta = -(1 - w) * (ops.D1 @ f.u)
+            u_theta[-1] = 0.0
+            v_theta = -2.0 * w * (self.mesh.Dyy @ f.v) / f.length**2
+            v_theta[0], v_theta[-1] = 0.0, -(ops.D1[-1] @ f.v)
+            J_theta = -(ops.D1 @ f.J)
+            J_theta[0] = 0.0
+        elif self.unknown is Unknown.VELOCITY:
+            u_theta, v_theta, J_theta = np.ones(m), np.ones(m), np.zeros(m)
+            u_theta[-1] = v_theta[0] = v_theta[-1] = 0.0
+            J_theta[0] = rho_base
+        else:
+            u_theta, v_theta, J_theta = np.zeros(m), np.zeros(m), np.zeros(m)
+            u_theta[-1], v_theta[-1] = 1.0, -1.0
+        return u_theta, v_theta, J_theta
 
 
 @dataclass(frozen=True)
-class FluxEliminated:
+class _Operators:
+    """Blocks of the Jacobian that depend on the length only.
+
+    ``D1 = Dy / l``; ``flux_inverse`` is the inverse of the flux rows' operator on ``J``;
+    ``velocity_rows`` the ``v`` rows' operator on ``v``, boundary rows included.
+    """
+
+    D1: Array
+    flux_inverse: Array
+    velocity_rows: Array
+
+
+@dataclass(frozen=True)
+class ReducedFactors:
     """Solver for ``K dz = r`` from :meth:`SteadySystem.factorise` (block elimination)."""
 
     lu: Array
     piv: Array
-    Kbb_inv: Array
-    X: Array
-    coupling: Array
-    stefan: Array
+    ops: _Operators
+    X_u: Array
+    X_theta: Array
+    A: Array
+    a_theta: Array
+    flux_in_u: Array
+    flux_in_v: Array
     m: int
 
     def solve(self, r: Array) -> Array:
         """``dz`` with ``K dz = r``."""
         m = self.m
-        rb = r[2 * m:3 * m]
-        y = self.Kbb_inv @ rb
-        ra = np.concatenate([r[:2 * m] - self.coupling * np.concatenate([y, y]),
-                             [r[-1] - self.stefan @ y]])
-        da, _ = lapack.dgetrs(self.lu, self.piv, ra)
+        y = self.ops.flux_inverse @ r[2 * m:3 * m]
+        ru = r[:m] - self.flux_in_u * y
+        b = np.empty(m + 2)
+        b[:m] = r[m:2 * m] - self.flux_in_v * y + self.ops.velocity_rows[:, :-1] @ ru[:-1]
+        b[m], b[m + 1] = ru[-1], r[-1] - y[-1]
+        s, _ = lapack.dgetrs(self.lu, self.piv, b)
+        du, dtheta = s[:m], s[m + 1]
         dz = np.empty_like(r)
-        dz[:2 * m] = da[:-1]
-        dz[-1] = da[-1]
-        dz[2 * m:3 * m] = y - self.X @ da
+        dz[:m] = du
+        dz[m:2 * m - 1] = self.A @ du + self.a_theta * dtheta - ru[:-1]
+        dz[2 * m - 1] = s[m]
+        dz[2 * m:3 * m] = y - self.X_u @ du - self.X_theta * dtheta
+        dz[-1] = dtheta
         return dz
 
 
@@ -355,7 +433,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
                             + " The initial iterate is not finite.", 0, fnorm, step)
-    factors: FluxEliminated | DenseLU | None = None
+    factors: ReducedFactors | DenseLU | None = None
     factorisations = steps = 0
     with np.errstate(all="ignore"):
         while factorisations < max_iter or factors is not None:
