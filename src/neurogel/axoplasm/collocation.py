@@ -32,12 +32,13 @@ import contextlib
 import enum
 import functools
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import lapack
-from threadpoolctl import ThreadpoolController
+from threadpoolctl import LibController, ThreadpoolController
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, Status
@@ -102,15 +103,16 @@ class SteadySystem:
     def split(self, z: Array) -> Fields:
         """The fields and scalars of the unknown vector ``z``."""
         m = self.mesh.n + 1
-        theta = float(z[-1])
-        length, V, dQ = self.length, self.velocity, self.p.dQ
-        if self.unknown is Unknown.LENGTH:
-            length = math.exp(theta)
-        elif self.unknown is Unknown.VELOCITY:
-            V = theta
-        else:
-            dQ = theta
+        length, V, dQ = self._scalars(float(z[-1]))
         return Fields(z[:m], z[m:2 * m], z[2 * m:3 * m], length, V, dQ)
+
+    def _scalars(self, theta: float) -> tuple[float, float, float]:
+        """``(length, V, Q - Qmu)`` when the scalar unknown is ``theta``."""
+        if self.unknown is Unknown.LENGTH:
+            return math.exp(theta), self.velocity, self.p.dQ
+        if self.unknown is Unknown.VELOCITY:
+            return self.length, theta, self.p.dQ
+        return self.length, self.velocity, theta
 
     def pack(self, u: Array, v: Array, J: Array, length: float, V: float, dQ: float) -> Array:
         """Inverse of :meth:`split`."""
@@ -120,21 +122,21 @@ class SteadySystem:
     def residual(self, z: Array) -> Array:
         """Residual ``F(z)``, shape ``(size,)``: rows of ``u``, ``v``, ``J``, then ``J(l)``."""
         p, mesh = self.p, self.mesh
-        f = self.split(z)
-        u, v, J, V = f.u, f.v, f.J, f.V
-        w = p.w
         m = mesh.n + 1
-        ux, vx, Jx = (mesh.Dy @ z[:3 * m].reshape(3, m).T).T / f.length  # one product
-        vxx = (mesh.Dyy @ v) / f.length**2
+        length, V, dQ = self._scalars(float(z[-1]))
+        u, v, J = z[:m], z[m:2 * m], z[2 * m:3 * m]
+        derivatives = z[:3 * m].reshape(3, m) @ mesh.Dy.T  # u_y, v_y, J_y in one product
         Je = J * np.exp(-u)
-        Fu = (1 - w) * ux - (v - V) + Je
-        Fv = w * vxx - (1 + p.a) * v + V + Je
-        FJ = Jx - p.eps * (1.0 - np.exp(u))
-        Fu[-1] = u[-1] + f.dQ
-        Fv[0] = v[0]
-        Fv[-1] = vx[-1] - (f.dQ - p.dQc)
-        FJ[0] = J[0] + V * np.exp(u[0])
-        return np.concatenate([Fu, Fv, FJ, [J[-1]]])
+        F = np.empty(3 * m + 1)
+        F[:m] = ((1 - p.w) / length) * derivatives[0] - (v - V) + Je
+        F[m:2 * m] = (p.w / length**2) * (mesh.Dyy @ v) - (1 + p.a) * v + V + Je
+        F[2 * m:3 * m] = derivatives[2] / length - p.eps * (1.0 - np.exp(u))
+        F[m - 1] = u[-1] + dQ
+        F[m] = v[0]
+        F[2 * m - 1] = derivatives[1, -1] / length - (dQ - p.dQc)
+        F[2 * m] = J[0] + V * math.exp(u[0])
+        F[-1] = J[-1]
+        return F
 
     def jacobian(self, z: Array) -> Array:
         """Analytic Jacobian ``dF/dz``, shape ``(size, size)``."""
@@ -268,7 +270,8 @@ class SteadySystem:
         lu, piv, info = lapack.dgetrf(R, overwrite_a=True)
         if info != 0:
             return None
-        return ReducedFactors(lu, piv, ops, X_u, X_theta, A, a_theta, flux_in_u, flux_in_v, m)
+        return ReducedFactors(lu, piv, ops, np.vstack([A, X_u]),
+                              np.concatenate([a_theta, X_theta]), flux_in_u, flux_in_v, m)
 
     def _theta_column(self, f: Fields, ops: _Operators, rho_base: float
                       ) -> tuple[Array, Array, Array]:
@@ -306,15 +309,17 @@ class _Operators:
 
 @dataclass(frozen=True)
 class ReducedFactors:
-    """Solver for ``K dz = r`` from :meth:`SteadySystem.factorise` (block elimination)."""
+    """Solver for ``K dz = r`` from :meth:`SteadySystem.factorise` (block elimination).
+
+    ``back`` stacks the rows giving ``dv_0..dv_{n-1}`` and ``dJ`` from ``du``, ``back_theta``
+    their coefficients of ``dtheta``.
+    """
 
     lu: Array
     piv: Array
     ops: _Operators
-    X_u: Array
-    X_theta: Array
-    A: Array
-    a_theta: Array
+    back: Array
+    back_theta: Array
     flux_in_u: Array
     flux_in_v: Array
     m: int
@@ -329,11 +334,12 @@ class ReducedFactors:
         b[m], b[m + 1] = ru[-1], r[-1] - y[-1]
         s, _ = lapack.dgetrs(self.lu, self.piv, b)
         du, dtheta = s[:m], s[m + 1]
+        t = self.back @ du + self.back_theta * dtheta
         dz = np.empty_like(r)
         dz[:m] = du
-        dz[m:2 * m - 1] = self.A @ du + self.a_theta * dtheta - ru[:-1]
+        dz[m:2 * m - 1] = t[:m - 1] - ru[:-1]
         dz[2 * m - 1] = s[m]
-        dz[2 * m:3 * m] = y - self.X_u @ du - self.X_theta * dtheta
+        dz[2 * m:3 * m] = y - t[m - 1:]
         dz[-1] = dtheta
         return dz
 
@@ -369,17 +375,28 @@ class DenseLU:
 
 
 @functools.cache
-def _controller() -> ThreadpoolController:
-    return ThreadpoolController()
+def _blas_libraries() -> tuple[LibController, ...]:
+    """The BLAS libraries loaded in this process (looked up once)."""
+    return tuple(ThreadpoolController().select(user_api="blas").lib_controllers)
 
 
-def single_threaded() -> contextlib.AbstractContextManager[object]:
+@contextlib.contextmanager
+def single_threaded() -> Iterator[None]:
     """Context in which BLAS runs on one thread.
 
     The dense systems here have a few hundred unknowns: a threaded LU is slower on them, and
-    much slower when the cores are shared.
+    much slower when the cores are shared.  Only libraries not already on one thread are
+    changed, and they get their thread count back on exit.
     """
-    return _controller().limit(limits=1, user_api="blas")
+    changed = [(lib, count) for lib in _blas_libraries()
+               if (count := lib.get_num_threads()) != 1]
+    for lib, _ in changed:
+        lib.set_num_threads(1)
+    try:
+        yield
+    finally:
+        for lib, count in changed:
+            lib.set_num_threads(count)
 
 
 @dataclass(frozen=True)
@@ -448,15 +465,17 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
                                         MESSAGES[Status.CONVERGENCE_FAILURE]
                                         + " The Jacobian is singular.", steps, fnorm, step)
             dz = factors.solve(-F)
-            if not np.all(np.isfinite(dz)):
+            size = float(np.max(np.abs(dz)))
+            if not math.isfinite(size):
                 if not fresh:
                     factors = None
                     continue
                 return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE], steps,
                                     fnorm, step)
             if abs(dz[-1]) > max_theta_step:
+                size *= max_theta_step / abs(dz[-1])
                 dz *= max_theta_step / abs(dz[-1])
-            size = float(np.max(np.abs(dz)) / (1.0 + np.max(np.abs(z))))
+            size /= 1.0 + float(np.max(np.abs(z)))
             if not fresh and size > _CHORD_CONTRACTION * step:
                 if step < tol:  # the round-off floor of the chord steps
                     return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
