@@ -84,7 +84,8 @@ def test_newton_reports_failure_as_a_status():
 
 
 @pytest.mark.parametrize("unknown", list(Unknown))
-def test_flux_eliminated_solve_matches_the_dense_solve(unknown):
+def test_reduced_solve_matches_the_dense_solve(unknown):
+    """The factorisation with J and v eliminated solves the full Jacobian's system."""
     p = Dimensionless(eps=0.3, Q=0.04)
     system = SteadySystem(p, ChebyshevMesh(24, 2.0), unknown, length=3.0, velocity=0.2)
     rng = np.random.default_rng(7)
@@ -92,6 +93,22 @@ def test_flux_eliminated_solve_matches_the_dense_solve(unknown):
     r = rng.random(system.size)
     dense = np.linalg.solve(system.jacobian(z), r)
     assert np.max(np.abs(system.factorise(z).solve(r) - dense)) < 1e-11 * np.max(np.abs(dense))
+
+
+def test_single_threaded_blas_restores_the_thread_counts():
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    from neurogel.axoplasm.collocation import single_threaded
+
+    def counts():
+        return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
+
+    with threadpool_limits(limits=2, user_api="blas"):
+        before = counts()
+        assert before and set(before) == {2}
+        with single_threaded():
+            assert set(counts()) == {1}
+        assert counts() == before
 
 
 def _full_newton(system, z, tol=1e-14, max_iter=40):
