@@ -17,6 +17,12 @@ Errors are relative to a reference of the steady solver at n = 128 and a 50 % lo
 Times are CPU seconds of this process (median over repeats for the steady solvers), with the
 wall time beside them; ratios are of CPU times.
 The other groups are the paper's defaults (w = a = 0.1, Qc = 0.3, Qmu = 0.03).
+
+The target block times each solver at the default n = 64 and tol = 1e-8 (target <= 1 ms) at
+the three points above and at the performance point eps = 1, a = w = 0.1, Qc = 0.3, Qmu = 0
+(Q = 0.012 static, Q = 0.06 motile): best and median CPU time of the repeats, against
+``scipy.integrate.solve_bvp`` on the same ODEs (tol 1e-8) measured in the same run, started
+from the same first iterate as the steady solver.
 """
 
 from __future__ import annotations
@@ -31,7 +37,7 @@ from collections.abc import Callable
 import numpy as np
 from scipy.integrate import solve_bvp
 
-from neurogel.analytic import static_eps0
+from neurogel.analytic import metamodel, static_eps0
 from neurogel.axoplasm import (
     AxoplasmProblem,
     classify_by_simulation,
@@ -40,13 +46,21 @@ from neurogel.axoplasm import (
     solve_travelling_wave,
     stalling_threshold,
 )
-from neurogel.axoplasm.collocation import far_field_decay_rate
+from neurogel.axoplasm.collocation import (
+    SteadySystem,
+    Unknown,
+    far_field_decay_rate,
+    layer_guess,
+    tip_scale,
+)
+from neurogel.axoplasm.mesh import ChebyshevMesh
 from neurogel.axoplasm.timestep import default_length
 from neurogel.parameters import Dimensionless
 
 STATIC = Dimensionless(eps=0.1, Q=0.045)
 THRESHOLD = Dimensionless(eps=1.0)
 MOTILE = Dimensionless(eps=1.0, Q=0.5)
+PERFORMANCE = {"eps": 1.0, "a": 0.1, "w": 0.1, "Qc": 0.3, "Qmu": 0.0}
 REFERENCE = {"n": 128, "n_widths": 45.0}
 #: The smallest degree giving 1e-6 relative accuracy at all three points (printed errors).
 FAST_DEGREE = 32
@@ -88,6 +102,42 @@ def bvp_length(p: Dimensionless) -> float:
     return float(sol.p[0]) if sol.success else float("nan")
 
 
+def bvp_far_field(p: Dimensionless, unknown: Unknown) -> float:
+    """Wave velocity (``Unknown.VELOCITY``) or stalling threshold (``Unknown.LOAD``, V = 0) by
+    solve_bvp on the tip-frame ODEs of :mod:`neurogel.axoplasm.collocation`, on the domain
+    and from the first iterate (the layer guess) of the steady solver."""
+    w, a, eps = p.w, p.a, p.eps
+    V0 = metamodel.motile_velocity(p) if unknown is Unknown.VELOCITY else 0.0
+    V0 = max(V0, 0.0)
+    dQ0 = p.dQ if unknown is Unknown.VELOCITY else metamodel.threshold(p) - p.Qmu
+    L = 30.0 / far_field_decay_rate(p, V0)
+    mesh = ChebyshevMesh.for_length(64, L, tip_scale(p, V0))
+    system = SteadySystem(p, mesh, unknown, length=L)
+    f = system.split(layer_guess(system, L, V0, dQ0))
+
+    def scalars(q):
+        return (q[0], p.dQ) if unknown is Unknown.VELOCITY else (0.0, q[0])
+
+    def rhs(_x, Y, q):
+        V, _ = scalars(q)
+        u, J, v, s = Y
+        Je = J * np.exp(-u)
+        return np.vstack([(v - V - Je) / (1 - w), eps * (1 - np.exp(u)), s,
+                          ((1 + a) * v - V - Je) / w])
+
+    def bc(Ya, Yb, q):
+        V, dQ = scalars(q)
+        return np.array([Ya[2], Ya[1] + V * np.exp(Ya[0]), Yb[0] + dQ, Yb[1],
+                         Yb[3] - (dQ - p.dQc)])
+
+    Y0 = np.vstack([f.u, f.J, f.v, mesh.Dy @ f.v / L])
+    q0 = [V0 if unknown is Unknown.VELOCITY else dQ0]
+    sol = solve_bvp(rhs, bc, L * mesh.y, Y0, p=q0, tol=1e-8, max_nodes=100000)
+    if not sol.success:
+        return float("nan")
+    return float(sol.p[0]) + (0.0 if unknown is Unknown.VELOCITY else p.Qmu)
+
+
 def simulated_static_length(p: Dimensionless, **options: object) -> float:
     s0 = static_eps0.static_length(p).length
     prob = AxoplasmProblem(p, l0=s0, t_end=1e5, rho0=lambda x: static_eps0.density(x, s0, p))
@@ -120,6 +170,44 @@ def row(name: str, fast: tuple[float, float], err_fast: float, base: tuple[float
           f" error {err_base:.0e} (steady {err_fast:.0e}): ratio {base[0] / fast[0]:6.0f}x")
 
 
+def best_and_median(func: Callable[[], object], repeats: int) -> tuple[float, float]:
+    """Best and median CPU time in seconds of ``repeats`` single calls."""
+    cpu = [timed(func, 1)[0] for _ in range(repeats)]
+    return min(cpu), statistics.median(cpu)
+
+
+def target_block(reps: int) -> None:
+    """The 1 ms target: best and median CPU per solver at n = 64, tol = 1e-8, and solve_bvp."""
+    static_performance = Dimensionless(**PERFORMANCE, Q=0.012)
+    cases = [
+        ("static length", "(eps, Q) = (0.1, 0.045)", lambda: solve_static(STATIC, tol=1e-8).length,
+         lambda: bvp_length(STATIC)),
+        ("static length", "performance point, Q = 0.012",
+         lambda: solve_static(static_performance, tol=1e-8).length,
+         lambda: bvp_length(static_performance)),
+        ("stalling threshold", "eps = 1", lambda: stalling_threshold(THRESHOLD, tol=1e-8).Q_s,
+         lambda: bvp_far_field(THRESHOLD, Unknown.LOAD)),
+        ("stalling threshold", "performance point",
+         lambda: stalling_threshold(Dimensionless(**PERFORMANCE), tol=1e-8).Q_s,
+         lambda: bvp_far_field(Dimensionless(**PERFORMANCE), Unknown.LOAD)),
+        ("motile velocity", "(eps, Q) = (1, 0.5)",
+         lambda: solve_travelling_wave(MOTILE, tol=1e-8).velocity,
+         lambda: bvp_far_field(MOTILE, Unknown.VELOCITY)),
+        ("motile velocity", "performance point, Q = 0.06",
+         lambda: solve_travelling_wave(Dimensionless(**PERFORMANCE, Q=0.06), tol=1e-8).velocity,
+         lambda: bvp_far_field(Dimensionless(**PERFORMANCE, Q=0.06), Unknown.VELOCITY)),
+    ]
+    print(f"target: n = 64, tol = 1e-8, best / median CPU of {reps * 10} calls (target <= 1 ms),"
+          " against solve_bvp (tol 1e-8, one call) in the same run:")
+    for name, point, solve, baseline in cases:
+        value = solve()
+        best, median = best_and_median(solve, reps * 10)
+        bvp_cpu, _, bvp_value = timed(baseline, 1)
+        print(f"  {name:<20} {point:<30} {best * 1e3:5.2f} / {median * 1e3:5.2f} ms;"
+              f" solve_bvp {bvp_cpu * 1e3:7.1f} ms (relative difference"
+              f" {abs(bvp_value / value - 1):.0e}): ratio {bvp_cpu / median:5.0f}x (median)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer repeats")
@@ -144,10 +232,7 @@ def main() -> None:
                   f" wall), relative error {err:.1e}")
             fast[name] = (t, err), ref
 
-    print("best CPU time of the repeats at the default n = 64 and tol = 1e-8 (target <= 1 ms):")
-    for name, solve in steady.items():
-        best = min(timed(lambda solve=solve: solve(tol=1e-8), 1)[0] for _ in range(reps))
-        print(f"  {name:<20} {best * 1e3:6.2f} ms")
+    target_block(reps)
 
     def compare(name: str, label: str, func: Callable[[], float]) -> None:
         (t, err), ref = fast[name]
