@@ -608,7 +608,8 @@ def momentum_velocity(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: A
     ``w v'' - a v = (1 - w) u'`` with ``v(0) = 0`` and ``v'(l) = Q - Qc``; a linear solve.
     """
     m = mesh.n + 1
-    A = p.w * mesh.Dyy / length**2 - p.a * np.eye(m)
+    A = (p.w / length**2) * mesh.Dyy
+    A.flat[::m + 1] -= p.a
     rhs = (1 - p.w) * (mesh.Dy @ u) / length
     A[0] = 0.0
     A[0, 0], rhs[0] = 1.0, 0.0
