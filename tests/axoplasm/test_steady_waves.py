@@ -1,18 +1,73 @@
-"""Travelling waves and the stalling threshold on the semi-infinite domain."""
+"""Travelling waves and the stalling threshold on the semi-infinite domain: limits, an
+independent solver (scipy's solve_bvp), convergence, invariances."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_bvp
 
 from conftest import FULL
 from neurogel.analytic import large_eps, solid, static_eps0
+from neurogel.axoplasm.collocation import far_field_decay_rate
 from neurogel.axoplasm.static import branch_load
 from neurogel.axoplasm.waves import solve_travelling_wave, stalling_threshold
 from neurogel.parameters import Dimensionless
 
 #: The parameters of the report: a = 0.1, w = 0.1, Qc = 0.3, Qmu = 0.
 BASE = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0)
+
+
+def _bvp_far_field(p: Dimensionless, unknown: str) -> float:
+    """``V`` (``unknown = "V"``) or ``Q_s`` (``"Q"``, with ``V = 0``) by scipy's solve_bvp.
+
+    The tip-frame ODEs in ``u = log rho``, the flux ``J`` relative to the tip, ``v`` and
+    ``v'`` on ``-L < xi < 0``, ``L`` = 30 decay lengths at ``V = 0.1``, on nodes spaced
+    geometrically from the tip and started from an exponential layer with ``v = 0``.
+    """
+    w, a, eps = p.w, p.a, p.eps
+    V0, Q0 = (0.1, p.Q) if unknown == "V" else (0.0, 0.05)
+    k = far_field_decay_rate(p, V0)
+    xi = -np.expm1(np.linspace(np.log1p(30.0 / k), 0.0, 400))
+    xi[-1] = 0.0
+
+    def scalars(q):
+        return (q[0], p.Q) if unknown == "V" else (0.0, q[0])
+
+    def rhs(_xi, Y, q):
+        V, _ = scalars(q)
+        u, J, v, s = Y
+        Je = J * np.exp(-u)
+        return np.vstack([(v - V - Je) / (1 - w), eps * (1 - np.exp(u)), s,
+                          ((1 + a) * v - V - Je) / w])
+
+    def bc(Ya, Yb, q):
+        V, Q = scalars(q)
+        return np.array([Ya[2], Ya[1] + V * np.exp(Ya[0]), Yb[0] - (p.Qmu - Q), Yb[1],
+                         Yb[3] - (Q - p.Qc)])
+
+    layer = np.exp(k * xi)
+    Y0 = np.vstack([(p.Qmu - Q0) * layer, -V0 * (1 - layer), 0 * xi, 0 * xi])
+    sol = solve_bvp(rhs, bc, xi, Y0, p=[V0 if unknown == "V" else Q0], tol=1e-9,
+                    max_nodes=200000)
+    assert sol.success, sol.message
+    return float(sol.p[0])
+
+
+@pytest.mark.parametrize("p", [Dimensionless(eps=1.0, Q=0.5), BASE.replace(eps=1.0, Q=0.06),
+                               Dimensionless(eps=1e-3, Q=0.1), Dimensionless(eps=1.0, Q=0.04)])
+def test_velocity_agrees_with_independent_bvp_solver(p):
+    wave = solve_travelling_wave(p, tol=1e-8)
+    assert wave.success
+    assert wave.velocity == pytest.approx(_bvp_far_field(p, "V"), rel=1e-9)
+
+
+@pytest.mark.parametrize("p", [Dimensionless(eps=1.0), BASE.replace(eps=1.0),
+                               Dimensionless(eps=1e-3)])
+def test_threshold_agrees_with_independent_bvp_solver(p):
+    r = stalling_threshold(p, tol=1e-8)
+    assert r.success
+    assert r.Q_s == pytest.approx(_bvp_far_field(p, "Q"), rel=1e-9)
 
 
 @pytest.mark.parametrize("Q", [-0.1, 0.1, 0.3])
