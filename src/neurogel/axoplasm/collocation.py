@@ -413,8 +413,8 @@ class NewtonResult(SolverResult):
 
 #: A reused factorisation is kept while each step shrinks the previous one by this factor.
 _CHORD_CONTRACTION = 0.1
-#: A chord step converges only far below ``tol``: its error is linear, not quadratic, in the
-#: step, so the iteration continues to the accuracy a full Newton step below ``tol`` gives.
+#: A chord iteration converges only far below ``tol``: its error is linear, not quadratic, in
+#: the step, so the iteration continues until the error it leaves is this fraction of ``tol``.
 _CHORD_MARGIN = 1e-3
 
 
@@ -428,11 +428,15 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
     Jacobian is refactorised at the current iterate and a full Newton step is taken.
     ``max_iter`` bounds the number of factorisations (``iterations`` counts every step).
 
-    Converged when a full Newton step, relative to ``1 + max|z|``, falls below ``tol`` (a
-    chord step below ``_CHORD_MARGIN * tol``, or below ``tol`` once the chord steps no
-    longer contract), or when a full Newton step has reached the round-off floor of the
-    collocation operators: below ``1e-6`` and no longer shrinking (the fast-converging steps
-    before it have settled the solution; the floor grows like ``n^4 / l^2``).  A full Newton
+    Converged when a full Newton step, relative to ``1 + max|z|``, falls below ``tol``; after
+    a chord step of size ``s`` that contracted by ``c`` (the ratio to the step before it,
+    at most :data:`_CHORD_CONTRACTION`) when the error it leaves, ``c s / (1 - c)``, is below
+    ``_CHORD_MARGIN * tol`` (the stopping rule of simplified Newton in Hairer & Wanner,
+    *Solving Ordinary Differential Equations II*, Sec. IV.8), or when the step is below
+    ``tol`` once the chord steps no longer contract; or when a full Newton step has reached
+    the round-off floor of the collocation operators: below ``1e-6`` and no longer shrinking
+    (the fast-converging steps before it have settled the solution; the floor grows like
+    ``n^4 / l^2``).  A full Newton
     step is halved until the residual norm decreases (at most 30 times).
     ``max_theta_step`` bounds the change of the scalar unknown per step.
     """
@@ -483,7 +487,11 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
                 factors = None  # the chord contracts too slowly: refactorise here
                 continue
             previous, step = step, size
-            converged = step < tol if fresh else step < _CHORD_MARGIN * tol
+            if fresh:
+                converged = step < tol
+            else:  # the error left after a chord step contracting by c is c / (1 - c) of it
+                ratio = step / previous
+                converged = step * ratio / (1.0 - ratio) < _CHORD_MARGIN * tol
             if converged or (fresh and step < 1e-6 and step > 0.25 * previous):
                 z = z + dz
                 return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
