@@ -21,8 +21,9 @@ The other groups are the paper's defaults (w = a = 0.1, Qc = 0.3, Qmu = 0.03).
 The target block times each solver at the default n = 64 and tol = 1e-8 (target <= 1 ms) at
 the three points above and at the performance point eps = 1, a = w = 0.1, Qc = 0.3, Qmu = 0
 (Q = 0.012 static, Q = 0.06 motile): best and median CPU time of the repeats, against
-``scipy.integrate.solve_bvp`` on the same ODEs (tol 1e-8) measured in the same run, started
-from the same first iterate as the steady solver.
+``scipy.integrate.solve_bvp`` on the same ODEs measured in the same run (tol 1e-8 for the
+wave and the threshold, started from the steady solver's first iterate; the static length as
+in the ratios below), median of 3 calls after a first one.
 """
 
 from __future__ import annotations
@@ -198,11 +199,12 @@ def target_block(reps: int) -> None:
          lambda: bvp_far_field(Dimensionless(**PERFORMANCE, Q=0.06), Unknown.VELOCITY)),
     ]
     print(f"target: n = 64, tol = 1e-8, best / median CPU of {reps * 10} calls (target <= 1 ms),"
-          " against solve_bvp (tol 1e-8, one call) in the same run:")
+          " against solve_bvp (tol 1e-8; median of 3 calls after one) in the same run:")
     for name, point, solve, baseline in cases:
         value = solve()
         best, median = best_and_median(solve, reps * 10)
-        bvp_cpu, _, bvp_value = timed(baseline, 1)
+        baseline()  # solve_bvp's first call in a process costs several times the later ones
+        bvp_cpu, _, bvp_value = timed(baseline, 3)
         print(f"  {name:<20} {point:<30} {best * 1e3:5.2f} / {median * 1e3:5.2f} ms;"
               f" solve_bvp {bvp_cpu * 1e3:7.1f} ms (relative difference"
               f" {abs(bvp_value / value - 1):.0e}): ratio {bvp_cpu / median:5.0f}x (median)")
