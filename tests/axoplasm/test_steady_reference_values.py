@@ -13,7 +13,9 @@ the limit, convergence and independent-solver tests of ``test_steady_static.py``
 ``test_steady_waves.py`` bound).  The points are those of ``benchmarks/bench_steady.py``, the
 performance point ``eps = 1, a = w = 0.1, Qc = 0.3, Qmu = 0`` and one point of each other
 route: small eps, a static state near ``Q_s`` (the branch search), a wave below ``Q_s``
-and a wave reached by continuation in the load.
+and a wave reached by continuation in the load.  The static branch ``Q(l)`` on short domains
+(``branch_load(p, l, n=n, tol=1e-12)``, where ``w v''`` dominates the momentum rows) checks
+that eliminating ``v`` keeps the Newton direction accurate there.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from __future__ import annotations
 import pytest
 
 from neurogel.axoplasm import solve_static, solve_travelling_wave, stalling_threshold
+from neurogel.axoplasm.static import branch_load
 from neurogel.parameters import Dimensionless
 
 PERFORMANCE = {"eps": 1.0, "a": 0.1, "w": 0.1, "Qc": 0.3, "Qmu": 0.0}
@@ -52,6 +55,15 @@ VELOCITIES = [
 ]
 
 
+#: (parameters, length, degree, Q(l) of the reference)
+SHORT_BRANCH_POINTS = [
+    (Dimensionless(eps=0.3, w=0.9, a=0.05), 0.0049, 96, 0.03002160697155317),
+    (Dimensionless(eps=3e-3, w=0.02, a=0.02), 0.0014, 24, 0.03000017999268634),
+    (Dimensionless(eps=30.0, w=0.5, a=1.0, Qc=0.5, Qmu=-0.02), 0.0013, 96,
+     -0.019999414139503662),
+]
+
+
 @pytest.mark.parametrize("p,reference", STATIC_LENGTHS)
 def test_static_length_matches_the_reference(p, reference):
     s = solve_static(p, tol=TOL)
@@ -71,3 +83,10 @@ def test_wave_velocity_matches_the_reference(p, reference):
     wave = solve_travelling_wave(p, tol=TOL)
     assert wave.success
     assert wave.velocity == pytest.approx(reference, rel=RTOL)
+
+
+@pytest.mark.parametrize("p,length,n,reference", SHORT_BRANCH_POINTS)
+def test_short_branch_load_matches_the_reference(p, length, n, reference):
+    Q, status, message = branch_load(p, length, n=n)
+    assert status.success, message
+    assert Q == pytest.approx(reference, rel=RTOL)

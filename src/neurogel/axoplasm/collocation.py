@@ -217,30 +217,39 @@ class SteadySystem:
         velocity_rows[0] = 0.0
         velocity_rows[0, 0] = 1.0
         velocity_rows[-1] = D1[-1]
-        return _Operators(D1, self._flux_operator_inverse * scale[None, :], velocity_rows)
+        lu, piv, info = lapack.dgetrf(velocity_rows, overwrite_a=True)
+        green = None
+        if info == 0:
+            inverse, info = lapack.dgetri(lu, piv, overwrite_lu=True)
+            green = inverse if info == 0 else None
+        return _Operators(D1, self._flux_operator_inverse * scale[None, :], green)
 
     def factorise(self, z: Array) -> ReducedFactors | None:
         """LU factorisation of :meth:`jacobian` at ``z`` after eliminating ``J`` and ``v``.
 
-        Two block eliminations leave a dense system of ``n + 3`` unknowns instead of
-        ``3 (n + 1) + 1``, whatever the unknown ``theta``:
+        Two block eliminations, each through a bounded inverse, leave a dense system of the
+        ``n + 2`` unknowns ``(du, dtheta)`` instead of ``3 (n + 1) + 1``:
 
         * the flux rows couple ``J`` to ``u`` through a diagonal and to ``theta`` only, and
           their operator is ``diag(1, 1/l, ..., 1/l) M0`` with the constant inverse of ``M0``
-          (:attr:`_flux_operator_inverse`), so ``dJ = y - X_u du - X_theta dtheta``;
-        * every ``u`` row but the tip condition is ``(1 - w) u' - v + ... = 0``: ``-1`` is the
-          only entry of ``dv_i``, so these rows give ``dv_i`` for ``i < n`` explicitly from
-          ``du`` and ``dtheta``.
+          (:attr:`_flux_operator_inverse`, an indefinite integral), so
+          ``dJ = y - X_u du - X_theta dtheta``;
+        * ``v`` enters the ``v`` rows through ``w D2 - (1 + a)`` with its two boundary rows,
+          the same at every iterate of a given length; with its inverse ``G`` (the Green's
+          operator of Eq. Model_final_sim_nd_1, kept in :class:`_Operators`)
+          ``dv = G (r_v - S_vu du - S_vtheta dtheta)``.
 
-        What remains are the ``v`` rows, the tip row of ``u`` and the Stefan row in
-        ``(du, dv_n, dtheta)``; their matrix costs one product of two ``(n + 1)``-square
-        matrices.  Returns None when it is singular.
+        What remains are the ``u`` rows and the Stefan row; their matrix costs one product of
+        ``G`` with the ``n + 2`` columns of ``(S_vu, S_vtheta)``.  Returns None when it is
+        singular.
         """
         p, m = self.p, self.mesh.n + 1
         f = self.split(z)
         u, J, length = f.u, f.J, f.length
         ops = (self._operators(length) if self.unknown is Unknown.LENGTH
                else self._fixed_length_operators)
+        if ops.green is None:
+            return None
         e_minus = np.exp(-u)
         e_plus = np.exp(u)
         Je = J * e_minus
@@ -253,25 +262,26 @@ class SteadySystem:
         flux_in_u[-1] = 0.0
         flux_in_v = e_minus.copy()  # and in the v rows (none in the two boundary rows)
         flux_in_v[[0, -1]] = 0.0
-        inner = np.arange(m - 1)
-        A = (1 - p.w) * ops.D1[:-1] - flux_in_u[:-1, None] * X_u[:-1]
-        A[inner, inner] -= Je[:-1]
-        a_theta = u_theta[:-1] - flux_in_u[:-1] * X_theta[:-1]
-        S_vu = -flux_in_v[:, None] * X_u
-        S_vu[inner[1:], inner[1:]] -= Je[1:-1]
-        S_vv_head = ops.velocity_rows[:, :-1]
-        R = np.empty((m + 2, m + 2))
-        R[:m, :m] = S_vv_head @ A + S_vu
-        R[:m, m] = ops.velocity_rows[:, -1]
-        R[:m, m + 1] = S_vv_head @ a_theta + v_theta - flux_in_v * X_theta
-        R[m] = 0.0
-        R[m, m - 1], R[m, m + 1] = 1.0, u_theta[-1]
-        R[m + 1, :m], R[m + 1, m], R[m + 1, m + 1] = -X_u[-1], 0.0, -X_theta[-1]
-        lu, piv, info = lapack.dgetrf(R, overwrite_a=True)
+        S_v = np.empty((m, m + 1))  # the v rows' blocks of (du, dtheta)
+        np.multiply(-flux_in_v[:, None], X_u, out=S_v[:, :m])
+        inner = np.arange(1, m - 1)
+        S_v[inner, inner] -= Je[1:-1]
+        S_v[:, m] = v_theta - flux_in_v * X_theta
+        GS = ops.green @ S_v
+        M = np.empty((m + 1, m + 1))
+        M[:m - 1, :m] = (1 - p.w) * ops.D1[:-1] - flux_in_u[:-1, None] * X_u[:-1]
+        M[:m - 1, :m] += GS[:-1, :m]
+        diagonal = np.arange(m - 1)
+        M[diagonal, diagonal] -= Je[:-1]
+        M[:m - 1, m] = u_theta[:-1] - flux_in_u[:-1] * X_theta[:-1] + GS[:-1, m]
+        M[m - 1] = 0.0
+        M[m - 1, m - 1], M[m - 1, m] = 1.0, u_theta[-1]
+        M[m, :m], M[m, m] = -X_u[-1], -X_theta[-1]
+        lu, piv, info = lapack.dgetrf(M, overwrite_a=True)
         if info != 0:
             return None
-        return ReducedFactors(lu, piv, ops, np.vstack([A, X_u]),
-                              np.concatenate([a_theta, X_theta]), flux_in_u, flux_in_v, m)
+        return ReducedFactors(lu, piv, ops, np.vstack([GS[:, :m], X_u]),
+                              np.concatenate([GS[:, m], X_theta]), flux_in_u, flux_in_v, m)
 
     def _theta_column(self, f: Fields, ops: _Operators, rho_base: float
                       ) -> tuple[Array, Array, Array]:
@@ -299,20 +309,21 @@ class _Operators:
     """Blocks of the Jacobian that depend on the length only.
 
     ``D1 = Dy / l``; ``flux_inverse`` is the inverse of the flux rows' operator on ``J``;
-    ``velocity_rows`` the ``v`` rows' operator on ``v``, boundary rows included.
+    ``green`` the inverse of the ``v`` rows' operator on ``v``, ``w D2 - (1 + a)`` with its
+    boundary rows ``v(0)`` and ``v'(l)`` (None when that operator is singular).
     """
 
     D1: Array
     flux_inverse: Array
-    velocity_rows: Array
+    green: Array | None
 
 
 @dataclass(frozen=True)
 class ReducedFactors:
     """Solver for ``K dz = r`` from :meth:`SteadySystem.factorise` (block elimination).
 
-    ``back`` stacks the rows giving ``dv_0..dv_{n-1}`` and ``dJ`` from ``du``, ``back_theta``
-    their coefficients of ``dtheta``.
+    ``back`` stacks ``G S_vu`` and ``X_u``, the blocks giving ``dv`` and ``dJ`` from ``du``;
+    ``back_theta`` their coefficients of ``dtheta``.
     """
 
     lu: Array
@@ -326,20 +337,20 @@ class ReducedFactors:
 
     def solve(self, r: Array) -> Array:
         """``dz`` with ``K dz = r``."""
-        m = self.m
-        y = self.ops.flux_inverse @ r[2 * m:3 * m]
+        m, ops = self.m, self.ops
+        y = ops.flux_inverse @ r[2 * m:3 * m]
         ru = r[:m] - self.flux_in_u * y
-        b = np.empty(m + 2)
-        b[:m] = r[m:2 * m] - self.flux_in_v * y + self.ops.velocity_rows[:, :-1] @ ru[:-1]
-        b[m], b[m + 1] = ru[-1], r[-1] - y[-1]
+        g = ops.green @ (r[m:2 * m] - self.flux_in_v * y)
+        b = np.empty(m + 1)
+        b[:m - 1] = ru[:-1] + g[:-1]
+        b[m - 1], b[m] = ru[-1], r[-1] - y[-1]
         s, _ = lapack.dgetrs(self.lu, self.piv, b)
-        du, dtheta = s[:m], s[m + 1]
+        du, dtheta = s[:m], s[m]
         t = self.back @ du + self.back_theta * dtheta
         dz = np.empty_like(r)
         dz[:m] = du
-        dz[m:2 * m - 1] = t[:m - 1] - ru[:-1]
-        dz[2 * m - 1] = s[m]
-        dz[2 * m:3 * m] = y - t[m - 1:]
+        dz[m:2 * m] = g - t[:m]
+        dz[2 * m:3 * m] = y - t[m:]
         dz[-1] = dtheta
         return dz
 
