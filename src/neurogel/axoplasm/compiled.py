@@ -165,6 +165,30 @@ def _weights(y: Array, n: int, p: int, rtol: float, atol: float, layer: float,
         out[k] = math.inf
 
 
+@numba.njit(cache=True)
+def _rms_norm(x: Array, wgt: Array, mass: Array, n: int, p: int, differential: bool
+              ) -> float:
+    """:func:`neurogel.axoplasm.integrator.rms_norm`: the root mean square over the cells of
+    the largest ``|x_k| / w_k`` of each cell's unknowns, and over the border unknowns of
+    finite weight (only the differential rows when ``differential``)."""
+    total = 0.0
+    count = 0
+    for i in range(n):
+        e = 0.0
+        for q in range(p):
+            k = p * i + q
+            if not differential or mass[k] > 0.0:
+                e = max(e, abs(x[k]) / wgt[k])
+        total += e * e
+        count += 1
+    for k in range(p * n, x.size):
+        if wgt[k] < math.inf and (not differential or mass[k] > 0.0):
+            e = x[k] / wgt[k]
+            total += e * e
+            count += 1
+    return math.sqrt(total / count)
+
+
 # ---------------------------------------------------------------------- Jacobian
 @numba.njit(cache=True)
 def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: Array,
@@ -425,30 +449,39 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, 
 
 @numba.njit(cache=True)
 def _consistent(z: Array, mass: Array, geo: Array, n: int, p: int, par: Array, jac: tuple,
-                lu: tuple, f: Array, work: Array, zp: Array) -> bool:
+                lu: tuple, f: Array, work: Array, zp: Array) -> int:
     """Newton on the algebraic rows (``v``, ``V``, ``Q``) for fixed differential unknowns,
-    in place on ``z`` (:func:`neurogel.axoplasm.integrator.consistent_state`)."""
+    in place on ``z`` (:func:`neurogel.axoplasm.integrator.consistent_state`).  The
+    Jacobian is kept while the steps shrink at least tenfold (simplified Newton; a regrid
+    moves the algebraic unknowns little).  Returns 0 on failure, 1 on success with ``jac``
+    holding the Jacobian at the state given, 2 on success when it was consistent already
+    (no Jacobian computed)."""
     Jb, JB, JC, JD = jac
     Wm, Lm, piv, C, AinvB, Sinv = lu
     size = z.size
+    refresh = True
+    s_prev = math.inf
     for _ in range(30):
         if _admissible(z, n, p, par[4]):
-            return False
+            return 0
         _residual(z, geo, n, p, par, f)
         f_max, z_max = 0.0, 0.0
         for k in range(size):
             if mass[k] > 0.0:
-                f[k] = 0.0
                 continue
             if not math.isfinite(f[k]):
-                return False
+                return 0
             f_max = max(f_max, abs(f[k]))
             z_max = max(z_max, abs(z[k]))
         if f_max < 1e-13 * (1.0 + z_max):
-            return True
-        _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
-        if not _factor(Jb, JB, JC, JD, 1.0, mass, p, Wm, Lm, piv, C, AinvB, Sinv, True):
-            return False
+            return 2 if s_prev == math.inf else 1
+        if refresh:
+            _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
+            if not _factor(Jb, JB, JC, JD, 1.0, mass, p, Wm, Lm, piv, C, AinvB, Sinv, True):
+                return 0
+        for k in range(size):
+            if mass[k] > 0.0:
+                f[k] = 0.0
         step = zp                                 # (-J_alg) step = f
         _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, step)
         s_max, z_max = 0.0, 0.0
@@ -459,15 +492,49 @@ def _consistent(z: Array, mass: Array, geo: Array, n: int, p: int, par: Array, j
             if not mass[k] > 0.0:
                 z_max = max(z_max, abs(z[k]))
         if _admissible(z, n, p, par[4]):
-            return False
+            return 0
         if s_max <= 1e-14 * (1.0 + z_max):
-            return True
+            return 1
+        refresh = s_max > 0.1 * s_prev
+        s_prev = s_max
     _residual(z, geo, n, p, par, f)
     f_max = 0.0
     for k in range(size):
         if not mass[k] > 0.0:
             f_max = max(f_max, abs(f[k]))
-    return f_max < 1e-9
+    return 1 if f_max < 1e-9 else 0
+
+
+@numba.njit(cache=True)
+def _steady_newton(z: Array, H: float, mass: Array, geo: Array, n: int, p: int, par: Array,
+                   jac: tuple, lu: tuple, f: Array, dz: Array, work: Array, zp: Array) -> bool:
+    """One pseudo-transient Newton step towards a steady state, in place on ``z``: with a
+    fresh Jacobian ``J`` at ``z``, ``(M - H J) dz = H f(z)``, ``z += dz`` (``f`` holds
+    ``f(z)`` before the step, ``dz`` the step); False when ``M - H J`` is singular or a
+    value is not finite."""
+    Jb, JB, JC, JD = jac
+    Wm, Lm, piv, C, AinvB, Sinv = lu
+    _residual(z, geo, n, p, par, f)
+    _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
+    if not _factor(Jb, JB, JC, JD, H, mass, p, Wm, Lm, piv, C, AinvB, Sinv, False):
+        return False
+    for k in range(z.size):
+        work[k] = H * f[k]
+    _solve(Wm, Lm, piv, C, AinvB, Sinv, p, work, dz)
+    for k in range(z.size):
+        if not math.isfinite(dz[k]):
+            return False
+        z[k] += dz[k]
+    return True
+
+
+@numba.njit(cache=True)
+def _shift_invert(x: Array, mass: Array, p: int, lu: tuple, out: Array) -> None:
+    """``out = (M - H J)^{-1} M x`` with the factors of the last :func:`_steady_newton`."""
+    Wm, Lm, piv, C, AinvB, Sinv = lu
+    for k in range(x.size):
+        x[k] *= mass[k]
+    _solve(Wm, Lm, piv, C, AinvB, Sinv, p, x, out)
 
 
 # ---------------------------------------------------------------------- one step
@@ -491,11 +558,10 @@ def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: 
             f[k] = mass[k] * (z[k] - psi[k]) - hg * f[k]
         _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, dz)
         cnt[C_NEWTON] += 1
-        norm = 0.0
         for k in range(size):
             dz[k] = -dz[k]
             z[k] += dz[k]
-            norm = max(norm, abs(dz[k]) / wgt[k])
+        norm = _rms_norm(dz, wgt, mass, n, p, False)
         if not math.isfinite(norm):
             return _NONFINITE, rate
         if it > 0:
@@ -607,10 +673,7 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
     filtered = dz
     _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, filtered)
     _weights(out_y, n, p, rtol, atol, layer, wgt)
-    error = 0.0
-    for k in range(size):
-        if mass[k] > 0.0:
-            error = max(error, abs(filtered[k]) / wgt[k])
+    error = _rms_norm(filtered, wgt, mass, n, p, True)
     if not math.isfinite(error):
         return False, _NONFINITE, math.inf, rate
     return error <= 1.0, _OK if error <= 1.0 else _ERROR, error, rate
@@ -707,7 +770,7 @@ def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next
         length = z[m]
         if length <= collapse:
             return ADVANCE_COLLAPSE
-        if rate > 0.2:
+        if rate > 0.05:
             _refresh(z, geo, n, p, par, jac, sc, cnt, f, dz, zp)
         if clipped or t >= next_check or not (l_low <= length <= l_high):
             return ADVANCE_STEP
@@ -763,14 +826,19 @@ class CompiledStepper:
         self.z_old, self.stage = np.zeros(size), np.zeros(self.tableau.stages)
         self.Fs = np.zeros((self.tableau.stages, size))
         self.Zs = np.zeros((self.tableau.stages, size))
+        # the steady Newton of :meth:`steady_step` keeps its own Jacobian and factors, so
+        # the run's factorisation stays valid when a polish is not taken
+        self.steady_jac = tuple(np.zeros_like(a) for a in self.jac)
+        self.steady_lu = tuple(np.zeros_like(a) for a in self.lu)
 
     def consistent(self, z: Array) -> tuple[Array, bool]:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         z = np.array(z, dtype=float)
-        ok = _consistent(z, self.disc.mass, self.geo, self.disc.N, self.per_cell, self.par,
-                         self.jac, self.lu, self.buf[2], self.buf[3], self.zp)
+        code = _consistent(z, self.disc.mass, self.geo, self.disc.N, self.per_cell,
+                           self.par, self.jac, self.lu, self.buf[2], self.buf[3], self.zp)
         self.cnt[C_LU_VALID] = 0
-        return z, bool(ok)
+        self._jacobian_in_place = code == 1
+        return z, code > 0
 
     def regrid(self, disc: BorderedBandModel, z: Array) -> bool:
         """Continue on a new discretisation from ``z`` remapped onto it: solve for its
@@ -782,23 +850,51 @@ class CompiledStepper:
         if not ok:
             self.z = z
             return False
-        self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h)
+        # the Jacobian the consistent solve computed at the remapped state starts the run
+        reuse = self._jacobian_in_place
+        self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h,
+                   jacobian=not reuse)
+        if reuse:                                  # counted as by _refresh
+            self.cnt[C_JACOBIANS] += 1
+            self.cnt[C_RHS] += self.jac[0].shape[1] + 4
         return True
+
+    def steady_step(self, z: Array, H: float) -> tuple[Array, Array, bool]:
+        """One pseudo-transient Newton step towards a steady state: ``(z + dz, f(z), ok)``
+        with ``(M - H J(z)) dz = H f(z)`` (see :mod:`neurogel.axoplasm.polish`)."""
+        z = np.array(z, dtype=float)
+        f, dz = np.zeros(z.size), np.zeros(z.size)
+        ok = _steady_newton(z, H, self.disc.mass, self.geo, self.disc.N, self.per_cell,
+                            self.par, self.steady_jac, self.steady_lu, f, dz,
+                            np.zeros(z.size), np.zeros(z.size))
+        return z, f, bool(ok)
+
+    def shift_invert(self, x: Array) -> Array:
+        """``(M - H J)^{-1} M x`` with the factors of the last :meth:`steady_step`."""
+        out = np.zeros(x.size)
+        _shift_invert(np.array(x, dtype=float), self.disc.mass, self.per_cell,
+                      self.steady_lu, out)
+        return out
 
     @property
     def stats(self) -> StepStats:
         """The work counters (a snapshot)."""
         return StepStats(**{k: int(v) for k, v in zip(_STAT_NAMES, self.cnt, strict=False)})
 
-    def start(self, z: Array, F: Array, t: float, h: float) -> None:
+    def start(self, z: Array, F: Array, t: float, h: float, jacobian: bool = True) -> None:
         """Set the state, the stage derivative, the time and the next step size, and
-        compute the Jacobian at ``z``."""
+        compute the Jacobian at ``z`` (unless ``jacobian`` is False: the one in place is
+        used)."""
         self.z, self.F = np.array(z, dtype=float), np.array(F, dtype=float)
         self.sc[S_T], self.sc[S_H] = t, h
         self.cnt[C_HISTORY] = 0
-        _refresh(self.z, self.geo, self.disc.N, self.per_cell, self.par, self.jac, self.sc,
-                 self.cnt,
-                 self.buf[2], self.buf[3], self.zp)
+        if jacobian:
+            _refresh(self.z, self.geo, self.disc.N, self.per_cell, self.par, self.jac,
+                     self.sc, self.cnt, self.buf[2], self.buf[3], self.zp)
+        else:
+            self.sc[S_THETA] = 0.5
+            self.cnt[C_JAC_FRESH] = 1
+            self.cnt[C_LU_VALID] = 0
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
                 l_high: float, h_min: float, h_max: float, fixed_step: float | None,
