@@ -75,6 +75,16 @@ def test_far_field_rates_solve_the_dispersion_relation():
         small.density_layer_width, rel=1e-4)
 
 
+def test_overflowing_iterate_gives_a_non_finite_residual_not_an_exception():
+    p = Dimensionless(eps=0.05, Q=0.04)
+    system = SteadySystem(p, ChebyshevMesh(12, 1.0), Unknown.VELOCITY, length=5.0)
+    z = np.zeros(system.size)
+    z[0], z[-1] = 1000.0, 0.5  # rho(0) = e^1000 at V = 0.5
+    with np.errstate(all="ignore"):
+        F = system.residual(z)
+    assert not np.all(np.isfinite(F))
+
+
 def test_newton_reports_failure_as_a_status():
     p = Dimensionless(eps=0.05, Q=0.04)
     system = SteadySystem(p, ChebyshevMesh(12, 1.0), Unknown.VELOCITY, length=5.0)

@@ -134,7 +134,7 @@ class SteadySystem:
         F[m - 1] = u[-1] + dQ
         F[m] = v[0]
         F[2 * m - 1] = derivatives[1, -1] / length - (dQ - p.dQc)
-        F[2 * m] = J[0] + V * math.exp(u[0])
+        F[2 * m] = J[0] + V * np.exp(u[0])
         F[-1] = J[-1]
         return F
 
