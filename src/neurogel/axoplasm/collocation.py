@@ -447,9 +447,8 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
     ``tol`` once the chord steps no longer contract; or when a full Newton step has reached
     the round-off floor of the collocation operators: below ``1e-6`` and no longer shrinking
     (the fast-converging steps before it have settled the solution; the floor grows like
-    ``n^4 / l^2``).  A full Newton
-    step is halved until the residual norm decreases (at most 30 times).
-    ``max_theta_step`` bounds the change of the scalar unknown per step.
+    ``n^4 / l^2``).  A full Newton step is halved until the residual norm decreases (at most
+    30 times).  ``max_theta_step`` bounds the change of the scalar unknown per step.
     """
     with single_threaded():
         return _newton(system, z0, tol, max_iter, max_theta_step)
