@@ -105,3 +105,18 @@ def test_affine_law_validates_its_coefficients():
         TipCoupling.affine_law(1.0, 0.0, 1.0, 0.0)
     with pytest.raises(ParameterError, match="c0"):
         TipCoupling.affine_law(math.nan, -1.0, 0.0, 0.0)
+
+
+def test_the_compiled_loops_note_of_its_frozen_constants_is_current():
+    """The compiled functions freeze the Newton constants at compilation and numba keys their
+    cache on compiled.py alone: its note must state integrator.py's values."""
+    import inspect
+    import re
+
+    from neurogel.axoplasm import compiled, integrator
+
+    note = re.search(r"NEWTON_KAPPA = ([0-9.]+) and NEWTON_MAX_ITER = (\d+)",
+                     inspect.getsource(compiled))
+    assert note is not None
+    assert float(note.group(1)) == integrator.NEWTON_KAPPA
+    assert int(note.group(2)) == integrator.NEWTON_MAX_ITER

@@ -48,6 +48,10 @@ from .integrator import (
     StepStats,
 )
 from .kernels import motor_rows_kernel, rhs_kernel
+
+# NEWTON_KAPPA = 0.1 and NEWTON_MAX_ITER = 6 are compile-time constants of the functions below,
+# whose numba cache is keyed on this file: keep these figures equal to integrator.py's, so
+# that a change there changes this file and the cache is rebuilt.
 from .linalg import _band_factor, row_width
 from .model import BorderedBandModel
 from .tableaus import Tableau

@@ -41,8 +41,12 @@ Array = NDArray[np.float64]
 FAILURE_STATUS = {"non-finite": Status.NON_FINITE, "density": Status.DENSITY_OUT_OF_RANGE,
                   "newton": Status.CONVERGENCE_FAILURE, "error": Status.STEP_UNDERFLOW}
 
+# Newton stops when the estimated remaining error of a stage is below NEWTON_KAPPA times the
+# tolerance (the usual 0.1 of stiff codes: the error estimate is then off by at most a tenth).
+# The compiled loop freezes these two at compilation and its numba cache is keyed on
+# compiled.py alone: a change here must come with a change there (its note below the imports).
 NEWTON_MAX_ITER = 6
-NEWTON_KAPPA = 0.05
+NEWTON_KAPPA = 0.1
 # what :meth:`ReferenceStepper.advance` (and its compiled twin) stopped for
 ADVANCE_STEP = 0            # an accepted step that the controller must look at
 ADVANCE_COLLAPSE = 1        # an accepted step that took l below the collapse length
