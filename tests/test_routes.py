@@ -74,14 +74,19 @@ def test_the_motors_route_is_the_three_field_threshold():
     assert p.Qmu < th.Q_s < static_eps0.threshold(p)
 
 
-def test_full_point_continued_from_a_neighbour_gives_the_unstarted_answer():
+def test_full_point_continued_along_its_row_gives_the_unstarted_answers():
     route = get_route("full", "point")
-    assert route.continuation
-    p = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0, eps=1.0, Q=0.05)
+    assert route.continuation is not None
+    p = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0, eps=1.0)
     th = route.threshold(p)
-    neighbour = route.point(p.replace(Q=0.049), th)
-    alone = route.point(p, th)
-    continued = route.point(p, th, guess=neighbour)
-    assert neighbour.state is State.MOTILE and continued.state is State.MOTILE
-    assert continued.velocity == pytest.approx(alone.velocity, rel=1e-10)
-    assert continued.velocity != pytest.approx(neighbour.velocity, rel=1e-3)
+    row = route.continuation()
+    states = []
+    for k in range(14):  # collapse, static and motile points of one row, Q increasing
+        q = p.replace(Q=-0.004 + 0.004 * k)
+        alone, continued = route.point(q, th), route.point(q, th, row=row)
+        states.append(continued.state)
+        assert (continued.state, continued.status, continued.message) == \
+            (alone.state, alone.status, alone.message)
+        assert continued.length == pytest.approx(alone.length, rel=1e-9)
+        assert continued.velocity == pytest.approx(alone.velocity, rel=1e-9, abs=1e-14)
+    assert set(states) == {State.COLLAPSE, State.STATIC, State.MOTILE}

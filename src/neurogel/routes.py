@@ -87,9 +87,11 @@ class Route:
     threshold: Callable[..., Threshold] | None = None
     point: Callable[..., PointResult] | None = None
     neurite: Callable[[Dimensionless], NeuriteState] | None = None
-    #: The point evaluator takes ``guess=``, the result of the previous point of its row
-    #: (continuation in ``Q``: a nearer start, the same answer).
-    continuation: bool = False
+    #: A factory of the state that carries the solutions of one row (one
+    #: ``(w, a, eps, Qc, Qmu)``) from point to point; the point evaluator then takes it as
+    #: ``row=`` at every point of that row (continuation in ``Q``: a nearer start, the same
+    #: answer).  None for a route whose points are independent.
+    continuation: Callable[[], Any] | None = None
 
     def offers(self, evaluator: str) -> bool:
         """True when the route has the evaluator ``evaluator`` (one of :data:`EVALUATORS`)."""
@@ -180,23 +182,30 @@ def _from_solver(p: Dimensionless, th: Threshold, r: Any) -> PointResult:
                        message)
 
 
-def full_point(p: Dimensionless, th: Threshold, guess: PointResult | None = None
-               ) -> PointResult:
+def full_point(p: Dimensionless, th: Threshold, row: Any = None) -> PointResult:
     """State from the direct steady solvers, given the row's ``Q_s``.
 
     A failed threshold makes every point of its row ``failed`` with the threshold's reason.
-    ``guess``, a neighbouring point of the row, gives the first velocity of a wave solve
-    when it is motile (its length is no better a start for a static solve than the
-    eps -> 0 state, whose profiles match their length).
+    ``row``, the :class:`~neurogel.sweep.continuation.RowContinuation` of the point's row
+    (:func:`full_row`), starts each solve from the solutions of the points before it;
+    without it the point is solved alone (:func:`~neurogel.axoplasm.steady.classify_steady`).
+    Both give the same state, and the same length or velocity to the solver tolerance.
     """
     from .axoplasm.steady import classify_steady
 
     if not th.status.success:
         return _failed(p, th, th.status, f"stalling threshold failed: {th.message}")
-    V_guess = None
-    if guess is not None and guess.state is State.MOTILE and math.isfinite(guess.velocity):
-        V_guess = guess.velocity
-    return _from_solver(p, th, classify_steady(p, Q_s=th.Q_s, V_guess=V_guess))
+    if row is not None:
+        return _from_solver(p, th, row.classify(p, th.Q_s))
+    return _from_solver(p, th, classify_steady(p, Q_s=th.Q_s))
+
+
+def full_row() -> Any:
+    """A fresh :class:`~neurogel.sweep.continuation.RowContinuation`: the continuation state
+    of one row of the full route."""
+    from .sweep.continuation import RowContinuation
+
+    return RowContinuation()
 
 
 def simulation_point(p: Dimensionless, th: Threshold) -> PointResult:
@@ -239,7 +248,7 @@ ROUTES: dict[str, Route] = {
     "metamodel": Route("metamodel", "meta-model of Sec. II.H (closed form)",
                        metamodel_threshold, metamodel_point, neurite_state_metamodel),
     "full": Route("full", "direct steady-state solvers of the full model",
-                  full_threshold, full_point, full_neurite, continuation=True),
+                  full_threshold, full_point, full_neurite, continuation=full_row),
     "simulation": Route("simulation", "time-dependent solver, long-time limit",
                         full_threshold, simulation_point, simulation_neurite),
     "motors": Route("motors", "three-field model with motor dynamics (travelling waves)",

@@ -275,24 +275,24 @@ def test_dask_workers_get_the_allocator_settings(tmp_path):
         assert all(client.run(tune_allocator).values())
 
 
-def test_a_continuing_route_is_given_the_previous_point_of_its_row(monkeypatch):
-    seen: list[tuple[float, float | None]] = []
+def test_a_continuing_route_gets_one_state_per_row_in_order_of_q(monkeypatch):
+    seen: list[tuple[float, float, int]] = []
 
-    def point(p, th, guess=None):
-        seen.append((p.Q, None if guess is None else guess.Q_gc))
+    def point(p, th, row=None):
+        row.append(p.Q)
+        seen.append((p.eps, p.Q, id(row)))
         return routes.PointResult(State.COLLAPSE, 0.0, math.nan, p.Qmu, th.Q_s, p.Q,
                                   Status.SUCCESS, "ok")
 
-    fake = routes.Route("fake", "test", routes.eps0_threshold, point, continuation=True)
+    fake = routes.Route("fake", "test", routes.eps0_threshold, point, continuation=list)
     monkeypatch.setattr(engine, "get_method", lambda name: fake)
     grid = Grid(Dimensionless(), (parse_axis("Q=0.01:0.03:3"), parse_axis("eps=1e-3:1e-2:2")))
     engine.PointMethod("eps0").evaluate(grid.block(((0, 3), (0, 2))))
-    by_row: dict[int, list[tuple[float, float | None]]] = {}
-    for k, item in enumerate(seen):
-        by_row.setdefault(k % 2, []).append(item)
-    for row in by_row.values():  # each point is given the one before it in Q (Q_gc = Q here)
-        assert row[0][1] is None
-        assert [g for _, g in row[1:]] == [q for q, _ in row[:-1]]
+    states = {eps: {ident for e, _, ident in seen if e == eps} for eps, _, _ in seen}
+    assert [len(s) for s in states.values()] == [1, 1]  # one state per row ...
+    assert len(set().union(*states.values())) == 2      # ... not shared between rows
+    for eps in states:
+        assert [q for e, q, _ in seen if e == eps] == [0.01, 0.02, 0.03]
 
 
 def test_a_local_cluster_started_by_the_sweep_gives_the_serial_result(tmp_path):

@@ -118,10 +118,10 @@ class BlockTask:
             object.__setattr__(self, "evaluator", PointMethod(self.evaluator))
 
 
-def _evaluate(method: Any, p: Any, th: Threshold, guess: PointResult | None) -> PointResult:
+def _evaluate(method: Any, p: Any, th: Threshold, row: Any) -> PointResult:
     try:
-        if method.continuation:
-            return method.point(p, th, guess=guess)
+        if row is not None:
+            return method.point(p, th, row=row)
         return method.point(p, th)
     except Exception as exc:  # a solver bug must not take the sweep down: record it
         return PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc,
@@ -143,7 +143,8 @@ class PointMethod:
 
     The stalling threshold is computed once per distinct ``(w, a, eps, Qc, Qmu)`` in the
     block, and its wall time is shared equally among the points that use it.  A route with
-    ``continuation`` is given the previous point of the same row as its ``guess``.
+    ``continuation`` gets one continuation state per row of the block, passed to every point
+    of that row in the block's order (``Q`` increasing along a grid row).
     """
 
     method: str
@@ -176,16 +177,17 @@ class PointMethod:
         keys = [threshold_key(p) for p in points]
         users = Counter(keys)
         thresholds: dict[tuple[float, ...], tuple[Threshold, float]] = {}
-        last: dict[tuple[float, ...], PointResult] = {}  # the previous point of each row
+        rows: dict[tuple[float, ...], Any] = {}  # the continuation state of each row
         for ix, p, key in zip(indices, points, keys, strict=True):
             if key not in thresholds:
                 t0 = time.perf_counter()
                 th = _threshold(method, p)
                 thresholds[key] = (th, (time.perf_counter() - t0) / users[key])
             th, th_share = thresholds[key]
+            if method.continuation is not None and key not in rows:
+                rows[key] = method.continuation()
             t0 = time.perf_counter()
-            r = _evaluate(method, p, th, last.get(key))
-            last[key] = r
+            r = _evaluate(method, p, th, rows.get(key))
             elapsed = time.perf_counter() - t0 + th_share
             out["state"][ix] = r.state.value
             out["length"][ix] = r.length

@@ -1,0 +1,252 @@
+"""The full model's steady states continued along one row of a sweep.
+
+A row of a sweep varies the tip load ``Q`` alone, so its static points lie on one branch of
+static states (Eq. static_syst) and its motile points on one branch of travelling waves.  A
+:class:`RowContinuation` solves each point of a branch by Newton's method
+(:func:`neurogel.axoplasm.collocation.newton`) on the collocation system of
+:mod:`neurogel.axoplasm.collocation`, started from the secant through the two previous
+solutions of the branch (from the previous one alone for a wave), so that a point costs one
+or two factorisations instead of a solve from the eps -> 0 state or the layer iterate.
+
+A continued solution is kept only when Newton converges within
+:data:`CONTINUED_FACTORISATIONS` factorisations and the solution lies where the point solvers
+of :mod:`neurogel.axoplasm.steady` would keep theirs:
+
+* a static length shorter than the truncated semi-infinite domain, ``n_widths / k`` with the
+  far-field decay rate ``k`` at ``V = 0``, on a mesh graded for a length within a factor
+  :data:`REMESH_FACTOR` of it (the solution is moved to a mesh graded for its own length and
+  solved again otherwise, as :func:`~neurogel.axoplasm.steady.solve_static` re-meshes);
+* a wave whose domain spans at least :data:`DOMAIN_SLACK` ``n_widths`` decay lengths at its
+  velocity (the acceptance rule of :func:`~neurogel.axoplasm.steady.solve_travelling_wave`),
+  on a domain and mesh chosen, as that solver chooses them, from the velocity of the
+  previous point.
+
+Any other point is solved by the point solver (:func:`~neurogel.axoplasm.steady.solve_static`,
+or :func:`~neurogel.axoplasm.steady.solve_travelling_wave` started from the previous velocity)
+and its solution restarts the branch.  The states themselves are decided before any solve, by
+the row's stalling threshold (:func:`neurogel.results.classify`): continuation changes the
+cost of a point, never its state, and its length or velocity only within the solver
+tolerance (tests: ``tests/sweep/test_continuation.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..axoplasm.collocation import (
+    NewtonResult,
+    Resolution,
+    SteadySystem,
+    Unknown,
+    far_field_decay_rate,
+    layer_guess,
+    newton,
+    tip_scale,
+)
+from ..axoplasm.mesh import ChebyshevMesh
+from ..axoplasm.steady import (
+    StaticSolution,
+    SteadyClassification,
+    classify_steady,
+    solve_static,
+)
+from ..parameters import Dimensionless
+from ..results import State, classify
+
+__all__ = ["CONTINUED_FACTORISATIONS", "DOMAIN_SLACK", "REMESH_FACTOR", "RowContinuation"]
+
+Array = NDArray[np.float64]
+
+#: Factorisations a continued Newton solve may use before the point solver takes over.
+CONTINUED_FACTORISATIONS = 3
+
+#: Solutions of a branch that the prediction of the next one interpolates.
+HISTORY = 3
+
+#: A static solution is moved to a new mesh when its length leaves this factor of the length
+#: its mesh was graded for (the re-meshing rule of the static solver).
+REMESH_FACTOR = 1.5
+
+#: A wave is kept when its domain spans this fraction of ``n_widths`` decay lengths at its
+#: velocity (the acceptance rule of the travelling-wave solver).
+DOMAIN_SLACK = 0.75
+
+
+@dataclass(frozen=True)
+class _Solution:
+    """A converged point of a branch: its load and its unknown vector on ``mesh``."""
+
+    Q: float
+    mesh: ChebyshevMesh
+    z: Array
+
+
+def _on_mesh(s: _Solution, mesh: ChebyshevMesh) -> Array:
+    """The fields of ``s`` interpolated onto ``mesh`` (same ``y = x / l``), scalar kept."""
+    if s.mesh is mesh:
+        return s.z
+    m = s.mesh.n + 1
+    fields = [s.mesh.interpolate(s.z[k * m:(k + 1) * m], mesh.y) for k in range(3)]
+    return np.concatenate([*fields, s.z[-1:]])
+
+
+def _predict(history: list[_Solution], mesh: ChebyshevMesh, Q: float) -> Array:
+    """The polynomial through the last solutions (at most :data:`HISTORY`) at the load
+    ``Q``, on ``mesh`` (Lagrange form)."""
+    loads = [s.Q for s in history]
+    out = np.zeros_like(history[-1].z)
+    for j, s in enumerate(history):
+        weight = math.prod((Q - loads[k]) / (loads[j] - loads[k])
+                           for k in range(len(history)) if k != j)
+        out += weight * _on_mesh(s, mesh)
+    return out
+
+
+@dataclass
+class RowContinuation:
+    """The static and travelling-wave branches of one row, each point started from the last.
+
+    One object serves one row: the points of a row with the same ``(w, a, eps, Qc, Qmu)``,
+    given in any order of ``Q`` (a grid row gives them in order, where the secant is best).
+    :meth:`classify` is :func:`~neurogel.axoplasm.steady.classify_steady` with the row's
+    stalling threshold, at a fraction of its cost.
+
+    Examples
+    --------
+    >>> row = RowContinuation()
+    >>> p = Dimensionless(w=0.1, a=0.1, eps=1e-3, Qc=0.3, Qmu=0.0)
+    >>> [row.classify(p.replace(Q=Q), Q_s=0.0274479).state.value for Q in (-0.01, 0.01, 0.05)]
+    ['collapse', 'static', 'motile']
+    """
+
+    resolution: Resolution = field(default_factory=Resolution)
+    _static: list[_Solution] = field(default_factory=list, repr=False)
+    _static_mesh: tuple[ChebyshevMesh, float] | None = field(default=None, repr=False)
+    _waves: list[_Solution] = field(default_factory=list, repr=False)
+    _wave_domain: tuple[ChebyshevMesh, float] | None = field(default=None, repr=False)
+    _velocity: float | None = field(default=None, repr=False)
+
+    def classify(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
+        """Collapse, static or motile at the load ``p.Q`` given the row's threshold ``Q_s``,
+        with the static length or the wave velocity (the result of
+        :func:`~neurogel.axoplasm.steady.classify_steady`)."""
+        state = classify(p.Qmu, Q_s, p.Q)
+        if state is State.STATIC:
+            return self._static_point(p, Q_s)
+        if state is State.MOTILE:
+            return self._wave_point(p, Q_s)
+        return classify_steady(p, Q_s=Q_s)
+
+    # ------------------------------------------------------------------------- static
+    def _static_point(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
+        longest = self.resolution.n_widths / far_field_decay_rate(p, 0.0)
+        if len(self._static) >= 2 and self._static_mesh is not None:
+            solved = self._continue_static(p, longest)
+            if solved is not None:
+                system, r = solved
+                return SteadyClassification(State.STATIC, system.split(r.z).length, 0.0, Q_s,
+                                            r.status, r.message)
+        s = solve_static(p, **self._options())
+        if s.success and s.mesh is not None:
+            self._restart_static(p, s)
+            return SteadyClassification(State.STATIC, s.length, 0.0, Q_s, s.status, s.message)
+        self._static.clear()
+        return SteadyClassification(State.FAILED, math.nan, math.nan, Q_s, s.status, s.message)
+
+    def _continue_static(self, p: Dimensionless, longest: float
+                         ) -> tuple[SteadySystem, NewtonResult] | None:
+        mesh, graded_for = self._static_mesh  # type: ignore[misc]
+        z0 = _predict(self._static, mesh, p.Q)
+        predicted = math.exp(z0[-1])
+        if abs(math.log(predicted / graded_for)) >= math.log(REMESH_FACTOR):
+            mesh, graded_for = self._regrade(p, predicted)
+            z0 = _predict(self._static, mesh, p.Q)
+        system = SteadySystem(p, mesh, Unknown.LENGTH)
+        r = self._newton(system, z0, max_theta_step=1.0)
+        if r is None:
+            return None
+        length = system.split(r.z).length
+        if abs(math.log(length / graded_for)) >= math.log(REMESH_FACTOR):
+            mesh, _ = self._regrade(p, length)
+            moved = _on_mesh(_Solution(p.Q, system.mesh, r.z), mesh)
+            system = SteadySystem(p, mesh, Unknown.LENGTH)
+            r = self._newton(system, moved, max_theta_step=1.0)
+            if r is None:
+                return None
+            length = system.split(r.z).length
+        if not length < longest:
+            return None
+        self._static[:] = [*self._static[1 - HISTORY:], _Solution(p.Q, system.mesh, r.z)]
+        return system, r
+
+    def _restart_static(self, p: Dimensionless, s: StaticSolution) -> None:
+        """Add the point solver's solution ``s`` to the branch and grade the mesh for it."""
+        assert s.mesh is not None
+        system = SteadySystem(p, s.mesh, Unknown.LENGTH)
+        z = system.pack(np.log(s.rho), s.v, s.v_mu * s.rho, s.length, 0.0, p.dQ)
+        self._static[:] = [*self._static[1 - HISTORY:], _Solution(p.Q, s.mesh, z)]
+        self._regrade(p, s.length)
+
+    def _regrade(self, p: Dimensionless, length: float) -> tuple[ChebyshevMesh, float]:
+        """Make the static branch's mesh one graded for ``length`` (the static solver's)."""
+        mesh = ChebyshevMesh.for_length(self.resolution.n, length, tip_scale(p, 0.0))
+        self._static_mesh = (mesh, length)
+        return self._static_mesh
+
+    # -------------------------------------------------------------------------- waves
+    def _wave_point(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
+        if self._waves and self._wave_domain is not None:
+            mesh, domain = self._wave_domain
+            system = SteadySystem(p, mesh, Unknown.VELOCITY, length=domain)
+            r = self._newton(system, _predict(self._waves, mesh, p.Q))
+            if r is not None and self._keeps_wave(p, domain, r):
+                return self._wave_result(p, Q_s, system, r)
+        if self._velocity is not None:  # the point solver's first pass, its iterate kept
+            system = self._wave_system(p, self._velocity)
+            r = newton(system, layer_guess(system, system.length, self._velocity, p.dQ),
+                       tol=self.resolution.tol, max_iter=self.resolution.max_iter)
+            if r.status.success and self._keeps_wave(p, system.length, r):
+                self._waves.clear()
+                return self._wave_result(p, Q_s, system, r)
+        self._waves.clear()
+        self._wave_domain = None
+        c = classify_steady(p, Q_s=Q_s, V_guess=self._velocity, **self._options())
+        if c.state is State.MOTILE:
+            self._velocity = c.velocity
+        return c
+
+    def _wave_system(self, p: Dimensionless, V: float) -> SteadySystem:
+        """The wave system on the domain and mesh the point solver builds from ``V``."""
+        res = self.resolution
+        domain = res.n_widths / far_field_decay_rate(p, V)
+        mesh = ChebyshevMesh.for_length(res.n, domain, tip_scale(p, V))
+        return SteadySystem(p, mesh, Unknown.VELOCITY, length=domain)
+
+    def _keeps_wave(self, p: Dimensionless, domain: float, r: NewtonResult) -> bool:
+        V = float(r.z[-1])
+        return domain * far_field_decay_rate(p, V) >= DOMAIN_SLACK * self.resolution.n_widths
+
+    def _wave_result(self, p: Dimensionless, Q_s: float, system: SteadySystem,
+                     r: NewtonResult) -> SteadyClassification:
+        V = float(r.z[-1])
+        self._waves[:] = [*self._waves[1 - HISTORY:], _Solution(p.Q, system.mesh, r.z)]
+        self._wave_domain = (system.mesh, system.length)
+        self._velocity = V
+        return SteadyClassification(State.MOTILE, math.inf, V, Q_s, r.status, r.message)
+
+    # ------------------------------------------------------------------------ helpers
+    def _newton(self, system: SteadySystem, z0: Array, max_theta_step: float = math.inf
+                ) -> NewtonResult | None:
+        """A continued solve: its result when it converged, None otherwise."""
+        r = newton(system, z0, tol=self.resolution.tol,
+                   max_iter=min(CONTINUED_FACTORISATIONS, self.resolution.max_iter),
+                   max_theta_step=max_theta_step)
+        return r if r.status.success else None
+
+    def _options(self) -> dict[str, object]:
+        res = self.resolution
+        return {"n": res.n, "n_widths": res.n_widths, "tol": res.tol, "max_iter": res.max_iter}
