@@ -4,9 +4,10 @@ A row of a sweep varies the tip load ``Q`` alone, so its static points lie on on
 static states (Eq. static_syst) and its motile points on one branch of travelling waves.  A
 :class:`RowContinuation` solves each point of a branch by Newton's method
 (:func:`neurogel.axoplasm.collocation.newton`) on the collocation system of
-:mod:`neurogel.axoplasm.collocation`, started from the secant through the two previous
-solutions of the branch (from the previous one alone for a wave), so that a point costs one
-or two factorisations instead of a solve from the eps -> 0 state or the layer iterate.
+:mod:`neurogel.axoplasm.collocation`, started from the polynomial in ``Q`` through the last
+:data:`HISTORY` solutions of the branch (a static branch needs two, a wave branch one), so
+that a point costs one or two factorisations instead of a solve from the eps -> 0 state or
+the layer iterate.
 
 A continued solution is kept only when Newton converges within
 :data:`CONTINUED_FACTORISATIONS` factorisations and the solution lies where the point solvers
@@ -57,7 +58,8 @@ from ..axoplasm.steady import (
 from ..parameters import Dimensionless
 from ..results import State, classify
 
-__all__ = ["CONTINUED_FACTORISATIONS", "DOMAIN_SLACK", "REMESH_FACTOR", "RowContinuation"]
+__all__ = ["CONTINUED_FACTORISATIONS", "DOMAIN_SLACK", "HISTORY", "REMESH_FACTOR",
+           "RowContinuation"]
 
 Array = NDArray[np.float64]
 
@@ -192,8 +194,10 @@ class RowContinuation:
         self._regrade(p, s.length)
 
     def _regrade(self, p: Dimensionless, length: float) -> tuple[ChebyshevMesh, float]:
-        """Make the static branch's mesh one graded for ``length`` (the static solver's)."""
+        """Move the static branch to a mesh graded for ``length`` (the static solver's
+        mesh for that length), its solutions interpolated onto it once."""
         mesh = ChebyshevMesh.for_length(self.resolution.n, length, tip_scale(p, 0.0))
+        self._static[:] = [_Solution(s.Q, mesh, _on_mesh(s, mesh)) for s in self._static]
         self._static_mesh = (mesh, length)
         return self._static_mesh
 
