@@ -8,7 +8,11 @@ measured in the same run.
 It reports
 
 * the wall time of the full-model sweep on the 200 x n_eps grid with 2 local processes
-  (target: under 60 s for n_eps = 100) and the time per point;
+  (target: 10 s for n_eps = 100) and the time per point, against the same sweep with every
+  point solved alone (``PointMethod(method, continued=False)``: no continuation along the
+  rows) in the same run, ``--rounds`` times each, alternating; the two stores' states,
+  statuses and messages are compared and the largest relative differences of their lengths
+  and velocities printed;
 * on a sub-grid of ``--ratio-eps`` eps rows: 1 process vs 2 processes (target >= 1.8x), and
   2 local processes vs a Dask LocalCluster of 2 workers (target: overhead within 15%);
 * the time-dependent solver on ``--sim-sample`` random points of the grid, extrapolated to
@@ -35,7 +39,8 @@ import numpy as np
 from distributed import LocalCluster
 
 from neurogel.parameters import Dimensionless
-from neurogel.sweep import Grid, Points, parse_axis, run_sweep
+from neurogel.sweep import Grid, Points, open_dataset, parse_axis, run_sweep
+from neurogel.sweep.engine import PointMethod
 
 BASE = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0)
 
@@ -44,13 +49,31 @@ def fig5a_grid(n_Q: int, n_eps: int) -> Grid:
     return Grid(BASE, (parse_axis(f"Q=-0.02:0.06:{n_Q}"), parse_axis(f"eps=1e-3:10:{n_eps}:log")))
 
 
-def timed_sweep(grid: Grid | Points, method: str, tmp: Path, name: str, **kw: object
+def timed_sweep(grid: Grid | Points, method: str | PointMethod, tmp: Path, name: str,
+                **kw: object
                 ) -> tuple[float, object]:
     path = tmp / f"{name}.zarr"
     shutil.rmtree(path, ignore_errors=True)
     t0 = time.perf_counter()
     summary = run_sweep(grid, method, path, **kw)
     return time.perf_counter() - t0, summary
+
+
+def compare_stores(reference: Path, other: Path) -> str:
+    """How the results of two stores of the same grid differ: states, statuses and messages
+    (number of points that differ) and the largest relative differences of the lengths and
+    velocities."""
+    a, b = open_dataset(reference, lazy=False), open_dataset(other, lazy=False)
+    out = [f"{name} differ at {int((a[name].values != b[name].values).sum())} points"
+           for name in ("state", "status", "message")]
+    for name in ("length", "velocity"):
+        x, y = a[name].values, b[name].values
+        both = np.isfinite(x) & np.isfinite(y) & (x != 0)
+        same_rest = bool(np.all((x == y) | both | (np.isnan(x) & np.isnan(y))))
+        rel = np.abs(y[both] / x[both] - 1.0)
+        out.append(f"{name}: max relative difference {rel.max() if rel.size else 0.0:.2e}"
+                   f"{'' if same_rest else ' (and non-finite values differ)'}")
+    return "; ".join(out)
 
 
 def main() -> None:
@@ -60,6 +83,8 @@ def main() -> None:
     ap.add_argument("--n-eps", type=int, default=100)
     ap.add_argument("--ratio-eps", type=int, default=20)
     ap.add_argument("--sim-sample", type=int, default=12)
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="runs of the whole grid with and without continuation, alternating")
     ap.add_argument("--dask-full", action="store_true",
                     help="also run the whole grid on a Dask LocalCluster of 2 workers")
     ap.add_argument("--quick", action="store_true",
@@ -74,10 +99,21 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         g = fig5a_grid(args.n_q, args.n_eps)
-        t_full, s = timed_sweep(g, args.method, tmp, "full2", workers=2)
+        alone = PointMethod(args.method, continued=False)
         print(f"\n[1] {args.method} sweep, {args.n_q} x {args.n_eps} = {g.size} points, "
-              f"2 processes: {t_full:.2f} s ({1e3 * t_full / g.size:.3f} ms/point wall, "
-              f"{1e3 * s.point_time:.3f} ms/point solver); states {s.counts}")
+              "2 processes")
+        runs: dict[str, list[float]] = {"alone": [], "continued": []}
+        for k in range(args.rounds):
+            for label, method in (("alone", alone), ("continued", args.method)):
+                t, s = timed_sweep(g, method, tmp, f"{label}{k}", workers=2)
+                runs[label].append(t)
+                print(f"    {label:9s} {t:7.2f} s ({1e3 * t / g.size:.3f} ms/point wall, "
+                      f"{1e3 * s.point_time:.3f} ms/point solver); states {s.counts}")
+        t_full, t_alone = min(runs["continued"]), min(runs["alone"])
+        print(f"    best continued {t_full:.2f} s (target 10 s), best alone {t_alone:.2f} s: "
+              f"{t_alone / t_full:.2f}x")
+        diff = compare_stores(tmp / "alone0.zarr", tmp / "continued0.zarr")
+        print(f"    continued vs alone: {diff}")
 
         if args.dask_full:
             # two rounds, interleaved, best of each: this host's speed drifts by ~10 %

@@ -144,10 +144,13 @@ class PointMethod:
     The stalling threshold is computed once per distinct ``(w, a, eps, Qc, Qmu)`` in the
     block, and its wall time is shared equally among the points that use it.  A route with
     ``continuation`` gets one continuation state per row of the block, passed to every point
-    of that row in the block's order (``Q`` increasing along a grid row).
+    of that row in the block's order (``Q`` increasing along a grid row); ``continued=False``
+    solves every point alone instead (the same answers to the solver tolerance, at the cost
+    of independent solves: the baseline of ``benchmarks/bench_sweep.py``).
     """
 
     method: str
+    continued: bool = True
 
     @property
     def name(self) -> str:
@@ -160,8 +163,9 @@ class PointMethod:
         return VARIABLES
 
     def settings(self) -> dict[str, Any]:
-        """None beyond the method itself."""
-        return {}
+        """None beyond the method itself, or ``continued=False`` when points are solved
+        alone."""
+        return {} if self.continued else {"continued": False}
 
     def evaluate(self, block: Grid | Points) -> dict[str, np.ndarray]:
         """Every point of ``block``; a solver that raises gives a ``failed`` point."""
@@ -184,7 +188,7 @@ class PointMethod:
                 th = _threshold(method, p)
                 thresholds[key] = (th, (time.perf_counter() - t0) / users[key])
             th, th_share = thresholds[key]
-            if method.continuation is not None and key not in rows:
+            if self.continued and method.continuation is not None and key not in rows:
                 rows[key] = method.continuation()
             t0 = time.perf_counter()
             r = _evaluate(method, p, th, rows.get(key))
