@@ -88,5 +88,5 @@ def test_full_point_continued_along_its_row_gives_the_unstarted_answers():
         assert (continued.state, continued.status, continued.message) == \
             (alone.state, alone.status, alone.message)
         assert continued.length == pytest.approx(alone.length, rel=1e-9)
-        assert continued.velocity == pytest.approx(alone.velocity, rel=1e-9, abs=1e-14)
+        assert continued.velocity == pytest.approx(alone.velocity, rel=1e-9, abs=1e-10)
     assert set(states) == {State.COLLAPSE, State.STATIC, State.MOTILE}

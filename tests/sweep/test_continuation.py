@@ -21,9 +21,14 @@ from neurogel.sweep.continuation import RowContinuation
 #: The groups of Fig. 5(a).
 BASE = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0)
 
-#: Relative agreement asked of continued lengths and velocities (the Newton tolerance of the
-#: steady solvers is 1e-9 on the relative step).
+#: Relative agreement asked of continued lengths (the steady solvers' Newton tolerance is
+#: 1e-9 on the step relative to 1 + max|z|, and the unknown is log l).
 RTOL = 1e-9
+
+#: Absolute agreement asked of continued velocities: the same tolerance fixes V to about
+#: 1e-9 absolute, so near Q_s, where V -> 0, a relative bound would ask for more than the
+#: solvers give (both paths agree to about 2e-12 on the Fig. 5 grid).
+VTOL = 1e-10
 
 ROUTE = get_route("full", "point")
 
@@ -32,7 +37,7 @@ def assert_same(continued, reference) -> None:
     assert (continued.state, continued.status, continued.message) == \
         (reference.state, reference.status, reference.message)
     assert continued.length == pytest.approx(reference.length, rel=RTOL)
-    assert continued.velocity == pytest.approx(reference.velocity, rel=RTOL, abs=1e-14)
+    assert continued.velocity == pytest.approx(reference.velocity, rel=RTOL, abs=VTOL)
 
 
 @pytest.mark.parametrize("eps", [1e-3, 0.1, 10.0])
@@ -126,5 +131,5 @@ def test_a_full_sweep_equals_the_points_evaluated_one_by_one(tmp_path):
             assert int(point.status.values) == int(ref.status)
             assert str(point.message.values) == ref.message
             assert float(point.length) == pytest.approx(ref.length, rel=RTOL)
-            assert float(point.velocity) == pytest.approx(ref.velocity, rel=RTOL, abs=1e-14)
+            assert float(point.velocity) == pytest.approx(ref.velocity, rel=RTOL, abs=VTOL)
             assert float(point.Q_s) == th.Q_s

@@ -51,7 +51,7 @@ from .grid import Grid, Points, Region, SweepGrid
 from .lifecycle import bind_to_parent, sigint_ignored
 from .lock import store_lock
 from .methods import PointResult, Threshold, get_method, threshold_key
-from .store import VARIABLES, StoreError, SweepStore, Variable, open_store
+from .store import CHUNK_POINTS, VARIABLES, StoreError, SweepStore, Variable, open_store
 
 __all__ = ["CONNECT_TIMEOUT", "MIN_BLOCKS", "BlockEvaluator", "BlockTask", "PointMethod",
            "Progress", "SchedulerUnreachable",
@@ -480,7 +480,7 @@ def _slabs(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[tuple[sl
 def run_sweep(
     grid: SweepGrid, method: str | BlockEvaluator, store: str | Path | None, *,
     workers: int | None = None, scheduler: str | None = None, dask_workers: int | None = None,
-    chunks: tuple[int, ...] | None = None, chunk_points: int = 256,
+    chunks: tuple[int, ...] | None = None, chunk_points: int = CHUNK_POINTS,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
     wait: bool | float = False,
 ) -> SweepSummary:
@@ -505,9 +505,9 @@ def run_sweep(
     dask_workers : int, optional
         Run on a Dask LocalCluster of this many single-threaded worker processes.
     chunks, chunk_points :
-        Block shape of a new store, or its target number of points (default 256, fewer
-        when needed to make at least :data:`MIN_BLOCKS` blocks; whole ``Q`` rows are kept
-        together when they fit).
+        Block shape of a new store, or its target number of points (default
+        :data:`~neurogel.sweep.store.CHUNK_POINTS`, fewer when needed to make at least
+        :data:`MIN_BLOCKS` blocks; whole ``Q`` rows are kept together when they fit).
     progress : Progress, optional
         Observer notified of the total and of every stored block.
     settings : dict, optional

@@ -33,8 +33,8 @@ from ..cf import CONVENTIONS
 from ..results import provenance
 from .grid import Region, SweepGrid
 
-__all__ = ["DONE", "FORMAT", "VARIABLES", "StoreError", "SweepStore", "Variable", "fingerprint",
-           "open_store", "sweep_spec"]
+__all__ = ["CHUNK_POINTS", "DONE", "FORMAT", "VARIABLES", "StoreError", "SweepStore", "Variable",
+           "fingerprint", "open_store", "sweep_spec"]
 
 #: Format tag written into every sweep store.
 FORMAT = "neurogel-sweep/1"
@@ -61,6 +61,13 @@ VARIABLES: dict[str, Variable] = {
 
 #: The flags, in every store, of the points computed and stored.
 DONE: Variable = (bool, False, {"long_name": "point computed and stored"})
+
+#: Target number of points of a block of a new store.  Each block costs the writing process
+#: about 10 ms of zarr writes (ten variables) and one slab read of the final tally: at 1024
+#: points that is a few per cent of the block's computation by the full model (measured on
+#: the Fig. 5 grid: 2.5 s of the writing process's CPU with 200-point blocks, 0.6 s with
+#: 800-point ones, see ``benchmarks/RESULTS.md``).
+CHUNK_POINTS = 1024
 
 
 class StoreError(ValueError):
@@ -187,8 +194,8 @@ def open_store(path: str | Path | None, grid: SweepGrid, method: str,
     settings : dict, optional
         Any further setting that changes the results (part of the fingerprint).
     chunks : tuple of int, optional
-        Block shape for a new store (default ``grid.default_chunks(256)``); an existing
-        store keeps its own.
+        Block shape for a new store (default ``grid.default_chunks(CHUNK_POINTS)``); an
+        existing store keeps its own.
     variables : dict, optional
         The evaluator's variables (default :data:`VARIABLES`); the store adds ``done``.
 
@@ -202,7 +209,7 @@ def open_store(path: str | Path | None, grid: SweepGrid, method: str,
     variables = VARIABLES if variables is None else dict(variables)
     if path is not None and Path(path).exists():
         return _reopen(Path(path), grid, spec, variables)
-    chunks = tuple(chunks) if chunks is not None else grid.default_chunks(256)
+    chunks = tuple(chunks) if chunks is not None else grid.default_chunks(CHUNK_POINTS)
     if len(chunks) != len(grid.shape) or min(chunks) < 1:
         raise StoreError(f"chunks must be {len(grid.shape)} positive integers, got {chunks}")
     if path is None:
