@@ -40,13 +40,15 @@ def assert_same(continued, reference) -> None:
     assert continued.velocity == pytest.approx(reference.velocity, rel=RTOL, abs=VTOL)
 
 
-@pytest.mark.parametrize("eps", [1e-3, 0.1, 10.0])
-def test_a_continued_row_gives_the_point_by_point_answers(eps):
-    p = BASE.replace(eps=eps)
+@pytest.mark.parametrize("p", [BASE.replace(eps=1e-3), BASE.replace(eps=0.1),
+                               BASE.replace(eps=10.0),
+                               Dimensionless(w=0.5, a=1.0, eps=1.0, Qc=0.5, Qmu=0.1)],
+                         ids=["fig5-eps1e-3", "fig5-eps0.1", "fig5-eps10", "w0.5-a1"])
+def test_a_continued_row_gives_the_point_by_point_answers(p):
     th = ROUTE.threshold(p)
     row = RowContinuation()
     states = []
-    for Q in np.linspace(-0.01, 0.06, 48):
+    for Q in np.linspace(p.Qmu - 0.01, p.Qmu + 2.5 * (th.Q_s - p.Qmu), 48):
         q = p.replace(Q=float(Q))
         continued = ROUTE.point(q, th, row=row)
         assert_same(continued, ROUTE.point(q, th))
