@@ -12,7 +12,8 @@ It reports
   point solved alone (``PointMethod(method, continued=False)``: no continuation along the
   rows) in the same run, ``--rounds`` times each, alternating; the two stores' states,
   statuses and messages are compared and the largest relative differences of their lengths
-  and velocities printed;
+  and velocities printed; then ``--ab-rows`` eps rows in this process, each alone and
+  continued in turn, by CPU time (a ratio that other work on the machine disturbs little);
 * on a sub-grid of ``--ratio-eps`` eps rows: 1 process vs 2 processes (target >= 1.8x), and
   2 local processes vs a Dask LocalCluster of 2 workers (target: overhead within 15%);
 * the time-dependent solver on ``--sim-sample`` random points of the grid, extrapolated to
@@ -76,6 +77,23 @@ def compare_stores(reference: Path, other: Path) -> str:
     return "; ".join(out)
 
 
+def interleaved_cpu(grid: Grid, method: str, n_rows: int) -> dict[str, float]:
+    """CPU seconds of ``n_rows`` evenly spaced eps rows of ``grid``, each evaluated in this
+    process by the points alone and continued, alternately (so that a change in the load of
+    the machine falls on both alike)."""
+    evaluators = {"alone": PointMethod(method, continued=False),
+                  "continued": PointMethod(method)}
+    n_Q, n_eps = grid.shape
+    evaluators["continued"].evaluate(grid.block(((0, n_Q), (0, 1))))  # imports, first calls
+    cpu = dict.fromkeys(evaluators, 0.0)
+    for j in np.linspace(0, n_eps - 1, min(n_rows, n_eps)).round().astype(int).tolist():
+        for label, evaluator in evaluators.items():
+            c0 = time.process_time()
+            evaluator.evaluate(grid.block(((0, n_Q), (j, j + 1))))
+            cpu[label] += time.process_time() - c0
+    return cpu
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--method", default="full")
@@ -85,6 +103,8 @@ def main() -> None:
     ap.add_argument("--sim-sample", type=int, default=12)
     ap.add_argument("--rounds", type=int, default=1,
                     help="runs of the whole grid with and without continuation, alternating")
+    ap.add_argument("--ab-rows", type=int, default=20,
+                    help="eps rows timed in one process, alone and continued in turn")
     ap.add_argument("--dask-full", action="store_true",
                     help="also run the whole grid on a Dask LocalCluster of 2 workers")
     ap.add_argument("--quick", action="store_true",
@@ -92,6 +112,7 @@ def main() -> None:
     args = ap.parse_args()
     if args.quick:
         args.n_q, args.n_eps, args.ratio_eps, args.sim_sample = 50, 20, 5, 4
+        args.ab_rows = 5
 
     print(f"command: python benchmarks/bench_sweep.py {' '.join(sys.argv[1:])}")
     print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
@@ -114,6 +135,10 @@ def main() -> None:
               f"{t_alone / t_full:.2f}x")
         diff = compare_stores(tmp / "alone0.zarr", tmp / "continued0.zarr")
         print(f"    continued vs alone: {diff}")
+        cpu = interleaved_cpu(g, args.method, args.ab_rows)
+        print(f"    one process, {args.ab_rows} eps rows, each evaluated alone and continued in "
+              f"turn (CPU time, robust to other load): alone {cpu['alone']:.2f} s, continued "
+              f"{cpu['continued']:.2f} s: {cpu['alone'] / cpu['continued']:.2f}x")
 
         if args.dask_full:
             # two rounds, interleaved, best of each: this host's speed drifts by ~10 %
