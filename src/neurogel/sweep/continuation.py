@@ -15,8 +15,9 @@ of :mod:`neurogel.axoplasm.steady` would keep theirs:
 
 * a static length shorter than the truncated semi-infinite domain, ``n_widths / k`` with the
   far-field decay rate ``k`` at ``V = 0``, on a mesh graded for a length within a factor
-  :data:`REMESH_FACTOR` of it (the solution is moved to a mesh graded for its own length and
-  solved again otherwise, as :func:`~neurogel.axoplasm.steady.solve_static` re-meshes);
+  :data:`REMESH_FACTOR` of it (the branch moves to a mesh graded for the predicted length
+  before the solve, and for the solved length after it, as
+  :func:`~neurogel.axoplasm.steady.solve_static` re-meshes);
 * a wave whose domain spans at least :data:`DOMAIN_SLACK` ``n_widths`` decay lengths at its
   velocity (the acceptance rule of :func:`~neurogel.axoplasm.steady.solve_travelling_wave`),
   on a domain and mesh chosen, as that solver chooses them, from the velocity of the
@@ -113,7 +114,8 @@ class RowContinuation:
     """The static and travelling-wave branches of one row, each point started from the last.
 
     One object serves one row: the points of a row with the same ``(w, a, eps, Qc, Qmu)``,
-    given in any order of ``Q`` (a grid row gives them in order, where the secant is best).
+    given in any order of ``Q`` (a grid row gives them in order, where the prediction is
+    best).
     :meth:`classify` is :func:`~neurogel.axoplasm.steady.classify_steady` with the row's
     stalling threshold, at a fraction of its cost.
 
