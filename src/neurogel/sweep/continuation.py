@@ -128,11 +128,15 @@ class RowContinuation:
     """
 
     resolution: Resolution = field(default_factory=Resolution)
-    _static: list[_Solution] = field(default_factory=list, repr=False)
-    _static_mesh: tuple[ChebyshevMesh, float] | None = field(default=None, repr=False)
-    _waves: list[_Solution] = field(default_factory=list, repr=False)
-    _wave_domain: tuple[ChebyshevMesh, float] | None = field(default=None, repr=False)
-    _velocity: float | None = field(default=None, repr=False)
+    #: The static branch's last solutions, and its mesh with the length it is graded for.
+    _static: list[_Solution] = field(default_factory=list, init=False, repr=False)
+    _static_mesh: tuple[ChebyshevMesh, float] | None = field(default=None, init=False,
+                                                             repr=False)
+    #: The wave branch's last solutions, its mesh and domain length, and its last velocity.
+    _waves: list[_Solution] = field(default_factory=list, init=False, repr=False)
+    _wave_domain: tuple[ChebyshevMesh, float] | None = field(default=None, init=False,
+                                                             repr=False)
+    _velocity: float | None = field(default=None, init=False, repr=False)
 
     def classify(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
         """Collapse, static or motile at the load ``p.Q`` given the row's threshold ``Q_s``,
