@@ -51,7 +51,7 @@ from .grid import Grid, Points, Region, SweepGrid
 from .lifecycle import bind_to_parent, sigint_ignored
 from .lock import store_lock
 from .methods import PointResult, Threshold, get_method, threshold_key
-from .store import VARIABLES, StoreError, SweepStore, Variable, open_store
+from .store import CHUNK_POINTS, VARIABLES, StoreError, SweepStore, Variable, open_store
 
 __all__ = ["CONNECT_TIMEOUT", "MIN_BLOCKS", "BlockEvaluator", "BlockTask", "PointMethod",
            "Progress", "SchedulerUnreachable",
@@ -118,10 +118,10 @@ class BlockTask:
             object.__setattr__(self, "evaluator", PointMethod(self.evaluator))
 
 
-def _evaluate(method: Any, p: Any, th: Threshold, guess: PointResult | None) -> PointResult:
+def _evaluate(method: Any, p: Any, th: Threshold, row: Any) -> PointResult:
     try:
-        if method.continuation:
-            return method.point(p, th, guess=guess)
+        if row is not None:
+            return method.point(p, th, row=row)
         return method.point(p, th)
     except Exception as exc:  # a solver bug must not take the sweep down: record it
         return PointResult(State.FAILED, math.nan, math.nan, p.Qmu, th.Q_s, p.Q_gc,
@@ -143,10 +143,14 @@ class PointMethod:
 
     The stalling threshold is computed once per distinct ``(w, a, eps, Qc, Qmu)`` in the
     block, and its wall time is shared equally among the points that use it.  A route with
-    ``continuation`` is given the previous point of the same row as its ``guess``.
+    ``continuation`` gets one continuation state per row of the block, passed to every point
+    of that row in the block's order (``Q`` increasing along a grid row); ``continued=False``
+    solves every point alone instead (the same answers to the solver tolerance, at the cost
+    of independent solves: the baseline of ``benchmarks/bench_sweep.py``).
     """
 
     method: str
+    continued: bool = True
 
     @property
     def name(self) -> str:
@@ -159,8 +163,9 @@ class PointMethod:
         return VARIABLES
 
     def settings(self) -> dict[str, Any]:
-        """None beyond the method itself."""
-        return {}
+        """None beyond the method itself, or ``continued=False`` when points are solved
+        alone."""
+        return {} if self.continued else {"continued": False}
 
     def evaluate(self, block: Grid | Points) -> dict[str, np.ndarray]:
         """Every point of ``block``; a solver that raises gives a ``failed`` point."""
@@ -176,16 +181,17 @@ class PointMethod:
         keys = [threshold_key(p) for p in points]
         users = Counter(keys)
         thresholds: dict[tuple[float, ...], tuple[Threshold, float]] = {}
-        last: dict[tuple[float, ...], PointResult] = {}  # the previous point of each row
+        rows: dict[tuple[float, ...], Any] = {}  # the continuation state of each row
         for ix, p, key in zip(indices, points, keys, strict=True):
             if key not in thresholds:
                 t0 = time.perf_counter()
                 th = _threshold(method, p)
                 thresholds[key] = (th, (time.perf_counter() - t0) / users[key])
             th, th_share = thresholds[key]
+            if self.continued and method.continuation is not None and key not in rows:
+                rows[key] = method.continuation()
             t0 = time.perf_counter()
-            r = _evaluate(method, p, th, last.get(key))
-            last[key] = r
+            r = _evaluate(method, p, th, rows.get(key))
             elapsed = time.perf_counter() - t0 + th_share
             out["state"][ix] = r.state.value
             out["length"][ix] = r.length
@@ -474,7 +480,7 @@ def _slabs(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[tuple[sl
 def run_sweep(
     grid: SweepGrid, method: str | BlockEvaluator, store: str | Path | None, *,
     workers: int | None = None, scheduler: str | None = None, dask_workers: int | None = None,
-    chunks: tuple[int, ...] | None = None, chunk_points: int = 256,
+    chunks: tuple[int, ...] | None = None, chunk_points: int = CHUNK_POINTS,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
     wait: bool | float = False,
 ) -> SweepSummary:
@@ -499,9 +505,9 @@ def run_sweep(
     dask_workers : int, optional
         Run on a Dask LocalCluster of this many single-threaded worker processes.
     chunks, chunk_points :
-        Block shape of a new store, or its target number of points (default 256, fewer
-        when needed to make at least :data:`MIN_BLOCKS` blocks; whole ``Q`` rows are kept
-        together when they fit).
+        Block shape of a new store, or its target number of points (default
+        :data:`~neurogel.sweep.store.CHUNK_POINTS`, fewer when needed to make at least
+        :data:`MIN_BLOCKS` blocks; whole ``Q`` rows are kept together when they fit).
     progress : Progress, optional
         Observer notified of the total and of every stored block.
     settings : dict, optional
