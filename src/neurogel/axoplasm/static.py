@@ -38,7 +38,11 @@ from .collocation import (
 from .mesh import ChebyshevMesh
 from .waves import _profiles_dataset, stalling_threshold
 
-__all__ = ["StaticSolution", "solve_static", "static_branch", "branch_load"]
+__all__ = ["StaticSolution", "solve_static", "static_branch", "branch_load", "REMESH_FACTOR"]
+
+#: A static solution is moved to a mesh graded for its length when it leaves this factor of
+#: the length its mesh was graded for.
+REMESH_FACTOR = 1.5
 
 Array = NDArray[np.float64]
 
@@ -140,7 +144,7 @@ def _solve_length(p: Dimensionless, z0: Array, system: SteadySystem,
         if not r.status.success:
             break
         length = system.split(r.z).length
-        if abs(math.log(length / guess_length)) < math.log(1.5):
+        if abs(math.log(length / guess_length)) < math.log(REMESH_FACTOR):
             break
         new = SteadySystem(p, _mesh(p, length, res.n), Unknown.LENGTH)
         z0 = _transfer(system, r.z, new, length, p.dQ)

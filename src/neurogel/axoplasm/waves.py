@@ -41,7 +41,8 @@ from .collocation import (
 )
 from .mesh import ChebyshevMesh
 
-__all__ = ["WaveSolution", "solve_travelling_wave", "ThresholdResult", "stalling_threshold"]
+__all__ = ["WaveSolution", "solve_travelling_wave", "ThresholdResult", "stalling_threshold",
+           "DOMAIN_SLACK"]
 
 Array = NDArray[np.float64]
 
@@ -189,7 +190,7 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
             return (_wave(system, r.z, r.status, r.message, r.residual, r.iterations, False),
                     (system, r.z))
         V = float(r.z[-1])
-        if L * far_field_decay_rate(p, V) >= _DOMAIN_SLACK * res.n_widths:
+        if L * far_field_decay_rate(p, V) >= DOMAIN_SLACK * res.n_widths:
             return (_wave(system, r.z, r.status, r.message, r.residual, r.iterations, True),
                     (system, r.z))
         previous = (system, r.z)
@@ -201,7 +202,7 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
 
 #: A wave is accepted when its domain spans this fraction of ``n_widths`` decay lengths at
 #: the computed velocity (the truncation error is then below ``exp(-0.75 n_widths)``).
-_DOMAIN_SLACK = 0.75
+DOMAIN_SLACK = 0.75
 
 
 def _transfer(old: SteadySystem, z: Array, new: SteadySystem, V: float) -> Array:

@@ -15,11 +15,12 @@ of :mod:`neurogel.axoplasm.steady` would keep theirs:
 
 * a static length shorter than the truncated semi-infinite domain, ``n_widths / k`` with the
   far-field decay rate ``k`` at ``V = 0``, on a mesh graded for a length within a factor
-  :data:`REMESH_FACTOR` of it (the branch moves to a mesh graded for the predicted length
-  before the solve, and for the solved length after it, as
+  :data:`neurogel.axoplasm.static.REMESH_FACTOR` of it (the branch moves to a mesh graded
+  for the predicted length before the solve, and for the solved length after it, as
   :func:`~neurogel.axoplasm.steady.solve_static` re-meshes);
-* a wave whose domain spans at least :data:`DOMAIN_SLACK` ``n_widths`` decay lengths at its
-  velocity (the acceptance rule of :func:`~neurogel.axoplasm.steady.solve_travelling_wave`),
+* a wave whose domain spans at least :data:`neurogel.axoplasm.waves.DOMAIN_SLACK`
+  ``n_widths`` decay lengths at its velocity (the acceptance rule of
+  :func:`~neurogel.axoplasm.steady.solve_travelling_wave`),
   on a domain and mesh chosen, as that solver chooses them, from the velocity of the
   previous point.
 
@@ -50,17 +51,18 @@ from ..axoplasm.collocation import (
     tip_scale,
 )
 from ..axoplasm.mesh import ChebyshevMesh
+from ..axoplasm.static import REMESH_FACTOR
 from ..axoplasm.steady import (
     StaticSolution,
     SteadyClassification,
     classify_steady,
     solve_static,
 )
+from ..axoplasm.waves import DOMAIN_SLACK
 from ..parameters import Dimensionless
 from ..results import State, classify
 
-__all__ = ["CONTINUED_FACTORISATIONS", "DOMAIN_SLACK", "HISTORY", "REMESH_FACTOR",
-           "RowContinuation"]
+__all__ = ["CONTINUED_FACTORISATIONS", "HISTORY", "RowContinuation"]
 
 Array = NDArray[np.float64]
 
@@ -70,13 +72,6 @@ CONTINUED_FACTORISATIONS = 3
 #: Solutions of a branch that the prediction of the next one interpolates.
 HISTORY = 3
 
-#: A static solution is moved to a new mesh when its length leaves this factor of the length
-#: its mesh was graded for (the re-meshing rule of the static solver).
-REMESH_FACTOR = 1.5
-
-#: A wave is kept when its domain spans this fraction of ``n_widths`` decay lengths at its
-#: velocity (the acceptance rule of the travelling-wave solver).
-DOMAIN_SLACK = 0.75
 
 
 @dataclass(frozen=True)
