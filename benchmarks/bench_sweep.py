@@ -190,13 +190,16 @@ def main() -> None:
         rng = np.random.default_rng(5)
         idx = [tuple(int(rng.integers(n)) for n in g.shape) for _ in range(args.sim_sample)]
         pts = [g.params(ix) for ix in idx]
-        sample = Points(BASE, {"Q": tuple(p.Q for p in pts), "eps": tuple(p.eps for p in pts)})
-        ts, ss = timed_sweep(sample, "simulation", tmp, "sim", workers=1, chunk_points=1)
-        per_point = ts / sample.size
-        extrapolated = per_point * g.size / 2
-        print(f"\n[3] simulate on {sample.size} random grid points: {per_point:.2f} s/point "
-              f"(states {ss.counts}); whole grid on 2 cores ~ {extrapolated:,.0f} s = "
-              f"{extrapolated / t_full:,.0f}x the {args.method} sweep")
+        if pts:                                 # --sim-sample 0 leaves [3] out
+            sample = Points(BASE, {"Q": tuple(p.Q for p in pts),
+                                   "eps": tuple(p.eps for p in pts)})
+            ts, ss = timed_sweep(sample, "simulation", tmp, "sim", workers=1, chunk_points=1)
+            per_point = ts / sample.size
+            extrapolated = per_point * g.size / 2
+            print(f"\n[3] simulate on {sample.size} random grid points: {per_point:.2f} "
+                  f"s/point (states {ss.counts}); whole grid on 2 cores ~ "
+                  f"{extrapolated:,.0f} s = {extrapolated / t_full:,.0f}x the {args.method} "
+                  "sweep")
         print("\n[4] peak memory of the sweeping process (tracemalloc), metamodel, 2 processes;"
               " the first run includes one-off allocations (imports, interned names)")
         for k, n_eps in enumerate((10 * args.ratio_eps, args.ratio_eps, 10 * args.ratio_eps)):
