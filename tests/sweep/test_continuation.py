@@ -135,3 +135,26 @@ def test_a_full_sweep_equals_the_points_evaluated_one_by_one(tmp_path):
             assert float(point.length) == pytest.approx(ref.length, rel=RTOL)
             assert float(point.velocity) == pytest.approx(ref.velocity, rel=RTOL, abs=VTOL)
             assert float(point.Q_s) == th.Q_s
+
+
+def test_continued_waves_reuse_their_neighbours_factorisation(monkeypatch):
+    """Along a motile stretch of a row the continued wave solves start from the previous
+    point's factorisation (same mesh and domain): far fewer factorisations than points."""
+    calls = {"factorise": 0}
+    method = collocation.SteadySystem.factorise
+
+    def counted(self, z):
+        calls["factorise"] += 1
+        return method(self, z)
+
+    monkeypatch.setattr(collocation.SteadySystem, "factorise", counted)
+    p = BASE.replace(eps=0.1)
+    th = ROUTE.threshold(p)
+    loads = [float(Q) for Q in np.linspace(1.2 * th.Q_s, 2.0 * th.Q_s, 60)]
+    row = RowContinuation()
+    answers = [ROUTE.point(p.replace(Q=Q), th, row=row) for Q in loads]
+    assert calls["factorise"] <= 0.3 * len(loads)
+    for Q, got in zip(loads[::10], answers[::10], strict=True):
+        alone = ROUTE.point(p.replace(Q=Q), th)
+        assert got.state is alone.state is State.MOTILE
+        assert got.velocity == pytest.approx(alone.velocity, rel=0.0, abs=1e-10)

@@ -33,7 +33,7 @@ import enum
 import functools
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -420,6 +420,8 @@ class NewtonResult(SolverResult):
     iterations: int
     residual: float
     step: float
+    #: the factorisation of the last Jacobian used (to start a neighbouring solve from)
+    factors: object | None = field(default=None, repr=False, compare=False)
 
 
 #: A reused factorisation is kept while each step shrinks the previous one by this factor.
@@ -430,7 +432,7 @@ _CHORD_MARGIN = 1e-3
 
 
 def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 40,
-           max_theta_step: float = math.inf) -> NewtonResult:
+           max_theta_step: float = math.inf, factors: object | None = None) -> NewtonResult:
     """Damped simplified Newton iteration on ``system`` from ``z0``.
 
     The LU factorisation of the Jacobian (:meth:`SteadySystem.factorise`, a dense LU for
@@ -449,13 +451,19 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
     (the fast-converging steps before it have settled the solution; the floor grows like
     ``n^4 / l^2``).  A full Newton step is halved until the residual norm decreases (at most
     30 times).  ``max_theta_step`` bounds the change of the scalar unknown per step.
+
+    ``factors`` (the :attr:`NewtonResult.factors` of a solve of a neighbouring system on the
+    same mesh, e.g. the previous point of a continuation) starts the iteration with chord
+    steps on that factorisation: they are kept only while they contract and lower the
+    residual, as above, and never declare convergence before two of them have measured the
+    contraction.
     """
     with single_threaded():
-        return _newton(system, z0, tol, max_iter, max_theta_step)
+        return _newton(system, z0, tol, max_iter, max_theta_step, factors)
 
 
 def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
-            max_theta_step: float) -> NewtonResult:
+            max_theta_step: float, start: object | None = None) -> NewtonResult:
     z = np.array(z0, dtype=float)
     with np.errstate(all="ignore"):
         F = system.residual(z)
@@ -464,7 +472,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
                             + " The initial iterate is not finite.", 0, fnorm, step)
-    factors: ReducedFactors | DenseLU | None = None
+    factors = start
     factorisations = steps = 0
     with np.errstate(all="ignore"):
         while factorisations < max_iter or factors is not None:
@@ -493,19 +501,21 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             if not fresh and size > _CHORD_CONTRACTION * step:
                 if step < tol:  # the round-off floor of the chord steps
                     return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
-                                        fnorm, step)
+                                        fnorm, step, factors)
                 factors = None  # the chord contracts too slowly: refactorise here
                 continue
             previous, step = step, size
             if fresh:
                 converged = step < tol
-            else:  # the error left after a chord step contracting by c is c / (1 - c) of it
+            elif math.isfinite(previous):  # a chord step contracting by c leaves c / (1 - c)
                 ratio = step / previous
                 converged = step * ratio / (1.0 - ratio) < _CHORD_MARGIN * tol
+            else:  # the first step on a factorisation given by the caller: no contraction yet
+                converged = False
             if converged or (fresh and step < 1e-6 and step > 0.25 * previous):
                 z = z + dz
                 return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
-                                    float(np.linalg.norm(system.residual(z))), step)
+                                    float(np.linalg.norm(system.residual(z))), step, factors)
             if not fresh:
                 trial = z + dz
                 Ft = system.residual(trial)

@@ -127,10 +127,13 @@ class RowContinuation:
     _static: list[_Solution] = field(default_factory=list, init=False, repr=False)
     _static_mesh: tuple[ChebyshevMesh, float] | None = field(default=None, init=False,
                                                              repr=False)
-    #: The wave branch's last solutions, its mesh and domain length, and its last velocity.
+    #: The wave branch's last solutions, its mesh and domain length, the factorisation of its
+    #: last solve (the next continued solve starts from it: same mesh and domain) and its
+    #: last velocity.
     _waves: list[_Solution] = field(default_factory=list, init=False, repr=False)
     _wave_domain: tuple[ChebyshevMesh, float] | None = field(default=None, init=False,
                                                              repr=False)
+    _wave_factors: object | None = field(default=None, init=False, repr=False)
     _velocity: float | None = field(default=None, init=False, repr=False)
 
     def classify(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
@@ -207,7 +210,8 @@ class RowContinuation:
         if self._waves and self._wave_domain is not None:
             mesh, domain = self._wave_domain
             system = SteadySystem(p, mesh, Unknown.VELOCITY, length=domain)
-            r = self._newton(system, _predict(self._waves, mesh, p.Q))
+            r = self._newton(system, _predict(self._waves, mesh, p.Q),
+                             factors=self._wave_factors)
             if r is not None and self._keeps_wave(p, domain, r):
                 return self._wave_result(p, Q_s, system, r)
         if self._velocity is not None:  # the point solver's first pass, its iterate kept
@@ -218,7 +222,7 @@ class RowContinuation:
                 self._waves.clear()
                 return self._wave_result(p, Q_s, system, r)
         self._waves.clear()
-        self._wave_domain = None
+        self._wave_domain, self._wave_factors = None, None
         c = classify_steady(p, Q_s=Q_s, V_guess=self._velocity, **self._options())
         if c.state is State.MOTILE:
             self._velocity = c.velocity
@@ -240,16 +244,18 @@ class RowContinuation:
         V = float(r.z[-1])
         self._waves[:] = [*self._waves[1 - HISTORY:], _Solution(p.Q, system.mesh, r.z)]
         self._wave_domain = (system.mesh, system.length)
+        self._wave_factors = r.factors
         self._velocity = V
         return SteadyClassification(State.MOTILE, math.inf, V, Q_s, r.status, r.message)
 
     # ------------------------------------------------------------------------ helpers
-    def _newton(self, system: SteadySystem, z0: Array, max_theta_step: float = math.inf
-                ) -> NewtonResult | None:
-        """A continued solve: its result when it converged, None otherwise."""
+    def _newton(self, system: SteadySystem, z0: Array, max_theta_step: float = math.inf,
+                factors: object | None = None) -> NewtonResult | None:
+        """A continued solve (from ``factors``, a neighbour's factorisation on the same
+        mesh, when given): its result when it converged, None otherwise."""
         r = newton(system, z0, tol=self.resolution.tol,
                    max_iter=min(CONTINUED_FACTORISATIONS, self.resolution.max_iter),
-                   max_theta_step=max_theta_step)
+                   max_theta_step=max_theta_step, factors=factors)
         return r if r.status.success else None
 
     def _options(self) -> dict[str, object]:
