@@ -32,12 +32,13 @@ import contextlib
 import enum
 import functools
 import math
-from dataclasses import dataclass
+from collections.abc import Iterator
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import lapack
-from threadpoolctl import ThreadpoolController
+from threadpoolctl import LibController, ThreadpoolController
 
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, Status
@@ -102,15 +103,16 @@ class SteadySystem:
     def split(self, z: Array) -> Fields:
         """The fields and scalars of the unknown vector ``z``."""
         m = self.mesh.n + 1
-        theta = float(z[-1])
-        length, V, dQ = self.length, self.velocity, self.p.dQ
-        if self.unknown is Unknown.LENGTH:
-            length = math.exp(theta)
-        elif self.unknown is Unknown.VELOCITY:
-            V = theta
-        else:
-            dQ = theta
+        length, V, dQ = self._scalars(float(z[-1]))
         return Fields(z[:m], z[m:2 * m], z[2 * m:3 * m], length, V, dQ)
+
+    def _scalars(self, theta: float) -> tuple[float, float, float]:
+        """``(length, V, Q - Qmu)`` when the scalar unknown is ``theta``."""
+        if self.unknown is Unknown.LENGTH:
+            return math.exp(theta), self.velocity, self.p.dQ
+        if self.unknown is Unknown.VELOCITY:
+            return self.length, theta, self.p.dQ
+        return self.length, self.velocity, theta
 
     def pack(self, u: Array, v: Array, J: Array, length: float, V: float, dQ: float) -> Array:
         """Inverse of :meth:`split`."""
@@ -120,21 +122,21 @@ class SteadySystem:
     def residual(self, z: Array) -> Array:
         """Residual ``F(z)``, shape ``(size,)``: rows of ``u``, ``v``, ``J``, then ``J(l)``."""
         p, mesh = self.p, self.mesh
-        f = self.split(z)
-        u, v, J, V = f.u, f.v, f.J, f.V
-        w = p.w
         m = mesh.n + 1
-        ux, vx, Jx = (mesh.Dy @ z[:3 * m].reshape(3, m).T).T / f.length  # one product
-        vxx = (mesh.Dyy @ v) / f.length**2
+        length, V, dQ = self._scalars(float(z[-1]))
+        u, v, J = z[:m], z[m:2 * m], z[2 * m:3 * m]
+        derivatives = z[:3 * m].reshape(3, m) @ mesh.Dy.T  # u_y, v_y, J_y in one product
         Je = J * np.exp(-u)
-        Fu = (1 - w) * ux - (v - V) + Je
-        Fv = w * vxx - (1 + p.a) * v + V + Je
-        FJ = Jx - p.eps * (1.0 - np.exp(u))
-        Fu[-1] = u[-1] + f.dQ
-        Fv[0] = v[0]
-        Fv[-1] = vx[-1] - (f.dQ - p.dQc)
-        FJ[0] = J[0] + V * np.exp(u[0])
-        return np.concatenate([Fu, Fv, FJ, [J[-1]]])
+        F = np.empty(3 * m + 1)
+        F[:m] = ((1 - p.w) / length) * derivatives[0] - (v - V) + Je
+        F[m:2 * m] = (p.w / length**2) * (mesh.Dyy @ v) - (1 + p.a) * v + V + Je
+        F[2 * m:3 * m] = derivatives[2] / length - p.eps * (1.0 - np.exp(u))
+        F[m - 1] = u[-1] + dQ
+        F[m] = v[0]
+        F[2 * m - 1] = derivatives[1, -1] / length - (dQ - p.dQc)
+        F[2 * m] = J[0] + V * np.exp(u[0])
+        F[-1] = J[-1]
+        return F
 
     def jacobian(self, z: Array) -> Array:
         """Analytic Jacobian ``dF/dz``, shape ``(size, size)``."""
@@ -199,64 +201,157 @@ class SteadySystem:
         stretch[0] = 1.0
         return _integration(self.mesh.n) * stretch[None, :]
 
-    def factorise(self, z: Array) -> FluxEliminated | None:
-        """LU factorisation of :meth:`jacobian` at ``z`` with the flux ``J`` eliminated.
+    @functools.cached_property
+    def _fixed_length_operators(self) -> _Operators:
+        """The :class:`_Operators` of a system whose length is not the unknown."""
+        return self._operators(self.length)
 
-        The flux rows couple ``J`` to ``u`` through a diagonal and to ``theta`` only, and ``J``
-        enters the other rows through a diagonal and the Stefan row ``J(l)``: the Schur
-        complement on ``(u, v, theta)`` costs ``O(n^2)`` given the constant inverse of the
-        flux operator, and its LU, of ``2 (n + 1) + 1`` unknowns, about a third of the full
-        one.  Returns None when the complement is singular.
-        """
-        K = self.jacobian(z)
+    def _operators(self, length: float) -> _Operators:
+        """Length-dependent blocks of the Jacobian shared by :meth:`factorise` and its solve."""
         m = self.mesh.n + 1
-        d = np.arange(m)
-        iJ = slice(2 * m, 3 * m)
-        length = self.split(z).length
+        D1 = self.mesh.Dy / length
         scale = np.full(m, length)
         scale[0] = 1.0
-        Kbb_inv = self._flux_operator_inverse * scale[None, :]
-        X = np.empty((m, 2 * m + 1))  # Kbb^-1 Kba: the u block is diagonal, the v block zero
-        X[:, :m] = Kbb_inv * K[2 * m + d, d][None, :]
-        X[:, m:2 * m] = 0.0
-        X[:, -1] = Kbb_inv @ K[iJ, -1]
-        coupling = np.concatenate([K[d, 2 * m + d], K[m + d, 2 * m + d]])  # Kab, diagonal
-        S = np.empty((2 * m + 1, 2 * m + 1))  # the rows and columns of (u, v, theta)
-        S[:-1, :-1], S[:-1, -1] = K[:2 * m, :2 * m], K[:2 * m, -1]
-        S[-1, :-1], S[-1, -1] = K[-1, :2 * m], K[-1, -1]
-        S[:m] -= coupling[:m, None] * X
-        S[m:2 * m] -= coupling[m:, None] * X
-        S[-1] -= K[-1, iJ] @ X
-        lu, piv, info = lapack.dgetrf(S, overwrite_a=True)
+        velocity_rows = (self.p.w / length**2) * self.mesh.Dyy
+        velocity_rows.flat[::m + 1] -= 1.0 + self.p.a
+        velocity_rows[0] = 0.0
+        velocity_rows[0, 0] = 1.0
+        velocity_rows[-1] = D1[-1]
+        lu, piv, info = lapack.dgetrf(velocity_rows, overwrite_a=True)
+        green = None
+        if info == 0:
+            inverse, info = lapack.dgetri(lu, piv, overwrite_lu=True)
+            green = inverse if info == 0 else None
+        return _Operators(D1, self._flux_operator_inverse * scale[None, :], green)
+
+    def factorise(self, z: Array) -> ReducedFactors | None:
+        """LU factorisation of :meth:`jacobian` at ``z`` after eliminating ``J`` and ``v``.
+
+        Two block eliminations, each through a bounded inverse, leave a dense system of the
+        ``n + 2`` unknowns ``(du, dtheta)`` instead of ``3 (n + 1) + 1``:
+
+        * the flux rows couple ``J`` to ``u`` through a diagonal and to ``theta`` only, and
+          their operator is ``diag(1, 1/l, ..., 1/l) M0`` with the constant inverse of ``M0``
+          (:attr:`_flux_operator_inverse`, an indefinite integral), so
+          ``dJ = y - X_u du - X_theta dtheta``;
+        * ``v`` enters the ``v`` rows through ``w D2 - (1 + a)`` with its two boundary rows,
+          the same at every iterate of a given length; with its inverse ``G`` (the Green's
+          operator of Eq. Model_final_sim_nd_1, kept in :class:`_Operators`)
+          ``dv = G (r_v - S_vu du - S_vtheta dtheta)``.
+
+        What remains are the ``u`` rows and the Stefan row; their matrix costs one product of
+        ``G`` with the ``n + 2`` columns of ``(S_vu, S_vtheta)``.  Returns None when it is
+        singular.
+        """
+        p, m = self.p, self.mesh.n + 1
+        f = self.split(z)
+        u, J, length = f.u, f.J, f.length
+        ops = (self._operators(length) if self.unknown is Unknown.LENGTH
+               else self._fixed_length_operators)
+        if ops.green is None:
+            return None
+        e_minus = np.exp(-u)
+        e_plus = np.exp(u)
+        Je = J * e_minus
+        source = p.eps * e_plus  # d(flux row)/du, a diagonal; its row 0 is J(0) + V rho(0)
+        source[0] = f.V * e_plus[0]
+        X_u = ops.flux_inverse * source[None, :]
+        u_theta, v_theta, J_theta = self._theta_column(f, ops, e_plus[0])
+        X_theta = ops.flux_inverse @ J_theta
+        flux_in_u = e_minus.copy()  # coefficient of J_i in the u rows (none in the tip row)
+        flux_in_u[-1] = 0.0
+        flux_in_v = e_minus.copy()  # and in the v rows (none in the two boundary rows)
+        flux_in_v[[0, -1]] = 0.0
+        S_v = np.empty((m, m + 1))  # the v rows' blocks of (du, dtheta)
+        np.multiply(-flux_in_v[:, None], X_u, out=S_v[:, :m])
+        inner = np.arange(1, m - 1)
+        S_v[inner, inner] -= Je[1:-1]
+        S_v[:, m] = v_theta - flux_in_v * X_theta
+        GS = ops.green @ S_v
+        M = np.empty((m + 1, m + 1))
+        M[:m - 1, :m] = (1 - p.w) * ops.D1[:-1] - flux_in_u[:-1, None] * X_u[:-1]
+        M[:m - 1, :m] += GS[:-1, :m]
+        diagonal = np.arange(m - 1)
+        M[diagonal, diagonal] -= Je[:-1]
+        M[:m - 1, m] = u_theta[:-1] - flux_in_u[:-1] * X_theta[:-1] + GS[:-1, m]
+        M[m - 1] = 0.0
+        M[m - 1, m - 1], M[m - 1, m] = 1.0, u_theta[-1]
+        M[m, :m], M[m, m] = -X_u[-1], -X_theta[-1]
+        lu, piv, info = lapack.dgetrf(M, overwrite_a=True)
         if info != 0:
             return None
-        return FluxEliminated(lu, piv, Kbb_inv, X, coupling, K[-1, iJ].copy(), m)
+        return ReducedFactors(lu, piv, ops, np.vstack([GS[:, :m], X_u]),
+                              np.concatenate([GS[:, m], X_theta]), flux_in_u, flux_in_v, m)
+
+    def _theta_column(self, f: Fields, ops: _Operators, rho_base: float
+                      ) -> tuple[Array, Array, Array]:
+        """Column ``dF/dtheta`` of :meth:`jacobian` split into its ``u``, ``v`` and ``J`` rows."""
+        m, w = self.mesh.n + 1, self.p.w
+        if self.unknown is Unknown.LENGTH:  # theta = log l: d/dtheta of D1 f is -D1 f
+            u_theta = -(1 - w) * (ops.D1 @ f.u)
+            u_theta[-1] = 0.0
+            v_theta = -2.0 * w * (self.mesh.Dyy @ f.v) / f.length**2
+            v_theta[0], v_theta[-1] = 0.0, -(ops.D1[-1] @ f.v)
+            J_theta = -(ops.D1 @ f.J)
+            J_theta[0] = 0.0
+        elif self.unknown is Unknown.VELOCITY:
+            u_theta, v_theta, J_theta = np.ones(m), np.ones(m), np.zeros(m)
+            u_theta[-1] = v_theta[0] = v_theta[-1] = 0.0
+            J_theta[0] = rho_base
+        else:
+            u_theta, v_theta, J_theta = np.zeros(m), np.zeros(m), np.zeros(m)
+            u_theta[-1], v_theta[-1] = 1.0, -1.0
+        return u_theta, v_theta, J_theta
 
 
 @dataclass(frozen=True)
-class FluxEliminated:
-    """Solver for ``K dz = r`` from :meth:`SteadySystem.factorise` (block elimination)."""
+class _Operators:
+    """Blocks of the Jacobian that depend on the length only.
+
+    ``D1 = Dy / l``; ``flux_inverse`` is the inverse of the flux rows' operator on ``J``;
+    ``green`` the inverse of the ``v`` rows' operator on ``v``, ``w D2 - (1 + a)`` with its
+    boundary rows ``v(0)`` and ``v'(l)`` (None when that operator is singular).
+    """
+
+    D1: Array
+    flux_inverse: Array
+    green: Array | None
+
+
+@dataclass(frozen=True)
+class ReducedFactors:
+    """Solver for ``K dz = r`` from :meth:`SteadySystem.factorise` (block elimination).
+
+    ``back`` stacks ``G S_vu`` and ``X_u``, the blocks giving ``dv`` and ``dJ`` from ``du``;
+    ``back_theta`` their coefficients of ``dtheta``.
+    """
 
     lu: Array
     piv: Array
-    Kbb_inv: Array
-    X: Array
-    coupling: Array
-    stefan: Array
+    ops: _Operators
+    back: Array
+    back_theta: Array
+    flux_in_u: Array
+    flux_in_v: Array
     m: int
 
     def solve(self, r: Array) -> Array:
         """``dz`` with ``K dz = r``."""
-        m = self.m
-        rb = r[2 * m:3 * m]
-        y = self.Kbb_inv @ rb
-        ra = np.concatenate([r[:2 * m] - self.coupling * np.concatenate([y, y]),
-                             [r[-1] - self.stefan @ y]])
-        da, _ = lapack.dgetrs(self.lu, self.piv, ra)
+        m, ops = self.m, self.ops
+        y = ops.flux_inverse @ r[2 * m:3 * m]
+        ru = r[:m] - self.flux_in_u * y
+        g = ops.green @ (r[m:2 * m] - self.flux_in_v * y)
+        b = np.empty(m + 1)
+        b[:m - 1] = ru[:-1] + g[:-1]
+        b[m - 1], b[m] = ru[-1], r[-1] - y[-1]
+        s, _ = lapack.dgetrs(self.lu, self.piv, b)
+        du, dtheta = s[:m], s[m]
+        t = self.back @ du + self.back_theta * dtheta
         dz = np.empty_like(r)
-        dz[:2 * m] = da[:-1]
-        dz[-1] = da[-1]
-        dz[2 * m:3 * m] = y - self.X @ da
+        dz[:m] = du
+        dz[m:2 * m] = g - t[:m]
+        dz[2 * m:3 * m] = y - t[m:]
+        dz[-1] = dtheta
         return dz
 
 
@@ -291,17 +386,28 @@ class DenseLU:
 
 
 @functools.cache
-def _controller() -> ThreadpoolController:
-    return ThreadpoolController()
+def _blas_libraries() -> tuple[LibController, ...]:
+    """The BLAS libraries loaded in this process (looked up once)."""
+    return tuple(ThreadpoolController().select(user_api="blas").lib_controllers)
 
 
-def single_threaded() -> contextlib.AbstractContextManager[object]:
+@contextlib.contextmanager
+def single_threaded() -> Iterator[None]:
     """Context in which BLAS runs on one thread.
 
     The dense systems here have a few hundred unknowns: a threaded LU is slower on them, and
-    much slower when the cores are shared.
+    much slower when the cores are shared.  Only libraries not already on one thread are
+    changed, and they get their thread count back on exit.
     """
-    return _controller().limit(limits=1, user_api="blas")
+    changed = [(lib, count) for lib in _blas_libraries()
+               if (count := lib.get_num_threads()) != 1]
+    for lib, _ in changed:
+        lib.set_num_threads(1)
+    try:
+        yield
+    finally:
+        for lib, count in changed:
+            lib.set_num_threads(count)
 
 
 @dataclass(frozen=True)
@@ -314,17 +420,19 @@ class NewtonResult(SolverResult):
     iterations: int
     residual: float
     step: float
+    #: the factorisation of the last Jacobian used (to start a neighbouring solve from)
+    factors: object | None = field(default=None, repr=False, compare=False)
 
 
 #: A reused factorisation is kept while each step shrinks the previous one by this factor.
 _CHORD_CONTRACTION = 0.1
-#: A chord step converges only far below ``tol``: its error is linear, not quadratic, in the
-#: step, so the iteration continues to the accuracy a full Newton step below ``tol`` gives.
+#: A chord iteration converges only far below ``tol``: its error is linear, not quadratic, in
+#: the step, so the iteration continues until the error it leaves is this fraction of ``tol``.
 _CHORD_MARGIN = 1e-3
 
 
 def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 40,
-           max_theta_step: float = math.inf) -> NewtonResult:
+           max_theta_step: float = math.inf, factors: object | None = None) -> NewtonResult:
     """Damped simplified Newton iteration on ``system`` from ``z0``.
 
     The LU factorisation of the Jacobian (:meth:`SteadySystem.factorise`, a dense LU for
@@ -333,20 +441,29 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
     Jacobian is refactorised at the current iterate and a full Newton step is taken.
     ``max_iter`` bounds the number of factorisations (``iterations`` counts every step).
 
-    Converged when a full Newton step, relative to ``1 + max|z|``, falls below ``tol`` (a
-    chord step below ``_CHORD_MARGIN * tol``, or below ``tol`` once the chord steps no
-    longer contract), or when a full Newton step has reached the round-off floor of the
-    collocation operators: below ``1e-6`` and no longer shrinking (the fast-converging steps
-    before it have settled the solution; the floor grows like ``n^4 / l^2``).  A full Newton
-    step is halved until the residual norm decreases (at most 30 times).
-    ``max_theta_step`` bounds the change of the scalar unknown per step.
+    Converged when a full Newton step, relative to ``1 + max|z|``, falls below ``tol``; after
+    a chord step of size ``s`` that contracted by ``c`` (the ratio to the step before it,
+    at most :data:`_CHORD_CONTRACTION`) when the error it leaves, ``c s / (1 - c)``, is below
+    ``_CHORD_MARGIN * tol`` (the stopping rule of simplified Newton in Hairer & Wanner,
+    *Solving Ordinary Differential Equations II*, Sec. IV.8), or when the step is below
+    ``tol`` once the chord steps no longer contract; or when a full Newton step has reached
+    the round-off floor of the collocation operators: below ``1e-6`` and no longer shrinking
+    (the fast-converging steps before it have settled the solution; the floor grows like
+    ``n^4 / l^2``).  A full Newton step is halved until the residual norm decreases (at most
+    30 times).  ``max_theta_step`` bounds the change of the scalar unknown per step.
+
+    ``factors`` (the :attr:`NewtonResult.factors` of a solve of a neighbouring system on the
+    same mesh, e.g. the previous point of a continuation) starts the iteration with chord
+    steps on that factorisation: they are kept only while they contract and lower the
+    residual, as above, and never declare convergence before two of them have measured the
+    contraction.
     """
     with single_threaded():
-        return _newton(system, z0, tol, max_iter, max_theta_step)
+        return _newton(system, z0, tol, max_iter, max_theta_step, factors)
 
 
 def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
-            max_theta_step: float) -> NewtonResult:
+            max_theta_step: float, start: object | None = None) -> NewtonResult:
     z = np.array(z0, dtype=float)
     with np.errstate(all="ignore"):
         F = system.residual(z)
@@ -355,7 +472,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
                             + " The initial iterate is not finite.", 0, fnorm, step)
-    factors: FluxEliminated | DenseLU | None = None
+    factors = start
     factorisations = steps = 0
     with np.errstate(all="ignore"):
         while factorisations < max_iter or factors is not None:
@@ -370,27 +487,35 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
                                         MESSAGES[Status.CONVERGENCE_FAILURE]
                                         + " The Jacobian is singular.", steps, fnorm, step)
             dz = factors.solve(-F)
-            if not np.all(np.isfinite(dz)):
+            size = float(np.max(np.abs(dz)))
+            if not math.isfinite(size):
                 if not fresh:
                     factors = None
                     continue
                 return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE], steps,
                                     fnorm, step)
             if abs(dz[-1]) > max_theta_step:
+                size *= max_theta_step / abs(dz[-1])
                 dz *= max_theta_step / abs(dz[-1])
-            size = float(np.max(np.abs(dz)) / (1.0 + np.max(np.abs(z))))
+            size /= 1.0 + float(np.max(np.abs(z)))
             if not fresh and size > _CHORD_CONTRACTION * step:
                 if step < tol:  # the round-off floor of the chord steps
                     return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
-                                        fnorm, step)
+                                        fnorm, step, factors)
                 factors = None  # the chord contracts too slowly: refactorise here
                 continue
             previous, step = step, size
-            converged = step < tol if fresh else step < _CHORD_MARGIN * tol
+            if fresh:
+                converged = step < tol
+            elif math.isfinite(previous):  # a chord step contracting by c leaves c / (1 - c)
+                ratio = step / previous
+                converged = step * ratio / (1.0 - ratio) < _CHORD_MARGIN * tol
+            else:  # the first step on a factorisation given by the caller: no contraction yet
+                converged = False
             if converged or (fresh and step < 1e-6 and step > 0.25 * previous):
                 z = z + dz
                 return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
-                                    float(np.linalg.norm(system.residual(z))), step)
+                                    float(np.linalg.norm(system.residual(z))), step, factors)
             if not fresh:
                 trial = z + dz
                 Ft = system.residual(trial)
@@ -511,7 +636,8 @@ def momentum_velocity(p: Dimensionless, mesh: ChebyshevMesh, length: float, u: A
     ``w v'' - a v = (1 - w) u'`` with ``v(0) = 0`` and ``v'(l) = Q - Qc``; a linear solve.
     """
     m = mesh.n + 1
-    A = p.w * mesh.Dyy / length**2 - p.a * np.eye(m)
+    A = (p.w / length**2) * mesh.Dyy
+    A.flat[::m + 1] -= p.a
     rhs = (1 - p.w) * (mesh.Dy @ u) / length
     A[0] = 0.0
     A[0, 0], rhs[0] = 1.0, 0.0
