@@ -81,6 +81,9 @@ def test_ctrl_c_ends_the_workers_and_records_only_finished_figures(tmp_path, sta
     monkeypatch.setattr(paper_comparison, "compare", interrupted)
     with pytest.raises(KeyboardInterrupt):
         reproduce(tmp_path, only=["slow", "fig3"], quick=True, workers=2)
+    deadline = time.monotonic() + 30  # the pool's own thread may still be reaping them
+    while multiprocessing.active_children() and time.monotonic() < deadline:
+        time.sleep(0.1)
     assert multiprocessing.active_children() == []
     figures = json.loads((tmp_path / "manifest.json").read_text())["figures"]
     assert "slow" not in figures and figures["fig3"]["files"] == ["fig3.png", "fig3.pdf"]

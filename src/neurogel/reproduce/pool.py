@@ -116,13 +116,19 @@ GRACE_SECONDS = 10.0
 
 def _end(pool: ProcessPoolExecutor) -> None:
     """Cancel the queued figures, tell the workers to end (SIGTERM: they unwind) and wait
-    for them, killing one that is still there after :data:`GRACE_SECONDS`."""
+    for them, killing one that is still there after :data:`GRACE_SECONDS`.
+
+    The wait is on the workers' sentinels: the pool's own thread reaps them meanwhile."""
+    from multiprocessing.connection import wait as wait_for
+
     processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for proc in processes:
         proc.terminate()
-    for proc in processes:
-        proc.join(GRACE_SECONDS)
-        if proc.is_alive():
-            proc.kill()
-            proc.join()
+    pending = {proc.sentinel: proc for proc in processes}
+    deadline = time.monotonic() + GRACE_SECONDS
+    while pending and (left := deadline - time.monotonic()) > 0:
+        for ready in wait_for(list(pending), left):
+            pending.pop(ready)  # type: ignore[call-overload]
+    for proc in pending.values():
+        proc.kill()
