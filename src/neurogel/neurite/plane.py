@@ -20,7 +20,6 @@ Examples
 from __future__ import annotations
 
 import math
-import tempfile
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -133,7 +132,7 @@ def sweep_plane(base: Dimensionless, x: tuple[str, Sequence[float] | np.ndarray]
     route : str
         ``"full"`` or ``"metamodel"``.
     store : Path, optional
-        Zarr store to create or resume (a temporary one, removed after, by default).
+        Zarr store to create or resume; by default the plane is kept in memory.
     workers : int, optional
         Local processes (default: all cores).
     scheduler, dask_workers : optional
@@ -156,8 +155,7 @@ def sweep_plane(base: Dimensionless, x: tuple[str, Sequence[float] | np.ndarray]
     if store is not None:
         run_sweep(grid, evaluator, store, **run)
         return open_dataset(store).load()
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "plane.zarr"
-        run_sweep(grid, evaluator, path, **run)
-        return open_dataset(path).load()
+    summary = run_sweep(grid, evaluator, None, **run)
+    assert summary.store is not None  # a store in memory is handed back in the summary
+    return summary.store.open_dataset()
 
