@@ -190,14 +190,26 @@ DASK = ("--route", "full", "--executor", "dask", "--workers", "2", "--chunk-poin
 def test_ctrl_c_on_a_dask_local_cluster_prints_one_line(tmp_path):
     """Ctrl-C of a sweep on its own LocalCluster: the Dask workers and nannies printed
     KeyboardInterrupt tracebacks and warnings (cancelled tasks, workers killed)."""
+    import socket
+
     from neurogel.sweep import store_lock, summarize
 
+    # the usual dashboard port taken (another cluster running): still one line, no warning
+    busy = socket.socket()
+    try:
+        busy.bind(("", 8787))
+        busy.listen()
+    except OSError:
+        pass                                        # taken already: the same condition
     store = tmp_path / "d.zarr"
-    sweep = _sweep(store, *DASK, start_new_session=True)
-    processes = _descendants(sweep.pid, 3)      # the cluster's host and its two workers
-    _points_done(store)
-    assert sweep.poll() is None
-    _interrupt_and_expect_one_line(sweep, store)
+    try:
+        sweep = _sweep(store, *DASK, start_new_session=True)
+        processes = _descendants(sweep.pid, 3)  # the cluster's host and its two workers
+        _points_done(store)
+        assert sweep.poll() is None
+        _interrupt_and_expect_one_line(sweep, store)
+    finally:
+        busy.close()
     gone, alive = psutil.wait_procs(processes, timeout=15)
     assert not alive, f"left behind: {[p.pid for p in alive]}"
     summary = summarize(store)                  # what was finished is kept, to be resumed

@@ -157,7 +157,8 @@ def serve(parent: int, n_workers: int) -> None:
     from distributed import LocalCluster
 
     with LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster:
+                      dashboard_address=":0") as cluster:
+        # ":0", a free port: None still takes 8787 and warns on stderr when it is in use
         report.write(f"{cluster.scheduler_address}\n")
         report.close()
         sys.stdin.buffer.read()
