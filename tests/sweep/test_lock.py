@@ -224,3 +224,21 @@ def test_dask_local_cluster_ends_when_the_sweep_is_killed(tmp_path):
     """``kill -9`` of a sweep leaves neither the cluster's host nor its Dask workers."""
     sweep = _sweep(tmp_path / "k.zarr", *DASK)
     _kill_and_expect_no_orphans(sweep, _descendants(sweep.pid, 3))
+
+
+def test_stopping_a_local_pool_ends_its_busy_workers():
+    """The workers are ended at once, not left to finish their block (``shutdown`` drops
+    the pool's reference to them, so they are taken first)."""
+    import time
+    from concurrent.futures import ProcessPoolExecutor
+
+    from neurogel.sweep.engine import _stop
+
+    pool = ProcessPoolExecutor(max_workers=1)
+    pool.submit(time.sleep, 60.0)
+    workers = list(pool._processes.values())
+    assert workers and all(p.is_alive() for p in workers)
+    _stop(pool)
+    for proc in workers:
+        proc.join(timeout=10.0)
+        assert not proc.is_alive()

@@ -236,9 +236,12 @@ def _pool(workers: int) -> ProcessPoolExecutor:
 
 
 def _stop(pool: ProcessPoolExecutor) -> None:
-    """Cancel the queued blocks and end the workers now (their blocks are not stored)."""
+    """Cancel the queued blocks and end the workers now (their blocks are not stored).
+
+    The workers are taken before ``shutdown``, which drops the pool's reference to them."""
+    workers = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
-    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+    for proc in workers:
         proc.terminate()
 
 
