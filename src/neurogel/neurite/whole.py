@@ -27,6 +27,7 @@ import math
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -72,7 +73,7 @@ def _failed(p: Dimensionless, Q_s: float, status: Status, message: str,
 
 
 def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
-                       Q_s: float | None = None) -> FullNeuriteResult:
+                       Q_s: float | None = None, row: Any = None) -> FullNeuriteResult:
     """Whole-neurite state from the full axoplasm model coupled to the growth cone.
 
     Parameters
@@ -84,6 +85,11 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
     Q_s : float, optional
         The full model's stalling threshold at ``p`` when already known (a sweep computes it
         once per row); computed here otherwise.
+    row : RowContinuation, optional
+        The wave branch of earlier solves with the same axoplasm groups (a plane's points
+        that differ in the growth cone only, :mod:`neurogel.sweep.continuation`): the
+        travelling waves of the coupling start from it (same answers to the solver's
+        tolerance, fewer factorisations).
 
     Returns
     -------
@@ -102,10 +108,10 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
     if not (math.isfinite(xtol) and xtol > 0):
         raise ParameterError(f"xtol must be a finite positive number, got {xtol!r}")
     if _SHARED is None:
-        return _solve(p, xtol, Q_s)
+        return _solve(p, xtol, Q_s, row)
     key = (p.replace(Q=0.0), xtol, Q_s)
     if key not in _SHARED:
-        _SHARED[key] = _solve(p, xtol, Q_s)
+        _SHARED[key] = _solve(p, xtol, Q_s, row)
     return _SHARED[key]
 
 
@@ -139,7 +145,8 @@ def shared_solves() -> Iterator[None]:
         _SHARED = outer
 
 
-def _solve(p: Dimensionless, xtol: float, Q_s: float | None) -> FullNeuriteResult:
+def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None
+           ) -> FullNeuriteResult:
     """:func:`solve_neurite_full` without the checks and the sharing."""
     from ..axoplasm import steady
 
@@ -162,7 +169,7 @@ def _solve(p: Dimensionless, xtol: float, Q_s: float | None) -> FullNeuriteResul
         return FullNeuriteResult(
             NeuriteState(state, float(r.length), 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"),
             Status.SUCCESS, ok)
-    return _motile(p, Q_s, xtol)
+    return _motile(p, Q_s, xtol, row)
 
 
 class _WaveFailure(Exception):
@@ -227,17 +234,22 @@ def coupling_root(f: Callable[[float], float], lo: float, f_lo: float, hi: float
     return float(root), bool(info.converged)
 
 
-def _motile(p: Dimensionless, Q_s: float, xtol: float) -> FullNeuriteResult:
+def _motile(p: Dimensionless, Q_s: float, xtol: float, row: Any = None) -> FullNeuriteResult:
     from ..axoplasm import steady
 
     count = [0]
 
     def mismatch(Q: float) -> float:
         count[0] += 1
-        r = steady.solve_travelling_wave(p.replace(Q=Q))
-        if int(r.status) < 0 or not math.isfinite(r.velocity):
-            raise _WaveFailure(int(r.status), str(r.message))
-        return growth_cone.velocity(p, Q) - float(r.velocity)
+        if row is not None:           # the wave continued from the branch of earlier solves
+            c = row.classify(p.replace(Q=Q), Q_s)
+            status, message, V = c.status, c.message, c.velocity
+        else:
+            r = steady.solve_travelling_wave(p.replace(Q=Q))
+            status, message, V = r.status, r.message, r.velocity
+        if int(status) < 0 or not math.isfinite(V):
+            raise _WaveFailure(int(status), str(message))
+        return growth_cone.velocity(p, Q) - float(V)
 
     Q_gc = p.Q_gc
     if Q_gc - Q_s <= xtol:
