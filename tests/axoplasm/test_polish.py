@@ -92,10 +92,10 @@ class _LinearStepper:
         self.A, self.z_star = A, z_star
         self.K = np.eye(A.shape[0])
 
-    def steady_step(self, z: np.ndarray, H: float) -> tuple[np.ndarray, np.ndarray, bool]:
+    def steady_step(self, z: np.ndarray, H: float) -> tuple[np.ndarray, bool]:
         f = self.A @ (z - self.z_star)
         self.K = np.eye(z.size) - H * self.A
-        return z + np.linalg.solve(self.K, H * f), f, True
+        return z + np.linalg.solve(self.K, H * f), True
 
     def shift_invert(self, x: np.ndarray) -> np.ndarray:
         return np.linalg.solve(self.K, x)

@@ -863,15 +863,14 @@ class CompiledStepper:
             self.cnt[C_RHS] += self.jac[0].shape[1] + 4
         return True
 
-    def steady_step(self, z: Array, H: float) -> tuple[Array, Array, bool]:
-        """One pseudo-transient Newton step towards a steady state: ``(z + dz, f(z), ok)``
+    def steady_step(self, z: Array, H: float) -> tuple[Array, bool]:
+        """One pseudo-transient Newton step towards a steady state: ``(z + dz, ok)``
         with ``(M - H J(z)) dz = H f(z)`` (see :mod:`neurogel.axoplasm.polish`)."""
         z = np.array(z, dtype=float)
-        f, dz = np.zeros(z.size), np.zeros(z.size)
+        work = [np.zeros(z.size) for _ in range(4)]     # f, dz and two scratch vectors
         ok = _steady_newton(z, H, self.disc.mass, self.geo, self.disc.N, self.per_cell,
-                            self.par, self.steady_jac, self.steady_lu, f, dz,
-                            np.zeros(z.size), np.zeros(z.size))
-        return z, f, bool(ok)
+                            self.par, self.steady_jac, self.steady_lu, *work)
+        return z, bool(ok)
 
     def shift_invert(self, x: Array) -> Array:
         """``(M - H J)^{-1} M x`` with the factors of the last :meth:`steady_step`."""

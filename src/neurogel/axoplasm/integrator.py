@@ -237,16 +237,16 @@ class ReferenceStepper:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         return consistent_state(self.disc, z)
 
-    def steady_step(self, z: Array, H: float) -> tuple[Array, Array, bool]:
-        """One pseudo-transient Newton step towards a steady state: ``(z + dz, f(z), ok)``
+    def steady_step(self, z: Array, H: float) -> tuple[Array, bool]:
+        """One pseudo-transient Newton step towards a steady state: ``(z + dz, ok)``
         with ``(M - H J(z)) dz = H f(z)`` (see :mod:`neurogel.axoplasm.polish`)."""
         f = self.disc.rhs(z)
         try:
             self._steady_lu = self.disc.newton_factor(self.disc.jacobian(z, f), H)
             dz = self._steady_lu.solve(H * f)
         except np.linalg.LinAlgError:
-            return z, f, False
-        return z + dz, f, bool(np.all(np.isfinite(dz)))
+            return z, False
+        return z + dz, bool(np.all(np.isfinite(dz)))
 
     def shift_invert(self, x: Array) -> Array:
         """``(M - H J)^{-1} M x`` with the factors of the last :meth:`steady_step`."""

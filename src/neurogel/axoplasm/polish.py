@@ -55,7 +55,7 @@ EIGEN_AGREEMENT = 1e-7
 class SteadyNewton(Protocol):
     """What a stepper offers for the polish (both steppers of the engine do)."""
 
-    def steady_step(self, z: Array, H: float) -> tuple[Array, Array, bool]: ...
+    def steady_step(self, z: Array, H: float) -> tuple[Array, bool]: ...
 
     def shift_invert(self, x: Array) -> Array: ...
 
@@ -87,7 +87,7 @@ def steady_newton(stepper: SteadyNewton, disc: BorderedBandModel, z: Array, H: f
     finite = np.isfinite(weights)
     zk = np.array(z, dtype=float)
     for _ in range(MAX_NEWTON):
-        znew, _, ok = stepper.steady_step(zk, H)
+        znew, ok = stepper.steady_step(zk, H)
         if not ok or disc.admissible(znew):
             return None
         step = float(np.max(np.abs(znew - zk)[finite] / weights[finite]))
@@ -123,10 +123,9 @@ def polish_static(stepper: SteadyNewton, disc: BorderedBandModel, z: Array, F: A
         return _refused(f"the run is not in its linear neighbourhood (misfit {misfit:.2g})",
                         -lam1)
     # 3. the eigenvalue of z* nearest zero is real and negative
+    generic = np.cos(np.arange(rows.size) * 2.399963)
     x = np.zeros(zk.size)
-    x[rows] = d * w
-    generic = np.cos(np.arange(rows.size) * 2.399963) * w
-    x[rows] += 1e-3 * np.linalg.norm(x[rows] / w) * generic / np.linalg.norm(generic / w)
+    x[rows] = (d + 1e-3 * np.linalg.norm(d) * generic / np.linalg.norm(generic)) * w
     lam_prev = math.nan
     for _ in range(INVERSE_ITERATIONS):
         y = stepper.shift_invert(x)

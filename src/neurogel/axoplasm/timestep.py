@@ -242,9 +242,8 @@ class _Run:
         self.monitor = StateMonitor(p, options.static_tol, options.motile_tol, self.interval,
                                     self.collapse, problem.rest_load)
         self.snapshots = Snapshots()
-        self.polishes = 0
-        self.polished: Array | None = None      # the steady state of a polished decision
-        self.polished_disc: Discretization | None = None    # and its discretisation
+        # the discretisation and steady state of a polished decision
+        self.polished: tuple[Discretization, Array] | None = None
         self.polish_backoff, self.next_polish = 4, 5
 
     def _polish_due(self, length: float) -> bool:
@@ -255,10 +254,8 @@ class _Run:
         mon = self.monitor
         if not (self.options.decide and self.options.polish and mon.static_possible):
             return False
-        if len(mon.times) < 5:
-            return False
         if len(mon.times) < self.next_polish or length <= 10.0 * self.collapse:
-            return False
+            return False                  # next_polish >= 5: four checks back exist
         v_now, v_before = mon.velocities[-1], mon.velocities[-5]
         if v_now == 0.0 or v_now * v_before <= 0.0 or abs(v_now) >= abs(v_before):
             return False
@@ -270,22 +267,20 @@ class _Run:
         (and a doubled backoff)."""
         out = polish_static(stepper, disc, stepper.z, stepper.F, stepper.h,
                             self.options.rtol, self.options.atol)
-        self.polishes += 1
-        z_star, remaining, on = out.z, out.remaining, disc
-        if out.accepted and not self.options.uniform:
+        z_star, remaining = out.z, out.remaining
+        if z_star is not None and not self.options.uniform:
             # the steady state on the mesh graded for its own length, so the length does not
             # depend on the mesh the run happened to be on
-            fine, z_fine = _regrid(disc, z_star, self.options)
-            weights = fine.error_weights(z_fine, self.options.rtol, self.options.atol)
-            found = steady_newton(make_stepper(fine, self.options), fine, z_fine,
+            disc, z_fine = _regrid(disc, z_star, self.options)
+            weights = disc.error_weights(z_fine, self.options.rtol, self.options.atol)
+            found = steady_newton(make_stepper(disc, self.options), disc, z_fine,
                                   H_GROWTH / abs(out.smallest), weights)
-            z_star, remaining, on = (None, math.nan, fine) if found is None else (
-                found[0], found[1], fine)
+            z_star, remaining = (None, math.nan) if found is None else found[:2]
         if z_star is None:
             self.polish_backoff *= 2
             self.next_polish = len(self.monitor.times) + self.polish_backoff
             return None
-        self.polished, self.polished_disc = z_star, on
+        self.polished = (disc, z_star)
         return Decision(State.STATIC, float(z_star[disc.il]), -out.smallest, remaining)
 
     def _save(self, t: float, disc: Discretization, z: Array, final: bool = False) -> None:
@@ -313,8 +308,7 @@ class _Run:
             velocity=(extra.get("velocity", float(z[disc.iV])) if status.success
                       else math.nan),  # a failed run has no velocity to report
             t_final=t, status=status, message=message,
-            residual=(steady_residual(self.polished_disc, self.polished)
-                      if self.polished is not None else
+            residual=(steady_residual(*self.polished) if self.polished is not None else
                       steady_residual(disc, z) if ok else math.nan),
             rate=extra.get("rate", math.nan), error=extra.get("error", math.nan),
             mass_error=abs(mass - self.mass0 - z[disc.iS]) / self.mass0 if ok else math.nan,
@@ -421,7 +415,8 @@ class _Run:
                 what = ("length" if decision.state is State.STATIC else "velocity")
                 error, detail = decision.remaining, ""
                 if self.polished is not None:
-                    extra["velocity"] = float(self.polished[disc.iV])
+                    steady_disc, z_star = self.polished
+                    extra["velocity"] = float(z_star[steady_disc.iV])
                     detail = ": polished to the steady state it approaches"
                 if decision.state is State.MOTILE:
                     spatial = spatial_error(problem, options, disc, z, decision.value)
