@@ -26,6 +26,28 @@ def _raise_on_fp_errors(request: pytest.FixtureRequest):
 
 
 @pytest.fixture
+def collocation_calls(monkeypatch: pytest.MonkeyPatch):
+    """Counts of the steady collocation's work: ``count("factorise", "residual")`` wraps
+    those methods of :class:`neurogel.axoplasm.collocation.SteadySystem` for the test and
+    returns the dict of their calls so far (cost counters, not timings)."""
+    from neurogel.axoplasm.collocation import SteadySystem
+
+    def count(*names: str) -> dict[str, int]:
+        calls = dict.fromkeys(names, 0)
+        for name in names:
+            method = getattr(SteadySystem, name)
+
+            def counted(self, z, method=method, name=name):
+                calls[name] += 1
+                return method(self, z)
+
+            monkeypatch.setattr(SteadySystem, name, counted)
+        return calls
+
+    return count
+
+
+@pytest.fixture
 def rng() -> np.random.Generator:
     """A seeded generator so that random tests are reproducible."""
     return np.random.default_rng(20161214)

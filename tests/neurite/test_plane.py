@@ -32,20 +32,13 @@ def test_plane_in_memory_equals_the_plane_of_a_zarr_store(tmp_path, route):
     assert set(memory.state.values.ravel()) >= {"collapse", "motile"}
 
 
-def test_points_sharing_an_axoplasm_continue_their_waves_to_the_same_states(monkeypatch):
+def test_points_sharing_an_axoplasm_continue_their_waves_to_the_same_states(
+        collocation_calls):
     """Along vp (the growth cone only) the points of a block share one wave branch: the same
     states and velocities as each point solved alone, with far fewer Newton residuals."""
-    from neurogel.axoplasm import collocation
     from neurogel.neurite.whole import solve_neurite_full
 
-    calls = {"residual": 0}
-    method = collocation.SteadySystem.residual
-
-    def counted(self, z):
-        calls["residual"] += 1
-        return method(self, z)
-
-    monkeypatch.setattr(collocation.SteadySystem, "residual", counted)
+    calls = collocation_calls("residual")
     vp, qc = np.linspace(0.0, 0.3, 49), np.array([0.3])
     plane = sweep_plane(PAPER_DEFAULTS, ("vp", vp), ("Qc", qc), "full", workers=1)
     shared = calls["residual"]

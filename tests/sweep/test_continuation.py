@@ -11,7 +11,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from neurogel.axoplasm import collocation
 from neurogel.parameters import Dimensionless
 from neurogel.results import State
 from neurogel.routes import get_route
@@ -90,19 +89,11 @@ def test_threshold_decided_states_agree_with_the_solves_at_the_boundaries():
     assert slow.state is State.MOTILE and 0 < slow.velocity < faster.velocity < 1e-2
 
 
-def test_a_continued_point_costs_one_factorisation_and_few_residuals(monkeypatch):
+def test_a_continued_point_costs_one_factorisation_and_few_residuals(collocation_calls):
     """Cost counters, not timings: over a row of 120 static and motile points the continued
     solves factorise the Jacobian at most 1.3 times per point and evaluate the residual at
     most 0.6 times as often as the points solved alone."""
-    calls = {"factorise": 0, "residual": 0}
-    for name in calls:
-        method = getattr(collocation.SteadySystem, name)
-
-        def counted(self, z, method=method, name=name):
-            calls[name] += 1
-            return method(self, z)
-
-        monkeypatch.setattr(collocation.SteadySystem, name, counted)
+    calls = collocation_calls("factorise", "residual")
     p = BASE.replace(eps=0.1)
     th = ROUTE.threshold(p)
     loads = [float(Q) for Q in np.linspace(0.0005, 0.06, 120)]
@@ -137,17 +128,10 @@ def test_a_full_sweep_equals_the_points_evaluated_one_by_one(tmp_path):
             assert float(point.Q_s) == th.Q_s
 
 
-def test_continued_waves_reuse_their_neighbours_factorisation(monkeypatch):
+def test_continued_waves_reuse_their_neighbours_factorisation(collocation_calls):
     """Along a motile stretch of a row the continued wave solves start from the previous
     point's factorisation (same mesh and domain): far fewer factorisations than points."""
-    calls = {"factorise": 0}
-    method = collocation.SteadySystem.factorise
-
-    def counted(self, z):
-        calls["factorise"] += 1
-        return method(self, z)
-
-    monkeypatch.setattr(collocation.SteadySystem, "factorise", counted)
+    calls = collocation_calls("factorise")
     p = BASE.replace(eps=0.1)
     th = ROUTE.threshold(p)
     loads = [float(Q) for Q in np.linspace(1.2 * th.Q_s, 2.0 * th.Q_s, 60)]
