@@ -855,12 +855,8 @@ class CompiledStepper:
             self.z = z
             return False
         # the Jacobian the consistent solve computed at the remapped state starts the run
-        reuse = self._jacobian_in_place
         self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h,
-                   jacobian=not reuse)
-        if reuse:                                  # counted as by _refresh
-            self.cnt[C_JACOBIANS] += 1
-            self.cnt[C_RHS] += self.jac[0].shape[1] + 4
+                   jacobian=not self._jacobian_in_place)
         return True
 
     def steady_step(self, z: Array, H: float) -> tuple[Array, bool]:
@@ -886,18 +882,21 @@ class CompiledStepper:
 
     def start(self, z: Array, F: Array, t: float, h: float, jacobian: bool = True) -> None:
         """Set the state, the stage derivative, the time and the next step size, and
-        compute the Jacobian at ``z`` (unless ``jacobian`` is False: the one in place is
-        used)."""
+        compute the Jacobian at ``z`` (unless ``jacobian`` is False: the one in place,
+        which :meth:`consistent` computed at the state it was given, is taken and counted as
+        if computed here)."""
         self.z, self.F = np.array(z, dtype=float), np.array(F, dtype=float)
         self.sc[S_T], self.sc[S_H] = t, h
         self.cnt[C_HISTORY] = 0
         if jacobian:
             _refresh(self.z, self.geo, self.disc.N, self.per_cell, self.par, self.jac,
                      self.sc, self.cnt, self.buf[2], self.buf[3], self.zp)
-        else:
+        else:                                      # state and counts as after _refresh
             self.sc[S_THETA] = 0.5
             self.cnt[C_JAC_FRESH] = 1
             self.cnt[C_LU_VALID] = 0
+            self.cnt[C_JACOBIANS] += 1
+            self.cnt[C_RHS] += self.jac[0].shape[1] + 4
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
                 l_high: float, h_min: float, h_max: float, fixed_step: float | None,

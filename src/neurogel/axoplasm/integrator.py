@@ -126,10 +126,12 @@ class ReferenceStepper:
         self.stats.rhs_evaluations += 1
         return self.disc.rhs(z)
 
-    def refresh_jacobian(self, y: Array, f: Array | None = None) -> None:
-        """Recompute ``J`` at ``y`` (and drop the LU)."""
+    def refresh_jacobian(self, y: Array, f: Array | None = None,
+                         computed: sparse.csc_matrix | None = None) -> None:
+        """Recompute ``J`` at ``y`` (and drop the LU); ``computed``: a Jacobian already
+        computed there (without ``f``), taken and counted as if computed here."""
         self._theta = 0.5
-        self.jac = self.disc.jacobian(y, f)
+        self.jac = self.disc.jacobian(y, f) if computed is None else computed
         self.stats.jacobians += 1
         self.stats.rhs_evaluations += self.disc.n_colors + (f is None)
         self.jac_fresh = True
@@ -226,12 +228,14 @@ class ReferenceStepper:
                            np.array([zk[d.iV] for zk in zs]))
 
     # ------------------------------------------------------------------ controller
-    def start(self, z: Array, F: Array, t: float, h: float) -> None:
+    def start(self, z: Array, F: Array, t: float, h: float,
+              jacobian: sparse.csc_matrix | None = None) -> None:
         """Set the state, its stage derivative, the time and the next step size; drop the
-        step history and compute the Jacobian at ``z``."""
+        step history and compute the Jacobian at ``z`` (or take ``jacobian``, see
+        :meth:`refresh_jacobian`)."""
         self.z, self.F, self.t, self.h = z, F, t, h
         self._history = None
-        self.refresh_jacobian(z)
+        self.refresh_jacobian(z, computed=jacobian)
 
     def consistent(self, z: Array) -> tuple[Array, bool]:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
@@ -264,11 +268,7 @@ class ReferenceStepper:
             self.z = z
             return False
         # the Jacobian at the remapped state (that the consistent solve used) starts the run
-        self.z, self.F, self.h = z, np.where(disc.differential, disc.rhs(z), 0.0), self.h
-        self._history = None
-        self._theta, self.jac, self.jac_fresh, self._lu = 0.5, jac, True, None
-        self.stats.jacobians += 1
-        self.stats.rhs_evaluations += disc.n_colors + 1
+        self.start(z, np.where(disc.differential, disc.rhs(z), 0.0), self.t, self.h, jac)
         return True
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
