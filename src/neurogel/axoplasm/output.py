@@ -133,12 +133,11 @@ class SimulationResult(SolverResult):
         dims.update({k: ("time", "cell") for k in _CELL_FIELDS})
         # the decided value: a static state's limit (the polished steady state) or a motile
         # state's converged velocity, which the saved fields approach but need not reach
-        decided = {State.STATIC: "decided_length", State.MOTILE: "decided_velocity"}
-        name = decided.get(self.state)
-        if name is not None:
-            fields[name] = np.float64(self.length if name == "decided_length"
-                                      else self.velocity)
-            dims[name] = ()
+        decided = {State.STATIC: ("decided_length", self.length),
+                   State.MOTILE: ("decided_velocity", self.velocity)}.get(self.state)
+        if decided is not None:
+            name, value = decided
+            fields[name], dims[name] = np.float64(value), ()
         scales = None
         if physical:
             from ..physical import Scales

@@ -75,23 +75,23 @@ class NeuriteStates:
         """None beyond the route."""
         return {}
 
-    def _point(self, p: Dimensionless, thresholds: dict[tuple[float, ...], float],
-               rows: dict[tuple[float, ...], Any]) -> tuple[Any, Status, str]:
+    def _point(self, p: Dimensionless, axoplasms: dict[tuple[float, ...], tuple[float, Any]]
+               ) -> tuple[Any, Status, str]:
         if self.route == "metamodel":
             return neurite_state_metamodel(p), Status.SUCCESS, MESSAGES[Status.SUCCESS]
         from ..routes import full_row, full_threshold
         from ..sweep.methods import threshold_key
         from .whole import solve_neurite_full
 
-        key = threshold_key(p)
-        if key not in thresholds:
-            th = full_threshold(p)
-            thresholds[key] = th.Q_s if th.status.success else math.nan
-            rows[key] = full_row()
-        q_s = thresholds[key]
         # points of the block with the same axoplasm (they differ in the growth cone) share
-        # one wave branch: the coupling's waves start from the solutions before them
-        r = solve_neurite_full(p, Q_s=q_s if math.isfinite(q_s) else None, row=rows[key])
+        # its threshold and one wave branch: the coupling's waves start from the solutions
+        # before them
+        key = threshold_key(p)
+        if key not in axoplasms:
+            th = full_threshold(p)
+            axoplasms[key] = (th.Q_s if th.status.success else math.nan, full_row())
+        q_s, row = axoplasms[key]
+        r = solve_neurite_full(p, Q_s=q_s if math.isfinite(q_s) else None, row=row)
         return r.state, r.status, r.message
 
     def evaluate(self, block: Any) -> dict[str, np.ndarray]:
@@ -101,12 +101,11 @@ class NeuriteStates:
                for name, (dtype, _, _) in VARIABLES.items()}
         indices = list(np.ndindex(*shape))
         points = [block.params(ix) for ix in indices]
-        thresholds: dict[tuple[float, ...], float] = {}
-        rows: dict[tuple[float, ...], Any] = {}
+        axoplasms: dict[tuple[float, ...], tuple[float, Any]] = {}
         for ix, p in zip(indices, points, strict=True):
             t0 = time.perf_counter()
             try:
-                st, status, message = self._point(p, thresholds, rows)
+                st, status, message = self._point(p, axoplasms)
                 values = (st.state.value, st.length, st.velocity, st.Q_mu, st.Q_s, st.Q_gc)
             except Exception as exc:  # a solver bug must not take the sweep down: record it
                 status, message = (Status.CONVERGENCE_FAILURE,
