@@ -236,9 +236,10 @@ def test_stopping_a_local_pool_ends_its_busy_workers():
 
     pool = ProcessPoolExecutor(max_workers=1)
     pool.submit(time.sleep, 60.0)
-    workers = list(pool._processes.values())
-    assert workers and all(p.is_alive() for p in workers)
+    # psutil, not Process.is_alive: the pool's own thread may reap a worker first, and
+    # multiprocessing then never learns that it ended
+    workers = [psutil.Process(p.pid) for p in pool._processes.values()]
+    assert workers and all(p.is_running() for p in workers)
     _stop(pool)
-    for proc in workers:
-        proc.join(timeout=10.0)
-        assert not proc.is_alive()
+    gone, alive = psutil.wait_procs(workers, timeout=10.0)
+    assert not alive, f"left behind: {[p.pid for p in alive]}"
