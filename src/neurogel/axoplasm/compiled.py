@@ -174,7 +174,8 @@ def _rms_norm(x: Array, wgt: Array, mass: Array, n: int, p: int, differential: b
               ) -> float:
     """:func:`neurogel.axoplasm.integrator.rms_norm`: the root mean square over the cells of
     the largest ``|x_k| / w_k`` of each cell's unknowns, and over the border unknowns of
-    finite weight (only the differential rows when ``differential``)."""
+    finite weight (only the differential rows when ``differential``, an ``np.bool_`` in the
+    compiled callers, as ``algebraic`` of :func:`_factor`)."""
     total = 0.0
     count = 0
     for i in range(n):
@@ -233,7 +234,8 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
     JC[:, :] = 0.0
     JD[:, :] = 0.0
     for color in range(colours):                 # the band columns
-        zp[:] = z
+        for k in range(size):
+            zp[k] = z[k]
         for j in range(color, m, colours):
             zp[j] += delta[j]
         _residual(zp, geo, n, p, par, work)
@@ -244,7 +246,8 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
             if j % colours == color:
                 JC[1, j] = (work[m + 1] - f0[m + 1]) / delta[j]
     for col in (m, m + 1, m + 3):               # l, V and Q, one column each
-        zp[:] = z
+        for k in range(size):
+            zp[k] = z[k]
         zp[col] += delta[col]
         _residual(zp, geo, n, p, par, work)
         bc = col - m
@@ -388,7 +391,10 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, 
             algebraic: bool) -> bool:
     """Bordered banded LU (:class:`neurogel.axoplasm.linalg.BorderedLU`) of ``M - hd J``, or
     with ``algebraic`` of ``J`` with the differential rows replaced by unit rows (Newton on
-    the algebraic unknowns alone); False when it is singular or not finite."""
+    the algebraic unknowns alone); False when it is singular or not finite.
+
+    Compiled callers pass ``algebraic`` as ``np.bool_``: a literal ``True`` or ``False``
+    would compile this function once for each value."""
     m = Jb.shape[0]
     kl = (Jb.shape[1] - 1) // 2
     nb = JD.shape[0]
@@ -481,7 +487,8 @@ def _consistent(z: Array, mass: Array, geo: Array, n: int, p: int, par: Array, j
             return 2 if s_prev == math.inf else 1
         if refresh:
             _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
-            if not _factor(Jb, JB, JC, JD, 1.0, mass, p, Wm, Lm, piv, C, AinvB, Sinv, True):
+            if not _factor(Jb, JB, JC, JD, 1.0, mass, p, Wm, Lm, piv, C, AinvB, Sinv,
+                           np.bool_(True)):
                 return 0
         for k in range(size):
             if mass[k] > 0.0:
@@ -509,38 +516,6 @@ def _consistent(z: Array, mass: Array, geo: Array, n: int, p: int, par: Array, j
     return 1 if f_max < 1e-9 else 0
 
 
-@numba.njit(cache=True)
-def _steady_newton(z: Array, H: float, mass: Array, geo: Array, n: int, p: int, par: Array,
-                   jac: tuple, lu: tuple, f: Array, dz: Array, work: Array, zp: Array) -> bool:
-    """One pseudo-transient Newton step towards a steady state, in place on ``z``: with a
-    fresh Jacobian ``J`` at ``z``, ``(M - H J) dz = H f(z)``, ``z += dz`` (``f`` holds
-    ``f(z)`` before the step, ``dz`` the step); False when ``M - H J`` is singular or a
-    value is not finite."""
-    Jb, JB, JC, JD = jac
-    Wm, Lm, piv, C, AinvB, Sinv = lu
-    _residual(z, geo, n, p, par, f)
-    _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
-    if not _factor(Jb, JB, JC, JD, H, mass, p, Wm, Lm, piv, C, AinvB, Sinv, False):
-        return False
-    for k in range(z.size):
-        work[k] = H * f[k]
-    _solve(Wm, Lm, piv, C, AinvB, Sinv, p, work, dz)
-    for k in range(z.size):
-        if not math.isfinite(dz[k]):
-            return False
-        z[k] += dz[k]
-    return True
-
-
-@numba.njit(cache=True)
-def _shift_invert(x: Array, mass: Array, p: int, lu: tuple, out: Array) -> None:
-    """``out = (M - H J)^{-1} M x`` with the factors of the last :func:`_steady_newton`."""
-    Wm, Lm, piv, C, AinvB, Sinv = lu
-    for k in range(x.size):
-        x[k] *= mass[k]
-    _solve(Wm, Lm, piv, C, AinvB, Sinv, p, x, out)
-
-
 # ---------------------------------------------------------------------- one step
 @numba.njit(cache=True)
 def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: Array,
@@ -565,7 +540,7 @@ def _solve_stage(z: Array, psi: Array, hg: float, wgt: Array, mass: Array, geo: 
         for k in range(size):
             dz[k] = -dz[k]
             z[k] += dz[k]
-        norm = _rms_norm(dz, wgt, mass, n, p, False)
+        norm = _rms_norm(dz, wgt, mass, n, p, np.bool_(False))
         if not math.isfinite(norm):
             return _NONFINITE, rate
         if it > 0:
@@ -605,7 +580,8 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
     hg = h * gamma
     _weights(y, n, p, rtol, atol, layer, wgt)
     if cnt[C_LU_VALID] == 0 or sc[S_LU_H] != h:
-        if not _factor(Jb, JB, JC, JD, hg, mass, p, Wm, Lm, piv, C, AinvB, Sinv, False):
+        if not _factor(Jb, JB, JC, JD, hg, mass, p, Wm, Lm, piv, C, AinvB, Sinv,
+                       np.bool_(False)):
             cnt[C_LU_VALID] = 0
             return False, _NEWTON, math.inf, 0.0    # a singular Newton matrix: smaller h
         cnt[C_FACTORIZATIONS] += 1
@@ -677,7 +653,7 @@ def _attempt(y: Array, F1: Array, h: float, out_y: Array, out_F: Array, stage: A
     filtered = dz
     _solve(Wm, Lm, piv, C, AinvB, Sinv, p, f, filtered)
     _weights(out_y, n, p, rtol, atol, layer, wgt)
-    error = _rms_norm(filtered, wgt, mass, n, p, True)
+    error = _rms_norm(filtered, wgt, mass, n, p, np.bool_(True))
     if not math.isfinite(error):
         return False, _NONFINITE, math.inf, rate
     return error <= 1.0, _OK if error <= 1.0 else _ERROR, error, rate
@@ -861,18 +837,31 @@ class CompiledStepper:
 
     def steady_step(self, z: Array, H: float) -> tuple[Array, bool]:
         """One pseudo-transient Newton step towards a steady state: ``(z + dz, ok)``
-        with ``(M - H J(z)) dz = H f(z)`` (see :mod:`neurogel.axoplasm.polish`)."""
+        with ``(M - H J(z)) dz = H f(z)`` and a fresh Jacobian ``J`` at ``z`` (see
+        :mod:`neurogel.axoplasm.polish`); ``ok`` is False when ``M - H J`` is singular or
+        ``dz`` is not finite.
+
+        Composed here of the compiled residual, Jacobian, factorisation and solve: a polish
+        takes a few steps, while a compiled function of its own would compile all four once
+        more (their code is optimised again in every compiled caller) after a fresh install.
+        """
         z = np.array(z, dtype=float)
-        work = [np.zeros(z.size) for _ in range(4)]     # f, dz and two scratch vectors
-        ok = _steady_newton(z, H, self.disc.mass, self.geo, self.disc.N, self.per_cell,
-                            self.par, self.steady_jac, self.steady_lu, *work)
-        return z, bool(ok)
+        n, p = self.disc.N, self.per_cell
+        f, work, zp, dz = (np.zeros(z.size) for _ in range(4))
+        _residual(z, self.geo, n, p, self.par, f)
+        _jacobian(z, f, self.geo, n, p, self.par, *self.steady_jac, work, zp)
+        if not _factor(*self.steady_jac, H, self.disc.mass, p, *self.steady_lu, False):
+            return z, False
+        _solve(*self.steady_lu, p, H * f, dz)
+        if not np.all(np.isfinite(dz)):
+            return z, False
+        return z + dz, True
 
     def shift_invert(self, x: Array) -> Array:
         """``(M - H J)^{-1} M x`` with the factors of the last :meth:`steady_step`."""
         out = np.zeros(x.size)
-        _shift_invert(np.array(x, dtype=float), self.disc.mass, self.per_cell,
-                      self.steady_lu, out)
+        _solve(*self.steady_lu, self.per_cell, np.asarray(x, dtype=float) * self.disc.mass,
+               out)
         return out
 
     @property
