@@ -11,6 +11,12 @@ processes on two cores.  The workers are bound to the calling process
 (:func:`neurogel.sweep.lifecycle.bind_to_parent`): they ignore Ctrl-C, which the caller
 handles by ending them, and end when it dies.  A worker told to end (SIGTERM) unwinds its
 figure, so the temporary sweep stores it made are removed.
+
+The compiled time solver is compiled once (:func:`submit_figures`): the figures that run it
+(:attr:`~neurogel.reproduce.figures.registry.FigureSpec.kernels`) are queued after the
+calling process has compiled its kernels, or loaded them from numba's cache, while the
+workers draw the other figures; a worker then loads the kernels from the cache.  Without
+this, on a fresh install two or three processes would compile the same kernels at once.
 """
 
 from __future__ import annotations
@@ -18,14 +24,14 @@ from __future__ import annotations
 import os
 import signal
 import time
-from collections.abc import Iterator
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import FrameType
 
-__all__ = ["Drawn", "draw", "figure_pool", "sweep_workers"]
+__all__ = ["Drawn", "draw", "figure_pool", "submit_figures", "sweep_workers"]
 
 _IN_WORKER = False
 
@@ -68,6 +74,35 @@ def draw(name: str, quick: bool, out: Path) -> Drawn:
         return Drawn(name, error=f"{type(exc).__name__}: {exc}",
                      seconds=round(time.perf_counter() - t0, 3))
     return Drawn(name, [p.name for p in paths], seconds=round(time.perf_counter() - t0, 3))
+
+
+def submit_figures(pool: ProcessPoolExecutor, names: Sequence[str], quick: bool, out: Path,
+                   done: Callable[[str, Future[Drawn]], object]) -> list[Future[Drawn]]:
+    """Queue :func:`draw` of each of ``names`` on ``pool``; the futures, in that order.
+
+    The figures that need the compiled time solver are queued last, after this process has
+    compiled the kernels or loaded them from numba's cache
+    (:func:`neurogel.axoplasm.timestep.warm_up`), while the workers draw the others; each
+    queue keeps the order of ``names``.  ``done(name, future)`` is attached to each future
+    as it is queued.
+    """
+    from .figures import FIGURES
+
+    futures: dict[str, Future[Drawn]] = {}
+
+    def queue(batch: list[str]) -> None:
+        for name in batch:
+            futures[name] = pool.submit(draw, name, quick, out)
+            futures[name].add_done_callback(lambda fut, name=name: done(name, fut))
+
+    queue([n for n in names if not FIGURES[n].kernels])
+    compiled = [n for n in names if FIGURES[n].kernels]
+    if compiled:
+        from ..axoplasm.timestep import warm_up
+
+        warm_up()
+        queue(compiled)
+    return [futures[n] for n in names]
 
 
 def _unwind(signum: int, frame: FrameType | None) -> None:

@@ -5,8 +5,9 @@ the run recorded in ``manifest.json`` is reused unless ``force`` is set, and so 
 comparison table and the report's drug section while the source is unchanged; a figure that fails
 is recorded with its error and does not stop the others.  The figures are drawn on a pool of
 processes (:mod:`neurogel.reproduce.pool`), the costliest first, while this process computes
-the table and the drug section; each figure is recorded in the manifest as soon as it is done,
-so an interrupted run resumes with the figures still missing.
+the table and the drug section (first compiling the time solver's kernels when a figure needs
+them: that figure is drawn once they are compiled); each figure is recorded in the manifest as
+soon as it is done, so an interrupted run resumes with the figures still missing.
 """
 
 from __future__ import annotations
@@ -79,7 +80,7 @@ def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
     from . import manifest as mf
     from .figures import FIGURES
     from .paper_comparison import Comparison, compare, row_keys
-    from .pool import Drawn, draw, figure_pool
+    from .pool import Drawn, draw, figure_pool, submit_figures
     from .report import find_errata, write_report
 
     names = list(only) if only else list(FIGURES)
@@ -171,9 +172,8 @@ def reproduce(out: Path, only: Sequence[str] | None = None, quick: bool = False,
         # pool joins that thread, so every figure is recorded after it
         with figure_pool(n_proc) as pool:
             try:
-                futures = [pool.submit(draw, name, quick, out) for name in todo]
-                for name, fut in zip(todo, futures, strict=True):
-                    fut.add_done_callback(lambda f, name=name: record(_outcome(f, name)))
+                futures = submit_figures(pool, todo, quick, out,
+                                         lambda name, f: record(_outcome(f, name)))
                 table()
                 wait(futures)
             except BaseException:

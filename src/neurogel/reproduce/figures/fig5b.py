@@ -40,7 +40,7 @@ def phase_runs(n_cells: int) -> dict[str, SimulationResult]:
     return out
 
 
-@register("fig5b", CAPTION, cost=1.5)
+@register("fig5b", CAPTION, cost=1.5, kernels=True)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 5(b) from the final saved state of each run."""
     runs = phase_runs(48 if quick else 200)

@@ -68,7 +68,7 @@ def draw_pattern(ax: Axes, motors: MotorParameters, length: float, n_cells: int)
     return ax
 
 
-@register("fig_motors", CAPTION, cost=2)
+@register("fig_motors", CAPTION, cost=2, kernels=True)
 def make(quick: bool = False) -> Figure:
     """Draw panels (a)-(c) from closed forms and the dispersion relation, (d) from a run."""
     p = Dimensionless()

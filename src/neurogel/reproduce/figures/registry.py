@@ -19,12 +19,16 @@ class FigureSpec:
     (used by the tests and by ``neurogel reproduce --quick``).  ``cost`` is a rough
     estimate of the seconds of one core it takes at full resolution: ``neurogel reproduce``
     draws the costliest first when no earlier run timed them (:mod:`neurogel.reproduce.run`).
+    ``kernels`` marks a figure that runs the compiled time solver
+    (:mod:`neurogel.axoplasm.compiled`): on a pool, it is drawn once the calling process has
+    compiled the kernels or loaded them from numba's cache (:mod:`neurogel.reproduce.pool`).
     """
 
     name: str
     caption: str
     make: Callable[[bool], Figure]
     cost: float = 1.0
+    kernels: bool = False
 
 
 FIGURES: dict[str, FigureSpec] = {}
@@ -33,15 +37,15 @@ FIGURES: dict[str, FigureSpec] = {}
 FigureMaker = Callable[[bool], Figure]
 
 
-def register(name: str, caption: str, cost: float = 1.0
+def register(name: str, caption: str, cost: float = 1.0, kernels: bool = False
              ) -> Callable[[FigureMaker], FigureMaker]:
-    """Decorator adding a figure function to :data:`FIGURES` under ``name`` (``cost``: see
-    :class:`FigureSpec`)."""
+    """Decorator adding a figure function to :data:`FIGURES` under ``name`` (``cost`` and
+    ``kernels``: see :class:`FigureSpec`)."""
 
     def deco(func: FigureMaker) -> FigureMaker:
         if name in FIGURES:
             raise ValueError(f"figure {name!r} registered twice")
-        FIGURES[name] = FigureSpec(name, caption, func, cost)
+        FIGURES[name] = FigureSpec(name, caption, func, cost, kernels)
         return func
 
     return deco
