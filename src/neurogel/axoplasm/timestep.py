@@ -480,12 +480,14 @@ def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discre
 
 
 def warm_up() -> SimulationResult:
-    """Compile the engine's numba kernels (step loop, consistent solve, polish, residuals;
-    the motor model runs on the same compiled functions) by a small static run.
+    """Compile the engine's numba kernels (step loop, consistent solve, residuals, Jacobian,
+    factorisation and solve, which the polish also uses; the motor model runs on the same
+    compiled functions) by a small static run.
 
-    After a fresh install the first compilation takes ~15-20 s of CPU and its result is
-    cached on disk; a program that will run time-dependent solves in several processes calls
-    this once first, so that they load the cache instead of compiling in parallel.
+    After a fresh install the first compilation takes ~12 s of CPU and its result is cached
+    on disk; a program that will run time-dependent solves in several processes calls this
+    once first, so that they load the cache instead of compiling in parallel (as
+    ``neurogel reproduce`` does: :func:`neurogel.reproduce.pool.submit_figures`).
     """
     p = Dimensionless(eps=1.0, a=0.1, w=0.1, Qc=0.3, Qmu=0.0, Q=0.012)
     return simulate(AxoplasmProblem(p, l0=1.0, t_end=200.0), n_cells=16, n_saves=2)
