@@ -17,7 +17,9 @@ It reports
   table, the drug section, the report) in fresh processes, drawn one after the other
   (``--workers 1``, the baseline), on the pool of processes (the default), and on the pool
   with an empty numba cache (a fresh install's first compilation included); for each the
-  wall and CPU time, the peak memory of a process and each figure's drawing time;
+  wall and CPU time, the peak memory of a process and each figure's drawing time; and that
+  first compilation alone (``neurogel.axoplasm.timestep.warm_up`` in a fresh process with an
+  empty cache, then again with the cache it wrote);
 * with ``--parts``: each figure drawn alone in this process at full resolution (its sweeps on
   every core), each statement of the table and the drug section, one after the other.
 
@@ -82,6 +84,21 @@ def _full_run(label: str, extra: list[str], numba_cache: str | None) -> float:
     return wall
 
 
+def _compilation(numba_cache: str) -> None:
+    """``warm_up()`` in a fresh process with the numba cache ``numba_cache``: wall and CPU."""
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", NUMBA_CACHE_DIR=numba_cache)
+    for label in ("empty numba cache", "the cache it wrote"):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "from neurogel.axoplasm.timestep import warm_up; "
+                        "warm_up()"], env=env, check=True)
+        wall = time.perf_counter() - t0
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        print(f"time solver's kernels (warm_up, a fresh process), {label}: {wall:5.1f} s "
+              f"wall, {cpu:5.1f} s CPU")
+
+
 def _table_parts() -> None:
     """The table's statements and the drug section, timed afresh in this process."""
     from neurogel.reproduce.paper_comparison.trends import drug_report
@@ -119,6 +136,8 @@ def full() -> None:
     _full_run("warm cache, figures on the pool of processes (default)", [], None)
     with tempfile.TemporaryDirectory() as cache:
         _full_run("empty numba cache (a fresh install: first compilation), pool", [], cache)
+    with tempfile.TemporaryDirectory() as cache:
+        _compilation(cache)
     _table_parts()
 
 
