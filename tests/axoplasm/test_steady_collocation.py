@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from neurogel.axoplasm.collocation import (
 )
 from neurogel.axoplasm.mesh import ChebyshevMesh, chebyshev_matrix
 from neurogel.parameters import Dimensionless
+from neurogel.results import Status
 
 
 @pytest.mark.parametrize("beta", [0.0, 3.0, 9.0])
@@ -83,6 +85,18 @@ def test_overflowing_iterate_gives_a_non_finite_residual_not_an_exception():
     with np.errstate(all="ignore"):
         F = system.residual(z)
     assert not np.all(np.isfinite(F))
+
+
+def test_newton_from_an_iterate_whose_residual_norm_overflows_warns_of_nothing():
+    """Finite residual entries near 1e173 square to infinity: a status, not a numpy warning."""
+    p = Dimensionless(eps=0.05, Q=0.04)
+    system = SteadySystem(p, ChebyshevMesh(12, 1.0), Unknown.VELOCITY, length=5.0)
+    z = np.zeros(system.size)
+    z[0], z[-1] = 400.0, 0.5
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = newton(system, z, max_iter=3)
+    assert r.status is Status.NON_FINITE and "initial iterate" in r.message
 
 
 def test_newton_reports_failure_as_a_status():

@@ -467,11 +467,11 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
     z = np.array(z0, dtype=float)
     with np.errstate(all="ignore"):
         F = system.residual(z)
-    fnorm = float(np.linalg.norm(F))
+        fnorm = float(np.linalg.norm(F))  # inf, not a warning, when an entry overflows
     step, previous = math.inf, math.inf
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
-                            + " The initial iterate is not finite.", 0, fnorm, step)
+                            + " The residual at the initial iterate is not finite.", 0, fnorm, step)
     factors = start
     factorisations = steps = 0
     with np.errstate(all="ignore"):
