@@ -95,3 +95,27 @@ def test_an_empty_physical_table_is_the_default(tmp_path):
     toml = tmp_path / "empty.toml"
     toml.write_text("[physical]\n")
     assert _cli("--params", str(toml)) == _cli()
+
+
+def test_every_entry_point_blocks_a_new_store_alike():
+    """The sweep command, the sweep engine and the uncertainty samples default to one block
+    size, :data:`neurogel.limits.CHUNK_POINTS` (the store re-exports it)."""
+    import importlib
+    import inspect
+
+    from neurogel.cli.sweep import phase_diagram, sweep
+    from neurogel.limits import CHUNK_POINTS
+    from neurogel.sweep import engine, store
+
+    execute, propagate, sensitivity = (importlib.import_module(f"neurogel.uq.{name}")
+                                       for name in ("execute", "propagate", "sensitivity"))
+    assert store.CHUNK_POINTS is CHUNK_POINTS
+    defaults = {
+        "run_sweep": inspect.signature(engine.run_sweep).parameters["chunk_points"].default,
+        "sweep": inspect.signature(sweep).parameters["chunk_points"].default,
+        "phase-diagram": inspect.signature(phase_diagram).parameters["chunk_points"].default,
+        "uq evaluate": inspect.signature(execute.evaluate).parameters["chunk_size"].default,
+        "uq propagate": inspect.signature(propagate.propagate).parameters["chunk_size"].default,
+        "sobol": inspect.signature(sensitivity.sobol_indices).parameters["chunk_size"].default,
+    }
+    assert defaults == dict.fromkeys(defaults, CHUNK_POINTS)

@@ -26,8 +26,17 @@ import re
 
 from .parameters import ParameterError
 
-__all__ = ["DEFAULT_FRACTION", "ENV_VAR", "check_memory", "collocation_bytes", "format_bytes",
-           "memory_limit", "parse_bytes", "sample_bytes", "simulation_bytes", "sweep_bytes"]
+__all__ = ["CHUNK_POINTS", "DEFAULT_FRACTION", "ENV_VAR", "check_memory", "collocation_bytes",
+           "format_bytes", "memory_limit", "parse_bytes", "sample_bytes", "simulation_bytes",
+           "sweep_bytes"]
+
+#: Target number of points of a block of a new sweep store (the sweep engine, the
+#: ``sweep`` command and the uncertainty samples use it).  Each block costs the writing process
+#: about 10 ms of zarr writes (ten variables) and one slab read of the final tally: at 1024
+#: points that is a few per cent of the block's computation by the full model (measured on
+#: the Fig. 5 grid: 2.5 s of the writing process's CPU with 200-point blocks, 0.6 s with
+#: 800-point ones, see ``benchmarks/RESULTS.md``).
+CHUNK_POINTS = 1024
 
 #: Fraction of the physical memory a single command may plan to use.
 DEFAULT_FRACTION = 0.5

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..jsonable import dumps
-from ..limits import check_memory, sweep_bytes
+from ..limits import CHUNK_POINTS, check_memory, sweep_bytes
 from ..outputs import check_output, write_output
 from ..routes import route_names
 from .app import app
@@ -152,7 +152,7 @@ def sweep(
     route: RouteOpt = SweepRoute.full, params: ParamsOpt = None, a: AOpt = None,
     eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
-    scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = 256, quiet: QuietOpt = False,
+    scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False,
     wait: WaitOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Sweep a grid (or list) of parameters into a zarr store; re-running resumes it.
@@ -177,7 +177,7 @@ def phase_diagram(
     route: RouteOpt = SweepRoute.full, params: ParamsOpt = None, a: AOpt = None,
     w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
     executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
-    chunk_points: ChunkOpt = 256, quiet: QuietOpt = False, wait: WaitOpt = False,
+    chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False, wait: WaitOpt = False,
     overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Plot the (Q, eps) phase diagram (Fig. 5(a)) of a store; with --grid, sweep it first."""

@@ -30,6 +30,7 @@ import numpy as np
 
 from .._version import __version__
 from ..cf import CONVENTIONS
+from ..limits import CHUNK_POINTS
 from ..results import provenance
 from .grid import Region, SweepGrid
 
@@ -62,12 +63,6 @@ VARIABLES: dict[str, Variable] = {
 #: The flags, in every store, of the points computed and stored.
 DONE: Variable = (bool, False, {"long_name": "point computed and stored"})
 
-#: Target number of points of a block of a new store.  Each block costs the writing process
-#: about 10 ms of zarr writes (ten variables) and one slab read of the final tally: at 1024
-#: points that is a few per cent of the block's computation by the full model (measured on
-#: the Fig. 5 grid: 2.5 s of the writing process's CPU with 200-point blocks, 0.6 s with
-#: 800-point ones, see ``benchmarks/RESULTS.md``).
-CHUNK_POINTS = 1024
 
 
 class StoreError(ValueError):

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from ..limits import CHUNK_POINTS
 from ..parameters import ParameterError
 from ..results import STATE_NAMES, provenance
 from ..sweep.engine import Progress
@@ -107,7 +108,7 @@ def _dataset(store: SweepStore, sample: Sample) -> xr.Dataset:
 
 def evaluate(
     space: ParameterSpace, X: np.ndarray, route: str = "metamodel", *,
-    store: str | Path | None = None, chunk_size: int = 256, workers: int | None = None,
+    store: str | Path | None = None, chunk_size: int = CHUNK_POINTS, workers: int | None = None,
     scheduler: str | None = None, attrs: dict[str, Any] | None = None,
     progress: Progress | None = None,
 ) -> xr.Dataset:

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..limits import CHUNK_POINTS
 from ..results import STATE_NAMES, provenance
 from .execute import evaluate
 from .space import ParameterSpace
@@ -96,7 +97,7 @@ def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
 def propagate(
     space: ParameterSpace, n: int, *, seed: int = 0, method: str = "random",
     route: str = "metamodel", store: str | Path | None = None,
-    chunk_size: int = 256, workers: int | None = None, scheduler: str | None = None,
+    chunk_size: int = CHUNK_POINTS, workers: int | None = None, scheduler: str | None = None,
     level: float = 0.95,
 ) -> Propagation:
     """Sample ``space`` ``n`` times (seeded), evaluate every point and summarise.

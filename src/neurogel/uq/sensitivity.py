@@ -25,6 +25,7 @@ import xarray as xr
 from SALib.analyze import sobol as sobol_analyze
 from SALib.sample import sobol as sobol_sample
 
+from ..limits import CHUNK_POINTS
 from ..parameters import ParameterError
 from ..results import provenance
 from .execute import evaluate
@@ -125,7 +126,7 @@ def sobol_unit(
 def sobol_indices(
     space: ParameterSpace, n: int, *, outputs: Sequence[str] = DEFAULT_OUTPUTS, seed: int = 0,
     route: str = "metamodel", level: float = 0.95, num_resamples: int = 200,
-    store: str | Path | None = None, chunk_size: int = 1024,
+    store: str | Path | None = None, chunk_size: int = CHUNK_POINTS,
     workers: int | None = None, scheduler: str | None = None,
 ) -> xr.Dataset:
     """Sobol' indices of the whole-neurite outputs over ``space``.
