@@ -36,7 +36,7 @@ from typing import Any
 from .table_i import dimensionless_groups, table_i_typical
 
 __all__ = ["Dimensionless", "PAPER_DEFAULTS", "PAPER_TEXT", "ParameterError", "check_finite",
-           "check_names"]
+           "check_names", "positive_by_range"]
 
 
 class ParameterError(ValueError):
@@ -103,6 +103,19 @@ def _describe_range(name: str) -> str:
 
 #: The groups of Table I (Eq. non_dim): the one source of the defaults below.
 _TABLE_I_GROUPS: dict[str, float] = dimensionless_groups(table_i_typical())
+
+
+def positive_by_range(name: str) -> bool:
+    """Whether the range of the group ``name`` admits positive values only (its logarithm is
+    then a coordinate along it).
+
+    Examples
+    --------
+    >>> positive_by_range("eps"), positive_by_range("Qc")
+    (True, False)
+    """
+    lo, _, lo_open, _ = _RANGES[name]
+    return lo > 0 or (lo == 0 and lo_open)
 
 
 def _in_range(name: str, value: float) -> bool:

@@ -30,6 +30,7 @@ from ..analytic import metamodel
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, Status, physical_kinds, provenance
 from .collocation import (
+    NewtonResult,
     Resolution,
     SteadySystem,
     Unknown,
@@ -42,7 +43,8 @@ from .collocation import (
 from .mesh import ChebyshevMesh
 
 __all__ = ["WaveSolution", "solve_travelling_wave", "ThresholdResult", "stalling_threshold",
-           "DOMAIN_SLACK"]
+           "threshold_system", "threshold_newton",
+           "threshold_result", "domain_settled", "DOMAIN_SLACK"]
 
 Array = NDArray[np.float64]
 
@@ -190,7 +192,7 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
             return (_wave(system, r.z, r.status, r.message, r.residual, r.iterations, False),
                     (system, r.z))
         V = float(r.z[-1])
-        if L * far_field_decay_rate(p, V) >= DOMAIN_SLACK * res.n_widths:
+        if domain_settled(p, L, V, res.n_widths):
             return (_wave(system, r.z, r.status, r.message, r.residual, r.iterations, True),
                     (system, r.z))
         previous = (system, r.z)
@@ -203,6 +205,12 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
 #: A wave is accepted when its domain spans this fraction of ``n_widths`` decay lengths at
 #: the computed velocity (the truncation error is then below ``exp(-0.75 n_widths)``).
 DOMAIN_SLACK = 0.75
+
+
+def domain_settled(p: Dimensionless, domain: float, V: float, n_widths: float) -> bool:
+    """Whether a wave of velocity ``V`` solved on a domain of length ``domain`` is kept: the
+    domain spans :data:`DOMAIN_SLACK` ``n_widths`` slowest decay lengths at ``V``."""
+    return domain * far_field_decay_rate(p, V) >= DOMAIN_SLACK * n_widths
 
 
 def _transfer(old: SteadySystem, z: Array, new: SteadySystem, V: float) -> Array:
@@ -279,11 +287,30 @@ def stalling_threshold(p: Dimensionless, Q_guess: float | None = None,
     res = Resolution.from_options(**opts)
     if Q_guess is not None and not math.isfinite(Q_guess):
         raise ValueError(f"Q_guess must be finite, got {Q_guess!r}")
-    Q0 = metamodel.threshold(p) if Q_guess is None else float(Q_guess)
+    system = threshold_system(p, res)
+    return threshold_result(system, threshold_newton(system, res, Q_guess))
+
+
+def threshold_system(p: Dimensionless, res: Resolution) -> SteadySystem:
+    """The collocation system of :func:`stalling_threshold`: ``V = 0`` imposed, ``Q`` the
+    unknown, on ``n_widths`` decay lengths at ``V = 0`` with the mesh graded for them."""
     L = res.n_widths / far_field_decay_rate(p, 0.0)
-    system = SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, 0.0)),
-                          Unknown.LOAD, length=L, velocity=0.0)
-    r = newton(system, layer_guess(system, L, 0.0, Q0 - p.Qmu), tol=res.tol,
-               max_iter=res.max_iter)
+    return SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, 0.0)),
+                        Unknown.LOAD, length=L, velocity=0.0)
+
+
+def threshold_newton(system: SteadySystem, res: Resolution, Q_guess: float | None = None
+                     ) -> NewtonResult:
+    """Newton's method on :func:`threshold_system` from the layer iterate at ``Q_guess``
+    (the meta-model threshold by default): the solve of :func:`stalling_threshold`."""
+    p = system.p
+    Q0 = metamodel.threshold(p) if Q_guess is None else float(Q_guess)
+    return newton(system, layer_guess(system, system.length, 0.0, Q0 - p.Qmu), tol=res.tol,
+                  max_iter=res.max_iter)
+
+
+def threshold_result(system: SteadySystem, r: NewtonResult) -> ThresholdResult:
+    """The :class:`ThresholdResult` of a Newton solve ``r`` of :func:`threshold_system`."""
+    p = system.p
     Q_s = float(r.z[-1]) + p.Qmu if r.status.success else math.nan
-    return ThresholdResult(Q_s, r.status, r.message, r.residual, r.iterations, L)
+    return ThresholdResult(Q_s, r.status, r.message, r.residual, r.iterations, system.length)

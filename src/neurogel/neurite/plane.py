@@ -52,9 +52,17 @@ VARIABLES: dict[str, Any] = _variables()
 
 @dataclass(frozen=True)
 class NeuriteStates:
-    """Block evaluator of whole-neurite states by ``route`` (one of :data:`ROUTES`)."""
+    """Block evaluator of whole-neurite states by ``route`` (one of :data:`ROUTES`).
+
+    By the full route the points of a grid block are continued along its rows (its last
+    axis, :class:`~neurogel.neurite.plane_rows.PlaneRow`); ``continued=False`` solves every
+    point alone instead (the threshold once per distinct axoplasm of the block), which gives
+    the same states, and thresholds, lengths and velocities to the solvers' tolerance, at
+    the cost of independent solves (the baseline of ``benchmarks/bench_plane.py``).
+    """
 
     route: str
+    continued: bool = True
 
     def __post_init__(self) -> None:
         if self.route not in ROUTES:
@@ -72,27 +80,35 @@ class NeuriteStates:
         return VARIABLES
 
     def settings(self) -> dict[str, Any]:
-        """None beyond the route."""
-        return {}
+        """None beyond the route, or ``continued=False`` when points are solved alone."""
+        return {} if self.continued else {"continued": False}
 
-    def _point(self, p: Dimensionless, axoplasms: dict[tuple[float, ...], tuple[float, Any]]
+    def _alone(self, p: Dimensionless, thresholds: dict[tuple[float, ...], float]
                ) -> tuple[Any, Status, str]:
         if self.route == "metamodel":
             return neurite_state_metamodel(p), Status.SUCCESS, MESSAGES[Status.SUCCESS]
-        from ..routes import full_row, full_threshold
+        from ..routes import full_threshold
         from ..sweep.methods import threshold_key
         from .whole import solve_neurite_full
 
-        # points of the block with the same axoplasm (they differ in the growth cone) share
-        # its threshold and one wave branch: the coupling's waves start from the solutions
-        # before them
         key = threshold_key(p)
-        if key not in axoplasms:
+        if key not in thresholds:
             th = full_threshold(p)
-            axoplasms[key] = (th.Q_s if th.status.success else math.nan, full_row())
-        q_s, row = axoplasms[key]
-        r = solve_neurite_full(p, Q_s=q_s if math.isfinite(q_s) else None, row=row)
+            thresholds[key] = th.Q_s if th.status.success else math.nan
+        q_s = thresholds[key]
+        r = solve_neurite_full(p, Q_s=q_s if math.isfinite(q_s) else None)
         return r.state, r.status, r.message
+
+    def _rows(self, block: Any) -> Any:
+        """The :class:`~neurogel.neurite.plane_rows.PlaneRow` of a grid block by the full
+        route (None: every point alone)."""
+        from ..sweep.grid import Grid
+        from .plane_rows import PlaneRow
+
+        if not self.continued or self.route != "full" or not isinstance(block, Grid):
+            return None
+
+        return PlaneRow(block.axes[-1].name)
 
     def evaluate(self, block: Any) -> dict[str, np.ndarray]:
         """Every point of ``block``; a solver that raises gives a ``failed`` point."""
@@ -101,16 +117,23 @@ class NeuriteStates:
                for name, (dtype, _, _) in VARIABLES.items()}
         indices = list(np.ndindex(*shape))
         points = [block.params(ix) for ix in indices]
-        axoplasms: dict[tuple[float, ...], tuple[float, Any]] = {}
+        row = self._rows(block)
+        shared: dict[tuple[float, ...], Any] = {}  # the thresholds (and rows) of each axoplasm
         for ix, p in zip(indices, points, strict=True):
             t0 = time.perf_counter()
             try:
-                st, status, message = self._point(p, axoplasms)
+                if row is not None:
+                    r = row.solve(p, shared)
+                    st, status, message = r.state, r.status, r.message
+                else:
+                    st, status, message = self._alone(p, shared)
                 values = (st.state.value, st.length, st.velocity, st.Q_mu, st.Q_s, st.Q_gc)
             except Exception as exc:  # a solver bug must not take the sweep down: record it
                 status, message = (Status.CONVERGENCE_FAILURE,
                                    f"solver raised {type(exc).__name__}: {exc}")
                 values = ("failed", math.nan, math.nan, p.Qmu, math.nan, p.Q_gc)
+                if row is not None:  # its branches may be half updated: the next point starts
+                    row.restart()
             for name, value in zip(("state", "length", "velocity", "Q_mu", "Q_s", "Q_gc"),
                                    values, strict=True):
                 out[name][ix] = value

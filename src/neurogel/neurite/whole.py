@@ -86,10 +86,11 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
         The full model's stalling threshold at ``p`` when already known (a sweep computes it
         once per row); computed here otherwise.
     row : RowContinuation, optional
-        The wave branch of earlier solves with the same axoplasm groups (a plane's points
-        that differ in the growth cone only, :mod:`neurogel.sweep.continuation`): the
-        travelling waves of the coupling start from it (same answers to the solver's
-        tolerance, fewer factorisations).
+        The branches of earlier solves (:mod:`neurogel.sweep.continuation`: a plane's points
+        with the same axoplasm groups, or a :class:`~neurogel.neurite.plane_rows.PlaneRow`'s
+        point along a row of other axoplasms): the static state and the travelling waves of
+        the coupling are its ``classify(p, Q_s)``, started from those branches (same answers
+        to the solver's tolerance, fewer factorisations).
 
     Returns
     -------
@@ -162,8 +163,9 @@ def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None
     if state is State.COLLAPSE:
         return FullNeuriteResult(
             NeuriteState(state, 0.0, 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"), Status.SUCCESS, ok)
-    if state is State.STATIC:
-        r = steady.solve_static(p.replace(Q=Q_gc))
+    if state is State.STATIC:  # the static state at the cone's stall load, continued on a row
+        r = row.classify(p.replace(Q=Q_gc), Q_s) if row is not None \
+            else steady.solve_static(p.replace(Q=Q_gc))
         if int(r.status) < 0:
             return _failed(p, Q_s, Status(int(r.status)), f"static length: {r.message}")
         return FullNeuriteResult(

@@ -58,11 +58,12 @@ from ..axoplasm.steady import (
     classify_steady,
     solve_static,
 )
-from ..axoplasm.waves import DOMAIN_SLACK
+from ..axoplasm.waves import domain_settled
 from ..parameters import Dimensionless
 from ..results import State, classify
 
-__all__ = ["CONTINUED_FACTORISATIONS", "HISTORY", "RowContinuation"]
+__all__ = ["CONTINUED_FACTORISATIONS", "HISTORY", "BranchSolution", "RowContinuation",
+           "predict"]
 
 Array = NDArray[np.float64]
 
@@ -73,34 +74,39 @@ CONTINUED_FACTORISATIONS = 3
 HISTORY = 3
 
 
-
 @dataclass(frozen=True)
-class _Solution:
-    """A converged point of a branch: its load and its unknown vector on ``mesh``."""
+class BranchSolution:
+    """A converged point of a branch: its coordinate along the branch (the load ``Q`` on a
+    row of a sweep) and its unknown vector on ``mesh``."""
 
-    Q: float
+    s: float
     mesh: ChebyshevMesh
     z: Array
 
 
-def _on_mesh(s: _Solution, mesh: ChebyshevMesh) -> Array:
-    """The fields of ``s`` interpolated onto ``mesh`` (same ``y = x / l``), scalar kept."""
-    if s.mesh is mesh:
-        return s.z
-    m = s.mesh.n + 1
-    fields = [s.mesh.interpolate(s.z[k * m:(k + 1) * m], mesh.y) for k in range(3)]
-    return np.concatenate([*fields, s.z[-1:]])
+def _on_mesh(b: BranchSolution, mesh: ChebyshevMesh) -> Array:
+    """The fields of ``b`` interpolated onto ``mesh`` (same ``y = x / l``), scalar kept."""
+    if b.mesh is mesh:
+        return b.z
+    m = b.mesh.n + 1
+    fields = [b.mesh.interpolate(b.z[k * m:(k + 1) * m], mesh.y) for k in range(3)]
+    return np.concatenate([*fields, b.z[-1:]])
 
 
-def _predict(history: list[_Solution], mesh: ChebyshevMesh, Q: float) -> Array:
-    """The polynomial through the last solutions (at most :data:`HISTORY`) at the load
-    ``Q``, on ``mesh`` (Lagrange form)."""
-    loads = [s.Q for s in history]
+def lagrange_weights(history: list[BranchSolution], s: float) -> list[float]:
+    """Weights of the polynomial through the coordinates of ``history`` at ``s``."""
+    at = [b.s for b in history]
+    return [math.prod((s - at[k]) / (at[j] - at[k]) for k in range(len(at)) if k != j)
+            for j in range(len(at))]
+
+
+def predict(history: list[BranchSolution], mesh: ChebyshevMesh, s: float) -> Array:
+    """The polynomial through the solutions of ``history`` (at most :data:`HISTORY`) at the
+    coordinate ``s``, on ``mesh`` (Lagrange form; the fields of each solution are taken at
+    the same ``y = x / l``, whatever its length)."""
     out = np.zeros_like(history[-1].z)
-    for j, s in enumerate(history):
-        weight = math.prod((Q - loads[k]) / (loads[j] - loads[k])
-                           for k in range(len(history)) if k != j)
-        out += weight * _on_mesh(s, mesh)
+    for weight, b in zip(lagrange_weights(history, s), history, strict=True):
+        out += weight * _on_mesh(b, mesh)
     return out
 
 
@@ -114,6 +120,12 @@ class RowContinuation:
     :meth:`classify` is :func:`~neurogel.axoplasm.steady.classify_steady` with the row's
     stalling threshold, at a fraction of its cost.
 
+    The static branch may also follow a row along which the axoplasm changes (a row of a
+    whole-neurite plane, :mod:`neurogel.neurite.plane_rows`): ``classify(..., at=s)`` then
+    predicts in the row's coordinate ``s`` instead of ``Q``, and the mesh follows the tip
+    scale of each point.  :meth:`start_waves` starts the wave branch from the waves of
+    neighbouring axoplasms.
+
     Examples
     --------
     >>> row = RowContinuation()
@@ -123,62 +135,91 @@ class RowContinuation:
     """
 
     resolution: Resolution = field(default_factory=Resolution)
-    #: The static branch's last solutions, and its mesh with the length it is graded for.
-    _static: list[_Solution] = field(default_factory=list, init=False, repr=False)
-    _static_mesh: tuple[ChebyshevMesh, float] | None = field(default=None, init=False,
-                                                             repr=False)
+    #: The static branch's last solutions, and its mesh with the length and the tip scale it
+    #: is graded for.
+    _static: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
+    _static_mesh: tuple[ChebyshevMesh, float, float] | None = field(default=None, init=False,
+                                                                    repr=False)
     #: The wave branch's last solutions, its mesh and domain length, the factorisation of its
     #: last solve (the next continued solve starts from it: same mesh and domain) and its
-    #: last velocity.
-    _waves: list[_Solution] = field(default_factory=list, init=False, repr=False)
+    #: last velocity; ``_started`` when its one solution is a prediction of
+    #: :meth:`start_waves`, not a solve.
+    _waves: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
     _wave_domain: tuple[ChebyshevMesh, float] | None = field(default=None, init=False,
                                                              repr=False)
     _wave_factors: object | None = field(default=None, init=False, repr=False)
     _velocity: float | None = field(default=None, init=False, repr=False)
+    _started: bool = field(default=False, init=False, repr=False)
 
-    def classify(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
+    def classify(self, p: Dimensionless, Q_s: float, at: float | None = None
+                 ) -> SteadyClassification:
         """Collapse, static or motile at the load ``p.Q`` given the row's threshold ``Q_s``,
         with the static length or the wave velocity (the result of
-        :func:`~neurogel.axoplasm.steady.classify_steady`)."""
+        :func:`~neurogel.axoplasm.steady.classify_steady`).
+
+        ``at`` is the point's coordinate along the row when the row is not one of loads
+        (default ``p.Q``)."""
         state = classify(p.Qmu, Q_s, p.Q)
+        s = p.Q if at is None else at
         if state is State.STATIC:
-            return self._static_point(p, Q_s)
+            return self._static_point(p, Q_s, s)
         if state is State.MOTILE:
-            return self._wave_point(p, Q_s)
+            return self._wave_point(p, Q_s, s)
         return classify_steady(p, Q_s=Q_s)
 
+    @property
+    def last_wave(self) -> BranchSolution | None:
+        """The last wave solved on this row (coordinate ``Q``), None when there is none."""
+        return self._waves[-1] if self._waves and not self._started else None
+
+    def start_waves(self, p: Dimensionless, history: list[BranchSolution], at: float) -> None:
+        """Start the wave branch at the axoplasm of ``p`` from the waves ``history`` of its
+        neighbours along a row (coordinates ``s``), predicted at ``at``.
+
+        The prediction's velocity sets the domain and mesh (those the point solver builds
+        from it); the first continued solve starts from the predicted fields and is kept,
+        as any other, only where the point solver would keep its own.
+        """
+        V = sum(w * float(b.z[-1]) for w, b in zip(lagrange_weights(history, at), history,
+                                                     strict=True))
+        system = self._wave_system(p, V)
+        self._waves[:] = [BranchSolution(p.Q, system.mesh, predict(history, system.mesh, at))]
+        self._wave_domain = (system.mesh, system.length)
+        self._wave_factors, self._velocity, self._started = None, V, True
+
     # ------------------------------------------------------------------------- static
-    def _static_point(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
+    def _static_point(self, p: Dimensionless, Q_s: float, at: float) -> SteadyClassification:
         longest = self.resolution.n_widths / far_field_decay_rate(p, 0.0)
         if len(self._static) >= 2 and self._static_mesh is not None:
-            solved = self._continue_static(p, longest)
+            solved = self._continue_static(p, longest, at)
             if solved is not None:
                 system, r = solved
                 return SteadyClassification(State.STATIC, system.split(r.z).length, 0.0, Q_s,
                                             r.status, r.message)
         s = solve_static(p, **self._options())
         if s.success and s.mesh is not None:
-            self._restart_static(p, s)
+            self._restart_static(p, s, at)
             return SteadyClassification(State.STATIC, s.length, 0.0, Q_s, s.status, s.message)
         self._static.clear()
         return SteadyClassification(State.FAILED, math.nan, math.nan, Q_s, s.status, s.message)
 
-    def _continue_static(self, p: Dimensionless, longest: float
+    def _continue_static(self, p: Dimensionless, longest: float, at: float
                          ) -> tuple[SteadySystem, NewtonResult] | None:
-        mesh, graded_for = self._static_mesh  # type: ignore[misc]
-        z0 = _predict(self._static, mesh, p.Q)
+        mesh, graded_for, tip = self._static_mesh  # type: ignore[misc]
+        z0 = predict(self._static, mesh, at)
         predicted = math.exp(z0[-1])
-        if abs(math.log(predicted / graded_for)) >= math.log(REMESH_FACTOR):
-            mesh, graded_for = self._regrade(p, predicted)
-            z0 = _predict(self._static, mesh, p.Q)
+        if abs(math.log(predicted / graded_for)) >= math.log(REMESH_FACTOR) \
+                or tip != tip_scale(p, 0.0):
+            mesh, graded_for, _ = self._regrade(p, predicted)
+            z0 = predict(self._static, mesh, at)
         system = SteadySystem(p, mesh, Unknown.LENGTH)
         r = self._newton(system, z0, max_theta_step=1.0)
         if r is None:
             return None
         length = system.split(r.z).length
         if abs(math.log(length / graded_for)) >= math.log(REMESH_FACTOR):
-            mesh, _ = self._regrade(p, length)
-            moved = _on_mesh(_Solution(p.Q, system.mesh, r.z), mesh)
+            mesh, _, _ = self._regrade(p, length)
+            moved = _on_mesh(BranchSolution(at, system.mesh, r.z), mesh)
             system = SteadySystem(p, mesh, Unknown.LENGTH)
             r = self._newton(system, moved, max_theta_step=1.0)
             if r is None:
@@ -186,43 +227,44 @@ class RowContinuation:
             length = system.split(r.z).length
         if not length < longest:
             return None
-        self._static[:] = [*self._static[1 - HISTORY:], _Solution(p.Q, system.mesh, r.z)]
+        self._static[:] = [*self._static[1 - HISTORY:], BranchSolution(at, system.mesh, r.z)]
         return system, r
 
-    def _restart_static(self, p: Dimensionless, s: StaticSolution) -> None:
+    def _restart_static(self, p: Dimensionless, s: StaticSolution, at: float) -> None:
         """Add the point solver's solution ``s`` to the branch and grade the mesh for it."""
         assert s.mesh is not None
         system = SteadySystem(p, s.mesh, Unknown.LENGTH)
         z = system.pack(np.log(s.rho), s.v, s.v_mu * s.rho, s.length, 0.0, p.dQ)
-        self._static[:] = [*self._static[1 - HISTORY:], _Solution(p.Q, s.mesh, z)]
+        self._static[:] = [*self._static[1 - HISTORY:], BranchSolution(at, s.mesh, z)]
         self._regrade(p, s.length)
 
-    def _regrade(self, p: Dimensionless, length: float) -> tuple[ChebyshevMesh, float]:
-        """Move the static branch to a mesh graded for ``length`` (the static solver's
-        mesh for that length), its solutions interpolated onto it once."""
-        mesh = ChebyshevMesh.for_length(self.resolution.n, length, tip_scale(p, 0.0))
-        self._static[:] = [_Solution(s.Q, mesh, _on_mesh(s, mesh)) for s in self._static]
-        self._static_mesh = (mesh, length)
+    def _regrade(self, p: Dimensionless, length: float) -> tuple[ChebyshevMesh, float, float]:
+        """Move the static branch to a mesh graded for ``length`` at the tip scale of ``p``
+        (the static solver's mesh for that length), its solutions interpolated onto it."""
+        tip = tip_scale(p, 0.0)
+        mesh = ChebyshevMesh.for_length(self.resolution.n, length, tip)
+        self._static[:] = [BranchSolution(b.s, mesh, _on_mesh(b, mesh)) for b in self._static]
+        self._static_mesh = (mesh, length, tip)
         return self._static_mesh
 
     # -------------------------------------------------------------------------- waves
-    def _wave_point(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
+    def _wave_point(self, p: Dimensionless, Q_s: float, at: float) -> SteadyClassification:
         if self._waves and self._wave_domain is not None:
             mesh, domain = self._wave_domain
             system = SteadySystem(p, mesh, Unknown.VELOCITY, length=domain)
-            r = self._newton(system, _predict(self._waves, mesh, p.Q),
+            r = self._newton(system, predict(self._waves, mesh, at),
                              factors=self._wave_factors)
             if r is not None and self._keeps_wave(p, domain, r):
-                return self._wave_result(p, Q_s, system, r)
+                return self._wave_result(p, Q_s, system, r, at)
         if self._velocity is not None:  # the point solver's first pass, its iterate kept
             system = self._wave_system(p, self._velocity)
             r = newton(system, layer_guess(system, system.length, self._velocity, p.dQ),
                        tol=self.resolution.tol, max_iter=self.resolution.max_iter)
             if r.status.success and self._keeps_wave(p, system.length, r):
                 self._waves.clear()
-                return self._wave_result(p, Q_s, system, r)
+                return self._wave_result(p, Q_s, system, r, at)
         self._waves.clear()
-        self._wave_domain, self._wave_factors = None, None
+        self._wave_domain, self._wave_factors, self._started = None, None, False
         c = classify_steady(p, Q_s=Q_s, V_guess=self._velocity, **self._options())
         if c.state is State.MOTILE:
             self._velocity = c.velocity
@@ -236,13 +278,15 @@ class RowContinuation:
         return SteadySystem(p, mesh, Unknown.VELOCITY, length=domain)
 
     def _keeps_wave(self, p: Dimensionless, domain: float, r: NewtonResult) -> bool:
-        V = float(r.z[-1])
-        return domain * far_field_decay_rate(p, V) >= DOMAIN_SLACK * self.resolution.n_widths
+        return domain_settled(p, domain, float(r.z[-1]), self.resolution.n_widths)
 
     def _wave_result(self, p: Dimensionless, Q_s: float, system: SteadySystem,
-                     r: NewtonResult) -> SteadyClassification:
+                     r: NewtonResult, at: float) -> SteadyClassification:
         V = float(r.z[-1])
-        self._waves[:] = [*self._waves[1 - HISTORY:], _Solution(p.Q, system.mesh, r.z)]
+        if self._started:  # the prediction that started the branch is no solution: drop it
+            self._waves.clear()
+            self._started = False
+        self._waves[:] = [*self._waves[1 - HISTORY:], BranchSolution(at, system.mesh, r.z)]
         self._wave_domain = (system.mesh, system.length)
         self._wave_factors = r.factors
         self._velocity = V

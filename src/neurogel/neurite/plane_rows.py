@@ -1,0 +1,168 @@
+"""Continuation along a row of a whole-neurite plane whose axoplasm changes from point to point.
+
+In the planes of Figs. 6 and 8 a row varies an axoplasm group (``eps``, ``Qmu``, ``Qc`` or
+``a``), so every point has its own stalling threshold, static state and travelling waves
+(Sec. IV.A, :func:`neurogel.neurite.whole.solve_neurite_full`).  A :class:`PlaneRow` solves
+them by Newton's method on the solvers' own collocation systems, each started from the
+polynomial in the row's coordinate ``s`` (the group, or its logarithm for a group that is
+positive by its range) through the last :data:`~neurogel.sweep.continuation.HISTORY`
+solutions of the consecutive points before it, their fields taken at the same ``y = x / l``
+on the new point's domain and mesh:
+
+* the threshold ``Q_s``: the ``V = 0``, ``Q``-unknown system of
+  :func:`~neurogel.axoplasm.waves.stalling_threshold` on the point's own domain and mesh
+  (:func:`~neurogel.axoplasm.waves.threshold_system`), kept when Newton converges within
+  :data:`~neurogel.sweep.continuation.CONTINUED_FACTORISATIONS` factorisations (the point
+  solver keeps any converged solve of that system);
+* the static state at ``Q = Q_gc``: the static branch of a
+  :class:`~neurogel.sweep.continuation.RowContinuation` followed in ``s``
+  (``classify(..., at=s)``), with that class's acceptance rules;
+* the travelling waves of the coupling equation: the wave branch of the point's own
+  :class:`~neurogel.sweep.continuation.RowContinuation` (which continues them in ``Q`` within
+  the point) started from the last wave of each neighbour
+  (:meth:`~neurogel.sweep.continuation.RowContinuation.start_waves`).
+
+A point that does not continue the row (another group changed: a new row of the block; or
+its neighbour failed) restarts the branches, and every solve that is not kept is done by the
+point solver, whose solution restarts its branch.  The states are decided by the thresholds
+as for a point solved alone (:func:`neurogel.results.classify`), so the continuation changes
+the cost of a point, its thresholds, lengths and velocities only within the solvers'
+tolerance (tests: ``tests/neurite/test_plane_rows.py``).
+
+Examples
+--------
+>>> from neurogel.parameters import PAPER_DEFAULTS
+>>> row, shared = PlaneRow("eps"), {}
+>>> [row.solve(PAPER_DEFAULTS.replace(eps=e), shared).state.state.value
+...  for e in (1e-3, 2e-3, 4e-3)]
+['static', 'static', 'static']
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from ..axoplasm.collocation import Resolution, newton
+from ..axoplasm.steady import SteadyClassification
+from ..axoplasm.waves import ThresholdResult, threshold_newton, threshold_result, threshold_system
+from ..parameters import Dimensionless, positive_by_range
+from ..results import State, classify
+from ..sweep.continuation import (
+    CONTINUED_FACTORISATIONS,
+    HISTORY,
+    BranchSolution,
+    RowContinuation,
+    predict,
+)
+from ..sweep.methods import threshold_key
+from .whole import FullNeuriteResult, solve_neurite_full
+
+__all__ = ["PlaneRow"]
+
+#: What a plane keeps per distinct axoplasm ``(w, a, eps, Qc, Qmu)`` of a block: its
+#: threshold and the row of its static states and waves in ``Q``.
+Axoplasms = dict[tuple[float, ...], tuple[ThresholdResult, RowContinuation]]
+
+
+@dataclass(frozen=True)
+class _PointBranches:
+    """The ``row`` of :func:`~neurogel.neurite.whole.solve_neurite_full` at one point: its
+    static state from ``static`` (at the coordinate ``at``), its waves from ``waves``."""
+
+    static: RowContinuation
+    waves: RowContinuation
+    at: float | None
+
+    def classify(self, p: Dimensionless, Q_s: float) -> SteadyClassification:
+        if classify(p.Qmu, Q_s, p.Q) is State.STATIC:
+            return self.static.classify(p, Q_s, self.at)
+        return self.waves.classify(p, Q_s)
+
+
+@dataclass
+class PlaneRow:
+    """The threshold, static and wave branches along the rows of ``axis`` of a plane.
+
+    One object serves a block: its points in order, a row being consecutive points that
+    differ in ``axis`` only.  :meth:`solve` is
+    :func:`~neurogel.neurite.whole.solve_neurite_full` with the threshold computed once per
+    distinct axoplasm of the block (``shared``), at a fraction of the cost.
+    """
+
+    axis: str
+    resolution: Resolution = field(default_factory=Resolution)
+    _last: Dimensionless | None = field(default=None, init=False, repr=False)
+    _thresholds: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
+    _static: RowContinuation = field(default_factory=RowContinuation, init=False, repr=False)
+    _waves: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
+
+    def solve(self, p: Dimensionless, shared: Axoplasms) -> FullNeuriteResult:
+        """The whole neurite at ``p`` (``p.Q`` ignored); ``shared`` holds the thresholds and
+        wave rows of the axoplasms met before in the block (updated)."""
+        s = self._advance(p)
+        key = threshold_key(p)
+        fresh = key not in shared
+        if fresh:
+            shared[key] = (self._threshold(p, s), RowContinuation(self.resolution))
+        threshold, waves = shared[key]
+        if fresh and self._waves and threshold.success:
+            waves.start_waves(p, self._waves, s)
+        # a repeated axoplasm continues its own row in Q; a new one the plane's row in s
+        branches = _PointBranches(self._static, waves, s) if fresh \
+            else _PointBranches(waves, waves, None)
+        # a failed threshold is left to solve_neurite_full, which reports it as alone
+        r = solve_neurite_full(p, Q_s=threshold.Q_s if threshold.success else None,
+                               row=branches)
+        if fresh:
+            self._keep(r, waves, s)
+        return r
+
+    def restart(self) -> None:
+        """Forget the branches: the next point is solved alone."""
+        self._last = None
+        self._thresholds.clear()
+        self._waves.clear()
+        self._static = RowContinuation(self.resolution)
+
+    def _advance(self, p: Dimensionless) -> float:
+        """The coordinate of ``p`` along its row, restarting the branches when ``p`` does
+        not continue the row of the point before it."""
+        last, self._last = self._last, p
+        if last is not None and any(getattr(p, n) != getattr(last, n)
+                                    for n in Dimensionless.names() if n not in ("Q", self.axis)):
+            self.restart()
+            self._last = p
+        value = getattr(p, self.axis)
+        return math.log(value) if positive_by_range(self.axis) else value
+
+    def _threshold(self, p: Dimensionless, s: float) -> ThresholdResult:
+        """``Q_s`` at ``p``: continued from the row's thresholds, or by the point solver."""
+        res = self.resolution
+        system = threshold_system(p, res)
+        if self._thresholds:
+            r = newton(system, predict(self._thresholds, system.mesh, s), tol=res.tol,
+                       max_iter=min(CONTINUED_FACTORISATIONS, res.max_iter))
+            if r.status.success:
+                self._thresholds[:] = [*self._thresholds[1 - HISTORY:],
+                                       BranchSolution(s, system.mesh, r.z)]
+                return threshold_result(system, r)
+        r = threshold_newton(system, res)
+        self._thresholds[:] = [BranchSolution(s, system.mesh, r.z)] if r.status.success \
+            else []
+        return threshold_result(system, r)
+
+    def _keep(self, r: FullNeuriteResult, waves: RowContinuation, s: float) -> None:
+        """Keep the point's last wave for its neighbours; a point that is not motile breaks
+        the wave and static branches it does not continue."""
+        state = r.state.state
+        last = waves.last_wave
+        if state is State.MOTILE and last is not None:
+            self._waves[:] = [*self._waves[1 - HISTORY:], BranchSolution(s, last.mesh, last.z)]
+        elif state is not State.MOTILE:
+            self._waves.clear()
+        if state is not State.STATIC:
+            self._static = RowContinuation(self.resolution)
+        if state is State.FAILED:
+            self.restart()
+
