@@ -131,10 +131,16 @@ class ChebyshevMesh:
         return 1.0 - np.log1p((1.0 - y) * math.expm1(self.beta)) / self.beta
 
     def interpolate(self, f: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Values at ``y`` of the interpolant of nodal values ``f``.
+        """Values at ``y`` of the interpolant of nodal values ``f`` (shape ``(n + 1,)``, or
+        ``(n + 1, k)`` for ``k`` fields at once): ``interpolation_matrix(y) @ f``."""
+        return self.interpolation_matrix(y) @ np.asarray(f)
+
+    def interpolation_matrix(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The matrix, shape ``(len(y), n + 1)``, that maps nodal values to the values of
+        their interpolant at ``y``.
 
         Barycentric formula of the second kind with the Chebyshev-Lobatto weights
-        ``(-1)^j``, halved at both ends.
+        ``(-1)^j``, halved at both ends; a point on a node takes that node's value.
         """
         nodes, _ = chebyshev_matrix(int(self.n))
         weights = (-1.0) ** np.arange(self.n + 1)
@@ -144,10 +150,11 @@ class ChebyshevMesh:
         exact = diff == 0.0
         diff[exact] = 1.0
         kernel = weights / diff
-        out = (kernel @ f) / kernel.sum(axis=1)
+        kernel /= kernel.sum(axis=1)[:, None]
         rows, cols = np.nonzero(exact)
-        out[rows] = np.asarray(f)[cols]
-        return out
+        kernel[rows] = 0.0
+        kernel[rows, cols] = 1.0
+        return kernel
 
     def integrate(self, f: NDArray[np.float64]) -> float:
         """``int_0^1 f dy`` by Clenshaw-Curtis quadrature in the Chebyshev variable."""

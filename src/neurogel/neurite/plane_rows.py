@@ -53,7 +53,7 @@ from ..sweep.continuation import (
     HISTORY,
     BranchSolution,
     RowContinuation,
-    predict,
+    predict_nodal,
 )
 from ..sweep.methods import threshold_key
 from .whole import FullNeuriteResult, solve_neurite_full
@@ -94,6 +94,7 @@ class PlaneRow:
     resolution: Resolution = field(default_factory=Resolution)
     _last: Dimensionless | None = field(default=None, init=False, repr=False)
     _thresholds: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
+    _threshold_factors: object | None = field(default=None, init=False, repr=False)
     _static: RowContinuation = field(default_factory=RowContinuation, init=False, repr=False)
     _waves: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
 
@@ -141,15 +142,21 @@ class PlaneRow:
         res = self.resolution
         system = threshold_system(p, res)
         if self._thresholds:
-            r = newton(system, predict(self._thresholds, system.mesh, s), tol=res.tol,
-                       max_iter=min(CONTINUED_FACTORISATIONS, res.max_iter))
+            # the last factorisation starts the chord steps where the mesh is the same (a
+            # row along Qc or Qmu, which leave the decay rates and so the mesh unchanged)
+            same_mesh = self._thresholds[-1].mesh.beta == system.mesh.beta
+            r = newton(system, predict_nodal(self._thresholds, s), tol=res.tol,
+                       max_iter=min(CONTINUED_FACTORISATIONS, res.max_iter),
+                       factors=self._threshold_factors if same_mesh else None)
             if r.status.success:
                 self._thresholds[:] = [*self._thresholds[1 - HISTORY:],
                                        BranchSolution(s, system.mesh, r.z)]
+                self._threshold_factors = r.factors
                 return threshold_result(system, r)
         r = threshold_newton(system, res)
         self._thresholds[:] = [BranchSolution(s, system.mesh, r.z)] if r.status.success \
             else []
+        self._threshold_factors = r.factors
         return threshold_result(system, r)
 
     def _keep(self, r: FullNeuriteResult, waves: RowContinuation, s: float) -> None:

@@ -63,7 +63,7 @@ from ..parameters import Dimensionless
 from ..results import State, classify
 
 __all__ = ["CONTINUED_FACTORISATIONS", "HISTORY", "BranchSolution", "RowContinuation",
-           "predict"]
+           "lagrange_weights", "predict", "predict_nodal"]
 
 Array = NDArray[np.float64]
 
@@ -89,8 +89,8 @@ def _on_mesh(b: BranchSolution, mesh: ChebyshevMesh) -> Array:
     if b.mesh is mesh:
         return b.z
     m = b.mesh.n + 1
-    fields = [b.mesh.interpolate(b.z[k * m:(k + 1) * m], mesh.y) for k in range(3)]
-    return np.concatenate([*fields, b.z[-1:]])
+    fields = b.mesh.interpolate(b.z[:3 * m].reshape(3, m).T, mesh.y)
+    return np.concatenate([fields.T.ravel(), b.z[-1:]])
 
 
 def lagrange_weights(history: list[BranchSolution], s: float) -> list[float]:
@@ -100,13 +100,28 @@ def lagrange_weights(history: list[BranchSolution], s: float) -> list[float]:
             for j in range(len(at))]
 
 
+def predict_nodal(history: list[BranchSolution], s: float) -> Array:
+    """The polynomial through the unknown vectors of ``history`` at the coordinate ``s``,
+    node by node: on meshes of one degree whose grading follows the solutions (the meshes
+    built for each point of a row of axoplasms), the fields at the same node vary smoothly
+    along the row, and no interpolation is needed."""
+    out = np.zeros_like(history[-1].z)
+    for weight, b in zip(lagrange_weights(history, s), history, strict=True):
+        out += weight * b.z
+    return out
+
+
 def predict(history: list[BranchSolution], mesh: ChebyshevMesh, s: float) -> Array:
     """The polynomial through the solutions of ``history`` (at most :data:`HISTORY`) at the
     coordinate ``s``, on ``mesh`` (Lagrange form; the fields of each solution are taken at
     the same ``y = x / l``, whatever its length)."""
-    out = np.zeros_like(history[-1].z)
+    combined: dict[int, tuple[BranchSolution, Array]] = {}  # one interpolation per mesh
     for weight, b in zip(lagrange_weights(history, s), history, strict=True):
-        out += weight * _on_mesh(b, mesh)
+        first, z = combined.get(id(b.mesh), (b, np.zeros_like(b.z)))
+        combined[id(b.mesh)] = (first, z + weight * b.z)
+    out = np.zeros_like(history[-1].z)
+    for first, z in combined.values():
+        out += _on_mesh(BranchSolution(first.s, first.mesh, z), mesh)
     return out
 
 
@@ -176,14 +191,15 @@ class RowContinuation:
         """Start the wave branch at the axoplasm of ``p`` from the waves ``history`` of its
         neighbours along a row (coordinates ``s``), predicted at ``at``.
 
-        The prediction's velocity sets the domain and mesh (those the point solver builds
-        from it); the first continued solve starts from the predicted fields and is kept,
+        The prediction (:func:`predict_nodal`: the neighbours' meshes are graded as this
+        one) sets the velocity, and so the domain and mesh that the point solver builds from
+        it; the first continued solve starts from the predicted fields and is kept,
         as any other, only where the point solver would keep its own.
         """
-        V = sum(w * float(b.z[-1]) for w, b in zip(lagrange_weights(history, at), history,
-                                                     strict=True))
+        z = predict_nodal(history, at)
+        V = float(z[-1])
         system = self._wave_system(p, V)
-        self._waves[:] = [BranchSolution(p.Q, system.mesh, predict(history, system.mesh, at))]
+        self._waves[:] = [BranchSolution(p.Q, system.mesh, z)]
         self._wave_domain = (system.mesh, system.length)
         self._wave_factors, self._velocity, self._started = None, V, True
 
