@@ -138,7 +138,8 @@ def solve_travelling_wave(p: Dimensionless, V_guess: float | None = None,
     Notes
     -----
     The domain length is re-chosen (at most four times) until it spans ``n_widths`` slowest
-    decay lengths at the computed velocity, so the answer does not depend on it.  When Newton
+    decay lengths at the computed velocity (within :func:`domain_settled`), so the answer
+    does not depend on it.  When Newton
     fails from the first guess the wave is continued in ``Q`` from ``Qmu``, each step
     started from the previous wave.  Very fast
     waves at small eps (decay length ``V / eps`` far above the tip scale) need a larger ``n``.
@@ -202,15 +203,21 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
                   False), (system, r.z))
 
 
-#: A wave is accepted when its domain spans this fraction of ``n_widths`` decay lengths at
-#: the computed velocity (the truncation error is then below ``exp(-0.75 n_widths)``).
+#: A wave is accepted when its domain spans between this fraction of ``n_widths`` decay
+#: lengths at the computed velocity (the truncation error is then below
+#: ``exp(-0.75 n_widths)``) and ``n_widths`` over it (a longer domain leaves the tip layer
+#: fewer points of the graded mesh: from a poor first velocity the answer depended on it,
+#: by 3e-7 relative at eps = 1e-6).
 DOMAIN_SLACK = 0.75
 
 
 def domain_settled(p: Dimensionless, domain: float, V: float, n_widths: float) -> bool:
     """Whether a wave of velocity ``V`` solved on a domain of length ``domain`` is kept: the
-    domain spans :data:`DOMAIN_SLACK` ``n_widths`` slowest decay lengths at ``V``."""
-    return domain * far_field_decay_rate(p, V) >= DOMAIN_SLACK * n_widths
+    domain spans between :data:`DOMAIN_SLACK` ``n_widths`` and ``n_widths / DOMAIN_SLACK``
+    slowest decay lengths at ``V``, so that its velocity does not depend on where the
+    solve started (the domain of the first velocity tried)."""
+    widths = domain * far_field_decay_rate(p, V)
+    return DOMAIN_SLACK * n_widths <= widths <= n_widths / DOMAIN_SLACK
 
 
 def _transfer(old: SteadySystem, z: Array, new: SteadySystem, V: float) -> Array:

@@ -18,11 +18,15 @@ of :mod:`neurogel.axoplasm.steady` would keep theirs:
   :data:`neurogel.axoplasm.static.REMESH_FACTOR` of it (the branch moves to a mesh graded
   for the predicted length before the solve, and for the solved length after it, as
   :func:`~neurogel.axoplasm.steady.solve_static` re-meshes);
-* a wave whose domain spans at least :data:`neurogel.axoplasm.waves.DOMAIN_SLACK`
-  ``n_widths`` decay lengths at its velocity (the acceptance rule of
+* a wave whose domain spans about ``n_widths`` decay lengths at its velocity
+  (:func:`neurogel.axoplasm.waves.domain_settled`, the acceptance rule of
   :func:`~neurogel.axoplasm.steady.solve_travelling_wave`),
   on a domain and mesh chosen, as that solver chooses them, from the velocity of the
   previous point.
+
+A branch may also be followed along another coordinate than ``Q`` (``classify(..., at=s)``,
+:meth:`RowContinuation.start_waves`): the rows of the whole-neurite planes, whose axoplasm
+changes from point to point (:mod:`neurogel.neurite.plane_rows`).
 
 Any other point is solved by the point solver (:func:`~neurogel.axoplasm.steady.solve_static`,
 or :func:`~neurogel.axoplasm.steady.solve_travelling_wave` started from the previous velocity)
