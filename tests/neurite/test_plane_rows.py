@@ -147,21 +147,27 @@ def test_a_continued_plane_halves_the_factorisations(collocation_calls):
     assert continued["residual"] <= 0.6 * alone["residual"]
 
 
-def test_thresholds_along_a_row_cost_one_factorisation_or_none(collocation_calls):
+def test_thresholds_reuse_the_factorisation_of_their_mesh(collocation_calls):
     """Rows of collapsed points (``Q_gc < Q_mu``: only the threshold is solved).  Along Qc
     (the mesh unchanged) the continued thresholds start from the last factorisation: far
-    fewer factorisations than points; along eps (a new mesh at every point) one each."""
+    fewer factorisations than points.  Along eps (a new mesh at every point) the first row
+    factorises once per point, the next row, on the same meshes, hardly at all."""
     calls = collocation_calls("factorise")
     p = PAPER_DEFAULTS.replace(Qmu=0.1)
-    for name, values, most in (("Qc", np.linspace(0.1, 0.5, 12), 0.5),
-                               ("eps", np.logspace(-5, 1, 12), 1.0)):
+    eps = np.logspace(-5, 1, 12)
+    rows = {"Qc": [[p.replace(Qc=float(v)) for v in np.linspace(0.1, 0.5, 12)]],
+            "eps": [[p.replace(eps=float(v), Qmu=qmu) for v in eps] for qmu in (0.1, 0.11)]}
+    most = {"Qc": [0.5], "eps": [1.0, 0.2]}
+    for name, points in rows.items():
         row, shared = PlaneRow(name), {}
-        before = calls["factorise"]
-        got = [row.solve(p.replace(**{name: float(v)}), shared) for v in values]
-        assert {r.state.state.value for r in got} == {"collapse"}
-        assert calls["factorise"] - before <= most * len(values) + 1
-        want = [full_threshold(p.replace(**{name: float(v)})).Q_s for v in values]
-        np.testing.assert_allclose([r.state.Q_s for r in got], want, rtol=RTOL, atol=ATOL)
+        for line, bound in zip(points, most[name], strict=True):
+            before = calls["factorise"]
+            got = [row.solve(q, shared) for q in line]
+            assert {r.state.state.value for r in got} == {"collapse"}
+            assert calls["factorise"] - before <= bound * len(line) + 1
+            want = [full_threshold(q).Q_s for q in line]
+            np.testing.assert_allclose([r.state.Q_s for r in got], want, rtol=RTOL,
+                                       atol=ATOL)
 
 
 def test_alone_is_a_setting_of_the_store():

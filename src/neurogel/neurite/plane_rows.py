@@ -43,7 +43,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ..axoplasm.collocation import Resolution, newton
+import numpy as np
+from numpy.typing import NDArray
+
+from ..axoplasm.collocation import NewtonResult, Resolution, SteadySystem, newton
 from ..axoplasm.steady import SteadyClassification
 from ..axoplasm.waves import ThresholdResult, threshold_newton, threshold_result, threshold_system
 from ..parameters import Dimensionless, positive_by_range
@@ -58,11 +61,23 @@ from ..sweep.continuation import (
 from ..sweep.methods import threshold_key
 from .whole import FullNeuriteResult, solve_neurite_full
 
-__all__ = ["PlaneRow"]
+__all__ = ["MESHES_KEPT", "PlaneRow"]
 
 #: What a plane keeps per distinct axoplasm ``(w, a, eps, Qc, Qmu)`` of a block: its
 #: threshold and the row of its static states and waves in ``Q``.
 Axoplasms = dict[tuple[float, ...], tuple[ThresholdResult, RowContinuation]]
+
+
+#: Meshes (one per column of a plane) whose last threshold a :class:`PlaneRow` keeps.
+MESHES_KEPT = 64
+
+
+@dataclass(frozen=True)
+class _Solved:
+    """A converged threshold: its unknown vector and the factorisation of its last step."""
+
+    z: NDArray[np.float64]
+    factors: object | None
 
 
 @dataclass(frozen=True)
@@ -94,7 +109,7 @@ class PlaneRow:
     resolution: Resolution = field(default_factory=Resolution)
     _last: Dimensionless | None = field(default=None, init=False, repr=False)
     _thresholds: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
-    _threshold_factors: object | None = field(default=None, init=False, repr=False)
+    _on_mesh: dict[float, _Solved] = field(default_factory=dict, init=False, repr=False)
     _static: RowContinuation = field(default_factory=RowContinuation, init=False, repr=False)
     _waves: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
 
@@ -138,26 +153,38 @@ class PlaneRow:
         return math.log(value) if positive_by_range(self.axis) else value
 
     def _threshold(self, p: Dimensionless, s: float) -> ThresholdResult:
-        """``Q_s`` at ``p``: continued from the row's thresholds, or by the point solver."""
+        """``Q_s`` at ``p``: continued from the row's thresholds (or, first in its row, from
+        the last threshold on the same mesh), or by the point solver."""
         res = self.resolution
         system = threshold_system(p, res)
-        if self._thresholds:
-            # the last factorisation starts the chord steps where the mesh is the same (a
-            # row along Qc or Qmu, which leave the decay rates and so the mesh unchanged)
-            same_mesh = self._thresholds[-1].mesh.beta == system.mesh.beta
-            r = newton(system, predict_nodal(self._thresholds, s), tol=res.tol,
+        # the last solve on the same mesh (the point above in a plane whose columns keep
+        # w, a and eps, which set the mesh) gives the chord steps their factorisation
+        above = self._on_mesh.get(system.mesh.beta)
+        start = predict_nodal(self._thresholds, s) if self._thresholds \
+            else above.z if above is not None else None
+        if start is not None:
+            r = newton(system, start, tol=res.tol,
                        max_iter=min(CONTINUED_FACTORISATIONS, res.max_iter),
-                       factors=self._threshold_factors if same_mesh else None)
+                       factors=above.factors if above is not None else None)
             if r.status.success:
                 self._thresholds[:] = [*self._thresholds[1 - HISTORY:],
                                        BranchSolution(s, system.mesh, r.z)]
-                self._threshold_factors = r.factors
+                self._keep_on_mesh(system, r)
                 return threshold_result(system, r)
         r = threshold_newton(system, res)
         self._thresholds[:] = [BranchSolution(s, system.mesh, r.z)] if r.status.success \
             else []
-        self._threshold_factors = r.factors
+        if r.status.success:
+            self._keep_on_mesh(system, r)
         return threshold_result(system, r)
+
+    def _keep_on_mesh(self, system: SteadySystem, r: NewtonResult) -> None:
+        """Keep ``r`` as the last threshold solved on its mesh (at most
+        :data:`MESHES_KEPT` meshes, the oldest dropped)."""
+        self._on_mesh.pop(system.mesh.beta, None)
+        self._on_mesh[system.mesh.beta] = _Solved(r.z, r.factors)
+        if len(self._on_mesh) > MESHES_KEPT:
+            del self._on_mesh[next(iter(self._on_mesh))]
 
     def _keep(self, r: FullNeuriteResult, waves: RowContinuation, s: float) -> None:
         """Keep the point's last wave for its neighbours; a point that is not motile breaks
