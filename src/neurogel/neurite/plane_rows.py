@@ -56,6 +56,7 @@ from ..sweep.continuation import (
     HISTORY,
     BranchSolution,
     RowContinuation,
+    lagrange_weights,
     predict_nodal,
 )
 from ..sweep.methods import threshold_key
@@ -112,6 +113,8 @@ class PlaneRow:
     _on_mesh: dict[float, _Solved] = field(default_factory=dict, init=False, repr=False)
     _static: RowContinuation = field(default_factory=RowContinuation, init=False, repr=False)
     _waves: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
+    _tip_loads: list[tuple[float, float]] = field(default_factory=list, init=False,
+                                                  repr=False)
 
     def solve(self, p: Dimensionless, shared: Axoplasms) -> FullNeuriteResult:
         """The whole neurite at ``p`` (``p.Q`` ignored); ``shared`` holds the thresholds and
@@ -129,7 +132,7 @@ class PlaneRow:
             else _PointBranches(waves, waves, None)
         # a failed threshold is left to solve_neurite_full, which reports it as alone
         r = solve_neurite_full(p, Q_s=threshold.Q_s if threshold.success else None,
-                               row=branches)
+                               row=branches, Q_guess=self._tip_load(s) if fresh else None)
         if fresh:
             self._keep(r, waves, s)
         return r
@@ -139,7 +142,16 @@ class PlaneRow:
         self._last = None
         self._thresholds.clear()
         self._waves.clear()
+        self._tip_loads.clear()
         self._static = RowContinuation(self.resolution)
+
+    def _tip_load(self, s: float) -> float | None:
+        """The tip load of the motile state at ``s`` predicted by the polynomial through
+        those of the motile points before it (None when there are none)."""
+        if not self._tip_loads:
+            return None
+        weights = lagrange_weights([at for at, _ in self._tip_loads], s)
+        return sum(w * Q for w, (_, Q) in zip(weights, self._tip_loads, strict=True))
 
     def _advance(self, p: Dimensionless) -> float:
         """The coordinate of ``p`` along its row, restarting the branches when ``p`` does
@@ -193,8 +205,10 @@ class PlaneRow:
         last = waves.last_wave
         if state is State.MOTILE and last is not None:
             self._waves[:] = [*self._waves[1 - HISTORY:], BranchSolution(s, last.mesh, last.z)]
+            self._tip_loads[:] = [*self._tip_loads[1 - HISTORY:], (s, r.state.Q_tip)]
         elif state is not State.MOTILE:
             self._waves.clear()
+            self._tip_loads.clear()
         if state is not State.STATIC:
             self._static = RowContinuation(self.resolution)
         if state is State.FAILED:

@@ -73,7 +73,8 @@ def _failed(p: Dimensionless, Q_s: float, status: Status, message: str,
 
 
 def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
-                       Q_s: float | None = None, row: Any = None) -> FullNeuriteResult:
+                       Q_s: float | None = None, row: Any = None,
+                       Q_guess: float | None = None) -> FullNeuriteResult:
     """Whole-neurite state from the full axoplasm model coupled to the growth cone.
 
     Parameters
@@ -91,6 +92,10 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
         point along a row of other axoplasms): the static state and the travelling waves of
         the coupling are its ``classify(p, Q_s)``, started from those branches (same answers
         to the solver's tolerance, fewer factorisations).
+    Q_guess : float, optional
+        The first tip load the coupling equation tries when motile (a plane's prediction
+        from its neighbours); by default the root of the meta-model's linear law.  Any
+        guess gives the same root to ``xtol``.
 
     Returns
     -------
@@ -108,11 +113,13 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
     """
     if not (math.isfinite(xtol) and xtol > 0):
         raise ParameterError(f"xtol must be a finite positive number, got {xtol!r}")
+    if Q_guess is not None and not math.isfinite(Q_guess):
+        raise ParameterError(f"Q_guess must be finite when given, got {Q_guess!r}")
     if _SHARED is None:
-        return _solve(p, xtol, Q_s, row)
+        return _solve(p, xtol, Q_s, row, Q_guess)
     key = (p.replace(Q=0.0), xtol, Q_s)
     if key not in _SHARED:
-        _SHARED[key] = _solve(p, xtol, Q_s, row)
+        _SHARED[key] = _solve(p, xtol, Q_s, row, Q_guess)
     return _SHARED[key]
 
 
@@ -146,8 +153,8 @@ def shared_solves() -> Iterator[None]:
         _SHARED = outer
 
 
-def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None
-           ) -> FullNeuriteResult:
+def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None,
+           Q_guess: float | None = None) -> FullNeuriteResult:
     """:func:`solve_neurite_full` without the checks and the sharing."""
     from ..axoplasm import steady
 
@@ -171,7 +178,7 @@ def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None
         return FullNeuriteResult(
             NeuriteState(state, float(r.length), 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"),
             Status.SUCCESS, ok)
-    return _motile(p, Q_s, xtol, row)
+    return _motile(p, Q_s, xtol, row, Q_guess)
 
 
 class _WaveFailure(Exception):
@@ -236,7 +243,8 @@ def coupling_root(f: Callable[[float], float], lo: float, f_lo: float, hi: float
     return float(root), bool(info.converged)
 
 
-def _motile(p: Dimensionless, Q_s: float, xtol: float, row: Any = None) -> FullNeuriteResult:
+def _motile(p: Dimensionless, Q_s: float, xtol: float, row: Any = None,
+            Q_guess: float | None = None) -> FullNeuriteResult:
     from ..axoplasm import steady
 
     count = [0]
@@ -261,7 +269,8 @@ def _motile(p: Dimensionless, Q_s: float, xtol: float, row: Any = None) -> FullN
     # V_n(Q_s) = 0 by the definition of Q_s: the mismatch there is the cone's velocity, and
     # the meta-model's linear law V_n = K (Q - Q_s) gives the first load to try
     lo = Q_s + 0.5 * xtol
-    guess = coupled_velocity(p, Q_s, metamodel.axoplasm_slope(p))[1]
+    guess = coupled_velocity(p, Q_s, metamodel.axoplasm_slope(p))[1] if Q_guess is None \
+        else Q_guess
     try:
         Q_tip, converged = coupling_root(mismatch, lo, growth_cone.velocity(p, lo), Q_gc,
                                          guess, xtol)

@@ -39,6 +39,7 @@ tolerance (tests: ``tests/sweep/test_continuation.py``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -97,9 +98,14 @@ def _on_mesh(b: BranchSolution, mesh: ChebyshevMesh) -> Array:
     return np.concatenate([fields.T.ravel(), b.z[-1:]])
 
 
-def lagrange_weights(history: list[BranchSolution], s: float) -> list[float]:
-    """Weights of the polynomial through the coordinates of ``history`` at ``s``."""
-    at = [b.s for b in history]
+def lagrange_weights(at: Sequence[float], s: float) -> list[float]:
+    """Weights at ``s`` of the polynomial through values at the coordinates ``at``.
+
+    Examples
+    --------
+    >>> lagrange_weights([0.0, 1.0], 2.0)
+    [-1.0, 2.0]
+    """
     return [math.prod((s - at[k]) / (at[j] - at[k]) for k in range(len(at)) if k != j)
             for j in range(len(at))]
 
@@ -110,7 +116,8 @@ def predict_nodal(history: list[BranchSolution], s: float) -> Array:
     built for each point of a row of axoplasms), the fields at the same node vary smoothly
     along the row, and no interpolation is needed."""
     out = np.zeros_like(history[-1].z)
-    for weight, b in zip(lagrange_weights(history, s), history, strict=True):
+    for weight, b in zip(lagrange_weights([b.s for b in history], s), history,
+                             strict=True):
         out += weight * b.z
     return out
 
@@ -120,7 +127,8 @@ def predict(history: list[BranchSolution], mesh: ChebyshevMesh, s: float) -> Arr
     coordinate ``s``, on ``mesh`` (Lagrange form; the fields of each solution are taken at
     the same ``y = x / l``, whatever its length)."""
     combined: dict[int, tuple[BranchSolution, Array]] = {}  # one interpolation per mesh
-    for weight, b in zip(lagrange_weights(history, s), history, strict=True):
+    for weight, b in zip(lagrange_weights([b.s for b in history], s), history,
+                             strict=True):
         first, z = combined.get(id(b.mesh), (b, np.zeros_like(b.z)))
         combined[id(b.mesh)] = (first, z + weight * b.z)
     out = np.zeros_like(history[-1].z)
