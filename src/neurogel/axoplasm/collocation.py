@@ -465,9 +465,9 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
 def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             max_theta_step: float, start: object | None = None) -> NewtonResult:
     z = np.array(z0, dtype=float)
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"):  # a wild start (a poor prediction) is a status
         F = system.residual(z)
-    fnorm = float(np.linalg.norm(F))
+        fnorm = float(np.linalg.norm(F))
     step, previous = math.inf, math.inf
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
@@ -560,8 +560,13 @@ def decay_rates(p: Dimensionless, V: float) -> Array:
 
 @functools.lru_cache(maxsize=1024)
 def _decay_rates(w: float, a: float, eps: float, V: float) -> Array:
-    coeffs = [-(1 - w) * w, -V * w, eps * w + (1 - w) * (a + 1), V * a, -eps * a]
-    roots = np.roots(coeffs)
+    # the roots as numpy.roots finds them (the eigenvalues of the companion matrix of the
+    # quartic, whose first and last coefficients never vanish), without its checks
+    lead = -(1 - w) * w
+    companion = np.eye(4, k=-1)
+    companion[0] = [V * w / lead, -(eps * w + (1 - w) * (a + 1)) / lead, -V * a / lead,
+                    eps * a / lead]
+    roots = np.linalg.eigvals(companion)
     return np.sort(roots.real[roots.real > 0])
 
 

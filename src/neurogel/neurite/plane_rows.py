@@ -54,8 +54,10 @@ from ..results import State, classify
 from ..sweep.continuation import (
     CONTINUED_FACTORISATIONS,
     HISTORY,
+    SEPARATION,
     BranchSolution,
     RowContinuation,
+    extended,
     lagrange_weights,
     predict_nodal,
 )
@@ -132,9 +134,8 @@ class PlaneRow:
             else _PointBranches(waves, waves, None)
         # a failed threshold is left to solve_neurite_full, which reports it as alone
         r = solve_neurite_full(p, Q_s=threshold.Q_s if threshold.success else None,
-                               row=branches, Q_guess=self._tip_load(s) if fresh else None)
-        if fresh:
-            self._keep(r, waves, s)
+                               row=branches, Q_guess=self._tip_load(s))
+        self._keep(r, waves if fresh else None, s)
         return r
 
     def restart(self) -> None:
@@ -179,8 +180,8 @@ class PlaneRow:
                        max_iter=min(CONTINUED_FACTORISATIONS, res.max_iter),
                        factors=above.factors if above is not None else None)
             if r.status.success:
-                self._thresholds[:] = [*self._thresholds[1 - HISTORY:],
-                                       BranchSolution(s, system.mesh, r.z)]
+                self._thresholds[:] = extended(self._thresholds,
+                                               BranchSolution(s, system.mesh, r.z))
                 self._keep_on_mesh(system, r)
                 return threshold_result(system, r)
         r = threshold_newton(system, res)
@@ -198,18 +199,22 @@ class PlaneRow:
         if len(self._on_mesh) > MESHES_KEPT:
             del self._on_mesh[next(iter(self._on_mesh))]
 
-    def _keep(self, r: FullNeuriteResult, waves: RowContinuation, s: float) -> None:
-        """Keep the point's last wave for its neighbours; a point that is not motile breaks
-        the wave and static branches it does not continue."""
+    def _keep(self, r: FullNeuriteResult, waves: RowContinuation | None, s: float) -> None:
+        """Keep the point's tip load, and its last wave when its axoplasm is new
+        (``waves``), for its neighbours; a point that is not motile breaks the branches it
+        does not continue."""
         state = r.state.state
-        last = waves.last_wave
-        if state is State.MOTILE and last is not None:
-            self._waves[:] = [*self._waves[1 - HISTORY:], BranchSolution(s, last.mesh, last.z)]
-            self._tip_loads[:] = [*self._tip_loads[1 - HISTORY:], (s, r.state.Q_tip)]
-        elif state is not State.MOTILE:
+        if state is State.MOTILE:
+            kept = [(at, Q) for at, Q in self._tip_loads
+                    if abs(at - s) > SEPARATION * (1.0 + abs(s))]
+            self._tip_loads[:] = [*kept[len(kept) + 1 - HISTORY:], (s, r.state.Q_tip)]
+            last = waves.last_wave if waves is not None else None
+            if last is not None:
+                self._waves[:] = extended(self._waves, BranchSolution(s, last.mesh, last.z))
+        else:
             self._waves.clear()
             self._tip_loads.clear()
-        if state is not State.STATIC:
+        if state is not State.STATIC and waves is not None:
             self._static = RowContinuation(self.resolution)
         if state is State.FAILED:
             self.restart()

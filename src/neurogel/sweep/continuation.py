@@ -67,8 +67,8 @@ from ..axoplasm.waves import domain_settled
 from ..parameters import Dimensionless
 from ..results import State, classify
 
-__all__ = ["CONTINUED_FACTORISATIONS", "HISTORY", "BranchSolution", "RowContinuation",
-           "lagrange_weights", "predict", "predict_nodal"]
+__all__ = ["CONTINUED_FACTORISATIONS", "HISTORY", "SEPARATION", "BranchSolution",
+           "RowContinuation", "extended", "lagrange_weights", "predict", "predict_nodal"]
 
 Array = NDArray[np.float64]
 
@@ -96,6 +96,19 @@ def _on_mesh(b: BranchSolution, mesh: ChebyshevMesh) -> Array:
     m = b.mesh.n + 1
     fields = b.mesh.interpolate(b.z[:3 * m].reshape(3, m).T, mesh.y)
     return np.concatenate([fields.T.ravel(), b.z[-1:]])
+
+
+#: Solutions of a branch closer than this (relative to ``1 + |s|``) to a newer one are
+#: dropped: the polynomial through nearly equal coordinates would amplify their round-off.
+SEPARATION = 1e-6
+
+
+def extended(history: list[BranchSolution], b: BranchSolution) -> list[BranchSolution]:
+    """The last solutions of ``history`` followed by ``b``, :data:`HISTORY` at most; those
+    within :data:`SEPARATION` of ``b`` (a load that a coupling tries again, or its last
+    secant steps) give way to it, so that the prediction stays well conditioned."""
+    kept = [old for old in history if abs(old.s - b.s) > SEPARATION * (1.0 + abs(b.s))]
+    return [*kept[len(kept) + 1 - HISTORY:], b]
 
 
 def lagrange_weights(at: Sequence[float], s: float) -> list[float]:
@@ -255,7 +268,7 @@ class RowContinuation:
             length = system.split(r.z).length
         if not length < longest:
             return None
-        self._static[:] = [*self._static[1 - HISTORY:], BranchSolution(at, system.mesh, r.z)]
+        self._static[:] = extended(self._static, BranchSolution(at, system.mesh, r.z))
         return system, r
 
     def _restart_static(self, p: Dimensionless, s: StaticSolution, at: float) -> None:
@@ -263,7 +276,7 @@ class RowContinuation:
         assert s.mesh is not None
         system = SteadySystem(p, s.mesh, Unknown.LENGTH)
         z = system.pack(np.log(s.rho), s.v, s.v_mu * s.rho, s.length, 0.0, p.dQ)
-        self._static[:] = [*self._static[1 - HISTORY:], BranchSolution(at, s.mesh, z)]
+        self._static[:] = extended(self._static, BranchSolution(at, s.mesh, z))
         self._regrade(p, s.length)
 
     def _regrade(self, p: Dimensionless, length: float) -> tuple[ChebyshevMesh, float, float]:
@@ -314,7 +327,7 @@ class RowContinuation:
         if self._started:  # the prediction that started the branch is no solution: drop it
             self._waves.clear()
             self._started = False
-        self._waves[:] = [*self._waves[1 - HISTORY:], BranchSolution(at, system.mesh, r.z)]
+        self._waves[:] = extended(self._waves, BranchSolution(at, system.mesh, r.z))
         self._wave_domain = (system.mesh, system.length)
         self._wave_factors = r.factors
         self._velocity = V
