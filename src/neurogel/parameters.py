@@ -26,10 +26,11 @@ that every solver works with.
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import tomllib
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -118,6 +119,17 @@ def positive_by_range(name: str) -> bool:
     return lo > 0 or (lo == 0 and lo_open)
 
 
+def _checked(name: str, raw: Any) -> float:
+    """The value ``raw`` of the group ``name`` as a float in its range, or
+    :class:`ParameterError` naming the group and its range."""
+    value = math.inf if name == "gc_length_ratio" and _is_positive_infinity(raw) \
+        else check_finite(name, raw)
+    if not _in_range(name, value):
+        raise ParameterError(f"parameter {name!r} given an invalid value: {raw!r}; allowed "
+                             f"range is {_describe_range(name)}")
+    return value
+
+
 def _in_range(name: str, value: float) -> bool:
     lo, hi, lo_open, hi_open = _RANGES[name]
     above = value > lo if lo_open else value >= lo
@@ -176,17 +188,7 @@ class Dimensionless:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            raw = getattr(self, f.name)
-            if f.name == "gc_length_ratio" and _is_positive_infinity(raw):
-                value = math.inf
-            else:
-                value = check_finite(f.name, raw)
-            if not _in_range(f.name, value):
-                raise ParameterError(
-                    f"parameter {f.name!r} given an invalid value: {raw!r}; "
-                    f"allowed range is {_describe_range(f.name)}"
-                )
-            object.__setattr__(self, f.name, value)
+            object.__setattr__(self, f.name, _checked(f.name, getattr(self, f.name)))
 
     # ------------------------------------------------------------------ constructors
     @classmethod
@@ -224,9 +226,13 @@ class Dimensionless:
         _write_mapping(Path(path), {"dimensionless": self.to_dict()})
 
     def replace(self, **changes: float) -> Dimensionless:
-        """Return a copy with some groups changed (validated again)."""
+        """Return a copy with some groups changed (the changed ones validated; the others
+        were when this one was made)."""
         check_names(changes, self.names(), "parameter name")
-        return replace(self, **changes)
+        new = copy.copy(self)
+        for name, raw in changes.items():
+            object.__setattr__(new, name, _checked(name, raw))
+        return new
 
     # ------------------------------------------------------------------ derived groups
     @property
