@@ -26,7 +26,7 @@ that every solver works with.
 
 from __future__ import annotations
 
-import copy
+import functools
 import json
 import math
 import tomllib
@@ -119,6 +119,11 @@ def positive_by_range(name: str) -> bool:
     return lo > 0 or (lo == 0 and lo_open)
 
 
+@functools.cache
+def _names(cls: type) -> tuple[str, ...]:
+    return tuple(f.name for f in fields(cls))
+
+
 def _checked(name: str, raw: Any) -> float:
     """The value ``raw`` of the group ``name`` as a float in its range, or
     :class:`ParameterError` naming the group and its range."""
@@ -194,7 +199,7 @@ class Dimensionless:
     @classmethod
     def names(cls) -> tuple[str, ...]:
         """Names of the groups, in declaration order."""
-        return tuple(f.name for f in fields(cls))
+        return _names(cls)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Dimensionless:
@@ -229,7 +234,8 @@ class Dimensionless:
         """Return a copy with some groups changed (the changed ones validated; the others
         were when this one was made)."""
         check_names(changes, self.names(), "parameter name")
-        new = copy.copy(self)
+        new = object.__new__(type(self))
+        new.__dict__.update(self.__dict__)
         for name, raw in changes.items():
             object.__setattr__(new, name, _checked(name, raw))
         return new
