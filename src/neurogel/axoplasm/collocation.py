@@ -465,13 +465,13 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
 def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             max_theta_step: float, start: object | None = None) -> NewtonResult:
     z = np.array(z0, dtype=float)
-    with np.errstate(all="ignore"):  # a wild start (a poor prediction) is a status
+    with np.errstate(all="ignore"):
         F = system.residual(z)
-        fnorm = float(np.linalg.norm(F))
+        fnorm = float(np.linalg.norm(F))  # inf, not a warning, when an entry overflows
     step, previous = math.inf, math.inf
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
-                            + " The initial iterate is not finite.", 0, fnorm, step)
+                            + " The residual at the initial iterate is not finite.", 0, fnorm, step)
     factors = start
     factorisations = steps = 0
     with np.errstate(all="ignore"):
