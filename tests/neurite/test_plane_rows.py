@@ -185,3 +185,18 @@ def test_the_static_state_at_the_stall_load_is_that_of_the_cone():
     assert np.all(np.diff(out["length"][0][static].astype(float)) > 0)
     assert np.allclose(out["Q_gc"][0], [growth_cone.stall_load(PAPER_DEFAULTS.replace(vp=v))
                                         for v in vp])
+
+
+def test_one_process_sweeps_blocks_of_whole_rows(tmp_path):
+    """On one process a plane's blocks hold as many whole rows as a block may (1024 points),
+    not the sixteen blocks at least that keep several processes busy: most rows then
+    continue from the row above."""
+    import xarray as xr
+
+    from neurogel.limits import CHUNK_POINTS
+    from neurogel.neurite.plane import sweep_plane
+
+    store = tmp_path / "plane.zarr"
+    sweep_plane(PAPER_DEFAULTS, ("vp", np.linspace(0.05, 0.3, 40)),
+                ("Qc", np.linspace(0.1, 0.5, 30)), "metamodel", store=store, workers=1)
+    assert xr.open_zarr(store).state.encoding["chunks"] == (CHUNK_POINTS // 40, 40)

@@ -30,6 +30,7 @@ import numpy as np
 import xarray as xr
 
 from ..analytic.neurite import neurite_state_metamodel
+from ..limits import CHUNK_POINTS
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, Status
 
@@ -176,7 +177,13 @@ def sweep_plane(base: Dimensionless, x: tuple[str, Sequence[float] | np.ndarray]
     (xn, xv), (yn, yv) = x, y
     grid = Grid(base, (Axis(yn, tuple(float(v) for v in yv), "list"),
                        Axis(xn, tuple(float(v) for v in xv), "list")))
-    run = dict(workers=workers, scheduler=scheduler, dask_workers=dask_workers)
+    run: dict[str, Any] = dict(workers=workers, scheduler=scheduler, dask_workers=dask_workers)
+    if workers == 1 and scheduler is None and dask_workers is None:
+        # one process: blocks of as many whole rows as a block holds (not the engine's
+        # sixteen blocks at least, which keep several processes busy), so that most rows
+        # continue from the row above (neurogel.neurite.plane_rows)
+        nx = len(grid.axes[1])
+        run["chunks"] = (max(1, min(len(grid.axes[0]), CHUNK_POINTS // nx)), nx)
     evaluator = NeuriteStates(route)
     if store is not None:
         run_sweep(grid, evaluator, store, **run)
