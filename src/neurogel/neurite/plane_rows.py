@@ -64,15 +64,16 @@ from ..sweep.continuation import (
 from ..sweep.methods import threshold_key
 from .whole import FullNeuriteResult, solve_neurite_full
 
-__all__ = ["MESHES_KEPT", "PlaneRow"]
+__all__ = ["KEPT", "PlaneRow"]
 
 #: What a plane keeps per distinct axoplasm ``(w, a, eps, Qc, Qmu)`` of a block: its
 #: threshold and the row of its static states and waves in ``Q``.
 Axoplasms = dict[tuple[float, ...], tuple[ThresholdResult, RowContinuation]]
 
 
-#: Meshes (one per column of a plane) whose last threshold a :class:`PlaneRow` keeps.
-MESHES_KEPT = 64
+#: Meshes (one per column of a plane) whose last threshold a :class:`PlaneRow` keeps, and
+#: axoplasms whose threshold and rows it keeps (a solved axoplasm holds a few hundred kB).
+KEPT = 64
 
 
 @dataclass(frozen=True)
@@ -120,12 +121,15 @@ class PlaneRow:
 
     def solve(self, p: Dimensionless, shared: Axoplasms) -> FullNeuriteResult:
         """The whole neurite at ``p`` (``p.Q`` ignored); ``shared`` holds the thresholds and
-        wave rows of the axoplasms met before in the block (updated)."""
+        rows of the axoplasms met last in the block (updated: at most :data:`KEPT`)."""
         s = self._advance(p)
         key = threshold_key(p)
         fresh = key not in shared
-        if fresh:
-            shared[key] = (self._threshold(p, s), RowContinuation(self.resolution))
+        # the axoplasms met last are kept (a row's, the row above's), at most KEPT of them
+        shared[key] = shared.pop(key) if not fresh \
+            else (self._threshold(p, s), RowContinuation(self.resolution))
+        while len(shared) > KEPT:
+            del shared[next(iter(shared))]
         threshold, waves = shared[key]
         if fresh and self._waves and threshold.success:
             waves.start_waves(p, self._waves, s)
@@ -193,10 +197,10 @@ class PlaneRow:
 
     def _keep_on_mesh(self, system: SteadySystem, r: NewtonResult) -> None:
         """Keep ``r`` as the last threshold solved on its mesh (at most
-        :data:`MESHES_KEPT` meshes, the oldest dropped)."""
+        :data:`KEPT` meshes, the oldest dropped)."""
         self._on_mesh.pop(system.mesh.beta, None)
         self._on_mesh[system.mesh.beta] = _Solved(r.z, r.factors)
-        if len(self._on_mesh) > MESHES_KEPT:
+        if len(self._on_mesh) > KEPT:
             del self._on_mesh[next(iter(self._on_mesh))]
 
     def _keep(self, r: FullNeuriteResult, waves: RowContinuation | None, s: float) -> None:
