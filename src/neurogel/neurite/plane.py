@@ -4,7 +4,8 @@
 of a block it computes the whole neurite (Sec. IV.A: the axoplasm coupled to the growth cone,
 whose stall load sets the tip load, so ``p.Q`` is ignored) by the full model
 (:func:`neurogel.neurite.whole.solve_neurite_full`, the stalling threshold computed once per
-distinct ``(w, a, eps, Qc, Qmu)`` of the block) or by the meta-model.  Through the engine the
+distinct ``(w, a, eps, Qc, Qmu)`` of the block, the points of each row continued from those
+before it, :mod:`neurogel.neurite.plane_rows`) or by the meta-model.  Through the engine the
 plane is resumable (a zarr store), runs on local processes or Dask, and a failed point is a
 ``failed`` state with the solver's status and message.  :func:`sweep_plane` sweeps one plane;
 Figs. 6-8 are drawn from it.

@@ -5,29 +5,35 @@ In the planes of Figs. 6 and 8 a row varies an axoplasm group (``eps``, ``Qmu``,
 (Sec. IV.A, :func:`neurogel.neurite.whole.solve_neurite_full`).  A :class:`PlaneRow` solves
 them by Newton's method on the solvers' own collocation systems, each started from the
 polynomial in the row's coordinate ``s`` (the group, or its logarithm for a group that is
-positive by its range) through the last :data:`~neurogel.sweep.continuation.HISTORY`
-solutions of the consecutive points before it, their fields taken at the same ``y = x / l``
-on the new point's domain and mesh:
+positive by its range, :func:`neurogel.parameters.positive_by_range`) through the last
+:data:`~neurogel.sweep.continuation.HISTORY` solutions of the consecutive points before it:
 
 * the threshold ``Q_s``: the ``V = 0``, ``Q``-unknown system of
   :func:`~neurogel.axoplasm.waves.stalling_threshold` on the point's own domain and mesh
-  (:func:`~neurogel.axoplasm.waves.threshold_system`), kept when Newton converges within
-  :data:`~neurogel.sweep.continuation.CONTINUED_FACTORISATIONS` factorisations (the point
-  solver keeps any converged solve of that system);
+  (:func:`~neurogel.axoplasm.waves.threshold_system`), predicted node by node
+  (:func:`~neurogel.sweep.continuation.predict_nodal`: the meshes of a row are graded
+  alike), its chord steps started from the last factorisation on the same mesh (the point
+  above, in a plane whose columns keep ``w``, ``a`` and ``eps``), kept when Newton converges
+  within :data:`~neurogel.sweep.continuation.CONTINUED_FACTORISATIONS` factorisations (the
+  point solver keeps any converged solve of that system);
 * the static state at ``Q = Q_gc``: the static branch of a
   :class:`~neurogel.sweep.continuation.RowContinuation` followed in ``s``
   (``classify(..., at=s)``), with that class's acceptance rules;
 * the travelling waves of the coupling equation: the wave branch of the point's own
   :class:`~neurogel.sweep.continuation.RowContinuation` (which continues them in ``Q`` within
-  the point) started from the last wave of each neighbour
-  (:meth:`~neurogel.sweep.continuation.RowContinuation.start_waves`).
+  the point) started from the last waves of its neighbours
+  (:meth:`~neurogel.sweep.continuation.RowContinuation.start_waves`), and the coupling itself
+  from the tip load predicted by theirs (``solve_neurite_full(Q_guess=...)``).
 
-A point that does not continue the row (another group changed: a new row of the block; or
-its neighbour failed) restarts the branches, and every solve that is not kept is done by the
-point solver, whose solution restarts its branch.  The states are decided by the thresholds
-as for a point solved alone (:func:`neurogel.results.classify`), so the continuation changes
-the cost of a point, its thresholds, lengths and velocities only within the solvers'
-tolerance (tests: ``tests/neurite/test_plane_rows.py``).
+A point whose axoplasm was met before in the block (a row along ``vp``, Fig. 7, or the point
+above in a plane whose rows leave the axoplasm alone) shares that axoplasm's threshold and
+continues its row in ``Q``, as the plane did before.  A point that does not continue the row
+(another group changed: a new row of the block; or its neighbour failed) restarts the
+branches, and every solve that is not kept is done by the point solver, whose solution
+restarts its branch.  The states are decided by the thresholds as for a point solved alone
+(:func:`neurogel.results.classify`), so the continuation changes the cost of a point, its
+thresholds, lengths and velocities only within the solvers' tolerance (tests:
+``tests/neurite/test_plane_rows.py``).
 
 Examples
 --------
@@ -53,8 +59,6 @@ from ..parameters import Dimensionless, positive_by_range
 from ..results import State, classify
 from ..sweep.continuation import (
     CONTINUED_FACTORISATIONS,
-    HISTORY,
-    SEPARATION,
     BranchSolution,
     RowContinuation,
     extended,
@@ -74,6 +78,14 @@ Axoplasms = dict[tuple[float, ...], tuple[ThresholdResult, RowContinuation]]
 #: Meshes (one per column of a plane) whose last threshold a :class:`PlaneRow` keeps, and
 #: axoplasms whose threshold and rows it keeps (a solved axoplasm holds a few hundred kB).
 KEPT = 64
+
+
+@dataclass(frozen=True)
+class _TipLoad:
+    """The tip load ``Q`` of a motile point at the coordinate ``s`` of its row."""
+
+    s: float
+    Q: float
 
 
 @dataclass(frozen=True)
@@ -116,8 +128,7 @@ class PlaneRow:
     _on_mesh: dict[float, _Solved] = field(default_factory=dict, init=False, repr=False)
     _static: RowContinuation = field(default_factory=RowContinuation, init=False, repr=False)
     _waves: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
-    _tip_loads: list[tuple[float, float]] = field(default_factory=list, init=False,
-                                                  repr=False)
+    _tip_loads: list[_TipLoad] = field(default_factory=list, init=False, repr=False)
 
     def solve(self, p: Dimensionless, shared: Axoplasms) -> FullNeuriteResult:
         """The whole neurite at ``p`` (``p.Q`` ignored); ``shared`` holds the thresholds and
@@ -155,8 +166,8 @@ class PlaneRow:
         those of the motile points before it (None when there are none)."""
         if not self._tip_loads:
             return None
-        weights = lagrange_weights([at for at, _ in self._tip_loads], s)
-        return sum(w * Q for w, (_, Q) in zip(weights, self._tip_loads, strict=True))
+        weights = lagrange_weights([t.s for t in self._tip_loads], s)
+        return sum(w * t.Q for w, t in zip(weights, self._tip_loads, strict=True))
 
     def _advance(self, p: Dimensionless) -> float:
         """The coordinate of ``p`` along its row, restarting the branches when ``p`` does
@@ -209,9 +220,7 @@ class PlaneRow:
         does not continue."""
         state = r.state.state
         if state is State.MOTILE:
-            kept = [(at, Q) for at, Q in self._tip_loads
-                    if abs(at - s) > SEPARATION * (1.0 + abs(s))]
-            self._tip_loads[:] = [*kept[len(kept) + 1 - HISTORY:], (s, r.state.Q_tip)]
+            self._tip_loads[:] = extended(self._tip_loads, _TipLoad(s, r.state.Q_tip))
             last = waves.last_wave if waves is not None else None
             if last is not None:
                 self._waves[:] = extended(self._waves, BranchSolution(s, last.mesh, last.z))

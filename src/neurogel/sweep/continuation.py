@@ -41,6 +41,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -103,8 +104,18 @@ def _on_mesh(b: BranchSolution, mesh: ChebyshevMesh) -> Array:
 SEPARATION = 1e-6
 
 
-def extended(history: list[BranchSolution], b: BranchSolution) -> list[BranchSolution]:
-    """The last solutions of ``history`` followed by ``b``, :data:`HISTORY` at most; those
+class _AtCoordinate(Protocol):
+    """Anything a branch keeps: it has a coordinate ``s`` along the branch."""
+
+    @property
+    def s(self) -> float: ...
+
+
+BranchPoint = TypeVar("BranchPoint", bound=_AtCoordinate)
+
+
+def extended(history: list[BranchPoint], b: BranchPoint) -> list[BranchPoint]:
+    """The last points of ``history`` followed by ``b``, :data:`HISTORY` at most; those
     within :data:`SEPARATION` of ``b`` (a load that a coupling tries again, or its last
     secant steps) give way to it, so that the prediction stays well conditioned."""
     kept = [old for old in history if abs(old.s - b.s) > SEPARATION * (1.0 + abs(b.s))]
