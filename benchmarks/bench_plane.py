@@ -4,14 +4,15 @@
     python benchmarks/bench_plane.py --plane fig8b    # another panel
     python benchmarks/bench_plane.py --quick          # 15 x 15, one round
 
-Each round sweeps the plane with every point solved alone
-(``NeuriteStates("full", continued=False)``, the baseline) and then continued along its rows
-(``NeuriteStates("full")``, :mod:`neurogel.neurite.plane_rows`), in this process, on one
-core, the store in memory; it prints the wall and CPU time of both and their ratio (the CPU
-ratio is the one other work on the machine disturbs little), the states of both planes, and
-the largest differences between them: states, statuses and messages must be equal, the
-thresholds, lengths and velocities agree to the solvers' tolerance.  The load average before
-and after is printed: the machine may be shared.
+Each round sweeps the plane as a figure does on one process
+(:func:`neurogel.neurite.plane.sweep_plane` with ``workers=1``, the store in memory), with
+every point solved alone (``continued=False``, the baseline) and then continued along its
+rows (:mod:`neurogel.neurite.plane_rows`), in this process; it prints the wall and CPU time
+of both and their ratio (the CPU ratio is the one other work on the machine disturbs
+little), the states of both planes, and the largest differences between them: states,
+statuses and messages must be equal, the thresholds, lengths and velocities agree to the
+solvers' tolerance.  The load average before and after is printed: the machine may be
+shared.
 """
 
 from __future__ import annotations
@@ -25,9 +26,8 @@ from collections import Counter
 import numpy as np
 import xarray as xr
 
-from neurogel.neurite.plane import NeuriteStates
+from neurogel.neurite.plane import sweep_plane
 from neurogel.parameters import PAPER_DEFAULTS
-from neurogel.sweep import Axis, Grid, run_sweep
 
 #: The panels' axes (x, rows, then y) as the figures draw them
 #: (``src/neurogel/reproduce/figures/fig6.py``, ``fig7.py``, ``fig8.py``), for n points each.
@@ -42,13 +42,12 @@ PANELS = {
 }
 
 
-def sweep(grid: Grid, continued: bool) -> tuple[xr.Dataset, float, float]:
-    """The plane on one process, its wall and CPU time."""
+def sweep(x: tuple[str, np.ndarray], y: tuple[str, np.ndarray], continued: bool
+          ) -> tuple[xr.Dataset, float, float]:
+    """The plane on one process as a figure sweeps it, its wall and CPU time."""
     wall, cpu = time.perf_counter(), time.process_time()
-    summary = run_sweep(grid, NeuriteStates("full", continued=continued), None, workers=1)
-    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-    assert summary.store is not None
-    return summary.store.open_dataset(), wall, cpu
+    ds = sweep_plane(PAPER_DEFAULTS, x, y, "full", workers=1, continued=continued)
+    return ds, time.perf_counter() - wall, time.process_time() - cpu
 
 
 def largest_difference(a: xr.Dataset, b: xr.Dataset, name: str) -> tuple[float, float]:
@@ -71,19 +70,18 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="15 x 15 points, one round")
     args = parser.parse_args()
     size, rounds = (15, 1) if args.quick else (args.size, args.rounds)
-    (xn, xv), (yn, yv) = PANELS[args.plane](size)
-    grid = Grid(PAPER_DEFAULTS, (Axis(yn, tuple(float(v) for v in yv)),
-                                 Axis(xn, tuple(float(v) for v in xv))))
+    x, y = PANELS[args.plane](size)
+    points = x[1].size * y[1].size
     print(f"machine: {platform.machine()} {os.cpu_count()} cores, load "
-          f"{os.getloadavg()[0]:.2f}; {args.plane}: {xn} (rows) x {yn}, {grid.size} points, "
+          f"{os.getloadavg()[0]:.2f}; {args.plane}: {x[0]} (rows) x {y[0]}, {points} points, "
           "one process")
-    run_sweep(grid.block(((0, 1), (0, 3))), NeuriteStates("full"), None, workers=1)  # warm up
+    sweep((x[0], x[1][:3]), (y[0], y[1][:1]), continued=True)  # warm up
     for k in range(rounds):
-        alone, wall_a, cpu_a = sweep(grid, continued=False)
-        continued, wall_c, cpu_c = sweep(grid, continued=True)
+        alone, wall_a, cpu_a = sweep(x, y, continued=False)
+        continued, wall_c, cpu_c = sweep(x, y, continued=True)
         print(f"round {k + 1}: alone {wall_a:6.2f} s wall, {cpu_a:6.2f} s CPU "
-              f"({cpu_a / grid.size * 1e3:.2f} ms/point) | continued {wall_c:6.2f} s wall, "
-              f"{cpu_c:6.2f} s CPU ({cpu_c / grid.size * 1e3:.2f} ms/point) | ratio "
+              f"({cpu_a / points * 1e3:.2f} ms/point) | continued {wall_c:6.2f} s wall, "
+              f"{cpu_c:6.2f} s CPU ({cpu_c / points * 1e3:.2f} ms/point) | ratio "
               f"{wall_a / wall_c:.2f}x wall, {cpu_a / cpu_c:.2f}x CPU")
     same = {name: bool((alone[name].values == continued[name].values).all())
             for name in ("state", "status", "message")}

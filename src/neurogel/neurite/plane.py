@@ -148,7 +148,8 @@ class NeuriteStates:
 def sweep_plane(base: Dimensionless, x: tuple[str, Sequence[float] | np.ndarray],
                 y: tuple[str, Sequence[float] | np.ndarray], route: str = "full",
                 store: Path | None = None, workers: int | None = None,
-                scheduler: str | None = None, dask_workers: int | None = None) -> xr.Dataset:
+                scheduler: str | None = None, dask_workers: int | None = None,
+                continued: bool = True) -> xr.Dataset:
     """Whole-neurite states, lengths and velocities over the plane ``x`` by ``y``.
 
     Parameters
@@ -166,6 +167,9 @@ def sweep_plane(base: Dimensionless, x: tuple[str, Sequence[float] | np.ndarray]
     scheduler, dask_workers : optional
         Run on the Dask scheduler at this address, or on a local Dask cluster of this many
         workers, instead (:func:`neurogel.sweep.run_sweep`).
+    continued : bool
+        Continue the points along the rows (:class:`NeuriteStates`); False solves every
+        point alone (the baseline of ``benchmarks/bench_plane.py``).
 
     Returns
     -------
@@ -185,7 +189,7 @@ def sweep_plane(base: Dimensionless, x: tuple[str, Sequence[float] | np.ndarray]
         # continue from the row above (neurogel.neurite.plane_rows)
         nx = len(grid.axes[1])
         run["chunks"] = (max(1, min(len(grid.axes[0]), CHUNK_POINTS // nx)), nx)
-    evaluator = NeuriteStates(route)
+    evaluator = NeuriteStates(route, continued)
     if store is not None:
         run_sweep(grid, evaluator, store, **run)
         return open_dataset(store).load()
