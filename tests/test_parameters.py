@@ -161,3 +161,28 @@ def test_force_conversion_round_trip():
     with pytest.raises(ParameterError, match="force needs a unit"):
         s.load_from_force(7.0)
     assert set(TABLE_I) == set(PhysicalParameters.names())
+
+
+@settings(max_examples=40, deadline=None)
+@given(eps=st.floats(1e-6, 10.0), Qmu=st.floats(-0.2, 0.2), vp=st.floats(0.0, 1.0))
+def test_replace_is_the_constructor(eps, Qmu, vp):
+    """``replace`` (which validates only the changed groups and copies the instance's dict)
+    gives what the constructor gives, derived groups included: nothing derived is cached in
+    an instance, so no value of the old groups can travel into the copy."""
+    p = Dimensionless(w=0.2, a=0.3)
+    derived = [name for name, attr in vars(Dimensionless).items()
+               if isinstance(attr, property)]
+    for name in derived:
+        getattr(p, name)
+    assert set(vars(p)) == set(Dimensionless.names())
+    new = p.replace(eps=eps, Qmu=Qmu, vp=vp)
+    made = Dimensionless(**{**p.to_dict(), "eps": eps, "Qmu": Qmu, "vp": vp})
+    assert new == made and hash(new) == hash(made)
+    assert all(getattr(new, name) == getattr(made, name) for name in derived)
+
+
+def test_replace_checks_the_changed_groups():
+    with pytest.raises(ParameterError, match="'eps'"):
+        Dimensionless().replace(eps=-1.0)
+    with pytest.raises(ParameterError, match="parameter name"):
+        Dimensionless().replace(epsilon=1.0)
