@@ -26,17 +26,18 @@ that every solver works with.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import tomllib
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
 from .table_i import dimensionless_groups, table_i_typical
 
 __all__ = ["Dimensionless", "PAPER_DEFAULTS", "PAPER_TEXT", "ParameterError", "check_finite",
-           "check_names"]
+           "check_names", "positive_by_range"]
 
 
 class ParameterError(ValueError):
@@ -105,6 +106,35 @@ def _describe_range(name: str) -> str:
 _TABLE_I_GROUPS: dict[str, float] = dimensionless_groups(table_i_typical())
 
 
+def positive_by_range(name: str) -> bool:
+    """Whether the range of the group ``name`` admits positive values only (its logarithm is
+    then a coordinate along it).
+
+    Examples
+    --------
+    >>> positive_by_range("eps"), positive_by_range("Qc")
+    (True, False)
+    """
+    lo, _, lo_open, _ = _RANGES[name]
+    return lo > 0 or (lo == 0 and lo_open)
+
+
+@functools.cache
+def _names(cls: type) -> tuple[str, ...]:
+    return tuple(f.name for f in fields(cls))
+
+
+def _checked(name: str, raw: Any) -> float:
+    """The value ``raw`` of the group ``name`` as a float in its range, or
+    :class:`ParameterError` naming the group and its range."""
+    value = math.inf if name == "gc_length_ratio" and _is_positive_infinity(raw) \
+        else check_finite(name, raw)
+    if not _in_range(name, value):
+        raise ParameterError(f"parameter {name!r} given an invalid value: {raw!r}; allowed "
+                             f"range is {_describe_range(name)}")
+    return value
+
+
 def _in_range(name: str, value: float) -> bool:
     lo, hi, lo_open, hi_open = _RANGES[name]
     above = value > lo if lo_open else value >= lo
@@ -163,23 +193,13 @@ class Dimensionless:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            raw = getattr(self, f.name)
-            if f.name == "gc_length_ratio" and _is_positive_infinity(raw):
-                value = math.inf
-            else:
-                value = check_finite(f.name, raw)
-            if not _in_range(f.name, value):
-                raise ParameterError(
-                    f"parameter {f.name!r} given an invalid value: {raw!r}; "
-                    f"allowed range is {_describe_range(f.name)}"
-                )
-            object.__setattr__(self, f.name, value)
+            object.__setattr__(self, f.name, _checked(f.name, getattr(self, f.name)))
 
     # ------------------------------------------------------------------ constructors
     @classmethod
     def names(cls) -> tuple[str, ...]:
         """Names of the groups, in declaration order."""
-        return tuple(f.name for f in fields(cls))
+        return _names(cls)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Dimensionless:
@@ -211,9 +231,14 @@ class Dimensionless:
         _write_mapping(Path(path), {"dimensionless": self.to_dict()})
 
     def replace(self, **changes: float) -> Dimensionless:
-        """Return a copy with some groups changed (validated again)."""
+        """Return a copy with some groups changed (the changed ones validated; the others
+        were when this one was made)."""
         check_names(changes, self.names(), "parameter name")
-        return replace(self, **changes)
+        new = object.__new__(type(self))
+        new.__dict__.update(self.__dict__)
+        for name, raw in changes.items():
+            object.__setattr__(new, name, _checked(name, raw))
+        return new
 
     # ------------------------------------------------------------------ derived groups
     @property

@@ -560,8 +560,13 @@ def decay_rates(p: Dimensionless, V: float) -> Array:
 
 @functools.lru_cache(maxsize=1024)
 def _decay_rates(w: float, a: float, eps: float, V: float) -> Array:
-    coeffs = [-(1 - w) * w, -V * w, eps * w + (1 - w) * (a + 1), V * a, -eps * a]
-    roots = np.roots(coeffs)
+    # the roots as numpy.roots finds them (the eigenvalues of the companion matrix of the
+    # quartic, whose first and last coefficients never vanish), without its checks
+    lead = -(1 - w) * w
+    companion = np.eye(4, k=-1)
+    companion[0] = [V * w / lead, -(eps * w + (1 - w) * (a + 1)) / lead, -V * a / lead,
+                    eps * a / lead]
+    roots = np.linalg.eigvals(companion)
     return np.sort(roots.real[roots.real > 0])
 
 
