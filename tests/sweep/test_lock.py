@@ -239,7 +239,11 @@ def test_stopping_a_local_pool_ends_its_busy_workers():
     # psutil, not Process.is_alive: the pool's own thread may reap a worker first, and
     # multiprocessing then never learns that it ended
     workers = [psutil.Process(p.pid) for p in pool._processes.values()]
+    manager = pool._executor_manager_thread
     assert workers and all(p.is_running() for p in workers)
     _stop(pool)
     gone, alive = psutil.wait_procs(workers, timeout=10.0)
     assert not alive, f"left behind: {[p.pid for p in alive]}"
+    # the pool's thread has ended and closed its wake-up pipe, which the interpreter's exit
+    # hook would otherwise write to (a traceback after Ctrl-C when that raced)
+    assert not manager.is_alive() and manager.thread_wakeup._closed

@@ -235,14 +235,26 @@ def _pool(workers: int) -> ProcessPoolExecutor:
                                initargs=(os.getpid(),))
 
 
+#: Seconds :func:`_stop` waits for the pool's own thread to end after the workers.
+STOP_SECONDS = 10.0
+
+
 def _stop(pool: ProcessPoolExecutor) -> None:
     """Cancel the queued blocks and end the workers now (their blocks are not stored).
 
-    The workers are taken before ``shutdown``, which drops the pool's reference to them."""
+    The workers and the pool's own (manager) thread are taken before ``shutdown``, which
+    drops the pool's references to them.  The thread is waited for: it closes its wake-up
+    pipe as it ends, and the interpreter's exit hook of ``concurrent.futures`` writes to
+    that pipe unless it is closed, so a thread still closing it at exit made the hook fail
+    with ``OSError: [Errno 9] Bad file descriptor`` and print its traceback after Ctrl-C.
+    """
     workers = list((getattr(pool, "_processes", None) or {}).values())
+    manager = getattr(pool, "_executor_manager_thread", None)
     pool.shutdown(wait=False, cancel_futures=True)
     for proc in workers:
         proc.terminate()
+    if manager is not None:
+        manager.join(STOP_SECONDS)
 
 
 def _serial(tasks: Iterable[BlockTask]) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
