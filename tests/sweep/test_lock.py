@@ -232,7 +232,7 @@ def test_stopping_a_local_pool_ends_its_busy_workers():
     import time
     from concurrent.futures import ProcessPoolExecutor
 
-    from neurogel.sweep.engine import _stop
+    from neurogel.sweep.lifecycle import end_pool
 
     pool = ProcessPoolExecutor(max_workers=1)
     pool.submit(time.sleep, 60.0)
@@ -241,7 +241,7 @@ def test_stopping_a_local_pool_ends_its_busy_workers():
     workers = [psutil.Process(p.pid) for p in pool._processes.values()]
     manager = pool._executor_manager_thread
     assert workers and all(p.is_running() for p in workers)
-    _stop(pool)
+    end_pool(pool)
     gone, alive = psutil.wait_procs(workers, timeout=10.0)
     assert not alive, f"left behind: {[p.pid for p in alive]}"
     # the pool's thread has ended and closed its wake-up pipe, which the interpreter's exit

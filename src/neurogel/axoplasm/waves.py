@@ -44,7 +44,7 @@ from .mesh import ChebyshevMesh
 
 __all__ = ["WaveSolution", "solve_travelling_wave", "ThresholdResult", "stalling_threshold",
            "threshold_system", "threshold_newton",
-           "threshold_result", "domain_settled", "DOMAIN_SLACK"]
+           "threshold_result", "domain_settled", "wave_system", "DOMAIN_SLACK"]
 
 Array = NDArray[np.float64]
 
@@ -183,9 +183,8 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
     ``V``; the domain is re-chosen from the result.  Returns the wave and its iterate."""
     previous = start
     for _ in range(4):
-        L = res.n_widths / far_field_decay_rate(p, V)
-        system = SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, V)),
-                              Unknown.VELOCITY, length=L)
+        system = wave_system(p, res, V)
+        L = system.length
         z0 = layer_guess(system, L, V, p.dQ) if previous is None \
             else _transfer(*previous, system, V)
         r = newton(system, z0, tol=res.tol, max_iter=res.max_iter)
@@ -201,6 +200,15 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
            f"(velocity {V:.6g}).")
     return (_wave(system, r.z, Status.CONVERGENCE_FAILURE, msg, r.residual, r.iterations,
                   False), (system, r.z))
+
+
+def wave_system(p: Dimensionless, res: Resolution, V: float) -> SteadySystem:
+    """The collocation system of a wave whose velocity is expected near ``V``: ``V`` the
+    unknown, on ``n_widths`` slowest decay lengths at ``V`` with the mesh graded for them
+    (the domain :func:`solve_travelling_wave` tries for ``V``)."""
+    L = res.n_widths / far_field_decay_rate(p, V)
+    return SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, V)),
+                        Unknown.VELOCITY, length=L)
 
 
 #: A wave is accepted when its domain spans between this fraction of ``n_widths`` decay

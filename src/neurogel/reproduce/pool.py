@@ -127,7 +127,7 @@ def figure_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     the queued figures are cancelled and the running ones ended before it propagates."""
     import multiprocessing
 
-    from ..sweep.lifecycle import sigint_ignored
+    from ..sweep.lifecycle import end_pool, sigint_ignored
 
     # fork: the workers start with the figures already imported (and with whatever the
     # caller set up, which a fresh interpreter would not see)
@@ -139,7 +139,9 @@ def figure_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
             pool.submit(int).result()  # start the workers now, with Ctrl-C ignored
         yield pool
     except BaseException:
-        _end(pool)
+        # the queued figures cancelled, the workers told to end (SIGTERM: they unwind) and
+        # waited for, one still there after GRACE_SECONDS killed
+        end_pool(pool, GRACE_SECONDS)
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
@@ -147,23 +149,3 @@ def figure_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
 
 #: Seconds a worker told to end may take to unwind its figure before it is killed.
 GRACE_SECONDS = 10.0
-
-
-def _end(pool: ProcessPoolExecutor) -> None:
-    """Cancel the queued figures, tell the workers to end (SIGTERM: they unwind) and wait
-    for them, killing one that is still there after :data:`GRACE_SECONDS`.
-
-    The wait is on the workers' sentinels: the pool's own thread reaps them meanwhile."""
-    from multiprocessing.connection import wait as wait_for
-
-    processes = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for proc in processes:
-        proc.terminate()
-    pending = {proc.sentinel: proc for proc in processes}
-    deadline = time.monotonic() + GRACE_SECONDS
-    while pending and (left := deadline - time.monotonic()) > 0:
-        for ready in wait_for(list(pending), left):
-            pending.pop(ready)  # type: ignore[call-overload]
-    for proc in pending.values():
-        proc.kill()

@@ -64,7 +64,7 @@ from ..axoplasm.steady import (
     classify_steady,
     solve_static,
 )
-from ..axoplasm.waves import domain_settled
+from ..axoplasm.waves import domain_settled, wave_system
 from ..parameters import Dimensionless
 from ..results import State, classify
 
@@ -234,7 +234,7 @@ class RowContinuation:
         """
         z = predict_nodal(history, at)
         V = float(z[-1])
-        system = self._wave_system(p, V)
+        system = wave_system(p, self.resolution, V)
         self._waves[:] = [BranchSolution(p.Q, system.mesh, z)]
         self._wave_domain = (system.mesh, system.length)
         self._wave_factors, self._velocity, self._started = None, V, True
@@ -309,7 +309,7 @@ class RowContinuation:
             if r is not None and self._keeps_wave(p, domain, r):
                 return self._wave_result(p, Q_s, system, r, at)
         if self._velocity is not None:  # the point solver's first pass, its iterate kept
-            system = self._wave_system(p, self._velocity)
+            system = wave_system(p, self.resolution, self._velocity)
             r = newton(system, layer_guess(system, system.length, self._velocity, p.dQ),
                        tol=self.resolution.tol, max_iter=self.resolution.max_iter)
             if r.status.success and self._keeps_wave(p, system.length, r):
@@ -321,13 +321,6 @@ class RowContinuation:
         if c.state is State.MOTILE:
             self._velocity = c.velocity
         return c
-
-    def _wave_system(self, p: Dimensionless, V: float) -> SteadySystem:
-        """The wave system on the domain and mesh the point solver builds from ``V``."""
-        res = self.resolution
-        domain = res.n_widths / far_field_decay_rate(p, V)
-        mesh = ChebyshevMesh.for_length(res.n, domain, tip_scale(p, V))
-        return SteadySystem(p, mesh, Unknown.VELOCITY, length=domain)
 
     def _keeps_wave(self, p: Dimensionless, domain: float, r: NewtonResult) -> bool:
         return domain_settled(p, domain, float(r.z[-1]), self.resolution.n_widths)

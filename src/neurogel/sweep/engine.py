@@ -48,7 +48,7 @@ import numpy as np
 from ..results import MESSAGES, State, Status
 from .cluster import hosted_client
 from .grid import Grid, Points, Region, SweepGrid
-from .lifecycle import bind_to_parent, sigint_ignored
+from .lifecycle import bind_to_parent, end_pool, sigint_ignored
 from .lock import store_lock
 from .methods import PointResult, Threshold, get_method, threshold_key
 from .store import CHUNK_POINTS, VARIABLES, StoreError, SweepStore, Variable, open_store
@@ -235,28 +235,6 @@ def _pool(workers: int) -> ProcessPoolExecutor:
                                initargs=(os.getpid(),))
 
 
-#: Seconds :func:`_stop` waits for the pool's own thread to end after the workers.
-STOP_SECONDS = 10.0
-
-
-def _stop(pool: ProcessPoolExecutor) -> None:
-    """Cancel the queued blocks and end the workers now (their blocks are not stored).
-
-    The workers and the pool's own (manager) thread are taken before ``shutdown``, which
-    drops the pool's references to them.  The thread is waited for: it closes its wake-up
-    pipe as it ends, and the interpreter's exit hook of ``concurrent.futures`` writes to
-    that pipe unless it is closed, so a thread still closing it at exit made the hook fail
-    with ``OSError: [Errno 9] Bad file descriptor`` and print its traceback after Ctrl-C.
-    """
-    workers = list((getattr(pool, "_processes", None) or {}).values())
-    manager = getattr(pool, "_executor_manager_thread", None)
-    pool.shutdown(wait=False, cancel_futures=True)
-    for proc in workers:
-        proc.terminate()
-    if manager is not None:
-        manager.join(STOP_SECONDS)
-
-
 def _serial(tasks: Iterable[BlockTask]) -> Iterator[tuple[Region, dict[str, np.ndarray]]]:
     from threadpoolctl import threadpool_limits
 
@@ -332,7 +310,7 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
                 retry.extend(running.values())
                 running.clear()
     except BaseException:
-        _stop(pool)
+        end_pool(pool)
         raise
     finally:
         pool.shutdown(wait=False, cancel_futures=True)

@@ -11,6 +11,8 @@ A pool worker (local process or Dask worker) calls :func:`bind_to_parent` when i
   sends it SIGTERM (``prctl(PR_SET_PDEATHSIG)``); everywhere, a daemon thread compares
   ``os.getppid()`` with the parent's pid every :data:`POLL_SECONDS` and exits the process
   when the worker has been re-parented.
+
+The parent ends a pool of such workers by :func:`end_pool` (Ctrl-C, an error).
 """
 
 from __future__ import annotations
@@ -24,8 +26,12 @@ import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import TYPE_CHECKING
 
-__all__ = ["POLL_SECONDS", "bind_to_parent", "sigint_ignored"]
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
+
+__all__ = ["END_SECONDS", "POLL_SECONDS", "bind_to_parent", "end_pool", "sigint_ignored"]
 
 #: Seconds between two checks of the parent by the watchdog thread.
 POLL_SECONDS = 1.0
@@ -74,3 +80,37 @@ def sigint_ignored() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+#: Seconds :func:`end_pool` gives the workers, then the pool's own thread, to end.
+END_SECONDS = 10.0
+
+
+def end_pool(pool: ProcessPoolExecutor, grace: float = END_SECONDS) -> None:
+    """Cancel what is queued on ``pool`` and end its workers now: SIGTERM (a worker that
+    handles it unwinds), SIGKILL for one still there after ``grace`` seconds; then wait
+    (``grace`` again at most) for the pool's own thread.
+
+    The workers and that thread are taken before ``shutdown``, which drops the pool's
+    references to them; the wait on the workers is on their sentinels (the pool's thread
+    reaps them meanwhile).  The thread is waited for because it closes its wake-up pipe as
+    it ends, and the interpreter's exit hook of ``concurrent.futures`` writes to that pipe
+    unless it is closed: a thread still closing it at exit made the hook fail with
+    ``OSError: [Errno 9] Bad file descriptor`` and print its traceback after Ctrl-C.
+    """
+    from multiprocessing.connection import wait as wait_for
+
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    manager = getattr(pool, "_executor_manager_thread", None)
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in processes:
+        proc.terminate()
+    pending = {proc.sentinel: proc for proc in processes}
+    deadline = time.monotonic() + grace
+    while pending and (left := deadline - time.monotonic()) > 0:
+        for ready in wait_for(list(pending), left):
+            pending.pop(ready)  # type: ignore[call-overload]
+    for proc in pending.values():
+        proc.kill()
+    if manager is not None:
+        manager.join(grace)
