@@ -150,8 +150,8 @@ def test_saves_over_run_cover_the_span_and_leave_the_run_unchanged(Q):
         plain.state, plain.length, plain.velocity, plain.t_final)
     times = np.asarray(spread.snapshots.times)
     assert len(plain.snapshots.times) < 21 <= times.size <= 2 * 21
-    # a polished static decision is made while the run still relaxes: the saves go on for
-    # three relaxation times more (at most to t_end)
+    # a polished decision (static or motile) is made while the run still relaxes: the saves
+    # go on for three relaxation times more (at most to t_end)
     span = spread.t_final
     if "polished" in spread.message:
         span = min(prob.t_end, spread.t_final + 3.0 / spread.rate)

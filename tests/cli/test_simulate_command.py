@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 import xarray as xr
 from typer.testing import CliRunner
@@ -55,11 +56,16 @@ def test_the_readme_run_saves_over_its_span_in_physical_units_and_cf_form(tmp_pa
         assert (ds.time.attrs["units"], ds.x_cell.attrs["units"], ds.sigma.attrs["units"]) == (
             "h", "um", "Pa")
         assert float(ds.time[0]) == 0.0
-        assert float(ds.time[-1]) == pytest.approx(data["t_final_h"], rel=1e-12)
-        assert float(ds.length[-1]) == pytest.approx(data["length_um"], rel=1e-6)
+        # a polished motile decision: the saves go on for three relaxation times more
+        assert "polished" in data["message"]
+        hours = data["t_final_h"] / data["t_final"]
+        span = data["t_final"] + 3.0 / data["rate"]
+        assert float(ds.time[-1]) == pytest.approx(span * hours, rel=1e-12)
+        decided = int(np.argmin(np.abs(ds.time.values - data["t_final_h"])))
+        assert float(ds.length[decided]) == pytest.approx(data["length_um"], rel=0.05)
     dimensionless = tmp_path / "nd.nc"
     runner.invoke(app, ["simulate", "--Q", "0.1", "--json", "--dimensionless",
                         "--out", str(dimensionless)])
     with xr.open_dataset(dimensionless, engine="h5netcdf") as ds:
         assert ds.time.attrs["units"] == "1" and "eta/E" in ds.time.attrs["long_name"]
-        assert float(ds.time[-1]) == pytest.approx(data["t_final"], rel=1e-12)
+        assert float(ds.time[-1]) == pytest.approx(span, rel=1e-12)

@@ -80,8 +80,9 @@ def _axoplasm_residual(z: Array, geo: Array, n: int, par: Array, out: Array) -> 
     """``f(z)`` of :meth:`Discretization.rhs` with the affine tip-load row.
 
     ``geo`` packs ``h (n), y (n + 1), dc (n - 1), dual (n), wa, wb, tip_gap``; ``par`` packs
-    ``w, a, eps, Qc, Qmu, c0, cQ, cV, cl, D, tau_c, c_tip`` (the last three for the motor
-    field).
+    ``w, a, eps, Qc, Qmu, c0, cQ, cV, cl, D, tau_c, c_tip, tip_frame`` (``D, tau_c, c_tip``
+    for the motor field; ``tip_frame`` 1 for the travelling-wave form, whose ``l`` and ``S``
+    rows are zero).
     """
     h = geo[0:n]
     y = geo[n:2 * n + 1]
@@ -89,15 +90,16 @@ def _axoplasm_residual(z: Array, geo: Array, n: int, par: Array, out: Array) -> 
     dual = geo[3 * n:4 * n]
     wa, wb = geo[4 * n], geo[4 * n + 1]
     stefan = rhs_kernel(z, h, y, dc, dual, wa, wb, par[0], par[1], par[2], par[3], par[4],
-                        out)
+                        par[12], out)
     m = 2 * n
     length, V, Q = z[m], z[m + 1], z[m + 3]
     out[m + 1] = stefan - V
-    out[m] = V
     s = 0.0
     for i in range(n):
         s += h[i] * z[2 * i]
-    out[m + 2] = par[2] * (length - s)
+    moving = 1.0 - par[12]
+    out[m] = moving * V
+    out[m + 2] = moving * par[2] * (length - s)
     out[m + 3] = par[5] + par[6] * Q + par[7] * V + par[8] * length
 
 
@@ -261,9 +263,10 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
                 continue                         # the source row is exact, below
             JD[r, bc] = (work[m + r] - f0[m + r]) / delta[col]
     h = geo[0:n]
+    eps = (1.0 - par[12]) * par[2]               # the S row is zero in the tip frame
     for i in range(n):
-        JC[2, p * i] = -par[2] * h[i]
-    JD[2, 0] = par[2]
+        JC[2, p * i] = -eps * h[i]
+    JD[2, 0] = eps
     if nb == 5:                                  # motor exchange: sum of the c_hat rows
         for i in range(n):
             r = 3 * i + 1
@@ -794,7 +797,8 @@ class CompiledStepper:
         field = disc.motor_field()
         self.geo = np.concatenate((disc.h, disc.y, disc.dc, disc.dual, disc.tip_weights,
                                    [1.0 - disc.c[-1]]))
-        self.par = np.array([p.w, p.a, p.eps, p.Qc, p.Qmu, *coefficients, *field])
+        self.par = np.array([p.w, p.a, p.eps, p.Qc, p.Qmu, *coefficients, *field,
+                             float(disc.tip_frame)])
         self.layer = p.velocity_layer_width
         self.jac = (np.zeros((m, 2 * kl + 1)), np.zeros((m, nb)), np.zeros((nb, m)),
                     np.zeros((nb, nb)))

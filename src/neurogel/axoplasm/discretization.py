@@ -79,13 +79,21 @@ class Discretization(BorderedBandModel):
         Cells in ``y``.
     coupling : TipCoupling or None
         Algebraic condition for the load (see :mod:`neurogel.axoplasm.problem`).
+    tip_frame : bool
+        The travelling-wave form: the mesh translates with the tip at ``V`` instead of
+        stretching with the neurite (mesh points at ``y V``), so the ``y``-flux is
+        ``rho_hat (v - V) / l`` minus diffusion, the material leaves through the base face
+        at the upwind density, and ``l`` and ``S`` are frozen (their rows are zero).  A zero
+        of ``f`` is then a wave of the scheme moving at ``V`` on a domain of length ``l``
+        (:mod:`neurogel.axoplasm.wave_polish`).
     """
 
     def __init__(self, params: Dimensionless, mesh: Mesh,
-                 coupling: TipCoupling | None = None) -> None:
+                 coupling: TipCoupling | None = None, tip_frame: bool = False) -> None:
         self.p = params
         self.mesh = mesh
         self.coupling = coupling
+        self.tip_frame = tip_frame
         n = mesh.n
         self.N = n
         self.size = 2 * n + 4
@@ -124,7 +132,7 @@ class Discretization(BorderedBandModel):
         remap with the known tip value ``l exp(Qmu - Q)``, ``v`` interpolated, the border
         unknowns kept (the algebraic ones are to be solved for again)."""
         r, vf, length, V, Q = self.split(z)
-        new = Discretization(self.p, mesh, self.coupling)
+        new = Discretization(self.p, mesh, self.coupling, self.tip_frame)
         r_tip = length * math.exp(self.p.Qmu - Q)
         zn = new.pack(remap(r, self.mesh, mesh, r_tip), np.interp(mesh.faces[1:], self.y, vf),
                       length, V, z[self.iS], Q)
@@ -154,7 +162,7 @@ class Discretization(BorderedBandModel):
         p = self.p
         f = np.empty(self.size)
         stefan = rhs_kernel(z, self.h, self.y, self.dc, self.dual, *self.tip_weights,
-                            p.w, p.a, p.eps, p.Qc, p.Qmu, f)
+                            p.w, p.a, p.eps, p.Qc, p.Qmu, float(self.tip_frame), f)
         self._border(z, f, stefan)
         return f
 
@@ -163,8 +171,11 @@ class Discretization(BorderedBandModel):
         p = self.p
         length, V, Q = z[self.il], z[self.iV], z[self.iQ]
         f[self.iV] = stefan - V
-        f[self.il] = V
-        f[self.iS] = p.eps * (length - float(np.dot(self.h, z[0:2 * self.N:2])))
+        if self.tip_frame:
+            f[self.il] = f[self.iS] = 0.0
+        else:
+            f[self.il] = V
+            f[self.iS] = p.eps * (length - float(np.dot(self.h, z[0:2 * self.N:2])))
         if self.coupling is None:
             f[self.iQ] = p.Q - Q
         else:
@@ -178,9 +189,12 @@ class Discretization(BorderedBandModel):
         f = np.empty(self.size)
         # matter: Scharfetter-Gummel fluxes on the interior faces 1..N-1
         D = (1.0 - p.w) / length
-        drift = vf[1:-1] - self.y[1:-1] * V
+        mesh_velocity = V if self.tip_frame else self.y[1:-1] * V
+        drift = vf[1:-1] - mesh_velocity
         pe = drift * self.dc / D
         flux = np.zeros(n + 1)
+        if self.tip_frame:
+            flux[0] = -V * r[0] / length                     # outflow at the base
         flux[1:-1] = D / self.dc * (bernoulli(-pe) * r[:-1] - bernoulli(pe) * r[1:]) / length
         f[0:2 * n:2] = -np.diff(flux) / self.h + p.eps * (length - r)
         # momentum on the dual cells of faces 1..N, divided by their x-width
@@ -230,8 +244,10 @@ class Discretization(BorderedBandModel):
         return np.full(cols.size, self.iS), cols
 
     def exact_values(self, fd_values: Array) -> Array:
-        """``d f_S / d rho_hat_i = -eps h_i``, ``d f_S / dl = eps``, ``d f_S / dS = 0``."""
-        return np.concatenate((-self.p.eps * self.h, [self.p.eps, 0.0]))
+        """``d f_S / d rho_hat_i = -eps h_i``, ``d f_S / dl = eps``, ``d f_S / dS = 0``
+        (all zero in the :attr:`tip_frame`, where ``S`` is frozen)."""
+        eps = 0.0 if self.tip_frame else self.p.eps
+        return np.concatenate((-eps * self.h, [eps, 0.0]))
 
     # ------------------------------------------------------------------ derived fields
     def fields(self, z: Array) -> dict[str, Array | float]:

@@ -56,7 +56,7 @@ import numpy as np
 from ..parameters import Dimensionless
 from ..results import State, classify
 
-__all__ = ["Decision", "StateMonitor", "tail_length"]
+__all__ = ["Decision", "StateMonitor", "tail_length", "far_field_diffusivity"]
 
 RATIO_MAX = 0.9
 RATE_AGREEMENT = 0.1
@@ -124,11 +124,17 @@ def stable_limit(x: list[float], lag: int, cautious: bool = False
     return limit, q, pick(remaining, abs(limit - before[0]))
 
 
+def far_field_diffusivity(p: Dimensionless) -> float:
+    """``D = (1 - w)(1 + 1/a)``: the density's effective diffusivity in the far field of a
+    travelling wave, where the cortex flow ``a v ~ -(1 - w)(log rho)'`` adds to diffusion."""
+    return (1.0 - p.w) * (1.0 + 1.0 / p.a)
+
+
 def tail_length(p: Dimensionless, velocity: float) -> float:
     """Decay length ``1/k`` of the density tail behind a wave moving at ``velocity``.
 
-    ``rho - 1 ~ exp(k xi)`` with ``D k^2 + V k = eps``, ``D = (1 - w)(1 + 1/a)`` (the far
-    field of the travelling wave, where ``a v ~ -(1 - w)(log rho)'``).
+    ``rho - 1 ~ exp(k xi)`` with ``D k^2 + V k = eps``, ``D`` the
+    :func:`far_field_diffusivity` (the far field of the travelling wave).
 
     Examples
     --------
@@ -136,7 +142,7 @@ def tail_length(p: Dimensionless, velocity: float) -> float:
     >>> round(tail_length(p, 0.0) / p.density_layer_width, 12)
     1.0
     """
-    D = (1.0 - p.w) * (1.0 + 1.0 / p.a)
+    D = far_field_diffusivity(p)
     V = max(velocity, 0.0)
     k = 2.0 * p.eps / (math.sqrt(V * V + 4.0 * D * p.eps) + V)
     return 1.0 / k
@@ -172,13 +178,14 @@ class StateMonitor:
         self.lengths.append(length)
         self.velocities.append(velocity)
         return self._length() or self._motile()
-    def _lags(self) -> list[int]:
+    def _lags(self, every: bool = False) -> list[int]:
         """Lags 1, 2, 4, ... with a full double window; lag ``L`` is examined every ``L``
-        samples only (when it has new data), so a check costs O(1) on average."""
+        samples only (when it has new data), so a check costs O(1) on average, or at
+        ``every`` sample."""
         k = len(self.times)
         lags, lag = [], 1
         while 4 * lag + 1 <= k:
-            if (k - 1) % lag == 0:
+            if every or (k - 1) % lag == 0:
                 lags.append(lag)
             lag *= 2
         return lags
@@ -213,16 +220,38 @@ class StateMonitor:
                 return Decision(State.COLLAPSE, t_c, rate, uncertainty)
         return None
 
-    def _motile(self) -> Decision | None:
+    def _grown_lags(self, every: bool = False) -> list[tuple[int, float]]:
+        """``(lag, tails)`` of the lags (:meth:`_lags`) over whose window (``4 lag``
+        samples) ``l`` grew by ``tails >= 1`` tail lengths: V must stay converged while
+        ``l`` grows."""
         vs, ls = self.velocities, self.lengths
         if len(vs) < 4 or vs[-1] <= self.velocity_floor:
-            return None
+            return []
         grown = tail_length(self.params, vs[-1])
-        for lag in self._lags():
-            growth = ls[-1] - ls[-1 - 4 * lag]
-            if growth < grown:
-                continue                     # V must stay converged while l grows
-            plateau = self._plateau(lag, growth / grown)
+        out = []
+        for lag in self._lags(every):
+            tails = (ls[-1] - ls[-1 - 4 * lag]) / grown
+            if tails >= 1.0:
+                out.append((lag, tails))
+        return out
+
+    def velocity_trend(self) -> tuple[float, float] | None:
+        """``(limit, rate)`` of ``V``: the Aitken limit (:func:`geometric_limit`) of the
+        shortest window over which ``l`` grew by a tail length and ``V`` decays
+        geometrically, however far it still is; None when there is none.  Unconfirmed: a
+        trend to be checked against the state it points at
+        (:mod:`neurogel.axoplasm.wave_polish`)."""
+        for lag, _ in self._grown_lags(every=True):
+            out = geometric_limit(self.velocities, lag)
+            if out is not None:
+                limit, q, _ = out
+                return limit, -math.log(q) / (lag * self.interval)
+        return None
+
+    def _motile(self) -> Decision | None:
+        vs = self.velocities
+        for lag, tails in self._grown_lags():
+            plateau = self._plateau(lag, tails)
             if plateau is not None:
                 return plateau
             out = stable_limit(vs, lag, cautious=True)

@@ -31,19 +31,24 @@ def bernoulli_pair(z: float) -> tuple[float, float]:
 @numba.njit(cache=True)
 def rhs_kernel(z: NDArray[np.float64], h: NDArray[np.float64], y: NDArray[np.float64],
                dc: NDArray[np.float64], dual: NDArray[np.float64], wa: float, wb: float,
-               w: float, a: float, eps: float, Qc: float, Qmu: float,
+               w: float, a: float, eps: float, Qc: float, Qmu: float, tip_frame: float,
                out: NDArray[np.float64]) -> float:
-    """Fill ``out[:2N]`` (matter and momentum rows) and return the Stefan velocity."""
+    """Fill ``out[:2N]`` (matter and momentum rows) and return the Stefan velocity.
+
+    The mesh points move at ``y V`` (the mesh stretches with the neurite), or with
+    ``tip_frame = 1`` at ``V`` (it translates with the tip: the travelling-wave form, where
+    the material leaves through the base face at the upwind density,
+    :attr:`Discretization.tip_frame`)."""
     n = h.size
     length = z[2 * n]
     V = z[2 * n + 1]
     Q = z[2 * n + 3]
     D = (1.0 - w) / length
-    flux_left = 0.0
+    flux_left = -tip_frame * V * z[0] / length
     for i in range(n):
         r = z[2 * i]
         if i < n - 1:
-            drift = z[2 * i + 1] - y[i + 1] * V
+            drift = z[2 * i + 1] - ((1.0 - tip_frame) * y[i + 1] + tip_frame) * V
             pe = drift * dc[i] / D
             b_plus, b_minus = bernoulli_pair(pe)
             flux_right = D / dc[i] * (b_minus * r - b_plus * z[2 * i + 2]) / length

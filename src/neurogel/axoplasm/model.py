@@ -66,6 +66,9 @@ class BorderedBandModel(ABC):
     full_columns: tuple[str, ...] = ("il", "iV")
     #: The condition that sets the tip load (``None``: the fixed load ``p.Q``).
     coupling: TipCoupling | None = None
+    #: The travelling-wave form of the model (the axoplasm's, see
+    #: :class:`~neurogel.axoplasm.discretization.Discretization`); False for the others.
+    tip_frame: bool = False
     p: Dimensionless
     N: int
     size: int

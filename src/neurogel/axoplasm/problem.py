@@ -121,7 +121,7 @@ class SolverOptions:
     max_steps : int
         Limit on accepted plus rejected steps (status ``MAX_ITERATIONS`` beyond it).
     h0 : float or None
-        First step; ``None`` picks ``1e-3 min(1, 1/eps)``.
+        First step; ``None`` picks :func:`neurogel.axoplasm.timestep.first_step`.
     decide : bool
         Stop as soon as a state is decided (otherwise run to ``t_end``).
     fixed_step : float or None

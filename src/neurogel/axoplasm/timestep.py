@@ -18,8 +18,11 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
   ``regrid_factor``, so the tip layers stay resolved while ``l`` grows or shrinks;
 * the state is decided from measured convergence (:mod:`neurogel.axoplasm.events`), a static
   state as soon as the run is in the linear neighbourhood of a stable steady state, whose
-  length it then reports (:mod:`neurogel.axoplasm.polish`); a motile velocity is reported
-  with its error, time extrapolation plus a Richardson estimate of the spatial error
+  length it then reports (:mod:`neurogel.axoplasm.polish`); a motile state under a fixed
+  load as soon as the trend of ``V`` points at the travelling wave of the scheme, whose
+  velocity it then reports with a Richardson estimate of its spatial error
+  (:mod:`neurogel.axoplasm.wave_polish`); otherwise a motile velocity is reported with its
+  error, time extrapolation plus a Richardson estimate of the spatial error
   (:func:`spatial_error`);
 * the local error and the Newton corrections are measured in a root-mean-square norm over
   the cells (:func:`neurogel.axoplasm.integrator.rms_norm`).
@@ -30,6 +33,7 @@ many steps) ends the run with a negative status and a message, never with a stat
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -59,6 +63,7 @@ from .output import SimulationResult, Snapshots
 from .polish import H_GROWTH, polish_static, steady_newton
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
 from .tableaus import TABLEAUS
+from .wave_polish import WavePolish, WavePolisher
 
 __all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "engine_stepper",
            "first_step", "default_budget", "warm_up",
@@ -99,9 +104,28 @@ def engine_stepper(model: BorderedBandModel, rtol: float, atol: float, method: s
     return ReferenceStepper(model, rtol, atol, tableau)
 
 
-def first_step(p: Dimensionless) -> float:
-    """Default first step ``1e-4 min(1, 1/eps)``."""
-    return 1e-4 * min(1.0, 1.0 / p.eps)
+#: the first step changes the fastest differential unknown by at most this fraction of the
+#: state's size (:func:`first_step`)
+FIRST_CHANGE = 3e-3
+
+
+def first_step(model: BorderedBandModel, z: Array, F: Array, rtol: float,
+               atol: float) -> float:
+    """First step: ``1e-4 min(1, 1/eps)``, and at most the time in which the fastest of the
+    differential unknowns changes by ``FIRST_CHANGE`` of the state's size, both in the
+    error weights ``w`` of ``(rtol, atol)``: ``FIRST_CHANGE rms(z / w) / max |F / w|``.
+
+    An initial state incompatible with the tip conditions (``rho = 1`` against the tip
+    density ``exp(Qmu - Q)``) starts a layer whose rates grow as ``N^3`` with the cells: the
+    first steps then span nanoseconds of model time at ``N = 400``, and a fixed first step
+    was rejected five to ten times before the controller found them.
+    """
+    weights = model.error_weights(z, rtol, atol)
+    rows = model.differential & np.isfinite(weights)
+    size = float(np.sqrt(np.mean(np.square(z[rows] / weights[rows]))))
+    fastest = float(np.max(np.abs(F[rows] / weights[rows])))
+    h = 1e-4 * min(1.0, 1.0 / model.p.eps)
+    return min(h, FIRST_CHANGE * size / fastest) if fastest > 0.0 else h
 
 
 def _make_mesh(options: SolverOptions, length: float, params: Dimensionless) -> Mesh:
@@ -204,14 +228,15 @@ def _saved_over_run(problem: AxoplasmProblem, options: SolverOptions, save_times
     """:func:`simulate` with ``saves_over_run``: a decided run of fewer than ``n_saves`` steps
     (so fewer snapshots) is integrated again to its ``t_final`` without deciding, with
     ``n_saves`` equally spaced save times; its snapshots replace the first run's, whose
-    results (state, length, velocity, statistics) are kept.  After a polished static
-    decision (made while the run is still relaxing) the saves go on to ``t_final`` plus
-    three relaxation times ``1 / rate`` (at most to ``t_end``), so that they show the
-    approach to the decided length."""
+    results (state, length, velocity, statistics) are kept.  After a polished decision
+    (static or motile: made while the run is still relaxing) the saves go on to ``t_final``
+    plus three relaxation times ``1 / rate`` (at most to ``t_end``), so that they show the
+    approach to the decided length or velocity."""
     run = _Run(problem, options, save_times, progress, n_saves)
     result = run.run()
     span = result.t_final
-    if run.polished is not None and math.isfinite(result.rate) and result.rate > 0.0:
+    polished = run.polished is not None or run.wave is not None
+    if polished and math.isfinite(result.rate) and result.rate > 0.0:
         span = min(problem.t_end, result.t_final + 3.0 / result.rate)
     if result.success and span > 0.0 and (len(result.snapshots.times) < n_saves
                                           or span > result.t_final):
@@ -245,6 +270,15 @@ class _Run:
         # the discretisation and steady state of a polished decision
         self.polished: tuple[Discretization, Array] | None = None
         self.polish_backoff, self.next_polish = 4, 5
+        # the wave polish, the travelling wave of an accepted one and the backoff of refused
+        # ones
+        self.polisher = WavePolisher(
+            lambda model: make_stepper(model, options),
+            lambda n, length: _make_mesh(dataclasses.replace(options, n_cells=n), length,
+                                         problem.params),
+            options.rtol, options.atol)
+        self.wave: WavePolish | None = None
+        self.wave_backoff, self.next_wave = 4, 5
 
     def _polish_due(self, length: float) -> bool:
         """Whether to try :func:`~neurogel.axoplasm.polish.polish_static` at this check: the
@@ -282,6 +316,31 @@ class _Run:
             return None
         self.polished = (disc, z_star)
         return Decision(State.STATIC, float(z_star[disc.il]), -out.smallest, remaining)
+
+    def _wave_due(self, disc: Discretization) -> tuple[float, float] | None:
+        """The run's trend of ``V`` when a wave polish
+        (:class:`~neurogel.axoplasm.wave_polish.WavePolisher`) is due at this check: the run decides and polishes, it is the axoplasm under a fixed
+        load, its ``V`` has a confirmed trend (:meth:`StateMonitor.velocity_trend`) to a
+        limit above the motile floor, and the backoff (doubled after each refused polish)
+        has passed."""
+        mon = self.monitor
+        if not (self.options.decide and self.options.polish and type(disc) is Discretization
+                and self.problem.coupling is None and len(mon.times) >= self.next_wave):
+            return None
+        trend = mon.velocity_trend()
+        return trend if trend is not None and trend[0] > mon.velocity_floor else None
+
+    def _polish_wave(self, stepper: Stepper, disc: Discretization,
+                     trend: tuple[float, float]) -> Decision | None:
+        """A motile decision by :class:`~neurogel.axoplasm.wave_polish.WavePolisher`, or None
+        (and a doubled backoff)."""
+        out = self.polisher.polish(disc, stepper.z, trend, stepper.h)
+        if not out.accepted:
+            self.wave_backoff *= 2
+            self.next_wave = len(self.monitor.times) + self.wave_backoff
+            return None
+        self.wave = out
+        return Decision(State.MOTILE, out.velocity, trend[1], out.error)
 
     def _save(self, t: float, disc: Discretization, z: Array, final: bool = False) -> None:
         fields = disc.fields(z)
@@ -328,9 +387,11 @@ class _Run:
             return self._finish(State.FAILED, status, f"{MESSAGES[status]} The initial "
                                 "velocity field could not be solved for.", 0.0, disc, z,
                                 stepper)
-        h = options.fixed_step or options.h0 or first_step(p)
+        F = np.where(disc.differential, disc.rhs(z), 0.0)
+        h = (options.fixed_step or options.h0
+             or first_step(disc, z, F, options.rtol, options.atol))
         h_min = 1e-14 * problem.t_end
-        stepper.start(z, np.where(disc.differential, disc.rhs(z), 0.0), 0.0, h)
+        stepper.start(z, F, 0.0, h)
         next_check = self.interval
         self.monitor.add(0.0, float(z[disc.il]), float(z[disc.iV]))
         while self.save_times and self.save_times[0] <= 0.0:
@@ -400,6 +461,9 @@ class _Run:
                 next_check += self.interval
             if decision is None and checked and self._polish_due(length):
                 decision = self._polish(stepper, disc)
+            trend = self._wave_due(disc) if decision is None and checked else None
+            if trend is not None:
+                decision = self._polish_wave(stepper, disc, trend)
             if checked and self.progress is not None:
                 self.progress(ProgressInfo(t, problem.t_end, length, float(z[disc.iV]),
                                            stepper.stats.steps))
@@ -418,7 +482,10 @@ class _Run:
                     steady_disc, z_star = self.polished
                     extra["velocity"] = float(z_star[steady_disc.iV])
                     detail = ": polished to the steady state it approaches"
-                if decision.state is State.MOTILE:
+                if self.wave is not None:
+                    detail = (": polished to the travelling wave it approaches, error from "
+                              "the mesh")
+                elif decision.state is State.MOTILE:
                     spatial = spatial_error(problem, options, disc, z, decision.value)
                     error += spatial
                     detail = (f": {decision.remaining:.3g} from the extrapolation in time, "

@@ -217,9 +217,10 @@ class _Run:
                                         Status.CONVERGENCE_FAILURE)
             return self._end(status, State.FAILED, f"{MESSAGES[status]} The initial velocity "
                              "field could not be solved for.")
-        h = pb.fixed_dt or first_step(pb.params)
+        F = np.where(model.differential, model.rhs(z), 0.0)
+        h = pb.fixed_dt or first_step(model, z, F, pb.rtol, pb.atol)
         h_min = 1e-14 * pb.t_end
-        stepper.start(z, np.where(model.differential, model.rhs(z), 0.0), 0.0, h)
+        stepper.start(z, F, 0.0, h)
         outs = [float(t) for t in pb.output_times]
         if outs[0] == 0.0:
             self.rec.record(0.0, model, z)

@@ -1,0 +1,175 @@
+"""Deciding a motile state by polishing the run's state to the travelling wave of its scheme.
+
+A motile run approaches a travelling wave: in the frame of the tip its profile settles while
+``l`` grows, and ``V`` converges at a rate set by the far field (the density tail,
+:func:`~neurogel.axoplasm.events.tail_length`), so that waiting until the extrapolation of
+``V(t)`` is certain to ``motile_tol`` takes many tail-growth times.  The wave itself is a zero
+of the same finite-volume scheme written in the tip frame
+(:class:`~neurogel.axoplasm.discretization.Discretization` with ``tip_frame``: the mesh
+translates with the tip instead of stretching, the material leaves through the base face,
+``l`` is fixed), and :class:`WavePolisher`
+
+1. carries the run's state onto a mesh graded for a domain of ``WAVE_WIDTHS`` far-field
+   lengths behind the tip (:func:`wave_domain`; the run's profile, tip-aligned, continued
+   by its base values where the run is shorter),
+2. solves for the wave by the pseudo-transient Newton steps of the static polish
+   (:func:`neurogel.axoplasm.polish.steady_newton`) on ``N`` cells, once: later attempts of
+   the run check against the same wave,
+3. accepts it only when the run is heading there: the Aitken limit of the run's ``V``
+   samples over a window in which ``l`` grew by a tail length
+   (:meth:`~neurogel.axoplasm.events.StateMonitor.velocity_trend`) must close all but
+   ``AGREEMENT`` of the gap between the run's ``V`` and the wave's.  A trend from an earlier
+   transient, or towards another state, does not point at the wave.
+
+The decided velocity is the wave of the ``N``-cell scheme.  Its error is the Richardson
+estimate from the waves on ``N/2``, ``N`` and ``2N`` cells (:func:`mesh_error`): the scheme
+is of second order, but on the graded meshes the errors fall by only 1.6 - 3.9 per doubling
+of the cells (``N = 200`` to 800 over the long domains of small ``eps``, 50 to 800 at
+``eps = 1``), so the ratio is measured, not assumed.
+
+A refused polish changes nothing: the run goes on, and the extrapolation of
+:mod:`neurogel.axoplasm.events` (or a later polish) decides.  The polish covers the axoplasm
+under a fixed tip load.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .discretization import Discretization
+from .events import far_field_diffusivity
+from .grid import Mesh
+from .model import BorderedBandModel
+from .polish import H_GROWTH, SteadyNewton, steady_newton
+
+__all__ = ["WavePolish", "WavePolisher", "wave_domain", "tip_frame_state", "mesh_error",
+           "WAVE_WIDTHS", "AGREEMENT", "RATIO_MIN"]
+
+Array = NDArray[np.float64]
+
+#: domain of the wave in far-field lengths: the truncation changes ``V`` by ~ exp(-20)
+WAVE_WIDTHS = 20.0
+#: largest part of the gap between the run's ``V`` and the wave's that its trend may miss
+AGREEMENT = 0.1
+#: smallest ratio of successive changes :func:`mesh_error` takes (an error at most 5 times
+#: the last change)
+RATIO_MIN = 1.25
+
+
+@dataclass(frozen=True)
+class WavePolish:
+    """Outcome of :meth:`WavePolisher.polish`: ``accepted`` with the wave's ``velocity`` on ``N``
+    cells and its estimated spatial ``error`` (``nan`` if another wave failed), or why
+    not (``reason``)."""
+
+    accepted: bool
+    velocity: float
+    error: float
+    reason: str
+
+
+def wave_domain(disc: Discretization, z: Array) -> float:
+    """Length of the wave's domain: the run's length, and at least ``WAVE_WIDTHS`` lengths
+    ``D / sqrt(V^2 + 4 D eps)`` of the far field at the run's ``V`` (``D`` the
+    :func:`~neurogel.axoplasm.events.far_field_diffusivity`): a perturbation of the
+    far field at the base decays towards the tip as ``exp(-sqrt(V^2 + 4 D eps) L / D)``,
+    the sum of the density tail's two rates."""
+    p = disc.p
+    D = far_field_diffusivity(p)
+    V = float(z[disc.iV])
+    return max(float(z[disc.il]), WAVE_WIDTHS * D / math.sqrt(V * V + 4.0 * D * p.eps))
+
+
+def tip_frame_state(disc: Discretization, z: Array, mesh: Mesh, length: float
+                    ) -> tuple[Discretization, Array]:
+    """The run's state ``z`` carried, aligned at the tip, onto ``mesh`` for a domain of
+    ``length``, as the first iterate of the tip-frame scheme: density and velocity
+    interpolated in ``x - l``, continued by the run's base values (``rho_1``, ``v = 0``)
+    behind its base; ``V`` and ``Q`` kept."""
+    fields = disc.fields(z)
+    l_run = float(fields["length"])
+    rho = np.asarray(fields["rho"])
+    wave = Discretization(disc.p, mesh, disc.coupling, tip_frame=True)
+    xi_cells = length * (mesh.centers - 1.0)
+    xi_faces = length * (mesh.faces[1:] - 1.0)
+    rho_w = np.interp(xi_cells, np.asarray(fields["x_cell"]) - l_run, rho, left=rho[0])
+    v_w = np.interp(xi_faces, np.asarray(fields["x_face"]) - l_run, np.asarray(fields["v"]),
+                    left=0.0)
+    return wave, wave.pack(length * rho_w, v_w, length, float(z[disc.iV]), 0.0,
+                           float(z[disc.iQ]))
+
+
+class WavePolisher:
+    """The wave polish of one run: the wave is solved for once, at the first attempt, and
+    kept; each attempt checks the run's trend against it (module docstring).
+
+    Parameters
+    ----------
+    stepper_for : callable
+        ``stepper_for(model)``: the run's stepper for another model.
+    mesh_for : callable
+        ``mesh_for(n, length)``: the run's mesh of ``n`` cells for a length.
+    rtol, atol : float
+        The run's tolerances (the error weights of the Newton steps).
+    """
+
+    def __init__(self, stepper_for: Callable[[BorderedBandModel], SteadyNewton],
+                 mesh_for: Callable[[int, float], Mesh], rtol: float, atol: float) -> None:
+        self.stepper_for, self.mesh_for = stepper_for, mesh_for
+        self.rtol, self.atol = rtol, atol
+        self.wave: tuple[Discretization, Array, float] | None = None
+
+    def _solve(self, wave: Discretization, z0: Array, H: float) -> Array | None:
+        found = steady_newton(self.stepper_for(wave), wave, z0, H,
+                              wave.error_weights(z0, self.rtol, self.atol))
+        return None if found is None else found[0]
+
+    def polish(self, disc: Discretization, z: Array, trend: tuple[float, float],
+               h: float) -> WavePolish:
+        """Polish the run's state ``z`` (current step ``h``) to the travelling wave it
+        approaches; ``trend`` is the run's ``(limit, rate)`` of ``V``."""
+        if self.wave is None:
+            length = wave_domain(disc, z)
+            H = H_GROWTH * max(h, 1e-300)
+            wave, z0 = tip_frame_state(disc, z, self.mesh_for(disc.N, length), length)
+            z_wave = self._solve(wave, z0, H)
+            if z_wave is None:
+                return WavePolish(False, math.nan, math.nan,
+                                  "the wave's Newton did not converge")
+            self.wave = (wave, z_wave, H)
+        wave, z_wave, H = self.wave
+        V_wave = float(z_wave[wave.iV])
+        V_run = float(z[disc.iV])
+        miss = abs(trend[0] - V_wave)
+        if not miss <= AGREEMENT * abs(V_wave - V_run):
+            return WavePolish(False, V_wave, math.nan, f"the run's trend misses the wave by "
+                              f"{miss:.3g} of a gap {abs(V_wave - V_run):.3g}")
+        others = []
+        for n in (max(wave.N // 2, 2), 2 * wave.N):       # from the wave, carried over
+            other, z0 = wave.remapped(z_wave, self.mesh_for(n, float(z_wave[wave.il])))
+            z_other = self._solve(other, z0, H)
+            others.append(math.nan if z_other is None else float(z_other[other.iV]))
+        return WavePolish(True, V_wave, mesh_error(others[0], V_wave, others[1]), "")
+
+
+def mesh_error(coarse: float, value: float, fine: float) -> float:
+    """Error of ``value`` (``N`` cells) from the values on ``N/2`` (``coarse``) and ``2N``
+    (``fine``) cells: ``d r / (r - 1)``, with ``d = |value - fine|`` and the measured ratio
+    ``r`` of the changes ``coarse - value`` and ``value - fine``, taken within
+    ``[RATIO_MIN, 4]`` (4: the scheme's second order); the errors of the finer meshes fall
+    at least as fast as that ratio says.  ``nan`` when a value is missing.
+
+    Examples
+    --------
+    >>> round(mesh_error(1.0 + 4e-4, 1.0 + 1e-4, 1.0 + 0.25e-4), 12)   # second order
+    0.0001
+    """
+    change = value - fine
+    ratio = (coarse - value) / change if change != 0.0 else 4.0
+    r = min(max(ratio, RATIO_MIN), 4.0) if math.isfinite(ratio) else math.nan
+    return abs(change) * r / (r - 1.0)
