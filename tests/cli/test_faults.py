@@ -150,9 +150,13 @@ def test_no_static_state_at_Q_equal_Qmu_even_at_tiny_eps():
     assert result.exit_code == (0 if data["state"] == "collapse" else 1)
 
 
-def test_simulate_failing_at_t0_reports_no_velocity():
-    """`simulate --a 1e6` failed at t = 0 yet reported a velocity of 10175."""
+def test_a_failed_simulation_reports_no_velocity():
+    """`simulate --a 1e6` failed at t = 0 yet reported a velocity of 10175.  With its first
+    step taken from the initial rates it now collapses there, as every route says (Q = 0 <
+    Qmu); at a = 1e12 the density leaves (0, inf), and that run must report no values."""
     result = invoke("simulate", "--a", "1e6", "--json")
+    assert result.exit_code == 0 and json.loads(result.stdout)["state"] == "collapse"
+    result = invoke("simulate", "--a", "1e12", "--json")
     data = json.loads(result.stdout)
     assert result.exit_code == 1 and data["state"] == "failed"
     assert data["velocity"] is None and data["length"] is None and data["message"]

@@ -13,9 +13,10 @@ threshold).  From the samples ``(t_k, l_k, V_k)``:
   samples ``l_{k-3L}, ..., l_k`` decay geometrically: two consistent ratios
   ``q = (l_k - l_{k-L}) / (l_{k-L} - l_{k-2L})`` (rates within 10 %, ``0 < q < 0.9`` so the
   rate is measured, not guessed).  The Aitken limit ``l_k + (l_k - l_{k-L}) q / (1 - q)``
-  must be confirmed by the same extrapolation one lag earlier; the uncertainty (the smaller
-  of the remaining change and the change of the extrapolated limit) must be below
-  ``static_tol * l_inf``, and ``l_inf`` must exceed ten collapse lengths.  The change of ``l``
+  must be confirmed by the same extrapolation one and two lags earlier; the uncertainty
+  (the smaller of the remaining change and the larger change of the extrapolated limit
+  between these windows, :func:`stable_limit`) must be below ``static_tol * l_inf``, and
+  ``l_inf`` must exceed ten collapse lengths.  The change of ``l``
   over one large implicit step is never used: a slow mode (rate ~ eps, -> 0 near ``Q_s``)
   would pass such a test, while here the slow mode is measured and extrapolated.  If the
   differences are at round-off (``< 1e-12 l``) over three intervals the state is static as
@@ -104,12 +105,15 @@ def geometric_limit(x: list[float], lag: int) -> tuple[float, float, float] | No
 
 def stable_limit(x: list[float], lag: int, cautious: bool = False
                  ) -> tuple[float, float, float] | None:
-    """Aitken limit at ``lag`` that the previous window (one lag earlier) confirms.
+    """Aitken limit at ``lag`` that the two previous windows (one and two lags earlier)
+    confirm.
 
     Returns ``(limit, ratio, uncertainty)`` where ``uncertainty`` is the smaller (the larger
-    when ``cautious``) of the remaining change and the change of the extrapolated limit
-    between the two windows, or ``None`` when either window is not a consistent geometric
-    decay.
+    when ``cautious``) of the remaining change and the larger change of the extrapolated
+    limit between successive windows, or ``None`` when a window is not a consistent
+    geometric decay.  Two changes, not one: a slower second mode makes the limits drift,
+    and one change between two windows can vanish by chance (a static run at 64 cells saw
+    the changes 2.7e-6, 2.2e-6, then 3.9e-8, and decided a length 4.8e-6 off).
     """
     now = geometric_limit(x, lag)
     if now is None:
@@ -117,11 +121,12 @@ def stable_limit(x: list[float], lag: int, cautious: bool = False
     limit, q, remaining = now
     if remaining <= ROUND_OFF * abs(limit):
         return limit, q, remaining
-    before = geometric_limit(x[:-lag], lag)
-    if before is None:
+    before, earlier = geometric_limit(x[:-lag], lag), geometric_limit(x[:-2 * lag], lag)
+    if before is None or earlier is None:
         return None
+    change = max(abs(limit - before[0]), abs(before[0] - earlier[0]))
     pick = max if cautious else min
-    return limit, q, pick(remaining, abs(limit - before[0]))
+    return limit, q, pick(remaining, change)
 
 
 def far_field_diffusivity(p: Dimensionless) -> float:
@@ -179,12 +184,13 @@ class StateMonitor:
         self.velocities.append(velocity)
         return self._length() or self._motile()
     def _lags(self, every: bool = False) -> list[int]:
-        """Lags 1, 2, 4, ... with a full double window; lag ``L`` is examined every ``L``
+        """Lags 1, 2, 4, ... with three full windows (:func:`stable_limit`: ``5 L + 1``
+        samples); lag ``L`` is examined every ``L``
         samples only (when it has new data), so a check costs O(1) on average, or at
         ``every`` sample."""
         k = len(self.times)
         lags, lag = [], 1
-        while 4 * lag + 1 <= k:
+        while 5 * lag + 1 <= k:
             if every or (k - 1) % lag == 0:
                 lags.append(lag)
             lag *= 2

@@ -319,13 +319,17 @@ class _Run:
 
     def _wave_due(self, disc: Discretization) -> tuple[float, float] | None:
         """The run's trend of ``V`` when a wave polish
-        (:class:`~neurogel.axoplasm.wave_polish.WavePolisher`) is due at this check: the run decides and polishes, it is the axoplasm under a fixed
-        load, its ``V`` has a confirmed trend (:meth:`StateMonitor.velocity_trend`) to a
-        limit above the motile floor, and the backoff (doubled after each refused polish)
-        has passed."""
+        (:class:`~neurogel.axoplasm.wave_polish.WavePolisher`) is due at this check: the run
+        decides and polishes, it is the axoplasm under a load that does not depend on ``l``
+        (fixed, or an affine coupling in ``Q`` and ``V`` such as the growth cone's), its
+        ``V`` has a trend (:meth:`StateMonitor.velocity_trend`) to a limit above the motile
+        floor, and the backoff (doubled after each refused polish) has passed."""
         mon = self.monitor
+        coupling = self.problem.coupling
         if not (self.options.decide and self.options.polish and type(disc) is Discretization
-                and self.problem.coupling is None and len(mon.times) >= self.next_wave):
+                and (coupling is None or (coupling.affine is not None
+                                          and coupling.affine[3] == 0.0))
+                and len(mon.times) >= self.next_wave):
             return None
         trend = mon.velocity_trend()
         return trend if trend is not None and trend[0] > mon.velocity_floor else None
@@ -376,7 +380,6 @@ class _Run:
 
     def run(self) -> SimulationResult:
         problem, options = self.problem, self.options
-        p = problem.params
         disc, z = _initial_state(problem, options)
         self.mass0 = float(np.dot(disc.h, z[0:2 * disc.N:2]))
         stepper = make_stepper(disc, options)

@@ -18,8 +18,10 @@ translates with the tip instead of stretching, the material leaves through the b
 3. accepts it only when the run is heading there: the Aitken limit of the run's ``V``
    samples over a window in which ``l`` grew by a tail length
    (:meth:`~neurogel.axoplasm.events.StateMonitor.velocity_trend`) must close all but
-   ``AGREEMENT`` of the gap between the run's ``V`` and the wave's.  A trend from an earlier
-   transient, or towards another state, does not point at the wave.
+   ``AGREEMENT`` of the gap between the run's ``V`` and the wave's, give or take the wave's
+   mesh error (the run's own scheme, on its stretching mesh, converges to the same wave at
+   the same order but not to the same digits).  A trend from an earlier transient, or
+   towards another state, does not point at the wave.
 
 The decided velocity is the wave of the ``N``-cell scheme.  Its error is the Richardson
 estimate from the waves on ``N/2``, ``N`` and ``2N`` cells (:func:`mesh_error`): the scheme
@@ -29,7 +31,8 @@ of the cells (``N = 200`` to 800 over the long domains of small ``eps``, 50 to 8
 
 A refused polish changes nothing: the run goes on, and the extrapolation of
 :mod:`neurogel.axoplasm.events` (or a later polish) decides.  The polish covers the axoplasm
-under a fixed tip load.
+under a tip load that does not depend on ``l``: fixed, or an affine coupling in ``Q`` and
+``V`` (the growth cone's), whose wave is then the coupled one.
 """
 
 from __future__ import annotations
@@ -122,7 +125,7 @@ class WavePolisher:
                  mesh_for: Callable[[int, float], Mesh], rtol: float, atol: float) -> None:
         self.stepper_for, self.mesh_for = stepper_for, mesh_for
         self.rtol, self.atol = rtol, atol
-        self.wave: tuple[Discretization, Array, float] | None = None
+        self.wave: tuple[float, float] | None = None   # velocity and mesh error
 
     def _solve(self, wave: Discretization, z0: Array, H: float) -> Array | None:
         found = steady_newton(self.stepper_for(wave), wave, z0, H,
@@ -141,20 +144,24 @@ class WavePolisher:
             if z_wave is None:
                 return WavePolish(False, math.nan, math.nan,
                                   "the wave's Newton did not converge")
-            self.wave = (wave, z_wave, H)
-        wave, z_wave, H = self.wave
-        V_wave = float(z_wave[wave.iV])
-        V_run = float(z[disc.iV])
+            self.wave = (float(z_wave[wave.iV]), self._mesh_error(wave, z_wave, H))
+        V_wave, error = self.wave
+        gap = abs(V_wave - float(z[disc.iV]))
         miss = abs(trend[0] - V_wave)
-        if not miss <= AGREEMENT * abs(V_wave - V_run):
+        if not miss <= AGREEMENT * gap + (error if math.isfinite(error) else 0.0):
             return WavePolish(False, V_wave, math.nan, f"the run's trend misses the wave by "
-                              f"{miss:.3g} of a gap {abs(V_wave - V_run):.3g}")
+                              f"{miss:.3g} of a gap {gap:.3g} (mesh error {error:.3g})")
+        return WavePolish(True, V_wave, error, "")
+
+    def _mesh_error(self, wave: Discretization, z_wave: Array, H: float) -> float:
+        """:func:`mesh_error` of the wave ``z_wave``, from the waves on half and twice its
+        cells (each started from it)."""
         others = []
-        for n in (max(wave.N // 2, 2), 2 * wave.N):       # from the wave, carried over
+        for n in (max(wave.N // 2, 2), 2 * wave.N):
             other, z0 = wave.remapped(z_wave, self.mesh_for(n, float(z_wave[wave.il])))
             z_other = self._solve(other, z0, H)
             others.append(math.nan if z_other is None else float(z_other[other.iV]))
-        return WavePolish(True, V_wave, mesh_error(others[0], V_wave, others[1]), "")
+        return mesh_error(others[0], float(z_wave[wave.iV]), others[1])
 
 
 def mesh_error(coarse: float, value: float, fine: float) -> float:
