@@ -34,9 +34,11 @@ def phase_runs(n_cells: int) -> dict[str, SimulationResult]:
         AxoplasmProblem(p, l0=s0, t_end=2e3 / p.eps,
                         rho0=lambda x: static_eps0.density(x, s0, p)),
         n_cells=n_cells, n_saves=2)
+    # the figure draws the run's own converged front: the run waits for its transient (the
+    # wave polish would decide, and stop, with V still 0.8 % below the wave)
     p = BASE.replace(Q=PHASES["motile"])
     out["motile"] = simulate(AxoplasmProblem(p, l0=100.0, t_end=500.0 / p.eps),
-                             n_cells=n_cells, n_saves=2)
+                             n_cells=n_cells, n_saves=2, polish=False)
     return out
 
 
