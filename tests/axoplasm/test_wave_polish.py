@@ -104,7 +104,7 @@ def _run_state(t_end: float, n: int = 100) -> tuple[Discretization, np.ndarray,
 
 def test_a_trend_that_does_not_point_at_the_wave_is_refused():
     disc, z, options = _run_state(40.0)
-    assert wave_domain(disc, z) > z[disc.il]        # the wave needs a longer domain
+    assert wave_domain(P, REFERENCE) > z[disc.il]    # the wave needs a longer domain
 
     def polish(limit: float):
         polisher = WavePolisher(lambda model: make_stepper(model, options),
@@ -119,3 +119,16 @@ def test_a_trend_that_does_not_point_at_the_wave_is_refused():
     wrong = polish(V_run + 0.5 * (REFERENCE - V_run))   # the trend stops half-way
     assert not wrong.accepted and "misses the wave" in wrong.reason
     assert math.isnan(wrong.error)
+
+
+def test_the_domain_spans_the_slowest_far_field_mode():
+    """At eps = 10, w = 0.5 the cortex flow's decay length sqrt(w/a) = 2.2 is the slowest,
+    six times the density tail's: a domain of density lengths alone (7.4) was 1.1 % off."""
+    from neurogel.axoplasm.waves import solve_travelling_wave, stalling_threshold
+
+    p = Dimensionless(eps=10.0, a=0.1, w=0.5, Qc=0.3, Qmu=0.0)
+    p = p.replace(Q=stalling_threshold(p).Q_s + 0.01)
+    V_wave = solve_travelling_wave(p, tol=1e-12).velocity
+    res = simulate(AxoplasmProblem(p, l0=1.0, t_end=2000.0), n_cells=200, n_saves=2)
+    assert res.state is State.MOTILE and "travelling wave" in res.message, res.message
+    assert abs(res.velocity - V_wave) <= res.error <= 2e-3 * V_wave

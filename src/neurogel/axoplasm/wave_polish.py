@@ -9,12 +9,13 @@ of the same finite-volume scheme written in the tip frame
 translates with the tip instead of stretching, the material leaves through the base face,
 ``l`` is fixed), and :class:`WavePolisher`
 
-1. carries the run's state onto a mesh graded for a domain of ``WAVE_WIDTHS`` far-field
-   lengths behind the tip (:func:`wave_domain`; the run's profile, tip-aligned, continued
-   by its base values where the run is shorter),
+1. carries the run's state onto a mesh graded for a domain of ``WAVE_WIDTHS`` slowest
+   far-field decay lengths behind the tip at the run's trend of ``V`` (:func:`wave_domain`;
+   the run's profile, tip-aligned, continued by its base values where the run is shorter),
 2. solves for the wave by the pseudo-transient Newton steps of the static polish
-   (:func:`neurogel.axoplasm.polish.steady_newton`) on ``N`` cells, once: later attempts of
-   the run check against the same wave,
+   (:func:`neurogel.axoplasm.polish.steady_newton`) on ``N`` cells, again on the domain for
+   the wave's own velocity when that differs (:func:`~neurogel.axoplasm.waves.domain_settled`),
+   once per run: later attempts check against the same wave,
 3. accepts it only when the run is heading there: the Aitken limit of the run's ``V``
    samples over a window in which ``l`` grew by a tail length
    (:meth:`~neurogel.axoplasm.events.StateMonitor.velocity_trend`) must close all but
@@ -24,7 +25,8 @@ translates with the tip instead of stretching, the material leaves through the b
    towards another state, does not point at the wave.
 
 The decided velocity is the wave of the ``N``-cell scheme.  Its error is the Richardson
-estimate from the waves on ``N/2``, ``N`` and ``2N`` cells (:func:`mesh_error`): the scheme
+estimate from the waves on ``N/2``, ``N`` and ``2N`` cells, with a margin
+(:func:`mesh_error`): the scheme
 is of second order, but on the graded meshes the errors fall by only 1.6 - 3.9 per doubling
 of the cells (``N = 200`` to 800 over the long domains of small ``eps``, 50 to 800 at
 ``eps = 1``), so the ratio is measured, not assumed.
@@ -44,24 +46,32 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..parameters import Dimensionless
+from .collocation import far_field_decay_rate
 from .discretization import Discretization
-from .events import far_field_diffusivity
 from .grid import Mesh
 from .model import BorderedBandModel
 from .polish import H_GROWTH, SteadyNewton, steady_newton
+from .waves import domain_settled
 
 __all__ = ["WavePolish", "WavePolisher", "wave_domain", "tip_frame_state", "mesh_error",
-           "WAVE_WIDTHS", "AGREEMENT", "RATIO_MIN"]
+           "WAVE_WIDTHS", "AGREEMENT", "RATIO_MIN", "SAFETY"]
 
 Array = NDArray[np.float64]
 
-#: domain of the wave in far-field lengths: the truncation changes ``V`` by ~ exp(-20)
-WAVE_WIDTHS = 20.0
+#: domain of the wave in slowest far-field decay lengths: the base reflects each far-field
+#: mode into one decaying towards the tip at least as fast, so the truncation changes ``V``
+#: by ~ exp(-2 WAVE_WIDTHS)
+WAVE_WIDTHS = 10.0
 #: largest part of the gap between the run's ``V`` and the wave's that its trend may miss
 AGREEMENT = 0.1
 #: smallest ratio of successive changes :func:`mesh_error` takes (an error at most 5 times
 #: the last change)
 RATIO_MIN = 1.25
+#: factor on the Richardson estimate of :func:`mesh_error`: with the measured ratio the
+#: estimate is nearly exact (the errors of 62 polished runs across eps = 1e-3 - 10, a, w and
+#: loads were 0.29 - 1.00 of it, most 0.99 - 1.00), so without a margin it is no bound
+SAFETY = 1.25
 
 
 @dataclass(frozen=True)
@@ -76,16 +86,12 @@ class WavePolish:
     reason: str
 
 
-def wave_domain(disc: Discretization, z: Array) -> float:
-    """Length of the wave's domain: the run's length, and at least ``WAVE_WIDTHS`` lengths
-    ``D / sqrt(V^2 + 4 D eps)`` of the far field at the run's ``V`` (``D`` the
-    :func:`~neurogel.axoplasm.events.far_field_diffusivity`): a perturbation of the
-    far field at the base decays towards the tip as ``exp(-sqrt(V^2 + 4 D eps) L / D)``,
-    the sum of the density tail's two rates."""
-    p = disc.p
-    D = far_field_diffusivity(p)
-    V = float(z[disc.iV])
-    return max(float(z[disc.il]), WAVE_WIDTHS * D / math.sqrt(V * V + 4.0 * D * p.eps))
+def wave_domain(p: Dimensionless, velocity: float) -> float:
+    """Length of the wave's domain at ``velocity``: ``WAVE_WIDTHS`` slowest decay lengths
+    ``1/k`` of the linearised far field
+    (:func:`~neurogel.axoplasm.collocation.far_field_decay_rate`: the density tail, or the
+    cortex flow's ``sqrt(w/a)`` where that is longer)."""
+    return WAVE_WIDTHS / far_field_decay_rate(p, max(velocity, 0.0))
 
 
 def tip_frame_state(disc: Discretization, z: Array, mesh: Mesh, length: float
@@ -137,13 +143,19 @@ class WavePolisher:
         """Polish the run's state ``z`` (current step ``h``) to the travelling wave it
         approaches; ``trend`` is the run's ``(limit, rate)`` of ``V``."""
         if self.wave is None:
-            length = wave_domain(disc, z)
             H = H_GROWTH * max(h, 1e-300)
-            wave, z0 = tip_frame_state(disc, z, self.mesh_for(disc.N, length), length)
-            z_wave = self._solve(wave, z0, H)
-            if z_wave is None:
+            found = self._wave(disc, z, wave_domain(disc.p, trend[0]), H)
+            if found is not None and not domain_settled(
+                    disc.p, float(found[1][found[0].il]), float(found[1][found[0].iV]),
+                    WAVE_WIDTHS):
+                # the tail at the wave's own velocity is longer: again, from that wave
+                wave, z_wave = found
+                found = self._wave(wave, z_wave,
+                                   wave_domain(disc.p, float(z_wave[wave.iV])), H)
+            if found is None:
                 return WavePolish(False, math.nan, math.nan,
                                   "the wave's Newton did not converge")
+            wave, z_wave = found
             self.wave = (float(z_wave[wave.iV]), self._mesh_error(wave, z_wave, H))
         V_wave, error = self.wave
         gap = abs(V_wave - float(z[disc.iV]))
@@ -152,6 +164,14 @@ class WavePolisher:
             return WavePolish(False, V_wave, math.nan, f"the run's trend misses the wave by "
                               f"{miss:.3g} of a gap {gap:.3g} (mesh error {error:.3g})")
         return WavePolish(True, V_wave, error, "")
+
+    def _wave(self, disc: Discretization, z: Array, length: float, H: float
+              ) -> tuple[Discretization, Array] | None:
+        """The wave on ``N`` cells over ``length``, started from the state ``z`` of
+        ``disc`` (the run's, or a wave's)."""
+        wave, z0 = tip_frame_state(disc, z, self.mesh_for(disc.N, length), length)
+        z_wave = self._solve(wave, z0, H)
+        return None if z_wave is None else (wave, z_wave)
 
     def _mesh_error(self, wave: Discretization, z_wave: Array, H: float) -> float:
         """:func:`mesh_error` of the wave ``z_wave``, from the waves on half and twice its
@@ -166,17 +186,17 @@ class WavePolisher:
 
 def mesh_error(coarse: float, value: float, fine: float) -> float:
     """Error of ``value`` (``N`` cells) from the values on ``N/2`` (``coarse``) and ``2N``
-    (``fine``) cells: ``d r / (r - 1)``, with ``d = |value - fine|`` and the measured ratio
-    ``r`` of the changes ``coarse - value`` and ``value - fine``, taken within
+    (``fine``) cells: ``SAFETY d r / (r - 1)``, with ``d = |value - fine|`` and the measured
+    ratio ``r`` of the changes ``coarse - value`` and ``value - fine``, taken within
     ``[RATIO_MIN, 4]`` (4: the scheme's second order); the errors of the finer meshes fall
     at least as fast as that ratio says.  ``nan`` when a value is missing.
 
     Examples
     --------
     >>> round(mesh_error(1.0 + 4e-4, 1.0 + 1e-4, 1.0 + 0.25e-4), 12)   # second order
-    0.0001
+    0.000125
     """
     change = value - fine
     ratio = (coarse - value) / change if change != 0.0 else 4.0
     r = min(max(ratio, RATIO_MIN), 4.0) if math.isfinite(ratio) else math.nan
-    return abs(change) * r / (r - 1.0)
+    return SAFETY * abs(change) * r / (r - 1.0)
