@@ -521,7 +521,9 @@ def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discre
     Two short runs start from the current density (interpolated, with the tip value), on
     fresh meshes for the current length with ``N`` and ``N/2`` cells, over the relaxation
     time ``2 max(1/eps, 1)`` of the tip layers.  Their velocities ``V_N`` and ``V_{N/2}``
-    give the Richardson estimate ``|V_{N/2} - V_N| / 3`` of the second-order scheme; the
+    give the Richardson estimate ``|V_{N/2} - V_N| / 2`` (the second-order scheme's errors
+    fall by 3 - 4 per halving of the cells on the graded meshes, and ``/ 3`` fell short of
+    them: at eps = 10, a = 1, w = 0.5 by 1.6 %); the
     difference ``|V_N - velocity|`` (the decided velocity comes from a mesh graded for an
     earlier length, and ``V`` still moves slightly over the window) is added.  ``nan`` when
     ``N < 16`` or a run fails.
@@ -546,7 +548,7 @@ def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discre
         if not res.success:
             return math.nan
         v.append(res.velocity)
-    return abs(v[1] - v[0]) / 3.0 + abs(v[0] - velocity)
+    return abs(v[1] - v[0]) / 2.0 + abs(v[0] - velocity)
 
 
 def warm_up() -> SimulationResult:
