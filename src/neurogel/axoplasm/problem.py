@@ -137,8 +137,10 @@ class SolverOptions:
     polish : bool
         Decide a static state as soon as the run is in the linear neighbourhood of a stable
         steady state, by polishing its state to that steady state
-        (:mod:`neurogel.axoplasm.polish`); ``False`` waits until the transient has decayed
-        below ``static_tol`` (to watch the relaxation itself).
+        (:mod:`neurogel.axoplasm.polish`), and a motile state as soon as the trend of ``V``
+        points at the travelling wave of the scheme (:mod:`neurogel.axoplasm.wave_polish`);
+        ``False`` waits until the transient has decayed below ``static_tol`` or
+        ``motile_tol`` (to watch the relaxation itself).
     """
 
     n_cells: int = 200
