@@ -255,24 +255,31 @@ class SteadySystem:
         Je = J * e_minus
         source = p.eps * e_plus  # d(flux row)/du, a diagonal; its row 0 is J(0) + V rho(0)
         source[0] = f.V * e_plus[0]
-        X_u = ops.flux_inverse * source[None, :]
+        # back: the blocks G S_vu (rows :m, filled below) and X_u (rows m:) giving dv and dJ
+        # from du; back_theta their coefficients of dtheta
+        back, back_theta = np.empty((2 * m, m)), np.empty(2 * m)
+        X_u = back[m:]
+        np.multiply(ops.flux_inverse, source, out=X_u)
         u_theta, v_theta, J_theta = self._theta_column(f, ops, e_plus[0])
-        X_theta = ops.flux_inverse @ J_theta
+        X_theta = back_theta[m:]
+        np.matmul(ops.flux_inverse, J_theta, out=X_theta)
         flux_in_u = e_minus.copy()  # coefficient of J_i in the u rows (none in the tip row)
         flux_in_u[-1] = 0.0
         flux_in_v = e_minus.copy()  # and in the v rows (none in the two boundary rows)
-        flux_in_v[[0, -1]] = 0.0
+        flux_in_v[0] = flux_in_v[-1] = 0.0
         S_v = np.empty((m, m + 1))  # the v rows' blocks of (du, dtheta)
-        np.multiply(-flux_in_v[:, None], X_u, out=S_v[:, :m])
-        inner = np.arange(1, m - 1)
-        S_v[inner, inner] -= Je[1:-1]
-        S_v[:, m] = v_theta - flux_in_v * X_theta
+        np.multiply(X_u, -flux_in_v[:, None], out=S_v[:, :m])
+        S_v.reshape(-1)[m + 2::m + 2][:m - 2] -= Je[1:-1]  # the diagonal of the du block
+        np.subtract(v_theta, flux_in_v * X_theta, out=S_v[:, m])
         GS = ops.green @ S_v
+        back[:m] = GS[:, :m]
+        back_theta[:m] = GS[:, m]
         M = np.empty((m + 1, m + 1))
-        M[:m - 1, :m] = (1 - p.w) * ops.D1[:-1] - flux_in_u[:-1, None] * X_u[:-1]
-        M[:m - 1, :m] += GS[:-1, :m]
-        diagonal = np.arange(m - 1)
-        M[diagonal, diagonal] -= Je[:-1]
+        rows = M[:m - 1, :m]
+        np.multiply(ops.D1[:-1], 1 - p.w, out=rows)
+        rows -= flux_in_u[:-1, None] * X_u[:-1]
+        rows += GS[:-1, :m]
+        M.reshape(-1)[:(m - 1) * (m + 2):m + 2] -= Je[:-1]  # the diagonal of those rows
         M[:m - 1, m] = u_theta[:-1] - flux_in_u[:-1] * X_theta[:-1] + GS[:-1, m]
         M[m - 1] = 0.0
         M[m - 1, m - 1], M[m - 1, m] = 1.0, u_theta[-1]
@@ -280,8 +287,7 @@ class SteadySystem:
         lu, piv, info = lapack.dgetrf(M, overwrite_a=True)
         if info != 0:
             return None
-        return ReducedFactors(lu, piv, ops, np.vstack([GS[:, :m], X_u]),
-                              np.concatenate([GS[:, m], X_theta]), flux_in_u, flux_in_v, m)
+        return ReducedFactors(lu, piv, ops, back, back_theta, flux_in_u, flux_in_v, m)
 
     def _theta_column(self, f: Fields, ops: _Operators, rho_base: float
                       ) -> tuple[Array, Array, Array]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from neurogel.reproduce.figures import FIGURES, fig5a
 from neurogel.sweep import open_dataset
@@ -29,6 +30,19 @@ def test_phase_diagram_data_from_a_full_store(tmp_path):
     assert (np.array(names, dtype=object)[data.codes] == state).all()
     assert np.all(np.isfinite(data.Q_s)) and np.all(np.diff(data.Q_s) < 0)
     assert 0.05 < data.m_fit < 0.6
+
+
+def test_the_sweep_in_memory_gives_the_stores_dataset(tmp_path):
+    """make() sweeps in memory: the values, coordinates and attributes of the store (but the
+    time stamps), and so the same phase diagram."""
+    stored = open_dataset(fig5a.compute_store(tmp_path / "f.zarr", 9, 3, workers=1)).load()
+    in_memory = fig5a.compute_dataset(9, 3, workers=1)
+    kept = [v for v in stored.data_vars if v != "wall_time"]
+    xr.testing.assert_identical(in_memory[kept].assign_attrs(created=""),
+                                stored[kept].assign_attrs(created=""))
+    data, ref = fig5a.phase_diagram_data(in_memory), fig5a.phase_diagram_data(stored)
+    assert (data.codes == ref.codes).all() and np.array_equal(data.Q_s, ref.Q_s)
+    assert data.m_fit == ref.m_fit and data.log_eps == ref.log_eps
 
 
 def test_title_quotes_the_reports_exponent():

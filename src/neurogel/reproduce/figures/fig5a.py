@@ -10,10 +10,9 @@ boundary is shown beside the paper's 1/5.
 from __future__ import annotations
 
 import json
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -26,8 +25,13 @@ from ...plotting import STATE_COLOURS, STATE_ORDER, cell_edges, group_label, sta
 from ..pool import sweep_workers
 from .registry import register
 
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from ...sweep import Grid
+
 __all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "plot_phase_diagram",
-           "compute_store", "make"]
+           "compute_store", "compute_dataset", "make"]
 
 CAPTION = ("Phase diagram of the axoplasm in the (Q, eps) plane from the full model, a = 0.1, "
            "w = 0.1, Qc - Qmu = 0.3; solid: computed stalling threshold Q_s(eps), dashed: "
@@ -118,28 +122,38 @@ def plot_phase_diagram(data: PhaseDiagramData, ax: Axes) -> Axes:
     return ax
 
 
+def _grid(n_Q: int, n_eps: int) -> Grid:
+    """Fig. 5(a)'s grid: ``n_Q`` loads by ``n_eps`` values of ``eps``."""
+    from ...sweep import Grid, parse_axis
+
+    return Grid(FIG5A_BASE, (parse_axis(f"Q=-0.02:0.06:{n_Q}"),
+                             parse_axis(f"eps=1e-3:10:{n_eps}:log")))
+
+
 def compute_store(path: Path, n_Q: int, n_eps: int, workers: int | None = None) -> Path:
     """Sweep Fig. 5(a)'s grid with the full model into the store ``path`` (resumable)."""
-    from ...sweep import Grid, parse_axis, run_sweep
+    from ...sweep import run_sweep
 
-    grid = Grid(FIG5A_BASE, (parse_axis(f"Q=-0.02:0.06:{n_Q}"),
-                             parse_axis(f"eps=1e-3:10:{n_eps}:log")))
-    run_sweep(grid, "full", path, workers=workers)
+    run_sweep(_grid(n_Q, n_eps), "full", path, workers=workers)
     return path
+
+
+def compute_dataset(n_Q: int, n_eps: int, workers: int | None = None) -> xr.Dataset:
+    """Sweep Fig. 5(a)'s grid with the full model, the store kept in memory: the dataset
+    of :func:`compute_store`'s store, without its writes and reads."""
+    from ...sweep import run_sweep
+
+    summary = run_sweep(_grid(n_Q, n_eps), "full", None, workers=workers)
+    assert summary.store is not None  # a store in memory is handed back in the summary
+    return summary.store.open_dataset()
 
 
 @register("fig5a", CAPTION, cost=30)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 5(a): 200 x 100 cells, or 21 x 6 with ``quick``."""
-    from ...sweep import open_dataset
-
-    with tempfile.TemporaryDirectory() as tmp:
-        store = Path(tmp) / "fig5a.zarr"
-        if quick:
-            compute_store(store, 21, 6, workers=1)
-        else:
-            compute_store(store, 200, 100, workers=sweep_workers())
-        data = phase_diagram_data(open_dataset(store))
+    ds = compute_dataset(21, 6, workers=1) if quick \
+        else compute_dataset(200, 100, workers=sweep_workers())
+    data = phase_diagram_data(ds)
     from ..paper_comparison.full_model import EXPONENT_EPS, full_model_exponent
 
     fig = Figure(figsize=(5.5, 4.2))
