@@ -86,6 +86,28 @@ def test_tow_curve_dataset():
     assert np.all(np.diff(ds.Q.values) > 0)
 
 
+@pytest.mark.parametrize("method", ["metamodel", "full"])
+def test_tow_curve_gives_the_responses_of_tow(method):
+    """A curve computes the thresholds once and, by the full model, continues each force from
+    those before it: the states, thresholds and statuses of :func:`tow` at every force, the
+    lengths and velocities to the solver tolerance (shuffled forces included)."""
+    p = PAPER_DEFAULTS
+    t = thresholds(p, "metamodel")
+    F = np.concatenate([np.linspace(0.0, 3.0 * t.F_s_pN, 24), [1.4 * t.F_s_pN, 0.9 * t.F_mu_pN,
+                                                                1.1 * t.F_mu_pN]])
+    ds = tow_curve(p, F, method)
+    alone = [tow(p, float(f), method) for f in F]
+    assert ds.state.values.tolist() == [r.state.value for r in alone]
+    assert ds.status.values.tolist() == [int(r.status) for r in alone]
+    assert {ds.attrs["Q_s"]} == {r.thresholds.Q_s for r in alone}
+    assert {"collapse", "static", "motile"} <= set(ds.state.values)
+    for name in ("length_um", "velocity_um_per_h"):
+        ours, ref = ds[name].values, np.array([getattr(r, name) for r in alone])
+        assert np.array_equal(np.isfinite(ours), np.isfinite(ref))
+        finite = np.isfinite(ref)
+        np.testing.assert_allclose(ours[finite], ref[finite], rtol=1e-9, atol=0.0)
+
+
 def test_invalid_input():
     with pytest.raises(ParameterError, match="unknown route .*valid routes are"):
         tow(PAPER_DEFAULTS, 10.0, "magic")
@@ -93,6 +115,8 @@ def test_invalid_input():
         tow(PAPER_DEFAULTS, math.inf)
     with pytest.raises(ParameterError, match="forces_pN"):
         tow_curve(PAPER_DEFAULTS, np.array([]))
+    with pytest.raises(ParameterError, match="forces_pN must be finite"):
+        tow_curve(PAPER_DEFAULTS, np.array([1.0, math.nan]))
 
 
 def test_the_tip_load_is_the_applied_force_not_p_q():

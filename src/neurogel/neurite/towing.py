@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -118,17 +119,25 @@ def tow(p: Dimensionless, force_pN: float, method: str = "metamodel",
     >>> r.state.value, round(r.Q, 5), round(r.length_um, 4)
     ('static', 0.04244, 0.2117)
     """
-    point = get_route(method, "point").point  # an unknown route fails before any work
+    get_route(method, "point")  # an unknown route fails before any work
     F = float(force_pN)
     if not math.isfinite(F):
         raise ParameterError(f"force_pN must be finite, got {force_pN!r}")
-    s = _scales(p, physical)
-    thr = thresholds(p, method, physical)
+    return _response(p, F, method, _scales(p, physical), thresholds(p, method, physical))
+
+
+def _response(p: Dimensionless, F: float, method: str, s: Scales, thr: TowingThresholds,
+              row: Any = None) -> TowingResponse:
+    """:func:`tow` at the force ``F`` (pN) given the scales and thresholds of ``p``; ``row``
+    is the route's continuation state of the points solved before on the same axoplasm
+    (:attr:`neurogel.routes.Route.continuation`), None to solve the point alone."""
     Q = s.load_from_force_pN(F)
     if not thr.status.success:
         state, length, V, status, msg = State.FAILED, math.nan, math.nan, thr.status, thr.message
     else:
-        r = point(p.replace(Q=Q), Threshold(thr.Q_s, thr.status, thr.message))
+        point = get_route(method, "point").point
+        at, th = p.replace(Q=Q), Threshold(thr.Q_s, thr.status, thr.message)
+        r = point(at, th) if row is None else point(at, th, row=row)
         state, length, status, msg = r.state, r.length, r.status, r.message
         V = 0.0 if state is State.COLLAPSE else r.velocity
     return TowingResponse(F, Q, state, length, V, length * s.length.magnitude,
@@ -139,15 +148,26 @@ def tow_curve(p: Dimensionless, forces_pN: np.ndarray, method: str = "metamodel"
               physical: PhysicalParameters | None = None) -> xr.Dataset:
     """Towing responses on an array of forces, as an xarray Dataset over ``force`` (pN).
 
+    The forces share the axoplasm of ``p``: its thresholds are computed once, and a route
+    with a continuation (:attr:`neurogel.routes.Route.continuation`, the full model's) solves
+    each force from the solutions at the forces before it, as a row of a sweep in ``Q`` (the
+    same states as :func:`tow` at each force, the same lengths and velocities to the solver
+    tolerance).
+
     Variables: ``Q``, ``state`` (string), ``length_um``, ``velocity_um_per_h``, ``status``;
     attributes: the thresholds, the parameters and :func:`neurogel.results.provenance`.
     """
     forces = np.asarray(forces_pN, dtype=float)
     if forces.ndim != 1 or forces.size == 0:
         raise ParameterError("forces_pN must be a non-empty 1-D array of forces in pN")
+    if not np.all(np.isfinite(forces)):
+        raise ParameterError(f"forces_pN must be finite, got {forces_pN!r}")
+    route = get_route(method, "point")
     physical = physical or PhysicalParameters.from_dimensionless(p)
-    rs = [tow(p, float(F), method, physical) for F in forces]
-    thr = rs[0].thresholds
+    thr = thresholds(p, method, physical)
+    row = route.continuation() if route.continuation is not None else None
+    scales = physical.scales
+    rs = [_response(p, float(F), method, scales, thr, row) for F in forces]
     attrs = provenance(method=method, F_mu_pN=thr.F_mu_pN, F_s_pN=thr.F_s_pN, Q_mu=thr.Q_mu,
                        Q_s=thr.Q_s, **{f"param_{k}": str(v) for k, v in p.to_dict().items()})
     return xr.Dataset(
