@@ -90,6 +90,25 @@ def test_every_drug_and_combination_has_a_dose_response():
     assert set(ds.route.values) == {"full", "metamodel"}
 
 
+@pytest.mark.parametrize("regimen", ["nocodazole", "blebbistatin", "taxol", "cytochalasin",
+                                     "blebbistatin + trypsin"])
+def test_doses_continued_along_the_path_give_the_doses_solved_alone(regimen):
+    """``continued=True`` (the figure's path, :class:`PlaneRow` without an axis) gives the
+    states, messages and state changes of the doses solved alone, the thresholds, static
+    lengths and velocities to the solvers' tolerance (through the collapse and motility
+    boundaries, taxol's regime switch, and a regimen changing both ``a`` and ``Qc``)."""
+    doses = np.linspace(0.0, 1.0, 26)
+    alone = dose_response(regimen, doses=doses)
+    path = dose_response(regimen, doses=doses, continued=True)
+    for name in ("state_name", "message", "change_from", "change_to", "change_boundary"):
+        assert path[name].values.tolist() == alone[name].values.tolist(), name
+    for name in ("change_dose", "Q_mu", "Q_gc"):
+        np.testing.assert_array_equal(path[name].values, alone[name].values, err_msg=name)
+    for name, atol in (("Q_s", 0.0), ("length", 0.0), ("velocity", 1e-12)):
+        np.testing.assert_allclose(path[name].values, alone[name].values, rtol=3e-9,
+                                   atol=atol, err_msg=name)
+
+
 @pytest.mark.parametrize(("kwargs", "message"), [
     ({"regimen": "aspirin"}, "unknown drug"),
     ({"regimen": "BDM", "doses": [0.5, 0.2]}, "increase"),

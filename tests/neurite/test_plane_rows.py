@@ -200,3 +200,12 @@ def test_one_process_sweeps_blocks_of_whole_rows(tmp_path):
     sweep_plane(PAPER_DEFAULTS, ("vp", np.linspace(0.05, 0.3, 40)),
                 ("Qc", np.linspace(0.1, 0.5, 30)), "metamodel", store=store, workers=1)
     assert xr.open_zarr(store).state.encoding["chunks"] == (CHUNK_POINTS // 40, 40)
+
+
+def test_a_path_needs_the_coordinate_of_each_point():
+    """Without an axis the coordinate of a point along the path is given with it."""
+    row = PlaneRow(None)
+    with pytest.raises(ValueError, match="finite coordinate"):
+        row.solve(PAPER_DEFAULTS, {})
+    with pytest.raises(ValueError, match="finite coordinate"):
+        row.solve(PAPER_DEFAULTS, {}, at=math.nan)

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -39,6 +40,7 @@ from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import STATE_CODES, STATE_NAMES, State, provenance
 from ..treatments import DRUGS, Treatment, apply_treatments, drug_names
+from .plane_rows import PlaneRow
 from .whole import neurite_state, solve_neurite_full
 
 __all__ = ["COMBINATIONS", "DOSE_TOL", "ROUTES", "StateChange", "regimen_names",
@@ -151,7 +153,7 @@ def state_changes(base: Dimensionless, drugs: Sequence[str], doses: np.ndarray,
 
 def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
                   doses: Sequence[float] | np.ndarray | None = None,
-                  methods: Sequence[str] = ROUTES) -> xr.Dataset:
+                  methods: Sequence[str] = ROUTES, continued: bool = False) -> xr.Dataset:
     """The neurite along the dose of ``regimen``, by each route of ``methods``.
 
     Parameters
@@ -166,6 +168,12 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
         bracketed between neighbours and located by root finding.
     methods : sequence of str
         Routes among :data:`ROUTES`.
+    continued : bool
+        Solve the full model's doses as one path, each from the solutions at the doses
+        before it (:class:`~neurogel.neurite.plane_rows.PlaneRow` along the dose): the same
+        states, the same loads, lengths and velocities to the solvers' tolerance, at a
+        fraction of the cost.  By default every dose is solved alone
+        (:func:`~neurogel.neurite.whole.solve_neurite_full`), as the state changes are.
 
     Returns
     -------
@@ -203,8 +211,14 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
     params = [treated(base, drugs, float(x)) for x in d]
     for i, method in enumerate(methods):
         states = []
+        path = PlaneRow(None) if continued and method == "full" else None
+        shared: dict[tuple[float, ...], Any] = {}  # the path's thresholds and rows
         for j, p in enumerate(params):
-            st, msg = _state(p, method)
+            if path is None:
+                st, msg = _state(p, method)
+            else:
+                r = path.solve(p, shared, at=float(d[j]))
+                st, msg = r.state, r.message
             states.append(st.state)
             code[i, j], names[i, j], messages[i, j] = STATE_CODES[st.state], st.state.value, msg
             length[i, j], vel[i, j] = st.length, st.velocity

@@ -35,6 +35,10 @@ restarts its branch.  The states are decided by the thresholds as for a point so
 thresholds, lengths and velocities only within the solvers' tolerance (tests:
 ``tests/neurite/test_plane_rows.py``).
 
+A *path* (``PlaneRow(None)``) is a row along which any group may change, each point's
+coordinate given with it: the doses of a drug regimen
+(:func:`neurogel.neurite.dose_response.dose_response` with ``continued=True``).
+
 Examples
 --------
 >>> from neurogel.parameters import PAPER_DEFAULTS
@@ -118,10 +122,12 @@ class PlaneRow:
     One object serves a block: its points in order, a row being consecutive points that
     differ in ``axis`` only.  :meth:`solve` is
     :func:`~neurogel.neurite.whole.solve_neurite_full` with the threshold computed once per
-    distinct axoplasm of the block (``shared``), at a fraction of the cost.
+    distinct axoplasm of the block (``shared``), at a fraction of the cost.  With ``axis``
+    None the points form one path: each continues the one before it, whatever groups
+    change, at the coordinate ``at`` given to :meth:`solve`.
     """
 
-    axis: str
+    axis: str | None
     resolution: Resolution = field(default_factory=Resolution)
     _last: Dimensionless | None = field(default=None, init=False, repr=False)
     _thresholds: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
@@ -130,10 +136,12 @@ class PlaneRow:
     _waves: list[BranchSolution] = field(default_factory=list, init=False, repr=False)
     _tip_loads: list[_TipLoad] = field(default_factory=list, init=False, repr=False)
 
-    def solve(self, p: Dimensionless, shared: Axoplasms) -> FullNeuriteResult:
+    def solve(self, p: Dimensionless, shared: Axoplasms, at: float | None = None
+              ) -> FullNeuriteResult:
         """The whole neurite at ``p`` (``p.Q`` ignored); ``shared`` holds the thresholds and
-        rows of the axoplasms met last in the block (updated: at most :data:`KEPT`)."""
-        s = self._advance(p)
+        rows of the axoplasms met last in the block (updated: at most :data:`KEPT`); ``at``
+        is the point's coordinate along a path (``axis`` None), unused on a row."""
+        s = self._advance(p, at)
         key = threshold_key(p)
         fresh = key not in shared
         # the axoplasms met last are kept (a row's, the row above's), at most KEPT of them
@@ -169,9 +177,15 @@ class PlaneRow:
         weights = lagrange_weights([t.s for t in self._tip_loads], s)
         return sum(w * t.Q for w, t in zip(weights, self._tip_loads, strict=True))
 
-    def _advance(self, p: Dimensionless) -> float:
+    def _advance(self, p: Dimensionless, at: float | None) -> float:
         """The coordinate of ``p`` along its row, restarting the branches when ``p`` does
-        not continue the row of the point before it."""
+        not continue the row of the point before it (on a path, ``at``: every point
+        continues it)."""
+        if self.axis is None:
+            if at is None or not math.isfinite(at):
+                raise ValueError(f"a point of a path needs a finite coordinate, got {at!r}")
+            self._last = p
+            return at
         last, self._last = self._last, p
         if last is not None and any(getattr(p, n) != getattr(last, n)
                                     for n in Dimensionless.names() if n not in ("Q", self.axis)):

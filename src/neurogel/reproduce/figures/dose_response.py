@@ -86,7 +86,7 @@ def make(quick: bool = False) -> Figure:
     axes = fig.subplots(2, 4).ravel()
     states: set[str] = set()
     for ax, name in zip(axes, names, strict=True):
-        ds = dose_response(name, PAPER_DEFAULTS, doses)
+        ds = dose_response(name, PAPER_DEFAULTS, doses, continued=True)
         changes = [f"{float(d):.3g}" for d in ds.change_dose.sel(route="full").values
                    if np.isfinite(d)]
         title = f"{name}: changes at dose {', '.join(changes)}" if changes else \
