@@ -160,3 +160,27 @@ def test_simplified_newton_reaches_the_full_newton_solution(unknown, length, vel
     assert r.status.success
     assert r.z[-1] == pytest.approx(reference[-1], rel=1e-11, abs=1e-13)
     assert np.max(np.abs(r.z - reference)) < 1e-9 * (1.0 + np.max(np.abs(reference)))
+
+
+@pytest.mark.parametrize("unknown,length,velocity,Q", [
+    (Unknown.LENGTH, 0.7, 0.0, 0.045), (Unknown.VELOCITY, 60.0, 1.4, 0.5)])
+def test_newton_without_the_final_residual_takes_the_same_steps(unknown, length, velocity, Q):
+    """``final_residual=False`` only skips the norm reported at the solution: the same
+    iterate, steps, status and last factorisation, from a fresh start and from a given
+    factorisation; the norms of the residual are those numpy computes."""
+    from neurogel.axoplasm.collocation import layer_guess, tip_scale
+
+    p = Dimensionless(eps=1.0 if unknown is not Unknown.LENGTH else 0.1, Q=Q)
+    mesh = ChebyshevMesh.for_length(64, length, tip_scale(p, velocity))
+    system = SteadySystem(p, mesh, unknown, length=length, velocity=velocity)
+    z0 = layer_guess(system, length, velocity, p.dQ)
+    full = newton(system, z0)
+    assert full.residual == float(np.linalg.norm(system.residual(full.z)))
+    near = system.p.replace(Q=Q * (1 + 1e-4))
+    nearby = SteadySystem(near, mesh, unknown, length=length, velocity=velocity)
+    for start, factors in ((z0, None), (full.z, full.factors)):
+        a = newton(nearby, start, factors=factors)
+        b = newton(nearby, start, factors=factors, final_residual=False)
+        assert a.status.success and b.status == a.status
+        assert np.array_equal(a.z, b.z) and (a.iterations, a.step) == (b.iterations, b.step)
+        assert math.isnan(b.residual) and a.residual == pytest.approx(0.0, abs=1e-6)

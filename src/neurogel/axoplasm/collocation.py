@@ -438,7 +438,8 @@ _CHORD_MARGIN = 1e-3
 
 
 def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 40,
-           max_theta_step: float = math.inf, factors: object | None = None) -> NewtonResult:
+           max_theta_step: float = math.inf, factors: object | None = None,
+           final_residual: bool = True) -> NewtonResult:
     """Damped simplified Newton iteration on ``system`` from ``z0``.
 
     The LU factorisation of the Jacobian (:meth:`SteadySystem.factorise`, a dense LU for
@@ -463,13 +464,18 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
     steps on that factorisation: they are kept only while they contract and lower the
     residual, as above, and never declare convergence before two of them have measured the
     contraction.
+
+    ``final_residual=False`` skips the residual evaluated only to report its norm at the
+    converged iterate (``residual`` is then NaN), for a caller that keeps the solution alone:
+    the iterates, and so the solution, are the same.
     """
     with single_threaded():
-        return _newton(system, z0, tol, max_iter, max_theta_step, factors)
+        return _newton(system, z0, tol, max_iter, max_theta_step, factors, final_residual)
 
 
 def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
-            max_theta_step: float, start: object | None = None) -> NewtonResult:
+            max_theta_step: float, start: object | None = None,
+            final_residual: bool = True) -> NewtonResult:
     z = np.array(z0, dtype=float)
     with np.errstate(all="ignore"):
         F = system.residual(z)
@@ -521,7 +527,8 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             if converged or (fresh and step < 1e-6 and step > 0.25 * previous):
                 z = z + dz
                 return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
-                                    _norm(system.residual(z)), step, factors)
+                                    _norm(system.residual(z)) if final_residual else math.nan,
+                                    step, factors)
             if not fresh:
                 trial = z + dz
                 Ft = system.residual(trial)

@@ -341,10 +341,11 @@ class RowContinuation:
     def _newton(self, system: SteadySystem, z0: Array, max_theta_step: float = math.inf,
                 factors: object | None = None) -> NewtonResult | None:
         """A continued solve (from ``factors``, a neighbour's factorisation on the same
-        mesh, when given): its result when it converged, None otherwise."""
+        mesh, when given): its result when it converged, None otherwise (the branch keeps
+        the solution, not its residual norm)."""
         r = newton(system, z0, tol=self.resolution.tol,
                    max_iter=min(CONTINUED_FACTORISATIONS, self.resolution.max_iter),
-                   max_theta_step=max_theta_step, factors=factors)
+                   max_theta_step=max_theta_step, factors=factors, final_residual=False)
         return r if r.status.success else None
 
     def _options(self) -> dict[str, object]:
