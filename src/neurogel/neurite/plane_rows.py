@@ -204,10 +204,11 @@ class PlaneRow:
         above = self._on_mesh.get(system.mesh.beta)
         start = predict_nodal(self._thresholds, s) if self._thresholds \
             else above.z if above is not None else None
-        if start is not None:
+        if start is not None:  # the plane keeps Q_s, not the residual norm at it
             r = newton(system, start, tol=res.tol,
                        max_iter=min(CONTINUED_FACTORISATIONS, res.max_iter),
-                       factors=above.factors if above is not None else None)
+                       factors=above.factors if above is not None else None,
+                       final_residual=False)
             if r.status.success:
                 self._thresholds[:] = extended(self._thresholds,
                                                BranchSolution(s, system.mesh, r.z))
