@@ -184,3 +184,18 @@ def test_newton_without_the_final_residual_takes_the_same_steps(unknown, length,
         assert a.status.success and b.status == a.status
         assert np.array_equal(a.z, b.z) and (a.iterations, a.step) == (b.iterations, b.step)
         assert math.isnan(b.residual) and a.residual == pytest.approx(0.0, abs=1e-6)
+
+
+def test_meshes_for_a_length_are_shared_and_read_only():
+    """for_length keeps its meshes: an equal grading gives the same object, with the arrays
+    of a mesh built afresh, which nobody may change in place."""
+    from neurogel.axoplasm.mesh import grading_for
+
+    mesh = ChebyshevMesh.for_length(32, 250.0, 0.7)
+    assert ChebyshevMesh.for_length(32, 250.0, 0.7) is mesh
+    fresh = ChebyshevMesh(32, grading_for(250.0, 0.7))
+    for name in ("y", "Dy", "Dyy", "weights"):
+        assert np.array_equal(getattr(mesh, name), getattr(fresh, name)), name
+        with pytest.raises(ValueError, match="read-only"):
+            getattr(mesh, name)[0] = 1.0
+    assert ChebyshevMesh.for_length(32, 260.0, 0.7) is not mesh

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ChebyshevMesh", "chebyshev_matrix", "grading_for"]
+__all__ = ["KEPT_MESHES", "ChebyshevMesh", "chebyshev_matrix", "grading_for"]
 
 
 @functools.lru_cache(maxsize=64)
@@ -120,8 +120,13 @@ class ChebyshevMesh:
 
     @classmethod
     def for_length(cls, n: int, length: float, tip_scale: float) -> ChebyshevMesh:
-        """Mesh for a domain of ``length`` whose finest structure at the tip is ``tip_scale``."""
-        return cls(n, grading_for(length, tip_scale))
+        """Mesh for a domain of ``length`` whose finest structure at the tip is ``tip_scale``.
+
+        One object per degree and grading among the last :data:`KEPT_MESHES` (its arrays
+        read-only): the systems of equal axoplasms (the thresholds down a column of a
+        whole-neurite plane) share their mesh instead of building it again.
+        """
+        return _graded(cls, int(n), grading_for(length, tip_scale))
 
     def chebyshev_variable(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """Inverse of the grading: the Chebyshev variable ``s`` of points ``y`` in [0, 1]."""
@@ -159,6 +164,19 @@ class ChebyshevMesh:
     def integrate(self, f: NDArray[np.float64]) -> float:
         """``int_0^1 f dy`` by Clenshaw-Curtis quadrature in the Chebyshev variable."""
         return float(self.weights @ f)
+
+
+#: Graded meshes that :meth:`ChebyshevMesh.for_length` keeps (about 70 kB each at degree 64).
+KEPT_MESHES = 256
+
+
+@functools.lru_cache(maxsize=KEPT_MESHES)
+def _graded(cls: type[ChebyshevMesh], n: int, beta: float) -> ChebyshevMesh:
+    """The mesh of :meth:`ChebyshevMesh.for_length`, its arrays read-only (it is shared)."""
+    mesh = cls(n, beta)
+    for name in ("y", "Dy", "Dyy", "weights"):
+        getattr(mesh, name).flags.writeable = False
+    return mesh
 
 
 @functools.lru_cache(maxsize=64)
