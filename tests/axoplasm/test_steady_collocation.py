@@ -199,3 +199,17 @@ def test_meshes_for_a_length_are_shared_and_read_only():
         with pytest.raises(ValueError, match="read-only"):
             getattr(mesh, name)[0] = 1.0
     assert ChebyshevMesh.for_length(32, 260.0, 0.7) is not mesh
+
+
+def test_newtons_norms_are_numpys():
+    """The norms of the Newton loop give numpy's values bit for bit, overflow and NaN too."""
+    from neurogel.axoplasm.collocation import _largest, _norm
+
+    rng = np.random.default_rng(3)
+    cases = [rng.normal(size=196), 1e-300 * rng.normal(size=65), np.array([1e200, -3.0]),
+             np.array([np.inf, 1.0]), np.array([np.nan, 2.0]), np.zeros(4)]
+    with np.errstate(all="ignore"):
+        for x in cases:
+            for ours, theirs in ((_norm(x), float(np.linalg.norm(x))),
+                                 (_largest(x), float(np.max(np.abs(x))))):
+                assert ours == theirs or (math.isnan(ours) and math.isnan(theirs))
