@@ -107,13 +107,13 @@ def state_patches(states: Sequence[str]) -> list[Any]:
 
 
 def _renderer(fig: Any) -> Any:
-    """Draw ``fig`` (on an Agg canvas when it has none that renders) and return the
-    renderer."""
+    """Lay ``fig`` out as a draw does, without rasterising it (on an Agg canvas when it has
+    none that renders), and return the renderer whose text extents that layout used."""
     if not hasattr(fig.canvas, "get_renderer"):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
 
         FigureCanvasAgg(fig)
-    fig.canvas.draw()
+    fig.draw_without_rendering()
     return fig.canvas.get_renderer()
 
 

@@ -34,3 +34,31 @@ def test_ticks_outside_the_view_are_not_counted():
     ax.set_xticks([-5.0, 0.0, 1.0, 7.0])
     ax.set_xlim(0, 1)
     assert overlapping_texts(fig) == []
+
+
+def test_the_layout_without_rasterising_gives_the_extents_of_a_draw():
+    """The checker lays a figure out without drawing its pixels: every text has the extent
+    a full Agg draw gives it."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from neurogel.plotting import _renderer, visible_texts
+
+    def figure() -> Figure:
+        fig = Figure(figsize=(4, 3))
+        ax = fig.subplots()
+        ax.plot([0, 1], [0, 2], label="a line")
+        ax.set_title("title")
+        ax.legend()
+        ax.text(0.3, 0.6, "a label", transform=ax.transAxes)
+        fig.tight_layout()
+        return fig
+
+    laid_out = figure()
+    renderer = _renderer(laid_out)
+    drawn = figure()
+    FigureCanvasAgg(drawn).draw()
+    ours = [(t.get_text(), t.get_window_extent(renderer).bounds)
+            for t in visible_texts(laid_out)]
+    theirs = [(t.get_text(), t.get_window_extent(drawn.canvas.get_renderer()).bounds)
+              for t in visible_texts(drawn)]
+    assert ours == theirs and len(ours) > 5
