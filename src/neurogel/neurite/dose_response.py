@@ -40,7 +40,6 @@ from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import STATE_CODES, STATE_NAMES, State, provenance
 from ..treatments import DRUGS, Treatment, apply_treatments, drug_names
-from .plane_rows import PlaneRow
 from .whole import neurite_state, solve_neurite_full
 
 __all__ = ["COMBINATIONS", "DOSE_TOL", "ROUTES", "StateChange", "regimen_names",
@@ -211,7 +210,11 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
     params = [treated(base, drugs, float(x)) for x in d]
     for i, method in enumerate(methods):
         states = []
-        path = PlaneRow(None) if continued and method == "full" else None
+        path = None
+        if continued and method == "full":
+            from .plane_rows import PlaneRow
+
+            path = PlaneRow(None)
         shared: dict[tuple[float, ...], Any] = {}  # the path's thresholds and rows
         for j, p in enumerate(params):
             if path is None:
