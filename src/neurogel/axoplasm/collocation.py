@@ -255,24 +255,31 @@ class SteadySystem:
         Je = J * e_minus
         source = p.eps * e_plus  # d(flux row)/du, a diagonal; its row 0 is J(0) + V rho(0)
         source[0] = f.V * e_plus[0]
-        X_u = ops.flux_inverse * source[None, :]
+        # back: the blocks G S_vu (rows :m, filled below) and X_u (rows m:) giving dv and dJ
+        # from du; back_theta their coefficients of dtheta
+        back, back_theta = np.empty((2 * m, m)), np.empty(2 * m)
+        X_u = back[m:]
+        np.multiply(ops.flux_inverse, source, out=X_u)
         u_theta, v_theta, J_theta = self._theta_column(f, ops, e_plus[0])
-        X_theta = ops.flux_inverse @ J_theta
+        X_theta = back_theta[m:]
+        np.matmul(ops.flux_inverse, J_theta, out=X_theta)
         flux_in_u = e_minus.copy()  # coefficient of J_i in the u rows (none in the tip row)
         flux_in_u[-1] = 0.0
         flux_in_v = e_minus.copy()  # and in the v rows (none in the two boundary rows)
-        flux_in_v[[0, -1]] = 0.0
+        flux_in_v[0] = flux_in_v[-1] = 0.0
         S_v = np.empty((m, m + 1))  # the v rows' blocks of (du, dtheta)
-        np.multiply(-flux_in_v[:, None], X_u, out=S_v[:, :m])
-        inner = np.arange(1, m - 1)
-        S_v[inner, inner] -= Je[1:-1]
-        S_v[:, m] = v_theta - flux_in_v * X_theta
+        np.multiply(X_u, -flux_in_v[:, None], out=S_v[:, :m])
+        S_v.reshape(-1)[m + 2::m + 2][:m - 2] -= Je[1:-1]  # the diagonal of the du block
+        np.subtract(v_theta, flux_in_v * X_theta, out=S_v[:, m])
         GS = ops.green @ S_v
+        back[:m] = GS[:, :m]
+        back_theta[:m] = GS[:, m]
         M = np.empty((m + 1, m + 1))
-        M[:m - 1, :m] = (1 - p.w) * ops.D1[:-1] - flux_in_u[:-1, None] * X_u[:-1]
-        M[:m - 1, :m] += GS[:-1, :m]
-        diagonal = np.arange(m - 1)
-        M[diagonal, diagonal] -= Je[:-1]
+        rows = M[:m - 1, :m]
+        np.multiply(ops.D1[:-1], 1 - p.w, out=rows)
+        rows -= flux_in_u[:-1, None] * X_u[:-1]
+        rows += GS[:-1, :m]
+        M.reshape(-1)[:(m - 1) * (m + 2):m + 2] -= Je[:-1]  # the diagonal of those rows
         M[:m - 1, m] = u_theta[:-1] - flux_in_u[:-1] * X_theta[:-1] + GS[:-1, m]
         M[m - 1] = 0.0
         M[m - 1, m - 1], M[m - 1, m] = 1.0, u_theta[-1]
@@ -280,8 +287,7 @@ class SteadySystem:
         lu, piv, info = lapack.dgetrf(M, overwrite_a=True)
         if info != 0:
             return None
-        return ReducedFactors(lu, piv, ops, np.vstack([GS[:, :m], X_u]),
-                              np.concatenate([GS[:, m], X_theta]), flux_in_u, flux_in_v, m)
+        return ReducedFactors(lu, piv, ops, back, back_theta, flux_in_u, flux_in_v, m)
 
     def _theta_column(self, f: Fields, ops: _Operators, rho_base: float
                       ) -> tuple[Array, Array, Array]:
@@ -432,7 +438,8 @@ _CHORD_MARGIN = 1e-3
 
 
 def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 40,
-           max_theta_step: float = math.inf, factors: object | None = None) -> NewtonResult:
+           max_theta_step: float = math.inf, factors: object | None = None,
+           final_residual: bool = True) -> NewtonResult:
     """Damped simplified Newton iteration on ``system`` from ``z0``.
 
     The LU factorisation of the Jacobian (:meth:`SteadySystem.factorise`, a dense LU for
@@ -457,17 +464,22 @@ def newton(system: SteadySystem, z0: Array, tol: float = 1e-9, max_iter: int = 4
     steps on that factorisation: they are kept only while they contract and lower the
     residual, as above, and never declare convergence before two of them have measured the
     contraction.
+
+    ``final_residual=False`` skips the residual evaluated only to report its norm at the
+    converged iterate (``residual`` is then NaN), for a caller that keeps the solution alone:
+    the iterates, and so the solution, are the same.
     """
     with single_threaded():
-        return _newton(system, z0, tol, max_iter, max_theta_step, factors)
+        return _newton(system, z0, tol, max_iter, max_theta_step, factors, final_residual)
 
 
 def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
-            max_theta_step: float, start: object | None = None) -> NewtonResult:
+            max_theta_step: float, start: object | None = None,
+            final_residual: bool = True) -> NewtonResult:
     z = np.array(z0, dtype=float)
     with np.errstate(all="ignore"):
         F = system.residual(z)
-        fnorm = float(np.linalg.norm(F))  # inf, not a warning, when an entry overflows
+        fnorm = _norm(F)  # inf, not a warning, when an entry overflows
     step, previous = math.inf, math.inf
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
@@ -487,7 +499,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
                                         MESSAGES[Status.CONVERGENCE_FAILURE]
                                         + " The Jacobian is singular.", steps, fnorm, step)
             dz = factors.solve(-F)
-            size = float(np.max(np.abs(dz)))
+            size = _largest(dz)
             if not math.isfinite(size):
                 if not fresh:
                     factors = None
@@ -497,7 +509,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             if abs(dz[-1]) > max_theta_step:
                 size *= max_theta_step / abs(dz[-1])
                 dz *= max_theta_step / abs(dz[-1])
-            size /= 1.0 + float(np.max(np.abs(z)))
+            size /= 1.0 + _largest(z)
             if not fresh and size > _CHORD_CONTRACTION * step:
                 if step < tol:  # the round-off floor of the chord steps
                     return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
@@ -515,11 +527,12 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             if converged or (fresh and step < 1e-6 and step > 0.25 * previous):
                 z = z + dz
                 return NewtonResult(z, Status.SUCCESS, MESSAGES[Status.SUCCESS], steps,
-                                    float(np.linalg.norm(system.residual(z))), step, factors)
+                                    _norm(system.residual(z)) if final_residual else math.nan,
+                                    step, factors)
             if not fresh:
                 trial = z + dz
                 Ft = system.residual(trial)
-                ftn = float(np.linalg.norm(Ft))
+                ftn = _norm(Ft)
                 if math.isfinite(ftn) and ftn < fnorm:
                     z, F, fnorm = trial, Ft, ftn
                 else:
@@ -529,7 +542,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             for _ in range(30):
                 trial = z + lam * dz
                 Ft = system.residual(trial)
-                ftn = float(np.linalg.norm(Ft))
+                ftn = _norm(Ft)
                 if math.isfinite(ftn) and ftn < fnorm:
                     break
                 lam /= 2.0
@@ -546,6 +559,17 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             z, F, fnorm = trial, Ft, ftn
     return NewtonResult(z, Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS], steps,
                         fnorm, step)
+
+
+def _norm(F: Array) -> float:
+    """``numpy.linalg.norm`` of a real vector, as it computes it (the square root of
+    ``F . F``) without its dispatch: the same bits, a third of the time on a residual."""
+    return math.sqrt(F.dot(F))
+
+
+def _largest(x: Array) -> float:
+    """``max |x|`` of a real vector."""
+    return float(np.abs(x).max())
 
 
 def decay_rates(p: Dimensionless, V: float) -> Array:

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -151,7 +152,7 @@ def state_changes(base: Dimensionless, drugs: Sequence[str], doses: np.ndarray,
 
 def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
                   doses: Sequence[float] | np.ndarray | None = None,
-                  methods: Sequence[str] = ROUTES) -> xr.Dataset:
+                  methods: Sequence[str] = ROUTES, continued: bool = False) -> xr.Dataset:
     """The neurite along the dose of ``regimen``, by each route of ``methods``.
 
     Parameters
@@ -166,6 +167,12 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
         bracketed between neighbours and located by root finding.
     methods : sequence of str
         Routes among :data:`ROUTES`.
+    continued : bool
+        Solve the full model's doses as one path, each from the solutions at the doses
+        before it (:class:`~neurogel.neurite.plane_rows.PlaneRow` along the dose): the same
+        states, the same loads, lengths and velocities to the solvers' tolerance, at a
+        fraction of the cost.  By default every dose is solved alone
+        (:func:`~neurogel.neurite.whole.solve_neurite_full`), as the state changes are.
 
     Returns
     -------
@@ -203,8 +210,18 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
     params = [treated(base, drugs, float(x)) for x in d]
     for i, method in enumerate(methods):
         states = []
+        path = None
+        if continued and method == "full":
+            from .plane_rows import PlaneRow
+
+            path = PlaneRow(None)
+        shared: dict[tuple[float, ...], Any] = {}  # the path's thresholds and rows
         for j, p in enumerate(params):
-            st, msg = _state(p, method)
+            if path is None:
+                st, msg = _state(p, method)
+            else:
+                r = path.solve(p, shared, at=float(d[j]))
+                st, msg = r.state, r.message
             states.append(st.state)
             code[i, j], names[i, j], messages[i, j] = STATE_CODES[st.state], st.state.value, msg
             length[i, j], vel[i, j] = st.length, st.velocity
