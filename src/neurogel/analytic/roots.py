@@ -27,11 +27,13 @@ class RootResult:
 
 
 def brent(f: Callable[[float], float], a: float, b: float, xtol: float = 1e-15,
-          rtol: float = 4 * _EPS, maxiter: int = 200) -> RootResult:
+          rtol: float = 4 * _EPS, maxiter: int = 200, fa: float | None = None,
+          fb: float | None = None) -> RootResult:
     """Root of ``f`` in ``[a, b]``, where ``f(a)`` and ``f(b)`` differ in sign.
 
     Stops when the bracket is narrower than ``xtol + rtol |x|`` (the criterion of
-    ``scipy.optimize.brentq``).
+    ``scipy.optimize.brentq``).  ``fa``, ``fb``: the values ``f(a)``, ``f(b)`` when the
+    caller has them already (a bracket search does), saving their evaluation.
 
     Examples
     --------
@@ -39,7 +41,8 @@ def brent(f: Callable[[float], float], a: float, b: float, xtol: float = 1e-15,
     >>> r.converged, abs(r.root - 2.0 ** 0.5) < 1e-15
     (True, True)
     """
-    fa, fb = f(a), f(b)
+    fa = f(a) if fa is None else fa
+    fb = f(b) if fb is None else fb
     if fa == 0.0:
         return RootResult(a, 0, True)
     if fb == 0.0:

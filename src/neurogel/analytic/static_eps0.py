@@ -16,6 +16,7 @@ and Appendix A's ``l_w`` carries a spurious factor ``a``; see docs/errata.md.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -96,6 +97,16 @@ def density(x: ArrayLike, length: float, p: Dimensionless) -> NDArray[np.float64
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(20)
 
 
+@functools.lru_cache(maxsize=64)
+def _panels(n_panels: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Gauss-Legendre points of ``n_panels`` panels of width 2 on ``[0, 2 n_panels]``, and
+    their weights, as flat read-only arrays."""
+    points = ((2.0 * np.arange(n_panels) + 1.0)[:, None] + _GL_NODES[None, :]).ravel()
+    weights = np.tile(_GL_WEIGHTS, n_panels)
+    points.flags.writeable = weights.flags.writeable = False
+    return points, weights
+
+
 def _log_mean_density(length: float, p: Dimensionless) -> float:
     """``log((1/l) int_0^l rho dx)`` computed stably for any l > 0.
 
@@ -110,15 +121,18 @@ def _log_mean_density(length: float, p: Dimensionless) -> float:
     upper = min(length, 40.0 * lam)
     n_panels = max(1, math.ceil(upper / lam))
     half = 0.5 * upper / n_panels
-    s = half * ((2.0 * np.arange(n_panels) + 1.0)[:, None] + _GL_NODES[None, :])
-    c = _cosh_ratio(length - s, length, lam)
-    J = half * float(np.sum(-np.expm1(-B * c) @ _GL_WEIGHTS))
+    points, weights = _panels(n_panels)
+    s = half * points
+    # c = cosh((l - s)/lam) / cosh(l/lam), as _cosh_ratio writes it
+    c = np.exp(s * (-1.0 / lam)) * (1.0 + np.exp((s - length) * (2.0 / lam)))
+    c /= 1.0 + math.exp(-2.0 * length / lam)
+    J = half * float(np.expm1(-B * c) @ weights) * -1.0
     frac = 1.0 - J / length
     if frac > 0.5:
         return p.Qmu - p.Q + B + math.log(frac)
     # 1 - J/l cancels when B is large (w -> 1): use 1 - J/l = ((l - upper) + int e^{-B c}) / l,
     # a sum of positive terms, in logarithms
-    terms = (np.log(half * _GL_WEIGHTS)[None, :] - B * c).ravel()
+    terms = np.log(half * weights) - B * c
     if length > upper:
         terms = np.append(terms, math.log(length - upper))
     top = float(np.max(terms))  # log-sum-exp, shifted by the largest term
@@ -162,18 +176,24 @@ def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:
                f"Qmu < Q < Qs0 = {qs0:.6g}; got Q = {p.Q:.6g}.")
         return StaticLength(math.nan, Status.NO_SOLUTION, msg, math.nan, qs0)
     lam = decay_length(p.w, p.a)
-    lo, hi = 1e-8 * lam, lam
-    while mass_residual(lo, p) > 0.0:
-        lo /= 100.0
-        if lo < 1e-300:
-            break
-    while mass_residual(hi, p) < 0.0:
-        hi *= 4.0
-        if hi > 1e300:
+    log_lo, log_hi = math.log(0.25 * lam), math.log(lam)
+
+    def residual(s: float) -> float:
+        return mass_residual(math.exp(s), p)
+
+    f_lo = residual(log_lo)
+    while f_lo > 0.0 and log_lo > -690.0:             # down to l ~ 1e-300
+        log_lo -= math.log(100.0)
+        f_lo = residual(log_lo)
+    f_hi = residual(log_hi)
+    while f_hi < 0.0:
+        log_hi += math.log(4.0)
+        if log_hi > 690.0:                             # l ~ 1e300
             msg = f"{MESSAGES[Status.NO_SOLUTION]} No sign change of the mass residual found."
             return StaticLength(math.nan, Status.NO_SOLUTION, msg, math.nan, qs0)
-    info = brent(lambda s: mass_residual(math.exp(s), p), math.log(lo), math.log(hi),
-                 xtol=1e-15, rtol=max(rtol, 4 * np.finfo(float).eps))
+        f_hi = residual(log_hi)
+    info = brent(residual, log_lo, log_hi, xtol=1e-15,
+                 rtol=max(rtol, 4 * np.finfo(float).eps), fa=f_lo, fb=f_hi)
     length = math.exp(info.root)
     if not info.converged:
         return StaticLength(length, Status.CONVERGENCE_FAILURE,
