@@ -35,3 +35,18 @@ def test_brent_needs_a_sign_change_and_reports_no_convergence():
         brent(lambda x: x * x + 1, -1.0, 1.0)
     assert not brent(lambda x: math.tanh(50 * (x - 0.3)), -1.0, 1.0, maxiter=3).converged
     assert brent(lambda x: x, 0.0, 1.0).root == 0.0
+
+
+@pytest.mark.parametrize(("f", "a", "b"), CASES)
+def test_end_values_given_are_not_evaluated_again(f, a, b):
+    calls = []
+
+    def counted(x):
+        calls.append(x)
+        return f(x)
+
+    plain = brent(counted, a, b, xtol=1e-15)
+    n_plain, calls[:] = len(calls), []
+    given = brent(counted, a, b, xtol=1e-15, fa=f(a), fb=f(b))
+    assert given.root == plain.root and given.iterations == plain.iterations
+    assert len(calls) == n_plain - 2 and a not in calls and b not in calls
