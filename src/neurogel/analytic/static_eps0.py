@@ -64,11 +64,10 @@ def threshold(p: Dimensionless) -> float:
 
 def _cosh_ratio(x: NDArray[np.float64], length: float, lam: float) -> NDArray[np.float64]:
     """``cosh(x/lam) / cosh(l/lam)`` for 0 <= x <= l, without overflow."""
-    return (
-        np.exp((x - length) / lam)
-        * (1.0 + np.exp(-2.0 * x / lam))
-        / (1.0 + np.exp(-2.0 * length / lam))
-    )
+    inv = 1.0 / lam
+    ratio = np.exp((x - length) * inv) * (1.0 + np.exp(x * (-2.0 * inv)))
+    ratio /= 1.0 + math.exp(-2.0 * length * inv)
+    return ratio
 
 
 def velocity(x: ArrayLike, length: float, p: Dimensionless) -> NDArray[np.float64]:
@@ -122,11 +121,8 @@ def _log_mean_density(length: float, p: Dimensionless) -> float:
     n_panels = max(1, math.ceil(upper / lam))
     half = 0.5 * upper / n_panels
     points, weights = _panels(n_panels)
-    s = half * points
-    # c = cosh((l - s)/lam) / cosh(l/lam), as _cosh_ratio writes it
-    c = np.exp(s * (-1.0 / lam)) * (1.0 + np.exp((s - length) * (2.0 / lam)))
-    c /= 1.0 + math.exp(-2.0 * length / lam)
-    J = half * float(np.expm1(-B * c) @ weights) * -1.0
+    c = _cosh_ratio(length - half * points, length, lam)
+    J = -half * float(np.expm1(-B * c) @ weights)
     frac = 1.0 - J / length
     if frac > 0.5:
         return p.Qmu - p.Q + B + math.log(frac)

@@ -57,7 +57,7 @@ import numpy as np
 from ..parameters import Dimensionless
 from ..results import State, classify
 
-__all__ = ["Decision", "StateMonitor", "tail_length", "far_field_diffusivity"]
+__all__ = ["Decision", "StateMonitor", "tail_length"]
 
 RATIO_MAX = 0.9
 RATE_AGREEMENT = 0.1
@@ -129,17 +129,11 @@ def stable_limit(x: list[float], lag: int, cautious: bool = False
     return limit, q, pick(remaining, change)
 
 
-def far_field_diffusivity(p: Dimensionless) -> float:
-    """``D = (1 - w)(1 + 1/a)``: the density's effective diffusivity in the far field of a
-    travelling wave, where the cortex flow ``a v ~ -(1 - w)(log rho)'`` adds to diffusion."""
-    return (1.0 - p.w) * (1.0 + 1.0 / p.a)
-
-
 def tail_length(p: Dimensionless, velocity: float) -> float:
     """Decay length ``1/k`` of the density tail behind a wave moving at ``velocity``.
 
-    ``rho - 1 ~ exp(k xi)`` with ``D k^2 + V k = eps``, ``D`` the
-    :func:`far_field_diffusivity` (the far field of the travelling wave).
+    ``rho - 1 ~ exp(k xi)`` with ``D k^2 + V k = eps``, ``D = (1 - w)(1 + 1/a)`` (the far
+    field of the travelling wave, where ``a v ~ -(1 - w)(log rho)'``).
 
     Examples
     --------
@@ -147,7 +141,7 @@ def tail_length(p: Dimensionless, velocity: float) -> float:
     >>> round(tail_length(p, 0.0) / p.density_layer_width, 12)
     1.0
     """
-    D = far_field_diffusivity(p)
+    D = (1.0 - p.w) * (1.0 + 1.0 / p.a)
     V = max(velocity, 0.0)
     k = 2.0 * p.eps / (math.sqrt(V * V + 4.0 * D * p.eps) + V)
     return 1.0 / k
@@ -185,9 +179,8 @@ class StateMonitor:
         return self._length() or self._motile()
     def _lags(self, every: bool = False) -> list[int]:
         """Lags 1, 2, 4, ... with three full windows (:func:`stable_limit`: ``5 L + 1``
-        samples); lag ``L`` is examined every ``L``
-        samples only (when it has new data), so a check costs O(1) on average, or at
-        ``every`` sample."""
+        samples); lag ``L`` is examined every ``L`` samples only (when it has new data), so
+        a check costs O(1) on average, or with ``every`` at every sample."""
         k = len(self.times)
         lags, lag = [], 1
         while 5 * lag + 1 <= k:

@@ -18,8 +18,9 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
   ``regrid_factor``, so the tip layers stay resolved while ``l`` grows or shrinks;
 * the state is decided from measured convergence (:mod:`neurogel.axoplasm.events`), a static
   state as soon as the run is in the linear neighbourhood of a stable steady state, whose
-  length it then reports (:mod:`neurogel.axoplasm.polish`); a motile state under a fixed
-  load as soon as the trend of ``V`` points at the travelling wave of the scheme, whose
+  length it then reports (:mod:`neurogel.axoplasm.polish`); a motile state under a load
+  that does not depend on ``l`` (fixed, or the growth cone's) as soon as the trend of ``V``
+  points at the travelling wave of the scheme, whose
   velocity it then reports with a Richardson estimate of its spatial error
   (:mod:`neurogel.axoplasm.wave_polish`); otherwise a motile velocity is reported with its
   error, time extrapolation plus a Richardson estimate of the spatial error
