@@ -53,10 +53,16 @@ def test_invalid_mesh_and_options_raise_with_names():
         Resolution.from_options(degree=3)
 
 
-@pytest.mark.parametrize("unknown", list(Unknown))
-def test_analytic_jacobian_matches_finite_differences(unknown, rng):
+#: The scalar unknowns, and the velocity with a load that follows it (the growth cone's
+#: ``Q = Q_gc - C V``, slope -C).
+SYSTEMS = [(u, 0.0) for u in Unknown] + [(Unknown.VELOCITY, -0.7)]
+
+
+@pytest.mark.parametrize(("unknown", "slope"), SYSTEMS)
+def test_analytic_jacobian_matches_finite_differences(unknown, slope, rng):
     p = Dimensionless(eps=0.05, Q=0.04)
-    system = SteadySystem(p, ChebyshevMesh(12, 2.0), unknown, length=3.0, velocity=0.02)
+    system = SteadySystem(p, ChebyshevMesh(12, 2.0), unknown, length=3.0, velocity=0.02,
+                          load_slope=slope)
     z = 0.1 * rng.normal(size=system.size)
     z[-1] = 0.3
     J = system.jacobian(z)
@@ -64,6 +70,17 @@ def test_analytic_jacobian_matches_finite_differences(unknown, rng):
     fd = np.column_stack([(system.residual(z + h * e) - system.residual(z - h * e)) / (2 * h)
                           for e in np.eye(system.size)])
     assert np.max(np.abs(J - fd)) < 1e-7 * np.max(np.abs(J))
+
+
+def test_a_load_following_the_velocity_is_read_from_the_velocity():
+    p = Dimensionless(eps=0.05, Q=0.04, Qmu=0.01)
+    system = SteadySystem(p, ChebyshevMesh(12, 2.0), Unknown.VELOCITY, length=3.0,
+                          load_slope=-0.7)
+    z = np.zeros(system.size)
+    z[-1] = 0.02
+    assert system.split(z).dQ == pytest.approx(0.04 - 0.01 - 0.7 * 0.02, rel=1e-15)
+    with pytest.raises(ValueError, match="velocity unknown"):
+        SteadySystem(p, ChebyshevMesh(12, 2.0), Unknown.LENGTH, load_slope=-0.7)
 
 
 def test_far_field_rates_solve_the_dispersion_relation():
@@ -107,11 +124,12 @@ def test_newton_reports_failure_as_a_status():
     assert not r.status.success and r.message
 
 
-@pytest.mark.parametrize("unknown", list(Unknown))
-def test_reduced_solve_matches_the_dense_solve(unknown):
+@pytest.mark.parametrize(("unknown", "slope"), SYSTEMS)
+def test_reduced_solve_matches_the_dense_solve(unknown, slope):
     """The factorisation with J and v eliminated solves the full Jacobian's system."""
     p = Dimensionless(eps=0.3, Q=0.04)
-    system = SteadySystem(p, ChebyshevMesh(24, 2.0), unknown, length=3.0, velocity=0.2)
+    system = SteadySystem(p, ChebyshevMesh(24, 2.0), unknown, length=3.0, velocity=0.2,
+                          load_slope=slope)
     rng = np.random.default_rng(7)
     z = 0.3 * rng.random(system.size)
     r = rng.random(system.size)

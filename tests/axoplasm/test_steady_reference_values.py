@@ -90,3 +90,15 @@ def test_short_branch_load_matches_the_reference(p, length, n, reference):
     Q, status, message = branch_load(p, length, n=n)
     assert status.success, message
     assert Q == pytest.approx(reference, rel=RTOL)
+
+
+@pytest.mark.parametrize("p,reference", VELOCITIES[:3])
+@pytest.mark.parametrize("slope", [-0.5, -3.0])
+def test_wave_whose_load_follows_its_velocity_meets_the_reference(p, reference, slope):
+    """The coupled wave (a growth cone's ``Q = Q0 + slope V``) on the line through the
+    reference point ``(Q, V)`` of a fixed-load wave: it is that wave."""
+    line = p.replace(Q=p.Q - slope * reference)  # the load at V = 0
+    wave = solve_travelling_wave(line, load_slope=slope, tol=TOL)
+    assert wave.success
+    assert wave.velocity == pytest.approx(reference, rel=RTOL)
+    assert wave.load == pytest.approx(p.Q, rel=RTOL)

@@ -182,8 +182,9 @@ def test_stability_failure_claims_no_stability():
 def test_state_full_failure_says_why_and_exits_1():
     """`state --a 1e6 --method full` said failed with no reason (and exited 0).  (At
     eps = 1e-3 the coupling now never solves the wave at Q_gc, where it failed, and answers:
-    see the next test; at eps = 1e-6 a wave on the way still fails.)"""
-    result = invoke("state", "--a", "1e6", "--eps", "1e-6", "--route", "full", "--json")
+    see the next test; at eps = 1e-6 the coupled wave answers where a wave on the way of
+    the coupling equation failed: see the test after it.  At w = 0.999 both fail.)"""
+    result = invoke("state", "--a", "1e6", "--w", "0.999", "--route", "full", "--json")
     data = json.loads(result.stdout)
     assert result.exit_code == 1 and data["state"] == "failed"
     assert "did not converge" in data["message"]
@@ -201,6 +202,21 @@ def test_state_full_at_a_1e6_agrees_with_the_coupled_simulation():
     assert run.state.value == "motile"
     assert data["velocity"] == pytest.approx(run.velocity, rel=1e-5)
     assert data["Q_tip"] == pytest.approx(run.Q_tip, rel=1e-3)
+
+
+def test_state_full_at_a_1e6_eps_1e_6_is_the_wave_at_its_own_tip_load():
+    """The coupled wave answers where the coupling equation failed on its way (and the
+    coupled simulation fails); second method: the fixed-load wave at the answer's tip load,
+    on a finer mesh, moves at the answer's velocity within the mesh error at n = 64."""
+    from neurogel.axoplasm import solve_travelling_wave
+    from neurogel.parameters import PAPER_DEFAULTS
+
+    result = invoke("state", "--a", "1e6", "--eps", "1e-6", "--route", "full", "--json")
+    data = json.loads(result.stdout)
+    assert result.exit_code == 0 and data["state"] == "motile"
+    p = PAPER_DEFAULTS.replace(a=1e6, eps=1e-6, Q=data["Q_tip"])
+    wave = solve_travelling_wave(p, n=128)
+    assert wave.success and data["velocity"] == pytest.approx(wave.velocity, rel=1e-6)
 
 
 def test_static_near_w_1_answers_instead_of_a_math_domain_error():

@@ -26,13 +26,27 @@ def _ok(**kw):
 
 
 def stand_in(curvature: float = 0.0, wave_status: Status = Status.SUCCESS,
-             static_status: Status = Status.SUCCESS) -> SimpleNamespace:
-    """Axoplasm laws of the meta-model, with V_n = K (Q - Q_s) + c (Q - Q_s)^2."""
+             static_status: Status = Status.SUCCESS, coupled: bool = False
+             ) -> SimpleNamespace:
+    """Axoplasm laws of the meta-model, with V_n = K (Q - Q_s) + c (Q - Q_s)^2.
 
-    def wave(p):
-        d = p.Q - metamodel.threshold(p)
-        v = metamodel.axoplasm_slope(p) * d + curvature * d * d
-        return SimpleNamespace(velocity=v, status=wave_status, message="wave says hi")
+    A wave whose load follows its velocity (``load_slope``) is solved in closed form with
+    ``coupled`` (the linear law only); without it that solve fails, so the coupling
+    equation is what the route solves."""
+
+    def wave(p, V_guess=None, load_slope=0.0):
+        K, Q_s = metamodel.axoplasm_slope(p), metamodel.threshold(p)
+        if load_slope:
+            if not coupled or curvature:
+                return SimpleNamespace(velocity=math.nan, status=Status.CONVERGENCE_FAILURE,
+                                       message="no coupled law", success=False)
+            v = K * (p.Q - Q_s) / (1.0 - K * load_slope)  # V = K (p.Q + s V - Q_s)
+            return SimpleNamespace(velocity=v, status=wave_status, message="coupled says hi",
+                                   success=wave_status.success)
+        d = p.Q - Q_s
+        v = K * d + curvature * d * d
+        return SimpleNamespace(velocity=v, status=wave_status, message="wave says hi",
+                               success=wave_status.success)
 
     def static(p):
         return SimpleNamespace(length=metamodel.static_length(p), status=static_status,
@@ -62,6 +76,18 @@ def test_coupling_with_linear_law_recovers_the_closed_form(use_steady, p):
         assert getattr(r.state, key) == pytest.approx(getattr(meta, key), rel=1e-9, abs=1e-12)
 
 
+@pytest.mark.parametrize("p", [PAPER_DEFAULTS, MOTILE,
+                               PAPER_DEFAULTS.replace(gc_length_ratio=0.7, Qmu=0.0)])
+def test_coupled_wave_of_a_linear_law_recovers_the_closed_form_in_one_solve(use_steady, p):
+    use_steady(stand_in(coupled=True))
+    r = solve_neurite_full(p)
+    meta = neurite_state_metamodel(p)
+    assert r.success and r.state.state is meta.state
+    for key in ("length", "velocity", "Q_tip"):
+        assert getattr(r.state, key) == pytest.approx(getattr(meta, key), rel=1e-12, abs=1e-14)
+    assert r.nfev == (1 if meta.state is State.MOTILE else 0)
+
+
 def test_coupling_with_a_nonlinear_law_solves_the_quadratic(use_steady):
     c = 3.0
     use_steady(stand_in(curvature=c))
@@ -74,7 +100,7 @@ def test_coupling_with_a_nonlinear_law_solves_the_quadratic(use_steady):
     d = (-b + math.sqrt(b * b + 4 * c * g * (p.Q_gc - Q_s))) / (2 * c)
     assert r.state.Q_tip == pytest.approx(Q_s + d, rel=1e-10)
     assert r.state.velocity == pytest.approx(growth_cone.velocity(p, Q_s + d), rel=1e-9)
-    assert 3 <= r.nfev < 40
+    assert 4 <= r.nfev < 40  # the failed coupled wave, then the coupling equation's solves
 
 
 def test_failed_wave_is_reported_not_hidden(use_steady):
@@ -174,7 +200,7 @@ def test_shared_solves_solve_a_state_once_and_give_the_unshared_result(use_stead
     calls = []
     module = stand_in(curvature=3.0)
     wave = module.solve_travelling_wave
-    module.solve_travelling_wave = lambda p: calls.append(p) or wave(p)
+    module.solve_travelling_wave = lambda p, **kw: calls.append(p) or wave(p, **kw)
     use_steady(module)
     alone = solve_neurite_full(MOTILE)
     n = len(calls)

@@ -87,6 +87,12 @@ class SteadySystem:
         Domain length, used unless the length is the unknown.
     velocity : float
         Frame velocity ``V``, used unless the velocity is the unknown.
+    load_slope : float
+        With the velocity the unknown, the tip load follows it: ``Q = p.Q + load_slope V``
+        (``p.Q`` is then the load at ``V = 0``).  The growth cone's law (Eq. velocity_cone)
+        is ``Q = Q_gc - C V``, so the coupled wave of the whole neurite is one system
+        (:func:`neurogel.axoplasm.waves.solve_travelling_wave` with ``load_slope``).  0 (a
+        fixed load) for the other unknowns.
     """
 
     p: Dimensionless
@@ -94,6 +100,12 @@ class SteadySystem:
     unknown: Unknown
     length: float = math.nan
     velocity: float = 0.0
+    load_slope: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.load_slope != 0.0 and self.unknown is not Unknown.VELOCITY:
+            raise ValueError("a load that follows the velocity needs the velocity unknown, "
+                             f"not the {self.unknown.value}")
 
     @property
     def size(self) -> int:
@@ -111,7 +123,7 @@ class SteadySystem:
         if self.unknown is Unknown.LENGTH:
             return math.exp(theta), self.velocity, self.p.dQ
         if self.unknown is Unknown.VELOCITY:
-            return self.length, theta, self.p.dQ
+            return self.length, theta, self.p.dQ + self.load_slope * theta
         return self.length, self.velocity, theta
 
     def pack(self, u: Array, v: Array, J: Array, length: float, V: float, dQ: float) -> Array:
@@ -180,7 +192,8 @@ class SteadySystem:
         elif self.unknown is Unknown.VELOCITY:
             col[iu] = 1.0
             col[iv] = 1.0
-            col[[ru, rv0, rv1]] = 0.0
+            col[rv0] = 0.0
+            col[ru], col[rv1] = self.load_slope, -self.load_slope  # the rows of dQ
             col[rJ] = np.exp(u[0])
         else:
             col[ru] = 1.0
@@ -302,7 +315,8 @@ class SteadySystem:
             J_theta[0] = 0.0
         elif self.unknown is Unknown.VELOCITY:
             u_theta, v_theta, J_theta = np.ones(m), np.ones(m), np.zeros(m)
-            u_theta[-1] = v_theta[0] = v_theta[-1] = 0.0
+            v_theta[0] = 0.0
+            u_theta[-1], v_theta[-1] = self.load_slope, -self.load_slope  # the rows of dQ
             J_theta[0] = rho_base
         else:
             u_theta, v_theta, J_theta = np.zeros(m), np.zeros(m), np.zeros(m)

@@ -70,9 +70,12 @@ class WaveSolution(SolverResult):
     xi, rho, v, v_mu, sigma : ndarray, shape (n + 1,)
         Tip-frame coordinate (``<= 0``), density, cortex velocity, microtubule velocity
         ``v - (1 - w) rho'/rho`` and total stress.
+    load : float
+        Tip load ``Q`` of the wave: ``params.Q``, or with a load that follows the velocity
+        the load at the computed velocity (NaN when the solve failed).
     """
 
-    PHYSICAL = physical_kinds(velocities=("velocity",))
+    PHYSICAL = physical_kinds(velocities=("velocity",), loads=("load",))
 
     params: Dimensionless
     velocity: float
@@ -86,11 +89,13 @@ class WaveSolution(SolverResult):
     v: Array = field(repr=False)
     v_mu: Array = field(repr=False)
     sigma: Array = field(repr=False)
+    load: float = math.nan
 
     def to_xarray(self) -> xr.Dataset:
         """Profiles as a Dataset over ``xi`` with the parameters and provenance as attrs."""
         return _profiles_dataset(self.xi, "xi", self.rho, self.v, self.v_mu, self.sigma,
                                  self.params, kind="travelling_wave", velocity=self.velocity,
+                                 load=self.load,
                                  status=int(self.status), message=self.message,
                                  residual=self.residual, domain_length=self.domain_length)
 
@@ -117,15 +122,22 @@ def _velocity_guess(p: Dimensionless) -> float:
 
 
 def solve_travelling_wave(p: Dimensionless, V_guess: float | None = None,
-                          **opts: object) -> WaveSolution:
+                          load_slope: float = 0.0, **opts: object) -> WaveSolution:
     """Travelling wave at the load ``p.Q`` with the velocity ``V`` as unknown.
 
     Parameters
     ----------
     p : Dimensionless
-        Parameters (``Q`` is the tip load).
+        Parameters (``Q`` is the tip load; with ``load_slope``, the load at ``V = 0``).
     V_guess : float, optional
-        Starting velocity (sets the first domain length); the meta-model value by default.
+        Starting velocity (sets the first domain length); the meta-model value at ``p``
+        by default.
+    load_slope : float
+        A tip load that follows the velocity, ``Q = p.Q + load_slope V``
+        (:class:`~neurogel.axoplasm.collocation.SteadySystem`): the wave of the axoplasm
+        coupled to a growth cone of compliance ``C`` is that of ``p.Q = Q_gc`` and
+        ``load_slope = -C``, solved in one Newton iteration with the coupling.  The load of
+        the wave is ``WaveSolution.load``.
     **opts
         :class:`~neurogel.axoplasm.collocation.Resolution` options ``n``, ``n_widths``,
         ``tol``, ``max_iter``.
@@ -153,8 +165,11 @@ def solve_travelling_wave(p: Dimensionless, V_guess: float | None = None,
     res = Resolution.from_options(**opts)
     if V_guess is not None and not math.isfinite(V_guess):
         raise ValueError(f"V_guess must be finite, got {V_guess!r}")
-    wave, _ = _solve_wave(p, res, _velocity_guess(p) if V_guess is None else float(V_guess))
-    if wave.success or abs(p.dQ) < 1e-3:
+    if not math.isfinite(load_slope):
+        raise ValueError(f"load_slope must be finite, got {load_slope!r}")
+    wave, _ = _solve_wave(p, res, _velocity_guess(p) if V_guess is None else float(V_guess),
+                          load_slope=load_slope)
+    if wave.success or abs(p.dQ) < 1e-3 or load_slope != 0.0:
         return wave
     return _continued_wave(p, res) or wave
 
@@ -177,15 +192,15 @@ def _continued_wave(p: Dimensionless, res: Resolution) -> WaveSolution | None:
 
 
 def _solve_wave(p: Dimensionless, res: Resolution, V: float,
-                start: tuple[SteadySystem, Array] | None = None
+                start: tuple[SteadySystem, Array] | None = None, load_slope: float = 0.0
                 ) -> tuple[WaveSolution, tuple[SteadySystem, Array]]:
     """Newton from ``start`` (fields of another wave) or from the layer iterate at velocity
     ``V``; the domain is re-chosen from the result.  Returns the wave and its iterate."""
     previous = start
     for _ in range(4):
-        system = wave_system(p, res, V)
+        system = wave_system(p, res, V, load_slope)
         L = system.length
-        z0 = layer_guess(system, L, V, p.dQ) if previous is None \
+        z0 = layer_guess(system, L, V, p.dQ + load_slope * V) if previous is None \
             else _transfer(*previous, system, V)
         r = newton(system, z0, tol=res.tol, max_iter=res.max_iter)
         if not r.status.success:
@@ -202,13 +217,15 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
                   False), (system, r.z))
 
 
-def wave_system(p: Dimensionless, res: Resolution, V: float) -> SteadySystem:
+def wave_system(p: Dimensionless, res: Resolution, V: float, load_slope: float = 0.0
+                ) -> SteadySystem:
     """The collocation system of a wave whose velocity is expected near ``V``: ``V`` the
     unknown, on ``n_widths`` slowest decay lengths at ``V`` with the mesh graded for them
-    (the domain :func:`solve_travelling_wave` tries for ``V``)."""
+    (the domain :func:`solve_travelling_wave` tries for ``V``); the tip load
+    ``p.Q + load_slope V``."""
     L = res.n_widths / far_field_decay_rate(p, V)
     return SteadySystem(p, ChebyshevMesh.for_length(res.n, L, tip_scale(p, V)),
-                        Unknown.VELOCITY, length=L)
+                        Unknown.VELOCITY, length=L, load_slope=load_slope)
 
 
 #: A wave is accepted when its domain spans between this fraction of ``n_widths`` decay
@@ -246,7 +263,8 @@ def _wave(system: SteadySystem, z: Array, status: Status, message: str, residual
     vx = system.mesh.Dy @ f.v / f.length
     return WaveSolution(p, f.V if ok else math.nan, status, message, residual, iterations,
                         f.length, f.length * (system.mesh.y - 1.0), np.exp(f.u), f.v,
-                        f.V + f.J * np.exp(-f.u), stress(p, f.u, vx))
+                        f.V + f.J * np.exp(-f.u), stress(p, f.u, vx),
+                        p.Qmu + f.dQ if ok else math.nan)
 
 
 @dataclass(frozen=True)

@@ -114,6 +114,10 @@ class _PointBranches:
             return self.static.classify(p, Q_s, self.at)
         return self.waves.classify(p, Q_s)
 
+    def coupled_wave(self, p: Dimensionless, Q_s: float, load_slope: float, at: float
+                     ) -> SteadyClassification | None:
+        return self.waves.coupled_wave(p, Q_s, load_slope, at)
+
 
 @dataclass
 class PlaneRow:

@@ -93,9 +93,9 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
         the coupling are its ``classify(p, Q_s)``, started from those branches (same answers
         to the solver's tolerance, fewer factorisations).
     Q_guess : float, optional
-        The first tip load the coupling equation tries when motile (a plane's prediction
-        from its neighbours); by default the root of the meta-model's linear law.  Any
-        guess gives the same root to ``xtol``.
+        The tip load the coupled wave starts from when motile (a plane's prediction from
+        its neighbours), and the first one the coupling equation tries; by default the
+        root of the meta-model's linear law.  Any guess gives the same root to ``xtol``.
 
     Returns
     -------
@@ -106,10 +106,14 @@ def solve_neurite_full(p: Dimensionless, xtol: float = 1e-10,
     Notes
     -----
     Stress continuity ``sigma(l) = Q`` between the axoplasm (Eqs. Model_final_sim_nd,
-    Model_final_BC_sim_nd) and the cone (Eq. velocity_cone); the motile root of
-    ``V_gc(Q) - V_n(Q)`` is bracketed by ``Q_s`` (where ``V_n = 0 < V_gc``) and ``Q_gc``
-    (where ``V_gc = 0 < V_n``); since ``V_n(Q_s) = 0`` the mismatch at ``Q_s`` needs no
-    wave solve (:func:`coupling_root`).
+    Model_final_BC_sim_nd) and the cone (Eq. velocity_cone).  The cone's law is affine,
+    ``Q = Q_gc - C V``, so the motile state is first solved as one travelling wave whose tip
+    load follows its velocity (one Newton solve with the coupling as a row of the system,
+    :func:`_coupled_wave`).  Where that solve fails, or its load leaves the bracket below,
+    the coupling equation is solved instead: its root ``V_gc(Q) = V_n(Q)`` is bracketed by
+    ``Q_s`` (where ``V_n = 0 < V_gc``) and ``Q_gc`` (where ``V_gc = 0 < V_n``); since
+    ``V_n(Q_s) = 0`` the mismatch at ``Q_s`` needs no wave solve (:func:`coupling_root`).
+    Both give the same state to the solvers' tolerances.
     """
     if not (math.isfinite(xtol) and xtol > 0):
         raise ParameterError(f"xtol must be a finite positive number, got {xtol!r}")
@@ -271,6 +275,10 @@ def _motile(p: Dimensionless, Q_s: float, xtol: float, row: Any = None,
     lo = Q_s + 0.5 * xtol
     guess = coupled_velocity(p, Q_s, metamodel.axoplasm_slope(p))[1] if Q_guess is None \
         else Q_guess
+    coupled = _coupled_wave(p, Q_s, lo, guess, row)
+    count[0] += 1
+    if coupled is not None:
+        return coupled
     try:
         Q_tip, converged = coupling_root(mismatch, lo, growth_cone.velocity(p, lo), Q_gc,
                                          guess, xtol)
@@ -285,6 +293,35 @@ def _motile(p: Dimensionless, Q_s: float, xtol: float, row: Any = None,
     V = growth_cone.velocity(p, Q_tip)
     st = NeuriteState(State.MOTILE, math.inf, V, p.Qmu, Q_s, Q_gc, float(Q_tip), "full")
     return FullNeuriteResult(st, Status.SUCCESS, MESSAGES[Status.SUCCESS], count[0])
+
+
+def _coupled_wave(p: Dimensionless, Q_s: float, lo: float, guess: float, row: Any
+                  ) -> FullNeuriteResult | None:
+    """The motile state as one travelling wave whose tip load follows the cone's law,
+    ``Q = Q_gc - C V`` (Eq. velocity_cone), instead of a root of the coupling equation:
+    continued on ``row`` (its :meth:`~neurogel.sweep.continuation.RowContinuation.coupled_wave`)
+    or by the point solver started at the cone's velocity at the load ``guess``.
+
+    None when that solve fails or its load is outside the bracket ``(lo, Q_gc)`` of the
+    coupling equation: :func:`coupling_root` then solves it.
+    """
+    from ..axoplasm import steady
+
+    Q_gc, slope = p.Q_gc, -growth_cone.compliance(p)
+    stalled = p.replace(Q=Q_gc)  # the load at V = 0
+    if row is not None:
+        wave = row.coupled_wave(stalled, Q_s, slope, guess)
+        V = float(wave.velocity) if wave is not None else math.nan
+    else:
+        w = steady.solve_travelling_wave(stalled, V_guess=growth_cone.velocity(p, guess),
+                                         load_slope=slope)
+        V = float(w.velocity) if w.success else math.nan
+    Q_tip = Q_gc + slope * V
+    if not lo < Q_tip < Q_gc:  # NaN included
+        return None
+    st = NeuriteState(State.MOTILE, math.inf, growth_cone.velocity(p, Q_tip), p.Qmu, Q_s,
+                      Q_gc, Q_tip, "full")
+    return FullNeuriteResult(st, Status.SUCCESS, MESSAGES[Status.SUCCESS], 1)
 
 
 def neurite_state_full(p: Dimensionless) -> NeuriteState:

@@ -39,7 +39,7 @@ tolerance (tests: ``tests/sweep/test_continuation.py``).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol, TypeVar
 
@@ -300,27 +300,53 @@ class RowContinuation:
         return self._static_mesh
 
     # -------------------------------------------------------------------------- waves
+    def coupled_wave(self, p: Dimensionless, Q_s: float, load_slope: float, at: float
+                     ) -> SteadyClassification | None:
+        """The wave whose tip load follows its velocity, ``Q = p.Q + load_slope V``
+        (:class:`~neurogel.axoplasm.collocation.SteadySystem`: the axoplasm coupled to a
+        growth cone), continued from the branch predicted at the load ``at``, or from the
+        point solver's first pass at the branch's last velocity.
+
+        The solution joins the branch at its own load.  None when neither solve is kept
+        (a branch continued in ``Q`` then solves the coupling point by point).
+        """
+        return self._continued_wave(p, Q_s, at, load_slope,
+                                    lambda r: p.Q + load_slope * float(r.z[-1]))
+
     def _wave_point(self, p: Dimensionless, Q_s: float, at: float) -> SteadyClassification:
-        if self._waves and self._wave_domain is not None:
-            mesh, domain = self._wave_domain
-            system = SteadySystem(p, mesh, Unknown.VELOCITY, length=domain)
-            r = self._newton(system, predict(self._waves, mesh, at),
-                             factors=self._wave_factors)
-            if r is not None and self._keeps_wave(p, domain, r):
-                return self._wave_result(p, Q_s, system, r, at)
-        if self._velocity is not None:  # the point solver's first pass, its iterate kept
-            system = wave_system(p, self.resolution, self._velocity)
-            r = newton(system, layer_guess(system, system.length, self._velocity, p.dQ),
-                       tol=self.resolution.tol, max_iter=self.resolution.max_iter)
-            if r.status.success and self._keeps_wave(p, system.length, r):
-                self._waves.clear()
-                return self._wave_result(p, Q_s, system, r, at)
+        c = self._continued_wave(p, Q_s, at, 0.0, lambda _r: at)
+        if c is not None:
+            return c
         self._waves.clear()
         self._wave_domain, self._wave_factors, self._started = None, None, False
         c = classify_steady(p, Q_s=Q_s, V_guess=self._velocity, **self._options())
         if c.state is State.MOTILE:
             self._velocity = c.velocity
         return c
+
+    def _continued_wave(self, p: Dimensionless, Q_s: float, at: float, load_slope: float,
+                        coordinate: Callable[[NewtonResult], float]
+                        ) -> SteadyClassification | None:
+        """The wave continued from the branch predicted at ``at``, else from the point
+        solver's first pass at the last velocity (its iterate kept); None when neither is
+        kept.  A kept wave joins the branch at ``coordinate(r)``."""
+        if self._waves and self._wave_domain is not None:
+            mesh, domain = self._wave_domain
+            system = SteadySystem(p, mesh, Unknown.VELOCITY, length=domain,
+                                  load_slope=load_slope)
+            r = self._newton(system, predict(self._waves, mesh, at),
+                             factors=self._wave_factors)
+            if r is not None and self._keeps_wave(p, domain, r):
+                return self._wave_result(p, Q_s, system, r, coordinate(r))
+        if self._velocity is not None:
+            V = self._velocity
+            system = wave_system(p, self.resolution, V, load_slope)
+            r = newton(system, layer_guess(system, system.length, V, p.dQ + load_slope * V),
+                       tol=self.resolution.tol, max_iter=self.resolution.max_iter)
+            if r.status.success and self._keeps_wave(p, system.length, r):
+                self._waves.clear()
+                return self._wave_result(p, Q_s, system, r, coordinate(r))
+        return None
 
     def _keeps_wave(self, p: Dimensionless, domain: float, r: NewtonResult) -> bool:
         return domain_settled(p, domain, float(r.z[-1]), self.resolution.n_widths)
