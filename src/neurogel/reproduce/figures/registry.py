@@ -51,13 +51,27 @@ def register(name: str, caption: str, cost: float = 1.0, kernels: bool = False
     return deco
 
 
+#: Resolution of the PNG files.
+PNG_DPI = 150
+
+
 def save(fig: Figure, outdir: Path, name: str) -> list[Path]:
-    """Write ``fig`` as PNG and PDF into ``outdir``; return the paths."""
+    """Write ``fig`` as PNG and PDF into ``outdir``; return the paths.
+
+    Both are cropped to the figure's tight bounding box, measured once at the PNG's
+    resolution (``bbox_inches="tight"`` would lay the figure out once more for each file);
+    the PNG is the same pixels either way.
+    """
+    import matplotlib
     import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     outdir.mkdir(parents=True, exist_ok=True)
     paths = [outdir / f"{name}.png", outdir / f"{name}.pdf"]
-    fig.savefig(paths[0], dpi=150, bbox_inches="tight")
-    fig.savefig(paths[1], bbox_inches="tight")
+    fig.set_dpi(PNG_DPI)
+    box = fig.get_tightbbox(FigureCanvasAgg(fig).get_renderer())
+    box = box.padded(matplotlib.rcParams["savefig.pad_inches"])
+    fig.savefig(paths[0], dpi=PNG_DPI, bbox_inches=box)
+    fig.savefig(paths[1], bbox_inches=box)
     plt.close(fig)
     return paths
