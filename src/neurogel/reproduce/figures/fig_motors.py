@@ -31,7 +31,7 @@ _STATES = ("collapse", "static", "motile")
 def draw_phase(ds: xr.Dataset, ax: Axes) -> Axes:
     """Draw a :func:`neurogel.motors.phase.phase_diagram` dataset on ``ax``."""
     cmap, norm = state_cmap(_STATES)
-    ax.pcolormesh(ds.x, ds.y, ds.state, cmap=cmap, norm=norm, shading="auto")
+    ax.pcolormesh(ds.x, ds.y, ds.state, cmap=cmap, norm=norm, shading="auto", rasterized=True)
     if bool(ds.unstable.any()):
         ax.contourf(ds.x, ds.y, ds.unstable.astype(float), levels=[0.5, 1.5], colors="none",
                     hatches=["//"])
