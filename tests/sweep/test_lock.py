@@ -16,6 +16,10 @@ import pytest
 
 CLI = [sys.executable, "-m", "neurogel.cli.main"]
 GRID = ["--grid", "Q=0.031:0.05:30", "--grid", "eps=1e-3,1e-2"]
+#: A grid the sweeps that are interrupted cannot finish first: 600 time-dependent points
+#: (about 75 ms each on two workers; the 60 of GRID took 3.4 s, and a Ctrl-C sent as the
+#: sweep ended found it done, exit 0).
+LONG_GRID = ["--grid", "Q=0.031:0.05:300", "--grid", "eps=1e-3,1e-2"]
 HOLD = ("import sys\nfrom neurogel.sweep import store_lock\n"
         "with store_lock(sys.argv[1]):\n    print('held', flush=True)\n    sys.stdin.read()\n")
 
@@ -32,8 +36,8 @@ def _holder(store: Path) -> subprocess.Popen:
     return proc
 
 
-def _sweep(store: Path, *extra: str, **kw) -> subprocess.Popen:
-    return subprocess.Popen([*CLI, "sweep", *GRID, "--store", str(store), "--quiet", *extra],
+def _sweep(store: Path, *extra: str, grid: list[str] = GRID, **kw) -> subprocess.Popen:
+    return subprocess.Popen([*CLI, "sweep", *grid, "--store", str(store), "--quiet", *extra],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=_env(), **kw)
 
@@ -125,9 +129,9 @@ def test_pool_workers_end_when_the_sweep_is_killed(tmp_path):
 def test_ctrl_c_prints_one_line_and_no_worker_traceback(tmp_path):
     """Ctrl-C (SIGINT to the process group) printed a KeyboardInterrupt traceback per worker."""
     store = tmp_path / "c.zarr"
-    # time-dependent points (about a second each): the sweep is still running at the signal
+    # time-dependent points, more than the sweep can finish before the signal
     sweep = _sweep(store, "--route", "simulation", "--workers", "2", "--chunk-points", "1",
-                   start_new_session=True)
+                   grid=LONG_GRID, start_new_session=True)
     workers = _workers(sweep.pid, 2)
     assert sweep.poll() is None
     _interrupt_and_expect_one_line(sweep, store)
