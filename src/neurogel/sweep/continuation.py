@@ -26,7 +26,10 @@ of :mod:`neurogel.axoplasm.steady` would keep theirs:
 
 A branch may also be followed along another coordinate than ``Q`` (``classify(..., at=s)``,
 :meth:`RowContinuation.start_waves`): the rows of the whole-neurite planes, whose axoplasm
-changes from point to point (:mod:`neurogel.neurite.plane_rows`).
+changes from point to point (:mod:`neurogel.neurite.plane_rows`).  The motile whole
+neurite is a wave whose tip load follows its velocity (:meth:`RowContinuation.coupled_wave`,
+the growth cone's law in the system): it is continued on the same branch, and joins it at
+its own load.
 
 Any other point is solved by the point solver (:func:`~neurogel.axoplasm.steady.solve_static`,
 or :func:`~neurogel.axoplasm.steady.solve_travelling_wave` started from the previous velocity)
