@@ -157,8 +157,18 @@ def test_phase_grid_validation():
         phase_grid(Dimensionless(), ("a", np.array([])), ("Qc", np.ones(2)))
 
 
+#: Motile points away from the paper's defaults: the one where the coupled wave and the
+#: coupling equation's root differed most (2e-10) among 400 points drawn uniformly over
+#: eps, a, w, Qc, Qmu, vp and L / (2 l_c) (218 of them motile), rounded; and a stiff one
+#: (small eps, large a and w, a long cone).
+SPREAD = [PAPER_DEFAULTS.replace(eps=0.383, a=0.21, w=0.33, Qc=0.253, Qmu=-0.0208, vp=0.13,
+                                 gc_length_ratio=1.29),
+          PAPER_DEFAULTS.replace(eps=2e-5, a=3.0, w=0.7, Qc=0.05, Qmu=0.0, vp=0.35,
+                                 gc_length_ratio=20.0)]
+
+
 @pytest.mark.parametrize("p", [MOTILE, MOTILE.replace(eps=1e-5), MOTILE.replace(eps=3.0),
-                               MOTILE.replace(vp=0.3, Qmu=0.05)])
+                               MOTILE.replace(vp=0.3, Qmu=0.05), *SPREAD])
 def test_motile_root_is_brents_root_of_the_real_coupling_in_fewer_wave_solves(p):
     """Second method: Brent's method alone on the same mismatch, over (Q_s, Q_gc)."""
     from scipy.optimize import brentq
