@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import xarray as xr
 
 from neurogel.reproduce.figures import FIGURES, fig5a
 from neurogel.sweep import open_dataset
@@ -32,17 +31,19 @@ def test_phase_diagram_data_from_a_full_store(tmp_path):
     assert 0.05 < data.m_fit < 0.6
 
 
-def test_the_sweep_in_memory_gives_the_stores_dataset(tmp_path):
-    """make() sweeps in memory: the values, coordinates and attributes of the store (but the
-    time stamps), and so the same phase diagram."""
-    stored = open_dataset(fig5a.compute_store(tmp_path / "f.zarr", 9, 3, workers=1)).load()
-    in_memory = fig5a.compute_dataset(9, 3, workers=1)
-    kept = [v for v in stored.data_vars if v != "wall_time"]
-    xr.testing.assert_identical(in_memory[kept].assign_attrs(created=""),
-                                stored[kept].assign_attrs(created=""))
-    data, ref = fig5a.phase_diagram_data(in_memory), fig5a.phase_diagram_data(stored)
-    assert (data.codes == ref.codes).all() and np.array_equal(data.Q_s, ref.Q_s)
-    assert data.m_fit == ref.m_fit and data.log_eps == ref.log_eps
+def test_the_classified_grid_is_the_full_sweeps_phase_diagram(tmp_path):
+    """make() classifies the grid by each row's threshold and the state rule, without the
+    sweep's point solves: the states, thresholds and fitted exponent of a full-model sweep
+    of the same grid, bit for bit (second method: the sweep engine, every point solved)."""
+    stored = fig5a.phase_diagram_data(open_dataset(fig5a.compute_store(tmp_path / "f.zarr", 9,
+                                                                       3, workers=1)))
+    data = fig5a.classified_grid(9, 3)
+    assert (data.codes == stored.codes).all() and np.array_equal(data.Q_s, stored.Q_s)
+    assert np.array_equal(data.Q, stored.Q) and np.array_equal(data.eps, stored.eps)
+    assert data.m_fit == stored.m_fit and data.log_eps == stored.log_eps
+    assert np.array_equal(data.Q_s_meta, stored.Q_s_meta)
+    present = {list(fig5a.PHASES)[c] for c in np.unique(data.codes)}
+    assert {"collapse", "static", "motile"} <= present  # all three states on the grid
 
 
 def test_title_quotes_the_reports_exponent():

@@ -1,15 +1,18 @@
 """Fig. 5(a): the (Q, eps) phase diagram of the axoplasm from the full model.
 
-The grid is classified by a sweep (:mod:`neurogel.sweep`, method ``full``) at a = 0.1,
-w = 0.1, Qc - Qmu = 0.3; the solid line is the stalling threshold ``Q_s(eps)`` computed
-directly (one threshold solve per eps, recorded in the store), the dashed line the meta-model
-threshold of Sec. II.H (n = 2, m = 1/5), and the exponent ``m`` fitted to the computed
-boundary is shown beside the paper's 1/5.
+The grid at a = 0.1, w = 0.1, Qc - Qmu = 0.3 is classified as a sweep of the ``full`` route
+(:mod:`neurogel.sweep`) classifies it: by the full model's stalling threshold ``Q_s(eps)``
+of each eps row and the state rule (:func:`classified_grid`).  The solid line is that
+threshold, the dashed line the meta-model threshold of Sec. II.H (n = 2, m = 1/5), and the
+exponent ``m`` fitted to the computed boundary is shown beside the paper's 1/5.  A store of
+such a sweep, with the static lengths and wave velocities of its points, is drawn the same
+way (:func:`phase_diagram_data`, ``neurogel sweep --plot``).
 """
 
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -22,16 +25,13 @@ from matplotlib.figure import Figure
 from ...analytic import metamodel
 from ...parameters import Dimensionless
 from ...plotting import STATE_COLOURS, STATE_ORDER, cell_edges, group_label, state_patches
-from ..pool import sweep_workers
 from .registry import register
 
 if TYPE_CHECKING:
-    import xarray as xr
-
     from ...sweep import Grid
 
-__all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "plot_phase_diagram",
-           "compute_store", "compute_dataset", "make"]
+__all__ = ["PHASES", "PhaseDiagramData", "phase_diagram_data", "classified_grid",
+           "plot_phase_diagram", "compute_store", "make"]
 
 CAPTION = ("Phase diagram of the axoplasm in the (Q, eps) plane from the full model, a = 0.1, "
            "w = 0.1, Qc - Qmu = 0.3; solid: computed stalling threshold Q_s(eps), dashed: "
@@ -73,23 +73,61 @@ def phase_diagram_data(ds: Any) -> PhaseDiagramData:
     ValueError
         If the dataset's dimensions are not exactly ``Q`` and ``eps``.
     """
-    from ...sweep.boundaries import fit_exponent
-
     if set(ds["state"].dims) != {"Q", "eps"}:
         raise ValueError(f"a phase diagram needs a sweep over exactly Q and eps, got dims "
                          f"{ds['state'].dims}")
     ds = ds.transpose("eps", "Q").load()
-    base = base_from_attrs(ds.attrs)
     names = list(PHASES)
     state = np.asarray(ds["state"].values, dtype=object)
     codes = np.vectorize(lambda s: names.index(s) if s in names else names.index("failed"),
                          otypes=[int])(state)
-    eps = np.asarray(ds["eps"].values, dtype=float)
     Q_s = _row_value(np.where(np.asarray(ds["done"].values), ds["Q_s"].values, np.nan))
+    return _diagram(base_from_attrs(ds.attrs), np.asarray(ds["Q"].values, dtype=float),
+                    np.asarray(ds["eps"].values, dtype=float), codes, Q_s,
+                    ds["eps"].attrs.get("scale") == "log")
+
+
+def classified_grid(n_Q: int, n_eps: int) -> PhaseDiagramData:
+    """Fig. 5(a)'s ``n_Q`` x ``n_eps`` grid classified as a sweep of the ``full`` route
+    classifies it, without solving its points.
+
+    Each eps row gets the threshold that sweep computes once per row
+    (:func:`neurogel.routes.full_threshold`: the root of the travelling-wave velocity, from
+    the meta-model's guess), and each point the state of the rule
+    :func:`neurogel.results.classify`, which is the sweep's state (the static length or
+    wave velocity it then solves for leaves the state as it is:
+    :mod:`neurogel.sweep.continuation`).  The figure draws neither, and their solves were
+    nine tenths of the sweep's cost.  A row whose threshold fails is ``failed``, as in
+    the sweep.
+    """
+    from ...results import classify
+    from ...routes import full_threshold
+
+    grid = _grid(n_Q, n_eps)
+    Q_axis, eps_axis = grid.axes
+    Q = np.asarray(Q_axis.values, dtype=float)
+    eps = np.asarray(eps_axis.values, dtype=float)
+    names = list(PHASES)
+    codes = np.full((eps.size, Q.size), names.index("failed"))
+    Q_s = np.full(eps.size, np.nan)
+    for i, e in enumerate(eps):
+        th = full_threshold(grid.base.replace(eps=float(e)))
+        if th.status.success and math.isfinite(th.Q_s):
+            Q_s[i] = th.Q_s
+            codes[i] = [names.index(classify(grid.base.Qmu, th.Q_s, float(q)).value)
+                        for q in Q]
+    return _diagram(grid.base, Q, eps, codes, Q_s, eps_axis.scale == "log")
+
+
+def _diagram(base: Dimensionless, Q: np.ndarray, eps: np.ndarray, codes: np.ndarray,
+             Q_s: np.ndarray, log_eps: bool) -> PhaseDiagramData:
+    """The :class:`PhaseDiagramData` of classified cells and the threshold of each row, with
+    the meta-model's threshold and the exponent fitted to ``Q_s``."""
+    from ...sweep.boundaries import fit_exponent
+
     meta = np.array([metamodel.threshold(base.replace(eps=float(e))) for e in eps])
     fit = fit_exponent(base, eps, Q_s)
-    return PhaseDiagramData(np.asarray(ds["Q"].values, dtype=float), eps, codes, base.Qmu, Q_s,
-                            meta, fit.m, fit.rms, ds["eps"].attrs.get("scale") == "log")
+    return PhaseDiagramData(Q, eps, codes, base.Qmu, Q_s, meta, fit.m, fit.rms, log_eps)
 
 
 def _row_value(values: np.ndarray) -> np.ndarray:
@@ -138,22 +176,10 @@ def compute_store(path: Path, n_Q: int, n_eps: int, workers: int | None = None) 
     return path
 
 
-def compute_dataset(n_Q: int, n_eps: int, workers: int | None = None) -> xr.Dataset:
-    """Sweep Fig. 5(a)'s grid with the full model, the store kept in memory: the dataset
-    of :func:`compute_store`'s store, without its writes and reads."""
-    from ...sweep import run_sweep
-
-    summary = run_sweep(_grid(n_Q, n_eps), "full", None, workers=workers)
-    assert summary.store is not None  # a store in memory is handed back in the summary
-    return summary.store.open_dataset()
-
-
 @register("fig5a", CAPTION, cost=30)
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 5(a): 200 x 100 cells, or 21 x 6 with ``quick``."""
-    ds = compute_dataset(21, 6, workers=1) if quick \
-        else compute_dataset(200, 100, workers=sweep_workers())
-    data = phase_diagram_data(ds)
+    data = classified_grid(21, 6) if quick else classified_grid(200, 100)
     from ..paper_comparison.full_model import EXPONENT_EPS, full_model_exponent
 
     fig = Figure(figsize=(5.5, 4.2))
