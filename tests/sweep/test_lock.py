@@ -17,8 +17,7 @@ import pytest
 CLI = [sys.executable, "-m", "neurogel.cli.main"]
 GRID = ["--grid", "Q=0.031:0.05:30", "--grid", "eps=1e-3,1e-2"]
 #: A grid the sweeps that are interrupted cannot finish first: 600 time-dependent points
-#: (about 75 ms each on two workers; the 60 of GRID took 3.4 s, and a Ctrl-C sent as the
-#: sweep ended found it done, exit 0).
+#: (about 75 ms each on two workers; the 60 of GRID take 3.4 s in all).
 LONG_GRID = ["--grid", "Q=0.031:0.05:300", "--grid", "eps=1e-3,1e-2"]
 HOLD = ("import sys\nfrom neurogel.sweep import store_lock\n"
         "with store_lock(sys.argv[1]):\n    print('held', flush=True)\n    sys.stdin.read()\n")
@@ -251,3 +250,26 @@ def test_stopping_a_local_pool_ends_its_busy_workers():
     # the pool's thread has ended and closed its wake-up pipe, which the interpreter's exit
     # hook would otherwise write to (a traceback after Ctrl-C when that raced)
     assert not manager.is_alive() and manager.thread_wakeup._closed
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="signals of POSIX")
+def test_a_ctrl_c_while_workers_are_forked_arrives_after_the_fork():
+    """A SIGINT sent while the pool forked its workers (``sigint_ignored``) was discarded,
+    and the sweep ran to its end (exit 0) instead of stopping: it is now held and raised
+    once the block is over, and a child forked in the block takes no notice of it."""
+    from neurogel.sweep.lifecycle import sigint_ignored
+
+    before = signal.getsignal(signal.SIGINT)
+    reached_end = False
+    with pytest.raises(KeyboardInterrupt):
+        with sigint_ignored():
+            child = os.fork()
+            if child == 0:                      # the child: a Ctrl-C does nothing here
+                os.kill(os.getpid(), signal.SIGINT)
+                os._exit(0)
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)                    # delivered, held: the block goes on
+            reached_end = True
+    _, status = os.waitpid(child, 0)
+    assert reached_end and os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+    assert signal.getsignal(signal.SIGINT) is before

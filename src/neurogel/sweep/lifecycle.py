@@ -6,7 +6,8 @@ A pool worker (local process or Dask worker) calls :func:`bind_to_parent` when i
   parent, which owns the store, reacts to it (it stops submitting, cancels what is queued
   and prints one line); the workers then end with the pool, without a traceback each.
   The parent forks its workers inside :func:`sigint_ignored`, so that a Ctrl-C arriving
-  between the fork and the worker's initializer is ignored as well;
+  between the fork and the worker's initializer is ignored there, and reaches the parent
+  once the workers are forked;
 * the worker ends itself when its parent dies, ``kill -9`` included.  On Linux the kernel
   sends it SIGTERM (``prctl(PR_SET_PDEATHSIG)``); everywhere, a daemon thread compares
   ``os.getppid()`` with the parent's pid every :data:`POLL_SECONDS` and exits the process
@@ -70,16 +71,25 @@ def bind_to_parent(parent: int | None = None) -> None:
 
 @contextmanager
 def sigint_ignored() -> Iterator[None]:
-    """Ignore SIGINT in this (main) thread for the block: processes forked in it inherit the
-    setting.  Outside the main thread, where signals cannot be set, nothing changes."""
+    """Hold SIGINT off in this (main) thread for the block, and deliver a SIGINT that arrived
+    in it once the block is over: a Ctrl-C while the workers are forked is not lost.
+
+    The holding handler only takes note.  Processes forked in the block inherit it, so a
+    Ctrl-C between their fork and their :func:`bind_to_parent` does nothing there (a program
+    they execute starts with the default handler).  Outside the main thread, where signals
+    cannot be set, nothing changes.
+    """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    arrived: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, _frame: arrived.append(signum))
     try:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+        if arrived:
+            signal.raise_signal(signal.SIGINT)
 
 
 #: Seconds :func:`end_pool` gives the workers, then the pool's own thread, to end.
