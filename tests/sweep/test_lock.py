@@ -254,15 +254,15 @@ def test_stopping_a_local_pool_ends_its_busy_workers():
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="signals of POSIX")
 def test_a_ctrl_c_while_workers_are_forked_arrives_after_the_fork():
-    """A SIGINT sent while the pool forked its workers (``sigint_ignored``) was discarded,
+    """A SIGINT sent while the pool forked its workers (``sigint_held``) was discarded,
     and the sweep ran to its end (exit 0) instead of stopping: it is now held and raised
     once the block is over, and a child forked in the block takes no notice of it."""
-    from neurogel.sweep.lifecycle import sigint_ignored
+    from neurogel.sweep.lifecycle import sigint_held
 
     before = signal.getsignal(signal.SIGINT)
     reached_end = False
     with pytest.raises(KeyboardInterrupt):
-        with sigint_ignored():
+        with sigint_held():
             child = os.fork()
             if child == 0:                      # the child: a Ctrl-C does nothing here
                 os.kill(os.getpid(), signal.SIGINT)

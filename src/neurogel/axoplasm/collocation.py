@@ -123,8 +123,13 @@ class SteadySystem:
         if self.unknown is Unknown.LENGTH:
             return math.exp(theta), self.velocity, self.p.dQ
         if self.unknown is Unknown.VELOCITY:
-            return self.length, theta, self.p.dQ + self.load_slope * theta
+            return self.length, theta, self.dQ_at(theta)
         return self.length, self.velocity, theta
+
+    def dQ_at(self, V: float) -> float:
+        """``Q - Qmu`` when the frame moves at ``V``: ``p.dQ``, plus ``load_slope V`` for a
+        load that follows the velocity."""
+        return self.p.dQ + self.load_slope * V
 
     def pack(self, u: Array, v: Array, J: Array, length: float, V: float, dQ: float) -> Array:
         """Inverse of :meth:`split`."""

@@ -200,7 +200,7 @@ def _solve_wave(p: Dimensionless, res: Resolution, V: float,
     for _ in range(4):
         system = wave_system(p, res, V, load_slope)
         L = system.length
-        z0 = layer_guess(system, L, V, p.dQ + load_slope * V) if previous is None \
+        z0 = layer_guess(system, L, V, system.dQ_at(V)) if previous is None \
             else _transfer(*previous, system, V)
         r = newton(system, z0, tol=res.tol, max_iter=res.max_iter)
         if not r.status.success:

@@ -19,6 +19,7 @@ The state follows the rule :func:`neurogel.results.classify` of the route's poin
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -119,23 +120,23 @@ def tow(p: Dimensionless, force_pN: float, method: str = "metamodel",
     >>> r.state.value, round(r.Q, 5), round(r.length_um, 4)
     ('static', 0.04244, 0.2117)
     """
-    get_route(method, "point")  # an unknown route fails before any work
+    point = get_route(method, "point").point  # an unknown route fails before any work
     F = float(force_pN)
     if not math.isfinite(F):
         raise ParameterError(f"force_pN must be finite, got {force_pN!r}")
-    return _response(p, F, method, _scales(p, physical), thresholds(p, method, physical))
+    return _response(p, F, point, _scales(p, physical), thresholds(p, method, physical))
 
 
-def _response(p: Dimensionless, F: float, method: str, s: Scales, thr: TowingThresholds,
-              row: Any = None) -> TowingResponse:
-    """:func:`tow` at the force ``F`` (pN) given the scales and thresholds of ``p``; ``row``
-    is the route's continuation state of the points solved before on the same axoplasm
-    (:attr:`neurogel.routes.Route.continuation`), None to solve the point alone."""
+def _response(p: Dimensionless, F: float, point: Callable[..., Any], s: Scales,
+              thr: TowingThresholds, row: Any = None) -> TowingResponse:
+    """:func:`tow` at the force ``F`` (pN) by the route's ``point`` solver, given the scales
+    and thresholds of ``p``; ``row`` is the route's continuation state of the points solved
+    before on the same axoplasm (:attr:`neurogel.routes.Route.continuation`), None to solve
+    the point alone."""
     Q = s.load_from_force_pN(F)
     if not thr.status.success:
         state, length, V, status, msg = State.FAILED, math.nan, math.nan, thr.status, thr.message
     else:
-        point = get_route(method, "point").point
         at, th = p.replace(Q=Q), Threshold(thr.Q_s, thr.status, thr.message)
         r = point(at, th) if row is None else point(at, th, row=row)
         state, length, status, msg = r.state, r.length, r.status, r.message
@@ -167,7 +168,7 @@ def tow_curve(p: Dimensionless, forces_pN: np.ndarray, method: str = "metamodel"
     thr = thresholds(p, method, physical)
     row = route.continuation() if route.continuation is not None else None
     scales = physical.scales
-    rs = [_response(p, float(F), method, scales, thr, row) for F in forces]
+    rs = [_response(p, float(F), route.point, scales, thr, row) for F in forces]
     attrs = provenance(method=method, F_mu_pN=thr.F_mu_pN, F_s_pN=thr.F_s_pN, Q_mu=thr.Q_mu,
                        Q_s=thr.Q_s, **{f"param_{k}": str(v) for k, v in p.to_dict().items()})
     return xr.Dataset(

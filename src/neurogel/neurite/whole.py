@@ -316,7 +316,7 @@ def _coupled_wave(p: Dimensionless, Q_s: float, lo: float, guess: float, row: An
         w = steady.solve_travelling_wave(stalled, V_guess=growth_cone.velocity(p, guess),
                                          load_slope=slope)
         V = float(w.velocity) if w.success else math.nan
-    Q_tip = Q_gc + slope * V
+    Q_tip = growth_cone.load_at_velocity(p, V)
     if not lo < Q_tip < Q_gc:  # NaN included
         return None
     st = NeuriteState(State.MOTILE, math.inf, growth_cone.velocity(p, Q_tip), p.Qmu, Q_s,

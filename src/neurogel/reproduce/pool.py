@@ -127,7 +127,7 @@ def figure_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     the queued figures are cancelled and the running ones ended before it propagates."""
     import multiprocessing
 
-    from ..sweep.lifecycle import end_pool, sigint_ignored
+    from ..sweep.lifecycle import end_pool, sigint_held
 
     # fork: the workers start with the figures already imported (and with whatever the
     # caller set up, which a fresh interpreter would not see)
@@ -135,8 +135,8 @@ def figure_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker,
                                initargs=(os.getpid(),))
     try:
-        with sigint_ignored():
-            pool.submit(int).result()  # start the workers now, with Ctrl-C ignored
+        with sigint_held():
+            pool.submit(int).result()  # start the workers now, a Ctrl-C held until they are
         yield pool
     except BaseException:
         # the queued figures cancelled, the workers told to end (SIGTERM: they unwind) and

@@ -32,7 +32,8 @@ __all__ = ["ExponentFit", "fit_exponent", "grid_boundary", "inconsistent_cells",
            "stalling_boundary"]
 
 
-def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = "full") -> Any:
+def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = "full",
+                      continued: bool = True) -> Any:
     """``Q_s(eps)`` and ``Q_mu`` at fixed ``(w, a, Qc, Qmu)``, one threshold solve per eps.
 
     Parameters
@@ -43,6 +44,9 @@ def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = "full")
         Positive viscosity ratios, traversed in increasing order for continuation.
     method : str
         Route whose threshold is used (:func:`neurogel.routes.route_names`, ``"threshold"``).
+    continued : bool
+        Start each solve from the root at the eps before it; ``False`` solves each eps from
+        the route's own first guess, as a sweep solves the threshold of each of its rows.
 
     Returns
     -------
@@ -69,7 +73,7 @@ def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = "full")
     for k in order:
         th = threshold(base.replace(eps=float(eps[k])), guess=guess)
         Q_s[k], status[k], message[k] = th.Q_s, int(th.status), th.message
-        if th.status.success:
+        if th.status.success and continued:
             guess = th.Q_s
     return xr.Dataset(
         {"Q_s": ("eps", Q_s), "status": ("eps", status), "message": ("eps", message.astype(str)),

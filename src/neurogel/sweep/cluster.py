@@ -32,7 +32,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import IO, Any
 
-from .lifecycle import bind_to_parent, sigint_ignored
+from .lifecycle import bind_to_parent, sigint_held
 
 __all__ = ["INTERRUPT_SECONDS", "START_SECONDS", "STOP_SECONDS", "ClusterStartFailed",
            "hosted_client", "serve"]
@@ -83,7 +83,7 @@ class _Relay:
 
 def _start_host(n_workers: int) -> subprocess.Popen[bytes]:
     cmd = [sys.executable, "-c", _HOST, str(os.getpid()), str(n_workers)]
-    with sigint_ignored():      # a Ctrl-C before the host's new session is ignored there too
+    with sigint_held():      # a Ctrl-C before the host's new session: not there, here after
         return subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, start_new_session=True)
 

@@ -42,7 +42,7 @@ tolerance (tests: ``tests/sweep/test_continuation.py``).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Protocol, TypeVar
 
@@ -313,11 +313,10 @@ class RowContinuation:
         The solution joins the branch at its own load.  None when neither solve is kept
         (a branch continued in ``Q`` then solves the coupling point by point).
         """
-        return self._continued_wave(p, Q_s, at, load_slope,
-                                    lambda r: p.Q + load_slope * float(r.z[-1]))
+        return self._continued_wave(p, Q_s, at, load_slope)
 
     def _wave_point(self, p: Dimensionless, Q_s: float, at: float) -> SteadyClassification:
-        c = self._continued_wave(p, Q_s, at, 0.0, lambda _r: at)
+        c = self._continued_wave(p, Q_s, at, 0.0)
         if c is not None:
             return c
         self._waves.clear()
@@ -327,12 +326,15 @@ class RowContinuation:
             self._velocity = c.velocity
         return c
 
-    def _continued_wave(self, p: Dimensionless, Q_s: float, at: float, load_slope: float,
-                        coordinate: Callable[[NewtonResult], float]
+    def _continued_wave(self, p: Dimensionless, Q_s: float, at: float, load_slope: float
                         ) -> SteadyClassification | None:
         """The wave continued from the branch predicted at ``at``, else from the point
         solver's first pass at the last velocity (its iterate kept); None when neither is
-        kept.  A kept wave joins the branch at ``coordinate(r)``."""
+        kept.  A kept wave joins the branch at ``at``, or with a load that follows the
+        velocity (``load_slope``) at its own load."""
+        def joins_at(r: NewtonResult) -> float:
+            return at if load_slope == 0.0 else p.Q + load_slope * float(r.z[-1])
+
         if self._waves and self._wave_domain is not None:
             mesh, domain = self._wave_domain
             system = SteadySystem(p, mesh, Unknown.VELOCITY, length=domain,
@@ -340,15 +342,15 @@ class RowContinuation:
             r = self._newton(system, predict(self._waves, mesh, at),
                              factors=self._wave_factors)
             if r is not None and self._keeps_wave(p, domain, r):
-                return self._wave_result(p, Q_s, system, r, coordinate(r))
+                return self._wave_result(p, Q_s, system, r, joins_at(r))
         if self._velocity is not None:
             V = self._velocity
             system = wave_system(p, self.resolution, V, load_slope)
-            r = newton(system, layer_guess(system, system.length, V, p.dQ + load_slope * V),
+            r = newton(system, layer_guess(system, system.length, V, system.dQ_at(V)),
                        tol=self.resolution.tol, max_iter=self.resolution.max_iter)
             if r.status.success and self._keeps_wave(p, system.length, r):
                 self._waves.clear()
-                return self._wave_result(p, Q_s, system, r, coordinate(r))
+                return self._wave_result(p, Q_s, system, r, joins_at(r))
         return None
 
     def _keeps_wave(self, p: Dimensionless, domain: float, r: NewtonResult) -> bool:

@@ -48,7 +48,7 @@ import numpy as np
 from ..results import MESSAGES, State, Status
 from .cluster import hosted_client
 from .grid import Grid, Points, Region, SweepGrid
-from .lifecycle import bind_to_parent, end_pool, sigint_ignored
+from .lifecycle import bind_to_parent, end_pool, sigint_held
 from .lock import store_lock
 from .methods import PointResult, Threshold, get_method, threshold_key
 from .store import CHUNK_POINTS, VARIABLES, StoreError, SweepStore, Variable, open_store
@@ -279,7 +279,7 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
             if task is None:
                 return
             try:
-                with sigint_ignored():       # the first submit forks the workers
+                with sigint_held():       # the first submit forks the workers
                     running[pool.submit(evaluate_block, task)] = task
             except BrokenProcessPool:
                 retry.append(task)

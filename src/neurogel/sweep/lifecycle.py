@@ -5,7 +5,7 @@ A pool worker (local process or Dask worker) calls :func:`bind_to_parent` when i
 * SIGINT is ignored in the worker: Ctrl-C reaches the whole process group, and only the
   parent, which owns the store, reacts to it (it stops submitting, cancels what is queued
   and prints one line); the workers then end with the pool, without a traceback each.
-  The parent forks its workers inside :func:`sigint_ignored`, so that a Ctrl-C arriving
+  The parent forks its workers inside :func:`sigint_held`, so that a Ctrl-C arriving
   between the fork and the worker's initializer is ignored there, and reaches the parent
   once the workers are forked;
 * the worker ends itself when its parent dies, ``kill -9`` included.  On Linux the kernel
@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from concurrent.futures import ProcessPoolExecutor
 
-__all__ = ["END_SECONDS", "POLL_SECONDS", "bind_to_parent", "end_pool", "sigint_ignored"]
+__all__ = ["END_SECONDS", "POLL_SECONDS", "bind_to_parent", "end_pool", "sigint_held"]
 
 #: Seconds between two checks of the parent by the watchdog thread.
 POLL_SECONDS = 1.0
@@ -70,7 +70,7 @@ def bind_to_parent(parent: int | None = None) -> None:
 
 
 @contextmanager
-def sigint_ignored() -> Iterator[None]:
+def sigint_held() -> Iterator[None]:
     """Hold SIGINT off in this (main) thread for the block, and deliver a SIGINT that arrived
     in it once the block is over: a Ctrl-C while the workers are forked is not lost.
 

@@ -92,8 +92,8 @@ def classified_grid(n_Q: int, n_eps: int) -> PhaseDiagramData:
     classifies it, without solving its points.
 
     Each eps row gets the threshold that sweep computes once per row
-    (:func:`neurogel.routes.full_threshold`: the root of the travelling-wave velocity, from
-    the meta-model's guess), and each point the state of the rule
+    (:func:`neurogel.sweep.boundaries.stalling_boundary`, each eps from the route's own
+    first guess), and each point the state of the rule
     :func:`neurogel.results.classify`, which is the sweep's state (the static length or
     wave velocity it then solves for leaves the state as it is:
     :mod:`neurogel.sweep.continuation`).  The figure draws neither, and their solves were
@@ -101,20 +101,21 @@ def classified_grid(n_Q: int, n_eps: int) -> PhaseDiagramData:
     the sweep.
     """
     from ...results import classify
-    from ...routes import full_threshold
+    from ...sweep.boundaries import stalling_boundary
 
     grid = _grid(n_Q, n_eps)
     Q_axis, eps_axis = grid.axes
     Q = np.asarray(Q_axis.values, dtype=float)
     eps = np.asarray(eps_axis.values, dtype=float)
+    boundary = stalling_boundary(grid.base, eps, "full", continued=False)
     names = list(PHASES)
     codes = np.full((eps.size, Q.size), names.index("failed"))
     Q_s = np.full(eps.size, np.nan)
-    for i, e in enumerate(eps):
-        th = full_threshold(grid.base.replace(eps=float(e)))
-        if th.status.success and math.isfinite(th.Q_s):
-            Q_s[i] = th.Q_s
-            codes[i] = [names.index(classify(grid.base.Qmu, th.Q_s, float(q)).value)
+    for i, (q_s, status) in enumerate(zip(boundary.Q_s.values, boundary.status.values,
+                                          strict=True)):
+        if status >= 0 and math.isfinite(q_s):
+            Q_s[i] = q_s
+            codes[i] = [names.index(classify(grid.base.Qmu, float(q_s), float(q)).value)
                         for q in Q]
     return _diagram(grid.base, Q, eps, codes, Q_s, eps_axis.scale == "log")
 
