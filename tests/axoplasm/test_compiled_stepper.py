@@ -9,10 +9,12 @@ import pytest
 
 from neurogel.analytic import growth_cone
 from neurogel.axoplasm import AxoplasmProblem, SolverOptions, TipCoupling, simulate
+from neurogel.axoplasm import compiled
 from neurogel.axoplasm.compiled import CompiledStepper
 from neurogel.axoplasm.discretization import Discretization
 from neurogel.axoplasm.grid import graded_mesh
 from neurogel.axoplasm.integrator import ReferenceStepper
+from neurogel.axoplasm.kernels import bernoulli_pair, bernoulli_slope
 from neurogel.axoplasm.tableaus import ESDIRK3_TABLEAU
 from neurogel.axoplasm.timestep import make_stepper
 from neurogel.parameters import Dimensionless, ParameterError
@@ -120,3 +122,63 @@ def test_the_compiled_loops_note_of_its_frozen_constants_is_current():
     assert note is not None
     assert float(note.group(1)) == integrator.NEWTON_KAPPA
     assert int(note.group(2)) == integrator.NEWTON_MAX_ITER
+
+
+def _stored_jacobian(stepper: CompiledStepper, z: np.ndarray) -> np.ndarray:
+    """The compiled Jacobian at ``z``, assembled dense from its band and border storage."""
+    n, size = stepper.disc.N, z.size
+    m = 2 * n
+    f = np.zeros(size)
+    compiled._residual(z, stepper.geo, n, 2, stepper.par, f)
+    Jb, JB, JC, JD = stepper.jac
+    compiled._jacobian(z, f, stepper.geo, n, 2, stepper.par, Jb, JB, JC, JD, np.zeros(size),
+                       np.zeros(size))
+    dense = np.zeros((size, size))
+    for r in range(m):
+        for k in range(Jb.shape[1]):
+            if 0 <= r + k - 2 < m:
+                dense[r, r + k - 2] = Jb[r, k]
+    dense[:m, m:], dense[m:, :m], dense[m:, m:] = JB, JC, JD
+    return dense
+
+
+@pytest.mark.parametrize("tip_frame", [False, True])
+@pytest.mark.parametrize("coupled", [False, True])
+@pytest.mark.parametrize("v_scale", [0.0, 0.03, 30.0])     # Peclet numbers ~0, < 1, >> 1
+def test_the_axoplasms_compiled_jacobian_is_exact(tip_frame, coupled, v_scale, rng):
+    """Every entry of the exact Jacobian (band, border columns and rows, corner) against
+    central differences of the compiled residual, whose truncation and round-off it meets;
+    the drift is zero, small or large on the faces (the three branches of the Bernoulli
+    function), in the stretching mesh and the tip frame, under a fixed load and the growth
+    cone's."""
+    p = Dimensionless(eps=0.7, a=0.3, w=0.2, Qc=0.3, Qmu=0.05, Q=0.06, vp=0.3)
+    n, length = 24, 4.0
+    disc = Discretization(p, graded_mesh(n, length, p.velocity_layer_width),
+                          TipCoupling.growth_cone(p) if coupled else None, tip_frame=tip_frame)
+    stepper = CompiledStepper(disc, 1e-6, 1e-8, ESDIRK3_TABLEAU)
+    V = 0.03
+    speed = V if tip_frame else disc.y[1:] * V
+    v = speed + v_scale * rng.standard_normal(n) if v_scale else speed   # drift v - speed
+    z = disc.pack(length * (1.0 + 0.3 * rng.random(n)), v, length, V, 0.2, 0.07)
+    exact = _stored_jacobian(stepper, z)
+    central = np.empty_like(exact)
+    for j in range(z.size):
+        step = 1e-6 * max(abs(z[j]), 1.0)
+        plus, minus = z.copy(), z.copy()
+        plus[j] += step
+        minus[j] -= step
+        fp, fm = np.zeros(z.size), np.zeros(z.size)
+        compiled._residual(plus, stepper.geo, n, 2, stepper.par, fp)
+        compiled._residual(minus, stepper.geo, n, 2, stepper.par, fm)
+        central[:, j] = (fp - fm) / (2.0 * step)
+    scale = np.abs(central).max()
+    np.testing.assert_allclose(exact, central, rtol=1e-6, atol=1e-9 * scale)
+
+
+def test_the_bernoulli_slope_is_the_derivative_of_the_pair():
+    for z in (-700.0, -40.0, -1.0, -1e-3, -1e-7, 0.0, 1e-7, 1e-3, 1.0, 40.0, 700.0):
+        step = 1e-4 * max(abs(z), 1.0)
+        central = (bernoulli_pair(z + step)[0] - bernoulli_pair(z - step)[0]) / (2 * step)
+        assert bernoulli_slope(z) == pytest.approx(central, rel=1e-7, abs=1e-12)
+        # B(-z) = B(z) + z
+        assert bernoulli_slope(-z) == pytest.approx(-bernoulli_slope(z) - 1.0, abs=1e-15)

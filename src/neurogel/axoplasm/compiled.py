@@ -47,7 +47,7 @@ from .integrator import (
     NEWTON_MAX_ITER,
     StepStats,
 )
-from .kernels import motor_rows_kernel, rhs_kernel
+from .kernels import motor_rows_kernel, rhs_jacobian_kernel, rhs_kernel
 
 # NEWTON_KAPPA = 0.1 and NEWTON_MAX_ITER = 6 are compile-time constants of the functions below,
 # whose numba cache is keyed on this file: keep these figures equal to integrator.py's, so
@@ -198,12 +198,42 @@ def _rms_norm(x: Array, wgt: Array, mass: Array, n: int, p: int, differential: b
 
 # ---------------------------------------------------------------------- Jacobian
 @numba.njit(cache=True)
+def _axoplasm_jacobian(z: Array, geo: Array, n: int, par: Array, Jb: Array, JB: Array,
+                       JC: Array, JD: Array) -> None:
+    """The exact Jacobian of :func:`_axoplasm_residual` in the storage of :func:`_jacobian`:
+    the matter and momentum rows and the Stefan velocity from
+    :func:`neurogel.axoplasm.kernels.rhs_jacobian_kernel`, the border rows from their
+    formulas."""
+    h = geo[0:n]
+    m = 2 * n
+    stefan = np.empty(5)
+    rhs_jacobian_kernel(z, h, geo[n:2 * n + 1], geo[2 * n + 1:3 * n], geo[3 * n:4 * n],
+                        geo[4 * n], geo[4 * n + 1], par[0], par[1], par[2], par[3], par[4],
+                        par[12], Jb, JB, stefan)
+    JC[:, :] = 0.0
+    JD[:, :] = 0.0
+    moving = 1.0 - par[12]
+    JC[1, m - 4], JC[1, m - 2], JC[1, m - 1] = stefan[0], stefan[1], stefan[2]
+    JD[0, 1] = moving                            # dl/dt = V
+    JD[1, 0], JD[1, 1], JD[1, 3] = stefan[3], -1.0, stefan[4]
+    eps = moving * par[2]                        # the S row is zero in the tip frame
+    for i in range(n):
+        JC[2, 2 * i] = -eps * h[i]
+    JD[2, 0] = eps
+    JD[3, 0], JD[3, 1], JD[3, 3] = par[8], par[7], par[6]   # c0 + cQ Q + cV V + cl l
+
+
+@numba.njit(cache=True)
 def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: Array,
               JB: Array, JC: Array, JD: Array, work: Array, zp: Array) -> None:
-    """Coloured forward differences of :meth:`BorderedBandModel.jacobian`, stored as the band
-    ``Jb[r, c - r + kl]``, the border columns ``JB``, rows ``JC`` and corner ``JD``; the
-    source row exact, the motor-exchange row (``p = 3``) ``h``-weighted sums of the
-    ``c_hat`` rows."""
+    """The Jacobian at ``z`` (residual ``f0``), stored as the band ``Jb[r, c - r + kl]``, the
+    border columns ``JB``, rows ``JC`` and corner ``JD``: exact for the axoplasm
+    (``p = 2``, :func:`_axoplasm_jacobian`); for the motor model coloured forward differences
+    of :meth:`BorderedBandModel.jacobian`, the source row exact and the motor-exchange row
+    ``h``-weighted sums of the ``c_hat`` rows."""
+    if p == 2:
+        _axoplasm_jacobian(z, geo, n, par, Jb, JB, JC, JD)
+        return
     m = p * n
     size = z.size
     kl = (Jb.shape[1] - 1) // 2
@@ -671,14 +701,23 @@ def _step_factor(error: float) -> float:
 
 
 @numba.njit(cache=True)
+def _jacobian_residuals(Jb: Array) -> int:
+    """Residuals a finite-difference :func:`_jacobian` evaluates: one per colour of the band,
+    the three border columns and the unperturbed one (the axoplasm's exact Jacobian
+    evaluates none)."""
+    return Jb.shape[1] + 4
+
+
+@numba.njit(cache=True)
 def _refresh(z: Array, geo: Array, n: int, p: int, par: Array, jac: tuple, sc: Array,
              cnt: NDArray[np.int64], f: Array, work: Array, zp: Array) -> None:
-    _residual(z, geo, n, p, par, f)
     Jb, JB, JC, JD = jac
+    if p != 2:                                    # differences: the unperturbed residual
+        _residual(z, geo, n, p, par, f)
+        cnt[C_RHS] += _jacobian_residuals(Jb)
     _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
     sc[S_THETA] = 0.5
     cnt[C_JACOBIANS] += 1
-    cnt[C_RHS] += Jb.shape[1] + 4                 # the colours and the unperturbed residual
     cnt[C_JAC_FRESH] = 1
     cnt[C_LU_VALID] = 0
 
@@ -889,7 +928,8 @@ class CompiledStepper:
             self.cnt[C_JAC_FRESH] = 1
             self.cnt[C_LU_VALID] = 0
             self.cnt[C_JACOBIANS] += 1
-            self.cnt[C_RHS] += self.jac[0].shape[1] + 4
+            if self.per_cell != 2:
+                self.cnt[C_RHS] += _jacobian_residuals(self.jac[0])
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
                 l_high: float, h_min: float, h_max: float, fixed_step: float | None,

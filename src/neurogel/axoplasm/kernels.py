@@ -14,7 +14,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["rhs_kernel", "motor_rows_kernel", "positive_finite", "bernoulli_pair"]
+__all__ = ["rhs_kernel", "rhs_jacobian_kernel", "motor_rows_kernel", "positive_finite",
+           "bernoulli_pair", "bernoulli_slope"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -26,6 +27,21 @@ def bernoulli_pair(z: float) -> tuple[float, float]:
     else:
         b = az / math.expm1(az)
     return (b, b + abs(z)) if z >= 0.0 else (b + abs(z), b)
+
+
+@numba.njit(cache=True, inline="always")
+def bernoulli_slope(z: float) -> float:
+    """``B'(z)`` of ``B(z) = z / (exp(z) - 1)``, from ``B(|z|)`` as :func:`bernoulli_pair`.
+
+    ``B'(x) = B (1 - B) / x - B`` for ``x > 0`` (``exp(x) = 1 + x / B``), ``-1/2 + x/6``
+    near 0, and ``B'(-x) = -B'(x) - 1`` (from ``B(-x) = B(x) + x``)."""
+    az = min(abs(z), 600.0)
+    if az < 1e-5:
+        slope = -0.5 + az / 6.0
+    else:
+        b = az / math.expm1(az)
+        slope = b * (1.0 - b) / az - b
+    return slope if z >= 0.0 else -slope - 1.0
 
 
 @numba.njit(cache=True)
@@ -77,6 +93,110 @@ def rhs_kernel(z: NDArray[np.float64], h: NDArray[np.float64], y: NDArray[np.flo
     r_tip = length * math.exp(Qmu - Q)
     dr = wa * (z[2 * n - 2] - r_tip) + wb * (z[2 * n - 4] - r_tip)
     return z[2 * n - 1] - (1.0 - w) * dr / (length * r_tip)
+
+
+@numba.njit(cache=True)
+def rhs_jacobian_kernel(z: NDArray[np.float64], h: NDArray[np.float64],
+                        y: NDArray[np.float64], dc: NDArray[np.float64],
+                        dual: NDArray[np.float64], wa: float, wb: float, w: float, a: float,
+                        eps: float, Qc: float, Qmu: float, tip_frame: float,
+                        band: NDArray[np.float64], cols: NDArray[np.float64],
+                        stefan: NDArray[np.float64]) -> None:
+    """The exact derivatives of :func:`rhs_kernel`: its matter and momentum rows and its
+    Stefan velocity.
+
+    ``band[r, c - r + 2]`` is the derivative of row ``r < 2N`` by unknown ``c`` (the rows
+    reach two unknowns either side: ``rho_hat`` of the next cells through the fluxes,
+    ``v`` of the next faces through the strain rates); ``cols[r, k]`` its derivative by the
+    border unknown ``z[2N + k]`` (``l, V, S, Q``: none by ``S``); ``stefan`` the Stefan
+    velocity's by ``rho_hat_{N-2}``,
+    ``rho_hat_{N-1}``, ``v_N``, ``l`` and ``Q``.  A Scharfetter-Gummel flux
+    ``F = (1 - w) (B(-Pe) r_i - B(Pe) r_{i+1}) / (l^2 dc)`` with ``Pe = drift dc l / (1 - w)``
+    has ``dF/dPe = (1 - w) ((B'(Pe) + 1) r_i - B'(Pe) r_{i+1}) / (l^2 dc)``
+    (:func:`bernoulli_slope`)."""
+    n = h.size
+    length = z[2 * n]
+    V = z[2 * n + 1]
+    Q = z[2 * n + 3]
+    one_w = 1.0 - w
+    band[:, :] = 0.0
+    cols[:, :] = 0.0
+    # matter rows: -(F_right - F_left) / h_i + eps (l - r_i)
+    left_r = left_v = left_l = left_V = left_prev = 0.0     # dF_left by r_{i-1}, v_{i-1}, ...
+    if tip_frame != 0.0:                                    # outflow -V r_0 / l at the base
+        left_prev = -tip_frame * V / length                  # (by r_0: the row's own unknown)
+        left_V = -tip_frame * z[0] / length
+        left_l = tip_frame * V * z[0] / (length * length)
+    for i in range(n):
+        r = z[2 * i]
+        row = 2 * i
+        inv_h = 1.0 / h[i]
+        band[row, 0] = left_r * inv_h
+        band[row, 1] = left_v * inv_h
+        own = -eps
+        own += left_prev * inv_h
+        dl = eps + left_l * inv_h
+        dV = left_V * inv_h
+        if i < n - 1:
+            mesh_speed = (1.0 - tip_frame) * y[i + 1] + tip_frame
+            drift = z[2 * i + 1] - mesh_speed * V
+            scale = dc[i] * length / one_w                   # dPe / d(drift)
+            pe = drift * scale
+            b_plus, b_minus = bernoulli_pair(pe)
+            slope = bernoulli_slope(pe)
+            c = one_w / (length * length * dc[i])
+            r_next = z[2 * i + 2]
+            flux = c * (b_minus * r - b_plus * r_next)
+            d_pe = c * ((slope + 1.0) * r - slope * r_next)
+            d_r, d_next, d_v = c * b_minus, -c * b_plus, d_pe * scale
+            d_V = -d_pe * scale * mesh_speed
+            d_l = -2.0 * flux / length + d_pe * pe / length
+            own -= d_r * inv_h
+            band[row, 3] = -d_v * inv_h
+            band[row, 4] = -d_next * inv_h
+            dl -= d_l * inv_h
+            dV -= d_V * inv_h
+            left_r, left_v, left_prev, left_l, left_V = d_r, d_v, d_next, d_l, d_V
+        band[row, 2] = own
+        cols[row, 0] = dl
+        cols[row, 1] = dV
+    # momentum rows: (w (dv_right - dv_left) - (1 - w) grad_log) / dual_x - a v_k
+    for k in range(n):
+        row = 2 * k + 1
+        dual_x = length * dual[k]
+        vk = z[2 * k + 1]
+        v_prev = z[2 * k - 1] if k > 0 else 0.0
+        left = w / (length * h[k] * dual_x)                  # d(w dv_left / dual_x) / dv_k
+        dv_left = (vk - v_prev) / (length * h[k])
+        if k > 0:
+            band[row, 0] = left
+        band[row, 1] = one_w / (z[2 * k] * dual_x)
+        own = -left - a
+        if k < n - 1:
+            right = w / (length * h[k + 1] * dual_x)
+            dv_right = (z[2 * k + 3] - vk) / (length * h[k + 1])
+            own -= right
+            band[row, 3] = -one_w / (z[2 * k + 2] * dual_x)
+            band[row, 4] = right
+            grad_log = math.log(z[2 * k + 2]) - math.log(z[2 * k])
+            # the strain-rate terms scale as 1 / l^2, the density term as 1 / l
+            cols[row, 0] = (-2.0 * w * (dv_right - dv_left) + one_w * grad_log) / (
+                dual_x * length)
+        else:
+            grad_log = math.log(length) + Qmu - Q - math.log(z[2 * k])
+            cols[row, 0] = (-w * (Q - Qc) + 2.0 * w * dv_left + one_w * grad_log
+                            - one_w) / (dual_x * length)
+            cols[row, 3] = 1.0 / dual_x
+        band[row, 2] = own
+    # the Stefan velocity v_N - (1 - w) dr / (l r_tip), r_tip = l exp(Qmu - Q)
+    r_tip = length * math.exp(Qmu - Q)
+    K = one_w / (length * r_tip)
+    dr = wa * (z[2 * n - 2] - r_tip) + wb * (z[2 * n - 4] - r_tip)
+    stefan[0] = -K * wb
+    stefan[1] = -K * wa
+    stefan[2] = 1.0
+    stefan[3] = (2.0 * K * dr + K * (wa + wb) * r_tip) / length
+    stefan[4] = -K * (dr + (wa + wb) * r_tip)
 
 
 @numba.njit(cache=True)
