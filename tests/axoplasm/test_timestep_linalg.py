@@ -8,7 +8,8 @@ from scipy import sparse
 
 from neurogel.axoplasm.discretization import Discretization
 from neurogel.axoplasm.grid import graded_mesh
-from neurogel.axoplasm.linalg import BandLayout, BorderedLU
+from neurogel.axoplasm.compiled import _band_substitute
+from neurogel.axoplasm.linalg import BandLayout, BorderedLU, _band_factor, row_width
 from neurogel.parameters import Dimensionless
 
 
@@ -33,6 +34,28 @@ def test_solves_random_bordered_pentadiagonal_systems(rng, zero_diagonal):
     b = rng.standard_normal(m + 4)
     x = lu.solve(b)
     np.testing.assert_allclose(x, np.linalg.solve(K, b), rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("kl", [2, 3])
+@pytest.mark.parametrize("m", [4, 5, 6, 61])
+@pytest.mark.parametrize("zero_diagonal", [False, True])
+def test_compiled_band_substitution_solves_banded_systems(rng, kl, m, zero_diagonal):
+    """The compiled step loop's forward and back substitution (written out for the
+    axoplasm's half-width 2, loops for others and for the smallest bands) on the factors of
+    random banded matrices, with row interchanges where the diagonal is zero."""
+    A = sum(np.diag(rng.standard_normal(m - abs(off)), off) for off in range(-kl, kl + 1))
+    if zero_diagonal:
+        A[np.arange(0, m, 2), np.arange(0, m, 2)] = 0.0
+    W = np.zeros((m, row_width(kl)))
+    for r in range(m):
+        for c in range(max(0, r - kl), min(m, r + kl + 1)):
+            W[r, c - r + kl] = A[r, c]
+    L, piv = np.zeros((m, kl)), np.zeros(m, dtype=np.int64)
+    assert _band_factor(W, L, piv) == 0
+    b = rng.standard_normal(m)
+    x = b.copy()
+    _band_substitute(W, L, piv, x)
+    np.testing.assert_allclose(A @ x, b, rtol=1e-10, atol=1e-10)
 
 
 def test_newton_matrix_of_the_discretisation():

@@ -4,14 +4,17 @@ At ``N <= 400`` cells a step of the Python stepper spends most of its time in in
 work around the compiled residual and solves (about 0.35 ms per step at ``N = 400``).  Here
 everything between two events of the controller of :func:`neurogel.axoplasm.simulate`
 (a save time, a state check, a regrid, a collapse, a failure) runs in one compiled call:
-the residual with its border rows, the coloured finite-difference Jacobian written straight
-into the bordered banded storage, the factorisation of ``M - h gamma J``, the Newton solves
-of the implicit stages of the tableau (:mod:`neurogel.axoplasm.tableaus`), the embedded
-error estimate and the step-size control; also the consistent algebraic unknowns of a new
-state.  The formulas and the decisions are those of
+the residual with its border rows, the Jacobian written straight into the bordered banded
+storage (exact for the axoplasm, :func:`neurogel.axoplasm.kernels.rhs_jacobian_kernel`;
+coloured finite differences for the motor model), the factorisation of ``M - h gamma J``,
+the Newton solves of the implicit stages of the tableau (:mod:`neurogel.axoplasm.tableaus`),
+the embedded error estimate and the step-size control; also the consistent algebraic
+unknowns of a new state.  The formulas and the decisions are those of
 :class:`neurogel.axoplasm.integrator.ReferenceStepper` and of its controller
-:meth:`ReferenceStepper.advance`, against which the tests compare it; the reference stays
-the only path for a tip coupling that is not affine in ``(Q, V, l)``.
+:meth:`ReferenceStepper.advance`, against which the tests compare it (the reference keeps
+the coloured differences of :meth:`BorderedBandModel.jacobian`, so the two Jacobians are
+independent of each other); the reference stays the only path for a tip coupling that is
+not affine in ``(Q, V, l)``.
 
 It runs either model of the engine, chosen by the number ``p`` of unknowns per cell: the
 axoplasm (``p = 2``: ``rho_hat, v``; band half-width 2, border ``l, V, S, Q``) and the
@@ -335,6 +338,56 @@ def _band_solve_columns(W: Array, L: Array, piv: NDArray[np.int64], B: Array) ->
 
 
 @numba.njit(cache=True)
+def _band_substitute(W: Array, L: Array, piv: NDArray[np.int64], out: Array) -> None:
+    """Overwrite ``out`` with ``A^{-1} out`` from the factors of
+    :func:`neurogel.axoplasm.linalg._band_factor`: forward elimination with the row
+    interchanges, then back substitution.
+
+    Each row waits for the one solved just before it, so the time goes in that chain of
+    dependent operations: for the axoplasm's half-width 2 the rows are written out and
+    the term of the row just solved is subtracted last (a third less time at ``N = 400``
+    than the loops over the band, which remain for other half-widths)."""
+    m = W.shape[0]
+    kl = L.shape[1]
+    if kl != 2 or m < 5:
+        for r in range(m):
+            pr = piv[r]
+            if pr != r:
+                out[r], out[pr] = out[pr], out[r]
+            b = out[r]
+            for q in range(r + 1, min(r + kl, m - 1) + 1):
+                out[q] -= L[r, q - r - 1] * b
+        for i in range(m - 1, -1, -1):
+            acc = out[i]
+            for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
+                acc -= W[i, c - i + kl] * out[c]
+            out[i] = acc * W[i, kl]
+        return
+    for r in range(m - 2):
+        pr = piv[r]
+        b = out[pr]
+        if pr != r:
+            out[pr] = out[r]
+            out[r] = b
+        out[r + 1] -= L[r, 0] * b
+        out[r + 2] -= L[r, 1] * b
+    pr = piv[m - 2]
+    b = out[pr]
+    if pr != m - 2:
+        out[pr] = out[m - 2]
+        out[m - 2] = b
+    out[m - 1] -= L[m - 2, 0] * b
+    for i in range(m - 1, m - 5, -1):
+        acc = out[i]
+        for c in range(i + 1, m):
+            acc -= W[i, c - i + 2] * out[c]
+        out[i] = acc * W[i, 2]
+    for i in range(m - 5, -1, -1):
+        out[i] = ((((out[i] - W[i, 6] * out[i + 4]) - W[i, 5] * out[i + 3])
+                   - W[i, 4] * out[i + 2]) - W[i, 3] * out[i + 1]) * W[i, 2]
+
+
+@numba.njit(cache=True)
 def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, Sinv: Array,
            p: int, rhs: Array, out: Array) -> None:
     """``out = K^{-1} rhs`` for the bordered matrix of :func:`_factor`.
@@ -346,22 +399,10 @@ def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, S
     columns).
     """
     m = W.shape[0]
-    kl = L.shape[1]
     nb = Sinv.shape[0]
     for r in range(m):
         out[r] = rhs[r]
-    for r in range(m):                            # forward elimination
-        pr = piv[r]
-        if pr != r:
-            out[r], out[pr] = out[pr], out[r]
-        b = out[r]
-        for q in range(r + 1, min(r + kl, m - 1) + 1):
-            out[q] -= L[r, q - r - 1] * b
-    for i in range(m - 1, -1, -1):                # back substitution
-        acc = out[i]
-        for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
-            acc -= W[i, c - i + kl] * out[c]
-        out[i] = acc * W[i, kl]
+    _band_substitute(W, L, piv, out)
     r_b = np.empty(nb)
     r_b[0] = rhs[m]
     r_b[1] = rhs[m + 1] - (C[1, m - 2 * p] * out[m - 2 * p] + C[1, m - p] * out[m - p]

@@ -32,7 +32,9 @@ and whose tip value is ``l exp(Qmu - Q)`` (second order).
 :meth:`Discretization.rhs_reference` is the readable numpy reference of the compiled
 :meth:`Discretization.rhs` (:mod:`neurogel.axoplasm.kernels`); the Jacobian
 is obtained by column-coloured finite differences (5 colours for the band, one column each
-for ``l``, ``V`` and ``Q``) plus the exact, linear row of ``S``.
+for ``l``, ``V`` and ``Q``) plus the exact, linear row of ``S``: the Python stepper's, and
+the independent check of the exact Jacobian the compiled step loop uses
+(:func:`neurogel.axoplasm.kernels.rhs_jacobian_kernel`).
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
 """Compiled (numba) kernels of the engine's residuals, tested against the numpy references.
 
 :func:`rhs_kernel` is :meth:`Discretization.rhs` (the axoplasm,
-:mod:`neurogel.axoplasm.discretization`); :func:`motor_rows_kernel` adds the optional motor
+:mod:`neurogel.axoplasm.discretization`) and :func:`rhs_jacobian_kernel` its exact
+derivatives (for the compiled step loop); :func:`motor_rows_kernel` adds the optional motor
 field of :class:`neurogel.motors.discretization.MotorDiscretization` (its rows and its terms
 in the momentum rows).  Same formulas as the numpy references, one loop over the cells.
 """
