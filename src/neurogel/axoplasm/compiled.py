@@ -201,43 +201,35 @@ def _rms_norm(x: Array, wgt: Array, mass: Array, n: int, p: int, differential: b
 
 # ---------------------------------------------------------------------- Jacobian
 @numba.njit(cache=True)
-def _axoplasm_jacobian(z: Array, geo: Array, n: int, par: Array, Jb: Array, JB: Array,
-                       JC: Array, JD: Array) -> None:
-    """The exact Jacobian of :func:`_axoplasm_residual` in the storage of :func:`_jacobian`:
-    the matter and momentum rows and the Stefan velocity from
-    :func:`neurogel.axoplasm.kernels.rhs_jacobian_kernel`, the border rows from their
-    formulas."""
-    h = geo[0:n]
-    m = 2 * n
-    stefan = np.empty(5)
-    rhs_jacobian_kernel(z, h, geo[n:2 * n + 1], geo[2 * n + 1:3 * n], geo[3 * n:4 * n],
-                        geo[4 * n], geo[4 * n + 1], par[0], par[1], par[2], par[3], par[4],
-                        par[12], Jb, JB, stefan)
-    JC[:, :] = 0.0
-    JD[:, :] = 0.0
-    moving = 1.0 - par[12]
-    JC[1, m - 4], JC[1, m - 2], JC[1, m - 1] = stefan[0], stefan[1], stefan[2]
-    JD[0, 1] = moving                            # dl/dt = V
-    JD[1, 0], JD[1, 1], JD[1, 3] = stefan[3], -1.0, stefan[4]
-    eps = moving * par[2]                        # the S row is zero in the tip frame
-    for i in range(n):
-        JC[2, 2 * i] = -eps * h[i]
-    JD[2, 0] = eps
-    JD[3, 0], JD[3, 1], JD[3, 3] = par[8], par[7], par[6]   # c0 + cQ Q + cV V + cl l
-
-
-@numba.njit(cache=True)
 def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: Array,
               JB: Array, JC: Array, JD: Array, work: Array, zp: Array) -> None:
     """The Jacobian at ``z`` (residual ``f0``), stored as the band ``Jb[r, c - r + kl]``, the
-    border columns ``JB``, rows ``JC`` and corner ``JD``: exact for the axoplasm
-    (``p = 2``, :func:`_axoplasm_jacobian`); for the motor model coloured forward differences
-    of :meth:`BorderedBandModel.jacobian`, the source row exact and the motor-exchange row
-    ``h``-weighted sums of the ``c_hat`` rows."""
-    if p == 2:
-        _axoplasm_jacobian(z, geo, n, par, Jb, JB, JC, JD)
-        return
+    border columns ``JB``, rows ``JC`` and corner ``JD``.
+
+    For the axoplasm (``p = 2``) exact: the matter and momentum rows and the Stefan velocity
+    from :func:`neurogel.axoplasm.kernels.rhs_jacobian_kernel`, the border rows of
+    :func:`_axoplasm_residual` from their formulas.  For the motor model coloured forward
+    differences of :meth:`BorderedBandModel.jacobian`, the source row exact and the
+    motor-exchange row ``h``-weighted sums of the ``c_hat`` rows."""
     m = p * n
+    h = geo[0:n]
+    moving = 1.0 - par[12]
+    eps = moving * par[2]                        # the S row is zero in the tip frame
+    if p == 2:
+        stefan = np.empty(5)
+        rhs_jacobian_kernel(z, h, geo[n:2 * n + 1], geo[2 * n + 1:3 * n], geo[3 * n:4 * n],
+                            geo[4 * n], geo[4 * n + 1], par[0], par[1], par[2], par[3],
+                            par[4], par[12], Jb, JB, stefan)
+        JC[:, :] = 0.0
+        JD[:, :] = 0.0
+        JC[1, m - 4], JC[1, m - 2], JC[1, m - 1] = stefan[0], stefan[1], stefan[2]
+        JD[0, 1] = moving                        # dl/dt = V
+        JD[1, 0], JD[1, 1], JD[1, 3] = stefan[3], -1.0, stefan[4]
+        for i in range(n):
+            JC[2, 2 * i] = -eps * h[i]
+        JD[2, 0] = eps
+        JD[3, 0], JD[3, 1], JD[3, 3] = par[8], par[7], par[6]   # c0 + cQ Q + cV V + cl l
+        return
     size = z.size
     kl = (Jb.shape[1] - 1) // 2
     colours = 2 * kl + 1
@@ -295,8 +287,6 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
             if r == 2:
                 continue                         # the source row is exact, below
             JD[r, bc] = (work[m + r] - f0[m + r]) / delta[col]
-    h = geo[0:n]
-    eps = (1.0 - par[12]) * par[2]               # the S row is zero in the tip frame
     for i in range(n):
         JC[2, p * i] = -eps * h[i]
     JD[2, 0] = eps
@@ -309,32 +299,6 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
                     JC[4, c] += h[i] * Jb[r, k]
             for bc in range(4):
                 JD[4, bc] += h[i] * JB[r, bc]
-
-
-@numba.njit(cache=True)
-def _band_solve_columns(W: Array, L: Array, piv: NDArray[np.int64], B: Array) -> None:
-    """Overwrite the columns of ``B`` (m x k) with ``A^{-1} B`` from the factors of
-    :func:`neurogel.axoplasm.linalg._band_factor`, all columns in one pass."""
-    m, k = B.shape
-    kl = L.shape[1]
-    for r in range(m):
-        p = piv[r]
-        if p != r:
-            for j in range(k):
-                B[r, j], B[p, j] = B[p, j], B[r, j]
-        for q in range(r + 1, min(r + kl, m - 1) + 1):
-            f = L[r, q - r - 1]
-            if f != 0.0:
-                for j in range(k):
-                    B[q, j] -= f * B[r, j]
-    for i in range(m - 1, -1, -1):
-        for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
-            u = W[i, c - i + kl]
-            if u != 0.0:
-                for j in range(k):
-                    B[i, j] -= u * B[c, j]
-        for j in range(k):
-            B[i, j] *= W[i, kl]                  # reciprocal pivots
 
 
 @numba.njit(cache=True)
@@ -424,7 +388,7 @@ def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, S
         out[m + j] = acc
     x0, x1, x3 = out[m], out[m + 1], out[m + 3]
     for i in range(m):
-        out[i] -= AinvB[i, 0] * x0 + AinvB[i, 1] * x1 + AinvB[i, 3] * x3
+        out[i] -= AinvB[0, i] * x0 + AinvB[1, i] * x1 + AinvB[3, i] * x3
 
 
 @numba.njit(cache=True)
@@ -465,7 +429,9 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, 
             algebraic: bool) -> bool:
     """Bordered banded LU (:class:`neurogel.axoplasm.linalg.BorderedLU`) of ``M - hd J``, or
     with ``algebraic`` of ``J`` with the differential rows replaced by unit rows (Newton on
-    the algebraic unknowns alone); False when it is singular or not finite.
+    the algebraic unknowns alone); False when it is singular or not finite.  ``AinvB[j]``
+    is ``A^{-1}`` times the border column ``j`` (a row per column, so that each is solved by
+    :func:`_band_substitute` in place).
 
     Compiled callers pass ``algebraic`` as ``np.bool_``: a literal ``True`` or ``False``
     would compile this function once for each value."""
@@ -489,11 +455,12 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, 
                 Wm[r, c - r + kl] = val
     if _band_factor(Wm, Lm, piv):
         return False
-    for r in range(m):
-        for j in range(nb):
-            zero = (algebraic and mass[r] > 0.0) or j == 2 or j == 4
-            AinvB[r, j] = 0.0 if zero else -hd * JB[r, j]
-    _band_solve_columns(Wm, Lm, piv, AinvB)      # columns S, M stay zero: nothing uses them
+    AinvB[:, :] = 0.0                            # columns S, M stay zero: nothing uses them
+    for j in (0, 1, 3):
+        for r in range(m):
+            if not (algebraic and mass[r] > 0.0):
+                AinvB[j, r] = -hd * JB[r, j]
+        _band_substitute(Wm, Lm, piv, AinvB[j])
     for i in range(nb):
         unit = algebraic and mass[m + i] > 0.0
         for r in range(m):
@@ -507,16 +474,16 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, 
                 val += 1.0                       # the l, S (and M) rows are differential
             schur[i, j] = val
     for j in range(nb):                          # C A^{-1} B over C's entries only
-        schur[1, j] -= (C[1, m - 2 * p] * AinvB[m - 2 * p, j] + C[1, m - p] * AinvB[m - p, j]
-                        + C[1, m - 1] * AinvB[m - 1, j])
+        schur[1, j] -= (C[1, m - 2 * p] * AinvB[j, m - 2 * p] + C[1, m - p] * AinvB[j, m - p]
+                        + C[1, m - 1] * AinvB[j, m - 1])
         acc = 0.0
         for r in range(0, m, p):
-            acc += C[2, r] * AinvB[r, j]
+            acc += C[2, r] * AinvB[j, r]
         schur[2, j] -= acc
         if nb == 5:
             acc = 0.0
             for r in range(m):
-                acc += C[4, r] * AinvB[r, j]
+                acc += C[4, r] * AinvB[j, r]
             schur[4, j] -= acc
     for i in range(nb):
         for j in range(nb):
@@ -883,7 +850,7 @@ class CompiledStepper:
         self.jac = (np.zeros((m, 2 * kl + 1)), np.zeros((m, nb)), np.zeros((nb, m)),
                     np.zeros((nb, nb)))
         self.lu = (np.zeros((m, row_width(kl))), np.zeros((m, kl)), np.zeros(m, dtype=np.int64),
-                   np.zeros((nb, m)), np.zeros((m, nb)), np.zeros((nb, nb)))
+                   np.zeros((nb, m)), np.zeros((nb, m)), np.zeros((nb, nb)))
         self.hist = (np.zeros(size), np.zeros(size))
         self.buf = tuple(np.zeros(size) for _ in range(4))
         self.out_y, self.out_F, self.zp = np.zeros(size), np.zeros(size), np.zeros(size)
