@@ -60,25 +60,24 @@ def rhs_kernel(z: NDArray[np.float64], h: NDArray[np.float64], y: NDArray[np.flo
     length = z[2 * n]
     V = z[2 * n + 1]
     Q = z[2 * n + 3]
-    D = (1.0 - w) / length
+    to_peclet = length / (1.0 - w)                # 1 / D, D = (1 - w) / l
+    flux_scale = (1.0 - w) / (length * length)    # D / l
     flux_left = -tip_frame * V * z[0] / length
     for i in range(n):
         r = z[2 * i]
         if i < n - 1:
             drift = z[2 * i + 1] - ((1.0 - tip_frame) * y[i + 1] + tip_frame) * V
-            pe = drift * dc[i] / D
+            pe = drift * dc[i] * to_peclet
             b_plus, b_minus = bernoulli_pair(pe)
-            flux_right = D / dc[i] * (b_minus * r - b_plus * z[2 * i + 2]) / length
+            flux_right = flux_scale * (b_minus * r - b_plus * z[2 * i + 2]) / dc[i]
         else:
             flux_right = 0.0
         out[2 * i] = -(flux_right - flux_left) / h[i] + eps * (length - r)
         flux_left = flux_right
-    v_prev = 0.0
-    dv_left = 0.0
+    dv_left = z[1] / (length * h[0])              # v = 0 at the base
     log_here = math.log(z[0])
     for k in range(n):
         vk = z[2 * k + 1]
-        dv_left = (vk - v_prev) / (length * h[k])
         if k < n - 1:
             dv_right = (z[2 * k + 3] - vk) / (length * h[k + 1])
             log_next = math.log(z[2 * k + 2])
@@ -90,7 +89,7 @@ def rhs_kernel(z: NDArray[np.float64], h: NDArray[np.float64], y: NDArray[np.flo
         dual_x = length * dual[k]
         out[2 * k + 1] = (w * (dv_right - dv_left) - a * vk * dual_x
                           - (1.0 - w) * grad_log) / dual_x
-        v_prev = vk
+        dv_left = dv_right                        # the next dual cell's left strain rate
     r_tip = length * math.exp(Qmu - Q)
     dr = wa * (z[2 * n - 2] - r_tip) + wb * (z[2 * n - 4] - r_tip)
     return z[2 * n - 1] - (1.0 - w) * dr / (length * r_tip)
