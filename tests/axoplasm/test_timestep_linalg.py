@@ -36,13 +36,13 @@ def test_solves_random_bordered_pentadiagonal_systems(rng, zero_diagonal):
     np.testing.assert_allclose(x, np.linalg.solve(K, b), rtol=1e-9, atol=1e-9)
 
 
-@pytest.mark.parametrize("kl", [2, 3])
-@pytest.mark.parametrize("m", [4, 5, 6, 61])
+@pytest.mark.parametrize("kl", [2, 3, 4])
+@pytest.mark.parametrize("m", [4, 5, 6, 7, 8, 61])
 @pytest.mark.parametrize("zero_diagonal", [False, True])
 def test_compiled_band_substitution_solves_banded_systems(rng, kl, m, zero_diagonal):
-    """The compiled step loop's forward and back substitution (written out for the
-    axoplasm's half-width 2, loops for others and for the smallest bands) on the factors of
-    random banded matrices, with row interchanges where the diagonal is zero."""
+    """The compiled step loop's forward and back substitution (rows written out for the
+    half-widths 2 and 3, loops at the ends of the band and for other half-widths) on the
+    factors of random banded matrices, with row interchanges where the diagonal is zero."""
     A = sum(np.diag(rng.standard_normal(m - abs(off)), off) for off in range(-kl, kl + 1))
     if zero_diagonal:
         A[np.arange(0, m, 2), np.arange(0, m, 2)] = 0.0

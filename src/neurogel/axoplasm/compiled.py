@@ -308,26 +308,14 @@ def _band_substitute(W: Array, L: Array, piv: NDArray[np.int64], out: Array) -> 
     interchanges, then back substitution.
 
     Each row waits for the one solved just before it, so the time goes in that chain of
-    dependent operations: for the axoplasm's half-width 2 the rows are written out and
-    the term of the row just solved is subtracted last (a third less time at ``N = 400``
-    than the loops over the band, which remain for other half-widths)."""
+    dependent operations: for the half-widths of the engine's models (2 for the axoplasm,
+    3 with the motor field) the rows away from the ends are written out, and the term of
+    the row just solved is subtracted last (a third less time at ``N = 400`` than loops over
+    the band, which remain for the last rows and for other half-widths)."""
     m = W.shape[0]
     kl = L.shape[1]
-    if kl != 2 or m < 5:
-        for r in range(m):
-            pr = piv[r]
-            if pr != r:
-                out[r], out[pr] = out[pr], out[r]
-            b = out[r]
-            for q in range(r + 1, min(r + kl, m - 1) + 1):
-                out[q] -= L[r, q - r - 1] * b
-        for i in range(m - 1, -1, -1):
-            acc = out[i]
-            for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
-                acc -= W[i, c - i + kl] * out[c]
-            out[i] = acc * W[i, kl]
-        return
-    for r in range(m - 2):
+    top = m - 1 - kl if kl in (2, 3) else 0       # rows written out: r < top, i < m - 2 kl
+    for r in range(top):
         pr = piv[r]
         b = out[pr]
         if pr != r:
@@ -335,20 +323,30 @@ def _band_substitute(W: Array, L: Array, piv: NDArray[np.int64], out: Array) -> 
             out[r] = b
         out[r + 1] -= L[r, 0] * b
         out[r + 2] -= L[r, 1] * b
-    pr = piv[m - 2]
-    b = out[pr]
-    if pr != m - 2:
-        out[pr] = out[m - 2]
-        out[m - 2] = b
-    out[m - 1] -= L[m - 2, 0] * b
-    for i in range(m - 1, m - 5, -1):
+        if kl == 3:
+            out[r + 3] -= L[r, 2] * b
+    for r in range(top, m):
+        pr = piv[r]
+        if pr != r:
+            out[r], out[pr] = out[pr], out[r]
+        b = out[r]
+        for q in range(r + 1, min(r + kl, m - 1) + 1):
+            out[q] -= L[r, q - r - 1] * b
+    last = max(m - 2 * kl, 0) if kl in (2, 3) else 0
+    for i in range(m - 1, last - 1, -1):
         acc = out[i]
-        for c in range(i + 1, m):
-            acc -= W[i, c - i + 2] * out[c]
-        out[i] = acc * W[i, 2]
-    for i in range(m - 5, -1, -1):
-        out[i] = ((((out[i] - W[i, 6] * out[i + 4]) - W[i, 5] * out[i + 3])
-                   - W[i, 4] * out[i + 2]) - W[i, 3] * out[i + 1]) * W[i, 2]
+        for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
+            acc -= W[i, c - i + kl] * out[c]
+        out[i] = acc * W[i, kl]
+    if kl == 2:
+        for i in range(last - 1, -1, -1):
+            out[i] = ((((out[i] - W[i, 6] * out[i + 4]) - W[i, 5] * out[i + 3])
+                       - W[i, 4] * out[i + 2]) - W[i, 3] * out[i + 1]) * W[i, 2]
+    elif kl == 3:
+        for i in range(last - 1, -1, -1):
+            out[i] = ((((((out[i] - W[i, 9] * out[i + 6]) - W[i, 8] * out[i + 5])
+                         - W[i, 7] * out[i + 4]) - W[i, 6] * out[i + 3])
+                       - W[i, 5] * out[i + 2]) - W[i, 4] * out[i + 1]) * W[i, 3]
 
 
 @numba.njit(cache=True)
