@@ -557,7 +557,7 @@ def warm_up() -> SimulationResult:
     factorisation and solve, which the polish also uses; the motor model runs on the same
     compiled functions) by a small static run.
 
-    After a fresh install the first compilation takes 12-20 s of CPU and its result is cached
+    After a fresh install the first compilation takes 15-25 s of CPU and its result is cached
     on disk; a program that will run time-dependent solves in several processes calls this
     once first, so that they load the cache instead of compiling in parallel (as
     ``neurogel reproduce`` does: :func:`neurogel.reproduce.pool.submit_figures`).
