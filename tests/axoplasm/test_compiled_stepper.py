@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from neurogel.analytic import growth_cone
-from neurogel.axoplasm import AxoplasmProblem, SolverOptions, TipCoupling, simulate
-from neurogel.axoplasm import compiled
+from neurogel.axoplasm import AxoplasmProblem, SolverOptions, TipCoupling, compiled, simulate
 from neurogel.axoplasm.compiled import CompiledStepper
 from neurogel.axoplasm.discretization import Discretization
 from neurogel.axoplasm.grid import graded_mesh

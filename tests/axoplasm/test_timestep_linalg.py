@@ -8,8 +8,13 @@ from scipy import sparse
 
 from neurogel.axoplasm.discretization import Discretization
 from neurogel.axoplasm.grid import graded_mesh
-from neurogel.axoplasm.compiled import _band_substitute
-from neurogel.axoplasm.linalg import BandLayout, BorderedLU, _band_factor, row_width
+from neurogel.axoplasm.linalg import (
+    BandLayout,
+    BorderedLU,
+    _band_factor,
+    _band_solve,
+    row_width,
+)
 from neurogel.parameters import Dimensionless
 
 
@@ -39,8 +44,8 @@ def test_solves_random_bordered_pentadiagonal_systems(rng, zero_diagonal):
 @pytest.mark.parametrize("kl", [2, 3, 4])
 @pytest.mark.parametrize("m", [4, 5, 6, 7, 8, 61])
 @pytest.mark.parametrize("zero_diagonal", [False, True])
-def test_compiled_band_substitution_solves_banded_systems(rng, kl, m, zero_diagonal):
-    """The compiled step loop's forward and back substitution (rows written out for the
+def test_band_substitution_solves_banded_systems(rng, kl, m, zero_diagonal):
+    """The forward and back substitution of the engine's band solves (rows written out for the
     half-widths 2 and 3, loops at the ends of the band and for other half-widths) on the
     factors of random banded matrices, with row interchanges where the diagonal is zero."""
     A = sum(np.diag(rng.standard_normal(m - abs(off)), off) for off in range(-kl, kl + 1))
@@ -54,7 +59,7 @@ def test_compiled_band_substitution_solves_banded_systems(rng, kl, m, zero_diago
     assert _band_factor(W, L, piv) == 0
     b = rng.standard_normal(m)
     x = b.copy()
-    _band_substitute(W, L, piv, x)
+    _band_solve(W, L, piv, x)
     np.testing.assert_allclose(A @ x, b, rtol=1e-10, atol=1e-10)
 
 

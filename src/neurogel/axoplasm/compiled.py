@@ -55,7 +55,7 @@ from .kernels import motor_rows_kernel, rhs_jacobian_kernel, rhs_kernel
 # NEWTON_KAPPA = 0.1 and NEWTON_MAX_ITER = 6 are compile-time constants of the functions below,
 # whose numba cache is keyed on this file: keep these figures equal to integrator.py's, so
 # that a change there changes this file and the cache is rebuilt.
-from .linalg import _band_factor, row_width
+from .linalg import _band_factor, _band_solve, row_width
 from .model import BorderedBandModel
 from .tableaus import Tableau
 
@@ -214,20 +214,20 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
     m = p * n
     h = geo[0:n]
     moving = 1.0 - par[12]
-    eps = moving * par[2]                        # the S row is zero in the tip frame
+    JC[:, :] = 0.0
+    JD[:, :] = 0.0
+    eps = moving * par[2]                        # the source row, exact for either model
+    for i in range(n):                           # (zero in the tip frame)
+        JC[2, p * i] = -eps * h[i]
+    JD[2, 0] = eps
     if p == 2:
         stefan = np.empty(5)
         rhs_jacobian_kernel(z, h, geo[n:2 * n + 1], geo[2 * n + 1:3 * n], geo[3 * n:4 * n],
                             geo[4 * n], geo[4 * n + 1], par[0], par[1], par[2], par[3],
                             par[4], par[12], Jb, JB, stefan)
-        JC[:, :] = 0.0
-        JD[:, :] = 0.0
         JC[1, m - 4], JC[1, m - 2], JC[1, m - 1] = stefan[0], stefan[1], stefan[2]
         JD[0, 1] = moving                        # dl/dt = V
         JD[1, 0], JD[1, 1], JD[1, 3] = stefan[3], -1.0, stefan[4]
-        for i in range(n):
-            JC[2, 2 * i] = -eps * h[i]
-        JD[2, 0] = eps
         JD[3, 0], JD[3, 1], JD[3, 3] = par[8], par[7], par[6]   # c0 + cQ Q + cV V + cl l
         return
     size = z.size
@@ -258,8 +258,6 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
             delta[j] *= 100.0
     Jb[:, :] = 0.0
     JB[:, :] = 0.0
-    JC[:, :] = 0.0
-    JD[:, :] = 0.0
     for color in range(colours):                 # the band columns
         for k in range(size):
             zp[k] = z[k]
@@ -285,11 +283,8 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
                 JB[r, bc] = (work[r] - f0[r]) / delta[col]
         for r in range(4):
             if r == 2:
-                continue                         # the source row is exact, below
+                continue                         # the source row is exact, above
             JD[r, bc] = (work[m + r] - f0[m + r]) / delta[col]
-    for i in range(n):
-        JC[2, p * i] = -eps * h[i]
-    JD[2, 0] = eps
     if nb == 5:                                  # motor exchange: sum of the c_hat rows
         for i in range(n):
             r = 3 * i + 1
@@ -299,54 +294,6 @@ def _jacobian(z: Array, f0: Array, geo: Array, n: int, p: int, par: Array, Jb: A
                     JC[4, c] += h[i] * Jb[r, k]
             for bc in range(4):
                 JD[4, bc] += h[i] * JB[r, bc]
-
-
-@numba.njit(cache=True)
-def _band_substitute(W: Array, L: Array, piv: NDArray[np.int64], out: Array) -> None:
-    """Overwrite ``out`` with ``A^{-1} out`` from the factors of
-    :func:`neurogel.axoplasm.linalg._band_factor`: forward elimination with the row
-    interchanges, then back substitution.
-
-    Each row waits for the one solved just before it, so the time goes in that chain of
-    dependent operations: for the half-widths of the engine's models (2 for the axoplasm,
-    3 with the motor field) the rows away from the ends are written out, and the term of
-    the row just solved is subtracted last (a third less time at ``N = 400`` than loops over
-    the band, which remain for the last rows and for other half-widths)."""
-    m = W.shape[0]
-    kl = L.shape[1]
-    top = m - 1 - kl if kl in (2, 3) else 0       # rows written out: r < top, i < m - 2 kl
-    for r in range(top):
-        pr = piv[r]
-        b = out[pr]
-        if pr != r:
-            out[pr] = out[r]
-            out[r] = b
-        out[r + 1] -= L[r, 0] * b
-        out[r + 2] -= L[r, 1] * b
-        if kl == 3:
-            out[r + 3] -= L[r, 2] * b
-    for r in range(top, m):
-        pr = piv[r]
-        if pr != r:
-            out[r], out[pr] = out[pr], out[r]
-        b = out[r]
-        for q in range(r + 1, min(r + kl, m - 1) + 1):
-            out[q] -= L[r, q - r - 1] * b
-    last = max(m - 2 * kl, 0) if kl in (2, 3) else 0
-    for i in range(m - 1, last - 1, -1):
-        acc = out[i]
-        for c in range(i + 1, min(i + 2 * kl, m - 1) + 1):
-            acc -= W[i, c - i + kl] * out[c]
-        out[i] = acc * W[i, kl]
-    if kl == 2:
-        for i in range(last - 1, -1, -1):
-            out[i] = ((((out[i] - W[i, 6] * out[i + 4]) - W[i, 5] * out[i + 3])
-                       - W[i, 4] * out[i + 2]) - W[i, 3] * out[i + 1]) * W[i, 2]
-    elif kl == 3:
-        for i in range(last - 1, -1, -1):
-            out[i] = ((((((out[i] - W[i, 9] * out[i + 6]) - W[i, 8] * out[i + 5])
-                         - W[i, 7] * out[i + 4]) - W[i, 6] * out[i + 3])
-                       - W[i, 5] * out[i + 2]) - W[i, 4] * out[i + 1]) * W[i, 3]
 
 
 @numba.njit(cache=True)
@@ -364,7 +311,7 @@ def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, S
     nb = Sinv.shape[0]
     for r in range(m):
         out[r] = rhs[r]
-    _band_substitute(W, L, piv, out)
+    _band_solve(W, L, piv, out)
     r_b = np.empty(nb)
     r_b[0] = rhs[m]
     r_b[1] = rhs[m + 1] - (C[1, m - 2 * p] * out[m - 2 * p] + C[1, m - p] * out[m - p]
@@ -429,7 +376,7 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, 
     with ``algebraic`` of ``J`` with the differential rows replaced by unit rows (Newton on
     the algebraic unknowns alone); False when it is singular or not finite.  ``AinvB[j]``
     is ``A^{-1}`` times the border column ``j`` (a row per column, so that each is solved by
-    :func:`_band_substitute` in place).
+    :func:`neurogel.axoplasm.linalg._band_solve` in place).
 
     Compiled callers pass ``algebraic`` as ``np.bool_``: a literal ``True`` or ``False``
     would compile this function once for each value."""
@@ -458,7 +405,7 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array, 
         for r in range(m):
             if not (algebraic and mass[r] > 0.0):
                 AinvB[j, r] = -hd * JB[r, j]
-        _band_substitute(Wm, Lm, piv, AinvB[j])
+        _band_solve(Wm, Lm, piv, AinvB[j])
     for i in range(nb):
         unit = algebraic and mass[m + i] > 0.0
         for r in range(m):
@@ -707,20 +654,21 @@ def _step_factor(error: float) -> float:
 
 
 @numba.njit(cache=True)
-def _jacobian_residuals(Jb: Array) -> int:
-    """Residuals a finite-difference :func:`_jacobian` evaluates: one per colour of the band,
-    the three border columns and the unperturbed one (the axoplasm's exact Jacobian
-    evaluates none)."""
-    return Jb.shape[1] + 4
+def _jacobian_residuals(Jb: Array, p: int) -> int:
+    """Residuals :func:`_jacobian` evaluates: none for the axoplasm's exact Jacobian
+    (``p = 2``); for differences one per colour of the band, the three border columns and
+    the unperturbed one."""
+    return 0 if p == 2 else Jb.shape[1] + 4
 
 
 @numba.njit(cache=True)
 def _refresh(z: Array, geo: Array, n: int, p: int, par: Array, jac: tuple, sc: Array,
              cnt: NDArray[np.int64], f: Array, work: Array, zp: Array) -> None:
     Jb, JB, JC, JD = jac
-    if p != 2:                                    # differences: the unperturbed residual
+    residuals = _jacobian_residuals(Jb, p)
+    if residuals:                                 # differences: the unperturbed residual
         _residual(z, geo, n, p, par, f)
-        cnt[C_RHS] += _jacobian_residuals(Jb)
+        cnt[C_RHS] += residuals
     _jacobian(z, f, geo, n, p, par, Jb, JB, JC, JD, work, zp)
     sc[S_THETA] = 0.5
     cnt[C_JACOBIANS] += 1
@@ -934,8 +882,7 @@ class CompiledStepper:
             self.cnt[C_JAC_FRESH] = 1
             self.cnt[C_LU_VALID] = 0
             self.cnt[C_JACOBIANS] += 1
-            if self.per_cell != 2:
-                self.cnt[C_RHS] += _jacobian_residuals(self.jac[0])
+            self.cnt[C_RHS] += _jacobian_residuals(self.jac[0], self.per_cell)
 
     def advance(self, target: float, next_check: float, collapse: float, l_low: float,
                 l_high: float, h_min: float, h_max: float, fixed_step: float | None,

@@ -119,6 +119,8 @@ def rhs_jacobian_kernel(z: NDArray[np.float64], h: NDArray[np.float64],
     V = z[2 * n + 1]
     Q = z[2 * n + 3]
     one_w = 1.0 - w
+    to_peclet = length / one_w                    # as in rhs_kernel
+    flux_scale = one_w / (length * length)
     band[:, :] = 0.0
     cols[:, :] = 0.0
     # matter rows: -(F_right - F_left) / h_i + eps (l - r_i)
@@ -140,11 +142,11 @@ def rhs_jacobian_kernel(z: NDArray[np.float64], h: NDArray[np.float64],
         if i < n - 1:
             mesh_speed = (1.0 - tip_frame) * y[i + 1] + tip_frame
             drift = z[2 * i + 1] - mesh_speed * V
-            scale = dc[i] * length / one_w                   # dPe / d(drift)
+            scale = dc[i] * to_peclet                        # dPe / d(drift)
             pe = drift * scale
             b_plus, b_minus = bernoulli_pair(pe)
             slope = bernoulli_slope(pe)
-            c = one_w / (length * length * dc[i])
+            c = flux_scale / dc[i]
             r_next = z[2 * i + 2]
             flux = c * (b_minus * r - b_plus * r_next)
             d_pe = c * ((slope + 1.0) * r - slope * r_next)
@@ -161,13 +163,13 @@ def rhs_jacobian_kernel(z: NDArray[np.float64], h: NDArray[np.float64],
         cols[row, 0] = dl
         cols[row, 1] = dV
     # momentum rows: (w (dv_right - dv_left) - (1 - w) grad_log) / dual_x - a v_k
+    dv_left = z[1] / (length * h[0])                         # v = 0 at the base
+    log_here = math.log(z[0])
     for k in range(n):
         row = 2 * k + 1
         dual_x = length * dual[k]
         vk = z[2 * k + 1]
-        v_prev = z[2 * k - 1] if k > 0 else 0.0
         left = w / (length * h[k] * dual_x)                  # d(w dv_left / dual_x) / dv_k
-        dv_left = (vk - v_prev) / (length * h[k])
         if k > 0:
             band[row, 0] = left
         band[row, 1] = one_w / (z[2 * k] * dual_x)
@@ -178,12 +180,15 @@ def rhs_jacobian_kernel(z: NDArray[np.float64], h: NDArray[np.float64],
             own -= right
             band[row, 3] = -one_w / (z[2 * k + 2] * dual_x)
             band[row, 4] = right
-            grad_log = math.log(z[2 * k + 2]) - math.log(z[2 * k])
+            log_next = math.log(z[2 * k + 2])
+            grad_log = log_next - log_here
+            log_here = log_next
             # the strain-rate terms scale as 1 / l^2, the density term as 1 / l
             cols[row, 0] = (-2.0 * w * (dv_right - dv_left) + one_w * grad_log) / (
                 dual_x * length)
+            dv_left = dv_right                               # the next cell's left face
         else:
-            grad_log = math.log(length) + Qmu - Q - math.log(z[2 * k])
+            grad_log = math.log(length) + Qmu - Q - log_here
             cols[row, 0] = (-w * (Q - Qc) + 2.0 * w * dv_left + one_w * grad_log
                             - one_w) / (dual_x * length)
             cols[row, 3] = 1.0 / dual_x
