@@ -47,8 +47,14 @@ from .analytic.neurite import NeuriteState, neurite_state_metamodel
 from .parameters import Dimensionless, ParameterError
 from .results import MESSAGES, SolverResult, State, StateLoads, Status, classify, physical_kinds
 
-__all__ = ["EVALUATORS", "ROUTES", "PointResult", "Route", "Threshold", "get_route",
-           "route_names", "static_state"]
+__all__ = ["APPROXIMATIONS", "DEFAULT_ROUTE", "EVALUATORS", "ROUTES", "PointResult", "Route",
+           "Threshold", "get_route", "route_names", "static_state"]
+
+#: The route of every answer unless another is asked for by name: the full model.
+DEFAULT_ROUTE = "full"
+
+#: The routes that approximate the full model (asked for by name only).
+APPROXIMATIONS = ("eps0", "metamodel")
 
 #: The evaluators a route may offer.
 EVALUATORS = ("threshold", "point", "neurite")
