@@ -6,7 +6,8 @@ input, on the other hand, raises :class:`neurogel.parameters.ParameterError` bef
 
 This module owns four rules that every other module imports:
 
-* :func:`classify`, the collapse / static / motile rule from the order of the loads;
+* :func:`classify`, the collapse / static / motile rule from the order of the loads (with
+  :func:`bistable` and :func:`threshold_bounds`, its derived facts);
 * :data:`STATE_CODES`, the one table of integer codes of the states in grids and files;
 * :class:`SolverResult`, the base of every result with a ``status`` and a ``message``
   (``success`` and the conversion of its outputs to physical units);
@@ -30,8 +31,8 @@ if TYPE_CHECKING:
     from .physical import Scales
 
 __all__ = ["State", "Status", "MESSAGES", "STATE_CODES", "STATE_NAMES", "PhysicalView",
-           "SolverResult", "StateLoads", "classify", "physical_kinds", "provenance",
-           "state_of_code"]
+           "SolverResult", "StateLoads", "bistable", "bistable_note", "classify",
+           "physical_kinds", "provenance", "state_of_code", "threshold_bounds"]
 
 
 class State(str, enum.Enum):
@@ -66,12 +67,75 @@ def state_of_code(code: int) -> State:
     return State(STATE_NAMES[int(code)])
 
 
-def classify(Q_mu: float, Q_s: float, Q: float) -> State:
-    """The state under the load ``Q`` from the two stall loads of the axoplasm (Sec. IV.A).
+def threshold_bounds(Q_mu: float, Q_c: float) -> tuple[float, float]:
+    """The interval that holds the stalling load ``Q_s`` at every eps: ``[min, max]`` of
+    ``Q_mu`` and ``Q_c``.
 
-    Collapse for ``Q <= Q_mu``, static for ``Q_mu < Q < Q_s``, motile for ``Q >= Q_s``.  For
-    the axoplasm ``Q`` is the applied tip load; for the whole neurite it is the growth cone's
-    stall load ``Q_gc`` (the cone stalls before the axoplasm moves, Sec. IV.A).
+    Below both loads the cortex contracts (``Q < Q_c``) and the microtubules shrink
+    (``Q < Q_mu``), so even the longest neurite retracts; above both, both networks extend.
+    The wave velocity therefore changes sign between them (at eps -> 0, ``Q_s0`` of Eq.
+    eq_thresh_static is their weighted mean; as eps -> inf, ``Q_s -> Q_mu``).
+
+    Examples
+    --------
+    >>> threshold_bounds(0.05, 0.01)
+    (0.01, 0.05)
+    """
+    return (min(Q_mu, Q_c), max(Q_mu, Q_c))
+
+
+def bistable(Q_mu: float, Q_s: float, Q: float) -> bool:
+    """True where the static state exists but is unstable: ``Q_s < Q < Q_mu``.
+
+    Only when ``Q_s < Q_mu`` (equivalently ``Q_c < Q_mu``): a neurite longer than the static
+    length moves (its wave velocity is positive), a shorter one collapses (its microtubules
+    shrink); see :func:`classify`.
+
+    Examples
+    --------
+    >>> bistable(0.05, 0.0466, 0.049), bistable(0.03, 0.055, 0.04)
+    (True, False)
+    """
+    return Q_s < Q < Q_mu
+
+
+def bistable_note(length: float) -> str:
+    """The sentence every route adds to a motile state that is :func:`bistable`, with the
+    length of its unstable static state (NaN when that solve failed).
+
+    Examples
+    --------
+    >>> bistable_note(0.316)
+    'Bistable: the static state of length 0.316 is unstable; a shorter neurite collapses.'
+    """
+    if math.isfinite(length):
+        return (f"Bistable: the static state of length {length:.6g} is unstable; a shorter "
+                "neurite collapses.")
+    return ("Bistable: an unstable static state separates collapse (short neurites) from "
+            "motion (long ones); its length was not computed.")
+
+
+def classify(Q_mu: float, Q_s: float, Q: float, tol: float = 0.0) -> State:
+    """The state under the load ``Q`` from the two stall loads of the axoplasm, for every
+    ordering of ``Q_mu`` and ``Q_s`` (docs/model/state-rule.md).
+
+    ``Q_mu`` decides the short neurite (as ``l -> 0`` the tip moves at the sign of
+    ``Q - Q_mu``: Eq. simplified_front with ``tanh -> 0``, and the eps -> 0 mass balance of
+    Eq. eq_integ_length), ``Q_s`` the long one (the travelling-wave velocity has the sign of
+    ``Q - Q_s``).  The static branch ``Q(l)`` runs monotonically from ``Q_mu`` (``l -> 0``)
+    to ``Q_s`` (``l -> inf``), so a static state exists exactly for ``Q`` strictly between
+    them.  Hence:
+
+    * ``Q_mu < Q_s`` (``Q_mu < Q_c``): collapse for ``Q <= Q_mu``, static (stable: shorter
+      neurites grow, longer ones shrink) for ``Q_mu < Q < Q_s``, motile for ``Q >= Q_s``;
+    * ``Q_s < Q_mu`` (``Q_c < Q_mu``): collapse for ``Q <= Q_s``, motile for ``Q > Q_s``.
+      For ``Q_s < Q < Q_mu`` the static state is unstable (:func:`bistable`): it separates
+      the neurites that collapse (shorter) from those that move (longer).  The state given
+      is that of the steady states the model keeps, the travelling wave: motile.
+
+    For the whole neurite ``Q`` is the growth cone's stall load ``Q_gc`` (Sec. IV.A).  A
+    load within ``tol`` of ``Q_s`` (the accuracy of a computed ``Q_s``) is ``undecided``:
+    the solvers cannot tell on which side it lies.
 
     Examples
     --------
@@ -79,12 +143,16 @@ def classify(Q_mu: float, Q_s: float, Q: float) -> State:
     'static'
     >>> classify(0.03, 0.055, 0.03).value, classify(0.03, 0.055, 0.055).value
     ('collapse', 'motile')
+    >>> classify(0.05, 0.0466, 0.049).value, classify(0.05, 0.0466, 0.04).value
+    ('motile', 'collapse')
+    >>> classify(0.03, 0.055, 0.055 + 1e-12, tol=1e-9).value
+    'undecided'
     """
-    if Q <= Q_mu:
-        return State.COLLAPSE
-    if Q < Q_s:
-        return State.STATIC
-    return State.MOTILE
+    if tol > 0.0 and abs(Q - Q_s) <= tol:
+        return State.UNDECIDED
+    if Q > Q_mu:
+        return State.STATIC if Q < Q_s else State.MOTILE
+    return State.MOTILE if Q > Q_s else State.COLLAPSE
 
 
 class Status(enum.IntEnum):

@@ -45,7 +45,17 @@ from typing import Any
 from .analytic import metamodel
 from .analytic.neurite import NeuriteState, neurite_state_metamodel
 from .parameters import Dimensionless, ParameterError
-from .results import MESSAGES, SolverResult, State, StateLoads, Status, classify, physical_kinds
+from .results import (
+    MESSAGES,
+    SolverResult,
+    State,
+    StateLoads,
+    Status,
+    bistable,
+    bistable_note,
+    classify,
+    physical_kinds,
+)
 
 __all__ = ["APPROXIMATIONS", "DEFAULT_ROUTE", "EVALUATORS", "ROUTES", "PointResult", "Route",
            "Threshold", "get_route", "route_names", "static_state"]
@@ -93,6 +103,9 @@ class Route:
     threshold: Callable[..., Threshold] | None = None
     point: Callable[..., PointResult] | None = None
     neurite: Callable[[Dimensionless], NeuriteState] | None = None
+    #: The static state at ``p.Q`` wherever it exists, stable or not: ``(length, status,
+    #: message)``; :func:`static_state` uses it where the state is :func:`bistable`.
+    static: Callable[[Dimensionless], tuple[float, Status, str]] | None = None
     #: A factory of the state that carries the solutions of one row (one
     #: ``(w, a, eps, Qc, Qmu)``) from point to point; the point evaluator then takes it as
     #: ``row=`` at every point of that row (continuation in ``Q``: a nearer start, the same
@@ -128,10 +141,10 @@ def eps0_point(p: Dimensionless, th: Threshold) -> PointResult:
 
     The limit has no travelling wave, so a motile point has ``velocity = NaN``.
     """
+    from .analytic import static_eps0  # numpy: loaded by this route only
+
     state = classify(p.Qmu, th.Q_s, p.Q)
     if state is State.STATIC:
-        from .analytic import static_eps0  # numpy: loaded by this route only
-
         r = static_eps0.static_length(p)
         if not r.success:
             return _failed(p, th, r.status, r.message)
@@ -139,8 +152,17 @@ def eps0_point(p: Dimensionless, th: Threshold) -> PointResult:
     if state is State.COLLAPSE:
         return PointResult(state, 0.0, math.nan, p.Qmu, th.Q_s, p.Q_gc, Status.SUCCESS,
                            MESSAGES[Status.SUCCESS])
+    note = f" {bistable_note(eps0_static(p)[0])}" if bistable(p.Qmu, th.Q_s, p.Q) else ""
     return PointResult(state, math.inf, math.nan, p.Qmu, th.Q_s, p.Q_gc, Status.SUCCESS,
-                       "motile; the eps -> 0 limit has no travelling wave, so no velocity")
+                       "motile; the eps -> 0 limit has no travelling wave, so no velocity" + note)
+
+
+def eps0_static(p: Dimensionless) -> tuple[float, Status, str]:
+    """The root of Eq. eq_integ_length, for ``Q`` between ``Qmu`` and ``Qs0``."""
+    from .analytic import static_eps0  # numpy: loaded by this route only
+
+    r = static_eps0.static_length(p)
+    return r.length, r.status, r.message
 
 
 # ----------------------------------------------------------------------------- metamodel
@@ -153,14 +175,22 @@ def metamodel_point(p: Dimensionless, th: Threshold) -> PointResult:
     """State, static length (Eq. finite_length) and velocity (Eq.
     velocity_neurite_simplified) of the meta-model."""
     state = classify(p.Qmu, th.Q_s, p.Q)
+    message = MESSAGES[Status.SUCCESS]
     if state is State.STATIC:
         length, velocity = metamodel.static_length(p), 0.0
     elif state is State.MOTILE:
         length, velocity = math.inf, metamodel.motile_velocity(p)
+        if bistable(p.Qmu, th.Q_s, p.Q):
+            message = f"{message} {bistable_note(metamodel_static(p)[0])}"
     else:
         length, velocity = 0.0, math.nan
     return PointResult(state, length, velocity, p.Qmu, th.Q_s, p.Q_gc, Status.SUCCESS,
-                       MESSAGES[Status.SUCCESS])
+                       message)
+
+
+def metamodel_static(p: Dimensionless) -> tuple[float, Status, str]:
+    """Eq. finite_length, for ``Q`` between ``Qmu`` and ``Q_s``."""
+    return metamodel.static_length(p), Status.SUCCESS, "Closed form (Eq. finite_length)."
 
 
 # ------------------------------------------------------------------------ full / simulation
@@ -197,12 +227,12 @@ def full_point(p: Dimensionless, th: Threshold, row: Any = None) -> PointResult:
     without it the point is solved alone (:func:`~neurogel.axoplasm.steady.classify_steady`).
     Both give the same state, and the same length or velocity to the solver tolerance.
     """
-    from .axoplasm.steady import classify_steady
+    from .axoplasm.steady import classify_steady, steady_rule, with_bistable_note
 
     if not th.status.success:
         return _failed(p, th, th.status, f"stalling threshold failed: {th.message}")
-    if row is not None:
-        return _from_solver(p, th, row.classify(p, th.Q_s))
+    if row is not None and steady_rule(p, th.Q_s) is not State.UNDECIDED:
+        return _from_solver(p, th, with_bistable_note(row.classify(p, th.Q_s), p))
     return _from_solver(p, th, classify_steady(p, Q_s=th.Q_s))
 
 
@@ -212,6 +242,14 @@ def full_row() -> Any:
     from .sweep.continuation import RowContinuation
 
     return RowContinuation()
+
+
+def full_static(p: Dimensionless) -> tuple[float, Status, str]:
+    """The static state of the steady solver (:func:`~neurogel.axoplasm.steady.solve_static`)."""
+    from .axoplasm.steady import solve_static
+
+    s = solve_static(p)
+    return s.length, s.status, s.message
 
 
 def simulation_point(p: Dimensionless, th: Threshold) -> PointResult:
@@ -250,13 +288,17 @@ def motors_threshold(p: Dimensionless, guess: float | None = None) -> Threshold:
 
 
 ROUTES: dict[str, Route] = {
-    "eps0": Route("eps0", "eps -> 0 static states (closed form)", eps0_threshold, eps0_point),
+    "eps0": Route("eps0", "eps -> 0 static states (closed form)", eps0_threshold, eps0_point,
+                  static=eps0_static),
     "metamodel": Route("metamodel", "meta-model of Sec. II.H (closed form)",
-                       metamodel_threshold, metamodel_point, neurite_state_metamodel),
+                       metamodel_threshold, metamodel_point, neurite_state_metamodel,
+                       static=metamodel_static),
     "full": Route("full", "direct steady-state solvers of the full model",
-                  full_threshold, full_point, full_neurite, continuation=full_row),
+                  full_threshold, full_point, full_neurite, static=full_static,
+                  continuation=full_row),
     "simulation": Route("simulation", "time-dependent solver, long-time limit",
-                        full_threshold, simulation_point, simulation_neurite),
+                        full_threshold, simulation_point, simulation_neurite,
+                        static=full_static),
     "motors": Route("motors", "three-field model with motor dynamics (travelling waves)",
                     motors_threshold),
 }
@@ -302,7 +344,9 @@ def static_state(p: Dimensionless, name: str) -> PointResult:
 
     Where the route finds the axoplasm collapsed or motile there is no static length: the
     result keeps that state with a NaN length and the status ``NO_SOLUTION``, its message
-    saying why.
+    saying why.  Where the static state exists but is unstable (:func:`bistable`: motile
+    for long neurites, collapse for short ones) the result keeps the state ``motile`` and
+    gives that static state's length, the length that separates the two.
 
     Examples
     --------
@@ -316,6 +360,10 @@ def static_state(p: Dimensionless, name: str) -> PointResult:
     r = route.point(p, route.threshold(p))  # type: ignore[misc]
     if r.state in (State.STATIC, State.FAILED):
         return r
+    if route.static is not None and bistable(r.Q_mu, r.Q_s, p.Q):
+        length, status, message = route.static(p)
+        return replace(r, length=length, status=status,
+                       message=f"{message} {bistable_note(length)}")
     why = (f"{MESSAGES[Status.NO_SOLUTION]} A static state needs Qmu < Q < Q_s = {r.Q_s:.6g} "
            f"({name} route); got Q = {p.Q:.6g}, where the axoplasm is {r.state}.")
     return replace(r, length=math.nan, status=Status.NO_SOLUTION, message=why)

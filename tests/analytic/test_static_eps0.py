@@ -94,7 +94,7 @@ def test_threshold_is_where_the_length_diverges():
 def test_no_static_state_outside_range_reports_status(Q):
     r = static_eps0.static_length(Dimensionless(Q=Q))
     assert not r.success and r.status is Status.NO_SOLUTION and math.isnan(r.length)
-    assert "Qmu < Q < Qs0" in r.message
+    assert "strictly between Qmu = 0.03 and Qs0 = 0.0547706" in r.message
 
 
 def test_shift_invariance():

@@ -13,6 +13,7 @@ import pytest
 import neurogel.axoplasm
 from neurogel.analytic import growth_cone, metamodel
 from neurogel.analytic.neurite import NeuriteState, neurite_state_metamodel
+from neurogel.axoplasm.steady import steady_rule
 from neurogel.neurite.whole import neurite_state, phase_grid, solve_neurite_full
 from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT, Dimensionless, ParameterError
 from neurogel.results import STATE_CODES, State, Status, classify
@@ -53,7 +54,8 @@ def stand_in(curvature: float = 0.0, wave_status: Status = Status.SUCCESS,
                                message="static says hi")
 
     return SimpleNamespace(stalling_threshold=lambda p: _ok(Q_s=metamodel.threshold(p)),
-                           solve_static=static, solve_travelling_wave=wave)
+                           solve_static=static, solve_travelling_wave=wave,
+                           steady_rule=steady_rule)
 
 
 @pytest.fixture

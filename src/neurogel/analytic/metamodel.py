@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, State, Status, classify
+from ..results import MESSAGES, SolverResult, State, Status, bistable, classify
 
 if TYPE_CHECKING:  # numpy is loaded by integrate_front only: the closed forms need none
     import numpy as np
@@ -85,13 +85,17 @@ def threshold(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float
 def static_length(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:
     """Eq. finite_length: ``arctanh((Q - Qmu)/(f_eff (Qc - Q))) / sqrt(zeta_eff)``.
 
-    Returns 0 for a collapse and ``inf`` for a motile axoplasm (the rule
+    The static state exists for ``Q`` strictly between ``Qmu`` and ``Q_s``: stable when
+    ``Qmu < Q_s``, unstable when ``Q_s < Qmu`` (both factors of the argument change sign;
+    the length then separates collapse from motion, :func:`neurogel.results.bistable`).
+    Elsewhere returns 0 for a collapse and ``inf`` for a motile axoplasm (the rule
     :func:`neurogel.results.classify` with this model's ``Q_s``).
     """
-    state = classify(p.Qmu, threshold(p, n, m), p.Q)
+    Q_s = threshold(p, n, m)
+    state = classify(p.Qmu, Q_s, p.Q)
     if state is State.COLLAPSE:
         return 0.0
-    if state is State.MOTILE:
+    if state is State.MOTILE and not bistable(p.Qmu, Q_s, p.Q):
         return math.inf
     arg = (p.Q - p.Qmu) / (f_eff(p, n, m) * (p.Qc - p.Q))
     return math.atanh(arg) / math.sqrt(zeta_eff(p.a, n))

@@ -4,11 +4,13 @@ The tip load ``Q`` is common to the axoplasm and the growth cone.  With the axop
 stall loads ``Q_mu`` and ``Q_s`` and the growth cone's ``Q_gc``
 (:func:`neurogel.results.classify` at the load ``Q_gc``):
 
-* ``Q_gc <= Q_mu``: collapse;
+* ``Q_gc`` below both ``Q_mu`` and ``Q_s``: collapse;
 * ``Q_mu < Q_gc < Q_s``: static, the cone is stalled so ``Q = Q_gc`` and the length is the
   axoplasm's static length at that load (Eq. finite_length_axon);
-* ``Q_gc >= Q_s``: motile, ``V_gc(Q) = V_n(Q)``.  With ``V_gc = (Q_gc - Q)/(2 sqrt(a) T)``,
-  ``T = tanh(L/(2 l_c))``, and the linear law ``V_n = K (Q - Q_s)`` this gives
+* ``Q_gc >= Q_s`` (and ``Q_gc > Q_mu``), or ``Q_s < Q_gc < Q_mu`` where the static state is
+  unstable (:func:`neurogel.results.bistable`): motile, ``V_gc(Q) = V_n(Q)``.  With
+  ``V_gc = (Q_gc - Q)/(2 sqrt(a) T)``, ``T = tanh(L/(2 l_c))``, and the linear law
+  ``V_n = K (Q - Q_s)`` this gives
 
       V = (Q_gc - Q_s) / (2 sqrt(a) T + 1/K),   K = (1 - w)(1 + f_eff)/sqrt(eta_eff),
 
@@ -22,7 +24,7 @@ import math
 from dataclasses import asdict, dataclass
 
 from ..parameters import Dimensionless
-from ..results import State, StateLoads, classify, physical_kinds
+from ..results import State, StateLoads, bistable, bistable_note, classify, physical_kinds
 from . import growth_cone, metamodel
 
 __all__ = ["NeuriteState", "coupled_velocity", "neurite_state_metamodel"]
@@ -88,4 +90,6 @@ def neurite_state_metamodel(
         length = metamodel.static_length(p.replace(Q=Q_gc), n, m)
         return NeuriteState(state, length, 0.0, Q_mu, Q_s, Q_gc, Q_gc, "metamodel")
     V, Q_tip = coupled_velocity(p, Q_s, metamodel.axoplasm_slope(p, n, m))
-    return NeuriteState(state, math.inf, V, Q_mu, Q_s, Q_gc, Q_tip, "metamodel")
+    note = bistable_note(metamodel.static_length(p.replace(Q=Q_gc), n, m)) \
+        if bistable(Q_mu, Q_s, Q_gc) else ""
+    return NeuriteState(state, math.inf, V, Q_mu, Q_s, Q_gc, Q_tip, "metamodel", note)

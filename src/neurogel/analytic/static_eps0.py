@@ -158,7 +158,11 @@ def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:
     """Solve Eq. eq_integ_length for the static length at load ``p.Q``.
 
     The root is bracketed on a logarithmic scale of ``l`` and polished by Brent's method
-    (:func:`.roots.brent`); it exists for ``Qmu < Q < Qs0`` and nowhere else.
+    (:func:`.roots.brent`); it exists for ``Q`` strictly between ``Qmu`` and ``Qs0`` and
+    nowhere else: stable for ``Qmu < Q < Qs0``, unstable (the length that separates collapse
+    from motion, :func:`neurogel.results.bistable`) for ``Qs0 < Q < Qmu``.  The mean density
+    tends to ``exp(Qmu - Q)`` as ``l -> 0`` and to ``exp(Qmu - Q + f0 (Qc - Q))`` as
+    ``l -> inf``; the residual changes sign between the two in either ordering.
 
     Examples
     --------
@@ -167,15 +171,16 @@ def static_length(p: Dimensionless, rtol: float = 1e-12) -> StaticLength:
     (True, 0.435267)
     """
     qs0 = threshold(p)
-    if not p.Qmu < p.Q < qs0:
-        msg = (f"{MESSAGES[Status.NO_SOLUTION]} A static state at eps -> 0 needs "
-               f"Qmu < Q < Qs0 = {qs0:.6g}; got Q = {p.Q:.6g}.")
+    if not min(p.Qmu, qs0) < p.Q < max(p.Qmu, qs0):
+        msg = (f"{MESSAGES[Status.NO_SOLUTION]} A static state at eps -> 0 needs Q strictly "
+               f"between Qmu = {p.Qmu:.6g} and Qs0 = {qs0:.6g}; got Q = {p.Q:.6g}.")
         return StaticLength(math.nan, Status.NO_SOLUTION, msg, math.nan, qs0)
+    sign = 1.0 if p.Q > p.Qmu else -1.0  # the residual rises with l when Q > Qmu, else falls
     lam = decay_length(p.w, p.a)
     log_lo, log_hi = math.log(0.25 * lam), math.log(lam)
 
     def residual(s: float) -> float:
-        return mass_residual(math.exp(s), p)
+        return sign * mass_residual(math.exp(s), p)
 
     f_lo = residual(log_lo)
     while f_lo > 0.0 and log_lo > -690.0:             # down to l ~ 1e-300

@@ -191,8 +191,9 @@ class StateMonitor:
 
     @cached_property
     def static_possible(self) -> bool:
-        """False on the collapse side of ``Q_mu`` (``rest_load <= Q_mu``), where no static
-        state of positive length exists."""
+        """False on the collapse side of ``Q_mu`` (``rest_load <= Q_mu``), where no stable
+        static state exists (an unstable one may, :func:`neurogel.results.bistable`: a run
+        leaves it)."""
         load = self.rest_load
         return math.isnan(load) or classify(self.params.Qmu, math.inf, load) is not \
             State.COLLAPSE

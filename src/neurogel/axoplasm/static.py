@@ -23,7 +23,15 @@ from scipy import optimize
 
 from ..analytic import static_eps0
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, State, Status, classify, physical_kinds, provenance
+from ..results import (
+    MESSAGES,
+    SolverResult,
+    Status,
+    classify,
+    physical_kinds,
+    provenance,
+    threshold_bounds,
+)
 from .collocation import (
     NewtonResult,
     Resolution,
@@ -221,12 +229,16 @@ def solve_static(p: Dimensionless, length_guess: float | None = None,
     res = Resolution.from_options(**opts)
     if length_guess is not None and not (math.isfinite(length_guess) and length_guess > 0):
         raise ValueError(f"length_guess must be finite and > 0, got {length_guess!r}")
-    if classify(p.Qmu, math.inf, p.Q) is State.COLLAPSE:
+    lo, hi = threshold_bounds(p.Qmu, p.Qc)
+    if not lo < p.Q < hi:  # Q_s lies in [lo, hi]: no static state outside (Qmu, Q_s)
         return _empty(p, Status.NO_SOLUTION, f"{MESSAGES[Status.NO_SOLUTION]} A static state "
-                      f"needs Q > Qmu = {p.Qmu:.6g}; got Q = {p.Q:.6g} (collapse).")
+                      f"needs Q strictly between Qmu = {p.Qmu:.6g} and Q_s, which lies between "
+                      f"Qmu and Qc = {p.Qc:.6g}; got Q = {p.Q:.6g} "
+                      f"({'collapse' if p.Q <= lo else 'motile'}).")
     l0 = length_guess
-    if l0 is None and p.Q < static_eps0.threshold(p):
-        l0 = static_eps0.static_length(p, rtol=1e-4).length  # a first iterate only
+    if l0 is None:
+        eps0 = static_eps0.static_length(p, rtol=1e-4)  # a first iterate only
+        l0 = eps0.length if eps0.success else None
     longest = res.n_widths / far_field_decay_rate(p, 0.0)
     if l0 is not None and l0 < longest:
         system = SteadySystem(p, _mesh(p, l0, res.n), Unknown.LENGTH)
@@ -241,21 +253,24 @@ def _solve_by_branch(p: Dimensionless, res: Resolution, l0: float | None) -> Sta
     thr = stalling_threshold(p, n=res.n, n_widths=res.n_widths, tol=res.tol)
     if not thr.success:
         return _empty(p, thr.status, thr.message)
-    if classify(p.Qmu, thr.Q_s, p.Q) is State.MOTILE:
+    if not min(p.Qmu, thr.Q_s) < p.Q < max(p.Qmu, thr.Q_s):
+        state_here = classify(p.Qmu, thr.Q_s, p.Q)
         return _empty(p, Status.NO_SOLUTION, f"{MESSAGES[Status.NO_SOLUTION]} A static state "
-                      f"needs Q < Q_s = {thr.Q_s:.8g}; got Q = {p.Q:.6g} (motile).")
+                      f"needs Q strictly between Qmu = {p.Qmu:.6g} and Q_s = {thr.Q_s:.8g}; "
+                      f"got Q = {p.Q:.6g} ({state_here}).")
     state: dict[str, tuple[SteadySystem, NewtonResult]] = {}
-    log_target = math.log(thr.Q_s - p.Q)
+    log_target = math.log(abs(thr.Q_s - p.Q))
 
     def gap(length: float) -> float:
-        """``log(Q_s - Q(l)) - log(Q_s - Q)``: decreasing, and linear in ``l`` for long ``l``."""
+        """``log|Q_s - Q(l)| - log|Q_s - Q|``: decreasing (the branch runs monotonically from
+        ``Qmu`` to ``Q_s``, on either side of it), and linear in ``l`` for long ``l``."""
         previous = state.get("last")
         system, r = _branch_solve(p, length, res,
                                   (previous[0], previous[1].z) if previous else None)
         if not r.status.success:
             raise _BranchFailure(r)
         state["last"] = (system, r)
-        return math.log(max(thr.Q_s - p.Qmu - float(r.z[-1]), 1e-300)) - log_target
+        return math.log(max(abs(thr.Q_s - p.Qmu - float(r.z[-1])), 1e-300)) - log_target
 
     shortest, longest = 1e-6 * tip_scale(p, 0.0), thr.domain_length
     k = far_field_decay_rate(p, 0.0)

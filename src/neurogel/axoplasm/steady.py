@@ -16,21 +16,33 @@ in :mod:`neurogel.axoplasm.static` and :mod:`neurogel.axoplasm.waves`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, State, Status, classify, physical_kinds, provenance
+from ..results import (
+    MESSAGES,
+    SolverResult,
+    State,
+    Status,
+    bistable,
+    bistable_note,
+    classify,
+    physical_kinds,
+    provenance,
+    threshold_bounds,
+)
+from .collocation import Resolution
 from .static import StaticSolution, solve_static, static_branch
 from .waves import ThresholdResult, WaveSolution, solve_travelling_wave, stalling_threshold
 
 __all__ = [
     "StaticSolution", "solve_static", "static_branch", "ThresholdResult",
     "stalling_threshold", "WaveSolution", "solve_travelling_wave", "SteadyClassification",
-    "classify_steady", "velocity_force",
+    "classify_steady", "steady_rule", "velocity_force",
 ]
 
 
@@ -41,10 +53,11 @@ class SteadyClassification(SolverResult):
     Attributes
     ----------
     state : State
-        ``collapse`` (``Q <= Qmu``), ``static`` (``Qmu < Q < Q_s``), ``motile`` (``Q >= Q_s``)
-        or ``failed``.
+        By :func:`neurogel.results.classify` for either ordering of ``Qmu`` and ``Q_s``:
+        ``collapse``, ``static``, ``motile``, ``undecided`` (``Q`` within the solver's
+        accuracy of ``Q_s``) or ``failed``.
     length : float
-        Static length; ``inf`` when motile, 0 on collapse, NaN when failed.
+        Static length; ``inf`` when motile, 0 on collapse, NaN when failed or undecided.
     velocity : float
         Travelling-wave velocity when motile, 0 otherwise.
     Q_s : float
@@ -61,6 +74,30 @@ class SteadyClassification(SolverResult):
     Q_s: float
     status: Status
     message: str
+
+
+def steady_rule(p: Dimensionless, Q_s: float, res: Resolution | None = None) -> State:
+    """The state rule :func:`neurogel.results.classify` at the load ``p.Q`` with a threshold
+    ``Q_s`` from these solvers: a load within their accuracy of ``Q_s`` (the Newton
+    tolerance ``res.tol``, relative to ``max(1, |Q_s|)``) is ``undecided``.
+
+    Examples
+    --------
+    >>> steady_rule(Dimensionless(Q=0.05), 0.05 + 1e-12).value
+    'undecided'
+    """
+    tol = (res or Resolution()).tol * max(1.0, abs(Q_s))
+    return classify(p.Qmu, Q_s, p.Q, tol)
+
+
+def with_bistable_note(c: SteadyClassification, p: Dimensionless, **opts: object
+                       ) -> SteadyClassification:
+    """``c`` with :func:`neurogel.results.bistable_note` added to its message where the
+    motile state at ``p.Q`` is bistable (the unstable static state solved for its length)."""
+    if c.state is not State.MOTILE or not bistable(p.Qmu, c.Q_s, p.Q):
+        return c
+    note = bistable_note(solve_static(p, **opts).length)
+    return replace(c, message=f"{c.message} {note}")
 
 
 def classify_steady(p: Dimensionless, Q_s: float | None = None,
@@ -83,9 +120,13 @@ def classify_steady(p: Dimensionless, Q_s: float | None = None,
 
     Notes
     -----
-    Below ``Qmu`` no static state exists and the wave velocity is negative: the neurite
-    shrinks (collapse).  Between the thresholds the static state is solved; above ``Q_s``
-    the travelling wave.  No static solve is attempted outside ``(Qmu, Q_s)``.
+    Below both ``Qmu`` and ``Qc`` (so below ``Q_s``, :func:`neurogel.results.threshold_bounds`)
+    the neurite shrinks at every length: collapse, without a threshold solve.  Otherwise the
+    rule :func:`neurogel.results.classify` decides from ``Q_s``: the static state is solved
+    for ``Qmu < Q < Q_s``, the travelling wave where the state is motile.  Where the static
+    state is unstable (``Q_s < Q < Qmu``, :func:`neurogel.results.bistable`) the state is
+    motile and the message gives the length below which a neurite collapses instead.  A
+    load within the Newton tolerance of ``Q_s`` is ``undecided``.
 
     Examples
     --------
@@ -95,28 +136,37 @@ def classify_steady(p: Dimensionless, Q_s: float | None = None,
     """
     if Q_s is not None and not math.isfinite(Q_s):
         raise ValueError(f"Q_s must be finite when given, got {Q_s!r}")
-    # the rule (neurogel.results.classify) decides a collapse whatever Q_s: no threshold solve
-    if Q_s is None and classify(p.Qmu, math.inf, p.Q) is not State.COLLAPSE:
+    lowest = threshold_bounds(p.Qmu, p.Qc)[0]
+    if Q_s is None and p.Q <= lowest:  # below Q_s whatever eps: collapse, no threshold solve
+        return SteadyClassification(State.COLLAPSE, 0.0, 0.0, math.nan, Status.SUCCESS,
+                                    "Q <= min(Qmu, Qc) <= Q_s: the neurite shrinks at every "
+                                    "length, collapse.")
+    if Q_s is None:
         thr = stalling_threshold(p, **opts)
         if not thr.success:
             return SteadyClassification(State.FAILED, math.nan, math.nan, math.nan, thr.status,
                                         thr.message)
         Q_s = thr.Q_s
-    state = classify(p.Qmu, math.inf if Q_s is None else Q_s, p.Q)
+    state = steady_rule(p, Q_s, Resolution.from_options(**opts))
+    if state is State.UNDECIDED:
+        return SteadyClassification(State.UNDECIDED, math.nan, math.nan, Q_s, Status.SUCCESS,
+                                    f"Q = {p.Q:.10g} is within the threshold solver's "
+                                    f"accuracy of Q_s = {Q_s:.10g}: near-threshold, the side "
+                                    "is not decided.")
     if state is State.COLLAPSE:
-        return SteadyClassification(State.COLLAPSE, 0.0, 0.0, math.nan if Q_s is None else Q_s,
-                                    Status.SUCCESS, "Q <= Qmu: no static state, collapse.")
+        return SteadyClassification(State.COLLAPSE, 0.0, 0.0, Q_s, Status.SUCCESS,
+                                    "Q below Qmu and Q_s: no static state, collapse.")
     if state is State.STATIC:
         s = solve_static(p, **opts)
         if s.success:
             return SteadyClassification(State.STATIC, s.length, 0.0, Q_s, s.status, s.message)
         return SteadyClassification(State.FAILED, math.nan, math.nan, Q_s, s.status, s.message)
     wave = solve_travelling_wave(p, V_guess=V_guess, **opts)
-    if wave.success:
-        return SteadyClassification(State.MOTILE, math.inf, wave.velocity, Q_s, wave.status,
+    if not wave.success:
+        return SteadyClassification(State.FAILED, math.nan, math.nan, Q_s, wave.status,
                                     wave.message)
-    return SteadyClassification(State.FAILED, math.nan, math.nan, Q_s, wave.status,
-                                wave.message)
+    return with_bistable_note(SteadyClassification(State.MOTILE, math.inf, wave.velocity, Q_s,
+                                                   wave.status, wave.message), p, **opts)
 
 
 def velocity_force(p: Dimensionless, Q_values: ArrayLike, **opts: object) -> xr.Dataset:

@@ -579,11 +579,17 @@ def default_length(p: Dimensionless) -> float:
 
 
 def default_start(p: Dimensionless) -> tuple[float, Callable[[Array], Array] | None]:
-    """``(l0, rho0)`` for a classification run: the eps -> 0 static state when it exists
-    (``Qmu < Q < Qs0``, Eq. eq_integ_length), else ``rho = 1`` on :func:`default_length`."""
+    """``(l0, rho0)`` for a classification run: the eps -> 0 static state when it exists and
+    is stable (``Qmu < Q < Qs0``, Eq. eq_integ_length), else ``rho = 1`` on
+    :func:`default_length`.  Where that static state is unstable (``Qs0 < Q < Qmu``,
+    :func:`neurogel.results.bistable`) it separates collapse from motion: the run starts at
+    four times its length, at least, so that it decides the long neurite's state, the one
+    :func:`neurogel.results.classify` gives."""
     s0 = static_eps0.static_length(p)
-    if s0.success:
+    if s0.success and p.Q > p.Qmu:
         return s0.length, lambda x: static_eps0.density(x, s0.length, p)
+    if s0.success:
+        return max(default_length(p), 4.0 * s0.length), None
     return default_length(p), None
 
 

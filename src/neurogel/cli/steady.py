@@ -9,7 +9,7 @@ import typer
 
 from ..limits import check_memory, collocation_bytes
 from ..physical import PhysicalParameters, Scales
-from ..results import State, classify
+from ..results import State, bistable, bistable_note, classify
 from .app import app
 from .exits import finish
 from .options import (
@@ -50,7 +50,7 @@ def velocity(
     as_json: JsonOpt = False,
 ) -> None:
     """Travelling-wave (motile) velocity of the axoplasm at the load --Q, full model."""
-    from ..axoplasm.steady import solve_travelling_wave, stalling_threshold
+    from ..axoplasm.steady import solve_static, solve_travelling_wave, stalling_threshold
 
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     check_memory(collocation_bytes(n), f"--n {n}")
@@ -60,10 +60,13 @@ def velocity(
     failed = wave if not wave.success else thr
     velocity = (wave.velocity if state is State.MOTILE else 0.0) if state is not State.FAILED \
         else math.nan
+    message = failed.message
+    if state is State.MOTILE and bistable(p.Qmu, thr.Q_s, p.Q):
+        message = f"{message} {bistable_note(solve_static(p, n=n).length)}"
     out: dict[str, Any] = {
         "method": "full", "Q": p.Q, "Q_mu": p.Qmu, "Q_s": thr.Q_s if thr.success else math.nan,
         "state": state.value, "wave_velocity": wave.velocity if wave.success else math.nan,
-        "velocity": velocity, "status": int(failed.status), "message": failed.message,
+        "velocity": velocity, "status": int(failed.status), "message": message,
         "velocity_um_per_h": _scales(p, phys).value("velocity", velocity),
     }
     emit(out, as_json, "travelling-wave velocity")

@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -37,7 +37,16 @@ from ..analytic import growth_cone, metamodel
 from ..analytic.neurite import NeuriteState, coupled_velocity
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, classify, provenance
+from ..results import (
+    MESSAGES,
+    STATE_CODES,
+    SolverResult,
+    State,
+    Status,
+    bistable,
+    bistable_note,
+    provenance,
+)
 from ..routes import get_route
 from ..sweep import grid as sweep_grid
 
@@ -169,8 +178,14 @@ def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None,
             status = Status(int(thr.status)) if int(thr.status) < 0 else Status.NON_FINITE
             return _failed(p, Q_s, status, f"stalling threshold: {thr.message}")
     Q_mu, Q_gc = p.Qmu, p.Q_gc
-    state = classify(Q_mu, Q_s, Q_gc)
+    state = steady.steady_rule(p.replace(Q=Q_gc), Q_s)
     ok = MESSAGES[Status.SUCCESS]
+    if state is State.UNDECIDED:
+        nan = math.nan
+        why = (f"Q_gc = {Q_gc:.10g} is within the threshold solver's accuracy of Q_s = "
+               f"{Q_s:.10g}: near-threshold, the state is not decided.")
+        return FullNeuriteResult(NeuriteState(state, nan, nan, Q_mu, Q_s, Q_gc, nan, "full",
+                                              why), Status.SUCCESS, why)
     if state is State.COLLAPSE:
         return FullNeuriteResult(
             NeuriteState(state, 0.0, 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"), Status.SUCCESS, ok)
@@ -182,7 +197,11 @@ def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None,
         return FullNeuriteResult(
             NeuriteState(state, float(r.length), 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"),
             Status.SUCCESS, ok)
-    return _motile(p, Q_s, xtol, row, Q_guess)
+    result = _motile(p, Q_s, xtol, row, Q_guess)
+    if result.success and bistable(Q_mu, Q_s, Q_gc):
+        note = bistable_note(steady.solve_static(p.replace(Q=Q_gc)).length)
+        result = replace(result, state=replace(result.state, message=note))
+    return result
 
 
 class _WaveFailure(Exception):

@@ -213,7 +213,7 @@ class RowContinuation:
 
         ``at`` is the point's coordinate along the row when the row is not one of loads
         (default ``p.Q``)."""
-        state = classify(p.Qmu, Q_s, p.Q)
+        state = classify(p.Qmu, Q_s, p.Q)  # the solves; the answer's rule is steady_rule's
         s = p.Q if at is None else at
         if state is State.STATIC:
             return self._static_point(p, Q_s, s)
