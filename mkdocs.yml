@@ -46,6 +46,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - The model in brief: model.md
+  - The state rule for every ordering of the loads: state-rule.md
   - "The whole neurite: routes, drugs, towing": whole-neurite.md
   - How-to guides:
       - Simulate a neurite: howto/simulate.md
