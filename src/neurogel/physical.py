@@ -22,7 +22,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from .parameters import Dimensionless, ParameterError, _read_mapping, _write_mapping, check_names
-from .table_i import TABLE_I, TableEntry, dimensionless_groups
+from .table_i import (
+    TABLE_I,
+    TableEntry,
+    dimensionless_groups,
+    si_from_groups,
+    table_i_typical,
+)
 from .units import from_si
 
 if TYPE_CHECKING:
@@ -260,7 +266,9 @@ def si_from_dimensionless(groups: Dimensionless,
                           base: dict[str, float] | None = None) -> dict[str, float]:
     """SI magnitudes of :meth:`PhysicalParameters.from_dimensionless` (no pint).
 
-    ``base`` holds the SI magnitudes of eta, E, zeta_mu and diameter (Table I's by default).
+    :func:`neurogel.table_i.si_from_groups` with ``base`` holding the SI magnitudes of eta,
+    E, zeta_mu and diameter (Table I's by default).  A physical set has a finite growth-cone
+    length: the limit ``gc_length_ratio = inf`` (``L >> 2 l_c``) keeps the base's ``L``.
 
     Examples
     --------
@@ -268,17 +276,11 @@ def si_from_dimensionless(groups: Dimensionless,
     >>> round(v["zeta_c"] / v["zeta_mu"], 12), v["E_tau"]
     (0.1, 1000000.0)
     """
-    b = base or {k: e.typical for k, e in TABLE_I.items()}
-    eta, E, zeta_mu = b["eta"], b["E"], b["zeta_mu"]
-    zeta_c = groups.a * zeta_mu
-    velocity = E / math.sqrt(eta * zeta_mu)
-    L = (2 * groups.gc_length_ratio * math.sqrt(eta / zeta_c)
-         if math.isfinite(groups.gc_length_ratio) else b["L"])
-    return {
-        "eta": eta, "E": E, "E_tau": eta / groups.eps, "zeta_c": zeta_c, "zeta_mu": zeta_mu,
-        "chi_cbar": groups.Qc * E, "v_p": groups.vp * velocity, "L": L, "w": groups.w,
-        "Q": groups.Q * E, "sigma_mu": groups.Qmu * E, "diameter": b["diameter"],
-    }
+    b = base or table_i_typical()
+    si = si_from_groups(groups.to_dict(), b)
+    if not math.isfinite(si["L"]):
+        si["L"] = b["L"]
+    return si
 
 
 @dataclass(frozen=True)

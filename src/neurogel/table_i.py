@@ -11,6 +11,10 @@ Table I arithmetic gives ``vp = v_p sqrt(eta zeta_mu) / E = 0.149`` and a finite
 (``tanh -> 1``).  That rounded point is kept, under its own name, as
 :data:`neurogel.parameters.PAPER_TEXT` (docs/errata.md).
 
+:func:`si_from_groups` is its inverse: a physical set with given groups, the viscosity
+``eta``, the stiffness ``E``, the friction ``zeta_mu`` and the diameter taken from a base set
+(Table I's by default).  The drugs of Table II go through both (:mod:`neurogel.treatments`).
+
 The map is plain arithmetic on SI magnitudes (floats or numpy arrays alike) so that the
 dimensionless layer needs no unit library; :mod:`neurogel.physical` converts quantities to
 the units of the table and calls it.
@@ -22,7 +26,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["TABLE_I", "TableEntry", "dimensionless_groups", "table_i_typical"]
+__all__ = ["TABLE_I", "TableEntry", "dimensionless_groups", "si_from_groups", "depends_on",
+           "table_i_typical"]
 
 
 @dataclass(frozen=True)
@@ -101,3 +106,61 @@ def dimensionless_groups(si: dict[str, Any]) -> dict[str, Any]:
         "vp": si["v_p"] * (eta * zeta_mu) ** 0.5 / E,
         "gc_length_ratio": si["L"] / (2.0 * (eta / zeta_c) ** 0.5),
     }
+
+
+
+def si_from_groups(groups: dict[str, Any], base: dict[str, Any] | None = None
+                   ) -> dict[str, Any]:
+    """A physical set (SI magnitudes) whose :func:`dimensionless_groups` are ``groups``.
+
+    The inverse of Eq. non_dim with ``eta``, ``E``, ``zeta_mu`` and ``diameter`` taken from
+    ``base`` (Table I's typical values by default): ``zeta_c = a zeta_mu``,
+    ``E_tau = eta/eps``, ``chi_cbar = Qc E``, ``sigma_mu = Qmu E``, ``Q_Pa = Q E``,
+    ``v_p = vp E/sqrt(eta zeta_mu)`` and ``L = 2 gc_length_ratio sqrt(eta/zeta_c)`` (``inf``
+    for the limit ``L >> 2 l_c``, ``gc_length_ratio = inf``).
+
+    Parameters
+    ----------
+    groups : dict
+        ``w, a, eps, Q, Qc, Qmu, vp, gc_length_ratio``.
+    base : dict, optional
+        SI magnitudes holding at least ``eta, E, zeta_mu, diameter``.
+
+    Examples
+    --------
+    >>> g = dimensionless_groups(table_i_typical())
+    >>> si = si_from_groups(g)
+    >>> round(si["zeta_c"], 3), round(si["L"] * 1e6, 12)
+    (500000000000000.0, 15.0)
+    >>> si_from_groups({**g, "gc_length_ratio": math.inf})["L"]
+    inf
+    """
+    b = base if base is not None else table_i_typical()
+    eta, E, zeta_mu = b["eta"], b["E"], b["zeta_mu"]
+    zeta_c = groups["a"] * zeta_mu
+    return {
+        "eta": eta, "E": E, "E_tau": eta / groups["eps"], "zeta_c": zeta_c,
+        "zeta_mu": zeta_mu, "chi_cbar": groups["Qc"] * E,
+        "v_p": groups["vp"] * E / math.sqrt(eta * zeta_mu),
+        "L": 2.0 * groups["gc_length_ratio"] * math.sqrt(eta / zeta_c), "w": groups["w"],
+        "Q": groups["Q"] * E, "sigma_mu": groups["Qmu"] * E, "diameter": b["diameter"],
+    }
+
+
+def depends_on(parameter: str) -> tuple[str, ...]:
+    """The groups of :func:`dimensionless_groups` that change with the physical ``parameter``,
+    found by the map itself: at the typical values plus one (so that none is zero), the
+    groups that move when ``parameter`` doubles.
+
+    Examples
+    --------
+    >>> depends_on("zeta_c"), depends_on("E")
+    (('a', 'gc_length_ratio'), ('Q', 'Qc', 'Qmu', 'vp'))
+    """
+    if parameter not in TABLE_I:
+        raise KeyError(f"unknown physical parameter {parameter!r}; valid names are "
+                       f"{list(TABLE_I)}")
+    si = {k: v + 1.0 for k, v in table_i_typical().items()}
+    before = dimensionless_groups(si)
+    after = dimensionless_groups({**si, parameter: 2.0 * si[parameter]})
+    return tuple(k for k in before if after[k] != before[k])
