@@ -51,6 +51,37 @@ def test_nocodazole_collapse_dose_is_where_qmu_reaches_q_gc():
         assert _changes(ds, route)[0][0] == pytest.approx(d_star, abs=10 * DOSE_TOL)
 
 
+def test_trypsin_collapse_dose_follows_the_hydrodynamic_length():
+    """Trypsin lowers zeta_c by s = 1 - 0.9 d: a = 0.1 s and L/(2 l_c) = r0 sqrt(s) with
+    r0 = (15 um / 2) sqrt(5e14 / 1e3) (Table I).  Collapse where Q_gc = sqrt(0.1 s) vp
+    tanh(r0 sqrt(s)) falls to Q_mu = 0.03, solved here by bisection: d = 0.6590, below the
+    0.6611 of an L/(2 l_c) held fixed (tanh(r0) instead of tanh(r0 sqrt(s)))."""
+    vp = 2e-8 * math.sqrt(1e3 * 5e15) / 300.0
+    r0 = 15e-6 / 2.0 * math.sqrt(5e14 / 1e3)
+
+    def margin(d: float, follows: bool) -> float:
+        s = 1.0 - 0.9 * d
+        return math.sqrt(0.1 * s) * vp * math.tanh(r0 * math.sqrt(s) if follows else r0) - 0.03
+
+    def root(follows: bool) -> float:
+        lo, hi = 0.0, 1.0
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if margin(mid, follows) > 0 else (lo, mid)
+        return 0.5 * (lo + hi)
+
+    d_star = root(True)
+    assert (round(d_star, 4), round(root(False), 4)) == (0.659, 0.6611)
+    ds = dose_response("trypsin", doses=np.linspace(0, 1, 11))
+    for route in ("full", "metamodel"):
+        (d, before, after), = _changes(ds, route)
+        assert (before, after) == ("static", "collapse")
+        assert d == pytest.approx(d_star, abs=10 * DOSE_TOL)
+    s = float(ds.a.sel(dose=1.0)) / 0.1
+    assert float(ds.gc_length_ratio.sel(dose=1.0)) == pytest.approx(r0 * math.sqrt(s),
+                                                                    rel=1e-12)
+
+
 def test_state_change_dose_is_finer_than_the_grid():
     """The located dose does not depend on the grid that brackets it."""
     coarse = _changes(dose_response("BDM", doses=[0.0, 1.0]), "full")[0][0]

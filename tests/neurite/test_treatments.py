@@ -20,14 +20,15 @@ from neurogel.treatments import (
     treat,
 )
 
-#: Table II: the parameters each drug changes and the direction (+1 up, -1 down).
+#: Table II: the groups each drug changes and the direction (+1 up, -1 down).  Trypsin lowers
+#: the adhesion zeta_c, so a = zeta_c/zeta_mu and L/(2 l_c) = (L/2) sqrt(zeta_c/eta) both fall.
 TABLE_II = {
     "blebbistatin": {"Qc": -1},
     "BDM": {"Qc": -1},
     "latrunculin": {"vp": -1, "Qc": -1},
     "nocodazole": {"Qmu": +1},
     "epothilone B": {"Qmu": -1},
-    "trypsin": {"a": -1},
+    "trypsin": {"a": -1, "gc_length_ratio": -1},
 }
 REGIMES = {  # (drug, regime) -> changed parameters and directions
     ("cytochalasin", "low"): {"vp": -1},
@@ -79,6 +80,7 @@ def test_documented_maximal_effects():
     assert treat(p, "nocodazole", 1).Qmu == pytest.approx(0.08)
     assert treat(p, "epothilone B", 1).Qmu == pytest.approx(-0.02)
     assert treat(p, "trypsin", 1).a == pytest.approx(0.01)
+    assert treat(p, "trypsin", 1).gc_length_ratio == math.inf  # L >> 2 l_c stays so
     lat = treat(p, "latrunculin", 1)
     assert (lat.vp, lat.Qc) == pytest.approx((0.07, 0.03))
 
@@ -137,19 +139,26 @@ def test_invalid_sequence_applies_nothing():
 
 
 def test_effect_validation():
-    with pytest.raises(ParameterError, match="parameter"):
-        Effect("w", "scale", 0.5)
+    for group_or_load in ("Qc", "a", "Q", "diameter"):  # a drug acts on a material parameter
+        with pytest.raises(ParameterError, match="physical parameter"):
+            Effect(group_or_load, "scale", 0.5)
     with pytest.raises(ParameterError, match="kind"):
-        Effect("Qc", "square", 0.5)
+        Effect("chi_cbar", "square", 0.5)
     with pytest.raises(ParameterError, match="size"):
-        Effect("Qc", "scale", 1.5)
+        Effect("chi_cbar", "scale", 1.5)
+    with pytest.raises(ParameterError, match="stress"):
+        Effect("zeta_c", "shift", 0.5)
     with pytest.raises(ParameterError, match="window"):
-        Effect("Qc", "scale", 0.5, (0.6, 0.4))
+        Effect("chi_cbar", "scale", 0.5, (0.6, 0.4))
     with pytest.raises(ParameterError, match="regime"):
-        Effect("Qc", "scale", 0.5, only="medium")
+        Effect("chi_cbar", "scale", 0.5, only="medium")
 
 
 def test_descriptions_document_the_effects():
     text = describe_drug("cytochalasin")
-    assert "vp x (1 - 0.5 f)" in text and "Qc x (1 - 0.9 f)" in text and "low concentration" in text
-    assert "Qmu + 0.05 f" in describe_drug("nocodazole")
+    assert "v_p x (1 - 0.5 f)" in text and "chi_cbar x (1 - 0.9 f)" in text
+    assert "low concentration" in text and "moves vp" in text and "moves Qc" in text
+    assert "sigma_mu + 0.05 E f" in describe_drug("nocodazole")
+    assert "E_tau x 10^(2 f)" in describe_drug("taxol")
+    assert "zeta_c x (1 - 0.9 f)" in describe_drug("trypsin")
+    assert "moves a, gc_length_ratio" in describe_drug("trypsin")

@@ -39,7 +39,7 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import STATE_CODES, STATE_NAMES, State, provenance
-from ..treatments import DRUGS, Treatment, apply_treatments, drug_names
+from ..treatments import DRUGS, TREATED_GROUPS, Treatment, apply_treatments, drug_names
 from .whole import neurite_state, solve_neurite_full
 
 __all__ = ["COMBINATIONS", "DOSE_TOL", "ROUTES", "StateChange", "regimen_names",
@@ -59,8 +59,6 @@ COMBINATIONS: dict[str, tuple[str, ...]] = {
     "blebbistatin + cytochalasin": ("blebbistatin", "cytochalasin"),
     "blebbistatin + trypsin": ("blebbistatin", "trypsin"),
 }
-
-_PARAMETERS = ("Qc", "vp", "Qmu", "eps", "a")
 
 
 def regimen_names() -> list[str]:
@@ -253,7 +251,7 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
                        "units": one}) for k, v in loads.items()},
         "message": (md, messages.astype(str), {"long_name": "solver message"}),
         **{k: ("dose", np.array([getattr(p, k) for p in params]),
-               {"long_name": f"treated {k}", "units": one}) for k in _PARAMETERS},
+               {"long_name": f"treated {k}", "units": one}) for k in TREATED_GROUPS},
         "change_dose": (mc, c_dose, {"long_name": "dose of a change of state", "units": one}),
         "change_from": (mc, c_from.astype(str), {"long_name": "state below the change"}),
         "change_to": (mc, c_to.astype(str), {"long_name": "state above the change"}),
