@@ -53,7 +53,7 @@ from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import State
 from ..routes import get_route
-from ..treatments import REGIME_SWITCH, Treatment, apply_treatments
+from ..treatments import REGIME_SWITCH, Treatment, apply_treatments, scaled
 from .dose_response import state_changes
 from .whole import neurite_state
 
@@ -107,7 +107,9 @@ DOSE_RANGES: dict[str, tuple[float, float]] = {
 #: Doses of the scan of the tested drug over its range.
 N_DOSES = 41
 
-#: Adhesivity of substrates as factors on ``a`` (polylysine adhesive, laminin less adherent).
+#: Adhesivity of substrates as factors on the substrate friction ``zeta_c`` (polylysine
+#: adhesive, laminin less adherent); ``a`` and ``L/(2 l_c)`` follow it
+#: (:func:`neurogel.treatments.scaled`).
 SUBSTRATES: dict[str, float] = {"polylysine": 1.0, "laminin": 0.5, "strongly adhesive": 2.0}
 
 _RANK = {State.COLLAPSE: 0, State.STATIC: 1, State.MOTILE: 2}
@@ -349,7 +351,7 @@ def _scan(check: _Check, base: Dimensionless, method: str, n_doses: int
 def _attenuated(check: _Check, ref: Dimensionless, base: Dimensionless, method: str,
                 n_doses: int) -> tuple[tuple[Outcome, ...], str, str, str, str]:
     """The drop in velocity by the tested drug is smaller on the more adhesive substrate."""
-    strong = ref.replace(a=ref.a * SUBSTRATES[check.compare_substrate])
+    strong = scaled(ref, "zeta_c", SUBSTRATES[check.compare_substrate])
     doses, on_base, changes = _scan(check, base, method, n_doses)
     _, on_strong, _ = _scan(check, strong, method, n_doses)
     b0, s0 = neurite_state(base, method), neurite_state(strong, method)
@@ -377,7 +379,7 @@ def _evaluate(check: _Check, ref: Dimensionless, method: str, n_doses: int
               ) -> tuple[tuple[Outcome, ...], str, str, str, str]:
     """Outcomes, verdict, explanation, doses where the claim holds, located changes."""
     sub = f" on {check.substrate}" if check.substrate != "polylysine" else ""
-    base = apply_treatments(ref.replace(a=ref.a * SUBSTRATES[check.substrate]),
+    base = apply_treatments(scaled(ref, "zeta_c", SUBSTRATES[check.substrate]),
                             [_full_effect(k) for k in check.before])
     if check.kind == "attenuated":
         return _attenuated(check, ref, base, method, n_doses)
