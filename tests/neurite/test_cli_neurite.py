@@ -45,6 +45,21 @@ def test_treat_sequence_with_parameters():
     assert out["after"]["state"] == neurite_state_metamodel(q).state.value
 
 
+def test_treat_reports_the_changed_physical_parameters():
+    """Trypsin at full effect: zeta_c 5e14 -> 5e13 Pa s m^-2 (Table I), nothing else physical;
+    a = zeta_c/zeta_mu and L/(2 l_c) = (15 um/2) sqrt(zeta_c/(1e3 Pa s)) follow."""
+    out = run_json("treat", "--drug", "trypsin", "--dose", "1")
+    changed = out["physical_changed"]
+    assert list(changed) == ["zeta_c"] and changed["zeta_c"]["unit"] == "Pa*s/m**2"
+    assert (changed["zeta_c"]["before"], changed["zeta_c"]["after"]) == pytest.approx((5e14,
+                                                                                      5e13))
+    after = out["parameters_after"]
+    assert after["a"] == pytest.approx(5e13 / 5e15, rel=1e-14)
+    assert after["gc_length_ratio"] == pytest.approx(15e-6 / 2 * (5e13 / 1e3) ** 0.5, rel=1e-14)
+    text = runner.invoke(app, ["treat", "--drug", "trypsin", "--dose", "1"]).output
+    assert "gc_length_ratio: 5.3033 -> 1.67705" in text and "zeta_c: 5e+14 -> 5e+13" in text
+
+
 def test_treat_table_output(paper_text_params):
     result = runner.invoke(app, ["treat", "--drug", "cytochalasin", "--dose", "0.9",
                                  "--params", paper_text_params])

@@ -11,7 +11,7 @@ import typer
 
 from ..analytic.neurite import NeuriteState
 from ..outputs import check_output, write_output
-from ..physical import PhysicalParameters
+from ..physical import TABLE_I, PhysicalParameters
 from ..routes import route_names
 from ..treatments import DRUGS
 from .app import app
@@ -91,13 +91,15 @@ def treat(
                          f"{len(dose)} dose(s)")
     treatments = [Treatment(str(d), x) for d, x in zip(drug, dose, strict=True)]
     q = apply_treatments(p, treatments)
-    ph_before = phys or PhysicalParameters.from_dimensionless(p)
-    ph_after = PhysicalParameters.from_dimensionless(q, base=ph_before)
+    ph_before = PhysicalParameters.from_dimensionless(p, base=phys)
+    ph_after = apply_treatments(ph_before, treatments)  # the groups q, to rounding
     before = _with_units(neurite_state(p, route.value), ph_before)
     after = _with_units(neurite_state(q, route.value), ph_after)
+    physical = {k: {"before": v, "after": ph_after.si()[k], "unit": TABLE_I[k].unit}
+                for k, v in ph_before.si().items() if ph_after.si()[k] != v}
     out = {"treatments": [t.label() for t in treatments], "route": route.value,
            "parameters_before": p.to_dict(), "parameters_after": q.to_dict(),
-           "before": before, "after": after}
+           "physical_changed": physical, "before": before, "after": after}
     if as_json:
         emit(out, True)
         finish_all((before["state"], after["state"]))
@@ -106,6 +108,8 @@ def treat(
     typer.echo(f"treatments: {', '.join(out['treatments'])}  (route {route.value})")
     for k, (v0, v1) in changed.items():
         typer.echo(f"  {k}: {v0:.6g} -> {v1:.6g}")
+    for k, c in physical.items():
+        typer.echo(f"  {k}: {c['before']:.6g} -> {c['after']:.6g} {c['unit']}")
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
             for k in before if k not in ("route",)}
     emit(rows, False, "neurite state before -> after")
