@@ -4,6 +4,8 @@ comparison of the routes per claim."""
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from neurogel.analytic import metamodel
@@ -164,3 +166,17 @@ def test_towing_trend_at_both_references():
     t = thresholds(PAPER_DEFAULTS)
     assert f"F_mu = {t.F_mu_pN:.3g} pN" in r.explanation and "over doses" not in r.report()
     assert r.to_dict()["outcomes"][3]["velocity_um_per_h"] > 0
+
+
+def test_a_substrate_scales_the_adhesion_zeta_c():
+    """The strongly adhesive substrate doubles zeta_c: a = zeta_c/zeta_mu doubles and
+    L/(2 l_c) = (L/2) sqrt(zeta_c/eta) grows by sqrt(2); the untreated state there is the
+    state of those groups."""
+    ref = motile_reference()
+    r = run_trend(next(c for c in TRENDS if c.key == "cytochalasin vs adhesion"),
+                  "motile reference", ref, "metamodel", n_doses=3)
+    strong = next(o for o in r.outcomes if o.label == "untreated on strongly adhesive")
+    by_hand = ref.replace(a=2 * ref.a, gc_length_ratio=math.sqrt(2) * ref.gc_length_ratio)
+    expected = neurite_state(by_hand, "metamodel")
+    assert strong.state.state is expected.state is State.MOTILE
+    assert strong.state.velocity == pytest.approx(expected.velocity, rel=1e-12)
