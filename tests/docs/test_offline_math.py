@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -18,11 +19,17 @@ def test_every_script_of_the_site_is_local():
     assert "docs/hooks/mathjax_offline.py" in config["hooks"]
 
 
-def test_the_theme_loads_no_web_font_and_the_hook_finds_mathjax():
-    import importlib.util
-
+def test_the_theme_loads_no_web_font():
     config = yaml.load((ROOT / "mkdocs.yml").read_text(), Loader=yaml.BaseLoader)
     assert config["theme"]["font"] == "false"
+
+
+def test_the_hook_finds_mathjax():
+    import importlib.util
+
+    if importlib.util.find_spec("mathjax") is None:
+        pytest.skip("MathJax comes with the docs extra (pip install -e '.[docs]'), not the "
+                    "test extra")
     spec = importlib.util.spec_from_file_location("mathjax_offline",
                                                   ROOT / "docs/hooks/mathjax_offline.py")
     hook = importlib.util.module_from_spec(spec)
