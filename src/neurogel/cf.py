@@ -7,23 +7,92 @@ every variable and coordinate, booleans as ``int8`` flags with ``flag_values`` a
 the ``Conventions`` attribute.  :func:`write_dataset` writes the result to netCDF (``.nc``,
 h5netcdf) or zarr (``.zarr``, consolidated metadata), which plain ``xarray.open_dataset`` /
 ``xarray.open_zarr`` read without warnings.
+
+CF gives units to variables only.  A global attribute that holds a dimensional value names
+its unit in its name (:func:`unit_attributes`): ``<name>_dimensionless`` is the value in the
+scales of Eq. (15), always written, and in a file in physical units ``<name>_<unit>`` is the
+same value in :data:`neurogel.units.DISPLAY_UNITS`, the unit spelled for a name (``um``,
+``h``, ``um_per_h``, ``Pa``; a rate ``per_h``): ``length_um = 128.5`` beside
+``length_dimensionless = 287.4``.  The attribute ``units_system`` says which kind of file it
+is, and a physical file carries the scales it used (``length_scale_um``, ...).
 """
 
 from __future__ import annotations
 
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import xarray as xr
 
 from .parameters import ParameterError
+from .units import DISPLAY_UNITS
 
-__all__ = ["CONVENTIONS", "conform", "split_mixed_units", "write_dataset"]
+if TYPE_CHECKING:
+    from .physical import Scales
+
+__all__ = ["CONVENTIONS", "attribute_name", "conform", "split_mixed_units",
+           "unit_attributes", "write_dataset"]
 
 #: The version of the CF conventions the files follow.
 CONVENTIONS = "CF-1.10"
+
+
+#: Kinds of dimensional values: those of :data:`neurogel.units.DISPLAY_UNITS` and a rate
+#: (per time, in 1/h).
+RATE = "rate"
+
+
+def _unit(kind: str) -> str:
+    return "1/h" if kind == RATE else DISPLAY_UNITS[kind]
+
+
+def attribute_name(name: str, unit: str) -> str:
+    """The global attribute of ``name`` in ``unit`` (``"1"``: in the scales of Eq. (15)).
+
+    Examples
+    --------
+    >>> attribute_name("velocity", "um/h"), attribute_name("length", "1")
+    ('velocity_um_per_h', 'length_dimensionless')
+    """
+    suffix = "dimensionless" if unit == "1" else unit.replace("/", "_per_").replace("1_", "")
+    return f"{name}_{suffix}"
+
+
+def unit_attributes(values: dict[str, tuple[str, Any]], scales: Scales | None
+                    ) -> dict[str, Any]:
+    """Global attributes of dimensional values ``name -> (kind, dimensionless value)``.
+
+    Each value is written as ``<name>_dimensionless`` and, with ``scales`` (a file in
+    physical units), as ``<name>_<unit>`` (:func:`attribute_name`) too; ``units_system``
+    names the kind of file and a physical one gets the scales themselves.  A value that is
+    not a number (``"auto"``) is written as it is under both names.
+
+    Examples
+    --------
+    >>> from neurogel.parameters import PAPER_DEFAULTS
+    >>> from neurogel.physical import Scales
+    >>> out = unit_attributes({"length": ("length", 2.0)}, Scales.at(PAPER_DEFAULTS))
+    >>> out["length_dimensionless"], round(out["length_um"], 4), out["units_system"]
+    (2.0, 0.8944, 'physical')
+    >>> unit_attributes({"t_end": ("time", 5.0)}, None)
+    {'units_system': 'dimensionless', 't_end_dimensionless': 5.0}
+    """
+    out: dict[str, Any] = {"units_system": "dimensionless" if scales is None else "physical"}
+    if scales is not None:
+        for kind in ("length", "time", "velocity", "stress"):
+            out[attribute_name(f"{kind}_scale", DISPLAY_UNITS[kind])] = scales.value(kind, 1.0)
+    for name, (kind, value) in values.items():
+        out[attribute_name(name, "1")] = value
+        if scales is not None:
+            number = isinstance(value, int | float | np.number) and not isinstance(value, bool)
+            physical = value
+            if number:
+                physical = (float(value) / scales.value("time", 1.0) if kind == RATE
+                            else scales.value(kind, float(value)))
+            out[attribute_name(name, _unit(kind))] = physical
+    return out
 
 
 def split_mixed_units(ds: xr.Dataset) -> xr.Dataset:

@@ -139,16 +139,17 @@ def test_warm_up_runs_the_compiled_kernels_to_a_polished_static_state():
     assert res.state is State.STATIC and "polished" in res.message
 
 
-def test_saved_runs_show_the_approach_to_the_decided_length():
-    """The saves of a polished run go on past the decision (three relaxation times), and the
-    file carries the decided length with its unit."""
+def test_saved_runs_end_at_the_decision_and_carry_the_decided_length():
+    """The saves of a polished run end at the decision (the state it was decided from), and
+    the file carries the decided length, which the run approaches, with its unit."""
     res = simulate(PROBLEM, n_cells=64, saves_over_run=True)
     ds = res.to_xarray()
-    assert ds.time.values[-1] > res.t_final
+    assert ds.time.values[-1] == res.t_final == res.decision_time
+    assert float(ds.length[-1]) == res.final_length
     assert float(ds.decided_length) == res.length
     physical = res.to_xarray(physical=True).decided_length
     assert physical.attrs["units"] == "um" and physical.attrs["long_name"]
     gap = [abs(float(ds.length[k]) - float(ds.decided_length)) for k in (0, -1)]
-    assert gap[-1] < 0.1 * gap[0]
+    assert gap[-1] < gap[0]
     assert "decided_length" not in simulate(PROBLEM.replace(t_end=1.0), n_cells=16,
                                             n_saves=2, decide=False).to_xarray()

@@ -150,10 +150,9 @@ def test_saves_over_run_cover_the_span_and_leave_the_run_unchanged(Q):
         plain.state, plain.length, plain.velocity, plain.t_final)
     times = np.asarray(spread.snapshots.times)
     assert len(plain.snapshots.times) < 21 <= times.size <= 2 * 21
-    # a polished decision (static or motile) is made while the run still relaxes: the saves
-    # go on for three relaxation times more (at most to t_end)
+    # the record ends at the decision, where the plain run's does, with the same state
     span = spread.t_final
-    if "polished" in spread.message:
-        span = min(prob.t_end, spread.t_final + 3.0 / spread.rate)
-    assert times[0] == 0.0 and times[-1] == pytest.approx(span)
+    assert times[0] == 0.0 and times[-1] == span == spread.decision_time
+    assert plain.snapshots.times[-1] == plain.decision_time == span
+    assert spread.final_length == pytest.approx(plain.final_length, rel=1e-5)
     assert np.all(np.diff(times) > 0) and np.max(np.diff(times)) < 0.2 * span

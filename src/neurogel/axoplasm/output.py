@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import xarray as xr
@@ -18,6 +18,9 @@ from .. import cf
 from ..results import SolverResult, State, Status, physical_kinds, provenance
 from ..units import DISPLAY_UNITS
 from .problem import AxoplasmProblem, SolverOptions
+
+if TYPE_CHECKING:
+    from ..physical import Scales
 
 __all__ = ["SimulationResult", "Snapshots", "write_dataset"]
 
@@ -37,6 +40,13 @@ class Snapshots:
         """Drop every other snapshot (the first is kept), halving the density in time."""
         self.times = self.times[::2]
         self.data = {k: v[::2] for k, v in self.data.items()}
+
+    def end_with(self, other: Snapshots) -> None:
+        """End with the last snapshot of ``other``: the snapshots from its time on are
+        replaced by it."""
+        keep = sum(t < other.times[-1] for t in self.times)
+        self.times = self.times[:keep] + other.times[-1:]
+        self.data = {k: v[:keep] + other.data[k][-1:] for k, v in self.data.items()}
 
     def add(self, t: float, fields: dict[str, Any]) -> None:
         """Store one snapshot (``fields`` from ``Discretization.fields`` plus extras)."""
@@ -59,6 +69,9 @@ class SimulationResult(SolverResult):
         Converged tip velocity for a motile state, else the final ``dl/dt``.
     t_final : float
         Time of the decision (collapse time for a collapse) or of the end of the run.
+    decision_time, final_length, final_velocity : float (properties)
+        The end of the record: the time, length and tip velocity of the last snapshot, the
+        state the run decided from (``decision_time`` is ``nan`` without a decision).
     status : Status
         EVENT when a state was decided, MAX_TIME when the budget ended, negative on failure.
     message : str
@@ -78,7 +91,9 @@ class SimulationResult(SolverResult):
         Work counters (steps, rejected, jacobians, factorizations, ...).
     """
 
-    PHYSICAL = physical_kinds(lengths=("length",), velocities=("velocity",), times=("t_final",))
+    PHYSICAL = physical_kinds(lengths=("length", "final_length"),
+                              velocities=("velocity", "final_velocity"),
+                              times=("t_final", "decision_time"))
 
     problem: AxoplasmProblem
     options: SolverOptions
@@ -95,8 +110,36 @@ class SimulationResult(SolverResult):
     stats: dict[str, int] = field(default_factory=dict)
     snapshots: Snapshots = field(default_factory=Snapshots, repr=False)
 
+    @property
+    def decided(self) -> bool:
+        """Whether the run decided a state (collapse, static or motile)."""
+        return self.state in (State.COLLAPSE, State.STATIC, State.MOTILE)
+
+    def _last(self, key: str) -> float:
+        values = self.snapshots.data.get(key, [])
+        return float(values[-1]) if values else math.nan
+
+    @property
+    def final_length(self) -> float:
+        """Length of the last snapshot: the state the run ended (decided) at."""
+        return self._last("length")
+
+    @property
+    def final_velocity(self) -> float:
+        """Tip velocity ``dl/dt`` of the last snapshot."""
+        return self._last("velocity")
+
+    @property
+    def decision_time(self) -> float:
+        """Time of the last snapshot of a decided run, the instant the state was decided
+        from (``t_final`` but for a collapse, whose crossing is interpolated within the last
+        step or extrapolated beyond it); ``nan`` without a decision."""
+        times = self.snapshots.times
+        return float(times[-1]) if self.decided and times else math.nan
+
     def summary(self) -> dict[str, Any]:
-        """The final state, length, velocity, time and status as a plain mapping.
+        """The final state, length, velocity, time and status as a plain mapping, with the
+        end of the record (``decision_time``, ``final_length``, ``final_velocity``).
 
         A failed run reports its length, velocity and residuals as ``nan`` (``null`` in
         JSON): the values at the failure are not an answer.
@@ -108,6 +151,9 @@ class SimulationResult(SolverResult):
 
         return {"state": str(self.state), "length": answer(self.length),
                 "velocity": answer(self.velocity), "t_final": self.t_final,
+                "decision_time": self.decision_time,
+                "final_length": answer(self.final_length),
+                "final_velocity": answer(self.final_velocity),
                 "status": int(self.status), "message": self.message,
                 "residual": answer(self.residual), "rate": answer(self.rate),
                 "error": answer(self.error), "mass_error": answer(self.mass_error),
@@ -158,18 +204,46 @@ class SimulationResult(SolverResult):
             variables[name] = (dims[name], values, attrs)
         coords = {k: variables.pop(k) for k in ("time", "x_cell", "x_face")}
         ds = xr.Dataset(variables, coords=coords)
+        ds.attrs = self._attributes(scales)
+        return ds
+
+    def _attributes(self, scales: Scales | None) -> dict[str, Any]:
+        """Global attributes: provenance, the groups, the options and the summary, the
+        dimensional ones named with their unit (:func:`neurogel.cf.unit_attributes`)."""
+        summary, options = self.summary(), self.options.to_dict()
+        dimensional: dict[str, tuple[str, Any]] = {
+            "l0": ("length", self.problem.l0), "t_end": ("time", self.problem.t_end),
+            **{f"option_{k}": (kind, options.pop(k)) for k, kind in _OPTION_KINDS.items()}}
+        for name, kind in _SUMMARY_KINDS.items():
+            value = summary.pop(name)
+            if not (name in _IF_DECIDED and math.isnan(value)):
+                dimensional[name] = (kind, value)
+        error_kind = {State.STATIC: "length", State.MOTILE: "velocity"}.get(self.state)
+        error = summary.pop("error")
+        if error_kind is not None and not math.isnan(error):
+            dimensional["error"] = (error_kind, error)
         coupling = self.problem.coupling
-        ds.attrs = provenance(
+        return provenance(
             title="neurogel: time-dependent run of the axoplasm free-boundary problem",
             solver=f"neurogel.axoplasm.simulate (finite volumes + {self.options.method})",
             **{f"param_{k}": v for k, v in self.problem.params.to_dict().items()},
-            l0=self.problem.l0, t_end=self.problem.t_end,
             coupling=coupling.name if coupling is not None else "none",
-            **{f"option_{k}": v for k, v in self.options.to_dict().items()},
-            **{k: v for k, v in self.summary().items() if not isinstance(v, str)},
-            state=str(self.state), message=self.message,
+            **{f"option_{k}": v for k, v in options.items()},
+            **{k: v for k, v in summary.items() if not isinstance(v, str)},
+            state=str(self.state), message=self.message, decided=self.decided,
+            **cf.unit_attributes(dimensional, scales),
         )
-        return ds
+
+
+#: Kinds of the dimensional values of :meth:`SimulationResult.summary` (its ``error`` has
+#: the kind of the decided value); those of ``_IF_DECIDED`` are written only when known.
+_SUMMARY_KINDS = {"length": "length", "velocity": "velocity", "t_final": "time",
+                  "decision_time": "time", "final_length": "length",
+                  "final_velocity": "velocity", "rate": cf.RATE}
+_IF_DECIDED = ("decision_time",)
+#: Kinds of the dimensional solver options.
+_OPTION_KINDS = {"monitor_interval": "time", "collapse_length": "length", "h0": "time",
+                 "fixed_step": "time"}
 
 
 #: Kind of scale (None: a pure number) and long name of every variable of a run.

@@ -6,6 +6,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from .. import cf
+
 __all__ = ["plot_run"]
 
 
@@ -15,7 +17,9 @@ def plot_run(ds: xr.Dataset) -> Figure:
     The kymographs are drawn on the moving mesh (each saved time at its own cell positions,
     values interpolated between saves, nothing drawn before ``t = 0`` or past the last
     save); the axes carry the units of the dataset (um, h, um/h from
-    ``to_xarray(physical=True)``, or the dimensionless scales).
+    ``to_xarray(physical=True)``, or the dimensionless scales).  The decision time (the
+    ``decision_time_*`` attribute, where the record ends) is marked on ``l(t)`` by a
+    labelled vertical line.
 
     Parameters
     ----------
@@ -30,6 +34,15 @@ def plot_run(ds: xr.Dataset) -> Figure:
     if "decided_length" in ds:
         ax_l.axhline(float(ds.decided_length), color="0.4", linestyle="--",
                      label="decided static length")
+    t_unit = ds.time.attrs.get("units", "1")
+    decision = ds.attrs.get(cf.attribute_name("decision_time", t_unit))
+    if decision is not None:
+        shown = "" if t_unit == "1" else f" {t_unit}"
+        ax_l.axvline(float(decision), color="0.2", linestyle=":",
+                     label=f"decided {ds.attrs.get('state', '')} at t = "
+                           f"{float(decision):.4g}{shown}")
+        ax_l.plot([t[-1]], [ds.length.values[-1]], "o", color="C0", markersize=4)
+    if "decided_length" in ds or decision is not None:
         ax_l.legend(loc="best", fontsize="small")
     ax_l.set_xlabel(t_label)
     ax_l.set_ylabel(_label("l(t)", ds.length))

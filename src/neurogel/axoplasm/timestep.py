@@ -188,7 +188,8 @@ def simulate(problem: AxoplasmProblem, options: SolverOptions | None = None, *,
         option, so the run is the same), the ends of the steps that pass a time of a grid of
         spacing ``dt``; whenever ``2 n_saves`` are kept, every other one is dropped and ``dt``
         doubles.  A decided run of fewer steps than ``n_saves`` is integrated a second time
-        to its ``t_final``, saving at ``n_saves`` equal times.
+        to the end of its record, saving at ``n_saves`` equal times.  The saves end at the
+        decision (``SimulationResult.decision_time``), as the run does.
     progress : callable, optional
         Called with a :class:`ProgressInfo` at every state check (the library prints nothing).
 
@@ -227,24 +228,21 @@ def _saved_over_run(problem: AxoplasmProblem, options: SolverOptions, save_times
                     progress: Callable[[ProgressInfo], None] | None,
                     n_saves: int) -> SimulationResult:
     """:func:`simulate` with ``saves_over_run``: a decided run of fewer than ``n_saves`` steps
-    (so fewer snapshots) is integrated again to its ``t_final`` without deciding, with
-    ``n_saves`` equally spaced save times; its snapshots replace the first run's, whose
-    results (state, length, velocity, statistics) are kept.  After a polished decision
-    (static or motile: made while the run is still relaxing) the saves go on to ``t_final``
-    plus three relaxation times ``1 / rate`` (at most to ``t_end``), so that they show the
-    approach to the decided length or velocity."""
+    (so fewer snapshots) is integrated again to the end of its record (the decision, or
+    ``t_end``) without deciding, with ``n_saves`` equally spaced save times; its snapshots
+    replace the first run's but for the last, and the first run's results (state, length,
+    velocity, statistics) are kept.  The record ends at the decision with the state the
+    first run decided from."""
     run = _Run(problem, options, save_times, progress, n_saves)
     result = run.run()
-    span = result.t_final
-    polished = run.polished is not None or run.wave is not None
-    if polished and math.isfinite(result.rate) and result.rate > 0.0:
-        span = min(problem.t_end, result.t_final + 3.0 / result.rate)
-    if result.success and span > 0.0 and (len(result.snapshots.times) < n_saves
-                                          or span > result.t_final):
+    times = result.snapshots.times
+    span = times[-1] if times else 0.0
+    if result.success and span > 0.0 and len(times) < n_saves:
         dense = _Run(problem.replace(t_end=span),
                      SolverOptions(**{**options.__dict__, "decide": False}),
                      np.linspace(0.0, span, n_saves), None).run()
         if dense.success:
+            dense.snapshots.end_with(result.snapshots)
             result.snapshots = dense.snapshots
     return result
 
@@ -358,11 +356,15 @@ class _Run:
             self.next_span_save = (math.floor(t / self.save_step) + 1.0) * self.save_step
 
     def _finish(self, state: State, status: Status, message: str, t: float,
-                disc: Discretization, z: Array, stepper: Stepper, **extra: float
-                ) -> SimulationResult:
-        if not self.snapshots.times or self.snapshots.times[-1] != t:
+                disc: Discretization, z: Array, stepper: Stepper,
+                t_state: float | None = None, **extra: float) -> SimulationResult:
+        """The result reported at ``t`` (``t_final``) from the state ``z`` at ``t_state``
+        (default ``t``; a collapse is reported at its crossing or extrapolated time while
+        ``z`` is the state the run reached), which ends the record."""
+        t_state = t if t_state is None else t_state
+        if not self.snapshots.times or self.snapshots.times[-1] != t_state:
             if not disc.admissible(z):
-                self._save(t, disc, z, final=True)
+                self._save(t_state, disc, z, final=True)
         ok = not disc.admissible(z)
         mass = float(np.dot(disc.h, z[0:2 * disc.N:2])) if ok else math.nan
         res = SimulationResult(
@@ -449,7 +451,7 @@ class _Run:
                 return self._finish(
                     State.COLLAPSE, Status.EVENT,
                     f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
-                    f"t = {t_c:.6g}.", t_c, disc, z, stepper, length=length)
+                    f"t = {t_c:.6g}.", t_c, disc, z, stepper, t_state=t, length=length)
             if self.save_times and t >= self.save_times[0]:
                 self.save_times.pop(0)
                 self._save(t, disc, z)
@@ -477,7 +479,7 @@ class _Run:
                     f"{MESSAGES[Status.EVENT]} Collapse: l decays exponentially to 0 (rate "
                     f"{decision.rate:.3g}); it reaches {self.collapse:.3g} at t = "
                     f"{decision.value:.6g} (extrapolated).", decision.value, disc, z, stepper,
-                    rate=decision.rate)
+                    t_state=t, rate=decision.rate)
             extra: dict[str, float] = {}
             if decision is not None:
                 what = ("length" if decision.state is State.STATIC else "velocity")

@@ -84,12 +84,15 @@ def simulate_command(
     r = simulate(pb, method=str(getattr(method, "value", method)))
     summary: dict[str, Any] = dict(
         status=int(r.status), message=r.message, state=str(r.state), t_final=r.t[-1],
-        length=r.length[-1], velocity=r.ldot[-1], c_min=float(r.c[-1].min()),
+        decision_time=r.decision_time, length=r.length[-1], velocity=r.ldot[-1],
+        c_min=float(r.c[-1].min()),
         c_max=float(r.c[-1].max()), mt_balance_error=r.mt_balance_error,
         motor_balance_error=r.motor_balance_error, **r.stats)
     if out is not None:
+        from ..cf import write_dataset
+
         ds = r.to_xarray()
-        write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
+        write_output(out, lambda tmp: write_dataset(ds, tmp), option="--out",
                      overwrite=overwrite)
         summary["out"] = str(out)
     emit(summary, as_json, "motor model simulation")

@@ -103,23 +103,33 @@ def simulate_command(
         p, l0=length, t_end=t_end if t_end is not None else default_budget(p), rho0=rho0,
         coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
     options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2, method=method)
+    s = phys.scales if phys is not None else Scales.at(p)
     if as_json:
         result = simulate(problem, options, n_saves=n_saves, saves_over_run=True)
     else:
-        columns = (TextColumn("simulating"), BarColumn(), TextColumn("t = {task.completed:.4g}"),
-                   TextColumn("l = {task.fields[length]:.5g}"), TimeElapsedColumn())
+        # the bar shows the run in the units of its record (the file and the plot)
+        def shown(kind: str, value: float) -> float:
+            return value if dimensionless else s.value(kind, value)
+
+        t_unit, l_unit = ("", "") if dimensionless else (" h", " um")
+        columns = (TextColumn("simulating"), BarColumn(),
+                   TextColumn("t = {task.completed:.4g}" + t_unit),
+                   TextColumn("l = {task.fields[length]:.5g}" + l_unit), TimeElapsedColumn())
         with Progress(*columns, transient=True) as bar:
-            task = bar.add_task("run", total=problem.t_end, length=problem.l0)
+            task = bar.add_task("run", total=shown("time", problem.t_end),
+                                length=shown("length", problem.l0))
 
             def update(info: ProgressInfo) -> None:
-                bar.update(task, completed=info.t, length=info.length)
+                bar.update(task, completed=shown("time", info.t),
+                           length=shown("length", info.length))
 
             result = simulate(problem, options, n_saves=n_saves, saves_over_run=True,
                               progress=update)
     summary: dict[str, Any] = result.summary()
-    s = phys.scales if phys is not None else Scales.at(p)
     summary.update(result.physical_values(s))
+    # times in hours, as in the file: the record ends at decision_time (the decision)
     summary.update(t_final_h=s.value("time", result.t_final),
+                   decision_time_h=s.value("time", result.decision_time),
                    n_saved=len(result.snapshots.times))
     ds = None
     if out is not None or plot is not None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -9,6 +10,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
+from ..cf import unit_attributes
 from ..results import SolverResult, State, Status, provenance
 from .problem import MotorProblem
 
@@ -82,27 +84,59 @@ class MotorResult(SolverResult):
         """Physical cell positions ``x = l y`` at the stored time index ``k``."""
         return self.length[k] * self.y[k]
 
+    @property
+    def decision_time(self) -> float:
+        """Time of the event that decided the state (the last stored time, where the run
+        stopped); ``nan`` without one."""
+        decided = self.state in (State.COLLAPSE, State.STATIC, State.MOTILE)
+        return float(self.t[-1]) if decided and self.t.size else math.nan
+
     def to_xarray(self) -> xr.Dataset:
         """Dataset with the fields on (t, cell) and (t, face), the meshes ``y`` and
-        ``y_face`` as coordinates, and provenance attributes."""
+        ``y_face`` as coordinates, and provenance attributes.
+
+        Everything is in the scales of Eq. (15) (``units`` ``"1"``, the scale in the
+        ``long_name``; ``units_system = "dimensionless"``).  The record ends where the run
+        stopped: ``t_final_dimensionless`` and ``final_length_dimensionless`` are its last
+        time and length, and a decided run has ``decision_time_dimensionless`` there too
+        (:func:`neurogel.cf.unit_attributes`)."""
         n = self.y.shape[1]
         p, m = self.problem.params, self.problem.motors
+        end = {"t_final": ("time", float(self.t[-1])),
+               "final_length": ("length", float(self.length[-1])),
+               "final_velocity": ("velocity", float(self.ldot[-1]))} if self.t.size else {}
+        if not math.isnan(self.decision_time):
+            end["decision_time"] = ("time", self.decision_time)
         attrs = provenance(
             solver="neurogel.motors.simulate", status=int(self.status), message=self.message,
             state=str(self.state), n_cells=n, **{f"param_{k}": v for k, v in p.to_dict().items()},
             **{f"motor_{k}": v for k, v in m.to_dict().items()},
-            **{f"stats_{k}": v for k, v in self.stats.items()})
-        return xr.Dataset(
-            {
-                "length": ("t", self.length), "ldot": ("t", self.ldot),
-                "rho": (("t", "cell"), self.rho), "c": (("t", "cell"), self.c),
-                "sigma": (("t", "cell"), self.sigma), "v": (("t", "face"), self.v),
-                "mt_mass": ("t", self.mt_mass), "mt_source": ("t", self.mt_source),
-                "motor_mass": ("t", self.motor_mass),
-                "motor_exchange": ("t", self.motor_exchange),
-            },
-            coords={"t": self.t, "y": (("t", "cell"), self.y),
-                    "y_face": (("t", "face"), self.y_face)},
-            attrs={k: (str(v) if isinstance(v, bool) or v is None else v)
-                   for k, v in attrs.items()},
-        )
+            **{f"stats_{k}": v for k, v in self.stats.items()},
+            **unit_attributes(end, None))
+        data = {name: (dims, getattr(self, name),
+                       {"units": "1", "long_name": long_name})
+                for name, (dims, long_name) in _VARIABLES.items()}
+        coords = {"t": ("t", self.t, {"units": "1", "long_name": "time, in units of eta/E"}),
+                  "y": (("t", "cell"), self.y,
+                        {"units": "1", "long_name": "cell centres in y = x / l"}),
+                  "y_face": (("t", "face"), self.y_face,
+                             {"units": "1", "long_name": "cell faces in y = x / l"})}
+        return xr.Dataset(data, coords=coords,
+                          attrs={k: (str(v) if isinstance(v, bool) or v is None else v)
+                                 for k, v in attrs.items()})
+
+
+_L, _V = "in units of sqrt(eta/zeta_mu)", "in units of E/sqrt(eta zeta_mu)"
+#: Dimensions and long names of the stored fields.
+_VARIABLES = {
+    "length": (("t",), f"neurite length l(t), {_L}"),
+    "ldot": (("t",), f"tip velocity dl/dt, {_V}"),
+    "rho": (("t", "cell"), "microtubule density rho / rho_bar"),
+    "c": (("t", "cell"), "motor concentration c / c_bar"),
+    "sigma": (("t", "cell"), "total stress, in units of E"),
+    "v": (("t", "face"), f"cortical velocity, {_V}"),
+    "mt_mass": (("t",), f"microtubule mass int_0^l rho dx, {_L}"),
+    "mt_source": (("t",), f"polymerised mass int_0^t eps int_0^l (1 - rho) dx dt, {_L}"),
+    "motor_mass": (("t",), f"motor mass int_0^l c dx, {_L}"),
+    "motor_exchange": (("t",), f"motors gained by turnover minus the tip outflux, {_L}"),
+}
