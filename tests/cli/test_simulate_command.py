@@ -28,7 +28,7 @@ def test_simulate_json_out_and_plot(tmp_path):
         # the record ends with the state the collapse was decided from, at its own time
         assert float(ds.time[-1]) == pytest.approx(data["decision_time_h"], rel=1e-12)
         assert float(ds.length[-1]) == pytest.approx(data["final_length_um"], rel=1e-12)
-        # decided before the collapse time it extrapolates to (or at the step that crossed)
+        # decided (at the end of the record) before the collapse time it extrapolates to
         extrapolated = "(extrapolated)" in data["message"]
         assert extrapolated and data["decision_time"] < data["t_final"]
 

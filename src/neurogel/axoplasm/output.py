@@ -167,7 +167,11 @@ class SimulationResult(SolverResult):
         default the values are dimensionless (units ``"1"``, the scale named in the
         ``long_name``); with ``physical=True`` they are in um, h, um/h and Pa, through the
         scales of the problem's physical parameters (Table I's with the same groups when the
-        problem has none).
+        problem has none).  The global attributes hold the groups, the options and the
+        summary; a dimensional one is written as ``<name>_dimensionless`` and, in physical
+        units, ``<name>_<unit>`` too (``length_um``, ``decision_time_h``, ``rate_per_h``:
+        :func:`neurogel.cf.unit_attributes`).  The record ends at ``decision_time`` (a
+        decided run) with ``final_length`` there.
         """
         snap = self.snapshots
         data = {k: np.stack(v) if v else np.empty((0,)) for k, v in snap.data.items()}
