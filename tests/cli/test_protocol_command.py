@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
+import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
@@ -84,3 +86,35 @@ def test_a_failed_segment_exits_1_and_still_writes_the_trace(tmp_path):
     assert data["status"] < 0 and "segment" in data["message"]
     with xr.open_dataset(out, engine="h5netcdf") as ds:
         assert ds.attrs["status"] == data["status"]
+
+
+EXAMPLE = Path(__file__).parents[2] / "examples" / "protocols" / "nocodazole_washout.toml"
+
+
+@pytest.mark.parametrize("duration, settled", [("12 h", False), ("60 h", True)])
+def test_the_washout_says_whether_it_settled_or_is_heading_to_its_static_state(
+        tmp_path, duration, settled):
+    """6 h after the washout the neurite is 25 % short of the static length the run
+    predicts, still growing; 54 h after, it has settled there."""
+    path = _file(tmp_path, EXAMPLE.read_text().replace('duration = "12 h"',
+                                                       f'duration = "{duration}"'))
+    out = tmp_path / "run.nc"
+    res = runner.invoke(app, ["protocol", str(path), "--json", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["state"] == data["predicted_state"] == "static"
+    assert data["settled"] is settled
+    assert data["end_state"] == ("settled" if settled else "heading")
+    steady, final = data["steady_length_um"], data["final_length_um"]
+    assert data["relative_distance"] == pytest.approx((steady - final) / steady, rel=1e-12)
+    if settled:
+        assert abs(data["relative_distance"]) <= data["settle_tolerance"] == 0.01
+        assert data["end"].startswith(f"settled static {steady:.3g} um")
+    else:
+        assert 0.2 < data["relative_distance"] < 0.3 and data["final_velocity_um_per_h"] > 0
+        assert data["end"].startswith(f"heading to static {steady:.3g} um (now {final:.3g} um")
+        assert "growing" in data["end"] and data["end"] in data["message"]
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["settled"] == int(settled) and ds.attrs["end"] == data["end"]
+        assert ds.attrs["steady_length_um"] == steady
+        assert float(ds.length[-1]) == final

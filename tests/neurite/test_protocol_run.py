@@ -192,3 +192,65 @@ def test_a_static_start_needs_a_static_neurite():
     motile = BASE.replace(chi_cbar="30 Pa")
     with pytest.raises(ParameterError, match="needs a static neurite.*'motile'"):
         run_protocol(Protocol("1 h", base=motile))
+
+
+@pytest.mark.parametrize("duration, settled", [("2 h", False), ("100 h", True)])
+def test_the_end_says_settled_or_heading_to_the_predicted_static_state(duration, settled):
+    """A contractility step decides static within the hour after it (a prediction, long
+    before the neurite gets there): 1 h after the step it is still 28 % short of the steady
+    length (the full route's), growing at the decided relaxation rate; 99 h after, it has
+    settled within 1 %."""
+    prot = Protocol(duration, [Event.parameter("chi_cbar", "75 Pa", at="1 h")], base=BASE)
+    res = run_protocol(prot, n_cells=32, n_saves=11)
+    end, ds = res.end, res.dataset
+    steady = solve_neurite_full(BASE.replace(chi_cbar="75 Pa").to_dimensionless()).state
+    assert res.state is State.STATIC and end.predicted is State.STATIC
+    assert end.steady_length_um == pytest.approx(
+        steady.length * SCALES.length.magnitude, rel=5e-3)       # the spatial error, 32 cells
+    length, velocity = float(ds.length[-1]), float(ds.velocity[-1])
+    assert (end.length_um, end.velocity_um_per_h) == (length, velocity)
+    gap = end.steady_length_um - length
+    assert end.distance == pytest.approx(gap / end.steady_length_um, rel=1e-12)
+    assert end.settled is settled and end.label == ("settled" if settled else "heading")
+    attrs = ds.attrs
+    assert (attrs["settled"], attrs["end_state"], attrs["predicted_state"]) == (
+        int(settled), end.label, "static")
+    assert attrs["steady_length_um"] == end.steady_length_um
+    assert attrs["relative_distance"] == end.distance
+    if settled:
+        assert abs(end.distance) < 0.01 and "ended settled static" in res.message
+    else:
+        assert 0.2 < end.distance < 0.35 and velocity > 0.0
+        # on the way, dl/dt = r (l_s - l) up to terms of the order of the distance
+        assert velocity == pytest.approx(end.rate_per_h * gap, rel=0.15)
+        assert (f"ended heading to static {end.steady_length_um:.3g} um (now {length:.3g} "
+                f"um, {end.distance:.0%} short, growing at {velocity:+.2g} um/h)"
+                in res.message)
+
+
+def test_a_motile_end_is_measured_against_the_wave_velocity():
+    prot = Protocol("5 h", [Event.parameter("chi_cbar", "30 Pa", at="1 h")], base=BASE)
+    res = run_protocol(prot, n_cells=32, n_saves=11)
+    end = res.end
+    wave = solve_neurite_full(BASE.replace(chi_cbar="30 Pa").to_dimensionless()).state
+    assert end.predicted is State.MOTILE and end.settled and end.label == "settled"
+    assert end.steady_velocity_um_per_h == pytest.approx(
+        wave.velocity * SCALES.velocity.magnitude, rel=5e-3)
+    V = float(res.dataset.velocity[-1])
+    assert end.distance == pytest.approx(1.0 - V / end.steady_velocity_um_per_h, rel=1e-12)
+    assert math.isnan(end.steady_length_um) and "ended settled motile" in res.message
+
+
+def test_end_states_without_a_prediction():
+    from neurogel.neurite.protocol_end import end_state
+
+    heading = end_state(State.MOTILE, 20.0, 3.0, steady_velocity_um_per_h=4.0)
+    assert not heading.settled and heading.distance == pytest.approx(0.25)
+    assert heading.describe() == "heading to motile 4 um/h (now 3 um/h, 25% slower, at 20 um)"
+    undecided = end_state(State.UNDECIDED, 37.6, -0.23)
+    assert not undecided.settled and undecided.label == "undecided"
+    assert undecided.describe() == "undecided (still changing: now 37.6 um, -0.23 um/h)"
+    collapsed = run_protocol(Protocol("30 h", [Event.drug("nocodazole", 1.0, at="1 h")],
+                                      base=BASE), n_cells=32, n_saves=31).end
+    assert collapsed.label == "collapsed" and collapsed.settled
+    assert collapsed.steady_length_um == 0.0 == collapsed.length_um

@@ -32,7 +32,8 @@ def protocol(
     as_json: JsonOpt = False,
 ) -> None:
     """Run the coupled neurite through the events of FILE: length (um), tip velocity (um/h),
-    tip load and state over time (h), with the instants of the changes."""
+    tip load and state over time (h), with the instants of the changes, and whether the
+    neurite settled on the state predicted at the end or is still heading to it."""
     from ..axoplasm import SolverOptions
     from ..neurite.protocol_file import read_protocol
     from ..neurite.protocol_run import run_protocol
@@ -54,7 +55,8 @@ def protocol(
         "status": int(result.status), "message": result.message,
         "t_final_h": result.t_final, "steps": result.steps,
         "final_length_um": float(ds.length.values[-1]) if ds.time.size else None,
-        "final_velocity_um_per_h": float(ds.velocity.values[-1]) if ds.time.size else None}
+        "final_velocity_um_per_h": float(ds.velocity.values[-1]) if ds.time.size else None,
+        **result.end.to_dict()}
     if out is not None:
         summary["out"] = str(write_output(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"),
                                           option="--out", overwrite=overwrite))

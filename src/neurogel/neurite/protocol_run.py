@@ -15,7 +15,9 @@ a state is decided (static, motile, or a collapse predicted by extrapolation) th
 on to the segment's end without further checks, so that every saved value is computed, and
 the ``state`` output carries the decision from its instant to the segment's end
 (``undecided``, a transient, before it).  A neurite whose length falls below the collapse
-length has collapsed and the protocol ends there.
+length has collapsed and the protocol ends there.  The decided state of the last segment is
+a prediction: the end of the run is compared with its steady state, settled or heading to it
+(:mod:`neurogel.neurite.protocol_end`).
 
 A numerical failure ends the protocol with the failing segment's status; what was computed
 before stays in the result, and the message names the segment and the events before it.
@@ -39,6 +41,7 @@ from ..axoplasm.timestep import default_length
 from ..parameters import ParameterError
 from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, provenance
 from .dynamics import neurite_problem
+from .protocol_end import SETTLE_TOL, EndState, end_state
 from .protocols import Protocol, Segment, magnitude
 from .whole import solve_neurite_full
 
@@ -80,10 +83,12 @@ class _Trace:
 class ProtocolResult(SolverResult):
     """Outcome of :func:`run_protocol`.
 
-    ``dataset`` holds the saved trace (see :func:`run_protocol`); ``state`` is the state of
-    the last segment (``undecided`` when it had not settled), ``status``/``message`` the
-    outcome (``success`` is False when a segment failed numerically), ``t_final`` (h) the
-    time the run reached, ``runs`` the solver results of the segments in order.
+    ``dataset`` holds the saved trace (see :func:`run_protocol`); ``state`` is the state
+    decided in the last segment (``undecided`` when none was), ``end`` whether the neurite
+    has settled on it or is still heading to it (:class:`~.protocol_end.EndState`),
+    ``status``/``message`` the outcome (``success`` is False when a segment failed
+    numerically), ``t_final`` (h) the time the run reached, ``runs`` the solver results of
+    the segments in order.
     """
 
     protocol: Protocol
@@ -93,6 +98,7 @@ class ProtocolResult(SolverResult):
     message: str
     t_final: float
     runs: tuple[SimulationResult, ...]
+    end: EndState
 
     @property
     def steps(self) -> int:
@@ -175,7 +181,7 @@ def _save_grid(protocol: Protocol, save_every: float | None, n_saves: int,
 def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
                  start: str = "static", l0: Any = None, save_every: Any = None,
                  n_saves: int = 201, save_times: Any = None, decide: bool = True,
-                 **overrides: Any) -> ProtocolResult:
+                 settle_tol: float = SETTLE_TOL, **overrides: Any) -> ProtocolResult:
     """Run the whole neurite through ``protocol``.
 
     Parameters
@@ -202,6 +208,9 @@ def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
         Decide the state in each segment (module docstring); ``False`` runs each segment in
         one piece without decisions (``state`` stays ``undecided`` unless the neurite
         collapses), which makes the trace a smooth function of the parameters (for fits).
+    settle_tol : float
+        Relative distance from the predicted steady state within which the neurite has
+        settled at the end (:mod:`neurogel.neurite.protocol_end`).
 
     Returns
     -------
@@ -210,6 +219,10 @@ def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
         (dimensionless), ``tip_stress`` (Pa), ``tip_force`` (pN), ``state`` (CF flags of
         :data:`STATE_CODES`), ``segment``; over ``event``: ``event_start``, ``event_end``
         (h) and ``event_label``.  At an event instant the values after the change are saved.
+        Its attributes and ``end`` say whether the neurite settled on the state predicted in
+        the last segment or is heading to it (``settled``, ``end_state``,
+        ``predicted_state``, ``steady_length_um``, ``steady_velocity_um_per_h``,
+        ``relative_distance``, ``settle_tolerance`` and the words, ``end``).
 
     Examples
     --------
@@ -245,16 +258,19 @@ def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
         if not length_um > 0.0:
             raise ParameterError(f"l0 must be > 0 um, got {l0!r}")
         rho0 = None
+    if not 0.0 < settle_tol < 1.0:
+        raise ParameterError(f"settle_tol must lie in (0, 1), got {settle_tol!r}")
     grid = _save_grid(protocol, every, n_saves, save_times)
-    return _Runner(protocol, options, grid, bool(decide)).run(length_um, rho0)
+    return _Runner(protocol, options, grid, bool(decide), settle_tol).run(length_um, rho0)
 
 
 class _Runner:
     """The segment loop of one :func:`run_protocol` call."""
 
     def __init__(self, protocol: Protocol, options: SolverOptions, saves: Array,
-                 decide: bool) -> None:
+                 decide: bool, settle_tol: float = SETTLE_TOL) -> None:
         self.protocol, self.options, self.saves, self.decide = protocol, options, saves, decide
+        self.settle_tol = settle_tol
         self.trace = _Trace()
         self.runs: list[SimulationResult] = []
 
@@ -292,12 +308,14 @@ class _Runner:
         segments = self.protocol.segments()
         state, status, message = State.UNDECIDED, Status.MAX_TIME, MESSAGES[Status.MAX_TIME]
         t_h = 0.0
+        decided: tuple[Segment, SimulationResult] | None = None
         for k, seg in enumerate(segments):
             last = k == len(segments) - 1
             decide = self.decide and not seg.in_ramp
             res, wanted = self._run(seg, length_um, rho0, seg.start, decide, last)
             self.runs.append(res)
             state = res.state if res.success else State.FAILED
+            decided = (seg, res) if state in (State.STATIC, State.MOTILE) else None
             if not res.success:
                 self._record(res, seg, k, seg.start, wanted, State.UNDECIDED)
                 return self._failed(seg, k, res)
@@ -322,10 +340,25 @@ class _Runner:
                     if cont.state is State.COLLAPSE:
                         return self._collapsed(seg, k, seg.start + cont.t_final * hours, cont)
             t_h = seg.end
-        message = (f"The protocol ran to {t_h:g} h; the last segment ended "
-                   + ("undecided (still changing)." if state is State.UNDECIDED
-                      else f"{state.value}."))
-        return self._result(state, status, message, t_h)
+        end = self._end(state, decided)
+        message = f"The protocol ran to {t_h:g} h and ended {end.describe()}."
+        return self._result(state, status, message, t_h, end)
+
+    def _end(self, state: State, decided: tuple[Segment, SimulationResult] | None
+             ) -> EndState:
+        """The end of the trace against the steady state predicted in the last segment."""
+        tr = self.trace
+        length, velocity = ((tr.length_um[-1], tr.velocity_um_h[-1]) if tr.time_h
+                            else (math.nan, math.nan))
+        if decided is None:
+            return end_state(state, length, velocity, tolerance=self.settle_tol)
+        seg, res = decided
+        s = seg.physical.scales
+        return end_state(state, length, velocity,
+                         steady_length_um=res.length * s.length.magnitude,
+                         steady_velocity_um_per_h=res.velocity * s.velocity.magnitude,
+                         rate_per_h=res.rate / s.time.to("h").magnitude,
+                         tolerance=self.settle_tol)
 
     def _where(self, seg: Segment, k: int) -> str:
         before = [e.label for e in self.protocol.events if e.start <= seg.start]
@@ -337,24 +370,27 @@ class _Runner:
         t_h = seg.start + res.t_final * hours
         message = (f"The run failed in {self._where(seg, k)} at t = {t_h:.6g} h: "
                    f"{res.message} The trace up to the failure is kept.")
-        return self._result(State.FAILED, res.status, message, t_h)
+        return self._result(State.FAILED, res.status, message, t_h,
+                            self._end(State.FAILED, None))
 
     def _collapsed(self, seg: Segment, k: int, t_h: float, res: SimulationResult
                    ) -> ProtocolResult:
         self.trace.add(t_h, seg, k, 0.0, 0.0, _last_fields(res)["Q"], State.COLLAPSE)
         message = (f"The neurite collapsed in {self._where(seg, k)} at t = {t_h:.6g} h; the "
                    "protocol ends there.")
-        return self._result(State.COLLAPSE, Status.EVENT, message, t_h)
+        return self._result(State.COLLAPSE, Status.EVENT, message, t_h,
+                            self._end(State.COLLAPSE, None))
 
-    def _result(self, state: State, status: Status, message: str, t_h: float
-                ) -> ProtocolResult:
-        ds = _dataset(self.protocol, self.trace, state, status, message, t_h, self.options)
+    def _result(self, state: State, status: Status, message: str, t_h: float,
+                end: EndState) -> ProtocolResult:
+        ds = _dataset(self.protocol, self.trace, state, status, message, t_h, self.options,
+                      end)
         return ProtocolResult(self.protocol, ds, state, status, message, t_h,
-                              tuple(self.runs))
+                              tuple(self.runs), end)
 
 
 def _dataset(protocol: Protocol, tr: _Trace, state: State, status: Status, message: str,
-             t_h: float, options: SolverOptions) -> xr.Dataset:
+             t_h: float, options: SolverOptions, end: EndState) -> xr.Dataset:
     flags = sorted(STATE_CODES.items(), key=lambda kv: kv[1])
     state_attrs = {"long_name": "state of the neurite (undecided: still changing)",
                    "flag_values": np.array([v for _, v in flags], dtype=np.int8),
@@ -386,6 +422,8 @@ def _dataset(protocol: Protocol, tr: _Trace, state: State, status: Status, messa
             title=f"neurogel protocol {protocol.name}".strip(), duration_h=protocol.duration,
             ramp_steps=protocol.ramp_steps, state=state.value, status=int(status),
             message=message, t_final_h=t_h,
+            **{k: (np.int8(v) if isinstance(v, bool) else v)
+               for k, v in end.to_dict().items()},
             **{f"option_{k}": (str(v) if isinstance(v, bool) else v)
                for k, v in options.to_dict().items()},
             **{f"base_{k}": v for k, v in protocol.base.to_dict().items()}))
