@@ -55,9 +55,14 @@ def attribute_name(name: str, unit: str) -> str:
     --------
     >>> attribute_name("velocity", "um/h"), attribute_name("length", "1")
     ('velocity_um_per_h', 'length_dimensionless')
+    >>> attribute_name("rate", "1/h")
+    'rate_per_h'
     """
-    suffix = "dimensionless" if unit == "1" else unit.replace("/", "_per_").replace("1_", "")
-    return f"{name}_{suffix}"
+    if unit == "1":
+        return f"{name}_dimensionless"
+    if unit.startswith("1/"):
+        return f"{name}_per_{unit[2:]}"
+    return f"{name}_{unit.replace('/', '_per_')}"
 
 
 def unit_attributes(values: dict[str, tuple[str, Any]], scales: Scales | None
