@@ -21,8 +21,10 @@ from neurogel.results import (
     SolverResult,
     State,
     Status,
+    bistable,
     classify,
     state_of_code,
+    threshold_bounds,
 )
 from neurogel.routes import Threshold
 
@@ -35,6 +37,35 @@ def test_the_state_rule_at_and_between_the_loads():
     assert classify(Q_mu, Q_s, np.nextafter(Q_s, 0.0)) is State.STATIC
     assert classify(Q_mu, Q_s, Q_s) is State.MOTILE  # Q >= Q_s moves
     assert classify(Q_mu, math.inf, 1e9) is State.STATIC
+
+
+def test_the_state_rule_when_the_static_state_is_unstable():
+    """Q_s < Q_mu (Qc < Qmu): collapse up to Q_s, motile above it, bistable in between."""
+    Q_mu, Q_s = 0.05, 0.0466
+    assert classify(Q_mu, Q_s, 0.0) is State.COLLAPSE
+    assert classify(Q_mu, Q_s, Q_s) is State.COLLAPSE  # V(Q_s) = 0: no motion
+    assert classify(Q_mu, Q_s, np.nextafter(Q_s, 1.0)) is State.MOTILE
+    assert classify(Q_mu, Q_s, Q_mu) is State.MOTILE
+    assert classify(Q_mu, Q_s, 1.0) is State.MOTILE
+    assert bistable(Q_mu, Q_s, np.nextafter(Q_s, 1.0)) and bistable(Q_mu, Q_s, 0.049)
+    assert not bistable(Q_mu, Q_s, Q_mu) and not bistable(Q_mu, Q_s, Q_s)
+    assert not bistable(0.03, 0.055, 0.04)
+    assert classify(0.05, 0.05, 0.05) is State.COLLAPSE  # Qc = Qmu: no static window
+
+
+@pytest.mark.parametrize("Q_mu,Q_s", [(0.03, 0.055), (0.05, 0.0466), (-0.1, -0.05)])
+def test_near_the_threshold_the_rule_is_undecided_within_tol_only(Q_mu, Q_s):
+    tol = 1e-9
+    for gap in (0.0, 0.5 * tol, -0.5 * tol, tol, -tol):
+        assert classify(Q_mu, Q_s, Q_s + gap, tol) is State.UNDECIDED
+    for gap in (2 * tol, -2 * tol):
+        assert classify(Q_mu, Q_s, Q_s + gap, tol) is classify(Q_mu, Q_s, Q_s + gap)
+        assert classify(Q_mu, Q_s, Q_s + gap) is not State.UNDECIDED
+
+
+def test_the_threshold_lies_between_qmu_and_qc():
+    assert threshold_bounds(0.03, 0.3) == (0.03, 0.3)
+    assert threshold_bounds(0.05, 0.01) == (0.01, 0.05)
 
 
 def test_one_table_of_state_codes():
