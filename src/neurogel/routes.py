@@ -190,7 +190,7 @@ def metamodel_point(p: Dimensionless, th: Threshold) -> PointResult:
 
 def metamodel_static(p: Dimensionless) -> tuple[float, Status, str]:
     """Eq. finite_length, for ``Q`` between ``Qmu`` and ``Q_s``."""
-    return metamodel.static_length(p), Status.SUCCESS, "Closed form (Eq. finite_length)."
+    return metamodel.static_state_length(p), Status.SUCCESS, "Closed form (Eq. finite_length)."
 
 
 # ------------------------------------------------------------------------ full / simulation

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from ..parameters import Dimensionless
-from ..results import MESSAGES, SolverResult, State, Status, bistable, classify
+from ..results import MESSAGES, SolverResult, State, Status, classify
 
 if TYPE_CHECKING:  # numpy is loaded by integrate_front only: the closed forms need none
     import numpy as np
@@ -33,6 +33,7 @@ __all__ = [
     "front_velocity",
     "threshold",
     "static_length",
+    "static_state_length",
     "motile_velocity",
     "axoplasm_slope",
     "FrontTrajectory",
@@ -82,23 +83,33 @@ def threshold(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float
     return (p.Qmu + f * p.Qc) / (1.0 + f)
 
 
-def static_length(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:
-    """Eq. finite_length: ``arctanh((Q - Qmu)/(f_eff (Qc - Q))) / sqrt(zeta_eff)``.
+def static_state_length(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:
+    """Eq. finite_length, ``arctanh((Q - Qmu)/(f_eff (Qc - Q))) / sqrt(zeta_eff)``, wherever
+    the static state exists: ``Q`` strictly between ``Qmu`` and ``Q_s``; NaN elsewhere.
 
-    The static state exists for ``Q`` strictly between ``Qmu`` and ``Q_s``: stable when
-    ``Qmu < Q_s``, unstable when ``Q_s < Qmu`` (both factors of the argument change sign;
-    the length then separates collapse from motion, :func:`neurogel.results.bistable`).
-    Elsewhere returns 0 for a collapse and ``inf`` for a motile axoplasm (the rule
-    :func:`neurogel.results.classify` with this model's ``Q_s``).
+    It is stable when ``Qmu < Q_s`` and unstable when ``Q_s < Qmu`` (both factors of the
+    argument change sign; the length then separates collapse from motion,
+    :func:`neurogel.results.bistable`).
     """
     Q_s = threshold(p, n, m)
-    state = classify(p.Qmu, Q_s, p.Q)
-    if state is State.COLLAPSE:
-        return 0.0
-    if state is State.MOTILE and not bistable(p.Qmu, Q_s, p.Q):
-        return math.inf
+    if not min(p.Qmu, Q_s) < p.Q < max(p.Qmu, Q_s):
+        return math.nan
     arg = (p.Q - p.Qmu) / (f_eff(p, n, m) * (p.Qc - p.Q))
     return math.atanh(arg) / math.sqrt(zeta_eff(p.a, n))
+
+
+def static_length(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:
+    """The axoplasm's length in its state at ``p.Q``: Eq. finite_length when static
+    (:func:`static_state_length`), 0 for a collapse and ``inf`` when motile (the rule
+    :func:`neurogel.results.classify` with this model's ``Q_s``; a bistable motile state
+    included).
+    """
+    state = classify(p.Qmu, threshold(p, n, m), p.Q)
+    if state is State.COLLAPSE:
+        return 0.0
+    if state is State.MOTILE:
+        return math.inf
+    return static_state_length(p, n, m)
 
 
 def axoplasm_slope(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:

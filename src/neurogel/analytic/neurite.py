@@ -90,6 +90,6 @@ def neurite_state_metamodel(
         length = metamodel.static_length(p.replace(Q=Q_gc), n, m)
         return NeuriteState(state, length, 0.0, Q_mu, Q_s, Q_gc, Q_gc, "metamodel")
     V, Q_tip = coupled_velocity(p, Q_s, metamodel.axoplasm_slope(p, n, m))
-    note = bistable_note(metamodel.static_length(p.replace(Q=Q_gc), n, m)) \
+    note = bistable_note(metamodel.static_state_length(p.replace(Q=Q_gc), n, m)) \
         if bistable(Q_mu, Q_s, Q_gc) else ""
     return NeuriteState(state, math.inf, V, Q_mu, Q_s, Q_gc, Q_tip, "metamodel", note)
