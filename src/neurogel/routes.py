@@ -22,6 +22,11 @@ Routes
 ``motors``      the three-field model with motor dynamics (:mod:`neurogel.motors`), at the
                 default :class:`~neurogel.motors.MotorParameters`.
 
+The full model is the route of every answer (:data:`DEFAULT_ROUTE`); ``eps0`` and
+``metamodel`` approximate it (:data:`APPROXIMATIONS`) and are asked for by name.  An answer
+of an approximation comes with its distance from the full model at the same point,
+:func:`difference_from_full`.
+
 The sweep, the uncertainty propagation, towing, the trends, the explorer and the CLI look
 routes up here with :func:`get_route`; an unknown name, or a route without the evaluator
 asked for, raises :class:`~neurogel.parameters.ParameterError` listing the valid names.  A
@@ -47,8 +52,9 @@ from .analytic.neurite import NeuriteState, neurite_state_metamodel
 from .parameters import Dimensionless, ParameterError
 from .results import MESSAGES, SolverResult, State, StateLoads, Status, classify, physical_kinds
 
-__all__ = ["APPROXIMATIONS", "DEFAULT_ROUTE", "EVALUATORS", "ROUTES", "PointResult", "Route",
-           "Threshold", "get_route", "route_names", "static_state"]
+__all__ = ["APPROXIMATIONS", "DEFAULT_ROUTE", "EVALUATORS", "ROUTES", "FullModelDifference",
+           "PointResult", "Route", "Threshold", "difference_from_full", "get_route",
+           "route_names", "static_state", "with_approximations"]
 
 #: The route of every answer unless another is asked for by name: the full model.
 DEFAULT_ROUTE = "full"
@@ -270,6 +276,22 @@ def route_names(evaluator: str | None = None) -> tuple[str, ...]:
     return tuple(n for n, r in ROUTES.items() if evaluator is None or r.offers(evaluator))
 
 
+def with_approximations(evaluator: str) -> tuple[str, ...]:
+    """:data:`DEFAULT_ROUTE` and then the approximations offering ``evaluator``: the routes
+    of a computation that sets the approximations beside the full model (a dose-response,
+    a plane of whole-neurite states).
+
+    Examples
+    --------
+    >>> with_approximations("neurite")
+    ('full', 'metamodel')
+    >>> with_approximations("point")
+    ('full', 'eps0', 'metamodel')
+    """
+    offering = route_names(evaluator)
+    return (DEFAULT_ROUTE, *(name for name in APPROXIMATIONS if name in offering))
+
+
 def get_route(name: str, evaluator: str | None = None) -> Route:
     """The route called ``name``; with ``evaluator``, one that offers it.
 
@@ -319,3 +341,129 @@ def static_state(p: Dimensionless, name: str) -> PointResult:
     why = (f"{MESSAGES[Status.NO_SOLUTION]} A static state needs Qmu < Q < Q_s = {r.Q_s:.6g} "
            f"({name} route); got Q = {p.Q:.6g}, where the axoplasm is {r.state}.")
     return replace(r, length=math.nan, status=Status.NO_SOLUTION, message=why)
+
+
+# ------------------------------------------------------------ an approximation against the full model
+@dataclass(frozen=True)
+class FullModelDifference:
+    """How far the answer of an approximation is from the full model's at the same point.
+
+    The *deciding value* is the one the state is answered with: the static length when the
+    full model finds the point static, the velocity when it finds it motile, the stalling
+    threshold ``Q_s`` for a threshold.  ``relative_difference`` is ``(approximation - full) /
+    |full|`` of that value; it is None, with the reason in ``reason``, where the two answers
+    have no common value (different states, a collapse, a value the approximation does not
+    give) or the full model's solve failed.
+    """
+
+    route: str
+    quantity: str
+    full_state: str | None
+    same_state: bool | None
+    value: float | None
+    full_value: float | None
+    relative_difference: float | None
+    reason: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """The keys an output adds beside the approximation's answer (a threshold has no
+        state keys)."""
+        states = ({} if self.quantity == "Q_s" else
+                  {"full_model_state": self.full_state, "same_state_as_full": self.same_state})
+        return {**states, "compared_quantity": self.quantity or None,
+                "full_model_value": self.full_value,
+                "relative_difference_from_full": self.relative_difference,
+                "not_compared_because": self.reason or None}
+
+    def describe(self) -> str:
+        """One line, e.g. ``metamodel vs the full model (static): length 0.739 against
+        0.91, relative difference -18.8 %``."""
+        head = f"{self.route} vs the full model"
+        if self.full_state is not None:
+            head += f" ({self.full_state})"
+        if self.relative_difference is None:
+            return f"{head}: relative difference not computed: {self.reason}"
+        return (f"{head}: {self.quantity} {self.value:.6g} against {self.full_value:.6g}, "
+                f"relative difference {100 * self.relative_difference:+.3g} %")
+
+
+def _succeeded(answer: Any) -> tuple[bool, str]:
+    """Whether an answer (a state, a point, a threshold) was computed, and its message.
+
+    :func:`static_state` marks a collapsed or motile point ``NO_SOLUTION`` (it has no static
+    length), yet its state is an answer."""
+    status = getattr(answer, "status", None)
+    state = getattr(answer, "state", None)
+    ok = state is not State.FAILED and (status is None or _as_status(status).success
+                                       or state in (State.COLLAPSE, State.MOTILE))
+    return ok, str(getattr(answer, "message", ""))
+
+
+def _deciding_value(answer: Any, quantity: str) -> float:
+    value = getattr(answer, quantity)
+    return float(value) if value is not None else math.nan
+
+
+def difference_from_full(route: str, answer: Any,
+                         solve: Callable[[str], Any]) -> FullModelDifference | None:
+    """The distance of ``answer``, computed by the route ``route``, from the full model's.
+
+    Parameters
+    ----------
+    route : str
+        The route that gave ``answer``; the comparison is made for the approximations
+        (:data:`APPROXIMATIONS`) only.
+    answer : object
+        A state (an object with ``state``, ``length`` and ``velocity``: a
+        :class:`~neurogel.analytic.neurite.NeuriteState`, a :class:`PointResult`, a towing
+        response) or a threshold (an object with ``Q_s`` and no ``state``).
+    solve : callable
+        ``solve(name)`` gives the same answer by the route ``name``; called once, with
+        :data:`DEFAULT_ROUTE`.
+
+    Returns
+    -------
+    FullModelDifference or None
+        None when ``route`` is not an approximation (the answer is the full model's, or a
+        route of its own such as the simulation).
+
+    Examples
+    --------
+    >>> p = Dimensionless(Q=0.04)
+    >>> d = difference_from_full("eps0", static_state(p, "eps0"),
+    ...                          lambda name: static_state(p, name))
+    >>> d.full_state, d.quantity, f"{d.relative_difference:.1e}"
+    ('static', 'length', '-6.8e-06')
+    """
+    if route not in APPROXIMATIONS:
+        return None
+    full = solve(DEFAULT_ROUTE)
+    is_state = hasattr(answer, "state")
+    full_state = getattr(full, "state", None)
+    full_name = full_state.value if isinstance(full_state, State) else None
+    ok, message = _succeeded(full)
+    if not ok:
+        return FullModelDifference(route, "" if is_state else "Q_s", full_name, None, None,
+                                   None, None, f"the full model's solve failed: {message}")
+    same = answer.state is full_state if is_state else None
+    quantity = ("Q_s" if not is_state else
+                {State.STATIC: "length", State.MOTILE: "velocity"}.get(full_state, ""))
+
+    def result(value: float | None, full_value: float | None, rel: float | None,
+               reason: str = "") -> FullModelDifference:
+        return FullModelDifference(route, quantity, full_name, same, value, full_value, rel,
+                                   reason)
+
+    if is_state and not _succeeded(answer)[0]:
+        return result(None, None, None, f"the {route} answer failed: {answer.message}")
+    if same is False:
+        return result(None, None, None, f"the states differ: {route} {answer.state.value}, "
+                      f"full model {full_name}")
+    if not quantity:
+        return result(None, None, None, f"both {full_name}: no length or velocity to compare")
+    value, full_value = _deciding_value(answer, quantity), _deciding_value(full, quantity)
+    if not math.isfinite(value):
+        return result(None, full_value, None, f"the {route} route gives no {quantity} here")
+    if not math.isfinite(full_value) or full_value == 0.0:
+        return result(value, full_value, None, f"the full model's {quantity} is {full_value}")
+    return result(value, full_value, (value - full_value) / abs(full_value))

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..physical import TABLE_I, PhysicalParameters, Scales, si_from_dimensionless
-from ..routes import get_route, route_names, static_state
+from ..routes import DEFAULT_ROUTE, difference_from_full, get_route, route_names, static_state
 from .app import app
 from .exits import finish
 from .options import (
@@ -23,6 +23,7 @@ from .options import (
     WOpt,
     build_params,
     emit,
+    emit_answer,
     guarded,
 )
 
@@ -36,9 +37,10 @@ ThresholdRoute = StrEnum("ThresholdRoute", {name: name for name in route_names("
 #: Routes with a neurite evaluator: whole-neurite states.
 StateRoute = StrEnum("StateRoute", {name: name for name in route_names("neurite")})
 
-_ROUTES_HELP = ("eps0: closed form of the limit eps -> 0 (Eqs. (21)-(22)); metamodel: the "
-                "meta-model front law (Eq. (25)); full: the full model, Eq. (16) (steady "
-                "solvers); others: see docs/cli.md.")
+_ROUTES_HELP = (f"Default {DEFAULT_ROUTE}: the full model, Eq. (16) (steady solvers). "
+                "Approximations, also printing their relative difference from the full "
+                "model: eps0, closed form of the limit eps -> 0 (Eqs. (21)-(22)); metamodel, "
+                "the meta-model front law (Eq. (25)). Others: see docs/cli.md.")
 
 
 def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Scales:
@@ -83,16 +85,22 @@ def state(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
     route: Annotated[StateRoute, typer.Option(
-        "--route", help="metamodel: closed forms of the three stall loads (Eqs. (22), (25), "
-        "(33)); full: steady states of the full model coupled to the growth cone.")
-    ] = StateRoute.metamodel,
+        "--route", help=f"Default {DEFAULT_ROUTE}: steady states of the full model coupled to "
+        "the growth cone. metamodel: closed forms of the three stall loads (Eqs. (22), (25), "
+        "(33)), with its relative difference from the full model.")
+    ] = StateRoute[DEFAULT_ROUTE],
     as_json: JsonOpt = False,
 ) -> None:
     """Whole-neurite state (collapse/static/motile) from the three stall loads."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
-    st = get_route(route.value, "neurite").neurite(p)  # type: ignore[misc]
-    res = {**st.to_dict(), **st.physical_values(_scales(p, phys))}
-    emit(res, as_json, f"neurite state ({route.value})")
+
+    def solve(name: str) -> Any:
+        return get_route(name, "neurite").neurite(p)  # type: ignore[misc]
+
+    st = solve(route.value)
+    res = {"route": route.value, **st.to_dict(), **st.physical_values(_scales(p, phys))}
+    emit_answer(res, difference_from_full(route.value, st, solve), as_json,
+                f"neurite state (route {route.value})")
     finish(res["state"])
 
 
@@ -102,19 +110,20 @@ def static(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     route: Annotated[StaticRoute, typer.Option("--route", help=_ROUTES_HELP)] = (
-        StaticRoute.eps0),
+        StaticRoute[DEFAULT_ROUTE]),
     as_json: JsonOpt = False,
 ) -> None:
     """Static length of the axoplasm at the load --Q."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu)
     r = static_state(p, route.value)
+    difference = difference_from_full(route.value, r, lambda name: static_state(p, name))
     s = _scales(p, phys)
     out: dict[str, Any] = {"route": route.value, "Q": p.Q, "length": r.length, "Q_s": r.Q_s,
                            "status": int(r.status), "message": r.message,
                            "state": r.state.value}
     out.update(Q_Pa=s.value("stress", p.Q), Q_pN=s.value("force", p.Q))
     out.update(r.physical_values(s))
-    emit(out, as_json, "static length")
+    emit_answer(out, difference, as_json, f"static length (route {route.value})")
     if not r.success and not as_json:
         typer.echo(r.message, err=True)
     finish(out["state"])
@@ -126,16 +135,21 @@ def threshold(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None,
     route: Annotated[ThresholdRoute, typer.Option("--route", help=_ROUTES_HELP)] = (
-        ThresholdRoute.eps0),
+        ThresholdRoute[DEFAULT_ROUTE]),
     as_json: JsonOpt = False,
 ) -> None:
     """Stalling threshold Q_s of the axoplasm (Q_s0 for eps -> 0)."""
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    r = get_route(route.value, "threshold").threshold(p)  # type: ignore[misc]
+
+    def solve(name: str) -> Any:
+        return get_route(name, "threshold").threshold(p)  # type: ignore[misc]
+
+    r = solve(route.value)
     s = _scales(p, phys)
     out: dict[str, Any] = {"route": route.value, "Q_mu": p.Qmu, "Q_s": r.Q_s,
                            "status": int(r.status), "message": r.message}
     out.update(Q_mu_Pa=s.value("stress", p.Qmu), Q_mu_pN=s.value("force", p.Qmu))
     out.update(r.physical_values(s))
-    emit(out, as_json, "stalling threshold")
+    emit_answer(out, difference_from_full(route.value, r, solve), as_json,
+                f"stalling threshold (route {route.value})")
     finish(status=out["status"])

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
@@ -12,7 +13,8 @@ import typer
 from ..analytic.neurite import NeuriteState
 from ..outputs import check_output, write_output
 from ..physical import PhysicalParameters
-from ..routes import route_names
+from ..results import State
+from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, difference_from_full, route_names
 from ..treatments import DRUGS
 from .app import app
 from .exits import finish_all
@@ -42,8 +44,9 @@ TowRoute = StrEnum("TowRoute", {name: name for name in route_names("point")})
 Drug = StrEnum("Drug", {name: name for name in DRUGS})  # type: ignore[misc]
 
 RouteOpt = Annotated[Route, typer.Option(
-    "--route", help="Route to the neurite state: metamodel (closed forms) or full (steady "
-    "states of the full model).")]
+    "--route", help=f"Route to the neurite state: {DEFAULT_ROUTE} (steady states of the full "
+    "model, the default), metamodel (the closed forms, an approximation: its relative "
+    "difference from the full model is printed beside it) or simulation.")]
 
 
 def _with_units(state: NeuriteState, ph: PhysicalParameters) -> dict[str, Any]:
@@ -62,26 +65,26 @@ def treat(
     ] = None,
     dose_response: Annotated[bool, typer.Option(
         "--dose-response", help="Scan the dose of the drug(s), all at the same dose, from 0 "
-        "to 1 on both routes and locate each change of state.")] = False,
+        "to 1 on the route of --route (and on the full model beside an approximation) and "
+        "locate each change of state.")] = False,
     n_doses: Annotated[int, typer.Option("--n-doses", help="Doses of the scan.")] = 41,
     out: Annotated[Path | None, typer.Option(
         "--out", help="Write the dose-response Dataset (.nc file).")] = None,
     overwrite: OverwriteOpt = False,
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
-    route: RouteOpt = Route.metamodel, as_json: JsonOpt = False,
+    route: RouteOpt = Route[DEFAULT_ROUTE], as_json: JsonOpt = False,
 ) -> None:
     """Neurite state before and after drug treatments applied in sequence (paper defaults
     unless parameters are given); with --dose-response, the state, length (um) and velocity
-    (um/h) along the dose on the full model and the meta-model."""
-    from ..neurite.whole import neurite_state
+    (um/h) along the dose."""
     from ..treatments import Treatment, apply_treatments
 
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu, vp=vp)
     if dose_response:
         if dose:
             raise ValueError("--dose-response scans the dose itself: give no --dose")
-        _dose_response(" + ".join(drug), p, n_doses, out, overwrite, as_json)
+        _dose_response(" + ".join(drug), p, route.value, n_doses, out, overwrite, as_json)
         return
     if out is not None:
         raise ValueError("--out writes the dose-response: use it with --dose-response")
@@ -93,8 +96,8 @@ def treat(
     q = apply_treatments(p, treatments)
     ph_before = phys or PhysicalParameters.from_dimensionless(p)
     ph_after = PhysicalParameters.from_dimensionless(q, base=ph_before)
-    before = _with_units(neurite_state(p, route.value), ph_before)
-    after = _with_units(neurite_state(q, route.value), ph_after)
+    before = _answer(p, route.value, ph_before)
+    after = _answer(q, route.value, ph_after)
     out = {"treatments": [t.label() for t in treatments], "route": route.value,
            "parameters_before": p.to_dict(), "parameters_after": q.to_dict(),
            "before": before, "after": after}
@@ -108,13 +111,30 @@ def treat(
         typer.echo(f"  {k}: {v0:.6g} -> {v1:.6g}")
     rows = {k: f"{_fmt(before.get(k))} -> {_fmt(after.get(k))}"
             for k in before if k not in ("route",)}
-    emit(rows, False, "neurite state before -> after")
+    emit(rows, False, f"neurite state before -> after (route {route.value})")
     finish_all((before["state"], after["state"]))
 
 
-def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None, overwrite: bool,
-                   as_json: bool) -> None:
-    """Print (and optionally write) the dose-response of ``regimen`` from ``p``."""
+def _answer(p: Any, route: str, ph: PhysicalParameters) -> dict[str, Any]:
+    """The neurite state of ``p`` by ``route`` with its physical values and, for an
+    approximation, its distance from the full model
+    (:func:`neurogel.routes.difference_from_full`)."""
+    from ..neurite.whole import neurite_state
+
+    def solve(name: str) -> NeuriteState:
+        return neurite_state(p, name)
+
+    st = solve(route)
+    difference = difference_from_full(route, st, solve)
+    return {"route": route, **_with_units(st, ph),
+            **(difference.to_dict() if difference is not None else {})}
+
+
+def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | None,
+                   overwrite: bool, as_json: bool) -> None:
+    """Print (and optionally write) the dose-response of ``regimen`` from ``p`` by ``route``,
+    and by the full model beside an approximation with the relative difference of each
+    dose (:func:`neurogel.routes.difference_from_full`)."""
     import numpy as np
     from rich.table import Table
 
@@ -126,8 +146,10 @@ def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None, overwri
         if out.suffix != ".nc":
             raise ValueError(f"--out must end in .nc, got {str(out)!r}")
         check_output(out, option="--out", overwrite=overwrite)
-    ds = dose_response(regimen, p, np.linspace(0.0, 1.0, n_doses))
+    methods = (route, DEFAULT_ROUTE) if route in APPROXIMATIONS else (route,)
+    ds = dose_response(regimen, p, np.linspace(0.0, 1.0, n_doses), methods=methods)
     routes = [str(m) for m in ds.route.values]
+    differences = _dose_differences(ds, route)
     changes = {m: [{"dose": float(d), "from": str(f), "to": str(t), "boundary": str(b)}
                    for d, f, t, b in zip(*(ds[k].sel(route=m).values for k in (
                        "change_dose", "change_from", "change_to", "change_boundary")),
@@ -136,27 +158,34 @@ def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None, overwri
         write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
                      overwrite=overwrite)
     if as_json:
-        emit({"regimen": regimen, "drugs": ds.attrs["drugs"], "effects": ds.attrs["effects"],
-              "doses": ds.dose.values.tolist(),
+        emit({"route": route, "regimen": regimen, "drugs": ds.attrs["drugs"],
+              "effects": ds.attrs["effects"], "doses": ds.dose.values.tolist(),
               "routes": {m: {k: ds[k].sel(route=m).values.tolist() for k in (
                   "state_name", "length_um", "velocity_um_per_h", "Q_s", "Q_gc", "Q_mu")}
                   for m in routes},
-              "state_changes": changes, "out": str(out) if out else None}, True)
-        finish_all(ds.state_name.values.ravel())
+              "state_changes": changes, "out": str(out) if out else None,
+              **({"difference_from_full": [d.to_dict() for d in differences]}
+                 if differences else {})}, True)
+        finish_all(ds.state_name.sel(route=route).values)
         return
-    table = Table(title=f"dose-response: {regimen} ({ds.attrs['effects']})")
+    table = Table(title=f"dose-response: {regimen} ({ds.attrs['effects']}), route {route}")
     table.add_column("dose")
     for m in routes:
-        short = "meta" if m == "metamodel" else m
-        table.add_column(f"{short} state")
-        table.add_column(f"{short} l (um)")
-        table.add_column(f"{short} V (um/h)")
+        table.add_column(f"{m}\nstate")
+        table.add_column(f"{m}\nl (um)")
+        table.add_column(f"{m}\nV (um/h)")
+    if differences:
+        table.add_column("relative\ndifference\nfrom full")
     for j, d in enumerate(ds.dose.values):
         cells = [f"{d:.3g}"]
         for m in routes:
             r = ds.sel(route=m).isel(dose=j)
             cells += [str(r.state_name.values), f"{float(r.length_um):.4g}",
                       f"{float(r.velocity_um_per_h):.4g}"]
+        if differences:
+            rel = differences[j].relative_difference
+            cells.append(f"{100 * rel:+.3g} %" if rel is not None
+                         else f"n/a: {differences[j].reason}")
         table.add_row(*cells)
     console().print(table)
     for m in routes:
@@ -165,7 +194,22 @@ def _dose_response(regimen: str, p: Any, n_doses: int, out: Path | None, overwri
         typer.echo(f"state changes ({m}): {text}")
     if out is not None:
         typer.echo(f"written: {out}")
-    finish_all(ds.state_name.values.ravel())
+    finish_all(ds.state_name.sel(route=route).values)
+
+
+def _dose_differences(ds: Any, route: str) -> list[Any]:
+    """Per dose, the distance of the approximation ``route`` from the full model of the
+    dose-response ``ds`` (empty when ``route`` is no approximation)."""
+    if route not in APPROXIMATIONS:
+        return []
+    def state(name: str, j: int) -> NeuriteState:
+        r = ds.sel(route=name).isel(dose=j)
+        return NeuriteState(State(str(r.state_name.values)), float(r.length),
+                            float(r.velocity), float(r.Q_mu), float(r.Q_s), float(r.Q_gc),
+                            math.nan, name, str(r.message))
+
+    return [difference_from_full(route, state(route, j), lambda name, j=j: state(name, j))
+            for j in range(ds.sizes["dose"])]
 
 
 def _fmt(v: Any) -> str:
@@ -183,8 +227,9 @@ def tow(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None,
     route: Annotated[TowRoute, typer.Option(
-        "--route", help="Axoplasm model: metamodel, eps0 (closed form of eps -> 0) or full.")
-                     ] = TowRoute.metamodel,
+        "--route", help=f"Axoplasm model: {DEFAULT_ROUTE} (the full model, the default), or "
+        "the approximations metamodel and eps0 (closed form of eps -> 0), printed with their "
+        "relative difference from the full model.")] = TowRoute[DEFAULT_ROUTE],
     as_json: JsonOpt = False,
 ) -> None:
     """Towing: length (um) or growth velocity (um/h) of the axoplasm pulled by a tip force,
@@ -195,27 +240,42 @@ def tow(
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
     ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=diameter)
     thr = thresholds(p, route.value, ph)
+    thr_difference = difference_from_full(route.value, thr,
+                                          lambda name: thresholds(p, name, ph))
     s = ph.scales
     forces = ([s.value("force", s.load_from_force(f)) for f in force] if force else
               thr.sample_forces())
-    rs = [tow_one(p, F, route.value, ph).to_dict() for F in forces]
+    rs, lines = [], []
+    for F in forces:
+        r = tow_one(p, F, route.value, ph)
+        d = difference_from_full(route.value, r, lambda name, F=F: tow_one(p, F, name, ph))
+        rs.append({**r.to_dict(), **(d.to_dict() if d is not None else {})})
+        lines.append(d.describe() if d is not None else "")
     out = {"route": route.value, "diameter_um": ph.diameter.to("um").magnitude,
            "F_mu_pN": thr.F_mu_pN,
-           "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s, "responses": rs}
+           "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s,
+           **(thr_difference.to_dict() if thr_difference is not None else {}),
+           "responses": rs}
     if as_json:
         emit(out, True)
     else:
-        emit({k: v for k, v in out.items() if k != "responses"}, False, "towing thresholds")
-        for r in rs:
+        emit({k: v for k, v in out.items() if k != "responses"}, False,
+             f"towing thresholds (route {route.value})")
+        if thr_difference is not None:
+            typer.echo(thr_difference.describe())
+        for r, line in zip(rs, lines, strict=True):
             emit({k: r[k] for k in ("force_pN", "Q", "state", "length_um", "velocity_um_per_h",
-                                    "message")}, False, f"tip force {r['force_pN']:.4g} pN")
+                                    "message")}, False,
+                 f"tip force {r['force_pN']:.4g} pN (route {route.value})")
+            if line:
+                typer.echo(line)
     finish_all(r["state"] for r in rs)
 
 
 @app.command()
 @guarded
 def trends(
-    route: RouteOpt = Route.full,
+    route: RouteOpt = Route[DEFAULT_ROUTE],
     only: Annotated[list[str] | None, typer.Option("--only", help="Trend key(s).")] = None,
     n_doses: Annotated[int, typer.Option(
         "--n-doses", help="Doses of the scan of each tested drug over its range.")] = 41,
@@ -237,6 +297,7 @@ def trends(
         if strict and failed:
             raise typer.Exit(code=1)
         return
+    typer.echo(f"trends (route {route.value})")
     for r in results:
         typer.echo(r.report())
     typer.echo("summary: " + ", ".join(f"{n} {v}" for v, n in counts.items()))

@@ -17,11 +17,12 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from ..physical import PhysicalParameters
+    from ..routes import FullModelDifference
 
 __all__ = [
     "AOpt", "EpsOpt", "WOpt", "QOpt", "QcOpt", "QmuOpt", "VpOpt", "ParamsOpt", "JsonOpt",
-    "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "fail", "format_value", "guarded",
-    "console",
+    "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "emit_answer", "fail",
+    "format_value", "guarded", "console",
 ]
 
 
@@ -102,6 +103,18 @@ def emit(data: dict[str, Any], as_json: bool, title: str = "") -> None:
     lines.append(f"  {'-' * width}  {'-' * 5}")
     lines += [f"  {key:<{width}}  {value}" for key, value in rows]
     typer.echo("\n".join(lines))
+
+
+def emit_answer(data: dict[str, Any], difference: FullModelDifference | None, as_json: bool,
+                title: str) -> None:
+    """:func:`emit` an answer with, when an approximation gave it, its distance from the full
+    model (:func:`neurogel.routes.difference_from_full`): the keys of
+    :meth:`~neurogel.routes.FullModelDifference.to_dict` and, under a table, its line."""
+    if difference is not None:
+        data = {**data, **difference.to_dict()}
+    emit(data, as_json, title)
+    if difference is not None and not as_json:
+        typer.echo(difference.describe())
 
 
 def format_value(value: Any) -> str:

@@ -39,6 +39,7 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import STATE_CODES, STATE_NAMES, State, provenance
+from ..routes import with_approximations
 from ..treatments import DRUGS, Treatment, apply_treatments, drug_names
 from .whole import neurite_state, solve_neurite_full
 
@@ -46,7 +47,7 @@ __all__ = ["COMBINATIONS", "DOSE_TOL", "ROUTES", "StateChange", "regimen_names",
            "regimen_drugs", "dose_response", "state_changes", "treated"]
 
 #: Routes of a dose-response: the full model (the answer) and the meta-model beside it.
-ROUTES = ("full", "metamodel")
+ROUTES = with_approximations("neurite")
 
 #: Absolute tolerance on the dose of a state change.
 DOSE_TOL = 1e-6
@@ -102,6 +103,7 @@ class StateChange:
 
 
 def _state(p: Dimensionless, method: str) -> tuple[NeuriteState, str]:
+    """The state by ``method`` and its solver message (the full model's solver has one)."""
     if method == "full":
         r = solve_neurite_full(p)
         return r.state, r.message
@@ -166,7 +168,8 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
         Increasing doses in ``[0, 1]``; 41 evenly spaced by default.  State changes are
         bracketed between neighbours and located by root finding.
     methods : sequence of str
-        Routes among :data:`ROUTES`.
+        Routes among :data:`ROUTES`, the full model (the answer) and the meta-model;
+        both by default.
     continued : bool
         Solve the full model's doses as one path, each from the solutions at the doses
         before it (:class:`~neurogel.neurite.plane_rows.PlaneRow` along the dose): the same
@@ -267,7 +270,7 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
                 "dose": ("dose", d, {"long_name": "dose (fraction of the full effect)",
                                      "units": one}),
                 "change": ("change", np.arange(n_change), {"long_name": "index of a change"})},
-        attrs=provenance(regimen=regimen, drugs=", ".join(drugs),
+        attrs=provenance(route=", ".join(methods), regimen=regimen, drugs=", ".join(drugs),
                          effects="; ".join(e.describe() for x in drugs
                                            for e in DRUGS[x].effects),
                          **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))

@@ -30,15 +30,16 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from ..analytic.neurite import neurite_state_metamodel
 from ..limits import CHUNK_POINTS
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, Status
+from ..routes import DEFAULT_ROUTE, get_route, with_approximations
 
 __all__ = ["ROUTES", "VARIABLES", "NeuriteStates", "sweep_plane"]
 
-#: Routes of the whole neurite a plane can be swept by.
-ROUTES = ("full", "metamodel")
+#: Routes of the whole neurite a plane can be swept by: the full model (the default) and
+#: the meta-model.
+ROUTES = with_approximations("neurite")
 
 
 def _variables() -> dict[str, Any]:
@@ -87,8 +88,9 @@ class NeuriteStates:
 
     def _alone(self, p: Dimensionless, thresholds: dict[tuple[float, ...], float]
                ) -> tuple[Any, Status, str]:
-        if self.route == "metamodel":
-            return neurite_state_metamodel(p), Status.SUCCESS, MESSAGES[Status.SUCCESS]
+        if self.route != "full":  # a closed form: no threshold to share
+            st = get_route(self.route, "neurite").neurite(p)  # type: ignore[misc]
+            return st, Status.SUCCESS, MESSAGES[Status.SUCCESS]
         from ..routes import full_threshold
         from ..sweep.methods import threshold_key
         from .whole import solve_neurite_full
@@ -146,7 +148,7 @@ class NeuriteStates:
 
 
 def sweep_plane(base: Dimensionless, x: tuple[str, Sequence[float] | np.ndarray],
-                y: tuple[str, Sequence[float] | np.ndarray], route: str = "full",
+                y: tuple[str, Sequence[float] | np.ndarray], route: str = DEFAULT_ROUTE,
                 store: Path | None = None, workers: int | None = None,
                 scheduler: str | None = None, dask_workers: int | None = None,
                 continued: bool = True) -> xr.Dataset:
@@ -159,7 +161,7 @@ def sweep_plane(base: Dimensionless, x: tuple[str, Sequence[float] | np.ndarray]
     x, y : (name, values)
         The two swept groups and their values.
     route : str
-        ``"full"`` or ``"metamodel"``.
+        One of :data:`ROUTES`: the full model by default, ``"metamodel"`` by name.
     store : Path, optional
         Zarr store to create or resume; by default the plane is kept in memory.
     workers : int, optional

@@ -10,9 +10,10 @@ alone carries it, so the response follows the two thresholds of the axoplasm (Fi
 * ``F > F_s``: growth at the finite velocity ``V_n(Q)`` (Eq. velocity_neurite_simplified).
 
 Methods are the routes of :mod:`neurogel.routes` with a threshold and a point evaluator:
-``"metamodel"`` (the paper's closed forms), ``"eps0"`` (exact static lengths and threshold
-``Q_s0`` of the eps -> 0 limit; velocities are not defined there and are NaN), ``"full"`` (the
-steady solvers of :mod:`neurogel.axoplasm.steady`) and ``"simulation"`` (time-dependent runs).
+``"full"`` (the steady solvers of :mod:`neurogel.axoplasm.steady`, the default), the
+approximations ``"metamodel"`` (the paper's closed forms) and ``"eps0"`` (exact static lengths
+and threshold ``Q_s0`` of the eps -> 0 limit; velocities are not defined there and are NaN),
+and ``"simulation"`` (time-dependent runs).
 The state follows the rule :func:`neurogel.results.classify` of the route's point evaluator.
 """
 
@@ -29,7 +30,7 @@ import xarray as xr
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters, Scales
 from ..results import SolverResult, State, Status, physical_kinds, provenance
-from ..routes import Threshold, get_route
+from ..routes import DEFAULT_ROUTE, Threshold, get_route
 
 __all__ = ["TowingThresholds", "TowingResponse", "thresholds", "tow", "tow_curve"]
 
@@ -64,7 +65,7 @@ class TowingThresholds(SolverResult):
         return [self.F_mu_pN - gap, self.F_mu_pN + 0.5 * gap, self.F_s_pN + gap]
 
 
-def thresholds(p: Dimensionless, method: str = "metamodel",
+def thresholds(p: Dimensionless, method: str = DEFAULT_ROUTE,
                physical: PhysicalParameters | None = None) -> TowingThresholds:
     """Retraction and growth thresholds ``F_mu`` and ``F_s`` (pN) of the towed axoplasm.
 
@@ -110,15 +111,15 @@ class TowingResponse(SolverResult):
                 "status": int(self.status), "message": self.message}
 
 
-def tow(p: Dimensionless, force_pN: float, method: str = "metamodel",
+def tow(p: Dimensionless, force_pN: float, method: str = DEFAULT_ROUTE,
         physical: PhysicalParameters | None = None) -> TowingResponse:
     """Response of the axoplasm of ``p`` to a tip force ``force_pN`` (``p.Q`` is ignored).
 
     Examples
     --------
     >>> r = tow(Dimensionless(), 10.0)
-    >>> r.state.value, round(r.Q, 5), round(r.length_um, 4)
-    ('static', 0.04244, 0.2117)
+    >>> r.state.value, round(r.Q, 5), round(r.length_um, 4), r.thresholds.method
+    ('static', 0.04244, 0.2449, 'full')
     """
     point = get_route(method, "point").point  # an unknown route fails before any work
     F = float(force_pN)
@@ -145,7 +146,7 @@ def _response(p: Dimensionless, F: float, point: Callable[..., Any], s: Scales,
                           V * s.velocity.magnitude, thr, status, msg)
 
 
-def tow_curve(p: Dimensionless, forces_pN: np.ndarray, method: str = "metamodel",
+def tow_curve(p: Dimensionless, forces_pN: np.ndarray, method: str = DEFAULT_ROUTE,
               physical: PhysicalParameters | None = None) -> xr.Dataset:
     """Towing responses on an array of forces, as an xarray Dataset over ``force`` (pN).
 
@@ -169,7 +170,7 @@ def tow_curve(p: Dimensionless, forces_pN: np.ndarray, method: str = "metamodel"
     row = route.continuation() if route.continuation is not None else None
     scales = physical.scales
     rs = [_response(p, float(F), route.point, scales, thr, row) for F in forces]
-    attrs = provenance(method=method, F_mu_pN=thr.F_mu_pN, F_s_pN=thr.F_s_pN, Q_mu=thr.Q_mu,
+    attrs = provenance(route=method, method=method, F_mu_pN=thr.F_mu_pN, F_s_pN=thr.F_s_pN, Q_mu=thr.Q_mu,
                        Q_s=thr.Q_s, **{f"param_{k}": str(v) for k, v in p.to_dict().items()})
     return xr.Dataset(
         {"Q": ("force", [r.Q for r in rs]),

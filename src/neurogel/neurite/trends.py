@@ -52,7 +52,7 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import State
-from ..routes import get_route
+from ..routes import DEFAULT_ROUTE, get_route, with_approximations
 from ..treatments import REGIME_SWITCH, Treatment, apply_treatments
 from .dose_response import state_changes
 from .whole import neurite_state
@@ -158,7 +158,7 @@ class TrendResult:
     explanation: str
     holds_for: str = ""
     changes: str = ""
-    method: str = "metamodel"
+    method: str = DEFAULT_ROUTE
 
     @property
     def reproduced(self) -> bool:
@@ -169,7 +169,7 @@ class TrendResult:
         """JSON-ready mapping."""
         return {
             "key": self.key, "claim": self.claim, "reference": self.reference,
-            "method": self.method, "tested": self.tested, "doses": list(self.doses),
+            "route": self.method, "method": self.method, "tested": self.tested, "doses": list(self.doses),
             "verdict": self.verdict, "explanation": self.explanation,
             "holds_for_doses": self.holds_for, "state_changes": self.changes,
             "outcomes": [{"label": o.label, "state": o.state.state.value,
@@ -193,21 +193,23 @@ class TrendResult:
 
 
 def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float = 10.0,
-                     method: str = "metamodel") -> Dimensionless:
+                     method: str = DEFAULT_ROUTE) -> Dimensionless:
     """``p`` with ``Qmu`` lowered so that the neurite moves at ``velocity_um_per_h``.
 
-    ``method`` is the route whose velocity is matched (``"metamodel"`` or ``"full"``).
+    ``method`` is the route whose velocity is matched: the full model by default, or the
+    meta-model by name (the trends' motile reference, :func:`reference_points`).
 
     Examples
     --------
-    >>> round(motile_reference().Qmu, 4)
+    >>> round(motile_reference(method="metamodel").Qmu, 4)
     -0.0158
     """
     if not (math.isfinite(velocity_um_per_h) and velocity_um_per_h > 0):
         raise ParameterError(f"velocity_um_per_h must be finite and > 0, got {velocity_um_per_h!r}")
-    if method not in ("metamodel", "full"):
+    valid = with_approximations("neurite")
+    if method not in valid:
         raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
-                             "['metamodel', 'full']")
+                             f"{list(valid)}")
     target = velocity_um_per_h / PAPER_PHYSICAL.scales.velocity.magnitude
 
     def excess(qmu: float) -> float:
@@ -233,7 +235,8 @@ def reference_points() -> dict[str, Dimensionless]:
     >>> list(reference_points())
     ['paper defaults', 'motile reference']
     """
-    return {"paper defaults": PAPER_DEFAULTS, "motile reference": motile_reference()}
+    return {"paper defaults": PAPER_DEFAULTS,
+            "motile reference": motile_reference(method="metamodel")}
 
 
 # ---------------------------------------------------------------------------- the claims
@@ -339,10 +342,8 @@ def _scan(check: _Check, base: Dimensionless, method: str, n_doses: int
     doses = np.linspace(lo, hi, n_doses)
     states = [neurite_state(apply_treatments(base, _tested(check, float(d))), method)
               for d in doses]
-    route = "full" if method == "full" else "metamodel"
     drugs = [t.drug for t in _tested(check, hi)]
-    found = state_changes(base, drugs, doses, [s.state for s in states], route) \
-        if method in ("full", "metamodel") else []
+    found = state_changes(base, drugs, doses, [s.state for s in states], method)
     return doses, states, "; ".join(c.describe() for c in found)
 
 
@@ -439,7 +440,7 @@ TRENDS: tuple[_Check, ...] = (
 )
 
 
-def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = "metamodel",
+def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = DEFAULT_ROUTE,
               n_doses: int = N_DOSES) -> TrendResult:
     """Run one check at the reference point ``p`` named ``reference`` by the one rule."""
     get_route(method, "neurite")  # an unknown route fails here, before any work
@@ -451,7 +452,7 @@ def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = "me
                        changes, method)
 
 
-def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") -> TrendResult:
+def towing_trend(reference: str, p: Dimensionless, method: str = DEFAULT_ROUTE) -> TrendResult:
     """Growth under axial force (Introduction): retraction below ``F_mu``, elastic elongation
     to a longer static length as the force grows below ``F_s``, growth above it.
 
@@ -460,16 +461,16 @@ def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") ->
     """
     from .towing import thresholds, tow
 
-    route = "metamodel" if method == "metamodel" else "full"
-    thr = thresholds(p, route)
+    get_route(method, "point")  # an unknown route fails here, before any work
+    thr = thresholds(p, method)
     gap = thr.F_s_pN - thr.F_mu_pN
     forces = (thr.F_mu_pN - gap, thr.F_mu_pN + 0.25 * gap, thr.F_mu_pN + 0.75 * gap,
               thr.F_s_pN + gap)
     outs = []
     for F in forces:
-        r = tow(p, F, route)
+        r = tow(p, F, method)
         outs.append(Outcome(f"tip force {F:.3g} pN", NeuriteState(
-            r.state, r.length, r.velocity, p.Qmu, thr.Q_s, math.nan, r.Q, route)))
+            r.state, r.length, r.velocity, p.Qmu, thr.Q_s, math.nan, r.Q, method)))
     states = [o.state.state for o in outs]
     ok = (states == [State.COLLAPSE, State.STATIC, State.STATIC, State.MOTILE]
           and outs[2].state.length > outs[1].state.length and outs[3].state.velocity > 0)
@@ -478,10 +479,10 @@ def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") ->
     return TrendResult("towing", "axial force: elastic elongation below a threshold, growth "
                        "at finite velocity above it", reference, "tip force",
                        (math.nan, math.nan), tuple(outs), REPRODUCED if ok else NOT_REPRODUCED,
-                       why, method=route)
+                       why, method=method)
 
 
-def run_trends(method: str = "metamodel", references: dict[str, Dimensionless] | None = None,
+def run_trends(method: str = DEFAULT_ROUTE, references: dict[str, Dimensionless] | None = None,
                keys: Sequence[str] | None = None, n_doses: int = N_DOSES) -> list[TrendResult]:
     """Run every check (or those named in ``keys``) at every reference point on one route.
 
@@ -493,6 +494,7 @@ def run_trends(method: str = "metamodel", references: dict[str, Dimensionless] |
     >>> [(x.reference, x.verdict) for x in r]  # doctest: +NORMALIZE_WHITESPACE
     [('paper defaults', 'reproduced'), ('motile reference', 'not testable here')]
     """
+    get_route(method, "neurite")  # an unknown route fails here, before any work
     refs = reference_points() if references is None else references
     known = {c.key: c for c in TRENDS}
     if keys is not None:

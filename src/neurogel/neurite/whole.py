@@ -38,7 +38,7 @@ from ..analytic.neurite import NeuriteState, coupled_velocity
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, classify, provenance
-from ..routes import get_route
+from ..routes import DEFAULT_ROUTE, get_route
 from ..sweep import grid as sweep_grid
 
 __all__ = [
@@ -333,20 +333,24 @@ def neurite_state_full(p: Dimensionless) -> NeuriteState:
     return solve_neurite_full(p).state
 
 
-def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
-    """Whole-neurite state by a route of :mod:`neurogel.routes`: ``"metamodel"`` (paper's),
-    ``"full"`` (steady coupled) or ``"simulation"`` (coupled time-dependent).
+def neurite_state(p: Dimensionless, method: str = DEFAULT_ROUTE) -> NeuriteState:
+    """Whole-neurite state by a route of :mod:`neurogel.routes`: ``"full"`` (steady coupled,
+    the default), ``"metamodel"`` (the paper's approximation) or ``"simulation"`` (coupled
+    time-dependent).
 
     Examples
     --------
-    >>> neurite_state(Dimensionless()).state.value
-    'static'
+    >>> s = neurite_state(Dimensionless())
+    >>> s.method, s.state.value, round(s.length, 4)
+    ('full', 'static', 0.9099)
+    >>> round(neurite_state(Dimensionless(), "metamodel").length, 4)
+    0.7388
     """
     return get_route(method, "neurite").neurite(p)  # type: ignore[misc]
 
 
 def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray],
-               method: str = "metamodel") -> xr.Dataset:
+               method: str = DEFAULT_ROUTE) -> xr.Dataset:
     """Whole-neurite states on the grid of two parameters, as an xarray Dataset.
 
     Parameters
@@ -356,7 +360,8 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     x, y : (name, values)
         Names of two groups of :class:`~neurogel.parameters.Dimensionless` and 1-D values.
     method : str
-        Route, ``"metamodel"`` or ``"full"``.
+        A route with a whole-neurite evaluator (:mod:`neurogel.routes`): the full model by
+        default, ``"metamodel"`` by name.
 
     Returns
     -------
@@ -370,6 +375,7 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     >>> ds.state.values.tolist()
     [[0, 2]]
     """
+    get_route(method, "neurite")  # an unknown route fails here, before any point
     (xn, _), (yn, _) = x, y
     for name in (xn, yn):
         if name not in Dimensionless.names():
@@ -390,5 +396,5 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
         point, x, y, {"state": (int, STATE_CODES[State.FAILED]), "length_um": (float, np.nan),
                       "velocity_um_per_h": (float, np.nan), "Q_s": (float, np.nan),
                       "Q_gc": (float, np.nan)},
-        provenance(method=method, x_name=xn, y_name=yn,
+        provenance(route=method, method=method, x_name=xn, y_name=yn,
                    **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))
