@@ -171,11 +171,13 @@ def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | N
     table = Table(title=f"dose-response: {regimen} ({ds.attrs['effects']}), route {route}")
     table.add_column("dose")
     for m in routes:
-        table.add_column(f"{m}\nstate")
-        table.add_column(f"{m}\nl (um)")
-        table.add_column(f"{m}\nV (um/h)")
+        short = "meta" if m == "metamodel" else m  # a column header, the caption says
+        for quantity in ("state", "l (um)", "V (um/h)"):
+            table.add_column(f"{short} {quantity}")
     if differences:
-        table.add_column("relative\ndifference\nfrom full")
+        table.add_column("vs full")
+        table.caption = (f"vs full: relative difference of the {route} route from the full "
+                         "model (length when static, velocity when motile)")
     for j, d in enumerate(ds.dose.values):
         cells = [f"{d:.3g}"]
         for m in routes:
@@ -343,10 +345,13 @@ def compare_routes_cmd(
     rows = compare_routes(comparison_points(), simulate=simulate, n_cells=n_cells)
     if as_json:
         ds = to_dataset(rows)
-        emit({"points": {str(pt): {k: ds[k].sel(point=pt).item() for k in ds.data_vars}
+        emit({"route": ds.attrs["route"], "points": {str(pt): {k: ds[k].sel(point=pt).item() for k in ds.data_vars}
                          for pt in ds.point.values},
               "messages": {r.label: r.full_message for r in rows}}, True)
         return
+    typer.echo("routes: meta = metamodel, full = the full model (steady coupled)"
+               + (", sim = coupled simulation" if simulate else "")
+               + "; meta vs full: relative difference of the static length (static) or the "
+               "velocity (motile)")
     for r in rows:
-        typer.echo(f"{r.row()} | full/meta: V x {r.ratio('velocity'):.3g}, "
-                   f"l x {r.ratio('length'):.3g}")
+        typer.echo(r.row())

@@ -22,7 +22,7 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import STATE_CODES, State, provenance
-from ..routes import get_route
+from ..routes import FullModelDifference, difference_from_full, get_route
 from .whole import neurite_state, phase_grid, solve_neurite_full
 
 __all__ = ["RouteComparison", "comparison_points", "compare_routes", "threshold_comparison",
@@ -54,21 +54,33 @@ class RouteComparison:
             return math.nan
         return a / b
 
+    @property
+    def difference(self) -> FullModelDifference:
+        """The meta-model's distance from the full model at this point: the relative
+        difference of the static length (static) or the velocity (motile), or why there is
+        none (:func:`neurogel.routes.difference_from_full`)."""
+        d = difference_from_full("metamodel", self.metamodel, lambda name: self.full)
+        assert d is not None  # the meta-model is an approximation
+        return d
+
     def row(self) -> str:
-        """One line: states, lengths (um) and velocities (um/h) by route."""
+        """One line: states, lengths (um) and velocities (um/h) by route (the simulation's
+        when it ran), then the meta-model's relative difference from the full model."""
         L, V = PAPER_PHYSICAL.scales.length.magnitude, PAPER_PHYSICAL.scales.velocity.magnitude
 
-        def cell(s: NeuriteState | None) -> str:
-            if s is None:
-                return "-"
+        def cell(s: NeuriteState) -> str:
             if s.state.value == "motile":
                 return f"motile {s.velocity * V:.4g} um/h"
             if s.state.value == "static":
                 return f"static {s.length * L:.4g} um"
             return s.state.value
 
-        return (f"{self.label:34s} | meta: {cell(self.metamodel):20s} | full: "
-                f"{cell(self.full):20s} | sim: {cell(self.simulation)}")
+        d = self.difference
+        versus = (f"{d.quantity} {100 * d.relative_difference:+.3g} %"
+                  if d.relative_difference is not None else f"n/a: {d.reason}")
+        sim = f" | sim: {cell(self.simulation):20s}" if self.simulation is not None else ""
+        return (f"{self.label:20s} | meta: {cell(self.metamodel):20s} | full: "
+                f"{cell(self.full):20s}{sim} | meta vs full: {versus}")
 
 
 def comparison_points() -> dict[str, Dimensionless]:
@@ -101,7 +113,8 @@ def compare_routes(points: Mapping[str, Dimensionless], simulate: bool = False,
             from .dynamics import simulate_neurite
 
             sim = simulate_neurite(p, **sim_options).state  # type: ignore[arg-type]
-        out.append(RouteComparison(label, p, neurite_state(p), full.state, full.message, sim))
+        out.append(RouteComparison(label, p, neurite_state(p, "metamodel"), full.state,
+                                   full.message, sim))
     return out
 
 
@@ -135,8 +148,15 @@ def to_dataset(comparisons: list[RouteComparison]) -> xr.Dataset:
         data[f"velocity_um_per_h_{route}"] = ("point", [s.velocity * V if s else math.nan
                                                         for s in states])
         data[f"Q_tip_{route}"] = ("point", [s.Q_tip if s else math.nan for s in states])
+    differences = [c.difference for c in comparisons]
+    data["relative_difference_metamodel_from_full"] = (
+        "point", [math.nan if d.relative_difference is None else d.relative_difference
+                  for d in differences])
+    data["compared_quantity"] = ("point", [d.quantity for d in differences])
+    data["not_compared_because"] = ("point", [d.reason for d in differences])
+    routes = ", ".join(r for r in ("metamodel", "full", "simulation") if f"state_{r}" in data)
     return xr.Dataset(data, coords={"point": [c.label for c in comparisons]},
-                      attrs=provenance(routes="metamodel, full (steady coupled)"))
+                      attrs=provenance(route=routes))
 
 
 def motility_boundary(p: Dimensionless, x_name: str, x_values: np.ndarray,
