@@ -11,8 +11,9 @@ is printed.
 
 Each command runs as a fresh process (``python -m neurogel.cli.main ...``, what the
 ``neurogel`` script does), so the time includes the interpreter, the imports the command
-needs and its computation.  The commands are the help page and the closed forms, whose budget
-is 0.3 s wall; the baseline ``python -c pass`` measured in the same run shows what the
+needs and its computation.  The commands are the help pages and ``params``, whose budget
+is 0.3 s wall (the answers, ``state``, ``static``, ``threshold``, come from the full model, or
+from an approximation beside it, and load its steady solvers); the baseline ``python -c pass`` measured in the same run shows what the
 interpreter alone costs on this machine.  The load averages (1, 5, 15 min) before and after are
 printed: the machine may be shared.
 """
@@ -31,10 +32,9 @@ COMMANDS: dict[str, list[str]] = {
     "neurogel --help": ["--help"],
     "neurogel params": ["params"],
     "neurogel params --json": ["params", "--json"],
-    "neurogel state": ["state"],
-    "neurogel static --Q 0.04 --route eps0 --json": ["static", "--Q", "0.04", "--route", "eps0",
-                                                      "--json"],
-    "neurogel threshold --route metamodel": ["threshold", "--route", "metamodel"],
+    "neurogel state --help": ["state", "--help"],
+    "neurogel static --help": ["static", "--help"],
+    "neurogel threshold --help": ["threshold", "--help"],
 }
 BUDGET_S = 0.3
 

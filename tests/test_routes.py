@@ -90,3 +90,82 @@ def test_full_point_continued_along_its_row_gives_the_unstarted_answers():
         assert continued.length == pytest.approx(alone.length, rel=1e-9)
         assert continued.velocity == pytest.approx(alone.velocity, rel=1e-9, abs=1e-10)
     assert set(states) == {State.COLLAPSE, State.STATIC, State.MOTILE}
+
+
+# ------------------------------------------------------- the distance from the full model
+def test_the_default_route_is_the_full_model_and_approximations_are_named():
+    from neurogel.routes import APPROXIMATIONS, DEFAULT_ROUTE, with_approximations
+
+    assert DEFAULT_ROUTE == "full" and DEFAULT_ROUTE not in APPROXIMATIONS
+    assert with_approximations("neurite") == ("full", "metamodel")
+    assert with_approximations("point") == ("full", "eps0", "metamodel")
+
+
+def _solved(p, evaluator):
+    return lambda name: get_route(name, evaluator).neurite(p)
+
+
+def test_difference_from_full_of_a_static_neurite_is_that_of_the_lengths():
+    """At the defaults both routes find the neurite static: the deciding value is the static
+    length, (meta - full)/full from the two routes' own lengths."""
+    from neurogel.routes import difference_from_full
+
+    p = PAPER_DEFAULTS
+    meta, full = neurite_state_metamodel(p), get_route("full", "neurite").neurite(p)
+    d = difference_from_full("metamodel", meta, _solved(p, "neurite"))
+    assert (d.full_state, d.same_state, d.quantity) == ("static", True, "length")
+    assert d.full_value == full.length and d.value == meta.length
+    assert d.relative_difference == pytest.approx((meta.length - full.length) / full.length,
+                                                  rel=1e-14)
+    assert -0.2 < d.relative_difference < -0.15  # 0.330 um against 0.407 um
+    assert d.to_dict()["relative_difference_from_full"] == d.relative_difference
+
+
+def test_difference_from_full_of_a_motile_neurite_is_that_of_the_velocities():
+    from neurogel.routes import difference_from_full
+
+    p = PAPER_DEFAULTS.replace(Qmu=-0.02)
+    meta = neurite_state_metamodel(p)
+    full = get_route("full", "neurite").neurite(p)
+    d = difference_from_full("metamodel", meta, _solved(p, "neurite"))
+    assert d.quantity == "velocity" and d.same_state
+    assert d.relative_difference == pytest.approx(meta.velocity / full.velocity - 1, rel=1e-12)
+
+
+def test_difference_from_full_is_not_computed_without_a_common_value():
+    """None with its reason: both collapsed, states that differ, a velocity eps0 does not
+    give, a failed full solve; and no comparison at all for the full model itself."""
+    from dataclasses import replace
+
+    from neurogel.routes import difference_from_full
+
+    collapsed = PAPER_DEFAULTS.replace(Qmu=0.05)
+    d = difference_from_full("metamodel", neurite_state_metamodel(collapsed),
+                             _solved(collapsed, "neurite"))
+    assert d.relative_difference is None and d.same_state and "both collapse" in d.reason
+    static = neurite_state_metamodel(PAPER_DEFAULTS)
+    motile = replace(static, state=State.MOTILE, length=math.inf, velocity=0.01)
+    d = difference_from_full("metamodel", motile, _solved(PAPER_DEFAULTS, "neurite"))
+    assert d.same_state is False and d.relative_difference is None
+    assert d.reason == "the states differ: metamodel motile, full model static"
+    p = Dimensionless(Q=0.2)  # motile: eps0 has no travelling wave, so no velocity
+    d = difference_from_full("eps0", static_state(p, "eps0"), lambda n: static_state(p, n))
+    assert d.quantity == "velocity" and d.relative_difference is None
+    assert d.full_value > 0 and "gives no velocity" in d.reason
+    failed = replace(static, state=State.FAILED, length=math.nan, message="no convergence")
+    d = difference_from_full("metamodel", static, lambda name: failed)
+    assert d.relative_difference is None and d.full_state == "failed"
+    assert d.reason == "the full model's solve failed: no convergence"
+    assert d.to_dict()["not_compared_because"] == d.reason
+    assert difference_from_full("full", static, lambda name: pytest.fail("solved")) is None
+
+
+def test_difference_from_full_of_a_threshold_is_that_of_q_s():
+    from neurogel.routes import difference_from_full
+
+    p = PAPER_DEFAULTS.replace(eps=1.0)
+    meta, full = get_route("metamodel").threshold(p), get_route("full").threshold(p)
+    d = difference_from_full("metamodel", meta, lambda name: get_route(name).threshold(p))
+    assert d.quantity == "Q_s" and d.full_state is None and "full_model_state" not in d.to_dict()
+    assert d.relative_difference == pytest.approx((meta.Q_s - full.Q_s) / full.Q_s, rel=1e-12)
+    assert "relative difference" in d.describe()

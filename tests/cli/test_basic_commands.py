@@ -22,13 +22,33 @@ def run_json(*args: str) -> dict:
 
 
 def test_state_json_keys_and_values_at_paper_defaults():
+    """The full model by default: static at the cone's stall load Q_gc, with the axoplasm's
+    static length at that load (the static solver at Q = Q_gc), and no comparison."""
+    from neurogel.axoplasm.steady import solve_static
+
+    p = Dimensionless()
     out = run_json("state")
-    expected = neurite.neurite_state_metamodel(Dimensionless())
-    assert out["state"] == "static"
+    assert out["route"] == "full" and out["state"] == "static"
     for key in ("state", "length", "velocity", "Q_mu", "Q_s", "Q_gc"):
         assert key in out
-    assert out["length"] == pytest.approx(expected.length)
-    assert out["length_um"] == pytest.approx(expected.length * 0.4472135955, rel=1e-9)
+    expected = solve_static(p.replace(Q=p.Q_gc)).length
+    assert out["length"] == pytest.approx(expected, rel=1e-9)
+    assert out["length_um"] == pytest.approx(expected * 0.4472135955, rel=1e-9)
+    assert "relative_difference_from_full" not in out
+
+
+def test_state_by_the_metamodel_names_its_distance_from_the_full_model():
+    full = run_json("state")
+    out = run_json("state", "--route", "metamodel")
+    expected = neurite.neurite_state_metamodel(Dimensionless())
+    assert out["route"] == "metamodel" and out["length"] == pytest.approx(expected.length)
+    assert out["full_model_state"] == "static" and out["same_state_as_full"] is True
+    assert out["compared_quantity"] == "length" and out["full_model_value"] == full["length"]
+    assert out["relative_difference_from_full"] == pytest.approx(
+        (expected.length - full["length"]) / full["length"], rel=1e-12)
+    text = runner.invoke(app, ["state", "--route", "metamodel"]).output
+    assert "neurite state (route metamodel)" in text
+    assert "metamodel vs the full model (static): length" in text
 
 
 def test_state_motile_with_options():
@@ -38,18 +58,34 @@ def test_state_motile_with_options():
         out["velocity"] * PhysicalParameters().scales.velocity.magnitude)
 
 
-def test_static_and_threshold_eps0():
-    out = run_json("static", "--Q", "0.04")
+def test_static_and_threshold_by_the_full_model_and_the_approximations():
+    """The full model by default; eps0 is its limit eps -> 0, so at eps = 1e-3 the two static
+    lengths agree closely; the meta-model's threshold beside the full model's."""
+    from neurogel.axoplasm.steady import solve_static, stalling_threshold
+
+    full = run_json("static", "--Q", "0.04")
+    assert full["route"] == "full"
+    assert full["length"] == pytest.approx(solve_static(Dimensionless(Q=0.04)).length,
+                                           rel=1e-9)
+    out = run_json("static", "--Q", "0.04", "--route", "eps0")
     assert out["length"] == pytest.approx(
         static_eps0.static_length(Dimensionless(Q=0.04)).length, rel=1e-12)
+    assert out["full_model_value"] == full["length"]
+    assert abs(out["relative_difference_from_full"]) < 1e-4
     out = run_json("threshold", "--route", "metamodel", "--eps", "1")
     assert out["Q_s"] < static_eps0.threshold(Dimensionless())
+    q_s = float(stalling_threshold(Dimensionless(eps=1.0)).Q_s)
+    assert run_json("threshold", "--eps", "1")["Q_s"] == pytest.approx(q_s, rel=1e-9)
+    assert out["relative_difference_from_full"] == pytest.approx((out["Q_s"] - q_s) / q_s,
+                                                                 rel=1e-6)
 
 
 def test_static_outside_range_reports_status():
-    out = run_json("static", "--Q", "0.2")
+    out = run_json("static", "--Q", "0.2", "--route", "eps0")
     assert out["status"] < 0 and out["state"] == "motile" and out["length"] is None
     assert "Qmu < Q < Q_s" in out["message"]
+    assert out["full_model_state"] == "motile" and out["relative_difference_from_full"] is None
+    assert out["not_compared_because"] == "the eps0 route gives no velocity here"
 
 
 def test_params_from_physical_file(tmp_path):

@@ -1,5 +1,6 @@
-"""Each command imports only what it uses: the help page and the closed forms load none of
-the heavy libraries (the start-up times are measured by benchmarks/bench_startup.py)."""
+"""Each command imports only what it uses: the help pages and ``params`` load none of the heavy
+libraries, an answer the full model's solvers only (the start-up times are measured by
+benchmarks/bench_startup.py)."""
 
 from __future__ import annotations
 
@@ -30,12 +31,19 @@ def loaded(*args: str) -> list[str]:
 
 
 @pytest.mark.parametrize("args", [
-    ["--help"], ["params"], ["params", "--json"], ["state"],
-    ["threshold", "--route", "metamodel"], ["static", "--help"],
+    ["--help"], ["params"], ["params", "--json"], ["state", "--help"], ["static", "--help"],
+    ["threshold", "--help"],
 ])
-def test_closed_forms_and_help_load_no_heavy_library(args):
+def test_help_and_params_load_no_heavy_library(args):
     assert loaded(*args) == []
 
 
-def test_the_eps0_static_length_loads_numpy_only():
-    assert loaded("static", "--Q", "0.04", "--route", "eps0", "--json") == ["numpy"]
+@pytest.mark.parametrize("args", [
+    ["state"], ["state", "--route", "metamodel"], ["threshold", "--route", "metamodel"],
+    ["static", "--Q", "0.04", "--route", "eps0", "--json"],
+])
+def test_answers_load_the_full_model_solvers_and_no_table_or_plot_library(args):
+    """Every answer is the full model's, or an approximation's with its distance from the
+    full model: the steady solvers' libraries load, no table, plot or page library."""
+    got = set(loaded(*args))
+    assert {"numpy", "scipy"} <= got and not got & {"matplotlib", "rich", "panel"}

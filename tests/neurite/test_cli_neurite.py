@@ -24,9 +24,19 @@ def run_json(*args: str) -> dict:
 
 
 def test_treat_from_the_paper_text_point_before_and_after(paper_text_params):
+    """The meta-model asked for by name: its values (the paper's 0.2529 um), each state with
+    its distance from the full model."""
     out = run_json("treat", "--drug", "blebbistatin", "--dose", "0.5",
-                   "--params", paper_text_params)
+                   "--params", paper_text_params, "--route", "metamodel")
+    assert out["route"] == "metamodel" and out["after"]["route"] == "metamodel"
     assert out["before"]["state"] == "static" and out["after"]["state"] == "motile"
+    assert out["before"]["compared_quantity"] == "length"
+    assert out["after"]["compared_quantity"] == "velocity"
+    full_after = run_json("treat", "--drug", "blebbistatin", "--dose", "0.5",
+                          "--params", paper_text_params)["after"]
+    assert out["after"]["full_model_value"] == full_after["velocity"]
+    assert out["after"]["relative_difference_from_full"] == pytest.approx(
+        out["after"]["velocity"] / full_after["velocity"] - 1, rel=1e-12)
     assert out["parameters_before"]["Qc"] == pytest.approx(0.3)
     assert out["parameters_after"]["Qc"] == pytest.approx(0.165)
     after = neurite_state_metamodel(PAPER_TEXT.replace(Qc=0.165))
@@ -42,7 +52,13 @@ def test_treat_sequence_with_parameters():
     q = apply_treatments(PAPER_DEFAULTS.replace(a=0.2), [("nocodazole", 0.25), ("BDM", 1.0)])
     assert out["treatments"] == ["nocodazole 0.25", "BDM 1"]
     assert out["parameters_after"]["Qmu"] == pytest.approx(q.Qmu)
-    assert out["after"]["state"] == neurite_state_metamodel(q).state.value
+    # the full model by default: the state of the three loads with its stalling threshold
+    from neurogel.axoplasm.steady import stalling_threshold
+    from neurogel.results import classify
+
+    assert out["route"] == "full" and "relative_difference_from_full" not in out["after"]
+    expected = classify(q.Qmu, float(stalling_threshold(q).Q_s), q.Q_gc)
+    assert out["after"]["state"] == expected.value
 
 
 def test_treat_table_output(paper_text_params):
@@ -65,7 +81,8 @@ def test_treat_input_errors(args, message):
 
 def test_tow_default_forces_cover_the_three_regimes():
     out = run_json("tow")
-    t = thresholds(PAPER_DEFAULTS)
+    t = thresholds(PAPER_DEFAULTS, "full")
+    assert out["route"] == "full" and "relative_difference_from_full" not in out
     assert out["F_mu_pN"] == pytest.approx(t.F_mu_pN) and out["F_s_pN"] == pytest.approx(t.F_s_pN)
     assert [r["state"] for r in out["responses"]] == ["collapse", "static", "motile"]
 
@@ -74,6 +91,16 @@ def test_tow_diameter_and_route():
     out = run_json("tow", "--force", "20pN", "--diameter", "2um", "--route", "eps0")
     assert out["F_mu_pN"] == pytest.approx(4 * 7.0685835, rel=1e-6)
     assert out["responses"][0]["state"] == "collapse"  # 20 pN < F_mu for d = 2 um
+    q_s = thresholds(PAPER_DEFAULTS, "full").Q_s
+    assert out["full_model_value"] == q_s
+    assert out["relative_difference_from_full"] == pytest.approx((out["Q_s"] - q_s) / q_s)
+    collapsed = out["responses"][0]
+    assert collapsed["full_model_state"] == "collapse"
+    assert collapsed["relative_difference_from_full"] is None
+    assert "both collapse" in collapsed["not_compared_because"]
+    text = runner.invoke(app, ["tow", "--force", "10pN", "--route", "metamodel"]).output
+    assert "towing thresholds (route metamodel)" in text
+    assert "metamodel vs the full model (static): length" in text
     result = runner.invoke(app, ["tow", "--diameter", "-1um"])
     assert result.exit_code == 2 and "'diameter' must be > 0" in result.output
     bare = runner.invoke(app, ["tow", "--force", "20"])
@@ -131,6 +158,8 @@ def test_treat_dose_response_json_and_file(tmp_path):
 
     with xr.open_dataset(out, engine="h5netcdf") as ds:
         assert ds.velocity_um_per_h.attrs["units"] == "um h-1"
+        assert ds.attrs["route"] == "full" and ds.route.values.tolist() == ["full"]
+    assert data["route"] == "full" and list(data["routes"]) == ["full"]
     again = runner.invoke(app, ["treat", "--drug", "taxol", "--dose-response", "--out",
                                 str(out)])
     assert again.exit_code == 2 and "exists; pass --overwrite" in again.output
@@ -142,3 +171,20 @@ def test_treat_dose_response_table_and_errors():
     assert "state changes (full): static -> motile at dose" in result.output
     bad = runner.invoke(app, ["treat", "--drug", "BDM", "--dose-response", "--dose", "0.5"])
     assert bad.exit_code == 2 and "give no --dose" in bad.output
+
+
+def test_treat_dose_response_of_the_metamodel_beside_the_full_model():
+    """An approximation's dose-response carries the full model's beside it and, per dose,
+    the relative difference of the deciding value computed from the two columns."""
+    data = run_json("treat", "--drug", "blebbistatin", "--dose-response", "--n-doses", "3",
+                    "--route", "metamodel")
+    assert data["route"] == "metamodel" and list(data["routes"]) == ["metamodel", "full"]
+    meta, full = data["routes"]["metamodel"], data["routes"]["full"]
+    assert meta["state_name"] == full["state_name"] == ["static", "motile", "motile"]
+    rel = [d["relative_difference_from_full"] for d in data["difference_from_full"]]
+    assert rel[0] == pytest.approx(meta["length_um"][0] / full["length_um"][0] - 1, rel=1e-9)
+    assert rel[2] == pytest.approx(
+        meta["velocity_um_per_h"][2] / full["velocity_um_per_h"][2] - 1, rel=1e-9)
+    text = runner.invoke(app, ["treat", "--drug", "blebbistatin", "--dose-response",
+                               "--n-doses", "3", "--route", "metamodel"]).output
+    assert "route metamodel" in text and "vs full" in text

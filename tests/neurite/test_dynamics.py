@@ -47,7 +47,7 @@ def test_static_run_stalls_the_cone_at_a_length_close_to_the_metamodel():
     s = simulate_neurite(p, n_cells=N_CELLS)
     assert s.state.state is State.STATIC
     assert s.state.Q_tip == pytest.approx(p.Q_gc, rel=1e-3)  # cone stalled: V_gc(Q) = 0
-    meta = neurite_state(p)
+    meta = neurite_state(p, "metamodel")
     assert 1.0 < s.state.length / meta.length < 1.15  # the meta-model is ~7% short at eps = 1
 
 

@@ -66,13 +66,13 @@ def test_three_regimes_of_the_response(method):
 def test_elongation_grows_without_bound_at_the_growth_threshold():
     p = PAPER_DEFAULTS
     t = thresholds(p, "metamodel")
-    lengths = [tow(p, t.F_s_pN * (1 - d)).length for d in (1e-2, 1e-4, 1e-6)]
+    lengths = [tow(p, t.F_s_pN * (1 - d), "metamodel").length for d in (1e-2, 1e-4, 1e-6)]
     assert lengths[0] < lengths[1] < lengths[2]
     # arctanh growth: l ~ -log(1 - Q/Q_s)/(2 sqrt(zeta_eff)) per decade of distance
     slope = (lengths[2] - lengths[1]) / math.log(100.0)
     assert slope == pytest.approx(1 / (2 * (1 + p.a)), rel=1e-2)
     # the growth velocity vanishes linearly above the threshold
-    v1, v2 = (tow(p, t.F_s_pN * (1 + d)).velocity for d in (1e-3, 2e-3))
+    v1, v2 = (tow(p, t.F_s_pN * (1 + d), "metamodel").velocity for d in (1e-3, 2e-3))
     assert v2 == pytest.approx(2 * v1, rel=1e-9)
 
 
@@ -82,7 +82,7 @@ def test_tow_curve_dataset():
     assert ds.force.attrs["units"] == "pN"
     assert set(ds.state.values) == {"collapse", "static", "motile"}
     assert ds.attrs["F_mu_pN"] == pytest.approx(pN(0.03))
-    assert "neurogel_version" in ds.attrs and ds.attrs["method"] == "metamodel"
+    assert "neurogel_version" in ds.attrs and ds.attrs["route"] == "full"  # the default
     assert np.all(np.diff(ds.Q.values) > 0)
 
 
@@ -135,4 +135,13 @@ def test_full_model_towing_tends_to_the_eps0_limit():
     assert t_full.F_s_pN == pytest.approx(t0.F_s_pN, rel=1e-3)
     grow = tow(PAPER_DEFAULTS, 2 * thresholds(PAPER_DEFAULTS, "full").F_s_pN, "full")
     assert grow.state is State.MOTILE and 0 < grow.velocity_um_per_h < tow(
-        PAPER_DEFAULTS, 2 * thresholds(PAPER_DEFAULTS, "full").F_s_pN).velocity_um_per_h
+        PAPER_DEFAULTS, 2 * thresholds(PAPER_DEFAULTS, "full").F_s_pN,
+        "metamodel").velocity_um_per_h
+
+
+def test_the_full_model_is_the_default_route():
+    p = PAPER_DEFAULTS
+    t, full = thresholds(p), thresholds(p, "full")
+    assert t.method == "full" and t.Q_s == full.Q_s
+    r = tow(p, 10.0)
+    assert r.thresholds.method == "full" and r.length == tow(p, 10.0, "full").length

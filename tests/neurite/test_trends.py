@@ -17,6 +17,7 @@ from neurogel.neurite.trends import (
     reference_points,
     run_trend,
     run_trends,
+    towing_trend,
     verdict_counts,
 )
 from neurogel.neurite.whole import neurite_state
@@ -74,14 +75,25 @@ def test_reference_points_are_the_same_for_both_routes():
     refs = reference_points()
     default, motile = refs["paper defaults"], refs["motile reference"]
     assert default == PAPER_DEFAULTS
-    assert neurite_state(default).state is State.STATIC
-    assert neurite_state(default, "full").state is State.STATIC
-    st = neurite_state(motile)
+    assert neurite_state(default, "metamodel").state is State.STATIC
+    assert neurite_state(default).state is State.STATIC  # the full model, the default
+    st = neurite_state(motile, "metamodel")
     assert st.state is State.MOTILE
     assert st.velocity * 482.99068 == pytest.approx(10.0, rel=1e-6)
     assert motile.replace(Qmu=PAPER_DEFAULTS.Qmu) == PAPER_DEFAULTS
     full = neurite_state(motile, "full")
     assert full.state is State.MOTILE and 0 < full.velocity < st.velocity
+    assert motile == motile_reference(method="metamodel")
+
+
+def test_motile_reference_of_the_full_model_moves_at_the_velocity_asked():
+    """By default the velocity matched is the full model's; it moves more slowly than the
+    meta-model at a given Qmu, so its reference lies at a lower Qmu."""
+    ref = motile_reference()
+    st = neurite_state(ref)
+    assert st.method == "full" and st.state is State.MOTILE
+    assert st.velocity * 482.99068 == pytest.approx(10.0, rel=1e-6)
+    assert ref.Qmu < motile_reference(method="metamodel").Qmu
 
 
 def test_wrong_starting_state_is_not_testable(claims):
@@ -93,7 +105,7 @@ def test_wrong_starting_state_is_not_testable(claims):
 
 def test_initiation_from_an_already_motile_state_is_not_testable():
     probe = _Check("probe", "epothilone B initiates growth", "epothilone B", "motile")
-    r = run_trend(probe, "motile reference", motile_reference(), n_doses=3)
+    r = run_trend(probe, "motile reference", reference_points()["motile reference"], n_doses=3)
     assert r.verdict == T
 
 
@@ -103,7 +115,7 @@ def test_blebbistatin_holds_from_the_analytic_threshold_dose():
     f = metamodel.f_eff(p)
     dose_star = (1 - ((1 + f) * p.Q_gc - p.Qmu) / f / p.Qc) / 0.9
     check = next(c for c in TRENDS if c.key == "blebbistatin")
-    r = run_trend(check, "paper defaults", p, n_doses=21)
+    r = run_trend(check, "paper defaults", p, "metamodel", n_doses=21)
     first = float(r.holds_for.strip("[]").split(",")[0])
     assert first - 0.05 < dose_star < first
     assert r.holds_for.endswith("1]")
@@ -112,11 +124,11 @@ def test_blebbistatin_holds_from_the_analytic_threshold_dose():
 
 def test_dose_ranges_follow_the_regime():
     check = next(c for c in TRENDS if c.key == "taxol high")
-    r = run_trend(check, "motile reference", motile_reference(), n_doses=3)
+    motile = reference_points()["motile reference"]
+    r = run_trend(check, "motile reference", motile, n_doses=3)
     assert r.doses == DOSE_RANGES["high"] and r.doses[0] > REGIME_SWITCH
     low = next(c for c in TRENDS if c.key == "cytochalasin low")
-    assert run_trend(low, "motile reference", motile_reference(), n_doses=3).doses == (
-        0.0, REGIME_SWITCH)
+    assert run_trend(low, "motile reference", motile, n_doses=3).doses == (0.0, REGIME_SWITCH)
 
 
 def test_low_cytochalasin_collapse_is_located_at_its_dose():
@@ -147,6 +159,16 @@ def test_invalid_keys_method_and_doses():
         run_trends(keys=["coffee"])
     with pytest.raises(ParameterError, match="unknown route .*valid routes are"):
         run_trend(TRENDS[0], "x", PAPER_DEFAULTS, method="guess")
+    # an unknown route is refused, never taken for another one, by every entry point
+    valid = r"valid routes are \['metamodel', 'full', 'simulation'\]"
+    with pytest.raises(ParameterError, match=r"unknown route 'guess'; " + valid):
+        run_trends("guess", keys=["towing"])
+    with pytest.raises(ParameterError, match="unknown route 'guess'"):
+        towing_trend("x", PAPER_DEFAULTS, "guess")
+    with pytest.raises(ParameterError, match=r"route 'eps0' has no neurite evaluator; " + valid):
+        run_trends("eps0", keys=["towing"])
+    with pytest.raises(ParameterError, match=r"valid methods are \['full', 'metamodel'\]"):
+        motile_reference(method="simulation")
     with pytest.raises(ParameterError, match="n_doses"):
         run_trend(TRENDS[0], "x", PAPER_DEFAULTS, n_doses=1)
     with pytest.raises(ParameterError, match="velocity_um_per_h"):
@@ -158,6 +180,7 @@ def test_towing_trend_at_both_references():
 
     results = run_trends(keys=["towing"])
     assert [r.verdict for r in results] == [R, R]
+    assert {r.method for r in results} == {"full"} and results[0].to_dict()["route"] == "full"
     r = results[0]
     states = [o.state.state for o in r.outcomes]
     assert states == [State.COLLAPSE, State.STATIC, State.STATIC, State.MOTILE]

@@ -133,15 +133,23 @@ def test_full_route_returns_the_same_dataclass_and_keys(use_steady):
     assert full.to_dict().keys() == meta.to_dict().keys()
 
 
-def test_phase_grid_matches_the_three_load_classification():
+@pytest.mark.parametrize("route", ["full", "metamodel"])
+def test_phase_grid_matches_the_three_load_classification(route):
+    """The full model by default, the meta-model by name: at every point the state of the
+    three loads with the route's own stalling threshold."""
+    from neurogel.routes import get_route
+
     vp = np.linspace(0.01, 0.3, 7)
     qc = np.linspace(0.0, 0.5, 5)
-    ds = phase_grid(PAPER_DEFAULTS, ("vp", vp), ("Qc", qc))
+    ds = (phase_grid(PAPER_DEFAULTS, ("vp", vp), ("Qc", qc)) if route == "full" else
+          phase_grid(PAPER_DEFAULTS, ("vp", vp), ("Qc", qc), route))
     assert ds.state.shape == (5, 7) and ds.attrs["x_name"] == "vp"
+    assert ds.attrs["route"] == route
     for i, c in enumerate(qc):
         for j, v in enumerate(vp):
             p = PAPER_DEFAULTS.replace(vp=v, Qc=c)
-            code = STATE_CODES[classify(p.Qmu, metamodel.threshold(p), p.Q_gc)]
+            q_s = get_route(route).threshold(p).Q_s
+            code = STATE_CODES[classify(p.Qmu, q_s, p.Q_gc)]
             assert ds.state.values[i, j] == code
     motile = ds.state.values == 2
     assert np.all(ds.velocity_um_per_h.values[motile] > 0)
