@@ -14,14 +14,14 @@ import argparse
 import math
 
 from neurogel import PAPER_PHYSICAL, Dimensionless
-from neurogel.analytic.neurite import neurite_state_metamodel
 from neurogel.neurite.dose_response import dose_response
 from neurogel.neurite.trends import motile_reference, run_trends
+from neurogel.neurite.whole import neurite_state
 from neurogel.treatments import Treatment, apply_treatments, describe_drug, drug_names
 
 
 def show(label: str, p: Dimensionless) -> None:
-    s = neurite_state_metamodel(p)
+    s = neurite_state(p)  # the full model (the default route)
     um_per_h = PAPER_PHYSICAL.scales.velocity.to("um/h").magnitude
     print(f"  {label:34s} {s.state.value:9s} V = {s.velocity * um_per_h:6.2f} um/h  "
           f"(Qmu = {s.Q_mu:.3f}, Q_s = {s.Q_s:.4f}, Q_gc = {s.Q_gc:.4f})")
@@ -34,7 +34,7 @@ def main(quick: bool) -> None:
 
     # --- A reference neurite moving at 10 um/h, then treated -------------------------------
     ref = motile_reference()
-    print(f"reference: Qmu = {ref.Qmu:.4f} (meta-model neurite at 10 um/h)")
+    print(f"reference: Qmu = {ref.Qmu:.4f} (full-model neurite at 10 um/h)")
     show("untreated", ref)
     show("nocodazole 1.0", apply_treatments(ref, [Treatment("nocodazole", 1.0)]))
     show("nocodazole 1.0 then BDM 1.0", apply_treatments(
@@ -52,7 +52,7 @@ def main(quick: bool) -> None:
 
     # --- The trends of Sec. IV.C as executable checks, by the one verdict rule -------------
     keys = ["blebbistatin", "taxol low"] if quick else None
-    for result in run_trends("full", keys=keys, n_doses=11 if quick else 41):
+    for result in run_trends(keys=keys, n_doses=11 if quick else 41):
         print(result.report())
 
 

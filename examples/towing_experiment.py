@@ -25,7 +25,7 @@ def main(quick: bool) -> None:
         p = phys.to_dimensionless()
         t = thresholds(p, physical=phys)
         print(f"d = {diameter}: retraction below F_mu = {t.F_mu_pN:.2f} pN, growth above "
-              f"F_s = {t.F_s_pN:.2f} pN (meta-model)")
+              f"F_s = {t.F_s_pN:.2f} pN (route {t.method})")
 
         # --- The response curve, as an xarray Dataset over the force ----------------------
         forces = np.linspace(0.5 * t.F_mu_pN, 2.0 * t.F_s_pN, 5 if quick else 25)
@@ -36,7 +36,8 @@ def main(quick: bool) -> None:
             print(f"  F = {F:6.2f} pN: {state:9s} length {length:8.3g} um, "
                   f"velocity {velocity:6.3g} um/h")
 
-    # The eps -> 0 route gives exact static lengths (no velocity is defined there):
+    # The eps -> 0 approximation, asked for by name, gives the static lengths of that limit
+    # (no velocity is defined there):
     print(thresholds(PhysicalParameters().to_dimensionless(), method="eps0"))
 
 
