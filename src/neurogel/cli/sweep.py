@@ -14,7 +14,7 @@ import typer
 from ..jsonable import dumps
 from ..limits import CHUNK_POINTS, check_memory, sweep_bytes
 from ..outputs import check_output, write_output
-from ..routes import route_names
+from ..routes import DEFAULT_ROUTE, route_names
 from .app import app
 from .exits import INTERRUPTED
 from .options import (
@@ -149,7 +149,7 @@ def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: 
 @guarded
 def sweep(
     store: StoreOpt, grid: GridOpt = None, points: PointsOpt = None,
-    route: RouteOpt = SweepRoute.full, params: ParamsOpt = None, a: AOpt = None,
+    route: RouteOpt = SweepRoute[DEFAULT_ROUTE], params: ParamsOpt = None, a: AOpt = None,
     eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
     scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False,
@@ -174,7 +174,7 @@ def sweep(
 @guarded
 def phase_diagram(
     store: StoreOpt, out: OutOpt = Path("phase-diagram.png"), grid: GridOpt = None,
-    route: RouteOpt = SweepRoute.full, params: ParamsOpt = None, a: AOpt = None,
+    route: RouteOpt = SweepRoute[DEFAULT_ROUTE], params: ParamsOpt = None, a: AOpt = None,
     w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
     executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
     chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False, wait: WaitOpt = False,

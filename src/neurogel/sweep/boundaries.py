@@ -26,13 +26,13 @@ from scipy import optimize
 from ..analytic import metamodel
 from ..parameters import Dimensionless
 from ..results import SolverResult, Status, classify, provenance
-from ..routes import get_route
+from ..routes import DEFAULT_ROUTE, get_route
 
 __all__ = ["ExponentFit", "fit_exponent", "grid_boundary", "inconsistent_cells",
            "stalling_boundary"]
 
 
-def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = "full",
+def stalling_boundary(base: Dimensionless, eps: ArrayLike, method: str = DEFAULT_ROUTE,
                       continued: bool = True) -> Any:
     """``Q_s(eps)`` and ``Q_mu`` at fixed ``(w, a, Qc, Qmu)``, one threshold solve per eps.
 
