@@ -40,8 +40,8 @@ def test_fast_predictions_agree_with_the_towing_module():
     got = predict(space, x, obs)
     phys = space.point(x)
     p = phys.to_dimensionless()
-    assert got[0] == pytest.approx(tow(p, 40.0, physical=phys).velocity_um_per_h, rel=1e-10)
-    assert got[1] == pytest.approx(tow(p, 1.0, physical=phys).length_um, rel=1e-10)
+    assert got[0] == pytest.approx(tow(p, 40.0, "metamodel", phys).velocity_um_per_h, rel=1e-10)
+    assert got[1] == pytest.approx(tow(p, 1.0, "metamodel", phys).length_um, rel=1e-10)
     assert got[2] == pytest.approx(neurite_state_metamodel(p).velocity
                                    * phys.scales.velocity.magnitude, rel=1e-10)
 
