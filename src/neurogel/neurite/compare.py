@@ -22,7 +22,7 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import STATE_CODES, State, provenance
-from ..routes import FullModelDifference, difference_from_full, get_route
+from ..routes import DEFAULT_ROUTE, FullModelDifference, difference_from_full, get_route
 from .whole import neurite_state, phase_grid, solve_neurite_full
 
 __all__ = ["RouteComparison", "comparison_points", "compare_routes", "threshold_comparison",
@@ -45,7 +45,7 @@ class RouteComparison:
         """True when the meta-model and the full route agree on the state."""
         return self.metamodel.state is self.full.state
 
-    def ratio(self, key: str, route: str = "full") -> float:
+    def ratio(self, key: str, route: str = DEFAULT_ROUTE) -> float:
         """``route / metamodel`` of ``length`` or ``velocity`` (NaN where not comparable)."""
         other = getattr(self, route)
         a, b = getattr(other, key) if other is not None else math.nan, getattr(self.metamodel,
