@@ -10,12 +10,12 @@ ratio to ``python -c pass``.  typer 0.29 validates every option through pydantic
 is printed.
 
 Each command runs as a fresh process (``python -m neurogel.cli.main ...``, what the
-``neurogel`` script does), so the time includes the interpreter, the imports the command
-needs and its computation.  The commands are the help pages and ``params``, whose budget
-is 0.3 s wall (the answers, ``state``, ``static``, ``threshold``, come from the full model, or
-from an approximation beside it, and load its steady solvers); the baseline ``python -c pass`` measured in the same run shows what the
-interpreter alone costs on this machine.  The load averages (1, 5, 15 min) before and after are
-printed: the machine may be shared.
+``neurogel`` script does), so the time includes the interpreter, the imports the command needs
+and its computation. The commands are the help pages and ``params``, whose budget is 0.3 s wall
+(the answers, ``state``, ``static``, ``threshold``, come from the full model, or from an
+approximation beside it, and load its steady solvers); the baseline ``python -c pass`` measured
+in the same run shows what the interpreter alone costs on this machine. The load averages (1,
+5, 15 min) before and after are printed: the machine may be shared.
 """
 
 from __future__ import annotations

@@ -343,7 +343,7 @@ def static_state(p: Dimensionless, name: str) -> PointResult:
     return replace(r, length=math.nan, status=Status.NO_SOLUTION, message=why)
 
 
-# ------------------------------------------------------------ an approximation against the full model
+# --------------------------------------------------- an approximation against the full model
 @dataclass(frozen=True)
 class FullModelDifference:
     """How far the answer of an approximation is from the full model's at the same point.

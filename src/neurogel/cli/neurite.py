@@ -204,6 +204,7 @@ def _dose_differences(ds: Any, route: str) -> list[Any]:
     dose-response ``ds`` (empty when ``route`` is no approximation)."""
     if route not in APPROXIMATIONS:
         return []
+
     def state(name: str, j: int) -> NeuriteState:
         r = ds.sel(route=name).isel(dose=j)
         return NeuriteState(State(str(r.state_name.values)), float(r.length),
@@ -345,7 +346,8 @@ def compare_routes_cmd(
     rows = compare_routes(comparison_points(), simulate=simulate, n_cells=n_cells)
     if as_json:
         ds = to_dataset(rows)
-        emit({"route": ds.attrs["route"], "points": {str(pt): {k: ds[k].sel(point=pt).item() for k in ds.data_vars}
+        emit({"route": ds.attrs["route"],
+              "points": {str(pt): {k: ds[k].sel(point=pt).item() for k in ds.data_vars}
                          for pt in ds.point.values},
               "messages": {r.label: r.full_message for r in rows}}, True)
         return

@@ -170,8 +170,9 @@ def tow_curve(p: Dimensionless, forces_pN: np.ndarray, method: str = DEFAULT_ROU
     row = route.continuation() if route.continuation is not None else None
     scales = physical.scales
     rs = [_response(p, float(F), route.point, scales, thr, row) for F in forces]
-    attrs = provenance(route=method, method=method, F_mu_pN=thr.F_mu_pN, F_s_pN=thr.F_s_pN, Q_mu=thr.Q_mu,
-                       Q_s=thr.Q_s, **{f"param_{k}": str(v) for k, v in p.to_dict().items()})
+    attrs = provenance(route=method, method=method, F_mu_pN=thr.F_mu_pN, F_s_pN=thr.F_s_pN,
+                       Q_mu=thr.Q_mu, Q_s=thr.Q_s,
+                       **{f"param_{k}": str(v) for k, v in p.to_dict().items()})
     return xr.Dataset(
         {"Q": ("force", [r.Q for r in rs]),
          "state": ("force", [r.state.value for r in rs]),

@@ -169,7 +169,8 @@ class TrendResult:
         """JSON-ready mapping."""
         return {
             "key": self.key, "claim": self.claim, "reference": self.reference,
-            "route": self.method, "method": self.method, "tested": self.tested, "doses": list(self.doses),
+            "route": self.method, "method": self.method, "tested": self.tested,
+            "doses": list(self.doses),
             "verdict": self.verdict, "explanation": self.explanation,
             "holds_for_doses": self.holds_for, "state_changes": self.changes,
             "outcomes": [{"label": o.label, "state": o.state.state.value,
