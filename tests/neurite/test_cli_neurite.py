@@ -188,3 +188,19 @@ def test_treat_dose_response_of_the_metamodel_beside_the_full_model():
     text = runner.invoke(app, ["treat", "--drug", "blebbistatin", "--dose-response",
                                "--n-doses", "3", "--route", "metamodel"]).output
     assert "route metamodel" in text and "vs full" in text
+
+
+def test_compare_routes_prints_the_deciding_difference_and_no_nan():
+    from neurogel.neurite.whole import neurite_state
+
+    result = runner.invoke(app, ["compare-routes"])
+    assert result.exit_code == 0, result.output
+    assert "nan" not in result.output and "sim:" not in result.output
+    meta, full = neurite_state(PAPER_DEFAULTS, "metamodel"), neurite_state(PAPER_DEFAULTS)
+    rel = meta.length / full.length - 1  # eps = 1e-3, Qmu = 0.03: the defaults, static
+    line = next(x for x in result.output.splitlines() if x.startswith("eps=0.001 Qmu=0.03 "))
+    assert line.endswith(f"meta vs full: length {100 * rel:+.3g} %")
+    data = run_json("compare-routes")
+    assert data["route"] == "metamodel, full"
+    point = data["points"]["eps=0.001 Qmu=0.03"]
+    assert point["relative_difference_metamodel_from_full"] == pytest.approx(rel, rel=1e-12)

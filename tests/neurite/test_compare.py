@@ -46,10 +46,39 @@ def test_metamodel_velocity_hardly_depends_on_eps_unlike_the_full_model(comparis
     assert 1.4 < fast.ratio("velocity") < 2.0  # ~1.7x too slow at eps = 1
 
 
+def test_the_metamodel_column_is_the_metamodel_asked_for_by_name(comparisons):
+    assert {c.metamodel.method for c in comparisons.values()} == {"metamodel"}
+    assert {c.full.method for c in comparisons.values()} == {"full"}
+
+
+def test_each_row_gives_the_deciding_difference_or_why_there_is_none(comparisons):
+    """A static point compares lengths, a motile one velocities, a collapse neither: no row
+    prints a NaN ratio, and no simulation column when none ran."""
+    static, motile = comparisons["eps=1 Qmu=0.03"], comparisons["eps=1 Qmu=-0.02"]
+    d = static.difference
+    assert d.quantity == "length"
+    assert d.relative_difference == pytest.approx(static.metamodel.length / static.full.length
+                                                  - 1, rel=1e-12)
+    assert f"meta vs full: length {100 * d.relative_difference:+.3g} %" in static.row()
+    d = motile.difference
+    assert d.quantity == "velocity"
+    assert d.relative_difference == pytest.approx(motile.metamodel.velocity
+                                                  / motile.full.velocity - 1, rel=1e-12)
+    assert "meta vs full: velocity" in motile.row()
+    collapse = comparisons["eps=1 Qmu=0.05"].row()
+    assert "meta vs full: n/a: both collapse: no length or velocity to compare" in collapse
+    for c in comparisons.values():
+        assert "nan" not in c.row() and "sim:" not in c.row()
+
+
 def test_dataset_of_the_comparison(comparisons):
     ds = to_dataset(list(comparisons.values()))
     assert list(ds.state_full.values) == [c.full.state.value for c in comparisons.values()]
     assert "neurogel_version" in ds.attrs and "state_simulation" not in ds
+    assert ds.attrs["route"] == "metamodel, full"
+    rel = ds.relative_difference_metamodel_from_full.sel(point="eps=1 Qmu=0.03")
+    assert float(rel) == comparisons["eps=1 Qmu=0.03"].difference.relative_difference
+    assert str(ds.not_compared_because.sel(point="eps=1 Qmu=0.05").values).startswith("both")
 
 
 def test_thresholds_agree_to_one_percent():
