@@ -9,6 +9,7 @@ from scipy.stats import chi2 as chi2_law
 
 from neurogel.analytic.neurite import neurite_state_metamodel
 from neurogel.neurite.towing import tow
+from neurogel.neurite.whole import solve_neurite_full
 from neurogel.parameters import ParameterError
 from neurogel.physical import PhysicalParameters
 from neurogel.uq.calibrate import CalibrationProblem, fit, posterior
@@ -16,6 +17,10 @@ from neurogel.uq.forward import predict
 from neurogel.uq.observations import Observations
 from neurogel.uq.space import ParameterSpace
 
+#: The statistics of the fits are checked on the meta-model, asked for by name (closed forms:
+#: hundreds of fits and an MCMC run in seconds); the full model's fit is checked by
+#: test_paper_choice_of_qmu_by_the_full_model and its predictions by the towing module.
+ROUTE = "metamodel"
 TRUTH = np.array([60.0, -3.0])  # chi_cbar (Pa), sigma_mu (Pa)
 SPACE = ParameterSpace.from_specs(["chi_cbar=10Pa:100Pa", "sigma_mu=-30Pa:30Pa"])
 
@@ -26,28 +31,40 @@ def towing_data(rng: np.random.Generator, with_length: bool = True) -> Observati
     if with_length:
         rows += [("length", f, 0.0, 1.0) for f in np.linspace(-2.0, 2.0, 5)]
     template = Observations.from_rows(rows)
-    exact = predict(SPACE, TRUTH, template)
+    exact = predict(SPACE, TRUTH, template, ROUTE)
     sigma = np.where(np.array(template.observable) == "velocity", 0.5, 0.05 * exact)
     noisy = exact + sigma * rng.standard_normal(template.size)
     return Observations(template.observable, template.force_pN, noisy, sigma, True)
 
 
-def test_fast_predictions_agree_with_the_towing_module():
+@pytest.mark.parametrize("route", ["metamodel", "full"])
+def test_predictions_agree_with_the_towing_module_and_the_neurite_solvers(route):
+    """Each force solved alone by tow (its pint scales, its own threshold) against the
+    predictions of one parameter set (the threshold once, the forces continued in order);
+    the full route to its solver tolerance."""
     obs = Observations.from_rows([("velocity", 40.0, 0, 1), ("length", 1.0, 0, 1),
+                                  ("velocity", 30.0, 0, 1), ("length", 0.5, 0, 1),
+                                  ("velocity", -5.0, 0, 1), ("length", -5.0, 0, 1),
                                   ("neurite_velocity", None, 0, 1)])
     space = ParameterSpace.from_specs(["E", "chi_cbar", "sigma_mu=-30Pa:30Pa", "zeta_c"])
     x = np.array([250.0, 60.0, -3.0, 3e14])
-    got = predict(space, x, obs)
+    got = predict(space, x, obs, route)
     phys = space.point(x)
     p = phys.to_dimensionless()
-    assert got[0] == pytest.approx(tow(p, 40.0, physical=phys).velocity_um_per_h, rel=1e-10)
-    assert got[1] == pytest.approx(tow(p, 1.0, physical=phys).length_um, rel=1e-10)
-    assert got[2] == pytest.approx(neurite_state_metamodel(p).velocity
-                                   * phys.scales.velocity.magnitude, rel=1e-10)
+    rel = 1e-10 if route == "metamodel" else 1e-7
+    towed = [tow(p, f, route, physical=phys) for f in obs.force_pN[:6]]
+    assert [r.state.value for r in towed] == ["motile", "static"] * 2 + ["collapse"] * 2
+    for k, r in enumerate(towed):
+        want = r.velocity_um_per_h if obs.observable[k] == "velocity" else r.length_um
+        assert got[k] == pytest.approx(want, rel=rel, abs=1e-300), k
+    neurite = (neurite_state_metamodel(p) if route == "metamodel"
+               else solve_neurite_full(p).state)
+    assert got[6] == pytest.approx(neurite.velocity * phys.scales.velocity.magnitude, rel=rel)
+    assert got[6] > 0
 
 
 def test_parameters_are_recovered_within_their_reported_uncertainty(rng):
-    res = fit(CalibrationProblem(SPACE, towing_data(rng)))
+    res = fit(CalibrationProblem(SPACE, towing_data(rng), ROUTE))
     assert res.success and res.identifiable
     assert np.all(np.abs(res.values - TRUTH) <= 3 * res.std)
     assert np.all(res.std < [2.0, 0.1])  # informative, not vacuous
@@ -55,9 +72,9 @@ def test_parameters_are_recovered_within_their_reported_uncertainty(rng):
 
 
 def test_reported_uncertainty_matches_the_scatter_over_noise_draws(rng):
-    fits = np.array([fit(CalibrationProblem(SPACE, towing_data(rng)), n_starts=8).values
+    fits = np.array([fit(CalibrationProblem(SPACE, towing_data(rng), ROUTE), n_starts=8).values
                      for _ in range(12)])
-    reported = fit(CalibrationProblem(SPACE, towing_data(rng)), n_starts=8).std
+    reported = fit(CalibrationProblem(SPACE, towing_data(rng), ROUTE), n_starts=8).std
     scatter = fits.std(axis=0, ddof=1)
     assert np.all(scatter / reported > 0.5) and np.all(scatter / reported < 1.6)
 
@@ -67,7 +84,7 @@ def test_unknown_sigma_is_estimated_from_the_residuals(rng):
     blind = Observations(obs.observable, obs.force_pN, obs.value, np.ones(obs.size), False)
     space = ParameterSpace.from_specs(["chi_cbar=10Pa:100Pa"],
                                       base=PhysicalParameters(sigma_mu=f"{TRUTH[1]} Pa"))
-    res = fit(CalibrationProblem(space, blind))
+    res = fit(CalibrationProblem(space, blind, ROUTE))
     assert res.sigma_scale == pytest.approx(0.5, rel=0.6)  # the velocity noise is 0.5 um/h
     assert abs(res.value("chi_cbar") - TRUTH[0]) <= 3 * res.stddev("chi_cbar")
     assert res.stddev("chi_cbar") < 2.0
@@ -75,14 +92,14 @@ def test_unknown_sigma_is_estimated_from_the_residuals(rng):
 
 def test_velocity_alone_cannot_separate_contractility_and_stall_stress(rng):
     # both enter the velocity only through Q_s: the Jacobian is singular
-    res = fit(CalibrationProblem(SPACE, towing_data(rng, with_length=False)))
+    res = fit(CalibrationProblem(SPACE, towing_data(rng, with_length=False), ROUTE))
     assert not res.identifiable
     assert np.all(np.isinf(res.std))
     assert "do not determine" in res.message
 
 
 def test_posterior_agrees_with_the_jacobian_and_is_reproducible(rng):
-    problem = CalibrationProblem(SPACE, towing_data(rng))
+    problem = CalibrationProblem(SPACE, towing_data(rng), ROUTE)
     best = fit(problem)
     post = posterior(problem, best, n_steps=300, burn=100, seed=3)
     assert np.all(np.abs(post["mean"].values - best.values) < 0.5 * best.std)
@@ -97,10 +114,10 @@ def test_paper_choice_of_qmu_by_the_metamodel():
     the paper's Qmu = 0.03 (9 Pa) gives a static neurite in the meta-model."""
     space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
-    res = fit(CalibrationProblem(space, obs))
-    assert res.success
+    res = fit(CalibrationProblem(space, obs, "metamodel"))
+    assert res.success and res.route == "metamodel"
     assert res.groups["Qmu"] == pytest.approx(-0.0158, abs=5e-4)
-    assert predict(space, res.values, obs)[0] == pytest.approx(10.0, rel=1e-6)
+    assert predict(space, res.values, obs, "metamodel")[0] == pytest.approx(10.0, rel=1e-6)
     assert neurite_state_metamodel(PhysicalParameters().to_dimensionless()).state.value == \
         "static"
 
@@ -132,10 +149,11 @@ def test_paper_choice_of_qmu_by_the_full_model():
     for 10 um/h; the fit starts from the meta-model's value and matches the target."""
     space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
-    full = fit(CalibrationProblem(space, obs, route="full"))
+    full = fit(CalibrationProblem(space, obs))  # the default route: the full model
     assert full.success, full.message
     assert predict(space, full.values, obs, "full")[0] == pytest.approx(10.0, rel=1e-4)
-    meta = fit(CalibrationProblem(space, obs))
+    assert full.route == "full" and full.to_dataset(obs).attrs["route"] == "full"
+    meta = fit(CalibrationProblem(space, obs, "metamodel"))
     assert full.value("sigma_mu") < meta.value("sigma_mu") - 3 * full.stddev("sigma_mu")
     assert full.groups["Qmu"] < -0.1
 
@@ -143,6 +161,6 @@ def test_paper_choice_of_qmu_by_the_full_model():
 def test_a_fit_stopped_by_a_bound_says_so(rng):
     # truth: 60 Pa, outside the range
     narrow = ParameterSpace.from_specs(["chi_cbar=10Pa:40Pa", "sigma_mu=-30Pa:30Pa"])
-    res = fit(CalibrationProblem(narrow, towing_data(rng)))
+    res = fit(CalibrationProblem(narrow, towing_data(rng), ROUTE))
     assert res.value("chi_cbar") == pytest.approx(40.0, rel=1e-4)
     assert "['chi_cbar'] ended on a bound" in res.message

@@ -14,12 +14,9 @@ from neurogel.physical import PhysicalParameters
 from neurogel.results import STATE_NAMES
 from neurogel.uq import groups
 from neurogel.uq.execute import evaluate
-from neurogel.uq.model import (
-    RouteUnavailable,
-    check_route,
-    evaluate_point,
-    evaluate_sample,
-)
+from neurogel.neurite.whole import solve_neurite_full
+from neurogel.routes import DEFAULT_ROUTE
+from neurogel.uq.model import check_route, evaluate_point, evaluate_sample
 from neurogel.uq.propagate import propagate, summarise
 from neurogel.uq.space import ParameterSpace
 
@@ -34,17 +31,18 @@ def _motile_probability_over_chi() -> float:
 
 def test_state_probability_matches_the_exact_value_within_its_interval():
     exact = _motile_probability_over_chi()
-    res = propagate(ParameterSpace.table_i(["chi_cbar"]), 800, seed=11)
+    res = propagate(ParameterSpace.table_i(["chi_cbar"]), 800, seed=11, route="metamodel")
     e = res.probability("motile")
     assert e.low <= exact <= e.high
     assert 0.1 < exact < 0.9  # a genuine mix of states, not a trivial case
     assert res.summary["probability"].sel(bound="estimate").sum() == pytest.approx(1.0)
 
 
-def test_point_outputs_agree_with_the_whole_neurite_model():
+def test_metamodel_outputs_agree_with_the_whole_neurite_metamodel():
     space = ParameterSpace.table_i()
     X = space.sample(40, seed=2)
-    ds = evaluate(space, X)
+    ds = evaluate(space, X, "metamodel")
+    assert ds.attrs["route"] == "metamodel"
     for k in range(0, 40, 7):
         phys = space.point(X[k])
         s = neurite_state_metamodel(phys.to_dimensionless())
@@ -55,6 +53,47 @@ def test_point_outputs_agree_with_the_whole_neurite_model():
                 s.velocity * phys.scales.velocity.magnitude)
         if s.state.value == "static":
             assert float(ds.length[k]) == pytest.approx(s.length * phys.scales.length.magnitude)
+
+
+def test_the_default_route_is_the_full_model_and_outputs_name_it():
+    assert DEFAULT_ROUTE == "full"
+    space = ParameterSpace.table_i()
+    res = propagate(space, 8, seed=4, workers=1)
+    assert res.samples.attrs["route"] == res.summary.attrs["route"] == DEFAULT_ROUTE
+    # Table I: static by both routes, at the full model's length (0.407 um, not 0.330)
+    full, meta = evaluate_point(PhysicalParameters()), evaluate_point(PhysicalParameters(),
+                                                                      "metamodel")
+    p = PhysicalParameters()
+    direct = solve_neurite_full(p.to_dimensionless()).state
+    assert full["length"] == pytest.approx(direct.length * p.scales.length.magnitude,
+                                           rel=1e-12)
+    assert abs(full["length"] / meta["length"] - 1) > 0.1
+
+
+def test_full_route_states_agree_with_independent_whole_neurite_solves():
+    """The sample's states, velocities, lengths and thresholds by the default route are
+    those of solve_neurite_full at each point, solved alone from the pint map of the point
+    (the solver tolerance: Newton to 1e-10 on the coupling load, 1e-8 residuals)."""
+    space = ParameterSpace.table_i()
+    X = space.sample(48, seed=21)
+    ds = evaluate(space, X, chunk_size=16, workers=1)
+    seen = set()
+    for k in range(48):
+        phys = space.point(X[k])
+        r = solve_neurite_full(phys.to_dimensionless())
+        assert r.success
+        s = r.state
+        seen.add(s.state.value)
+        assert STATE_NAMES[int(ds.state[k])] == s.state.value
+        assert float(ds.Q_s[k]) == pytest.approx(s.Q_s, rel=1e-8)
+        assert float(ds.margin_mu[k]) == pytest.approx(s.Q_gc - s.Q_mu, rel=1e-10)
+        if s.state.value == "motile":
+            assert float(ds.velocity[k]) == pytest.approx(
+                s.velocity * phys.scales.velocity.magnitude, rel=1e-7)
+        if s.state.value == "static":
+            assert float(ds.length[k]) == pytest.approx(
+                s.length * phys.scales.length.magnitude, rel=1e-7)
+    assert seen == {"collapse", "static", "motile"}  # every branch of the rule is checked
 
 
 def test_seed_reproduces_and_intervals_shrink():
@@ -107,14 +146,11 @@ def test_bad_input_is_refused_before_work():
         evaluate(space, space.sample(3), chunk_size=0)
 
 
-def test_full_route_is_used_or_reported_unavailable():
-    try:
-        check_route("full")
-    except RouteUnavailable as exc:
-        assert "neurogel.neurite.whole" in str(exc)
-    else:
-        out = evaluate_point(PhysicalParameters(), "full")
-        assert STATE_NAMES[int(out["state"])] in ("static", "failed")
+def test_the_routes_are_those_of_the_registry_with_a_neurite_evaluator():
+    assert check_route("full").name == "full"
+    assert check_route("metamodel").name == "metamodel"
+    with pytest.raises(ParameterError, match="no neurite evaluator"):
+        check_route("eps0")
 
 
 def test_vectorised_map_matches_the_pint_map(rng):
@@ -131,8 +167,9 @@ def test_vectorised_map_matches_the_pint_map(rng):
         assert g["velocity_scale"][k] == pytest.approx(phys.scales.velocity.magnitude, rel=1e-12)
         assert g["length_scale"][k] == pytest.approx(phys.scales.length.magnitude, rel=1e-12)
         assert g["force_scale"][k] == pytest.approx(phys.scales.force(1.0).magnitude, rel=1e-12)
-        out = evaluate_point(phys)
-        assert out["velocity"] == pytest.approx(float(evaluate_sample(space, X[k:k + 1])
+        out = evaluate_point(phys, "metamodel")
+        assert out["velocity"] == pytest.approx(float(evaluate_sample(space, X[k:k + 1],
+                                                                      "metamodel")
                                                       ["velocity"][0]), rel=1e-10)
 
 

@@ -13,16 +13,14 @@ from ..limits import check_memory, sample_bytes
 from ..outputs import check_output, write_output
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
+from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, route_names
 from .app import app
 from .exits import finish
 from .options import JsonOpt, OverwriteOpt, emit, guarded
 
 
-class Route(StrEnum):
-    """Whole-neurite routes."""
-
-    metamodel = "metamodel"
-    full = "full"
+#: The routes with a whole-neurite evaluator (:func:`neurogel.uq.model.check_route`).
+Route = StrEnum("Route", {name: name for name in route_names("neurite")})
 
 
 class Distribution(StrEnum):
@@ -56,8 +54,9 @@ PhysOpt = Annotated[Path | None, typer.Option(
     "--params", help="TOML/JSON file with a 'physical' table for the fixed parameters.",
     rich_help_panel=_S)]
 SeedOpt = Annotated[int, typer.Option("--seed", help="Random seed (reproducible runs).")]
-RouteOpt = Annotated[Route, typer.Option("--route", help="Whole-neurite model.",
-                                         rich_help_panel=_R)]
+RouteOpt = Annotated[Route, typer.Option(
+    "--route", help="Whole-neurite model: the full model by default; the meta-model (an "
+    "approximation) or the time-dependent run by name.", rich_help_panel=_R)]
 StoreOpt = Annotated[Path | None, typer.Option(
     "--store", help="Zarr sweep store of the evaluated sample (created, or resumed when it "
     "holds the same sample and route).",
@@ -107,6 +106,19 @@ def _check(overwrite: bool, **targets: Path | None) -> None:
             check_output(path, option=option, overwrite=overwrite)
 
 
+def _route_fields(route: str, as_json: bool) -> dict[str, Any]:
+    """What every output of these commands says of its route: its name and, for an
+    approximation of the full model, that its difference from the full model was not
+    computed (that is a second run, by the full model)."""
+    out: dict[str, Any] = {"route": route}
+    if route in APPROXIMATIONS:
+        note = (f"not computed (an approximation of the full model; run again with "
+                f"--route {DEFAULT_ROUTE} to compare)")
+        out.update({"difference_from_full": None, "difference_note": note} if as_json
+                   else {"difference from the full model": note})
+    return out
+
+
 def _write(ds: Any, out: Path | None, overwrite: bool, option: str = "--out") -> None:
     if out is not None:
         from ..cf import write_dataset
@@ -125,7 +137,7 @@ def uq(
     sampler: Annotated[Sampler, typer.Option("--sampler", help="Sampling design.")] =
     Sampler.random,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, store: StoreOpt = None, workers: WorkersOpt = None,
+    route: RouteOpt = Route(DEFAULT_ROUTE), store: StoreOpt = None, workers: WorkersOpt = None,
     scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
     as_json: JsonOpt = False,
 ) -> None:
@@ -139,7 +151,8 @@ def uq(
                     store=store, workers=workers, scheduler=scheduler, level=level)
     s = res.summary
     _write(s, out, overwrite)
-    table: dict[str, Any] = {"samples": n, "seed": seed, "parameters": " ".join(space.names)}
+    table: dict[str, Any] = {**_route_fields(route.value, False), "samples": n, "seed": seed,
+                             "parameters": " ".join(space.names)}
     for state in ("collapse", "static", "motile", "failed"):
         e = res.probability(state)
         table[f"P({state})"] = f"{e.value:.4f} [{e.low:.4f}, {e.high:.4f}]"
@@ -150,10 +163,11 @@ def uq(
             table[f"{name} q{int(round(q * 100)):02d} ({unit})"] = (
                 f"{row[0]:.4g} [{row[1]:.4g}, {row[2]:.4g}]")
     if as_json:
-        emit({"space": space.to_dict(), "n": n, "seed": seed,
-              "summary": s.to_dict(data="list")}, True)
+        emit({**_route_fields(route.value, True), "space": space.to_dict(), "n": n,
+              "seed": seed, "summary": s.to_dict(data="list")}, True)
     else:
-        emit(table, False, f"state of the neurite over {n} samples ({level:.0%} intervals)")
+        emit(table, False, f"state of the neurite over {n} samples, {route.value} route "
+                           f"({level:.0%} intervals)")
 
 
 @app.command()
@@ -168,7 +182,7 @@ def sensitivity(
         "repeatable.")] = None,
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, store: StoreOpt = None, workers: WorkersOpt = None,
+    route: RouteOpt = Route(DEFAULT_ROUTE), store: StoreOpt = None, workers: WorkersOpt = None,
     scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
     as_json: JsonOpt = False,
 ) -> None:
@@ -183,15 +197,17 @@ def sensitivity(
                        scheduler=scheduler)
     _write(ds, out, overwrite)
     if as_json:
-        emit(ds.to_dict(data="list"), True)
+        emit({**_route_fields(route.value, True), **ds.to_dict(data="list")}, True)
         return
+    emit(_route_fields(route.value, False), False, "route")
     for o in ds.output.values:
         rows = {}
         for name, st in ranking(ds, str(o)):
             c = ds.sel(output=o, parameter=name)
             rows[name] = (f"S1 {float(c.S1):.3f} +- {float(c.S1_conf):.3f}   "
                           f"ST {st:.3f} +- {float(c.ST_conf):.3f}")
-        emit(rows, False, f"Sobol' indices of {o} (N = {n}, {ds.attrs['n_evaluations']} runs)")
+        emit(rows, False, f"Sobol' indices of {o}, {route.value} route (N = {n}, "
+                          f"{ds.attrs['n_evaluations']} runs)")
     if ds.attrs.get("messages"):
         typer.echo(ds.attrs["messages"], err=True)
 
@@ -206,7 +222,7 @@ def fit(
         "units, e.g. sigma_mu=-90Pa:90Pa (log-uniform is fitted in the logarithm); "
         "repeatable.")],
     dist: DistOpt = Distribution.uniform, fix: FixOpt = None, params: PhysOpt = None,
-    route: RouteOpt = Route.metamodel,
+    route: RouteOpt = Route(DEFAULT_ROUTE),
     starts: Annotated[int, typer.Option("--starts", min=1,
                                         help="Points of the starting scan.")] = 32,
     mcmc: Annotated[bool, typer.Option("--mcmc", help="Also sample the posterior (emcee).")]
@@ -235,11 +251,11 @@ def fit(
     if mcmc and res.success:
         post = posterior(problem, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
         _write(post, posterior_out, overwrite, "--posterior-out")
-    result = fit_summary(res, post)
+    result = {**_route_fields(route.value, as_json), **fit_summary(res, post)}
     result.update({"chi2": res.chi2, "dof": res.dof, "Qmu": res.groups.get("Qmu"),
                    "status": int(res.status), "message": res.message})
     if as_json:
         emit(result, True)
     else:
-        emit(fit_table(result), False, f"fit of {', '.join(res.names)} ({route.value})")
+        emit(fit_table(result), False, f"fit of {', '.join(res.names)}, {route.value} route")
     finish(status=int(res.status))

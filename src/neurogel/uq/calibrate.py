@@ -33,31 +33,37 @@ from scipy.stats import qmc
 
 from ..parameters import ParameterError
 from ..results import MESSAGES, SolverResult, Status, provenance
+from ..routes import DEFAULT_ROUTE
 from .forward import predict
 from .groups import dimensionless_columns
 from .model import check_route
 from .observations import Observations
 from .space import ParameterSpace
 
-__all__ = ["CalibrationProblem", "FitResult", "fit", "posterior"]
+__all__ = ["START_ROUTE", "CalibrationProblem", "FitResult", "fit", "posterior"]
+
+#: The route whose fit, from a scan of the bounds, starts the fit of any other route (its
+#: closed forms make the scan cheap): an approximation used only as a starting point.
+START_ROUTE = "metamodel"
 
 
 @dataclass(frozen=True)
 class CalibrationProblem:
-    """Fitted parameters (with bounds and scale), observations and the model route.
+    """Fitted parameters (with bounds and scale), observations and the model route (by
+    default the full model; an approximation by name).
 
     Examples
     --------
     >>> space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
-    >>> res = fit(CalibrationProblem(space, obs))
-    >>> round(res.value("sigma_mu"), 2), round(res.groups["Qmu"], 4)
-    (-4.75, -0.0158)
+    >>> res = fit(CalibrationProblem(space, obs, "metamodel"))
+    >>> round(res.value("sigma_mu"), 2), round(res.groups["Qmu"], 4), res.route
+    (-4.75, -0.0158, 'metamodel')
     """
 
     space: ParameterSpace
     observations: Observations
-    route: str = "metamodel"
+    route: str = DEFAULT_ROUTE
 
     def __post_init__(self) -> None:
         check_route(self.route)
@@ -97,8 +103,8 @@ class FitResult(SolverResult):
     """Best-fit values with their standard deviations, correlations and fit statistics.
 
     ``unit`` is the optimum on the unit cube, ``sigma_scale`` the factor applied to the
-    covariance (the reduced chi-square's root without sigma, 1 otherwise), ``groups`` the
-    dimensionless groups at the optimum.
+    covariance (the reduced chi-square's root without sigma, 1 otherwise), ``route`` the
+    route of the predictions, ``groups`` the dimensionless groups at the optimum.
     """
 
     names: tuple[str, ...]
@@ -116,6 +122,7 @@ class FitResult(SolverResult):
     status: Status
     message: str
     nfev: int
+    route: str
     groups: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -180,7 +187,8 @@ class FitResult(SolverResult):
                                        {"long_name": "unit of the parameter (Table I)"}),
                     "observation_unit": ("observation", list(obs.units),
                                          {"long_name": "unit of the observable"})},
-            attrs=provenance(chi2=self.chi2, dof=self.dof, sigma_scale=self.sigma_scale,
+            attrs=provenance(route=self.route, chi2=self.chi2, dof=self.dof,
+                             sigma_scale=self.sigma_scale,
                              identifiable=int(self.identifiable), status=int(self.status),
                              message=self.message, nfev=self.nfev,
                              **{f"group_{k}": v for k, v in self.groups.items()}))
@@ -218,8 +226,10 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
     seed : int
         Seed of the scan.
     x0 : array, optional
-        A starting point in physical units instead of the scan.  For the ``full`` route the
-        default start is the meta-model's fit (a scan of free-boundary solves is costly).
+        A starting point in physical units instead of the scan.  For a
+        :class:`CalibrationProblem` of a route other than :data:`START_ROUTE` the default
+        start is the optimum of :data:`START_ROUTE`'s fit (a scan of free-boundary solves is
+        costly); the optimum returned is the fitted route's.
     diff_step : float, optional
         Relative step of the finite-difference Jacobian (``scipy.optimize.least_squares``);
         ``None`` leaves scipy's default (machine precision based), right for closed forms;
@@ -232,8 +242,9 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
         predictions or the optimiser fails.
     """
     space, obs = problem.space, problem.observations
-    if x0 is None and problem.route == "full":
-        meta = fit(CalibrationProblem(space, obs, "metamodel"), n_starts=n_starts, seed=seed)
+    if x0 is None and isinstance(problem, CalibrationProblem) \
+            and problem.route != START_ROUTE:
+        meta = fit(CalibrationProblem(space, obs, START_ROUTE), n_starts=n_starts, seed=seed)
         x0 = meta.values if meta.success else None
     if x0 is not None:
         x0 = np.asarray(x0, dtype=float)
@@ -253,7 +264,8 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
                          np.full((d, d), np.nan), nan, math.inf, obs.size - d, math.nan,
                          np.full(obs.size, np.nan), np.full(obs.size, np.nan), False,
                          Status.NO_SOLUTION,
-                         "no starting point inside the bounds gives finite predictions", 0)
+                         "no starting point inside the bounds gives finite predictions", 0,
+                         problem.route)
     best, nfev = None, 0
     for u in starts:
         r = least_squares(problem.residuals, u, bounds=(0.0, 1.0), method="trf",
@@ -281,7 +293,7 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
     return FitResult(space.names, tuple(r.unit for r in space.ranges), x,
                      np.sqrt(np.diag(cov)), cov, best.x, chi2, dof, scale,
                      problem.predict_unit(best.x), best.fun, identifiable, status, message, nfev,
-                     {k: float(v[0]) for k, v in g.items()})
+                     problem.route, {k: float(v[0]) for k, v in g.items()})
 
 
 def posterior(
@@ -331,7 +343,8 @@ def posterior(
     X = problem.space.from_unit(U)
     tau = sampler.get_autocorr_time(quiet=True, discard=burn)
     q = np.quantile(X, [0.025, 0.5, 0.975], axis=0)
-    attrs = provenance(method="emcee affine-invariant ensemble", n_walkers=n_walkers,
+    attrs = provenance(method="emcee affine-invariant ensemble", route=problem.route,
+                       n_walkers=n_walkers,
                        n_steps=n_steps, burn=burn, seed=seed,
                        acceptance_fraction=float(np.mean(sampler.acceptance_fraction)),
                        **{f"tau_{n}": float(t) for n, t in zip(problem.space.names, tau,

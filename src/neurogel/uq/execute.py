@@ -28,6 +28,7 @@ import xarray as xr
 from ..limits import CHUNK_POINTS
 from ..parameters import ParameterError
 from ..results import STATE_NAMES, provenance
+from ..routes import DEFAULT_ROUTE
 from ..sweep.engine import Progress
 from ..sweep.store import SweepStore, Variable
 from .model import OUTPUTS, check_route, evaluate_sample
@@ -71,7 +72,7 @@ class WholeNeurite:
     'static'
     """
 
-    route: str = "metamodel"
+    route: str = DEFAULT_ROUTE
 
     @property
     def name(self) -> str:
@@ -107,7 +108,7 @@ def _dataset(store: SweepStore, sample: Sample) -> xr.Dataset:
 
 
 def evaluate(
-    space: ParameterSpace, X: np.ndarray, route: str = "metamodel", *,
+    space: ParameterSpace, X: np.ndarray, route: str = DEFAULT_ROUTE, *,
     store: str | Path | None = None, chunk_size: int = CHUNK_POINTS, workers: int | None = None,
     scheduler: str | None = None, attrs: dict[str, Any] | None = None,
     progress: Progress | None = None,
@@ -120,8 +121,9 @@ def evaluate(
         The space that ``X`` samples.
     X : ndarray, shape (n, d)
         Parameter values, Table I units, columns in the order of ``space.names``.
-    route : {"metamodel", "full"}
-        Whole-neurite route (:mod:`neurogel.uq.model`).
+    route : str
+        A route of :mod:`neurogel.routes` with a whole-neurite evaluator
+        (:func:`neurogel.uq.model.check_route`); by default the full model.
     store : path, optional
         The sweep's zarr store: created, or resumed when it holds this sample and route
         (refused when it holds another); kept in memory when omitted.
@@ -140,8 +142,8 @@ def evaluate(
     -------
     xarray.Dataset
         Dimension ``sample``: the inputs (Table I units) and the outputs of
-        :data:`~neurogel.uq.model.OUTPUTS`; attributes: provenance, the route, the space and
-        the store's ``fingerprint``.
+        :data:`~neurogel.uq.model.OUTPUTS`; attributes: provenance, the ``route``, the space
+        and the store's ``fingerprint``.
 
     Raises
     ------

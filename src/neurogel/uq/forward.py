@@ -1,16 +1,20 @@
 """Predictions of the observables of :mod:`neurogel.uq.observations` for one parameter set.
 
 * ``velocity`` / ``length``: the axoplasm towed at its tip by a force ``F`` (growth cone
-  lifted, :mod:`neurogel.neurite.towing`), at the load ``Q = F / (E pi d^2/4)``: zero velocity and
-  the static length of Eq. finite_length for ``Q_mu < Q < Q_s``, the velocity of Eq.
-  velocity_neurite_simplified and an infinite length for ``Q > Q_s``, zero length (collapse)
-  for ``Q < Q_mu``;
+  lifted, :mod:`neurogel.neurite.towing`), at the load ``Q = F / (E pi d^2/4)``: the state at
+  that load by the rule of :func:`neurogel.results.classify` with the route's ``Q_s``, zero
+  velocity and the static length for ``Q_mu < Q < Q_s``, the travelling-wave velocity and an
+  infinite length for ``Q > Q_s``, zero velocity and length (collapse) for ``Q < Q_mu``;
 * ``neurite_velocity`` / ``neurite_length``: the whole neurite with its growth cone
-  (Sec. IV.A, :func:`neurogel.analytic.neurite.neurite_state_metamodel`).
+  (Sec. IV.A).
 
-Route ``metamodel`` uses the closed forms directly (fast enough for MCMC); route ``full``
-calls :func:`neurogel.neurite.towing.tow` and :func:`neurogel.neurite.whole.solve_neurite_full` with
-the free-boundary solvers, where a failed solve predicts NaN.
+Both come from a route of :mod:`neurogel.routes`, looked up by name: its threshold (once per
+parameter set: ``Q_s`` does not depend on the load), its point evaluator at each force (the
+forces in increasing order, continued from one to the next where the route has a
+continuation, as :func:`neurogel.neurite.towing.tow_curve` does) and its whole-neurite
+evaluator.  The default is the full model (:data:`~neurogel.routes.DEFAULT_ROUTE`); the
+meta-model's closed forms, fast enough for a long MCMC run, are asked for by name.  A failed
+solve predicts NaN.
 """
 
 from __future__ import annotations
@@ -19,9 +23,9 @@ import math
 
 import numpy as np
 
-from ..analytic import metamodel
-from ..analytic.neurite import neurite_state_metamodel
 from ..parameters import Dimensionless
+from ..results import State
+from ..routes import DEFAULT_ROUTE, Route
 from .groups import dimensionless_columns
 from .model import check_route
 from .observations import Observations
@@ -29,63 +33,50 @@ from .space import ParameterSpace
 
 __all__ = ["predict"]
 
+_TOWED = ("velocity", "length")
 
-def _metamodel(p: Dimensionless, g: dict[str, float], obs: Observations) -> np.ndarray:
-    out = np.empty(obs.size)
-    neurite = None
-    slope, Q_s = metamodel.axoplasm_slope(p), metamodel.threshold(p)  # independent of Q
-    for k, kind in enumerate(obs.observable):
-        Q = obs.force_pN[k] / g["force_scale"]
-        if kind == "velocity":  # Eq. velocity_neurite_simplified
-            out[k] = slope * max(Q - Q_s, 0.0) * g["velocity_scale"]
-        elif kind == "length":
-            out[k] = metamodel.static_length(p.replace(Q=Q)) * g["length_scale"]
+
+def _towed(route: Route, p: Dimensionless, g: dict[str, float], obs: Observations,
+           out: np.ndarray) -> None:
+    """The towed observations, written into ``out`` at their indices."""
+    towed = [k for k, kind in enumerate(obs.observable) if kind in _TOWED]
+    if not towed:
+        return
+    assert route.threshold is not None and route.point is not None  # a neurite route has both
+    th = route.threshold(p)
+    row = route.continuation() if route.continuation is not None else None
+    for k in sorted(towed, key=lambda k: obs.force_pN[k]):
+        at = p.replace(Q=float(obs.force_pN[k]) / g["force_scale"])
+        r = route.point(at, th) if row is None else route.point(at, th, row=row)
+        if not r.status.success:
+            out[k] = math.nan
+        elif obs.observable[k] == "velocity":
+            out[k] = (0.0 if r.state is State.COLLAPSE else r.velocity) * g["velocity_scale"]
         else:
-            neurite = neurite or neurite_state_metamodel(p)
-            out[k] = (neurite.velocity * g["velocity_scale"] if kind == "neurite_velocity"
-                      else neurite.length * g["length_scale"])
-    return out
-
-
-def _full(space: ParameterSpace, x: np.ndarray, p: Dimensionless,
-          obs: Observations) -> np.ndarray:
-    from ..neurite.towing import tow
-    from ..neurite.whole import solve_neurite_full
-
-    phys = space.point(x)
-    scales = phys.scales
-    out = np.empty(obs.size)
-    neurite = None
-    for k, kind in enumerate(obs.observable):
-        if kind in ("velocity", "length"):
-            r = tow(p, float(obs.force_pN[k]), "full", phys)
-            ok = r.status.success
-            value = r.velocity_um_per_h if kind == "velocity" else r.length_um
-        else:
-            neurite = neurite or solve_neurite_full(p)
-            ok = neurite.success
-            value = (neurite.state.velocity * scales.velocity.magnitude
-                     if kind == "neurite_velocity"
-                     else neurite.state.length * scales.length.magnitude)
-        out[k] = value if ok else math.nan
-    return out
+            out[k] = r.length * g["length_scale"]
 
 
 def predict(space: ParameterSpace, x: np.ndarray, obs: Observations,
-            route: str = "metamodel") -> np.ndarray:
-    """Predicted value of every observation at the point ``x`` of ``space``.
+            route: str = DEFAULT_ROUTE) -> np.ndarray:
+    """Predicted value of every observation at the point ``x`` of ``space`` by ``route``.
 
     Examples
     --------
     >>> space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
     >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
-    >>> round(float(predict(space, np.array([-4.746]), obs)[0]), 2)
+    >>> round(float(predict(space, np.array([-4.746]), obs, "metamodel")[0]), 2)
     10.0
     """
-    check_route(route)
+    chosen = check_route(route)
     x = np.asarray(x, dtype=float)
     g = {k: float(v[0]) for k, v in dimensionless_columns(space, x[None, :]).items()}
     p = Dimensionless(**{n: g[n] for n in Dimensionless.names()})
-    if route == "metamodel":
-        return _metamodel(p, g, obs)
-    return _full(space, x, p, obs)
+    out = np.full(obs.size, math.nan)
+    _towed(chosen, p, g, obs, out)
+    if any(kind not in _TOWED for kind in obs.observable):
+        neurite = chosen.neurite(p)  # type: ignore[misc]
+        for k, kind in enumerate(obs.observable):
+            if kind not in _TOWED and neurite.state is not State.FAILED:
+                out[k] = (neurite.velocity * g["velocity_scale"] if kind == "neurite_velocity"
+                          else neurite.length * g["length_scale"])
+    return out

@@ -22,6 +22,7 @@ import xarray as xr
 
 from ..limits import CHUNK_POINTS
 from ..results import STATE_NAMES, provenance
+from ..routes import DEFAULT_ROUTE
 from .execute import evaluate
 from .space import ParameterSpace
 from .stats import Estimate, mean, proportion, quantile
@@ -96,11 +97,13 @@ def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
 
 def propagate(
     space: ParameterSpace, n: int, *, seed: int = 0, method: str = "random",
-    route: str = "metamodel", store: str | Path | None = None,
+    route: str = DEFAULT_ROUTE, store: str | Path | None = None,
     chunk_size: int = CHUNK_POINTS, workers: int | None = None, scheduler: str | None = None,
     level: float = 0.95,
 ) -> Propagation:
-    """Sample ``space`` ``n`` times (seeded), evaluate every point and summarise.
+    """Sample ``space`` ``n`` times (seeded), evaluate every point by ``route`` (by default
+    the full model) and summarise; both datasets carry the route in their attribute
+    ``route``.
 
     ``store``, ``chunk_size``, ``workers`` and ``scheduler`` choose how the sample is run
     (:func:`neurogel.uq.execute.evaluate`; ``workers=None``: local processes on every core);
@@ -110,6 +113,8 @@ def propagate(
     --------
     >>> space = ParameterSpace.table_i()
     >>> res = propagate(space, 64, seed=3)
+    >>> res.summary.attrs["route"]
+    'full'
     >>> e = res.probability("motile")
     >>> e.low <= e.value <= e.high
     True

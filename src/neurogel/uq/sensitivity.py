@@ -28,6 +28,7 @@ from SALib.sample import sobol as sobol_sample
 from ..limits import CHUNK_POINTS
 from ..parameters import ParameterError
 from ..results import provenance
+from ..routes import DEFAULT_ROUTE
 from .execute import evaluate
 from .model import OUTPUTS
 from .space import ParameterSpace
@@ -125,20 +126,23 @@ def sobol_unit(
 
 def sobol_indices(
     space: ParameterSpace, n: int, *, outputs: Sequence[str] = DEFAULT_OUTPUTS, seed: int = 0,
-    route: str = "metamodel", level: float = 0.95, num_resamples: int = 200,
+    route: str = DEFAULT_ROUTE, level: float = 0.95, num_resamples: int = 200,
     store: str | Path | None = None, chunk_size: int = CHUNK_POINTS,
     workers: int | None = None, scheduler: str | None = None,
 ) -> xr.Dataset:
     """Sobol' indices of the whole-neurite outputs over ``space``.
 
     ``outputs`` are names of :data:`neurogel.uq.model.OUTPUTS` (``velocity``, ``Q_s``,
-    ``margin_s``, ...); the design is evaluated by :func:`neurogel.uq.execute.evaluate`
-    (resumable in ``store``).  See :func:`sobol_unit` for the returned dataset; its attributes
-    add the space and the route.
+    ``margin_s``, ...); the design is evaluated by ``route`` (by default the full model)
+    through :func:`neurogel.uq.execute.evaluate` (resumable in ``store``).  See
+    :func:`sobol_unit` for the returned dataset; its attributes add the space and the
+    ``route``.
 
     Examples
     --------
     >>> ds = sobol_indices(ParameterSpace.table_i(["E", "chi_cbar"]), 64, outputs=["margin_mu"])
+    >>> ds.attrs["route"]
+    'full'
     >>> float(ds.ST.sel(output="margin_mu", parameter="chi_cbar"))  # chi_cbar cannot enter
     0.0
     """
