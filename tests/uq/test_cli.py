@@ -33,6 +33,48 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
     assert table.exit_code == 0 and "P(motile)" in table.stdout
 
 
+def test_uq_sensitivity_and_fit_default_to_the_full_model_and_name_their_route(tmp_path):
+    """The full model unless an approximation is asked for by name; the table's title and a
+    row, the JSON's ``route`` key and the file's attribute say which; an approximation says
+    that its difference from the full model was not computed."""
+    out = tmp_path / "uq.nc"
+    table = runner.invoke(app, ["uq", "--n", "20", "--seed", "1", "--workers", "1",
+                                "--out", str(out)])
+    assert table.exit_code == 0, table.output
+    assert "20 samples, full route" in table.stdout
+    assert [line.split() for line in table.stdout.splitlines()][3] == ["route", "full"]
+    assert "difference" not in table.stdout
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["route"] == "full"
+    data = _json(runner.invoke(app, ["uq", "--n", "20", "--seed", "1", "--workers", "1",
+                                     "--json"]))
+    assert data["route"] == data["summary"]["attrs"]["route"] == "full"
+    assert "difference_from_full" not in data
+    meta = _json(runner.invoke(app, ["uq", "--n", "20", "--seed", "1", "--workers", "1",
+                                     "--route", "metamodel", "--json"]))
+    assert meta["route"] == "metamodel" and meta["difference_from_full"] is None
+    assert "not computed" in meta["difference_note"]
+    velocities = [d["summary"]["data_vars"]["velocity_mean"]["data"][0] for d in (data, meta)]
+    assert abs(velocities[1] / velocities[0] - 1) > 0.1  # the two routes' answers differ
+    text = runner.invoke(app, ["uq", "--n", "20", "--route", "metamodel"]).stdout
+    assert "metamodel route" in text and "difference from the full model  not computed" in text
+    sobol = _json(runner.invoke(app, ["sensitivity", "--n", "4", "--vary", "zeta_c",
+                                      "--workers", "1", "--json"]))
+    assert sobol["route"] == sobol["attrs"]["route"] == "full"
+    sobol_text = runner.invoke(app, ["sensitivity", "--n", "4", "--vary", "zeta_c",
+                                     "--workers", "1"]).stdout
+    assert "Sobol' indices of velocity, full route" in sobol_text
+    csv = tmp_path / "v.csv"
+    csv.write_text("observable,force_pN,value,sigma\nneurite_velocity,,10,1\n")
+    fitted = tmp_path / "fit.nc"
+    fit = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "sigma_mu=-90Pa:90Pa",
+                                    "--json", "--out", str(fitted)]))
+    assert fit["route"] == "full" and fit["status"] == 0
+    assert fit["Qmu"] < -0.1  # the full model's 10 um/h (the meta-model's: -0.0158)
+    with xr.open_dataset(fitted, engine="h5netcdf") as ds:
+        assert ds.attrs["route"] == "full"
+
+
 def test_sensitivity_command(tmp_path):
     out = tmp_path / "sobol.zarr"
     result = runner.invoke(app, ["sensitivity", "--n", "32", "--vary", "zeta_c", "--vary",
@@ -49,7 +91,9 @@ def test_fit_reproduces_the_choice_of_qmu(tmp_path):
     csv = tmp_path / "v.csv"
     csv.write_text("observable,force_pN,value,sigma\nneurite_velocity,,10,1\n")
     data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "sigma_mu=-90Pa:90Pa",
-                                     "--json", "--out", str(tmp_path / "fit.nc")]))
+                                     "--route", "metamodel", "--json",
+                                     "--out", str(tmp_path / "fit.nc")]))
+    assert data["route"] == "metamodel"
     assert data["Qmu"] == pytest.approx(-0.0158, abs=5e-4)
     assert data["status"] == 0
 
@@ -100,10 +144,11 @@ def test_fixed_parameters_from_options_and_files(tmp_path):
     toml.write_text('[physical]\nsigma_mu = "-4.75 Pa"\n')
     csv = tmp_path / "v.csv"
     csv.write_text("observable,force_pN,value,sigma\nneurite_velocity,,10,1\n")
-    # with sigma_mu fixed at the calibrated value, fitting chi_cbar returns Table I's 90 Pa
+    # with sigma_mu fixed at the meta-model's calibrated value, fitting chi_cbar by the
+    # meta-model returns Table I's 90 Pa
     for extra in (["--params", str(toml)], ["--fix", "sigma_mu=-0.00475 kPa"]):
         data = _json(runner.invoke(app, ["fit", "--data", str(csv), "--fit", "chi_cbar",
-                                         "--json", *extra]))
+                                         "--route", "metamodel", "--json", *extra]))
         value = data["parameters"]["chi_cbar"]["value"]
         assert value == pytest.approx(90.0, rel=1e-3)
 

@@ -7,6 +7,7 @@ import pytest
 import zarr
 
 from neurogel.results import STATE_NAMES
+from neurogel.routes import DEFAULT_ROUTE
 from neurogel.sweep import StoreError, open_dataset, summarize
 from neurogel.uq.execute import VARIABLES, WholeNeurite, evaluate
 from neurogel.uq.sample import Sample
@@ -77,7 +78,7 @@ def test_store_in_memory_and_on_disk_agree(tmp_path):
 
 @pytest.mark.parametrize("change, fragment", [
     (dict(X=SPACE.sample(20, seed=2)), "grid"),
-    (dict(route="full"), "method"),
+    (dict(route="metamodel"), "method"),
     (dict(space=ParameterSpace.table_i(["E", "L"])), "grid"),
 ])
 def test_store_of_another_sample_or_route_is_refused(tmp_path, change, fragment):
@@ -86,7 +87,7 @@ def test_store_of_another_sample_or_route_is_refused(tmp_path, change, fragment)
     space = change.get("space", SPACE)
     X = change.get("X", space.sample(20, seed=1))
     with pytest.raises(StoreError, match=f"other parameters or settings.*{fragment}"):
-        evaluate(space, X, change.get("route", "metamodel"), store=store, workers=1)
+        evaluate(space, X, change.get("route", DEFAULT_ROUTE), store=store, workers=1)
 
 
 def test_a_block_is_evaluated_in_one_call():

@@ -44,13 +44,16 @@ def test_constant_output_is_flagged_not_divided_by_zero():
     assert "flat: constant" in ds.attrs["messages"]
 
 
-def test_model_indices_have_the_exact_zeros_and_the_deciding_parameter():
-    ds = sobol_indices(ParameterSpace.table_i(), 256, seed=2)
+@pytest.mark.parametrize(("route", "invariance"), [("full", 1e-8), ("metamodel", 1e-12)])
+def test_model_indices_have_the_exact_zeros_and_the_deciding_parameter(route, invariance):
+    ds = sobol_indices(ParameterSpace.table_i(), 256, seed=2, route=route)
+    assert ds.attrs["route"] == route
     # chi_cbar and E tau do not enter Q_gc - Q_mu; the physical velocity is invariant in E
-    # (every load and vp scale as 1/E, the velocity scale as E).
+    # (every load and vp scale as 1/E, the velocity scale as E): exactly in the closed
+    # forms, to the solver tolerance (a variance share: its square) in the full model.
     assert ds.ST.sel(output="margin_mu", parameter="chi_cbar") == 0.0
     assert ds.ST.sel(output="margin_mu", parameter="E_tau") == 0.0
-    assert abs(float(ds.ST.sel(output="velocity", parameter="E"))) < 1e-12
+    assert abs(float(ds.ST.sel(output="velocity", parameter="E"))) < invariance
     # the friction decides the state boundaries at the Table I ranges
     for output in ("velocity", "margin_s", "margin_mu"):
         assert ranking(ds, output)[0][0] == "zeta_c"
@@ -99,7 +102,8 @@ def _quadrature_indices(space: ParameterSpace, n: int = 16) -> tuple[np.ndarray,
 def test_model_indices_agree_with_quadrature():
     space = ParameterSpace.table_i(["E", "zeta_c", "L"])
     s1_exact, st_exact = _quadrature_indices(space)
-    ds = sobol_indices(space, 1024, outputs=["margin_mu"], seed=5)
+    # Q_gc - Q_mu is the same by every route: the closed forms, asked for by name, suffice
+    ds = sobol_indices(space, 1024, outputs=["margin_mu"], seed=5, route="metamodel")
     row = ds.sel(output="margin_mu")
     assert np.all(np.abs(row.S1.values - s1_exact) <= np.maximum(2 * row.S1_conf.values, 0.01))
     assert np.all(np.abs(row.ST.values - st_exact) <= np.maximum(2 * row.ST_conf.values, 0.01))
