@@ -43,6 +43,10 @@ from neurogel.uq.observations import Observations
 from neurogel.uq.sensitivity import sobol_indices
 from neurogel.uq.space import ParameterSpace
 
+#: The route of these measurements: the meta-model, asked for by name (their baselines are
+#: its closed forms; the full model, the default, is timed by bench_uq_route.py).
+ROUTE = "metamodel"
+
 
 def _timed(func, *args, **kwargs):  # type: ignore[no-untyped-def]
     t0 = time.perf_counter()
@@ -53,8 +57,9 @@ def _timed(func, *args, **kwargs):  # type: ignore[no-untyped-def]
 def bench_map(space: ParameterSpace, n: int) -> None:
     X = space.sample(n, seed=1)
     n_base = max(n // 10, 20)
-    t_base, rows = _timed(lambda: [evaluate_point(space.point(x)) for x in X[:n_base]])
-    t_fast, out = _timed(evaluate_sample, space, X)
+    evaluate_sample(space, X, ROUTE)  # the modules of every branch loaded before timing
+    t_base, rows = _timed(lambda: [evaluate_point(space.point(x), ROUTE) for x in X[:n_base]])
+    t_fast, out = _timed(evaluate_sample, space, X, ROUTE)
     diff = max(np.nanmax(np.abs(out[k][:n_base] - np.array([r[k] for r in rows]))
                          / np.maximum(np.abs(out[k][:n_base]), 1e-300)) for k in OUTPUTS)
     per_base, per_fast = t_base / n_base, t_fast / n
@@ -72,7 +77,7 @@ def chunked_baseline(space: ParameterSpace, X: np.ndarray, chunk_size: int = 256
     parts = []
     for start in range(0, X.shape[0], chunk_size):
         Xc = X[start:start + chunk_size]
-        out = evaluate_sample(space, Xc)
+        out = evaluate_sample(space, Xc, ROUTE)
         data = {r.name: ("sample", Xc[:, j], {"units": r.unit, "role": "input",
                                               "distribution": r.distribution})
                 for j, r in enumerate(space.ranges)}
@@ -81,7 +86,7 @@ def chunked_baseline(space: ParameterSpace, X: np.ndarray, chunk_size: int = 256
                          if k == "state" else OUTPUTS[k]) for k, v in out.items()})
         parts.append(xr.Dataset(data, coords={"sample": np.arange(start, start + len(Xc))}))
     ds = xr.concat(parts, dim="sample")
-    ds.attrs.update(provenance(route="metamodel", fingerprint=digest.hexdigest()))
+    ds.attrs.update(provenance(route=ROUTE, fingerprint=digest.hexdigest()))
     return ds
 
 
@@ -93,10 +98,10 @@ def _best(repeats: int, func, *args, **kwargs):  # type: ignore[no-untyped-def]
 def bench_executors(space: ParameterSpace, n: int) -> None:
     X = space.sample(n, seed=2)
     t_base, a = _best(3, chunked_baseline, space, X)
-    t_sweep, b = _best(3, evaluate, space, X, workers=1)
+    t_sweep, b = _best(3, evaluate, space, X, ROUTE, workers=1)
     with tempfile.TemporaryDirectory() as tmp:
         stores = iter(Path(tmp) / f"s{k}.zarr" for k in range(3))
-        t_store, _ = _best(3, lambda: evaluate(space, X, workers=1, store=next(stores)))
+        t_store, _ = _best(3, lambda: evaluate(space, X, ROUTE, workers=1, store=next(stores)))
     same = all(np.array_equal(a[k].values, b[k].values, equal_nan=True) for k in OUTPUTS)
     print(f"{n} samples, 1 process, best of 3: former chunked runner (baseline, no store) "
           f"{t_base:.3f} s; sweep engine, store in memory {t_sweep:.3f} s "
@@ -105,7 +110,7 @@ def bench_executors(space: ParameterSpace, n: int) -> None:
 
 
 def bench_sobol(space: ParameterSpace, N: int) -> None:
-    t, ds = _timed(sobol_indices, space, N, seed=1, workers=1)
+    t, ds = _timed(sobol_indices, space, N, seed=1, route=ROUTE, workers=1)
     print(f"Sobol' N = {N} ({ds.attrs['n_evaluations']} runs, sweep engine, 1 process): "
           f"{t:.2f} s")
 
@@ -115,11 +120,11 @@ def bench_calibration(steps: int) -> None:
     rows = [("velocity", f, 0.0, 1.0) for f in np.linspace(20.0, 60.0, 6)]
     rows += [("length", f, 0.0, 1.0) for f in np.linspace(-2.0, 2.0, 5)]
     template = Observations.from_rows(rows)
-    exact = predict(space, np.array([60.0, -3.0]), template)
+    exact = predict(space, np.array([60.0, -3.0]), template, ROUTE)
     sigma = np.where(np.array(template.observable) == "velocity", 0.5, 0.05 * exact)
     noisy = exact + sigma * np.random.default_rng(0).standard_normal(template.size)
     problem = CalibrationProblem(space, Observations(template.observable, template.force_pN,
-                                                     noisy, sigma, True))
+                                                     noisy, sigma, True), ROUTE)
     t_fit, best = _timed(fit, problem)
     print(f"least squares (2 parameters, 11 observations): {t_fit:.2f} s, {best.nfev} "
           f"evaluations after the scan")

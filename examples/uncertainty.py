@@ -1,7 +1,7 @@
 """Propagate the parameter uncertainty of Table I to the state of the whole neurite.
 
 The measured ranges of Table I (E, E tau, zeta_c, chi c, L) are sampled with a fixed seed;
-each sample is mapped to the dimensionless groups and to the neurite state (meta-model).
+each sample is mapped to the dimensionless groups and to the neurite state (full model).
 The result is the probability of each state with its confidence interval, the distribution
 of the velocity of the motile neurites, and the Sobol' indices saying which coefficient the
 velocity depends on most.
