@@ -147,8 +147,8 @@ class FitResult(SolverResult):
         --------
         >>> space = ParameterSpace.from_specs(["sigma_mu=-90Pa:90Pa"])
         >>> obs = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
-        >>> lo, hi = fit(CalibrationProblem(space, obs)).interval("sigma_mu")
-        >>> lo < -4.75 < hi
+        >>> lo, hi = fit(CalibrationProblem(space, obs)).interval("sigma_mu")  # full model
+        >>> lo < -60.1 < hi
         True
         """
         if not 0.0 < level < 1.0:
