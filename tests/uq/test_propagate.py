@@ -153,6 +153,35 @@ def test_the_routes_are_those_of_the_registry_with_a_neurite_evaluator():
         check_route("eps0")
 
 
+def test_an_undecided_point_keeps_its_loads_and_is_counted_as_undecided(monkeypatch):
+    """A growth cone's stall load within the solver's accuracy of Q_s (the route says
+    undecided): no velocity or length, but the loads and margins, and its own state."""
+    import dataclasses
+
+    from neurogel import routes
+    from neurogel.analytic.neurite import NeuriteState
+    from neurogel.results import State, Status
+
+    def near_threshold(p):
+        return NeuriteState(State.UNDECIDED, float("nan"), float("nan"), p.Qmu, p.Q_gc,
+                            p.Q_gc, float("nan"), "full", "near-threshold")
+
+    full = routes.ROUTES["full"]
+    monkeypatch.setitem(routes.ROUTES, "full", dataclasses.replace(full, neurite=near_threshold))
+    space = ParameterSpace.table_i()
+    X = space.sample(4, seed=0)
+    ds = evaluate(space, X, "full", workers=1)  # the patch is in-process
+    assert set(ds.state.values.tolist()) == {STATE_NAMES.index("undecided")}
+    assert np.all(ds.status.values == int(Status.SUCCESS))
+    assert np.all(np.isnan(ds.velocity.values)) and np.all(np.isnan(ds.length.values))
+    np.testing.assert_array_equal(ds.margin_s.values, 0.0)
+    for k in range(4):
+        p = space.point(X[k]).to_dimensionless()
+        assert float(ds.margin_mu[k]) == pytest.approx(p.Q_gc - p.Qmu, rel=1e-12)
+    res = summarise(ds)
+    assert float(res.probability.sel(state="undecided", bound="estimate")) == 1.0
+
+
 def test_vectorised_map_matches_the_pint_map(rng):
     space = ParameterSpace.from_specs(
         ["E", "E_tau", "zeta_c", "chi_cbar", "L", "sigma_mu=-30Pa:30Pa", "v_p=10nm/s:30nm/s",

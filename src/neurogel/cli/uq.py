@@ -13,6 +13,7 @@ from ..limits import check_memory, sample_bytes
 from ..outputs import check_output, write_output
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
+from ..results import STATE_NAMES
 from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, route_names
 from .app import app
 from .exits import finish
@@ -153,7 +154,7 @@ def uq(
     _write(s, out, overwrite)
     table: dict[str, Any] = {**_route_fields(route.value, False), "samples": n, "seed": seed,
                              "parameters": " ".join(space.names)}
-    for state in ("collapse", "static", "motile", "failed"):
+    for state in STATE_NAMES:
         e = res.probability(state)
         table[f"P({state})"] = f"{e.value:.4f} [{e.low:.4f}, {e.high:.4f}]"
     for name, unit in (("velocity", "um/h"), ("length", "um")):

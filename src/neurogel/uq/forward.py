@@ -1,10 +1,10 @@
 """Predictions of the observables of :mod:`neurogel.uq.observations` for one parameter set.
 
 * ``velocity`` / ``length``: the axoplasm towed at its tip by a force ``F`` (growth cone
-  lifted, :mod:`neurogel.neurite.towing`), at the load ``Q = F / (E pi d^2/4)``: the state at
-  that load by the rule of :func:`neurogel.results.classify` with the route's ``Q_s``, zero
-  velocity and the static length for ``Q_mu < Q < Q_s``, the travelling-wave velocity and an
-  infinite length for ``Q > Q_s``, zero velocity and length (collapse) for ``Q < Q_mu``;
+  lifted, :mod:`neurogel.neurite.towing`), at the load ``Q = F / (E pi d^2/4)``, in the state
+  that the route's point evaluator finds there: zero velocity and the static length when
+  static, the travelling-wave velocity and an infinite length when motile, zero velocity and
+  length when collapsed;
 * ``neurite_velocity`` / ``neurite_length``: the whole neurite with its growth cone
   (Sec. IV.A).
 

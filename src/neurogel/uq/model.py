@@ -1,11 +1,12 @@
 """The quantities of interest of one physical parameter set: whole-neurite state, velocity,
 static length and the margins of the state boundaries.
 
-The state of the whole neurite (Sec. IV.A) is decided by the three stall loads ``Q_mu``,
-``Q_s`` (axoplasm) and ``Q_gc`` (growth cone), by the rule of :func:`neurogel.results.classify`
-that every route applies at ``Q = Q_gc``.  The two margins ``Q_gc - Q_s`` and ``Q_gc - Q_mu``
-are the smooth functions whose signs decide the state in the paper's ordering
-``Q_mu < Q_s``, and they are what a sensitivity analysis of the boundaries looks at.
+The state of the whole neurite (Sec. IV.A) is the route's: the steady routes decide it from
+the three stall loads ``Q_mu``, ``Q_s`` (axoplasm) and ``Q_gc`` (growth cone) by the rule of
+:func:`neurogel.results.classify` at ``Q = Q_gc``, the time-dependent run by where it ends.
+The two margins ``Q_gc - Q_s`` and ``Q_gc - Q_mu`` are the smooth functions whose signs
+separate the states at the Table I ranges, and they are what a sensitivity analysis of the
+boundaries looks at.
 
 A sample is evaluated by a route of :mod:`neurogel.routes` with a whole-neurite evaluator
 (:func:`~neurogel.routes.route_names` ``("neurite")``), looked up there by name: by default
@@ -84,12 +85,11 @@ def _outputs(p: Dimensionless, route: Route, velocity_scale: float,
     if result is None or result.state is State.FAILED:
         return _failed(Status.CONVERGENCE_FAILURE)
     state = State(result.state)
-    if state is State.UNDECIDED:
-        return _failed(Status.MAX_TIME)
     length = result.length if state is State.STATIC else math.nan
+    velocity = math.nan if state is State.UNDECIDED else result.velocity
     return {
         "state": float(STATE_CODES[state]),
-        "velocity": float(result.velocity) * velocity_scale,
+        "velocity": float(velocity) * velocity_scale,
         "length": float(length) * length_scale,
         "Q_mu": float(result.Q_mu),
         "Q_s": float(result.Q_s),
@@ -104,7 +104,9 @@ def evaluate_point(phys: PhysicalParameters, route: str = DEFAULT_ROUTE) -> dict
     """Outputs of :data:`OUTPUTS` for one parameter set by ``route``, as floats.
 
     A failed solve gives state ``failed``, NaNs and a negative ``status``
-    (``CONVERGENCE_FAILURE``; ``MAX_TIME`` for a run that ended undecided).
+    (``CONVERGENCE_FAILURE``).  An ``undecided`` point (its growth cone's stall load within
+    the solver's accuracy of ``Q_s``, or a time-dependent run that ended undecided) keeps
+    its loads and margins, with NaN velocity and length.
 
     Examples
     --------
