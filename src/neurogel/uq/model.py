@@ -43,8 +43,10 @@ OUTPUTS: dict[str, dict[str, str]] = {
     "Q_mu": {"units": "1", "long_name": "microtubule stall load sigma_mu/E"},
     "Q_s": {"units": "1", "long_name": "axoplasm stalling threshold"},
     "Q_gc": {"units": "1", "long_name": "growth-cone stall load"},
-    "margin_s": {"units": "1", "long_name": "Q_gc - Q_s (> 0: motile)"},
-    "margin_mu": {"units": "1", "long_name": "Q_gc - Q_mu (< 0: collapse)"},
+    "margin_s": {"units": "1", "long_name": "Q_gc - Q_s (its sign separates motile from the "
+                                            "other states)"},
+    "margin_mu": {"units": "1", "long_name": "Q_gc - Q_mu (where Q_gc < Q_s, its sign "
+                                             "separates static from collapse)"},
     "status": {"units": "1", "long_name": "solver status (neurogel.results.Status)"},
 }
 
