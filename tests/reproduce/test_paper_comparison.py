@@ -9,9 +9,16 @@ import pytest
 from neurogel import ParameterError
 from neurogel.analytic import static_eps0
 from neurogel.reproduce import paper_comparison
-from neurogel.reproduce.paper_comparison import AGREE, DIFFER, NOT_AVAILABLE, compare, paper_figure
-
-VERDICTS = {AGREE, DIFFER, NOT_AVAILABLE}
+from neurogel.reproduce.paper_comparison import (
+    AGREE,
+    DIFFER,
+    FAILED,
+    NOT_AVAILABLE,
+    NOT_TESTABLE,
+    compare,
+    paper_figure,
+)
+from neurogel.reproduce.verdicts import TABLE_VERDICTS
 
 
 @pytest.fixture(scope="module")
@@ -23,11 +30,14 @@ def test_every_row_has_a_verdict_and_a_reason(rows):
     assert len(rows) >= len(paper_comparison.row_keys())
     assert len({r.key for r in rows}) == len(rows)
     for r in rows:
-        assert r.verdict in VERDICTS, r
+        assert r.verdict in TABLE_VERDICTS, r
         assert r.paper and r.ours and r.reason, r
         if r.verdict == NOT_AVAILABLE:
-            assert (r.ours == "not available" or "failed" in r.ours
-                    or r.ours.startswith("full model: not testable here")), r
+            assert r.ours == "not available" and "lacks" in r.reason, r
+        if r.verdict == FAILED:
+            assert "failed" in r.ours or r.ours.startswith("full model: failed"), r
+        if r.verdict == NOT_TESTABLE:
+            assert r.ours.startswith("full model: not testable here"), r
 
 
 def test_closed_form_rows_agree(rows):
@@ -59,13 +69,13 @@ def test_missing_module_reads_not_available(monkeypatch):
     assert row.verdict == NOT_AVAILABLE and "lacks" in row.reason
 
 
-def test_failed_computation_reads_not_available(monkeypatch):
+def test_failed_computation_reads_failed(monkeypatch):
     def broken(p):
         raise RuntimeError("boom")
 
     monkeypatch.setattr(static_eps0, "threshold", broken)
     row, = compare(keys=["static threshold Qs0"])
-    assert row.verdict == NOT_AVAILABLE and "RuntimeError: boom" in row.reason
+    assert row.verdict == FAILED and "RuntimeError: boom" in row.reason
 
 
 def test_progress_is_called_per_row_and_unknown_keys_raise():

@@ -19,13 +19,23 @@ from neurogel.reproduce.report import (
     render,
     write_report,
 )
+from neurogel.reproduce.verdicts import (
+    CLAIM_VERDICTS,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    TABLE_VERDICTS,
+    VERDICTS,
+)
 
 PNG = (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x01\x00\x00\x00\x01\x08\x06\x00"
        b"\x00\x00\x1f\x15\xc4\x89\x00\x00\x00\rIDATx\x9cc\xf8\xff\xff?\x00\x05\xfe\x02\xfe"
        b"\xa7V\xbd\xfa\x00\x00\x00\x00IEND\xaeB`\x82")
 ROWS = [Comparison("Qs0", "Fig. 4, Eq. eq_thresh_static", "0.0548", "0.0548", "agree", "exact"),
         Comparison("V", "Sec. IV.B", "10 um/h", "static", "differ", "an erratum"),
-        Comparison("Q_s", "Fig. 5", "Qmu < Q_s", "not available", "not available", "lacks")]
+        Comparison("Q_s", "Fig. 5", "Qmu < Q_s", "not available", "not available", "lacks"),
+        Comparison("trend: rescue", "Fig. 6", "rescues", "full model: not testable here",
+                   "not testable here", "starts motile"),
+        Comparison("Q_s full", "Fig. 5", "Qmu < Q_s", "solver failed", "failed", "diverged")]
 
 
 def _external_references(html: str) -> list[str]:
@@ -53,10 +63,13 @@ def test_render_embeds_figures_and_pairs_them_with_the_paper(tmp_path):
     assert "<table>" in html and "simplified_front" in html         # errata rendered as HTML
     assert "<h3>Errata</h3>" in html, "the errata's title sits under the report's heading"
     assert "n = 200" in html and "3 s" in html                      # provenance
-    assert "3 rows: 1 agree, 1 differ, 1 not available" in html
+    assert ("5 rows: 1 agree, 1 differ, 1 not testable here, 1 failed, 1 not available"
+            in html)
     assert "<a href='#row-0'>Qs0</a>: agree" in html, "fig4 links the rows that cite Fig. 4"
-    for cls in ("agree", "differ", "na"):
-        assert re.search(f"<tr id='row-\\d+' class='{cls}'>", html), cls
+    for r in ROWS:   # each row in its verdict's class, which has its verdict's colour
+        v = VERDICTS[r.verdict]
+        assert re.search(f"<tr id='row-\\d+' class='{v.css}'><td><b>{re.escape(r.key)}", html)
+        assert f".{v.css}{{background:{v.colour}}}" in html
 
 
 def test_missing_image_and_errata_are_reported_not_hidden(tmp_path):
@@ -155,3 +168,43 @@ def test_drug_section_follows_the_computed_values():
     assert "not testable here" in page and "Verdict counts" in page
     assert f"Qmu = {refs['motile reference'].Qmu:.4g}, full model motile at" in page
     assert "not computed in this run" in render({"figures": {}}, [])
+
+
+def test_one_vocabulary_one_definition_each():
+    """Each verdict has one definition and one colour; the legend above the table gives every
+    verdict a row can have, each with its definition, in its colour; the words that mean
+    different things are kept apart."""
+    html = render({"figures": {}}, ROWS)
+    assert len({v.definition for v in VERDICTS.values()}) == len(VERDICTS)
+    for name in TABLE_VERDICTS:
+        v = VERDICTS[name]
+        assert html.count(f"<tr class='{v.css}'><td><b>{name}</b></td>"
+                          f"<td>{v.definition}</td></tr>".replace("'s", "&#x27;s")) == 1
+    assert VERDICTS["not testable here"].definition != VERDICTS["not available"].definition
+    assert "computation not available in this build" not in html
+
+
+def test_claim_cells_are_coloured_by_their_verdict_never_by_route_agreement(monkeypatch):
+    """Both routes "not reproduced": the routes agree, yet nothing of the row is green."""
+    from types import SimpleNamespace
+
+    from neurogel.reproduce import report
+
+    def outcome(v):
+        return SimpleNamespace(verdict=v, holds_for="")
+
+    claims = [SimpleNamespace(claim=f"claim {k}", reference="paper defaults", full=outcome(f),
+                              metamodel=outcome(m), agree=f == m, paper_follows="neither")
+              for k, (f, m) in enumerate([(NOT_REPRODUCED, NOT_REPRODUCED),
+                                          (REPRODUCED, NOT_REPRODUCED)])]
+    drugs = SimpleNamespace(dose_responses={}, claims=claims, references={},
+                            reference_states={})
+    monkeypatch.setattr(report, "_cytochalasin", lambda d: "")
+    page = report.drug_section(drugs)
+    rows = re.findall(r"<tr><td>claim \d.*?</tr>", page)
+    assert len(rows) == 2
+    green = VERDICTS[REPRODUCED].css
+    assert green not in rows[0] and rows[0].count(VERDICTS[NOT_REPRODUCED].css) == 2
+    assert rows[1].count(green) == 1 and rows[1].count(VERDICTS[NOT_REPRODUCED].css) == 1
+    for name in CLAIM_VERDICTS:
+        assert f"<th class='{VERDICTS[name].css}'>{name}</th>" in page

@@ -3,12 +3,17 @@
 The report shows every figure recorded in the run's manifest (PNG embedded as base64) beside
 the paper's caption and claim (:data:`neurogel.reproduce.paper_comparison.PAPER_FIGURES`), the
 table of the paper's stated numbers and trends against ours
-(:func:`neurogel.reproduce.paper_comparison.compare`, computed live, marked agree / differ /
-not available with the reason), the drugs (the dose-response of every drug of Table II on both
+(:func:`neurogel.reproduce.paper_comparison.compare`, computed live, each row with its verdict
+and the reason), the drugs (the dose-response of every drug of Table II on both
 routes, the verdict rule, the verdict counts and each claim by both routes,
 :func:`neurogel.reproduce.paper_comparison.trends.drug_report`), the errata, and the
 provenance of the run (version, parameters, solver settings, time taken).  It references no
 external file, script or style sheet, so it can be mailed or archived as it is.
+
+Every verdict shown (a row, a cell, a count, a check beside a figure) takes its colour and, in
+the legend above each table, its definition from the one table
+:data:`neurogel.reproduce.verdicts.VERDICTS`; equations are named by the paper's numbers
+(:mod:`neurogel.equations`).
 
 Examples
 --------
@@ -32,8 +37,10 @@ from typing import Any
 
 from .._version import __version__
 from ..analytic import metamodel
+from ..equations import cite_by_number, eq
 from ..parameters import PAPER_DEFAULTS
-from .paper_comparison import AGREE, DIFFER, NOT_AVAILABLE, Comparison, cited_figures, paper_figure
+from .paper_comparison import Comparison, cited_figures, paper_figure
+from .verdicts import CLAIM_VERDICTS, FAILED, TABLE_VERDICTS, VERDICTS, verdict
 
 __all__ = ["REPORT_NAME", "drug_section", "find_errata", "render", "write_report"]
 
@@ -48,12 +55,17 @@ margin:1.5rem 0;padding-bottom:1rem;border-bottom:1px solid #eee}
 .paper{background:#f7f7f4;padding:.6rem .8rem;border-left:3px solid #999}
 table{border-collapse:collapse;width:100%;font-size:.9rem}
 th,td{border:1px solid #ddd;padding:.3rem .45rem;vertical-align:top;text-align:left}
-th{background:#f0f0f0} .agree{background:#e3f4e3} .differ{background:#fbe9d7}
-.na{background:#eee;color:#555} .muted{color:#666;font-size:.9rem}
+th{background:#f0f0f0} .missing{background:#eee;color:#555} .muted{color:#666;font-size:.9rem}
 code,pre{background:#f4f4f4} pre{padding:.5rem;overflow-x:auto}
-"""
+table.legend{width:auto;margin:.4rem 0 .8rem} table.legend td{font-size:.85rem}
+""" + "".join(f".{v.css}{{background:{v.colour}}}" for v in VERDICTS.values())
 
-_VERDICT_CLASS = {AGREE: "agree", DIFFER: "differ", NOT_AVAILABLE: "na"}
+
+def _legend(names: Sequence[str]) -> str:
+    """The legend of a table: each verdict ``names`` lists, in its colour, with its meaning."""
+    rows = "".join(f"<tr class='{verdict(n).css}'><td><b>{_esc(n)}</b></td>"
+                   f"<td>{_esc(verdict(n).definition)}</td></tr>" for n in names)
+    return f"<table class='legend'>{rows}</table>"
 
 
 def find_errata(start: Path | None = None) -> Path | None:
@@ -71,14 +83,14 @@ def _esc(text: object) -> str:
 
 def _image(path: Path) -> str:
     if not path.is_file():
-        return f"<p class='na'>image {_esc(path.name)} is missing</p>"
+        return f"<p class='missing'>image {_esc(path.name)} is missing</p>"
     data = base64.b64encode(path.read_bytes()).decode("ascii")
     return f"<img alt='{_esc(path.stem)}' src='data:image/png;base64,{data}'>"
 
 
 def _checks(number: int, rows: Sequence[Comparison]) -> str:
     """The table's rows that cite paper figure ``number``, as links with their verdicts."""
-    items = [f"<li class='{_VERDICT_CLASS.get(r.verdict, 'na')}'><a href='#row-{i}'>"
+    items = [f"<li class='{verdict(r.verdict).css}'><a href='#row-{i}'>"
              f"{_esc(r.key)}</a>: {_esc(r.verdict)}</li>"
              for i, r in enumerate(rows) if number in cited_figures(r.source)]
     return f"<p><b>Checks:</b></p><ul>{''.join(items)}</ul>" if items else ""
@@ -88,7 +100,7 @@ def _figures(manifest: dict[str, Any], outdir: Path, rows: Sequence[Comparison])
     parts = ["<h2 id='figures'>Figures</h2>"]
     entries = manifest.get("figures", {})
     if not entries:
-        parts.append("<p class='na'>No figure was drawn in this run.</p>")
+        parts.append("<p class='missing'>No figure was drawn in this run.</p>")
     for name, entry in entries.items():
         png = next((f for f in entry.get("files", []) if f.endswith(".png")), f"{name}.png")
         ref = paper_figure(name)
@@ -102,7 +114,7 @@ def _figures(manifest: dict[str, Any], outdir: Path, rows: Sequence[Comparison])
                "reused from an earlier run" if entry.get("reused") else "drawn in this run")
         if entry.get("stale"):
             how += " (stale: its inputs have changed since; rerun with --only or --force)"
-        picture = (f"<p class='differ'>drawing failed: {_esc(entry['error'])}</p>"
+        picture = (f"<p class='{verdict(FAILED).css}'>drawing failed: {_esc(entry['error'])}</p>"
                    if entry.get("error") else _image(outdir / png))
         parts.append(
             f"<section class='fig' id='{_esc(name)}'><figure>{picture}</figure>"
@@ -114,14 +126,14 @@ def _figures(manifest: dict[str, Any], outdir: Path, rows: Sequence[Comparison])
 
 def _comparisons(rows: Sequence[Comparison]) -> str:
     counts = Counter(r.verdict for r in rows)
-    summary = ", ".join(f"{counts.get(v, 0)} {v}" for v in (AGREE, DIFFER, NOT_AVAILABLE))
+    summary = ", ".join(f"{counts.get(v, 0)} {v}" for v in TABLE_VERDICTS)
     head = ("<h2 id='comparison'>The paper's numbers and trends against ours</h2>"
             f"<p>{len(rows)} rows: {summary}. Our values are computed by the library while this "
-            "report is written; a row whose computation is not available in this build says "
-            "so.</p><table><tr><th>quantity</th><th>paper</th><th>ours</th><th>verdict</th>"
+            "report is written; the verdicts:</p>" + _legend(TABLE_VERDICTS)
+            + "<table><tr><th>quantity</th><th>paper</th><th>ours</th><th>verdict</th>"
             "<th>reason</th></tr>")
     body = "".join(
-        f"<tr id='row-{i}' class='{_VERDICT_CLASS.get(r.verdict, 'na')}'>"
+        f"<tr id='row-{i}' class='{verdict(r.verdict).css}'>"
         f"<td><b>{_esc(r.key)}</b><br>"
         f"<span class='muted'>{_esc(r.source)}</span></td><td>{_esc(r.paper)}</td>"
         f"<td>{_esc(r.ours)}</td><td>{_esc(r.verdict)}</td><td>{_esc(r.reason)}</td></tr>"
@@ -180,7 +192,7 @@ def drug_section(drugs: Any) -> str:
     :func:`neurogel.reproduce.paper_comparison.trends.drug_report` (a run keeps it in its
     manifest and reuses it while the source is unchanged)."""
     head = _DRUGS_HEAD
-    from ..neurite.trends import VERDICT_RULE, VERDICTS, verdict_counts
+    from ..neurite.trends import VERDICT_RULE, verdict_counts
     from ..physical import PAPER_PHYSICAL
     from ..treatments import DRUGS
 
@@ -214,20 +226,24 @@ def drug_section(drugs: Any) -> str:
               for g in groups}
     count_rows = "".join(
         f"<tr><td>{_esc(ref)}</td><td>{'full model' if route == 'full' else 'meta-model'}</td>"
-        + "".join(f"<td>{counts[(ref, route)][v]}</td>" for v in VERDICTS) + "</tr>"
+        + "".join(f"<td>{counts[(ref, route)][v]}</td>" for v in CLAIM_VERDICTS) + "</tr>"
         for ref, route in groups)
-    count_table = ("<h3>Verdict counts</h3><table><tr><th>reference</th><th>route</th>"
-                   + "".join(f"<th>{_esc(v)}</th>" for v in VERDICTS)
+    count_table = ("<h3>Verdict counts</h3>" + _legend(CLAIM_VERDICTS)
+                   + "<table><tr><th>reference</th><th>route</th>"
+                   + "".join(f"<th class='{verdict(v).css}'>{_esc(v)}</th>"
+                             for v in CLAIM_VERDICTS)
                    + f"</tr>{count_rows}</table>")
     claim_rows = "".join(
-        f"<tr class='{'agree' if c.agree else 'differ'}'><td>{_esc(c.claim)}</td>"
-        f"<td>{_esc(c.reference)}</td><td>{_esc(c.full.verdict)}"
+        f"<tr><td>{_esc(c.claim)}</td><td>{_esc(c.reference)}</td>"
+        f"<td class='{verdict(c.full.verdict).css}'>{_esc(c.full.verdict)}"
         f"{'<br>holds for doses ' + _esc(c.full.holds_for) if c.full.holds_for else ''}</td>"
-        f"<td>{_esc(c.metamodel.verdict)}</td><td>{'yes' if c.agree else 'no'}</td>"
+        f"<td class='{verdict(c.metamodel.verdict).css}'>{_esc(c.metamodel.verdict)}</td>"
+        f"<td>{'yes' if c.agree else 'no'}</td>"
         f"<td>{_esc(c.paper_follows)}</td></tr>" for c in drugs.claims)
     claim_table = ("<h3>Each claim by both routes</h3><p>The paper's text states every trend "
                    "as observed; where the routes differ it follows the one that reproduces "
-                   "the claim.</p><table><tr><th>claim</th><th>reference</th><th>full model"
+                   "the claim. Each route's cell has the colour of its verdict.</p>"
+                   "<table><tr><th>claim</th><th>reference</th><th>full model"
                    "</th><th>meta-model</th><th>routes agree</th><th>paper's text follows</th>"
                    f"</tr>{claim_rows}</table>")
     return (head + f"<p><b>Verdict rule.</b></p><ol>{rule}</ol><p>Reference points: {refs}."
@@ -237,11 +253,11 @@ def drug_section(drugs: Any) -> str:
 def _errata(errata: Path | None) -> str:
     head = "<h2 id='errata'>Errata</h2>"
     if errata is None or not Path(errata).is_file():
-        return head + "<p class='na'>The errata (docs/errata.md) are not available in this " \
+        return head + "<p class='missing'>The errata (docs/errata.md) are not available in this " \
                       "installation.</p>"
     import markdown
 
-    text = Path(errata).read_text(encoding="utf-8")
+    text = cite_by_number(Path(errata).read_text(encoding="utf-8"))
     return head + _demote(markdown.markdown(text, extensions=["tables", "fenced_code"]))
 
 
@@ -278,7 +294,7 @@ def _provenance(manifest: dict[str, Any], seconds: float | None) -> str:
         "written": datetime.now(UTC).isoformat(timespec="seconds"),
         "python / platform": f"{platform.python_version()} / {platform.platform()}",
         "resolution": "quick (reduced)" if manifest.get("quick") else "full",
-        "parameters (defaults: Table I, Eq. non_dim)": ", ".join(f"{k} = {v:g}" for k, v in
+        f"parameters (defaults: Table I, {eq('non_dim')})": ", ".join(f"{k} = {v:g}" for k, v in
                                                   p.to_dict().items()),
         "meta-model exponents": f"n = {metamodel.PAPER_N:g}, m = {metamodel.PAPER_M:g}",
         "source digest": manifest.get("source_digest", "not recorded"),
@@ -328,7 +344,7 @@ def render(manifest: dict[str, Any], rows: Sequence[Comparison], outdir: Path | 
         "<a href='#provenance'>Provenance</a></p>",
         _figures(manifest, folder, rows), _comparisons(rows),
         drugs if drugs is not None else
-        _DRUGS_HEAD + "<p class='na'>The drug summary was not computed in this run.</p>",
+        _DRUGS_HEAD + "<p class='missing'>The drug summary was not computed in this run.</p>",
         _errata(errata),
         _provenance(manifest, seconds),
     ])

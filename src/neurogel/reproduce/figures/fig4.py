@@ -7,10 +7,11 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ...analytic import static_eps0
+from ...equations import eq
 from ...parameters import Dimensionless
 from .registry import register
 
-CAPTION = ("Length-force relations of the static states (Eq. eq_integ_length) for several a "
+CAPTION = (f"Length-force relations of the static states ({eq('eq_integ_length')}) for several a "
            "(left, w = 0.1) and w (right, a = 0.1); Qc - Qmu = 5.")
 
 

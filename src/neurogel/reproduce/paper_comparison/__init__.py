@@ -2,14 +2,10 @@
 
 Every row of :func:`compare` quotes what the paper states (a number of Table I or of the text,
 a closed form evaluated at the paper's point, or a trend) and computes ours with the library
-at the moment it is called; nothing here is a stored result.  The verdict is
-
-``agree``          ours matches the statement within the tolerance the row names;
-``differ``         it does not, and the reason says why (often an erratum, docs/errata.md);
-``not available``  the computation needs a part of the package this build lacks, or it failed
-                   (the reason then says how), or a trend is not testable from that reference
-                   point (the one verdict rule of :mod:`neurogel.neurite.trends`); no number
-                   is invented.
+at the moment it is called; nothing here is a stored result.  The verdict is one of
+:data:`neurogel.reproduce.verdicts.TABLE_VERDICTS` (``agree``, ``differ``, ``not testable
+here``, ``failed``, ``not available``), each with the one definition of
+:data:`neurogel.reproduce.verdicts.VERDICTS`; no number is invented.
 
 Examples
 --------
@@ -23,7 +19,17 @@ from __future__ import annotations
 # The rows register on import, in table order: closed forms, full model, trends.
 from . import closed_forms, full_model, trends  # noqa: F401
 from .figures import PAPER_FIGURES, PaperFigure, cited_figures, paper_figure
-from .table import AGREE, DIFFER, NOT_AVAILABLE, ROWS, Comparison, compare, row_keys
+from .table import (
+    AGREE,
+    DIFFER,
+    FAILED,
+    NOT_AVAILABLE,
+    NOT_TESTABLE,
+    ROWS,
+    Comparison,
+    compare,
+    row_keys,
+)
 
-__all__ = ["AGREE", "DIFFER", "NOT_AVAILABLE", "Comparison", "ROWS", "compare", "row_keys",
-           "PaperFigure", "PAPER_FIGURES", "paper_figure", "cited_figures"]
+__all__ = ["AGREE", "DIFFER", "NOT_TESTABLE", "FAILED", "NOT_AVAILABLE", "Comparison", "ROWS",
+           "compare", "row_keys", "PaperFigure", "PAPER_FIGURES", "paper_figure", "cited_figures"]

@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from ...analytic import growth_cone, metamodel, neurite, static_eps0
+from ...equations import eq
 from ...parameters import PAPER_DEFAULTS, PAPER_TEXT
 from ...physical import PAPER_PHYSICAL
 from ...results import State
@@ -51,7 +52,7 @@ def _qmu_pa() -> tuple[str, str, str]:
             *relative_verdict(pa, 9.0, 0.05))
 
 
-@row("growth-cone stall load", "Eq. velocity_cone", "Q_gc = sqrt(a) vp = 0.0443 at the defaults")
+@row("growth-cone stall load", eq("velocity_cone"), "Q_gc = sqrt(a) vp = 0.0443 at the defaults")
 def _q_gc() -> tuple[str, str, str]:
     q = growth_cone.stall_load(PAPER_TEXT)
     table_i = growth_cone.stall_load(PAPER_DEFAULTS)
@@ -60,7 +61,7 @@ def _q_gc() -> tuple[str, str, str]:
             *exact_verdict(q, math.sqrt(0.1) * 0.14))
 
 
-@row("static threshold Qs0", "Eq. eq_thresh_static, Appendix A, Fig. 4",
+@row("static threshold Qs0", f"{eq('eq_thresh_static')}, Appendix A, Fig. 4",
      "static lengths exist exactly for Qmu < Q < Qs0 = (Qmu + f0 Qc)/(1 + f0) "
      "(0.05477 at the defaults)")
 def _qs0() -> tuple[str, str, str]:
@@ -69,7 +70,7 @@ def _qs0() -> tuple[str, str, str]:
     below = static_eps0.static_length(p.replace(Q=p.Qmu + 0.999 * (qs0 - p.Qmu)))
     above = static_eps0.static_length(p.replace(Q=qs0 + 0.01 * (qs0 - p.Qmu)))
     ok = below.success and not above.success
-    return (f"Qs0 = {qs0:.5g}; root of Eq. eq_integ_length just below: l = {below.length:.3g}; "
+    return (f"Qs0 = {qs0:.5g}; root of {eq('eq_integ_length')} just below: l = {below.length:.3g}; "
             f"just above: {above.message or 'no root'}",
             AGREE if ok and abs(qs0 - 0.054771) < 1e-5 else DIFFER,
             "root found just below Qs0 and none above" if ok else "existence interval differs")
@@ -93,14 +94,14 @@ def _monotone() -> tuple[str, str, str]:
             continue
         shortest, longest = min(shortest, lengths[0]), max(longest, lengths[-1])
     ok = not bad and shortest < 0.1 and longest > 20
-    return (f"{len(curves)} curves of Eq. eq_integ_length (40 loads each over Q/Qs0 in "
+    return (f"{len(curves)} curves of {eq('eq_integ_length')} (40 loads each over Q/Qs0 in "
             f"[1e-3, 1 - 1e-6]): {len(curves) - len(bad)} monotone, l from {shortest:.2g} "
             f"to {longest:.3g}", AGREE if ok else DIFFER,
             "increasing on every interval, small near Qmu, large near Qs0" if ok
             else f"not monotone for {', '.join(bad) or 'none'}; or the range is too short")
 
 
-@row("meta-model threshold", "Sec. II.H, Eq. finite_length, Fig. 3(c)",
+@row("meta-model threshold", f"Sec. II.H, {eq('finite_length')}, Fig. 3(c)",
      "Qmu < Q_s < Qs0 at eps = 1e-3; Q_s -> Qs0 as eps -> 0 and Q_s -> Qmu as eps -> inf")
 def _qs_meta() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS

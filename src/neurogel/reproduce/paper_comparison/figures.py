@@ -5,6 +5,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from ...equations import eq
+
 __all__ = ["PaperFigure", "PAPER_FIGURES", "paper_figure", "cited_figures"]
 
 
@@ -29,7 +31,7 @@ PAPER_FIGURES: dict[int, PaperFigure] = {f.number: f for f in (
                 "(Q - Qc)/sqrt(a) for Q >= Qc and collapses below; in general there are two "
                 "thresholds, Qmu and Q_s, with static states between them."),
     PaperFigure(4, "fig:lengthstatic",
-                "Length-force relations for the static solutions given by Eq. eq_integ_length "
+                f"Length-force relations for the static solutions given by {eq('eq_integ_length')} "
                 "for different values of a (a) and w (b). Parameter Qc - Qmu = 5.",
                 "The static length increases monotonically from 0 to infinity between Qmu and "
                 "Qs0."),

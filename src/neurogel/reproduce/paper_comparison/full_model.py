@@ -2,7 +2,8 @@
 exponent (Fig. 5(a)), the flow profiles (Fig. 5(b)), the eps trends (Sec. II.G), the solid and
 fluid limits (Sec. II.E), the large-eps law (Sec. II.F) and the default neurite (Sec. IV.B).
 
-The solvers are imported inside each row, so a build without them reports ``not available``.
+The solvers are imported inside each row, so a build without them reports ``not available``;
+a solver that does not converge gives ``failed`` with its message.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from ...analytic import large_eps, metamodel, static_eps0
 from ...parameters import PAPER_DEFAULTS
 from ...physical import PAPER_PHYSICAL
 from ...results import State
-from .table import AGREE, DIFFER, NOT_AVAILABLE, increasing_in_eps, relative_verdict, row
+from .table import AGREE, DIFFER, FAILED, increasing_in_eps, relative_verdict, row
 
 
 def _full_threshold(eps: float) -> tuple[float, str]:
@@ -36,7 +37,7 @@ def _qs_full() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS
     qs, msg = _full_threshold(p.eps)
     if not math.isfinite(qs):
-        return "solver failed", NOT_AVAILABLE, msg
+        return "solver failed", FAILED, msg
     qs0, qm = static_eps0.threshold(p), metamodel.threshold(p)
     ok = p.Qmu < qs < qs0
     rel = abs(qm - qs) / (qs - p.Qmu) if qs > p.Qmu else math.inf
@@ -74,7 +75,7 @@ def full_model_exponent() -> tuple[Any, str]:
 def _exponent() -> tuple[str, str, str]:
     fit, reason = full_model_exponent()
     if fit is None:
-        return "fit failed", NOT_AVAILABLE, reason
+        return "fit failed", FAILED, reason
     verdict, why = relative_verdict(fit.m, 0.2, 0.25)
     return (f"m = {fit.m:.3f} fitted to the full-model Q_s(eps), eps in [1e-3, 10] (9 values); "
             f"rms residual {fit.rms:.2g}", verdict, why)
@@ -89,7 +90,7 @@ def _qs_large_eps() -> tuple[str, str, str]:
     eps = [1e2, 1e3, 1e4]
     found = [stalling_threshold(p.replace(eps=e)) for e in eps]
     if not all(r.success for r in found):
-        return "threshold solver failed", NOT_AVAILABLE, "; ".join(r.message for r in found)
+        return "threshold solver failed", FAILED, "; ".join(r.message for r in found)
     gap = [r.Q_s - p.Qmu for r in found]
     law = large_eps.threshold(p.replace(eps=eps[-1])) - p.Qmu
     ok = all(b < a for a, b in zip(gap, gap[1:], strict=False)) and gap[-1] < 0.2 * gap[0]
@@ -109,7 +110,7 @@ def _large_eps() -> tuple[str, str, str]:
     e1, e2 = 1e3, 1e4
     waves = [solve_travelling_wave(p.replace(eps=e)) for e in (e1, e2)]
     if not all(w.success for w in waves):
-        return "wave solver failed", NOT_AVAILABLE, "; ".join(w.message for w in waves)
+        return "wave solver failed", FAILED, "; ".join(w.message for w in waves)
     cortex = large_eps.tip_cortex_velocity(p)
     slope = math.log((waves[1].velocity - cortex) / (waves[0].velocity - cortex)) / math.log(
         e2 / e1)
@@ -131,7 +132,7 @@ def _v_eps_full() -> tuple[str, str, str]:
     eps = [1e-3, 1e-2, 1e-1, 1.0]
     waves = [solve_travelling_wave(p.replace(eps=e)) for e in eps]
     if not all(w.success for w in waves):
-        return "wave solver failed", NOT_AVAILABLE, "; ".join(w.message for w in waves)
+        return "wave solver failed", FAILED, "; ".join(w.message for w in waves)
     return increasing_in_eps(eps, [w.velocity for w in waves], "travelling wave, Q = 0.1")
 
 
@@ -162,7 +163,7 @@ def _motile_profile() -> tuple[str, str, str]:
     p = PAPER_DEFAULTS.replace(Q=0.1)
     wave = solve_travelling_wave(p)
     if not wave.success:
-        return "wave solver failed", NOT_AVAILABLE, wave.message
+        return "wave solver failed", FAILED, wave.message
     order = np.argsort(wave.xi)
     xi, v_mu = wave.xi[order], wave.v_mu[order]
     width = p.density_layer_width
@@ -189,7 +190,7 @@ def _collapse_profile() -> tuple[str, str, str]:
     keep = [k for k in range(1, ds.sizes["time"] - 1)
             if float(ds["length"][k]) >= 0.01 * problem.l0]
     if not keep:
-        return "no saved time during the collapse", NOT_AVAILABLE, "too few saved times"
+        return "no saved time during the collapse", FAILED, "too few saved times"
     inner = ds["v_mu"].values[keep, 1:]      # every face but the soma, where v_mu = 0
     backward = bool(np.all(inner < 0.0))
     return (f"v_mu < 0 on {np.mean(inner < 0):.0%} of the faces at {len(keep)} saved times "
@@ -208,7 +209,7 @@ def _solid_limit() -> tuple[str, str, str]:
     q = PAPER_DEFAULTS.replace(w=1e-3, Q=0.1, eps=0.1)
     wave = solve_travelling_wave(q)
     if not wave.success:
-        return "wave solver failed", NOT_AVAILABLE, wave.message
+        return "wave solver failed", FAILED, wave.message
     closed = solid.tip_velocity(q.a, q.eps, q.Q, q.Qmu)
     rel = abs(wave.velocity - closed) / closed
     return (f"full wave at w = 1e-3: V = {wave.velocity:.5g}; formula {closed:.5g}",
@@ -226,7 +227,7 @@ def _fluid_limit() -> tuple[str, str, str]:
     waves = [solve_travelling_wave(PAPER_DEFAULTS.replace(w=w, Q=0.4, eps=0.1))
              for w in widths]
     if not all(x.success for x in waves):
-        return "wave solver failed", NOT_AVAILABLE, "; ".join(x.message for x in waves)
+        return "wave solver failed", FAILED, "; ".join(x.message for x in waves)
     closed = fluid.limiting_velocity(PAPER_DEFAULTS.a, 0.4, PAPER_DEFAULTS.Qc)
     err = [abs(x.velocity - closed) / closed for x in waves]
     ok = err[1] < err[0] and err[1] < 0.02
@@ -249,7 +250,7 @@ def _default_full() -> tuple[str, str, str]:
         verdict, why = relative_verdict(v, 10.0, 0.5)
         return f"motile at {v:.3g} um/h (full model)", verdict, why
     if s.state is State.FAILED:
-        return "solver failed", NOT_AVAILABLE, "the full whole-neurite solver did not converge"
+        return "solver failed", FAILED, "the full whole-neurite solver did not converge"
     return (f"{s.state.value}: Q_gc = {s.Q_gc:.4g}, Q_s = {s.Q_s:.4g} (full model)", DIFFER,
             "the growth cone's stall load lies below the full model's stall threshold "
             "(errata, entry 9)")

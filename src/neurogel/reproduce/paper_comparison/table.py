@@ -1,7 +1,8 @@
 """The table's machinery: a comparison row, the registry of rows, and their evaluation.
 
 A row is registered with :func:`row` in table order; :func:`compare` evaluates the rows, and
-turns a missing module or a failed computation into a ``not available`` row with the reason.
+turns a missing module into a ``not available`` row and a computation that raised into a
+``failed`` one, with the reason (the verdicts: :mod:`neurogel.reproduce.verdicts`).
 """
 
 from __future__ import annotations
@@ -10,13 +11,10 @@ from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass
 
 from ...parameters import ParameterError
+from ..verdicts import AGREE, DIFFER, FAILED, NOT_AVAILABLE, NOT_TESTABLE
 
-__all__ = ["AGREE", "DIFFER", "NOT_AVAILABLE", "Comparison", "ROWS", "row", "compare",
-           "row_keys", "relative_verdict", "exact_verdict", "increasing_in_eps"]
-
-AGREE = "agree"
-DIFFER = "differ"
-NOT_AVAILABLE = "not available"
+__all__ = ["AGREE", "DIFFER", "NOT_TESTABLE", "FAILED", "NOT_AVAILABLE", "Comparison", "ROWS",
+           "row", "compare", "row_keys", "relative_verdict", "exact_verdict", "increasing_in_eps"]
 
 
 @dataclass(frozen=True)
@@ -34,7 +32,7 @@ class Comparison:
     ours
         Our value, computed live, with its method.
     verdict
-        ``agree``, ``differ`` or ``not available``.
+        One of :data:`neurogel.reproduce.verdicts.TABLE_VERDICTS`.
     reason
         Tolerance used, or why the values differ, or what is missing.
     """
@@ -106,8 +104,8 @@ def _evaluate(key: str) -> list[Comparison]:
         return [Comparison(key, source, paper, "not available", NOT_AVAILABLE,
                            f"this build lacks the module it needs ({exc.name or exc})")]
     except Exception as exc:  # a failed computation is reported, never turned into a number
-        return [Comparison(key, source, paper, "not available", NOT_AVAILABLE,
-                           f"the computation failed: {type(exc).__name__}: {exc}")]
+        return [Comparison(key, source, paper, "failed", FAILED,
+                           f"the computation raised {type(exc).__name__}: {exc}")]
     if isinstance(got, list):
         return got
     return [Comparison(key, source, paper, *got)]

@@ -3,8 +3,8 @@ from :mod:`neurogel.neurite.trends`, and the drug summary of the report.
 
 Every claim gives one row per reference point, by the one verdict rule
 (:data:`neurogel.neurite.trends.VERDICT_RULE`): ``agree`` when the full model reproduces the
-claim, ``differ`` when it does not, ``not available`` when the claim is not testable from
-that reference (or failed); the reason gives the meta-model's verdict, whether the routes
+claim, ``differ`` when it does not, ``not testable here`` and ``failed`` as the rule says
+(:mod:`neurogel.reproduce.verdicts`); the reason gives the meta-model's verdict, whether the routes
 agree and which one the paper's text follows.
 """
 
@@ -14,7 +14,7 @@ import functools
 from dataclasses import dataclass
 from typing import Any
 
-from .table import AGREE, DIFFER, NOT_AVAILABLE, Comparison, row
+from .table import AGREE, DIFFER, Comparison, row
 
 __all__ = ["DrugReport", "claim_comparisons", "drug_report"]
 
@@ -36,13 +36,12 @@ def _ours(r: Any) -> str:
      "the experimental trends: pulling experiments and the drug treatments of Table II")
 def _trends() -> list[Comparison]:
     """One comparison per claim and reference point (module docstring)."""
-    from ...neurite.trends import FAILED, NOT_TESTABLE, REPRODUCED
+    from ...neurite.trends import NOT_REPRODUCED, REPRODUCED
 
     out = []
     for c in claim_comparisons():
         f = c.full
-        verdict = (NOT_AVAILABLE if f.verdict in (NOT_TESTABLE, FAILED)
-                   else AGREE if f.verdict == REPRODUCED else DIFFER)
+        verdict = {REPRODUCED: AGREE, NOT_REPRODUCED: DIFFER}.get(f.verdict, f.verdict)
         routes = "the routes agree" if c.agree else "the routes differ"
         out.append(Comparison(
             f"trend: {c.key} ({c.reference})", _source(c.key), c.claim,
