@@ -9,9 +9,11 @@ of the plane where a state is static or motile has contours.
 
 Drugs are drawn as *dose paths*: the treated point as the dose rises from 0 to its top
 (:func:`neurogel.neurite.dose_response.treated`), ending in a marker whose fill is the state
-the full model gives there; every path, marker, band and line has a legend entry, legends sit
-outside the axes, and contour labels that would cover another text are dropped
-(:func:`neurogel.plotting.drop_overlapping`).
+the full model gives there; every path, marker, band and line has a legend entry and legends
+sit outside the axes.  A state boundary is drawn only where it separates the states it is the
+boundary of (:data:`BOUNDARIES`).  The full model's contours are labelled once the figure is
+laid out, on its final scales, along their lines where nothing else crosses the label
+(:mod:`.contour_labels`).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+from contourpy import contour_generator
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -35,7 +38,6 @@ from ...physical import PAPER_PHYSICAL
 from ...plotting import (
     cell_edges,
     colour_of,
-    drop_overlapping,
     group_label,
     state_cmap,
     state_patches,
@@ -43,9 +45,10 @@ from ...plotting import (
 from ...results import STATE_CODES, STATE_NAMES, State
 from ...treatments import REGIME_SWITCH
 from ..pool import sweep_workers
+from .contour_labels import Labelling, label_contours
 
-__all__ = ["Path2D", "PhaseAxes", "HIGH", "grid_size", "phase_sweep",
-           "nice_levels", "draw_panel", "phase_panel", "finish"]
+__all__ = ["Path2D", "PhaseAxes", "HIGH", "BOUNDARIES", "grid_size", "phase_sweep",
+           "nice_levels", "boundary_lines", "draw_panel", "phase_panel", "finish"]
 
 #: First dose of the high concentration of the drugs that switch regime.
 HIGH = float(np.nextafter(REGIME_SWITCH, 1.0))
@@ -132,9 +135,10 @@ def _physical(ds: xr.Dataset, name: str) -> np.ndarray:
 
 
 def _contours(ax: Axes, x: np.ndarray, y: np.ndarray, ds: xr.Dataset, levels: dict[str, list],
-              dashed: bool) -> list:
-    """Velocity (um/h) and static-length (um) contours; returns the label texts."""
-    texts = []
+              dashed: bool) -> list[Labelling]:
+    """Velocity (um/h) and static-length (um) contours (``gid`` ``"velocity, full model"``...);
+    returns the full model's, to be labelled by :func:`finish`."""
+    jobs = []
     for name, (_, _, colour, unit) in _FIELDS.items():
         field = _physical(ds, name)
         lv = levels[name]
@@ -142,35 +146,104 @@ def _contours(ax: Axes, x: np.ndarray, y: np.ndarray, ds: xr.Dataset, levels: di
             continue
         cs = ax.contour(x, y, field, levels=lv, colors=colour, linewidths=0.8,
                         linestyles="--" if dashed else "-")
+        cs.set_gid(f"{name}, {'meta-model' if dashed else 'full model'}")
         if not dashed:
-            texts += ax.clabel(cs, fmt=f"%g {unit}", fontsize=6)
-    return texts
+            jobs.append(Labelling(cs, f"%g {unit}"))
+    return jobs
+
+
+#: The state boundaries: the zero line of ``Q_gc - load``, drawn where ``Q_gc - keep > 0``
+#: (everywhere when ``keep`` is None).  ``Q_gc = Q_mu`` bounds the collapse; ``Q_gc = Q_s``
+#: separates static from motile only outside the collapse (Q_gc > Q_mu), the order of the
+#: state rule :func:`neurogel.results.classify`.
+BOUNDARIES: tuple[tuple[str, str | None], ...] = (("Q_mu", None), ("Q_s", "Q_mu"))
+
+
+def _crossing(p: np.ndarray, q: np.ndarray, mp: float, mq: float) -> np.ndarray:
+    """The point of the segment ``p -> q`` where a margin linear along it, ``mp`` at ``p`` and
+    ``mq`` at ``q``, is zero."""
+    return p + (q - p) * (mp / (mp - mq))
+
+
+def _clip(line: np.ndarray, margin: np.ndarray) -> list[np.ndarray]:
+    """The parts of a polyline where ``margin`` (its values at the vertices, linear along each
+    segment) is positive, ends cut where it crosses zero."""
+    keep = margin > 0
+    parts, current = [], []
+    for k in range(len(line)):
+        if keep[k]:
+            if not current and k > 0 and np.isfinite(margin[k - 1]):
+                current.append(_crossing(line[k - 1], line[k], margin[k - 1], margin[k]))
+            current.append(line[k])
+        elif current:
+            if np.isfinite(margin[k]):
+                current.append(_crossing(line[k - 1], line[k], margin[k - 1], margin[k]))
+            parts.append(np.array(current))
+            current = []
+    if current:
+        parts.append(np.array(current))
+    return [p for p in parts if len(p) > 1]
+
+
+def _bilinear(x: np.ndarray, y: np.ndarray, field: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """``field`` (rows along ``y``, columns along ``x``) interpolated bilinearly at ``pts``; on
+    a cell edge, where the contour's vertices lie, it is linear along the edge."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    f = RegularGridInterpolator((y, x), field, method="linear", bounds_error=False)
+    return f(pts[:, ::-1])
+
+
+def boundary_lines(x: np.ndarray, y: np.ndarray, ds: xr.Dataset
+                   ) -> dict[str, list[np.ndarray]]:
+    """The state boundaries of :data:`BOUNDARIES` as polylines in the plane's coordinates
+    (one entry per load, ``"Q_mu"`` and ``"Q_s"``), each only where it is a boundary.
+
+    The zero line of ``Q_gc - load`` is traced on the grid (as ``contour`` traces it) and cut
+    where ``Q_gc - keep``, interpolated along it, changes sign.
+    """
+    q_gc = ds.Q_gc.values.astype(float)
+    out: dict[str, list[np.ndarray]] = {}
+    for load, keep in BOUNDARIES:
+        margin = q_gc - ds[load].values.astype(float)
+        finite = margin[np.isfinite(margin)]
+        if not (finite.size and finite.min() < 0 < finite.max()):
+            out[load] = []
+            continue
+        lines = contour_generator(x, y, np.ma.masked_invalid(margin)).lines(0.0)
+        if keep is not None:
+            other = q_gc - ds[keep].values.astype(float)
+            lines = [part for line in lines
+                     for part in _clip(line, _bilinear(x, y, other, line))]
+        out[load] = [np.asarray(line) for line in lines]
+    return out
 
 
 def _boundaries(ax: Axes, x: np.ndarray, y: np.ndarray, ds: xr.Dataset,
                 dashed: bool) -> None:
-    """The zero lines of the state-change functions ``Q_gc - Q_mu`` (collapse) and
-    ``Q_gc - Q_s`` (motility), from the loads stored at every point."""
-    q_gc = ds.Q_gc.values.astype(float)
-    for other in ("Q_mu", "Q_s"):
-        margin = q_gc - ds[other].values.astype(float)
-        finite = margin[np.isfinite(margin)]
-        if finite.size and finite.min() < 0 < finite.max():
-            ax.contour(x, y, margin, levels=[0.0], colors="k",
-                       linewidths=1.2 if dashed else 1.8, linestyles="--" if dashed else "-")
+    """Draw :func:`boundary_lines` (``gid`` ``"boundary Q_s, full model"``...)."""
+    route = "meta-model" if dashed else "full model"
+    for load, lines in boundary_lines(x, y, ds).items():
+        for line in lines:
+            ax.plot(line[:, 0], line[:, 1], color="k", lw=1.2 if dashed else 1.8,
+                    ls="--" if dashed else "-", gid=f"boundary {load}, {route}")
 
 
 def draw_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, full: xr.Dataset,
-               meta: xr.Dataset, paths: Sequence[Path2D], title: str) -> list:
+               meta: xr.Dataset, paths: Sequence[Path2D], title: str) -> list[Labelling]:
     """Draw one panel: full-model states and contours, the meta-model's dashed, the dose
-    paths; returns the contour-label texts (which :func:`finish` may drop)."""
+    paths; returns the contour sets :func:`finish` labels."""
     x, y = axes.x_values, axes.y_values
+    if axes.x_log:
+        ax.set_xscale("log")
+    if axes.y_log:
+        ax.set_yscale("log")
     codes = _codes(full)
     cmap, norm = state_cmap(STATE_NAMES)
     ax.pcolormesh(cell_edges(x, axes.x_log), cell_edges(y, axes.y_log), codes, cmap=cmap,
                   norm=norm, shading="flat", rasterized=True)
     levels = {name: nice_levels(_physical(full, name)) for name in _FIELDS}
-    texts = _contours(ax, x, y, full, levels, dashed=False)
+    jobs = _contours(ax, x, y, full, levels, dashed=False)
     _contours(ax, x, y, meta, levels, dashed=True)
     _boundaries(ax, x, y, full, dashed=False)
     _boundaries(ax, x, y, meta, dashed=True)
@@ -178,10 +251,6 @@ def draw_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, full: xr.Dataset,
     handles = _dose_paths(ax, base, axes, paths)
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
-    if axes.x_log:
-        ax.set_xscale("log")
-    if axes.y_log:
-        ax.set_yscale("log")
     ax.set_xlabel(group_label(axes.x))
     ax.set_ylabel(group_label(axes.y))
     ax.set_title(title, fontsize=9)
@@ -196,7 +265,7 @@ def draw_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, full: xr.Dataset,
     ]
     ax.legend(handles=state_patches(present) + styles + handles, fontsize=6, ncol=2,
               loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
-    return texts
+    return jobs
 
 
 def _dose_paths(ax: Axes, base: Dimensionless, axes: PhaseAxes,
@@ -228,7 +297,7 @@ def _dose_paths(ax: Axes, base: Dimensionless, axes: PhaseAxes,
 
 
 def phase_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, paths: Sequence[Path2D],
-                title: str, quick: bool) -> list:
+                title: str, quick: bool) -> list[Labelling]:
     """Sweep both routes over ``axes`` (:func:`neurogel.reproduce.pool.sweep_workers`
     processes) and draw the panel."""
     full = phase_sweep(base, axes, "full", workers=sweep_workers(quick))
@@ -236,8 +305,12 @@ def phase_panel(ax: Axes, base: Dimensionless, axes: PhaseAxes, paths: Sequence[
     return draw_panel(ax, base, axes, full, meta, paths, title)
 
 
-def finish(fig: Figure, texts: list) -> Figure:
-    """Lay out ``fig`` and drop the contour labels that cover another text."""
+def finish(fig: Figure, jobs: Sequence[Labelling]) -> Figure:
+    """Lay out ``fig``, then label the contour sets ``jobs`` on the final scales and sizes
+    (:func:`neurogel.reproduce.figures.contour_labels.label_contours`)."""
     fig.tight_layout()
-    drop_overlapping(fig, texts)
+    for ax in fig.axes:
+        mine = [job for job in jobs if job.contours.axes is ax]
+        if mine:
+            label_contours(ax, mine)
     return fig
