@@ -23,8 +23,8 @@ from typing import Any
 from .results import State
 
 __all__ = ["STATE_COLOURS", "STATE_LINE_COLOURS", "STATE_ORDER", "GROUP_LABELS", "colour_of",
-           "state_cmap", "state_patches", "cell_edges", "group_label", "visible_texts",
-           "overlapping_texts", "drop_overlapping"]
+           "state_cmap", "state_patches", "legend_below", "cell_edges", "group_label",
+           "visible_texts", "overlapping_texts"]
 
 #: Colour of each state, by its name (:class:`neurogel.results.State` values).
 STATE_COLOURS: dict[str, str] = {
@@ -106,6 +106,14 @@ def state_patches(states: Sequence[str]) -> list[Any]:
             for s in states]
 
 
+def legend_below(ax: Any, ncol: int = 2, **kwargs: Any) -> Any:
+    """The legend of ``ax`` under its x label, outside the axes, where no curve can pass
+    (``kwargs`` go to :meth:`matplotlib.axes.Axes.legend`)."""
+    kwargs.setdefault("fontsize", 8)
+    return ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=ncol, frameon=False,
+                     **kwargs)
+
+
 def _renderer(fig: Any) -> Any:
     """Lay ``fig`` out as a draw does, without rasterising it (on an Agg canvas when it has
     none that renders), and return the renderer whose text extents that layout used."""
@@ -158,25 +166,3 @@ def overlapping_texts(fig: Any, pad: float = 0.0) -> list[tuple[str, str]]:
             if boxes[i].width > 0 and boxes[j].width > 0 and boxes[i].overlaps(boxes[j]):
                 out.append((texts[i].get_text(), texts[j].get_text()))
     return out
-
-
-def drop_overlapping(fig: Any, removable: list[Any]) -> int:
-    """Remove each text of ``removable`` (e.g. contour labels) that covers a text kept so
-    far; the others stay.  Returns how many were removed.
-
-    The placement rule of every figure: fixed texts (titles, axis and tick labels, legends)
-    are kept; a contour label is kept only where it covers no other text, so a contour
-    loses a label rather than two labels printing over each other.
-    """
-    renderer = _renderer(fig)
-    candidates = set(map(id, removable))
-    kept = [_extent(t, renderer) for t in visible_texts(fig) if id(t) not in candidates]
-    removed = 0
-    for text in removable:
-        box = _extent(text, renderer)
-        if any(box.overlaps(k) for k in kept):
-            text.remove()
-            removed += 1
-        else:
-            kept.append(box)
-    return removed

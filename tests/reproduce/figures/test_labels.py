@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 from matplotlib.figure import Figure
 
-from neurogel.plotting import drop_overlapping, overlapping_texts
+from neurogel.plotting import overlapping_texts
 from neurogel.reproduce.figures import FIGURES
 
 
@@ -16,14 +16,14 @@ def test_no_text_overlaps_another(name, quick_figure):
     assert overlapping_texts(fig) == []
 
 
-def test_checker_sees_an_overlap_and_the_rule_removes_it():
+def test_checker_sees_an_overlap():
     fig = Figure(figsize=(3, 2))
     ax = fig.subplots()
     ax.text(0.5, 0.5, "first label", transform=ax.transAxes)
     extra = ax.text(0.52, 0.5, "second label", transform=ax.transAxes)
     ax.text(0.1, 0.1, "apart", transform=ax.transAxes)
     assert overlapping_texts(fig) == [("first label", "second label")]
-    assert drop_overlapping(fig, [extra]) == 1
+    extra.remove()
     assert overlapping_texts(fig) == []
 
 

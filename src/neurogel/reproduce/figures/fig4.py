@@ -9,6 +9,7 @@ from matplotlib.figure import Figure
 from ...analytic import static_eps0
 from ...equations import eq
 from ...parameters import Dimensionless
+from ...plotting import legend_below
 from .registry import register
 
 CAPTION = (f"Length-force relations of the static states ({eq('eq_integ_length')}) for several a "
@@ -28,7 +29,7 @@ def length_force_curve(p: Dimensionless, n: int) -> tuple[np.ndarray, np.ndarray
 def make(quick: bool = False) -> Figure:
     """Draw Fig. 4 (a) and (b)."""
     n = 25 if quick else 120
-    fig = Figure(figsize=(9, 3.6))
+    fig = Figure(figsize=(9, 4.2))
     ax_a, ax_w = fig.subplots(1, 2)
     for a in (0.05, 0.1, 0.5, 1.0, 5.0):
         Q, L = length_force_curve(Dimensionless(w=0.1, a=a, Qc=5.0, Qmu=0.0), n)
@@ -41,6 +42,6 @@ def make(quick: bool = False) -> Figure:
         ax.set_ylabel("static length l [1]")
         ax.set_yscale("log")
         ax.set_title(title)
-        ax.legend(frameon=False, fontsize=8)
+        legend_below(ax, ncol=3)
     fig.tight_layout()
     return fig
