@@ -42,10 +42,10 @@ def test_explorer_uses_the_palette():
 
 
 def test_figures_use_the_palette():
-    from neurogel.reproduce.figures import fig5a, fig_uq
+    from neurogel.reproduce.figures import fig5a
 
+    # every figure's legends and state maps: tests/reproduce/figures/test_palette_and_legends.py
     assert fig5a.PHASES == {s: STATE_COLOURS[s] for s in STATE_ORDER}
-    assert dict(fig_uq._STATES) == {s: STATE_COLOURS[s] for s in ("collapse", "static", "motile")}
 
 
 def test_edges_and_labels():

@@ -61,3 +61,121 @@ def test_phase_sweep_resumes_its_store(tmp_path):
     assert (np.asarray(first.state.values, dtype=object)
             == np.asarray(again.state.values, dtype=object)).all()
     assert json.loads(again.attrs["sweep_spec"])["method"] == "neurite-full"
+
+
+def _full_contour_sets(ax):
+    from matplotlib.contour import ContourSet
+
+    return [c for c in ax.collections
+            if isinstance(c, ContourSet) and str(c.get_gid()).endswith("full model")]
+
+
+def _visible_levels(ax, cs) -> list[float]:
+    """Levels of ``cs`` with a line inside the view."""
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    out = []
+    for level, path in zip(cs.levels, cs.get_paths(), strict=True):
+        v = path.vertices
+        if len(v) and ((v[:, 0] > x0) & (v[:, 0] < x1) & (v[:, 1] > y0) & (v[:, 1] < y1)).any():
+            out.append(float(level))
+    return out
+
+
+@pytest.mark.parametrize("name, panels", [("fig6", [0]), ("fig8", [0, 1])])
+def test_every_contour_level_is_labelled_on_the_log_axes(name, panels, quick_figure):
+    """Each level of the full model's velocity and length contours drawn in a panel with a
+    log eps or a axis has at least one label, inside the axes, lying on a gap of its own line
+    and turned along it (or, where its line has no room, upright beside it), with no other
+    line through it unless it has a ground of its own."""
+    from neurogel.plotting import _renderer
+    from neurogel.reproduce.figures.contour_labels import BESIDE, label_box_hits
+
+    fig = quick_figure(name)
+    renderer = _renderer(fig)
+    for k in panels:
+        ax = fig.axes[k]
+        assert ax.get_xscale() == "log"
+        sets = _full_contour_sets(ax)
+        assert {c.get_gid() for c in sets} >= {"velocity, full model"}
+        for cs in sets:
+            unit = "um/h" if cs.get_gid().startswith("velocity") else "um"
+            texts = [t.get_text() for t in cs.labelTexts]
+            levels = _visible_levels(ax, cs)
+            assert levels
+            for level in levels:
+                assert texts.count(f"{level:g} {unit}") >= 1, (cs.get_gid(), level, texts)
+            box = ax.get_window_extent(renderer)
+            for text in cs.labelTexts:
+                level = float(text.get_text().split()[0])
+                ext = text.get_window_extent(renderer)
+                assert box.x0 <= ext.x0 and ext.x1 <= box.x1 and box.y0 <= ext.y0 <= box.y1
+                c = ax.transData.transform(text.get_position())
+                own = ax.transData.transform(cs.get_paths()[list(cs.levels).index(level)]
+                                             .vertices)
+                d = np.hypot(*(own - c).T)
+                if text.get_gid() == BESIDE:   # no room on its line: upright beside it
+                    assert d.min() < 2 * (ext.width + ext.height), "beside its own line"
+                    continue
+                half = 0.5 * ext.width if abs(np.cos(np.radians(text.get_rotation()))) > 0.7 \
+                    else 0.5 * ext.height
+                assert d.min() > 0.5 * half, "the label sits in a gap cut at its place"
+                j = int(np.argmin(d))   # an end of the gap: the chord across the gap,
+                across = np.einsum("ij,j->i", own - c, own[j] - c) < 0
+                if across.any():        # or, at the end of a line, its last segment
+                    k = np.flatnonzero(across)[np.argmin(d[across])]
+                else:
+                    k = j + 1 if j + 1 < len(own) and d[j + 1] > d[j] else j - 1
+                line = np.degrees(np.arctan2(*(own[k] - own[j])[::-1])) % 180
+                turn = text.get_rotation() % 180
+                assert min(abs(line - turn), 180 - abs(line - turn)) < 20, (line, turn)
+                assert (label_box_hits(ax, text, cs, level) == 0
+                        or text.get_bbox_patch() is not None)
+
+
+def _collapse_margin(ds, x, y, pts):
+    from scipy.interpolate import RegularGridInterpolator
+
+    m = ds.Q_gc.values.astype(float) - ds.Q_mu.values.astype(float)
+    return RegularGridInterpolator((y, x), m)(pts[:, ::-1])
+
+
+def test_boundary_lines_only_where_they_separate_states():
+    """Q_gc = y, Q_mu = 0.5, Q_s = x: the collapse line is y = 0.5 across the plane, the
+    motility line y = x only above it (where the neurite does not collapse)."""
+    import xarray as xr
+
+    from neurogel.reproduce.figures.neurite_phase import boundary_lines
+
+    x = y = np.linspace(0.0, 1.0, 21)
+    X, Y = np.meshgrid(x, y)
+    ds = xr.Dataset({"Q_gc": (("y", "x"), Y), "Q_mu": (("y", "x"), 0.5 + 0 * X),
+                     "Q_s": (("y", "x"), X + 1e-3)})
+    lines = boundary_lines(x, y, ds)
+    (mu,), (s,) = lines["Q_mu"], lines["Q_s"]
+    np.testing.assert_allclose(mu[:, 1], 0.5, atol=1e-12)
+    assert mu[:, 0].min() == 0.0 and mu[:, 0].max() == 1.0
+    np.testing.assert_allclose(s[:, 1], s[:, 0] + 1e-3, atol=1e-12)
+    assert s[:, 1].min() == pytest.approx(0.5, abs=1e-12) and s[:, 1].max() <= 1.0
+    assert (s[:, 1] >= 0.5 - 1e-12).all()
+
+
+@pytest.mark.parametrize("name, panel, plane", [
+    ("fig6", 1, ("Qc", np.linspace(0.0, 0.5, 15), "Qmu", np.linspace(-0.06, 0.1, 15))),
+    ("fig8", 0, ("a", np.logspace(np.log10(5e-3), 1, 15), "Qc", np.linspace(0.0, 0.5, 15))),
+])
+def test_drawn_motility_boundary_stays_out_of_the_collapse(name, panel, plane, quick_figure):
+    """The drawn Q_gc = Q_s lines of Figs. 6(b) and 8(a) (both routes): every point lies where
+    the neurite does not collapse (Q_gc - Q_mu >= 0, interpolated on the panel's sweep), and
+    the line reaches the collapse boundary (the triple point) rather than stopping short."""
+    ax = quick_figure(name).axes[panel]
+    axes = PhaseAxes(*plane, x_log=plane[0] == "a")
+    for route, tag in (("full", "full model"), ("metamodel", "meta-model")):
+        ds = phase_sweep(PAPER_DEFAULTS, axes, route, workers=1)
+        lines = [ln for ln in ax.lines if ln.get_gid() == f"boundary Q_s, {tag}"]
+        assert lines, tag
+        margins = np.concatenate([_collapse_margin(ds, axes.x_values, axes.y_values,
+                                                   np.column_stack(ln.get_data()))
+                                  for ln in lines])
+        assert margins.min() >= -1e-12, (tag, margins.min())
+        assert margins.min() < 1e-3, "the line runs up to the collapse boundary"
+        assert [ln for ln in ax.lines if ln.get_gid() == f"boundary Q_mu, {tag}"]

@@ -6,13 +6,16 @@ scale is set, the gaps it cuts fall where the line is not, and a label may sit o
 line.  Here the labels are placed once the figure is laid out (:func:`label_contours`, called
 last), in display coordinates: along each contour line the candidate spots are those where the
 line is straight over the label's width and the label lies inside the axes; a spot is free
-when no segment of another line (other levels, other contour sets, boundaries, dose paths),
-no marker and no text already placed touches the label's box, turned along the line.  Each
+when no segment of another line (other levels, other contour sets, boundaries, dose paths)
+and no marker touches the label's box, turned along the line; no spot covers a text already
+placed.  Each
 level gets a label at its freest spot nearest the middle of a line, and a second one, free, on
 another line long enough to carry one; matplotlib then cuts the gap and turns the text
 (``clabel`` with these spots, ``inline=True``).  Where no spot of a level is free (a crowded
 corner of the plane), its label sits on a light ground of its own above the lines, so that
-no line prints over it.
+no line prints over it; a level whose lines inside the axes are all shorter than its label
+(less than :data:`CARRY` times as long), or have no spot left clear of the other labels, has
+it upright beside its line.
 """
 
 from __future__ import annotations
@@ -28,12 +31,16 @@ from matplotlib.font_manager import FontProperties
 
 from ...plotting import _renderer
 
-__all__ = ["Labelling", "label_contours", "label_box_hits", "contour_polylines"]
+__all__ = ["BESIDE", "CARRY", "Labelling", "label_contours", "label_box_hits", "contour_polylines"]
 
 #: Free margin kept around a label's box, in pixels.
 PAD = 1.5
 #: Labels per level at most.
 PER_LEVEL = 2
+#: A line carries its label inline when it is this many times as long as the label.
+CARRY = 1.5
+#: The ``gid`` of a label set beside a line too short to carry it.
+BESIDE = "contour label beside its line"
 
 
 @dataclass(frozen=True)
@@ -117,12 +124,14 @@ def _count_hits(centre: np.ndarray, angle: float, half: np.ndarray, a: np.ndarra
     return hits
 
 
-def label_box_hits(ax: Axes, text: Any, skip: ContourSet | None = None) -> int:
-    """How many lines' segments (of ``ax`` but ``skip``'s) and markers touch a placed label
-    ``text``'s box, turned along its line (0: nothing crosses the label)."""
+def label_box_hits(ax: Axes, text: Any, cs: ContourSet, level: float) -> int:
+    """How many segments of the lines of ``ax`` and markers touch the box of a placed label
+    ``text`` of ``level`` of ``cs``, turned along its line (0: nothing crosses the label);
+    the label's own line, in whose gap it sits, is left out."""
     renderer = _renderer(ax.figure)
-    lines, markers = _obstacles(ax, skip)
-    a, b = _segments(lines)
+    lines, markers = _obstacles(ax, skip=cs)
+    i = list(cs.levels).index(level)
+    a, b = _segments(lines + [p for k, p in contour_polylines(ax, cs) if k != i])
     w, h, _ = renderer.get_text_width_height_descent(
         text.get_text(), text.get_fontproperties(), ismath=False)
     centre = ax.transData.transform(text.get_position())
@@ -138,7 +147,7 @@ def _candidates(line: np.ndarray, w: float, h: float, inside: Any
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(line, axis=0).T))])
     length = s[-1]
     out = []
-    if length < w:
+    if length < CARRY * w:
         return out
     step = max(3.0, w / 6)
     for sc in np.arange(w / 2, length - w / 2 + 1e-9, step):
@@ -152,7 +161,8 @@ def _candidates(line: np.ndarray, w: float, h: float, inside: Any
             continue
         inner = line[(s > lo) & (s < hi)]
         if len(inner):
-            off = np.abs(np.cross(chord / norm, inner - p_lo))
+            rel = inner - p_lo
+            off = np.abs(chord[0] * rel[:, 1] - chord[1] * rel[:, 0]) / norm
             if off.max() > h / 3:
                 continue
         angle = float(np.arctan2(chord[1], chord[0]))
@@ -179,6 +189,7 @@ def _label_one(ax: Axes, job: Labelling, placed: list[Any]) -> list[Any]:
     font = FontProperties(size=job.fontsize)
     spots: list[tuple[np.ndarray, int]] = []
     levels: list[float] = []
+    stubs: list[tuple[int, float, np.ndarray, int]] = []
     for i, level in enumerate(cs.levels):
         mine = sorted((p for k, p in own if k == i), key=_arc, reverse=True)
         w, h, _ = renderer.get_text_width_height_descent(job.fmt % level, font, ismath=False)
@@ -191,35 +202,73 @@ def _label_one(ax: Axes, job: Labelling, placed: list[Any]) -> list[Any]:
                 ea, eb = _box_segments(box)
                 a, b = np.vstack([a, ea]), np.vstack([b, eb])
             for centrality, centre, angle in _candidates(line, w, h, inside):
-                hits = _count_hits(centre, angle, half, a, b, markers) + sum(
-                    box.x0 <= centre[0] <= box.x1 and box.y0 <= centre[1] <= box.y1
-                    for box in placed)
-                scored.append((hits, -centrality, rank, centre, angle))
-        if not scored:
+                outline = _turned_box(centre, angle, w + 2 * PAD, h + 2 * PAD)
+                covered = sum(outline.overlaps(box) for box in placed)
+                hits = _count_hits(centre, angle, half, a, b, markers)
+                scored.append((covered, hits, -centrality, rank, centre, angle))
+        scored.sort(key=lambda c: c[:4])
+        if not scored or scored[0][0] > 0:   # no spot inline that leaves the texts uncovered
+            if mine:
+                hits, centre = _beside(mine[0], w, h, inside, others + [p for _, p in own],
+                                       markers, placed)
+                stubs.append((i, float(level), centre, hits))
+                placed.append(_turned_box(centre, 0.0, w, h))
             continue
-        scored.sort(key=lambda c: c[:3])
         chosen = [scored[0]]
         for cand in scored[1:]:
-            if len(chosen) >= PER_LEVEL or cand[0] > 0:
+            if len(chosen) >= PER_LEVEL or cand[0] + cand[1] > 0:
                 break
-            if (cand[2] not in {c[2] for c in chosen} and _arc(mine[cand[2]]) >= 4 * w
-                    and all(np.hypot(*(cand[3] - c[3])) > 2 * w for c in chosen)):
+            if (cand[3] not in {c[3] for c in chosen} and _arc(mine[cand[3]]) >= 4 * w
+                    and all(np.hypot(*(cand[4] - c[4])) > 2 * w for c in chosen)):
                 chosen.append(cand)
-        for hits, _, _, centre, angle in chosen:
+        for _, hits, _, _, centre, angle in chosen:
             spots.append((centre, hits))
             levels.append(float(level))
             placed.append(_turned_box(centre, angle, w, h))
-    if not spots:
+    if not spots and not stubs:
         return []
-    data = ax.transData.inverted().transform(np.array([c for c, _ in spots]))
-    texts = list(cs.clabel(sorted(set(levels)), fmt=job.fmt, fontsize=job.fontsize,
-                           inline=True, inline_spacing=2, manual=[tuple(p) for p in data]))
+    data = ax.transData.inverted().transform(np.array([c for c, _ in spots]).reshape(-1, 2))
+    texts = list(cs.clabel(sorted(set(levels) | {lv for _, lv, _, _ in stubs}), fmt=job.fmt,
+                           fontsize=job.fontsize, inline=True, inline_spacing=2,
+                           manual=[tuple(p) for p in data]))
+    for i, level, centre, hits in stubs:   # a line too short to carry its label: beside it
+        cs.add_label(*centre, 0.0, level, cs.cvalues[i])
+        cs.labelTexts[-1].set_gid(BESIDE)
+        spots.append((centre, hits))
+    texts = list(cs.labelTexts)
     for text, (_, hits) in zip(texts, spots, strict=True):
         if hits:  # no free spot on any line of the level: the label keeps its own ground
             text.set_bbox({"boxstyle": "square,pad=0.1", "facecolor": "white", "alpha": 0.8,
                            "edgecolor": "none"})
             text.set_zorder(max(a.get_zorder() for a in ax.get_children()) + 1)
     return texts
+
+
+def _beside(line: np.ndarray, w: float, h: float, inside: Any, lines: list[np.ndarray],
+            markers: np.ndarray, placed: list[Any]) -> tuple[int, np.ndarray]:
+    """Centre of an upright label beside the visible middle of a line too short to carry it
+    inline, and how many lines and markers touch it there.  Of the spots around the middle
+    (one to four label sizes away) inside the axes, the first by: no text covered, within
+    two label sizes, fewest lines and markers touched (the line itself counts: the label must
+    not cover it), nearest."""
+    shown = line[(line[:, 0] >= inside.x0) & (line[:, 0] <= inside.x1)
+                 & (line[:, 1] >= inside.y0) & (line[:, 1] <= inside.y1)]
+    mid = (shown if len(shown) else line).mean(axis=0)
+    a, b = _segments(lines)
+    half = np.array([w / 2 + PAD, h / 2 + PAD])
+    best = None
+    for reach in (1, 2, 3, 4):
+        for dx, dy in ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (-1, 1), (1, -1), (-1, -1)):
+            centre = mid + reach * np.array([dx * (w / 2 + 3), dy * (h / 2 + 3)])
+            centre = np.clip(centre, [inside.x0 + half[0], inside.y0 + half[1]],
+                             [inside.x1 - half[0], inside.y1 - half[1]])
+            box = _turned_box(centre, 0.0, w + 2 * PAD, h + 2 * PAD)
+            covered = sum(box.overlaps(other) for other in placed)
+            hits = _count_hits(centre, 0.0, half, a, b, markers)
+            key = (covered, reach > 2, hits, reach)
+            if best is None or key < best[0]:
+                best = (key, hits, centre)
+    return best[1], best[2]
 
 
 def _arc(line: np.ndarray) -> float:
