@@ -30,7 +30,7 @@ from neurogel.reproduce.verdicts import (
 PNG = (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x01\x00\x00\x00\x01\x08\x06\x00"
        b"\x00\x00\x1f\x15\xc4\x89\x00\x00\x00\rIDATx\x9cc\xf8\xff\xff?\x00\x05\xfe\x02\xfe"
        b"\xa7V\xbd\xfa\x00\x00\x00\x00IEND\xaeB`\x82")
-ROWS = [Comparison("Qs0", "Fig. 4, Eq. eq_thresh_static", "0.0548", "0.0548", "agree", "exact"),
+ROWS = [Comparison("Qs0", "Fig. 4, Eq. (22)", "0.0548", "0.0548", "agree", "exact"),
         Comparison("V", "Sec. IV.B", "10 um/h", "static", "differ", "an erratum"),
         Comparison("Q_s", "Fig. 5", "Qmu < Q_s", "not available", "not available", "lacks"),
         Comparison("trend: rescue", "Fig. 6", "rescues", "full model: not testable here",
@@ -208,3 +208,12 @@ def test_claim_cells_are_coloured_by_their_verdict_never_by_route_agreement(monk
     assert rows[1].count(green) == 1 and rows[1].count(VERDICTS[NOT_REPRODUCED].css) == 1
     for name in CLAIM_VERDICTS:
         assert f"<th class='{VERDICTS[name].css}'>{name}</th>" in page
+
+
+def test_the_report_names_equations_by_number():
+    """The errata (which the docs write with the LaTeX labels) and the table's rows appear
+    with the paper's equation numbers."""
+    docs = Path(__file__).parents[2] / "docs" / "errata.md"
+    html = render({"figures": {}}, ROWS, errata=docs)
+    assert re.findall(r"Eqs?\. (?![(\d])[A-Za-z_:`]+", html) == []
+    assert "Eq. (21)" in html and "eq_integ_length" not in html

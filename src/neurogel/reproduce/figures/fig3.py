@@ -3,9 +3,9 @@ two-threshold relation of the general case (meta-model).
 
 Every branch has the colour of its state (:mod:`neurogel.plotting`).  In (c) a collapse is a
 retraction: below Q_mu the neurite shortens at any length, and the branch drawn is the
-retraction velocity of a long neurite, the front law (corrected Eq. (25)) as l -> inf,
-``V = (1 - w)(1 + f_eff)(Q - Q_s)/sqrt(eta_eff) < 0`` (the motile law continued below
-Q_s).  Between Q_mu and Q_s the neurite settles at its static length (V = 0)."""
+retraction velocity of a long neurite, the corrected front law (Eq. simplified_front) as
+l -> inf, ``V = (1 - w)(1 + f_eff)(Q - Q_s)/sqrt(eta_eff) < 0`` (the motile law continued
+below Q_s).  Between Q_mu and Q_s the neurite settles at its static length (V = 0)."""
 
 from __future__ import annotations
 
