@@ -120,7 +120,7 @@ def _calibration(ax: Axes, quick: bool, route: str) -> None:
     legend_below(ax, ncol=2, fontsize=7)
 
 
-@register("fig_uq", CAPTION, cost=3)
+@register("fig_uq", CAPTION, cost=20)
 def make(quick: bool = False) -> Figure:
     """Draw the six panels on the default route; ``quick`` uses smaller samples."""
     route = DEFAULT_ROUTE
