@@ -132,50 +132,74 @@ def test_every_contour_level_is_labelled_on_the_log_axes(name, panels, quick_fig
                         or text.get_bbox_patch() is not None)
 
 
-def _collapse_margin(ds, x, y, pts):
-    from scipy.interpolate import RegularGridInterpolator
+def _distance(points: np.ndarray, lines: list[np.ndarray]) -> np.ndarray:
+    """Distance of each point to the nearest segment of ``lines``."""
+    best = np.full(len(points), np.inf)
+    for line in lines:
+        a, b = line[:-1], line[1:]
+        d = b - a
+        t = np.clip(np.einsum("pij,ij->pi", points[:, None] - a, d)
+                    / np.maximum((d * d).sum(1), 1e-300), 0.0, 1.0)
+        near = a + t[..., None] * d
+        best = np.minimum(best, np.hypot(*(points[:, None] - near).transpose(2, 0, 1)).min(1))
+    return best
 
-    m = ds.Q_gc.values.astype(float) - ds.Q_mu.values.astype(float)
-    return RegularGridInterpolator((y, x), m)(pts[:, ::-1])
 
-
-def test_boundary_lines_only_where_they_separate_states():
-    """Q_gc = y, Q_mu = 0.5, Q_s = x: the collapse line is y = 0.5 across the plane, the
-    motility line y = x only above it (where the neurite does not collapse)."""
+def test_boundary_lines_are_drawn_exactly_where_the_states_differ():
+    """Q_gc = y, Q_mu = 0.5, Q_s = x + 0.001 on a 21 x 21 grid: along each line Q_gc = load
+    the drawn part is where the state rule gives different states on its two sides (away
+    from the triple point by a grid cell): the line Q_gc = Q_s above Q_mu (static | motile)
+    and the line Q_gc = Q_mu right of Q_s (collapse | static), and, where Q_s < Q_mu, the
+    part the rule makes a boundary, nothing more."""
     import xarray as xr
 
-    from neurogel.reproduce.figures.neurite_phase import boundary_lines
+    from neurogel.reproduce.figures.neurite_phase import boundary_lines, separates
 
     x = y = np.linspace(0.0, 1.0, 21)
     X, Y = np.meshgrid(x, y)
     ds = xr.Dataset({"Q_gc": (("y", "x"), Y), "Q_mu": (("y", "x"), 0.5 + 0 * X),
                      "Q_s": (("y", "x"), X + 1e-3)})
     lines = boundary_lines(x, y, ds)
-    (mu,), (s,) = lines["Q_mu"], lines["Q_s"]
-    np.testing.assert_allclose(mu[:, 1], 0.5, atol=1e-12)
-    assert mu[:, 0].min() == 0.0 and mu[:, 0].max() == 1.0
-    np.testing.assert_allclose(s[:, 1], s[:, 0] + 1e-3, atol=1e-12)
-    assert s[:, 1].min() == pytest.approx(0.5, abs=1e-12) and s[:, 1].max() <= 1.0
-    assert (s[:, 1] >= 0.5 - 1e-12).all()
+    t = np.linspace(0.0, 0.999, 400)
+    samples = {"Q_s": np.column_stack([t, t + 1e-3]), "Q_mu": np.column_stack([t, 0.5 + 0 * t])}
+    for load, pts in samples.items():
+        q_mu, q_s = 0.5 + 0 * t, pts[:, 0] + 1e-3
+        boundary = separates(q_mu, q_s, q_s if load == "Q_s" else q_mu)
+        drawn = _distance(pts, lines[load]) < 1e-9
+        clear = np.hypot(pts[:, 0] - 0.5, pts[:, 1] - 0.5) > 0.05
+        assert (drawn == boundary)[clear].all(), load
+    above = samples["Q_s"][:, 1] > 0.55
+    assert (_distance(samples["Q_s"][above], lines["Q_s"]) < 1e-9).all()
+    right = samples["Q_mu"][:, 0] > 0.55
+    assert (_distance(samples["Q_mu"][right], lines["Q_mu"]) < 1e-9).all()
 
 
 @pytest.mark.parametrize("name, panel, plane", [
     ("fig6", 1, ("Qc", np.linspace(0.0, 0.5, 15), "Qmu", np.linspace(-0.06, 0.1, 15))),
     ("fig8", 0, ("a", np.logspace(np.log10(5e-3), 1, 15), "Qc", np.linspace(0.0, 0.5, 15))),
 ])
-def test_drawn_motility_boundary_stays_out_of_the_collapse(name, panel, plane, quick_figure):
-    """The drawn Q_gc = Q_s lines of Figs. 6(b) and 8(a) (both routes): every point lies where
-    the neurite does not collapse (Q_gc - Q_mu >= 0, interpolated on the panel's sweep), and
-    the line reaches the collapse boundary (the triple point) rather than stopping short."""
+def test_drawn_boundaries_separate_states(name, panel, plane, quick_figure):
+    """The drawn boundaries of Figs. 6(b) and 8(a), both routes: at every vertex (but the ends
+    cut at the triple point) the state rule, with the loads of the panel's sweep interpolated
+    there, gives different states on the two sides of the line, so no Q_gc = Q_s line runs
+    inside the collapse."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    from neurogel.reproduce.figures.neurite_phase import separates
+
     ax = quick_figure(name).axes[panel]
     axes = PhaseAxes(*plane, x_log=plane[0] == "a")
     for route, tag in (("full", "full model"), ("metamodel", "meta-model")):
         ds = phase_sweep(PAPER_DEFAULTS, axes, route, workers=1)
-        lines = [ln for ln in ax.lines if ln.get_gid() == f"boundary Q_s, {tag}"]
-        assert lines, tag
-        margins = np.concatenate([_collapse_margin(ds, axes.x_values, axes.y_values,
-                                                   np.column_stack(ln.get_data()))
-                                  for ln in lines])
-        assert margins.min() >= -1e-12, (tag, margins.min())
-        assert margins.min() < 1e-3, "the line runs up to the collapse boundary"
-        assert [ln for ln in ax.lines if ln.get_gid() == f"boundary Q_mu, {tag}"]
+        at = {k: RegularGridInterpolator((axes.y_values, axes.x_values),
+                                         ds[k].values.astype(float))
+              for k in ("Q_gc", "Q_mu", "Q_s")}
+        for load in ("Q_mu", "Q_s"):
+            lines = [np.column_stack(ln.get_data()) for ln in ax.lines
+                     if ln.get_gid() == f"boundary {load}, {tag}"]
+            assert lines or load == "Q_mu", (tag, load)
+            for line in lines:
+                inner = line[1:-1][:, ::-1]
+                if len(inner):
+                    assert separates(at["Q_mu"](inner), at["Q_s"](inner),
+                                     at[load](inner)).all(), (tag, load)

@@ -10,10 +10,10 @@ of the plane where a state is static or motile has contours.
 Drugs are drawn as *dose paths*: the treated point as the dose rises from 0 to its top
 (:func:`neurogel.neurite.dose_response.treated`), ending in a marker whose fill is the state
 the full model gives there; every path, marker, band and line has a legend entry and legends
-sit outside the axes.  A state boundary is drawn only where it separates the states it is the
-boundary of (:data:`BOUNDARIES`).  The full model's contours are labelled once the figure is
-laid out, on its final scales, along their lines where nothing else crosses the label
-(:mod:`.contour_labels`).
+sit outside the axes.  A state boundary is drawn only where it separates two states by the
+state rule (:func:`boundary_lines`: no Q_gc = Q_s line inside the collapse).  The full
+model's contours are labelled once the figure is laid out, on its final scales, along their
+lines where nothing else crosses the label (:mod:`.contour_labels`).
 """
 
 from __future__ import annotations
@@ -42,13 +42,13 @@ from ...plotting import (
     state_cmap,
     state_patches,
 )
-from ...results import STATE_CODES, STATE_NAMES, State
+from ...results import STATE_CODES, STATE_NAMES, State, classify
 from ...treatments import REGIME_SWITCH
 from ..pool import sweep_workers
 from .contour_labels import Labelling, label_contours
 
 __all__ = ["Path2D", "PhaseAxes", "HIGH", "BOUNDARIES", "grid_size", "phase_sweep",
-           "nice_levels", "boundary_lines", "draw_panel", "phase_panel", "finish"]
+           "nice_levels", "separates", "boundary_lines", "draw_panel", "phase_panel", "finish"]
 
 #: First dose of the high concentration of the drugs that switch regime.
 HIGH = float(np.nextafter(REGIME_SWITCH, 1.0))
@@ -152,11 +152,20 @@ def _contours(ax: Axes, x: np.ndarray, y: np.ndarray, ds: xr.Dataset, levels: di
     return jobs
 
 
-#: The state boundaries: the zero line of ``Q_gc - load``, drawn where ``Q_gc - keep > 0``
-#: (everywhere when ``keep`` is None).  ``Q_gc = Q_mu`` bounds the collapse; ``Q_gc = Q_s``
-#: separates static from motile only outside the collapse (Q_gc > Q_mu), the order of the
-#: state rule :func:`neurogel.results.classify`.
-BOUNDARIES: tuple[tuple[str, str | None], ...] = (("Q_mu", None), ("Q_s", "Q_mu"))
+#: The state-change lines: the zero line of ``Q_gc - load`` for each load, with the other
+#: load, whose crossing along the line is where the line may stop being a boundary.
+BOUNDARIES: dict[str, str] = {"Q_mu": "Q_s", "Q_s": "Q_mu"}
+
+
+def separates(q_mu: np.ndarray, q_s: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """True where the state rule (:func:`neurogel.results.classify`, the one owner) gives
+    different states just below and just above the load ``q``, the stall loads being
+    ``q_mu`` and ``q_s``: where the line ``Q_gc = q`` is a state boundary."""
+    out = np.zeros(np.shape(q), dtype=bool)
+    for k, (mu, qs, load) in enumerate(zip(q_mu, q_s, q, strict=True)):
+        step = 1e-9 * max(1.0, abs(load))
+        out[k] = classify(mu, qs, load - step) is not classify(mu, qs, load + step)
+    return out
 
 
 def _crossing(p: np.ndarray, q: np.ndarray, mp: float, mq: float) -> np.ndarray:
@@ -165,19 +174,26 @@ def _crossing(p: np.ndarray, q: np.ndarray, mp: float, mq: float) -> np.ndarray:
     return p + (q - p) * (mp / (mp - mq))
 
 
-def _clip(line: np.ndarray, margin: np.ndarray) -> list[np.ndarray]:
-    """The parts of a polyline where ``margin`` (its values at the vertices, linear along each
-    segment) is positive, ends cut where it crosses zero."""
-    keep = margin > 0
+def _cut(line: np.ndarray, keep: np.ndarray, other: np.ndarray, k: int) -> list[np.ndarray]:
+    """Where the segment ``k-1 -> k`` passes from kept to dropped or back: the point where
+    the other load's margin ``other`` crosses zero on it (the triple point), if it does."""
+    a, b = other[k - 1], other[k]
+    if np.isfinite(a) and np.isfinite(b) and a * b < 0:
+        return [_crossing(line[k - 1], line[k], a, b)]
+    return []
+
+
+def _clip(line: np.ndarray, keep: np.ndarray, other: np.ndarray) -> list[np.ndarray]:
+    """The runs of a polyline's vertices where ``keep`` holds, each end carried to the point
+    where ``other`` (a margin linear along each segment) crosses zero next to it."""
     parts, current = [], []
     for k in range(len(line)):
         if keep[k]:
-            if not current and k > 0 and np.isfinite(margin[k - 1]):
-                current.append(_crossing(line[k - 1], line[k], margin[k - 1], margin[k]))
+            if not current and k > 0:
+                current += _cut(line, keep, other, k)
             current.append(line[k])
         elif current:
-            if np.isfinite(margin[k]):
-                current.append(_crossing(line[k - 1], line[k], margin[k - 1], margin[k]))
+            current += _cut(line, keep, other, k)
             parts.append(np.array(current))
             current = []
     if current:
@@ -196,26 +212,30 @@ def _bilinear(x: np.ndarray, y: np.ndarray, field: np.ndarray, pts: np.ndarray) 
 
 def boundary_lines(x: np.ndarray, y: np.ndarray, ds: xr.Dataset
                    ) -> dict[str, list[np.ndarray]]:
-    """The state boundaries of :data:`BOUNDARIES` as polylines in the plane's coordinates
-    (one entry per load, ``"Q_mu"`` and ``"Q_s"``), each only where it is a boundary.
+    """The state boundaries as polylines in the plane's coordinates (one entry per load of
+    :data:`BOUNDARIES`), each only where it is a boundary.
 
-    The zero line of ``Q_gc - load`` is traced on the grid (as ``contour`` traces it) and cut
-    where ``Q_gc - keep``, interpolated along it, changes sign.
+    The zero line of ``Q_gc - load`` is traced on the grid (as ``contour`` traces it); at its
+    vertices the loads are interpolated and :func:`separates` keeps those where the states on
+    the two sides differ; a kept run ends where the other load crosses the line.  (With
+    ``Q_mu < Q_s`` both lines are boundaries; where ``Q_s < Q_mu`` the state rule decides
+    which of them still is.)
     """
     q_gc = ds.Q_gc.values.astype(float)
+    loads = {name: ds[name].values.astype(float) for name in BOUNDARIES}
     out: dict[str, list[np.ndarray]] = {}
-    for load, keep in BOUNDARIES:
-        margin = q_gc - ds[load].values.astype(float)
+    for load, other in BOUNDARIES.items():
+        margin = q_gc - loads[load]
         finite = margin[np.isfinite(margin)]
+        out[load] = []
         if not (finite.size and finite.min() < 0 < finite.max()):
-            out[load] = []
             continue
-        lines = contour_generator(x, y, np.ma.masked_invalid(margin)).lines(0.0)
-        if keep is not None:
-            other = q_gc - ds[keep].values.astype(float)
-            lines = [part for line in lines
-                     for part in _clip(line, _bilinear(x, y, other, line))]
-        out[load] = [np.asarray(line) for line in lines]
+        for line in contour_generator(x, y, np.ma.masked_invalid(margin)).lines(0.0):
+            line = np.asarray(line)
+            at = {name: _bilinear(x, y, v, line) for name, v in loads.items()}
+            keep = separates(at["Q_mu"], at["Q_s"], at[load])
+            crossing = _bilinear(x, y, q_gc - loads[other], line)
+            out[load] += _clip(line, keep, crossing)
     return out
 
 
