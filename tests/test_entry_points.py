@@ -1,9 +1,11 @@
-"""Every door to the whole-neurite state gives the same answer, at the defaults and elsewhere.
+"""Every door to the whole-neurite state gives the same answer, at the defaults and elsewhere:
+the full model's, the default route of every door.
 
 The doors: the CLI with dimensionless flags, the CLI with a ``[physical]`` table (empty at the
 defaults), the Python API from :class:`Dimensionless` and from :class:`PhysicalParameters`,
 and the explorer's model.  Each point is given as physical changes to Table I that keep
-``L / (2 l_c)`` (which no CLI flag sets); the three points are static, motile and collapsed.
+``L / (2 l_c)`` (which no CLI flag sets); the points are static, motile, collapsed and motile
+with an unstable static state (Qc < Qmu).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from typer.testing import CliRunner
 from neurogel.analytic.neurite import NeuriteState, neurite_state_metamodel
 from neurogel.cli.main import app
 from neurogel.explorer.model import Inputs, evaluate
+from neurogel.neurite.whole import neurite_state
 from neurogel.parameters import PAPER_DEFAULTS, Dimensionless
 from neurogel.physical import TABLE_I, PhysicalParameters
 from neurogel.results import State
@@ -28,6 +31,8 @@ POINTS = {
     "defaults": ({}, State.STATIC),
     "motile": ({"chi_cbar": 60.0, "v_p": 3e-8, "E_tau": 1e5, "w": 0.2}, State.MOTILE),
     "collapse": ({"sigma_mu": 15.0, "E": 250.0}, State.COLLAPSE),
+    # Qc < Qmu with Q_s < Q_gc < Qmu: motile, the static state unstable (docs/state-rule.md)
+    "bistable": ({"sigma_mu": 15.0, "chi_cbar": 3.0}, State.MOTILE),
 }
 FIELDS = ("length", "velocity", "Q_mu", "Q_s", "Q_gc", "Q_tip")
 FLAGS = ("a", "eps", "w", "Qc", "Qmu", "vp")
@@ -59,9 +64,9 @@ def _entry_points(changes: dict[str, float], tmp_path) -> dict[str, dict]:
     return {
         "cli flags": _cli(*flags),
         "cli physical table": _cli("--params", str(toml)),
-        "python Dimensionless": _as_dict(neurite_state_metamodel(
+        "python Dimensionless": _as_dict(neurite_state(
             Dimensionless(**{n: getattr(groups, n) for n in FLAGS}))),
-        "python PhysicalParameters": _as_dict(neurite_state_metamodel(groups)),
+        "python PhysicalParameters": _as_dict(neurite_state(groups)),
         "explorer model": _as_dict(explorer.state),
     }
 
