@@ -84,12 +84,23 @@ def test_paper_defaults_from_table_one():
 
 
 def test_characteristic_scales_match_table_one():
+    """Eq. non_dim at Table I (eta = 1e3 Pa s, E = 300 Pa, zeta_c = 5e14 Pa s/m^2,
+    zeta_mu = 10 zeta_c): the exact scales, and the paper's rounded ones (l_c ~ 1.5 um,
+    0.44 um, eta/E ~ 3 s, 1.5e-7 m/s; errata entry 10) within their rounding."""
     s = PhysicalParameters().scales
-    assert s.hydrodynamic_length.to("um").magnitude == pytest.approx(1.5, rel=0.1)
-    assert s.length.to("um").magnitude == pytest.approx(0.44, rel=0.03)
-    assert s.time.to("s").magnitude == pytest.approx(3.0, rel=0.15)
-    assert s.velocity.to("m/s").magnitude == pytest.approx(1.5e-7, rel=0.15)
+    eta, E, zeta_c = 1e3, 300.0, 5e14
+    zeta_mu = 10 * zeta_c
+    assert s.hydrodynamic_length.to("m").magnitude == pytest.approx(math.sqrt(eta / zeta_c),
+                                                                    rel=1e-14)
+    assert s.length.to("m").magnitude == pytest.approx(math.sqrt(eta / zeta_mu), rel=1e-14)
+    assert s.time.to("s").magnitude == pytest.approx(eta / E, rel=1e-14)
+    assert s.velocity.to("m/s").magnitude == pytest.approx(E / math.sqrt(eta * zeta_mu),
+                                                           rel=1e-14)
     assert s.stress.to("Pa").magnitude == 300.0
+    assert s.hydrodynamic_length.to("um").magnitude == pytest.approx(1.5, rel=0.06)
+    assert s.length.to("um").magnitude == pytest.approx(0.44, rel=0.02)
+    assert s.time.to("s").magnitude == pytest.approx(3.0, rel=0.12)
+    assert s.velocity.to("m/s").magnitude == pytest.approx(1.5e-7, rel=0.11)
 
 
 def test_units_are_converted_and_checked():

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -72,6 +73,26 @@ def test_regime_switch_and_saturation():
     assert hi.vp == pytest.approx(0.5 * PAPER_DEFAULTS.vp) == at_switch.vp
     assert at_switch.Qc == PAPER_DEFAULTS.Qc and hi.Qc == pytest.approx(0.1 * PAPER_DEFAULTS.Qc)
     assert treat(PAPER_DEFAULTS, "taxol", 1.0).eps == pytest.approx(PAPER_DEFAULTS.eps / 100)
+
+
+def test_the_low_dose_effect_acts_at_the_switch_dose_itself():
+    """Dose 0.5 belongs to the low regime (``dose <= REGIME_SWITCH``) and gets the low-dose
+    effect in full: taxol's sigma_mu shift of -0.03 E (Qmu - 0.03), not the high-dose eps."""
+    p = PAPER_DEFAULTS
+    at_switch = treat(p, "taxol", REGIME_SWITCH)
+    assert at_switch.Qmu == pytest.approx(p.Qmu - 0.03, abs=1e-15)
+    assert at_switch.eps == p.eps
+    above = treat(p, "taxol", np.nextafter(REGIME_SWITCH, 1.0))
+    assert above.Qmu == p.Qmu and above.eps == pytest.approx(p.eps, rel=1e-12)
+
+
+@pytest.mark.parametrize("dose,factor", [(0.625, 10 ** -0.5), (0.75, 0.1), (0.875, 10 ** -1.5),
+                                         (1.0, 0.01)])
+def test_a_decade_effect_is_geometric_in_the_dose(dose, factor):
+    """Taxol's high-dose E_tau x 10**(2 f), f = (dose - 0.5)/0.5: eps = eta/(E tau) falls by a
+    decade per quarter dose; a linear law with the same end points would give x 1/50.5 at 0.75."""
+    assert treat(PAPER_DEFAULTS, "taxol", dose).eps == pytest.approx(
+        PAPER_DEFAULTS.eps * factor, rel=1e-12)
 
 
 def test_documented_maximal_effects():
