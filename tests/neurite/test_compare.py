@@ -6,17 +6,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT
-from neurogel.results import State
-
-pytest.importorskip("neurogel.axoplasm.steady")
-
-from neurogel.neurite.compare import (  # noqa: E402
+from neurogel.neurite.compare import (
     compare_routes,
     comparison_points,
     threshold_comparison,
     to_dataset,
 )
+from neurogel.parameters import PAPER_DEFAULTS, PAPER_TEXT
+from neurogel.results import State
 
 
 @pytest.fixture(scope="module")

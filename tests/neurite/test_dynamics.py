@@ -52,7 +52,6 @@ def test_static_run_stalls_the_cone_at_a_length_close_to_the_metamodel():
 
 
 def test_motile_run_agrees_with_the_steady_full_route():
-    pytest.importorskip("neurogel.axoplasm.steady")
     from neurogel.neurite.whole import solve_neurite_full
 
     p = PAPER_DEFAULTS.replace(eps=1.0, Qmu=-0.02)

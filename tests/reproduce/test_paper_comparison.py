@@ -50,7 +50,8 @@ def test_closed_form_rows_agree(rows):
 
 
 def test_trends_expand_into_one_row_per_check(rows):
-    trends = pytest.importorskip("neurogel.neurite.trends")
+    from neurogel.neurite import trends
+
     trend_rows = {r.key for r in rows if r.key.startswith("trend: ")}
     keys = [c.key for c in trends.TRENDS] + ["towing"]
     assert trend_rows == {f"trend: {k} ({ref})" for k in keys for ref in trends.reference_points()}

@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
+from neurogel.axoplasm import steady  # noqa: E402
 from neurogel.parameters import Dimensionless
 from neurogel.sweep import Grid, Points, open_dataset, parse_axis, run_sweep
 from neurogel.sweep.boundaries import fit_exponent, inconsistent_cells, stalling_boundary
 
-steady = pytest.importorskip("neurogel.axoplasm.steady")
 BASE = Dimensionless(w=0.1, a=0.1, Qc=0.3, Qmu=0.0)
 
 

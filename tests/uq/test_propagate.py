@@ -216,7 +216,6 @@ def test_sweep_engine_gives_the_vectorised_model_point_for_point():
 
 
 def test_solver_failures_become_failed_points(monkeypatch):
-    pytest.importorskip("neurogel.axoplasm.steady")
     import neurogel.neurite.whole as wn
     from neurogel.results import Status
 

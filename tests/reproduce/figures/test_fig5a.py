@@ -3,12 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from neurogel.reproduce.figures import FIGURES, fig5a
 from neurogel.sweep import open_dataset
-
-pytest.importorskip("neurogel.axoplasm.steady")
 
 
 def test_fig5a_is_registered_and_quick_draws(tmp_path):
