@@ -27,13 +27,14 @@ import numpy as np
 import xarray as xr
 
 from .parameters import ParameterError
+from .results import STATE_CODES
 from .units import DISPLAY_UNITS
 
 if TYPE_CHECKING:
     from .physical import Scales
 
-__all__ = ["CONVENTIONS", "attribute_name", "conform", "split_mixed_units",
-           "unit_attributes", "write_dataset"]
+__all__ = ["CONVENTIONS", "attribute_name", "conform", "flag_attributes", "split_mixed_units",
+           "state_flags", "unit_attributes", "unit_spelling", "write_dataset"]
 
 #: The version of the CF conventions the files follow.
 CONVENTIONS = "CF-1.10"
@@ -48,18 +49,69 @@ def _unit(kind: str) -> str:
     return "1/h" if kind == RATE else DISPLAY_UNITS[kind]
 
 
+def flag_attributes(values: Any, meanings: Any) -> dict[str, Any]:
+    """CF attributes of a flag variable: ``flag_values`` an ``int8`` array (numbers, never a
+    string) and ``flag_meanings`` the blank-separated words, one per value.
+
+    Examples
+    --------
+    >>> out = flag_attributes([0, 1], ["false", "true"])
+    >>> out["flag_values"].tolist(), out["flag_meanings"], out["units"]
+    ([0, 1], 'false true', '1')
+    """
+    codes = np.asarray(list(values), dtype=np.int8)
+    words = [str(m) for m in meanings]
+    if codes.size != len(words) or any(not w or " " in w for w in words):
+        raise ValueError(f"one single-word meaning per flag value: {codes.tolist()} {words}")
+    return {"units": "1", "flag_values": codes, "flag_meanings": " ".join(words)}
+
+
+def state_flags() -> dict[str, Any]:
+    """CF flag attributes of a state variable stored as the codes of
+    :data:`neurogel.results.STATE_CODES` (collapse 0, static 1, motile 2, ...).
+
+    Examples
+    --------
+    >>> f = state_flags()
+    >>> f["flag_values"].tolist()[:3], f["flag_meanings"].split()[:3]
+    ([0, 1, 2], ['collapse', 'static', 'motile'])
+    """
+    ordered = sorted(STATE_CODES.items(), key=lambda kv: kv[1])
+    return flag_attributes([c for _, c in ordered], [s.value for s, _ in ordered])
+
+
+def unit_spelling(unit: str) -> str:
+    """The one UDUNITS spelling of ``unit`` in neurogel's files: a negative power written as
+    a quotient (``um h-1`` and ``um.h-1`` are ``um/h``, ``h-1`` is ``1/h``), the spelling of
+    :data:`neurogel.units.DISPLAY_UNITS`; any other unit is returned as it is.
+
+    Examples
+    --------
+    >>> unit_spelling("um h-1"), unit_spelling("h-1"), unit_spelling("Pa")
+    ('um/h', '1/h', 'Pa')
+    """
+    factors = unit.replace(".", " ").split()
+    if not factors or not any(f.endswith("-1") for f in factors):
+        return unit
+    up = [f for f in factors if not f.endswith("-1")]
+    down = [f[:-2] for f in factors if f.endswith("-1")]
+    return "/".join([" ".join(up) or "1", *down])
+
+
 def attribute_name(name: str, unit: str) -> str:
-    """The global attribute of ``name`` in ``unit`` (``"1"``: in the scales of Eq. (15)).
+    """The global attribute (or JSON key) of ``name`` in ``unit`` (``"1"``: in the scales
+    of Eq. (15)); products and powers are spelled with ``_`` and digits.
 
     Examples
     --------
     >>> attribute_name("velocity", "um/h"), attribute_name("length", "1")
     ('velocity_um_per_h', 'length_dimensionless')
-    >>> attribute_name("rate", "1/h")
-    'rate_per_h'
+    >>> attribute_name("rate", "1/h"), attribute_name("zeta_c", "Pa*s/m**2")
+    ('rate_per_h', 'zeta_c_Pa_s_per_m2')
     """
-    if unit == "1":
+    if unit in ("1", "dimensionless"):
         return f"{name}_dimensionless"
+    unit = unit.replace("**", "").replace("^", "").replace("*", "_")
     if unit.startswith("1/"):
         return f"{name}_per_{unit[2:]}"
     return f"{name}_{unit.replace('/', '_per_')}"
@@ -140,7 +192,8 @@ def split_mixed_units(ds: xr.Dataset) -> xr.Dataset:
 def conform(ds: xr.Dataset) -> xr.Dataset:
     """A copy of ``ds`` in CF form; an error names a numeric variable without ``units``.
 
-    A variable without ``long_name`` gets its name with spaces; text variables need no units.
+    A variable without ``long_name`` gets its name with spaces; text variables need no units;
+    units are spelled one way (:func:`unit_spelling`).
 
     Examples
     --------
@@ -154,13 +207,14 @@ def conform(ds: xr.Dataset) -> xr.Dataset:
         attrs = dict(out.variables[name].attrs)
         if out.variables[name].dtype == bool:
             out[name] = out.variables[name].astype("int8")
-            attrs.update(units="1", flag_values=np.array([0, 1], dtype="int8"),
-                         flag_meanings="false true")
+            attrs.update(flag_attributes([0, 1], ["false", "true"]))
         elif out.variables[name].dtype.kind == "U":  # variable-length strings (zarr v3 type)
             out[name] = out.variables[name].astype(object)
         var = out.variables[name]
         if var.dtype.kind in "iufc" and "units" not in attrs:
             raise ParameterError(f"variable {name!r} has no 'units' attribute")
+        if isinstance(attrs.get("units"), str):
+            attrs["units"] = unit_spelling(attrs["units"])
         attrs.setdefault("long_name", str(name).replace("_", " "))
         var.attrs = {k: _attribute(v) for k, v in attrs.items() if v is not None}
     out.attrs = {k: _attribute(v) for k, v in ds.attrs.items() if v is not None}

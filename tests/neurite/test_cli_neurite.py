@@ -172,7 +172,7 @@ def test_treat_dose_response_json_and_file(tmp_path):
     import xarray as xr
 
     with xr.open_dataset(out, engine="h5netcdf") as ds:
-        assert ds.velocity_um_per_h.attrs["units"] == "um h-1"
+        assert ds.velocity_um_per_h.attrs["units"] == "um/h"
         assert ds.attrs["route"] == "full" and ds.route.values.tolist() == ["full"]
     assert data["route"] == "full" and list(data["routes"]) == ["full"]
     again = runner.invoke(app, ["treat", "--drug", "taxol", "--dose-response", "--out",

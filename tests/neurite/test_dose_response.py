@@ -100,7 +100,7 @@ def test_metamodel_route_matches_the_closed_forms_and_units():
         assert float(row.velocity_um_per_h) == pytest.approx(st.velocity
                                                              * s.velocity.magnitude)
         assert float(row.length_um) == pytest.approx(st.length * s.length.magnitude)
-    assert ds.velocity_um_per_h.attrs["units"] == "um h-1"
+    assert ds.velocity_um_per_h.attrs["units"] == "um/h"
     assert ds.length_um.attrs["units"] == "um"
     assert all("long_name" in ds[k].attrs for k in ds.data_vars)
 

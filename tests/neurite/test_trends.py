@@ -118,9 +118,9 @@ def test_blebbistatin_holds_from_the_analytic_threshold_dose():
     dose_star = (1 - ((1 + f) * p.Q_gc - p.Qmu) / f / p.Qc) / 0.9
     check = next(c for c in TRENDS if c.key == "blebbistatin")
     r = run_trend(check, "paper defaults", p, "metamodel", n_doses=21)
-    first = float(r.holds_for.strip("[]").split(",")[0])
+    (first, last), = r.holds_for
     assert first - 0.05 < dose_star < first
-    assert r.holds_for.endswith("1]")
+    assert last == 1.0
     assert f"static -> motile at dose {dose_star:.4g}" in r.changes
 
 

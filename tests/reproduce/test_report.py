@@ -191,7 +191,7 @@ def test_claim_cells_are_coloured_by_their_verdict_never_by_route_agreement(monk
     from neurogel.reproduce import report
 
     def outcome(v):
-        return SimpleNamespace(verdict=v, holds_for="")
+        return SimpleNamespace(verdict=v, holds_for=None)
 
     claims = [SimpleNamespace(claim=f"claim {k}", reference="paper defaults", full=outcome(f),
                               metamodel=outcome(m), agree=f == m, paper_follows="neither")

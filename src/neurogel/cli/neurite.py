@@ -159,7 +159,9 @@ def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | N
                        "change_dose", "change_from", "change_to", "change_boundary")),
                        strict=True) if np.isfinite(d)] for m in routes}
     if out is not None:
-        write_output(out, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), option="--out",
+        from ..cf import write_dataset
+
+        write_output(out, lambda tmp: write_dataset(ds, tmp), option="--out",
                      overwrite=overwrite)
     if as_json:
         emit({"route": route, "regimen": regimen, "drugs": ds.attrs["drugs"],

@@ -58,7 +58,9 @@ def protocol(
         "final_velocity_um_per_h": float(ds.velocity.values[-1]) if ds.time.size else None,
         **result.end.to_dict()}
     if out is not None:
-        summary["out"] = str(write_output(out, lambda p: ds.to_netcdf(p, engine="h5netcdf"),
+        from ..cf import write_dataset
+
+        summary["out"] = str(write_output(out, lambda p: write_dataset(ds, p),
                                           option="--out", overwrite=overwrite))
     if plot is not None:
         from ..neurite.protocol_plot import plot_protocol

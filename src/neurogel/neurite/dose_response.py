@@ -36,11 +36,13 @@ import xarray as xr
 from scipy.optimize import brentq
 
 from ..analytic.neurite import NeuriteState
+from ..cf import state_flags
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import STATE_CODES, STATE_NAMES, State, provenance
+from ..results import STATE_CODES, State, provenance
 from ..routes import with_approximations
 from ..treatments import DRUGS, TREATED_GROUPS, Treatment, apply_treatments, drug_names
+from ..units import DISPLAY_UNITS
 from .whole import neurite_state, solve_neurite_full
 
 __all__ = ["COMBINATIONS", "DOSE_TOL", "ROUTES", "StateChange", "regimen_names",
@@ -240,16 +242,16 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
     md, mc = ("route", "dose"), ("route", "change")
     one = "1"
     data = {
-        "state": (md, code, {"long_name": "state of the neurite", "units": one,
-                             "flag_values": " ".join(str(STATE_CODES[State(n)])
-                                                     for n in STATE_NAMES),
-                             "flag_meanings": " ".join(STATE_NAMES)}),
+        "state": (md, code.astype(np.int8), {"long_name": "state of the neurite",
+                                             **state_flags()}),
         "state_name": (md, names.astype(str), {"long_name": "state of the neurite"}),
         "length": (md, length, {"long_name": "static length l (0 collapse, inf motile)",
                                 "units": one}),
-        "length_um": (md, length * L, {"long_name": "static length", "units": "um"}),
+        "length_um": (md, length * L, {"long_name": "static length",
+                                       "units": DISPLAY_UNITS["length"]}),
         "velocity": (md, vel, {"long_name": "tip velocity V (0 unless motile)", "units": one}),
-        "velocity_um_per_h": (md, vel * V, {"long_name": "tip velocity", "units": "um h-1"}),
+        "velocity_um_per_h": (md, vel * V, {"long_name": "tip velocity",
+                                             "units": DISPLAY_UNITS["velocity"]}),
         **{k: (md, v, {"long_name": f"stall load {k} (in units of the stress scale)",
                        "units": one}) for k, v in loads.items()},
         "message": (md, messages.astype(str), {"long_name": "solver message"}),
@@ -267,7 +269,8 @@ def dose_response(regimen: str, base: Dimensionless = PAPER_DEFAULTS,
         coords={"route": ("route", list(methods), {"long_name": "route to the neurite state"}),
                 "dose": ("dose", d, {"long_name": "dose (fraction of the full effect)",
                                      "units": one}),
-                "change": ("change", np.arange(n_change), {"long_name": "index of a change"})},
+                "change": ("change", np.arange(n_change), {"long_name": "index of a change",
+                                                           "units": "1"})},
         attrs=provenance(route=", ".join(methods), regimen=regimen, drugs=", ".join(drugs),
                          effects="; ".join(e.describe() for x in drugs
                                            for e in DRUGS[x].effects),

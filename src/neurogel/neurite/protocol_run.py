@@ -38,6 +38,7 @@ from numpy.typing import NDArray
 from ..axoplasm import AxoplasmProblem, SimulationResult, SolverOptions, simulate
 from ..axoplasm.problem import default_collapse_length
 from ..axoplasm.timestep import default_length
+from ..cf import state_flags
 from ..parameters import ParameterError
 from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, provenance
 from .dynamics import neurite_problem
@@ -391,10 +392,8 @@ class _Runner:
 
 def _dataset(protocol: Protocol, tr: _Trace, state: State, status: Status, message: str,
              t_h: float, options: SolverOptions, end: EndState) -> xr.Dataset:
-    flags = sorted(STATE_CODES.items(), key=lambda kv: kv[1])
     state_attrs = {"long_name": "state of the neurite (undecided: still changing)",
-                   "flag_values": np.array([v for _, v in flags], dtype=np.int8),
-                   "flag_meanings": " ".join(s.value for s, _ in flags)}
+                   **state_flags()}
     ev = protocol.events
     ds = xr.Dataset(
         {"length": ("time", np.asarray(tr.length_um), {"units": "um",
@@ -409,7 +408,7 @@ def _dataset(protocol: Protocol, tr: _Trace, state: State, status: Status, messa
                        {"units": "pN", "long_name": "tip force Q E pi d^2/4"}),
          "state": ("time", np.asarray(tr.state, dtype=np.int8), state_attrs),
          "segment": ("time", np.asarray(tr.segment, dtype=np.int32),
-                     {"long_name": "index of the constant-parameter segment"}),
+                     {"units": "1", "long_name": "index of the constant-parameter segment"}),
          "event_start": ("event", np.array([e.start for e in ev], dtype=float),
                          {"units": "h", "long_name": "start of the change"}),
          "event_end": ("event", np.array([e.end for e in ev], dtype=float),

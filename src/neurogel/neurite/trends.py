@@ -58,6 +58,7 @@ from .dose_response import state_changes
 from .whole import neurite_state
 
 __all__ = [
+    "intervals_text",
     "VERDICT_RULE",
     "DOSE_RANGES",
     "N_DOSES",
@@ -147,7 +148,9 @@ class TrendResult:
     """Outcome of one trend check at one reference point on one route.
 
     ``outcomes`` are the starting state and the state at the top dose of the range;
-    ``holds_for`` the doses where the claim holds, ``changes`` the located state changes.
+    ``holds_for`` the dose intervals ``(lo, hi)`` where the claim holds (``lo == hi`` for a
+    single dose; empty when it holds at none; ``None`` when no dose was tested), ``changes``
+    the located state changes.
     """
 
     key: str
@@ -158,7 +161,7 @@ class TrendResult:
     outcomes: tuple[Outcome, ...]
     verdict: str
     explanation: str
-    holds_for: str = ""
+    holds_for: tuple[tuple[float, float], ...] | None = None
     changes: str = ""
     method: str = DEFAULT_ROUTE
 
@@ -168,13 +171,16 @@ class TrendResult:
         return self.verdict == REPRODUCED
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready mapping."""
+        """JSON-ready mapping; ``holds_for_doses`` is a list of ``[lo, hi]`` number pairs
+        (``null`` when no dose was tested)."""
         return {
             "key": self.key, "claim": self.claim, "reference": self.reference,
             "route": self.method, "method": self.method, "tested": self.tested,
             "doses": list(self.doses),
             "verdict": self.verdict, "explanation": self.explanation,
-            "holds_for_doses": self.holds_for, "state_changes": self.changes,
+            "holds_for_doses": (None if self.holds_for is None
+                                else [[lo, hi] for lo, hi in self.holds_for]),
+            "state_changes": self.changes,
             "outcomes": [{"label": o.label, "state": o.state.state.value,
                           "length_um": o.length_um, "velocity_um_per_h": o.velocity_um_per_h}
                          for o in self.outcomes],
@@ -188,8 +194,9 @@ class TrendResult:
                  f"    reference: {self.reference} ({self.method}); tested: {self.tested}{span}"]
         lines += [f"    {o.label}: {o.summary()}" for o in self.outcomes]
         lines.append(f"    -> {self.explanation}")
-        if self.holds_for:
-            lines.append(f"    claim holds for {self.tested} doses: {self.holds_for}")
+        if self.holds_for is not None:
+            lines.append(f"    claim holds for {self.tested} doses: "
+                         f"{intervals_text(self.holds_for)}")
         if self.changes:
             lines.append(f"    state changes along the dose: {self.changes}")
         return "\n".join(lines)
@@ -321,7 +328,21 @@ def _tested(check: _Check, dose: float) -> list[Treatment]:
     return [Treatment(d, dose) for d in (drug, *check.co_treated)]
 
 
-def _intervals(doses: np.ndarray, ok: list[bool]) -> str:
+def intervals_text(spans: tuple[tuple[float, float], ...]) -> str:
+    """Text of dose intervals: ``[lo, hi]`` each, a single dose alone, ``none`` when empty.
+
+    Examples
+    --------
+    >>> intervals_text(((0.35, 1.0), (0.1, 0.1))), intervals_text(())
+    ('[0.35, 1], 0.1', 'none')
+    """
+    if not spans:
+        return "none"
+    return ", ".join(f"[{lo:.3g}, {hi:.3g}]" if hi > lo else f"{lo:.3g}" for lo, hi in spans)
+
+
+def _intervals(doses: np.ndarray, ok: list[bool]) -> tuple[tuple[float, float], ...]:
+    """The runs of consecutive doses where ``ok`` holds, as ``(first, last)`` doses."""
     spans: list[tuple[float, float]] = []
     start, prev = None, 0.0
     for d, flag in zip(doses, ok, strict=True):
@@ -333,9 +354,7 @@ def _intervals(doses: np.ndarray, ok: list[bool]) -> str:
         prev = d
     if start is not None:
         spans.append((start, prev))
-    if not spans:
-        return "none"
-    return ", ".join(f"[{lo:.3g}, {hi:.3g}]" if hi > lo else f"{lo:.3g}" for lo, hi in spans)
+    return tuple((float(lo), float(hi)) for lo, hi in spans)
 
 
 def _scan(check: _Check, base: Dimensionless, method: str, n_doses: int
@@ -350,8 +369,12 @@ def _scan(check: _Check, base: Dimensionless, method: str, n_doses: int
     return doses, states, "; ".join(c.describe() for c in found)
 
 
+#: Outcomes, verdict, explanation, dose intervals where the claim holds, located changes.
+_Evaluation = tuple[tuple[Outcome, ...], str, str, tuple[tuple[float, float], ...] | None, str]
+
+
 def _attenuated(check: _Check, ref: Dimensionless, base: Dimensionless, method: str,
-                n_doses: int) -> tuple[tuple[Outcome, ...], str, str, str, str]:
+                n_doses: int) -> _Evaluation:
     """The drop in velocity by the tested drug is smaller on the more adhesive substrate."""
     strong = scaled(ref, "zeta_c", SUBSTRATES[check.compare_substrate])
     doses, on_base, changes = _scan(check, base, method, n_doses)
@@ -363,7 +386,7 @@ def _attenuated(check: _Check, ref: Dimensionless, base: Dimensionless, method: 
             Outcome(f"{check.tested} on {check.compare_substrate}", on_strong[-1]))
     if not (b0.state is s0.state is State.MOTILE):
         return (outs, NOT_TESTABLE, "needs a motile neurite on both substrates before the "
-                f"drug: {b0.state.value} and {s0.state.value}", "", changes)
+                f"drug: {b0.state.value} and {s0.state.value}", None, changes)
     ok = []
     for sb, ss in zip(on_base, on_strong, strict=True):
         drop_b = 1 - (sb.velocity if sb.state is State.MOTILE else 0.0) / b0.velocity
@@ -378,7 +401,7 @@ def _attenuated(check: _Check, ref: Dimensionless, base: Dimensionless, method: 
 
 
 def _evaluate(check: _Check, ref: Dimensionless, method: str, n_doses: int
-              ) -> tuple[tuple[Outcome, ...], str, str, str, str]:
+              ) -> _Evaluation:
     """Outcomes, verdict, explanation, doses where the claim holds, located changes."""
     sub = f" on {check.substrate}" if check.substrate != "polylysine" else ""
     base = apply_treatments(scaled(ref, "zeta_c", SUBSTRATES[check.substrate]),
@@ -389,11 +412,11 @@ def _evaluate(check: _Check, ref: Dimensionless, method: str, n_doses: int
     pre = " + ".join(f"{k} (full effect)" for k in check.before) or "untreated"
     start = Outcome(pre + sub, before)
     if before.state is State.FAILED:
-        return (start,), FAILED, "the starting state could not be computed", "", ""
+        return (start,), FAILED, "the starting state could not be computed", None, ""
     if before.state not in _TESTABLE[check.kind]:
         need = " or ".join(sorted(s.value for s in _TESTABLE[check.kind]))
         return ((start,), NOT_TESTABLE,
-                f"starts {before.state.value}; the claim needs a {need} neurite", "", "")
+                f"starts {before.state.value}; the claim needs a {need} neurite", None, "")
     doses, states, changes = _scan(check, base, method, n_doses)
     ok = [_holds(check.kind, before, st) for st in states]
     top = Outcome(" + ".join([*check.before, check.tested, *check.co_treated])

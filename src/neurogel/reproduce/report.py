@@ -77,6 +77,13 @@ def find_errata(start: Path | None = None) -> Path | None:
     return candidate if candidate.is_file() else None
 
 
+def _holds_for(spans: tuple[tuple[float, float], ...] | None) -> str:
+    """The line under a verdict: the doses where the claim holds (none when none tested)."""
+    from ..neurite.trends import intervals_text
+
+    return "" if spans is None else "<br>holds for doses " + _esc(intervals_text(spans))
+
+
 def _esc(text: object) -> str:
     return html.escape(str(text))
 
@@ -236,7 +243,7 @@ def drug_section(drugs: Any) -> str:
     claim_rows = "".join(
         f"<tr><td>{_esc(c.claim)}</td><td>{_esc(c.reference)}</td>"
         f"<td class='{verdict(c.full.verdict).css}'>{_esc(c.full.verdict)}"
-        f"{'<br>holds for doses ' + _esc(c.full.holds_for) if c.full.holds_for else ''}</td>"
+        f"{_holds_for(c.full.holds_for)}</td>"
         f"<td class='{verdict(c.metamodel.verdict).css}'>{_esc(c.metamodel.verdict)}</td>"
         f"<td>{'yes' if c.agree else 'no'}</td>"
         f"<td>{_esc(c.paper_follows)}</td></tr>" for c in drugs.claims)

@@ -27,7 +27,7 @@ import xarray as xr
 
 from ..limits import CHUNK_POINTS
 from ..parameters import ParameterError
-from ..results import STATE_NAMES, provenance
+from ..results import provenance
 from ..routes import DEFAULT_ROUTE
 from ..sweep.engine import Progress
 from ..sweep.store import SweepStore, Variable
@@ -45,8 +45,8 @@ def _variables() -> dict[str, Variable]:
     out: dict[str, Variable] = {}
     for name, attrs in OUTPUTS.items():
         attrs = dict(attrs, role="output")
-        if name == "state":
-            attrs["flag_values"] = list(range(len(STATE_NAMES)))
+        if name == "state":  # zarr attributes are JSON: the flag codes as a list of numbers
+            attrs["flag_values"] = attrs["flag_values"].tolist()
             out[name] = ("i1", _NO_STATE, attrs)
         else:
             out[name] = ("f8", math.nan, attrs)
@@ -66,6 +66,7 @@ class WholeNeurite:
 
     Examples
     --------
+    >>> from neurogel.results import STATE_NAMES
     >>> space = ParameterSpace.table_i(["E"])
     >>> out = WholeNeurite("metamodel").evaluate(Sample.of(space, np.array([[300.0]])))
     >>> STATE_NAMES[int(out["state"][0])]

@@ -24,9 +24,10 @@ import math
 import numpy as np
 
 from ..analytic.neurite import NeuriteState
+from ..cf import state_flags
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters
-from ..results import STATE_CODES, STATE_NAMES, State, Status
+from ..results import STATE_CODES, State, Status
 from ..routes import DEFAULT_ROUTE, Route, get_route
 from .groups import dimensionless_columns
 from .space import ParameterSpace
@@ -36,8 +37,7 @@ __all__ = ["OUTPUTS", "evaluate_point", "evaluate_sample", "check_route"]
 
 #: Outputs of :func:`evaluate_point`, with units and meaning (dataset attributes).
 OUTPUTS: dict[str, dict[str, str]] = {
-    "state": {"units": "1", "long_name": "whole-neurite state code",
-              "flag_meanings": " ".join(STATE_NAMES)},
+    "state": {"long_name": "whole-neurite state code", **state_flags()},
     "velocity": {"units": "um/h", "long_name": "steady velocity of the neurite tip"},
     "length": {"units": "um", "long_name": "static length (NaN unless static)"},
     "Q_mu": {"units": "1", "long_name": "microtubule stall load sigma_mu/E"},
@@ -112,6 +112,7 @@ def evaluate_point(phys: PhysicalParameters, route: str = DEFAULT_ROUTE) -> dict
 
     Examples
     --------
+    >>> from neurogel.results import STATE_NAMES
     >>> out = evaluate_point(PhysicalParameters())   # Table I: a static neurite
     >>> STATE_NAMES[int(out["state"])], round(out["length"], 3)
     ('static', 0.407)
