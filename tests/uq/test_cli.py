@@ -25,10 +25,13 @@ def test_uq_reports_probabilities_and_writes_the_summary(tmp_path):
     data = _json(runner.invoke(app, ["uq", "--n", "200", "--seed", "3", "--vary", "chi_cbar",
                                      "--vary", "zeta_c=1e14Pa*s/m^2:1e15Pa*s/m^2:log-uniform",
                                      "--out", str(out), "--json"]))
-    prob = data["summary"]["data_vars"]["probability"]["data"]
-    assert sum(row[0] for row in prob) == pytest.approx(1.0)
+    prob = data["probabilities"]
+    assert sum(p["estimate"] for p in prob.values()) == pytest.approx(1.0)
     ds = xr.open_dataset(out, engine="h5netcdf")
-    assert ds.attrs["n_samples"] == 200
+    assert ds.attrs["n_samples"] == data["n"] == 200
+    for state, p in prob.items():   # the JSON's numbers are the file's
+        lo, hi = p["interval"]
+        assert [p["estimate"], lo, hi] == ds.probability.sel(state=state).values.tolist()
     table = runner.invoke(app, ["uq", "--n", "50", "--seed", "3"])
     assert table.exit_code == 0 and "P(motile)" in table.stdout
 
@@ -48,13 +51,13 @@ def test_uq_sensitivity_and_fit_default_to_the_full_model_and_name_their_route(t
         assert ds.attrs["route"] == "full"
     data = _json(runner.invoke(app, ["uq", "--n", "20", "--seed", "1", "--workers", "1",
                                      "--json"]))
-    assert data["route"] == data["summary"]["attrs"]["route"] == "full"
+    assert data["route"] == "full"
     assert "difference_from_full" not in data
     meta = _json(runner.invoke(app, ["uq", "--n", "20", "--seed", "1", "--workers", "1",
                                      "--route", "metamodel", "--json"]))
     assert meta["route"] == "metamodel" and meta["difference_from_full"] is None
     assert "not computed" in meta["difference_note"]
-    velocities = [d["summary"]["data_vars"]["velocity_mean"]["data"][0] for d in (data, meta)]
+    velocities = [d["velocity_um_per_h"]["mean"]["estimate"] for d in (data, meta)]
     assert abs(velocities[1] / velocities[0] - 1) > 0.1  # the two routes' answers differ
     text = runner.invoke(app, ["uq", "--n", "20", "--route", "metamodel"]).stdout
     assert "metamodel route" in text and "difference from the full model  not computed" in text
@@ -165,7 +168,7 @@ def test_uq_store_resumes_and_refuses_another_sample(tmp_path):
     args = ["uq", "--n", "40", "--seed", "2", "--store", store, "--workers", "1", "--json"]
     first = _json(runner.invoke(app, args))
     again = _json(runner.invoke(app, args))  # every block already stored: read back
-    assert again["summary"]["data_vars"] == first["summary"]["data_vars"]
+    assert again == first
     other = runner.invoke(app, [*args[:4], "3", *args[5:]])
     assert other.exit_code == 2 and "other parameters or settings" in other.output
 
@@ -187,3 +190,31 @@ def test_uq_outputs_are_cf(tmp_path):
     with xr.open_dataset(tmp_path / "fit.nc", engine="h5netcdf") as ds:
         assert ds["value_sigma_mu"].attrs["units"] == "Pa"
         assert ds["observed_0"].attrs["units"] == "um/h"
+
+
+def test_uq_json_is_numbers_with_the_units_in_the_keys():
+    """The documented layout (docs/howto/uncertainty.md): every value a number (or a list of
+    two numbers for an interval), the unit in the key, the Table I base in SI units."""
+    data = _json(runner.invoke(app, ["uq", "--n", "16", "--seed", "0", "--route", "metamodel",
+                                     "--vary", "L=10um:20um", "--vary", "E", "--json"]))
+    assert (data["route"], data["n"], data["seed"], data["sampler"]) == (
+        "metamodel", 16, 0, "random")
+    assert data["level"] == 0.95
+    assert data["space"]["L"] == {"low_m": pytest.approx(1e-5), "high_m": pytest.approx(2e-5),
+                                  "dist": "uniform"}
+    assert data["space"]["E"] == {"low_Pa": 200.0, "high_Pa": 400.0, "dist": "uniform"}
+    assert data["base"]["E_Pa"] == 300.0 and data["base"]["zeta_c_Pa_s_per_m2"] == 5e14
+    assert data["base"]["w_dimensionless"] == 0.1 and data["tie_zeta_mu"] is True
+    assert all(isinstance(v, float) for v in data["base"].values())
+    n_static = data["length_um"]["n"]
+    counts = round(data["probabilities"]["static"]["estimate"] * 16)
+    assert n_static == counts and isinstance(n_static, int)
+    for group in ("velocity_um_per_h", "length_um"):
+        assert sorted(data[group]["quantiles"]) == ["q05", "q25", "q50", "q75", "q95"]
+    for p in data["probabilities"].values():
+        lo, hi = p["interval"]
+        assert isinstance(p["estimate"], float) and 0 <= lo <= p["estimate"] <= hi <= 1
+    mean = data["length_um"]["mean"]
+    if n_static:
+        lo, hi = mean["interval"]
+        assert lo <= mean["estimate"] <= hi

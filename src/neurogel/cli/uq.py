@@ -142,7 +142,7 @@ def uq(
     as_json: JsonOpt = False,
 ) -> None:
     """Probability of each state and distributions of velocity (um/h) and length (um)."""
-    from ..uq.propagate import QUANTILES, propagate
+    from ..uq.propagate import QUANTILES, propagate, quantile_key
 
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n, space.dimension), f"--n {n}")
@@ -160,11 +160,11 @@ def uq(
         m = s[f"{name}_mean"].values
         table[f"mean {name} ({unit})"] = f"{m[0]:.4g} [{m[1]:.4g}, {m[2]:.4g}]"
         for q, row in zip(QUANTILES, s[f"{name}_quantile"].values, strict=True):
-            table[f"{name} q{int(round(q * 100)):02d} ({unit})"] = (
+            table[f"{name} {quantile_key(q)} ({unit})"] = (
                 f"{row[0]:.4g} [{row[1]:.4g}, {row[2]:.4g}]")
     if as_json:
-        emit({**_route_fields(route.value, True), "space": space.to_dict(), "n": n,
-              "seed": seed, "summary": s.to_dict(data="list")}, True)
+        emit({**_route_fields(route.value, True), **res.numbers(), "seed": seed,
+              "sampler": sampler.value, **space.numbers()}, True)
     else:
         emit(table, False, f"state of the neurite over {n} samples, {route.value} route "
                            f"({level:.0%} intervals)")

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -27,7 +28,7 @@ from .execute import evaluate
 from .space import ParameterSpace
 from .stats import Estimate, mean, proportion, quantile
 
-__all__ = ["QUANTILES", "Propagation", "propagate", "summarise"]
+__all__ = ["QUANTILES", "Propagation", "propagate", "quantile_key", "summarise"]
 
 #: Quantiles reported for velocities and lengths.
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
@@ -46,6 +47,43 @@ class Propagation:
         s = self.summary["probability"].sel(state=state)
         return Estimate(float(s.sel(bound="estimate")), float(s.sel(bound="low")),
                         float(s.sel(bound="high")), int(self.summary.attrs["n_samples"]))
+
+    def numbers(self) -> dict[str, Any]:
+        """The summary as numbers, units named in the keys (the ``--json`` layout of ``uq``).
+
+        ``n`` and ``level``; ``probabilities`` of each state; ``velocity_um_per_h`` (motile
+        samples) and ``length_um`` (static samples), each with its count ``n``, ``mean`` and
+        ``quantiles`` keyed ``q05``, ``q25``, ...  Every estimate reads
+        ``{"estimate": x, "interval": [low, high]}`` at confidence ``level`` (``null`` where
+        no sample has that state).
+
+        Examples
+        --------
+        >>> out = propagate(ParameterSpace.table_i(["E"]), 8, route="metamodel").numbers()
+        >>> sorted(out), out["probabilities"]["static"]["estimate"]
+        (['length_um', 'level', 'n', 'probabilities', 'velocity_um_per_h'], 1.0)
+        """
+        s = self.summary
+
+        def estimate(row: Any) -> dict[str, Any]:
+            value, low, high = (float(x) for x in np.asarray(row))
+            return {"estimate": value, "interval": [low, high]}
+
+        def distribution(name: str, count: str) -> dict[str, Any]:
+            return {"n": int(s[count]), "mean": estimate(s[f"{name}_mean"].values),
+                    "quantiles": {quantile_key(q): estimate(row) for q, row in
+                                  zip(QUANTILES, s[f"{name}_quantile"].values, strict=True)}}
+
+        return {"n": int(s.attrs["n_samples"]), "level": float(s.attrs["level"]),
+                "probabilities": {state: estimate(s["probability"].sel(state=state).values)
+                                  for state in STATE_NAMES},
+                "velocity_um_per_h": distribution("velocity", "n_motile"),
+                "length_um": distribution("length", "n_static")}
+
+
+def quantile_key(q: float) -> str:
+    """``q05`` for the 5 % quantile."""
+    return f"q{int(round(q * 100)):02d}"
 
 
 def _triple(e: Estimate) -> list[float]:

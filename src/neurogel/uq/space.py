@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from scipy.stats import qmc
 
+from ..cf import attribute_name
 from ..parameters import ParameterError
 from ..physical import TABLE_I, PhysicalParameters, to_si
 
@@ -110,6 +111,18 @@ class Range:
             lo, hi = math.log(self.low), math.log(self.high)
             return (np.log(x) - lo) / (hi - lo)
         return (x - self.low) / (self.high - self.low)
+
+    def numbers(self) -> dict[str, Any]:
+        """The range as numbers with the SI unit of Table I in the keys
+        (:func:`neurogel.cf.attribute_name`).
+
+        Examples
+        --------
+        >>> Range("E", "200 Pa", "400 Pa").numbers()
+        {'low_Pa': 200.0, 'high_Pa': 400.0, 'dist': 'uniform'}
+        """
+        return {attribute_name("low", self.unit): self.low,
+                attribute_name("high", self.unit): self.high, "dist": self.distribution}
 
     def spec(self) -> str:
         """The text form ``name=low unit:high unit:distribution`` read by :func:`parse_range`."""
@@ -252,6 +265,22 @@ class ParameterSpace:
             "base": self.base.to_dict(),
             "tie_zeta_mu": self.tie_zeta_mu,
         }
+
+    def numbers(self) -> dict[str, Any]:
+        """The space as numbers, units named in the keys: ``space`` (each varying parameter's
+        :meth:`Range.numbers`), ``base`` (every parameter of the base in its SI unit of
+        Table I, e.g. ``E_Pa``, ``L_m``, ``w_dimensionless``) and ``tie_zeta_mu``.
+
+        Examples
+        --------
+        >>> out = ParameterSpace.table_i(["E"]).numbers()
+        >>> out["space"]["E"], out["base"]["L_m"]
+        ({'low_Pa': 200.0, 'high_Pa': 400.0, 'dist': 'uniform'}, 1.5e-05)
+        """
+        return {"space": {r.name: r.numbers() for r in self.ranges},
+                "base": {attribute_name(k, TABLE_I[k].unit): v
+                         for k, v in self.base.si().items()},
+                "tie_zeta_mu": self.tie_zeta_mu}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ParameterSpace:
