@@ -5,7 +5,8 @@ ended before its state was settled) and failed (a numerical failure) have one co
 chosen to stay distinct for the common colour-vision deficiencies and to leave black contours
 and labels readable on top, and a darker tone of the same hue for lines on white.
 Matplotlib helpers import matplotlib only when called, so the explorer (Bokeh) can use the
-palette without it.
+palette without it.  A command's ``--plot PATH`` is checked before its work by
+:func:`check_figure` and written by :func:`save_figure` (PNG or PDF, by the suffix).
 
 Examples
 --------
@@ -18,13 +19,17 @@ True
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from .results import State
 
 __all__ = ["STATE_COLOURS", "STATE_LINE_COLOURS", "STATE_ORDER", "GROUP_LABELS", "colour_of",
            "state_cmap", "state_patches", "legend_below", "cell_edges", "group_label",
-           "visible_texts", "overlapping_texts"]
+           "visible_texts", "overlapping_texts", "FIGURE_FORMATS", "check_figure", "save_figure"]
+
+#: Suffixes of the figures a command's ``--plot`` writes.
+FIGURE_FORMATS: tuple[str, ...] = (".png", ".pdf")
 
 #: Colour of each state, by its name (:class:`neurogel.results.State` values).
 STATE_COLOURS: dict[str, str] = {
@@ -166,3 +171,27 @@ def overlapping_texts(fig: Any, pad: float = 0.0) -> list[tuple[str, str]]:
             if boxes[i].width > 0 and boxes[j].width > 0 and boxes[i].overlaps(boxes[j]):
                 out.append((texts[i].get_text(), texts[j].get_text()))
     return out
+
+
+def check_figure(path: Path | None, *, option: str = "--plot", overwrite: bool = False
+                 ) -> Path | None:
+    """Check a figure's path before any work: a PNG or PDF suffix, then
+    :func:`neurogel.outputs.check_output`; ``None`` (no figure asked for) passes."""
+    from .outputs import OutputError, check_output
+
+    if path is None:
+        return None
+    if path.suffix.lower() not in FIGURE_FORMATS:
+        raise OutputError(f"{option} {str(path)!r} must end in "
+                          f"{' or '.join(FIGURE_FORMATS)}, got {path.suffix!r}")
+    return check_output(path, option=option, overwrite=overwrite)
+
+
+def save_figure(fig: Any, path: Path, *, option: str = "--plot", overwrite: bool = False
+                ) -> Path:
+    """Write ``fig`` to ``path`` (format by the suffix) through
+    :func:`neurogel.outputs.write_output`; returns the path."""
+    from .outputs import write_output
+
+    return write_output(path, lambda tmp: fig.savefig(tmp, dpi=120), option=option,
+                        overwrite=overwrite)

@@ -13,6 +13,7 @@ import typer
 from ..analytic.neurite import NeuriteState
 from ..outputs import check_output, write_output
 from ..physical import TABLE_I, PhysicalParameters
+from ..plotting import check_figure, save_figure
 from ..results import State
 from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, difference_from_full, route_names
 from ..treatments import DRUGS
@@ -43,6 +44,9 @@ TowRoute = StrEnum("TowRoute", {name: name for name in route_names("point")})
 
 Drug = StrEnum("Drug", {name: name for name in DRUGS})  # type: ignore[misc]
 
+PlotOpt = Annotated[Path | None, typer.Option(
+    "--plot", help="Draw the result (PNG or PDF, by the suffix).")]
+
 RouteOpt = Annotated[Route, typer.Option(
     "--route", help=f"Route to the neurite state: {DEFAULT_ROUTE} (steady states of the full "
     "model, the default), metamodel (the closed forms, an approximation: its relative "
@@ -70,6 +74,9 @@ def treat(
     n_doses: Annotated[int, typer.Option("--n-doses", help="Doses of the scan.")] = 41,
     out: Annotated[Path | None, typer.Option(
         "--out", help="Write the dose-response Dataset (.nc file).")] = None,
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", help="With --dose-response: draw the state bands and the length and "
+        "velocity along the dose (PNG or PDF).")] = None,
     overwrite: OverwriteOpt = False,
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
@@ -84,10 +91,13 @@ def treat(
     if dose_response:
         if dose:
             raise ValueError("--dose-response scans the dose itself: give no --dose")
-        _dose_response(" + ".join(drug), p, route.value, n_doses, out, overwrite, as_json)
+        _dose_response(" + ".join(drug), p, route.value, n_doses, out, plot, overwrite,
+                       as_json)
         return
-    if out is not None:
-        raise ValueError("--out writes the dose-response: use it with --dose-response")
+    for given, option in ((out, "--out"), (plot, "--plot")):
+        if given is not None:
+            raise ValueError(f"{option} draws or writes the dose-response: use it with "
+                             "--dose-response")
     dose = dose or []
     if len(drug) != len(dose):
         raise ValueError(f"give one --dose per --drug: got {len(drug)} drug(s) and "
@@ -135,7 +145,7 @@ def _answer(p: Any, route: str, ph: PhysicalParameters) -> dict[str, Any]:
 
 
 def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | None,
-                   overwrite: bool, as_json: bool) -> None:
+                   plot: Path | None, overwrite: bool, as_json: bool) -> None:
     """Print (and optionally write) the dose-response of ``regimen`` from ``p`` by ``route``,
     and by the full model beside an approximation with the relative difference of each
     dose (:func:`neurogel.routes.difference_from_full`)."""
@@ -150,6 +160,7 @@ def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | N
         if out.suffix != ".nc":
             raise ValueError(f"--out must end in .nc, got {str(out)!r}")
         check_output(out, option="--out", overwrite=overwrite)
+    check_figure(plot, overwrite=overwrite)
     methods = (route, DEFAULT_ROUTE) if route in APPROXIMATIONS else (route,)
     ds = dose_response(regimen, p, np.linspace(0.0, 1.0, n_doses), methods=methods)
     routes = [str(m) for m in ds.route.values]
@@ -163,6 +174,10 @@ def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | N
 
         write_output(out, lambda tmp: write_dataset(ds, tmp), option="--out",
                      overwrite=overwrite)
+    if plot is not None:
+        from ..neurite.dose_response_plot import plot_dose_response
+
+        save_figure(plot_dose_response(ds), plot, overwrite=overwrite)
     if as_json:
         emit({"route": route, "regimen": regimen, "drugs": ds.attrs["drugs"],
               "effects": ds.attrs["effects"], "doses": ds.dose.values.tolist(),
@@ -170,6 +185,7 @@ def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | N
                   "state_name", "length_um", "velocity_um_per_h", "Q_s", "Q_gc", "Q_mu")}
                   for m in routes},
               "state_changes": changes, "out": str(out) if out else None,
+              "plot": str(plot) if plot else None,
               **({"difference_from_full": [d.to_dict() for d in differences]}
                  if differences else {})}, True)
         finish_all(ds.state_name.sel(route=route).values)
@@ -200,8 +216,9 @@ def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | N
         text = "; ".join(f"{c['from']} -> {c['to']} at dose {c['dose']:.4g}"
                          for c in changes[m]) or "none"
         typer.echo(f"state changes ({m}): {text}")
-    if out is not None:
-        typer.echo(f"written: {out}")
+    for written in (out, plot):
+        if written is not None:
+            typer.echo(f"written: {written}")
     finish_all(ds.state_name.sel(route=route).values)
 
 
@@ -225,12 +242,29 @@ def _fmt(v: Any) -> str:
     return format_value(v)
 
 
+def _loads(text: str, scales: Any) -> list[float]:
+    """Dimensionless tip loads of one ``--force``: a force (``10pN``) or a ramp
+    ``START:STOP:N`` of ``N >= 2`` evenly spaced forces, each end read as one force
+    (:meth:`neurogel.physical.Scales.load_from_force`)."""
+    import numpy as np
+
+    if ":" not in text:
+        return [scales.load_from_force(text)]
+    parts = text.split(":")
+    if len(parts) != 3 or not parts[2].strip().isdigit() or int(parts[2]) < 2:
+        raise ValueError(f"--force {text!r}: a ramp reads START:STOP:N with N >= 2 forces, "
+                         "e.g. 0pN:30pN:7")
+    lo, hi = (scales.load_from_force(p.strip()) for p in parts[:2])
+    return np.linspace(lo, hi, int(parts[2])).tolist()
+
+
 @app.command()
 @guarded
 def tow(
     force: Annotated[list[str] | None, typer.Option(
-        "--force", help="Tip force with its unit, e.g. 10pN (repeatable; default: three forces "
-        "around the thresholds).")] = None,
+        "--force", help="Tip force with its unit, e.g. 10pN, or a ramp START:STOP:N of N "
+        "evenly spaced forces, e.g. 0pN:30pN:7 (repeatable; default: three forces around the "
+        "thresholds).")] = None,
     diameter: Annotated[str, typer.Option(
         "--diameter", help="Neurite diameter with its unit.")] = "1um",
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
@@ -239,6 +273,7 @@ def tow(
         "--route", help=f"Axoplasm model: {DEFAULT_ROUTE} (the full model, the default), or "
         "the approximations metamodel and eps0 (closed form of eps -> 0), printed with their "
         "relative difference from the full model.")] = TowRoute[DEFAULT_ROUTE],
+    plot: PlotOpt = None, overwrite: OverwriteOpt = False,
     as_json: JsonOpt = False,
 ) -> None:
     """Towing: length (um) or growth velocity (um/h) of the axoplasm pulled by a tip force,
@@ -246,13 +281,14 @@ def tow(
     from ..neurite.towing import thresholds
     from ..neurite.towing import tow as tow_one
 
+    check_figure(plot, overwrite=overwrite)
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
     ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=diameter)
     thr = thresholds(p, route.value, ph)
     thr_difference = difference_from_full(route.value, thr,
                                           lambda name: thresholds(p, name, ph))
     s = ph.scales
-    forces = ([s.value("force", s.load_from_force(f)) for f in force] if force else
+    forces = ([s.value("force", q) for f in force for q in _loads(f, s)] if force else
               thr.sample_forces())
     rs, lines = [], []
     for F in forces:
@@ -265,6 +301,10 @@ def tow(
            "F_s_pN": thr.F_s_pN, "Q_mu": thr.Q_mu, "Q_s": thr.Q_s,
            **(thr_difference.to_dict() if thr_difference is not None else {}),
            "responses": rs}
+    if plot is not None:
+        from ..neurite.towing_plot import plot_towing
+
+        out["plot"] = str(save_figure(plot_towing(out), plot, overwrite=overwrite))
     if as_json:
         emit(out, True)
     else:

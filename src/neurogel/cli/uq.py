@@ -13,6 +13,7 @@ from ..limits import check_memory, sample_bytes
 from ..outputs import check_output, write_output
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
+from ..plotting import check_figure, save_figure
 from ..results import STATE_NAMES
 from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, route_names
 from .app import app
@@ -68,6 +69,8 @@ SchedulerOpt = Annotated[str | None, typer.Option(
     "--scheduler", help="Dask scheduler address, or 'local' for a LocalCluster of --workers.",
     rich_help_panel=_R)]
 OutOpt = Annotated[Path | None, typer.Option("--out", help="Write the result (.nc or .zarr).")]
+PlotOpt = Annotated[Path | None, typer.Option(
+    "--plot", help="Draw the result (PNG or PDF, by the suffix).")]
 
 
 def _base(params: Path | None, fix: list[str] | None) -> PhysicalParameters:
@@ -138,8 +141,8 @@ def uq(
     Sampler.random,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route[DEFAULT_ROUTE], store: StoreOpt = None, workers: WorkersOpt = None,
-    scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
-    as_json: JsonOpt = False,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, plot: PlotOpt = None,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Probability of each state and distributions of velocity (um/h) and length (um)."""
     from ..uq.propagate import QUANTILES, propagate, quantile_key
@@ -147,10 +150,15 @@ def uq(
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n, space.dimension), f"--n {n}")
     _check(overwrite, out=out)
+    check_figure(plot, overwrite=overwrite)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
                     store=store, workers=workers, scheduler=scheduler, level=level)
     s = res.summary
     _write(s, out, overwrite)
+    if plot is not None:
+        from ..uq.plots import plot_propagation
+
+        save_figure(plot_propagation(res), plot, overwrite=overwrite)
     table: dict[str, Any] = {**_route_fields(route.value, False), "samples": n, "seed": seed,
                              "parameters": " ".join(space.names)}
     for state in STATE_NAMES:
@@ -164,7 +172,8 @@ def uq(
                 f"{row[0]:.4g} [{row[1]:.4g}, {row[2]:.4g}]")
     if as_json:
         emit({**_route_fields(route.value, True), **res.numbers(), "seed": seed,
-              "sampler": sampler.value, **space.numbers()}, True)
+              "sampler": sampler.value, **space.numbers(),
+              "out": str(out) if out else None, "plot": str(plot) if plot else None}, True)
     else:
         emit(table, False, f"state of the neurite over {n} samples, {route.value} route "
                            f"({level:.0%} intervals)")
@@ -183,8 +192,8 @@ def sensitivity(
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route[DEFAULT_ROUTE], store: StoreOpt = None, workers: WorkersOpt = None,
-    scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
-    as_json: JsonOpt = False,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, plot: PlotOpt = None,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Sobol' indices (first order S1, total ST, with intervals) of the chosen outputs."""
     from ..uq.sensitivity import DEFAULT_OUTPUTS, ranking, sobol_indices
@@ -192,10 +201,15 @@ def sensitivity(
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n * (space.dimension + 2), space.dimension), f"--n {n}")
     _check(overwrite, out=out)
+    check_figure(plot, overwrite=overwrite)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
                        route=route.value, level=level, store=store, workers=workers,
                        scheduler=scheduler)
     _write(ds, out, overwrite)
+    if plot is not None:
+        from ..uq.plots import plot_sobol
+
+        save_figure(plot_sobol(ds), plot, overwrite=overwrite)
     if as_json:
         emit({**_route_fields(route.value, True), **ds.to_dict(data="list")}, True)
         return

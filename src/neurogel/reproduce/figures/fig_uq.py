@@ -16,12 +16,12 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ...plotting import STATE_COLOURS, STATE_LINE_COLOURS, legend_below
-from ...results import STATE_NAMES
 from ...routes import DEFAULT_ROUTE, get_route
 from ...uq.calibrate import CalibrationProblem, fit
 from ...uq.forward import predict
 from ...uq.model import check_route
 from ...uq.observations import Observations
+from ...uq.plots import draw_distributions, draw_sobol
 from ...uq.propagate import Propagation, propagate, summarise
 from ...uq.sensitivity import sobol_indices
 from ...uq.space import ParameterSpace
@@ -62,44 +62,6 @@ def _probabilities(ax: Axes, space: ParameterSpace, sizes: list[int], route: str
     return samples
 
 
-def _histograms(ax_v: Axes, ax_l: Axes, samples: xr.Dataset) -> None:
-    state = samples["state"].values
-    v = samples["velocity"].values[state == STATE_NAMES.index("motile")]
-    length = samples["length"].values[state == STATE_NAMES.index("static")]
-    ax_v.hist(v, bins=40, facecolor=STATE_COLOURS["motile"],
-              edgecolor=STATE_LINE_COLOURS["motile"], lw=0.4, label=f"motile ({v.size})")
-    ax_v.axvline(np.median(v), color="k", ls="--", lw=1, label=f"median {np.median(v):.2g}")
-    ax_v.set_xlabel("velocity (um/h)")
-    ax_v.set_title("(b) motile neurites")
-    ax_v.legend(frameon=False, fontsize=8)
-    ax_l.hist(length, bins=40, facecolor=STATE_COLOURS["static"],
-              edgecolor=STATE_LINE_COLOURS["static"], lw=0.4, label=f"static ({length.size})")
-    ax_l.axvline(np.median(length), color="k", ls="--", lw=1,
-                 label=f"median {np.median(length):.2g}")
-    ax_l.set_xlabel("static length (um)")
-    ax_l.set_title("(c) static neurites")
-    ax_l.legend(frameon=False, fontsize=8)
-    for ax in (ax_v, ax_l):
-        ax.set_ylabel("count")
-
-
-def _sobol(ax: Axes, ds: xr.Dataset, index: str, title: str) -> None:
-    params = list(ds.parameter.values)
-    outputs = list(ds.output.values)
-    width = 0.8 / len(outputs)
-    x = np.arange(len(params))
-    labels = {"velocity": "velocity", "margin_s": "Q_gc - Q_s", "margin_mu": "Q_gc - Q_mu"}
-    for i, o in enumerate(outputs):
-        row = ds.sel(output=o)
-        ax.bar(x + (i - (len(outputs) - 1) / 2) * width, row[index].values, width,
-               yerr=row[f"{index}_conf"].values, capsize=2, label=labels.get(o, o))
-    ax.set_xticks(x, params, fontsize=8)
-    ax.set_ylim(-0.05, 1.05)
-    ax.set_ylabel(f"{index} [1]")
-    ax.set_title(title)
-    ax.legend(frameon=False, fontsize=8)
-
-
 def _calibration(ax: Axes, quick: bool, route: str) -> None:
     space = ParameterSpace.from_specs(["sigma_mu=-90Pa:30Pa"])
     target = Observations.from_rows([("neurite_velocity", None, 10.0, 1.0)])
@@ -130,11 +92,12 @@ def make(quick: bool = False) -> Figure:
     fig = Figure(figsize=(14, 9.5))
     axes = fig.subplots(2, 3)
     samples = _probabilities(axes[0, 0], space, sizes, route)
-    _histograms(axes[0, 1], axes[0, 2], samples)
+    draw_distributions(axes[0, 1], axes[0, 2], samples,
+                       ("(b) motile neurites", "(c) static neurites"))
     ds = sobol_indices(space, 64 if quick else 1024, seed=1, route=route,
                        workers=sweep_workers())
-    _sobol(axes[1, 0], ds, "ST", "(d) total Sobol' indices")
-    _sobol(axes[1, 1], ds, "S1", "(e) first-order Sobol' indices")
+    draw_sobol(axes[1, 0], ds, "ST", "(d) total Sobol' indices")
+    draw_sobol(axes[1, 1], ds, "S1", "(e) first-order Sobol' indices")
     _calibration(axes[1, 2], quick, route)
     fig.suptitle(f"Uncertainty over the Table I ranges, route {route} "
                  f"({get_route(route).description})", fontsize=11)
