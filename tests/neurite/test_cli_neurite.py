@@ -219,3 +219,38 @@ def test_compare_routes_prints_the_deciding_difference_and_no_nan():
     assert data["route"] == "metamodel, full"
     point = data["points"]["eps=0.001 Qmu=0.03"]
     assert point["relative_difference_metamodel_from_full"] == pytest.approx(rel, rel=1e-12)
+
+
+def test_trends_json_gives_dose_intervals_as_number_pairs():
+    """``holds_for_doses``: a list of ``[lo, hi]`` numbers (the doses scanned where the claim
+    holds), ``null`` where no dose was tested; the text keeps ``[lo, hi]``."""
+    out = run_json("trends", "--route", "metamodel", "--n-doses", "5")
+    by_key = {r["key"]: r for r in out["results"] if r["reference"] == "paper defaults"}
+    bleb = by_key["blebbistatin"]["holds_for_doses"]
+    assert bleb == [[0.5, 1.0]]   # 5 doses 0, .25, .5, .75, 1: motile from 0.5 (Qc* ~ 0.44)
+    for r in out["results"]:
+        spans = r["holds_for_doses"]
+        assert spans is None or all(
+            isinstance(lo, float) and isinstance(hi, float) and lo <= hi for lo, hi in spans)
+        if spans:
+            lo, hi = r["doses"]
+            assert all(lo <= a <= b <= hi for a, b in spans)
+    assert by_key["towing"]["holds_for_doses"] is None
+    text = runner.invoke(app, ["trends", "--route", "metamodel", "--n-doses", "5", "--only",
+                               "blebbistatin"]).output
+    assert "claim holds for blebbistatin doses: [0.5, 1]" in text
+
+
+def test_tow_takes_a_ramp_of_forces_beside_single_forces():
+    out = run_json("tow", "--force", "0pN:30pN:7", "--force", "12pN", "--route", "metamodel")
+    assert [r["force_pN"] for r in out["responses"]] == pytest.approx(
+        [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 12.0])
+    t = thresholds(PAPER_DEFAULTS, "metamodel")
+    expected = ["collapse" if f < t.F_mu_pN else "static" if f < t.F_s_pN else "motile"
+                for f in (0, 5, 10, 15, 20, 25, 30, 12)]
+    assert [r["state"] for r in out["responses"]] == expected
+    for bad in ("0pN:30pN:1", "0pN:30pN", "0pN:30pN:x", "0pN:30pN:3:4"):
+        result = runner.invoke(app, ["tow", "--force", bad])
+        assert result.exit_code == 2 and "START:STOP:N" in result.output, bad
+    bare = runner.invoke(app, ["tow", "--force", "0:30pN:3"])
+    assert bare.exit_code == 2 and "force needs a unit" in bare.output
