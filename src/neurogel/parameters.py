@@ -36,12 +36,17 @@ from typing import Any
 
 from .table_i import dimensionless_groups, table_i_typical
 
-__all__ = ["Dimensionless", "PAPER_DEFAULTS", "PAPER_TEXT", "ParameterError", "check_finite",
-           "check_names", "positive_by_range"]
+__all__ = ["Dimensionless", "PAPER_DEFAULTS", "PAPER_TEXT", "ParameterError",
+           "PlausibilityWarning", "check_finite", "check_names", "positive_by_range"]
 
 
 class ParameterError(ValueError):
     """Invalid parameter value, name or unit; the message names the parameter and its range."""
+
+
+class PlausibilityWarning(UserWarning):
+    """A physical value that makes sense but lies outside the plausible range of Table I's
+    sources (:data:`neurogel.table_i.PLAUSIBLE`); the command line prints it in one line."""
 
 
 def check_finite(name: str, value: Any) -> float:

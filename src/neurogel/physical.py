@@ -21,8 +21,17 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .parameters import Dimensionless, ParameterError, _read_mapping, _write_mapping, check_names
+from .parameters import (
+    Dimensionless,
+    ParameterError,
+    PlausibilityWarning,
+    _read_mapping,
+    _write_mapping,
+    check_names,
+)
 from .table_i import (
+    PLAUSIBLE,
+    SENSIBLE,
     TABLE_I,
     TableEntry,
     dimensionless_groups,
@@ -36,7 +45,7 @@ if TYPE_CHECKING:
 
 __all__ = [  # noqa: F822  (PAPER_PHYSICAL is built on first use by __getattr__)
     "PhysicalParameters", "Scales", "TABLE_I", "TableEntry", "PAPER_PHYSICAL", "to_si",
-    "si_from_dimensionless",
+    "si_from_dimensionless", "check_range",
 ]
 
 
@@ -71,22 +80,52 @@ def _is_number(text: str) -> bool:
     return True
 
 
+def check_range(name: str, value: float, what: str | None = None) -> float:
+    """Refuse ``value`` of parameter ``name`` outside :data:`~neurogel.table_i.SENSIBLE`,
+    warn (:class:`~neurogel.parameters.PlausibilityWarning`) outside
+    :data:`~neurogel.table_i.PLAUSIBLE`; ``value`` in the units of :data:`TABLE_I` (a tip
+    ``force`` in pN), ``what`` the option or key that gave it.
+
+    Examples
+    --------
+    >>> check_range("L", 2e-5)
+    2e-05
+    >>> try:
+    ...     check_range("E", 1e-300, "[physical] E")
+    ... except ParameterError as exc:
+    ...     print(exc)
+    [physical] E given 1e-300 Pa, outside the range of physical sense [0.0002, 4e+08] Pa
+    """
+    unit = "pN" if name == "force" else TABLE_I[name].unit
+    what = what or f"parameter {name!r}"
+    low, high = SENSIBLE[name]
+    if not low <= value <= high:
+        raise ParameterError(f"{what} given {value:g} {unit}, outside the range of physical "
+                             f"sense [{low:g}, {high:g}] {unit}")
+    low, high = PLAUSIBLE[name]
+    if not low <= value <= high:
+        import warnings
+
+        warnings.warn(f"{what} = {value:g} {unit} lies outside the plausible range "
+                      f"[{low:g}, {high:g}] {unit}; "
+                      "used as given", PlausibilityWarning, stacklevel=3)
+    return value
+
+
 def _as_quantity(name: str, value: Any) -> pint.Quantity:
     import pint
 
-    from .units import Quantity
+    from .units import Quantity, parse_quantity
 
     entry = TABLE_I[name]
     unit = entry.unit
+    text = isinstance(value, str)
     if value is _TYPICAL:
         value = Quantity(entry.typical, unit)
     if isinstance(value, str) and _is_number(value):
         value = float(value)  # "15" is a bare number, whatever its quotes
     if isinstance(value, str):
-        try:
-            value = Quantity(value)
-        except (pint.errors.PintError, ValueError, TypeError, AttributeError) as exc:
-            raise ParameterError(f"parameter {name!r}: cannot read {value!r} ({exc})") from None
+        value = parse_quantity(value, f"parameter {name!r}")
     if isinstance(value, pint.Quantity):
         try:
             q = value.to(unit)
@@ -118,6 +157,8 @@ def _as_quantity(name: str, value: Any) -> pint.Quantity:
     if name == "w" and not 0.0 < m < 1.0:
         raise ParameterError(
             f"parameter 'w' given an invalid value: {m!r}; allowed range is (0, 1)")
+    if text:
+        check_range(name, m)
     return q
 
 
@@ -383,27 +424,30 @@ class Scales:
         """Dimensionless load of a tip force given as a number of pN (``F / (E pi d^2/4)``)."""
         return float(force_pN) / from_si("force", self.si("force"))
 
-    def load_from_force(self, force: Any) -> float:
-        """Dimensionless load of a tip force: a quantity or a string such as ``"10 pN"``."""
+    def load_from_force(self, force: Any, what: str = "force") -> float:
+        """Dimensionless load of a tip force: a quantity or a string such as ``"10 pN"``
+        (read by :func:`neurogel.units.parse_quantity`; a string is checked against the
+        force's range, :func:`check_range`); ``what`` names it in an error."""
         import pint
 
-        from .units import Quantity
+        from .units import parse_quantity
 
-        if isinstance(force, str) and _is_number(force):
+        text = isinstance(force, str)
+        if text and _is_number(force):
             force = float(force)
         if isinstance(force, str):
-            try:
-                force = Quantity(force)
-            except (pint.errors.PintError, ValueError, TypeError, AttributeError) as exc:
-                raise ParameterError(f"force: cannot read {force!r} ({exc})") from None
-        if not isinstance(force, pint.Quantity):
+            force = parse_quantity(force, what)
+        if not isinstance(force, pint.Quantity) or force.dimensionless:
             raise ParameterError(
-                f"force needs a unit; got the bare number {force!r}: write e.g. '{force} pN'")
+                f"{what} needs a unit; got the bare number {force!r}: write e.g. '{force} pN'")
         try:
-            return float(force.to("N").magnitude) / self.si("force")
+            newtons = float(force.to("N").magnitude)
         except pint.errors.DimensionalityError:
             raise ParameterError(
-                f"force given {force} with wrong units; expected a force") from None
+                f"{what} given {force} with wrong units; expected a force") from None
+        if text:
+            check_range("force", from_si("force", newtons), what)
+        return newtons / self.si("force")
 
     def to_physical(self, kind: str, value: float) -> pint.Quantity:
         """Convert a dimensionless ``value`` of ``kind`` (length/time/velocity/stress/force)."""

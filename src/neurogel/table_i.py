@@ -26,8 +26,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["TABLE_I", "TableEntry", "dimensionless_groups", "si_from_groups", "depends_on",
-           "table_i_typical"]
+__all__ = ["PLAUSIBLE", "SENSIBLE", "TABLE_I", "TableEntry", "dimensionless_groups",
+           "si_from_groups", "depends_on", "table_i_typical"]
 
 
 @dataclass(frozen=True)
@@ -61,6 +61,49 @@ TABLE_I: dict[str, TableEntry] = {
         "sigma_mu", "microtubule stall stress (Qmu E)", "Pa", 9.0, -math.inf, math.inf
     ),
     "diameter": TableEntry("d", "neurite diameter (for forces)", "m", 1e-6, 1e-6, 1e-6),
+}
+
+
+def _decades(name: str, n: int) -> tuple[float, float]:
+    """Table I's measured range of ``name`` widened by ``n`` decades on either side (a
+    non-negative parameter keeps 0 as its low end)."""
+    entry = TABLE_I[name]
+    low = 0.0 if name in ("chi_cbar", "v_p") else float(f"{entry.low / 10.0**n:.12g}")
+    return low, float(f"{entry.high * 10.0**n:.12g}")
+
+
+#: Tip force (pN, not a Table I entry): towing experiments pull with up to a few nN.
+_FORCE_PLAUSIBLE_PN = 1e4
+#: Tip force (pN) beyond physical sense: 0.1 mN would lift ten grams.
+_FORCE_SENSIBLE_PN = 1e8
+#: Stresses of Table I with no measured range (the tip stress Q, the stall stress
+#: sigma_mu): ten times the stiffest E is plausible, a million times is not sensible.
+_STRESS = TABLE_I["E"].high
+
+#: Plausible range of each parameter, in the units of :data:`TABLE_I` (force in pN): Table
+#: I's measured range widened by one decade on either side.  A value given outside it is
+#: used, with a :class:`~neurogel.parameters.PlausibilityWarning`.
+PLAUSIBLE: dict[str, tuple[float, float]] = {
+    **{name: _decades(name, 1) for name in
+       ("eta", "E", "E_tau", "zeta_c", "zeta_mu", "chi_cbar", "v_p", "L", "diameter")},
+    "w": (0.0, 1.0),
+    "Q": (-10.0 * _STRESS, 10.0 * _STRESS),
+    "sigma_mu": (-10.0 * _STRESS, 10.0 * _STRESS),
+    "force": (-_FORCE_PLAUSIBLE_PN, _FORCE_PLAUSIBLE_PN),
+}
+
+#: Range of physical sense of each parameter (same units): six decades beyond Table I's
+#: range (the viscosity of water, 1e-3 Pa s, is the low end of eta), lengths at most a
+#: metre.  A value given outside it is refused (``E = 1e-300 Pa``, ``L = 1 parsec``).
+SENSIBLE: dict[str, tuple[float, float]] = {
+    **{name: _decades(name, 6) for name in
+       ("eta", "E", "E_tau", "zeta_c", "zeta_mu", "chi_cbar", "v_p")},
+    "L": (_decades("L", 6)[0], 1.0),
+    "diameter": (_decades("diameter", 6)[0], 1.0),
+    "w": (0.0, 1.0),
+    "Q": (-1e6 * _STRESS, 1e6 * _STRESS),
+    "sigma_mu": (-1e6 * _STRESS, 1e6 * _STRESS),
+    "force": (-_FORCE_SENSIBLE_PN, _FORCE_SENSIBLE_PN),
 }
 
 

@@ -119,7 +119,7 @@ def test_tow_diameter_and_route():
     result = runner.invoke(app, ["tow", "--diameter", "-1um"])
     assert result.exit_code == 2 and "'diameter' must be > 0" in result.output
     bare = runner.invoke(app, ["tow", "--force", "20"])
-    assert bare.exit_code == 2 and "force needs a unit" in bare.output
+    assert bare.exit_code == 2 and "--force '20' needs a unit" in bare.output
 
 
 def test_treat_lists_its_drugs_in_the_help():

@@ -14,19 +14,21 @@ code   meaning
 
 :func:`guarded` wraps every command: :class:`~neurogel.parameters.ParameterError` and
 :class:`ValueError` (invalid input) exit 2, :class:`OSError` (a folder that vanished, a full
-disk) exits 1, :class:`KeyboardInterrupt` exits 130, each with one line and no traceback.
+disk) exits 1, :class:`KeyboardInterrupt` exits 130, each with one line and no traceback; a
+:class:`~neurogel.parameters.PlausibilityWarning` is printed as one ``warning:`` line.
 :func:`exit_for` maps a result's state and status to 0 or 1.
 """
 
 from __future__ import annotations
 
 import functools
+import warnings
 from collections.abc import Callable, Iterable
 from typing import Any, TypeVar
 
 import typer
 
-from ..parameters import ParameterError
+from ..parameters import ParameterError, PlausibilityWarning
 from ..results import State, Status
 
 __all__ = ["ANSWER", "BAD_INPUT", "FAILURE", "INTERRUPTED", "exit_for", "fail", "finish",
@@ -78,13 +80,26 @@ def fail(exc: BaseException | str, code: int = BAD_INPUT) -> None:
     raise typer.Exit(code=code)
 
 
+def _warning_line(show: Callable[..., None], message: Warning | str, category: type[Warning],
+                  *args: Any, **kwargs: Any) -> None:
+    """Show a :class:`~neurogel.parameters.PlausibilityWarning` as one ``warning:`` line
+    (other warnings through ``show``, as Python shows them)."""
+    if issubclass(category, PlausibilityWarning):
+        typer.echo(f"warning: {message}", err=True)
+    else:
+        show(message, category, *args, **kwargs)
+
+
 def guarded(func: F) -> F:
     """Decorator applying the exit-code policy to the exceptions of a command."""
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
-            return func(*args, **kwargs)
+            with warnings.catch_warnings():
+                warnings.simplefilter("default", PlausibilityWarning)
+                warnings.showwarning = functools.partial(_warning_line, warnings.showwarning)
+                return func(*args, **kwargs)
         except (ParameterError, ValueError) as exc:
             fail(exc)
         except OSError as exc:

@@ -20,6 +20,8 @@ from .app import app
 from .exits import finish_all
 from .options import (
     AOpt,
+    naming,
+    split_list,
     EpsOpt,
     JsonOpt,
     OverwriteOpt,
@@ -245,13 +247,15 @@ def tow(
     from ..neurite.towing import tow as tow_one
 
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=diameter)
+    base = phys or PhysicalParameters.from_dimensionless(p)
+    with naming("--diameter"):
+        ph = base.replace(diameter=diameter)
+    s = ph.scales
+    loads = [s.load_from_force(f, f"--force {f!r}") for f in split_list(force, "--force")]
     thr = thresholds(p, route.value, ph)
     thr_difference = difference_from_full(route.value, thr,
                                           lambda name: thresholds(p, name, ph))
-    s = ph.scales
-    forces = ([s.value("force", s.load_from_force(f)) for f in force] if force else
-              thr.sample_forces())
+    forces = [s.value("force", q) for q in loads] if loads else thr.sample_forces()
     rs, lines = [], []
     for F in forces:
         r = tow_one(p, F, route.value, ph)

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from ..jsonable import dumps
-from ..parameters import PAPER_DEFAULTS, Dimensionless
+from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from .exits import fail, guarded
 
 if TYPE_CHECKING:
@@ -22,7 +24,7 @@ if TYPE_CHECKING:
 __all__ = [
     "AOpt", "EpsOpt", "WOpt", "QOpt", "QcOpt", "QmuOpt", "VpOpt", "ParamsOpt", "JsonOpt",
     "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "emit_answer", "fail",
-    "format_value", "guarded", "console",
+    "format_value", "guarded", "console", "naming", "split_list",
 ]
 
 
@@ -61,6 +63,27 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print machine-readable JS
 OverwriteOpt = Annotated[bool, typer.Option(
     "--overwrite", help="Replace existing output files (never a link's target, never a folder "
     "neurogel did not write).")]
+
+
+@contextlib.contextmanager
+def naming(option: str) -> Iterator[None]:
+    """Prefix the :class:`~neurogel.parameters.ParameterError` of a value with the option
+    that gave it (``--diameter: parameter 'diameter' ...``)."""
+    try:
+        yield
+    except ParameterError as exc:
+        if option in str(exc):
+            raise
+        raise ParameterError(f"{option}: {exc}") from None
+
+
+def split_list(values: list[str] | None, option: str) -> list[str]:
+    """The items of a repeatable option whose values may also be comma-separated lists
+    (``--force 5pN,10pN --force 20pN``); an empty item is refused by name."""
+    items = [item.strip() for value in values or [] for item in value.split(",")]
+    if any(not item for item in items):
+        raise ValueError(f"{option} has an empty item in {values!r}")
+    return items
 
 
 def build_params(

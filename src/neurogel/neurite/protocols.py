@@ -29,14 +29,17 @@ from typing import Any
 import pint
 
 from ..parameters import Dimensionless, ParameterError
-from ..physical import PhysicalParameters
+from ..physical import PhysicalParameters, check_range
 from ..treatments import Treatment, apply_treatments
-from ..units import Quantity
+from ..units import Quantity, parse_quantity
 
-__all__ = ["EVENT_KINDS", "Event", "Protocol", "Segment", "magnitude"]
+__all__ = ["EVENT_KINDS", "MAX_RAMP_STEPS", "Event", "Protocol", "Segment", "magnitude"]
 
 #: What an event may change.
 EVENT_KINDS = ("drug", "force", "parameter")
+
+#: Most constant sub-intervals of one ramp (each is a segment of its own run).
+MAX_RAMP_STEPS = 1000
 
 #: Table I entries that cannot be changed by a ``parameter`` event (the tip stress ``Q`` is
 #: set by the growth cone or by a ``force`` event).
@@ -57,11 +60,7 @@ def magnitude(name: str, value: Any, unit: str) -> float:
     force must carry units of pN (e.g. '1 pN'), got 10.0 without units
     """
     if isinstance(value, str):
-        try:
-            value = Quantity(value)
-        except (pint.errors.PintError, ValueError, TypeError, AttributeError) as exc:
-            raise ParameterError(f"{name}: cannot read {value!r} as a quantity in {unit} "
-                                 f"({exc})") from None
+        value = parse_quantity(value, name)
     if not isinstance(value, pint.Quantity) or value.dimensionless and unit != "dimensionless":
         raise ParameterError(f"{name} must carry units of {unit} (e.g. '1 {unit}'), got "
                              f"{value!r} without units")
@@ -122,7 +121,8 @@ class Event:
     @classmethod
     def force(cls, force: Any, at: Any, over: Any = None) -> Event:
         """The tip towed with ``force`` (a force quantity, e.g. ``"10 pN"``)."""
-        return cls("force", "tip force", magnitude("tip force", force, "pN"),
+        return cls("force", "tip force",
+                   check_range("force", magnitude("tip force", force, "pN"), "tip force"),
                    *cls._times(at, over))
 
     @classmethod
@@ -231,11 +231,13 @@ class Protocol:
             raise ParameterError(f"protocol base must be PhysicalParameters, got "
                                  f"{type(self.base)!r}")
         if self.initial_force is not None:
+            force = magnitude("initial tip force", self.initial_force, "pN")
             object.__setattr__(self, "initial_force",
-                               magnitude("initial tip force", self.initial_force, "pN"))
+                               check_range("force", force, "initial tip force"))
         if (isinstance(self.ramp_steps, bool) or not isinstance(self.ramp_steps, int)
-                or self.ramp_steps < 1):
-            raise ParameterError(f"ramp_steps must be an integer >= 1, got {self.ramp_steps!r}")
+                or not 1 <= self.ramp_steps <= MAX_RAMP_STEPS):
+            raise ParameterError(f"ramp_steps must be an integer in [1, {MAX_RAMP_STEPS}], "
+                                 f"got {self.ramp_steps!r}")
         events = tuple(sorted(self.events, key=lambda e: (e.start, e.end)))
         for k, e in enumerate(events):
             if not isinstance(e, Event):
