@@ -26,9 +26,10 @@ import re
 
 from .parameters import ParameterError
 
-__all__ = ["CHUNK_POINTS", "DEFAULT_FRACTION", "ENV_VAR", "check_memory", "collocation_bytes",
-           "format_bytes", "memory_limit", "parse_bytes", "sample_bytes", "simulation_bytes",
-           "sweep_bytes"]
+__all__ = ["CHUNK_POINTS", "DEFAULT_FRACTION", "ENV_VAR", "MAX_CELLS", "MAX_DOSES",
+           "MAX_MCMC_STEPS", "MAX_SAVES", "MAX_STARTS", "available_cores", "chain_bytes",
+           "check_count", "check_memory", "check_workers", "collocation_bytes", "format_bytes",
+           "memory_limit", "parse_bytes", "sample_bytes", "simulation_bytes", "sweep_bytes"]
 
 #: Target number of points of a block of a new sweep store (the sweep engine, the
 #: ``sweep`` command and the uncertainty samples use it).  Each block costs the writing process
@@ -37,6 +38,16 @@ __all__ = ["CHUNK_POINTS", "DEFAULT_FRACTION", "ENV_VAR", "check_memory", "collo
 #: the Fig. 5 grid: 2.5 s of the writing process's CPU with 200-point blocks, 0.6 s with
 #: 800-point ones, see ``benchmarks/RESULTS.md``).
 CHUNK_POINTS = 1024
+
+#: Documented ranges of the counts that size a command's work (checked before any work by
+#: :func:`check_count`): finite volumes of a run, snapshots saved by a run or a protocol,
+#: doses of a dose-response scan, starting points of a fit.  A run of a million volumes takes
+#: hours; the other ranges are a thousand times what the paper's figures use.
+MAX_CELLS = 10**6
+MAX_SAVES = 10**7
+MAX_DOSES = 10**5
+MAX_STARTS = 10**5
+MAX_MCMC_STEPS = 10**7
 
 #: Fraction of the physical memory a single command may plan to use.
 DEFAULT_FRACTION = 0.5
@@ -52,8 +63,10 @@ _SNAPSHOT_DOUBLES_PER_CELL = 4
 #: Jacobian (matrix and LU factors).
 _COLLOCATION_FIELDS = 3
 _COLLOCATION_COPIES = 2
-#: Bytes per point of a sweep (done mask, the pending blocks, object strings of one slab).
-_SWEEP_POINT_BYTES = 128
+#: Bytes per point of a sweep (grid, done mask, the pending blocks, object strings of one
+#: slab): measured 150 B (peak resident memory 300 MB for a 1e6-point ``eps0`` grid, 150 MB
+#: of it the interpreter and its imports), rounded up.
+_SWEEP_POINT_BYTES = 256
 #: Bytes per sample and per input or output of an uncertainty study.
 _SAMPLE_VALUE_BYTES = 64
 _SAMPLE_OUTPUTS = 16
@@ -119,6 +132,49 @@ def sweep_bytes(points: int) -> float:
 def sample_bytes(samples: int, dimension: int) -> float:
     """Memory of an uncertainty study of ``samples`` evaluations of ``dimension`` inputs."""
     return float(_SAMPLE_VALUE_BYTES) * samples * (dimension + _SAMPLE_OUTPUTS)
+
+
+def chain_bytes(steps: int, walkers: int, dimension: int) -> float:
+    """Memory of an MCMC chain of ``steps`` x ``walkers`` positions of ``dimension`` inputs
+    (the positions, their log-probabilities and one copy for the posterior sample)."""
+    return 2.0 * 8.0 * steps * walkers * (dimension + 1)
+
+
+def available_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the system tells it)."""
+    try:
+        return max(len(os.sched_getaffinity(0)), 1)
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def check_workers(workers: int | None, points: int, scheduler: str | None = None,
+                  option: str = "--workers") -> int:
+    """The worker processes to start for ``points`` independent pieces of work.
+
+    ``workers`` (default: :func:`available_cores`) is refused above the cores available,
+    unless a ``scheduler`` address other than ``"local"`` is given (a cluster's workers are
+    its own); the number returned is never more than ``points``.
+
+    Examples
+    --------
+    >>> check_workers(1, 10), check_workers(None, 1)
+    (1, 1)
+    """
+    cores = available_cores()
+    remote = scheduler is not None and scheduler != "local"
+    if workers is not None and workers > cores and not remote:
+        raise ParameterError(f"{option} {workers} is more than the {cores} core(s) available "
+                             "to this process; give at most that, or a --scheduler address "
+                             "of a cluster")
+    return max(1, min(workers or cores, max(int(points), 1)))
+
+
+def check_count(value: int, option: str, low: int, high: int) -> int:
+    """Refuse a count outside its documented range ``[low, high]``, naming ``option``."""
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise ParameterError(f"{option} must be an integer in [{low}, {high}], got {value!r}")
+    return value
 
 
 def check_memory(needed: float, options: str) -> None:

@@ -24,15 +24,29 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import uuid
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 from .parameters import ParameterError
 
-__all__ = ["OutputError", "check_output", "check_output_folder", "is_neurogel_store",
-           "write_output"]
+__all__ = ["DATASET_SUFFIXES", "FIGURE_SUFFIXES", "OutputError", "check_output",
+           "check_output_folder", "check_outputs", "check_parents", "foreign_entries",
+           "is_neurogel_store", "write_output"]
+
+#: Suffixes of the figures matplotlib writes (``savefig`` picks the format by suffix).
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif",
+                   ".tiff", ".webp", ".pgf")
+#: Suffixes of the datasets neurogel writes (netCDF-4 files and zarr stores).
+DATASET_SUFFIXES = (".nc", ".zarr")
+#: Characters a temporary sibling adds to the name (``.NAME.tmp-PID-XXXXXXXX.SUFFIX``).
+_TMP_EXTRA = 32
+#: Names of zarr metadata (format 3, and the files of format 2).
+_ZARR_META = ("zarr.json", ".zgroup", ".zattrs", ".zarray", ".zmetadata")
+#: Chunk keys inside an array folder (``c/0/1`` of format 3, ``0.1`` or ``0/1`` of format 2).
+_CHUNK_KEY = re.compile(r"c(/\d+)*|\d+([./]\d+)*")
 
 
 class OutputError(ParameterError):
@@ -54,6 +68,57 @@ def is_neurogel_store(path: Path) -> bool:
             attrs = data.get(key, {}) if key else data
             return isinstance(attrs, dict) and "neurogel_version" in attrs
     return False
+
+
+def _is_array(folder: Path) -> bool:
+    meta = folder / "zarr.json"
+    if (folder / ".zarray").is_file():
+        return True
+    try:
+        return json.loads(meta.read_text()).get("node_type") == "array"
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def foreign_entries(store: Path, limit: int = 3) -> list[str]:
+    """Entries of the zarr store folder ``store`` that are not part of a zarr store: not a
+    metadata file of a group or array, not a chunk inside an array folder (a link is always
+    foreign).  At most ``limit`` are returned, relative to ``store``."""
+    found: list[str] = []
+
+    def walk(folder: Path, array: Path | None) -> None:
+        for entry in sorted(folder.iterdir()):
+            if len(found) >= limit:
+                return
+            rel = entry.relative_to(store).as_posix()
+            if entry.is_symlink():
+                found.append(rel)
+            elif entry.is_dir():
+                if array is not None and _CHUNK_KEY.fullmatch(
+                        entry.relative_to(array).as_posix()):
+                    walk(entry, array)
+                elif array is None and any((entry / m).is_file() for m in _ZARR_META):
+                    walk(entry, entry if _is_array(entry) else None)
+                else:
+                    found.append(rel + "/")
+            elif entry.name in _ZARR_META:
+                continue
+            elif array is None or not _CHUNK_KEY.fullmatch(entry.relative_to(array).as_posix()):
+                found.append(rel)
+
+    walk(store, store if _is_array(store) else None)
+    return found
+
+
+def check_parents(path: Path, option: str) -> None:
+    """Refuse ``path`` when a folder on the way to it, as written, is a symbolic link (every
+    component of an absolute path, those below the working folder for a relative one)."""
+    here = Path(path.anchor) if path.is_absolute() else Path(".")
+    for part in path.parent.parts[1 if path.is_absolute() else 0:]:
+        here = here / part
+        if part not in ("", ".", "..") and here.is_symlink():
+            raise OutputError(f"{option} {str(path)!r}: the folder {str(here)!r} is a "
+                              "symbolic link; links are never followed, give the real folder")
 
 
 def check_output(path: str | Path, *, option: str, overwrite: bool = False) -> Path:
@@ -80,6 +145,15 @@ def check_output(path: str | Path, *, option: str, overwrite: bool = False) -> P
     """
     path = Path(path)
     parent = path.parent if str(path.parent) else Path(".")
+    check_parents(path, option)
+    try:
+        name_max = os.pathconf(parent, "PC_NAME_MAX") if parent.is_dir() else 255
+    except (OSError, ValueError):
+        name_max = 255
+    if len(os.fsencode(path.name)) + _TMP_EXTRA > name_max:
+        raise OutputError(f"{option}: the name {path.name[:40]!r}... is too long (at most "
+                          f"{name_max - _TMP_EXTRA} bytes here, the room its temporary "
+                          "sibling needs)")
     if not parent.is_dir():
         raise OutputError(f"{option} {str(path)!r}: the folder {str(parent)!r} does not exist; "
                           "create it first")
@@ -100,9 +174,46 @@ def check_output(path: str | Path, *, option: str, overwrite: bool = False) -> P
     if path.is_dir() and not is_neurogel_store(path):
         raise OutputError(f"{option} {str(path)!r} is a folder that neurogel did not write; "
                           "it is never emptied, even with --overwrite. Choose another name")
+    if path.is_dir():
+        foreign = foreign_entries(path)
+        if foreign:
+            raise OutputError(f"{option} {str(path)!r} holds files that are not part of its "
+                              f"zarr store ({', '.join(foreign)}); they are never removed, "
+                              "even with --overwrite. Move them, or choose another name")
     if not path.is_dir() and not path.is_file():
         raise OutputError(f"{option} {str(path)!r} is neither a file nor a folder")
     return path
+
+
+def check_outputs(outputs: Mapping[str, str | Path | None], *, overwrite: bool = False,
+                  suffixes: Mapping[str, tuple[str, ...]] | None = None) -> None:
+    """Check every output of a command before any work: each with :func:`check_output`, its
+    suffix among ``suffixes[option]`` (the formats that option writes), and no two options
+    naming one file (``--out run.png --plot run.png``).
+
+    Examples
+    --------
+    >>> try:
+    ...     check_outputs({"--plot": "run.xyz"}, suffixes={"--plot": FIGURE_SUFFIXES})
+    ... except OutputError as exc:
+    ...     print(str(exc)[-13:])
+    got 'run.xyz'
+    """
+    seen: dict[str, str] = {}
+    for option, target in outputs.items():
+        if target is None:
+            continue
+        allowed = (suffixes or {}).get(option)
+        suffix = Path(target).suffix.lower()
+        if allowed is not None and suffix not in allowed:
+            raise OutputError(f"{option} must end in {' or '.join(allowed)} (the formats it "
+                              f"writes), got {str(target)!r}")
+        key = os.path.normcase(os.path.abspath(target))
+        if key in seen:
+            raise OutputError(f"{seen[key]} and {option} name the same file {str(target)!r}; "
+                              "give each its own")
+        seen[key] = option
+        check_output(target, option=option, overwrite=overwrite)
 
 
 def check_output_folder(path: str | Path, *, option: str, marker: str,

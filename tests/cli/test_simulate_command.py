@@ -35,7 +35,7 @@ def test_simulate_json_out_and_plot(tmp_path):
 
 def test_simulate_bad_input_exits_2():
     res = runner.invoke(app, ARGS + ["--n-cells", "3"])
-    assert res.exit_code == 2 and "n_cells" in res.output
+    assert res.exit_code == 2 and "--n-cells" in res.output
     res = runner.invoke(app, ARGS + ["--out", "x.txt"])
     assert res.exit_code == 2 and "--out" in res.output
 

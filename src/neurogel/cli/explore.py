@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import ipaddress
 import socket
 from typing import Annotated
 
@@ -10,6 +9,7 @@ import typer
 
 from .app import app
 from .exits import fail
+from .options import warn_public
 
 
 @app.command()
@@ -27,24 +27,11 @@ def explore(
     from ..explorer.server import serve
 
     _check_address(host, port)
-    if not _is_local(host):
-        typer.echo(f"warning: --host {host} serves the explorer to every machine that can "
-                   "reach this one on the network; use --host 127.0.0.1 to keep it local",
-                   err=True)
+    warn_public("--host", host, "the explorer")
     try:
         serve(host=host, port=port, show=show, allow_origins=allow_origin or ())
     except OSError as exc:
         fail(f"--host {host} --port {port}: cannot listen there ({exc})")
-
-
-def _is_local(host: str) -> bool:
-    """True when ``host`` names the loopback interface only."""
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
 
 
 def _check_address(host: str, port: int) -> None:

@@ -11,6 +11,7 @@ from typing import Annotated, Any
 import typer
 
 from ..analytic.neurite import NeuriteState
+from ..limits import MAX_DOSES, check_count, check_memory, sweep_bytes
 from ..outputs import check_output, write_output
 from ..physical import TABLE_I, PhysicalParameters
 from ..results import State
@@ -20,8 +21,6 @@ from .app import app
 from .exits import finish_all
 from .options import (
     AOpt,
-    naming,
-    split_list,
     EpsOpt,
     JsonOpt,
     OverwriteOpt,
@@ -35,6 +34,8 @@ from .options import (
     emit,
     format_value,
     guarded,
+    naming,
+    split_list,
 )
 
 #: Routes (:mod:`neurogel.routes`) to the whole-neurite state.
@@ -146,8 +147,8 @@ def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | N
 
     from ..neurite.dose_response import dose_response
 
-    if n_doses < 2:
-        raise ValueError(f"--n-doses must be >= 2, got {n_doses}")
+    check_count(n_doses, "--n-doses", 2, MAX_DOSES)
+    check_memory(sweep_bytes(n_doses), f"--n-doses {n_doses}")
     if out is not None:
         if out.suffix != ".nc":
             raise ValueError(f"--out must end in .nc, got {str(out)!r}")
@@ -299,6 +300,7 @@ def trends(
     reference) and print the predicted state changes."""
     from ..neurite.trends import DOSE_RANGES, run_trends, verdict_counts
 
+    check_count(n_doses, "--n-doses", 2, MAX_DOSES)
     results = run_trends(route.value, keys=only, n_doses=n_doses)
     counts = verdict_counts(results)
     failed = [r.key for r in results if r.verdict == "not reproduced"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import ipaddress
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -24,7 +25,7 @@ if TYPE_CHECKING:
 __all__ = [
     "AOpt", "EpsOpt", "WOpt", "QOpt", "QcOpt", "QmuOpt", "VpOpt", "ParamsOpt", "JsonOpt",
     "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "emit_answer", "fail",
-    "format_value", "guarded", "console", "naming", "split_list",
+    "format_value", "guarded", "console", "is_local", "naming", "split_list", "warn_public",
 ]
 
 
@@ -65,6 +66,25 @@ OverwriteOpt = Annotated[bool, typer.Option(
     "neurogel did not write).")]
 
 
+def is_local(host: str) -> bool:
+    """True when ``host`` names the loopback interface only (an empty host is every one)."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def warn_public(option: str, host: str, what: str, local: str = "127.0.0.1") -> None:
+    """Warn on standard error that ``what`` listens beyond this machine when ``host``, given
+    by ``option``, is not the loopback (the explorer's page, a Dask dashboard)."""
+    if not is_local(host):
+        typer.echo(f"warning: {option} {host or '(every interface)'} serves {what} to every "
+                   f"machine that can reach this one on the network; use {option} {local} to "
+                   "keep it local", err=True)
+
+
 @contextlib.contextmanager
 def naming(option: str) -> Iterator[None]:
     """Prefix the :class:`~neurogel.parameters.ParameterError` of a value with the option
@@ -101,13 +121,14 @@ def build_params(
         from ..parameters import _read_mapping
 
         data = _read_mapping(params)
-        if "physical" in data:
-            from ..physical import PhysicalParameters
+        with naming(f"--params {str(params)!r}"):
+            if "physical" in data:
+                from ..physical import PhysicalParameters
 
-            physical = PhysicalParameters.from_dict(data["physical"])
-            base = physical.to_dimensionless()
-        else:
-            base = Dimensionless.from_dict(data.get("dimensionless", data))
+                physical = PhysicalParameters.from_dict(data["physical"])
+                base = physical.to_dimensionless()
+            else:
+                base = Dimensionless.from_dict(data.get("dimensionless", data))
     overrides = {k: v for k, v in dict(a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp).items()
                  if v is not None}
     return base.replace(**overrides), physical

@@ -12,7 +12,8 @@ from typing import Annotated, Any
 
 import typer
 
-from ..outputs import check_output, write_output
+from ..limits import MAX_CELLS, check_count
+from ..outputs import FIGURE_SUFFIXES, check_outputs, write_output
 from .app import app
 from .options import JsonOpt, OverwriteOpt, emit, guarded
 
@@ -38,14 +39,12 @@ def protocol(
     from ..neurite.protocol_file import read_protocol
     from ..neurite.protocol_run import run_protocol
 
-    if out is not None and out.suffix != ".nc":
-        raise ValueError(f"--out must end in .nc, got {str(out)!r}")
-    for path, option in ((out, "--out"), (plot, "--plot")):
-        if path is not None:
-            check_output(path, option=option, overwrite=overwrite)
+    check_outputs({"--out": out, "--plot": plot}, overwrite=overwrite,
+                  suffixes={"--out": (".nc",), "--plot": FIGURE_SUFFIXES})
     spec = read_protocol(file)
     options = spec.options
     if n_cells is not None:
+        check_count(n_cells, "--n-cells", 8, MAX_CELLS)
         options = SolverOptions(**{**options.__dict__, "n_cells": n_cells})
     result = run_protocol(spec.protocol, options, **spec.run)
     ds = result.dataset

@@ -8,8 +8,8 @@ from typing import Annotated, Any
 import typer
 
 from ..axoplasm.names import METHODS
-from ..limits import check_memory, simulation_bytes
-from ..outputs import check_output, write_output
+from ..limits import MAX_CELLS, MAX_SAVES, check_count, check_memory, simulation_bytes
+from ..outputs import DATASET_SUFFIXES, FIGURE_SUFFIXES, check_outputs, write_output
 from .app import app
 from .exits import finish
 from .options import (
@@ -92,12 +92,11 @@ def simulate_command(
     from ..physical import Scales
 
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    check_count(n_cells, "--n-cells", 8, MAX_CELLS)
+    check_count(n_saves, "--n-saves", 2, MAX_SAVES)
     check_memory(simulation_bytes(n_cells, n_saves), f"--n-cells {n_cells} --n-saves {n_saves}")
-    if out is not None and out.suffix not in (".nc", ".zarr"):
-        raise ValueError(f"--out must end in .nc or .zarr, got {str(out)!r}")
-    for option, target in (("--out", out), ("--plot", plot)):
-        if target is not None:
-            check_output(target, option=option, overwrite=overwrite)
+    check_outputs({"--out": out, "--plot": plot}, overwrite=overwrite,
+                  suffixes={"--out": DATASET_SUFFIXES, "--plot": FIGURE_SUFFIXES})
     length, rho0 = (l0, None) if l0 is not None else default_start(p)
     problem = AxoplasmProblem(
         p, l0=length, t_end=t_end if t_end is not None else default_budget(p), rho0=rho0,

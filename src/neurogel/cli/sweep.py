@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..jsonable import dumps
-from ..limits import CHUNK_POINTS, check_memory, sweep_bytes
-from ..outputs import check_output, write_output
+from ..limits import CHUNK_POINTS, check_memory, check_workers, sweep_bytes
+from ..outputs import FIGURE_SUFFIXES, check_outputs, write_output
 from ..routes import DEFAULT_ROUTE, route_names
 from .app import app
 from .exits import INTERRUPTED
@@ -31,6 +31,7 @@ from .options import (
     build_params,
     console,
     guarded,
+    warn_public,
 )
 
 if TYPE_CHECKING:
@@ -58,8 +59,8 @@ RouteOpt = Annotated[SweepRoute, typer.Option(
     "(time-dependent runs), metamodel or eps0 (closed forms).")]
 StoreOpt = Annotated[Path, typer.Option("--store", help="Zarr store (created or resumed).")]
 WorkersOpt = Annotated[int | None, typer.Option(
-    "--workers", min=1, help="Local processes (default: all cores), or LocalCluster workers "
-    "with --executor dask.")]
+    "--workers", min=1, help="Local processes (default: all cores available; at most those, "
+    "and never more than the points), or LocalCluster workers with --executor dask.")]
 ExecutorOpt = Annotated[Executor, typer.Option(
     "--executor", help="processes: local process pool; dask: a Dask LocalCluster.")]
 SchedulerOpt = Annotated[str | None, typer.Option(
@@ -68,6 +69,10 @@ ChunkOpt = Annotated[int, typer.Option("--chunk-points", min=1,
                                        help="Target points per block of a new store.")]
 OutOpt = Annotated[Path, typer.Option("--out", help="Image file (format from its suffix).")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", help="No progress bar.")]
+DashboardOpt = Annotated[str | None, typer.Option(
+    "--dashboard-address", help="Where the Dask dashboard of --executor dask listens "
+    "(host:port; port 0 picks a free one). Default: a free port of 127.0.0.1; another host "
+    "exposes it to the network.")]
 WaitOpt = Annotated[bool, typer.Option(
     "--wait", help="When another process is writing the store, wait for it instead of "
     "failing at once.")]
@@ -128,17 +133,28 @@ def _summary_dict(s: Any) -> dict[str, Any]:
 
 
 def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: Executor,
-         scheduler: str | None, chunk_points: int, show: bool, wait: bool) -> Any:
+         scheduler: str | None, chunk_points: int, show: bool, wait: bool,
+         dashboard: str | None = None) -> Any:
     from ..sweep import run_sweep
     from .progress import SweepBar
 
     local = executor is Executor.processes and scheduler is None
+    if dashboard is not None:
+        if local or scheduler is not None:
+            raise ValueError("--dashboard-address is the dashboard of the LocalCluster of "
+                             "--executor dask (without --scheduler); it has no effect here")
+        warn_public("--dashboard-address", dashboard.rpartition(":")[0], "the Dask dashboard",
+                    "127.0.0.1:0")
+    n = check_workers(workers, grid_obj.size, scheduler)
+    if not local and workers is None:
+        n = min(n, 2)  # a LocalCluster of two workers by default
     try:
         with SweepBar(show) as bar:
-            return run_sweep(grid_obj, route, store, workers=workers if local else None,
+            return run_sweep(grid_obj, route, store, workers=n if local else None,
                              scheduler=scheduler,
-                             dask_workers=None if local or scheduler else (workers or 2),
-                             chunk_points=chunk_points, progress=bar, wait=wait)
+                             dask_workers=None if local or scheduler else n,
+                             chunk_points=chunk_points, progress=bar, wait=wait,
+                             dashboard=dashboard)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: finished blocks are stored in {store}; run the same "
                    "command again to resume", err=True)
@@ -153,7 +169,7 @@ def sweep(
     eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
     scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False,
-    wait: WaitOpt = False, as_json: JsonOpt = False,
+    wait: WaitOpt = False, dashboard: DashboardOpt = None, as_json: JsonOpt = False,
 ) -> None:
     """Sweep a grid (or list) of parameters into a zarr store; re-running resumes it.
 
@@ -163,7 +179,7 @@ def sweep(
     base, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     grid_obj = _build_grid(grid, points, base)
     summary = _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
-                   not (quiet or as_json), wait)
+                   not (quiet or as_json), wait, dashboard)
     if as_json:
         sys.stdout.write(dumps(_summary_dict(summary)) + "\n")
     else:
@@ -178,10 +194,19 @@ def phase_diagram(
     w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
     executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
     chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False, wait: WaitOpt = False,
-    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
+    dashboard: DashboardOpt = None, overwrite: OverwriteOpt = False,
+    as_json: JsonOpt = False,
 ) -> None:
     """Plot the (Q, eps) phase diagram (Fig. 5(a)) of a store; with --grid, sweep it first."""
-    check_output(out, option="--out", overwrite=overwrite)
+    check_outputs({"--out": out}, overwrite=overwrite, suffixes={"--out": FIGURE_SUFFIXES})
+    grid_obj = None
+    if grid:
+        base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
+        grid_obj = _build_grid(grid, None, base)
+        names = sorted(ax.name for ax in grid_obj.axes)
+        if names != ["Q", "eps"]:
+            raise ValueError(f"a phase diagram needs --grid over exactly Q and eps, got "
+                             f"{' and '.join(names)}; give --grid Q=... --grid eps=...")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -189,10 +214,9 @@ def phase_diagram(
     from ..sweep import open_dataset, summarize
     from ..sweep.boundaries import grid_boundary, inconsistent_cells
 
-    if grid:
-        base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
-        _run(_build_grid(grid, None, base), route.value, store, workers, executor, scheduler,
-             chunk_points, not (quiet or as_json), wait)
+    if grid_obj is not None:
+        _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
+             not (quiet or as_json), wait, dashboard)
     elif not store.exists():
         raise ValueError(f"store {str(store)!r} does not exist; give --grid Q=... --grid "
                          "eps=... to compute it")

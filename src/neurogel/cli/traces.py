@@ -11,7 +11,17 @@ from typing import Annotated, Any
 
 import typer
 
-from ..outputs import check_output, write_output
+from ..limits import (
+    MAX_CELLS,
+    MAX_MCMC_STEPS,
+    MAX_STARTS,
+    chain_bytes,
+    check_count,
+    check_memory,
+    check_workers,
+    sample_bytes,
+)
+from ..outputs import FIGURE_SUFFIXES, check_outputs, write_output
 from .app import app
 from .options import JsonOpt, OverwriteOpt, emit, guarded
 
@@ -75,11 +85,12 @@ def fit_traces(
     from ..uq.traces import TraceCalibration, read_traces, trace_curves
     from .fitting import fit_summary, fit_table
 
-    if out is not None and out.suffix != ".nc":
-        raise ValueError(f"--out must end in .nc, got {str(out)!r}")
-    for path, option in ((out, "--out"), (plot, "--plot")):
-        if path is not None:
-            check_output(path, option=option, overwrite=overwrite)
+    check_outputs({"--out": out, "--plot": plot}, overwrite=overwrite,
+                  suffixes={"--out": (".nc",), "--plot": FIGURE_SUFFIXES})
+    check_count(starts, "--starts", 1, MAX_STARTS)
+    check_count(n_cells, "--n-cells", 8, MAX_CELLS)
+    if mcmc:
+        check_count(steps, "--steps", 2, MAX_MCMC_STEPS)
     traces = read_traces(data)
     protocols = {n: read_protocol(p).protocol for n, p in _protocols(protocol).items()}
     if not protocols:
@@ -88,6 +99,12 @@ def fit_traces(
     if x0 is not None and len(x0) != space.dimension:
         raise ValueError(f"give one --x0 per --fit parameter: {len(x0)} for "
                          f"{space.dimension}")
+    check_memory(sample_bytes(starts, space.dimension), f"--starts {starts}")
+    if mcmc:
+        chains = walkers or max(4 * space.dimension, 16)
+        check_memory(chain_bytes(steps, chains, space.dimension),
+                     f"--steps {steps} with {chains} walkers")
+    workers = check_workers(workers, len(protocols), scheduler)
     run: dict[str, Any] = {"start": "fresh", "l0": l0} if l0 is not None else {}
     cal = TraceCalibration(space, traces, protocols, SolverOptions(n_cells=n_cells, rtol=1e-8,
                                                                   atol=1e-10),

@@ -38,6 +38,7 @@ from numpy.typing import NDArray
 from ..axoplasm import AxoplasmProblem, SimulationResult, SolverOptions, simulate
 from ..axoplasm.problem import default_collapse_length
 from ..axoplasm.timestep import default_length
+from ..limits import MAX_CELLS, MAX_SAVES, check_count, check_memory, simulation_bytes
 from ..parameters import ParameterError
 from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, provenance
 from .dynamics import neurite_problem
@@ -155,6 +156,25 @@ def _static_start(seg: Segment) -> tuple[float, Callable[[Array], Array]]:
     return float(sol.length) * scale, lambda x: np.interp(x, x_um, rho)
 
 
+def _check_size(protocol: Protocol, options: SolverOptions, every: float | None,
+                save_every: Any, n_saves: int, save_times: Any) -> None:
+    """Refuse, before any work, a run whose saves or cells exceed their ranges or the memory
+    limit (:mod:`neurogel.limits`)."""
+    check_count(options.n_cells, "n_cells", 8, MAX_CELLS)
+    if save_times is not None:
+        saves, given = int(np.size(getattr(save_times, "magnitude", save_times))), "save_times"
+    elif every is None:
+        saves, given = n_saves, f"n_saves {n_saves}"
+    else:
+        saves = protocol.duration / every + 1.0
+        given = f"save_every {save_every!r} ({saves:.3g} saves over {protocol.duration:g} h)"
+    if saves > MAX_SAVES:
+        raise ParameterError(f"{given} is more than {MAX_SAVES} saves; save less often")
+    saves += 2 * len(protocol.events) * (protocol.ramp_steps + 1)
+    check_memory(simulation_bytes(options.n_cells, int(saves)),
+                 f"n_cells {options.n_cells} with {given}")
+
+
 def _save_grid(protocol: Protocol, save_every: float | None, n_saves: int,
                save_times: Any) -> Array:
     if save_times is not None:
@@ -245,6 +265,7 @@ def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
         raise ParameterError(f"save_every must be > 0 h, got {save_every!r}")
     if isinstance(n_saves, bool) or not isinstance(n_saves, int) or n_saves < 2:
         raise ParameterError(f"n_saves must be an integer >= 2, got {n_saves!r}")
+    _check_size(protocol, options, every, save_every, n_saves, save_times)
     segments = protocol.segments()
     first = segments[0]
     if start == "static":

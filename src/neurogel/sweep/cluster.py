@@ -17,6 +17,10 @@ A sweep run with ``dask_workers`` (``neurogel sweep --executor dask``) does not 
 * on a normal end the cluster is closed and the host waited for (at most
   :data:`STOP_SECONDS`); on an interrupt or an error it is given :data:`INTERRUPT_SECONDS`.
   Whatever then remains of the host's process group is killed.
+
+The scheduler and its dashboard listen on the loopback interface only
+(:data:`DASHBOARD_ADDRESS`, a free port of 127.0.0.1) unless another dashboard address is
+given (``neurogel sweep --dashboard-address``, which then warns that it is public).
 """
 
 from __future__ import annotations
@@ -34,8 +38,13 @@ from typing import IO, Any
 
 from .lifecycle import bind_to_parent, sigint_held
 
-__all__ = ["INTERRUPT_SECONDS", "START_SECONDS", "STOP_SECONDS", "ClusterStartFailed",
-           "hosted_client", "serve"]
+__all__ = ["DASHBOARD_ADDRESS", "INTERRUPT_SECONDS", "START_SECONDS", "STOP_SECONDS",
+           "ClusterStartFailed", "hosted_client", "serve"]
+
+#: Where the dashboard of a LocalCluster listens by default: a free port of the loopback
+#: interface (``":0"`` would listen on every interface; ``None`` takes 8787 and warns when it
+#: is in use).
+DASHBOARD_ADDRESS = "127.0.0.1:0"
 
 #: Seconds allowed for the host to start its cluster and report the scheduler's address.
 START_SECONDS = 120.0
@@ -45,7 +54,8 @@ STOP_SECONDS = 10.0
 INTERRUPT_SECONDS = 1.0
 _TAIL_LINES = 20
 _DRAIN_SECONDS = 2.0
-_HOST = "import sys; from neurogel.sweep.cluster import serve; serve(*map(int, sys.argv[1:]))"
+_HOST = ("import sys; from neurogel.sweep.cluster import serve; "
+         "serve(int(sys.argv[1]), int(sys.argv[2]), sys.argv[3])")
 
 
 class ClusterStartFailed(ChildProcessError):
@@ -81,8 +91,8 @@ class _Relay:
         self.muted.set()
 
 
-def _start_host(n_workers: int) -> subprocess.Popen[bytes]:
-    cmd = [sys.executable, "-c", _HOST, str(os.getpid()), str(n_workers)]
+def _start_host(n_workers: int, dashboard: str) -> subprocess.Popen[bytes]:
+    cmd = [sys.executable, "-c", _HOST, str(os.getpid()), str(n_workers), dashboard]
     with sigint_held():      # a Ctrl-C before the host's new session: not there, here after
         return subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, start_new_session=True)
@@ -126,10 +136,12 @@ def _stop(host: subprocess.Popen[bytes], grace: float) -> None:
 
 
 @contextmanager
-def hosted_client(n_workers: int, connect_timeout: float = 5.0) -> Iterator[Any]:
+def hosted_client(n_workers: int, connect_timeout: float = 5.0,
+                  dashboard: str = DASHBOARD_ADDRESS) -> Iterator[Any]:
     """A :class:`distributed.Client` of a LocalCluster of ``n_workers`` single-threaded worker
-    processes in a host process (see the module docstring); the cluster ends with the block."""
-    host = _start_host(n_workers)
+    processes in a host process (see the module docstring), its scheduler on 127.0.0.1 and
+    its dashboard at ``dashboard``; the cluster ends with the block."""
+    host = _start_host(n_workers, dashboard)
     assert host.stderr is not None
     relay = _Relay(host.stderr)
     grace = INTERRUPT_SECONDS
@@ -148,17 +160,16 @@ def hosted_client(n_workers: int, connect_timeout: float = 5.0) -> Iterator[Any]
         _stop(host, grace)
 
 
-def serve(parent: int, n_workers: int) -> None:
-    """The host: run the cluster until the sweep ``parent`` closes its end of the standard
-    input (or dies)."""
+def serve(parent: int, n_workers: int, dashboard: str = DASHBOARD_ADDRESS) -> None:
+    """The host: run the cluster (scheduler on 127.0.0.1, dashboard at ``dashboard``) until
+    the sweep ``parent`` closes its end of the standard input (or dies)."""
     bind_to_parent(parent)
     report = os.fdopen(os.dup(1), "w")
     os.dup2(2, 1)               # the workers' prints go to the relayed standard error
     from distributed import LocalCluster
 
     with LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                      dashboard_address=":0") as cluster:
-        # ":0", a free port: None still takes 8787 and warns on stderr when it is in use
+                      host="127.0.0.1", dashboard_address=dashboard) as cluster:
         report.write(f"{cluster.scheduler_address}\n")
         report.close()
         sys.stdin.buffer.read()

@@ -45,8 +45,9 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from ..limits import available_cores
 from ..results import MESSAGES, State, Status
-from .cluster import hosted_client
+from .cluster import DASHBOARD_ADDRESS, hosted_client
 from .grid import Grid, Points, Region, SweepGrid
 from .lifecycle import bind_to_parent, end_pool, sigint_held
 from .lock import store_lock
@@ -329,13 +330,15 @@ def _connect(scheduler: str) -> Any:
 
 
 @contextmanager
-def _cluster(scheduler: str | None, dask_workers: int | None, dask: bool) -> Iterator[Any]:
+def _cluster(scheduler: str | None, dask_workers: int | None, dask: bool,
+             dashboard: str | None = None) -> Iterator[Any]:
     """The Dask client of the run (None for local processes), closed with its cluster."""
     if not dask:
         yield None
         return
     if scheduler is None:      # a LocalCluster in a process of its own (Ctrl-C stays here)
-        with hosted_client(dask_workers or 2, CONNECT_TIMEOUT) as client:
+        with hosted_client(dask_workers or 2, CONNECT_TIMEOUT,
+                           dashboard or DASHBOARD_ADDRESS) as client:
             yield client
         return
     client = _connect(scheduler)
@@ -475,7 +478,7 @@ def run_sweep(
     workers: int | None = None, scheduler: str | None = None, dask_workers: int | None = None,
     chunks: tuple[int, ...] | None = None, chunk_points: int = CHUNK_POINTS,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
-    wait: bool | float = False,
+    wait: bool | float = False, dashboard: str | None = None,
 ) -> SweepSummary:
     """Evaluate ``method`` on every point of ``grid`` not yet in ``store``; write as it goes.
 
@@ -492,7 +495,9 @@ def run_sweep(
         Zarr store directory; created, or reopened and resumed.  None keeps the store in
         memory: its results are then read from the summary's ``store``.
     workers : int, optional
-        Local processes (default: all cores, ``os.cpu_count()``); 1 runs in this process.
+        Local processes (default: all cores available,
+        :func:`neurogel.limits.available_cores`), never more than the blocks to compute; 1
+        runs in this process.
     scheduler : str, optional
         Address of a Dask distributed scheduler to run on instead.
     dask_workers : int, optional
@@ -508,6 +513,9 @@ def run_sweep(
     wait : bool or float
         When another process writes the store: fail at once (False, default), wait for it
         (True) or wait at most this many seconds (:func:`neurogel.sweep.lock.store_lock`).
+    dashboard : str, optional
+        Address of the dashboard of a LocalCluster (``dask_workers``); default a free port
+        of 127.0.0.1 (:data:`neurogel.sweep.cluster.DASHBOARD_ADDRESS`).
 
     Returns
     -------
@@ -535,7 +543,7 @@ def run_sweep(
         method = PointMethod(method)
     target = min(chunk_points, max(1, grid.size // MIN_BLOCKS))
     dask = scheduler is not None or dask_workers is not None
-    with _locked(store, wait), _cluster(scheduler, dask_workers, dask) as client:
+    with _locked(store, wait), _cluster(scheduler, dask_workers, dask, dashboard) as client:
         st: SweepStore = open_store(store, grid, method.name, {**method.settings(),
                                                                **(settings or {})},
                                     chunks or grid.default_chunks(target), method.variables)
@@ -547,7 +555,7 @@ def run_sweep(
         if client is not None:
             results = _dask(tasks, client)
         else:
-            n = workers or os.cpu_count() or 1
+            n = min(workers or available_cores(), max(len(pending), 1))
             results = _serial(tasks) if n == 1 else _local(tasks, n)
         t0 = time.perf_counter()
         computed = 0

@@ -6,6 +6,9 @@ library, and records who holds it (pid, host, start time) in ``.NAME.lock.json``
 writer fails at once with :class:`StoreLocked`, naming the holder, or waits for the lock
 with ``wait=True`` (or at most ``wait`` seconds).  The operating system drops the lock when
 its holder ends, ``kill -9`` included, so a stale lock never blocks a resume.
+
+No link is followed: a lock file or holder file that is a symbolic link is refused (the
+holder file is opened with ``O_NOFOLLOW``), and so is a store below a linked folder.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from pathlib import Path
 
 from filelock import FileLock, Timeout
 
+from ..outputs import check_parents
 from .store import StoreError
 
 __all__ = ["StoreLocked", "check_store_location", "lock_path", "store_lock"]
@@ -40,6 +44,7 @@ def check_store_location(store: str | Path) -> Path:
     path that exists and is not a folder (a symbolic link is never followed)."""
     store = Path(store)
     parent = store.parent if str(store.parent) else Path(".")
+    check_parents(store, "--store")
     if store.is_symlink():
         raise StoreError(f"--store {str(store)!r} is a symbolic link; give the store folder "
                          "itself")
@@ -54,10 +59,32 @@ def check_store_location(store: str | Path) -> Path:
 
 def _holder(path: Path) -> str:
     try:
-        info = json.loads(path.with_name(path.name + ".json").read_text())
+        fd = os.open(path.with_name(path.name + ".json"), os.O_RDONLY | os.O_NOFOLLOW)
+        with os.fdopen(fd) as f:
+            info = json.loads(f.read(4096))
         return f"process {info['pid']} on {info['host']} (since {info['since']})"
     except (OSError, ValueError, KeyError, TypeError):
         return "another process"
+
+
+def _refuse_link(path: Path) -> None:
+    if path.is_symlink():
+        raise StoreError(f"{str(path)!r} (a lock file of the store) is a symbolic link; links "
+                         "are never followed: remove it and run again")
+
+
+def _write_holder(info: Path) -> None:
+    """Write the holder's pid, host and start time to ``info``, never through a link."""
+    text = json.dumps({"pid": os.getpid(), "host": socket.gethostname(),
+                       "since": datetime.now(UTC).isoformat(timespec="seconds")})
+    try:
+        fd = os.open(info, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW, 0o644)
+    except OSError as exc:
+        raise StoreError(f"{str(info)!r} (a lock file of the store) cannot be written without "
+                         f"following a link or is not a file ({exc.strerror}): remove it and "
+                         "run again") from None
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
 
 
 @contextmanager
@@ -79,6 +106,9 @@ def store_lock(store: str | Path, wait: bool | float = False) -> Iterator[Path]:
     """
     store = check_store_location(store)
     path = lock_path(store)
+    info = path.with_name(path.name + ".json")
+    for file in (path, info):
+        _refuse_link(file)
     timeout = -1.0 if wait is True else float(wait or 0.0)
     lock = FileLock(path, timeout=timeout)
     try:
@@ -86,10 +116,12 @@ def store_lock(store: str | Path, wait: bool | float = False) -> Iterator[Path]:
     except Timeout:
         raise StoreLocked(f"store {str(store)!r} is being written by {_holder(path)} (lock "
                           f"{str(path)!r}); wait for it to finish, or pass --wait") from None
-    info = path.with_name(path.name + ".json")
     try:
-        info.write_text(json.dumps({"pid": os.getpid(), "host": socket.gethostname(),
-                                    "since": datetime.now(UTC).isoformat(timespec="seconds")}))
+        _write_holder(info)
+    except BaseException:
+        lock.release()
+        raise
+    try:
         yield store
     finally:
         info.unlink(missing_ok=True)
