@@ -92,9 +92,9 @@ def simulate_command(
     from ..physical import Scales
 
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    check_memory(simulation_bytes(n_cells, n_saves), f"--n-cells {n_cells} --n-saves {n_saves}")
     check_count(n_cells, "--n-cells", 8, MAX_CELLS)
     check_count(n_saves, "--n-saves", 2, MAX_SAVES)
-    check_memory(simulation_bytes(n_cells, n_saves), f"--n-cells {n_cells} --n-saves {n_saves}")
     check_outputs({"--out": out, "--plot": plot}, overwrite=overwrite,
                   suffixes={"--out": DATASET_SUFFIXES, "--plot": FIGURE_SUFFIXES})
     length, rho0 = (l0, None) if l0 is not None else default_start(p)
