@@ -65,7 +65,7 @@ MAX_QUANTITY_CHARS = 100
 
 _NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d{1,4})?)\s*(.*?)\s*")
 #: One unit name of the registry with an optional small integer power (``m**2``, ``um^-1``).
-_FACTOR = re.compile(r"([^\W\d][\w]*)(?:(?:\*\*|\^)(-?[1-4]))?")
+_FACTOR = re.compile(r"([^\W\d_]\w*)(?:(?:\*\*|\^)(-?[1-4]))?")
 _SEPARATOR = re.compile(r"\s*([*/])\s*|\s+")
 
 
@@ -129,9 +129,10 @@ def parse_quantity(text: str, what: str) -> Any:
         if factor is None:
             raise refuse(f"unexpected {rest[position:position + 10]!r}")
         name, power = factor.group(1), int(factor.group(2) or 1)
-        if name not in reg:
-            raise refuse(f"{name!r} is not a unit")
-        unit = unit * reg.Unit(name) ** (power_sign * power)
+        try:
+            unit = unit * reg.Unit(name) ** (power_sign * power)
+        except (AttributeError, KeyError, ValueError, TypeError, LookupError):
+            raise refuse(f"{name!r} is not a unit") from None
         position = factor.end()
         if position == len(rest):
             break

@@ -11,6 +11,8 @@ import json
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from neurogel.cli.main import app
@@ -270,3 +272,40 @@ def test_a_public_dashboard_is_announced(tmp_path):
     assert result.exit_code == 0, result.output
     assert "warning: --dashboard-address 0.0.0.0 serves the Dask dashboard to every machine" \
         in result.output
+
+
+_QUANTITY_TEXT = st.text(alphabet="0123456789.eE+-*/^() _pNumPas", max_size=24)
+
+
+@settings(max_examples=200, deadline=None)
+@given(text=_QUANTITY_TEXT)
+def test_any_quantity_text_is_read_or_refused_never_evaluated(text):
+    """Whatever the text, the parser returns a finite quantity or a ParameterError naming
+    what was given, at once (``10**10**9`` never runs)."""
+    try:
+        q = parse_quantity(text, "--force")
+    except ParameterError as exc:
+        assert "--force" in str(exc)
+    else:
+        assert math.isfinite(float(q.magnitude))
+        assert not set(text) & set("()^") or "^" in text  # a parenthesis is never accepted
+
+
+@settings(max_examples=25, deadline=None)
+@given(text=_QUANTITY_TEXT)
+def test_any_force_text_exits_0_or_2_without_a_traceback(text):
+    result = runner.invoke(app, ["tow", "--force", text, "--route", "eps0", "--json"])
+    assert result.exit_code in (0, 2), result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+
+
+def test_a_store_holding_a_link_is_not_resumed(tmp_path):
+    """A link planted inside a store would make the sweep write where it points."""
+    store = tmp_path / "s.zarr"
+    args = ["sweep", "--store", str(store), "--grid", "Q=0.01,0.02", "--route", "eps0",
+            "--workers", "1", "--quiet"]
+    assert runner.invoke(app, args).exit_code == 0
+    (tmp_path / "elsewhere").mkdir()
+    (store / "Q" / "sneaky").symlink_to(tmp_path / "elsewhere")
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2 and "symbolic link" in result.output, result.output

@@ -18,6 +18,7 @@ from typer.testing import CliRunner
 
 from neurogel import routes
 from neurogel.cli.main import app
+from neurogel.limits import available_cores
 from neurogel.parameters import Dimensionless
 from neurogel.results import MESSAGES, State, Status
 from neurogel.sweep import engine
@@ -197,7 +198,8 @@ def test_kill_9_then_resume_equals_uninterrupted_run(tmp_path):
     proc.wait()
     killed_at = int(zarr.open_group(path, mode="r")["done"][...].sum())
     assert 0 < killed_at < total
-    resumed = CliRunner().invoke(app, [*cmd[3:-2], "--workers", "2", "--json"])
+    workers = str(min(2, available_cores()))  # --workers is at most the cores available
+    resumed = CliRunner().invoke(app, [*cmd[3:-2], "--workers", workers, "--json"])
     assert resumed.exit_code == 0, resumed.output
     assert json.loads(resumed.stdout)["resumed"] == killed_at
     ref = tmp_path / "ref.zarr"

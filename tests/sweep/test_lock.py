@@ -14,6 +14,8 @@ from pathlib import Path
 import psutil
 import pytest
 
+from neurogel.limits import available_cores
+
 CLI = [sys.executable, "-m", "neurogel.cli.main"]
 GRID = ["--grid", "Q=0.031:0.05:30", "--grid", "eps=1e-3,1e-2"]
 #: A grid the sweeps that are interrupted cannot finish first: 600 time-dependent points
@@ -117,6 +119,7 @@ def test_concurrent_identical_sweeps_compute_each_point_once(tmp_path):
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process tree of Linux")
+@pytest.mark.skipif(available_cores() < 2, reason="--workers 2 needs two cores")
 def test_pool_workers_end_when_the_sweep_is_killed(tmp_path):
     """After `kill -9` of a --workers 2 sweep both workers stayed alive under PID 1."""
     sweep = _sweep(tmp_path / "k.zarr", "--route", "full", "--workers", "2",

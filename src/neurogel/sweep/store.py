@@ -203,6 +203,10 @@ def open_store(path: str | Path | None, grid: SweepGrid, method: str,
     spec = sweep_spec(grid, method, settings)
     variables = VARIABLES if variables is None else dict(variables)
     if path is not None and Path(path).exists():
+        link = _first_link(Path(path))
+        if link is not None:
+            raise StoreError(f"store {str(path)!r} holds the symbolic link {str(link)!r}; "
+                             "links are never followed: a store is written only in itself")
         return _reopen(Path(path), grid, spec, variables)
     chunks = tuple(chunks) if chunks is not None else grid.default_chunks(CHUNK_POINTS)
     if len(chunks) != len(grid.shape) or min(chunks) < 1:
@@ -211,6 +215,19 @@ def open_store(path: str | Path | None, grid: SweepGrid, method: str,
         return _in_memory(grid, spec, chunks, variables)
     _create(Path(path), grid, spec, chunks, variables)
     return _reopen(Path(path), grid, spec, variables)
+
+
+def _first_link(folder: Path) -> Path | None:
+    """The first symbolic link found inside ``folder`` (never followed), or None."""
+    with os.scandir(folder) as entries:
+        for entry in entries:
+            if entry.is_symlink():
+                return Path(entry.path)
+            if entry.is_dir(follow_symlinks=False):
+                found = _first_link(Path(entry.path))
+                if found is not None:
+                    return found
+    return None
 
 
 def _attributes(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...]
