@@ -309,3 +309,18 @@ def test_a_store_holding_a_link_is_not_resumed(tmp_path):
     (store / "Q" / "sneaky").symlink_to(tmp_path / "elsewhere")
     result = runner.invoke(app, args)
     assert result.exit_code == 2 and "symbolic link" in result.output, result.output
+
+
+def test_a_sweep_starts_no_more_processes_than_blocks(tmp_path, monkeypatch):
+    """`--workers 40` started 40 processes for 2 points."""
+    from neurogel.parameters import Dimensionless
+    from neurogel.sweep import engine
+    from neurogel.sweep.grid import Grid, parse_axis
+
+    started = []
+    monkeypatch.setattr(engine, "_local", lambda tasks, n: started.append(n)
+                        or engine._serial(tasks))
+    grid = Grid(Dimensionless(), (parse_axis("Q=0.01,0.02,0.03"),))
+    summary = engine.run_sweep(grid, "eps0", tmp_path / "s.zarr", workers=40)
+    blocks = len(list(grid.blocks(summary.store.chunks)))
+    assert summary.computed == 3 and started == [blocks] and blocks <= 3
