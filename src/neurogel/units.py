@@ -115,7 +115,8 @@ def parse_quantity(text: str, what: str) -> Any:
         raise refuse(f"longer than {MAX_QUANTITY_CHARS} characters")
     number = _NUMBER.fullmatch(text)
     if number is None:
-        raise refuse("it does not start with a number (a unit alone is not read as 1)")
+        raise refuse("a unit alone is not read as 1: give its number"
+                     if text.strip()[:1].isalpha() else "it does not start with a number")
     digits = number.group(1)
     magnitude = int(digits) if re.fullmatch(r"[+-]?\d+", digits) else float(digits)
     if not math.isfinite(magnitude):

@@ -23,7 +23,7 @@ from ..limits import (
 )
 from ..outputs import FIGURE_SUFFIXES, check_outputs, write_output
 from .app import app
-from .options import JsonOpt, OverwriteOpt, emit, guarded
+from .options import JsonOpt, OverwriteOpt, emit, guarded, naming
 
 
 def _protocols(pairs: list[str]) -> dict[str, Path]:
@@ -79,6 +79,7 @@ def fit_traces(
 
     from ..axoplasm import SolverOptions
     from ..neurite.protocol_file import read_protocol
+    from ..neurite.protocols import magnitude
     from ..physical import to_si
     from ..uq.calibrate import fit, posterior
     from ..uq.space import ParameterSpace
@@ -105,13 +106,16 @@ def fit_traces(
         check_memory(chain_bytes(steps, chains, space.dimension),
                      f"--steps {steps} with {chains} walkers")
     workers = check_workers(workers, len(protocols), scheduler)
+    if l0 is not None:
+        magnitude("--l0", l0, "um")  # read before the fit starts
     run: dict[str, Any] = {"start": "fresh", "l0": l0} if l0 is not None else {}
     cal = TraceCalibration(space, traces, protocols, SolverOptions(n_cells=n_cells, rtol=1e-8,
                                                                   atol=1e-10),
                            run, workers=workers, scheduler=scheduler)
-    res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3,
-              x0=None if x0 is None else np.array(
-                  [to_si(name, value) for name, value in zip(space.names, x0, strict=True)]))
+    with naming("--x0"):
+        start = None if x0 is None else np.array(
+            [to_si(name, value) for name, value in zip(space.names, x0, strict=True)])
+    res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3, x0=start)
     samples = post = None
     if mcmc and res.success:
         post = posterior(cal, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
