@@ -11,6 +11,7 @@ from typing import Annotated, Any
 import typer
 
 from ..analytic.neurite import NeuriteState
+from ..limits import MAX_DOSES, check_count, check_memory, sweep_bytes
 from ..outputs import check_output, write_output
 from ..physical import TABLE_I, PhysicalParameters
 from ..plotting import check_figure, save_figure
@@ -34,6 +35,8 @@ from .options import (
     emit,
     format_value,
     guarded,
+    naming,
+    split_list,
 )
 
 #: Routes (:mod:`neurogel.routes`) to the whole-neurite state.
@@ -154,8 +157,8 @@ def _dose_response(regimen: str, p: Any, route: str, n_doses: int, out: Path | N
 
     from ..neurite.dose_response import dose_response
 
-    if n_doses < 2:
-        raise ValueError(f"--n-doses must be >= 2, got {n_doses}")
+    check_count(n_doses, "--n-doses", 2, MAX_DOSES)
+    check_memory(sweep_bytes(n_doses), f"--n-doses {n_doses}")
     if out is not None:
         if out.suffix != ".nc":
             raise ValueError(f"--out must end in .nc, got {str(out)!r}")
@@ -249,12 +252,12 @@ def _loads(text: str, scales: Any) -> list[float]:
     import numpy as np
 
     if ":" not in text:
-        return [scales.load_from_force(text)]
+        return [scales.load_from_force(text, f"--force {text!r}")]
     parts = text.split(":")
     if len(parts) != 3 or not parts[2].strip().isdigit() or int(parts[2]) < 2:
         raise ValueError(f"--force {text!r}: a ramp reads START:STOP:N with N >= 2 forces, "
                          "e.g. 0pN:30pN:7")
-    lo, hi = (scales.load_from_force(p.strip()) for p in parts[:2])
+    lo, hi = (scales.load_from_force(p.strip(), f"--force {text!r}") for p in parts[:2])
     return np.linspace(lo, hi, int(parts[2])).tolist()
 
 
@@ -283,13 +286,15 @@ def tow(
 
     check_figure(plot, overwrite=overwrite)
     p, phys = build_params(params, a=a, eps=eps, w=w, Qc=Qc, Qmu=Qmu)
-    ph = (phys or PhysicalParameters.from_dimensionless(p)).replace(diameter=diameter)
+    base = phys or PhysicalParameters.from_dimensionless(p)
+    with naming("--diameter"):
+        ph = base.replace(diameter=diameter)
+    s = ph.scales
+    loads = [q for f in split_list(force, "--force") for q in _loads(f, s)]
     thr = thresholds(p, route.value, ph)
     thr_difference = difference_from_full(route.value, thr,
                                           lambda name: thresholds(p, name, ph))
-    s = ph.scales
-    forces = ([s.value("force", q) for f in force for q in _loads(f, s)] if force else
-              thr.sample_forces())
+    forces = [s.value("force", q) for q in loads] if loads else thr.sample_forces()
     rs, lines = [], []
     for F in forces:
         r = tow_one(p, F, route.value, ph)
@@ -337,6 +342,7 @@ def trends(
     reference) and print the predicted state changes."""
     from ..neurite.trends import DOSE_RANGES, run_trends, verdict_counts
 
+    check_count(n_doses, "--n-doses", 2, MAX_DOSES)
     results = run_trends(route.value, keys=only, n_doses=n_doses)
     counts = verdict_counts(results)
     failed = [r.key for r in results if r.verdict == "not reproduced"]

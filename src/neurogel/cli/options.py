@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import ipaddress
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from ..jsonable import dumps
-from ..parameters import PAPER_DEFAULTS, Dimensionless
+from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from .exits import fail, guarded
 
 if TYPE_CHECKING:
@@ -22,7 +25,7 @@ if TYPE_CHECKING:
 __all__ = [
     "AOpt", "EpsOpt", "WOpt", "QOpt", "QcOpt", "QmuOpt", "VpOpt", "ParamsOpt", "JsonOpt",
     "PhysicalOpt", "OverwriteOpt", "build_params", "emit", "emit_answer", "fail",
-    "format_value", "guarded", "console",
+    "format_value", "guarded", "console", "is_local", "naming", "split_list", "warn_public",
 ]
 
 
@@ -63,6 +66,46 @@ OverwriteOpt = Annotated[bool, typer.Option(
     "neurogel did not write).")]
 
 
+def is_local(host: str) -> bool:
+    """True when ``host`` names the loopback interface only (an empty host is every one)."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def warn_public(option: str, host: str, what: str, local: str = "127.0.0.1") -> None:
+    """Warn on standard error that ``what`` listens beyond this machine when ``host``, given
+    by ``option``, is not the loopback (the explorer's page, a Dask dashboard)."""
+    if not is_local(host):
+        typer.echo(f"warning: {option} {host or '(every interface)'} serves {what} to every "
+                   f"machine that can reach this one on the network; use {option} {local} to "
+                   "keep it local", err=True)
+
+
+@contextlib.contextmanager
+def naming(option: str) -> Iterator[None]:
+    """Prefix the :class:`~neurogel.parameters.ParameterError` of a value with the option
+    that gave it (``--diameter: parameter 'diameter' ...``)."""
+    try:
+        yield
+    except ParameterError as exc:
+        if option in str(exc):
+            raise
+        raise ParameterError(f"{option}: {exc}") from None
+
+
+def split_list(values: list[str] | None, option: str) -> list[str]:
+    """The items of a repeatable option whose values may also be comma-separated lists
+    (``--force 5pN,10pN --force 20pN``); an empty item is refused by name."""
+    items = [item.strip() for value in values or [] for item in value.split(",")]
+    if any(not item for item in items):
+        raise ValueError(f"{option} has an empty item in {values!r}")
+    return items
+
+
 def build_params(
     params: Path | None = None, *, a: float | None = None, eps: float | None = None,
     w: float | None = None, Q: float | None = None, Qc: float | None = None,
@@ -78,13 +121,14 @@ def build_params(
         from ..parameters import _read_mapping
 
         data = _read_mapping(params)
-        if "physical" in data:
-            from ..physical import PhysicalParameters
+        with naming(f"--params {str(params)!r}"):
+            if "physical" in data:
+                from ..physical import PhysicalParameters
 
-            physical = PhysicalParameters.from_dict(data["physical"])
-            base = physical.to_dimensionless()
-        else:
-            base = Dimensionless.from_dict(data.get("dimensionless", data))
+                physical = PhysicalParameters.from_dict(data["physical"])
+                base = physical.to_dimensionless()
+            else:
+                base = Dimensionless.from_dict(data.get("dimensionless", data))
     overrides = {k: v for k, v in dict(a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp).items()
                  if v is not None}
     return base.replace(**overrides), physical

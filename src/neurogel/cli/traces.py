@@ -11,9 +11,19 @@ from typing import Annotated, Any
 
 import typer
 
-from ..outputs import check_output, write_output
+from ..limits import (
+    MAX_CELLS,
+    MAX_MCMC_STEPS,
+    MAX_STARTS,
+    chain_bytes,
+    check_count,
+    check_memory,
+    check_workers,
+    sample_bytes,
+)
+from ..outputs import FIGURE_SUFFIXES, check_outputs, write_output
 from .app import app
-from .options import JsonOpt, OverwriteOpt, emit, guarded
+from .options import JsonOpt, OverwriteOpt, emit, guarded, naming
 
 
 def _protocols(pairs: list[str]) -> dict[str, Path]:
@@ -69,17 +79,19 @@ def fit_traces(
 
     from ..axoplasm import SolverOptions
     from ..neurite.protocol_file import read_protocol
+    from ..neurite.protocols import magnitude
     from ..physical import to_si
     from ..uq.calibrate import fit, posterior
     from ..uq.space import ParameterSpace
     from ..uq.traces import TraceCalibration, read_traces, trace_curves
     from .fitting import fit_summary, fit_table
 
-    if out is not None and out.suffix != ".nc":
-        raise ValueError(f"--out must end in .nc, got {str(out)!r}")
-    for path, option in ((out, "--out"), (plot, "--plot")):
-        if path is not None:
-            check_output(path, option=option, overwrite=overwrite)
+    check_outputs({"--out": out, "--plot": plot}, overwrite=overwrite,
+                  suffixes={"--out": (".nc",), "--plot": FIGURE_SUFFIXES})
+    check_count(starts, "--starts", 1, MAX_STARTS)
+    check_count(n_cells, "--n-cells", 8, MAX_CELLS)
+    if mcmc:
+        check_count(steps, "--steps", 2, MAX_MCMC_STEPS)
     traces = read_traces(data)
     protocols = {n: read_protocol(p).protocol for n, p in _protocols(protocol).items()}
     if not protocols:
@@ -88,13 +100,22 @@ def fit_traces(
     if x0 is not None and len(x0) != space.dimension:
         raise ValueError(f"give one --x0 per --fit parameter: {len(x0)} for "
                          f"{space.dimension}")
+    check_memory(sample_bytes(starts, space.dimension), f"--starts {starts}")
+    if mcmc:
+        chains = walkers or max(4 * space.dimension, 16)
+        check_memory(chain_bytes(steps, chains, space.dimension),
+                     f"--steps {steps} with {chains} walkers")
+    workers = check_workers(workers, len(protocols), scheduler)
+    if l0 is not None:
+        magnitude("--l0", l0, "um")  # read before the fit starts
     run: dict[str, Any] = {"start": "fresh", "l0": l0} if l0 is not None else {}
     cal = TraceCalibration(space, traces, protocols, SolverOptions(n_cells=n_cells, rtol=1e-8,
                                                                   atol=1e-10),
                            run, workers=workers, scheduler=scheduler)
-    res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3,
-              x0=None if x0 is None else np.array(
-                  [to_si(name, value) for name, value in zip(space.names, x0, strict=True)]))
+    with naming("--x0"):
+        start = None if x0 is None else np.array(
+            [to_si(name, value) for name, value in zip(space.names, x0, strict=True)])
+    res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3, x0=start)
     samples = post = None
     if mcmc and res.success:
         post = posterior(cal, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
