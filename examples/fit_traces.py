@@ -8,7 +8,14 @@ They are not measurements.  The fit recovers chi_cbar and sigma_mu with their st
 deviations by least squares (:func:`neurogel.uq.calibrate.fit`); without ``--quick`` an
 emcee posterior gives the band of the figure.
 
-Run:  python examples/fit_traces.py [--quick] [--out FOLDER] [--generate] [--workers N]
+examples/data/lab_traces.csv holds SYNTHETIC data in the form labs keep them (wide: a
+``time_min`` column, one column per neurite, three control and two blebbistatin neurites,
+a few empty and NaN cells), fitted by ``neurogel fit-traces examples/data/lab_traces.csv
+--protocols examples/data/lab_protocols.toml --fit sigma_mu=3Pa:15Pa``; ``--generate-lab``
+writes it again.
+
+Run:  python examples/fit_traces.py [--quick] [--out FOLDER] [--generate] [--generate-lab]
+      [--workers N]
 """
 
 from __future__ import annotations
@@ -21,15 +28,27 @@ import numpy as np
 from neurogel.axoplasm import SolverOptions
 from neurogel.neurite.protocol_file import read_protocol
 from neurogel.uq.calibrate import fit, posterior
+from neurogel.uq.protocol_map import read_protocol_map
 from neurogel.uq.space import ParameterSpace, Range
 from neurogel.uq.trace_plot import plot_trace_fit
-from neurogel.uq.traces import Trace, TraceCalibration, read_traces, trace_curves
+from neurogel.uq.traces import (
+    Trace,
+    TraceCalibration,
+    protocols_by_trace,
+    read_traces,
+    trace_curves,
+)
 
 DATA = Path(__file__).resolve().parent / "data"
 TRACES = ("control", "blebbistatin", "nocodazole")
 TRUTH = np.array([90.0, 7.0])          # chi_cbar (Pa), sigma_mu (Pa) of the synthetic data
 RUN = {"start": "fresh", "l0": "3 um"}  # every trace starts from a 3 um neurite, rho = 1
 NOISE_UM = 0.05
+#: Initial length (um) of each synthetic neurite of lab_traces.csv, by condition.
+LAB_L0 = {"control": (2.6, 3.0, 3.4), "blebbistatin": (2.8, 3.2)}
+#: Cells of lab_traces.csv left empty ("") or NaN: (column, time in min) -> text.
+LAB_GAPS = {("control_2", 90): "", ("control_3", 240): "NaN", ("blebbistatin_1", 300): "",
+            ("blebbistatin_2", 30): "NaN", ("blebbistatin_2", 450): ""}
 
 
 def calibration(traces: dict[str, Trace], n_cells: int, workers: int) -> TraceCalibration:
@@ -54,6 +73,37 @@ def generate() -> None:
         lines += [f"{n},{t:g},{y:.4f},{NOISE_UM:g}" for t, y in zip(times, noisy, strict=True)]
     (DATA / "synthetic_traces.csv").write_text("\n".join(lines) + "\n")
     print(f"wrote {DATA / 'synthetic_traces.csv'}")
+
+
+def generate_lab() -> None:
+    """Write lab_traces.csv: the neurites of LAB_L0 run at TRUTH, each from a fresh neurite
+    of its length, sampled every 30 min, plus noise, with the gaps of LAB_GAPS."""
+    minutes = np.arange(0.0, 481.0, 30.0)
+    protocols = {c: read_protocol(p).protocol
+                 for c, p in read_protocol_map(DATA / "lab_protocols.toml").protocols.items()}
+    blank = {f"{c}_{k + 1}": Trace(f"{c}_{k + 1}", minutes / 60.0, np.ones_like(minutes),
+                                   condition=c)
+             for c, l0s in LAB_L0.items() for k in range(len(l0s))}
+    runs = {f"{c}_{k + 1}": {"start": "fresh", "l0": f"{l0} um"}
+            for c, l0s in LAB_L0.items() for k, l0 in enumerate(l0s)}
+    space = ParameterSpace((Range("chi_cbar", "50 Pa", "150 Pa"),
+                            Range("sigma_mu", "3 Pa", "15 Pa")), base=protocols["control"].base)
+    cal = TraceCalibration(space, blank, protocols_by_trace(blank, protocols),
+                           SolverOptions(n_cells=64, rtol=1e-8, atol=1e-10), runs=runs)
+    clean = cal.curves(TRUTH, {n: minutes / 60.0 for n in blank})
+    rng = np.random.default_rng(29)
+    noisy = {n: np.abs(y + NOISE_UM * rng.standard_normal(y.size)) for n, y in clean.items()}
+    lines = ["# SYNTHETIC data, not measurements: neurite lengths (um) computed by neurogel",
+             "# under the protocols of lab_protocols.toml at chi_cbar = 90 Pa, sigma_mu = 7 Pa",
+             "# (64 cells), each neurite from a fresh neurite of its own initial length, plus",
+             "# Gaussian noise of 0.05 um; a few cells are empty or NaN (gaps).  Written by",
+             "# examples/fit_traces.py --generate-lab",
+             ",".join(["time_min", *blank])]
+    for i, t in enumerate(minutes):
+        cells = [LAB_GAPS.get((n, int(t)), f"{noisy[n][i]:.4f}") for n in blank]
+        lines.append(",".join([f"{t:g}", *cells]))
+    (DATA / "lab_traces.csv").write_text("\n".join(lines) + "\n")
+    print(f"wrote {DATA / 'lab_traces.csv'}")
 
 
 def main(quick: bool, out: Path | None, workers: int) -> None:
@@ -94,9 +144,13 @@ if __name__ == "__main__":
                         "no posterior")
     parser.add_argument("--out", type=Path, default=None, help="folder for the figure")
     parser.add_argument("--generate", action="store_true", help="rewrite the synthetic data")
+    parser.add_argument("--generate-lab", action="store_true",
+                        help="rewrite the synthetic lab file (wide, minutes, gaps)")
     parser.add_argument("--workers", type=int, default=1, help="processes for the traces")
     args = parser.parse_args()
     if args.generate:
         generate()
+    elif args.generate_lab:
+        generate_lab()
     else:
         main(args.quick, args.out, args.workers)

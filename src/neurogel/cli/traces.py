@@ -1,5 +1,7 @@
 """Command ``fit-traces``: fit Table I parameters to time-lapse length traces under protocols.
 
+The traces come from a long or wide CSV file (:mod:`neurogel.uq.trace_data`), the protocol of
+each condition from a mapping file (:mod:`neurogel.uq.protocol_map`) and/or ``--protocol``.
 Exit codes: 0 for a converged fit, 1 when the optimiser failed, 2 on bad input (refused
 before any run).
 """
@@ -7,7 +9,7 @@ before any run).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 import typer
 
@@ -16,27 +18,28 @@ from .app import app
 from .options import JsonOpt, OverwriteOpt, emit, guarded
 
 
-def _protocols(pairs: list[str]) -> dict[str, Path]:
-    out: dict[str, Path] = {}
-    for pair in pairs:
-        name, sep, path = pair.partition("=")
-        if not sep or not name.strip() or not path.strip():
-            raise ValueError(f"--protocol must read TRACE=FILE.toml, got {pair!r}")
-        if name.strip() in out:
-            raise ValueError(f"--protocol given twice for trace {name.strip()!r}")
-        out[name.strip()] = Path(path.strip())
-    return out
-
-
 @app.command("fit-traces")
 @guarded
 def fit_traces(
-    data: Annotated[Path, typer.Argument(help="CSV of trace, time_h, length_um[, sigma_um].")],
-    protocol: Annotated[list[str], typer.Option(
-        "--protocol", help="TRACE=FILE.toml: the protocol of one trace (repeatable).")],
+    data: Annotated[Path, typer.Argument(
+        help="CSV of traces: long (trace, time, length[, condition, sigma]) or wide (a time "
+        "column, one column per neurite named <condition>_<n>); units in the header "
+        "(time_min, 't [h]', length_um).")],
     fit_: Annotated[list[str], typer.Option(
         "--fit", help="Fitted parameter NAME=LOW:HIGH[:DIST] (log-uniform is fitted in the "
         "logarithm); repeatable.")],
+    protocols_file: Annotated[Path | None, typer.Option(
+        "--protocols", help="TOML mapping file: [protocols] condition = \"file.toml\" "
+        "(paths relative to it), optionally [conditions] column = \"condition\".")] = None,
+    protocol: Annotated[list[str] | None, typer.Option(
+        "--protocol", help="CONDITION=FILE.toml: the protocol of one condition (repeatable; "
+        "with or instead of --protocols).")] = None,
+    time_unit: Annotated[str | None, typer.Option(
+        "--time-unit", help="Unit of a time column whose header states none (s, min, h).")]
+    = None,
+    length_unit: Annotated[str | None, typer.Option(
+        "--length-unit", help="Unit of length columns whose header states none (default "
+        "um).")] = None,
     x0: Annotated[list[str] | None, typer.Option(
         "--x0", help="Starting value of each --fit parameter, in order, with its unit (e.g. "
         "'9 Pa'); default: the best of a scan of the bounds.")] = None,
@@ -44,7 +47,7 @@ def fit_traces(
                                         help="Points of the starting scan.")] = 8,
     l0: Annotated[str | None, typer.Option(
         "--l0", help="Start every trace from a fresh neurite of this length (e.g. '3 um'); "
-        "default: the static state of each protocol's initial parameters.")] = None,
+        "default: each from a fresh neurite of its own first measured length.")] = None,
     n_cells: Annotated[int, typer.Option("--n-cells", help="Finite volumes per run.")] = 32,
     mcmc: Annotated[bool, typer.Option("--mcmc", help="Also sample the posterior (emcee).")]
     = False,
@@ -69,10 +72,18 @@ def fit_traces(
 
     from ..axoplasm import SolverOptions
     from ..neurite.protocol_file import read_protocol
+    from ..neurite.protocols import magnitude
     from ..physical import to_si
     from ..uq.calibrate import fit, posterior
+    from ..uq.protocol_map import ProtocolMap, protocol_pairs, read_protocol_map
     from ..uq.space import ParameterSpace
-    from ..uq.traces import TraceCalibration, read_traces, trace_curves
+    from ..uq.traces import (
+        TraceCalibration,
+        initial_runs,
+        protocols_by_trace,
+        read_traces,
+        trace_curves,
+    )
     from .fitting import fit_summary, fit_table
 
     if out is not None and out.suffix != ".nc":
@@ -80,18 +91,24 @@ def fit_traces(
     for path, option in ((out, "--out"), (plot, "--plot")):
         if path is not None:
             check_output(path, option=option, overwrite=overwrite)
-    traces = read_traces(data)
-    protocols = {n: read_protocol(p).protocol for n, p in _protocols(protocol).items()}
-    if not protocols:
-        raise ValueError("give the protocol of every trace with --protocol TRACE=FILE.toml")
+    l0_um = None if l0 is None else magnitude("--l0", l0, "um")
+    mapping = (ProtocolMap({}) if protocols_file is None
+               else read_protocol_map(protocols_file)).merged(protocol_pairs(protocol or []))
+    if not mapping.protocols:
+        raise ValueError("give the protocol of every condition with --protocols MAP.toml or "
+                         "--protocol CONDITION=FILE.toml")
+    traces = read_traces(data, time_unit=time_unit, length_unit=length_unit,
+                         conditions=mapping.conditions)
+    by_condition = {c: read_protocol(p).protocol for c, p in mapping.protocols.items()}
+    protocols = protocols_by_trace(traces, by_condition)
     space = ParameterSpace.from_specs(fit_, base=next(iter(protocols.values())).base)
     if x0 is not None and len(x0) != space.dimension:
         raise ValueError(f"give one --x0 per --fit parameter: {len(x0)} for "
                          f"{space.dimension}")
-    run: dict[str, Any] = {"start": "fresh", "l0": l0} if l0 is not None else {}
+    runs = initial_runs(traces, l0_um)
     cal = TraceCalibration(space, traces, protocols, SolverOptions(n_cells=n_cells, rtol=1e-8,
                                                                   atol=1e-10),
-                           run, workers=workers, scheduler=scheduler)
+                           workers=workers, scheduler=scheduler, runs=runs)
     res = fit(cal, n_starts=starts, seed=seed, diff_step=1e-3,
               x0=None if x0 is None else np.array(
                   [to_si(name, value) for name, value in zip(space.names, x0, strict=True)]))
@@ -102,7 +119,14 @@ def fit_traces(
         samples = draws[:: max(draws.shape[0] // 40, 1)]
     result = fit_summary(res, post)
     result.update(chi2=res.chi2, dof=res.dof, evaluations=res.nfev,
-                  status=int(res.status), message=res.message)
+                  status=int(res.status), message=res.message, traces=len(traces),
+                  conditions=len(by_condition), observations=cal.observations.size,
+                  skipped_cells=sum(tr.skipped for tr in traces.values()))
+    if as_json:
+        result["trace_data"] = {n: {"condition": tr.condition, "points": int(tr.time_h.size),
+                                    "skipped_cells": tr.skipped,
+                                    "l0_um": magnitude("l0", runs[n]["l0"], "um")}
+                                for n, tr in traces.items()}
     if (out is not None or plot is not None) and res.success:
         ds = trace_curves(cal, res.values, samples)
         if out is not None:

@@ -1,16 +1,10 @@
 """Calibration of Table I parameters to time-lapse length traces, each under its protocol.
 
-A trace file is a CSV with a header and one row per measurement::
-
-    trace,time_h,length_um,sigma_um
-    control,0.0,2.71,0.05
-    control,0.5,2.74,0.05
-    blebbistatin,0.0,2.70,0.05
-
-``trace`` names the trace, ``time_h`` is the time since the start of its protocol (h),
-``length_um`` the measured neurite length (um) and ``sigma_um`` (optional) its standard
-deviation; without it every row shares one unknown standard deviation, estimated from the
-residuals.  Each trace is run under its own :class:`~neurogel.neurite.protocols.Protocol`
+The traces (:class:`~neurogel.uq.trace_data.Trace`, read by
+:func:`~neurogel.uq.trace_data.read_traces` from long or wide CSV files) hold times since
+the start of their protocol (h), measured neurite lengths (um) and optionally their standard
+deviations; without them every length shares one unknown standard deviation, estimated from
+the residuals.  Each trace is run under its own :class:`~neurogel.neurite.protocols.Protocol`
 (:func:`~neurogel.neurite.protocol_run.run_protocol`, decisions off so that the model is a
 smooth function of the parameters) with the fitted parameters of a
 :class:`~neurogel.uq.space.ParameterSpace` put into the protocol's base; the protocol's own
@@ -26,14 +20,12 @@ this process, on worker processes or on a Dask cluster (``workers``, ``scheduler
 
 from __future__ import annotations
 
-import csv
 import hashlib
 import json
 import math
 import time
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -49,82 +41,14 @@ from ..sweep.grid import PointList, Region
 from ..units import Quantity
 from .calibrate import CalibrationProblem
 from .space import ParameterSpace
+from .trace_data import Trace, read_traces
 
-__all__ = ["Trace", "TraceCalibration", "TraceRows", "TraceRuns", "read_traces", "trace_curves"]
-
-_COLUMNS = ("trace", "time_h", "length_um", "sigma_um")
+__all__ = ["Trace", "TraceCalibration", "TraceRows", "TraceRuns", "initial_runs",
+           "protocols_by_trace", "read_traces", "trace_curves"]
 
 #: Residual (in standard deviations) given to an observation the model cannot predict
 #: (a failed run) inside the optimiser; the fit reports such points as failures.
 FAILED_RESIDUAL = 1e3
-
-
-@dataclass(frozen=True)
-class Trace:
-    """One measured length trace: times (h), lengths (um) and optional sigmas (um)."""
-
-    name: str
-    time_h: np.ndarray
-    length_um: np.ndarray
-    sigma_um: np.ndarray | None = None
-
-    def __post_init__(self) -> None:
-        t = np.asarray(self.time_h, dtype=float)
-        y = np.asarray(self.length_um, dtype=float)
-        if t.ndim != 1 or t.size == 0 or t.shape != y.shape:
-            raise ParameterError(f"trace {self.name!r}: times and lengths must be 1-d arrays "
-                                 "of one non-zero size")
-        if not (np.all(np.isfinite(t)) and np.all(t >= 0.0) and np.all(np.isfinite(y))
-                and np.all(y >= 0.0)):
-            raise ParameterError(f"trace {self.name!r}: times must be >= 0 h and lengths "
-                                 ">= 0 um, all finite")
-        if np.unique(t).size != t.size:
-            raise ParameterError(f"trace {self.name!r}: a time appears twice")
-        order = np.argsort(t)
-        object.__setattr__(self, "time_h", t[order])
-        object.__setattr__(self, "length_um", y[order])
-        if self.sigma_um is not None:
-            s = np.asarray(self.sigma_um, dtype=float)
-            if s.shape != t.shape or not (np.all(np.isfinite(s)) and np.all(s > 0.0)):
-                raise ParameterError(f"trace {self.name!r}: sigma_um must be > 0 um for "
-                                     "every row")
-            object.__setattr__(self, "sigma_um", s[order])
-
-
-def read_traces(path: str | Path) -> dict[str, Trace]:
-    """Read a CSV of traces (module docstring); the message of an error names the row."""
-    path = Path(path)
-    if not path.is_file():
-        raise ParameterError(f"trace file {str(path)!r} does not exist")
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(row for row in fh if not row.lstrip().startswith("#"))
-        header = [h.strip() for h in (reader.fieldnames or [])]
-        missing = [c for c in _COLUMNS[:3] if c not in header]
-        unknown = [c for c in header if c not in _COLUMNS]
-        if missing or unknown:
-            raise ParameterError(f"trace file {str(path)!r} needs the columns "
-                                 f"{list(_COLUMNS[:3])} (and optionally 'sigma_um'); its "
-                                 f"header is {header}")
-        rows: dict[str, list[tuple[float, ...]]] = {}
-        for i, r in enumerate(reader, start=1):
-            r = {k.strip(): (v or "").strip() for k, v in r.items() if k is not None}
-            try:
-                values = tuple(float(r[c]) for c in header if c != "trace")
-            except ValueError:
-                raise ParameterError(f"{str(path)!r} data row {i}: {r} has a value that is "
-                                     "not a number") from None
-            if not r["trace"]:
-                raise ParameterError(f"{str(path)!r} data row {i}: the trace name is empty")
-            rows.setdefault(r["trace"], []).append(values)
-    if not rows:
-        raise ParameterError(f"trace file {str(path)!r} has no rows")
-    cols = [c for c in header if c != "trace"]
-    out = {}
-    for name, values in rows.items():
-        arr = np.array(values)
-        data = {c: arr[:, j] for j, c in enumerate(cols)}
-        out[name] = Trace(name, data["time_h"], data["length_um"], data.get("sigma_um"))
-    return out
 
 
 @dataclass(frozen=True)
@@ -258,7 +182,11 @@ class TraceCalibration:
         Solver settings of the runs (default ``n_cells=64, rtol=1e-8``: a tight tolerance
         keeps the finite-difference Jacobian of the fit clean).
     run : dict, optional
-        Keywords of :func:`~neurogel.neurite.protocol_run.run_protocol` (``start``, ``l0``).
+        Keywords of :func:`~neurogel.neurite.protocol_run.run_protocol` (``start``, ``l0``)
+        for every trace.
+    runs : mapping of str to dict, optional
+        Keywords of single traces, by name, on top of ``run`` (e.g. :func:`initial_runs`:
+        each trace from its own first length).
     workers, scheduler :
         Where the traces of an evaluation run (see below).
 
@@ -273,7 +201,8 @@ class TraceCalibration:
     def __init__(self, space: ParameterSpace, traces: Mapping[str, Trace],
                  protocols: Mapping[str, Protocol], options: SolverOptions | None = None,
                  run: dict[str, Any] | None = None, workers: int = 1,
-                 scheduler: str | None = None) -> None:
+                 scheduler: str | None = None,
+                 runs: Mapping[str, dict[str, Any]] | None = None) -> None:
         if not isinstance(space, ParameterSpace):
             raise ParameterError(f"space must be a ParameterSpace, got {type(space)!r}")
         names = list(traces)
@@ -297,6 +226,10 @@ class TraceCalibration:
         self.traces, self.protocols = dict(traces), dict(protocols)
         self.options = options or SolverOptions(n_cells=64, rtol=1e-8, atol=1e-10)
         self.run = dict(run or {})
+        stray = sorted(set(runs or {}) - set(names))
+        if stray:
+            raise ParameterError(f"run keywords given for unknown trace(s) {stray}")
+        self.runs = {n: {**self.run, **(runs or {}).get(n, {})} for n in names}
         self.workers, self.scheduler = int(workers), scheduler
         value = np.concatenate([traces[n].length_um for n in names])
         has_sigma = all(sigmas)
@@ -326,7 +259,7 @@ class TraceCalibration:
         grids = [np.asarray(times[n], dtype=float) for n in self.names]
         rows = max(t.size for t in grids)
         grid = TraceRows(tuple(_payload(self.protocols[n], self.base_at(x, n), t,
-                                        self.options, self.run)
+                                        self.options, self.runs[n])
                                for n, t in zip(self.names, grids, strict=True)), rows)
         where = ({"dask_workers": self.workers} if self.scheduler == "local"
                  else {"scheduler": self.scheduler})
@@ -364,6 +297,41 @@ class TraceCalibration:
     def dx_du(self, u: np.ndarray) -> np.ndarray:
         """Derivative of each physical parameter with respect to its unit coordinate."""
         return CalibrationProblem.dx_du(self, u)  # type: ignore[arg-type]
+
+
+def initial_runs(traces: Mapping[str, Trace], l0_um: float | None = None
+                 ) -> dict[str, dict[str, Any]]:
+    """Run keywords that start each trace from a fresh neurite (uniform density, Sec. III):
+    of length ``l0_um`` (um, every trace), or else of the trace's own first measured length,
+    put at the start of its protocol (t = 0, also when the first measurement comes later).
+
+    Examples
+    --------
+    >>> initial_runs({"a": Trace("a", [0.0, 1.0], [2.5, 2.7])})
+    {'a': {'start': 'fresh', 'l0': '2.5 um'}}
+    """
+    return {n: {"start": "fresh",
+                "l0": f"{float(tr.length_um[0]) if l0_um is None else float(l0_um)!r} um"}
+            for n, tr in traces.items()}
+
+
+def protocols_by_trace(traces: Mapping[str, Trace], protocols: Mapping[str, Protocol]
+                       ) -> dict[str, Protocol]:
+    """The protocol of every trace: that of its condition (:attr:`Trace.condition`).
+
+    Raises
+    ------
+    ParameterError
+        A condition without protocol, or a protocol whose condition has no trace.
+    """
+    conditions = list(dict.fromkeys(tr.condition for tr in traces.values()))
+    missing = [c for c in conditions if c not in protocols]
+    extra = [c for c in protocols if c not in conditions]
+    if missing or extra:
+        raise ParameterError(f"every condition needs its protocol and every protocol a trace: "
+                             f"conditions without protocol {missing}, protocols without trace "
+                             f"{extra}; the conditions of the traces are {conditions}")
+    return {n: protocols[tr.condition] for n, tr in traces.items()}
 
 
 def trace_curves(calibration: TraceCalibration, values: np.ndarray,
