@@ -44,6 +44,7 @@ TRACES = ("control", "blebbistatin", "nocodazole")
 TRUTH = np.array([90.0, 7.0])          # chi_cbar (Pa), sigma_mu (Pa) of the synthetic data
 RUN = {"start": "fresh", "l0": "3 um"}  # every trace starts from a 3 um neurite, rho = 1
 NOISE_UM = 0.05
+LAB_CELLS = 16                           # finite volumes of the runs of lab_traces.csv
 #: Initial length (um) of each synthetic neurite of lab_traces.csv, by condition.
 LAB_L0 = {"control": (2.6, 3.0, 3.4), "blebbistatin": (2.8, 3.2)}
 #: Cells of lab_traces.csv left empty ("") or NaN: (column, time in min) -> text.
@@ -89,15 +90,15 @@ def generate_lab() -> None:
     space = ParameterSpace((Range("chi_cbar", "50 Pa", "150 Pa"),
                             Range("sigma_mu", "3 Pa", "15 Pa")), base=protocols["control"].base)
     cal = TraceCalibration(space, blank, protocols_by_trace(blank, protocols),
-                           SolverOptions(n_cells=64, rtol=1e-8, atol=1e-10), runs=runs)
+                           SolverOptions(n_cells=LAB_CELLS, rtol=1e-8, atol=1e-10), runs=runs)
     clean = cal.curves(TRUTH, {n: minutes / 60.0 for n in blank})
     rng = np.random.default_rng(29)
     noisy = {n: np.abs(y + NOISE_UM * rng.standard_normal(y.size)) for n, y in clean.items()}
     lines = ["# SYNTHETIC data, not measurements: neurite lengths (um) computed by neurogel",
              "# under the protocols of lab_protocols.toml at chi_cbar = 90 Pa, sigma_mu = 7 Pa",
-             "# (64 cells), each neurite from a fresh neurite of its own initial length, plus",
-             "# Gaussian noise of 0.05 um; a few cells are empty or NaN (gaps).  Written by",
-             "# examples/fit_traces.py --generate-lab",
+             f"# ({LAB_CELLS} cells), each neurite from a fresh neurite of its own initial",
+             f"# length, plus Gaussian noise of {NOISE_UM:g} um; a few cells are empty or NaN",
+             "# (gaps).  Written by examples/fit_traces.py --generate-lab",
              ",".join(["time_min", *blank])]
     for i, t in enumerate(minutes):
         cells = [LAB_GAPS.get((n, int(t)), f"{noisy[n][i]:.4f}") for n in blank]
