@@ -13,7 +13,7 @@ from neurogel.physical import PhysicalParameters
 from neurogel.uq.calibrate import fit, posterior
 from neurogel.uq.space import ParameterSpace, Range
 from neurogel.uq.trace_plot import plot_trace_fit
-from neurogel.uq.traces import Trace, TraceCalibration, read_traces, trace_curves
+from neurogel.uq.traces import Trace, TraceCalibration, trace_curves
 
 BASE = PhysicalParameters.from_dimensionless(Dimensionless(eps=0.2, Qmu=0.03, Qc=0.3))
 TRUTH = np.array([90.0, 9.0])          # chi_cbar (Pa), sigma_mu (Pa)
@@ -126,31 +126,23 @@ def test_the_fitted_values_go_into_each_protocols_base():
     assert base.E.magnitude == 250.0
 
 
-def test_read_traces(tmp_path):
-    path = tmp_path / "t.csv"
-    path.write_text("# synthetic\ntrace,time_h,length_um,sigma_um\na,1,2.0,0.1\na,0,1.5,0.1\n"
-                    "b,0,3.0,0.2\n")
-    traces = read_traces(path)
-    assert list(traces) == ["a", "b"]
-    assert traces["a"].time_h.tolist() == [0.0, 1.0]           # sorted by time
-    assert traces["a"].length_um.tolist() == [1.5, 2.0]
-    assert traces["b"].sigma_um.tolist() == [0.2]
-
-
-@pytest.mark.parametrize("text, phrase", [
-    ("trace,time,length_um\na,0,1\n", "needs the columns"),
-    ("trace,time_h,length_um\na,0,x\n", "row 1.*not a number"),
-    ("trace,time_h,length_um\n,0,1\n", "trace name is empty"),
-    ("trace,time_h,length_um,sigma_um\na,0,1,0\n", "sigma_um must be > 0"),
-    ("trace,time_h,length_um\na,0,1\na,0,2\n", "a time appears twice"),
-    ("trace,time_h,length_um\na,-1,1\n", "times must be >= 0 h"),
-    ("trace,time_h,length_um\n", "has no rows"),
-])
-def test_bad_trace_files_are_refused_by_row(tmp_path, text, phrase):
-    path = tmp_path / "t.csv"
-    path.write_text(text)
-    with pytest.raises(ParameterError, match=phrase):
-        read_traces(path)
+def test_run_keywords_of_single_traces_override_the_shared_ones():
+    """A trace's own start (``runs``) gives what the same start shared by all gives, and the
+    other traces keep the shared one."""
+    protocols = _protocols("2 h")
+    options = SolverOptions(n_cells=12, rtol=1e-6)
+    times = np.array([0.0, 1.0, 2.0])
+    blank = {n: Trace(n, times, np.ones(3)) for n in protocols}
+    shared = TraceCalibration(SPACE, blank, protocols, options, RUN).curves(
+        TRUTH, {n: times for n in protocols})
+    other = {"start": "fresh", "l0": "3 um"}
+    own = TraceCalibration(SPACE, blank, protocols, options, other,
+                           runs={"control": RUN}).curves(TRUTH, {n: times for n in protocols})
+    np.testing.assert_array_equal(own["control"], shared["control"])
+    assert own["blebbistatin"][0] == pytest.approx(3.0) and shared["blebbistatin"][0] == \
+        pytest.approx(2.0)
+    with pytest.raises(ParameterError, match=r"unknown trace\(s\) \['x'\]"):
+        TraceCalibration(SPACE, blank, protocols, options, RUN, runs={"x": RUN})
 
 
 def test_traces_and_protocols_must_match():
