@@ -30,14 +30,9 @@ from neurogel.neurite.protocol_file import read_protocol
 from neurogel.uq.calibrate import fit, posterior
 from neurogel.uq.protocol_map import read_protocol_map
 from neurogel.uq.space import ParameterSpace, Range
+from neurogel.uq.trace_data import Trace, read_traces
 from neurogel.uq.trace_plot import plot_trace_fit
-from neurogel.uq.traces import (
-    Trace,
-    TraceCalibration,
-    protocols_by_trace,
-    read_traces,
-    trace_curves,
-)
+from neurogel.uq.traces import TraceCalibration, protocols_by_trace, trace_curves
 
 DATA = Path(__file__).resolve().parent / "data"
 TRACES = ("control", "blebbistatin", "nocodazole")

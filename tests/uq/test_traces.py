@@ -12,8 +12,9 @@ from neurogel.parameters import Dimensionless, ParameterError
 from neurogel.physical import PhysicalParameters
 from neurogel.uq.calibrate import fit, posterior
 from neurogel.uq.space import ParameterSpace, Range
+from neurogel.uq.trace_data import Trace
 from neurogel.uq.trace_plot import plot_trace_fit
-from neurogel.uq.traces import Trace, TraceCalibration, trace_curves
+from neurogel.uq.traces import TraceCalibration, trace_curves
 
 BASE = PhysicalParameters.from_dimensionless(Dimensionless(eps=0.2, Qmu=0.03, Qc=0.3))
 TRUTH = np.array([90.0, 9.0])          # chi_cbar (Pa), sigma_mu (Pa)

@@ -77,13 +77,8 @@ def fit_traces(
     from ..uq.calibrate import fit, posterior
     from ..uq.protocol_map import ProtocolMap, protocol_pairs, read_protocol_map
     from ..uq.space import ParameterSpace
-    from ..uq.traces import (
-        TraceCalibration,
-        initial_runs,
-        protocols_by_trace,
-        read_traces,
-        trace_curves,
-    )
+    from ..uq.trace_data import read_traces
+    from ..uq.traces import TraceCalibration, initial_runs, protocols_by_trace, trace_curves
     from .fitting import fit_summary, fit_table
 
     if out is not None and out.suffix != ".nc":

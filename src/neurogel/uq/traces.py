@@ -41,10 +41,10 @@ from ..sweep.grid import PointList, Region
 from ..units import Quantity
 from .calibrate import CalibrationProblem
 from .space import ParameterSpace
-from .trace_data import Trace, read_traces
+from .trace_data import Trace
 
-__all__ = ["Trace", "TraceCalibration", "TraceRows", "TraceRuns", "initial_runs",
-           "protocols_by_trace", "read_traces", "trace_curves"]
+__all__ = ["TraceCalibration", "TraceRows", "TraceRuns", "initial_runs", "protocols_by_trace",
+           "trace_curves"]
 
 #: Residual (in standard deviations) given to an observation the model cannot predict
 #: (a failed run) inside the optimiser; the fit reports such points as failures.
