@@ -79,6 +79,12 @@ def test_the_wide_example_reads_with_its_gaps_counted_and_its_conditions():
     assert sum(t.skipped for t in traces.values()) == 5
 
 
+def test_a_spreadsheet_export_with_a_byte_order_mark_and_crlf_lines_reads(tmp_path):
+    path = tmp_path / "t.csv"
+    path.write_bytes("time_min,a_1\r\n0,1\r\n60,2\r\n".encode("utf-8-sig"))
+    assert read_traces(path)["a_1"].time_h.tolist() == [0.0, 1.0]
+
+
 def test_gaps_of_every_spelling_are_skipped_and_blank_lines_ignored(tmp_path):
     traces = read_traces(_file(tmp_path, "# comment\ntime_min;a_1;a_2\n0;1;2\n10;;nan\n\n"
                                          "20;NA;N/A\n30;1.3;2.3\n;;\n"))
@@ -118,6 +124,8 @@ def test_a_mapping_of_conditions_applies_and_must_name_real_columns(tmp_path):
     ("time_min,a_1\n0,1\n0,2\n", r"a time appears twice \(column 2, lines 2 to 3\)"),
     ("time_min,a_1\n-5,1\n0,2\n", "times must be >= 0 h"),
     ("time_min\n0\n", "no neurite column"),
+    ("time_min,a_1,sigma_um\n0,1,0.1\n1,2,0.1\n", r"column 3 \('sigma'\): a 'sigma' column "
+                                                   "belongs to a long file"),
     ("time_min,a_1\n", "has no rows"),
     ("# nothing\n", "has no header line"),
     ("trace,time_h,length_um,weight\na,0,1,1\n", "needs the columns"),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from conftest import FULL
 from neurogel.axoplasm import SolverOptions
@@ -14,7 +15,7 @@ from neurogel.uq.calibrate import fit, posterior
 from neurogel.uq.space import ParameterSpace, Range
 from neurogel.uq.trace_data import Trace
 from neurogel.uq.trace_plot import plot_trace_fit
-from neurogel.uq.traces import TraceCalibration, trace_curves
+from neurogel.uq.traces import TraceCalibration, protocols_by_trace, trace_curves
 
 BASE = PhysicalParameters.from_dimensionless(Dimensionless(eps=0.2, Qmu=0.03, Qc=0.3))
 TRUTH = np.array([90.0, 9.0])          # chi_cbar (Pa), sigma_mu (Pa)
@@ -144,6 +145,30 @@ def test_run_keywords_of_single_traces_override_the_shared_ones():
         pytest.approx(2.0)
     with pytest.raises(ParameterError, match=r"unknown trace\(s\) \['x'\]"):
         TraceCalibration(SPACE, blank, protocols, options, RUN, runs={"x": RUN})
+
+
+def test_neurites_of_a_condition_write_to_netcdf_under_safe_keys_and_plot_together(tmp_path):
+    """Two neurites of one condition from one start give one curve; any trace name writes to
+    netCDF; the figure has one panel per condition."""
+    options = SolverOptions(n_cells=12, rtol=1e-6)
+    times = np.array([0.0, 1.0, 2.0])
+    traces = {n: Trace(n, times, np.full(3, 2.0), condition=c) for n, c in (
+        ("control/cell A", "control"), ("control_2", "control"), ("blebbistatin_1",
+                                                                  "blebbistatin"))}
+    cal = TraceCalibration(SPACE, traces, protocols_by_trace(traces, _protocols("2 h")),
+                           options, RUN)
+    ds = trace_curves(cal, TRUTH, n_times=5)
+    assert ds.attrs["traces"] == ["control_cell_A", "control_2", "blebbistatin_1"]
+    np.testing.assert_array_equal(ds["fit_control_cell_A"], ds["fit_control_2"])
+    assert not np.allclose(ds["fit_control_2"], ds["fit_blebbistatin_1"])
+    ds.to_netcdf(tmp_path / "curves.nc", engine="h5netcdf")
+    with xr.open_dataset(tmp_path / "curves.nc", engine="h5netcdf") as back:
+        assert back["fit_control_cell_A"].attrs["trace"] == "control/cell A"
+        assert list(back.attrs["conditions"]) == ["control", "control", "blebbistatin"]
+    fig = plot_trace_fit(ds)
+    assert [ax.get_title() for ax in fig.axes] == ["control", "blebbistatin"]
+    fits = [ln.get_label() for ln in fig.axes[0].get_lines() if ln.get_label().endswith("fit")]
+    assert fits == ["control/cell A: fit", "control_2: fit"]      # one run per neurite
 
 
 def test_traces_and_protocols_must_match():

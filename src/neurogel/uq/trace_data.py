@@ -153,7 +153,8 @@ class _Source:
 
     def __init__(self, path: Path) -> None:
         self.path = path
-        self.lines = [(k, line) for k, line in enumerate(path.read_text().splitlines(), 1)
+        text = path.read_text(encoding="utf-8-sig")  # spreadsheets often write a BOM
+        self.lines = [(k, line) for k, line in enumerate(text.splitlines(), 1)
                       if line.strip() and not line.lstrip().startswith("#")]
         if not self.lines:
             raise self.error(None, "has no header line")
@@ -238,6 +239,11 @@ def _wide(src: _Source, columns: list[_Column], rows: list[tuple[int, list[str]]
     neurites = [c for c in columns if c is not time]
     if not neurites:
         raise src.error(None, "has a time column but no neurite column")
+    for c in neurites:
+        if c.name.lower() in _LONG:
+            raise src.error(None, f"a {c.name!r} column belongs to a long file, which also "
+                            "has a 'trace' column; in a wide file every other column is a "
+                            "neurite", c)
     points: dict[int, list[tuple[int, float, float, float]]] = {c.index: [] for c in neurites}
     skipped = dict.fromkeys(points, 0)
     for line, cells in rows:

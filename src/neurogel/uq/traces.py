@@ -23,6 +23,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
 import time
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
@@ -353,10 +354,13 @@ def trace_curves(calibration: TraceCalibration, values: np.ndarray,
     Returns
     -------
     xarray.Dataset
-        Per trace ``<name>`` (over ``time_<name>``, h): ``fit_<name>``, and with samples
-        ``low_<name>`` and ``high_<name>`` (um); the data as ``data_<name>`` over
-        ``obs_<name>``.
+        Per trace, under its key ``<k>`` (its name with every character other than a
+        letter, digit or underscore made ``_``, and ``_<index>`` added where two names would
+        meet; attribute ``traces``, the names in ``trace_names`` and the conditions in
+        ``conditions``), over ``time_<k>`` (h): ``fit_<k>``, and with samples ``low_<k>``
+        and ``high_<k>`` (um); the data as ``data_<k>`` over ``obs_<k>``.
     """
+    keys = _variable_keys(calibration.names)
     grids = {n: np.linspace(0.0, calibration.protocols[n].duration, n_times)
              for n in calibration.names}
     best = calibration.curves(values, grids)
@@ -365,19 +369,39 @@ def trace_curves(calibration: TraceCalibration, values: np.ndarray,
     coords: dict[str, Any] = {}
     lo_q, hi_q = 0.5 - level / 2.0, 0.5 + level / 2.0
     for n in calibration.names:
-        tdim, odim = f"time_{n}", f"obs_{n}"
+        k = keys[n]
+        tdim, odim = f"time_{k}", f"obs_{k}"
         coords[tdim] = (tdim, grids[n], {"units": "h", "long_name": f"time of trace {n}"})
-        data[f"fit_{n}"] = (tdim, best[n], {"units": "um", "long_name": "fitted length"})
+        data[f"fit_{k}"] = (tdim, best[n], {"units": "um", "long_name": "fitted length",
+                                            "trace": n})
         if draws:
             stack = np.array([d[n] for d in draws])
-            data[f"low_{n}"] = (tdim, np.nanquantile(stack, lo_q, axis=0),
+            data[f"low_{k}"] = (tdim, np.nanquantile(stack, lo_q, axis=0),
                                 {"units": "um", "long_name": f"{lo_q:.3g} posterior quantile"})
-            data[f"high_{n}"] = (tdim, np.nanquantile(stack, hi_q, axis=0),
+            data[f"high_{k}"] = (tdim, np.nanquantile(stack, hi_q, axis=0),
                                  {"units": "um", "long_name": f"{hi_q:.3g} posterior quantile"})
         tr = calibration.traces[n]
         coords[odim] = (odim, tr.time_h, {"units": "h"})
-        data[f"data_{n}"] = (odim, tr.length_um, {"units": "um", "long_name": "measured"})
+        data[f"data_{k}"] = (odim, tr.length_um, {"units": "um", "long_name": "measured",
+                                                  "trace": n})
         if tr.sigma_um is not None:
-            data[f"sigma_{n}"] = (odim, tr.sigma_um, {"units": "um"})
-    return xr.Dataset(data, coords=coords, attrs={"traces": list(calibration.names),
-                                                  "level": level})
+            data[f"sigma_{k}"] = (odim, tr.sigma_um, {"units": "um"})
+    return xr.Dataset(data, coords=coords, attrs={
+        "traces": [keys[n] for n in calibration.names], "trace_names": list(calibration.names),
+        "conditions": [calibration.traces[n].condition for n in calibration.names],
+        "level": level})
+
+
+def _variable_keys(names: tuple[str, ...]) -> dict[str, str]:
+    """A netCDF-safe key per trace name (:func:`trace_curves`).
+
+    Examples
+    --------
+    >>> _variable_keys(("control/cell A", "control_cell_A", "b"))
+    {'control/cell A': 'control_cell_A', 'control_cell_A': 'control_cell_A_1', 'b': 'b'}
+    """
+    out: dict[str, str] = {}
+    for i, n in enumerate(names):
+        key = re.sub(r"\W", "_", n, flags=re.ASCII)
+        out[n] = key if key not in out.values() else f"{key}_{i}"
+    return out
