@@ -121,7 +121,9 @@ def test_a_mapping_of_conditions_applies_and_must_name_real_columns(tmp_path):
     ("time_min,a_1\n0,1\n30,2,3\n", "line 3: has 3 cells for 2 columns"),
     ("time_min,a_1,b_1\n0,1,2\n30,,2\n", r"trace 'a_1' \(column 2\) has 1 point\(s\) after 1 "
                                          r"gap\(s\); a trace needs at least 2"),
-    ("time_min,a_1\n0,1\n0,2\n", r"a time appears twice \(column 2, lines 2 to 3\)"),
+    ("time_min,a_1\n0,1\n30,2\n0,2\n", r"line 4: trace 'a_1' \(column 2\): the time of line "
+                                       "2 appears again"),
+    ("trace,time_h,length_um\na,0,1\na,1,1\na,1,2\n", "line 4: trace 'a' .*the time of line 3"),
     ("time_min,a_1\n-5,1\n0,2\n", "times must be >= 0 h"),
     ("time_min\n0\n", "no neurite column"),
     ("time_min,a_1,sigma_um\n0,1,0.1\n1,2,0.1\n", r"column 3 \('sigma'\): a 'sigma' column "

@@ -73,6 +73,7 @@ def fit_traces(
     from ..axoplasm import SolverOptions
     from ..neurite.protocol_file import read_protocol
     from ..neurite.protocols import magnitude
+    from ..parameters import ParameterError
     from ..physical import to_si
     from ..uq.calibrate import fit, posterior
     from ..uq.protocol_map import ProtocolMap, protocol_pairs, read_protocol_map
@@ -95,7 +96,10 @@ def fit_traces(
     traces = read_traces(data, time_unit=time_unit, length_unit=length_unit,
                          conditions=mapping.conditions)
     by_condition = {c: read_protocol(p).protocol for c, p in mapping.protocols.items()}
-    protocols = protocols_by_trace(traces, by_condition)
+    try:
+        protocols = protocols_by_trace(traces, by_condition)
+    except ParameterError as exc:
+        raise ParameterError(f"trace file {str(data)!r}: {exc}") from None
     space = ParameterSpace.from_specs(fit_, base=next(iter(protocols.values())).base)
     if x0 is not None and len(x0) != space.dimension:
         raise ValueError(f"give one --x0 per --fit parameter: {len(x0)} for "

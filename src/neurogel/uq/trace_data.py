@@ -224,6 +224,11 @@ def _trace(src: _Source, name: str, points: list[tuple[int, float, float, float]
     if len(points) < 2:
         raise src.error(None, f"trace {name!r} ({where}) has {len(points)} point(s) after "
                         f"{skipped} gap(s); a trace needs at least 2")
+    first: dict[float, int] = {}
+    for line, t, *_ in points:
+        if first.setdefault(t, line) != line:
+            raise src.error(line, f"trace {name!r} ({where}): the time of line "
+                            f"{first[t]} appears again")
     lines = [p[0] for p in points]
     arr = np.array([p[1:] for p in points])
     try:
