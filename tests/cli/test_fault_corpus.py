@@ -109,6 +109,12 @@ CORPUS = [
       "sigma_mu=1 Pa:9 Pa", "--mcmc", "--steps", "1000000000000"), 2, ("--steps",)),
     (("fit-traces", "{tmp}/t.csv", "--protocol", "a={tmp}/p.toml", "--fit",
       "sigma_mu=1 Pa:9 Pa", "--workers", "100000"), 2, ("--workers 100000", "core")),
+    (("fit", "--data", "{tmp}/obs.csv", "--fit", "sigma_mu=-90Pa:90Pa", "--starts",
+      "1000000000"), 2, ("--starts", "100000")),
+    (("fit", "--data", "{tmp}/obs.csv", "--fit", "sigma_mu=-90Pa:90Pa", "--mcmc", "--steps",
+      "1000000000000"), 2, ("--steps", "10000000")),
+    (("uq", "--n", "8", "--workers", "100000"), 2, ("--workers 100000", "core")),
+    (("sensitivity", "--n", "8", "--workers", "100000"), 2, ("--workers 100000", "core")),
     # outputs checked before the work
     (("phase-diagram", "--store", "{tmp}/pd.zarr", "--grid", "w=0.1,0.2", "--grid",
       "a=0.1,0.2", "--route", "eps0", "--out", "{tmp}/pd.png"), 2, ("exactly Q and eps",)),

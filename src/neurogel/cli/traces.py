@@ -85,7 +85,7 @@ def fit_traces(
     from ..neurite.protocols import magnitude
     from ..parameters import ParameterError
     from ..physical import to_si
-    from ..uq.calibrate import fit, posterior
+    from ..uq.calibrate import default_walkers, fit, posterior
     from ..uq.protocol_map import ProtocolMap, protocol_pairs, read_protocol_map
     from ..uq.space import ParameterSpace
     from ..uq.trace_data import read_traces
@@ -117,7 +117,7 @@ def fit_traces(
                          f"{space.dimension}")
     check_memory(sample_bytes(starts, space.dimension), f"--starts {starts}")
     if mcmc:
-        chains = walkers or max(4 * space.dimension, 16)
+        chains = walkers or default_walkers(space.dimension)
         check_memory(chain_bytes(steps, chains, space.dimension),
                      f"--steps {steps} with {chains} walkers")
     workers = check_workers(workers, len(protocols), scheduler)

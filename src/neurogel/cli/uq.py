@@ -9,7 +9,15 @@ from typing import Annotated, Any
 
 import typer
 
-from ..limits import check_memory, sample_bytes
+from ..limits import (
+    MAX_MCMC_STEPS,
+    MAX_STARTS,
+    chain_bytes,
+    check_count,
+    check_memory,
+    check_workers,
+    sample_bytes,
+)
 from ..outputs import check_output, write_output
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
@@ -149,6 +157,7 @@ def uq(
 
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n, space.dimension), f"--n {n}")
+    workers = check_workers(workers, n, scheduler)
     _check(overwrite, out=out)
     check_figure(plot, overwrite=overwrite)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
@@ -200,6 +209,7 @@ def sensitivity(
 
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n * (space.dimension + 2), space.dimension), f"--n {n}")
+    workers = check_workers(workers, n * (space.dimension + 2), scheduler)
     _check(overwrite, out=out)
     check_figure(plot, overwrite=overwrite)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
@@ -250,12 +260,19 @@ def fit(
     overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Least-squares fit of physical parameters to observations, with uncertainties."""
-    from ..uq.calibrate import CalibrationProblem, posterior
+    from ..uq.calibrate import CalibrationProblem, default_walkers, posterior
     from ..uq.calibrate import fit as run_fit
     from ..uq.observations import read_observations
     from .fitting import fit_summary, fit_table
 
+    check_count(starts, "--starts", 1, MAX_STARTS)
+    if mcmc:
+        check_count(steps, "--steps", 2, MAX_MCMC_STEPS)
     space = _space(fit_, dist, params, fix, option="--fit")
+    if mcmc:
+        chains = walkers or default_walkers(space.dimension)
+        check_memory(chain_bytes(steps, chains, space.dimension),
+                     f"--steps {steps} with {chains} walkers")
     _check(overwrite, out=out, posterior_out=posterior_out if mcmc else None)
     obs = read_observations(data)
     problem = CalibrationProblem(space, obs, route.value)

@@ -40,7 +40,7 @@ from .model import check_route
 from .observations import Observations
 from .space import ParameterSpace
 
-__all__ = ["START_ROUTE", "CalibrationProblem", "FitResult", "fit", "posterior"]
+__all__ = ["START_ROUTE", "CalibrationProblem", "FitResult", "default_walkers", "fit", "posterior"]
 
 #: The route whose fit, from a scan of the bounds, starts the fit of any other route (its
 #: closed forms make the scan cheap): an approximation used only as a starting point.
@@ -296,6 +296,11 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
                      problem.route, {k: float(v[0]) for k, v in g.items()})
 
 
+def default_walkers(dimension: int) -> int:
+    """Walkers of :func:`posterior` by default: ``max(4 d, 16)`` for ``d`` fitted parameters."""
+    return max(4 * dimension, 16)
+
+
 def posterior(
     problem: CalibrationProblem, best: FitResult, *, n_walkers: int | None = None,
     n_steps: int = 2000, burn: int = 500, seed: int = 0,
@@ -315,7 +320,7 @@ def posterior(
     if not best.success or not np.all(np.isfinite(best.unit)):
         raise ParameterError("posterior needs a successful least-squares fit to start from")
     d = problem.space.dimension
-    n_walkers = n_walkers or max(4 * d, 16)
+    n_walkers = n_walkers or default_walkers(d)
     for name, v in (("n_walkers", n_walkers), ("n_steps", n_steps), ("burn", burn)):
         if isinstance(v, bool) or not isinstance(v, int) or v < 0:
             raise ParameterError(f"{name} must be a non-negative integer, got {v!r}")
