@@ -112,6 +112,24 @@ def check_range(name: str, value: float, what: str | None = None) -> float:
     return value
 
 
+def _from_pair(name: str, pair: dict[str, Any]) -> Any:
+    """A ``{"value": number, "unit": text}`` pair as a quantity (its unit read by
+    :func:`neurogel.units.parse_quantity`, its value a number)."""
+    from .units import parse_quantity
+
+    if set(pair) != {"value", "unit"}:
+        raise ParameterError(f"parameter {name!r} as a table needs exactly the keys 'value' and "
+                             f"'unit', got {sorted(pair)}")
+    value, unit = pair["value"], pair["unit"]
+    if isinstance(value, bool) or not isinstance(value, int | float) \
+            or not isinstance(unit, str):
+        raise ParameterError(f"parameter {name!r} needs a number 'value' and a text 'unit', got "
+                             f"{pair!r}")
+    if unit == "dimensionless":
+        return float(value)
+    return float(value) * parse_quantity(f"1 {unit}", f"parameter {name!r}")
+
+
 def _as_quantity(name: str, value: Any) -> pint.Quantity:
     import pint
 
@@ -227,9 +245,17 @@ class PhysicalParameters:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PhysicalParameters:
-        """Build from a mapping of names to strings with units (``"15 um"``) or quantities."""
+        """Build from a mapping of names to strings with units (``"15 um"``), quantities, or
+        ``{"value": number, "unit": text}`` pairs (the layout of ``neurogel params --json``).
+
+        Examples
+        --------
+        >>> PhysicalParameters.from_dict({"L": {"value": 15, "unit": "um"}}).L
+        <Quantity(1.5e-05, 'meter')>
+        """
         check_names(data, cls.names(), "physical parameter")
-        return cls(**data)
+        return cls(**{k: _from_pair(k, v) if isinstance(v, dict) else v
+                      for k, v in data.items()})
 
     @classmethod
     def from_si(cls, magnitudes: dict[str, float],

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 from enum import StrEnum
+from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from ..physical import TABLE_I, PhysicalParameters, Scales, si_from_dimensionless
+from ..outputs import check_output
+from ..parameters import ParameterError
+from ..physical import PhysicalParameters, Scales
 from ..routes import DEFAULT_ROUTE, difference_from_full, get_route, route_names, static_state
 from .app import app
 from .exits import finish
@@ -15,6 +18,7 @@ from .options import (
     AOpt,
     EpsOpt,
     JsonOpt,
+    OverwriteOpt,
     ParamsOpt,
     QcOpt,
     QmuOpt,
@@ -25,6 +29,8 @@ from .options import (
     emit,
     emit_answer,
     guarded,
+    parameter_summary,
+    save_parameters,
 )
 
 if TYPE_CHECKING:
@@ -53,28 +59,25 @@ def _scales(p: Dimensionless, phys: PhysicalParameters | None) -> Scales:
 def params(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
-    as_json: JsonOpt = False,
+    save: Annotated[Path | None, typer.Option(
+        "--save", help="Write the parameter set to a file that every --params reads back: "
+        ".toml (a [physical] table with units, the groups it implies as comments) or .json "
+        "(the layout of --json).")] = None,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Show the dimensionless groups, derived widths and the characteristic scales."""
+    if save is not None:
+        check_output(save, option="--save", overwrite=overwrite)
+        if save.suffix.lower() not in (".toml", ".json"):
+            raise ParameterError(f"--save must end in .toml or .json, got {str(save)!r}")
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
-    s = _scales(p, phys)
-    si = phys.si() if phys is not None else si_from_dimensionless(p)
-    out: dict[str, Any] = dict(p.to_dict())
-    out.update(
-        density_layer_width=p.density_layer_width,
-        velocity_layer_width=p.velocity_layer_width,
-        Q_gc=p.Q_gc,
-        length_scale_um=s.value("length", 1.0),
-        hydrodynamic_length_um=s.value("hydrodynamic_length", 1.0),
-        time_scale_s=s.si("time"),
-        velocity_scale_um_per_h=s.value("velocity", 1.0),
-        stress_scale_Pa=s.value("stress", 1.0),
-        force_scale_pN=s.value("force", 1.0),
-    )
-    physical = {k: {"value": v, "unit": TABLE_I[k].unit} for k, v in si.items()}
-    if as_json:
-        out["physical"] = physical
-    else:
+    if phys is not None and p != phys.to_dimensionless():  # flags over a physical file
+        phys = PhysicalParameters.from_dimensionless(p, base=phys)
+    out = parameter_summary(p, phys)
+    if save is not None:
+        save_parameters(save, out)
+    if not as_json:
+        physical = out.pop("physical")
         out.update({f"{k} ({q['unit']})": q["value"] for k, q in physical.items()})
     emit(out, as_json, "neurogel parameters")
 

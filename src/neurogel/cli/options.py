@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import ipaddress
+import math
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -127,11 +128,77 @@ def build_params(
 
                 physical = PhysicalParameters.from_dict(data["physical"])
                 base = physical.to_dimensionless()
+                _check_implied(data, parameter_summary(base, physical))
             else:
                 base = Dimensionless.from_dict(data.get("dimensionless", data))
     overrides = {k: v for k, v in dict(a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp).items()
                  if v is not None}
     return base.replace(**overrides), physical
+
+
+def parameter_summary(p: Dimensionless, physical: PhysicalParameters | None
+                      ) -> dict[str, Any]:
+    """What ``neurogel params`` reports: the groups, the layer widths, ``Q_gc``, the
+    characteristic scales (Eq. (15)) and, under ``physical``, each Table I parameter as a
+    ``{"value", "unit"}`` pair (the physical set given, or the one Table I's base implies)."""
+    from ..physical import TABLE_I, Scales, si_from_dimensionless
+
+    s = physical.scales if physical is not None else Scales.at(p)
+    si = physical.si() if physical is not None else si_from_dimensionless(p)
+    out: dict[str, Any] = dict(p.to_dict())
+    out.update(
+        density_layer_width=p.density_layer_width,
+        velocity_layer_width=p.velocity_layer_width,
+        Q_gc=p.Q_gc,
+        length_scale_um=s.value("length", 1.0),
+        hydrodynamic_length_um=s.value("hydrodynamic_length", 1.0),
+        time_scale_s=s.si("time"),
+        velocity_scale_um_per_h=s.value("velocity", 1.0),
+        stress_scale_Pa=s.value("stress", 1.0),
+        force_scale_pN=s.value("force", 1.0),
+    )
+    out["physical"] = {k: {"value": v, "unit": TABLE_I[k].unit} for k, v in si.items()}
+    return out
+
+
+def save_parameters(path: Path, summary: dict[str, Any]) -> None:
+    """Write a :func:`parameter_summary` as a file ``--params`` reads back: JSON in the layout
+    of ``params --json``, or TOML with the ``[physical]`` table (values with their units) and
+    the groups it implies as comments."""
+    from ..jsonable import dumps
+
+    if path.suffix.lower() == ".json":
+        path.write_text(dumps(summary) + "\n")
+        return
+    import tomli_w
+
+    physical = {k: q["value"] if q["unit"] == "dimensionless" else f"{q['value']!r} {q['unit']}"
+                for k, q in summary["physical"].items()}
+    implied = "".join(f"# {k} = {v!r}\n" for k, v in summary.items() if k != "physical")
+    path.write_text("# neurogel parameter set: the [physical] table is read; the lines below "
+                    "are what it implies (Eq. (15))\n" + implied + "\n"
+                    + tomli_w.dumps({"physical": physical}))
+
+
+def _check_implied(data: dict[str, Any], summary: dict[str, Any]) -> None:
+    """Beside a ``physical`` table, a file may repeat what it implies (the layout of
+    ``params --json``); each such value must agree with it (relative 1e-9), any other key
+    is refused."""
+    for key, value in data.items():
+        if key == "physical":
+            continue
+        if key not in summary:
+            raise ParameterError(f"unknown key {key!r} beside the [physical] table; the keys "
+                                 f"that may repeat what it implies are {sorted(summary)[:-1]}")
+        want = summary[key]
+        if value is None and not math.isfinite(want):  # JSON writes an infinity as null
+            continue
+        ok = isinstance(value, int | float) and not isinstance(value, bool) and (
+            value == want or abs(value - want) <= 1e-9 * max(abs(want), 1e-300))
+        if not ok:
+            raise ParameterError(f"{key} = {value!r} does not follow from the [physical] table, "
+                                 f"which gives {want!r}: edit the physical values, not the "
+                                 "groups they imply")
 
 
 def emit(data: dict[str, Any], as_json: bool, title: str = "") -> None:
