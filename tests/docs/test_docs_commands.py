@@ -28,6 +28,7 @@ def _tree() -> Any:
 def _commands(text: str) -> list[str]:
     out = []
     joined = re.sub(r"\\\n\s*", " ", text)  # shell line continuations
+    joined = re.sub(r"\s(?:&&|;|>|2>)\s", "\n", joined)  # one command per shell statement
     for m in _LINE.finditer(joined):
         out.append(m.group(1).strip())
     return out
