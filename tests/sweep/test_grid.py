@@ -31,7 +31,7 @@ def test_parse_linear_log_and_list():
     ("Q=0:1:0", "N must be >= 1"),
     ("eps=0:1:3:log", "START > 0"),
     ("Q=0:1:3:cubic", "NAME=START:STOP:N"),
-    ("Q=a,b", "must be numbers"),
+    ("Q=a,b", "cannot read 'a'"),
     ("Q=1,1", "repeated values"),
     ("Q=1:1:3", "must differ"),
 ])

@@ -38,6 +38,7 @@ if TYPE_CHECKING:
     from rich.table import Table
 
     from ..parameters import Dimensionless
+    from ..physical import PhysicalParameters
 
 #: The routes with a point evaluator (:data:`neurogel.sweep.methods.METHODS`).
 SweepRoute = StrEnum("SweepRoute", {name: name for name in route_names("point")})
@@ -78,14 +79,21 @@ WaitOpt = Annotated[bool, typer.Option(
     "failing at once.")]
 
 
-def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless) -> Any:
+def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless,
+                physical: PhysicalParameters | None = None) -> Any:
+    """The sweep of ``--grid`` axes (groups, or physical parameters with units) or of a
+    ``--points`` file; physical axes change the ``--params`` file's physical set (with the
+    flags' groups over it), or the one the groups stand for."""
+    from ..physical import PhysicalParameters
     from ..sweep import Grid, read_points
 
     if bool(grid) == (points is not None):
         raise ValueError("give the sweep either as --grid NAME=... (repeatable) or as "
                          "--points FILE.csv, exactly one of the two")
+    si = None if physical is None else \
+        PhysicalParameters.from_dimensionless(base, base=physical).si()
     obj = read_points(points, base) if points is not None else \
-        Grid(base, tuple(_axis(g) for g in grid or ()))
+        Grid(base, tuple(_axis(g) for g in grid or ()), si)
     check_memory(sweep_bytes(obj.size), f"--points {points}" if points is not None else
                  " ".join(f"--grid {g}" for g in grid or ()))
     return obj
@@ -176,8 +184,8 @@ def sweep(
     Each point records the state, static length or velocity, the loads Q_mu, Q_s, Q_gc, the
     solver status and message and its wall time.
     """
-    base, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
-    grid_obj = _build_grid(grid, points, base)
+    base, physical = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    grid_obj = _build_grid(grid, points, base, physical)
     summary = _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
                    not (quiet or as_json), wait, dashboard)
     if as_json:
@@ -204,8 +212,9 @@ def phase_diagram(
         base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
         grid_obj = _build_grid(grid, None, base)
         names = sorted(ax.name for ax in grid_obj.axes)
-        if names != ["Q", "eps"]:
-            raise ValueError(f"a phase diagram needs --grid over exactly Q and eps, got "
+        if names != ["Q", "eps"] or any(ax.physical for ax in grid_obj.axes):
+            raise ValueError(f"a phase diagram needs --grid over exactly Q and eps (the "
+                             "groups, bare numbers), got "
                              f"{' and '.join(names)}; give --grid Q=... --grid eps=...")
     import matplotlib
 

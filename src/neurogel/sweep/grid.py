@@ -91,19 +91,34 @@ class Axis:
         Distinct finite values, at least one.
     scale : {"linear", "log", "list"}
         How the values were made (kept for plotting and for the store's description).
+    unit : str
+        ``""`` for a dimensionless group; for a physical parameter of Table I
+        (:data:`neurogel.table_i.TABLE_I`) its unit there, in which ``values`` are given (SI).
 
     Examples
     --------
     >>> parse_axis("eps=1e-3:10:5:log").values[-1]
     10.0
+    >>> ax = parse_axis("sigma_mu=-10Pa:20Pa:4")
+    >>> ax.physical, ax.unit, ax.values
+    (True, 'Pa', (-10.0, 0.0, 10.0, 20.0))
     """
 
     name: str
     values: tuple[float, ...]
     scale: str = "list"
+    unit: str = ""
+
+    @property
+    def physical(self) -> bool:
+        """True for a physical parameter of Table I (values in its SI unit)."""
+        return bool(self.unit)
 
     def __post_init__(self) -> None:
-        _check_name(self.name)
+        if self.physical:
+            _check_physical(self.name, self.unit)
+        else:
+            _check_name(self.name)
         if self.scale not in ("linear", "log", "list"):
             raise ParameterError(
                 f"axis {self.name!r}: scale must be 'linear', 'log' or 'list', got {self.scale!r}"
@@ -121,11 +136,41 @@ class Axis:
         return len(self.values)
 
 
+def _check_physical(name: str, unit: str) -> None:
+    from ..table_i import TABLE_I
+
+    if name not in TABLE_I:
+        raise ParameterError(f"cannot sweep unknown physical parameter {name!r}; valid names "
+                             f"are {list(TABLE_I)}")
+    if unit != TABLE_I[name].unit:
+        raise ParameterError(f"axis {name!r}: values must be in {TABLE_I[name].unit}, "
+                             f"got {unit!r}")
+
+
+def _has_unit(text: str) -> bool:
+    """True when a value of an axis is written with a unit (``10Pa``, ``1 kPa``)."""
+    return any(c.isalpha() and c not in "eE" for c in text)
+
+
+def _values(name: str, parts: list[str], physical: bool) -> list[float]:
+    """The numbers of ``parts``; with ``physical``, each a quantity read by
+    :func:`neurogel.units.parse_quantity` in the unit of Table I (a bare number refused)."""
+    if not physical:
+        return [float(v) for v in parts]
+    from ..physical import to_si
+
+    return [to_si(name, v.strip()) for v in parts]
+
+
 def parse_axis(text: str) -> Axis:
     """Parse ``NAME=START:STOP:N``, ``NAME=START:STOP:N:log`` or ``NAME=V1,V2,...``.
 
     ``START:STOP:N`` gives ``N`` evenly spaced values including both ends; the ``log`` suffix
-    spaces them evenly in ``log10`` (``START`` and ``STOP`` must then be positive).
+    spaces them evenly in ``log10`` (``START`` and ``STOP`` must then be positive).  Values
+    written with a unit (``sigma_mu=-10Pa:20Pa:5``, ``E=1kPa:10kPa:5:log``) make an axis of a
+    physical parameter of Table I, its values kept in the unit of Table I; bare numbers make
+    an axis of a dimensionless group.  (``Q`` and ``w`` are both: ``Q=3Pa:15Pa:5`` is the tip
+    stress, ``Q=0.01:0.05:5`` the group.)
 
     Raises
     ------
@@ -144,23 +189,41 @@ def parse_axis(text: str) -> Axis:
             f"grid {text!r} must read NAME=START:STOP:N[:log] or NAME=V1,V2,..."
         )
     name, spec = (s.strip() for s in text.split("=", 1))
-    _check_name(name)
+    items = spec.split(",") if ":" not in spec else spec.split(":")[:2]
+    physical = any(_has_unit(v) for v in items)
+    unit = ""
+    if physical:
+        from ..table_i import TABLE_I
+
+        _check_physical(name, TABLE_I[name].unit if name in TABLE_I else "")
+        unit = TABLE_I[name].unit
+    else:
+        from ..table_i import TABLE_I
+
+        if name in TABLE_I and name not in _SWEEPABLE:
+            raise ParameterError(f"--grid {text!r}: {name} is a physical parameter; give its "
+                                 f"values with their unit (Table I: {TABLE_I[name].unit}), "
+                                 f"e.g. {name}=1{TABLE_I[name].unit}:2{TABLE_I[name].unit}:5")
+        _check_name(name)
     if ":" not in spec:
-        items = spec.split(",")
         if any(not v.strip() for v in items):
             raise ParameterError(f"--grid {text!r}: an empty value in the list (two commas, or "
                                  "a comma at an end); give V1,V2,... with a number each")
         try:
-            values = [float(v) for v in items]
+            values = _values(name, items, physical)
+        except ParameterError:
+            raise
         except ValueError:
             raise ParameterError(f"grid {text!r}: values must be numbers") from None
-        return Axis(name, tuple(values), "list")
+        return Axis(name, tuple(values), "list", unit)
     parts = spec.split(":")
     if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3] not in ("log", "lin")):
         raise ParameterError(f"grid {text!r} must read NAME=START:STOP:N or NAME=START:STOP:N:log")
     try:
-        start, stop = float(parts[0]), float(parts[1])
+        start, stop = _values(name, parts[:2], physical)
         n = int(parts[2])
+    except ParameterError:
+        raise
     except ValueError:
         raise ParameterError(f"grid {text!r}: START, STOP must be numbers and N an integer") \
             from None
@@ -174,8 +237,11 @@ def parse_axis(text: str) -> Axis:
             raise ParameterError(f"grid {text!r}: a log axis needs START > 0 and STOP > 0")
         vals = np.logspace(math.log10(start), math.log10(stop), n)
         vals[0], vals[-1] = start, stop
-        return Axis(name, tuple(vals.tolist()), "log")
-    return Axis(name, tuple(np.linspace(start, stop, n).round(15).tolist()), "linear")
+        return Axis(name, tuple(vals.tolist()), "log", unit)
+    vals = np.linspace(start, stop, n)
+    if not physical:
+        vals = vals.round(15)
+    return Axis(name, tuple(vals.tolist()), "linear", unit)
 
 
 def block_regions(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[Region]:
@@ -217,17 +283,28 @@ class Grid:
     base : Dimensionless
         Values of the groups that are not swept.
     axes : tuple of Axis
-        Swept groups, each at most once; the grid's dimensions in this order.
+        Swept groups or physical parameters, each at most once; the grid's dimensions in
+        this order.  A point of physical axes is the physical set ``physical`` with those
+        parameters changed, mapped to its groups by Eq. (15)
+        (:func:`neurogel.table_i.dimensionless_groups`); group axes are then set on it.
+    physical : dict of str to float, optional
+        The physical set (SI magnitudes of Table I) the physical axes change; by default the
+        one ``base`` stands for (:func:`neurogel.table_i.si_from_groups`).  Unused without
+        physical axes.
 
     Examples
     --------
     >>> g = Grid(Dimensionless(), (parse_axis("Q=0:0.1:3"), parse_axis("eps=0.1,1")))
     >>> g.shape, g.size, g.params((2, 1)).Q, g.params((2, 1)).eps
     ((3, 2), 6, 0.1, 1.0)
+    >>> g = Grid(Dimensionless(), (parse_axis("sigma_mu=-3Pa:9Pa:3"),))
+    >>> [round(g.params((i,)).Qmu, 12) for i in range(3)]  # sigma_mu / E, E = 300 Pa
+    [-0.01, 0.01, 0.03]
     """
 
     base: Dimensionless
     axes: tuple[Axis, ...]
+    physical: dict[str, float] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "axes", tuple(self.axes))
@@ -236,9 +313,29 @@ class Grid:
         names = [ax.name for ax in self.axes]
         if len(set(names)) != len(names):
             raise ParameterError(f"each parameter may be swept once; got axes {names}")
-        for ax in self.axes:  # the groups have independent ranges: checking each value suffices
-            for v in ax.values:
-                self.base.replace(**{ax.name: v})
+        physical_axes = [ax for ax in self.axes if ax.physical]
+        if not physical_axes:
+            object.__setattr__(self, "physical", None)
+            for ax in self.axes:  # independent ranges: checking each value suffices
+                for v in ax.values:
+                    self.base.replace(**{ax.name: v})
+            return
+        from ..physical import PhysicalParameters
+        from ..table_i import depends_on, si_from_groups
+
+        if self.physical is None:
+            object.__setattr__(self, "physical", si_from_groups(self.base.to_dict()))
+        for ax in physical_axes:
+            for group in (a.name for a in self.axes if not a.physical):
+                if group in depends_on(ax.name):
+                    raise ParameterError(
+                        f"--grid {group}=... and --grid {ax.name}=... both set the group "
+                        f"{group!r} ({ax.name} moves {', '.join(depends_on(ax.name))}); sweep "
+                        "one of the two")
+            for v in ax.values:  # the physical ranges and signs, each value alone
+                PhysicalParameters.from_si({**self.physical, ax.name: v})
+        for index in itertools.product(*(range(len(ax)) for ax in self.axes)):
+            self.params(index)  # groups of physical points may leave their ranges together
 
     @property
     def dims(self) -> tuple[str, ...]:
@@ -256,21 +353,49 @@ class Grid:
         return math.prod(self.shape)
 
     def coords(self) -> dict[str, Any]:
-        """xarray coordinates: one index coordinate per axis."""
-        return {ax.name: (ax.name, np.array(ax.values),
-                          {"scale": ax.scale, "units": "1", "long_name": f"group {ax.name}"})
-                for ax in self.axes}
+        """xarray coordinates: one index coordinate per axis (a physical one in its unit),
+        and each group a physical axis moves as ``<group>_dimensionless`` over the physical
+        axes that move it: the sweep in both systems."""
+        from ..cf import unit_spelling
+
+        out: dict[str, Any] = {
+            ax.name: (ax.name, np.array(ax.values),
+                      {"scale": ax.scale, "units": unit_spelling(ax.unit) if ax.physical
+                       else "1", "long_name": f"{'physical parameter' if ax.physical else 'group'}"
+                       f" {ax.name}"})
+            for ax in self.axes}
+        physical_axes = [ax for ax in self.axes if ax.physical]
+        if physical_axes:
+            from ..table_i import depends_on, dimensionless_groups
+
+            for group in dict.fromkeys(g for ax in physical_axes for g in depends_on(ax.name)):
+                movers = [ax for ax in physical_axes if group in depends_on(ax.name)]
+                values = np.empty(tuple(len(ax) for ax in movers))
+                for index in itertools.product(*(range(len(ax)) for ax in movers)):
+                    si = {**(self.physical or {}),
+                          **{ax.name: ax.values[i] for ax, i in zip(movers, index, strict=True)}}
+                    values[index] = dimensionless_groups(si)[group]
+                out[f"{group}_dimensionless"] = (
+                    tuple(ax.name for ax in movers), values,
+                    {"units": "1", "long_name": f"group {group} (Eq. (15))"})
+        return out
 
     def params(self, index: Sequence[int]) -> Dimensionless:
         """The point at the integer ``index`` (one entry per axis)."""
-        return self.base.replace(**{ax.name: ax.values[i] for ax, i in zip(self.axes, index,
-                                                                              strict=True)})
+        chosen = [(ax, ax.values[i]) for ax, i in zip(self.axes, index, strict=True)]
+        groups = {ax.name: v for ax, v in chosen if not ax.physical}
+        if self.physical is None:
+            return self.base.replace(**groups)
+        from ..table_i import dimensionless_groups
+
+        si = {**self.physical, **{ax.name: v for ax, v in chosen if ax.physical}}
+        return Dimensionless(**dimensionless_groups(si)).replace(**groups)
 
     def block(self, region: Region) -> Grid:
         """The sub-grid covering ``region``."""
-        axes = tuple(Axis(ax.name, ax.values[a:b], ax.scale)
+        axes = tuple(Axis(ax.name, ax.values[a:b], ax.scale, ax.unit)
                      for ax, (a, b) in zip(self.axes, region, strict=True))
-        return Grid(self.base, axes)
+        return Grid(self.base, axes, self.physical)
 
     def default_chunks(self, target: int) -> tuple[int, ...]:
         """Block shape of about ``target`` points, whole ``Q`` runs first."""
@@ -283,9 +408,14 @@ class Grid:
     def to_dict(self) -> dict[str, Any]:
         """Canonical description (base groups and axis values) for fingerprints and attrs."""
         base = {k: v for k, v in self.base.to_dict().items() if k not in self.dims}
-        return {"kind": "grid", "base": _finite(base),
-                "axes": [{"name": ax.name, "scale": ax.scale, "values": list(ax.values)}
-                         for ax in self.axes]}
+        out: dict[str, Any] = {"kind": "grid", "base": _finite(base),
+                               "axes": [{"name": ax.name, "scale": ax.scale,
+                                         "values": list(ax.values),
+                                         **({"unit": ax.unit} if ax.physical else {})}
+                                        for ax in self.axes]}
+        if self.physical is not None:
+            out["physical"] = _finite(dict(sorted(self.physical.items())))
+        return out
 
 
 class PointList(ABC):

@@ -275,7 +275,8 @@ def _fill(group: Any, grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, 
     coords = grid.coords()
     for name, (dim, values, *attrs) in coords.items():
         arr = group.create_array(name, shape=values.shape, dtype=values.dtype,
-                                 chunks=values.shape, dimension_names=(dim,),
+                                 chunks=values.shape,
+                                 dimension_names=dim if isinstance(dim, tuple) else (dim,),
                                  attributes=attrs[0] if attrs else {})
         arr[...] = values
     extra = " ".join(n for n in coords if n not in grid.dims)
