@@ -81,7 +81,7 @@ def test_uq_sensitivity_and_fit_default_to_the_full_model_and_name_their_route(t
 def test_sensitivity_command(tmp_path):
     out = tmp_path / "sobol.zarr"
     result = runner.invoke(app, ["sensitivity", "--n", "32", "--vary", "zeta_c", "--vary",
-                                 "chi_cbar", "--output", "margin_s", "--out", str(out)])
+                                 "chi_cbar", "--quantity", "margin_s", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert "zeta_c" in result.stdout and "ST" in result.stdout
     with warnings.catch_warnings():
@@ -125,7 +125,7 @@ def test_fit_with_mcmc(tmp_path):
     (["fit", "--data", "obs.csv", "--fit", "sigma_mu=-90:90"], "'sigma_mu' needs a unit"),
     (["uq", "--out", "x.txt", "--n", "5"], "must end in .nc or .zarr"),
     (["sensitivity", "--n", "100"], "power of 2"),
-    (["sensitivity", "--output", "length", "--n", "8"], "valid outputs"),
+    (["sensitivity", "--quantity", "length", "--n", "8"], "valid outputs"),
 ])
 def test_bad_input_exits_2_with_the_reason(args, message, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)

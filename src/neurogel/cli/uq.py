@@ -196,8 +196,8 @@ def sensitivity(
     n: Annotated[int, typer.Option("--n", help="Base sample size N (a power of 2); "
                                                "N (d + 2) evaluations.")] = 512,
     output: Annotated[list[str] | None, typer.Option(
-        "--output", help="Output to analyse (velocity, margin_s, margin_mu, Q_s, Q_gc, Q_mu); "
-        "repeatable.")] = None,
+        "--quantity", help="Model quantity to analyse (velocity, margin_s, margin_mu, Q_s, "
+        "Q_gc, Q_mu); repeatable. (--out names a file, as in every command.)")] = None,
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route[DEFAULT_ROUTE], store: StoreOpt = None, workers: WorkersOpt = None,
