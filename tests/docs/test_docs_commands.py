@@ -99,4 +99,7 @@ def test_the_top_level_help_lists_every_command_on_one_line(name):
 
     result = CliRunner().invoke(app, ["--help"], terminal_width=200)
     assert result.exit_code == 0
-    assert re.search(rf"^\W*{re.escape(name)}\s", result.output, re.M), result.output
+    line = re.search(rf"^\W*{re.escape(name)}\s+(.*)$", result.output, re.M)
+    assert line, result.output
+    # the short help is the first sentence: no abbreviation ("Fig.", "Eq.") may cut it
+    assert not re.search(r"\b(Fig|Eq|Eqs|Sec|cf|e\.g|i\.e)\.$", line.group(1).strip()), line.group(1)

@@ -32,7 +32,7 @@ from .options import (
 if TYPE_CHECKING:
     from ..motors.parameters import MotorParameters
 
-motors_app = typer.Typer(help="Three-field model with motor dynamics (Eq. (9)).",
+motors_app = typer.Typer(help="Three-field model with motor dynamics, equation (9).",
                          no_args_is_help=True)
 app.add_typer(motors_app, name="motors")
 

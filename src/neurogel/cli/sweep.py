@@ -205,7 +205,8 @@ def phase_diagram(
     dashboard: DashboardOpt = None, overwrite: OverwriteOpt = False,
     as_json: JsonOpt = False,
 ) -> None:
-    """Plot the (Q, eps) phase diagram (Fig. 5(a)) of a store; with --grid, sweep it first."""
+    """Plot the (Q, eps) phase diagram of Figure 5(a) from a store; with --grid, sweep it
+    first."""
     check_outputs({"--out": out}, overwrite=overwrite, suffixes={"--out": FIGURE_SUFFIXES})
     grid_obj = None
     if grid:
