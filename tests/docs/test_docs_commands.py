@@ -102,4 +102,5 @@ def test_the_top_level_help_lists_every_command_on_one_line(name):
     line = re.search(rf"^\W*{re.escape(name)}\s+(.*)$", result.output, re.M)
     assert line, result.output
     # the short help is the first sentence: no abbreviation ("Fig.", "Eq.") may cut it
-    assert not re.search(r"\b(Fig|Eq|Eqs|Sec|cf|e\.g|i\.e)\.$", line.group(1).strip()), line.group(1)
+    short = line.group(1).strip()
+    assert not re.search(r"\b(Fig|Eq|Eqs|Sec|cf|e\.g|i\.e)\.$", short), short
