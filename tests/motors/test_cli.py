@@ -47,3 +47,13 @@ def test_invalid_input_exits_with_code_2():
     assert res.exit_code == 2 and "'D'" in res.output
     res = runner.invoke(app, ["motors", "simulate", "--out", "x.txt"])
     assert res.exit_code == 2
+
+
+@pytest.mark.parametrize("Qc", ["2.0", "3.0"])
+def test_a_static_solve_that_runs_away_is_a_failure_with_its_reason(Qc):
+    """Newton's iterate ran to a length whose residual under- or overflows: a status and a
+    message, null values, exit 1 (it was a ZeroDivisionError / OverflowError traceback)."""
+    result = runner.invoke(app, ["motors", "static", "--Qc", Qc, "--Q", "0.1", "--json"])
+    assert result.exit_code == 1, result.output
+    out = json.loads(result.stdout)
+    assert out["status"] < 0 and out["message"] and out["length"] is None

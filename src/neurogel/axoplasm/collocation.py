@@ -497,8 +497,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             final_residual: bool = True) -> NewtonResult:
     z = np.array(z0, dtype=float)
     with np.errstate(all="ignore"):
-        F = system.residual(z)
-        fnorm = _norm(F)  # inf, not a warning, when an entry overflows
+        F, fnorm = _evaluate(system, z)
     step, previous = math.inf, math.inf
     if not math.isfinite(fnorm):
         return NewtonResult(z, Status.NON_FINITE, MESSAGES[Status.NON_FINITE]
@@ -550,8 +549,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
                                     step, factors)
             if not fresh:
                 trial = z + dz
-                Ft = system.residual(trial)
-                ftn = _norm(Ft)
+                Ft, ftn = _evaluate(system, trial)
                 if math.isfinite(ftn) and ftn < fnorm:
                     z, F, fnorm = trial, Ft, ftn
                 else:
@@ -560,8 +558,7 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             lam = 1.0
             for _ in range(30):
                 trial = z + lam * dz
-                Ft = system.residual(trial)
-                ftn = _norm(Ft)
+                Ft, ftn = _evaluate(system, trial)
                 if math.isfinite(ftn) and ftn < fnorm:
                     break
                 lam /= 2.0
@@ -578,6 +575,18 @@ def _newton(system: SteadySystem, z0: Array, tol: float, max_iter: int,
             z, F, fnorm = trial, Ft, ftn
     return NewtonResult(z, Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS], steps,
                         fnorm, step)
+
+
+def _evaluate(system: SteadySystem, z: Array) -> tuple[Array, float]:
+    """The residual at ``z`` and its norm; an iterate whose residual cannot be computed in
+    floating point (a length that under- or overflows: ``ZeroDivisionError``,
+    ``OverflowError``) has an infinite norm, so that Newton halves its step or reports a
+    NON_FINITE status instead of raising."""
+    try:
+        F = system.residual(z)
+    except ArithmeticError:
+        return np.full(z.size, np.inf), math.inf
+    return F, _norm(F)  # inf, not a warning, when an entry overflows
 
 
 def _norm(F: Array) -> float:
