@@ -300,15 +300,29 @@ def _read_mapping(path: Path) -> dict[str, Any]:
         )
     try:
         text = path.read_text()
-        data = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
+        data = json.loads(text, object_pairs_hook=_unique_keys) \
+            if path.suffix.lower() == ".json" else tomllib.loads(text)
     except (OSError, UnicodeDecodeError, ValueError) as exc:  # decode errors are ValueErrors
         raise ParameterError(f"parameter file {str(path)!r} cannot be read: {exc}") from None
     if not isinstance(data, dict):
         raise ParameterError(f"parameter file {str(path)!r} must hold a table of parameters")
+    if not data:
+        raise ParameterError(f"parameter file {str(path)!r} is empty; give a [physical] or a "
+                             "[dimensionless] table (an empty [physical] table is Table I)")
     if "physical" in data and "dimensionless" in data:
         raise ParameterError(f"parameter file {str(path)!r} has both a [physical] and a "
                              "[dimensionless] table; give one of the two")
     return data
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """A JSON object whose keys are distinct (``json.loads`` keeps the last of a repeated key
+    silently); a repeated one is refused by name."""
+    keys = [k for k, _ in pairs]
+    repeated = sorted({k for k in keys if keys.count(k) > 1})
+    if repeated:
+        raise ValueError(f"the key(s) {', '.join(map(repr, repeated))} appear more than once")
+    return dict(pairs)
 
 
 def _write_mapping(path: Path, data: dict[str, Any]) -> None:

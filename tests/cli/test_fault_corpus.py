@@ -51,6 +51,9 @@ FILES = {
     "ramp_steps.toml": "ramp_steps = 1000000000\n" + PROTOCOL,
     "obs.csv": "observable,force_pN,value,sigma\nlength,5,30,1\nlength,10,40,1\n",
     "t.csv": "trace,time_h,length_um\na,0,10\na,1,11\n",
+    "dup.json": '{"a": 0.1, "a": 0.2}',
+    "empty.toml": "",
+    "dupcol.csv": "observable,force_pN,value,sigma,value\nlength,5,30,1,2\n",
 }
 
 # (arguments, exit code, fragments of the message[, memory limit]); ``{tmp}`` is the test's
@@ -115,6 +118,17 @@ CORPUS = [
       "1000000000000"), 2, ("--steps", "10000000")),
     (("uq", "--n", "8", "--workers", "100000"), 2, ("--workers 100000", "core")),
     (("sensitivity", "--n", "8", "--workers", "100000"), 2, ("--workers 100000", "core")),
+    # every input used or refused
+    (("state", "--params", "{tmp}/dup.json"), 2, ("'a'", "more than once")),
+    (("state", "--params", "{tmp}/empty.toml"), 2, ("is empty",)),
+    (("fit", "--data", "{tmp}/dupcol.csv", "--fit", "sigma_mu=-90Pa:90Pa"), 2,
+     ("value", "more than once")),
+    (("fit", "--data", "{tmp}/obs.csv", "--fit", "sigma_mu=-90Pa:90Pa", "--posterior-out",
+      "{tmp}/post.nc"), 2, ("--posterior-out", "--mcmc")),
+    (("sweep", "--grid", "Q=0.01,0.02", "--Q", "0.5", "--route", "eps0", "--store",
+      "{tmp}/g.zarr"), 2, ("--Q", "swept")),
+    (("sweep", "--grid", "sigma_mu=1Pa,2Pa", "--Qmu", "0.5", "--route", "eps0", "--store",
+      "{tmp}/g.zarr"), 2, ("--Qmu", "sigma_mu")),
     # outputs checked before the work
     (("phase-diagram", "--store", "{tmp}/pd.zarr", "--grid", "w=0.1,0.2", "--grid",
       "a=0.1,0.2", "--route", "eps0", "--out", "{tmp}/pd.png"), 2, ("exactly Q and eps",)),

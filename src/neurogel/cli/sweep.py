@@ -99,6 +99,24 @@ def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless
     return obj
 
 
+def _refuse_swept_flags(grid_obj: Any, flags: dict[str, float | None]) -> None:
+    """A group given as a flag and swept too (or moved by a swept physical parameter) would
+    be silently overridden by the sweep: refused by name."""
+    from ..table_i import depends_on
+
+    given = {k for k, v in flags.items() if v is not None}
+    swept: dict[str, str] = {}
+    for ax in getattr(grid_obj, "axes", ()):
+        for group in (depends_on(ax.name) if ax.physical else (ax.name,)):
+            swept.setdefault(group, ax.name)
+    for name in getattr(grid_obj, "columns", {}):
+        swept.setdefault(name, name)
+    clash = sorted(given & set(swept))
+    if clash:
+        raise ValueError(f"--{clash[0]} is given and swept too (by {swept[clash[0]]!r}); "
+                         "drop the flag or the axis")
+
+
 def _axis(spec: str) -> Any:
     """One --grid axis; a refusal names the option."""
     from ..parameters import ParameterError
@@ -186,6 +204,7 @@ def sweep(
     """
     base, physical = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
     grid_obj = _build_grid(grid, points, base, physical)
+    _refuse_swept_flags(grid_obj, dict(a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp))
     summary = _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
                    not (quiet or as_json), wait, dashboard)
     if as_json:

@@ -273,7 +273,9 @@ def fit(
         chains = walkers or default_walkers(space.dimension)
         check_memory(chain_bytes(steps, chains, space.dimension),
                      f"--steps {steps} with {chains} walkers")
-    _check(overwrite, out=out, posterior_out=posterior_out if mcmc else None)
+    if posterior_out is not None and not mcmc:
+        raise ValueError("--posterior-out writes the MCMC sample: give --mcmc with it")
+    _check(overwrite, out=out, posterior_out=posterior_out)
     obs = read_observations(data)
     problem = CalibrationProblem(space, obs, route.value)
     res = run_fit(problem, n_starts=starts, seed=seed)

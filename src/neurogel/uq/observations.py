@@ -138,6 +138,10 @@ def read_observations(path: str | Path) -> Observations:
     with path.open(newline="") as fh:
         reader = csv.DictReader(row for row in fh if not row.lstrip().startswith("#"))
         header = [h.strip() for h in (reader.fieldnames or [])]
+        repeated = sorted({h for h in header if header.count(h) > 1})
+        if repeated:
+            raise ParameterError(f"observations file {str(path)!r}: the header names "
+                                 f"{', '.join(repeated)} more than once; give each column once")
         missing = [c for c in _REQUIRED if c not in header]
         if missing:
             raise ParameterError(f"observations file {str(path)!r} lacks column(s) {missing}; "
