@@ -349,3 +349,14 @@ def test_a_sweep_starts_no_more_processes_than_blocks(tmp_path, monkeypatch):
     summary = engine.run_sweep(grid, "eps0", tmp_path / "s.zarr", workers=40)
     blocks = len(list(grid.blocks(summary.store.chunks)))
     assert summary.computed == 3 and started == [blocks] and blocks <= 3
+
+
+def test_a_failed_coupled_run_reports_null_values_and_its_reason():
+    """``state --route simulation --Qc 1000``: the run fails; the length was the initial one
+    (99.5, 44.5 um) beside state "failed" and an empty message."""
+    result = runner.invoke(app, ["state", "--route", "simulation", "--Qc", "1000", "--json"])
+    assert result.exit_code == 1, result.output
+    out = json.loads(result.stdout)
+    assert out["state"] == "failed" and out["message"]
+    assert out["length"] is None and out["velocity"] is None and "length_um" not in out
+

@@ -86,10 +86,10 @@ def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | N
     -------
     NeuriteSimulation
         ``state.state`` is the decided state (``undecided`` when the budget ran out,
-        ``failed`` on a numerical failure, with the reason in ``result.message``);
-        ``state.Q_tip`` the tip load of the decided state (the inverse of Eq. velocity_cone at
-    the decided velocity, ``Q_gc`` when static; the last load otherwise), ``state.Q_s`` NaN
-    (not computed here).
+        ``failed`` on a numerical failure: then length, velocity and ``Q_tip`` are NaN and
+        ``state.message`` says why); ``state.Q_tip`` the tip load of the decided state (the
+        inverse of Eq. velocity_cone at the decided velocity, ``Q_gc`` when static),
+        ``state.Q_s`` NaN (not computed here).
 
     Examples
     --------
@@ -110,8 +110,9 @@ def simulate_neurite(p: Dimensionless, l0: float | None = None, t_end: float | N
     elif state is State.MOTILE:
         length, V = math.inf, result.velocity
         Q_tip = growth_cone.load_at_velocity(p, V)
-    else:
-        length, V = result.length, result.velocity
+    else:  # undecided or failed: no steady value to report, the reason instead
+        length = V = Q_tip = math.nan
+    message = "" if state in (State.COLLAPSE, State.STATIC, State.MOTILE) else result.message
     st = NeuriteState(state, float(length), float(V), p.Qmu, math.nan,
-                      growth_cone.stall_load(p), Q_tip, "simulation")
+                      growth_cone.stall_load(p), Q_tip, "simulation", message)
     return NeuriteSimulation(st, result)
