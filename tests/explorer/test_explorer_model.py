@@ -11,23 +11,81 @@ from hypothesis import strategies as st
 from neurogel.analytic import metamodel
 from neurogel.analytic.neurite import neurite_state_metamodel
 from neurogel.explorer.controls import GROWTH_CONE, TIP_FORCE, default_physical
-from neurogel.explorer.model import Inputs, evaluate, towed_state
+from neurogel.explorer.model import ROUTES, Inputs, compare, evaluate, towed_state
+from neurogel.neurite.whole import solve_neurite_full
 from neurogel.parameters import Dimensionless
 from neurogel.physical import PAPER_PHYSICAL, PhysicalParameters
 from neurogel.results import State
+from neurogel.routes import DEFAULT_ROUTE, get_route
 from neurogel.treatments import apply_treatments, treat
 
+META = "metamodel"
 
-def test_default_point_is_the_library_state():
+
+def test_the_full_model_is_the_default_and_the_meta_model_is_asked_for_by_name():
+    assert ROUTES == (DEFAULT_ROUTE, META) and Inputs().route == DEFAULT_ROUTE == "full"
     ev = evaluate(Inputs())
-    assert ev.ok and ev.message == "" and ev.warnings == ()
-    assert ev.state == neurite_state_metamodel(PAPER_PHYSICAL.to_dimensionless())
+    assert ev.ok and ev.message == "" and ev.warnings == () and ev.route == "full"
+    assert ev.state == solve_neurite_full(PAPER_PHYSICAL.to_dimensionless()).state
+    assert ev.comparison is None  # the full model is not compared with itself
+    meta = evaluate(Inputs(route=META))
+    assert meta.route == META
+    assert meta.state == neurite_state_metamodel(PAPER_PHYSICAL.to_dimensionless())
+
+
+def test_an_approximation_carries_its_relative_difference_from_the_full_model():
+    meta = evaluate(Inputs(route=META))
+    full = evaluate(Inputs())
+    c = meta.comparison
+    assert c is not None and c.computed and c.route == "full" and c.reference == full.state
+    assert c.quantity == "length"  # both static at Table I: the static length decides
+    assert c.difference == pytest.approx(abs(meta.state.length / full.state.length - 1.0),
+                                         rel=1e-14)
+
+
+def test_the_issue_point_towed_full_model_velocity_and_the_meta_model_difference():
+    """Tip force 15 pN, blebbistatin 1, E tau 5 MPa s: the full route's point evaluator
+    (``neurogel velocity --Q 0.06366 --eps 2e-4 --Qc 0.03`` gives 0.80 um/h), and the
+    meta-model's 16.11 um/h a relative difference of about 19 from it."""
+    inputs = Inputs(load=TIP_FORCE, force_pN=15.0, doses={"blebbistatin": 1.0},
+                    physical={**default_physical(), "E_tau": 5e6})
+    ev = evaluate(inputs)
+    assert ev.ok and ev.route == "full" and ev.state.state is State.MOTILE
+    p = ev.params
+    assert (p.Q, p.eps, p.Qc) == pytest.approx((0.06366, 2e-4, 0.03), rel=1e-3)
+    route = get_route("full", "point")
+    expected = route.point(p, route.threshold(p))
+    assert ev.state.velocity == expected.velocity
+    assert ev.quantities("physical")["velocity"][0] == pytest.approx(0.80, abs=0.005)
+    meta = evaluate(inputs.with_changes(route=META))
+    v_meta = meta.quantities("physical")["velocity"][0]
+    assert v_meta == pytest.approx(16.11, abs=0.005)
+    c = meta.comparison
+    assert c.quantity == "velocity" and c.reference == ev.state
+    assert c.difference == pytest.approx(meta.state.velocity / ev.state.velocity - 1.0,
+                                         rel=1e-12)
+
+
+def test_comparison_of_different_states_uses_the_deciding_load_and_a_failed_reference():
+    a = towed_state(Dimensionless(Q=0.045), META)
+    b = a.__class__(State.MOTILE, math.inf, 0.1, a.Q_mu, 0.5 * a.Q_s, a.Q_gc, a.Q_tip, "full")
+    c = compare(a, b)
+    assert c.quantity == "Q_s" and c.difference == pytest.approx(1.0, rel=1e-14)
+    failed = a.__class__(State.FAILED, math.nan, math.nan, a.Q_mu, math.nan, a.Q_gc, a.Q_tip,
+                         "full", "wave solver diverged")
+    c = compare(a, failed)
+    assert not c.computed and c.reference is None and "wave solver diverged" in c.message
+
+
+def test_unknown_route_is_refused_naming_the_valid_ones():
+    ev = evaluate(Inputs(route="eps0"))
+    assert not ev.ok and "eps0" in ev.message and "['full', 'metamodel']" in ev.message
 
 
 @pytest.mark.parametrize(("drug", "dose"), [("blebbistatin", 0.8), ("nocodazole", 0.6),
                                             ("taxol", 0.9), ("cytochalasin", 0.3)])
 def test_treated_state_and_physical_velocity(drug, dose):
-    ev = evaluate(Inputs(doses={drug: dose, "trypsin": 0.0}))
+    ev = evaluate(Inputs(doses={drug: dose, "trypsin": 0.0}, route=META))
     p = treat(PAPER_PHYSICAL.to_dimensionless(), drug, dose)
     expected = neurite_state_metamodel(p)
     assert ev.state == expected
@@ -45,12 +103,13 @@ def test_doses_apply_in_sequence_like_apply_treatments():
     assert ev.params == apply_treatments(PAPER_PHYSICAL.to_dimensionless(), doses.items())
 
 
+@pytest.mark.parametrize("route", ROUTES)
 @pytest.mark.parametrize("force", [2.0, 10.0, 30.0])
-def test_towing_uses_the_force_in_pN_and_the_meta_model(force):
-    ev = evaluate(Inputs(load=TIP_FORCE, force_pN=force))
+def test_towing_uses_the_force_in_pN_and_the_route(force, route):
+    ev = evaluate(Inputs(load=TIP_FORCE, force_pN=force, route=route))
     Q = PAPER_PHYSICAL.scales.load_from_force_pN(force)
     p = PAPER_PHYSICAL.to_dimensionless().replace(Q=Q)
-    assert ev.state == towed_state(p)
+    assert ev.state == towed_state(p, route)
     assert ev.loads()["Q_applied"] == pytest.approx(Q, rel=1e-14)
     assert ev.quantities("physical")["Q_applied"][0] == pytest.approx(force, rel=1e-12)
 
@@ -58,9 +117,9 @@ def test_towing_uses_the_force_in_pN_and_the_meta_model(force):
 def test_towed_state_follows_the_meta_model_laws():
     base = Dimensionless()
     Q_s = metamodel.threshold(base)
-    collapse = towed_state(base.replace(Q=base.Qmu - 0.01))
-    static = towed_state(base.replace(Q=0.5 * (base.Qmu + Q_s)))
-    motile = towed_state(base.replace(Q=Q_s + 0.02))
+    collapse = towed_state(base.replace(Q=base.Qmu - 0.01), META)
+    static = towed_state(base.replace(Q=0.5 * (base.Qmu + Q_s)), META)
+    motile = towed_state(base.replace(Q=Q_s + 0.02), META)
     assert (collapse.state, collapse.length, collapse.velocity) == (State.COLLAPSE, 0.0, 0.0)
     assert static.state is State.STATIC
     assert static.length == metamodel.static_length(base.replace(Q=0.5 * (base.Qmu + Q_s)))
@@ -73,7 +132,7 @@ def test_towed_state_follows_the_meta_model_laws():
 def test_towed_state_is_shift_invariant(shift, Q):
     p = Dimensionless(Q=Q)
     q = p.replace(Q=Q + shift, Qc=p.Qc + shift, Qmu=p.Qmu + shift)
-    a, b = towed_state(p), towed_state(q)
+    a, b = towed_state(p, META), towed_state(q, META)
     assert a.state is b.state
     assert b.velocity == pytest.approx(a.velocity, rel=1e-9, abs=1e-12)
 
@@ -94,7 +153,7 @@ def test_invalid_inputs_give_a_message_and_no_state(inputs, words):
 
 
 def test_values_outside_table_i_are_computed_with_a_warning():
-    ev = evaluate(Inputs(physical={**default_physical(), "E": 600.0}))
+    ev = evaluate(Inputs(physical={**default_physical(), "E": 600.0}, route=META))
     assert ev.ok and any(w.startswith("E:") and "Table I" in w for w in ev.warnings)
     expected = neurite_state_metamodel(PhysicalParameters(E="600 Pa").to_dimensionless())
     assert ev.state == expected

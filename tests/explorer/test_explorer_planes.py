@@ -6,18 +6,22 @@ import numpy as np
 import pytest
 
 from neurogel.explorer import planes
-from neurogel.explorer.controls import TIP_FORCE, default_physical
-from neurogel.explorer.model import Inputs, base_parameters, evaluate
+from neurogel.explorer.controls import GROWTH_CONE, TIP_FORCE, default_physical
+from neurogel.explorer.model import ROUTES, Inputs, base_parameters, evaluate, state_of
 from neurogel.explorer.planes import (
+    PENDING,
+    RowStates,
     _monomial,
     available_axes,
     axis_by_key,
     input_plane_groups,
     phase_diagram,
+    phase_rows,
     physical_axis_groups,
 )
 from neurogel.parameters import ParameterError
-from neurogel.results import STATE_CODES
+from neurogel.results import STATE_CODES, State
+from neurogel.treatments import apply_treatments
 
 PLANES = [
     (Inputs(), "group:Qmu", "group:Qc", "dimensionless"),
@@ -48,10 +52,12 @@ def _point_inputs(inputs: Inputs, axis_key: str, value: float, view: str) -> Inp
 
 @pytest.mark.parametrize(("inputs", "xk", "yk", "view"), PLANES,
                          ids=[f"{p[1]}-{p[2]}" for p in PLANES])
-def test_grid_points_are_the_states_evaluate_gives(inputs, xk, yk, view, rng):
+@pytest.mark.parametrize("route", ROUTES)
+def test_grid_points_are_the_states_evaluate_gives(inputs, xk, yk, view, route, rng):
+    inputs = inputs.with_changes(route=route)
     d = phase_diagram(inputs, xk, yk, view, n=12)
     assert d.codes.shape == (12, 12)
-    assert set(np.unique(d.codes)) <= {-1, 0, 1, 2}
+    assert set(np.unique(d.codes)) <= {-1, 0, 1, 2} and d.route == route
     # the current point lies on the axes and has the current state
     assert d.x[0] <= d.x0 <= d.x[-1] and d.y[0] <= d.y0 <= d.y[-1]
     ev = evaluate(inputs)
@@ -67,16 +73,67 @@ def test_grid_points_are_the_states_evaluate_gives(inputs, xk, yk, view, rng):
             assert d.codes[j, i] == STATE_CODES[state.state], (i, j)
 
 
-def test_group_plane_matches_replace_then_treat():
-    inputs = Inputs(doses={"cytochalasin": 0.7})
+@pytest.mark.parametrize("route", ROUTES)
+def test_group_plane_matches_replace_then_treat(route):
+    inputs = Inputs(doses={"cytochalasin": 0.7}, route=route)
     d = phase_diagram(inputs, "group:Qmu", "group:vp", "dimensionless", n=9)
-    from neurogel.analytic.neurite import neurite_state_metamodel
-    from neurogel.treatments import apply_treatments
-
+    assert d.route == route
     _, base = base_parameters(inputs)
     for i, j in [(0, 0), (4, 7), (8, 3)]:
         p = apply_treatments(base.replace(Qmu=d.x[i], vp=d.y[j]), [("cytochalasin", 0.7)])
-        assert d.codes[j, i] == STATE_CODES[neurite_state_metamodel(p).state]
+        assert d.codes[j, i] == STATE_CODES[state_of(p, inputs.load, route).state]
+
+
+@pytest.mark.parametrize(("load", "xk", "yk", "view"), [
+    (GROWTH_CONE, "group:eps", "group:Qmu", "dimensionless"),
+    (GROWTH_CONE, "dose:blebbistatin", "physical:chi_cbar", "physical"),
+    (TIP_FORCE, "physical:sigma_mu", "physical:chi_cbar", "physical"),
+    (TIP_FORCE, "force:force", "physical:E", "physical"),
+])
+def test_rows_continued_by_the_full_model_give_the_points_solved_alone(load, xk, yk, view):
+    """The full model's rows (a PlaneRow path, or the towed axoplasm's branches followed
+    in x) give every point the state, and the length or velocity, of the point solved alone
+    by the route's evaluators, to the solvers' tolerance."""
+    inputs = Inputs(load=load, force_pN=12.0, doses={"blebbistatin": 0.5})
+    d, rows = phase_rows(inputs, xk, yk, view, n=8)
+    states = RowStates("full", load)
+    solved = 0
+    for j in range(2, 5):  # three rows, each continued from its first point
+        states.new_row()
+        for i in range(8):
+            p = _grid_point(inputs, d, xk, yk, view, i, j)
+            at = float(np.log(d.x[i])) if d.x_axis.log else float(d.x[i])
+            continued, alone = states.state(p, at), state_of(p, load, "full")
+            assert continued.state is alone.state, (i, j)
+            assert continued.Q_s == pytest.approx(alone.Q_s, rel=1e-7, abs=1e-10)
+            for name in ("length", "velocity"):
+                assert getattr(continued, name) == pytest.approx(
+                    getattr(alone, name), rel=1e-6, abs=1e-10), (name, i, j)
+            solved += continued.state is not State.COLLAPSE
+    assert solved >= 4, "the rows must hold solved static or motile points"
+    assert list(rows) == list(range(1, 9)) and not (d.codes == PENDING).any()
+
+
+def _grid_point(inputs, d, xk, yk, view, i, j):
+    """The treated groups of grid point ``(i, j)``, built the slow, direct way."""
+    point = _point_inputs(_point_inputs(inputs, xk, d.x[i], view), yk, d.y[j], view) \
+        if "group" not in xk + yk else None
+    if point is not None:
+        return evaluate(point).params
+    _, base = base_parameters(inputs)
+    groups = {a.name: v for a, v in ((d.x_axis, d.x[i]), (d.y_axis, d.y[j]))}
+    return apply_treatments(base.replace(**groups), inputs.treatments())
+
+
+def test_rows_are_filled_in_order_and_a_consumer_can_stop():
+    d, rows = phase_rows(Inputs(), "group:Qmu", "group:Qc", "dimensionless", n=6)
+    assert (d.codes == PENDING).all()
+    assert next(rows) == 1 and next(rows) == 2
+    assert not (d.codes[:2] == PENDING).any() and (d.codes[2:] == PENDING).all()
+    rows.close()  # the page drops a diagram that a newer change superseded
+    assert (d.codes[2:] == PENDING).all()
+    assert (d.codes[:2] == phase_diagram(Inputs(), "group:Qmu", "group:Qc", "dimensionless",
+                                         n=6).codes[:2]).all()
 
 
 @pytest.mark.parametrize("name", ["E", "zeta_c", "zeta_mu", "sigma_mu", "L", "diameter",

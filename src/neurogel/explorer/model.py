@@ -5,12 +5,15 @@ parameters in Table I units, the load mode, the tip force, the drug doses) into 
 :class:`Evaluation` that holds either the state of the neurite with its loads or the message
 of the input error; the page only formats it.
 
-The route is the paper's: Table I -> Eq. non_dim (:meth:`PhysicalParameters.to_dimensionless`)
+The chain is the paper's: Table I -> Eq. non_dim (:meth:`PhysicalParameters.to_dimensionless`)
 -> drug treatments of Table II (:func:`neurogel.treatments.apply_treatments`) -> the three
-loads.  With the growth cone the state is that of the whole neurite
-(:func:`neurogel.analytic.neurite.neurite_state_metamodel`, Eqs. finite_length_axon and
-velocity_total_neurite); with an applied tip force it is that of the axoplasm towed by that
-load (the meta-model Eqs. finite_length and velocity_neurite_simplified).
+loads.  With the growth cone the state is that of the whole neurite (Sec. IV.A); with an
+applied tip force it is that of the axoplasm towed by that load.  Both come from a route of
+:mod:`neurogel.routes`, the full model (:data:`~neurogel.routes.DEFAULT_ROUTE`: the whole
+neurite by :func:`neurogel.neurite.whole.solve_neurite_full`, the towed axoplasm by the full
+route's threshold and point evaluators) unless the meta-model of Sec. II.H is asked for by
+name (:data:`ROUTES`).  Every :class:`Evaluation` names its route; an approximation's carries
+its :class:`Comparison` with the full model at the same point.
 """
 
 from __future__ import annotations
@@ -24,17 +27,25 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters
 from ..results import State
-from ..routes import get_route
+from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, Route, Threshold, get_route, route_names
 from ..treatments import Treatment, apply_treatments
 from .controls import GROWTH_CONE, LOAD_MODES, TIP_FORCE, default_physical
 
-__all__ = ["Inputs", "Evaluation", "evaluate", "towed_state", "base_parameters", "VIEWS"]
+__all__ = ["Inputs", "Evaluation", "Comparison", "evaluate", "towed_state", "state_of",
+           "compare", "base_parameters", "VIEWS", "ROUTES", "ROUTE_LABELS"]
 
 #: The two views of the results.
 VIEWS = ("physical", "dimensionless")
 
-#: The route of :mod:`neurogel.routes` that the explorer evaluates (the paper's, instant).
-ROUTE = "metamodel"
+#: The routes the explorer offers, the default first: those of the default and the
+#: approximations that have both a neurite and a point evaluator (the growth cone and the
+#: towing modes).
+ROUTES: tuple[str, ...] = tuple(
+    name for name in (DEFAULT_ROUTE, *APPROXIMATIONS)
+    if name in route_names("neurite") and name in route_names("point"))
+
+#: How the page names each route of :data:`ROUTES`.
+ROUTE_LABELS = {"full": "full model", "metamodel": "meta-model"}
 
 
 @dataclass(frozen=True)
@@ -52,12 +63,16 @@ class Inputs:
         Applied tip force in pN (used with ``TIP_FORCE`` only).
     doses : mapping of str to float
         Drug name -> dose in [0, 1]; zero doses are no treatment.
+    route : str
+        The route of the state and the phase diagram, one of :data:`ROUTES` (default the
+        full model).
     """
 
     physical: Mapping[str, float] = field(default_factory=default_physical)
     load: str = GROWTH_CONE
     force_pN: float = 10.0
     doses: Mapping[str, float] = field(default_factory=dict)
+    route: str = DEFAULT_ROUTE
 
     def treatments(self) -> list[Treatment]:
         """The non-zero doses as validated treatments, in the order given."""
@@ -71,19 +86,45 @@ class Inputs:
         doses.update(changes.pop("doses", {}))  # type: ignore[call-overload]
         load = changes.pop("load", self.load)
         force = changes.pop("force_pN", self.force_pN)
+        route = changes.pop("route", self.route)
         if changes:
             raise ParameterError(f"unknown input(s) {sorted(changes)}; valid are physical, "
-                                 "load, force_pN, doses")
-        return Inputs(physical, load, force, doses)  # type: ignore[arg-type]
+                                 "load, force_pN, doses, route")
+        return Inputs(physical, load, force, doses, route)  # type: ignore[arg-type]
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """How far an approximation's answer is from the full model's at the same point.
+
+    ``quantity`` is the deciding value of the approximation's state (``velocity`` when
+    motile, ``length`` when static, the stalling load ``Q_s`` that decides a collapse, or
+    ``Q_s`` again when the two routes give different states); ``difference`` is
+    ``|approximation - full| / |full|`` of it.  ``reference`` is the full model's state, None
+    when it was not computed; ``message`` then says why.
+    """
+
+    route: str
+    reference: NeuriteState | None
+    quantity: str
+    difference: float
+    message: str = ""
+
+    @property
+    def computed(self) -> bool:
+        """True when the full model's state is known and the difference is a number."""
+        return self.reference is not None and math.isfinite(self.difference)
 
 
 @dataclass(frozen=True)
 class Evaluation:
     """Result of :func:`evaluate`.
 
-    ``ok`` is False when the inputs were rejected; ``message`` then says why and every other
-    field but ``warnings`` is None.  ``base`` holds the untreated groups (with the towing load
-    in ``Q``), ``params`` the treated ones, ``state`` the state with its loads.
+    ``ok`` is False when the inputs were rejected or the route's solver failed; ``message``
+    then says why and every other field but ``warnings``, ``load`` and ``route`` is None.
+    ``base`` holds the untreated groups (with the towing load in ``Q``), ``params`` the
+    treated ones, ``state`` the state with its loads, ``route`` the route that gave it and,
+    for an approximation, ``comparison`` its distance from the full model.
     """
 
     ok: bool
@@ -94,6 +135,8 @@ class Evaluation:
     params: Dimensionless | None = None
     state: NeuriteState | None = None
     load: str = GROWTH_CONE
+    route: str = DEFAULT_ROUTE
+    comparison: Comparison | None = None
 
     def loads(self) -> dict[str, float]:
         """The loads on one axis: Q_mu, Q_s, Q_gc and, when towed, the applied Q."""
@@ -133,24 +176,31 @@ class Evaluation:
                 s.force(1.0).to("pN").magnitude)
 
 
-def towed_state(p: Dimensionless) -> NeuriteState:
+def towed_state(p: Dimensionless, route: str = DEFAULT_ROUTE, threshold: Threshold | None = None,
+                row: object = None) -> NeuriteState:
     """State of the axoplasm alone under the tip load ``p.Q`` (a towing experiment).
 
-    The point evaluator of the meta-model route (:mod:`neurogel.routes`): the order of ``Q``
-    with the stall loads ``Q_mu`` and ``Q_s`` decides the state
-    (:func:`~neurogel.results.classify`), the static length is Eq. finite_length and the
-    velocity Eq. velocity_neurite_simplified.
+    The threshold and point evaluators of ``route`` (:mod:`neurogel.routes`): the order of
+    ``Q`` with the stall loads ``Q_mu`` and ``Q_s`` decides the state
+    (:func:`~neurogel.results.classify`, called by the point evaluator), which gives the
+    static length or the travelling-wave velocity.  ``threshold`` is the route's ``Q_s`` of
+    this axoplasm when already known (a row of the phase diagram), ``row`` the route's
+    continuation state of the points solved before on the same axoplasm
+    (:attr:`~neurogel.routes.Route.continuation`); both change the cost, not the answer.
+    A failed solve is a ``failed`` state with NaN values and the solver's message.
 
     Examples
     --------
-    >>> towed_state(Dimensionless(Q=0.045)).state.value
+    >>> towed_state(Dimensionless(Q=0.045), "metamodel").state.value
     'static'
     """
-    route = get_route(ROUTE, "point")
-    r = route.point(p, route.threshold(p))
-    velocity = 0.0 if r.state is State.COLLAPSE else r.velocity
-    return NeuriteState(r.state, r.length, velocity, r.Q_mu, r.Q_s, r.Q_gc, p.Q,
-                        f"{ROUTE}, towed")
+    r: Route = get_route(route, "point")
+    th = threshold if threshold is not None else r.threshold(p)  # type: ignore[misc]
+    pt = r.point(p, th) if row is None else r.point(p, th, row=row)  # type: ignore[misc]
+    velocity = 0.0 if pt.state is State.COLLAPSE else pt.velocity
+    message = "" if pt.status.success else pt.message
+    return NeuriteState(pt.state, pt.length, velocity, pt.Q_mu, pt.Q_s, pt.Q_gc, p.Q,
+                        f"{route}, towed", message)
 
 
 def base_parameters(inputs: Inputs) -> tuple[PhysicalParameters, Dimensionless]:
@@ -174,36 +224,87 @@ def base_parameters(inputs: Inputs) -> tuple[PhysicalParameters, Dimensionless]:
     return phys, base
 
 
-def state_of(p: Dimensionless, load: str) -> NeuriteState:
-    """Whole-neurite state (growth cone) or towed state (tip force) of the treated groups."""
-    return get_route(ROUTE, "neurite").neurite(p) if load == GROWTH_CONE else towed_state(p)
+def state_of(p: Dimensionless, load: str, route: str = DEFAULT_ROUTE) -> NeuriteState:
+    """Whole-neurite state (growth cone: the route's neurite evaluator) or towed state (tip
+    force: :func:`towed_state`) of the treated groups by ``route``."""
+    if load == GROWTH_CONE:
+        return get_route(route, "neurite").neurite(p)  # type: ignore[misc]
+    return towed_state(p, route)
+
+
+def _deciding(state: NeuriteState) -> tuple[str, float]:
+    """The value that the state of ``state`` is read from: velocity, length or ``Q_s``."""
+    if state.state is State.MOTILE:
+        return "velocity", state.velocity
+    if state.state is State.STATIC:
+        return "length", state.length
+    return "Q_s", state.Q_s
+
+
+def compare(state: NeuriteState, reference: NeuriteState) -> Comparison:
+    """The relative difference of ``state``'s deciding value (:class:`Comparison`) from the
+    full model's ``reference`` at the same point.
+
+    Examples
+    --------
+    >>> from neurogel.results import State
+    >>> a = NeuriteState(State.STATIC, 1.1, 0.0, 0.0, 0.1, 0.05, 0.05, "metamodel")
+    >>> b = NeuriteState(State.STATIC, 1.0, 0.0, 0.0, 0.1, 0.05, 0.05, "full")
+    >>> c = compare(a, b)
+    >>> c.quantity, round(c.difference, 12)
+    ('length', 0.1)
+    """
+    if reference.state is State.FAILED:
+        return Comparison(DEFAULT_ROUTE, None, "", math.nan,
+                          f"not computed: the full model failed here ({reference.message})")
+    quantity, value = _deciding(state)
+    if reference.state is not state.state:
+        quantity, value = "Q_s", state.Q_s
+    ref = reference.Q_s if quantity == "Q_s" else getattr(reference, quantity)
+    difference = abs(value - ref) / abs(ref) if ref != 0.0 else \
+        (0.0 if value == ref else math.inf)
+    return Comparison(DEFAULT_ROUTE, reference, quantity, difference)
 
 
 def evaluate(inputs: Inputs) -> Evaluation:
     """Validate the inputs and compute the state, length, velocity and the three loads.
 
     Invalid input never raises: it gives ``ok=False`` and the library's message (which names
-    the parameter and its allowed range).  A non-finite result is reported the same way
-    rather than drawn.
+    the parameter and its allowed range).  A failed solve, or a non-finite result, is
+    reported the same way with its reason rather than drawn.  By an approximation the full
+    model is solved at the same point too, for the :class:`Comparison`.
 
     Examples
     --------
-    >>> e = evaluate(Inputs())  # Table I defaults with the growth cone
-    >>> e.ok, e.state.state.value
-    (True, 'static')
+    >>> e = evaluate(Inputs())  # Table I defaults with the growth cone, the full model
+    >>> e.ok, e.state.state.value, e.route
+    (True, 'static', 'full')
+    >>> e = evaluate(Inputs(route="metamodel"))
+    >>> e.comparison.quantity, round(e.comparison.difference, 3)
+    ('length', 0.188)
     >>> print(evaluate(Inputs(doses={"blebbistatin": 1.5})).message[:62])
     dose of 'blebbistatin' given an invalid value: 1.5; allowed ra
     """
+    route = inputs.route
     try:
+        if route not in ROUTES:
+            raise ParameterError(f"route given an invalid value: {route!r}; valid routes are "
+                                 f"{list(ROUTES)}")
         phys, base = base_parameters(inputs)
         params = apply_treatments(base, inputs.treatments())
     except ParameterError as exc:
-        return Evaluation(False, str(exc), load=inputs.load)
-    state = state_of(params, inputs.load)
+        return Evaluation(False, str(exc), load=inputs.load, route=route)
+    state = state_of(params, inputs.load, route)
+    if state.state is State.FAILED:
+        return Evaluation(False, f"The {ROUTE_LABELS[route]} could not be solved for these "
+                          f"parameters: {state.message}", load=inputs.load, route=route)
     values = (state.length, state.velocity, state.Q_s, state.Q_tip)
     if any(math.isnan(v) for v in values) or not math.isfinite(state.velocity):
         return Evaluation(False, f"The state could not be computed for these parameters "
-                          f"(non-finite result {values}).", load=inputs.load)
+                          f"(non-finite result {values}).", load=inputs.load, route=route)
     warnings = tuple(f"{name}: {text}" for name, text in phys.outside_table_range().items()
                      if name != "Q")
-    return Evaluation(True, "", warnings, phys, base, params, state, inputs.load)
+    comparison = None if route == DEFAULT_ROUTE else \
+        compare(state, state_of(params, inputs.load, DEFAULT_ROUTE))
+    return Evaluation(True, "", warnings, phys, base, params, state, inputs.load, route,
+                      comparison)

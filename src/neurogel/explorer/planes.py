@@ -2,9 +2,16 @@
 
 An axis is a physical parameter of Table I, a dimensionless group of Eq. non_dim, the towing
 force or a drug dose.  Each grid point is the current inputs with the two axis values
-changed, and its colour is the state given by the order of the three loads (Sec. IV.A:
-collapse, static, motile), computed exactly as :func:`neurogel.explorer.model.evaluate` does:
-axis values are *untreated* values, the drug treatments act on top of them.
+changed, and its colour is the state (Sec. IV.A: collapse, static, motile) by the inputs'
+route, computed as :func:`neurogel.explorer.model.evaluate` does: axis values are
+*untreated* values, the drug treatments act on top of them.
+
+The full model's diagram is continued along its rows (:class:`RowStates`): the whole neurite
+by a :class:`~neurogel.neurite.plane_rows.PlaneRow` path in the x coordinate, the towed
+axoplasm by the full route's threshold (started from the row's last one) and its
+continuation in ``Q`` (:attr:`neurogel.routes.Route.continuation`); the states are those of
+each point solved alone, at a fraction of the cost.  :func:`phase_rows` fills a diagram row
+by row, so that a page can draw the rows as they come.
 
 A physical (or force) axis changes the groups through Eq. non_dim, whose groups are monomials
 of the physical parameters and of the force.  To stay within the response time, the map of
@@ -17,26 +24,32 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from ..analytic import metamodel
+from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import TABLE_I
-from ..results import STATE_CODES, classify
-from ..sweep.grid import phase_grid
+from ..results import STATE_CODES, State
+from ..routes import Threshold, get_route
+from ..sweep.methods import threshold_key
 from ..treatments import DRUGS, apply_treatments
 from .controls import FORCE_CONTROL, GROWTH_CONE, PHYSICAL_CONTROLS, TIP_FORCE
-from .model import Inputs, base_parameters
+from .model import ROUTES, Inputs, base_parameters, state_of, towed_state
 
-__all__ = ["Axis", "PhaseDiagram", "INVALID", "available_axes", "axis_by_key",
-           "phase_diagram", "input_plane_groups", "physical_axis_groups"]
+__all__ = ["Axis", "PhaseDiagram", "RowStates", "INVALID", "PENDING", "available_axes",
+           "axis_by_key", "phase_diagram", "phase_rows", "input_plane_groups",
+           "physical_axis_groups"]
 
 #: Code of a point whose inputs are invalid in :attr:`PhaseDiagram.codes`; the states have
 #: their codes of :data:`neurogel.results.STATE_CODES`.
 INVALID = -1
+
+#: Code of a point not computed yet (a diagram that :func:`phase_rows` is filling).
+PENDING = -2
 
 _GROUP_RANGES: dict[str, tuple[str, float, float, bool]] = {
     "Qc": ("Qc contractile load", 0.0, 0.6, False),
@@ -102,7 +115,8 @@ def axis_by_key(key: str, view: str, load: str) -> Axis:
 @dataclass(frozen=True)
 class PhaseDiagram:
     """States on a grid: ``codes[j, i]`` at ``(x[i], y[j])`` (codes of
-    :data:`neurogel.results.STATE_CODES`, :data:`INVALID` where the inputs are invalid).
+    :data:`neurogel.results.STATE_CODES`, :data:`INVALID` where the inputs are invalid,
+    :data:`PENDING` where not computed yet) by the route ``route``.
 
     ``x0, y0`` is the current point (untreated values); it is a grid point.
     """
@@ -114,6 +128,7 @@ class PhaseDiagram:
     codes: np.ndarray
     x0: float
     y0: float
+    route: str
 
 
 def _values(axis: Axis, current: float, n: int) -> np.ndarray:
@@ -238,25 +253,114 @@ def _plane_map(setters: tuple[tuple[str, str, float], ...],
     return tuple(out)
 
 
-def _state_code(p: Dimensionless, load: str) -> int:
-    Q_s = metamodel.threshold(p)
-    return STATE_CODES[classify(p.Qmu, Q_s, p.Q_gc if load == GROWTH_CONE else p.Q)]
+@dataclass
+class RowStates:
+    """The states of the points of a plane by ``route``, given row by row in x order.
+
+    By a route with a continuation (the full model) each point starts from the solutions of
+    the points before it in its row, whose coordinate is the point's x coordinate: the whole
+    neurite (``load`` the growth cone) along a
+    :class:`~neurogel.neurite.plane_rows.PlaneRow` path, the towed axoplasm (``load`` the
+    tip force) by one threshold per distinct axoplasm (started from the last threshold of
+    the row) and the row's static and wave branches
+    (:attr:`neurogel.routes.Route.continuation`).  Other routes solve each point alone
+    (:func:`~neurogel.explorer.model.state_of`).  Either way a point has the state it has
+    solved alone.
+    """
+
+    route: str
+    load: str
+    _path: Any = field(default=None, init=False, repr=False)
+    _shared: dict[tuple[float, ...], Any] = field(default_factory=dict, init=False,
+                                                  repr=False)
+    _thresholds: dict[tuple[float, ...], Threshold] = field(default_factory=dict, init=False,
+                                                            repr=False)
+    _row: Any = field(default=None, init=False, repr=False)
+    _last_Q_s: float | None = field(default=None, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.route not in ROUTES:
+            raise ParameterError(f"route given an invalid value: {self.route!r}; valid routes "
+                                 f"are {list(ROUTES)}")
+        self._continued = get_route(self.route).continuation is not None
+        if self._continued and self.load == GROWTH_CONE:
+            from ..neurite.plane_rows import PlaneRow
+
+            self._path = PlaneRow(None)
+
+    def new_row(self) -> None:
+        """The next point starts a row: nothing is continued into it from the row before."""
+        if self._path is not None:
+            self._path.restart()
+        self._row = None
+        self._last_Q_s = None
+
+    def state(self, p: Dimensionless, at: float) -> NeuriteState:
+        """The state at ``p``, the point of its row at the coordinate ``at``; a solver that
+        raises gives a ``failed`` state (and the row restarts)."""
+        try:
+            if not self._continued:
+                return state_of(p, self.load, self.route)
+            if self._path is not None:
+                return self._path.solve(p, self._shared, at=at).state  # type: ignore[no-any-return]
+            return self._towed_state(p, at)
+        except Exception as exc:  # a solver bug must not take the diagram down: record it
+            self._thresholds.clear()
+            self.new_row()
+            nan = math.nan
+            return NeuriteState(State.FAILED, nan, nan, p.Qmu, nan, p.Q_gc, p.Q, self.route,
+                                f"solver raised {type(exc).__name__}: {exc}")
+
+    def _towed_state(self, p: Dimensionless, at: float) -> NeuriteState:
+        from ..neurite.plane_rows import KEPT
+
+        route = get_route(self.route, "point")
+        key = threshold_key(p)
+        if key not in self._thresholds:
+            self._thresholds[key] = route.threshold(p, guess=self._last_Q_s)  # type: ignore[misc]
+            while len(self._thresholds) > KEPT:
+                del self._thresholds[next(iter(self._thresholds))]
+        th = self._thresholds[key]
+        self._last_Q_s = th.Q_s if th.status.success else None
+        if self._row is None:
+            self._row = route.continuation()  # type: ignore[misc]
+        return towed_state(p, self.route, th, _AlongRow(self._row, at))
 
 
-def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30,
-                  code: Callable[[Dimensionless, str], int] = _state_code) -> PhaseDiagram:
-    """States on an ``n`` x ``n`` grid of the plane (``x_key``, ``y_key``).
+@dataclass(frozen=True)
+class _AlongRow:
+    """A row's continuation state (:class:`~neurogel.sweep.continuation.RowContinuation`)
+    seen by the route's point evaluator at one point: its branches followed in the row's
+    coordinate ``at`` (the load's, on a row of forces) instead of in ``Q``."""
+
+    branches: Any
+    at: float
+
+    def classify(self, p: Dimensionless, Q_s: float) -> Any:
+        return self.branches.classify(p, Q_s, self.at)
+
+
+def phase_rows(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
+               ) -> tuple[PhaseDiagram, Iterator[int]]:
+    """An ``n`` x ``n`` diagram of the plane (``x_key``, ``y_key``) by ``inputs.route``,
+    every code :data:`PENDING`, and the iterator that fills its rows in order.
+
+    Each step of the iterator computes one row of ``codes`` in place (continued along the
+    row, :class:`RowStates`) and yields the number of rows filled; a consumer that stops
+    iterating stops the work.
 
     Raises
     ------
     ParameterError
-        For invalid inputs, an unknown axis, or the same axis twice.
+        At once, before any work: for invalid inputs, an unknown axis, or the same axis
+        twice.
 
     Examples
     --------
-    >>> d = phase_diagram(Inputs(), "group:Qmu", "group:Qc", "dimensionless", n=5)
-    >>> d.codes.shape, set(d.codes.ravel().tolist()) <= {-1, 0, 1, 2}
-    ((5, 5), True)
+    >>> d, rows = phase_rows(Inputs(route="metamodel"), "group:Qmu", "group:Qc",
+    ...                      "dimensionless", n=4)
+    >>> int((d.codes == PENDING).sum()), next(rows), int((d.codes == PENDING).sum())
+    (16, 1, 12)
     """
     if n < 2:
         raise ParameterError(f"grid size n must be >= 2, got {n!r}")
@@ -265,6 +369,7 @@ def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
         raise ParameterError(f"the two axes of the plane must differ, both are {xa.key!r}")
     _, base = base_parameters(inputs)
     inputs.treatments()  # validate doses before any work
+    states = RowStates(inputs.route, inputs.load)
     x0, y0 = _current(xa, inputs, base), _current(ya, inputs, base)
     xs, ys = _values(xa, x0, n), _values(ya, y0, n)
     # group values on the grid, indexed [i (x), j (y)]; doses per axis
@@ -281,21 +386,53 @@ def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
     for k, (a, v) in enumerate(((xa, xs), (ya, ys))):
         if a.kind == "group":
             grid[a.name] = np.broadcast_to(v[:, None] if k == 0 else v[None, :], (n, n))
-    column = {v: i for i, v in enumerate(xs.tolist())}
-    row = {v: j for j, v in enumerate(ys.tolist())}
+    # the coordinate of a point along its row: x, or its logarithm on a log axis
+    at = np.log(xs) if xa.log and xs[0] > 0 else xs
 
-    def point(xv: float, yv: float) -> dict[str, int] | None:
-        i, j = column[xv], row[yv]
+    def point(i: int, j: int) -> Dimensionless | None:
         doses = dict(inputs.doses)
-        for a, v in ((xa, xv), (ya, yv)):
+        for a, v in ((xa, xs[i]), (ya, ys[j])):
             if a.kind == "dose":
-                doses[a.name] = v
+                doses[a.name] = float(v)
         try:
-            p = apply_treatments(base.replace(**{k: float(g[i, j]) for k, g in grid.items()}),
-                                 [(d, v) for d, v in doses.items() if v != 0.0])
+            return apply_treatments(
+                base.replace(**{k: float(g[i, j]) for k, g in grid.items()}),
+                [(d, v) for d, v in doses.items() if v != 0.0])
         except ParameterError:
             return None
-        return {"state": code(p, inputs.load)}
 
-    codes = phase_grid(point, (xa.key, xs), (ya.key, ys), {"state": (np.int8, INVALID)})
-    return PhaseDiagram(xa, ya, xs, ys, codes["state"].values, x0, y0)
+    d = PhaseDiagram(xa, ya, xs, ys, np.full((n, n), PENDING, dtype=np.int8), x0, y0,
+                     inputs.route)
+
+    def fill() -> Iterator[int]:
+        for j in range(n):
+            states.new_row()
+            for i in range(n):
+                p = point(i, j)
+                d.codes[j, i] = INVALID if p is None else \
+                    STATE_CODES[states.state(p, float(at[i])).state]
+            yield j + 1
+
+    return d, fill()
+
+
+def phase_diagram(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
+                  ) -> PhaseDiagram:
+    """States on an ``n`` x ``n`` grid of the plane (``x_key``, ``y_key``) by
+    ``inputs.route``: :func:`phase_rows` run to the end.
+
+    Raises
+    ------
+    ParameterError
+        For invalid inputs, an unknown axis, or the same axis twice.
+
+    Examples
+    --------
+    >>> d = phase_diagram(Inputs(), "group:Qmu", "group:Qc", "dimensionless", n=5)
+    >>> d.codes.shape, d.route, set(d.codes.ravel().tolist()) <= {-1, 0, 1, 2, 4}
+    ((5, 5), 'full', True)
+    """
+    d, rows = phase_rows(inputs, x_key, y_key, view, n)
+    for _ in rows:
+        pass
+    return d
