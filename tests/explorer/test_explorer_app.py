@@ -16,6 +16,7 @@ from neurogel.explorer.controls import (  # noqa: E402
     PHYSICAL_CONTROLS,
 )
 from neurogel.explorer.simulation import front_backend  # noqa: E402
+from neurogel.neurite.whole import solve_neurite_full  # noqa: E402
 from neurogel.physical import PAPER_PHYSICAL  # noqa: E402
 from neurogel.treatments import treat  # noqa: E402
 
@@ -43,6 +44,7 @@ def page(_app):
     for c in DOSE_CONTROLS:
         _app.doses[c.name].value = c.value
     _app.force.value = FORCE_CONTROL.value
+    _app.route.value = "full"
     _app.solver.value = "free boundary"
     _app.duration.value = 24.0
     _app._discard_run()
@@ -50,16 +52,43 @@ def page(_app):
     return _app
 
 
-def test_dose_change_shows_the_library_state_and_velocity(page):
+def _headline(html: str) -> str:
+    m = re.search(r'class="ng-state"[^>]*>(.*?)</div>', html)
+    assert m, html
+    return re.sub("<[^>]+>", "", m.group(1))
+
+
+def test_dose_change_shows_the_full_model_state_and_velocity_named_in_the_headline(page):
     page.doses["blebbistatin"].value = 0.8
-    expected = neurite_state_metamodel(treat(PAPER_PHYSICAL.to_dimensionless(),
-                                             "blebbistatin", 0.8))
+    expected = solve_neurite_full(treat(PAPER_PHYSICAL.to_dimensionless(),
+                                        "blebbistatin", 0.8)).state
     html = page.summary.object
     assert _attr(html, "ng-state", "data-state") == expected.state.value == "motile"
+    assert _attr(html, "ng-state", "data-route") == "full"
     v = float(_attr(html, "ng-velocity", "data-value"))
-    assert v == pytest.approx(expected.velocity * PAPER_PHYSICAL.scales.velocity.magnitude,
-                              rel=1e-13)
+    velocity = expected.velocity * PAPER_PHYSICAL.scales.velocity.magnitude
+    assert v == pytest.approx(velocity, rel=1e-13)
+    assert _headline(html) == f"state: motile {velocity:.4g} µm/h (full model)"
+    assert "ng-route-difference" not in html  # the full model is not compared with itself
     assert page.phase_box.visible and page.loads_box.visible
+    assert page.phase_pane.object.title.text == "whole-neurite phase diagram, full model (6 x 6)"
+
+
+def test_the_meta_model_is_chosen_by_name_and_shows_its_difference_from_the_full_model(page):
+    page.route.value = "metamodel"
+    p = PAPER_PHYSICAL.to_dimensionless()
+    meta, full = neurite_state_metamodel(p), solve_neurite_full(p).state
+    html = page.summary.object
+    um = PAPER_PHYSICAL.scales.length.magnitude
+    assert _attr(html, "ng-state", "data-route") == "metamodel"
+    assert _headline(html) == f"state: static {meta.length * um:.4g} µm (meta-model)"
+    assert _attr(html, "ng-route-difference", "data-quantity") == "length"
+    assert float(_attr(html, "ng-route-difference", "data-difference")) == pytest.approx(
+        abs(meta.length / full.length - 1.0), rel=1e-13)
+    assert f"the full model gives static {full.length * um:.4g} µm here" in html
+    assert "meta-model" in page.phase_pane.object.title.text
+    page.route.value = "full"
+    assert "ng-route-difference" not in page.summary.object
 
 
 def test_invalid_value_shows_its_message_and_hides_the_pictures(page):

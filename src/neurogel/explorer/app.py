@@ -1,10 +1,14 @@
 """The Panel page of the explorer: controls on the left, views on the right.
 
-Every control change calls :meth:`ExplorerApp.update`, which evaluates the closed forms
-(:func:`neurogel.explorer.model.evaluate`, :func:`neurogel.explorer.planes.phase_diagram`)
-synchronously and redraws by replacing the data of the Bokeh sources.  A rejected input shows
-its message and hides the pictures rather than drawing a wrong one.  The time-dependent run
-goes to a :class:`~neurogel.explorer.simulation.SimulationJob` thread that a periodic callback
+Every control change calls :meth:`ExplorerApp.update`, which evaluates the state by the
+chosen route (the full model unless the meta-model is asked for by name,
+:func:`neurogel.explorer.model.evaluate`) synchronously: the headline names the route, and an
+approximation's says how far it is from the full model there.  The phase diagram by the same
+route is filled row by row in a worker thread (:func:`neurogel.explorer.planes.phase_rows`),
+the rows drawn as they come, and dropped as soon as a newer change supersedes it.  Drawing
+replaces the data of the Bokeh sources.  A rejected input or a failed solve shows its
+message and hides the pictures rather than drawing a wrong one.  The time-dependent run goes
+to a :class:`~neurogel.explorer.simulation.SimulationJob` thread that a periodic callback
 polls for progress and partial results; the Cancel button stops it.
 
 Elements that the end-to-end tests read carry CSS classes ``ng-*`` and ``data-*`` attributes
@@ -16,6 +20,7 @@ from __future__ import annotations
 import functools
 import html
 import math
+import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -34,8 +39,8 @@ from .controls import (
     TIP_FORCE,
     ControlSpec,
 )
-from .model import VIEWS, Evaluation, Inputs, evaluate
-from .planes import PhaseDiagram, available_axes, phase_diagram
+from .model import ROUTE_LABELS, ROUTES, VIEWS, Evaluation, Inputs, evaluate
+from .planes import PENDING, PhaseDiagram, available_axes, phase_rows
 from .simulation import BACKENDS, Backend, SimulationJob, SimulationOutcome, SimulationRequest
 
 __all__ = ["ExplorerApp", "create_app"]
@@ -45,6 +50,12 @@ _DEFAULT_PLANE = {"physical": ("physical:sigma_mu", "physical:chi_cbar"),
 _LOAD_NAMES = {"Q_mu": "Qμ microtubules", "Q_s": "Qs axoplasm", "Q_gc": "Qgc growth cone",
                "Q_tip": "tip load", "Q_applied": "applied load"}
 _LOAD_SHORT = {"Q_mu": "Qμ", "Q_s": "Qs", "Q_gc": "Qgc", "Q_tip": "Qtip", "Q_applied": "Q"}
+#: The options of the route select: the full model first (the default), then the
+#: approximations by name.
+_ROUTE_OPTIONS = {(f"{ROUTE_LABELS[r]} (default)" if k == 0 else
+                   f"{ROUTE_LABELS[r]} (approximation)"): r for k, r in enumerate(ROUTES)}
+#: Seconds between two drawings of a diagram being filled (its last rows always drawn).
+_DRAW_EVERY = 0.1
 
 
 def _slider(spec: ControlSpec, css: str) -> pn.widgets.EditableFloatSlider:
@@ -79,14 +90,11 @@ class ExplorerApp:
         Simulation backends offered (default :data:`~neurogel.explorer.simulation.BACKENDS`).
     grid : int
         Points per axis of the phase diagram.
-    coarse_grid : int
-        Points per axis of the first, quick drawing of the diagram after a change.
     """
 
-    def __init__(self, backends: dict[str, Backend] | None = None, grid: int = 30,
-                 coarse_grid: int = 12) -> None:
+    def __init__(self, backends: dict[str, Backend] | None = None, grid: int = 30) -> None:
         self.backends = dict(backends or BACKENDS)
-        self.grid, self.coarse_grid = grid, coarse_grid
+        self.grid = grid
         self.job: SimulationJob | None = None
         self._poller: pn.io.callbacks.PeriodicCallback | None = None
         self.evaluation: Evaluation | None = None
@@ -105,6 +113,9 @@ class ExplorerApp:
                                                 value="physical", css_classes=["ng-view"])
         self.load = pn.widgets.RadioButtonGroup(label="load", options=list(LOAD_MODES),
                                                 value=GROWTH_CONE, css_classes=["ng-load"])
+        self.route = pn.widgets.Select(label="route of the state and the diagram",
+                                       options=_ROUTE_OPTIONS, value=ROUTES[0],
+                                       css_classes=["ng-route"], width=300)
         self.force = _slider(FORCE_CONTROL, "ng-force")
         self.params = {c.name: _slider(c, f"ng-param-{c.name}") for c in PHYSICAL_CONTROLS}
         self.doses = {c.name: _slider(c, f"ng-dose-{c.name.replace(' ', '-')}")
@@ -126,7 +137,7 @@ class ExplorerApp:
                                                css_classes=["ng-progress"])
         self.start.on_click(self._on_start)
         self.cancel.on_click(self._on_cancel)
-        watched = [self.view, self.load, self.force, self.x_axis, self.y_axis,
+        watched = [self.view, self.load, self.route, self.force, self.x_axis, self.y_axis,
                    *self.params.values(), *self.doses.values()]
         for w in watched:
             w.param.watch(self._on_change, "value")
@@ -173,7 +184,8 @@ class ExplorerApp:
         """The current control values as model inputs (SI units)."""
         physical = {c.name: c.to_si(self.params[c.name].value) for c in PHYSICAL_CONTROLS}
         doses = {c.name: float(self.doses[c.name].value) for c in DOSE_CONTROLS}
-        return Inputs(physical, self.load.value, float(self.force.value), doses)
+        return Inputs(physical, self.load.value, float(self.force.value), doses,
+                      self.route.value)
 
     # ------------------------------------------------------------------ updates
     def _on_change(self, event: object) -> None:
@@ -207,9 +219,9 @@ class ExplorerApp:
                                   'changed: the run was discarded; start a new one.</div>')
 
     def update(self) -> None:
-        """Re-evaluate the closed forms: the summary and the loads at once, the phase diagram
-        in the worker thread, first on a coarse grid and then on the full one (each drawn
-        when done, unless a newer change superseded it)."""
+        """Re-evaluate: the summary and the loads at once, the phase diagram in the worker
+        thread, row by row, each batch of rows drawn when done unless a newer change
+        superseded it (the work then stops at the next point)."""
         inputs = self.inputs()
         ev = evaluate(inputs)
         self.evaluation = ev
@@ -224,28 +236,36 @@ class ExplorerApp:
         self.start.disabled = self.job is not None and self.job.running
         request = (inputs, self.x_axis.value, self.y_axis.value, self.view.value)
         doc = pn.state.curdoc
-        if doc is None or doc.session_context is None:  # no server: draw synchronously
-            self._draw_phase(self._phase_token, self._compute_phase(*request, self.grid))
-            return
         token = self._phase_token
+        if doc is None or doc.session_context is None:  # no server: draw synchronously
+            for d, rows in self._fill_phase(token, *request):
+                self._draw_phase(token, d, rows)
+            return
 
         def work() -> None:
-            for n in sorted({min(self.coarse_grid, self.grid), self.grid}):
-                if token != self._phase_token:
-                    return
-                result = self._compute_phase(*request, n)
-                if token == self._phase_token:
-                    doc.add_next_tick_callback(functools.partial(self._draw_phase, token,
-                                                                 result))
+            for d, rows in self._fill_phase(token, *request):
+                doc.add_next_tick_callback(functools.partial(self._draw_phase, token, d, rows))
 
         self._phase_worker.submit(work)
 
-    def _compute_phase(self, inputs: Inputs, x_key: str, y_key: str, view: str, n: int
-                       ) -> PhaseDiagram | str:
+    def _fill_phase(self, token: int, inputs: Inputs, x_key: str, y_key: str, view: str):
+        """``(diagram, rows filled)`` for the drawings of one diagram: a copy of the codes
+        after each batch of rows (:data:`_DRAW_EVERY`) and after the last row, or the
+        message of an impossible plane; nothing more once ``token`` is superseded."""
         try:
-            return phase_diagram(inputs, x_key, y_key, view, n)
+            d, rows = phase_rows(inputs, x_key, y_key, view, self.grid,
+                                 stop=lambda: token != self._phase_token)
         except ValueError as exc:
-            return str(exc)
+            yield str(exc), 0
+            return
+        drawn = time.perf_counter()
+        for filled in rows:
+            if token != self._phase_token:
+                return
+            if filled == self.grid or time.perf_counter() - drawn >= _DRAW_EVERY:
+                drawn = time.perf_counter()
+                yield PhaseDiagram(d.x_axis, d.y_axis, d.x, d.y, d.codes.copy(), d.x0, d.y0,
+                                   d.route), filled
 
     def _show_error(self, text: str) -> None:
         self.message.object = (f'<div class="ng-error" role="alert" style="color:#a50f15;'
@@ -262,8 +282,14 @@ class ExplorerApp:
         view = self.view.value
         q = ev.quantities(view)
         state = ev.state.state.value
+        deciding = {"motile": "velocity", "static": "length"}.get(state)
+        shown = f" {_fmt(*q[deciding])}" if deciding else ""
+        label = ROUTE_LABELS[ev.route]
         rows = [f'<div class="ng-state" data-state="{state}" data-valid="true" '
-                f'style="font-size:1.4em">state: <b>{state}</b></div>']
+                f'data-route="{ev.route}" style="font-size:1.4em">state: <b>{state}</b>'
+                f'{html.escape(shown)} ({label})</div>']
+        if ev.comparison is not None:
+            rows.append(self._comparison_html(ev))
         for key in ("length", "velocity"):
             value, unit = q[key]
             rows.append(f'<div class="ng-{key}" data-value="{value!r}" data-unit="{unit}">'
@@ -279,6 +305,28 @@ class ExplorerApp:
         rows += [f'<div class="ng-warning" style="color:#8c6d00">note: {html.escape(w)}</div>'
                  for w in ev.warnings]
         return "\n".join(rows)
+
+    def _comparison_html(self, ev: Evaluation) -> str:
+        """How far the approximation's headline is from the full model at this point."""
+        c = ev.comparison
+        assert c is not None
+        full = ROUTE_LABELS[c.route]
+        if not c.computed:
+            return (f'<div class="ng-route-difference" data-computed="false" '
+                    f'style="color:#8c6d00">{ROUTE_LABELS[ev.route]}, an approximation: its '
+                    f'difference from the {full} was {html.escape(c.message)}</div>')
+        assert c.reference is not None
+        ref = Evaluation(True, "", physical=ev.physical, state=c.reference, load=ev.load)
+        q = ref.quantities(self.view.value)
+        state = c.reference.state.value
+        value = f"{state} {_fmt(*q[c.quantity])}" if c.quantity in q else \
+            f"{state}, Qs {_fmt(*q['Q_s'])}"
+        return (f'<div class="ng-route-difference" data-computed="true" '
+                f'data-quantity="{c.quantity}" data-difference="{c.difference!r}" '
+                f'data-reference-state="{state}" style="color:#8c6d00">'
+                f'{ROUTE_LABELS[ev.route]}, an approximation: the {full} gives '
+                f'{html.escape(value)} here; relative difference of the {c.quantity} '
+                f'{c.difference:.3g}</div>')
 
     def _draw_loads(self, ev: Evaluation) -> None:
         q = ev.quantities(self.view.value)
@@ -301,7 +349,7 @@ class ExplorerApp:
         fig.xaxis.axis_label = f"tip force [{unit}]" if unit else "load Q (dimensionless)"
         self.loads_box.visible = True
 
-    def _draw_phase(self, token: int, d: PhaseDiagram | str) -> None:
+    def _draw_phase(self, token: int, d: PhaseDiagram | str, filled: int = 0) -> None:
         if token != self._phase_token:
             return
         if isinstance(d, str):  # the plane, not the inputs, is invalid: keep the state shown
@@ -324,10 +372,16 @@ class ExplorerApp:
             src.data = dict(left=xe[ii], right=xe[ii + 1], bottom=ye[jj], top=ye[jj + 1])
         self._point_src.data = dict(x=[d.x0], y=[d.y0])
         fig.xaxis.axis_label, fig.yaxis.axis_label = d.x_axis.label, d.y_axis.label
-        self.phase_pane.object.title.text = (f"whole-neurite phase diagram ({d.codes.shape[1]}"
-                                             f" x {d.codes.shape[0]})")
+        ny, nx = d.codes.shape
+        complete = not (d.codes == PENDING).any()
+        what = "whole-neurite" if self.load.value == GROWTH_CONE else "towed axoplasm"
+        progress = "" if complete else f", rows {filled} of {ny}"
+        self.phase_pane.object.title.text = (f"{what} phase diagram, {ROUTE_LABELS[d.route]} "
+                                             f"({nx} x {ny}{progress})")
         self.phase_box.visible = True
-        self.phase_status.object = f'<span class="ng-phase-status" data-token="{token}"></span>'
+        self.phase_status.object = (f'<span class="ng-phase-status" data-token="{token}" '
+                                    f'data-route="{d.route}" data-rows="{filled}" '
+                                    f'data-complete="{str(complete).lower()}"></span>')
 
     # ------------------------------------------------------------------ simulation
     def _on_start(self, _event: object) -> None:
@@ -435,7 +489,8 @@ class ExplorerApp:
     def layout(self) -> pn.viewable.Viewable:
         """The page."""
         controls = pn.Column(
-            "## neurogel explorer", self.view, "### load at the tip", self.load, self.force,
+            "## neurogel explorer", self.view, self.route, "### load at the tip", self.load,
+            self.force,
             "### Table I parameters", *self.params.values(),
             "### drug treatments (Table II)", *self.doses.values(), width=340)
         sim = pn.Column("### time-dependent run", self.solver, pn.Row(self.l0, self.duration),

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -340,14 +340,16 @@ class _AlongRow:
         return self.branches.classify(p, Q_s, self.at)
 
 
-def phase_rows(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
+def phase_rows(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30,
+               stop: Callable[[], bool] | None = None
                ) -> tuple[PhaseDiagram, Iterator[int]]:
     """An ``n`` x ``n`` diagram of the plane (``x_key``, ``y_key``) by ``inputs.route``,
     every code :data:`PENDING`, and the iterator that fills its rows in order.
 
     Each step of the iterator computes one row of ``codes`` in place (continued along the
     row, :class:`RowStates`) and yields the number of rows filled; a consumer that stops
-    iterating stops the work.
+    iterating stops the work, and ``stop()``, asked before each point, ends it within a
+    point (another thread's way: the page's newer change).
 
     Raises
     ------
@@ -408,6 +410,8 @@ def phase_rows(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30
         for j in range(n):
             states.new_row()
             for i in range(n):
+                if stop is not None and stop():
+                    return
                 p = point(i, j)
                 d.codes[j, i] = INVALID if p is None else \
                     STATE_CODES[states.state(p, float(at[i])).state]

@@ -20,15 +20,18 @@ __all__ = ["STATE_COLOURS", "LEGEND", "phase_figure", "loads_figure", "track_fig
 #: Colours of the states in every view (the package palette, :mod:`neurogel.plotting`).
 STATE_COLOURS = {st: colour_of(st) for st in (State.COLLAPSE, State.STATIC, State.MOTILE)}
 _INVALID = colour_of(State.FAILED)
-#: Fill colour of each code of a phase diagram (the states' codes and INVALID).
-CODE_COLOURS = {INVALID: _INVALID, **{STATE_CODES[st]: c for st, c in STATE_COLOURS.items()}}
+#: Fill colour of each code of a phase diagram (the states' codes, failed solves and
+#: INVALID inputs; a pending point is not drawn).
+CODE_COLOURS = {INVALID: _INVALID, STATE_CODES[State.FAILED]: _INVALID,
+                **{STATE_CODES[st]: c for st, c in STATE_COLOURS.items()}}
 
 #: HTML legend of the phase diagram.
 LEGEND = " ".join(
     f'<span style="background:{c};padding:0 0.6em;margin-left:0.8em">&nbsp;</span> {n}'
     for n, c in (("collapse", STATE_COLOURS[State.COLLAPSE]),
                  ("static", STATE_COLOURS[State.STATIC]),
-                 ("motile", STATE_COLOURS[State.MOTILE]), ("invalid", _INVALID))
+                 ("motile", STATE_COLOURS[State.MOTILE]),
+                 ("invalid or failed", _INVALID))
 ) + " &nbsp; ★ current point (untreated values; drugs act on top)"
 
 
@@ -37,7 +40,7 @@ def phase_figure(cells: dict[int, ColumnDataSource], point: ColumnDataSource,
     """Phase diagram: one source of cells (``left, right, bottom, top``) per state code of
     :data:`~neurogel.results.STATE_CODES` (and :data:`~neurogel.explorer.planes.INVALID`), and
     the current point (``x, y``)."""
-    fig = figure(width=520, height=420, title="whole-neurite phase diagram",
+    fig = figure(width=520, height=420, title="phase diagram",
                  x_axis_type="log" if log_x else "linear",
                  y_axis_type="log" if log_y else "linear", toolbar_location="above",
                  tools="pan,wheel_zoom,box_zoom,reset,save")
