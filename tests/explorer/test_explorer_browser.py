@@ -30,10 +30,11 @@ pytestmark = [
 sync_api = pytest.importorskip("playwright.sync_api")
 
 from neurogel.analytic import metamodel  # noqa: E402
-from neurogel.analytic.neurite import neurite_state_metamodel  # noqa: E402
 from neurogel.axoplasm import AxoplasmProblem, TipCoupling, simulate  # noqa: E402
-from neurogel.explorer.model import towed_state  # noqa: E402
+from neurogel.explorer.controls import TIP_FORCE, default_physical  # noqa: E402
+from neurogel.explorer.model import Inputs, evaluate, towed_state  # noqa: E402
 from neurogel.explorer.server import free_port  # noqa: E402
+from neurogel.neurite.whole import solve_neurite_full  # noqa: E402
 from neurogel.physical import PAPER_PHYSICAL  # noqa: E402
 from neurogel.treatments import treat  # noqa: E402
 
@@ -147,8 +148,12 @@ def test_server_binds_only_the_loopback_interface(server):
 
 
 def test_page_shows_the_default_state_of_the_library(page):
-    expected = neurite_state_metamodel(PAPER_PHYSICAL.to_dimensionless())
+    expected = solve_neurite_full(PAPER_PHYSICAL.to_dimensionless()).state
     assert page.locator(".ng-state").first.get_attribute("data-state") == "static"
+    assert page.locator(".ng-state").first.get_attribute("data-route") == "full"
+    length = expected.length * SCALES.length.magnitude
+    assert page.locator(".ng-state").first.inner_text() == \
+        f"state: static {length:.4g} µm (full model)"
     assert _value(page, ".ng-length") == pytest.approx(
         expected.length * SCALES.length.magnitude, rel=1e-12)
     page.locator(".ng-phase-status").wait_for(state="attached")  # the diagram is drawn
@@ -164,8 +169,8 @@ def test_page_shows_the_default_state_of_the_library(page):
 def test_blebbistatin_dose_changes_state_and_velocity_to_the_library_values(page):
     _type(page, ".ng-dose-blebbistatin", "0.8")
     page.locator('.ng-state[data-state="motile"]').wait_for()
-    expected = neurite_state_metamodel(treat(PAPER_PHYSICAL.to_dimensionless(),
-                                             "blebbistatin", 0.8))
+    expected = solve_neurite_full(treat(PAPER_PHYSICAL.to_dimensionless(),
+                                        "blebbistatin", 0.8)).state
     velocity = expected.velocity * SCALES.velocity.magnitude
     assert expected.state.value == "motile"
     assert _value(page, ".ng-velocity") == pytest.approx(velocity, rel=1e-12)
@@ -197,7 +202,7 @@ def test_tip_force_gives_the_towed_state(page):
     _type(page, ".ng-force", "30")
     page.locator('.ng-state[data-state="motile"]').wait_for()
     p = PAPER_PHYSICAL.to_dimensionless().replace(Q=SCALES.load_from_force_pN(30.0))
-    expected = towed_state(p).velocity * SCALES.velocity.magnitude
+    expected = towed_state(p, "full").velocity * SCALES.velocity.magnitude
     assert _value(page, ".ng-velocity") == pytest.approx(expected, rel=1e-12)
     page.locator(".ng-load button", has_text="growth cone").click()
     page.locator('.ng-state[data-state="static"]').wait_for()
@@ -218,7 +223,7 @@ def test_simulation_finishes_with_the_library_state(page):
     page.locator(".ng-solver select").select_option("front law")
     done = _start_run(page)
     p = PAPER_PHYSICAL.to_dimensionless()
-    Q_tip = neurite_state_metamodel(p).Q_tip
+    Q_tip = solve_neurite_full(p).state.Q_tip
     traj = metamodel.integrate_front(p.replace(Q=Q_tip), 2.0 / SCALES.length.magnitude,
                                      24 * 3600.0 / SCALES.time.magnitude)
     assert done.get_attribute("data-state") == traj.state.value
@@ -233,7 +238,7 @@ def test_free_boundary_run_shows_the_solver_result_and_profiles(page):
     _type(page, ".ng-duration", "0.01")
     done = _start_run(page)
     p = PAPER_PHYSICAL.to_dimensionless()
-    Q_tip = neurite_state_metamodel(p).Q_tip
+    Q_tip = solve_neurite_full(p).state.Q_tip
     ref = simulate(AxoplasmProblem(p.replace(Q=Q_tip), 2.0 / SCALES.length.magnitude,
                                    0.01 * 3600.0 / SCALES.time.magnitude,
                                    coupling=TipCoupling.growth_cone(p.replace(Q=Q_tip))))
@@ -325,3 +330,104 @@ def test_simulation_starts_and_cancels(browser_context):
     finally:
         pg.close()
         _stop(proc)
+
+
+#: Page script: the time of each Enter key press (capture phase, before the widget sees it).
+_KEYDOWN = """document.addEventListener('keydown', (e) => {
+  if (e.key === 'Enter') { window.__ngKey = performance.now(); }
+}, true);"""
+
+#: Run on the headline before a change: records, in the page, when its text first differs
+#: from the text it had (``window.__ngShown``, ms after the key press).
+_WATCH_HEADLINE = """(el) => {
+  const root = el.getRootNode();
+  const before = el.textContent;
+  window.__ngShown = undefined;
+  const observer = new MutationObserver(() => {
+    const now = root.querySelector('.ng-state');
+    if (!now || now.textContent === before) { return; }
+    observer.disconnect();
+    window.__ngShown = performance.now() - window.__ngKey;
+  });
+  observer.observe(root, {subtree: true, childList: true, attributes: true,
+                          characterData: true});
+}"""
+
+
+def _headline(pg) -> str:
+    return pg.locator(".ng-state").first.inner_text()
+
+
+def _change_and_time(pg, css: str, value: str) -> float:
+    """Type ``value`` into the control ``css`` and return the milliseconds, timed in the
+    page, from the Enter key press to the headline's new text."""
+    pg.locator(".ng-state").first.evaluate(_WATCH_HEADLINE)
+    _type(pg, css, value)
+    pg.wait_for_function("() => window.__ngShown !== undefined")
+    return float(pg.evaluate("window.__ngShown"))
+
+
+def _complete_diagram(pg, token: str | None) -> object:
+    """The status of the first complete diagram drawn after the one of ``token``."""
+    status = pg.locator('.ng-phase-status[data-complete="true"]' +
+                        (f':not([data-token="{token}"])' if token else ""))
+    status.wait_for(state="attached")
+    return status
+
+
+def test_the_issue_point_names_its_route_and_the_meta_model_its_difference(browser_context,
+                                                                           server):
+    """Tip force 15 pN, blebbistatin 1, E tau 5 MPa s: the headline gives the full model's
+    velocity and says so; the meta-model, chosen by name, gives its 16.11 um/h with the
+    full model's value and the relative difference beside it.  Every change updates the
+    headline and completes the diagram (30 x 30) by the route shown.  The times from the
+    key press to the new headline are printed (the targets are checked by
+    ``benchmarks/bench_explorer_routes.py``, not here)."""
+    pg = browser_context.new_page()
+    pg.set_default_timeout(TIMEOUT_MS)
+    pg.add_init_script(_KEYDOWN)
+    times = []
+    try:
+        pg.goto(server)
+        pg.locator('.ng-state[data-valid="true"]').wait_for()
+        token = _complete_diagram(pg, None).get_attribute("data-token")
+        pg.locator(".ng-load button", has_text="tip force").click()
+        pg.locator(".ng-load-Q_applied").wait_for()
+        for css, value in ((".ng-force", "15"), (".ng-param-E_tau", "5"),
+                           (".ng-dose-blebbistatin", "1")):
+            times.append(_change_and_time(pg, css, value))
+        pg.locator('.ng-state[data-state="motile"][data-route="full"]').wait_for()
+        ev = evaluate(Inputs(load=TIP_FORCE, force_pN=15.0, doses={"blebbistatin": 1.0},
+                             physical={**default_physical(), "E_tau": 5e6}))
+        full_v = ev.quantities("physical")["velocity"][0]
+        assert round(full_v, 2) == 0.80
+        assert _headline(pg) == f"state: motile {full_v:.4g} µm/h (full model)"
+        status = _complete_diagram(pg, token)
+        assert status.get_attribute("data-route") == "full"
+        assert status.get_attribute("data-rows") == "30"
+        token = status.get_attribute("data-token")
+        _shot(pg, "issue-point-full-model")
+
+        pg.locator(".ng-route select").select_option(label="meta-model (approximation)")
+        pg.locator('.ng-state[data-route="metamodel"]').wait_for()
+        meta = evaluate(Inputs(load=TIP_FORCE, force_pN=15.0, doses={"blebbistatin": 1.0},
+                               physical={**default_physical(), "E_tau": 5e6},
+                               route="metamodel"))
+        meta_v = meta.quantities("physical")["velocity"][0]
+        assert round(meta_v, 2) == 16.11
+        assert _headline(pg) == f"state: motile {meta_v:.4g} µm/h (meta-model)"
+        diff = pg.locator('.ng-route-difference[data-computed="true"]').first
+        assert diff.get_attribute("data-quantity") == "velocity"
+        assert float(diff.get_attribute("data-difference")) == pytest.approx(
+            meta_v / full_v - 1.0, rel=1e-9)
+        assert f"the full model gives motile {full_v:.4g} µm/h here" in diff.inner_text()
+        assert _complete_diagram(pg, token).get_attribute("data-route") == "metamodel"
+        _shot(pg, "issue-point-meta-model")
+        times.append(_change_and_time(pg, ".ng-force", "16"))  # the meta-model's headline
+        pg.locator(".ng-route select").select_option(label="full model (default)")
+        pg.locator('.ng-state[data-route="full"]').wait_for()
+        assert pg.locator(".ng-route-difference").count() == 0
+    finally:
+        pg.close()
+    print("\nkey press -> new headline, timed in the page (ms): full model "
+          + ", ".join(f"{t:.0f}" for t in times[:3]) + f"; meta-model {times[3]:.0f}")
