@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pytest
 
 pytest.importorskip("panel")
@@ -181,3 +182,23 @@ def test_an_impossible_plane_keeps_the_state_and_says_why(page):
     assert not page.phase_box.visible
     page.y_axis.value = "physical:chi_cbar"
     assert page.phase_box.visible and not page.plane_message.visible
+
+
+def test_the_diagram_is_drawn_row_by_row_and_a_newer_change_stops_it(page, monkeypatch):
+    from neurogel.explorer import app as app_module
+    from neurogel.explorer.planes import PENDING, phase_diagram
+
+    monkeypatch.setattr(app_module, "_DRAW_EVERY", 0.0)  # every row drawn
+    request = (page.inputs(), page.x_axis.value, page.y_axis.value, page.view.value)
+    token = page._phase_token
+    drawings = list(page._fill_phase(token, *request))
+    assert [rows for _, rows in drawings] == list(range(1, page.grid + 1))
+    for d, rows in drawings:  # each drawing holds its rows, and only those
+        assert not (d.codes[:rows] == PENDING).any() and (d.codes[rows:] == PENDING).all()
+    final = drawings[-1][0]
+    assert final.route == "full"
+    np.testing.assert_array_equal(final.codes, phase_diagram(*request, n=page.grid).codes)
+    rows = page._fill_phase(token, *request)
+    next(rows)
+    page._phase_token += 1  # a newer change: the work stops
+    assert list(rows) == []

@@ -201,3 +201,31 @@ def test_axes_offered_in_each_view():
     dim = {a.key for a in available_axes("dimensionless", "growth cone")}
     assert {"physical:chi_cbar", "force:force", "dose:taxol"} <= phys
     assert {"group:Qc", "group:eps", "dose:taxol"} <= dim and "group:Q" not in dim
+
+
+def test_a_towed_diagram_keeps_its_thresholds_for_the_next_force(monkeypatch):
+    """A change of the tip force alone moves no threshold: the next diagram by the same
+    RowStates solves none, and gives the states of a fresh one."""
+    from neurogel.routes import ROUTES as REGISTRY
+
+    inputs = Inputs(load=TIP_FORCE, force_pN=12.0)
+    states = RowStates("full", TIP_FORCE)
+    first, rows = phase_rows(inputs, "physical:sigma_mu", "physical:chi_cbar", "physical",
+                             n=5, states=states)
+    list(rows)
+    calls = []
+    full = REGISTRY["full"]
+    monkeypatch.setitem(REGISTRY, "full", full.__class__(
+        full.name, full.description,
+        lambda p, guess=None: calls.append(p) or full.threshold(p, guess), full.point,
+        full.neurite, full.continuation))
+    moved = inputs.with_changes(force_pN=20.0)
+    again, rows = phase_rows(moved, "physical:sigma_mu", "physical:chi_cbar", "physical",
+                             n=5, states=states)
+    list(rows)
+    assert calls == []
+    np.testing.assert_array_equal(again.codes, phase_diagram(moved, "physical:sigma_mu",
+                                                             "physical:chi_cbar", "physical",
+                                                             n=5).codes)
+    assert len(calls) == 25  # a fresh diagram solves one threshold per axoplasm
+    assert (again.codes != first.codes).any()  # 20 pN moves some points

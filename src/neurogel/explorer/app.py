@@ -40,7 +40,7 @@ from .controls import (
     ControlSpec,
 )
 from .model import ROUTE_LABELS, ROUTES, VIEWS, Evaluation, Inputs, evaluate
-from .planes import PENDING, PhaseDiagram, available_axes, phase_rows
+from .planes import PENDING, PhaseDiagram, RowStates, available_axes, phase_rows
 from .simulation import BACKENDS, Backend, SimulationJob, SimulationOutcome, SimulationRequest
 
 __all__ = ["ExplorerApp", "create_app"]
@@ -55,7 +55,7 @@ _LOAD_SHORT = {"Q_mu": "Qμ", "Q_s": "Qs", "Q_gc": "Qgc", "Q_tip": "Qtip", "Q_ap
 _ROUTE_OPTIONS = {(f"{ROUTE_LABELS[r]} (default)" if k == 0 else
                    f"{ROUTE_LABELS[r]} (approximation)"): r for k, r in enumerate(ROUTES)}
 #: Seconds between two drawings of a diagram being filled (its last rows always drawn).
-_DRAW_EVERY = 0.1
+_DRAW_EVERY = 0.2
 
 
 def _slider(spec: ControlSpec, css: str) -> pn.widgets.EditableFloatSlider:
@@ -101,6 +101,8 @@ class ExplorerApp:
         self._sim_scales = (1.0, 1.0, 1.0)  # h, um and um/h per unit, set when a run starts
         self._run = 0  # number of the latest run (data-run of its status, so a page can wait)
         self._phase_token = 0
+        # what the diagrams of each (route, load) keep (used by the worker thread only)
+        self._row_states: dict[tuple[str, str], RowStates] = {}
         self._phase_worker = ThreadPoolExecutor(max_workers=1,
                                                 thread_name_prefix="neurogel-phase")
         self._build_widgets()
@@ -253,8 +255,10 @@ class ExplorerApp:
         after each batch of rows (:data:`_DRAW_EVERY`) and after the last row, or the
         message of an impossible plane; nothing more once ``token`` is superseded."""
         try:
+            key = (inputs.route, inputs.load)
+            states = self._row_states.setdefault(key, RowStates(*key))
             d, rows = phase_rows(inputs, x_key, y_key, view, self.grid,
-                                 stop=lambda: token != self._phase_token)
+                                 stop=lambda: token != self._phase_token, states=states)
         except ValueError as exc:
             yield str(exc), 0
             return

@@ -40,9 +40,9 @@ from ..treatments import DRUGS, apply_treatments
 from .controls import FORCE_CONTROL, GROWTH_CONE, PHYSICAL_CONTROLS, TIP_FORCE
 from .model import ROUTES, Inputs, base_parameters, state_of, towed_state
 
-__all__ = ["Axis", "PhaseDiagram", "RowStates", "INVALID", "PENDING", "available_axes",
-           "axis_by_key", "phase_diagram", "phase_rows", "input_plane_groups",
-           "physical_axis_groups"]
+__all__ = ["Axis", "PhaseDiagram", "RowStates", "INVALID", "PENDING", "THRESHOLDS_KEPT",
+           "available_axes", "axis_by_key", "phase_diagram", "phase_rows",
+           "input_plane_groups", "physical_axis_groups"]
 
 #: Code of a point whose inputs are invalid in :attr:`PhaseDiagram.codes`; the states have
 #: their codes of :data:`neurogel.results.STATE_CODES`.
@@ -253,6 +253,11 @@ def _plane_map(setters: tuple[tuple[str, str, float], ...],
     return tuple(out)
 
 
+#: Thresholds of distinct axoplasms that a :class:`RowStates` of the towed axoplasm keeps
+#: (a few planes' worth: a change of the tip force alone then solves no threshold again).
+THRESHOLDS_KEPT = 4096
+
+
 @dataclass
 class RowStates:
     """The states of the points of a plane by ``route``, given row by row in x order.
@@ -263,7 +268,9 @@ class RowStates:
     :class:`~neurogel.neurite.plane_rows.PlaneRow` path, the towed axoplasm (``load`` the
     tip force) by one threshold per distinct axoplasm (started from the last threshold of
     the row) and the row's static and wave branches
-    (:attr:`neurogel.routes.Route.continuation`).  Other routes solve each point alone
+    (:attr:`neurogel.routes.Route.continuation`).  The thresholds are kept from diagram to
+    diagram when the same object serves them (:data:`THRESHOLDS_KEPT`).  Other routes solve
+    each point alone
     (:func:`~neurogel.explorer.model.state_of`).  Either way a point has the state it has
     solved alone.
     """
@@ -312,13 +319,13 @@ class RowStates:
                                 f"solver raised {type(exc).__name__}: {exc}")
 
     def _towed_state(self, p: Dimensionless, at: float) -> NeuriteState:
-        from ..neurite.plane_rows import KEPT
-
         route = get_route(self.route, "point")
         key = threshold_key(p)
-        if key not in self._thresholds:
+        if key in self._thresholds:  # the most recently used are kept
+            self._thresholds[key] = self._thresholds.pop(key)
+        else:
             self._thresholds[key] = route.threshold(p, guess=self._last_Q_s)  # type: ignore[misc]
-            while len(self._thresholds) > KEPT:
+            while len(self._thresholds) > THRESHOLDS_KEPT:
                 del self._thresholds[next(iter(self._thresholds))]
         th = self._thresholds[key]
         self._last_Q_s = th.Q_s if th.status.success else None
@@ -341,7 +348,7 @@ class _AlongRow:
 
 
 def phase_rows(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30,
-               stop: Callable[[], bool] | None = None
+               stop: Callable[[], bool] | None = None, states: RowStates | None = None
                ) -> tuple[PhaseDiagram, Iterator[int]]:
     """An ``n`` x ``n`` diagram of the plane (``x_key``, ``y_key``) by ``inputs.route``,
     every code :data:`PENDING`, and the iterator that fills its rows in order.
@@ -349,7 +356,9 @@ def phase_rows(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30,
     Each step of the iterator computes one row of ``codes`` in place (continued along the
     row, :class:`RowStates`) and yields the number of rows filled; a consumer that stops
     iterating stops the work, and ``stop()``, asked before each point, ends it within a
-    point (another thread's way: the page's newer change).
+    point (another thread's way: the page's newer change).  ``states`` is the
+    :class:`RowStates` of an earlier diagram by the same route and load, to keep what it
+    solved (a fresh one by default; one of another route or load is not used).
 
     Raises
     ------
@@ -371,7 +380,8 @@ def phase_rows(inputs: Inputs, x_key: str, y_key: str, view: str, n: int = 30,
         raise ParameterError(f"the two axes of the plane must differ, both are {xa.key!r}")
     _, base = base_parameters(inputs)
     inputs.treatments()  # validate doses before any work
-    states = RowStates(inputs.route, inputs.load)
+    if states is None or (states.route, states.load) != (inputs.route, inputs.load):
+        states = RowStates(inputs.route, inputs.load)
     x0, y0 = _current(xa, inputs, base), _current(ya, inputs, base)
     xs, ys = _values(xa, x0, n), _values(ya, y0, n)
     # group values on the grid, indexed [i (x), j (y)]; doses per axis
