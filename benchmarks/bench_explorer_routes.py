@@ -81,14 +81,14 @@ def _median(func: Callable[[], object], repeat: int) -> float:
     return statistics.median(times)
 
 
-def _diagram(inputs: Inputs, x: str, y: str, view: str) -> tuple[float, float]:
-    """Seconds to the first row and to the last of a 30 x 30 diagram."""
-    t0 = time.perf_counter()
+def _diagram(inputs: Inputs, x: str, y: str, view: str) -> tuple[float, float, float]:
+    """Seconds to the first row and to the last of a 30 x 30 diagram, and its CPU time."""
+    t0, c0 = time.perf_counter(), time.process_time()
     _, rows = phase_rows(inputs, x, y, view, N)
     first = None
     for _ in rows:
         first = first if first is not None else time.perf_counter() - t0
-    return float(first), time.perf_counter() - t0
+    return float(first), time.perf_counter() - t0, time.process_time() - c0
 
 
 def server_side(repeat: int) -> dict[str, list[float]]:
@@ -116,7 +116,8 @@ def server_side(repeat: int) -> dict[str, list[float]]:
         print(f"diagram 30x30, {label}"[:58].ljust(58)
               + f" {1e3 * out[BASELINE][1]:9.0f} ms {1e3 * out[DEFAULT_ROUTE][1]:9.0f} ms"
               f"   {out[DEFAULT_ROUTE][1] / out[BASELINE][1]:8.1f}x"
-              f"   (first row {1e3 * out[DEFAULT_ROUTE][0]:.0f} ms)")
+              f"   (first row {1e3 * out[DEFAULT_ROUTE][0]:.0f} ms, "
+              f"CPU {1e3 * out[DEFAULT_ROUTE][2]:.0f} ms)")
     return {"diagram": full}
 
 

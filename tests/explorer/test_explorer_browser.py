@@ -193,7 +193,7 @@ def test_invalid_dose_shows_its_message_and_no_picture(page):
     _type(page, ".ng-dose-nocodazole", "0")
     page.locator('.ng-state[data-valid="true"]').wait_for()
     assert page.locator(".ng-error").count() == 0
-    assert page.locator(".ng-phase").first.is_visible()
+    page.locator(".ng-phase").first.wait_for(state="visible")  # its first rows drawn
 
 
 def test_tip_force_gives_the_towed_state(page):
@@ -431,3 +431,27 @@ def test_the_issue_point_names_its_route_and_the_meta_model_its_difference(brows
         pg.close()
     print("\nkey press -> new headline, timed in the page (ms): full model "
           + ", ".join(f"{t:.0f}" for t in times[:3]) + f"; meta-model {times[3]:.0f}")
+
+
+def test_the_page_does_not_scroll_sideways_on_a_1366_x_768_laptop(server, browser_context):
+    """At 1366 x 768 the columns wrap instead of running off the right edge: the page is no
+    wider than the window, and every control and message stays inside it."""
+    pg = browser_context.new_page()
+    pg.set_default_timeout(TIMEOUT_MS)
+    pg.set_viewport_size({"width": 1366, "height": 768})
+    try:
+        pg.goto(server)
+        pg.locator('.ng-phase-status[data-complete="true"]').wait_for(state="attached")
+        pg.locator(".ng-phase canvas").first.wait_for()
+        width = pg.evaluate("document.documentElement.scrollWidth")
+        inner = pg.evaluate("window.innerWidth")
+        assert inner == 1366
+        assert width <= inner, f"the page is {width} px wide in a {inner} px window"
+        for css in (".ng-y-axis", ".ng-x-axis", ".ng-route", ".ng-sim-status", ".ng-start",
+                    ".ng-phase"):
+            box = pg.locator(css).first.bounding_box()
+            assert box is not None and box["x"] >= 0 and box["x"] + box["width"] <= inner, \
+                (css, box)
+        _shot(pg, "laptop-1366x768")
+    finally:
+        pg.close()

@@ -252,8 +252,9 @@ class ExplorerApp:
 
     def _fill_phase(self, token: int, inputs: Inputs, x_key: str, y_key: str, view: str):
         """``(diagram, rows filled)`` for the drawings of one diagram: a copy of the codes
-        after each batch of rows (:data:`_DRAW_EVERY`) and after the last row, or the
-        message of an impossible plane; nothing more once ``token`` is superseded."""
+        after the first row, after each batch of rows (:data:`_DRAW_EVERY`) and after the
+        last row, or the message of an impossible plane; nothing more once ``token`` is
+        superseded."""
         try:
             key = (inputs.route, inputs.load)
             states = self._row_states.setdefault(key, RowStates(*key))
@@ -266,7 +267,7 @@ class ExplorerApp:
         for filled in rows:
             if token != self._phase_token:
                 return
-            if filled == self.grid or time.perf_counter() - drawn >= _DRAW_EVERY:
+            if filled in (1, self.grid) or time.perf_counter() - drawn >= _DRAW_EVERY:
                 drawn = time.perf_counter()
                 yield PhaseDiagram(d.x_axis, d.y_axis, d.x, d.y, d.codes.copy(), d.x0, d.y0,
                                    d.route), filled
@@ -491,7 +492,8 @@ class ExplorerApp:
 
     # ------------------------------------------------------------------ layout
     def layout(self) -> pn.viewable.Viewable:
-        """The page."""
+        """The page: three columns that wrap (a flex box) where the window is too narrow
+        for them side by side, so that the page never scrolls sideways."""
         controls = pn.Column(
             "## neurogel explorer", self.view, self.route, "### load at the tip", self.load,
             self.force,
@@ -499,12 +501,13 @@ class ExplorerApp:
             "### drug treatments (Table II)", *self.doses.values(), width=340)
         sim = pn.Column("### time-dependent run", self.solver, pn.Row(self.l0, self.duration),
                         pn.Row(self.start, self.cancel), self.progress, self.sim_status,
-                        self.track_box, self.profile_box)
+                        self.track_box, self.profile_box, width=540)
         views = pn.Column(self.message, self.summary, self.loads_box,
                           pn.Row(self.x_axis, self.y_axis), self.plane_message, self.phase_box,
-                          self.phase_status)
+                          self.phase_status, width=640)
         self.force.visible = self.load.value == TIP_FORCE
-        return pn.Row(controls, views, sim)
+        return pn.FlexBox(controls, views, sim, flex_wrap="wrap", align_items="flex-start",
+                          sizing_mode="stretch_width")
 
 
 def create_app(backends: dict[str, Backend] | None = None) -> pn.viewable.Viewable:
