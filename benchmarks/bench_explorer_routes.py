@@ -7,8 +7,11 @@ The explorer answers by the full model (:data:`neurogel.routes.DEFAULT_ROUTE`); 
 meta-model, the closed forms it answered by before, is the baseline, measured in the same run
 on the same points.  It reports
 
-* server side, one process: the state of a change (:func:`neurogel.explorer.model.evaluate`)
-  at four points (Table I; blebbistatin 0.8; tip force 15 pN with blebbistatin 1 and
+* server side, one process: the state by each route alone
+  (:func:`neurogel.explorer.model.state_of` on ready groups) and the whole answer to a change
+  (:func:`neurogel.explorer.model.evaluate`: Table I -> groups -> drugs -> state; by the
+  meta-model it solves the full model as well, for the difference it shows) at four points
+  (Table I; blebbistatin 0.8; tip force 15 pN with blebbistatin 1 and
   E tau 5 MPa s; the growth cone with E tau 5 MPa s), and the 30 x 30 phase diagram
   (:func:`neurogel.explorer.planes.phase_rows`: the time to its first row and to its last)
   in four planes, by each route;
@@ -107,7 +110,7 @@ def server_side(repeat: int) -> dict[str, list[float]]:
               f"   {t[DEFAULT_ROUTE] / t[BASELINE]:8.1f}x")
         t = {r: _median(lambda r=r, i=inputs: evaluate(i.with_changes(route=r)), repeat)
              for r in ROUTES}
-        print("  evaluate (the meta-model's with the full model's difference)".ljust(58)
+        print("  evaluate(inputs) by the route (the meta-model's: and the full)".ljust(58)
               + f" {1e3 * t[BASELINE]:9.3f} ms {1e3 * t[DEFAULT_ROUTE]:9.3f} ms")
     full: list[float] = []
     for inputs, x, y, view, label in PLANES:
