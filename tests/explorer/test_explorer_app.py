@@ -19,6 +19,7 @@ from neurogel.explorer.controls import (  # noqa: E402
 from neurogel.explorer.simulation import front_backend  # noqa: E402
 from neurogel.neurite.whole import solve_neurite_full  # noqa: E402
 from neurogel.physical import PAPER_PHYSICAL  # noqa: E402
+from neurogel.results import State  # noqa: E402
 from neurogel.treatments import treat  # noqa: E402
 
 
@@ -202,3 +203,20 @@ def test_the_diagram_is_drawn_row_by_row_and_a_newer_change_stops_it(page, monke
     next(rows)
     page._phase_token += 1  # a newer change: the work stops
     assert list(rows) == []
+
+
+def test_a_difference_not_computed_is_said_so(page):
+    """Where the full model fails, the approximation's page says its difference was not
+    computed, and why, instead of giving a number."""
+    import dataclasses
+
+    from neurogel.explorer.model import compare
+
+    page.route.value = "metamodel"
+    ev = page.evaluation
+    failed = dataclasses.replace(ev.comparison.reference, state=State.FAILED,
+                                 message="wave solver diverged")
+    html = page._comparison_html(dataclasses.replace(ev, comparison=compare(ev.state, failed)))
+    assert _attr(html, "ng-route-difference", "data-computed") == "false"
+    assert "not computed: the full model failed here (wave solver diverged)" in html
+    assert "relative difference" not in html

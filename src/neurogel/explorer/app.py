@@ -21,6 +21,7 @@ import functools
 import html
 import math
 import time
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -39,7 +40,7 @@ from .controls import (
     TIP_FORCE,
     ControlSpec,
 )
-from .model import ROUTE_LABELS, ROUTES, VIEWS, Evaluation, Inputs, evaluate
+from .model import DECIDING, ROUTE_LABELS, ROUTES, VIEWS, Evaluation, Inputs, evaluate
 from .planes import PENDING, PhaseDiagram, RowStates, available_axes, phase_rows
 from .simulation import BACKENDS, Backend, SimulationJob, SimulationOutcome, SimulationRequest
 
@@ -250,7 +251,8 @@ class ExplorerApp:
 
         self._phase_worker.submit(work)
 
-    def _fill_phase(self, token: int, inputs: Inputs, x_key: str, y_key: str, view: str):
+    def _fill_phase(self, token: int, inputs: Inputs, x_key: str, y_key: str, view: str
+                    ) -> Iterator[tuple[PhaseDiagram | str, int]]:
         """``(diagram, rows filled)`` for the drawings of one diagram: a copy of the codes
         after the first row, after each batch of rows (:data:`_DRAW_EVERY`) and after the
         last row, or the message of an impossible plane; nothing more once ``token`` is
@@ -287,7 +289,7 @@ class ExplorerApp:
         view = self.view.value
         q = ev.quantities(view)
         state = ev.state.state.value
-        deciding = {"motile": "velocity", "static": "length"}.get(state)
+        deciding = DECIDING.get(ev.state.state)
         shown = f" {_fmt(*q[deciding])}" if deciding else ""
         label = ROUTE_LABELS[ev.route]
         rows = [f'<div class="ng-state" data-state="{state}" data-valid="true" '
@@ -324,13 +326,16 @@ class ExplorerApp:
         ref = Evaluation(True, "", physical=ev.physical, state=c.reference, load=ev.load)
         q = ref.quantities(self.view.value)
         state = c.reference.state.value
-        value = f"{state} {_fmt(*q[c.quantity])}" if c.quantity in q else \
-            f"{state}, Qs {_fmt(*q['Q_s'])}"
+        own = DECIDING.get(c.reference.state)
+        value = f"{state} {_fmt(*q[own])}" if own else state
+        if c.quantity == "Q_s":  # a collapse, or another state: the stalling loads decide
+            value += f" (Qs {_fmt(*q['Q_s'])})"
+        what = "stalling load Qs" if c.quantity == "Q_s" else c.quantity
         return (f'<div class="ng-route-difference" data-computed="true" '
                 f'data-quantity="{c.quantity}" data-difference="{c.difference!r}" '
                 f'data-reference-state="{state}" style="color:#8c6d00">'
                 f'{ROUTE_LABELS[ev.route]}, an approximation: the {full} gives '
-                f'{html.escape(value)} here; relative difference of the {c.quantity} '
+                f'{html.escape(value)} here; relative difference of the {what} '
                 f'{c.difference:.3g}</div>')
 
     def _draw_loads(self, ev: Evaluation) -> None:

@@ -32,7 +32,7 @@ from ..treatments import Treatment, apply_treatments
 from .controls import GROWTH_CONE, LOAD_MODES, TIP_FORCE, default_physical
 
 __all__ = ["Inputs", "Evaluation", "Comparison", "evaluate", "towed_state", "state_of",
-           "compare", "base_parameters", "VIEWS", "ROUTES", "ROUTE_LABELS"]
+           "compare", "base_parameters", "VIEWS", "ROUTES", "ROUTE_LABELS", "DECIDING"]
 
 #: The two views of the results.
 VIEWS = ("physical", "dimensionless")
@@ -232,13 +232,16 @@ def state_of(p: Dimensionless, load: str, route: str = DEFAULT_ROUTE) -> Neurite
     return towed_state(p, route)
 
 
+#: The value a state is read from: the velocity of a motile state, the static length of a
+#: static one; a collapse has neither and is read from the stalling load ``Q_s`` (the
+#: :attr:`Comparison.quantity`; the headline shows the first two).
+DECIDING = {State.MOTILE: "velocity", State.STATIC: "length"}
+
+
 def _deciding(state: NeuriteState) -> tuple[str, float]:
-    """The value that the state of ``state`` is read from: velocity, length or ``Q_s``."""
-    if state.state is State.MOTILE:
-        return "velocity", state.velocity
-    if state.state is State.STATIC:
-        return "length", state.length
-    return "Q_s", state.Q_s
+    """The name and value of :data:`DECIDING` of ``state`` (``Q_s`` for a collapse)."""
+    name = DECIDING.get(state.state, "Q_s")
+    return name, float(getattr(state, name))
 
 
 def compare(state: NeuriteState, reference: NeuriteState) -> Comparison:
@@ -260,7 +263,7 @@ def compare(state: NeuriteState, reference: NeuriteState) -> Comparison:
     quantity, value = _deciding(state)
     if reference.state is not state.state:
         quantity, value = "Q_s", state.Q_s
-    ref = reference.Q_s if quantity == "Q_s" else getattr(reference, quantity)
+    ref = float(getattr(reference, quantity))
     difference = abs(value - ref) / abs(ref) if ref != 0.0 else \
         (0.0 if value == ref else math.inf)
     return Comparison(DEFAULT_ROUTE, reference, quantity, difference)
