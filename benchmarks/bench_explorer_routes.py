@@ -20,11 +20,12 @@ on the same points.  It reports
   cone, the tip force when towing), each to a value not seen before, timed in the page with
   ``performance.now()`` from the Enter key press to the headline's new text, and to the
   drawing of the complete diagram; the partial drawings seen in between are counted (the
-  rows are drawn as they come).
+  rows are drawn as they come).  Then as many changes typed 100 ms after the previous
+  headline, while the diagram of the change before is still being filled (headline only).
 
-Targets (the full model): the headline within 150 ms of every change, the 30 x 30 diagram
-complete within 2 s.  The script prints whether each is met and exits with 1 when one is
-not.  The load averages before and after are printed: the machine may be shared.
+Targets (the full model): the headline within 150 ms of every change (both kinds), the
+30 x 30 diagram complete within 2 s.  The script prints whether each is met and exits with 1
+when one is not.  The load averages before and after are printed: the machine may be shared.
 """
 
 from __future__ import annotations
@@ -167,6 +168,15 @@ def _type(page: object, css: str, value: str) -> None:
     box.press("Enter")
 
 
+def _control(load: str, k: int, even: float, odd: float, force: float) -> tuple[str, str]:
+    """The control and the value of the ``k``-th change in a load mode: a blebbistatin dose
+    (``even + 0.01 k`` or ``odd + 0.01 k``) with the growth cone, a force (``force + 0.5 k``
+    pN) under a tip force; no value comes twice in a run."""
+    if load == GROWTH_CONE:
+        return ".ng-dose-blebbistatin", f"{(even if k % 2 == 0 else odd) + 0.01 * k:.2f}"
+    return ".ng-force", f"{force + 0.5 * k:.1f}"
+
+
 def browser(changes: int) -> dict[str, dict[str, list[float]]]:
     """Per route: headline and complete-diagram times (s) of ``changes`` changes in each
     load mode, and the number of partial drawings of each diagram."""
@@ -207,10 +217,8 @@ def browser(changes: int) -> dict[str, dict[str, list[float]]]:
                     page.locator('.ng-phase-status[data-complete="true"]').wait_for(
                         state="attached")
                     page.wait_for_timeout(2500)  # the load's own diagram completes
-                    for k in range(changes):
-                        css, value = ((".ng-dose-blebbistatin", f"{0.8 + 0.01 * k:.2f}"
-                                       if k % 2 == 0 else "0") if load == GROWTH_CONE else
-                                      (".ng-force", f"{15.0 + 0.5 * k:.1f}"))
+                    for k in range(changes):  # each change after the last diagram
+                        css, value = _control(load, k, 0.80, 0.20, 15.0)
                         headline = page.locator(".ng-state").first.element_handle()
                         status = page.locator(".ng-phase-status").first.element_handle()
                         page.evaluate(_WATCH, [headline, status])
@@ -224,6 +232,18 @@ def browser(changes: int) -> dict[str, dict[str, list[float]]]:
                             res.setdefault(key, []).append(value)
                             res.setdefault(f"{key}, {load}", []).append(value)
                         page.wait_for_timeout(300)
+                    for k in range(changes):  # each change 100 ms after the last headline
+                        css, value = _control(load, k, 0.45, 0.15, 20.0)
+                        headline = page.locator(".ng-state").first.element_handle()
+                        status = page.locator(".ng-phase-status").first.element_handle()
+                        page.evaluate(_WATCH, [headline, status])
+                        _type(page, css, value)
+                        page.wait_for_function("() => window.__ngTiming.headline !== undefined")
+                        t = page.evaluate("window.__ngTiming")
+                        for key in ("busy", f"busy, {load}"):
+                            res.setdefault(key, []).append(1e-3 * t["headline"])
+                        page.wait_for_timeout(100)
+                    page.wait_for_timeout(2500)  # the last diagram completes
                 out[route] = res
                 page.close()
             ctx.close()
@@ -249,6 +269,7 @@ def main() -> int:
               f"{'metamodel':>12s} {'full':>12s}")
         for load in (GROWTH_CONE, TIP_FORCE):
             for key, what, scale in (("headline", "key press -> new headline", 1e3),
+                                     ("busy", "the same, a diagram still being filled", 1e3),
                                      ("diagram", "key press -> complete 30x30 diagram", 1e3),
                                      ("partial", "partial drawings before it", 1.0)):
                 b, f = trips[BASELINE][f"{key}, {load}"], trips[DEFAULT_ROUTE][f"{key}, {load}"]
@@ -256,7 +277,8 @@ def main() -> int:
                       + f" {scale * statistics.median(b):5.0f} ({scale * max(b):4.0f})"
                       f" {scale * statistics.median(f):5.0f} ({scale * max(f):4.0f})")
         full = trips[DEFAULT_ROUTE]
-        for name, value, target in (("headline", max(full["headline"]), HEADLINE_TARGET),
+        for name, value, target in (("headline", max(full["headline"] + full["busy"]),
+                                     HEADLINE_TARGET),
                                     ("diagram", max(full["diagram"]), DIAGRAM_TARGET)):
             ok = value <= target
             met &= ok

@@ -261,7 +261,8 @@ class ExplorerApp:
             key = (inputs.route, inputs.load)
             states = self._row_states.setdefault(key, RowStates(*key))
             d, rows = phase_rows(inputs, x_key, y_key, view, self.grid,
-                                 stop=lambda: token != self._phase_token, states=states)
+                                 stop=functools.partial(self._superseded, token),
+                                 states=states)
         except ValueError as exc:
             yield str(exc), 0
             return
@@ -273,6 +274,13 @@ class ExplorerApp:
                 drawn = time.perf_counter()
                 yield PhaseDiagram(d.x_axis, d.y_axis, d.x, d.y, d.codes.copy(), d.x0, d.y0,
                                    d.route), filled
+
+    def _superseded(self, token: int) -> bool:
+        """True once a newer change superseded the diagram of ``token``; asked by the
+        worker before each point, it first lets the page's thread take the interpreter if it
+        waits for it (a change to answer)."""
+        time.sleep(0)
+        return token != self._phase_token
 
     def _show_error(self, text: str) -> None:
         self.message.object = (f'<div class="ng-error" role="alert" style="color:#a50f15;'
