@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from neurogel.analytic import metamodel
-from neurogel.analytic.neurite import neurite_state_metamodel
+from neurogel.analytic.neurite import NeuriteState, neurite_state_metamodel
 from neurogel.explorer.controls import GROWTH_CONE, TIP_FORCE, default_physical
 from neurogel.explorer.model import ROUTES, Inputs, compare, evaluate, towed_state
 from neurogel.neurite.whole import solve_neurite_full
@@ -171,3 +171,20 @@ def test_with_changes_merges_and_rejects_unknown_fields():
 def test_unknown_view_is_rejected():
     with pytest.raises(ValueError, match="view"):
         evaluate(Inputs()).quantities("imperial")
+
+
+def test_a_failed_solve_is_no_answer_with_its_reason(monkeypatch):
+    """Where the route's solver fails the evaluation has no state and says why; it is not
+    taken for invalid input."""
+    from neurogel.explorer import model
+
+    def failing(p, load, route="full"):
+        return NeuriteState(State.FAILED, math.nan, math.nan, p.Qmu, math.nan, p.Q_gc, p.Q,
+                            route, "stalling threshold: no sign change")
+
+    monkeypatch.setattr(model, "state_of", failing)
+    ev = evaluate(Inputs())
+    assert not ev.ok and ev.solver_failed and ev.state is None
+    assert ev.message == ("The full model could not be solved for these parameters: "
+                          "stalling threshold: no sign change")
+    assert not evaluate(Inputs(doses={"taxol": 2.0})).solver_failed

@@ -230,7 +230,7 @@ class ExplorerApp:
         self.evaluation = ev
         self._phase_token += 1
         if not ev.ok:
-            self._show_error(ev.message)
+            self._show_error(ev.message, "No answer" if ev.solver_failed else "Invalid input")
             return
         self.message.visible = False
         self.message.object = ""
@@ -282,9 +282,9 @@ class ExplorerApp:
         time.sleep(0)
         return token != self._phase_token
 
-    def _show_error(self, text: str) -> None:
+    def _show_error(self, text: str, what: str) -> None:
         self.message.object = (f'<div class="ng-error" role="alert" style="color:#a50f15;'
-                               f'font-weight:bold">Invalid input: {html.escape(text)}</div>')
+                               f'font-weight:bold">{what}: {html.escape(text)}</div>')
         self.message.visible = True
         self.summary.object = ('<div class="ng-state" data-state="" data-valid="false">'
                                'state: — (no result for these inputs)</div>')

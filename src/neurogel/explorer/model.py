@@ -137,6 +137,8 @@ class Evaluation:
     load: str = GROWTH_CONE
     route: str = DEFAULT_ROUTE
     comparison: Comparison | None = None
+    #: True when the inputs were valid but the route's solver gave no answer.
+    solver_failed: bool = False
 
     def loads(self) -> dict[str, float]:
         """The loads on one axis: Q_mu, Q_s, Q_gc and, when towed, the applied Q."""
@@ -300,11 +302,13 @@ def evaluate(inputs: Inputs) -> Evaluation:
     state = state_of(params, inputs.load, route)
     if state.state is State.FAILED:
         return Evaluation(False, f"The {ROUTE_LABELS[route]} could not be solved for these "
-                          f"parameters: {state.message}", load=inputs.load, route=route)
+                          f"parameters: {state.message}", load=inputs.load, route=route,
+                          solver_failed=True)
     values = (state.length, state.velocity, state.Q_s, state.Q_tip)
     if any(math.isnan(v) for v in values) or not math.isfinite(state.velocity):
         return Evaluation(False, f"The state could not be computed for these parameters "
-                          f"(non-finite result {values}).", load=inputs.load, route=route)
+                          f"(non-finite result {values}).", load=inputs.load, route=route,
+                          solver_failed=True)
     warnings = tuple(f"{name}: {text}" for name, text in phys.outside_table_range().items()
                      if name != "Q")
     comparison = None if route == DEFAULT_ROUTE else \
