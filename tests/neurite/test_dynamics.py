@@ -47,12 +47,11 @@ def test_static_run_stalls_the_cone_at_a_length_close_to_the_metamodel():
     s = simulate_neurite(p, n_cells=N_CELLS)
     assert s.state.state is State.STATIC
     assert s.state.Q_tip == pytest.approx(p.Q_gc, rel=1e-3)  # cone stalled: V_gc(Q) = 0
-    meta = neurite_state(p)
+    meta = neurite_state(p, "metamodel")
     assert 1.0 < s.state.length / meta.length < 1.15  # the meta-model is ~7% short at eps = 1
 
 
 def test_motile_run_agrees_with_the_steady_full_route():
-    pytest.importorskip("neurogel.axoplasm.steady")
     from neurogel.neurite.whole import solve_neurite_full
 
     p = PAPER_DEFAULTS.replace(eps=1.0, Qmu=-0.02)

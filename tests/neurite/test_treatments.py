@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -20,14 +21,15 @@ from neurogel.treatments import (
     treat,
 )
 
-#: Table II: the parameters each drug changes and the direction (+1 up, -1 down).
+#: Table II: the groups each drug changes and the direction (+1 up, -1 down).  Trypsin lowers
+#: the adhesion zeta_c, so a = zeta_c/zeta_mu and L/(2 l_c) = (L/2) sqrt(zeta_c/eta) both fall.
 TABLE_II = {
     "blebbistatin": {"Qc": -1},
     "BDM": {"Qc": -1},
     "latrunculin": {"vp": -1, "Qc": -1},
     "nocodazole": {"Qmu": +1},
     "epothilone B": {"Qmu": -1},
-    "trypsin": {"a": -1},
+    "trypsin": {"a": -1, "gc_length_ratio": -1},
 }
 REGIMES = {  # (drug, regime) -> changed parameters and directions
     ("cytochalasin", "low"): {"vp": -1},
@@ -73,12 +75,33 @@ def test_regime_switch_and_saturation():
     assert treat(PAPER_DEFAULTS, "taxol", 1.0).eps == pytest.approx(PAPER_DEFAULTS.eps / 100)
 
 
+def test_the_low_dose_effect_acts_at_the_switch_dose_itself():
+    """Dose 0.5 belongs to the low regime (``dose <= REGIME_SWITCH``) and gets the low-dose
+    effect in full: taxol's sigma_mu shift of -0.03 E (Qmu - 0.03), not the high-dose eps."""
+    p = PAPER_DEFAULTS
+    at_switch = treat(p, "taxol", REGIME_SWITCH)
+    assert at_switch.Qmu == pytest.approx(p.Qmu - 0.03, abs=1e-15)
+    assert at_switch.eps == p.eps
+    above = treat(p, "taxol", np.nextafter(REGIME_SWITCH, 1.0))
+    assert above.Qmu == p.Qmu and above.eps == pytest.approx(p.eps, rel=1e-12)
+
+
+@pytest.mark.parametrize("dose,factor", [(0.625, 10 ** -0.5), (0.75, 0.1), (0.875, 10 ** -1.5),
+                                         (1.0, 0.01)])
+def test_a_decade_effect_is_geometric_in_the_dose(dose, factor):
+    """Taxol's high-dose E_tau x 10**(2 f), f = (dose - 0.5)/0.5: eps = eta/(E tau) falls by a
+    decade per quarter dose; a linear law with the same end points would give x 1/50.5 at 0.75."""
+    assert treat(PAPER_DEFAULTS, "taxol", dose).eps == pytest.approx(
+        PAPER_DEFAULTS.eps * factor, rel=1e-12)
+
+
 def test_documented_maximal_effects():
     p = PAPER_TEXT
     assert treat(p, "blebbistatin", 1).Qc == pytest.approx(0.03)
     assert treat(p, "nocodazole", 1).Qmu == pytest.approx(0.08)
     assert treat(p, "epothilone B", 1).Qmu == pytest.approx(-0.02)
     assert treat(p, "trypsin", 1).a == pytest.approx(0.01)
+    assert treat(p, "trypsin", 1).gc_length_ratio == math.inf  # L >> 2 l_c stays so
     lat = treat(p, "latrunculin", 1)
     assert (lat.vp, lat.Qc) == pytest.approx((0.07, 0.03))
 
@@ -137,19 +160,26 @@ def test_invalid_sequence_applies_nothing():
 
 
 def test_effect_validation():
-    with pytest.raises(ParameterError, match="parameter"):
-        Effect("w", "scale", 0.5)
+    for group_or_load in ("Qc", "a", "Q", "diameter"):  # a drug acts on a material parameter
+        with pytest.raises(ParameterError, match="physical parameter"):
+            Effect(group_or_load, "scale", 0.5)
     with pytest.raises(ParameterError, match="kind"):
-        Effect("Qc", "square", 0.5)
+        Effect("chi_cbar", "square", 0.5)
     with pytest.raises(ParameterError, match="size"):
-        Effect("Qc", "scale", 1.5)
+        Effect("chi_cbar", "scale", 1.5)
+    with pytest.raises(ParameterError, match="stress"):
+        Effect("zeta_c", "shift", 0.5)
     with pytest.raises(ParameterError, match="window"):
-        Effect("Qc", "scale", 0.5, (0.6, 0.4))
+        Effect("chi_cbar", "scale", 0.5, (0.6, 0.4))
     with pytest.raises(ParameterError, match="regime"):
-        Effect("Qc", "scale", 0.5, only="medium")
+        Effect("chi_cbar", "scale", 0.5, only="medium")
 
 
 def test_descriptions_document_the_effects():
     text = describe_drug("cytochalasin")
-    assert "vp x (1 - 0.5 f)" in text and "Qc x (1 - 0.9 f)" in text and "low concentration" in text
-    assert "Qmu + 0.05 f" in describe_drug("nocodazole")
+    assert "v_p x (1 - 0.5 f)" in text and "chi_cbar x (1 - 0.9 f)" in text
+    assert "low concentration" in text and "moves vp" in text and "moves Qc" in text
+    assert "sigma_mu + 0.05 E f" in describe_drug("nocodazole")
+    assert "E_tau x 10^(2 f)" in describe_drug("taxol")
+    assert "zeta_c x (1 - 0.9 f)" in describe_drug("trypsin")
+    assert "moves a, gc_length_ratio" in describe_drug("trypsin")

@@ -33,6 +33,7 @@ __all__ = [
     "front_velocity",
     "threshold",
     "static_length",
+    "static_state_length",
     "motile_velocity",
     "axoplasm_slope",
     "FrontTrajectory",
@@ -82,19 +83,33 @@ def threshold(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float
     return (p.Qmu + f * p.Qc) / (1.0 + f)
 
 
-def static_length(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:
-    """Eq. finite_length: ``arctanh((Q - Qmu)/(f_eff (Qc - Q))) / sqrt(zeta_eff)``.
+def static_state_length(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:
+    """Eq. finite_length, ``arctanh((Q - Qmu)/(f_eff (Qc - Q))) / sqrt(zeta_eff)``, wherever
+    the static state exists: ``Q`` strictly between ``Qmu`` and ``Q_s``; NaN elsewhere.
 
-    Returns 0 for a collapse and ``inf`` for a motile axoplasm (the rule
-    :func:`neurogel.results.classify` with this model's ``Q_s``).
+    It is stable when ``Qmu < Q_s`` and unstable when ``Q_s < Qmu`` (both factors of the
+    argument change sign; the length then separates collapse from motion,
+    :func:`neurogel.results.bistable`).
+    """
+    Q_s = threshold(p, n, m)
+    if not min(p.Qmu, Q_s) < p.Q < max(p.Qmu, Q_s):
+        return math.nan
+    arg = (p.Q - p.Qmu) / (f_eff(p, n, m) * (p.Qc - p.Q))
+    return math.atanh(arg) / math.sqrt(zeta_eff(p.a, n))
+
+
+def static_length(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:
+    """The axoplasm's length in its state at ``p.Q``: Eq. finite_length when static
+    (:func:`static_state_length`), 0 for a collapse and ``inf`` when motile (the rule
+    :func:`neurogel.results.classify` with this model's ``Q_s``; a bistable motile state
+    included).
     """
     state = classify(p.Qmu, threshold(p, n, m), p.Q)
     if state is State.COLLAPSE:
         return 0.0
     if state is State.MOTILE:
         return math.inf
-    arg = (p.Q - p.Qmu) / (f_eff(p, n, m) * (p.Qc - p.Q))
-    return math.atanh(arg) / math.sqrt(zeta_eff(p.a, n))
+    return static_state_length(p, n, m)
 
 
 def axoplasm_slope(p: Dimensionless, n: float = PAPER_N, m: float = PAPER_M) -> float:

@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -37,8 +37,17 @@ from ..analytic import growth_cone, metamodel
 from ..analytic.neurite import NeuriteState, coupled_velocity
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
-from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, classify, provenance
-from ..routes import get_route
+from ..results import (
+    MESSAGES,
+    STATE_CODES,
+    SolverResult,
+    State,
+    Status,
+    bistable,
+    bistable_note,
+    provenance,
+)
+from ..routes import DEFAULT_ROUTE, get_route
 from ..sweep import grid as sweep_grid
 
 __all__ = [
@@ -169,8 +178,14 @@ def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None,
             status = Status(int(thr.status)) if int(thr.status) < 0 else Status.NON_FINITE
             return _failed(p, Q_s, status, f"stalling threshold: {thr.message}")
     Q_mu, Q_gc = p.Qmu, p.Q_gc
-    state = classify(Q_mu, Q_s, Q_gc)
+    state = steady.steady_rule(p.replace(Q=Q_gc), Q_s)
     ok = MESSAGES[Status.SUCCESS]
+    if state is State.UNDECIDED:
+        nan = math.nan
+        why = (f"Q_gc = {Q_gc:.10g} is within the threshold solver's accuracy of Q_s = "
+               f"{Q_s:.10g}: near-threshold, the state is not decided.")
+        return FullNeuriteResult(NeuriteState(state, nan, nan, Q_mu, Q_s, Q_gc, nan, "full",
+                                              why), Status.SUCCESS, why)
     if state is State.COLLAPSE:
         return FullNeuriteResult(
             NeuriteState(state, 0.0, 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"), Status.SUCCESS, ok)
@@ -182,7 +197,11 @@ def _solve(p: Dimensionless, xtol: float, Q_s: float | None, row: Any = None,
         return FullNeuriteResult(
             NeuriteState(state, float(r.length), 0.0, Q_mu, Q_s, Q_gc, Q_gc, "full"),
             Status.SUCCESS, ok)
-    return _motile(p, Q_s, xtol, row, Q_guess)
+    result = _motile(p, Q_s, xtol, row, Q_guess)
+    if result.success and bistable(Q_mu, Q_s, Q_gc):
+        note = bistable_note(steady.solve_static(p.replace(Q=Q_gc)).length)
+        result = replace(result, state=replace(result.state, message=note))
+    return result
 
 
 class _WaveFailure(Exception):
@@ -333,20 +352,24 @@ def neurite_state_full(p: Dimensionless) -> NeuriteState:
     return solve_neurite_full(p).state
 
 
-def neurite_state(p: Dimensionless, method: str = "metamodel") -> NeuriteState:
-    """Whole-neurite state by a route of :mod:`neurogel.routes`: ``"metamodel"`` (paper's),
-    ``"full"`` (steady coupled) or ``"simulation"`` (coupled time-dependent).
+def neurite_state(p: Dimensionless, method: str = DEFAULT_ROUTE) -> NeuriteState:
+    """Whole-neurite state by a route of :mod:`neurogel.routes`: ``"full"`` (steady coupled,
+    the default), ``"metamodel"`` (the paper's approximation) or ``"simulation"`` (coupled
+    time-dependent).
 
     Examples
     --------
-    >>> neurite_state(Dimensionless()).state.value
-    'static'
+    >>> s = neurite_state(Dimensionless())
+    >>> s.method, s.state.value, round(s.length, 4)
+    ('full', 'static', 0.9099)
+    >>> round(neurite_state(Dimensionless(), "metamodel").length, 4)
+    0.7388
     """
     return get_route(method, "neurite").neurite(p)  # type: ignore[misc]
 
 
 def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray],
-               method: str = "metamodel") -> xr.Dataset:
+               method: str = DEFAULT_ROUTE) -> xr.Dataset:
     """Whole-neurite states on the grid of two parameters, as an xarray Dataset.
 
     Parameters
@@ -356,7 +379,8 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     x, y : (name, values)
         Names of two groups of :class:`~neurogel.parameters.Dimensionless` and 1-D values.
     method : str
-        Route, ``"metamodel"`` or ``"full"``.
+        A route with a whole-neurite evaluator (:mod:`neurogel.routes`): the full model by
+        default, ``"metamodel"`` by name.
 
     Returns
     -------
@@ -370,6 +394,7 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
     >>> ds.state.values.tolist()
     [[0, 2]]
     """
+    get_route(method, "neurite")  # an unknown route fails here, before any point
     (xn, _), (yn, _) = x, y
     for name in (xn, yn):
         if name not in Dimensionless.names():
@@ -390,5 +415,5 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
         point, x, y, {"state": (int, STATE_CODES[State.FAILED]), "length_um": (float, np.nan),
                       "velocity_um_per_h": (float, np.nan), "Q_s": (float, np.nan),
                       "Q_gc": (float, np.nan)},
-        provenance(method=method, x_name=xn, y_name=yn,
+        provenance(route=method, method=method, x_name=xn, y_name=yn,
                    **{f"param_{k}": str(v) for k, v in base.to_dict().items()}))
