@@ -85,9 +85,11 @@ def test_the_meta_model_is_chosen_by_name_and_shows_its_difference_from_the_full
     assert _attr(html, "ng-state", "data-route") == "metamodel"
     assert _headline(html) == f"state: static {meta.length * um:.4g} µm (meta-model)"
     assert _attr(html, "ng-route-difference", "data-quantity") == "length"
+    difference = meta.length / full.length - 1.0
     assert float(_attr(html, "ng-route-difference", "data-difference")) == pytest.approx(
-        abs(meta.length / full.length - 1.0), rel=1e-13)
-    assert f"the full model gives static {full.length * um:.4g} µm here" in html
+        difference, rel=1e-13)
+    assert (f"the full model gives static {full.length * um:.4g} µm here; relative difference "
+            f"of the length {100 * difference:+.3g} %") in html
     assert "meta-model" in page.phase_pane.object.title.text
     page.route.value = "full"
     assert "ng-route-difference" not in page.summary.object
@@ -210,13 +212,14 @@ def test_a_difference_not_computed_is_said_so(page):
     computed, and why, instead of giving a number."""
     import dataclasses
 
-    from neurogel.explorer.model import compare
+    from neurogel.routes import difference_from_full
 
     page.route.value = "metamodel"
     ev = page.evaluation
-    failed = dataclasses.replace(ev.comparison.reference, state=State.FAILED,
-                                 message="wave solver diverged")
-    html = page._comparison_html(dataclasses.replace(ev, comparison=compare(ev.state, failed)))
+    failed = dataclasses.replace(ev.state, state=State.FAILED, message="wave solver diverged")
+    c = difference_from_full("metamodel", ev.state, lambda name: failed)
+    html = page._comparison_html(dataclasses.replace(ev, comparison=c))
     assert _attr(html, "ng-route-difference", "data-computed") == "false"
-    assert "not computed: the full model failed here (wave solver diverged)" in html
-    assert "relative difference" not in html
+    assert ("relative difference not computed: the full model&#x27;s solve failed: wave "
+            "solver diverged") in html
+    assert "data-difference" not in html

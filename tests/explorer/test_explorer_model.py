@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from neurogel.analytic import metamodel
 from neurogel.analytic.neurite import NeuriteState, neurite_state_metamodel
 from neurogel.explorer.controls import GROWTH_CONE, TIP_FORCE, default_physical
-from neurogel.explorer.model import ROUTES, Inputs, compare, evaluate, towed_state
+from neurogel.explorer.model import ROUTES, Inputs, evaluate, towed_state
 from neurogel.neurite.whole import solve_neurite_full
 from neurogel.parameters import Dimensionless
 from neurogel.physical import PAPER_PHYSICAL, PhysicalParameters
@@ -37,16 +37,17 @@ def test_an_approximation_carries_its_relative_difference_from_the_full_model():
     meta = evaluate(Inputs(route=META))
     full = evaluate(Inputs())
     c = meta.comparison
-    assert c is not None and c.computed and c.route == "full" and c.reference == full.state
+    assert c is not None and c.route == META and c.full_state == "static"
     assert c.quantity == "length"  # both static at Table I: the static length decides
-    assert c.difference == pytest.approx(abs(meta.state.length / full.state.length - 1.0),
-                                         rel=1e-14)
+    assert (c.value, c.full_value) == (meta.state.length, full.state.length)
+    assert c.relative_difference == pytest.approx(meta.state.length / full.state.length - 1.0,
+                                                  rel=1e-14)
 
 
 def test_the_issue_point_towed_full_model_velocity_and_the_meta_model_difference():
     """Tip force 15 pN, blebbistatin 1, E tau 5 MPa s: the full route's point evaluator
     (``neurogel velocity --Q 0.06366 --eps 2e-4 --Qc 0.03`` gives 0.80 um/h), and the
-    meta-model's 16.11 um/h a relative difference of about 19 from it."""
+    meta-model's 16.11 um/h a relative difference of about +19 from it."""
     inputs = Inputs(load=TIP_FORCE, force_pN=15.0, doses={"blebbistatin": 1.0},
                     physical={**default_physical(), "E_tau": 5e6})
     ev = evaluate(inputs)
@@ -61,20 +62,25 @@ def test_the_issue_point_towed_full_model_velocity_and_the_meta_model_difference
     v_meta = meta.quantities("physical")["velocity"][0]
     assert v_meta == pytest.approx(16.11, abs=0.005)
     c = meta.comparison
-    assert c.quantity == "velocity" and c.reference == ev.state
-    assert c.difference == pytest.approx(meta.state.velocity / ev.state.velocity - 1.0,
-                                         rel=1e-12)
+    assert c.quantity == "velocity" and c.full_value == ev.state.velocity
+    assert c.relative_difference == pytest.approx(meta.state.velocity / ev.state.velocity - 1,
+                                                  rel=1e-12)
 
 
-def test_comparison_of_different_states_uses_the_deciding_load_and_a_failed_reference():
-    a = towed_state(Dimensionless(Q=0.045), META)
-    b = a.__class__(State.MOTILE, math.inf, 0.1, a.Q_mu, 0.5 * a.Q_s, a.Q_gc, a.Q_tip, "full")
-    c = compare(a, b)
-    assert c.quantity == "Q_s" and c.difference == pytest.approx(1.0, rel=1e-14)
-    failed = a.__class__(State.FAILED, math.nan, math.nan, a.Q_mu, math.nan, a.Q_gc, a.Q_tip,
-                         "full", "wave solver diverged")
-    c = compare(a, failed)
-    assert not c.computed and c.reference is None and "wave solver diverged" in c.message
+def test_an_undecided_state_is_an_answer_with_its_reason(monkeypatch):
+    """Near a threshold the full model does not decide: the evaluation keeps the state
+    ``undecided`` and its reason, without a length or velocity."""
+    from neurogel.explorer import model
+
+    def near(p, load, route="full"):
+        return NeuriteState(State.UNDECIDED, math.nan, math.nan, p.Qmu, 0.05, p.Q_gc,
+                            math.nan, route, "Q_gc is within the solver's accuracy of Q_s")
+
+    monkeypatch.setattr(model, "state_of", near)
+    ev = evaluate(Inputs())
+    assert ev.ok and ev.state.state is State.UNDECIDED
+    assert ev.state.message == "Q_gc is within the solver's accuracy of Q_s"
+    assert math.isnan(ev.quantities("physical")["velocity"][0])
 
 
 def test_unknown_route_is_refused_naming_the_valid_ones():

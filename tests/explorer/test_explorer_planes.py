@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -215,10 +217,8 @@ def test_a_towed_diagram_keeps_its_thresholds_for_the_next_force(monkeypatch):
     list(rows)
     calls = []
     full = REGISTRY["full"]
-    monkeypatch.setitem(REGISTRY, "full", full.__class__(
-        full.name, full.description,
-        lambda p, guess=None: calls.append(p) or full.threshold(p, guess), full.point,
-        full.neurite, full.continuation))
+    monkeypatch.setitem(REGISTRY, "full", dataclasses.replace(
+        full, threshold=lambda p, guess=None: calls.append(p) or full.threshold(p, guess)))
     moved = inputs.with_changes(force_pN=20.0)
     again, rows = phase_rows(moved, "physical:sigma_mu", "physical:chi_cbar", "physical",
                              n=5, states=states)

@@ -30,6 +30,7 @@ from bokeh.models import ColumnDataSource, LogScale
 
 from ..parameters import ParameterError, check_finite
 from ..results import State
+from ..routes import DEFAULT_ROUTE
 from . import plots
 from .controls import (
     DOSE_CONTROLS,
@@ -40,7 +41,7 @@ from .controls import (
     TIP_FORCE,
     ControlSpec,
 )
-from .model import DECIDING, ROUTE_LABELS, ROUTES, VIEWS, Evaluation, Inputs, evaluate
+from .model import HEADLINE_VALUE, ROUTE_LABELS, ROUTES, VIEWS, Evaluation, Inputs, evaluate
 from .planes import PENDING, PhaseDiagram, RowStates, available_axes, phase_rows
 from .simulation import BACKENDS, Backend, SimulationJob, SimulationOutcome, SimulationRequest
 
@@ -297,7 +298,7 @@ class ExplorerApp:
         view = self.view.value
         q = ev.quantities(view)
         state = ev.state.state.value
-        deciding = DECIDING.get(ev.state.state)
+        deciding = HEADLINE_VALUE.get(ev.state.state)
         shown = f" {_fmt(*q[deciding])}" if deciding else ""
         label = ROUTE_LABELS[ev.route]
         rows = [f'<div class="ng-state" data-state="{state}" data-valid="true" '
@@ -305,6 +306,9 @@ class ExplorerApp:
                 f'{html.escape(shown)} ({label})</div>']
         if ev.comparison is not None:
             rows.append(self._comparison_html(ev))
+        if ev.state.message:  # why undecided, or that a static state is unstable here
+            rows.append(f'<div class="ng-state-note" style="color:#8c6d00">'
+                        f'{html.escape(ev.state.message)}</div>')
         for key in ("length", "velocity"):
             value, unit = q[key]
             rows.append(f'<div class="ng-{key}" data-value="{value!r}" data-unit="{unit}">'
@@ -322,29 +326,25 @@ class ExplorerApp:
         return "\n".join(rows)
 
     def _comparison_html(self, ev: Evaluation) -> str:
-        """How far the approximation's headline is from the full model at this point."""
+        """How far the approximation's headline is from the full model at this point
+        (:func:`neurogel.routes.difference_from_full`), or why that was not computed."""
         c = ev.comparison
         assert c is not None
-        full = ROUTE_LABELS[c.route]
-        if not c.computed:
+        full, mine = ROUTE_LABELS[DEFAULT_ROUTE], ROUTE_LABELS[ev.route]
+        gives = f"the {full} gives {c.full_state}" if c.full_state else ""
+        if c.relative_difference is None:
+            text = (f"{mine}, an approximation: {gives + '; ' if gives else ''}relative "
+                    f"difference not computed: {c.reason}")
             return (f'<div class="ng-route-difference" data-computed="false" '
-                    f'style="color:#8c6d00">{ROUTE_LABELS[ev.route]}, an approximation: its '
-                    f'difference from the {full} was {html.escape(c.message)}</div>')
-        assert c.reference is not None
-        ref = Evaluation(True, "", physical=ev.physical, state=c.reference, load=ev.load)
-        q = ref.quantities(self.view.value)
-        state = c.reference.state.value
-        own = DECIDING.get(c.reference.state)
-        value = f"{state} {_fmt(*q[own])}" if own else state
-        if c.quantity == "Q_s":  # a collapse, or another state: the stalling loads decide
-            value += f" (Qs {_fmt(*q['Q_s'])})"
-        what = "stalling load Qs" if c.quantity == "Q_s" else c.quantity
+                    f'style="color:#8c6d00">{html.escape(text)}</div>')
+        assert c.full_value is not None
+        full_value = _fmt(*ev.shown(c.quantity, c.full_value, self.view.value))
+        text = (f"{mine}, an approximation: {gives} {full_value} here; relative difference "
+                f"of the {c.quantity} {100 * c.relative_difference:+.3g} %")
         return (f'<div class="ng-route-difference" data-computed="true" '
-                f'data-quantity="{c.quantity}" data-difference="{c.difference!r}" '
-                f'data-reference-state="{state}" style="color:#8c6d00">'
-                f'{ROUTE_LABELS[ev.route]}, an approximation: the {full} gives '
-                f'{html.escape(value)} here; relative difference of the {what} '
-                f'{c.difference:.3g}</div>')
+                f'data-quantity="{c.quantity}" data-difference="{c.relative_difference!r}" '
+                f'data-reference-state="{c.full_state}" style="color:#8c6d00">'
+                f'{html.escape(text)}</div>')
 
     def _draw_loads(self, ev: Evaluation) -> None:
         q = ev.quantities(self.view.value)

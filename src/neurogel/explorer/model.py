@@ -13,7 +13,8 @@ applied tip force it is that of the axoplasm towed by that load.  Both come from
 neurite by :func:`neurogel.neurite.whole.solve_neurite_full`, the towed axoplasm by the full
 route's threshold and point evaluators) unless the meta-model of Sec. II.H is asked for by
 name (:data:`ROUTES`).  Every :class:`Evaluation` names its route; an approximation's carries
-its :class:`Comparison` with the full model at the same point.
+its distance from the full model at the same point
+(:func:`neurogel.routes.difference_from_full`).
 """
 
 from __future__ import annotations
@@ -26,23 +27,30 @@ from dataclasses import dataclass, field
 from ..analytic.neurite import NeuriteState
 from ..parameters import Dimensionless, ParameterError
 from ..physical import PhysicalParameters
-from ..results import State
-from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, Route, Threshold, get_route, route_names
+from ..results import MESSAGES, State, Status
+from ..routes import (
+    DEFAULT_ROUTE,
+    FullModelDifference,
+    Route,
+    Threshold,
+    difference_from_full,
+    get_route,
+    route_names,
+    with_approximations,
+)
 from ..treatments import Treatment, apply_treatments
 from .controls import GROWTH_CONE, LOAD_MODES, TIP_FORCE, default_physical
 
-__all__ = ["Inputs", "Evaluation", "Comparison", "evaluate", "towed_state", "state_of",
-           "compare", "base_parameters", "VIEWS", "ROUTES", "ROUTE_LABELS", "DECIDING"]
+__all__ = ["Inputs", "Evaluation", "evaluate", "towed_state", "state_of", "base_parameters",
+           "VIEWS", "ROUTES", "ROUTE_LABELS", "HEADLINE_VALUE"]
 
 #: The two views of the results.
 VIEWS = ("physical", "dimensionless")
 
-#: The routes the explorer offers, the default first: those of the default and the
-#: approximations that have both a neurite and a point evaluator (the growth cone and the
-#: towing modes).
-ROUTES: tuple[str, ...] = tuple(
-    name for name in (DEFAULT_ROUTE, *APPROXIMATIONS)
-    if name in route_names("neurite") and name in route_names("point"))
+#: The routes the explorer offers, the default first: the full model and the approximations
+#: with both a neurite and a point evaluator (the growth cone and the towing modes).
+ROUTES: tuple[str, ...] = tuple(name for name in with_approximations("neurite")
+                                if name in route_names("point"))
 
 #: How the page names each route of :data:`ROUTES`.
 ROUTE_LABELS = {"full": "full model", "metamodel": "meta-model"}
@@ -94,29 +102,6 @@ class Inputs:
 
 
 @dataclass(frozen=True)
-class Comparison:
-    """How far an approximation's answer is from the full model's at the same point.
-
-    ``quantity`` is the deciding value of the approximation's state (``velocity`` when
-    motile, ``length`` when static, the stalling load ``Q_s`` that decides a collapse, or
-    ``Q_s`` again when the two routes give different states); ``difference`` is
-    ``|approximation - full| / |full|`` of it.  ``reference`` is the full model's state, None
-    when it was not computed; ``message`` then says why.
-    """
-
-    route: str
-    reference: NeuriteState | None
-    quantity: str
-    difference: float
-    message: str = ""
-
-    @property
-    def computed(self) -> bool:
-        """True when the full model's state is known and the difference is a number."""
-        return self.reference is not None and math.isfinite(self.difference)
-
-
-@dataclass(frozen=True)
 class Evaluation:
     """Result of :func:`evaluate`.
 
@@ -136,7 +121,7 @@ class Evaluation:
     state: NeuriteState | None = None
     load: str = GROWTH_CONE
     route: str = DEFAULT_ROUTE
-    comparison: Comparison | None = None
+    comparison: FullModelDifference | None = None
     #: True when the inputs were valid but the route's solver gave no answer.
     solver_failed: bool = False
 
@@ -155,19 +140,27 @@ class Evaluation:
         """State quantities as ``name -> (value, unit)`` in the ``"physical"`` or
         ``"dimensionless"`` view: length, velocity and the loads (forces in pN when
         physical)."""
+        if self.state is None or self.physical is None:
+            if view not in VIEWS:
+                raise ParameterError(f"view {view!r} must be one of {VIEWS}")
+            return {}
+        values = {"length": self.state.length, "velocity": self.state.velocity,
+                  **self.loads()}
+        return {k: self.shown(k, v, view) for k, v in values.items()}
+
+    def shown(self, name: str, value: float, view: str) -> tuple[float, str]:
+        """A dimensionless ``length``, ``velocity`` or load (``Q_*``) of this point as
+        ``(value, unit)`` in ``view``: um, um/h and pN when physical (Eq. non_dim)."""
         if view not in VIEWS:
             raise ParameterError(f"view {view!r} must be one of {VIEWS}")
-        if self.state is None or self.physical is None:
-            return {}
-        length, velocity = self.state.length, self.state.velocity
         if view == "dimensionless":
-            out = {"length": (length, ""), "velocity": (velocity, "")}
-            out.update({k: (v, "") for k, v in self.loads().items()})
-            return out
+            return value, ""
         um, um_h, pN = self._units
-        out = {"length": (length * um, "µm"), "velocity": (velocity * um_h, "µm/h")}
-        out.update({k: (v * pN, "pN") for k, v in self.loads().items()})
-        return out
+        if name == "length":
+            return value * um, "µm"
+        if name == "velocity":
+            return value * um_h, "µm/h"
+        return value * pN, "pN"
 
     @functools.cached_property
     def _units(self) -> tuple[float, float, float]:
@@ -200,7 +193,7 @@ def towed_state(p: Dimensionless, route: str = DEFAULT_ROUTE, threshold: Thresho
     th = threshold if threshold is not None else r.threshold(p)  # type: ignore[misc]
     pt = r.point(p, th) if row is None else r.point(p, th, row=row)  # type: ignore[misc]
     velocity = 0.0 if pt.state is State.COLLAPSE else pt.velocity
-    message = "" if pt.status.success else pt.message
+    message = "" if pt.message == MESSAGES[Status.SUCCESS] else pt.message
     return NeuriteState(pt.state, pt.length, velocity, pt.Q_mu, pt.Q_s, pt.Q_gc, p.Q,
                         f"{route}, towed", message)
 
@@ -234,41 +227,9 @@ def state_of(p: Dimensionless, load: str, route: str = DEFAULT_ROUTE) -> Neurite
     return towed_state(p, route)
 
 
-#: The value a state is read from: the velocity of a motile state, the static length of a
-#: static one; a collapse has neither and is read from the stalling load ``Q_s`` (the
-#: :attr:`Comparison.quantity`; the headline shows the first two).
-DECIDING = {State.MOTILE: "velocity", State.STATIC: "length"}
-
-
-def _deciding(state: NeuriteState) -> tuple[str, float]:
-    """The name and value of :data:`DECIDING` of ``state`` (``Q_s`` for a collapse)."""
-    name = DECIDING.get(state.state, "Q_s")
-    return name, float(getattr(state, name))
-
-
-def compare(state: NeuriteState, reference: NeuriteState) -> Comparison:
-    """The relative difference of ``state``'s deciding value (:class:`Comparison`) from the
-    full model's ``reference`` at the same point.
-
-    Examples
-    --------
-    >>> from neurogel.results import State
-    >>> a = NeuriteState(State.STATIC, 1.1, 0.0, 0.0, 0.1, 0.05, 0.05, "metamodel")
-    >>> b = NeuriteState(State.STATIC, 1.0, 0.0, 0.0, 0.1, 0.05, 0.05, "full")
-    >>> c = compare(a, b)
-    >>> c.quantity, round(c.difference, 12)
-    ('length', 0.1)
-    """
-    if reference.state is State.FAILED:
-        return Comparison(DEFAULT_ROUTE, None, "", math.nan,
-                          f"not computed: the full model failed here ({reference.message})")
-    quantity, value = _deciding(state)
-    if reference.state is not state.state:
-        quantity, value = "Q_s", state.Q_s
-    ref = float(getattr(reference, quantity))
-    difference = abs(value - ref) / abs(ref) if ref != 0.0 else \
-        (0.0 if value == ref else math.inf)
-    return Comparison(DEFAULT_ROUTE, reference, quantity, difference)
+#: The value the headline gives with a state: the velocity of a motile state, the static
+#: length of a static one (a collapse, an undecided or failed state has none).
+HEADLINE_VALUE = {State.MOTILE: "velocity", State.STATIC: "length"}
 
 
 def evaluate(inputs: Inputs) -> Evaluation:
@@ -276,8 +237,10 @@ def evaluate(inputs: Inputs) -> Evaluation:
 
     Invalid input never raises: it gives ``ok=False`` and the library's message (which names
     the parameter and its allowed range).  A failed solve, or a non-finite result, is
-    reported the same way with its reason rather than drawn.  By an approximation the full
-    model is solved at the same point too, for the :class:`Comparison`.
+    reported the same way with its reason rather than drawn; a state the solver cannot decide
+    (near a threshold) is an answer, ``undecided``, with its reason in ``state.message``.
+    By an approximation the full model is solved at the same point too, for its distance
+    from it (``comparison``, :func:`neurogel.routes.difference_from_full`).
 
     Examples
     --------
@@ -285,8 +248,8 @@ def evaluate(inputs: Inputs) -> Evaluation:
     >>> e.ok, e.state.state.value, e.route
     (True, 'static', 'full')
     >>> e = evaluate(Inputs(route="metamodel"))
-    >>> e.comparison.quantity, round(e.comparison.difference, 3)
-    ('length', 0.188)
+    >>> e.comparison.quantity, round(e.comparison.relative_difference, 3)
+    ('length', -0.188)
     >>> print(evaluate(Inputs(doses={"blebbistatin": 1.5})).message[:62])
     dose of 'blebbistatin' given an invalid value: 1.5; allowed ra
     """
@@ -305,13 +268,15 @@ def evaluate(inputs: Inputs) -> Evaluation:
                           f"parameters: {state.message}", load=inputs.load, route=route,
                           solver_failed=True)
     values = (state.length, state.velocity, state.Q_s, state.Q_tip)
-    if any(math.isnan(v) for v in values) or not math.isfinite(state.velocity):
+    if state.state is State.UNDECIDED:
+        values = (state.Q_s,)
+    if any(math.isnan(v) for v in values) or math.isinf(state.velocity):
         return Evaluation(False, f"The state could not be computed for these parameters "
                           f"(non-finite result {values}).", load=inputs.load, route=route,
                           solver_failed=True)
     warnings = tuple(f"{name}: {text}" for name, text in phys.outside_table_range().items()
                      if name != "Q")
-    comparison = None if route == DEFAULT_ROUTE else \
-        compare(state, state_of(params, inputs.load, DEFAULT_ROUTE))
+    comparison = difference_from_full(route, state,
+                                      lambda name: state_of(params, inputs.load, name))
     return Evaluation(True, "", warnings, phys, base, params, state, inputs.load, route,
                       comparison)

@@ -20,9 +20,11 @@ __all__ = ["STATE_COLOURS", "LEGEND", "phase_figure", "loads_figure", "track_fig
 #: Colours of the states in every view (the package palette, :mod:`neurogel.plotting`).
 STATE_COLOURS = {st: colour_of(st) for st in (State.COLLAPSE, State.STATIC, State.MOTILE)}
 _INVALID = colour_of(State.FAILED)
-#: Fill colour of each code of a phase diagram (the states' codes, failed solves and
-#: INVALID inputs; a pending point is not drawn).
+_UNDECIDED = colour_of(State.UNDECIDED)
+#: Fill colour of each code of a phase diagram (the states' codes, undecided points, failed
+#: solves and INVALID inputs; a pending point is not drawn).
 CODE_COLOURS = {INVALID: _INVALID, STATE_CODES[State.FAILED]: _INVALID,
+                STATE_CODES[State.UNDECIDED]: _UNDECIDED,
                 **{STATE_CODES[st]: c for st, c in STATE_COLOURS.items()}}
 
 #: HTML legend of the phase diagram.
@@ -31,7 +33,7 @@ LEGEND = " ".join(
     for n, c in (("collapse", STATE_COLOURS[State.COLLAPSE]),
                  ("static", STATE_COLOURS[State.STATIC]),
                  ("motile", STATE_COLOURS[State.MOTILE]),
-                 ("invalid or failed", _INVALID))
+                 ("undecided (at a threshold)", _UNDECIDED), ("invalid or failed", _INVALID))
 ) + " &nbsp; ★ current point (untreated values; drugs act on top)"
 
 
