@@ -89,7 +89,7 @@ def test_the_meta_model_is_chosen_by_name_and_shows_its_difference_from_the_full
     assert float(_attr(html, "ng-route-difference", "data-difference")) == pytest.approx(
         difference, rel=1e-13)
     assert (f"the full model gives static {full.length * um:.4g} µm here; relative difference "
-            f"of the length {100 * difference:+.3g} %") in html
+            f"of the length {100 * difference:+.4g} %") in html
     assert "meta-model" in page.phase_pane.object.title.text
     page.route.value = "full"
     assert "ng-route-difference" not in page.summary.object

@@ -421,7 +421,7 @@ def test_the_issue_point_names_its_route_and_the_meta_model_its_difference(brows
         assert float(diff.get_attribute("data-difference")) == pytest.approx(
             meta_v / full_v - 1.0, rel=1e-9)
         assert (f"the full model gives motile {full_v:.4g} µm/h here; relative difference of "
-                f"the velocity {100 * (meta_v / full_v - 1.0):+.3g} %") in diff.inner_text()
+                f"the velocity {100 * (meta_v / full_v - 1.0):+.4g} %") in diff.inner_text()
         assert _complete_diagram(pg, token).get_attribute("data-route") == "metamodel"
         _shot(pg, "issue-point-meta-model")
         times.append(_change_and_time(pg, ".ng-force", "16"))  # the meta-model's headline

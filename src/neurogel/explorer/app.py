@@ -340,7 +340,7 @@ class ExplorerApp:
         assert c.full_value is not None
         full_value = _fmt(*ev.shown(c.quantity, c.full_value, self.view.value))
         text = (f"{mine}, an approximation: {gives} {full_value} here; relative difference "
-                f"of the {c.quantity} {100 * c.relative_difference:+.3g} %")
+                f"of the {c.quantity} {100 * c.relative_difference:+.4g} %")
         return (f'<div class="ng-route-difference" data-computed="true" '
                 f'data-quantity="{c.quantity}" data-difference="{c.relative_difference!r}" '
                 f'data-reference-state="{c.full_state}" style="color:#8c6d00">'
