@@ -250,7 +250,11 @@ class ExplorerApp:
             for d, rows in self._fill_phase(token, *request):
                 doc.add_next_tick_callback(functools.partial(self._draw_phase, token, d, rows))
 
-        self._phase_worker.submit(work)
+        def start() -> None:  # returns nothing: the page must not wait for the diagram
+            self._phase_worker.submit(work)
+
+        # the diagram starts once this change's headline has been sent to the page
+        doc.add_next_tick_callback(start)
 
     def _fill_phase(self, token: int, inputs: Inputs, x_key: str, y_key: str, view: str
                     ) -> Iterator[tuple[PhaseDiagram | str, int]]:
