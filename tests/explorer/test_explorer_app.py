@@ -188,23 +188,50 @@ def test_an_impossible_plane_keeps_the_state_and_says_why(page):
 
 
 def test_the_diagram_is_drawn_row_by_row_and_a_newer_change_stops_it(page, monkeypatch):
-    from neurogel.explorer import app as app_module
-    from neurogel.explorer.planes import PENDING, phase_diagram
+    from neurogel.explorer import worker
+    from neurogel.explorer.planes import PENDING, RowStates, phase_diagram
 
-    monkeypatch.setattr(app_module, "_DRAW_EVERY", 0.0)  # every row drawn
+    monkeypatch.setattr(worker, "DRAW_EVERY", 0.0)  # every row drawn
     request = (page.inputs(), page.x_axis.value, page.y_axis.value, page.view.value)
-    token = page._phase_token
-    drawings = list(page._fill_phase(token, *request))
+    states = RowStates("full", "growth cone")
+    drawings = list(worker.drawings(*request, page.grid, states, lambda: False))
     assert [rows for _, rows in drawings] == list(range(1, page.grid + 1))
     for d, rows in drawings:  # each drawing holds its rows, and only those
         assert not (d.codes[:rows] == PENDING).any() and (d.codes[rows:] == PENDING).all()
     final = drawings[-1][0]
     assert final.route == "full"
     np.testing.assert_array_equal(final.codes, phase_diagram(*request, n=page.grid).codes)
-    rows = page._fill_phase(token, *request)
+    superseded = []
+    rows = worker.drawings(*request, page.grid, states, lambda: bool(superseded))
     next(rows)
-    page._phase_token += 1  # a newer change: the work stops
+    superseded.append(True)  # a newer change: the work stops
     assert list(rows) == []
+
+
+def test_the_diagrams_process_draws_the_latest_request_row_by_row():
+    """Served, the diagrams are filled in a process of their own: every drawing of the
+    latest request comes back (the first row, ..., the complete diagram) with its token, and
+    none of a request superseded before it started."""
+    import queue as queue_module
+
+    from neurogel.explorer.model import Inputs
+    from neurogel.explorer.planes import PENDING, phase_diagram
+    from neurogel.explorer.worker import DiagramProcess
+
+    got: queue_module.Queue = queue_module.Queue()
+    process = DiagramProcess(lambda token, d, rows: got.put((token, d, rows)))
+    try:
+        request = (Inputs(), "group:Qmu", "group:Qc", "dimensionless", 8)
+        process.submit(1, *request)
+        process.submit(2, *request)  # supersedes the first before it is filled
+        drawings = []
+        while not drawings or drawings[-1][2] < 8:
+            drawings.append(got.get(timeout=120.0))
+    finally:
+        process.close()
+    assert {token for token, _, _ in drawings} == {2}
+    assert drawings[0][2] == 1 and (drawings[0][1].codes[1:] == PENDING).all()
+    np.testing.assert_array_equal(drawings[-1][1].codes, phase_diagram(*request).codes)
 
 
 def test_a_difference_not_computed_is_said_so(page):

@@ -4,8 +4,9 @@ Every control change calls :meth:`ExplorerApp.update`, which evaluates the state
 chosen route (the full model unless the meta-model is asked for by name,
 :func:`neurogel.explorer.model.evaluate`) synchronously: the headline names the route, and an
 approximation's says how far it is from the full model there.  The phase diagram by the same
-route is filled row by row in a worker thread (:func:`neurogel.explorer.planes.phase_rows`),
-the rows drawn as they come, and dropped as soon as a newer change supersedes it.  Drawing
+route is filled row by row in a process of its own
+(:class:`~neurogel.explorer.worker.DiagramProcess`), the rows drawn as they come, and dropped
+as soon as a newer change supersedes it.  Drawing
 replaces the data of the Bokeh sources.  A rejected input or a failed solve shows its
 message and hides the pictures rather than drawing a wrong one.  The time-dependent run goes
 to a :class:`~neurogel.explorer.simulation.SimulationJob` thread that a periodic callback
@@ -20,9 +21,6 @@ from __future__ import annotations
 import functools
 import html
 import math
-import time
-from collections.abc import Iterator
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import panel as pn
@@ -42,8 +40,9 @@ from .controls import (
     ControlSpec,
 )
 from .model import HEADLINE_VALUE, ROUTE_LABELS, ROUTES, VIEWS, Evaluation, Inputs, evaluate
-from .planes import PENDING, PhaseDiagram, RowStates, available_axes, phase_rows
+from .planes import PENDING, PhaseDiagram, RowStates, available_axes
 from .simulation import BACKENDS, Backend, SimulationJob, SimulationOutcome, SimulationRequest
+from .worker import DiagramProcess, drawings
 
 __all__ = ["ExplorerApp", "create_app"]
 
@@ -56,8 +55,6 @@ _LOAD_SHORT = {"Q_mu": "Qμ", "Q_s": "Qs", "Q_gc": "Qgc", "Q_tip": "Qtip", "Q_ap
 #: approximations by name.
 _ROUTE_OPTIONS = {(f"{ROUTE_LABELS[r]} (default)" if k == 0 else
                    f"{ROUTE_LABELS[r]} (approximation)"): r for k, r in enumerate(ROUTES)}
-#: Seconds between two drawings of a diagram being filled (its last rows always drawn).
-_DRAW_EVERY = 0.2
 
 
 def _slider(spec: ControlSpec, css: str) -> pn.widgets.EditableFloatSlider:
@@ -103,10 +100,9 @@ class ExplorerApp:
         self._sim_scales = (1.0, 1.0, 1.0)  # h, um and um/h per unit, set when a run starts
         self._run = 0  # number of the latest run (data-run of its status, so a page can wait)
         self._phase_token = 0
-        # what the diagrams of each (route, load) keep (used by the worker thread only)
+        # what the diagrams of each (route, load) keep, drawn without a server
         self._row_states: dict[tuple[str, str], RowStates] = {}
-        self._phase_worker = ThreadPoolExecutor(max_workers=1,
-                                                thread_name_prefix="neurogel-phase")
+        self._diagrams: DiagramProcess | None = None  # served: the diagrams' process
         self._build_widgets()
         self._build_views()
         self.update()
@@ -223,13 +219,15 @@ class ExplorerApp:
                                   'changed: the run was discarded; start a new one.</div>')
 
     def update(self) -> None:
-        """Re-evaluate: the summary and the loads at once, the phase diagram in the worker
-        thread, row by row, each batch of rows drawn when done unless a newer change
-        superseded it (the work then stops at the next point)."""
+        """Re-evaluate: the summary and the loads at once, the phase diagram in the
+        diagrams' process, row by row, each batch of rows drawn when done unless a newer
+        change superseded it (the work then stops at the next point)."""
         inputs = self.inputs()
         ev = evaluate(inputs)
         self.evaluation = ev
         self._phase_token += 1
+        if self._diagrams is not None:  # the diagram of the inputs before is not wanted
+            self._diagrams.supersede(self._phase_token)
         if not ev.ok:
             self._show_error(ev.message, "No answer" if ev.solver_failed else "Invalid input")
             return
@@ -238,54 +236,27 @@ class ExplorerApp:
         self.summary.object = self._summary_html(ev)
         self._draw_loads(ev)
         self.start.disabled = self.job is not None and self.job.running
-        request = (inputs, self.x_axis.value, self.y_axis.value, self.view.value)
+        request = (inputs, self.x_axis.value, self.y_axis.value, self.view.value, self.grid)
         doc = pn.state.curdoc
         token = self._phase_token
         if doc is None or doc.session_context is None:  # no server: draw synchronously
-            for d, rows in self._fill_phase(token, *request):
-                self._draw_phase(token, d, rows)
-            return
-
-        def work() -> None:
-            for d, rows in self._fill_phase(token, *request):
-                doc.add_next_tick_callback(functools.partial(self._draw_phase, token, d, rows))
-
-        def start() -> None:  # returns nothing: the page must not wait for the diagram
-            self._phase_worker.submit(work)
-
-        # the diagram starts once this change's headline has been sent to the page
-        doc.add_next_tick_callback(start)
-
-    def _fill_phase(self, token: int, inputs: Inputs, x_key: str, y_key: str, view: str
-                    ) -> Iterator[tuple[PhaseDiagram | str, int]]:
-        """``(diagram, rows filled)`` for the drawings of one diagram: a copy of the codes
-        after the first row, after each batch of rows (:data:`_DRAW_EVERY`) and after the
-        last row, or the message of an impossible plane; nothing more once ``token`` is
-        superseded."""
-        try:
             key = (inputs.route, inputs.load)
             states = self._row_states.setdefault(key, RowStates(*key))
-            d, rows = phase_rows(inputs, x_key, y_key, view, self.grid,
-                                 stop=functools.partial(self._superseded, token),
-                                 states=states)
-        except ValueError as exc:
-            yield str(exc), 0
+            for d, rows in drawings(*request, states, lambda: token != self._phase_token):
+                self._draw_phase(token, d, rows)
             return
-        drawn = time.perf_counter()
-        for filled in rows:
-            if token != self._phase_token:
-                return
-            if filled in (1, self.grid) or time.perf_counter() - drawn >= _DRAW_EVERY:
-                drawn = time.perf_counter()
-                yield PhaseDiagram(d.x_axis, d.y_axis, d.x, d.y, d.codes.copy(), d.x0, d.y0,
-                                   d.route), filled
+        if self._diagrams is None:
+            self._diagrams = DiagramProcess(
+                lambda t, d, rows: doc.add_next_tick_callback(
+                    functools.partial(self._draw_phase, t, d, rows)))
+        diagrams = self._diagrams
 
-    def _superseded(self, token: int) -> bool:
-        """True once a newer change superseded the diagram of ``token``; asked by the
-        worker before each point, it first lets the page's thread take the interpreter if it
-        waits for it (a change to answer)."""
-        time.sleep(0)
-        return token != self._phase_token
+        def start() -> None:
+            if token == self._phase_token:
+                diagrams.submit(token, *request)
+
+        # the diagram starts once this change's headline has gone to the page
+        doc.add_next_tick_callback(start)
 
     def _show_error(self, text: str, what: str) -> None:
         self.message.object = (f'<div class="ng-error" role="alert" style="color:#a50f15;'
@@ -499,13 +470,15 @@ class ExplorerApp:
             self.profile_box.visible = False
 
     def close(self) -> None:
-        """Stop the run and the phase worker (when the browser session ends)."""
+        """Stop the run and the diagrams' process (when the browser session ends)."""
         if self.job is not None:
             self.job.cancel()
         if self._poller is not None:
             self._poller.stop()
             self._poller = None
-        self._phase_worker.shutdown(wait=False, cancel_futures=True)
+        if self._diagrams is not None:
+            self._diagrams.close()
+            self._diagrams = None
 
     # ------------------------------------------------------------------ layout
     def layout(self) -> pn.viewable.Viewable:

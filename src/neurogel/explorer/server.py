@@ -36,11 +36,6 @@ def address(host: str, port: int) -> str:
     return f"http://{host}:{port}/"
 
 
-#: Seconds a thread may hold the interpreter while another waits for it, in the server
-#: process (Python's default is 5 ms; :func:`sys.setswitchinterval`).
-SWITCH_INTERVAL = 0.0005
-
-
 def serve(host: str = "127.0.0.1", port: int = 5006, show: bool = False,
           allow_origins: Sequence[str] = (),
           backends: Mapping[str, Backend] | None = None) -> None:
@@ -72,10 +67,6 @@ def serve(host: str = "127.0.0.1", port: int = 5006, show: bool = False,
     def page() -> object:  # a plain function: Panel calls it once per session
         return create_app(offered)
 
-    # the page's thread takes the interpreter from a diagram's worker thread within
-    # SWITCH_INTERVAL instead of Python's 5 ms, at each of the many times it waits on the
-    # network while answering a change
-    sys.setswitchinterval(SWITCH_INTERVAL)
     server = pn.serve({"/": page}, address=host, port=port, show=False, start=False,
                       websocket_origin=origins, title="neurogel explorer", location=False)
     print(f"neurogel explorer serving at {address(host, port)}", flush=True)
