@@ -14,6 +14,7 @@ after its first row, after each batch of rows, and after its last row).
 from __future__ import annotations
 
 import multiprocessing
+import os
 import queue
 import threading
 import time
@@ -23,7 +24,7 @@ from typing import Any
 from .model import Inputs
 from .planes import PhaseDiagram, RowStates, phase_rows
 
-__all__ = ["DRAW_EVERY", "PARENT_CHECK", "DiagramProcess", "drawings"]
+__all__ = ["DRAW_EVERY", "NICENESS", "PARENT_CHECK", "DiagramProcess", "drawings"]
 
 #: Seconds between two drawings of a diagram being filled (its first and last rows always
 #: drawn).
@@ -54,6 +55,10 @@ def drawings(inputs: Inputs, x_key: str, y_key: str, view: str, n: int, states: 
                                d.route), filled
 
 
+#: How much lower the child's CPU priority is than the server's (:func:`os.nice`): on a
+#: busy machine the page's answer to a change comes first, the diagram after.
+NICENESS = 5
+
 #: Seconds between two checks, by an idle child, that its parent is still there (a server
 #: ended by a signal does not end its children).
 PARENT_CHECK = 1.0
@@ -79,7 +84,10 @@ def _next_request(requests: Any) -> Request | None:
 
 
 def _serve(requests: Any, results: Any, latest: Any) -> None:
-    """The child's loop: the latest request's drawings to ``results`` until the end."""
+    """The child's loop: the latest request's drawings to ``results`` until the end, at a
+    lower CPU priority than the page (:data:`NICENESS`)."""
+    if hasattr(os, "nice"):
+        os.nice(NICENESS)
     states: dict[tuple[str, str], RowStates] = {}
     try:
         while (request := _next_request(requests)) is not None:
