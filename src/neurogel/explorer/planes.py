@@ -8,10 +8,10 @@ route, computed as :func:`neurogel.explorer.model.evaluate` does: axis values ar
 
 The full model's diagram is continued along its rows (:class:`RowStates`): the whole neurite
 by a :class:`~neurogel.neurite.plane_rows.PlaneRow` path in the x coordinate, the towed
-axoplasm by the full route's threshold (started from the row's last one) and its
-continuation in ``Q`` (:attr:`neurogel.routes.Route.continuation`); the states are those of
-each point solved alone, at a fraction of the cost.  :func:`phase_rows` fills a diagram row
-by row, so that a page can draw the rows as they come.
+axoplasm by the full route's threshold (started from the row's last one) and the row's
+static and wave branches followed in x (:attr:`neurogel.routes.Route.continuation`); the
+states are those of each point solved alone, at a fraction of the cost.  :func:`phase_rows`
+fills a diagram row by row, so that a page can draw the rows as they come.
 
 A physical (or force) axis changes the groups through Eq. non_dim, whose groups are monomials
 of the physical parameters and of the force.  To stay within the response time, the map of
@@ -270,9 +270,8 @@ class RowStates:
     the row) and the row's static and wave branches
     (:attr:`neurogel.routes.Route.continuation`).  The thresholds are kept from diagram to
     diagram when the same object serves them (:data:`THRESHOLDS_KEPT`).  Other routes solve
-    each point alone
-    (:func:`~neurogel.explorer.model.state_of`).  Either way a point has the state it has
-    solved alone.
+    each point alone (:func:`~neurogel.explorer.model.state_of`).  Either way a point has
+    the state it has solved alone.
     """
 
     route: str
