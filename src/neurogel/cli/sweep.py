@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..jsonable import dumps
-from ..limits import CHUNK_POINTS, check_memory, sweep_bytes
-from ..outputs import check_output, write_output
+from ..limits import CHUNK_POINTS, check_memory, check_workers, sweep_bytes
+from ..outputs import FIGURE_SUFFIXES, check_outputs, write_output
 from ..routes import DEFAULT_ROUTE, route_names
 from .app import app
 from .exits import INTERRUPTED
@@ -31,12 +31,14 @@ from .options import (
     build_params,
     console,
     guarded,
+    warn_public,
 )
 
 if TYPE_CHECKING:
     from rich.table import Table
 
     from ..parameters import Dimensionless
+    from ..physical import PhysicalParameters
 
 #: The routes with a point evaluator (:data:`neurogel.sweep.methods.METHODS`).
 SweepRoute = StrEnum("SweepRoute", {name: name for name in route_names("point")})
@@ -58,8 +60,8 @@ RouteOpt = Annotated[SweepRoute, typer.Option(
     "(time-dependent runs), metamodel or eps0 (closed forms).")]
 StoreOpt = Annotated[Path, typer.Option("--store", help="Zarr store (created or resumed).")]
 WorkersOpt = Annotated[int | None, typer.Option(
-    "--workers", min=1, help="Local processes (default: all cores), or LocalCluster workers "
-    "with --executor dask.")]
+    "--workers", min=1, help="Local processes (default: all cores available; at most those, "
+    "and never more than the points), or LocalCluster workers with --executor dask.")]
 ExecutorOpt = Annotated[Executor, typer.Option(
     "--executor", help="processes: local process pool; dask: a Dask LocalCluster.")]
 SchedulerOpt = Annotated[str | None, typer.Option(
@@ -68,19 +70,30 @@ ChunkOpt = Annotated[int, typer.Option("--chunk-points", min=1,
                                        help="Target points per block of a new store.")]
 OutOpt = Annotated[Path, typer.Option("--out", help="Image file (format from its suffix).")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", help="No progress bar.")]
+DashboardOpt = Annotated[str | None, typer.Option(
+    "--dashboard-address", help="Where the Dask dashboard of --executor dask listens "
+    "(host:port; port 0 picks a free one). Default: a free port of 127.0.0.1; another host "
+    "exposes it to the network.")]
 WaitOpt = Annotated[bool, typer.Option(
     "--wait", help="When another process is writing the store, wait for it instead of "
     "failing at once.")]
 
 
-def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless) -> Any:
+def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless,
+                physical: PhysicalParameters | None = None) -> Any:
+    """The sweep of ``--grid`` axes (groups, or physical parameters with units) or of a
+    ``--points`` file; physical axes change the ``--params`` file's physical set (with the
+    flags' groups over it), or the one the groups stand for."""
+    from ..physical import PhysicalParameters
     from ..sweep import Grid, read_points
 
     if bool(grid) == (points is not None):
         raise ValueError("give the sweep either as --grid NAME=... (repeatable) or as "
                          "--points FILE.csv, exactly one of the two")
+    si = None if physical is None else \
+        PhysicalParameters.from_dimensionless(base, base=physical).si()
     obj = read_points(points, base) if points is not None else \
-        Grid(base, tuple(_axis(g) for g in grid or ()))
+        Grid(base, tuple(_axis(g) for g in grid or ()), si)
     check_memory(sweep_bytes(obj.size), f"--points {points}" if points is not None else
                  " ".join(f"--grid {g}" for g in grid or ()))
     return obj
@@ -128,17 +141,28 @@ def _summary_dict(s: Any) -> dict[str, Any]:
 
 
 def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: Executor,
-         scheduler: str | None, chunk_points: int, show: bool, wait: bool) -> Any:
+         scheduler: str | None, chunk_points: int, show: bool, wait: bool,
+         dashboard: str | None = None) -> Any:
     from ..sweep import run_sweep
     from .progress import SweepBar
 
     local = executor is Executor.processes and scheduler is None
+    if dashboard is not None:
+        if local or scheduler is not None:
+            raise ValueError("--dashboard-address is the dashboard of the LocalCluster of "
+                             "--executor dask (without --scheduler); it has no effect here")
+        warn_public("--dashboard-address", dashboard.rpartition(":")[0], "the Dask dashboard",
+                    "127.0.0.1:0")
+    n = check_workers(workers, grid_obj.size, scheduler)
+    if not local and workers is None:
+        n = min(n, 2)  # a LocalCluster of two workers by default
     try:
         with SweepBar(show) as bar:
-            return run_sweep(grid_obj, route, store, workers=workers if local else None,
+            return run_sweep(grid_obj, route, store, workers=n if local else None,
                              scheduler=scheduler,
-                             dask_workers=None if local or scheduler else (workers or 2),
-                             chunk_points=chunk_points, progress=bar, wait=wait)
+                             dask_workers=None if local or scheduler else n,
+                             chunk_points=chunk_points, progress=bar, wait=wait,
+                             dashboard=dashboard)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: finished blocks are stored in {store}; run the same "
                    "command again to resume", err=True)
@@ -153,17 +177,17 @@ def sweep(
     eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
     scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False,
-    wait: WaitOpt = False, as_json: JsonOpt = False,
+    wait: WaitOpt = False, dashboard: DashboardOpt = None, as_json: JsonOpt = False,
 ) -> None:
     """Sweep a grid (or list) of parameters into a zarr store; re-running resumes it.
 
     Each point records the state, static length or velocity, the loads Q_mu, Q_s, Q_gc, the
     solver status and message and its wall time.
     """
-    base, _ = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
-    grid_obj = _build_grid(grid, points, base)
+    base, physical = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    grid_obj = _build_grid(grid, points, base, physical)
     summary = _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
-                   not (quiet or as_json), wait)
+                   not (quiet or as_json), wait, dashboard)
     if as_json:
         sys.stdout.write(dumps(_summary_dict(summary)) + "\n")
     else:
@@ -178,10 +202,21 @@ def phase_diagram(
     w: WOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, workers: WorkersOpt = None,
     executor: ExecutorOpt = Executor.processes, scheduler: SchedulerOpt = None,
     chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False, wait: WaitOpt = False,
-    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
+    dashboard: DashboardOpt = None, overwrite: OverwriteOpt = False,
+    as_json: JsonOpt = False,
 ) -> None:
-    """Plot the (Q, eps) phase diagram (Fig. 5(a)) of a store; with --grid, sweep it first."""
-    check_output(out, option="--out", overwrite=overwrite)
+    """Plot the (Q, eps) phase diagram of Figure 5(a) from a store; with --grid, sweep it
+    first."""
+    check_outputs({"--out": out}, overwrite=overwrite, suffixes={"--out": FIGURE_SUFFIXES})
+    grid_obj = None
+    if grid:
+        base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
+        grid_obj = _build_grid(grid, None, base)
+        names = sorted(ax.name for ax in grid_obj.axes)
+        if names != ["Q", "eps"] or any(ax.physical for ax in grid_obj.axes):
+            raise ValueError(f"a phase diagram needs --grid over exactly Q and eps (the "
+                             "groups, bare numbers), got "
+                             f"{' and '.join(names)}; give --grid Q=... --grid eps=...")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -189,10 +224,9 @@ def phase_diagram(
     from ..sweep import open_dataset, summarize
     from ..sweep.boundaries import grid_boundary, inconsistent_cells
 
-    if grid:
-        base, _ = build_params(params, a=a, w=w, Qc=Qc, Qmu=Qmu)
-        _run(_build_grid(grid, None, base), route.value, store, workers, executor, scheduler,
-             chunk_points, not (quiet or as_json), wait)
+    if grid_obj is not None:
+        _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
+             not (quiet or as_json), wait, dashboard)
     elif not store.exists():
         raise ValueError(f"store {str(store)!r} does not exist; give --grid Q=... --grid "
                          "eps=... to compute it")

@@ -9,10 +9,19 @@ from typing import Annotated, Any
 
 import typer
 
-from ..limits import check_memory, sample_bytes
+from ..limits import (
+    MAX_MCMC_STEPS,
+    MAX_STARTS,
+    chain_bytes,
+    check_count,
+    check_memory,
+    check_workers,
+    sample_bytes,
+)
 from ..outputs import check_output, write_output
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
+from ..plotting import check_figure, save_figure
 from ..results import STATE_NAMES
 from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, route_names
 from .app import app
@@ -68,6 +77,8 @@ SchedulerOpt = Annotated[str | None, typer.Option(
     "--scheduler", help="Dask scheduler address, or 'local' for a LocalCluster of --workers.",
     rich_help_panel=_R)]
 OutOpt = Annotated[Path | None, typer.Option("--out", help="Write the result (.nc or .zarr).")]
+PlotOpt = Annotated[Path | None, typer.Option(
+    "--plot", help="Draw the result (PNG or PDF, by the suffix).")]
 
 
 def _base(params: Path | None, fix: list[str] | None) -> PhysicalParameters:
@@ -138,19 +149,25 @@ def uq(
     Sampler.random,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route[DEFAULT_ROUTE], store: StoreOpt = None, workers: WorkersOpt = None,
-    scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
-    as_json: JsonOpt = False,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, plot: PlotOpt = None,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Probability of each state and distributions of velocity (um/h) and length (um)."""
-    from ..uq.propagate import QUANTILES, propagate
+    from ..uq.propagate import QUANTILES, propagate, quantile_key
 
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n, space.dimension), f"--n {n}")
+    workers = check_workers(workers, n, scheduler)
     _check(overwrite, out=out)
+    check_figure(plot, overwrite=overwrite)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
                     store=store, workers=workers, scheduler=scheduler, level=level)
     s = res.summary
     _write(s, out, overwrite)
+    if plot is not None:
+        from ..uq.plots import plot_propagation
+
+        save_figure(plot_propagation(res), plot, overwrite=overwrite)
     table: dict[str, Any] = {**_route_fields(route.value, False), "samples": n, "seed": seed,
                              "parameters": " ".join(space.names)}
     for state in STATE_NAMES:
@@ -160,11 +177,12 @@ def uq(
         m = s[f"{name}_mean"].values
         table[f"mean {name} ({unit})"] = f"{m[0]:.4g} [{m[1]:.4g}, {m[2]:.4g}]"
         for q, row in zip(QUANTILES, s[f"{name}_quantile"].values, strict=True):
-            table[f"{name} q{int(round(q * 100)):02d} ({unit})"] = (
+            table[f"{name} {quantile_key(q)} ({unit})"] = (
                 f"{row[0]:.4g} [{row[1]:.4g}, {row[2]:.4g}]")
     if as_json:
-        emit({**_route_fields(route.value, True), "space": space.to_dict(), "n": n,
-              "seed": seed, "summary": s.to_dict(data="list")}, True)
+        emit({**_route_fields(route.value, True), **res.numbers(), "seed": seed,
+              "sampler": sampler.value, **space.numbers(),
+              "out": str(out) if out else None, "plot": str(plot) if plot else None}, True)
     else:
         emit(table, False, f"state of the neurite over {n} samples, {route.value} route "
                            f"({level:.0%} intervals)")
@@ -178,24 +196,30 @@ def sensitivity(
     n: Annotated[int, typer.Option("--n", help="Base sample size N (a power of 2); "
                                                "N (d + 2) evaluations.")] = 512,
     output: Annotated[list[str] | None, typer.Option(
-        "--output", help="Output to analyse (velocity, margin_s, margin_mu, Q_s, Q_gc, Q_mu); "
-        "repeatable.")] = None,
+        "--quantity", help="Model quantity to analyse (velocity, margin_s, margin_mu, Q_s, "
+        "Q_gc, Q_mu); repeatable. (--out names a file, as in every command.)")] = None,
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
     route: RouteOpt = Route[DEFAULT_ROUTE], store: StoreOpt = None, workers: WorkersOpt = None,
-    scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
-    as_json: JsonOpt = False,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, plot: PlotOpt = None,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Sobol' indices (first order S1, total ST, with intervals) of the chosen outputs."""
     from ..uq.sensitivity import DEFAULT_OUTPUTS, ranking, sobol_indices
 
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n * (space.dimension + 2), space.dimension), f"--n {n}")
+    workers = check_workers(workers, n * (space.dimension + 2), scheduler)
     _check(overwrite, out=out)
+    check_figure(plot, overwrite=overwrite)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
                        route=route.value, level=level, store=store, workers=workers,
                        scheduler=scheduler)
     _write(ds, out, overwrite)
+    if plot is not None:
+        from ..uq.plots import plot_sobol
+
+        save_figure(plot_sobol(ds), plot, overwrite=overwrite)
     if as_json:
         emit({**_route_fields(route.value, True), **ds.to_dict(data="list")}, True)
         return
@@ -236,12 +260,19 @@ def fit(
     overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Least-squares fit of physical parameters to observations, with uncertainties."""
-    from ..uq.calibrate import CalibrationProblem, posterior
+    from ..uq.calibrate import CalibrationProblem, default_walkers, posterior
     from ..uq.calibrate import fit as run_fit
     from ..uq.observations import read_observations
     from .fitting import fit_summary, fit_table
 
+    check_count(starts, "--starts", 1, MAX_STARTS)
+    if mcmc:
+        check_count(steps, "--steps", 2, MAX_MCMC_STEPS)
     space = _space(fit_, dist, params, fix, option="--fit")
+    if mcmc:
+        chains = walkers or default_walkers(space.dimension)
+        check_memory(chain_bytes(steps, chains, space.dimension),
+                     f"--steps {steps} with {chains} walkers")
     _check(overwrite, out=out, posterior_out=posterior_out if mcmc else None)
     obs = read_observations(data)
     problem = CalibrationProblem(space, obs, route.value)

@@ -38,6 +38,8 @@ from numpy.typing import NDArray
 from ..axoplasm import AxoplasmProblem, SimulationResult, SolverOptions, simulate
 from ..axoplasm.problem import default_collapse_length
 from ..axoplasm.timestep import default_length
+from ..cf import state_flags
+from ..limits import MAX_CELLS, MAX_SAVES, check_count, check_memory, simulation_bytes
 from ..parameters import ParameterError
 from ..results import MESSAGES, STATE_CODES, SolverResult, State, Status, provenance
 from .dynamics import neurite_problem
@@ -155,6 +157,25 @@ def _static_start(seg: Segment) -> tuple[float, Callable[[Array], Array]]:
     return float(sol.length) * scale, lambda x: np.interp(x, x_um, rho)
 
 
+def _check_size(protocol: Protocol, options: SolverOptions, every: float | None,
+                save_every: Any, n_saves: int, save_times: Any) -> None:
+    """Refuse, before any work, a run whose saves or cells exceed their ranges or the memory
+    limit (:mod:`neurogel.limits`)."""
+    check_count(options.n_cells, "n_cells", 8, MAX_CELLS)
+    if save_times is not None:
+        saves, given = int(np.size(getattr(save_times, "magnitude", save_times))), "save_times"
+    elif every is None:
+        saves, given = n_saves, f"n_saves {n_saves}"
+    else:
+        saves = protocol.duration / every + 1.0
+        given = f"save_every {save_every!r} ({saves:.3g} saves over {protocol.duration:g} h)"
+    if saves > MAX_SAVES:
+        raise ParameterError(f"{given} is more than {MAX_SAVES} saves; save less often")
+    saves += 2 * len(protocol.events) * (protocol.ramp_steps + 1)
+    check_memory(simulation_bytes(options.n_cells, int(saves)),
+                 f"n_cells {options.n_cells} with {given}")
+
+
 def _save_grid(protocol: Protocol, save_every: float | None, n_saves: int,
                save_times: Any) -> Array:
     if save_times is not None:
@@ -245,6 +266,7 @@ def run_protocol(protocol: Protocol, options: SolverOptions | None = None, *,
         raise ParameterError(f"save_every must be > 0 h, got {save_every!r}")
     if isinstance(n_saves, bool) or not isinstance(n_saves, int) or n_saves < 2:
         raise ParameterError(f"n_saves must be an integer >= 2, got {n_saves!r}")
+    _check_size(protocol, options, every, save_every, n_saves, save_times)
     segments = protocol.segments()
     first = segments[0]
     if start == "static":
@@ -391,10 +413,8 @@ class _Runner:
 
 def _dataset(protocol: Protocol, tr: _Trace, state: State, status: Status, message: str,
              t_h: float, options: SolverOptions, end: EndState) -> xr.Dataset:
-    flags = sorted(STATE_CODES.items(), key=lambda kv: kv[1])
     state_attrs = {"long_name": "state of the neurite (undecided: still changing)",
-                   "flag_values": np.array([v for _, v in flags], dtype=np.int8),
-                   "flag_meanings": " ".join(s.value for s, _ in flags)}
+                   **state_flags()}
     ev = protocol.events
     ds = xr.Dataset(
         {"length": ("time", np.asarray(tr.length_um), {"units": "um",
@@ -409,7 +429,7 @@ def _dataset(protocol: Protocol, tr: _Trace, state: State, status: Status, messa
                        {"units": "pN", "long_name": "tip force Q E pi d^2/4"}),
          "state": ("time", np.asarray(tr.state, dtype=np.int8), state_attrs),
          "segment": ("time", np.asarray(tr.segment, dtype=np.int32),
-                     {"long_name": "index of the constant-parameter segment"}),
+                     {"units": "1", "long_name": "index of the constant-parameter segment"}),
          "event_start": ("event", np.array([e.start for e in ev], dtype=float),
                          {"units": "h", "long_name": "start of the change"}),
          "event_end": ("event", np.array([e.end for e in ev], dtype=float),
