@@ -1,10 +1,15 @@
 """The Panel page of the explorer: controls on the left, views on the right.
 
-Every control change calls :meth:`ExplorerApp.update`, which evaluates the closed forms
-(:func:`neurogel.explorer.model.evaluate`, :func:`neurogel.explorer.planes.phase_diagram`)
-synchronously and redraws by replacing the data of the Bokeh sources.  A rejected input shows
-its message and hides the pictures rather than drawing a wrong one.  The time-dependent run
-goes to a :class:`~neurogel.explorer.simulation.SimulationJob` thread that a periodic callback
+Every control change calls :meth:`ExplorerApp.update`, which evaluates the state by the
+chosen route (the full model unless the meta-model is asked for by name,
+:func:`neurogel.explorer.model.evaluate`) synchronously: the headline names the route, and an
+approximation's says how far it is from the full model there.  The phase diagram by the same
+route is filled row by row in a process of its own
+(:class:`~neurogel.explorer.worker.DiagramProcess`), the rows drawn as they come, and dropped
+as soon as a newer change supersedes it.  Drawing
+replaces the data of the Bokeh sources.  A rejected input or a failed solve shows its
+message and hides the pictures rather than drawing a wrong one.  The time-dependent run goes
+to a :class:`~neurogel.explorer.simulation.SimulationJob` thread that a periodic callback
 polls for progress and partial results; the Cancel button stops it.
 
 Elements that the end-to-end tests read carry CSS classes ``ng-*`` and ``data-*`` attributes
@@ -16,7 +21,6 @@ from __future__ import annotations
 import functools
 import html
 import math
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import panel as pn
@@ -24,6 +28,7 @@ from bokeh.models import ColumnDataSource, LogScale
 
 from ..parameters import ParameterError, check_finite
 from ..results import State
+from ..routes import DEFAULT_ROUTE
 from . import plots
 from .controls import (
     DOSE_CONTROLS,
@@ -34,9 +39,10 @@ from .controls import (
     TIP_FORCE,
     ControlSpec,
 )
-from .model import VIEWS, Evaluation, Inputs, evaluate
-from .planes import PhaseDiagram, available_axes, phase_diagram
+from .model import HEADLINE_VALUE, ROUTE_LABELS, ROUTES, VIEWS, Evaluation, Inputs, evaluate
+from .planes import PENDING, PhaseDiagram, RowStates, available_axes
 from .simulation import BACKENDS, Backend, SimulationJob, SimulationOutcome, SimulationRequest
+from .worker import DiagramProcess, drawings
 
 __all__ = ["ExplorerApp", "create_app"]
 
@@ -45,6 +51,10 @@ _DEFAULT_PLANE = {"physical": ("physical:sigma_mu", "physical:chi_cbar"),
 _LOAD_NAMES = {"Q_mu": "Qμ microtubules", "Q_s": "Qs axoplasm", "Q_gc": "Qgc growth cone",
                "Q_tip": "tip load", "Q_applied": "applied load"}
 _LOAD_SHORT = {"Q_mu": "Qμ", "Q_s": "Qs", "Q_gc": "Qgc", "Q_tip": "Qtip", "Q_applied": "Q"}
+#: The options of the route select: the full model first (the default), then the
+#: approximations by name.
+_ROUTE_OPTIONS = {(f"{ROUTE_LABELS[r]} (default)" if k == 0 else
+                   f"{ROUTE_LABELS[r]} (approximation)"): r for k, r in enumerate(ROUTES)}
 
 
 def _slider(spec: ControlSpec, css: str) -> pn.widgets.EditableFloatSlider:
@@ -79,22 +89,20 @@ class ExplorerApp:
         Simulation backends offered (default :data:`~neurogel.explorer.simulation.BACKENDS`).
     grid : int
         Points per axis of the phase diagram.
-    coarse_grid : int
-        Points per axis of the first, quick drawing of the diagram after a change.
     """
 
-    def __init__(self, backends: dict[str, Backend] | None = None, grid: int = 30,
-                 coarse_grid: int = 12) -> None:
+    def __init__(self, backends: dict[str, Backend] | None = None, grid: int = 30) -> None:
         self.backends = dict(backends or BACKENDS)
-        self.grid, self.coarse_grid = grid, coarse_grid
+        self.grid = grid
         self.job: SimulationJob | None = None
         self._poller: pn.io.callbacks.PeriodicCallback | None = None
         self.evaluation: Evaluation | None = None
         self._sim_scales = (1.0, 1.0, 1.0)  # h, um and um/h per unit, set when a run starts
         self._run = 0  # number of the latest run (data-run of its status, so a page can wait)
         self._phase_token = 0
-        self._phase_worker = ThreadPoolExecutor(max_workers=1,
-                                                thread_name_prefix="neurogel-phase")
+        # what the diagrams of each (route, load) keep, drawn without a server
+        self._row_states: dict[tuple[str, str], RowStates] = {}
+        self._diagrams: DiagramProcess | None = None  # served: the diagrams' process
         self._build_widgets()
         self._build_views()
         self.update()
@@ -105,6 +113,9 @@ class ExplorerApp:
                                                 value="physical", css_classes=["ng-view"])
         self.load = pn.widgets.RadioButtonGroup(label="load", options=list(LOAD_MODES),
                                                 value=GROWTH_CONE, css_classes=["ng-load"])
+        self.route = pn.widgets.Select(label="route of the state and the diagram",
+                                       options=_ROUTE_OPTIONS, value=ROUTES[0],
+                                       css_classes=["ng-route"], width=300)
         self.force = _slider(FORCE_CONTROL, "ng-force")
         self.params = {c.name: _slider(c, f"ng-param-{c.name}") for c in PHYSICAL_CONTROLS}
         self.doses = {c.name: _slider(c, f"ng-dose-{c.name.replace(' ', '-')}")
@@ -126,7 +137,7 @@ class ExplorerApp:
                                                css_classes=["ng-progress"])
         self.start.on_click(self._on_start)
         self.cancel.on_click(self._on_cancel)
-        watched = [self.view, self.load, self.force, self.x_axis, self.y_axis,
+        watched = [self.view, self.load, self.route, self.force, self.x_axis, self.y_axis,
                    *self.params.values(), *self.doses.values()]
         for w in watched:
             w.param.watch(self._on_change, "value")
@@ -173,7 +184,8 @@ class ExplorerApp:
         """The current control values as model inputs (SI units)."""
         physical = {c.name: c.to_si(self.params[c.name].value) for c in PHYSICAL_CONTROLS}
         doses = {c.name: float(self.doses[c.name].value) for c in DOSE_CONTROLS}
-        return Inputs(physical, self.load.value, float(self.force.value), doses)
+        return Inputs(physical, self.load.value, float(self.force.value), doses,
+                      self.route.value)
 
     # ------------------------------------------------------------------ updates
     def _on_change(self, event: object) -> None:
@@ -207,49 +219,48 @@ class ExplorerApp:
                                   'changed: the run was discarded; start a new one.</div>')
 
     def update(self) -> None:
-        """Re-evaluate the closed forms: the summary and the loads at once, the phase diagram
-        in the worker thread, first on a coarse grid and then on the full one (each drawn
-        when done, unless a newer change superseded it)."""
+        """Re-evaluate: the summary and the loads at once, the phase diagram in the
+        diagrams' process, row by row, each batch of rows drawn when done unless a newer
+        change superseded it (the work then stops at the next point)."""
         inputs = self.inputs()
         ev = evaluate(inputs)
         self.evaluation = ev
         self._phase_token += 1
+        if self._diagrams is not None:  # the diagram of the inputs before is not wanted
+            self._diagrams.supersede(self._phase_token)
         if not ev.ok:
-            self._show_error(ev.message)
+            self._show_error(ev.message, "No answer" if ev.solver_failed else "Invalid input")
             return
         self.message.visible = False
         self.message.object = ""
         self.summary.object = self._summary_html(ev)
         self._draw_loads(ev)
         self.start.disabled = self.job is not None and self.job.running
-        request = (inputs, self.x_axis.value, self.y_axis.value, self.view.value)
+        request = (inputs, self.x_axis.value, self.y_axis.value, self.view.value, self.grid)
         doc = pn.state.curdoc
-        if doc is None or doc.session_context is None:  # no server: draw synchronously
-            self._draw_phase(self._phase_token, self._compute_phase(*request, self.grid))
-            return
         token = self._phase_token
+        if doc is None or doc.session_context is None:  # no server: draw synchronously
+            key = (inputs.route, inputs.load)
+            states = self._row_states.setdefault(key, RowStates(*key))
+            for d, rows in drawings(*request, states, lambda: token != self._phase_token):
+                self._draw_phase(token, d, rows)
+            return
+        if self._diagrams is None:
+            self._diagrams = DiagramProcess(
+                lambda t, d, rows: doc.add_next_tick_callback(
+                    functools.partial(self._draw_phase, t, d, rows)))
+        diagrams = self._diagrams
 
-        def work() -> None:
-            for n in sorted({min(self.coarse_grid, self.grid), self.grid}):
-                if token != self._phase_token:
-                    return
-                result = self._compute_phase(*request, n)
-                if token == self._phase_token:
-                    doc.add_next_tick_callback(functools.partial(self._draw_phase, token,
-                                                                 result))
+        def start() -> None:
+            if token == self._phase_token:
+                diagrams.submit(token, *request)
 
-        self._phase_worker.submit(work)
+        # the diagram starts once this change's headline has gone to the page
+        doc.add_next_tick_callback(start)
 
-    def _compute_phase(self, inputs: Inputs, x_key: str, y_key: str, view: str, n: int
-                       ) -> PhaseDiagram | str:
-        try:
-            return phase_diagram(inputs, x_key, y_key, view, n)
-        except ValueError as exc:
-            return str(exc)
-
-    def _show_error(self, text: str) -> None:
+    def _show_error(self, text: str, what: str) -> None:
         self.message.object = (f'<div class="ng-error" role="alert" style="color:#a50f15;'
-                               f'font-weight:bold">Invalid input: {html.escape(text)}</div>')
+                               f'font-weight:bold">{what}: {html.escape(text)}</div>')
         self.message.visible = True
         self.summary.object = ('<div class="ng-state" data-state="" data-valid="false">'
                                'state: — (no result for these inputs)</div>')
@@ -262,8 +273,17 @@ class ExplorerApp:
         view = self.view.value
         q = ev.quantities(view)
         state = ev.state.state.value
+        deciding = HEADLINE_VALUE.get(ev.state.state)
+        shown = f" {_fmt(*q[deciding])}" if deciding else ""
+        label = ROUTE_LABELS[ev.route]
         rows = [f'<div class="ng-state" data-state="{state}" data-valid="true" '
-                f'style="font-size:1.4em">state: <b>{state}</b></div>']
+                f'data-route="{ev.route}" style="font-size:1.4em">state: <b>{state}</b>'
+                f'{html.escape(shown)} ({label})</div>']
+        if ev.comparison is not None:
+            rows.append(self._comparison_html(ev))
+        if ev.state.message:  # why undecided, or that a static state is unstable here
+            rows.append(f'<div class="ng-state-note" style="color:#8c6d00">'
+                        f'{html.escape(ev.state.message)}</div>')
         for key in ("length", "velocity"):
             value, unit = q[key]
             rows.append(f'<div class="ng-{key}" data-value="{value!r}" data-unit="{unit}">'
@@ -279,6 +299,27 @@ class ExplorerApp:
         rows += [f'<div class="ng-warning" style="color:#8c6d00">note: {html.escape(w)}</div>'
                  for w in ev.warnings]
         return "\n".join(rows)
+
+    def _comparison_html(self, ev: Evaluation) -> str:
+        """How far the approximation's headline is from the full model at this point
+        (:func:`neurogel.routes.difference_from_full`), or why that was not computed."""
+        c = ev.comparison
+        assert c is not None
+        full, mine = ROUTE_LABELS[DEFAULT_ROUTE], ROUTE_LABELS[ev.route]
+        gives = f"the {full} gives {c.full_state}" if c.full_state else ""
+        if c.relative_difference is None:
+            text = (f"{mine}, an approximation: {gives + '; ' if gives else ''}relative "
+                    f"difference not computed: {c.reason}")
+            return (f'<div class="ng-route-difference" data-computed="false" '
+                    f'style="color:#8c6d00">{html.escape(text)}</div>')
+        assert c.full_value is not None
+        full_value = _fmt(*ev.shown(c.quantity, c.full_value, self.view.value))
+        text = (f"{mine}, an approximation: {gives} {full_value} here; relative difference "
+                f"of the {c.quantity} {100 * c.relative_difference:+.4g} %")
+        return (f'<div class="ng-route-difference" data-computed="true" '
+                f'data-quantity="{c.quantity}" data-difference="{c.relative_difference!r}" '
+                f'data-reference-state="{c.full_state}" style="color:#8c6d00">'
+                f'{html.escape(text)}</div>')
 
     def _draw_loads(self, ev: Evaluation) -> None:
         q = ev.quantities(self.view.value)
@@ -301,7 +342,7 @@ class ExplorerApp:
         fig.xaxis.axis_label = f"tip force [{unit}]" if unit else "load Q (dimensionless)"
         self.loads_box.visible = True
 
-    def _draw_phase(self, token: int, d: PhaseDiagram | str) -> None:
+    def _draw_phase(self, token: int, d: PhaseDiagram | str, filled: int = 0) -> None:
         if token != self._phase_token:
             return
         if isinstance(d, str):  # the plane, not the inputs, is invalid: keep the state shown
@@ -324,10 +365,16 @@ class ExplorerApp:
             src.data = dict(left=xe[ii], right=xe[ii + 1], bottom=ye[jj], top=ye[jj + 1])
         self._point_src.data = dict(x=[d.x0], y=[d.y0])
         fig.xaxis.axis_label, fig.yaxis.axis_label = d.x_axis.label, d.y_axis.label
-        self.phase_pane.object.title.text = (f"whole-neurite phase diagram ({d.codes.shape[1]}"
-                                             f" x {d.codes.shape[0]})")
+        ny, nx = d.codes.shape
+        complete = not (d.codes == PENDING).any()
+        what = "whole-neurite" if self.load.value == GROWTH_CONE else "towed axoplasm"
+        progress = "" if complete else f", rows {filled} of {ny}"
+        self.phase_pane.object.title.text = (f"{what} phase diagram, {ROUTE_LABELS[d.route]} "
+                                             f"({nx} x {ny}{progress})")
         self.phase_box.visible = True
-        self.phase_status.object = f'<span class="ng-phase-status" data-token="{token}"></span>'
+        self.phase_status.object = (f'<span class="ng-phase-status" data-token="{token}" '
+                                    f'data-route="{d.route}" data-rows="{filled}" '
+                                    f'data-complete="{str(complete).lower()}"></span>')
 
     # ------------------------------------------------------------------ simulation
     def _on_start(self, _event: object) -> None:
@@ -423,29 +470,34 @@ class ExplorerApp:
             self.profile_box.visible = False
 
     def close(self) -> None:
-        """Stop the run and the phase worker (when the browser session ends)."""
+        """Stop the run and the diagrams' process (when the browser session ends)."""
         if self.job is not None:
             self.job.cancel()
         if self._poller is not None:
             self._poller.stop()
             self._poller = None
-        self._phase_worker.shutdown(wait=False, cancel_futures=True)
+        if self._diagrams is not None:
+            self._diagrams.close()
+            self._diagrams = None
 
     # ------------------------------------------------------------------ layout
     def layout(self) -> pn.viewable.Viewable:
-        """The page."""
+        """The page: three columns that wrap (a flex box) where the window is too narrow
+        for them side by side, so that the page never scrolls sideways."""
         controls = pn.Column(
-            "## neurogel explorer", self.view, "### load at the tip", self.load, self.force,
+            "## neurogel explorer", self.view, self.route, "### load at the tip", self.load,
+            self.force,
             "### Table I parameters", *self.params.values(),
             "### drug treatments (Table II)", *self.doses.values(), width=340)
         sim = pn.Column("### time-dependent run", self.solver, pn.Row(self.l0, self.duration),
                         pn.Row(self.start, self.cancel), self.progress, self.sim_status,
-                        self.track_box, self.profile_box)
+                        self.track_box, self.profile_box, width=540)
         views = pn.Column(self.message, self.summary, self.loads_box,
                           pn.Row(self.x_axis, self.y_axis), self.plane_message, self.phase_box,
-                          self.phase_status)
+                          self.phase_status, width=640)
         self.force.visible = self.load.value == TIP_FORCE
-        return pn.Row(controls, views, sim)
+        return pn.FlexBox(controls, views, sim, flex_wrap="wrap", align_items="flex-start",
+                          sizing_mode="stretch_width")
 
 
 def create_app(backends: dict[str, Backend] | None = None) -> pn.viewable.Viewable:
