@@ -71,7 +71,7 @@ def test_bad_physical_axes_are_refused_by_name(spec, words):
 def test_the_cli_sweeps_a_physical_plane_into_a_store_in_both_systems(tmp_path):
     store = tmp_path / "phys.zarr"
     result = runner.invoke(app, ["sweep", "--grid", "sigma_mu=-10Pa:20Pa:3", "--grid",
-                                 "E=0.1kPa:1kPa:2:log", "--route", "eps0", "--Q", "0.01",
+                                 "E=0.1kPa:1kPa:2:log", "--route", "eps0",
                                  "--store", str(store), "--quiet", "--json"])
     assert result.exit_code == 0, result.output
     assert json.loads(result.stdout)["total"] == 6
@@ -81,7 +81,7 @@ def test_the_cli_sweeps_a_physical_plane_into_a_store_in_both_systems(tmp_path):
     assert float(ds.Q_mu.sel(sigma_mu=20.0, E=1e3)) == pytest.approx(0.02)
     # the same physical sweep again resumes; a group sweep of Q is another sweep
     again = runner.invoke(app, ["sweep", "--grid", "sigma_mu=-10Pa:20Pa:3", "--grid",
-                                "E=0.1kPa:1kPa:2:log", "--route", "eps0", "--Q", "0.01",
+                                "E=0.1kPa:1kPa:2:log", "--route", "eps0",
                                 "--store", str(store), "--quiet", "--json"])
     assert again.exit_code == 0 and json.loads(again.stdout)["resumed"] == 6
 
