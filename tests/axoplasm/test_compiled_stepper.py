@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 
 from neurogel.analytic import growth_cone
-from neurogel.axoplasm import AxoplasmProblem, SolverOptions, TipCoupling, compiled, simulate
-from neurogel.axoplasm.compiled import CompiledStepper
+from neurogel.axoplasm import AxoplasmProblem, SolverOptions, TipCoupling, kernels, simulate
+from neurogel.engine.compiled import CompiledStepper
 from neurogel.axoplasm.discretization import Discretization
 from neurogel.axoplasm.grid import graded_mesh
-from neurogel.axoplasm.integrator import ReferenceStepper
+from neurogel.engine.stepper import ReferenceStepper
 from neurogel.axoplasm.kernels import bernoulli_pair, bernoulli_slope
-from neurogel.axoplasm.tableaus import ESDIRK3_TABLEAU
+from neurogel.engine.tableaus import ESDIRK3_TABLEAU
 from neurogel.axoplasm.timestep import make_stepper
 from neurogel.parameters import Dimensionless, ParameterError
 
@@ -114,7 +114,8 @@ def test_the_compiled_loops_note_of_its_frozen_constants_is_current():
     import inspect
     import re
 
-    from neurogel.axoplasm import compiled, integrator
+    from neurogel.engine import compiled
+    from neurogel.engine import stepper as integrator
 
     note = re.search(r"NEWTON_KAPPA = ([0-9.]+) and NEWTON_MAX_ITER = (\d+)",
                      inspect.getsource(compiled))
@@ -128,10 +129,9 @@ def _stored_jacobian(stepper: CompiledStepper, z: np.ndarray) -> np.ndarray:
     n, size = stepper.disc.N, z.size
     m = 2 * n
     f = np.zeros(size)
-    compiled._residual(z, stepper.geo, n, 2, stepper.par, f)
+    kernels.residual(z, *stepper.data, f)
     Jb, JB, JC, JD = stepper.jac
-    compiled._jacobian(z, f, stepper.geo, n, 2, stepper.par, Jb, JB, JC, JD, np.zeros(size),
-                       np.zeros(size))
+    kernels.jacobian(z, f, *stepper.data, Jb, JB, JC, JD, np.zeros(size), np.zeros(size))
     dense = np.zeros((size, size))
     for r in range(m):
         for k in range(Jb.shape[1]):
@@ -167,8 +167,8 @@ def test_the_axoplasms_compiled_jacobian_is_exact(tip_frame, coupled, v_scale, r
         plus[j] += step
         minus[j] -= step
         fp, fm = np.zeros(z.size), np.zeros(z.size)
-        compiled._residual(plus, stepper.geo, n, 2, stepper.par, fp)
-        compiled._residual(minus, stepper.geo, n, 2, stepper.par, fm)
+        kernels.residual(plus, *stepper.data, fp)
+        kernels.residual(minus, *stepper.data, fm)
         central[:, j] = (fp - fm) / (2.0 * step)
     scale = np.abs(central).max()
     np.testing.assert_allclose(exact, central, rtol=1e-6, atol=1e-9 * scale)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from neurogel.axoplasm.tableaus import TABLEAUS, stability_function
+from neurogel.engine.tableaus import TABLEAUS, stability_function
 
 
 @pytest.mark.parametrize("name", sorted(TABLEAUS))

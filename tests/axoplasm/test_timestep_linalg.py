@@ -1,4 +1,4 @@
-"""Bordered banded LU of the Newton matrix (neurogel.axoplasm.linalg) against dense solves."""
+"""Bordered banded LU of the Newton matrix (neurogel.engine.linalg) against dense solves."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from scipy import sparse
 
 from neurogel.axoplasm.discretization import Discretization
 from neurogel.axoplasm.grid import graded_mesh
-from neurogel.axoplasm.linalg import (
+from neurogel.engine.linalg import (
     BandLayout,
     BorderedLU,
     _band_factor,

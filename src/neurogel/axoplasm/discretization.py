@@ -44,13 +44,14 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from ..engine.protocol import BorderedBandModel, CompiledKernels
 from ..parameters import Dimensionless
+from . import kernels
 from .grid import Mesh, remap
 from .kernels import positive_finite, rhs_kernel
-from .model import BorderedBandModel
 from .problem import TipCoupling
 
-__all__ = ["Discretization", "bernoulli"]
+__all__ = ["Discretization", "TipBorder", "bernoulli", "affine_load_row"]
 
 Array = NDArray[np.float64]
 
@@ -70,7 +71,75 @@ def bernoulli(z: Array) -> Array:
     return np.where(z >= 0.0, b, b + np.abs(z))
 
 
-class Discretization(BorderedBandModel):
+class TipBorder(BorderedBandModel):
+    """A model with the axoplasm's tip border: after the ``per_cell N`` band unknowns (the
+    last one the tip velocity ``v_N``), the length ``l``, the tip velocity ``V = dl/dt``, the
+    integral ``S`` of the microtubule source and the tip load ``Q`` (indices ``il, iV, iS,
+    iQ``), then any further balance integrals.  The axoplasm and the three-field model
+    share it (and the compiled kernels of its rows, :mod:`neurogel.axoplasm.kernels`)."""
+
+    fd_border_columns: tuple[str, ...] = ("il", "iV", "iQ")
+    full_columns: tuple[str, ...] = ("il", "iV")
+    #: The condition that sets the tip load (``None``: the fixed load ``p.Q``).
+    coupling: TipCoupling | None = None
+    #: The travelling-wave form of the model (the axoplasm's, see :class:`Discretization`).
+    tip_frame: bool = False
+    p: Dimensionless
+    iS: int
+    iQ: int
+    h: Array
+    y: Array
+    dc: Array
+    dual: Array
+    c: Array
+    tip_weights: tuple[float, float]
+
+    @property
+    def balance_integrals(self) -> tuple[int, ...]:
+        """Indices of the time integrals of balance terms (diagnostics: nothing depends on
+        them, and they are not error-controlled)."""
+        return (self.iS,)
+
+    def border_entries(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """``(rows, cols)`` filled by differences outside the band and the full columns: the
+        tip momentum row (the last band row) in ``Q``; the Stefan row in the last two
+        densities, the tip velocity, ``l``, ``V`` and ``Q``; the rows ``dl/dt = V`` and of the
+        load."""
+        m, p = self.band_size, self.per_cell
+        il, iV, iQ = self.il, self.iV, self.iQ
+        extra = [(m - 1, iQ)]
+        extra += [(iV, c) for c in (m - 2 * p, m - p, m - 1, il, iV, iQ)]
+        extra += [(il, iV), (il, il)]
+        extra += [(iQ, c) for c in (iQ, iV, il)]
+        return np.array([e[0] for e in extra]), np.array([e[1] for e in extra])
+
+    def tip_data(self) -> tuple[Array, NDArray[np.int64], Array] | None:
+        """``(geo, dims, par)`` of the compiled kernels of :mod:`neurogel.axoplasm.kernels`
+        (``None`` when the tip load is not fixed or affine)."""
+        coefficients = affine_load_row(self)
+        if coefficients is None:
+            return None
+        p = self.p
+        geo = np.concatenate((self.h, self.y, self.dc, self.dual, self.tip_weights,
+                              [1.0 - self.c[-1]]))
+        par = np.array([p.w, p.a, p.eps, p.Qc, p.Qmu, *coefficients, float(self.tip_frame),
+                        p.velocity_layer_width])
+        return geo, np.array([self.N, self.per_cell], dtype=np.int64), par
+
+    def uncompiled_reason(self) -> str:
+        """The compiled kernels need a fixed or affine tip load."""
+        return "its compiled kernels need a fixed or affine tip load"
+
+
+def affine_load_row(disc: TipBorder) -> tuple[float, float, float, float] | None:
+    """``(c0, cQ, cV, cl)`` of the tip-load row ``f_Q = c0 + cQ Q + cV V + cl l``, or
+    ``None`` when it is not affine."""
+    if disc.coupling is None:
+        return (disc.p.Q, -1.0, 0.0, 0.0)
+    return disc.coupling.affine
+
+
+class Discretization(TipBorder):
     """Residual ``f(z)`` and Jacobian of ``M z' = f(z)`` on a fixed :class:`Mesh`.
 
     Parameters
@@ -89,6 +158,10 @@ class Discretization(BorderedBandModel):
         of ``f`` is then a wave of the scheme moving at ``V`` on a domain of length ``l``
         (:mod:`neurogel.axoplasm.wave_polish`).
     """
+
+    per_cell = 2
+    half_band = 2
+    n_border = 4
 
     def __init__(self, params: Dimensionless, mesh: Mesh,
                  coupling: TipCoupling | None = None, tip_frame: bool = False) -> None:
@@ -250,6 +323,15 @@ class Discretization(BorderedBandModel):
         (all zero in the :attr:`tip_frame`, where ``S`` is frozen)."""
         eps = 0.0 if self.tip_frame else self.p.eps
         return np.concatenate((-eps * self.h, [eps, 0.0]))
+
+    def compiled_kernels(self) -> CompiledKernels | None:
+        """The exact compiled residual and Jacobian of :mod:`neurogel.axoplasm.kernels`
+        (``None`` when the tip load is not fixed or affine)."""
+        data = self.tip_data()
+        if data is None:
+            return None
+        return CompiledKernels(kernels.residual, kernels.jacobian, kernels.admissible,
+                               kernels.error_weights, *data)
 
     # ------------------------------------------------------------------ derived fields
     def fields(self, z: Array) -> dict[str, Array | float]:

@@ -1,10 +1,19 @@
-"""Compiled (numba) kernels of the engine's residuals, tested against the numpy references.
+"""Compiled (numba) kernels of the axoplasm, tested against the numpy references.
 
-:func:`rhs_kernel` is :meth:`Discretization.rhs` (the axoplasm,
-:mod:`neurogel.axoplasm.discretization`) and :func:`rhs_jacobian_kernel` its exact
-derivatives (for the compiled step loop); :func:`motor_rows_kernel` adds the optional motor
-field of :class:`neurogel.motors.discretization.MotorDiscretization` (its rows and its terms
-in the momentum rows).  Same formulas as the numpy references, one loop over the cells.
+:func:`rhs_kernel` is :meth:`Discretization.rhs` (:mod:`neurogel.axoplasm.discretization`)
+and :func:`rhs_jacobian_kernel` its exact derivatives.  Same formulas as the numpy
+references, one loop over the cells.  The compiled stepper of :mod:`neurogel.engine.compiled`
+is built from the four kernels the model hands it (:class:`neurogel.engine.protocol.
+CompiledKernels`): :func:`residual` (with the border rows ``l, V, S, Q``), the exact
+:func:`jacobian`, :func:`admissible` and :func:`error_weights`.  The last two and the border
+rows serve the three-field model too (:mod:`neurogel.motors.kernels`), whose unknowns keep the
+axoplasm's tip border.
+
+The data they read: ``geo`` packs ``h (n), y (n + 1), dc (n - 1), dual (n), wa, wb,
+tip_gap``; ``dims`` is ``(n, per_cell)``; ``par`` packs ``w, a, eps, Qc, Qmu, c0, cQ, cV, cl,
+tip_frame, layer`` (the affine tip-load row ``f_Q = c0 + cQ Q + cV V + cl l``; ``tip_frame``
+1 for the travelling-wave form, whose ``l`` and ``S`` rows are zero; ``layer`` the velocity
+layer width that scales the error weight of ``l``), and a further model's groups after them.
 """
 
 from __future__ import annotations
@@ -15,8 +24,15 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["rhs_kernel", "rhs_jacobian_kernel", "motor_rows_kernel", "positive_finite",
-           "bernoulli_pair", "bernoulli_slope"]
+__all__ = ["rhs_kernel", "rhs_jacobian_kernel", "positive_finite", "bernoulli_pair",
+           "bernoulli_slope", "residual", "tip_rows", "jacobian", "source_row", "admissible",
+           "error_weights", "TIP_FRAME", "LAYER"]
+
+Array = NDArray[np.float64]
+#: slots of ``par`` (see the module docstring)
+TIP_FRAME, LAYER = 9, 10
+# reasons of :func:`admissible`, in the codes of :class:`neurogel.engine.protocol.CompiledKernels`
+_NONFINITE, _DENSITY = 1, 2
 
 
 @numba.njit(cache=True, inline="always")
@@ -221,32 +237,109 @@ def positive_finite(z: NDArray[np.float64], n: int) -> int:
 
 
 @numba.njit(cache=True)
-def motor_rows_kernel(z: NDArray[np.float64], h: NDArray[np.float64],
-                      y: NDArray[np.float64], dc: NDArray[np.float64],
-                      dual: NDArray[np.float64], tip_gap: float, w: float, Qc: float,
-                      D: float, tau_c: float, c_tip: float, out: NDArray[np.float64]) -> None:
-    """Fill the ``c_hat`` rows and the ``M`` row of ``out`` and add the motor terms to its
-    momentum rows (``out`` already holds the axoplasm's rows)."""
-    n = h.size
-    m = 3 * n
-    length = z[m]
-    V = z[m + 1]
-    diff = D / length
-    flux_left = 0.0
-    exchange = 0.0
+def tip_rows(z: Array, geo: Array, n: int, par: Array, out: Array) -> None:
+    """``f(z)`` of :meth:`Discretization.rhs` with the affine tip-load row, for ``z`` in
+    the axoplasm's layout (``2 n + 4`` unknowns)."""
+    h = geo[0:n]
+    y = geo[n:2 * n + 1]
+    dc = geo[2 * n + 1:3 * n]
+    dual = geo[3 * n:4 * n]
+    wa, wb = geo[4 * n], geo[4 * n + 1]
+    stefan = rhs_kernel(z, h, y, dc, dual, wa, wb, par[0], par[1], par[2], par[3], par[4],
+                        par[TIP_FRAME], out)
+    m = 2 * n
+    length, V, Q = z[m], z[m + 1], z[m + 3]
+    out[m + 1] = stefan - V
+    s = 0.0
     for i in range(n):
-        q = z[3 * i + 1]
-        if i < n - 1:
-            right, dist, drift = z[3 * i + 4], dc[i], z[3 * i + 2] - y[i + 1] * V
-        else:
-            right, dist, drift = length * c_tip, tip_gap, z[3 * i + 2] - V
-        b_plus, b_minus = bernoulli_pair(drift * dist / diff)
-        flux_right = diff / dist * (b_minus * q - b_plus * right) / length
-        turnover = (length - q) / tau_c
-        out[3 * i + 1] = -(flux_right - flux_left) / h[i] + turnover
-        exchange += h[i] * turnover
-        flux_left = flux_right
-        c_here = q / length
-        jump = (z[3 * i + 4] / length - c_here) if i < n - 1 else (1.0 - c_here)
-        out[3 * i + 2] += w * Qc * jump / (length * dual[i])
-    out[m + 4] = exchange - flux_left
+        s += h[i] * z[2 * i]
+    moving = 1.0 - par[TIP_FRAME]
+    out[m] = moving * V
+    out[m + 2] = moving * par[2] * (length - s)
+    out[m + 3] = par[5] + par[6] * Q + par[7] * V + par[8] * length
+
+
+@numba.njit(cache=True)
+def residual(z: Array, geo: Array, dims: NDArray[np.int64], par: Array, out: Array) -> None:
+    """The axoplasm's compiled residual (:func:`tip_rows` on ``n = dims[0]`` cells)."""
+    tip_rows(z, geo, dims[0], par, out)
+
+
+@numba.njit(cache=True)
+def source_row(geo: Array, n: int, p: int, par: Array, JC: Array, JD: Array) -> None:
+    """Clear the border rows ``JC``, ``JD`` and write the exact source row ``S`` (zero in
+    the tip frame), for a model with ``p`` unknowns per cell and the tip border."""
+    h = geo[0:n]
+    moving = 1.0 - par[TIP_FRAME]
+    JC[:, :] = 0.0
+    JD[:, :] = 0.0
+    eps = moving * par[2]
+    for i in range(n):
+        JC[2, p * i] = -eps * h[i]
+    JD[2, 0] = eps
+
+
+@numba.njit(cache=True)
+def jacobian(z: Array, f0: Array, geo: Array, dims: NDArray[np.int64], par: Array, Jb: Array,
+             JB: Array, JC: Array, JD: Array, work: Array, zp: Array) -> None:
+    """The axoplasm's exact Jacobian at ``z``: the matter and momentum rows and the Stefan
+    velocity from :func:`rhs_jacobian_kernel`, the border rows of :func:`tip_rows` from
+    their formulas (``f0``, ``work`` and ``zp`` are not needed)."""
+    n = dims[0]
+    m = 2 * n
+    h = geo[0:n]
+    moving = 1.0 - par[TIP_FRAME]
+    source_row(geo, n, 2, par, JC, JD)
+    stefan = np.empty(5)
+    rhs_jacobian_kernel(z, h, geo[n:2 * n + 1], geo[2 * n + 1:3 * n], geo[3 * n:4 * n],
+                        geo[4 * n], geo[4 * n + 1], par[0], par[1], par[2], par[3],
+                        par[4], par[TIP_FRAME], Jb, JB, stefan)
+    JC[1, m - 4], JC[1, m - 2], JC[1, m - 1] = stefan[0], stefan[1], stefan[2]
+    JD[0, 1] = moving                        # dl/dt = V
+    JD[1, 0], JD[1, 1], JD[1, 3] = stefan[3], -1.0, stefan[4]
+    JD[3, 0], JD[3, 1], JD[3, 3] = par[8], par[7], par[6]   # c0 + cQ Q + cV V + cl l
+
+
+@numba.njit(cache=True)
+def admissible(z: Array, geo: Array, dims: NDArray[np.int64], par: Array) -> int:
+    """Reason code of :meth:`Discretization.admissible` (0 when ``z`` can be evaluated):
+    finite, positive densities ``z[p i]`` and length ``z[p n]``, a representable tip density
+    (``p = dims[1]`` unknowns per cell)."""
+    n, p, Qmu = dims[0], dims[1], par[4]
+    for k in range(z.size):
+        if not math.isfinite(z[k]):
+            return _NONFINITE
+    bad = False
+    for i in range(n + 1):
+        if not z[p * i] > 0.0:
+            bad = True
+    if bad:
+        return _DENSITY
+    tip = z[p * n] * math.exp(min(Qmu - z[p * n + 3], 700.0))
+    if not (1e-300 < tip < 1e300):
+        return _DENSITY
+    return 0
+
+
+@numba.njit(cache=True)
+def error_weights(y: Array, geo: Array, dims: NDArray[np.int64], par: Array, rtol: float,
+                  atol: float, out: Array) -> None:
+    """Error weights of :meth:`Discretization.error_weights` (and of the motor model's:
+    ``c_hat`` like ``rho_hat``, the motor exchange uncontrolled)."""
+    n, p, layer = dims[0], dims[1], par[LAYER]
+    m = p * n
+    length = abs(y[m])
+    v_scale = abs(y[m + 1])
+    for i in range(n):
+        v_scale = max(v_scale, abs(y[p * i + p - 1]))
+    v_scale = max(v_scale, 1e-12)
+    for i in range(n):
+        for q in range(p - 1):
+            out[p * i + q] = rtol * abs(y[p * i + q]) + atol * length
+        out[p * i + p - 1] = rtol * v_scale + atol * v_scale
+    out[m] = rtol * abs(y[m]) + atol * layer
+    out[m + 1] = rtol * abs(y[m + 1]) + atol * v_scale + atol
+    out[m + 2] = math.inf
+    out[m + 3] = rtol * abs(y[m + 3]) + atol
+    for k in range(m + 4, y.size):
+        out[k] = math.inf

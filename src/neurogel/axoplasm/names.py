@@ -5,5 +5,5 @@ from __future__ import annotations
 
 __all__ = ["METHODS"]
 
-#: Time integrators: the ESDIRK tableaus of :mod:`neurogel.axoplasm.tableaus`.
+#: Time integrators: the ESDIRK tableaus of :mod:`neurogel.engine.tableaus`.
 METHODS = ("esdirk3", "trbdf2")

@@ -36,7 +36,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from .model import BorderedBandModel
+from ..engine.protocol import BorderedBandModel
 
 __all__ = ["Polish", "polish_static", "steady_newton", "ALIGNMENT", "STEP_TOL"]
 

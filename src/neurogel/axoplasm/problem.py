@@ -128,10 +128,10 @@ class SolverOptions:
         Take steps of exactly this size without error control (for measuring the order in
         time); ``None`` (default) for adaptive steps.
     method : str
-        The ESDIRK pair (:mod:`neurogel.axoplasm.tableaus`): ``"esdirk3"`` (third order,
+        The ESDIRK pair (:mod:`neurogel.engine.tableaus`): ``"esdirk3"`` (third order,
         three implicit stages) or ``"trbdf2"`` (second order, two).
     compiled : bool
-        Run the step loop compiled (:mod:`neurogel.axoplasm.compiled`) when the tip load is
+        Run the step loop compiled (:mod:`neurogel.engine.compiled`) when the tip load is
         fixed or affine; ``False`` uses the Python reference stepper, which gives the same
         steps to round-off.
     polish : bool

@@ -8,10 +8,10 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
   tip, the momentum balance for ``v`` on the dual cells, all solved together with ``l`` and
   ``dl/dt`` as one index-1 DAE (:mod:`neurogel.axoplasm.discretization`);
 * time: an L-stable, stiffly accurate ESDIRK pair with an embedded error estimate
-  (:mod:`neurogel.axoplasm.tableaus`: third-order ``esdirk3`` by default, or TR-BDF2), one
+  (:mod:`neurogel.engine.tableaus`: third-order ``esdirk3`` by default, or TR-BDF2), one
   bordered banded LU of the Newton matrix per step size, Jacobian reuse; the whole step loop
-  runs compiled (:mod:`neurogel.axoplasm.compiled`) with the Python stepper of
-  :mod:`neurogel.axoplasm.integrator` as its reference; the step is limited by accuracy
+  runs compiled (:mod:`neurogel.engine.compiled`) with the Python stepper of
+  :mod:`neurogel.engine.stepper` as its reference; the step is limited by accuracy
   only, never by ``dt ~ dx^2``;
 * the mesh is rebuilt for the current length (conservative, third-order remap that uses the
   known tip density, so a regrid barely moves ``V``) when ``l`` has changed by
@@ -26,7 +26,7 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
   error, time extrapolation plus a Richardson estimate of the spatial error
   (:func:`spatial_error`);
 * the local error and the Newton corrections are measured in a root-mean-square norm over
-  the cells (:func:`neurogel.axoplasm.integrator.rms_norm`).
+  the cells (:func:`neurogel.engine.stepper.rms_norm`).
 
 Numerical failure (non-finite values, density leaving (0, inf), step-size underflow, too
 many steps) ends the run with a negative status and a message, never with a state.
@@ -44,13 +44,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..analytic import static_eps0
-from ..parameters import Dimensionless, ParameterError
-from ..results import MESSAGES, State, Status
-from .compiled import CompiledStepper, affine_load_row
-from .discretization import Discretization
-from .events import Decision, StateMonitor
-from .grid import Mesh, graded_mesh, uniform_mesh
-from .integrator import (
+from ..engine.compiled import CompiledStepper, engine_stepper
+from ..engine.protocol import BorderedBandModel
+from ..engine.stepper import (
     ADVANCE_COLLAPSE,
     ADVANCE_FIXED_FAILED,
     ADVANCE_MAX_STEPS,
@@ -59,14 +55,18 @@ from .integrator import (
     ReferenceStepper,
     interpolate_tip,
 )
-from .model import BorderedBandModel
+from ..engine.tableaus import TABLEAUS
+from ..parameters import Dimensionless, ParameterError
+from ..results import MESSAGES, State, Status
+from .discretization import Discretization
+from .events import Decision, StateMonitor
+from .grid import Mesh, graded_mesh, uniform_mesh
 from .output import SimulationResult, Snapshots
 from .polish import H_GROWTH, polish_static, steady_newton
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
-from .tableaus import TABLEAUS
 from .wave_polish import WavePolish, WavePolisher
 
-__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "engine_stepper",
+__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "make_stepper",
            "first_step", "default_budget", "warm_up",
            "default_length", "default_start", "spatial_error"]
 
@@ -92,17 +92,8 @@ _GAUSS3 = np.polynomial.legendre.leggauss(3)
 
 def make_stepper(disc: Discretization, options: SolverOptions) -> Stepper:
     """:func:`engine_stepper` with the settings of ``options``."""
-    return engine_stepper(disc, options.rtol, options.atol, options.method, options.compiled)
-
-
-def engine_stepper(model: BorderedBandModel, rtol: float, atol: float, method: str,
-                   compiled: bool = True) -> Stepper:
-    """The compiled stepper for a model with a fixed or affine tip load (when ``compiled``),
-    else the Python :class:`ReferenceStepper`, with the tableau ``method``."""
-    tableau = TABLEAUS[method]
-    if compiled and affine_load_row(model) is not None:
-        return CompiledStepper(model, rtol, atol, tableau)
-    return ReferenceStepper(model, rtol, atol, tableau)
+    return engine_stepper(disc, options.rtol, options.atol, TABLEAUS[options.method],
+                          options.compiled)
 
 
 #: the first step changes the fastest differential unknown by at most this fraction of the

@@ -46,11 +46,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..engine.protocol import BorderedBandModel
 from ..parameters import Dimensionless
 from .collocation import far_field_decay_rate
 from .discretization import Discretization
 from .grid import Mesh
-from .model import BorderedBandModel
 from .polish import H_GROWTH, SteadyNewton, steady_newton
 from .waves import domain_settled
 

@@ -48,7 +48,7 @@ def simulate_command(
                                         rich_help_panel=_S)] = 1e-6,
     method: Annotated[str, typer.Option(
         "--method", help=f"Time integrator: {' or '.join(METHODS)} (the ESDIRK pairs of "
-        "neurogel.axoplasm.tableaus).", rich_help_panel=_S)] = METHODS[0],
+        "neurogel.engine.tableaus).", rich_help_panel=_S)] = METHODS[0],
     growth_cone: Annotated[bool, typer.Option(
         "--growth-cone", help="Couple the tip load to the growth cone, V_gc(Q) = dl/dt.",
         rich_help_panel=_S)] = False,

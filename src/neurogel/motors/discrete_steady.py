@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse.linalg import splu
 
-from ..axoplasm.model import BorderedBandModel
+from ..engine.protocol import BorderedBandModel
 from ..parameters import Dimensionless
 from ..results import MESSAGES, SolverResult, Status
 from .parameters import MotorParameters

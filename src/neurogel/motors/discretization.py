@@ -18,7 +18,7 @@ motor exchange (turnover minus the flux through the tip), a diagnostic like ``S`
 ``sum h_i c_hat_i - M`` is a linear invariant, as ``sum h_i rho_hat_i - S`` is.
 
 The residual is the axoplasm's (its compiled kernel) on the ``(rho_hat, v)`` unknowns plus
-the motor rows (compiled in :mod:`neurogel.axoplasm.kernels`, with :meth:`rhs_reference`
+the motor rows (compiled in :mod:`neurogel.motors.kernels`, with :meth:`rhs_reference`
 the plain numpy reference) and the motor terms of the momentum rows, ``w Qc [c]`` over each
 dual cell (the jump of ``c`` between cell centres, ``c_tip - c_N`` at the tip) and
 ``w Qc (1 - c_tip)`` from the tip condition; at ``c = c_tip = 1`` they vanish and the
@@ -36,11 +36,13 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ..axoplasm.discretization import Discretization, bernoulli
+from ..axoplasm import kernels as axoplasm_kernels
+from ..axoplasm.discretization import Discretization, TipBorder, bernoulli
 from ..axoplasm.grid import Mesh, remap
-from ..axoplasm.kernels import motor_rows_kernel
-from ..axoplasm.model import BorderedBandModel
+from ..engine.protocol import CompiledKernels
 from ..parameters import Dimensionless
+from . import kernels
+from .kernels import motor_rows_kernel
 from .parameters import MotorParameters
 
 __all__ = ["MotorDiscretization", "sg_flux"]
@@ -66,7 +68,7 @@ def sg_flux(left: Array, right: Array, drift: Array, diffusivity: float,
     return diffusivity / distance * (bernoulli(-pe) * left - bernoulli(pe) * right)
 
 
-class MotorDiscretization(BorderedBandModel):
+class MotorDiscretization(TipBorder):
     """Residual ``f(z)`` and Jacobian of ``M z' = f(z)`` for the three-field model.
 
     Parameters
@@ -120,9 +122,17 @@ class MotorDiscretization(BorderedBandModel):
         self._axo_index[1:2 * n:2] = np.arange(2, m, 3)
         self._axo_index[2 * n:] = [self.il, self.iV, self.iS, self.iQ]
 
-    def motor_field(self) -> tuple[float, float, float]:
-        """``(D, tau_c, c_tip)`` for the compiled residual."""
-        return (self.motors.D, self.motors.tau_c, self.motors.c_tip)
+    def compiled_kernels(self) -> CompiledKernels:
+        """The compiled residual and difference Jacobian of :mod:`neurogel.motors.kernels`,
+        with the axoplasm's admissibility and error weights (the tip border's)."""
+        data = self.tip_data()
+        assert data is not None                               # the load is fixed
+        geo, dims, par = data
+        m = self.motors
+        return CompiledKernels(kernels.residual, kernels.jacobian, axoplasm_kernels.admissible,
+                               axoplasm_kernels.error_weights, geo, dims,
+                               np.concatenate((par, [m.D, m.tau_c, m.c_tip])),
+                               kernels.jacobian_residuals(self.half_band))
 
     @property
     def balance_integrals(self) -> tuple[int, ...]:
@@ -170,7 +180,7 @@ class MotorDiscretization(BorderedBandModel):
     # ------------------------------------------------------------------ residual
     def rhs(self, z: Array) -> Array:
         """``f(z)``: the axoplasm's compiled rows plus the compiled motor terms
-        (:func:`neurogel.axoplasm.kernels.motor_rows_kernel`); ``z`` must be :meth:`admissible`."""
+        (:func:`neurogel.motors.kernels.motor_rows_kernel`); ``z`` must be :meth:`admissible`."""
         p, m = self.p, self.motors
         f = np.empty(self.size)
         f[self._axo_index] = self.axoplasm.rhs(z[self._axo_index])

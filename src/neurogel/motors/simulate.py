@@ -5,9 +5,9 @@ The model is :class:`.discretization.MotorDiscretization` (the axoplasm plus the
 or, with homogeneous motors (``c = c_bar``), the axoplasm's own
 :class:`~neurogel.axoplasm.discretization.Discretization`: the same uniform mesh
 (:func:`neurogel.axoplasm.grid.uniform_mesh`), the same stiffly accurate ESDIRK tableaus
-(:mod:`neurogel.axoplasm.tableaus`), step control, Newton iterations and bordered banded LU
-(:mod:`neurogel.axoplasm.integrator`, compiled for the axoplasm by
-:mod:`neurogel.axoplasm.compiled`), chosen by :func:`neurogel.axoplasm.timestep.engine_stepper`.
+(:mod:`neurogel.engine.tableaus`), step control, Newton iterations and bordered banded LU
+(:mod:`neurogel.engine.stepper`, compiled for the axoplasm by
+:mod:`neurogel.engine.compiled`), chosen by :func:`neurogel.axoplasm.timestep.engine_stepper`.
 The microtubule and motor balances are linear invariants of the scheme (the integrals ``S``
 and ``M`` of the model), so they hold to round-off.
 """
@@ -22,16 +22,18 @@ from numpy.typing import NDArray
 
 from ..axoplasm.discretization import Discretization
 from ..axoplasm.grid import Mesh, graded_mesh, uniform_mesh
-from ..axoplasm.integrator import (
+from ..axoplasm.problem import METHODS, tip_layer
+from ..axoplasm.timestep import first_step
+from ..engine.compiled import engine_stepper
+from ..engine.protocol import BorderedBandModel
+from ..engine.stepper import (
     ADVANCE_COLLAPSE,
     ADVANCE_FIXED_FAILED,
     ADVANCE_MAX_STEPS,
     ADVANCE_UNDERFLOW,
     FAILURE_STATUS,
 )
-from ..axoplasm.model import BorderedBandModel
-from ..axoplasm.problem import METHODS, tip_layer
-from ..axoplasm.timestep import engine_stepper, first_step
+from ..engine.tableaus import TABLEAUS
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
 from .discretization import MotorDiscretization
@@ -138,9 +140,9 @@ def simulate(problem: MotorProblem, method: str = "esdirk3", compiled: bool = Tr
     problem : MotorProblem
         Parameters, initial state, grid and tolerances.
     method : {"esdirk3", "trbdf2"}
-        The engine's tableau (:mod:`neurogel.axoplasm.tableaus`).
+        The engine's tableau (:mod:`neurogel.engine.tableaus`).
     compiled : bool
-        Run the engine's compiled step loop (:mod:`neurogel.axoplasm.compiled`); ``False``
+        Run the engine's compiled step loop (:mod:`neurogel.engine.compiled`); ``False``
         runs its Python reference stepper, which takes the same steps to round-off.
 
     Returns
@@ -179,7 +181,7 @@ class _Run:
         self.problem = problem
         self.model = motor_model(problem.params, problem.motors, problem.n_cells,
                                  self._mesh(problem.l0))
-        self.stepper = engine_stepper(self.model, problem.rtol, problem.atol, method,
+        self.stepper = engine_stepper(self.model, problem.rtol, problem.atol, TABLEAUS[method],
                                       compiled)
         self.rec = _Recorder()
 

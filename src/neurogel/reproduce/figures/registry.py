@@ -20,7 +20,7 @@ class FigureSpec:
     estimate of the seconds of one core it takes at full resolution: ``neurogel reproduce``
     draws the costliest first when no earlier run timed them (:mod:`neurogel.reproduce.run`).
     ``kernels`` marks a figure that runs the compiled time solver
-    (:mod:`neurogel.axoplasm.compiled`): on a pool, it is drawn once the calling process has
+    (:mod:`neurogel.engine.compiled`): on a pool, it is drawn once the calling process has
     compiled the kernels or loaded them from numba's cache (:mod:`neurogel.reproduce.pool`).
     """
 

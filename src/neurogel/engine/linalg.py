@@ -1,6 +1,6 @@
 """LU factorisation of the bordered banded Newton matrix ``M - h d J`` (compiled, O(N)).
 
-With the interleaved unknowns of a model on the engine (:mod:`neurogel.axoplasm.model`) the
+With the interleaved unknowns of a model on the engine (:mod:`neurogel.engine.protocol`) the
 matrix is
 
     K = [[A, B],      A: m x m, banded with half-width kl (the cell unknowns)

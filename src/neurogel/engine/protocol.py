@@ -1,28 +1,31 @@
 """What the time-stepping engine needs of a model: ``M z' = f(z)``, banded with a border.
 
 A model on the engine (the axoplasm, :class:`neurogel.axoplasm.discretization.Discretization`;
-the three-field model with motors, :class:`neurogel.motors.discretization.MotorDiscretization`)
-is its residual, its Jacobian structure and its boundary conditions.  The unknowns are
-interleaved, ``per_cell`` of them for each of the ``N`` cells (``m = per_cell N`` band
-unknowns), so that every cell row depends on the unknowns of its own and the neighbouring
-cells only: a band of half-width ``half_band``.  A few border unknowns follow: the length
-``l`` (index ``il``), the tip velocity ``V = dl/dt`` (``iV``), the integral of the
-microtubule source ``S`` (``iS``), the tip load ``Q`` (``iQ``) and any further balance
-integrals of the model.
+the three-field model with motors, :class:`neurogel.motors.discretization.MotorDiscretization`;
+any further one) is its residual, its Jacobian structure and its boundary conditions.  The
+unknowns are interleaved, ``per_cell`` of them for each of the ``N`` cells (``m = per_cell N``
+band unknowns), so that every cell row depends on the unknowns of its own and the
+neighbouring cells only: a band of half-width ``half_band``.  ``n_border`` border unknowns
+follow; two of them the engine reads by name: the length ``l`` of the domain (index ``il``:
+the collapse and regrid tests) and its rate ``V = dl/dt`` (``iV``: the tip velocity the
+controllers sample).  The engine knows nothing else of what the unknowns mean.
 
 :class:`BorderedBandModel` turns a declared structure into what the steppers of
-:mod:`neurogel.axoplasm.integrator` use: the sparsity pattern, its column colouring, the
-Jacobian by coloured forward differences (one residual per colour), the exact rows of the
-linear balance integrals, the Newton matrix ``M - h gamma J`` and its bordered banded LU
-(:mod:`neurogel.axoplasm.linalg`).  A subclass provides
+:mod:`neurogel.engine.stepper` and :mod:`neurogel.engine.compiled` use: the sparsity pattern,
+its column colouring, the Jacobian by coloured forward differences (one residual per colour),
+the exact rows of the linear balance integrals, the Newton matrix ``M - h gamma J`` and its
+bordered banded LU (:mod:`neurogel.engine.linalg`), and the border layout of the compiled
+factorisation (:meth:`BorderedBandModel.border_layout`).  A subclass provides
 
 * ``rhs(z)`` (and a readable numpy ``rhs_reference(z)`` beside a compiled one),
   ``admissible(z)``, ``remapped(z, mesh)`` (the state carried onto a new mesh),
   ``error_weights(y, rtol, atol)`` and ``fd_steps(z)`` (the difference increments);
-* ``border_entries()`` when its border is not the engine's ``l, V, S, Q`` (the default
-  gives their entries);
+* ``border_entries()``: the Jacobian entries outside the band and the full columns;
 * ``exact_rows()``: the entries of the rows known exactly (linear balance integrals) and
-  ``exact_values(fd_values)``, their values.
+  ``exact_values(fd_values)``, their values;
+* optionally ``compiled_kernels()``: its compiled residual, Jacobian, admissibility and
+  error weights (:class:`CompiledKernels`), which the compiled stepper is built from.  A
+  model that supplies none (the default) runs on the Python reference stepper.
 
 The band columns take ``2 half_band + 1`` colours (columns ``j`` and ``j + 2 half_band + 1``
 never meet in one row), the border columns ``fd_border_columns`` one colour each; the
@@ -32,50 +35,92 @@ columns of the balance integrals are never perturbed (no residual depends on the
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy import sparse
 
-from ..parameters import Dimensionless
-from .grid import Mesh
 from .linalg import BandLayout, BorderedLU
-from .problem import TipCoupling
 
-__all__ = ["BorderedBandModel"]
+__all__ = ["BorderedBandModel", "CompiledKernels", "BorderLayout"]
 
 Array = NDArray[np.float64]
 Entries = tuple[NDArray[np.int64], NDArray[np.int64]]
 
 
+@dataclass(frozen=True)
+class CompiledKernels:
+    """A model's compiled functions and the data they read (numba dispatchers).
+
+    The engine calls them through first-class function pointers of fixed signatures, so one
+    compiled step loop serves every model and only the running model's kernels compile:
+
+    * ``residual(z, geo, dims, par, out)``: ``out = f(z)``;
+    * ``jacobian(z, f0, geo, dims, par, Jb, JB, JC, JD, work, zp)``: the Jacobian at ``z``
+      (residual ``f0``) as the band ``Jb[r, c - r + kl]``, the border columns ``JB``
+      (``m x nb``), rows ``JC`` (``nb x m``) and corner ``JD``; ``work`` and ``zp`` are
+      scratch vectors of the size of ``z`` (exact, or differences of ``residual``);
+    * ``admissible(z, geo, dims, par)``: 0 when ``z`` can be evaluated, 1 for non-finite
+      values, 2 for a state out of the model's range (the reasons of :meth:`admissible`);
+    * ``weights(y, geo, dims, par, rtol, atol, out)``: :meth:`error_weights`.
+
+    Attributes
+    ----------
+    geo, par : ndarray of float
+        The model's mesh and parameter data, passed through unchanged.
+    dims : ndarray of int
+        The model's integer data, passed through unchanged.
+    jacobian_residuals : int
+        Residual evaluations one ``jacobian`` call costs (0 for an exact Jacobian); counted
+        as the reference stepper counts its coloured differences.
+    """
+
+    residual: Any
+    jacobian: Any
+    admissible: Any
+    weights: Any
+    geo: Array
+    dims: NDArray[np.int64]
+    par: Array
+    jacobian_residuals: int = 0
+
+
+@dataclass(frozen=True)
+class BorderLayout:
+    """Where the border meets the band: the columns of the bordered factorisation.
+
+    ``columns`` are the border columns (offsets ``0 .. nb - 1``) with entries in the band
+    rows; ``row_ptr``, ``row_cols`` list, for each border row ``i``, the band columns
+    ``row_cols[row_ptr[i]:row_ptr[i + 1]]`` (ascending) where it has entries.
+    """
+
+    columns: NDArray[np.int64]
+    row_ptr: NDArray[np.int64]
+    row_cols: NDArray[np.int64]
+
+
 class BorderedBandModel(ABC):
     """Base of the models on the engine (see the module docstring).
 
-    Subclasses set, in their constructor, the groups ``p``, ``N`` (cells), ``size``, the
-    border indices ``il, iV, iS, iQ``, ``mass`` (1 on differential rows), ``differential``
-    and ``coupling`` (if the load is not fixed), and the class attributes ``per_cell``,
+    Subclasses set, in their constructor, ``N`` (cells), ``size``, the border indices
+    ``il`` and ``iV``, ``mass`` (1 on differential rows) and ``differential``, and the
+    class attributes ``per_cell``,
     ``half_band``, ``n_border``, ``fd_border_columns`` (names of the border indices
     differenced one column each) and ``full_columns`` (those of them that every band row
     depends on).
     """
 
-    per_cell: int = 2
-    half_band: int = 2
-    n_border: int = 4
-    fd_border_columns: tuple[str, ...] = ("il", "iV", "iQ")
-    full_columns: tuple[str, ...] = ("il", "iV")
-    #: The condition that sets the tip load (``None``: the fixed load ``p.Q``).
-    coupling: TipCoupling | None = None
-    #: The travelling-wave form of the model (the axoplasm's, see
-    #: :class:`~neurogel.axoplasm.discretization.Discretization`); False for the others.
-    tip_frame: bool = False
-    p: Dimensionless
+    per_cell: int
+    half_band: int
+    n_border: int
+    fd_border_columns: tuple[str, ...]
+    full_columns: tuple[str, ...]
     N: int
     size: int
     il: int
     iV: int
-    iS: int
-    iQ: int
     mass: Array
     differential: NDArray[np.bool_]
     _patterned: bool = False
@@ -90,7 +135,7 @@ class BorderedBandModel(ABC):
         """``""`` if ``z`` can be evaluated, else the reason (``"non-finite"``/``"density"``)."""
 
     @abstractmethod
-    def remapped(self, z: Array, mesh: Mesh) -> tuple[BorderedBandModel, Array]:
+    def remapped(self, z: Array, mesh: Any) -> tuple[BorderedBandModel, Array]:
         """The model on another mesh and ``z`` carried onto it (a regrid)."""
 
     @abstractmethod
@@ -101,18 +146,9 @@ class BorderedBandModel(ABC):
     def fd_steps(self, z: Array) -> Array:
         """Increments of the forward differences, one per unknown."""
 
+    @abstractmethod
     def border_entries(self) -> Entries:
-        """``(rows, cols)`` filled by differences outside the band and the full columns: the
-        tip momentum row (the last band row) in ``Q``; the Stefan row in the last two
-        densities, the tip velocity, ``l``, ``V`` and ``Q``; the rows ``dl/dt = V`` and of the
-        load."""
-        m, p = self.band_size, self.per_cell
-        il, iV, iQ = self.il, self.iV, self.iQ
-        extra = [(m - 1, iQ)]
-        extra += [(iV, c) for c in (m - 2 * p, m - p, m - 1, il, iV, iQ)]
-        extra += [(il, iV), (il, il)]
-        extra += [(iQ, c) for c in (iQ, iV, il)]
-        return np.array([e[0] for e in extra]), np.array([e[1] for e in extra])
+        """``(rows, cols)`` filled by differences outside the band and the full columns."""
 
     @abstractmethod
     def exact_rows(self) -> Entries:
@@ -129,15 +165,31 @@ class BorderedBandModel(ABC):
         """Number of band unknowns ``m = per_cell N``."""
         return self.per_cell * self.N
 
-    def motor_field(self) -> tuple[float, float, float]:
-        """``(D, tau_c, c_tip)`` of a motor field in the compiled residual (none here)."""
-        return (np.inf, 0.0, 1.0)
+    def compiled_kernels(self) -> CompiledKernels | None:
+        """The model's compiled kernels, or ``None`` (the default): then it runs on the
+        Python reference stepper, never on another model's kernels."""
+        return None
 
-    @property
-    def balance_integrals(self) -> tuple[int, ...]:
-        """Indices of the time integrals of balance terms (diagnostics: nothing depends on
-        them, and they are not error-controlled)."""
-        return (self.iS,)
+    def uncompiled_reason(self) -> str:
+        """Why :meth:`compiled_kernels` is ``None`` (for the message of a compiled stepper
+        asked for anyway)."""
+        return "the model supplies none"
+
+    def border_layout(self) -> BorderLayout:
+        """The border's reach into the band, from the declared entries (see
+        :class:`BorderLayout`)."""
+        m, nb = self.band_size, self.n_border
+        extra_r, extra_c = self.border_entries()
+        ex_r, ex_c = self.exact_rows()
+        rows = np.concatenate((extra_r, ex_r)).astype(np.int64)
+        cols = np.concatenate((extra_c, ex_c)).astype(np.int64)
+        full = [getattr(self, name) - m for name in self.full_columns]
+        columns = np.unique(np.concatenate((full, cols[(rows < m) & (cols >= m)] - m)))
+        lower = (rows >= m) & (cols < m)
+        per_row = [np.unique(cols[lower & (rows == m + i)]) for i in range(nb)]
+        row_ptr = np.concatenate(([0], np.cumsum([r.size for r in per_row])))
+        return BorderLayout(columns.astype(np.int64), row_ptr.astype(np.int64),
+                            np.concatenate(per_row).astype(np.int64))
 
     @property
     def n_colors(self) -> int:
@@ -213,6 +265,6 @@ class BorderedBandModel(ABC):
 
     def newton_factor(self, jac: sparse.csc_matrix, hd: float) -> BorderedLU:
         """LU of ``M - hd J`` by the bordered banded elimination of
-        :mod:`neurogel.axoplasm.linalg`."""
+        :mod:`neurogel.engine.linalg`."""
         self._pattern()
         return BorderedLU(self._layout, self._mass_data - hd * jac.data)

@@ -1,19 +1,19 @@
 """Stiffly accurate ESDIRK steps for the index-1 DAE ``M z' = f(z)`` (Python reference).
 
 One step of size ``h`` from ``y_n`` with the tableau ``(A, c, E)`` of
-:mod:`neurogel.axoplasm.tableaus` (``trbdf2`` or ``esdirk3``): ``F_1`` is the derivative
+:mod:`neurogel.engine.tableaus` (``trbdf2`` or ``esdirk3``): ``F_1`` is the derivative
 at ``y_n`` (the last stage of the previous step), and for ``i = 2..s``
 
     M (z_i - y_n - h sum_{j<i} a_ij F_j) = h gamma f(z_i),   F_i = (z_i - psi_i) / (h gamma)
 
 on the differential rows, the algebraic rows solved exactly at every stage; ``y_{n+1} = z_s``
 (stiff accuracy).  All stages share the Newton matrix ``M - h gamma J`` (one bordered banded
-LU per step size, :mod:`neurogel.axoplasm.linalg`).  The error estimate
+LU per step size, :mod:`neurogel.engine.linalg`).  The error estimate
 ``e = h sum_j E_j F_j`` is filtered as ``(M - h gamma J)^{-1} M e`` so that stiff components
 are not over-estimated.  Any linear invariant ``c^T M z`` with ``c^T f = 0`` is preserved
 up to round-off because the Newton corrections satisfy ``c^T M dz = -c^T (residual)``
 exactly.  :class:`ReferenceStepper` is the readable reference of the compiled loop of
-:mod:`neurogel.axoplasm.compiled`, and the only path for a tip coupling that is not affine.
+:mod:`neurogel.engine.compiled`, and the only path for a tip coupling that is not affine.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from scipy import sparse
 from scipy.sparse.linalg import spsolve
 
 from ..results import Status
-from .model import BorderedBandModel
+from .protocol import BorderedBandModel
 from .tableaus import Tableau
 
 __all__ = ["ReferenceStepper", "StepStats", "StepOutcome", "ADVANCE_STEP",
@@ -88,7 +88,7 @@ class StepOutcome:
 
 @dataclass
 class ReferenceStepper:
-    """Stepper state: the model (any :class:`~neurogel.axoplasm.model.BorderedBandModel`:
+    """Stepper state: the model (any :class:`~neurogel.engine.protocol.BorderedBandModel`:
     the axoplasm's discretisation or the motor model's), the tableau, tolerances, the current
     Jacobian and its LU, the current state and the last accepted step."""
 
@@ -118,7 +118,7 @@ class ReferenceStepper:
     # ------------------------------------------------------------------ norms
     def weights(self, y: Array) -> Array:
         """Error weights ``atol_k + rtol |y_k|`` in the natural scale of each unknown
-        (:meth:`~neurogel.axoplasm.model.BorderedBandModel.error_weights` of the model)."""
+        (:meth:`~neurogel.engine.protocol.BorderedBandModel.error_weights` of the model)."""
         return self.disc.error_weights(y, self.rtol, self.atol)
 
     def evaluate(self, z: Array) -> Array:
