@@ -67,7 +67,7 @@ from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, ti
 from .wave_polish import WavePolish, WavePolisher
 
 __all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "make_stepper",
-           "first_step", "default_budget", "warm_up",
+           "first_step", "default_budget", "warm_up", "prepare", "COMPILE_SECONDS",
            "default_length", "default_start", "spatial_error"]
 
 Array = NDArray[np.float64]
@@ -546,17 +546,36 @@ def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discre
 
 
 def warm_up() -> SimulationResult:
-    """Compile the engine's numba kernels (step loop, consistent solve, residuals, Jacobian,
-    factorisation and solve, which the polish also uses; the motor model runs on the same
-    compiled functions) by a small static run.
+    """Compile the axoplasm's numba kernels and the engine's step loop (step loop,
+    consistent solve, residuals, Jacobian, factorisation and solve, which the polish also
+    uses) by a small static run.
 
-    After a fresh install the first compilation takes 15-25 s of CPU and its result is cached
-    on disk; a program that will run time-dependent solves in several processes calls this
-    once first, so that they load the cache instead of compiling in parallel (as
-    ``neurogel reproduce`` does: :func:`neurogel.reproduce.pool.submit_figures`).
+    After a fresh install the first compilation takes about 10 s of CPU and its result is
+    cached on disk; a program that will run time-dependent solves in several processes calls
+    this once first, so that they load the cache instead of compiling in parallel (as
+    ``neurogel reproduce`` does: :func:`neurogel.reproduce.pool.submit_figures`).  The step
+    loop it compiles serves every model; another model's own kernels compile when it first
+    runs.
     """
     p = Dimensionless(eps=1.0, a=0.1, w=0.1, Qc=0.3, Qmu=0.0, Q=0.012)
     return simulate(AxoplasmProblem(p, l0=1.0, t_end=200.0), n_cells=16, n_saves=2)
+
+
+#: CPU seconds of the first compilation of :func:`prepare` (a 2-core machine, numba 0.68)
+COMPILE_SECONDS = 10.0
+
+
+def prepare(method: str = "esdirk3") -> None:
+    """Compile (or load from numba's cache) what a compiled run of the axoplasm calls: its
+    kernels (:mod:`neurogel.axoplasm.kernels`) and the engine's step loop for them, without
+    running (see :func:`neurogel.engine.compiled.compile_notice` for saying so)."""
+    p = Dimensionless(eps=1.0, a=0.1, w=0.1, Qc=0.3, Qmu=0.0, Q=0.012)
+    options = SolverOptions(n_cells=16, method=method)
+    disc, z = _initial_state(AxoplasmProblem(p, l0=1.0, t_end=1.0), options)
+    disc.rhs(z)
+    stepper = make_stepper(disc, options)
+    if isinstance(stepper, CompiledStepper):
+        stepper.prepare()
 
 
 def default_budget(p: Dimensionless) -> float:

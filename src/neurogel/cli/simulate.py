@@ -88,7 +88,8 @@ def simulate_command(
 
     from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
     from ..axoplasm.output import write_dataset
-    from ..axoplasm.timestep import default_budget, default_start
+    from ..axoplasm.timestep import COMPILE_SECONDS, default_budget, default_start, prepare
+    from ..engine.compiled import compile_notice
     from ..physical import Scales
 
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
@@ -104,6 +105,8 @@ def simulate_command(
         coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
     options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2, method=method)
     s = phys.scales if phys is not None else Scales.at(p)
+    with compile_notice("the axoplasm's time solver", COMPILE_SECONDS):   # on a cache miss
+        prepare(method)
     if as_json:
         result = simulate(problem, options, n_saves=n_saves, saves_over_run=True)
     else:

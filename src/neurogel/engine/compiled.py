@@ -29,7 +29,12 @@ compiled functions update in place.
 from __future__ import annotations
 
 import math
+import sys
+import threading
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import TextIO
 
 import numba
 import numpy as np
@@ -56,7 +61,7 @@ from .tableaus import Tableau
 # whose numba cache is keyed on this file: keep these figures equal to stepper.py's, so
 # that a change there changes this file and the cache is rebuilt.
 
-__all__ = ["CompiledStepper", "KERNEL_SIGNATURES", "engine_stepper"]
+__all__ = ["CompiledStepper", "KERNEL_SIGNATURES", "engine_stepper", "compile_notice"]
 
 Array = NDArray[np.float64]
 
@@ -620,8 +625,7 @@ class CompiledStepper:
     def consistent(self, z: Array) -> tuple[Array, bool]:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         z = np.array(z, dtype=float)
-        args = (z, self.disc.mass, self.kern, self.data, self.ix, self.layout, self.jac,
-                self.lu, self.buf[2], self.buf[3], self.zp)
+        args = self._consistent_args(z)
         code = _entry(_consistent, args)(*args)
         self.cnt[C_LU_VALID] = 0
         self._jacobian_in_place = code == 1
@@ -687,8 +691,7 @@ class CompiledStepper:
         self.sc[S_T], self.sc[S_H] = t, h
         self.cnt[C_HISTORY] = 0
         if jacobian:
-            args = (self.z, self.kern, self.data, self.ix, self.jac, self.sc, self.cnt,
-                    self.buf[2], self.buf[3], self.zp)
+            args = self._refresh_args(self.z)
             _entry(_refresh, args)(*args)
         else:                                      # state and counts as after _refresh
             self.sc[S_THETA] = 0.5
@@ -701,13 +704,40 @@ class CompiledStepper:
                 l_high: float, h_min: float, h_max: float, fixed_step: float | None,
                 max_steps: int) -> int:
         """Run the compiled loop (see :func:`_advance`); returns its code."""
-        args = (self.z, self.F, self.z_old, self.stage, float(target), float(next_check),
-                float(collapse), float(l_low), float(l_high), float(h_min), float(h_max),
-                float(fixed_step or 0.0), int(max_steps), self.disc.mass, self.kern,
-                self.data, self.ix, self.layout, self.rtol, self.atol, self.tab, self.jac,
-                self.lu, self.hist, self.sc, self.cnt, self.buf, self.out_y, self.out_F,
-                self.zp, self.Fs, self.Zs)
+        args = self._advance_args(self.z, self.F, target, next_check, collapse, l_low,
+                                  l_high, h_min, h_max, fixed_step or 0.0, max_steps)
         return int(_entry(_advance, args)(*args))
+
+    def _consistent_args(self, z: Array) -> tuple:
+        return (z, self.disc.mass, self.kern, self.data, self.ix, self.layout, self.jac,
+                self.lu, self.buf[2], self.buf[3], self.zp)
+
+    def _refresh_args(self, z: Array) -> tuple:
+        return (z, self.kern, self.data, self.ix, self.jac, self.sc, self.cnt, self.buf[2],
+                self.buf[3], self.zp)
+
+    def _advance_args(self, z: Array, F: Array, target: float, next_check: float,
+                      collapse: float, l_low: float, l_high: float, h_min: float,
+                      h_max: float, fixed_step: float, max_steps: int) -> tuple:
+        return (z, F, self.z_old, self.stage, float(target), float(next_check),
+                float(collapse), float(l_low), float(l_high), float(h_min), float(h_max),
+                float(fixed_step), int(max_steps), self.disc.mass, self.kern, self.data,
+                self.ix, self.layout, self.rtol, self.atol, self.tab, self.jac, self.lu,
+                self.hist, self.sc, self.cnt, self.buf, self.out_y, self.out_F, self.zp,
+                self.Fs, self.Zs)
+
+    def prepare(self) -> None:
+        """Compile (or load from numba's cache) the step loop for this model's kernels, and
+        the factorisation and solve of :meth:`steady_step`, without stepping."""
+        z = self.out_y
+        _entry(_consistent, self._consistent_args(z))
+        _entry(_refresh, self._refresh_args(z))
+        _entry(_advance, self._advance_args(z, self.out_F, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                                            0.0, 0.0, 1))
+        lu_args = (*self.steady_jac, 1.0, self.disc.mass, self.layout, *self.steady_lu, False)
+        _factor.compile(tuple(numba.typeof(a) for a in lu_args))
+        solve_args = (*self.steady_lu, self.layout, z, self.zp)
+        _solve.compile(tuple(numba.typeof(a) for a in solve_args))
 
     @property
     def t(self) -> float:
@@ -774,3 +804,24 @@ def engine_stepper(model: BorderedBandModel, rtol: float, atol: float, tableau: 
     if compiled and model.compiled_kernels() is not None:
         return CompiledStepper(model, rtol, atol, tableau)
     return ReferenceStepper(model, rtol, atol, tableau)
+
+
+@contextmanager
+def compile_notice(what: str, seconds: float, after: float = 0.5,
+                   stream: TextIO | None = None) -> Iterator[None]:
+    """Say on ``stream`` (standard error), in one line, that ``what`` is being compiled and
+    takes about ``seconds``, when the block is still running ``after`` seconds in (numba's
+    cache then missed: a first run after an install or a change of the code)."""
+    out = sys.stderr if stream is None else stream
+
+    def say() -> None:
+        print(f"compiling {what} (numba, once: about {seconds:.0f} s of CPU; later runs load "
+              "it from the cache)", file=out, flush=True)
+
+    timer = threading.Timer(after, say)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()

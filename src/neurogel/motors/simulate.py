@@ -24,7 +24,7 @@ from ..axoplasm.discretization import Discretization
 from ..axoplasm.grid import Mesh, graded_mesh, uniform_mesh
 from ..axoplasm.problem import METHODS, tip_layer
 from ..axoplasm.timestep import first_step
-from ..engine.compiled import engine_stepper
+from ..engine.compiled import CompiledStepper, engine_stepper
 from ..engine.protocol import BorderedBandModel
 from ..engine.stepper import (
     ADVANCE_COLLAPSE,
@@ -42,7 +42,7 @@ from .problem import MotorProblem
 from .result import MotorResult
 
 __all__ = ["simulate", "METHODS", "motor_mesh", "motor_model", "initial_state",
-           "cell_fields"]
+           "cell_fields", "prepare"]
 
 Array = NDArray[np.float64]
 
@@ -77,6 +77,16 @@ def initial_state(model: BorderedBandModel, rho: Array, c: Array, length: float)
         return model.pack(length * rho, length * c, np.zeros(n), length, 0.0, 0.0, 0.0)
     assert isinstance(model, Discretization)
     return model.pack(length * rho, np.zeros(n), length, 0.0, 0.0, model.p.Q)
+
+
+def prepare() -> None:
+    """Compile (or load from numba's cache) what a compiled run of the motor model calls: its
+    kernels (:mod:`neurogel.motors.kernels`) and the engine's step loop for them, without
+    running (the loop is the one every model shares)."""
+    model = MotorDiscretization(Dimensionless(eps=1.0, Q=0.05), MotorParameters(D=0.5),
+                                uniform_mesh(8))
+    model.rhs(initial_state(model, np.ones(8), np.ones(8), 1.0))
+    CompiledStepper(model, 1e-6, 1e-9, TABLEAUS[METHODS[0]]).prepare()
 
 
 def cell_fields(model: BorderedBandModel, z: Array) -> dict[str, Array | float]:

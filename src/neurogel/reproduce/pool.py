@@ -82,7 +82,8 @@ def submit_figures(pool: ProcessPoolExecutor, names: Sequence[str], quick: bool,
 
     The figures that need the compiled time solver are queued last, after this process has
     compiled the kernels or loaded them from numba's cache
-    (:func:`neurogel.axoplasm.timestep.warm_up`), while the workers draw the others; each
+    (:func:`neurogel.axoplasm.timestep.warm_up`, :func:`neurogel.motors.simulate.prepare`),
+    while the workers draw the others; each
     queue keeps the order of ``names``.  ``done(name, future)`` is attached to each future
     as it is queued.
     """
@@ -99,8 +100,10 @@ def submit_figures(pool: ProcessPoolExecutor, names: Sequence[str], quick: bool,
     compiled = [n for n in names if FIGURES[n].kernels]
     if compiled:
         from ..axoplasm.timestep import warm_up
+        from ..motors.simulate import prepare
 
         warm_up()
+        prepare()
         queue(compiled)
     return [futures[n] for n in names]
 
