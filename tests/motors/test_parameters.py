@@ -48,8 +48,8 @@ def test_motor_groups_use_the_scales_of_non_dim():
 def test_problem_validation_before_work():
     p, m = Dimensionless(), MotorParameters()
     for kw, name in [(dict(l0=0.0), "l0"), (dict(t_end=-1.0), "t_end"),
-                     (dict(n_cells=3), "n_cells"), (dict(l_min=2.0), "l_min"),
-                     (dict(t_eval=(0.0, 5.0)), "t_eval"), (dict(fixed_dt=0.0), "fixed_dt"),
+                     (dict(n_cells=3), "n_cells"), (dict(collapse_length=2.0), "collapse_length"),
+                     (dict(t_eval=(0.0, 5.0)), "t_eval"), (dict(fixed_step=0.0), "fixed_step"),
                      (dict(regrid_factor=1.0), "regrid_factor"),
                      (dict(rho0=lambda x: -np.ones_like(x)), "rho0"),
                      (dict(c0=lambda x: np.full_like(x, np.nan)), "c0")]:

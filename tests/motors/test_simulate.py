@@ -50,7 +50,7 @@ def test_two_time_integrators_agree():
 def test_design_order_in_time(method, order):
     """Fixed steps of the engine's tableaus on the motor model: orders 2 and 3."""
     base = _problem(MotorParameters(D=0.1, tau_c=1.0), t_end=0.4, t_eval=(0.0, 0.4))
-    ls = [simulate(base.replace(fixed_dt=dt), method=method).length[-1]
+    ls = [simulate(base.replace(fixed_step=dt), method=method).length[-1]
           for dt in (0.1, 0.05, 0.025)]
     d = np.abs(np.diff(ls))
     assert order - 0.3 < math.log2(d[0] / d[1]) < order + 0.4
@@ -58,7 +58,7 @@ def test_design_order_in_time(method, order):
 
 def test_reduction_to_homogeneous_motors_at_first_order():
     """D -> inf and tau_c -> 0 (c_tip = 1) converge to the c = c_bar model like 1/D, tau_c."""
-    base = _problem(MotorParameters(D=math.inf), fixed_dt=0.02, t_eval=(0.0, 1.0))
+    base = _problem(MotorParameters(D=math.inf), fixed_step=0.02, t_eval=(0.0, 1.0))
     ref = simulate(base).length[-1]
     gap = lambda m: abs(simulate(base.replace(motors=m)).length[-1] - ref)  # noqa: E731
     d_rate = math.log10(gap(MotorParameters(D=10.0)) / gap(MotorParameters(D=100.0)))
@@ -101,7 +101,7 @@ def test_discrete_static_state_is_a_fixed_point_and_attracts():
     y = (np.arange(20) + 0.5) / 20
     start = dict(n_cells=20, rho0=lambda x: np.interp(x / disc.length, y, disc.rho),
                  c0=lambda x: np.interp(x / disc.length, y, disc.c), t_eval=(0.0, 5.0, 10.0))
-    still = simulate(MotorProblem(p, m, l0=disc.length, t_end=10.0, steady_tol=0.0,
+    still = simulate(MotorProblem(p, m, l0=disc.length, t_end=10.0, static_tol=0.0,
                                   **start))
     assert np.max(np.abs(still.length - disc.length)) < 1e-8 * disc.length
     assert np.max(np.abs(still.ldot)) < 1e-8
@@ -114,15 +114,15 @@ def test_discrete_static_state_is_a_fixed_point_and_attracts():
 def test_collapse_event_and_failure_statuses():
     p = Dimensionless(w=0.5, a=1.0, eps=1.0, Q=-0.5)
     r = simulate(MotorProblem(p, MotorParameters(), l0=1.0, t_end=200.0, n_cells=12,
-                              l_min=0.5))
+                              collapse_length=0.5))
     assert r.status is Status.EVENT and r.state is State.COLLAPSE and r.length[-1] < 0.5
     short = simulate(_problem(MotorParameters(), max_steps=3))
     assert short.status is Status.MAX_ITERATIONS and not short.success
     assert "3 steps" in short.message and short.state is State.FAILED
     with pytest.raises(ParameterError, match="method"):
         simulate(_problem(MotorParameters()), method="euler")
-    blocked = simulate(_problem(MotorParameters(), fixed_dt=50.0, t_end=100.0,
-                                t_eval=(0.0, 100.0), l_min=0.0))
+    blocked = simulate(_problem(MotorParameters(), fixed_step=50.0, t_end=100.0,
+                                t_eval=(0.0, 100.0), collapse_length=0.0))
     assert not blocked.success and blocked.state is State.FAILED and "t = " in blocked.message
 
 

@@ -84,7 +84,7 @@ def test_growth_rate_of_a_small_mode_in_the_time_dependent_solver():
     length, n, d = (20.0, 200, 1e-5) if FULL else (10.0, 100, 1e-5)
     times = np.linspace(0.0, 4.0, 9)
     r = simulate(MotorProblem(p, M, l0=length, t_end=4.0, n_cells=n, t_eval=tuple(times),
-                              fixed_dt=0.02, rho0=lambda x: 1 + d * v[0] * np.cos(k * x),
+                              fixed_step=0.02, rho0=lambda x: 1 + d * v[0] * np.cos(k * x),
                               c0=lambda x: 1 + d * np.cos(k * x)))
     span = 2 * math.pi / k * math.floor(length / 2 / (2 * math.pi / k))
     xs = np.linspace(0.0, span, 2001)
@@ -106,7 +106,7 @@ def test_pattern_wavelength_past_the_threshold():
     xc = (np.arange(n) + 0.5) / n * length
     noise = 1e-3 * rng.standard_normal(n)
     r = simulate(MotorProblem(p, m, l0=length, t_end=12.0, n_cells=n, t_eval=(0.0, 12.0),
-                              fixed_dt=0.05, c0=lambda x: 1 + np.interp(x, xc, noise)))
+                              fixed_step=0.05, c0=lambda x: 1 + np.interp(x, xc, noise)))
     assert r.success
     xs = np.linspace(0.0, 0.75 * length, 3001)
     dc = np.interp(xs, r.x(-1), r.c[-1])
@@ -152,7 +152,7 @@ def test_both_fields_follow_the_linear_system_past_onset(eps, kind):
     times = np.linspace(0.0, t_end, 9)
     d = 1e-5
     r = simulate(MotorProblem(p, M, l0=6 * lam, t_end=t_end, n_cells=n, t_eval=tuple(times),
-                              fixed_dt=dt, c0=lambda x: 1 + d * np.cos(k * x)))
+                              fixed_step=dt, c0=lambda x: 1 + d * np.cos(k * x)))
     xs = np.linspace(0.0, 3 * lam, 3001)
     amp = np.array([[2 / (3 * lam) * np.trapezoid((np.interp(xs, r.x(j), f[j]) - 1)
                                                    * np.cos(k * xs), xs) for f in (r.rho, r.c)]

@@ -3,7 +3,6 @@ them without loading numpy or the compiled stepper."""
 
 from __future__ import annotations
 
-__all__ = ["METHODS"]
+from ..engine.options import METHODS
 
-#: Time integrators: the ESDIRK tableaus of :mod:`neurogel.engine.tableaus`.
-METHODS = ("esdirk3", "trbdf2")
+__all__ = ["METHODS"]

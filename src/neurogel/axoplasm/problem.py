@@ -24,8 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..analytic import growth_cone
+from ..engine.options import METHODS, StepOptions
 from ..parameters import Dimensionless, ParameterError, check_finite
-from .names import METHODS
 
 if TYPE_CHECKING:
     from ..physical import PhysicalParameters
@@ -92,21 +92,17 @@ class TipCoupling:
 
 
 @dataclass(frozen=True)
-class SolverOptions:
-    """Numerical settings of :func:`neurogel.axoplasm.simulate`.
+class SolverOptions(StepOptions):
+    """Numerical settings of :func:`neurogel.axoplasm.simulate`: the engine's
+    :class:`~neurogel.engine.options.StepOptions` (``rtol``, ``atol``, ``regrid_factor``,
+    ``uniform``, ``max_steps``, ``h0``, ``fixed_step``, ``method``, ``compiled``; the
+    axoplasm's tip load must be fixed or affine for the compiled stepper) and the
+    axoplasm's own.
 
     Parameters
     ----------
     n_cells : int
         Number of finite volumes, >= 8.
-    rtol, atol : float
-        Tolerances of the local error estimate (relative, and absolute on ``rho`` and on
-        ``l`` in units of the velocity layer width), in (0, 0.1).
-    regrid_factor : float
-        A new graded mesh is built when ``l`` has changed by this factor (> 1; ``inf``
-        keeps the first mesh, as on a fixed grid).
-    uniform : bool
-        Use a uniform mesh (for comparisons with the paper's scheme) instead of a graded one.
     static_tol, motile_tol : float
         Relative tolerances of the state decisions (see :mod:`neurogel.axoplasm.events`);
         defaults 1e-6 on the static length and 1e-3 on the motile velocity: a motile state
@@ -118,22 +114,8 @@ class SolverOptions:
     collapse_length : float or None
         Collapse is reported when ``l`` falls below it; ``None`` picks
         ``1e-3 min(l0, sqrt(w/a))``.
-    max_steps : int
-        Limit on accepted plus rejected steps (status ``MAX_ITERATIONS`` beyond it).
-    h0 : float or None
-        First step; ``None`` picks :func:`neurogel.axoplasm.timestep.first_step`.
     decide : bool
         Stop as soon as a state is decided (otherwise run to ``t_end``).
-    fixed_step : float or None
-        Take steps of exactly this size without error control (for measuring the order in
-        time); ``None`` (default) for adaptive steps.
-    method : str
-        The ESDIRK pair (:mod:`neurogel.engine.tableaus`): ``"esdirk3"`` (third order,
-        three implicit stages) or ``"trbdf2"`` (second order, two).
-    compiled : bool
-        Run the step loop compiled (:mod:`neurogel.engine.compiled`) when the tip load is
-        fixed or affine; ``False`` uses the Python reference stepper, which gives the same
-        steps to round-off.
     polish : bool
         Decide a static state as soon as the run is in the linear neighbourhood of a stable
         steady state, by polishing its state to that steady state
@@ -144,20 +126,11 @@ class SolverOptions:
     """
 
     n_cells: int = 200
-    rtol: float = 1e-6
-    atol: float = 1e-8
-    regrid_factor: float = 1.1
-    uniform: bool = False
     static_tol: float = 1e-6
     motile_tol: float = 1e-3
     monitor_interval: float | None = None
     collapse_length: float | None = None
-    max_steps: int = 200_000
-    h0: float | None = None
     decide: bool = True
-    fixed_step: float | None = None
-    method: str = "esdirk3"
-    compiled: bool = True
     polish: bool = True
 
     def __post_init__(self) -> None:
@@ -165,24 +138,16 @@ class SolverOptions:
             raise ParameterError(f"option 'n_cells' must be an integer >= 8, got {self.n_cells!r}")
         if self.n_cells < 8:
             raise ParameterError(f"option 'n_cells' must be >= 8, got {self.n_cells!r}")
-        for name in ("rtol", "atol", "static_tol", "motile_tol"):
+        super().__post_init__()
+        for name in ("static_tol", "motile_tol"):
             value = check_finite(name, getattr(self, name))
             if not 0.0 < value < 0.1:
                 raise ParameterError(
                     f"option {name!r} given an invalid value: {value!r}; allowed range is (0, 0.1)")
-        if not self.regrid_factor > 1.0:
-            raise ParameterError(
-                f"option 'regrid_factor' given an invalid value: {self.regrid_factor!r}; "
-                "allowed range is (1, inf]")
-        for name in ("monitor_interval", "collapse_length", "h0", "fixed_step"):
+        for name in ("monitor_interval", "collapse_length"):
             value = getattr(self, name)
             if value is not None and not check_finite(name, value) > 0.0:
                 raise ParameterError(f"option {name!r} must be positive or None, got {value!r}")
-        if self.method not in METHODS:
-            raise ParameterError(f"option 'method' must be one of {', '.join(METHODS)}, got "
-                                 f"{self.method!r}")
-        if isinstance(self.max_steps, bool) or int(self.max_steps) < 1:
-            raise ParameterError(f"option 'max_steps' must be >= 1, got {self.max_steps!r}")
 
     def to_dict(self) -> dict[str, Any]:
         """Plain mapping (``None`` kept as the string ``"auto"``) for result attributes."""

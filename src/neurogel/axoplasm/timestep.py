@@ -45,12 +45,10 @@ from numpy.typing import NDArray
 
 from ..analytic import static_eps0
 from ..engine.compiled import CompiledStepper, engine_stepper
+from ..engine.control import regrid_window, stop_outcome
 from ..engine.protocol import BorderedBandModel
 from ..engine.stepper import (
     ADVANCE_COLLAPSE,
-    ADVANCE_FIXED_FAILED,
-    ADVANCE_MAX_STEPS,
-    ADVANCE_UNDERFLOW,
     FAILURE_STATUS,
     ReferenceStepper,
     interpolate_tip,
@@ -394,7 +392,6 @@ class _Run:
         while self.save_times and self.save_times[0] <= 0.0:
             self.save_times.pop(0)
             self._save(0.0, disc, z)
-        regrid = math.log(options.regrid_factor)
         c_stages = TABLEAUS[options.method].c
         while True:
             # a motile decision extrapolates V(t) from the samples, which then come from the
@@ -406,35 +403,15 @@ class _Run:
             # next time of the span grid returns too and its end is saved
             target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
             stop = min(next_check, self.next_span_save)
-            if options.uniform or not math.isfinite(regrid):
-                l_low, l_high = 0.0, math.inf
-            else:
-                l_low = disc.mesh.designed_for / options.regrid_factor
-                l_high = disc.mesh.designed_for * options.regrid_factor
+            l_low, l_high = regrid_window(disc.mesh.designed_for, options.regrid_factor,
+                                          options.uniform)
             code = stepper.advance(target, stop, self.collapse, l_low, l_high, h_min,
                                    h_max, options.fixed_step, options.max_steps)
             t, z = stepper.t, stepper.z
-            if code == ADVANCE_MAX_STEPS:
-                status = Status.MAX_ITERATIONS
-                return self._finish(State.FAILED, status, f"{MESSAGES[status]} More than "
-                                    f"max_steps = {options.max_steps} steps.", t, disc, z,
-                                    stepper)
-            if code == ADVANCE_FIXED_FAILED:
-                status = FAILURE_STATUS[stepper.reason]
-                return self._finish(
-                    State.FAILED, status, f"{MESSAGES[status]} The fixed step "
-                    f"{options.fixed_step:.3g} failed at t = {t:.6g} ({stepper.reason}).",
-                    t, disc, z, stepper)
-            if code == ADVANCE_UNDERFLOW:
-                status = FAILURE_STATUS.get(stepper.reason, Status.STEP_UNDERFLOW)
-                detail = {"non-finite": "non-finite values", "density":
-                          "a non-positive density or length",
-                          "newton": "Newton iterations that do not converge",
-                          "error": "the local error estimate"}[stepper.reason]
-                return self._finish(
-                    State.FAILED, status,
-                    f"{MESSAGES[status]} The step fell below {h_min:.3g} at t = {t:.6g} "
-                    f"because of {detail}.", t, disc, z, stepper)
+            failure = stop_outcome(code, stepper, h_min, options.max_steps,
+                                   options.fixed_step)
+            if failure is not None:
+                return self._finish(State.FAILED, *failure, t, disc, z, stepper)
             length = float(z[disc.il])
             if code == ADVANCE_COLLAPSE:
                 l_old, t_old = stepper.l_old, stepper.t_old

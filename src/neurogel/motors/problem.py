@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..engine.options import METHODS, check_step_options
 from ..parameters import Dimensionless, ParameterError, check_finite
 from .parameters import MotorParameters
 
@@ -50,16 +51,16 @@ class MotorProblem:
         must be positive (density) and non-negative (motors) on ``[0, l0]``.
     t_eval : tuple of float, optional
         Output times in ``[0, t_end]`` (default: 51 equally spaced).
-    rtol, atol : float
-        Local error tolerances of the time integrator.
-    fixed_dt : float, optional
-        A constant time step instead of the adaptive one.
-    l_min, l_max : float
-        Lengths at which the run stops with a collapse or motile event.
-    steady_tol : float
-        The run stops as static when ``|dl/dt|`` and ``|d rho/dt|``, ``|dc/dt|`` are below it.
-    max_steps : int
-        Step limit.
+    rtol, atol, fixed_step, max_steps : float, float, float or None, int
+        The engine's settings of the same names
+        (:class:`neurogel.engine.options.StepOptions`, which checks them), with this model's
+        defaults.
+    collapse_length, l_max : float
+        Lengths at which the run stops with a collapse or motile event (``collapse_length``
+        as in :class:`neurogel.axoplasm.problem.SolverOptions`).
+    static_tol : float
+        The run stops as static when ``|dl/dt|`` and ``|d rho/dt|``, ``|dc/dt|`` are below it
+        (0, the default: never).
 
     Examples
     --------
@@ -84,10 +85,10 @@ class MotorProblem:
     t_eval: tuple[float, ...] | None = None
     rtol: float = 1e-6
     atol: float = 1e-9
-    fixed_dt: float | None = None
-    l_min: float = 1e-3
+    fixed_step: float | None = None
+    collapse_length: float = 1e-3
     l_max: float = math.inf
-    steady_tol: float = 0.0
+    static_tol: float = 0.0
     max_steps: int = 100_000
 
     def __post_init__(self) -> None:
@@ -95,29 +96,25 @@ class MotorProblem:
             raise ParameterError("parameter 'params' must be a Dimensionless instance")
         if not isinstance(self.motors, MotorParameters):
             raise ParameterError("parameter 'motors' must be a MotorParameters instance")
-        for name in ("l0", "t_end", "rtol", "atol"):
+        for name in ("l0", "t_end"):
             self._positive(name)
         if isinstance(self.n_cells, bool) or int(self.n_cells) != self.n_cells \
                 or self.n_cells < 4:
             raise ParameterError(f"parameter 'n_cells' given an invalid value: "
                                  f"{self.n_cells!r}; allowed values are integers >= 4")
-        if not self.regrid_factor > 1.0:
-            raise ParameterError(f"parameter 'regrid_factor' given an invalid value: "
-                                 f"{self.regrid_factor!r}; allowed range is (1, inf]")
-        if self.fixed_dt is not None:
-            self._positive("fixed_dt")
-        if not 0.0 <= check_finite("l_min", self.l_min) < self.l0:
-            raise ParameterError(f"parameter 'l_min' given an invalid value: {self.l_min!r}; "
-                                 f"allowed range is [0, l0 = {self.l0:g})")
+        check_step_options(rtol=self.rtol, atol=self.atol, regrid_factor=self.regrid_factor,
+                           max_steps=self.max_steps, h0=None, fixed_step=self.fixed_step,
+                           method=METHODS[0])
+        if not 0.0 <= check_finite("collapse_length", self.collapse_length) < self.l0:
+            raise ParameterError(f"parameter 'collapse_length' given an invalid value: "
+                                 f"{self.collapse_length!r}; allowed range is "
+                                 f"[0, l0 = {self.l0:g})")
         if not self.l_max > self.l0:
             raise ParameterError(f"parameter 'l_max' given an invalid value: {self.l_max!r}; "
                                  f"allowed range is (l0 = {self.l0:g}, inf]")
-        if check_finite("steady_tol", self.steady_tol) < 0.0:
-            raise ParameterError(f"parameter 'steady_tol' given an invalid value: "
-                                 f"{self.steady_tol!r}; allowed range is [0, inf)")
-        if int(self.max_steps) < 1:
-            raise ParameterError(f"parameter 'max_steps' given an invalid value: "
-                                 f"{self.max_steps!r}; allowed range is [1, inf)")
+        if check_finite("static_tol", self.static_tol) < 0.0:
+            raise ParameterError(f"parameter 'static_tol' given an invalid value: "
+                                 f"{self.static_tol!r}; allowed range is [0, inf)")
         if self.t_eval is not None:
             te = tuple(float(t) for t in self.t_eval)
             if not te or any(not 0.0 <= t <= self.t_end for t in te) or \

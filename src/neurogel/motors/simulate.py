@@ -25,12 +25,10 @@ from ..axoplasm.grid import Mesh, graded_mesh, uniform_mesh
 from ..axoplasm.problem import METHODS, tip_layer
 from ..axoplasm.timestep import first_step
 from ..engine.compiled import CompiledStepper, engine_stepper
+from ..engine.control import regrid_window, stop_outcome
 from ..engine.protocol import BorderedBandModel
 from ..engine.stepper import (
     ADVANCE_COLLAPSE,
-    ADVANCE_FIXED_FAILED,
-    ADVANCE_MAX_STEPS,
-    ADVANCE_UNDERFLOW,
     FAILURE_STATUS,
 )
 from ..engine.tableaus import TABLEAUS
@@ -164,7 +162,8 @@ def simulate(problem: MotorProblem, method: str = "esdirk3", compiled: bool = Tr
 
     Notes
     -----
-    Events: ``l < l_min`` (collapse), ``l > l_max`` (motile) and, when ``steady_tol > 0``,
+    Events: ``l < collapse_length`` (collapse), ``l > l_max`` (motile) and, when
+    ``static_tol > 0``,
     a steady state (static: ``|d rho/dt|``, ``|dc/dt|`` and ``|dl/dt|`` below it).  Without an
     event the run ends with ``Status.MAX_TIME``.
 
@@ -202,10 +201,9 @@ class _Run:
     def _window(self) -> tuple[float, float]:
         """Lengths between which the mesh is kept (the axoplasm's regrid rule)."""
         pb = self.problem
-        if pb.uniform or not math.isfinite(pb.regrid_factor):
-            return 0.0, pb.l_max
-        made_for = self.model.mesh.designed_for
-        return made_for / pb.regrid_factor, min(made_for * pb.regrid_factor, pb.l_max)
+        l_low, l_high = regrid_window(self.model.mesh.designed_for, pb.regrid_factor,
+                                      pb.uniform)
+        return l_low, min(l_high, pb.l_max)
 
     def _end(self, status: Status, state: State, message: str) -> MotorResult:
         return self.rec.result(self.problem, status, message, state,
@@ -213,12 +211,12 @@ class _Run:
 
     def _steady(self, z: Array) -> bool:
         pb, model = self.problem, self.model
-        if pb.steady_tol <= 0.0:
+        if pb.static_tol <= 0.0:
             return False
         f = model.rhs(z)
         cells = model.differential[:model.band_size]
         rate = float(np.max(np.abs(f[:model.band_size][cells]))) / z[model.il]
-        return rate < pb.steady_tol and abs(z[model.iV]) < pb.steady_tol
+        return rate < pb.static_tol and abs(z[model.iV]) < pb.static_tol
 
     def run(self) -> MotorResult:
         pb, model, stepper = self.problem, self.model, self.stepper
@@ -230,7 +228,7 @@ class _Run:
             return self._end(status, State.FAILED, f"{MESSAGES[status]} The initial velocity "
                              "field could not be solved for.")
         F = np.where(model.differential, model.rhs(z), 0.0)
-        h = pb.fixed_dt or first_step(model, z, F, pb.rtol, pb.atol)
+        h = pb.fixed_step or first_step(model, z, F, pb.rtol, pb.atol)
         h_min = 1e-14 * pb.t_end
         stepper.start(z, F, 0.0, h)
         outs = [float(t) for t in pb.output_times]
@@ -239,21 +237,14 @@ class _Run:
             outs.pop(0)
         while outs:
             target = outs[0]
-            next_check = stepper.t if pb.steady_tol > 0.0 else target
+            next_check = stepper.t if pb.static_tol > 0.0 else target
             l_low, l_high = self._window()
-            code = stepper.advance(target, next_check, pb.l_min, l_low, l_high, h_min,
-                                   math.inf, pb.fixed_dt, pb.max_steps)
+            code = stepper.advance(target, next_check, pb.collapse_length, l_low, l_high, h_min,
+                                   math.inf, pb.fixed_step, pb.max_steps)
             t, z = stepper.t, stepper.z
-            if code == ADVANCE_MAX_STEPS:
-                status = Status.MAX_ITERATIONS
-                return self._end(status, State.FAILED,
-                                 f"{MESSAGES[status]} ({pb.max_steps} steps, t = {t:.6g})")
-            if code in (ADVANCE_UNDERFLOW, ADVANCE_FIXED_FAILED):
-                status = FAILURE_STATUS.get(stepper.reason, Status.STEP_UNDERFLOW)
-                what = "fixed step failed" if code == ADVANCE_FIXED_FAILED else \
-                    f"step fell below {h_min:.3g}"
-                return self._end(status, State.FAILED, f"{MESSAGES[status]} The {what} at "
-                                 f"t = {t:.6g} ({stepper.reason}).")
+            failure = stop_outcome(code, stepper, h_min, pb.max_steps, pb.fixed_step)
+            if failure is not None:
+                return self._end(failure[0], State.FAILED, failure[1])
             landed = t >= target
             if landed:
                 self.rec.record(target, model, z)
