@@ -9,13 +9,13 @@ import pytest
 
 from neurogel.analytic import growth_cone
 from neurogel.axoplasm import AxoplasmProblem, SolverOptions, TipCoupling, kernels, simulate
-from neurogel.engine.compiled import CompiledStepper
 from neurogel.axoplasm.discretization import Discretization
 from neurogel.axoplasm.grid import graded_mesh
-from neurogel.engine.stepper import ReferenceStepper
 from neurogel.axoplasm.kernels import bernoulli_pair, bernoulli_slope
-from neurogel.engine.tableaus import ESDIRK3_TABLEAU
 from neurogel.axoplasm.timestep import make_stepper
+from neurogel.engine.compiled import CompiledStepper
+from neurogel.engine.stepper import ReferenceStepper
+from neurogel.engine.tableaus import ESDIRK3_TABLEAU
 from neurogel.parameters import Dimensionless, ParameterError
 
 MOTILE = Dimensionless(w=0.1, a=0.1, eps=0.1, Q=0.2, Qc=0.3, Qmu=0.03)

@@ -39,7 +39,9 @@ from typing import TextIO
 import numba
 import numpy as np
 from numba import types
+from numba.core import cgutils
 from numba.core.errors import NumbaExperimentalFeatureWarning
+from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 from .linalg import _band_factor, _band_solve, row_width
@@ -90,9 +92,41 @@ KERNEL_SIGNATURES = (
     types.int64(_V1, _V1, _I1, _V1),                                       # admissible
     types.void(_V1, _V1, _I1, _V1, types.float64, types.float64, _V1),     # weights
 )
-with warnings.catch_warnings():        # numba calls first-class function types experimental
-    warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
-    _KERNEL_TYPE = types.Tuple(tuple(types.FunctionType(s) for s in KERNEL_SIGNATURES))
+# numba calls its first-class function types experimental; they are what lets one compiled
+# loop call any model's kernels
+warnings.filterwarnings("ignore", category=NumbaExperimentalFeatureWarning,
+                        message="First-class function type")
+
+
+def _function_of(signature: types.Signature) -> object:
+    """An intrinsic that makes the first-class function of ``signature`` from the addresses
+    of a compiled kernel (its C wrapper and its native function, as numba stores them), so
+    that Python hands the loop plain integers (no lookup per call) and the loop calls the
+    kernel natively."""
+    ftype = types.FunctionType(signature)
+
+    @intrinsic
+    def make(typingctx: object, c_addr: types.Type, jit_addr: types.Type) -> tuple:
+        def codegen(context: object, builder: object, sig: object, args: tuple) -> object:
+            voidptr = context.get_value_type(types.voidptr)
+            value = cgutils.create_struct_proxy(ftype)(context, builder)
+            value.c_addr = builder.inttoptr(args[0], voidptr)
+            value.jit_addr = builder.inttoptr(args[1], voidptr)
+            value.py_addr = context.get_constant_null(types.voidptr)
+            return value._getvalue()
+        return ftype(types.int64, types.int64), codegen
+
+    return make
+
+
+_RESIDUAL, _JACOBIAN, _ADMISSIBLE, _WEIGHTS = (_function_of(s) for s in KERNEL_SIGNATURES)
+
+
+@numba.njit(cache=True)
+def _kernels(addr: NDArray[np.int64]) -> tuple:
+    """The model's four kernels from their addresses (see :class:`_Kernel`)."""
+    return (_RESIDUAL(addr[0], addr[1]), _JACOBIAN(addr[2], addr[3]),
+            _ADMISSIBLE(addr[4], addr[5]), _WEIGHTS(addr[6], addr[7]))
 
 
 @numba.njit(cache=True)
@@ -146,11 +180,13 @@ def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, S
         for k in range(1, nb):
             acc += Sinv[j, k] * r_b[k]
         out[m + j] = acc
+    acc = np.zeros(m)                          # (A^{-1} B) x_2, summed as the columns come
+    for j in columns:
+        x = out[m + j]
+        for i in range(m):
+            acc[i] += AinvB[j, i] * x
     for i in range(m):
-        acc = 0.0
-        for j in columns:
-            acc += AinvB[j, i] * out[m + j]
-        out[i] -= acc
+        out[i] -= acc[i]
 
 
 @numba.njit(cache=True)
@@ -256,15 +292,16 @@ def _factor(Jb: Array, JB: Array, JC: Array, JD: Array, hd: float, mass: Array,
 
 
 @numba.njit(cache=True)
-def _consistent(z: Array, mass: Array, kern: tuple, data: tuple, ix: NDArray[np.int64],
-                layout: tuple, jac: tuple, lu: tuple, f: Array, work: Array, zp: Array) -> int:
+def _consistent(z: Array, mass: Array, addr: NDArray[np.int64], data: tuple,
+                ix: NDArray[np.int64], layout: tuple, jac: tuple, lu: tuple, f: Array,
+                work: Array, zp: Array) -> int:
     """Newton on the algebraic rows for fixed differential unknowns,
     in place on ``z`` (:func:`neurogel.engine.stepper.consistent_state`).  The
     Jacobian is kept while the steps shrink at least tenfold (simplified Newton; a regrid
     moves the algebraic unknowns little).  Returns 0 on failure, 1 on success with ``jac``
     holding the Jacobian at the state given, 2 on success when it was consistent already
     (no Jacobian computed)."""
-    residual, jacobian, admissible, weights = kern
+    residual, jacobian, admissible, weights = _kernels(addr)
     geo, dims, par = data
     Jb, JB, JC, JD = jac
     Wm, Lm, piv, C, AinvB, Sinv = lu
@@ -489,15 +526,25 @@ def _refresh(z: Array, kern: tuple, data: tuple, ix: NDArray[np.int64], jac: tup
 
 
 @numba.njit(cache=True)
+def _refresh_entry(z: Array, addr: NDArray[np.int64], data: tuple, ix: NDArray[np.int64],
+                   jac: tuple, sc: Array, cnt: NDArray[np.int64], f: Array, work: Array,
+                   zp: Array) -> None:
+    """:func:`_refresh` for a caller in Python."""
+    _refresh(z, _kernels(addr), data, ix, jac, sc, cnt, f, work, zp)
+
+
+@numba.njit(cache=True)
 def _advance(z: Array, F: Array, z_old: Array, stage: Array, target: float, next_check: float,
              collapse: float, l_low: float, l_high: float, h_min: float, h_max: float,
-             fixed_step: float, max_steps: int, mass: Array, kern: tuple, data: tuple,
+             fixed_step: float, max_steps: int, mass: Array, addr: NDArray[np.int64],
+             data: tuple,
              ix: NDArray[np.int64], layout: tuple, rtol: float, atol: float, tab: tuple,
              jac: tuple, lu: tuple, hist: tuple, sc: Array, cnt: NDArray[np.int64], buf: tuple,
              out_y: Array, out_F: Array, zp: Array, Fs: Array, Zs: Array) -> int:
     """Steps from ``(sc[S_T], z, F)`` until an accepted step reaches ``target``, passes
     ``next_check``, leaves ``[l_low, l_high]`` or falls below ``collapse``, or a failure;
     the controller of :meth:`ReferenceStepper.advance`."""
+    kern = _kernels(addr)
     y_prev, F_prev = hist
     wgt, psi, f, dz = buf
     size = z.size
@@ -585,7 +632,7 @@ class CompiledStepper:
 
     def __init__(self, disc: BorderedBandModel, rtol: float, atol: float,
                  tableau: Tableau) -> None:
-        self.rtol, self.atol = rtol, atol
+        self.rtol, self.atol = float(rtol), float(atol)
         self.tableau = tableau
         self.tab = (np.ascontiguousarray(tableau.A), np.ascontiguousarray(tableau.c),
                     np.ascontiguousarray(tableau.E), tableau.gamma)
@@ -601,11 +648,15 @@ class CompiledStepper:
         self.disc = disc
         self.kernels = kernels
         self.kern = _pointers(kernels)
+        self.addr = np.array([a for k in self.kern for a in k.addresses], dtype=np.int64)
         self.data = (kernels.geo, kernels.dims, kernels.par)
         self.ix = np.array([disc.N, disc.per_cell, disc.il, disc.iV,
                             kernels.jacobian_residuals], dtype=np.int64)
-        layout = disc.border_layout()
-        self.layout = (layout.columns, layout.row_ptr, layout.row_cols)
+        key = (type(disc), disc.N, disc.size)     # the structure of a regridded model
+        if getattr(self, "_layout_key", None) != key:
+            layout = disc.border_layout()
+            self.layout = (layout.columns, layout.row_ptr, layout.row_cols)
+            self._layout_key = key
         m, size, kl, nb = disc.band_size, disc.size, disc.half_band, disc.n_border
         self.jac = (np.zeros((m, 2 * kl + 1)), np.zeros((m, nb)), np.zeros((nb, m)),
                     np.zeros((nb, nb)))
@@ -626,7 +677,7 @@ class CompiledStepper:
         """``z`` with its algebraic unknowns solved for, and whether that succeeded."""
         z = np.array(z, dtype=float)
         args = self._consistent_args(z)
-        code = _entry(_consistent, args)(*args)
+        code = _consistent(*args)
         self.cnt[C_LU_VALID] = 0
         self._jacobian_in_place = code == 1
         return z, code > 0
@@ -692,7 +743,7 @@ class CompiledStepper:
         self.cnt[C_HISTORY] = 0
         if jacobian:
             args = self._refresh_args(self.z)
-            _entry(_refresh, args)(*args)
+            _refresh_entry(*args)
         else:                                      # state and counts as after _refresh
             self.sc[S_THETA] = 0.5
             self.cnt[C_JAC_FRESH] = 1
@@ -706,14 +757,14 @@ class CompiledStepper:
         """Run the compiled loop (see :func:`_advance`); returns its code."""
         args = self._advance_args(self.z, self.F, target, next_check, collapse, l_low,
                                   l_high, h_min, h_max, fixed_step or 0.0, max_steps)
-        return int(_entry(_advance, args)(*args))
+        return int(_advance(*args))
 
     def _consistent_args(self, z: Array) -> tuple:
-        return (z, self.disc.mass, self.kern, self.data, self.ix, self.layout, self.jac,
+        return (z, self.disc.mass, self.addr, self.data, self.ix, self.layout, self.jac,
                 self.lu, self.buf[2], self.buf[3], self.zp)
 
     def _refresh_args(self, z: Array) -> tuple:
-        return (z, self.kern, self.data, self.ix, self.jac, self.sc, self.cnt, self.buf[2],
+        return (z, self.addr, self.data, self.ix, self.jac, self.sc, self.cnt, self.buf[2],
                 self.buf[3], self.zp)
 
     def _advance_args(self, z: Array, F: Array, target: float, next_check: float,
@@ -721,7 +772,7 @@ class CompiledStepper:
                       h_max: float, fixed_step: float, max_steps: int) -> tuple:
         return (z, F, self.z_old, self.stage, float(target), float(next_check),
                 float(collapse), float(l_low), float(l_high), float(h_min), float(h_max),
-                float(fixed_step), int(max_steps), self.disc.mass, self.kern, self.data,
+                float(fixed_step), int(max_steps), self.disc.mass, self.addr, self.data,
                 self.ix, self.layout, self.rtol, self.atol, self.tab, self.jac, self.lu,
                 self.hist, self.sc, self.cnt, self.buf, self.out_y, self.out_F, self.zp,
                 self.Fs, self.Zs)
@@ -730,14 +781,14 @@ class CompiledStepper:
         """Compile (or load from numba's cache) the step loop for this model's kernels, and
         the factorisation and solve of :meth:`steady_step`, without stepping."""
         z = self.out_y
-        _entry(_consistent, self._consistent_args(z))
-        _entry(_refresh, self._refresh_args(z))
-        _entry(_advance, self._advance_args(z, self.out_F, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                                            0.0, 0.0, 1))
-        lu_args = (*self.steady_jac, 1.0, self.disc.mass, self.layout, *self.steady_lu, False)
-        _factor.compile(tuple(numba.typeof(a) for a in lu_args))
-        solve_args = (*self.steady_lu, self.layout, z, self.zp)
-        _solve.compile(tuple(numba.typeof(a) for a in solve_args))
+        for dispatcher, args in (
+                (_consistent, self._consistent_args(z)), (_refresh_entry, self._refresh_args(z)),
+                (_advance, self._advance_args(z, self.out_F, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                                              0.0, 1)),
+                (_factor, (*self.steady_jac, 1.0, self.disc.mass, self.layout,
+                           *self.steady_lu, False)),
+                (_solve, (*self.steady_lu, self.layout, z, self.zp))):
+            dispatcher.compile(tuple(numba.typeof(a) for a in args))
 
     @property
     def t(self) -> float:
@@ -765,36 +816,37 @@ class CompiledStepper:
         return REASONS[int(self.cnt[C_REASON])]
 
 
-_COMPILED: dict[object, object] = {}
+class _Kernel:
+    """A model's compiled kernel for the step loop: the addresses of its C wrapper and of
+    its native function (looked up once; the loop makes the function of them, see
+    :func:`_function_of`), and the dispatcher for calls from Python."""
+
+    def __init__(self, dispatcher: object, signature: types.Signature) -> None:
+        dispatcher.compile(signature)                     # or load it from the cache
+        result = dispatcher.get_compile_result(signature)
+        library, names = result.library, result.fndesc
+        self.addresses = (library.get_pointer_to_function(names.llvm_cfunc_wrapper_name),
+                          library.get_pointer_to_function(names.llvm_func_name))
+        self.dispatcher = dispatcher
+
+    def __call__(self, *args: object) -> object:
+        return self.dispatcher(*args)
 
 
-def _pointers(kernels: CompiledKernels) -> tuple:
-    """The model's four kernels, each compiled for its signature of
+_KERNELS: dict[object, _Kernel] = {}
+
+
+def _pointers(kernels: CompiledKernels) -> tuple[_Kernel, ...]:
+    """The model's four kernels as pointers, each compiled for its signature of
     :data:`KERNEL_SIGNATURES` (loaded from the cache after the first run)."""
     funcs = (kernels.residual, kernels.jacobian, kernels.admissible, kernels.weights)
+    out = []
     for func, signature in zip(funcs, KERNEL_SIGNATURES, strict=True):
-        if (func, signature) not in _COMPILED:
-            func.compile(signature)
-            _COMPILED[(func, signature)] = func
-    return funcs
-
-
-def _entry(dispatcher: object, args: tuple) -> object:
-    """The compiled entry of ``dispatcher`` for ``args``, with the model's kernels (the one
-    tuple of dispatchers among them) typed as function pointers: one compilation, and one
-    cache entry, for every model."""
-    signature = tuple(_KERNEL_TYPE if isinstance(a, tuple) and a
-                      and isinstance(a[0], numba.core.registry.CPUDispatcher)
-                      else numba.typeof(a) for a in args)
-    key = (dispatcher, signature)
-    entry = _COMPILED.get(key)
-    if entry is None:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
-            dispatcher.compile(signature)
-        entry = dispatcher.overloads[signature].entry_point
-        _COMPILED[key] = entry
-    return entry
+        kernel = _KERNELS.get(func)                     # one signature per kernel
+        if kernel is None:
+            kernel = _KERNELS[func] = _Kernel(func, signature)
+        out.append(kernel)
+    return tuple(out)
 
 
 def engine_stepper(model: BorderedBandModel, rtol: float, atol: float, tableau: Tableau,

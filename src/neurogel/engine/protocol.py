@@ -177,19 +177,25 @@ class BorderedBandModel(ABC):
 
     def border_layout(self) -> BorderLayout:
         """The border's reach into the band, from the declared entries (see
-        :class:`BorderLayout`)."""
+        :class:`BorderLayout`).  The declared entries are a function of the model's class
+        and its number of cells (a stepper keeps the layout over a regrid)."""
         m, nb = self.band_size, self.n_border
         extra_r, extra_c = self.border_entries()
         ex_r, ex_c = self.exact_rows()
         rows = np.concatenate((extra_r, ex_r)).astype(np.int64)
         cols = np.concatenate((extra_c, ex_c)).astype(np.int64)
-        full = [getattr(self, name) - m for name in self.full_columns]
+        full = np.array([getattr(self, name) - m for name in self.full_columns], np.int64)
         columns = np.unique(np.concatenate((full, cols[(rows < m) & (cols >= m)] - m)))
         lower = (rows >= m) & (cols < m)
-        per_row = [np.unique(cols[lower & (rows == m + i)]) for i in range(nb)]
-        row_ptr = np.concatenate(([0], np.cumsum([r.size for r in per_row])))
+        r, c = rows[lower] - m, cols[lower]
+        order = np.lexsort((c, r))
+        r, c = r[order], c[order]
+        first = np.ones(r.size, dtype=bool)
+        first[1:] = (r[1:] != r[:-1]) | (c[1:] != c[:-1])
+        r, c = r[first], c[first]
+        row_ptr = np.searchsorted(r, np.arange(nb + 1))
         return BorderLayout(columns.astype(np.int64), row_ptr.astype(np.int64),
-                            np.concatenate(per_row).astype(np.int64))
+                            c.astype(np.int64))
 
     @property
     def n_colors(self) -> int:
