@@ -25,12 +25,9 @@ from ..axoplasm.grid import Mesh, graded_mesh, uniform_mesh
 from ..axoplasm.problem import METHODS, tip_layer
 from ..axoplasm.timestep import first_step
 from ..engine.compiled import CompiledStepper, engine_stepper
-from ..engine.control import regrid_window, stop_outcome
+from ..engine.control import Monitor, regrid_window, run_loop
 from ..engine.protocol import BorderedBandModel
-from ..engine.stepper import (
-    ADVANCE_COLLAPSE,
-    FAILURE_STATUS,
-)
+from ..engine.stepper import ADVANCE_COLLAPSE, FAILURE_STATUS, ReferenceStepper
 from ..engine.tableaus import TABLEAUS
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
@@ -43,6 +40,7 @@ __all__ = ["simulate", "METHODS", "motor_mesh", "motor_model", "initial_state",
            "cell_fields", "prepare"]
 
 Array = NDArray[np.float64]
+Stepper = CompiledStepper | ReferenceStepper
 
 
 def motor_mesh(params: Dimensionless, motors: MotorParameters, n_cells: int,
@@ -183,8 +181,9 @@ def simulate(problem: MotorProblem, method: str = "esdirk3", compiled: bool = Tr
     return _Run(problem, method, compiled).run()
 
 
-class _Run:
-    """The controller loop of one :func:`simulate` call."""
+class _Run(Monitor):
+    """One :func:`simulate` call: the engine's loop (:func:`neurogel.engine.control.run_loop`)
+    with this run as its monitor (outputs and events)."""
 
     def __init__(self, problem: MotorProblem, method: str, compiled: bool) -> None:
         self.problem = problem
@@ -198,11 +197,10 @@ class _Run:
         pb = self.problem
         return motor_mesh(pb.params, pb.motors, pb.n_cells, None if pb.uniform else length)
 
-    def _window(self) -> tuple[float, float]:
+    def _window(self, model: BorderedBandModel) -> tuple[float, float]:
         """Lengths between which the mesh is kept (the axoplasm's regrid rule)."""
         pb = self.problem
-        l_low, l_high = regrid_window(self.model.mesh.designed_for, pb.regrid_factor,
-                                      pb.uniform)
+        l_low, l_high = regrid_window(model.mesh.designed_for, pb.regrid_factor, pb.uniform)
         return l_low, min(l_high, pb.l_max)
 
     def _end(self, status: Status, state: State, message: str) -> MotorResult:
@@ -231,42 +229,52 @@ class _Run:
         h = pb.fixed_step or first_step(model, z, F, pb.rtol, pb.atol)
         h_min = 1e-14 * pb.t_end
         stepper.start(z, F, 0.0, h)
-        outs = [float(t) for t in pb.output_times]
-        if outs[0] == 0.0:
+        self.outs = [float(t) for t in pb.output_times]
+        if self.outs[0] == 0.0:
             self.rec.record(0.0, model, z)
-            outs.pop(0)
-        while outs:
-            target = outs[0]
-            next_check = stepper.t if pb.static_tol > 0.0 else target
-            l_low, l_high = self._window()
-            code = stepper.advance(target, next_check, pb.collapse_length, l_low, l_high, h_min,
-                                   math.inf, pb.fixed_step, pb.max_steps)
-            t, z = stepper.t, stepper.z
-            failure = stop_outcome(code, stepper, h_min, pb.max_steps, pb.fixed_step)
-            if failure is not None:
-                return self._end(failure[0], State.FAILED, failure[1])
-            landed = t >= target
-            if landed:
-                self.rec.record(target, model, z)
-                outs.pop(0)
-            event = None
-            if code == ADVANCE_COLLAPSE:
-                event = State.COLLAPSE
-            elif z[model.il] > pb.l_max:
-                event = State.MOTILE
-            elif self._steady(z):
-                event = State.STATIC
-            if event is not None:
-                if not landed:
-                    self.rec.record(t, model, z)
-                return self._end(Status.EVENT, event, f"{MESSAGES[Status.EVENT]} ({event} at "
-                                 f"t = {t:.6g}, l = {z[model.il]:.6g})")
-            if outs and not l_low <= z[model.il] <= l_high:    # no regrid after the end
-                model, z = model.remapped(z, self._mesh(float(z[model.il])))
-                self.model = model
-                if not stepper.regrid(model, z):
-                    status = Status.CONVERGENCE_FAILURE
-                    return self._end(status, State.FAILED, f"{MESSAGES[status]} The velocity "
-                                     f"field could not be solved for after the regrid at "
-                                     f"t = {t:.6g}.")
-        return self._end(Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME])
+            self.outs.pop(0)
+        if not self.outs:
+            return self._end(Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME])
+        return run_loop(
+            stepper, model, [self], t_end=self.outs[-1], collapse=pb.collapse_length,
+            h_min=h_min, max_steps=pb.max_steps, fixed_step=pb.fixed_step,
+            window=self._window, regrid=self._regrid,
+            fail=lambda status, message: self._end(status, State.FAILED, message),
+            end=lambda: self._end(Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME]))
+
+    def bounds(self, stepper: Stepper) -> tuple[float, float, float]:
+        """Land on the next output time; with a steady test, return after every step."""
+        target = self.outs[0]
+        return target, stepper.t if self.problem.static_tol > 0.0 else target, math.inf
+
+    def handle(self, code: int, stepper: Stepper, model: BorderedBandModel
+               ) -> MotorResult | None:
+        """Record an output time reached, and end the run at an event."""
+        t, z = stepper.t, stepper.z
+        landed = t >= self.outs[0]
+        if landed:
+            self.rec.record(self.outs.pop(0), model, z)
+        event = None
+        if code == ADVANCE_COLLAPSE:
+            event = State.COLLAPSE
+        elif z[model.il] > self.problem.l_max:
+            event = State.MOTILE
+        elif self._steady(z):
+            event = State.STATIC
+        if event is None:
+            return None
+        if not landed:
+            self.rec.record(t, model, z)
+        return self._end(Status.EVENT, event, f"{MESSAGES[Status.EVENT]} ({event} at "
+                         f"t = {t:.6g}, l = {z[model.il]:.6g})")
+
+    def _regrid(self, model: BorderedBandModel, z: Array
+                ) -> tuple[BorderedBandModel, MotorResult | None]:
+        model, z = model.remapped(z, self._mesh(float(z[model.il])))
+        self.model = model
+        if self.stepper.regrid(model, z):
+            return model, None
+        status = Status.CONVERGENCE_FAILURE
+        return model, self._end(status, State.FAILED, f"{MESSAGES[status]} The velocity "
+                                f"field could not be solved for after the regrid at "
+                                f"t = {self.stepper.t:.6g}.")
