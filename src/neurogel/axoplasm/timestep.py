@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from ..analytic import static_eps0
 from ..engine.compiled import CompiledStepper, engine_stepper
-from ..engine.control import regrid_window, stop_outcome
+from ..engine.control import Monitor, regrid_window, run_loop
 from ..engine.protocol import BorderedBandModel
 from ..engine.stepper import (
     ADVANCE_COLLAPSE,
@@ -236,8 +236,9 @@ def _saved_over_run(problem: AxoplasmProblem, options: SolverOptions, save_times
     return result
 
 
-class _Run:
-    """The controller loop of one :func:`simulate` call."""
+class _Run(Monitor):
+    """One :func:`simulate` call: the engine's loop (:func:`neurogel.engine.control.run_loop`)
+    with this run as its monitor (saves, collapse, state decisions and polishes, progress)."""
 
     def __init__(self, problem: AxoplasmProblem, options: SolverOptions, save_times: Array,
                  progress: Callable[[ProgressInfo], None] | None,
@@ -387,102 +388,124 @@ class _Run:
              or first_step(disc, z, F, options.rtol, options.atol))
         h_min = 1e-14 * problem.t_end
         stepper.start(z, F, 0.0, h)
-        next_check = self.interval
+        self.next_check = self.interval
         self.monitor.add(0.0, float(z[disc.il]), float(z[disc.iV]))
         while self.save_times and self.save_times[0] <= 0.0:
             self.save_times.pop(0)
             self._save(0.0, disc, z)
-        c_stages = TABLEAUS[options.method].c
-        while True:
-            # a motile decision extrapolates V(t) from the samples, which then come from the
-            # interpolant of a few steps, not of one long step: while V is above the motile
-            # floor a step spans at most MOVING_CHECKS check intervals
-            moving = options.decide and float(stepper.z[disc.iV]) > self.monitor.velocity_floor
-            h_max = MOVING_CHECKS * self.interval if moving else math.inf
-            # steps end on the save times; with saves over the run, the step that passes the
-            # next time of the span grid returns too and its end is saved
-            target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
-            stop = min(next_check, self.next_span_save)
-            l_low, l_high = regrid_window(disc.mesh.designed_for, options.regrid_factor,
-                                          options.uniform)
-            code = stepper.advance(target, stop, self.collapse, l_low, l_high, h_min,
-                                   h_max, options.fixed_step, options.max_steps)
-            t, z = stepper.t, stepper.z
-            failure = stop_outcome(code, stepper, h_min, options.max_steps,
-                                   options.fixed_step)
-            if failure is not None:
-                return self._finish(State.FAILED, *failure, t, disc, z, stepper)
-            length = float(z[disc.il])
-            if code == ADVANCE_COLLAPSE:
-                l_old, t_old = stepper.l_old, stepper.t_old
-                t_c = t_old + (l_old - self.collapse) / (l_old - length) * (t - t_old)
-                return self._finish(
-                    State.COLLAPSE, Status.EVENT,
-                    f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
-                    f"t = {t_c:.6g}.", t_c, disc, z, stepper, t_state=t, length=length)
-            if self.save_times and t >= self.save_times[0]:
-                self.save_times.pop(0)
-                self._save(t, disc, z)
-            elif t >= self.next_span_save:
-                self._save(t, disc, z)
-            decision, checked = None, next_check <= t
-            while next_check <= t and decision is None:
-                if options.decide:
-                    l_c, v_c = interpolate_tip(stepper.t_old, t - stepper.t_old, stepper.z_old,
-                                               z, stepper.stage, c_stages, disc.il, disc.iV,
-                                               next_check - stepper.t_old)
-                    decision = self.monitor.add(next_check, l_c, v_c)
-                next_check += self.interval
-            if decision is None and checked and self._polish_due(length):
-                decision = self._polish(stepper, disc)
-            trend = self._wave_due(disc) if decision is None and checked else None
-            if trend is not None:
-                decision = self._polish_wave(stepper, disc, trend)
-            if checked and self.progress is not None:
-                self.progress(ProgressInfo(t, problem.t_end, length, float(z[disc.iV]),
-                                           stepper.stats.steps))
-            if decision is not None and decision.state is State.COLLAPSE:
-                return self._finish(
-                    State.COLLAPSE, Status.EVENT,
-                    f"{MESSAGES[Status.EVENT]} Collapse: l decays exponentially to 0 (rate "
-                    f"{decision.rate:.3g}); it reaches {self.collapse:.3g} at t = "
-                    f"{decision.value:.6g} (extrapolated).", decision.value, disc, z, stepper,
-                    t_state=t, rate=decision.rate)
-            extra: dict[str, float] = {}
-            if decision is not None:
-                what = ("length" if decision.state is State.STATIC else "velocity")
-                error, detail = decision.remaining, ""
-                if self.polished is not None:
-                    steady_disc, z_star = self.polished
-                    extra["velocity"] = float(z_star[steady_disc.iV])
-                    detail = ": polished to the steady state it approaches"
-                if self.wave is not None:
-                    detail = (": polished to the travelling wave it approaches, error from "
-                              "the mesh")
-                elif decision.state is State.MOTILE:
-                    spatial = spatial_error(problem, options, disc, z, decision.value)
-                    error += spatial
-                    detail = (f": {decision.remaining:.3g} from the extrapolation in time, "
-                              f"{spatial:.3g} from the mesh")
-                return self._finish(
-                    decision.state, Status.EVENT,
-                    f"{MESSAGES[Status.EVENT]} {decision.state.value.capitalize()}: the "
-                    f"{what} converged to {decision.value:.10g} (rate {decision.rate:.3g},"
-                    f" estimated error {error:.3g}{detail}).", t, disc, z, stepper,
-                    error=error, **{what: decision.value, "rate": decision.rate}, **extra)
-            if t >= problem.t_end:
-                return self._finish(
-                    State.UNDECIDED, Status.MAX_TIME,
-                    f"{MESSAGES[Status.MAX_TIME]} No state was decided by t_end = "
-                    f"{problem.t_end:.6g}.", t, disc, z, stepper)
-            if not l_low <= length <= l_high:
-                disc, z = _regrid(disc, z, options)
-                if not stepper.regrid(disc, z):
-                    status = Status.CONVERGENCE_FAILURE
-                    return self._finish(
-                        State.FAILED, status, f"{MESSAGES[status]} The velocity field could "
-                        f"not be solved for after the regrid at t = {t:.6g}.", t, disc,
-                        stepper.z, stepper)
+        self.c_stages = TABLEAUS[options.method].c
+        self.disc, self.stepper = disc, stepper
+        return run_loop(stepper, disc, [self], t_end=problem.t_end, collapse=self.collapse,
+                        h_min=h_min, max_steps=options.max_steps,
+                        fixed_step=options.fixed_step, window=self._window,
+                        regrid=self._regridded, fail=self._failed, end=self._ended)
+
+    def bounds(self, stepper: Stepper) -> tuple[float, float, float]:
+        """Steps end on the save times; the loop returns at the next state check and, with
+        saves over the run, at the next time of the span grid (whose step end is saved).  A
+        motile decision extrapolates V(t) from the samples, which then come from the
+        interpolant of a few steps, not of one long step: while V is above the motile floor
+        a step spans at most MOVING_CHECKS check intervals."""
+        options = self.options
+        moving = options.decide and float(stepper.z[self.disc.iV]) > self.monitor.velocity_floor
+        h_max = MOVING_CHECKS * self.interval if moving else math.inf
+        target = self.save_times[0] if self.save_times else math.inf
+        return target, min(self.next_check, self.next_span_save), h_max
+
+    def handle(self, code: int, stepper: Stepper, disc: Discretization
+               ) -> SimulationResult | None:
+        """A collapse, the saves, the state checks (with the polishes) and the progress
+        after a return of the step loop; the result of a decision."""
+        problem, options = self.problem, self.options
+        t, z = stepper.t, stepper.z
+        length = float(z[disc.il])
+        if code == ADVANCE_COLLAPSE:
+            l_old, t_old = stepper.l_old, stepper.t_old
+            t_c = t_old + (l_old - self.collapse) / (l_old - length) * (t - t_old)
+            return self._finish(
+                State.COLLAPSE, Status.EVENT,
+                f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
+                f"t = {t_c:.6g}.", t_c, disc, z, stepper, t_state=t, length=length)
+        if self.save_times and t >= self.save_times[0]:
+            self.save_times.pop(0)
+            self._save(t, disc, z)
+        elif t >= self.next_span_save:
+            self._save(t, disc, z)
+        decision, checked = None, self.next_check <= t
+        while self.next_check <= t and decision is None:
+            if options.decide:
+                l_c, v_c = interpolate_tip(stepper.t_old, t - stepper.t_old, stepper.z_old,
+                                           z, stepper.stage, self.c_stages, disc.il, disc.iV,
+                                           self.next_check - stepper.t_old)
+                decision = self.monitor.add(self.next_check, l_c, v_c)
+            self.next_check += self.interval
+        if decision is None and checked and self._polish_due(length):
+            decision = self._polish(stepper, disc)
+        trend = self._wave_due(disc) if decision is None and checked else None
+        if trend is not None:
+            decision = self._polish_wave(stepper, disc, trend)
+        if checked and self.progress is not None:
+            self.progress(ProgressInfo(t, problem.t_end, length, float(z[disc.iV]),
+                                       stepper.stats.steps))
+        if decision is not None and decision.state is State.COLLAPSE:
+            return self._finish(
+                State.COLLAPSE, Status.EVENT,
+                f"{MESSAGES[Status.EVENT]} Collapse: l decays exponentially to 0 (rate "
+                f"{decision.rate:.3g}); it reaches {self.collapse:.3g} at t = "
+                f"{decision.value:.6g} (extrapolated).", decision.value, disc, z, stepper,
+                t_state=t, rate=decision.rate)
+        extra: dict[str, float] = {}
+        if decision is not None:
+            what = ("length" if decision.state is State.STATIC else "velocity")
+            error, detail = decision.remaining, ""
+            if self.polished is not None:
+                steady_disc, z_star = self.polished
+                extra["velocity"] = float(z_star[steady_disc.iV])
+                detail = ": polished to the steady state it approaches"
+            if self.wave is not None:
+                detail = (": polished to the travelling wave it approaches, error from "
+                          "the mesh")
+            elif decision.state is State.MOTILE:
+                spatial = spatial_error(problem, options, disc, z, decision.value)
+                error += spatial
+                detail = (f": {decision.remaining:.3g} from the extrapolation in time, "
+                          f"{spatial:.3g} from the mesh")
+            return self._finish(
+                decision.state, Status.EVENT,
+                f"{MESSAGES[Status.EVENT]} {decision.state.value.capitalize()}: the "
+                f"{what} converged to {decision.value:.10g} (rate {decision.rate:.3g},"
+                f" estimated error {error:.3g}{detail}).", t, disc, z, stepper,
+                error=error, **{what: decision.value, "rate": decision.rate}, **extra)
+        return None
+
+    def _window(self, disc: Discretization) -> tuple[float, float]:
+        return regrid_window(disc.mesh.designed_for, self.options.regrid_factor,
+                             self.options.uniform)
+
+    def _regridded(self, disc: Discretization, z: Array
+                   ) -> tuple[Discretization, SimulationResult | None]:
+        """The run continued on a mesh for the current length (or its failure)."""
+        disc, z = _regrid(disc, z, self.options)
+        self.disc, stepper = disc, self.stepper
+        if stepper.regrid(disc, z):
+            return disc, None
+        status = Status.CONVERGENCE_FAILURE
+        return disc, self._finish(
+            State.FAILED, status, f"{MESSAGES[status]} The velocity field could not be "
+            f"solved for after the regrid at t = {stepper.t:.6g}.", stepper.t, disc,
+            stepper.z, stepper)
+
+    def _failed(self, status: Status, message: str) -> SimulationResult:
+        stepper = self.stepper
+        return self._finish(State.FAILED, status, message, stepper.t, self.disc, stepper.z,
+                            stepper)
+
+    def _ended(self) -> SimulationResult:
+        stepper, problem = self.stepper, self.problem
+        return self._finish(
+            State.UNDECIDED, Status.MAX_TIME, f"{MESSAGES[Status.MAX_TIME]} No state was "
+            f"decided by t_end = {problem.t_end:.6g}.", stepper.t, self.disc, stepper.z,
+            stepper)
 
 
 def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discretization,
