@@ -75,10 +75,15 @@ def simulate_command(
 ) -> None:
     """Integrate the axoplasm from an initial length until collapse, static or motile."""
     if motors:
+        from ..engine.compiled import compile_notice
+        from ..motors.simulate import COMPILE_SECONDS as MOTOR_SECONDS
+        from ..motors.simulate import prepare as prepare_motors
         from .motors import simulate_command as motors_simulate
 
         if growth_cone or plot is not None:
             raise ValueError("--motors takes neither --growth-cone nor --plot")
+        with compile_notice("the motor model's time solver", MOTOR_SECONDS):  # a cache miss
+            prepare_motors()
         motors_simulate(params=params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, D=D,
                         tau_c=tau_c, c_tip=c_tip, l0=l0 if l0 is not None else 1.0,
                         t_end=t_end if t_end is not None else 10.0, n_cells=n_cells,

@@ -37,7 +37,7 @@ from .problem import MotorProblem
 from .result import MotorResult
 
 __all__ = ["simulate", "METHODS", "motor_mesh", "motor_model", "initial_state",
-           "cell_fields", "prepare"]
+           "cell_fields", "prepare", "COMPILE_SECONDS"]
 
 Array = NDArray[np.float64]
 Stepper = CompiledStepper | ReferenceStepper
@@ -73,6 +73,11 @@ def initial_state(model: BorderedBandModel, rho: Array, c: Array, length: float)
         return model.pack(length * rho, length * c, np.zeros(n), length, 0.0, 0.0, 0.0)
     assert isinstance(model, Discretization)
     return model.pack(length * rho, np.zeros(n), length, 0.0, 0.0, model.p.Q)
+
+
+#: CPU seconds of the first compilation of :func:`prepare` with the engine's loop (a 2-core
+#: machine, numba 0.68; about 2 s when the axoplasm's run compiled the loop before)
+COMPILE_SECONDS = 11.0
 
 
 def prepare() -> None:
