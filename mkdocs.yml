@@ -65,6 +65,7 @@ nav:
       - Results and statuses: api/results.md
       - Routes: api/routes.md
       - Closed forms: api/analytic.md
+      - Time-stepping engine: api/engine.md
       - Axoplasm solvers: api/axoplasm.md
       - Sweeps and phase diagrams: api/sweep.md
       - Whole neurite, drugs, towing: api/neurite.md
