@@ -652,11 +652,11 @@ class CompiledStepper:
         self.data = (kernels.geo, kernels.dims, kernels.par)
         self.ix = np.array([disc.N, disc.per_cell, disc.il, disc.iV,
                             kernels.jacobian_residuals], dtype=np.int64)
-        key = (type(disc), disc.N, disc.size)     # the structure of a regridded model
-        if getattr(self, "_layout_key", None) != key:
+        key = (type(disc), disc.N, disc.size)     # the structure, see border_layout
+        self.layout = _LAYOUTS.get(key)
+        if self.layout is None:
             layout = disc.border_layout()
-            self.layout = (layout.columns, layout.row_ptr, layout.row_cols)
-            self._layout_key = key
+            self.layout = _LAYOUTS[key] = (layout.columns, layout.row_ptr, layout.row_cols)
         m, size, kl, nb = disc.band_size, disc.size, disc.half_band, disc.n_border
         self.jac = (np.zeros((m, 2 * kl + 1)), np.zeros((m, nb)), np.zeros((nb, m)),
                     np.zeros((nb, nb)))
@@ -834,6 +834,9 @@ class _Kernel:
 
 
 _KERNELS: dict[object, _Kernel] = {}
+#: border layouts by (model class, cells, size): a regrid, a polish and a wave polish build
+#: new models of a structure already seen
+_LAYOUTS: dict[tuple[type, int, int], tuple] = {}
 
 
 def _pointers(kernels: CompiledKernels) -> tuple[_Kernel, ...]:

@@ -177,8 +177,8 @@ class BorderedBandModel(ABC):
 
     def border_layout(self) -> BorderLayout:
         """The border's reach into the band, from the declared entries (see
-        :class:`BorderLayout`).  The declared entries are a function of the model's class
-        and its number of cells (a stepper keeps the layout over a regrid)."""
+        :class:`BorderLayout`).  The declared entries are a function of the model's class,
+        its number of cells and its size (the compiled stepper keeps one layout for each)."""
         m, nb = self.band_size, self.n_border
         extra_r, extra_c = self.border_entries()
         ex_r, ex_c = self.exact_rows()

@@ -13,7 +13,7 @@ LU per step size, :mod:`neurogel.engine.linalg`).  The error estimate
 are not over-estimated.  Any linear invariant ``c^T M z`` with ``c^T f = 0`` is preserved
 up to round-off because the Newton corrections satisfy ``c^T M dz = -c^T (residual)``
 exactly.  :class:`ReferenceStepper` is the readable reference of the compiled loop of
-:mod:`neurogel.engine.compiled`, and the only path for a tip coupling that is not affine.
+:mod:`neurogel.engine.compiled`, and the path of a model without compiled kernels.
 """
 
 from __future__ import annotations
@@ -363,7 +363,7 @@ def _stage_guess(i: int, c: Array, h: float, zs: list[Array], Fs: list[Array],
 
 def consistent_state(disc: BorderedBandModel, z: Array,
                      jacobian: sparse.csc_matrix | None = None) -> tuple[Array, bool]:
-    """Solve the algebraic rows (v, V, Q) for fixed differential unknowns by Newton.
+    """Solve the algebraic rows for fixed differential unknowns by Newton.
 
     The Jacobian (``jacobian`` at ``z`` when given) is kept while the steps shrink at least
     tenfold (simplified Newton), as in the compiled twin."""

@@ -1,15 +1,17 @@
 """Time-dependent solution of the three-field model (Eqs. Model_final, Model_final_BC,
-Stefan_condition) on the moving domain, by the axoplasm's engine.
+Stefan_condition) on the moving domain, a model of the engine (:mod:`neurogel.engine`).
 
-The model is :class:`.discretization.MotorDiscretization` (the axoplasm plus the motor field)
-or, with homogeneous motors (``c = c_bar``), the axoplasm's own
+The model is :class:`.discretization.MotorDiscretization` (the axoplasm plus the motor field,
+with its own compiled kernels, :mod:`neurogel.motors.kernels`) or, with homogeneous motors
+(``c = c_bar``), the axoplasm's own
 :class:`~neurogel.axoplasm.discretization.Discretization`: the same uniform mesh
 (:func:`neurogel.axoplasm.grid.uniform_mesh`), the same stiffly accurate ESDIRK tableaus
 (:mod:`neurogel.engine.tableaus`), step control, Newton iterations and bordered banded LU
-(:mod:`neurogel.engine.stepper`, compiled for the axoplasm by
-:mod:`neurogel.engine.compiled`), chosen by :func:`neurogel.axoplasm.timestep.engine_stepper`.
-The microtubule and motor balances are linear invariants of the scheme (the integrals ``S``
-and ``M`` of the model), so they hold to round-off.
+(:mod:`neurogel.engine.stepper`, compiled from the model's kernels by
+:mod:`neurogel.engine.compiled`, chosen by :func:`neurogel.engine.compiled.engine_stepper`),
+driven by the engine's loop (:func:`neurogel.engine.control.run_loop`) with this run as its
+monitor.  The microtubule and motor balances are linear invariants of the scheme (the
+integrals ``S`` and ``M`` of the model), so they hold to round-off.
 """
 
 from __future__ import annotations
