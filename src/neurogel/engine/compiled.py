@@ -180,6 +180,12 @@ def _solve(W: Array, L: Array, piv: NDArray[np.int64], C: Array, AinvB: Array, S
         for k in range(1, nb):
             acc += Sinv[j, k] * r_b[k]
         out[m + j] = acc
+    if columns.size == 3:                      # written out (no scratch vector) for three
+        j0, j1, j2 = columns[0], columns[1], columns[2]
+        x0, x1, x2 = out[m + j0], out[m + j1], out[m + j2]
+        for i in range(m):
+            out[i] -= AinvB[j0, i] * x0 + AinvB[j1, i] * x1 + AinvB[j2, i] * x2
+        return
     acc = np.zeros(m)                          # (A^{-1} B) x_2, summed as the columns come
     for j in columns:
         x = out[m + j]
