@@ -573,6 +573,7 @@ def prepare(method: str = "esdirk3") -> None:
     options = SolverOptions(n_cells=16, method=method)
     disc, z = _initial_state(AxoplasmProblem(p, l0=1.0, t_end=1.0), options)
     disc.rhs(z)
+    disc.admissible(z)
     stepper = make_stepper(disc, options)
     if isinstance(stepper, CompiledStepper):
         stepper.prepare()
