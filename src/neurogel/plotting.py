@@ -5,7 +5,8 @@ ended before its state was settled) and failed (a numerical failure) have one co
 chosen to stay distinct for the common colour-vision deficiencies and to leave black contours
 and labels readable on top, and a darker tone of the same hue for lines on white.
 Matplotlib helpers import matplotlib only when called, so the explorer (Bokeh) can use the
-palette without it.
+palette without it.  A command's ``--plot PATH`` is checked before its work by
+:func:`check_figure` and written by :func:`save_figure` (PNG or PDF, by the suffix).
 
 Examples
 --------
@@ -18,13 +19,17 @@ True
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from .results import State
 
 __all__ = ["STATE_COLOURS", "STATE_LINE_COLOURS", "STATE_ORDER", "GROUP_LABELS", "colour_of",
-           "state_cmap", "state_patches", "cell_edges", "group_label", "visible_texts",
-           "overlapping_texts", "drop_overlapping"]
+           "state_cmap", "state_patches", "legend_below", "cell_edges", "group_label",
+           "visible_texts", "overlapping_texts", "FIGURE_FORMATS", "check_figure", "save_figure"]
+
+#: Suffixes of the figures a command's ``--plot`` writes.
+FIGURE_FORMATS: tuple[str, ...] = (".png", ".pdf")
 
 #: Colour of each state, by its name (:class:`neurogel.results.State` values).
 STATE_COLOURS: dict[str, str] = {
@@ -106,6 +111,14 @@ def state_patches(states: Sequence[str]) -> list[Any]:
             for s in states]
 
 
+def legend_below(ax: Any, ncol: int = 2, **kwargs: Any) -> Any:
+    """The legend of ``ax`` under its x label, outside the axes, where no curve can pass
+    (``kwargs`` go to :meth:`matplotlib.axes.Axes.legend`)."""
+    kwargs.setdefault("fontsize", 8)
+    return ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=ncol, frameon=False,
+                     **kwargs)
+
+
 def _renderer(fig: Any) -> Any:
     """Lay ``fig`` out as a draw does, without rasterising it (on an Agg canvas when it has
     none that renders), and return the renderer whose text extents that layout used."""
@@ -160,23 +173,25 @@ def overlapping_texts(fig: Any, pad: float = 0.0) -> list[tuple[str, str]]:
     return out
 
 
-def drop_overlapping(fig: Any, removable: list[Any]) -> int:
-    """Remove each text of ``removable`` (e.g. contour labels) that covers a text kept so
-    far; the others stay.  Returns how many were removed.
+def check_figure(path: Path | None, *, option: str = "--plot", overwrite: bool = False
+                 ) -> Path | None:
+    """Check a figure's path before any work: a PNG or PDF suffix, then
+    :func:`neurogel.outputs.check_output`; ``None`` (no figure asked for) passes."""
+    from .outputs import OutputError, check_output
 
-    The placement rule of every figure: fixed texts (titles, axis and tick labels, legends)
-    are kept; a contour label is kept only where it covers no other text, so a contour
-    loses a label rather than two labels printing over each other.
-    """
-    renderer = _renderer(fig)
-    candidates = set(map(id, removable))
-    kept = [_extent(t, renderer) for t in visible_texts(fig) if id(t) not in candidates]
-    removed = 0
-    for text in removable:
-        box = _extent(text, renderer)
-        if any(box.overlaps(k) for k in kept):
-            text.remove()
-            removed += 1
-        else:
-            kept.append(box)
-    return removed
+    if path is None:
+        return None
+    if path.suffix.lower() not in FIGURE_FORMATS:
+        raise OutputError(f"{option} {str(path)!r} must end in "
+                          f"{' or '.join(FIGURE_FORMATS)}, got {path.suffix!r}")
+    return check_output(path, option=option, overwrite=overwrite)
+
+
+def save_figure(fig: Any, path: Path, *, option: str = "--plot", overwrite: bool = False
+                ) -> Path:
+    """Write ``fig`` to ``path`` (format by the suffix) through
+    :func:`neurogel.outputs.write_output`; returns the path."""
+    from .outputs import write_output
+
+    return write_output(path, lambda tmp: fig.savefig(tmp, dpi=120), option=option,
+                        overwrite=overwrite)

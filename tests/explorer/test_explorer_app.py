@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pytest
 
 pytest.importorskip("panel")
@@ -16,7 +17,9 @@ from neurogel.explorer.controls import (  # noqa: E402
     PHYSICAL_CONTROLS,
 )
 from neurogel.explorer.simulation import front_backend  # noqa: E402
+from neurogel.neurite.whole import solve_neurite_full  # noqa: E402
 from neurogel.physical import PAPER_PHYSICAL  # noqa: E402
+from neurogel.results import State  # noqa: E402
 from neurogel.treatments import treat  # noqa: E402
 
 
@@ -43,6 +46,7 @@ def page(_app):
     for c in DOSE_CONTROLS:
         _app.doses[c.name].value = c.value
     _app.force.value = FORCE_CONTROL.value
+    _app.route.value = "full"
     _app.solver.value = "free boundary"
     _app.duration.value = 24.0
     _app._discard_run()
@@ -50,16 +54,45 @@ def page(_app):
     return _app
 
 
-def test_dose_change_shows_the_library_state_and_velocity(page):
+def _headline(html: str) -> str:
+    m = re.search(r'class="ng-state"[^>]*>(.*?)</div>', html)
+    assert m, html
+    return re.sub("<[^>]+>", "", m.group(1))
+
+
+def test_dose_change_shows_the_full_model_state_and_velocity_named_in_the_headline(page):
     page.doses["blebbistatin"].value = 0.8
-    expected = neurite_state_metamodel(treat(PAPER_PHYSICAL.to_dimensionless(),
-                                             "blebbistatin", 0.8))
+    expected = solve_neurite_full(treat(PAPER_PHYSICAL.to_dimensionless(),
+                                        "blebbistatin", 0.8)).state
     html = page.summary.object
     assert _attr(html, "ng-state", "data-state") == expected.state.value == "motile"
+    assert _attr(html, "ng-state", "data-route") == "full"
     v = float(_attr(html, "ng-velocity", "data-value"))
-    assert v == pytest.approx(expected.velocity * PAPER_PHYSICAL.scales.velocity.magnitude,
-                              rel=1e-13)
+    velocity = expected.velocity * PAPER_PHYSICAL.scales.velocity.magnitude
+    assert v == pytest.approx(velocity, rel=1e-13)
+    assert _headline(html) == f"state: motile {velocity:.4g} µm/h (full model)"
+    assert "ng-route-difference" not in html  # the full model is not compared with itself
     assert page.phase_box.visible and page.loads_box.visible
+    assert page.phase_pane.object.title.text == "whole-neurite phase diagram, full model (6 x 6)"
+
+
+def test_the_meta_model_is_chosen_by_name_and_shows_its_difference_from_the_full_model(page):
+    page.route.value = "metamodel"
+    p = PAPER_PHYSICAL.to_dimensionless()
+    meta, full = neurite_state_metamodel(p), solve_neurite_full(p).state
+    html = page.summary.object
+    um = PAPER_PHYSICAL.scales.length.magnitude
+    assert _attr(html, "ng-state", "data-route") == "metamodel"
+    assert _headline(html) == f"state: static {meta.length * um:.4g} µm (meta-model)"
+    assert _attr(html, "ng-route-difference", "data-quantity") == "length"
+    difference = meta.length / full.length - 1.0
+    assert float(_attr(html, "ng-route-difference", "data-difference")) == pytest.approx(
+        difference, rel=1e-13)
+    assert (f"the full model gives static {full.length * um:.4g} µm here; relative difference "
+            f"of the length {100 * difference:+.4g} %") in html
+    assert "meta-model" in page.phase_pane.object.title.text
+    page.route.value = "full"
+    assert "ng-route-difference" not in page.summary.object
 
 
 def test_invalid_value_shows_its_message_and_hides_the_pictures(page):
@@ -152,3 +185,68 @@ def test_an_impossible_plane_keeps_the_state_and_says_why(page):
     assert not page.phase_box.visible
     page.y_axis.value = "physical:chi_cbar"
     assert page.phase_box.visible and not page.plane_message.visible
+
+
+def test_the_diagram_is_drawn_row_by_row_and_a_newer_change_stops_it(page, monkeypatch):
+    from neurogel.explorer import worker
+    from neurogel.explorer.planes import PENDING, RowStates, phase_diagram
+
+    monkeypatch.setattr(worker, "DRAW_EVERY", 0.0)  # every row drawn
+    request = (page.inputs(), page.x_axis.value, page.y_axis.value, page.view.value)
+    states = RowStates("full", "growth cone")
+    drawings = list(worker.drawings(*request, page.grid, states, lambda: False))
+    assert [rows for _, rows in drawings] == list(range(1, page.grid + 1))
+    for d, rows in drawings:  # each drawing holds its rows, and only those
+        assert not (d.codes[:rows] == PENDING).any() and (d.codes[rows:] == PENDING).all()
+    final = drawings[-1][0]
+    assert final.route == "full"
+    np.testing.assert_array_equal(final.codes, phase_diagram(*request, n=page.grid).codes)
+    superseded = []
+    rows = worker.drawings(*request, page.grid, states, lambda: bool(superseded))
+    next(rows)
+    superseded.append(True)  # a newer change: the work stops
+    assert list(rows) == []
+
+
+def test_the_diagrams_process_draws_the_latest_request_row_by_row():
+    """Served, the diagrams are filled in a process of their own: every drawing of the
+    latest request comes back (the first row, ..., the complete diagram) with its token, and
+    none of a request superseded before it started."""
+    import queue as queue_module
+
+    from neurogel.explorer.model import Inputs
+    from neurogel.explorer.planes import PENDING, phase_diagram
+    from neurogel.explorer.worker import DiagramProcess
+
+    got: queue_module.Queue = queue_module.Queue()
+    process = DiagramProcess(lambda token, d, rows: got.put((token, d, rows)))
+    try:
+        request = (Inputs(), "group:Qmu", "group:Qc", "dimensionless", 8)
+        process.submit(1, *request)
+        process.submit(2, *request)  # supersedes the first before it is filled
+        drawings = []
+        while not drawings or drawings[-1][2] < 8:
+            drawings.append(got.get(timeout=120.0))
+    finally:
+        process.close()
+    assert {token for token, _, _ in drawings} == {2}
+    assert drawings[0][2] == 1 and (drawings[0][1].codes[1:] == PENDING).all()
+    np.testing.assert_array_equal(drawings[-1][1].codes, phase_diagram(*request).codes)
+
+
+def test_a_difference_not_computed_is_said_so(page):
+    """Where the full model fails, the approximation's page says its difference was not
+    computed, and why, instead of giving a number."""
+    import dataclasses
+
+    from neurogel.routes import difference_from_full
+
+    page.route.value = "metamodel"
+    ev = page.evaluation
+    failed = dataclasses.replace(ev.state, state=State.FAILED, message="wave solver diverged")
+    c = difference_from_full("metamodel", ev.state, lambda name: failed)
+    html = page._comparison_html(dataclasses.replace(ev, comparison=c))
+    assert _attr(html, "ng-route-difference", "data-computed") == "false"
+    assert ("relative difference not computed: the full model&#x27;s solve failed: wave "
+            "solver diverged") in html
+    assert "data-difference" not in html

@@ -9,20 +9,27 @@ from typing import Annotated, Any
 
 import typer
 
-from ..limits import check_memory, sample_bytes
+from ..limits import (
+    MAX_MCMC_STEPS,
+    MAX_STARTS,
+    chain_bytes,
+    check_count,
+    check_memory,
+    check_workers,
+    sample_bytes,
+)
 from ..outputs import check_output, write_output
 from ..parameters import ParameterError
 from ..physical import PhysicalParameters
+from ..plotting import check_figure, save_figure
+from ..results import STATE_NAMES
+from ..routes import APPROXIMATIONS, DEFAULT_ROUTE, route_names
 from .app import app
 from .exits import finish
 from .options import JsonOpt, OverwriteOpt, emit, guarded
 
-
-class Route(StrEnum):
-    """Whole-neurite routes."""
-
-    metamodel = "metamodel"
-    full = "full"
+#: The routes with a whole-neurite evaluator (:func:`neurogel.uq.model.check_route`).
+Route = StrEnum("Route", {name: name for name in route_names("neurite")})
 
 
 class Distribution(StrEnum):
@@ -56,8 +63,9 @@ PhysOpt = Annotated[Path | None, typer.Option(
     "--params", help="TOML/JSON file with a 'physical' table for the fixed parameters.",
     rich_help_panel=_S)]
 SeedOpt = Annotated[int, typer.Option("--seed", help="Random seed (reproducible runs).")]
-RouteOpt = Annotated[Route, typer.Option("--route", help="Whole-neurite model.",
-                                         rich_help_panel=_R)]
+RouteOpt = Annotated[Route, typer.Option(
+    "--route", help="Whole-neurite model: the full model by default; the meta-model (an "
+    "approximation) or the time-dependent run by name.", rich_help_panel=_R)]
 StoreOpt = Annotated[Path | None, typer.Option(
     "--store", help="Zarr sweep store of the evaluated sample (created, or resumed when it "
     "holds the same sample and route).",
@@ -69,6 +77,8 @@ SchedulerOpt = Annotated[str | None, typer.Option(
     "--scheduler", help="Dask scheduler address, or 'local' for a LocalCluster of --workers.",
     rich_help_panel=_R)]
 OutOpt = Annotated[Path | None, typer.Option("--out", help="Write the result (.nc or .zarr).")]
+PlotOpt = Annotated[Path | None, typer.Option(
+    "--plot", help="Draw the result (PNG or PDF, by the suffix).")]
 
 
 def _base(params: Path | None, fix: list[str] | None) -> PhysicalParameters:
@@ -107,6 +117,19 @@ def _check(overwrite: bool, **targets: Path | None) -> None:
             check_output(path, option=option, overwrite=overwrite)
 
 
+def _route_fields(route: str, as_json: bool) -> dict[str, Any]:
+    """What every output of these commands says of its route: its name and, for an
+    approximation of the full model, that its difference from the full model was not
+    computed (that is a second run, by the full model)."""
+    out: dict[str, Any] = {"route": route}
+    if route in APPROXIMATIONS:
+        note = (f"not computed (an approximation of the full model; run again with "
+                f"--route {DEFAULT_ROUTE} to compare)")
+        out.update({"difference_from_full": None, "difference_note": note} if as_json
+                   else {"difference from the full model": note})
+    return out
+
+
 def _write(ds: Any, out: Path | None, overwrite: bool, option: str = "--out") -> None:
     if out is not None:
         from ..cf import write_dataset
@@ -125,35 +148,44 @@ def uq(
     sampler: Annotated[Sampler, typer.Option("--sampler", help="Sampling design.")] =
     Sampler.random,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, store: StoreOpt = None, workers: WorkersOpt = None,
-    scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
-    as_json: JsonOpt = False,
+    route: RouteOpt = Route[DEFAULT_ROUTE], store: StoreOpt = None, workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, plot: PlotOpt = None,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Probability of each state and distributions of velocity (um/h) and length (um)."""
-    from ..uq.propagate import QUANTILES, propagate
+    from ..uq.propagate import QUANTILES, propagate, quantile_key
 
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n, space.dimension), f"--n {n}")
+    workers = check_workers(workers, n, scheduler)
     _check(overwrite, out=out)
+    check_figure(plot, overwrite=overwrite)
     res = propagate(space, n, seed=seed, method=sampler.value, route=route.value,
                     store=store, workers=workers, scheduler=scheduler, level=level)
     s = res.summary
     _write(s, out, overwrite)
-    table: dict[str, Any] = {"samples": n, "seed": seed, "parameters": " ".join(space.names)}
-    for state in ("collapse", "static", "motile", "failed"):
+    if plot is not None:
+        from ..uq.plots import plot_propagation
+
+        save_figure(plot_propagation(res), plot, overwrite=overwrite)
+    table: dict[str, Any] = {**_route_fields(route.value, False), "samples": n, "seed": seed,
+                             "parameters": " ".join(space.names)}
+    for state in STATE_NAMES:
         e = res.probability(state)
         table[f"P({state})"] = f"{e.value:.4f} [{e.low:.4f}, {e.high:.4f}]"
     for name, unit in (("velocity", "um/h"), ("length", "um")):
         m = s[f"{name}_mean"].values
         table[f"mean {name} ({unit})"] = f"{m[0]:.4g} [{m[1]:.4g}, {m[2]:.4g}]"
         for q, row in zip(QUANTILES, s[f"{name}_quantile"].values, strict=True):
-            table[f"{name} q{int(round(q * 100)):02d} ({unit})"] = (
+            table[f"{name} {quantile_key(q)} ({unit})"] = (
                 f"{row[0]:.4g} [{row[1]:.4g}, {row[2]:.4g}]")
     if as_json:
-        emit({"space": space.to_dict(), "n": n, "seed": seed,
-              "summary": s.to_dict(data="list")}, True)
+        emit({**_route_fields(route.value, True), **res.numbers(), "seed": seed,
+              "sampler": sampler.value, **space.numbers(),
+              "out": str(out) if out else None, "plot": str(plot) if plot else None}, True)
     else:
-        emit(table, False, f"state of the neurite over {n} samples ({level:.0%} intervals)")
+        emit(table, False, f"state of the neurite over {n} samples, {route.value} route "
+                           f"({level:.0%} intervals)")
 
 
 @app.command()
@@ -164,34 +196,42 @@ def sensitivity(
     n: Annotated[int, typer.Option("--n", help="Base sample size N (a power of 2); "
                                                "N (d + 2) evaluations.")] = 512,
     output: Annotated[list[str] | None, typer.Option(
-        "--output", help="Output to analyse (velocity, margin_s, margin_mu, Q_s, Q_gc, Q_mu); "
-        "repeatable.")] = None,
+        "--quantity", help="Model quantity to analyse (velocity, margin_s, margin_mu, Q_s, "
+        "Q_gc, Q_mu); repeatable. (--out names a file, as in every command.)")] = None,
     seed: SeedOpt = 0,
     level: Annotated[float, typer.Option("--level", help="Confidence level.")] = 0.95,
-    route: RouteOpt = Route.metamodel, store: StoreOpt = None, workers: WorkersOpt = None,
-    scheduler: SchedulerOpt = None, out: OutOpt = None, overwrite: OverwriteOpt = False,
-    as_json: JsonOpt = False,
+    route: RouteOpt = Route[DEFAULT_ROUTE], store: StoreOpt = None, workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None, out: OutOpt = None, plot: PlotOpt = None,
+    overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Sobol' indices (first order S1, total ST, with intervals) of the chosen outputs."""
     from ..uq.sensitivity import DEFAULT_OUTPUTS, ranking, sobol_indices
 
     space = _space(vary, dist, params, fix)
     check_memory(sample_bytes(n * (space.dimension + 2), space.dimension), f"--n {n}")
+    workers = check_workers(workers, n * (space.dimension + 2), scheduler)
     _check(overwrite, out=out)
+    check_figure(plot, overwrite=overwrite)
     ds = sobol_indices(space, n, outputs=output or list(DEFAULT_OUTPUTS), seed=seed,
                        route=route.value, level=level, store=store, workers=workers,
                        scheduler=scheduler)
     _write(ds, out, overwrite)
+    if plot is not None:
+        from ..uq.plots import plot_sobol
+
+        save_figure(plot_sobol(ds), plot, overwrite=overwrite)
     if as_json:
-        emit(ds.to_dict(data="list"), True)
+        emit({**_route_fields(route.value, True), **ds.to_dict(data="list")}, True)
         return
+    emit(_route_fields(route.value, False), False, "route")
     for o in ds.output.values:
         rows = {}
         for name, st in ranking(ds, str(o)):
             c = ds.sel(output=o, parameter=name)
             rows[name] = (f"S1 {float(c.S1):.3f} +- {float(c.S1_conf):.3f}   "
                           f"ST {st:.3f} +- {float(c.ST_conf):.3f}")
-        emit(rows, False, f"Sobol' indices of {o} (N = {n}, {ds.attrs['n_evaluations']} runs)")
+        emit(rows, False, f"Sobol' indices of {o}, {route.value} route (N = {n}, "
+                          f"{ds.attrs['n_evaluations']} runs)")
     if ds.attrs.get("messages"):
         typer.echo(ds.attrs["messages"], err=True)
 
@@ -206,7 +246,7 @@ def fit(
         "units, e.g. sigma_mu=-90Pa:90Pa (log-uniform is fitted in the logarithm); "
         "repeatable.")],
     dist: DistOpt = Distribution.uniform, fix: FixOpt = None, params: PhysOpt = None,
-    route: RouteOpt = Route.metamodel,
+    route: RouteOpt = Route[DEFAULT_ROUTE],
     starts: Annotated[int, typer.Option("--starts", min=1,
                                         help="Points of the starting scan.")] = 32,
     mcmc: Annotated[bool, typer.Option("--mcmc", help="Also sample the posterior (emcee).")]
@@ -220,13 +260,22 @@ def fit(
     overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Least-squares fit of physical parameters to observations, with uncertainties."""
-    from ..uq.calibrate import CalibrationProblem, posterior
+    from ..uq.calibrate import CalibrationProblem, default_walkers, posterior
     from ..uq.calibrate import fit as run_fit
     from ..uq.observations import read_observations
     from .fitting import fit_summary, fit_table
 
+    check_count(starts, "--starts", 1, MAX_STARTS)
+    if mcmc:
+        check_count(steps, "--steps", 2, MAX_MCMC_STEPS)
     space = _space(fit_, dist, params, fix, option="--fit")
-    _check(overwrite, out=out, posterior_out=posterior_out if mcmc else None)
+    if mcmc:
+        chains = walkers or default_walkers(space.dimension)
+        check_memory(chain_bytes(steps, chains, space.dimension),
+                     f"--steps {steps} with {chains} walkers")
+    if posterior_out is not None and not mcmc:
+        raise ValueError("--posterior-out writes the MCMC sample: give --mcmc with it")
+    _check(overwrite, out=out, posterior_out=posterior_out)
     obs = read_observations(data)
     problem = CalibrationProblem(space, obs, route.value)
     res = run_fit(problem, n_starts=starts, seed=seed)
@@ -235,11 +284,11 @@ def fit(
     if mcmc and res.success:
         post = posterior(problem, res, n_walkers=walkers, n_steps=steps, burn=burn, seed=seed)
         _write(post, posterior_out, overwrite, "--posterior-out")
-    result = fit_summary(res, post)
+    result = {**_route_fields(route.value, as_json), **fit_summary(res, post)}
     result.update({"chi2": res.chi2, "dof": res.dof, "Qmu": res.groups.get("Qmu"),
                    "status": int(res.status), "message": res.message})
     if as_json:
         emit(result, True)
     else:
-        emit(fit_table(result), False, f"fit of {', '.join(res.names)} ({route.value})")
+        emit(fit_table(result), False, f"fit of {', '.join(res.names)}, {route.value} route")
     finish(status=int(res.status))

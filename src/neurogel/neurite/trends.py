@@ -52,12 +52,13 @@ from ..analytic.neurite import NeuriteState
 from ..parameters import PAPER_DEFAULTS, Dimensionless, ParameterError
 from ..physical import PAPER_PHYSICAL
 from ..results import State
-from ..routes import get_route
+from ..routes import DEFAULT_ROUTE, get_route, with_approximations
 from ..treatments import REGIME_SWITCH, Treatment, apply_treatments, scaled
 from .dose_response import state_changes
 from .whole import neurite_state
 
 __all__ = [
+    "intervals_text",
     "VERDICT_RULE",
     "DOSE_RANGES",
     "N_DOSES",
@@ -147,7 +148,9 @@ class TrendResult:
     """Outcome of one trend check at one reference point on one route.
 
     ``outcomes`` are the starting state and the state at the top dose of the range;
-    ``holds_for`` the doses where the claim holds, ``changes`` the located state changes.
+    ``holds_for`` the dose intervals ``(lo, hi)`` where the claim holds (``lo == hi`` for a
+    single dose; empty when it holds at none; ``None`` when no dose was tested), ``changes``
+    the located state changes.
     """
 
     key: str
@@ -158,9 +161,9 @@ class TrendResult:
     outcomes: tuple[Outcome, ...]
     verdict: str
     explanation: str
-    holds_for: str = ""
+    holds_for: tuple[tuple[float, float], ...] | None = None
     changes: str = ""
-    method: str = "metamodel"
+    method: str = DEFAULT_ROUTE
 
     @property
     def reproduced(self) -> bool:
@@ -168,12 +171,16 @@ class TrendResult:
         return self.verdict == REPRODUCED
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready mapping."""
+        """JSON-ready mapping; ``holds_for_doses`` is a list of ``[lo, hi]`` number pairs
+        (``null`` when no dose was tested)."""
         return {
             "key": self.key, "claim": self.claim, "reference": self.reference,
-            "method": self.method, "tested": self.tested, "doses": list(self.doses),
+            "route": self.method, "method": self.method, "tested": self.tested,
+            "doses": list(self.doses),
             "verdict": self.verdict, "explanation": self.explanation,
-            "holds_for_doses": self.holds_for, "state_changes": self.changes,
+            "holds_for_doses": (None if self.holds_for is None
+                                else [[lo, hi] for lo, hi in self.holds_for]),
+            "state_changes": self.changes,
             "outcomes": [{"label": o.label, "state": o.state.state.value,
                           "length_um": o.length_um, "velocity_um_per_h": o.velocity_um_per_h}
                          for o in self.outcomes],
@@ -187,29 +194,32 @@ class TrendResult:
                  f"    reference: {self.reference} ({self.method}); tested: {self.tested}{span}"]
         lines += [f"    {o.label}: {o.summary()}" for o in self.outcomes]
         lines.append(f"    -> {self.explanation}")
-        if self.holds_for:
-            lines.append(f"    claim holds for {self.tested} doses: {self.holds_for}")
+        if self.holds_for is not None:
+            lines.append(f"    claim holds for {self.tested} doses: "
+                         f"{intervals_text(self.holds_for)}")
         if self.changes:
             lines.append(f"    state changes along the dose: {self.changes}")
         return "\n".join(lines)
 
 
 def motile_reference(p: Dimensionless = PAPER_DEFAULTS, velocity_um_per_h: float = 10.0,
-                     method: str = "metamodel") -> Dimensionless:
+                     method: str = DEFAULT_ROUTE) -> Dimensionless:
     """``p`` with ``Qmu`` lowered so that the neurite moves at ``velocity_um_per_h``.
 
-    ``method`` is the route whose velocity is matched (``"metamodel"`` or ``"full"``).
+    ``method`` is the route whose velocity is matched: the full model by default, or the
+    meta-model by name (the trends' motile reference, :func:`reference_points`).
 
     Examples
     --------
-    >>> round(motile_reference().Qmu, 4)
+    >>> round(motile_reference(method="metamodel").Qmu, 4)
     -0.0158
     """
     if not (math.isfinite(velocity_um_per_h) and velocity_um_per_h > 0):
         raise ParameterError(f"velocity_um_per_h must be finite and > 0, got {velocity_um_per_h!r}")
-    if method not in ("metamodel", "full"):
+    valid = with_approximations("neurite")
+    if method not in valid:
         raise ParameterError(f"method given an invalid value: {method!r}; valid methods are "
-                             "['metamodel', 'full']")
+                             f"{list(valid)}")
     target = velocity_um_per_h / PAPER_PHYSICAL.scales.velocity.magnitude
 
     def excess(qmu: float) -> float:
@@ -235,7 +245,8 @@ def reference_points() -> dict[str, Dimensionless]:
     >>> list(reference_points())
     ['paper defaults', 'motile reference']
     """
-    return {"paper defaults": PAPER_DEFAULTS, "motile reference": motile_reference()}
+    return {"paper defaults": PAPER_DEFAULTS,
+            "motile reference": motile_reference(method="metamodel")}
 
 
 # ---------------------------------------------------------------------------- the claims
@@ -317,7 +328,21 @@ def _tested(check: _Check, dose: float) -> list[Treatment]:
     return [Treatment(d, dose) for d in (drug, *check.co_treated)]
 
 
-def _intervals(doses: np.ndarray, ok: list[bool]) -> str:
+def intervals_text(spans: tuple[tuple[float, float], ...]) -> str:
+    """Text of dose intervals: ``[lo, hi]`` each, a single dose alone, ``none`` when empty.
+
+    Examples
+    --------
+    >>> intervals_text(((0.35, 1.0), (0.1, 0.1))), intervals_text(())
+    ('[0.35, 1], 0.1', 'none')
+    """
+    if not spans:
+        return "none"
+    return ", ".join(f"[{lo:.3g}, {hi:.3g}]" if hi > lo else f"{lo:.3g}" for lo, hi in spans)
+
+
+def _intervals(doses: np.ndarray, ok: list[bool]) -> tuple[tuple[float, float], ...]:
+    """The runs of consecutive doses where ``ok`` holds, as ``(first, last)`` doses."""
     spans: list[tuple[float, float]] = []
     start, prev = None, 0.0
     for d, flag in zip(doses, ok, strict=True):
@@ -329,9 +354,7 @@ def _intervals(doses: np.ndarray, ok: list[bool]) -> str:
         prev = d
     if start is not None:
         spans.append((start, prev))
-    if not spans:
-        return "none"
-    return ", ".join(f"[{lo:.3g}, {hi:.3g}]" if hi > lo else f"{lo:.3g}" for lo, hi in spans)
+    return tuple((float(lo), float(hi)) for lo, hi in spans)
 
 
 def _scan(check: _Check, base: Dimensionless, method: str, n_doses: int
@@ -341,15 +364,17 @@ def _scan(check: _Check, base: Dimensionless, method: str, n_doses: int
     doses = np.linspace(lo, hi, n_doses)
     states = [neurite_state(apply_treatments(base, _tested(check, float(d))), method)
               for d in doses]
-    route = "full" if method == "full" else "metamodel"
     drugs = [t.drug for t in _tested(check, hi)]
-    found = state_changes(base, drugs, doses, [s.state for s in states], route) \
-        if method in ("full", "metamodel") else []
+    found = state_changes(base, drugs, doses, [s.state for s in states], method)
     return doses, states, "; ".join(c.describe() for c in found)
 
 
+#: Outcomes, verdict, explanation, dose intervals where the claim holds, located changes.
+_Evaluation = tuple[tuple[Outcome, ...], str, str, tuple[tuple[float, float], ...] | None, str]
+
+
 def _attenuated(check: _Check, ref: Dimensionless, base: Dimensionless, method: str,
-                n_doses: int) -> tuple[tuple[Outcome, ...], str, str, str, str]:
+                n_doses: int) -> _Evaluation:
     """The drop in velocity by the tested drug is smaller on the more adhesive substrate."""
     strong = scaled(ref, "zeta_c", SUBSTRATES[check.compare_substrate])
     doses, on_base, changes = _scan(check, base, method, n_doses)
@@ -361,7 +386,7 @@ def _attenuated(check: _Check, ref: Dimensionless, base: Dimensionless, method: 
             Outcome(f"{check.tested} on {check.compare_substrate}", on_strong[-1]))
     if not (b0.state is s0.state is State.MOTILE):
         return (outs, NOT_TESTABLE, "needs a motile neurite on both substrates before the "
-                f"drug: {b0.state.value} and {s0.state.value}", "", changes)
+                f"drug: {b0.state.value} and {s0.state.value}", None, changes)
     ok = []
     for sb, ss in zip(on_base, on_strong, strict=True):
         drop_b = 1 - (sb.velocity if sb.state is State.MOTILE else 0.0) / b0.velocity
@@ -376,7 +401,7 @@ def _attenuated(check: _Check, ref: Dimensionless, base: Dimensionless, method: 
 
 
 def _evaluate(check: _Check, ref: Dimensionless, method: str, n_doses: int
-              ) -> tuple[tuple[Outcome, ...], str, str, str, str]:
+              ) -> _Evaluation:
     """Outcomes, verdict, explanation, doses where the claim holds, located changes."""
     sub = f" on {check.substrate}" if check.substrate != "polylysine" else ""
     base = apply_treatments(scaled(ref, "zeta_c", SUBSTRATES[check.substrate]),
@@ -387,11 +412,11 @@ def _evaluate(check: _Check, ref: Dimensionless, method: str, n_doses: int
     pre = " + ".join(f"{k} (full effect)" for k in check.before) or "untreated"
     start = Outcome(pre + sub, before)
     if before.state is State.FAILED:
-        return (start,), FAILED, "the starting state could not be computed", "", ""
+        return (start,), FAILED, "the starting state could not be computed", None, ""
     if before.state not in _TESTABLE[check.kind]:
         need = " or ".join(sorted(s.value for s in _TESTABLE[check.kind]))
         return ((start,), NOT_TESTABLE,
-                f"starts {before.state.value}; the claim needs a {need} neurite", "", "")
+                f"starts {before.state.value}; the claim needs a {need} neurite", None, "")
     doses, states, changes = _scan(check, base, method, n_doses)
     ok = [_holds(check.kind, before, st) for st in states]
     top = Outcome(" + ".join([*check.before, check.tested, *check.co_treated])
@@ -441,7 +466,7 @@ TRENDS: tuple[_Check, ...] = (
 )
 
 
-def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = "metamodel",
+def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = DEFAULT_ROUTE,
               n_doses: int = N_DOSES) -> TrendResult:
     """Run one check at the reference point ``p`` named ``reference`` by the one rule."""
     get_route(method, "neurite")  # an unknown route fails here, before any work
@@ -453,7 +478,7 @@ def run_trend(check: _Check, reference: str, p: Dimensionless, method: str = "me
                        changes, method)
 
 
-def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") -> TrendResult:
+def towing_trend(reference: str, p: Dimensionless, method: str = DEFAULT_ROUTE) -> TrendResult:
     """Growth under axial force (Introduction): retraction below ``F_mu``, elastic elongation
     to a longer static length as the force grows below ``F_s``, growth above it.
 
@@ -462,16 +487,16 @@ def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") ->
     """
     from .towing import thresholds, tow
 
-    route = "metamodel" if method == "metamodel" else "full"
-    thr = thresholds(p, route)
+    get_route(method, "point")  # an unknown route fails here, before any work
+    thr = thresholds(p, method)
     gap = thr.F_s_pN - thr.F_mu_pN
     forces = (thr.F_mu_pN - gap, thr.F_mu_pN + 0.25 * gap, thr.F_mu_pN + 0.75 * gap,
               thr.F_s_pN + gap)
     outs = []
     for F in forces:
-        r = tow(p, F, route)
+        r = tow(p, F, method)
         outs.append(Outcome(f"tip force {F:.3g} pN", NeuriteState(
-            r.state, r.length, r.velocity, p.Qmu, thr.Q_s, math.nan, r.Q, route)))
+            r.state, r.length, r.velocity, p.Qmu, thr.Q_s, math.nan, r.Q, method)))
     states = [o.state.state for o in outs]
     ok = (states == [State.COLLAPSE, State.STATIC, State.STATIC, State.MOTILE]
           and outs[2].state.length > outs[1].state.length and outs[3].state.velocity > 0)
@@ -480,10 +505,10 @@ def towing_trend(reference: str, p: Dimensionless, method: str = "metamodel") ->
     return TrendResult("towing", "axial force: elastic elongation below a threshold, growth "
                        "at finite velocity above it", reference, "tip force",
                        (math.nan, math.nan), tuple(outs), REPRODUCED if ok else NOT_REPRODUCED,
-                       why, method=route)
+                       why, method=method)
 
 
-def run_trends(method: str = "metamodel", references: dict[str, Dimensionless] | None = None,
+def run_trends(method: str = DEFAULT_ROUTE, references: dict[str, Dimensionless] | None = None,
                keys: Sequence[str] | None = None, n_doses: int = N_DOSES) -> list[TrendResult]:
     """Run every check (or those named in ``keys``) at every reference point on one route.
 
@@ -495,6 +520,7 @@ def run_trends(method: str = "metamodel", references: dict[str, Dimensionless] |
     >>> [(x.reference, x.verdict) for x in r]  # doctest: +NORMALIZE_WHITESPACE
     [('paper defaults', 'reproduced'), ('motile reference', 'not testable here')]
     """
+    get_route(method, "neurite")  # an unknown route fails here, before any work
     refs = reference_points() if references is None else references
     known = {c.key: c for c in TRENDS}
     if keys is not None:

@@ -16,17 +16,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from ..limits import CHUNK_POINTS
 from ..results import STATE_NAMES, provenance
+from ..routes import DEFAULT_ROUTE
 from .execute import evaluate
 from .space import ParameterSpace
 from .stats import Estimate, mean, proportion, quantile
 
-__all__ = ["QUANTILES", "Propagation", "propagate", "summarise"]
+__all__ = ["QUANTILES", "Propagation", "propagate", "quantile_key", "summarise"]
 
 #: Quantiles reported for velocities and lengths.
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
@@ -45,6 +47,43 @@ class Propagation:
         s = self.summary["probability"].sel(state=state)
         return Estimate(float(s.sel(bound="estimate")), float(s.sel(bound="low")),
                         float(s.sel(bound="high")), int(self.summary.attrs["n_samples"]))
+
+    def numbers(self) -> dict[str, Any]:
+        """The summary as numbers, units named in the keys (the ``--json`` layout of ``uq``).
+
+        ``n`` and ``level``; ``probabilities`` of each state; ``velocity_um_per_h`` (motile
+        samples) and ``length_um`` (static samples), each with its count ``n``, ``mean`` and
+        ``quantiles`` keyed ``q05``, ``q25``, ...  Every estimate reads
+        ``{"estimate": x, "interval": [low, high]}`` at confidence ``level`` (``null`` where
+        no sample has that state).
+
+        Examples
+        --------
+        >>> out = propagate(ParameterSpace.table_i(["E"]), 8, route="metamodel").numbers()
+        >>> sorted(out), out["probabilities"]["static"]["estimate"]
+        (['length_um', 'level', 'n', 'probabilities', 'velocity_um_per_h'], 1.0)
+        """
+        s = self.summary
+
+        def estimate(row: Any) -> dict[str, Any]:
+            value, low, high = (float(x) for x in np.asarray(row))
+            return {"estimate": value, "interval": [low, high]}
+
+        def distribution(name: str, count: str) -> dict[str, Any]:
+            return {"n": int(s[count]), "mean": estimate(s[f"{name}_mean"].values),
+                    "quantiles": {quantile_key(q): estimate(row) for q, row in
+                                  zip(QUANTILES, s[f"{name}_quantile"].values, strict=True)}}
+
+        return {"n": int(s.attrs["n_samples"]), "level": float(s.attrs["level"]),
+                "probabilities": {state: estimate(s["probability"].sel(state=state).values)
+                                  for state in STATE_NAMES},
+                "velocity_um_per_h": distribution("velocity", "n_motile"),
+                "length_um": distribution("length", "n_static")}
+
+
+def quantile_key(q: float) -> str:
+    """``q05`` for the 5 % quantile."""
+    return f"q{int(round(q * 100)):02d}"
 
 
 def _triple(e: Estimate) -> list[float]:
@@ -96,11 +135,13 @@ def summarise(samples: xr.Dataset, level: float = 0.95) -> xr.Dataset:
 
 def propagate(
     space: ParameterSpace, n: int, *, seed: int = 0, method: str = "random",
-    route: str = "metamodel", store: str | Path | None = None,
+    route: str = DEFAULT_ROUTE, store: str | Path | None = None,
     chunk_size: int = CHUNK_POINTS, workers: int | None = None, scheduler: str | None = None,
     level: float = 0.95,
 ) -> Propagation:
-    """Sample ``space`` ``n`` times (seeded), evaluate every point and summarise.
+    """Sample ``space`` ``n`` times (seeded), evaluate every point by ``route`` (by default
+    the full model) and summarise; both datasets carry the route in their attribute
+    ``route``.
 
     ``store``, ``chunk_size``, ``workers`` and ``scheduler`` choose how the sample is run
     (:func:`neurogel.uq.execute.evaluate`; ``workers=None``: local processes on every core);
@@ -110,6 +151,8 @@ def propagate(
     --------
     >>> space = ParameterSpace.table_i()
     >>> res = propagate(space, 64, seed=3)
+    >>> res.summary.attrs["route"]
+    'full'
     >>> e = res.probability("motile")
     >>> e.low <= e.value <= e.high
     True
