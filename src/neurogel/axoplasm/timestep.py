@@ -8,10 +8,10 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
   tip, the momentum balance for ``v`` on the dual cells, all solved together with ``l`` and
   ``dl/dt`` as one index-1 DAE (:mod:`neurogel.axoplasm.discretization`);
 * time: an L-stable, stiffly accurate ESDIRK pair with an embedded error estimate
-  (:mod:`neurogel.axoplasm.tableaus`: third-order ``esdirk3`` by default, or TR-BDF2), one
+  (:mod:`neurogel.engine.tableaus`: third-order ``esdirk3`` by default, or TR-BDF2), one
   bordered banded LU of the Newton matrix per step size, Jacobian reuse; the whole step loop
-  runs compiled (:mod:`neurogel.axoplasm.compiled`) with the Python stepper of
-  :mod:`neurogel.axoplasm.integrator` as its reference; the step is limited by accuracy
+  runs compiled (:mod:`neurogel.engine.compiled`) with the Python stepper of
+  :mod:`neurogel.engine.stepper` as its reference; the step is limited by accuracy
   only, never by ``dt ~ dx^2``;
 * the mesh is rebuilt for the current length (conservative, third-order remap that uses the
   known tip density, so a regrid barely moves ``V``) when ``l`` has changed by
@@ -26,7 +26,7 @@ eq:evol:momentum, eq:BC:evol:0 - eq:BC:evol:1:sigma):
   error, time extrapolation plus a Richardson estimate of the spatial error
   (:func:`spatial_error`);
 * the local error and the Newton corrections are measured in a root-mean-square norm over
-  the cells (:func:`neurogel.axoplasm.integrator.rms_norm`).
+  the cells (:func:`neurogel.engine.stepper.rms_norm`).
 
 Numerical failure (non-finite values, density leaving (0, inf), step-size underflow, too
 many steps) ends the run with a negative status and a message, never with a state.
@@ -44,30 +44,28 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..analytic import static_eps0
-from ..parameters import Dimensionless, ParameterError
-from ..results import MESSAGES, State, Status
-from .compiled import CompiledStepper, affine_load_row
-from .discretization import Discretization
-from .events import Decision, StateMonitor
-from .grid import Mesh, graded_mesh, uniform_mesh
-from .integrator import (
+from ..engine.compiled import CompiledStepper, engine_stepper
+from ..engine.control import Monitor, regrid_window, run_loop
+from ..engine.protocol import BorderedBandModel
+from ..engine.stepper import (
     ADVANCE_COLLAPSE,
-    ADVANCE_FIXED_FAILED,
-    ADVANCE_MAX_STEPS,
-    ADVANCE_UNDERFLOW,
     FAILURE_STATUS,
     ReferenceStepper,
     interpolate_tip,
 )
-from .model import BorderedBandModel
+from ..engine.tableaus import TABLEAUS
+from ..parameters import Dimensionless, ParameterError
+from ..results import MESSAGES, State, Status
+from .discretization import Discretization
+from .events import Decision, StateMonitor
+from .grid import Mesh, graded_mesh, uniform_mesh
 from .output import SimulationResult, Snapshots
 from .polish import H_GROWTH, polish_static, steady_newton
 from .problem import AxoplasmProblem, SolverOptions, default_collapse_length, tip_layer
-from .tableaus import TABLEAUS
 from .wave_polish import WavePolish, WavePolisher
 
-__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "engine_stepper",
-           "first_step", "default_budget", "warm_up",
+__all__ = ["simulate", "classify_by_simulation", "ProgressInfo", "make_stepper",
+           "first_step", "default_budget", "warm_up", "prepare", "COMPILE_SECONDS",
            "default_length", "default_start", "spatial_error"]
 
 Array = NDArray[np.float64]
@@ -92,17 +90,8 @@ _GAUSS3 = np.polynomial.legendre.leggauss(3)
 
 def make_stepper(disc: Discretization, options: SolverOptions) -> Stepper:
     """:func:`engine_stepper` with the settings of ``options``."""
-    return engine_stepper(disc, options.rtol, options.atol, options.method, options.compiled)
-
-
-def engine_stepper(model: BorderedBandModel, rtol: float, atol: float, method: str,
-                   compiled: bool = True) -> Stepper:
-    """The compiled stepper for a model with a fixed or affine tip load (when ``compiled``),
-    else the Python :class:`ReferenceStepper`, with the tableau ``method``."""
-    tableau = TABLEAUS[method]
-    if compiled and affine_load_row(model) is not None:
-        return CompiledStepper(model, rtol, atol, tableau)
-    return ReferenceStepper(model, rtol, atol, tableau)
+    return engine_stepper(disc, options.rtol, options.atol, TABLEAUS[options.method],
+                          options.compiled)
 
 
 #: the first step changes the fastest differential unknown by at most this fraction of the
@@ -247,8 +236,9 @@ def _saved_over_run(problem: AxoplasmProblem, options: SolverOptions, save_times
     return result
 
 
-class _Run:
-    """The controller loop of one :func:`simulate` call."""
+class _Run(Monitor):
+    """One :func:`simulate` call: the engine's loop (:func:`neurogel.engine.control.run_loop`)
+    with this run as its monitor (saves, collapse, state decisions and polishes, progress)."""
 
     def __init__(self, problem: AxoplasmProblem, options: SolverOptions, save_times: Array,
                  progress: Callable[[ProgressInfo], None] | None,
@@ -398,123 +388,124 @@ class _Run:
              or first_step(disc, z, F, options.rtol, options.atol))
         h_min = 1e-14 * problem.t_end
         stepper.start(z, F, 0.0, h)
-        next_check = self.interval
+        self.next_check = self.interval
         self.monitor.add(0.0, float(z[disc.il]), float(z[disc.iV]))
         while self.save_times and self.save_times[0] <= 0.0:
             self.save_times.pop(0)
             self._save(0.0, disc, z)
-        regrid = math.log(options.regrid_factor)
-        c_stages = TABLEAUS[options.method].c
-        while True:
-            # a motile decision extrapolates V(t) from the samples, which then come from the
-            # interpolant of a few steps, not of one long step: while V is above the motile
-            # floor a step spans at most MOVING_CHECKS check intervals
-            moving = options.decide and float(stepper.z[disc.iV]) > self.monitor.velocity_floor
-            h_max = MOVING_CHECKS * self.interval if moving else math.inf
-            # steps end on the save times; with saves over the run, the step that passes the
-            # next time of the span grid returns too and its end is saved
-            target = min(problem.t_end, self.save_times[0] if self.save_times else math.inf)
-            stop = min(next_check, self.next_span_save)
-            if options.uniform or not math.isfinite(regrid):
-                l_low, l_high = 0.0, math.inf
-            else:
-                l_low = disc.mesh.designed_for / options.regrid_factor
-                l_high = disc.mesh.designed_for * options.regrid_factor
-            code = stepper.advance(target, stop, self.collapse, l_low, l_high, h_min,
-                                   h_max, options.fixed_step, options.max_steps)
-            t, z = stepper.t, stepper.z
-            if code == ADVANCE_MAX_STEPS:
-                status = Status.MAX_ITERATIONS
-                return self._finish(State.FAILED, status, f"{MESSAGES[status]} More than "
-                                    f"max_steps = {options.max_steps} steps.", t, disc, z,
-                                    stepper)
-            if code == ADVANCE_FIXED_FAILED:
-                status = FAILURE_STATUS[stepper.reason]
-                return self._finish(
-                    State.FAILED, status, f"{MESSAGES[status]} The fixed step "
-                    f"{options.fixed_step:.3g} failed at t = {t:.6g} ({stepper.reason}).",
-                    t, disc, z, stepper)
-            if code == ADVANCE_UNDERFLOW:
-                status = FAILURE_STATUS.get(stepper.reason, Status.STEP_UNDERFLOW)
-                detail = {"non-finite": "non-finite values", "density":
-                          "a non-positive density or length",
-                          "newton": "Newton iterations that do not converge",
-                          "error": "the local error estimate"}[stepper.reason]
-                return self._finish(
-                    State.FAILED, status,
-                    f"{MESSAGES[status]} The step fell below {h_min:.3g} at t = {t:.6g} "
-                    f"because of {detail}.", t, disc, z, stepper)
-            length = float(z[disc.il])
-            if code == ADVANCE_COLLAPSE:
-                l_old, t_old = stepper.l_old, stepper.t_old
-                t_c = t_old + (l_old - self.collapse) / (l_old - length) * (t - t_old)
-                return self._finish(
-                    State.COLLAPSE, Status.EVENT,
-                    f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
-                    f"t = {t_c:.6g}.", t_c, disc, z, stepper, t_state=t, length=length)
-            if self.save_times and t >= self.save_times[0]:
-                self.save_times.pop(0)
-                self._save(t, disc, z)
-            elif t >= self.next_span_save:
-                self._save(t, disc, z)
-            decision, checked = None, next_check <= t
-            while next_check <= t and decision is None:
-                if options.decide:
-                    l_c, v_c = interpolate_tip(stepper.t_old, t - stepper.t_old, stepper.z_old,
-                                               z, stepper.stage, c_stages, disc.il, disc.iV,
-                                               next_check - stepper.t_old)
-                    decision = self.monitor.add(next_check, l_c, v_c)
-                next_check += self.interval
-            if decision is None and checked and self._polish_due(length):
-                decision = self._polish(stepper, disc)
-            trend = self._wave_due(disc) if decision is None and checked else None
-            if trend is not None:
-                decision = self._polish_wave(stepper, disc, trend)
-            if checked and self.progress is not None:
-                self.progress(ProgressInfo(t, problem.t_end, length, float(z[disc.iV]),
-                                           stepper.stats.steps))
-            if decision is not None and decision.state is State.COLLAPSE:
-                return self._finish(
-                    State.COLLAPSE, Status.EVENT,
-                    f"{MESSAGES[Status.EVENT]} Collapse: l decays exponentially to 0 (rate "
-                    f"{decision.rate:.3g}); it reaches {self.collapse:.3g} at t = "
-                    f"{decision.value:.6g} (extrapolated).", decision.value, disc, z, stepper,
-                    t_state=t, rate=decision.rate)
-            extra: dict[str, float] = {}
-            if decision is not None:
-                what = ("length" if decision.state is State.STATIC else "velocity")
-                error, detail = decision.remaining, ""
-                if self.polished is not None:
-                    steady_disc, z_star = self.polished
-                    extra["velocity"] = float(z_star[steady_disc.iV])
-                    detail = ": polished to the steady state it approaches"
-                if self.wave is not None:
-                    detail = (": polished to the travelling wave it approaches, error from "
-                              "the mesh")
-                elif decision.state is State.MOTILE:
-                    spatial = spatial_error(problem, options, disc, z, decision.value)
-                    error += spatial
-                    detail = (f": {decision.remaining:.3g} from the extrapolation in time, "
-                              f"{spatial:.3g} from the mesh")
-                return self._finish(
-                    decision.state, Status.EVENT,
-                    f"{MESSAGES[Status.EVENT]} {decision.state.value.capitalize()}: the "
-                    f"{what} converged to {decision.value:.10g} (rate {decision.rate:.3g},"
-                    f" estimated error {error:.3g}{detail}).", t, disc, z, stepper,
-                    error=error, **{what: decision.value, "rate": decision.rate}, **extra)
-            if t >= problem.t_end:
-                return self._finish(
-                    State.UNDECIDED, Status.MAX_TIME,
-                    f"{MESSAGES[Status.MAX_TIME]} No state was decided by t_end = "
-                    f"{problem.t_end:.6g}.", t, disc, z, stepper)
-            if not l_low <= length <= l_high:
-                disc, z = _regrid(disc, z, options)
-                if not stepper.regrid(disc, z):
-                    status = Status.CONVERGENCE_FAILURE
-                    return self._finish(
-                        State.FAILED, status, f"{MESSAGES[status]} The velocity field could "
-                        f"not be solved for after the regrid at t = {t:.6g}.", t, disc,
-                        stepper.z, stepper)
+        self.c_stages = TABLEAUS[options.method].c
+        self.disc, self.stepper = disc, stepper
+        return run_loop(stepper, disc, [self], t_end=problem.t_end, collapse=self.collapse,
+                        h_min=h_min, max_steps=options.max_steps,
+                        fixed_step=options.fixed_step, window=self._window,
+                        regrid=self._regridded, fail=self._failed, end=self._ended)
+
+    def bounds(self, stepper: Stepper) -> tuple[float, float, float]:
+        """Steps end on the save times; the loop returns at the next state check and, with
+        saves over the run, at the next time of the span grid (whose step end is saved).  A
+        motile decision extrapolates V(t) from the samples, which then come from the
+        interpolant of a few steps, not of one long step: while V is above the motile floor
+        a step spans at most MOVING_CHECKS check intervals."""
+        options = self.options
+        moving = options.decide and float(stepper.z[self.disc.iV]) > self.monitor.velocity_floor
+        h_max = MOVING_CHECKS * self.interval if moving else math.inf
+        target = self.save_times[0] if self.save_times else math.inf
+        return target, min(self.next_check, self.next_span_save), h_max
+
+    def handle(self, code: int, stepper: Stepper, disc: Discretization
+               ) -> SimulationResult | None:
+        """A collapse, the saves, the state checks (with the polishes) and the progress
+        after a return of the step loop; the result of a decision."""
+        problem, options = self.problem, self.options
+        t, z = stepper.t, stepper.z
+        length = float(z[disc.il])
+        if code == ADVANCE_COLLAPSE:
+            l_old, t_old = stepper.l_old, stepper.t_old
+            t_c = t_old + (l_old - self.collapse) / (l_old - length) * (t - t_old)
+            return self._finish(
+                State.COLLAPSE, Status.EVENT,
+                f"{MESSAGES[Status.EVENT]} Collapse: l fell below {self.collapse:.3g} at "
+                f"t = {t_c:.6g}.", t_c, disc, z, stepper, t_state=t, length=length)
+        if self.save_times and t >= self.save_times[0]:
+            self.save_times.pop(0)
+            self._save(t, disc, z)
+        elif t >= self.next_span_save:
+            self._save(t, disc, z)
+        decision, checked = None, self.next_check <= t
+        while self.next_check <= t and decision is None:
+            if options.decide:
+                l_c, v_c = interpolate_tip(stepper.t_old, t - stepper.t_old, stepper.z_old,
+                                           z, stepper.stage, self.c_stages, disc.il, disc.iV,
+                                           self.next_check - stepper.t_old)
+                decision = self.monitor.add(self.next_check, l_c, v_c)
+            self.next_check += self.interval
+        if decision is None and checked and self._polish_due(length):
+            decision = self._polish(stepper, disc)
+        trend = self._wave_due(disc) if decision is None and checked else None
+        if trend is not None:
+            decision = self._polish_wave(stepper, disc, trend)
+        if checked and self.progress is not None:
+            self.progress(ProgressInfo(t, problem.t_end, length, float(z[disc.iV]),
+                                       stepper.stats.steps))
+        if decision is not None and decision.state is State.COLLAPSE:
+            return self._finish(
+                State.COLLAPSE, Status.EVENT,
+                f"{MESSAGES[Status.EVENT]} Collapse: l decays exponentially to 0 (rate "
+                f"{decision.rate:.3g}); it reaches {self.collapse:.3g} at t = "
+                f"{decision.value:.6g} (extrapolated).", decision.value, disc, z, stepper,
+                t_state=t, rate=decision.rate)
+        extra: dict[str, float] = {}
+        if decision is not None:
+            what = ("length" if decision.state is State.STATIC else "velocity")
+            error, detail = decision.remaining, ""
+            if self.polished is not None:
+                steady_disc, z_star = self.polished
+                extra["velocity"] = float(z_star[steady_disc.iV])
+                detail = ": polished to the steady state it approaches"
+            if self.wave is not None:
+                detail = (": polished to the travelling wave it approaches, error from "
+                          "the mesh")
+            elif decision.state is State.MOTILE:
+                spatial = spatial_error(problem, options, disc, z, decision.value)
+                error += spatial
+                detail = (f": {decision.remaining:.3g} from the extrapolation in time, "
+                          f"{spatial:.3g} from the mesh")
+            return self._finish(
+                decision.state, Status.EVENT,
+                f"{MESSAGES[Status.EVENT]} {decision.state.value.capitalize()}: the "
+                f"{what} converged to {decision.value:.10g} (rate {decision.rate:.3g},"
+                f" estimated error {error:.3g}{detail}).", t, disc, z, stepper,
+                error=error, **{what: decision.value, "rate": decision.rate}, **extra)
+        return None
+
+    def _window(self, disc: Discretization) -> tuple[float, float]:
+        return regrid_window(disc.mesh.designed_for, self.options.regrid_factor,
+                             self.options.uniform)
+
+    def _regridded(self, disc: Discretization, z: Array
+                   ) -> tuple[Discretization, SimulationResult | None]:
+        """The run continued on a mesh for the current length (or its failure)."""
+        disc, z = _regrid(disc, z, self.options)
+        self.disc, stepper = disc, self.stepper
+        if stepper.regrid(disc, z):
+            return disc, None
+        status = Status.CONVERGENCE_FAILURE
+        return disc, self._finish(
+            State.FAILED, status, f"{MESSAGES[status]} The velocity field could not be "
+            f"solved for after the regrid at t = {stepper.t:.6g}.", stepper.t, disc,
+            stepper.z, stepper)
+
+    def _failed(self, status: Status, message: str) -> SimulationResult:
+        stepper = self.stepper
+        return self._finish(State.FAILED, status, message, stepper.t, self.disc, stepper.z,
+                            stepper)
+
+    def _ended(self) -> SimulationResult:
+        stepper, problem = self.stepper, self.problem
+        return self._finish(
+            State.UNDECIDED, Status.MAX_TIME, f"{MESSAGES[Status.MAX_TIME]} No state was "
+            f"decided by t_end = {problem.t_end:.6g}.", stepper.t, self.disc, stepper.z,
+            stepper)
 
 
 def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discretization,
@@ -555,17 +546,37 @@ def spatial_error(problem: AxoplasmProblem, options: SolverOptions, disc: Discre
 
 
 def warm_up() -> SimulationResult:
-    """Compile the engine's numba kernels (step loop, consistent solve, residuals, Jacobian,
-    factorisation and solve, which the polish also uses; the motor model runs on the same
-    compiled functions) by a small static run.
+    """Compile the axoplasm's numba kernels and the engine's step loop (step loop,
+    consistent solve, residuals, Jacobian, factorisation and solve, which the polish also
+    uses) by a small static run.
 
-    After a fresh install the first compilation takes 15-25 s of CPU and its result is cached
-    on disk; a program that will run time-dependent solves in several processes calls this
-    once first, so that they load the cache instead of compiling in parallel (as
-    ``neurogel reproduce`` does: :func:`neurogel.reproduce.pool.submit_figures`).
+    After a fresh install the first compilation takes about 10 s of CPU and its result is
+    cached on disk; a program that will run time-dependent solves in several processes calls
+    this once first, so that they load the cache instead of compiling in parallel (as
+    ``neurogel reproduce`` does: :func:`neurogel.reproduce.pool.submit_figures`).  The step
+    loop it compiles serves every model; another model's own kernels compile when it first
+    runs.
     """
     p = Dimensionless(eps=1.0, a=0.1, w=0.1, Qc=0.3, Qmu=0.0, Q=0.012)
     return simulate(AxoplasmProblem(p, l0=1.0, t_end=200.0), n_cells=16, n_saves=2)
+
+
+#: CPU seconds of the first compilation of :func:`prepare` (a 2-core machine, numba 0.68)
+COMPILE_SECONDS = 10.0
+
+
+def prepare(method: str = "esdirk3") -> None:
+    """Compile (or load from numba's cache) what a compiled run of the axoplasm calls: its
+    kernels (:mod:`neurogel.axoplasm.kernels`) and the engine's step loop for them, without
+    running (see :func:`neurogel.engine.compiled.compile_notice` for saying so)."""
+    p = Dimensionless(eps=1.0, a=0.1, w=0.1, Qc=0.3, Qmu=0.0, Q=0.012)
+    options = SolverOptions(n_cells=16, method=method)
+    disc, z = _initial_state(AxoplasmProblem(p, l0=1.0, t_end=1.0), options)
+    disc.rhs(z)
+    disc.admissible(z)
+    stepper = make_stepper(disc, options)
+    if isinstance(stepper, CompiledStepper):
+        stepper.prepare()
 
 
 def default_budget(p: Dimensionless) -> float:

@@ -48,7 +48,7 @@ def simulate_command(
                                         rich_help_panel=_S)] = 1e-6,
     method: Annotated[str, typer.Option(
         "--method", help=f"Time integrator: {' or '.join(METHODS)} (the ESDIRK pairs of "
-        "neurogel.axoplasm.tableaus).", rich_help_panel=_S)] = METHODS[0],
+        "neurogel.engine.tableaus).", rich_help_panel=_S)] = METHODS[0],
     growth_cone: Annotated[bool, typer.Option(
         "--growth-cone", help="Couple the tip load to the growth cone, V_gc(Q) = dl/dt.",
         rich_help_panel=_S)] = False,
@@ -75,10 +75,15 @@ def simulate_command(
 ) -> None:
     """Integrate the axoplasm from an initial length until collapse, static or motile."""
     if motors:
+        from ..engine.compiled import compile_notice
+        from ..motors.simulate import COMPILE_SECONDS as MOTOR_SECONDS
+        from ..motors.simulate import prepare as prepare_motors
         from .motors import simulate_command as motors_simulate
 
         if growth_cone or plot is not None:
             raise ValueError("--motors takes neither --growth-cone nor --plot")
+        with compile_notice("the motor model's time solver", MOTOR_SECONDS):  # a cache miss
+            prepare_motors()
         motors_simulate(params=params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, D=D,
                         tau_c=tau_c, c_tip=c_tip, l0=l0 if l0 is not None else 1.0,
                         t_end=t_end if t_end is not None else 10.0, n_cells=n_cells,
@@ -88,7 +93,8 @@ def simulate_command(
 
     from ..axoplasm import AxoplasmProblem, ProgressInfo, SolverOptions, TipCoupling, simulate
     from ..axoplasm.output import write_dataset
-    from ..axoplasm.timestep import default_budget, default_start
+    from ..axoplasm.timestep import COMPILE_SECONDS, default_budget, default_start, prepare
+    from ..engine.compiled import compile_notice
     from ..physical import Scales
 
     p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
@@ -103,6 +109,8 @@ def simulate_command(
         coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
     options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2, method=method)
     s = phys.scales if phys is not None else Scales.at(p)
+    with compile_notice("the axoplasm's time solver", COMPILE_SECONDS):   # on a cache miss
+        prepare(method)
     if as_json:
         result = simulate(problem, options, n_saves=n_saves, saves_over_run=True)
     else:

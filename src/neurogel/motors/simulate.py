@@ -1,15 +1,17 @@
 """Time-dependent solution of the three-field model (Eqs. Model_final, Model_final_BC,
-Stefan_condition) on the moving domain, by the axoplasm's engine.
+Stefan_condition) on the moving domain, a model of the engine (:mod:`neurogel.engine`).
 
-The model is :class:`.discretization.MotorDiscretization` (the axoplasm plus the motor field)
-or, with homogeneous motors (``c = c_bar``), the axoplasm's own
+The model is :class:`.discretization.MotorDiscretization` (the axoplasm plus the motor field,
+with its own compiled kernels, :mod:`neurogel.motors.kernels`) or, with homogeneous motors
+(``c = c_bar``), the axoplasm's own
 :class:`~neurogel.axoplasm.discretization.Discretization`: the same uniform mesh
 (:func:`neurogel.axoplasm.grid.uniform_mesh`), the same stiffly accurate ESDIRK tableaus
-(:mod:`neurogel.axoplasm.tableaus`), step control, Newton iterations and bordered banded LU
-(:mod:`neurogel.axoplasm.integrator`, compiled for the axoplasm by
-:mod:`neurogel.axoplasm.compiled`), chosen by :func:`neurogel.axoplasm.timestep.engine_stepper`.
-The microtubule and motor balances are linear invariants of the scheme (the integrals ``S``
-and ``M`` of the model), so they hold to round-off.
+(:mod:`neurogel.engine.tableaus`), step control, Newton iterations and bordered banded LU
+(:mod:`neurogel.engine.stepper`, compiled from the model's kernels by
+:mod:`neurogel.engine.compiled`, chosen by :func:`neurogel.engine.compiled.engine_stepper`),
+driven by the engine's loop (:func:`neurogel.engine.control.run_loop`) with this run as its
+monitor.  The microtubule and motor balances are linear invariants of the scheme (the
+integrals ``S`` and ``M`` of the model), so they hold to round-off.
 """
 
 from __future__ import annotations
@@ -22,16 +24,13 @@ from numpy.typing import NDArray
 
 from ..axoplasm.discretization import Discretization
 from ..axoplasm.grid import Mesh, graded_mesh, uniform_mesh
-from ..axoplasm.integrator import (
-    ADVANCE_COLLAPSE,
-    ADVANCE_FIXED_FAILED,
-    ADVANCE_MAX_STEPS,
-    ADVANCE_UNDERFLOW,
-    FAILURE_STATUS,
-)
-from ..axoplasm.model import BorderedBandModel
 from ..axoplasm.problem import METHODS, tip_layer
-from ..axoplasm.timestep import engine_stepper, first_step
+from ..axoplasm.timestep import first_step
+from ..engine.compiled import CompiledStepper, engine_stepper
+from ..engine.control import Monitor, regrid_window, run_loop
+from ..engine.protocol import BorderedBandModel
+from ..engine.stepper import ADVANCE_COLLAPSE, FAILURE_STATUS, ReferenceStepper
+from ..engine.tableaus import TABLEAUS
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
 from .discretization import MotorDiscretization
@@ -40,9 +39,10 @@ from .problem import MotorProblem
 from .result import MotorResult
 
 __all__ = ["simulate", "METHODS", "motor_mesh", "motor_model", "initial_state",
-           "cell_fields"]
+           "cell_fields", "prepare", "COMPILE_SECONDS"]
 
 Array = NDArray[np.float64]
+Stepper = CompiledStepper | ReferenceStepper
 
 
 def motor_mesh(params: Dimensionless, motors: MotorParameters, n_cells: int,
@@ -75,6 +75,21 @@ def initial_state(model: BorderedBandModel, rho: Array, c: Array, length: float)
         return model.pack(length * rho, length * c, np.zeros(n), length, 0.0, 0.0, 0.0)
     assert isinstance(model, Discretization)
     return model.pack(length * rho, np.zeros(n), length, 0.0, 0.0, model.p.Q)
+
+
+#: CPU seconds of the first compilation of :func:`prepare` with the engine's loop (a 2-core
+#: machine, numba 0.68; about 2 s when the axoplasm's run compiled the loop before)
+COMPILE_SECONDS = 11.0
+
+
+def prepare() -> None:
+    """Compile (or load from numba's cache) what a compiled run of the motor model calls: its
+    kernels (:mod:`neurogel.motors.kernels`) and the engine's step loop for them, without
+    running (the loop is the one every model shares)."""
+    model = MotorDiscretization(Dimensionless(eps=1.0, Q=0.05), MotorParameters(D=0.5),
+                                uniform_mesh(8))
+    model.rhs(initial_state(model, np.ones(8), np.ones(8), 1.0))
+    CompiledStepper(model, 1e-6, 1e-9, TABLEAUS[METHODS[0]]).prepare()
 
 
 def cell_fields(model: BorderedBandModel, z: Array) -> dict[str, Array | float]:
@@ -138,9 +153,9 @@ def simulate(problem: MotorProblem, method: str = "esdirk3", compiled: bool = Tr
     problem : MotorProblem
         Parameters, initial state, grid and tolerances.
     method : {"esdirk3", "trbdf2"}
-        The engine's tableau (:mod:`neurogel.axoplasm.tableaus`).
+        The engine's tableau (:mod:`neurogel.engine.tableaus`).
     compiled : bool
-        Run the engine's compiled step loop (:mod:`neurogel.axoplasm.compiled`); ``False``
+        Run the engine's compiled step loop (:mod:`neurogel.engine.compiled`); ``False``
         runs its Python reference stepper, which takes the same steps to round-off.
 
     Returns
@@ -152,7 +167,8 @@ def simulate(problem: MotorProblem, method: str = "esdirk3", compiled: bool = Tr
 
     Notes
     -----
-    Events: ``l < l_min`` (collapse), ``l > l_max`` (motile) and, when ``steady_tol > 0``,
+    Events: ``l < collapse_length`` (collapse), ``l > l_max`` (motile) and, when
+    ``static_tol > 0``,
     a steady state (static: ``|d rho/dt|``, ``|dc/dt|`` and ``|dl/dt|`` below it).  Without an
     event the run ends with ``Status.MAX_TIME``.
 
@@ -172,14 +188,15 @@ def simulate(problem: MotorProblem, method: str = "esdirk3", compiled: bool = Tr
     return _Run(problem, method, compiled).run()
 
 
-class _Run:
-    """The controller loop of one :func:`simulate` call."""
+class _Run(Monitor):
+    """One :func:`simulate` call: the engine's loop (:func:`neurogel.engine.control.run_loop`)
+    with this run as its monitor (outputs and events)."""
 
     def __init__(self, problem: MotorProblem, method: str, compiled: bool) -> None:
         self.problem = problem
         self.model = motor_model(problem.params, problem.motors, problem.n_cells,
                                  self._mesh(problem.l0))
-        self.stepper = engine_stepper(self.model, problem.rtol, problem.atol, method,
+        self.stepper = engine_stepper(self.model, problem.rtol, problem.atol, TABLEAUS[method],
                                       compiled)
         self.rec = _Recorder()
 
@@ -187,13 +204,11 @@ class _Run:
         pb = self.problem
         return motor_mesh(pb.params, pb.motors, pb.n_cells, None if pb.uniform else length)
 
-    def _window(self) -> tuple[float, float]:
+    def _window(self, model: BorderedBandModel) -> tuple[float, float]:
         """Lengths between which the mesh is kept (the axoplasm's regrid rule)."""
         pb = self.problem
-        if pb.uniform or not math.isfinite(pb.regrid_factor):
-            return 0.0, pb.l_max
-        made_for = self.model.mesh.designed_for
-        return made_for / pb.regrid_factor, min(made_for * pb.regrid_factor, pb.l_max)
+        l_low, l_high = regrid_window(model.mesh.designed_for, pb.regrid_factor, pb.uniform)
+        return l_low, min(l_high, pb.l_max)
 
     def _end(self, status: Status, state: State, message: str) -> MotorResult:
         return self.rec.result(self.problem, status, message, state,
@@ -201,12 +216,12 @@ class _Run:
 
     def _steady(self, z: Array) -> bool:
         pb, model = self.problem, self.model
-        if pb.steady_tol <= 0.0:
+        if pb.static_tol <= 0.0:
             return False
         f = model.rhs(z)
         cells = model.differential[:model.band_size]
         rate = float(np.max(np.abs(f[:model.band_size][cells]))) / z[model.il]
-        return rate < pb.steady_tol and abs(z[model.iV]) < pb.steady_tol
+        return rate < pb.static_tol and abs(z[model.iV]) < pb.static_tol
 
     def run(self) -> MotorResult:
         pb, model, stepper = self.problem, self.model, self.stepper
@@ -218,52 +233,55 @@ class _Run:
             return self._end(status, State.FAILED, f"{MESSAGES[status]} The initial velocity "
                              "field could not be solved for.")
         F = np.where(model.differential, model.rhs(z), 0.0)
-        h = pb.fixed_dt or first_step(model, z, F, pb.rtol, pb.atol)
+        h = pb.fixed_step or first_step(model, z, F, pb.rtol, pb.atol)
         h_min = 1e-14 * pb.t_end
         stepper.start(z, F, 0.0, h)
-        outs = [float(t) for t in pb.output_times]
-        if outs[0] == 0.0:
+        self.outs = [float(t) for t in pb.output_times]
+        if self.outs[0] == 0.0:
             self.rec.record(0.0, model, z)
-            outs.pop(0)
-        while outs:
-            target = outs[0]
-            next_check = stepper.t if pb.steady_tol > 0.0 else target
-            l_low, l_high = self._window()
-            code = stepper.advance(target, next_check, pb.l_min, l_low, l_high, h_min,
-                                   math.inf, pb.fixed_dt, pb.max_steps)
-            t, z = stepper.t, stepper.z
-            if code == ADVANCE_MAX_STEPS:
-                status = Status.MAX_ITERATIONS
-                return self._end(status, State.FAILED,
-                                 f"{MESSAGES[status]} ({pb.max_steps} steps, t = {t:.6g})")
-            if code in (ADVANCE_UNDERFLOW, ADVANCE_FIXED_FAILED):
-                status = FAILURE_STATUS.get(stepper.reason, Status.STEP_UNDERFLOW)
-                what = "fixed step failed" if code == ADVANCE_FIXED_FAILED else \
-                    f"step fell below {h_min:.3g}"
-                return self._end(status, State.FAILED, f"{MESSAGES[status]} The {what} at "
-                                 f"t = {t:.6g} ({stepper.reason}).")
-            landed = t >= target
-            if landed:
-                self.rec.record(target, model, z)
-                outs.pop(0)
-            event = None
-            if code == ADVANCE_COLLAPSE:
-                event = State.COLLAPSE
-            elif z[model.il] > pb.l_max:
-                event = State.MOTILE
-            elif self._steady(z):
-                event = State.STATIC
-            if event is not None:
-                if not landed:
-                    self.rec.record(t, model, z)
-                return self._end(Status.EVENT, event, f"{MESSAGES[Status.EVENT]} ({event} at "
-                                 f"t = {t:.6g}, l = {z[model.il]:.6g})")
-            if outs and not l_low <= z[model.il] <= l_high:    # no regrid after the end
-                model, z = model.remapped(z, self._mesh(float(z[model.il])))
-                self.model = model
-                if not stepper.regrid(model, z):
-                    status = Status.CONVERGENCE_FAILURE
-                    return self._end(status, State.FAILED, f"{MESSAGES[status]} The velocity "
-                                     f"field could not be solved for after the regrid at "
-                                     f"t = {t:.6g}.")
-        return self._end(Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME])
+            self.outs.pop(0)
+        if not self.outs:
+            return self._end(Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME])
+        return run_loop(
+            stepper, model, [self], t_end=self.outs[-1], collapse=pb.collapse_length,
+            h_min=h_min, max_steps=pb.max_steps, fixed_step=pb.fixed_step,
+            window=self._window, regrid=self._regrid,
+            fail=lambda status, message: self._end(status, State.FAILED, message),
+            end=lambda: self._end(Status.MAX_TIME, State.UNDECIDED, MESSAGES[Status.MAX_TIME]))
+
+    def bounds(self, stepper: Stepper) -> tuple[float, float, float]:
+        """Land on the next output time; with a steady test, return after every step."""
+        target = self.outs[0]
+        return target, stepper.t if self.problem.static_tol > 0.0 else target, math.inf
+
+    def handle(self, code: int, stepper: Stepper, model: BorderedBandModel
+               ) -> MotorResult | None:
+        """Record an output time reached, and end the run at an event."""
+        t, z = stepper.t, stepper.z
+        landed = t >= self.outs[0]
+        if landed:
+            self.rec.record(self.outs.pop(0), model, z)
+        event = None
+        if code == ADVANCE_COLLAPSE:
+            event = State.COLLAPSE
+        elif z[model.il] > self.problem.l_max:
+            event = State.MOTILE
+        elif self._steady(z):
+            event = State.STATIC
+        if event is None:
+            return None
+        if not landed:
+            self.rec.record(t, model, z)
+        return self._end(Status.EVENT, event, f"{MESSAGES[Status.EVENT]} ({event} at "
+                         f"t = {t:.6g}, l = {z[model.il]:.6g})")
+
+    def _regrid(self, model: BorderedBandModel, z: Array
+                ) -> tuple[BorderedBandModel, MotorResult | None]:
+        model, z = model.remapped(z, self._mesh(float(z[model.il])))
+        self.model = model
+        if self.stepper.regrid(model, z):
+            return model, None
+        status = Status.CONVERGENCE_FAILURE
+        return model, self._end(status, State.FAILED, f"{MESSAGES[status]} The velocity "
+                                f"field could not be solved for after the regrid at "
+                                f"t = {self.stepper.t:.6g}.")
