@@ -131,6 +131,26 @@ def test_the_rule_agrees_with_the_time_solver():
     assert far_decided >= 0.8 * far
 
 
+def test_a_time_run_near_q_s_stays_undecided_where_its_mesh_cannot_tell():
+    """eps = 117, a = 0.005, Q = Q_s + 1e-4 |Qc - Qmu| (motile by the steady solvers, their
+    Q_s converged to 1e-11): the 96-cell run approaches a static state of length 36.9 that
+    its own mesh makes (104 on 192 cells, none on 384). The run checks a long static state on
+    twice its cells and, where they disagree, is undecided with the reason, not static."""
+    p = Dimensionless(w=0.5668585119135161, a=0.0048956360895955, eps=117.3831201379149,
+                      Q=0.07692485460744715, Qc=0.4088020384670823, Qmu=-0.1550058480266417)
+    route = get_route("full")
+    assert route.point(p, route.threshold(p)).state is State.MOTILE
+    sim = classify_by_simulation(p, n_cells=96)
+    assert sim.state is State.UNDECIDED
+    assert "depends on the mesh" in sim.message and "192" in sim.message
+    # a long static state that both meshes give: decided, its error estimated from the two
+    # (second order: the 96-cell error is 4/3 of the gap to 192 cells)
+    s = classify_by_simulation(Dimensionless(eps=1.0, Qmu=0.0, Q=0.025), n_cells=96)
+    assert s.state is State.STATIC and "from the mesh (192 cells)" in s.message
+    off = abs(s.length - solve_static(s.problem.params).length)
+    assert 0.9 * s.error <= off <= 1.6 * s.error
+
+
 def test_the_unstable_static_state_separates_collapse_from_motion():
     """At Qc < Qmu, Q_s < Q < Qmu: the static state exists, has one real unstable eigenvalue,
     and a run from its profile stretched by 3 % moves while one shrunk by 3 % collapses."""

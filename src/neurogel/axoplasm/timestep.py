@@ -56,6 +56,7 @@ from ..engine.stepper import (
 from ..engine.tableaus import TABLEAUS
 from ..parameters import Dimensionless, ParameterError
 from ..results import MESSAGES, State, Status
+from .collocation import far_field_decay_rate
 from .discretization import Discretization
 from .events import Decision, StateMonitor
 from .grid import Mesh, graded_mesh, uniform_mesh
@@ -85,6 +86,11 @@ class ProgressInfo:
 Stepper = ReferenceStepper | CompiledStepper
 #: while the tip moves, a step spans at most this many check intervals
 MOVING_CHECKS = 4
+#: a static state longer than this many far-field decay lengths lies near Q_s, where its
+#: length is most sensitive to the load: it is decided only once a steady solve on twice the
+#: cells agrees with it to :data:`MESH_AGREEMENT` (relative)
+LONG_STATIC = 1.0
+MESH_AGREEMENT = 0.1
 _GAUSS3 = np.polynomial.legendre.leggauss(3)
 
 
@@ -306,6 +312,16 @@ class _Run(Monitor):
         self.polished = (disc, z_star)
         return Decision(State.STATIC, float(z_star[disc.il]), -out.smallest, remaining)
 
+    def _refined_length(self, disc: Discretization, z: Array, rate: float) -> float:
+        """The length of the steady state near ``z`` on a mesh of twice the cells graded for
+        it (pseudo-transient Newton from ``z`` moved onto it); NaN when none is found."""
+        fine = dataclasses.replace(self.options, n_cells=2 * self.options.n_cells)
+        fine_disc, z_fine = _regrid(disc, z, fine)
+        weights = fine_disc.error_weights(z_fine, fine.rtol, fine.atol)
+        found = steady_newton(make_stepper(fine_disc, fine), fine_disc, z_fine,
+                              H_GROWTH / max(abs(rate), 1e-300), weights)
+        return math.nan if found is None else float(found[0][fine_disc.il])
+
     def _wave_due(self, disc: Discretization) -> tuple[float, float] | None:
         """The run's trend of ``V`` when a wave polish
         (:class:`~neurogel.axoplasm.wave_polish.WavePolisher`) is due at this check: the run
@@ -462,6 +478,22 @@ class _Run(Monitor):
                 steady_disc, z_star = self.polished
                 extra["velocity"] = float(z_star[steady_disc.iV])
                 detail = ": polished to the steady state it approaches"
+            if decision.state is State.STATIC and \
+                    decision.value * far_field_decay_rate(problem.params, 0.0) > LONG_STATIC:
+                steady_disc, z_star = self.polished or (disc, z)
+                fine = self._refined_length(steady_disc, z_star, decision.rate)
+                gap = abs(fine - decision.value)
+                if not gap <= MESH_AGREEMENT * decision.value:  # NaN included
+                    found = f"{fine:.6g}" if math.isfinite(fine) else "no static state"
+                    return self._finish(
+                        State.UNDECIDED, Status.EVENT,
+                        f"{MESSAGES[Status.EVENT]} Undecided: near Q_s the static state "
+                        f"depends on the mesh (length {decision.value:.6g} on "
+                        f"{options.n_cells} cells, {found} on {2 * options.n_cells}); "
+                        "refine --n-cells, or ask the steady solvers (route full).",
+                        t, disc, z, stepper)
+                error += gap
+                detail += f"; {gap:.3g} from the mesh ({2 * options.n_cells} cells)"
             if self.wave is not None:
                 detail = (": polished to the travelling wave it approaches, error from "
                           "the mesh")
