@@ -446,6 +446,42 @@ class Scales:
         """Tip force in pN of a dimensionless load ``load`` (stress ``load E`` times area)."""
         return _quantity(load * self.si("force"), "N").to("pN")
 
+    def dimensionless_from(self, kind: str, value: str, what: str,
+                           bare_is_dimensionless: bool = False) -> float:
+        """The dimensionless value of a physical ``value`` of ``kind`` (``length``, ``time``,
+        ``velocity``, ``stress``) given as text with its unit (``"10 um"``, ``"24 h"``), read
+        by :func:`neurogel.units.parse_quantity` and divided by this scale (Eq. (15)).
+
+        A bare number is refused (naming ``what`` and the unit to write) unless
+        ``bare_is_dimensionless``: then it is already in the scales of Eq. (15).
+
+        Examples
+        --------
+        >>> s = Scales.at(Dimensionless())
+        >>> round(s.dimensionless_from("length", "4.472135955 um", "--l0"), 9)
+        10.0
+        >>> s.dimensionless_from("time", "2", "--t-end", bare_is_dimensionless=True)
+        2.0
+        """
+        import pint
+
+        from .units import DISPLAY_UNITS, SI_UNITS, parse_quantity
+
+        if _is_number(value):
+            if bare_is_dimensionless:
+                return float(value)
+            raise ParameterError(
+                f"{what} needs a unit; got the bare number {value!r}: write e.g. "
+                f"'{value} {DISPLAY_UNITS[kind]}' (with --dimensionless a bare number is read "
+                "in the scales of Eq. (15))")
+        q = parse_quantity(value, what)
+        try:
+            si = float(q.to(SI_UNITS[kind]).magnitude)
+        except pint.errors.DimensionalityError:
+            raise ParameterError(f"{what} given {q} with wrong units; expected a {kind}") \
+                from None
+        return si / self.si(kind)
+
     def load_from_force_pN(self, force_pN: float) -> float:
         """Dimensionless load of a tip force given as a number of pN (``F / (E pi d^2/4)``)."""
         return float(force_pN) / from_si("force", self.si("force"))

@@ -134,11 +134,11 @@ CORPUS = [
       "a=0.1,0.2", "--route", "eps0", "--out", "{tmp}/pd.png"), 2, ("exactly Q and eps",)),
     (("phase-diagram", "--store", "{tmp}/pd.zarr", "--grid", "Q=0.01,0.02", "--grid",
       "eps=0.1,0.2", "--route", "eps0", "--out", "{tmp}/pd3"), 2, ("--out", "must end in")),
-    (("simulate", "--n-cells", "20", "--t-end", "1", "--plot", "{tmp}/run.xyz"), 2,
+    (("simulate", "--n-cells", "20", "--t-end", "3.3 s", "--plot", "{tmp}/run.xyz"), 2,
      ("--plot", "must end in")),
-    (("simulate", "--n-cells", "20", "--t-end", "1", "--out", "{tmp}/a.nc", "--plot",
+    (("simulate", "--n-cells", "20", "--t-end", "3.3 s", "--out", "{tmp}/a.nc", "--plot",
       "{tmp}/a.nc"), 2, ("--plot",)),
-    (("simulate", "--n-cells", "20", "--t-end", "1", "--out", "{tmp}/" + "x" * 250 + ".nc"),
+    (("simulate", "--n-cells", "20", "--t-end", "3.3 s", "--out", "{tmp}/" + "x" * 250 + ".nc"),
      2, ("--out", "too long")),
     (("protocol", "{tmp}/p.toml", "--plot", "{tmp}/p.txt"), 2, ("--plot", "must end in")),
     # services stay on this machine unless asked
@@ -246,7 +246,7 @@ def test_the_lock_holder_file_never_follows_a_link(tmp_path):
 def test_an_output_below_a_linked_folder_is_refused(tmp_path):
     (tmp_path / "real").mkdir()
     (tmp_path / "link").symlink_to(tmp_path / "real")
-    for args in (("simulate", "--n-cells", "20", "--t-end", "1", "--out",
+    for args in (("simulate", "--n-cells", "20", "--t-end", "3.3 s", "--out",
                   str(tmp_path / "link" / "a.nc")),
                  ("sweep", "--store", str(tmp_path / "link" / "s.zarr"), "--grid", "Q=0.01",
                   "--route", "eps0", "--workers", "1", "--quiet")):
@@ -269,12 +269,12 @@ def test_overwrite_never_removes_a_file_that_is_not_the_stores(tmp_path):
     assert made.exit_code == 0, made.output
     (store / "Q" / "my_notes.txt").write_text("notes")
     for target, kept in ((forged, forged / "thesis.tex"), (store, store / "Q" / "my_notes.txt")):
-        result = runner.invoke(app, ["simulate", "--n-cells", "20", "--t-end", "1", "--out",
+        result = runner.invoke(app, ["simulate", "--n-cells", "20", "--t-end", "3.3 s", "--out",
                                      str(target), "--overwrite"])
         assert result.exit_code == 2 and kept.name in result.output, result.output
         assert kept.is_file()
     (store / "Q" / "my_notes.txt").unlink()  # a store of its own files only is replaced
-    result = runner.invoke(app, ["simulate", "--n-cells", "20", "--t-end", "1", "--out",
+    result = runner.invoke(app, ["simulate", "--n-cells", "20", "--t-end", "3.3 s", "--out",
                                  str(store), "--overwrite", "--json"])
     assert result.exit_code in (0, 1), result.output
     assert not (store / "done").exists() and (store / "zarr.json").is_file()

@@ -48,7 +48,7 @@ def test_simulate_out_refuses_to_replace_a_sweep_store(tmp_path):
     store = tmp_path / "s.zarr"
     sweep_store(store, "Q=0.04,0.05")
     before = sorted(p.relative_to(store) for p in store.rglob("*"))
-    result = invoke("simulate", "--Q", "0.1", "--n-cells", "20", "--t-end", "5", "--out",
+    result = invoke("simulate", "--Q", "0.1", "--n-cells", "20", "--t-end", "17 s", "--out",
                     str(store))
     assert refused(result, "--out", "exists", "--overwrite")
     assert sorted(p.relative_to(store) for p in store.rglob("*")) == before
@@ -71,14 +71,14 @@ def test_simulate_out_does_not_follow_a_symbolic_link(tmp_path):
     target.write_bytes(b"not mine to replace")
     link = tmp_path / "link.nc"
     link.symlink_to(target)
-    result = invoke("simulate", "--n-cells", "20", "--t-end", "1", "--out", str(link))
+    result = invoke("simulate", "--n-cells", "20", "--t-end", "3.3 s", "--out", str(link))
     assert refused(result, "--out", "symbolic link")
     assert target.read_bytes() == b"not mine to replace" and link.is_symlink()
 
 
 @pytest.mark.parametrize("command", [
-    ("simulate", "--n-cells", "16", "--t-end", "0.5", "--out", "{}.nc"),
-    ("simulate", "--n-cells", "16", "--t-end", "0.5", "--plot", "{}.png"),
+    ("simulate", "--n-cells", "16", "--t-end", "1.7 s", "--out", "{}.nc"),
+    ("simulate", "--n-cells", "16", "--t-end", "1.7 s", "--plot", "{}.png"),
     ("uq", "--n", "8", "--out", "{}.nc"),
 ])
 def test_existing_outputs_are_kept_unless_overwrite(tmp_path, command):

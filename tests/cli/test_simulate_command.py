@@ -11,8 +11,8 @@ from typer.testing import CliRunner
 from neurogel.cli.main import app
 
 runner = CliRunner()
-ARGS = ["simulate", "--w", "0.5", "--a", "1", "--eps", "1", "--Q", "-0.3", "--l0", "1",
-        "--n-cells", "16"]
+ARGS = ["simulate", "--w", "0.5", "--a", "1", "--eps", "1", "--Q", "-0.3",
+        "--l0", "0.4472135954999579 um", "--n-cells", "16"]  # l0 = 1 length scale
 
 
 def test_simulate_json_out_and_plot(tmp_path):
@@ -46,7 +46,7 @@ def test_simulate_method_option():
     assert [r["state"] for r in runs] == ["collapse", "collapse"]
     assert abs(runs[0]["t_final"] - runs[1]["t_final"]) < 1e-3 * runs[1]["t_final"]
     res = runner.invoke(app, ARGS + ["--method", "euler"])
-    assert res.exit_code == 2 and "'method'" in res.output
+    assert res.exit_code == 2 and "--method must be one of esdirk3, trbdf2" in res.output
 
 
 def test_the_readme_run_saves_over_its_span_in_physical_units_and_cf_form(tmp_path):

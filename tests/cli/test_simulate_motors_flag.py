@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from typer.testing import CliRunner
 
 from neurogel.cli.main import app
@@ -11,13 +12,26 @@ from neurogel.cli.main import app
 runner = CliRunner()
 
 
-def test_simulate_motors_matches_the_motors_command():
-    common = ["--t-end", "1", "--n-cells", "30", "--D", "0.5", "--json"]
-    flag = runner.invoke(app, ["simulate", "--motors", *common])
-    direct = runner.invoke(app, ["motors", "simulate", *common])
+@pytest.mark.parametrize("extra", [[], ["--method", "trbdf2"], ["--n-cells", "30"]])
+def test_simulate_motors_matches_the_motors_command(extra):
+    """The same run by both doors: the time (1 = eta/E = 3.33 s), the method and the cells
+    passed on, every other option at `motors simulate`'s defaults."""
+    common = ["--D", "0.5", "--json", *extra]
+    flag = runner.invoke(app, ["simulate", "--motors", "--t-end", "3.3333333333333335 s",
+                               *common])
+    direct = runner.invoke(app, ["motors", "simulate", "--t-end", "1", *common])
     assert flag.exit_code == direct.exit_code, flag.output
     a, b = json.loads(flag.stdout), json.loads(direct.stdout)
     assert a["length"] == b["length"] and a["motor_balance_error"] < 1e-12
+    assert a["steps"] == b["steps"]
+
+
+def test_motor_options_without_motors_and_a_bogus_method_are_refused():
+    for args, words in ((["--D", "0.5"], "--D set the motor model"),
+                        (["--tau-c", "2", "--c-tip", "1"], "--tau-c, --c-tip"),
+                        (["--method", "bogus"], "--method must be one of")):
+        result = runner.invoke(app, ["simulate", *args])
+        assert result.exit_code == 2 and words in result.output, result.output
 
 
 def test_simulate_motors_refuses_growth_cone():
@@ -32,8 +46,8 @@ def test_the_motor_file_ends_where_the_summary_does(tmp_path):
 
     out = tmp_path / "motors.nc"
     res = runner.invoke(app, ["simulate", "--motors", "--Q", "-0.3", "--eps", "1", "--w", "0.5",
-                              "--a", "1", "--t-end", "50", "--n-cells", "16", "--json",
-                              "--out", str(out)])
+                              "--a", "1", "--t-end", "166.66666666666669 s", "--n-cells", "16",
+                              "--json", "--out", str(out)])
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert data["state"] == "collapse" and data["decision_time"] == data["t_final"] < 50.0

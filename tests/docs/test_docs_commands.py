@@ -3,6 +3,7 @@ command and options that exist, so the pages cannot drift from the CLI."""
 
 from __future__ import annotations
 
+import json
 import re
 import shlex
 from pathlib import Path
@@ -104,3 +105,20 @@ def test_the_top_level_help_lists_every_command_on_one_line(name):
     # the short help is the first sentence: no abbreviation ("Fig.", "Eq.") may cut it
     short = line.group(1).strip()
     assert not re.search(r"\b(Fig|Eq|Eqs|Sec|cf|e\.g|i\.e)\.$", short), short
+
+
+def test_the_simulate_howto_quotes_its_own_run():
+    """docs/howto/simulate.md's first command, run: the velocity and decision time the page
+    quotes are this run's (they had drifted: t = 1600 quoted, 860 run)."""
+    from typer.testing import CliRunner
+
+    page = (ROOT / "docs/howto/simulate.md").read_text()
+    command = next(line for page_name, line in QUOTED
+                   if page_name == "docs/howto/simulate.md" and line.startswith("simulate "))
+    words = [w for w in shlex.split(command)
+             if not w.startswith("run.") and w not in ("--out", "--plot")]
+    result = CliRunner().invoke(app, [*words, "--json"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert f"velocity {out['velocity']:.3g}" in page
+    assert f"decided at \\(t = {out['decision_time']:.4g}\\)" in page

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -29,6 +30,8 @@ from .options import (
 )
 
 _S = "Solver"
+#: Finite volumes of an axoplasm run unless --n-cells is given.
+DEFAULT_CELLS = 200
 _M = "Motors (Eq. (9), scaled)"
 
 
@@ -37,13 +40,17 @@ _M = "Motors (Eq. (9), scaled)"
 def simulate_command(
     params: ParamsOpt = None, a: AOpt = None, eps: EpsOpt = None, w: WOpt = None,
     Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None, vp: VpOpt = None,
-    l0: Annotated[float | None, typer.Option(
-        "--l0", help="Initial length, rho = 1 (default: the eps->0 static state if it exists, "
-        "else the density layer width).", rich_help_panel=_S)] = None,
-    t_end: Annotated[float | None, typer.Option(
-        "--t-end", help="Time budget (default 2000/min(eps, 1)).", rich_help_panel=_S)] = None,
-    n_cells: Annotated[int, typer.Option("--n-cells", help="Finite volumes.",
-                                         rich_help_panel=_S)] = 200,
+    l0: Annotated[str | None, typer.Option(
+        "--l0", help="Initial length with its unit, e.g. '10 um' (rho = 1; a bare number with "
+        "--dimensionless, in units of sqrt(eta/zeta_mu)). Default: the eps->0 static state if "
+        "it exists, else the density layer width.", rich_help_panel=_S)] = None,
+    t_end: Annotated[str | None, typer.Option(
+        "--t-end", help="Time budget with its unit, e.g. '24 h' (a bare number with "
+        "--dimensionless, in units of eta/E). Default 2000/min(eps, 1) in units of eta/E.",
+        rich_help_panel=_S)] = None,
+    n_cells: Annotated[int | None, typer.Option(
+        "--n-cells", help="Finite volumes (default 200; with --motors that command's default).",
+        rich_help_panel=_S)] = None,
     rtol: Annotated[float, typer.Option("--rtol", help="Relative tolerance.",
                                         rich_help_panel=_S)] = 1e-6,
     method: Annotated[str, typer.Option(
@@ -61,12 +68,13 @@ def simulate_command(
     motors: Annotated[bool, typer.Option(
         "--motors", help="Three-field model with motor dynamics (Eq. (9)); same as "
         "`neurogel motors simulate`.", rich_help_panel=_M)] = False,
-    D: Annotated[float, typer.Option("--D", help="With --motors: motor diffusivity.",
-                                     rich_help_panel=_M)] = 0.1,
-    tau_c: Annotated[float, typer.Option("--tau-c", help="With --motors: turnover time.",
-                                         rich_help_panel=_M)] = 1.0,
-    c_tip: Annotated[float, typer.Option("--c-tip", help="With --motors: c0/c_bar.",
-                                         rich_help_panel=_M)] = 1.0,
+    D: Annotated[float | None, typer.Option(
+        "--D", help="With --motors: motor diffusivity (default 0.1).",
+        rich_help_panel=_M)] = None,
+    tau_c: Annotated[float | None, typer.Option(
+        "--tau-c", help="With --motors: turnover time (default 1).", rich_help_panel=_M)] = None,
+    c_tip: Annotated[float | None, typer.Option(
+        "--c-tip", help="With --motors: c0/c_bar (default 1).", rich_help_panel=_M)] = None,
     out: Annotated[Path | None, typer.Option(
         "--out", help="Write the Dataset (.nc netCDF or .zarr).")] = None,
     plot: Annotated[Path | None, typer.Option(
@@ -74,6 +82,23 @@ def simulate_command(
     overwrite: OverwriteOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Integrate the axoplasm from an initial length until collapse, static or motile."""
+    from ..physical import Scales
+
+    if method not in METHODS:
+        raise ValueError(f"--method must be one of {', '.join(METHODS)}, got {method!r}")
+    motor_options = {"--D": D, "--tau-c": tau_c, "--c-tip": c_tip}
+    if not motors and any(v is not None for v in motor_options.values()):
+        given = ", ".join(k for k, v in motor_options.items() if v is not None)
+        raise ValueError(f"{given} set the motor model: give --motors with it")
+    p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    s = phys.scales if phys is not None else Scales.at(p)
+    length0 = None if l0 is None else s.dimensionless_from("length", l0, "--l0", dimensionless)
+    t_budget = None if t_end is None else s.dimensionless_from("time", t_end, "--t-end",
+                                                               dimensionless)
+    if t_budget is not None and not (math.isfinite(t_budget) and t_budget > 0):
+        raise ValueError(f"--t-end must be a finite positive time, got {t_end!r}")
+    if length0 is not None and not (math.isfinite(length0) and length0 > 0):
+        raise ValueError(f"--l0 must be a finite positive length, got {l0!r}")
     if motors:
         from ..engine.compiled import compile_notice
         from ..motors.simulate import COMPILE_SECONDS as MOTOR_SECONDS
@@ -84,10 +109,11 @@ def simulate_command(
             raise ValueError("--motors takes neither --growth-cone nor --plot")
         with compile_notice("the motor model's time solver", MOTOR_SECONDS):  # a cache miss
             prepare_motors()
-        motors_simulate(params=params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, D=D,
-                        tau_c=tau_c, c_tip=c_tip, l0=l0 if l0 is not None else 1.0,
-                        t_end=t_end if t_end is not None else 10.0, n_cells=n_cells,
-                        rtol=rtol, out=out, overwrite=overwrite, as_json=as_json)
+        given = {"D": D, "tau_c": tau_c, "c_tip": c_tip, "l0": length0, "t_end": t_budget,
+                 "n_cells": n_cells}  # the rest: `motors simulate`'s own defaults
+        motors_simulate(params=params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, rtol=rtol,
+                        method=method, out=out, overwrite=overwrite, as_json=as_json,
+                        **{k: v for k, v in given.items() if v is not None})
         return
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -95,20 +121,18 @@ def simulate_command(
     from ..axoplasm.output import write_dataset
     from ..axoplasm.timestep import COMPILE_SECONDS, default_budget, default_start, prepare
     from ..engine.compiled import compile_notice
-    from ..physical import Scales
 
-    p, phys = build_params(params, a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp)
+    n_cells = DEFAULT_CELLS if n_cells is None else n_cells
     check_memory(simulation_bytes(n_cells, n_saves), f"--n-cells {n_cells} --n-saves {n_saves}")
     check_count(n_cells, "--n-cells", 8, MAX_CELLS)
     check_count(n_saves, "--n-saves", 2, MAX_SAVES)
     check_outputs({"--out": out, "--plot": plot}, overwrite=overwrite,
                   suffixes={"--out": DATASET_SUFFIXES, "--plot": FIGURE_SUFFIXES})
-    length, rho0 = (l0, None) if l0 is not None else default_start(p)
+    length, rho0 = (length0, None) if length0 is not None else default_start(p)
     problem = AxoplasmProblem(
-        p, l0=length, t_end=t_end if t_end is not None else default_budget(p), rho0=rho0,
+        p, l0=length, t_end=t_budget if t_budget is not None else default_budget(p), rho0=rho0,
         coupling=TipCoupling.growth_cone(p) if growth_cone else None, physical=phys)
     options = SolverOptions(n_cells=n_cells, rtol=rtol, atol=rtol * 1e-2, method=method)
-    s = phys.scales if phys is not None else Scales.at(p)
     with compile_notice("the axoplasm's time solver", COMPILE_SECONDS):   # on a cache miss
         prepare(method)
     if as_json:
