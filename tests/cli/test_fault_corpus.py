@@ -360,3 +360,13 @@ def test_a_failed_coupled_run_reports_null_values_and_its_reason():
     assert out["state"] == "failed" and out["message"]
     assert out["length"] is None and out["velocity"] is None and "length_um" not in out
 
+
+def test_a_huge_budget_does_not_raise_the_step_floor():
+    """``simulate --t-end '1e300 s'`` failed with "the step fell below 1e+286": the floor is
+    1e-14 of the shorter of the budget and the model's time scale; the run decides."""
+    result = runner.invoke(app, ["simulate", "--Q", "0.1", "--t-end", "1e300 s", "--n-cells",
+                                 "32", "--json"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert out["state"] == "motile" and out["velocity"] > 0
+

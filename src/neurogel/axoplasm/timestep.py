@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from ..analytic import static_eps0
 from ..engine.compiled import CompiledStepper, engine_stepper
-from ..engine.control import Monitor, regrid_window, run_loop
+from ..engine.control import Monitor, minimum_step, regrid_window, run_loop
 from ..engine.protocol import BorderedBandModel
 from ..engine.stepper import (
     ADVANCE_COLLAPSE,
@@ -402,7 +402,7 @@ class _Run(Monitor):
         F = np.where(disc.differential, disc.rhs(z), 0.0)
         h = (options.fixed_step or options.h0
              or first_step(disc, z, F, options.rtol, options.atol))
-        h_min = 1e-14 * problem.t_end
+        h_min = minimum_step(problem.t_end, default_budget(problem.params))
         stepper.start(z, F, 0.0, h)
         self.next_check = self.interval
         self.monitor.add(0.0, float(z[disc.il]), float(z[disc.iV]))

@@ -27,11 +27,23 @@ from .stepper import (
     FAILURE_STATUS,
 )
 
-__all__ = ["Monitor", "run_loop", "stop_outcome", "regrid_window"]
+__all__ = ["Monitor", "minimum_step", "run_loop", "stop_outcome", "regrid_window"]
 
 _DETAIL = {"non-finite": "non-finite values", "density": "a non-positive density or length",
            "newton": "Newton iterations that do not converge",
            "error": "the local error estimate"}
+
+
+def minimum_step(t_end: float, time_scale: float) -> float:
+    """The step below which a run fails: ``1e-14`` of the shorter of its budget ``t_end`` and
+    the model's own ``time_scale`` (a budget of 1e300 must not raise the floor to 1e286).
+
+    Examples
+    --------
+    >>> minimum_step(2000.0, 2e6), minimum_step(1e300, 2e6)
+    (2e-11, 2e-08)
+    """
+    return 1e-14 * min(t_end, time_scale)
 
 
 def stop_outcome(code: int, stepper: Any, h_min: float, max_steps: int,

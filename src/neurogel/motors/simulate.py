@@ -25,9 +25,9 @@ from numpy.typing import NDArray
 from ..axoplasm.discretization import Discretization
 from ..axoplasm.grid import Mesh, graded_mesh, uniform_mesh
 from ..axoplasm.problem import METHODS, tip_layer
-from ..axoplasm.timestep import first_step
+from ..axoplasm.timestep import default_budget, first_step
 from ..engine.compiled import CompiledStepper, engine_stepper
-from ..engine.control import Monitor, regrid_window, run_loop
+from ..engine.control import Monitor, minimum_step, regrid_window, run_loop
 from ..engine.protocol import BorderedBandModel
 from ..engine.stepper import ADVANCE_COLLAPSE, FAILURE_STATUS, ReferenceStepper
 from ..engine.tableaus import TABLEAUS
@@ -234,7 +234,7 @@ class _Run(Monitor):
                              "field could not be solved for.")
         F = np.where(model.differential, model.rhs(z), 0.0)
         h = pb.fixed_step or first_step(model, z, F, pb.rtol, pb.atol)
-        h_min = 1e-14 * pb.t_end
+        h_min = minimum_step(pb.t_end, default_budget(pb.params))
         stepper.start(z, F, 0.0, h)
         self.outs = [float(t) for t in pb.output_times]
         if self.outs[0] == 0.0:
