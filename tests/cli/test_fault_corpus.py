@@ -370,3 +370,15 @@ def test_a_huge_budget_does_not_raise_the_step_floor():
     out = json.loads(result.stdout)
     assert out["state"] == "motile" and out["velocity"] > 0
 
+
+def test_a_failed_run_prints_no_length_in_any_unit_system():
+    """``simulate --l0 '4.47e-10 um'`` fails (the step floor): ``length`` was null beside
+    ``length_um`` and ``final_length_um`` 4.47e-10; now every length and velocity is null."""
+    result = runner.invoke(app, ["simulate", "--Q", "0.04", "--l0", "4.47e-10 um",
+                                 "--n-cells", "32", "--json"])
+    assert result.exit_code == 1, result.output
+    out = json.loads(result.stdout)
+    assert out["state"] == "failed" and out["message"]
+    assert not [k for k in out if k.startswith(("length", "final_length", "velocity",
+                                                 "final_velocity")) and out[k] is not None]
+

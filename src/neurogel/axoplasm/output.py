@@ -159,6 +159,16 @@ class SimulationResult(SolverResult):
                 "error": answer(self.error), "mass_error": answer(self.mass_error),
                 **{f"stats_{k}": v for k, v in self.stats.items()}}
 
+    def physical_values(self, scales: Any = None) -> dict[str, float]:
+        """:meth:`~neurogel.results.PhysicalView.physical_values`, without the lengths and
+        velocities of a failed run (as :meth:`summary`: the values at a failure are not an
+        answer); its times stay."""
+        out = super().physical_values(scales)
+        if self.state is State.FAILED:
+            for name in ("length", "final_length", "velocity", "final_velocity"):
+                out = {k: v for k, v in out.items() if not k.startswith(f"{name}_")}
+        return out
+
     def to_xarray(self, physical: bool = False) -> xr.Dataset:
         """Saved fields as a Dataset (dims ``time``, ``cell``, ``face``) with provenance.
 
