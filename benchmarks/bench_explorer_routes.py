@@ -38,8 +38,9 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
 from pathlib import Path
+
+from bench_explorer import _load, _median  # the same measures as the closed-form bench
 
 from neurogel.explorer.controls import GROWTH_CONE, TIP_FORCE, default_physical
 from neurogel.explorer.model import ROUTES, Inputs, evaluate, state_of
@@ -70,19 +71,6 @@ PLANES = [
     (Inputs(load=TIP_FORCE, force_pN=15.0, **ISSUE), "physical:sigma_mu", "physical:chi_cbar",
      "physical", "tip force 15 pN, issue point, (sigma_mu, chi c)"),
 ]
-
-
-def _load() -> str:
-    return " / ".join(f"{x:.2f}" for x in os.getloadavg()) + " (1 / 5 / 15 min)"
-
-
-def _median(func: Callable[[], object], repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def _diagram(inputs: Inputs, x: str, y: str, view: str) -> tuple[float, float, float]:

@@ -146,13 +146,19 @@ def parse_protocol(data: dict[str, Any], source: str = "protocol") -> ProtocolFi
     return ProtocolFile(protocol, run, options)
 
 
-def read_protocol(path: str | Path) -> ProtocolFile:
-    """Read and validate a TOML protocol file."""
+def read_toml(path: str | Path, what: str) -> dict[str, Any]:
+    """The table of the TOML file ``path``; a missing file or invalid TOML is refused,
+    naming ``what`` (``"protocol file"``, ``"mapping file"``) and the path."""
     path = Path(path)
     if not path.is_file():
-        raise ParameterError(f"protocol file {str(path)!r} does not exist")
+        raise ParameterError(f"{what} {str(path)!r} does not exist")
     try:
-        data = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"protocol file {str(path)!r} is not valid TOML: {exc}") from None
-    return parse_protocol(data, f"protocol file {path.name!r}")
+        raise ParameterError(f"{what} {str(path)!r} is not valid TOML: {exc}") from None
+
+
+def read_protocol(path: str | Path) -> ProtocolFile:
+    """Read and validate a TOML protocol file."""
+    return parse_protocol(read_toml(path, "protocol file"),
+                          f"protocol file {Path(path).name!r}")

@@ -15,10 +15,10 @@ protocol files are :mod:`neurogel.neurite.protocol_file` files.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..neurite.protocol_file import read_toml
 from ..parameters import ParameterError
 
 __all__ = ["ProtocolMap", "read_protocol_map", "protocol_pairs"]
@@ -64,12 +64,7 @@ def read_protocol_map(path: str | Path) -> ProtocolMap:
         does not exist; the message names the mapping file and the entry.
     """
     path = Path(path)
-    if not path.is_file():
-        raise ParameterError(f"mapping file {str(path)!r} does not exist")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"mapping file {str(path)!r} is not valid TOML: {exc}") from None
+    data = read_toml(path, "mapping file")
     extra = sorted(set(data) - {"protocols", "conditions"})
     if extra:
         raise ParameterError(f"mapping file {str(path)!r}: unknown key(s) {extra}; allowed "
