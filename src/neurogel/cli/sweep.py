@@ -74,6 +74,9 @@ DashboardOpt = Annotated[str | None, typer.Option(
     "--dashboard-address", help="Where the Dask dashboard of --executor dask listens "
     "(host:port; port 0 picks a free one). Default: a free port of 127.0.0.1; another host "
     "exposes it to the network.")]
+RepairOpt = Annotated[bool, typer.Option(
+    "--repair", help="Repair a damaged store: recreate its missing arrays and compute again "
+    "the points whose stored data are lost.")]
 WaitOpt = Annotated[bool, typer.Option(
     "--wait", help="When another process is writing the store, wait for it instead of "
     "failing at once.")]
@@ -160,7 +163,7 @@ def _summary_dict(s: Any) -> dict[str, Any]:
 
 def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: Executor,
          scheduler: str | None, chunk_points: int, show: bool, wait: bool,
-         dashboard: str | None = None) -> Any:
+         dashboard: str | None = None, repair: bool = False) -> Any:
     from ..sweep import run_sweep
     from .progress import SweepBar
 
@@ -180,7 +183,7 @@ def _run(grid_obj: Any, route: str, store: Path, workers: int | None, executor: 
                              scheduler=scheduler,
                              dask_workers=None if local or scheduler else n,
                              chunk_points=chunk_points, progress=bar, wait=wait,
-                             dashboard=dashboard)
+                             dashboard=dashboard, repair=repair)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: finished blocks are stored in {store}; run the same "
                    "command again to resume", err=True)
@@ -195,7 +198,8 @@ def sweep(
     eps: EpsOpt = None, w: WOpt = None, Q: QOpt = None, Qc: QcOpt = None, Qmu: QmuOpt = None,
     vp: VpOpt = None, workers: WorkersOpt = None, executor: ExecutorOpt = Executor.processes,
     scheduler: SchedulerOpt = None, chunk_points: ChunkOpt = CHUNK_POINTS, quiet: QuietOpt = False,
-    wait: WaitOpt = False, dashboard: DashboardOpt = None, as_json: JsonOpt = False,
+    wait: WaitOpt = False, dashboard: DashboardOpt = None, repair: RepairOpt = False,
+    as_json: JsonOpt = False,
 ) -> None:
     """Sweep a grid (or list) of parameters into a zarr store; re-running resumes it.
 
@@ -206,7 +210,7 @@ def sweep(
     grid_obj = _build_grid(grid, points, base, physical)
     _refuse_swept_flags(grid_obj, dict(a=a, eps=eps, w=w, Q=Q, Qc=Qc, Qmu=Qmu, vp=vp))
     summary = _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,
-                   not (quiet or as_json), wait, dashboard)
+                   not (quiet or as_json), wait, dashboard, repair)
     if as_json:
         sys.stdout.write(dumps(_summary_dict(summary)) + "\n")
     else:
@@ -241,6 +245,7 @@ def phase_diagram(
     matplotlib.use("Agg")
     from ..reproduce.figures.fig5a import phase_diagram_data, plot_phase_diagram
     from ..sweep import open_dataset, summarize
+    from ..sweep.store import check_store
     from ..sweep.boundaries import grid_boundary, inconsistent_cells
 
     if grid_obj is not None:
@@ -249,6 +254,7 @@ def phase_diagram(
     elif not store.exists():
         raise ValueError(f"store {str(store)!r} does not exist; give --grid Q=... --grid "
                          "eps=... to compute it")
+    check_store(store)
     summary = summarize(store)
     if not summary.complete:
         raise ValueError(f"store {str(store)!r} is incomplete ({sum(summary.counts.values())} "

@@ -478,7 +478,7 @@ def run_sweep(
     workers: int | None = None, scheduler: str | None = None, dask_workers: int | None = None,
     chunks: tuple[int, ...] | None = None, chunk_points: int = CHUNK_POINTS,
     progress: Progress | None = None, settings: dict[str, Any] | None = None,
-    wait: bool | float = False, dashboard: str | None = None,
+    wait: bool | float = False, dashboard: str | None = None, repair: bool = False,
 ) -> SweepSummary:
     """Evaluate ``method`` on every point of ``grid`` not yet in ``store``; write as it goes.
 
@@ -516,6 +516,9 @@ def run_sweep(
     dashboard : str, optional
         Address of the dashboard of a LocalCluster (``dask_workers``); default a free port
         of 127.0.0.1 (:data:`neurogel.sweep.cluster.DASHBOARD_ADDRESS`).
+    repair : bool
+        Repair a damaged store (``open_store(..., repair=True)``): its lost points are
+        computed again.
 
     Returns
     -------
@@ -546,7 +549,8 @@ def run_sweep(
     with _locked(store, wait), _cluster(scheduler, dask_workers, dask, dashboard) as client:
         st: SweepStore = open_store(store, grid, method.name, {**method.settings(),
                                                                **(settings or {})},
-                                    chunks or grid.default_chunks(target), method.variables)
+                                    chunks or grid.default_chunks(target), method.variables,
+                                    repair)
         pending = st.pending(grid)
         done_before = int(st.done_mask().sum())
         if progress is not None:

@@ -35,7 +35,7 @@ from ..results import provenance
 from .grid import Region, SweepGrid
 
 __all__ = ["CHUNK_POINTS", "DONE", "FORMAT", "VARIABLES", "StoreError", "SweepStore", "Variable",
-           "fingerprint", "open_store", "sweep_spec"]
+           "check_store", "fingerprint", "open_store", "sweep_spec"]
 
 #: Format tag written into every sweep store.
 FORMAT = "neurogel-sweep/1"
@@ -140,7 +140,8 @@ class SweepStore:
                 if not done[tuple(slice(a, b) for a, b in r)].all()]
 
     def write(self, region: Region, arrays: dict[str, np.ndarray]) -> None:
-        """Store a finished block: every data variable, then its ``done`` flags."""
+        """Store a finished block: every data variable, then its ``done`` flags (a write
+        that fails leaves the block not done)."""
         sl = tuple(slice(a, b) for a, b in region)
         for name, (dtype, _, _) in self.variables.items():
             values = arrays[name]
@@ -165,9 +166,16 @@ class SweepStore:
 
 def open_dataset(path: str | Path, lazy: bool = True) -> Any:
     """Open a sweep store with xarray: lazily (dask-backed, nothing loaded), or with
-    ``lazy=False`` read into memory at once (no dask: faster for a small store)."""
+    ``lazy=False`` read into memory at once (no dask: faster for a small store).
+
+    Raises
+    ------
+    StoreError
+        A damaged store (:func:`check_store`), before anything is read.
+    """
     import xarray as xr
 
+    check_store(path)
     if lazy:
         return xr.open_zarr(Path(path))
     return xr.open_zarr(Path(path), chunks=None).load()
@@ -175,7 +183,8 @@ def open_dataset(path: str | Path, lazy: bool = True) -> Any:
 
 def open_store(path: str | Path | None, grid: SweepGrid, method: str,
                settings: dict[str, Any] | None = None, chunks: tuple[int, ...] | None = None,
-               variables: dict[str, Variable] | None = None) -> SweepStore:
+               variables: dict[str, Variable] | None = None, repair: bool = False
+               ) -> SweepStore:
     """Create the store of a sweep, or reopen it to resume.
 
     Parameters
@@ -193,12 +202,18 @@ def open_store(path: str | Path | None, grid: SweepGrid, method: str,
         existing store keeps its own.
     variables : dict, optional
         The evaluator's variables (default :data:`VARIABLES`); the store adds ``done``.
+    repair : bool, optional
+        Repair a damaged store instead of refusing it: recreate its missing or inconsistent
+        arrays and mark not done the blocks whose data are lost, which the sweep then
+        computes again.
 
     Raises
     ------
     StoreError
         If ``path`` exists and is not a zarr store, not a sweep store, is corrupt, or was
-        made for another sweep (the message lists what differs).
+        made for another sweep (the message lists what differs); or, without ``repair``,
+        if an array is missing or inconsistent with the store's manifest, or a block marked
+        done lacks a chunk file of its data (the message names the array).
     """
     spec = sweep_spec(grid, method, settings)
     variables = VARIABLES if variables is None else dict(variables)
@@ -207,7 +222,7 @@ def open_store(path: str | Path | None, grid: SweepGrid, method: str,
         if link is not None:
             raise StoreError(f"store {str(path)!r} holds the symbolic link {str(link)!r}; "
                              "links are never followed: a store is written only in itself")
-        return _reopen(Path(path), grid, spec, variables)
+        return _reopen(Path(path), grid, spec, variables, repair)
     chunks = tuple(chunks) if chunks is not None else grid.default_chunks(CHUNK_POINTS)
     if len(chunks) != len(grid.shape) or min(chunks) < 1:
         raise StoreError(f"chunks must be {len(grid.shape)} positive integers, got {chunks}")
@@ -270,24 +285,42 @@ def _create(path: Path, grid: SweepGrid, spec: dict[str, Any],
 
 def _fill(group: Any, grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...],
           variables: dict[str, Variable]) -> None:
-    """Write the attributes, coordinates and empty data variables of a new store."""
+    """Write the attributes, coordinates and empty data variables of a new store, and its
+    manifest (``sweep_arrays``: the dtype, shape and chunks of every array)."""
     group.attrs.update(_attributes(grid, spec, chunks))
     coords = grid.coords()
-    for name, (dim, values, *attrs) in coords.items():
-        arr = group.create_array(name, shape=values.shape, dtype=values.dtype,
-                                 chunks=values.shape,
-                                 dimension_names=dim if isinstance(dim, tuple) else (dim,),
-                                 attributes=attrs[0] if attrs else {})
-        arr[...] = values
-    extra = " ".join(n for n in coords if n not in grid.dims)
-    for name, (dtype, fill, attrs) in {**variables, "done": DONE}.items():
-        attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
-        group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks,
-                           fill_value=fill, dimension_names=grid.dims, attributes=attributes)
+    for name in coords:
+        _create_coordinate(group, name, coords[name])
+    for name, variable in {**variables, "done": DONE}.items():
+        _create_variable(group, name, variable, grid, chunks)
+    group.attrs["sweep_arrays"] = {
+        name: {"dtype": str(arr.dtype), "shape": list(arr.shape), "chunks": list(arr.chunks),
+               "role": "coordinate" if name in coords else "done" if name == "done" else "data"}
+        for name, arr in sorted(group.arrays())}
+
+
+def _create_coordinate(group: Any, name: str, coord: tuple[Any, ...]) -> None:
+    """Write one coordinate of :meth:`SweepGrid.coords` (one chunk, values at once)."""
+    dim, values, *attrs = coord
+    arr = group.create_array(name, shape=values.shape, dtype=values.dtype,
+                             chunks=values.shape, overwrite=True,
+                             dimension_names=dim if isinstance(dim, tuple) else (dim,),
+                             attributes=attrs[0] if attrs else {})
+    arr[...] = values
+
+
+def _create_variable(group: Any, name: str, variable: Variable, grid: SweepGrid,
+                     chunks: tuple[int, ...]) -> None:
+    """Create one data variable (or ``done``) over the grid, filled with its fill value."""
+    dtype, fill, attrs = variable
+    extra = " ".join(n for n in grid.coords() if n not in grid.dims)
+    attributes = dict(attrs, coordinates=extra) if extra else dict(attrs)
+    group.create_array(name, shape=grid.shape, dtype=dtype, chunks=chunks, overwrite=True,
+                       fill_value=fill, dimension_names=grid.dims, attributes=attributes)
 
 
 def _reopen(path: Path, grid: SweepGrid, spec: dict[str, Any],
-            variables: dict[str, Variable]) -> SweepStore:
+            variables: dict[str, Variable], repair: bool = False) -> SweepStore:
     import zarr
 
     try:
@@ -311,16 +344,141 @@ def _reopen(path: Path, grid: SweepGrid, spec: dict[str, Any],
                          "or remove this one.")
     try:
         chunks = tuple(int(c) for c in attrs["sweep_chunks"])
-        arrays = {name: group[name] for name in (*variables, "done")}
-        for name, arr in arrays.items():
-            if tuple(arr.shape) != grid.shape or tuple(arr.chunks) != chunks:
-                raise StoreError(f"variable {name!r} has shape {arr.shape} and chunks "
-                                 f"{arr.chunks}, expected {grid.shape} and {chunks}")
+        manifest = _manifest(grid, spec, chunks, variables)
+        damage = _damage(path, group, manifest, tuple(variables))
+        if damage and not repair:
+            raise StoreError(_damage_message(path, damage))
+        if damage or attrs.get("sweep_arrays") != manifest:
+            group.attrs["sweep_arrays"] = manifest
+            _repair(path, group, grid, chunks, variables, damage)
+            attrs = dict(group.attrs)
+        arrays = {name: group[name].with_config({"write_empty_chunks": True})
+                  for name in (*variables, "done")}
         store = SweepStore(path, chunks, spec, variables, attrs, {}, arrays)
         store.done_mask()
-    except StoreError as exc:
-        raise StoreError(f"store {str(path)!r} is corrupt: {exc}") from None
+    except StoreError:
+        raise
     except Exception as exc:
         raise StoreError(f"store {str(path)!r} is corrupt ({type(exc).__name__}: {exc}); "
                          "remove it and run the sweep again") from None
     return store
+
+
+#: What is wrong in a store: array -> (what, blocks whose points are lost); the blocks are
+#: chunk indices, or None for the whole array.
+Damage = dict[str, tuple[str, list[tuple[int, ...]] | None]]
+
+
+def _manifest(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...],
+              variables: dict[str, Variable]) -> dict[str, Any]:
+    """The ``sweep_arrays`` manifest a store of this sweep has (built in memory)."""
+    import zarr
+
+    group = zarr.open_group(zarr.storage.MemoryStore(), mode="w", zarr_format=3)
+    _fill(group, grid, spec, chunks, variables)
+    return dict(group.attrs["sweep_arrays"])
+
+
+def _damage(path: Path, group: Any, manifest: dict[str, Any], data: tuple[str, ...]
+            ) -> Damage:
+    """Check every array of ``manifest`` (present, with its dtype, shape and chunks) and,
+    for each data variable among ``data``, the chunk file of every block with a point
+    marked done (missing: that block's data are lost)."""
+    found: Damage = {}
+    present = dict(group.arrays())
+    for name, want in manifest.items():
+        arr = present.get(name)
+        if arr is None:
+            found[name] = ("is missing", None)
+            continue
+        have = {"dtype": str(arr.dtype), "shape": list(arr.shape), "chunks": list(arr.chunks)}
+        wrong = [k for k in have if have[k] != want.get(k)]
+        if wrong:
+            what = "; ".join(f"{k} {have[k]} (expected {want.get(k)})" for k in wrong)
+            found[name] = (f"has {what}", None)
+    if "done" in found:
+        return found
+    done = np.asarray(present["done"][...], dtype=bool)
+    chunks = tuple(present["done"].chunks)
+    blocks = [idx for idx in np.ndindex(*(-(-n // c) for n, c in zip(done.shape, chunks)))
+              if done[tuple(slice(i * c, (i + 1) * c) for i, c in zip(idx, chunks))].any()]
+    for name in data:
+        if name in found:
+            continue
+        files = _chunk_files(path / name)
+        lost = [idx for idx in blocks
+                if present[name].metadata.encode_chunk_key(idx) not in files]
+        if lost:
+            found[name] = (f"lacks the chunk files of {len(lost)} of the {len(blocks)} "
+                           "blocks marked done", lost)
+    return found
+
+
+def _chunk_files(folder: Path) -> set[str]:
+    """Keys (``c/0/1``) of the chunk files written under an array's folder."""
+    root = folder / "c"
+    out: set[str] = set()
+    for top, _, names in os.walk(root):
+        rel = Path(top).relative_to(folder).as_posix()
+        out.update(f"{rel}/{n}" for n in names)
+    return out
+
+
+def _damage_message(path: Path, damage: Damage) -> str:
+    what = "; ".join(f"array {name!r} {text}" for name, (text, _) in sorted(damage.items()))
+    return (f"store {str(path)!r} is damaged: {what}. Its data are lost there: run the same "
+            "neurogel sweep with --repair to recompute the lost points, or remove the store")
+
+
+def _repair(path: Path, group: Any, grid: SweepGrid, chunks: tuple[int, ...],
+            variables: dict[str, Variable], damage: Damage) -> None:
+    """Recreate the missing or inconsistent arrays (coordinates with their values, data
+    variables with their fill value) and mark not done the blocks whose data are lost
+    (every block for a recreated data variable); then consolidate the metadata again."""
+    import zarr
+
+    coords = grid.coords()
+    lost: set[tuple[int, ...]] = set()
+    whole = False
+    for name, (_, blocks) in damage.items():
+        if name in coords:
+            _create_coordinate(group, name, coords[name])
+        elif blocks is None:
+            _create_variable(group, name, {**variables, "done": DONE}[name], grid, chunks)
+            whole = True
+        else:
+            lost.update(blocks)
+    done = group["done"].with_config({"write_empty_chunks": True})
+    if whole:
+        done[...] = False
+    for idx in sorted(lost):
+        done[tuple(slice(i * c, (i + 1) * c) for i, c in zip(idx, chunks))] = False
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
+        zarr.consolidate_metadata(path)
+
+
+def check_store(path: str | Path) -> None:
+    """Refuse, with :class:`StoreError` naming the array and what is wrong, a sweep store
+    whose arrays are missing or inconsistent with its manifest (``sweep_arrays``), or
+    whose blocks marked done lack a chunk file of their data."""
+    import zarr
+
+    path = Path(path)
+    try:
+        group = zarr.open_group(path, mode="r", use_consolidated=False)
+        attrs = dict(group.attrs)
+    except Exception as exc:  # zarr raises several types for unreadable metadata
+        raise StoreError(f"{str(path)!r} is not a readable zarr store ({type(exc).__name__}: "
+                         f"{exc})") from None
+    if attrs.get("neurogel_sweep_format") != FORMAT:
+        raise StoreError(f"{str(path)!r} is not a neurogel sweep store (format "
+                         f"{attrs.get('neurogel_sweep_format')!r}, expected {FORMAT!r})")
+    manifest = attrs.get("sweep_arrays")
+    if not isinstance(manifest, dict) or "done" not in manifest:
+        raise StoreError(f"store {str(path)!r} has no manifest of its arrays (sweep_arrays); "
+                         "run the same neurogel sweep with --repair to write it")
+    data = tuple(n for n, m in manifest.items() if m.get("role") == "data")
+    damage = _damage(path, group, manifest, data)
+    if damage:
+        raise StoreError(_damage_message(path, damage))
