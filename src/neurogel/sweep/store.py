@@ -7,7 +7,13 @@ methods) and the ``done`` flags over the sweep's dimensions, chunked exactly as 
 blocks.  A block is written variable by variable and its ``done`` flags last; zarr writes
 every chunk file atomically (temporary file and rename), so a sweep killed at any moment
 leaves finished blocks complete and unfinished ones marked not done, and
-:meth:`SweepStore.pending` lists exactly what is still to compute.
+:meth:`SweepStore.pending` lists exactly what is still to compute.  Every chunk of a written
+block is stored, fill values included, so a block with a point marked done has a chunk file
+in every data variable; :func:`check_store` (run by :func:`open_store` and
+:func:`open_dataset`) checks that, and every array against the store's manifest
+``sweep_arrays`` (dtype, shape, chunks and role of each array), and refuses a damaged store
+naming the array; ``open_store(..., repair=True)`` recreates what is missing and marks the
+lost blocks not done, for the sweep to compute again.
 
 The store's attributes hold the provenance (:func:`neurogel.results.provenance`), the sweep's
 canonical description (``sweep_spec``, JSON) and its SHA-256 ``sweep_fingerprint``.
