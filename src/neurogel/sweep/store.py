@@ -9,9 +9,9 @@ every chunk file atomically (temporary file and rename), so a sweep killed at an
 leaves finished blocks complete and unfinished ones marked not done, and
 :meth:`SweepStore.pending` lists exactly what is still to compute.  Every chunk of a written
 block is stored, fill values included, so a block with a point marked done has a chunk file
-in every data variable; :func:`check_store` (run by :func:`open_store` and
-:func:`open_dataset`) checks that, and every array against the store's manifest
-``sweep_arrays`` (dtype, shape, chunks and role of each array), and refuses a damaged store
+in every data variable; :func:`open_store` and :func:`open_dataset` (through
+:func:`check_store`) check that, and every array against the store's manifest
+``sweep_arrays`` (dtype, shape, chunks and role of each array), and refuse a damaged store
 naming the array; ``open_store(..., repair=True)`` recreates what is missing and marks the
 lost blocks not done, for the sweep to compute again.
 
@@ -263,11 +263,12 @@ def _attributes(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...]
 
 def _in_memory(grid: SweepGrid, spec: dict[str, Any], chunks: tuple[int, ...],
                variables: dict[str, Variable]) -> SweepStore:
-    """A store of numpy arrays with the layout of a zarr one."""
+    """A store of numpy arrays with the layout (and attributes) of a zarr one."""
     arrays = {name: np.full(grid.shape, fill, dtype=object if dtype is str else dtype)
               for name, (dtype, fill, _) in {**variables, "done": DONE}.items()}
-    return SweepStore(None, chunks, spec, variables, _attributes(grid, spec, chunks),
-                      grid.coords(), arrays)
+    attrs = dict(_attributes(grid, spec, chunks),
+                 sweep_arrays=_manifest(grid, spec, chunks, variables))
+    return SweepStore(None, chunks, spec, variables, attrs, grid.coords(), arrays)
 
 
 def _create(path: Path, grid: SweepGrid, spec: dict[str, Any],
