@@ -80,6 +80,18 @@ def test_a_missing_array_is_recreated_and_all_its_points_recomputed(finished):
     assert_same_results(path, fresh)
 
 
+def test_a_missing_coordinate_is_rewritten_without_recomputing(finished):
+    path, fresh = finished
+    shutil.rmtree(path / "Q")
+    code, _, text = sweep(path)
+    assert code == 2 and "array 'Q' is missing" in text
+    code, rep, text = sweep(path, "--repair")
+    assert code == 0 and rep["computed"] == 0 and rep["resumed"] == 12, text
+    np.testing.assert_array_equal(open_dataset(path)["Q"].values,
+                                  open_dataset(fresh)["Q"].values)
+    assert_same_results(path, fresh)
+
+
 def test_an_array_of_another_dtype_is_refused_by_name(finished):
     path, fresh = finished
     group = zarr.open_group(path, mode="r+", use_consolidated=False)

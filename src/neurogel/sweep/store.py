@@ -433,8 +433,9 @@ def _chunk_files(folder: Path) -> set[str]:
 
 def _damage_message(path: Path, damage: Damage) -> str:
     what = "; ".join(f"array {name!r} {text}" for name, (text, _) in sorted(damage.items()))
-    return (f"store {str(path)!r} is damaged: {what}. Its data are lost there: run the same "
-            "neurogel sweep with --repair to recompute the lost points, or remove the store")
+    return (f"store {str(path)!r} is damaged: {what}. Run the same neurogel sweep with "
+            "--repair to recreate what is missing and recompute the lost points, or remove "
+            "the store")
 
 
 def _repair(path: Path, group: Any, grid: SweepGrid, chunks: tuple[int, ...],
