@@ -245,8 +245,8 @@ def phase_diagram(
     matplotlib.use("Agg")
     from ..reproduce.figures.fig5a import phase_diagram_data, plot_phase_diagram
     from ..sweep import open_dataset, summarize
-    from ..sweep.store import check_store
     from ..sweep.boundaries import grid_boundary, inconsistent_cells
+    from ..sweep.store import check_store
 
     if grid_obj is not None:
         _run(grid_obj, route.value, store, workers, executor, scheduler, chunk_points,

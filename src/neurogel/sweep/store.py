@@ -407,8 +407,8 @@ def _damage(path: Path, group: Any, manifest: dict[str, Any], data: tuple[str, .
         return found
     done = np.asarray(present["done"][...], dtype=bool)
     chunks = tuple(present["done"].chunks)
-    blocks = [idx for idx in np.ndindex(*(-(-n // c) for n, c in zip(done.shape, chunks)))
-              if done[tuple(slice(i * c, (i + 1) * c) for i, c in zip(idx, chunks))].any()]
+    counts = (-(-n // c) for n, c in zip(done.shape, chunks, strict=True))
+    blocks = [idx for idx in np.ndindex(*counts) if done[_block(idx, chunks)].any()]
     for name in data:
         if name in found:
             continue
@@ -419,6 +419,11 @@ def _damage(path: Path, group: Any, manifest: dict[str, Any], data: tuple[str, .
             found[name] = (f"lacks the chunk files of {len(lost)} of the {len(blocks)} "
                            "blocks marked done", lost)
     return found
+
+
+def _block(index: tuple[int, ...], chunks: tuple[int, ...]) -> tuple[slice, ...]:
+    """The slices of the block (chunk) at ``index``."""
+    return tuple(slice(i * c, (i + 1) * c) for i, c in zip(index, chunks, strict=True))
 
 
 def _chunk_files(folder: Path) -> set[str]:
@@ -460,7 +465,7 @@ def _repair(path: Path, group: Any, grid: SweepGrid, chunks: tuple[int, ...],
     if whole:
         done[...] = False
     for idx in sorted(lost):
-        done[tuple(slice(i * c, (i + 1) * c) for i, c in zip(idx, chunks))] = False
+        done[_block(idx, chunks)] = False
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
         zarr.consolidate_metadata(path)
