@@ -12,11 +12,11 @@ eps from 1e-4 to 1e3, a from 1e-3 to 10, w from 0.02 to 0.95, and every tenth po
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import pytest
 
+from conftest import FULL
 from neurogel.axoplasm.stability import static_stability
 from neurogel.axoplasm.steady import solve_static, solve_travelling_wave
 from neurogel.axoplasm.timestep import AxoplasmProblem, SolverOptions, classify_by_simulation
@@ -25,7 +25,6 @@ from neurogel.parameters import Dimensionless
 from neurogel.results import State, bistable, threshold_bounds
 from neurogel.routes import get_route
 
-FULL = os.environ.get("NEUROGEL_FULL_TESTS") == "1"
 DECIDED = (State.COLLAPSE, State.STATIC, State.MOTILE)
 #: The point of the finding: Qc < Qmu, eps = 1, the static state unstable.
 WEDGE = Dimensionless(eps=1.0, Qc=0.01, Qmu=0.05, Q=0.049)
@@ -109,6 +108,7 @@ def _time_points() -> list[Dimensionless]:
     return POINTS if FULL else POINTS[::12]
 
 
+@pytest.mark.slow
 def test_the_rule_agrees_with_the_time_solver():
     """The time-dependent solver (96 cells; from the eps -> 0 static state where it is
     stable, from a neurite longer than the unstable one otherwise) decides no point
