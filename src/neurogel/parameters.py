@@ -312,6 +312,10 @@ def _read_mapping(path: Path) -> dict[str, Any]:
     if "physical" in data and "dimensionless" in data:
         raise ParameterError(f"parameter file {str(path)!r} has both a [physical] and a "
                              "[dimensionless] table; give one of the two")
+    for key in ("physical", "dimensionless"):
+        if key in data and not isinstance(data[key], dict):
+            raise ParameterError(f"parameter file {str(path)!r}: {key!r} must be a [{key}] "
+                                 f"table of name = value lines, got {data[key]!r}")
     return data
 
 

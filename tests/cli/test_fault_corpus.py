@@ -54,6 +54,13 @@ FILES = {
     "dup.json": '{"a": 0.1, "a": 0.2}',
     "empty.toml": "",
     "dupcol.csv": "observable,force_pN,value,sigma,value\nlength,5,30,1,2\n",
+    "physical_5.toml": "physical = 5\n",
+    "dimensionless_5.toml": "dimensionless = 5\n",
+    "wide_row.csv": "Q\n0.01\n0.02,5\n",
+    "huge_field.csv": 'Q\n0.01\n"' + "1" * 140_000 + '"\n',
+    "huge_obs.csv": 'observable,force_pN,value,sigma\nlength,5,30,1\n"' + "x" * 140_000
+                    + '",1,1,1\n',
+    "huge_trace.csv": 'trace,time_h,length_um\na,0,10\na,"' + "1" * 140_000 + '",11\n',
 }
 
 # (arguments, exit code, fragments of the message[, memory limit]); ``{tmp}`` is the test's
@@ -129,6 +136,19 @@ CORPUS = [
       "{tmp}/g.zarr"), 2, ("--Q", "swept")),
     (("sweep", "--grid", "sigma_mu=1Pa,2Pa", "--Qmu", "0.5", "--route", "eps0", "--store",
       "{tmp}/g.zarr"), 2, ("--Qmu", "sigma_mu")),
+    # malformed files of any shape: the file, the line or key, and the problem
+    (("state", "--params", "{tmp}/physical_5.toml"), 2,
+     ("physical_5.toml", "'physical' must be a [physical] table", "got 5")),
+    (("state", "--params", "{tmp}/dimensionless_5.toml"), 2,
+     ("dimensionless_5.toml", "'dimensionless' must be a [dimensionless] table")),
+    (("sweep", "--store", "{tmp}/w.zarr", "--points", "{tmp}/wide_row.csv", "--route", "eps0",
+      "--quiet"), 2, ("wide_row.csv", "line 3", "2 fields for the 1 of the header")),
+    (("sweep", "--store", "{tmp}/w.zarr", "--points", "{tmp}/huge_field.csv", "--route",
+      "eps0", "--quiet"), 2, ("huge_field.csv", "line", "field limit")),
+    (("fit", "--data", "{tmp}/huge_obs.csv", "--fit", "sigma_mu=-90Pa:90Pa"), 2,
+     ("huge_obs.csv", "data row 2", "field limit")),
+    (("fit-traces", "{tmp}/huge_trace.csv", "--protocol", "a={tmp}/p.toml", "--fit",
+      "sigma_mu=1 Pa:9 Pa"), 2, ("huge_trace.csv", "line 3", "field limit")),
     # outputs checked before the work
     (("phase-diagram", "--store", "{tmp}/pd.zarr", "--grid", "w=0.1,0.2", "--grid",
       "a=0.1,0.2", "--route", "eps0", "--out", "{tmp}/pd.png"), 2, ("exactly Q and eps",)),

@@ -522,28 +522,41 @@ def read_points(path: str | Path, base: Dimensionless) -> Points:
     Raises
     ------
     ParameterError
-        If the file is missing, has no rows, or holds a non-numeric value.
+        If the file is missing, is not CSV, has no rows, a row whose fields do not match the
+        header, or a non-numeric value; the message names the file and the line.
     """
     path = Path(path)
     if not path.exists():
         raise ParameterError(f"points file {str(path)!r} does not exist")
     if not path.is_file():
         raise ParameterError(f"--points {str(path)!r} is not a file")
+    where = f"--points {str(path)!r}"
     with path.open(newline="") as fh:
-        reader = csv.DictReader(fh)
-        header = [h.strip() for h in reader.fieldnames or []]
-        repeated = sorted({h for h in header if header.count(h) > 1})
-        if repeated:
-            raise ParameterError(f"--points {str(path)!r}: the header names "
-                                 f"{', '.join(repeated)} more than once; give each column once")
-        rows = list(reader)
+        reader = csv.reader(fh)
+        try:
+            header = [h.strip() for h in next(reader, [])]
+            repeated = sorted({h for h in header if header.count(h) > 1})
+            if repeated:
+                raise ParameterError(f"{where}: the header names {', '.join(repeated)} more "
+                                     "than once; give each column once")
+            rows = []
+            for row in reader:
+                if not row:  # a blank line
+                    continue
+                if len(row) != len(header):
+                    raise ParameterError(f"{where}, line {reader.line_num}: {len(row)} fields "
+                                         f"for the {len(header)} of the header {header}")
+                try:
+                    rows.append(tuple(float(v) for v in row))
+                except ValueError:
+                    raise ParameterError(f"{where}, line {reader.line_num}: a non-numeric "
+                                         f"value in {row!r}"[:300]) from None
+        except (csv.Error, UnicodeDecodeError) as exc:
+            raise ParameterError(f"{where}, line {reader.line_num}: not a CSV file of "
+                                 f"numbers ({exc})") from None
     if not rows:
         raise ParameterError(f"points file {str(path)!r} has no rows")
-    try:
-        cols = {k.strip(): tuple(float(r[k]) for r in rows) for k in rows[0]}
-    except (TypeError, ValueError):
-        raise ParameterError(f"points file {str(path)!r} holds a non-numeric value") from None
-    return Points(base, cols)
+    return Points(base, {k: tuple(r[i] for r in rows) for i, k in enumerate(header)})
 
 
 def _finite(d: dict[str, float]) -> dict[str, float | str]:

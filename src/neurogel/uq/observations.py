@@ -137,25 +137,31 @@ def read_observations(path: str | Path) -> Observations:
         raise ParameterError(f"observations file {str(path)!r} does not exist")
     with path.open(newline="") as fh:
         reader = csv.DictReader(row for row in fh if not row.lstrip().startswith("#"))
-        header = [h.strip() for h in (reader.fieldnames or [])]
-        repeated = sorted({h for h in header if header.count(h) > 1})
-        if repeated:
-            raise ParameterError(f"observations file {str(path)!r}: the header names "
-                                 f"{', '.join(repeated)} more than once; give each column once")
-        missing = [c for c in _REQUIRED if c not in header]
-        if missing:
-            raise ParameterError(f"observations file {str(path)!r} lacks column(s) {missing}; "
-                                 f"its header is {header}")
-        unknown = [c for c in header if c not in _KNOWN]
-        if unknown:
-            raise ParameterError(f"observations file {str(path)!r} has unknown column(s) "
-                                 f"{unknown}; valid columns are {list(_KNOWN)}")
-        rows = []
-        for i, r in enumerate(reader, start=1):
-            if None in r:
-                raise ParameterError(f"{str(path)!r} data row {i} has more fields than the "
-                                     f"header {header}")
-            rows.append({k.strip(): v for k, v in r.items()})
+        header: list[str] = []
+        rows: list[dict[str, str]] = []
+        try:
+            header = [h.strip() for h in (reader.fieldnames or [])]
+            repeated = sorted({h for h in header if header.count(h) > 1})
+            if repeated:
+                raise ParameterError(f"observations file {str(path)!r}: the header names "
+                                     f"{', '.join(repeated)} more than once; give each column once")
+            missing = [c for c in _REQUIRED if c not in header]
+            if missing:
+                raise ParameterError(f"observations file {str(path)!r} lacks column(s) {missing}; "
+                                     f"its header is {header}")
+            unknown = [c for c in header if c not in _KNOWN]
+            if unknown:
+                raise ParameterError(f"observations file {str(path)!r} has unknown column(s) "
+                                     f"{unknown}; valid columns are {list(_KNOWN)}")
+            for i, r in enumerate(reader, start=1):
+                if None in r:
+                    raise ParameterError(f"{str(path)!r} data row {i} has more fields than the "
+                                         f"header {header}")
+                rows.append({k.strip(): v for k, v in r.items()})
+        except csv.Error as exc:  # e.g. a field beyond the csv module's limit
+            where = "the header" if not header else f"data row {len(rows) + 1}"
+            raise ParameterError(f"observations file {str(path)!r}, {where}: not a CSV table "
+                                 f"({exc})") from None
     if not rows:
         raise ParameterError(f"observations file {str(path)!r} has no rows")
     has_sigma = "sigma" in header

@@ -171,7 +171,11 @@ class _Source:
     def rows(self) -> Iterator[tuple[int, list[str]]]:
         """``(line number, cells)`` of the header and every data line."""
         for k, line in self.lines:
-            yield k, [c.strip() for c in next(csv.reader([line], delimiter=self.delimiter))]
+            try:
+                cells = next(csv.reader([line], delimiter=self.delimiter))
+            except csv.Error as exc:  # e.g. a field beyond the csv module's limit
+                raise self.error(k, f"not a CSV line ({exc})") from None
+            yield k, [c.strip() for c in cells]
 
 
 def _header(src: _Source, cells: list[str], line: int) -> list[_Column]:
