@@ -402,3 +402,23 @@ def test_a_failed_run_prints_no_length_in_any_unit_system():
     assert not [k for k in out if k.startswith(("length", "final_length", "velocity",
                                                  "final_velocity")) and out[k] is not None]
 
+
+
+def test_a_sweep_none_of_whose_points_is_decided_exits_1(tmp_path):
+    """``counts {'failed': 3}`` exited 0.  At eps = 1e-300 and 1e-200 the full model's
+    stalling threshold does not converge: both points fail, and the sweep (and its resume)
+    exits 1 with its counts; a sweep with a decided point still answers (exit 0)."""
+    store = tmp_path / "f.zarr"
+    args = ["sweep", "--store", str(store), "--grid", "eps=1e-300,1e-200", "--route", "full",
+            "--workers", "1", "--quiet", "--json"]
+    for _ in range(2):  # computed, then resumed
+        result = runner.invoke(app, args)
+        assert result.exit_code == 1, result.output
+        assert json.loads(result.stdout)["counts"] == {"failed": 2}
+        assert "error: no point of the sweep was decided" in result.stderr
+    mixed = runner.invoke(app, ["sweep", "--store", str(tmp_path / "m.zarr"), "--grid",
+                                "eps=1e-300,0.01", "--route", "full", "--workers", "1",
+                                "--quiet", "--json"])
+    assert mixed.exit_code == 0, mixed.output
+    counts = json.loads(mixed.stdout)["counts"]
+    assert counts.get("failed") == 1 and sum(counts.values()) == 2

@@ -16,14 +16,15 @@ code   meaning
 :class:`ValueError` (invalid input) exit 2, :class:`OSError` (a folder that vanished, a full
 disk) exits 1, :class:`KeyboardInterrupt` exits 130, each with one line and no traceback; a
 :class:`~neurogel.parameters.PlausibilityWarning` is printed as one ``warning:`` line.
-:func:`exit_for` maps a result's state and status to 0 or 1.
+:func:`exit_for` maps a result's state and status to 0 or 1; :func:`finish_sweep` gives 1 to
+a sweep none of whose points is decided.
 """
 
 from __future__ import annotations
 
 import functools
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any, TypeVar
 
 import typer
@@ -32,7 +33,7 @@ from ..parameters import ParameterError, PlausibilityWarning
 from ..results import State, Status
 
 __all__ = ["ANSWER", "BAD_INPUT", "FAILURE", "INTERRUPTED", "exit_for", "fail", "finish",
-           "finish_all", "guarded", "is_decided"]
+           "finish_all", "finish_sweep", "guarded", "is_decided"]
 
 ANSWER = 0
 FAILURE = 1
@@ -72,6 +73,15 @@ def finish_all(states: Iterable[object]) -> None:
     per tip force) is not decided."""
     if not all(is_decided(s) for s in states):
         raise typer.Exit(code=FAILURE)
+
+
+def finish_sweep(counts: Mapping[str, int]) -> None:
+    """Leave with 1 when a sweep holds points and none of them is decided (every one failed
+    or is undecided): it answered nothing, so it cannot exit as an answer.  A sweep with some
+    decided points exits 0; its counts and failures say which were not."""
+    if sum(counts.values()) and not any(n for s, n in counts.items() if is_decided(s)):
+        fail(f"no point of the sweep was decided (counts {dict(counts)}); the failures "
+             "above say why", FAILURE)
 
 
 def fail(exc: BaseException | str, code: int = BAD_INPUT) -> None:

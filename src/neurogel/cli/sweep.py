@@ -16,7 +16,7 @@ from ..limits import CHUNK_POINTS, check_memory, check_workers, sweep_bytes
 from ..outputs import FIGURE_SUFFIXES, check_outputs, write_output
 from ..routes import DEFAULT_ROUTE, route_names
 from .app import app
-from .exits import INTERRUPTED
+from .exits import INTERRUPTED, finish_sweep
 from .options import (
     AOpt,
     EpsOpt,
@@ -211,6 +211,7 @@ def sweep(
         sys.stdout.write(dumps(_summary_dict(summary)) + "\n")
     else:
         console().print(_summary_table(summary))
+    finish_sweep(summary.counts)
 
 
 @app.command("phase-diagram")
