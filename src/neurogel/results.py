@@ -167,6 +167,7 @@ class Status(enum.IntEnum):
     STEP_UNDERFLOW = -4
     DENSITY_OUT_OF_RANGE = -5
     NO_SOLUTION = -6
+    UNDETERMINED = -7
 
     @property
     def success(self) -> bool:
@@ -184,6 +185,7 @@ MESSAGES: dict[Status, str] = {
     Status.STEP_UNDERFLOW: "The step size fell below its minimum.",
     Status.DENSITY_OUT_OF_RANGE: "The microtubule density left (0, inf).",
     Status.NO_SOLUTION: "No solution exists for these parameters.",
+    Status.UNDETERMINED: "The data do not determine every fitted parameter.",
 }
 
 

@@ -422,3 +422,20 @@ def test_a_sweep_none_of_whose_points_is_decided_exits_1(tmp_path):
     assert mixed.exit_code == 0, mixed.output
     counts = json.loads(mixed.stdout)["counts"]
     assert counts.get("failed") == 1 and sum(counts.values()) == 2
+
+
+def test_a_fit_whose_data_do_not_determine_a_parameter_exits_1(tmp_path):
+    """``velocity,-1e30,10,1``: at a tip force of -1e30 pN the velocity does not depend on
+    sigma_mu (a zero Jacobian column); the fit gave 63.1 Pa with std null, status 0, exit 0.
+    It now exits 1 with the status UNDETERMINED and a message naming the parameter."""
+    from neurogel.results import Status
+
+    data = tmp_path / "v.csv"
+    data.write_text("observable,force_pN,value,sigma\nvelocity,-1e30,10,1\n")
+    result = runner.invoke(app, ["fit", "--data", str(data), "--fit", "sigma_mu=-90Pa:90Pa",
+                                 "--json"])
+    assert result.exit_code == 1, result.output
+    out = json.loads(result.stdout)
+    assert out["status"] == Status.UNDETERMINED < 0
+    assert "do not determine ['sigma_mu']" in out["message"]
+    assert out["parameters"]["sigma_mu"]["std"] is None

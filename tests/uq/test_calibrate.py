@@ -12,6 +12,7 @@ from neurogel.neurite.towing import tow
 from neurogel.neurite.whole import solve_neurite_full
 from neurogel.parameters import ParameterError
 from neurogel.physical import PhysicalParameters
+from neurogel.results import Status
 from neurogel.uq.calibrate import CalibrationProblem, fit, posterior
 from neurogel.uq.forward import predict
 from neurogel.uq.observations import Observations
@@ -93,9 +94,10 @@ def test_unknown_sigma_is_estimated_from_the_residuals(rng):
 def test_velocity_alone_cannot_separate_contractility_and_stall_stress(rng):
     # both enter the velocity only through Q_s: the Jacobian is singular
     res = fit(CalibrationProblem(SPACE, towing_data(rng, with_length=False), ROUTE))
-    assert not res.identifiable
+    assert not res.identifiable and not res.success
+    assert res.status is Status.UNDETERMINED
     assert np.all(np.isinf(res.std))
-    assert "do not determine" in res.message
+    assert "do not determine ['chi_cbar', 'sigma_mu']" in res.message
 
 
 def test_posterior_agrees_with_the_jacobian_and_is_reproducible(rng):

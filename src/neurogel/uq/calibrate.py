@@ -239,13 +239,15 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
     -------
     FitResult
         ``status`` is negative, with a message, when no starting point gives finite
-        predictions or the optimiser fails.
+        predictions, the optimiser fails, or the data do not determine a parameter
+        (:attr:`~neurogel.results.Status.UNDETERMINED`: a singular Jacobian, e.g. a zero
+        column, or a standard deviation that is not finite); the message names them.
     """
     space, obs = problem.space, problem.observations
     if x0 is None and isinstance(problem, CalibrationProblem) \
             and problem.route != START_ROUTE:
         meta = fit(CalibrationProblem(space, obs, START_ROUTE), n_starts=n_starts, seed=seed)
-        x0 = meta.values if meta.success else None
+        x0 = meta.values if meta.success or meta.status is Status.UNDETERMINED else None
     if x0 is not None:
         x0 = np.asarray(x0, dtype=float)
         u0 = np.array([r.to_unit(np.array([v]))[0] for r, v in zip(space.ranges, x0,
@@ -281,17 +283,25 @@ def fit(problem: CalibrationProblem, *, n_starts: int = 32, seed: int = 0,
     D = problem.dx_du(best.x)
     cov = cov_u * np.outer(D, D) if identifiable else cov_u
     x = space.from_unit(best.x[None, :])[0]
-    status = Status.SUCCESS if best.status > 0 else Status.MAX_ITERATIONS
-    message = MESSAGES[status] if identifiable else (
-        "the data do not determine every parameter (singular Jacobian): standard deviations "
-        "are infinite; fit fewer parameters or add observations")
+    std = np.sqrt(np.diag(cov))
+    undetermined = [n for n, s in zip(space.names, std, strict=True) if not math.isfinite(s)]
+    if best.status <= 0:
+        status, message = Status.MAX_ITERATIONS, MESSAGES[Status.MAX_ITERATIONS]
+    elif undetermined:
+        status = Status.UNDETERMINED
+        message = (f"the data do not determine {undetermined} ("
+                   + ("singular Jacobian" if not identifiable else "covariance not finite")
+                   + "): their standard deviations are not finite; fit fewer parameters or "
+                   "add observations")
+    else:
+        status, message = Status.SUCCESS, MESSAGES[Status.SUCCESS]
     at_bound = [n for n, u in zip(space.names, best.x, strict=True) if min(u, 1 - u) < 1e-6]
     if at_bound:
         message += (f" Parameter(s) {at_bound} ended on a bound of the fit: the optimum may lie "
                     "outside it and the standard deviations do not apply; widen the bounds.")
     g = dimensionless_columns(space, x[None, :])
     return FitResult(space.names, tuple(r.unit for r in space.ranges), x,
-                     np.sqrt(np.diag(cov)), cov, best.x, chi2, dof, scale,
+                     std, cov, best.x, chi2, dof, scale,
                      problem.predict_unit(best.x), best.fun, identifiable, status, message, nfev,
                      problem.route, {k: float(v[0]) for k, v in g.items()})
 
