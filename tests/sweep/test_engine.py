@@ -27,6 +27,7 @@ from neurogel.sweep.grid import Grid, parse_axis
 from neurogel.sweep.store import VARIABLES, open_dataset
 
 BASE = Dimensionless(Qmu=0.0)
+runner = CliRunner()
 
 
 def grid(nq: int = 24, neps: int = 5) -> Grid:
@@ -319,3 +320,40 @@ def test_a_local_cluster_that_does_not_start_is_reported_with_its_messages(tmp_p
     with pytest.raises(cluster.ClusterStartFailed, match="did not start.*no cluster here"):
         run_sweep(grid(6, 2), "eps0", tmp_path / "d.zarr", dask_workers=1, chunk_points=6)
     assert not (tmp_path / "d.zarr").exists()
+
+
+def dying_point(p, th):
+    """The closed form below Q = 0.03; above it the worker process dies (as under kill -9)."""
+    if p.Q > 0.03:
+        os._exit(9)
+    return routes.eps0_point(p, th)
+
+
+def test_a_pool_whose_workers_keep_dying_exits_1_in_one_line_and_resumes(tmp_path,
+                                                                          monkeypatch):
+    """Four killed pool workers gave a BrokenProcessPool traceback.  Every block above
+    Q = 0.03 kills its worker: after the pool was replaced three times the sweep stops with
+    one line and exit 1; the blocks below are stored and the same command then completes."""
+    import dataclasses
+
+    if available_cores() < 2:
+        pytest.skip("a process pool needs two cores here")
+    store = tmp_path / "d.zarr"
+    args = ["sweep", "--store", str(store), "--grid", "Q=0.01:0.05:8", "--Qmu", "0",
+            "--route", "eps0", "--chunk-points", "1", "--workers", "2", "--quiet", "--json"]
+    monkeypatch.setitem(routes.ROUTES, "eps0", dataclasses.replace(routes.ROUTES["eps0"],
+                                                                   point=dying_point))
+    broken = runner.invoke(app, args)
+    assert broken.exit_code == 1, broken.output
+    assert broken.stdout == "" and "Traceback" not in broken.output
+    lines = broken.stderr.strip().splitlines()
+    assert len(lines) == 1 and "a worker process died 4 times" in lines[0]
+    assert str(store) in lines[0] and "the same command resumes" in lines[0]
+    stored = int(zarr.open_group(store, mode="r")["done"][...].sum())
+    Q = np.linspace(0.01, 0.05, 8)
+    assert stored <= int((Q <= 0.03).sum()) and f"{stored} of 8 points" in lines[0]
+    monkeypatch.undo()
+    resumed = runner.invoke(app, args)
+    assert resumed.exit_code == 0, resumed.output
+    out = json.loads(resumed.stdout)
+    assert out["complete"] and out["resumed"] == stored and out["computed"] == 8 - stored

@@ -14,7 +14,8 @@ code   meaning
 
 :func:`guarded` wraps every command: :class:`~neurogel.parameters.ParameterError` and
 :class:`ValueError` (invalid input) exit 2, :class:`OSError` (a folder that vanished, a full
-disk) exits 1, :class:`KeyboardInterrupt` exits 130, each with one line and no traceback; a
+disk) and :class:`~concurrent.futures.BrokenExecutor` (worker processes killed) exit 1,
+:class:`KeyboardInterrupt` exits 130, each with one line and no traceback; a
 :class:`~neurogel.parameters.PlausibilityWarning` is printed as one ``warning:`` line.
 :func:`exit_for` maps a result's state and status to 0 or 1; :func:`finish_sweep` gives 1 to
 a sweep none of whose points is decided.
@@ -25,6 +26,7 @@ from __future__ import annotations
 import functools
 import warnings
 from collections.abc import Callable, Iterable, Mapping
+from concurrent.futures import BrokenExecutor
 from typing import Any, TypeVar
 
 import typer
@@ -112,7 +114,7 @@ def guarded(func: F) -> F:
                 return func(*args, **kwargs)
         except (ParameterError, ValueError) as exc:
             fail(exc)
-        except OSError as exc:
+        except (OSError, BrokenExecutor) as exc:  # a full disk, killed worker processes
             fail(exc, FAILURE)
         except KeyboardInterrupt:
             typer.echo("interrupted", err=True)

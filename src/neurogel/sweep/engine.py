@@ -304,8 +304,8 @@ def _local(tasks: Iterable[BlockTask], workers: int, max_restarts: int = 3
             if lost:
                 restarts += 1
                 if restarts > max_restarts:
-                    raise BrokenProcessPool(f"a worker process died {restarts} times; the "
-                                            "finished blocks are stored, re-run to resume")
+                    raise BrokenProcessPool(f"a worker process died {restarts} times (the "
+                                            f"pool was replaced {max_restarts} times)")
                 pool.shutdown(wait=False, cancel_futures=True)
                 pool = _pool(workers)
                 retry.extend(running.values())
@@ -529,6 +529,9 @@ def run_sweep(
         unreachable scheduler (:class:`SchedulerUnreachable`), or (as
         :class:`~neurogel.sweep.store.StoreError`) an unusable store or one locked by
         another writer (:class:`~neurogel.sweep.lock.StoreLocked`); all before any work.
+    BrokenProcessPool
+        When local worker processes died more often than the pool is replaced; the message
+        says how many points are stored (the store stays resumable).
     """
     for name, value in (("workers", workers), ("dask_workers", dask_workers)):
         if value is not None and (not isinstance(value, int) or value < 1):
@@ -559,12 +562,19 @@ def run_sweep(
             results = _serial(tasks) if n == 1 else _local(tasks, n)
         t0 = time.perf_counter()
         computed = 0
-        for region, arrays in results:
-            st.write(region, arrays)
-            size = math.prod(b - a for a, b in region)
-            computed += size
-            if progress is not None:
-                progress.advance(size)
+        try:
+            for region, arrays in results:
+                st.write(region, arrays)
+                size = math.prod(b - a for a, b in region)
+                computed += size
+                if progress is not None:
+                    progress.advance(size)
+        except BrokenProcessPool as exc:  # workers killed again and again
+            if st.path is None:  # an in-memory sweep keeps nothing
+                raise BrokenProcessPool(f"{exc}; nothing was kept") from None
+            raise BrokenProcessPool(f"{exc}; {done_before + computed} of {grid.size} points "
+                                    f"are stored in {st.path} and the same command resumes "
+                                    "the sweep") from None
         elapsed = time.perf_counter() - t0
         summary = _summary(st.path, st.arrays, st.chunks,
                            method.variables["state"][2].get("flag_meanings"), method.name,
