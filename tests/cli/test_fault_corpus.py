@@ -61,6 +61,9 @@ FILES = {
     "huge_obs.csv": 'observable,force_pN,value,sigma\nlength,5,30,1\n"' + "x" * 140_000
                     + '",1,1,1\n',
     "huge_trace.csv": 'trace,time_h,length_um\na,0,10\na,"' + "1" * 140_000 + '",11\n',
+    "latin1_pts.csv": b"Q\n\xff\n",
+    "latin1_obs.csv": b"observable,force_pN,value,sigma\nlength,5,\xff,1\n",
+    "latin1_trace.csv": b"trace,time_h,length_um\na,0,\xff\n",
 }
 
 # (arguments, exit code, fragments of the message[, memory limit]); ``{tmp}`` is the test's
@@ -149,6 +152,12 @@ CORPUS = [
      ("huge_obs.csv", "data row 2", "field limit")),
     (("fit-traces", "{tmp}/huge_trace.csv", "--protocol", "a={tmp}/p.toml", "--fit",
       "sigma_mu=1 Pa:9 Pa"), 2, ("huge_trace.csv", "line 3", "field limit")),
+    (("sweep", "--store", "{tmp}/w.zarr", "--points", "{tmp}/latin1_pts.csv", "--route",
+      "eps0", "--quiet"), 2, ("latin1_pts.csv", "not UTF-8 text")),
+    (("fit", "--data", "{tmp}/latin1_obs.csv", "--fit", "sigma_mu=-90Pa:90Pa"), 2,
+     ("latin1_obs.csv", "not UTF-8 text")),
+    (("fit-traces", "{tmp}/latin1_trace.csv", "--protocol", "a={tmp}/p.toml", "--fit",
+      "sigma_mu=1 Pa:9 Pa"), 2, ("latin1_trace.csv", "not UTF-8 text")),
     # outputs checked before the work
     (("phase-diagram", "--store", "{tmp}/pd.zarr", "--grid", "w=0.1,0.2", "--grid",
       "a=0.1,0.2", "--route", "eps0", "--out", "{tmp}/pd.png"), 2, ("exactly Q and eps",)),
@@ -170,7 +179,10 @@ CORPUS = [
 @pytest.fixture()
 def folder(tmp_path):
     for name, text in FILES.items():
-        (tmp_path / name).write_text(text)
+        if isinstance(text, bytes):
+            (tmp_path / name).write_bytes(text)
+        else:
+            (tmp_path / name).write_text(text)
     return tmp_path
 
 

@@ -551,9 +551,11 @@ def read_points(path: str | Path, base: Dimensionless) -> Points:
                 except ValueError:
                     raise ParameterError(f"{where}, line {reader.line_num}: a non-numeric "
                                          f"value in {row!r}"[:300]) from None
-        except (csv.Error, UnicodeDecodeError) as exc:
+        except csv.Error as exc:  # e.g. a field beyond the csv module's limit
             raise ParameterError(f"{where}, line {reader.line_num}: not a CSV file of "
                                  f"numbers ({exc})") from None
+        except UnicodeDecodeError as exc:
+            raise ParameterError(f"{where} is not UTF-8 text ({exc})") from None
     if not rows:
         raise ParameterError(f"points file {str(path)!r} has no rows")
     return Points(base, {k: tuple(r[i] for r in rows) for i, k in enumerate(header)})

@@ -162,6 +162,9 @@ def read_observations(path: str | Path) -> Observations:
             where = "the header" if not header else f"data row {len(rows) + 1}"
             raise ParameterError(f"observations file {str(path)!r}, {where}: not a CSV table "
                                  f"({exc})") from None
+        except UnicodeDecodeError as exc:
+            raise ParameterError(f"observations file {str(path)!r} is not UTF-8 text "
+                                 f"({exc})") from None
     if not rows:
         raise ParameterError(f"observations file {str(path)!r} has no rows")
     has_sigma = "sigma" in header

@@ -153,7 +153,10 @@ class _Source:
 
     def __init__(self, path: Path) -> None:
         self.path = path
-        text = path.read_text(encoding="utf-8-sig")  # spreadsheets often write a BOM
+        try:
+            text = path.read_text(encoding="utf-8-sig")  # spreadsheets often write a BOM
+        except UnicodeDecodeError as exc:
+            raise self.error(None, f"not UTF-8 text ({exc})") from None
         self.lines = [(k, line) for k, line in enumerate(text.splitlines(), 1)
                       if line.strip() and not line.lstrip().startswith("#")]
         if not self.lines:
