@@ -419,7 +419,8 @@ def test_a_failed_run_prints_no_length_in_any_unit_system():
 def test_a_sweep_none_of_whose_points_is_decided_exits_1(tmp_path):
     """``counts {'failed': 3}`` exited 0.  At eps = 1e-300 and 1e-200 the full model's
     stalling threshold does not converge: both points fail, and the sweep (and its resume)
-    exits 1 with its counts; a sweep with a decided point still answers (exit 0)."""
+    exits 1 with its counts, as does a phase diagram of such points; a sweep with a decided
+    point still answers (exit 0)."""
     store = tmp_path / "f.zarr"
     args = ["sweep", "--store", str(store), "--grid", "eps=1e-300,1e-200", "--route", "full",
             "--workers", "1", "--quiet", "--json"]
@@ -428,6 +429,13 @@ def test_a_sweep_none_of_whose_points_is_decided_exits_1(tmp_path):
         assert result.exit_code == 1, result.output
         assert json.loads(result.stdout)["counts"] == {"failed": 2}
         assert "error: no point of the sweep was decided" in result.stderr
+    pd = runner.invoke(app, ["phase-diagram", "--store", str(tmp_path / "pd.zarr"), "--grid",
+                             "Q=0.01,0.02", "--grid", "eps=1e-300,1e-200", "--route", "full",
+                             "--out", str(tmp_path / "pd.png"), "--quiet", "--json"])
+    assert pd.exit_code == 1, pd.output
+    assert json.loads(pd.stdout)["counts"] == {"failed": 4} and json.loads(pd.stdout)["m_fit"] \
+        is None
+    assert "error: no point of the sweep was decided" in pd.stderr
     mixed = runner.invoke(app, ["sweep", "--store", str(tmp_path / "m.zarr"), "--grid",
                                 "eps=1e-300,0.01", "--route", "full", "--workers", "1",
                                 "--quiet", "--json"])

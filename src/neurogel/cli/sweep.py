@@ -277,3 +277,4 @@ def phase_diagram(
                       f"computed boundary m = {data.m_fit:.4f} (rms {data.m_rms:.2e}), "
                       f"paper m = 1/5; Q_s bracketed by the grid in {rows}/{q_s.size} eps rows, "
                       f"{result['inconsistent_cells']} inconsistent cells")
+    finish_sweep(summary.counts)

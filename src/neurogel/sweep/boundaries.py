@@ -113,7 +113,8 @@ def inconsistent_cells(ds: Any, dim: str = "Q") -> int:
 
     state = ds["state"].astype(object)
     rule = np.vectorize(lambda q_mu, q_s, q: classify(q_mu, q_s, q).value, otypes=[object])
-    expected = xr.apply_ufunc(rule, ds["Q_mu"], ds["Q_s"], ds[dim])
+    with np.errstate(invalid="ignore"):  # a failed cell's NaN loads; it is not counted
+        expected = xr.apply_ufunc(rule, ds["Q_mu"], ds["Q_s"], ds[dim])
     decided = (state == "collapse") | (state == "static") | (state == "motile")
     return int((decided & (state != expected)).sum())
 
