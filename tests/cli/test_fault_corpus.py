@@ -64,6 +64,8 @@ FILES = {
     "latin1_pts.csv": b"Q\n\xff\n",
     "latin1_obs.csv": b"observable,force_pN,value,sigma\nlength,5,\xff,1\n",
     "latin1_trace.csv": b"trace,time_h,length_um\na,0,\xff\n",
+    "latin1_protocol.toml": b'duration = "3 h"\nname = "\xff"\n',
+    "latin1_map.toml": b'[protocols]\na = "\xff"\n',
 }
 
 # (arguments, exit code, fragments of the message[, memory limit]); ``{tmp}`` is the test's
@@ -158,6 +160,10 @@ CORPUS = [
      ("latin1_obs.csv", "not UTF-8 text")),
     (("fit-traces", "{tmp}/latin1_trace.csv", "--protocol", "a={tmp}/p.toml", "--fit",
       "sigma_mu=1 Pa:9 Pa"), 2, ("latin1_trace.csv", "not UTF-8 text")),
+    (("protocol", "{tmp}/latin1_protocol.toml"), 2, ("latin1_protocol.toml", "not valid TOML",
+                                                     "utf-8")),
+    (("fit-traces", "{tmp}/t.csv", "--protocols", "{tmp}/latin1_map.toml", "--fit",
+      "sigma_mu=1 Pa:9 Pa"), 2, ("latin1_map.toml", "not valid TOML", "utf-8")),
     # outputs checked before the work
     (("phase-diagram", "--store", "{tmp}/pd.zarr", "--grid", "w=0.1,0.2", "--grid",
       "a=0.1,0.2", "--route", "eps0", "--out", "{tmp}/pd.png"), 2, ("exactly Q and eps",)),

@@ -153,6 +153,6 @@ def read_protocol(path: str | Path) -> ProtocolFile:
         raise ParameterError(f"protocol file {str(path)!r} does not exist")
     try:
         data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:  # not TOML, not UTF-8
         raise ParameterError(f"protocol file {str(path)!r} is not valid TOML: {exc}") from None
     return parse_protocol(data, f"protocol file {path.name!r}")

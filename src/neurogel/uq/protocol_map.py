@@ -68,7 +68,7 @@ def read_protocol_map(path: str | Path) -> ProtocolMap:
         raise ParameterError(f"mapping file {str(path)!r} does not exist")
     try:
         data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:  # not TOML, not UTF-8
         raise ParameterError(f"mapping file {str(path)!r} is not valid TOML: {exc}") from None
     extra = sorted(set(data) - {"protocols", "conditions"})
     if extra:
