@@ -453,7 +453,8 @@ def test_a_sweep_none_of_whose_points_is_decided_exits_1(tmp_path):
 def test_a_fit_whose_data_do_not_determine_a_parameter_exits_1(tmp_path):
     """``velocity,-1e30,10,1``: at a tip force of -1e30 pN the velocity does not depend on
     sigma_mu (a zero Jacobian column); the fit gave 63.1 Pa with std null, status 0, exit 0.
-    It now exits 1 with the status UNDETERMINED and a message naming the parameter."""
+    It now exits 1 with the status UNDETERMINED, a message naming the parameter and no
+    value for it."""
     from neurogel.results import Status
 
     data = tmp_path / "v.csv"
@@ -464,4 +465,5 @@ def test_a_fit_whose_data_do_not_determine_a_parameter_exits_1(tmp_path):
     out = json.loads(result.stdout)
     assert out["status"] == Status.UNDETERMINED < 0
     assert "do not determine ['sigma_mu']" in out["message"]
-    assert out["parameters"]["sigma_mu"]["std"] is None
+    assert out["parameters"]["sigma_mu"] == {"value": None, "std": None, "low": None,
+                                             "high": None, "unit": "Pa"}

@@ -2,8 +2,9 @@
 
 One layout for both commands.  In JSON every value is a number: each fitted parameter maps to
 ``{"value", "std", "low", "high", "unit"}`` (``low``/``high`` the central 95 % interval, ``null``
-when the fit failed) and each posterior summary to ``{"mean", "std", "median", "q2.5",
-"q97.5", "unit"}``; the table shows the same numbers as text.
+when the fit failed; ``value`` ``null`` too for a parameter the data do not determine) and
+each posterior summary to ``{"mean", "std", "median", "q2.5", "q97.5", "unit"}``; the table
+shows the same numbers as text.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import Any
 
 import xarray as xr
 
+from ..results import Status
 from ..uq.calibrate import FitResult
 
 __all__ = ["fit_summary", "fit_table"]
@@ -23,6 +25,8 @@ def fit_summary(res: FitResult, post: xr.Dataset | None = None) -> dict[str, Any
     fitted: dict[str, dict[str, Any]] = {}
     for name, unit, value, std in zip(res.names, res.units, res.values, res.std, strict=True):
         low, high = res.interval(name) if res.success else (math.nan, math.nan)
+        if res.status is Status.UNDETERMINED and not math.isfinite(std):
+            value = math.nan  # the data do not determine it: the optimiser's end is arbitrary
         fitted[name] = {"value": float(value), "std": float(std), "low": low, "high": high,
                         "unit": unit}
     out: dict[str, Any] = {"parameters": fitted}
