@@ -54,6 +54,18 @@ FILES = {
     "dup.json": '{"a": 0.1, "a": 0.2}',
     "empty.toml": "",
     "dupcol.csv": "observable,force_pN,value,sigma,value\nlength,5,30,1,2\n",
+    "physical_5.toml": "physical = 5\n",
+    "dimensionless_5.toml": "dimensionless = 5\n",
+    "wide_row.csv": "Q\n0.01\n0.02,5\n",
+    "huge_field.csv": 'Q\n0.01\n"' + "1" * 140_000 + '"\n',
+    "huge_obs.csv": 'observable,force_pN,value,sigma\nlength,5,30,1\n"' + "x" * 140_000
+                    + '",1,1,1\n',
+    "huge_trace.csv": 'trace,time_h,length_um\na,0,10\na,"' + "1" * 140_000 + '",11\n',
+    "latin1_pts.csv": b"Q\n\xff\n",
+    "latin1_obs.csv": b"observable,force_pN,value,sigma\nlength,5,\xff,1\n",
+    "latin1_trace.csv": b"trace,time_h,length_um\na,0,\xff\n",
+    "latin1_protocol.toml": b'duration = "3 h"\nname = "\xff"\n',
+    "latin1_map.toml": b'[protocols]\na = "\xff"\n',
 }
 
 # (arguments, exit code, fragments of the message[, memory limit]); ``{tmp}`` is the test's
@@ -129,6 +141,29 @@ CORPUS = [
       "{tmp}/g.zarr"), 2, ("--Q", "swept")),
     (("sweep", "--grid", "sigma_mu=1Pa,2Pa", "--Qmu", "0.5", "--route", "eps0", "--store",
       "{tmp}/g.zarr"), 2, ("--Qmu", "sigma_mu")),
+    # malformed files of any shape: the file, the line or key, and the problem
+    (("state", "--params", "{tmp}/physical_5.toml"), 2,
+     ("physical_5.toml", "'physical' must be a [physical] table", "got 5")),
+    (("state", "--params", "{tmp}/dimensionless_5.toml"), 2,
+     ("dimensionless_5.toml", "'dimensionless' must be a [dimensionless] table")),
+    (("sweep", "--store", "{tmp}/w.zarr", "--points", "{tmp}/wide_row.csv", "--route", "eps0",
+      "--quiet"), 2, ("wide_row.csv", "line 3", "2 fields for the 1 of the header")),
+    (("sweep", "--store", "{tmp}/w.zarr", "--points", "{tmp}/huge_field.csv", "--route",
+      "eps0", "--quiet"), 2, ("huge_field.csv", "line", "field limit")),
+    (("fit", "--data", "{tmp}/huge_obs.csv", "--fit", "sigma_mu=-90Pa:90Pa"), 2,
+     ("huge_obs.csv", "data row 2", "field limit")),
+    (("fit-traces", "{tmp}/huge_trace.csv", "--protocol", "a={tmp}/p.toml", "--fit",
+      "sigma_mu=1 Pa:9 Pa"), 2, ("huge_trace.csv", "line 3", "field limit")),
+    (("sweep", "--store", "{tmp}/w.zarr", "--points", "{tmp}/latin1_pts.csv", "--route",
+      "eps0", "--quiet"), 2, ("latin1_pts.csv", "not UTF-8 text")),
+    (("fit", "--data", "{tmp}/latin1_obs.csv", "--fit", "sigma_mu=-90Pa:90Pa"), 2,
+     ("latin1_obs.csv", "not UTF-8 text")),
+    (("fit-traces", "{tmp}/latin1_trace.csv", "--protocol", "a={tmp}/p.toml", "--fit",
+      "sigma_mu=1 Pa:9 Pa"), 2, ("latin1_trace.csv", "not UTF-8 text")),
+    (("protocol", "{tmp}/latin1_protocol.toml"), 2, ("latin1_protocol.toml", "not valid TOML",
+                                                     "utf-8")),
+    (("fit-traces", "{tmp}/t.csv", "--protocols", "{tmp}/latin1_map.toml", "--fit",
+      "sigma_mu=1 Pa:9 Pa"), 2, ("latin1_map.toml", "not valid TOML", "utf-8")),
     # outputs checked before the work
     (("phase-diagram", "--store", "{tmp}/pd.zarr", "--grid", "w=0.1,0.2", "--grid",
       "a=0.1,0.2", "--route", "eps0", "--out", "{tmp}/pd.png"), 2, ("exactly Q and eps",)),
@@ -150,7 +185,10 @@ CORPUS = [
 @pytest.fixture()
 def folder(tmp_path):
     for name, text in FILES.items():
-        (tmp_path / name).write_text(text)
+        if isinstance(text, bytes):
+            (tmp_path / name).write_bytes(text)
+        else:
+            (tmp_path / name).write_text(text)
     return tmp_path
 
 
@@ -382,3 +420,50 @@ def test_a_failed_run_prints_no_length_in_any_unit_system():
     assert not [k for k in out if k.startswith(("length", "final_length", "velocity",
                                                  "final_velocity")) and out[k] is not None]
 
+
+
+def test_a_sweep_none_of_whose_points_is_decided_exits_1(tmp_path):
+    """``counts {'failed': 3}`` exited 0.  At eps = 1e-300 and 1e-200 the full model's
+    stalling threshold does not converge: both points fail, and the sweep (and its resume)
+    exits 1 with its counts, as does a phase diagram of such points; a sweep with a decided
+    point still answers (exit 0)."""
+    store = tmp_path / "f.zarr"
+    args = ["sweep", "--store", str(store), "--grid", "eps=1e-300,1e-200", "--route", "full",
+            "--workers", "1", "--quiet", "--json"]
+    for _ in range(2):  # computed, then resumed
+        result = runner.invoke(app, args)
+        assert result.exit_code == 1, result.output
+        assert json.loads(result.stdout)["counts"] == {"failed": 2}
+        assert "error: no point of the sweep was decided" in result.stderr
+    pd = runner.invoke(app, ["phase-diagram", "--store", str(tmp_path / "pd.zarr"), "--grid",
+                             "Q=0.01,0.02", "--grid", "eps=1e-300,1e-200", "--route", "full",
+                             "--out", str(tmp_path / "pd.png"), "--quiet", "--json"])
+    assert pd.exit_code == 1, pd.output
+    assert json.loads(pd.stdout)["counts"] == {"failed": 4} and json.loads(pd.stdout)["m_fit"] \
+        is None
+    assert "error: no point of the sweep was decided" in pd.stderr
+    mixed = runner.invoke(app, ["sweep", "--store", str(tmp_path / "m.zarr"), "--grid",
+                                "eps=1e-300,0.01", "--route", "full", "--workers", "1",
+                                "--quiet", "--json"])
+    assert mixed.exit_code == 0, mixed.output
+    counts = json.loads(mixed.stdout)["counts"]
+    assert counts.get("failed") == 1 and sum(counts.values()) == 2
+
+
+def test_a_fit_whose_data_do_not_determine_a_parameter_exits_1(tmp_path):
+    """``velocity,-1e30,10,1``: at a tip force of -1e30 pN the velocity does not depend on
+    sigma_mu (a zero Jacobian column); the fit gave 63.1 Pa with std null, status 0, exit 0.
+    It now exits 1 with the status UNDETERMINED, a message naming the parameter and no
+    value for it."""
+    from neurogel.results import Status
+
+    data = tmp_path / "v.csv"
+    data.write_text("observable,force_pN,value,sigma\nvelocity,-1e30,10,1\n")
+    result = runner.invoke(app, ["fit", "--data", str(data), "--fit", "sigma_mu=-90Pa:90Pa",
+                                 "--json"])
+    assert result.exit_code == 1, result.output
+    out = json.loads(result.stdout)
+    assert out["status"] == Status.UNDETERMINED < 0
+    assert "do not determine ['sigma_mu']" in out["message"]
+    assert out["parameters"]["sigma_mu"] == {"value": None, "std": None, "low": None,
+                                             "high": None, "unit": "Pa"}

@@ -16,7 +16,7 @@ from ..limits import CHUNK_POINTS, check_memory, check_workers, sweep_bytes
 from ..outputs import FIGURE_SUFFIXES, check_outputs, write_output
 from ..routes import DEFAULT_ROUTE, route_names
 from .app import app
-from .exits import INTERRUPTED
+from .exits import INTERRUPTED, finish_sweep
 from .options import (
     AOpt,
     EpsOpt,
@@ -215,6 +215,7 @@ def sweep(
         sys.stdout.write(dumps(_summary_dict(summary)) + "\n")
     else:
         console().print(_summary_table(summary))
+    finish_sweep(summary.counts)
 
 
 @app.command("phase-diagram")
@@ -282,3 +283,4 @@ def phase_diagram(
                       f"computed boundary m = {data.m_fit:.4f} (rms {data.m_rms:.2e}), "
                       f"paper m = 1/5; Q_s bracketed by the grid in {rows}/{q_s.size} eps rows, "
                       f"{result['inconsistent_cells']} inconsistent cells")
+    finish_sweep(summary.counts)

@@ -154,7 +154,7 @@ def read_toml(path: str | Path, what: str) -> dict[str, Any]:
         raise ParameterError(f"{what} {str(path)!r} does not exist")
     try:
         return tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:  # not TOML, not UTF-8
         raise ParameterError(f"{what} {str(path)!r} is not valid TOML: {exc}") from None
 
 

@@ -153,7 +153,10 @@ class _Source:
 
     def __init__(self, path: Path) -> None:
         self.path = path
-        text = path.read_text(encoding="utf-8-sig")  # spreadsheets often write a BOM
+        try:
+            text = path.read_text(encoding="utf-8-sig")  # spreadsheets often write a BOM
+        except UnicodeDecodeError as exc:
+            raise self.error(None, f"not UTF-8 text ({exc})") from None
         self.lines = [(k, line) for k, line in enumerate(text.splitlines(), 1)
                       if line.strip() and not line.lstrip().startswith("#")]
         if not self.lines:
@@ -171,7 +174,11 @@ class _Source:
     def rows(self) -> Iterator[tuple[int, list[str]]]:
         """``(line number, cells)`` of the header and every data line."""
         for k, line in self.lines:
-            yield k, [c.strip() for c in next(csv.reader([line], delimiter=self.delimiter))]
+            try:
+                cells = next(csv.reader([line], delimiter=self.delimiter))
+            except csv.Error as exc:  # e.g. a field beyond the csv module's limit
+                raise self.error(k, f"not a CSV line ({exc})") from None
+            yield k, [c.strip() for c in cells]
 
 
 def _header(src: _Source, cells: list[str], line: int) -> list[_Column]:
