@@ -15,11 +15,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 from numpy.typing import NDArray
-from scipy import optimize
 
 from ..analytic import static_eps0
 from ..parameters import Dimensionless
@@ -45,6 +44,9 @@ from .collocation import (
 )
 from .mesh import ChebyshevMesh
 from .waves import _profiles_dataset, stalling_threshold
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["StaticSolution", "solve_static", "static_branch", "branch_load", "REMESH_FACTOR"]
 
@@ -287,6 +289,8 @@ def _solve_by_branch(p: Dimensionless, res: Resolution, l0: float | None) -> Sta
                               f"({shortest:.3g}, {longest:.6g}).")
             gb = gap(b)
         lo, hi = min(a, b), max(a, b)
+        from scipy import optimize  # loaded by a branch solve only
+
         root = optimize.brentq(gap, lo, hi, xtol=1e-13 * hi, rtol=1e-14)
         system, r = _branch_solve(p, root, res, (state["last"][0], state["last"][1].z))
     except _BranchFailure as exc:
@@ -350,6 +354,8 @@ def static_branch(p: Dimensionless, lengths: NDArray[np.float64] | None = None,
             previous = (system, r.z)
         else:
             previous = None
+    import xarray as xr
+
     ds = xr.Dataset({"Q": ("length", Q, {"long_name": "tip load of the static state"}),
                      "status": ("length", status)}, coords={"length": lengths})
     ds.attrs.update(provenance(method="chebyshev_collocation", kind="static_branch",

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 from numpy.typing import ArrayLike
 
 from ..parameters import Dimensionless
@@ -38,6 +38,9 @@ from ..results import (
 from .collocation import Resolution
 from .static import StaticSolution, solve_static, static_branch
 from .waves import ThresholdResult, WaveSolution, solve_travelling_wave, stalling_threshold
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = [
     "StaticSolution", "solve_static", "static_branch", "ThresholdResult",
@@ -209,6 +212,8 @@ def velocity_force(p: Dimensionless, Q_values: ArrayLike, **opts: object) -> xr.
                                       wave.status, wave.message)
         state[i], status[i] = c.state.value, int(c.status)
         out["velocity"][i], out["length"][i] = c.velocity, c.length
+    import xarray as xr
+
     ds = xr.Dataset({
         "wave_velocity": ("Q", out["wave_velocity"], {"long_name": "travelling-wave velocity"}),
         "velocity": ("Q", out["velocity"], {"long_name": "steady tip velocity"}),

@@ -21,9 +21,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 from numpy.typing import NDArray
 
 from ..analytic import metamodel
@@ -41,6 +41,9 @@ from .collocation import (
     tip_scale,
 )
 from .mesh import ChebyshevMesh
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["WaveSolution", "solve_travelling_wave", "ThresholdResult", "stalling_threshold",
            "threshold_system", "threshold_newton",
@@ -103,6 +106,8 @@ class WaveSolution(SolverResult):
 def _profiles_dataset(coord: Array, name: str, rho: Array, v: Array, v_mu: Array,
                       sigma: Array, p: Dimensionless, **attrs: object) -> xr.Dataset:
     """Dataset of the four profiles over one coordinate, with provenance attributes."""
+    import xarray as xr
+
     ds = xr.Dataset(
         {"rho": (name, rho, {"long_name": "microtubule density"}),
          "v": (name, v, {"long_name": "cortex velocity"}),

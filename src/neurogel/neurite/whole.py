@@ -27,16 +27,13 @@ import math
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
-from scipy.optimize import brentq
 
 from ..analytic import growth_cone, metamodel
 from ..analytic.neurite import NeuriteState, coupled_velocity
 from ..parameters import Dimensionless, ParameterError
-from ..physical import PAPER_PHYSICAL
 from ..results import (
     MESSAGES,
     STATE_CODES,
@@ -48,7 +45,9 @@ from ..results import (
     provenance,
 )
 from ..routes import DEFAULT_ROUTE, get_route
-from ..sweep import grid as sweep_grid
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = [
     "FullNeuriteResult",
@@ -262,6 +261,8 @@ def coupling_root(f: Callable[[float], float], lo: float, f_lo: float, hi: float
         if abs(x2 - x1) < xtol:
             return x2, True
         x0, f0, x1 = x1, f1, x2
+    from scipy.optimize import brentq  # the safeguard: loaded when the secant steps leave
+
     root, info = brentq(value, lo, hi, xtol=xtol, full_output=True)
     return float(root), bool(info.converged)
 
@@ -402,6 +403,9 @@ def phase_grid(base: Dimensionless, x: tuple[str, np.ndarray], y: tuple[str, np.
                                  f"{list(Dimensionless.names())}")
     if xn == yn:
         raise ParameterError(f"the two grid parameters must differ, got {xn!r} twice")
+    from ..physical import PAPER_PHYSICAL
+    from ..sweep import grid as sweep_grid
+
     length_um, velocity_um_per_h = (PAPER_PHYSICAL.scales.length.magnitude,
                                     PAPER_PHYSICAL.scales.velocity.magnitude)
 
