@@ -326,20 +326,30 @@ def _create_variable(group: Any, name: str, variable: Variable, grid: SweepGrid,
                        fill_value=fill, dimension_names=grid.dims, attributes=attributes)
 
 
-def _reopen(path: Path, grid: SweepGrid, spec: dict[str, Any],
-            variables: dict[str, Variable], repair: bool = False) -> SweepStore:
+def _open_sweep_group(path: Path, mode: str, refusals: tuple[str, str] = ("", "")
+                      ) -> tuple[Any, dict[str, Any]]:
+    """The zarr group of a sweep store and its attributes, read from its true (not the
+    consolidated) metadata; a store zarr cannot read, or of another format, is refused
+    (``refusals`` end the two messages)."""
     import zarr
 
     try:
-        group = zarr.open_group(path, mode="r+", use_consolidated=False)  # the true metadata
+        group = zarr.open_group(path, mode=mode, use_consolidated=False)
         attrs = dict(group.attrs)
     except Exception as exc:  # zarr raises several types for unreadable metadata
         raise StoreError(f"{str(path)!r} is not a readable zarr store ({type(exc).__name__}: "
-                         f"{exc}); refusing to use it") from None
+                         f"{exc}){refusals[0]}") from None
     if attrs.get("neurogel_sweep_format") != FORMAT:
         raise StoreError(f"{str(path)!r} is not a neurogel sweep store (format "
-                         f"{attrs.get('neurogel_sweep_format')!r}, expected {FORMAT!r}); "
-                         "refusing to write into it")
+                         f"{attrs.get('neurogel_sweep_format')!r}, expected {FORMAT!r})"
+                         f"{refusals[1]}")
+    return group, attrs
+
+
+def _reopen(path: Path, grid: SweepGrid, spec: dict[str, Any],
+            variables: dict[str, Variable], repair: bool = False) -> SweepStore:
+    group, attrs = _open_sweep_group(path, "r+", ("; refusing to use it",
+                                                  "; refusing to write into it"))
     if attrs.get("sweep_fingerprint") != fingerprint(spec):
         try:
             old = json.loads(attrs.get("sweep_spec", "{}"))
@@ -475,18 +485,8 @@ def check_store(path: str | Path) -> None:
     """Refuse, with :class:`StoreError` naming the array and what is wrong, a sweep store
     whose arrays are missing or inconsistent with its manifest (``sweep_arrays``), or
     whose blocks marked done lack a chunk file of their data."""
-    import zarr
-
     path = Path(path)
-    try:
-        group = zarr.open_group(path, mode="r", use_consolidated=False)
-        attrs = dict(group.attrs)
-    except Exception as exc:  # zarr raises several types for unreadable metadata
-        raise StoreError(f"{str(path)!r} is not a readable zarr store ({type(exc).__name__}: "
-                         f"{exc})") from None
-    if attrs.get("neurogel_sweep_format") != FORMAT:
-        raise StoreError(f"{str(path)!r} is not a neurogel sweep store (format "
-                         f"{attrs.get('neurogel_sweep_format')!r}, expected {FORMAT!r})")
+    group, attrs = _open_sweep_group(path, "r")
     manifest = attrs.get("sweep_arrays")
     if not isinstance(manifest, dict) or "done" not in manifest:
         raise StoreError(f"store {str(path)!r} has no manifest of its arrays (sweep_arrays); "
