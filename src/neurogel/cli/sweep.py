@@ -105,15 +105,8 @@ def _build_grid(grid: list[str] | None, points: Path | None, base: Dimensionless
 def _refuse_swept_flags(grid_obj: Any, flags: dict[str, float | None]) -> None:
     """A group given as a flag and swept too (or moved by a swept physical parameter) would
     be silently overridden by the sweep: refused by name."""
-    from ..table_i import depends_on
-
     given = {k for k, v in flags.items() if v is not None}
-    swept: dict[str, str] = {}
-    for ax in getattr(grid_obj, "axes", ()):
-        for group in (depends_on(ax.name) if ax.physical else (ax.name,)):
-            swept.setdefault(group, ax.name)
-    for name in getattr(grid_obj, "columns", {}):
-        swept.setdefault(name, name)
+    swept = grid_obj.set_groups()
     clash = sorted(given & set(swept))
     if clash:
         raise ValueError(f"--{clash[0]} is given and swept too (by {swept[clash[0]]!r}); "

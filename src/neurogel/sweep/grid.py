@@ -244,6 +244,18 @@ def parse_axis(text: str) -> Axis:
     return Axis(name, tuple(vals.tolist()), "linear", unit)
 
 
+def _groups_set_by(physical_axes: Sequence[Axis]) -> dict[str, str]:
+    """Each group moved by one of ``physical_axes`` (:func:`neurogel.table_i.depends_on`),
+    with the first axis that moves it."""
+    from ..table_i import depends_on
+
+    out: dict[str, str] = {}
+    for ax in physical_axes:
+        for group in depends_on(ax.name):
+            out.setdefault(group, ax.name)
+    return out
+
+
 def block_regions(shape: tuple[int, ...], chunks: tuple[int, ...]) -> Iterator[Region]:
     """Regions of the blocks of shape ``chunks`` covering ``shape``, in C order."""
     ranges = [[(s, min(s + c, n)) for s in range(0, n, c)] for n, c in zip(shape, chunks,
@@ -325,13 +337,13 @@ class Grid:
 
         if self.physical is None:
             object.__setattr__(self, "physical", si_from_groups(self.base.to_dict()))
+        moved = _groups_set_by(physical_axes)
+        for group in (a.name for a in self.axes if not a.physical and a.name in moved):
+            mover = moved[group]
+            raise ParameterError(
+                f"--grid {group}=... and --grid {mover}=... both set the group {group!r} "
+                f"({mover} moves {', '.join(depends_on(mover))}); sweep one of the two")
         for ax in physical_axes:
-            for group in (a.name for a in self.axes if not a.physical):
-                if group in depends_on(ax.name):
-                    raise ParameterError(
-                        f"--grid {group}=... and --grid {ax.name}=... both set the group "
-                        f"{group!r} ({ax.name} moves {', '.join(depends_on(ax.name))}); sweep "
-                        "one of the two")
             for v in ax.values:  # the physical ranges and signs, each value alone
                 PhysicalParameters.from_si({**self.physical, ax.name: v})
         for index in itertools.product(*(range(len(ax)) for ax in self.axes)):
@@ -341,6 +353,12 @@ class Grid:
     def dims(self) -> tuple[str, ...]:
         """Dimension names, one per axis."""
         return tuple(ax.name for ax in self.axes)
+
+    def set_groups(self) -> dict[str, str]:
+        """The groups the sweep sets, each with the axis that sets it (a group axis itself,
+        or the physical axis that moves the group through Eq. (15))."""
+        return {**_groups_set_by([ax for ax in self.axes if ax.physical]),
+                **{ax.name: ax.name for ax in self.axes if not ax.physical}}
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -498,6 +516,10 @@ class Points(PointList):
         out.update({k: ("point", np.array(v), {"units": "1", "long_name": f"group {k}"})
                     for k, v in self.columns.items()})
         return out
+
+    def set_groups(self) -> dict[str, str]:
+        """The groups the list sets, each with its column."""
+        return {name: name for name in self.columns}
 
     def params(self, index: Sequence[int]) -> Dimensionless:
         """The point number ``index[0]``."""
